@@ -1,0 +1,25 @@
+#!/bin/sh
+# install-deps.sh - install the Debian 12 packages shearwarp needs, only the
+# missing ones. Quiet and quick when everything is there.
+set -eu
+
+packages="gcc make pkg-config libpng-dev zlib1g-dev libcmocka-dev libvolpack1-dev"
+
+missing=""
+for p in $packages; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+[ -z "$missing" ] && exit 0
+
+echo "install-deps: installing$missing"
+if [ "$(id -u)" -ne 0 ]; then
+    SUDO=sudo
+else
+    SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# shellcheck disable=SC2086
+$SUDO apt-get install -y -qq --no-install-recommends $missing

@@ -1,0 +1,50 @@
+/*
+ * classify.h - classification: scalar -> colour, opacity, ruler step and
+ * quantised normal. Internal.
+ */
+#ifndef SW_CLASSIFY_H
+#define SW_CLASSIFY_H
+
+#include "context.h"
+#include "ruler.h"
+
+/* One classified, non-transparent voxel as the compositor reads it. */
+typedef struct voxel_record {
+    uint16_t step;     /* ruler step at unit distance (>= 1)           */
+    uint16_t class_id; /* row of the class table: its base colour      */
+    uint16_t normal;   /* quantised normal (shade.h), for the shader   */
+} voxel_record;
+
+typedef struct classified {
+    uint32_t dims[3];
+    double spacing[3];
+    /* The class table: the transfer function at quantised data values.
+       Integer types of 16 bits or fewer map one value to one class. */
+    uint32_t nclasses;
+    double class_lo, class_scale; /* class = round((value - lo) * scale) */
+    float *class_rgb;             /* 3 * nclasses                        */
+    float *class_alpha;           /* nclasses                            */
+    ruler ruler;
+    double smallest_opacity;      /* of a non-transparent voxel          */
+    uint64_t nontransparent;
+    /* Dense working arrays, needed only while encoding. */
+    float *values;                /* the samples, as float               */
+    float *alpha;                 /* voxel opacity, 0 if transparent     */
+} classified;
+
+/* Classify: class table, per-voxel opacity (transfer function times the
+   gradient ramp, 0 at or below min_opacity) and the ruler. */
+sw_status classify_build(sw_context *ctx, const sw_volume *vol,
+                         const sw_transfer *tf, const sw_render_options *opts,
+                         classified *c);
+
+/* The record of voxel (x, y, z); returns 0 (and leaves *out) if the voxel
+   is transparent. Needs the dense arrays. */
+int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
+                   voxel_record *out);
+
+/* Free the dense arrays once the encodings are built. */
+void classify_release_dense(sw_context *ctx, classified *c);
+void classify_free(sw_context *ctx, classified *c);
+
+#endif /* SW_CLASSIFY_H */

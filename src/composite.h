@@ -1,0 +1,52 @@
+/*
+ * composite.h - compositing sheared slices into the intermediate image.
+ * Internal.
+ */
+#ifndef SW_COMPOSITE_H
+#define SW_COMPOSITE_H
+
+#include "factor.h"
+#include "rle.h"
+#include "ruler.h"
+#include "shade.h"
+
+/* An intermediate pixel: premultiplied colour and the accumulator, which
+   is all that differs between the two compositing paths. After
+   composite_frame() it holds the pixel's opacity. */
+typedef struct inter_pixel {
+    float r, g, b;
+    union {
+        uint32_t steps;     /* ruler path: accumulated ruler steps     */
+        float transparency; /* float path: accumulated transparency    */
+        float alpha;        /* after compositing: opacity              */
+    } acc;
+} inter_pixel;
+
+typedef struct inter_image {
+    uint32_t w, h;
+    inter_pixel *pixels; /* h rows of w                              */
+    uint32_t *next;      /* h rows of w + 1 skip links (see composite.c) */
+    size_t pixel_capacity, next_capacity;
+} inter_image;
+
+/* Make room for a w x h intermediate image (kept between frames). */
+sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
+                              uint32_t h);
+void inter_image_free(sw_context *ctx, inter_image *img);
+
+typedef struct composite_scene {
+    const rle_volume *rle;     /* the encoding along the principal axis */
+    const factor_view *view;
+    const float *class_rgb;    /* 3 floats a class                      */
+    const shade_entry *shade;  /* SHADE_ENTRIES, for this view          */
+    const ruler *ruler;
+    sw_composite mode;
+    int shaded;
+} composite_scene;
+
+/* Composite every slice front to back into img (already reserved to the
+   view's intermediate size), then turn accumulators into opacities. */
+sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
+                          inter_image *img, unsigned nthreads);
+
+#endif /* SW_COMPOSITE_H */

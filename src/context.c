@@ -1,0 +1,128 @@
+/*
+ * context.c - contexts: the one allocation seam, the error detail of the
+ * last failure, status messages and the clock.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "context.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static void *default_alloc(void *user, size_t size)
+{
+    (void)user;
+    return malloc(size ? size : 1);
+}
+
+static void default_release(void *user, void *ptr)
+{
+    (void)user;
+    free(ptr);
+}
+
+const char *sw_strerror(sw_status status)
+{
+    /* No default: the compiler flags a status without a message. */
+    switch (status) {
+    case SW_OK: return "success";
+    case SW_ERR_NOMEM: return "out of memory";
+    case SW_ERR_INVALID: return "invalid argument";
+    case SW_ERR_OPEN: return "cannot open input";
+    case SW_ERR_CREATE: return "cannot create output";
+    case SW_ERR_IO: return "input/output error";
+    case SW_ERR_FORMAT: return "malformed data";
+    case SW_ERR_LIMIT: return "size limit exceeded";
+    case SW_ERR_UNSUPPORTED: return "not supported";
+    case SW_ERR_THREAD: return "cannot start a thread";
+    }
+    return "unknown status";
+}
+
+const char *sw_version(void) { return SW_VERSION_STRING; }
+
+sw_status sw_context_create(const sw_allocator *allocator, sw_context **out)
+{
+    sw_allocator a = {default_alloc, default_release, NULL};
+    sw_context *ctx;
+
+    if (out == NULL)
+        return SW_ERR_INVALID;
+    if (allocator != NULL) {
+        if (allocator->alloc == NULL || allocator->release == NULL)
+            return SW_ERR_INVALID;
+        a = *allocator;
+    }
+    ctx = a.alloc(a.user, sizeof(*ctx));
+    if (ctx == NULL)
+        return SW_ERR_NOMEM;
+    memset(ctx, 0, sizeof(*ctx));
+    ctx->allocator = a;
+    *out = ctx;
+    return SW_OK;
+}
+
+void sw_context_destroy(sw_context *ctx)
+{
+    if (ctx != NULL)
+        ctx->allocator.release(ctx->allocator.user, ctx);
+}
+
+const char *sw_context_error(const sw_context *ctx)
+{
+    return ctx != NULL ? ctx->error : "no context";
+}
+
+void *ctx_alloc(sw_context *ctx, size_t size)
+{
+    return ctx->allocator.alloc(ctx->allocator.user, size);
+}
+
+void *ctx_alloc_array(sw_context *ctx, size_t count, size_t size)
+{
+    size_t bytes;
+    if (!checked_mul_size(count, size, &bytes))
+        return NULL;
+    return ctx_alloc(ctx, bytes);
+}
+
+void *ctx_calloc_array(sw_context *ctx, size_t count, size_t size)
+{
+    size_t bytes;
+    void *p;
+    if (!checked_mul_size(count, size, &bytes))
+        return NULL;
+    p = ctx_alloc(ctx, bytes);
+    if (p != NULL)
+        memset(p, 0, bytes);
+    return p;
+}
+
+void ctx_free(sw_context *ctx, void *ptr)
+{
+    if (ptr != NULL)
+        ctx->allocator.release(ctx->allocator.user, ptr);
+}
+
+sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ctx->error, sizeof(ctx->error), fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+sw_status ctx_fail_nomem(sw_context *ctx, const char *what, size_t bytes)
+{
+    return ctx_fail(ctx, SW_ERR_NOMEM, "out of memory allocating %zu bytes for %s",
+                    bytes, what);
+}
+
+double ctx_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}

@@ -1,0 +1,173 @@
+/*
+ * factor.c - the shear-warp factorization (Lacroute and Levoy, 1994) of a
+ * parallel projection.
+ *
+ * Object index coordinates p = (x, y, z) go to the world, centred and
+ * scaled by the spacing, with y and z turned over so that the first slice
+ * faces the viewer with its rows downwards (a rotation by 180 degrees about
+ * x, so the frame stays right-handed):
+ *
+ *     world  = F S (p - c),     F = diag(1, -1, -1), S = diag(spacing),
+ *                               c = (dims - 1) / 2
+ *     eye    = R world,         R = Rz(roll) Rx(elevation) Ry(azimuth)
+ *     screen = (s eye_x + W/2, -s eye_y + H/2),
+ *                               s = zoom * min(W, H) / |dims * spacing|
+ *
+ * The viewing ray, (0, 0, -1) in eye space, is d = S^-1 F R^T (0, 0, -1)
+ * in object coordinates. Its largest component picks the principal axis k;
+ * with (i, j) the other two axes in cyclic order, every voxel of slice k
+ * moves along its ray to the plane k = 0:
+ *
+ *     u = i + shear_i k + trans_i,   shear_i = -d_i / d_k
+ *     v = j + shear_j k + trans_j,   shear_j = -d_j / d_k
+ *
+ * which is a pure translation per slice (the shear). The translations keep
+ * u, v >= 0 with one pixel to spare for the bilinear footprint. Since the
+ * screen position is constant along a ray, the screen position of (u, v)
+ * is that of object point (u - trans_i, v - trans_j, 0): the warp is the
+ * affine map whose columns are the screen images of the i and j axes.
+ *
+ * Slices are one unit apart along k, so consecutive samples of a ray are
+ * |(shear_i sp_i, shear_j sp_j, sp_k)| apart physically; divided by the
+ * smallest spacing this is the opacity correction factor (1 for a view
+ * along an axis of an isotropic volume, up to sqrt(3)).
+ */
+#include "factor.h"
+
+#include <math.h>
+#include <string.h>
+
+static void mat3_mul(const double a[3][3], const double b[3][3], double out[3][3])
+{
+    double t[3][3];
+    int r, c;
+    for (r = 0; r < 3; r++)
+        for (c = 0; c < 3; c++)
+            t[r][c] = a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c];
+    memcpy(out, t, sizeof(t));
+}
+
+static void rotation_about(int axis, double degrees, double m[3][3])
+{
+    double a = degrees * (SW_PI / 180.0), c = cos(a), s = sin(a);
+    int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    memset(m, 0, 9 * sizeof(double));
+    m[axis][axis] = 1.0;
+    m[i][i] = c;
+    m[i][j] = -s;
+    m[j][i] = s;
+    m[j][j] = c;
+}
+
+sw_status factor_compute(sw_context *ctx, const sw_view *view,
+                         const uint32_t dims[3], const double spacing[3],
+                         uint32_t width, uint32_t height, factor_view *out)
+{
+    double ry[3][3], rx[3][3], rz[3][3], R[3][3], lin[3][3];
+    double diag = 0.0, scale, min_spacing, det;
+    double centre[3], off[2], ai[2], aj[2];
+    unsigned axis, a, b;
+    uint32_t n[3];
+    factor_view f;
+
+    if (!(view->zoom > 0.0) || !isfinite(view->zoom) || !isfinite(view->azimuth) ||
+        !isfinite(view->elevation) || !isfinite(view->roll))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "view: angles must be finite and zoom positive (zoom %g)",
+                        view->zoom);
+    memset(&f, 0, sizeof(f));
+
+    /* Ry turns x towards -z (azimuth), Rx turns y towards z (elevation). */
+    rotation_about(1, view->azimuth, ry);
+    rotation_about(0, view->elevation, rx);
+    rotation_about(2, view->roll, rz);
+    mat3_mul(rx, ry, R);
+    mat3_mul(rz, R, R);
+    memcpy(f.rotation, R, sizeof(R));
+
+    for (a = 0; a < 3; a++) {
+        double e = dims[a] * spacing[a];
+        diag += e * e;
+        centre[a] = (dims[a] - 1) * 0.5;
+    }
+    scale = view->zoom * (width < height ? width : height) / sqrt(diag);
+
+    /* lin = R F S; normals: R F (they are already in physical units). */
+    for (a = 0; a < 3; a++) {
+        for (b = 0; b < 3; b++) {
+            double flip = b == 0 ? 1.0 : -1.0;
+            lin[a][b] = R[a][b] * flip * spacing[b];
+            f.normal_to_eye[a][b] = R[a][b] * flip;
+        }
+    }
+    for (b = 0; b < 3; b++) {
+        f.to_screen[0][b] = scale * lin[0][b];
+        f.to_screen[1][b] = -scale * lin[1][b];
+    }
+    off[0] = width * 0.5;
+    off[1] = height * 0.5;
+    for (a = 0; a < 2; a++) {
+        double t = off[a];
+        for (b = 0; b < 3; b++)
+            t -= f.to_screen[a][b] * centre[b];
+        f.to_screen[a][3] = t;
+    }
+
+    /* The ray: d = S^-1 F R^T (0, 0, -1) = -S^-1 F (row 2 of R). */
+    for (b = 0; b < 3; b++) {
+        double flip = b == 0 ? 1.0 : -1.0;
+        f.ray[b] = -R[2][b] * flip / spacing[b];
+    }
+    axis = 0;
+    for (b = 1; b < 3; b++)
+        if (fabs(f.ray[b]) > fabs(f.ray[axis]))
+            axis = b;
+
+    {
+        unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3;
+        double di = f.ray[ii], dj = f.ray[jj], dk = f.ray[axis];
+        n[0] = dims[ii];
+        n[1] = dims[jj];
+        n[2] = dims[axis];
+        f.axis = axis;
+        f.ni = n[0];
+        f.nj = n[1];
+        f.nk = n[2];
+        f.front_to_back_step = dk > 0.0 ? 1 : -1;
+        f.shear_i = -di / dk;
+        f.shear_j = -dj / dk;
+        f.trans_i = 1.0 + (f.shear_i < 0.0 ? -f.shear_i * (n[2] - 1) : 0.0);
+        f.trans_j = 1.0 + (f.shear_j < 0.0 ? -f.shear_j * (n[2] - 1) : 0.0);
+        f.inter_w = n[0] + 3 + (uint32_t)ceil(fabs(f.shear_i) * (n[2] - 1));
+        f.inter_h = n[1] + 3 + (uint32_t)ceil(fabs(f.shear_j) * (n[2] - 1));
+
+        min_spacing = spacing[0];
+        for (b = 1; b < 3; b++)
+            if (spacing[b] < min_spacing)
+                min_spacing = spacing[b];
+        f.sample_distance =
+            sqrt(pow(f.shear_i * spacing[ii], 2) + pow(f.shear_j * spacing[jj], 2) +
+                 spacing[axis] * spacing[axis]) / min_spacing;
+
+        for (a = 0; a < 2; a++) {
+            ai[a] = f.to_screen[a][ii];
+            aj[a] = f.to_screen[a][jj];
+            f.warp[a][0] = ai[a];
+            f.warp[a][1] = aj[a];
+            f.warp[a][2] = f.to_screen[a][3] - ai[a] * f.trans_i - aj[a] * f.trans_j;
+        }
+    }
+
+    det = f.warp[0][0] * f.warp[1][1] - f.warp[0][1] * f.warp[1][0];
+    if (!(fabs(det) > 1e-300))
+        return ctx_fail(ctx, SW_ERR_INVALID, "view: degenerate warp");
+    f.unwarp[0][0] = f.warp[1][1] / det;
+    f.unwarp[0][1] = -f.warp[0][1] / det;
+    f.unwarp[1][0] = -f.warp[1][0] / det;
+    f.unwarp[1][1] = f.warp[0][0] / det;
+    f.unwarp[0][2] = -(f.unwarp[0][0] * f.warp[0][2] + f.unwarp[0][1] * f.warp[1][2]);
+    f.unwarp[1][2] = -(f.unwarp[1][0] * f.warp[0][2] + f.unwarp[1][1] * f.warp[1][2]);
+
+    *out = f;
+    return SW_OK;
+}

@@ -1,0 +1,48 @@
+/*
+ * factor.h - the shear-warp factorization of a parallel view. Internal.
+ */
+#ifndef SW_FACTOR_H
+#define SW_FACTOR_H
+
+#include "context.h"
+
+typedef struct factor_view {
+    /* The view itself. */
+    double rotation[3][3];   /* eye = rotation * world                       */
+    double to_screen[2][4];  /* screen (x, y) = to_screen * (x, y, z, 1) of
+                                object index coordinates; pixel (px, py)
+                                covers [px, px+1) x [py, py+1)               */
+    double normal_to_eye[3][3]; /* physical-frame normal -> eye space        */
+    double ray[3];           /* viewing direction, object index coordinates */
+
+    /* The factorization. */
+    unsigned axis;           /* principal axis: slices perpendicular to it  */
+    uint32_t ni, nj, nk;     /* the encoding's sizes along i, j, k          */
+    int front_to_back_step;  /* +1: slice 0 is in front; -1: slice nk-1     */
+    double shear_i, shear_j; /* object (i, j, k) -> intermediate
+                                (i + shear_i k + trans_i, j + shear_j k + trans_j) */
+    double trans_i, trans_j;
+    uint32_t inter_w, inter_h; /* intermediate image size                   */
+    double warp[2][3];       /* screen = warp * (u, v, 1)                    */
+    double unwarp[2][3];     /* (u, v) = unwarp * (screen x, screen y, 1)    */
+    double sample_distance;  /* ray length between slices, in units of the
+                                smallest voxel spacing: the opacity
+                                correction factor                           */
+} factor_view;
+
+sw_status factor_compute(sw_context *ctx, const sw_view *view,
+                         const uint32_t dims[3], const double spacing[3],
+                         uint32_t width, uint32_t height, factor_view *out);
+
+/* Where slice k's voxel column lies under intermediate pixel u: column
+   u + offset, offset = -trans - shear * k; split into floor and fraction. */
+static inline void factor_slice_offset(double trans, double shear, uint32_t k,
+                                       int32_t *whole, double *frac)
+{
+    double o = -trans - shear * (double)k;
+    double f = __builtin_floor(o);
+    *whole = (int32_t)f;
+    *frac = o - f;
+}
+
+#endif /* SW_FACTOR_H */

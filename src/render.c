@@ -1,0 +1,267 @@
+/*
+ * render.c - the renderer: the pipeline's stages in order.
+ *
+ *   sw_renderer_create:  classify (classify.c) -> encode along x, y, z (rle.c)
+ *   sw_render, a frame:  factor the view (factor.c) -> shading table
+ *                        (shade.c) -> composite the slices (composite.c)
+ *                        -> warp (warp.c)
+ */
+#include <math.h>
+#include <string.h>
+
+#include "classify.h"
+#include "composite.h"
+#include "factor.h"
+#include "parallel.h"
+#include "rle.h"
+#include "shade.h"
+#include "transfer.h"
+#include "volume.h"
+#include "warp.h"
+
+struct sw_renderer {
+    sw_context *ctx;
+    sw_render_options opts;
+    classified cls;         /* class table and ruler (dense arrays freed) */
+    rle_volume rle[3];      /* one encoding per principal axis            */
+    shade_entry *shade;     /* SHADE_ENTRIES, rebuilt every frame         */
+    inter_image img;        /* kept between frames                        */
+    sw_stats stats;
+};
+
+void sw_render_options_init(sw_render_options *o)
+{
+    memset(o, 0, sizeof(*o));
+    o->min_opacity = 1.0 / 512;
+    o->max_opacity = 0.998;
+    o->composite = SW_COMPOSITE_RULER;
+    o->shading = 1;
+    o->nlights = 1;
+    o->lights[0][0] = -0.3;
+    o->lights[0][1] = 0.4;
+    o->lights[0][2] = 1.0;
+    o->ambient = 0.2;
+    o->diffuse = 0.7;
+    o->specular = 0.3;
+    o->shininess = 20.0;
+    o->threads = 0;
+}
+
+void sw_view_init(sw_view *v)
+{
+    v->azimuth = v->elevation = v->roll = 0.0;
+    v->zoom = 1.0;
+}
+
+static int in_unit(double x) { return x >= 0.0 && x <= 1.0; }
+
+static sw_status check_options(sw_context *ctx, const sw_render_options *o)
+{
+    unsigned l;
+    if (!(o->min_opacity >= 0.0 && o->min_opacity < 1.0))
+        return ctx_fail(ctx, SW_ERR_INVALID, "min opacity %g is outside [0,1)", o->min_opacity);
+    if (!(o->max_opacity > o->min_opacity && o->max_opacity <= 1.0))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "max opacity %g must be above the min opacity %g and at most 1",
+                        o->max_opacity, o->min_opacity);
+    if (o->composite != SW_COMPOSITE_RULER && o->composite != SW_COMPOSITE_FLOAT)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
+    if (o->shading != 0 && o->shading != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
+    if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
+        return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
+                        o->nlights, SW_MAX_LIGHTS);
+    for (l = 0; l < o->nlights && l < SW_MAX_LIGHTS; l++) {
+        const double *d = o->lights[l];
+        if (!isfinite(d[0]) || !isfinite(d[1]) || !isfinite(d[2]) ||
+            !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > 0.0))
+            return ctx_fail(ctx, SW_ERR_INVALID, "light %u has no direction", l + 1);
+    }
+    if (!(o->ambient >= 0.0 && o->diffuse >= 0.0 && o->specular >= 0.0 &&
+          o->shininess >= 0.0 && isfinite(o->ambient) && isfinite(o->diffuse) &&
+          isfinite(o->specular) && isfinite(o->shininess)))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "material %g,%g,%g,%g: each must be finite and >= 0",
+                        o->ambient, o->diffuse, o->specular, o->shininess);
+    if (!in_unit(o->background[0]) || !in_unit(o->background[1]) ||
+        !in_unit(o->background[2]))
+        return ctx_fail(ctx, SW_ERR_INVALID, "background components must be in [0,1]");
+    return SW_OK;
+}
+
+sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
+                             const sw_transfer *tf, const sw_render_options *opts,
+                             sw_renderer **out)
+{
+    sw_renderer *r;
+    sw_status st;
+    double t0, t1;
+    unsigned a;
+
+    if (ctx == NULL || vol == NULL || tf == NULL || opts == NULL || out == NULL)
+        return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
+                   : SW_ERR_INVALID;
+    if ((st = check_options(ctx, opts)) != SW_OK)
+        return st;
+    r = ctx_alloc(ctx, sizeof(*r));
+    if (r == NULL)
+        return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
+    memset(r, 0, sizeof(*r));
+    r->ctx = ctx;
+    r->opts = *opts;
+    r->shade = ctx_alloc_array(ctx, SHADE_ENTRIES, sizeof(*r->shade));
+    if (r->shade == NULL) {
+        ctx_free(ctx, r);
+        return ctx_fail_nomem(ctx, "the shading table", SHADE_ENTRIES * sizeof(shade_entry));
+    }
+
+    t0 = ctx_now_ms();
+    st = classify_build(ctx, vol, tf, opts, &r->cls);
+    if (st != SW_OK) {
+        ctx_free(ctx, r->shade);
+        ctx_free(ctx, r);
+        return st;
+    }
+    t1 = ctx_now_ms();
+    for (a = 0; a < 3; a++) {
+        st = rle_encode(ctx, &r->cls, a, &r->rle[a]);
+        if (st != SW_OK) {
+            sw_renderer_destroy(r);
+            return st;
+        }
+    }
+    classify_release_dense(ctx, &r->cls);
+
+    r->stats.classify_ms = t1 - t0;
+    r->stats.encode_ms = ctx_now_ms() - t1;
+    r->stats.voxels = volume_voxels(vol);
+    r->stats.nontransparent_voxels = r->cls.nontransparent;
+    for (a = 0; a < 3; a++)
+        r->stats.rle_bytes += rle_bytes(&r->rle[a]);
+    r->stats.threads = parallel_threads(opts->threads);
+    r->stats.ruler_length = r->cls.ruler.length;
+    r->stats.ruler_base = r->cls.ruler.base;
+    *out = r;
+    return SW_OK;
+}
+
+void sw_renderer_destroy(sw_renderer *r)
+{
+    unsigned a;
+    if (r == NULL)
+        return;
+    for (a = 0; a < 3; a++)
+        rle_free(r->ctx, &r->rle[a]);
+    classify_free(r->ctx, &r->cls);
+    inter_image_free(r->ctx, &r->img);
+    ctx_free(r->ctx, r->shade);
+    ctx_free(r->ctx, r);
+}
+
+sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
+{
+    sw_status st;
+    if (r == NULL || opts == NULL)
+        return SW_ERR_INVALID;
+    if ((st = check_options(r->ctx, opts)) != SW_OK)
+        return st;
+    if (opts->min_opacity != r->opts.min_opacity ||
+        opts->max_opacity != r->opts.max_opacity)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "min and max opacity are fixed when the renderer is made");
+    r->opts = *opts;
+    return SW_OK;
+}
+
+static sw_status render_frame(sw_renderer *r, const sw_view *view,
+                              const warp_target *target)
+{
+    factor_view f;
+    composite_scene scene;
+    unsigned nthreads = parallel_threads(r->opts.threads);
+    double t0, t1;
+    sw_status st;
+
+    if (view == NULL || target->pixels == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
+    if (target->width < 1 || target->height < 1 || target->width > SW_MAX_IMAGE ||
+        target->height > SW_MAX_IMAGE)
+        return ctx_fail(r->ctx, SW_ERR_LIMIT, "image %ux%u: each side must be 1..%u",
+                        target->width, target->height, SW_MAX_IMAGE);
+
+    t0 = ctx_now_ms();
+    st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
+                        target->height, &f);
+    if (st != SW_OK)
+        return st;
+    st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h);
+    if (st != SW_OK)
+        return st;
+    shade_build_table(&r->opts, f.normal_to_eye, r->shade);
+
+    scene.rle = &r->rle[f.axis];
+    scene.view = &f;
+    scene.class_rgb = r->cls.class_rgb;
+    scene.shade = r->shade;
+    scene.ruler = &r->cls.ruler;
+    scene.mode = r->opts.composite;
+    scene.shaded = r->opts.shading;
+    st = composite_frame(r->ctx, &scene, &r->img, nthreads);
+    if (st != SW_OK)
+        return st;
+    t1 = ctx_now_ms();
+    st = warp_frame(r->ctx, &f, &r->img, target, nthreads);
+    if (st != SW_OK)
+        return st;
+
+    r->stats.composite_ms = t1 - t0;
+    r->stats.warp_ms = ctx_now_ms() - t1;
+    r->stats.render_ms = r->stats.composite_ms + r->stats.warp_ms;
+    r->stats.threads = nthreads;
+    r->stats.principal_axis = f.axis;
+    return SW_OK;
+}
+
+sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
+                    uint32_t height, uint8_t *rgba, size_t stride)
+{
+    warp_target t;
+    if (r == NULL)
+        return SW_ERR_INVALID;
+    if (stride / 4 < width)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu is below 4 * width %u",
+                        stride, width);
+    t.format = WARP_RGBA8_OVER_BACKGROUND;
+    t.width = width;
+    t.height = height;
+    t.pixels = rgba;
+    t.stride = stride;
+    t.background[0] = (float)r->opts.background[0];
+    t.background[1] = (float)r->opts.background[1];
+    t.background[2] = (float)r->opts.background[2];
+    return render_frame(r, view, &t);
+}
+
+sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
+                          uint32_t height, float *rgba, size_t stride_floats)
+{
+    warp_target t;
+    size_t stride;
+    if (r == NULL)
+        return SW_ERR_INVALID;
+    if (stride_floats / 4 < width || !checked_mul_size(stride_floats, sizeof(float), &stride))
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu floats is below 4 * width %u",
+                        stride_floats, width);
+    memset(&t, 0, sizeof(t));
+    t.format = WARP_RGBA_FLOAT;
+    t.width = width;
+    t.height = height;
+    t.pixels = rgba;
+    t.stride = stride;
+    return render_frame(r, view, &t);
+}
+
+void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out)
+{
+    *out = r->stats;
+}

@@ -1,0 +1,174 @@
+/*
+ * rle.c - run-length encoding of the classified volume along an axis.
+ *
+ * The compositor walks slices front to back and, in each slice, scanlines
+ * in order; a scanline alternates runs of transparent voxels, which are
+ * skipped without being read, and runs of non-transparent voxels, which
+ * are the only voxels stored. Three encodings, one per principal axis,
+ * let every view walk its slices in storage order.
+ *
+ *   scanline (j, k), s = k * nj + j, of ni voxels:
+ *
+ *     voxels:  . . . # # # # . . . . . # # . .     (. transparent)
+ *     runs:   [  3  |   4   |    5    | 2 | 2 ]    uint16 lengths,
+ *              transp  opaque  transp  opq  transp  first run transparent
+ *                                                   (maybe 0 long), the
+ *                                                   sum is ni
+ *
+ *   runs[]        uint16  | s0 runs | s1 runs | ...   run_start[s] .. run_start[s+1]
+ *   voxels[]      6 bytes | s0 #... | s1 #... | ...   voxel_start[s] ..
+ *                 voxel_record { step, class_id, normal }, in i order
+ *
+ *   A scanline with no non-transparent voxel has no runs at all
+ *   (run_start[s] == run_start[s+1]).
+ *
+ * Run lengths fit 16 bits because ni <= SW_MAX_DIM. Run r of a scanline is
+ * non-transparent exactly when r is odd.
+ */
+#include "rle.h"
+
+#include <string.h>
+
+static void object_xyz(unsigned axis, uint32_t i, uint32_t j, uint32_t k, uint32_t p[3])
+{
+    unsigned ai, aj, ak;
+    rle_axes(axis, &ai, &aj, &ak);
+    p[ai] = i;
+    p[aj] = j;
+    p[ak] = k;
+}
+
+static int voxel_visible(const classified *c, const uint32_t p[3])
+{
+    size_t idx = ((size_t)p[2] * c->dims[1] + p[1]) * c->dims[0] + p[0];
+    return c->alpha[idx] > 0.0f;
+}
+
+sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
+                     rle_volume *out)
+{
+    unsigned ai, aj, ak;
+    rle_volume r;
+    size_t nscan, s;
+    uint64_t nruns = 0, nvox = 0;
+    uint32_t i, j, k;
+
+    memset(&r, 0, sizeof(r));
+    rle_axes(axis, &ai, &aj, &ak);
+    r.axis = axis;
+    r.ni = c->dims[ai];
+    r.nj = c->dims[aj];
+    r.nk = c->dims[ak];
+    nscan = (size_t)r.nj * r.nk;
+
+    r.run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
+    r.voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
+    if (!r.run_start || !r.voxel_start) {
+        rle_free(ctx, &r);
+        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 16);
+    }
+
+    /* Pass 1: count runs and voxels, so that each array is allocated once. */
+    for (k = 0, s = 0; k < r.nk; k++) {
+        for (j = 0; j < r.nj; j++, s++) {
+            uint32_t runs = 0, visible = 0;
+            int prev = 0;
+            r.run_start[s] = nruns;
+            r.voxel_start[s] = nvox;
+            for (i = 0; i < r.ni; i++) {
+                uint32_t p[3];
+                int vis;
+                object_xyz(axis, i, j, k, p);
+                vis = voxel_visible(c, p);
+                if (vis != prev) {
+                    runs++;
+                    prev = vis;
+                }
+                visible += (uint32_t)vis;
+            }
+            if (visible) {
+                /* the leading transparent run (maybe empty), then one run
+                   after each change */
+                nruns += 1 + runs;
+                nvox += visible;
+            }
+        }
+    }
+    r.run_start[nscan] = nruns;
+    r.voxel_start[nscan] = nvox;
+
+    r.runs = ctx_alloc_array(ctx, nruns ? nruns : 1, sizeof(uint16_t));
+    r.voxels = ctx_alloc_array(ctx, nvox ? nvox : 1, sizeof(voxel_record));
+    if (!r.runs || !r.voxels) {
+        rle_free(ctx, &r);
+        return ctx_fail_nomem(ctx, "run-length encoded voxels",
+                              nvox * sizeof(voxel_record));
+    }
+    r.nruns = nruns;
+    r.nvoxels = nvox;
+
+    /* Pass 2: the runs and the records. */
+    for (k = 0, s = 0; k < r.nk; k++) {
+        for (j = 0; j < r.nj; j++, s++) {
+            uint16_t *run = r.runs + r.run_start[s];
+            voxel_record *vox = r.voxels + r.voxel_start[s];
+            uint32_t nrun = 0, len = 0;
+            int cur = 0;
+            if (r.run_start[s + 1] == r.run_start[s])
+                continue;
+            for (i = 0; i < r.ni; i++) {
+                uint32_t p[3];
+                voxel_record rec;
+                int vis;
+                object_xyz(axis, i, j, k, p);
+                vis = classify_voxel(c, p[0], p[1], p[2], &rec);
+                if (vis != cur) {
+                    run[nrun++] = (uint16_t)len;
+                    len = 0;
+                    cur = vis;
+                }
+                len++;
+                if (vis)
+                    *vox++ = rec;
+            }
+            run[nrun++] = (uint16_t)len;
+        }
+    }
+    *out = r;
+    return SW_OK;
+}
+
+void rle_free(sw_context *ctx, rle_volume *r)
+{
+    ctx_free(ctx, r->run_start);
+    ctx_free(ctx, r->voxel_start);
+    ctx_free(ctx, r->runs);
+    ctx_free(ctx, r->voxels);
+    memset(r, 0, sizeof(*r));
+}
+
+uint64_t rle_bytes(const rle_volume *r)
+{
+    uint64_t nscan = (uint64_t)r->nj * r->nk + 1;
+    return r->nruns * sizeof(uint16_t) + r->nvoxels * sizeof(voxel_record) +
+           nscan * 2 * sizeof(uint64_t);
+}
+
+void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
+                         voxel_record *out)
+{
+    const uint16_t *runs;
+    const voxel_record *vox;
+    uint32_t nruns, q, i = 0;
+
+    memset(out, 0, (size_t)r->ni * sizeof(*out));
+    rle_scanline(r, j, k, &runs, &nruns, &vox);
+    for (q = 0; q < nruns; q++) {
+        uint32_t n = runs[q];
+        if (q & 1) {
+            memcpy(out + i, vox, n * sizeof(*out));
+            vox += n;
+        }
+        i += n;
+    }
+}

@@ -1,0 +1,53 @@
+/*
+ * rle.h - the run-length encoded classified volume, one per principal
+ * axis. Internal. The format is drawn in rle.c.
+ */
+#ifndef SW_RLE_H
+#define SW_RLE_H
+
+#include "classify.h"
+
+/* Object coordinates of the voxel at (i, j, k) of the encoding along
+   `axis`: slices are perpendicular to axis (k), scanlines run along
+   (axis + 1) % 3 (i) and follow each other along (axis + 2) % 3 (j). */
+static inline void rle_axes(unsigned axis, unsigned *ai, unsigned *aj, unsigned *ak)
+{
+    *ak = axis;
+    *ai = (axis + 1) % 3;
+    *aj = (axis + 2) % 3;
+}
+
+typedef struct rle_volume {
+    unsigned axis;
+    uint32_t ni, nj, nk;       /* voxels a scanline, scanlines a slice, slices */
+    uint64_t *run_start;       /* nj*nk + 1: first run of each scanline   */
+    uint64_t *voxel_start;     /* nj*nk + 1: first voxel of each scanline */
+    uint16_t *runs;            /* run lengths, all scanlines in order     */
+    voxel_record *voxels;      /* non-transparent voxels, in order        */
+    uint64_t nruns, nvoxels;
+} rle_volume;
+
+sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
+                     rle_volume *out);
+void rle_free(sw_context *ctx, rle_volume *r);
+
+/* Bytes held by an encoding. */
+uint64_t rle_bytes(const rle_volume *r);
+
+/* Expand scanline (j, k) into ni records, transparent voxels as all-zero
+   records: the slow, obvious reading the tests compare against. */
+void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
+                         voxel_record *out);
+
+/* A scanline: its runs and its voxels. */
+static inline void rle_scanline(const rle_volume *r, uint32_t j, uint32_t k,
+                                const uint16_t **runs, uint32_t *nruns,
+                                const voxel_record **voxels)
+{
+    size_t s = (size_t)k * r->nj + j;
+    *runs = r->runs + r->run_start[s];
+    *nruns = (uint32_t)(r->run_start[s + 1] - r->run_start[s]);
+    *voxels = r->voxels + r->voxel_start[s];
+}
+
+#endif /* SW_RLE_H */

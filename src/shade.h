@@ -1,0 +1,36 @@
+/*
+ * shade.h - quantised normals and the per-view Phong lookup table. Internal.
+ */
+#ifndef SW_SHADE_H
+#define SW_SHADE_H
+
+#include "context.h"
+
+/* Normals are quantised on an octahedral grid of SHADE_GRID^2 cells;
+   index SHADE_NO_NORMAL marks a voxel whose gradient vanishes. */
+#define SHADE_GRID 128u
+#define SHADE_NO_NORMAL (SHADE_GRID * SHADE_GRID)
+#define SHADE_ENTRIES (SHADE_NO_NORMAL + 1)
+
+/* Quantise a direction (need not be unit length; zero gives
+   SHADE_NO_NORMAL) to its table index. */
+uint16_t shade_encode_normal(const double n[3]);
+/* The unit direction at the centre of an index's cell. */
+void shade_decode_normal(uint16_t index, double n[3]);
+
+/* One table entry: a voxel of base colour C shades to C * diffuse + specular. */
+typedef struct shade_entry {
+    float diffuse;
+    float specular;
+} shade_entry;
+
+/*
+ * Fill the SHADE_ENTRIES table for one view. to_eye maps a normal in the
+ * volume's physical frame to eye space (x right, y up, z towards the
+ * viewer). Lighting is two-sided: a normal facing away from the viewer is
+ * flipped. With shading off every entry is (1, 0).
+ */
+void shade_build_table(const sw_render_options *opts, const double to_eye[3][3],
+                       shade_entry *table);
+
+#endif /* SW_SHADE_H */

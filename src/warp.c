@@ -1,0 +1,103 @@
+/*
+ * warp.c - the warp: each final pixel centre (x + 1/2, y + 1/2) maps back
+ * through the inverse of the view's affine warp to a point (u, v) of the
+ * intermediate image, where the four nearest intermediate pixels are
+ * blended bilinearly. Intermediate pixels hold premultiplied colour and
+ * opacity, so blending them is correct at silhouettes; outside the
+ * intermediate image the volume is empty. The final colour is then put
+ * over the background.
+ */
+#include "warp.h"
+
+#include <math.h>
+
+#include "parallel.h"
+
+typedef struct warp_job {
+    const factor_view *view;
+    const inter_image *img;
+    const warp_target *target;
+    parallel_counter rows;
+} warp_job;
+
+static inline void add_pixel(const inter_image *img, int32_t u, int32_t v, float w,
+                             float acc[4])
+{
+    const inter_pixel *p;
+    if (u < 0 || v < 0 || (uint32_t)u >= img->w || (uint32_t)v >= img->h)
+        return;
+    p = img->pixels + (size_t)v * img->w + (uint32_t)u;
+    acc[0] += w * p->r;
+    acc[1] += w * p->g;
+    acc[2] += w * p->b;
+    acc[3] += w * p->acc.alpha;
+}
+
+static inline uint8_t to_byte(float x)
+{
+    if (!(x > 0.0f))
+        return 0;
+    if (x >= 1.0f)
+        return 255;
+    return (uint8_t)(x * 255.0f + 0.5f);
+}
+
+static void warp_worker(void *arg, unsigned thread)
+{
+    warp_job *job = arg;
+    const warp_target *t = job->target;
+    const double (*m)[3] = job->view->unwarp;
+    uint32_t y;
+    (void)thread;
+
+    while ((y = parallel_next(&job->rows, 1)) < t->height) {
+        uint8_t *line = (uint8_t *)t->pixels + (size_t)y * t->stride;
+        double sy = y + 0.5;
+        uint32_t x;
+        for (x = 0; x < t->width; x++) {
+            double sx = x + 0.5;
+            double u = m[0][0] * sx + m[0][1] * sy + m[0][2];
+            double v = m[1][0] * sx + m[1][1] * sy + m[1][2];
+            double fu = floor(u), fv = floor(v);
+            float a = (float)(u - fu), b = (float)(v - fv);
+            float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+            int32_t iu, iv;
+
+            if (fu > -2.0 && fv > -2.0 && fu < (double)job->img->w &&
+                fv < (double)job->img->h) {
+                iu = (int32_t)fu;
+                iv = (int32_t)fv;
+                add_pixel(job->img, iu, iv, (1 - a) * (1 - b), acc);
+                add_pixel(job->img, iu + 1, iv, a * (1 - b), acc);
+                add_pixel(job->img, iu, iv + 1, (1 - a) * b, acc);
+                add_pixel(job->img, iu + 1, iv + 1, a * b, acc);
+            }
+            if (t->format == WARP_RGBA_FLOAT) {
+                float *o = (float *)(void *)line + 4 * (size_t)x;
+                o[0] = acc[0];
+                o[1] = acc[1];
+                o[2] = acc[2];
+                o[3] = acc[3];
+            } else {
+                uint8_t *o = line + 4 * (size_t)x;
+                float rest = 1.0f - acc[3];
+                o[0] = to_byte(acc[0] + rest * t->background[0]);
+                o[1] = to_byte(acc[1] + rest * t->background[1]);
+                o[2] = to_byte(acc[2] + rest * t->background[2]);
+                o[3] = to_byte(acc[3]);
+            }
+        }
+    }
+}
+
+sw_status warp_frame(sw_context *ctx, const factor_view *view,
+                     const inter_image *img, const warp_target *target,
+                     unsigned nthreads)
+{
+    warp_job job;
+    job.view = view;
+    job.img = img;
+    job.target = target;
+    job.rows.next = 0;
+    return parallel_run(ctx, nthreads, warp_worker, &job);
+}

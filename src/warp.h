@@ -1,0 +1,29 @@
+/*
+ * warp.h - the 2-D warp from the intermediate image to the final one.
+ * Internal.
+ */
+#ifndef SW_WARP_H
+#define SW_WARP_H
+
+#include "composite.h"
+
+typedef enum warp_format {
+    WARP_RGBA8_OVER_BACKGROUND, /* 8-bit, colour over the background, A = opacity */
+    WARP_RGBA_FLOAT             /* float, premultiplied, no background          */
+} warp_format;
+
+typedef struct warp_target {
+    warp_format format;
+    uint32_t width, height;
+    void *pixels;
+    size_t stride;            /* bytes between rows                       */
+    float background[3];
+} warp_target;
+
+/* Resample the intermediate image (opacities, after composite_frame) into
+   the target by the view's affine warp, bilinearly. */
+sw_status warp_frame(sw_context *ctx, const factor_view *view,
+                     const inter_image *img, const warp_target *target,
+                     unsigned nthreads);
+
+#endif /* SW_WARP_H */
