@@ -39,6 +39,7 @@ TEST_SUPPORT_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all demo test check deps help clean
+.SECONDARY:
 all: $(LIB) $(TOOLS)
 
 $(BUILD)/%.o: %.c

@@ -98,7 +98,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     class_mapping(vol, c);
 
     c->class_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
-    c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(float));
+    c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
     c->values = ctx_alloc_array(ctx, n, sizeof(float));
     c->alpha = ctx_alloc_array(ctx, n, sizeof(float));
     if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha) {
@@ -114,7 +114,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         c->class_rgb[3 * k + 0] = (float)rgba[0];
         c->class_rgb[3 * k + 1] = (float)rgba[1];
         c->class_rgb[3 * k + 2] = (float)rgba[2];
-        c->class_alpha[k] = (float)rgba[3];
+        c->class_alpha[k] = rgba[3];
     }
 
     for (i = 0; i < n; i++)

@@ -23,7 +23,7 @@ typedef struct classified {
     uint32_t nclasses;
     double class_lo, class_scale; /* class = round((value - lo) * scale) */
     float *class_rgb;             /* 3 * nclasses                        */
-    float *class_alpha;           /* nclasses                            */
+    double *class_alpha;          /* nclasses                            */
     ruler ruler;
     double smallest_opacity;      /* of a non-transparent voxel          */
     uint64_t nontransparent;

@@ -173,6 +173,14 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     return SW_OK;
 }
 
+static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
+{
+    if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
+        return ctx_fail(r->ctx, SW_ERR_LIMIT, "image %ux%u: each side must be 1..%u",
+                        width, height, SW_MAX_IMAGE);
+    return SW_OK;
+}
+
 static sw_status render_frame(sw_renderer *r, const sw_view *view,
                               const warp_target *target)
 {
@@ -184,10 +192,6 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
 
     if (view == NULL || target->pixels == NULL)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
-    if (target->width < 1 || target->height < 1 || target->width > SW_MAX_IMAGE ||
-        target->height > SW_MAX_IMAGE)
-        return ctx_fail(r->ctx, SW_ERR_LIMIT, "image %ux%u: each side must be 1..%u",
-                        target->width, target->height, SW_MAX_IMAGE);
 
     t0 = ctx_now_ms();
     st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
@@ -226,8 +230,11 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
                     uint32_t height, uint8_t *rgba, size_t stride)
 {
     warp_target t;
+    sw_status st;
     if (r == NULL)
         return SW_ERR_INVALID;
+    if ((st = check_size(r, width, height)) != SW_OK)
+        return st;
     if (stride / 4 < width)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu is below 4 * width %u",
                         stride, width);
@@ -247,8 +254,11 @@ sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
 {
     warp_target t;
     size_t stride;
+    sw_status st;
     if (r == NULL)
         return SW_ERR_INVALID;
+    if ((st = check_size(r, width, height)) != SW_OK)
+        return st;
     if (stride_floats / 4 < width || !checked_mul_size(stride_floats, sizeof(float), &stride))
         return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu floats is below 4 * width %u",
                         stride_floats, width);

@@ -1,0 +1,557 @@
+/*
+ * transfer.c - transfer functions: control points, evaluation, and the
+ * text format of .tf files.
+ *
+ * Each of the three curves (opacity, colour, gradient factor) is a list of
+ * points sorted by x. A new point goes after every point with the same x,
+ * so two points at one x make a step: left of x the first rules, at and
+ * right of x the second. Between points the curve is linear, beyond the
+ * ends it is constant.
+ *
+ * The text format, one rule a line, '#' to the end of a line is a comment:
+ *
+ *     opacity  VALUE ALPHA        ALPHA in [0,1]
+ *     color    VALUE R G B        R, G, B in [0,1]
+ *     gradient MAGNITUDE FACTOR   MAGNITUDE >= 0, FACTOR in [0,1]
+ */
+#include "transfer.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A transfer function is a few dozen points; a larger file is a mistake. */
+#define TF_MAX_FILE_BYTES ((size_t)16 << 20)
+
+/* ---- curves ----------------------------------------------------------- */
+
+/* Room for `more` further points, so that inserting cannot fail. */
+static sw_status curve_reserve(sw_context *ctx, tf_curve *c, size_t more)
+{
+    size_t need, cap, bytes;
+    tf_point *p;
+
+    if (!checked_add_size(c->count, more, &need))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "transfer function: too many points");
+    if (need <= c->capacity)
+        return SW_OK;
+    cap = c->capacity ? c->capacity : 8;
+    while (cap < need)
+        if (!checked_mul_size(cap, 2, &cap))
+            return ctx_fail(ctx, SW_ERR_LIMIT, "transfer function: too many points");
+    if (!checked_mul_size(cap, sizeof(*p), &bytes))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "transfer function: too many points");
+    p = ctx_alloc(ctx, bytes);
+    if (p == NULL)
+        return ctx_fail_nomem(ctx, "transfer function points", bytes);
+    if (c->count)
+        memcpy(p, c->points, c->count * sizeof(*p));
+    ctx_free(ctx, c->points);
+    c->points = p;
+    c->capacity = cap;
+    return SW_OK;
+}
+
+/* Index of the first point with x greater than the given x. */
+static size_t curve_upper(const tf_curve *c, double x)
+{
+    size_t lo = 0, hi = c->count, mid;
+    while (lo < hi) {
+        mid = lo + (hi - lo) / 2;
+        if (c->points[mid].x > x)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
+/* Needs room (curve_reserve). */
+static void curve_insert(tf_curve *c, const tf_point *p)
+{
+    size_t at = curve_upper(c, p->x);
+    memmove(c->points + at + 1, c->points + at,
+            (c->count - at) * sizeof(*c->points));
+    c->points[at] = *p;
+    c->count++;
+}
+
+static sw_status curve_add(sw_context *ctx, tf_curve *c, const tf_point *p)
+{
+    sw_status st = curve_reserve(ctx, c, 1);
+    if (st == SW_OK)
+        curve_insert(c, p);
+    return st;
+}
+
+static void curve_free(sw_context *ctx, tf_curve *c)
+{
+    ctx_free(ctx, c->points);
+    c->points = NULL;
+    c->count = c->capacity = 0;
+}
+
+static void curve_eval(const tf_curve *c, double x, int n, const double *dflt,
+                       double *out)
+{
+    size_t i;
+    const tf_point *a, *b;
+    double t;
+    int k;
+
+    if (c->count == 0) {
+        for (k = 0; k < n; k++)
+            out[k] = dflt[k];
+        return;
+    }
+    i = curve_upper(c, x);
+    if (i == 0 || i == c->count) {
+        a = &c->points[i == 0 ? 0 : c->count - 1];
+        for (k = 0; k < n; k++)
+            out[k] = a->y[k];
+        return;
+    }
+    /* points[i-1].x <= x < points[i].x, so the width is positive. */
+    a = &c->points[i - 1];
+    b = &c->points[i];
+    t = (x - a->x) / (b->x - a->x);
+    for (k = 0; k < n; k++)
+        out[k] = a->y[k] + t * (b->y[k] - a->y[k]);
+}
+
+/* ---- the public functions --------------------------------------------- */
+
+sw_status sw_transfer_create(sw_context *ctx, sw_transfer **out)
+{
+    sw_transfer *tf;
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_transfer_create: NULL argument");
+    tf = ctx_alloc(ctx, sizeof(*tf));
+    if (tf == NULL)
+        return ctx_fail_nomem(ctx, "a transfer function", sizeof(*tf));
+    memset(tf, 0, sizeof(*tf));
+    tf->ctx = ctx;
+    *out = tf;
+    return SW_OK;
+}
+
+void sw_transfer_destroy(sw_transfer *tf)
+{
+    if (tf == NULL)
+        return;
+    curve_free(tf->ctx, &tf->opacity);
+    curve_free(tf->ctx, &tf->color);
+    curve_free(tf->ctx, &tf->gradient);
+    ctx_free(tf->ctx, tf);
+}
+
+static int unit(double v) { return v >= 0.0 && v <= 1.0; }
+
+/* The range checks, shared by the add functions and the parser; returns
+   a message or NULL. */
+static const char *check_opacity(double value, double alpha)
+{
+    if (!isfinite(value))
+        return "value is not finite";
+    if (!unit(alpha))
+        return "alpha is outside [0,1]";
+    return NULL;
+}
+
+static const char *check_color(double value, const double rgb[3])
+{
+    if (!isfinite(value))
+        return "value is not finite";
+    if (!unit(rgb[0]) || !unit(rgb[1]) || !unit(rgb[2]))
+        return "colour component is outside [0,1]";
+    return NULL;
+}
+
+static const char *check_gradient(double magnitude, double factor)
+{
+    if (!isfinite(magnitude))
+        return "gradient magnitude is not finite";
+    if (magnitude < 0)
+        return "gradient magnitude is negative";
+    if (!unit(factor))
+        return "gradient factor is outside [0,1]";
+    return NULL;
+}
+
+sw_status sw_transfer_add_opacity(sw_transfer *tf, double value, double alpha)
+{
+    tf_point p = {value, {alpha, 0, 0}};
+    const char *why;
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if ((why = check_opacity(value, alpha)) != NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "opacity %g %g: %s", value,
+                        alpha, why);
+    return curve_add(tf->ctx, &tf->opacity, &p);
+}
+
+sw_status sw_transfer_add_color(sw_transfer *tf, double value, double r,
+                                double g, double b)
+{
+    tf_point p = {value, {r, g, b}};
+    const char *why;
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if ((why = check_color(value, p.y)) != NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "color %g %g %g %g: %s", value,
+                        r, g, b, why);
+    return curve_add(tf->ctx, &tf->color, &p);
+}
+
+sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude,
+                                   double factor)
+{
+    tf_point p = {magnitude, {factor, 0, 0}};
+    const char *why;
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if ((why = check_gradient(magnitude, factor)) != NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "gradient %g %g: %s", magnitude,
+                        factor, why);
+    return curve_add(tf->ctx, &tf->gradient, &p);
+}
+
+void sw_transfer_eval(const sw_transfer *tf, double value, double rgba[4])
+{
+    static const double zero[1] = {0.0};
+    static const double white[3] = {1.0, 1.0, 1.0};
+    if (tf == NULL || rgba == NULL)
+        return;
+    curve_eval(&tf->color, value, 3, white, rgba);
+    curve_eval(&tf->opacity, value, 1, zero, rgba + 3);
+}
+
+double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude)
+{
+    static const double one[1] = {1.0};
+    double f;
+    if (tf == NULL)
+        return 1.0;
+    curve_eval(&tf->gradient, magnitude, 1, one, &f);
+    return f;
+}
+
+void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
+                        size_t *gradient)
+{
+    if (tf == NULL)
+        return;
+    if (opacity != NULL)
+        *opacity = tf->opacity.count;
+    if (color != NULL)
+        *color = tf->color.count;
+    if (gradient != NULL)
+        *gradient = tf->gradient.count;
+}
+
+/* Append every point of src's curves to tf: all room is reserved first, so
+   either everything is added or tf is as it was. Inserting src's points in
+   their sorted order keeps equal-x points in their order of insertion. */
+static sw_status transfer_merge(sw_transfer *tf, const tf_curve src[3])
+{
+    tf_curve *dst[3] = {&tf->opacity, &tf->color, &tf->gradient};
+    sw_status st;
+    size_t i;
+    int k;
+
+    for (k = 0; k < 3; k++)
+        if ((st = curve_reserve(tf->ctx, dst[k], src[k].count)) != SW_OK)
+            return st;
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < src[k].count; i++)
+            curve_insert(dst[k], &src[k].points[i]);
+    return SW_OK;
+}
+
+sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha)
+{
+    tf_point op[2] = {{lo, {0, 0, 0}}, {hi, {alpha, 0, 0}}};
+    tf_point co[2] = {{lo, {0.3, 0.3, 0.3}}, {hi, {1, 1, 1}}};
+    tf_curve src[3] = {{op, 2, 2}, {co, 2, 2}, {NULL, 0, 0}};
+
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (!isfinite(lo) || !isfinite(hi) || lo > hi || !unit(alpha))
+        return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                        "ramp %g..%g alpha %g: needs finite lo <= hi and alpha "
+                        "in [0,1]", lo, hi, alpha);
+    return transfer_merge(tf, src);
+}
+
+/*
+ * Rules for sw_volume_create_demo's volume: background 0, shell 100, knot
+ * 200, core 255. The shell is a thin translucent skin, the knot an opaque
+ * bluish white, the core red. Each surface ramps from 0 to its value over
+ * about 1.5 voxels, so the knot's and the core's edges pass through the
+ * shell's band: the bands are kept narrow so that those edges stay thin.
+ */
+sw_status sw_transfer_demo(sw_transfer *tf)
+{
+    static const char rules[] =
+        "opacity  70 0.0\n"
+        "opacity  92 0.15\n"
+        "opacity 112 0.15\n"
+        "opacity 135 0.0\n"
+        "opacity 165 0.0\n"
+        "opacity 192 0.9\n"
+        "opacity 212 0.9\n"
+        "opacity 232 0.5\n"
+        "opacity 246 1.0\n"
+        "color    80 0.95 0.72 0.56\n"
+        "color   130 0.90 0.65 0.50\n"
+        "color   170 0.78 0.86 1.00\n"
+        "color   222 0.85 0.90 1.00\n"
+        "color   240 0.90 0.12 0.08\n";
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    return sw_transfer_parse(tf, rules, sizeof(rules) - 1, "demo transfer function");
+}
+
+/* ---- the text format -------------------------------------------------- */
+
+#define TF_MAX_TOKENS 6    /* a keyword and up to four numbers, plus one   */
+#define TF_TOKEN_CHARS 64  /* longer than any sensible number              */
+
+typedef struct tf_token {
+    const char *s;
+    size_t len;
+} tf_token;
+
+typedef struct tf_parser {
+    sw_context *ctx;
+    const char *name;
+    size_t line;
+} tf_parser;
+
+static int is_space(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+static int token_is(const tf_token *t, const char *word)
+{
+    return t->len == strlen(word) && memcmp(t->s, word, t->len) == 0;
+}
+
+/* A token as a string for a message, cut short if it is long. */
+static const char *token_show(const tf_token *t, char buf[TF_TOKEN_CHARS])
+{
+    size_t n = t->len < TF_TOKEN_CHARS - 1 ? t->len : TF_TOKEN_CHARS - 1;
+    memcpy(buf, t->s, n);
+    buf[n] = '\0';
+    return buf;
+}
+
+static sw_status parse_number(tf_parser *p, const tf_token *t, const char *what,
+                              double *out)
+{
+    char buf[TF_TOKEN_CHARS];
+    char *end;
+    double v;
+
+    if (t->len >= TF_TOKEN_CHARS)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%.20s...' is too long",
+                        p->name, p->line, what, t->s);
+    token_show(t, buf);
+    errno = 0;
+    v = strtod(buf, &end);
+    if (end == buf || *end != '\0')
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not a number",
+                        p->name, p->line, what, buf);
+    /* ERANGE on underflow is harmless (the value is 0 or tiny); on overflow
+       the value is infinite and caught here. */
+    if (!isfinite(v))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not finite",
+                        p->name, p->line, what, buf);
+    *out = v;
+    return SW_OK;
+}
+
+static sw_status parse_unit(tf_parser *p, const tf_token *t, const char *what,
+                            double *out)
+{
+    sw_status st = parse_number(p, t, what, out);
+    if (st == SW_OK && !unit(*out))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s %g is outside [0,1]",
+                        p->name, p->line, what, *out);
+    return st;
+}
+
+static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok,
+                            tf_curve dst[3])
+{
+    char buf[TF_TOKEN_CHARS];
+    tf_point pt = {0, {0, 0, 0}};
+    size_t want;
+    int which;
+    sw_status st;
+
+    if (token_is(&tok[0], "opacity"))
+        which = 0, want = 2;
+    else if (token_is(&tok[0], "color"))
+        which = 1, want = 4;
+    else if (token_is(&tok[0], "gradient"))
+        which = 2, want = 2;
+    else
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: unknown rule '%s' (expected opacity, color or "
+                        "gradient)",
+                        p->name, p->line, token_show(&tok[0], buf));
+    if (ntok - 1 != want) {
+        /* ntok stops counting at TF_MAX_TOKENS: "found 5 or more" */
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: expected %zu numbers after '%s', found %zu%s",
+                        p->name, p->line, want, token_show(&tok[0], buf), ntok - 1,
+                        ntok == TF_MAX_TOKENS ? " or more" : "");
+    }
+    switch (which) {
+    case 0:
+        if ((st = parse_number(p, &tok[1], "value", &pt.x)) != SW_OK ||
+            (st = parse_unit(p, &tok[2], "alpha", &pt.y[0])) != SW_OK)
+            return st;
+        break;
+    case 1:
+        if ((st = parse_number(p, &tok[1], "value", &pt.x)) != SW_OK ||
+            (st = parse_unit(p, &tok[2], "red", &pt.y[0])) != SW_OK ||
+            (st = parse_unit(p, &tok[3], "green", &pt.y[1])) != SW_OK ||
+            (st = parse_unit(p, &tok[4], "blue", &pt.y[2])) != SW_OK)
+            return st;
+        break;
+    default:
+        if ((st = parse_number(p, &tok[1], "gradient magnitude", &pt.x)) != SW_OK)
+            return st;
+        if (pt.x < 0)
+            return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                            "%s:%zu: gradient magnitude %g is negative", p->name,
+                            p->line, pt.x);
+        if ((st = parse_unit(p, &tok[2], "gradient factor", &pt.y[0])) != SW_OK)
+            return st;
+        break;
+    }
+    st = curve_add(p->ctx, &dst[which], &pt);
+    return st;
+}
+
+sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len,
+                            const char *name)
+{
+    tf_curve tmp[3] = {{NULL, 0, 0}, {NULL, 0, 0}, {NULL, 0, 0}};
+    tf_parser p;
+    tf_token tok[TF_MAX_TOKENS];
+    size_t i = 0, ntok;
+    sw_status st = SW_OK;
+    int k;
+
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (text == NULL && len > 0)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_parse: NULL text");
+    p.ctx = tf->ctx;
+    p.name = name != NULL ? name : "transfer function";
+    p.line = 0;
+
+    while (i < len && st == SW_OK) {
+        p.line++;
+        ntok = 0;
+        /* Split one line into tokens, stopping at '#' or the newline. */
+        while (i < len && text[i] != '\n' && text[i] != '#') {
+            if (is_space(text[i])) {
+                i++;
+                continue;
+            }
+            if (ntok < TF_MAX_TOKENS) {
+                tok[ntok].s = text + i;
+                tok[ntok].len = 0;
+            }
+            while (i < len && text[i] != '\n' && text[i] != '#' &&
+                   !is_space(text[i])) {
+                if (ntok < TF_MAX_TOKENS)
+                    tok[ntok].len++;
+                i++;
+            }
+            if (ntok < TF_MAX_TOKENS)
+                ntok++;
+        }
+        while (i < len && text[i] != '\n')
+            i++;
+        if (i < len)
+            i++; /* the newline */
+        if (ntok > 0)
+            st = parse_rule(&p, tok, ntok, tmp);
+    }
+    if (st == SW_OK)
+        st = transfer_merge(tf, tmp);
+    for (k = 0; k < 3; k++)
+        curve_free(tf->ctx, &tmp[k]);
+    return st;
+}
+
+sw_status sw_transfer_load(sw_transfer *tf, const char *path)
+{
+    char *buf = NULL, *grown;
+    size_t len = 0, cap = 0, got;
+    sw_status st = SW_OK;
+    FILE *f;
+
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_load: NULL path");
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        strerror(errno));
+    /* Read to the end rather than trusting the size, so that pipes work;
+       the buffer grows to one byte past the limit to detect a large file. */
+    for (;;) {
+        if (len == cap) {
+            size_t ncap = cap ? cap * 2 : 4096;
+            if (ncap > TF_MAX_FILE_BYTES + 1)
+                ncap = TF_MAX_FILE_BYTES + 1;
+            if (ncap == cap) {
+                st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
+                              "%s: transfer function file is over the limit of "
+                              "%zu bytes", path, TF_MAX_FILE_BYTES);
+                break;
+            }
+            grown = ctx_alloc(tf->ctx, ncap);
+            if (grown == NULL) {
+                st = ctx_fail_nomem(tf->ctx, "a transfer function file", ncap);
+                break;
+            }
+            if (len)
+                memcpy(grown, buf, len);
+            ctx_free(tf->ctx, buf);
+            buf = grown;
+            cap = ncap;
+        }
+        got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (got == 0 || len < cap) {
+            if (ferror(f))
+                st = ctx_fail(tf->ctx, SW_ERR_IO, "%s: read failed: %s", path,
+                              strerror(errno));
+            else if (!feof(f))
+                continue;
+            break;
+        }
+    }
+    fclose(f);
+    if (st == SW_OK && len > TF_MAX_FILE_BYTES)
+        st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
+                      "%s: transfer function file is over the limit of %zu bytes",
+                      path, TF_MAX_FILE_BYTES);
+    if (st == SW_OK)
+        st = sw_transfer_parse(tf, buf, len, path);
+    ctx_free(tf->ctx, buf);
+    return st;
+}

@@ -1,0 +1,385 @@
+/*
+ * volume.c - scalar types, volume descriptions and the raw loader.
+ *
+ * Every input format ends here: a header reader (NRRD, MetaImage, NIfTI,
+ * later) fills an sw_volume_desc and calls sw_volume_load, which reads the
+ * samples that follow the header. The file's size must match the
+ * description exactly, which catches wrong dims, a wrong type or a
+ * forgotten header before a single byte is allocated:
+ *
+ *     +----------------+------------------------------------------+
+ *     | offset bytes   | dims[0]*dims[1]*dims[2] samples of type,  |
+ *     | (skipped)      | x fastest, then y, then z, desc.endian    |
+ *     +----------------+------------------------------------------+
+ *
+ * In memory the samples are kept in their own type, in host byte order;
+ * volume_value() converts one to double for the classifier.
+ */
+#include "volume.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+/* ---- scalar types ----------------------------------------------------- */
+
+static const struct {
+    const char *name;
+    size_t size;
+} scalar_info[] = {
+    [SW_UINT8] = {"uint8", 1},     [SW_INT8] = {"int8", 1},
+    [SW_UINT16] = {"uint16", 2},   [SW_INT16] = {"int16", 2},
+    [SW_UINT32] = {"uint32", 4},   [SW_INT32] = {"int32", 4},
+    [SW_FLOAT32] = {"float32", 4}, [SW_FLOAT64] = {"float64", 8},
+};
+
+#define SCALAR_TYPES (sizeof(scalar_info) / sizeof(scalar_info[0]))
+
+static int scalar_known(sw_scalar_type type)
+{
+    /* An enum may hold any int: compare as unsigned to catch negatives. */
+    return (unsigned)type < SCALAR_TYPES;
+}
+
+size_t sw_scalar_size(sw_scalar_type type)
+{
+    return scalar_known(type) ? scalar_info[type].size : 0;
+}
+
+const char *sw_scalar_name(sw_scalar_type type)
+{
+    return scalar_known(type) ? scalar_info[type].name : NULL;
+}
+
+sw_status sw_scalar_parse(const char *name, sw_scalar_type *out)
+{
+    size_t i;
+    if (name == NULL || out == NULL)
+        return SW_ERR_INVALID;
+    for (i = 0; i < SCALAR_TYPES; i++) {
+        if (strcmp(name, scalar_info[i].name) == 0) {
+            *out = (sw_scalar_type)i;
+            return SW_OK;
+        }
+    }
+    return SW_ERR_INVALID;
+}
+
+/* ---- descriptions ----------------------------------------------------- */
+
+void sw_volume_desc_init(sw_volume_desc *desc)
+{
+    if (desc == NULL)
+        return;
+    memset(desc, 0, sizeof(*desc));
+    desc->type = SW_UINT8;
+    desc->endian = SW_LITTLE_ENDIAN;
+    desc->spacing[0] = desc->spacing[1] = desc->spacing[2] = 1.0;
+}
+
+sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
+                            const char *name, size_t *voxels, size_t *bytes)
+{
+    static const char axis[3] = {'x', 'y', 'z'};
+    uint64_t limit = d->max_voxels ? d->max_voxels : SW_DEFAULT_MAX_VOXELS;
+    uint64_t n = 1, nbytes;
+    size_t tsize = sw_scalar_size(d->type);
+    int i;
+
+    if (tsize == 0)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown scalar type %d",
+                        name, (int)d->type);
+    if (d->endian != SW_LITTLE_ENDIAN && d->endian != SW_BIG_ENDIAN)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown byte order %d", name,
+                        (int)d->endian);
+    for (i = 0; i < 3; i++) {
+        if (d->dims[i] == 0)
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "%s: dimension %c is 0 (dims must be set, 1..%u)",
+                            name, axis[i], SW_MAX_DIM);
+        if (d->dims[i] > SW_MAX_DIM)
+            return ctx_fail(ctx, SW_ERR_LIMIT,
+                            "%s: dimension %c is %u, above the limit of %u "
+                            "voxels per axis",
+                            name, axis[i], (unsigned)d->dims[i], SW_MAX_DIM);
+        if (!(isfinite(d->spacing[i]) && d->spacing[i] > 0))
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "%s: spacing %c is %g (must be finite and > 0)",
+                            name, axis[i], d->spacing[i]);
+        /* 3 * 15 bits cannot overflow 64 bits, but say so in code. */
+        if (!checked_mul_u64(n, d->dims[i], &n))
+            return ctx_fail(ctx, SW_ERR_LIMIT, "%s: voxel count overflows", name);
+    }
+    if (n > limit)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: %ux%ux%u is %llu voxels, above the limit of %llu "
+                        "(max_voxels)",
+                        name, (unsigned)d->dims[0], (unsigned)d->dims[1],
+                        (unsigned)d->dims[2], (unsigned long long)n,
+                        (unsigned long long)limit);
+    if (!checked_mul_u64(n, tsize, &nbytes) || n > SIZE_MAX || nbytes > SIZE_MAX)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: %llu voxels of %s do not fit in memory on this "
+                        "machine (size_t)",
+                        name, (unsigned long long)n, sw_scalar_name(d->type));
+    *voxels = (size_t)n;
+    *bytes = (size_t)nbytes;
+    return SW_OK;
+}
+
+/* ---- samples ---------------------------------------------------------- */
+
+double volume_value(const sw_volume *v, size_t i)
+{
+    const void *s = v->samples;
+    switch (v->desc.type) {
+    case SW_UINT8: return ((const uint8_t *)s)[i];
+    case SW_INT8: return ((const int8_t *)s)[i];
+    case SW_UINT16: return ((const uint16_t *)s)[i];
+    case SW_INT16: return ((const int16_t *)s)[i];
+    case SW_UINT32: return ((const uint32_t *)s)[i];
+    case SW_INT32: return ((const int32_t *)s)[i];
+    case SW_FLOAT32: return ((const float *)s)[i];
+    case SW_FLOAT64: return ((const double *)s)[i];
+    }
+    return 0.0;
+}
+
+static sw_endian host_endian(void)
+{
+    const uint16_t probe = 1;
+    uint8_t first;
+    memcpy(&first, &probe, 1);
+    return first ? SW_LITTLE_ENDIAN : SW_BIG_ENDIAN;
+}
+
+static void swap_bytes(uint8_t *p, size_t count, size_t size)
+{
+    size_t i, j;
+    uint8_t t;
+    for (i = 0; i < count; i++, p += size) {
+        for (j = 0; j < size / 2; j++) {
+            t = p[j];
+            p[j] = p[size - 1 - j];
+            p[size - 1 - j] = t;
+        }
+    }
+}
+
+/* Find the sample range; a float sample that is NaN or infinite has no
+   place on a transfer function's axis and is refused with its position. */
+static sw_status volume_scan(sw_volume *v, const char *name)
+{
+    size_t n = volume_voxels(v), i;
+    double lo, hi, x;
+    int is_float = v->desc.type == SW_FLOAT32 || v->desc.type == SW_FLOAT64;
+
+    lo = hi = volume_value(v, 0);
+    for (i = 0; i < n; i++) {
+        x = volume_value(v, i);
+        if (is_float && !isfinite(x)) {
+            size_t nx = v->desc.dims[0], ny = v->desc.dims[1];
+            return ctx_fail(v->ctx, SW_ERR_FORMAT,
+                            "%s: voxel %zu (x %zu, y %zu, z %zu) is %s", name, i,
+                            i % nx, i / nx % ny, i / nx / ny,
+                            isnan(x) ? "NaN" : "infinite");
+        }
+        if (x < lo)
+            lo = x;
+        if (x > hi)
+            hi = x;
+    }
+    v->min = lo;
+    v->max = hi;
+    return SW_OK;
+}
+
+/* A volume with room for its samples, which the caller fills. */
+static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc,
+                            const char *name, sw_volume **out)
+{
+    size_t voxels, bytes;
+    sw_volume *v;
+    sw_status st = volume_check_desc(ctx, desc, name, &voxels, &bytes);
+    if (st != SW_OK)
+        return st;
+    v = ctx_alloc(ctx, sizeof(*v));
+    if (v == NULL)
+        return ctx_fail_nomem(ctx, "a volume", sizeof(*v));
+    v->ctx = ctx;
+    v->desc = *desc;
+    v->min = v->max = 0.0;
+    v->samples = ctx_alloc(ctx, bytes);
+    if (v->samples == NULL) {
+        ctx_free(ctx, v);
+        return ctx_fail_nomem(ctx, "volume samples", bytes);
+    }
+    *out = v;
+    return SW_OK;
+}
+
+/* ---- raw files -------------------------------------------------------- */
+
+static sw_status read_fully(sw_context *ctx, FILE *f, const char *path,
+                            uint8_t *dst, size_t bytes)
+{
+    size_t done = 0, got, chunk;
+    while (done < bytes) {
+        /* Chunks keep one fread below any platform's int-sized limits. */
+        chunk = bytes - done < ((size_t)1 << 24) ? bytes - done : (size_t)1 << 24;
+        got = fread(dst + done, 1, chunk, f);
+        done += got;
+        if (got < chunk) {
+            if (ferror(f))
+                return ctx_fail(ctx, SW_ERR_IO,
+                                "%s: read failed after %zu of %zu sample bytes: %s",
+                                path, done, bytes, strerror(errno));
+            return ctx_fail(ctx, SW_ERR_IO,
+                            "%s: file ended after %zu of %zu sample bytes "
+                            "(did it shrink while being read?)",
+                            path, done, bytes);
+        }
+    }
+    return SW_OK;
+}
+
+sw_status sw_volume_load(sw_context *ctx, const char *path,
+                         const sw_volume_desc *desc, sw_volume **out)
+{
+    size_t voxels, bytes, tsize;
+    uint64_t expected;
+    struct stat sb;
+    sw_volume *v = NULL;
+    sw_status st;
+    FILE *f;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || desc == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_load: NULL argument");
+    st = volume_check_desc(ctx, desc, path, &voxels, &bytes);
+    if (st != SW_OK)
+        return st;
+    tsize = sw_scalar_size(desc->type);
+    if (!checked_add_u64(desc->offset, bytes, &expected))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: header bytes %llu plus samples "
+                        "overflow", path, (unsigned long long)desc->offset);
+
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        strerror(errno));
+    if (fstat(fileno(f), &sb) != 0) {
+        st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot stat: %s", path, strerror(errno));
+        goto done;
+    }
+    /* Only a regular file has a size to check against the description. */
+    if (!S_ISREG(sb.st_mode)) {
+        st = ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                      S_ISDIR(sb.st_mode) ? "is a directory"
+                                          : "not a regular file");
+        goto done;
+    }
+    if ((uint64_t)sb.st_size != expected) {
+        uint64_t actual = (uint64_t)sb.st_size;
+        uint64_t diff = actual < expected ? expected - actual : actual - expected;
+        st = ctx_fail(ctx, SW_ERR_FORMAT,
+                      "%s: file is %llu bytes but %ux%ux%u %s voxels after a "
+                      "%llu-byte header need %llu: %llu bytes too %s "
+                      "(check --dims, --type and --header-bytes)",
+                      path, (unsigned long long)actual, (unsigned)desc->dims[0],
+                      (unsigned)desc->dims[1], (unsigned)desc->dims[2],
+                      sw_scalar_name(desc->type),
+                      (unsigned long long)desc->offset,
+                      (unsigned long long)expected, (unsigned long long)diff,
+                      actual < expected ? "short" : "long");
+        goto done;
+    }
+    /* offset <= st_size, so it fits off_t. */
+    if (desc->offset > 0 && fseeko(f, (off_t)desc->offset, SEEK_SET) != 0) {
+        st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot skip %llu header bytes: %s",
+                      path, (unsigned long long)desc->offset, strerror(errno));
+        goto done;
+    }
+
+    st = volume_new(ctx, desc, path, &v);
+    if (st != SW_OK)
+        goto done;
+    st = read_fully(ctx, f, path, v->samples, bytes);
+    if (st != SW_OK)
+        goto done;
+    if (tsize > 1 && desc->endian != host_endian())
+        swap_bytes(v->samples, voxels, tsize);
+    st = volume_scan(v, path);
+
+done:
+    fclose(f); /* read only: nothing to lose on a failed close */
+    if (st != SW_OK) {
+        sw_volume_destroy(v);
+        return st;
+    }
+    *out = v;
+    return SW_OK;
+}
+
+sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc,
+                           const void *samples, sw_volume **out)
+{
+    sw_volume_desc d;
+    sw_volume *v;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (desc == NULL || samples == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_create: NULL argument");
+    d = *desc;
+    d.endian = host_endian();
+    d.offset = 0;
+    st = volume_new(ctx, &d, "volume", &v);
+    if (st != SW_OK)
+        return st;
+    memcpy(v->samples, samples, volume_voxels(v) * sw_scalar_size(d.type));
+    st = volume_scan(v, "volume");
+    if (st != SW_OK) {
+        sw_volume_destroy(v);
+        return st;
+    }
+    *out = v;
+    return SW_OK;
+}
+
+void sw_volume_destroy(sw_volume *vol)
+{
+    sw_context *ctx;
+    if (vol == NULL)
+        return;
+    ctx = vol->ctx;
+    ctx_free(ctx, vol->samples);
+    ctx_free(ctx, vol);
+}
+
+void sw_volume_get_desc(const sw_volume *vol, sw_volume_desc *out)
+{
+    if (vol != NULL && out != NULL)
+        *out = vol->desc;
+}
+
+void sw_volume_range(const sw_volume *vol, double *min, double *max)
+{
+    if (vol == NULL)
+        return;
+    if (min != NULL)
+        *min = vol->min;
+    if (max != NULL)
+        *max = vol->max;
+}
+
+double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z)
+{
+    size_t nx = vol->desc.dims[0], ny = vol->desc.dims[1];
+    return volume_value(vol, ((size_t)z * ny + y) * nx + x);
+}

@@ -1,0 +1,295 @@
+/*
+ * reference.c - the reference ray caster. Written for clarity: every
+ * quantity in double, every voxel classified with the transfer function
+ * directly, the view rebuilt from its documented definition.
+ */
+#include "reference.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define REF_PI 3.14159265358979323846
+
+typedef struct ref_volume {
+    uint32_t n[3];
+    double spacing[3], unit;
+    double *sigma;   /* extinction per unit length of each voxel    */
+    double *scolor;  /* sigma * colour, 3 per voxel                  */
+} ref_volume;
+
+static double sample_value(const sw_volume *vol, const uint32_t n[3], long x, long y,
+                           long z)
+{
+    if (x < 0) x = 0;
+    if (y < 0) y = 0;
+    if (z < 0) z = 0;
+    if (x >= (long)n[0]) x = n[0] - 1;
+    if (y >= (long)n[1]) y = n[1] - 1;
+    if (z >= (long)n[2]) z = n[2] - 1;
+    return sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z);
+}
+
+/* Central differences in index space; one-sided at the faces. */
+static void gradient(const sw_volume *vol, const uint32_t n[3], long x, long y, long z,
+                     double g[3])
+{
+    long p[3] = {x, y, z};
+    int a;
+    for (a = 0; a < 3; a++) {
+        long lo[3] = {x, y, z}, hi[3] = {x, y, z};
+        double span = 2.0;
+        if (n[a] < 2) {
+            g[a] = 0.0;
+            continue;
+        }
+        lo[a] = p[a] - 1;
+        hi[a] = p[a] + 1;
+        if (p[a] == 0) { lo[a] = 0; span = 1.0; }
+        if (p[a] == (long)n[a] - 1) { hi[a] = p[a]; span = 1.0; }
+        g[a] = (sample_value(vol, n, hi[0], hi[1], hi[2]) -
+                sample_value(vol, n, lo[0], lo[1], lo[2])) / span;
+    }
+}
+
+static void rotation(const sw_view *v, double R[3][3])
+{
+    double a = v->azimuth * REF_PI / 180, e = v->elevation * REF_PI / 180,
+           r = v->roll * REF_PI / 180;
+    double Ry[3][3] = {{cos(a), 0, sin(a)}, {0, 1, 0}, {-sin(a), 0, cos(a)}};
+    double Rx[3][3] = {{1, 0, 0}, {0, cos(e), -sin(e)}, {0, sin(e), cos(e)}};
+    double Rz[3][3] = {{cos(r), -sin(r), 0}, {sin(r), cos(r), 0}, {0, 0, 1}};
+    double T[3][3];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            T[i][j] = 0;
+            for (k = 0; k < 3; k++)
+                T[i][j] += Rx[i][k] * Ry[k][j];
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            R[i][j] = 0;
+            for (k = 0; k < 3; k++)
+                R[i][j] += Rz[i][k] * T[k][j];
+        }
+}
+
+static int classify(const sw_volume *vol, const sw_transfer *tf,
+                    const sw_render_options *o, const double R[3][3], ref_volume *rv)
+{
+    sw_volume_desc d;
+    size_t count, i = 0;
+    long x, y, z;
+    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
+    unsigned l;
+
+    sw_volume_get_desc(vol, &d);
+    memcpy(rv->n, d.dims, sizeof(rv->n));
+    memcpy(rv->spacing, d.spacing, sizeof(rv->spacing));
+    rv->unit = fmin(d.spacing[0], fmin(d.spacing[1], d.spacing[2]));
+    count = (size_t)d.dims[0] * d.dims[1] * d.dims[2];
+    rv->sigma = malloc(count * sizeof(double));
+    rv->scolor = malloc(count * 3 * sizeof(double));
+    if (!rv->sigma || !rv->scolor)
+        return -1;
+
+    for (l = 0; l < o->nlights; l++) {
+        double len = sqrt(o->lights[l][0] * o->lights[l][0] +
+                          o->lights[l][1] * o->lights[l][1] +
+                          o->lights[l][2] * o->lights[l][2]), hl;
+        int a;
+        for (a = 0; a < 3; a++)
+            light[l][a] = o->lights[l][a] / len;
+        half[l][0] = light[l][0];
+        half[l][1] = light[l][1];
+        half[l][2] = light[l][2] + 1.0;
+        hl = sqrt(half[l][0] * half[l][0] + half[l][1] * half[l][1] + half[l][2] * half[l][2]);
+        for (a = 0; a < 3; a++)
+            half[l][a] /= hl;
+    }
+
+    for (z = 0; z < (long)d.dims[2]; z++)
+        for (y = 0; y < (long)d.dims[1]; y++)
+            for (x = 0; x < (long)d.dims[0]; x++, i++) {
+                double rgba[4], g[3], alpha, shade_d = 1.0, shade_s = 0.0;
+                int a;
+                sw_transfer_eval(tf, sw_volume_sample(vol, (uint32_t)x, (uint32_t)y,
+                                                      (uint32_t)z), rgba);
+                gradient(vol, rv->n, x, y, z, g);
+                alpha = rgba[3] *
+                        sw_transfer_gradient_factor(tf, sqrt(g[0] * g[0] + g[1] * g[1] +
+                                                             g[2] * g[2]));
+                if (!(alpha > o->min_opacity)) {
+                    rv->sigma[i] = 0.0;
+                    rv->scolor[3 * i] = rv->scolor[3 * i + 1] = rv->scolor[3 * i + 2] = 0.0;
+                    continue;
+                }
+                if (o->shading) {
+                    /* outward normal in the physical frame, then to eye space:
+                       world = (x, -y, -z), eye = R world */
+                    double nw[3] = {-g[0] / d.spacing[0], g[1] / d.spacing[1],
+                                    g[2] / d.spacing[2]};
+                    double ne[3], len;
+                    for (a = 0; a < 3; a++)
+                        ne[a] = R[a][0] * nw[0] + R[a][1] * nw[1] + R[a][2] * nw[2];
+                    len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
+                    if (len > 1e-9) {
+                        for (a = 0; a < 3; a++)
+                            ne[a] /= len;
+                        if (ne[2] < 0)
+                            for (a = 0; a < 3; a++)
+                                ne[a] = -ne[a];
+                        shade_d = o->ambient;
+                        for (l = 0; l < o->nlights; l++) {
+                            double nd = ne[0] * light[l][0] + ne[1] * light[l][1] + ne[2] * light[l][2];
+                            double nh = ne[0] * half[l][0] + ne[1] * half[l][1] + ne[2] * half[l][2];
+                            if (nd > 0) {
+                                shade_d += o->diffuse * nd;
+                                if (nh > 0)
+                                    shade_s += o->specular * pow(nh, o->shininess);
+                            }
+                        }
+                    } else {
+                        shade_d = o->ambient + o->diffuse;
+                    }
+                }
+                if (alpha > 1.0 - 1e-12)
+                    alpha = 1.0 - 1e-12;
+                rv->sigma[i] = -log(1.0 - alpha) / rv->unit;
+                for (a = 0; a < 3; a++)
+                    rv->scolor[3 * i + a] = rv->sigma[i] * (rgba[a] * shade_d + shade_s);
+            }
+    return 0;
+}
+
+/* Trilinear reconstruction at object index point p; voxels outside are empty. */
+static void reconstruct(const ref_volume *rv, const double p[3], double *sigma,
+                        double sc[3])
+{
+    long b[3];
+    double f[3];
+    int a, corner;
+    *sigma = 0.0;
+    sc[0] = sc[1] = sc[2] = 0.0;
+    for (a = 0; a < 3; a++) {
+        double fl = floor(p[a]);
+        b[a] = (long)fl;
+        f[a] = p[a] - fl;
+    }
+    for (corner = 0; corner < 8; corner++) {
+        long q[3];
+        double w = 1.0;
+        size_t i;
+        for (a = 0; a < 3; a++) {
+            int hi = (corner >> a) & 1;
+            q[a] = b[a] + hi;
+            w *= hi ? f[a] : 1.0 - f[a];
+            if (q[a] < 0 || q[a] >= (long)rv->n[a])
+                w = 0.0;
+        }
+        if (w == 0.0)
+            continue;
+        i = ((size_t)q[2] * rv->n[1] + (size_t)q[1]) * rv->n[0] + (size_t)q[0];
+        *sigma += w * rv->sigma[i];
+        sc[0] += w * rv->scolor[3 * i];
+        sc[1] += w * rv->scolor[3 * i + 1];
+        sc[2] += w * rv->scolor[3 * i + 2];
+    }
+}
+
+int reference_render(const sw_volume *vol, const sw_transfer *tf,
+                     const sw_render_options *opts, const sw_view *view,
+                     uint32_t width, uint32_t height, double step, double *rgba)
+{
+    ref_volume rv;
+    double R[3][3], scale, diag = 0.0, c[3], h;
+    uint32_t px, py;
+    int a;
+
+    rotation(view, R);
+    if (classify(vol, tf, opts, R, &rv) != 0)
+        return -1;
+    for (a = 0; a < 3; a++) {
+        double e = rv.n[a] * rv.spacing[a];
+        diag += e * e;
+        c[a] = (rv.n[a] - 1) * 0.5;
+    }
+    scale = view->zoom * (width < height ? width : height) / sqrt(diag);
+    h = step * rv.unit; /* physical length of one sample */
+
+    for (py = 0; py < height; py++) {
+        for (px = 0; px < width; px++) {
+            double eye[3], world[3], o[3], dir[3], t0 = -1e300, t1 = 1e300, t;
+            double T = 1.0, col[3] = {0, 0, 0};
+            double *out = rgba + 4 * ((size_t)py * width + px);
+            eye[0] = (px + 0.5 - width * 0.5) / scale;
+            eye[1] = -(py + 0.5 - height * 0.5) / scale;
+            eye[2] = 0.0;
+            /* world = R^T eye; object = c + S^-1 F world, F = diag(1,-1,-1) */
+            for (a = 0; a < 3; a++)
+                world[a] = R[0][a] * eye[0] + R[1][a] * eye[1] + R[2][a] * eye[2];
+            for (a = 0; a < 3; a++) {
+                double flip = a == 0 ? 1.0 : -1.0;
+                /* the ray travels along eye -z, parameter t in physical units */
+                o[a] = c[a] + flip * world[a] / rv.spacing[a];
+                dir[a] = flip * -R[2][a] / rv.spacing[a];
+            }
+            /* the box of the zero-padded volume: [-1, n] */
+            for (a = 0; a < 3; a++) {
+                double lo = -1.0, hi = (double)rv.n[a];
+                if (fabs(dir[a]) < 1e-15) {
+                    if (o[a] < lo || o[a] > hi)
+                        t0 = 1e300;
+                } else {
+                    double ta = (lo - o[a]) / dir[a], tb = (hi - o[a]) / dir[a];
+                    if (ta > tb) { double s = ta; ta = tb; tb = s; }
+                    if (ta > t0) t0 = ta;
+                    if (tb < t1) t1 = tb;
+                }
+            }
+            for (t = t0 + 0.5 * h; t < t1; t += h) {
+                double p[3], sigma, sc[3], tau, k;
+                for (a = 0; a < 3; a++)
+                    p[a] = o[a] + t * dir[a];
+                reconstruct(&rv, p, &sigma, sc);
+                if (sigma <= 0.0)
+                    continue;
+                tau = exp(-sigma * h);
+                k = T * (1.0 - tau) / sigma;
+                col[0] += k * sc[0];
+                col[1] += k * sc[1];
+                col[2] += k * sc[2];
+                T *= tau;
+            }
+            out[0] = col[0];
+            out[1] = col[1];
+            out[2] = col[2];
+            out[3] = 1.0 - T;
+        }
+    }
+    free(rv.sigma);
+    free(rv.scolor);
+    return 0;
+}
+
+static uint8_t byte_of(double x)
+{
+    if (!(x > 0.0)) return 0;
+    if (x >= 1.0) return 255;
+    return (uint8_t)(x * 255.0 + 0.5);
+}
+
+void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3],
+                        uint8_t *out)
+{
+    uint32_t i;
+    for (i = 0; i < npixels; i++) {
+        const double *p = rgba + 4 * (size_t)i;
+        double rest = 1.0 - p[3];
+        out[4 * i + 0] = byte_of(p[0] + rest * bg[0]);
+        out[4 * i + 1] = byte_of(p[1] + rest * bg[1]);
+        out[4 * i + 2] = byte_of(p[2] + rest * bg[2]);
+        out[4 * i + 3] = byte_of(p[3]);
+    }
+}

@@ -1,0 +1,191 @@
+/*
+ * testutil.c - see testutil.h.
+ */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+static char tu_dir[64];
+
+const char *tu_tmpdir(void)
+{
+    snprintf(tu_dir, sizeof(tu_dir), "/tmp/swtest.XXXXXX");
+    if (mkdtemp(tu_dir) == NULL) {
+        perror("mkdtemp");
+        abort();
+    }
+    return tu_dir;
+}
+
+void tu_rmtree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    char p[4096];
+    struct stat sb;
+
+    if (d == NULL)
+        return;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        snprintf(p, sizeof(p), "%s/%s", dir, e->d_name);
+        if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode))
+            tu_rmtree(p);
+        else
+            unlink(p);
+    }
+    closedir(d);
+    rmdir(dir);
+}
+
+const char *tu_path(const char *dir, const char *name)
+{
+    static char p[4096];
+    snprintf(p, sizeof(p), "%s/%s", dir, name);
+    return p;
+}
+
+int tu_write_file(const char *path, const void *data, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    int ok;
+    if (f == NULL)
+        return -1;
+    ok = fwrite(data, 1, len, f) == len;
+    ok = (fclose(f) == 0) && ok;
+    return ok ? 0 : -1;
+}
+
+char *tu_read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL, *g;
+    size_t n = 0, cap = 0, got;
+    if (f == NULL)
+        return NULL;
+    for (;;) {
+        if (cap - n < 4097) {
+            cap = cap ? cap * 2 : 8192;
+            g = realloc(buf, cap);
+            if (g == NULL) {
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            buf = g;
+        }
+        got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    fclose(f);
+    buf[n] = '\0';
+    if (len)
+        *len = n;
+    return buf;
+}
+
+int tu_exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0;
+}
+
+int tu_count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    if (d == NULL)
+        return -1;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+            n++;
+    closedir(d);
+    return n;
+}
+
+static void *tu_alloc(void *user, size_t size)
+{
+    tu_counter *c = user;
+    void *p;
+    c->calls++;
+    if (c->fail_at != 0 && c->calls == c->fail_at)
+        return NULL;
+    p = malloc(size ? size : 1);
+    if (p != NULL)
+        c->allocs++;
+    return p;
+}
+
+static void tu_release(void *user, void *ptr)
+{
+    tu_counter *c = user;
+    if (ptr != NULL) {
+        c->releases++;
+        free(ptr);
+    }
+}
+
+sw_allocator tu_counting_allocator(tu_counter *c)
+{
+    sw_allocator a;
+    memset(c, 0, sizeof(*c));
+    a.alloc = tu_alloc;
+    a.release = tu_release;
+    a.user = c;
+    return a;
+}
+
+int tu_run(char *const argv[], char **out, char **err)
+{
+    char ob[] = "/tmp/swrun.out.XXXXXX", eb[] = "/tmp/swrun.err.XXXXXX";
+    int ofd = mkstemp(ob), efd = mkstemp(eb), status = 0, rc;
+    posix_spawn_file_actions_t fa;
+    pid_t pid;
+
+    if (ofd < 0 || efd < 0)
+        abort();
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, ofd, 1);
+    posix_spawn_file_actions_adddup2(&fa, efd, 2);
+    rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(ofd);
+    close(efd);
+    if (rc != 0) {
+        fprintf(stderr, "cannot run %s: %s\n", argv[0], strerror(rc));
+        status = -1;
+    } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) {
+        status = -1;
+    } else {
+        status = WEXITSTATUS(status);
+    }
+    if (out)
+        *out = tu_read_file(ob, NULL);
+    if (err)
+        *err = tu_read_file(eb, NULL);
+    unlink(ob);
+    unlink(eb);
+    return status;
+}
+
+const char *tu_build_path(const char *name)
+{
+    static char p[4096];
+    const char *b = getenv("SW_BUILD");
+    snprintf(p, sizeof(p), "%s/%s", b && *b ? b : "build", name);
+    return p;
+}

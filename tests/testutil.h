@@ -1,0 +1,41 @@
+/*
+ * testutil.h - helpers shared by the suites: scratch folders and files,
+ * a counting allocator that can be told to fail, running a program.
+ */
+#ifndef SW_TESTUTIL_H
+#define SW_TESTUTIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "shearwarp.h"
+
+/* A fresh folder under /tmp (mkdtemp); the name lives until tu_rmtree. */
+const char *tu_tmpdir(void);
+/* Remove the folder tu_tmpdir made, and everything in it. */
+void tu_rmtree(const char *dir);
+/* dir/name in a static buffer that the next call overwrites. */
+const char *tu_path(const char *dir, const char *name);
+/* Write bytes to a file; returns 0 on success. */
+int tu_write_file(const char *path, const void *data, size_t len);
+/* Read a whole file into malloc'ed memory (NUL appended), NULL on error. */
+char *tu_read_file(const char *path, size_t *len);
+int tu_exists(const char *path);
+/* Number of entries in a folder other than . and .. */
+int tu_count_entries(const char *dir);
+
+/* An allocator that counts and fails the fail_at-th call (1-based; 0 =
+   never). */
+typedef struct tu_counter {
+    long allocs, releases, calls, fail_at;
+} tu_counter;
+sw_allocator tu_counting_allocator(tu_counter *c);
+
+/* Run argv (argv[0] a path) with stdout and stderr captured into malloc'ed
+   NUL-terminated strings; returns the exit status, or -1 if it did not
+   exit normally. */
+int tu_run(char *const argv[], char **out, char **err);
+/* The build folder (SW_BUILD, default "build") joined with name. */
+const char *tu_build_path(const char *name);
+
+#endif
