@@ -302,6 +302,26 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
 sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
                           uint32_t height, float *rgba, size_t stride_floats);
 
+/*
+ * A float frame with optional depth, for HDR outputs. rgba is linear,
+ * premultiplied by alpha, not composited over the background; depth, if
+ * not NULL, receives for each pixel the distance along its ray, in the
+ * volume's physical (spacing) units, from the plane that touches the front
+ * of the volume's bounding sphere to the point where the accumulated
+ * opacity first reaches depth_threshold; +infinity where it never does.
+ */
+typedef struct sw_frame {
+    uint32_t width, height;
+    float *rgba;             /* 4 floats a pixel                         */
+    size_t rgba_stride;      /* floats between rows, >= 4 * width         */
+    float *depth;            /* 1 float a pixel, or NULL                  */
+    size_t depth_stride;     /* floats between rows, >= width             */
+    double depth_threshold;  /* in (0, 1); 0.5 is a good default          */
+} sw_frame;
+
+sw_status sw_render_frame(sw_renderer *r, const sw_view *view,
+                          const sw_frame *frame);
+
 typedef struct sw_stats {
     double classify_ms;  /* normals, opacities and ruler steps           */
     double encode_ms;    /* run-length encoding of the three axes        */

@@ -50,7 +50,7 @@
 #define ROW_CHUNK 8u
 
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
-                              uint32_t h)
+                              uint32_t h, int with_depth)
 {
     size_t npix, nnext;
     if (!checked_mul_size(w, h, &npix) ||
@@ -72,6 +72,15 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
         img->next = n;
         img->next_capacity = nnext;
     }
+    if (with_depth && npix > img->depth_capacity) {
+        float *d = ctx_alloc_array(ctx, npix, sizeof(*d));
+        if (d == NULL)
+            return ctx_fail_nomem(ctx, "the depth plane", npix * sizeof(*d));
+        ctx_free(ctx, img->depth_store);
+        img->depth_store = d;
+        img->depth_capacity = npix;
+    }
+    img->depth = with_depth ? img->depth_store : NULL;
     img->w = w;
     img->h = h;
     return SW_OK;
@@ -81,6 +90,7 @@ void inter_image_free(sw_context *ctx, inter_image *img)
 {
     ctx_free(ctx, img->pixels);
     ctx_free(ctx, img->next);
+    ctx_free(ctx, img->depth_store);
     memset(img, 0, sizeof(*img));
 }
 
@@ -194,6 +204,7 @@ static uint32_t merge_intervals(const interval *a, uint32_t na, const interval *
 
 typedef struct slice_setup {
     int32_t di, dj;   /* integer offsets: voxel column = u + di, row = v + dj */
+    float order;      /* front-to-back position of the slice: 0, 1, ...      */
     float w[4];       /* bilinear weights times the sample distance:
                          (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
 } slice_setup;
@@ -207,6 +218,9 @@ typedef struct frame_job {
     uint32_t max_intervals;
     parallel_counter rows;
     float min_transparency;
+    float depth_steps;     /* ruler path: steps at the depth threshold      */
+    float depth_log;       /* float path: ln(1 - depth threshold)           */
+    float depth_opacity_left; /* float path: 1 - depth threshold            */
 } frame_job;
 
 /* Add one voxel's share to the sample's step and step-weighted colour. */
@@ -230,12 +244,13 @@ SW_INLINE void gather(const voxel_record *vx, float w, const float *class_rgb,
 
 SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32_t k,
                              uint32_t v, interval *scratch, sw_composite mode,
-                             int shaded)
+                             int shaded, int depth)
 {
     const composite_scene *sc = job->scene;
     inter_image *img = job->img;
     inter_pixel *row = img->pixels + (size_t)v * img->w;
     uint32_t *next = img->next + (size_t)v * (img->w + 1);
+    float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
     const float *R = sc->ruler->table;
     const uint32_t L = sc->ruler->length;
     const float mark = (float)sc->ruler->mark;
@@ -282,6 +297,8 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
                     px->r += share * col[0];
                     px->g += share * col[1];
                     px->b += share * col[2];
+                    if (depth && zrow[u] == INFINITY && (float)(s + S) >= job->depth_steps)
+                        zrow[u] = sl->order - 0.5f + (job->depth_steps - (float)s) / (float)S;
                     s += S;
                     px->acc.steps = s;
                     if (s >= L)
@@ -293,6 +310,8 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
                     px->r += share * col[0];
                     px->g += share * col[1];
                     px->b += share * col[2];
+                    if (depth && zrow[u] == INFINITY && T * t <= job->depth_opacity_left)
+                        zrow[u] = sl->order - 0.5f + (job->depth_log - logf(T)) / (-mark * step);
                     T *= t;
                     px->acc.transparency = T;
                     if (T <= tmin)
@@ -304,20 +323,30 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
     }
 }
 
-#define COMPOSITE_VARIANT(name, mode, shaded)                                     \
+#define COMPOSITE_VARIANT(name, mode, shaded, depth)                              \
     static void name(const frame_job *job, const slice_setup *sl, uint32_t k,     \
                      uint32_t v, interval *scratch)                               \
     {                                                                             \
-        composite_row(job, sl, k, v, scratch, mode, shaded);                      \
+        composite_row(job, sl, k, v, scratch, mode, shaded, depth);               \
     }
 
-COMPOSITE_VARIANT(row_ruler_flat, SW_COMPOSITE_RULER, 0)
-COMPOSITE_VARIANT(row_ruler_shaded, SW_COMPOSITE_RULER, 1)
-COMPOSITE_VARIANT(row_float_flat, SW_COMPOSITE_FLOAT, 0)
-COMPOSITE_VARIANT(row_float_shaded, SW_COMPOSITE_FLOAT, 1)
+COMPOSITE_VARIANT(row_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
+COMPOSITE_VARIANT(row_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
+COMPOSITE_VARIANT(row_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
+COMPOSITE_VARIANT(row_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
+COMPOSITE_VARIANT(row_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
+COMPOSITE_VARIANT(row_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
+COMPOSITE_VARIANT(row_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
+COMPOSITE_VARIANT(row_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
 typedef void (*row_kernel)(const frame_job *, const slice_setup *, uint32_t,
                            uint32_t, interval *);
+
+/* The kernels, chosen once per frame: [mode][shaded][depth]. */
+static const row_kernel row_kernels[2][2][2] = {
+    {{row_ruler_flat, row_ruler_flat_depth}, {row_ruler_shaded, row_ruler_shaded_depth}},
+    {{row_float_flat, row_float_flat_depth}, {row_float_shaded, row_float_shaded_depth}},
+};
 
 static void composite_worker(void *arg, unsigned thread)
 {
@@ -327,13 +356,10 @@ static void composite_worker(void *arg, unsigned thread)
     interval *scratch = job->scratch + (size_t)thread * 3 * job->max_intervals;
     const uint32_t nk = sc->view->nk;
     const float *R = sc->ruler->table;
-    row_kernel kernel;
+    const factor_view *f = sc->view;
+    const row_kernel kernel =
+        row_kernels[sc->mode == SW_COMPOSITE_FLOAT][sc->shaded != 0][img->depth != NULL];
     uint32_t v0;
-
-    if (sc->mode == SW_COMPOSITE_RULER)
-        kernel = sc->shaded ? row_ruler_shaded : row_ruler_flat;
-    else
-        kernel = sc->shaded ? row_float_shaded : row_float_flat;
 
     while ((v0 = parallel_next(&job->rows, ROW_CHUNK)) < img->h) {
         uint32_t v1 = v0 + ROW_CHUNK < img->h ? v0 + ROW_CHUNK : img->h;
@@ -351,6 +377,9 @@ static void composite_worker(void *arg, unsigned thread)
                 next[u] = u;
             }
             next[img->w] = img->w;
+            if (img->depth != NULL)
+                for (u = 0; u < img->w; u++)
+                    img->depth[(size_t)v * img->w + u] = INFINITY;
         }
         for (n = 0; n < nk; n++)
             for (v = v0; v < v1; v++)
@@ -362,6 +391,18 @@ static void composite_worker(void *arg, unsigned thread)
                     row[u].acc.alpha = 1.0f - R[row[u].acc.steps];
                 else
                     row[u].acc.alpha = 1.0f - row[u].acc.transparency;
+            }
+            if (img->depth != NULL) {
+                /* slice order -> slice index -> physical depth */
+                float *z = img->depth + (size_t)v * img->w;
+                for (u = 0; u < img->w; u++) {
+                    double k;
+                    if (z[u] == INFINITY)
+                        continue;
+                    k = f->front_to_back_step > 0 ? z[u] : (double)(nk - 1) - z[u];
+                    z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v +
+                                   f->depth_of[2] * k + f->depth_of[3]);
+                }
             }
         }
     }
@@ -381,6 +422,12 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     job.img = img;
     job.min_transparency = (float)ruler_transparency(scene->ruler,
                                                      scene->ruler->length - 0.5);
+    if (img->depth != NULL) {
+        double th = scene->depth_threshold;
+        job.depth_log = (float)log1p(-th);
+        job.depth_steps = (float)(-log1p(-th) / scene->ruler->mark);
+        job.depth_opacity_left = (float)(1.0 - th);
+    }
     /* A scanline of ni voxels has at most ni/2 + 1 visible runs. */
     job.max_intervals = f->ni / 2 + 2;
     if (!checked_mul_size((size_t)job.max_intervals * 3, nthreads, &scratch_count))
@@ -400,6 +447,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         slice_setup *sl = &job.slices[n];
         k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
         job.slice_k[n] = k;
+        sl->order = (float)n;
         factor_slice_offset(f->trans_i, f->shear_i, k, &sl->di, &a);
         factor_slice_offset(f->trans_j, f->shear_j, k, &sl->dj, &b);
         sl->w[0] = (float)(d * (1.0 - a) * (1.0 - b));

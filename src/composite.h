@@ -26,12 +26,17 @@ typedef struct inter_image {
     uint32_t w, h;
     inter_pixel *pixels; /* h rows of w                              */
     uint32_t *next;      /* h rows of w + 1 skip links (see composite.c) */
-    size_t pixel_capacity, next_capacity;
+    float *depth;        /* h rows of w, or NULL: while compositing, the
+                            fractional slice order where the opacity
+                            reached the depth threshold; then its depth */
+    float *depth_store;  /* the allocation behind depth               */
+    size_t pixel_capacity, next_capacity, depth_capacity;
 } inter_image;
 
-/* Make room for a w x h intermediate image (kept between frames). */
+/* Make room for a w x h intermediate image (kept between frames), with a
+   depth plane if with_depth (else img->depth is NULL for this frame). */
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
-                              uint32_t h);
+                              uint32_t h, int with_depth);
 void inter_image_free(sw_context *ctx, inter_image *img);
 
 typedef struct composite_scene {
@@ -42,6 +47,7 @@ typedef struct composite_scene {
     const ruler *ruler;
     sw_composite mode;
     int shaded;
+    double depth_threshold;    /* opacity for img->depth, when present  */
 } composite_scene;
 
 /* Composite every slice front to back into img (already reserved to the

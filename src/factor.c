@@ -158,6 +158,21 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
         }
     }
 
+    /* Eye z of object point p is row 2 of R F S (p - c); the point under
+       intermediate (u, v) in slice k is i = u - trans_i - shear_i k,
+       j = v - trans_j - shear_j k. The front plane is at eye z = the
+       bounding sphere's radius, half the diagonal. */
+    {
+        unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3;
+        double zi = lin[2][ii], zj = lin[2][jj], zk = lin[2][axis], z0 = 0.0;
+        for (b = 0; b < 3; b++)
+            z0 -= lin[2][b] * centre[b];
+        f.depth_of[0] = -zi;
+        f.depth_of[1] = -zj;
+        f.depth_of[2] = -(zk - zi * f.shear_i - zj * f.shear_j);
+        f.depth_of[3] = 0.5 * sqrt(diag) - (z0 - zi * f.trans_i - zj * f.trans_j);
+    }
+
     det = f.warp[0][0] * f.warp[1][1] - f.warp[0][1] * f.warp[1][0];
     if (!(fabs(det) > 1e-300))
         return ctx_fail(ctx, SW_ERR_INVALID, "view: degenerate warp");

@@ -28,6 +28,10 @@ typedef struct factor_view {
     double sample_distance;  /* ray length between slices, in units of the
                                 smallest voxel spacing: the opacity
                                 correction factor                           */
+    double depth_of[4];      /* depth (physical units from the plane that
+                                touches the front of the bounding sphere)
+                                of intermediate (u, v) at slice k:
+                                depth_of . (u, v, k, 1)                     */
 } factor_view;
 
 sw_status factor_compute(sw_context *ctx, const sw_view *view,

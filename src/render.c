@@ -182,7 +182,7 @@ static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
 }
 
 static sw_status render_frame(sw_renderer *r, const sw_view *view,
-                              const warp_target *target)
+                              const warp_target *target, double depth_threshold)
 {
     factor_view f;
     composite_scene scene;
@@ -198,7 +198,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                         target->height, &f);
     if (st != SW_OK)
         return st;
-    st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h);
+    st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h,
+                             target->depth != NULL);
     if (st != SW_OK)
         return st;
     shade_build_table(&r->opts, f.normal_to_eye, r->shade);
@@ -210,6 +211,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     scene.ruler = &r->cls.ruler;
     scene.mode = r->opts.composite;
     scene.shaded = r->opts.shading;
+    scene.depth_threshold = depth_threshold;
     st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     if (st != SW_OK)
         return st;
@@ -246,29 +248,53 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
     t.background[0] = (float)r->opts.background[0];
     t.background[1] = (float)r->opts.background[1];
     t.background[2] = (float)r->opts.background[2];
-    return render_frame(r, view, &t);
+    t.depth = NULL;
+    t.depth_stride = 0;
+    return render_frame(r, view, &t, 0.5);
 }
 
-sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
-                          uint32_t height, float *rgba, size_t stride_floats)
+sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *frame)
 {
     warp_target t;
     size_t stride;
     sw_status st;
     if (r == NULL)
         return SW_ERR_INVALID;
-    if ((st = check_size(r, width, height)) != SW_OK)
+    if (frame == NULL || frame->rgba == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render_frame: no RGBA buffer");
+    if ((st = check_size(r, frame->width, frame->height)) != SW_OK)
         return st;
-    if (stride_floats / 4 < width || !checked_mul_size(stride_floats, sizeof(float), &stride))
+    if (frame->rgba_stride / 4 < frame->width ||
+        !checked_mul_size(frame->rgba_stride, sizeof(float), &stride))
         return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu floats is below 4 * width %u",
-                        stride_floats, width);
+                        frame->rgba_stride, frame->width);
+    if (frame->depth != NULL &&
+        (frame->depth_stride < frame->width ||
+         !(frame->depth_threshold > 0.0 && frame->depth_threshold < 1.0)))
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "depth: stride %zu must be >= width %u and threshold %g in (0,1)",
+                        frame->depth_stride, frame->width, frame->depth_threshold);
     memset(&t, 0, sizeof(t));
     t.format = WARP_RGBA_FLOAT;
-    t.width = width;
-    t.height = height;
-    t.pixels = rgba;
+    t.width = frame->width;
+    t.height = frame->height;
+    t.pixels = frame->rgba;
     t.stride = stride;
-    return render_frame(r, view, &t);
+    t.depth = frame->depth;
+    t.depth_stride = frame->depth_stride;
+    return render_frame(r, view, &t, frame->depth_threshold);
+}
+
+sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
+                          uint32_t height, float *rgba, size_t stride_floats)
+{
+    sw_frame f;
+    memset(&f, 0, sizeof(f));
+    f.width = width;
+    f.height = height;
+    f.rgba = rgba;
+    f.rgba_stride = stride_floats;
+    return sw_render_frame(r, view, &f);
 }
 
 void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out)

@@ -6,6 +6,10 @@
  * opacity, so blending them is correct at silhouettes; outside the
  * intermediate image the volume is empty. The final colour is then put
  * over the background.
+ *
+ * Depth is not a quantity to blend across a silhouette: where all four
+ * neighbours have a depth it is interpolated like colour, elsewhere the
+ * nearest neighbour's (possibly infinite) depth is taken.
  */
 #include "warp.h"
 
@@ -31,6 +35,27 @@ static inline void add_pixel(const inter_image *img, int32_t u, int32_t v, float
     acc[1] += w * p->g;
     acc[2] += w * p->b;
     acc[3] += w * p->acc.alpha;
+}
+
+static inline float depth_at(const inter_image *img, int32_t u, int32_t v)
+{
+    if (u < 0 || v < 0 || (uint32_t)u >= img->w || (uint32_t)v >= img->h)
+        return INFINITY;
+    return img->depth[(size_t)v * img->w + (uint32_t)u];
+}
+
+static float sample_depth(const inter_image *img, int32_t u, int32_t v, float a, float b)
+{
+    const float z[4] = {depth_at(img, u, v), depth_at(img, u + 1, v),
+                        depth_at(img, u, v + 1), depth_at(img, u + 1, v + 1)};
+    const float w[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
+    int i, nearest = 0;
+    if (isfinite(z[0]) && isfinite(z[1]) && isfinite(z[2]) && isfinite(z[3]))
+        return w[0] * z[0] + w[1] * z[1] + w[2] * z[2] + w[3] * z[3];
+    for (i = 1; i < 4; i++)
+        if (w[i] > w[nearest])
+            nearest = i;
+    return z[nearest];
 }
 
 static inline uint8_t to_byte(float x)
@@ -61,10 +86,11 @@ static void warp_worker(void *arg, unsigned thread)
             double fu = floor(u), fv = floor(v);
             float a = (float)(u - fu), b = (float)(v - fv);
             float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-            int32_t iu, iv;
+            int32_t iu = 0, iv = 0;
 
-            if (fu > -2.0 && fv > -2.0 && fu < (double)job->img->w &&
-                fv < (double)job->img->h) {
+            int inside = fu > -2.0 && fv > -2.0 && fu < (double)job->img->w &&
+                         fv < (double)job->img->h;
+            if (inside) {
                 iu = (int32_t)fu;
                 iv = (int32_t)fv;
                 add_pixel(job->img, iu, iv, (1 - a) * (1 - b), acc);
@@ -72,6 +98,9 @@ static void warp_worker(void *arg, unsigned thread)
                 add_pixel(job->img, iu, iv + 1, (1 - a) * b, acc);
                 add_pixel(job->img, iu + 1, iv + 1, a * b, acc);
             }
+            if (t->depth != NULL)
+                t->depth[(size_t)y * t->depth_stride + x] =
+                    inside ? sample_depth(job->img, iu, iv, a, b) : INFINITY;
             if (t->format == WARP_RGBA_FLOAT) {
                 float *o = (float *)(void *)line + 4 * (size_t)x;
                 o[0] = acc[0];

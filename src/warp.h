@@ -18,6 +18,8 @@ typedef struct warp_target {
     void *pixels;
     size_t stride;            /* bytes between rows                       */
     float background[3];
+    float *depth;             /* or NULL; needs the intermediate depth     */
+    size_t depth_stride;      /* floats between rows                       */
 } warp_target;
 
 /* Resample the intermediate image (opacities, after composite_frame) into

@@ -402,6 +402,86 @@ static void test_threads_give_identical_images(void **state)
     sw_volume_destroy(vol);
 }
 
+/* ---- depth -------------------------------------------------------------------------- */
+
+static void test_depth_of_a_sphere(void **state)
+{
+    /*
+     * A nearly opaque ball of radius 14 voxels centred in a 40^3 volume:
+     * where its opacity passes 0.5 lies within a voxel of its surface, at
+     * depth R - sqrt(r^2 - rho^2) from the plane touching the bounding
+     * sphere (R = half the diagonal), rho the pixel's distance from the
+     * image centre. Stated tolerance: 0.75 voxel on pixels whose ray meets
+     * the ball at least two voxels inside its silhouette (measured: 0.57);
+     * three voxels outside it (the slice's and the warp's bilinear
+     * footprints) the image is empty and the depth infinite.
+     */
+    const double iso[3] = {1, 1, 1};
+    const uint32_t n = 40, w = 80, h = 80;
+    const double R = 0.5 * sqrt(3.0) * n, radius = 14.0;
+    sw_volume *vol = ball(n, radius, 200, iso, 1.0);
+    sw_transfer *tf = uniform_tf(0.9);
+    sw_render_options o;
+    sw_renderer *r;
+    float *rgba = malloc((size_t)w * h * 4 * sizeof(float));
+    float *depth = malloc((size_t)w * h * sizeof(float));
+    static const double az[] = {0, 30, 45, 100};
+    int mode, a;
+    (void)state;
+
+    for (mode = 0; mode < 2; mode++) {
+        sw_render_options_init(&o);
+        o.shading = 0;
+        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        for (a = 0; a < 4; a++) {
+            sw_view v;
+            sw_frame f;
+            double scale = w / (2 * R), worst = 0.0;
+            uint32_t x, y, checked = 0, background = 0;
+            sw_view_init(&v);
+            v.azimuth = az[a];
+            v.elevation = 10;
+            memset(&f, 0, sizeof(f));
+            f.width = w;
+            f.height = h;
+            f.rgba = rgba;
+            f.rgba_stride = 4 * w;
+            f.depth = depth;
+            f.depth_stride = w;
+            f.depth_threshold = 0.5;
+            assert_int_equal(sw_render_frame(r, &v, &f), SW_OK);
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    double dx = (x + 0.5 - w / 2.0) / scale, dy = (y + 0.5 - h / 2.0) / scale;
+                    double rho = sqrt(dx * dx + dy * dy);
+                    float z = depth[y * w + x];
+                    if (rho < radius - 2.0) {
+                        double expect = R - sqrt(radius * radius - rho * rho);
+                        double e = fabs(z - expect);
+                        assert_true(isfinite(z));
+                        if (e > worst)
+                            worst = e;
+                        checked++;
+                    } else if (rho > radius + 3.0) {
+                        assert_true(isinf(z) && z > 0);
+                        assert_true(rgba[4 * (y * w + x) + 3] == 0.0f);
+                        background++;
+                    }
+                }
+            print_message("depth %s az %3.0f: %u pixels, worst error %.3f voxels\n",
+                          mode ? "float" : "ruler", az[a], checked, worst);
+            assert_true(checked > 400 && background > 2000);
+            assert_true(worst <= 0.75);
+        }
+        sw_renderer_destroy(r);
+    }
+    free(rgba);
+    free(depth);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- bad arguments ----------------------------------------------------------------- */
 
 static void test_bad_arguments(void **state)
@@ -500,6 +580,7 @@ int main(void)
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),
         cmocka_unit_test(test_threads_give_identical_images),
+        cmocka_unit_test(test_depth_of_a_sphere),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
     };
