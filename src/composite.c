@@ -6,10 +6,10 @@
  * Resampling. Slice k is translated by (shear_i k + trans_i, shear_j k +
  * trans_j), so intermediate pixel (u, v) lies over slice point
  * (u + oi, v + oj), oi = di + a with di integer and 0 <= a < 1 the same for
- * the whole slice (factor_slice_offset). The sample is the bilinear blend
- * of voxels (p, q), (p+1, q), (p, q+1), (p+1, q+1), p = u + di, q = v + dj,
- * with weights (1-a)(1-b), a(1-b), (1-a)b, ab. Intermediate row v thus
- * reads voxel scanlines q and q + 1 only.
+ * the whole slice. The sample is the bilinear blend of voxels (p, q),
+ * (p+1, q), (p, q+1), (p+1, q+1), p = u + di, q = v + dj, with weights
+ * (1-a)(1-b), a(1-b), (1-a)b, ab. Intermediate row v thus reads voxel
+ * scanlines q and q + 1 only.
  *
  * What is interpolated. A voxel is (C, St): colour and ruler step. Steps
  * are optical depths in units of a mark, the quantity that is linear in
@@ -20,22 +20,29 @@
  * neighbour does not darken it: C = sum w St C / sum w St. The weights and
  * d are per-slice constants, folded together.
  *
- * The ruler path. Pixel accumulator s (integer steps); a sample of step S
- * (rounded) and colour C adds C (R[s] - R[s + S]) and s += S. R reads 0 at
- * and past the ruler's length L, so a pixel is opaque once s >= L and
- * R[s + S] never needs a bounds test (S is clamped to L, the table holds
- * 2L + 2 entries). The float path keeps a transparency T instead: adds
- * C T (1 - t), t = exp(-mark S) unrounded, and T *= t, until T falls to
- * the ruler's smallest transparency.
+ * Decoding. Each voxel scanline a thread needs is decoded once per chunk
+ * of rows into a dense buffer of premultiplied samples (St C, St): the
+ * voxel is shaded there, once, instead of once for each of the four pixels
+ * it reaches. A visible run whose pixels in both rows it feeds are already
+ * opaque is not decoded at all. A sample is then four vector multiply-adds
+ * of buffer entries, (sum w St C, sum w St) = (s.rgb, S) in one vector.
+ *
+ * The ruler path. Pixel accumulator s (integer steps); a sample with step
+ * S (rounded) and colour C adds C (R[s] - R[s + S]), that is s.rgb times
+ * (R[s] - R[s + S]) / S, and s += S; the same factor times S adds the
+ * opacity R[s] - R[s + S], so the pixel's fourth lane accumulates its
+ * opacity exactly. R reads 0 at and past the ruler's length L, so a pixel
+ * is opaque once s >= L and R[s + S] never needs a bounds test (S is
+ * clamped to L, the table holds 2L + 2 entries). The float path keeps a
+ * transparency T instead: factor T (1 - t) / S, t = exp(-mark S)
+ * unrounded, and T *= t, until T falls to the ruler's smallest
+ * transparency.
  *
  * Skipping. Transparent runs: each scanline pair is reduced to the
- * intervals of pixels whose footprint touches a non-transparent voxel, and
- * only those pixels are visited. Opaque pixels: a row has skip links
- * next[u], with next[u] == u for a pixel still accumulating; when a pixel
- * becomes opaque, next[u] = u + 1, and finding the next live pixel follows
- * the links with path compression (next[w] == w is a sentinel), so a run of
- * opaque pixels is crossed in near constant time instead of being tested
- * pixel by pixel, as in Lacroute's renderer.
+ * intervals of pixels whose footprint touches a visible voxel, and only
+ * those pixels are visited. Opaque pixels: skip links (composite_internal.h)
+ * cross runs of opaque pixels without testing them one by one, as in
+ * Lacroute's renderer.
  *
  * Parallelism. Rows of the intermediate image are independent; threads take
  * chunks of rows and composite all slices into them.
@@ -45,24 +52,28 @@
 #include <math.h>
 #include <string.h>
 
-#include "parallel.h"
-
-#define ROW_CHUNK 8u
+#include "composite_internal.h"
 
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth)
 {
     size_t npix, nnext;
     if (!checked_mul_size(w, h, &npix) ||
-        !checked_mul_size((size_t)w + 1, h, &nnext))
+        !checked_mul_size((size_t)w + 1, h, &nnext) || npix > SIZE_MAX / 16)
         return ctx_fail(ctx, SW_ERR_LIMIT, "intermediate image %ux%u is too large", w, h);
-    if (npix > img->pixel_capacity) {
-        inter_pixel *p = ctx_alloc_array(ctx, npix, sizeof(*p));
-        if (p == NULL)
-            return ctx_fail_nomem(ctx, "the intermediate image", npix * sizeof(*p));
-        ctx_free(ctx, img->pixels);
-        img->pixels = p;
-        img->pixel_capacity = npix;
+    if (npix > img->capacity) {
+        float *rgba = ctx_alloc_array(ctx, npix, 4 * sizeof(float));
+        uint32_t *acc = ctx_alloc_array(ctx, npix, sizeof(uint32_t));
+        if (rgba == NULL || acc == NULL) {
+            ctx_free(ctx, rgba);
+            ctx_free(ctx, acc);
+            return ctx_fail_nomem(ctx, "the intermediate image", npix * 20);
+        }
+        ctx_free(ctx, img->rgba);
+        ctx_free(ctx, img->acc);
+        img->rgba = rgba;
+        img->acc = acc;
+        img->capacity = npix;
     }
     if (nnext > img->next_capacity) {
         uint32_t *n = ctx_alloc_array(ctx, nnext, sizeof(*n));
@@ -71,6 +82,18 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
         ctx_free(ctx, img->next);
         img->next = n;
         img->next_capacity = nnext;
+    }
+    {
+        size_t words = ((size_t)w + 63) / 64, total = words * h;
+        if (total > img->opaque_capacity) {
+            uint64_t *b = ctx_alloc_array(ctx, total, sizeof(*b));
+            if (b == NULL)
+                return ctx_fail_nomem(ctx, "the opaque bits", total * sizeof(*b));
+            ctx_free(ctx, img->opaque);
+            img->opaque = b;
+            img->opaque_capacity = total;
+        }
+        img->opaque_words = (uint32_t)words;
     }
     if (with_depth && npix > img->depth_capacity) {
         float *d = ctx_alloc_array(ctx, npix, sizeof(*d));
@@ -88,264 +111,266 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
 
 void inter_image_free(sw_context *ctx, inter_image *img)
 {
-    ctx_free(ctx, img->pixels);
+    ctx_free(ctx, img->rgba);
+    ctx_free(ctx, img->acc);
     ctx_free(ctx, img->next);
+    ctx_free(ctx, img->opaque);
     ctx_free(ctx, img->depth_store);
     memset(img, 0, sizeof(*img));
 }
 
-/* ---- skip links ---------------------------------------------------------- */
-
-/* The first pixel at or after u that is not opaque (w if none). */
-static inline uint32_t skip_find(uint32_t *next, uint32_t u)
+void composite_slice_setups(const factor_view *f, slice_setup *out)
 {
-    uint32_t root = u, n;
-    while (next[root] != root)
-        root = next[root];
-    while (next[u] != root && u != root) {
-        n = next[u];
-        next[u] = root;
-        u = n;
+    const double d = f->sample_distance;
+    uint32_t n;
+    for (n = 0; n < f->nk; n++) {
+        slice_setup *sl = &out[n];
+        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
+        double oj, a, b, oi = -f->trans_i - f->shear_i * (double)k;
+        oj = -f->trans_j - f->shear_j * (double)k;
+        sl->k = k;
+        sl->order = (float)n;
+        sl->di = (int32_t)floor(oi);
+        sl->dj = (int32_t)floor(oj);
+        a = oi - sl->di;
+        b = oj - sl->dj;
+        sl->w[0] = (float)(d * (1.0 - a) * (1.0 - b));
+        sl->w[1] = (float)(d * a * (1.0 - b));
+        sl->w[2] = (float)(d * (1.0 - a) * b);
+        sl->w[3] = (float)(d * a * b);
     }
-    return root;
 }
 
-/* ---- reading a scanline in column order ---------------------------------- */
+/* ---- the job ----------------------------------------------------------------- */
 
-typedef struct run_cursor {
-    const uint16_t *runs;
-    uint32_t nruns, r;           /* current run; odd runs are visible   */
-    int32_t start, end;          /* its columns [start, end)            */
-    const voxel_record *data;    /* first voxel of the current run      */
-} run_cursor;
+/* A decoded scanline: buffer entry c + 1 holds voxel column c (so columns
+   -1 and ni read as empty), zero where nothing was decoded. Only the
+   decoded runs can change a pixel that is not yet opaque, so they alone
+   give the pixels to visit. */
+typedef struct decoded_line {
+    v4f *sample;
+    interval *spans;     /* decoded runs: buffer entries [lo, hi)          */
+    interval *pixels;    /* the pixels they touch, [lo, hi), clipped      */
+    uint32_t nspans;
+} decoded_line;
 
-static inline void cursor_init(run_cursor *cu, const rle_volume *rle, int32_t j,
-                               uint32_t k)
-{
-    if (j < 0 || (uint32_t)j >= rle->nj) {
-        cu->runs = NULL;
-        cu->data = NULL;
-        cu->nruns = 0;
-    } else {
-        rle_scanline(rle, (uint32_t)j, k, &cu->runs, &cu->nruns, &cu->data);
-    }
-    cu->r = 0;
-    cu->start = 0;
-    cu->end = cu->nruns ? cu->runs[0] : INT32_MAX;
-}
-
-/* The voxel at column c, or NULL if it is transparent or outside. Columns
-   must be asked for in non-decreasing order. */
-static inline const voxel_record *cursor_at(run_cursor *cu, int32_t c)
-{
-    if (c < 0)
-        return NULL;
-    while (c >= cu->end) {
-        if (cu->r & 1)
-            cu->data += cu->end - cu->start;
-        cu->r++;
-        cu->start = cu->end;
-        cu->end = cu->r < cu->nruns ? cu->end + cu->runs[cu->r] : INT32_MAX;
-    }
-    return (cu->r & 1) && cu->r < cu->nruns ? cu->data + (c - cu->start) : NULL;
-}
-
-/* ---- pixel intervals that a scanline pair touches -------------------------- */
-
-typedef struct interval {
-    int32_t lo, hi; /* pixels [lo, hi) */
-} interval;
-
-/* Pixels u whose footprint (columns u+di, u+di+1) meets a visible voxel. */
-static uint32_t scanline_intervals(const run_cursor *cu, int32_t di, interval *out)
-{
-    uint32_t n = 0, q;
-    int32_t c = 0;
-    for (q = 0; q < cu->nruns; q++) {
-        int32_t len = cu->runs[q];
-        if (q & 1) {
-            out[n].lo = c - 1 - di;
-            out[n].hi = c + len - di;
-            n++;
-        }
-        c += len;
-    }
-    return n;
-}
-
-/* Union of two sorted interval lists, clipped to [0, w). */
-static uint32_t merge_intervals(const interval *a, uint32_t na, const interval *b,
-                                uint32_t nb, int32_t w, interval *out)
-{
-    uint32_t ia = 0, ib = 0, n = 0;
-    while (ia < na || ib < nb) {
-        interval x;
-        if (ib >= nb || (ia < na && a[ia].lo <= b[ib].lo))
-            x = a[ia++];
-        else
-            x = b[ib++];
-        if (x.lo < 0)
-            x.lo = 0;
-        if (x.hi > w)
-            x.hi = w;
-        if (x.lo >= x.hi)
-            continue;
-        if (n > 0 && x.lo <= out[n - 1].hi) {
-            if (x.hi > out[n - 1].hi)
-                out[n - 1].hi = x.hi;
-        } else {
-            out[n++] = x;
-        }
-    }
-    return n;
-}
-
-/* ---- the kernel ----------------------------------------------------------- */
-
-typedef struct slice_setup {
-    int32_t di, dj;   /* integer offsets: voxel column = u + di, row = v + dj */
-    float order;      /* front-to-back position of the slice: 0, 1, ...      */
-    float w[4];       /* bilinear weights times the sample distance:
-                         (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
-} slice_setup;
+typedef struct thread_scratch {
+    decoded_line line[2];
+    interval *merged;
+} thread_scratch;
 
 typedef struct frame_job {
     const composite_scene *scene;
     inter_image *img;
-    slice_setup *slices;   /* in front-to-back order                      */
-    uint32_t *slice_k;     /* slice index of each                         */
-    interval *scratch;     /* per thread: 3 lists of max_intervals        */
-    uint32_t max_intervals;
+    const slice_setup *slices;  /* in front-to-back order                */
+    thread_scratch *scratch;    /* one per thread                        */
     parallel_counter rows;
     float min_transparency;
-    float depth_steps;     /* ruler path: steps at the depth threshold      */
-    float depth_log;       /* float path: ln(1 - depth threshold)           */
-    float depth_opacity_left; /* float path: 1 - depth threshold            */
+    float depth_steps;          /* ruler path: steps at the depth threshold */
+    float depth_log;            /* float path: ln(1 - depth threshold)      */
+    float depth_left;           /* float path: 1 - depth threshold          */
 } frame_job;
 
-/* Add one voxel's share to the sample's step and step-weighted colour. */
-SW_INLINE void gather(const voxel_record *vx, float w, const float *class_rgb,
-                      const shade_entry *shade, int shaded, float *step, float col[3])
+/* ---- decoding a scanline ---------------------------------------------------------- */
+
+/*
+ * Decode scanline q of slice k into line. Its runs feed row vt = q - dj as
+ * the upper scanline and row vt - 1 as the lower one; rows outside
+ * [row_lo, row_hi) belong to another thread or lie outside the image and do
+ * not count. A run is decoded unless all its pixels in the rows that count
+ * are opaque.
+ */
+SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t q,
+                           int32_t row_lo, int32_t row_hi, decoded_line *line,
+                           int shaded)
 {
-    const float *base = class_rgb + 3 * (size_t)vx->class_id;
-    float ws = w * (float)vx->step;
-    *step += ws;
-    if (shaded) {
-        shade_entry e = shade[vx->normal];
-        col[0] += ws * (base[0] * e.diffuse + e.specular);
-        col[1] += ws * (base[1] * e.diffuse + e.specular);
-        col[2] += ws * (base[2] * e.diffuse + e.specular);
-    } else {
-        col[0] += ws * base[0];
-        col[1] += ws * base[1];
-        col[2] += ws * base[2];
+    const composite_scene *sc = job->scene;
+    const rle_volume *rle = sc->rle;
+    const inter_image *img = job->img;
+    const uint16_t *runs;
+    const voxel_record *vox;
+    const float *class_rgb = sc->class_rgb;
+    const shade_entry *shade = sc->shade;
+    const uint64_t *upper = NULL, *lower = NULL;
+    int32_t vt = q - sl->dj, c = 0;
+    uint32_t r, nruns;
+
+    line->nspans = 0;
+    if (q < 0 || (uint32_t)q >= rle->nj)
+        return;
+    if (vt >= row_lo && vt < row_hi)
+        upper = img->opaque + (size_t)vt * img->opaque_words;
+    if (vt - 1 >= row_lo && vt - 1 < row_hi)
+        lower = img->opaque + (size_t)(vt - 1) * img->opaque_words;
+    rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
+    for (r = 0; r < nruns; r++) {
+        int32_t len = runs[r];
+        if (r & 1) {
+            int32_t lo = c - 1 - sl->di, hi = c + len - sl->di;
+            if (lo < 0)
+                lo = 0;
+            if (hi > (int32_t)img->w)
+                hi = (int32_t)img->w;
+            if ((upper && !opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) ||
+                (lower && !opaque_span(lower, (uint32_t)lo, (uint32_t)hi))) {
+                v4f *out = line->sample + c + 1;
+                int32_t i;
+                for (i = 0; i < len; i++) {
+                    const voxel_record *x = vox + i;
+                    const float *base = class_rgb + 3 * (size_t)x->class_id;
+                    float st = (float)x->step;
+                    v4f s;
+                    if (shaded) {
+                        shade_entry e = shade[x->normal];
+                        s = (v4f){base[0] * e.diffuse + e.specular,
+                                  base[1] * e.diffuse + e.specular,
+                                  base[2] * e.diffuse + e.specular, 1.0f};
+                    } else {
+                        s = (v4f){base[0], base[1], base[2], 1.0f};
+                    }
+                    out[i] = s * st;
+                }
+                line->spans[line->nspans].lo = c + 1;
+                line->spans[line->nspans].hi = c + 1 + len;
+                line->pixels[line->nspans].lo = lo;
+                line->pixels[line->nspans].hi = hi;
+                line->nspans++;
+            }
+            vox += len;
+        }
+        c += len;
     }
 }
 
-SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32_t k,
-                             uint32_t v, interval *scratch, sw_composite mode,
-                             int shaded, int depth)
+static void clear_line(decoded_line *line)
+{
+    uint32_t s;
+    for (s = 0; s < line->nspans; s++)
+        memset(line->sample + line->spans[s].lo, 0,
+               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
+    line->nspans = 0;
+}
+
+/* ---- compositing a row --------------------------------------------------------------- */
+
+SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32_t v,
+                             const decoded_line *top, const decoded_line *bot,
+                             thread_scratch *ts, sw_composite mode, int depth)
 {
     const composite_scene *sc = job->scene;
     inter_image *img = job->img;
-    inter_pixel *row = img->pixels + (size_t)v * img->w;
+    v4f *px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
+    uint32_t *acc = img->acc + (size_t)v * img->w;
     uint32_t *next = img->next + (size_t)v * (img->w + 1);
     float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
     const float *R = sc->ruler->table;
     const uint32_t L = sc->ruler->length;
     const float mark = (float)sc->ruler->mark;
     const float tmin = job->min_transparency;
-    interval *ta = scratch, *tb = scratch + job->max_intervals;
-    interval *merged = scratch + 2 * job->max_intervals;
-    run_cursor top, bot;
-    uint32_t na, nb, nm, m;
-    int32_t q = (int32_t)v + sl->dj;
+    const v4f w0 = {sl->w[0], sl->w[0], sl->w[0], sl->w[0]};
+    const v4f w1 = {sl->w[1], sl->w[1], sl->w[1], sl->w[1]};
+    const v4f w2 = {sl->w[2], sl->w[2], sl->w[2], sl->w[2]};
+    const v4f w3 = {sl->w[3], sl->w[3], sl->w[3], sl->w[3]};
+    const v4f *T = top->sample + 1 + sl->di, *B = bot->sample + 1 + sl->di;
+    uint64_t *opaque = img->opaque + (size_t)v * img->opaque_words;
+    uint32_t nm, m;
 
-    cursor_init(&top, sc->rle, q, k);
-    cursor_init(&bot, sc->rle, q + 1, k);
-    if (top.nruns == 0 && bot.nruns == 0)
+    if (top->nspans == 0 && bot->nspans == 0)
         return;
-    na = scanline_intervals(&top, sl->di, ta);
-    nb = scanline_intervals(&bot, sl->di, tb);
-    nm = merge_intervals(ta, na, tb, nb, (int32_t)img->w, merged);
+    nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
+                         (int32_t)img->w, ts->merged);
 
     for (m = 0; m < nm; m++) {
-        uint32_t u = skip_find(next, (uint32_t)merged[m].lo);
-        const uint32_t end = (uint32_t)merged[m].hi;
+        const uint32_t end = (uint32_t)ts->merged[m].hi;
+        uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
         while (u < end) {
-            int32_t p = (int32_t)u + sl->di;
-            const voxel_record *v00 = cursor_at(&top, p);
-            const voxel_record *v10 = cursor_at(&top, p + 1);
-            const voxel_record *v01 = cursor_at(&bot, p);
-            const voxel_record *v11 = cursor_at(&bot, p + 1);
-            float step = 0.0f, col[3] = {0.0f, 0.0f, 0.0f};
-            inter_pixel *px = row + u;
-
-            if (v00) gather(v00, sl->w[0], sc->class_rgb, sc->shade, shaded, &step, col);
-            if (v10) gather(v10, sl->w[1], sc->class_rgb, sc->shade, shaded, &step, col);
-            if (v01) gather(v01, sl->w[2], sc->class_rgb, sc->shade, shaded, &step, col);
-            if (v11) gather(v11, sl->w[3], sc->class_rgb, sc->shade, shaded, &step, col);
-
+            v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
+            float step = s[3];
             if (step > 0.0f) {
                 if (mode == SW_COMPOSITE_RULER) {
-                    uint32_t s = px->acc.steps;
+                    uint32_t a = acc[u];
                     uint32_t S = (uint32_t)(step + 0.5f);
                     float share;
                     if (S > L)
                         S = L;
-                    share = (R[s] - R[s + S]) / step;
-                    px->r += share * col[0];
-                    px->g += share * col[1];
-                    px->b += share * col[2];
-                    if (depth && zrow[u] == INFINITY && (float)(s + S) >= job->depth_steps)
-                        zrow[u] = sl->order - 0.5f + (job->depth_steps - (float)s) / (float)S;
-                    s += S;
-                    px->acc.steps = s;
-                    if (s >= L)
+                    share = (R[a] - R[a + S]) / step;
+                    px[u] += s * share;
+                    if (depth && zrow[u] == INFINITY && (float)(a + S) >= job->depth_steps)
+                        zrow[u] = sl->order - 0.5f + (job->depth_steps - (float)a) / (float)S;
+                    a += S;
+                    acc[u] = a;
+                    if (a >= L) {
                         next[u] = u + 1;
+                        opaque_mark(opaque, u);
+                    }
                 } else {
-                    float T = px->acc.transparency;
-                    float t = expf(-mark * step);
-                    float share = T * (1.0f - t) / step;
-                    px->r += share * col[0];
-                    px->g += share * col[1];
-                    px->b += share * col[2];
-                    if (depth && zrow[u] == INFINITY && T * t <= job->depth_opacity_left)
-                        zrow[u] = sl->order - 0.5f + (job->depth_log - logf(T)) / (-mark * step);
-                    T *= t;
-                    px->acc.transparency = T;
-                    if (T <= tmin)
+                    float Tr, t, share;
+                    memcpy(&Tr, &acc[u], sizeof(Tr));
+                    t = expf(-mark * step);
+                    share = Tr * (1.0f - t) / step;
+                    px[u] += s * share;
+                    if (depth && zrow[u] == INFINITY && Tr * t <= job->depth_left)
+                        zrow[u] = sl->order - 0.5f + (job->depth_log - logf(Tr)) / (-mark * step);
+                    Tr *= t;
+                    memcpy(&acc[u], &Tr, sizeof(Tr));
+                    if (Tr <= tmin) {
                         next[u] = u + 1;
+                        opaque_mark(opaque, u);
+                    }
                 }
             }
-            u = skip_find(next, u + 1);
+            u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
         }
     }
 }
 
-#define COMPOSITE_VARIANT(name, mode, shaded, depth)                              \
-    static void name(const frame_job *job, const slice_setup *sl, uint32_t k,     \
-                     uint32_t v, interval *scratch)                               \
-    {                                                                             \
-        composite_row(job, sl, k, v, scratch, mode, shaded, depth);               \
+/* ---- the kernel variants, chosen once per frame ----------------------------------------- */
+
+SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
+                               uint32_t v1, sw_composite mode, int shaded, int depth)
+{
+    const uint32_t nk = job->scene->view->nk;
+    uint32_t n, v;
+    for (n = 0; n < nk; n++) {
+        const slice_setup *sl = &job->slices[n];
+        decoded_line *top = &ts->line[0], *bot = &ts->line[1], *t;
+        int32_t q = (int32_t)v0 + sl->dj;
+        decode_line(job, sl, q, (int32_t)v0, (int32_t)v1, top, shaded);
+        for (v = v0; v < v1; v++, q++) {
+            decode_line(job, sl, q + 1, (int32_t)v0, (int32_t)v1, bot, shaded);
+            composite_row(job, sl, v, top, bot, ts, mode, depth);
+            clear_line(top);
+            t = top;
+            top = bot;
+            bot = t;
+        }
+        clear_line(top);
+    }
+}
+
+#define COMPOSITE_VARIANT(name, mode, shaded, depth)                                     \
+    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                    \
+        composite_chunk(job, ts, v0, v1, mode, shaded, depth);                           \
     }
 
-COMPOSITE_VARIANT(row_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
-COMPOSITE_VARIANT(row_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
-COMPOSITE_VARIANT(row_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
-COMPOSITE_VARIANT(row_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
-COMPOSITE_VARIANT(row_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
-COMPOSITE_VARIANT(row_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
-COMPOSITE_VARIANT(row_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
-COMPOSITE_VARIANT(row_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
+COMPOSITE_VARIANT(chunk_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
+COMPOSITE_VARIANT(chunk_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
+COMPOSITE_VARIANT(chunk_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
+COMPOSITE_VARIANT(chunk_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
+COMPOSITE_VARIANT(chunk_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
+COMPOSITE_VARIANT(chunk_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
+COMPOSITE_VARIANT(chunk_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
+COMPOSITE_VARIANT(chunk_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
-typedef void (*row_kernel)(const frame_job *, const slice_setup *, uint32_t,
-                           uint32_t, interval *);
+typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
-/* The kernels, chosen once per frame: [mode][shaded][depth]. */
-static const row_kernel row_kernels[2][2][2] = {
-    {{row_ruler_flat, row_ruler_flat_depth}, {row_ruler_shaded, row_ruler_shaded_depth}},
-    {{row_float_flat, row_float_flat_depth}, {row_float_shaded, row_float_shaded_depth}},
+/* [float path][shaded][depth] */
+static const chunk_kernel chunk_kernels[2][2][2] = {
+    {{chunk_ruler_flat, chunk_ruler_flat_depth},
+     {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
+    {{chunk_float_flat, chunk_float_flat_depth},
+     {chunk_float_shaded, chunk_float_shaded_depth}},
 };
 
 static void composite_worker(void *arg, unsigned thread)
@@ -353,53 +378,46 @@ static void composite_worker(void *arg, unsigned thread)
     frame_job *job = arg;
     const composite_scene *sc = job->scene;
     inter_image *img = job->img;
-    interval *scratch = job->scratch + (size_t)thread * 3 * job->max_intervals;
-    const uint32_t nk = sc->view->nk;
-    const float *R = sc->ruler->table;
     const factor_view *f = sc->view;
-    const row_kernel kernel =
-        row_kernels[sc->mode == SW_COMPOSITE_FLOAT][sc->shaded != 0][img->depth != NULL];
-    uint32_t v0;
+    thread_scratch *ts = &job->scratch[thread];
+    const chunk_kernel kernel = chunk_kernels[sc->mode == SW_COMPOSITE_FLOAT]
+                                             [sc->shaded != 0][img->depth != NULL];
+    uint32_t init, v0;
+    float one = 1.0f;
+    memcpy(&init, &one, sizeof(init));
+    if (sc->mode == SW_COMPOSITE_RULER)
+        init = 0;
 
-    while ((v0 = parallel_next(&job->rows, ROW_CHUNK)) < img->h) {
-        uint32_t v1 = v0 + ROW_CHUNK < img->h ? v0 + ROW_CHUNK : img->h;
-        uint32_t v, n, u;
+    while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
+        uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
+        uint32_t v, u;
+        size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w;
 
+        memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
+        for (u = 0; u < count; u++)
+            img->acc[first + u] = init;
         for (v = v0; v < v1; v++) {
-            inter_pixel *row = img->pixels + (size_t)v * img->w;
             uint32_t *next = img->next + (size_t)v * (img->w + 1);
-            for (u = 0; u < img->w; u++) {
-                row[u].r = row[u].g = row[u].b = 0.0f;
-                if (sc->mode == SW_COMPOSITE_RULER)
-                    row[u].acc.steps = 0;
-                else
-                    row[u].acc.transparency = 1.0f;
+            for (u = 0; u <= img->w; u++)
                 next[u] = u;
-            }
-            next[img->w] = img->w;
-            if (img->depth != NULL)
-                for (u = 0; u < img->w; u++)
-                    img->depth[(size_t)v * img->w + u] = INFINITY;
         }
-        for (n = 0; n < nk; n++)
-            for (v = v0; v < v1; v++)
-                kernel(job, &job->slices[n], job->slice_k[n], v, scratch);
-        for (v = v0; v < v1; v++) {
-            inter_pixel *row = img->pixels + (size_t)v * img->w;
-            for (u = 0; u < img->w; u++) {
-                if (sc->mode == SW_COMPOSITE_RULER)
-                    row[u].acc.alpha = 1.0f - R[row[u].acc.steps];
-                else
-                    row[u].acc.alpha = 1.0f - row[u].acc.transparency;
-            }
-            if (img->depth != NULL) {
-                /* slice order -> slice index -> physical depth */
+        memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
+               (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
+        if (img->depth != NULL)
+            for (u = 0; u < count; u++)
+                img->depth[first + u] = INFINITY;
+
+        kernel(job, ts, v0, v1);
+
+        if (img->depth != NULL) {
+            /* slice order -> slice index -> physical depth */
+            for (v = v0; v < v1; v++) {
                 float *z = img->depth + (size_t)v * img->w;
                 for (u = 0; u < img->w; u++) {
                     double k;
                     if (z[u] == INFINITY)
                         continue;
-                    k = f->front_to_back_step > 0 ? z[u] : (double)(nk - 1) - z[u];
+                    k = f->front_to_back_step > 0 ? z[u] : (double)(f->nk - 1) - z[u];
                     z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v +
                                    f->depth_of[2] * k + f->depth_of[3]);
                 }
@@ -413,53 +431,62 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
 {
     const factor_view *f = scene->view;
     frame_job job;
-    uint32_t n, k;
-    size_t scratch_count;
-    double d = f->sample_distance;
+    slice_setup *slices;
+    thread_scratch *scratch;
+    uint8_t *block;
+    size_t line_entries = (size_t)f->ni + 3;
+    /* a scanline of ni voxels has at most ni/2 + 1 visible runs */
+    size_t max_intervals = f->ni / 2 + 2;
+    size_t per_thread = 2 * line_entries * sizeof(v4f) +
+                        7 * max_intervals * sizeof(interval);
+    size_t bytes;
+    unsigned t;
+
+    if (!checked_mul_size(per_thread, nthreads, &bytes))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
+    slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
+    scratch = ctx_alloc_array(ctx, nthreads, sizeof(*scratch));
+    block = ctx_alloc(ctx, bytes);
+    if (slices == NULL || scratch == NULL || block == NULL) {
+        ctx_free(ctx, slices);
+        ctx_free(ctx, scratch);
+        ctx_free(ctx, block);
+        return ctx_fail_nomem(ctx, "compositing scratch", bytes);
+    }
+    memset(block, 0, bytes);
+    for (t = 0; t < nthreads; t++) {
+        uint8_t *p = block + t * per_thread;
+        thread_scratch *ts = &scratch[t];
+        ts->line[0].sample = (v4f *)(void *)p;
+        ts->line[1].sample = ts->line[0].sample + line_entries;
+        p += 2 * line_entries * sizeof(v4f);
+        ts->line[0].spans = (interval *)(void *)p;
+        ts->line[0].pixels = ts->line[0].spans + max_intervals;
+        ts->line[1].spans = ts->line[0].pixels + max_intervals;
+        ts->line[1].pixels = ts->line[1].spans + max_intervals;
+        ts->merged = ts->line[1].pixels + max_intervals;
+        ts->line[0].nspans = ts->line[1].nspans = 0;
+    }
+    composite_slice_setups(f, slices);
 
     memset(&job, 0, sizeof(job));
     job.scene = scene;
     job.img = img;
-    job.min_transparency = (float)ruler_transparency(scene->ruler,
-                                                     scene->ruler->length - 0.5);
+    job.slices = slices;
+    job.scratch = scratch;
+    job.min_transparency =
+        (float)ruler_transparency(scene->ruler, scene->ruler->length - 0.5);
     if (img->depth != NULL) {
         double th = scene->depth_threshold;
         job.depth_log = (float)log1p(-th);
         job.depth_steps = (float)(-log1p(-th) / scene->ruler->mark);
-        job.depth_opacity_left = (float)(1.0 - th);
-    }
-    /* A scanline of ni voxels has at most ni/2 + 1 visible runs. */
-    job.max_intervals = f->ni / 2 + 2;
-    if (!checked_mul_size((size_t)job.max_intervals * 3, nthreads, &scratch_count))
-        return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
-    job.slices = ctx_alloc_array(ctx, f->nk, sizeof(*job.slices));
-    job.slice_k = ctx_alloc_array(ctx, f->nk, sizeof(*job.slice_k));
-    job.scratch = ctx_alloc_array(ctx, scratch_count, sizeof(*job.scratch));
-    if (!job.slices || !job.slice_k || !job.scratch) {
-        ctx_free(ctx, job.slices);
-        ctx_free(ctx, job.slice_k);
-        ctx_free(ctx, job.scratch);
-        return ctx_fail_nomem(ctx, "compositing scratch", scratch_count * sizeof(interval));
-    }
-
-    for (n = 0; n < f->nk; n++) {
-        double a, b;
-        slice_setup *sl = &job.slices[n];
-        k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
-        job.slice_k[n] = k;
-        sl->order = (float)n;
-        factor_slice_offset(f->trans_i, f->shear_i, k, &sl->di, &a);
-        factor_slice_offset(f->trans_j, f->shear_j, k, &sl->dj, &b);
-        sl->w[0] = (float)(d * (1.0 - a) * (1.0 - b));
-        sl->w[1] = (float)(d * a * (1.0 - b));
-        sl->w[2] = (float)(d * (1.0 - a) * b);
-        sl->w[3] = (float)(d * a * b);
+        job.depth_left = (float)(1.0 - th);
     }
 
     parallel_run(ctx, nthreads, composite_worker, &job);
 
-    ctx_free(ctx, job.slices);
-    ctx_free(ctx, job.slice_k);
-    ctx_free(ctx, job.scratch);
+    ctx_free(ctx, slices);
+    ctx_free(ctx, scratch);
+    ctx_free(ctx, block);
     return SW_OK;
 }

@@ -10,27 +10,26 @@
 #include "ruler.h"
 #include "shade.h"
 
-/* An intermediate pixel: premultiplied colour and the accumulator, which
-   is all that differs between the two compositing paths. After
-   composite_frame() it holds the pixel's opacity. */
-typedef struct inter_pixel {
-    float r, g, b;
-    union {
-        uint32_t steps;     /* ruler path: accumulated ruler steps     */
-        float transparency; /* float path: accumulated transparency    */
-        float alpha;        /* after compositing: opacity              */
-    } acc;
-} inter_pixel;
-
+/*
+ * The intermediate image. Pixels are premultiplied colour and opacity, 4
+ * floats; beside them each pixel's accumulator, which is all that differs
+ * between the compositing paths (ruler: accumulated integer steps; float:
+ * the bits of the accumulated transparency).
+ */
 typedef struct inter_image {
     uint32_t w, h;
-    inter_pixel *pixels; /* h rows of w                              */
-    uint32_t *next;      /* h rows of w + 1 skip links (see composite.c) */
+    float *rgba;         /* h rows of w pixels, 4 floats each, 16-aligned */
+    uint32_t *acc;       /* h rows of w accumulators                      */
+    uint32_t *next;      /* h rows of w + 1 skip links                    */
+    uint64_t *opaque;    /* h rows of (w + 63) / 64 words: a bit a pixel,
+                            set once it is opaque (composite_internal.h) */
     float *depth;        /* h rows of w, or NULL: while compositing, the
                             fractional slice order where the opacity
                             reached the depth threshold; then its depth */
-    float *depth_store;  /* the allocation behind depth               */
-    size_t pixel_capacity, next_capacity, depth_capacity;
+    float *depth_store;  /* the allocation behind depth                  */
+    size_t capacity;     /* pixels allocated in rgba and acc             */
+    size_t next_capacity, opaque_capacity, depth_capacity;
+    uint32_t opaque_words; /* words per row of opaque                   */
 } inter_image;
 
 /* Make room for a w x h intermediate image (kept between frames), with a
@@ -51,7 +50,7 @@ typedef struct composite_scene {
 } composite_scene;
 
 /* Composite every slice front to back into img (already reserved to the
-   view's intermediate size), then turn accumulators into opacities. */
+   view's intermediate size). */
 sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                           inter_image *img, unsigned nthreads);
 

@@ -27,14 +27,14 @@ typedef struct warp_job {
 static inline void add_pixel(const inter_image *img, int32_t u, int32_t v, float w,
                              float acc[4])
 {
-    const inter_pixel *p;
+    const float *p;
     if (u < 0 || v < 0 || (uint32_t)u >= img->w || (uint32_t)v >= img->h)
         return;
-    p = img->pixels + (size_t)v * img->w + (uint32_t)u;
-    acc[0] += w * p->r;
-    acc[1] += w * p->g;
-    acc[2] += w * p->b;
-    acc[3] += w * p->acc.alpha;
+    p = img->rgba + 4 * ((size_t)v * img->w + (uint32_t)u);
+    acc[0] += w * p[0];
+    acc[1] += w * p[1];
+    acc[2] += w * p[2];
+    acc[3] += w * p[3];
 }
 
 static inline float depth_at(const inter_image *img, int32_t u, int32_t v)

@@ -1,0 +1,112 @@
+/*
+ * composite_internal.h - the machinery every compositing kernel shares:
+ * skip links over opaque pixels, the pixel intervals a pair of voxel
+ * scanlines can touch, and the per-slice resampling setup. Internal to the
+ * compositing files (composite.c, composite_color.c).
+ */
+#ifndef SW_COMPOSITE_INTERNAL_H
+#define SW_COMPOSITE_INTERNAL_H
+
+#include "composite.h"
+#include "parallel.h"
+
+/* Four floats: a premultiplied sample, an intermediate pixel. */
+typedef float v4f __attribute__((vector_size(16)));
+
+/* Rows of the intermediate image a thread takes at a time. */
+#define COMPOSITE_ROW_CHUNK 8u
+
+/* ---- skip links ------------------------------------------------------------
+ * A row has links next[0..w], next[u] == u while pixel u accumulates; when it
+ * becomes opaque next[u] = u + 1. skip_find follows the links to the first
+ * live pixel at or after u, compressing the path, so crossing a run of
+ * opaque pixels costs near constant time. next[w] == w is a sentinel. */
+static inline uint32_t skip_find(uint32_t *next, uint32_t u)
+{
+    uint32_t root = u, n;
+    while (next[root] != root)
+        root = next[root];
+    while (next[u] != root && u != root) {
+        n = next[u];
+        next[u] = root;
+        u = n;
+    }
+    return root;
+}
+
+/* ---- opaque bits ------------------------------------------------------------
+ * Beside the links each row keeps a bit a pixel, set when it becomes
+ * opaque, so that "is this whole span opaque?" (asked of every voxel run
+ * before it is decoded) is a few word operations, not a walk. */
+static inline void opaque_mark(uint64_t *bits, uint32_t u)
+{
+    bits[u >> 6] |= (uint64_t)1 << (u & 63);
+}
+
+static inline int opaque_span(const uint64_t *bits, uint32_t lo, uint32_t hi)
+{
+    uint32_t wlo = lo >> 6, whi = (hi - 1) >> 6, w;
+    uint64_t first = ~(uint64_t)0 << (lo & 63);
+    uint64_t last = ~(uint64_t)0 >> (63 - ((hi - 1) & 63));
+    if (lo >= hi)
+        return 1;
+    if (wlo == whi)
+        return (bits[wlo] & first & last) == (first & last);
+    if ((bits[wlo] & first) != first || (bits[whi] & last) != last)
+        return 0;
+    for (w = wlo + 1; w < whi; w++)
+        if (bits[w] != ~(uint64_t)0)
+            return 0;
+    return 1;
+}
+
+/* ---- pixel intervals ---------------------------------------------------------
+ * Pixel u of a row reads voxel columns u + di and u + di + 1 of two
+ * scanlines, so a visible run of columns [c0, c1) touches pixels
+ * [c0 - 1 - di, c1 - di). */
+typedef struct interval {
+    int32_t lo, hi; /* pixels [lo, hi) */
+} interval;
+
+/* Union of two sorted interval lists, clipped to [0, w). */
+static inline uint32_t merge_intervals(const interval *a, uint32_t na,
+                                       const interval *b, uint32_t nb, int32_t w,
+                                       interval *out)
+{
+    uint32_t ia = 0, ib = 0, n = 0;
+    while (ia < na || ib < nb) {
+        interval x;
+        if (ib >= nb || (ia < na && a[ia].lo <= b[ib].lo))
+            x = a[ia++];
+        else
+            x = b[ib++];
+        if (x.lo < 0)
+            x.lo = 0;
+        if (x.hi > w)
+            x.hi = w;
+        if (x.lo >= x.hi)
+            continue;
+        if (n > 0 && x.lo <= out[n - 1].hi) {
+            if (x.hi > out[n - 1].hi)
+                out[n - 1].hi = x.hi;
+        } else {
+            out[n++] = x;
+        }
+    }
+    return n;
+}
+
+/* ---- per-slice resampling ----------------------------------------------------- */
+
+typedef struct slice_setup {
+    uint32_t k;       /* slice index in the encoding                      */
+    float order;      /* front-to-back position: 0, 1, ...                */
+    int32_t di, dj;   /* voxel column = u + di, voxel row = v + dj         */
+    float w[4];       /* bilinear weights times the sample distance, for
+                         (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
+} slice_setup;
+
+/* Fill one setup per slice, in front-to-back order. */
+void composite_slice_setups(const factor_view *f, slice_setup *out);
+
+#endif /* SW_COMPOSITE_INTERNAL_H */
