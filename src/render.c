@@ -24,7 +24,7 @@ struct sw_renderer {
     sw_render_options opts;
     classified cls;         /* class table and ruler (dense arrays freed) */
     rle_volume rle[3];      /* one encoding per principal axis            */
-    shade_entry *shade;     /* SHADE_ENTRIES, rebuilt every frame         */
+    shader shade;           /* normals, power table, per-view table       */
     inter_image img;        /* kept between frames                        */
     sw_stats stats;
 };
@@ -109,16 +109,15 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
     memset(r, 0, sizeof(*r));
     r->ctx = ctx;
     r->opts = *opts;
-    r->shade = ctx_alloc_array(ctx, SHADE_ENTRIES, sizeof(*r->shade));
-    if (r->shade == NULL) {
+    if ((st = shader_init(ctx, &r->shade)) != SW_OK) {
         ctx_free(ctx, r);
-        return ctx_fail_nomem(ctx, "the shading table", SHADE_ENTRIES * sizeof(shade_entry));
+        return st;
     }
 
     t0 = ctx_now_ms();
     st = classify_build(ctx, vol, tf, opts, &r->cls);
     if (st != SW_OK) {
-        ctx_free(ctx, r->shade);
+        shader_free(ctx, &r->shade);
         ctx_free(ctx, r);
         return st;
     }
@@ -154,7 +153,7 @@ void sw_renderer_destroy(sw_renderer *r)
         rle_free(r->ctx, &r->rle[a]);
     classify_free(r->ctx, &r->cls);
     inter_image_free(r->ctx, &r->img);
-    ctx_free(r->ctx, r->shade);
+    shader_free(r->ctx, &r->shade);
     ctx_free(r->ctx, r);
 }
 
@@ -202,12 +201,12 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                              target->depth != NULL);
     if (st != SW_OK)
         return st;
-    shade_build_table(&r->opts, f.normal_to_eye, r->shade);
+    shader_build(&r->shade, &r->opts, f.normal_to_eye);
 
     scene.rle = &r->rle[f.axis];
     scene.view = &f;
     scene.class_rgb = r->cls.class_rgb;
-    scene.shade = r->shade;
+    scene.shade = r->shade.table;
     scene.ruler = &r->cls.ruler;
     scene.mode = r->opts.composite;
     scene.shaded = r->opts.shading;

@@ -65,11 +65,54 @@ void shade_decode_normal(uint16_t index, double n[3])
     n[2] = z / len;
 }
 
-void shade_build_table(const sw_render_options *opts, const double to_eye[3][3],
-                       shade_entry *table)
+sw_status shader_init(sw_context *ctx, shader *sh)
 {
-    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
-    unsigned nl = opts->nlights, i, l;
+    uint32_t i;
+    sh->normal = ctx_alloc_array(ctx, SHADE_NO_NORMAL, sizeof(*sh->normal));
+    sh->power = ctx_alloc_array(ctx, SHADE_POWER + 2, sizeof(*sh->power));
+    sh->table = ctx_alloc_array(ctx, SHADE_ENTRIES, sizeof(*sh->table));
+    sh->power_of = -1.0;
+    if (!sh->normal || !sh->power || !sh->table) {
+        shader_free(ctx, sh);
+        return ctx_fail_nomem(ctx, "the shading tables",
+                              SHADE_ENTRIES * (sizeof(shade_entry) + 3 * sizeof(float)));
+    }
+    for (i = 0; i < SHADE_NO_NORMAL; i++) {
+        double n[3];
+        shade_decode_normal((uint16_t)i, n);
+        sh->normal[i][0] = (float)n[0];
+        sh->normal[i][1] = (float)n[1];
+        sh->normal[i][2] = (float)n[2];
+    }
+    return SW_OK;
+}
+
+void shader_free(sw_context *ctx, shader *sh)
+{
+    ctx_free(ctx, sh->normal);
+    ctx_free(ctx, sh->power);
+    ctx_free(ctx, sh->table);
+    sh->normal = NULL;
+    sh->power = NULL;
+    sh->table = NULL;
+}
+
+static inline float power_of(const float *power, float x)
+{
+    float f = x * (float)SHADE_POWER;
+    uint32_t i = (uint32_t)f;
+    if (i >= SHADE_POWER)
+        return power[SHADE_POWER];
+    return power[i] + (f - (float)i) * (power[i + 1] - power[i]);
+}
+
+void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
+{
+    float light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3], m[3][3];
+    const float ka = (float)opts->ambient, kd = (float)opts->diffuse,
+                ks = (float)opts->specular;
+    shade_entry *table = sh->table;
+    unsigned nl = opts->nlights, i, l, a;
 
     if (!opts->shading) {
         for (i = 0; i < SHADE_ENTRIES; i++) {
@@ -78,53 +121,60 @@ void shade_build_table(const sw_render_options *opts, const double to_eye[3][3],
         }
         return;
     }
+    if (sh->power_of != opts->shininess) {
+        for (i = 0; i <= SHADE_POWER; i++)
+            sh->power[i] = (float)pow((double)i / SHADE_POWER, opts->shininess);
+        sh->power[SHADE_POWER + 1] = 1.0f;
+        sh->power_of = opts->shininess;
+    }
     if (nl > SW_MAX_LIGHTS)
         nl = SW_MAX_LIGHTS;
     for (l = 0; l < nl; l++) {
         const double *d = opts->lights[l];
         double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        double hl;
+        double h[3], hl;
         if (!(len > 0.0))
             len = 1.0;
-        light[l][0] = d[0] / len;
-        light[l][1] = d[1] / len;
-        light[l][2] = d[2] / len;
         /* Blinn's half vector between the light and the viewer (0,0,1). */
-        half[l][0] = light[l][0];
-        half[l][1] = light[l][1];
-        half[l][2] = light[l][2] + 1.0;
-        hl = sqrt(half[l][0] * half[l][0] + half[l][1] * half[l][1] +
-                  half[l][2] * half[l][2]);
-        if (hl > 0.0) {
-            half[l][0] /= hl;
-            half[l][1] /= hl;
-            half[l][2] /= hl;
+        h[0] = d[0] / len;
+        h[1] = d[1] / len;
+        h[2] = d[2] / len + 1.0;
+        hl = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+        if (!(hl > 0.0))
+            hl = 1.0;
+        for (a = 0; a < 3; a++) {
+            light[l][a] = (float)(d[a] / len);
+            half[l][a] = (float)(h[a] / hl);
         }
     }
+    for (a = 0; a < 3; a++)
+        for (l = 0; l < 3; l++)
+            m[a][l] = (float)to_eye[a][l];
 
     for (i = 0; i < SHADE_NO_NORMAL; i++) {
-        double n[3], e[3], diffuse = opts->ambient, specular = 0.0;
-        shade_decode_normal((uint16_t)i, n);
-        for (l = 0; l < 3; l++)
-            e[l] = to_eye[l][0] * n[0] + to_eye[l][1] * n[1] + to_eye[l][2] * n[2];
-        if (e[2] < 0.0) {
+        const float *n = sh->normal[i];
+        float e[3], diffuse = ka, specular = 0.0f;
+        for (a = 0; a < 3; a++)
+            e[a] = m[a][0] * n[0] + m[a][1] * n[1] + m[a][2] * n[2];
+        if (e[2] < 0.0f) {
             e[0] = -e[0];
             e[1] = -e[1];
             e[2] = -e[2];
         }
         for (l = 0; l < nl; l++) {
-            double nd = e[0] * light[l][0] + e[1] * light[l][1] + e[2] * light[l][2];
-            double nh = e[0] * half[l][0] + e[1] * half[l][1] + e[2] * half[l][2];
-            if (nd > 0.0)
-                diffuse += opts->diffuse * nd;
-            if (nh > 0.0 && nd > 0.0)
-                specular += opts->specular * pow(nh, opts->shininess);
+            float nd = e[0] * light[l][0] + e[1] * light[l][1] + e[2] * light[l][2];
+            float nh = e[0] * half[l][0] + e[1] * half[l][1] + e[2] * half[l][2];
+            if (nd > 0.0f) {
+                diffuse += kd * nd;
+                if (nh > 0.0f)
+                    specular += ks * power_of(sh->power, nh);
+            }
         }
-        table[i].diffuse = (float)diffuse;
-        table[i].specular = (float)specular;
+        table[i].diffuse = diffuse;
+        table[i].specular = specular;
     }
     /* A voxel without a gradient (inside a uniform region) has no surface
        to light: it keeps its colour, as if lit head on, without a highlight. */
-    table[SHADE_NO_NORMAL].diffuse = (float)(opts->ambient + opts->diffuse);
+    table[SHADE_NO_NORMAL].diffuse = ka + kd;
     table[SHADE_NO_NORMAL].specular = 0.0f;
 }

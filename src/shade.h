@@ -24,13 +24,33 @@ typedef struct shade_entry {
     float specular;
 } shade_entry;
 
+/* Points of the table of x^shininess on [0, 1], linearly interpolated:
+   for shininess n its error is at most n(n-1)/(8 * SHADE_POWER^2), below
+   1e-4 up to n = 100. */
+#define SHADE_POWER 1024u
+
 /*
- * Fill the SHADE_ENTRIES table for one view. to_eye maps a normal in the
- * volume's physical frame to eye space (x right, y up, z towards the
- * viewer). Lighting is two-sided: a normal facing away from the viewer is
- * flipped. With shading off every entry is (1, 0).
+ * The shader of a renderer: what does not change with the view is built
+ * once (the unit normal of every cell, the power table for the current
+ * shininess); the table proper is rebuilt for every view.
  */
-void shade_build_table(const sw_render_options *opts, const double to_eye[3][3],
-                       shade_entry *table);
+typedef struct shader {
+    float (*normal)[3];     /* SHADE_NO_NORMAL cell-centre unit normals  */
+    float *power;           /* SHADE_POWER + 2 entries                   */
+    double power_of;        /* the shininess power[] holds, or -1        */
+    shade_entry *table;     /* SHADE_ENTRIES, for the current view       */
+} shader;
+
+sw_status shader_init(sw_context *ctx, shader *sh);
+void shader_free(sw_context *ctx, shader *sh);
+
+/*
+ * Fill sh->table for one view. to_eye maps a normal in the volume's
+ * physical frame to eye space (x right, y up, z towards the viewer).
+ * Lighting is two-sided: a normal facing away from the viewer is flipped.
+ * With shading off every entry is (1, 0).
+ */
+void shader_build(shader *sh, const sw_render_options *opts,
+                  const double to_eye[3][3]);
 
 #endif /* SW_SHADE_H */

@@ -14,7 +14,9 @@
 #include "warp.h"
 
 #include <math.h>
+#include <string.h>
 
+#include "composite_internal.h"
 #include "parallel.h"
 
 typedef struct warp_job {
@@ -58,65 +60,146 @@ static float sample_depth(const inter_image *img, int32_t u, int32_t v, float a,
     return z[nearest];
 }
 
-static inline uint8_t to_byte(float x)
+/* Clip [*lo, *hi) to the x where a0 + da * (x + 1/2) lies in (amin, amax). */
+static void clip_range(double a0, double da, double amin, double amax, double *lo,
+                       double *hi)
 {
-    if (!(x > 0.0f))
-        return 0;
-    if (x >= 1.0f)
-        return 255;
-    return (uint8_t)(x * 255.0f + 0.5f);
+    if (da == 0.0) {
+        double a = a0;
+        if (!(a > amin && a < amax))
+            *hi = *lo;
+        return;
+    }
+    {
+        double x1 = (amin - a0) / da - 0.5, x2 = (amax - a0) / da - 0.5;
+        if (x1 > x2) {
+            double t = x1;
+            x1 = x2;
+            x2 = t;
+        }
+        if (x1 > *lo)
+            *lo = x1;
+        if (x2 < *hi)
+            *hi = x2;
+    }
+}
+
+static inline void store_pixel(const warp_target *t, uint8_t *line, uint32_t x,
+                               const v4f c)
+{
+    if (t->format == WARP_RGBA_FLOAT) {
+        memcpy((float *)(void *)line + 4 * (size_t)x, &c, sizeof(c));
+    } else {
+        typedef int32_t v4i __attribute__((vector_size(16)));
+        const v4f bg = {t->background[0], t->background[1], t->background[2], 0.0f};
+        uint8_t *o = line + 4 * (size_t)x;
+        v4f f = c + bg * (1.0f - c[3]);
+        v4i q;
+        int i;
+        for (i = 0; i < 4; i++) {
+            float e = f[i] > 0.0f ? f[i] : 0.0f; /* NaN-safe clamp to [0, 1] */
+            f[i] = e < 1.0f ? e : 1.0f;
+        }
+        q = __builtin_convertvector(f * 255.0f + 0.5f, v4i);
+        o[0] = (uint8_t)q[0];
+        o[1] = (uint8_t)q[1];
+        o[2] = (uint8_t)q[2];
+        o[3] = (uint8_t)q[3];
+    }
+}
+
+/*
+ * One row. Where the pixel's footprint lies wholly outside the
+ * intermediate image it is background; where all four neighbours are
+ * inside, the blend needs no bounds tests; the few pixels between take the
+ * careful path. (u, v) advance by a constant per pixel.
+ */
+static void warp_row(const warp_job *job, uint32_t y)
+{
+    const warp_target *t = job->target;
+    const inter_image *img = job->img;
+    const double (*m)[3] = job->view->unwarp;
+    uint8_t *line = (uint8_t *)t->pixels + (size_t)y * t->stride;
+    float *zline = t->depth ? t->depth + (size_t)y * t->depth_stride : NULL;
+    const double sy = y + 0.5;
+    const double u0 = m[0][1] * sy + m[0][2], du = m[0][0];
+    const double v0 = m[1][1] * sy + m[1][2], dv = m[1][0];
+    const v4f empty = {0.0f, 0.0f, 0.0f, 0.0f};
+    const v4f *px = (const v4f *)(const void *)img->rgba;
+    double lo = 0.0, hi = t->width, flo = 0.0, fhi = t->width;
+    uint32_t x, touch_lo, touch_hi, fast_lo, fast_hi;
+
+    clip_range(u0, du, -1.0, (double)img->w, &lo, &hi);
+    clip_range(v0, dv, -1.0, (double)img->h, &lo, &hi);
+    clip_range(u0, du, 0.0, (double)img->w - 1.0, &flo, &fhi);
+    clip_range(v0, dv, 0.0, (double)img->h - 1.0, &flo, &fhi);
+    touch_lo = lo <= 0.0 ? 0 : (uint32_t)floor(lo);
+    touch_hi = hi <= lo ? touch_lo : hi >= t->width ? t->width : (uint32_t)ceil(hi) + 1;
+    if (touch_hi > t->width)
+        touch_hi = t->width;
+    /* the fast range, one pixel in from its bounds for rounding */
+    fast_lo = flo + 1.0 <= 0.0 ? 0 : (uint32_t)ceil(flo + 1.0);
+    fast_hi = fhi - 1.0 <= (double)fast_lo ? fast_lo : (uint32_t)floor(fhi - 1.0);
+    if (fast_lo < touch_lo)
+        fast_lo = touch_lo;
+    if (fast_hi > touch_hi)
+        fast_hi = touch_hi;
+    if (fast_hi < fast_lo)
+        fast_hi = fast_lo;
+
+    for (x = 0; x < t->width; x++) {
+        if (x == touch_lo && x < touch_hi) {
+            /* the part of the row the intermediate image reaches */
+            for (; x < touch_hi; x++) {
+                double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
+                int32_t iu, iv;
+                float a, b;
+                v4f c;
+                if (!(u > -1.0 && v > -1.0)) {
+                    /* the range is rounded outwards: this one is outside */
+                    store_pixel(t, line, x, empty);
+                    if (zline)
+                        zline[x] = INFINITY;
+                    continue;
+                }
+                /* u, v > -1: truncation after adding 1 is floor, without
+                   a call to floor() */
+                iu = (int32_t)(u + 1.0) - 1;
+                iv = (int32_t)(v + 1.0) - 1;
+                a = (float)(u - iu);
+                b = (float)(v - iv);
+                if (x >= fast_lo && x < fast_hi) {
+                    const v4f *p = px + (size_t)iv * img->w + iu;
+                    c = p[0] * ((1 - a) * (1 - b)) + p[1] * (a * (1 - b)) +
+                        p[img->w] * ((1 - a) * b) + p[img->w + 1] * (a * b);
+                } else {
+                    float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+                    add_pixel(img, iu, iv, (1 - a) * (1 - b), acc);
+                    add_pixel(img, iu + 1, iv, a * (1 - b), acc);
+                    add_pixel(img, iu, iv + 1, (1 - a) * b, acc);
+                    add_pixel(img, iu + 1, iv + 1, a * b, acc);
+                    c = (v4f){acc[0], acc[1], acc[2], acc[3]};
+                }
+                store_pixel(t, line, x, c);
+                if (zline)
+                    zline[x] = sample_depth(img, iu, iv, a, b);
+            }
+            if (x >= t->width)
+                break;
+        }
+        store_pixel(t, line, x, empty);
+        if (zline)
+            zline[x] = INFINITY;
+    }
 }
 
 static void warp_worker(void *arg, unsigned thread)
 {
     warp_job *job = arg;
-    const warp_target *t = job->target;
-    const double (*m)[3] = job->view->unwarp;
     uint32_t y;
     (void)thread;
-
-    while ((y = parallel_next(&job->rows, 1)) < t->height) {
-        uint8_t *line = (uint8_t *)t->pixels + (size_t)y * t->stride;
-        double sy = y + 0.5;
-        uint32_t x;
-        for (x = 0; x < t->width; x++) {
-            double sx = x + 0.5;
-            double u = m[0][0] * sx + m[0][1] * sy + m[0][2];
-            double v = m[1][0] * sx + m[1][1] * sy + m[1][2];
-            double fu = floor(u), fv = floor(v);
-            float a = (float)(u - fu), b = (float)(v - fv);
-            float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-            int32_t iu = 0, iv = 0;
-
-            int inside = fu > -2.0 && fv > -2.0 && fu < (double)job->img->w &&
-                         fv < (double)job->img->h;
-            if (inside) {
-                iu = (int32_t)fu;
-                iv = (int32_t)fv;
-                add_pixel(job->img, iu, iv, (1 - a) * (1 - b), acc);
-                add_pixel(job->img, iu + 1, iv, a * (1 - b), acc);
-                add_pixel(job->img, iu, iv + 1, (1 - a) * b, acc);
-                add_pixel(job->img, iu + 1, iv + 1, a * b, acc);
-            }
-            if (t->depth != NULL)
-                t->depth[(size_t)y * t->depth_stride + x] =
-                    inside ? sample_depth(job->img, iu, iv, a, b) : INFINITY;
-            if (t->format == WARP_RGBA_FLOAT) {
-                float *o = (float *)(void *)line + 4 * (size_t)x;
-                o[0] = acc[0];
-                o[1] = acc[1];
-                o[2] = acc[2];
-                o[3] = acc[3];
-            } else {
-                uint8_t *o = line + 4 * (size_t)x;
-                float rest = 1.0f - acc[3];
-                o[0] = to_byte(acc[0] + rest * t->background[0]);
-                o[1] = to_byte(acc[1] + rest * t->background[1]);
-                o[2] = to_byte(acc[2] + rest * t->background[2]);
-                o[3] = to_byte(acc[3]);
-            }
-        }
-    }
+    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
+        warp_row(job, y);
 }
 
 sw_status warp_frame(sw_context *ctx, const factor_view *view,
