@@ -67,12 +67,13 @@ void shade_decode_normal(uint16_t index, double n[3])
 
 sw_status shader_init(sw_context *ctx, shader *sh)
 {
-    uint32_t i;
-    sh->normal = ctx_alloc_array(ctx, SHADE_NO_NORMAL, sizeof(*sh->normal));
+    uint32_t i, a;
+    for (a = 0; a < 3; a++)
+        sh->normal[a] = ctx_alloc_array(ctx, SHADE_NO_NORMAL, sizeof(float));
     sh->power = ctx_alloc_array(ctx, SHADE_POWER + 2, sizeof(*sh->power));
     sh->table = ctx_alloc_array(ctx, SHADE_ENTRIES, sizeof(*sh->table));
     sh->power_of = -1.0;
-    if (!sh->normal || !sh->power || !sh->table) {
+    if (!sh->normal[0] || !sh->normal[1] || !sh->normal[2] || !sh->power || !sh->table) {
         shader_free(ctx, sh);
         return ctx_fail_nomem(ctx, "the shading tables",
                               SHADE_ENTRIES * (sizeof(shade_entry) + 3 * sizeof(float)));
@@ -80,19 +81,21 @@ sw_status shader_init(sw_context *ctx, shader *sh)
     for (i = 0; i < SHADE_NO_NORMAL; i++) {
         double n[3];
         shade_decode_normal((uint16_t)i, n);
-        sh->normal[i][0] = (float)n[0];
-        sh->normal[i][1] = (float)n[1];
-        sh->normal[i][2] = (float)n[2];
+        for (a = 0; a < 3; a++)
+            sh->normal[a][i] = (float)n[a];
     }
     return SW_OK;
 }
 
 void shader_free(sw_context *ctx, shader *sh)
 {
-    ctx_free(ctx, sh->normal);
+    unsigned a;
+    for (a = 0; a < 3; a++) {
+        ctx_free(ctx, sh->normal[a]);
+        sh->normal[a] = NULL;
+    }
     ctx_free(ctx, sh->power);
     ctx_free(ctx, sh->table);
-    sh->normal = NULL;
     sh->power = NULL;
     sh->table = NULL;
 }
@@ -108,9 +111,14 @@ static inline float power_of(const float *power, float x)
 
 void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
 {
-    float light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3], m[3][3];
+    /* Everything moves to the volume's frame once: n . x_eye = n . M^T x
+       for the rotation M = to_eye, so the viewer (0,0,1), each light and
+       each half vector are turned back, and an entry is three dot products
+       per light instead of a matrix product. */
+    float view[3], light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
     const float ka = (float)opts->ambient, kd = (float)opts->diffuse,
                 ks = (float)opts->specular;
+    const float *nx = sh->normal[0], *ny = sh->normal[1], *nz = sh->normal[2];
     shade_entry *table = sh->table;
     unsigned nl = opts->nlights, i, l, a;
 
@@ -129,41 +137,39 @@ void shader_build(shader *sh, const sw_render_options *opts, const double to_eye
     }
     if (nl > SW_MAX_LIGHTS)
         nl = SW_MAX_LIGHTS;
+    for (a = 0; a < 3; a++)
+        view[a] = (float)to_eye[2][a];
     for (l = 0; l < nl; l++) {
         const double *d = opts->lights[l];
         double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        double h[3], hl;
+        double le[3], h[3], hl;
         if (!(len > 0.0))
             len = 1.0;
         /* Blinn's half vector between the light and the viewer (0,0,1). */
-        h[0] = d[0] / len;
-        h[1] = d[1] / len;
-        h[2] = d[2] / len + 1.0;
+        for (a = 0; a < 3; a++)
+            le[a] = d[a] / len;
+        h[0] = le[0];
+        h[1] = le[1];
+        h[2] = le[2] + 1.0;
         hl = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
         if (!(hl > 0.0))
             hl = 1.0;
         for (a = 0; a < 3; a++) {
-            light[l][a] = (float)(d[a] / len);
-            half[l][a] = (float)(h[a] / hl);
+            light[l][a] = (float)(to_eye[0][a] * le[0] + to_eye[1][a] * le[1] +
+                                  to_eye[2][a] * le[2]);
+            half[l][a] = (float)((to_eye[0][a] * h[0] + to_eye[1][a] * h[1] +
+                                  to_eye[2][a] * h[2]) / hl);
         }
     }
-    for (a = 0; a < 3; a++)
-        for (l = 0; l < 3; l++)
-            m[a][l] = (float)to_eye[a][l];
 
     for (i = 0; i < SHADE_NO_NORMAL; i++) {
-        const float *n = sh->normal[i];
-        float e[3], diffuse = ka, specular = 0.0f;
-        for (a = 0; a < 3; a++)
-            e[a] = m[a][0] * n[0] + m[a][1] * n[1] + m[a][2] * n[2];
-        if (e[2] < 0.0f) {
-            e[0] = -e[0];
-            e[1] = -e[1];
-            e[2] = -e[2];
-        }
+        /* two-sided: the normal that faces the viewer */
+        float side = nx[i] * view[0] + ny[i] * view[1] + nz[i] * view[2] < 0.0f ? -1.0f : 1.0f;
+        float x = side * nx[i], y = side * ny[i], z = side * nz[i];
+        float diffuse = ka, specular = 0.0f;
         for (l = 0; l < nl; l++) {
-            float nd = e[0] * light[l][0] + e[1] * light[l][1] + e[2] * light[l][2];
-            float nh = e[0] * half[l][0] + e[1] * half[l][1] + e[2] * half[l][2];
+            float nd = x * light[l][0] + y * light[l][1] + z * light[l][2];
+            float nh = x * half[l][0] + y * half[l][1] + z * half[l][2];
             if (nd > 0.0f) {
                 diffuse += kd * nd;
                 if (nh > 0.0f)

@@ -35,7 +35,8 @@ typedef struct shade_entry {
  * shininess); the table proper is rebuilt for every view.
  */
 typedef struct shader {
-    float (*normal)[3];     /* SHADE_NO_NORMAL cell-centre unit normals  */
+    float *normal[3];       /* x, y, z of the SHADE_NO_NORMAL cell-centre
+                               unit normals (apart, so loops vectorise) */
     float *power;           /* SHADE_POWER + 2 entries                   */
     double power_of;        /* the shininess power[] holds, or -1        */
     shade_entry *table;     /* SHADE_ENTRIES, for the current view       */

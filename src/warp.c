@@ -84,35 +84,106 @@ static void clip_range(double a0, double da, double amin, double amax, double *l
     }
 }
 
-static inline void store_pixel(const warp_target *t, uint8_t *line, uint32_t x,
-                               const v4f c)
+static inline uint32_t byte_of(float x)
 {
-    if (t->format == WARP_RGBA_FLOAT) {
-        memcpy((float *)(void *)line + 4 * (size_t)x, &c, sizeof(c));
+    x = x > 0.0f ? x : 0.0f; /* also maps NaN to 0 */
+    x = x < 1.0f ? x : 1.0f;
+    return (uint32_t)(x * 255.0f + 0.5f);
+}
+
+/* Premultiplied colour over the background, as 8-bit RGBA in memory order. */
+static inline uint32_t pack_over(v4f c, const float bg[3])
+{
+    float rest = 1.0f - c[3];
+    uint32_t r = byte_of(c[0] + rest * bg[0]), g = byte_of(c[1] + rest * bg[1]),
+             b = byte_of(c[2] + rest * bg[2]), a = byte_of(c[3]);
+    const uint8_t bytes[4] = {(uint8_t)r, (uint8_t)g, (uint8_t)b, (uint8_t)a};
+    uint32_t packed;
+    memcpy(&packed, bytes, sizeof(packed));
+    return packed;
+}
+
+/* The bilinear blend at (u, v), with or without bounds tests. */
+SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
+                    int32_t *iu_out, int32_t *iv_out, float *a_out, float *b_out)
+{
+    /* u, v > -1: truncation after adding 1 is floor, without a call */
+    int32_t iu = (int32_t)(u + 1.0) - 1, iv = (int32_t)(v + 1.0) - 1;
+    float a = (float)(u - iu), b = (float)(v - iv);
+    v4f c;
+    if (checked) {
+        float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        add_pixel(img, iu, iv, (1 - a) * (1 - b), acc);
+        add_pixel(img, iu + 1, iv, a * (1 - b), acc);
+        add_pixel(img, iu, iv + 1, (1 - a) * b, acc);
+        add_pixel(img, iu + 1, iv + 1, a * b, acc);
+        c = (v4f){acc[0], acc[1], acc[2], acc[3]};
     } else {
-        typedef int32_t v4i __attribute__((vector_size(16)));
-        const v4f bg = {t->background[0], t->background[1], t->background[2], 0.0f};
-        uint8_t *o = line + 4 * (size_t)x;
-        v4f f = c + bg * (1.0f - c[3]);
-        v4i q;
-        int i;
-        for (i = 0; i < 4; i++) {
-            float e = f[i] > 0.0f ? f[i] : 0.0f; /* NaN-safe clamp to [0, 1] */
-            f[i] = e < 1.0f ? e : 1.0f;
-        }
-        q = __builtin_convertvector(f * 255.0f + 0.5f, v4i);
-        o[0] = (uint8_t)q[0];
-        o[1] = (uint8_t)q[1];
-        o[2] = (uint8_t)q[2];
-        o[3] = (uint8_t)q[3];
+        const v4f *p = (const v4f *)(const void *)img->rgba + (size_t)iv * img->w + iu;
+        c = p[0] * ((1 - a) * (1 - b)) + p[1] * (a * (1 - b)) +
+            p[img->w] * ((1 - a) * b) + p[img->w + 1] * (a * b);
     }
+    *iu_out = iu;
+    *iv_out = iv;
+    *a_out = a;
+    *b_out = b;
+    return c;
+}
+
+/* Pixels [x0, x1) of a row that the intermediate image reaches. */
+SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint32_t x0,
+                         uint32_t x1, double u0, double du, double v0, double dv,
+                         int checked, warp_format format)
+{
+    const warp_target *t = job->target;
+    const inter_image *img = job->img;
+    uint32_t x;
+    for (x = x0; x < x1; x++) {
+        double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
+        int32_t iu, iv;
+        float a, b;
+        v4f c;
+        if (checked && !(u > -1.0 && v > -1.0)) {
+            /* the reach is rounded outwards: this pixel is outside */
+            c = (v4f){0.0f, 0.0f, 0.0f, 0.0f};
+            if (zline)
+                zline[x] = INFINITY;
+        } else {
+            c = blend(img, u, v, checked, &iu, &iv, &a, &b);
+            if (zline)
+                zline[x] = sample_depth(img, iu, iv, a, b);
+        }
+        if (format == WARP_RGBA_FLOAT) {
+            memcpy((float *)(void *)line + 4 * (size_t)x, &c, sizeof(c));
+        } else {
+            uint32_t packed = pack_over(c, t->background);
+            memcpy(line + 4 * (size_t)x, &packed, sizeof(packed));
+        }
+    }
+}
+
+/* Pixels [x0, x1) of a row that the intermediate image does not reach. */
+static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_t x0,
+                      uint32_t x1)
+{
+    uint32_t x;
+    if (t->format == WARP_RGBA_FLOAT) {
+        memset((float *)(void *)line + 4 * (size_t)x0, 0, (size_t)(x1 - x0) * 4 * sizeof(float));
+    } else {
+        uint32_t packed = pack_over((v4f){0.0f, 0.0f, 0.0f, 0.0f}, t->background);
+        for (x = x0; x < x1; x++)
+            memcpy(line + 4 * (size_t)x, &packed, sizeof(packed));
+    }
+    if (zline)
+        for (x = x0; x < x1; x++)
+            zline[x] = INFINITY;
 }
 
 /*
  * One row. Where the pixel's footprint lies wholly outside the
  * intermediate image it is background; where all four neighbours are
  * inside, the blend needs no bounds tests; the few pixels between take the
- * careful path. (u, v) advance by a constant per pixel.
+ * careful path. (u, v) are affine along the row.
  */
 static void warp_row(const warp_job *job, uint32_t y)
 {
@@ -124,20 +195,21 @@ static void warp_row(const warp_job *job, uint32_t y)
     const double sy = y + 0.5;
     const double u0 = m[0][1] * sy + m[0][2], du = m[0][0];
     const double v0 = m[1][1] * sy + m[1][2], dv = m[1][0];
-    const v4f empty = {0.0f, 0.0f, 0.0f, 0.0f};
-    const v4f *px = (const v4f *)(const void *)img->rgba;
     double lo = 0.0, hi = t->width, flo = 0.0, fhi = t->width;
-    uint32_t x, touch_lo, touch_hi, fast_lo, fast_hi;
+    uint32_t touch_lo, touch_hi, fast_lo, fast_hi;
 
     clip_range(u0, du, -1.0, (double)img->w, &lo, &hi);
     clip_range(v0, dv, -1.0, (double)img->h, &lo, &hi);
     clip_range(u0, du, 0.0, (double)img->w - 1.0, &flo, &fhi);
     clip_range(v0, dv, 0.0, (double)img->h - 1.0, &flo, &fhi);
+    /* (nearly parallel edges put the bounds far outside the row) */
+    lo = lo < 0.0 ? 0.0 : lo > t->width ? t->width : lo;
+    hi = hi < lo ? lo : hi > t->width ? t->width : hi;
+    flo = flo < 0.0 ? 0.0 : flo > t->width ? t->width : flo;
+    fhi = fhi < flo ? flo : fhi > t->width ? t->width : fhi;
+    /* the reach, rounded outwards; the fast part, one pixel inwards */
     touch_lo = lo <= 0.0 ? 0 : (uint32_t)floor(lo);
-    touch_hi = hi <= lo ? touch_lo : hi >= t->width ? t->width : (uint32_t)ceil(hi) + 1;
-    if (touch_hi > t->width)
-        touch_hi = t->width;
-    /* the fast range, one pixel in from its bounds for rounding */
+    touch_hi = hi <= lo ? touch_lo : hi >= t->width - 1.0 ? t->width : (uint32_t)ceil(hi) + 1;
     fast_lo = flo + 1.0 <= 0.0 ? 0 : (uint32_t)ceil(flo + 1.0);
     fast_hi = fhi - 1.0 <= (double)fast_lo ? fast_lo : (uint32_t)floor(fhi - 1.0);
     if (fast_lo < touch_lo)
@@ -147,50 +219,20 @@ static void warp_row(const warp_job *job, uint32_t y)
     if (fast_hi < fast_lo)
         fast_hi = fast_lo;
 
-    for (x = 0; x < t->width; x++) {
-        if (x == touch_lo && x < touch_hi) {
-            /* the part of the row the intermediate image reaches */
-            for (; x < touch_hi; x++) {
-                double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
-                int32_t iu, iv;
-                float a, b;
-                v4f c;
-                if (!(u > -1.0 && v > -1.0)) {
-                    /* the range is rounded outwards: this one is outside */
-                    store_pixel(t, line, x, empty);
-                    if (zline)
-                        zline[x] = INFINITY;
-                    continue;
-                }
-                /* u, v > -1: truncation after adding 1 is floor, without
-                   a call to floor() */
-                iu = (int32_t)(u + 1.0) - 1;
-                iv = (int32_t)(v + 1.0) - 1;
-                a = (float)(u - iu);
-                b = (float)(v - iv);
-                if (x >= fast_lo && x < fast_hi) {
-                    const v4f *p = px + (size_t)iv * img->w + iu;
-                    c = p[0] * ((1 - a) * (1 - b)) + p[1] * (a * (1 - b)) +
-                        p[img->w] * ((1 - a) * b) + p[img->w + 1] * (a * b);
-                } else {
-                    float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-                    add_pixel(img, iu, iv, (1 - a) * (1 - b), acc);
-                    add_pixel(img, iu + 1, iv, a * (1 - b), acc);
-                    add_pixel(img, iu, iv + 1, (1 - a) * b, acc);
-                    add_pixel(img, iu + 1, iv + 1, a * b, acc);
-                    c = (v4f){acc[0], acc[1], acc[2], acc[3]};
-                }
-                store_pixel(t, line, x, c);
-                if (zline)
-                    zline[x] = sample_depth(img, iu, iv, a, b);
-            }
-            if (x >= t->width)
-                break;
-        }
-        store_pixel(t, line, x, empty);
-        if (zline)
-            zline[x] = INFINITY;
+    warp_fill(t, line, zline, 0, touch_lo);
+    if (t->format == WARP_RGBA_FLOAT) {
+        warp_span(job, line, zline, touch_lo, fast_lo, u0, du, v0, dv, 1, WARP_RGBA_FLOAT);
+        warp_span(job, line, zline, fast_lo, fast_hi, u0, du, v0, dv, 0, WARP_RGBA_FLOAT);
+        warp_span(job, line, zline, fast_hi, touch_hi, u0, du, v0, dv, 1, WARP_RGBA_FLOAT);
+    } else {
+        warp_span(job, line, zline, touch_lo, fast_lo, u0, du, v0, dv, 1,
+                  WARP_RGBA8_OVER_BACKGROUND);
+        warp_span(job, line, zline, fast_lo, fast_hi, u0, du, v0, dv, 0,
+                  WARP_RGBA8_OVER_BACKGROUND);
+        warp_span(job, line, zline, fast_hi, touch_hi, u0, du, v0, dv, 1,
+                  WARP_RGBA8_OVER_BACKGROUND);
     }
+    warp_fill(t, line, zline, touch_hi, t->width);
 }
 
 static void warp_worker(void *arg, unsigned thread)
