@@ -19,7 +19,9 @@ WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
         -Wvla -Wpointer-arith -Wformat=2 -Wundef -Wcast-align
 STD  := -std=c11 -D_POSIX_C_SOURCE=200809L
 ALL_CFLAGS := $(STD) $(WARN) $(CFLAGS) -Iinclude -MMD -MP -pthread
-LIBS := -lpng -lz -lm -pthread
+LIBS := -lpng -lz -lOpenEXRCore-3_1 -lm -pthread
+# openexr.h lives in its own folder; only the EXR writer and tests need it
+EXR_CFLAGS ?= -I/usr/include/OpenEXR
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)
@@ -32,7 +34,7 @@ endif
 LIB_SRC   := $(wildcard src/*.c)
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/%.o)
 LIB       := $(BUILD)/libshearwarp.a
-TOOLS     := $(BUILD)/shearwarp $(BUILD)/example
+TOOLS     := $(BUILD)/shearwarp $(BUILD)/example $(BUILD)/rulerdump
 TEST_SRC  := $(wildcard tests/test_*.c)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
@@ -61,6 +63,112 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
+$(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
+
+# ---- fuzzing and sanitizers (issue 4) --------------------------------------
+# One target per parser in tests/fuzz/fuzz_NAME.c (LLVMFuzzerTestOneInput).
+# With gcc each links tests/fuzz/replay.c into BUILD/fuzz/replay_NAME, which
+# make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
+# make fuzz builds them with clang and libFuzzer in build/fuzz and runs each
+# for FUZZ_TIME seconds; make asan runs the whole suite, replays included,
+# under ASan and UBSan in build/asan. Objects of the modes never mix.
+FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+REPLAY_BIN := $(FUZZ_NAMES:%=$(BUILD)/fuzz/replay_%)
+FUZZ_BIN   := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
+FUZZ_TIME  ?= 20
+SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
+              -fno-omit-frame-pointer
+
+.PHONY: fuzz fuzzers asan test-programs
+$(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB)
+	@mkdir -p $(dir $@)
+	@[ "$(V)" != 0 ] || echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
+
+$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB)
+	@mkdir -p $(dir $@)
+	@[ "$(V)" != 0 ] || echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(LIBS) -o $@
+
+fuzzers: $(FUZZ_BIN)
+test-programs: all $(TEST_BIN) $(REPLAY_BIN)
+
+fuzz:
+	$(Q)sh scripts/install-deps.sh fuzz
+	$(Q)$(MAKE) --no-print-directory BUILD=build/fuzz CC=clang \
+	    CFLAGS="-O1 -g $(SAN_FLAGS) -fsanitize=fuzzer-no-link" fuzzers
+	$(Q)sh tests/fuzz/run-fuzz.sh build/fuzz $(FUZZ_TIME) $(FUZZ_NAMES)
+
+asan: deps
+	$(Q)$(MAKE) --no-print-directory BUILD=build/asan \
+	    CFLAGS="-O1 -g $(SAN_FLAGS)" test-programs
+	$(Q)ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
+	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 SW_SANITIZE=1 \
+	    sh tests/run-tests.sh build/asan
+
+-include $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%.d) $(BUILD)/tests/fuzz/replay.d
+
+# ---- benchmark against VolPack (issue 6) -----------------------------------
+# build/bench links Debian's libvolpack.a as well; tools/bench_volpack.c is
+# the only file that sees volpack.h. make bench and make bench-paper take
+# minutes; make test runs only bench --smoke (a correctness check).
+BENCH       := $(BUILD)/bench
+BENCH_OBJ   := $(BUILD)/tools/bench.o $(BUILD)/tools/bench_volpack.o
+BENCH_OUT   := $(BUILD)/bench-results
+VOLPACK_LIB ?= -l:libvolpack.a
+
+.PHONY: bench bench-paper
+$(BENCH): $(BENCH_OBJ) $(LIB)
+	@[ "$(V)" != 0 ] || echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) $(BENCH_OBJ) $(LIB) $(VOLPACK_LIB) $(LIBS) -o $@
+
+$(BUILD)/tests/test_bench_smoke: $(BENCH)
+
+bench: deps
+	$(Q)sh scripts/install-bench-deps.sh
+	$(Q)$(MAKE) --no-print-directory $(BENCH)
+	./$(BENCH) --out $(BENCH_OUT)
+	$(Q)gnuplot $(BENCH_OUT)/frames.gp && echo "wrote $(BENCH_OUT)/frames.png"
+
+bench-paper: deps
+	$(Q)$(MAKE) --no-print-directory $(BENCH)
+	./$(BENCH) --paper --out $(BENCH_OUT)
+
+-include $(BENCH_OBJ:.o=.d)
+
+# ---- install ---------------------------------------------------------------
+# Every tool but the example, the library, the header, the man pages of the
+# installed tools and shearwarp.pc. The .pc holds PREFIX, never DESTDIR.
+BINDIR        ?= $(PREFIX)/bin
+LIBDIR        ?= $(PREFIX)/lib
+INCLUDEDIR    ?= $(PREFIX)/include
+MANDIR        ?= $(PREFIX)/share/man
+PKGCONFIGDIR  ?= $(LIBDIR)/pkgconfig
+INSTALL_TOOLS := $(filter-out $(BUILD)/example,$(TOOLS))
+INSTALL_MAN   := $(wildcard $(INSTALL_TOOLS:$(BUILD)/%=man/%.1))
+SW_VERSION    := $(shell sed -n 's/^\#define SW_VERSION_STRING "\(.*\)"/\1/p' include/shearwarp.h)
+
+.PHONY: install uninstall FORCE
+$(BUILD)/shearwarp.pc: shearwarp.pc.in FORCE
+	@mkdir -p $(dir $@)
+	$(Q)sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(SW_VERSION)|' \
+	    -e 's|@LIBS@|$(LIBS)|' shearwarp.pc.in > $@
+
+install: all $(BUILD)/shearwarp.pc
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR) \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PKGCONFIGDIR)
+	install -m 755 $(INSTALL_TOOLS) $(DESTDIR)$(BINDIR)/
+	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/
+	install -m 644 include/shearwarp.h $(DESTDIR)$(INCLUDEDIR)/
+	$(if $(INSTALL_MAN),install -m 644 $(INSTALL_MAN) $(DESTDIR)$(MANDIR)/man1/)
+	install -m 644 $(BUILD)/shearwarp.pc $(DESTDIR)$(PKGCONFIGDIR)/
+
+uninstall:
+	rm -f $(INSTALL_TOOLS:$(BUILD)/%=$(DESTDIR)$(BINDIR)/%) \
+	    $(DESTDIR)$(LIBDIR)/libshearwarp.a $(DESTDIR)$(INCLUDEDIR)/shearwarp.h \
+	    $(INSTALL_MAN:man/%=$(DESTDIR)$(MANDIR)/man1/%) \
+	    $(DESTDIR)$(PKGCONFIGDIR)/shearwarp.pc
 
 # ---- set-up, demo, tests ---------------------------------------------------
 deps:
@@ -72,7 +180,7 @@ demo: deps
 	@echo "wrote demo.png"
 
 test: deps
-	$(Q)$(MAKE) --no-print-directory all $(TEST_BIN)
+	$(Q)$(MAKE) --no-print-directory test-programs
 	$(Q)sh tests/run-tests.sh $(BUILD)
 
 check: test
@@ -86,6 +194,14 @@ help:
 	@echo "  demo      install missing Debian packages, build, render demo.png"
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
+	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
+	@echo "  fuzz      each parser under clang's libFuzzer for FUZZ_TIME s (build/fuzz)"
+	@echo "  bench     shearwarp against VolPack side by side (minutes; table,"
+	@echo "            build/bench-results/results.csv, frames.png via gnuplot)"
+	@echo "  bench-paper  the paper's ruler-versus-float table (paper.csv)"
+	@echo "  install   the tools, library, header, man pages and shearwarp.pc"
+	@echo "            under DESTDIR/PREFIX (default /usr/local)"
+	@echo "  uninstall remove what install put there"
 	@echo "  clean     remove build/"
 	@echo "knobs: CC CFLAGS OPT PREFIX DESTDIR BUILD V=1"
 

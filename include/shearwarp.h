@@ -168,6 +168,171 @@ void sw_volume_range(const sw_volume *vol, double *min, double *max);
 double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y,
                         uint32_t z);
 
+/*
+ * Count the samples that fall in [lo, hi] into nbins equal bins (the last
+ * bin includes hi); samples outside are not counted. counts must hold
+ * nbins entries; they are overwritten. Does nothing unless lo <= hi and
+ * nbins >= 1; with lo == hi every sample equal to lo goes in bin 0.
+ */
+void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
+                         uint64_t *counts, size_t nbins);
+
+/* ===================================================================== */
+/*  Volume files                                                          */
+/* ===================================================================== */
+
+/*
+ * Besides raw files, a volume may come with a header that describes it:
+ *   - NRRD: attached .nrrd or detached .nhdr (encoding raw or gzip);
+ *   - MetaImage: .mha (single file) or .mhd with a data file;
+ *   - NIfTI-1: .nii or .nii.gz (scl_slope and scl_inter applied);
+ *   - raw named by the Open SciVis convention NAME_WxHxD_TYPE.raw
+ *     (little endian, x fastest), when no description is given.
+ * Every header is parsed in memory into an sw_header_info, which says
+ * where the samples are; sw_volume_open() then reads them through the
+ * same checked loader as sw_volume_load(). A file's size is checked
+ * against the header before anything is allocated.
+ */
+typedef enum sw_file_format {
+    SW_FORMAT_AUTO,      /* by extension, then by the first bytes        */
+    SW_FORMAT_RAW,
+    SW_FORMAT_NRRD,
+    SW_FORMAT_METAIMAGE,
+    SW_FORMAT_NIFTI
+} sw_file_format;
+
+/* "raw", "NRRD", "MetaImage", "NIfTI-1"; NULL for SW_FORMAT_AUTO or an
+   unknown value. */
+const char *sw_format_name(sw_file_format format);
+
+typedef enum sw_encoding {
+    SW_ENCODING_RAW, /* the samples as they are                         */
+    SW_ENCODING_GZIP /* a gzip or zlib stream (zlib detects which)      */
+} sw_encoding;
+
+#define SW_MAX_HEADER_BYTES (1u << 20) /* longest header text read      */
+#define SW_MAX_DATA_NAME 1024          /* longest data file name + 1     */
+
+/*
+ * Where a header says the samples are, read in this order:
+ *   1. the data file: data_file, resolved against the header's folder,
+ *      or the header's own file when data_file is "";
+ *   2. skip data_start bytes of it (the header text of an attached file,
+ *      MetaImage HeaderSize), then line_skip lines (NRRD);
+ *   3. decode the rest with encoding;
+ *   4. skip byte_skip bytes of the decoded data (NRRD byte skip, NIfTI
+ *      vox_offset); or, when skip_to_end is set (byte skip -1, HeaderSize
+ *      -1, raw encoding only), the samples are the file's last bytes;
+ *   5. the samples, desc.dims and desc.type, in desc.endian order, which
+ *      must end exactly where the decoded data ends.
+ * Values are stored * scale + shift (NIfTI scl_slope, scl_inter; 1 and 0
+ * elsewhere); transfer functions see the scaled values.
+ */
+typedef struct sw_header_info {
+    sw_file_format format;
+    sw_volume_desc desc;     /* dims, type, endian, spacing; offset 0    */
+    sw_encoding encoding;
+    char data_file[SW_MAX_DATA_NAME]; /* as written; "" = same file      */
+    uint64_t data_start;
+    uint64_t line_skip;
+    uint64_t byte_skip;
+    int skip_to_end;
+    double scale, shift;     /* finite; scale != 0                       */
+} sw_header_info;
+
+/*
+ * Pure header parsers: text (or bytes) in, description out; no file is
+ * touched, so they may be given any bytes (they are fuzzed). buf need not
+ * be NUL-terminated; a NUL byte inside a text header is an error. On
+ * failure out is untouched, the status is SW_ERR_FORMAT (malformed),
+ * SW_ERR_UNSUPPORTED (valid but not handled: other encodings, list data
+ * files, other dimensions) or SW_ERR_LIMIT, with the detail in the
+ * context. Dims are checked against SW_MAX_DIM but not against a voxel
+ * limit (sw_volume_open does that).
+ *
+ * NRRD: buf starts with "NRRD000N"; the header ends at the first empty
+ * line (data_start is the byte after it) or at the end of buf, which is
+ * an error unless a data file is named.
+ */
+sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
+                               sw_header_info *out);
+/* MetaImage "Key = Value" lines; ElementDataFile is the last one, and
+   with LOCAL the samples start on the next line (data_start). */
+sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
+                                    size_t len, sw_header_info *out);
+/* The first 348 bytes of a NIfTI-1 single file ("n+1"), either byte
+   order; len >= 348. encoding is raw; the caller knows about gzip. */
+sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
+                                sw_header_info *out);
+/* A file name (a folder part is ignored) in the form NAME_WxHxD_TYPE.raw,
+   TYPE one of sw_scalar_name's; fills dims and type of out, which is
+   otherwise left as it was. SW_ERR_FORMAT if the name does not fit. */
+sw_status sw_parse_raw_name(sw_context *ctx, const char *path,
+                            sw_volume_desc *out);
+
+typedef struct sw_open_options {
+    sw_file_format format;  /* SW_FORMAT_AUTO by default                 */
+    sw_volume_desc raw;     /* raw files: dims 0 (the default) means from
+                               the name; header formats refuse dims != 0
+                               under SW_FORMAT_AUTO                      */
+    uint64_t max_voxels;    /* 0 = SW_DEFAULT_MAX_VOXELS                  */
+    int allow_any_data_path; /* 1: a header may name an absolute data file
+                               or one outside its folder ("..")          */
+} sw_open_options;
+
+/* AUTO, raw description from sw_volume_desc_init, default limits, data
+   files only inside the header's folder. */
+void sw_open_options_init(sw_open_options *opts);
+
+/*
+ * Open a volume file of any supported format (opts may be NULL for the
+ * defaults). info, if not NULL, receives the header as parsed (for raw
+ * files, the description used). Errors name the file: a header that
+ * lies about its data (a short or long file, a gzip stream that ends
+ * early or runs long, a data file that is missing) is SW_ERR_FORMAT or
+ * SW_ERR_OPEN, never a partial volume.
+ */
+sw_status sw_volume_open(sw_context *ctx, const char *path,
+                         const sw_open_options *opts, sw_volume **out,
+                         sw_header_info *info);
+
+/* ===================================================================== */
+/*  Label tables                                                          */
+/* ===================================================================== */
+
+/*
+ * A colour table for label volumes, in 3D Slicer's text format: one label
+ * a line, "INDEX NAME R G B A", INDEX 0..SW_MAX_LABEL_INDEX, R G B A
+ * integers 0..255 (A 0 hides the label); '#' starts a comment. Indexes
+ * are unique; names have no spaces and at most SW_MAX_LABEL_NAME - 1
+ * bytes.
+ */
+#define SW_MAX_LABEL_INDEX 0x7fffffffu
+#define SW_MAX_LABEL_NAME 128
+#define SW_MAX_LABELS (1u << 20)
+
+typedef struct sw_labels sw_labels;
+
+typedef struct sw_label {
+    uint32_t index;
+    char name[SW_MAX_LABEL_NAME];
+    uint8_t rgba[4];
+} sw_label;
+
+/* Parse a table from text (need not be NUL-terminated); name is used in
+   messages ("lut.txt:3: ..."). */
+sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
+                          const char *name, sw_labels **out);
+/* Read and parse a label-table file. */
+sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out);
+void sw_labels_destroy(sw_labels *labels);
+/* Number of labels; they are kept in increasing index order. */
+size_t sw_labels_count(const sw_labels *labels);
+/* The i-th label (i < count) in index order. */
+const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
+/* The label with this index, or NULL. */
+const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
+
 /* ===================================================================== */
 /*  Transfer functions                                                    */
 /* ===================================================================== */
@@ -223,12 +388,119 @@ void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
 
 /* ===================================================================== */
+/*  Rulers                                                                */
+/* ===================================================================== */
+
+/*
+ * The transparency ruler of Wang and Wu (1995) for a set of materials
+ * (opacities): a base transparency b = 1 - O0, each material's step
+ * St = ln(1 - O) / ln(b), and the table R[k] = b^k, k = 0..L-1, L marks
+ * long, reading 0 (opaque) for L <= k < 2L + 2. With colours, also the
+ * colour ruler C[i][j] = C_j O_j R_i (equation 15).
+ */
+typedef enum sw_ruler_method {
+    SW_RULER_PRACTICAL, /* base: the largest transparency below 1; real
+                           steps, scaled by the precision and rounded  */
+    SW_RULER_EXACT      /* the Euclid-like reduction to a common base;
+                           fails (SW_ERR_LIMIT) where finite precision
+                           finds none                                  */
+} sw_ruler_method;
+
+typedef enum sw_ruler_step_type {
+    SW_RULER_STEP32, /* 32-bit steps of 2^8 ticks a mark (the default)  */
+    SW_RULER_STEP16  /* 16-bit steps in whole marks (the paper's)       */
+} sw_ruler_step_type;
+
+typedef struct sw_ruler_params {
+    sw_ruler_method method;     /* SW_RULER_PRACTICAL                      */
+    double precision;           /* marks per step of the base opacity, >= 1
+                                   (16); a mark deeper than 1/2048 neper is
+                                   refined, so the error bound holds       */
+    double min_transparency;    /* T, in (0, 1): the ruler ends where the
+                                   transparency falls to T (1/512)          */
+    sw_ruler_step_type step_type; /* SW_RULER_STEP32                        */
+    double tolerance;           /* exact method: relative tolerance (1e-9) */
+    unsigned max_iterations;    /* exact method: reduction rounds (64)     */
+} sw_ruler_params;
+
+void sw_ruler_params_init(sw_ruler_params *params);
+
+typedef struct sw_ruler sw_ruler;
+
+/*
+ * Build a ruler for n materials of opacity opacities[i] in [0, 1] (0 is
+ * transparent, step 0; 1 is opaque in one sample, step L) and, if rgb is
+ * not NULL, colour rgb[3i..3i+2] in [0, 1] (then the colour ruler is
+ * built too, at sample distance 1). params NULL means the defaults. The
+ * arrays are copied.
+ */
+sw_status sw_ruler_create(sw_context *ctx, const sw_ruler_params *params,
+                          const double *opacities, const double *rgb, size_t n,
+                          sw_ruler **out);
+void sw_ruler_destroy(sw_ruler *ruler);
+
+/* The worst errors of compositing with a ruler (derived in src/ruler.c). */
+typedef struct sw_ruler_errors {
+    double step_marks;       /* worst rounding of one step, in marks        */
+    double step_transparency; /* as a relative transparency: b^-step - 1   */
+    uint32_t samples;        /* n, the ray length the next three are for    */
+    double ray_marks;        /* accumulated rounding after n samples        */
+    double ray_transparency; /* as a relative transparency                  */
+    double ray_color;        /* bound on the colour (0..1) error of n
+                                samples against exact double compositing,
+                                reading the transparency ruler             */
+    double ray_color_ruler;  /* the same, reading the colour ruler          */
+} sw_ruler_errors;
+
+typedef struct sw_ruler_info {
+    sw_ruler_method method;
+    sw_ruler_step_type step_type;
+    double base;             /* b = 1 - O0, transparency of one mark       */
+    double mark;             /* -ln b, optical depth of one mark           */
+    double base_opacity;     /* O1: the method's base before the precision  */
+    double precision;        /* marks per step of O1, as used               */
+    double min_transparency; /* T                                          */
+    uint32_t length;         /* L = ceil(ln T / ln b)                       */
+    size_t entries;          /* table entries, 2L + 2                       */
+    size_t bytes;            /* bytes of the table                          */
+    unsigned ticks_per_mark; /* 1 for 16-bit steps                          */
+    unsigned iterations;     /* exact method: rounds of the reduction       */
+    size_t materials;
+    uint32_t color_rows;     /* rows of the colour ruler (0 without colours) */
+    uint32_t color_row_marks; /* marks between its rows                      */
+    size_t color_bytes;      /* bytes of the colour ruler                    */
+} sw_ruler_info;
+
+void sw_ruler_get_info(const sw_ruler *ruler, sw_ruler_info *out);
+/* Worst errors for rays of n samples (n >= 1). */
+void sw_ruler_get_errors(const sw_ruler *ruler, uint32_t n, sw_ruler_errors *out);
+/* The table R, info.entries floats. */
+const float *sw_ruler_table(const sw_ruler *ruler);
+/* Material i's step in marks: exact (real), and as stored (rounded to the
+   step unit, divided back into marks). */
+double sw_ruler_step_exact(const sw_ruler *ruler, size_t i);
+double sw_ruler_step(const sw_ruler *ruler, size_t i);
+/* Material i's step in step units (ticks, or marks for 16-bit steps). */
+uint32_t sw_ruler_step_units(const sw_ruler *ruler, size_t i);
+/* The opacity material i's stored step stands for: 1 - b^step. */
+double sw_ruler_step_opacity(const sw_ruler *ruler, size_t i);
+/* The colour ruler, row-major: color_rows + 1 rows (the last reads 0) of
+   materials entries of 4 floats, C_j O_j R_i (RGB) and O_j R_i, row i
+   standing for b^(i * color_row_marks). NULL without colours. */
+const float *sw_ruler_color_table(const sw_ruler *ruler);
+
+/* ===================================================================== */
 /*  Rendering                                                             */
 /* ===================================================================== */
 
 typedef enum sw_composite {
     SW_COMPOSITE_RULER, /* integer steps and the transparency ruler      */
-    SW_COMPOSITE_FLOAT  /* the float over operator (the original method) */
+    SW_COMPOSITE_FLOAT, /* the float over operator (the original method) */
+    SW_COMPOSITE_COLOR_RULER, /* the colour ruler, equation (15): samples
+                           classified after interpolation (scalar) or
+                           nearest-neighbour (labels), one lookup each  */
+    SW_COMPOSITE_AUTO   /* the colour ruler where it is faster (label
+                           volumes), the transparency ruler elsewhere    */
 } sw_composite;
 
 #define SW_MAX_LIGHTS 4
@@ -250,7 +522,7 @@ typedef struct sw_render_options {
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
-   ruler compositing; black background; threads 0. */
+   SW_COMPOSITE_AUTO compositing; black background; threads 0. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*
@@ -282,6 +554,28 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
                              const sw_render_options *opts,
                              sw_renderer **out);
 void sw_renderer_destroy(sw_renderer *r);
+
+/*
+ * The same for a label volume (uint8 or uint16 label ids; otherwise
+ * SW_ERR_UNSUPPORTED) with a label table: label i has the table's colour
+ * and opacity A / 255, labels not in the table are transparent, normals
+ * come from the opacity field. The colour-ruler path samples labels
+ * nearest-neighbour (never interpolating ids); the other paths blend the
+ * labels' pre-classified colours and steps.
+ */
+sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
+                                    const sw_labels *labels,
+                                    const sw_render_options *opts,
+                                    sw_renderer **out);
+
+/*
+ * The ruler the colour-ruler path composites with: its materials are the
+ * classes above the minimum opacity (in class order), 32-bit steps, T = 1
+ * minus the max opacity; the colour table shown is the one at sample
+ * distance 1 (a frame's is rebuilt for its distance). Owned by the
+ * renderer, valid until it is destroyed.
+ */
+sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out);
 
 /* Change the shading and output fields of the options; the
    classification fields must equal those the renderer was made with. */
@@ -335,6 +629,7 @@ typedef struct sw_stats {
     unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame     */
     uint32_t ruler_length;   /* marks before the ruler reads as opaque    */
     double ruler_base;       /* base transparency (1 - O0) of one mark   */
+    sw_composite composite;  /* the path the last frame took (never AUTO) */
 } sw_stats;
 
 void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
@@ -352,6 +647,66 @@ void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
 sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba,
                        uint32_t width, uint32_t height, size_t stride,
                        int with_alpha);
+
+/*
+ * Text stored with an image: PNG text chunks "Software" and "Command line"
+ * (tEXt, or iTXt when not plain ASCII), EXR string attributes "software"
+ * and "commandLine". Either field may be NULL (left out); meta itself may
+ * be NULL. The strings are UTF-8 and are copied into the file as they are.
+ */
+typedef struct sw_image_meta {
+    const char *software;     /* such as "shearwarp 0.1.0"               */
+    const char *command_line; /* the arguments, quoted as a shell would */
+} sw_image_meta;
+
+/*
+ * How a float frame (sw_render_frame: linear, premultiplied) becomes PNG.
+ *   bit_depth 8:  the sRGB transfer function, an sRGB chunk (with the gAMA
+ *                 and cHRM chunks that stand for it);
+ *   bit_depth 16: linear values, a gAMA 1.0 chunk and sRGB primaries.
+ *   alpha 0: RGB, the frame composited over background (linear, 0..1);
+ *   alpha 1: RGBA with straight (un-premultiplied) colour, as PNG defines;
+ *            fully transparent pixels get colour 0.
+ * Values are clamped to [0,1] and rounded to the nearest code.
+ */
+typedef struct sw_png_options {
+    unsigned bit_depth;   /* 8 or 16                              */
+    int alpha;            /* 0 or 1                               */
+    double background[3]; /* linear RGB under the frame, alpha 0  */
+} sw_png_options;
+
+/* 8-bit sRGB, no alpha, black background. */
+void sw_png_options_init(sw_png_options *opts);
+
+/* Write frame->rgba as PNG (frame->depth is ignored), atomically as
+   sw_write_png does. */
+sw_status sw_write_png_frame(sw_context *ctx, const char *path,
+                             const sw_frame *frame, const sw_png_options *opts,
+                             const sw_image_meta *meta);
+
+/*
+ * The same PNG, handed to write(user, data, size) piece by piece instead
+ * of a file (standard output, a socket, memory). write returns 0 on
+ * success; anything else stops the encoding with SW_ERR_IO. Nothing is
+ * atomic here: on failure the receiver has a partial stream.
+ */
+typedef int (*sw_write_fn)(void *user, const void *data, size_t size);
+sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
+                              const sw_png_options *opts,
+                              const sw_image_meta *meta, sw_write_fn write,
+                              void *user);
+
+/*
+ * Write a frame as OpenEXR: one scanline part, ZIP compression (16 lines
+ * a chunk), half-float R, G, B, A as they are in the frame (linear, colour
+ * premultiplied, which is what EXR means by RGBA) and, when frame->depth
+ * is not NULL, a 32-bit float Z channel with the depth (+infinity where
+ * the threshold is never reached). The display and data windows are the
+ * whole image. Atomic like sw_write_png. Floats beyond the half range
+ * become +-infinity; NaN stays NaN.
+ */
+sw_status sw_write_exr(sw_context *ctx, const char *path, const sw_frame *frame,
+                       const sw_image_meta *meta);
 
 #ifdef __cplusplus
 }

@@ -65,7 +65,8 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
     const size_t nx = c->dims[0], ny = c->dims[1];
     const size_t stride[3] = {1, nx, nx * ny};
     const uint32_t pos[3] = {x, y, z};
-    const float *v = c->values + (size_t)z * stride[2] + (size_t)y * nx + x;
+    const float *v = (c->shape != NULL ? c->shape : c->values) + (size_t)z * stride[2] +
+                     (size_t)y * nx + x;
     int a;
 
     for (a = 0; a < 3; a++) {
@@ -184,6 +185,7 @@ void classify_release_dense(sw_context *ctx, classified *c)
     ctx_free(ctx, c->alpha);
     c->values = NULL;
     c->alpha = NULL;
+    c->shape = NULL;
 }
 
 void classify_free(sw_context *ctx, classified *c)

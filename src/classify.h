@@ -30,6 +30,10 @@ typedef struct classified {
     /* Dense working arrays, needed only while encoding. */
     float *values;                /* the samples, as float               */
     float *alpha;                 /* voxel opacity, 0 if transparent     */
+    const float *shape;           /* the field normals come from: values,
+                                     or NULL for values (label volumes:
+                                     alpha, since label ids have no order) */
+    int labels;                   /* classes are labels: never interpolate */
 } classified;
 
 /* Classify: class table, per-voxel opacity (transfer function times the
@@ -37,6 +41,13 @@ typedef struct classified {
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
                          classified *c);
+
+/* Classify a label volume (uint8 or uint16 label ids) with a label table:
+   class = label, colour R G B / 255, opacity A / 255 (absent labels are
+   transparent); normals from the opacity field. classify_labels.c. */
+sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
+                                const sw_labels *labels,
+                                const sw_render_options *opts, classified *c);
 
 /* The record of voxel (x, y, z); returns 0 (and leaves *out) if the voxel
    is transparent. Needs the dense arrays. */

@@ -106,6 +106,9 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     img->depth = with_depth ? img->depth_store : NULL;
     img->w = w;
     img->h = h;
+    img->content_u0 = img->content_v0 = 0;
+    img->content_u1 = w;
+    img->content_v1 = h;
     return SW_OK;
 }
 
@@ -157,6 +160,7 @@ typedef struct decoded_line {
 typedef struct thread_scratch {
     decoded_line line[2];
     interval *merged;
+    uint32_t u0, u1, v0, v1;   /* pixels this thread visited: a bounding box */
 } thread_scratch;
 
 typedef struct frame_job {
@@ -173,12 +177,53 @@ typedef struct frame_job {
 
 /* ---- decoding a scanline ---------------------------------------------------------- */
 
+/* Shade voxels [0, n) of a run into out[0, n). */
+SW_INLINE void decode_voxels(const voxel_record *vox, int32_t n, const float *class_rgb,
+                             const shade_entry *shade, v4f *out, int shaded)
+{
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        const voxel_record *x = vox + i;
+        const float *base = class_rgb + 3 * (size_t)x->class_id;
+        float st = (float)x->step;
+        v4f s;
+        if (shaded) {
+            shade_entry e = shade[x->normal];
+            s = (v4f){base[0] * e.diffuse + e.specular, base[1] * e.diffuse + e.specular,
+                      base[2] * e.diffuse + e.specular, 1.0f};
+        } else {
+            s = (v4f){base[0], base[1], base[2], 1.0f};
+        }
+        out[i] = s * st;
+    }
+}
+
+/* Record decoded columns [x0, x1) and visited pixels [p0, p1), merging
+   with the previous span or interval where they touch. */
+static inline void add_span(decoded_line *line, int32_t x0, int32_t x1, int32_t p0,
+                            int32_t p1)
+{
+    uint32_t n = line->nspans;
+    if (n > 0 && line->spans[n - 1].hi >= x0 + 1 && line->pixels[n - 1].hi >= p0) {
+        line->spans[n - 1].hi = x1 + 1;
+        line->pixels[n - 1].hi = p1;
+        return;
+    }
+    line->spans[n].lo = x0 + 1;
+    line->spans[n].hi = x1 + 1;
+    line->pixels[n].lo = p0;
+    line->pixels[n].hi = p1;
+    line->nspans = n + 1;
+}
+
 /*
  * Decode scanline q of slice k into line. Its runs feed row vt = q - dj as
  * the upper scanline and row vt - 1 as the lower one; rows outside
  * [row_lo, row_hi) belong to another thread or lie outside the image and do
- * not count. A run is decoded unless all its pixels in the rows that count
- * are opaque.
+ * not count. Only the voxels that a live (not yet opaque) pixel of a row
+ * that counts will read are decoded: pixel p reads columns p + di and
+ * p + di + 1, so column x is needed when pixel x - di or x - di - 1 is live.
+ * The live pixels come a word at a time from the rows' opaque bits.
  */
 SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t q,
                            int32_t row_lo, int32_t row_hi, decoded_line *line,
@@ -192,6 +237,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     const float *class_rgb = sc->class_rgb;
     const shade_entry *shade = sc->shade;
     const uint64_t *upper = NULL, *lower = NULL;
+    const int32_t di = sl->di, w = (int32_t)img->w;
     int32_t vt = q - sl->dj, c = 0;
     uint32_t r, nruns;
 
@@ -202,39 +248,66 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
         upper = img->opaque + (size_t)vt * img->opaque_words;
     if (vt - 1 >= row_lo && vt - 1 < row_hi)
         lower = img->opaque + (size_t)(vt - 1) * img->opaque_words;
+    if (upper == NULL && lower == NULL)
+        return;
+    {
+        /* the whole scanline at once: nothing to do if every pixel it can
+           reach is opaque in the rows that count (common behind a surface) */
+        const uint16_t *ext = rle->extent + 2 * ((size_t)sl->k * rle->nj + (uint32_t)q);
+        int32_t lo = (int32_t)ext[0] - 1 - di, hi = (int32_t)ext[1] - di;
+        if (lo < 0)
+            lo = 0;
+        if (hi > w)
+            hi = w;
+        if (lo >= hi || ((upper == NULL || opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) &&
+                         (lower == NULL || opaque_span(lower, (uint32_t)lo, (uint32_t)hi))))
+            return;
+    }
     rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
-    for (r = 0; r < nruns; r++) {
-        int32_t len = runs[r];
-        if (r & 1) {
-            int32_t lo = c - 1 - sl->di, hi = c + len - sl->di;
+    /* runs come in pairs: transparent (skipped), then visible */
+    for (r = 0; r + 1 < nruns; r += 2) {
+        int32_t len = runs[r + 1];
+        c += runs[r];
+        {
+            /* pixels this run can reach */
+            int32_t lo = c - 1 - di, hi = c + len - di, p;
             if (lo < 0)
                 lo = 0;
-            if (hi > (int32_t)img->w)
-                hi = (int32_t)img->w;
-            if ((upper && !opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) ||
-                (lower && !opaque_span(lower, (uint32_t)lo, (uint32_t)hi))) {
-                v4f *out = line->sample + c + 1;
-                int32_t i;
-                for (i = 0; i < len; i++) {
-                    const voxel_record *x = vox + i;
-                    const float *base = class_rgb + 3 * (size_t)x->class_id;
-                    float st = (float)x->step;
-                    v4f s;
-                    if (shaded) {
-                        shade_entry e = shade[x->normal];
-                        s = (v4f){base[0] * e.diffuse + e.specular,
-                                  base[1] * e.diffuse + e.specular,
-                                  base[2] * e.diffuse + e.specular, 1.0f};
-                    } else {
-                        s = (v4f){base[0], base[1], base[2], 1.0f};
-                    }
-                    out[i] = s * st;
+            if (hi > w)
+                hi = w;
+            p = lo;
+            while (p < hi) {
+                /* the live pixels of the word holding p, from p on */
+                uint32_t word = (uint32_t)p >> 6, bit = (uint32_t)p & 63;
+                uint64_t dead = (upper ? upper[word] : ~(uint64_t)0) &
+                                (lower ? lower[word] : ~(uint64_t)0);
+                uint64_t live = ~dead >> bit;
+                int32_t in_word = 64 - (int32_t)bit, a, b, x0, x1;
+                if (live == 0) {
+                    p += in_word;
+                    continue;
                 }
-                line->spans[line->nspans].lo = c + 1;
-                line->spans[line->nspans].hi = c + 1 + len;
-                line->pixels[line->nspans].lo = lo;
-                line->pixels[line->nspans].hi = hi;
-                line->nspans++;
+                a = p + __builtin_ctzll(live);
+                live = ~(~dead >> (uint32_t)(a & 63));
+                /* live pixels [a, b): the word's run of set bits from a */
+                b = live == 0 ? a + (64 - (a & 63)) : a + __builtin_ctzll(live);
+                if (a >= hi)
+                    break;
+                if (b > hi)
+                    b = hi;
+                /* columns they read, within the run */
+                x0 = a + di;
+                x1 = b + di + 1;
+                if (x0 < c)
+                    x0 = c;
+                if (x1 > c + len)
+                    x1 = c + len;
+                if (x0 < x1) {
+                    decode_voxels(vox + (x0 - c), x1 - x0, class_rgb, shade,
+                                  line->sample + x0 + 1, shaded);
+                    add_span(line, x0, x1, a, b);
+                }
+                p = b;
             }
             vox += len;
         }
@@ -279,6 +352,16 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
         return;
     nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
                          (int32_t)img->w, ts->merged);
+    if (nm > 0) {
+        if ((uint32_t)ts->merged[0].lo < ts->u0)
+            ts->u0 = (uint32_t)ts->merged[0].lo;
+        if ((uint32_t)ts->merged[nm - 1].hi > ts->u1)
+            ts->u1 = (uint32_t)ts->merged[nm - 1].hi;
+        if (v < ts->v0)
+            ts->v0 = v;
+        if (v + 1 > ts->v1)
+            ts->v1 = v + 1;
+    }
 
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
@@ -435,10 +518,12 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     thread_scratch *scratch;
     uint8_t *block;
     size_t line_entries = (size_t)f->ni + 3;
-    /* a scanline of ni voxels has at most ni/2 + 1 visible runs */
+    /* decoded spans and their pixel intervals never touch each other, so
+       a line has at most (ni + 2) / 2 of them; merged intervals are at
+       most the sum of two lines' */
     size_t max_intervals = f->ni / 2 + 2;
     size_t per_thread = 2 * line_entries * sizeof(v4f) +
-                        7 * max_intervals * sizeof(interval);
+                        6 * max_intervals * sizeof(interval);
     size_t bytes;
     unsigned t;
 
@@ -465,6 +550,8 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         ts->line[1].spans = ts->line[0].pixels + max_intervals;
         ts->line[1].pixels = ts->line[1].spans + max_intervals;
         ts->merged = ts->line[1].pixels + max_intervals;
+        ts->u0 = ts->v0 = UINT32_MAX;
+        ts->u1 = ts->v1 = 0;
         ts->line[0].nspans = ts->line[1].nspans = 0;
     }
     composite_slice_setups(f, slices);
@@ -483,7 +570,23 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         job.depth_left = (float)(1.0 - th);
     }
 
-    parallel_run(ctx, nthreads, composite_worker, &job);
+    if (scene->pool != NULL)
+        parallel_pool_run(scene->pool, composite_worker, &job);
+    else
+        parallel_run(ctx, nthreads, composite_worker, &job);
+
+    /* Only visited pixels can be other than empty. */
+    img->content_u0 = img->content_v0 = UINT32_MAX;
+    img->content_u1 = img->content_v1 = 0;
+    for (t = 0; t < nthreads; t++) {
+        const thread_scratch *ts = &scratch[t];
+        if (ts->u0 < img->content_u0) img->content_u0 = ts->u0;
+        if (ts->u1 > img->content_u1) img->content_u1 = ts->u1;
+        if (ts->v0 < img->content_v0) img->content_v0 = ts->v0;
+        if (ts->v1 > img->content_v1) img->content_v1 = ts->v1;
+    }
+    if (img->content_u0 >= img->content_u1 || img->content_v0 >= img->content_v1)
+        img->content_u0 = img->content_u1 = img->content_v0 = img->content_v1 = 0;
 
     ctx_free(ctx, slices);
     ctx_free(ctx, scratch);

@@ -30,6 +30,10 @@ typedef struct inter_image {
     size_t capacity;     /* pixels allocated in rgba and acc             */
     size_t next_capacity, opaque_capacity, depth_capacity;
     uint32_t opaque_words; /* words per row of opaque                   */
+    /* Pixels outside [content_u0, content_u1) x [content_v0, content_v1)
+       are empty (the warp need not look at them); the whole image unless
+       the compositor says better. */
+    uint32_t content_u0, content_u1, content_v0, content_v1;
 } inter_image;
 
 /* Make room for a w x h intermediate image (kept between frames), with a
@@ -47,6 +51,7 @@ typedef struct composite_scene {
     sw_composite mode;
     int shaded;
     double depth_threshold;    /* opacity for img->depth, when present  */
+    struct parallel_pool *pool; /* the renderer's workers, or NULL       */
 } composite_scene;
 
 /* Composite every slice front to back into img (already reserved to the

@@ -1,27 +1,39 @@
 /*
- * parallel.c - a fork-join of POSIX threads for one render stage. Threads
- * are started per stage: a few tens of microseconds against frames of
- * milliseconds, and no state is left behind between calls.
+ * parallel.c - a pool of worker threads for the stages of a frame.
+ *
+ * A frame runs three short parallel stages (shading table, compositing,
+ * warp) of a millisecond or less each, so starting threads per stage
+ * (tens of microseconds each) would cost a visible share of the frame.
+ * The pool's threads are started once and sleep on a condition variable
+ * between stages: a stage is published by bumping a generation counter,
+ * and the caller works as thread 0 and then waits until every worker has
+ * reported the generation done.
  */
 #include "parallel.h"
 
 #include <pthread.h>
+#include <string.h>
 #include <unistd.h>
 
-#define PARALLEL_MAX_THREADS 256u
+typedef struct pool_worker {
+    parallel_pool *pool;
+    unsigned index;
+    pthread_t tid;
+} pool_worker;
 
-typedef struct worker {
+struct parallel_pool {
+    sw_context *ctx;
+    pthread_mutex_t lock;
+    pthread_cond_t wake;     /* a new stage, or stop                   */
+    pthread_cond_t done;     /* a worker finished the current stage    */
     void (*fn)(void *arg, unsigned thread);
     void *arg;
-    unsigned thread;
-} worker;
-
-static void *worker_main(void *p)
-{
-    worker *w = p;
-    w->fn(w->arg, w->thread);
-    return NULL;
-}
+    uint64_t generation;     /* stages published so far                */
+    unsigned pending;        /* workers still running the current one  */
+    int stop;
+    unsigned nworkers;       /* threads besides the caller             */
+    pool_worker worker[PARALLEL_MAX_THREADS];
+};
 
 unsigned parallel_threads(unsigned n)
 {
@@ -32,28 +44,146 @@ unsigned parallel_threads(unsigned n)
     return n > PARALLEL_MAX_THREADS ? PARALLEL_MAX_THREADS : n;
 }
 
+static void *worker_main(void *p)
+{
+    pool_worker *w = p;
+    parallel_pool *pool = w->pool;
+    uint64_t seen = 0;
+
+    pthread_mutex_lock(&pool->lock);
+    for (;;) {
+        while (!pool->stop && pool->generation == seen)
+            pthread_cond_wait(&pool->wake, &pool->lock);
+        if (pool->stop)
+            break;
+        seen = pool->generation;
+        pthread_mutex_unlock(&pool->lock);
+        pool->fn(pool->arg, w->index);
+        pthread_mutex_lock(&pool->lock);
+        if (--pool->pending == 0)
+            pthread_cond_signal(&pool->done);
+    }
+    pthread_mutex_unlock(&pool->lock);
+    return NULL;
+}
+
+sw_status parallel_pool_create(sw_context *ctx, unsigned nthreads, parallel_pool **out)
+{
+    parallel_pool *pool = ctx_alloc(ctx, sizeof(*pool));
+    unsigned t;
+
+    if (pool == NULL)
+        return ctx_fail_nomem(ctx, "the thread pool", sizeof(*pool));
+    memset(pool, 0, sizeof(*pool));
+    pool->ctx = ctx;
+    if (pthread_mutex_init(&pool->lock, NULL) != 0) {
+        ctx_free(ctx, pool);
+        return ctx_fail(ctx, SW_ERR_THREAD, "cannot create the thread pool's lock");
+    }
+    if (pthread_cond_init(&pool->wake, NULL) != 0) {
+        pthread_mutex_destroy(&pool->lock);
+        ctx_free(ctx, pool);
+        return ctx_fail(ctx, SW_ERR_THREAD, "cannot create the thread pool's condition");
+    }
+    if (pthread_cond_init(&pool->done, NULL) != 0) {
+        pthread_cond_destroy(&pool->wake);
+        pthread_mutex_destroy(&pool->lock);
+        ctx_free(ctx, pool);
+        return ctx_fail(ctx, SW_ERR_THREAD, "cannot create the thread pool's condition");
+    }
+    nthreads = parallel_threads(nthreads);
+    /* Work is handed out through shared counters, so if the system refuses
+       some threads the pool runs with those it got, only slower. */
+    for (t = 1; t < nthreads; t++) {
+        pool_worker *w = &pool->worker[pool->nworkers];
+        w->pool = pool;
+        w->index = t;
+        if (pthread_create(&w->tid, NULL, worker_main, w) != 0)
+            break;
+        pool->nworkers++;
+    }
+    *out = pool;
+    return SW_OK;
+}
+
+void parallel_pool_destroy(parallel_pool *pool)
+{
+    unsigned t;
+    if (pool == NULL)
+        return;
+    pthread_mutex_lock(&pool->lock);
+    pool->stop = 1;
+    pthread_cond_broadcast(&pool->wake);
+    pthread_mutex_unlock(&pool->lock);
+    for (t = 0; t < pool->nworkers; t++)
+        pthread_join(pool->worker[t].tid, NULL);
+    pthread_cond_destroy(&pool->done);
+    pthread_cond_destroy(&pool->wake);
+    pthread_mutex_destroy(&pool->lock);
+    ctx_free(pool->ctx, pool);
+}
+
+unsigned parallel_pool_threads(const parallel_pool *pool)
+{
+    return pool->nworkers + 1;
+}
+
+void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread),
+                       void *arg)
+{
+    if (pool->nworkers == 0) {
+        fn(arg, 0);
+        return;
+    }
+    pthread_mutex_lock(&pool->lock);
+    pool->fn = fn;
+    pool->arg = arg;
+    pool->pending = pool->nworkers;
+    pool->generation++;
+    pthread_cond_broadcast(&pool->wake);
+    pthread_mutex_unlock(&pool->lock);
+
+    fn(arg, 0);
+
+    pthread_mutex_lock(&pool->lock);
+    while (pool->pending > 0)
+        pthread_cond_wait(&pool->done, &pool->lock);
+    pthread_mutex_unlock(&pool->lock);
+}
+
+/* Without a pool: threads started for this one stage. */
+typedef struct once_worker {
+    void (*fn)(void *arg, unsigned thread);
+    void *arg;
+    unsigned thread;
+} once_worker;
+
+static void *once_main(void *p)
+{
+    once_worker *w = p;
+    w->fn(w->arg, w->thread);
+    return NULL;
+}
+
 sw_status parallel_run(sw_context *ctx, unsigned nthreads,
                        void (*fn)(void *arg, unsigned thread), void *arg)
 {
     pthread_t tid[PARALLEL_MAX_THREADS];
-    worker w[PARALLEL_MAX_THREADS];
+    once_worker w[PARALLEL_MAX_THREADS];
     unsigned started = 0, t;
-
+    (void)ctx;
     if (nthreads > PARALLEL_MAX_THREADS)
         nthreads = PARALLEL_MAX_THREADS;
     for (t = 1; t < nthreads; t++) {
         w[t].fn = fn;
         w[t].arg = arg;
         w[t].thread = t;
-        /* Work is handed out by a shared counter, so the threads that
-           did start finish it all if the system refuses more. */
-        if (pthread_create(&tid[t], NULL, worker_main, &w[t]) != 0)
+        if (pthread_create(&tid[t], NULL, once_main, &w[t]) != 0)
             break;
         started = t;
     }
     fn(arg, 0);
     for (t = 1; t <= started; t++)
         pthread_join(tid[t], NULL);
-    (void)ctx;
     return SW_OK;
 }

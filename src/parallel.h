@@ -6,15 +6,31 @@
 
 #include "context.h"
 
-/* Call fn(arg, t) for t = 0..nthreads-1, t = 0 on the calling thread, and
-   wait for all. Work is shared out by the callee (parallel_next), so if the
-   system refuses a thread the others still finish the work: the call
-   cannot fail, and only runs slower. */
-sw_status parallel_run(sw_context *ctx, unsigned nthreads,
-                       void (*fn)(void *arg, unsigned thread), void *arg);
+#define PARALLEL_MAX_THREADS 256u
 
 /* Threads to use for a request of n (0 = one per online processor). */
 unsigned parallel_threads(unsigned n);
+
+/* A pool of nthreads - 1 sleeping workers plus the calling thread. */
+typedef struct parallel_pool parallel_pool;
+
+sw_status parallel_pool_create(sw_context *ctx, unsigned nthreads,
+                               parallel_pool **out);
+void parallel_pool_destroy(parallel_pool *pool);
+/* Threads that take part in a stage, the caller included. */
+unsigned parallel_pool_threads(const parallel_pool *pool);
+
+/* Call fn(arg, t) for t = 0..threads-1, t = 0 on the calling thread, and
+   wait for all. Work is shared out by the callee (parallel_next), so a
+   pool that got fewer threads than asked still finishes it. One stage at
+   a time: not reentrant. */
+void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread),
+                       void *arg);
+
+/* The same without a pool, starting nthreads - 1 threads for this one
+   call. Cannot fail: threads the system refuses are done without. */
+sw_status parallel_run(sw_context *ctx, unsigned nthreads,
+                       void (*fn)(void *arg, unsigned thread), void *arg);
 
 /* A shared counter handing out work items: returns the next item index,
    or a value >= count when none is left. */

@@ -1,34 +1,63 @@
 /*
- * png.c - image output: 8-bit RGB or RGBA PNG through libpng.
+ * png.c - PNG output through libpng: 8-bit RGB(A) from sw_render, and float
+ * frames (sw_render_frame) as 8-bit sRGB or 16-bit linear.
  *
- * The file is written as PATH.XXXXXX (mkstemp, same folder, so the rename
- * cannot cross file systems) and renamed over PATH only once libpng and
- * fclose have both succeeded. A reader therefore sees the old file or the
- * complete new one, never a part; a failure removes the temporary.
+ * A float frame is linear and premultiplied. For PNG it becomes
+ *     opaque:      C' = C + (1 - A) * background          (over, linear)
+ *     with alpha:  C' = C / A  (0 where A = 0)             (straight alpha)
+ * and then a code: 16-bit  round(65535 * C')  (gAMA 1.0: linear),
+ *                  8-bit   round(255 * srgb(C'))          (sRGB chunk),
+ * with srgb(c) = 12.92 c for c <= 0.0031308, else 1.055 c^(1/2.4) - 0.055.
+ * Alpha is always linear in PNG. The 8-bit code is found without a pow per
+ * sample: code >= k + 1 exactly when C' >= srgb^-1((k + 0.5) / 255), so a
+ * binary search over those 255 thresholds gives the rounded code.
+ *
+ * Files are written atomically (outfile.c: temporary name, then rename).
  */
 #include "context.h"
+#include "outfile.h"
 
 #include <errno.h>
+#include <math.h>
 #include <png.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* libpng reports errors through a callback that must not return: it keeps
-   the message here and jumps back to sw_write_png's setjmp. */
+   the message here and jumps back to png_encode's setjmp. */
 typedef struct png_failure {
     char message[128];
     int saved_errno;
 } png_failure;
 
+/* One encoding: where the rows come from and where the bytes go. */
+typedef struct png_job {
+    uint32_t width, height;
+    unsigned bit_depth;  /* 8 or 16                                    */
+    int with_alpha;
+    int colorimetry;     /* write sRGB / gAMA chunks (frames only)      */
+    /* source: 8-bit RGBA rows, or a float frame */
+    const uint8_t *rgba8;
+    size_t stride8;
+    const sw_frame *frame;
+    double background[3];
+    double thresholds[255]; /* linear values at sRGB code boundaries */
+    const sw_image_meta *meta;
+    uint8_t *row;        /* scratch: one converted row                 */
+    /* sink */
+    sw_write_fn write;
+    void *user;
+    png_failure fail;
+} png_job;
+
 static void png_on_error(png_structp png, png_const_charp msg)
 {
-    png_failure *f = png_get_error_ptr(png);
-    f->saved_errno = errno;
-    snprintf(f->message, sizeof(f->message), "%s", msg ? msg : "libpng error");
+    png_job *job = png_get_error_ptr(png);
+    job->fail.saved_errno = errno;
+    snprintf(job->fail.message, sizeof(job->fail.message), "%s",
+             msg ? msg : "libpng error");
     png_longjmp(png, 1);
 }
 
@@ -39,44 +68,165 @@ static void png_on_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
-/* The permission bits a new file would get: mkstemp makes 0600, which is
-   wrong for an image. The process umask can only be read by setting it,
-   which would race with other threads, so read it from /proc and fall
-   back to the common 022. */
-static mode_t file_mode(void)
+static void png_on_write(png_structp png, png_bytep data, size_t size)
 {
-    char line[128];
-    unsigned mask = 022;
-    FILE *f = fopen("/proc/self/status", "r");
-    if (f != NULL) {
-        while (fgets(line, sizeof(line), f) != NULL)
-            if (sscanf(line, "Umask: %o", &mask) == 1)
-                break;
-        fclose(f);
+    png_job *job = png_get_io_ptr(png);
+    errno = 0;
+    if (job->write(job->user, data, size) != 0)
+        png_error(png, "write failed");
+}
+
+static void png_on_flush(png_structp png)
+{
+    (void)png;
+}
+
+/* ---- converting a float frame ----------------------------------------- */
+
+static double srgb_decode(double e)
+{
+    return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4);
+}
+
+static void srgb_thresholds(double thr[255])
+{
+    int k;
+    for (k = 0; k < 255; k++)
+        thr[k] = srgb_decode((k + 0.5) / 255.0);
+}
+
+static unsigned srgb_code(const double thr[255], double v)
+{
+    unsigned lo = 0, hi = 255; /* the code is in [lo, hi] */
+    while (lo < hi) {
+        unsigned mid = (lo + hi) / 2;
+        if (v >= thr[mid])
+            lo = mid + 1;
+        else
+            hi = mid;
     }
-    return (mode_t)(0666 & ~mask);
+    return lo; /* NaN compares false everywhere: code 0 */
+}
+
+static double clamp01(double v)
+{
+    return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; /* NaN -> 0 */
+}
+
+/* In double: a float product such as 255 * (2/12.f) can land on either
+   side of a tie that the definition puts exactly on it. */
+static void put_sample(const png_job *job, uint8_t *out, size_t i, double v,
+                       int is_alpha)
+{
+    if (job->bit_depth == 16) {
+        unsigned c = (unsigned)lrint(clamp01(v) * 65535.0);
+        out[2 * i] = (uint8_t)(c >> 8); /* PNG samples are big-endian */
+        out[2 * i + 1] = (uint8_t)c;
+    } else if (is_alpha) {
+        out[i] = (uint8_t)lrint(clamp01(v) * 255.0);
+    } else {
+        out[i] = (uint8_t)srgb_code(job->thresholds, v);
+    }
+}
+
+static void frame_row(const png_job *job, uint32_t y, uint8_t *out)
+{
+    const float *src = job->frame->rgba + (size_t)y * job->frame->rgba_stride;
+    size_t ch = job->with_alpha ? 4 : 3, x;
+    int k;
+
+    for (x = 0; x < job->width; x++) {
+        const float *p = src + 4 * x;
+        double a = clamp01(p[3]);
+        for (k = 0; k < 3; k++) {
+            double c;
+            if (job->with_alpha)
+                c = a > 0.0 ? p[k] / a : 0.0;
+            else
+                c = p[k] + (1.0 - a) * job->background[k];
+            put_sample(job, out, ch * x + (size_t)k, c, 0);
+        }
+        if (job->with_alpha)
+            put_sample(job, out, ch * x + 3, a, 1);
+    }
+}
+
+static const uint8_t *next_row(const png_job *job, uint32_t y)
+{
+    const uint8_t *src;
+    uint32_t x;
+    if (job->frame != NULL) {
+        frame_row(job, y, job->row);
+        return job->row;
+    }
+    src = job->rgba8 + (size_t)y * job->stride8;
+    if (job->with_alpha)
+        return src;
+    for (x = 0; x < job->width; x++) {
+        job->row[3 * (size_t)x + 0] = src[4 * (size_t)x + 0];
+        job->row[3 * (size_t)x + 1] = src[4 * (size_t)x + 1];
+        job->row[3 * (size_t)x + 2] = src[4 * (size_t)x + 2];
+    }
+    return job->row;
+}
+
+/* ---- encoding --------------------------------------------------------- */
+
+static int is_ascii(const char *s)
+{
+    for (; *s; s++)
+        if ((unsigned char)*s >= 0x80)
+            return 0;
+    return 1;
+}
+
+static void set_text(png_structp png, png_infop info, const sw_image_meta *meta)
+{
+    png_text text[2];
+    const char *keys[2] = {"Software", "Command line"};
+    const char *values[2];
+    int n = 0, i;
+
+    if (meta == NULL)
+        return;
+    values[0] = meta->software;
+    values[1] = meta->command_line;
+    memset(text, 0, sizeof(text));
+    for (i = 0; i < 2; i++) {
+        if (values[i] == NULL)
+            continue;
+        /* tEXt is Latin-1; UTF-8 beyond ASCII needs iTXt. */
+        text[n].compression =
+            is_ascii(values[i]) ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
+        text[n].key = (png_charp)keys[i];
+        text[n].text = (png_charp)values[i];
+        text[n].text_length = strlen(values[i]);
+        text[n].lang = (png_charp) "";
+        text[n].lang_key = (png_charp) "";
+        n++;
+    }
+    if (n > 0)
+        png_set_text(png, info, text, n);
 }
 
 /* Everything libpng touches, kept in one function so that no local that
    changes after setjmp is needed when it returns by longjmp. */
-static int png_encode(FILE *file, const uint8_t *rgba, uint32_t width,
-                      uint32_t height, size_t stride, int with_alpha,
-                      uint8_t *row, png_failure *fail)
+static int png_encode(png_job *job)
 {
     png_structp png;
     png_infop info;
-    uint32_t y, x;
+    uint32_t y;
 
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, fail, png_on_error,
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, job, png_on_error,
                                   png_on_warning);
     if (png == NULL) {
-        snprintf(fail->message, sizeof(fail->message), "cannot start libpng");
+        snprintf(job->fail.message, sizeof(job->fail.message), "cannot start libpng");
         return 0;
     }
     info = png_create_info_struct(png);
     if (info == NULL) {
         png_destroy_write_struct(&png, NULL);
-        snprintf(fail->message, sizeof(fail->message), "cannot start libpng");
+        snprintf(job->fail.message, sizeof(job->fail.message), "cannot start libpng");
         return 0;
     }
     /* png and info are set before setjmp and not changed after it. */
@@ -84,119 +234,229 @@ static int png_encode(FILE *file, const uint8_t *rgba, uint32_t width,
         png_destroy_write_struct(&png, &info);
         return 0;
     }
-    png_init_io(png, file);
-    png_set_IHDR(png, info, width, height, 8,
-                 with_alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
+    png_set_write_fn(png, job, png_on_write, png_on_flush);
+    png_set_IHDR(png, info, job->width, job->height, (int)job->bit_depth,
+                 job->with_alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (y = 0; y < height; y++) {
-        const uint8_t *src = rgba + (size_t)y * stride;
-        if (with_alpha) {
-            png_write_row(png, src);
-            continue;
-        }
-        for (x = 0; x < width; x++) {
-            row[3 * (size_t)x + 0] = src[4 * (size_t)x + 0];
-            row[3 * (size_t)x + 1] = src[4 * (size_t)x + 1];
-            row[3 * (size_t)x + 2] = src[4 * (size_t)x + 2];
-        }
-        png_write_row(png, row);
+    if (job->colorimetry && job->bit_depth == 8) {
+        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    } else if (job->colorimetry) {
+        /* linear light with the sRGB (Rec. 709) primaries and D65 white */
+        png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
+        png_set_cHRM_fixed(png, info, 31270, 32900, 64000, 33000, 30000, 60000,
+                           15000, 6000);
     }
+    set_text(png, info, job->meta);
+    png_write_info(png, info);
+    for (y = 0; y < job->height; y++)
+        png_write_row(png, next_row(job, y));
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     return 1;
+}
+
+static int file_write(void *user, const void *data, size_t size)
+{
+    return fwrite(data, 1, size, user) == size ? 0 : -1;
+}
+
+/* Run the job into the file at path, atomically. */
+static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
+{
+    outfile of;
+    FILE *file;
+    sw_status st;
+    int e, ok;
+
+    if ((st = outfile_open(ctx, path, &of)) != SW_OK)
+        return st;
+    file = fdopen(of.fd, "wb");
+    if (file == NULL) {
+        e = errno;
+        outfile_abandon(ctx, &of);
+        return ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
+                        strerror(e));
+    }
+    of.fd = -1; /* the FILE owns the descriptor now */
+    job->write = file_write;
+    job->user = file;
+    errno = 0; /* so that a libpng failure shows only its own errno */
+    if (!png_encode(job)) {
+        fclose(file);
+        outfile_abandon(ctx, &of);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", path,
+                        job->fail.message, job->fail.saved_errno ? ": " : "",
+                        job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
+    }
+    /* Buffered data may meet a full disk only now. */
+    ok = fflush(file) == 0 && !ferror(file);
+    e = errno;
+    if (fclose(file) != 0 && ok) {
+        ok = 0;
+        e = errno;
+    }
+    if (!ok) {
+        outfile_abandon(ctx, &of);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s", path, strerror(e));
+    }
+    return outfile_commit(ctx, &of);
+}
+
+static sw_status check_size(sw_context *ctx, const char *who, uint32_t width,
+                            uint32_t height)
+{
+    if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
+        return ctx_fail(ctx, width < 1 || height < 1 ? SW_ERR_INVALID : SW_ERR_LIMIT,
+                        "%s: image size %ux%u is outside 1..%u", who,
+                        (unsigned)width, (unsigned)height, SW_MAX_IMAGE);
+    return SW_OK;
 }
 
 sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba,
                        uint32_t width, uint32_t height, size_t stride,
                        int with_alpha)
 {
-    static const char suffix[] = ".XXXXXX";
-    png_failure fail = {"", 0};
-    size_t plen, tlen, row_bytes, min_stride;
-    char *tmp;
-    uint8_t *row = NULL;
-    sw_status st = SW_OK;
-    FILE *file;
-    int fd, e;
+    png_job *job;
+    size_t min_stride;
+    sw_status st;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if (path == NULL || rgba == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_write_png: NULL argument");
-    if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
-        return ctx_fail(ctx, width < 1 || height < 1 ? SW_ERR_INVALID : SW_ERR_LIMIT,
-                        "%s: image size %ux%u is outside 1..%u", path,
-                        (unsigned)width, (unsigned)height, SW_MAX_IMAGE);
+    if ((st = check_size(ctx, path, width, height)) != SW_OK)
+        return st;
     if (!checked_mul_size(width, 4, &min_stride) || stride < min_stride)
         return ctx_fail(ctx, SW_ERR_INVALID,
                         "%s: row stride %zu is below 4 * width (%u)", path, stride,
                         (unsigned)width);
-    plen = strlen(path);
-    if (!checked_add_size(plen, sizeof(suffix), &tlen))
-        return ctx_fail(ctx, SW_ERR_INVALID, "%s: path too long", path);
-    tmp = ctx_alloc(ctx, tlen);
-    if (tmp == NULL)
-        return ctx_fail_nomem(ctx, "a file name", tlen);
-    memcpy(tmp, path, plen);
-    memcpy(tmp + plen, suffix, sizeof(suffix));
-    if (!with_alpha) {
-        row_bytes = (size_t)width * 3; /* width <= SW_MAX_IMAGE */
-        row = ctx_alloc(ctx, row_bytes);
-        if (row == NULL) {
-            ctx_free(ctx, tmp);
-            return ctx_fail_nomem(ctx, "a PNG row", row_bytes);
-        }
+    job = ctx_alloc(ctx, sizeof(*job));
+    if (job == NULL)
+        return ctx_fail_nomem(ctx, "a PNG encoder", sizeof(*job));
+    memset(job, 0, sizeof(*job));
+    job->width = width;
+    job->height = height;
+    job->bit_depth = 8;
+    job->with_alpha = with_alpha != 0;
+    job->rgba8 = rgba;
+    job->stride8 = stride;
+    job->row = ctx_alloc(ctx, (size_t)width * 3); /* width <= SW_MAX_IMAGE */
+    if (job->row == NULL) {
+        ctx_free(ctx, job);
+        return ctx_fail_nomem(ctx, "a PNG row", (size_t)width * 3);
     }
+    st = write_atomic(ctx, path, job);
+    ctx_free(ctx, job->row);
+    ctx_free(ctx, job);
+    return st;
+}
 
-    fd = mkstemp(tmp);
-    if (fd < 0) {
-        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
-                      strerror(errno));
-        goto out;
-    }
-    /* From here on the temporary exists and must be removed on failure. */
-    (void)fchmod(fd, file_mode());
-    file = fdopen(fd, "wb");
-    if (file == NULL) {
-        e = errno;
-        close(fd);
-        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
-                      strerror(e));
-        goto unlink;
-    }
-    errno = 0; /* so that a libpng failure shows only its own errno */
-    if (!png_encode(file, rgba, width, height, stride, with_alpha, row, &fail)) {
-        fclose(file);
-        st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", path,
-                      fail.message, fail.saved_errno ? ": " : "",
-                      fail.saved_errno ? strerror(fail.saved_errno) : "");
-        goto unlink;
-    }
-    /* Buffered data may meet a full disk only now. */
-    if (fflush(file) != 0 || ferror(file)) {
-        e = errno;
-        fclose(file);
-        st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s", path, strerror(e));
-        goto unlink;
-    }
-    if (fclose(file) != 0) {
-        st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on close: %s", path,
-                      strerror(errno));
-        goto unlink;
-    }
-    if (rename(tmp, path) != 0) {
-        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
-                      strerror(errno));
-        goto unlink;
-    }
-    goto out;
+void sw_png_options_init(sw_png_options *opts)
+{
+    memset(opts, 0, sizeof(*opts));
+    opts->bit_depth = 8;
+}
 
-unlink:
-    unlink(tmp);
-out:
-    ctx_free(ctx, row);
-    ctx_free(ctx, tmp);
+/* Check the arguments and set up a job for a frame; the caller frees
+   job->row and job. */
+static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *frame,
+                           const sw_png_options *opts, const sw_image_meta *meta,
+                           png_job **out)
+{
+    sw_png_options defaults;
+    png_job *job;
+    size_t row_bytes;
+    sw_status st;
+    int k;
+
+    if (frame == NULL || frame->rgba == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: no frame", who);
+    if (opts == NULL) {
+        sw_png_options_init(&defaults);
+        opts = &defaults;
+    }
+    if ((st = check_size(ctx, who, frame->width, frame->height)) != SW_OK)
+        return st;
+    if (frame->rgba_stride / 4 < frame->width)
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "%s: row stride %zu floats is below 4 * width (%u)", who,
+                        frame->rgba_stride, (unsigned)frame->width);
+    if (opts->bit_depth != 8 && opts->bit_depth != 16)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: bit depth %u is not 8 or 16", who,
+                        opts->bit_depth);
+    for (k = 0; k < 3; k++)
+        if (!(opts->background[k] >= 0 && opts->background[k] <= 1))
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "%s: background %g is outside [0,1]", who,
+                            opts->background[k]);
+    job = ctx_alloc(ctx, sizeof(*job));
+    if (job == NULL)
+        return ctx_fail_nomem(ctx, "a PNG encoder", sizeof(*job));
+    memset(job, 0, sizeof(*job));
+    job->width = frame->width;
+    job->height = frame->height;
+    job->bit_depth = opts->bit_depth;
+    job->with_alpha = opts->alpha != 0;
+    job->colorimetry = 1;
+    job->frame = frame;
+    job->meta = meta;
+    for (k = 0; k < 3; k++)
+        job->background[k] = opts->background[k];
+    if (job->bit_depth == 8)
+        srgb_thresholds(job->thresholds);
+    /* at most 16384 * 4 * 2 bytes */
+    row_bytes = (size_t)frame->width * (job->with_alpha ? 4 : 3) * (job->bit_depth / 8);
+    job->row = ctx_alloc(ctx, row_bytes);
+    if (job->row == NULL) {
+        ctx_free(ctx, job);
+        return ctx_fail_nomem(ctx, "a PNG row", row_bytes);
+    }
+    *out = job;
+    return SW_OK;
+}
+
+sw_status sw_write_png_frame(sw_context *ctx, const char *path,
+                             const sw_frame *frame, const sw_png_options *opts,
+                             const sw_image_meta *meta)
+{
+    png_job *job;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_write_png_frame: NULL path");
+    if ((st = frame_job(ctx, path, frame, opts, meta, &job)) != SW_OK)
+        return st;
+    st = write_atomic(ctx, path, job);
+    ctx_free(ctx, job->row);
+    ctx_free(ctx, job);
+    return st;
+}
+
+sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
+                              const sw_png_options *opts,
+                              const sw_image_meta *meta, sw_write_fn write,
+                              void *user)
+{
+    png_job *job;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (write == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_encode_png_frame: NULL write");
+    if ((st = frame_job(ctx, "PNG stream", frame, opts, meta, &job)) != SW_OK)
+        return st;
+    job->write = write;
+    job->user = user;
+    errno = 0;
+    if (!png_encode(job))
+        st = ctx_fail(ctx, SW_ERR_IO, "PNG stream: write failed: %s%s%s",
+                      job->fail.message, job->fail.saved_errno ? ": " : "",
+                      job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
+    ctx_free(ctx, job->row);
+    ctx_free(ctx, job);
     return st;
 }

@@ -3,7 +3,8 @@
  *
  *   sw_renderer_create:  classify (classify.c) -> encode along x, y, z (rle.c)
  *   sw_render, a frame:  factor the view (factor.c) -> shading table
- *                        (shade.c) -> composite the slices (composite.c)
+ *                        (shade.c) -> composite the slices (composite.c,
+ *                        or composite_color.c for the colour ruler)
  *                        -> warp (warp.c)
  */
 #include <math.h>
@@ -11,6 +12,7 @@
 
 #include "classify.h"
 #include "composite.h"
+#include "composite_color.h"
 #include "factor.h"
 #include "parallel.h"
 #include "rle.h"
@@ -27,14 +29,30 @@ struct sw_renderer {
     shader shade;           /* normals, power table, per-view table       */
     inter_image img;        /* kept between frames                        */
     sw_stats stats;
+    /* the colour-ruler path: materials are the non-transparent classes */
+    ruler cruler;           /* 32-bit steps over the materials' opacities  */
+    color_ruler ctable;     /* rebuilt when the sample distance changes    */
+    int32_t *column;        /* class -> material column, -1: transparent   */
+    float *mat_rgba;        /* 4 a material: r, g, b, 1                    */
+    float *mat_rgb;         /* 3 a material                                */
+    double *mat_alpha;      /* 1 a material                                */
+    uint32_t nmaterials;
+    sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
+    parallel_pool *pool;    /* worker threads, started by the first frame  */
+    unsigned pool_threads;  /* the thread count the pool was made for      */
 };
+
+/* The colour ruler of the default parameters stops paying past this many
+   bytes (README: it must stay in the caches); AUTO then takes the
+   transparency ruler. */
+#define COLOR_RULER_AUTO_BYTES (4u << 20)
 
 void sw_render_options_init(sw_render_options *o)
 {
     memset(o, 0, sizeof(*o));
     o->min_opacity = 1.0 / 512;
     o->max_opacity = 0.998;
-    o->composite = SW_COMPOSITE_RULER;
+    o->composite = SW_COMPOSITE_AUTO;
     o->shading = 1;
     o->nlights = 1;
     o->lights[0][0] = -0.3;
@@ -64,7 +82,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
         return ctx_fail(ctx, SW_ERR_INVALID,
                         "max opacity %g must be above the min opacity %g and at most 1",
                         o->max_opacity, o->min_opacity);
-    if (o->composite != SW_COMPOSITE_RULER && o->composite != SW_COMPOSITE_FLOAT)
+    if (o->composite != SW_COMPOSITE_RULER && o->composite != SW_COMPOSITE_FLOAT &&
+        o->composite != SW_COMPOSITE_COLOR_RULER && o->composite != SW_COMPOSITE_AUTO)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
@@ -89,16 +108,87 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     return SW_OK;
 }
 
+/* The materials of the colour ruler: every class above the minimum
+   opacity, and the 32-bit ruler over their opacities. */
+static sw_status color_setup(sw_renderer *r)
+{
+    sw_context *ctx = r->ctx;
+    const classified *c = &r->cls;
+    sw_ruler_params p;
+    uint32_t k, n = 0;
+
+    r->column = ctx_alloc_array(ctx, c->nclasses, sizeof(int32_t));
+    r->mat_rgba = ctx_alloc_array(ctx, c->nclasses, 4 * sizeof(float));
+    r->mat_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
+    r->mat_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
+    if (!r->column || !r->mat_rgba || !r->mat_rgb || !r->mat_alpha)
+        return ctx_fail_nomem(ctx, "the colour ruler's materials", c->nclasses * 48u);
+    for (k = 0; k < c->nclasses; k++) {
+        if (!(c->class_alpha[k] > r->opts.min_opacity)) {
+            r->column[k] = -1;
+            continue;
+        }
+        r->column[k] = (int32_t)n;
+        memcpy(r->mat_rgb + 3 * n, c->class_rgb + 3 * k, 3 * sizeof(float));
+        memcpy(r->mat_rgba + 4 * n, c->class_rgb + 3 * k, 3 * sizeof(float));
+        r->mat_rgba[4 * n + 3] = 1.0f;
+        r->mat_alpha[n] = c->class_alpha[k];
+        n++;
+    }
+    r->nmaterials = n;
+    sw_ruler_params_init(&p);
+    p.min_transparency = c->ruler.min_transparency;
+    return ruler_build_params(ctx, &r->cruler, &p, r->mat_alpha, n);
+}
+
+/* Which path a frame takes. */
+static sw_composite resolve_mode(const sw_renderer *r)
+{
+    size_t rows, bytes;
+    if (r->opts.composite != SW_COMPOSITE_AUTO)
+        return r->opts.composite;
+    if (!r->cls.labels)
+        return SW_COMPOSITE_RULER;
+    rows = r->cruler.length / ruler_color_rows(&r->cruler) + 2;
+    bytes = rows * r->nmaterials * 4 * sizeof(float);
+    return bytes <= COLOR_RULER_AUTO_BYTES ? SW_COMPOSITE_COLOR_RULER : SW_COMPOSITE_RULER;
+}
+
+static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
+                                 const sw_transfer *tf, const sw_labels *labels,
+                                 const sw_render_options *opts, sw_renderer **out);
+
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
                              const sw_transfer *tf, const sw_render_options *opts,
                              sw_renderer **out)
+{
+    if (tf == NULL)
+        return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
+                   : SW_ERR_INVALID;
+    return renderer_create(ctx, vol, tf, NULL, opts, out);
+}
+
+sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
+                                    const sw_labels *labels,
+                                    const sw_render_options *opts, sw_renderer **out)
+{
+    if (labels == NULL)
+        return ctx ? ctx_fail(ctx, SW_ERR_INVALID,
+                              "sw_renderer_create_labels: NULL argument")
+                   : SW_ERR_INVALID;
+    return renderer_create(ctx, vol, NULL, labels, opts, out);
+}
+
+static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
+                                 const sw_transfer *tf, const sw_labels *labels,
+                                 const sw_render_options *opts, sw_renderer **out)
 {
     sw_renderer *r;
     sw_status st;
     double t0, t1;
     unsigned a;
 
-    if (ctx == NULL || vol == NULL || tf == NULL || opts == NULL || out == NULL)
+    if (ctx == NULL || vol == NULL || opts == NULL || out == NULL)
         return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
                    : SW_ERR_INVALID;
     if ((st = check_options(ctx, opts)) != SW_OK)
@@ -115,7 +205,8 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
     }
 
     t0 = ctx_now_ms();
-    st = classify_build(ctx, vol, tf, opts, &r->cls);
+    st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
+                        : classify_build(ctx, vol, tf, opts, &r->cls);
     if (st != SW_OK) {
         shader_free(ctx, &r->shade);
         ctx_free(ctx, r);
@@ -130,6 +221,10 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
         }
     }
     classify_release_dense(ctx, &r->cls);
+    if ((st = color_setup(r)) != SW_OK) {
+        sw_renderer_destroy(r);
+        return st;
+    }
 
     r->stats.classify_ms = t1 - t0;
     r->stats.encode_ms = ctx_now_ms() - t1;
@@ -153,7 +248,15 @@ void sw_renderer_destroy(sw_renderer *r)
         rle_free(r->ctx, &r->rle[a]);
     classify_free(r->ctx, &r->cls);
     inter_image_free(r->ctx, &r->img);
+    sw_ruler_destroy(r->public_ruler);
+    ruler_free(r->ctx, &r->cruler);
+    color_ruler_free(r->ctx, &r->ctable);
+    ctx_free(r->ctx, r->column);
+    ctx_free(r->ctx, r->mat_rgba);
+    ctx_free(r->ctx, r->mat_rgb);
+    ctx_free(r->ctx, r->mat_alpha);
     shader_free(r->ctx, &r->shade);
+    parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
 }
 
@@ -185,6 +288,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
 {
     factor_view f;
     composite_scene scene;
+    sw_composite mode;
     unsigned nthreads = parallel_threads(r->opts.threads);
     double t0, t1;
     sw_status st;
@@ -192,6 +296,16 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     if (view == NULL || target->pixels == NULL)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
 
+    /* The pool lives with the renderer, so threads start once, not per
+       stage; it is remade when the thread count changes. */
+    if (nthreads > 1 && (r->pool == NULL || r->pool_threads != nthreads)) {
+        parallel_pool_destroy(r->pool);
+        r->pool = NULL;
+        st = parallel_pool_create(r->ctx, nthreads, &r->pool);
+        if (st != SW_OK)
+            return st;
+        r->pool_threads = nthreads;
+    }
     t0 = ctx_now_ms();
     st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
                         target->height, &f);
@@ -203,19 +317,47 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         return st;
     shader_build(&r->shade, &r->opts, f.normal_to_eye);
 
-    scene.rle = &r->rle[f.axis];
-    scene.view = &f;
-    scene.class_rgb = r->cls.class_rgb;
-    scene.shade = r->shade.table;
-    scene.ruler = &r->cls.ruler;
-    scene.mode = r->opts.composite;
-    scene.shaded = r->opts.shading;
-    scene.depth_threshold = depth_threshold;
-    st = composite_frame(r->ctx, &scene, &r->img, nthreads);
+    mode = resolve_mode(r);
+    if (mode == SW_COMPOSITE_COLOR_RULER) {
+        color_scene cs;
+        if (r->ctable.table == NULL || r->ctable.d != f.sample_distance) {
+            st = color_ruler_build(r->ctx, &r->cruler, r->mat_rgb, r->mat_alpha,
+                                   r->nmaterials, f.sample_distance, &r->ctable);
+            if (st != SW_OK)
+                return st;
+        }
+        cs.rle = &r->rle[f.axis];
+        cs.view = &f;
+        cs.shade = r->shade.table;
+        cs.shaded = r->opts.shading;
+        cs.labels = r->cls.labels;
+        cs.depth_threshold = depth_threshold;
+        cs.ruler = &r->cruler;
+        cs.table = &r->ctable;
+        cs.column = r->column;
+        cs.nclasses = r->cls.nclasses;
+        cs.material = r->mat_rgba;
+        st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
+    } else {
+        scene.rle = &r->rle[f.axis];
+        scene.view = &f;
+        scene.class_rgb = r->cls.class_rgb;
+        scene.shade = r->shade.table;
+        scene.ruler = &r->cls.ruler;
+        scene.mode = mode;
+        scene.shaded = r->opts.shading;
+        scene.depth_threshold = depth_threshold;
+        scene.pool = nthreads > 1 ? r->pool : NULL;
+        st = composite_frame(r->ctx, &scene, &r->img, nthreads);
+    }
+    r->stats.composite = mode;
     if (st != SW_OK)
         return st;
     t1 = ctx_now_ms();
-    st = warp_frame(r->ctx, &f, &r->img, target, nthreads);
+    if (nthreads > 1)
+        warp_frame_pool(r->pool, &f, &r->img, target);
+    else
+        st = warp_frame(r->ctx, &f, &r->img, target, 1);
     if (st != SW_OK)
         return st;
 
@@ -299,4 +441,27 @@ sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
 void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out)
 {
     *out = r->stats;
+}
+
+sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out)
+{
+    sw_status st;
+    if (r == NULL || out == NULL)
+        return SW_ERR_INVALID;
+    if (r->public_ruler == NULL) {
+        double *rgb = ctx_alloc_array(r->ctx, r->nmaterials ? r->nmaterials : 1,
+                                      3 * sizeof(double));
+        uint32_t i;
+        if (rgb == NULL)
+            return ctx_fail_nomem(r->ctx, "the renderer's ruler", r->nmaterials * 24u);
+        for (i = 0; i < 3 * r->nmaterials; i++)
+            rgb[i] = r->mat_rgb[i];
+        st = ruler_wrap(r->ctx, &r->cruler, r->mat_alpha, rgb, r->nmaterials,
+                        &r->public_ruler);
+        ctx_free(r->ctx, rgb);
+        if (st != SW_OK)
+            return st;
+    }
+    *out = r->public_ruler;
+    return SW_OK;
 }

@@ -10,10 +10,12 @@
  *   scanline (j, k), s = k * nj + j, of ni voxels:
  *
  *     voxels:  . . . # # # # . . . . . # # . .     (. transparent)
- *     runs:   [  3  |   4   |    5    | 2 | 2 ]    uint16 lengths,
- *              transp  opaque  transp  opq  transp  first run transparent
- *                                                   (maybe 0 long), the
- *                                                   sum is ni
+ *     runs:   [  3  |   4   |    5    | 2 ]        uint16 lengths, in
+ *              transp  visible transp  vis         pairs: transparent
+ *                                                  (maybe 0 long), then
+ *                                                  visible (never 0); the
+ *                                                  trailing transparent
+ *                                                  run is implied
  *
  *   runs[]        uint16  | s0 runs | s1 runs | ...   run_start[s] .. run_start[s+1]
  *   voxels[]      6 bytes | s0 #... | s1 #... | ...   voxel_start[s] ..
@@ -22,8 +24,12 @@
  *   A scanline with no non-transparent voxel has no runs at all
  *   (run_start[s] == run_start[s+1]).
  *
+ *   extent[2s], extent[2s+1]   uint16: first visible column, one past the
+ *                              last (0, 0 for an empty scanline)
+ *
  * Run lengths fit 16 bits because ni <= SW_MAX_DIM. Run r of a scanline is
- * non-transparent exactly when r is odd.
+ * non-transparent exactly when r is odd; a scanline has an even number of
+ * runs, so a reader steps a pair at a time and meets only visible runs.
  */
 #include "rle.h"
 
@@ -63,7 +69,8 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
 
     r.run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
     r.voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
-    if (!r.run_start || !r.voxel_start) {
+    r.extent = ctx_calloc_array(ctx, nscan, 2 * sizeof(uint16_t));
+    if (!r.run_start || !r.voxel_start || !r.extent) {
         rle_free(ctx, &r);
         return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 16);
     }
@@ -87,9 +94,10 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
                 visible += (uint32_t)vis;
             }
             if (visible) {
-                /* the leading transparent run (maybe empty), then one run
-                   after each change */
-                nruns += 1 + runs;
+                /* a pair per visible run: the changes, plus the leading
+                   transparent run if the scanline starts visible, less
+                   the trailing transparent run if it ends transparent */
+                nruns += runs + (prev ? 1 : 0);
                 nvox += visible;
             }
         }
@@ -112,7 +120,7 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
         for (j = 0; j < r.nj; j++, s++) {
             uint16_t *run = r.runs + r.run_start[s];
             voxel_record *vox = r.voxels + r.voxel_start[s];
-            uint32_t nrun = 0, len = 0;
+            uint32_t nrun = 0, len = 0, end = 0, q;
             int cur = 0;
             if (r.run_start[s + 1] == r.run_start[s])
                 continue;
@@ -131,7 +139,12 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
                 if (vis)
                     *vox++ = rec;
             }
-            run[nrun++] = (uint16_t)len;
+            if (cur)
+                run[nrun++] = (uint16_t)len;
+            for (q = 0; q < nrun; q++)
+                end += run[q];
+            r.extent[2 * s] = run[0];
+            r.extent[2 * s + 1] = (uint16_t)end;
         }
     }
     *out = r;
@@ -144,6 +157,7 @@ void rle_free(sw_context *ctx, rle_volume *r)
     ctx_free(ctx, r->voxel_start);
     ctx_free(ctx, r->runs);
     ctx_free(ctx, r->voxels);
+    ctx_free(ctx, r->extent);
     memset(r, 0, sizeof(*r));
 }
 
@@ -151,7 +165,7 @@ uint64_t rle_bytes(const rle_volume *r)
 {
     uint64_t nscan = (uint64_t)r->nj * r->nk + 1;
     return r->nruns * sizeof(uint16_t) + r->nvoxels * sizeof(voxel_record) +
-           nscan * 2 * sizeof(uint64_t);
+           nscan * 2 * sizeof(uint64_t) + (nscan - 1) * 2 * sizeof(uint16_t);
 }
 
 void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,

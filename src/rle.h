@@ -23,6 +23,9 @@ typedef struct rle_volume {
     uint64_t *run_start;       /* nj*nk + 1: first run of each scanline   */
     uint64_t *voxel_start;     /* nj*nk + 1: first voxel of each scanline */
     uint16_t *runs;            /* run lengths, all scanlines in order     */
+    uint16_t *extent;          /* nj*nk pairs: columns [lo, hi) that hold
+                                  the scanline's visible voxels (0, 0 if
+                                  none), so a reader can skip it whole   */
     voxel_record *voxels;      /* non-transparent voxels, in order        */
     uint64_t nruns, nvoxels;
 } rle_volume;

@@ -17,7 +17,10 @@
  */
 #include "volume.h"
 
+#include "gzip.h"
+
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -246,27 +249,94 @@ static sw_status read_fully(sw_context *ctx, FILE *f, const char *path,
     return SW_OK;
 }
 
-sw_status sw_volume_load(sw_context *ctx, const char *path,
-                         const sw_volume_desc *desc, sw_volume **out)
+/* The file's size against the description, before anything is allocated;
+   *first is where the samples (raw) or the compressed stream (gzip) start. */
+static sw_status check_file_size(sw_context *ctx, const char *path,
+                                 const sw_volume_desc *desc,
+                                 const volume_source *src, size_t bytes,
+                                 uint64_t actual, uint64_t *first)
+{
+    uint64_t expected, before;
+    const char *hint = src->hint != NULL ? src->hint : "the header";
+
+    if (!checked_add_u64(src->start, src->skip, &before) ||
+        !checked_add_u64(before, bytes, &expected))
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: header bytes %llu plus samples overflow", path,
+                        (unsigned long long)src->start);
+    if (src->gzip) {
+        uint64_t packed, most;
+        if (actual < src->start)
+            return ctx_fail(ctx, SW_ERR_FORMAT,
+                            "%s: file is %llu bytes, but its compressed data "
+                            "should start at byte %llu (truncated file?)",
+                            path, (unsigned long long)actual,
+                            (unsigned long long)src->start);
+        packed = actual - src->start;
+        if (!checked_mul_u64(packed, GZIP_MAX_RATIO, &most))
+            most = UINT64_MAX;
+        if (most < UINT64_MAX - GZIP_SLACK && most + GZIP_SLACK < src->skip + bytes)
+            return ctx_fail(ctx, SW_ERR_FORMAT,
+                            "%s: %llu compressed bytes cannot hold the %llu bytes "
+                            "of %ux%ux%u %s voxels that %s describes (truncated "
+                            "file?)",
+                            path, (unsigned long long)packed,
+                            (unsigned long long)(src->skip + bytes),
+                            (unsigned)desc->dims[0], (unsigned)desc->dims[1],
+                            (unsigned)desc->dims[2], sw_scalar_name(desc->type),
+                            hint);
+        *first = src->start;
+        return SW_OK;
+    }
+    if (src->to_end) {
+        /* byte skip -1: the samples are the last bytes, after the header. */
+        if (!checked_add_u64(src->start, bytes, &expected))
+            return ctx_fail(ctx, SW_ERR_LIMIT, "%s: sizes overflow", path);
+        if (actual < expected)
+            return ctx_fail(ctx, SW_ERR_FORMAT,
+                            "%s: file is %llu bytes but %ux%ux%u %s voxels after "
+                            "a %llu-byte header need at least %llu: %llu bytes "
+                            "too short (check %s)",
+                            path, (unsigned long long)actual,
+                            (unsigned)desc->dims[0], (unsigned)desc->dims[1],
+                            (unsigned)desc->dims[2], sw_scalar_name(desc->type),
+                            (unsigned long long)src->start,
+                            (unsigned long long)expected,
+                            (unsigned long long)(expected - actual), hint);
+        *first = actual - bytes;
+        return SW_OK;
+    }
+    if (actual != expected) {
+        uint64_t diff = actual < expected ? expected - actual : actual - expected;
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "%s: file is %llu bytes but %ux%ux%u %s voxels after a "
+                        "%llu-byte header need %llu: %llu bytes too %s "
+                        "(check %s)",
+                        path, (unsigned long long)actual, (unsigned)desc->dims[0],
+                        (unsigned)desc->dims[1], (unsigned)desc->dims[2],
+                        sw_scalar_name(desc->type), (unsigned long long)before,
+                        (unsigned long long)expected, (unsigned long long)diff,
+                        actual < expected ? "short" : "long", hint);
+    }
+    *first = before;
+    return SW_OK;
+}
+
+sw_status volume_load_source(sw_context *ctx, const char *path,
+                             const sw_volume_desc *desc,
+                             const volume_source *src, sw_volume **out)
 {
     size_t voxels, bytes, tsize;
-    uint64_t expected;
+    uint64_t first = 0;
     struct stat sb;
     sw_volume *v = NULL;
     sw_status st;
     FILE *f;
 
-    if (ctx == NULL)
-        return SW_ERR_INVALID;
-    if (path == NULL || desc == NULL || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_load: NULL argument");
     st = volume_check_desc(ctx, desc, path, &voxels, &bytes);
     if (st != SW_OK)
         return st;
     tsize = sw_scalar_size(desc->type);
-    if (!checked_add_u64(desc->offset, bytes, &expected))
-        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: header bytes %llu plus samples "
-                        "overflow", path, (unsigned long long)desc->offset);
 
     f = fopen(path, "rb");
     if (f == NULL)
@@ -283,32 +353,24 @@ sw_status sw_volume_load(sw_context *ctx, const char *path,
                                           : "not a regular file");
         goto done;
     }
-    if ((uint64_t)sb.st_size != expected) {
-        uint64_t actual = (uint64_t)sb.st_size;
-        uint64_t diff = actual < expected ? expected - actual : actual - expected;
-        st = ctx_fail(ctx, SW_ERR_FORMAT,
-                      "%s: file is %llu bytes but %ux%ux%u %s voxels after a "
-                      "%llu-byte header need %llu: %llu bytes too %s "
-                      "(check --dims, --type and --header-bytes)",
-                      path, (unsigned long long)actual, (unsigned)desc->dims[0],
-                      (unsigned)desc->dims[1], (unsigned)desc->dims[2],
-                      sw_scalar_name(desc->type),
-                      (unsigned long long)desc->offset,
-                      (unsigned long long)expected, (unsigned long long)diff,
-                      actual < expected ? "short" : "long");
+    st = check_file_size(ctx, path, desc, src, bytes, (uint64_t)sb.st_size, &first);
+    if (st != SW_OK)
         goto done;
-    }
-    /* offset <= st_size, so it fits off_t. */
-    if (desc->offset > 0 && fseeko(f, (off_t)desc->offset, SEEK_SET) != 0) {
+    /* first <= st_size, so it fits off_t. */
+    if (first > 0 && fseeko(f, (off_t)first, SEEK_SET) != 0) {
         st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot skip %llu header bytes: %s",
-                      path, (unsigned long long)desc->offset, strerror(errno));
+                      path, (unsigned long long)first, strerror(errno));
         goto done;
     }
 
     st = volume_new(ctx, desc, path, &v);
     if (st != SW_OK)
         goto done;
-    st = read_fully(ctx, f, path, v->samples, bytes);
+    v->desc.offset = src->gzip ? 0 : first;
+    if (src->gzip)
+        st = gzip_read_exact(ctx, f, path, src->skip, v->samples, bytes);
+    else
+        st = read_fully(ctx, f, path, v->samples, bytes);
     if (st != SW_OK)
         goto done;
     if (tsize > 1 && desc->endian != host_endian())
@@ -323,6 +385,21 @@ done:
     }
     *out = v;
     return SW_OK;
+}
+
+sw_status sw_volume_load(sw_context *ctx, const char *path,
+                         const sw_volume_desc *desc, sw_volume **out)
+{
+    volume_source src;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || desc == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_load: NULL argument");
+    memset(&src, 0, sizeof(src));
+    src.skip = desc->offset;
+    src.hint = "--dims, --type and --header-bytes";
+    return volume_load_source(ctx, path, desc, &src, out);
 }
 
 sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc,
@@ -382,4 +459,62 @@ double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z
 {
     size_t nx = vol->desc.dims[0], ny = vol->desc.dims[1];
     return volume_value(vol, ((size_t)z * ny + y) * nx + x);
+}
+
+void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
+                         uint64_t *counts, size_t nbins)
+{
+    size_t n, i, b;
+    double x, t;
+    if (vol == NULL || counts == NULL || nbins == 0 || !(lo <= hi))
+        return;
+    memset(counts, 0, nbins * sizeof(*counts));
+    n = volume_voxels(vol);
+    for (i = 0; i < n; i++) {
+        x = volume_value(vol, i);
+        if (!(x >= lo && x <= hi))
+            continue;
+        /* x - lo <= hi - lo, so t is in [0, 1] unless hi - lo overflows. */
+        t = hi > lo ? (x - lo) / (hi - lo) : 0.0;
+        if (!(t >= 0.0))
+            t = 0.0;
+        b = (size_t)((t < 1.0 ? t : 1.0) * (double)nbins);
+        counts[b < nbins ? b : nbins - 1]++;
+    }
+}
+
+sw_status volume_rescale(sw_volume *v, double scale, double shift,
+                         const char *name)
+{
+    sw_volume_desc d = v->desc;
+    size_t n = volume_voxels(v), i;
+    void *samples;
+    sw_status st;
+
+    if (scale == 1.0 && shift == 0.0)
+        return SW_OK;
+    if (!(isfinite(scale) && isfinite(shift) && scale != 0))
+        return ctx_fail(v->ctx, SW_ERR_INVALID,
+                        "%s: scale %g and shift %g must be finite, scale not 0",
+                        name, scale, shift);
+    /* Scaled values are fractions: float32 keeps 24 bits, enough for any
+       16-bit scanner; float64 data stays float64. */
+    d.type = v->desc.type == SW_FLOAT64 ? SW_FLOAT64 : SW_FLOAT32;
+    samples = ctx_alloc_array(v->ctx, n, sw_scalar_size(d.type));
+    if (samples == NULL)
+        return ctx_fail_nomem(v->ctx, "scaled samples", n * sw_scalar_size(d.type));
+    for (i = 0; i < n; i++) {
+        double x = volume_value(v, i) * scale + shift;
+        if (d.type == SW_FLOAT64)
+            ((double *)samples)[i] = x;
+        else if (fabs(x) <= FLT_MAX)
+            ((float *)samples)[i] = (float)x;
+        else
+            ((float *)samples)[i] = x > 0 ? INFINITY : -INFINITY; /* refused below */
+    }
+    ctx_free(v->ctx, v->samples);
+    v->samples = samples;
+    v->desc = d;
+    st = volume_scan(v, name);
+    return st;
 }

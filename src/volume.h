@@ -29,4 +29,26 @@ double volume_value(const sw_volume *v, size_t i);
 sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
                             const char *name, size_t *voxels, size_t *bytes);
 
+/* Where the samples are in a file (see sw_header_info): skip start bytes,
+   decode (gzip or not), skip skip decoded bytes, then the samples, which
+   end where the file (or the stream) ends. to_end (raw only): the samples
+   are the file's last bytes. hint says what to check in a size error
+   ("the header", "--dims, --type and --header-bytes"). */
+typedef struct volume_source {
+    uint64_t start, skip;
+    int to_end, gzip;
+    const char *hint;
+} volume_source;
+
+/* The one entry that reads samples: sizes checked against the file
+   before any allocation, bytes swapped to host order, range scanned. */
+sw_status volume_load_source(sw_context *ctx, const char *path,
+                             const sw_volume_desc *desc,
+                             const volume_source *src, sw_volume **out);
+
+/* Replace the samples by stored * scale + shift, as float32 (float64 if
+   they were float64). Nothing to do for 1 and 0. */
+sw_status volume_rescale(sw_volume *v, double scale, double shift,
+                         const char *name);
+
 #endif /* SW_VOLUME_H */

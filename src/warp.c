@@ -84,6 +84,10 @@ static void clip_range(double a0, double da, double amin, double amax, double *l
     }
 }
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 static inline uint32_t byte_of(float x)
 {
     x = x > 0.0f ? x : 0.0f; /* also maps NaN to 0 */
@@ -94,6 +98,18 @@ static inline uint32_t byte_of(float x)
 /* Premultiplied colour over the background, as 8-bit RGBA in memory order. */
 static inline uint32_t pack_over(v4f c, const float bg[3])
 {
+#if defined(__SSE2__)
+    /* the same arithmetic four lanes at a time: clamp, scale, round, pack */
+    const v4f b = {bg[0], bg[1], bg[2], 0.0f};
+    v4f f = c + b * (1.0f - c[3]);
+    __m128 x = _mm_max_ps((__m128)f, _mm_setzero_ps()); /* NaN -> 0 */
+    __m128i q;
+    x = _mm_min_ps(x, _mm_set1_ps(1.0f));
+    q = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)));
+    q = _mm_packs_epi32(q, q);
+    q = _mm_packus_epi16(q, q);
+    return (uint32_t)_mm_cvtsi128_si32(q);
+#else
     float rest = 1.0f - c[3];
     uint32_t r = byte_of(c[0] + rest * bg[0]), g = byte_of(c[1] + rest * bg[1]),
              b = byte_of(c[2] + rest * bg[2]), a = byte_of(c[3]);
@@ -101,6 +117,7 @@ static inline uint32_t pack_over(v4f c, const float bg[3])
     uint32_t packed;
     memcpy(&packed, bytes, sizeof(packed));
     return packed;
+#endif
 }
 
 /* The bilinear blend at (u, v), with or without bounds tests. */
@@ -198,8 +215,9 @@ static void warp_row(const warp_job *job, uint32_t y)
     double lo = 0.0, hi = t->width, flo = 0.0, fhi = t->width;
     uint32_t touch_lo, touch_hi, fast_lo, fast_hi;
 
-    clip_range(u0, du, -1.0, (double)img->w, &lo, &hi);
-    clip_range(v0, dv, -1.0, (double)img->h, &lo, &hi);
+    /* reach: a pixel whose footprint meets the content */
+    clip_range(u0, du, (double)img->content_u0 - 1.0, (double)img->content_u1, &lo, &hi);
+    clip_range(v0, dv, (double)img->content_v0 - 1.0, (double)img->content_v1, &lo, &hi);
     clip_range(u0, du, 0.0, (double)img->w - 1.0, &flo, &fhi);
     clip_range(v0, dv, 0.0, (double)img->h - 1.0, &flo, &fhi);
     /* (nearly parallel edges put the bounds far outside the row) */
@@ -254,4 +272,15 @@ sw_status warp_frame(sw_context *ctx, const factor_view *view,
     job.target = target;
     job.rows.next = 0;
     return parallel_run(ctx, nthreads, warp_worker, &job);
+}
+
+void warp_frame_pool(parallel_pool *pool, const factor_view *view,
+                     const inter_image *img, const warp_target *target)
+{
+    warp_job job;
+    job.view = view;
+    job.img = img;
+    job.target = target;
+    job.rows.next = 0;
+    parallel_pool_run(pool, warp_worker, &job);
 }

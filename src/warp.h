@@ -27,5 +27,8 @@ typedef struct warp_target {
 sw_status warp_frame(sw_context *ctx, const factor_view *view,
                      const inter_image *img, const warp_target *target,
                      unsigned nthreads);
+/* The same on a pool's threads. */
+void warp_frame_pool(struct parallel_pool *pool, const factor_view *view,
+                     const inter_image *img, const warp_target *target);
 
 #endif /* SW_WARP_H */

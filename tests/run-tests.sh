@@ -24,6 +24,24 @@ for t in $suites; do
         failed="$failed $name"
     fi
 done
+# shell suites (tests/test_*.sh), after the programs they use are tested
+for t in tests/test_*.sh; do
+    [ -f "$t" ] || continue
+    name=$(basename "$t")
+    echo "==== $name"
+    if ! sh "$t"; then
+        failed="$failed $name"
+    fi
+done
+# fuzz targets replayed over their seed corpus and every crash found so far
+for r in "$BUILD"/fuzz/replay_*; do
+    [ -x "$r" ] || continue
+    name=${r##*/replay_}
+    echo "==== replay_$name"
+    if ! "$r" "tests/fuzz/corpus/$name" "tests/fuzz/crashes/$name"; then
+        failed="$failed replay_$name"
+    fi
+done
 if [ -n "$failed" ]; then
     echo "run-tests: FAILED:$failed" >&2
     exit 1

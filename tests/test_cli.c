@@ -78,7 +78,10 @@ static void test_help_and_version(void **state)
         "--max-voxels", "--demo", "--tf", "--min-opacity", "--max-opacity",
         "--composite", "--azimuth", "--elevation", "--roll", "--zoom", "--size",
         "--shading", "--light", "--material", "--background", "--frames",
-        "--step", "--threads", "-o", "--stats", "--help", "--version"};
+        "--step", "--threads", "-o", "--stats", "--help", "--version",
+        "--turntable", "--axis", "--frame-range", "--quiet", "--bit-depth",
+        "--depth", "--depth-threshold", "--stats-per-frame", "--window",
+        "--level", "--allow-any-data-path", "shearwarp info"};
     result r;
     size_t i;
     (void)state;
@@ -163,8 +166,9 @@ static void test_usage_errors(void **state)
     r = sw(raw, "--dims", "2x2x2", NULL);
     assert_error(&r, 64, "-o");
     done(&r);
+    /* no --dims and a name that gives none: the library says so */
     r = sw(raw, "-o", out, NULL);
-    assert_error(&r, 64, "--dims");
+    assert_error(&r, 65, "--dims");
     done(&r);
     r = sw("--demo", raw, "-o", out, NULL);
     assert_error(&r, 64, "not both");
@@ -326,15 +330,344 @@ static void test_frame_patterns(void **state)
     assert_true(tu_exists(tu_path(dir, "100%_1  .png")));
 }
 
+/* ---- outputs and animations (issue 5) --------------------------------- */
+
+static char *read_bytes(const char *path, size_t *len)
+{
+    char *b = tu_read_file(path, len);
+    if (b == NULL)
+        fail_msg("cannot read %s", path);
+    return b;
+}
+
+static int contains(const char *data, size_t len, const char *want)
+{
+    size_t n = strlen(want), i;
+    for (i = 0; i + n <= len; i++)
+        if (memcmp(data + i, want, n) == 0)
+            return 1;
+    return 0;
+}
+
+static void test_outputs(void **state)
+{
+    const char *dir = *state;
+    char exr[1024], png[1024];
+    char *b;
+    size_t len;
+    result r;
+
+    /* EXR by the extension, with depth and the metadata in its header */
+    snprintf(exr, sizeof(exr), "%s", tu_path(dir, "d.EXR"));
+    r = sw("--demo", "--size", "32x24", "--depth", "--depth-threshold", "0.3", "-o",
+           exr, NULL);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    done(&r);
+    b = read_bytes(exr, &len);
+    assert_true(len > 4 && memcmp(b, "\x76\x2f\x31\x01", 4) == 0);
+    assert_true(contains(b, len, "software"));
+    assert_true(contains(b, len, "shearwarp 0.1.0"));
+    assert_true(contains(b, len, "commandLine"));
+    assert_true(contains(b, len, "--depth-threshold 0.3"));
+    free(b);
+
+    /* PNG: 8-bit RGB by default, 16-bit, straight alpha (IHDR bytes 24, 25) */
+    snprintf(png, sizeof(png), "%s", tu_path(dir, "p.png"));
+    r = sw("--demo", "--size", "32x24", "-o", png, NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    b = read_bytes(png, &len);
+    assert_true(len > 26 && b[24] == 8 && b[25] == 2);
+    assert_true(contains(b, len, "sRGB"));
+    assert_true(contains(b, len, "Command line"));
+    free(b);
+    r = sw("--demo", "--size", "32x24", "--bit-depth", "16", "--background",
+           "transparent", "-o", png, NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    b = read_bytes(png, &len);
+    assert_true(len > 26 && b[24] == 16 && b[25] == 6);
+    assert_false(contains(b, len, "sRGB"));
+    free(b);
+    check_png_size(png, 32, 24);
+
+    /* -o - writes the PNG to standard output and nothing else */
+    r = sw("--demo", "--size", "32x24", "-o", "-", NULL);
+    assert_int_equal(r.status, 0);
+    assert_memory_equal(r.out, "\x89PNG\r\n\x1a\n", 8);
+    assert_string_equal(r.err, "");
+    done(&r);
+    assert_int_equal(tu_count_entries(dir), 2);
+}
+
+static void test_output_errors(void **state)
+{
+    const char *dir = *state;
+    char png[1024], exr[1024], plain[1024], under[2048], pat[1024];
+    result r;
+
+    snprintf(png, sizeof(png), "%s", tu_path(dir, "o.png"));
+    snprintf(exr, sizeof(exr), "%s", tu_path(dir, "o.exr"));
+    r = sw("--demo", "-o", tu_path(dir, "o.tif"), NULL);
+    assert_error(&r, 64, ".png or .exr");
+    done(&r);
+    r = sw("--demo", "--depth", "-o", png, NULL);
+    assert_error(&r, 64, "--depth");
+    done(&r);
+    r = sw("--demo", "--bit-depth", "16", "-o", exr, NULL);
+    assert_error(&r, 64, "--bit-depth");
+    done(&r);
+    r = sw("--demo", "--bit-depth", "12", "-o", png, NULL);
+    assert_error(&r, 64, "--bit-depth");
+    done(&r);
+    r = sw("--demo", "--depth-threshold", "0.5", "-o", exr, NULL);
+    assert_error(&r, 64, "--depth-threshold");
+    done(&r);
+    r = sw("--demo", "--depth", "--depth-threshold", "1", "-o", exr, NULL);
+    assert_error(&r, 64, "--depth-threshold");
+    done(&r);
+    r = sw("--demo", "--axis", "w", "-o", png, NULL);
+    assert_error(&r, 64, "--axis");
+    done(&r);
+    snprintf(pat, sizeof(pat), "%s", tu_path(dir, "f_%d.png"));
+    r = sw("--demo", "--turntable", "4", "--frames", "4", "-o", pat, NULL);
+    assert_error(&r, 64, "--turntable");
+    done(&r);
+    r = sw("--demo", "--turntable", "4", "--frame-range", "2:4", "-o", pat, NULL);
+    assert_error(&r, 64, "0..3");
+    done(&r);
+    r = sw("--demo", "--turntable", "4", "--frame-range", "3:2", "-o", pat, NULL);
+    assert_error(&r, 64, "--frame-range");
+    done(&r);
+    r = sw("--demo", "--turntable", "4", "--frame-range", ":", "-o", pat, NULL);
+    assert_error(&r, 64, "--frame-range");
+    done(&r);
+    r = sw("--demo", "-o", "-", "--stats", "-", NULL);
+    assert_error(&r, 64, "standard output");
+    done(&r);
+    assert_int_equal(tu_count_entries(dir), 0);
+
+    /* outputs that cannot be created: 73, and nothing left anywhere
+       (as root chmod would not stop the write: a missing folder, and a
+       path under a regular file) */
+    snprintf(plain, sizeof(plain), "%s", tu_path(dir, "plain"));
+    assert_int_equal(tu_write_file(plain, "x", 1), 0);
+    snprintf(under, sizeof(under), "%s/o.exr", plain);
+    r = sw("--demo", "--size", "16x16", "--depth", "-o", under, NULL);
+    assert_error(&r, 73, "o.exr");
+    done(&r);
+    snprintf(under, sizeof(under), "%s/f_%%d.png", plain);
+    r = sw("--demo", "--size", "16x16", "--turntable", "3", "-o", under, NULL);
+    assert_error(&r, 73, "f_0.png");
+    done(&r);
+    r = sw("--demo", "--size", "16x16", "-o", tu_path(dir, "none/o.png"), NULL);
+    assert_error(&r, 73, "none/o.png");
+    done(&r);
+    assert_int_equal(tu_count_entries(dir), 1); /* plain */
+}
+
+/* Frames split into ranges are the same files, byte for byte, as the whole
+   sequence: each frame's view depends on its number alone, and the
+   metadata leaves --frame-range out. */
+static void test_frame_range(void **state)
+{
+    static const char *pieces[] = {"0:1", "2:2", "3:"};
+    const char *dir = *state;
+    char pat[1024], whole[6][1024], name[1024];
+    size_t i;
+    result r;
+
+    snprintf(pat, sizeof(pat), "%s", tu_path(dir, "t_%02d.png"));
+    r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o", pat,
+           "--quiet", NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    for (i = 0; i < 6; i++) {
+        char from[1024];
+        snprintf(from, sizeof(from), "%s/t_%02u.png", dir, (unsigned)i);
+        snprintf(whole[i], sizeof(whole[i]), "%s/whole_%u", dir, (unsigned)i);
+        assert_int_equal(rename(from, whole[i]), 0);
+    }
+    for (i = 0; i < sizeof(pieces) / sizeof(pieces[0]); i++) {
+        r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o",
+               pat, "--frame-range", pieces[i], "--threads", i == 1 ? "1" : "3", NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+    }
+    assert_int_equal(tu_count_entries(dir), 12);
+    for (i = 0; i < 6; i++) {
+        size_t la, lb;
+        char *a, *b;
+        snprintf(name, sizeof(name), "%s/t_%02u.png", dir, (unsigned)i);
+        a = read_bytes(whole[i], &la);
+        b = read_bytes(name, &lb);
+        if (la != lb || memcmp(a, b, la) != 0)
+            fail_msg("frame %u differs between the whole and the pieces", (unsigned)i);
+        free(a);
+        free(b);
+    }
+    /* and the axis matters: frame 1 about y is another picture */
+    r = sw("--demo", "--size", "24x20", "--turntable", "6", "-o", pat,
+           "--frame-range", "1:1", NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    {
+        size_t la, lb;
+        char *a = read_bytes(whole[1], &la), *b;
+        snprintf(name, sizeof(name), "%s/t_01.png", dir);
+        b = read_bytes(name, &lb);
+        assert_true(la != lb || memcmp(a, b, la) != 0);
+        free(a);
+        free(b);
+    }
+}
+
+static void test_animation_messages(void **state)
+{
+    const char *dir = *state;
+    char pat[1024];
+    const char *line;
+    int lines = 0;
+    result r;
+
+    /* not a terminal: no progress line, but the ffmpeg command, and a
+       warning for the odd width */
+    snprintf(pat, sizeof(pat), "%s", tu_path(dir, "v_%03d.png"));
+    r = sw("--demo", "--size", "25x20", "--turntable", "3", "-o", pat, NULL);
+    assert_int_equal(r.status, 0);
+    assert_null(strchr(r.err, '\r'));
+    assert_non_null(strstr(r.err, "ffmpeg -framerate 24 -start_number 0 -i "));
+    assert_non_null(strstr(r.err, "v_%03d.png -frames:v 3 "));
+    assert_non_null(strstr(r.err, "pad=ceil(iw/2)*2:ceil(ih/2)*2"));
+    assert_non_null(strstr(r.err, "/v.mp4\n"));
+    assert_non_null(strstr(r.err, "warning: the size 25x20 is odd"));
+    done(&r);
+
+    /* --quiet: nothing at all; per-frame stats as JSON lines */
+    r = sw("--demo", "--size", "26x20", "--turntable", "3", "--frame-range", "1:",
+           "-o", pat, "--quiet", "--stats", "-", "--stats-per-frame", NULL);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    for (line = r.out; *line; line = strchr(line, '\n') + 1) {
+        char want[32];
+        snprintf(want, sizeof(want), "{\"frame\":%d,\"file\":", lines + 1);
+        if (strncmp(line, want, strlen(want)) != 0 || strchr(line, '\n') == NULL)
+            fail_msg("stats line %d: %s", lines, line);
+        assert_non_null(strstr(line, "\"render_ms\":"));
+        lines++;
+    }
+    assert_int_equal(lines, 2);
+    done(&r);
+}
+
+/* Header formats as INPUT, "info", --window/--level. */
+static void test_input_formats(void **state)
+{
+    static const char hdr[] = "NRRD0004\ntype: short\ndimension: 3\n"
+                              "sizes: 8 8 8\nspacings: 1 1 2\nencoding: raw\n"
+                              "endian: big\n\n";
+    const char *dir = *state;
+    char nrrd[1024], out[1024], named[1024];
+    uint8_t file[sizeof(hdr) - 1 + 8 * 8 * 8 * 2];
+    size_t i, h = sizeof(hdr) - 1;
+    result r;
+
+    memcpy(file, hdr, h);
+    for (i = 0; i < 512; i++) { /* -1000 .. 1555, big endian */
+        int v = (int)(i * 5) - 1000;
+        file[h + 2 * i] = (uint8_t)((unsigned)v >> 8);
+        file[h + 2 * i + 1] = (uint8_t)v;
+    }
+    snprintf(nrrd, sizeof(nrrd), "%s", tu_path(dir, "ct.nrrd"));
+    snprintf(out, sizeof(out), "%s", tu_path(dir, "ct.png"));
+    assert_int_equal(tu_write_file(nrrd, file, sizeof(file)), 0);
+
+    r = sw("info", nrrd, NULL);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    assert_non_null(strstr(r.out, "format:    NRRD\n"));
+    assert_non_null(strstr(r.out, "dims:      8 x 8 x 8 (512 voxels)"));
+    assert_non_null(strstr(r.out, "type:      int16, big endian"));
+    assert_non_null(strstr(r.out, "spacing:   1 x 1 x 2"));
+    assert_non_null(strstr(r.out, "range:     -1000 .. 1555"));
+    assert_non_null(strstr(r.out, "histogram: 32 bins"));
+    assert_non_null(strstr(r.out, "#"));
+    done(&r);
+
+    r = sw(nrrd, "--window", "400", "--level", "40", "--size", "32x32", "-o", out,
+           NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 32, 32);
+    done(&r);
+    /* the header gives the dims: --dims is a mistake */
+    r = sw(nrrd, "--dims", "8x8x8", "-o", out, NULL);
+    assert_error(&r, 65, "NRRD");
+    done(&r);
+    r = sw(nrrd, "--window", "400", "-o", out, NULL);
+    assert_error(&r, 64, "--level");
+    done(&r);
+    r = sw(nrrd, "--window", "-4", "--level", "0", "-o", out, NULL);
+    assert_error(&r, 64, "--window");
+    done(&r);
+    r = sw(nrrd, "--window", "4", "--level", "0", "--tf", "x.tf", "-o", out, NULL);
+    assert_error(&r, 64, "not both");
+    done(&r);
+    r = sw("info", tu_path(dir, "none.nrrd"), NULL);
+    assert_error(&r, 66, "none.nrrd");
+    done(&r);
+    r = sw("info", "--demo", NULL);
+    assert_error(&r, 64, "info");
+    done(&r);
+
+    /* the raw naming convention, without --dims */
+    snprintf(named, sizeof(named), "%s", tu_path(dir, "ct_8x8x8_int16.raw"));
+    assert_int_equal(tu_write_file(named, file + h, 1024), 0);
+    r = sw("info", "--endian", "big", named, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "range:     -1000 .. 1555"));
+    done(&r);
+}
+
+/* A real MRI (Colin27, Debian's mricron-data), if it is installed. */
+static void test_real_mri(void **state)
+{
+    static const char colin[] = "/usr/share/mricron/templates/ch2better.nii.gz";
+    const char *dir = *state;
+    char out[1024];
+    const char *san = getenv("SW_SANITIZE");
+    result r;
+
+    if (!tu_exists(colin) || (san != NULL && *san != '\0'))
+        skip(); /* slow under sanitizers: 35 million voxels */
+    snprintf(out, sizeof(out), "%s", tu_path(dir, "colin.png"));
+    r = sw("info", colin, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "dims:      301 x 370 x 316"));
+    assert_non_null(strstr(r.out, "NIfTI-1, gzip"));
+    done(&r);
+    r = sw(colin, "--window", "60", "--level", "70", "--elevation", "90", "--size",
+           "64x64", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 64, 64);
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_input_formats, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_real_mri, setup, teardown),
         cmocka_unit_test(test_help_and_version),
         cmocka_unit_test(test_readme_has_help),
         cmocka_unit_test_setup_teardown(test_usage_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_data_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_demo_and_stats, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_patterns, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_outputs, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_output_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_frame_range, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_animation_messages, setup, teardown),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -8,6 +8,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -161,6 +162,284 @@ static void test_create_failures(void **state)
     sw_context_destroy(ctx);
 }
 
+/* ---- float frames ------------------------------------------------------ */
+
+/* A PNG read with no transformation: raw samples (16-bit big-endian),
+   plus the colour chunks and text it carries. */
+typedef struct raw_png {
+    uint32_t w, h;
+    int depth, color_type, srgb, has_gamma;
+    png_fixed_point gamma;
+    char software[64], command[256];
+    uint8_t *px; /* rows packed, png_get_rowbytes apart */
+    size_t rowbytes;
+} raw_png;
+
+static void read_raw(const char *path, raw_png *r)
+{
+    FILE *f = fopen(path, "rb");
+    png_structp png;
+    png_infop info;
+    png_bytepp rows;
+    png_textp text;
+    int ntext = 0, i, intent;
+    uint32_t y;
+
+    memset(r, 0, sizeof(*r));
+    assert_non_null(f);
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = png_create_info_struct(png);
+    assert_non_null(png);
+    assert_non_null(info);
+    if (setjmp(png_jmpbuf(png)))
+        fail_msg("%s: libpng cannot read it", path);
+    png_init_io(png, f);
+    png_read_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
+    r->w = png_get_image_width(png, info);
+    r->h = png_get_image_height(png, info);
+    r->depth = png_get_bit_depth(png, info);
+    r->color_type = png_get_color_type(png, info);
+    r->srgb = png_get_sRGB(png, info, &intent) != 0;
+    r->has_gamma = png_get_gAMA_fixed(png, info, &r->gamma) != 0;
+    png_get_text(png, info, &text, &ntext);
+    for (i = 0; i < ntext; i++) {
+        if (strcmp(text[i].key, "Software") == 0)
+            snprintf(r->software, sizeof(r->software), "%s", text[i].text);
+        if (strcmp(text[i].key, "Command line") == 0)
+            snprintf(r->command, sizeof(r->command), "%s", text[i].text);
+    }
+    r->rowbytes = png_get_rowbytes(png, info);
+    r->px = malloc(r->rowbytes * r->h);
+    assert_non_null(r->px);
+    rows = png_get_rows(png, info);
+    for (y = 0; y < r->h; y++)
+        memcpy(r->px + y * r->rowbytes, rows[y], r->rowbytes);
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+}
+
+/* The oracle, straight from the definitions (png.c finds the same codes
+   by a table search). */
+static unsigned srgb8(double v)
+{
+    v = v > 0 ? (v < 1 ? v : 1) : 0;
+    v = v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+    return (unsigned)lrint(255 * v);
+}
+
+static unsigned lin16(double v)
+{
+    v = v > 0 ? (v < 1 ? v : 1) : 0;
+    return (unsigned)lrint(65535 * v);
+}
+
+/* A premultiplied frame: colour <= alpha except a few HDR pixels. */
+static float *float_frame(uint32_t w, uint32_t h, size_t stride)
+{
+    float *p = malloc(stride * h * sizeof(float));
+    uint32_t x, y;
+    assert_non_null(p);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float *q = p + y * stride + 4 * x;
+            float a = (float)((x * 7 + y * 3) % 13) / 12.0f;
+            q[0] = a * (float)x / (float)w;
+            q[1] = a * (float)y / (float)h * 0.05f; /* dark: the sRGB toe */
+            q[2] = (x + y) % 9 == 0 ? 1.7f : a * 0.5f;
+            q[3] = a;
+        }
+    return p;
+}
+
+static void test_frame_16bit_linear(void **state)
+{
+    const char *dir = *state;
+    const uint32_t w = 29, h = 17;
+    const size_t stride = 4 * w + 4;
+    float *rgba = float_frame(w, h, stride);
+    sw_frame frame = {w, h, rgba, stride, NULL, 0, 0.5};
+    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp --demo --bit-depth 16"};
+    sw_png_options o;
+    sw_context *ctx;
+    raw_png r;
+    char path[4096];
+    uint32_t x, y;
+    int k;
+
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "f16.png"));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    sw_png_options_init(&o);
+    o.bit_depth = 16;
+    o.background[0] = 0.25;
+    o.background[1] = 0.5;
+    o.background[2] = 1.0;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, &meta), SW_OK);
+    read_raw(path, &r);
+    assert_int_equal(r.w, w);
+    assert_int_equal(r.h, h);
+    assert_int_equal(r.depth, 16);
+    assert_int_equal(r.color_type, PNG_COLOR_TYPE_RGB);
+    assert_false(r.srgb);
+    assert_true(r.has_gamma);
+    assert_int_equal(r.gamma, PNG_GAMMA_LINEAR);
+    assert_string_equal(r.software, meta.software);
+    assert_string_equal(r.command, meta.command_line);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const float *q = rgba + y * stride + 4 * x;
+            const uint8_t *b = r.px + y * r.rowbytes + 6 * x;
+            for (k = 0; k < 3; k++) {
+                double over = q[k] + (1.0 - q[3]) * o.background[k];
+                assert_int_equal((unsigned)(b[2 * k] << 8 | b[2 * k + 1]), lin16(over));
+            }
+        }
+    free(r.px);
+
+    /* with alpha: straight colour, linear alpha */
+    o.alpha = 1;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_OK);
+    read_raw(path, &r);
+    assert_int_equal(r.color_type, PNG_COLOR_TYPE_RGB_ALPHA);
+    assert_string_equal(r.software, "");
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const float *q = rgba + y * stride + 4 * x;
+            const uint8_t *b = r.px + y * r.rowbytes + 8 * x;
+            for (k = 0; k < 3; k++)
+                assert_int_equal((unsigned)(b[2 * k] << 8 | b[2 * k + 1]),
+                                 q[3] > 0 ? lin16(q[k] / (double)q[3]) : 0);
+            assert_int_equal((unsigned)(b[6] << 8 | b[7]), lin16(q[3]));
+        }
+    free(r.px);
+    assert_int_equal(tu_count_entries(dir), 1);
+    sw_context_destroy(ctx);
+    free(rgba);
+}
+
+static void test_frame_8bit_srgb(void **state)
+{
+    const char *dir = *state;
+    const uint32_t w = 31, h = 19;
+    const size_t stride = 4 * w;
+    float *rgba = float_frame(w, h, stride);
+    sw_frame frame = {w, h, rgba, stride, NULL, 0, 0.5};
+    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp -o 'caf\xc3\xa9.png'"};
+    sw_png_options o;
+    sw_context *ctx;
+    raw_png r;
+    char path[4096];
+    uint32_t x, y;
+    int k;
+
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "f8.png"));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    sw_png_options_init(&o);
+    o.background[1] = 0.2;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, &meta), SW_OK);
+    read_raw(path, &r);
+    assert_int_equal(r.depth, 8);
+    assert_int_equal(r.color_type, PNG_COLOR_TYPE_RGB);
+    assert_true(r.srgb);
+    /* not ASCII: stored as iTXt, read back the same */
+    assert_string_equal(r.command, meta.command_line);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const float *q = rgba + y * stride + 4 * x;
+            for (k = 0; k < 3; k++)
+                assert_int_equal(r.px[y * r.rowbytes + 3 * x + k],
+                                 srgb8(q[k] + (1.0 - q[3]) * o.background[k]));
+        }
+    free(r.px);
+
+    o.alpha = 1;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, &meta), SW_OK);
+    read_raw(path, &r);
+    assert_int_equal(r.color_type, PNG_COLOR_TYPE_RGB_ALPHA);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const float *q = rgba + y * stride + 4 * x;
+            const uint8_t *b = r.px + y * r.rowbytes + 4 * x;
+            for (k = 0; k < 3; k++)
+                assert_int_equal(b[k], q[3] > 0 ? srgb8(q[k] / (double)q[3]) : 0);
+            assert_int_equal(b[3], (unsigned)lrint(255.0 * q[3]));
+        }
+    free(r.px);
+    sw_context_destroy(ctx);
+    free(rgba);
+}
+
+/* sw_encode_png_frame produces the bytes sw_write_png_frame stores. */
+typedef struct membuf {
+    uint8_t *data;
+    size_t len, cap;
+    int fail_after; /* calls before a refusal; < 0 never */
+} membuf;
+
+static int mem_write(void *user, const void *data, size_t size)
+{
+    membuf *m = user;
+    if (m->fail_after == 0)
+        return -1;
+    if (m->fail_after > 0)
+        m->fail_after--;
+    if (m->len + size > m->cap) {
+        m->cap = 2 * (m->len + size);
+        m->data = realloc(m->data, m->cap);
+        assert_non_null(m->data);
+    }
+    memcpy(m->data + m->len, data, size);
+    m->len += size;
+    return 0;
+}
+
+static void test_frame_stream(void **state)
+{
+    const char *dir = *state;
+    const uint32_t w = 12, h = 9;
+    float *rgba = float_frame(w, h, 4 * w);
+    sw_frame frame = {w, h, rgba, 4 * w, NULL, 0, 0.5};
+    sw_image_meta meta = {"x", NULL};
+    membuf m = {NULL, 0, 0, -1};
+    sw_png_options o;
+    sw_context *ctx;
+    char path[4096];
+    char *file;
+    size_t flen;
+
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "s.png"));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    sw_png_options_init(&o);
+    assert_int_equal(sw_encode_png_frame(ctx, &frame, &o, &meta, mem_write, &m), SW_OK);
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, &meta), SW_OK);
+    file = tu_read_file(path, &flen);
+    assert_non_null(file);
+    assert_int_equal(flen, m.len);
+    assert_memory_equal(file, m.data, flen);
+    free(file);
+    /* a refusing receiver stops the encoding */
+    m.len = 0;
+    m.fail_after = 2;
+    assert_int_equal(sw_encode_png_frame(ctx, &frame, &o, &meta, mem_write, &m),
+                     SW_ERR_IO);
+    /* options out of range */
+    o.bit_depth = 12;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_ERR_INVALID);
+    o.bit_depth = 8;
+    o.background[2] = 1.5;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_ERR_INVALID);
+    o.background[2] = 0;
+    frame.rgba_stride = 4 * w - 4;
+    assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_ERR_INVALID);
+    /* a missing folder: SW_ERR_CREATE, nothing made */
+    frame.rgba_stride = 4 * w;
+    assert_int_equal(sw_write_png_frame(ctx, tu_path(dir, "no/f.png"), &frame, &o, NULL),
+                     SW_ERR_CREATE);
+    assert_int_equal(tu_count_entries(dir), 1);
+    free(m.data);
+    sw_context_destroy(ctx);
+    free(rgba);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -168,6 +447,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_rgba, setup, teardown),
         cmocka_unit_test_setup_teardown(test_replace_existing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_create_failures, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_frame_16bit_linear, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_frame_8bit_srgb, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_frame_stream, setup, teardown),
     };
     return cmocka_run_group_tests_name("png", tests, NULL, NULL);
 }

@@ -246,7 +246,7 @@ static void check_reference(const sw_volume *vol, const sw_transfer *tf,
     reference_to_rgba8(ref, w * h, o->background, ref8);
     d = compare(img, ref8, (size_t)w * h);
     print_message("reference az %5.1f el %5.1f shading %d %s: mean %.3f p99 %d max %d (/255)\n",
-                  az, el, o->shading, o->composite == SW_COMPOSITE_RULER ? "ruler" : "float",
+                  az, el, o->shading, o->composite == SW_COMPOSITE_FLOAT ? "float" : "ruler",
                   d.mean, d.p99, d.max);
     assert_true(d.mean <= tol.mean);
     assert_true(d.p99 <= tol.p99);

@@ -84,7 +84,10 @@ static void check_axis(const classified *c, const rle_volume *r, unsigned axis)
                 if (q > 0)
                     assert_true(runs[q] > 0); /* only the first run may be empty */
             }
-            assert_true(nruns == 0 || sum == r->ni);
+            /* pairs of transparent and visible runs; the trailing
+               transparent run is implied */
+            assert_true(nruns % 2 == 0);
+            assert_true(sum <= r->ni);
             rle_decode_scanline(r, j, k, line);
             for (i = 0; i < r->ni; i++) {
                 uint32_t p[3];
@@ -160,8 +163,8 @@ static void test_min_opacity_is_the_threshold(void **state)
     assert_int_equal(c.nontransparent, 2);
     assert_int_equal(rle_encode(ctx, &c, 2, &r), SW_OK);
     assert_int_equal(r.nruns, 2);
-    assert_int_equal(r.runs[0], 2);
-    assert_int_equal(r.runs[1], 2);
+    assert_int_equal(r.runs[0], 2); /* values 10, 20: at or below 0.2 */
+    assert_int_equal(r.runs[1], 2); /* values 30, 40 */
     rle_free(ctx, &r);
     classify_free(ctx, &c);
     sw_transfer_destroy(tf);

@@ -10,10 +10,14 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "shearwarp.h"
@@ -34,33 +38,54 @@ enum {
 #define DEMO_ZOOM 1.7 /* the shell's radius is half the bounding sphere's */
 #define MAX_FRAMES 100000
 #define MAX_THREADS 1024
+#define PROGRESS_INTERVAL_MS 100.0 /* at most ten updates a second */
+#define VIDEO_FPS 24
+#define WINDOW_ALPHA 0.5 /* --window/--level: the ramp's opacity at L+W/2 */
+#define INFO_BINS 32
+#define INFO_BAR 40      /* characters of the longest histogram bar */
 
 /* This text is also the usage section of README.md, verbatim. */
 static const char usage_text[] =
     "Usage: shearwarp [options] INPUT -o OUT.png\n"
     "       shearwarp --demo [options] -o OUT.png\n"
+    "       shearwarp info [input options] INPUT\n"
     "\n"
-    "Render a 3-D scalar volume (a headerless raw file) to a PNG image on the\n"
+    "Render a 3-D scalar volume to a PNG or OpenEXR image on the\n"
     "CPU, by shear-warp factorization with transparency-ruler compositing.\n"
+    "'info' prints the dims, type, spacing, value range and a histogram.\n"
     "\n"
-    "Input (samples x fastest, then y, then z):\n"
-    "  --dims WxHxD          voxels along x, y and z (required with INPUT)\n"
+    "Input: NRRD (.nrrd, .nhdr), MetaImage (.mha, .mhd), NIfTI-1 (.nii,\n"
+    ".nii.gz), or raw samples (x fastest, then y, then z) described by the\n"
+    "options below or by a name such as skull_256x256x256_uint8.raw:\n"
+    "  --dims WxHxD          voxels along x, y and z (raw INPUT; without it\n"
+    "                        the name NAME_WxHxD_TYPE.raw gives dims and type)\n"
     "  --type TYPE           uint8 int8 uint16 int16 uint32 int32 float32\n"
     "                        float64 (default uint8)\n"
     "  --endian ORDER        little or big (default little)\n"
     "  --header-bytes N      bytes to skip before the first sample (default 0)\n"
     "  --spacing SX,SY,SZ    voxel size along x, y and z (default 1,1,1)\n"
     "  --max-voxels N        refuse larger volumes (default 2147483648)\n"
+    "  --allow-any-data-path let a header name a data file anywhere (default:\n"
+    "                        only in the header's folder, no '..')\n"
     "  --demo                render the built-in demo volume (128^3) instead\n"
     "\n"
     "Classification:\n"
     "  --tf FILE             transfer function file (format below). Default:\n"
     "                        a grey ramp, opacity 0 at 25% of the data range\n"
     "                        rising to 0.5 at 75%; with --demo, the demo's own\n"
+    "  --window W --level L  instead of --tf, a grey ramp from L-W/2 to L+W/2\n"
+    "                        in data units (CT: Hounsfield units)\n"
     "  --min-opacity O       voxels at or below O are skipped (default 1/512)\n"
     "  --max-opacity O       a ray stops once this opaque (default 0.998)\n"
-    "  --composite MODE      ruler (integer transparency ruler) or float (the\n"
-    "                        classic over operator) (default ruler)\n"
+    "  --labels FILE         INPUT is a label volume (uint8 or uint16 ids) and\n"
+    "                        FILE its label table, one 'INDEX NAME R G B A' a\n"
+    "                        line (0..255; A 0 hides a label), as 3D Slicer's\n"
+    "  --composite MODE      ruler (integer transparency ruler), float (the\n"
+    "                        classic over operator), color-ruler (one lookup\n"
+    "                        a sample, classified after interpolation; labels\n"
+    "                        nearest-neighbour) or auto: color-ruler for label\n"
+    "                        volumes whose table fits the caches, else ruler\n"
+    "                        (default auto)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -78,19 +103,39 @@ static const char usage_text[] =
     "                        lights; the first replaces the default -0.3,0.4,1\n"
     "  --material KA,KD,KS,N ambient, diffuse, specular, shininess\n"
     "                        (default 0.2,0.7,0.3,20)\n"
-    "  --background R,G,B    colour behind the volume, 0..1 (default 0,0,0)\n"
+    "  --background R,G,B    linear colour behind the volume, 0..1 (default\n"
+    "                        0,0,0), or 'transparent': PNG with straight alpha\n"
     "\n"
     "Animation and speed:\n"
-    "  --frames N            render N frames turning about the vertical axis\n"
+    "  --frames N            render N frames, turning --step degrees each\n"
     "                        (default 1); OUT must then be a pattern with one\n"
-    "                        integer conversion, such as head_%04d.png\n"
-    "  --step DEG            azimuth added per frame (default 360/N)\n"
+    "                        integer conversion, such as head_%04d.png;\n"
+    "                        frames are numbered from 0\n"
+    "  --step DEG            angle added per frame (default 360/N)\n"
+    "  --turntable N         N frames making one full turn (360/N a frame)\n"
+    "  --axis x|y|z          screen axis of the turn: y vertical (azimuth,\n"
+    "                        default), x horizontal (elevation), z the line\n"
+    "                        of sight (roll)\n"
+    "  --frame-range A:B     render frames A to B only (inclusive; A: and :B\n"
+    "                        run to the end or from 0), to resume or to split\n"
+    "                        a sequence: each frame is the same either way\n"
+    "  --quiet               no progress line (shown only on a terminal) and\n"
+    "                        no ffmpeg command at the end\n"
     "  --threads N           worker threads, 0 = one per core (default 0)\n"
     "\n"
     "Output:\n"
-    "  -o, --output FILE     the PNG to write (required)\n"
+    "  -o, --output FILE     the image to write (required): .png or .exr by\n"
+    "                        the name's extension; '-' writes PNG to standard\n"
+    "                        output. Written under a temporary name and\n"
+    "                        renamed, so a failure leaves nothing behind\n"
+    "  --bit-depth 8|16      PNG: 8-bit sRGB (default) or 16-bit linear\n"
+    "  --depth               EXR: add a float Z channel, the distance from the\n"
+    "                        front of the bounding sphere at which the opacity\n"
+    "                        first reaches the threshold (+inf where never)\n"
+    "  --depth-threshold O   opacity for --depth, in (0,1) (default 0.5)\n"
     "  --stats FILE          write timings and sizes as one JSON object to\n"
     "                        FILE ('-' for standard output)\n"
+    "  --stats-per-frame     instead, one JSON object per frame (JSON lines)\n"
     "  -h, --help            print this help and exit\n"
     "  --version             print the version and exit\n"
     "\n"
@@ -105,10 +150,13 @@ static const char usage_text[] =
     "73 cannot create output, 74 input/output error, 70 other.\n";
 
 typedef struct options {
-    const char *input, *output, *tf_path, *stats_path;
+    const char *input, *output, *tf_path, *stats_path, *labels_path;
     int demo, input_option; /* input_option: the first raw-only option */
     const char *input_option_name;
     sw_volume_desc desc;
+    int allow_any_data_path;
+    double window, level;        /* --window, --level                   */
+    int window_given, level_given;
     sw_render_options render;
     int lights_given;
     sw_view view;
@@ -116,7 +164,22 @@ typedef struct options {
     uint32_t width, height;
     unsigned frames;
     double step;
-    int step_given;
+    int step_given, frames_given, turntable_given;
+    char axis;                   /* 'x', 'y' (default) or 'z'           */
+    unsigned first, last;        /* --frame-range, inclusive            */
+    int range_given, first_given, last_given;
+    /* output */
+    enum { OUT_PNG, OUT_EXR } format;
+    int to_stdout;               /* -o -                                */
+    unsigned bit_depth;          /* PNG: 8 (sRGB) or 16 (linear)        */
+    int bit_depth_given;
+    int transparent;             /* --background transparent            */
+    int depth;                   /* EXR: a Z channel                    */
+    double depth_threshold;
+    int depth_threshold_given;
+    int quiet, stats_per_frame;
+    char *command_line;          /* for the image's metadata (malloc)   */
+    unsigned char *omit;         /* per argv: left out of command_line  */
 } options;
 
 /* An output name pattern: prefix, one integer conversion, suffix. */
@@ -135,9 +198,16 @@ typedef struct pattern {
 static void say(const char *fmt, ...) PRINTF_LIKE(1, 2);
 static int usage_error(const char *fmt, ...) PRINTF_LIKE(1, 2);
 
+static int info_mode; /* "shearwarp info": no output, no render options */
+static int progress_shown; /* a progress line without its newline is out */
+
 static void say(const char *fmt, ...)
 {
     va_list ap;
+    if (progress_shown) { /* end the progress line first */
+        fputc('\n', stderr);
+        progress_shown = 0;
+    }
     fputs("shearwarp: ", stderr);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
@@ -249,6 +319,38 @@ static int parse_size_list(const char *s, int n, uint32_t max, uint32_t *out)
         out[i] = (uint32_t)v;
         p = q + 1;
     }
+    return 1;
+}
+
+/* "A:B", "A:" or ":B" (frame numbers, inclusive); the open ends are
+   filled in once the number of frames is known. */
+static int parse_range(const char *s, options *o)
+{
+    const char *colon = strchr(s, ':');
+    char a[32];
+    uint64_t v;
+    size_t n;
+
+    if (colon == NULL || (n = (size_t)(colon - s)) >= sizeof(a))
+        return 0;
+    memcpy(a, s, n);
+    a[n] = '\0';
+    o->first_given = n > 0;
+    o->last_given = colon[1] != '\0';
+    if (!o->first_given && !o->last_given)
+        return 0;
+    o->first = 0;
+    if (o->first_given) {
+        if (!parse_u64(a, MAX_FRAMES, &v))
+            return 0;
+        o->first = (unsigned)v;
+    }
+    if (o->last_given) {
+        if (!parse_u64(colon + 1, MAX_FRAMES, &v) || v < o->first)
+            return 0;
+        o->last = (unsigned)v;
+    }
+    o->range_given = 1;
     return 1;
 }
 
@@ -381,11 +483,19 @@ static int parse_args(int argc, char **argv, options *o)
     sw_view_init(&o->view);
     o->width = o->height = 512;
     o->frames = 1;
+    o->axis = 'y';
+    o->bit_depth = 8;
+    o->depth_threshold = 0.5;
 
+    /* Options that choose which frames run or how the run reports are
+       left out of the images' metadata, so that any split of a sequence
+       gives the same bytes. NULL (no memory) only keeps them in. */
+    o->omit = calloc((size_t)argc + 1, 1);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL, *eq;
         char name[64];
         double d[4];
+        int first_arg = i;
         uint64_t u;
 
         if (a[0] != '-' || a[1] == '\0') {
@@ -413,6 +523,18 @@ static int parse_args(int argc, char **argv, options *o)
             o->demo = 1;
             continue;
         }
+        if (strcmp(a, "--allow-any-data-path") == 0) {
+            o->allow_any_data_path = 1;
+            continue;
+        }
+        if (strcmp(a, "--depth") == 0 || strcmp(a, "--quiet") == 0 ||
+            strcmp(a, "--stats-per-frame") == 0) {
+            *(a[2] == 'd' ? &o->depth : a[2] == 'q' ? &o->quiet
+                                                     : &o->stats_per_frame) = 1;
+            if (o->omit != NULL && a[2] != 'd')
+                o->omit[i] = 1;
+            continue;
+        }
         /* Every other option takes a value: "--opt VALUE" or "--opt=VALUE". */
         eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
         if (eq != NULL) {
@@ -431,12 +553,14 @@ static int parse_args(int argc, char **argv, options *o)
 #define IS(opt) (strcmp(name, opt) == 0)
         if (!(IS("-o") || IS("--output") || IS("--dims") || IS("--type") ||
               IS("--endian") || IS("--header-bytes") || IS("--spacing") ||
-              IS("--max-voxels") || IS("--tf") || IS("--min-opacity") ||
+              IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
-              IS("--threads") || IS("--stats")))
+              IS("--threads") || IS("--stats") || IS("--turntable") ||
+              IS("--axis") || IS("--frame-range") || IS("--bit-depth") ||
+              IS("--depth-threshold")))
             return usage_error("unknown option '%s'", name);
         if (v == NULL) {
             if (i + 1 >= argc)
@@ -454,6 +578,18 @@ static int parse_args(int argc, char **argv, options *o)
             o->stats_path = v;
         } else if (IS("--tf")) {
             o->tf_path = v;
+        } else if (IS("--labels")) {
+            o->labels_path = v;
+        } else if (IS("--window")) {
+            if (!parse_double(v, &o->window) || !(o->window > 0))
+                return usage_error("--window '%s': expected a width > 0 in data "
+                                   "units", v);
+            o->window_given = 1;
+        } else if (IS("--level")) {
+            if (!parse_double(v, &o->level))
+                return usage_error("--level '%s': expected a number (the "
+                                   "window's centre, data units)", v);
+            o->level_given = 1;
         } else if (IS("--dims")) {
             if (!parse_size_list(v, 3, UINT32_MAX, o->desc.dims))
                 return usage_error("--dims '%s': expected WxHxD, three whole "
@@ -498,8 +634,13 @@ static int parse_args(int argc, char **argv, options *o)
                 o->render.composite = SW_COMPOSITE_RULER;
             else if (strcmp(v, "float") == 0)
                 o->render.composite = SW_COMPOSITE_FLOAT;
+            else if (strcmp(v, "color-ruler") == 0)
+                o->render.composite = SW_COMPOSITE_COLOR_RULER;
+            else if (strcmp(v, "auto") == 0)
+                o->render.composite = SW_COMPOSITE_AUTO;
             else
-                return usage_error("--composite '%s': expected ruler or float", v);
+                return usage_error("--composite '%s': expected ruler, float, "
+                                   "color-ruler or auto", v);
         } else if (IS("--azimuth") || IS("--elevation") || IS("--roll")) {
             if (!parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
                 return usage_error("%s '%s': expected an angle in degrees", name, v);
@@ -553,15 +694,39 @@ static int parse_args(int argc, char **argv, options *o)
             o->render.specular = d[2];
             o->render.shininess = d[3];
         } else if (IS("--background")) {
-            if (!parse_list(v, ',', 3, d) || d[0] < 0 || d[0] > 1 || d[1] < 0 ||
-                d[1] > 1 || d[2] < 0 || d[2] > 1)
-                return usage_error("--background '%s': expected R,G,B, each 0..1", v);
-            memcpy(o->render.background, d, sizeof(o->render.background));
-        } else if (IS("--frames")) {
+            o->transparent = strcmp(v, "transparent") == 0;
+            if (!o->transparent &&
+                (!parse_list(v, ',', 3, d) || d[0] < 0 || d[0] > 1 || d[1] < 0 ||
+                 d[1] > 1 || d[2] < 0 || d[2] > 1))
+                return usage_error("--background '%s': expected R,G,B, each 0..1, "
+                                   "or transparent", v);
+            if (!o->transparent)
+                memcpy(o->render.background, d, sizeof(o->render.background));
+        } else if (IS("--frames") || IS("--turntable")) {
             if (!parse_u64(v, MAX_FRAMES, &u) || u == 0)
-                return usage_error("--frames '%s': expected a whole number "
-                                   "1..%d", v, MAX_FRAMES);
+                return usage_error("%s '%s': expected a whole number "
+                                   "1..%d", name, v, MAX_FRAMES);
             o->frames = (unsigned)u;
+            *(IS("--frames") ? &o->frames_given : &o->turntable_given) = 1;
+        } else if (IS("--axis")) {
+            if (strcmp(v, "x") != 0 && strcmp(v, "y") != 0 && strcmp(v, "z") != 0)
+                return usage_error("--axis '%s': expected x, y or z", v);
+            o->axis = v[0];
+        } else if (IS("--frame-range")) {
+            if (!parse_range(v, o))
+                return usage_error("--frame-range '%s': expected A:B, A: or :B "
+                                   "with frame numbers A <= B (from 0)", v);
+        } else if (IS("--bit-depth")) {
+            if (strcmp(v, "8") != 0 && strcmp(v, "16") != 0)
+                return usage_error("--bit-depth '%s': expected 8 or 16", v);
+            o->bit_depth = (unsigned)atoi(v);
+            o->bit_depth_given = 1;
+        } else if (IS("--depth-threshold")) {
+            if (!parse_double(v, &d[0]) || !(d[0] > 0 && d[0] < 1))
+                return usage_error("--depth-threshold '%s': expected a number in "
+                                   "(0,1)", v);
+            o->depth_threshold = d[0];
+            o->depth_threshold_given = 1;
         } else if (IS("--step")) {
             if (!parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
                 return usage_error("--step '%s': expected an angle in degrees", v);
@@ -573,6 +738,9 @@ static int parse_args(int argc, char **argv, options *o)
                                    "0..%d", v, MAX_THREADS);
             o->render.threads = (unsigned)u;
         }
+        if (o->omit != NULL &&
+            (IS("--frame-range") || IS("--stats") || IS("--threads")))
+            memset(o->omit + first_arg, 1, (size_t)(i - first_arg + 1));
         if (!o->input_option) {
             size_t k;
             for (k = 0; k < sizeof(raw_only) / sizeof(raw_only[0]); k++)
@@ -591,9 +759,15 @@ static int parse_args(int argc, char **argv, options *o)
                            o->input_option_name);
     if (!o->demo && o->input == NULL)
         return usage_error("no INPUT (or --demo) given");
-    if (!o->demo && o->desc.dims[0] == 0)
-        return usage_error("%s: --dims WxHxD is required for a raw INPUT",
-                           o->input);
+    if (o->window_given != o->level_given)
+        return usage_error("--window and --level go together");
+    if (o->window_given && o->tf_path != NULL)
+        return usage_error("give --tf or --window/--level, not both");
+    if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
+        return usage_error("--labels classifies a label INPUT: not with --tf, "
+                           "--window or --demo");
+    if (info_mode)
+        return o->demo ? usage_error("info needs an INPUT, not --demo") : -1;
     if (o->output == NULL)
         return usage_error("no output file: use -o OUT.png");
     if (o->demo && !o->angle_given) {
@@ -602,8 +776,16 @@ static int parse_args(int argc, char **argv, options *o)
     }
     if (o->demo && !o->zoom_given)
         o->view.zoom = DEMO_ZOOM;
+    if (o->turntable_given && (o->frames_given || o->step_given))
+        return usage_error("--turntable N is a full turn in N frames; give it "
+                           "or --frames N --step DEG, not both");
     if (!o->step_given)
         o->step = 360.0 / o->frames;
+    if (!o->range_given || !o->last_given)
+        o->last = o->frames - 1;
+    if (o->first > o->last || o->last >= o->frames)
+        return usage_error("--frame-range %u:%u: the sequence has frames 0..%u",
+                           o->first, o->last, o->frames - 1);
     return -1;
 }
 
@@ -613,6 +795,18 @@ static int compare_doubles(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
+}
+
+/* The --composite name of the path a frame took. */
+static const char *composite_name(sw_composite c)
+{
+    switch (c) {
+    case SW_COMPOSITE_RULER: return "ruler";
+    case SW_COMPOSITE_FLOAT: return "float";
+    case SW_COMPOSITE_COLOR_RULER: return "color-ruler";
+    case SW_COMPOSITE_AUTO: return "auto";
+    }
+    return "ruler";
 }
 
 static double median(const double *v, unsigned n)
@@ -628,22 +822,22 @@ static double median(const double *v, unsigned n)
 }
 
 static void write_stats_json(FILE *f, const options *o, const sw_stats *st,
-                             const double *ms)
+                             const double *ms, unsigned count)
 {
     unsigned i;
     fprintf(f, "{\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"render_ms\":[",
             st->classify_ms, st->encode_ms);
-    for (i = 0; i < o->frames; i++)
+    for (i = 0; i < count; i++)
         fprintf(f, "%s%.3f", i ? "," : "", ms[i]);
     fprintf(f,
             "],\"render_ms_median\":%.3f,\"voxels\":%llu,"
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,\"threads\":%u,"
             "\"frames\":%u,\"composite\":\"%s\",\"width\":%u,\"height\":%u,"
             "\"ruler_length\":%u}\n",
-            median(ms, o->frames), (unsigned long long)st->voxels,
+            median(ms, count), (unsigned long long)st->voxels,
             (unsigned long long)st->nontransparent_voxels,
-            (unsigned long long)st->rle_bytes, st->threads, o->frames,
-            o->render.composite == SW_COMPOSITE_FLOAT ? "float" : "ruler",
+            (unsigned long long)st->rle_bytes, st->threads, count,
+            composite_name(st->composite),
             (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
 }
 
@@ -701,10 +895,11 @@ static void stats_abandon(stats_file *sf)
 }
 
 static int stats_commit(const char *path, stats_file *sf, const options *o,
-                        const sw_stats *st, const double *ms)
+                        const sw_stats *st, const double *ms, unsigned count)
 {
     int ok;
-    write_stats_json(sf->f, o, st, ms);
+    if (!o->stats_per_frame) /* else the lines are written already */
+        write_stats_json(sf->f, o, st, ms, count);
     if (sf->tmp == NULL) {
         if (fflush(stdout) != 0) {
             say("standard output: write failed: %s", strerror(errno));
@@ -734,7 +929,403 @@ static int stats_commit(const char *path, stats_file *sf, const options *o,
     return 0;
 }
 
+/* ---- frames, images, progress ----------------------------------------- */
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* Frame i of the sequence: the start view turned by i steps about the
+   axis. Computed from i alone, so any split of the sequence into ranges
+   renders the same frames. */
+static sw_view frame_view(const options *o, unsigned i)
+{
+    sw_view v = o->view;
+    double *angle = o->axis == 'x' ? &v.elevation : o->axis == 'z' ? &v.roll
+                                                                   : &v.azimuth;
+    *angle = fmod(*angle + i * o->step, 360.0);
+    return v;
+}
+
+static int stdout_write(void *user, const void *data, size_t size)
+{
+    (void)user;
+    return fwrite(data, 1, size, stdout) == size ? 0 : -1;
+}
+
+/* Write one frame in the output's format. An interrupt while a file is
+   being written would leave its temporary behind, so the signals that
+   end a batch job are held until the write is over (the renderer's
+   threads have all been joined by then). */
+static int write_image(sw_context *ctx, const options *o, const char *name,
+                       const sw_frame *frame, const sw_image_meta *meta)
+{
+    sigset_t hold, old;
+    sw_png_options png;
+    sw_status st;
+
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigaddset(&hold, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &hold, &old);
+    sw_png_options_init(&png);
+    png.bit_depth = o->bit_depth;
+    png.alpha = o->transparent;
+    memcpy(png.background, o->render.background, sizeof(png.background));
+    if (o->format == OUT_EXR)
+        st = sw_write_exr(ctx, name, frame, meta);
+    else if (o->to_stdout)
+        st = sw_encode_png_frame(ctx, frame, &png, meta, stdout_write, NULL);
+    else
+        st = sw_write_png_frame(ctx, name, frame, &png, meta);
+    if (st == SW_OK && o->to_stdout && fflush(stdout) != 0) {
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
+        say("standard output: write failed: %s", strerror(errno));
+        return EXIT_IOERR;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    if (st != SW_OK) {
+        if (o->to_stdout && st == SW_ERR_IO) {
+            say("standard output: write failed");
+            return EXIT_IOERR;
+        }
+        return fail_lib(ctx, st);
+    }
+    return 0;
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+/* --stats-per-frame: one self-contained JSON object a line. */
+static void write_frame_json(FILE *f, const options *o, const sw_stats *st,
+                             unsigned i, const sw_view *v, const char *name,
+                             double write_ms)
+{
+    fprintf(f, "{\"frame\":%u,\"file\":", i);
+    json_string(f, o->to_stdout ? "-" : name);
+    fprintf(f,
+            ",\"azimuth\":%.6g,\"elevation\":%.6g,\"roll\":%.6g,"
+            "\"render_ms\":%.3f,\"composite_ms\":%.3f,\"warp_ms\":%.3f,"
+            "\"write_ms\":%.3f,\"principal_axis\":\"%c\",\"threads\":%u,"
+            "\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"voxels\":%llu,"
+            "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,"
+            "\"composite\":\"%s\",\"width\":%u,\"height\":%u,\"ruler_length\":%u}\n",
+            v->azimuth, v->elevation, v->roll, st->render_ms, st->composite_ms,
+            st->warp_ms, write_ms, "xyz"[st->principal_axis % 3], st->threads,
+            st->classify_ms, st->encode_ms, (unsigned long long)st->voxels,
+            (unsigned long long)st->nontransparent_voxels,
+            (unsigned long long)st->rle_bytes,
+            composite_name(st->composite),
+            (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
+}
+
+/* The progress line: on a terminal only, rewritten in place with \r. */
+typedef struct progress {
+    int on;
+    unsigned total;
+    double start, last;
+} progress;
+
+
+static void progress_start(progress *p, unsigned total, int on)
+{
+    p->on = on;
+    p->total = total;
+    p->start = now_ms();
+    p->last = -1e9;
+}
+
+static void format_duration(double ms, char *out, size_t size)
+{
+    unsigned long s = (unsigned long)(ms / 1000.0 + 0.5);
+    if (s >= 3600)
+        snprintf(out, size, "%lu:%02lu:%02lu", s / 3600, s / 60 % 60, s % 60);
+    else
+        snprintf(out, size, "%lu:%02lu", s / 60, s % 60);
+}
+
+static void progress_update(progress *p, unsigned done)
+{
+    double now = now_ms(), elapsed = now - p->start;
+    char line[128], e[32], left[32];
+
+    if (!p->on || (now - p->last < PROGRESS_INTERVAL_MS && done < p->total))
+        return;
+    p->last = now;
+    format_duration(elapsed, e, sizeof(e));
+    format_duration(elapsed / done * (p->total - done), left, sizeof(left));
+    snprintf(line, sizeof(line), "frame %u of %u, %s elapsed, %s left", done,
+             p->total, e, left);
+    fprintf(stderr, "\rshearwarp: %-56s", line);
+    fflush(stderr);
+    progress_shown = 1;
+}
+
+static void progress_end(progress *p)
+{
+    if (p->on && progress_shown) {
+        fputc('\n', stderr);
+        progress_shown = 0;
+    }
+}
+
+/* ---- command lines ---------------------------------------------------- */
+
+/* Append s to the buffer as one shell word. */
+static void shell_word(char **buf, size_t *len, size_t *cap, const char *s)
+{
+    static const char safe[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                               "0123456789%+,-./:=@_";
+    size_t need = 4 * strlen(s) + 4, i;
+    int quote = *s == '\0' || strspn(s, safe) != strlen(s);
+    char *p;
+
+    if (*buf == NULL)
+        return;
+    if (*len + need >= *cap) {
+        *cap = 2 * (*len + need);
+        p = realloc(*buf, *cap);
+        if (p == NULL) {
+            free(*buf);
+            *buf = NULL;
+            return;
+        }
+        *buf = p;
+    }
+    p = *buf + *len;
+    if (*len > 0)
+        *p++ = ' ';
+    if (quote)
+        *p++ = '\'';
+    for (i = 0; s[i]; i++) {
+        if (s[i] == '\'') { /* close, escaped quote, reopen */
+            memcpy(p, "'\\''", 4);
+            p += 4;
+        } else {
+            *p++ = s[i];
+        }
+    }
+    if (quote)
+        *p++ = '\'';
+    *p = '\0';
+    *len = (size_t)(p - *buf);
+}
+
+/* The command line for the images' metadata, less the arguments marked
+   in omit; NULL without memory. */
+static char *command_line(int argc, char **argv, const unsigned char *omit)
+{
+    size_t len = 0, cap = 256;
+    char *buf = malloc(cap);
+    int i;
+    if (buf != NULL)
+        buf[0] = '\0';
+    for (i = 0; i < argc; i++)
+        if (omit == NULL || !omit[i])
+            shell_word(&buf, &len, &cap, i == 0 ? "shearwarp" : argv[i]);
+    return buf;
+}
+
+/* The video to suggest: the pattern's text before its conversion, less
+   trailing separators, plus .mp4 ("head_%04d.png" -> "head.mp4"). */
+static void video_name(const char *pat_text, char *out, size_t size)
+{
+    const char *c = pat_text;
+    size_t n;
+    while (*c && !(c[0] == '%' && c[1] != '%'))
+        c += c[0] == '%' ? 2 : 1;
+    n = (size_t)(c - pat_text);
+    while (n > 0 && strchr("_-. ", pat_text[n - 1]) != NULL)
+        n--;
+    if (n == 0 || pat_text[n - 1] == '/')
+        snprintf(out, size, "%.*svideo.mp4", (int)n, pat_text);
+    else
+        snprintf(out, size, "%.*s.mp4", (int)n, pat_text);
+}
+
+/* After an animation: the ffmpeg command that makes it a video. */
+static void video_hint(const options *o)
+{
+    size_t len = 0, cap = 512;
+    char *cmd = malloc(cap), start[32], frames[32], fps[16], video[4096];
+    int odd = (o->width | o->height) & 1;
+
+    if (cmd == NULL)
+        return;
+    cmd[0] = '\0';
+    snprintf(fps, sizeof(fps), "%d", VIDEO_FPS);
+    snprintf(start, sizeof(start), "%u", o->first);
+    snprintf(frames, sizeof(frames), "%u", o->last - o->first + 1);
+    video_name(o->output, video, sizeof(video));
+    shell_word(&cmd, &len, &cap, "ffmpeg");
+    shell_word(&cmd, &len, &cap, "-framerate");
+    shell_word(&cmd, &len, &cap, fps);
+    if (o->format == OUT_EXR) { /* EXR is linear: show it as sRGB */
+        shell_word(&cmd, &len, &cap, "-apply_trc");
+        shell_word(&cmd, &len, &cap, "iec61966_2_1");
+    }
+    shell_word(&cmd, &len, &cap, "-start_number");
+    shell_word(&cmd, &len, &cap, start);
+    shell_word(&cmd, &len, &cap, "-i");
+    shell_word(&cmd, &len, &cap, o->output);
+    shell_word(&cmd, &len, &cap, "-frames:v");
+    shell_word(&cmd, &len, &cap, frames);
+    if (odd) {
+        shell_word(&cmd, &len, &cap, "-vf");
+        shell_word(&cmd, &len, &cap, "pad=ceil(iw/2)*2:ceil(ih/2)*2");
+    }
+    shell_word(&cmd, &len, &cap, "-c:v");
+    shell_word(&cmd, &len, &cap, "libx264");
+    shell_word(&cmd, &len, &cap, "-pix_fmt");
+    shell_word(&cmd, &len, &cap, "yuv420p");
+    shell_word(&cmd, &len, &cap, video);
+    if (cmd == NULL)
+        return;
+    if (odd)
+        say("warning: the size %ux%u is odd, which H.264 refuses; the command "
+            "below pads it by a pixel",
+            (unsigned)o->width, (unsigned)o->height);
+    say("to make a video: %s", cmd);
+    free(cmd);
+}
+
+/* The output's format and what goes with it; after the pattern check. */
+static int check_output(options *o)
+{
+    const char *base = strrchr(o->output, '/'), *dot;
+    base = base != NULL ? base + 1 : o->output;
+    dot = strrchr(base, '.');
+
+    o->to_stdout = strcmp(o->output, "-") == 0;
+    if (o->to_stdout) {
+        o->format = OUT_PNG;
+        if (o->frames > 1)
+            return usage_error("-o -: standard output takes one image, not %u "
+                               "frames", o->frames);
+        if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
+            return usage_error("-o - and --stats - cannot both use standard "
+                               "output");
+        if (isatty(1))
+            return usage_error("-o -: standard output is a terminal; redirect "
+                               "it to a file or a pipe");
+    } else if (dot != NULL && strcasecmp(dot, ".png") == 0) {
+        o->format = OUT_PNG;
+    } else if (dot != NULL && strcasecmp(dot, ".exr") == 0) {
+        o->format = OUT_EXR;
+    } else {
+        return usage_error("-o '%s': the name must end in .png or .exr (or be "
+                           "'-' for PNG on standard output)", o->output);
+    }
+    if (o->depth && o->format != OUT_EXR)
+        return usage_error("--depth needs an EXR output (-o NAME.exr)");
+    if (o->depth_threshold_given && !o->depth)
+        return usage_error("--depth-threshold needs --depth");
+    if (o->bit_depth_given && o->format != OUT_PNG)
+        return usage_error("--bit-depth is for PNG; EXR is always half float");
+    return -1;
+}
+
 /* ---- main ------------------------------------------------------------- */
+
+/* ---- input ------------------------------------------------------------ */
+
+static sw_status open_input(sw_context *ctx, const options *o, sw_volume **vol,
+                            sw_header_info *info)
+{
+    sw_open_options oo;
+    sw_open_options_init(&oo);
+    oo.raw = o->desc;
+    oo.max_voxels = o->desc.max_voxels;
+    oo.allow_any_data_path = o->allow_any_data_path;
+    return sw_volume_open(ctx, o->input, &oo, vol, info);
+}
+
+/* "shearwarp info INPUT": what a user needs to write a transfer function. */
+static int run_info(const options *o)
+{
+    sw_context *ctx = NULL;
+    sw_volume *vol = NULL;
+    sw_header_info h;
+    sw_volume_desc d;
+    uint64_t counts[INFO_BINS], top = 0;
+    double lo, hi;
+    sw_status st;
+    unsigned i;
+    int rc = 0;
+
+    st = sw_context_create(NULL, &ctx);
+    if (st != SW_OK) {
+        say("cannot create a context: %s", sw_strerror(st));
+        return exit_for(st);
+    }
+    st = open_input(ctx, o, &vol, &h);
+    if (st != SW_OK) {
+        rc = fail_lib(ctx, st);
+        sw_context_destroy(ctx);
+        return rc;
+    }
+    sw_volume_get_desc(vol, &d);
+    sw_volume_range(vol, &lo, &hi);
+    printf("file:      %s\n", o->input);
+    printf("format:    %s%s\n", sw_format_name(h.format),
+           h.encoding == SW_ENCODING_GZIP ? ", gzip" : "");
+    if (h.data_file[0] != '\0')
+        printf("data file: %s\n", h.data_file);
+    printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0],
+           (unsigned)d.dims[1], (unsigned)d.dims[2],
+           (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
+    printf("type:      %s", sw_scalar_name(h.desc.type));
+    if (sw_scalar_size(h.desc.type) > 1)
+        printf(", %s endian", h.desc.endian == SW_BIG_ENDIAN ? "big" : "little");
+    if (h.scale != 1.0 || h.shift != 0.0)
+        printf("; values = stored * %.9g + %.9g, as %s", h.scale, h.shift,
+               sw_scalar_name(d.type));
+    printf("\nspacing:   %.9g x %.9g x %.9g\n", d.spacing[0], d.spacing[1],
+           d.spacing[2]);
+    printf("range:     %.9g .. %.9g\n", lo, hi);
+    sw_volume_histogram(vol, lo, hi, counts, INFO_BINS);
+    for (i = 0; i < INFO_BINS; i++)
+        if (counts[i] > top)
+            top = counts[i];
+    printf("histogram: %d bins from the minimum to the maximum; the bar is\n"
+           "           the share of the largest bin, on a log scale\n",
+           INFO_BINS);
+    for (i = 0; i < INFO_BINS; i++) {
+        double a = lo + (hi - lo) * i / INFO_BINS;
+        double b = lo + (hi - lo) * (i + 1) / INFO_BINS;
+        /* Log scale: the background bin would flatten everything else. */
+        int bar = counts[i] == 0 ? 0
+                  : (int)ceil(INFO_BAR * log1p((double)counts[i]) /
+                              log1p((double)top));
+        printf("  %12.6g .. %-12.6g %12llu %.*s\n", a, b,
+               (unsigned long long)counts[i], bar,
+               "########################################");
+    }
+    if (fflush(stdout) != 0) {
+        say("standard output: write failed: %s", strerror(errno));
+        rc = EXIT_IOERR;
+    }
+    sw_volume_destroy(vol);
+    sw_context_destroy(ctx);
+    return rc;
+}
 
 static int run(const options *o, const pattern *pat)
 {
@@ -744,13 +1335,19 @@ static int run(const options *o, const pattern *pat)
     sw_renderer *r = NULL;
     sw_stats stats;
     stats_file sf;
-    uint8_t *rgba = NULL;
+    sw_frame frame;
+    sw_image_meta meta;
+    progress prog;
+    char software[64];
     double *ms = NULL;
     size_t name_size = strlen(o->output) + 128;
+    size_t pixels = (size_t)o->width * o->height; /* <= 2^28 */
     char *name = NULL;
     sw_status st;
     int rc = 0;
-    unsigned i;
+    unsigned count = o->last - o->first + 1, k;
+
+    memset(&frame, 0, sizeof(frame));
 
     memset(&stats, 0, sizeof(stats));
     sf.f = NULL;
@@ -766,14 +1363,23 @@ static int run(const options *o, const pattern *pat)
     if (o->demo)
         st = sw_volume_create_demo(ctx, DEMO_SIZE, &vol);
     else
-        st = sw_volume_load(ctx, o->input, &o->desc, &vol);
-    if (st == SW_OK)
+        st = open_input(ctx, o, &vol, NULL);
+    if (st == SW_OK && o->labels_path != NULL) {
+        sw_labels *labels = NULL;
+        st = sw_labels_load(ctx, o->labels_path, &labels);
+        if (st == SW_OK)
+            st = sw_renderer_create_labels(ctx, vol, labels, &o->render, &r);
+        sw_labels_destroy(labels);
+    } else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
-    if (st == SW_OK) {
+    if (st == SW_OK && r == NULL) {
         if (o->tf_path != NULL) {
             st = sw_transfer_load(tf, o->tf_path);
         } else if (o->demo) {
             st = sw_transfer_demo(tf);
+        } else if (o->window_given) {
+            st = sw_transfer_ramp(tf, o->level - 0.5 * o->window,
+                                  o->level + 0.5 * o->window, WINDOW_ALPHA);
         } else {
             double lo, hi;
             sw_volume_range(vol, &lo, &hi);
@@ -781,7 +1387,7 @@ static int run(const options *o, const pattern *pat)
                                   0.5);
         }
     }
-    if (st == SW_OK)
+    if (st == SW_OK && r == NULL)
         st = sw_renderer_create(ctx, vol, tf, &o->render, &r);
     if (st != SW_OK) {
         rc = fail_lib(ctx, st);
@@ -793,25 +1399,40 @@ static int run(const options *o, const pattern *pat)
     sw_volume_destroy(vol);
     vol = NULL;
 
-    rgba = malloc((size_t)o->width * o->height * 4); /* <= 2^30 bytes */
-    ms = malloc(o->frames * sizeof(*ms));
+    frame.width = o->width;
+    frame.height = o->height;
+    frame.rgba_stride = (size_t)o->width * 4;
+    frame.depth_stride = o->width;
+    frame.depth_threshold = o->depth_threshold;
+    frame.rgba = malloc(pixels * 4 * sizeof(float));
+    if (o->depth)
+        frame.depth = malloc(pixels * sizeof(float));
+    ms = malloc(count * sizeof(*ms));
     name = malloc(name_size);
-    if (rgba == NULL || ms == NULL || name == NULL) {
+    if (frame.rgba == NULL || (o->depth && frame.depth == NULL) || ms == NULL ||
+        name == NULL) {
         say("out of memory for a %ux%u image", (unsigned)o->width,
             (unsigned)o->height);
         rc = EXIT_SOFTWARE;
         goto done;
     }
-    for (i = 0; i < o->frames; i++) {
-        sw_view view = o->view;
-        view.azimuth = fmod(o->view.azimuth + i * o->step, 360.0);
-        st = sw_render(r, &view, o->width, o->height, rgba, (size_t)o->width * 4);
+    snprintf(software, sizeof(software), "shearwarp %s", sw_version());
+    meta.software = software;
+    meta.command_line = o->command_line;
+
+    progress_start(&prog, count, !o->quiet && count > 1 && isatty(2));
+    for (k = 0; k < count; k++) {
+        unsigned i = o->first + k;
+        sw_view view = frame_view(o, i);
+        double t0;
+
+        st = sw_render_frame(r, &view, &frame);
         if (st != SW_OK) {
             rc = fail_lib(ctx, st);
             goto done;
         }
         sw_renderer_get_stats(r, &stats);
-        ms[i] = stats.render_ms;
+        ms[k] = stats.render_ms;
         if (pat->conv == 0)
             snprintf(name, name_size, "%s", o->output);
         else if (!pattern_format(o->output, pat, i, name, name_size)) {
@@ -819,21 +1440,25 @@ static int run(const options *o, const pattern *pat)
             rc = EXIT_USAGE;
             goto done;
         }
-        st = sw_write_png(ctx, name, rgba, o->width, o->height,
-                          (size_t)o->width * 4, 0);
-        if (st != SW_OK) {
-            rc = fail_lib(ctx, st);
+        t0 = now_ms();
+        if ((rc = write_image(ctx, o, name, &frame, &meta)) != 0)
             goto done;
-        }
+        if (o->stats_per_frame)
+            write_frame_json(sf.f, o, &stats, i, &view, name, now_ms() - t0);
+        progress_update(&prog, k + 1);
     }
+    progress_end(&prog);
     if (o->stats_path != NULL)
-        rc = stats_commit(o->stats_path, &sf, o, &stats, ms);
+        rc = stats_commit(o->stats_path, &sf, o, &stats, ms, count);
+    if (rc == 0 && pat->conv != 0 && !o->quiet)
+        video_hint(o);
 
 done:
     stats_abandon(&sf);
     free(name);
     free(ms);
-    free(rgba);
+    free(frame.rgba);
+    free(frame.depth);
     sw_renderer_destroy(r);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
@@ -846,14 +1471,29 @@ int main(int argc, char **argv)
     options o;
     pattern pat;
     const char *why = "";
-    int rc = parse_args(argc, argv, &o);
+    int rc;
 
+    if (argc > 1 && strcmp(argv[1], "info") == 0) {
+        info_mode = 1;
+        rc = parse_args(argc - 1, argv + 1, &o);
+        if (rc < 0)
+            rc = run_info(&o);
+        free(o.omit);
+        return rc;
+    }
+    rc = parse_args(argc, argv, &o);
     if (rc >= 0)
         return rc;
     memset(&pat, 0, sizeof(pat));
     if (o.frames > 1 && !pattern_parse(o.output, &pat, &why))
-        return usage_error("-o '%s': with --frames %u the name must be a "
+        return usage_error("-o '%s': with %u frames the name must be a "
                            "pattern, but %s",
                            o.output, o.frames, why);
-    return run(&o, &pat);
+    if ((rc = check_output(&o)) >= 0)
+        return rc;
+    o.command_line = command_line(argc, argv, o.omit);
+    rc = run(&o, &pat);
+    free(o.command_line);
+    free(o.omit);
+    return rc;
 }

@@ -1,0 +1,83 @@
+/*
+ * classify_labels.c - classification of label volumes.
+ *
+ * A label volume holds an integer label per voxel (uint8 or uint16), and a
+ * label table (labels.c) says what each label looks like: colour R G B and
+ * opacity A, 0..255. The classes are the labels themselves, so the class
+ * table is the label table spread over every id (absent ids transparent)
+ * and a voxel's class id is its label. Label ids have no order, so nothing
+ * may interpolate them: the colour-ruler path samples them nearest-
+ * neighbour (composite_color.c), and the normals come from the gradient of
+ * the opacity field, not of the ids.
+ */
+#include <string.h>
+
+#include "classify.h"
+#include "volume.h"
+
+sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
+                                const sw_labels *labels,
+                                const sw_render_options *opts, classified *c)
+{
+    size_t n = volume_voxels(vol), i, k;
+    double smallest = 2.0, min_transparency;
+    uint64_t kept = 0;
+    sw_status st;
+
+    memset(c, 0, sizeof(*c));
+    if (vol->desc.type != SW_UINT8 && vol->desc.type != SW_UINT16)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "a label volume must be uint8 or uint16, not %s",
+                        sw_scalar_name(vol->desc.type));
+    memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
+    memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
+    c->nclasses = vol->desc.type == SW_UINT8 ? 256u : 65536u;
+    c->class_lo = 0.0;
+    c->class_scale = 1.0;
+    c->labels = 1;
+
+    c->class_rgb = ctx_calloc_array(ctx, c->nclasses, 3 * sizeof(float));
+    c->class_alpha = ctx_calloc_array(ctx, c->nclasses, sizeof(double));
+    c->values = ctx_alloc_array(ctx, n, sizeof(float));
+    c->alpha = ctx_alloc_array(ctx, n, sizeof(float));
+    if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha) {
+        classify_free(ctx, c);
+        return ctx_fail_nomem(ctx, "the classified label volume", n * 2 * sizeof(float));
+    }
+    for (k = 0; k < sw_labels_count(labels); k++) {
+        const sw_label *l = sw_labels_at(labels, k);
+        if (l->index >= c->nclasses)
+            continue; /* no voxel can carry it */
+        c->class_rgb[3 * l->index + 0] = l->rgba[0] / 255.0f;
+        c->class_rgb[3 * l->index + 1] = l->rgba[1] / 255.0f;
+        c->class_rgb[3 * l->index + 2] = l->rgba[2] / 255.0f;
+        c->class_alpha[l->index] = l->rgba[3] / 255.0;
+    }
+    for (i = 0; i < n; i++) {
+        double v = volume_value(vol, i), a;
+        c->values[i] = (float)v;
+        a = c->class_alpha[(uint32_t)v];
+        if (a > opts->min_opacity) {
+            c->alpha[i] = (float)a;
+            if (a < smallest)
+                smallest = a;
+            kept++;
+        } else {
+            c->alpha[i] = 0.0f;
+        }
+    }
+    c->shape = c->alpha;
+    c->nontransparent = kept;
+    if (kept == 0)
+        smallest = opts->min_opacity > 0.0 ? opts->min_opacity : 1.0 / 512;
+    c->smallest_opacity = smallest;
+    min_transparency = 1.0 - opts->max_opacity;
+    if (min_transparency < 1.0 / (1 << 20))
+        min_transparency = 1.0 / (1 << 20);
+    st = ruler_build(ctx, &c->ruler, smallest, min_transparency, RULER_DEFAULT_PRECISION);
+    if (st != SW_OK) {
+        classify_free(ctx, c);
+        return st;
+    }
+    return SW_OK;
+}

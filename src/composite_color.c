@@ -1,0 +1,428 @@
+/*
+ * composite_color.c - compositing with the colour ruler, equation (15):
+ *
+ *     C_acc += C[St_acc][j]        St_acc += St_j
+ *
+ * C[i][j] = C_j O_j R_i (ruler.c), 4 floats an entry: the premultiplied
+ * colour and the weight O_j R_i, so one vector add also accumulates the
+ * pixel's opacity. St_acc counts ticks (32-bit steps, ruler.h) and the
+ * table is read at the nearest row: the accumulated steps are exact to a
+ * tick, and rounding the row only scales each contribution by at most
+ * e^(row depth / 2) (the bound in ruler.c).
+ *
+ * Materials are classes. Scalar volumes: the sample's data value (the
+ * voxels' class ids, quantised values) is interpolated bilinearly over the
+ * voxels present in the slice, then classified: its class selects column
+ * j, and St_j comes from the same column (classification after
+ * interpolation). Where the footprint is only partly covered by stored
+ * voxels (the edge of the visible region: transparent voxels are not
+ * stored, so their values are unknown) the sample's step is scaled by the
+ * coverage and the entry by the ratio of the opacities, so edges fade as
+ * the other paths' do. Label volumes: ids are never interpolated; the
+ * sample is the nearest voxel, which is the same corner of the footprint
+ * for a whole slice, so a row reads one scanline and every sample is
+ * exactly equation (15).
+ *
+ * Shading multiplies the looked-up colour: (C d + s) O R = d (C O R) +
+ * s (O R), the diffuse and specular factors interpolated like the value.
+ *
+ * Opacity correction: St_j is d St_j for the view's sample distance d, so
+ * the table depends on d; render.c rebuilds it when d changes.
+ *
+ * A pixel is opaque once St_acc reaches L ticks; what is left of its
+ * transparency then goes to the last sample's colour, as the transparency
+ * ruler's reading 0 past its end does.
+ */
+#include "composite_color.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "composite_internal.h"
+
+typedef struct color_line {
+    v4f *sample;        /* entry c + 1: {class id, 1, diffuse, specular}   */
+    interval *spans;
+    interval *pixels;
+    uint32_t nspans;
+} color_line;
+
+typedef struct color_scratch {
+    color_line line[2];
+    interval *merged;
+} color_scratch;
+
+typedef struct color_job {
+    const color_scene *scene;
+    inter_image *img;
+    const slice_setup *slices;
+    color_scratch *scratch;
+    parallel_counter rows;
+    float *opacity;       /* per material: the opacity of its step        */
+    float tick_depth;     /* optical depth of a tick                       */
+    uint32_t opaque_ticks;
+    float depth_ticks;    /* ticks at the depth threshold                  */
+} color_job;
+
+/* Decode scanline q of slice k: runs whose pixels in the rows that count
+   are all opaque are left out. */
+SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t q,
+                            int32_t vt, int32_t row_lo, int32_t row_hi, color_line *line,
+                            int shaded)
+{
+    const color_scene *sc = job->scene;
+    const rle_volume *rle = sc->rle;
+    const inter_image *img = job->img;
+    const uint16_t *runs;
+    const voxel_record *vox;
+    const uint64_t *upper = NULL, *lower = NULL;
+    int32_t c = 0;
+    uint32_t r, nruns;
+
+    line->nspans = 0;
+    if (q < 0 || (uint32_t)q >= rle->nj)
+        return;
+    if (vt >= row_lo && vt < row_hi)
+        upper = img->opaque + (size_t)vt * img->opaque_words;
+    if (vt - 1 >= row_lo && vt - 1 < row_hi)
+        lower = img->opaque + (size_t)(vt - 1) * img->opaque_words;
+    rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
+    for (r = 0; r < nruns; r++) {
+        int32_t len = runs[r];
+        if (r & 1) {
+            int32_t lo = c - 1 - sl->di, hi = c + len - sl->di;
+            if (lo < 0)
+                lo = 0;
+            if (hi > (int32_t)img->w)
+                hi = (int32_t)img->w;
+            if (lo < hi && ((upper && !opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) ||
+                            (lower && !opaque_span(lower, (uint32_t)lo, (uint32_t)hi)))) {
+                v4f *out = line->sample + c + 1;
+                int32_t i;
+                for (i = 0; i < len; i++) {
+                    const voxel_record *x = vox + i;
+                    if (shaded) {
+                        shade_entry e = sc->shade[x->normal];
+                        out[i] = (v4f){(float)x->class_id, 1.0f, e.diffuse, e.specular};
+                    } else {
+                        out[i] = (v4f){(float)x->class_id, 1.0f, 1.0f, 0.0f};
+                    }
+                }
+                line->spans[line->nspans].lo = c + 1;
+                line->spans[line->nspans].hi = c + 1 + len;
+                line->pixels[line->nspans].lo = lo;
+                line->pixels[line->nspans].hi = hi;
+                line->nspans++;
+            }
+            vox += len;
+        }
+        c += len;
+    }
+}
+
+static void color_clear(color_line *line)
+{
+    uint32_t s;
+    for (s = 0; s < line->nspans; s++)
+        memset(line->sample + line->spans[s].lo, 0,
+               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
+    line->nspans = 0;
+}
+
+/* One sample of material j, coverage cov (1 = the whole footprint), shade
+   factors dif, spe, into pixel u. */
+SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_t u,
+                            v4f *px, uint32_t *acc, uint32_t *next, uint64_t *opaque,
+                            float *zrow, int32_t j, float cov, float dif, float spe,
+                            int shaded, int depth)
+{
+    const color_scene *sc = job->scene;
+    const color_ruler *cr = sc->table;
+    const uint32_t half = 1u << (cr->row_shift - 1);
+    uint32_t a = acc[u], S = cr->ticks[j];
+    v4f e;
+
+    memcpy(&e, cr->table + ((size_t)((a + half) >> cr->row_shift) * cr->nmaterials +
+                            (size_t)j) * 4, sizeof(e));
+    if (SW_UNLIKELY(cov < 0.99999f)) {
+        float o = job->opacity[j], oc;
+        uint32_t Sc = (uint32_t)((float)S * cov + 0.5f);
+        if (Sc < 1)
+            Sc = 1;
+        if (Sc < S) {
+            oc = -expm1f(-job->tick_depth * (float)Sc);
+            e *= oc / o;
+            S = Sc;
+        }
+    }
+    if (shaded) {
+        float sw = spe * e[3];
+        e = e * (v4f){dif, dif, dif, 1.0f} + (v4f){sw, sw, sw, 0.0f};
+    }
+    px[u] += e;
+    if (depth && zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
+        zrow[u] = sl->order - 0.5f + (job->depth_ticks - (float)a) / (float)S;
+    a += S;
+    acc[u] = a;
+    if (a >= job->opaque_ticks) {
+        /* the rest of the transparency, to this sample's colour */
+        v4f m;
+        float rest = 1.0f - px[u][3];
+        memcpy(&m, sc->material + 4 * (size_t)j, sizeof(m));
+        if (shaded)
+            m = m * (v4f){dif, dif, dif, 1.0f} + (v4f){spe, spe, spe, 0.0f};
+        if (rest > 0.0f)
+            px[u] += m * rest;
+        next[u] = u + 1;
+        opaque_mark(opaque, u);
+    }
+}
+
+SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v,
+                         const color_line *top, const color_line *bot,
+                         color_scratch *ts, int shaded, int labels, int depth)
+{
+    const color_scene *sc = job->scene;
+    inter_image *img = job->img;
+    v4f *px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
+    uint32_t *acc = img->acc + (size_t)v * img->w;
+    uint32_t *next = img->next + (size_t)v * (img->w + 1);
+    uint64_t *opaque = img->opaque + (size_t)v * img->opaque_words;
+    float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
+    const int32_t *column = sc->column;
+    const uint32_t last_class = sc->nclasses - 1;
+    const float dsum = sl->w[0] + sl->w[1] + sl->w[2] + sl->w[3];
+    const float inv_dsum = 1.0f / dsum;
+    uint32_t nm, m;
+
+    if (labels) {
+        /* the nearest corner, fixed for the slice: top line holds it */
+        int du = sl->w[1] > sl->w[0] || sl->w[3] > sl->w[2];
+        const v4f *N = top->sample + 1 + sl->di + du;
+        if (top->nspans == 0)
+            return;
+        nm = merge_intervals(top->pixels, top->nspans, NULL, 0, (int32_t)img->w, ts->merged);
+        for (m = 0; m < nm; m++) {
+            const uint32_t end = (uint32_t)ts->merged[m].hi;
+            uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
+            while (u < end) {
+                v4f s = N[u];
+                if (s[1] > 0.0f) {
+                    int32_t j = column[(uint32_t)s[0]];
+                    if (j >= 0)
+                        color_sample(job, sl, u, px, acc, next, opaque, zrow, j, 1.0f,
+                                     s[2], s[3], shaded, depth);
+                }
+                u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
+            }
+        }
+        return;
+    }
+
+    {
+        const v4f w0 = {sl->w[0], sl->w[0], sl->w[0], sl->w[0]};
+        const v4f w1 = {sl->w[1], sl->w[1], sl->w[1], sl->w[1]};
+        const v4f w2 = {sl->w[2], sl->w[2], sl->w[2], sl->w[2]};
+        const v4f w3 = {sl->w[3], sl->w[3], sl->w[3], sl->w[3]};
+        const v4f *T = top->sample + 1 + sl->di, *B = bot->sample + 1 + sl->di;
+        if (top->nspans == 0 && bot->nspans == 0)
+            return;
+        nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
+                             (int32_t)img->w, ts->merged);
+        for (m = 0; m < nm; m++) {
+            const uint32_t end = (uint32_t)ts->merged[m].hi;
+            uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
+            while (u < end) {
+                v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
+                float cov = s[1];
+                if (cov > 0.0f) {
+                    float inv = 1.0f / cov;
+                    float value = s[0] * inv + 0.5f;
+                    uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
+                    int32_t j = column[cls];
+                    if (j >= 0)
+                        color_sample(job, sl, u, px, acc, next, opaque, zrow, j,
+                                     cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+                }
+                u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
+            }
+        }
+    }
+}
+
+SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1,
+                           int shaded, int labels, int depth)
+{
+    const uint32_t nk = job->scene->view->nk;
+    uint32_t n, v;
+    for (n = 0; n < nk; n++) {
+        const slice_setup *sl = &job->slices[n];
+        color_line *top = &ts->line[0], *bot = &ts->line[1], *t;
+        if (labels) {
+            /* one scanline a row: the nearest corner's */
+            int dv = sl->w[2] + sl->w[3] > sl->w[0] + sl->w[1];
+            for (v = v0; v < v1; v++) {
+                int32_t q = (int32_t)v + sl->dj + dv;
+                color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded);
+                color_row(job, sl, v, top, top, ts, shaded, 1, depth);
+                color_clear(top);
+            }
+            continue;
+        }
+        {
+            int32_t q = (int32_t)v0 + sl->dj;
+            color_decode(job, sl, q, q - sl->dj, (int32_t)v0, (int32_t)v1, top, shaded);
+            for (v = v0; v < v1; v++, q++) {
+                color_decode(job, sl, q + 1, q + 1 - sl->dj, (int32_t)v0, (int32_t)v1, bot,
+                             shaded);
+                color_row(job, sl, v, top, bot, ts, shaded, 0, depth);
+                color_clear(top);
+                t = top;
+                top = bot;
+                bot = t;
+            }
+            color_clear(top);
+        }
+    }
+}
+
+#define COLOR_VARIANT(name, shaded, labels, depth)                                     \
+    static void name(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                  \
+        color_chunk(job, ts, v0, v1, shaded, labels, depth);                           \
+    }
+
+COLOR_VARIANT(color_scalar_flat, 0, 0, 0)
+COLOR_VARIANT(color_scalar_shaded, 1, 0, 0)
+COLOR_VARIANT(color_label_flat, 0, 1, 0)
+COLOR_VARIANT(color_label_shaded, 1, 1, 0)
+COLOR_VARIANT(color_scalar_flat_depth, 0, 0, 1)
+COLOR_VARIANT(color_scalar_shaded_depth, 1, 0, 1)
+COLOR_VARIANT(color_label_flat_depth, 0, 1, 1)
+COLOR_VARIANT(color_label_shaded_depth, 1, 1, 1)
+
+typedef void (*color_kernel)(color_job *, color_scratch *, uint32_t, uint32_t);
+
+/* [labels][shaded][depth] */
+static const color_kernel color_kernels[2][2][2] = {
+    {{color_scalar_flat, color_scalar_flat_depth},
+     {color_scalar_shaded, color_scalar_shaded_depth}},
+    {{color_label_flat, color_label_flat_depth},
+     {color_label_shaded, color_label_shaded_depth}},
+};
+
+static void color_worker(void *arg, unsigned thread)
+{
+    color_job *job = arg;
+    const color_scene *sc = job->scene;
+    inter_image *img = job->img;
+    const factor_view *f = sc->view;
+    color_scratch *ts = &job->scratch[thread];
+    const color_kernel kernel =
+        color_kernels[sc->labels != 0][sc->shaded != 0][img->depth != NULL];
+    uint32_t v0;
+
+    while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
+        uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
+        uint32_t v, u;
+        size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w;
+
+        memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
+        memset(img->acc + first, 0, count * sizeof(uint32_t));
+        for (v = v0; v < v1; v++) {
+            uint32_t *next = img->next + (size_t)v * (img->w + 1);
+            for (u = 0; u <= img->w; u++)
+                next[u] = u;
+        }
+        memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
+               (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
+        if (img->depth != NULL)
+            for (u = 0; u < count; u++)
+                img->depth[first + u] = INFINITY;
+
+        kernel(job, ts, v0, v1);
+
+        if (img->depth != NULL) {
+            for (v = v0; v < v1; v++) {
+                float *z = img->depth + (size_t)v * img->w;
+                for (u = 0; u < img->w; u++) {
+                    double k;
+                    if (z[u] == INFINITY)
+                        continue;
+                    k = f->front_to_back_step > 0 ? z[u] : (double)(f->nk - 1) - z[u];
+                    z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v +
+                                   f->depth_of[2] * k + f->depth_of[3]);
+                }
+            }
+        }
+    }
+}
+
+sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
+                                inter_image *img, unsigned nthreads)
+{
+    const factor_view *f = scene->view;
+    const color_ruler *cr = scene->table;
+    color_job job;
+    slice_setup *slices;
+    color_scratch *scratch;
+    float *opacity;
+    uint8_t *block;
+    size_t line_entries = (size_t)f->ni + 4;
+    size_t max_intervals = f->ni / 2 + 2;
+    size_t per_thread = 2 * line_entries * sizeof(v4f) + 5 * max_intervals * sizeof(interval);
+    size_t bytes;
+    uint32_t j;
+    unsigned t;
+
+    if (!checked_mul_size(per_thread, nthreads, &bytes))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
+    slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
+    scratch = ctx_alloc_array(ctx, nthreads, sizeof(*scratch));
+    opacity = ctx_alloc_array(ctx, cr->nmaterials ? cr->nmaterials : 1, sizeof(float));
+    block = ctx_alloc(ctx, bytes);
+    if (slices == NULL || scratch == NULL || block == NULL || opacity == NULL) {
+        ctx_free(ctx, slices);
+        ctx_free(ctx, scratch);
+        ctx_free(ctx, opacity);
+        ctx_free(ctx, block);
+        return ctx_fail_nomem(ctx, "compositing scratch", bytes);
+    }
+    memset(block, 0, bytes);
+    for (t = 0; t < nthreads; t++) {
+        uint8_t *p = block + t * per_thread;
+        color_scratch *ts = &scratch[t];
+        ts->line[0].sample = (v4f *)(void *)p;
+        ts->line[1].sample = ts->line[0].sample + line_entries;
+        p += 2 * line_entries * sizeof(v4f);
+        ts->line[0].spans = (interval *)(void *)p;
+        ts->line[0].pixels = ts->line[0].spans + max_intervals;
+        ts->line[1].spans = ts->line[0].pixels + max_intervals;
+        ts->line[1].pixels = ts->line[1].spans + max_intervals;
+        ts->merged = ts->line[1].pixels + max_intervals;
+    }
+    composite_slice_setups(f, slices);
+
+    memset(&job, 0, sizeof(job));
+    job.scene = scene;
+    job.img = img;
+    job.slices = slices;
+    job.scratch = scratch;
+    job.opacity = opacity;
+    job.tick_depth = (float)ldexp(scene->ruler->mark, -(int)scene->ruler->frac_bits);
+    job.opaque_ticks = ruler_opaque_ticks(scene->ruler);
+    for (j = 0; j < cr->nmaterials; j++)
+        opacity[j] = cr->ticks[j] >= job.opaque_ticks
+                         ? 1.0f
+                         : (float)-expm1(-(double)job.tick_depth * cr->ticks[j]);
+    if (img->depth != NULL)
+        job.depth_ticks = (float)(-log1p(-scene->depth_threshold) / job.tick_depth);
+
+    parallel_run(ctx, nthreads, color_worker, &job);
+
+    ctx_free(ctx, slices);
+    ctx_free(ctx, scratch);
+    ctx_free(ctx, opacity);
+    ctx_free(ctx, block);
+    return SW_OK;
+}

@@ -1,0 +1,29 @@
+/*
+ * composite_color.h - compositing with the colour ruler (equation 15).
+ * Internal; the kernel is composite_color.c.
+ */
+#ifndef SW_COMPOSITE_COLOR_H
+#define SW_COMPOSITE_COLOR_H
+
+#include "composite.h"
+
+typedef struct color_scene {
+    const rle_volume *rle;      /* the encoding along the principal axis     */
+    const factor_view *view;
+    const shade_entry *shade;   /* SHADE_ENTRIES, for this view              */
+    int shaded;
+    int labels;                 /* classes are labels: nearest neighbour     */
+    double depth_threshold;     /* opacity for img->depth, when present      */
+    const ruler *ruler;         /* 32-bit steps (ticks)                      */
+    const color_ruler *table;   /* built for view->sample_distance           */
+    const int32_t *column;      /* class -> material column, -1: transparent */
+    uint32_t nclasses;
+    const float *material;      /* 4 floats a material: r, g, b, 1           */
+} color_scene;
+
+/* Composite every slice front to back into img (reserved to the view's
+   intermediate size): premultiplied colour and opacity in img->rgba. */
+sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
+                                inter_image *img, unsigned nthreads);
+
+#endif /* SW_COMPOSITE_COLOR_H */

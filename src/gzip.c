@@ -1,0 +1,210 @@
+/*
+ * gzip.c - see gzip.h. zlib counts in 32-bit unsigned ints, so input and
+ * output are handed to it in chunks: input GZIP_IN bytes at a time from
+ * the file, output at most GZIP_OUT_MAX bytes per call, however large the
+ * volume is.
+ */
+#include "gzip.h"
+
+#include <errno.h>
+#include <string.h>
+#include <zlib.h>
+
+#define GZIP_IN ((size_t)1 << 16)
+#define GZIP_SCRATCH ((size_t)1 << 16)
+#define GZIP_OUT_MAX ((size_t)1 << 30)
+
+typedef struct gz_job {
+    sw_context *ctx;
+    FILE *f;
+    const char *path;
+    z_stream zs;
+    uint8_t *in, *scratch;
+    int eof;
+} gz_job;
+
+static voidpf gz_alloc(voidpf opaque, uInt items, uInt size)
+{
+    return ctx_alloc_array(opaque, items, size);
+}
+
+static void gz_free(voidpf opaque, voidpf ptr) { ctx_free(opaque, ptr); }
+
+static sw_status gz_begin(gz_job *j, sw_context *ctx, FILE *f, const char *path)
+{
+    int ret;
+    memset(j, 0, sizeof(*j));
+    j->ctx = ctx;
+    j->f = f;
+    j->path = path;
+    j->in = ctx_alloc(ctx, GZIP_IN);
+    j->scratch = ctx_alloc(ctx, GZIP_SCRATCH);
+    if (j->in == NULL || j->scratch == NULL) {
+        ctx_free(ctx, j->in);
+        ctx_free(ctx, j->scratch);
+        return ctx_fail_nomem(ctx, "gzip buffers", GZIP_IN + GZIP_SCRATCH);
+    }
+    j->zs.zalloc = gz_alloc;
+    j->zs.zfree = gz_free;
+    j->zs.opaque = ctx;
+    /* 15: the largest window; +32: accept a gzip or a zlib header. */
+    ret = inflateInit2(&j->zs, 15 + 32);
+    if (ret != Z_OK) {
+        ctx_free(ctx, j->in);
+        ctx_free(ctx, j->scratch);
+        return ret == Z_MEM_ERROR ? ctx_fail_nomem(ctx, "zlib state", 0)
+                                  : ctx_fail(ctx, SW_ERR_IO, "%s: zlib: cannot start",
+                                             path);
+    }
+    return SW_OK;
+}
+
+static void gz_end(gz_job *j)
+{
+    inflateEnd(&j->zs);
+    ctx_free(j->ctx, j->in);
+    ctx_free(j->ctx, j->scratch);
+}
+
+/* Make input available; 0 at the end of the file. */
+static sw_status gz_fill(gz_job *j)
+{
+    size_t n;
+    if (j->zs.avail_in > 0 || j->eof)
+        return SW_OK;
+    n = fread(j->in, 1, GZIP_IN, j->f);
+    if (n < GZIP_IN) {
+        if (ferror(j->f))
+            return ctx_fail(j->ctx, SW_ERR_IO, "%s: read failed: %s", j->path,
+                            strerror(errno));
+        j->eof = 1;
+    }
+    j->zs.next_in = j->in;
+    j->zs.avail_in = (uInt)n;
+    return SW_OK;
+}
+
+/*
+ * Produce up to want bytes: into dst, or into the scratch buffer (thrown
+ * away) when dst is NULL. *made says how many; *ended is set when the
+ * stream and the file are both at their end. A new gzip member after the
+ * end of one is inflated too (as gzip -d does).
+ */
+static sw_status gz_produce(gz_job *j, uint8_t *dst, uint64_t want,
+                            uint64_t *made, int *ended)
+{
+    sw_status st;
+    int ret;
+
+    *made = 0;
+    *ended = 0;
+    while (*made < want) {
+        uint64_t left = want - *made;
+        size_t room = dst != NULL ? (left < GZIP_OUT_MAX ? (size_t)left : GZIP_OUT_MAX)
+                                  : (left < GZIP_SCRATCH ? (size_t)left : GZIP_SCRATCH);
+        uInt before_out, before_in;
+
+        st = gz_fill(j);
+        if (st != SW_OK)
+            return st;
+        j->zs.next_out = dst != NULL ? dst + *made : j->scratch;
+        j->zs.avail_out = (uInt)room;
+        before_out = j->zs.avail_out;
+        before_in = j->zs.avail_in;
+        ret = inflate(&j->zs, Z_NO_FLUSH);
+        *made += before_out - j->zs.avail_out;
+        if (ret == Z_STREAM_END) {
+            st = gz_fill(j);
+            if (st != SW_OK)
+                return st;
+            if (j->zs.avail_in == 0) {
+                *ended = 1;
+                return SW_OK;
+            }
+            if (j->zs.avail_in >= 2 && j->zs.next_in[0] == 0x1f &&
+                j->zs.next_in[1] == 0x8b) {
+                if (inflateReset(&j->zs) != Z_OK)
+                    return ctx_fail(j->ctx, SW_ERR_IO, "%s: zlib: cannot reset",
+                                    j->path);
+                continue;
+            }
+            return ctx_fail(j->ctx, SW_ERR_FORMAT,
+                            "%s: bytes follow the end of the compressed stream",
+                            j->path);
+        }
+        if (ret == Z_MEM_ERROR)
+            return ctx_fail_nomem(j->ctx, "zlib", 0);
+        if (ret == Z_NEED_DICT || ret == Z_DATA_ERROR || ret == Z_STREAM_ERROR)
+            return ctx_fail(j->ctx, SW_ERR_FORMAT, "%s: corrupt compressed data: %s",
+                            j->path, j->zs.msg != NULL ? j->zs.msg : "zlib error");
+        /* Z_OK or Z_BUF_ERROR: stuck only if the input has run out. */
+        if (j->zs.avail_out == before_out && j->zs.avail_in == before_in &&
+            j->eof && j->zs.avail_in == 0)
+            return SW_OK; /* the caller reports the shortfall */
+    }
+    return SW_OK;
+}
+
+static sw_status gz_short(gz_job *j, uint64_t done, uint64_t total)
+{
+    return ctx_fail(j->ctx, SW_ERR_FORMAT,
+                    "%s: the compressed data ends early: %llu of the %llu bytes "
+                    "the header describes (truncated file?)",
+                    j->path, (unsigned long long)done, (unsigned long long)total);
+}
+
+sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
+                          uint64_t skip, uint8_t *dst, size_t bytes)
+{
+    gz_job j;
+    uint64_t made, total;
+    int ended = 0;
+    sw_status st;
+
+    if (!checked_add_u64(skip, bytes, &total))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: byte skip plus samples overflow",
+                        path);
+    st = gz_begin(&j, ctx, f, path);
+    if (st != SW_OK)
+        return st;
+    st = gz_produce(&j, NULL, skip, &made, &ended);
+    if (st == SW_OK && made < skip)
+        st = gz_short(&j, made, total);
+    if (st == SW_OK) {
+        st = gz_produce(&j, dst, bytes, &made, &ended);
+        if (st == SW_OK && made < bytes)
+            st = gz_short(&j, skip + made, total);
+    }
+    /* Exactly there: the stream must hold nothing more. */
+    if (st == SW_OK && !ended) {
+        st = gz_produce(&j, NULL, 1, &made, &ended);
+        if (st == SW_OK && made > 0)
+            st = ctx_fail(ctx, SW_ERR_FORMAT,
+                          "%s: the compressed data runs long: it holds more than "
+                          "the %llu bytes the header describes",
+                          path, (unsigned long long)total);
+        else if (st == SW_OK && !ended)
+            st = ctx_fail(ctx, SW_ERR_FORMAT,
+                          "%s: the compressed stream is cut short after all %llu "
+                          "bytes (its end and checksum are missing: truncated "
+                          "file?)", path, (unsigned long long)total);
+    }
+    gz_end(&j);
+    return st;
+}
+
+sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path,
+                           uint8_t *dst, size_t max, size_t *got)
+{
+    gz_job j;
+    uint64_t made = 0;
+    int ended;
+    sw_status st = gz_begin(&j, ctx, f, path);
+    if (st != SW_OK)
+        return st;
+    st = gz_produce(&j, dst, max, &made, &ended);
+    gz_end(&j);
+    if (st == SW_OK)
+        *got = (size_t)made;
+    return st;
+}

@@ -1,0 +1,35 @@
+/*
+ * gzip.h - inflating gzip and zlib streams (NRRD gzip encoding, NIfTI
+ * .nii.gz, MetaImage CompressedData) into exactly the bytes a header
+ * describes. Internal.
+ */
+#ifndef SW_GZIP_H
+#define SW_GZIP_H
+
+#include <stdio.h>
+
+#include "context.h"
+
+/* The most a deflate stream can expand (each 258-byte match costs at
+   least 2 bits: 258 * 8 / 2 = 1032), plus room for a small stream's
+   headers. A compressed part smaller than need / GZIP_MAX_RATIO cannot
+   hold the samples, which is known before anything is allocated. */
+#define GZIP_MAX_RATIO 1032u
+#define GZIP_SLACK 1024u
+
+/*
+ * Inflate the stream that starts at f's position: discard skip bytes,
+ * then fill dst with exactly bytes bytes. The stream (and any further
+ * gzip members, and the file) must end right there: a stream that ends
+ * early, holds more, is corrupt or is followed by other bytes is an error
+ * naming path. zlib's state goes through the context's allocator.
+ */
+sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
+                          uint64_t skip, uint8_t *dst, size_t bytes);
+
+/* The first max bytes (fewer if the stream is shorter) of the stream at
+   f's position; *got says how many. For reading a header. */
+sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path,
+                           uint8_t *dst, size_t max, size_t *got);
+
+#endif /* SW_GZIP_H */

@@ -1,0 +1,216 @@
+/*
+ * labels.c - colour tables for label volumes, in 3D Slicer's text format
+ * (also FreeSurfer's LUT files):
+ *
+ *     # comment
+ *     0   Background      0   0   0   0      INDEX NAME R G B A
+ *     1   tissue        128 174 128 255      A = 0 hides the label
+ *
+ * The table is kept sorted by index, so a lookup is a binary search.
+ */
+#include "context.h"
+#include "lex.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sw_labels {
+    sw_context *ctx;
+    size_t count;
+    sw_label *items;
+};
+
+static int by_index(const void *a, const void *b)
+{
+    uint32_t x = ((const sw_label *)a)->index, y = ((const sw_label *)b)->index;
+    return x < y ? -1 : x > y;
+}
+
+sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
+                          const char *name, sw_labels **out)
+{
+    sw_labels *t;
+    size_t pos = 0, line_no = 0, lines = 0, cap, i;
+    lex_span line;
+    char show[LEX_SHOW];
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if ((text == NULL && len > 0) || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_parse: NULL argument");
+    if (name == NULL)
+        name = "label table";
+    /* One label a line at most: count lines to size the array once. */
+    for (i = 0; i < len; i++)
+        lines += text[i] == '\n';
+    cap = lines + 1 < SW_MAX_LABELS ? lines + 1 : SW_MAX_LABELS;
+
+    t = ctx_alloc(ctx, sizeof(*t));
+    if (t == NULL)
+        return ctx_fail_nomem(ctx, "a label table", sizeof(*t));
+    t->ctx = ctx;
+    t->count = 0;
+    t->items = ctx_alloc_array(ctx, cap, sizeof(sw_label));
+    if (t->items == NULL) {
+        ctx_free(ctx, t);
+        return ctx_fail_nomem(ctx, "labels", cap * sizeof(sw_label));
+    }
+
+    while (lex_line(text, len, &pos, &line)) {
+        lex_span tok[7], rest;
+        size_t n = 0;
+        uint64_t v;
+        sw_label *l;
+        const char *hash;
+        line_no++;
+        if (memchr(line.s, '\0', line.len) != NULL) {
+            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: NUL byte (not a text table)",
+                     name, line_no);
+            goto fail;
+        }
+        hash = memchr(line.s, '#', line.len);
+        if (hash != NULL)
+            line.len = (size_t)(hash - line.s);
+        rest = line;
+        while (n < 7 && lex_token(&rest, &tok[n]))
+            n++;
+        if (n == 0)
+            continue;
+        if (n != 6) {
+            st = ctx_fail(ctx, SW_ERR_FORMAT,
+                     "%s:%zu: expected INDEX NAME R G B A, %s", name, line_no,
+                     n < 6 ? "found fewer fields" : "found more fields");
+            goto fail;
+        }
+        if (t->count == SW_MAX_LABELS) {
+            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: more than %u labels", name,
+                     line_no, SW_MAX_LABELS);
+            goto fail;
+        }
+        l = &t->items[t->count];
+        if (!lex_u64(tok[0], SW_MAX_LABEL_INDEX, &v)) {
+            st = ctx_fail(ctx, SW_ERR_FORMAT,
+                     "%s:%zu: index '%s' is not a whole number 0..%u", name,
+                     line_no, lex_show(tok[0], show), SW_MAX_LABEL_INDEX);
+            goto fail;
+        }
+        l->index = (uint32_t)v;
+        if (tok[1].len >= SW_MAX_LABEL_NAME) {
+            st = ctx_fail(ctx, SW_ERR_LIMIT,
+                     "%s:%zu: name '%s...' is longer than %d bytes", name,
+                     line_no, lex_show(tok[1], show), SW_MAX_LABEL_NAME - 1);
+            goto fail;
+        }
+        memcpy(l->name, tok[1].s, tok[1].len);
+        l->name[tok[1].len] = '\0';
+        for (i = 0; i < 4; i++) {
+            if (!lex_u64(tok[2 + i], 255, &v)) {
+                st = ctx_fail(ctx, SW_ERR_FORMAT,
+                         "%s:%zu: %c '%s' is not a whole number 0..255", name,
+                         line_no, "RGBA"[i], lex_show(tok[2 + i], show));
+                goto fail;
+            }
+            l->rgba[i] = (uint8_t)v;
+        }
+        t->count++;
+    }
+
+    qsort(t->items, t->count, sizeof(sw_label), by_index);
+    for (i = 1; i < t->count; i++) {
+        if (t->items[i].index == t->items[i - 1].index) {
+            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s: index %lu appears twice", name,
+                     (unsigned long)t->items[i].index);
+            goto fail;
+        }
+    }
+    *out = t;
+    return SW_OK;
+
+fail:
+    sw_labels_destroy(t);
+    return st;
+}
+
+sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out)
+{
+    FILE *f;
+    char *text;
+    size_t len;
+    long size;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_load: NULL argument");
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        strerror(errno));
+    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 ||
+        fseek(f, 0, SEEK_SET) != 0) {
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: cannot find its size", path);
+    }
+    /* A table of SW_MAX_LABELS lines of a few dozen bytes each. */
+    if ((unsigned long)size > 64ul * SW_MAX_LABELS) {
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: %ld bytes is above the limit of "
+                        "%lu for a label table", path, size,
+                        64ul * SW_MAX_LABELS);
+    }
+    text = ctx_alloc(ctx, (size_t)size + 1);
+    if (text == NULL) {
+        fclose(f);
+        return ctx_fail_nomem(ctx, "a label table", (size_t)size + 1);
+    }
+    len = fread(text, 1, (size_t)size, f);
+    if (len != (size_t)size) {
+        ctx_free(ctx, text);
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: read failed", path);
+    }
+    fclose(f);
+    st = sw_labels_parse(ctx, text, len, path, out);
+    ctx_free(ctx, text);
+    return st;
+}
+
+void sw_labels_destroy(sw_labels *labels)
+{
+    if (labels == NULL)
+        return;
+    ctx_free(labels->ctx, labels->items);
+    ctx_free(labels->ctx, labels);
+}
+
+size_t sw_labels_count(const sw_labels *labels)
+{
+    return labels != NULL ? labels->count : 0;
+}
+
+const sw_label *sw_labels_at(const sw_labels *labels, size_t i)
+{
+    return labels != NULL && i < labels->count ? &labels->items[i] : NULL;
+}
+
+const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index)
+{
+    size_t lo = 0, hi;
+    if (labels == NULL)
+        return NULL;
+    hi = labels->count;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (labels->items[mid].index < index)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < labels->count && labels->items[lo].index == index
+               ? &labels->items[lo]
+               : NULL;
+}

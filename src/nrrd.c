@@ -1,0 +1,449 @@
+/*
+ * nrrd.c - the NRRD header (teem's "nearly raw raster data"), attached
+ * (.nrrd: header, a blank line, the data) or detached (.nhdr naming a
+ * data file). Only what a 3-D scalar volume needs is read:
+ *
+ *     NRRD0004                       magic, versions 1..5
+ *     # a comment
+ *     type: short                    C or <stdint.h> spelling
+ *     dimension: 3                   only 3
+ *     sizes: 256 256 128             x fastest
+ *     spacings: 1 1 2.5              or space directions: (1,0,0) ...
+ *     encoding: gzip                 raw or gzip (gz)
+ *     endian: little                 required for multi-byte types
+ *     byte skip: 0                   -1 = the last bytes (raw only)
+ *     line skip: 0
+ *     data file: ct.raw.gz           detached; LIST and patterns refused
+ *     key:=value                     key/value pairs are ignored
+ *     <blank line>                   the attached data follows
+ *
+ * Field names are case-insensitive; a field we read may appear once; per-
+ * axis fields must come after "dimension" and have exactly that many
+ * entries. Fields we do not need (kinds, space origin, ...) are skipped.
+ */
+#include "header.h"
+
+#include <math.h>
+#include <string.h>
+
+enum {
+    F_TYPE = 1 << 0,
+    F_DIMENSION = 1 << 1,
+    F_SIZES = 1 << 2,
+    F_SPACINGS = 1 << 3,
+    F_DIRECTIONS = 1 << 4,
+    F_ENCODING = 1 << 5,
+    F_ENDIAN = 1 << 6,
+    F_BYTESKIP = 1 << 7,
+    F_LINESKIP = 1 << 8,
+    F_DATAFILE = 1 << 9
+};
+
+#define NRRD_MAX_SKIP ((uint64_t)1 << 62)
+
+typedef struct nrrd_parser {
+    sw_context *ctx;
+    size_t line;
+    char show[LEX_SHOW];
+} nrrd_parser;
+
+static const struct {
+    const char *name;
+    sw_scalar_type type;
+} nrrd_types[] = {
+    {"signed char", SW_INT8},         {"int8", SW_INT8},
+    {"int8_t", SW_INT8},              {"uchar", SW_UINT8},
+    {"unsigned char", SW_UINT8},      {"uint8", SW_UINT8},
+    {"uint8_t", SW_UINT8},            {"short", SW_INT16},
+    {"short int", SW_INT16},          {"signed short", SW_INT16},
+    {"signed short int", SW_INT16},   {"int16", SW_INT16},
+    {"int16_t", SW_INT16},            {"ushort", SW_UINT16},
+    {"unsigned short", SW_UINT16},    {"unsigned short int", SW_UINT16},
+    {"uint16", SW_UINT16},            {"uint16_t", SW_UINT16},
+    {"int", SW_INT32},                {"signed int", SW_INT32},
+    {"int32", SW_INT32},              {"int32_t", SW_INT32},
+    {"uint", SW_UINT32},              {"unsigned int", SW_UINT32},
+    {"uint32", SW_UINT32},            {"uint32_t", SW_UINT32},
+    {"float", SW_FLOAT32},            {"double", SW_FLOAT64},
+};
+
+static const char *const nrrd_unsupported_types[] = {
+    "longlong", "long long", "long long int", "signed long long",
+    "signed long long int", "int64", "int64_t", "ulonglong",
+    "unsigned long long", "unsigned long long int", "uint64", "uint64_t",
+    "block"};
+
+static sw_status fail(nrrd_parser *p, sw_status st, const char *field,
+                      const char *why, lex_span what)
+{
+    return ctx_fail(p->ctx, st, "NRRD header line %zu: %s: %s '%s'", p->line,
+                    field, why, lex_show(what, p->show));
+}
+
+static sw_status parse_type(nrrd_parser *p, lex_span v, sw_header_info *h)
+{
+    size_t i;
+    for (i = 0; i < sizeof(nrrd_types) / sizeof(nrrd_types[0]); i++) {
+        if (lex_iis(v, nrrd_types[i].name)) {
+            h->desc.type = nrrd_types[i].type;
+            return SW_OK;
+        }
+    }
+    for (i = 0; i < sizeof(nrrd_unsupported_types) / sizeof(char *); i++)
+        if (lex_iis(v, nrrd_unsupported_types[i]))
+            return fail(p, SW_ERR_UNSUPPORTED, "type", "not supported:", v);
+    return fail(p, SW_ERR_FORMAT, "type", "unknown type", v);
+}
+
+/* A per-axis list: exactly dim tokens. */
+static sw_status check_count(nrrd_parser *p, const char *field, lex_span v,
+                             unsigned dim, int have_dim)
+{
+    size_t n;
+    if (!have_dim)
+        return fail(p, SW_ERR_FORMAT, field, "comes before 'dimension' in", v);
+    n = lex_count(v);
+    if (n != dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header line %zu: %s: %zu entries for dimension %u",
+                        p->line, field, n, dim);
+    return SW_OK;
+}
+
+static sw_status parse_sizes(nrrd_parser *p, lex_span v, sw_header_info *h)
+{
+    lex_span t;
+    uint64_t n;
+    int i = 0;
+    while (lex_token(&v, &t)) {
+        if (!lex_u64(t, UINT64_MAX, &n))
+            return fail(p, SW_ERR_FORMAT, "sizes", "not a whole number:", t);
+        if (n == 0)
+            return fail(p, SW_ERR_FORMAT, "sizes", "a size must be >= 1, not", t);
+        if (n > SW_MAX_DIM)
+            return ctx_fail(p->ctx, SW_ERR_LIMIT,
+                            "NRRD header line %zu: sizes: %llu is above the "
+                            "limit of %u voxels per axis",
+                            p->line, (unsigned long long)n, SW_MAX_DIM);
+        h->desc.dims[i++] = (uint32_t)n;
+    }
+    return SW_OK;
+}
+
+/* A spacing of an axis: finite and not 0; its sign (axis direction) does
+   not matter for a size. */
+static sw_status set_spacing(nrrd_parser *p, const char *field, double s,
+                             lex_span t, double *out)
+{
+    if (!isfinite(s) || s == 0)
+        return fail(p, SW_ERR_FORMAT, field, "spacing must be finite and not 0:",
+                    t);
+    *out = fabs(s);
+    return SW_OK;
+}
+
+static sw_status parse_spacings(nrrd_parser *p, lex_span v, sw_header_info *h)
+{
+    lex_span t;
+    double s;
+    int i = 0;
+    sw_status st;
+    while (lex_token(&v, &t)) {
+        /* nan: this axis has no spacing; keep 1. */
+        if (lex_iis(t, "nan")) {
+            i++;
+            continue;
+        }
+        if (!lex_double(t, &s))
+            return fail(p, SW_ERR_FORMAT, "spacings", "not a number:", t);
+        st = set_spacing(p, "spacings", s, t, &h->desc.spacing[i++]);
+        if (st != SW_OK)
+            return st;
+    }
+    return SW_OK;
+}
+
+/* "(a,b,c) (d,e,f) none": one vector or "none" per axis; its length is
+   the axis's spacing. Vectors may hold spaces, so this is not split into
+   tokens first. */
+static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
+                                  sw_header_info *h)
+{
+    size_t i = 0, ncomp_first = 0;
+    unsigned axis = 0;
+    sw_status st;
+
+    while (1) {
+        while (i < v.len && (v.s[i] == ' ' || v.s[i] == '\t'))
+            i++;
+        if (i == v.len)
+            break;
+        if (axis == dim)
+            return fail(p, SW_ERR_FORMAT, "space directions",
+                        "more vectors than the dimension at", lex_trim((lex_span){v.s + i, v.len - i}));
+        if (v.len - i >= 4 && lex_iis((lex_span){v.s + i, 4}, "none")) {
+            i += 4;
+            axis++;
+            continue;
+        }
+        if (v.s[i] != '(')
+            return fail(p, SW_ERR_FORMAT, "space directions",
+                        "expected '(' or 'none' at",
+                        (lex_span){v.s + i, v.len - i});
+        {
+            size_t close = i + 1, ncomp = 0, c;
+            double sum = 0, x;
+            while (close < v.len && v.s[close] != ')')
+                close++;
+            if (close == v.len)
+                return fail(p, SW_ERR_FORMAT, "space directions",
+                            "no ')' after", (lex_span){v.s + i, v.len - i});
+            c = i + 1;
+            while (c <= close) {
+                size_t e = c;
+                lex_span comp;
+                while (e < close && v.s[e] != ',')
+                    e++;
+                comp = lex_trim((lex_span){v.s + c, e - c});
+                if (++ncomp > 3)
+                    return fail(p, SW_ERR_UNSUPPORTED, "space directions",
+                                "more than 3 components in",
+                                (lex_span){v.s + i, close + 1 - i});
+                if (!lex_double(comp, &x))
+                    return fail(p, SW_ERR_FORMAT, "space directions",
+                                "not a number:", comp);
+                sum += x * x;
+                c = e + 1;
+            }
+            if (ncomp_first == 0)
+                ncomp_first = ncomp;
+            else if (ncomp != ncomp_first)
+                return fail(p, SW_ERR_FORMAT, "space directions",
+                            "vectors of different lengths at",
+                            (lex_span){v.s + i, close + 1 - i});
+            st = set_spacing(p, "space directions", sqrt(sum),
+                             (lex_span){v.s + i, close + 1 - i},
+                             &h->desc.spacing[axis]);
+            if (st != SW_OK)
+                return st;
+            axis++;
+            i = close + 1;
+        }
+    }
+    if (axis != dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header line %zu: space directions: %u entries "
+                        "for dimension %u",
+                        p->line, axis, dim);
+    return SW_OK;
+}
+
+static sw_status parse_encoding(nrrd_parser *p, lex_span v, sw_header_info *h)
+{
+    static const char *const other[] = {"ascii", "text", "txt", "hex",
+                                        "bzip2", "bz2", "zrl"};
+    size_t i;
+    if (lex_iis(v, "raw")) {
+        h->encoding = SW_ENCODING_RAW;
+        return SW_OK;
+    }
+    if (lex_iis(v, "gzip") || lex_iis(v, "gz")) {
+        h->encoding = SW_ENCODING_GZIP;
+        return SW_OK;
+    }
+    for (i = 0; i < sizeof(other) / sizeof(other[0]); i++)
+        if (lex_iis(v, other[i]))
+            return fail(p, SW_ERR_UNSUPPORTED, "encoding",
+                        "not supported (only raw and gzip):", v);
+    return fail(p, SW_ERR_FORMAT, "encoding", "unknown encoding", v);
+}
+
+/* "-1" or a count. */
+static sw_status parse_skip(nrrd_parser *p, const char *field, lex_span v,
+                            int allow_minus_one, uint64_t *out, int *to_end)
+{
+    if (allow_minus_one && lex_is(v, "-1")) {
+        *to_end = 1;
+        return SW_OK;
+    }
+    if (!lex_u64(v, NRRD_MAX_SKIP, out))
+        return fail(p, SW_ERR_FORMAT, field,
+                    allow_minus_one ? "expected a whole number or -1, not"
+                                    : "expected a whole number, not",
+                    v);
+    return SW_OK;
+}
+
+static sw_status parse_data_file(nrrd_parser *p, lex_span v, sw_header_info *h)
+{
+    lex_span rest = v, t;
+    if (lex_is(v, "LIST") || (lex_token(&rest, &t) && lex_is(t, "LIST")))
+        return fail(p, SW_ERR_UNSUPPORTED, "data file",
+                    "a list of data files is not supported:", v);
+    rest = v;
+    lex_token(&rest, &t);
+    if (lex_count(rest) > 0)
+        return fail(p, SW_ERR_UNSUPPORTED, "data file",
+                    "a pattern of data files is not supported:", v);
+    return header_set_data_file(p->ctx, "NRRD", v, h);
+}
+
+sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
+                               sw_header_info *out)
+{
+    sw_header_info h;
+    nrrd_parser p;
+    lex_span line, key, value;
+    size_t pos = 0;
+    unsigned seen = 0, dim = 0;
+    int ended = 0, to_end = 0;
+    sw_status st = SW_OK;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if ((buf == NULL && len > 0) || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_nrrd_header: NULL argument");
+    header_info_init(&h, SW_FORMAT_NRRD);
+    p.ctx = ctx;
+    p.line = 1;
+
+    if (len < 8 || memcmp(buf, "NRRD000", 7) != 0)
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "not a NRRD header (it does not start with NRRD000N)");
+    lex_line(buf, len, &pos, &line);
+    if (line.len != 8 || buf[7] < '1' || buf[7] > '5')
+        return fail(&p, SW_ERR_UNSUPPORTED, "magic",
+                    "only NRRD0001 to NRRD0005 are known, not", line);
+    /* Only the header part must be text: an attached file's data follows. */
+
+    while (st == SW_OK && lex_line(buf, len, &pos, &line)) {
+        const char *colon;
+        unsigned field = 0;
+        p.line++;
+        if (memchr(line.s, '\0', line.len) != NULL)
+            return ctx_fail(ctx, SW_ERR_FORMAT,
+                            "NRRD header line %zu: NUL byte (not a text header)",
+                            p.line);
+        line = lex_trim(line);
+        if (line.len == 0) {
+            ended = 1;
+            break;
+        }
+        if (line.s[0] == '#')
+            continue;
+        colon = memchr(line.s, ':', line.len);
+        if (colon == NULL)
+            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not",
+                        line);
+        if (colon + 1 < line.s + line.len && colon[1] == '=')
+            continue; /* key:=value */
+        if (!lex_split(line, ":", &key, &value))
+            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not",
+                        line);
+
+        if (lex_iis(key, "type"))
+            field = F_TYPE;
+        else if (lex_iis(key, "dimension"))
+            field = F_DIMENSION;
+        else if (lex_iis(key, "sizes"))
+            field = F_SIZES;
+        else if (lex_iis(key, "spacings"))
+            field = F_SPACINGS;
+        else if (lex_iis(key, "space directions"))
+            field = F_DIRECTIONS;
+        else if (lex_iis(key, "encoding"))
+            field = F_ENCODING;
+        else if (lex_iis(key, "endian"))
+            field = F_ENDIAN;
+        else if (lex_iis(key, "byte skip") || lex_iis(key, "byteskip"))
+            field = F_BYTESKIP;
+        else if (lex_iis(key, "line skip") || lex_iis(key, "lineskip"))
+            field = F_LINESKIP;
+        else if (lex_iis(key, "data file") || lex_iis(key, "datafile"))
+            field = F_DATAFILE;
+        else
+            continue; /* a field a scalar volume does not need */
+        if (seen & field)
+            return fail(&p, SW_ERR_FORMAT, "field", "appears twice:", key);
+        seen |= field;
+
+        switch (field) {
+        case F_TYPE: st = parse_type(&p, value, &h); break;
+        case F_DIMENSION: {
+            uint64_t d;
+            if (!lex_u64(value, UINT64_MAX, &d) || d == 0)
+                return fail(&p, SW_ERR_FORMAT, "dimension",
+                            "expected a whole number >= 1, not", value);
+            if (d != 3)
+                return fail(&p, SW_ERR_UNSUPPORTED, "dimension",
+                            "only 3-D scalar volumes are supported, not", value);
+            dim = (unsigned)d;
+            break;
+        }
+        case F_SIZES:
+            st = check_count(&p, "sizes", value, dim, (seen & F_DIMENSION) != 0);
+            if (st == SW_OK)
+                st = parse_sizes(&p, value, &h);
+            break;
+        case F_SPACINGS:
+            st = check_count(&p, "spacings", value, dim, (seen & F_DIMENSION) != 0);
+            if (st == SW_OK)
+                st = parse_spacings(&p, value, &h);
+            break;
+        case F_DIRECTIONS:
+            if (!(seen & F_DIMENSION))
+                return fail(&p, SW_ERR_FORMAT, "space directions",
+                            "comes before 'dimension' in", value);
+            st = parse_directions(&p, value, dim, &h);
+            break;
+        case F_ENCODING: st = parse_encoding(&p, value, &h); break;
+        case F_ENDIAN:
+            if (lex_iis(value, "little"))
+                h.desc.endian = SW_LITTLE_ENDIAN;
+            else if (lex_iis(value, "big"))
+                h.desc.endian = SW_BIG_ENDIAN;
+            else
+                return fail(&p, SW_ERR_FORMAT, "endian",
+                            "expected little or big, not", value);
+            break;
+        case F_BYTESKIP:
+            st = parse_skip(&p, "byte skip", value, 1, &h.byte_skip, &to_end);
+            break;
+        case F_LINESKIP:
+            st = parse_skip(&p, "line skip", value, 0, &h.line_skip, &to_end);
+            break;
+        case F_DATAFILE: st = parse_data_file(&p, value, &h); break;
+        }
+    }
+    if (st != SW_OK)
+        return st;
+
+    if (!(seen & F_TYPE))
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'type' field");
+    if (!(seen & F_DIMENSION))
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'dimension' field");
+    if (!(seen & F_SIZES))
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'sizes' field");
+    if (!(seen & F_ENCODING))
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'encoding' field");
+    if (!(seen & F_ENDIAN) && sw_scalar_size(h.desc.type) > 1)
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "NRRD header: no 'endian' field, which type %s needs",
+                        sw_scalar_name(h.desc.type));
+    if (to_end && h.encoding != SW_ENCODING_RAW)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "NRRD header: byte skip -1 is only possible with raw "
+                        "encoding");
+    h.skip_to_end = to_end;
+    if (seen & F_DATAFILE) {
+        h.data_start = 0;
+    } else if (!ended) {
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "NRRD header: no blank line ends the header and no "
+                        "data file is named (truncated header?)");
+    } else {
+        h.data_start = pos;
+    }
+    *out = h;
+    return SW_OK;
+}

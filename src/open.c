@@ -1,0 +1,378 @@
+/*
+ * open.c - sw_volume_open: tell the format from the name or the first
+ * bytes, read and parse the header in memory, find the data file, and
+ * hand the samples' position to the one loader (volume_load_source).
+ *
+ * A header comes from a stranger: the data file it names must stay in
+ * the header's folder (no absolute name, no "..") unless the caller
+ * allows any path; its sizes must match the file before anything is
+ * allocated (the loader checks that).
+ */
+#include "header.h"
+#include "gzip.h"
+#include "volume.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define NIFTI_PROBE 352 /* the NIfTI-1 header and its extension flag */
+
+const char *sw_format_name(sw_file_format format)
+{
+    switch (format) {
+    case SW_FORMAT_AUTO: return NULL;
+    case SW_FORMAT_RAW: return "raw";
+    case SW_FORMAT_NRRD: return "NRRD";
+    case SW_FORMAT_METAIMAGE: return "MetaImage";
+    case SW_FORMAT_NIFTI: return "NIfTI-1";
+    }
+    return NULL;
+}
+
+void sw_open_options_init(sw_open_options *opts)
+{
+    if (opts == NULL)
+        return;
+    memset(opts, 0, sizeof(*opts));
+    opts->format = SW_FORMAT_AUTO;
+    sw_volume_desc_init(&opts->raw);
+}
+
+static int ends_with(const char *s, const char *tail)
+{
+    size_t n = strlen(s), m = strlen(tail), i;
+    if (n < m)
+        return 0;
+    for (i = 0; i < m; i++) {
+        char c = s[n - m + i];
+        if (c >= 'A' && c <= 'Z')
+            c = (char)(c - 'A' + 'a');
+        if (c != tail[i])
+            return 0;
+    }
+    return 1;
+}
+
+static sw_file_format format_by_name(const char *path)
+{
+    if (ends_with(path, ".nrrd") || ends_with(path, ".nhdr"))
+        return SW_FORMAT_NRRD;
+    if (ends_with(path, ".mha") || ends_with(path, ".mhd"))
+        return SW_FORMAT_METAIMAGE;
+    if (ends_with(path, ".nii") || ends_with(path, ".nii.gz"))
+        return SW_FORMAT_NIFTI;
+    return SW_FORMAT_AUTO;
+}
+
+/* Open a regular file for reading; its size in *size. */
+static sw_status open_regular(sw_context *ctx, const char *path, FILE **out,
+                              uint64_t *size)
+{
+    struct stat sb;
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        strerror(errno));
+    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        int dir = S_ISDIR(sb.st_mode);
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        dir ? "is a directory" : "not a regular file");
+    }
+    *out = f;
+    *size = (uint64_t)sb.st_size;
+    return SW_OK;
+}
+
+/* Up to max bytes from the start of the file; the caller frees *buf. */
+static sw_status read_head(sw_context *ctx, const char *path, size_t max,
+                           char **buf, size_t *len, uint64_t *file_size)
+{
+    FILE *f;
+    size_t want;
+    sw_status st = open_regular(ctx, path, &f, file_size);
+    if (st != SW_OK)
+        return st;
+    want = *file_size < max ? (size_t)*file_size : max;
+    *buf = ctx_alloc(ctx, want + 1);
+    if (*buf == NULL) {
+        fclose(f);
+        return ctx_fail_nomem(ctx, "a header", want + 1);
+    }
+    *len = fread(*buf, 1, want, f);
+    if (*len < want && ferror(f)) {
+        ctx_free(ctx, *buf);
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path,
+                        strerror(errno));
+    }
+    fclose(f);
+    return SW_OK;
+}
+
+/* The first bytes of a NIfTI file, inflated if it is gzipped. */
+static sw_status read_nifti_head(sw_context *ctx, const char *path,
+                                 uint8_t head[NIFTI_PROBE], size_t *len,
+                                 int *gz)
+{
+    FILE *f;
+    uint64_t size;
+    uint8_t magic[2] = {0, 0};
+    sw_status st = open_regular(ctx, path, &f, &size);
+    if (st != SW_OK)
+        return st;
+    *gz = fread(magic, 1, 2, f) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+    rewind(f);
+    if (*gz) {
+        st = gzip_read_prefix(ctx, f, path, head, NIFTI_PROBE, len);
+    } else {
+        *len = fread(head, 1, NIFTI_PROBE, f);
+        if (ferror(f))
+            st = ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path,
+                          strerror(errno));
+    }
+    fclose(f);
+    return st;
+}
+
+/* What the first bytes look like. */
+static sw_status format_by_content(sw_context *ctx, const char *path,
+                                   sw_file_format *out)
+{
+    uint8_t head[NIFTI_PROBE];
+    size_t len = 0;
+    int gz = 0;
+    sw_status st = read_nifti_head(ctx, path, head, &len, &gz);
+    if (st != SW_OK) {
+        /* Not gzip after all, or unreadable: let the raw loader say. */
+        if (st != SW_ERR_FORMAT)
+            return st;
+        len = 0;
+    }
+    *out = SW_FORMAT_RAW;
+    if (len >= 8 && memcmp(head, "NRRD000", 7) == 0)
+        *out = SW_FORMAT_NRRD;
+    else if (len >= 348 && memcmp(head + 344, "n+1", 4) == 0)
+        *out = SW_FORMAT_NIFTI;
+    else if ((len >= 10 && memcmp(head, "ObjectType", 10) == 0) ||
+             (len >= 5 && memcmp(head, "NDims", 5) == 0))
+        *out = SW_FORMAT_METAIMAGE;
+    return SW_OK;
+}
+
+/* Record "path: detail" for a failure a parser described. */
+static sw_status name_failure(sw_context *ctx, sw_status st, const char *path,
+                              const char *extra)
+{
+    char detail[SW_ERROR_DETAIL];
+    memcpy(detail, ctx->error, sizeof(detail));
+    detail[sizeof(detail) - 1] = '\0';
+    return ctx_fail(ctx, st, "%s: %s%s", path, detail, extra);
+}
+
+/* A data file name a header may use: relative, and not climbing out of
+   the header's folder. */
+static int data_name_is_safe(const char *name)
+{
+    const char *p = name;
+    if (name[0] == '/')
+        return 0;
+    while (*p) {
+        const char *e = strchr(p, '/');
+        size_t n = e != NULL ? (size_t)(e - p) : strlen(p);
+        if (n == 2 && p[0] == '.' && p[1] == '.')
+            return 0;
+        p += n;
+        while (*p == '/')
+            p++;
+    }
+    return 1;
+}
+
+/* The data file's path: name resolved against the header's folder. */
+static sw_status resolve_data(sw_context *ctx, const char *header,
+                              const char *name, int allow_any, char **out)
+{
+    const char *slash = strrchr(header, '/');
+    size_t dir = slash != NULL ? (size_t)(slash - header) + 1 : 0;
+    size_t n = strlen(name), total;
+    char *p;
+
+    if (!allow_any && !data_name_is_safe(name))
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "%s: data file '%s' is %s; refused unless any data path "
+                        "is allowed (--allow-any-data-path)",
+                        header, name,
+                        name[0] == '/' ? "an absolute path"
+                                       : "outside the header's folder ('..')");
+    if (name[0] == '/')
+        dir = 0;
+    if (!checked_add_size(dir, n, &total) || !checked_add_size(total, 1, &total))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: data file name too long", header);
+    p = ctx_alloc(ctx, total);
+    if (p == NULL)
+        return ctx_fail_nomem(ctx, "a file name", total);
+    memcpy(p, header, dir);
+    memcpy(p + dir, name, n + 1);
+    *out = p;
+    return SW_OK;
+}
+
+/* Move start past line_skip lines of the file. */
+static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines,
+                            uint64_t *start)
+{
+    FILE *f;
+    uint64_t size, at = *start, seen = 0;
+    int c;
+    sw_status st;
+
+    if (lines == 0)
+        return SW_OK;
+    st = open_regular(ctx, path, &f, &size);
+    if (st != SW_OK)
+        return st;
+    if (at > size || fseeko(f, (off_t)at, SEEK_SET) != 0) {
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "%s: file ends before its data (byte %llu)", path,
+                        (unsigned long long)at);
+    }
+    while (seen < lines && (c = getc(f)) != EOF) {
+        at++;
+        seen += c == '\n';
+    }
+    fclose(f);
+    if (seen < lines)
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "%s: file ends within the %llu lines to skip (line skip)",
+                        path, (unsigned long long)lines);
+    *start = at;
+    return SW_OK;
+}
+
+static sw_status parse_header(sw_context *ctx, const char *path,
+                              sw_file_format format, sw_header_info *h)
+{
+    sw_status st;
+    if (format == SW_FORMAT_NIFTI) {
+        uint8_t head[NIFTI_PROBE];
+        size_t len = 0;
+        int gz = 0;
+        st = read_nifti_head(ctx, path, head, &len, &gz);
+        if (st != SW_OK)
+            return st;
+        st = sw_parse_nifti_header(ctx, head, len, h);
+        if (st != SW_OK)
+            return name_failure(ctx, st, path, "");
+        if (gz)
+            h->encoding = SW_ENCODING_GZIP; /* the whole file, header too */
+        return SW_OK;
+    } else {
+        char *buf = NULL;
+        size_t len = 0;
+        uint64_t size = 0;
+        st = read_head(ctx, path, SW_MAX_HEADER_BYTES, &buf, &len, &size);
+        if (st != SW_OK)
+            return st;
+        st = format == SW_FORMAT_NRRD ? sw_parse_nrrd_header(ctx, buf, len, h)
+                                      : sw_parse_metaimage_header(ctx, buf, len, h);
+        ctx_free(ctx, buf);
+        if (st != SW_OK)
+            return name_failure(ctx, st, path,
+                                size > len ? " (only the first 1 MiB is read as "
+                                             "a header)" : "");
+        return SW_OK;
+    }
+}
+
+sw_status sw_volume_open(sw_context *ctx, const char *path,
+                         const sw_open_options *opts, sw_volume **out,
+                         sw_header_info *info)
+{
+    sw_open_options o;
+    sw_header_info h;
+    sw_file_format format;
+    volume_source src;
+    sw_volume *v = NULL;
+    char *data = NULL;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: NULL argument");
+    if (opts != NULL)
+        o = *opts;
+    else
+        sw_open_options_init(&o);
+
+    format = o.format;
+    if (format == SW_FORMAT_AUTO) {
+        format = format_by_name(path);
+        if (format == SW_FORMAT_AUTO && o.raw.dims[0] != 0)
+            format = SW_FORMAT_RAW; /* described: no need to look */
+        if (format == SW_FORMAT_AUTO) {
+            st = format_by_content(ctx, path, &format);
+            if (st != SW_OK)
+                return st;
+        }
+        if (format != SW_FORMAT_RAW && o.raw.dims[0] != 0)
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "%s is a %s file: its header gives the dims, type "
+                            "and spacing, so give no raw description (--dims)",
+                            path, sw_format_name(format));
+    }
+    if (sw_format_name(format) == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: unknown format %d",
+                        (int)format);
+
+    if (format == SW_FORMAT_RAW) {
+        header_info_init(&h, SW_FORMAT_RAW);
+        h.desc = o.raw;
+        if (h.desc.dims[0] == 0) {
+            st = sw_parse_raw_name(ctx, path, &h.desc);
+            if (st != SW_OK)
+                return st;
+        }
+        if (o.max_voxels != 0)
+            h.desc.max_voxels = o.max_voxels;
+        h.byte_skip = h.desc.offset;
+        st = sw_volume_load(ctx, path, &h.desc, &v);
+        if (st != SW_OK)
+            return st;
+    } else {
+        st = parse_header(ctx, path, format, &h);
+        if (st != SW_OK)
+            return st;
+        h.desc.max_voxels = o.max_voxels;
+        if (h.data_file[0] != '\0') {
+            st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
+            if (st != SW_OK)
+                return st;
+        }
+        memset(&src, 0, sizeof(src));
+        src.start = h.data_start;
+        src.skip = h.byte_skip;
+        src.to_end = h.skip_to_end;
+        src.gzip = h.encoding == SW_ENCODING_GZIP;
+        src.hint = "the header's sizes and type";
+        st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
+        if (st == SW_OK)
+            st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src,
+                                    &v);
+        if (st == SW_OK)
+            st = volume_rescale(v, h.scale, h.shift, path);
+        ctx_free(ctx, data);
+        if (st != SW_OK) {
+            sw_volume_destroy(v);
+            return st;
+        }
+    }
+    if (info != NULL)
+        *info = h;
+    *out = v;
+    return SW_OK;
+}

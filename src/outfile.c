@@ -1,0 +1,92 @@
+/*
+ * outfile.c - atomic output files.
+ *
+ * The image is written as PATH.XXXXXX (mkstemp, in the same folder, so the
+ * rename cannot cross file systems) and renamed over PATH only once every
+ * byte is written and the descriptor is closed without error. A reader
+ * sees the old file or the complete new one, never a part, and a failure
+ * removes the temporary.
+ */
+#include "outfile.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* The permission bits a new file would get: mkstemp makes 0600, which is
+   wrong for an image. The process umask can only be read by setting it,
+   which would race with other threads, so read it from /proc and fall
+   back to the common 022. */
+static mode_t file_mode(void)
+{
+    char line[128];
+    unsigned mask = 022;
+    FILE *f = fopen("/proc/self/status", "r");
+    if (f != NULL) {
+        while (fgets(line, sizeof(line), f) != NULL)
+            if (sscanf(line, "Umask: %o", &mask) == 1)
+                break;
+        fclose(f);
+    }
+    return (mode_t)(0666 & ~mask);
+}
+
+sw_status outfile_open(sw_context *ctx, const char *path, outfile *of)
+{
+    static const char suffix[] = ".XXXXXX";
+    size_t plen = strlen(path), tlen;
+
+    of->path = path;
+    of->tmp = NULL;
+    of->fd = -1;
+    if (!checked_add_size(plen, sizeof(suffix), &tlen))
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: path too long", path);
+    of->tmp = ctx_alloc(ctx, tlen);
+    if (of->tmp == NULL)
+        return ctx_fail_nomem(ctx, "a file name", tlen);
+    memcpy(of->tmp, path, plen);
+    memcpy(of->tmp + plen, suffix, sizeof(suffix));
+    of->fd = mkstemp(of->tmp);
+    if (of->fd < 0) {
+        sw_status st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
+                                strerror(errno));
+        ctx_free(ctx, of->tmp);
+        of->tmp = NULL;
+        return st;
+    }
+    (void)fchmod(of->fd, file_mode());
+    return SW_OK;
+}
+
+sw_status outfile_commit(sw_context *ctx, outfile *of)
+{
+    sw_status st = SW_OK;
+    if (of->fd >= 0) {
+        int rc = close(of->fd);
+        of->fd = -1;
+        if (rc != 0)
+            st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on close: %s", of->path,
+                          strerror(errno));
+    }
+    if (st == SW_OK && rename(of->tmp, of->path) != 0)
+        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path,
+                      strerror(errno));
+    if (st != SW_OK)
+        unlink(of->tmp);
+    ctx_free(ctx, of->tmp);
+    of->tmp = NULL;
+    return st;
+}
+
+void outfile_abandon(sw_context *ctx, outfile *of)
+{
+    if (of->fd >= 0)
+        close(of->fd);
+    of->fd = -1;
+    if (of->tmp != NULL)
+        unlink(of->tmp);
+    ctx_free(ctx, of->tmp);
+    of->tmp = NULL;
+}

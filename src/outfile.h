@@ -1,0 +1,33 @@
+/*
+ * outfile.h - atomic output files: write under a temporary name in the
+ * target's folder, rename into place only when everything succeeded.
+ * Internal: shared by the image writers (png.c, exr.c).
+ */
+#ifndef SW_OUTFILE_H
+#define SW_OUTFILE_H
+
+#include <stdio.h>
+
+#include "context.h"
+
+typedef struct outfile {
+    const char *path; /* the final name, borrowed from the caller  */
+    char *tmp;        /* PATH.XXXXXX, through the context          */
+    int fd;           /* open on tmp, mode set from the umask       */
+} outfile;
+
+/* Create PATH.XXXXXX (SW_ERR_CREATE with the path and errno text if the
+   folder is missing or not writable). On failure nothing exists. */
+sw_status outfile_open(sw_context *ctx, const char *path, outfile *of);
+
+/* Close the descriptor if it is still open (a writer that handed it to
+   fdopen sets fd to -1 and fcloses the FILE itself first), then rename
+   over the final name. On any failure the temporary is removed. Either
+   way the outfile is finished: do not abandon it afterwards. */
+sw_status outfile_commit(sw_context *ctx, outfile *of);
+
+/* Close the descriptor if open, remove the temporary, free the name.
+   The context's error is left as it is. */
+void outfile_abandon(sw_context *ctx, outfile *of);
+
+#endif /* SW_OUTFILE_H */

@@ -1,0 +1,49 @@
+/*
+ * fuzz.h - what every fuzz target shares: the libFuzzer entry point, one
+ * context kept for the whole run, and a check that aborts (a finding) if
+ * a parser accepted something the rest of the library would trip over.
+ * Targets use the public header only.
+ */
+#ifndef SW_FUZZ_H
+#define SW_FUZZ_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "shearwarp.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static inline sw_context *fuzz_context(void)
+{
+    static sw_context *ctx;
+    if (ctx == NULL && sw_context_create(NULL, &ctx) != SW_OK)
+        abort();
+    return ctx;
+}
+
+#define FUZZ_ASSERT(c)                                                        \
+    do {                                                                      \
+        if (!(c))                                                             \
+            abort();                                                          \
+    } while (0)
+
+/* What an accepted header must satisfy. */
+static inline void fuzz_check_header(const sw_header_info *h)
+{
+    size_t i, n = 0;
+    FUZZ_ASSERT(sw_scalar_size(h->desc.type) != 0);
+    for (i = 0; i < 3; i++) {
+        FUZZ_ASSERT(h->desc.dims[i] >= 1 && h->desc.dims[i] <= SW_MAX_DIM);
+        FUZZ_ASSERT(h->desc.spacing[i] > 0 && h->desc.spacing[i] - h->desc.spacing[i] == 0);
+    }
+    while (n < sizeof(h->data_file) && h->data_file[n] != '\0')
+        n++;
+    FUZZ_ASSERT(n < sizeof(h->data_file));
+    FUZZ_ASSERT(h->scale != 0 && h->scale - h->scale == 0 &&
+                h->shift - h->shift == 0);
+    FUZZ_ASSERT(h->encoding == SW_ENCODING_RAW || h->encoding == SW_ENCODING_GZIP);
+}
+
+#endif /* SW_FUZZ_H */

@@ -1,0 +1,12 @@
+/* fuzz_nifti.c - sw_parse_nifti_header on any bytes. */
+#include "fuzz.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    sw_header_info h;
+    if (sw_parse_nifti_header(fuzz_context(), data, size, &h) == SW_OK) {
+        fuzz_check_header(&h);
+        FUZZ_ASSERT(h.byte_skip >= 348);
+    }
+    return 0;
+}

@@ -1,0 +1,149 @@
+/*
+ * test_labels.c - label tables in 3D Slicer's colour-table format.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static const char slicer[] =
+    "# Color table file GenericColors.txt\n"
+    "# 4 values\n"
+    "0 Background 0 0 0 0\n"
+    "\n"
+    "17 Left-Hippocampus 220 216 20 255   # a comment\r\n"
+    "\t2 bone 241 214 145 255\n"
+    "1000 ctx-lh-unknown 25 5 25 0";
+
+static void test_parse(void **state)
+{
+    sw_context *ctx;
+    sw_labels *t = NULL;
+    const sw_label *l;
+    (void)state;
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    if (sw_labels_parse(ctx, slicer, strlen(slicer), "generic.txt", &t) != SW_OK)
+        fail_msg("%s", sw_context_error(ctx));
+    assert_int_equal(sw_labels_count(t), 4);
+    /* in index order */
+    assert_int_equal(sw_labels_at(t, 0)->index, 0);
+    assert_int_equal(sw_labels_at(t, 1)->index, 2);
+    assert_int_equal(sw_labels_at(t, 2)->index, 17);
+    assert_int_equal(sw_labels_at(t, 3)->index, 1000);
+    assert_null(sw_labels_at(t, 4));
+    l = sw_labels_find(t, 17);
+    assert_non_null(l);
+    assert_string_equal(l->name, "Left-Hippocampus");
+    assert_int_equal(l->rgba[0], 220);
+    assert_int_equal(l->rgba[3], 255);
+    l = sw_labels_find(t, 1000);
+    assert_non_null(l);
+    assert_int_equal(l->rgba[3], 0); /* hidden */
+    assert_null(sw_labels_find(t, 3));
+    assert_null(sw_labels_find(t, 5000));
+    sw_labels_destroy(t);
+    sw_labels_destroy(NULL);
+    /* an empty table is fine */
+    assert_int_equal(sw_labels_parse(ctx, "# nothing\n", 10, "e", &t), SW_OK);
+    assert_int_equal(sw_labels_count(t), 0);
+    assert_null(sw_labels_find(t, 0));
+    sw_labels_destroy(t);
+    sw_context_destroy(ctx);
+}
+
+static void test_errors(void **state)
+{
+    static const struct {
+        const char *text, *msg;
+        sw_status st;
+    } bad[] = {
+        {"1 a 1 2 3\n", "lut:1: expected INDEX NAME R G B A", SW_ERR_FORMAT},
+        {"1 a 1 2 3 4 5\n", "lut:1: expected", SW_ERR_FORMAT},
+        {"# x\n-1 a 1 2 3 4\n", "lut:2: index '-1'", SW_ERR_FORMAT},
+        {"+1 a 1 2 3 4\n", "index '+1'", SW_ERR_FORMAT},
+        {"2147483648 a 1 2 3 4\n", "index '2147483648'", SW_ERR_FORMAT},
+        {"1 a 256 2 3 4\n", "R '256' is not a whole number 0..255", SW_ERR_FORMAT},
+        {"1 a 1 2 3 0.5\n", "A '0.5'", SW_ERR_FORMAT},
+        {"1 a 1 2 -3 4\n", "B '-3'", SW_ERR_FORMAT},
+        {"1 a 1 2 3 4\n1 b 1 2 3 4\n", "index 1 appears twice", SW_ERR_FORMAT},
+        {"1 aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"
+         "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa 1 2 3 4\n",
+         "longer than 127 bytes", SW_ERR_LIMIT},
+    };
+    sw_context *ctx;
+    sw_labels *t;
+    size_t i;
+    (void)state;
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+        sw_status st;
+        t = NULL;
+        st = sw_labels_parse(ctx, bad[i].text, strlen(bad[i].text), "lut", &t);
+        if (st != bad[i].st || strstr(sw_context_error(ctx), bad[i].msg) == NULL)
+            fail_msg("case %zu: status %d, \"%s\" (want \"%s\")", i, st,
+                     sw_context_error(ctx), bad[i].msg);
+        assert_null(t);
+    }
+    /* a NUL byte, and text that does not end in NUL */
+    t = NULL;
+    assert_int_equal(sw_labels_parse(ctx, "1 a 1 2 3 4\n2 b\0 1 2 3 4\n", 24, "lut", &t),
+                     SW_ERR_FORMAT);
+    assert_non_null(strstr(sw_context_error(ctx), "lut:2: NUL"));
+    assert_int_equal(sw_labels_parse(ctx, "1 a 1 2 3 4XXXX", 11, "lut", &t), SW_OK);
+    assert_int_equal(sw_labels_at(t, 0)->rgba[3], 4);
+    sw_labels_destroy(t);
+    sw_context_destroy(ctx);
+}
+
+static void test_load_and_allocation_failures(void **state)
+{
+    const char *dir = tu_tmpdir();
+    const char *path = tu_path(dir, "lut.txt");
+    sw_context *ctx;
+    sw_labels *t = NULL;
+    long k;
+    (void)state;
+    assert_int_equal(tu_write_file(path, slicer, strlen(slicer)), 0);
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    assert_int_equal(sw_labels_load(ctx, path, &t), SW_OK);
+    assert_int_equal(sw_labels_count(t), 4);
+    sw_labels_destroy(t);
+    assert_int_equal(sw_labels_load(ctx, tu_path(dir, "none.txt"), &t), SW_ERR_OPEN);
+    assert_non_null(strstr(sw_context_error(ctx), "none.txt"));
+    sw_context_destroy(ctx);
+    for (k = 2; k < 10; k++) {
+        tu_counter c;
+        sw_allocator a;
+        sw_status st;
+        memset(&c, 0, sizeof(c));
+        c.fail_at = k;
+        a = tu_counting_allocator(&c);
+        assert_int_equal(sw_context_create(&a, &ctx), SW_OK);
+        t = NULL;
+        st = sw_labels_load(ctx, tu_path(dir, "lut.txt"), &t);
+        assert_true(st == SW_OK || st == SW_ERR_NOMEM);
+        sw_labels_destroy(t);
+        sw_context_destroy(ctx);
+        assert_int_equal(c.allocs, c.releases);
+        if (st == SW_OK)
+            break;
+    }
+    tu_rmtree(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_parse),
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_load_and_allocation_failures),
+    };
+    return cmocka_run_group_tests_name("labels", tests, NULL, NULL);
+}
