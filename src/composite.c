@@ -27,16 +27,20 @@
  * opaque is not decoded at all. A sample is then four vector multiply-adds
  * of buffer entries, (sum w St C, sum w St) = (s.rgb, S) in one vector.
  *
- * The ruler path. Pixel accumulator s (integer steps); a sample with step
- * S (rounded) and colour C adds C (R[s] - R[s + S]), that is s.rgb times
- * (R[s] - R[s + S]) / S, and s += S; the same factor times S adds the
- * opacity R[s] - R[s + S], so the pixel's fourth lane accumulates its
- * opacity exactly. R reads 0 at and past the ruler's length L, so a pixel
- * is opaque once s >= L and R[s + S] never needs a bounds test (S is
- * clamped to L, the table holds 2L + 2 entries). The float path keeps a
+ * The ruler path. Pixel accumulator s, in ticks (COMPOSITE_TICKS to a
+ * mark: ruler.c explains why the accumulated steps need the fraction and
+ * the table index does not); a sample with step S (rounded once, to a
+ * tick) and colour C adds C (R[s] - R[s + S]) with R read at the nearest
+ * mark, that is s.rgb times (R[s] - R[s + S]) / S, and s += S; the same
+ * factor times S adds the opacity R[s] - R[s + S], so the pixel's fourth
+ * lane accumulates its opacity exactly. R reads 0 at and past the ruler's
+ * length L, so a pixel is opaque once s reaches L marks and R[s + S] never
+ * needs a bounds test (S is clamped to L marks, the table holds 2L + 2
+ * entries). The float path keeps a
  * transparency T instead: factor T (1 - t) / S, t = exp(-mark S)
- * unrounded, and T *= t, until T falls to the ruler's smallest
- * transparency.
+ * unrounded, and T *= t, until T would fall to the ruler's smallest
+ * transparency; like the ruler's opaque tail, that last sample then takes
+ * all of T, so both paths end a ray alike.
  *
  * Skipping. Transparent runs: each scanline pair is reduced to the
  * intervals of pixels whose footprint touches a visible voxel, and only
@@ -53,6 +57,12 @@
 #include <string.h>
 
 #include "composite_internal.h"
+
+/* The ruler path's accumulator: 2^8 ticks to a mark, as ruler.c's 32-bit
+   steps. (2L + 2) marks stay below 2^25 ticks for L <= RULER_MAX_LENGTH. */
+#define COMPOSITE_TICK_BITS RULER_FRAC_BITS
+#define COMPOSITE_TICKS (1u << COMPOSITE_TICK_BITS)
+#define COMPOSITE_HALF_TICK (COMPOSITE_TICKS / 2)
 
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth)
@@ -170,7 +180,7 @@ typedef struct frame_job {
     thread_scratch *scratch;    /* one per thread                        */
     parallel_counter rows;
     float min_transparency;
-    float depth_steps;          /* ruler path: steps at the depth threshold */
+    float depth_ticks;          /* ruler path: ticks at the depth threshold */
     float depth_log;            /* float path: ln(1 - depth threshold)      */
     float depth_left;           /* float path: 1 - depth threshold          */
 } frame_job;
@@ -337,7 +347,9 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
     uint32_t *next = img->next + (size_t)v * (img->w + 1);
     float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
     const float *R = sc->ruler->table;
-    const uint32_t L = sc->ruler->length;
+    /* ticks: the accumulator is fixed point, COMPOSITE_TICKS to a mark */
+    const uint32_t full = sc->ruler->length << COMPOSITE_TICK_BITS;
+    const uint32_t opaque_at = full - COMPOSITE_HALF_TICK;
     const float mark = (float)sc->ruler->mark;
     const float tmin = job->min_transparency;
     const v4f w0 = {sl->w[0], sl->w[0], sl->w[0], sl->w[0]};
@@ -372,17 +384,19 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
             if (step > 0.0f) {
                 if (mode == SW_COMPOSITE_RULER) {
                     uint32_t a = acc[u];
-                    uint32_t S = (uint32_t)(step + 0.5f);
+                    float ticks = step * (float)COMPOSITE_TICKS + 0.5f;
+                    uint32_t S = ticks < (float)full ? (uint32_t)ticks : full;
                     float share;
-                    if (S > L)
-                        S = L;
-                    share = (R[a] - R[a + S]) / step;
+                    /* the table read at the nearest mark; the sum of the
+                       weights telescopes, so only the last read rounds */
+                    share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
+                             R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
                     px[u] += s * share;
-                    if (depth && zrow[u] == INFINITY && (float)(a + S) >= job->depth_steps)
-                        zrow[u] = sl->order - 0.5f + (job->depth_steps - (float)a) / (float)S;
+                    if (depth && zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
+                        zrow[u] = sl->order - 0.5f + (job->depth_ticks - (float)a) / (float)S;
                     a += S;
                     acc[u] = a;
-                    if (a >= L) {
+                    if (a >= opaque_at) {
                         next[u] = u + 1;
                         opaque_mark(opaque, u);
                     }
@@ -390,16 +404,22 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
                     float Tr, t, share;
                     memcpy(&Tr, &acc[u], sizeof(Tr));
                     t = expf(-mark * step);
-                    share = Tr * (1.0f - t) / step;
-                    px[u] += s * share;
                     if (depth && zrow[u] == INFINITY && Tr * t <= job->depth_left)
                         zrow[u] = sl->order - 0.5f + (job->depth_log - logf(Tr)) / (-mark * step);
-                    Tr *= t;
-                    memcpy(&acc[u], &Tr, sizeof(Tr));
-                    if (Tr <= tmin) {
+                    if (Tr * t > tmin) {
+                        share = Tr * (1.0f - t) / step;
+                        Tr *= t;
+                    } else {
+                        /* the ray ends here as on the ruler, whose marks
+                           past its end read opaque: the sample takes what
+                           transparency is left */
+                        share = Tr / step;
+                        Tr = 0.0f;
                         next[u] = u + 1;
                         opaque_mark(opaque, u);
                     }
+                    px[u] += s * share;
+                    memcpy(&acc[u], &Tr, sizeof(Tr));
                 }
             }
             u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
@@ -566,7 +586,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     if (img->depth != NULL) {
         double th = scene->depth_threshold;
         job.depth_log = (float)log1p(-th);
-        job.depth_steps = (float)(-log1p(-th) / scene->ruler->mark);
+        job.depth_ticks = (float)(-log1p(-th) / scene->ruler->mark * COMPOSITE_TICKS);
         job.depth_left = (float)(1.0 - th);
     }
 

@@ -158,6 +158,23 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
                                  const sw_transfer *tf, const sw_labels *labels,
                                  const sw_render_options *opts, sw_renderer **out);
 
+/* The worker threads live with the renderer, so they start once, not per
+   stage; the pool is remade when the thread count changes. NULL with one
+   thread. */
+static sw_status ensure_pool(sw_renderer *r, unsigned nthreads)
+{
+    sw_status st;
+    if (nthreads <= 1 || (r->pool != NULL && r->pool_threads == nthreads))
+        return SW_OK;
+    parallel_pool_destroy(r->pool);
+    r->pool = NULL;
+    st = parallel_pool_create(r->ctx, nthreads, &r->pool);
+    if (st != SW_OK)
+        return st;
+    r->pool_threads = nthreads;
+    return SW_OK;
+}
+
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
                              const sw_transfer *tf, const sw_render_options *opts,
                              sw_renderer **out)
@@ -204,21 +221,23 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
         return st;
     }
 
-    t0 = ctx_now_ms();
-    st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
-                        : classify_build(ctx, vol, tf, opts, &r->cls);
-    if (st != SW_OK) {
+    if ((st = ensure_pool(r, parallel_threads(opts->threads))) != SW_OK) {
         shader_free(ctx, &r->shade);
         ctx_free(ctx, r);
         return st;
     }
+    t0 = ctx_now_ms();
+    st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
+                        : classify_build(ctx, vol, tf, opts, &r->cls);
+    if (st != SW_OK) {
+        sw_renderer_destroy(r);
+        return st;
+    }
     t1 = ctx_now_ms();
-    for (a = 0; a < 3; a++) {
-        st = rle_encode(ctx, &r->cls, a, &r->rle[a]);
-        if (st != SW_OK) {
-            sw_renderer_destroy(r);
-            return st;
-        }
+    st = rle_encode_all(ctx, &r->cls, r->rle, r->pool, 1);
+    if (st != SW_OK) {
+        sw_renderer_destroy(r);
+        return st;
     }
     classify_release_dense(ctx, &r->cls);
     if ((st = color_setup(r)) != SW_OK) {
@@ -296,16 +315,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     if (view == NULL || target->pixels == NULL)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
 
-    /* The pool lives with the renderer, so threads start once, not per
-       stage; it is remade when the thread count changes. */
-    if (nthreads > 1 && (r->pool == NULL || r->pool_threads != nthreads)) {
-        parallel_pool_destroy(r->pool);
-        r->pool = NULL;
-        st = parallel_pool_create(r->ctx, nthreads, &r->pool);
-        if (st != SW_OK)
-            return st;
-        r->pool_threads = nthreads;
-    }
+    if ((st = ensure_pool(r, nthreads)) != SW_OK)
+        return st;
     t0 = ctx_now_ms();
     st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
                         target->height, &f);

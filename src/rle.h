@@ -30,8 +30,17 @@ typedef struct rle_volume {
     uint64_t nruns, nvoxels;
 } rle_volume;
 
+/* One encoding, the slow, obvious way: the volume walked in the
+   encoding's order (the reference the tests hold rle_encode_all to). */
 sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
                      rle_volume *out);
+
+/* All three encodings, reading the volume in memory order, on the pool's
+   threads (or nthreads started for the purpose when pool is NULL);
+   rle_build.c. Each equals rle_encode()'s. */
+struct parallel_pool;
+sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3],
+                         struct parallel_pool *pool, unsigned nthreads);
 void rle_free(sw_context *ctx, rle_volume *r);
 
 /* Bytes held by an encoding. */

@@ -167,18 +167,22 @@ static uint8_t *render(const sw_volume *vol, const sw_transfer *tf,
 
 static void test_ruler_matches_float(void **state)
 {
+    /* also with early termination at 0.95, where the ray's end shows */
     sw_volume *vol = blobs(48);
     sw_transfer *tf = blob_tf();
     static const double views[][2] = {{0, 0}, {30, 10}, {47, -20}, {120, 60}, {200, 33}};
     int shading, i;
     (void)state;
-    for (shading = 0; shading <= 1; shading++) {
+    for (shading = 0; shading <= 3; shading++) {
         for (i = 0; i < 5; i++) {
             sw_render_options o;
             uint8_t *a, *b;
             diff d;
             sw_render_options_init(&o);
-            o.shading = shading;
+            o.shading = shading & 1;
+            if (shading & 2)
+                o.max_opacity = 0.95;
+            o.composite = SW_COMPOSITE_RULER;
             a = render(vol, tf, &o, views[i][0], views[i][1], 128, 128);
             o.composite = SW_COMPOSITE_FLOAT;
             b = render(vol, tf, &o, views[i][0], views[i][1], 128, 128);

@@ -138,6 +138,59 @@ static void test_round_trip_every_axis(void **state)
     sw_volume_destroy(vol);
 }
 
+static void assert_same_encoding(const rle_volume *a, const rle_volume *b)
+{
+    size_t nscan = (size_t)a->nj * a->nk, s;
+    assert_int_equal(a->ni, b->ni);
+    assert_int_equal(a->nj, b->nj);
+    assert_int_equal(a->nk, b->nk);
+    assert_int_equal(a->nruns, b->nruns);
+    assert_int_equal(a->nvoxels, b->nvoxels);
+    assert_memory_equal(a->run_start, b->run_start, (nscan + 1) * sizeof(uint64_t));
+    assert_memory_equal(a->voxel_start, b->voxel_start, (nscan + 1) * sizeof(uint64_t));
+    assert_memory_equal(a->extent, b->extent, nscan * 2 * sizeof(uint16_t));
+    if (a->nruns)
+        assert_memory_equal(a->runs, b->runs, a->nruns * sizeof(uint16_t));
+    for (s = 0; s < a->nvoxels; s++)
+        assert_memory_equal(&a->voxels[s], &b->voxels[s], sizeof(voxel_record));
+}
+
+static void test_fast_encoder_equals_reference(void **state)
+{
+    /* odd sizes, one above a word of bits, so rows end mid-word */
+    static const uint32_t sizes[][3] = {{23, 17, 11}, {65, 9, 14}, {1, 5, 7}, {70, 1, 3}};
+    unsigned t, axis, threads;
+    (void)state;
+    for (t = 0; t < 4; t++) {
+        sw_volume *vol = make_volume(sizes[t][0], sizes[t][1], sizes[t][2]);
+        sw_transfer *tf;
+        sw_render_options o;
+        classified c;
+        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
+        assert_int_equal(sw_transfer_add_gradient(tf, 0, 0.5), SW_OK);
+        assert_int_equal(sw_transfer_add_gradient(tf, 40, 1.0), SW_OK);
+        sw_render_options_init(&o);
+        o.min_opacity = 0.05;
+        assert_int_equal(classify_build(ctx, vol, tf, &o, &c), SW_OK);
+        for (threads = 1; threads <= 3; threads += 2) {
+            rle_volume fast[3];
+            assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, threads), SW_OK);
+            for (axis = 0; axis < 3; axis++) {
+                rle_volume slow;
+                assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
+                assert_same_encoding(&slow, &fast[axis]);
+                rle_free(ctx, &slow);
+                rle_free(ctx, &fast[axis]);
+            }
+        }
+        classify_free(ctx, &c);
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+    }
+}
+
 static void test_min_opacity_is_the_threshold(void **state)
 {
     /* voxels at or below --min-opacity are transparent and not stored */
@@ -175,6 +228,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_every_axis),
+        cmocka_unit_test(test_fast_encoder_equals_reference),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
     };
     return cmocka_run_group_tests_name("rle", tests, setup, teardown);

@@ -1,0 +1,332 @@
+/*
+ * rle_build.c - all three run-length encodings at once, fast.
+ *
+ * rle_encode() (rle.c) walks the volume in each encoding's own order,
+ * which for two of the three axes strides through memory, and classifies
+ * every visible voxel three times. Here the volume is read in memory
+ * order only:
+ *
+ *   1. a bit per voxel says whether it is visible (opacity above the
+ *      minimum), slices in parallel;
+ *   2. the z encoding (slices along z, scanlines along x) is memory order
+ *      itself: count its runs and voxels per scanline, lay out the arrays,
+ *      then fill them, classifying each visible voxel once (normal, step,
+ *      class), slices in parallel;
+ *   3. the x and y encodings take the same records: walking the bits in
+ *      memory order, a voxel (x, y, z) is the next voxel of x-scanline
+ *      (j = z, k = x) at position y, and of y-scanline (j = x, k = y) at
+ *      position z; since memory order visits y (resp. z) in increasing
+ *      order for every such scanline, each scanline is appended to in
+ *      order. Counting and filling split the work by z (for x) and by y
+ *      (for y), so that no two threads append to one scanline.
+ *
+ * The result equals rle_encode()'s for every axis (tests/test_rle.c).
+ */
+#include <string.h>
+
+#include "parallel.h"
+#include "rle.h"
+
+typedef struct build_job {
+    const classified *c;
+    rle_volume *rle;         /* [3]                                      */
+    uint64_t *bits;          /* visibility, memory order                 */
+    size_t row_words;        /* words per x row of bits                  */
+    uint32_t *count_voxels;  /* per scanline of the axis being counted   */
+    uint32_t *count_runs;
+    uint32_t *cursor_voxel;  /* per scanline: voxels appended so far     */
+    uint32_t *cursor_run;    /* per scanline: runs appended so far       */
+    uint16_t *last_end;      /* per scanline: one past the last voxel    */
+    unsigned axis;           /* the axis of the current stage            */
+    int fill;                /* 0: count, 1: fill                        */
+    parallel_counter next;
+} build_job;
+
+static inline int bit_at(const build_job *job, size_t row, uint32_t x)
+{
+    return (int)((job->bits[row * job->row_words + (x >> 6)] >> (x & 63)) & 1);
+}
+
+/* 1. Visibility bits, one z slice a work item. */
+static void stage_bits(void *arg, unsigned thread)
+{
+    build_job *job = arg;
+    const classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    uint32_t z, y, x;
+    (void)thread;
+    while ((z = parallel_next(&job->next, 1)) < nz) {
+        for (y = 0; y < ny; y++) {
+            size_t row = (size_t)z * ny + y;
+            const float *a = c->alpha + row * nx;
+            uint64_t *w = job->bits + row * job->row_words;
+            memset(w, 0, job->row_words * sizeof(*w));
+            for (x = 0; x < nx; x++)
+                if (a[x] > 0.0f)
+                    w[x >> 6] |= (uint64_t)1 << (x & 63);
+        }
+    }
+}
+
+/* 2. The z encoding: scanline s = z * ny + y is x row (y, z). */
+static void stage_z(void *arg, unsigned thread)
+{
+    build_job *job = arg;
+    const classified *c = job->c;
+    rle_volume *r = &job->rle[2];
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    uint32_t z, y, x;
+    (void)thread;
+    while ((z = parallel_next(&job->next, 1)) < nz) {
+        for (y = 0; y < ny; y++) {
+            size_t row = (size_t)z * ny + y;
+            if (!job->fill) {
+                uint32_t runs = 0, vis = 0;
+                int prev = 0;
+                for (x = 0; x < nx; x++) {
+                    int b = bit_at(job, row, x);
+                    runs += (uint32_t)(b && !prev);
+                    vis += (uint32_t)b;
+                    prev = b;
+                }
+                job->count_runs[row] = 2 * runs;
+                job->count_voxels[row] = vis;
+            } else {
+                uint16_t *run = r->runs + r->run_start[row];
+                voxel_record *vox = r->voxels + r->voxel_start[row];
+                uint32_t end = 0, nrun = 0, q;
+                int prev = 0;
+                if (r->run_start[row + 1] == r->run_start[row])
+                    continue;
+                for (x = 0; x < nx; x++) {
+                    int b = bit_at(job, row, x);
+                    if (!b) {
+                        prev = 0;
+                        continue;
+                    }
+                    if (!prev) {
+                        run[nrun++] = (uint16_t)(x - end);
+                        run[nrun++] = 0;
+                    }
+                    run[nrun - 1]++;
+                    end = x + 1;
+                    classify_voxel(c, x, y, z, vox++);
+                    prev = 1;
+                }
+                end = 0;
+                for (q = 0; q < nrun; q++)
+                    end += run[q];
+                r->extent[2 * row] = run[0];
+                r->extent[2 * row + 1] = (uint16_t)end;
+            }
+        }
+    }
+}
+
+/* Append voxel i of scanline s (runs and the record) in the x or y encoding. */
+static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
+                          const voxel_record *rec)
+{
+    uint16_t *run = r->runs + r->run_start[s];
+    uint32_t nrun = job->cursor_run[s];
+    if (nrun == 0 || job->last_end[s] != i) {
+        /* a new visible run: the transparent gap before it, then 1 */
+        run[nrun] = (uint16_t)(i - (nrun ? job->last_end[s] : 0));
+        run[nrun + 1] = 1;
+        job->cursor_run[s] = nrun + 2;
+    } else {
+        run[nrun - 1]++;
+    }
+    job->last_end[s] = (uint16_t)(i + 1);
+    r->voxels[r->voxel_start[s] + job->cursor_voxel[s]++] = *rec;
+}
+
+/*
+ * 3. The x encoding (scanline s = x * nz + z, position y) by z slices, or
+ * the y encoding (scanline s = y * nx + x, position z) by y rows. Counting
+ * reads only the bits; filling takes the records from the z encoding,
+ * whose voxels are in memory order.
+ */
+static void stage_xy(void *arg, unsigned thread)
+{
+    build_job *job = arg;
+    const classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const rle_volume *rz = &job->rle[2];
+    rle_volume *r = &job->rle[job->axis];
+    const int along_x = job->axis == 0;
+    uint32_t item, inner, x;
+    (void)thread;
+
+    while ((item = parallel_next(&job->next, 1)) < (along_x ? nz : ny)) {
+        for (inner = 0; inner < (along_x ? ny : nz); inner++) {
+            uint32_t z = along_x ? item : inner, y = along_x ? inner : item;
+            size_t row = (size_t)z * ny + y;
+            const voxel_record *rec = rz->voxels + rz->voxel_start[row];
+            const uint64_t *w = job->bits + row * job->row_words;
+            uint32_t word;
+            for (word = 0; word < job->row_words; word++) {
+                uint64_t m = w[word];
+                while (m != 0) {
+                    size_t s;
+                    uint32_t i;
+                    x = word * 64 + (uint32_t)__builtin_ctzll(m);
+                    m &= m - 1;
+                    if (along_x) {
+                        s = (size_t)x * nz + z;
+                        i = y;
+                    } else {
+                        s = (size_t)y * nx + x;
+                        i = z;
+                    }
+                    if (!job->fill) {
+                        /* a run starts where the previous position is empty */
+                        int prev = i > 0 && (along_x ? bit_at(job, row - 1, x)
+                                                     : bit_at(job, row - ny, x));
+                        job->count_voxels[s]++;
+                        job->count_runs[s] += prev ? 0u : 2u;
+                    } else {
+                        append(job, r, s, i, rec++);
+                    }
+                }
+            }
+        }
+    }
+}
+
+static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
+                      void (*fn)(void *, unsigned), build_job *job)
+{
+    job->next.next = 0;
+    if (pool != NULL)
+        parallel_pool_run(pool, fn, job);
+    else
+        parallel_run(ctx, nthreads, fn, job);
+}
+
+/* Lay out one encoding from its per-scanline counts. */
+static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
+                        const uint32_t *voxels, size_t nscan)
+{
+    uint64_t nr = 0, nv = 0;
+    size_t s;
+    r->run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
+    r->voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
+    r->extent = ctx_calloc_array(ctx, nscan, 2 * sizeof(uint16_t));
+    if (!r->run_start || !r->voxel_start || !r->extent)
+        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 20);
+    for (s = 0; s < nscan; s++) {
+        r->run_start[s] = nr;
+        r->voxel_start[s] = nv;
+        nr += runs[s];
+        nv += voxels[s];
+    }
+    r->run_start[nscan] = nr;
+    r->voxel_start[nscan] = nv;
+    r->nruns = nr;
+    r->nvoxels = nv;
+    r->runs = ctx_alloc_array(ctx, nr ? nr : 1, sizeof(uint16_t));
+    r->voxels = ctx_alloc_array(ctx, nv ? nv : 1, sizeof(voxel_record));
+    if (!r->runs || !r->voxels)
+        return ctx_fail_nomem(ctx, "run-length encoded voxels", nv * sizeof(voxel_record));
+    return SW_OK;
+}
+
+/* Extents of the x or y encoding, from its runs. */
+static void extents(rle_volume *r)
+{
+    size_t nscan = (size_t)r->nj * r->nk, s;
+    for (s = 0; s < nscan; s++) {
+        const uint16_t *run = r->runs + r->run_start[s];
+        uint32_t n = (uint32_t)(r->run_start[s + 1] - r->run_start[s]), q, end = 0;
+        if (n == 0)
+            continue;
+        for (q = 0; q < n; q++)
+            end += run[q];
+        r->extent[2 * s] = run[0];
+        r->extent[2 * s + 1] = (uint16_t)end;
+    }
+}
+
+sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3],
+                         parallel_pool *pool, unsigned nthreads)
+{
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    size_t nrows = (size_t)ny * nz, nmax, words;
+    build_job job;
+    sw_status st = SW_OK;
+    unsigned a;
+
+    memset(&job, 0, sizeof(job));
+    memset(out, 0, 3 * sizeof(*out));
+    for (a = 0; a < 3; a++) {
+        unsigned ai, aj, ak;
+        rle_axes(a, &ai, &aj, &ak);
+        out[a].axis = a;
+        out[a].ni = c->dims[ai];
+        out[a].nj = c->dims[aj];
+        out[a].nk = c->dims[ak];
+    }
+    job.c = c;
+    job.rle = out;
+    job.row_words = ((size_t)nx + 63) / 64;
+    /* the largest scanline count of the three encodings */
+    nmax = nrows;
+    if ((size_t)nx * nz > nmax)
+        nmax = (size_t)nx * nz;
+    if ((size_t)nx * ny > nmax)
+        nmax = (size_t)nx * ny;
+    if (!checked_mul_size(job.row_words, nrows, &words))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "visibility bits: volume too large");
+    job.bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    job.count_voxels = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
+    job.count_runs = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
+    job.cursor_voxel = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
+    job.cursor_run = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
+    job.last_end = ctx_alloc_array(ctx, nmax, sizeof(uint16_t));
+    if (!job.bits || !job.count_voxels || !job.count_runs || !job.cursor_voxel ||
+        !job.cursor_run || !job.last_end) {
+        st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 18);
+        goto done;
+    }
+
+    run_stage(pool, nthreads, ctx, stage_bits, &job);
+
+    /* z: count, lay out, fill */
+    job.fill = 0;
+    run_stage(pool, nthreads, ctx, stage_z, &job);
+    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows)) != SW_OK)
+        goto done;
+    job.fill = 1;
+    run_stage(pool, nthreads, ctx, stage_z, &job);
+
+    /* x and y: count from the bits, lay out, append the z records */
+    for (a = 0; a < 2; a++) {
+        size_t nscan = (size_t)out[a].nj * out[a].nk;
+        job.axis = a;
+        memset(job.count_voxels, 0, nscan * sizeof(uint32_t));
+        memset(job.count_runs, 0, nscan * sizeof(uint32_t));
+        job.fill = 0;
+        run_stage(pool, nthreads, ctx, stage_xy, &job);
+        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan)) != SW_OK)
+            goto done;
+        memset(job.cursor_voxel, 0, nscan * sizeof(uint32_t));
+        memset(job.cursor_run, 0, nscan * sizeof(uint32_t));
+        memset(job.last_end, 0, nscan * sizeof(uint16_t));
+        job.fill = 1;
+        run_stage(pool, nthreads, ctx, stage_xy, &job);
+        extents(&out[a]);
+    }
+
+done:
+    ctx_free(ctx, job.bits);
+    ctx_free(ctx, job.count_voxels);
+    ctx_free(ctx, job.count_runs);
+    ctx_free(ctx, job.cursor_voxel);
+    ctx_free(ctx, job.cursor_run);
+    ctx_free(ctx, job.last_end);
+    if (st != SW_OK)
+        for (a = 0; a < 3; a++)
+            rle_free(ctx, &out[a]);
+    return st;
+}
