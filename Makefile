@@ -71,7 +71,8 @@ $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
 # make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
 # make fuzz builds them with clang and libFuzzer in build/fuzz and runs each
 # for FUZZ_TIME seconds; make asan runs the whole suite, replays included,
-# under ASan and UBSan in build/asan. Objects of the modes never mix.
+# under ASan and UBSan in build/asan; its CFLAGS are passed on so that a
+# suite that runs make itself (test_install.sh) builds the same objects.
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 REPLAY_BIN := $(FUZZ_NAMES:%=$(BUILD)/fuzz/replay_%)
 FUZZ_BIN   := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
@@ -104,7 +105,7 @@ asan: deps
 	    CFLAGS="-O1 -g $(SAN_FLAGS)" test-programs
 	$(Q)ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
 	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 SW_SANITIZE=1 \
-	    sh tests/run-tests.sh build/asan
+	    CFLAGS="-O1 -g $(SAN_FLAGS)" sh tests/run-tests.sh build/asan
 
 -include $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%.d) $(BUILD)/tests/fuzz/replay.d
 
@@ -135,6 +136,29 @@ bench-paper: deps
 	./$(BENCH) --paper --out $(BENCH_OUT)
 
 -include $(BENCH_OBJ:.o=.d)
+
+# ---- image quality (issue 7) -----------------------------------------------
+# build/quality: every rendering mode and VolPack (through bench_volpack.c)
+# against exact answers and the reference ray caster of the tests. make
+# quality prints the tables (a minute or so) and writes build/quality-results;
+# make test runs only quality --smoke (the numbers are sane, not good).
+QUALITY     := $(BUILD)/quality
+QUALITY_OBJ := $(BUILD)/tools/quality.o $(BUILD)/tools/bench_volpack.o \
+               $(BUILD)/tests/reference.o
+QUALITY_OUT := $(BUILD)/quality-results
+
+.PHONY: quality
+$(QUALITY): $(QUALITY_OBJ) $(LIB)
+	@[ "$(V)" != 0 ] || echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) $(QUALITY_OBJ) $(LIB) $(VOLPACK_LIB) $(LIBS) -o $@
+
+$(BUILD)/tests/test_quality_smoke: $(QUALITY)
+
+quality: deps
+	$(Q)$(MAKE) --no-print-directory $(QUALITY)
+	./$(QUALITY) --out $(QUALITY_OUT)
+
+-include $(BUILD)/tools/quality.d
 
 # ---- install ---------------------------------------------------------------
 # Every tool but the example, the library, the header, the man pages of the
@@ -199,6 +223,8 @@ help:
 	@echo "  bench     shearwarp against VolPack side by side (minutes; table,"
 	@echo "            build/bench-results/results.csv, frames.png via gnuplot)"
 	@echo "  bench-paper  the paper's ruler-versus-float table (paper.csv)"
+	@echo "  quality   image quality of every mode and of VolPack against exact"
+	@echo "            answers and the reference (build/quality-results)"
 	@echo "  install   the tools, library, header, man pages and shearwarp.pc"
 	@echo "            under DESTDIR/PREFIX (default /usr/local)"
 	@echo "  uninstall remove what install put there"

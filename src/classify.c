@@ -16,6 +16,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "parallel.h"
 #include "shade.h"
 #include "transfer.h"
 #include "volume.h"
@@ -82,15 +83,141 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
     }
 }
 
+/* Samples [first, first + count) as float, one loop per type. */
+static void to_float(const sw_volume *vol, size_t first, size_t count, float *out)
+{
+    size_t i;
+#define SW_CONVERT(T)                                                             \
+    do {                                                                          \
+        const T *in = (const T *)vol->samples + first;                            \
+        for (i = 0; i < count; i++)                                               \
+            out[i] = (float)in[i];                                                \
+    } while (0)
+    switch (vol->desc.type) {
+    case SW_UINT8: SW_CONVERT(uint8_t); return;
+    case SW_INT8: SW_CONVERT(int8_t); return;
+    case SW_UINT16: SW_CONVERT(uint16_t); return;
+    case SW_INT16: SW_CONVERT(int16_t); return;
+    case SW_UINT32: SW_CONVERT(uint32_t); return;
+    case SW_INT32: SW_CONVERT(int32_t); return;
+    case SW_FLOAT32: SW_CONVERT(float); return;
+    case SW_FLOAT64: SW_CONVERT(double); return;
+    }
+#undef SW_CONVERT
+}
+
+/* The gradient ramp at magnitude m: sw_transfer_gradient_factor's
+   piecewise-linear curve (first point above m found by a scan: ramps have
+   a handful of points), inlined for the per-voxel loop. */
+static inline double gradient_factor(const tf_curve *g, double m)
+{
+    size_t n = g->count, i = 0;
+    const tf_point *a, *b;
+    if (n == 0)
+        return 1.0;
+    while (i < n && g->points[i].x <= m)
+        i++;
+    if (i == 0)
+        return g->points[0].y[0];
+    if (i == n)
+        return g->points[n - 1].y[0];
+    a = &g->points[i - 1];
+    b = &g->points[i];
+    return a->y[0] + (m - a->x) / (b->x - a->x) * (b->y[0] - a->y[0]);
+}
+
+/* The quantised outward normal from an index-space gradient. */
+static inline uint16_t normal_of(const classified *c, const double g[3])
+{
+    double n[3];
+    n[0] = -g[0] / c->spacing[0];
+    n[1] = -g[1] / c->spacing[1];
+    n[2] = -g[2] / c->spacing[2];
+    return shade_encode_normal(n);
+}
+
+typedef struct classify_job {
+    const sw_volume *vol;
+    const sw_transfer *tf;
+    classified *c;
+    double min_opacity;
+    int use_gradient;
+    int stage;               /* 0: convert, 1: opacities                */
+    parallel_counter next;
+    double smallest[PARALLEL_MAX_THREADS];
+    uint64_t kept[PARALLEL_MAX_THREADS];
+} classify_job;
+
+/* One z slice a work item: the samples as float (stage 0), then each
+   voxel's opacity (stage 1: needs the neighbouring slices' samples). */
+static void classify_worker(void *arg, unsigned thread)
+{
+    classify_job *job = arg;
+    classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const size_t slice = (size_t)nx * ny;
+    double smallest = 2.0;
+    uint64_t kept = 0;
+    uint32_t z, y, x;
+
+    while ((z = parallel_next(&job->next, 1)) < nz) {
+        size_t i = (size_t)z * slice;
+        if (job->stage == 0) {
+            to_float(job->vol, i, slice, c->values + i);
+            continue;
+        }
+        /* The gradient is computed once, for voxels that may be visible;
+           it gives the gradient ramp's factor and, for the visible ones,
+           the normal that the encodings store. */
+        for (y = 0; y < ny; y++) {
+            for (x = 0; x < nx; x++, i++) {
+                double a = c->class_alpha[class_of(c, c->values[i])], g[3];
+                if (!(a > job->min_opacity)) {
+                    c->alpha[i] = 0.0f;
+                    continue;
+                }
+                gradient_at(c, x, y, z, g);
+                if (job->use_gradient)
+                    a *= gradient_factor(&job->tf->gradient,
+                                         sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+                if (a > job->min_opacity) {
+                    c->alpha[i] = (float)a;
+                    c->normal[i] = normal_of(c, g);
+                    if (a < smallest)
+                        smallest = a;
+                    kept++;
+                } else {
+                    c->alpha[i] = 0.0f;
+                }
+            }
+        }
+    }
+    if (smallest < job->smallest[thread])
+        job->smallest[thread] = smallest;
+    job->kept[thread] += kept;
+}
+
+static void classify_stage(classify_job *job, int stage, parallel_pool *pool,
+                           sw_context *ctx)
+{
+    job->stage = stage;
+    job->next.next = 0;
+    if (pool != NULL)
+        parallel_pool_run(pool, classify_worker, job);
+    else
+        parallel_run(ctx, 1, classify_worker, job);
+}
+
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
-                         classified *c)
+                         classified *c, parallel_pool *pool)
 {
-    size_t n = volume_voxels(vol), i;
-    int use_gradient = tf->gradient.count > 0;
+    size_t n = volume_voxels(vol);
     double smallest = 2.0, min_transparency;
     uint64_t kept = 0;
-    uint32_t k, x, y, z;
+    uint32_t k;
+    unsigned t, nthreads = pool != NULL ? parallel_pool_threads(pool) : 1;
+    classify_job job;
     sw_status st;
 
     memset(c, 0, sizeof(*c));
@@ -102,9 +229,10 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
     c->values = ctx_alloc_array(ctx, n, sizeof(float));
     c->alpha = ctx_alloc_array(ctx, n, sizeof(float));
-    if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha) {
+    c->normal = ctx_alloc_array(ctx, n, sizeof(uint16_t));
+    if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha || !c->normal) {
         classify_free(ctx, c);
-        return ctx_fail_nomem(ctx, "the classified volume", n * 2 * sizeof(float));
+        return ctx_fail_nomem(ctx, "the classified volume", n * 10);
     }
 
     for (k = 0; k < c->nclasses; k++) {
@@ -118,31 +246,22 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         c->class_alpha[k] = rgba[3];
     }
 
-    for (i = 0; i < n; i++)
-        c->values[i] = (float)volume_value(vol, i);
-
-    i = 0;
-    for (z = 0; z < c->dims[2]; z++) {
-        for (y = 0; y < c->dims[1]; y++) {
-            for (x = 0; x < c->dims[0]; x++, i++) {
-                double a = c->class_alpha[class_of(c, c->values[i])];
-                if (use_gradient && a > opts->min_opacity) {
-                    double g[3];
-                    gradient_at(c, x, y, z, g);
-                    a *= sw_transfer_gradient_factor(
-                        tf, sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
-                }
-                if (a > opts->min_opacity) {
-                    c->alpha[i] = (float)a;
-                    if (a < smallest)
-                        smallest = a;
-                    kept++;
-                } else {
-                    c->alpha[i] = 0.0f;
-                }
-            }
-        }
+    memset(&job, 0, sizeof(job));
+    job.vol = vol;
+    job.tf = tf;
+    job.c = c;
+    job.min_opacity = opts->min_opacity;
+    job.use_gradient = tf->gradient.count > 0;
+    for (t = 0; t < PARALLEL_MAX_THREADS; t++)
+        job.smallest[t] = 2.0;
+    classify_stage(&job, 0, pool, ctx);
+    classify_stage(&job, 1, pool, ctx);
+    for (t = 0; t < nthreads; t++) {
+        if (job.smallest[t] < smallest)
+            smallest = job.smallest[t];
+        kept += job.kept[t];
     }
+
     c->nontransparent = kept;
     if (kept == 0)
         smallest = opts->min_opacity > 0.0 ? opts->min_opacity : 1.0 / 512;
@@ -164,18 +283,19 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
                    voxel_record *out)
 {
     size_t i = ((size_t)z * c->dims[1] + y) * c->dims[0] + x;
-    double g[3], n[3];
     float a = c->alpha[i];
 
     if (a <= 0.0f)
         return 0;
-    gradient_at(c, x, y, z, g);
-    n[0] = -g[0] / c->spacing[0];
-    n[1] = -g[1] / c->spacing[1];
-    n[2] = -g[2] / c->spacing[2];
+    if (c->normal != NULL) {
+        out->normal = c->normal[i];
+    } else {
+        double g[3];
+        gradient_at(c, x, y, z, g);
+        out->normal = normal_of(c, g);
+    }
     out->step = (uint16_t)ruler_step(&c->ruler, a);
     out->class_id = (uint16_t)class_of(c, c->values[i]);
-    out->normal = shade_encode_normal(n);
     return 1;
 }
 
@@ -183,8 +303,10 @@ void classify_release_dense(sw_context *ctx, classified *c)
 {
     ctx_free(ctx, c->values);
     ctx_free(ctx, c->alpha);
+    ctx_free(ctx, c->normal);
     c->values = NULL;
     c->alpha = NULL;
+    c->normal = NULL;
     c->shape = NULL;
 }
 

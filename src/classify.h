@@ -30,6 +30,8 @@ typedef struct classified {
     /* Dense working arrays, needed only while encoding. */
     float *values;                /* the samples, as float               */
     float *alpha;                 /* voxel opacity, 0 if transparent     */
+    uint16_t *normal;             /* quantised normal of each visible
+                                     voxel, or NULL: computed when asked */
     const float *shape;           /* the field normals come from: values,
                                      or NULL for values (label volumes:
                                      alpha, since label ids have no order) */
@@ -37,10 +39,12 @@ typedef struct classified {
 } classified;
 
 /* Classify: class table, per-voxel opacity (transfer function times the
-   gradient ramp, 0 at or below min_opacity) and the ruler. */
+   gradient ramp, 0 at or below min_opacity) and the ruler; slices on the
+   pool's threads (pool may be NULL: the calling thread alone). */
+struct parallel_pool;
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
-                         classified *c);
+                         classified *c, struct parallel_pool *pool);
 
 /* Classify a label volume (uint8 or uint16 label ids) with a label table:
    class = label, colour R G B / 255, opacity A / 255 (absent labels are

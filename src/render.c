@@ -228,7 +228,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
     }
     t0 = ctx_now_ms();
     st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
-                        : classify_build(ctx, vol, tf, opts, &r->cls);
+                        : classify_build(ctx, vol, tf, opts, &r->cls, r->pool);
     if (st != SW_OK) {
         sw_renderer_destroy(r);
         return st;

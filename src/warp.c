@@ -230,8 +230,11 @@ static void warp_row(const warp_job *job, uint32_t y)
     touch_hi = hi <= lo ? touch_lo : hi >= t->width - 1.0 ? t->width : (uint32_t)ceil(hi) + 1;
     fast_lo = flo + 1.0 <= 0.0 ? 0 : (uint32_t)ceil(flo + 1.0);
     fast_hi = fhi - 1.0 <= (double)fast_lo ? fast_lo : (uint32_t)floor(fhi - 1.0);
+    /* touch_lo <= fast_lo <= fast_hi <= touch_hi <= width */
     if (fast_lo < touch_lo)
         fast_lo = touch_lo;
+    if (fast_lo > touch_hi)
+        fast_lo = touch_hi;
     if (fast_hi > touch_hi)
         fast_hi = touch_hi;
     if (fast_hi < fast_lo)

@@ -1,6 +1,6 @@
 #!/bin/sh
-# run-tests.sh BUILD - run every BUILD/tests/test_* suite, the CLI suite
-# last; exit 1 if any failed. The suites find the programs through
+# run-tests.sh BUILD - run the shell suites, the fuzz replays, then every
+# BUILD/tests/test_* cmocka suite, the CLI suite last; exit 1 if any failed. The suites find the programs through
 # SW_BUILD and the README through SW_SOURCE.
 set -u
 BUILD=${1:-build}
@@ -17,14 +17,8 @@ if [ -z "$suites" ]; then
     echo "run-tests: no suites in $BUILD/tests" >&2
     exit 1
 fi
-for t in $suites; do
-    name=$(basename "$t")
-    echo "==== $name"
-    if ! "$t"; then
-        failed="$failed $name"
-    fi
-done
-# shell suites (tests/test_*.sh), after the programs they use are tested
+# shell suites (tests/test_*.sh) and the fuzz replays first, so that the
+# output ends with the cmocka suites' summaries (test_cli's last)
 for t in tests/test_*.sh; do
     [ -f "$t" ] || continue
     name=$(basename "$t")
@@ -40,6 +34,13 @@ for r in "$BUILD"/fuzz/replay_*; do
     echo "==== replay_$name"
     if ! "$r" "tests/fuzz/corpus/$name" "tests/fuzz/crashes/$name"; then
         failed="$failed replay_$name"
+    fi
+done
+for t in $suites; do
+    name=$(basename "$t")
+    echo "==== $name"
+    if ! "$t"; then
+        failed="$failed $name"
     fi
 done
 if [ -n "$failed" ]; then

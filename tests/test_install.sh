@@ -4,6 +4,12 @@
 # (no path into the source tree) and run it; make uninstall removes every
 # file it installed. Run by run-tests.sh with SW_BUILD and SW_SOURCE set.
 set -eu
+# A sanitized library cannot be linked by a plain cc through pkg-config;
+# packaging is tested by make test, memory safety by make asan.
+if [ -n "${SW_SANITIZE:-}" ]; then
+    echo "test_install: skipped under sanitizers (SW_SANITIZE)"
+    exit 0
+fi
 BUILD=${SW_BUILD:-build}
 SRC=${SW_SOURCE:-.}
 PREFIX=/opt/shearwarp-test

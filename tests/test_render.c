@@ -486,6 +486,49 @@ static void test_depth_of_a_sphere(void **state)
     sw_volume_destroy(vol);
 }
 
+/* ---- the image is written inside its rows only ---------------------------------------- */
+
+static void test_writes_stay_in_the_image(void **state)
+{
+    /* rows with guard bytes after them; views at and near the axes (where
+       the warp's edges are nearly parallel to the rows), zooms and odd
+       sizes. Under AddressSanitizer an overflow past the last row shows
+       too. */
+    sw_volume *vol = blobs(24);
+    sw_transfer *tf = blob_tf();
+    sw_render_options o;
+    sw_renderer *r;
+    static const double az[] = {0, 90, 180, 270, 45, 1e-9, 89.999999, 30, 137};
+    static const double zoom[] = {0.5, 1.0, 1.7, 3.0};
+    static const uint32_t size[][2] = {{37, 23}, {64, 64}, {1, 1}, {101, 7}};
+    unsigned i, j, k;
+    (void)state;
+    sw_render_options_init(&o);
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    for (i = 0; i < sizeof(az) / sizeof(az[0]); i++)
+        for (j = 0; j < 4; j++)
+            for (k = 0; k < 4; k++) {
+                const uint32_t w = size[k][0], h = size[k][1];
+                const size_t stride = 4 * (size_t)w + 16;
+                uint8_t *img = malloc(stride * h);
+                sw_view v;
+                uint32_t y, g;
+                memset(img, 0xA5, stride * h);
+                sw_view_init(&v);
+                v.azimuth = az[i];
+                v.elevation = i % 3 == 0 ? 0.0 : 20.0;
+                v.zoom = zoom[j];
+                assert_int_equal(sw_render(r, &v, w, h, img, stride), SW_OK);
+                for (y = 0; y < h; y++)
+                    for (g = 0; g < 16; g++)
+                        assert_int_equal(img[y * stride + 4 * w + g], 0xA5);
+                free(img);
+            }
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- bad arguments ----------------------------------------------------------------- */
 
 static void test_bad_arguments(void **state)
@@ -585,6 +628,7 @@ int main(void)
         cmocka_unit_test(test_opaque_front_hides_back),
         cmocka_unit_test(test_threads_give_identical_images),
         cmocka_unit_test(test_depth_of_a_sphere),
+        cmocka_unit_test(test_writes_stay_in_the_image),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
     };

@@ -125,7 +125,7 @@ static void test_round_trip_every_axis(void **state)
     assert_int_equal(sw_transfer_add_color(tf, 255, 0, 0, 1), SW_OK);
     sw_render_options_init(&o);
     o.min_opacity = 0.05;
-    assert_int_equal(classify_build(ctx, vol, tf, &o, &c), SW_OK);
+    assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
     assert_true(c.nontransparent > 0);
     for (axis = 0; axis < 3; axis++) {
         rle_volume r;
@@ -173,7 +173,7 @@ static void test_fast_encoder_equals_reference(void **state)
         assert_int_equal(sw_transfer_add_gradient(tf, 40, 1.0), SW_OK);
         sw_render_options_init(&o);
         o.min_opacity = 0.05;
-        assert_int_equal(classify_build(ctx, vol, tf, &o, &c), SW_OK);
+        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
         for (threads = 1; threads <= 3; threads += 2) {
             rle_volume fast[3];
             assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, threads), SW_OK);
@@ -212,7 +212,7 @@ static void test_min_opacity_is_the_threshold(void **state)
     assert_int_equal(sw_transfer_add_opacity(tf, 40, 0.4), SW_OK);
     sw_render_options_init(&o);
     o.min_opacity = 0.2; /* value 20 has opacity exactly 0.2 */
-    assert_int_equal(classify_build(ctx, vol, tf, &o, &c), SW_OK);
+    assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
     assert_int_equal(c.nontransparent, 2);
     assert_int_equal(rle_encode(ctx, &c, 2, &r), SW_OK);
     assert_int_equal(r.nruns, 2);

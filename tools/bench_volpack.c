@@ -266,6 +266,37 @@ int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
     return 0;
 }
 
+int bench_vp_render_shifted(bench_vp *vp, double azimuth, double elevation,
+                            const double shift[3], const double pixel_shift[2],
+                            uint8_t *rgb, char *err, size_t errlen)
+{
+    vpMatrix4 m;
+    double longest = 0.0, ext = 0.0, r;
+    int row, a;
+
+    for (a = 0; a < 3; a++)
+        if (vp->dims[a] > longest)
+            longest = vp->dims[a];
+    for (a = 0; a < 3; a++)
+        ext += (vp->dims[a] / longest) * (vp->dims[a] / longest);
+    r = 0.5 * sqrt(ext); /* the window's half side, as in setup() */
+    /* T_eye MODEL T_object: VIEW is the identity, so eye units are object
+       units (longest side 1) and a pixel is 2r / size of them; VolPack's
+       eye y runs down the image */
+    view_matrix(azimuth, elevation, m);
+    for (row = 0; row < 3; row++)
+        for (a = 0; a < 3; a++)
+            m[row][3] += m[row][a] * shift[a] / longest;
+    m[0][3] += pixel_shift[0] * 2.0 * r / vp->width;
+    m[1][3] += pixel_shift[1] * 2.0 * r / vp->height;
+    VP_TRY(vpCurrentMatrix(vp->vpc, VP_MODEL), "vpCurrentMatrix");
+    VP_TRY(vpSetMatrix(vp->vpc, m), "vpSetMatrix");
+    VP_TRY(vpShadeTable(vp->vpc), "vpShadeTable");
+    VP_TRY(vpRenderClassifiedVolume(vp->vpc), "vpRenderClassifiedVolume");
+    memcpy(rgb, vp->image, (size_t)vp->width * vp->height * 3);
+    return 0;
+}
+
 uint64_t bench_vp_classified_bytes(const bench_vp *vp)
 {
     int x = 0, y = 0, z = 0;

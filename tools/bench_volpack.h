@@ -48,6 +48,17 @@ int bench_vp_create(const uint8_t *density, const uint32_t dims[3],
 int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
                     uint8_t *rgb, char *err, size_t errlen);
 
+/* The same view with the volume first moved by shift[a] voxels along its
+   axis a, and the picture then by pixel_shift[0] pixels right and
+   pixel_shift[1] down. VolPack centres the volume on voxel index n/2 (its
+   prematrix, vp_view.c), where shearwarp centres it on (n - 1)/2, and its
+   pixel centres lie half a pixel up and left of shearwarp's: shift 0.5 on
+   every axis and pixel_shift -0.5, -0.5 draw every voxel where shearwarp
+   does (tools/quality.c measures the residue on a ball). */
+int bench_vp_render_shifted(bench_vp *vp, double azimuth, double elevation,
+                            const double shift[3], const double pixel_shift[2],
+                            uint8_t *rgb, char *err, size_t errlen);
+
 /* Bytes of the three classified (run-length encoded) copies, as VolPack
    reports them (VP_VIEW_X_SIZE + VP_VIEW_Y_SIZE + VP_VIEW_Z_SIZE). */
 uint64_t bench_vp_classified_bytes(const bench_vp *vp);

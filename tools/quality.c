@@ -219,6 +219,36 @@ static double mean_abs_diff(const double *a, const double *b, size_t n)
     return s / (double)n;
 }
 
+/* Where the image's weight sits: centroid (pixels from the top left
+   corner) and radius of gyration, for checking that two renderers draw
+   the same geometry. */
+static void moments(const double *lum, uint32_t w, uint32_t h, double out[3])
+{
+    double m0 = 0, mx = 0, my = 0, mr = 0;
+    uint32_t x, y;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            double v = lum[(size_t)y * w + x];
+            m0 += v;
+            mx += v * (x + 0.5);
+            my += v * (y + 0.5);
+        }
+    if (!(m0 > 0)) {
+        out[0] = out[1] = out[2] = NAN;
+        return;
+    }
+    mx /= m0;
+    my /= m0;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            double dx = x + 0.5 - mx, dy = y + 0.5 - my;
+            mr += lum[(size_t)y * w + x] * (dx * dx + dy * dy);
+        }
+    out[0] = mx;
+    out[1] = my;
+    out[2] = sqrt(mr / m0);
+}
+
 /*
  * Mean SSIM (Wang, Bovik, Sheikh, Simoncelli 2004) of two luminance images
  * 0..255: 11x11 Gaussian windows of sigma 1.5, C1 = (0.01 * 255)^2,
@@ -230,7 +260,7 @@ static double ssim(const double *a, const double *b, uint32_t w, uint32_t h)
 {
     const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
     double g[2 * SSIM_RADIUS + 1], gsum = 0.0, total = 0.0;
-    double *f[5], *rows[5];
+    double *rows[5];
     uint32_t x, y, vw, vh;
     int k, m;
 
@@ -243,10 +273,8 @@ static double ssim(const double *a, const double *b, uint32_t w, uint32_t h)
     vw = w - 2 * SSIM_RADIUS;
     vh = h - 2 * SSIM_RADIUS;
     /* the five moments a, b, a^2, b^2, ab, filtered along x (vw x h) */
-    for (m = 0; m < 5; m++) {
+    for (m = 0; m < 5; m++)
         rows[m] = xmalloc((size_t)vw * h * sizeof(double));
-        f[m] = xmalloc((size_t)vw * vh * sizeof(double));
-    }
     for (y = 0; y < h; y++)
         for (x = 0; x < vw; x++) {
             double s[5] = {0, 0, 0, 0, 0};
@@ -278,10 +306,8 @@ static double ssim(const double *a, const double *b, uint32_t w, uint32_t h)
             total += ((2 * mu_a * mu_b + c1) * (2 * cov + c2)) /
                      ((mu_a * mu_a + mu_b * mu_b + c1) * (va + vb + c2));
         }
-    for (m = 0; m < 5; m++) {
+    for (m = 0; m < 5; m++)
         free(rows[m]);
-        free(f[m]);
-    }
     return total / ((double)vw * vh);
 }
 
@@ -609,6 +635,10 @@ typedef struct scene {
     bench_look look;  /* VolPack's; shearwarp's options follow from it */
     int shaded;
     uint32_t w, h;
+    double vp_shift[3];     /* voxels: VolPack's volume onto shearwarp's */
+    double vp_pixel[2];     /* pixels: VolPack's picture onto shearwarp's */
+    const double (*views)[2]; /* (az, el) against the reference */
+    unsigned nviews;
     /* built by scene_open */
     sw_context *ctx;
     sw_volume *vol;
@@ -756,7 +786,8 @@ static double scene_render(scene *s, size_t k, double az, double el, uint8_t *rg
     {
         char err[256];
         /* VolPack writes RGB; spread it in place from the back */
-        if (bench_vp_render(s->vp, az, el, rgba, err, sizeof(err)) != 0)
+        if (bench_vp_render_shifted(s->vp, az, el, s->vp_shift, s->vp_pixel, rgba, err,
+                                    sizeof(err)) != 0)
             die("%s", err);
         t = now_ms() - t0;
         for (i = n; i-- > 0;) {
@@ -860,10 +891,12 @@ typedef struct config {
     double az_step, az_last;               /* analytic azimuths 0..az_last */
     double analytic_ref_az[2];             /* reference on the analytic objects */
     unsigned analytic_ref_count;
-    double views[MAX_REF_VIEWS][2];        /* (az, el) against the reference */
+    double brain_views[MAX_REF_VIEWS][2];  /* (az, el) against the reference */
+    double ml_views[MAX_REF_VIEWS][2];
     unsigned nviews;
     double ref_step;
     unsigned timing_views, warmup;
+    double vp_shift, vp_pixel;             /* see bench_vp_render_shifted */
 } config;
 
 static void config_init(config *c, int smoke)
@@ -876,6 +909,8 @@ static void config_init(config *c, int smoke)
     c->ball.opacity = c->slab.opacity = 10.0 / 255; /* a whole 8-bit code */
     c->ball.edge = c->slab.edge = 3.0;
     c->ml_n = 41;
+    c->vp_shift = 0.5;
+    c->vp_pixel = -0.5;
     if (!smoke) {
         c->ball_n = c->slab_n = 64;
         c->ball.radius = 24.0;
@@ -888,9 +923,13 @@ static void config_init(config *c, int smoke)
         c->analytic_ref_az[0] = 0.0;
         c->analytic_ref_az[1] = 45.0;
         c->analytic_ref_count = 2;
-        c->views[0][0] = 0;  c->views[0][1] = 0;
-        c->views[1][0] = 30; c->views[1][1] = 20;
-        c->views[2][0] = 60; c->views[2][1] = -10;
+        c->brain_views[0][0] = 0;  c->brain_views[0][1] = 0;
+        c->brain_views[1][0] = 30; c->brain_views[1][1] = 20;
+        c->brain_views[2][0] = 60; c->brain_views[2][1] = -10;
+        /* the rings from above, as the signal is usually shown */
+        c->ml_views[0][0] = 0;  c->ml_views[0][1] = 30;
+        c->ml_views[1][0] = 30; c->ml_views[1][1] = 45;
+        c->ml_views[2][0] = 60; c->ml_views[2][1] = 20;
         c->nviews = 3;
         c->ref_step = 0.1;
         c->timing_views = 36;
@@ -906,7 +945,8 @@ static void config_init(config *c, int smoke)
         c->az_last = 90.0;
         c->analytic_ref_az[0] = 45.0;
         c->analytic_ref_count = 1;
-        c->views[0][0] = 30; c->views[0][1] = 20;
+        c->brain_views[0][0] = 30; c->brain_views[0][1] = 20;
+        c->ml_views[0][0] = 30;    c->ml_views[0][1] = 45;
         c->nviews = 1;
         c->ref_step = 0.25;
         c->timing_views = 4;
@@ -921,9 +961,15 @@ typedef struct analytic_row {
     double psnr[NRENDERERS], max[NRENDERERS]; /* NAN where not measured */
 } analytic_row;
 
+#define NGEO 3
+static const double GEO_AZ[NGEO] = {0.0, 45.0, 90.0};
+
 typedef struct analytic_result {
     analytic_row rows[MAX_AZ];
     unsigned nrows;
+    /* at GEO_AZ: centroid offset x, y (pixels) and size ratio against the
+       exact image */
+    double geo[NGEO][NRENDERERS][3];
     double spread[NRENDERERS];   /* largest per-pixel range over the azimuths */
     double worst_psnr[NRENDERERS], worst_max[NRENDERERS];
 } analytic_result;
@@ -949,7 +995,11 @@ static void run_analytic(const config *c, scene *s, const analytic *an, ref_job 
     uint8_t *rgba = xmalloc(4 * n);
     double az;
     char tag[64], name[160];
+    size_t g;
 
+    for (g = 0; g < NGEO; g++)
+        for (k = 0; k < NRENDERERS; k++)
+            res->geo[g][k][0] = res->geo[g][k][1] = res->geo[g][k][2] = NAN;
     for (k = 0; k < NRENDERERS; k++) {
         lo[k] = xmalloc(n * sizeof(double));
         hi[k] = xmalloc(n * sizeof(double));
@@ -988,6 +1038,15 @@ static void run_analytic(const config *c, scene *s, const analytic *an, ref_job 
             }
             row->psnr[k] = psnr(lum, exact, n);
             row->max[k] = max_abs_diff(lum, exact, n);
+            for (g = 0; g < NGEO; g++)
+                if (az == GEO_AZ[g]) {
+                    double mine[3], want[3];
+                    moments(lum, s->w, s->h, mine);
+                    moments(exact, s->w, s->h, want);
+                    res->geo[g][k][0] = mine[0] - want[0];
+                    res->geo[g][k][1] = mine[1] - want[1];
+                    res->geo[g][k][2] = mine[2] / want[2];
+                }
             res->worst_psnr[k] = fmin(res->worst_psnr[k], row->psnr[k]);
             res->worst_max[k] = fmax(res->worst_max[k], row->max[k]);
             csv_value(out, "analytic", s->name, tag, renderer_name(k), "psnr", row->psnr[k]);
@@ -1036,32 +1095,27 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
     for (v = 0; v < 3; v++)
         lum[v] = xmalloc(n * sizeof(double));
     for (k = 0; k < NRENDERERS; k++) {
-        res->across_max[k] = res->across_mean[k] = NAN;
-        res->same_max[k] = res->same_mean[k] = NAN;
+        int have[3] = {0, 0, 0};
         for (v = 0; v < 3; v++) {
             view_tag(tag, sizeof(tag), az[v], 0.0);
             if (k == R_REF) {
+                /* the reference renders only the pair across 45 */
                 ref_job *j = ref_find(jobs, njobs, s, az[v], 0.0);
                 if (j == NULL)
-                    break;
+                    continue;
                 memcpy(lum[v], j->lum, n * sizeof(double));
                 memcpy(rgba, j->rgba, 4 * n);
             } else {
                 scene_render(s, k, az[v], 0.0, rgba);
                 luminance(rgba, n, lum[v]);
             }
+            have[v] = 1;
             snprintf(name, sizeof(name), "%s_%s_%s", s->name, tag, renderer_name(k));
             write_png(out, name, rgba, s->w, s->h);
         }
-        if (v < 3 && k == R_REF) {
-            /* the reference renders only the pair across 45 */
-            ref_job *a = ref_find(jobs, njobs, s, az[1], 0.0),
-                    *b = ref_find(jobs, njobs, s, az[2], 0.0);
-            if (a == NULL || b == NULL)
-                continue;
-            memcpy(lum[1], a->lum, n * sizeof(double));
-            memcpy(lum[2], b->lum, n * sizeof(double));
-        } else {
+        res->same_max[k] = res->same_mean[k] = NAN;
+        res->across_max[k] = res->across_mean[k] = NAN;
+        if (have[0] && have[1]) {
             res->same_max[k] = max_abs_diff(lum[0], lum[1], n);
             res->same_mean[k] = mean_abs_diff(lum[0], lum[1], n);
             csv_value(out, "invariance", s->name, "44.25-44.75", renderer_name(k), "max",
@@ -1069,14 +1123,16 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
             csv_value(out, "invariance", s->name, "44.25-44.75", renderer_name(k), "mean",
                       res->same_mean[k]);
         }
-        res->across_max[k] = max_abs_diff(lum[1], lum[2], n);
-        res->across_mean[k] = mean_abs_diff(lum[1], lum[2], n);
-        csv_value(out, "invariance", s->name, "44.75-45.25", renderer_name(k), "max",
-                  res->across_max[k]);
-        csv_value(out, "invariance", s->name, "44.75-45.25", renderer_name(k), "mean",
-                  res->across_mean[k]);
-        snprintf(name, sizeof(name), "%s_jump45_%s", s->name, renderer_name(k));
-        write_error(out, name, lum[2], lum[1], s->w, s->h);
+        if (have[1] && have[2]) {
+            res->across_max[k] = max_abs_diff(lum[1], lum[2], n);
+            res->across_mean[k] = mean_abs_diff(lum[1], lum[2], n);
+            csv_value(out, "invariance", s->name, "44.75-45.25", renderer_name(k), "max",
+                      res->across_max[k]);
+            csv_value(out, "invariance", s->name, "44.75-45.25", renderer_name(k), "mean",
+                      res->across_mean[k]);
+            snprintf(name, sizeof(name), "%s_jump45_%s", s->name, renderer_name(k));
+            write_error(out, name, lum[2], lum[1], s->w, s->h);
+        }
     }
     for (v = 0; v < 3; v++)
         free(lum[v]);
@@ -1085,7 +1141,7 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
 
 /* ---- 3: real data against the reference -------------------------------------------------- */
 
-static void run_real(const config *c, scene *s, ref_job *jobs, size_t njobs, output *out,
+static void run_real(scene *s, ref_job *jobs, size_t njobs, output *out,
                      real_result *res)
 {
     size_t n = (size_t)s->w * s->h, k;
@@ -1096,8 +1152,8 @@ static void run_real(const config *c, scene *s, ref_job *jobs, size_t njobs, out
 
     for (k = 0; k < NRENDERERS; k++)
         res->mean_psnr[k] = res->mean_ssim[k] = 0.0;
-    for (v = 0; v < c->nviews; v++) {
-        double az = c->views[v][0], el = c->views[v][1];
+    for (v = 0; v < s->nviews; v++) {
+        double az = s->views[v][0], el = s->views[v][1];
         ref_job *j = ref_find(jobs, njobs, s, az, el);
         if (j == NULL)
             die("internal: no reference render of %s at %g, %g", s->name, az, el);
@@ -1109,8 +1165,8 @@ static void run_real(const config *c, scene *s, ref_job *jobs, size_t njobs, out
             luminance(rgba, n, lum);
             res->psnr[v][k] = psnr(lum, j->lum, n);
             res->ssim[v][k] = ssim(lum, j->lum, s->w, s->h);
-            res->mean_psnr[k] += res->psnr[v][k] / c->nviews;
-            res->mean_ssim[k] += res->ssim[v][k] / c->nviews;
+            res->mean_psnr[k] += res->psnr[v][k] / s->nviews;
+            res->mean_ssim[k] += res->ssim[v][k] / s->nviews;
             csv_value(out, "reference", s->name, tag, renderer_name(k), "psnr",
                       res->psnr[v][k]);
             csv_value(out, "reference", s->name, tag, renderer_name(k), "ssim",
@@ -1173,10 +1229,8 @@ static void print_analytic(const scene *s, const analytic *an, const analytic_re
 {
     size_t k;
     unsigned i;
-    if (an->kind == SHAPE_BALL)
-        printf("\n%s: %s\n", s->name, s->about);
-    else
-        printf("\n%s: %s\n", s->name, s->about);
+    (void)an;
+    printf("\n%s: %s\n", s->name, s->about);
     printf("PSNR (dB) / largest error (1/255) of the alpha against the exact integral\n");
     printf("%6s", "az");
     for (k = 0; k < NRENDERERS; k++)
@@ -1206,6 +1260,31 @@ static void print_analytic(const scene *s, const analytic *an, const analytic_re
     printf("\n");
 }
 
+static void print_geometry(const analytic_result *r)
+{
+    size_t k, g;
+    printf("\ngeometry of the ball against the exact image: centroid offset x, y (pixels,\n"
+           "y down) and size (radius of gyration) ratio, at azimuths");
+    for (g = 0; g < NGEO; g++)
+        printf(" %g", GEO_AZ[g]);
+    printf("\n%-10s", "renderer");
+    for (g = 0; g < NGEO; g++)
+        printf("  %9s%-3g %5s %6s", "az ", GEO_AZ[g], "dy", "size");
+    printf("\n");
+    for (k = 0; k < NRENDERERS; k++) {
+        printf("%-10s", renderer_name(k));
+        for (g = 0; g < NGEO; g++) {
+            printf("  ");
+            cell(r->geo[g][k][0], 6, 3);
+            printf(" ");
+            cell(r->geo[g][k][1], 6, 3);
+            printf(" ");
+            cell(r->geo[g][k][2], 6, 4);
+        }
+        printf("\n");
+    }
+}
+
 static void print_invariance(const analytic_result *ball, const jump_result *j)
 {
     size_t k;
@@ -1229,7 +1308,7 @@ static void print_invariance(const analytic_result *ball, const jump_result *j)
     }
 }
 
-static void print_real(const config *c, const scene *s, const real_result *r)
+static void print_real(const scene *s, const real_result *r)
 {
     size_t k;
     unsigned v;
@@ -1240,11 +1319,11 @@ static void print_real(const config *c, const scene *s, const real_result *r)
     for (k = 0; k < R_REF; k++)
         printf("  %14s", renderer_name(k));
     printf("\n");
-    for (v = 0; v <= c->nviews; v++) {
-        const double *p = v < c->nviews ? r->psnr[v] : r->mean_psnr;
-        const double *q = v < c->nviews ? r->ssim[v] : r->mean_ssim;
-        if (v < c->nviews)
-            view_tag(tag, sizeof(tag), c->views[v][0], c->views[v][1]);
+    for (v = 0; v <= s->nviews; v++) {
+        const double *p = v < s->nviews ? r->psnr[v] : r->mean_psnr;
+        const double *q = v < s->nviews ? r->ssim[v] : r->mean_ssim;
+        if (v < s->nviews)
+            view_tag(tag, sizeof(tag), s->views[v][0], s->views[v][1]);
         else
             snprintf(tag, sizeof(tag), "mean");
         printf("%-12s", tag);
@@ -1353,7 +1432,7 @@ static int smoke_checks(const analytic_result *ball, const analytic_result *slab
 static void usage(FILE *f)
 {
     fprintf(f,
-            "Usage: quality [--smoke] [--out DIR]\n"
+            "Usage: quality [--smoke] [--out DIR] [--volpack-shift V P]\n"
             "\n"
             "Image quality of each shearwarp rendering mode and of VolPack: against\n"
             "the exact alpha of a soft-edged ball and slab at azimuths 0..90, view\n"
@@ -1362,7 +1441,10 @@ static void usage(FILE *f)
             "brainsmall and the Marschner-Lobb signal; with frame times. Prints the\n"
             "tables, writes DIR/quality.csv and PNGs of every compared image and of\n"
             "the errors (default DIR build/quality-results). --smoke: tiny sizes,\n"
-            "a few seconds, exits 1 unless every number is sane.\n");
+            "a few seconds, exits 1 unless every number is sane. --volpack-shift:\n"
+            "move VolPack's volume by V voxels along each axis and its picture by P\n"
+            "pixels right and down (default 0.5 -0.5, which draws its voxels where\n"
+            "shearwarp draws them; the geometry table checks it).\n");
 }
 
 int main(int argc, char **argv)
@@ -1377,6 +1459,7 @@ int main(int argc, char **argv)
     ref_job jobs[32];
     size_t njobs = 0, i;
     const char *out_dir = NULL;
+    double vp_shift = NAN, vp_pixel = NAN;
     int smoke = 0, a;
     output out;
     char path[4200];
@@ -1386,6 +1469,9 @@ int main(int argc, char **argv)
             smoke = 1;
         } else if (strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
             out_dir = argv[++a];
+        } else if (strcmp(argv[a], "--volpack-shift") == 0 && a + 2 < argc) {
+            vp_shift = strtod(argv[++a], NULL);
+            vp_pixel = strtod(argv[++a], NULL);
         } else if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
             usage(stdout);
             return 0;
@@ -1397,6 +1483,10 @@ int main(int argc, char **argv)
     config_init(&c, smoke);
     if (out_dir != NULL)
         c.out = out_dir;
+    if (!isnan(vp_shift)) {
+        c.vp_shift = vp_shift;
+        c.vp_pixel = vp_pixel;
+    }
     mkdir_p(c.out);
     memset(&out, 0, sizeof(out));
     out.dir = c.out;
@@ -1447,29 +1537,41 @@ int main(int argc, char **argv)
     ml.name = "ml";
     ml.data = marschner_lobb(c.ml_n, ml.dims);
     ml.look = look_shaded();
-    ml.look.density.count = 4;
+    /* a tent on the isovalue, so that the picture is the isosurface and
+       not the faces where the cube cuts the solid (whose shading hangs on
+       each renderer's gradients at the faces) */
+    ml.look.density.count = 5;
     ml.look.density.x[0] = 0;   ml.look.density.y[0] = 0.0f;
     ml.look.density.x[1] = 115; ml.look.density.y[1] = 0.0f;
-    ml.look.density.x[2] = 140; ml.look.density.y[2] = 1.0f;
-    ml.look.density.x[3] = 255; ml.look.density.y[3] = 1.0f;
+    ml.look.density.x[2] = 128; ml.look.density.y[2] = 1.0f;
+    ml.look.density.x[3] = 140; ml.look.density.y[3] = 0.0f;
+    ml.look.density.x[4] = 255; ml.look.density.y[4] = 0.0f;
     ml.look.gradient = ramp2(0, 1.0f, 221, 1.0f);
     ml.shaded = 1;
     ml.w = ml.h = c.real_size;
     snprintf(ml.about, sizeof(ml.about),
-             "Marschner-Lobb %u^3 (fM 6, alpha 0.25), density 115:0 140:1 (0.45..0.55), "
-             "no gradient ramp, min opacity 0.05, shaded, %ux%u", c.ml_n, c.real_size,
+             "Marschner-Lobb %u^3 (fM 6, alpha 0.25), density tent 115:0 128:1 140:0 "
+             "(0.45..0.55), no gradient ramp, min opacity 0.05, shaded, %ux%u", c.ml_n, c.real_size,
              c.real_size);
-    for (i = 0; i < 4; i++)
+    for (i = 0; i < 4; i++) {
+        all[i]->vp_shift[0] = all[i]->vp_shift[1] = all[i]->vp_shift[2] = c.vp_shift;
+        all[i]->vp_pixel[0] = all[i]->vp_pixel[1] = c.vp_pixel;
         scene_open(all[i]);
+    }
 
     /* the reference renders, all at once on every core */
     for (i = 0; i < c.analytic_ref_count; i++) {
         jobs[njobs++] = (ref_job){&ball, c.analytic_ref_az[i], 0.0, c.ref_step, NULL, NULL};
         jobs[njobs++] = (ref_job){&slab, c.analytic_ref_az[i], 0.0, c.ref_step, NULL, NULL};
     }
+    brain.views = c.brain_views;
+    ml.views = c.ml_views;
+    brain.nviews = ml.nviews = c.nviews;
     for (i = 0; i < c.nviews; i++) {
-        jobs[njobs++] = (ref_job){&brain, c.views[i][0], c.views[i][1], c.ref_step, NULL, NULL};
-        jobs[njobs++] = (ref_job){&ml, c.views[i][0], c.views[i][1], c.ref_step, NULL, NULL};
+        jobs[njobs++] = (ref_job){&brain, brain.views[i][0], brain.views[i][1], c.ref_step,
+                                  NULL, NULL};
+        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.ref_step, NULL,
+                                  NULL};
     }
     jobs[njobs++] = (ref_job){&brain, 44.75, 0.0, c.ref_step, NULL, NULL};
     jobs[njobs++] = (ref_job){&brain, 45.25, 0.0, c.ref_step, NULL, NULL};
@@ -1486,17 +1588,18 @@ int main(int argc, char **argv)
     run_analytic(&c, &slab, &c.slab, jobs, njobs, &out, &slab_res);
     fprintf(stderr, "\r");
     run_jump(&brain, jobs, njobs, &out, &jump);
-    run_real(&c, &brain, jobs, njobs, &out, &brain_res);
-    run_real(&c, &ml, jobs, njobs, &out, &ml_res);
+    run_real(&brain, jobs, njobs, &out, &brain_res);
+    run_real(&ml, jobs, njobs, &out, &ml_res);
     run_timing(&c, &brain, &out, ms);
 
     printf("shearwarp %s image quality%s (luminance of 8-bit images; %s)\n", sw_version(),
            smoke ? " --smoke" : "", "VolPack through bench_volpack.c");
     print_analytic(&ball, &c.ball, &ball_res);
     print_analytic(&slab, &c.slab, &slab_res);
+    print_geometry(&ball_res);
     print_invariance(&ball_res, &jump);
-    print_real(&c, &brain, &brain_res);
-    print_real(&c, &ml, &ml_res);
+    print_real(&brain, &brain_res);
+    print_real(&ml, &ml_res);
     print_modes(&brain, ms, &ball_res, &slab_res, &jump, &brain_res, &ml_res);
     printf("\nreference: tests/reference.c, step %g voxel; wrote %s/quality.csv and PNGs "
            "(%.0f s)\n", c.ref_step, c.out, (now_ms() - t0) / 1e3);

@@ -1482,15 +1482,21 @@ int main(int argc, char **argv)
         return rc;
     }
     rc = parse_args(argc, argv, &o);
-    if (rc >= 0)
+    if (rc >= 0) {
+        free(o.omit);
         return rc;
+    }
     memset(&pat, 0, sizeof(pat));
-    if (o.frames > 1 && !pattern_parse(o.output, &pat, &why))
+    if (o.frames > 1 && !pattern_parse(o.output, &pat, &why)) {
+        free(o.omit);
         return usage_error("-o '%s': with %u frames the name must be a "
                            "pattern, but %s",
                            o.output, o.frames, why);
-    if ((rc = check_output(&o)) >= 0)
+    }
+    if ((rc = check_output(&o)) >= 0) {
+        free(o.omit);
         return rc;
+    }
     o.command_line = command_line(argc, argv, o.omit);
     rc = run(&o, &pat);
     free(o.command_line);

@@ -2,7 +2,7 @@
 # run-fuzz.sh BUILD SECONDS NAME... - run each libFuzzer target for SECONDS,
 # starting from a copy of its committed seed corpus and crashes (so the
 # inputs it finds stay in BUILD/fuzz/corpus, not in the source tree).
-# Findings go to BUILD/fuzz/findings/NAME/; copy one to
+# Findings go to BUILD/fuzz/findings/NAME/ (build/fuzz/fuzz/findings/NAME); copy one to
 # tests/fuzz/crashes/NAME/ once it is fixed so make test keeps replaying it.
 set -u
 BUILD=$1
