@@ -518,11 +518,20 @@ typedef struct sw_render_options {
     double ambient, diffuse, specular, shininess;
     double background[3]; /* colour behind the volume, [0,1]               */
     unsigned threads;   /* worker threads, 0 = one per online processor    */
+    /* Samples a ray takes per slice: 1 is plain shear-warp (one sample on
+       each voxel slice); m > 1 adds m - 1 samples between each pair of
+       slices, trilinearly interpolated ("Shear-Warp Deluxe"), so that
+       the sampling along the ray no longer drops to one per slice
+       spacing at oblique views. 1..SW_MAX_SLICE_SAMPLES. */
+    unsigned slice_samples;
 } sw_render_options;
+
+#define SW_MAX_SLICE_SAMPLES 8u
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
-   SW_COMPOSITE_AUTO compositing; black background; threads 0. */
+   SW_COMPOSITE_AUTO compositing; black background; threads 0;
+   slice_samples 1. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

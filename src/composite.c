@@ -167,9 +167,16 @@ typedef struct decoded_line {
     uint32_t nspans;
 } decoded_line;
 
+/* Scanlines a slab holds at most: a chunk's rows, one more for the
+   bilinear footprint, one for the dj of two slices differing by one. */
+#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 2)
+
+struct slab;
 typedef struct thread_scratch {
     decoded_line line[2];
     interval *merged;
+    interval *list[4];          /* interpolated slices: interval lists     */
+    struct slab *slab;          /* interpolated slices: [2]                */
     uint32_t u0, u1, v0, v1;   /* pixels this thread visited: a bounding box */
 } thread_scratch;
 
@@ -336,93 +343,124 @@ static void clear_line(decoded_line *line)
 
 /* ---- compositing a row --------------------------------------------------------------- */
 
+/* What a row's samples accumulate into, and the constants of the update. */
+typedef struct row_state {
+    v4f *px;
+    uint32_t *acc, *next;
+    uint64_t *opaque;
+    float *zrow;
+    const float *R;
+    uint32_t full, opaque_at; /* ticks: L marks, and where R reads 0 */
+    float mark, tmin;
+} row_state;
+
+static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_state *rs)
+{
+    const inter_image *img = job->img;
+    const ruler *ru = job->scene->ruler;
+    rs->px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
+    rs->acc = img->acc + (size_t)v * img->w;
+    rs->next = img->next + (size_t)v * (img->w + 1);
+    rs->opaque = img->opaque + (size_t)v * img->opaque_words;
+    rs->zrow = depth ? img->depth + (size_t)v * img->w : NULL;
+    rs->R = ru->table;
+    /* ticks: the accumulator is fixed point, COMPOSITE_TICKS to a mark */
+    rs->full = ru->length << COMPOSITE_TICK_BITS;
+    rs->opaque_at = rs->full - COMPOSITE_HALF_TICK;
+    rs->mark = (float)ru->mark;
+    rs->tmin = job->min_transparency;
+}
+
+/* Pixel u takes sample s = (step-weighted colour, step in marks) at
+   front-to-back position order. */
+SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u, v4f s,
+                          float order, sw_composite mode, int depth)
+{
+    const float step = s[3];
+    if (!(step > 0.0f))
+        return;
+    if (mode == SW_COMPOSITE_RULER) {
+        const float *R = rs->R;
+        uint32_t a = rs->acc[u];
+        float ticks = step * (float)COMPOSITE_TICKS + 0.5f;
+        uint32_t S = ticks < (float)rs->full ? (uint32_t)ticks : rs->full;
+        /* the table read at the nearest mark; the sum of the weights
+           telescopes, so only the last read rounds */
+        float share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
+                       R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
+        rs->px[u] += s * share;
+        if (depth && rs->zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
+            rs->zrow[u] = order - 0.5f + (job->depth_ticks - (float)a) / (float)S;
+        a += S;
+        rs->acc[u] = a;
+        if (a >= rs->opaque_at) {
+            rs->next[u] = u + 1;
+            opaque_mark(rs->opaque, u);
+        }
+    } else {
+        float Tr, t, share;
+        memcpy(&Tr, &rs->acc[u], sizeof(Tr));
+        t = expf(-rs->mark * step);
+        if (depth && rs->zrow[u] == INFINITY && Tr * t <= job->depth_left)
+            rs->zrow[u] = order - 0.5f + (job->depth_log - logf(Tr)) / (-rs->mark * step);
+        if (Tr * t > rs->tmin) {
+            share = Tr * (1.0f - t) / step;
+            Tr *= t;
+        } else {
+            /* the ray ends here as on the ruler, whose marks past its end
+               read opaque: the sample takes what transparency is left */
+            share = Tr / step;
+            Tr = 0.0f;
+            rs->next[u] = u + 1;
+            opaque_mark(rs->opaque, u);
+        }
+        rs->px[u] += s * share;
+        memcpy(&rs->acc[u], &Tr, sizeof(Tr));
+    }
+}
+
+/* Grow the thread's bounding box of visited pixels by row v's intervals. */
+static inline void note_visited(thread_scratch *ts, uint32_t v, const interval *m,
+                                uint32_t nm)
+{
+    if (nm == 0)
+        return;
+    if ((uint32_t)m[0].lo < ts->u0)
+        ts->u0 = (uint32_t)m[0].lo;
+    if ((uint32_t)m[nm - 1].hi > ts->u1)
+        ts->u1 = (uint32_t)m[nm - 1].hi;
+    if (v < ts->v0)
+        ts->v0 = v;
+    if (v + 1 > ts->v1)
+        ts->v1 = v + 1;
+}
+
 SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32_t v,
                              const decoded_line *top, const decoded_line *bot,
                              thread_scratch *ts, sw_composite mode, int depth)
 {
-    const composite_scene *sc = job->scene;
-    inter_image *img = job->img;
-    v4f *px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
-    uint32_t *acc = img->acc + (size_t)v * img->w;
-    uint32_t *next = img->next + (size_t)v * (img->w + 1);
-    float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
-    const float *R = sc->ruler->table;
-    /* ticks: the accumulator is fixed point, COMPOSITE_TICKS to a mark */
-    const uint32_t full = sc->ruler->length << COMPOSITE_TICK_BITS;
-    const uint32_t opaque_at = full - COMPOSITE_HALF_TICK;
-    const float mark = (float)sc->ruler->mark;
-    const float tmin = job->min_transparency;
+    const inter_image *img = job->img;
     const v4f w0 = {sl->w[0], sl->w[0], sl->w[0], sl->w[0]};
     const v4f w1 = {sl->w[1], sl->w[1], sl->w[1], sl->w[1]};
     const v4f w2 = {sl->w[2], sl->w[2], sl->w[2], sl->w[2]};
     const v4f w3 = {sl->w[3], sl->w[3], sl->w[3], sl->w[3]};
     const v4f *T = top->sample + 1 + sl->di, *B = bot->sample + 1 + sl->di;
-    uint64_t *opaque = img->opaque + (size_t)v * img->opaque_words;
+    row_state rs;
     uint32_t nm, m;
 
     if (top->nspans == 0 && bot->nspans == 0)
         return;
     nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
                          (int32_t)img->w, ts->merged);
-    if (nm > 0) {
-        if ((uint32_t)ts->merged[0].lo < ts->u0)
-            ts->u0 = (uint32_t)ts->merged[0].lo;
-        if ((uint32_t)ts->merged[nm - 1].hi > ts->u1)
-            ts->u1 = (uint32_t)ts->merged[nm - 1].hi;
-        if (v < ts->v0)
-            ts->v0 = v;
-        if (v + 1 > ts->v1)
-            ts->v1 = v + 1;
-    }
-
+    note_visited(ts, v, ts->merged, nm);
+    row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
-        uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
+        uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
         while (u < end) {
             v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
-            float step = s[3];
-            if (step > 0.0f) {
-                if (mode == SW_COMPOSITE_RULER) {
-                    uint32_t a = acc[u];
-                    float ticks = step * (float)COMPOSITE_TICKS + 0.5f;
-                    uint32_t S = ticks < (float)full ? (uint32_t)ticks : full;
-                    float share;
-                    /* the table read at the nearest mark; the sum of the
-                       weights telescopes, so only the last read rounds */
-                    share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
-                             R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
-                    px[u] += s * share;
-                    if (depth && zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
-                        zrow[u] = sl->order - 0.5f + (job->depth_ticks - (float)a) / (float)S;
-                    a += S;
-                    acc[u] = a;
-                    if (a >= opaque_at) {
-                        next[u] = u + 1;
-                        opaque_mark(opaque, u);
-                    }
-                } else {
-                    float Tr, t, share;
-                    memcpy(&Tr, &acc[u], sizeof(Tr));
-                    t = expf(-mark * step);
-                    if (depth && zrow[u] == INFINITY && Tr * t <= job->depth_left)
-                        zrow[u] = sl->order - 0.5f + (job->depth_log - logf(Tr)) / (-mark * step);
-                    if (Tr * t > tmin) {
-                        share = Tr * (1.0f - t) / step;
-                        Tr *= t;
-                    } else {
-                        /* the ray ends here as on the ruler, whose marks
-                           past its end read opaque: the sample takes what
-                           transparency is left */
-                        share = Tr / step;
-                        Tr = 0.0f;
-                        next[u] = u + 1;
-                        opaque_mark(opaque, u);
-                    }
-                    px[u] += s * share;
-                    memcpy(&acc[u], &Tr, sizeof(Tr));
-                }
-            }
-            u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
+            accumulate(job, &rs, u, s, sl->order, mode, depth);
+            u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
         }
     }
 }
@@ -451,6 +489,209 @@ SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
     }
 }
 
+/* ---- interpolated slices (Shear-Warp Deluxe) ----------------------------------------
+ *
+ * With m samples a slice, a ray also samples m - 1 planes between each pair
+ * of slices n and n + 1: at tau = t / m of the way, slice index
+ * kk = k(n) + step tau, the point under pixel (u, v) is (i, j) =
+ * (u - trans_i - shear_i kk, v - trans_j - shear_j kk), interpolated
+ * bilinearly in both slices at that same (i, j) and blended (1 - tau, tau):
+ * trilinear interpolation. Each sample stands for d / m of ray. Both
+ * slices' scanlines over the chunk's rows are decoded in full ("slabs");
+ * the opacity-driven skipping of decoding is left to the plain kernel.
+ */
+
+typedef struct slab {
+    int32_t q0;           /* first scanline held                       */
+    uint32_t nlines;      /* scanlines held: q0 .. q0 + nlines - 1     */
+    decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
+} slab;
+
+/* Decode every visible voxel of scanline q of slice k. */
+SW_INLINE void decode_full(const frame_job *job, uint32_t k, int32_t q, decoded_line *line,
+                           int shaded)
+{
+    const composite_scene *sc = job->scene;
+    const rle_volume *rle = sc->rle;
+    const uint16_t *runs;
+    const voxel_record *vox;
+    uint32_t r, nruns;
+    int32_t c = 0;
+    line->nspans = 0;
+    if (q < 0 || (uint32_t)q >= rle->nj)
+        return;
+    rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
+    for (r = 0; r + 1 < nruns; r += 2) {
+        int32_t len = runs[r + 1];
+        c += runs[r];
+        decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
+        line->spans[line->nspans].lo = c + 1;
+        line->spans[line->nspans].hi = c + 1 + len;
+        line->nspans++;
+        vox += len;
+        c += len;
+    }
+}
+
+static void slab_clear(slab *sb)
+{
+    uint32_t l;
+    for (l = 0; l < sb->nlines; l++)
+        clear_line(&sb->line[l]);
+    sb->nlines = 0;
+}
+
+SW_INLINE void slab_fill(const frame_job *job, uint32_t k, int32_t q0, uint32_t n, slab *sb,
+                         int shaded)
+{
+    uint32_t l;
+    slab_clear(sb);
+    sb->q0 = q0;
+    sb->nlines = n;
+    for (l = 0; l < n; l++)
+        decode_full(job, k, q0 + (int32_t)l, &sb->line[l], shaded);
+}
+
+/* The pixels the decoded runs of a line reach with column offset di. */
+static uint32_t line_pixels(const decoded_line *line, int32_t di, interval *out)
+{
+    uint32_t sidx;
+    for (sidx = 0; sidx < line->nspans; sidx++) {
+        out[sidx].lo = line->spans[sidx].lo - 2 - di; /* column c0 = lo - 1 */
+        out[sidx].hi = line->spans[sidx].hi - 1 - di;
+    }
+    return line->nspans;
+}
+
+/* One sub-sample plane of row v: tau of the way from slab a to slab b. */
+SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, uint32_t v,
+                                     const slab *a, const slab *b, int32_t di, int32_t dj,
+                                     const float w[4], float tau, float order,
+                                     sw_composite mode, int depth)
+{
+    const inter_image *img = job->img;
+    const int32_t q = (int32_t)v + dj;
+    const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
+    const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
+    const decoded_line *b1 = b ? &b->line[q + 1 - b->q0] : NULL;
+    const float ta = 1.0f - tau;
+    const v4f wa0 = {w[0] * ta, w[0] * ta, w[0] * ta, w[0] * ta};
+    const v4f wa1 = {w[1] * ta, w[1] * ta, w[1] * ta, w[1] * ta};
+    const v4f wa2 = {w[2] * ta, w[2] * ta, w[2] * ta, w[2] * ta};
+    const v4f wa3 = {w[3] * ta, w[3] * ta, w[3] * ta, w[3] * ta};
+    const v4f wb0 = {w[0] * tau, w[0] * tau, w[0] * tau, w[0] * tau};
+    const v4f wb1 = {w[1] * tau, w[1] * tau, w[1] * tau, w[1] * tau};
+    const v4f wb2 = {w[2] * tau, w[2] * tau, w[2] * tau, w[2] * tau};
+    const v4f wb3 = {w[3] * tau, w[3] * tau, w[3] * tau, w[3] * tau};
+    interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
+    uint32_t n0, n1, n2 = 0, n3 = 0, nm, m;
+    row_state rs;
+
+    n0 = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
+                         (int32_t)img->w, l2);
+    if (b != NULL) {
+        n1 = merge_intervals(l0, line_pixels(b0, di, l0), l1, line_pixels(b1, di, l1),
+                             (int32_t)img->w, l3);
+        n3 = n1;
+    }
+    nm = merge_intervals(l2, n0, l3, n3, (int32_t)img->w, ts->merged);
+    (void)n2;
+    if (nm == 0)
+        return;
+    note_visited(ts, v, ts->merged, nm);
+    row_begin(job, v, depth, &rs);
+    {
+        const v4f *A0 = a0->sample + 1 + di, *A1 = a1->sample + 1 + di;
+        const v4f *B0 = b ? b0->sample + 1 + di : NULL, *B1 = b ? b1->sample + 1 + di : NULL;
+        for (m = 0; m < nm; m++) {
+            const uint32_t end = (uint32_t)ts->merged[m].hi;
+            uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
+            while (u < end) {
+                v4f smp = wa0 * A0[u] + wa1 * A0[u + 1] + wa2 * A1[u] + wa3 * A1[u + 1];
+                if (b != NULL)
+                    smp += wb0 * B0[u] + wb1 * B0[u + 1] + wb2 * B1[u] + wb3 * B1[u + 1];
+                accumulate(job, &rs, u, smp, order, mode, depth);
+                u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
+            }
+        }
+    }
+}
+
+SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                       uint32_t v1, sw_composite mode, int shaded,
+                                       int depth)
+{
+    const factor_view *f = job->scene->view;
+    const uint32_t nk = f->nk, ms = job->scene->slice_samples;
+    const double dstep = f->sample_distance / ms;
+    slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *tmp;
+    uint32_t n, v, t;
+
+    cur->nlines = nxt->nlines = 0;
+    for (n = 0; n < nk; n++) {
+        const uint32_t k = job->slices[n].k;
+        const int has_next = n + 1 < nk;
+        const uint32_t k2 = has_next ? job->slices[n + 1].k : k;
+        int32_t dj_lo = job->slices[n].dj, dj_hi = job->slices[n].dj;
+        if (has_next) {
+            if (job->slices[n + 1].dj < dj_lo)
+                dj_lo = job->slices[n + 1].dj;
+            if (job->slices[n + 1].dj > dj_hi)
+                dj_hi = job->slices[n + 1].dj;
+        }
+        /* scanlines both slabs need for rows v0 .. v1 - 1 at any tau:
+           q = v + dj and q + 1 */
+        {
+            int32_t q0 = (int32_t)v0 + dj_lo;
+            uint32_t nl = (v1 - v0) + (uint32_t)(dj_hi - dj_lo) + 1;
+            /* the next slice's slab becomes this one's when it covers it */
+            tmp = cur;
+            cur = nxt;
+            nxt = tmp;
+            if (!(cur->nlines == nl && cur->q0 == q0 && n > 0))
+                slab_fill(job, k, q0, nl, cur, shaded);
+            if (has_next)
+                slab_fill(job, k2, q0, nl, nxt, shaded);
+            else
+                slab_clear(nxt);
+        }
+        for (v = v0; v < v1; v++) {
+            for (t = 0; t < (has_next ? ms : 1u); t++) {
+                const double tau = (double)t / ms;
+                const double kk = (double)k + f->front_to_back_step * tau;
+                const double oi = -f->trans_i - f->shear_i * kk;
+                const double oj = -f->trans_j - f->shear_j * kk;
+                const int32_t di = (int32_t)floor(oi), dj = (int32_t)floor(oj);
+                const double a = oi - di, b = oj - dj;
+                float w[4];
+                w[0] = (float)(dstep * (1.0 - a) * (1.0 - b));
+                w[1] = (float)(dstep * a * (1.0 - b));
+                w[2] = (float)(dstep * (1.0 - a) * b);
+                w[3] = (float)(dstep * a * b);
+                composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di, dj, w,
+                                      (float)tau, (float)(n + tau), mode, depth);
+            }
+        }
+    }
+    slab_clear(cur);
+    slab_clear(nxt);
+}
+
+#define BETWEEN_VARIANT(name, mode, shaded, depth)                                       \
+    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                    \
+        composite_chunk_between(job, ts, v0, v1, mode, shaded, depth);                   \
+    }
+
+BETWEEN_VARIANT(between_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
+BETWEEN_VARIANT(between_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
+BETWEEN_VARIANT(between_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
+BETWEEN_VARIANT(between_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
+BETWEEN_VARIANT(between_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
+BETWEEN_VARIANT(between_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
+BETWEEN_VARIANT(between_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
+BETWEEN_VARIANT(between_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
+
 #define COMPOSITE_VARIANT(name, mode, shaded, depth)                                     \
     static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
     {                                                                                    \
@@ -468,12 +709,16 @@ COMPOSITE_VARIANT(chunk_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
 typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
-/* [float path][shaded][depth] */
-static const chunk_kernel chunk_kernels[2][2][2] = {
-    {{chunk_ruler_flat, chunk_ruler_flat_depth},
-     {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
-    {{chunk_float_flat, chunk_float_flat_depth},
-     {chunk_float_shaded, chunk_float_shaded_depth}},
+/* [between slices][float path][shaded][depth] */
+static const chunk_kernel chunk_kernels[2][2][2][2] = {
+    {{{chunk_ruler_flat, chunk_ruler_flat_depth},
+      {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
+     {{chunk_float_flat, chunk_float_flat_depth},
+      {chunk_float_shaded, chunk_float_shaded_depth}}},
+    {{{between_ruler_flat, between_ruler_flat_depth},
+      {between_ruler_shaded, between_ruler_shaded_depth}},
+     {{between_float_flat, between_float_flat_depth},
+      {between_float_shaded, between_float_shaded_depth}}},
 };
 
 static void composite_worker(void *arg, unsigned thread)
@@ -483,7 +728,8 @@ static void composite_worker(void *arg, unsigned thread)
     inter_image *img = job->img;
     const factor_view *f = sc->view;
     thread_scratch *ts = &job->scratch[thread];
-    const chunk_kernel kernel = chunk_kernels[sc->mode == SW_COMPOSITE_FLOAT]
+    const chunk_kernel kernel = chunk_kernels[sc->slice_samples > 1]
+                                             [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
     uint32_t init, v0;
     float one = 1.0f;
@@ -544,8 +790,17 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     size_t max_intervals = f->ni / 2 + 2;
     size_t per_thread = 2 * line_entries * sizeof(v4f) +
                         6 * max_intervals * sizeof(interval);
+    /* interpolated slices: two slabs of lines, four interval lists (the
+       pixels of two lines, their unions) and the union of all four */
+    const int between = scene->slice_samples > 1;
+    const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
     size_t bytes;
     unsigned t;
+
+    if (between)
+        per_thread += slab_lines * (sizeof(decoded_line) + line_entries * sizeof(v4f) +
+                                    max_intervals * sizeof(interval)) +
+                      2 * sizeof(slab) + 10 * max_intervals * sizeof(interval);
 
     if (!checked_mul_size(per_thread, nthreads, &bytes))
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
@@ -570,6 +825,34 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         ts->line[1].spans = ts->line[0].pixels + max_intervals;
         ts->line[1].pixels = ts->line[1].spans + max_intervals;
         ts->merged = ts->line[1].pixels + max_intervals;
+        p = (uint8_t *)(ts->merged + 2 * max_intervals);
+        if (between) {
+            size_t l;
+            decoded_line *lines;
+            ts->slab = (slab *)(void *)p;
+            p += 2 * sizeof(slab);
+            lines = (decoded_line *)(void *)p;
+            p += slab_lines * sizeof(decoded_line);
+            for (l = 0; l < slab_lines; l++) {
+                lines[l].sample = (v4f *)(void *)p;
+                p += line_entries * sizeof(v4f);
+            }
+            for (l = 0; l < slab_lines; l++) {
+                lines[l].spans = (interval *)(void *)p;
+                lines[l].pixels = NULL;
+                lines[l].nspans = 0;
+                p += max_intervals * sizeof(interval);
+            }
+            ts->slab[0].line = lines;
+            ts->slab[1].line = lines + COMPOSITE_SLAB_LINES;
+            ts->slab[0].nlines = ts->slab[1].nlines = 0;
+            ts->list[0] = (interval *)(void *)p;
+            ts->list[1] = ts->list[0] + max_intervals;
+            ts->list[2] = ts->list[1] + max_intervals;
+            ts->list[3] = ts->list[2] + 2 * max_intervals;
+            /* the union of four lines' intervals */
+            ts->merged = ts->list[3] + 2 * max_intervals;
+        }
         ts->u0 = ts->v0 = UINT32_MAX;
         ts->u1 = ts->v1 = 0;
         ts->line[0].nspans = ts->line[1].nspans = 0;

@@ -51,6 +51,7 @@ typedef struct composite_scene {
     sw_composite mode;
     int shaded;
     double depth_threshold;    /* opacity for img->depth, when present  */
+    unsigned slice_samples;    /* samples a ray takes per slice (>= 1)  */
     struct parallel_pool *pool; /* the renderer's workers, or NULL       */
 } composite_scene;
 

@@ -63,6 +63,7 @@ void sw_render_options_init(sw_render_options *o)
     o->specular = 0.3;
     o->shininess = 20.0;
     o->threads = 0;
+    o->slice_samples = 1;
 }
 
 void sw_view_init(sw_view *v)
@@ -87,6 +88,9 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
+    if (o->slice_samples < 1 || o->slice_samples > SW_MAX_SLICE_SAMPLES)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u",
+                        o->slice_samples, SW_MAX_SLICE_SAMPLES);
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
         return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
                         o->nlights, SW_MAX_LIGHTS);
@@ -358,6 +362,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.mode = mode;
         scene.shaded = r->opts.shading;
         scene.depth_threshold = depth_threshold;
+        scene.slice_samples = r->opts.slice_samples;
         scene.pool = nthreads > 1 ? r->pool : NULL;
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     }

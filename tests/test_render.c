@@ -486,6 +486,61 @@ static void test_depth_of_a_sphere(void **state)
     sw_volume_destroy(vol);
 }
 
+/* ---- interpolated slices ------------------------------------------------------------- */
+
+static void test_interpolated_slices(void **state)
+{
+    /*
+     * Samples between the slices (trilinear) bring shear-warp towards the
+     * finely sampled reference where one sample a slice under-samples
+     * along the ray: 4 samples a slice must beat 1 on the mean against the
+     * reference, on both paths. (Measured on this hard-edged ball: mean
+     * 0.463 -> 0.458; the rest of the error is the warp's, which
+     * interpolates opacity between intermediate pixels.)
+     */
+    const double iso[3] = {1, 1, 1};
+    sw_volume *vol = ball(40, 14, 200, iso, 1.0);
+    sw_transfer *tf = uniform_tf(0.5);
+    const uint32_t w = 96, h = 96;
+    double *ref = malloc((size_t)w * h * 4 * sizeof(double));
+    uint8_t *ref8 = malloc((size_t)w * h * 4);
+    static const unsigned samples[] = {1, 2, 4};
+    double mean[3];
+    unsigned i, mode;
+    sw_view v;
+    (void)state;
+    sw_view_init(&v);
+    v.azimuth = 35;
+    v.elevation = 15;
+    for (mode = 0; mode < 2; mode++) {
+        sw_render_options o;
+        sw_render_options_init(&o);
+        o.shading = 0;
+        o.max_opacity = 0.9999;
+        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        if (mode == 0) {
+            assert_int_equal(reference_render(vol, tf, &o, &v, w, h, 0.05, ref), 0);
+            reference_to_rgba8(ref, w * h, o.background, ref8);
+        }
+        for (i = 0; i < 3; i++) {
+            uint8_t *img;
+            diff d;
+            o.slice_samples = samples[i];
+            img = render(vol, tf, &o, v.azimuth, v.elevation, w, h);
+            d = compare(img, ref8, (size_t)w * h);
+            print_message("%s, %u samples a slice: mean %.3f p99 %d max %d\n",
+                          mode ? "float" : "ruler", samples[i], d.mean, d.p99, d.max);
+            mean[i] = d.mean;
+            free(img);
+        }
+        assert_true(mean[2] < mean[0]);
+    }
+    free(ref);
+    free(ref8);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- the image is written inside its rows only ---------------------------------------- */
 
 static void test_writes_stay_in_the_image(void **state)
@@ -629,6 +684,7 @@ int main(void)
         cmocka_unit_test(test_threads_give_identical_images),
         cmocka_unit_test(test_depth_of_a_sphere),
         cmocka_unit_test(test_writes_stay_in_the_image),
+        cmocka_unit_test(test_interpolated_slices),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
     };
