@@ -524,14 +524,22 @@ typedef struct sw_render_options {
        the sampling along the ray no longer drops to one per slice
        spacing at oblique views. 1..SW_MAX_SLICE_SAMPLES. */
     unsigned slice_samples;
+    /* Intermediate pixels per voxel along each slice axis: 1 is plain
+       shear-warp (one intermediate pixel a voxel, magnified by the warp);
+       s > 1 composites an s times finer intermediate image, so that at a
+       magnification above 1 silhouettes are sampled, not interpolated
+       afterwards. 1..SW_MAX_SUPERSAMPLE; with s > 1, slice_samples must
+       be 1. */
+    unsigned supersample;
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
+#define SW_MAX_SUPERSAMPLE 4u
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
    SW_COMPOSITE_AUTO compositing; black background; threads 0;
-   slice_samples 1. */
+   slice_samples 1; supersample 1. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

@@ -692,6 +692,119 @@ BETWEEN_VARIANT(between_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
 BETWEEN_VARIANT(between_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
 BETWEEN_VARIANT(between_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
+/* ---- a supersampled intermediate image ----------------------------------------------
+ *
+ * With s intermediate pixels per voxel along i and j, pixel (u, v) lies over
+ * slice point (u / s + oi, v / s + oj): pixel u = s m + r reads columns
+ * di + m + off[r] and one more, with weights that depend only on the
+ * residue r (a table of s entries per slice), and row v = s n + rr reads
+ * scanlines dj + n + roff[rr] and one more. A chunk's scanlines are decoded
+ * in full into a slab (as for interpolated slices); the warp then magnifies
+ * s times less, so silhouettes are composited at their own resolution
+ * instead of interpolated afterwards.
+ */
+
+/* floor(r / s + frac) and the remaining fraction, for r = 0 .. s - 1 */
+static void residue_table(unsigned s, double frac, int32_t *off, float *w)
+{
+    unsigned r;
+    for (r = 0; r < s; r++) {
+        double x = (double)r / s + frac, f = floor(x);
+        off[r] = (int32_t)f;
+        w[r] = (float)(x - f);
+    }
+}
+
+/* Pixels of a supersampled row that a line's decoded runs can reach. */
+static uint32_t line_pixels_super(const decoded_line *line, double oi, unsigned s,
+                                  interval *out)
+{
+    uint32_t i;
+    for (i = 0; i < line->nspans; i++) {
+        double c0 = line->spans[i].lo - 1, c1 = line->spans[i].hi - 1;
+        out[i].lo = (int32_t)floor(s * (c0 - 1.0 - oi));
+        out[i].hi = (int32_t)ceil(s * (c1 - oi)) + 1;
+    }
+    return line->nspans;
+}
+
+SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                     uint32_t v1, sw_composite mode, int shaded, int depth)
+{
+    const factor_view *f = job->scene->view;
+    const inter_image *img = job->img;
+    const unsigned s = f->super;
+    const uint32_t nk = f->nk;
+    slab *sb = &ts->slab[0];
+    uint32_t n, v;
+
+    sb->nlines = 0;
+    for (n = 0; n < nk; n++) {
+        const slice_setup *sl = &job->slices[n];
+        const double d = f->sample_distance;
+        const double oi = -f->trans_i - f->shear_i * (double)sl->k;
+        const double oj = -f->trans_j - f->shear_j * (double)sl->k;
+        int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
+        float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];
+        int32_t q_first, q_last;
+        residue_table(s, oi - sl->di, coff, cw);
+        residue_table(s, oj - sl->dj, roff, rw);
+        q_first = sl->dj + (int32_t)(v0 / s) + roff[v0 % s];
+        q_last = sl->dj + (int32_t)((v1 - 1) / s) + roff[(v1 - 1) % s] + 1;
+        slab_fill(job, sl->k, q_first, (uint32_t)(q_last - q_first + 1), sb, shaded);
+
+        for (v = v0; v < v1; v++) {
+            const int32_t q = sl->dj + (int32_t)(v / s) + roff[v % s];
+            const decoded_line *t0 = &sb->line[q - sb->q0], *t1 = &sb->line[q + 1 - sb->q0];
+            const float b = rw[v % s];
+            uint32_t na, nb, nm, m;
+            row_state rs;
+            if (t0->nspans == 0 && t1->nspans == 0)
+                continue;
+            na = line_pixels_super(t0, oi, s, ts->list[0]);
+            nb = line_pixels_super(t1, oi, s, ts->list[1]);
+            nm = merge_intervals(ts->list[0], na, ts->list[1], nb, (int32_t)img->w, ts->merged);
+            if (nm == 0)
+                continue;
+            note_visited(ts, v, ts->merged, nm);
+            row_begin(job, v, depth, &rs);
+            for (m = 0; m < nm; m++) {
+                const uint32_t end = (uint32_t)ts->merged[m].hi;
+                uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
+                while (u < end) {
+                    const uint32_t r = u % s;
+                    const int32_t c = sl->di + (int32_t)(u / s) + coff[r] + 1; /* +1: entry */
+                    const float a = cw[r];
+                    const float w00 = (float)d * (1 - a) * (1 - b), w10 = (float)d * a * (1 - b);
+                    const float w01 = (float)d * (1 - a) * b, w11 = (float)d * a * b;
+                    if (c >= 0 && (uint32_t)c + 1 < f->ni + 3) {
+                        v4f smp = t0->sample[c] * w00 + t0->sample[c + 1] * w10 +
+                                  t1->sample[c] * w01 + t1->sample[c + 1] * w11;
+                        accumulate(job, &rs, u, smp, sl->order, mode, depth);
+                    }
+                    u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
+                }
+            }
+        }
+    }
+    slab_clear(sb);
+}
+
+#define SUPER_VARIANT(name, mode, shaded, depth)                                         \
+    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                    \
+        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth);                     \
+    }
+
+SUPER_VARIANT(super_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
+SUPER_VARIANT(super_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
+SUPER_VARIANT(super_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
+SUPER_VARIANT(super_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
+SUPER_VARIANT(super_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
+SUPER_VARIANT(super_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
+SUPER_VARIANT(super_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
+SUPER_VARIANT(super_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
+
 #define COMPOSITE_VARIANT(name, mode, shaded, depth)                                     \
     static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
     {                                                                                    \
@@ -709,8 +822,8 @@ COMPOSITE_VARIANT(chunk_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
 typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
-/* [between slices][float path][shaded][depth] */
-static const chunk_kernel chunk_kernels[2][2][2][2] = {
+/* [plain, between slices, supersampled][float path][shaded][depth] */
+static const chunk_kernel chunk_kernels[3][2][2][2] = {
     {{{chunk_ruler_flat, chunk_ruler_flat_depth},
       {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
      {{chunk_float_flat, chunk_float_flat_depth},
@@ -719,6 +832,10 @@ static const chunk_kernel chunk_kernels[2][2][2][2] = {
       {between_ruler_shaded, between_ruler_shaded_depth}},
      {{between_float_flat, between_float_flat_depth},
       {between_float_shaded, between_float_shaded_depth}}},
+    {{{super_ruler_flat, super_ruler_flat_depth},
+      {super_ruler_shaded, super_ruler_shaded_depth}},
+     {{super_float_flat, super_float_flat_depth},
+      {super_float_shaded, super_float_shaded_depth}}},
 };
 
 static void composite_worker(void *arg, unsigned thread)
@@ -728,7 +845,7 @@ static void composite_worker(void *arg, unsigned thread)
     inter_image *img = job->img;
     const factor_view *f = sc->view;
     thread_scratch *ts = &job->scratch[thread];
-    const chunk_kernel kernel = chunk_kernels[sc->slice_samples > 1]
+    const chunk_kernel kernel = chunk_kernels[f->super > 1 ? 2 : sc->slice_samples > 1]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
     uint32_t init, v0;
@@ -792,7 +909,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                         6 * max_intervals * sizeof(interval);
     /* interpolated slices: two slabs of lines, four interval lists (the
        pixels of two lines, their unions) and the union of all four */
-    const int between = scene->slice_samples > 1;
+    const int between = scene->slice_samples > 1 || f->super > 1;
     const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
     size_t bytes;
     unsigned t;

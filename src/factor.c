@@ -183,6 +183,29 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
     f.unwarp[0][2] = -(f.unwarp[0][0] * f.warp[0][2] + f.unwarp[0][1] * f.warp[1][2]);
     f.unwarp[1][2] = -(f.unwarp[1][0] * f.warp[0][2] + f.unwarp[1][1] * f.warp[1][2]);
 
+    f.super = 1;
     *out = f;
     return SW_OK;
+}
+
+void factor_supersample(factor_view *f, unsigned s)
+{
+    unsigned a;
+    if (s <= 1)
+        return;
+    f->super = s;
+    f->inter_w *= s;
+    f->inter_h *= s;
+    /* screen = warp (u / s, v / s, 1): the first two columns shrink, the
+       inverse's first two rows grow */
+    for (a = 0; a < 2; a++) {
+        f->warp[a][0] /= s;
+        f->warp[a][1] /= s;
+        f->unwarp[0][a] *= s;
+        f->unwarp[1][a] *= s;
+    }
+    f->unwarp[0][2] *= s;
+    f->unwarp[1][2] *= s;
+    f->depth_of[0] /= s;
+    f->depth_of[1] /= s;
 }

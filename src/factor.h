@@ -32,11 +32,18 @@ typedef struct factor_view {
                                 touches the front of the bounding sphere)
                                 of intermediate (u, v) at slice k:
                                 depth_of . (u, v, k, 1)                     */
+    unsigned super;          /* intermediate pixels per voxel along i and j
+                                (1: the classic grid; factor_supersample) */
 } factor_view;
 
 sw_status factor_compute(sw_context *ctx, const sw_view *view,
                          const uint32_t dims[3], const double spacing[3],
                          uint32_t width, uint32_t height, factor_view *out);
+
+/* Make the intermediate image s times finer along i and j: pixel (u, v)
+   then lies over slice point (u / s + oi, v / s + oj). Sizes, warp,
+   unwarp and depth follow. */
+void factor_supersample(factor_view *f, unsigned s);
 
 /* Where slice k's voxel column lies under intermediate pixel u: column
    u + offset, offset = -trans - shear * k; split into floor and fraction. */

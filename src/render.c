@@ -64,6 +64,7 @@ void sw_render_options_init(sw_render_options *o)
     o->shininess = 20.0;
     o->threads = 0;
     o->slice_samples = 1;
+    o->supersample = 1;
 }
 
 void sw_view_init(sw_view *v)
@@ -91,6 +92,12 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->slice_samples < 1 || o->slice_samples > SW_MAX_SLICE_SAMPLES)
         return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u",
                         o->slice_samples, SW_MAX_SLICE_SAMPLES);
+    if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
+        return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
+                        SW_MAX_SUPERSAMPLE);
+    if (o->supersample > 1 && o->slice_samples > 1)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "supersampling and samples between slices do not combine yet");
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
         return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
                         o->nlights, SW_MAX_LIGHTS);
@@ -326,6 +333,9 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                         target->height, &f);
     if (st != SW_OK)
         return st;
+    /* the colour ruler's kernel composites the classic grid only */
+    if (resolve_mode(r) != SW_COMPOSITE_COLOR_RULER)
+        factor_supersample(&f, r->opts.supersample);
     st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h,
                              target->depth != NULL);
     if (st != SW_OK)

@@ -154,6 +154,19 @@ static void test_usage_errors(void **state)
     r = sw(raw, "--dims", "2x2x2", "--size", "0x10", "-o", out, NULL);
     assert_error(&r, 64, "--size");
     done(&r);
+    r = sw(raw, "--dims", "2x2x2", "--quality", "best", "-o", out, NULL);
+    assert_error(&r, 64, "--quality 'best'");
+    done(&r);
+    r = sw(raw, "--dims", "2x2x2", "--supersample", "5", "-o", out, NULL);
+    assert_error(&r, 64, "--supersample '5'");
+    done(&r);
+    r = sw(raw, "--dims", "2x2x2", "--slice-samples", "1.5", "-o", out, NULL);
+    assert_error(&r, 64, "--slice-samples '1.5'");
+    done(&r);
+    r = sw(raw, "--dims", "2x2x2", "--supersample", "2", "--slice-samples", "2", "-o", out,
+           NULL);
+    assert_error(&r, 64, "--slice-samples 2");
+    done(&r);
     r = sw(raw, "--dims", "2x2x2", "--background", "0,0,2", "-o", out, NULL);
     assert_error(&r, 64, "--background");
     done(&r);

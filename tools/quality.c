@@ -3,8 +3,8 @@
  * and VolPack, against exact answers and against the reference ray caster
  * (issue 7).
  *
- *     quality [--out DIR]        the full table (a few minutes)
- *     quality --smoke [--out DIR] tiny sizes, a few seconds, sanity checks
+ *     quality [--out DIR]          the tables (about a minute)
+ *     quality --smoke [--out DIR]  tiny sizes, a second, sanity checks
  *
  * Four measurements, every one on the luminance of 8-bit images (Rec. 709
  * weights; unshaded white material over black makes it the alpha):
@@ -29,7 +29,10 @@
  *      trilinear, fine steps): VolPack's brainsmall.den with the bench's
  *      classification, and the Marschner-Lobb signal at 41^3 (fM = 6,
  *      alpha = 0.25 over [-1,1]^3, its z up the screen, an opacity ramp
- *      around the 0.5 isovalue). PSNR and SSIM.
+ *      around the 0.5 isovalue). PSNR and SSIM. The reference classifies
+ *      at the voxels, so Marschner-Lobb is also measured against its exact
+ *      picture (ml_exact: the continuous signal classified at every
+ *      sample), which judges classification after interpolation fairly.
  *   4. Per mode: the median frame time on brainsmall (one thread, the
  *      renderers taking turns frame by frame) beside its numbers above.
  *
@@ -37,7 +40,10 @@
  * maximum ray opacity (0.999 here, so that early termination does not
  * stand between a renderer and the reference, which has none), material,
  * light and parallel view; VolPack through bench_volpack.h, which matches
- * its view conventions to sw_view. A mode is one entry of MODES below.
+ * its view conventions to sw_view (bench_vp_render_shifted moves its
+ * volume half a voxel and its picture half a pixel onto shearwarp's; the
+ * geometry table shows the centroids agree). A mode is one entry of
+ * MODES below.
  *
  * Output: the tables on standard output, DIR/quality.csv (one value a
  * line), and PNGs of every compared image with signed error maps
@@ -83,11 +89,16 @@ static void mode_color_ruler(sw_render_options *o)
     o->composite = SW_COMPOSITE_COLOR_RULER;
 }
 
+static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
+static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
+
 static const mode MODES[] = {
     {"default", "sw_render_options_init", mode_default},
     {"ruler", "transparency ruler, classified at the voxels", mode_ruler},
     {"float", "float over operator, classified at the voxels", mode_float},
     {"colruler", "colour ruler, classified after interpolation", mode_color_ruler},
+    {"slices2", "default, 2 samples a slice (one interpolated between)", mode_slices2},
+    {"slices4", "default, 4 samples a slice (three interpolated between)", mode_slices4},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
 
@@ -625,6 +636,121 @@ static uint8_t *marschner_lobb(uint32_t n, uint32_t dims[3])
     return v;
 }
 
+/* rho and its gradient (per unit of x, y, z) at a point of [-1, 1]^3. */
+static double ml_rho(const double q[3], double g[3])
+{
+    const double fm = 6.0, alpha = 0.25, k = 1.0 / (2 * (1 + alpha));
+    double r = sqrt(q[0] * q[0] + q[1] * q[1]);
+    double inner = 2 * PI * fm * cos(PI * r / 2);
+    double drho_dr = k * alpha * sin(inner) * 2 * PI * fm * sin(PI * r / 2) * (PI / 2);
+    g[0] = r > 0 ? drho_dr * q[0] / r : 0.0;
+    g[1] = r > 0 ? drho_dr * q[1] / r : 0.0;
+    g[2] = -k * (PI / 2) * cos(PI * q[2] / 2);
+    return k * (1 - sin(PI * q[2] / 2) + alpha * (1 + cos(inner)));
+}
+
+/*
+ * The exact picture of the Marschner-Lobb volume: rays through the
+ * continuous signal (cut at the cube), the transfer function applied to
+ * 255 rho at every sample (classification after interpolation, without
+ * interpolation), normals from the analytic gradient, the shading and
+ * compositing of tests/reference.c (two-sided Blinn-Phong, the exact
+ * exponential of each step, no early termination). Writes premultiplied
+ * RGBA, 4 doubles a pixel.
+ */
+static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n,
+                     double az, double el, uint32_t w, uint32_t h, double step,
+                     double *rgba)
+{
+    const uint32_t dims[3] = {n, n, n};
+    const double half = (n - 1) * 0.5; /* voxels from the centre to a face */
+    double R[3][3], light[3], hv[3], len;
+    uint32_t px, py;
+    int a;
+
+    rotation(az, el, R);
+    len = sqrt(o->lights[0][0] * o->lights[0][0] + o->lights[0][1] * o->lights[0][1] +
+               o->lights[0][2] * o->lights[0][2]);
+    for (a = 0; a < 3; a++)
+        light[a] = o->lights[0][a] / len;
+    hv[0] = light[0];
+    hv[1] = light[1];
+    hv[2] = light[2] + 1.0;
+    len = sqrt(hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]);
+    for (a = 0; a < 3; a++)
+        hv[a] /= len;
+    for (py = 0; py < h; py++)
+        for (px = 0; px < w; px++) {
+            double org[3], d[3], t0 = -1e300, t1 = 1e300, t, T = 1.0, col = 0.0;
+            double *out = rgba + 4 * ((size_t)py * w + px);
+            pixel_ray(R, dims, w, h, px, py, org, d);
+            for (a = 0; a < 3; a++) {
+                if (fabs(d[a]) < 1e-15) {
+                    if (fabs(org[a]) > half)
+                        t0 = 1e300;
+                    continue;
+                }
+                {
+                    double ta = (-half - org[a]) / d[a], tb = (half - org[a]) / d[a];
+                    if (ta > tb) { double sw = ta; ta = tb; tb = sw; }
+                    t0 = fmax(t0, ta);
+                    t1 = fmin(t1, tb);
+                }
+            }
+            for (t = t0 + 0.5 * step; t < t1; t += step) {
+                /* volume (x, y down, z away) -> signal (x, y away, z up) */
+                double q[3], g[3], gi[3], rgba_tf[4], alpha, sigma, tau, shade;
+                double nw[3], ne[3], nl;
+                q[0] = (org[0] + t * d[0]) / half;
+                q[1] = (org[2] + t * d[2]) / half;
+                q[2] = -(org[1] + t * d[1]) / half;
+                {
+                    double rho = ml_rho(q, g);
+                    /* gradient in data units per voxel along x, y, z of the volume */
+                    gi[0] = 255.0 * g[0] / half;
+                    gi[1] = -255.0 * g[2] / half;
+                    gi[2] = 255.0 * g[1] / half;
+                    sw_transfer_eval(tf, 255.0 * rho, rgba_tf);
+                }
+                alpha = rgba_tf[3] * sw_transfer_gradient_factor(
+                            tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
+                if (!(alpha > o->min_opacity))
+                    continue;
+                alpha = fmin(alpha, 1.0 - 1e-12);
+                sigma = -log(1.0 - alpha);
+                /* the outward normal, as the reference takes it */
+                nw[0] = -gi[0];
+                nw[1] = gi[1];
+                nw[2] = gi[2];
+                for (a = 0; a < 3; a++)
+                    ne[a] = R[a][0] * nw[0] + R[a][1] * nw[1] + R[a][2] * nw[2];
+                len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
+                if (o->shading && len > 1e-9) {
+                    double nd, nh;
+                    for (a = 0; a < 3; a++)
+                        ne[a] /= ne[2] < 0 ? -len : len;
+                    nd = ne[0] * light[0] + ne[1] * light[1] + ne[2] * light[2];
+                    nh = ne[0] * hv[0] + ne[1] * hv[1] + ne[2] * hv[2];
+                    shade = o->ambient;
+                    nl = 0.0;
+                    if (nd > 0) {
+                        shade += o->diffuse * nd;
+                        if (nh > 0)
+                            nl = o->specular * pow(nh, o->shininess);
+                    }
+                    shade = rgba_tf[0] * shade + nl; /* white: one channel does */
+                } else {
+                    shade = rgba_tf[0] * (o->shading ? o->ambient + o->diffuse : 1.0);
+                }
+                tau = exp(-sigma * step);
+                col += T * (1.0 - tau) * shade;
+                T *= tau;
+            }
+            out[0] = out[1] = out[2] = col;
+            out[3] = 1.0 - T;
+        }
+}
+
 /* ---- scenes and their renderers -------------------------------------------- */
 
 typedef struct scene {
@@ -807,6 +933,7 @@ typedef struct ref_job {
     const scene *s;
     double az, el;
     double step;
+    int exact;    /* 1: ml_exact instead of tests/reference.c */
     double *lum;  /* result, luminance 0..255 of the 8-bit image */
     uint8_t *rgba;
 } ref_job;
@@ -827,7 +954,10 @@ static void ref_run(ref_job *j)
     sw_view_init(&v);
     v.azimuth = j->az;
     v.elevation = j->el;
-    if (reference_render(j->s->vol, j->s->tf, &o, &v, j->s->w, j->s->h, j->step, ref) != 0)
+    if (j->exact)
+        ml_exact(j->s->tf, &o, j->s->dims[0], j->az, j->el, j->s->w, j->s->h, j->step, ref);
+    else if (reference_render(j->s->vol, j->s->tf, &o, &v, j->s->w, j->s->h, j->step,
+                              ref) != 0)
         die("reference: out of memory");
     reference_to_rgba8(ref, (uint32_t)n, o.background, j->rgba);
     luminance(j->rgba, n, j->lum);
@@ -869,13 +999,19 @@ static void ref_run_all(ref_job *jobs, size_t n)
     pthread_mutex_destroy(&q.lock);
 }
 
-static ref_job *ref_find(ref_job *jobs, size_t n, const scene *s, double az, double el)
+static ref_job *ref_find_kind(ref_job *jobs, size_t n, const scene *s, double az,
+                              double el, int exact)
 {
     size_t i;
     for (i = 0; i < n; i++)
-        if (jobs[i].s == s && jobs[i].az == az && jobs[i].el == el)
+        if (jobs[i].s == s && jobs[i].az == az && jobs[i].el == el && jobs[i].exact == exact)
             return &jobs[i];
     return NULL;
+}
+
+static ref_job *ref_find(ref_job *jobs, size_t n, const scene *s, double az, double el)
+{
+    return ref_find_kind(jobs, n, s, az, el, 0);
 }
 
 /* ---- configuration ------------------------------------------------------------ */
@@ -894,7 +1030,7 @@ typedef struct config {
     double brain_views[MAX_REF_VIEWS][2];  /* (az, el) against the reference */
     double ml_views[MAX_REF_VIEWS][2];
     unsigned nviews;
-    double ref_step;
+    double ref_step, exact_step;
     unsigned timing_views, warmup;
     double vp_shift, vp_pixel;             /* see bench_vp_render_shifted */
 } config;
@@ -932,6 +1068,7 @@ static void config_init(config *c, int smoke)
         c->ml_views[2][0] = 60; c->ml_views[2][1] = 20;
         c->nviews = 3;
         c->ref_step = 0.1;
+        c->exact_step = 0.05;
         c->timing_views = 36;
         c->warmup = 3;
     } else {
@@ -949,6 +1086,7 @@ static void config_init(config *c, int smoke)
         c->ml_views[0][0] = 30;    c->ml_views[0][1] = 45;
         c->nviews = 1;
         c->ref_step = 0.25;
+        c->exact_step = 0.25;
         c->timing_views = 4;
         c->warmup = 1;
     }
@@ -1019,7 +1157,8 @@ static void run_analytic(const config *c, scene *s, const analytic *an, ref_job 
         analytic_row *row = &res->rows[res->nrows++];
         row->az = az;
         view_tag(tag, sizeof(tag), az, 0.0);
-        fprintf(stderr, "\r%s %s  ", s->name, tag);
+        if (isatty(2))
+            fprintf(stderr, "\r%s %s  ", s->name, tag);
         if (an->kind != SHAPE_BALL)
             analytic_image(an, s->dims, az, 0.0, s->w, s->h, exact);
         snprintf(name, sizeof(name), "%s_%s_exact", s->name, tag);
@@ -1141,9 +1280,14 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
 
 /* ---- 3: real data against the reference -------------------------------------------------- */
 
-static void run_real(scene *s, ref_job *jobs, size_t njobs, output *out,
+/* Every renderer against the truth: the reference ray caster, or with
+   exact set the exact picture (ml_exact), against which the reference is
+   measured too. */
+static void run_real(scene *s, int exact, ref_job *jobs, size_t njobs, output *out,
                      real_result *res)
 {
+    const char *table = exact ? "exact" : "reference";
+    size_t last = exact ? R_REF : R_REF - 1;
     size_t n = (size_t)s->w * s->h, k;
     double *lum = xmalloc(n * sizeof(double));
     uint8_t *rgba = xmalloc(4 * n);
@@ -1154,31 +1298,40 @@ static void run_real(scene *s, ref_job *jobs, size_t njobs, output *out,
         res->mean_psnr[k] = res->mean_ssim[k] = 0.0;
     for (v = 0; v < s->nviews; v++) {
         double az = s->views[v][0], el = s->views[v][1];
-        ref_job *j = ref_find(jobs, njobs, s, az, el);
-        if (j == NULL)
-            die("internal: no reference render of %s at %g, %g", s->name, az, el);
+        ref_job *j = ref_find_kind(jobs, njobs, s, az, el, exact), *ref;
+        ref = ref_find(jobs, njobs, s, az, el);
+        if (j == NULL || ref == NULL)
+            die("internal: no %s render of %s at %g, %g", table, s->name, az, el);
         view_tag(tag, sizeof(tag), az, el);
-        snprintf(name, sizeof(name), "%s_%s_reference", s->name, tag);
+        snprintf(name, sizeof(name), "%s_%s_%s", s->name, tag, table);
         write_png(out, name, j->rgba, s->w, s->h);
-        for (k = 0; k < R_REF; k++) {
-            scene_render(s, k, az, el, rgba);
-            luminance(rgba, n, lum);
+        for (k = 0; k <= last; k++) {
+            if (k == R_REF) {
+                memcpy(lum, ref->lum, n * sizeof(double));
+                memcpy(rgba, ref->rgba, 4 * n);
+            } else {
+                scene_render(s, k, az, el, rgba);
+                luminance(rgba, n, lum);
+            }
             res->psnr[v][k] = psnr(lum, j->lum, n);
             res->ssim[v][k] = ssim(lum, j->lum, s->w, s->h);
             res->mean_psnr[k] += res->psnr[v][k] / s->nviews;
             res->mean_ssim[k] += res->ssim[v][k] / s->nviews;
-            csv_value(out, "reference", s->name, tag, renderer_name(k), "psnr",
-                      res->psnr[v][k]);
-            csv_value(out, "reference", s->name, tag, renderer_name(k), "ssim",
-                      res->ssim[v][k]);
-            snprintf(name, sizeof(name), "%s_%s_%s", s->name, tag, renderer_name(k));
-            write_png(out, name, rgba, s->w, s->h);
-            snprintf(name, sizeof(name), "%s_%s_%s_err", s->name, tag, renderer_name(k));
+            csv_value(out, table, s->name, tag, renderer_name(k), "psnr", res->psnr[v][k]);
+            csv_value(out, table, s->name, tag, renderer_name(k), "ssim", res->ssim[v][k]);
+            if (k != R_REF) {
+                snprintf(name, sizeof(name), "%s_%s_%s", s->name, tag, renderer_name(k));
+                write_png(out, name, rgba, s->w, s->h);
+            }
+            snprintf(name, sizeof(name), "%s_%s_%s_%serr", s->name, tag, renderer_name(k),
+                     exact ? "exact" : "");
             write_error(out, name, lum, j->lum, s->w, s->h);
         }
-        res->psnr[v][R_REF] = res->ssim[v][R_REF] = NAN;
+        if (!exact)
+            res->psnr[v][R_REF] = res->ssim[v][R_REF] = NAN;
     }
-    res->mean_psnr[R_REF] = res->mean_ssim[R_REF] = NAN;
+    if (!exact)
+        res->mean_psnr[R_REF] = res->mean_ssim[R_REF] = NAN;
     free(lum);
     free(rgba);
 }
@@ -1308,15 +1461,21 @@ static void print_invariance(const analytic_result *ball, const jump_result *j)
     }
 }
 
-static void print_real(const scene *s, const real_result *r)
+static void print_real(const scene *s, int exact, double step, const real_result *r)
 {
-    size_t k;
+    size_t k, last = exact ? R_REF : R_REF - 1;
     unsigned v;
     char tag[64];
-    printf("\n%s: %s\n", s->name, s->about);
-    printf("PSNR (dB) / SSIM of the luminance against the reference ray caster\n");
+    if (!exact) {
+        printf("\n%s: %s\n", s->name, s->about);
+        printf("PSNR (dB) / SSIM of the luminance against the reference ray caster\n");
+    } else {
+        printf("\n%s against its exact picture: the continuous signal classified at every\n"
+               "sample (step %g voxel), analytic normals, the reference's shading; PSNR / SSIM\n",
+               s->name, step);
+    }
     printf("%-12s", "view");
-    for (k = 0; k < R_REF; k++)
+    for (k = 0; k <= last; k++)
         printf("  %14s", renderer_name(k));
     printf("\n");
     for (v = 0; v <= s->nviews; v++) {
@@ -1327,7 +1486,7 @@ static void print_real(const scene *s, const real_result *r)
         else
             snprintf(tag, sizeof(tag), "mean");
         printf("%-12s", tag);
-        for (k = 0; k < R_REF; k++) {
+        for (k = 0; k <= last; k++) {
             printf("  ");
             cell(p[k], 7, 2);
             printf(" ");
@@ -1340,7 +1499,7 @@ static void print_real(const scene *s, const real_result *r)
 static void print_modes(const scene *timed, const double ms[NRENDERERS],
                         const analytic_result *ball, const analytic_result *slab,
                         const jump_result *j, const real_result *brain,
-                        const real_result *ml)
+                        const real_result *ml, const real_result *ml_exact)
 {
     double fastest = INFINITY;
     size_t k;
@@ -1348,11 +1507,12 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
         fastest = fmin(fastest, ms[k]);
     printf("\nper mode: median frame time on %s %ux%u (1 thread, a turn at elevation 20),\n"
            "the worst PSNR on the ball and the slab, the ball's spread, the 45-degree\n"
-           "jump, and the mean PSNR / SSIM against the reference\n",
+           "jump, the mean PSNR / SSIM against the reference, and the mean PSNR of the\n"
+           "Marschner-Lobb picture against its exact one\n",
            timed->name, timed->w, timed->h);
-    printf("%-10s %8s %6s  %6s %6s  %6s %6s  %6s %6s  %6s %6s\n", "renderer", "ms", "x",
-           "ball", "slab", "spread", "jump", "brain", "ssim", "ml", "ssim");
-    for (k = 0; k < R_REF; k++) {
+    printf("%-10s %8s %6s  %6s %6s  %6s %6s  %6s %6s  %6s %6s  %6s\n", "renderer", "ms",
+           "x", "ball", "slab", "spread", "jump", "brain", "ssim", "ml", "ssim", "ml-ex");
+    for (k = 0; k <= R_REF; k++) {
         printf("%-10s ", renderer_name(k));
         cell(ms[k], 8, 2);
         printf(" ");
@@ -1373,11 +1533,14 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
         cell(ml->mean_psnr[k], 6, 2);
         printf(" ");
         cell(ml->mean_ssim[k], 6, 4);
+        printf("  ");
+        cell(ml_exact->mean_psnr[k], 6, 2);
         printf("\n");
     }
     for (k = 0; k < NMODES; k++)
         printf("  %-10s %s\n", MODES[k].name, MODES[k].about);
     printf("  %-10s %s\n", "volpack", "VolPack 1.0 (Debian libvolpack.a) through bench_volpack.c");
+    printf("  %-10s %s\n", "reference", "tests/reference.c: classified at the voxels, trilinear");
 }
 
 /* ---- checks of --smoke --------------------------------------------------------------------------- */
@@ -1454,7 +1617,7 @@ int main(int argc, char **argv)
     scene *all[4] = {&ball, &slab, &brain, &ml};
     analytic_result ball_res, slab_res;
     jump_result jump;
-    real_result brain_res, ml_res;
+    real_result brain_res, ml_res, ml_exact_res;
     double ms[NRENDERERS], t0 = now_ms();
     ref_job jobs[32];
     size_t njobs = 0, i;
@@ -1561,20 +1724,22 @@ int main(int argc, char **argv)
 
     /* the reference renders, all at once on every core */
     for (i = 0; i < c.analytic_ref_count; i++) {
-        jobs[njobs++] = (ref_job){&ball, c.analytic_ref_az[i], 0.0, c.ref_step, NULL, NULL};
-        jobs[njobs++] = (ref_job){&slab, c.analytic_ref_az[i], 0.0, c.ref_step, NULL, NULL};
+        jobs[njobs++] = (ref_job){&ball, c.analytic_ref_az[i], 0.0, c.ref_step, 0, NULL, NULL};
+        jobs[njobs++] = (ref_job){&slab, c.analytic_ref_az[i], 0.0, c.ref_step, 0, NULL, NULL};
     }
     brain.views = c.brain_views;
     ml.views = c.ml_views;
     brain.nviews = ml.nviews = c.nviews;
     for (i = 0; i < c.nviews; i++) {
         jobs[njobs++] = (ref_job){&brain, brain.views[i][0], brain.views[i][1], c.ref_step,
-                                  NULL, NULL};
-        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.ref_step, NULL,
+                                  0, NULL, NULL};
+        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.ref_step, 0, NULL,
                                   NULL};
+        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.exact_step, 1,
+                                  NULL, NULL};
     }
-    jobs[njobs++] = (ref_job){&brain, 44.75, 0.0, c.ref_step, NULL, NULL};
-    jobs[njobs++] = (ref_job){&brain, 45.25, 0.0, c.ref_step, NULL, NULL};
+    jobs[njobs++] = (ref_job){&brain, 44.75, 0.0, c.ref_step, 0, NULL, NULL};
+    jobs[njobs++] = (ref_job){&brain, 45.25, 0.0, c.ref_step, 0, NULL, NULL};
     for (i = 0; i < njobs; i++) {
         size_t n = (size_t)jobs[i].s->w * jobs[i].s->h;
         jobs[i].lum = xcalloc(n, sizeof(double));
@@ -1586,10 +1751,12 @@ int main(int argc, char **argv)
 
     run_analytic(&c, &ball, &c.ball, jobs, njobs, &out, &ball_res);
     run_analytic(&c, &slab, &c.slab, jobs, njobs, &out, &slab_res);
-    fprintf(stderr, "\r");
+    if (isatty(2))
+        fprintf(stderr, "\r\n");
     run_jump(&brain, jobs, njobs, &out, &jump);
-    run_real(&brain, jobs, njobs, &out, &brain_res);
-    run_real(&ml, jobs, njobs, &out, &ml_res);
+    run_real(&brain, 0, jobs, njobs, &out, &brain_res);
+    run_real(&ml, 0, jobs, njobs, &out, &ml_res);
+    run_real(&ml, 1, jobs, njobs, &out, &ml_exact_res);
     run_timing(&c, &brain, &out, ms);
 
     printf("shearwarp %s image quality%s (luminance of 8-bit images; %s)\n", sw_version(),
@@ -1598,9 +1765,10 @@ int main(int argc, char **argv)
     print_analytic(&slab, &c.slab, &slab_res);
     print_geometry(&ball_res);
     print_invariance(&ball_res, &jump);
-    print_real(&brain, &brain_res);
-    print_real(&ml, &ml_res);
-    print_modes(&brain, ms, &ball_res, &slab_res, &jump, &brain_res, &ml_res);
+    print_real(&brain, 0, c.ref_step, &brain_res);
+    print_real(&ml, 0, c.ref_step, &ml_res);
+    print_real(&ml, 1, c.exact_step, &ml_exact_res);
+    print_modes(&brain, ms, &ball_res, &slab_res, &jump, &brain_res, &ml_res, &ml_exact_res);
     printf("\nreference: tests/reference.c, step %g voxel; wrote %s/quality.csv and PNGs "
            "(%.0f s)\n", c.ref_step, c.out, (now_ms() - t0) / 1e3);
 

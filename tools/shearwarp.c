@@ -86,6 +86,14 @@ static const char usage_text[] =
     "                        nearest-neighbour) or auto: color-ruler for label\n"
     "                        volumes whose table fits the caches, else ruler\n"
     "                        (default auto)\n"
+    "  --quality fast|high   fast: one sample a slice, one intermediate pixel\n"
+    "                        a voxel (the default); high: an intermediate\n"
+    "                        image twice as fine (sharper silhouettes at\n"
+    "                        magnifications above 1; about 2.5x the time)\n"
+    "  --supersample N       intermediate pixels a voxel along each slice\n"
+    "                        axis, 1..4 (fast 1, high 2)\n"
+    "  --slice-samples N     samples a ray takes per slice, 1..8, trilinear\n"
+    "                        between slices (1; not with --supersample > 1)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -555,6 +563,7 @@ static int parse_args(int argc, char **argv, options *o)
               IS("--endian") || IS("--header-bytes") || IS("--spacing") ||
               IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
+              IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
@@ -641,6 +650,25 @@ static int parse_args(int argc, char **argv, options *o)
             else
                 return usage_error("--composite '%s': expected ruler, float, "
                                    "color-ruler or auto", v);
+        } else if (IS("--quality")) {
+            if (strcmp(v, "fast") == 0) {
+                o->render.supersample = 1;
+                o->render.slice_samples = 1;
+            } else if (strcmp(v, "high") == 0) {
+                o->render.supersample = 2;
+                o->render.slice_samples = 1;
+            } else {
+                return usage_error("--quality '%s': expected fast or high", v);
+            }
+        } else if (IS("--supersample") || IS("--slice-samples")) {
+            const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
+                                                      : SW_MAX_SLICE_SAMPLES;
+            if (!parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 || d[0] > most)
+                return usage_error("%s '%s': expected a whole number 1..%u", name, v, most);
+            if (IS("--supersample"))
+                o->render.supersample = (unsigned)d[0];
+            else
+                o->render.slice_samples = (unsigned)d[0];
         } else if (IS("--azimuth") || IS("--elevation") || IS("--roll")) {
             if (!parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
                 return usage_error("%s '%s': expected an angle in degrees", name, v);
@@ -761,6 +789,10 @@ static int parse_args(int argc, char **argv, options *o)
         return usage_error("no INPUT (or --demo) given");
     if (o->window_given != o->level_given)
         return usage_error("--window and --level go together");
+    if (o->render.supersample > 1 && o->render.slice_samples > 1)
+        return usage_error("--supersample %u and --slice-samples %u: one or the "
+                           "other above 1, not both", o->render.supersample,
+                           o->render.slice_samples);
     if (o->window_given && o->tf_path != NULL)
         return usage_error("give --tf or --window/--level, not both");
     if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
