@@ -91,6 +91,8 @@ static void mode_color_ruler(sw_render_options *o)
 
 static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
+static void mode_super2(sw_render_options *o) { o->supersample = 2; }
+static void mode_super3(sw_render_options *o) { o->supersample = 3; }
 
 static const mode MODES[] = {
     {"default", "sw_render_options_init", mode_default},
@@ -99,6 +101,8 @@ static const mode MODES[] = {
     {"colruler", "colour ruler, classified after interpolation", mode_color_ruler},
     {"slices2", "default, 2 samples a slice (one interpolated between)", mode_slices2},
     {"slices4", "default, 4 samples a slice (three interpolated between)", mode_slices4},
+    {"super2", "default, intermediate image twice as fine (--quality high)", mode_super2},
+    {"super3", "default, intermediate image three times as fine", mode_super3},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
 
