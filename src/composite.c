@@ -167,7 +167,8 @@ typedef struct decoded_line {
     uint32_t nspans;
 } decoded_line;
 
-/* Scanlines a slab holds at most: a chunk's rows, one more for the
+/* Scanlines a slab holds at most: a chunk's voxel rows (a supersampled
+   chunk has s times the rows, over as many voxel rows), one more for the
    bilinear footprint, one for the dj of two slices differing by one. */
 #define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 2)
 
@@ -584,18 +585,16 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     const v4f wb2 = {w[2] * tau, w[2] * tau, w[2] * tau, w[2] * tau};
     const v4f wb3 = {w[3] * tau, w[3] * tau, w[3] * tau, w[3] * tau};
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
-    uint32_t n0, n1, n2 = 0, n3 = 0, nm, m;
+    uint32_t na, nb = 0, nm, m;
     row_state rs;
 
-    n0 = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
+    /* the pixels any of the four scanlines can reach */
+    na = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
                          (int32_t)img->w, l2);
-    if (b != NULL) {
-        n1 = merge_intervals(l0, line_pixels(b0, di, l0), l1, line_pixels(b1, di, l1),
+    if (b != NULL)
+        nb = merge_intervals(l0, line_pixels(b0, di, l0), l1, line_pixels(b1, di, l1),
                              (int32_t)img->w, l3);
-        n3 = n1;
-    }
-    nm = merge_intervals(l2, n0, l3, n3, (int32_t)img->w, ts->merged);
-    (void)n2;
+    nm = merge_intervals(l2, na, l3, nb, (int32_t)img->w, ts->merged);
     if (nm == 0)
         return;
     note_visited(ts, v, ts->merged, nm);
@@ -728,36 +727,104 @@ static uint32_t line_pixels_super(const decoded_line *line, double oi, unsigned 
     return line->nspans;
 }
 
+/*
+ * Decode scanline q for rows [rlo, rhi] of a supersampled slice: a run is
+ * skipped when every pixel it can reach is opaque in all those rows (the
+ * rows that read the line; others belong to another chunk or thread).
+ */
+SW_INLINE void decode_super(const frame_job *job, uint32_t k, int32_t q, double oi,
+                            unsigned s, int32_t rlo, int32_t rhi, decoded_line *line,
+                            int shaded)
+{
+    const composite_scene *sc = job->scene;
+    const rle_volume *rle = sc->rle;
+    const inter_image *img = job->img;
+    const int32_t w = (int32_t)img->w;
+    const uint16_t *runs;
+    const voxel_record *vox;
+    uint32_t r, nruns;
+    int32_t c = 0;
+
+    line->nspans = 0;
+    if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
+        return;
+    rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
+    for (r = 0; r + 1 < nruns; r += 2) {
+        int32_t len = runs[r + 1], lo, hi, v, live = 0;
+        c += runs[r];
+        lo = (int32_t)floor(s * ((double)c - 1.0 - oi));
+        hi = (int32_t)ceil(s * ((double)(c + len) - oi)) + 1;
+        if (lo < 0)
+            lo = 0;
+        if (hi > w)
+            hi = w;
+        for (v = rlo; v <= rhi && !live; v++)
+            live = !opaque_span(img->opaque + (size_t)v * img->opaque_words, (uint32_t)lo,
+                                (uint32_t)hi);
+        if (live) {
+            decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
+            line->spans[line->nspans].lo = c + 1;
+            line->spans[line->nspans].hi = c + 1 + len;
+            line->nspans++;
+        }
+        vox += len;
+        c += len;
+    }
+}
+
 SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_t v0,
-                                     uint32_t v1, sw_composite mode, int shaded, int depth)
+                                     uint32_t v1, sw_composite mode, int shaded, int depth,
+                                     unsigned s_const)
 {
     const factor_view *f = job->scene->view;
     const inter_image *img = job->img;
-    const unsigned s = f->super;
+    /* s_const: the factor as a compile-time constant (2), or 0: f->super */
+    const unsigned s = s_const ? s_const : f->super;
     const uint32_t nk = f->nk;
+    const float d = (float)f->sample_distance;
     slab *sb = &ts->slab[0];
     uint32_t n, v;
 
     sb->nlines = 0;
     for (n = 0; n < nk; n++) {
         const slice_setup *sl = &job->slices[n];
-        const double d = f->sample_distance;
         const double oi = -f->trans_i - f->shear_i * (double)sl->k;
         const double oj = -f->trans_j - f->shear_j * (double)sl->k;
         int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
         float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];
-        int32_t q_first, q_last;
+        int32_t q_first, q_last, first_row[COMPOSITE_SLAB_LINES], last_row[COMPOSITE_SLAB_LINES];
+        uint32_t l, nl;
         residue_table(s, oi - sl->di, coff, cw);
         residue_table(s, oj - sl->dj, roff, rw);
         q_first = sl->dj + (int32_t)(v0 / s) + roff[v0 % s];
         q_last = sl->dj + (int32_t)((v1 - 1) / s) + roff[(v1 - 1) % s] + 1;
-        slab_fill(job, sl->k, q_first, (uint32_t)(q_last - q_first + 1), sb, shaded);
+        nl = (uint32_t)(q_last - q_first + 1);
+        /* the rows that read each line: row v reads q(v) and q(v) + 1 */
+        for (l = 0; l < nl; l++) {
+            first_row[l] = INT32_MAX;
+            last_row[l] = INT32_MIN;
+        }
+        for (v = v0; v < v1; v++) {
+            uint32_t at = (uint32_t)(sl->dj + (int32_t)(v / s) + roff[v % s] - q_first);
+            for (l = at; l <= at + 1; l++) {
+                if ((int32_t)v < first_row[l])
+                    first_row[l] = (int32_t)v;
+                last_row[l] = (int32_t)v;
+            }
+        }
+        slab_clear(sb);
+        sb->q0 = q_first;
+        sb->nlines = nl;
+        for (l = 0; l < nl; l++)
+            decode_super(job, sl->k, q_first + (int32_t)l, oi, s, first_row[l], last_row[l],
+                         &sb->line[l], shaded);
 
         for (v = v0; v < v1; v++) {
             const int32_t q = sl->dj + (int32_t)(v / s) + roff[v % s];
             const decoded_line *t0 = &sb->line[q - sb->q0], *t1 = &sb->line[q + 1 - sb->q0];
             const float b = rw[v % s];
-            uint32_t na, nb, nm, m;
+            v4f wt[SW_MAX_SUPERSAMPLE][4];
+            uint32_t na, nb, nm, m, r;
             row_state rs;
             if (t0->nspans == 0 && t1->nspans == 0)
                 continue;
@@ -766,20 +833,27 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
             nm = merge_intervals(ts->list[0], na, ts->list[1], nb, (int32_t)img->w, ts->merged);
             if (nm == 0)
                 continue;
+            /* the row's four weights for each residue of u */
+            for (r = 0; r < s; r++) {
+                const float a = cw[r];
+                const float w4[4] = {d * (1 - a) * (1 - b), d * a * (1 - b), d * (1 - a) * b,
+                                     d * a * b};
+                unsigned e;
+                for (e = 0; e < 4; e++)
+                    wt[r][e] = (v4f){w4[e], w4[e], w4[e], w4[e]};
+            }
             note_visited(ts, v, ts->merged, nm);
             row_begin(job, v, depth, &rs);
             for (m = 0; m < nm; m++) {
                 const uint32_t end = (uint32_t)ts->merged[m].hi;
                 uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
                 while (u < end) {
-                    const uint32_t r = u % s;
-                    const int32_t c = sl->di + (int32_t)(u / s) + coff[r] + 1; /* +1: entry */
-                    const float a = cw[r];
-                    const float w00 = (float)d * (1 - a) * (1 - b), w10 = (float)d * a * (1 - b);
-                    const float w01 = (float)d * (1 - a) * b, w11 = (float)d * a * b;
+                    /* pixel u = s mu + r reads entries c, c + 1 (entry = column + 1) */
+                    const uint32_t rr = u % s;
+                    const int32_t c = sl->di + (int32_t)(u / s) + coff[rr] + 1;
                     if (c >= 0 && (uint32_t)c + 1 < f->ni + 3) {
-                        v4f smp = t0->sample[c] * w00 + t0->sample[c + 1] * w10 +
-                                  t1->sample[c] * w01 + t1->sample[c + 1] * w11;
+                        v4f smp = t0->sample[c] * wt[rr][0] + t0->sample[c + 1] * wt[rr][1] +
+                                  t1->sample[c] * wt[rr][2] + t1->sample[c + 1] * wt[rr][3];
                         accumulate(job, &rs, u, smp, sl->order, mode, depth);
                     }
                     u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
@@ -790,10 +864,15 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
     slab_clear(sb);
 }
 
+/* The factor 2 (--quality high) gets its own constant, so that u / s and
+   u % s are shifts and masks; other factors read it from the view. */
 #define SUPER_VARIANT(name, mode, shaded, depth)                                         \
     static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
     {                                                                                    \
-        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth);                     \
+        if (job->scene->view->super == 2)                                                \
+            composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 2);              \
+        else                                                                             \
+            composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);              \
     }
 
 SUPER_VARIANT(super_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
@@ -854,8 +933,11 @@ static void composite_worker(void *arg, unsigned thread)
     if (sc->mode == SW_COMPOSITE_RULER)
         init = 0;
 
-    while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
-        uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
+    /* a supersampled chunk spans as many voxel rows as a plain one, so that
+       each scanline is decoded about as often */
+    const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
+    while ((v0 = parallel_next(&job->rows, chunk)) < img->h) {
+        uint32_t v1 = v0 + chunk < img->h ? v0 + chunk : img->h;
         uint32_t v, u;
         size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w;
 
