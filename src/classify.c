@@ -136,105 +136,194 @@ static inline uint16_t normal_of(const classified *c, const double g[3])
     return shade_encode_normal(n);
 }
 
+/*
+ * The classification of one voxel from its value and the values beside it
+ * (index space, one-sided at the faces: minus and plus along each axis,
+ * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
+ * the streaming pass and the slow path, so the two agree to the bit.
+ */
+SW_INLINE int classify_from(const classified *c, const tf_curve *grad, float value,
+                            const float nb[6], const uint32_t pos[3], voxel_record *out)
+{
+    const uint32_t cls = class_of(c, value);
+    double a = c->class_alpha[cls], g[3];
+    unsigned axis;
+    if (!(a > c->min_opacity))
+        return 0;
+    for (axis = 0; axis < 3; axis++) {
+        uint32_t n = c->dims[axis];
+        if (n < 2)
+            g[axis] = 0.0;
+        else if (pos[axis] == 0)
+            g[axis] = (double)nb[2 * axis + 1] - value;
+        else if (pos[axis] == n - 1)
+            g[axis] = (double)value - nb[2 * axis];
+        else
+            g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+    }
+    if (grad->count > 0) {
+        double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        /* below the ramp's leading zeros no square root is needed */
+        if (m2 <= c->gradient_zero_sq)
+            return 0;
+        a *= gradient_factor(grad, sqrt(m2));
+    }
+    if (!(a > c->min_opacity))
+        return 0;
+    out->step = (uint16_t)ruler_step(&c->ruler, a);
+    out->class_id = (uint16_t)cls;
+    out->normal = normal_of(c, g);
+    return 1;
+}
+
+/* ---- the streaming pass -------------------------------------------------------
+ * Threads take blocks of slices; each keeps the samples of three slices as
+ * float (z - 1, z, z + 1), classifies slice z, sets its visibility bits and
+ * collects its visible voxels' records, in memory order, in a buffer of its
+ * own (the slice's count is known only at its end). The z encoding then
+ * takes the slices' records one after the other: they are its voxels. */
+
+#define CLASSIFY_BLOCK 8u
+
+typedef struct slice_out {
+    voxel_record *records;
+    uint32_t count;
+} slice_out;
+
 typedef struct classify_job {
+    sw_context *ctx;
     const sw_volume *vol;
     const sw_transfer *tf;
     classified *c;
-    double min_opacity;
-    int use_gradient;
-    int stage;               /* 0: convert, 1: opacities                */
+    slice_out *slices;
+    float *window;           /* per thread: 3 slices of samples         */
+    voxel_record *scratch;   /* per thread: one slice of records        */
     parallel_counter next;
-    double smallest[PARALLEL_MAX_THREADS];
-    uint64_t kept[PARALLEL_MAX_THREADS];
+    int failed;              /* an allocation failed                    */
 } classify_job;
 
-/* One z slice a work item: the samples as float (stage 0), then each
-   voxel's opacity (stage 1: needs the neighbouring slices' samples). */
+static void classify_slice(classify_job *job, unsigned thread, uint32_t z, float *win[3])
+{
+    classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const tf_curve *grad = &job->tf->gradient;
+    voxel_record *out = job->scratch + (size_t)thread * nx * ny;
+    uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
+    uint32_t x, y, count = 0;
+    memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
+
+    for (y = 0; y < ny; y++) {
+        const float *row = win[1] + (size_t)y * nx;
+        for (x = 0; x < nx; x++) {
+            const uint32_t pos[3] = {x, y, z};
+            float nb[6];
+            /* most voxels are clear by their class alone */
+            if (!(c->class_alpha[class_of(c, row[x])] > c->min_opacity))
+                continue;
+            nb[0] = x > 0 ? row[x - 1] : 0.0f;
+            nb[1] = x + 1 < nx ? row[x + 1] : 0.0f;
+            nb[2] = y > 0 ? (row - nx)[x] : 0.0f;
+            nb[3] = y + 1 < ny ? (row + nx)[x] : 0.0f;
+            nb[4] = z > 0 ? win[0][(size_t)y * nx + x] : 0.0f;
+            nb[5] = z + 1 < nz ? win[2][(size_t)y * nx + x] : 0.0f;
+            if (classify_from(c, grad, row[x], nb, pos, &out[count])) {
+                bits[(size_t)y * c->row_words + (x >> 6)] |= (uint64_t)1 << (x & 63);
+                count++;
+            }
+        }
+    }
+    job->slices[z].count = count;
+    if (count > 0) {
+        job->slices[z].records = ctx_alloc_array(job->ctx, count, sizeof(voxel_record));
+        if (job->slices[z].records == NULL) {
+            job->failed = 1;
+            return;
+        }
+        memcpy(job->slices[z].records, out, count * sizeof(voxel_record));
+    }
+}
+
 static void classify_worker(void *arg, unsigned thread)
 {
     classify_job *job = arg;
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const size_t slice = (size_t)nx * ny;
-    double smallest = 2.0;
-    uint64_t kept = 0;
-    uint32_t z, y, x;
+    float *buf = job->window + (size_t)thread * 3 * slice;
+    uint32_t z0;
 
-    while ((z = parallel_next(&job->next, 1)) < nz) {
-        size_t i = (size_t)z * slice;
-        if (job->stage == 0) {
-            to_float(job->vol, i, slice, c->values + i);
-            continue;
-        }
-        /* The gradient is computed once, for voxels that may be visible;
-           it gives the gradient ramp's factor and, for the visible ones,
-           the normal that the encodings store. */
-        for (y = 0; y < ny; y++) {
-            for (x = 0; x < nx; x++, i++) {
-                double a = c->class_alpha[class_of(c, c->values[i])], g[3];
-                if (!(a > job->min_opacity)) {
-                    c->alpha[i] = 0.0f;
-                    continue;
-                }
-                gradient_at(c, x, y, z, g);
-                if (job->use_gradient)
-                    a *= gradient_factor(&job->tf->gradient,
-                                         sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
-                if (a > job->min_opacity) {
-                    c->alpha[i] = (float)a;
-                    c->normal[i] = normal_of(c, g);
-                    if (a < smallest)
-                        smallest = a;
-                    kept++;
-                } else {
-                    c->alpha[i] = 0.0f;
-                }
-            }
+    while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz) {
+        uint32_t z1 = z0 + CLASSIFY_BLOCK < nz ? z0 + CLASSIFY_BLOCK : nz, z;
+        float *win[3];
+        win[0] = buf;
+        win[1] = buf + slice;
+        win[2] = buf + 2 * slice;
+        if (z0 > 0)
+            to_float(job->vol, (size_t)(z0 - 1) * slice, slice, win[0]);
+        to_float(job->vol, (size_t)z0 * slice, slice, win[1]);
+        for (z = z0; z < z1 && !job->failed; z++) {
+            float *t;
+            if (z + 1 < nz)
+                to_float(job->vol, (size_t)(z + 1) * slice, slice, win[2]);
+            classify_slice(job, thread, z, win);
+            t = win[0];
+            win[0] = win[1];
+            win[1] = win[2];
+            win[2] = t;
         }
     }
-    if (smallest < job->smallest[thread])
-        job->smallest[thread] = smallest;
-    job->kept[thread] += kept;
 }
 
-static void classify_stage(classify_job *job, int stage, parallel_pool *pool,
-                           sw_context *ctx)
+/* The ruler's base from the transfer function alone, so that one pass over
+   the voxels suffices: the smallest class opacity above the minimum or,
+   since a gradient ramp can scale any opacity down to the minimum, the
+   minimum itself when the function has one. */
+static double base_opacity(const classified *c, const sw_transfer *tf, double min_opacity)
 {
-    job->stage = stage;
-    job->next.next = 0;
-    if (pool != NULL)
-        parallel_pool_run(pool, classify_worker, job);
-    else
-        parallel_run(ctx, 1, classify_worker, job);
+    double smallest = 2.0;
+    uint32_t k;
+    for (k = 0; k < c->nclasses; k++)
+        if (c->class_alpha[k] > min_opacity && c->class_alpha[k] < smallest)
+            smallest = c->class_alpha[k];
+    if (tf->gradient.count > 0 && smallest <= 1.0)
+        smallest = min_opacity;
+    if (!(smallest > 0.0) || smallest > 1.0)
+        smallest = min_opacity > 0.0 ? min_opacity : 1.0 / 512;
+    if (smallest < 1.0 / 65536)
+        smallest = 1.0 / 65536;
+    return smallest;
 }
 
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
                          classified *c, parallel_pool *pool)
 {
-    size_t n = volume_voxels(vol);
-    double smallest = 2.0, min_transparency;
-    uint64_t kept = 0;
-    uint32_t k;
+    const size_t n = volume_voxels(vol);
+    const size_t slice = (size_t)vol->desc.dims[0] * vol->desc.dims[1];
+    double min_transparency;
     unsigned t, nthreads = pool != NULL ? parallel_pool_threads(pool) : 1;
+    size_t words, total = 0;
     classify_job job;
+    uint32_t k, z;
     sw_status st;
 
     memset(c, 0, sizeof(*c));
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
+    c->vol = vol;
+    c->tf = tf;
+    c->min_opacity = opts->min_opacity;
     class_mapping(vol, c);
+    c->row_words = ((size_t)c->dims[0] + 63) / 64;
+    words = c->row_words * c->dims[1] * c->dims[2];
 
     c->class_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
     c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
-    c->values = ctx_alloc_array(ctx, n, sizeof(float));
-    c->alpha = ctx_alloc_array(ctx, n, sizeof(float));
-    c->normal = ctx_alloc_array(ctx, n, sizeof(uint16_t));
-    if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha || !c->normal) {
+    c->bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    if (!c->class_rgb || !c->class_alpha || !c->bits) {
         classify_free(ctx, c);
-        return ctx_fail_nomem(ctx, "the classified volume", n * 10);
+        return ctx_fail_nomem(ctx, "the classified volume", words * 8);
     }
-
     for (k = 0; k < c->nclasses; k++) {
         double rgba[4];
         double value = c->class_scale > 0.0 ? c->class_lo + k / c->class_scale
@@ -246,57 +335,105 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         c->class_alpha[k] = rgba[3];
     }
 
-    memset(&job, 0, sizeof(job));
-    job.vol = vol;
-    job.tf = tf;
-    job.c = c;
-    job.min_opacity = opts->min_opacity;
-    job.use_gradient = tf->gradient.count > 0;
-    for (t = 0; t < PARALLEL_MAX_THREADS; t++)
-        job.smallest[t] = 2.0;
-    classify_stage(&job, 0, pool, ctx);
-    classify_stage(&job, 1, pool, ctx);
-    for (t = 0; t < nthreads; t++) {
-        if (job.smallest[t] < smallest)
-            smallest = job.smallest[t];
-        kept += job.kept[t];
-    }
-
-    c->nontransparent = kept;
-    if (kept == 0)
-        smallest = opts->min_opacity > 0.0 ? opts->min_opacity : 1.0 / 512;
-    c->smallest_opacity = smallest;
-
+    c->smallest_opacity = base_opacity(c, tf, opts->min_opacity);
+    /* the ramp is 0 up to the last of its leading zero points */
+    c->gradient_zero_sq = -1.0;
+    for (k = 0; k < tf->gradient.count && tf->gradient.points[k].y[0] == 0.0; k++)
+        c->gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
     min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);
-    st = ruler_build(ctx, &c->ruler, smallest, min_transparency,
+    st = ruler_build(ctx, &c->ruler, c->smallest_opacity, min_transparency,
                      RULER_DEFAULT_PRECISION);
     if (st != SW_OK) {
         classify_free(ctx, c);
         return st;
     }
-    return SW_OK;
+
+    memset(&job, 0, sizeof(job));
+    job.ctx = ctx;
+    job.vol = vol;
+    job.tf = tf;
+    job.c = c;
+    job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
+    job.window = ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
+    job.scratch = ctx_alloc_array(ctx, nthreads, slice * sizeof(voxel_record));
+    if (!job.slices || !job.window || !job.scratch) {
+        st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
+        goto done;
+    }
+    if (pool != NULL)
+        parallel_pool_run(pool, classify_worker, &job);
+    else
+        parallel_run(ctx, 1, classify_worker, &job);
+    if (job.failed) {
+        st = ctx_fail_nomem(ctx, "a slice's classified voxels", slice * sizeof(voxel_record));
+        goto done;
+    }
+
+    /* the slices' records, in memory order: the z encoding's voxels */
+    for (z = 0; z < c->dims[2]; z++)
+        total += job.slices[z].count;
+    c->records = ctx_alloc_array(ctx, total ? total : 1, sizeof(voxel_record));
+    if (c->records == NULL) {
+        st = ctx_fail_nomem(ctx, "the classified voxels", total * sizeof(voxel_record));
+        goto done;
+    }
+    total = 0;
+    for (z = 0; z < c->dims[2]; z++) {
+        if (job.slices[z].count)
+            memcpy(c->records + total, job.slices[z].records,
+                   job.slices[z].count * sizeof(voxel_record));
+        total += job.slices[z].count;
+    }
+    c->nontransparent = total;
+    (void)n;
+
+done:
+    if (job.slices != NULL)
+        for (z = 0; z < c->dims[2]; z++)
+            ctx_free(ctx, job.slices[z].records);
+    ctx_free(ctx, job.slices);
+    ctx_free(ctx, job.window);
+    ctx_free(ctx, job.scratch);
+    if (st != SW_OK)
+        classify_free(ctx, c);
+    (void)t;
+    return st;
 }
 
 int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
                    voxel_record *out)
 {
     size_t i = ((size_t)z * c->dims[1] + y) * c->dims[0] + x;
-    float a = c->alpha[i];
 
-    if (a <= 0.0f)
-        return 0;
-    if (c->normal != NULL) {
-        out->normal = c->normal[i];
-    } else {
+    if (c->values != NULL) {
+        /* dense arrays (label volumes) */
+        float a = c->alpha[i];
         double g[3];
+        if (a <= 0.0f)
+            return 0;
         gradient_at(c, x, y, z, g);
-        out->normal = normal_of(c, g);
+        out->normal = c->normal != NULL ? c->normal[i] : normal_of(c, g);
+        out->step = (uint16_t)ruler_step(&c->ruler, a);
+        out->class_id = (uint16_t)class_of(c, c->values[i]);
+        return 1;
     }
-    out->step = (uint16_t)ruler_step(&c->ruler, a);
-    out->class_id = (uint16_t)class_of(c, c->values[i]);
-    return 1;
+    /* the slow path, from the volume itself: the same arithmetic as the
+       streaming pass, for the reference encoder and the tests */
+    {
+        const uint32_t pos[3] = {x, y, z};
+        const sw_volume *vol = c->vol;
+        const size_t sx = 1, sy = c->dims[0], sz = (size_t)c->dims[0] * c->dims[1];
+        float nb[6] = {0, 0, 0, 0, 0, 0};
+        if (x > 0) nb[0] = (float)volume_value(vol, i - sx);
+        if (x + 1 < c->dims[0]) nb[1] = (float)volume_value(vol, i + sx);
+        if (y > 0) nb[2] = (float)volume_value(vol, i - sy);
+        if (y + 1 < c->dims[1]) nb[3] = (float)volume_value(vol, i + sy);
+        if (z > 0) nb[4] = (float)volume_value(vol, i - sz);
+        if (z + 1 < c->dims[2]) nb[5] = (float)volume_value(vol, i + sz);
+        return classify_from(c, &c->tf->gradient, (float)volume_value(vol, i), nb, pos, out);
+    }
 }
 
 void classify_release_dense(sw_context *ctx, classified *c)
@@ -304,9 +441,13 @@ void classify_release_dense(sw_context *ctx, classified *c)
     ctx_free(ctx, c->values);
     ctx_free(ctx, c->alpha);
     ctx_free(ctx, c->normal);
+    ctx_free(ctx, c->bits);
+    ctx_free(ctx, c->records);
     c->values = NULL;
     c->alpha = NULL;
     c->normal = NULL;
+    c->bits = NULL;
+    c->records = NULL;
     c->shape = NULL;
 }
 

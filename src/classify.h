@@ -27,7 +27,20 @@ typedef struct classified {
     ruler ruler;
     double smallest_opacity;      /* of a non-transparent voxel          */
     uint64_t nontransparent;
-    /* Dense working arrays, needed only while encoding. */
+    /* Scalar volumes (classify_build): the result of one streaming pass,
+       needed only while encoding. */
+    uint64_t *bits;               /* visibility, memory order: rows of
+                                     row_words words                     */
+    size_t row_words;
+    voxel_record *records;        /* the visible voxels in memory order:
+                                     the z encoding takes them over      */
+    int records_in_place;         /* the encoder took them (rle_build.c) */
+    const sw_volume *vol;         /* for the slow path (classify_voxel)  */
+    const sw_transfer *tf;
+    double min_opacity;
+    double gradient_zero_sq;      /* the gradient ramp is 0 at magnitudes
+                                     whose square is at most this (or -1) */
+    /* Label volumes (classify_build_labels): dense working arrays. */
     float *values;                /* the samples, as float               */
     float *alpha;                 /* voxel opacity, 0 if transparent     */
     uint16_t *normal;             /* quantised normal of each visible

@@ -46,8 +46,8 @@ static void object_xyz(unsigned axis, uint32_t i, uint32_t j, uint32_t k, uint32
 
 static int voxel_visible(const classified *c, const uint32_t p[3])
 {
-    size_t idx = ((size_t)p[2] * c->dims[1] + p[1]) * c->dims[0] + p[0];
-    return c->alpha[idx] > 0.0f;
+    voxel_record rec;
+    return classify_voxel(c, p[0], p[1], p[2], &rec);
 }
 
 sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,

@@ -37,9 +37,10 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
 
 /* All three encodings, reading the volume in memory order, on the pool's
    threads (or nthreads started for the purpose when pool is NULL);
-   rle_build.c. Each equals rle_encode()'s. */
+   rle_build.c. Each equals rle_encode()'s. The classification's records,
+   if any, become the z encoding's voxels (c->records is left NULL). */
 struct parallel_pool;
-sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3],
+sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
                          struct parallel_pool *pool, unsigned nthreads);
 void rle_free(sw_context *ctx, rle_volume *r);
 

@@ -28,7 +28,7 @@
 #include "rle.h"
 
 typedef struct build_job {
-    const classified *c;
+    classified *c;
     rle_volume *rle;         /* [3]                                      */
     uint64_t *bits;          /* visibility, memory order                 */
     size_t row_words;        /* words per x row of bits                  */
@@ -68,54 +68,73 @@ static void stage_bits(void *arg, unsigned thread)
     }
 }
 
-/* 2. The z encoding: scanline s = z * ny + y is x row (y, z). */
+/* 2. The z encoding: scanline s = z * ny + y is x row (y, z). Runs come
+   from the bits a word at a time: a run starts at a set bit whose lower
+   neighbour (the previous word's top bit at bit 0) is clear. */
 static void stage_z(void *arg, unsigned thread)
 {
     build_job *job = arg;
-    const classified *c = job->c;
+    classified *c = job->c;
     rle_volume *r = &job->rle[2];
-    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
-    uint32_t z, y, x;
+    const uint32_t ny = c->dims[1], nz = c->dims[2];
+    const size_t words = job->row_words;
+    uint32_t z, y;
     (void)thread;
     while ((z = parallel_next(&job->next, 1)) < nz) {
         for (y = 0; y < ny; y++) {
-            size_t row = (size_t)z * ny + y;
+            size_t row = (size_t)z * ny + y, wi;
+            const uint64_t *w = job->bits + row * words;
             if (!job->fill) {
                 uint32_t runs = 0, vis = 0;
-                int prev = 0;
-                for (x = 0; x < nx; x++) {
-                    int b = bit_at(job, row, x);
-                    runs += (uint32_t)(b && !prev);
-                    vis += (uint32_t)b;
-                    prev = b;
+                uint64_t carry = 0;
+                for (wi = 0; wi < words; wi++) {
+                    uint64_t m = w[wi];
+                    runs += (uint32_t)__builtin_popcountll(m & ~((m << 1) | carry));
+                    vis += (uint32_t)__builtin_popcountll(m);
+                    carry = m >> 63;
                 }
                 job->count_runs[row] = 2 * runs;
                 job->count_voxels[row] = vis;
             } else {
                 uint16_t *run = r->runs + r->run_start[row];
                 voxel_record *vox = r->voxels + r->voxel_start[row];
-                uint32_t end = 0, nrun = 0, q;
-                int prev = 0;
+                uint32_t end = 0, nrun = 0, x, q;
                 if (r->run_start[row + 1] == r->run_start[row])
                     continue;
-                for (x = 0; x < nx; x++) {
-                    int b = bit_at(job, row, x);
-                    if (!b) {
-                        prev = 0;
-                        continue;
+                /* each run: its first set bit, then its first clear one */
+                x = 0;
+                for (;;) {
+                    uint32_t start, stop;
+                    wi = x >> 6;
+                    {
+                        uint64_t m = wi < words ? w[wi] & (~(uint64_t)0 << (x & 63)) : 0;
+                        while (m == 0 && ++wi < words)
+                            m = w[wi];
+                        if (wi >= words)
+                            break;
+                        start = (uint32_t)(wi * 64) + (uint32_t)__builtin_ctzll(m);
                     }
-                    if (!prev) {
-                        run[nrun++] = (uint16_t)(x - end);
-                        run[nrun++] = 0;
+                    {
+                        uint64_t m = ~w[wi] & (~(uint64_t)0 << (start & 63));
+                        while (m == 0 && ++wi < words)
+                            m = ~w[wi];
+                        stop = wi >= words ? (uint32_t)(words * 64)
+                                           : (uint32_t)(wi * 64) + (uint32_t)__builtin_ctzll(m);
                     }
-                    run[nrun - 1]++;
-                    end = x + 1;
-                    classify_voxel(c, x, y, z, vox++);
-                    prev = 1;
+                    if (stop > c->dims[0])
+                        stop = c->dims[0];
+                    run[nrun++] = (uint16_t)(start - end);
+                    run[nrun++] = (uint16_t)(stop - start);
+                    /* the streaming pass has the records in this order
+                       already; label volumes classify here */
+                    if (c->records_in_place == 0)
+                        for (q = start; q < stop; q++)
+                            classify_voxel(c, q, y, z, vox++);
+                    end = stop;
+                    x = stop;
+                    if (x >= c->dims[0])
+                        break;
                 }
-                end = 0;
-                for (q = 0; q < nrun; q++)
-                    end += run[q];
                 r->extent[2 * row] = run[0];
                 r->extent[2 * row + 1] = (uint16_t)end;
             }
@@ -204,9 +223,10 @@ static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
         parallel_run(ctx, nthreads, fn, job);
 }
 
-/* Lay out one encoding from its per-scanline counts. */
+/* Lay out one encoding from its per-scanline counts; its voxels are
+   `records` (taken over) when given. */
 static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
-                        const uint32_t *voxels, size_t nscan)
+                        const uint32_t *voxels, size_t nscan, voxel_record **records)
 {
     uint64_t nr = 0, nv = 0;
     size_t s;
@@ -226,7 +246,12 @@ static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
     r->nruns = nr;
     r->nvoxels = nv;
     r->runs = ctx_alloc_array(ctx, nr ? nr : 1, sizeof(uint16_t));
-    r->voxels = ctx_alloc_array(ctx, nv ? nv : 1, sizeof(voxel_record));
+    if (records != NULL && *records != NULL) {
+        r->voxels = *records;
+        *records = NULL;
+    } else {
+        r->voxels = ctx_alloc_array(ctx, nv ? nv : 1, sizeof(voxel_record));
+    }
     if (!r->runs || !r->voxels)
         return ctx_fail_nomem(ctx, "run-length encoded voxels", nv * sizeof(voxel_record));
     return SW_OK;
@@ -248,7 +273,7 @@ static void extents(rle_volume *r)
     }
 }
 
-sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3],
+sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
                          parallel_pool *pool, unsigned nthreads)
 {
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
@@ -278,7 +303,9 @@ sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3]
         nmax = (size_t)nx * ny;
     if (!checked_mul_size(job.row_words, nrows, &words))
         return ctx_fail(ctx, SW_ERR_LIMIT, "visibility bits: volume too large");
-    job.bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    /* the streaming classification made the bits; label volumes have
+       dense opacities to make them from */
+    job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
     job.count_voxels = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
     job.count_runs = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
     job.cursor_voxel = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
@@ -290,12 +317,15 @@ sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3]
         goto done;
     }
 
-    run_stage(pool, nthreads, ctx, stage_bits, &job);
+    if (c->bits == NULL)
+        run_stage(pool, nthreads, ctx, stage_bits, &job);
 
     /* z: count, lay out, fill */
     job.fill = 0;
     run_stage(pool, nthreads, ctx, stage_z, &job);
-    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows)) != SW_OK)
+    c->records_in_place = c->records != NULL;
+    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows,
+                     &c->records)) != SW_OK)
         goto done;
     job.fill = 1;
     run_stage(pool, nthreads, ctx, stage_z, &job);
@@ -308,7 +338,7 @@ sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3]
         memset(job.count_runs, 0, nscan * sizeof(uint32_t));
         job.fill = 0;
         run_stage(pool, nthreads, ctx, stage_xy, &job);
-        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan)) != SW_OK)
+        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan, NULL)) != SW_OK)
             goto done;
         memset(job.cursor_voxel, 0, nscan * sizeof(uint32_t));
         memset(job.cursor_run, 0, nscan * sizeof(uint32_t));
@@ -319,7 +349,8 @@ sw_status rle_encode_all(sw_context *ctx, const classified *c, rle_volume out[3]
     }
 
 done:
-    ctx_free(ctx, job.bits);
+    if (job.bits != c->bits)
+        ctx_free(ctx, job.bits);
     ctx_free(ctx, job.count_voxels);
     ctx_free(ctx, job.count_runs);
     ctx_free(ctx, job.cursor_voxel);
