@@ -305,6 +305,22 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     return SW_OK;
 }
 
+/* The shading table's entries, shared out in blocks. */
+#define SHADE_BLOCK 2048u
+typedef struct shade_job {
+    shader *sh;
+    parallel_counter next;
+} shade_job;
+
+static void shade_worker(void *arg, unsigned thread)
+{
+    shade_job *sj = arg;
+    uint32_t first;
+    (void)thread;
+    while ((first = parallel_next(&sj->next, SHADE_BLOCK)) < SHADE_ENTRIES)
+        shader_fill(sj->sh, first, SHADE_BLOCK);
+}
+
 static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
 {
     if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
@@ -340,7 +356,15 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                              target->depth != NULL);
     if (st != SW_OK)
         return st;
-    shader_build(&r->shade, &r->opts, f.normal_to_eye);
+    shader_prepare(&r->shade, &r->opts, f.normal_to_eye);
+    if (r->pool != NULL && nthreads > 1) {
+        shade_job sj;
+        sj.sh = &r->shade;
+        sj.next.next = 0;
+        parallel_pool_run(r->pool, shade_worker, &sj);
+    } else {
+        shader_fill(&r->shade, 0, SHADE_ENTRIES);
+    }
 
     mode = resolve_mode(r);
     if (mode == SW_COMPOSITE_COLOR_RULER) {

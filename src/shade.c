@@ -109,37 +109,31 @@ static inline float power_of(const float *power, float x)
     return power[i] + (f - (float)i) * (power[i + 1] - power[i]);
 }
 
-void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
+void shader_prepare(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
 {
     /* Everything moves to the volume's frame once: n . x_eye = n . M^T x
        for the rotation M = to_eye, so the viewer (0,0,1), each light and
        each half vector are turned back, and an entry is three dot products
        per light instead of a matrix product. */
-    float view[3], light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
-    const float ka = (float)opts->ambient, kd = (float)opts->diffuse,
-                ks = (float)opts->specular;
-    const float *nx = sh->normal[0], *ny = sh->normal[1], *nz = sh->normal[2];
-    shade_entry *table = sh->table;
-    unsigned nl = opts->nlights, i, l, a;
+    shade_frame *fr = &sh->frame;
+    unsigned i, l, a;
 
-    if (!opts->shading) {
-        for (i = 0; i < SHADE_ENTRIES; i++) {
-            table[i].diffuse = 1.0f;
-            table[i].specular = 0.0f;
-        }
+    fr->shading = opts->shading != 0;
+    fr->ka = (float)opts->ambient;
+    fr->kd = (float)opts->diffuse;
+    fr->ks = (float)opts->specular;
+    fr->nlights = opts->nlights > SW_MAX_LIGHTS ? SW_MAX_LIGHTS : opts->nlights;
+    if (!fr->shading)
         return;
-    }
     if (sh->power_of != opts->shininess) {
         for (i = 0; i <= SHADE_POWER; i++)
             sh->power[i] = (float)pow((double)i / SHADE_POWER, opts->shininess);
         sh->power[SHADE_POWER + 1] = 1.0f;
         sh->power_of = opts->shininess;
     }
-    if (nl > SW_MAX_LIGHTS)
-        nl = SW_MAX_LIGHTS;
     for (a = 0; a < 3; a++)
-        view[a] = (float)to_eye[2][a];
-    for (l = 0; l < nl; l++) {
+        fr->view[a] = (float)to_eye[2][a];
+    for (l = 0; l < fr->nlights; l++) {
         const double *d = opts->lights[l];
         double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         double le[3], h[3], hl;
@@ -155,25 +149,43 @@ void shader_build(shader *sh, const sw_render_options *opts, const double to_eye
         if (!(hl > 0.0))
             hl = 1.0;
         for (a = 0; a < 3; a++) {
-            light[l][a] = (float)(to_eye[0][a] * le[0] + to_eye[1][a] * le[1] +
-                                  to_eye[2][a] * le[2]);
-            half[l][a] = (float)((to_eye[0][a] * h[0] + to_eye[1][a] * h[1] +
-                                  to_eye[2][a] * h[2]) / hl);
+            fr->light[l][a] = (float)(to_eye[0][a] * le[0] + to_eye[1][a] * le[1] +
+                                      to_eye[2][a] * le[2]);
+            fr->half[l][a] = (float)((to_eye[0][a] * h[0] + to_eye[1][a] * h[1] +
+                                      to_eye[2][a] * h[2]) / hl);
         }
     }
+}
 
-    for (i = 0; i < SHADE_NO_NORMAL; i++) {
+void shader_fill(shader *sh, uint32_t first, uint32_t count)
+{
+    const shade_frame *fr = &sh->frame;
+    const float *nx = sh->normal[0], *ny = sh->normal[1], *nz = sh->normal[2];
+    shade_entry *table = sh->table;
+    uint32_t i, end = first + count > SHADE_ENTRIES ? SHADE_ENTRIES : first + count;
+    unsigned l;
+
+    if (!fr->shading) {
+        for (i = first; i < end; i++) {
+            table[i].diffuse = 1.0f;
+            table[i].specular = 0.0f;
+        }
+        return;
+    }
+    for (i = first; i < end && i < SHADE_NO_NORMAL; i++) {
         /* two-sided: the normal that faces the viewer */
-        float side = nx[i] * view[0] + ny[i] * view[1] + nz[i] * view[2] < 0.0f ? -1.0f : 1.0f;
+        float side = nx[i] * fr->view[0] + ny[i] * fr->view[1] + nz[i] * fr->view[2] < 0.0f
+                         ? -1.0f
+                         : 1.0f;
         float x = side * nx[i], y = side * ny[i], z = side * nz[i];
-        float diffuse = ka, specular = 0.0f;
-        for (l = 0; l < nl; l++) {
-            float nd = x * light[l][0] + y * light[l][1] + z * light[l][2];
-            float nh = x * half[l][0] + y * half[l][1] + z * half[l][2];
+        float diffuse = fr->ka, specular = 0.0f;
+        for (l = 0; l < fr->nlights; l++) {
+            float nd = x * fr->light[l][0] + y * fr->light[l][1] + z * fr->light[l][2];
+            float nh = x * fr->half[l][0] + y * fr->half[l][1] + z * fr->half[l][2];
             if (nd > 0.0f) {
-                diffuse += kd * nd;
+                diffuse += fr->kd * nd;
                 if (nh > 0.0f)
-                    specular += ks * power_of(sh->power, nh);
+                    specular += fr->ks * power_of(sh->power, nh);
             }
         }
         table[i].diffuse = diffuse;
@@ -181,6 +193,14 @@ void shader_build(shader *sh, const sw_render_options *opts, const double to_eye
     }
     /* A voxel without a gradient (inside a uniform region) has no surface
        to light: it keeps its colour, as if lit head on, without a highlight. */
-    table[SHADE_NO_NORMAL].diffuse = ka + kd;
-    table[SHADE_NO_NORMAL].specular = 0.0f;
+    if (end == SHADE_ENTRIES) {
+        table[SHADE_NO_NORMAL].diffuse = fr->ka + fr->kd;
+        table[SHADE_NO_NORMAL].specular = 0.0f;
+    }
+}
+
+void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
+{
+    shader_prepare(sh, opts, to_eye);
+    shader_fill(sh, 0, SHADE_ENTRIES);
 }

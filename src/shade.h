@@ -34,12 +34,22 @@ typedef struct shade_entry {
  * once (the unit normal of every cell, the power table for the current
  * shininess); the table proper is rebuilt for every view.
  */
+/* The per-view constants of the table: the viewer, lights and half
+   vectors turned into the volume's frame. */
+typedef struct shade_frame {
+    int shading;
+    unsigned nlights;
+    float ka, kd, ks;
+    float view[3], light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
+} shade_frame;
+
 typedef struct shader {
     float *normal[3];       /* x, y, z of the SHADE_NO_NORMAL cell-centre
                                unit normals (apart, so loops vectorise) */
     float *power;           /* SHADE_POWER + 2 entries                   */
     double power_of;        /* the shininess power[] holds, or -1        */
     shade_entry *table;     /* SHADE_ENTRIES, for the current view       */
+    shade_frame frame;      /* the current view's constants              */
 } shader;
 
 sw_status shader_init(sw_context *ctx, shader *sh);
@@ -53,5 +63,11 @@ void shader_free(sw_context *ctx, shader *sh);
  */
 void shader_build(shader *sh, const sw_render_options *opts,
                   const double to_eye[3][3]);
+
+/* The same in two parts, so that threads can share the filling: the
+   view's constants (once), then entries [first, first + count). */
+void shader_prepare(shader *sh, const sw_render_options *opts,
+                    const double to_eye[3][3]);
+void shader_fill(shader *sh, uint32_t first, uint32_t count);
 
 #endif /* SW_SHADE_H */
