@@ -277,13 +277,12 @@ static void test_scalar_paths_agree(void **state)
     static const double views[][2] = {{0, 0}, {30, 10}, {47, -20}, {120, 60}};
     int s, i;
     (void)state;
-    /* within 1/255 of the float path; the transparency-ruler path's own
-       16-bit steps (whole marks, rounded per voxel and per sample) put it
-       up to 1/255 off the float path too, so the two rulers may differ by
-       2/255 where their errors go opposite ways */
+    /* all three paths within 1/255 of each other: the transparency ruler
+       accumulates in ticks (composite.c), so its rounding no longer adds
+       up along a ray */
     for (s = 0; s <= 1; s++)
         for (i = 0; i < 4; i++)
-            three_paths(vol, tf, NULL, s, views[i][0], views[i][1], 2, 1);
+            three_paths(vol, tf, NULL, s, views[i][0], views[i][1], 1, 1);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
