@@ -126,7 +126,7 @@ $(BENCH): $(BENCH_OBJ) $(LIB)
 $(BUILD)/tests/test_bench_smoke: $(BENCH)
 
 bench: deps
-	$(Q)sh scripts/install-bench-deps.sh
+	$(Q)sh scripts/install-deps.sh bench
 	$(Q)$(MAKE) --no-print-directory $(BENCH)
 	./$(BENCH) --out $(BENCH_OUT)
 	$(Q)gnuplot $(BENCH_OUT)/frames.gp && echo "wrote $(BENCH_OUT)/frames.png"

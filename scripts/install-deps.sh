@@ -1,14 +1,16 @@
 #!/bin/sh
 # install-deps.sh - install the Debian 12 packages shearwarp needs, only the
 # missing ones. Quiet and quick when everything is there.
-# "install-deps.sh fuzz" adds clang and libFuzzer, for make fuzz only.
+# "install-deps.sh fuzz": clang and libFuzzer, for make fuzz only;
+# "install-deps.sh bench": gnuplot, which draws make bench's chart.
 # mricron-data holds the Colin27 MRI template a CLI test renders.
 set -eu
 
 packages="gcc make pkg-config libpng-dev zlib1g-dev libopenexr-dev libcmocka-dev libvolpack1-dev mricron-data"
-if [ "${1:-}" = fuzz ]; then
-    packages="clang libclang-rt-14-dev"
-fi
+case "${1:-}" in
+fuzz) packages="clang libclang-rt-14-dev" ;;
+bench) packages="gnuplot-nox" ;;
+esac
 
 missing=""
 for p in $packages; do

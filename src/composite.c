@@ -132,6 +132,44 @@ void inter_image_free(sw_context *ctx, inter_image *img)
     memset(img, 0, sizeof(*img));
 }
 
+void composite_rows_begin(inter_image *img, uint32_t v0, uint32_t v1, uint32_t acc_init)
+{
+    size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w, u;
+    uint32_t v;
+    memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
+    for (u = 0; u < count; u++)
+        img->acc[first + u] = acc_init;
+    for (v = v0; v < v1; v++) {
+        uint32_t *next = img->next + (size_t)v * (img->w + 1);
+        for (u = 0; u <= img->w; u++)
+            next[u] = (uint32_t)u;
+    }
+    memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
+           (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
+    if (img->depth != NULL)
+        for (u = 0; u < count; u++)
+            img->depth[first + u] = INFINITY;
+}
+
+void composite_rows_depth(inter_image *img, const factor_view *f, uint32_t v0, uint32_t v1)
+{
+    uint32_t v, u;
+    if (img->depth == NULL)
+        return;
+    /* slice order -> slice index -> physical depth */
+    for (v = v0; v < v1; v++) {
+        float *z = img->depth + (size_t)v * img->w;
+        for (u = 0; u < img->w; u++) {
+            double k;
+            if (z[u] == INFINITY)
+                continue;
+            k = f->front_to_back_step > 0 ? z[u] : (double)(f->nk - 1) - z[u];
+            z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v + f->depth_of[2] * k +
+                           f->depth_of[3]);
+        }
+    }
+}
+
 void composite_slice_setups(const factor_view *f, slice_setup *out)
 {
     const double d = f->sample_distance;
@@ -676,20 +714,6 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
     slab_clear(nxt);
 }
 
-#define BETWEEN_VARIANT(name, mode, shaded, depth)                                       \
-    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
-    {                                                                                    \
-        composite_chunk_between(job, ts, v0, v1, mode, shaded, depth);                   \
-    }
-
-BETWEEN_VARIANT(between_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
-BETWEEN_VARIANT(between_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
-BETWEEN_VARIANT(between_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
-BETWEEN_VARIANT(between_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
-BETWEEN_VARIANT(between_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
-BETWEEN_VARIANT(between_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
-BETWEEN_VARIANT(between_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
-BETWEEN_VARIANT(between_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
 
 /* ---- a supersampled intermediate image ----------------------------------------------
  *
@@ -866,38 +890,36 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
 
 /* The factor 2 (--quality high) gets its own constant, so that u / s and
    u % s are shifts and masks; other factors read it from the view. */
-#define SUPER_VARIANT(name, mode, shaded, depth)                                         \
+SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                            uint32_t v1, sw_composite mode, int shaded,
+                                            int depth)
+{
+    if (job->scene->view->super == 2)
+        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 2);
+    else
+        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);
+}
+
+/* Eight variants of a chunk kernel: ruler or float, shaded or not, with
+   depth or not, each with its constants folded in. */
+#define COMPOSITE_VARIANT(name, body, mode, shaded, depth)                               \
     static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
     {                                                                                    \
-        if (job->scene->view->super == 2)                                                \
-            composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 2);              \
-        else                                                                             \
-            composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);              \
+        body(job, ts, v0, v1, mode, shaded, depth);                                      \
     }
+#define COMPOSITE_VARIANTS(prefix, body)                                                 \
+    COMPOSITE_VARIANT(prefix##_ruler_flat, body, SW_COMPOSITE_RULER, 0, 0)               \
+    COMPOSITE_VARIANT(prefix##_ruler_shaded, body, SW_COMPOSITE_RULER, 1, 0)             \
+    COMPOSITE_VARIANT(prefix##_float_flat, body, SW_COMPOSITE_FLOAT, 0, 0)               \
+    COMPOSITE_VARIANT(prefix##_float_shaded, body, SW_COMPOSITE_FLOAT, 1, 0)             \
+    COMPOSITE_VARIANT(prefix##_ruler_flat_depth, body, SW_COMPOSITE_RULER, 0, 1)         \
+    COMPOSITE_VARIANT(prefix##_ruler_shaded_depth, body, SW_COMPOSITE_RULER, 1, 1)       \
+    COMPOSITE_VARIANT(prefix##_float_flat_depth, body, SW_COMPOSITE_FLOAT, 0, 1)         \
+    COMPOSITE_VARIANT(prefix##_float_shaded_depth, body, SW_COMPOSITE_FLOAT, 1, 1)
 
-SUPER_VARIANT(super_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
-SUPER_VARIANT(super_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
-SUPER_VARIANT(super_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
-SUPER_VARIANT(super_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
-SUPER_VARIANT(super_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
-SUPER_VARIANT(super_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
-SUPER_VARIANT(super_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
-SUPER_VARIANT(super_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
-
-#define COMPOSITE_VARIANT(name, mode, shaded, depth)                                     \
-    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
-    {                                                                                    \
-        composite_chunk(job, ts, v0, v1, mode, shaded, depth);                           \
-    }
-
-COMPOSITE_VARIANT(chunk_ruler_flat, SW_COMPOSITE_RULER, 0, 0)
-COMPOSITE_VARIANT(chunk_ruler_shaded, SW_COMPOSITE_RULER, 1, 0)
-COMPOSITE_VARIANT(chunk_float_flat, SW_COMPOSITE_FLOAT, 0, 0)
-COMPOSITE_VARIANT(chunk_float_shaded, SW_COMPOSITE_FLOAT, 1, 0)
-COMPOSITE_VARIANT(chunk_ruler_flat_depth, SW_COMPOSITE_RULER, 0, 1)
-COMPOSITE_VARIANT(chunk_ruler_shaded_depth, SW_COMPOSITE_RULER, 1, 1)
-COMPOSITE_VARIANT(chunk_float_flat_depth, SW_COMPOSITE_FLOAT, 0, 1)
-COMPOSITE_VARIANT(chunk_float_shaded_depth, SW_COMPOSITE_FLOAT, 1, 1)
+COMPOSITE_VARIANTS(chunk, composite_chunk)
+COMPOSITE_VARIANTS(between, composite_chunk_between)
+COMPOSITE_VARIANTS(super, composite_chunk_supersampled)
 
 typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
@@ -938,39 +960,9 @@ static void composite_worker(void *arg, unsigned thread)
     const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
     while ((v0 = parallel_next(&job->rows, chunk)) < img->h) {
         uint32_t v1 = v0 + chunk < img->h ? v0 + chunk : img->h;
-        uint32_t v, u;
-        size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w;
-
-        memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
-        for (u = 0; u < count; u++)
-            img->acc[first + u] = init;
-        for (v = v0; v < v1; v++) {
-            uint32_t *next = img->next + (size_t)v * (img->w + 1);
-            for (u = 0; u <= img->w; u++)
-                next[u] = u;
-        }
-        memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
-               (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
-        if (img->depth != NULL)
-            for (u = 0; u < count; u++)
-                img->depth[first + u] = INFINITY;
-
+        composite_rows_begin(img, v0, v1, init);
         kernel(job, ts, v0, v1);
-
-        if (img->depth != NULL) {
-            /* slice order -> slice index -> physical depth */
-            for (v = v0; v < v1; v++) {
-                float *z = img->depth + (size_t)v * img->w;
-                for (u = 0; u < img->w; u++) {
-                    double k;
-                    if (z[u] == INFINITY)
-                        continue;
-                    k = f->front_to_back_step > 0 ? z[u] : (double)(f->nk - 1) - z[u];
-                    z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v +
-                                   f->depth_of[2] * k + f->depth_of[3]);
-                }
-            }
-        }
+        composite_rows_depth(img, f, v0, v1);
     }
 }
 

@@ -324,37 +324,9 @@ static void color_worker(void *arg, unsigned thread)
 
     while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
         uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
-        uint32_t v, u;
-        size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w;
-
-        memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
-        memset(img->acc + first, 0, count * sizeof(uint32_t));
-        for (v = v0; v < v1; v++) {
-            uint32_t *next = img->next + (size_t)v * (img->w + 1);
-            for (u = 0; u <= img->w; u++)
-                next[u] = u;
-        }
-        memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
-               (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
-        if (img->depth != NULL)
-            for (u = 0; u < count; u++)
-                img->depth[first + u] = INFINITY;
-
+        composite_rows_begin(img, v0, v1, 0);
         kernel(job, ts, v0, v1);
-
-        if (img->depth != NULL) {
-            for (v = v0; v < v1; v++) {
-                float *z = img->depth + (size_t)v * img->w;
-                for (u = 0; u < img->w; u++) {
-                    double k;
-                    if (z[u] == INFINITY)
-                        continue;
-                    k = f->front_to_back_step > 0 ? z[u] : (double)(f->nk - 1) - z[u];
-                    z[u] = (float)(f->depth_of[0] * u + f->depth_of[1] * v +
-                                   f->depth_of[2] * k + f->depth_of[3]);
-                }
-            }
-        }
+        composite_rows_depth(img, f, v0, v1);
     }
 }
 

@@ -488,6 +488,56 @@ static void test_depth_of_a_sphere(void **state)
 
 /* ---- interpolated slices ------------------------------------------------------------- */
 
+/*
+ * The hard-edged ball (opacity 0.5 a voxel, a one-voxel edge) against the
+ * reference at azimuth 35, elevation 15, on both paths, for each value of
+ * a quality option; the mean error of each value goes to mean[path][i].
+ */
+static void quality_sweep(const char *what, void (*set)(sw_render_options *, unsigned),
+                          const unsigned *values, unsigned n, double mean[2][3])
+{
+    const double iso[3] = {1, 1, 1};
+    sw_volume *vol = ball(40, 14, 200, iso, 1.0);
+    sw_transfer *tf = uniform_tf(0.5);
+    const uint32_t w = 96, h = 96;
+    double *ref = malloc((size_t)w * h * 4 * sizeof(double));
+    uint8_t *ref8 = malloc((size_t)w * h * 4);
+    unsigned i, mode;
+    sw_view v;
+    sw_view_init(&v);
+    v.azimuth = 35;
+    v.elevation = 15;
+    for (mode = 0; mode < 2; mode++) {
+        sw_render_options o;
+        sw_render_options_init(&o);
+        o.shading = 0;
+        o.max_opacity = 0.9999;
+        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        if (mode == 0) {
+            assert_int_equal(reference_render(vol, tf, &o, &v, w, h, 0.05, ref), 0);
+            reference_to_rgba8(ref, w * h, o.background, ref8);
+        }
+        for (i = 0; i < n; i++) {
+            uint8_t *img;
+            diff d;
+            set(&o, values[i]);
+            img = render(vol, tf, &o, v.azimuth, v.elevation, w, h);
+            d = compare(img, ref8, (size_t)w * h);
+            print_message("%s, %s %u: mean %.3f p99 %d max %d\n", mode ? "float" : "ruler",
+                          what, values[i], d.mean, d.p99, d.max);
+            mean[mode][i] = d.mean;
+            free(img);
+        }
+    }
+    free(ref);
+    free(ref8);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+static void set_slice_samples(sw_render_options *o, unsigned m) { o->slice_samples = m; }
+static void set_supersample(sw_render_options *o, unsigned s) { o->supersample = s; }
+
 static void test_interpolated_slices(void **state)
 {
     /*
@@ -498,47 +548,13 @@ static void test_interpolated_slices(void **state)
      * 0.463 -> 0.458; the rest of the error is the warp's, which
      * interpolates opacity between intermediate pixels.)
      */
-    const double iso[3] = {1, 1, 1};
-    sw_volume *vol = ball(40, 14, 200, iso, 1.0);
-    sw_transfer *tf = uniform_tf(0.5);
-    const uint32_t w = 96, h = 96;
-    double *ref = malloc((size_t)w * h * 4 * sizeof(double));
-    uint8_t *ref8 = malloc((size_t)w * h * 4);
     static const unsigned samples[] = {1, 2, 4};
-    double mean[3];
-    unsigned i, mode;
-    sw_view v;
+    double mean[2][3];
+    unsigned mode;
     (void)state;
-    sw_view_init(&v);
-    v.azimuth = 35;
-    v.elevation = 15;
-    for (mode = 0; mode < 2; mode++) {
-        sw_render_options o;
-        sw_render_options_init(&o);
-        o.shading = 0;
-        o.max_opacity = 0.9999;
-        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-        if (mode == 0) {
-            assert_int_equal(reference_render(vol, tf, &o, &v, w, h, 0.05, ref), 0);
-            reference_to_rgba8(ref, w * h, o.background, ref8);
-        }
-        for (i = 0; i < 3; i++) {
-            uint8_t *img;
-            diff d;
-            o.slice_samples = samples[i];
-            img = render(vol, tf, &o, v.azimuth, v.elevation, w, h);
-            d = compare(img, ref8, (size_t)w * h);
-            print_message("%s, %u samples a slice: mean %.3f p99 %d max %d\n",
-                          mode ? "float" : "ruler", samples[i], d.mean, d.p99, d.max);
-            mean[i] = d.mean;
-            free(img);
-        }
-        assert_true(mean[2] < mean[0]);
-    }
-    free(ref);
-    free(ref8);
-    sw_transfer_destroy(tf);
-    sw_volume_destroy(vol);
+    quality_sweep("samples a slice", set_slice_samples, samples, 3, mean);
+    for (mode = 0; mode < 2; mode++)
+        assert_true(mean[mode][2] < mean[mode][0]);
 }
 
 static void test_supersampled_intermediate_image(void **state)
@@ -546,52 +562,16 @@ static void test_supersampled_intermediate_image(void **state)
     /*
      * At 1.4 image pixels a voxel the warp magnifies the intermediate
      * image and interpolates opacity across silhouettes; compositing an
-     * intermediate image 2 or 3 times finer samples them instead. Against
-     * the reference on the hard-edged ball, on both paths, with depth too:
-     * the mean error must fall with each step of supersampling and stay
-     * within the opaque-edge tolerance.
+     * intermediate image 2 or 3 times finer samples them instead: the mean
+     * error must fall with each step (measured 0.46 -> 0.20 -> 0.16).
      */
-    const double iso[3] = {1, 1, 1};
-    sw_volume *vol = ball(40, 14, 200, iso, 1.0);
-    sw_transfer *tf = uniform_tf(0.5);
-    const uint32_t w = 96, h = 96;
-    double *ref = malloc((size_t)w * h * 4 * sizeof(double));
-    uint8_t *ref8 = malloc((size_t)w * h * 4);
     static const unsigned factor[] = {1, 2, 3};
-    double mean[3];
-    unsigned i, mode;
-    sw_view v;
+    double mean[2][3];
+    unsigned mode;
     (void)state;
-    sw_view_init(&v);
-    v.azimuth = 35;
-    v.elevation = 15;
-    for (mode = 0; mode < 2; mode++) {
-        sw_render_options o;
-        sw_render_options_init(&o);
-        o.shading = 0;
-        o.max_opacity = 0.9999;
-        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-        if (mode == 0) {
-            assert_int_equal(reference_render(vol, tf, &o, &v, w, h, 0.05, ref), 0);
-            reference_to_rgba8(ref, w * h, o.background, ref8);
-        }
-        for (i = 0; i < 3; i++) {
-            uint8_t *img;
-            diff d;
-            o.supersample = factor[i];
-            img = render(vol, tf, &o, v.azimuth, v.elevation, w, h);
-            d = compare(img, ref8, (size_t)w * h);
-            print_message("%s, supersampled %u: mean %.3f p99 %d max %d\n",
-                          mode ? "float" : "ruler", factor[i], d.mean, d.p99, d.max);
-            mean[i] = d.mean;
-            free(img);
-        }
-        assert_true(mean[1] < mean[0] && mean[2] < mean[1]);
-    }
-    free(ref);
-    free(ref8);
-    sw_transfer_destroy(tf);
-    sw_volume_destroy(vol);
+    quality_sweep("supersampled", set_supersample, factor, 3, mean);
+    for (mode = 0; mode < 2; mode++)
+        assert_true(mean[mode][1] < mean[mode][0] && mean[mode][2] < mean[mode][1]);
 }
 
 /* ---- the image is written inside its rows only ---------------------------------------- */
