@@ -9,9 +9,11 @@
  * and the caller works as thread 0 and then waits until every worker has
  * reported the generation done.
  */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include "parallel.h"
 
 #include <pthread.h>
+#include <sched.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -38,8 +40,18 @@ struct parallel_pool {
 unsigned parallel_threads(unsigned n)
 {
     if (n == 0) {
-        long online = sysconf(_SC_NPROCESSORS_ONLN);
-        n = online > 0 ? (unsigned)online : 1u;
+        /* the processors this process may run on, which a container or
+           taskset can make fewer than those online */
+#if defined(__linux__) && defined(CPU_COUNT)
+        cpu_set_t set;
+        if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) {
+            n = (unsigned)CPU_COUNT(&set);
+        } else
+#endif
+        {
+            long online = sysconf(_SC_NPROCESSORS_ONLN);
+            n = online > 0 ? (unsigned)online : 1u;
+        }
     }
     return n > PARALLEL_MAX_THREADS ? PARALLEL_MAX_THREADS : n;
 }

@@ -389,19 +389,30 @@ static void test_opaque_front_hides_back(void **state)
 
 static void test_threads_give_identical_images(void **state)
 {
+    /* every kernel, at 1, 2 and 7 threads: the same bytes */
+    static const unsigned threads[] = {2, 7};
+    static const unsigned quality[][2] = {{1, 1}, {2, 1}, {1, 3}}; /* supersample, slices */
     sw_volume *vol = blobs(40);
     sw_transfer *tf = blob_tf();
     sw_render_options o;
-    uint8_t *a, *b;
+    unsigned q, t;
     (void)state;
-    sw_render_options_init(&o);
-    o.threads = 1;
-    a = render(vol, tf, &o, 33, 12, 150, 100);
-    o.threads = 3;
-    b = render(vol, tf, &o, 33, 12, 150, 100);
-    assert_memory_equal(a, b, 150 * 100 * 4);
-    free(a);
-    free(b);
+    for (q = 0; q < 3; q++) {
+        uint8_t *a;
+        sw_render_options_init(&o);
+        o.supersample = quality[q][0];
+        o.slice_samples = quality[q][1];
+        o.threads = 1;
+        a = render(vol, tf, &o, 33, 12, 150, 100);
+        for (t = 0; t < 2; t++) {
+            uint8_t *b;
+            o.threads = threads[t];
+            b = render(vol, tf, &o, 33, 12, 150, 100);
+            assert_memory_equal(a, b, 150 * 100 * 4);
+            free(b);
+        }
+        free(a);
+    }
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
