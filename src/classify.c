@@ -6,10 +6,15 @@
  * times the gradient ramp at its gradient magnitude (central differences,
  * data units per voxel, one-sided at the faces); at or below the minimum
  * opacity it is transparent and is never stored. Its ruler step is
- * computed against the ruler whose base comes from the smallest opacity
- * that remains (the paper's practical method). Normals are the negated
- * gradient in physical units (each difference divided by the spacing), so
- * they point out of dense material, quantised for the shading table.
+ * computed against a ruler whose base is the largest transparency below 1
+ * that the classification can produce (the paper's practical method; see
+ * base_opacity). Normals are the negated gradient in physical units (each
+ * difference divided by the spacing), so they point out of dense material,
+ * quantised for the shading table.
+ *
+ * Scalar volumes are classified in one streaming pass (classify_build):
+ * no dense per-voxel arrays, the visible voxels' records in memory order.
+ * Label volumes (classify_labels.c) keep dense arrays.
  */
 #include "classify.h"
 

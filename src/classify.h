@@ -25,7 +25,7 @@ typedef struct classified {
     float *class_rgb;             /* 3 * nclasses                        */
     double *class_alpha;          /* nclasses                            */
     ruler ruler;
-    double smallest_opacity;      /* of a non-transparent voxel          */
+    double smallest_opacity;      /* the ruler's base opacity O1         */
     uint64_t nontransparent;
     /* Scalar volumes (classify_build): the result of one streaming pass,
        needed only while encoding. */
