@@ -353,25 +353,7 @@ static void make_mri_cube(const mri *m, uint32_t n, volume *v)
 
 static bench_look look_base(void)
 {
-    bench_look l;
-    memset(&l, 0, sizeof(l));
-    /* VolPack's example material, light, opacity limits and gradient ramp
-       (examples/volume.h, rendervolume.c). */
-    l.min_opacity = 0.05;
-    l.max_opacity = 0.95;
-    l.ambient = 0.18;
-    l.diffuse = 0.35;
-    l.specular = 0.39;
-    l.shininess = 10.0;
-    l.light[0] = 0.3;
-    l.light[1] = 0.3;
-    l.light[2] = 1.0;
-    l.gradient.count = 4;
-    l.gradient.x[0] = 0;   l.gradient.y[0] = 0.0f;
-    l.gradient.x[1] = 5;   l.gradient.y[1] = 0.0f;
-    l.gradient.x[2] = 20;  l.gradient.y[2] = 1.0f;
-    l.gradient.x[3] = 221; l.gradient.y[3] = 1.0f;
-    return l;
+    return bench_example_look();
 }
 
 /* brainsmall: the examples' density ramp, 0 -> 0, 24 -> 1 (the skin). */

@@ -318,3 +318,24 @@ void bench_vp_destroy(bench_vp *vp)
     free(vp->image);
     free(vp);
 }
+
+bench_look bench_example_look(void)
+{
+    bench_look l;
+    memset(&l, 0, sizeof(l));
+    l.min_opacity = 0.05;
+    l.max_opacity = 0.95;
+    l.ambient = 0.18;
+    l.diffuse = 0.35;
+    l.specular = 0.39;
+    l.shininess = 10.0;
+    l.light[0] = 0.3;
+    l.light[1] = 0.3;
+    l.light[2] = 1.0;
+    l.gradient.count = 4;
+    l.gradient.x[0] = 0;   l.gradient.y[0] = 0.0f;
+    l.gradient.x[1] = 5;   l.gradient.y[1] = 0.0f;
+    l.gradient.x[2] = 20;  l.gradient.y[2] = 1.0f;
+    l.gradient.x[3] = 221; l.gradient.y[3] = 1.0f;
+    return l;
+}

@@ -29,6 +29,10 @@ typedef struct bench_look {
     double light[3]; /* towards the light, eye space: x right, y up, z to viewer */
 } bench_look;
 
+/* VolPack's example look (examples/volume.h, rendervolume.c): material,
+   light, opacity limits and gradient ramp; no density ramp yet. */
+bench_look bench_example_look(void);
+
 typedef struct bench_vp bench_vp;
 
 /*

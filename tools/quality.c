@@ -790,22 +790,8 @@ static bench_ramp ramp2(int x0, float y0, int x1, float y1)
 /* VolPack's example material, light and gradient ramp, as the bench. */
 static bench_look look_shaded(void)
 {
-    bench_look l;
-    memset(&l, 0, sizeof(l));
-    l.min_opacity = 0.05;
-    l.max_opacity = 0.999;
-    l.ambient = 0.18;
-    l.diffuse = 0.35;
-    l.specular = 0.39;
-    l.shininess = 10.0;
-    l.light[0] = 0.3;
-    l.light[1] = 0.3;
-    l.light[2] = 1.0;
-    l.gradient.count = 4;
-    l.gradient.x[0] = 0;   l.gradient.y[0] = 0.0f;
-    l.gradient.x[1] = 5;   l.gradient.y[1] = 0.0f;
-    l.gradient.x[2] = 20;  l.gradient.y[2] = 1.0f;
-    l.gradient.x[3] = 221; l.gradient.y[3] = 1.0f;
+    bench_look l = bench_example_look();
+    l.max_opacity = 0.999; /* early termination not counted against either */
     return l;
 }
 
