@@ -993,6 +993,8 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                                     max_intervals * sizeof(interval)) +
                       2 * sizeof(slab) + 10 * max_intervals * sizeof(interval);
 
+    /* each thread's block starts 16-aligned: its first bytes are v4f */
+    per_thread = (per_thread + 15) & ~(size_t)15;
     if (!checked_mul_size(per_thread, nthreads, &bytes))
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));

@@ -342,7 +342,9 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     uint8_t *block;
     size_t line_entries = (size_t)f->ni + 4;
     size_t max_intervals = f->ni / 2 + 2;
-    size_t per_thread = 2 * line_entries * sizeof(v4f) + 5 * max_intervals * sizeof(interval);
+    /* each thread's block starts 16-aligned: its first bytes are v4f */
+    size_t per_thread =
+        (2 * line_entries * sizeof(v4f) + 5 * max_intervals * sizeof(interval) + 15) & ~(size_t)15;
     size_t bytes;
     uint32_t j;
     unsigned t;

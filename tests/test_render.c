@@ -633,6 +633,102 @@ static void test_writes_stay_in_the_image(void **state)
     sw_volume_destroy(vol);
 }
 
+/* ---- random scenes ---------------------------------------------------------------- */
+
+static unsigned rnd(unsigned n) { return (unsigned)(rand() % (int)n); }
+
+static void test_random_scenes(void **state)
+{
+    /*
+     * Random volumes (1..37 voxels a side, anisotropic), transfer functions,
+     * options (every path and kernel, threads, depth) and views, rendered
+     * into exact-size buffers: every call succeeds, and under make asan
+     * nothing is read or written out of bounds. (It found a misaligned
+     * scratch block in the colour-ruler path.)
+     */
+    int it;
+    (void)state;
+    srand(11);
+    for (it = 0; it < 60; it++) {
+        uint32_t d[3] = {1 + rnd(37), 1 + rnd(37), 1 + rnd(37)};
+        size_t n = (size_t)d[0] * d[1] * d[2], i;
+        uint8_t *data = malloc(n);
+        int kind = (int)rnd(3), f;
+        sw_volume_desc de;
+        sw_volume *vol;
+        sw_transfer *tf;
+        sw_render_options o;
+        sw_renderer *r;
+        for (i = 0; i < n; i++)
+            data[i] = kind == 0 ? (uint8_t)rnd(256)
+                    : kind == 1 ? (uint8_t)(rnd(10) < 3 ? 200 : 0)
+                                : (uint8_t)((i * 7) & 255);
+        sw_volume_desc_init(&de);
+        memcpy(de.dims, d, sizeof(d));
+        de.spacing[0] = 0.5 + rnd(4) * 0.5;
+        de.spacing[2] = 0.5 + rnd(4) * 0.5;
+        assert_int_equal(sw_volume_create(ctx, &de, data, &vol), SW_OK);
+        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, rnd(100), 0), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, 100 + rnd(155), rnd(101) / 100.0), SW_OK);
+        assert_int_equal(sw_transfer_add_color(tf, 0, 1, 0.5, 0.2), SW_OK);
+        assert_int_equal(sw_transfer_add_color(tf, 255, 0.2, 0.5, 1), SW_OK);
+        if (rnd(2)) {
+            assert_int_equal(sw_transfer_add_gradient(tf, 0, 0), SW_OK);
+            assert_int_equal(sw_transfer_add_gradient(tf, rnd(20), 1), SW_OK);
+        }
+        sw_render_options_init(&o);
+        o.threads = 1 + rnd(3);
+        o.shading = (int)rnd(2);
+        o.min_opacity = rnd(3) * 0.02;
+        o.max_opacity = 0.9 + rnd(10) * 0.01;
+        o.composite = (sw_composite)rnd(4);
+        if (rnd(2))
+            o.supersample = 1 + rnd(4);
+        else
+            o.slice_samples = 1 + rnd(4);
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        for (f = 0; f < 4; f++) {
+            sw_view v;
+            uint32_t w = 1 + rnd(90), h = 1 + rnd(90);
+            sw_view_init(&v);
+            v.azimuth = rnd(3600) / 10.0;
+            v.elevation = rnd(1800) / 10.0 - 90;
+            v.roll = rnd(360);
+            v.zoom = 0.3 + rnd(40) / 10.0;
+            if (rnd(4) == 0) {
+                v.azimuth = 90.0 * rnd(4);
+                v.elevation = v.roll = 0;
+            }
+            if (rnd(2)) {
+                uint8_t *img = malloc((size_t)w * h * 4);
+                assert_int_equal(sw_render(r, &v, w, h, img, (size_t)w * 4), SW_OK);
+                free(img);
+            } else {
+                float *rgba = malloc((size_t)w * h * 16), *dep = malloc((size_t)w * h * 4);
+                sw_frame fr;
+                memset(&fr, 0, sizeof(fr));
+                fr.width = w;
+                fr.height = h;
+                fr.rgba = rgba;
+                fr.rgba_stride = 4 * (size_t)w;
+                if (rnd(2)) {
+                    fr.depth = dep;
+                    fr.depth_stride = w;
+                    fr.depth_threshold = 0.5;
+                }
+                assert_int_equal(sw_render_frame(r, &v, &fr), SW_OK);
+                free(rgba);
+                free(dep);
+            }
+        }
+        sw_renderer_destroy(r);
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+        free(data);
+    }
+}
+
 /* ---- bad arguments ----------------------------------------------------------------- */
 
 static void test_bad_arguments(void **state)
@@ -735,6 +831,7 @@ int main(void)
         cmocka_unit_test(test_writes_stay_in_the_image),
         cmocka_unit_test(test_interpolated_slices),
         cmocka_unit_test(test_supersampled_intermediate_image),
+        cmocka_unit_test(test_random_scenes),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
     };
