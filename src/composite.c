@@ -320,6 +320,16 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
             return;
     }
     rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
+    /* the records are read where live pixels are, not in a stream the
+       hardware can follow: ask for the next scanline's first lines early */
+    if ((uint32_t)q + 1 < rle->nj) {
+        const voxel_record *nv = rle->voxels + rle->voxel_start[(size_t)sl->k * rle->nj + q + 1];
+        const char *end = (const char *)(rle->voxels + rle->voxel_start[(size_t)sl->k * rle->nj + q + 2]);
+        const char *at;
+        for (at = (const char *)nv; at < end && at < (const char *)nv + 1024; at += 64)
+            __builtin_prefetch(at);
+        __builtin_prefetch(rle->runs + rle->run_start[(size_t)sl->k * rle->nj + q + 1]);
+    }
     /* runs come in pairs: transparent (skipped), then visible */
     for (r = 0; r + 1 < nruns; r += 2) {
         int32_t len = runs[r + 1];
