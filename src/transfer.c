@@ -306,11 +306,13 @@ sw_status sw_transfer_demo(sw_transfer *tf)
         "opacity 212 0.9\n"
         "opacity 232 0.5\n"
         "opacity 246 1.0\n"
-        "color    80 0.95 0.72 0.56\n"
-        "color   130 0.90 0.65 0.50\n"
-        "color   170 0.78 0.86 1.00\n"
-        "color   222 0.85 0.90 1.00\n"
-        "color   240 0.90 0.12 0.08\n";
+        /* linear colours (PNG output is sRGB-encoded): a warm amber
+           shell, a pale steel-blue knot, a red core */
+        "color    80 0.80 0.36 0.14\n"
+        "color   130 0.72 0.30 0.12\n"
+        "color   170 0.30 0.45 0.80\n"
+        "color   222 0.42 0.55 0.85\n"
+        "color   240 0.80 0.03 0.02\n";
     if (tf == NULL)
         return SW_ERR_INVALID;
     return sw_transfer_parse(tf, rules, sizeof(rules) - 1, "demo transfer function");
