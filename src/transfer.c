@@ -312,7 +312,7 @@ sw_status sw_transfer_demo(sw_transfer *tf)
         "color   130 0.72 0.30 0.12\n"
         "color   170 0.30 0.45 0.80\n"
         "color   222 0.42 0.55 0.85\n"
-        "color   240 0.80 0.03 0.02\n";
+        "color   240 0.85 0.03 0.02\n";
     if (tf == NULL)
         return SW_ERR_INVALID;
     return sw_transfer_parse(tf, rules, sizeof(rules) - 1, "demo transfer function");
