@@ -36,11 +36,10 @@
  * lane accumulates its opacity exactly. R reads 0 at and past the ruler's
  * length L, so a pixel is opaque once s reaches L marks and R[s + S] never
  * needs a bounds test (S is clamped to L marks, the table holds 2L + 2
- * entries). The float path keeps a
- * transparency T instead: factor T (1 - t) / S, t = exp(-mark S)
- * unrounded, and T *= t, until T would fall to the ruler's smallest
- * transparency; like the ruler's opaque tail, that last sample then takes
- * all of T, so both paths end a ray alike.
+ * entries). The float path keeps a transparency T instead: factor
+ * T (1 - t) / S, t = exp(-mark S) unrounded, and T *= t, until T would
+ * fall to the ruler's smallest transparency; like the ruler's opaque tail,
+ * that last sample then takes all of T, so both paths end a ray alike.
  *
  * Skipping. Transparent runs: each scanline pair is reduced to the
  * intervals of pixels whose footprint touches a visible voxel, and only
@@ -50,6 +49,11 @@
  *
  * Parallelism. Rows of the intermediate image are independent; threads take
  * chunks of rows and composite all slices into them.
+ *
+ * Three kernels share all of this: the plain one (one sample a slice, one
+ * intermediate pixel a voxel), interpolated slices (slice_samples) and a
+ * supersampled intermediate image (supersample), each in eight variants
+ * (ruler or float, shaded or not, depth or not) chosen once a frame.
  */
 #include "composite.h"
 
