@@ -56,23 +56,47 @@ unsigned parallel_threads(unsigned n)
     return n > PARALLEL_MAX_THREADS ? PARALLEL_MAX_THREADS : n;
 }
 
+/* How long a thread spins before it sleeps: the stages of a frame follow
+   one another within microseconds, and a condition variable's wake-up
+   costs tens of them; about 40 us of pause instructions. */
+#define PARALLEL_SPIN 4000
+
+static inline void cpu_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
 static void *worker_main(void *p)
 {
     pool_worker *w = p;
     parallel_pool *pool = w->pool;
     uint64_t seen = 0;
+    int i;
 
     pthread_mutex_lock(&pool->lock);
     for (;;) {
-        while (!pool->stop && pool->generation == seen)
-            pthread_cond_wait(&pool->wake, &pool->lock);
+        if (!pool->stop && pool->generation == seen) {
+            /* spin a while without the lock before sleeping on it: the
+               fields are written under the lock, read here atomically */
+            pthread_mutex_unlock(&pool->lock);
+            for (i = 0; i < PARALLEL_SPIN &&
+                        __atomic_load_n(&pool->generation, __ATOMIC_ACQUIRE) == seen &&
+                        !__atomic_load_n(&pool->stop, __ATOMIC_ACQUIRE);
+                 i++)
+                cpu_relax();
+            pthread_mutex_lock(&pool->lock);
+            while (!pool->stop && pool->generation == seen)
+                pthread_cond_wait(&pool->wake, &pool->lock);
+        }
         if (pool->stop)
             break;
         seen = pool->generation;
         pthread_mutex_unlock(&pool->lock);
         pool->fn(pool->arg, w->index);
         pthread_mutex_lock(&pool->lock);
-        if (--pool->pending == 0)
+        if (__atomic_sub_fetch(&pool->pending, 1, __ATOMIC_RELEASE) == 0)
             pthread_cond_signal(&pool->done);
     }
     pthread_mutex_unlock(&pool->lock);
@@ -124,7 +148,7 @@ void parallel_pool_destroy(parallel_pool *pool)
     if (pool == NULL)
         return;
     pthread_mutex_lock(&pool->lock);
-    pool->stop = 1;
+    __atomic_store_n(&pool->stop, 1, __ATOMIC_RELEASE);
     pthread_cond_broadcast(&pool->wake);
     pthread_mutex_unlock(&pool->lock);
     for (t = 0; t < pool->nworkers; t++)
@@ -143,6 +167,7 @@ unsigned parallel_pool_threads(const parallel_pool *pool)
 void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread),
                        void *arg)
 {
+    int i;
     if (pool->nworkers == 0) {
         fn(arg, 0);
         return;
@@ -150,13 +175,16 @@ void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned threa
     pthread_mutex_lock(&pool->lock);
     pool->fn = fn;
     pool->arg = arg;
-    pool->pending = pool->nworkers;
-    pool->generation++;
+    __atomic_store_n(&pool->pending, pool->nworkers, __ATOMIC_RELAXED);
+    __atomic_store_n(&pool->generation, pool->generation + 1, __ATOMIC_RELEASE);
     pthread_cond_broadcast(&pool->wake);
     pthread_mutex_unlock(&pool->lock);
 
     fn(arg, 0);
 
+    /* the workers usually finish within microseconds of the caller */
+    for (i = 0; i < PARALLEL_SPIN && __atomic_load_n(&pool->pending, __ATOMIC_ACQUIRE) > 0; i++)
+        cpu_relax();
     pthread_mutex_lock(&pool->lock);
     while (pool->pending > 0)
         pthread_cond_wait(&pool->done, &pool->lock);
