@@ -40,7 +40,7 @@ TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all demo test check deps help clean
+.PHONY: all demo test check deps help clean tsan
 .SECONDARY:
 all: $(LIB) $(TOOLS)
 
@@ -106,6 +106,15 @@ asan: deps
 	$(Q)ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
 	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 SW_SANITIZE=1 \
 	    CFLAGS="-O1 -g $(SAN_FLAGS)" sh tests/run-tests.sh build/asan
+
+# the suites that run the worker threads (the pool, every kernel at 1..7
+# threads, random scenes), under ThreadSanitizer, in build/tsan
+TSAN_SUITES := test_render test_rle
+tsan: deps
+	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
+	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)
+	$(Q)for t in $(TSAN_SUITES); do echo "==== $$t (tsan)"; \
+	    TSAN_OPTIONS=halt_on_error=1 ./build/tsan/tests/$$t || exit 1; done
 
 -include $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%.d) $(BUILD)/tests/fuzz/replay.d
 
@@ -219,6 +228,7 @@ help:
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
 	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
+	@echo "  tsan      the threaded suites under ThreadSanitizer (build/tsan)"
 	@echo "  fuzz      each parser under clang's libFuzzer for FUZZ_TIME s (build/fuzz)"
 	@echo "  bench     shearwarp against VolPack side by side (minutes; table,"
 	@echo "            build/bench-results/results.csv, frames.png via gnuplot)"
