@@ -586,6 +586,54 @@ SW_INLINE void decode_full(const frame_job *job, uint32_t k, int32_t q, decoded_
     }
 }
 
+/*
+ * Decode scanline q of slice k for rows [rlo, rhi] (the rows that read it;
+ * others belong to another chunk or thread) of an image s pixels a voxel
+ * whose column offset lies in [oi_lo, oi_hi] for the samples that read it:
+ * a run is skipped when every pixel it can reach is opaque in all those
+ * rows. (The plain kernel's decode_line works per pixel; this one, for
+ * the interpolated-slice and supersampled kernels, per run.)
+ */
+SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, double oi_lo,
+                           double oi_hi, unsigned s, int32_t rlo, int32_t rhi,
+                           decoded_line *line, int shaded)
+{
+    const composite_scene *sc = job->scene;
+    const rle_volume *rle = sc->rle;
+    const inter_image *img = job->img;
+    const int32_t w = (int32_t)img->w;
+    const uint16_t *runs;
+    const voxel_record *vox;
+    uint32_t r, nruns;
+    int32_t c = 0;
+
+    line->nspans = 0;
+    if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
+        return;
+    rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
+    for (r = 0; r + 1 < nruns; r += 2) {
+        int32_t len = runs[r + 1], lo, hi, v, live = 0;
+        c += runs[r];
+        lo = (int32_t)floor(s * ((double)c - 1.0 - oi_hi));
+        hi = (int32_t)ceil(s * ((double)(c + len) - oi_lo)) + 1;
+        if (lo < 0)
+            lo = 0;
+        if (hi > w)
+            hi = w;
+        for (v = rlo; v <= rhi && !live; v++)
+            live = !opaque_span(img->opaque + (size_t)v * img->opaque_words, (uint32_t)lo,
+                                (uint32_t)hi);
+        if (live) {
+            decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
+            line->spans[line->nspans].lo = c + 1;
+            line->spans[line->nspans].hi = c + 1 + len;
+            line->nspans++;
+        }
+        vox += len;
+        c += len;
+    }
+}
+
 static void slab_clear(slab *sb)
 {
     uint32_t l;
@@ -668,6 +716,28 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     }
 }
 
+/* Fill a slab with slice k's scanlines q0 .. q0 + n - 1 for rows [v0, v1)
+   whose samples read them with row offsets dj in [dj_lo, dj_hi] (row v
+   reads q = v + dj and q + 1) and column offsets in [oi_lo, oi_hi]. */
+SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint32_t n,
+                              slab *sb, int shaded, double oi_lo, double oi_hi,
+                              int32_t dj_lo, int32_t dj_hi, uint32_t v0, uint32_t v1)
+{
+    uint32_t l;
+    slab_clear(sb);
+    sb->q0 = q0;
+    sb->nlines = n;
+    for (l = 0; l < n; l++) {
+        const int32_t q = q0 + (int32_t)l;
+        int32_t rlo = q - 1 - dj_hi, rhi = q - dj_lo;
+        if (rlo < (int32_t)v0)
+            rlo = (int32_t)v0;
+        if (rhi > (int32_t)v1 - 1)
+            rhi = (int32_t)v1 - 1;
+        decode_live(job, k, q, oi_lo, oi_hi, 1, rlo, rhi, &sb->line[l], shaded);
+    }
+}
+
 SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint32_t v0,
                                        uint32_t v1, sw_composite mode, int shaded,
                                        int depth)
@@ -683,26 +753,50 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
         const uint32_t k = job->slices[n].k;
         const int has_next = n + 1 < nk;
         const uint32_t k2 = has_next ? job->slices[n + 1].k : k;
+        /* the slices whose samples read this step's slabs: n and n + 1, and
+           n + 2 for the next slice's, which the next step takes over */
+        const uint32_t last = n + 2 < nk ? n + 2 : nk - 1;
         int32_t dj_lo = job->slices[n].dj, dj_hi = job->slices[n].dj;
+        int32_t dj_lo2, dj_hi2;
+        double oi_lo, oi_hi, oi_lo2, oi_hi2, e;
+        uint32_t m;
         if (has_next) {
             if (job->slices[n + 1].dj < dj_lo)
                 dj_lo = job->slices[n + 1].dj;
             if (job->slices[n + 1].dj > dj_hi)
                 dj_hi = job->slices[n + 1].dj;
         }
+        oi_lo = oi_hi = -f->trans_i - f->shear_i * (double)k;
+        e = -f->trans_i - f->shear_i * (double)k2;
+        if (e < oi_lo) oi_lo = e;
+        if (e > oi_hi) oi_hi = e;
+        dj_lo2 = dj_lo;
+        dj_hi2 = dj_hi;
+        oi_lo2 = oi_lo;
+        oi_hi2 = oi_hi;
+        for (m = n + 1; m <= last; m++) {
+            e = -f->trans_i - f->shear_i * (double)job->slices[m].k;
+            if (e < oi_lo2) oi_lo2 = e;
+            if (e > oi_hi2) oi_hi2 = e;
+            if (job->slices[m].dj < dj_lo2) dj_lo2 = job->slices[m].dj;
+            if (job->slices[m].dj > dj_hi2) dj_hi2 = job->slices[m].dj;
+        }
         /* scanlines both slabs need for rows v0 .. v1 - 1 at any tau:
            q = v + dj and q + 1 */
         {
             int32_t q0 = (int32_t)v0 + dj_lo;
             uint32_t nl = (v1 - v0) + (uint32_t)(dj_hi - dj_lo) + 1;
-            /* the next slice's slab becomes this one's when it covers it */
+            /* the next slice's slab becomes this one's when it covers it;
+               it was decoded for the samples of both steps that read it */
             tmp = cur;
             cur = nxt;
             nxt = tmp;
             if (!(cur->nlines == nl && cur->q0 == q0 && n > 0))
-                slab_fill(job, k, q0, nl, cur, shaded);
+                slab_fill_live(job, k, q0, nl, cur, shaded, oi_lo, oi_hi, dj_lo, dj_hi, v0,
+                               v1);
             if (has_next)
-                slab_fill(job, k2, q0, nl, nxt, shaded);
+                slab_fill_live(job, k2, q0, nl, nxt, shaded, oi_lo2, oi_hi2, dj_lo2, dj_hi2,
+                               v0, v1);
             else
                 slab_clear(nxt);
         }
@@ -727,7 +821,6 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
     slab_clear(cur);
     slab_clear(nxt);
 }
-
 
 /* ---- a supersampled intermediate image ----------------------------------------------
  *
@@ -763,51 +856,6 @@ static uint32_t line_pixels_super(const decoded_line *line, double oi, unsigned 
         out[i].hi = (int32_t)ceil(s * (c1 - oi)) + 1;
     }
     return line->nspans;
-}
-
-/*
- * Decode scanline q for rows [rlo, rhi] of a supersampled slice: a run is
- * skipped when every pixel it can reach is opaque in all those rows (the
- * rows that read the line; others belong to another chunk or thread).
- */
-SW_INLINE void decode_super(const frame_job *job, uint32_t k, int32_t q, double oi,
-                            unsigned s, int32_t rlo, int32_t rhi, decoded_line *line,
-                            int shaded)
-{
-    const composite_scene *sc = job->scene;
-    const rle_volume *rle = sc->rle;
-    const inter_image *img = job->img;
-    const int32_t w = (int32_t)img->w;
-    const uint16_t *runs;
-    const voxel_record *vox;
-    uint32_t r, nruns;
-    int32_t c = 0;
-
-    line->nspans = 0;
-    if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
-        return;
-    rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
-    for (r = 0; r + 1 < nruns; r += 2) {
-        int32_t len = runs[r + 1], lo, hi, v, live = 0;
-        c += runs[r];
-        lo = (int32_t)floor(s * ((double)c - 1.0 - oi));
-        hi = (int32_t)ceil(s * ((double)(c + len) - oi)) + 1;
-        if (lo < 0)
-            lo = 0;
-        if (hi > w)
-            hi = w;
-        for (v = rlo; v <= rhi && !live; v++)
-            live = !opaque_span(img->opaque + (size_t)v * img->opaque_words, (uint32_t)lo,
-                                (uint32_t)hi);
-        if (live) {
-            decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
-            line->spans[line->nspans].lo = c + 1;
-            line->spans[line->nspans].hi = c + 1 + len;
-            line->nspans++;
-        }
-        vox += len;
-        c += len;
-    }
 }
 
 SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_t v0,
@@ -854,8 +902,8 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
         sb->q0 = q_first;
         sb->nlines = nl;
         for (l = 0; l < nl; l++)
-            decode_super(job, sl->k, q_first + (int32_t)l, oi, s, first_row[l], last_row[l],
-                         &sb->line[l], shaded);
+            decode_live(job, sl->k, q_first + (int32_t)l, oi, oi, s, first_row[l],
+                        last_row[l], &sb->line[l], shaded);
 
         for (v = v0; v < v1; v++) {
             const int32_t q = sl->dj + (int32_t)(v / s) + roff[v % s];
