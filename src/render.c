@@ -1,11 +1,15 @@
 /*
  * render.c - the renderer: the pipeline's stages in order.
  *
- *   sw_renderer_create:  classify (classify.c) -> encode along x, y, z (rle.c)
- *   sw_render, a frame:  factor the view (factor.c) -> shading table
- *                        (shade.c) -> composite the slices (composite.c,
- *                        or composite_color.c for the colour ruler)
- *                        -> warp (warp.c)
+ *   sw_renderer_create:  classify (classify.c, classify_labels.c) ->
+ *                        encode along x, y, z (rle_build.c)
+ *   sw_render, a frame:  factor the view (factor.c; supersampled if asked)
+ *                        -> shading table (shade.c) -> composite the slices
+ *                        (composite.c, or composite_color.c for the colour
+ *                        ruler) -> warp (warp.c)
+ *
+ * The renderer keeps a pool of worker threads (parallel.c) for every
+ * stage of both, and the intermediate image between frames.
  */
 #include <math.h>
 #include <string.h>
