@@ -482,7 +482,10 @@ static double vp_side_frame(bench_vp *vp, double az, double el, uint32_t w, uint
     char err[256];
     double t0 = now_ms(), t;
     size_t i;
-    if (bench_vp_render(vp, az, el, rgb, err, sizeof(err)) != 0)
+    /* VolPack's picture moved onto shearwarp's grid (bench_volpack.h), so
+       that the PSNR between the two measures the pictures, not a shift */
+    static const double shift[3] = {0.5, 0.5, 0.5}, pixel[2] = {-0.5, -0.5};
+    if (bench_vp_render_shifted(vp, az, el, shift, pixel, rgb, err, sizeof(err)) != 0)
         die("%s", err);
     t = now_ms() - t0;
     for (i = 0; i < (size_t)w * h; i++) {
