@@ -288,6 +288,17 @@ static void test_demo_and_stats(void **state)
             fail_msg("stats lack %s: %s", keys[i], r.out);
     done(&r);
 
+    /* the quality modes render too */
+    r = sw("--demo", "--size", "48x40", "--quality", "high", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 48, 40);
+    done(&r);
+    r = sw("--demo", "--size", "48x40", "--slice-samples", "3", "--threads", "2", "-o", out,
+           NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 48, 40);
+    done(&r);
+
     /* a turntable and a stats file */
     snprintf(out, sizeof(out), "%s", tu_path(dir, "f_%03d.png"));
     snprintf(stats, sizeof(stats), "%s", tu_path(dir, "s.json"));
