@@ -68,55 +68,45 @@
 #define COMPOSITE_TICKS (1u << COMPOSITE_TICK_BITS)
 #define COMPOSITE_HALF_TICK (COMPOSITE_TICKS / 2)
 
+/* A buffer of at least count elements of size bytes, kept between frames:
+   replaced (contents not kept) only when it is too small. The new block,
+   or NULL with *failed set; *buf and *capacity change only on success. */
+static void *grown(sw_context *ctx, void *buf, size_t *capacity, size_t count, size_t size,
+                   int *failed)
+{
+    void *p;
+    if (count <= *capacity)
+        return buf;
+    p = ctx_alloc_array(ctx, count, size);
+    if (p == NULL) {
+        *failed = 1;
+        return buf;
+    }
+    ctx_free(ctx, buf);
+    *capacity = count;
+    return p;
+}
+
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth)
 {
-    size_t npix, nnext;
+    size_t npix, nnext, words = ((size_t)w + 63) / 64, nwords;
+    int failed = 0;
     if (!checked_mul_size(w, h, &npix) ||
-        !checked_mul_size((size_t)w + 1, h, &nnext) || npix > SIZE_MAX / 16)
+        !checked_mul_size((size_t)w + 1, h, &nnext) || npix > SIZE_MAX / 16 ||
+        !checked_mul_size(words, h, &nwords))
         return ctx_fail(ctx, SW_ERR_LIMIT, "intermediate image %ux%u is too large", w, h);
-    if (npix > img->capacity) {
-        float *rgba = ctx_alloc_array(ctx, npix, 4 * sizeof(float));
-        uint32_t *acc = ctx_alloc_array(ctx, npix, sizeof(uint32_t));
-        if (rgba == NULL || acc == NULL) {
-            ctx_free(ctx, rgba);
-            ctx_free(ctx, acc);
-            return ctx_fail_nomem(ctx, "the intermediate image", npix * 20);
-        }
-        ctx_free(ctx, img->rgba);
-        ctx_free(ctx, img->acc);
-        img->rgba = rgba;
-        img->acc = acc;
-        img->capacity = npix;
-    }
-    if (nnext > img->next_capacity) {
-        uint32_t *n = ctx_alloc_array(ctx, nnext, sizeof(*n));
-        if (n == NULL)
-            return ctx_fail_nomem(ctx, "the skip links", nnext * sizeof(*n));
-        ctx_free(ctx, img->next);
-        img->next = n;
-        img->next_capacity = nnext;
-    }
-    {
-        size_t words = ((size_t)w + 63) / 64, total = words * h;
-        if (total > img->opaque_capacity) {
-            uint64_t *b = ctx_alloc_array(ctx, total, sizeof(*b));
-            if (b == NULL)
-                return ctx_fail_nomem(ctx, "the opaque bits", total * sizeof(*b));
-            ctx_free(ctx, img->opaque);
-            img->opaque = b;
-            img->opaque_capacity = total;
-        }
-        img->opaque_words = (uint32_t)words;
-    }
-    if (with_depth && npix > img->depth_capacity) {
-        float *d = ctx_alloc_array(ctx, npix, sizeof(*d));
-        if (d == NULL)
-            return ctx_fail_nomem(ctx, "the depth plane", npix * sizeof(*d));
-        ctx_free(ctx, img->depth_store);
-        img->depth_store = d;
-        img->depth_capacity = npix;
-    }
+    img->rgba = grown(ctx, img->rgba, &img->capacity, npix, 4 * sizeof(float), &failed);
+    img->acc = grown(ctx, img->acc, &img->acc_capacity, npix, sizeof(uint32_t), &failed);
+    img->next = grown(ctx, img->next, &img->next_capacity, nnext, sizeof(uint32_t), &failed);
+    img->opaque =
+        grown(ctx, img->opaque, &img->opaque_capacity, nwords, sizeof(uint64_t), &failed);
+    if (with_depth)
+        img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
+                                 sizeof(float), &failed);
+    if (failed)
+        return ctx_fail_nomem(ctx, "the intermediate image", npix * 28);
+    img->opaque_words = (uint32_t)words;
     img->depth = with_depth ? img->depth_store : NULL;
     img->w = w;
     img->h = h;

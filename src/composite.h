@@ -27,8 +27,8 @@ typedef struct inter_image {
                             fractional slice order where the opacity
                             reached the depth threshold; then its depth */
     float *depth_store;  /* the allocation behind depth                  */
-    size_t capacity;     /* pixels allocated in rgba and acc             */
-    size_t next_capacity, opaque_capacity, depth_capacity;
+    size_t capacity;     /* pixels allocated in rgba                     */
+    size_t acc_capacity, next_capacity, opaque_capacity, depth_capacity;
     uint32_t opaque_words; /* words per row of opaque                   */
     /* Pixels outside [content_u0, content_u1) x [content_v0, content_v1)
        are empty (the warp need not look at them); the whole image unless
