@@ -118,10 +118,11 @@ sw_status ruler_build(sw_context *ctx, ruler *r, double smallest_opacity,
     return ruler_fill(ctx, r);
 }
 
-int ruler_exact_base(const double *a_in, double *a, size_t n, double tolerance,
+int ruler_exact_base(const double *depth, double *scratch, size_t n, double tolerance,
                      unsigned max_iterations, double *g_out, unsigned *iterations,
                      char *why, size_t why_size)
 {
+    double *a = scratch; /* the remainders, reduced in place */
     double amax = 0.0, m = INFINITY, g;
     size_t i, live = 0;
     unsigned it;
@@ -129,12 +130,12 @@ int ruler_exact_base(const double *a_in, double *a, size_t n, double tolerance,
 
     *iterations = 0;
     for (i = 0; i < n; i++)
-        if (a_in[i] > 0.0 && isfinite(a_in[i])) {
+        if (depth[i] > 0.0 && isfinite(depth[i])) {
             live++;
-            if (a_in[i] > amax)
-                amax = a_in[i];
-            if (a_in[i] < m)
-                m = a_in[i];
+            if (depth[i] > amax)
+                amax = depth[i];
+            if (depth[i] < m)
+                m = depth[i];
         }
     if (live == 0) {
         snprintf(why, why_size, "no transparency strictly between 0 and 1");
@@ -142,8 +143,8 @@ int ruler_exact_base(const double *a_in, double *a, size_t n, double tolerance,
     }
     live = 0;
     for (i = 0; i < n; i++)
-        if (a_in[i] > 0.0 && isfinite(a_in[i]))
-            a[live++] = a_in[i];
+        if (depth[i] > 0.0 && isfinite(depth[i]))
+            a[live++] = depth[i];
 
     /* Remainders modulo the smallest depth, until all vanish. */
     for (it = 1; it <= max_iterations; it++) {
@@ -193,13 +194,13 @@ int ruler_exact_base(const double *a_in, double *a, size_t n, double tolerance,
     }
     for (i = 0; i < n; i++) {
         double q;
-        if (!(a_in[i] > 0.0 && isfinite(a_in[i])))
+        if (!(depth[i] > 0.0 && isfinite(depth[i])))
             continue;
-        q = a_in[i] / g;
+        q = depth[i] / g;
         if (fabs(q - floor(q + 0.5)) > sqrt(tolerance) * q) {
             snprintf(why, why_size,
                      "depth %g is %.9g bases, not a whole number: the "
-                     "reduction did not converge", a_in[i], q);
+                     "reduction did not converge", depth[i], q);
             return 0;
         }
     }

@@ -60,18 +60,18 @@ sw_status ruler_build_params(sw_context *ctx, ruler *r, const sw_ruler_params *p
                              const double *opacities, size_t n);
 
 /*
- * The exact method on optical depths a[0..n-1] > 0 (a = -ln t): the
+ * The exact method on optical depths depth[0..n-1] > 0 (-ln t): the
  * Euclid-like reduction, dividing every transparency by the largest one
  * below 1 until all quotients are 1, i.e. the real GCD of the depths.
- * Returns 1 and the common depth in *g, or 0 with a reason in why when
+ * Returns 1 and the common depth in *g_out, or 0 with a reason in why when
  * the reduction has not ended after max_iterations rounds, or the base
  * becomes finer than tolerance times the largest depth (incommensurable
  * in double precision), or the depths are not multiples of it within
  * tolerance. scratch holds n doubles. *iterations receives the rounds
  * used either way.
  */
-int ruler_exact_base(const double *a, double *scratch, size_t n, double tolerance,
-                     unsigned max_iterations, double *g, unsigned *iterations,
+int ruler_exact_base(const double *depth, double *scratch, size_t n, double tolerance,
+                     unsigned max_iterations, double *g_out, unsigned *iterations,
                      char *why, size_t why_size);
 
 void ruler_free(sw_context *ctx, ruler *r);
