@@ -540,8 +540,8 @@ SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
  * (u - trans_i - shear_i kk, v - trans_j - shear_j kk), interpolated
  * bilinearly in both slices at that same (i, j) and blended (1 - tau, tau):
  * trilinear interpolation. Each sample stands for d / m of ray. Both
- * slices' scanlines over the chunk's rows are decoded in full ("slabs");
- * the opacity-driven skipping of decoding is left to the plain kernel.
+ * slices' scanlines over the chunk's rows are decoded into "slabs", a run
+ * only if some pixel that may read it is not yet opaque (decode_live).
  */
 
 typedef struct slab {
@@ -549,32 +549,6 @@ typedef struct slab {
     uint32_t nlines;      /* scanlines held: q0 .. q0 + nlines - 1     */
     decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
 } slab;
-
-/* Decode every visible voxel of scanline q of slice k. */
-SW_INLINE void decode_full(const frame_job *job, uint32_t k, int32_t q, decoded_line *line,
-                           int shaded)
-{
-    const composite_scene *sc = job->scene;
-    const rle_volume *rle = sc->rle;
-    const uint16_t *runs;
-    const voxel_record *vox;
-    uint32_t r, nruns;
-    int32_t c = 0;
-    line->nspans = 0;
-    if (q < 0 || (uint32_t)q >= rle->nj)
-        return;
-    rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
-    for (r = 0; r + 1 < nruns; r += 2) {
-        int32_t len = runs[r + 1];
-        c += runs[r];
-        decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
-        line->spans[line->nspans].lo = c + 1;
-        line->spans[line->nspans].hi = c + 1 + len;
-        line->nspans++;
-        vox += len;
-        c += len;
-    }
-}
 
 /*
  * Decode scanline q of slice k for rows [rlo, rhi] (the rows that read it;
@@ -630,17 +604,6 @@ static void slab_clear(slab *sb)
     for (l = 0; l < sb->nlines; l++)
         clear_line(&sb->line[l]);
     sb->nlines = 0;
-}
-
-SW_INLINE void slab_fill(const frame_job *job, uint32_t k, int32_t q0, uint32_t n, slab *sb,
-                         int shaded)
-{
-    uint32_t l;
-    slab_clear(sb);
-    sb->q0 = q0;
-    sb->nlines = n;
-    for (l = 0; l < n; l++)
-        decode_full(job, k, q0 + (int32_t)l, &sb->line[l], shaded);
 }
 
 /* The pixels the decoded runs of a line reach with column offset di. */
@@ -819,7 +782,7 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
  * di + m + off[r] and one more, with weights that depend only on the
  * residue r (a table of s entries per slice), and row v = s n + rr reads
  * scanlines dj + n + roff[rr] and one more. A chunk's scanlines are decoded
- * in full into a slab (as for interpolated slices); the warp then magnifies
+ * into a slab (as for interpolated slices); the warp then magnifies
  * s times less, so silhouettes are composited at their own resolution
  * instead of interpolated afterwards.
  */
