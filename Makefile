@@ -123,7 +123,8 @@ tsan: deps
 # the only file that sees volpack.h. make bench and make bench-paper take
 # minutes; make test runs only bench --smoke (a correctness check).
 BENCH       := $(BUILD)/bench
-BENCH_OBJ   := $(BUILD)/tools/bench.o $(BUILD)/tools/bench_volpack.o
+BENCH_OBJ   := $(BUILD)/tools/bench.o $(BUILD)/tools/bench_volpack.o \
+               $(BUILD)/tools/tool_util.o
 BENCH_OUT   := $(BUILD)/bench-results
 VOLPACK_LIB ?= -l:libvolpack.a
 
@@ -153,6 +154,7 @@ bench-paper: deps
 # make test runs only quality --smoke (the numbers are sane, not good).
 QUALITY     := $(BUILD)/quality
 QUALITY_OBJ := $(BUILD)/tools/quality.o $(BUILD)/tools/bench_volpack.o \
+               $(BUILD)/tools/tool_util.o \
                $(BUILD)/tests/reference.o
 QUALITY_OUT := $(BUILD)/quality-results
 

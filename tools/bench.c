@@ -44,6 +44,7 @@
 #include <zlib.h>
 
 #include "bench_volpack.h"
+#include "tool_util.h"
 #include "shearwarp.h"
 
 #define BRAIN_PATH "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"
@@ -53,33 +54,6 @@
 #define SMOKE_PSNR_FLOOR 24.0 /* dB; measured 28.9 at the worst view */
 
 /* ---- small helpers ------------------------------------------------------ */
-
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-__attribute__((format(printf, 1, 2), noreturn))
-static void die(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, "bench: ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-    exit(70);
-}
-
-static void *xmalloc(size_t n)
-{
-    void *p = malloc(n ? n : 1);
-    if (p == NULL)
-        die("out of memory");
-    return p;
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -138,23 +112,6 @@ static double coverage(const uint8_t *rgba, size_t pixels)
     for (i = 0; i < pixels; i++)
         lit += (rgba[4 * i] | rgba[4 * i + 1] | rgba[4 * i + 2]) != 0;
     return (double)lit / pixels;
-}
-
-static void mkdir_p(const char *dir)
-{
-    char buf[4096];
-    size_t i, n = strlen(dir);
-    if (n >= sizeof(buf))
-        die("output folder name too long: %s", dir);
-    memcpy(buf, dir, n + 1);
-    for (i = 1; i <= n; i++)
-        if (buf[i] == '/' || buf[i] == '\0') {
-            char c = buf[i];
-            buf[i] = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                die("cannot create folder %s", buf);
-            buf[i] = c;
-        }
 }
 
 /* ---- volumes ------------------------------------------------------------ */
@@ -952,6 +909,8 @@ int main(int argc, char **argv)
     mri m;
     char path[4200];
     FILE *csv, *frames, *gp;
+
+    tool_name = "bench";
 
     memset(&c, 0, sizeof(c));
     memset(&m, 0, sizeof(m));

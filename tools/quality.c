@@ -63,6 +63,7 @@
 
 #include "../tests/reference.h"
 #include "bench_volpack.h"
+#include "tool_util.h"
 #include "shearwarp.h"
 
 #define BRAIN_PATH "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"
@@ -117,59 +118,6 @@ static const char *renderer_name(size_t k)
 }
 
 /* ---- small helpers -------------------------------------------------------- */
-
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-__attribute__((format(printf, 1, 2), noreturn))
-static void die(const char *fmt, ...)
-{
-    va_list ap;
-    fflush(stdout);
-    fprintf(stderr, "quality: ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-    exit(70);
-}
-
-static void *xmalloc(size_t n)
-{
-    void *p = malloc(n ? n : 1);
-    if (p == NULL)
-        die("out of memory");
-    return p;
-}
-
-static void *xcalloc(size_t n, size_t size)
-{
-    void *p = calloc(n ? n : 1, size ? size : 1);
-    if (p == NULL)
-        die("out of memory");
-    return p;
-}
-
-static void mkdir_p(const char *dir)
-{
-    char buf[4096];
-    size_t i, n = strlen(dir);
-    if (n >= sizeof(buf))
-        die("output folder name too long: %s", dir);
-    memcpy(buf, dir, n + 1);
-    for (i = 1; i <= n; i++)
-        if (buf[i] == '/' || buf[i] == '\0') {
-            char c = buf[i];
-            buf[i] = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                die("cannot create folder %s", buf);
-            buf[i] = c;
-        }
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -1616,6 +1564,8 @@ int main(int argc, char **argv)
     int smoke = 0, a;
     output out;
     char path[4200];
+
+    tool_name = "quality";
 
     for (a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--smoke") == 0) {
