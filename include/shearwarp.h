@@ -594,8 +594,11 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
  */
 sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out);
 
-/* Change the shading and output fields of the options; the
-   classification fields must equal those the renderer was made with. */
+/* Change the shading and output fields of the options; min_opacity and
+   max_opacity must equal those the renderer was made with. composite may
+   change between the transparency ruler, float and auto; to the colour
+   ruler only if the renderer was made with it (or for labels), since
+   only then do its records keep classes (SW_ERR_INVALID otherwise). */
 sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts);
 
 /*

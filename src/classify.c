@@ -32,16 +32,16 @@ static void class_mapping(const sw_volume *vol, classified *c)
 {
     switch (vol->desc.type) {
     case SW_UINT8:
-        c->nclasses = 256; c->class_lo = 0.0; c->class_scale = 1.0;
+        c->nclasses = 256; c->class_lo = 0.0; c->class_scale = 1.0; c->class_direct = 1;
         return;
     case SW_INT8:
-        c->nclasses = 256; c->class_lo = -128.0; c->class_scale = 1.0;
+        c->nclasses = 256; c->class_lo = -128.0; c->class_scale = 1.0; c->class_direct = 1;
         return;
     case SW_UINT16:
-        c->nclasses = 65536; c->class_lo = 0.0; c->class_scale = 1.0;
+        c->nclasses = 65536; c->class_lo = 0.0; c->class_scale = 1.0; c->class_direct = 1;
         return;
     case SW_INT16:
-        c->nclasses = 65536; c->class_lo = -32768.0; c->class_scale = 1.0;
+        c->nclasses = 65536; c->class_lo = -32768.0; c->class_scale = 1.0; c->class_direct = 1;
         return;
     case SW_UINT32:
     case SW_INT32:
@@ -147,36 +147,49 @@ static inline uint16_t normal_of(const classified *c, const double g[3])
  * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
  * the streaming pass and the slow path, so the two agree to the bit.
  */
-SW_INLINE int classify_from(const classified *c, const tf_curve *grad, float value,
-                            const float nb[6], const uint32_t pos[3], voxel_record *out)
+SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
+                            float value, const float nb[6], const uint32_t pos[3],
+                            int interior, voxel_record *out)
 {
-    const uint32_t cls = class_of(c, value);
     double a = c->class_alpha[cls], g[3];
     unsigned axis;
     if (!(a > c->min_opacity))
         return 0;
-    for (axis = 0; axis < 3; axis++) {
-        uint32_t n = c->dims[axis];
-        if (n < 2)
-            g[axis] = 0.0;
-        else if (pos[axis] == 0)
-            g[axis] = (double)nb[2 * axis + 1] - value;
-        else if (pos[axis] == n - 1)
-            g[axis] = (double)value - nb[2 * axis];
-        else
+    if (interior) {
+        /* no face on any side: what the loop below computes, untested */
+        for (axis = 0; axis < 3; axis++)
             g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+    } else {
+        for (axis = 0; axis < 3; axis++) {
+            uint32_t n = c->dims[axis];
+            if (n < 2)
+                g[axis] = 0.0;
+            else if (pos[axis] == 0)
+                g[axis] = (double)nb[2 * axis + 1] - value;
+            else if (pos[axis] == n - 1)
+                g[axis] = (double)value - nb[2 * axis];
+            else
+                g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+        }
     }
     if (grad->count > 0) {
-        double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2], f;
         /* below the ramp's leading zeros no square root is needed */
         if (m2 <= c->gradient_zero_sq)
             return 0;
-        a *= gradient_factor(grad, sqrt(m2));
+        f = gradient_factor(grad, sqrt(m2));
+        if (f != 1.0) {
+            a *= f;
+            if (!(a > c->min_opacity))
+                return 0;
+            out->code = classify_code(c, a);
+            goto coded;
+        }
     }
-    if (!(a > c->min_opacity))
-        return 0;
-    out->step = (uint16_t)ruler_step(&c->ruler, a);
-    out->class_id = (uint16_t)cls;
+    /* the class's own opacity: its code is known (no logarithm) */
+    out->code = c->class_code[cls];
+coded:
+    out->colour = c->class_colour[cls];
     out->normal = normal_of(c, g);
     return 1;
 }
@@ -191,7 +204,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, float val
 #define CLASSIFY_BLOCK 8u
 
 typedef struct slice_out {
-    voxel_record *records;
+    void *records;                /* stored (voxel_store)              */
     uint32_t count;
 } slice_out;
 
@@ -202,49 +215,89 @@ typedef struct classify_job {
     classified *c;
     slice_out *slices;
     float *window;           /* per thread: 3 slices of samples         */
-    voxel_record *scratch;   /* per thread: one slice of records        */
+    uint8_t *scratch;        /* per thread: one slice of stored records */
     parallel_counter next;
     int failed;              /* an allocation failed                    */
 } classify_job;
 
-static void classify_slice(classify_job *job, unsigned thread, uint32_t z, float *win[3])
+/* The class of a value: for 8- and 16-bit integer data the value less the
+   type's lowest (class_of's arithmetic gives exactly that), else class_of. */
+SW_INLINE uint32_t class_quick(const classified *c, float value, int direct)
 {
-    classified *c = job->c;
+    return direct ? (uint32_t)((int32_t)value - (int32_t)c->class_lo) : class_of(c, value);
+}
+
+/* Row y of slice z. Voxels off every face (interior) take the gradient
+   without the face tests and their neighbours without bounds tests. */
+SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z, float *win[3],
+                                uint8_t *out, uint32_t count, uint64_t *bits, int direct)
+{
+    const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const tf_curve *grad = &job->tf->gradient;
-    voxel_record *out = job->scratch + (size_t)thread * nx * ny;
-    uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
-    uint32_t x, y, count = 0;
-    memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
+    const voxel_format format = c->format;
+    const float *row = win[1] + (size_t)y * nx;
+    const float *below = win[0] + (size_t)y * nx, *above = win[2] + (size_t)y * nx;
+    const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
+    uint32_t x;
 
-    for (y = 0; y < ny; y++) {
-        const float *row = win[1] + (size_t)y * nx;
-        for (x = 0; x < nx; x++) {
-            const uint32_t pos[3] = {x, y, z};
-            float nb[6];
-            /* most voxels are clear by their class alone */
-            if (!(c->class_alpha[class_of(c, row[x])] > c->min_opacity))
-                continue;
+    for (x = 0; x < nx; x++) {
+        const uint32_t cls = class_quick(c, row[x], direct);
+        const uint32_t pos[3] = {x, y, z};
+        float nb[6];
+        voxel_record rec;
+        int visible;
+        /* most voxels are clear by their class alone */
+        if (!(c->class_alpha[cls] > c->min_opacity))
+            continue;
+        if (row_inside && x > 0 && x + 1 < nx) {
+            nb[0] = row[x - 1];
+            nb[1] = row[x + 1];
+            nb[2] = (row - nx)[x];
+            nb[3] = (row + nx)[x];
+            nb[4] = below[x];
+            nb[5] = above[x];
+            visible = classify_from(c, grad, cls, row[x], nb, pos, 1, &rec);
+        } else {
             nb[0] = x > 0 ? row[x - 1] : 0.0f;
             nb[1] = x + 1 < nx ? row[x + 1] : 0.0f;
             nb[2] = y > 0 ? (row - nx)[x] : 0.0f;
             nb[3] = y + 1 < ny ? (row + nx)[x] : 0.0f;
-            nb[4] = z > 0 ? win[0][(size_t)y * nx + x] : 0.0f;
-            nb[5] = z + 1 < nz ? win[2][(size_t)y * nx + x] : 0.0f;
-            if (classify_from(c, grad, row[x], nb, pos, &out[count])) {
-                bits[(size_t)y * c->row_words + (x >> 6)] |= (uint64_t)1 << (x & 63);
-                count++;
-            }
+            nb[4] = z > 0 ? below[x] : 0.0f;
+            nb[5] = z + 1 < nz ? above[x] : 0.0f;
+            visible = classify_from(c, grad, cls, row[x], nb, pos, 0, &rec);
+        }
+        if (visible) {
+            voxel_store(out, count, format, &rec);
+            bits[(size_t)y * c->row_words + (x >> 6)] |= (uint64_t)1 << (x & 63);
+            count++;
         }
     }
+    return count;
+}
+
+static void classify_slice(classify_job *job, unsigned thread, uint32_t z, float *win[3])
+{
+    classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1];
+    const voxel_format format = c->format;
+    const int direct = c->class_direct;
+    uint8_t *out = job->scratch + (size_t)thread * nx * ny * voxel_bytes(format);
+    uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
+    uint32_t y, count = 0;
+    memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
+
+    for (y = 0; y < ny; y++)
+        count = direct ? classify_row(job, y, z, win, out, count, bits, 1)
+                       : classify_row(job, y, z, win, out, count, bits, 0);
     job->slices[z].count = count;
     if (count > 0) {
-        job->slices[z].records = ctx_alloc_array(job->ctx, count, sizeof(voxel_record));
+        job->slices[z].records = ctx_alloc_array(job->ctx, count, voxel_bytes(format));
         if (job->slices[z].records == NULL) {
             job->failed = 1;
             return;
         }
-        memcpy(job->slices[z].records, out, count * sizeof(voxel_record));
+        memcpy(job->slices[z].records, out, count * voxel_bytes(format));
     }
 }
 
@@ -350,6 +403,11 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         min_transparency = 1.0 / (1 << 20);
     st = ruler_build(ctx, &c->ruler, c->smallest_opacity, min_transparency,
                      RULER_DEFAULT_PRECISION);
+    if (st == SW_OK)
+        st = classify_build_codes(ctx, c);
+    /* the colour ruler reads classes from the records */
+    if (st == SW_OK)
+        st = classify_build_palette(ctx, c, opts->composite == SW_COMPOSITE_COLOR_RULER);
     if (st != SW_OK) {
         classify_free(ctx, c);
         return st;
@@ -362,7 +420,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     job.c = c;
     job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
     job.window = ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
-    job.scratch = ctx_alloc_array(ctx, nthreads, slice * sizeof(voxel_record));
+    job.scratch = ctx_alloc_array(ctx, nthreads, slice * voxel_bytes(c->format));
     if (!job.slices || !job.window || !job.scratch) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
@@ -372,23 +430,23 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     else
         parallel_run(ctx, 1, classify_worker, &job);
     if (job.failed) {
-        st = ctx_fail_nomem(ctx, "a slice's classified voxels", slice * sizeof(voxel_record));
+        st = ctx_fail_nomem(ctx, "a slice's classified voxels", slice * voxel_bytes(c->format));
         goto done;
     }
 
     /* the slices' records, in memory order: the z encoding's voxels */
     for (z = 0; z < c->dims[2]; z++)
         total += job.slices[z].count;
-    c->records = ctx_alloc_array(ctx, total ? total : 1, sizeof(voxel_record));
+    c->records = ctx_alloc_array(ctx, total ? total : 1, voxel_bytes(c->format));
     if (c->records == NULL) {
-        st = ctx_fail_nomem(ctx, "the classified voxels", total * sizeof(voxel_record));
+        st = ctx_fail_nomem(ctx, "the classified voxels", total * voxel_bytes(c->format));
         goto done;
     }
     total = 0;
     for (z = 0; z < c->dims[2]; z++) {
         if (job.slices[z].count)
-            memcpy(c->records + total, job.slices[z].records,
-                   job.slices[z].count * sizeof(voxel_record));
+            memcpy((uint8_t *)c->records + total * voxel_bytes(c->format),
+                   job.slices[z].records, job.slices[z].count * voxel_bytes(c->format));
         total += job.slices[z].count;
     }
     c->nontransparent = total;
@@ -407,6 +465,104 @@ done:
     return st;
 }
 
+/*
+ * Step codes (classify.h). Codes 1 .. 511 are steps 1 .. 511; codes 512 ..
+ * 1023 are round(512 (L / 512)^((code - 512) / 511)), the last one L; a
+ * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
+ * takes the code of the nearest step, ties to the smaller.
+ */
+sw_status classify_build_codes(sw_context *ctx, classified *c)
+{
+    const uint32_t L = c->ruler.length;
+    uint32_t code, s;
+
+    ctx_free(ctx, c->step_code);
+    c->step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
+    if (c->step_code == NULL)
+        return ctx_fail_nomem(ctx, "the step codes", ((size_t)L + 1) * sizeof(uint16_t));
+    for (code = 0; code < VOXEL_CODES; code++) {
+        double step;
+        if (L < VOXEL_CODES || code < VOXEL_EXACT_CODES)
+            step = code < L ? code : L;
+        else
+            step = floor(VOXEL_EXACT_CODES *
+                             pow((double)L / VOXEL_EXACT_CODES,
+                                 (double)(code - VOXEL_EXACT_CODES) /
+                                     (VOXEL_CODES - 1 - VOXEL_EXACT_CODES)) +
+                         0.5);
+        if (step > L)
+            step = L;
+        c->code_step[code] = (uint16_t)step;
+        c->code_stepf[code] = (float)step;
+    }
+    /* the steps of successive codes never decrease: walk both at once */
+    code = 0;
+    for (s = 0; s <= L; s++) {
+        while (code + 1 < VOXEL_CODES && c->code_step[code + 1] <= s)
+            code++;
+        if (code + 1 < VOXEL_CODES && c->code_step[code] < s &&
+            (uint32_t)c->code_step[code + 1] - s < s - (uint32_t)c->code_step[code])
+            c->step_code[s] = (uint16_t)(code + 1);
+        else
+            c->step_code[s] = (uint16_t)code;
+    }
+    /* each class at its own opacity (most visible voxels: no gradient
+       ramp, or the ramp at 1) */
+    ctx_free(ctx, c->class_code);
+    c->class_code = ctx_calloc_array(ctx, c->nclasses, sizeof(uint16_t));
+    if (c->class_code == NULL)
+        return ctx_fail_nomem(ctx, "the step codes", (size_t)c->nclasses * 2);
+    for (s = 0; s < c->nclasses; s++)
+        if (c->class_alpha[s] > c->min_opacity)
+            c->class_code[s] = classify_code(c, c->class_alpha[s]);
+    return SW_OK;
+}
+
+sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
+{
+    uint32_t k, n = 0;
+    const float *prev = NULL;
+
+    c->class_colour = ctx_calloc_array(ctx, c->nclasses, sizeof(uint32_t));
+    if (c->class_colour == NULL)
+        return ctx_fail_nomem(ctx, "the palette", (size_t)c->nclasses * 4);
+    if (by_class) {
+        for (k = 0; k < c->nclasses; k++)
+            c->class_colour[k] = k;
+        c->palette_rgb = c->class_rgb;
+        c->palette_is_classes = 1;
+        c->npalette = c->nclasses;
+    } else {
+        c->palette_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
+        if (c->palette_rgb == NULL)
+            return ctx_fail_nomem(ctx, "the palette", (size_t)c->nclasses * 12);
+        /* a transfer function's colour is piecewise linear in the value:
+           equal colours come in runs of classes, so comparing each with
+           the last kept one finds them (a colour met again later only
+           costs an entry) */
+        for (k = 0; k < c->nclasses; k++) {
+            const float *rgb = c->class_rgb + 3 * (size_t)k;
+            if (!(c->class_alpha[k] > c->min_opacity))
+                continue;
+            if (prev == NULL || memcmp(prev, rgb, 3 * sizeof(float)) != 0) {
+                memcpy(c->palette_rgb + 3 * (size_t)n, rgb, 3 * sizeof(float));
+                prev = rgb;
+                n++;
+            }
+            c->class_colour[k] = n - 1;
+        }
+        if (n == 0) { /* nothing visible: one black entry */
+            memset(c->palette_rgb, 0, 3 * sizeof(float));
+            n = 1;
+        }
+        c->npalette = n;
+    }
+    c->format = c->npalette == 1                      ? VOXEL_NARROW
+                : c->npalette <= VOXEL_PACKED_COLOURS ? VOXEL_PACKED
+                                                      : VOXEL_WIDE;
+    return SW_OK;
+}
+
 int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
                    voxel_record *out)
 {
@@ -420,8 +576,8 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
             return 0;
         gradient_at(c, x, y, z, g);
         out->normal = c->normal != NULL ? c->normal[i] : normal_of(c, g);
-        out->step = (uint16_t)ruler_step(&c->ruler, a);
-        out->class_id = (uint16_t)class_of(c, c->values[i]);
+        out->code = classify_code(c, a);
+        out->colour = c->class_colour[class_of(c, c->values[i])];
         return 1;
     }
     /* the slow path, from the volume itself: the same arithmetic as the
@@ -437,7 +593,8 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
         if (y + 1 < c->dims[1]) nb[3] = (float)volume_value(vol, i + sy);
         if (z > 0) nb[4] = (float)volume_value(vol, i - sz);
         if (z + 1 < c->dims[2]) nb[5] = (float)volume_value(vol, i + sz);
-        return classify_from(c, &c->tf->gradient, (float)volume_value(vol, i), nb, pos, out);
+        const float value = (float)volume_value(vol, i);
+        return classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, out);
     }
 }
 
@@ -461,7 +618,16 @@ void classify_free(sw_context *ctx, classified *c)
     classify_release_dense(ctx, c);
     ctx_free(ctx, c->class_rgb);
     ctx_free(ctx, c->class_alpha);
+    ctx_free(ctx, c->step_code);
+    ctx_free(ctx, c->class_code);
+    ctx_free(ctx, c->class_colour);
+    if (!c->palette_is_classes)
+        ctx_free(ctx, c->palette_rgb);
     ruler_free(ctx, &c->ruler);
     c->class_rgb = NULL;
     c->class_alpha = NULL;
+    c->step_code = NULL;
+    c->class_code = NULL;
+    c->class_colour = NULL;
+    c->palette_rgb = NULL;
 }

@@ -5,15 +5,101 @@
 #ifndef SW_CLASSIFY_H
 #define SW_CLASSIFY_H
 
+#include <string.h>
+
 #include "context.h"
 #include "ruler.h"
+#include "shade.h"
 
-/* One classified, non-transparent voxel as the compositor reads it. */
+/*
+ * One classified, non-transparent voxel. Its ruler step at unit distance
+ * is held as a 10-bit code (classified.code_step turns it into marks):
+ * codes below VOXEL_EXACT_CODES are the step itself; above, the codes
+ * space steps geometrically up to the ruler's length, so a step is kept
+ * within half a ratio of (L / 512)^(1/511), at most 0.47% of its value
+ * (L <= 65535), where an opacity that large shows the error least.
+ */
+#define VOXEL_CODE_BITS 10u
+#define VOXEL_CODES (1u << VOXEL_CODE_BITS)
+#define VOXEL_EXACT_CODES 512u
+
 typedef struct voxel_record {
-    uint16_t step;     /* ruler step at unit distance (>= 1)           */
-    uint16_t class_id; /* row of the class table: its base colour      */
-    uint16_t normal;   /* quantised normal (shade.h), for the shader   */
+    uint16_t code;   /* step code (>= 1)                                */
+    uint16_t normal; /* quantised normal (shade.h), for the shader      */
+    uint32_t colour; /* row of the palette (classified.palette_rgb):
+                        its base colour; the class itself when the
+                        palette is the class table                      */
 } voxel_record;
+
+/*
+ * How the encodings store a record: in as few bytes as the palette
+ * allows, the layout fixed for a volume (one test a run in the decoder).
+ *
+ *   narrow  3 bytes   [ code:10 | normal:14 ]            one colour
+ *   packed  uint32    [ colour:8 | code:10 | normal:14 ] <= 256 colours
+ *   wide    3 uint16  [ code ] [ normal ] [ colour ]     more
+ *
+ * (fields high to low bit; narrow is little-endian bytes). A shaded volume
+ * of one colour - a CT bone, VolPack's own look - thus takes 3 bytes a
+ * voxel, as VolPack's normal and opacity byte do.
+ */
+typedef enum voxel_format {
+    VOXEL_NARROW = 3,
+    VOXEL_PACKED = 4,
+    VOXEL_WIDE = 6
+} voxel_format;
+#define VOXEL_PACKED_COLOURS 256u
+#define VOXEL_NORMAL_MASK ((1u << SHADE_NORMAL_BITS) - 1)
+
+static inline size_t voxel_bytes(voxel_format f) { return (size_t)f; }
+
+static inline void voxel_store(void *base, size_t i, voxel_format f, const voxel_record *r)
+{
+    const uint32_t low = (uint32_t)r->normal | (uint32_t)r->code << SHADE_NORMAL_BITS;
+    if (f == VOXEL_NARROW) {
+        uint8_t *b = (uint8_t *)base + 3 * i;
+        b[0] = (uint8_t)low;
+        b[1] = (uint8_t)(low >> 8);
+        b[2] = (uint8_t)(low >> 16);
+    } else if (f == VOXEL_PACKED) {
+        ((uint32_t *)base)[i] = low | r->colour << 24;
+    } else {
+        uint16_t *w = (uint16_t *)base + 3 * i;
+        w[0] = r->code;
+        w[1] = r->normal;
+        w[2] = (uint16_t)r->colour;
+    }
+}
+
+static inline void voxel_load(const void *base, size_t i, voxel_format f, voxel_record *r)
+{
+    if (f == VOXEL_WIDE) {
+        const uint16_t *w = (const uint16_t *)base + 3 * i;
+        r->code = w[0];
+        r->normal = w[1];
+        r->colour = w[2];
+    } else {
+        uint32_t w;
+        if (f == VOXEL_NARROW) {
+            const uint8_t *b = (const uint8_t *)base + 3 * i;
+            w = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16;
+        } else {
+            w = ((const uint32_t *)base)[i];
+        }
+        r->normal = (uint16_t)(w & VOXEL_NORMAL_MASK);
+        r->code = (uint16_t)((w >> SHADE_NORMAL_BITS) & (VOXEL_CODES - 1));
+        r->colour = w >> 24;
+    }
+}
+
+static inline void voxel_copy(void *dst, size_t di, const void *src, size_t si, voxel_format f)
+{
+    if (f == VOXEL_PACKED)
+        ((uint32_t *)dst)[di] = ((const uint32_t *)src)[si];
+    else
+        memcpy((uint8_t *)dst + di * (size_t)f, (const uint8_t *)src + si * (size_t)f,
+               (size_t)f);
+}
 
 typedef struct classified {
     uint32_t dims[3];
@@ -22,18 +108,33 @@ typedef struct classified {
        Integer types of 16 bits or fewer map one value to one class. */
     uint32_t nclasses;
     double class_lo, class_scale; /* class = round((value - lo) * scale) */
+    int class_direct;             /* 8/16-bit integers: class = value - lo */
     float *class_rgb;             /* 3 * nclasses                        */
     double *class_alpha;          /* nclasses                            */
     ruler ruler;
     double smallest_opacity;      /* the ruler's base opacity O1         */
+    /* The palette: the distinct base colours of the classes that can be
+       visible, and each class's row (the class table itself when the
+       colour ruler, which needs classes, may run). */
+    float *palette_rgb;           /* 3 * npalette                        */
+    uint32_t npalette;
+    uint32_t *class_colour;       /* nclasses: class -> palette row      */
+    int palette_is_classes;       /* palette_rgb is class_rgb            */
+    voxel_format format;          /* how records are stored              */
+    uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
+    float code_stepf[VOXEL_CODES];   /* the same, as float               */
+    uint16_t *step_code;          /* step 0 .. L -> nearest code         */
+    uint16_t *class_code;         /* nclasses: the code of each class's
+                                     opacity (0 where it is invisible)   */
     uint64_t nontransparent;
     /* Scalar volumes (classify_build): the result of one streaming pass,
        needed only while encoding. */
     uint64_t *bits;               /* visibility, memory order: rows of
                                      row_words words                     */
     size_t row_words;
-    voxel_record *records;        /* the visible voxels in memory order:
-                                     the z encoding takes them over      */
+    void *records;                /* the visible voxels in memory order,
+                                     stored (voxel_store): the z
+                                     encoding takes them over            */
     int records_in_place;         /* the encoder took them (rle_build.c) */
     const sw_volume *vol;         /* for the slow path (classify_voxel)  */
     const sw_transfer *tf;
@@ -70,6 +171,21 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
    is transparent. Needs the dense arrays. */
 int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
                    voxel_record *out);
+
+/* The step codes of c->ruler: code_step, code_stepf and step_code.
+   Called by both builders once the ruler exists. */
+sw_status classify_build_codes(sw_context *ctx, classified *c);
+
+/* The palette and the record format, from the class table: the classes
+   themselves when by_class (labels, the colour ruler), else the distinct
+   colours of the classes above min_opacity. Called by both builders. */
+sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class);
+
+/* The code whose step is nearest the ruler step of an opacity. */
+static inline uint16_t classify_code(const classified *c, double opacity)
+{
+    return c->step_code[ruler_step(&c->ruler, opacity)];
+}
 
 /* Free the dense arrays once the encodings are built. */
 void classify_release_dense(sw_context *ctx, classified *c);

@@ -75,6 +75,10 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);
     st = ruler_build(ctx, &c->ruler, smallest, min_transparency, RULER_DEFAULT_PRECISION);
+    if (st == SW_OK)
+        st = classify_build_codes(ctx, c);
+    if (st == SW_OK)
+        st = classify_build_palette(ctx, c, 1);
     if (st != SW_OK) {
         classify_free(ctx, c);
         return st;

@@ -227,24 +227,54 @@ typedef struct frame_job {
 
 /* ---- decoding a scanline ---------------------------------------------------------- */
 
-/* Shade voxels [0, n) of a run into out[0, n). */
-SW_INLINE void decode_voxels(const voxel_record *vox, int32_t n, const float *class_rgb,
-                             const shade_entry *shade, v4f *out, int shaded)
+/* Shade one voxel: its premultiplied sample (St C, St). */
+SW_INLINE v4f decode_one(uint32_t colour, uint32_t code, uint32_t normal,
+                         const composite_scene *sc, int shaded)
 {
+    const float *base = sc->palette_rgb + 3 * (size_t)colour;
+    const float st = sc->code_step[code];
+    v4f s;
+    if (shaded) {
+        shade_entry e = sc->shade[normal];
+        s = (v4f){base[0] * e.diffuse + e.specular, base[1] * e.diffuse + e.specular,
+                  base[2] * e.diffuse + e.specular, 1.0f};
+    } else {
+        s = (v4f){base[0], base[1], base[2], 1.0f};
+    }
+    return s * st;
+}
+
+/* Shade voxels first .. first + n - 1 of the encoding into out[0, n). The
+   record format is the volume's (classify.h): one test a run, not a voxel. */
+SW_INLINE void decode_voxels(const composite_scene *sc, uint64_t first, int32_t n, v4f *out,
+                             int shaded)
+{
+    const rle_volume *rle = sc->rle;
     int32_t i;
-    for (i = 0; i < n; i++) {
-        const voxel_record *x = vox + i;
-        const float *base = class_rgb + 3 * (size_t)x->class_id;
-        float st = (float)x->step;
-        v4f s;
-        if (shaded) {
-            shade_entry e = shade[x->normal];
-            s = (v4f){base[0] * e.diffuse + e.specular, base[1] * e.diffuse + e.specular,
-                      base[2] * e.diffuse + e.specular, 1.0f};
-        } else {
-            s = (v4f){base[0], base[1], base[2], 1.0f};
+    switch (rle->format) {
+    case VOXEL_NARROW: {
+        const uint8_t *b = (const uint8_t *)rle->voxels + 3 * first;
+        for (i = 0; i < n; i++, b += 3) {
+            const uint32_t w = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16;
+            out[i] = decode_one(0, w >> SHADE_NORMAL_BITS, w & VOXEL_NORMAL_MASK, sc, shaded);
         }
-        out[i] = s * st;
+        break;
+    }
+    case VOXEL_PACKED: {
+        const uint32_t *vox = (const uint32_t *)rle->voxels + first;
+        for (i = 0; i < n; i++) {
+            const uint32_t w = vox[i];
+            out[i] = decode_one(w >> 24, (w >> SHADE_NORMAL_BITS) & (VOXEL_CODES - 1),
+                                w & VOXEL_NORMAL_MASK, sc, shaded);
+        }
+        break;
+    }
+    case VOXEL_WIDE: {
+        const uint16_t *vox = (const uint16_t *)rle->voxels + 3 * first;
+        for (i = 0; i < n; i++, vox += 3)
+            out[i] = decode_one(vox[2], vox[0], vox[1], sc, shaded);
+        break;
+    }
     }
 }
 
@@ -283,9 +313,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     const rle_volume *rle = sc->rle;
     const inter_image *img = job->img;
     const uint16_t *runs;
-    const voxel_record *vox;
-    const float *class_rgb = sc->class_rgb;
-    const shade_entry *shade = sc->shade;
+    uint64_t vox;
     const uint64_t *upper = NULL, *lower = NULL;
     const int32_t di = sl->di, w = (int32_t)img->w;
     int32_t vt = q - sl->dj, c = 0;
@@ -317,10 +345,11 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     /* the records are read where live pixels are, not in a stream the
        hardware can follow: ask for the next scanline's first lines early */
     if ((uint32_t)q + 1 < rle->nj) {
-        const voxel_record *nv = rle->voxels + rle->voxel_start[(size_t)sl->k * rle->nj + q + 1];
-        const char *end = (const char *)(rle->voxels + rle->voxel_start[(size_t)sl->k * rle->nj + q + 2]);
+        const size_t bytes = voxel_bytes(rle->format), next = (size_t)sl->k * rle->nj + q + 1;
+        const char *nv = (const char *)rle->voxels + rle->voxel_start[next] * bytes;
+        const char *end = (const char *)rle->voxels + rle->voxel_start[next + 1] * bytes;
         const char *at;
-        for (at = (const char *)nv; at < end && at < (const char *)nv + 1024; at += 64)
+        for (at = nv; at < end && at < nv + 1024; at += 64)
             __builtin_prefetch(at);
         __builtin_prefetch(rle->runs + rle->run_start[(size_t)sl->k * rle->nj + q + 1]);
     }
@@ -363,8 +392,8 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 if (x1 > c + len)
                     x1 = c + len;
                 if (x0 < x1) {
-                    decode_voxels(vox + (x0 - c), x1 - x0, class_rgb, shade,
-                                  line->sample + x0 + 1, shaded);
+                    decode_voxels(sc, vox + (uint64_t)(x0 - c), x1 - x0, line->sample + x0 + 1,
+                                  shaded);
                     add_span(line, x0, x1, a, b);
                 }
                 p = b;
@@ -567,7 +596,7 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, double o
     const inter_image *img = job->img;
     const int32_t w = (int32_t)img->w;
     const uint16_t *runs;
-    const voxel_record *vox;
+    uint64_t vox;
     uint32_t r, nruns;
     int32_t c = 0;
 
@@ -588,7 +617,7 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, double o
             live = !opaque_span(img->opaque + (size_t)v * img->opaque_words, (uint32_t)lo,
                                 (uint32_t)hi);
         if (live) {
-            decode_voxels(vox, len, sc->class_rgb, sc->shade, line->sample + c + 1, shaded);
+            decode_voxels(sc, vox, len, line->sample + c + 1, shaded);
             line->spans[line->nspans].lo = c + 1;
             line->spans[line->nspans].hi = c + 1 + len;
             line->nspans++;

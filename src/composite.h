@@ -45,7 +45,8 @@ void inter_image_free(sw_context *ctx, inter_image *img);
 typedef struct composite_scene {
     const rle_volume *rle;     /* the encoding along the principal axis */
     const factor_view *view;
-    const float *class_rgb;    /* 3 floats a class                      */
+    const float *palette_rgb;  /* 3 floats a colour of the records      */
+    const float *code_step;    /* VOXEL_CODES: a record's step, in marks */
     const shade_entry *shade;  /* SHADE_ENTRIES, for this view          */
     const ruler *ruler;
     sw_composite mode;

@@ -74,7 +74,7 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
     const rle_volume *rle = sc->rle;
     const inter_image *img = job->img;
     const uint16_t *runs;
-    const voxel_record *vox;
+    uint64_t vox;
     const uint64_t *upper = NULL, *lower = NULL;
     int32_t c = 0;
     uint32_t r, nruns;
@@ -100,12 +100,13 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
                 v4f *out = line->sample + c + 1;
                 int32_t i;
                 for (i = 0; i < len; i++) {
-                    const voxel_record *x = vox + i;
+                    voxel_record x;
+                    voxel_load(rle->voxels, vox + (uint64_t)i, rle->format, &x);
                     if (shaded) {
-                        shade_entry e = sc->shade[x->normal];
-                        out[i] = (v4f){(float)x->class_id, 1.0f, e.diffuse, e.specular};
+                        shade_entry e = sc->shade[x.normal];
+                        out[i] = (v4f){(float)x.colour, 1.0f, e.diffuse, e.specular};
                     } else {
-                        out[i] = (v4f){(float)x->class_id, 1.0f, 1.0f, 0.0f};
+                        out[i] = (v4f){(float)x.colour, 1.0f, 1.0f, 0.0f};
                     }
                 }
                 line->spans[line->nspans].lo = c + 1;

@@ -305,6 +305,11 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         opts->max_opacity != r->opts.max_opacity)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "min and max opacity are fixed when the renderer is made");
+    /* the other paths read colours from the records, the colour ruler
+       classes: a renderer made for another path stored colours */
+    if (opts->composite == SW_COMPOSITE_COLOR_RULER && !r->cls.palette_is_classes)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "the colour ruler is chosen when the renderer is made");
     r->opts = *opts;
     return SW_OK;
 }
@@ -394,7 +399,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     } else {
         scene.rle = &r->rle[f.axis];
         scene.view = &f;
-        scene.class_rgb = r->cls.class_rgb;
+        scene.palette_rgb = r->cls.palette_rgb;
+        scene.code_step = r->cls.code_stepf;
         scene.shade = r->shade.table;
         scene.ruler = &r->cls.ruler;
         scene.mode = mode;

@@ -18,11 +18,12 @@
  *                                                  run is implied
  *
  *   runs[]        uint16  | s0 runs | s1 runs | ...   run_start[s] .. run_start[s+1]
- *   voxels[]      6 bytes | s0 #... | s1 #... | ...   voxel_start[s] ..
- *                 voxel_record { step, class_id, normal }, in i order
+ *   voxels[]      3, 4 or | s0 #... | s1 #... | ...   voxel_start[s] ..
+ *                 6 bytes: code, normal, colour (classify.h), in i order
  *
  *   A scanline with no non-transparent voxel has no runs at all
- *   (run_start[s] == run_start[s+1]).
+ *   (run_start[s] == run_start[s+1]). run_start and voxel_start are 32-bit
+ *   (rle_check_size), so a scanline costs 12 bytes of index with extent.
  *
  *   extent[2s], extent[2s+1]   uint16: first visible column, one past the
  *                              last (0, 0 for an empty scanline)
@@ -67,12 +68,12 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
     r.nk = c->dims[ak];
     nscan = (size_t)r.nj * r.nk;
 
-    r.run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
-    r.voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
+    r.run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint32_t));
+    r.voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint32_t));
     r.extent = ctx_calloc_array(ctx, nscan, 2 * sizeof(uint16_t));
     if (!r.run_start || !r.voxel_start || !r.extent) {
         rle_free(ctx, &r);
-        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 16);
+        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 12);
     }
 
     /* Pass 1: count runs and voxels, so that each array is allocated once. */
@@ -80,8 +81,8 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
         for (j = 0; j < r.nj; j++, s++) {
             uint32_t runs = 0, visible = 0;
             int prev = 0;
-            r.run_start[s] = nruns;
-            r.voxel_start[s] = nvox;
+            r.run_start[s] = (uint32_t)nruns; /* checked below */
+            r.voxel_start[s] = (uint32_t)nvox;
             for (i = 0; i < r.ni; i++) {
                 uint32_t p[3];
                 int vis;
@@ -102,15 +103,23 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
             }
         }
     }
-    r.run_start[nscan] = nruns;
-    r.voxel_start[nscan] = nvox;
+    r.run_start[nscan] = (uint32_t)nruns;
+    r.voxel_start[nscan] = (uint32_t)nvox;
+    {
+        sw_status st = rle_check_size(ctx, axis, nruns, nvox);
+        if (st != SW_OK) {
+            rle_free(ctx, &r);
+            return st;
+        }
+    }
 
     r.runs = ctx_alloc_array(ctx, nruns ? nruns : 1, sizeof(uint16_t));
-    r.voxels = ctx_alloc_array(ctx, nvox ? nvox : 1, sizeof(voxel_record));
+    r.format = c->format;
+    r.voxels = ctx_alloc_array(ctx, nvox ? nvox : 1, voxel_bytes(r.format));
     if (!r.runs || !r.voxels) {
         rle_free(ctx, &r);
         return ctx_fail_nomem(ctx, "run-length encoded voxels",
-                              nvox * sizeof(voxel_record));
+                              nvox * voxel_bytes(c->format));
     }
     r.nruns = nruns;
     r.nvoxels = nvox;
@@ -119,7 +128,7 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
     for (k = 0, s = 0; k < r.nk; k++) {
         for (j = 0; j < r.nj; j++, s++) {
             uint16_t *run = r.runs + r.run_start[s];
-            voxel_record *vox = r.voxels + r.voxel_start[s];
+            uint64_t vox = r.voxel_start[s];
             uint32_t nrun = 0, len = 0, end = 0, q;
             int cur = 0;
             if (r.run_start[s + 1] == r.run_start[s])
@@ -137,7 +146,7 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
                 }
                 len++;
                 if (vis)
-                    *vox++ = rec;
+                    voxel_store(r.voxels, vox++, r.format, &rec);
             }
             if (cur)
                 run[nrun++] = (uint16_t)len;
@@ -148,6 +157,18 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
         }
     }
     *out = r;
+    return SW_OK;
+}
+
+sw_status rle_check_size(sw_context *ctx, unsigned axis, uint64_t nruns, uint64_t nvoxels)
+{
+    static const char name[3] = {'x', 'y', 'z'};
+    if (nruns > RLE_MAX_ITEMS || nvoxels > RLE_MAX_ITEMS)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "the %c encoding would hold %llu runs and %llu visible voxels; "
+                        "the limit is %llu of each",
+                        name[axis % 3], (unsigned long long)nruns,
+                        (unsigned long long)nvoxels, (unsigned long long)RLE_MAX_ITEMS);
     return SW_OK;
 }
 
@@ -164,25 +185,24 @@ void rle_free(sw_context *ctx, rle_volume *r)
 uint64_t rle_bytes(const rle_volume *r)
 {
     uint64_t nscan = (uint64_t)r->nj * r->nk + 1;
-    return r->nruns * sizeof(uint16_t) + r->nvoxels * sizeof(voxel_record) +
-           nscan * 2 * sizeof(uint64_t) + (nscan - 1) * 2 * sizeof(uint16_t);
+    return r->nruns * sizeof(uint16_t) + r->nvoxels * voxel_bytes(r->format) +
+           nscan * 2 * sizeof(uint32_t) + (nscan - 1) * 2 * sizeof(uint16_t);
 }
 
 void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
                          voxel_record *out)
 {
     const uint16_t *runs;
-    const voxel_record *vox;
-    uint32_t nruns, q, i = 0;
+    uint64_t vox;
+    uint32_t nruns, q, i = 0, e;
 
     memset(out, 0, (size_t)r->ni * sizeof(*out));
     rle_scanline(r, j, k, &runs, &nruns, &vox);
     for (q = 0; q < nruns; q++) {
         uint32_t n = runs[q];
-        if (q & 1) {
-            memcpy(out + i, vox, n * sizeof(*out));
-            vox += n;
-        }
+        if (q & 1)
+            for (e = 0; e < n; e++)
+                voxel_load(r->voxels, vox++, r->format, &out[i + e]);
         i += n;
     }
 }

@@ -17,16 +17,27 @@ static inline void rle_axes(unsigned axis, unsigned *ai, unsigned *aj, unsigned 
     *aj = (axis + 2) % 3;
 }
 
+/* Runs, and voxels, an encoding holds at most: 32-bit offsets keep the
+   index at 8 bytes a scanline. (4 G visible voxels would take 12 GB or
+   more in each of the three encodings.) */
+#define RLE_MAX_ITEMS UINT32_MAX
+
+/* SW_ERR_LIMIT, naming the encoding, if it would hold more than that. */
+sw_status rle_check_size(sw_context *ctx, unsigned axis, uint64_t nruns, uint64_t nvoxels);
+
 typedef struct rle_volume {
     unsigned axis;
     uint32_t ni, nj, nk;       /* voxels a scanline, scanlines a slice, slices */
-    uint64_t *run_start;       /* nj*nk + 1: first run of each scanline   */
-    uint64_t *voxel_start;     /* nj*nk + 1: first voxel of each scanline */
+    uint32_t *run_start;       /* nj*nk + 1: first run of each scanline   */
+    uint32_t *voxel_start;     /* nj*nk + 1: first voxel of each scanline
+                                  (32 bits: at most RLE_MAX_ITEMS of each) */
     uint16_t *runs;            /* run lengths, all scanlines in order     */
     uint16_t *extent;          /* nj*nk pairs: columns [lo, hi) that hold
                                   the scanline's visible voxels (0, 0 if
                                   none), so a reader can skip it whole   */
-    voxel_record *voxels;      /* non-transparent voxels, in order        */
+    void *voxels;              /* non-transparent voxels, in order, stored
+                                  as classify.h's voxel_store does        */
+    voxel_format format;       /* how the records are stored              */
     uint64_t nruns, nvoxels;
 } rle_volume;
 
@@ -52,15 +63,14 @@ uint64_t rle_bytes(const rle_volume *r);
 void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
                          voxel_record *out);
 
-/* A scanline: its runs and its voxels. */
+/* A scanline: its runs and the index of its first voxel. */
 static inline void rle_scanline(const rle_volume *r, uint32_t j, uint32_t k,
-                                const uint16_t **runs, uint32_t *nruns,
-                                const voxel_record **voxels)
+                                const uint16_t **runs, uint32_t *nruns, uint64_t *first)
 {
     size_t s = (size_t)k * r->nj + j;
     *runs = r->runs + r->run_start[s];
     *nruns = (uint32_t)(r->run_start[s + 1] - r->run_start[s]);
-    *voxels = r->voxels + r->voxel_start[s];
+    *first = r->voxel_start[s];
 }
 
 #endif /* SW_RLE_H */

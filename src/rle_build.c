@@ -97,7 +97,7 @@ static void stage_z(void *arg, unsigned thread)
                 job->count_voxels[row] = vis;
             } else {
                 uint16_t *run = r->runs + r->run_start[row];
-                voxel_record *vox = r->voxels + r->voxel_start[row];
+                uint64_t vox = r->voxel_start[row];
                 uint32_t end = 0, nrun = 0, x, q;
                 if (r->run_start[row + 1] == r->run_start[row])
                     continue;
@@ -128,8 +128,11 @@ static void stage_z(void *arg, unsigned thread)
                     /* the streaming pass has the records in this order
                        already; label volumes classify here */
                     if (c->records_in_place == 0)
-                        for (q = start; q < stop; q++)
-                            classify_voxel(c, q, y, z, vox++);
+                        for (q = start; q < stop; q++) {
+                            voxel_record rec;
+                            classify_voxel(c, q, y, z, &rec);
+                            voxel_store(r->voxels, vox++, r->format, &rec);
+                        }
                     end = stop;
                     x = stop;
                     if (x >= c->dims[0])
@@ -142,9 +145,10 @@ static void stage_z(void *arg, unsigned thread)
     }
 }
 
-/* Append voxel i of scanline s (runs and the record) in the x or y encoding. */
+/* Append voxel i of scanline s (runs and the record: z encoding voxel
+   `from`) in the x or y encoding. */
 static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
-                          const voxel_record *rec)
+                          const rle_volume *rz, uint64_t from)
 {
     uint16_t *run = r->runs + r->run_start[s];
     uint32_t nrun = job->cursor_run[s];
@@ -157,7 +161,8 @@ static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
         run[nrun - 1]++;
     }
     job->last_end[s] = (uint16_t)(i + 1);
-    r->voxels[r->voxel_start[s] + job->cursor_voxel[s]++] = *rec;
+    voxel_copy(r->voxels, r->voxel_start[s] + job->cursor_voxel[s]++, rz->voxels, from,
+               r->format);
 }
 
 /*
@@ -181,7 +186,7 @@ static void stage_xy(void *arg, unsigned thread)
         for (inner = 0; inner < (along_x ? ny : nz); inner++) {
             uint32_t z = along_x ? item : inner, y = along_x ? inner : item;
             size_t row = (size_t)z * ny + y;
-            const voxel_record *rec = rz->voxels + rz->voxel_start[row];
+            uint64_t rec = rz->voxel_start[row];
             const uint64_t *w = job->bits + row * job->row_words;
             uint32_t word;
             for (word = 0; word < job->row_words; word++) {
@@ -205,7 +210,7 @@ static void stage_xy(void *arg, unsigned thread)
                         job->count_voxels[s]++;
                         job->count_runs[s] += prev ? 0u : 2u;
                     } else {
-                        append(job, r, s, i, rec++);
+                        append(job, r, s, i, rz, rec++);
                     }
                 }
             }
@@ -226,23 +231,31 @@ static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
 /* Lay out one encoding from its per-scanline counts; its voxels are
    `records` (taken over) when given. */
 static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
-                        const uint32_t *voxels, size_t nscan, voxel_record **records)
+                        const uint32_t *voxels, size_t nscan, voxel_format format, void **records)
 {
     uint64_t nr = 0, nv = 0;
     size_t s;
-    r->run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
-    r->voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint64_t));
-    r->extent = ctx_calloc_array(ctx, nscan, 2 * sizeof(uint16_t));
-    if (!r->run_start || !r->voxel_start || !r->extent)
-        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 20);
+    sw_status st;
     for (s = 0; s < nscan; s++) {
-        r->run_start[s] = nr;
-        r->voxel_start[s] = nv;
         nr += runs[s];
         nv += voxels[s];
     }
-    r->run_start[nscan] = nr;
-    r->voxel_start[nscan] = nv;
+    if ((st = rle_check_size(ctx, r->axis, nr, nv)) != SW_OK)
+        return st;
+    r->run_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint32_t));
+    r->voxel_start = ctx_alloc_array(ctx, nscan + 1, sizeof(uint32_t));
+    r->extent = ctx_calloc_array(ctx, nscan, 2 * sizeof(uint16_t));
+    if (!r->run_start || !r->voxel_start || !r->extent)
+        return ctx_fail_nomem(ctx, "run-length offsets", (nscan + 1) * 12);
+    nr = nv = 0;
+    for (s = 0; s < nscan; s++) {
+        r->run_start[s] = (uint32_t)nr;
+        r->voxel_start[s] = (uint32_t)nv;
+        nr += runs[s];
+        nv += voxels[s];
+    }
+    r->run_start[nscan] = (uint32_t)nr;
+    r->voxel_start[nscan] = (uint32_t)nv;
     r->nruns = nr;
     r->nvoxels = nv;
     r->runs = ctx_alloc_array(ctx, nr ? nr : 1, sizeof(uint16_t));
@@ -250,10 +263,11 @@ static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
         r->voxels = *records;
         *records = NULL;
     } else {
-        r->voxels = ctx_alloc_array(ctx, nv ? nv : 1, sizeof(voxel_record));
+        r->voxels = ctx_alloc_array(ctx, nv ? nv : 1, voxel_bytes(format));
     }
+    r->format = format;
     if (!r->runs || !r->voxels)
-        return ctx_fail_nomem(ctx, "run-length encoded voxels", nv * sizeof(voxel_record));
+        return ctx_fail_nomem(ctx, "run-length encoded voxels", nv * voxel_bytes(format));
     return SW_OK;
 }
 
@@ -324,7 +338,7 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     job.fill = 0;
     run_stage(pool, nthreads, ctx, stage_z, &job);
     c->records_in_place = c->records != NULL;
-    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows,
+    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows, c->format,
                      &c->records)) != SW_OK)
         goto done;
     job.fill = 1;
@@ -338,7 +352,8 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
         memset(job.count_runs, 0, nscan * sizeof(uint32_t));
         job.fill = 0;
         run_stage(pool, nthreads, ctx, stage_xy, &job);
-        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan, NULL)) != SW_OK)
+        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan, c->format,
+                         NULL)) != SW_OK)
             goto done;
         memset(job.cursor_voxel, 0, nscan * sizeof(uint32_t));
         memset(job.cursor_run, 0, nscan * sizeof(uint32_t));

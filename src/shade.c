@@ -5,7 +5,9 @@
  * A normal is stored as 14 bits: its octahedral projection. The unit
  * vector n is divided by |x|+|y|+|z| so it lies on the octahedron; the
  * lower half (z < 0) is folded over the upper one; the resulting square
- * [-1,1]^2 is cut into SHADE_GRID^2 cells. Cells are nearly uniform in
+ * [-1,1]^2 is cut into SHADE_GRID^2 cells. The folded square's four
+ * corners are all (0, 0, -1); the last is given to the first, which frees
+ * its index for "no normal". Cells are nearly uniform in
  * solid angle (at most a 2:1 ratio), so 128^2 cells keep the worst angular
  * error near one degree, below what an 8-bit image shows. The per-view
  * table turns each cell into a diffuse factor and a specular term once,
@@ -33,12 +35,16 @@ uint16_t shade_encode_normal(const double n[3])
         x = fx;
         y = fy;
     }
-    ix = lround((x + 1.0) * 0.5 * (SHADE_GRID - 1));
-    iy = lround((y + 1.0) * 0.5 * (SHADE_GRID - 1));
+    /* both are at least 0: adding a half and truncating rounds as lround
+       does, without the library call (one per visible voxel) */
+    ix = (long)((x + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
+    iy = (long)((y + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
     if (ix < 0) ix = 0;
     if (iy < 0) iy = 0;
     if (ix > (long)SHADE_GRID - 1) ix = SHADE_GRID - 1;
     if (iy > (long)SHADE_GRID - 1) iy = SHADE_GRID - 1;
+    if (ix == (long)SHADE_GRID - 1 && iy == (long)SHADE_GRID - 1)
+        return 0; /* the same direction, -z; that index means "no normal" */
     return (uint16_t)(iy * SHADE_GRID + ix);
 }
 

@@ -6,10 +6,13 @@
 
 #include "context.h"
 
-/* Normals are quantised on an octahedral grid of SHADE_GRID^2 cells;
-   index SHADE_NO_NORMAL marks a voxel whose gradient vanishes. */
+/* Normals are quantised on an octahedral grid of SHADE_GRID^2 points, the
+   square's corners included. The four corners are one direction (-z), so
+   the last one is never produced: its index, SHADE_NO_NORMAL, marks a voxel
+   whose gradient vanishes, and every index fits SHADE_NORMAL_BITS bits. */
 #define SHADE_GRID 128u
-#define SHADE_NO_NORMAL (SHADE_GRID * SHADE_GRID)
+#define SHADE_NORMAL_BITS 14u
+#define SHADE_NO_NORMAL (SHADE_GRID * SHADE_GRID - 1)
 #define SHADE_ENTRIES (SHADE_NO_NORMAL + 1)
 
 /* Quantise a direction (need not be unit length; zero gives
@@ -44,7 +47,7 @@ typedef struct shade_frame {
 } shade_frame;
 
 typedef struct shader {
-    float *normal[3];       /* x, y, z of the SHADE_NO_NORMAL cell-centre
+    float *normal[3];       /* x, y, z of the SHADE_NO_NORMAL grid-point
                                unit normals (apart, so loops vectorise) */
     float *power;           /* SHADE_POWER + 2 entries                   */
     double power_of;        /* the shininess power[] holds, or -1        */

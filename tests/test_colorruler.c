@@ -340,6 +340,50 @@ static void test_auto_picks_the_colour_ruler_for_labels(void **state)
     sw_volume_destroy(vol);
 }
 
+/* A scalar renderer made for another path stores palette rows, not
+   classes, so it refuses to switch to the colour ruler later, and says so;
+   one made with the colour ruler switches both ways and renders alike. */
+static void test_colour_ruler_is_chosen_at_creation(void **state)
+{
+    sw_volume *vol = balls(32, 60);
+    sw_transfer *tf = balls_tf();
+    sw_render_options o;
+    sw_renderer *r;
+    sw_stats st;
+    uint8_t *a, *b;
+    (void)state;
+    sw_render_options_init(&o);
+    o.composite = SW_COMPOSITE_RULER;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "colour ruler"));
+    o.composite = SW_COMPOSITE_FLOAT;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    a = frame(r, 20, 10, 64);
+    sw_renderer_destroy(r);
+
+    o.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.composite = SW_COMPOSITE_FLOAT;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    b = frame(r, 20, 10, 64);
+    sw_renderer_get_stats(r, &st);
+    assert_int_equal(st.composite, SW_COMPOSITE_FLOAT);
+    /* classes as the palette, or the distinct colours: the same picture */
+    assert_memory_equal(a, b, 64 * 64 * 4);
+    o.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    free(frame(r, 20, 10, 64));
+    sw_renderer_get_stats(r, &st);
+    assert_int_equal(st.composite, SW_COMPOSITE_COLOR_RULER);
+    free(a);
+    free(b);
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- rulerdump ------------------------------------------------------------------------ */
 
 static char *dump(const char *fmt, const char *range)
@@ -442,6 +486,7 @@ int main(void)
         cmocka_unit_test(test_scalar_paths_agree),
         cmocka_unit_test(test_label_paths),
         cmocka_unit_test(test_auto_picks_the_colour_ruler_for_labels),
+        cmocka_unit_test(test_colour_ruler_is_chosen_at_creation),
         cmocka_unit_test(test_rulerdump_reads_back),
     };
     return cmocka_run_group_tests_name("colorruler", tests, setup, teardown);

@@ -8,11 +8,13 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "classify.h"
 #include "rle.h"
+#include "shade.h"
 
 static sw_context *ctx;
 
@@ -31,11 +33,12 @@ static int teardown(void **state)
 
 /* A volume with runs of every kind: empty scanlines, runs that touch both
    ends, single voxels, and fully opaque rows. */
-static sw_volume *make_volume(uint32_t nx, uint32_t ny, uint32_t nz)
+static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scalar_type type)
 {
     sw_volume_desc d;
     sw_volume *vol;
     uint8_t *data = malloc((size_t)nx * ny * nz);
+    uint16_t *wide = NULL;
     uint32_t x, y, z;
     size_t i = 0;
     srand(1234);
@@ -57,9 +60,22 @@ static sw_volume *make_volume(uint32_t nx, uint32_t ny, uint32_t nz)
     d.dims[0] = nx;
     d.dims[1] = ny;
     d.dims[2] = nz;
-    assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+    if (type == SW_UINT16) {
+        /* the same values, 16-bit: 65536 classes, so the wide records */
+        wide = malloc((size_t)nx * ny * nz * sizeof(uint16_t));
+        for (i = 0; i < (size_t)nx * ny * nz; i++)
+            wide[i] = data[i];
+        d.type = SW_UINT16;
+    }
+    assert_int_equal(sw_volume_create(ctx, &d, wide ? (void *)wide : (void *)data, &vol), SW_OK);
     free(data);
+    free(wide);
     return vol;
+}
+
+static sw_volume *make_volume(uint32_t nx, uint32_t ny, uint32_t nz)
+{
+    return make_volume_of(nx, ny, nz, SW_UINT8);
 }
 
 static void check_axis(const classified *c, const rle_volume *r, unsigned axis)
@@ -76,7 +92,7 @@ static void check_axis(const classified *c, const rle_volume *r, unsigned axis)
     for (k = 0; k < r->nk; k++)
         for (j = 0; j < r->nj; j++) {
             const uint16_t *runs;
-            const voxel_record *vox;
+            uint64_t vox;
             uint32_t nruns, q, sum = 0;
             rle_scanline(r, j, k, &runs, &nruns, &vox);
             for (q = 0; q < nruns; q++) {
@@ -96,11 +112,11 @@ static void check_axis(const classified *c, const rle_volume *r, unsigned axis)
                 p[aj] = j;
                 p[ak] = k;
                 if (classify_voxel(c, p[0], p[1], p[2], &want)) {
-                    assert_true(want.step >= 1);
+                    assert_true(want.code >= 1);
                     assert_memory_equal(&line[i], &want, sizeof(want));
                     stored++;
                 } else {
-                    assert_int_equal(line[i].step, 0);
+                    assert_int_equal(line[i].code, 0);
                 }
             }
         }
@@ -140,19 +156,20 @@ static void test_round_trip_every_axis(void **state)
 
 static void assert_same_encoding(const rle_volume *a, const rle_volume *b)
 {
-    size_t nscan = (size_t)a->nj * a->nk, s;
+    size_t nscan = (size_t)a->nj * a->nk;
     assert_int_equal(a->ni, b->ni);
     assert_int_equal(a->nj, b->nj);
     assert_int_equal(a->nk, b->nk);
     assert_int_equal(a->nruns, b->nruns);
     assert_int_equal(a->nvoxels, b->nvoxels);
-    assert_memory_equal(a->run_start, b->run_start, (nscan + 1) * sizeof(uint64_t));
-    assert_memory_equal(a->voxel_start, b->voxel_start, (nscan + 1) * sizeof(uint64_t));
+    assert_memory_equal(a->run_start, b->run_start, (nscan + 1) * sizeof(uint32_t));
+    assert_memory_equal(a->voxel_start, b->voxel_start, (nscan + 1) * sizeof(uint32_t));
     assert_memory_equal(a->extent, b->extent, nscan * 2 * sizeof(uint16_t));
     if (a->nruns)
         assert_memory_equal(a->runs, b->runs, a->nruns * sizeof(uint16_t));
-    for (s = 0; s < a->nvoxels; s++)
-        assert_memory_equal(&a->voxels[s], &b->voxels[s], sizeof(voxel_record));
+    assert_int_equal(a->format, b->format);
+    if (a->nvoxels)
+        assert_memory_equal(a->voxels, b->voxels, a->nvoxels * voxel_bytes(a->format));
 }
 
 static void test_fast_encoder_equals_reference(void **state)
@@ -161,8 +178,14 @@ static void test_fast_encoder_equals_reference(void **state)
     static const uint32_t sizes[][3] = {{23, 17, 11}, {65, 9, 14}, {1, 5, 7}, {70, 1, 3}};
     unsigned t, axis, threads;
     (void)state;
-    for (t = 0; t < 4; t++) {
-        sw_volume *vol = make_volume(sizes[t][0], sizes[t][1], sizes[t][2]);
+    for (t = 0; t < 6; t++) {
+        /* every record format: one colour (narrow) for 0, 1 and 5, a colour
+           ramp over 8-bit classes (packed) for 2 and 3, over 16-bit ones
+           (wide) for 4 */
+        static const voxel_format want[6] = {VOXEL_NARROW, VOXEL_NARROW, VOXEL_PACKED,
+                                             VOXEL_PACKED, VOXEL_WIDE, VOXEL_NARROW};
+        sw_volume *vol = t < 4 ? make_volume(sizes[t][0], sizes[t][1], sizes[t][2])
+                               : make_volume_of(23, 17, 11, SW_UINT16);
         sw_transfer *tf;
         sw_render_options o;
         classified c;
@@ -171,9 +194,14 @@ static void test_fast_encoder_equals_reference(void **state)
         assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
         assert_int_equal(sw_transfer_add_gradient(tf, 0, 0.5), SW_OK);
         assert_int_equal(sw_transfer_add_gradient(tf, 40, 1.0), SW_OK);
+        if (want[t] != VOXEL_NARROW) {
+            assert_int_equal(sw_transfer_add_color(tf, 0, 1, 0, 0), SW_OK);
+            assert_int_equal(sw_transfer_add_color(tf, t == 4 ? 65535 : 255, 0, 0, 1), SW_OK);
+        }
         sw_render_options_init(&o);
         o.min_opacity = 0.05;
         assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+        assert_int_equal(c.format, want[t]);
         for (threads = 1; threads <= 3; threads += 2) {
             rle_volume fast[3];
             assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, threads), SW_OK);
@@ -224,12 +252,147 @@ static void test_min_opacity_is_the_threshold(void **state)
     sw_volume_destroy(vol);
 }
 
+/* Step codes: every step 1 .. L takes a code whose step is the nearest
+   one, exact below VOXEL_EXACT_CODES and within the stated relative error
+   above; codes never decrease with the step. */
+static void check_codes(const classified *c)
+{
+    const uint32_t L = c->ruler.length;
+    const double ratio = L < VOXEL_CODES ? 1.0
+                                        : pow((double)L / VOXEL_EXACT_CODES,
+                                              1.0 / (VOXEL_CODES - 1 - VOXEL_EXACT_CODES));
+    double worst = 0.0;
+    uint32_t s, k;
+    assert_int_equal(c->code_step[VOXEL_CODES - 1], L);
+    for (k = 1; k < VOXEL_CODES; k++)
+        assert_true(c->code_step[k] >= c->code_step[k - 1]);
+    for (s = 1; s <= L; s++) {
+        uint16_t code = c->step_code[s];
+        double got = c->code_step[code], err = fabs(got - s) / s;
+        assert_true(code >= 1 && code < VOXEL_CODES);
+        assert_true(code == 0 || c->step_code[s - 1] <= code);
+        if (s < VOXEL_EXACT_CODES || L < VOXEL_CODES)
+            assert_int_equal(got, s);
+        /* no other code is nearer */
+        if (code > 0)
+            assert_true(fabs((double)c->code_step[code - 1] - s) >= fabs(got - s));
+        if ((unsigned)code + 1 < VOXEL_CODES)
+            assert_true(fabs((double)c->code_step[code + 1] - s) >= fabs(got - s));
+        if (err > worst)
+            worst = err;
+    }
+    /* half a ratio, and the rounding of the code's step to an integer */
+    assert_true(worst <= (ratio - 1.0) / 2.0 + 0.5 / VOXEL_EXACT_CODES + 1e-12);
+    assert_float_equal(c->code_stepf[VOXEL_CODES - 1], (float)L, 0.0);
+}
+
+static void test_step_codes(void **state)
+{
+    /* opacities from 0.001 (a long ruler) to 0.2 (a short one) */
+    static const double lows[] = {0.001, 0.01, 0.2};
+    unsigned t, geometric = 0;
+    (void)state;
+    for (t = 0; t < 3; t++) {
+        sw_volume *vol = make_volume(9, 9, 9);
+        sw_transfer *tf;
+        sw_render_options o;
+        classified c;
+        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, 0, lows[t]), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
+        sw_render_options_init(&o);
+        o.min_opacity = 0.0;
+        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+        check_codes(&c);
+        geometric += c.ruler.length >= VOXEL_CODES;
+        classify_free(ctx, &c);
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+    }
+    assert_true(geometric > 0); /* the geometric codes were tried */
+}
+
+/* Records survive every layout unchanged, at the fields' limits (narrow
+   keeps no colour: it reads colour 0). */
+static void test_record_layouts(void **state)
+{
+    const voxel_record r[3] = {{1, 0, 0},
+                               {VOXEL_CODES - 1, SHADE_NO_NORMAL, 255},
+                               {VOXEL_EXACT_CODES, 8191, 77}};
+    const voxel_format formats[3] = {VOXEL_NARROW, VOXEL_PACKED, VOXEL_WIDE};
+    uint8_t buf[4 * VOXEL_WIDE];
+    unsigned f, i;
+    (void)state;
+    for (f = 0; f < 3; f++)
+        for (i = 0; i < 3; i++) {
+            voxel_record got, expect = r[i], copied;
+            if (formats[f] == VOXEL_NARROW)
+                expect.colour = 0;
+            memset(buf, 0xa5, sizeof(buf));
+            voxel_store(buf, i, formats[f], &r[i]);
+            voxel_load(buf, i, formats[f], &got);
+            assert_memory_equal(&got, &expect, sizeof(got));
+            /* the neighbours are untouched, and a copy is the record */
+            if (i > 0)
+                assert_int_equal(buf[i * voxel_bytes(formats[f]) - 1], 0xa5);
+            assert_int_equal(buf[(i + 1) * voxel_bytes(formats[f])], 0xa5);
+            voxel_copy(buf, 3, buf, i, formats[f]);
+            voxel_load(buf, 3, formats[f], &copied);
+            assert_memory_equal(&copied, &expect, sizeof(copied));
+        }
+    assert_int_equal(voxel_bytes(VOXEL_NARROW), 3);
+    assert_int_equal(voxel_bytes(VOXEL_PACKED), 4);
+}
+
+/* Normals take 14 bits: the grid's last point, the same direction as the
+   first (-z), is never produced, and marks "no normal". */
+static void test_normals_fit_14_bits(void **state)
+{
+    double n[3], back[3];
+    uint32_t i;
+    (void)state;
+    assert_true(SHADE_NO_NORMAL < (1u << SHADE_NORMAL_BITS));
+    n[0] = n[1] = 0.0;
+    n[2] = -1.0;
+    assert_true(shade_encode_normal(n) < SHADE_NO_NORMAL);
+    n[2] = 0.0;
+    assert_int_equal(shade_encode_normal(n), SHADE_NO_NORMAL);
+    for (i = 0; i < SHADE_NO_NORMAL; i++) {
+        uint16_t again;
+        shade_decode_normal((uint16_t)i, n);
+        again = shade_encode_normal(n);
+        assert_true(again < SHADE_NO_NORMAL);
+        shade_decode_normal(again, back);
+        /* the same direction (corners and fold edges have two indices) */
+        assert_true(n[0] * back[0] + n[1] * back[1] + n[2] * back[2] > 1.0 - 1e-9);
+    }
+}
+
+/* The 32-bit offsets: an encoding past their range is refused with a
+   message that names it and the limit. */
+static void test_encoding_size_limit(void **state)
+{
+    const char *msg;
+    (void)state;
+    assert_int_equal(rle_check_size(ctx, 1, RLE_MAX_ITEMS, RLE_MAX_ITEMS), SW_OK);
+    assert_int_equal(rle_check_size(ctx, 1, 10, (uint64_t)RLE_MAX_ITEMS + 1), SW_ERR_LIMIT);
+    msg = sw_context_error(ctx);
+    assert_non_null(strstr(msg, "y encoding"));
+    assert_non_null(strstr(msg, "4294967296 visible voxels"));
+    assert_non_null(strstr(msg, "4294967295"));
+    assert_int_equal(rle_check_size(ctx, 2, (uint64_t)RLE_MAX_ITEMS + 1, 0), SW_ERR_LIMIT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_every_axis),
         cmocka_unit_test(test_fast_encoder_equals_reference),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
+        cmocka_unit_test(test_step_codes),
+        cmocka_unit_test(test_record_layouts),
+        cmocka_unit_test(test_normals_fit_14_bits),
+        cmocka_unit_test(test_encoding_size_limit),
     };
     return cmocka_run_group_tests_name("rle", tests, setup, teardown);
 }
