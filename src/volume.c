@@ -174,31 +174,60 @@ static void swap_bytes(uint8_t *p, size_t count, size_t size)
 
 /* Find the sample range; a float sample that is NaN or infinite has no
    place on a transfer function's axis and is refused with its position. */
+/* The first voxel of a float volume that is not finite, or n. */
+#define SW_FIRST_NONFINITE(T)                                                     \
+    do {                                                                          \
+        const T *in = (const T *)v->samples;                                      \
+        for (i = 0; i < n && isfinite(in[i]); i++)                                \
+            ;                                                                     \
+    } while (0)
+/* min and max of a typed array, as two plain loops the compiler vectorises */
+#define SW_MIN_MAX(T)                                                             \
+    do {                                                                          \
+        const T *in = (const T *)v->samples;                                      \
+        T a = in[0], b = in[0];                                                   \
+        for (i = 1; i < n; i++) {                                                 \
+            a = in[i] < a ? in[i] : a;                                            \
+            b = in[i] > b ? in[i] : b;                                            \
+        }                                                                         \
+        lo = (double)a;                                                           \
+        hi = (double)b;                                                           \
+    } while (0)
+
+/* The range of the samples (v->min, v->max); float volumes must be finite
+   everywhere (the classification quantises over the range). */
 static sw_status volume_scan(sw_volume *v, const char *name)
 {
-    size_t n = volume_voxels(v), i;
-    double lo, hi, x;
-    int is_float = v->desc.type == SW_FLOAT32 || v->desc.type == SW_FLOAT64;
+    size_t n = volume_voxels(v), i = n;
+    double lo = 0.0, hi = 0.0;
 
-    lo = hi = volume_value(v, 0);
-    for (i = 0; i < n; i++) {
-        x = volume_value(v, i);
-        if (is_float && !isfinite(x)) {
-            size_t nx = v->desc.dims[0], ny = v->desc.dims[1];
-            return ctx_fail(v->ctx, SW_ERR_FORMAT,
-                            "%s: voxel %zu (x %zu, y %zu, z %zu) is %s", name, i,
-                            i % nx, i / nx % ny, i / nx / ny,
-                            isnan(x) ? "NaN" : "infinite");
-        }
-        if (x < lo)
-            lo = x;
-        if (x > hi)
-            hi = x;
+    if (v->desc.type == SW_FLOAT32)
+        SW_FIRST_NONFINITE(float);
+    else if (v->desc.type == SW_FLOAT64)
+        SW_FIRST_NONFINITE(double);
+    if (i < n) {
+        size_t nx = v->desc.dims[0], ny = v->desc.dims[1];
+        double x = volume_value(v, i);
+        return ctx_fail(v->ctx, SW_ERR_FORMAT, "%s: voxel %zu (x %zu, y %zu, z %zu) is %s",
+                        name, i, i % nx, i / nx % ny, i / nx / ny,
+                        isnan(x) ? "NaN" : "infinite");
+    }
+    switch (v->desc.type) {
+    case SW_UINT8: SW_MIN_MAX(uint8_t); break;
+    case SW_INT8: SW_MIN_MAX(int8_t); break;
+    case SW_UINT16: SW_MIN_MAX(uint16_t); break;
+    case SW_INT16: SW_MIN_MAX(int16_t); break;
+    case SW_UINT32: SW_MIN_MAX(uint32_t); break;
+    case SW_INT32: SW_MIN_MAX(int32_t); break;
+    case SW_FLOAT32: SW_MIN_MAX(float); break;
+    case SW_FLOAT64: SW_MIN_MAX(double); break;
     }
     v->min = lo;
     v->max = hi;
     return SW_OK;
 }
+#undef SW_FIRST_NONFINITE
+#undef SW_MIN_MAX
 
 /* A volume with room for its samples, which the caller fills. */
 static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc,
