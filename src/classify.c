@@ -135,9 +135,9 @@ static inline double gradient_factor(const tf_curve *g, double m)
 static inline uint16_t normal_of(const classified *c, const double g[3])
 {
     double n[3];
-    n[0] = -g[0] / c->spacing[0];
-    n[1] = -g[1] / c->spacing[1];
-    n[2] = -g[2] / c->spacing[2];
+    n[0] = -g[0] * c->inv_spacing[0];
+    n[1] = -g[1] * c->inv_spacing[1];
+    n[2] = -g[2] * c->inv_spacing[2];
     return shade_encode_normal(n);
 }
 
@@ -243,13 +243,13 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z, float
 
     for (x = 0; x < nx; x++) {
         const uint32_t cls = class_quick(c, row[x], direct);
-        const uint32_t pos[3] = {x, y, z};
         float nb[6];
         voxel_record rec;
         int visible;
         /* most voxels are clear by their class alone */
-        if (!(c->class_alpha[cls] > c->min_opacity))
+        if (!c->candidate[cls])
             continue;
+        const uint32_t pos[3] = {x, y, z};
         if (row_inside && x > 0 && x + 1 < nx) {
             nb[0] = row[x - 1];
             nb[1] = row[x + 1];
@@ -368,6 +368,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     memset(c, 0, sizeof(*c));
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
+    for (k = 0; k < 3; k++)
+        c->inv_spacing[k] = 1.0 / c->spacing[k];
     c->vol = vol;
     c->tf = tf;
     c->min_opacity = opts->min_opacity;
@@ -515,6 +517,13 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
     for (s = 0; s < c->nclasses; s++)
         if (c->class_alpha[s] > c->min_opacity)
             c->class_code[s] = classify_code(c, c->class_alpha[s]);
+    /* which classes can be visible: one byte, not a double compared */
+    ctx_free(ctx, c->candidate);
+    c->candidate = ctx_alloc_array(ctx, c->nclasses, 1);
+    if (c->candidate == NULL)
+        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
+    for (s = 0; s < c->nclasses; s++)
+        c->candidate[s] = c->class_alpha[s] > c->min_opacity;
     return SW_OK;
 }
 
@@ -620,6 +629,7 @@ void classify_free(sw_context *ctx, classified *c)
     ctx_free(ctx, c->class_alpha);
     ctx_free(ctx, c->step_code);
     ctx_free(ctx, c->class_code);
+    ctx_free(ctx, c->candidate);
     ctx_free(ctx, c->class_colour);
     if (!c->palette_is_classes)
         ctx_free(ctx, c->palette_rgb);
@@ -628,6 +638,7 @@ void classify_free(sw_context *ctx, classified *c)
     c->class_alpha = NULL;
     c->step_code = NULL;
     c->class_code = NULL;
+    c->candidate = NULL;
     c->class_colour = NULL;
     c->palette_rgb = NULL;
 }

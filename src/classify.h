@@ -104,6 +104,7 @@ static inline void voxel_copy(void *dst, size_t di, const void *src, size_t si, 
 typedef struct classified {
     uint32_t dims[3];
     double spacing[3];
+    double inv_spacing[3];        /* 1 / spacing: normals multiply        */
     /* The class table: the transfer function at quantised data values.
        Integer types of 16 bits or fewer map one value to one class. */
     uint32_t nclasses;
@@ -126,6 +127,7 @@ typedef struct classified {
     uint16_t *step_code;          /* step 0 .. L -> nearest code         */
     uint16_t *class_code;         /* nclasses: the code of each class's
                                      opacity (0 where it is invisible)   */
+    uint8_t *candidate;           /* nclasses: opacity above the minimum */
     uint64_t nontransparent;
     /* Scalar volumes (classify_build): the result of one streaming pass,
        needed only while encoding. */

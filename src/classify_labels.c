@@ -31,6 +31,9 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
                         sw_scalar_name(vol->desc.type));
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
+    c->inv_spacing[0] = 1.0 / c->spacing[0];
+    c->inv_spacing[1] = 1.0 / c->spacing[1];
+    c->inv_spacing[2] = 1.0 / c->spacing[2];
     c->nclasses = vol->desc.type == SW_UINT8 ? 256u : 65536u;
     c->class_lo = 0.0;
     c->class_scale = 1.0;

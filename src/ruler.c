@@ -309,10 +309,12 @@ uint32_t ruler_step(const ruler *r, double opacity)
         return 0;
     if (opacity >= 1.0)
         return r->length;
-    steps = floor(-log1p(-opacity) / r->mark + 0.5);
+    /* rounded to nearest; the value is positive, so truncating the sum
+       with a half is floor() without the call (one per visible voxel) */
+    steps = -log1p(-opacity) / r->mark + 0.5;
     if (steps < 1.0)
         return 1;
-    if (steps > r->length)
+    if (steps >= r->length)
         return r->length;
     return (uint32_t)steps;
 }

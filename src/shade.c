@@ -22,13 +22,16 @@ static double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 uint16_t shade_encode_normal(const double n[3])
 {
     double l1 = fabs(n[0]) + fabs(n[1]) + fabs(n[2]);
-    double x, y;
+    double x, y, inv;
     long ix, iy;
 
     if (!(l1 > 1e-12))
         return SHADE_NO_NORMAL;
-    x = n[0] / l1;
-    y = n[1] / l1;
+    /* one division; |x| may round an ulp past 1, which the fold and the
+       clamps of the cell indices below absorb */
+    inv = 1.0 / l1;
+    x = n[0] * inv;
+    y = n[1] * inv;
     if (n[2] < 0.0) {
         double fx = (1.0 - fabs(y)) * sign_of(x);
         double fy = (1.0 - fabs(x)) * sign_of(y);
