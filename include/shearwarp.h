@@ -528,8 +528,8 @@ typedef struct sw_render_options {
        shear-warp (one intermediate pixel a voxel, magnified by the warp);
        s > 1 composites an s times finer intermediate image, so that at a
        magnification above 1 silhouettes are sampled, not interpolated
-       afterwards. 1..SW_MAX_SUPERSAMPLE; with s > 1, slice_samples must
-       be 1. */
+       afterwards. 1..SW_MAX_SUPERSAMPLE. Combines with slice_samples:
+       the samples between slices are then taken at the finer pixels. */
     unsigned supersample;
 } sw_render_options;
 

@@ -50,10 +50,11 @@
  * Parallelism. Rows of the intermediate image are independent; threads take
  * chunks of rows and composite all slices into them.
  *
- * Three kernels share all of this: the plain one (one sample a slice, one
- * intermediate pixel a voxel), interpolated slices (slice_samples) and a
- * supersampled intermediate image (supersample), each in eight variants
- * (ruler or float, shaded or not, depth or not) chosen once a frame.
+ * Four kernels share all of this: the plain one (one sample a slice, one
+ * intermediate pixel a voxel), interpolated slices (slice_samples), a
+ * supersampled intermediate image (supersample) and both at once, each in
+ * eight variants (ruler or float, shaded or not, depth or not) chosen once
+ * a frame.
  */
 #include "composite.h"
 
@@ -199,10 +200,15 @@ typedef struct decoded_line {
     uint32_t nspans;
 } decoded_line;
 
-/* Scanlines a slab holds at most: a chunk's voxel rows (a supersampled
-   chunk has s times the rows, over as many voxel rows), one more for the
-   bilinear footprint, one for the dj of two slices differing by one. */
-#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 2)
+/* Scanlines a slab holds at most. A chunk's rows start at a multiple of s
+   and span COMPOSITE_ROW_CHUNK voxel rows (s times as many image rows);
+   row v reads scanlines q = dj + v / s + roff[v % s] and q + 1, roff 0 or 1
+   (always 0 for s = 1), and the dj of the sample planes one slab serves
+   differ by at most one (|shear| <= 1). So the chunk's voxel rows, one for
+   the bilinear footprint, one for roff and one for dj: the supersampled
+   image with interpolated slices needs all three, the other kernels one
+   fewer. */
+#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 3)
 
 struct slab;
 typedef struct thread_scratch {
@@ -944,6 +950,257 @@ SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, 
         composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);
 }
 
+/* ---- interpolated slices in a supersampled image ------------------------------------
+ *
+ * Both at once. Sample plane t of the step from slice n to n + 1 lies at
+ * tau = t / m, slice index kk = k(n) + step tau, with column and row
+ * offsets oi = -trans_i - shear_i kk, oj = -trans_j - shear_j kk; pixel
+ * (u, v) of the s times finer image reads both slices at
+ * (u / s + oi, v / s + oj), bilinearly, blended (1 - tau, tau): the
+ * trilinear sample of interpolated slices at the supersampled pixel's
+ * position. Each plane has its own residue tables (as the supersampled
+ * kernel's slice has), the slabs hold the scanlines any plane of the step
+ * reads, decoded where a live pixel of a row that reads them may need a
+ * run, and the next slice's slab is handed on to the next step as in
+ * composite_chunk_between.
+ */
+
+/* A sample plane: pixel u = s mu + r reads columns di + mu + coff[r] and
+   one more, the second with weight cw[r]; row v = s nu + r reads
+   scanlines dj + nu + roff[r] and one more, the second with weight rw[r].
+   Columns [c0, c1) reach pixels [s (c0 - 1) + px_lo, s c1 + px_hi), as
+   line_pixels_super finds them, its floor and ceil of s (c - oi) taken
+   once a plane: px_lo = floor(-s oi), px_hi = ceil(-s oi) + 1. */
+typedef struct sample_plane {
+    double oi;
+    int32_t di, dj, px_lo, px_hi;
+    int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
+    float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];
+} sample_plane;
+
+/* The planes of step n (m of them, or one, tau 0, at the last slice);
+   returns how many. */
+static uint32_t step_planes(const factor_view *f, const slice_setup *slices, uint32_t n,
+                            uint32_t m, unsigned s, sample_plane *out)
+{
+    const uint32_t np = n + 1 < f->nk ? m : 1;
+    uint32_t t;
+    for (t = 0; t < np; t++) {
+        sample_plane *p = &out[t];
+        const double kk = (double)slices[n].k + f->front_to_back_step * ((double)t / m);
+        const double oj = -f->trans_j - f->shear_j * kk;
+        p->oi = -f->trans_i - f->shear_i * kk;
+        p->di = (int32_t)floor(p->oi);
+        p->dj = (int32_t)floor(oj);
+        p->px_lo = (int32_t)floor(-(double)s * p->oi);
+        p->px_hi = (int32_t)ceil(-(double)s * p->oi) + 1;
+        residue_table(s, p->oi - p->di, p->coff, p->cw);
+        residue_table(s, oj - p->dj, p->roff, p->rw);
+    }
+    return np;
+}
+
+/* The first of the two scanlines row v reads in plane p (nondecreasing
+   in v). */
+static inline int32_t plane_row(const sample_plane *p, uint32_t v, unsigned s)
+{
+    return p->dj + (int32_t)(v / s) + p->roff[v % s];
+}
+
+/* Pixels of a row that a line's decoded runs can reach in plane p. */
+static inline uint32_t plane_pixels(const decoded_line *line, const sample_plane *p,
+                                    unsigned s, interval *out)
+{
+    const int32_t si = (int32_t)s;
+    uint32_t i;
+    for (i = 0; i < line->nspans; i++) {
+        /* spans hold buffer entries, column + 1 */
+        out[i].lo = si * (line->spans[i].lo - 2) + p->px_lo;
+        out[i].hi = si * (line->spans[i].hi - 1) + p->px_hi;
+    }
+    return line->nspans;
+}
+
+/* Fill a slab with slice k's scanlines q0 .. q0 + nl - 1 for the rows
+   [v0, v1) that read them in planes pa[0 .. na - 1] and pb[0 .. nb - 1]. */
+SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, uint32_t nl,
+                                slab *sb, int shaded, unsigned s, const sample_plane *pa,
+                                uint32_t na, const sample_plane *pb, uint32_t nb,
+                                uint32_t v0, uint32_t v1)
+{
+    int32_t first_row[COMPOSITE_SLAB_LINES], last_row[COMPOSITE_SLAB_LINES];
+    double oi_lo = INFINITY, oi_hi = -INFINITY;
+    uint32_t l, t, v;
+    for (l = 0; l < nl; l++) {
+        first_row[l] = INT32_MAX;
+        last_row[l] = INT32_MIN;
+    }
+    for (t = 0; t < na + nb; t++) {
+        const sample_plane *p = t < na ? &pa[t] : &pb[t - na];
+        oi_lo = fmin(oi_lo, p->oi);
+        oi_hi = fmax(oi_hi, p->oi);
+        for (v = v0; v < v1; v++) {
+            /* a plane of the next step may read lines this slab lacks;
+               that step then fills a slab of its own */
+            const int32_t at = plane_row(p, v, s) - q0;
+            int32_t e;
+            for (e = at; e <= at + 1; e++) {
+                if (e < 0 || e >= (int32_t)nl)
+                    continue;
+                if ((int32_t)v < first_row[e])
+                    first_row[e] = (int32_t)v;
+                if ((int32_t)v > last_row[e])
+                    last_row[e] = (int32_t)v;
+            }
+        }
+    }
+    slab_clear(sb);
+    sb->q0 = q0;
+    sb->nlines = nl;
+    for (l = 0; l < nl; l++)
+        decode_live(job, k, q0 + (int32_t)l, oi_lo, oi_hi, s, first_row[l], last_row[l],
+                    &sb->line[l], shaded);
+}
+
+/* Row v's samples in plane p, tau of the way from slab a to slab b (b NULL
+   at tau 0); d is the ray length a sample stands for. */
+SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch *ts,
+                                           uint32_t v, const slab *a, const slab *b,
+                                           const sample_plane *p, unsigned s, float d,
+                                           float tau, float order, sw_composite mode,
+                                           int depth)
+{
+    const uint32_t entries = job->scene->view->ni + 3;
+    const int32_t w = (int32_t)job->img->w, q = plane_row(p, v, s);
+    const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
+    const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
+    const decoded_line *b1 = b ? &b->line[q + 1 - b->q0] : NULL;
+    const float rb = p->rw[v % s];
+    interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
+    v4f wa[SW_MAX_SUPERSAMPLE][4], wb[SW_MAX_SUPERSAMPLE][4];
+    uint32_t na, nb = 0, nm, m, r;
+    row_state rs;
+
+    if (a0->nspans == 0 && a1->nspans == 0 &&
+        (b == NULL || (b0->nspans == 0 && b1->nspans == 0)))
+        return;
+    /* the pixels any of the four scanlines can reach */
+    na = merge_intervals(l0, plane_pixels(a0, p, s, l0), l1, plane_pixels(a1, p, s, l1), w,
+                         l2);
+    if (b != NULL)
+        nb = merge_intervals(l0, plane_pixels(b0, p, s, l0), l1, plane_pixels(b1, p, s, l1),
+                             w, l3);
+    nm = merge_intervals(l2, na, l3, nb, w, ts->merged);
+    if (nm == 0)
+        return;
+    /* each residue of u: the four bilinear weights, times 1 - tau in the
+       near slice and tau in the far one */
+    for (r = 0; r < s; r++) {
+        const float ca = p->cw[r];
+        const float w4[4] = {d * (1 - ca) * (1 - rb), d * ca * (1 - rb), d * (1 - ca) * rb,
+                             d * ca * rb};
+        unsigned e;
+        for (e = 0; e < 4; e++) {
+            const float x = w4[e] * (1.0f - tau), y = w4[e] * tau;
+            wa[r][e] = (v4f){x, x, x, x};
+            wb[r][e] = (v4f){y, y, y, y};
+        }
+    }
+    note_visited(ts, v, ts->merged, nm);
+    row_begin(job, v, depth, &rs);
+    for (m = 0; m < nm; m++) {
+        const uint32_t end = (uint32_t)ts->merged[m].hi;
+        uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
+        while (u < end) {
+            /* pixel u = s mu + rr reads entries c, c + 1 (entry = column + 1) */
+            const uint32_t rr = u % s;
+            const int32_t c = p->di + (int32_t)(u / s) + p->coff[rr] + 1;
+            if (c >= 0 && (uint32_t)c + 1 < entries) {
+                v4f smp = a0->sample[c] * wa[rr][0] + a0->sample[c + 1] * wa[rr][1] +
+                          a1->sample[c] * wa[rr][2] + a1->sample[c + 1] * wa[rr][3];
+                if (b != NULL)
+                    smp += b0->sample[c] * wb[rr][0] + b0->sample[c + 1] * wb[rr][1] +
+                           b1->sample[c] * wb[rr][2] + b1->sample[c + 1] * wb[rr][3];
+                accumulate(job, &rs, u, smp, order, mode, depth);
+            }
+            u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
+        }
+    }
+}
+
+SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
+                                             uint32_t v0, uint32_t v1, sw_composite mode,
+                                             int shaded, int depth, unsigned s_const)
+{
+    const factor_view *f = job->scene->view;
+    /* s_const: the factor as a compile-time constant (2), or 0: f->super */
+    const unsigned s = s_const ? s_const : f->super;
+    const uint32_t nk = f->nk, ms = job->scene->slice_samples;
+    const float d = (float)(f->sample_distance / ms);
+    sample_plane planes[2][SW_MAX_SLICE_SAMPLES];
+    sample_plane *here = planes[0], *ahead = planes[1], *swap_planes;
+    slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *swap_slabs;
+    uint32_t n, v, t, nhere, nahead = 0;
+
+    cur->nlines = nxt->nlines = 0;
+    nhere = step_planes(f, job->slices, 0, ms, s, here);
+    for (n = 0; n < nk; n++) {
+        const int has_next = n + 1 < nk;
+        int32_t q0 = INT32_MAX, q_last = INT32_MIN;
+        uint32_t nl;
+        if (has_next)
+            nahead = step_planes(f, job->slices, n + 1, ms, s, ahead);
+        /* the scanlines this step's planes read for rows v0 .. v1 - 1 */
+        for (t = 0; t < nhere; t++) {
+            const int32_t lo = plane_row(&here[t], v0, s);
+            const int32_t hi = plane_row(&here[t], v1 - 1, s);
+            if (lo < q0)
+                q0 = lo;
+            if (hi + 1 > q_last)
+                q_last = hi + 1;
+        }
+        nl = (uint32_t)(q_last - q0 + 1);
+        /* the next slice's slab becomes this one's when it covers the
+           same lines: it was decoded for this step's planes too */
+        swap_slabs = cur;
+        cur = nxt;
+        nxt = swap_slabs;
+        if (!(n > 0 && cur->q0 == q0 && cur->nlines == nl))
+            slab_fill_planes(job, job->slices[n].k, q0, nl, cur, shaded, s, here, nhere,
+                             NULL, 0, v0, v1);
+        if (has_next)
+            slab_fill_planes(job, job->slices[n + 1].k, q0, nl, nxt, shaded, s, here + 1,
+                             nhere - 1, ahead, nahead, v0, v1);
+        else
+            slab_clear(nxt);
+        for (v = v0; v < v1; v++)
+            for (t = 0; t < nhere; t++) {
+                const double tau = (double)t / ms;
+                composite_row_between_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t],
+                                            s, d, (float)tau, (float)(n + tau), mode,
+                                            depth);
+            }
+        swap_planes = here;
+        here = ahead;
+        ahead = swap_planes;
+        nhere = nahead;
+    }
+    slab_clear(cur);
+    slab_clear(nxt);
+}
+
+/* As composite_chunk_supersampled: the factor 2 (--quality best) folded in. */
+SW_INLINE void composite_chunk_between_supersampled(frame_job *job, thread_scratch *ts,
+                                                    uint32_t v0, uint32_t v1,
+                                                    sw_composite mode, int shaded,
+                                                    int depth)
+{
+    if (job->scene->view->super == 2)
+        composite_chunk_between_super(job, ts, v0, v1, mode, shaded, depth, 2);
+    else
+        composite_chunk_between_super(job, ts, v0, v1, mode, shaded, depth, 0);
+}
+
 /* Eight variants of a chunk kernel: ruler or float, shaded or not, with
    depth or not, each with its constants folded in. */
 #define COMPOSITE_VARIANT(name, body, mode, shaded, depth)                               \
@@ -964,11 +1221,12 @@ SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, 
 COMPOSITE_VARIANTS(chunk, composite_chunk)
 COMPOSITE_VARIANTS(between, composite_chunk_between)
 COMPOSITE_VARIANTS(super, composite_chunk_supersampled)
+COMPOSITE_VARIANTS(between_super, composite_chunk_between_supersampled)
 
 typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
-/* [plain, between slices, supersampled][float path][shaded][depth] */
-static const chunk_kernel chunk_kernels[3][2][2][2] = {
+/* [plain, between slices, supersampled, both][float path][shaded][depth] */
+static const chunk_kernel chunk_kernels[4][2][2][2] = {
     {{{chunk_ruler_flat, chunk_ruler_flat_depth},
       {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
      {{chunk_float_flat, chunk_float_flat_depth},
@@ -981,6 +1239,10 @@ static const chunk_kernel chunk_kernels[3][2][2][2] = {
       {super_ruler_shaded, super_ruler_shaded_depth}},
      {{super_float_flat, super_float_flat_depth},
       {super_float_shaded, super_float_shaded_depth}}},
+    {{{between_super_ruler_flat, between_super_ruler_flat_depth},
+      {between_super_ruler_shaded, between_super_ruler_shaded_depth}},
+     {{between_super_float_flat, between_super_float_flat_depth},
+      {between_super_float_shaded, between_super_float_shaded_depth}}},
 };
 
 static void composite_worker(void *arg, unsigned thread)
@@ -990,7 +1252,7 @@ static void composite_worker(void *arg, unsigned thread)
     inter_image *img = job->img;
     const factor_view *f = sc->view;
     thread_scratch *ts = &job->scratch[thread];
-    const chunk_kernel kernel = chunk_kernels[f->super > 1 ? 2 : sc->slice_samples > 1]
+    const chunk_kernel kernel = chunk_kernels[2 * (f->super > 1) + (sc->slice_samples > 1)]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
     uint32_t init, v0;

@@ -99,9 +99,6 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
         return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
                         SW_MAX_SUPERSAMPLE);
-    if (o->supersample > 1 && o->slice_samples > 1)
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "supersampling and samples between slices do not combine yet");
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
         return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
                         o->nlights, SW_MAX_LIGHTS);

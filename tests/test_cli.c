@@ -154,18 +154,14 @@ static void test_usage_errors(void **state)
     r = sw(raw, "--dims", "2x2x2", "--size", "0x10", "-o", out, NULL);
     assert_error(&r, 64, "--size");
     done(&r);
-    r = sw(raw, "--dims", "2x2x2", "--quality", "best", "-o", out, NULL);
-    assert_error(&r, 64, "--quality 'best'");
+    r = sw(raw, "--dims", "2x2x2", "--quality", "finest", "-o", out, NULL);
+    assert_error(&r, 64, "--quality 'finest'");
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--supersample", "5", "-o", out, NULL);
     assert_error(&r, 64, "--supersample '5'");
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--slice-samples", "1.5", "-o", out, NULL);
     assert_error(&r, 64, "--slice-samples '1.5'");
-    done(&r);
-    r = sw(raw, "--dims", "2x2x2", "--supersample", "2", "--slice-samples", "2", "-o", out,
-           NULL);
-    assert_error(&r, 64, "--slice-samples 2");
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--background", "0,0,2", "-o", out, NULL);
     assert_error(&r, 64, "--background");
@@ -295,6 +291,15 @@ static void test_demo_and_stats(void **state)
     done(&r);
     r = sw("--demo", "--size", "48x40", "--slice-samples", "3", "--threads", "2", "-o", out,
            NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 48, 40);
+    done(&r);
+    r = sw("--demo", "--size", "48x40", "--quality", "best", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    check_png_size(out, 48, 40);
+    done(&r);
+    r = sw("--demo", "--size", "48x40", "--supersample", "3", "--slice-samples", "2",
+           "--threads", "2", "-o", out, NULL);
     assert_int_equal(r.status, 0);
     check_png_size(out, 48, 40);
     done(&r);

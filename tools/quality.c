@@ -94,6 +94,11 @@ static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
 static void mode_super2(sw_render_options *o) { o->supersample = 2; }
 static void mode_super3(sw_render_options *o) { o->supersample = 3; }
+static void mode_best(sw_render_options *o)
+{
+    o->supersample = 2;
+    o->slice_samples = 2;
+}
 
 static const mode MODES[] = {
     {"default", "sw_render_options_init", mode_default},
@@ -104,6 +109,7 @@ static const mode MODES[] = {
     {"slices4", "default, 4 samples a slice (three interpolated between)", mode_slices4},
     {"super2", "default, intermediate image twice as fine (--quality high)", mode_super2},
     {"super3", "default, intermediate image three times as fine", mode_super3},
+    {"best", "super2 and slices2 at once (--quality best)", mode_best},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
 

@@ -86,14 +86,15 @@ static const char usage_text[] =
     "                        nearest-neighbour) or auto: color-ruler for label\n"
     "                        volumes whose table fits the caches, else ruler\n"
     "                        (default auto)\n"
-    "  --quality fast|high   fast: one sample a slice, one intermediate pixel\n"
+    "  --quality LEVEL       fast: one sample a slice, one intermediate pixel\n"
     "                        a voxel (the default); high: an intermediate\n"
     "                        image twice as fine (sharper silhouettes at\n"
-    "                        magnifications above 1; about 2.5x the time)\n"
+    "                        magnifications above 1; about 2.5x the time);\n"
+    "                        best: high with 2 samples a slice (about 5x)\n"
     "  --supersample N       intermediate pixels a voxel along each slice\n"
-    "                        axis, 1..4 (fast 1, high 2)\n"
+    "                        axis, 1..4 (fast 1, high 2, best 2)\n"
     "  --slice-samples N     samples a ray takes per slice, 1..8, trilinear\n"
-    "                        between slices (1; not with --supersample > 1)\n"
+    "                        between slices (fast 1, high 1, best 2)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -657,8 +658,11 @@ static int parse_args(int argc, char **argv, options *o)
             } else if (strcmp(v, "high") == 0) {
                 o->render.supersample = 2;
                 o->render.slice_samples = 1;
+            } else if (strcmp(v, "best") == 0) {
+                o->render.supersample = 2;
+                o->render.slice_samples = 2;
             } else {
-                return usage_error("--quality '%s': expected fast or high", v);
+                return usage_error("--quality '%s': expected fast, high or best", v);
             }
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
@@ -789,10 +793,6 @@ static int parse_args(int argc, char **argv, options *o)
         return usage_error("no INPUT (or --demo) given");
     if (o->window_given != o->level_given)
         return usage_error("--window and --level go together");
-    if (o->render.supersample > 1 && o->render.slice_samples > 1)
-        return usage_error("--supersample %u and --slice-samples %u: one or the "
-                           "other above 1, not both", o->render.supersample,
-                           o->render.slice_samples);
     if (o->window_given && o->tf_path != NULL)
         return usage_error("give --tf or --window/--level, not both");
     if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
