@@ -174,6 +174,10 @@ SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_
             m = m * (v4f){dif, dif, dif, 1.0f} + (v4f){spe, spe, spe, 0.0f};
         if (rest > 0.0f)
             px[u] += m * rest;
+        else if (rest < 0.0f)
+            /* the rows' rounding (each entry read at the nearest row) made
+               the weights sum past 1: scale back to exactly opaque */
+            px[u] *= 1.0f / px[u][3];
         next[u] = u + 1;
         opaque_mark(opaque, u);
     }

@@ -891,11 +891,10 @@ static void test_random_scenes(void **state)
                 }
                 assert_int_equal(sw_render_frame(r, &v, &fr), SW_OK);
                 /* every pixel a finite premultiplied colour, its opacity
-                   in [0, 1] within the rounding of float sums; the colour
-                   ruler's opacities, sums of table entries, overshoot by
-                   up to 5e-4 on these scenes (measured) */
-                const float most =
-                    o.composite == SW_COMPOSITE_COLOR_RULER ? 1.001f : 1.00001f;
+                   in [0, 1] within the rounding of float sums (the colour
+                   ruler's sums of table entries overshot by up to 5e-4
+                   until an opaque pixel was scaled back to 1) */
+                const float most = 1.00001f;
                 for (i = 0; i < (size_t)w * h; i++) {
                     const float *px = rgba + 4 * i;
                     assert_true(isfinite(px[0]) && isfinite(px[1]) && isfinite(px[2]));
