@@ -498,9 +498,11 @@ typedef enum sw_composite {
     SW_COMPOSITE_FLOAT, /* the float over operator (the original method) */
     SW_COMPOSITE_COLOR_RULER, /* the colour ruler, equation (15): samples
                            classified after interpolation (scalar) or
-                           nearest-neighbour (labels), one lookup each  */
+                           nearest-neighbour (labels), one lookup each;
+                           one sample a slice, no supersampling          */
     SW_COMPOSITE_AUTO   /* the colour ruler where it is faster (label
-                           volumes), the transparency ruler elsewhere    */
+                           volumes with slice_samples and supersample 1),
+                           the transparency ruler elsewhere              */
 } sw_composite;
 
 #define SW_MAX_LIGHTS 4

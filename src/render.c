@@ -99,6 +99,12 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
         return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
                         SW_MAX_SUPERSAMPLE);
+    /* the colour ruler samples once a slice at the voxel grid's pixels */
+    if (o->composite == SW_COMPOSITE_COLOR_RULER && (o->slice_samples > 1 || o->supersample > 1))
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "the colour ruler takes one sample a slice and no supersampling "
+                        "(slice_samples %u, supersample %u)",
+                        o->slice_samples, o->supersample);
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
         return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
                         o->nlights, SW_MAX_LIGHTS);
@@ -159,8 +165,8 @@ static sw_composite resolve_mode(const sw_renderer *r)
     size_t rows, bytes;
     if (r->opts.composite != SW_COMPOSITE_AUTO)
         return r->opts.composite;
-    if (!r->cls.labels)
-        return SW_COMPOSITE_RULER;
+    if (!r->cls.labels || r->opts.slice_samples > 1 || r->opts.supersample > 1)
+        return SW_COMPOSITE_RULER; /* the colour ruler has neither option */
     rows = r->cruler.length / ruler_color_rows(&r->cruler) + 2;
     bytes = rows * r->nmaterials * 4 * sizeof(float);
     return bytes <= COLOR_RULER_AUTO_BYTES ? SW_COMPOSITE_COLOR_RULER : SW_COMPOSITE_RULER;

@@ -384,6 +384,46 @@ static void test_colour_ruler_is_chosen_at_creation(void **state)
     sw_volume_destroy(vol);
 }
 
+/* The colour ruler has one sample a slice on the voxel grid: asked for
+   with either quality option it is refused, and auto takes the
+   transparency ruler instead, for labels too. */
+static void test_colour_ruler_and_quality_options(void **state)
+{
+    static const char lut[] = "1 a 255 128 50 60\n2 b 70 200 255 80\n";
+    sw_volume *vol = balls(32, 1);
+    sw_transfer *tf = balls_tf();
+    sw_labels *lab;
+    sw_render_options o;
+    sw_renderer *r;
+    sw_stats st;
+    unsigned q;
+    (void)state;
+    assert_int_equal(sw_labels_parse(ctx, lut, strlen(lut), "lut", &lab), SW_OK);
+    for (q = 0; q < 2; q++) {
+        sw_render_options_init(&o);
+        o.composite = SW_COMPOSITE_COLOR_RULER;
+        o.supersample = q == 0 ? 2 : 1;
+        o.slice_samples = q == 1 ? 2 : 1;
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
+        assert_non_null(strstr(sw_context_error(ctx), "colour ruler"));
+        o.composite = SW_COMPOSITE_AUTO;
+        assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
+        free(frame(r, 20, 10, 48));
+        sw_renderer_get_stats(r, &st);
+        assert_int_equal(st.composite, SW_COMPOSITE_RULER);
+        /* back to one sample a slice: auto is the colour ruler again */
+        o.supersample = o.slice_samples = 1;
+        assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+        free(frame(r, 20, 10, 48));
+        sw_renderer_get_stats(r, &st);
+        assert_int_equal(st.composite, SW_COMPOSITE_COLOR_RULER);
+        sw_renderer_destroy(r);
+    }
+    sw_labels_destroy(lab);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- rulerdump ------------------------------------------------------------------------ */
 
 static char *dump(const char *fmt, const char *range)
@@ -487,6 +527,7 @@ int main(void)
         cmocka_unit_test(test_label_paths),
         cmocka_unit_test(test_auto_picks_the_colour_ruler_for_labels),
         cmocka_unit_test(test_colour_ruler_is_chosen_at_creation),
+        cmocka_unit_test(test_colour_ruler_and_quality_options),
         cmocka_unit_test(test_rulerdump_reads_back),
     };
     return cmocka_run_group_tests_name("colorruler", tests, setup, teardown);
