@@ -859,6 +859,9 @@ static void test_random_scenes(void **state)
             o.supersample = 1 + rnd(4);
             o.slice_samples = 1 + rnd(4);
         }
+        /* the colour ruler has neither option (and refuses them) */
+        if (o.composite == SW_COMPOSITE_COLOR_RULER)
+            o.supersample = o.slice_samples = 1;
         assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
         for (f = 0; f < 4; f++) {
             sw_view v;
