@@ -969,7 +969,7 @@ typedef struct config {
     uint32_t ball_n, slab_n, analytic_size, real_size, ml_n;
     analytic ball, slab;
     double az_step, az_last;               /* analytic azimuths 0..az_last */
-    double analytic_ref_az[2];             /* reference on the analytic objects */
+    double analytic_ref_az[4];             /* reference on the analytic objects */
     unsigned analytic_ref_count;
     double brain_views[MAX_REF_VIEWS][2];  /* (az, el) against the reference */
     double ml_views[MAX_REF_VIEWS][2];
@@ -1000,9 +1000,13 @@ static void config_init(config *c, int smoke)
         c->real_size = 256;
         c->az_step = 5.0;
         c->az_last = 90.0;
+        /* the axis, the worst azimuths of the plain kernel (5: the ball,
+           90: the slab edge-on) and the diagonal */
         c->analytic_ref_az[0] = 0.0;
-        c->analytic_ref_az[1] = 45.0;
-        c->analytic_ref_count = 2;
+        c->analytic_ref_az[1] = 5.0;
+        c->analytic_ref_az[2] = 45.0;
+        c->analytic_ref_az[3] = 90.0;
+        c->analytic_ref_count = 4;
         c->brain_views[0][0] = 0;  c->brain_views[0][1] = 0;
         c->brain_views[1][0] = 30; c->brain_views[1][1] = 20;
         c->brain_views[2][0] = 60; c->brain_views[2][1] = -10;
