@@ -36,10 +36,13 @@
  * lane accumulates its opacity exactly. R reads 0 at and past the ruler's
  * length L, so a pixel is opaque once s reaches L marks and R[s + S] never
  * needs a bounds test (S is clamped to L marks, the table holds 2L + 2
- * entries). The float path keeps a transparency T instead: factor
- * T (1 - t) / S, t = exp(-mark S) unrounded, and T *= t, until T would
- * fall to the ruler's smallest transparency; like the ruler's opaque tail,
- * that last sample then takes all of T, so both paths end a ray alike.
+ * entries). The float path takes the transparency T = 1 - (the opacity
+ * lane) instead: factor T (1 - t) / S, t = exp(-mark S) unrounded. It
+ * counts the same ticks as the ruler, only to end the ray at the same
+ * sample, which then takes all of T as the ruler's opaque tail does. (Ended
+ * where T t falls to the ruler's smallest transparency, a ray whose exact
+ * and rounded depths straddle that point ended one sample apart on the two
+ * paths: up to 4/255 apart on bench --paper's volumes.)
  *
  * Skipping. Transparent runs: each scanline pair is reduced to the
  * intervals of pixels whose footprint touches a visible voxel, and only
@@ -225,7 +228,9 @@ typedef struct frame_job {
     const slice_setup *slices;  /* in front-to-back order                */
     thread_scratch *scratch;    /* one per thread                        */
     parallel_counter rows;
-    float min_transparency;
+    float sample_span;          /* slices a sample stands for: 1 / slice_samples
+                                   (the depth within a sample is placed in
+                                   that span about its order)            */
     float depth_ticks;          /* ruler path: ticks at the depth threshold */
     float depth_log;            /* float path: ln(1 - depth threshold)      */
     float depth_left;           /* float path: 1 - depth threshold          */
@@ -429,7 +434,7 @@ typedef struct row_state {
     float *zrow;
     const float *R;
     uint32_t full, opaque_at; /* ticks: L marks, and where R reads 0 */
-    float mark, tmin;
+    float mark;
 } row_state;
 
 static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_state *rs)
@@ -446,7 +451,6 @@ static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_st
     rs->full = ru->length << COMPOSITE_TICK_BITS;
     rs->opaque_at = rs->full - COMPOSITE_HALF_TICK;
     rs->mark = (float)ru->mark;
-    rs->tmin = job->min_transparency;
 }
 
 /* Pixel u takes sample s = (step-weighted colour, step in marks) at
@@ -455,45 +459,51 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
                           float order, sw_composite mode, int depth)
 {
     const float step = s[3];
+    float ticks, share, t = 0.0f;
+    uint32_t a, S;
     if (!(step > 0.0f))
         return;
+    /* first, so that less lives across the call */
+    if (mode == SW_COMPOSITE_FLOAT)
+        t = expf(-rs->mark * step);
+    /* both paths count the ray's depth in ticks, so that both end it at
+       the same sample */
+    a = rs->acc[u];
+    ticks = step * (float)COMPOSITE_TICKS + 0.5f;
+    S = ticks < (float)rs->full ? (uint32_t)ticks : rs->full;
     if (mode == SW_COMPOSITE_RULER) {
         const float *R = rs->R;
-        uint32_t a = rs->acc[u];
-        float ticks = step * (float)COMPOSITE_TICKS + 0.5f;
-        uint32_t S = ticks < (float)rs->full ? (uint32_t)ticks : rs->full;
         /* the table read at the nearest mark; the sum of the weights
            telescopes, so only the last read rounds */
-        float share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
-                       R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
+        share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
+                 R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
         rs->px[u] += s * share;
         if (depth && rs->zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
-            rs->zrow[u] = order - 0.5f + (job->depth_ticks - (float)a) / (float)S;
-        a += S;
-        rs->acc[u] = a;
-        if (a >= rs->opaque_at) {
-            rs->next[u] = u + 1;
-            opaque_mark(rs->opaque, u);
-        }
+            rs->zrow[u] = order + job->sample_span * ((job->depth_ticks - (float)a) / (float)S - 0.5f);
     } else {
-        float Tr, t, share;
-        memcpy(&Tr, &rs->acc[u], sizeof(Tr));
-        t = expf(-rs->mark * step);
+        /* the transparency is what the opacity lane leaves */
+        const v4f p = rs->px[u];
+        const float Tr = 1.0f - p[3];
+        /* (Tr at or below the threshold: it was crossed within the
+           lane's rounding, at the sample's start) */
         if (depth && rs->zrow[u] == INFINITY && Tr * t <= job->depth_left)
-            rs->zrow[u] = order - 0.5f + (job->depth_log - logf(Tr)) / (-rs->mark * step);
-        if (Tr * t > rs->tmin) {
+            rs->zrow[u] = order + job->sample_span *
+                                      ((Tr > job->depth_left
+                                            ? (job->depth_log - logf(Tr)) / (-rs->mark * step)
+                                            : 0.0f) -
+                                       0.5f);
+        /* where the ruler reads opaque, the sample takes what is left */
+        if (a + S < rs->opaque_at)
             share = Tr * (1.0f - t) / step;
-            Tr *= t;
-        } else {
-            /* the ray ends here as on the ruler, whose marks past its end
-               read opaque: the sample takes what transparency is left */
+        else
             share = Tr / step;
-            Tr = 0.0f;
-            rs->next[u] = u + 1;
-            opaque_mark(rs->opaque, u);
-        }
-        rs->px[u] += s * share;
-        memcpy(&rs->acc[u], &Tr, sizeof(Tr));
+        rs->px[u] = p + s * share;
+    }
+    a += S;
+    rs->acc[u] = a;
+    if (a >= rs->opaque_at) {
+        rs->next[u] = u + 1;
+        opaque_mark(rs->opaque, u);
     }
 }
 
@@ -1255,11 +1265,8 @@ static void composite_worker(void *arg, unsigned thread)
     const chunk_kernel kernel = chunk_kernels[2 * (f->super > 1) + (sc->slice_samples > 1)]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
-    uint32_t init, v0;
-    float one = 1.0f;
-    memcpy(&init, &one, sizeof(init));
-    if (sc->mode == SW_COMPOSITE_RULER)
-        init = 0;
+    const uint32_t init = 0; /* the accumulators, in ticks on both paths */
+    uint32_t v0;
 
     /* a supersampled chunk spans as many voxel rows as a plain one, so that
        each scanline is decoded about as often */
@@ -1362,9 +1369,8 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     job.scene = scene;
     job.img = img;
     job.slices = slices;
+    job.sample_span = 1.0f / (float)scene->slice_samples;
     job.scratch = scratch;
-    job.min_transparency =
-        (float)ruler_transparency(scene->ruler, scene->ruler->length - 0.5);
     if (img->depth != NULL) {
         double th = scene->depth_threshold;
         job.depth_log = (float)log1p(-th);

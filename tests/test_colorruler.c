@@ -225,7 +225,7 @@ static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_la
                                           SW_COMPOSITE_FLOAT};
     uint8_t *img[3];
     sw_stats st;
-    diff d1, d2;
+    diff d1, d2, d3;
     int i;
     for (i = 0; i < 3; i++) {
         sw_render_options o;
@@ -244,11 +244,15 @@ static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_la
     }
     d1 = compare(img[0], img[1], 112 * 112);
     d2 = compare(img[0], img[2], 112 * 112);
+    d3 = compare(img[1], img[2], 112 * 112);
     print_message("%s shading %d az %5.1f el %5.1f: colour ruler vs ruler max %d mean %.3f, "
-                  "vs float max %d mean %.3f (/255)\n",
-                  lab ? "labels" : "scalar", shading, az, el, d1.max, d1.mean, d2.max, d2.mean);
+                  "vs float max %d mean %.3f; ruler vs float max %d (/255)\n",
+                  lab ? "labels" : "scalar", shading, az, el, d1.max, d1.mean, d2.max, d2.mean,
+                  d3.max);
     assert_true(d1.max <= max_ruler);
     assert_true(d2.max <= max_float);
+    /* the two paths that blend the same samples: within 1/255 always */
+    assert_true(d3.max <= 1);
     for (i = 0; i < 3; i++)
         free(img[i]);
 }

@@ -165,33 +165,88 @@ static uint8_t *render(const sw_volume *vol, const sw_transfer *tf,
 
 /* ---- the ruler against the float over operator ------------------------------- */
 
+/* The float RGBA of a frame rendered with depth (the kernels' depth
+   variants), 4 floats a pixel. */
+static float *render_with_depth(const sw_volume *vol, const sw_transfer *tf,
+                                const sw_render_options *o, double az, double el,
+                                uint32_t w, uint32_t h)
+{
+    sw_renderer *r;
+    sw_view v;
+    sw_frame f;
+    float *rgba = malloc((size_t)w * h * 4 * sizeof(float));
+    float *depth = malloc((size_t)w * h * sizeof(float));
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, o, &r), SW_OK);
+    sw_view_init(&v);
+    v.azimuth = az;
+    v.elevation = el;
+    memset(&f, 0, sizeof(f));
+    f.width = w;
+    f.height = h;
+    f.rgba = rgba;
+    f.rgba_stride = 4 * (size_t)w;
+    f.depth = depth;
+    f.depth_stride = w;
+    f.depth_threshold = 0.5;
+    assert_int_equal(sw_render_frame(r, &v, &f), SW_OK);
+    sw_renderer_destroy(r);
+    free(depth);
+    return rgba;
+}
+
 static void test_ruler_matches_float(void **state)
 {
-    /* also with early termination at 0.95, where the ray's end shows */
+    /* Within 1/255 everywhere, also with early termination at 0.95, where
+       the ray's end shows (both paths end a ray at the same sample,
+       composite.c), for each kernel (plain, supersampled, interpolated
+       slices) and for each kernel's depth variant (float output). */
     sw_volume *vol = blobs(48);
     sw_transfer *tf = blob_tf();
     static const double views[][2] = {{0, 0}, {30, 10}, {47, -20}, {120, 60}, {200, 33}};
+    static const unsigned quality[][2] = {{1, 1}, {2, 1}, {1, 3}}; /* supersample, slices */
+    const uint32_t n = 128;
+    unsigned q;
     int shading, i;
     (void)state;
-    for (shading = 0; shading <= 3; shading++) {
-        for (i = 0; i < 5; i++) {
-            sw_render_options o;
-            uint8_t *a, *b;
-            diff d;
-            sw_render_options_init(&o);
-            o.shading = shading & 1;
-            if (shading & 2)
-                o.max_opacity = 0.95;
-            o.composite = SW_COMPOSITE_RULER;
-            a = render(vol, tf, &o, views[i][0], views[i][1], 128, 128);
-            o.composite = SW_COMPOSITE_FLOAT;
-            b = render(vol, tf, &o, views[i][0], views[i][1], 128, 128);
-            d = compare(a, b, 128 * 128);
-            assert_true(d.max <= 1); /* within 1/255 on 8-bit output */
-            free(a);
-            free(b);
+    for (q = 0; q < 3; q++)
+        for (shading = 0; shading <= 3; shading++) {
+            for (i = 0; i < 5; i++) {
+                sw_render_options o;
+                uint8_t *a, *b;
+                diff d;
+                sw_render_options_init(&o);
+                o.shading = shading & 1;
+                if (shading & 2)
+                    o.max_opacity = 0.95;
+                o.supersample = quality[q][0];
+                o.slice_samples = quality[q][1];
+                o.composite = SW_COMPOSITE_RULER;
+                a = render(vol, tf, &o, views[i][0], views[i][1], n, n);
+                o.composite = SW_COMPOSITE_FLOAT;
+                b = render(vol, tf, &o, views[i][0], views[i][1], n, n);
+                d = compare(a, b, (size_t)n * n);
+                assert_true(d.max <= 1); /* within 1/255 on 8-bit output */
+                free(a);
+                free(b);
+                if (i == 1) {
+                    float *fa, *fb, worst = 0.0f;
+                    size_t k;
+                    o.composite = SW_COMPOSITE_RULER;
+                    fa = render_with_depth(vol, tf, &o, views[i][0], views[i][1], n, n);
+                    o.composite = SW_COMPOSITE_FLOAT;
+                    fb = render_with_depth(vol, tf, &o, views[i][0], views[i][1], n, n);
+                    for (k = 0; k < (size_t)n * n * 4; k++)
+                        if (fabsf(fa[k] - fb[k]) > worst)
+                            worst = fabsf(fa[k] - fb[k]);
+                    print_message("ruler vs float with depth, supersample %u, slice samples "
+                                  "%u, shading %d: worst %.5f\n", quality[q][0],
+                                  quality[q][1], shading, worst);
+                    assert_true(worst <= 1.0f / 255);
+                    free(fa);
+                    free(fb);
+                }
+            }
         }
-    }
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
@@ -431,15 +486,11 @@ static void test_depth_of_a_sphere(void **state)
      * image centre. Stated tolerance: 0.75 voxel on pixels whose ray meets
      * the ball at least two voxels inside its silhouette (measured: 0.57);
      * three voxels outside it (the slice's and the warp's bilinear
-     * footprints) the image is empty and the depth infinite. The same
-     * with both quality options (supersample 2, 2 samples a slice), whose
-     * depths come from fractional slice orders at finer pixels, to 1.0
-     * voxel (measured: 0.73). The wider bound is a known fault: the depth
-     * is placed within a sample as if it stood for a whole slice
-     * (order - 1/2 + the fraction of the sample's step where the
-     * threshold falls), where with m samples a slice it stands for 1 / m,
-     * which can misplace it by (1 - 1/m) / 2 slice spacing, a quarter at
-     * m = 2 (with the fraction scaled by 1 / m the error measures 0.49).
+     * footprints) the image is empty and the depth infinite. The same for
+     * every kernel: a sample of m a slice stands for 1 / m of a slice, and
+     * its depth is placed within that span (measured: 0.61 at one sample
+     * a slice, 0.49 to 0.51 at 2 and 4; placed as if a sample stood for a
+     * whole slice it was 0.75 and 0.81).
      */
     const double iso[3] = {1, 1, 1};
     const uint32_t n = 40, w = 80, h = 80;
@@ -451,15 +502,17 @@ static void test_depth_of_a_sphere(void **state)
     float *rgba = malloc((size_t)w * h * 4 * sizeof(float));
     float *depth = malloc((size_t)w * h * sizeof(float));
     static const double az[] = {0, 30, 45, 100};
+    /* supersample, samples a slice: each kernel */
+    static const unsigned kernel[][2] = {{1, 1}, {1, 2}, {1, 4}, {2, 1}, {2, 2}};
     int mode, a;
     (void)state;
 
-    for (mode = 0; mode < 4; mode++) {
+    for (mode = 0; mode < 10; mode++) {
         sw_render_options_init(&o);
         o.shading = 0;
         o.composite = mode & 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-        if (mode & 2)
-            o.supersample = o.slice_samples = 2;
+        o.supersample = kernel[mode / 2][0];
+        o.slice_samples = kernel[mode / 2][1];
         assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
         for (a = 0; a < 4; a++) {
             sw_view v;
@@ -496,11 +549,11 @@ static void test_depth_of_a_sphere(void **state)
                         background++;
                     }
                 }
-            print_message("depth %s%s az %3.0f: %u pixels, worst error %.3f voxels\n",
-                          mode & 1 ? "float" : "ruler", mode & 2 ? " best" : "", az[a],
+            print_message("depth %s s%u m%u az %3.0f: %u pixels, worst error %.3f voxels\n",
+                          mode & 1 ? "float" : "ruler", o.supersample, o.slice_samples, az[a],
                           checked, worst);
             assert_true(checked > 400 && background > 2000);
-            assert_true(worst <= (mode & 2 ? 1.0 : 0.75));
+            assert_true(worst <= 0.75);
         }
         sw_renderer_destroy(r);
     }
