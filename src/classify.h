@@ -92,13 +92,21 @@ static inline void voxel_load(const void *base, size_t i, voxel_format f, voxel_
     }
 }
 
+/* One record from src[si] to dst[di]; each size a constant, so that no
+   copy is a call to memcpy (one a voxel in the encoder). */
 static inline void voxel_copy(void *dst, size_t di, const void *src, size_t si, voxel_format f)
 {
-    if (f == VOXEL_PACKED)
+    switch (f) {
+    case VOXEL_NARROW:
+        memcpy((uint8_t *)dst + 3 * di, (const uint8_t *)src + 3 * si, 3);
+        break;
+    case VOXEL_PACKED:
         ((uint32_t *)dst)[di] = ((const uint32_t *)src)[si];
-    else
-        memcpy((uint8_t *)dst + di * (size_t)f, (const uint8_t *)src + si * (size_t)f,
-               (size_t)f);
+        break;
+    case VOXEL_WIDE:
+        memcpy((uint8_t *)dst + 6 * di, (const uint8_t *)src + 6 * si, 6);
+        break;
+    }
 }
 
 typedef struct classified {

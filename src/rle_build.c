@@ -171,6 +171,8 @@ static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
  * reads only the bits; filling takes the records from the z encoding,
  * whose voxels are in memory order.
  */
+#define XY_Z_BLOCK 16u
+
 static void stage_xy(void *arg, unsigned thread)
 {
     build_job *job = arg;
@@ -182,9 +184,19 @@ static void stage_xy(void *arg, unsigned thread)
     uint32_t item, inner, x;
     (void)thread;
 
-    while ((item = parallel_next(&job->next, 1)) < (along_x ? nz : ny)) {
-        for (inner = 0; inner < (along_x ? ny : nz); inner++) {
-            uint32_t z = along_x ? item : inner, y = along_x ? inner : item;
+    /* x: scanline s = x nz + z, so neighbouring z are neighbouring
+       scanlines, their cursors in one cache line: a thread takes
+       XY_Z_BLOCK slices at once (one slice a thread had both threads
+       writing every line, and two threads encoded slower than one), and
+       walks them y by y, so a line serves its slices while it is hot */
+    const uint32_t items = along_x ? (nz + XY_Z_BLOCK - 1) / XY_Z_BLOCK : ny;
+    while ((item = parallel_next(&job->next, 1)) < items) {
+        const uint32_t z0 = along_x ? item * XY_Z_BLOCK : 0;
+        const uint32_t z1 = along_x ? (z0 + XY_Z_BLOCK < nz ? z0 + XY_Z_BLOCK : nz) : 0;
+        const uint32_t ninner = along_x ? ny * (z1 - z0) : nz;
+        for (inner = 0; inner < ninner; inner++) {
+            uint32_t z = along_x ? z0 + inner % (z1 - z0) : inner;
+            uint32_t y = along_x ? inner / (z1 - z0) : item;
             size_t row = (size_t)z * ny + y;
             uint64_t rec = rz->voxel_start[row];
             const uint64_t *w = job->bits + row * job->row_words;
