@@ -3,16 +3,37 @@
  * last failure, status messages and the clock.
  */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* MADV_HUGEPAGE */
 #include "context.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
+
+/* The large buffers (the encodings, the classified records, the volume)
+   are written once, front to back, soon after they are allocated: with
+   4 KB pages the first touch of each page is a fault, a fifth of the
+   preparation time of a 35 M-voxel volume on a virtual machine. Where the
+   kernel gives transparent huge pages on request, ask for them: one fault
+   per 2 MB. */
+#define HUGE_ALIGN ((size_t)2 << 20)
+#define HUGE_AT_LEAST ((size_t)8 << 20)
 
 static void *default_alloc(void *user, size_t size)
 {
     (void)user;
+#ifdef MADV_HUGEPAGE
+    if (size >= HUGE_AT_LEAST) {
+        void *p = NULL;
+        if (posix_memalign(&p, HUGE_ALIGN, size) != 0)
+            return NULL;
+        /* advice only: a kernel without it leaves 4 KB pages */
+        (void)madvise(p, size, MADV_HUGEPAGE);
+        return p;
+    }
+#endif
     return malloc(size ? size : 1);
 }
 
