@@ -479,9 +479,16 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
     uint32_t code, s;
 
     ctx_free(ctx, c->step_code);
+    ctx_free(ctx, c->depth_steps);
     c->step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
-    if (c->step_code == NULL)
+    c->depth_steps = ctx_alloc_array(ctx, CLASSIFY_DEPTH_CELLS + 1, sizeof(double));
+    if (c->step_code == NULL || c->depth_steps == NULL)
         return ctx_fail_nomem(ctx, "the step codes", ((size_t)L + 1) * sizeof(uint16_t));
+    for (code = 0; code <= CLASSIFY_DEPTH_CELLS; code++)
+        c->depth_steps[code] =
+            code < CLASSIFY_DEPTH_CELLS
+                ? -log1p(-(double)code / CLASSIFY_DEPTH_CELLS) / c->ruler.mark
+                : (double)L; /* a = 1, never interpolated to: the top is below */
     for (code = 0; code < VOXEL_CODES; code++) {
         double step;
         if (L < VOXEL_CODES || code < VOXEL_EXACT_CODES)
@@ -628,6 +635,7 @@ void classify_free(sw_context *ctx, classified *c)
     ctx_free(ctx, c->class_rgb);
     ctx_free(ctx, c->class_alpha);
     ctx_free(ctx, c->step_code);
+    ctx_free(ctx, c->depth_steps);
     ctx_free(ctx, c->class_code);
     ctx_free(ctx, c->candidate);
     ctx_free(ctx, c->class_colour);
@@ -637,6 +645,7 @@ void classify_free(sw_context *ctx, classified *c)
     c->class_rgb = NULL;
     c->class_alpha = NULL;
     c->step_code = NULL;
+    c->depth_steps = NULL;
     c->class_code = NULL;
     c->candidate = NULL;
     c->class_colour = NULL;

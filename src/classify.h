@@ -133,6 +133,8 @@ typedef struct classified {
     uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
     float code_stepf[VOXEL_CODES];   /* the same, as float               */
     uint16_t *step_code;          /* step 0 .. L -> nearest code         */
+    double *depth_steps;          /* CLASSIFY_DEPTH_CELLS + 1: the ruler
+                                     step, unrounded, at a = i / cells   */
     uint16_t *class_code;         /* nclasses: the code of each class's
                                      opacity (0 where it is invisible)   */
     uint8_t *candidate;           /* nclasses: opacity above the minimum */
@@ -191,9 +193,25 @@ sw_status classify_build_codes(sw_context *ctx, classified *c);
    colours of the classes above min_opacity. Called by both builders. */
 sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class);
 
-/* The code whose step is nearest the ruler step of an opacity. */
+/* The code whose step is nearest the ruler step of an opacity (one
+   logarithm a visible voxel was a sixth of the classification). Below
+   CLASSIFY_DEPTH_TOP the optical depth comes from a table, linearly
+   interpolated: its error, h^2 / 8 max|d''| for d(a) = -ln(1 - a),
+   h = 1 / CLASSIFY_DEPTH_CELLS, is at most 4.7e-10 / (1 - a)^2 nepers,
+   0.016 of a 1/2048-neper mark at the top, far below the rounding to
+   whole marks. Above the top, the logarithm itself (ruler_step). */
+#define CLASSIFY_DEPTH_CELLS 16384u
+#define CLASSIFY_DEPTH_TOP (1.0 - 128.0 / CLASSIFY_DEPTH_CELLS)
 static inline uint16_t classify_code(const classified *c, double opacity)
 {
+    if (opacity > 0.0 && opacity < CLASSIFY_DEPTH_TOP) {
+        const double x = opacity * CLASSIFY_DEPTH_CELLS;
+        const uint32_t i = (uint32_t)x;
+        const double steps = c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] -
+                                                            c->depth_steps[i]) + 0.5;
+        uint32_t st = steps < 1.0 ? 1u : (uint32_t)steps;
+        return c->step_code[st < c->ruler.length ? st : c->ruler.length];
+    }
     return c->step_code[ruler_step(&c->ruler, opacity)];
 }
 

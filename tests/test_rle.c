@@ -312,6 +312,41 @@ static void test_step_codes(void **state)
     assert_true(geometric > 0); /* the geometric codes were tried */
 }
 
+/* The classifier's interpolated depths give the code of the exact
+   logarithm, but where the exact step lies within the interpolation's
+   error of a rounding boundary, and then a neighbouring code. */
+static void test_interpolated_depths_give_exact_codes(void **state)
+{
+    sw_volume *vol = make_volume(9, 9, 9);
+    sw_transfer *tf;
+    sw_render_options o;
+    classified c;
+    uint32_t i, differ = 0, n = 200000;
+    (void)state;
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 0, 0.001), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
+    sw_render_options_init(&o);
+    o.min_opacity = 0.0;
+    assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+    for (i = 0; i < n; i++) {
+        /* spread over (0, 1), denser towards 1 where the steps grow */
+        const double a = 1.0 - pow((i + 0.5) / n, 3.0);
+        const uint16_t fast = classify_code(&c, a);
+        const uint16_t exact = c.step_code[ruler_step(&c.ruler, a)];
+        if (fast != exact) {
+            assert_true(fast + 1 == exact || exact + 1 == fast);
+            differ++;
+        }
+    }
+    print_message("interpolated depths: %u of %u codes differ from the logarithm's (by one)\n",
+                  differ, n);
+    assert_true(differ * 1000 < n);
+    classify_free(ctx, &c);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* Records survive every layout unchanged, at the fields' limits (narrow
    keeps no colour: it reads colour 0). */
 static void test_record_layouts(void **state)
@@ -390,6 +425,7 @@ int main(void)
         cmocka_unit_test(test_fast_encoder_equals_reference),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
         cmocka_unit_test(test_step_codes),
+        cmocka_unit_test(test_interpolated_depths_give_exact_codes),
         cmocka_unit_test(test_record_layouts),
         cmocka_unit_test(test_normals_fit_14_bits),
         cmocka_unit_test(test_encoding_size_limit),
