@@ -77,24 +77,11 @@ static void check_csv(const char *csv)
 static void test_smoke(void **state)
 {
     const char *dir = tu_tmpdir();
-    static char bin[4096], out[4096];
-    char *argv[5], *so = NULL, *se = NULL, *csv;
-    int status;
+    char *so, *csv;
 
     (void)state;
     assert_non_null(dir);
-    snprintf(bin, sizeof(bin), "%s", tu_build_path("quality"));
-    snprintf(out, sizeof(out), "%s", dir);
-    argv[0] = bin;
-    argv[1] = (char *)"--smoke";
-    argv[2] = (char *)"--out";
-    argv[3] = out;
-    argv[4] = NULL;
-    status = tu_run(argv, &so, &se);
-    assert_non_null(so);
-    assert_non_null(se);
-    if (status != 0 || strstr(so, "quality: smoke ok") == NULL)
-        fail_msg("quality --smoke: status %d\nstdout:\n%s\nstderr:\n%s", status, so, se);
+    so = tu_run_smoke("quality", dir);
     /* the tables are there */
     assert_non_null(strstr(so, "against the exact integral"));
     assert_non_null(strstr(so, "against the reference ray caster"));
@@ -111,24 +98,13 @@ static void test_smoke(void **state)
     assert_true(tu_exists(tu_path(dir, "brainsmall_az030_el20_reference.png")));
     assert_true(tu_exists(tu_path(dir, "brainsmall_jump45_volpack.png")));
     free(so);
-    free(se);
     tu_rmtree(dir);
 }
 
 static void test_usage(void **state)
 {
-    static char bin[4096];
-    char *argv[3], *so = NULL, *se = NULL;
-
     (void)state;
-    snprintf(bin, sizeof(bin), "%s", tu_build_path("quality"));
-    argv[0] = bin;
-    argv[1] = (char *)"--no-such-option";
-    argv[2] = NULL;
-    assert_int_equal(tu_run(argv, &so, &se), 64);
-    assert_non_null(strstr(se, "Usage: quality"));
-    free(so);
-    free(se);
+    tu_check_usage_error("quality");
 }
 
 int main(void)

@@ -1,6 +1,12 @@
 /*
  * testutil.c - see testutil.h.
  */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
 #include "testutil.h"
 
 #include <dirent.h>
@@ -188,4 +194,43 @@ const char *tu_build_path(const char *name)
     const char *b = getenv("SW_BUILD");
     snprintf(p, sizeof(p), "%s/%s", b && *b ? b : "build", name);
     return p;
+}
+
+char *tu_run_smoke(const char *tool, const char *dir)
+{
+    static char bin[4096], out[4096];
+    char *argv[5], *so = NULL, *se = NULL, marker[64];
+    int status;
+
+    snprintf(bin, sizeof(bin), "%s", tu_build_path(tool));
+    snprintf(out, sizeof(out), "%s", dir);
+    snprintf(marker, sizeof(marker), "%s: smoke ok", tool);
+    argv[0] = bin;
+    argv[1] = (char *)"--smoke";
+    argv[2] = (char *)"--out";
+    argv[3] = out;
+    argv[4] = NULL;
+    status = tu_run(argv, &so, &se);
+    assert_non_null(so);
+    assert_non_null(se);
+    if (status != 0 || strstr(so, marker) == NULL)
+        fail_msg("%s --smoke: status %d\nstdout:\n%s\nstderr:\n%s", tool, status, so, se);
+    free(se);
+    return so;
+}
+
+void tu_check_usage_error(const char *tool)
+{
+    static char bin[4096];
+    char *argv[3], *so = NULL, *se = NULL, usage[64];
+
+    snprintf(bin, sizeof(bin), "%s", tu_build_path(tool));
+    snprintf(usage, sizeof(usage), "Usage: %s", tool);
+    argv[0] = bin;
+    argv[1] = (char *)"--no-such-option";
+    argv[2] = NULL;
+    assert_int_equal(tu_run(argv, &so, &se), 64);
+    assert_non_null(strstr(se, usage));
+    free(so);
+    free(se);
 }

@@ -38,4 +38,12 @@ int tu_run(char *const argv[], char **out, char **err);
 /* The build folder (SW_BUILD, default "build") joined with name. */
 const char *tu_build_path(const char *name);
 
+/* The smoke run of a measuring tool: build/TOOL --smoke --out DIR must
+   exit 0 and print "TOOL: smoke ok", else the test fails with its output.
+   Returns its standard output (malloc'ed, for the caller's checks). */
+char *tu_run_smoke(const char *tool, const char *dir);
+/* build/TOOL with an unknown option must exit 64 (EX_USAGE) and print
+   "Usage: TOOL" on standard error. */
+void tu_check_usage_error(const char *tool);
+
 #endif
