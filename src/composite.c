@@ -192,16 +192,6 @@ void composite_slice_setups(const factor_view *f, slice_setup *out)
 
 /* ---- the job ----------------------------------------------------------------- */
 
-/* A decoded scanline: buffer entry c + 1 holds voxel column c (so columns
-   -1 and ni read as empty), zero where nothing was decoded. Only the
-   decoded runs can change a pixel that is not yet opaque, so they alone
-   give the pixels to visit. */
-typedef struct decoded_line {
-    v4f *sample;
-    interval *spans;     /* decoded runs: buffer entries [lo, hi)          */
-    interval *pixels;    /* the pixels they touch, [lo, hi), clipped      */
-    uint32_t nspans;
-} decoded_line;
 
 /* Scanlines a slab holds at most. A chunk's rows start at a multiple of s
    and span COMPOSITE_ROW_CHUNK voxel rows (s times as many image rows);
@@ -1292,8 +1282,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
        a line has at most (ni + 2) / 2 of them; merged intervals are at
        most the sum of two lines' */
     size_t max_intervals = f->ni / 2 + 2;
-    size_t per_thread = 2 * line_entries * sizeof(v4f) +
-                        6 * max_intervals * sizeof(interval);
+    size_t per_thread = line_pair_bytes(line_entries, max_intervals, 2 * max_intervals);
     /* interpolated slices: two slabs of lines, four interval lists (the
        pixels of two lines, their unions) and the union of all four */
     const int between = scene->slice_samples > 1 || f->super > 1;
@@ -1323,15 +1312,8 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     for (t = 0; t < nthreads; t++) {
         uint8_t *p = block + t * per_thread;
         thread_scratch *ts = &scratch[t];
-        ts->line[0].sample = (v4f *)(void *)p;
-        ts->line[1].sample = ts->line[0].sample + line_entries;
-        p += 2 * line_entries * sizeof(v4f);
-        ts->line[0].spans = (interval *)(void *)p;
-        ts->line[0].pixels = ts->line[0].spans + max_intervals;
-        ts->line[1].spans = ts->line[0].pixels + max_intervals;
-        ts->line[1].pixels = ts->line[1].spans + max_intervals;
-        ts->merged = ts->line[1].pixels + max_intervals;
-        p = (uint8_t *)(ts->merged + 2 * max_intervals);
+        p = line_pair_layout(p, line_entries, max_intervals, 2 * max_intervals, ts->line,
+                             &ts->merged);
         if (between) {
             size_t l;
             decoded_line *lines;

@@ -40,12 +40,8 @@
 
 #include "composite_internal.h"
 
-typedef struct color_line {
-    v4f *sample;        /* entry c + 1: {class id, 1, diffuse, specular}   */
-    interval *spans;
-    interval *pixels;
-    uint32_t nspans;
-} color_line;
+/* The lines' entries: {class id, 1, diffuse, specular} (composite_internal.h) */
+typedef decoded_line color_line;
 
 typedef struct color_scratch {
     color_line line[2];
@@ -348,8 +344,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     size_t line_entries = (size_t)f->ni + 4;
     size_t max_intervals = f->ni / 2 + 2;
     /* each thread's block starts 16-aligned: its first bytes are v4f */
-    size_t per_thread =
-        (2 * line_entries * sizeof(v4f) + 5 * max_intervals * sizeof(interval) + 15) & ~(size_t)15;
+    size_t per_thread = (line_pair_bytes(line_entries, max_intervals, max_intervals) + 15) &
+                        ~(size_t)15;
     size_t bytes;
     uint32_t j;
     unsigned t;
@@ -371,14 +367,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     for (t = 0; t < nthreads; t++) {
         uint8_t *p = block + t * per_thread;
         color_scratch *ts = &scratch[t];
-        ts->line[0].sample = (v4f *)(void *)p;
-        ts->line[1].sample = ts->line[0].sample + line_entries;
-        p += 2 * line_entries * sizeof(v4f);
-        ts->line[0].spans = (interval *)(void *)p;
-        ts->line[0].pixels = ts->line[0].spans + max_intervals;
-        ts->line[1].spans = ts->line[0].pixels + max_intervals;
-        ts->line[1].pixels = ts->line[1].spans + max_intervals;
-        ts->merged = ts->line[1].pixels + max_intervals;
+        line_pair_layout(p, line_entries, max_intervals, max_intervals, ts->line, &ts->merged);
     }
     composite_slice_setups(f, slices);
 

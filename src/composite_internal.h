@@ -96,6 +96,44 @@ static inline uint32_t merge_intervals(const interval *a, uint32_t na,
     return n;
 }
 
+/* ---- decoded scanlines --------------------------------------------------------
+ * A decoded scanline: buffer entry c + 1 holds voxel column c (so columns
+ * -1 and ni read as empty), zero where nothing was decoded. Only the
+ * decoded runs can change a pixel that is not yet opaque, so they alone
+ * give the pixels to visit. (The colour ruler's entries hold {class id, 1,
+ * diffuse, specular}; the transparency ruler's and float's, premultiplied
+ * samples.) */
+typedef struct decoded_line {
+    v4f *sample;
+    interval *spans;     /* decoded runs: buffer entries [lo, hi)          */
+    interval *pixels;    /* the pixels they touch, [lo, hi), clipped      */
+    uint32_t nspans;
+} decoded_line;
+
+/* Bytes of a thread's pair of lines: entries samples each, two interval
+   lists of max_intervals each, and merged intervals after them. */
+static inline size_t line_pair_bytes(size_t entries, size_t max_intervals, size_t merged)
+{
+    return 2 * entries * sizeof(v4f) + (4 * max_intervals + merged) * sizeof(interval);
+}
+
+/* Lay such a pair out from p (16-aligned: samples first); returns the
+   first byte after it. */
+static inline uint8_t *line_pair_layout(uint8_t *p, size_t entries, size_t max_intervals,
+                                        size_t merged, decoded_line line[2],
+                                        interval **merged_out)
+{
+    line[0].sample = (v4f *)(void *)p;
+    line[1].sample = line[0].sample + entries;
+    p += 2 * entries * sizeof(v4f);
+    line[0].spans = (interval *)(void *)p;
+    line[0].pixels = line[0].spans + max_intervals;
+    line[1].spans = line[0].pixels + max_intervals;
+    line[1].pixels = line[1].spans + max_intervals;
+    *merged_out = line[1].pixels + max_intervals;
+    return (uint8_t *)(*merged_out + merged);
+}
+
 /* ---- per-slice resampling ----------------------------------------------------- */
 
 typedef struct slice_setup {
