@@ -55,7 +55,10 @@ $(LIB): $(LIB_OBJ)
 
 $(BUILD)/%: $(BUILD)/tools/%.o $(LIB)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $< $(LIB) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $(filter %.o,$^) $(LIB) $(LIBS) -o $@
+
+# the command-line tools share tools/cli.c (exit codes, number parsing)
+$(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
@@ -243,4 +246,5 @@ help:
 	@echo "  clean     remove build/"
 	@echo "knobs: CC CFLAGS OPT PREFIX DESTDIR BUILD V=1"
 
--include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) $(TOOLS:%=$(BUILD)/tools/%.d)
+-include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) $(TOOLS:%=$(BUILD)/tools/%.d) \
+         $(BUILD)/tools/cli.d

@@ -14,10 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "shearwarp.h"
 
-enum { EXIT_USAGE = 64, EXIT_DATAERR = 65, EXIT_NOINPUT = 66, EXIT_SOFTWARE = 70,
-       EXIT_CANTCREAT = 73, EXIT_IOERR = 74 };
 
 #define MAX_MATERIALS 65536
 
@@ -92,33 +91,6 @@ static int usage_error(const char *fmt, ...)
     va_end(ap);
     fputs(" (see rulerdump --help)\n", stderr);
     return EXIT_USAGE;
-}
-
-static int exit_for(sw_status st)
-{
-    switch (st) {
-    case SW_OK: return 0;
-    case SW_ERR_FORMAT:
-    case SW_ERR_INVALID:
-    case SW_ERR_LIMIT: return EXIT_DATAERR;
-    case SW_ERR_OPEN: return EXIT_NOINPUT;
-    case SW_ERR_CREATE: return EXIT_CANTCREAT;
-    case SW_ERR_IO: return EXIT_IOERR;
-    case SW_ERR_NOMEM:
-    case SW_ERR_UNSUPPORTED:
-    case SW_ERR_THREAD: return EXIT_SOFTWARE;
-    }
-    return EXIT_SOFTWARE;
-}
-
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    if (*s == '\0' || isspace((unsigned char)*s))
-        return 0;
-    errno = 0;
-    *out = strtod(s, &end);
-    return end != s && *end == '\0' && isfinite(*out);
 }
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -199,11 +171,11 @@ static int parse_args(int argc, char **argv, options *o)
             else
                 return usage_error("--method '%s': expected practical or exact", v);
         } else if (strcmp(a, "--precision") == 0) {
-            if (!parse_double(v, &d) || !(d >= 1.0 && d <= 1e6))
+            if (!cli_parse_double(v, &d) || !(d >= 1.0 && d <= 1e6))
                 return usage_error("--precision '%s': expected a number in [1, 1e6]", v);
             o->params.precision = d;
         } else if (strcmp(a, "--min-transparency") == 0) {
-            if (!parse_double(v, &d) || !(d > 0.0 && d < 1.0))
+            if (!cli_parse_double(v, &d) || !(d > 0.0 && d < 1.0))
                 return usage_error("--min-transparency '%s': expected a number in "
                                    "(0,1)", v);
             o->params.min_transparency = d;
@@ -274,7 +246,7 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
             q = strchr(p, ',');
             if (q != NULL)
                 *q = '\0';
-            if (!parse_double(p, &m->opacity[i]) || !(m->opacity[i] >= 0.0) ||
+            if (!cli_parse_double(p, &m->opacity[i]) || !(m->opacity[i] >= 0.0) ||
                 !(m->opacity[i] <= 1.0)) {
                 free(buf);
                 return usage_error("--opacities: '%s' is not a number in [0,1]", p);
@@ -292,7 +264,7 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
         st = sw_labels_load(ctx, o->labels_path, &labels);
         if (st != SW_OK) {
             fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
-            return exit_for(st);
+            return cli_exit_for(st);
         }
         if (!materials_alloc(m, sw_labels_count(labels))) {
             sw_labels_destroy(labels);
@@ -318,7 +290,7 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
         if (st != SW_OK) {
             fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
             sw_transfer_destroy(tf);
-            return exit_for(st);
+            return cli_exit_for(st);
         }
         if (!materials_alloc(m, (size_t)(o->values_hi - o->values_lo + 1))) {
             sw_transfer_destroy(tf);
@@ -502,14 +474,14 @@ int main(int argc, char **argv)
         return rc;
     if ((st = sw_context_create(NULL, &ctx)) != SW_OK) {
         fprintf(stderr, "rulerdump: %s\n", sw_strerror(st));
-        return exit_for(st);
+        return cli_exit_for(st);
     }
     rc = load_materials(ctx, &o, &m);
     if (rc == 0) {
         st = sw_ruler_create(ctx, &o.params, m.opacity, o.no_color ? NULL : m.rgb, m.n, &r);
         if (st != SW_OK) {
             fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
-            rc = exit_for(st);
+            rc = cli_exit_for(st);
         } else {
             rc = dump(&o, r, &m);
         }

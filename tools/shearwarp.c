@@ -20,17 +20,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "shearwarp.h"
 
-/* sysexits(3) values, spelled out to need no non-standard header. */
-enum {
-    EXIT_USAGE = 64,
-    EXIT_DATAERR = 65,
-    EXIT_NOINPUT = 66,
-    EXIT_SOFTWARE = 70,
-    EXIT_CANTCREAT = 73,
-    EXIT_IOERR = 74
-};
 
 #define DEMO_SIZE 128
 #define DEMO_AZIMUTH 30.0
@@ -225,46 +217,15 @@ static void say(const char *fmt, ...)
     fputc('\n', stderr);
 }
 
-static int exit_for(sw_status st)
-{
-    switch (st) {
-    case SW_OK: return 0;
-    case SW_ERR_FORMAT:
-    case SW_ERR_INVALID:
-    case SW_ERR_LIMIT: return EXIT_DATAERR;
-    case SW_ERR_OPEN: return EXIT_NOINPUT;
-    case SW_ERR_CREATE: return EXIT_CANTCREAT;
-    case SW_ERR_IO: return EXIT_IOERR;
-    case SW_ERR_NOMEM:
-    case SW_ERR_UNSUPPORTED:
-    case SW_ERR_THREAD: return EXIT_SOFTWARE;
-    }
-    return EXIT_SOFTWARE;
-}
-
 /* A library failure: its detail, or the status's text if there is none. */
 static int fail_lib(const sw_context *ctx, sw_status st)
 {
     const char *detail = ctx != NULL ? sw_context_error(ctx) : "";
     say("%s", *detail ? detail : sw_strerror(st));
-    return exit_for(st);
+    return cli_exit_for(st);
 }
 
 /* ---- strict numbers --------------------------------------------------- */
-
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    if (*s == '\0' || isspace((unsigned char)*s))
-        return 0;
-    errno = 0;
-    v = strtod(s, &end);
-    if (end == s || *end != '\0' || !isfinite(v))
-        return 0;
-    *out = v;
-    return 1;
-}
 
 static int parse_u64(const char *s, uint64_t max, uint64_t *out)
 {
@@ -299,7 +260,7 @@ static int parse_list(const char *s, char sep, int n, double *out)
         } else if (q != NULL) {
             return 0;
         }
-        if (!parse_double(p, &out[i]))
+        if (!cli_parse_double(p, &out[i]))
             return 0;
         p = q + 1;
     }
@@ -592,12 +553,12 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--labels")) {
             o->labels_path = v;
         } else if (IS("--window")) {
-            if (!parse_double(v, &o->window) || !(o->window > 0))
+            if (!cli_parse_double(v, &o->window) || !(o->window > 0))
                 return usage_error("--window '%s': expected a width > 0 in data "
                                    "units", v);
             o->window_given = 1;
         } else if (IS("--level")) {
-            if (!parse_double(v, &o->level))
+            if (!cli_parse_double(v, &o->level))
                 return usage_error("--level '%s': expected a number (the "
                                    "window's centre, data units)", v);
             o->level_given = 1;
@@ -631,12 +592,12 @@ static int parse_args(int argc, char **argv, options *o)
                                    ">= 1", v);
             o->desc.max_voxels = u;
         } else if (IS("--min-opacity")) {
-            if (!parse_double(v, &d[0]) || d[0] < 0 || d[0] >= 1)
+            if (!cli_parse_double(v, &d[0]) || d[0] < 0 || d[0] >= 1)
                 return usage_error("--min-opacity '%s': expected a number in "
                                    "[0,1)", v);
             o->render.min_opacity = d[0];
         } else if (IS("--max-opacity")) {
-            if (!parse_double(v, &d[0]) || d[0] <= 0 || d[0] > 1)
+            if (!cli_parse_double(v, &d[0]) || d[0] <= 0 || d[0] > 1)
                 return usage_error("--max-opacity '%s': expected a number in "
                                    "(0,1]", v);
             o->render.max_opacity = d[0];
@@ -668,14 +629,14 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
                                                       : SW_MAX_SLICE_SAMPLES;
-            if (!parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 || d[0] > most)
+            if (!cli_parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 || d[0] > most)
                 return usage_error("%s '%s': expected a whole number 1..%u", name, v, most);
             if (IS("--supersample"))
                 o->render.supersample = (unsigned)d[0];
             else
                 o->render.slice_samples = (unsigned)d[0];
         } else if (IS("--azimuth") || IS("--elevation") || IS("--roll")) {
-            if (!parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
+            if (!cli_parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
                 return usage_error("%s '%s': expected an angle in degrees", name, v);
             if (IS("--azimuth"))
                 o->view.azimuth = d[0];
@@ -685,7 +646,7 @@ static int parse_args(int argc, char **argv, options *o)
                 o->view.roll = d[0];
             o->angle_given = 1;
         } else if (IS("--zoom")) {
-            if (!parse_double(v, &d[0]) || !(d[0] > 0) || d[0] > 1e4)
+            if (!cli_parse_double(v, &d[0]) || !(d[0] > 0) || d[0] > 1e4)
                 return usage_error("--zoom '%s': expected a number > 0 (at most "
                                    "10000)", v);
             o->view.zoom = d[0];
@@ -755,13 +716,13 @@ static int parse_args(int argc, char **argv, options *o)
             o->bit_depth = (unsigned)atoi(v);
             o->bit_depth_given = 1;
         } else if (IS("--depth-threshold")) {
-            if (!parse_double(v, &d[0]) || !(d[0] > 0 && d[0] < 1))
+            if (!cli_parse_double(v, &d[0]) || !(d[0] > 0 && d[0] < 1))
                 return usage_error("--depth-threshold '%s': expected a number in "
                                    "(0,1)", v);
             o->depth_threshold = d[0];
             o->depth_threshold_given = 1;
         } else if (IS("--step")) {
-            if (!parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
+            if (!cli_parse_double(v, &d[0]) || fabs(d[0]) > 1e6)
                 return usage_error("--step '%s': expected an angle in degrees", v);
             o->step = d[0];
             o->step_given = 1;
@@ -1306,7 +1267,7 @@ static int run_info(const options *o)
     st = sw_context_create(NULL, &ctx);
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
-        return exit_for(st);
+        return cli_exit_for(st);
     }
     st = open_input(ctx, o, &vol, &h);
     if (st != SW_OK) {
@@ -1391,7 +1352,7 @@ static int run(const options *o, const pattern *pat)
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
         stats_abandon(&sf);
-        return exit_for(st);
+        return cli_exit_for(st);
     }
     if (o->demo)
         st = sw_volume_create_demo(ctx, DEMO_SIZE, &vol);
