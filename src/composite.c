@@ -103,14 +103,16 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     img->rgba = grown(ctx, img->rgba, &img->capacity, npix, 4 * sizeof(float), &failed);
     img->acc = grown(ctx, img->acc, &img->acc_capacity, npix, sizeof(uint32_t), &failed);
     img->next = grown(ctx, img->next, &img->next_capacity, nnext, sizeof(uint32_t), &failed);
-    img->opaque =
-        grown(ctx, img->opaque, &img->opaque_capacity, nwords, sizeof(uint64_t), &failed);
+    /* one row more, all opaque: what a row that does not count reads */
+    img->opaque = grown(ctx, img->opaque, &img->opaque_capacity, nwords + words,
+                        sizeof(uint64_t), &failed);
     if (with_depth)
         img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
                                  sizeof(float), &failed);
     if (failed)
         return ctx_fail_nomem(ctx, "the intermediate image", npix * 28);
     img->opaque_words = (uint32_t)words;
+    memset(img->opaque + nwords, 0xff, words * sizeof(uint64_t));
     img->depth = with_depth ? img->depth_store : NULL;
     img->w = w;
     img->h = h;
@@ -315,7 +317,9 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     const inter_image *img = job->img;
     const uint16_t *runs;
     uint64_t vox;
-    const uint64_t *upper = NULL, *lower = NULL;
+    /* rows that do not count read the image's all-opaque row */
+    const uint64_t *const none = img->opaque + (size_t)img->h * img->opaque_words;
+    const uint64_t *upper = none, *lower = none;
     const int32_t di = sl->di, w = (int32_t)img->w;
     int32_t vt = q - sl->dj, c = 0;
     uint32_t r, nruns;
@@ -327,7 +331,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
         upper = img->opaque + (size_t)vt * img->opaque_words;
     if (vt - 1 >= row_lo && vt - 1 < row_hi)
         lower = img->opaque + (size_t)(vt - 1) * img->opaque_words;
-    if (upper == NULL && lower == NULL)
+    if (upper == none && lower == none)
         return;
     {
         /* the whole scanline at once: nothing to do if every pixel it can
@@ -338,8 +342,8 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
             lo = 0;
         if (hi > w)
             hi = w;
-        if (lo >= hi || ((upper == NULL || opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) &&
-                         (lower == NULL || opaque_span(lower, (uint32_t)lo, (uint32_t)hi))))
+        if (lo >= hi || (opaque_span(upper, (uint32_t)lo, (uint32_t)hi) &&
+                         opaque_span(lower, (uint32_t)lo, (uint32_t)hi)))
             return;
     }
     rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
@@ -369,8 +373,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
             while (p < hi) {
                 /* the live pixels of the word holding p, from p on */
                 uint32_t word = (uint32_t)p >> 6, bit = (uint32_t)p & 63;
-                uint64_t dead = (upper ? upper[word] : ~(uint64_t)0) &
-                                (lower ? lower[word] : ~(uint64_t)0);
+                uint64_t dead = upper[word] & lower[word];
                 uint64_t live = ~dead >> bit;
                 int32_t in_word = 64 - (int32_t)bit, a, b, x0, x1;
                 if (live == 0) {

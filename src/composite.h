@@ -12,17 +12,20 @@
 
 /*
  * The intermediate image. Pixels are premultiplied colour and opacity, 4
- * floats; beside them each pixel's accumulator, which is all that differs
- * between the compositing paths (ruler: accumulated integer steps; float:
- * the bits of the accumulated transparency).
+ * floats; beside them each pixel's accumulator, the ray's optical depth in
+ * ticks (the ruler reads its table there; the float path, whose
+ * transparency is 1 - the opacity, keeps it only to end the ray where the
+ * ruler does). One row more of opaque bits than of pixels, all set, is
+ * what a row outside the current chunk reads.
  */
 typedef struct inter_image {
     uint32_t w, h;
     float *rgba;         /* h rows of w pixels, 4 floats each, 16-aligned */
     uint32_t *acc;       /* h rows of w accumulators                      */
     uint32_t *next;      /* h rows of w + 1 skip links                    */
-    uint64_t *opaque;    /* h rows of (w + 63) / 64 words: a bit a pixel,
-                            set once it is opaque (composite_internal.h) */
+    uint64_t *opaque;    /* h + 1 rows of (w + 63) / 64 words: a bit a
+                            pixel, set once it is opaque
+                            (composite_internal.h); the last row all set */
     float *depth;        /* h rows of w, or NULL: while compositing, the
                             fractional slice order where the opacity
                             reached the depth threshold; then its depth */
