@@ -311,6 +311,40 @@ static void test_nan_refused(void **state)
     sw_context_destroy(ctx);
 }
 
+/* A volume past the default allocator's large-buffer size (it then asks
+   for huge pages, context.c): its samples, range and release as any
+   other's (under make asan, the allocation and its release are checked). */
+static void test_large_volume(void **state)
+{
+    const uint32_t n = 256;
+    const size_t voxels = (size_t)n * n * n;
+    uint8_t *data = malloc(voxels);
+    sw_context *ctx;
+    sw_volume *v = NULL;
+    sw_volume_desc d;
+    size_t i;
+    (void)state;
+    assert_non_null(data);
+    for (i = 0; i < voxels; i++)
+        data[i] = (uint8_t)(3 + i % 200);
+    data[voxels - 1] = 250; /* the range's top at the very end */
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    sw_volume_desc_init(&d);
+    d.dims[0] = d.dims[1] = d.dims[2] = n;
+    assert_int_equal(sw_volume_create(ctx, &d, data, &v), SW_OK);
+    assert_true(sw_volume_sample(v, 0, 0, 0) == 3);
+    assert_true(sw_volume_sample(v, n - 1, n - 1, n - 1) == 250);
+    assert_true(sw_volume_sample(v, 5, 0, 0) == 8);
+    {
+        double lo, hi;
+        sw_volume_range(v, &lo, &hi);
+        assert_true(lo == 3 && hi == 250);
+    }
+    sw_volume_destroy(v);
+    sw_context_destroy(ctx);
+    free(data);
+}
+
 static void test_allocation_failures(void **state)
 {
     const char *dir = *state;
@@ -420,6 +454,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_nan_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_allocation_failures, setup, teardown),
         cmocka_unit_test(test_demo_volume),
+        cmocka_unit_test(test_large_volume),
     };
     return cmocka_run_group_tests_name("volume", tests, NULL, NULL);
 }
