@@ -156,7 +156,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
     if (!(a > c->min_opacity))
         return 0;
     if (interior) {
-        /* no face on any side: what the loop below computes, untested */
+        /* off every face: what the loop below computes, without its tests */
         for (axis = 0; axis < 3; axis++)
             g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
     } else {
