@@ -27,6 +27,16 @@
 #include "parallel.h"
 #include "rle.h"
 
+/* Where the x or y encoding's next voxel of a scanline goes, in one place
+   (three arrays were three cache lines a voxel, scanlines being met in
+   no order the caches follow). */
+typedef struct scan_cursor {
+    uint32_t run;       /* the next run to write, in runs[]              */
+    uint32_t voxel;     /* the next voxel, in voxels[]                   */
+    uint32_t end;       /* one past the last voxel appended, plus one;
+                           0 before the first                           */
+} scan_cursor;
+
 typedef struct build_job {
     classified *c;
     rle_volume *rle;         /* [3]                                      */
@@ -34,9 +44,7 @@ typedef struct build_job {
     size_t row_words;        /* words per x row of bits                  */
     uint32_t *count_voxels;  /* per scanline of the axis being counted   */
     uint32_t *count_runs;
-    uint32_t *cursor_voxel;  /* per scanline: voxels appended so far     */
-    uint32_t *cursor_run;    /* per scanline: runs appended so far       */
-    uint16_t *last_end;      /* per scanline: one past the last voxel    */
+    scan_cursor *cursor;     /* per scanline of the axis being filled    */
     unsigned axis;           /* the axis of the current stage            */
     int fill;                /* 0: count, 1: fill                        */
     parallel_counter next;
@@ -150,19 +158,18 @@ static void stage_z(void *arg, unsigned thread)
 static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
                           const rle_volume *rz, uint64_t from)
 {
-    uint16_t *run = r->runs + r->run_start[s];
-    uint32_t nrun = job->cursor_run[s];
-    if (nrun == 0 || job->last_end[s] != i) {
+    scan_cursor *cu = &job->cursor[s];
+    uint16_t *run = r->runs + cu->run;
+    if (cu->end != i + 1) {
         /* a new visible run: the transparent gap before it, then 1 */
-        run[nrun] = (uint16_t)(i - (nrun ? job->last_end[s] : 0));
-        run[nrun + 1] = 1;
-        job->cursor_run[s] = nrun + 2;
+        run[0] = (uint16_t)(i - (cu->end ? cu->end - 1 : 0));
+        run[1] = 1;
+        cu->run += 2;
     } else {
-        run[nrun - 1]++;
+        run[-1]++;
     }
-    job->last_end[s] = (uint16_t)(i + 1);
-    voxel_copy(r->voxels, r->voxel_start[s] + job->cursor_voxel[s]++, rz->voxels, from,
-               r->format);
+    cu->end = i + 2;
+    voxel_copy(r->voxels, cu->voxel++, rz->voxels, from, r->format);
 }
 
 /*
@@ -307,6 +314,7 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     build_job job;
     sw_status st = SW_OK;
     unsigned a;
+    size_t s;
 
     memset(&job, 0, sizeof(job));
     memset(out, 0, 3 * sizeof(*out));
@@ -334,12 +342,9 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
     job.count_voxels = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
     job.count_runs = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
-    job.cursor_voxel = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
-    job.cursor_run = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
-    job.last_end = ctx_alloc_array(ctx, nmax, sizeof(uint16_t));
-    if (!job.bits || !job.count_voxels || !job.count_runs || !job.cursor_voxel ||
-        !job.cursor_run || !job.last_end) {
-        st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 18);
+    job.cursor = ctx_alloc_array(ctx, nmax, sizeof(scan_cursor));
+    if (!job.bits || !job.count_voxels || !job.count_runs || !job.cursor) {
+        st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 20);
         goto done;
     }
 
@@ -367,9 +372,11 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
         if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan, c->format,
                          NULL)) != SW_OK)
             goto done;
-        memset(job.cursor_voxel, 0, nscan * sizeof(uint32_t));
-        memset(job.cursor_run, 0, nscan * sizeof(uint32_t));
-        memset(job.last_end, 0, nscan * sizeof(uint16_t));
+        for (s = 0; s < nscan; s++) {
+            job.cursor[s].run = out[a].run_start[s];
+            job.cursor[s].voxel = out[a].voxel_start[s];
+            job.cursor[s].end = 0;
+        }
         job.fill = 1;
         run_stage(pool, nthreads, ctx, stage_xy, &job);
         extents(&out[a]);
@@ -380,9 +387,7 @@ done:
         ctx_free(ctx, job.bits);
     ctx_free(ctx, job.count_voxels);
     ctx_free(ctx, job.count_runs);
-    ctx_free(ctx, job.cursor_voxel);
-    ctx_free(ctx, job.cursor_run);
-    ctx_free(ctx, job.last_end);
+    ctx_free(ctx, job.cursor);
     if (st != SW_OK)
         for (a = 0; a < 3; a++)
             rle_free(ctx, &out[a]);
