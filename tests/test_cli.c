@@ -145,6 +145,10 @@ static void test_usage_errors(void **state)
     r = sw(raw, "--dims", "2x2x2", "--zoom", "0", "-o", out, NULL);
     assert_error(&r, 64, "--zoom");
     done(&r);
+    r = sw(raw, "--dims", "2x2x2", "--composite", "color-ruler", "--quality", "best", "-o",
+           out, NULL);
+    assert_error(&r, 64, "--composite color-ruler");
+    done(&r);
     r = sw(raw, "--dims", "2x2x2", "--zoom", "1.5x", "-o", out, NULL);
     assert_error(&r, 64, "--zoom");
     done(&r);

@@ -770,6 +770,11 @@ static int parse_args(int argc, char **argv, options *o)
     }
     if (o->demo && !o->zoom_given)
         o->view.zoom = DEMO_ZOOM;
+    if (o->render.composite == SW_COMPOSITE_COLOR_RULER &&
+        (o->render.supersample > 1 || o->render.slice_samples > 1))
+        return usage_error("--composite color-ruler takes one sample a slice on the voxel "
+                           "grid: not with --quality high or best, --supersample or "
+                           "--slice-samples above 1");
     if (o->turntable_given && (o->frames_given || o->step_given))
         return usage_error("--turntable N is a full turn in N frames; give it "
                            "or --frames N --step DEG, not both");
