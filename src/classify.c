@@ -88,7 +88,8 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
     }
 }
 
-/* Samples [first, first + count) as float, one loop per type. */
+/* Samples [first, first + count) as float, one loop per type: the types
+   not read in place (classify_worker), 32-bit integers and floats. */
 static void to_float(const sw_volume *vol, size_t first, size_t count, float *out)
 {
     size_t i;
@@ -99,14 +100,15 @@ static void to_float(const sw_volume *vol, size_t first, size_t count, float *ou
             out[i] = (float)in[i];                                                \
     } while (0)
     switch (vol->desc.type) {
-    case SW_UINT8: SW_CONVERT(uint8_t); return;
-    case SW_INT8: SW_CONVERT(int8_t); return;
-    case SW_UINT16: SW_CONVERT(uint16_t); return;
-    case SW_INT16: SW_CONVERT(int16_t); return;
     case SW_UINT32: SW_CONVERT(uint32_t); return;
     case SW_INT32: SW_CONVERT(int32_t); return;
     case SW_FLOAT32: SW_CONVERT(float); return;
     case SW_FLOAT64: SW_CONVERT(double); return;
+    case SW_UINT8:
+    case SW_INT8:
+    case SW_UINT16:
+    case SW_INT16:
+        break; /* read in place, never converted */
     }
 #undef SW_CONVERT
 }
@@ -220,6 +222,20 @@ typedef struct classify_job {
     int failed;              /* an allocation failed                    */
 } classify_job;
 
+/* Sample i of a window slice: the volume's own samples for 8- and 16-bit
+   integers (no copy: every value is exact as a float), else the slice
+   converted to float (SW_FLOAT32). t is a constant in each expansion. */
+SW_INLINE float sample_in(const void *p, size_t i, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8: return ((const uint8_t *)p)[i];
+    case SW_INT8: return ((const int8_t *)p)[i];
+    case SW_UINT16: return ((const uint16_t *)p)[i];
+    case SW_INT16: return ((const int16_t *)p)[i];
+    default: return ((const float *)p)[i];
+    }
+}
+
 /* The class of a value: for 8- and 16-bit integer data the value less the
    type's lowest (class_of's arithmetic gives exactly that), else class_of. */
 SW_INLINE uint32_t class_quick(const classified *c, float value, int direct)
@@ -227,22 +243,25 @@ SW_INLINE uint32_t class_quick(const classified *c, float value, int direct)
     return direct ? (uint32_t)((int32_t)value - (int32_t)c->class_lo) : class_of(c, value);
 }
 
-/* Row y of slice z. Voxels off every face (interior) take the gradient
-   without the face tests and their neighbours without bounds tests. */
-SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z, float *win[3],
-                                uint8_t *out, uint32_t count, uint64_t *bits, int direct)
+/* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
+   off every face (interior) take the gradient without the face tests and
+   their neighbours without bounds tests. */
+SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
+                                const void *const win[3], uint8_t *out, uint32_t count,
+                                uint64_t *bits, sw_scalar_type t)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const tf_curve *grad = &job->tf->gradient;
     const voxel_format format = c->format;
-    const float *row = win[1] + (size_t)y * nx;
-    const float *below = win[0] + (size_t)y * nx, *above = win[2] + (size_t)y * nx;
+    const int direct = t != SW_FLOAT32;
+    const size_t at = (size_t)y * nx;
     const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
     uint32_t x;
 
     for (x = 0; x < nx; x++) {
-        const uint32_t cls = class_quick(c, row[x], direct);
+        const float value = sample_in(win[1], at + x, t);
+        const uint32_t cls = class_quick(c, value, direct);
         float nb[6];
         voxel_record rec;
         int visible;
@@ -251,21 +270,21 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z, float
             continue;
         const uint32_t pos[3] = {x, y, z};
         if (row_inside && x > 0 && x + 1 < nx) {
-            nb[0] = row[x - 1];
-            nb[1] = row[x + 1];
-            nb[2] = (row - nx)[x];
-            nb[3] = (row + nx)[x];
-            nb[4] = below[x];
-            nb[5] = above[x];
-            visible = classify_from(c, grad, cls, row[x], nb, pos, 1, &rec);
+            nb[0] = sample_in(win[1], at + x - 1, t);
+            nb[1] = sample_in(win[1], at + x + 1, t);
+            nb[2] = sample_in(win[1], at - nx + x, t);
+            nb[3] = sample_in(win[1], at + nx + x, t);
+            nb[4] = sample_in(win[0], at + x, t);
+            nb[5] = sample_in(win[2], at + x, t);
+            visible = classify_from(c, grad, cls, value, nb, pos, 1, &rec);
         } else {
-            nb[0] = x > 0 ? row[x - 1] : 0.0f;
-            nb[1] = x + 1 < nx ? row[x + 1] : 0.0f;
-            nb[2] = y > 0 ? (row - nx)[x] : 0.0f;
-            nb[3] = y + 1 < ny ? (row + nx)[x] : 0.0f;
-            nb[4] = z > 0 ? below[x] : 0.0f;
-            nb[5] = z + 1 < nz ? above[x] : 0.0f;
-            visible = classify_from(c, grad, cls, row[x], nb, pos, 0, &rec);
+            nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
+            nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : 0.0f;
+            nb[2] = y > 0 ? sample_in(win[1], at - nx + x, t) : 0.0f;
+            nb[3] = y + 1 < ny ? sample_in(win[1], at + nx + x, t) : 0.0f;
+            nb[4] = z > 0 ? sample_in(win[0], at + x, t) : 0.0f;
+            nb[5] = z + 1 < nz ? sample_in(win[2], at + x, t) : 0.0f;
+            visible = classify_from(c, grad, cls, value, nb, pos, 0, &rec);
         }
         if (visible) {
             voxel_store(out, count, format, &rec);
@@ -276,20 +295,26 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z, float
     return count;
 }
 
-static void classify_slice(classify_job *job, unsigned thread, uint32_t z, float *win[3])
+static void classify_slice(classify_job *job, unsigned thread, uint32_t z,
+                           const void *const win[3], sw_scalar_type t)
 {
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1];
     const voxel_format format = c->format;
-    const int direct = c->class_direct;
     uint8_t *out = job->scratch + (size_t)thread * nx * ny * voxel_bytes(format);
     uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
     uint32_t y, count = 0;
     memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
 
-    for (y = 0; y < ny; y++)
-        count = direct ? classify_row(job, y, z, win, out, count, bits, 1)
-                       : classify_row(job, y, z, win, out, count, bits, 0);
+    for (y = 0; y < ny; y++) {
+        switch (t) {
+        case SW_UINT8: count = classify_row(job, y, z, win, out, count, bits, SW_UINT8); break;
+        case SW_INT8: count = classify_row(job, y, z, win, out, count, bits, SW_INT8); break;
+        case SW_UINT16: count = classify_row(job, y, z, win, out, count, bits, SW_UINT16); break;
+        case SW_INT16: count = classify_row(job, y, z, win, out, count, bits, SW_INT16); break;
+        default: count = classify_row(job, y, z, win, out, count, bits, SW_FLOAT32); break;
+        }
+    }
     job->slices[z].count = count;
     if (count > 0) {
         job->slices[z].records = ctx_alloc_array(job->ctx, count, voxel_bytes(format));
@@ -307,27 +332,47 @@ static void classify_worker(void *arg, unsigned thread)
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const size_t slice = (size_t)nx * ny;
-    float *buf = job->window + (size_t)thread * 3 * slice;
+    /* 8- and 16-bit integers are read where they are; other types are
+       converted a slice at a time into a window of three */
+    const sw_scalar_type t = c->class_direct ? job->vol->desc.type : SW_FLOAT32;
+    const size_t bytes = sw_scalar_size(job->vol->desc.type);
+    float *buf = job->window != NULL ? job->window + (size_t)thread * 3 * slice : NULL;
     uint32_t z0;
 
     while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz) {
         uint32_t z1 = z0 + CLASSIFY_BLOCK < nz ? z0 + CLASSIFY_BLOCK : nz, z;
-        float *win[3];
-        win[0] = buf;
-        win[1] = buf + slice;
-        win[2] = buf + 2 * slice;
-        if (z0 > 0)
-            to_float(job->vol, (size_t)(z0 - 1) * slice, slice, win[0]);
-        to_float(job->vol, (size_t)z0 * slice, slice, win[1]);
-        for (z = z0; z < z1 && !job->failed; z++) {
-            float *t;
-            if (z + 1 < nz)
-                to_float(job->vol, (size_t)(z + 1) * slice, slice, win[2]);
-            classify_slice(job, thread, z, win);
-            t = win[0];
-            win[0] = win[1];
-            win[1] = win[2];
-            win[2] = t;
+        if (c->class_direct) {
+            const uint8_t *base = (const uint8_t *)job->vol->samples;
+            for (z = z0; z < z1 && !job->failed; z++) {
+                /* slices outside the volume are never read (z tests) */
+                const void *const win[3] = {
+                    base + (z > 0 ? z - 1 : z) * slice * bytes, base + z * slice * bytes,
+                    base + (z + 1 < nz ? z + 1 : z) * slice * bytes};
+                classify_slice(job, thread, z, win, t);
+            }
+            continue;
+        }
+        {
+            float *win[3];
+            win[0] = buf;
+            win[1] = buf + slice;
+            win[2] = buf + 2 * slice;
+            if (z0 > 0)
+                to_float(job->vol, (size_t)(z0 - 1) * slice, slice, win[0]);
+            to_float(job->vol, (size_t)z0 * slice, slice, win[1]);
+            for (z = z0; z < z1 && !job->failed; z++) {
+                float *tmp;
+                if (z + 1 < nz)
+                    to_float(job->vol, (size_t)(z + 1) * slice, slice, win[2]);
+                {
+                    const void *const cw[3] = {win[0], win[1], win[2]};
+                    classify_slice(job, thread, z, cw, SW_FLOAT32);
+                }
+                tmp = win[0];
+                win[0] = win[1];
+                win[1] = win[2];
+                win[2] = tmp;
+            }
         }
     }
 }
@@ -421,9 +466,12 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     job.tf = tf;
     job.c = c;
     job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
-    job.window = ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
+    /* only types read as float need a window of converted slices */
+    job.window = c->class_direct ? NULL
+                                 : ctx_alloc_array(ctx, (size_t)nthreads * 3,
+                                                   slice * sizeof(float));
     job.scratch = ctx_alloc_array(ctx, nthreads, slice * voxel_bytes(c->format));
-    if (!job.slices || !job.window || !job.scratch) {
+    if (!job.slices || (!c->class_direct && !job.window) || !job.scratch) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
     }

@@ -39,6 +39,7 @@ static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scala
     sw_volume *vol;
     uint8_t *data = malloc((size_t)nx * ny * nz);
     uint16_t *wide = NULL;
+    float *real = NULL;
     uint32_t x, y, z;
     size_t i = 0;
     srand(1234);
@@ -61,15 +62,25 @@ static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scala
     d.dims[1] = ny;
     d.dims[2] = nz;
     if (type == SW_UINT16) {
-        /* the same values, 16-bit: 65536 classes, so the wide records */
+        /* the same values, 16-bit: 65536 classes, read in place */
         wide = malloc((size_t)nx * ny * nz * sizeof(uint16_t));
         for (i = 0; i < (size_t)nx * ny * nz; i++)
             wide[i] = data[i];
         d.type = SW_UINT16;
+    } else if (type == SW_FLOAT32) {
+        /* as float: classes over the range, slices converted to float */
+        real = malloc((size_t)nx * ny * nz * sizeof(float));
+        for (i = 0; i < (size_t)nx * ny * nz; i++)
+            real[i] = data[i];
+        d.type = SW_FLOAT32;
     }
-    assert_int_equal(sw_volume_create(ctx, &d, wide ? (void *)wide : (void *)data, &vol), SW_OK);
+    assert_int_equal(sw_volume_create(ctx, &d,
+                                      wide ? (void *)wide : real ? (void *)real : (void *)data,
+                                      &vol),
+                     SW_OK);
     free(data);
     free(wide);
+    free(real);
     return vol;
 }
 
@@ -178,14 +189,17 @@ static void test_fast_encoder_equals_reference(void **state)
     static const uint32_t sizes[][3] = {{23, 17, 11}, {65, 9, 14}, {1, 5, 7}, {70, 1, 3}};
     unsigned t, axis, threads;
     (void)state;
-    for (t = 0; t < 6; t++) {
-        /* every record format: one colour (narrow) for 0, 1 and 5, a colour
-           ramp over 8-bit classes (packed) for 2 and 3, over 16-bit ones
-           (wide) for 4 */
-        static const voxel_format want[6] = {VOXEL_NARROW, VOXEL_NARROW, VOXEL_PACKED,
-                                             VOXEL_PACKED, VOXEL_WIDE, VOXEL_NARROW};
-        sw_volume *vol = t < 4 ? make_volume(sizes[t][0], sizes[t][1], sizes[t][2])
-                               : make_volume_of(23, 17, 11, SW_UINT16);
+    for (t = 0; t < 8; t++) {
+        /* every record format: one colour (narrow) for 0, 1, 5 and 7, a
+           colour ramp over 8-bit classes (packed) for 2 and 3, over 16-bit
+           ones (wide) for 4 and over a float volume's for 6; 16-bit data
+           read in place for 4 and 5, float converted for 6 and 7 */
+        static const voxel_format want[8] = {VOXEL_NARROW, VOXEL_NARROW, VOXEL_PACKED,
+                                             VOXEL_PACKED, VOXEL_WIDE,   VOXEL_NARROW,
+                                             VOXEL_WIDE,   VOXEL_NARROW};
+        sw_volume *vol = t < 4   ? make_volume(sizes[t][0], sizes[t][1], sizes[t][2])
+                         : t < 6 ? make_volume_of(23, 17, 11, SW_UINT16)
+                                 : make_volume_of(23, 17, 11, SW_FLOAT32);
         sw_transfer *tf;
         sw_render_options o;
         classified c;
@@ -197,6 +211,8 @@ static void test_fast_encoder_equals_reference(void **state)
         if (want[t] != VOXEL_NARROW) {
             assert_int_equal(sw_transfer_add_color(tf, 0, 1, 0, 0), SW_OK);
             assert_int_equal(sw_transfer_add_color(tf, t == 4 ? 65535 : 255, 0, 0, 1), SW_OK);
+            if (t == 6) /* a colour step too fine for 256 palette rows */
+                assert_int_equal(sw_transfer_add_color(tf, 40, 1, 1, 1), SW_OK);
         }
         sw_render_options_init(&o);
         o.min_opacity = 0.05;
