@@ -50,11 +50,6 @@ typedef struct build_job {
     parallel_counter next;
 } build_job;
 
-static inline int bit_at(const build_job *job, size_t row, uint32_t x)
-{
-    return (int)((job->bits[row * job->row_words + (x >> 6)] >> (x & 63)) & 1);
-}
-
 /* 1. Visibility bits, one z slice a work item. */
 static void stage_bits(void *arg, unsigned thread)
 {
@@ -207,9 +202,15 @@ static void stage_xy(void *arg, unsigned thread)
             size_t row = (size_t)z * ny + y;
             uint64_t rec = rz->voxel_start[row];
             const uint64_t *w = job->bits + row * job->row_words;
+            /* the row one position back along the scanlines (y - 1 for x,
+               z - 1 for y): a voxel whose neighbour there is clear starts
+               a run */
+            const int has_prev = along_x ? y > 0 : z > 0;
+            const uint64_t *pw = has_prev ? w - (along_x ? 1 : ny) * job->row_words : NULL;
             uint32_t word;
             for (word = 0; word < job->row_words; word++) {
                 uint64_t m = w[word];
+                const uint64_t starts = m & ~(pw != NULL ? pw[word] : 0);
                 while (m != 0) {
                     size_t s;
                     uint32_t i;
@@ -223,11 +224,8 @@ static void stage_xy(void *arg, unsigned thread)
                         i = z;
                     }
                     if (!job->fill) {
-                        /* a run starts where the previous position is empty */
-                        int prev = i > 0 && (along_x ? bit_at(job, row - 1, x)
-                                                     : bit_at(job, row - ny, x));
                         job->count_voxels[s]++;
-                        job->count_runs[s] += prev ? 0u : 2u;
+                        job->count_runs[s] += 2u * (uint32_t)((starts >> (x & 63)) & 1);
                     } else {
                         append(job, r, s, i, rz, rec++);
                     }
