@@ -218,6 +218,15 @@ static uint8_t *frame(sw_renderer *r, double az, double el, uint32_t w)
     return img;
 }
 
+/* Render a frame and check which path ran. */
+static void check_path(sw_renderer *r, uint32_t w, sw_composite want)
+{
+    sw_stats st;
+    free(frame(r, 20, 10, w));
+    sw_renderer_get_stats(r, &st);
+    assert_int_equal(st.composite, want);
+}
+
 static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_labels *lab,
                         int shading, double az, double el, int max_ruler, int max_float)
 {
@@ -378,9 +387,7 @@ static void test_colour_ruler_is_chosen_at_creation(void **state)
     assert_memory_equal(a, b, 64 * 64 * 4);
     o.composite = SW_COMPOSITE_COLOR_RULER;
     assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
-    free(frame(r, 20, 10, 64));
-    sw_renderer_get_stats(r, &st);
-    assert_int_equal(st.composite, SW_COMPOSITE_COLOR_RULER);
+    check_path(r, 64, SW_COMPOSITE_COLOR_RULER);
     free(a);
     free(b);
     sw_renderer_destroy(r);
@@ -399,7 +406,6 @@ static void test_colour_ruler_and_quality_options(void **state)
     sw_labels *lab;
     sw_render_options o;
     sw_renderer *r;
-    sw_stats st;
     unsigned q;
     (void)state;
     assert_int_equal(sw_labels_parse(ctx, lut, strlen(lut), "lut", &lab), SW_OK);
@@ -412,15 +418,11 @@ static void test_colour_ruler_and_quality_options(void **state)
         assert_non_null(strstr(sw_context_error(ctx), "colour ruler"));
         o.composite = SW_COMPOSITE_AUTO;
         assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
-        free(frame(r, 20, 10, 48));
-        sw_renderer_get_stats(r, &st);
-        assert_int_equal(st.composite, SW_COMPOSITE_RULER);
+        check_path(r, 48, SW_COMPOSITE_RULER);
         /* back to one sample a slice: auto is the colour ruler again */
         o.supersample = o.slice_samples = 1;
         assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
-        free(frame(r, 20, 10, 48));
-        sw_renderer_get_stats(r, &st);
-        assert_int_equal(st.composite, SW_COMPOSITE_COLOR_RULER);
+        check_path(r, 48, SW_COMPOSITE_COLOR_RULER);
         sw_renderer_destroy(r);
     }
     sw_labels_destroy(lab);
