@@ -408,15 +408,6 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     }
 }
 
-static void clear_line(decoded_line *line)
-{
-    uint32_t s;
-    for (s = 0; s < line->nspans; s++)
-        memset(line->sample + line->spans[s].lo, 0,
-               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
-    line->nspans = 0;
-}
-
 /* ---- compositing a row --------------------------------------------------------------- */
 
 /* What a row's samples accumulate into, and the constants of the update. */

@@ -117,15 +117,6 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
     }
 }
 
-static void color_clear(color_line *line)
-{
-    uint32_t s;
-    for (s = 0; s < line->nspans; s++)
-        memset(line->sample + line->spans[s].lo, 0,
-               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
-    line->nspans = 0;
-}
-
 /* One sample of material j, coverage cov (1 = the whole footprint), shade
    factors dif, spe, into pixel u. */
 SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_t u,
@@ -266,7 +257,7 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
                 int32_t q = (int32_t)v + sl->dj + dv;
                 color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded);
                 color_row(job, sl, v, top, top, ts, shaded, 1, depth);
-                color_clear(top);
+                clear_line(top);
             }
             continue;
         }
@@ -277,12 +268,12 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
                 color_decode(job, sl, q + 1, q + 1 - sl->dj, (int32_t)v0, (int32_t)v1, bot,
                              shaded);
                 color_row(job, sl, v, top, bot, ts, shaded, 0, depth);
-                color_clear(top);
+                clear_line(top);
                 t = top;
                 top = bot;
                 bot = t;
             }
-            color_clear(top);
+            clear_line(top);
         }
     }
 }

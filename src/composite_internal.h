@@ -7,6 +7,8 @@
 #ifndef SW_COMPOSITE_INTERNAL_H
 #define SW_COMPOSITE_INTERNAL_H
 
+#include <string.h>
+
 #include "composite.h"
 #include "parallel.h"
 
@@ -109,6 +111,16 @@ typedef struct decoded_line {
     interval *pixels;    /* the pixels they touch, [lo, hi), clipped      */
     uint32_t nspans;
 } decoded_line;
+
+/* Zero what a line decoded, so that its buffer reads empty again. */
+static inline void clear_line(decoded_line *line)
+{
+    uint32_t s;
+    for (s = 0; s < line->nspans; s++)
+        memset(line->sample + line->spans[s].lo, 0,
+               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
+    line->nspans = 0;
+}
 
 /* Bytes of a thread's pair of lines: entries samples each, two interval
    lists of max_intervals each, and merged intervals after them. */
