@@ -55,31 +55,9 @@ static double value_of(sw_scalar_type t, size_t i)
 /* NV samples of type t in byte order e at dst. */
 static size_t put_samples(uint8_t *dst, sw_scalar_type t, sw_endian e)
 {
-    size_t n = sw_scalar_size(t), i, k;
-    for (i = 0; i < NV; i++) {
-        double v = value_of(t, i);
-        uint64_t u = 0;
-        switch (t) {
-        case SW_UINT8: u = (uint8_t)v; break;
-        case SW_INT8: u = (uint8_t)(int8_t)v; break;
-        case SW_UINT16: u = (uint16_t)v; break;
-        case SW_INT16: u = (uint16_t)(int16_t)v; break;
-        case SW_UINT32: u = (uint32_t)v; break;
-        case SW_INT32: u = (uint32_t)(int32_t)v; break;
-        case SW_FLOAT32: {
-            float f = (float)v;
-            uint32_t w;
-            memcpy(&w, &f, 4);
-            u = w;
-            break;
-        }
-        case SW_FLOAT64: memcpy(&u, &v, 8); break;
-        }
-        for (k = 0; k < n; k++) {
-            uint8_t byte = (uint8_t)(u >> (8 * k));
-            dst[i * n + (e == SW_LITTLE_ENDIAN ? k : n - 1 - k)] = byte;
-        }
-    }
+    size_t n = sw_scalar_size(t), i;
+    for (i = 0; i < NV; i++)
+        tu_put_sample(dst + i * n, t, e, value_of(t, i));
     return NV * n;
 }
 

@@ -48,28 +48,6 @@ static void test_scalar_names(void **state)
     assert_int_equal(sw_scalar_size((sw_scalar_type)-1), 0);
 }
 
-/* Store v as a sample of type t in the given byte order. */
-static void put(uint8_t *dst, sw_scalar_type t, sw_endian e, double v)
-{
-    uint8_t b[8];
-    size_t n = sw_scalar_size(t), i;
-    uint64_t u = 0;
-    switch (t) {
-    case SW_UINT8: u = (uint8_t)v; break;
-    case SW_INT8: u = (uint8_t)(int8_t)v; break;
-    case SW_UINT16: u = (uint16_t)v; break;
-    case SW_INT16: u = (uint16_t)(int16_t)v; break;
-    case SW_UINT32: u = (uint32_t)v; break;
-    case SW_INT32: u = (uint32_t)(int32_t)v; break;
-    case SW_FLOAT32: { float f = (float)v; uint32_t w; memcpy(&w, &f, 4); u = w; break; }
-    case SW_FLOAT64: memcpy(&u, &v, 8); break;
-    }
-    for (i = 0; i < n; i++)
-        b[i] = (uint8_t)(u >> (8 * i)); /* little endian */
-    for (i = 0; i < n; i++)
-        dst[i] = e == SW_LITTLE_ENDIAN ? b[i] : b[n - 1 - i];
-}
-
 static double test_value(sw_scalar_type t, size_t i)
 {
     int is_signed = t == SW_INT8 || t == SW_INT16 || t == SW_INT32 ||
@@ -105,7 +83,7 @@ static void test_load_every_type_and_order(void **state)
             memset(file, 0xAB, 16); /* a header to skip */
             for (i = 0; i < n; i++) {
                 double val = test_value((sw_scalar_type)t, i);
-                put(file + 16 + i * ts, (sw_scalar_type)t, (sw_endian)e, val);
+                tu_put_sample(file + 16 + i * ts, (sw_scalar_type)t, (sw_endian)e, val);
                 lo = fmin(lo, val);
                 hi = fmax(hi, val);
             }

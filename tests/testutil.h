@@ -38,6 +38,9 @@ int tu_run(char *const argv[], char **out, char **err);
 /* The build folder (SW_BUILD, default "build") joined with name. */
 const char *tu_build_path(const char *name);
 
+/* Store v at dst as one sample of type t in byte order e. */
+void tu_put_sample(uint8_t *dst, sw_scalar_type t, sw_endian e, double v);
+
 /* The smoke run of a measuring tool: build/TOOL --smoke --out DIR must
    exit 0 and print "TOOL: smoke ok", else the test fails with its output.
    Returns its standard output (malloc'ed, for the caller's checks). */
