@@ -505,6 +505,15 @@ typedef enum sw_composite {
                            the transparency ruler elsewhere              */
 } sw_composite;
 
+/* How the warp resamples the intermediate image into the final one. */
+typedef enum sw_warp_filter {
+    SW_WARP_CUBIC,   /* Mitchell-Netravali cubic (B = C = 1/3) over 4x4
+                        intermediate pixels: at magnifications above 1
+                        smoother and closer to exact images than
+                        bilinear, without its view-dependent softness */
+    SW_WARP_BILINEAR /* 2x2 intermediate pixels, the original method    */
+} sw_warp_filter;
+
 #define SW_MAX_LIGHTS 4
 
 typedef struct sw_render_options {
@@ -533,6 +542,8 @@ typedef struct sw_render_options {
        afterwards. 1..SW_MAX_SUPERSAMPLE. Combines with slice_samples:
        the samples between slices are then taken at the finer pixels. */
     unsigned supersample;
+    /* The warp's filter (may change between frames). */
+    sw_warp_filter warp_filter;
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
@@ -541,7 +552,7 @@ typedef struct sw_render_options {
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
    SW_COMPOSITE_AUTO compositing; black background; threads 0;
-   slice_samples 1; supersample 1. */
+   slice_samples 1; supersample 1; SW_WARP_CUBIC. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

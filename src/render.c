@@ -69,6 +69,7 @@ void sw_render_options_init(sw_render_options *o)
     o->threads = 0;
     o->slice_samples = 1;
     o->supersample = 1;
+    o->warp_filter = SW_WARP_CUBIC;
 }
 
 void sw_view_init(sw_view *v)
@@ -99,6 +100,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
         return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
                         SW_MAX_SUPERSAMPLE);
+    if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown warp filter %d", (int)o->warp_filter);
     /* the colour ruler samples once a slice at the voxel grid's pixels */
     if (o->composite == SW_COMPOSITE_COLOR_RULER && (o->slice_samples > 1 || o->supersample > 1))
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
@@ -454,6 +457,7 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
     t.background[2] = (float)r->opts.background[2];
     t.depth = NULL;
     t.depth_stride = 0;
+    t.filter = r->opts.warp_filter;
     return render_frame(r, view, &t, 0.5);
 }
 
@@ -486,6 +490,7 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *f
     t.stride = stride;
     t.depth = frame->depth;
     t.depth_stride = frame->depth_stride;
+    t.filter = r->opts.warp_filter;
     return render_frame(r, view, &t, frame->depth_threshold);
 }
 

@@ -1,15 +1,35 @@
 /*
  * warp.c - the warp: each final pixel centre (x + 1/2, y + 1/2) maps back
  * through the inverse of the view's affine warp to a point (u, v) of the
- * intermediate image, where the four nearest intermediate pixels are
- * blended bilinearly. Intermediate pixels hold premultiplied colour and
- * opacity, so blending them is correct at silhouettes; outside the
- * intermediate image the volume is empty. The final colour is then put
- * over the background.
+ * intermediate image, where the nearest intermediate pixels are blended:
+ * the 4x4 around (u, v) by a cubic filter (the default), or the 2x2
+ * bilinearly. Intermediate pixels hold premultiplied colour and opacity,
+ * so blending them is correct at silhouettes; outside the intermediate
+ * image the volume is empty. The final colour is then put over the
+ * background.
  *
- * Depth is not a quantity to blend across a silhouette: where all four
- * neighbours have a depth it is interpolated like colour, elsewhere the
- * nearest neighbour's (possibly infinite) depth is taken.
+ * Why cubic. The intermediate image has one pixel a voxel, and the warp
+ * magnifies it (a 128-voxel volume fills 256 pixels at zoom 1: 2x; a
+ * 41^3 one 3.6x). Bilinear magnification is a tent filter: it blurs, and
+ * how much depends on where the grid falls, which changes with the view.
+ * The Mitchell-Netravali filter (B = C = 1/3) is the cubic that Mitchell
+ * and Netravali found the best compromise between blur, ringing and
+ * anisotropy; measured here (make quality) it takes the analytic ball from
+ * 50.6 to 52.2 dB, the ball's spread over views from 9 to 6/255 and the
+ * 45-degree jump from 78 to 65, at about 4x the warp's arithmetic. Its
+ * weights at fraction t for the taps at -1, 0, 1 and 2 are cubics in t
+ * (the kernel's two pieces, expanded):
+ *
+ *     w-1 = (1 - 9t + 15t^2 - 7t^3) / 18      w0 = (16 - 36t^2 + 21t^3) / 18
+ *     w1  = (1 + 9t + 27t^2 - 21t^3) / 18     w2 = (-6t^2 + 7t^3) / 18
+ *
+ * summing to 1 for every t. Its small negative lobes can take a blend
+ * slightly outside the premultiplied range, which is clamped back to
+ * 0 <= colour <= opacity <= 1.
+ *
+ * Depth is not a quantity to blend across a silhouette: where the four
+ * nearest neighbours all have a depth it is interpolated bilinearly,
+ * elsewhere the nearest neighbour's (possibly infinite) depth is taken.
  */
 #include "warp.h"
 
@@ -120,15 +140,75 @@ static inline uint32_t pack_over(v4f c, const float bg[3])
 #endif
 }
 
-/* The bilinear blend at (u, v), with or without bounds tests. */
-SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
-                    int32_t *iu_out, int32_t *iv_out, float *a_out, float *b_out)
+/* How far a filter reaches: taps at floor(u) - (r - 1) .. floor(u) + r. */
+static inline int32_t filter_radius(sw_warp_filter filter)
 {
-    /* u, v > -1: truncation after adding 1 is floor, without a call */
-    int32_t iu = (int32_t)(u + 1.0) - 1, iv = (int32_t)(v + 1.0) - 1;
+    return filter == SW_WARP_CUBIC ? 2 : 1;
+}
+
+/* The Mitchell-Netravali weights of the taps at -1, 0, 1, 2 for fraction
+   t, lane by lane (the polynomials of the file's comment, by Horner). */
+static inline v4f cubic_weights(float t)
+{
+    const v4f c0 = {1.0f / 18, 16.0f / 18, 1.0f / 18, 0.0f};
+    const v4f c1 = {-9.0f / 18, 0.0f, 9.0f / 18, 0.0f};
+    const v4f c2 = {15.0f / 18, -36.0f / 18, 27.0f / 18, -6.0f / 18};
+    const v4f c3 = {-7.0f / 18, 21.0f / 18, -21.0f / 18, 7.0f / 18};
+    return ((c3 * t + c2) * t + c1) * t + c0;
+}
+
+/* Four neighbours of a row, weighted. */
+static inline v4f cubic_row(const v4f *p, v4f wx)
+{
+    return p[0] * wx[0] + p[1] * wx[1] + p[2] * wx[2] + p[3] * wx[3];
+}
+
+/* Back into 0 <= colour <= opacity <= 1 (NaN to 0). */
+static inline v4f premultiplied_clamp(v4f c)
+{
+#if defined(__SSE2__)
+    __m128 x = _mm_max_ps((__m128)c, _mm_setzero_ps());
+    __m128 a = _mm_min_ps(_mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 3, 3, 3)), _mm_set1_ps(1.0f));
+    return (v4f)_mm_min_ps(x, a);
+#else
+    float a = c[3] > 0.0f ? c[3] : 0.0f;
+    int i;
+    a = a < 1.0f ? a : 1.0f;
+    for (i = 0; i < 3; i++)
+        c[i] = c[i] > 0.0f ? (c[i] < a ? c[i] : a) : 0.0f;
+    c[3] = a;
+    return c;
+#endif
+}
+
+/* The blend at (u, v), u, v > -radius, with or without bounds tests; also
+   the nearest 2x2's corner and fractions, for the depth. */
+SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
+                    sw_warp_filter filter, int32_t *iu_out, int32_t *iv_out,
+                    float *a_out, float *b_out)
+{
+    /* u, v > -r: truncation after adding r is floor, without a call */
+    const int32_t r = filter_radius(filter);
+    int32_t iu = (int32_t)(u + r) - r, iv = (int32_t)(v + r) - r;
     float a = (float)(u - iu), b = (float)(v - iv);
     v4f c;
-    if (checked) {
+    if (filter == SW_WARP_CUBIC) {
+        const v4f wx = cubic_weights(a), wy = cubic_weights(b);
+        int i, j;
+        if (checked) {
+            float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+            for (j = 0; j < 4; j++)
+                for (i = 0; i < 4; i++)
+                    add_pixel(img, iu - 1 + i, iv - 1 + j, wx[i] * wy[j], acc);
+            c = (v4f){acc[0], acc[1], acc[2], acc[3]};
+        } else {
+            const size_t w = img->w;
+            const v4f *p = (const v4f *)(const void *)img->rgba + (size_t)(iv - 1) * w + (iu - 1);
+            c = cubic_row(p, wx) * wy[0] + cubic_row(p + w, wx) * wy[1] +
+                cubic_row(p + 2 * w, wx) * wy[2] + cubic_row(p + 3 * w, wx) * wy[3];
+        }
+        c = premultiplied_clamp(c);
+    } else if (checked) {
         float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         add_pixel(img, iu, iv, (1 - a) * (1 - b), acc);
         add_pixel(img, iu + 1, iv, a * (1 - b), acc);
@@ -150,23 +230,24 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
 /* Pixels [x0, x1) of a row that the intermediate image reaches. */
 SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint32_t x0,
                          uint32_t x1, double u0, double du, double v0, double dv,
-                         int checked, warp_format format)
+                         int checked, warp_format format, sw_warp_filter filter)
 {
     const warp_target *t = job->target;
     const inter_image *img = job->img;
+    const double r = filter_radius(filter);
     uint32_t x;
     for (x = x0; x < x1; x++) {
         double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
         int32_t iu, iv;
         float a, b;
         v4f c;
-        if (checked && !(u > -1.0 && v > -1.0)) {
+        if (checked && !(u > -r && v > -r)) {
             /* the reach is rounded outwards: this pixel is outside */
             c = (v4f){0.0f, 0.0f, 0.0f, 0.0f};
             if (zline)
                 zline[x] = INFINITY;
         } else {
-            c = blend(img, u, v, checked, &iu, &iv, &a, &b);
+            c = blend(img, u, v, checked, filter, &iu, &iv, &a, &b);
             if (zline)
                 zline[x] = sample_depth(img, iu, iv, a, b);
         }
@@ -196,9 +277,19 @@ static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_
             zline[x] = INFINITY;
 }
 
+/* The pixels [x0, x1) of a row, with the filter as a constant. */
+SW_INLINE void warp_spans(const warp_job *job, uint8_t *line, float *zline,
+                          const uint32_t x[4], double u0, double du, double v0, double dv,
+                          warp_format format, sw_warp_filter filter)
+{
+    warp_span(job, line, zline, x[0], x[1], u0, du, v0, dv, 1, format, filter);
+    warp_span(job, line, zline, x[1], x[2], u0, du, v0, dv, 0, format, filter);
+    warp_span(job, line, zline, x[2], x[3], u0, du, v0, dv, 1, format, filter);
+}
+
 /*
- * One row. Where the pixel's footprint lies wholly outside the
- * intermediate image it is background; where all four neighbours are
+ * One row. Where the pixel's footprint (the filter's taps) lies wholly
+ * outside the intermediate image it is background; where every tap is
  * inside, the blend needs no bounds tests; the few pixels between take the
  * careful path. (u, v) are affine along the row.
  */
@@ -207,6 +298,7 @@ static void warp_row(const warp_job *job, uint32_t y)
     const warp_target *t = job->target;
     const inter_image *img = job->img;
     const double (*m)[3] = job->view->unwarp;
+    const double r = filter_radius(t->filter);
     uint8_t *line = (uint8_t *)t->pixels + (size_t)y * t->stride;
     float *zline = t->depth ? t->depth + (size_t)y * t->depth_stride : NULL;
     const double sy = y + 0.5;
@@ -215,11 +307,14 @@ static void warp_row(const warp_job *job, uint32_t y)
     double lo = 0.0, hi = t->width, flo = 0.0, fhi = t->width;
     uint32_t touch_lo, touch_hi, fast_lo, fast_hi;
 
-    /* reach: a pixel whose footprint meets the content */
-    clip_range(u0, du, (double)img->content_u0 - 1.0, (double)img->content_u1, &lo, &hi);
-    clip_range(v0, dv, (double)img->content_v0 - 1.0, (double)img->content_v1, &lo, &hi);
-    clip_range(u0, du, 0.0, (double)img->w - 1.0, &flo, &fhi);
-    clip_range(v0, dv, 0.0, (double)img->h - 1.0, &flo, &fhi);
+    /* reach: a pixel with a tap on the content, floor(u) + r >= u0 and
+       floor(u) - (r - 1) < u1; fast: every tap inside the image */
+    clip_range(u0, du, (double)img->content_u0 - r, (double)img->content_u1 + r - 1.0, &lo,
+               &hi);
+    clip_range(v0, dv, (double)img->content_v0 - r, (double)img->content_v1 + r - 1.0, &lo,
+               &hi);
+    clip_range(u0, du, r - 1.0, (double)img->w - r, &flo, &fhi);
+    clip_range(v0, dv, r - 1.0, (double)img->h - r, &flo, &fhi);
     /* (nearly parallel edges put the bounds far outside the row) */
     lo = lo < 0.0 ? 0.0 : lo > t->width ? t->width : lo;
     hi = hi < lo ? lo : hi > t->width ? t->width : hi;
@@ -241,17 +336,19 @@ static void warp_row(const warp_job *job, uint32_t y)
         fast_hi = fast_lo;
 
     warp_fill(t, line, zline, 0, touch_lo);
-    if (t->format == WARP_RGBA_FLOAT) {
-        warp_span(job, line, zline, touch_lo, fast_lo, u0, du, v0, dv, 1, WARP_RGBA_FLOAT);
-        warp_span(job, line, zline, fast_lo, fast_hi, u0, du, v0, dv, 0, WARP_RGBA_FLOAT);
-        warp_span(job, line, zline, fast_hi, touch_hi, u0, du, v0, dv, 1, WARP_RGBA_FLOAT);
-    } else {
-        warp_span(job, line, zline, touch_lo, fast_lo, u0, du, v0, dv, 1,
-                  WARP_RGBA8_OVER_BACKGROUND);
-        warp_span(job, line, zline, fast_lo, fast_hi, u0, du, v0, dv, 0,
-                  WARP_RGBA8_OVER_BACKGROUND);
-        warp_span(job, line, zline, fast_hi, touch_hi, u0, du, v0, dv, 1,
-                  WARP_RGBA8_OVER_BACKGROUND);
+    {
+        const uint32_t x[4] = {touch_lo, fast_lo, fast_hi, touch_hi};
+        const int cubic = t->filter == SW_WARP_CUBIC;
+        if (t->format == WARP_RGBA_FLOAT && cubic)
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA_FLOAT, SW_WARP_CUBIC);
+        else if (t->format == WARP_RGBA_FLOAT)
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA_FLOAT, SW_WARP_BILINEAR);
+        else if (cubic)
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA8_OVER_BACKGROUND,
+                       SW_WARP_CUBIC);
+        else
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA8_OVER_BACKGROUND,
+                       SW_WARP_BILINEAR);
     }
     warp_fill(t, line, zline, touch_hi, t->width);
 }

@@ -20,10 +20,11 @@ typedef struct warp_target {
     float background[3];
     float *depth;             /* or NULL; needs the intermediate depth     */
     size_t depth_stride;      /* floats between rows                       */
+    sw_warp_filter filter;
 } warp_target;
 
 /* Resample the intermediate image (opacities, after composite_frame) into
-   the target by the view's affine warp, bilinearly. */
+   the target by the view's affine warp, with the target's filter. */
 sw_status warp_frame(sw_context *ctx, const factor_view *view,
                      const inter_image *img, const warp_target *target,
                      unsigned nthreads);

@@ -308,6 +308,32 @@ static void test_demo_and_stats(void **state)
     check_png_size(out, 48, 40);
     done(&r);
 
+    /* the bilinear warp renders, and not the cubic default's picture */
+    {
+        char bilinear[1024];
+        size_t n1, n2;
+        char *a, *b;
+        snprintf(bilinear, sizeof(bilinear), "%s", tu_path(dir, "bilinear.png"));
+        r = sw("--demo", "--size", "48x40", "-o", out, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        r = sw("--demo", "--size", "48x40", "--warp-filter", "bilinear", "-o", bilinear, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        check_png_size(bilinear, 48, 40);
+        a = tu_read_file(out, &n1);
+        b = tu_read_file(bilinear, &n2);
+        assert_non_null(a);
+        assert_non_null(b);
+        assert_true(n1 != n2 || memcmp(a, b, n1) != 0);
+        free(a);
+        free(b);
+        assert_int_equal(remove(bilinear), 0);
+        r = sw("--demo", "--warp-filter", "lanczos", "-o", bilinear, NULL);
+        assert_error(&r, 64, "--warp-filter 'lanczos'");
+        done(&r);
+    }
+
     /* a turntable and a stats file */
     snprintf(out, sizeof(out), "%s", tu_path(dir, "f_%03d.png"));
     snprintf(stats, sizeof(stats), "%s", tu_path(dir, "s.json"));

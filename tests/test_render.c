@@ -485,8 +485,10 @@ static void test_depth_of_a_sphere(void **state)
      * sphere (R = half the diagonal), rho the pixel's distance from the
      * image centre. Stated tolerance: 0.75 voxel on pixels whose ray meets
      * the ball at least two voxels inside its silhouette (measured: 0.57);
-     * three voxels outside it (the slice's and the warp's bilinear
-     * footprints) the image is empty and the depth infinite. The same for
+     * 4.5 voxels outside it (the slice's bilinear footprint, a voxel
+     * along each axis, and the cubic warp's, two intermediate pixels of
+     * about a voxel: 3 voxels along an axis, 4.2 on a diagonal; measured:
+     * opacity 3e-10 at 4.09) the image is empty and the depth infinite. The same for
      * every kernel: a sample of m a slice stands for 1 / m of a slice, and
      * its depth is placed within that span (measured: 0.61 at one sample
      * a slice, 0.49 to 0.51 at 2 and 4; placed as if a sample stood for a
@@ -543,7 +545,7 @@ static void test_depth_of_a_sphere(void **state)
                         if (e > worst)
                             worst = e;
                         checked++;
-                    } else if (rho > radius + 3.0) {
+                    } else if (rho > radius + 4.5) {
                         assert_true(isinf(z) && z > 0);
                         assert_true(rgba[4 * (y * w + x) + 3] == 0.0f);
                         background++;
@@ -1003,6 +1005,12 @@ static void test_bad_arguments(void **state)
     assert_int_equal(sw_render(r, &v, 16, 16, img, 64), SW_ERR_INVALID);
     o.min_opacity = 0.5;
     assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.warp_filter = (sw_warp_filter)7;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "warp filter"));
+    o.warp_filter = SW_WARP_BILINEAR;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
     sw_renderer_destroy(r);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);

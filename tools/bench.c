@@ -9,10 +9,12 @@
  * Side by side: one volume, one classification (a density ramp times a
  * gradient-magnitude ramp, VolPack's minimum voxel opacity and maximum ray
  * opacity), one material and light, one image size and one turn of views,
- * given to both renderers in this process. After a warm-up the renderers
- * take turns frame by frame (VolPack, shearwarp on 1 thread, on 2 threads,
- * the order rotating each view) so that neither gets a warmer cache or a
- * quieter machine. Preprocessing is timed in this process; peak memory and
+ * given to both renderers in this process, and one warp: VolPack's
+ * bilinear one, so that both do the same work (shearwarp's default cubic
+ * warp is timed too, on one thread, as a fourth row). After a warm-up the
+ * renderers take turns frame by frame (VolPack, shearwarp on 1 thread, on
+ * 2 threads, cubic on 1, the order rotating each view) so that none gets a
+ * warmer cache or a quieter machine. Preprocessing is timed in this process; peak memory and
  * the 2-thread preprocessing in a forked child per renderer, which starts
  * from the loaded 8-bit volume and reports how far its resident set rose
  * above that (VmHWM after resetting it through /proc/self/clear_refs).
@@ -372,6 +374,10 @@ static void sw_options_for(const bench_look *l, unsigned threads, sw_composite m
     o->shininess = l->shininess;
     o->background[0] = o->background[1] = o->background[2] = 0.0;
     o->threads = threads;
+    /* VolPack's warp, for the same work (side_by_side times the default
+       too); the paper's experiment compares compositing paths, after which
+       the warp is the same for both */
+    o->warp_filter = SW_WARP_BILINEAR;
 }
 
 typedef struct sw_side {
@@ -565,12 +571,18 @@ typedef struct config {
     double min_opacity, max_opacity; /* overrides when >= 0 */
 } config;
 
+/* The side-by-side rows: VolPack, shearwarp on 1 and 2 threads with
+   VolPack's bilinear warp, and on 1 thread with its default cubic warp
+   (the same renderer as the second row, set to the other filter). */
+#define NSIDES 4
+#define SIDE_CUBIC 3
+
 typedef struct result {
-    double prep_ms[3];     /* volpack, sw 1 thread, sw 2 threads */
-    double classify_ms[3], encode_ms[3];
-    spread frame[3];
-    double peak_mb[3];
-    uint64_t classified_bytes[3];
+    double prep_ms[NSIDES];
+    double classify_ms[NSIDES], encode_ms[NSIDES];
+    spread frame[NSIDES];
+    double peak_mb[NSIDES];
+    uint64_t classified_bytes[NSIDES];
     double psnr_mean, psnr_min;
     double coverage_vp, coverage_sw;
     int threads_identical;
@@ -584,8 +596,9 @@ static void look_override(const config *c, bench_look *l)
         l->max_opacity = c->max_opacity;
 }
 
-static const char *const renderer_name[3] = {"volpack", "shearwarp", "shearwarp"};
-static const unsigned renderer_threads[3] = {1, 1, 2};
+static const char *const renderer_name[NSIDES] = {"volpack", "shearwarp", "shearwarp",
+                                                  "sw cubic"};
+static const unsigned renderer_threads[NSIDES] = {1, 1, 2, 1};
 
 static void write_pair_png(const config *c, sw_context *ctx, const volume *v,
                            const char *who, double az, const uint8_t *rgba,
@@ -603,18 +616,18 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     result res;
     bench_vp *vp;
     sw_side sw;
-    sw_render_options o1, o2;
+    sw_render_options o[NSIDES];
     sw_stats st;
     char err[256];
-    double times[3][MAX_VIEWS], psnr_sum = 0.0, nm, cm;
+    double times[NSIDES][MAX_VIEWS], psnr_sum = 0.0, nm, cm;
     size_t px = (size_t)w * h;
-    uint8_t *rgb = xmalloc(px * 3), *img[3];
+    uint8_t *rgb = xmalloc(px * 3), *img[NSIDES];
     unsigned i, k;
 
     memset(&res, 0, sizeof(res));
     res.psnr_min = 99.0;
     res.threads_identical = 1;
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < NSIDES; k++)
         img[k] = xmalloc(px * 4);
 
     if (c->children) {
@@ -629,6 +642,7 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
         res.peak_mb[0] = res.peak_mb[1] = res.peak_mb[2] = NAN;
         res.prep_ms[2] = NAN;
     }
+    res.peak_mb[SIDE_CUBIC] = res.peak_mb[1]; /* the filter keeps no memory */
 
     if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
         die("%s", err);
@@ -637,33 +651,36 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     res.encode_ms[0] = NAN; /* VolPack classifies and encodes in one pass */
     res.classified_bytes[0] = bench_vp_classified_bytes(vp);
 
-    sw_options_for(l, 1, SW_COMPOSITE_RULER, &o1);
-    sw_options_for(l, 2, SW_COMPOSITE_RULER, &o2);
+    sw_options_for(l, 1, SW_COMPOSITE_RULER, &o[1]);
+    sw_options_for(l, 2, SW_COMPOSITE_RULER, &o[2]);
+    o[SIDE_CUBIC] = o[1];
+    o[SIDE_CUBIC].warp_filter = SW_WARP_CUBIC;
     sw_side_init(&sw, v, l);
-    res.prep_ms[1] = sw_side_prep(&sw, &o1);
+    res.prep_ms[1] = res.prep_ms[SIDE_CUBIC] = sw_side_prep(&sw, &o[1]);
     sw_renderer_get_stats(sw.r, &st);
-    res.classify_ms[1] = res.classify_ms[2] = st.classify_ms;
-    res.encode_ms[1] = res.encode_ms[2] = st.encode_ms;
-    res.classified_bytes[1] = res.classified_bytes[2] = st.rle_bytes;
+    for (k = 1; k < NSIDES; k++) {
+        res.classify_ms[k] = st.classify_ms;
+        res.encode_ms[k] = st.encode_ms;
+        res.classified_bytes[k] = st.rle_bytes;
+    }
 
     for (i = 0; i < WARMUP_VIEWS; i++) {
         double az = 360.0 * i / WARMUP_VIEWS + 5.0;
         vp_side_frame(vp, az, c->elevation, w, h, rgb, img[0]);
-        sw_check(sw.ctx, sw_renderer_set_options(sw.r, &o1), "options");
-        sw_side_frame(&sw, az, c->elevation, w, h, img[1]);
-        sw_check(sw.ctx, sw_renderer_set_options(sw.r, &o2), "options");
-        sw_side_frame(&sw, az, c->elevation, w, h, img[2]);
+        for (k = 1; k < NSIDES; k++) {
+            sw_check(sw.ctx, sw_renderer_set_options(sw.r, &o[k]), "options");
+            sw_side_frame(&sw, az, c->elevation, w, h, img[k]);
+        }
     }
 
     for (i = 0; i < c->views; i++) {
         double az = 360.0 * i / c->views, p;
-        for (k = 0; k < 3; k++) {
-            unsigned who = (i + k) % 3; /* rotate the order */
+        for (k = 0; k < NSIDES; k++) {
+            unsigned who = (i + k) % NSIDES; /* rotate the order */
             if (who == 0) {
                 times[0][i] = vp_side_frame(vp, az, c->elevation, w, h, rgb, img[0]);
             } else {
-                sw_check(sw.ctx, sw_renderer_set_options(sw.r, who == 1 ? &o1 : &o2),
-                         "options");
+                sw_check(sw.ctx, sw_renderer_set_options(sw.r, &o[who]), "options");
                 times[who][i] = sw_side_frame(&sw, az, c->elevation, w, h, img[who]);
             }
         }
@@ -678,20 +695,20 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
         if (i == 0 || coverage(img[1], px) < res.coverage_sw)
             res.coverage_sw = coverage(img[1], px);
         if (frames_csv != NULL)
-            fprintf(frames_csv, "%s,%g,%.4f,%.4f,%.4f,%.2f\n", v->name, az, times[0][i],
-                    times[1][i], times[2][i], p);
+            fprintf(frames_csv, "%s,%g,%.4f,%.4f,%.4f,%.2f,%.4f\n", v->name, az, times[0][i],
+                    times[1][i], times[2][i], p, times[SIDE_CUBIC][i]);
         if (c->write_png && (i == 0 || i * 4 % c->views == 0 || i == c->views / 12)) {
             write_pair_png(c, sw.ctx, v, "volpack", az, img[0], w, h);
             write_pair_png(c, sw.ctx, v, "shearwarp", az, img[1], w, h);
         }
     }
     res.psnr_mean = psnr_sum / c->views;
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < NSIDES; k++)
         res.frame[k] = spread_of(times[k], c->views);
 
     bench_vp_destroy(vp);
     sw_side_free(&sw);
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < NSIDES; k++)
         free(img[k]);
     free(rgb);
     return res;
@@ -714,7 +731,7 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
            l->specular, l->shininess, l->light[0], l->light[1], l->light[2]);
     printf("   %-10s %3s %9s %9s %8s %8s %8s %8s %8s %11s %9s\n", "renderer", "thr",
            "prep ms", "median", "min", "p10", "p90", "max", "(ms)", "classified", "peak MB");
-    for (k = 0; k < 3; k++) {
+    for (k = 0; k < NSIDES; k++) {
         const spread *s = &r->frame[k];
         printf("   %-10s %3u %9.1f %9.2f %8.2f %8.2f %8.2f %8.2f %8s %11llu %9.1f\n",
                renderer_name[k], renderer_threads[k], r->prep_ms[k], s->median, s->min,
@@ -729,8 +746,10 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
                     (unsigned long long)r->classified_bytes[k], r->peak_mb[k],
                     r->psnr_mean, r->psnr_min);
     }
-    printf("   VolPack median / shearwarp median: %.2fx (1 thread), %.2fx (2 threads)\n",
-           r->frame[0].median / r->frame[1].median, r->frame[0].median / r->frame[2].median);
+    printf("   VolPack median / shearwarp median: %.2fx (1 thread), %.2fx (2 threads); "
+           "with the cubic warp %.2fx (1 thread)\n",
+           r->frame[0].median / r->frame[1].median, r->frame[0].median / r->frame[2].median,
+           r->frame[0].median / r->frame[SIDE_CUBIC].median);
     printf("   VolPack prep / shearwarp prep:     %.2fx (1 thread), %.2fx (2 threads)\n",
            r->prep_ms[0] / r->prep_ms[1], r->prep_ms[0] / r->prep_ms[2]);
     printf("   shearwarp prep split (1 thread): classify %.1f ms, encode %.1f ms; "
@@ -1030,7 +1049,8 @@ int main(int argc, char **argv)
     fprintf(csv, "volume,nx,ny,nz,width,height,renderer,threads,prep_ms,classify_ms,"
                  "encode_ms,median_ms,min_ms,p10_ms,p90_ms,max_ms,classified_bytes,"
                  "peak_mb,psnr_mean_db,psnr_min_db\n");
-    fprintf(frames, "volume,azimuth,volpack_ms,shearwarp1_ms,shearwarp2_ms,psnr_db\n");
+    fprintf(frames, "volume,azimuth,volpack_ms,shearwarp1_ms,shearwarp2_ms,psnr_db,"
+                    "shearwarp1_cubic_ms\n");
     printf("shearwarp %s against VolPack, side by side; %ld CPUs online\n", sw_version(),
            sysconf(_SC_NPROCESSORS_ONLN));
     printf("times: prep = normals + classification + encoding (shearwarp: "

@@ -88,6 +88,10 @@ static const char usage_text[] =
     "                        axis, 1..4 (fast 1, high 2, best 2)\n"
     "  --slice-samples N     samples a ray takes per slice, 1..8, trilinear\n"
     "                        between slices (fast 1, high 1, best 2)\n"
+    "  --warp-filter F       how the intermediate image is resampled into\n"
+    "                        the final one: cubic (Mitchell-Netravali over\n"
+    "                        4x4 pixels, the default) or bilinear (2x2, as\n"
+    "                        VolPack; softer at magnifications above 1)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -527,6 +531,7 @@ static int parse_args(int argc, char **argv, options *o)
               IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
               IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
+              IS("--warp-filter") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
@@ -626,6 +631,13 @@ static int parse_args(int argc, char **argv, options *o)
             } else {
                 return usage_error("--quality '%s': expected fast, high or best", v);
             }
+        } else if (IS("--warp-filter")) {
+            if (strcmp(v, "cubic") == 0)
+                o->render.warp_filter = SW_WARP_CUBIC;
+            else if (strcmp(v, "bilinear") == 0)
+                o->render.warp_filter = SW_WARP_BILINEAR;
+            else
+                return usage_error("--warp-filter '%s': expected cubic or bilinear", v);
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
                                                       : SW_MAX_SLICE_SAMPLES;
