@@ -579,48 +579,126 @@ typedef struct slab {
     decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
 } slab;
 
+/* floor(a / s) for s > 0 and any a */
+static inline int32_t floor_div(int32_t a, int32_t s)
+{
+    return a >= 0 ? a / s : -((-a + s - 1) / s);
+}
+
+/* Record decoded columns [x0, x1) of a slab line, merging with the
+   previous span where they touch (so spans keep a gap between them). */
+static inline void add_columns(decoded_line *line, int32_t x0, int32_t x1)
+{
+    uint32_t n = line->nspans;
+    if (n > 0 && line->spans[n - 1].hi >= x0 + 1) {
+        line->spans[n - 1].hi = x1 + 1;
+        return;
+    }
+    line->spans[n].lo = x0 + 1;
+    line->spans[n].hi = x1 + 1;
+    line->nspans = n + 1;
+}
+
+/*
+ * Which pixels of an image s pixels a voxel reach which columns, for
+ * samples whose column offset lies in [oi_lo, oi_hi]. Pixel u reads
+ * columns floor(u / s + oi) and one more, so live pixels [a, b) need
+ * columns [floor(a / s + oi_lo), floor((b - 1) / s + oi_hi) + 2), and
+ * columns [c, c + len) reach pixels [floor(s (c - 1 - oi_hi)),
+ * ceil(s (c + len - oi_lo)) + 1). s c is whole, so each floor and ceil is
+ * taken once: floor(a / s + x) = floor_div(a + floor(s x), s).
+ */
+typedef struct line_reach {
+    int32_t s, lo_off, hi_off, t_lo, t_hi, slack;
+} line_reach;
+
+static line_reach reach_for(double oi_lo, double oi_hi, unsigned s)
+{
+    line_reach r;
+    r.s = (int32_t)s;
+    r.lo_off = (int32_t)floor(-(double)s * (1.0 + oi_hi));
+    r.hi_off = (int32_t)ceil(-(double)s * oi_lo) + 1;
+    r.t_lo = (int32_t)floor((double)s * oi_lo);
+    r.t_hi = (int32_t)floor((double)s * oi_hi);
+    /* supersampled planes take their columns from residue tables, which
+       may round the other way at an exact boundary: a column's margin */
+    r.slack = s > 1;
+    return r;
+}
+
 /*
  * Decode scanline q of slice k for rows [rlo, rhi] (the rows that read it;
- * others belong to another chunk or thread) of an image s pixels a voxel
- * whose column offset lies in [oi_lo, oi_hi] for the samples that read it:
- * a run is skipped when every pixel it can reach is opaque in all those
- * rows. (The plain kernel's decode_line works per pixel; this one, for
- * the interpolated-slice and supersampled kernels, per run.)
+ * others belong to another chunk or thread): only the voxels that a pixel
+ * live (not yet opaque) in one of those rows can read, as rc says. The
+ * live pixels come a word at a time, the opaque bits of the rows ANDed, as
+ * in decode_line.
  */
-SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, double oi_lo,
-                           double oi_hi, unsigned s, int32_t rlo, int32_t rhi,
+SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
+                           const line_reach *rc, int32_t rlo, int32_t rhi,
                            decoded_line *line, int shaded)
 {
     const composite_scene *sc = job->scene;
     const rle_volume *rle = sc->rle;
     const inter_image *img = job->img;
-    const int32_t w = (int32_t)img->w;
+    const int32_t w = (int32_t)img->w, si = rc->s;
+    const uint64_t *const rows = img->opaque + (size_t)(rlo > 0 ? rlo : 0) * img->opaque_words;
     const uint16_t *runs;
     uint64_t vox;
-    uint32_t r, nruns;
+    uint32_t r, nruns, nrows;
     int32_t c = 0;
 
     line->nspans = 0;
     if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
         return;
     rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
+    if (nruns < 2)
+        return;
+    nrows = (uint32_t)(rhi - rlo + 1);
     for (r = 0; r + 1 < nruns; r += 2) {
-        int32_t len = runs[r + 1], lo, hi, v, live = 0;
+        const int32_t len = runs[r + 1];
+        int32_t lo, hi, p;
         c += runs[r];
-        lo = (int32_t)floor(s * ((double)c - 1.0 - oi_hi));
-        hi = (int32_t)ceil(s * ((double)(c + len) - oi_lo)) + 1;
+        lo = si * c + rc->lo_off;
+        hi = si * (c + len) + rc->hi_off;
         if (lo < 0)
             lo = 0;
         if (hi > w)
             hi = w;
-        for (v = rlo; v <= rhi && !live; v++)
-            live = !opaque_span(img->opaque + (size_t)v * img->opaque_words, (uint32_t)lo,
-                                (uint32_t)hi);
-        if (live) {
-            decode_voxels(sc, vox, len, line->sample + c + 1, shaded);
-            line->spans[line->nspans].lo = c + 1;
-            line->spans[line->nspans].hi = c + 1 + len;
-            line->nspans++;
+        p = lo;
+        while (p < hi) {
+            /* the pixels of the word holding p live in some row, from p on */
+            const uint32_t word = (uint32_t)p >> 6, bit = (uint32_t)p & 63;
+            uint64_t dead = ~(uint64_t)0, live;
+            int32_t a, b, x0, x1;
+            uint32_t v;
+            for (v = 0; v < nrows; v++)
+                dead &= rows[(size_t)v * img->opaque_words + word];
+            live = ~dead >> bit;
+            if (live == 0) {
+                p += 64 - (int32_t)bit;
+                continue;
+            }
+            a = p + __builtin_ctzll(live);
+            live = ~(~dead >> (uint32_t)(a & 63));
+            b = live == 0 ? a + (64 - (a & 63)) : a + __builtin_ctzll(live);
+            if (a >= hi)
+                break;
+            if (b > hi)
+                b = hi;
+            x0 = floor_div(a + rc->t_lo, si) - rc->slack;
+            x1 = floor_div(b - 1 + rc->t_hi, si) + 2 + rc->slack;
+            if (x0 < c)
+                x0 = c;
+            if (x1 > c + len)
+                x1 = c + len;
+            if (line->nspans > 0 && x0 < line->spans[line->nspans - 1].hi - 1)
+                x0 = line->spans[line->nspans - 1].hi - 1; /* decoded already */
+            if (x0 < x1) {
+                decode_voxels(sc, vox + (uint64_t)(x0 - c), x1 - x0, line->sample + x0 + 1,
+                              shaded);
+                add_columns(line, x0, x1);
+            }
+            p = b;
         }
         vox += len;
         c += len;
@@ -705,6 +783,7 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
                               slab *sb, int shaded, double oi_lo, double oi_hi,
                               int32_t dj_lo, int32_t dj_hi, uint32_t v0, uint32_t v1)
 {
+    const line_reach rc = reach_for(oi_lo, oi_hi, 1);
     uint32_t l;
     slab_clear(sb);
     sb->q0 = q0;
@@ -716,7 +795,7 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
             rlo = (int32_t)v0;
         if (rhi > (int32_t)v1 - 1)
             rhi = (int32_t)v1 - 1;
-        decode_live(job, k, q, oi_lo, oi_hi, 1, rlo, rhi, &sb->line[l], shaded);
+        decode_live(job, k, q, &rc, rlo, rhi, &sb->line[l], shaded);
     }
 }
 
@@ -728,12 +807,15 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
     const uint32_t nk = f->nk, ms = job->scene->slice_samples;
     const double dstep = f->sample_distance / ms;
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *tmp;
+    int32_t di[SW_MAX_SLICE_SAMPLES], dj[SW_MAX_SLICE_SAMPLES];
+    float w[SW_MAX_SLICE_SAMPLES][4];
     uint32_t n, v, t;
 
     cur->nlines = nxt->nlines = 0;
     for (n = 0; n < nk; n++) {
         const uint32_t k = job->slices[n].k;
         const int has_next = n + 1 < nk;
+        const uint32_t np = has_next ? ms : 1u; /* planes of this step */
         const uint32_t k2 = has_next ? job->slices[n + 1].k : k;
         /* the slices whose samples read this step's slabs: n and n + 1, and
            n + 2 for the next slice's, which the next step takes over */
@@ -782,23 +864,27 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             else
                 slab_clear(nxt);
         }
-        for (v = v0; v < v1; v++) {
-            for (t = 0; t < (has_next ? ms : 1u); t++) {
-                const double tau = (double)t / ms;
-                const double kk = (double)k + f->front_to_back_step * tau;
-                const double oi = -f->trans_i - f->shear_i * kk;
-                const double oj = -f->trans_j - f->shear_j * kk;
-                const int32_t di = (int32_t)floor(oi), dj = (int32_t)floor(oj);
-                const double a = oi - di, b = oj - dj;
-                float w[4];
-                w[0] = (float)(dstep * (1.0 - a) * (1.0 - b));
-                w[1] = (float)(dstep * a * (1.0 - b));
-                w[2] = (float)(dstep * (1.0 - a) * b);
-                w[3] = (float)(dstep * a * b);
-                composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di, dj, w,
-                                      (float)tau, (float)(n + tau), mode, depth);
-            }
+        /* each sub-sample plane's offsets and bilinear weights, the same
+           for every row */
+        for (t = 0; t < np; t++) {
+            const double tau = (double)t / ms;
+            const double kk = (double)k + f->front_to_back_step * tau;
+            const double oi = -f->trans_i - f->shear_i * kk;
+            const double oj = -f->trans_j - f->shear_j * kk;
+            const double a = oi - floor(oi), b = oj - floor(oj);
+            di[t] = (int32_t)floor(oi);
+            dj[t] = (int32_t)floor(oj);
+            w[t][0] = (float)(dstep * (1.0 - a) * (1.0 - b));
+            w[t][1] = (float)(dstep * a * (1.0 - b));
+            w[t][2] = (float)(dstep * (1.0 - a) * b);
+            w[t][3] = (float)(dstep * a * b);
         }
+        for (v = v0; v < v1; v++)
+            for (t = 0; t < np; t++) {
+                const double tau = (double)t / ms;
+                composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di[t], dj[t],
+                                      w[t], (float)tau, (float)(n + tau), mode, depth);
+            }
     }
     slab_clear(cur);
     slab_clear(nxt);
@@ -880,12 +966,13 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
                 last_row[l] = (int32_t)v;
             }
         }
+        const line_reach rc = reach_for(oi, oi, s);
         slab_clear(sb);
         sb->q0 = q_first;
         sb->nlines = nl;
         for (l = 0; l < nl; l++)
-            decode_live(job, sl->k, q_first + (int32_t)l, oi, oi, s, first_row[l],
-                        last_row[l], &sb->line[l], shaded);
+            decode_live(job, sl->k, q_first + (int32_t)l, &rc, first_row[l], last_row[l],
+                        &sb->line[l], shaded);
 
         for (v = v0; v < v1; v++) {
             const int32_t q = sl->dj + (int32_t)(v / s) + roff[v % s];
@@ -1024,6 +1111,7 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
 {
     int32_t first_row[COMPOSITE_SLAB_LINES], last_row[COMPOSITE_SLAB_LINES];
     double oi_lo = INFINITY, oi_hi = -INFINITY;
+    line_reach rc;
     uint32_t l, t, v;
     for (l = 0; l < nl; l++) {
         first_row[l] = INT32_MAX;
@@ -1048,12 +1136,13 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
             }
         }
     }
+    rc = reach_for(oi_lo, oi_hi, s);
     slab_clear(sb);
     sb->q0 = q0;
     sb->nlines = nl;
     for (l = 0; l < nl; l++)
-        decode_live(job, k, q0 + (int32_t)l, oi_lo, oi_hi, s, first_row[l], last_row[l],
-                    &sb->line[l], shaded);
+        decode_live(job, k, q0 + (int32_t)l, &rc, first_row[l], last_row[l], &sb->line[l],
+                    shaded);
 }
 
 /* Row v's samples in plane p, tau of the way from slab a to slab b (b NULL
