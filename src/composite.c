@@ -61,6 +61,7 @@
  */
 #include "composite.h"
 
+#include <assert.h>
 #include <math.h>
 #include <string.h>
 
@@ -199,11 +200,10 @@ void composite_slice_setups(const factor_view *f, slice_setup *out)
    and span COMPOSITE_ROW_CHUNK voxel rows (s times as many image rows);
    row v reads scanlines q = dj + v / s + roff[v % s] and q + 1, roff 0 or 1
    (always 0 for s = 1), and the dj of the sample planes one slab serves
-   differ by at most one (|shear| <= 1). So the chunk's voxel rows, one for
-   the bilinear footprint, one for roff and one for dj: the supersampled
-   image with interpolated slices needs all three, the other kernels one
-   fewer. */
-#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 3)
+   (those of two slices, or, for a slab that serves two steps, three)
+   differ by at most two (|shear| <= 1 a slice). So the chunk's voxel
+   rows, one for the bilinear footprint, one for roff and two for dj. */
+#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 4)
 
 struct slab;
 typedef struct thread_scratch {
@@ -785,6 +785,7 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
 {
     const line_reach rc = reach_for(oi_lo, oi_hi, 1);
     uint32_t l;
+    assert(n <= COMPOSITE_SLAB_LINES);
     slab_clear(sb);
     sb->q0 = q0;
     sb->nlines = n;
@@ -845,22 +846,24 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             if (job->slices[m].dj < dj_lo2) dj_lo2 = job->slices[m].dj;
             if (job->slices[m].dj > dj_hi2) dj_hi2 = job->slices[m].dj;
         }
-        /* scanlines both slabs need for rows v0 .. v1 - 1 at any tau:
-           q = v + dj and q + 1 */
+        /* scanlines the slabs need for rows v0 .. v1 - 1 at any tau:
+           q = v + dj and q + 1; the next slice's for this step's samples
+           and the next step's, so that it becomes the next step's current
+           slab as it is (at most COMPOSITE_ROW_CHUNK + 3 lines: the dj of
+           three slices differ by at most 2) */
         {
-            int32_t q0 = (int32_t)v0 + dj_lo;
-            uint32_t nl = (v1 - v0) + (uint32_t)(dj_hi - dj_lo) + 1;
-            /* the next slice's slab becomes this one's when it covers it;
-               it was decoded for the samples of both steps that read it */
+            const int32_t q0 = (int32_t)v0 + dj_lo, q0_next = (int32_t)v0 + dj_lo2;
+            const uint32_t nl = (v1 - v0) + (uint32_t)(dj_hi - dj_lo) + 1;
+            const uint32_t nl_next = (v1 - v0) + (uint32_t)(dj_hi2 - dj_lo2) + 1;
             tmp = cur;
             cur = nxt;
             nxt = tmp;
-            if (!(cur->nlines == nl && cur->q0 == q0 && n > 0))
+            if (!(n > 0 && cur->q0 <= q0 && cur->q0 + (int32_t)cur->nlines >= q0 + (int32_t)nl))
                 slab_fill_live(job, k, q0, nl, cur, shaded, oi_lo, oi_hi, dj_lo, dj_hi, v0,
                                v1);
             if (has_next)
-                slab_fill_live(job, k2, q0, nl, nxt, shaded, oi_lo2, oi_hi2, dj_lo2, dj_hi2,
-                               v0, v1);
+                slab_fill_live(job, k2, q0_next, nl_next, nxt, shaded, oi_lo2, oi_hi2, dj_lo2,
+                               dj_hi2, v0, v1);
             else
                 slab_clear(nxt);
         }
@@ -953,6 +956,7 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
         q_first = sl->dj + (int32_t)(v0 / s) + roff[v0 % s];
         q_last = sl->dj + (int32_t)((v1 - 1) / s) + roff[(v1 - 1) % s] + 1;
         nl = (uint32_t)(q_last - q_first + 1);
+        assert(nl <= COMPOSITE_SLAB_LINES);
         /* the rows that read each line: row v reads q(v) and q(v) + 1 */
         for (l = 0; l < nl; l++) {
             first_row[l] = INT32_MAX;
@@ -1088,6 +1092,21 @@ static inline int32_t plane_row(const sample_plane *p, uint32_t v, unsigned s)
     return p->dj + (int32_t)(v / s) + p->roff[v % s];
 }
 
+/* Grow [*lo, *hi] to the scanlines planes p[0 .. n - 1] read for rows
+   v0 .. v1 - 1 (row v reads plane_row and the line after it). */
+static void planes_lines(const sample_plane *p, uint32_t n, uint32_t v0, uint32_t v1,
+                         unsigned s, int32_t *lo, int32_t *hi)
+{
+    uint32_t t;
+    for (t = 0; t < n; t++) {
+        const int32_t a = plane_row(&p[t], v0, s), b = plane_row(&p[t], v1 - 1, s) + 1;
+        if (a < *lo)
+            *lo = a;
+        if (b > *hi)
+            *hi = b;
+    }
+}
+
 /* Pixels of a row that a line's decoded runs can reach in plane p. */
 static inline uint32_t plane_pixels(const decoded_line *line, const sample_plane *p,
                                     unsigned s, interval *out)
@@ -1113,6 +1132,7 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
     double oi_lo = INFINITY, oi_hi = -INFINITY;
     line_reach rc;
     uint32_t l, t, v;
+    assert(nl <= COMPOSITE_SLAB_LINES);
     for (l = 0; l < nl; l++) {
         first_row[l] = INT32_MAX;
         last_row[l] = INT32_MIN;
@@ -1229,30 +1249,27 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
     nhere = step_planes(f, job->slices, 0, ms, s, here);
     for (n = 0; n < nk; n++) {
         const int has_next = n + 1 < nk;
-        int32_t q0 = INT32_MAX, q_last = INT32_MIN;
-        uint32_t nl;
+        int32_t q0 = INT32_MAX, q_last = INT32_MIN, q0_next, q_last_next;
         if (has_next)
             nahead = step_planes(f, job->slices, n + 1, ms, s, ahead);
-        /* the scanlines this step's planes read for rows v0 .. v1 - 1 */
-        for (t = 0; t < nhere; t++) {
-            const int32_t lo = plane_row(&here[t], v0, s);
-            const int32_t hi = plane_row(&here[t], v1 - 1, s);
-            if (lo < q0)
-                q0 = lo;
-            if (hi + 1 > q_last)
-                q_last = hi + 1;
-        }
-        nl = (uint32_t)(q_last - q0 + 1);
-        /* the next slice's slab becomes this one's when it covers the
-           same lines: it was decoded for this step's planes too */
+        /* the scanlines this step's planes read for rows v0 .. v1 - 1, and
+           those the next slice's slab serves: this step's planes between
+           the slices and all the next step's, so that it becomes the next
+           step's current slab as it is */
+        planes_lines(here, nhere, v0, v1, s, &q0, &q_last);
+        q0_next = q0;
+        q_last_next = q_last;
+        if (has_next)
+            planes_lines(ahead, nahead, v0, v1, s, &q0_next, &q_last_next);
         swap_slabs = cur;
         cur = nxt;
         nxt = swap_slabs;
-        if (!(n > 0 && cur->q0 == q0 && cur->nlines == nl))
-            slab_fill_planes(job, job->slices[n].k, q0, nl, cur, shaded, s, here, nhere,
-                             NULL, 0, v0, v1);
+        if (!(n > 0 && cur->q0 <= q0 && cur->q0 + (int32_t)cur->nlines > q_last))
+            slab_fill_planes(job, job->slices[n].k, q0, (uint32_t)(q_last - q0 + 1), cur,
+                             shaded, s, here, nhere, NULL, 0, v0, v1);
         if (has_next)
-            slab_fill_planes(job, job->slices[n + 1].k, q0, nl, nxt, shaded, s, here + 1,
+            slab_fill_planes(job, job->slices[n + 1].k, q0_next,
+                             (uint32_t)(q_last_next - q0_next + 1), nxt, shaded, s, here + 1,
                              nhere - 1, ahead, nahead, v0, v1);
         else
             slab_clear(nxt);
