@@ -1065,6 +1065,9 @@ typedef struct analytic_result {
 typedef struct jump_result {
     double across_max[NRENDERERS], across_mean[NRENDERERS]; /* 44.75 -> 45.25 */
     double same_max[NRENDERERS], same_mean[NRENDERERS];     /* 44.25 -> 44.75 */
+    /* 44.75 -> 45.25 beyond what the reference changes: per pixel, the
+       renderer's change minus the reference's (0 for the reference) */
+    double excess_max[NRENDERERS], excess_mean[NRENDERERS];
 } jump_result;
 
 typedef struct real_result {
@@ -1176,10 +1179,12 @@ static void run_analytic(const config *c, scene *s, const analytic *an, ref_job 
 static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_result *res)
 {
     static const double az[3] = {44.25, 44.75, 45.25};
-    size_t n = (size_t)s->w * s->h, k, v;
+    size_t n = (size_t)s->w * s->h, k, v, i;
     double *lum[3];
     uint8_t *rgba = xmalloc(4 * n);
     char tag[64], name[160];
+    const ref_job *ref_before = ref_find(jobs, njobs, s, az[1], 0.0);
+    const ref_job *ref_after = ref_find(jobs, njobs, s, az[2], 0.0);
 
     for (v = 0; v < 3; v++)
         lum[v] = xmalloc(n * sizeof(double));
@@ -1204,6 +1209,7 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
         }
         res->same_max[k] = res->same_mean[k] = NAN;
         res->across_max[k] = res->across_mean[k] = NAN;
+        res->excess_max[k] = res->excess_mean[k] = NAN;
         if (have[0] && have[1]) {
             res->same_max[k] = max_abs_diff(lum[0], lum[1], n);
             res->same_mean[k] = mean_abs_diff(lum[0], lum[1], n);
@@ -1221,6 +1227,21 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
                       res->across_mean[k]);
             snprintf(name, sizeof(name), "%s_jump45_%s", s->name, renderer_name(k));
             write_error(out, name, lum[2], lum[1], s->w, s->h);
+        }
+        if (have[1] && have[2] && ref_before != NULL && ref_after != NULL) {
+            double worst = 0.0, sum = 0.0;
+            for (i = 0; i < n; i++) {
+                double d = fabs((lum[2][i] - lum[1][i]) -
+                                (ref_after->lum[i] - ref_before->lum[i]));
+                worst = fmax(worst, d);
+                sum += d;
+            }
+            res->excess_max[k] = worst;
+            res->excess_mean[k] = sum / (double)n;
+            csv_value(out, "invariance", s->name, "44.75-45.25 beyond reference",
+                      renderer_name(k), "max", worst);
+            csv_value(out, "invariance", s->name, "44.75-45.25 beyond reference",
+                      renderer_name(k), "mean", res->excess_mean[k]);
         }
     }
     for (v = 0; v < 3; v++)
@@ -1393,9 +1414,11 @@ static void print_invariance(const analytic_result *ball, const jump_result *j)
     size_t k;
     printf("\nview invariance (luminance, 1/255): largest per-pixel spread of the ball over\n"
            "all azimuths above; brainsmall between azimuths 0.5 degrees apart, largest and\n"
-           "mean change, across the 45-degree axis switch and beside it\n");
-    printf("%-10s  %12s  %12s %10s  %12s %10s\n", "renderer", "ball spread", "45 jump max",
-           "mean", "44.5 step max", "mean");
+           "mean change, across the 45-degree axis switch and beside it; and across the\n"
+           "switch beyond the reference's own change (per pixel, the renderer's change\n"
+           "minus the reference's: what the switch adds, not what the half degree moves)\n");
+    printf("%-10s  %12s  %12s %10s  %12s %10s  %12s %10s\n", "renderer", "ball spread",
+           "45 jump max", "mean", "44.5 step max", "mean", "beyond max", "mean");
     for (k = 0; k < NRENDERERS; k++) {
         printf("%-10s  ", renderer_name(k));
         cell(ball->spread[k], 12, 1);
@@ -1407,6 +1430,10 @@ static void print_invariance(const analytic_result *ball, const jump_result *j)
         cell(j->same_max[k], 12, 1);
         printf(" ");
         cell(j->same_mean[k], 10, 3);
+        printf("  ");
+        cell(j->excess_max[k], 12, 1);
+        printf(" ");
+        cell(j->excess_mean[k], 10, 3);
         printf("\n");
     }
 }
@@ -1457,11 +1484,13 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
         fastest = fmin(fastest, ms[k]);
     printf("\nper mode: median frame time on %s %ux%u (1 thread, a turn at elevation 20),\n"
            "the worst PSNR on the ball and the slab, the ball's spread, the 45-degree\n"
-           "jump, the mean PSNR / SSIM against the reference, and the mean PSNR of the\n"
+           "jump (largest change) and its mean beyond the reference's change (xjump),\n"
+           "the mean PSNR / SSIM against the reference, and the mean PSNR of the\n"
            "Marschner-Lobb picture against its exact one\n",
            timed->name, timed->w, timed->h);
-    printf("%-10s %8s %6s  %6s %6s  %6s %6s  %6s %6s  %6s %6s  %6s\n", "renderer", "ms",
-           "x", "ball", "slab", "spread", "jump", "brain", "ssim", "ml", "ssim", "ml-ex");
+    printf("%-10s %8s %6s  %6s %6s  %6s %6s %6s  %6s %6s  %6s %6s  %6s\n", "renderer", "ms",
+           "x", "ball", "slab", "spread", "jump", "xjump", "brain", "ssim", "ml", "ssim",
+           "ml-ex");
     for (k = 0; k <= R_REF; k++) {
         printf("%-10s ", renderer_name(k));
         cell(ms[k], 8, 2);
@@ -1475,6 +1504,8 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
         cell(ball->spread[k], 6, 1);
         printf(" ");
         cell(j->across_max[k], 6, 1);
+        printf(" ");
+        cell(j->excess_mean[k], 6, 3);
         printf("  ");
         cell(brain->mean_psnr[k], 6, 2);
         printf(" ");
