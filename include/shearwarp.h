@@ -500,9 +500,17 @@ typedef enum sw_composite {
                            classified after interpolation (scalar) or
                            nearest-neighbour (labels), one lookup each;
                            one sample a slice, no supersampling          */
-    SW_COMPOSITE_AUTO   /* the colour ruler where it is faster (label
+    SW_COMPOSITE_AUTO,  /* the colour ruler where it is faster (label
                            volumes with slice_samples and supersample 1),
                            the transparency ruler elsewhere              */
+    SW_COMPOSITE_PREINTEGRATED /* classified after interpolation, each ray
+                           segment between two samples integrating the
+                           transfer function over the values it crosses
+                           (prefix sums of the steps: no 2-D table), so
+                           thin features of the transfer function are
+                           not missed between samples; scalar volumes,
+                           one sample a slice, no supersampling; the
+                           gradient ramp does not apply              */
 } sw_composite;
 
 /* How the warp resamples the intermediate image into the final one. */

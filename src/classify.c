@@ -149,14 +149,27 @@ static inline uint16_t normal_of(const classified *c, const double g[3])
  * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
  * the streaming pass and the slow path, so the two agree to the bit.
  */
+/* Pre-integration: whether a visible class lies between the values near
+   the voxel (classify_near_bits). */
+static inline int near_visible(const classified *c, const uint32_t pos[3])
+{
+    const uint64_t w =
+        c->near[((size_t)pos[2] * c->dims[1] + pos[1]) * c->row_words + (pos[0] >> 6)];
+    return (int)((w >> (pos[0] & 63)) & 1);
+}
+
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
                             float value, const float nb[6], const uint32_t pos[3],
                             int interior, voxel_record *out)
 {
     double a = c->class_alpha[cls], g[3];
     unsigned axis;
-    if (!(a > c->min_opacity))
+    if (c->by_range) {
+        if (!near_visible(c, pos))
+            return 0;
+    } else if (!(a > c->min_opacity)) {
         return 0;
+    }
     if (interior) {
         /* off every face: what the loop below computes, without its tests */
         for (axis = 0; axis < 3; axis++)
@@ -173,6 +186,24 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
             else
                 g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
         }
+    }
+    if (c->by_range) {
+        /* the compositor classifies the samples: the record holds the
+           class, the normal and, in place of a step code, the gradient
+           ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
+        double f = 1.0;
+        uint32_t q;
+        if (grad->count > 0) {
+            double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            f = m2 <= c->gradient_zero_sq ? 0.0 : gradient_factor(grad, sqrt(m2));
+        }
+        q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
+        if (q == 0)
+            return 0;
+        out->code = (uint16_t)(q < VOXEL_CODES ? q : VOXEL_CODES - 1);
+        out->colour = c->class_colour[cls];
+        out->normal = normal_of(c, g);
+        return 1;
     }
     if (grad->count > 0) {
         double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2], f;
@@ -397,6 +428,96 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
     return smallest;
 }
 
+/*
+ * Pre-integration's voxels: a ray segment between two samples, on
+ * consecutive slices, integrates every value between them, and those lie
+ * between the values of the eight voxels of the two samples' footprints,
+ * which (a shear of at most a voxel a slice) are within two voxels of each
+ * other across the slices and one along them. So a voxel is kept when a
+ * visible class lies between the least and the greatest class in the
+ * 5 x 5 x 5 voxels around it (any axis may be the principal one): then
+ * both samples of every segment that crosses a visible class exist, with
+ * every voxel of their footprints. Min and max filters, separable: along
+ * x, then y within a slice, then over a ring of 5 slices.
+ */
+#define NEAR_REACH 2
+
+static sw_status classify_near_bits(sw_context *ctx, classified *c)
+{
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const size_t slice = (size_t)nx * ny, ring = 2 * NEAR_REACH + 1;
+    uint32_t *cls = ctx_alloc_array(ctx, slice, sizeof(uint32_t));
+    uint32_t *lo_x = ctx_alloc_array(ctx, slice, 2 * sizeof(uint32_t));
+    uint32_t *lo = ctx_alloc_array(ctx, ring * slice, 2 * sizeof(uint32_t));
+    uint32_t x, y, z, zz;
+    sw_status st = SW_OK;
+
+    c->near = ctx_calloc_array(ctx, c->row_words * ny * nz, sizeof(uint64_t));
+    if (!cls || !lo_x || !lo || !c->near) {
+        st = ctx_fail_nomem(ctx, "pre-integration's neighbourhoods", ring * slice * 8);
+        goto done;
+    }
+    /* slice z's 5 x 5 minima and maxima go to ring entry z % ring, as
+       pairs (min, max); slice z - NEAR_REACH is decided once z is in */
+    for (z = 0; z < nz + NEAR_REACH; z++) {
+        if (z < nz) {
+            uint32_t *m = lo + (size_t)(z % ring) * slice * 2;
+            for (y = 0; y < ny; y++)
+                for (x = 0; x < nx; x++)
+                    cls[(size_t)y * nx + x] =
+                        class_of(c, (float)volume_value(c->vol, (size_t)z * slice +
+                                                                    (size_t)y * nx + x));
+            for (y = 0; y < ny; y++)
+                for (x = 0; x < nx; x++) {
+                    uint32_t a = UINT32_MAX, b = 0, i0 = x >= NEAR_REACH ? x - NEAR_REACH : 0;
+                    uint32_t i1 = x + NEAR_REACH < nx ? x + NEAR_REACH : nx - 1, i;
+                    for (i = i0; i <= i1; i++) {
+                        uint32_t k = cls[(size_t)y * nx + i];
+                        a = k < a ? k : a;
+                        b = k > b ? k : b;
+                    }
+                    lo_x[2 * ((size_t)y * nx + x)] = a;
+                    lo_x[2 * ((size_t)y * nx + x) + 1] = b;
+                }
+            for (y = 0; y < ny; y++)
+                for (x = 0; x < nx; x++) {
+                    uint32_t a = UINT32_MAX, b = 0, j0 = y >= NEAR_REACH ? y - NEAR_REACH : 0;
+                    uint32_t j1 = y + NEAR_REACH < ny ? y + NEAR_REACH : ny - 1, j;
+                    for (j = j0; j <= j1; j++) {
+                        const uint32_t *e = lo_x + 2 * ((size_t)j * nx + x);
+                        a = e[0] < a ? e[0] : a;
+                        b = e[1] > b ? e[1] : b;
+                    }
+                    m[2 * ((size_t)y * nx + x)] = a;
+                    m[2 * ((size_t)y * nx + x) + 1] = b;
+                }
+        }
+        if (z >= NEAR_REACH) {
+            const uint32_t zc = z - NEAR_REACH;
+            const uint32_t z0 = zc >= NEAR_REACH ? zc - NEAR_REACH : 0;
+            const uint32_t z1 = zc + NEAR_REACH < nz ? zc + NEAR_REACH : nz - 1;
+            for (y = 0; y < ny; y++)
+                for (x = 0; x < nx; x++) {
+                    uint32_t a = UINT32_MAX, b = 0;
+                    for (zz = z0; zz <= z1; zz++) {
+                        const uint32_t *e = lo + ((size_t)(zz % ring) * slice +
+                                                  (size_t)y * nx + x) * 2;
+                        a = e[0] < a ? e[0] : a;
+                        b = e[1] > b ? e[1] : b;
+                    }
+                    if (c->visible_before[b + 1] > c->visible_before[a])
+                        c->near[((size_t)zc * ny + y) * c->row_words + (x >> 6)] |=
+                            (uint64_t)1 << (x & 63);
+                }
+        }
+    }
+done:
+    ctx_free(ctx, cls);
+    ctx_free(ctx, lo_x);
+    ctx_free(ctx, lo);
+    return st;
+}
+
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
                          classified *c, parallel_pool *pool)
@@ -418,6 +539,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     c->vol = vol;
     c->tf = tf;
     c->min_opacity = opts->min_opacity;
+    c->by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
     class_mapping(vol, c);
     c->row_words = ((size_t)c->dims[0] + 63) / 64;
     words = c->row_words * c->dims[1] * c->dims[2];
@@ -452,9 +574,12 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                      RULER_DEFAULT_PRECISION);
     if (st == SW_OK)
         st = classify_build_codes(ctx, c);
-    /* the colour ruler reads classes from the records */
+    /* the colour ruler and pre-integration read classes from the records */
     if (st == SW_OK)
-        st = classify_build_palette(ctx, c, opts->composite == SW_COMPOSITE_COLOR_RULER);
+        st = classify_build_palette(ctx, c, opts->composite == SW_COMPOSITE_COLOR_RULER ||
+                                                opts->composite == SW_COMPOSITE_PREINTEGRATED);
+    if (st == SW_OK && c->by_range)
+        st = classify_near_bits(ctx, c);
     if (st != SW_OK) {
         classify_free(ctx, c);
         return st;
@@ -578,7 +703,17 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
     if (c->candidate == NULL)
         return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
     for (s = 0; s < c->nclasses; s++)
-        c->candidate[s] = c->class_alpha[s] > c->min_opacity;
+        c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
+    if (c->by_range) {
+        ctx_free(ctx, c->visible_before);
+        c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));
+        if (c->visible_before == NULL)
+            return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses * 4);
+        c->visible_before[0] = 0;
+        for (s = 0; s < c->nclasses; s++)
+            c->visible_before[s + 1] =
+                c->visible_before[s] + (c->class_alpha[s] > c->min_opacity);
+    }
     return SW_OK;
 }
 
@@ -686,6 +821,8 @@ void classify_free(sw_context *ctx, classified *c)
     ctx_free(ctx, c->depth_steps);
     ctx_free(ctx, c->class_code);
     ctx_free(ctx, c->candidate);
+    ctx_free(ctx, c->visible_before);
+    ctx_free(ctx, c->near);
     ctx_free(ctx, c->class_colour);
     if (!c->palette_is_classes)
         ctx_free(ctx, c->palette_rgb);
@@ -696,6 +833,8 @@ void classify_free(sw_context *ctx, classified *c)
     c->depth_steps = NULL;
     c->class_code = NULL;
     c->candidate = NULL;
+    c->visible_before = NULL;
+    c->near = NULL;
     c->class_colour = NULL;
     c->palette_rgb = NULL;
 }

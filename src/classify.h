@@ -137,7 +137,18 @@ typedef struct classified {
                                      step, unrounded, at a = i / cells   */
     uint16_t *class_code;         /* nclasses: the code of each class's
                                      opacity (0 where it is invisible)   */
-    uint8_t *candidate;           /* nclasses: opacity above the minimum */
+    uint8_t *candidate;           /* nclasses: opacity above the minimum
+                                     (all 1 when by_range)               */
+    /* Pre-integrated classification: a voxel is stored when a class that
+       can be visible lies between the values near it (near: a bit a
+       voxel, as bits; classify.c says why and how near), since a ray
+       segment integrates every value it crosses, and where the gradient
+       ramp is above 0; the record keeps its class, and the ramp's factor
+       where the other paths keep a step code. visible_before[k]: the
+       visible classes below k (nclasses + 1 entries). */
+    int by_range;
+    uint32_t *visible_before;
+    uint64_t *near;
     uint64_t nontransparent;
     /* Scalar volumes (classify_build): the result of one streaming pass,
        needed only while encoding. */

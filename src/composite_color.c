@@ -32,6 +32,27 @@
  * A pixel is opaque once St_acc reaches L ticks; what is left of its
  * transparency then goes to the last sample's colour, as the transparency
  * ruler's reading 0 past its end does.
+ *
+ * Pre-integration (SW_COMPOSITE_PREINTEGRATED) uses the same records and
+ * interpolation, but a sample stands for the ray segment from the pixel's
+ * previous sample (value a, the slice before) to this one (value b), the
+ * value taken to vary linearly between them. Steps add along a ray, so
+ * the segment's step is the mean of the per-value steps over [a, b]:
+ *
+ *     St(a, b) = (D(b) - D(a)) / (b - a),  D(x) = integral of St below x,
+ *
+ * D a prefix sum over the classes (each class covering [k - 1/2, k + 1/2)
+ * of the continuous class value), and its colour the step-weighted mean,
+ * (E(b) - E(a)) / (D(b) - D(a)) with E the prefix sum of St C (the colour
+ * without the attenuation inside the segment: one table lookup less than
+ * a 2-D table and exact for the opacity). A class crossed between two
+ * samples counts in proportion to the part of the segment it covers, so
+ * a thin feature of the transfer function is not missed or hit by where
+ * the samples fall. The segment's opacity and colour then go over the
+ * pixel as the float path's do (T = 1 - the pixel's opacity), its steps
+ * counted in ticks to end the ray at L. A pixel whose previous sample is
+ * not from the slice before (its first, or after a gap of transparent
+ * voxels) takes the point value, a = b.
  */
 #include "composite_color.h"
 
@@ -46,6 +67,10 @@ typedef decoded_line color_line;
 typedef struct color_scratch {
     color_line line[2];
     interval *merged;
+    /* pre-integration, COMPOSITE_ROW_CHUNK rows of the image's width: each
+       pixel's previous sample value and the slice it came from */
+    float *prev_value;
+    int32_t *prev_slice;
 } color_scratch;
 
 typedef struct color_job {
@@ -61,10 +86,13 @@ typedef struct color_job {
 } color_job;
 
 /* Decode scanline q of slice k: runs whose pixels in the rows that count
-   are all opaque are left out. */
+   are all opaque are left out. Pre-integration weighs each entry by the
+   voxel's gradient-ramp factor g, {class g, g, diffuse g, specular g}: a
+   voxel the ramp hides counts as one that is not stored, so the sample's
+   step scales by the interpolated factor as by the footprint's coverage. */
 SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t q,
                             int32_t vt, int32_t row_lo, int32_t row_hi, color_line *line,
-                            int shaded)
+                            int shaded, int preint)
 {
     const color_scene *sc = job->scene;
     const rle_volume *rle = sc->rle;
@@ -104,6 +132,8 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
                     } else {
                         out[i] = (v4f){(float)x.colour, 1.0f, 1.0f, 0.0f};
                     }
+                    if (preint)
+                        out[i] *= (float)x.code * (1.0f / (VOXEL_CODES - 1));
                 }
                 line->spans[line->nspans].lo = c + 1;
                 line->spans[line->nspans].hi = c + 1 + len;
@@ -170,9 +200,84 @@ SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_
     }
 }
 
+/* D and E (composite_color.c's comment) at continuous class value x >= 0. */
+static inline double preint_at(const color_scene *sc, double x, double rgb[3])
+{
+    const double *D = sc->pre_depth, *E = sc->pre_rgb;
+    uint32_t k = (uint32_t)(x + 0.5);
+    double t;
+    int i;
+    if (k >= sc->nclasses)
+        k = sc->nclasses - 1;
+    t = x + 0.5 - k; /* of class k, in [0, 1] */
+    for (i = 0; i < 3; i++)
+        rgb[i] = E[3 * k + i] + t * (E[3 * (k + 1) + i] - E[3 * k + i]);
+    return D[k] + t * (D[k + 1] - D[k]);
+}
+
+/* The ray segment from value a to value b (continuous class values),
+   coverage cov, shade factors dif, spe, into pixel u. */
+SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32_t u,
+                             v4f *px, uint32_t *acc, uint32_t *next, uint64_t *opaque,
+                             float *zrow, float a, float b, float cov, float dif, float spe,
+                             int shaded, int depth)
+{
+    const color_scene *sc = job->scene;
+    double step, rgb[3], da, db, ea[3], eb[3], ticks;
+    uint32_t S, at = acc[u];
+    float o, rest;
+    v4f c, e;
+    int i;
+
+    if (fabsf(b - a) > 1e-3f) {
+        da = preint_at(sc, a, ea);
+        db = preint_at(sc, b, eb);
+        step = (db - da) / ((double)b - a);
+    } else {
+        /* a point: the class of b */
+        uint32_t k = (uint32_t)(b + 0.5f);
+        if (k >= sc->nclasses)
+            k = sc->nclasses - 1;
+        da = sc->pre_depth[k];
+        db = sc->pre_depth[k + 1];
+        for (i = 0; i < 3; i++) {
+            ea[i] = sc->pre_rgb[3 * k + i];
+            eb[i] = sc->pre_rgb[3 * (k + 1) + i];
+        }
+        step = db - da;
+    }
+    if (!(step > 0.0))
+        return;
+    for (i = 0; i < 3; i++)
+        rgb[i] = (eb[i] - ea[i]) / (db - da);
+    ticks = step * sc->view->sample_distance * cov / job->tick_depth + 0.5;
+    S = ticks < (double)job->opaque_ticks ? (uint32_t)ticks : job->opaque_ticks;
+    if (S == 0)
+        return;
+    c = (v4f){(float)rgb[0], (float)rgb[1], (float)rgb[2], 1.0f};
+    if (shaded)
+        c = c * (v4f){dif, dif, dif, 1.0f} + (v4f){spe, spe, spe, 0.0f};
+    rest = 1.0f - px[u][3];
+    if (depth && zrow[u] == INFINITY && (float)(at + S) >= job->depth_ticks)
+        zrow[u] = sl->order - 0.5f + (job->depth_ticks - (float)at) / (float)S;
+    at += S;
+    acc[u] = at;
+    if (at >= job->opaque_ticks) {
+        /* the rest of the transparency, to this segment's colour */
+        px[u] += c * rest;
+        next[u] = u + 1;
+        opaque_mark(opaque, u);
+        return;
+    }
+    o = -expm1f(-job->tick_depth * (float)S);
+    e = c * (rest * o);
+    px[u] += e;
+}
+
 SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v,
                          const color_line *top, const color_line *bot,
-                         color_scratch *ts, int shaded, int labels, int depth)
+                         color_scratch *ts, int32_t n, uint32_t v0, int shaded, int labels,
+                         int preint, int depth)
 {
     const color_scene *sc = job->scene;
     inter_image *img = job->img;
@@ -185,6 +290,8 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
     const uint32_t last_class = sc->nclasses - 1;
     const float dsum = sl->w[0] + sl->w[1] + sl->w[2] + sl->w[3];
     const float inv_dsum = 1.0f / dsum;
+    float *prev_value = preint ? ts->prev_value + (size_t)(v - v0) * img->w : NULL;
+    int32_t *prev_slice = preint ? ts->prev_slice + (size_t)(v - v0) * img->w : NULL;
     uint32_t nm, m;
 
     if (labels) {
@@ -227,7 +334,14 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
             while (u < end) {
                 v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
                 float cov = s[1];
-                if (cov > 0.0f) {
+                if (preint && cov > 0.0f) {
+                    float inv = 1.0f / cov, b = s[0] * inv;
+                    float a = prev_slice[u] == n - 1 ? prev_value[u] : b;
+                    preint_sample(job, sl, u, px, acc, next, opaque, zrow, a, b,
+                                  cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+                    prev_value[u] = b;
+                    prev_slice[u] = n;
+                } else if (cov > 0.0f) {
                     float inv = 1.0f / cov;
                     float value = s[0] * inv + 0.5f;
                     uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
@@ -243,10 +357,16 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
 }
 
 SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1,
-                           int shaded, int labels, int depth)
+                           int shaded, int labels, int preint, int depth)
 {
     const uint32_t nk = job->scene->view->nk;
     uint32_t n, v;
+    if (preint) {
+        const size_t count = (size_t)(v1 - v0) * job->img->w;
+        size_t i;
+        for (i = 0; i < count; i++)
+            ts->prev_slice[i] = -2; /* no previous sample */
+    }
     for (n = 0; n < nk; n++) {
         const slice_setup *sl = &job->slices[n];
         color_line *top = &ts->line[0], *bot = &ts->line[1], *t;
@@ -255,19 +375,20 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
             int dv = sl->w[2] + sl->w[3] > sl->w[0] + sl->w[1];
             for (v = v0; v < v1; v++) {
                 int32_t q = (int32_t)v + sl->dj + dv;
-                color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded);
-                color_row(job, sl, v, top, top, ts, shaded, 1, depth);
+                color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded, 0);
+                color_row(job, sl, v, top, top, ts, (int32_t)n, v0, shaded, 1, 0, depth);
                 clear_line(top);
             }
             continue;
         }
         {
             int32_t q = (int32_t)v0 + sl->dj;
-            color_decode(job, sl, q, q - sl->dj, (int32_t)v0, (int32_t)v1, top, shaded);
+            color_decode(job, sl, q, q - sl->dj, (int32_t)v0, (int32_t)v1, top, shaded,
+                         preint);
             for (v = v0; v < v1; v++, q++) {
                 color_decode(job, sl, q + 1, q + 1 - sl->dj, (int32_t)v0, (int32_t)v1, bot,
-                             shaded);
-                color_row(job, sl, v, top, bot, ts, shaded, 0, depth);
+                             shaded, preint);
+                color_row(job, sl, v, top, bot, ts, (int32_t)n, v0, shaded, 0, preint, depth);
                 clear_line(top);
                 t = top;
                 top = bot;
@@ -278,29 +399,35 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
     }
 }
 
-#define COLOR_VARIANT(name, shaded, labels, depth)                                     \
+#define COLOR_VARIANT(name, shaded, labels, preint, depth)                             \
     static void name(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1)      \
     {                                                                                  \
-        color_chunk(job, ts, v0, v1, shaded, labels, depth);                           \
+        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                   \
     }
 
-COLOR_VARIANT(color_scalar_flat, 0, 0, 0)
-COLOR_VARIANT(color_scalar_shaded, 1, 0, 0)
-COLOR_VARIANT(color_label_flat, 0, 1, 0)
-COLOR_VARIANT(color_label_shaded, 1, 1, 0)
-COLOR_VARIANT(color_scalar_flat_depth, 0, 0, 1)
-COLOR_VARIANT(color_scalar_shaded_depth, 1, 0, 1)
-COLOR_VARIANT(color_label_flat_depth, 0, 1, 1)
-COLOR_VARIANT(color_label_shaded_depth, 1, 1, 1)
+COLOR_VARIANT(color_scalar_flat, 0, 0, 0, 0)
+COLOR_VARIANT(color_scalar_shaded, 1, 0, 0, 0)
+COLOR_VARIANT(color_label_flat, 0, 1, 0, 0)
+COLOR_VARIANT(color_label_shaded, 1, 1, 0, 0)
+COLOR_VARIANT(color_preint_flat, 0, 0, 1, 0)
+COLOR_VARIANT(color_preint_shaded, 1, 0, 1, 0)
+COLOR_VARIANT(color_scalar_flat_depth, 0, 0, 0, 1)
+COLOR_VARIANT(color_scalar_shaded_depth, 1, 0, 0, 1)
+COLOR_VARIANT(color_label_flat_depth, 0, 1, 0, 1)
+COLOR_VARIANT(color_label_shaded_depth, 1, 1, 0, 1)
+COLOR_VARIANT(color_preint_flat_depth, 0, 0, 1, 1)
+COLOR_VARIANT(color_preint_shaded_depth, 1, 0, 1, 1)
 
 typedef void (*color_kernel)(color_job *, color_scratch *, uint32_t, uint32_t);
 
-/* [labels][shaded][depth] */
-static const color_kernel color_kernels[2][2][2] = {
+/* [scalar, labels, pre-integrated][shaded][depth] */
+static const color_kernel color_kernels[3][2][2] = {
     {{color_scalar_flat, color_scalar_flat_depth},
      {color_scalar_shaded, color_scalar_shaded_depth}},
     {{color_label_flat, color_label_flat_depth},
      {color_label_shaded, color_label_shaded_depth}},
+    {{color_preint_flat, color_preint_flat_depth},
+     {color_preint_shaded, color_preint_shaded_depth}},
 };
 
 static void color_worker(void *arg, unsigned thread)
@@ -311,7 +438,8 @@ static void color_worker(void *arg, unsigned thread)
     const factor_view *f = sc->view;
     color_scratch *ts = &job->scratch[thread];
     const color_kernel kernel =
-        color_kernels[sc->labels != 0][sc->shaded != 0][img->depth != NULL];
+        color_kernels[sc->pre_depth != NULL ? 2 : sc->labels != 0][sc->shaded != 0]
+                     [img->depth != NULL];
     uint32_t v0;
 
     while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
@@ -334,9 +462,14 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     uint8_t *block;
     size_t line_entries = (size_t)f->ni + 4;
     size_t max_intervals = f->ni / 2 + 2;
+    const size_t pair_bytes =
+        (line_pair_bytes(line_entries, max_intervals, max_intervals) + 15) & ~(size_t)15;
+    /* pre-integration: a value and a slice a pixel of a chunk's rows */
+    const size_t prev_count = scene->pre_depth != NULL
+                                  ? (size_t)COMPOSITE_ROW_CHUNK * img->w : 0;
     /* each thread's block starts 16-aligned: its first bytes are v4f */
-    size_t per_thread = (line_pair_bytes(line_entries, max_intervals, max_intervals) + 15) &
-                        ~(size_t)15;
+    size_t per_thread =
+        (pair_bytes + prev_count * (sizeof(float) + sizeof(int32_t)) + 15) & ~(size_t)15;
     size_t bytes;
     uint32_t j;
     unsigned t;
@@ -345,7 +478,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
     scratch = ctx_alloc_array(ctx, nthreads, sizeof(*scratch));
-    opacity = ctx_alloc_array(ctx, cr->nmaterials ? cr->nmaterials : 1, sizeof(float));
+    opacity = ctx_alloc_array(ctx, cr != NULL && cr->nmaterials ? cr->nmaterials : 1,
+                              sizeof(float));
     block = ctx_alloc(ctx, bytes);
     if (slices == NULL || scratch == NULL || block == NULL || opacity == NULL) {
         ctx_free(ctx, slices);
@@ -359,6 +493,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         uint8_t *p = block + t * per_thread;
         color_scratch *ts = &scratch[t];
         line_pair_layout(p, line_entries, max_intervals, max_intervals, ts->line, &ts->merged);
+        ts->prev_value = prev_count ? (float *)(void *)(p + pair_bytes) : NULL;
+        ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_value + prev_count) : NULL;
     }
     composite_slice_setups(f, slices);
 
@@ -370,7 +506,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     job.opacity = opacity;
     job.tick_depth = (float)ldexp(scene->ruler->mark, -(int)scene->ruler->frac_bits);
     job.opaque_ticks = ruler_opaque_ticks(scene->ruler);
-    for (j = 0; j < cr->nmaterials; j++)
+    for (j = 0; cr != NULL && j < cr->nmaterials; j++)
         opacity[j] = cr->ticks[j] >= job.opaque_ticks
                          ? 1.0f
                          : (float)-expm1(-(double)job.tick_depth * cr->ticks[j]);

@@ -19,6 +19,11 @@ typedef struct color_scene {
     const int32_t *column;      /* class -> material column, -1: transparent */
     uint32_t nclasses;
     const float *material;      /* 4 floats a material: r, g, b, 1           */
+    /* Pre-integration (table NULL then): over the classes, the optical
+       depth a unit of ray gathers below class k, and the same weighted by
+       colour: nclasses + 1 and 3 (nclasses + 1) prefix sums. NULL for the
+       colour ruler. */
+    const double *pre_depth, *pre_rgb;
 } color_scene;
 
 /* Composite every slice front to back into img (reserved to the view's

@@ -41,6 +41,8 @@ struct sw_renderer {
     float *mat_rgb;         /* 3 a material                                */
     double *mat_alpha;      /* 1 a material                                */
     uint32_t nmaterials;
+    /* pre-integration (made for it only): color_scene's prefix sums */
+    double *pre_depth, *pre_rgb;
     sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
     parallel_pool *pool;    /* worker threads, started by the first frame  */
     unsigned pool_threads;  /* the thread count the pool was made for      */
@@ -90,7 +92,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
                         "max opacity %g must be above the min opacity %g and at most 1",
                         o->max_opacity, o->min_opacity);
     if (o->composite != SW_COMPOSITE_RULER && o->composite != SW_COMPOSITE_FLOAT &&
-        o->composite != SW_COMPOSITE_COLOR_RULER && o->composite != SW_COMPOSITE_AUTO)
+        o->composite != SW_COMPOSITE_COLOR_RULER && o->composite != SW_COMPOSITE_AUTO &&
+        o->composite != SW_COMPOSITE_PREINTEGRATED)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
@@ -102,11 +105,16 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
                         SW_MAX_SUPERSAMPLE);
     if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown warp filter %d", (int)o->warp_filter);
-    /* the colour ruler samples once a slice at the voxel grid's pixels */
-    if (o->composite == SW_COMPOSITE_COLOR_RULER && (o->slice_samples > 1 || o->supersample > 1))
+    /* the colour ruler and pre-integration sample once a slice at the
+       voxel grid's pixels */
+    if ((o->composite == SW_COMPOSITE_COLOR_RULER ||
+         o->composite == SW_COMPOSITE_PREINTEGRATED) &&
+        (o->slice_samples > 1 || o->supersample > 1))
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "the colour ruler takes one sample a slice and no supersampling "
+                        "the %s takes one sample a slice and no supersampling "
                         "(slice_samples %u, supersample %u)",
+                        o->composite == SW_COMPOSITE_COLOR_RULER ? "colour ruler"
+                                                                 : "pre-integrated path",
                         o->slice_samples, o->supersample);
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
         return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
@@ -157,6 +165,24 @@ static sw_status color_setup(sw_renderer *r)
         n++;
     }
     r->nmaterials = n;
+    if (r->opts.composite == SW_COMPOSITE_PREINTEGRATED) {
+        /* optical depth per unit of ray below each class, plain and
+           weighted by colour (composite_color.c); a class at opacity 1
+           counts as the deepest a double's log1p gives */
+        r->pre_depth = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(double));
+        r->pre_rgb = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, 3 * sizeof(double));
+        if (!r->pre_depth || !r->pre_rgb)
+            return ctx_fail_nomem(ctx, "the pre-integration tables", c->nclasses * 32u);
+        r->pre_depth[0] = r->pre_rgb[0] = r->pre_rgb[1] = r->pre_rgb[2] = 0.0;
+        for (k = 0; k < c->nclasses; k++) {
+            const double a = c->class_alpha[k];
+            const double d = a > r->opts.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
+            unsigned i;
+            r->pre_depth[k + 1] = r->pre_depth[k] + d;
+            for (i = 0; i < 3; i++)
+                r->pre_rgb[3 * (k + 1) + i] = r->pre_rgb[3 * k + i] + d * c->class_rgb[3 * k + i];
+        }
+    }
     sw_ruler_params_init(&p);
     p.min_transparency = c->ruler.min_transparency;
     return ruler_build_params(ctx, &r->cruler, &p, r->mat_alpha, n);
@@ -231,6 +257,9 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
                    : SW_ERR_INVALID;
     if ((st = check_options(ctx, opts)) != SW_OK)
         return st;
+    if (labels != NULL && opts->composite == SW_COMPOSITE_PREINTEGRATED)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "pre-integration interpolates values: label ids have no order");
     r = ctx_alloc(ctx, sizeof(*r));
     if (r == NULL)
         return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
@@ -295,6 +324,8 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->mat_rgba);
     ctx_free(r->ctx, r->mat_rgb);
     ctx_free(r->ctx, r->mat_alpha);
+    ctx_free(r->ctx, r->pre_depth);
+    ctx_free(r->ctx, r->pre_rgb);
     shader_free(r->ctx, &r->shade);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
@@ -316,6 +347,16 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     if (opts->composite == SW_COMPOSITE_COLOR_RULER && !r->cls.palette_is_classes)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "the colour ruler is chosen when the renderer is made");
+    /* pre-integration needs the voxels around thin features stored, and
+       its records hold ramp factors, not steps: only the colour ruler,
+       which reads classes, may share them */
+    if (opts->composite == SW_COMPOSITE_PREINTEGRATED && r->pre_depth == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "pre-integration is chosen when the renderer is made");
+    if (r->pre_depth != NULL && opts->composite != SW_COMPOSITE_PREINTEGRATED &&
+        opts->composite != SW_COMPOSITE_COLOR_RULER)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "a renderer made for pre-integration takes it or the colour ruler");
     r->opts = *opts;
     return SW_OK;
 }
@@ -365,7 +406,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     if (st != SW_OK)
         return st;
     /* the colour ruler's kernel composites the classic grid only */
-    if (resolve_mode(r) != SW_COMPOSITE_COLOR_RULER)
+    mode = resolve_mode(r);
+    if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
         factor_supersample(&f, r->opts.supersample);
     st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h,
                              target->depth != NULL);
@@ -381,10 +423,10 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         shader_fill(&r->shade, 0, SHADE_ENTRIES);
     }
 
-    mode = resolve_mode(r);
-    if (mode == SW_COMPOSITE_COLOR_RULER) {
+    if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
-        if (r->ctable.table == NULL || r->ctable.d != f.sample_distance) {
+        const int preint = mode == SW_COMPOSITE_PREINTEGRATED;
+        if (!preint && (r->ctable.table == NULL || r->ctable.d != f.sample_distance)) {
             st = color_ruler_build(r->ctx, &r->cruler, r->mat_rgb, r->mat_alpha,
                                    r->nmaterials, f.sample_distance, &r->ctable);
             if (st != SW_OK)
@@ -397,7 +439,9 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.labels = r->cls.labels;
         cs.depth_threshold = depth_threshold;
         cs.ruler = &r->cruler;
-        cs.table = &r->ctable;
+        cs.table = preint ? NULL : &r->ctable;
+        cs.pre_depth = preint ? r->pre_depth : NULL;
+        cs.pre_rgb = preint ? r->pre_rgb : NULL;
         cs.column = r->column;
         cs.nclasses = r->cls.nclasses;
         cs.material = r->mat_rgba;

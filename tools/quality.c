@@ -90,6 +90,7 @@ static void mode_color_ruler(sw_render_options *o)
     o->composite = SW_COMPOSITE_COLOR_RULER;
 }
 
+static void mode_preint(sw_render_options *o) { o->composite = SW_COMPOSITE_PREINTEGRATED; }
 static void mode_bilinear(sw_render_options *o) { o->warp_filter = SW_WARP_BILINEAR; }
 static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
@@ -106,6 +107,7 @@ static const mode MODES[] = {
     {"ruler", "transparency ruler, classified at the voxels", mode_ruler},
     {"float", "float over operator, classified at the voxels", mode_float},
     {"colruler", "colour ruler, classified after interpolation", mode_color_ruler},
+    {"preint", "pre-integrated, classified after interpolation", mode_preint},
     {"bilinear", "default with a bilinear warp (as VolPack's)", mode_bilinear},
     {"slices2", "default, 2 samples a slice (one interpolated between)", mode_slices2},
     {"slices4", "default, 4 samples a slice (three interpolated between)", mode_slices4},

@@ -75,10 +75,15 @@ static const char usage_text[] =
     "  --composite MODE      ruler (integer transparency ruler), float (the\n"
     "                        classic over operator), color-ruler (one lookup\n"
     "                        a sample, classified after interpolation; labels\n"
-    "                        nearest-neighbour; not with --quality high or\n"
-    "                        best) or auto: color-ruler for label volumes\n"
-    "                        whose table fits the caches at --quality fast,\n"
-    "                        else ruler (default auto)\n"
+    "                        nearest-neighbour), preintegrated (classified\n"
+    "                        after interpolation, each segment between two\n"
+    "                        samples integrating every value it crosses: thin\n"
+    "                        transfer-function features; scalar volumes; the\n"
+    "                        gradient ramp weighs voxels) or auto: color-ruler\n"
+    "                        for label volumes whose table fits the caches at\n"
+    "                        --quality fast, else ruler (default auto);\n"
+    "                        color-ruler and preintegrated not with --quality\n"
+    "                        high or best\n"
     "  --quality LEVEL       fast: one sample a slice, one intermediate pixel\n"
     "                        a voxel (the default); high: an intermediate\n"
     "                        image twice as fine (sharper silhouettes at\n"
@@ -613,11 +618,13 @@ static int parse_args(int argc, char **argv, options *o)
                 o->render.composite = SW_COMPOSITE_FLOAT;
             else if (strcmp(v, "color-ruler") == 0)
                 o->render.composite = SW_COMPOSITE_COLOR_RULER;
+            else if (strcmp(v, "preintegrated") == 0)
+                o->render.composite = SW_COMPOSITE_PREINTEGRATED;
             else if (strcmp(v, "auto") == 0)
                 o->render.composite = SW_COMPOSITE_AUTO;
             else
                 return usage_error("--composite '%s': expected ruler, float, "
-                                   "color-ruler or auto", v);
+                                   "color-ruler, preintegrated or auto", v);
         } else if (IS("--quality")) {
             if (strcmp(v, "fast") == 0) {
                 o->render.supersample = 1;
@@ -782,11 +789,14 @@ static int parse_args(int argc, char **argv, options *o)
     }
     if (o->demo && !o->zoom_given)
         o->view.zoom = DEMO_ZOOM;
-    if (o->render.composite == SW_COMPOSITE_COLOR_RULER &&
+    if ((o->render.composite == SW_COMPOSITE_COLOR_RULER ||
+         o->render.composite == SW_COMPOSITE_PREINTEGRATED) &&
         (o->render.supersample > 1 || o->render.slice_samples > 1))
-        return usage_error("--composite color-ruler takes one sample a slice on the voxel "
+        return usage_error("--composite %s takes one sample a slice on the voxel "
                            "grid: not with --quality high or best, --supersample or "
-                           "--slice-samples above 1");
+                           "--slice-samples above 1",
+                           o->render.composite == SW_COMPOSITE_COLOR_RULER ? "color-ruler"
+                                                                           : "preintegrated");
     if (o->turntable_given && (o->frames_given || o->step_given))
         return usage_error("--turntable N is a full turn in N frames; give it "
                            "or --frames N --step DEG, not both");
@@ -815,6 +825,7 @@ static const char *composite_name(sw_composite c)
     case SW_COMPOSITE_RULER: return "ruler";
     case SW_COMPOSITE_FLOAT: return "float";
     case SW_COMPOSITE_COLOR_RULER: return "color-ruler";
+    case SW_COMPOSITE_PREINTEGRATED: return "preintegrated";
     case SW_COMPOSITE_AUTO: return "auto";
     }
     return "ruler";
