@@ -45,7 +45,11 @@
  * of the continuous class value), and its colour the step-weighted mean,
  * (E(b) - E(a)) / (D(b) - D(a)) with E the prefix sum of St C (the colour
  * without the attenuation inside the segment: one table lookup less than
- * a 2-D table and exact for the opacity). A class crossed between two
+ * a 2-D table and exact for the opacity). The shading factors, known at
+ * the two samples, are taken where the step-weighted mean value lies
+ * between them (a fourth prefix sum, of St x), so a surface crossed
+ * inside the segment is shaded where it is, not at the segment's end,
+ * whose distance from it changes with each slice. A class crossed between two
  * samples counts in proportion to the part of the segment it covers, so
  * a thin feature of the transfer function is not missed or hit by where
  * the samples fall. The segment's opacity and colour then go over the
@@ -68,8 +72,9 @@ typedef struct color_scratch {
     color_line line[2];
     interval *merged;
     /* pre-integration, COMPOSITE_ROW_CHUNK rows of the image's width: each
-       pixel's previous sample value and the slice it came from */
-    float *prev_value;
+       pixel's previous sample value, shading factors (2 floats) and the
+       slice it came from */
+    float *prev_value, *prev_shade;
     int32_t *prev_slice;
 } color_scratch;
 
@@ -200,30 +205,35 @@ SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_
     }
 }
 
-/* D and E (composite_color.c's comment) at continuous class value x >= 0. */
-static inline double preint_at(const color_scene *sc, double x, double rgb[3])
+/* D, E and the value moment (composite_color.c's comment) at continuous
+   class value x >= 0: returns D, e[0..2] = E, e[3] = the moment. */
+static inline double preint_at(const color_scene *sc, double x, double e[4])
 {
-    const double *D = sc->pre_depth, *E = sc->pre_rgb;
+    const double *D = sc->pre_depth, *M = sc->pre_moment;
     uint32_t k = (uint32_t)(x + 0.5);
-    double t;
+    double t, step, lo;
     int i;
     if (k >= sc->nclasses)
         k = sc->nclasses - 1;
     t = x + 0.5 - k; /* of class k, in [0, 1] */
+    step = D[k + 1] - D[k];
     for (i = 0; i < 3; i++)
-        rgb[i] = E[3 * k + i] + t * (E[3 * (k + 1) + i] - E[3 * k + i]);
-    return D[k] + t * (D[k + 1] - D[k]);
+        e[i] = M[4 * k + i] + t * (M[4 * (k + 1) + i] - M[4 * k + i]);
+    /* the integral of step x' over [k - 1/2, x] */
+    lo = k - 0.5;
+    e[3] = M[4 * k + 3] + step * 0.5 * (x * x - lo * lo);
+    return D[k] + t * step;
 }
 
-/* The ray segment from value a to value b (continuous class values),
-   coverage cov, shade factors dif, spe, into pixel u. */
+/* The ray segment from value a, shade factors (dif_a, spe_a), to value b,
+   (dif, spe) (continuous class values), coverage cov, into pixel u. */
 SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32_t u,
                              v4f *px, uint32_t *acc, uint32_t *next, uint64_t *opaque,
-                             float *zrow, float a, float b, float cov, float dif, float spe,
-                             int shaded, int depth)
+                             float *zrow, float a, float b, float cov, float dif_a,
+                             float spe_a, float dif, float spe, int shaded, int depth)
 {
     const color_scene *sc = job->scene;
-    double step, rgb[3], da, db, ea[3], eb[3], ticks;
+    double step, rgb[3], da, db, ea[4], eb[4], ticks, where = 1.0;
     uint32_t S, at = acc[u];
     float o, rest;
     v4f c, e;
@@ -233,6 +243,10 @@ SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32
         da = preint_at(sc, a, ea);
         db = preint_at(sc, b, eb);
         step = (db - da) / ((double)b - a);
+        /* how far along the segment its step-weighted mean value lies */
+        if (db != da)
+            where = ((eb[3] - ea[3]) / (db - da) - a) / ((double)b - a);
+        where = where < 0.0 ? 0.0 : where > 1.0 ? 1.0 : where;
     } else {
         /* a point: the class of b */
         uint32_t k = (uint32_t)(b + 0.5f);
@@ -241,8 +255,8 @@ SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32
         da = sc->pre_depth[k];
         db = sc->pre_depth[k + 1];
         for (i = 0; i < 3; i++) {
-            ea[i] = sc->pre_rgb[3 * k + i];
-            eb[i] = sc->pre_rgb[3 * (k + 1) + i];
+            ea[i] = sc->pre_moment[4 * k + i];
+            eb[i] = sc->pre_moment[4 * (k + 1) + i];
         }
         step = db - da;
     }
@@ -250,6 +264,8 @@ SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32
         return;
     for (i = 0; i < 3; i++)
         rgb[i] = (eb[i] - ea[i]) / (db - da);
+    dif = dif_a + (float)where * (dif - dif_a);
+    spe = spe_a + (float)where * (spe - spe_a);
     ticks = step * sc->view->sample_distance * cov / job->tick_depth + 0.5;
     S = ticks < (double)job->opaque_ticks ? (uint32_t)ticks : job->opaque_ticks;
     if (S == 0)
@@ -291,6 +307,7 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
     const float dsum = sl->w[0] + sl->w[1] + sl->w[2] + sl->w[3];
     const float inv_dsum = 1.0f / dsum;
     float *prev_value = preint ? ts->prev_value + (size_t)(v - v0) * img->w : NULL;
+    float *prev_shade = preint ? ts->prev_shade + 2 * (size_t)(v - v0) * img->w : NULL;
     int32_t *prev_slice = preint ? ts->prev_slice + (size_t)(v - v0) * img->w : NULL;
     uint32_t nm, m;
 
@@ -335,11 +352,17 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                 v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
                 float cov = s[1];
                 if (preint && cov > 0.0f) {
-                    float inv = 1.0f / cov, b = s[0] * inv;
-                    float a = prev_slice[u] == n - 1 ? prev_value[u] : b;
-                    preint_sample(job, sl, u, px, acc, next, opaque, zrow, a, b,
-                                  cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+                    const float inv = 1.0f / cov, b = s[0] * inv;
+                    const float dif = s[2] * inv, spe = s[3] * inv;
+                    const int joined = prev_slice[u] == n - 1;
+                    preint_sample(job, sl, u, px, acc, next, opaque, zrow,
+                                  joined ? prev_value[u] : b, b, cov * inv_dsum,
+                                  joined ? prev_shade[2 * u] : dif,
+                                  joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded,
+                                  depth);
                     prev_value[u] = b;
+                    prev_shade[2 * u] = dif;
+                    prev_shade[2 * u + 1] = spe;
                     prev_slice[u] = n;
                 } else if (cov > 0.0f) {
                     float inv = 1.0f / cov;
@@ -464,12 +487,13 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     size_t max_intervals = f->ni / 2 + 2;
     const size_t pair_bytes =
         (line_pair_bytes(line_entries, max_intervals, max_intervals) + 15) & ~(size_t)15;
-    /* pre-integration: a value and a slice a pixel of a chunk's rows */
+    /* pre-integration: a value, two shading factors and a slice a pixel
+       of a chunk's rows */
     const size_t prev_count = scene->pre_depth != NULL
                                   ? (size_t)COMPOSITE_ROW_CHUNK * img->w : 0;
     /* each thread's block starts 16-aligned: its first bytes are v4f */
     size_t per_thread =
-        (pair_bytes + prev_count * (sizeof(float) + sizeof(int32_t)) + 15) & ~(size_t)15;
+        (pair_bytes + prev_count * (3 * sizeof(float) + sizeof(int32_t)) + 15) & ~(size_t)15;
     size_t bytes;
     uint32_t j;
     unsigned t;
@@ -494,7 +518,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         color_scratch *ts = &scratch[t];
         line_pair_layout(p, line_entries, max_intervals, max_intervals, ts->line, &ts->merged);
         ts->prev_value = prev_count ? (float *)(void *)(p + pair_bytes) : NULL;
-        ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_value + prev_count) : NULL;
+        ts->prev_shade = prev_count ? ts->prev_value + prev_count : NULL;
+        ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;
     }
     composite_slice_setups(f, slices);
 

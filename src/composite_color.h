@@ -20,10 +20,10 @@ typedef struct color_scene {
     uint32_t nclasses;
     const float *material;      /* 4 floats a material: r, g, b, 1           */
     /* Pre-integration (table NULL then): over the classes, the optical
-       depth a unit of ray gathers below class k, and the same weighted by
-       colour: nclasses + 1 and 3 (nclasses + 1) prefix sums. NULL for the
-       colour ruler. */
-    const double *pre_depth, *pre_rgb;
+       depth a unit of ray gathers below class k (nclasses + 1 prefix
+       sums), and the same weighted by the colour's three components and
+       by the class value (4 (nclasses + 1)). NULL for the colour ruler. */
+    const double *pre_depth, *pre_moment;
 } color_scene;
 
 /* Composite every slice front to back into img (reserved to the view's

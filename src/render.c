@@ -42,7 +42,7 @@ struct sw_renderer {
     double *mat_alpha;      /* 1 a material                                */
     uint32_t nmaterials;
     /* pre-integration (made for it only): color_scene's prefix sums */
-    double *pre_depth, *pre_rgb;
+    double *pre_depth, *pre_moment;
     sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
     parallel_pool *pool;    /* worker threads, started by the first frame  */
     unsigned pool_threads;  /* the thread count the pool was made for      */
@@ -170,17 +170,21 @@ static sw_status color_setup(sw_renderer *r)
            weighted by colour (composite_color.c); a class at opacity 1
            counts as the deepest a double's log1p gives */
         r->pre_depth = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(double));
-        r->pre_rgb = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, 3 * sizeof(double));
-        if (!r->pre_depth || !r->pre_rgb)
-            return ctx_fail_nomem(ctx, "the pre-integration tables", c->nclasses * 32u);
-        r->pre_depth[0] = r->pre_rgb[0] = r->pre_rgb[1] = r->pre_rgb[2] = 0.0;
+        r->pre_moment = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, 4 * sizeof(double));
+        if (!r->pre_depth || !r->pre_moment)
+            return ctx_fail_nomem(ctx, "the pre-integration tables", c->nclasses * 40u);
+        r->pre_depth[0] = 0.0;
+        memset(r->pre_moment, 0, 4 * sizeof(double));
         for (k = 0; k < c->nclasses; k++) {
             const double a = c->class_alpha[k];
             const double d = a > r->opts.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
+            const double *m = r->pre_moment + 4 * (size_t)k;
             unsigned i;
             r->pre_depth[k + 1] = r->pre_depth[k] + d;
             for (i = 0; i < 3; i++)
-                r->pre_rgb[3 * (k + 1) + i] = r->pre_rgb[3 * k + i] + d * c->class_rgb[3 * k + i];
+                r->pre_moment[4 * (k + 1) + i] = m[i] + d * c->class_rgb[3 * k + i];
+            /* the class spans [k - 1/2, k + 1/2): its moment is d k */
+            r->pre_moment[4 * (k + 1) + 3] = m[3] + d * k;
         }
     }
     sw_ruler_params_init(&p);
@@ -325,7 +329,7 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->mat_rgb);
     ctx_free(r->ctx, r->mat_alpha);
     ctx_free(r->ctx, r->pre_depth);
-    ctx_free(r->ctx, r->pre_rgb);
+    ctx_free(r->ctx, r->pre_moment);
     shader_free(r->ctx, &r->shade);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
@@ -441,7 +445,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.ruler = &r->cruler;
         cs.table = preint ? NULL : &r->ctable;
         cs.pre_depth = preint ? r->pre_depth : NULL;
-        cs.pre_rgb = preint ? r->pre_rgb : NULL;
+        cs.pre_moment = preint ? r->pre_moment : NULL;
         cs.column = r->column;
         cs.nclasses = r->cls.nclasses;
         cs.material = r->mat_rgba;
