@@ -513,6 +513,15 @@ typedef enum sw_composite {
                            gradient ramp does not apply              */
 } sw_composite;
 
+/* The instruction set of the compositing, warp and classification loops.
+   Every choice gives the same picture, to the bit. */
+typedef enum sw_isa {
+    SW_ISA_AUTO,     /* the best this CPU runs (the default)             */
+    SW_ISA_BASELINE, /* the build's baseline (x86-64: SSE2)              */
+    SW_ISA_AVX2      /* x86-64-v3 (AVX2, FMA, BMI1/2, LZCNT):
+                        SW_ERR_UNSUPPORTED where the CPU lacks it        */
+} sw_isa;
+
 /* How the warp resamples the intermediate image into the final one. */
 typedef enum sw_warp_filter {
     SW_WARP_CUBIC,   /* Mitchell-Netravali cubic (B = C = 1/3) over 4x4
@@ -552,6 +561,9 @@ typedef struct sw_render_options {
     unsigned supersample;
     /* The warp's filter (may change between frames). */
     sw_warp_filter warp_filter;
+    /* The hot loops' instruction set (may change between frames; the
+       classification uses the one given when the renderer is made). */
+    sw_isa isa;
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
@@ -560,7 +572,7 @@ typedef struct sw_render_options {
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
    SW_COMPOSITE_AUTO compositing; black background; threads 0;
-   slice_samples 1; supersample 1; SW_WARP_CUBIC. */
+   slice_samples 1; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*
@@ -671,6 +683,7 @@ typedef struct sw_stats {
     uint32_t ruler_length;   /* marks before the ruler reads as opaque    */
     double ruler_base;       /* base transparency (1 - O0) of one mark   */
     sw_composite composite;  /* the path the last frame took (never AUTO) */
+    sw_isa isa;              /* the instruction set it ran (never AUTO)   */
 } sw_stats;
 
 void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);

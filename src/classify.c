@@ -21,6 +21,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "cpu.h"
 #include "parallel.h"
 #include "shade.h"
 #include "transfer.h"
@@ -326,8 +327,10 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
     return count;
 }
 
-static void classify_slice(classify_job *job, unsigned thread, uint32_t z,
-                           const void *const win[3], sw_scalar_type t)
+/* Slice z, compiled for the baseline and for x86-64-v3 (cpu.h): the
+   wrappers below. */
+SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t z,
+                                   const void *const win[3], sw_scalar_type t)
 {
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1];
@@ -355,6 +358,27 @@ static void classify_slice(classify_job *job, unsigned thread, uint32_t z,
         }
         memcpy(job->slices[z].records, out, count * voxel_bytes(format));
     }
+}
+
+static void classify_slice_baseline(classify_job *job, unsigned thread, uint32_t z,
+                                    const void *const win[3], sw_scalar_type t)
+{
+    classify_slice_body(job, thread, z, win, t);
+}
+
+SW_TARGET_V3 static void classify_slice_v3(classify_job *job, unsigned thread, uint32_t z,
+                                           const void *const win[3], sw_scalar_type t)
+{
+    classify_slice_body(job, thread, z, win, t);
+}
+
+static void classify_slice(classify_job *job, unsigned thread, uint32_t z,
+                           const void *const win[3], sw_scalar_type t)
+{
+    if (job->c->isa == SW_ISA_AVX2)
+        classify_slice_v3(job, thread, z, win, t);
+    else
+        classify_slice_baseline(job, thread, z, win, t);
 }
 
 static void classify_worker(void *arg, unsigned thread)
@@ -540,6 +564,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     c->tf = tf;
     c->min_opacity = opts->min_opacity;
     c->by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
+    c->isa = cpu_resolve(opts->isa);
     class_mapping(vol, c);
     c->row_words = ((size_t)c->dims[0] + 63) / 64;
     words = c->row_words * c->dims[1] * c->dims[2];

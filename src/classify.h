@@ -147,6 +147,7 @@ typedef struct classified {
        where the other paths keep a step code. visible_before[k]: the
        visible classes below k (nclasses + 1 entries). */
     int by_range;
+    sw_isa isa;                   /* the streaming pass's (cpu.h)        */
     uint32_t *visible_before;
     uint64_t *near;
     uint64_t nontransparent;

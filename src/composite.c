@@ -66,6 +66,7 @@
 #include <string.h>
 
 #include "composite_internal.h"
+#include "cpu.h"
 
 /* The ruler path's accumulator: 2^8 ticks to a mark, as ruler.c's 32-bit
    steps. (2L + 2) marks stay below 2^25 ticks for L <= RULER_MAX_LENGTH. */
@@ -1302,9 +1303,15 @@ SW_INLINE void composite_chunk_between_supersampled(frame_job *job, thread_scrat
 }
 
 /* Eight variants of a chunk kernel: ruler or float, shaded or not, with
-   depth or not, each with its constants folded in. */
+   depth or not, each with its constants folded in, and each compiled for
+   the baseline and for x86-64-v3 (cpu.h). */
 #define COMPOSITE_VARIANT(name, body, mode, shaded, depth)                               \
     static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                    \
+        body(job, ts, v0, v1, mode, shaded, depth);                                      \
+    }                                                                                    \
+    SW_TARGET_V3 static void name##_v3(frame_job *job, thread_scratch *ts, uint32_t v0,  \
+                                       uint32_t v1)                                      \
     {                                                                                    \
         body(job, ts, v0, v1, mode, shaded, depth);                                      \
     }
@@ -1325,25 +1332,28 @@ COMPOSITE_VARIANTS(between_super, composite_chunk_between_supersampled)
 
 typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
-/* [plain, between slices, supersampled, both][float path][shaded][depth] */
-static const chunk_kernel chunk_kernels[4][2][2][2] = {
-    {{{chunk_ruler_flat, chunk_ruler_flat_depth},
-      {chunk_ruler_shaded, chunk_ruler_shaded_depth}},
-     {{chunk_float_flat, chunk_float_flat_depth},
-      {chunk_float_shaded, chunk_float_shaded_depth}}},
-    {{{between_ruler_flat, between_ruler_flat_depth},
-      {between_ruler_shaded, between_ruler_shaded_depth}},
-     {{between_float_flat, between_float_flat_depth},
-      {between_float_shaded, between_float_shaded_depth}}},
-    {{{super_ruler_flat, super_ruler_flat_depth},
-      {super_ruler_shaded, super_ruler_shaded_depth}},
-     {{super_float_flat, super_float_flat_depth},
-      {super_float_shaded, super_float_shaded_depth}}},
-    {{{between_super_ruler_flat, between_super_ruler_flat_depth},
-      {between_super_ruler_shaded, between_super_ruler_shaded_depth}},
-     {{between_super_float_flat, between_super_float_flat_depth},
-      {between_super_float_shaded, between_super_float_shaded_depth}}},
-};
+/* [plain, between slices, supersampled, both][float path][shaded][depth],
+   for one instruction set (the names' suffix) */
+#define KERNEL_TABLE(v)                                                                  \
+    {{{{chunk_ruler_flat##v, chunk_ruler_flat_depth##v},                                 \
+       {chunk_ruler_shaded##v, chunk_ruler_shaded_depth##v}},                            \
+      {{chunk_float_flat##v, chunk_float_flat_depth##v},                                 \
+       {chunk_float_shaded##v, chunk_float_shaded_depth##v}}},                           \
+     {{{between_ruler_flat##v, between_ruler_flat_depth##v},                             \
+       {between_ruler_shaded##v, between_ruler_shaded_depth##v}},                        \
+      {{between_float_flat##v, between_float_flat_depth##v},                             \
+       {between_float_shaded##v, between_float_shaded_depth##v}}},                       \
+     {{{super_ruler_flat##v, super_ruler_flat_depth##v},                                 \
+       {super_ruler_shaded##v, super_ruler_shaded_depth##v}},                            \
+      {{super_float_flat##v, super_float_flat_depth##v},                                 \
+       {super_float_shaded##v, super_float_shaded_depth##v}}},                           \
+     {{{between_super_ruler_flat##v, between_super_ruler_flat_depth##v},                 \
+       {between_super_ruler_shaded##v, between_super_ruler_shaded_depth##v}},            \
+      {{between_super_float_flat##v, between_super_float_flat_depth##v},                 \
+       {between_super_float_shaded##v, between_super_float_shaded_depth##v}}}}
+
+/* [baseline, x86-64-v3] then as KERNEL_TABLE */
+static const chunk_kernel chunk_kernels[2][4][2][2][2] = {KERNEL_TABLE(), KERNEL_TABLE(_v3)};
 
 static void composite_worker(void *arg, unsigned thread)
 {
@@ -1352,7 +1362,8 @@ static void composite_worker(void *arg, unsigned thread)
     inter_image *img = job->img;
     const factor_view *f = sc->view;
     thread_scratch *ts = &job->scratch[thread];
-    const chunk_kernel kernel = chunk_kernels[2 * (f->super > 1) + (sc->slice_samples > 1)]
+    const chunk_kernel kernel = chunk_kernels[sc->isa == SW_ISA_AVX2]
+                                             [2 * (f->super > 1) + (sc->slice_samples > 1)]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
     const uint32_t init = 0; /* the accumulators, in ticks on both paths */

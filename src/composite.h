@@ -57,6 +57,7 @@ typedef struct composite_scene {
     double depth_threshold;    /* opacity for img->depth, when present  */
     unsigned slice_samples;    /* samples a ray takes per slice (>= 1)  */
     struct parallel_pool *pool; /* the renderer's workers, or NULL       */
+    sw_isa isa;                /* resolved: never SW_ISA_AUTO           */
 } composite_scene;
 
 /* Composite every slice front to back into img (already reserved to the

@@ -64,6 +64,7 @@
 #include <string.h>
 
 #include "composite_internal.h"
+#include "cpu.h"
 
 /* The lines' entries: {class id, 1, diffuse, specular} (composite_internal.h) */
 typedef decoded_line color_line;
@@ -422,8 +423,14 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
     }
 }
 
+/* each for the baseline and for x86-64-v3 (cpu.h) */
 #define COLOR_VARIANT(name, shaded, labels, preint, depth)                             \
     static void name(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1)      \
+    {                                                                                  \
+        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                   \
+    }                                                                                  \
+    SW_TARGET_V3 static void name##_v3(color_job *job, color_scratch *ts, uint32_t v0, \
+                                       uint32_t v1)                                    \
     {                                                                                  \
         color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                   \
     }
@@ -443,15 +450,17 @@ COLOR_VARIANT(color_preint_shaded_depth, 1, 0, 1, 1)
 
 typedef void (*color_kernel)(color_job *, color_scratch *, uint32_t, uint32_t);
 
-/* [scalar, labels, pre-integrated][shaded][depth] */
-static const color_kernel color_kernels[3][2][2] = {
-    {{color_scalar_flat, color_scalar_flat_depth},
-     {color_scalar_shaded, color_scalar_shaded_depth}},
-    {{color_label_flat, color_label_flat_depth},
-     {color_label_shaded, color_label_shaded_depth}},
-    {{color_preint_flat, color_preint_flat_depth},
-     {color_preint_shaded, color_preint_shaded_depth}},
-};
+/* [scalar, labels, pre-integrated][shaded][depth], for one instruction set */
+#define COLOR_TABLE(v)                                                                 \
+    {{{color_scalar_flat##v, color_scalar_flat_depth##v},                              \
+      {color_scalar_shaded##v, color_scalar_shaded_depth##v}},                         \
+     {{color_label_flat##v, color_label_flat_depth##v},                                \
+      {color_label_shaded##v, color_label_shaded_depth##v}},                           \
+     {{color_preint_flat##v, color_preint_flat_depth##v},                              \
+      {color_preint_shaded##v, color_preint_shaded_depth##v}}}
+
+/* [baseline, x86-64-v3] then as COLOR_TABLE */
+static const color_kernel color_kernels[2][3][2][2] = {COLOR_TABLE(), COLOR_TABLE(_v3)};
 
 static void color_worker(void *arg, unsigned thread)
 {
@@ -461,8 +470,8 @@ static void color_worker(void *arg, unsigned thread)
     const factor_view *f = sc->view;
     color_scratch *ts = &job->scratch[thread];
     const color_kernel kernel =
-        color_kernels[sc->pre_depth != NULL ? 2 : sc->labels != 0][sc->shaded != 0]
-                     [img->depth != NULL];
+        color_kernels[sc->isa == SW_ISA_AVX2][sc->pre_depth != NULL ? 2 : sc->labels != 0]
+                     [sc->shaded != 0][img->depth != NULL];
     uint32_t v0;
 
     while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {

@@ -23,6 +23,7 @@
 #include "shade.h"
 #include "transfer.h"
 #include "volume.h"
+#include "cpu.h"
 #include "warp.h"
 
 struct sw_renderer {
@@ -72,6 +73,7 @@ void sw_render_options_init(sw_render_options *o)
     o->slice_samples = 1;
     o->supersample = 1;
     o->warp_filter = SW_WARP_CUBIC;
+    o->isa = SW_ISA_AUTO;
 }
 
 void sw_view_init(sw_view *v)
@@ -105,6 +107,11 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
                         SW_MAX_SUPERSAMPLE);
     if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown warp filter %d", (int)o->warp_filter);
+    if (o->isa != SW_ISA_AUTO && o->isa != SW_ISA_BASELINE && o->isa != SW_ISA_AVX2)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown instruction set %d", (int)o->isa);
+    if (o->isa == SW_ISA_AVX2 && !cpu_has_avx2())
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "this CPU (or build) lacks x86-64-v3 (AVX2, FMA, BMI2)");
     /* the colour ruler and pre-integration sample once a slice at the
        voxel grid's pixels */
     if ((o->composite == SW_COMPOSITE_COLOR_RULER ||
@@ -449,6 +456,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.column = r->column;
         cs.nclasses = r->cls.nclasses;
         cs.material = r->mat_rgba;
+        cs.isa = cpu_resolve(r->opts.isa);
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
         scene.rle = &r->rle[f.axis];
@@ -462,9 +470,11 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.depth_threshold = depth_threshold;
         scene.slice_samples = r->opts.slice_samples;
         scene.pool = nthreads > 1 ? r->pool : NULL;
+        scene.isa = cpu_resolve(r->opts.isa);
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     }
     r->stats.composite = mode;
+    r->stats.isa = cpu_resolve(r->opts.isa);
     if (st != SW_OK)
         return st;
     t1 = ctx_now_ms();
@@ -506,6 +516,7 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
     t.depth = NULL;
     t.depth_stride = 0;
     t.filter = r->opts.warp_filter;
+    t.isa = cpu_resolve(r->opts.isa);
     return render_frame(r, view, &t, 0.5);
 }
 
@@ -539,6 +550,7 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *f
     t.depth = frame->depth;
     t.depth_stride = frame->depth_stride;
     t.filter = r->opts.warp_filter;
+    t.isa = cpu_resolve(r->opts.isa);
     return render_frame(r, view, &t, frame->depth_threshold);
 }
 

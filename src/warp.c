@@ -37,6 +37,7 @@
 #include <string.h>
 
 #include "composite_internal.h"
+#include "cpu.h"
 #include "parallel.h"
 
 typedef struct warp_job {
@@ -293,7 +294,7 @@ SW_INLINE void warp_spans(const warp_job *job, uint8_t *line, float *zline,
  * inside, the blend needs no bounds tests; the few pixels between take the
  * careful path. (u, v) are affine along the row.
  */
-static void warp_row(const warp_job *job, uint32_t y)
+SW_INLINE void warp_row(const warp_job *job, uint32_t y)
 {
     const warp_target *t = job->target;
     const inter_image *img = job->img;
@@ -353,13 +354,29 @@ static void warp_row(const warp_job *job, uint32_t y)
     warp_fill(t, line, zline, touch_hi, t->width);
 }
 
+/* The rows, compiled for the baseline and for x86-64-v3 (cpu.h). */
+static void warp_rows(warp_job *job)
+{
+    uint32_t y;
+    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
+        warp_row(job, y);
+}
+
+SW_TARGET_V3 static void warp_rows_v3(warp_job *job)
+{
+    uint32_t y;
+    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
+        warp_row(job, y);
+}
+
 static void warp_worker(void *arg, unsigned thread)
 {
     warp_job *job = arg;
-    uint32_t y;
     (void)thread;
-    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
-        warp_row(job, y);
+    if (job->target->isa == SW_ISA_AVX2)
+        warp_rows_v3(job);
+    else
+        warp_rows(job);
 }
 
 sw_status warp_frame(sw_context *ctx, const factor_view *view,

@@ -21,6 +21,7 @@ typedef struct warp_target {
     float *depth;             /* or NULL; needs the intermediate depth     */
     size_t depth_stride;      /* floats between rows                       */
     sw_warp_filter filter;
+    sw_isa isa;               /* resolved: never SW_ISA_AUTO               */
 } warp_target;
 
 /* Resample the intermediate image (opacities, after composite_frame) into

@@ -249,6 +249,24 @@ static void test_data_errors(void **state)
     done(&r);
 }
 
+/* The pixels of a PNG as 8-bit RGBA (malloc'ed), *n their bytes. */
+static uint8_t *png_pixels(const char *path, size_t *n)
+{
+    png_image img;
+    uint8_t *px;
+    memset(&img, 0, sizeof(img));
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&img, path))
+        fail_msg("%s: %s", path, img.message);
+    img.format = PNG_FORMAT_RGBA;
+    *n = PNG_IMAGE_SIZE(img);
+    px = malloc(*n);
+    assert_non_null(px);
+    if (!png_image_finish_read(&img, NULL, px, 0, NULL))
+        fail_msg("%s: %s", path, img.message);
+    return px;
+}
+
 static void check_png_size(const char *path, uint32_t w, uint32_t h)
 {
     png_image img;
@@ -267,7 +285,7 @@ static void test_demo_and_stats(void **state)
         "\"classify_ms\":", "\"encode_ms\":", "\"render_ms\":[",
         "\"render_ms_median\":", "\"voxels\":", "\"nontransparent_voxels\":",
         "\"rle_bytes\":", "\"threads\":", "\"frames\":1,", "\"composite\":\"float\"",
-        "\"width\":96,", "\"height\":64,", "\"ruler_length\":"};
+        "\"width\":96,", "\"height\":64,", "\"ruler_length\":", "\"isa\":\""};
     const char *dir = *state;
     char out[1024], stats[1024];
     char *json;
@@ -312,7 +330,7 @@ static void test_demo_and_stats(void **state)
     {
         char bilinear[1024];
         size_t n1, n2;
-        char *a, *b;
+        uint8_t *a, *b;
         snprintf(bilinear, sizeof(bilinear), "%s", tu_path(dir, "bilinear.png"));
         r = sw("--demo", "--size", "48x40", "-o", out, NULL);
         assert_int_equal(r.status, 0);
@@ -321,16 +339,28 @@ static void test_demo_and_stats(void **state)
         assert_int_equal(r.status, 0);
         done(&r);
         check_png_size(bilinear, 48, 40);
-        a = tu_read_file(out, &n1);
-        b = tu_read_file(bilinear, &n2);
-        assert_non_null(a);
-        assert_non_null(b);
-        assert_true(n1 != n2 || memcmp(a, b, n1) != 0);
+        a = png_pixels(out, &n1);
+        b = png_pixels(bilinear, &n2);
+        assert_true(n1 == n2 && memcmp(a, b, n1) != 0);
         free(a);
         free(b);
         assert_int_equal(remove(bilinear), 0);
         r = sw("--demo", "--warp-filter", "lanczos", "-o", bilinear, NULL);
         assert_error(&r, 64, "--warp-filter 'lanczos'");
+        done(&r);
+        /* the baseline loops: the default's picture, to the byte */
+        r = sw("--demo", "--size", "48x40", "--isa", "baseline", "-o", bilinear, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        {
+            uint8_t *pa = png_pixels(out, &n1), *pb = png_pixels(bilinear, &n2);
+            assert_true(n1 == n2 && memcmp(pa, pb, n1) == 0);
+            free(pa);
+            free(pb);
+        }
+        assert_int_equal(remove(bilinear), 0);
+        r = sw("--demo", "--isa", "sse9", "-o", bilinear, NULL);
+        assert_error(&r, 64, "--isa 'sse9'");
         done(&r);
     }
 

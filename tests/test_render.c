@@ -474,6 +474,69 @@ static void test_threads_give_identical_images(void **state)
     sw_volume_destroy(vol);
 }
 
+static void test_instruction_sets_give_identical_images(void **state)
+{
+    /* every kernel and path, with the baseline loops and the x86-64-v3
+       ones (cpu.h): the same bytes, and the same floats from the depth
+       variants; where the CPU lacks x86-64-v3, asking for it is refused */
+    static const struct {
+        unsigned supersample, slices;
+        sw_composite composite;
+        sw_warp_filter filter;
+        int shading;
+    } modes[] = {
+        {1, 1, SW_COMPOSITE_RULER, SW_WARP_CUBIC, 1},
+        {1, 1, SW_COMPOSITE_FLOAT, SW_WARP_BILINEAR, 0},
+        {1, 2, SW_COMPOSITE_RULER, SW_WARP_CUBIC, 1},
+        {2, 1, SW_COMPOSITE_FLOAT, SW_WARP_CUBIC, 1},
+        {2, 2, SW_COMPOSITE_RULER, SW_WARP_BILINEAR, 0},
+        {3, 3, SW_COMPOSITE_RULER, SW_WARP_CUBIC, 1},
+        {1, 1, SW_COMPOSITE_COLOR_RULER, SW_WARP_CUBIC, 1},
+        {1, 1, SW_COMPOSITE_PREINTEGRATED, SW_WARP_CUBIC, 1},
+    };
+    const uint32_t w = 120, h = 90;
+    sw_volume *vol = blobs(40);
+    sw_transfer *tf = blob_tf();
+    sw_render_options o;
+    sw_renderer *r;
+    unsigned m;
+    (void)state;
+    sw_render_options_init(&o);
+    o.isa = SW_ISA_AVX2;
+    if (sw_renderer_create(ctx, vol, tf, &o, &r) == SW_ERR_UNSUPPORTED) {
+        print_message("no x86-64-v3 here: only the refusal is checked\n");
+        assert_non_null(strstr(sw_context_error(ctx), "x86-64-v3"));
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+        return;
+    }
+    sw_renderer_destroy(r);
+    for (m = 0; m < sizeof(modes) / sizeof(modes[0]); m++) {
+        uint8_t *a, *b;
+        float *fa, *fb;
+        sw_render_options_init(&o);
+        o.supersample = modes[m].supersample;
+        o.slice_samples = modes[m].slices;
+        o.composite = modes[m].composite;
+        o.warp_filter = modes[m].filter;
+        o.shading = modes[m].shading;
+        o.isa = SW_ISA_BASELINE;
+        a = render(vol, tf, &o, 33, 12, w, h);
+        fa = render_with_depth(vol, tf, &o, 100, -20, w, h);
+        o.isa = SW_ISA_AVX2;
+        b = render(vol, tf, &o, 33, 12, w, h);
+        fb = render_with_depth(vol, tf, &o, 100, -20, w, h);
+        assert_memory_equal(a, b, (size_t)w * h * 4);
+        assert_memory_equal(fa, fb, (size_t)w * h * 4 * sizeof(float));
+        free(a);
+        free(b);
+        free(fa);
+        free(fb);
+    }
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- depth -------------------------------------------------------------------------- */
 
 static void test_depth_of_a_sphere(void **state)
@@ -1073,6 +1136,7 @@ int main(void)
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),
         cmocka_unit_test(test_threads_give_identical_images),
+        cmocka_unit_test(test_instruction_sets_give_identical_images),
         cmocka_unit_test(test_depth_of_a_sphere),
         cmocka_unit_test(test_writes_stay_in_the_image),
         cmocka_unit_test(test_interpolated_slices),

@@ -6,7 +6,8 @@
  * rather than as warp.c's per-tap polynomials. Random intermediate images
  * and affine maps (rotations, magnification and minification, shifts that
  * put the image partly outside the frame), both filters, both output
- * formats, the content box honoured.
+ * formats, the content box honoured; and the x86-64-v3 loops give the
+ * same floats as the baseline ones.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -18,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cpu.h"
 #include "warp.h"
 
 static sw_context *ctx;
@@ -119,7 +121,19 @@ static void check_warp(const inter_image *img, const factor_view *f, sw_warp_fil
     t.pixels = rgba;
     t.stride = (size_t)W * 4 * sizeof(float);
     t.filter = filter;
+    t.isa = SW_ISA_BASELINE;
     assert_int_equal(warp_frame(ctx, f, img, &t, 1), SW_OK);
+    if (cpu_has_avx2()) {
+        /* the x86-64-v3 loops: the same floats */
+        float *again = malloc((size_t)W * H * 4 * sizeof(float));
+        assert_non_null(again);
+        t.pixels = again;
+        t.isa = SW_ISA_AVX2;
+        assert_int_equal(warp_frame(ctx, f, img, &t, 1), SW_OK);
+        assert_memory_equal(rgba, again, (size_t)W * H * 4 * sizeof(float));
+        free(again);
+        t.isa = SW_ISA_BASELINE;
+    }
     t.format = WARP_RGBA8_OVER_BACKGROUND;
     t.pixels = rgba8;
     t.stride = (size_t)W * 4;

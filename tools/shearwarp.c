@@ -133,6 +133,9 @@ static const char usage_text[] =
     "  --quiet               no progress line (shown only on a terminal) and\n"
     "                        no ffmpeg command at the end\n"
     "  --threads N           worker threads, 0 = one per core (default 0)\n"
+    "  --isa SET             the hot loops' instruction set: auto (the best\n"
+    "                        this CPU runs, the default), baseline (SSE2) or\n"
+    "                        avx2 (x86-64-v3); the same picture, to the bit\n"
     "\n"
     "Output:\n"
     "  -o, --output FILE     the image to write (required): .png or .exr by\n"
@@ -536,7 +539,7 @@ static int parse_args(int argc, char **argv, options *o)
               IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
               IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
-              IS("--warp-filter") ||
+              IS("--warp-filter") || IS("--isa") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
@@ -638,6 +641,15 @@ static int parse_args(int argc, char **argv, options *o)
             } else {
                 return usage_error("--quality '%s': expected fast, high or best", v);
             }
+        } else if (IS("--isa")) {
+            if (strcmp(v, "auto") == 0)
+                o->render.isa = SW_ISA_AUTO;
+            else if (strcmp(v, "baseline") == 0)
+                o->render.isa = SW_ISA_BASELINE;
+            else if (strcmp(v, "avx2") == 0)
+                o->render.isa = SW_ISA_AVX2;
+            else
+                return usage_error("--isa '%s': expected auto, baseline or avx2", v);
         } else if (IS("--warp-filter")) {
             if (strcmp(v, "cubic") == 0)
                 o->render.warp_filter = SW_WARP_CUBIC;
@@ -831,6 +843,17 @@ static const char *composite_name(sw_composite c)
     return "ruler";
 }
 
+/* The --isa name of an instruction set. */
+static const char *isa_name(sw_isa isa)
+{
+    switch (isa) {
+    case SW_ISA_BASELINE: return "baseline";
+    case SW_ISA_AVX2: return "avx2";
+    case SW_ISA_AUTO: return "auto";
+    }
+    return "baseline";
+}
+
 static double median(const double *v, unsigned n)
 {
     double *s = malloc(n * sizeof(*s)), m;
@@ -854,12 +877,12 @@ static void write_stats_json(FILE *f, const options *o, const sw_stats *st,
     fprintf(f,
             "],\"render_ms_median\":%.3f,\"voxels\":%llu,"
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,\"threads\":%u,"
-            "\"frames\":%u,\"composite\":\"%s\",\"width\":%u,\"height\":%u,"
-            "\"ruler_length\":%u}\n",
+            "\"frames\":%u,\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,"
+            "\"height\":%u,\"ruler_length\":%u}\n",
             median(ms, count), (unsigned long long)st->voxels,
             (unsigned long long)st->nontransparent_voxels,
             (unsigned long long)st->rle_bytes, st->threads, count,
-            composite_name(st->composite),
+            composite_name(st->composite), isa_name(st->isa),
             (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
 }
 
@@ -1048,13 +1071,14 @@ static void write_frame_json(FILE *f, const options *o, const sw_stats *st,
             "\"write_ms\":%.3f,\"principal_axis\":\"%c\",\"threads\":%u,"
             "\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"voxels\":%llu,"
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,"
-            "\"composite\":\"%s\",\"width\":%u,\"height\":%u,\"ruler_length\":%u}\n",
+            "\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,\"height\":%u,"
+            "\"ruler_length\":%u}\n",
             v->azimuth, v->elevation, v->roll, st->render_ms, st->composite_ms,
             st->warp_ms, write_ms, "xyz"[st->principal_axis % 3], st->threads,
             st->classify_ms, st->encode_ms, (unsigned long long)st->voxels,
             (unsigned long long)st->nontransparent_voxels,
             (unsigned long long)st->rle_bytes,
-            composite_name(st->composite),
+            composite_name(st->composite), isa_name(st->isa),
             (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
 }
 
