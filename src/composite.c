@@ -372,19 +372,12 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 hi = w;
             p = lo;
             while (p < hi) {
-                /* the live pixels of the word holding p, from p on */
-                uint32_t word = (uint32_t)p >> 6, bit = (uint32_t)p & 63;
-                uint64_t dead = upper[word] & lower[word];
-                uint64_t live = ~dead >> bit;
-                int32_t in_word = 64 - (int32_t)bit, a, b, x0, x1;
-                if (live == 0) {
-                    p += in_word;
+                const uint32_t word = (uint32_t)p >> 6;
+                int32_t a, b, x0, x1;
+                if (!live_run(upper[word] & lower[word], p, &a, &b)) {
+                    p = a;
                     continue;
                 }
-                a = p + __builtin_ctzll(live);
-                live = ~(~dead >> (uint32_t)(a & 63));
-                /* live pixels [a, b): the word's run of set bits from a */
-                b = live == 0 ? a + (64 - (a & 63)) : a + __builtin_ctzll(live);
                 if (a >= hi)
                     break;
                 if (b > hi)
@@ -667,21 +660,17 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
             hi = w;
         p = lo;
         while (p < hi) {
-            /* the pixels of the word holding p live in some row, from p on */
-            const uint32_t word = (uint32_t)p >> 6, bit = (uint32_t)p & 63;
-            uint64_t dead = ~(uint64_t)0, live;
+            /* pixels live in some row: the rows' opaque bits ANDed */
+            const uint32_t word = (uint32_t)p >> 6;
+            uint64_t dead = ~(uint64_t)0;
             int32_t a, b, x0, x1;
             uint32_t v;
             for (v = 0; v < nrows; v++)
                 dead &= rows[(size_t)v * img->opaque_words + word];
-            live = ~dead >> bit;
-            if (live == 0) {
-                p += 64 - (int32_t)bit;
+            if (!live_run(dead, p, &a, &b)) {
+                p = a;
                 continue;
             }
-            a = p + __builtin_ctzll(live);
-            live = ~(~dead >> (uint32_t)(a & 63));
-            b = live == 0 ? a + (64 - (a & 63)) : a + __builtin_ctzll(live);
             if (a >= hi)
                 break;
             if (b > hi)

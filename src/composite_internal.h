@@ -45,6 +45,24 @@ static inline void opaque_mark(uint64_t *bits, uint32_t u)
     bits[u >> 6] |= (uint64_t)1 << (u & 63);
 }
 
+/* The first run of live pixels from pixel p in p's word, whose opaque
+   bits are dead: [*a, *b), *b at most the word's end. Returns 0, with *a
+   the next word's first pixel, when no pixel of the word from p on lives. */
+static inline int live_run(uint64_t dead, int32_t p, int32_t *a, int32_t *b)
+{
+    const uint32_t bit = (uint32_t)p & 63;
+    uint64_t live = ~dead >> bit;
+    if (live == 0) {
+        *a = p + (64 - (int32_t)bit);
+        return 0;
+    }
+    *a = p + __builtin_ctzll(live);
+    /* the word's run of set bits from *a */
+    live = ~(~dead >> (uint32_t)(*a & 63));
+    *b = live == 0 ? *a + (64 - (*a & 63)) : *a + __builtin_ctzll(live);
+    return 1;
+}
+
 static inline int opaque_span(const uint64_t *bits, uint32_t lo, uint32_t hi)
 {
     uint32_t wlo = lo >> 6, whi = (hi - 1) >> 6, w;
