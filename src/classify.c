@@ -298,8 +298,24 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
         voxel_record rec;
         int visible;
         /* most voxels are clear by their class alone */
-        if (!c->candidate[cls])
+        if (!c->candidate[cls]) {
+            if (t == SW_UINT8 && c->clear_below_add != 0) {
+                /* and come in runs: the next eight samples at once, all
+                   below the least candidate value k when no byte of w +
+                   (128 - k) or of w has its top bit (a byte of 128 or more
+                   may carry into the next and spoil its test, which then
+                   only fails to skip) */
+                const uint8_t *row = (const uint8_t *)win[1] + at;
+                uint64_t w;
+                while (x + 9 <= nx) {
+                    memcpy(&w, row + x + 1, sizeof(w));
+                    if ((((w + c->clear_below_add) | w) & 0x8080808080808080ull) != 0)
+                        break;
+                    x += 8;
+                }
+            }
             continue;
+        }
         const uint32_t pos[3] = {x, y, z};
         if (row_inside && x > 0 && x + 1 < nx) {
             nb[0] = sample_in(win[1], at + x - 1, t);
@@ -729,6 +745,16 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
         return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
     for (s = 0; s < c->nclasses; s++)
         c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
+    /* 8-bit data (class = value): the least candidate value k, at most
+       128 (classify_row's word test needs it), as the byte-wise addend */
+    c->clear_below_add = 0;
+    if (c->class_direct && c->nclasses == 256 && c->class_lo == 0.0) {
+        uint32_t k = 0;
+        while (k < 128 && !c->candidate[k])
+            k++;
+        if (k > 0)
+            c->clear_below_add = (uint64_t)(128 - k) * 0x0101010101010101ull;
+    }
     if (c->by_range) {
         ctx_free(ctx, c->visible_before);
         c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));

@@ -139,6 +139,9 @@ typedef struct classified {
                                      opacity (0 where it is invisible)   */
     uint8_t *candidate;           /* nclasses: opacity above the minimum
                                      (all 1 when by_range)               */
+    uint64_t clear_below_add;     /* 8-bit data whose values below some k
+                                     are never candidates: (128 - k) in
+                                     each byte (classify_row); else 0    */
     /* Pre-integrated classification: a voxel is stored when a class that
        can be visible lies between the values near it (near: a bit a
        voxel, as bits; classify.c says why and how near), since a ray

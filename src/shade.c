@@ -19,38 +19,6 @@
 
 static double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
-uint16_t shade_encode_normal(const double n[3])
-{
-    double l1 = fabs(n[0]) + fabs(n[1]) + fabs(n[2]);
-    double x, y, inv;
-    long ix, iy;
-
-    if (!(l1 > 1e-12))
-        return SHADE_NO_NORMAL;
-    /* one division; |x| may round an ulp past 1, which the fold and the
-       clamps of the cell indices below absorb */
-    inv = 1.0 / l1;
-    x = n[0] * inv;
-    y = n[1] * inv;
-    if (n[2] < 0.0) {
-        double fx = (1.0 - fabs(y)) * sign_of(x);
-        double fy = (1.0 - fabs(x)) * sign_of(y);
-        x = fx;
-        y = fy;
-    }
-    /* both are at least 0: adding a half and truncating rounds as lround
-       does, without the library call (one per visible voxel) */
-    ix = (long)((x + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
-    iy = (long)((y + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
-    if (ix < 0) ix = 0;
-    if (iy < 0) iy = 0;
-    if (ix > (long)SHADE_GRID - 1) ix = SHADE_GRID - 1;
-    if (iy > (long)SHADE_GRID - 1) iy = SHADE_GRID - 1;
-    if (ix == (long)SHADE_GRID - 1 && iy == (long)SHADE_GRID - 1)
-        return 0; /* the same direction, -z; that index means "no normal" */
-    return (uint16_t)(iy * SHADE_GRID + ix);
-}
-
 void shade_decode_normal(uint16_t index, double n[3])
 {
     double x, y, z, len;

@@ -4,6 +4,8 @@
 #ifndef SW_SHADE_H
 #define SW_SHADE_H
 
+#include <math.h>
+
 #include "context.h"
 
 /* Normals are quantised on an octahedral grid of SHADE_GRID^2 points, the
@@ -16,8 +18,36 @@
 #define SHADE_ENTRIES (SHADE_NO_NORMAL + 1)
 
 /* Quantise a direction (need not be unit length; zero gives
-   SHADE_NO_NORMAL) to its table index. */
-uint16_t shade_encode_normal(const double n[3]);
+   SHADE_NO_NORMAL) to its table index. Inline: classification calls it
+   once a visible voxel, and compiles it for its own instruction set. */
+static inline uint16_t shade_encode_normal(const double n[3])
+{
+    const double l1 = fabs(n[0]) + fabs(n[1]) + fabs(n[2]);
+    double x, y, inv;
+    long ix, iy;
+
+    if (!(l1 > 1e-12))
+        return SHADE_NO_NORMAL;
+    /* one division; |x| and |y| may round an ulp past 1 */
+    inv = 1.0 / l1;
+    x = n[0] * inv;
+    y = n[1] * inv;
+    if (n[2] < 0.0) {
+        /* the lower half folded onto the square's corners */
+        const double fx = (1.0 - fabs(y)) * (x < 0.0 ? -1.0 : 1.0);
+        const double fy = (1.0 - fabs(x)) * (y < 0.0 ? -1.0 : 1.0);
+        x = fx;
+        y = fy;
+    }
+    /* x, y in [-1 - e, 1 + e] (e a few ulps): (x + 1) (G - 1) / 2 + 1/2
+       lies in [1/2 - e', G - 1/2 + e'], so truncation rounds to nearest
+       (as lround, without the call) and gives 0 .. G - 1 without clamps */
+    ix = (long)((x + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
+    iy = (long)((y + 1.0) * 0.5 * (SHADE_GRID - 1) + 0.5);
+    if (ix == (long)SHADE_GRID - 1 && iy == (long)SHADE_GRID - 1)
+        return 0; /* the same direction, -z; that index means "no normal" */
+    return (uint16_t)(iy * SHADE_GRID + ix);
+}
 /* The unit direction at the centre of an index's cell. */
 void shade_decode_normal(uint16_t index, double n[3]);
 
