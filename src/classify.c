@@ -289,6 +289,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
     const int direct = t != SW_FLOAT32;
     const size_t at = (size_t)y * nx;
     const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
+    const uint64_t clear_add = (uint64_t)(128 - c->clear_below) * 0x0101010101010101ull;
     uint32_t x;
 
     for (x = 0; x < nx; x++) {
@@ -299,7 +300,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
         int visible;
         /* most voxels are clear by their class alone */
         if (!c->candidate[cls]) {
-            if (t == SW_UINT8 && c->clear_below_add != 0) {
+            if (t == SW_UINT8 && c->clear_below != 0) {
                 /* and come in runs: the next eight samples at once, all
                    below the least candidate value k when no byte of w +
                    (128 - k) or of w has its top bit (a byte of 128 or more
@@ -309,7 +310,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
                 uint64_t w;
                 while (x + 9 <= nx) {
                     memcpy(&w, row + x + 1, sizeof(w));
-                    if ((((w + c->clear_below_add) | w) & 0x8080808080808080ull) != 0)
+                    if ((((w + clear_add) | w) & 0x8080808080808080ull) != 0)
                         break;
                     x += 8;
                 }
@@ -745,16 +746,12 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
         return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
     for (s = 0; s < c->nclasses; s++)
         c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
-    /* 8-bit data (class = value): the least candidate value k, at most
-       128 (classify_row's word test needs it), as the byte-wise addend */
-    c->clear_below_add = 0;
-    if (c->class_direct && c->nclasses == 256 && c->class_lo == 0.0) {
-        uint32_t k = 0;
-        while (k < 128 && !c->candidate[k])
-            k++;
-        if (k > 0)
-            c->clear_below_add = (uint64_t)(128 - k) * 0x0101010101010101ull;
-    }
+    /* 8-bit data (class = value): the least candidate value, at most 128
+       (classify_row's word test needs it) */
+    c->clear_below = 0;
+    if (c->class_direct && c->nclasses == 256 && c->class_lo == 0.0)
+        while (c->clear_below < 128 && !c->candidate[c->clear_below])
+            c->clear_below++;
     if (c->by_range) {
         ctx_free(ctx, c->visible_before);
         c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));

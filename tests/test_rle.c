@@ -235,6 +235,57 @@ static void test_fast_encoder_equals_reference(void **state)
     }
 }
 
+static void test_clear_runs_skipped_exactly(void **state)
+{
+    /* 8-bit data, opacity a step at K: the streaming pass skips runs of
+       samples below K eight at a time (classify_row), which must keep
+       every candidate; the reference encoder classifies voxel by voxel.
+       Mostly clear samples (any value below K) with candidates (any value
+       from K, 128 and more included) at every alignment of a row of 77 */
+    static const uint32_t thresholds[] = {1, 9, 37, 100, 128, 129, 250};
+    const uint32_t nx = 77, ny = 6, nz = 5;
+    uint8_t *data = malloc((size_t)nx * ny * nz);
+    unsigned k, axis;
+    (void)state;
+    assert_non_null(data);
+    for (k = 0; k < sizeof(thresholds) / sizeof(thresholds[0]); k++) {
+        const uint32_t K = thresholds[k];
+        sw_volume_desc d;
+        sw_volume *vol;
+        sw_transfer *tf;
+        sw_render_options o;
+        classified c;
+        rle_volume fast[3];
+        size_t i;
+        srand(77 + k);
+        for (i = 0; i < (size_t)nx * ny * nz; i++)
+            data[i] = (uint8_t)(rand() % 100 < 85 ? rand() % K : K + rand() % (256 - K));
+        sw_volume_desc_init(&d);
+        d.dims[0] = nx;
+        d.dims[1] = ny;
+        d.dims[2] = nz;
+        assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, K - 0.5, 0.0), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(tf, K - 0.5, 0.5), SW_OK);
+        sw_render_options_init(&o);
+        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+        assert_int_equal(c.clear_below, K < 128 ? K : 128);
+        assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, 1), SW_OK);
+        for (axis = 0; axis < 3; axis++) {
+            rle_volume slow;
+            assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
+            assert_same_encoding(&slow, &fast[axis]);
+            rle_free(ctx, &slow);
+            rle_free(ctx, &fast[axis]);
+        }
+        classify_free(ctx, &c);
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+    }
+    free(data);
+}
+
 static void test_min_opacity_is_the_threshold(void **state)
 {
     /* voxels at or below --min-opacity are transparent and not stored */
@@ -439,6 +490,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_every_axis),
         cmocka_unit_test(test_fast_encoder_equals_reference),
+        cmocka_unit_test(test_clear_runs_skipped_exactly),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
         cmocka_unit_test(test_step_codes),
         cmocka_unit_test(test_interpolated_depths_give_exact_codes),
