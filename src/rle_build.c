@@ -24,6 +24,7 @@
  */
 #include <string.h>
 
+#include "cpu.h"
 #include "parallel.h"
 #include "rle.h"
 
@@ -150,7 +151,7 @@ static void stage_z(void *arg, unsigned thread)
 
 /* Append voxel i of scanline s (runs and the record: z encoding voxel
    `from`) in the x or y encoding. */
-static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
+SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
                           const rle_volume *rz, uint64_t from)
 {
     scan_cursor *cu = &job->cursor[s];
@@ -175,16 +176,13 @@ static inline void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
  */
 #define XY_Z_BLOCK 16u
 
-static void stage_xy(void *arg, unsigned thread)
+SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
 {
-    build_job *job = arg;
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const rle_volume *rz = &job->rle[2];
     rle_volume *r = &job->rle[job->axis];
-    const int along_x = job->axis == 0;
     uint32_t item, inner, x;
-    (void)thread;
 
     /* x: scanline s = x nz + z, so neighbouring z are neighbouring
        scanlines, their cursors in one cache line: a thread takes
@@ -223,7 +221,7 @@ static void stage_xy(void *arg, unsigned thread)
                         s = (size_t)y * nx + x;
                         i = z;
                     }
-                    if (!job->fill) {
+                    if (!fill) {
                         job->count_voxels[s]++;
                         job->count_runs[s] += 2u * (uint32_t)((starts >> (x & 63)) & 1);
                     } else {
@@ -233,6 +231,27 @@ static void stage_xy(void *arg, unsigned thread)
             }
         }
     }
+}
+
+/* The four (axis, pass) variants, each for the baseline and x86-64-v3
+   (cpu.h): the per-voxel loop tests neither. */
+#define STAGE_XY(name, along_x, fill)                                                    \
+    static void name(build_job *job) { stage_xy_body(job, along_x, fill); }              \
+    SW_TARGET_V3 static void name##_v3(build_job *job) { stage_xy_body(job, along_x, fill); }
+STAGE_XY(count_x, 1, 0)
+STAGE_XY(fill_x, 1, 1)
+STAGE_XY(count_y, 0, 0)
+STAGE_XY(fill_y, 0, 1)
+
+static void stage_xy(void *arg, unsigned thread)
+{
+    build_job *job = arg;
+    /* [baseline, x86-64-v3][y, x][count, fill] */
+    static void (*const variants[2][2][2])(build_job *) = {
+        {{count_y, fill_y}, {count_x, fill_x}},
+        {{count_y_v3, fill_y_v3}, {count_x_v3, fill_x_v3}}};
+    (void)thread;
+    variants[job->c->isa == SW_ISA_AVX2][job->axis == 0][job->fill != 0](job);
 }
 
 static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
