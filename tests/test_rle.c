@@ -216,6 +216,9 @@ static void test_fast_encoder_equals_reference(void **state)
         }
         sw_render_options_init(&o);
         o.min_opacity = 0.05;
+        /* the classification's and encoder's loops for both instruction
+           sets (cpu.h), alternately */
+        o.isa = t % 2 ? SW_ISA_BASELINE : SW_ISA_AUTO;
         assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
         assert_int_equal(c.format, want[t]);
         for (threads = 1; threads <= 3; threads += 2) {
