@@ -14,10 +14,14 @@
  * warp is timed too, on one thread, as a fourth row). After a warm-up the
  * renderers take turns frame by frame (VolPack, shearwarp on 1 thread, on
  * 2 threads, cubic on 1, the order rotating each view) so that none gets a
- * warmer cache or a quieter machine. Preprocessing is timed in this process; peak memory and
- * the 2-thread preprocessing in a forked child per renderer, which starts
- * from the loaded 8-bit volume and reports how far its resident set rose
- * above that (VmHWM after resetting it through /proc/self/clear_refs).
+ * warmer cache or a quieter machine. Preprocessing is timed in this
+ * process, shearwarp's on one thread, on two, then on one again (the
+ * renderer the frames use), and the last two reported: the first run
+ * pays for memory the process has never touched, which VolPack's, made
+ * before it, had freed for the others. Peak memory is measured in a
+ * forked child per renderer, which starts from the loaded 8-bit volume
+ * and reports how far its resident set rose above that (VmHWM after
+ * resetting it through /proc/self/clear_refs).
  *
  * Gradients mean the same to both: VolPack's gradient field is the length
  * of the central difference ((v[x+1] - v[x-1]) / 2 per axis), rounded, in
@@ -481,14 +485,13 @@ static long status_kb(const char *field)
 
 typedef struct child_report {
     int ok;
-    double prep_ms;
     double peak_mb; /* resident set above the child's start */
     int exact;      /* VmHWM could be reset (else ru_maxrss, an upper bound) */
 } child_report;
 
 enum { CHILD_VOLPACK, CHILD_SHEARWARP };
 
-/* Preprocess and render one frame in a fork; report time and peak. */
+/* Preprocess and render one frame in a fork; report the peak memory. */
 static child_report measure_child(int kind, unsigned threads, const volume *v,
                                   const bench_look *l, uint32_t w, uint32_t h)
 {
@@ -526,7 +529,6 @@ static child_report measure_child(int kind, unsigned threads, const volume *v,
             if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err,
                                 sizeof(err)) != 0)
                 _exit(1);
-            c.prep_ms = nm + cm;
             vp_side_frame(vp, 30.0, 20.0, w, h, rgb, rgba);
             bench_vp_destroy(vp); /* the peak is kept */
         } else {
@@ -534,7 +536,7 @@ static child_report measure_child(int kind, unsigned threads, const volume *v,
             sw_render_options o;
             sw_options_for(l, threads, SW_COMPOSITE_RULER, &o);
             sw_side_init(&s, v, l);
-            c.prep_ms = sw_side_prep(&s, &o);
+            sw_side_prep(&s, &o);
             sw_side_frame(&s, 30.0, 20.0, w, h, rgba);
             sw_side_free(&s);
         }
@@ -637,10 +639,8 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
         r[2] = measure_child(CHILD_SHEARWARP, 2, v, l, w, h);
         for (k = 0; k < 3; k++)
             res.peak_mb[k] = r[k].ok ? r[k].peak_mb : NAN;
-        res.prep_ms[2] = r[2].ok ? r[2].prep_ms : NAN;
     } else {
         res.peak_mb[0] = res.peak_mb[1] = res.peak_mb[2] = NAN;
-        res.prep_ms[2] = NAN;
     }
     res.peak_mb[SIDE_CUBIC] = res.peak_mb[1]; /* the filter keeps no memory */
 
@@ -656,6 +656,10 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     o[SIDE_CUBIC] = o[1];
     o[SIDE_CUBIC].warp_filter = SW_WARP_CUBIC;
     sw_side_init(&sw, v, l);
+    sw_side_prep(&sw, &o[1]);
+    sw_renderer_destroy(sw.r);
+    res.prep_ms[2] = sw_side_prep(&sw, &o[2]);
+    sw_renderer_destroy(sw.r);
     res.prep_ms[1] = res.prep_ms[SIDE_CUBIC] = sw_side_prep(&sw, &o[1]);
     sw_renderer_get_stats(sw.r, &st);
     for (k = 1; k < NSIDES; k++) {
