@@ -15,10 +15,10 @@
  * renderers take turns frame by frame (VolPack, shearwarp on 1 thread, on
  * 2 threads, cubic on 1, the order rotating each view) so that none gets a
  * warmer cache or a quieter machine. Preprocessing is timed in this
- * process, shearwarp's on one thread, on two, then on one again (the
- * renderer the frames use), and the last two reported: the first run
- * pays for memory the process has never touched, which VolPack's, made
- * before it, had freed for the others. Peak memory is measured in a
+ * process after a first run of the same (the first pays for memory the
+ * process has never touched): VolPack's twice, the second timed, then
+ * shearwarp's on one thread, on two and on one again (the renderer the
+ * frames use), the last two timed. Peak memory is measured in a
  * forked child per renderer, which starts from the loaded 8-bit volume
  * and reports how far its resident set rose above that (VmHWM after
  * resetting it through /proc/self/clear_refs).
@@ -644,6 +644,11 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     }
     res.peak_mb[SIDE_CUBIC] = res.peak_mb[1]; /* the filter keeps no memory */
 
+    /* VolPack too prepares twice, the second timed, so that neither
+       renderer's figure includes the process's first touch of its memory */
+    if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
+        die("%s", err);
+    bench_vp_destroy(vp);
     if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
         die("%s", err);
     res.prep_ms[0] = nm + cm;
