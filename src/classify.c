@@ -289,7 +289,15 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
     const int direct = t != SW_FLOAT32;
     const size_t at = (size_t)y * nx;
     const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
-    const uint64_t clear_add = (uint64_t)(128 - c->clear_below) * 0x0101010101010101ull;
+    /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
+       each lane holds the class once signed types have their top bit
+       flipped (class = value - the type's least); see the loop */
+    const int wide = t == SW_UINT16 || t == SW_INT16;
+    const uint32_t lanes = wide ? 4 : 8;
+    const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
+    const uint64_t top = ones << (wide ? 15 : 7);
+    const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
+    const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->clear_below) * ones;
     uint32_t x;
 
     for (x = 0; x < nx; x++) {
@@ -300,19 +308,20 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
         int visible;
         /* most voxels are clear by their class alone */
         if (!c->candidate[cls]) {
-            if (t == SW_UINT8 && c->clear_below != 0) {
-                /* and come in runs: the next eight samples at once, all
-                   below the least candidate value k when no byte of w +
-                   (128 - k) or of w has its top bit (a byte of 128 or more
-                   may carry into the next and spoil its test, which then
-                   only fails to skip) */
-                const uint8_t *row = (const uint8_t *)win[1] + at;
+            if (t != SW_FLOAT32 && c->clear_below != 0) {
+                /* and come in runs: the next samples a word at once, all
+                   of class below the least candidate class k when no lane
+                   of w + (H - k) or of w has its top bit, H the lane's top
+                   bit (a lane of H or more may carry into the next and
+                   spoil its test, which then only fails to skip) */
+                const uint8_t *row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
                 uint64_t w;
-                while (x + 9 <= nx) {
-                    memcpy(&w, row + x + 1, sizeof(w));
-                    if ((((w + clear_add) | w) & 0x8080808080808080ull) != 0)
+                while (x + lanes + 1 <= nx) {
+                    memcpy(&w, row + (size_t)(x + 1) * (wide ? 2 : 1), sizeof(w));
+                    w ^= flip;
+                    if ((((w + clear_add) | w) & top) != 0)
                         break;
-                    x += 8;
+                    x += lanes;
                 }
             }
             continue;
@@ -746,12 +755,15 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
         return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
     for (s = 0; s < c->nclasses; s++)
         c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
-    /* 8-bit data (class = value): the least candidate value, at most 128
-       (classify_row's word test needs it) */
+    /* 8- and 16-bit integers (class = value - the type's least): the
+       least candidate class, at most a lane's top bit (classify_row's word
+       test needs it) */
     c->clear_below = 0;
-    if (c->class_direct && c->nclasses == 256 && c->class_lo == 0.0)
-        while (c->clear_below < 128 && !c->candidate[c->clear_below])
+    if (c->class_direct) {
+        const uint32_t cap = c->nclasses == 256 ? 128u : 32768u;
+        while (c->clear_below < cap && !c->candidate[c->clear_below])
             c->clear_below++;
+    }
     if (c->by_range) {
         ctx_free(ctx, c->visible_before);
         c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));

@@ -139,10 +139,10 @@ typedef struct classified {
                                      opacity (0 where it is invisible)   */
     uint8_t *candidate;           /* nclasses: opacity above the minimum
                                      (all 1 when by_range)               */
-    uint32_t clear_below;         /* 8-bit data: values below it (at most
-                                     128) are never candidates, so
-                                     classify_row skips them eight at a
-                                     time; 0 for other data              */
+    uint32_t clear_below;         /* 8- and 16-bit integers: classes below
+                                     it (at most 128 or 32768) are never
+                                     candidates, so classify_row skips
+                                     them a word at a time; 0 otherwise  */
     /* Pre-integrated classification: a voxel is stored when a class that
        can be visible lies between the values near it (near: a bit a
        voxel, as bits; classify.c says why and how near), since a ray

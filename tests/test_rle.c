@@ -14,6 +14,7 @@
 
 #include "classify.h"
 #include "rle.h"
+#include "testutil.h"
 #include "shade.h"
 
 static sw_context *ctx;
@@ -240,52 +241,70 @@ static void test_fast_encoder_equals_reference(void **state)
 
 static void test_clear_runs_skipped_exactly(void **state)
 {
-    /* 8-bit data, opacity a step at K: the streaming pass skips runs of
-       samples below K eight at a time (classify_row), which must keep
-       every candidate; the reference encoder classifies voxel by voxel.
-       Mostly clear samples (any value below K) with candidates (any value
-       from K, 128 and more included) at every alignment of a row of 77 */
-    static const uint32_t thresholds[] = {1, 9, 37, 100, 128, 129, 250};
+    /* 8- and 16-bit integers, opacity a step at class K (value K + the
+       type's least): the streaming pass skips runs of clear samples a word
+       at a time (classify_row), which must keep every candidate; the
+       reference encoder classifies voxel by voxel. Mostly clear samples
+       (any class below K) with candidates (any class from K, a lane's top
+       bit and more included) at every alignment of a row of 77 */
+    static const struct {
+        sw_scalar_type type;
+        double least;
+        uint32_t classes, thresholds[7];
+    } cases[] = {
+        {SW_UINT8, 0, 256, {1, 9, 37, 100, 128, 129, 250}},
+        {SW_INT8, -128, 256, {1, 9, 37, 100, 128, 129, 250}},
+        {SW_UINT16, 0, 65536, {1, 37, 300, 20000, 32768, 32769, 60000}},
+        {SW_INT16, -32768, 65536, {1, 37, 300, 20000, 32768, 32769, 60000}},
+    };
     const uint32_t nx = 77, ny = 6, nz = 5;
-    uint8_t *data = malloc((size_t)nx * ny * nz);
-    unsigned k, axis;
+    const size_t n = (size_t)nx * ny * nz;
+    uint8_t *data = malloc(n * 2);
+    unsigned k, axis, t;
     (void)state;
     assert_non_null(data);
-    for (k = 0; k < sizeof(thresholds) / sizeof(thresholds[0]); k++) {
-        const uint32_t K = thresholds[k];
-        sw_volume_desc d;
-        sw_volume *vol;
-        sw_transfer *tf;
-        sw_render_options o;
-        classified c;
-        rle_volume fast[3];
-        size_t i;
-        srand(77 + k);
-        for (i = 0; i < (size_t)nx * ny * nz; i++)
-            data[i] = (uint8_t)(rand() % 100 < 85 ? rand() % K : K + rand() % (256 - K));
-        sw_volume_desc_init(&d);
-        d.dims[0] = nx;
-        d.dims[1] = ny;
-        d.dims[2] = nz;
-        assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
-        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-        assert_int_equal(sw_transfer_add_opacity(tf, K - 0.5, 0.0), SW_OK);
-        assert_int_equal(sw_transfer_add_opacity(tf, K - 0.5, 0.5), SW_OK);
-        sw_render_options_init(&o);
-        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
-        assert_int_equal(c.clear_below, K < 128 ? K : 128);
-        assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, 1), SW_OK);
-        for (axis = 0; axis < 3; axis++) {
-            rle_volume slow;
-            assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
-            assert_same_encoding(&slow, &fast[axis]);
-            rle_free(ctx, &slow);
-            rle_free(ctx, &fast[axis]);
+    for (t = 0; t < sizeof(cases) / sizeof(cases[0]); t++)
+        for (k = 0; k < 7; k++) {
+            const uint32_t K = cases[t].thresholds[k], N = cases[t].classes;
+            const size_t bytes = sw_scalar_size(cases[t].type);
+            sw_volume_desc d;
+            sw_volume *vol;
+            sw_transfer *tf;
+            sw_render_options o;
+            classified c;
+            rle_volume fast[3];
+            size_t i;
+            srand(77 + 7 * t + k);
+            for (i = 0; i < n; i++) {
+                uint32_t cls = rand() % 100 < 85 ? (uint32_t)rand() % K
+                                                  : K + (uint32_t)rand() % (N - K);
+                tu_put_sample(data + i * bytes, cases[t].type, SW_LITTLE_ENDIAN,
+                              cls + cases[t].least);
+            }
+            sw_volume_desc_init(&d);
+            d.dims[0] = nx;
+            d.dims[1] = ny;
+            d.dims[2] = nz;
+            d.type = cases[t].type;
+            assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+            assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, K + cases[t].least - 0.5, 0.0), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, K + cases[t].least - 0.5, 0.5), SW_OK);
+            sw_render_options_init(&o);
+            assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+            assert_int_equal(c.clear_below, K < N / 2 ? K : N / 2);
+            assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, 1), SW_OK);
+            for (axis = 0; axis < 3; axis++) {
+                rle_volume slow;
+                assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
+                assert_same_encoding(&slow, &fast[axis]);
+                rle_free(ctx, &slow);
+                rle_free(ctx, &fast[axis]);
+            }
+            classify_free(ctx, &c);
+            sw_transfer_destroy(tf);
+            sw_volume_destroy(vol);
         }
-        classify_free(ctx, &c);
-        sw_transfer_destroy(tf);
-        sw_volume_destroy(vol);
-    }
     free(data);
 }
 
