@@ -301,6 +301,20 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
     uint32_t x;
 
     for (x = 0; x < nx; x++) {
+        if (c->by_range) {
+            /* pre-integration keeps only voxels near a visible class: the
+               next near one from the row's bits, a word at a time */
+            const uint64_t *near = c->near + ((size_t)z * ny + y) * c->row_words;
+            const uint64_t w = near[x >> 6] >> (x & 63);
+            if (w == 0) {
+                x |= 63; /* the loop's x++ goes to the next word */
+                continue;
+            }
+            if ((w & 1) == 0) {
+                x += (uint32_t)__builtin_ctzll(w) - 1;
+                continue;
+            }
+        }
         const float value = sample_in(win[1], at + x, t);
         const uint32_t cls = class_quick(c, value, direct);
         float nb[6];
@@ -492,79 +506,153 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
  */
 #define NEAR_REACH 2
 
+/* The classes of samples first .. first + n - 1: for 8- and 16-bit
+   integers the value less the type's least, as class_quick computes it. */
+static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
+{
+    const void *s = c->vol->samples;
+    size_t i;
+    switch (c->vol->desc.type) {
+    case SW_UINT8:
+        for (i = 0; i < n; i++)
+            out[i] = ((const uint8_t *)s)[first + i];
+        return;
+    case SW_INT8:
+        for (i = 0; i < n; i++)
+            out[i] = (uint32_t)(((const int8_t *)s)[first + i] + 128);
+        return;
+    case SW_UINT16:
+        for (i = 0; i < n; i++)
+            out[i] = ((const uint16_t *)s)[first + i];
+        return;
+    case SW_INT16:
+        for (i = 0; i < n; i++)
+            out[i] = (uint32_t)(((const int16_t *)s)[first + i] + 32768);
+        return;
+    case SW_UINT32:
+    case SW_INT32:
+    case SW_FLOAT32:
+    case SW_FLOAT64:
+        break;
+    }
+    for (i = 0; i < n; i++)
+        out[i] = class_of(c, (float)volume_value(c->vol, first + i));
+}
+
+/* out[x] = the least (most, when most) of in[x - 2 .. x + 2] for the five
+   rows' pointers r[0..4] (a window past an edge repeats the edge's row or
+   sample, which changes neither): loops the compiler vectorises. */
+static void min5_rows(const uint16_t *const r[5], size_t n, int most, uint16_t *out)
+{
+    size_t x;
+    if (most)
+        for (x = 0; x < n; x++) {
+            uint16_t a = r[0][x] > r[1][x] ? r[0][x] : r[1][x];
+            uint16_t b = r[2][x] > r[3][x] ? r[2][x] : r[3][x];
+            a = a > b ? a : b;
+            out[x] = a > r[4][x] ? a : r[4][x];
+        }
+    else
+        for (x = 0; x < n; x++) {
+            uint16_t a = r[0][x] < r[1][x] ? r[0][x] : r[1][x];
+            uint16_t b = r[2][x] < r[3][x] ? r[2][x] : r[3][x];
+            a = a < b ? a : b;
+            out[x] = a < r[4][x] ? a : r[4][x];
+        }
+}
+
+/* The five pointers of a window about index i of n rows (edges repeated). */
+static void window5(uint16_t *base, size_t stride, uint32_t i, uint32_t n,
+                    const uint16_t *r[5])
+{
+    int d;
+    for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
+        int64_t j = (int64_t)i + d;
+        j = j < 0 ? 0 : j > (int64_t)n - 1 ? (int64_t)n - 1 : j;
+        r[d + NEAR_REACH] = base + (size_t)j * stride;
+    }
+}
+
 static sw_status classify_near_bits(sw_context *ctx, classified *c)
 {
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const size_t slice = (size_t)nx * ny, ring = 2 * NEAR_REACH + 1;
-    uint32_t *cls = ctx_alloc_array(ctx, slice, sizeof(uint32_t));
-    uint32_t *lo_x = ctx_alloc_array(ctx, slice, 2 * sizeof(uint32_t));
-    uint32_t *lo = ctx_alloc_array(ctx, ring * slice, 2 * sizeof(uint32_t));
-    uint32_t x, y, z, zz;
+    uint32_t *cls = ctx_alloc_array(ctx, nx, sizeof(uint32_t));
+    /* a row of classes with its edges repeated twice at each end */
+    uint16_t *padded = ctx_alloc_array(ctx, (size_t)nx + 2 * NEAR_REACH, sizeof(uint16_t));
+    /* one slice filtered along x (min, max), and a ring of slices filtered
+       along x and y */
+    uint16_t *xlo = ctx_alloc_array(ctx, slice, sizeof(uint16_t));
+    uint16_t *xhi = ctx_alloc_array(ctx, slice, sizeof(uint16_t));
+    uint16_t *lo = ctx_alloc_array(ctx, ring * slice, sizeof(uint16_t));
+    uint16_t *hi = ctx_alloc_array(ctx, ring * slice, sizeof(uint16_t));
+    uint16_t *zlo = ctx_alloc_array(ctx, nx, sizeof(uint16_t));
+    uint16_t *zhi = ctx_alloc_array(ctx, nx, sizeof(uint16_t));
+    uint32_t x, y, z;
     sw_status st = SW_OK;
 
     c->near = ctx_calloc_array(ctx, c->row_words * ny * nz, sizeof(uint64_t));
-    if (!cls || !lo_x || !lo || !c->near) {
-        st = ctx_fail_nomem(ctx, "pre-integration's neighbourhoods", ring * slice * 8);
+    if (!cls || !padded || !xlo || !xhi || !lo || !hi || !zlo || !zhi || !c->near) {
+        st = ctx_fail_nomem(ctx, "pre-integration's neighbourhoods", ring * slice * 4);
         goto done;
     }
-    /* slice z's 5 x 5 minima and maxima go to ring entry z % ring, as
-       pairs (min, max); slice z - NEAR_REACH is decided once z is in */
+    /* slice z's 5 x 5 minima and maxima go to ring entry z % ring; slice
+       z - NEAR_REACH is decided once z is in */
     for (z = 0; z < nz + NEAR_REACH; z++) {
         if (z < nz) {
-            uint32_t *m = lo + (size_t)(z % ring) * slice * 2;
-            for (y = 0; y < ny; y++)
+            const uint16_t *r[5];
+            for (y = 0; y < ny; y++) {
+                const size_t row = (size_t)y * nx;
+                classes_of(c, (size_t)z * slice + row, nx, cls);
                 for (x = 0; x < nx; x++)
-                    cls[(size_t)y * nx + x] =
-                        class_of(c, (float)volume_value(c->vol, (size_t)z * slice +
-                                                                    (size_t)y * nx + x));
-            for (y = 0; y < ny; y++)
-                for (x = 0; x < nx; x++) {
-                    uint32_t a = UINT32_MAX, b = 0, i0 = x >= NEAR_REACH ? x - NEAR_REACH : 0;
-                    uint32_t i1 = x + NEAR_REACH < nx ? x + NEAR_REACH : nx - 1, i;
-                    for (i = i0; i <= i1; i++) {
-                        uint32_t k = cls[(size_t)y * nx + i];
-                        a = k < a ? k : a;
-                        b = k > b ? k : b;
-                    }
-                    lo_x[2 * ((size_t)y * nx + x)] = a;
-                    lo_x[2 * ((size_t)y * nx + x) + 1] = b;
+                    padded[x + NEAR_REACH] = (uint16_t)cls[x];
+                for (x = 0; x < NEAR_REACH; x++) {
+                    padded[x] = padded[NEAR_REACH];
+                    padded[nx + NEAR_REACH + x] = padded[nx + NEAR_REACH - 1];
                 }
-            for (y = 0; y < ny; y++)
-                for (x = 0; x < nx; x++) {
-                    uint32_t a = UINT32_MAX, b = 0, j0 = y >= NEAR_REACH ? y - NEAR_REACH : 0;
-                    uint32_t j1 = y + NEAR_REACH < ny ? y + NEAR_REACH : ny - 1, j;
-                    for (j = j0; j <= j1; j++) {
-                        const uint32_t *e = lo_x + 2 * ((size_t)j * nx + x);
-                        a = e[0] < a ? e[0] : a;
-                        b = e[1] > b ? e[1] : b;
-                    }
-                    m[2 * ((size_t)y * nx + x)] = a;
-                    m[2 * ((size_t)y * nx + x) + 1] = b;
-                }
+                for (x = 0; x < 5; x++)
+                    r[x] = padded + x;
+                min5_rows(r, nx, 0, xlo + row);
+                min5_rows(r, nx, 1, xhi + row);
+            }
+            for (y = 0; y < ny; y++) {
+                const size_t at = (z % ring) * slice + (size_t)y * nx;
+                window5(xlo, nx, y, ny, r);
+                min5_rows(r, nx, 0, lo + at);
+                window5(xhi, nx, y, ny, r);
+                min5_rows(r, nx, 1, hi + at);
+            }
         }
         if (z >= NEAR_REACH) {
             const uint32_t zc = z - NEAR_REACH;
-            const uint32_t z0 = zc >= NEAR_REACH ? zc - NEAR_REACH : 0;
-            const uint32_t z1 = zc + NEAR_REACH < nz ? zc + NEAR_REACH : nz - 1;
-            for (y = 0; y < ny; y++)
-                for (x = 0; x < nx; x++) {
-                    uint32_t a = UINT32_MAX, b = 0;
-                    for (zz = z0; zz <= z1; zz++) {
-                        const uint32_t *e = lo + ((size_t)(zz % ring) * slice +
-                                                  (size_t)y * nx + x) * 2;
-                        a = e[0] < a ? e[0] : a;
-                        b = e[1] > b ? e[1] : b;
-                    }
-                    if (c->visible_before[b + 1] > c->visible_before[a])
-                        c->near[((size_t)zc * ny + y) * c->row_words + (x >> 6)] |=
-                            (uint64_t)1 << (x & 63);
+            for (y = 0; y < ny; y++) {
+                const uint16_t *r[5];
+                uint64_t *bits = c->near + ((size_t)zc * ny + y) * c->row_words;
+                int d;
+                for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
+                    int64_t j = (int64_t)zc + d;
+                    j = j < 0 ? 0 : j > (int64_t)nz - 1 ? (int64_t)nz - 1 : j;
+                    r[d + NEAR_REACH] = lo + ((size_t)j % ring) * slice + (size_t)y * nx;
                 }
+                min5_rows(r, nx, 0, zlo);
+                for (d = 0; d < 5; d++)
+                    r[d] = hi + (size_t)(r[d] - lo);
+                min5_rows(r, nx, 1, zhi);
+                for (x = 0; x < nx; x++)
+                    if (c->visible_before[zhi[x] + 1] > c->visible_before[zlo[x]])
+                        bits[x >> 6] |= (uint64_t)1 << (x & 63);
+            }
         }
     }
 done:
     ctx_free(ctx, cls);
-    ctx_free(ctx, lo_x);
+    ctx_free(ctx, padded);
+    ctx_free(ctx, xlo);
+    ctx_free(ctx, xhi);
     ctx_free(ctx, lo);
+    ctx_free(ctx, hi);
+    ctx_free(ctx, zlo);
+    ctx_free(ctx, zhi);
     return st;
 }
 
