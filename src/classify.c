@@ -539,26 +539,41 @@ static void classes_of(const classified *c, size_t first, size_t n, uint32_t *ou
         out[i] = class_of(c, (float)volume_value(c->vol, first + i));
 }
 
-/* out[x] = the least (most, when most) of in[x - 2 .. x + 2] for the five
-   rows' pointers r[0..4] (a window past an edge repeats the edge's row or
-   sample, which changes neither): loops the compiler vectorises. */
+/* out[x] = the least (most, when most) of r[0][x] .. r[4][x], the five
+   rows of a window (a window past an edge repeats the edge's row or
+   sample, which changes neither): eight lanes at a time in vector
+   arithmetic (the compiler's own vectoriser leaves such loops alone at
+   -O2), the tail one by one. */
+typedef uint16_t u16x8 __attribute__((vector_size(16)));
+
+static inline u16x8 load8(const uint16_t *p)
+{
+    u16x8 v;
+    memcpy(&v, p, sizeof(v));
+    return v;
+}
+
+static inline u16x8 pick8(u16x8 a, u16x8 b, int most)
+{
+    const u16x8 m = (u16x8)(most ? a > b : a < b);
+    return (a & m) | (b & ~m);
+}
+
 static void min5_rows(const uint16_t *const r[5], size_t n, int most, uint16_t *out)
 {
-    size_t x;
-    if (most)
-        for (x = 0; x < n; x++) {
-            uint16_t a = r[0][x] > r[1][x] ? r[0][x] : r[1][x];
-            uint16_t b = r[2][x] > r[3][x] ? r[2][x] : r[3][x];
-            a = a > b ? a : b;
-            out[x] = a > r[4][x] ? a : r[4][x];
-        }
-    else
-        for (x = 0; x < n; x++) {
-            uint16_t a = r[0][x] < r[1][x] ? r[0][x] : r[1][x];
-            uint16_t b = r[2][x] < r[3][x] ? r[2][x] : r[3][x];
-            a = a < b ? a : b;
-            out[x] = a < r[4][x] ? a : r[4][x];
-        }
+    size_t x = 0;
+    for (; x + 8 <= n; x += 8) {
+        u16x8 a = pick8(load8(r[0] + x), load8(r[1] + x), most);
+        u16x8 b = pick8(load8(r[2] + x), load8(r[3] + x), most);
+        a = pick8(pick8(a, b, most), load8(r[4] + x), most);
+        memcpy(out + x, &a, sizeof(a));
+    }
+    for (; x < n; x++) {
+        uint16_t a = r[0][x], i;
+        for (i = 1; i < 5; i++)
+            a = most ? (r[i][x] > a ? r[i][x] : a) : (r[i][x] < a ? r[i][x] : a);
+        out[x] = a;
+    }
 }
 
 /* The five pointers of a window about index i of n rows (edges repeated). */
