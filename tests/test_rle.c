@@ -184,11 +184,27 @@ static void assert_same_encoding(const rle_volume *a, const rle_volume *b)
         assert_memory_equal(a->voxels, b->voxels, a->nvoxels * voxel_bytes(a->format));
 }
 
+/* The three encodings of the streaming pass on `threads` threads against
+   the voxel-by-voxel reference encoder's. */
+static void assert_encodings_match_reference(classified *c, unsigned threads)
+{
+    rle_volume fast[3];
+    unsigned axis;
+    assert_int_equal(rle_encode_all(ctx, c, fast, NULL, threads), SW_OK);
+    for (axis = 0; axis < 3; axis++) {
+        rle_volume slow;
+        assert_int_equal(rle_encode(ctx, c, axis, &slow), SW_OK);
+        assert_same_encoding(&slow, &fast[axis]);
+        rle_free(ctx, &slow);
+        rle_free(ctx, &fast[axis]);
+    }
+}
+
 static void test_fast_encoder_equals_reference(void **state)
 {
     /* odd sizes, one above a word of bits, so rows end mid-word */
     static const uint32_t sizes[][3] = {{23, 17, 11}, {65, 9, 14}, {1, 5, 7}, {70, 1, 3}};
-    unsigned t, axis, threads;
+    unsigned t, threads;
     (void)state;
     for (t = 0; t < 8; t++) {
         /* every record format: one colour (narrow) for 0, 1, 5 and 7, a
@@ -222,17 +238,8 @@ static void test_fast_encoder_equals_reference(void **state)
         o.isa = t % 2 ? SW_ISA_BASELINE : SW_ISA_AUTO;
         assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
         assert_int_equal(c.format, want[t]);
-        for (threads = 1; threads <= 3; threads += 2) {
-            rle_volume fast[3];
-            assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, threads), SW_OK);
-            for (axis = 0; axis < 3; axis++) {
-                rle_volume slow;
-                assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
-                assert_same_encoding(&slow, &fast[axis]);
-                rle_free(ctx, &slow);
-                rle_free(ctx, &fast[axis]);
-            }
-        }
+        for (threads = 1; threads <= 3; threads += 2)
+            assert_encodings_match_reference(&c, threads);
         classify_free(ctx, &c);
         sw_transfer_destroy(tf);
         sw_volume_destroy(vol);
@@ -260,7 +267,7 @@ static void test_clear_runs_skipped_exactly(void **state)
     const uint32_t nx = 77, ny = 6, nz = 5;
     const size_t n = (size_t)nx * ny * nz;
     uint8_t *data = malloc(n * 2);
-    unsigned k, axis, t;
+    unsigned k, t;
     (void)state;
     assert_non_null(data);
     for (t = 0; t < sizeof(cases) / sizeof(cases[0]); t++)
@@ -272,7 +279,6 @@ static void test_clear_runs_skipped_exactly(void **state)
             sw_transfer *tf;
             sw_render_options o;
             classified c;
-            rle_volume fast[3];
             size_t i;
             srand(77 + 7 * t + k);
             for (i = 0; i < n; i++) {
@@ -293,14 +299,7 @@ static void test_clear_runs_skipped_exactly(void **state)
             sw_render_options_init(&o);
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
             assert_int_equal(c.clear_below, K < N / 2 ? K : N / 2);
-            assert_int_equal(rle_encode_all(ctx, &c, fast, NULL, 1), SW_OK);
-            for (axis = 0; axis < 3; axis++) {
-                rle_volume slow;
-                assert_int_equal(rle_encode(ctx, &c, axis, &slow), SW_OK);
-                assert_same_encoding(&slow, &fast[axis]);
-                rle_free(ctx, &slow);
-                rle_free(ctx, &fast[axis]);
-            }
+            assert_encodings_match_reference(&c, 1);
             classify_free(ctx, &c);
             sw_transfer_destroy(tf);
             sw_volume_destroy(vol);
