@@ -588,6 +588,7 @@ typedef struct result {
     double psnr_mean, psnr_min;
     double coverage_vp, coverage_sw;
     int threads_identical;
+    sw_isa isa;            /* shearwarp's hot loops (sw_stats)                */
 } result;
 
 static void look_override(const config *c, bench_look *l)
@@ -714,6 +715,8 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     res.psnr_mean = psnr_sum / c->views;
     for (k = 0; k < NSIDES; k++)
         res.frame[k] = spread_of(times[k], c->views);
+    sw_renderer_get_stats(sw.r, &st);
+    res.isa = st.isa;
 
     bench_vp_destroy(vp);
     sw_side_free(&sw);
@@ -765,8 +768,9 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
            "VolPack: normals %.1f ms, classify+encode %.1f ms\n",
            r->classify_ms[1], r->encode_ms[1], r->prep_ms[0] - r->classify_ms[0],
            r->classify_ms[0]);
-    printf("   classified bytes shearwarp / VolPack: %.2f\n",
-           (double)r->classified_bytes[1] / (double)r->classified_bytes[0]);
+    printf("   classified bytes shearwarp / VolPack: %.2f; shearwarp's hot loops: %s\n",
+           (double)r->classified_bytes[1] / (double)r->classified_bytes[0],
+           r->isa == SW_ISA_AVX2 ? "x86-64-v3 (AVX2)" : "baseline");
     printf("   image difference VolPack vs shearwarp: PSNR mean %.2f dB, min %.2f dB; "
            "1 vs 2 threads %s\n", r->psnr_mean, r->psnr_min,
            r->threads_identical ? "bit-identical" : "DIFFER");
