@@ -510,7 +510,8 @@ typedef enum sw_composite {
                            thin features of the transfer function are
                            not missed between samples; scalar volumes,
                            one sample a slice, no supersampling; the
-                           gradient ramp does not apply              */
+                           gradient ramp weighs voxels as coverage
+                           does; chosen when the renderer is made    */
 } sw_composite;
 
 /* The instruction set of the compositing, warp and classification loops.
