@@ -21,13 +21,3 @@ sw_isa cpu_resolve(sw_isa requested)
         return cpu_has_avx2() ? SW_ISA_AVX2 : SW_ISA_BASELINE;
     return requested;
 }
-
-const char *cpu_isa_name(sw_isa isa)
-{
-    switch (isa) {
-    case SW_ISA_AUTO: return "auto";
-    case SW_ISA_BASELINE: return "baseline";
-    case SW_ISA_AVX2: return "avx2";
-    }
-    return "baseline";
-}

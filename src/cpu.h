@@ -1,12 +1,13 @@
 /*
  * cpu.h - which instruction set the hot loops run. Internal.
  *
- * The compositing, warp and classification loops are compiled twice: for
- * the baseline (x86-64: SSE2) and for x86-64-v3 (AVX2, FMA, BMI1/2,
- * LZCNT), the second chosen at run time where the CPU has it. The same C
- * is compiled both times and C11 forbids contracting a * b + c into a
- * fused multiply-add (-ffp-contract=off is ISO C's default), so both give
- * the same picture to the bit; tests/test_render.c checks that.
+ * The compositing, warp, classification and encoding loops are compiled
+ * twice: for the baseline (x86-64: SSE2) and for x86-64-v3 (AVX2, FMA,
+ * BMI1/2, LZCNT), the second chosen at run time where the CPU has it. The
+ * same C is compiled both times and C11 forbids contracting a * b + c into
+ * a fused multiply-add (-ffp-contract=off is ISO C's default), so both
+ * give the same picture to the bit; tests/test_render.c and test_rle.c
+ * check that.
  */
 #ifndef SW_CPU_H
 #define SW_CPU_H
@@ -30,8 +31,5 @@ int cpu_has_avx2(void);
    CPU runs; SW_ISA_AVX2 stays itself only where cpu_has_avx2 (the caller
    refuses it otherwise). Never SW_ISA_AUTO. */
 sw_isa cpu_resolve(sw_isa requested);
-
-/* "baseline" or "avx2" */
-const char *cpu_isa_name(sw_isa isa);
 
 #endif /* SW_CPU_H */

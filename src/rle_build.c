@@ -152,7 +152,7 @@ static void stage_z(void *arg, unsigned thread)
 /* Append voxel i of scanline s (runs and the record: z encoding voxel
    `from`) in the x or y encoding. */
 SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
-                          const rle_volume *rz, uint64_t from)
+                      const rle_volume *rz, uint64_t from)
 {
     scan_cursor *cu = &job->cursor[s];
     uint16_t *run = r->runs + cu->run;
