@@ -44,6 +44,7 @@ struct sw_renderer {
     uint32_t nmaterials;
     /* pre-integration (made for it only): color_scene's prefix sums */
     double *pre_depth, *pre_moment;
+    sw_isa isa;             /* opts.isa resolved (never SW_ISA_AUTO)       */
     sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
     parallel_pool *pool;    /* worker threads, started by the first frame  */
     unsigned pool_threads;  /* the thread count the pool was made for      */
@@ -277,6 +278,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
     memset(r, 0, sizeof(*r));
     r->ctx = ctx;
     r->opts = *opts;
+    r->isa = cpu_resolve(opts->isa);
     if ((st = shader_init(ctx, &r->shade)) != SW_OK) {
         ctx_free(ctx, r);
         return st;
@@ -369,6 +371,7 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "a renderer made for pre-integration takes it or the colour ruler");
     r->opts = *opts;
+    r->isa = cpu_resolve(opts->isa);
     return SW_OK;
 }
 
@@ -456,7 +459,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.column = r->column;
         cs.nclasses = r->cls.nclasses;
         cs.material = r->mat_rgba;
-        cs.isa = cpu_resolve(r->opts.isa);
+        cs.isa = r->isa;
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
         scene.rle = &r->rle[f.axis];
@@ -470,11 +473,11 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.depth_threshold = depth_threshold;
         scene.slice_samples = r->opts.slice_samples;
         scene.pool = nthreads > 1 ? r->pool : NULL;
-        scene.isa = cpu_resolve(r->opts.isa);
+        scene.isa = r->isa;
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     }
     r->stats.composite = mode;
-    r->stats.isa = cpu_resolve(r->opts.isa);
+    r->stats.isa = r->isa;
     if (st != SW_OK)
         return st;
     t1 = ctx_now_ms();
@@ -516,7 +519,7 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
     t.depth = NULL;
     t.depth_stride = 0;
     t.filter = r->opts.warp_filter;
-    t.isa = cpu_resolve(r->opts.isa);
+    t.isa = r->isa;
     return render_frame(r, view, &t, 0.5);
 }
 
@@ -550,7 +553,7 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *f
     t.depth = frame->depth;
     t.depth_stride = frame->depth_stride;
     t.filter = r->opts.warp_filter;
-    t.isa = cpu_resolve(r->opts.isa);
+    t.isa = r->isa;
     return render_frame(r, view, &t, frame->depth_threshold);
 }
 
