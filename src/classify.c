@@ -506,29 +506,25 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
  */
 #define NEAR_REACH 2
 
-/* The classes of samples first .. first + n - 1: for 8- and 16-bit
-   integers the value less the type's least, as class_quick computes it. */
+/* The classes of samples first .. first + n - 1: 8- and 16-bit integers
+   read in place and classed as the streaming pass does (class_quick), the
+   other types through volume_value and class_of. */
+SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
+                             uint32_t *out)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        out[i] = class_quick(c, sample_in(c->vol->samples, first + i, t), 1);
+}
+
 static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
 {
-    const void *s = c->vol->samples;
     size_t i;
     switch (c->vol->desc.type) {
-    case SW_UINT8:
-        for (i = 0; i < n; i++)
-            out[i] = ((const uint8_t *)s)[first + i];
-        return;
-    case SW_INT8:
-        for (i = 0; i < n; i++)
-            out[i] = (uint32_t)(((const int8_t *)s)[first + i] + 128);
-        return;
-    case SW_UINT16:
-        for (i = 0; i < n; i++)
-            out[i] = ((const uint16_t *)s)[first + i];
-        return;
-    case SW_INT16:
-        for (i = 0; i < n; i++)
-            out[i] = (uint32_t)(((const int16_t *)s)[first + i] + 32768);
-        return;
+    case SW_UINT8: classes_typed(c, first, n, SW_UINT8, out); return;
+    case SW_INT8: classes_typed(c, first, n, SW_INT8, out); return;
+    case SW_UINT16: classes_typed(c, first, n, SW_UINT16, out); return;
+    case SW_INT16: classes_typed(c, first, n, SW_INT16, out); return;
     case SW_UINT32:
     case SW_INT32:
     case SW_FLOAT32:
