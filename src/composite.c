@@ -906,6 +906,27 @@ static void residue_table(unsigned s, double frac, int32_t *off, float *w)
     }
 }
 
+/* A supersampled row's four bilinear weights for each residue r of u
+   (column weight cw[r], row weight rb), times the ray length d a sample
+   stands for: times 1 - tau into near[r], the near slice's, and times tau
+   into far[r], the far one's (far NULL: tau 0, one slice). */
+static inline void residue_weights(unsigned s, const float *cw, float rb, float d,
+                                   float tau, v4f near[][4], v4f far[][4])
+{
+    unsigned r, e;
+    for (r = 0; r < s; r++) {
+        const float ca = cw[r];
+        const float w4[4] = {d * (1 - ca) * (1 - rb), d * ca * (1 - rb), d * (1 - ca) * rb,
+                             d * ca * rb};
+        for (e = 0; e < 4; e++) {
+            const float x = w4[e] * (1.0f - tau), y = w4[e] * tau;
+            near[r][e] = (v4f){x, x, x, x};
+            if (far != NULL)
+                far[r][e] = (v4f){y, y, y, y};
+        }
+    }
+}
+
 /* Pixels of a supersampled row that a line's decoded runs can reach. */
 static uint32_t line_pixels_super(const decoded_line *line, double oi, unsigned s,
                                   interval *out)
@@ -973,7 +994,7 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
             const decoded_line *t0 = &sb->line[q - sb->q0], *t1 = &sb->line[q + 1 - sb->q0];
             const float b = rw[v % s];
             v4f wt[SW_MAX_SUPERSAMPLE][4];
-            uint32_t na, nb, nm, m, r;
+            uint32_t na, nb, nm, m;
             row_state rs;
             if (t0->nspans == 0 && t1->nspans == 0)
                 continue;
@@ -982,15 +1003,7 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
             nm = merge_intervals(ts->list[0], na, ts->list[1], nb, (int32_t)img->w, ts->merged);
             if (nm == 0)
                 continue;
-            /* the row's four weights for each residue of u */
-            for (r = 0; r < s; r++) {
-                const float a = cw[r];
-                const float w4[4] = {d * (1 - a) * (1 - b), d * a * (1 - b), d * (1 - a) * b,
-                                     d * a * b};
-                unsigned e;
-                for (e = 0; e < 4; e++)
-                    wt[r][e] = (v4f){w4[e], w4[e], w4[e], w4[e]};
-            }
+            residue_weights(s, cw, b, d, 0.0f, wt, NULL);
             note_visited(ts, v, ts->merged, nm);
             row_begin(job, v, depth, &rs);
             for (m = 0; m < nm; m++) {
@@ -1171,7 +1184,7 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     const float rb = p->rw[v % s];
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
     v4f wa[SW_MAX_SUPERSAMPLE][4], wb[SW_MAX_SUPERSAMPLE][4];
-    uint32_t na, nb = 0, nm, m, r;
+    uint32_t na, nb = 0, nm, m;
     row_state rs;
 
     if (a0->nspans == 0 && a1->nspans == 0 &&
@@ -1186,19 +1199,7 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     nm = merge_intervals(l2, na, l3, nb, w, ts->merged);
     if (nm == 0)
         return;
-    /* each residue of u: the four bilinear weights, times 1 - tau in the
-       near slice and tau in the far one */
-    for (r = 0; r < s; r++) {
-        const float ca = p->cw[r];
-        const float w4[4] = {d * (1 - ca) * (1 - rb), d * ca * (1 - rb), d * (1 - ca) * rb,
-                             d * ca * rb};
-        unsigned e;
-        for (e = 0; e < 4; e++) {
-            const float x = w4[e] * (1.0f - tau), y = w4[e] * tau;
-            wa[r][e] = (v4f){x, x, x, x};
-            wb[r][e] = (v4f){y, y, y, y};
-        }
-    }
+    residue_weights(s, p->cw, rb, d, tau, wa, wb);
     note_visited(ts, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
