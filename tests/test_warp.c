@@ -105,6 +105,21 @@ static void random_image(inter_image *img, uint32_t w, uint32_t h)
         }
 }
 
+/* A float RGBA target of W x H pixels at rgba, the filter's, baseline loops. */
+static warp_target float_target(float *rgba, uint32_t W, uint32_t H, sw_warp_filter filter)
+{
+    warp_target t;
+    memset(&t, 0, sizeof(t));
+    t.format = WARP_RGBA_FLOAT;
+    t.width = W;
+    t.height = H;
+    t.pixels = rgba;
+    t.stride = (size_t)W * 4 * sizeof(float);
+    t.filter = filter;
+    t.isa = SW_ISA_BASELINE;
+    return t;
+}
+
 static void check_warp(const inter_image *img, const factor_view *f, sw_warp_filter filter,
                        uint32_t W, uint32_t H, double *worst, double *worst8)
 {
@@ -114,14 +129,7 @@ static void check_warp(const inter_image *img, const factor_view *f, sw_warp_fil
     uint32_t x, y, c;
     assert_non_null(rgba);
     assert_non_null(rgba8);
-    memset(&t, 0, sizeof(t));
-    t.format = WARP_RGBA_FLOAT;
-    t.width = W;
-    t.height = H;
-    t.pixels = rgba;
-    t.stride = (size_t)W * 4 * sizeof(float);
-    t.filter = filter;
-    t.isa = SW_ISA_BASELINE;
+    t = float_target(rgba, W, H, filter);
     assert_int_equal(warp_frame(ctx, f, img, &t, 1), SW_OK);
     if (cpu_has_avx2()) {
         /* the x86-64-v3 loops: the same floats */
@@ -231,13 +239,7 @@ static void test_cubic_weights_sum_to_one(void **state)
     f.unwarp[1][1] = cos(0.3) / 3;
     f.unwarp[0][2] = w / 2.0 - (f.unwarp[0][0] * W + f.unwarp[0][1] * H) / 2.0;
     f.unwarp[1][2] = h / 2.0 - (f.unwarp[1][0] * W + f.unwarp[1][1] * H) / 2.0;
-    memset(&t, 0, sizeof(t));
-    t.format = WARP_RGBA_FLOAT;
-    t.width = W;
-    t.height = H;
-    t.pixels = rgba;
-    t.stride = (size_t)W * 4 * sizeof(float);
-    t.filter = SW_WARP_CUBIC;
+    t = float_target(rgba, W, H, SW_WARP_CUBIC);
     assert_int_equal(warp_frame(ctx, &f, &img, &t, 1), SW_OK);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
