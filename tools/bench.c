@@ -57,6 +57,8 @@
 #define MRI_PATH "/usr/share/mricron/templates/ch2better.nii.gz"
 #define MAX_VIEWS 360
 #define WARMUP_VIEWS 3
+/* timed preparations of each renderer (after an untimed one): medians */
+#define PREP_RUNS 5
 #define SMOKE_PSNR_FLOOR 24.0 /* dB; measured 28.9 at the worst view */
 
 /* ---- small helpers ------------------------------------------------------ */
@@ -93,6 +95,11 @@ static spread spread_of(const double *v, unsigned n)
     r.p10 = quantile(s, n, 0.1);
     r.p90 = quantile(s, n, 0.9);
     return r;
+}
+
+static double median_of(const double *v, unsigned n)
+{
+    return spread_of(v, n).median;
 }
 
 /* PSNR of two RGBA images over their RGB channels; 99 dB when equal. */
@@ -645,33 +652,51 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     }
     res.peak_mb[SIDE_CUBIC] = res.peak_mb[1]; /* the filter keeps no memory */
 
-    /* VolPack too prepares twice, the second timed, so that neither
-       renderer's figure includes the process's first touch of its memory */
-    if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
-        die("%s", err);
-    bench_vp_destroy(vp);
-    if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
-        die("%s", err);
-    res.prep_ms[0] = nm + cm;
-    res.classify_ms[0] = cm;
-    res.encode_ms[0] = NAN; /* VolPack classifies and encodes in one pass */
-    res.classified_bytes[0] = bench_vp_classified_bytes(vp);
-
+    /* Preparation: each renderer once untimed (the process's first touch
+       of its memory), then PREP_RUNS times, the medians reported;
+       shearwarp's 1- and 2-thread runs alternate, and VolPack's come
+       between them, so that a slow spell of the machine is shared. */
     sw_options_for(l, 1, SW_COMPOSITE_RULER, &o[1]);
     sw_options_for(l, 2, SW_COMPOSITE_RULER, &o[2]);
     o[SIDE_CUBIC] = o[1];
     o[SIDE_CUBIC].warp_filter = SW_WARP_CUBIC;
     sw_side_init(&sw, v, l);
+    if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
+        die("%s", err);
+    bench_vp_destroy(vp);
     sw_side_prep(&sw, &o[1]);
     sw_renderer_destroy(sw.r);
-    res.prep_ms[2] = sw_side_prep(&sw, &o[2]);
-    sw_renderer_destroy(sw.r);
-    res.prep_ms[1] = res.prep_ms[SIDE_CUBIC] = sw_side_prep(&sw, &o[1]);
-    sw_renderer_get_stats(sw.r, &st);
-    for (k = 1; k < NSIDES; k++) {
-        res.classify_ms[k] = st.classify_ms;
-        res.encode_ms[k] = st.encode_ms;
-        res.classified_bytes[k] = st.rle_bytes;
+    {
+        double vp_prep[PREP_RUNS], vp_cls[PREP_RUNS], sw_prep[2][PREP_RUNS];
+        double sw_cls[PREP_RUNS], sw_enc[PREP_RUNS];
+        for (i = 0; i < PREP_RUNS; i++) {
+            if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err,
+                                sizeof(err)) != 0)
+                die("%s", err);
+            vp_prep[i] = nm + cm;
+            vp_cls[i] = cm;
+            if (i + 1 < PREP_RUNS)
+                bench_vp_destroy(vp); /* the last one renders */
+            sw_prep[1][i] = sw_side_prep(&sw, &o[2]);
+            sw_renderer_destroy(sw.r);
+            sw_prep[0][i] = sw_side_prep(&sw, &o[1]);
+            sw_renderer_get_stats(sw.r, &st);
+            sw_cls[i] = st.classify_ms;
+            sw_enc[i] = st.encode_ms;
+            if (i + 1 < PREP_RUNS)
+                sw_renderer_destroy(sw.r); /* the last one renders */
+        }
+        res.prep_ms[0] = median_of(vp_prep, PREP_RUNS);
+        res.classify_ms[0] = median_of(vp_cls, PREP_RUNS);
+        res.encode_ms[0] = NAN; /* VolPack classifies and encodes in one pass */
+        res.classified_bytes[0] = bench_vp_classified_bytes(vp);
+        res.prep_ms[1] = res.prep_ms[SIDE_CUBIC] = median_of(sw_prep[0], PREP_RUNS);
+        res.prep_ms[2] = median_of(sw_prep[1], PREP_RUNS);
+        for (k = 1; k < NSIDES; k++) {
+            res.classify_ms[k] = median_of(sw_cls, PREP_RUNS);
+            res.encode_ms[k] = median_of(sw_enc, PREP_RUNS);
+            res.classified_bytes[k] = st.rle_bytes;
+        }
     }
 
     for (i = 0; i < WARMUP_VIEWS; i++) {
