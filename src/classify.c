@@ -134,6 +134,23 @@ static inline double gradient_factor(const tf_curve *g, double m)
     return a->y[0] + (m - a->x) / (b->x - a->x) * (b->y[0] - a->y[0]);
 }
 
+/* The gradient ramp at squared magnitude m2, as gradient_factor(grad,
+   sqrt(m2)) to the bit: where the ramp is flat from a magnitude on, and
+   from the table of the values at the squares 8- and 16-bit data can have
+   (classify_ramp_table), neither a square root nor a scan. tabled is 0 on
+   the slow path (classify_voxel), which thus checks the table. */
+SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, int tabled)
+{
+    if (tabled) {
+        const double s = m2 * 4.0; /* exact; an integer for tabled data */
+        if (s < c->ramp_entries)
+            return c->ramp_by_s[(size_t)s];
+        if (m2 >= c->ramp_flat_sq)
+            return c->ramp_flat;
+    }
+    return gradient_factor(grad, sqrt(m2));
+}
+
 /* The quantised outward normal from an index-space gradient. */
 static inline uint16_t normal_of(const classified *c, const double g[3])
 {
@@ -161,7 +178,7 @@ static inline int near_visible(const classified *c, const uint32_t pos[3])
 
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
                             float value, const float nb[6], const uint32_t pos[3],
-                            int interior, voxel_record *out)
+                            int interior, int tabled, voxel_record *out)
 {
     double a = c->class_alpha[cls], g[3];
     unsigned axis;
@@ -196,7 +213,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
         uint32_t q;
         if (grad->count > 0) {
             double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-            f = m2 <= c->gradient_zero_sq ? 0.0 : gradient_factor(grad, sqrt(m2));
+            f = m2 <= c->gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
         }
         q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
         if (q == 0)
@@ -211,7 +228,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
         /* below the ramp's leading zeros no square root is needed */
         if (m2 <= c->gradient_zero_sq)
             return 0;
-        f = gradient_factor(grad, sqrt(m2));
+        f = ramp_at(c, grad, m2, tabled);
         if (f != 1.0) {
             a *= f;
             if (!(a > c->min_opacity))
@@ -348,7 +365,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
             nb[3] = sample_in(win[1], at + nx + x, t);
             nb[4] = sample_in(win[0], at + x, t);
             nb[5] = sample_in(win[2], at + x, t);
-            visible = classify_from(c, grad, cls, value, nb, pos, 1, &rec);
+            visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
         } else {
             nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
             nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : 0.0f;
@@ -356,7 +373,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
             nb[3] = y + 1 < ny ? sample_in(win[1], at + nx + x, t) : 0.0f;
             nb[4] = z > 0 ? sample_in(win[0], at + x, t) : 0.0f;
             nb[5] = z + 1 < nz ? sample_in(win[2], at + x, t) : 0.0f;
-            visible = classify_from(c, grad, cls, value, nb, pos, 0, &rec);
+            visible = classify_from(c, grad, cls, value, nb, pos, 0, 1, &rec);
         }
         if (visible) {
             voxel_store(out, count, format, &rec);
@@ -667,6 +684,56 @@ done:
     return st;
 }
 
+/* The largest table of the gradient ramp (ramp_at): 64 KB, in the second
+   level cache beside the volume's rows. A ramp that rises up to magnitude
+   m needs (2 m)^2 entries: 1600 for VolPack's examples (20). */
+#define RAMP_TABLE_MAX 8192u
+
+/* Where the gradient ramp g becomes flat, and its table for 8- and 16-bit
+   data (ramp_at). */
+static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_curve *g)
+{
+    size_t n = g->count, k, s;
+    double x, sq;
+
+    c->ramp_entries = 0.0;
+    c->ramp_flat_sq = INFINITY;
+    if (n == 0)
+        return SW_OK;
+    /* flat from point k on, where every later point has the last value:
+       gradient_factor gives y + (m - x_a) / (x_b - x_a) * 0 there */
+    k = n - 1;
+    while (k > 0 && g->points[k - 1].y[0] == g->points[n - 1].y[0])
+        k--;
+    x = g->points[k].x;
+    c->ramp_flat = g->points[n - 1].y[0];
+    /* the least square whose root reaches x (sqrt rounds monotonically,
+       so the squares at or above it are exactly those) */
+    sq = 0.0;
+    if (x > 0.0) {
+        sq = x * x;
+        while (sq > 0.0 && sqrt(nextafter(sq, 0.0)) >= x)
+            sq = nextafter(sq, 0.0);
+        while (sqrt(sq) < x)
+            sq = nextafter(sq, INFINITY);
+    }
+    c->ramp_flat_sq = sq;
+    if (!c->class_direct)
+        return SW_OK; /* float data: squares of any value */
+    /* 4 m^2 is an integer s for 8- and 16-bit data: central differences
+       are halves of integers, one-sided ones integers */
+    s = 4.0 * sq < RAMP_TABLE_MAX ? (size_t)ceil(4.0 * sq) : RAMP_TABLE_MAX;
+    if (s == 0)
+        return SW_OK;
+    c->ramp_by_s = ctx_alloc_array(ctx, s, sizeof(double));
+    if (c->ramp_by_s == NULL)
+        return SW_ERR_NOMEM;
+    c->ramp_entries = (double)s;
+    for (k = 0; k < s; k++)
+        c->ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
+    return SW_OK;
+}
+
 sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                          const sw_transfer *tf, const sw_render_options *opts,
                          classified *c, parallel_pool *pool)
@@ -717,6 +784,10 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     c->gradient_zero_sq = -1.0;
     for (k = 0; k < tf->gradient.count && tf->gradient.points[k].y[0] == 0.0; k++)
         c->gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
+    if (classify_ramp_table(ctx, c, &tf->gradient) != SW_OK) {
+        classify_free(ctx, c);
+        return ctx_fail_nomem(ctx, "the gradient ramp's table", RAMP_TABLE_MAX * 8);
+    }
     min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);
@@ -952,7 +1023,7 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
         if (z > 0) nb[4] = (float)volume_value(vol, i - sz);
         if (z + 1 < c->dims[2]) nb[5] = (float)volume_value(vol, i + sz);
         const float value = (float)volume_value(vol, i);
-        return classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, out);
+        return classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out);
     }
 }
 
@@ -983,6 +1054,7 @@ void classify_free(sw_context *ctx, classified *c)
     ctx_free(ctx, c->visible_before);
     ctx_free(ctx, c->near);
     ctx_free(ctx, c->class_colour);
+    ctx_free(ctx, c->ramp_by_s);
     if (!c->palette_is_classes)
         ctx_free(ctx, c->palette_rgb);
     ruler_free(ctx, &c->ruler);
@@ -995,5 +1067,6 @@ void classify_free(sw_context *ctx, classified *c)
     c->visible_before = NULL;
     c->near = NULL;
     c->class_colour = NULL;
+    c->ramp_by_s = NULL;
     c->palette_rgb = NULL;
 }

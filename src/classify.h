@@ -169,6 +169,14 @@ typedef struct classified {
     double min_opacity;
     double gradient_zero_sq;      /* the gradient ramp is 0 at magnitudes
                                      whose square is at most this (or -1) */
+    /* The gradient ramp by squared magnitude, for the streaming pass
+       (classify.c, ramp_at): from ramp_flat_sq on it is ramp_flat; below,
+       for 8- and 16-bit data, whose squared magnitudes are quarters of
+       integers s, ramp_by_s[s] for s < ramp_entries (else computed). */
+    double *ramp_by_s;
+    double ramp_entries;
+    double ramp_flat_sq;
+    double ramp_flat;
     /* Label volumes (classify_build_labels): dense working arrays. */
     float *values;                /* the samples, as float               */
     float *alpha;                 /* voxel opacity, 0 if transparent     */

@@ -246,6 +246,60 @@ static void test_fast_encoder_equals_reference(void **state)
     }
 }
 
+static void test_gradient_ramp_table(void **state)
+{
+    /* The streaming pass reads the gradient ramp from a table by squared
+       magnitude (8- and 16-bit data) and skips it where the ramp has gone
+       flat (every type); the reference encoder evaluates it voxel by
+       voxel. Ramps: flat after a rise within the table; rising beyond
+       the table's reach (magnitude 150: 90000 squares, past its 8192); a
+       constant; leading zeros and a step (two points at one magnitude). */
+    static const struct {
+        unsigned count;
+        double x[5], y[5];
+        int tabled_to_flat; /* the 8-bit table reaches the flat end */
+    } ramps[] = {
+        {4, {0, 3, 7.3, 20}, {0, 0, 0.4, 1}, 1},
+        {3, {0, 50, 150}, {0.2, 0.3, 1}, 0},
+        {1, {10}, {0.5}, 1},
+        {5, {0, 2, 9, 9, 30}, {0, 0, 0.3, 0.7, 0.9}, 1},
+    };
+    static const sw_scalar_type types[] = {SW_UINT8, SW_UINT16, SW_FLOAT32};
+    unsigned r, t;
+    (void)state;
+    for (r = 0; r < sizeof(ramps) / sizeof(ramps[0]); r++)
+        for (t = 0; t < 3; t++) {
+            sw_volume *vol = make_volume_of(29, 13, 9, types[t]);
+            sw_transfer *tf;
+            sw_render_options o;
+            classified c;
+            unsigned i;
+            assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
+            for (i = 0; i < ramps[r].count; i++)
+                assert_int_equal(sw_transfer_add_gradient(tf, ramps[r].x[i], ramps[r].y[i]),
+                                 SW_OK);
+            sw_render_options_init(&o);
+            o.min_opacity = 0.02;
+            assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+            /* the fast ways are taken: a table for integers, a flat end */
+            if (types[t] == SW_FLOAT32) {
+                assert_true(c.ramp_entries == 0.0);
+            } else {
+                assert_true(c.ramp_entries > 0.0);
+                assert_int_equal(c.ramp_entries >= 4.0 * c.ramp_flat_sq,
+                                 ramps[r].tabled_to_flat);
+            }
+            assert_true(c.ramp_flat == ramps[r].y[ramps[r].count - 1]);
+            assert_true(c.nontransparent > 0);
+            assert_encodings_match_reference(&c, 1);
+            classify_free(ctx, &c);
+            sw_transfer_destroy(tf);
+            sw_volume_destroy(vol);
+        }
+}
+
 static void test_clear_runs_skipped_exactly(void **state)
 {
     /* 8- and 16-bit integers, opacity a step at class K (value K + the
@@ -511,6 +565,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_every_axis),
         cmocka_unit_test(test_fast_encoder_equals_reference),
+        cmocka_unit_test(test_gradient_ramp_table),
         cmocka_unit_test(test_clear_runs_skipped_exactly),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
         cmocka_unit_test(test_step_codes),
