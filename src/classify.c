@@ -20,6 +20,9 @@
 
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "cpu.h"
 #include "parallel.h"
@@ -176,22 +179,68 @@ static inline int near_visible(const classified *c, const uint32_t pos[3])
     return (int)((w >> (pos[0] & 63)) & 1);
 }
 
+/* The step code (or, for pre-integration, the ramp's factor) of a voxel
+   of class cls that passed its class's test, from its squared gradient
+   magnitude m2 (read only when the ramp has points); 0 if the voxel is
+   transparent. */
+SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls,
+                           double m2, int tabled, uint16_t *code)
+{
+    double a = c->class_alpha[cls], f;
+    if (c->by_range) {
+        /* the compositor classifies the samples: the record holds the
+           class, the normal and, in place of a step code, the gradient
+           ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
+        uint32_t q;
+        f = 1.0;
+        if (grad->count > 0)
+            f = m2 <= c->gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
+        q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
+        if (q == 0)
+            return 0;
+        *code = (uint16_t)(q < VOXEL_CODES ? q : VOXEL_CODES - 1);
+        return 1;
+    }
+    if (grad->count > 0) {
+        /* below the ramp's leading zeros no square root is needed */
+        if (m2 <= c->gradient_zero_sq)
+            return 0;
+        f = ramp_at(c, grad, m2, tabled);
+        if (f != 1.0) {
+            a *= f;
+            if (!(a > c->min_opacity))
+                return 0;
+            *code = classify_code(c, a);
+            return 1;
+        }
+    }
+    /* the class's own opacity: its code is known (no logarithm) */
+    *code = c->class_code[cls];
+    return 1;
+}
+
+/* Off every face: what classify_from's loop computes, without its tests. */
+SW_INLINE void interior_gradient(const float nb[6], double g[3])
+{
+    unsigned axis;
+    for (axis = 0; axis < 3; axis++)
+        g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+}
+
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
                             float value, const float nb[6], const uint32_t pos[3],
                             int interior, int tabled, voxel_record *out)
 {
-    double a = c->class_alpha[cls], g[3];
+    double g[3], m2 = 0.0;
     unsigned axis;
     if (c->by_range) {
         if (!near_visible(c, pos))
             return 0;
-    } else if (!(a > c->min_opacity)) {
+    } else if (!(c->class_alpha[cls] > c->min_opacity)) {
         return 0;
     }
     if (interior) {
-        /* off every face: what the loop below computes, without its tests */
-        for (axis = 0; axis < 3; axis++)
-            g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+        interior_gradient(nb, g);
     } else {
         for (axis = 0; axis < 3; axis++) {
             uint32_t n = c->dims[axis];
@@ -205,41 +254,10 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
                 g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
         }
     }
-    if (c->by_range) {
-        /* the compositor classifies the samples: the record holds the
-           class, the normal and, in place of a step code, the gradient
-           ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
-        double f = 1.0;
-        uint32_t q;
-        if (grad->count > 0) {
-            double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-            f = m2 <= c->gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
-        }
-        q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
-        if (q == 0)
-            return 0;
-        out->code = (uint16_t)(q < VOXEL_CODES ? q : VOXEL_CODES - 1);
-        out->colour = c->class_colour[cls];
-        out->normal = normal_of(c, g);
-        return 1;
-    }
-    if (grad->count > 0) {
-        double m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2], f;
-        /* below the ramp's leading zeros no square root is needed */
-        if (m2 <= c->gradient_zero_sq)
-            return 0;
-        f = ramp_at(c, grad, m2, tabled);
-        if (f != 1.0) {
-            a *= f;
-            if (!(a > c->min_opacity))
-                return 0;
-            out->code = classify_code(c, a);
-            goto coded;
-        }
-    }
-    /* the class's own opacity: its code is known (no logarithm) */
-    out->code = c->class_code[cls];
-coded:
+    if (grad->count > 0)
+        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
+        return 0;
     out->colour = c->class_colour[cls];
     out->normal = normal_of(c, g);
     return 1;
@@ -267,6 +285,7 @@ typedef struct classify_job {
     slice_out *slices;
     float *window;           /* per thread: 3 slices of samples         */
     uint8_t *scratch;        /* per thread: one slice of stored records */
+    double *squares;         /* per thread: a row's squared gradients   */
     parallel_counter next;
     int failed;              /* an allocation failed                    */
 } classify_job;
@@ -285,43 +304,131 @@ SW_INLINE float sample_in(const void *p, size_t i, sw_scalar_type t)
     }
 }
 
-/* The class of a value: for 8- and 16-bit integer data the value less the
-   type's lowest (class_of's arithmetic gives exactly that), else class_of. */
-SW_INLINE uint32_t class_quick(const classified *c, float value, int direct)
+#if defined(__SSE2__)
+/* Eight 8-bit samples at p as 16-bit lanes; signed ones offset by 128
+   (their top bit flipped), which leaves their differences alone. */
+SW_INLINE __m128i widen8(const uint8_t *p, int is_signed)
 {
-    return direct ? (uint32_t)((int32_t)value - (int32_t)c->class_lo) : class_of(c, value);
+    __m128i v = _mm_loadl_epi64((const __m128i *)(const void *)p);
+    if (is_signed)
+        v = _mm_xor_si128(v, _mm_set1_epi8((char)0x80));
+    return _mm_unpacklo_epi8(v, _mm_setzero_si128());
+}
+
+/* The square of a - b, 16-bit lanes: |a - b| <= 255, so the low 16 bits
+   of the product are the square itself, whatever the sign. */
+SW_INLINE __m128i square_of_difference(__m128i a, __m128i b)
+{
+    const __m128i d = _mm_sub_epi16(a, b);
+    return _mm_mullo_epi16(d, d);
+}
+#endif
+
+/* The squared gradient magnitudes of an interior row's voxels x0 .. x1 - 1
+   (each off every face). 8-bit data: central differences are integers d
+   of at most 255, and 4 m2 = d0^2 + d1^2 + d2^2 exactly, eight voxels at a
+   time (SSE2) into sq8; m2 = sq8[x] / 4 is then classify_from's m2 to the
+   bit. Other types: m2 itself, as classify_from computes it, into sq. */
+SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uint32_t x0,
+                           uint32_t x1, int32_t *sq8, double *sq, sw_scalar_type t)
+{
+    uint32_t x = x0;
+    if (t == SW_UINT8 || t == SW_INT8) {
+        const int sgn = t == SW_INT8;
+        const uint8_t *m = (const uint8_t *)win[1] + at, *below = (const uint8_t *)win[0] + at;
+        const uint8_t *above = (const uint8_t *)win[2] + at, *up = m + nx, *down = m - nx;
+#if defined(__SSE2__)
+        const __m128i zero = _mm_setzero_si128();
+        for (; x + 8 <= x1; x += 8) {
+            const __m128i a = square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn));
+            const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn));
+            const __m128i d = square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn));
+            const __m128i lo = _mm_add_epi32(
+                _mm_add_epi32(_mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(b, zero)),
+                _mm_unpacklo_epi16(d, zero));
+            const __m128i hi = _mm_add_epi32(
+                _mm_add_epi32(_mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(b, zero)),
+                _mm_unpackhi_epi16(d, zero));
+            _mm_storeu_si128((__m128i *)(void *)(sq8 + x), lo);
+            _mm_storeu_si128((__m128i *)(void *)(sq8 + x + 4), hi);
+        }
+#endif
+        for (; x < x1; x++) {
+            const int32_t a = (sgn ? (int8_t)m[x + 1] - (int8_t)m[x - 1] : m[x + 1] - m[x - 1]);
+            const int32_t b = (sgn ? (int8_t)up[x] - (int8_t)down[x] : up[x] - down[x]);
+            const int32_t d = (sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x]);
+            sq8[x] = a * a + b * b + d * d;
+        }
+        return;
+    }
+    for (; x < x1; x++) {
+        float nb[6];
+        double g[3];
+        nb[0] = sample_in(win[1], at + x - 1, t);
+        nb[1] = sample_in(win[1], at + x + 1, t);
+        nb[2] = sample_in(win[1], at - nx + x, t);
+        nb[3] = sample_in(win[1], at + nx + x, t);
+        nb[4] = sample_in(win[0], at + x, t);
+        nb[5] = sample_in(win[2], at + x, t);
+        interior_gradient(nb, g);
+        sq[x] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    }
+}
+
+/* Sample i of an 8- or 16-bit integer window slice, as an integer. */
+SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8: return ((const uint8_t *)p)[i];
+    case SW_INT8: return ((const int8_t *)p)[i];
+    case SW_UINT16: return ((const uint16_t *)p)[i];
+    default: return ((const int16_t *)p)[i];
+    }
 }
 
 /* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
    off every face (interior) take the gradient without the face tests and
-   their neighbours without bounds tests. */
-SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
-                                const void *const win[3], uint8_t *out, uint32_t count,
-                                uint64_t *bits, sw_scalar_type t)
+   their neighbours without bounds tests; where the gradient ramp has
+   points, their squared magnitudes come from row_squares, from the row's
+   first candidate on, and a voxel the ramp makes transparent never reads
+   its neighbours. The records and bits written alias nothing read here
+   (restrict), so the tables' addresses stay in registers. */
+SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, uint32_t z,
+                                const void *const win[3], uint8_t *restrict out,
+                                uint32_t count, uint64_t *restrict bits, sw_scalar_type t)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const tf_curve *grad = &job->tf->gradient;
     const voxel_format format = c->format;
-    const int direct = t != SW_FLOAT32;
+    const int direct = t != SW_FLOAT32, eight_bit = t == SW_UINT8 || t == SW_INT8;
     const size_t at = (size_t)y * nx;
     const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
+    const int by_range = c->by_range;
+    const int squares = row_inside && grad->count > 0;
+    const uint8_t *const candidate = c->candidate;
+    const uint64_t *const near = by_range ? c->near + ((size_t)z * ny + y) * c->row_words : NULL;
+    uint64_t *const row_bits = bits + (size_t)y * c->row_words;
+    const int32_t least = (int32_t)c->class_lo; /* direct types: class = value - least */
     /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
        each lane holds the class once signed types have their top bit
        flipped (class = value - the type's least); see the loop */
     const int wide = t == SW_UINT16 || t == SW_INT16;
+    const int skip_runs = direct && c->clear_below != 0;
     const uint32_t lanes = wide ? 4 : 8;
     const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
     const uint64_t top = ones << (wide ? 15 : 7);
     const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
     const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->clear_below) * ones;
-    uint32_t x;
+    const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
+    double *sq = job->squares + (size_t)thread * nx;
+    int32_t *sq8 = (int32_t *)(void *)sq; /* the same memory: 8-bit data use this */
+    uint32_t x, sq_from = nx; /* squares are known for x >= sq_from */
 
     for (x = 0; x < nx; x++) {
-        if (c->by_range) {
+        if (by_range) {
             /* pre-integration keeps only voxels near a visible class: the
                next near one from the row's bits, a word at a time */
-            const uint64_t *near = c->near + ((size_t)z * ny + y) * c->row_words;
             const uint64_t w = near[x >> 6] >> (x & 63);
             if (w == 0) {
                 x |= 63; /* the loop's x++ goes to the next word */
@@ -332,20 +439,17 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
                 continue;
             }
         }
-        const float value = sample_in(win[1], at + x, t);
-        const uint32_t cls = class_quick(c, value, direct);
-        float nb[6];
+        const uint32_t cls = direct ? (uint32_t)(sample_int(win[1], at + x, t) - least)
+                                    : class_of(c, sample_in(win[1], at + x, t));
         voxel_record rec;
-        int visible;
         /* most voxels are clear by their class alone */
-        if (!c->candidate[cls]) {
-            if (t != SW_FLOAT32 && c->clear_below != 0) {
+        if (!candidate[cls]) {
+            if (skip_runs) {
                 /* and come in runs: the next samples a word at once, all
                    of class below the least candidate class k when no lane
                    of w + (H - k) or of w has its top bit, H the lane's top
                    bit (a lane of H or more may carry into the next and
                    spoil its test, which then only fails to skip) */
-                const uint8_t *row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
                 uint64_t w;
                 while (x + lanes + 1 <= nx) {
                     memcpy(&w, row + (size_t)(x + 1) * (wide ? 2 : 1), sizeof(w));
@@ -357,29 +461,53 @@ SW_INLINE uint32_t classify_row(classify_job *job, uint32_t y, uint32_t z,
             }
             continue;
         }
-        const uint32_t pos[3] = {x, y, z};
-        if (row_inside && x > 0 && x + 1 < nx) {
+        if (squares && x > 0 && x + 1 < nx) {
+            float nb[6];
+            double g[3];
+            if (x < sq_from) {
+                row_squares(win, at, nx, x, nx - 1, sq8, sq, t);
+                sq_from = x;
+            }
+            /* the class's test is the candidate's (or the near bit's) */
+            if (!opacity_code(c, grad, cls, eight_bit ? sq8[x] * 0.25 : sq[x], 1, &rec.code))
+                continue;
             nb[0] = sample_in(win[1], at + x - 1, t);
             nb[1] = sample_in(win[1], at + x + 1, t);
             nb[2] = sample_in(win[1], at - nx + x, t);
             nb[3] = sample_in(win[1], at + nx + x, t);
             nb[4] = sample_in(win[0], at + x, t);
             nb[5] = sample_in(win[2], at + x, t);
-            visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
+            interior_gradient(nb, g);
+            rec.colour = c->class_colour[cls];
+            rec.normal = normal_of(c, g);
         } else {
-            nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
-            nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : 0.0f;
-            nb[2] = y > 0 ? sample_in(win[1], at - nx + x, t) : 0.0f;
-            nb[3] = y + 1 < ny ? sample_in(win[1], at + nx + x, t) : 0.0f;
-            nb[4] = z > 0 ? sample_in(win[0], at + x, t) : 0.0f;
-            nb[5] = z + 1 < nz ? sample_in(win[2], at + x, t) : 0.0f;
-            visible = classify_from(c, grad, cls, value, nb, pos, 0, 1, &rec);
+            const float value = sample_in(win[1], at + x, t);
+            const uint32_t pos[3] = {x, y, z};
+            float nb[6];
+            int visible;
+            if (row_inside && x > 0 && x + 1 < nx) {
+                nb[0] = sample_in(win[1], at + x - 1, t);
+                nb[1] = sample_in(win[1], at + x + 1, t);
+                nb[2] = sample_in(win[1], at - nx + x, t);
+                nb[3] = sample_in(win[1], at + nx + x, t);
+                nb[4] = sample_in(win[0], at + x, t);
+                nb[5] = sample_in(win[2], at + x, t);
+                visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
+            } else {
+                nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
+                nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : 0.0f;
+                nb[2] = y > 0 ? sample_in(win[1], at - nx + x, t) : 0.0f;
+                nb[3] = y + 1 < ny ? sample_in(win[1], at + nx + x, t) : 0.0f;
+                nb[4] = z > 0 ? sample_in(win[0], at + x, t) : 0.0f;
+                nb[5] = z + 1 < nz ? sample_in(win[2], at + x, t) : 0.0f;
+                visible = classify_from(c, grad, cls, value, nb, pos, 0, 1, &rec);
+            }
+            if (!visible)
+                continue;
         }
-        if (visible) {
-            voxel_store(out, count, format, &rec);
-            bits[(size_t)y * c->row_words + (x >> 6)] |= (uint64_t)1 << (x & 63);
-            count++;
-        }
+        voxel_store(out, count, format, &rec);
+        row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+        count++;
     }
     return count;
 }
@@ -399,11 +527,11 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
 
     for (y = 0; y < ny; y++) {
         switch (t) {
-        case SW_UINT8: count = classify_row(job, y, z, win, out, count, bits, SW_UINT8); break;
-        case SW_INT8: count = classify_row(job, y, z, win, out, count, bits, SW_INT8); break;
-        case SW_UINT16: count = classify_row(job, y, z, win, out, count, bits, SW_UINT16); break;
-        case SW_INT16: count = classify_row(job, y, z, win, out, count, bits, SW_INT16); break;
-        default: count = classify_row(job, y, z, win, out, count, bits, SW_FLOAT32); break;
+        case SW_UINT8: count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT8); break;
+        case SW_INT8: count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT8); break;
+        case SW_UINT16: count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT16); break;
+        case SW_INT16: count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT16); break;
+        default: count = classify_row(job, thread, y, z, win, out, count, bits, SW_FLOAT32); break;
         }
     }
     job->slices[z].count = count;
@@ -524,14 +652,16 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
 #define NEAR_REACH 2
 
 /* The classes of samples first .. first + n - 1: 8- and 16-bit integers
-   read in place and classed as the streaming pass does (class_quick), the
-   other types through volume_value and class_of. */
+   read in place and classed as the streaming pass does (the value less the
+   type's least: class_of's arithmetic gives exactly that), the other types
+   through volume_value and class_of. */
 SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
                              uint32_t *out)
 {
+    const int32_t least = (int32_t)c->class_lo;
     size_t i;
     for (i = 0; i < n; i++)
-        out[i] = class_quick(c, sample_in(c->vol->samples, first + i, t), 1);
+        out[i] = (uint32_t)(sample_int(c->vol->samples, first + i, t) - least);
 }
 
 static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
@@ -817,7 +947,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                                  : ctx_alloc_array(ctx, (size_t)nthreads * 3,
                                                    slice * sizeof(float));
     job.scratch = ctx_alloc_array(ctx, nthreads, slice * voxel_bytes(c->format));
-    if (!job.slices || (!c->class_direct && !job.window) || !job.scratch) {
+    job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * sizeof(double));
+    if (!job.slices || (!c->class_direct && !job.window) || !job.scratch || !job.squares) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
     }
@@ -855,6 +986,7 @@ done:
     ctx_free(ctx, job.slices);
     ctx_free(ctx, job.window);
     ctx_free(ctx, job.scratch);
+    ctx_free(ctx, job.squares);
     if (st != SW_OK)
         classify_free(ctx, c);
     (void)t;
