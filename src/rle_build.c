@@ -169,44 +169,52 @@ SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
 }
 
 /*
- * 3. The x encoding (scanline s = x * nz + z, position y) by z slices, or
- * the y encoding (scanline s = y * nx + x, position z) by y rows. Counting
- * reads only the bits; filling takes the records from the z encoding,
- * whose voxels are in memory order.
+ * 3. The x encoding (scanline s = x * nz + z, position y) by columns of 64
+ * x, or the y encoding (scanline s = y * nx + x, position z) by y rows.
+ * Either way a thread owns whole scanlines, a contiguous range of them, so
+ * that its counters, cursors, runs and records share no cache line with
+ * another thread's but at the ends (blocks of z for the x encoding had
+ * both threads writing the lines where blocks met, for every x: counting
+ * took 24 ms on two threads against 4 on one, MRI 256^3). Counting reads
+ * only the bits; filling takes the records from the z encoding, whose
+ * voxels are in memory order: a row's first record of a column lies past
+ * the visible voxels of the columns before it.
  */
-#define XY_Z_BLOCK 16u
-
 SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const size_t row_words = job->row_words;
     const rle_volume *rz = &job->rle[2];
     rle_volume *r = &job->rle[job->axis];
-    uint32_t item, inner, x;
+    const uint32_t items = along_x ? (uint32_t)row_words : ny;
+    uint32_t item, x;
 
-    /* x: scanline s = x nz + z, so neighbouring z are neighbouring
-       scanlines, their cursors in one cache line: a thread takes
-       XY_Z_BLOCK slices at once (one slice a thread had both threads
-       writing every line, and two threads encoded slower than one), and
-       walks them y by y, so a line serves its slices while it is hot */
-    const uint32_t items = along_x ? (nz + XY_Z_BLOCK - 1) / XY_Z_BLOCK : ny;
     while ((item = parallel_next(&job->next, 1)) < items) {
-        const uint32_t z0 = along_x ? item * XY_Z_BLOCK : 0;
-        const uint32_t z1 = along_x ? (z0 + XY_Z_BLOCK < nz ? z0 + XY_Z_BLOCK : nz) : 0;
-        const uint32_t ninner = along_x ? ny * (z1 - z0) : nz;
-        for (inner = 0; inner < ninner; inner++) {
-            uint32_t z = along_x ? z0 + inner % (z1 - z0) : inner;
-            uint32_t y = along_x ? inner / (z1 - z0) : item;
-            size_t row = (size_t)z * ny + y;
-            uint64_t rec = rz->voxel_start[row];
-            const uint64_t *w = job->bits + row * job->row_words;
+        /* x: the column of words `item`, every row; y: row y = item of
+           every slice, every word */
+        const uint32_t w0 = along_x ? item : 0;
+        const uint32_t w1 = along_x ? item + 1 : (uint32_t)row_words;
+        const uint32_t nouter = along_x ? nz * ny : nz;
+        uint32_t outer;
+        for (outer = 0; outer < nouter; outer++) {
+            const uint32_t z = along_x ? outer / ny : outer;
+            const uint32_t y = along_x ? outer % ny : item;
+            const size_t row = (size_t)z * ny + y;
+            const uint64_t *w = job->bits + row * row_words;
             /* the row one position back along the scanlines (y - 1 for x,
                z - 1 for y): a voxel whose neighbour there is clear starts
                a run */
             const int has_prev = along_x ? y > 0 : z > 0;
-            const uint64_t *pw = has_prev ? w - (along_x ? 1 : ny) * job->row_words : NULL;
+            const uint64_t *pw = has_prev ? w - (along_x ? 1 : ny) * row_words : NULL;
+            uint64_t rec = 0;
             uint32_t word;
-            for (word = 0; word < job->row_words; word++) {
+            if (fill) {
+                rec = rz->voxel_start[row];
+                for (word = 0; word < w0; word++)
+                    rec += (uint64_t)__builtin_popcountll(w[word]);
+            }
+            for (word = w0; word < w1; word++) {
                 uint64_t m = w[word];
                 const uint64_t starts = m & ~(pw != NULL ? pw[word] : 0);
                 while (m != 0) {

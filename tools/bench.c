@@ -668,7 +668,7 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     sw_renderer_destroy(sw.r);
     {
         double vp_prep[PREP_RUNS], vp_cls[PREP_RUNS], sw_prep[2][PREP_RUNS];
-        double sw_cls[PREP_RUNS], sw_enc[PREP_RUNS];
+        double sw_cls[2][PREP_RUNS], sw_enc[2][PREP_RUNS];
         for (i = 0; i < PREP_RUNS; i++) {
             if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err,
                                 sizeof(err)) != 0)
@@ -678,11 +678,14 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
             if (i + 1 < PREP_RUNS)
                 bench_vp_destroy(vp); /* the last one renders */
             sw_prep[1][i] = sw_side_prep(&sw, &o[2]);
+            sw_renderer_get_stats(sw.r, &st);
+            sw_cls[1][i] = st.classify_ms;
+            sw_enc[1][i] = st.encode_ms;
             sw_renderer_destroy(sw.r);
             sw_prep[0][i] = sw_side_prep(&sw, &o[1]);
             sw_renderer_get_stats(sw.r, &st);
-            sw_cls[i] = st.classify_ms;
-            sw_enc[i] = st.encode_ms;
+            sw_cls[0][i] = st.classify_ms;
+            sw_enc[0][i] = st.encode_ms;
             if (i + 1 < PREP_RUNS)
                 sw_renderer_destroy(sw.r); /* the last one renders */
         }
@@ -693,8 +696,8 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
         res.prep_ms[1] = res.prep_ms[SIDE_CUBIC] = median_of(sw_prep[0], PREP_RUNS);
         res.prep_ms[2] = median_of(sw_prep[1], PREP_RUNS);
         for (k = 1; k < NSIDES; k++) {
-            res.classify_ms[k] = median_of(sw_cls, PREP_RUNS);
-            res.encode_ms[k] = median_of(sw_enc, PREP_RUNS);
+            res.classify_ms[k] = median_of(sw_cls[k == 2], PREP_RUNS);
+            res.encode_ms[k] = median_of(sw_enc[k == 2], PREP_RUNS);
             res.classified_bytes[k] = st.rle_bytes;
         }
     }
@@ -789,10 +792,10 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
            r->frame[0].median / r->frame[SIDE_CUBIC].median);
     printf("   VolPack prep / shearwarp prep:     %.2fx (1 thread), %.2fx (2 threads)\n",
            r->prep_ms[0] / r->prep_ms[1], r->prep_ms[0] / r->prep_ms[2]);
-    printf("   shearwarp prep split (1 thread): classify %.1f ms, encode %.1f ms; "
-           "VolPack: normals %.1f ms, classify+encode %.1f ms\n",
-           r->classify_ms[1], r->encode_ms[1], r->prep_ms[0] - r->classify_ms[0],
-           r->classify_ms[0]);
+    printf("   shearwarp prep split (1 / 2 threads): classify %.1f / %.1f ms, encode %.1f / "
+           "%.1f ms; VolPack: normals %.1f ms, classify+encode %.1f ms\n",
+           r->classify_ms[1], r->classify_ms[2], r->encode_ms[1], r->encode_ms[2],
+           r->prep_ms[0] - r->classify_ms[0], r->classify_ms[0]);
     printf("   classified bytes shearwarp / VolPack: %.2f; shearwarp's hot loops: %s\n",
            (double)r->classified_bytes[1] / (double)r->classified_bytes[0],
            r->isa == SW_ISA_AVX2 ? "x86-64-v3 (AVX2)" : "baseline");
