@@ -324,44 +324,14 @@ SW_INLINE __m128i square_of_difference(__m128i a, __m128i b)
 }
 #endif
 
-/* The squared gradient magnitudes of an interior row's voxels x0 .. x1 - 1
-   (each off every face). 8-bit data: central differences are integers d
-   of at most 255, and 4 m2 = d0^2 + d1^2 + d2^2 exactly, eight voxels at a
-   time (SSE2) into sq8; m2 = sq8[x] / 4 is then classify_from's m2 to the
-   bit. Other types: m2 itself, as classify_from computes it, into sq. */
+/* The squared gradient magnitudes m2 of an interior row's voxels x0 .. x1 - 1
+   (each off every face) of 16-bit or float data, as classify_from computes
+   them (8-bit rows: squares_and_mask8). */
 SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uint32_t x0,
-                           uint32_t x1, int32_t *sq8, double *sq, sw_scalar_type t)
+                           uint32_t x1, double *sq, sw_scalar_type t)
 {
-    uint32_t x = x0;
-    if (t == SW_UINT8 || t == SW_INT8) {
-        const int sgn = t == SW_INT8;
-        const uint8_t *m = (const uint8_t *)win[1] + at, *below = (const uint8_t *)win[0] + at;
-        const uint8_t *above = (const uint8_t *)win[2] + at, *up = m + nx, *down = m - nx;
-#if defined(__SSE2__)
-        const __m128i zero = _mm_setzero_si128();
-        for (; x + 8 <= x1; x += 8) {
-            const __m128i a = square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn));
-            const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn));
-            const __m128i d = square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn));
-            const __m128i lo = _mm_add_epi32(
-                _mm_add_epi32(_mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(b, zero)),
-                _mm_unpacklo_epi16(d, zero));
-            const __m128i hi = _mm_add_epi32(
-                _mm_add_epi32(_mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(b, zero)),
-                _mm_unpackhi_epi16(d, zero));
-            _mm_storeu_si128((__m128i *)(void *)(sq8 + x), lo);
-            _mm_storeu_si128((__m128i *)(void *)(sq8 + x + 4), hi);
-        }
-#endif
-        for (; x < x1; x++) {
-            const int32_t a = (sgn ? (int8_t)m[x + 1] - (int8_t)m[x - 1] : m[x + 1] - m[x - 1]);
-            const int32_t b = (sgn ? (int8_t)up[x] - (int8_t)down[x] : up[x] - down[x]);
-            const int32_t d = (sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x]);
-            sq8[x] = a * a + b * b + d * d;
-        }
-        return;
-    }
-    for (; x < x1; x++) {
+    uint32_t x;
+    for (x = x0; x < x1; x++) {
         float nb[6];
         double g[3];
         nb[0] = sample_in(win[1], at + x - 1, t);
@@ -375,6 +345,55 @@ SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uin
     }
 }
 
+/* Voxels xb .. xe - 1 (xe - xb <= 64) of an interior 8-bit row: into sq8,
+   4 m2 = d0^2 + d1^2 + d2^2, exact in integers (central differences d are
+   integers of at most 255; m2 = sq8[x] / 4 is classify_from's to the bit);
+   returned, bit x - xb set for each voxel that may be visible: class at
+   least K (the least candidate class) and 4 m2 above Z (the ramp's zero
+   end). Eight voxels at a time with SSE2. */
+SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32_t nx,
+                                     uint32_t xb, uint32_t xe, int32_t Z, int32_t K,
+                                     int32_t *sq8, sw_scalar_type t)
+{
+    const int sgn = t == SW_INT8;
+    const uint8_t *m = (const uint8_t *)win[1] + at, *below = (const uint8_t *)win[0] + at;
+    const uint8_t *above = (const uint8_t *)win[2] + at, *up = m + nx, *down = m - nx;
+    uint64_t mask = 0;
+    uint32_t x = xb;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128(), z4 = _mm_set1_epi32(Z);
+    const __m128i k = _mm_set1_epi16((short)(K - 1));
+    for (; x + 8 <= xe; x += 8) {
+        const __m128i a = square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn));
+        const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn));
+        const __m128i d = square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn));
+        const __m128i lo = _mm_add_epi32(
+            _mm_add_epi32(_mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(b, zero)),
+            _mm_unpacklo_epi16(d, zero));
+        const __m128i hi = _mm_add_epi32(
+            _mm_add_epi32(_mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(b, zero)),
+            _mm_unpackhi_epi16(d, zero));
+        /* widened, a signed sample is its class (value + 128) */
+        const __m128i steep = _mm_packs_epi32(_mm_cmpgt_epi32(lo, z4), _mm_cmpgt_epi32(hi, z4));
+        const __m128i maybe = _mm_and_si128(steep, _mm_cmpgt_epi16(widen8(m + x, sgn), k));
+        _mm_storeu_si128((__m128i *)(void *)(sq8 + x), lo);
+        _mm_storeu_si128((__m128i *)(void *)(sq8 + x + 4), hi);
+        mask |= (uint64_t)((uint32_t)_mm_movemask_epi8(_mm_packs_epi16(maybe, zero)) & 0xffu)
+                << (x - xb);
+    }
+#endif
+    for (; x < xe; x++) {
+        const int32_t a = sgn ? (int8_t)m[x + 1] - (int8_t)m[x - 1] : m[x + 1] - m[x - 1];
+        const int32_t b = sgn ? (int8_t)up[x] - (int8_t)down[x] : up[x] - down[x];
+        const int32_t d = sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x];
+        const int32_t cls = sgn ? (int8_t)m[x] + 128 : m[x];
+        sq8[x] = a * a + b * b + d * d;
+        if (sq8[x] > Z && cls >= K)
+            mask |= (uint64_t)1 << (x - xb);
+    }
+    return mask;
+}
+
 /* Sample i of an 8- or 16-bit integer window slice, as an integer. */
 SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
 {
@@ -384,6 +403,66 @@ SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
     case SW_UINT16: return ((const uint16_t *)p)[i];
     default: return ((const int16_t *)p)[i];
     }
+}
+
+/* The interior of an 8-bit row with a gradient ramp, from its first
+   candidate x0 to its last voxel but one, 64 voxels a block: only the
+   voxels squares_and_mask8 (and, for pre-integration, the near bits) leave
+   are visited, the class's and the ramp's tests then made exactly. Most
+   candidates of a head are inside tissue of even value, where the ramp is
+   0: three quarters of brainsmall's. */
+SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
+                                  const void *const win[3], size_t at, uint32_t x0,
+                                  const uint64_t *near, int32_t *sq8, uint8_t *restrict out,
+                                  uint32_t count, uint64_t *restrict row_bits,
+                                  sw_scalar_type t)
+{
+    const uint32_t nx = c->dims[0], x1 = nx - 1;
+    const voxel_format format = c->format;
+    const uint8_t *const candidate = c->candidate;
+    const int32_t least = (int32_t)c->class_lo;
+    const double z4 = 4.0 * c->gradient_zero_sq;
+    /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
+    const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
+    const int32_t K = (int32_t)c->clear_below;
+    uint32_t xb;
+
+    for (xb = x0; xb < x1; xb += 64) {
+        const uint32_t xe = xb + 64 < x1 ? xb + 64 : x1;
+        uint64_t mask = squares_and_mask8(win, at, nx, xb, xe, Z, K, sq8, t);
+        if (near != NULL) {
+            const uint32_t shift = xb & 63;
+            const size_t w = xb >> 6;
+            uint64_t bits = near[w] >> shift;
+            if (shift != 0 && w + 1 < c->row_words)
+                bits |= near[w + 1] << (64 - shift);
+            mask &= bits;
+        }
+        while (mask != 0) {
+            const uint32_t x = xb + (uint32_t)__builtin_ctzll(mask);
+            const uint32_t cls = (uint32_t)(sample_int(win[1], at + x, t) - least);
+            voxel_record rec;
+            float nb[6];
+            double g[3];
+            mask &= mask - 1;
+            /* the class's test is the candidate's (or the near bit's) */
+            if (!candidate[cls] || !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code))
+                continue;
+            nb[0] = sample_in(win[1], at + x - 1, t);
+            nb[1] = sample_in(win[1], at + x + 1, t);
+            nb[2] = sample_in(win[1], at - nx + x, t);
+            nb[3] = sample_in(win[1], at + nx + x, t);
+            nb[4] = sample_in(win[0], at + x, t);
+            nb[5] = sample_in(win[2], at + x, t);
+            interior_gradient(nb, g);
+            rec.colour = c->class_colour[cls];
+            rec.normal = normal_of(c, g);
+            voxel_store(out, count, format, &rec);
+            row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+            count++;
+        }
+    }
+    return count;
 }
 
 /* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
@@ -461,15 +540,20 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
             }
             continue;
         }
+        if (squares && eight_bit && x > 0 && x + 1 < nx) {
+            count = classify_rest8(c, grad, win, at, x, near, sq8, out, count, row_bits, t);
+            x = nx - 2; /* the loop goes on to the row's last voxel */
+            continue;
+        }
         if (squares && x > 0 && x + 1 < nx) {
             float nb[6];
             double g[3];
             if (x < sq_from) {
-                row_squares(win, at, nx, x, nx - 1, sq8, sq, t);
+                row_squares(win, at, nx, x, nx - 1, sq, t);
                 sq_from = x;
             }
             /* the class's test is the candidate's (or the near bit's) */
-            if (!opacity_code(c, grad, cls, eight_bit ? sq8[x] * 0.25 : sq[x], 1, &rec.code))
+            if (!opacity_code(c, grad, cls, sq[x], 1, &rec.code))
                 continue;
             nb[0] = sample_in(win[1], at + x - 1, t);
             nb[1] = sample_in(win[1], at + x + 1, t);

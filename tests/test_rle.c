@@ -68,6 +68,11 @@ static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scala
         for (i = 0; i < (size_t)nx * ny * nz; i++)
             wide[i] = data[i];
         d.type = SW_UINT16;
+    } else if (type == SW_INT8) {
+        /* the same values less 128, in place: the signed lanes' paths */
+        for (i = 0; i < (size_t)nx * ny * nz; i++)
+            data[i] = (uint8_t)(int8_t)(data[i] - 128);
+        d.type = SW_INT8;
     } else if (type == SW_FLOAT32) {
         /* as float: classes over the range, slices converted to float */
         real = malloc((size_t)nx * ny * nz * sizeof(float));
@@ -264,19 +269,22 @@ static void test_gradient_ramp_table(void **state)
         {1, {10}, {0.5}, 1},
         {5, {0, 2, 9, 9, 30}, {0, 0, 0.3, 0.7, 0.9}, 1},
     };
-    static const sw_scalar_type types[] = {SW_UINT8, SW_UINT16, SW_FLOAT32};
+    static const sw_scalar_type types[] = {SW_UINT8, SW_INT8, SW_UINT16, SW_FLOAT32};
     unsigned r, t;
     (void)state;
     for (r = 0; r < sizeof(ramps) / sizeof(ramps[0]); r++)
-        for (t = 0; t < 3; t++) {
-            sw_volume *vol = make_volume_of(29, 13, 9, types[t]);
+        for (t = 0; t < 4; t++) {
+            /* rows of 77: a full block of 64 voxels and a partial one, each
+               in groups of 8 and a tail (classify_rest8) */
+            sw_volume *vol = make_volume_of(77, 13, 9, types[t]);
             sw_transfer *tf;
             sw_render_options o;
             classified c;
             unsigned i;
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-            assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
-            assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
+            const double least = types[t] == SW_INT8 ? -128.0 : 0.0;
+            assert_int_equal(sw_transfer_add_opacity(tf, 30 + least, 0.0), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 200 + least, 1.0), SW_OK);
             for (i = 0; i < ramps[r].count; i++)
                 assert_int_equal(sw_transfer_add_gradient(tf, ramps[r].x[i], ramps[r].y[i]),
                                  SW_OK);
