@@ -169,17 +169,23 @@ SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
 }
 
 /*
- * 3. The x encoding (scanline s = x * nz + z, position y) by columns of 64
- * x, or the y encoding (scanline s = y * nx + x, position z) by y rows.
+ * 3. The x encoding (scanline s = x * nz + z, position y) by strips of
+ * XY_STRIP x, or the y encoding (scanline s = y * nx + x, position z) by y
+ * rows.
  * Either way a thread owns whole scanlines, a contiguous range of them, so
  * that its counters, cursors, runs and records share no cache line with
  * another thread's but at the ends (blocks of z for the x encoding had
  * both threads writing the lines where blocks met, for every x: counting
- * took 24 ms on two threads against 4 on one, MRI 256^3). Counting reads
- * only the bits; filling takes the records from the z encoding, whose
- * voxels are in memory order: a row's first record of a column lies past
- * the visible voxels of the columns before it.
+ * took 24 ms on two threads against 4 on one, MRI 256^3; strips of 64,
+ * four items for 256 x, balanced badly, one thread filling for 15 ms and
+ * the other for 9). Strips of 32 also halve the scanlines a thread appends
+ * to at once, which helps one thread too; 16 read each row too often.
+ * Counting reads only the bits; filling takes the records from the z
+ * encoding, whose voxels are in memory order: a row's first record of a
+ * strip lies past the visible voxels before the strip.
  */
+#define XY_STRIP 32u /* divides 64: a strip lies in one word of bits */
+
 SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
 {
     const classified *c = job->c;
@@ -187,14 +193,18 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
     const size_t row_words = job->row_words;
     const rle_volume *rz = &job->rle[2];
     rle_volume *r = &job->rle[job->axis];
-    const uint32_t items = along_x ? (uint32_t)row_words : ny;
+    const uint32_t items = along_x ? (nx + XY_STRIP - 1) / XY_STRIP : ny;
     uint32_t item, x;
 
     while ((item = parallel_next(&job->next, 1)) < items) {
-        /* x: the column of words `item`, every row; y: row y = item of
-           every slice, every word */
-        const uint32_t w0 = along_x ? item : 0;
-        const uint32_t w1 = along_x ? item + 1 : (uint32_t)row_words;
+        /* x: the strip `item` (in word w0, its bits `strip`), every row;
+           y: row y = item of every slice, every word */
+        const uint32_t x0 = along_x ? item * XY_STRIP : 0;
+        const uint32_t w0 = x0 >> 6;
+        const uint32_t w1 = along_x ? w0 + 1 : (uint32_t)row_words;
+        const uint64_t before = ((uint64_t)1 << (x0 & 63)) - 1; /* bits of w0 before x0 */
+        const uint64_t strip =
+            along_x ? (((uint64_t)1 << XY_STRIP) - 1) << (x0 & 63) : ~(uint64_t)0;
         const uint32_t nouter = along_x ? nz * ny : nz;
         uint32_t outer;
         for (outer = 0; outer < nouter; outer++) {
@@ -213,9 +223,10 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
                 rec = rz->voxel_start[row];
                 for (word = 0; word < w0; word++)
                     rec += (uint64_t)__builtin_popcountll(w[word]);
+                rec += (uint64_t)__builtin_popcountll(w[w0] & before);
             }
             for (word = w0; word < w1; word++) {
-                uint64_t m = w[word];
+                uint64_t m = w[word] & strip;
                 const uint64_t starts = m & ~(pw != NULL ? pw[word] : 0);
                 while (m != 0) {
                     size_t s;
