@@ -208,7 +208,9 @@ void composite_slice_setups(const factor_view *f, slice_setup *out)
 
 struct slab;
 typedef struct thread_scratch {
-    decoded_line line[2];
+    /* a cache line of its own, as each thread's block below: a line's
+       span count is written every scanline */
+    _Alignas(SW_CACHE_LINE) decoded_line line[2];
     interval *merged;
     interval *list[4];          /* interpolated slices: interval lists     */
     struct slab *slab;          /* interpolated slices: [2]                */
@@ -1378,6 +1380,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     slice_setup *slices;
     thread_scratch *scratch;
     uint8_t *block;
+    void *scratch_raw, *block_raw;
     size_t line_entries = (size_t)f->ni + 3;
     /* decoded spans and their pixel intervals never touch each other, so
        a line has at most (ni + 2) / 2 of them; merged intervals are at
@@ -1396,17 +1399,17 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                                     max_intervals * sizeof(interval)) +
                       2 * sizeof(slab) + 10 * max_intervals * sizeof(interval);
 
-    /* each thread's block starts 16-aligned: its first bytes are v4f */
-    per_thread = (per_thread + 15) & ~(size_t)15;
+    /* each thread's block starts a cache line (its first bytes are v4f) */
+    per_thread = (per_thread + SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
     if (!checked_mul_size(per_thread, nthreads, &bytes))
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
-    scratch = ctx_alloc_array(ctx, nthreads, sizeof(*scratch));
-    block = ctx_alloc(ctx, bytes);
+    scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
+    block = ctx_alloc_lines(ctx, nthreads, per_thread, &block_raw);
     if (slices == NULL || scratch == NULL || block == NULL) {
         ctx_free(ctx, slices);
-        ctx_free(ctx, scratch);
-        ctx_free(ctx, block);
+        ctx_free(ctx, scratch_raw);
+        ctx_free(ctx, block_raw);
         return ctx_fail_nomem(ctx, "compositing scratch", bytes);
     }
     memset(block, 0, bytes);
@@ -1480,7 +1483,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         img->content_u0 = img->content_u1 = img->content_v0 = img->content_v1 = 0;
 
     ctx_free(ctx, slices);
-    ctx_free(ctx, scratch);
-    ctx_free(ctx, block);
+    ctx_free(ctx, scratch_raw);
+    ctx_free(ctx, block_raw);
     return SW_OK;
 }

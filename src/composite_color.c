@@ -70,7 +70,8 @@
 typedef decoded_line color_line;
 
 typedef struct color_scratch {
-    color_line line[2];
+    /* a cache line of its own, as each thread's block (composite.c) */
+    _Alignas(SW_CACHE_LINE) color_line line[2];
     interval *merged;
     /* pre-integration, COMPOSITE_ROW_CHUNK rows of the image's width: each
        pixel's previous sample value, shading factors (2 floats) and the
@@ -492,6 +493,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     color_scratch *scratch;
     float *opacity;
     uint8_t *block;
+    void *scratch_raw, *block_raw;
     size_t line_entries = (size_t)f->ni + 4;
     size_t max_intervals = f->ni / 2 + 2;
     const size_t pair_bytes =
@@ -500,9 +502,9 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
        of a chunk's rows */
     const size_t prev_count = scene->pre_depth != NULL
                                   ? (size_t)COMPOSITE_ROW_CHUNK * img->w : 0;
-    /* each thread's block starts 16-aligned: its first bytes are v4f */
-    size_t per_thread =
-        (pair_bytes + prev_count * (3 * sizeof(float) + sizeof(int32_t)) + 15) & ~(size_t)15;
+    /* each thread's block starts a cache line (its first bytes are v4f) */
+    size_t per_thread = (pair_bytes + prev_count * (3 * sizeof(float) + sizeof(int32_t)) +
+                         SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
     size_t bytes;
     uint32_t j;
     unsigned t;
@@ -510,15 +512,15 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     if (!checked_mul_size(per_thread, nthreads, &bytes))
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
-    scratch = ctx_alloc_array(ctx, nthreads, sizeof(*scratch));
+    scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
     opacity = ctx_alloc_array(ctx, cr != NULL && cr->nmaterials ? cr->nmaterials : 1,
                               sizeof(float));
-    block = ctx_alloc(ctx, bytes);
+    block = ctx_alloc_lines(ctx, nthreads, per_thread, &block_raw);
     if (slices == NULL || scratch == NULL || block == NULL || opacity == NULL) {
         ctx_free(ctx, slices);
-        ctx_free(ctx, scratch);
+        ctx_free(ctx, scratch_raw);
         ctx_free(ctx, opacity);
-        ctx_free(ctx, block);
+        ctx_free(ctx, block_raw);
         return ctx_fail_nomem(ctx, "compositing scratch", bytes);
     }
     memset(block, 0, bytes);
@@ -550,8 +552,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     parallel_run(ctx, nthreads, color_worker, &job);
 
     ctx_free(ctx, slices);
-    ctx_free(ctx, scratch);
+    ctx_free(ctx, scratch_raw);
     ctx_free(ctx, opacity);
-    ctx_free(ctx, block);
+    ctx_free(ctx, block_raw);
     return SW_OK;
 }

@@ -120,6 +120,17 @@ void *ctx_calloc_array(sw_context *ctx, size_t count, size_t size)
     return p;
 }
 
+void *ctx_alloc_lines(sw_context *ctx, size_t count, size_t size, void **raw)
+{
+    size_t bytes;
+    if (!checked_mul_size(count, size, &bytes) || bytes > SIZE_MAX - SW_CACHE_LINE)
+        return *raw = NULL;
+    *raw = ctx_alloc(ctx, bytes + SW_CACHE_LINE - 1);
+    if (*raw == NULL)
+        return NULL;
+    return (void *)(((uintptr_t)*raw + SW_CACHE_LINE - 1) & ~(uintptr_t)(SW_CACHE_LINE - 1));
+}
+
 void ctx_free(sw_context *ctx, void *ptr)
 {
     if (ptr != NULL)

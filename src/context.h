@@ -40,6 +40,15 @@ void *ctx_alloc_array(sw_context *ctx, size_t count, size_t size);
 void *ctx_calloc_array(sw_context *ctx, size_t count, size_t size);
 void ctx_free(sw_context *ctx, void *ptr);
 
+/* What threads write must not share a cache line with what other threads
+   read or write: a line written by one core is taken from every other
+   core's cache, and the next read there waits for it. */
+#define SW_CACHE_LINE 64u
+
+/* count entries of size bytes (a multiple of SW_CACHE_LINE) from a cache
+   line's start, one per thread; *raw is what to ctx_free. */
+void *ctx_alloc_lines(sw_context *ctx, size_t count, size_t size, void **raw);
+
 /* Record a failure and return its status, so that a caller can write
    `return ctx_fail(ctx, SW_ERR_FORMAT, "%s: ...", path);`. */
 sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...)

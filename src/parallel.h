@@ -33,9 +33,14 @@ sw_status parallel_run(sw_context *ctx, unsigned nthreads,
                        void (*fn)(void *arg, unsigned thread), void *arg);
 
 /* A shared counter handing out work items: returns the next item index,
-   or a value >= count when none is left. */
+   or a value >= count when none is left. It has its cache line to itself
+   (context.h, SW_CACHE_LINE): every thread writes it, and the job fields
+   beside it, which every thread reads item after item, would go with it
+   from core to core. Jobs holding one live on the stack, which the
+   compiler aligns. */
 typedef struct parallel_counter {
-    volatile uint32_t next;
+    _Alignas(SW_CACHE_LINE) volatile uint32_t next;
+    char line_rest[SW_CACHE_LINE - sizeof(uint32_t)];
 } parallel_counter;
 
 static inline uint32_t parallel_next(parallel_counter *c, uint32_t chunk)

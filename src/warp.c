@@ -354,20 +354,24 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
     warp_fill(t, line, zline, touch_hi, t->width);
 }
 
+/* Rows a thread takes at a time. One at a time, two threads warped no
+   faster than one (brainsmall at 256x256: 0.16 ms either way): each take
+   moved the counter's cache line between the cores, 256 times a frame. */
+#define WARP_ROW_CHUNK 16u
+
 /* The rows, compiled for the baseline and for x86-64-v3 (cpu.h). */
-static void warp_rows(warp_job *job)
+SW_INLINE void warp_rows_body(warp_job *job)
 {
-    uint32_t y;
-    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
-        warp_row(job, y);
+    const uint32_t h = job->target->height;
+    uint32_t y, y0;
+    while ((y0 = parallel_next(&job->rows, WARP_ROW_CHUNK)) < h)
+        for (y = y0; y < y0 + WARP_ROW_CHUNK && y < h; y++)
+            warp_row(job, y);
 }
 
-SW_TARGET_V3 static void warp_rows_v3(warp_job *job)
-{
-    uint32_t y;
-    while ((y = parallel_next(&job->rows, 1)) < job->target->height)
-        warp_row(job, y);
-}
+static void warp_rows(warp_job *job) { warp_rows_body(job); }
+
+SW_TARGET_V3 static void warp_rows_v3(warp_job *job) { warp_rows_body(job); }
 
 static void warp_worker(void *arg, unsigned thread)
 {
