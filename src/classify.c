@@ -285,7 +285,9 @@ typedef struct classify_job {
     slice_out *slices;
     float *window;           /* per thread: 3 slices of samples         */
     uint8_t *scratch;        /* per thread: one slice of stored records */
-    double *squares;         /* per thread: a row's squared gradients   */
+    double *squares;         /* per thread: a row's squared gradients
+                                (and, for 8-bit data, its differences):
+                                2 doubles a voxel                       */
     parallel_counter next;
     int failed;              /* an allocation failed                    */
 } classify_job;
@@ -315,11 +317,12 @@ SW_INLINE __m128i widen8(const uint8_t *p, int is_signed)
     return _mm_unpacklo_epi8(v, _mm_setzero_si128());
 }
 
-/* The square of a - b, 16-bit lanes: |a - b| <= 255, so the low 16 bits
-   of the product are the square itself, whatever the sign. */
-SW_INLINE __m128i square_of_difference(__m128i a, __m128i b)
+/* a - b in 16-bit lanes, kept at diff, and its square: |a - b| <= 255, so
+   the low 16 bits of the product are the square itself, whatever the sign. */
+SW_INLINE __m128i square_of_difference(__m128i a, __m128i b, int16_t *diff)
 {
     const __m128i d = _mm_sub_epi16(a, b);
+    _mm_storeu_si128((__m128i *)(void *)diff, d);
     return _mm_mullo_epi16(d, d);
 }
 #endif
@@ -345,15 +348,16 @@ SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uin
     }
 }
 
-/* Voxels xb .. xe - 1 (xe - xb <= 64) of an interior 8-bit row: into sq8,
-   4 m2 = d0^2 + d1^2 + d2^2, exact in integers (central differences d are
-   integers of at most 255; m2 = sq8[x] / 4 is classify_from's to the bit);
+/* Voxels xb .. xe - 1 (xe - xb <= 64) of an interior 8-bit row: into
+   d[0..2], the central differences (twice the gradient: integers of at
+   most 255), and into sq8, 4 m2 = d0^2 + d1^2 + d2^2, exact in integers
+   (m2 = sq8[x] / 4 and g = d / 2 are then classify_from's to the bit);
    returned, bit x - xb set for each voxel that may be visible: class at
    least K (the least candidate class) and 4 m2 above Z (the ramp's zero
    end). Eight voxels at a time with SSE2. */
 SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32_t nx,
                                      uint32_t xb, uint32_t xe, int32_t Z, int32_t K,
-                                     int32_t *sq8, sw_scalar_type t)
+                                     int32_t *sq8, int16_t *const d[3], sw_scalar_type t)
 {
     const int sgn = t == SW_INT8;
     const uint8_t *m = (const uint8_t *)win[1] + at, *below = (const uint8_t *)win[0] + at;
@@ -364,15 +368,17 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
     const __m128i zero = _mm_setzero_si128(), z4 = _mm_set1_epi32(Z);
     const __m128i k = _mm_set1_epi16((short)(K - 1));
     for (; x + 8 <= xe; x += 8) {
-        const __m128i a = square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn));
-        const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn));
-        const __m128i d = square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn));
+        const __m128i a =
+            square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn), d[0] + x);
+        const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn), d[1] + x);
+        const __m128i e =
+            square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn), d[2] + x);
         const __m128i lo = _mm_add_epi32(
             _mm_add_epi32(_mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(b, zero)),
-            _mm_unpacklo_epi16(d, zero));
+            _mm_unpacklo_epi16(e, zero));
         const __m128i hi = _mm_add_epi32(
             _mm_add_epi32(_mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(b, zero)),
-            _mm_unpackhi_epi16(d, zero));
+            _mm_unpackhi_epi16(e, zero));
         /* widened, a signed sample is its class (value + 128) */
         const __m128i steep = _mm_packs_epi32(_mm_cmpgt_epi32(lo, z4), _mm_cmpgt_epi32(hi, z4));
         const __m128i maybe = _mm_and_si128(steep, _mm_cmpgt_epi16(widen8(m + x, sgn), k));
@@ -385,9 +391,12 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
     for (; x < xe; x++) {
         const int32_t a = sgn ? (int8_t)m[x + 1] - (int8_t)m[x - 1] : m[x + 1] - m[x - 1];
         const int32_t b = sgn ? (int8_t)up[x] - (int8_t)down[x] : up[x] - down[x];
-        const int32_t d = sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x];
+        const int32_t e = sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x];
         const int32_t cls = sgn ? (int8_t)m[x] + 128 : m[x];
-        sq8[x] = a * a + b * b + d * d;
+        d[0][x] = (int16_t)a;
+        d[1][x] = (int16_t)b;
+        d[2][x] = (int16_t)e;
+        sq8[x] = a * a + b * b + e * e;
         if (sq8[x] > Z && cls >= K)
             mask |= (uint64_t)1 << (x - xb);
     }
@@ -413,7 +422,7 @@ SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
    0: three quarters of brainsmall's. */
 SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
                                   const void *const win[3], size_t at, uint32_t x0,
-                                  const uint64_t *near, int32_t *sq8, uint8_t *restrict out,
+                                  const uint64_t *near, double *scratch, uint8_t *restrict out,
                                   uint32_t count, uint64_t *restrict row_bits,
                                   sw_scalar_type t)
 {
@@ -425,11 +434,15 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
     /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
     const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
     const int32_t K = (int32_t)c->clear_below;
+    /* the row's scratch: 4 m2, then the three differences */
+    int32_t *sq8 = (int32_t *)(void *)scratch;
+    int16_t *const d[3] = {(int16_t *)(sq8 + nx), (int16_t *)(sq8 + nx) + nx,
+                           (int16_t *)(sq8 + nx) + 2 * (size_t)nx};
     uint32_t xb;
 
     for (xb = x0; xb < x1; xb += 64) {
         const uint32_t xe = xb + 64 < x1 ? xb + 64 : x1;
-        uint64_t mask = squares_and_mask8(win, at, nx, xb, xe, Z, K, sq8, t);
+        uint64_t mask = squares_and_mask8(win, at, nx, xb, xe, Z, K, sq8, d, t);
         if (near != NULL) {
             const uint32_t shift = xb & 63;
             const size_t w = xb >> 6;
@@ -442,19 +455,15 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
             const uint32_t x = xb + (uint32_t)__builtin_ctzll(mask);
             const uint32_t cls = (uint32_t)(sample_int(win[1], at + x, t) - least);
             voxel_record rec;
-            float nb[6];
             double g[3];
             mask &= mask - 1;
             /* the class's test is the candidate's (or the near bit's) */
             if (!candidate[cls] || !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code))
                 continue;
-            nb[0] = sample_in(win[1], at + x - 1, t);
-            nb[1] = sample_in(win[1], at + x + 1, t);
-            nb[2] = sample_in(win[1], at - nx + x, t);
-            nb[3] = sample_in(win[1], at + nx + x, t);
-            nb[4] = sample_in(win[0], at + x, t);
-            nb[5] = sample_in(win[2], at + x, t);
-            interior_gradient(nb, g);
+            /* interior_gradient's, exactly: half an integer difference */
+            g[0] = 0.5 * d[0][x];
+            g[1] = 0.5 * d[1][x];
+            g[2] = 0.5 * d[2][x];
             rec.colour = c->class_colour[cls];
             rec.normal = normal_of(c, g);
             voxel_store(out, count, format, &rec);
@@ -500,8 +509,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
     const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->clear_below) * ones;
     const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
-    double *sq = job->squares + (size_t)thread * nx;
-    int32_t *sq8 = (int32_t *)(void *)sq; /* the same memory: 8-bit data use this */
+    double *sq = job->squares + (size_t)thread * 2 * nx;
     uint32_t x, sq_from = nx; /* squares are known for x >= sq_from */
 
     for (x = 0; x < nx; x++) {
@@ -541,7 +549,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
             continue;
         }
         if (squares && eight_bit && x > 0 && x + 1 < nx) {
-            count = classify_rest8(c, grad, win, at, x, near, sq8, out, count, row_bits, t);
+            count = classify_rest8(c, grad, win, at, x, near, sq, out, count, row_bits, t);
             x = nx - 2; /* the loop goes on to the row's last voxel */
             continue;
         }
@@ -1031,7 +1039,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
                                  : ctx_alloc_array(ctx, (size_t)nthreads * 3,
                                                    slice * sizeof(float));
     job.scratch = ctx_alloc_array(ctx, nthreads, slice * voxel_bytes(c->format));
-    job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * sizeof(double));
+    job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * 2 * sizeof(double));
     if (!job.slices || (!c->class_direct && !job.window) || !job.scratch || !job.squares) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
