@@ -354,9 +354,10 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
     warp_fill(t, line, zline, touch_hi, t->width);
 }
 
-/* Rows a thread takes at a time. One at a time, two threads warped no
-   faster than one (brainsmall at 256x256: 0.16 ms either way): each take
-   moved the counter's cache line between the cores, 256 times a frame. */
+/* Rows a thread takes at a time: each take moves the counter's cache line
+   between the cores. One at a time, two threads warped brainsmall at
+   256x256 in 0.088 ms against 0.082 (a quiet spell of this machine; in a
+   busy one, 0.16 ms, no faster than one thread, against 0.11). */
 #define WARP_ROW_CHUNK 16u
 
 /* The rows, compiled for the baseline and for x86-64-v3 (cpu.h). */
