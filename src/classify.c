@@ -477,9 +477,10 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
 /* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
    off every face (interior) take the gradient without the face tests and
    their neighbours without bounds tests; where the gradient ramp has
-   points, their squared magnitudes come from row_squares, from the row's
-   first candidate on, and a voxel the ramp makes transparent never reads
-   its neighbours. The records and bits written alias nothing read here
+   points, the rest of the row from its first candidate on goes to
+   classify_rest8 (8-bit data) or takes its squared magnitudes from
+   row_squares, and a voxel the ramp makes transparent never reads its
+   neighbours. The records and bits written alias nothing read here
    (restrict), so the tables' addresses stay in registers. */
 SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, uint32_t z,
                                 const void *const win[3], uint8_t *restrict out,
