@@ -327,6 +327,19 @@ SW_INLINE __m128i square_of_difference(__m128i a, __m128i b, int16_t *diff)
 }
 #endif
 
+/* The six face neighbours of voxel x of row `at` of the window's middle
+   slice, off every face (classify_from's nb). */
+SW_INLINE void interior_neighbours(const void *const win[3], size_t at, uint32_t nx,
+                                   uint32_t x, sw_scalar_type t, float nb[6])
+{
+    nb[0] = sample_in(win[1], at + x - 1, t);
+    nb[1] = sample_in(win[1], at + x + 1, t);
+    nb[2] = sample_in(win[1], at - nx + x, t);
+    nb[3] = sample_in(win[1], at + nx + x, t);
+    nb[4] = sample_in(win[0], at + x, t);
+    nb[5] = sample_in(win[2], at + x, t);
+}
+
 /* The squared gradient magnitudes m2 of an interior row's voxels x0 .. x1 - 1
    (each off every face) of 16-bit or float data, as classify_from computes
    them (8-bit rows: squares_and_mask8). */
@@ -337,12 +350,7 @@ SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uin
     for (x = x0; x < x1; x++) {
         float nb[6];
         double g[3];
-        nb[0] = sample_in(win[1], at + x - 1, t);
-        nb[1] = sample_in(win[1], at + x + 1, t);
-        nb[2] = sample_in(win[1], at - nx + x, t);
-        nb[3] = sample_in(win[1], at + nx + x, t);
-        nb[4] = sample_in(win[0], at + x, t);
-        nb[5] = sample_in(win[2], at + x, t);
+        interior_neighbours(win, at, nx, x, t, nb);
         interior_gradient(nb, g);
         sq[x] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     }
@@ -564,12 +572,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
             /* the class's test is the candidate's (or the near bit's) */
             if (!opacity_code(c, grad, cls, sq[x], 1, &rec.code))
                 continue;
-            nb[0] = sample_in(win[1], at + x - 1, t);
-            nb[1] = sample_in(win[1], at + x + 1, t);
-            nb[2] = sample_in(win[1], at - nx + x, t);
-            nb[3] = sample_in(win[1], at + nx + x, t);
-            nb[4] = sample_in(win[0], at + x, t);
-            nb[5] = sample_in(win[2], at + x, t);
+            interior_neighbours(win, at, nx, x, t, nb);
             interior_gradient(nb, g);
             rec.colour = c->class_colour[cls];
             rec.normal = normal_of(c, g);
@@ -579,12 +582,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
             float nb[6];
             int visible;
             if (row_inside && x > 0 && x + 1 < nx) {
-                nb[0] = sample_in(win[1], at + x - 1, t);
-                nb[1] = sample_in(win[1], at + x + 1, t);
-                nb[2] = sample_in(win[1], at - nx + x, t);
-                nb[3] = sample_in(win[1], at + nx + x, t);
-                nb[4] = sample_in(win[0], at + x, t);
-                nb[5] = sample_in(win[2], at + x, t);
+                interior_neighbours(win, at, nx, x, t, nb);
                 visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
             } else {
                 nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
