@@ -158,10 +158,28 @@ static inline v4f cubic_weights(float t)
     return ((c3 * t + c2) * t + c1) * t + c0;
 }
 
-/* Four neighbours of a row, weighted. */
-static inline v4f cubic_row(const v4f *p, v4f wx)
+/* Two pixels, or a weight for each, side by side: the 4x4 blend as pairs
+   of taps (eight lanes: one AVX2 register, two SSE2 ones), which halves
+   its multiplies and adds on AVX2. */
+typedef float v8f __attribute__((vector_size(32)));
+
+/* The 4x4 taps from p (row stride w), weighted wx along a row and wy
+   across: taps 0 and 2 of a row in the low lanes, 1 and 3 in the high.
+   (The vectors pass through memory, not arguments: the baseline's ABI
+   has no 32-byte registers.) */
+static inline v4f cubic_blend(const v4f *p, size_t w, v4f wx, v4f wy)
 {
-    return p[0] * wx[0] + p[1] * wx[1] + p[2] * wx[2] + p[3] * wx[3];
+    const v8f w01 = {wx[0], wx[0], wx[0], wx[0], wx[1], wx[1], wx[1], wx[1]};
+    const v8f w23 = {wx[2], wx[2], wx[2], wx[2], wx[3], wx[3], wx[3], wx[3]};
+    v8f acc = {0}, left, right;
+    int j;
+    for (j = 0; j < 4; j++) {
+        const v4f *row = p + (size_t)j * w;
+        memcpy(&left, row, sizeof(left));
+        memcpy(&right, row + 2, sizeof(right));
+        acc += (left * w01 + right * w23) * wy[j];
+    }
+    return (v4f){acc[0], acc[1], acc[2], acc[3]} + (v4f){acc[4], acc[5], acc[6], acc[7]};
 }
 
 /* Back into 0 <= colour <= opacity <= 1 (NaN to 0). */
@@ -205,8 +223,7 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
         } else {
             const size_t w = img->w;
             const v4f *p = (const v4f *)(const void *)img->rgba + (size_t)(iv - 1) * w + (iu - 1);
-            c = cubic_row(p, wx) * wy[0] + cubic_row(p + w, wx) * wy[1] +
-                cubic_row(p + 2 * w, wx) * wy[2] + cubic_row(p + 3 * w, wx) * wy[3];
+            c = cubic_blend(p, w, wx, wy);
         }
         c = premultiplied_clamp(c);
     } else if (checked) {
