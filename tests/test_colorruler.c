@@ -16,22 +16,8 @@
 #include <string.h>
 
 #include "ruler.h"
+#include "testctx.h"
 #include "testutil.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
 
 /* ---- rays ------------------------------------------------------------------------ */
 
@@ -536,5 +522,5 @@ int main(void)
         cmocka_unit_test(test_colour_ruler_and_quality_options),
         cmocka_unit_test(test_rulerdump_reads_back),
     };
-    return cmocka_run_group_tests_name("colorruler", tests, setup, teardown);
+    return cmocka_run_group_tests_name("colorruler", tests, tu_context_setup, tu_context_teardown);
 }

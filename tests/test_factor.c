@@ -12,21 +12,8 @@
 #include <stdlib.h>
 
 #include "factor.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
+#include "testctx.h"
+#include "testutil.h"
 
 static factor_view factor(double az, double el, double roll, const uint32_t dims[3],
                           const double spacing[3])
@@ -208,5 +195,5 @@ int main(void)
         cmocka_unit_test(test_opacity_correction_distance),
         cmocka_unit_test(test_bad_views),
     };
-    return cmocka_run_group_tests_name("factor", tests, setup, teardown);
+    return cmocka_run_group_tests_name("factor", tests, tu_context_setup, tu_context_teardown);
 }

@@ -16,21 +16,8 @@
 #include <string.h>
 
 #include "shearwarp.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
+#include "testctx.h"
+#include "testutil.h"
 
 #define N_XY 24u
 #define N_Z 64u
@@ -380,5 +367,5 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_labels_refused),
     };
-    return cmocka_run_group_tests_name("preint", tests, setup, teardown);
+    return cmocka_run_group_tests_name("preint", tests, tu_context_setup, tu_context_teardown);
 }

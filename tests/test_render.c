@@ -16,22 +16,8 @@
 
 #include "reference.h"
 #include "shearwarp.h"
+#include "testctx.h"
 #include "testutil.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
 
 /* ---- scenes ------------------------------------------------------------------ */
 
@@ -1148,5 +1134,5 @@ int main(void)
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
     };
-    return cmocka_run_group_tests_name("render", tests, setup, teardown);
+    return cmocka_run_group_tests_name("render", tests, tu_context_setup, tu_context_teardown);
 }

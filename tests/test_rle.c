@@ -14,23 +14,9 @@
 
 #include "classify.h"
 #include "rle.h"
+#include "testctx.h"
 #include "testutil.h"
 #include "shade.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
 
 /* A volume with runs of every kind: empty scanlines, runs that touch both
    ends, single voxels, and fully opaque rows. */
@@ -582,5 +568,5 @@ int main(void)
         cmocka_unit_test(test_normals_fit_14_bits),
         cmocka_unit_test(test_encoding_size_limit),
     };
-    return cmocka_run_group_tests_name("rle", tests, setup, teardown);
+    return cmocka_run_group_tests_name("rle", tests, tu_context_setup, tu_context_teardown);
 }

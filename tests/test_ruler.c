@@ -13,21 +13,8 @@
 #include <string.h>
 
 #include "ruler.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
+#include "testctx.h"
+#include "testutil.h"
 
 static void test_marks_are_powers_of_the_base(void **state)
 {
@@ -132,7 +119,6 @@ static void test_bad_parameters(void **state)
     assert_int_equal(ruler_build(ctx, &r, 0.1, 0.01, 0.5), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "ruler"));
 }
-
 
 /* ---- the stage's parameters and both methods ------------------------------------- */
 
@@ -264,5 +250,5 @@ int main(void)
         cmocka_unit_test(test_exact_method_finds_the_base),
         cmocka_unit_test(test_exact_method_reports_failure),
     };
-    return cmocka_run_group_tests_name("ruler", tests, setup, teardown);
+    return cmocka_run_group_tests_name("ruler", tests, tu_context_setup, tu_context_teardown);
 }

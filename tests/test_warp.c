@@ -21,21 +21,8 @@
 
 #include "cpu.h"
 #include "warp.h"
-
-static sw_context *ctx;
-
-static int setup(void **state)
-{
-    (void)state;
-    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sw_context_destroy(ctx);
-    return 0;
-}
+#include "testctx.h"
+#include "testutil.h"
 
 /* The Mitchell-Netravali kernel with B = C = 1/3. */
 static double mitchell(double x)
@@ -265,5 +252,5 @@ int main(void)
         cmocka_unit_test(test_filters_match_direct_evaluation),
         cmocka_unit_test(test_cubic_weights_sum_to_one),
     };
-    return cmocka_run_group_tests_name("warp", tests, setup, teardown);
+    return cmocka_run_group_tests_name("warp", tests, tu_context_setup, tu_context_teardown);
 }

@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include "testctx.h"
 #include "testutil.h"
 
 #include <dirent.h>
@@ -259,4 +260,20 @@ void tu_put_sample(uint8_t *dst, sw_scalar_type t, sw_endian e, double v)
     /* byte k of the little-endian value */
     for (k = 0; k < n; k++)
         dst[e == SW_LITTLE_ENDIAN ? k : n - 1 - k] = (uint8_t)(u >> (8 * k));
+}
+
+sw_context *ctx;
+
+int tu_context_setup(void **state)
+{
+    (void)state;
+    return sw_context_create(NULL, &ctx) == SW_OK ? 0 : -1;
+}
+
+int tu_context_teardown(void **state)
+{
+    (void)state;
+    sw_context_destroy(ctx);
+    ctx = NULL;
+    return 0;
 }
