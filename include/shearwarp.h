@@ -185,7 +185,8 @@ void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
  * Besides raw files, a volume may come with a header that describes it:
  *   - NRRD: attached .nrrd or detached .nhdr (encoding raw or gzip);
  *   - MetaImage: .mha (single file) or .mhd with a data file;
- *   - NIfTI-1: .nii or .nii.gz (scl_slope and scl_inter applied);
+ *   - NIfTI-1: .nii or .nii.gz, or a .hdr with its .img (or .img.gz)
+ *     beside it (scl_slope and scl_inter applied);
  *   - raw named by the Open SciVis convention NAME_WxHxD_TYPE.raw
  *     (little endian, x fastest), when no description is given.
  * Every header is parsed in memory into an sw_header_info, which says
@@ -233,6 +234,9 @@ typedef struct sw_header_info {
     sw_volume_desc desc;     /* dims, type, endian, spacing; offset 0    */
     sw_encoding encoding;
     char data_file[SW_MAX_DATA_NAME]; /* as written; "" = same file      */
+    int nifti_pair;          /* NIfTI-1 "ni1": the samples are in the .img
+                                beside the .hdr, which sw_volume_open
+                                names in data_file (.img or .img.gz)   */
     uint64_t data_start;
     uint64_t line_skip;
     uint64_t byte_skip;
@@ -260,8 +264,10 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
    with LOCAL the samples start on the next line (data_start). */
 sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
                                     size_t len, sw_header_info *out);
-/* The first 348 bytes of a NIfTI-1 single file ("n+1"), either byte
-   order; len >= 348. encoding is raw; the caller knows about gzip. */
+/* The first 348 bytes of a NIfTI-1 single file ("n+1") or of the header
+   of a .hdr/.img pair ("ni1": nifti_pair set, byte_skip the offset into
+   the .img), either byte order; len >= 348. encoding is raw; the caller
+   knows about gzip and where a pair's samples are. */
 sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
                                 sw_header_info *out);
 /* A file name (a folder part is ignored) in the form NAME_WxHxD_TYPE.raw,

@@ -16,7 +16,9 @@
  *        108     4  float32 vox_offset     where the samples start
  *        112     4  float32 scl_slope      value = stored * slope + inter,
  *        116     4  float32 scl_inter      unless slope is 0 (or not finite)
- *        344     4  char    magic          "n+1\0" ("ni1\0": a .hdr/.img pair)
+ *        344     4  char    magic          "n+1\0", or "ni1\0": a .hdr whose
+ *                                          samples are in the .img beside it,
+ *                                          from vox_offset (often 0)
  *
  * Every float is checked to be finite before it is used, and vox_offset
  * to be a whole number, before any conversion to an integer.
@@ -115,12 +117,11 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     h.desc.endian = r.swap ? SW_BIG_ENDIAN : SW_LITTLE_ENDIAN;
 
     if (memcmp(r.b + 344, "ni1\0", 4) == 0)
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "NIfTI header: magic 'ni1' (a .hdr/.img pair) is not "
-                        "supported; only single .nii files ('n+1')");
-    if (memcmp(r.b + 344, "n+1\0", 4) != 0)
+        h.nifti_pair = 1;
+    else if (memcmp(r.b + 344, "n+1\0", 4) != 0)
         return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "NIfTI header: magic is not 'n+1' (not a NIfTI-1 file)");
+                        "NIfTI header: magic is neither 'n+1' nor 'ni1' (not a "
+                        "NIfTI-1 file; Analyze 7.5 headers are not read)");
 
     ndim = rd_i16(&r, 40);
     if (ndim < 1 || ndim > 7)
@@ -173,12 +174,15 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
             h.desc.spacing[i - 1] = fabs(s);
     }
 
+    /* a single file's samples follow the header; a pair's .img is all
+       samples from vox_offset on */
     off = rd_f32(&r, 108);
-    if (!isfinite(off) || off < NIFTI1_HEADER || off > NIFTI_MAX_OFFSET ||
-        floor(off) != off)
+    if (!isfinite(off) || off < (h.nifti_pair ? 0 : NIFTI1_HEADER) ||
+        off > NIFTI_MAX_OFFSET || floor(off) != off)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "NIfTI header: vox_offset %g is not a whole number in "
-                        "%d..%.0f", off, NIFTI1_HEADER, NIFTI_MAX_OFFSET);
+                        "%d..%.0f", off, h.nifti_pair ? 0 : NIFTI1_HEADER,
+                        NIFTI_MAX_OFFSET);
     h.byte_skip = (uint64_t)off;
 
     slope = rd_f32(&r, 112);

@@ -61,7 +61,8 @@ static sw_file_format format_by_name(const char *path)
         return SW_FORMAT_NRRD;
     if (ends_with(path, ".mha") || ends_with(path, ".mhd"))
         return SW_FORMAT_METAIMAGE;
-    if (ends_with(path, ".nii") || ends_with(path, ".nii.gz"))
+    if (ends_with(path, ".nii") || ends_with(path, ".nii.gz") || ends_with(path, ".hdr") ||
+        ends_with(path, ".hdr.gz"))
         return SW_FORMAT_NIFTI;
     return SW_FORMAT_AUTO;
 }
@@ -154,7 +155,8 @@ static sw_status format_by_content(sw_context *ctx, const char *path,
     *out = SW_FORMAT_RAW;
     if (len >= 8 && memcmp(head, "NRRD000", 7) == 0)
         *out = SW_FORMAT_NRRD;
-    else if (len >= 348 && memcmp(head + 344, "n+1", 4) == 0)
+    else if (len >= 348 &&
+             (memcmp(head + 344, "n+1", 4) == 0 || memcmp(head + 344, "ni1", 4) == 0))
         *out = SW_FORMAT_NIFTI;
     else if ((len >= 10 && memcmp(head, "ObjectType", 10) == 0) ||
              (len >= 5 && memcmp(head, "NDims", 5) == 0))
@@ -218,6 +220,46 @@ static sw_status resolve_data(sw_context *ctx, const char *header,
     memcpy(p + dir, name, n + 1);
     *out = p;
     return SW_OK;
+}
+
+/* A NIfTI-1 pair: the header must be a .hdr (or .hdr.gz), and its samples
+   are in the file of the same name ending .img, or else .img.gz; that name
+   goes to h->data_file, as a detached header's data file would. */
+static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_info *h)
+{
+    const char *slash = strrchr(path, '/');
+    const char *base = slash != NULL ? slash + 1 : path;
+    const size_t n = strlen(base);
+    const size_t stem = ends_with(base, ".hdr.gz") ? n - 7 : ends_with(base, ".hdr") ? n - 4 : n;
+    struct stat sb;
+    char *img;
+    int gz;
+    sw_status st;
+
+    if (stem == n)
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "%s: NIfTI header with magic 'ni1' (a .hdr/.img pair) in a file "
+                        "not named .hdr; a single file has magic 'n+1'", path);
+    if (stem + sizeof(".img.gz") > SW_MAX_DATA_NAME)
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: file name too long for its .img", path);
+    for (gz = 0; gz < 2; gz++) {
+        memcpy(h->data_file, base, stem);
+        memcpy(h->data_file + stem, gz ? ".img.gz" : ".img", gz ? 8 : 5);
+        st = resolve_data(ctx, path, h->data_file, 0, &img);
+        if (st != SW_OK)
+            return st;
+        if (stat(img, &sb) == 0) {
+            ctx_free(ctx, img);
+            h->encoding = gz ? SW_ENCODING_GZIP : SW_ENCODING_RAW;
+            h->data_start = 0;
+            return SW_OK;
+        }
+        ctx_free(ctx, img);
+    }
+    memcpy(h->data_file + stem, ".img", 5);
+    return ctx_fail(ctx, SW_ERR_OPEN,
+                    "%s: the samples of this .hdr/.img pair belong in %s (or %s.gz) "
+                    "beside it, which does not exist", path, h->data_file, h->data_file);
 }
 
 /* Move start past line_skip lines of the file. */
@@ -345,6 +387,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path,
             return st;
     } else {
         st = parse_header(ctx, path, format, &h);
+        if (st == SW_OK && h.nifti_pair)
+            st = nifti_pair_data(ctx, path, &h);
         if (st != SW_OK)
             return st;
         h.desc.max_voxels = o.max_voxels;

@@ -390,6 +390,65 @@ static void test_nifti_every_type(void **state)
             }
 }
 
+static void test_nifti_pair(void **state)
+{
+    /* A .hdr ("ni1") with its samples in the .img of the same name, from
+       vox_offset on: every type, both byte orders, the .img plain or
+       gzipped (.img.gz), the .hdr itself gzipped once; the header must
+       name the .img in data_file and the samples match */
+    const char *dir = *state;
+    uint8_t head[352], img[16 + NV * 8], *gz;
+    size_t n, glen;
+    int t, e, g;
+
+    for (t = SW_UINT8; t <= SW_FLOAT64; t++)
+        for (e = 0; e < 2; e++)
+            for (g = 0; g < 3; g++) {
+                const size_t ts = sw_scalar_size((sw_scalar_type)t);
+                const float off = g == 1 ? 16.0f : 0.0f; /* bytes before the samples */
+                sw_context *ctx;
+                sw_volume *v = NULL;
+                sw_header_info info;
+                char hdr_name[32];
+                nifti_header(head, nifti_code[t], ts * 8, (sw_endian)e, 0, 0);
+                memcpy(head + 344, "ni1\0", 4);
+                put_swapped(head + 108, &off, sizeof(off), (sw_endian)e);
+                memset(img, 0x5a, (size_t)off);
+                n = (size_t)off + put_samples(img + (size_t)off, (sw_scalar_type)t, (sw_endian)e);
+                /* a fresh name each time: no .img of an earlier case beside */
+                snprintf(hdr_name, sizeof(hdr_name), "p%d%d%d.hdr%s", t, e, g, g == 2 ? ".gz" : "");
+                if (g == 2) {
+                    uint8_t *hz = pack(head, sizeof(head), 1, &glen);
+                    write_parts(dir, hdr_name, "", hz, glen);
+                    free(hz);
+                } else {
+                    write_parts(dir, hdr_name, "", head, sizeof(head));
+                }
+                {
+                    char img_name[32];
+                    snprintf(img_name, sizeof(img_name), "p%d%d%d.img%s", t, e, g,
+                             g == 1 ? ".gz" : "");
+                    if (g == 1) {
+                        gz = pack(img, n, 1, &glen);
+                        write_parts(dir, img_name, "", gz, glen);
+                        free(gz);
+                    } else {
+                        write_parts(dir, img_name, "", img, n);
+                    }
+                    check_open(dir, tu_path(dir, hdr_name), (sw_scalar_type)t, SW_FORMAT_NIFTI);
+                    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+                    if (sw_volume_open(ctx, tu_path(dir, hdr_name), NULL, &v, &info) != SW_OK)
+                        fail_msg("%s", sw_context_error(ctx));
+                    assert_true(info.nifti_pair);
+                    assert_string_equal(info.data_file, img_name);
+                    assert_int_equal(info.encoding,
+                                     g == 1 ? SW_ENCODING_GZIP : SW_ENCODING_RAW);
+                    sw_volume_destroy(v);
+                    sw_context_destroy(ctx);
+                }
+            }
+}
+
 static void test_nifti_scaling_and_spacing(void **state)
 {
     const char *dir = *state;
@@ -890,9 +949,15 @@ static const bad_case bad_cases[] = {
     {.name = "nifti_version_2", .file = "v.nii", .nifti = 1,
      .p = {{0, 'i', 540, NULL}}, .raw = 24, .want = SW_ERR_UNSUPPORTED,
      .msg = "NIfTI-2"},
-    {.name = "nifti_pair_magic", .file = "v.nii", .nifti = 1,
-     .p = {{344, 'm', 0, "ni1"}}, .raw = 24, .want = SW_ERR_UNSUPPORTED,
-     .msg = "ni1"},
+    {.name = "nifti_pair_magic_in_a_nii", .file = "v.nii", .nifti = 1,
+     .p = {{344, 'm', 0, "ni1"}}, .raw = 24, .want = SW_ERR_FORMAT,
+     .msg = "not named .hdr"},
+    {.name = "nifti_pair_without_img", .file = "v.hdr", .nifti = 1,
+     .p = {{344, 'm', 0, "ni1"}}, .raw = 24, .want = SW_ERR_OPEN,
+     .msg = "belong in v.img (or v.img.gz)"},
+    {.name = "nifti_pair_img_short", .file = "v.hdr", .nifti = 1,
+     .p = {{344, 'm', 0, "ni1"}, {108, 'f', 0, NULL}}, .aux = "v.img", .aux_bytes = 23,
+     .want = SW_ERR_FORMAT, .msg = "too short", .names = "v.img"},
     {.name = "nifti_bad_magic", .file = "v.nii", .nifti = 1,
      .p = {{344, 'm', 0, "abc"}}, .raw = 24, .want = SW_ERR_FORMAT, .msg = "magic"},
     {.name = "nifti_vox_offset_nan", .file = "v.nii", .nifti = 1,
@@ -1036,6 +1101,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_metaimage_every_type, setup, teardown),
         cmocka_unit_test_setup_teardown(test_metaimage_detached, setup, teardown),
         cmocka_unit_test_setup_teardown(test_nifti_every_type, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_nifti_pair, setup, teardown),
         cmocka_unit_test_setup_teardown(test_nifti_scaling_and_spacing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_raw_name_convention, setup, teardown),
         cmocka_unit_test_setup_teardown(test_data_path_rules, setup, teardown),
