@@ -17,7 +17,10 @@ V       ?= 0
 
 WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
         -Wvla -Wpointer-arith -Wformat=2 -Wundef -Wcast-align
-STD  := -std=c11 -D_POSIX_C_SOURCE=200809L
+# no a * b + c contracted into a fused multiply-add, which only the
+# x86-64-v3 builds of the hot loops could use (src/cpu.h): GCC's default in
+# ISO C mode, not clang's
+STD  := -std=c11 -D_POSIX_C_SOURCE=200809L -ffp-contract=off
 ALL_CFLAGS := $(STD) $(WARN) $(CFLAGS) -Iinclude -MMD -MP -pthread
 LIBS := -lpng -lz -lOpenEXRCore-3_1 -lm -pthread
 # openexr.h lives in its own folder; only the EXR writer and tests need it

@@ -4,10 +4,10 @@
  * The compositing, warp, classification and encoding loops are compiled
  * twice: for the baseline (x86-64: SSE2) and for x86-64-v3 (AVX2, FMA,
  * BMI1/2, LZCNT), the second chosen at run time where the CPU has it. The
- * same C is compiled both times and C11 forbids contracting a * b + c into
- * a fused multiply-add (-ffp-contract=off is ISO C's default), so both
- * give the same picture to the bit; tests/test_render.c and test_rle.c
- * check that.
+ * same C is compiled both times and the Makefile forbids contracting
+ * a * b + c into a fused multiply-add (-ffp-contract=off, GCC's default in
+ * ISO C mode but not clang's), so both give the same picture to the bit;
+ * tests/test_render.c and test_rle.c check that.
  */
 #ifndef SW_CPU_H
 #define SW_CPU_H

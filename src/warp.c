@@ -109,12 +109,14 @@ static void clip_range(double a0, double da, double amin, double amax, double *l
 #include <emmintrin.h>
 #endif
 
+#if !defined(__SSE2__)
 static inline uint32_t byte_of(float x)
 {
     x = x > 0.0f ? x : 0.0f; /* also maps NaN to 0 */
     x = x < 1.0f ? x : 1.0f;
     return (uint32_t)(x * 255.0f + 0.5f);
 }
+#endif
 
 /* Premultiplied colour over the background, as 8-bit RGBA in memory order. */
 static inline uint32_t pack_over(v4f c, const float bg[3])

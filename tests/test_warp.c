@@ -246,11 +246,26 @@ static void test_cubic_weights_sum_to_one(void **state)
     free(rgba);
 }
 
+static void test_cpu_level_from_cpuid(void **state)
+{
+    /* cpu.c reads the x86-64-v3 features from CPUID itself, for clang's
+       sake; GCC's own model of the CPU must agree with it */
+    (void)state;
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    __builtin_cpu_init();
+    assert_int_equal(cpu_has_avx2(), __builtin_cpu_supports("x86-64-v3") != 0);
+    assert_int_equal(cpu_resolve(SW_ISA_AUTO), cpu_has_avx2() ? SW_ISA_AVX2 : SW_ISA_BASELINE);
+#else
+    skip();
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_filters_match_direct_evaluation),
         cmocka_unit_test(test_cubic_weights_sum_to_one),
+        cmocka_unit_test(test_cpu_level_from_cpuid),
     };
     return cmocka_run_group_tests_name("warp", tests, tu_context_setup, tu_context_teardown);
 }

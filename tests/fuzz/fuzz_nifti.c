@@ -6,7 +6,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     sw_header_info h;
     if (sw_parse_nifti_header(fuzz_context(), data, size, &h) == SW_OK) {
         fuzz_check_header(&h);
-        FUZZ_ASSERT(h.byte_skip >= 348);
+        /* a single file's samples follow its header; a pair's .img holds
+           only samples, from any whole offset */
+        FUZZ_ASSERT(h.nifti_pair ? h.byte_skip <= (1u << 30) : h.byte_skip >= 348);
     }
     return 0;
 }
