@@ -15,10 +15,10 @@
  * renderers take turns frame by frame (VolPack, shearwarp on 1 thread, on
  * 2 threads, cubic on 1, the order rotating each view) so that none gets a
  * warmer cache or a quieter machine. Preprocessing is timed in this
- * process after a first run of the same (the first pays for memory the
- * process has never touched): VolPack's twice, the second timed, then
- * shearwarp's on one thread, on two and on one again (the renderer the
- * frames use), the last two timed. Peak memory is measured in a
+ * process after a first run of each renderer (the first pays for memory
+ * the process has never touched), PREP_RUNS times, VolPack's and
+ * shearwarp's on two and on one thread taking turns, and the medians are
+ * reported (the last of each renders the frames). Peak memory is measured in a
  * forked child per renderer, which starts from the loaded 8-bit volume
  * and reports how far its resident set rose above that (VmHWM after
  * resetting it through /proc/self/clear_refs).
