@@ -16,9 +16,10 @@
  * 2 threads, cubic on 1, the order rotating each view) so that none gets a
  * warmer cache or a quieter machine. Preprocessing is timed in this
  * process after a first run of each renderer (the first pays for memory
- * the process has never touched), PREP_RUNS times, VolPack's and
- * shearwarp's on two and on one thread taking turns, and the medians are
- * reported (the last of each renders the frames). Peak memory is measured in a
+ * the process has never touched, printed too as "first runs"), PREP_RUNS
+ * times, VolPack's and shearwarp's on two and on one thread taking turns,
+ * and the medians are reported (the last of each renders the frames). Peak
+ * memory is measured in a
  * forked child per renderer, which starts from the loaded 8-bit volume
  * and reports how far its resident set rose above that (VmHWM after
  * resetting it through /proc/self/clear_refs).
@@ -588,6 +589,7 @@ typedef struct config {
 
 typedef struct result {
     double prep_ms[NSIDES];
+    double first_prep_ms[2];      /* the untimed-for-the-median first runs: VolPack, sw 1 thr */
     double classify_ms[NSIDES], encode_ms[NSIDES];
     spread frame[NSIDES];
     double peak_mb[NSIDES];
@@ -663,8 +665,9 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
     sw_side_init(&sw, v, l);
     if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) != 0)
         die("%s", err);
+    res.first_prep_ms[0] = nm + cm;
     bench_vp_destroy(vp);
-    sw_side_prep(&sw, &o[1]);
+    res.first_prep_ms[1] = sw_side_prep(&sw, &o[1]);
     sw_renderer_destroy(sw.r);
     {
         double vp_prep[PREP_RUNS], vp_cls[PREP_RUNS], sw_prep[2][PREP_RUNS];
@@ -790,8 +793,10 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
            "with the cubic warp %.2fx (1 thread)\n",
            r->frame[0].median / r->frame[1].median, r->frame[0].median / r->frame[2].median,
            r->frame[0].median / r->frame[SIDE_CUBIC].median);
-    printf("   VolPack prep / shearwarp prep:     %.2fx (1 thread), %.2fx (2 threads)\n",
-           r->prep_ms[0] / r->prep_ms[1], r->prep_ms[0] / r->prep_ms[2]);
+    printf("   VolPack prep / shearwarp prep:     %.2fx (1 thread), %.2fx (2 threads); "
+           "first runs %.1f / %.1f ms (%.2fx)\n",
+           r->prep_ms[0] / r->prep_ms[1], r->prep_ms[0] / r->prep_ms[2], r->first_prep_ms[0],
+           r->first_prep_ms[1], r->first_prep_ms[0] / r->first_prep_ms[1]);
     printf("   shearwarp prep split (1 / 2 threads): classify %.1f / %.1f ms, encode %.1f / "
            "%.1f ms; VolPack: normals %.1f ms, classify+encode %.1f ms\n",
            r->classify_ms[1], r->classify_ms[2], r->encode_ms[1], r->encode_ms[2],
