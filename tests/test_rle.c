@@ -259,16 +259,18 @@ static void test_gradient_ramp_table(void **state)
     unsigned r, t;
     (void)state;
     for (r = 0; r < sizeof(ramps) / sizeof(ramps[0]); r++)
-        for (t = 0; t < 4; t++) {
+        for (t = 0; t < 8; t++) {
             /* rows of 77: a full block of 64 voxels and a partial one, each
-               in groups of 8 and a tail (classify_rest8) */
-            sw_volume *vol = make_volume_of(77, 13, 9, types[t]);
+               in groups of 8 and a tail (classify_rest8); t >= 4: for
+               pre-integration, whose near bits (words of 64 from x = 0)
+               the blocks read across a word's edge */
+            sw_volume *vol = make_volume_of(77, 13, 9, types[t % 4]);
+            const double least = types[t % 4] == SW_INT8 ? -128.0 : 0.0;
             sw_transfer *tf;
             sw_render_options o;
             classified c;
             unsigned i;
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-            const double least = types[t] == SW_INT8 ? -128.0 : 0.0;
             assert_int_equal(sw_transfer_add_opacity(tf, 30 + least, 0.0), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, 200 + least, 1.0), SW_OK);
             for (i = 0; i < ramps[r].count; i++)
@@ -276,9 +278,12 @@ static void test_gradient_ramp_table(void **state)
                                  SW_OK);
             sw_render_options_init(&o);
             o.min_opacity = 0.02;
+            if (t >= 4)
+                o.composite = SW_COMPOSITE_PREINTEGRATED;
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+            assert_int_equal(c.by_range, t >= 4);
             /* the fast ways are taken: a table for integers, a flat end */
-            if (types[t] == SW_FLOAT32) {
+            if (types[t % 4] == SW_FLOAT32) {
                 assert_true(c.ramp_entries == 0.0);
             } else {
                 assert_true(c.ramp_entries > 0.0);
