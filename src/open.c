@@ -243,8 +243,11 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     if (stem + sizeof(".img.gz") > SW_MAX_DATA_NAME)
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: file name too long for its .img", path);
     for (gz = 0; gz < 2; gz++) {
+        /* in the header's case: x.HDR goes with x.IMG */
+        const int upper = base[stem + 1] == 'H';
         memcpy(h->data_file, base, stem);
-        memcpy(h->data_file + stem, gz ? ".img.gz" : ".img", gz ? 8 : 5);
+        memcpy(h->data_file + stem, upper ? (gz ? ".IMG.GZ" : ".IMG") : (gz ? ".img.gz" : ".img"),
+               gz ? 8 : 5);
         st = resolve_data(ctx, path, h->data_file, 0, &img);
         if (st != SW_OK)
             return st;
@@ -256,10 +259,11 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
         }
         ctx_free(ctx, img);
     }
-    memcpy(h->data_file + stem, ".img", 5);
+    h->data_file[stem + 4] = '\0'; /* the .img name, for the message */
     return ctx_fail(ctx, SW_ERR_OPEN,
-                    "%s: the samples of this .hdr/.img pair belong in %s (or %s.gz) "
-                    "beside it, which does not exist", path, h->data_file, h->data_file);
+                    "%s: the samples of this .hdr/.img pair belong in %s (or %s%s) "
+                    "beside it, which does not exist", path, h->data_file, h->data_file,
+                    base[stem + 1] == 'H' ? ".GZ" : ".gz");
 }
 
 /* Move start past line_skip lines of the file. */
