@@ -440,6 +440,17 @@ static int pattern_format(const char *s, const pattern *p, unsigned i, char *out
 
 /* ---- the command line ------------------------------------------------- */
 
+/* The index of v among the n keywords of an option, or -1. */
+static int keyword_index(const char *v, const char *const *keywords, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (strcmp(v, keywords[i]) == 0)
+            return (int)i;
+    return -1;
+}
+#define KEYWORD(v, keywords) keyword_index(v, keywords, sizeof(keywords) / sizeof(keywords[0]))
+
 static int usage_error(const char *fmt, ...)
 {
     va_list ap;
@@ -585,12 +596,12 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage_error("--type '%s': expected uint8, int8, uint16, "
                                    "int16, uint32, int32, float32 or float64", v);
         } else if (IS("--endian")) {
-            if (strcmp(v, "little") == 0)
-                o->desc.endian = SW_LITTLE_ENDIAN;
-            else if (strcmp(v, "big") == 0)
-                o->desc.endian = SW_BIG_ENDIAN;
-            else
+            static const char *const names[] = {"little", "big"};
+            static const sw_endian orders[] = {SW_LITTLE_ENDIAN, SW_BIG_ENDIAN};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--endian '%s': expected little or big", v);
+            o->desc.endian = orders[k];
         } else if (IS("--header-bytes")) {
             if (!parse_u64(v, UINT64_MAX, &o->desc.offset))
                 return usage_error("--header-bytes '%s': expected a whole number "
@@ -616,48 +627,39 @@ static int parse_args(int argc, char **argv, options *o)
                                    "(0,1]", v);
             o->render.max_opacity = d[0];
         } else if (IS("--composite")) {
-            if (strcmp(v, "ruler") == 0)
-                o->render.composite = SW_COMPOSITE_RULER;
-            else if (strcmp(v, "float") == 0)
-                o->render.composite = SW_COMPOSITE_FLOAT;
-            else if (strcmp(v, "color-ruler") == 0)
-                o->render.composite = SW_COMPOSITE_COLOR_RULER;
-            else if (strcmp(v, "preintegrated") == 0)
-                o->render.composite = SW_COMPOSITE_PREINTEGRATED;
-            else if (strcmp(v, "auto") == 0)
-                o->render.composite = SW_COMPOSITE_AUTO;
-            else
+            static const char *const names[] = {"ruler", "float", "color-ruler",
+                                                "preintegrated", "auto"};
+            static const sw_composite modes[] = {SW_COMPOSITE_RULER, SW_COMPOSITE_FLOAT,
+                                                 SW_COMPOSITE_COLOR_RULER,
+                                                 SW_COMPOSITE_PREINTEGRATED, SW_COMPOSITE_AUTO};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--composite '%s': expected ruler, float, "
                                    "color-ruler, preintegrated or auto", v);
+            o->render.composite = modes[k];
         } else if (IS("--quality")) {
-            if (strcmp(v, "fast") == 0) {
-                o->render.supersample = 1;
-                o->render.slice_samples = 1;
-            } else if (strcmp(v, "high") == 0) {
-                o->render.supersample = 2;
-                o->render.slice_samples = 1;
-            } else if (strcmp(v, "best") == 0) {
-                o->render.supersample = 2;
-                o->render.slice_samples = 2;
-            } else {
+            /* supersample and slice samples of each level */
+            static const char *const names[] = {"fast", "high", "best"};
+            static const unsigned super[] = {1, 2, 2}, slices[] = {1, 1, 2};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--quality '%s': expected fast, high or best", v);
-            }
+            o->render.supersample = super[k];
+            o->render.slice_samples = slices[k];
         } else if (IS("--isa")) {
-            if (strcmp(v, "auto") == 0)
-                o->render.isa = SW_ISA_AUTO;
-            else if (strcmp(v, "baseline") == 0)
-                o->render.isa = SW_ISA_BASELINE;
-            else if (strcmp(v, "avx2") == 0)
-                o->render.isa = SW_ISA_AVX2;
-            else
+            static const char *const names[] = {"auto", "baseline", "avx2"};
+            static const sw_isa sets[] = {SW_ISA_AUTO, SW_ISA_BASELINE, SW_ISA_AVX2};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--isa '%s': expected auto, baseline or avx2", v);
+            o->render.isa = sets[k];
         } else if (IS("--warp-filter")) {
-            if (strcmp(v, "cubic") == 0)
-                o->render.warp_filter = SW_WARP_CUBIC;
-            else if (strcmp(v, "bilinear") == 0)
-                o->render.warp_filter = SW_WARP_BILINEAR;
-            else
+            static const char *const names[] = {"cubic", "bilinear"};
+            static const sw_warp_filter filters[] = {SW_WARP_CUBIC, SW_WARP_BILINEAR};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--warp-filter '%s': expected cubic or bilinear", v);
+            o->render.warp_filter = filters[k];
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
                                                       : SW_MAX_SLICE_SAMPLES;
@@ -691,12 +693,11 @@ static int parse_args(int argc, char **argv, options *o)
             o->width = wh[0];
             o->height = wh[1];
         } else if (IS("--shading")) {
-            if (strcmp(v, "on") == 0)
-                o->render.shading = 1;
-            else if (strcmp(v, "off") == 0)
-                o->render.shading = 0;
-            else
+            static const char *const names[] = {"off", "on"};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
                 return usage_error("--shading '%s': expected on or off", v);
+            o->render.shading = k;
         } else if (IS("--light")) {
             double len;
             if (!parse_list(v, ',', 3, d))
