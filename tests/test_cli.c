@@ -267,6 +267,19 @@ static uint8_t *png_pixels(const char *path, size_t *n)
     return px;
 }
 
+/* Whether two PNGs of one size hold the same pixels. */
+static int same_pixels(const char *a, const char *b)
+{
+    size_t na, nb;
+    uint8_t *pa = png_pixels(a, &na), *pb = png_pixels(b, &nb);
+    int same;
+    assert_int_equal(na, nb);
+    same = memcmp(pa, pb, na) == 0;
+    free(pa);
+    free(pb);
+    return same;
+}
+
 static void check_png_size(const char *path, uint32_t w, uint32_t h)
 {
     png_image img;
@@ -329,8 +342,6 @@ static void test_demo_and_stats(void **state)
     /* the bilinear warp renders, and not the cubic default's picture */
     {
         char bilinear[1024];
-        size_t n1, n2;
-        uint8_t *a, *b;
         snprintf(bilinear, sizeof(bilinear), "%s", tu_path(dir, "bilinear.png"));
         r = sw("--demo", "--size", "48x40", "-o", out, NULL);
         assert_int_equal(r.status, 0);
@@ -339,11 +350,7 @@ static void test_demo_and_stats(void **state)
         assert_int_equal(r.status, 0);
         done(&r);
         check_png_size(bilinear, 48, 40);
-        a = png_pixels(out, &n1);
-        b = png_pixels(bilinear, &n2);
-        assert_true(n1 == n2 && memcmp(a, b, n1) != 0);
-        free(a);
-        free(b);
+        assert_false(same_pixels(out, bilinear));
         assert_int_equal(remove(bilinear), 0);
         r = sw("--demo", "--warp-filter", "lanczos", "-o", bilinear, NULL);
         assert_error(&r, 64, "--warp-filter 'lanczos'");
@@ -352,12 +359,7 @@ static void test_demo_and_stats(void **state)
         r = sw("--demo", "--size", "48x40", "--isa", "baseline", "-o", bilinear, NULL);
         assert_int_equal(r.status, 0);
         done(&r);
-        {
-            uint8_t *pa = png_pixels(out, &n1), *pb = png_pixels(bilinear, &n2);
-            assert_true(n1 == n2 && memcmp(pa, pb, n1) == 0);
-            free(pa);
-            free(pb);
-        }
+        assert_true(same_pixels(out, bilinear));
         assert_int_equal(remove(bilinear), 0);
         r = sw("--demo", "--isa", "sse9", "-o", bilinear, NULL);
         assert_error(&r, 64, "--isa 'sse9'");
