@@ -557,7 +557,13 @@ typedef struct sw_render_options {
        each voxel slice); m > 1 adds m - 1 samples between each pair of
        slices, trilinearly interpolated ("Shear-Warp Deluxe"), so that
        the sampling along the ray no longer drops to one per slice
-       spacing at oblique views. 1..SW_MAX_SLICE_SAMPLES. */
+       spacing at oblique views. 1..SW_MAX_SLICE_SAMPLES, or
+       SW_SLICE_SAMPLES_AUTO (the default): one sample a slice while the
+       ray between two slices is short, a sample between them where it is
+       long (the views near the 45-degree switch of the principal axis,
+       where plain shear-warp samples most sparsely and its picture
+       jumps), faded in as the ray lengthens so that the picture changes
+       smoothly as the view turns. */
     unsigned slice_samples;
     /* Intermediate pixels per voxel along each slice axis: 1 is plain
        shear-warp (one intermediate pixel a voxel, magnified by the warp);
@@ -574,12 +580,20 @@ typedef struct sw_render_options {
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
+/* slice_samples as the view asks: with a ray of length d between slices
+   (in units of the smallest voxel spacing; 1 seen along an axis of a
+   cubic grid, up to sqrt 3), one sample a slice for d <= 1.25; two for
+   d > 1.25, the one between the slices standing for a share of the ray
+   that grows smoothly from 0 to a half (as with slice_samples 2) at
+   d = 1.4. The colour ruler and the pre-integrated path, which sample
+   once a slice, take it as 1. */
+#define SW_SLICE_SAMPLES_AUTO 0u
 #define SW_MAX_SUPERSAMPLE 4u
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
    SW_COMPOSITE_AUTO compositing; black background; threads 0;
-   slice_samples 1; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
+   SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

@@ -768,6 +768,18 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     }
 }
 
+/* The ray length plane t of a slice step stands for: d / m each, or with
+   the samples between slices faded in (composite.h), their share of d / m
+   each and the rest for the sample on the slice. */
+static double plane_distance(const composite_scene *sc, uint32_t t)
+{
+    const double d = sc->view->sample_distance, m = sc->slice_samples;
+    const double share = sc->between_share;
+    if (share == 1.0)
+        return d / m;
+    return t == 0 ? d * (1.0 - share * (m - 1.0) / m) : d * share / m;
+}
+
 /* Fill a slab with slice k's scanlines q0 .. q0 + n - 1 for rows [v0, v1)
    whose samples read them with row offsets dj in [dj_lo, dj_hi] (row v
    reads q = v + dj and q + 1) and column offsets in [oi_lo, oi_hi]. */
@@ -798,7 +810,6 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
 {
     const factor_view *f = job->scene->view;
     const uint32_t nk = f->nk, ms = job->scene->slice_samples;
-    const double dstep = f->sample_distance / ms;
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *tmp;
     int32_t di[SW_MAX_SLICE_SAMPLES], dj[SW_MAX_SLICE_SAMPLES];
     float w[SW_MAX_SLICE_SAMPLES][4];
@@ -867,6 +878,7 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             const double oi = -f->trans_i - f->shear_i * kk;
             const double oj = -f->trans_j - f->shear_j * kk;
             const double a = oi - floor(oi), b = oj - floor(oj);
+            const double dstep = plane_distance(job->scene, t);
             di[t] = (int32_t)floor(oi);
             dj[t] = (int32_t)floor(oj);
             w[t][0] = (float)(dstep * (1.0 - a) * (1.0 - b));
@@ -1232,7 +1244,9 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
     /* s_const: the factor as a compile-time constant (2), or 0: f->super */
     const unsigned s = s_const ? s_const : f->super;
     const uint32_t nk = f->nk, ms = job->scene->slice_samples;
-    const float d = (float)(f->sample_distance / ms);
+    /* the ray lengths a sample on a slice and one between stand for */
+    const float d_on = (float)plane_distance(job->scene, 0);
+    const float d_between = (float)plane_distance(job->scene, 1);
     sample_plane planes[2][SW_MAX_SLICE_SAMPLES];
     sample_plane *here = planes[0], *ahead = planes[1], *swap_planes;
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *swap_slabs;
@@ -1270,7 +1284,8 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
             for (t = 0; t < nhere; t++) {
                 const double tau = (double)t / ms;
                 composite_row_between_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t],
-                                            s, d, (float)tau, (float)(n + tau), mode,
+                                            s, t > 0 ? d_between : d_on, (float)tau,
+                                            (float)(n + tau), mode,
                                             depth);
             }
         swap_planes = here;

@@ -56,6 +56,11 @@ typedef struct composite_scene {
     int shaded;
     double depth_threshold;    /* opacity for img->depth, when present  */
     unsigned slice_samples;    /* samples a ray takes per slice (>= 1)  */
+    /* The share of a slice step's ray that its samples between the slices
+       stand for, as a fraction of the even split (each of m samples d / m):
+       1, or less (SW_SLICE_SAMPLES_AUTO fading them in); in (0, 1] when
+       slice_samples > 1. The sample on the slice stands for the rest. */
+    double between_share;
     struct parallel_pool *pool; /* the renderer's workers, or NULL       */
     sw_isa isa;                /* resolved: never SW_ISA_AUTO           */
 } composite_scene;

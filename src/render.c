@@ -71,7 +71,7 @@ void sw_render_options_init(sw_render_options *o)
     o->specular = 0.3;
     o->shininess = 20.0;
     o->threads = 0;
-    o->slice_samples = 1;
+    o->slice_samples = SW_SLICE_SAMPLES_AUTO;
     o->supersample = 1;
     o->warp_filter = SW_WARP_CUBIC;
     o->isa = SW_ISA_AUTO;
@@ -84,6 +84,43 @@ void sw_view_init(sw_view *v)
 }
 
 static int in_unit(double x) { return x >= 0.0 && x <= 1.0; }
+
+/* SW_SLICE_SAMPLES_AUTO's fade (shearwarp.h). A sample between slices
+   costs about what one on a slice does, so a second plane nearly doubles
+   the compositing; below AUTO_FADE_FROM the sampling along the ray is at
+   most a quarter sparser than seen along an axis (on a cubic grid, within
+   37 degrees of it) and the plain frame stands; towards the 45-degree
+   switch of the principal axis, where plain shear-warp samples most
+   sparsely and its picture jumps, the plane between comes in, standing
+   for its full share by AUTO_FADE_TO (about 44 degrees). The fade is a
+   smoothstep in d, so that neither the picture nor its rate of change
+   jumps as the view turns. Measured (make quality): the default's turn
+   costs 1.34x the fastest mode's, where slice_samples 2 costs 2.0x. */
+#define AUTO_FADE_FROM 1.25
+#define AUTO_FADE_TO 1.4
+
+/* The planes a slice step samples and the share of the ray the ones
+   between slices stand for (composite.h), for a ray of length d between
+   slices. */
+static void slice_samples_for(unsigned asked, double d, unsigned *planes, double *share)
+{
+    double x;
+    if (asked != SW_SLICE_SAMPLES_AUTO) {
+        *planes = asked;
+        *share = 1.0;
+        return;
+    }
+    x = (d - AUTO_FADE_FROM) / (AUTO_FADE_TO - AUTO_FADE_FROM);
+    if (!(x > 0.0)) {
+        *planes = 1;
+        *share = 1.0;
+        return;
+    }
+    if (x > 1.0)
+        x = 1.0;
+    *planes = 2;
+    *share = x * x * (3.0 - 2.0 * x);
+}
 
 static sw_status check_options(sw_context *ctx, const sw_render_options *o)
 {
@@ -100,8 +137,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
-    if (o->slice_samples < 1 || o->slice_samples > SW_MAX_SLICE_SAMPLES)
-        return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u",
+    if (o->slice_samples > SW_MAX_SLICE_SAMPLES)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u (or 0, auto)",
                         o->slice_samples, SW_MAX_SLICE_SAMPLES);
     if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
         return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
@@ -471,7 +508,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.mode = mode;
         scene.shaded = r->opts.shading;
         scene.depth_threshold = depth_threshold;
-        scene.slice_samples = r->opts.slice_samples;
+        slice_samples_for(r->opts.slice_samples, f.sample_distance, &scene.slice_samples,
+                          &scene.between_share);
         scene.pool = nthreads > 1 ? r->pool : NULL;
         scene.isa = r->isa;
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);

@@ -166,6 +166,7 @@ static void test_usage_errors(void **state)
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--slice-samples", "1.5", "-o", out, NULL);
     assert_error(&r, 64, "--slice-samples '1.5'");
+    assert_non_null(strstr(r.err, "or auto"));
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--background", "0,0,2", "-o", out, NULL);
     assert_error(&r, 64, "--background");
@@ -364,6 +365,33 @@ static void test_demo_and_stats(void **state)
         r = sw("--demo", "--isa", "sse9", "-o", bilinear, NULL);
         assert_error(&r, 64, "--isa 'sse9'");
         done(&r);
+    }
+
+    /* near 45 degrees the default (--quality normal, --slice-samples auto)
+       takes a sample between slices, and --quality fast does not */
+    {
+        char other[1024];
+        snprintf(other, sizeof(other), "%s", tu_path(dir, "other.png"));
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0", "-o", out,
+               NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0",
+               "--quality", "normal", "-o", other, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_true(same_pixels(out, other));
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0",
+               "--slice-samples", "auto", "-o", other, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_true(same_pixels(out, other));
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0",
+               "--quality", "fast", "-o", other, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_false(same_pixels(out, other));
+        assert_int_equal(remove(other), 0);
     }
 
     /* a turntable and a stats file */

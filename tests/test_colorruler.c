@@ -228,6 +228,9 @@ static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_la
         sw_render_options_init(&o);
         o.shading = shading;
         o.composite = modes[i];
+        /* the colour ruler samples once a slice: the others too, so that
+           the paths alone differ */
+        o.slice_samples = 1;
         if (lab)
             assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
         else

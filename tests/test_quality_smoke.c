@@ -57,7 +57,7 @@ static void check_csv(const char *csv)
             if (!(v >= 0.0 && v <= 1.0))
                 fail_msg("SSIM out of range: %.*s", (int)(end - line), line);
             ssim++;
-        } else if (strcmp(field, "median_ms") == 0) {
+        } else if (strcmp(field, "mean_ms") == 0) {
             if (!(v > 0.0))
                 fail_msg("time not positive: %.*s", (int)(end - line), line);
             other++;
@@ -85,7 +85,7 @@ static void test_smoke(void **state)
     /* the tables are there */
     assert_non_null(strstr(so, "against the exact integral"));
     assert_non_null(strstr(so, "against the reference ray caster"));
-    assert_non_null(strstr(so, "per mode: median frame time"));
+    assert_non_null(strstr(so, "per mode: mean frame time"));
     csv = tu_read_file(tu_path(dir, "quality.csv"), NULL);
     assert_non_null(csv);
     check_csv(csv);

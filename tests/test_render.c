@@ -702,6 +702,92 @@ static void test_supersampled_intermediate_image(void **state)
         assert_true(mean[mode][1] < mean[mode][0] && mean[mode][2] < mean[mode][1]);
 }
 
+/*
+ * SW_SLICE_SAMPLES_AUTO, the default, is one sample a slice for a ray
+ * length between slices d <= 1.25 and two for d >= 1.4 (seen at azimuth a
+ * and elevation 0, d = 1 / max(|cos a|, |sin a|): a <= 36.87 and a >= 44.42
+ * within each octant), to the byte
+ * (shaded blobs, ruler and float paths). Between, the sample between the
+ * slices fades in: just past 1.25 the picture is within 1/255 of one
+ * sample a slice, and turning the view in half-degree steps through the
+ * fade changes the picture by little more than either fixed choice does
+ * over the same step.
+ */
+static void test_auto_slice_samples(void **state)
+{
+    static const double plain[] = {30.0, 36.8}, full[] = {44.6, 134.5};
+    sw_volume *vol = blobs(40);
+    sw_transfer *tf = blob_tf();
+    const uint32_t w = 80, h = 80;
+    const size_t npix = (size_t)w * h;
+    unsigned mode, i;
+    (void)state;
+    for (mode = 0; mode < 2; mode++) {
+        sw_render_options o, o1, o2;
+        uint8_t *prev[3] = {NULL, NULL, NULL};
+        int most_auto = 0, most_fixed = 0, excess = -255;
+        double az;
+        sw_render_options_init(&o);
+        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        assert_int_equal(o.slice_samples, SW_SLICE_SAMPLES_AUTO);
+        o1 = o2 = o;
+        o1.slice_samples = 1;
+        o2.slice_samples = 2;
+        for (i = 0; i < 2; i++) {
+            uint8_t *a = render(vol, tf, &o, plain[i], 0.0, w, h);
+            uint8_t *b = render(vol, tf, &o1, plain[i], 0.0, w, h);
+            uint8_t *c = render(vol, tf, &o, full[i], 0.0, w, h);
+            uint8_t *e = render(vol, tf, &o2, full[i], 0.0, w, h);
+            assert_memory_equal(a, b, 4 * npix);
+            assert_memory_equal(c, e, 4 * npix);
+            free(a);
+            free(b);
+            free(c);
+            free(e);
+        }
+        {
+            uint8_t *a = render(vol, tf, &o, 37.2, 0.0, w, h);
+            uint8_t *b = render(vol, tf, &o1, 37.2, 0.0, w, h);
+            diff d = compare(a, b, npix);
+            print_message("auto %s at 37.2 against one sample a slice: max %d\n",
+                          mode ? "float" : "ruler", d.max);
+            assert_true(d.max <= 1);
+            free(a);
+            free(b);
+        }
+        for (az = 36.5; az <= 45.0; az += 0.5) {
+            uint8_t *img[3];
+            img[0] = render(vol, tf, &o, az, 0.0, w, h);
+            img[1] = render(vol, tf, &o1, az, 0.0, w, h);
+            img[2] = render(vol, tf, &o2, az, 0.0, w, h);
+            if (prev[0] != NULL) {
+                const int da = compare(img[0], prev[0], npix).max;
+                const int d1 = compare(img[1], prev[1], npix).max;
+                const int d2 = compare(img[2], prev[2], npix).max;
+                const int fixed = d1 > d2 ? d1 : d2;
+                if (da - fixed > excess)
+                    excess = da - fixed;
+                if (da > most_auto)
+                    most_auto = da;
+                if (fixed > most_fixed)
+                    most_fixed = fixed;
+            }
+            for (i = 0; i < 3; i++) {
+                free(prev[i]);
+                prev[i] = img[i];
+            }
+        }
+        print_message("auto %s through the fade: a half-degree step changes it by up to "
+                      "%d, the fixed choices by up to %d, and it at most %d more than they\n",
+                      mode ? "float" : "ruler", most_auto, most_fixed, excess);
+        assert_true(most_auto > 0 && excess <= 3);
+        for (i = 0; i < 3; i++)
+            free(prev[i]);
+    }
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- interpolated slices in a supersampled image ---------------------------------------- */
 
 static void set_best(sw_render_options *o, unsigned m)
@@ -1126,6 +1212,7 @@ int main(void)
         cmocka_unit_test(test_depth_of_a_sphere),
         cmocka_unit_test(test_writes_stay_in_the_image),
         cmocka_unit_test(test_interpolated_slices),
+        cmocka_unit_test(test_auto_slice_samples),
         cmocka_unit_test(test_supersampled_intermediate_image),
         cmocka_unit_test(test_interpolated_slices_supersampled),
         cmocka_unit_test(test_interpolated_slices_supersampled_along_an_axis),

@@ -386,9 +386,12 @@ static void sw_options_for(const bench_look *l, unsigned threads, sw_composite m
     o->shininess = l->shininess;
     o->background[0] = o->background[1] = o->background[2] = 0.0;
     o->threads = threads;
-    /* VolPack's warp, for the same work (side_by_side times the default
-       too); the paper's experiment compares compositing paths, after which
-       the warp is the same for both */
+    /* VolPack's work: one sample a slice (the default adds one between
+       slices at oblique views; make quality times that) and its warp
+       (side_by_side times the default's cubic too); the paper's experiment
+       compares compositing paths, after which the warp is the same for
+       both */
+    o->slice_samples = 1;
     o->warp_filter = SW_WARP_BILINEAR;
 }
 

@@ -33,8 +33,9 @@
  *      at the voxels, so Marschner-Lobb is also measured against its exact
  *      picture (ml_exact: the continuous signal classified at every
  *      sample), which judges classification after interpolation fairly.
- *   4. Per mode: the median frame time on brainsmall (one thread, the
- *      renderers taking turns frame by frame) beside its numbers above.
+ *   4. Per mode: the mean frame time over a turn of brainsmall (one
+ *      thread, each view the median of three turns, the renderers taking
+ *      turns frame by frame) beside its numbers above.
  *
  * Both renderers get the same volume, ramps, minimum voxel opacity,
  * maximum ray opacity (0.999 here, so that early termination does not
@@ -83,19 +84,44 @@ typedef struct mode {
 } mode;
 
 static void mode_default(sw_render_options *o) { (void)o; }
-static void mode_ruler(sw_render_options *o) { o->composite = SW_COMPOSITE_RULER; }
-static void mode_float(sw_render_options *o) { o->composite = SW_COMPOSITE_FLOAT; }
+static void mode_fast(sw_render_options *o) { o->slice_samples = 1; }
+static void mode_ruler(sw_render_options *o)
+{
+    o->composite = SW_COMPOSITE_RULER;
+    o->slice_samples = 1;
+}
+
+static void mode_float(sw_render_options *o)
+{
+    o->composite = SW_COMPOSITE_FLOAT;
+    o->slice_samples = 1;
+}
+
 static void mode_color_ruler(sw_render_options *o)
 {
     o->composite = SW_COMPOSITE_COLOR_RULER;
 }
 
 static void mode_preint(sw_render_options *o) { o->composite = SW_COMPOSITE_PREINTEGRATED; }
-static void mode_bilinear(sw_render_options *o) { o->warp_filter = SW_WARP_BILINEAR; }
+static void mode_bilinear(sw_render_options *o)
+{
+    o->warp_filter = SW_WARP_BILINEAR;
+    o->slice_samples = 1;
+}
 static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
 static void mode_super2(sw_render_options *o) { o->supersample = 2; }
-static void mode_super3(sw_render_options *o) { o->supersample = 3; }
+static void mode_super2_fast(sw_render_options *o)
+{
+    o->supersample = 2;
+    o->slice_samples = 1;
+}
+
+static void mode_super3(sw_render_options *o)
+{
+    o->supersample = 3;
+    o->slice_samples = 1;
+}
 static void mode_best(sw_render_options *o)
 {
     o->supersample = 2;
@@ -103,16 +129,19 @@ static void mode_best(sw_render_options *o)
 }
 
 static const mode MODES[] = {
-    {"default", "sw_render_options_init", mode_default},
-    {"ruler", "transparency ruler, classified at the voxels", mode_ruler},
-    {"float", "float over operator, classified at the voxels", mode_float},
+    {"default", "sw_render_options_init (samples between slices at oblique views)",
+     mode_default},
+    {"fast", "one sample a slice (--quality fast)", mode_fast},
+    {"ruler", "fast, transparency ruler, classified at the voxels", mode_ruler},
+    {"float", "fast, float over operator, classified at the voxels", mode_float},
     {"colruler", "colour ruler, classified after interpolation", mode_color_ruler},
     {"preint", "pre-integrated, classified after interpolation", mode_preint},
-    {"bilinear", "default with a bilinear warp (as VolPack's)", mode_bilinear},
-    {"slices2", "default, 2 samples a slice (one interpolated between)", mode_slices2},
-    {"slices4", "default, 4 samples a slice (three interpolated between)", mode_slices4},
+    {"bilinear", "fast with a bilinear warp (as VolPack's)", mode_bilinear},
+    {"slices2", "2 samples a slice (one interpolated between)", mode_slices2},
+    {"slices4", "4 samples a slice (three interpolated between)", mode_slices4},
     {"super2", "default, intermediate image twice as fine (--quality high)", mode_super2},
-    {"super3", "default, intermediate image three times as fine", mode_super3},
+    {"super2f", "fast, intermediate image twice as fine", mode_super2_fast},
+    {"super3", "fast, intermediate image three times as fine", mode_super3},
     {"best", "super2 and slices2 at once (--quality best)", mode_best},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
@@ -1311,29 +1340,38 @@ static void run_real(scene *s, int exact, ref_job *jobs, size_t njobs, output *o
 
 /* ---- 4: frame times ------------------------------------------------------------------------- */
 
-/* Median ms of each renderer over the views (azimuth 360 i / views,
-   elevation 20), the renderers taking turns, the order rotating. */
+/* Each renderer's mean frame time over a turn (azimuth 360 i / views,
+   elevation 20): the time a turn takes, which a median would misstate for
+   the default, whose cost depends on the view (samples between slices at
+   oblique views only). Each view's time is the median of TIMING_TURNS
+   turns, against the machine's noise; the renderers take turns frame by
+   frame, the order rotating. */
+#define TIMING_TURNS 3
 static void run_timing(const config *c, scene *s, output *out, double ms[NRENDERERS])
 {
-    const size_t nr = R_REF; /* every mode and VolPack */
-    double *t = xmalloc(nr * c->timing_views * sizeof(double));
+    const size_t nr = R_REF, nv = c->timing_views; /* every mode and VolPack */
+    double *t = xmalloc(nr * nv * TIMING_TURNS * sizeof(double));
     uint8_t *rgba = xmalloc(4 * (size_t)s->w * s->h);
-    unsigned v;
+    unsigned v, turn;
     size_t k;
 
     for (v = 0; v < c->warmup; v++)
         for (k = 0; k < nr; k++)
             scene_render(s, k, 7.0 + v, 20.0, rgba);
-    for (v = 0; v < c->timing_views; v++) {
-        double az = 360.0 * v / c->timing_views;
-        for (k = 0; k < nr; k++) {
-            size_t r = (k + v) % nr;
-            t[r * c->timing_views + v] = scene_render(s, r, az, 20.0, rgba);
+    for (turn = 0; turn < TIMING_TURNS; turn++)
+        for (v = 0; v < nv; v++) {
+            double az = 360.0 * v / nv;
+            for (k = 0; k < nr; k++) {
+                size_t r = (k + v + turn) % nr;
+                t[(r * nv + v) * TIMING_TURNS + turn] = scene_render(s, r, az, 20.0, rgba);
+            }
         }
-    }
     for (k = 0; k < nr; k++) {
-        ms[k] = median(t + k * c->timing_views, c->timing_views);
-        csv_value(out, "time", s->name, "turn", renderer_name(k), "median_ms", ms[k]);
+        double sum = 0.0;
+        for (v = 0; v < nv; v++)
+            sum += median(t + (k * nv + v) * TIMING_TURNS, TIMING_TURNS);
+        ms[k] = sum / nv;
+        csv_value(out, "time", s->name, "turn", renderer_name(k), "mean_ms", ms[k]);
     }
     ms[R_REF] = NAN;
     free(t);
@@ -1484,7 +1522,7 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
     size_t k;
     for (k = 0; k < NMODES; k++)
         fastest = fmin(fastest, ms[k]);
-    printf("\nper mode: median frame time on %s %ux%u (1 thread, a turn at elevation 20),\n"
+    printf("\nper mode: mean frame time of a turn on %s %ux%u (1 thread, elevation 20),\n"
            "the worst PSNR on the ball and the slab, the ball's spread, the 45-degree\n"
            "jump (largest change) and its mean beyond the reference's change (xjump),\n"
            "the mean PSNR / SSIM against the reference, and the mean PSNR of the\n"

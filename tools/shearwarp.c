@@ -82,18 +82,25 @@ static const char usage_text[] =
     "                        transfer-function features; scalar volumes; the\n"
     "                        gradient ramp weighs voxels) or auto: color-ruler\n"
     "                        for label volumes whose table fits the caches at\n"
-    "                        --quality fast, else ruler (default auto);\n"
+    "                        --quality fast or normal, else ruler (default\n"
+    "                        auto);\n"
     "                        color-ruler and preintegrated not with --quality\n"
     "                        high or best\n"
     "  --quality LEVEL       fast: one sample a slice, one intermediate pixel\n"
-    "                        a voxel (the default); high: an intermediate\n"
-    "                        image twice as fine (sharper silhouettes at\n"
-    "                        magnifications above 1; about 2.2x the time);\n"
-    "                        best: high with 2 samples a slice (about 4x)\n"
+    "                        a voxel; normal (the default): fast, with a\n"
+    "                        sample between slices faded in near the 45-degree\n"
+    "                        switch of the principal axis, where fast samples\n"
+    "                        sparsest and its picture jumps (about 1.2x fast's\n"
+    "                        time over a turn); high: normal with an\n"
+    "                        intermediate image twice as fine (sharper\n"
+    "                        silhouettes at magnifications above 1; about\n"
+    "                        2.6x); best: high with 2 samples a slice at every\n"
+    "                        view (about 3.8x)\n"
     "  --supersample N       intermediate pixels a voxel along each slice\n"
-    "                        axis, 1..4 (fast 1, high 2, best 2)\n"
+    "                        axis, 1..4 (fast 1, normal 1, high 2, best 2)\n"
     "  --slice-samples N     samples a ray takes per slice, 1..8, trilinear\n"
-    "                        between slices (fast 1, high 1, best 2)\n"
+    "                        between slices, or auto: 2 near 45 degrees, else\n"
+    "                        1 (fast 1, normal auto, high auto, best 2)\n"
     "  --warp-filter F       how the intermediate image is resampled into\n"
     "                        the final one: cubic (Mitchell-Netravali over\n"
     "                        4x4 pixels, the default) or bilinear (2x2, as\n"
@@ -639,11 +646,13 @@ static int parse_args(int argc, char **argv, options *o)
             o->render.composite = modes[k];
         } else if (IS("--quality")) {
             /* supersample and slice samples of each level */
-            static const char *const names[] = {"fast", "high", "best"};
-            static const unsigned super[] = {1, 2, 2}, slices[] = {1, 1, 2};
+            static const char *const names[] = {"fast", "normal", "high", "best"};
+            static const unsigned super[] = {1, 1, 2, 2};
+            static const unsigned slices[] = {1, SW_SLICE_SAMPLES_AUTO, SW_SLICE_SAMPLES_AUTO,
+                                              2};
             const int k = KEYWORD(v, names);
             if (k < 0)
-                return usage_error("--quality '%s': expected fast, high or best", v);
+                return usage_error("--quality '%s': expected fast, normal, high or best", v);
             o->render.supersample = super[k];
             o->render.slice_samples = slices[k];
         } else if (IS("--isa")) {
@@ -663,8 +672,12 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
                                                       : SW_MAX_SLICE_SAMPLES;
-            if (!cli_parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 || d[0] > most)
-                return usage_error("%s '%s': expected a whole number 1..%u", name, v, most);
+            if (IS("--slice-samples") && strcmp(v, "auto") == 0)
+                d[0] = SW_SLICE_SAMPLES_AUTO;
+            else if (!cli_parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 ||
+                     d[0] > most)
+                return usage_error("%s '%s': expected a whole number 1..%u%s", name, v, most,
+                                   IS("--slice-samples") ? " or auto" : "");
             if (IS("--supersample"))
                 o->render.supersample = (unsigned)d[0];
             else
