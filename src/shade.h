@@ -32,12 +32,16 @@ static inline uint16_t shade_encode_normal(const double n[3])
     inv = 1.0 / l1;
     x = n[0] * inv;
     y = n[1] * inv;
-    if (n[2] < 0.0) {
-        /* the lower half folded onto the square's corners */
+    {
+        /* the lower half folded onto the square's corners: computed for
+           every normal and selected, since half of a surface's normals
+           face down, at random (a branch was mispredicted every other
+           visible voxel: a quarter of brainsmall's classification) */
         const double fx = (1.0 - fabs(y)) * (x < 0.0 ? -1.0 : 1.0);
         const double fy = (1.0 - fabs(x)) * (y < 0.0 ? -1.0 : 1.0);
-        x = fx;
-        y = fy;
+        const int lower = n[2] < 0.0;
+        x = lower ? fx : x;
+        y = lower ? fy : y;
     }
     /* x, y in [-1 - e, 1 + e] (e a few ulps): (x + 1) (G - 1) / 2 + 1/2
        lies in [1/2 - e', G - 1/2 + e'], so truncation rounds to nearest
