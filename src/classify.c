@@ -422,6 +422,41 @@ SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
     }
 }
 
+/*
+ * opacity_code for classify_rest8's voxels (not pre-integration) of a
+ * class of opacity alpha and code alpha_code, whose 4 m2 = s4 is an
+ * integer above the ramp's zero end, with the ramp's table complete
+ * (e = ramp_entries): the same code to the bit, without the ramp's tests.
+ * The plateau table (classify_plateau) holds its results for one alpha.
+ */
+SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
+                            int32_t e, uint16_t *code)
+{
+    const double f = c->ramp_by_s[s4 < e ? s4 : e];
+    const double a = alpha * f;
+    const int whole = f == 1.0;
+    double x, steps;
+    uint32_t i, st;
+    uint16_t scaled;
+    if (!whole && !(a > c->min_opacity))
+        return 0;
+    if (!whole && !(a < CLASSIFY_DEPTH_TOP)) {
+        *code = classify_code(c, a); /* past the table: rare */
+        return 1;
+    }
+    /* classify_code's table path, at a (any opacity in range when whole,
+       whose result is not taken) */
+    x = (whole ? 0.5 : a) * CLASSIFY_DEPTH_CELLS;
+    i = (uint32_t)x;
+    steps = c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] - c->depth_steps[i]) + 0.5;
+    st = steps < 1.0 ? 1u : (uint32_t)steps;
+    scaled = c->step_code[st < c->ruler.length ? st : c->ruler.length];
+    *code = whole ? alpha_code : scaled;
+    return 1;
+}
+
+#define PLATEAU_HIDDEN 0xffffu /* above every code */
+
 /* The interior of an 8-bit row with a gradient ramp, from its first
    candidate x0 to its last voxel but one, 64 voxels a block: only the
    voxels squares_and_mask8 (and, for pre-integration, the near bits) leave
@@ -442,6 +477,10 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
     /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
     const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
     const int32_t K = (int32_t)c->clear_below;
+    const int branch_free = !c->by_range && c->ramp_complete;
+    const int32_t entries = (int32_t)c->ramp_entries;
+    const uint16_t *const plateau = c->plateau_code;
+    const uint8_t *const on_plateau = c->on_plateau;
     /* the row's scratch: 4 m2, then the three differences */
     int32_t *sq8 = (int32_t *)(void *)scratch;
     int16_t *const d[3] = {(int16_t *)(sq8 + nx), (int16_t *)(sq8 + nx) + nx,
@@ -466,8 +505,19 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
             double g[3];
             mask &= mask - 1;
             /* the class's test is the candidate's (or the near bit's) */
-            if (!candidate[cls] || !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code))
+            if (!candidate[cls])
                 continue;
+            if (plateau != NULL && on_plateau[cls]) {
+                /* most visible voxels: one read (classify_plateau) */
+                const uint16_t code = plateau[sq8[x] < entries ? sq8[x] : entries];
+                if (code == PLATEAU_HIDDEN)
+                    continue;
+                rec.code = code;
+            } else if (branch_free ? !opacity_code8(c, c->class_alpha[cls], c->class_code[cls],
+                                                    sq8[x], entries, &rec.code)
+                                   : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
+                continue;
+            }
             /* interior_gradient's, exactly: half an integer difference */
             g[0] = 0.5 * d[0][x];
             g[1] = 0.5 * d[1][x];
@@ -918,6 +968,7 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
     double x, sq;
 
     c->ramp_entries = 0.0;
+    c->ramp_complete = 0;
     c->ramp_flat_sq = INFINITY;
     if (n == 0)
         return SW_OK;
@@ -946,12 +997,16 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
     s = 4.0 * sq < RAMP_TABLE_MAX ? (size_t)ceil(4.0 * sq) : RAMP_TABLE_MAX;
     if (s == 0)
         return SW_OK;
-    c->ramp_by_s = ctx_alloc_array(ctx, s, sizeof(double));
+    /* one entry more, the flat value, when the table reaches it: every s
+       at or past s is at or past the flat part's square */
+    c->ramp_by_s = ctx_alloc_array(ctx, s + 1, sizeof(double));
     if (c->ramp_by_s == NULL)
         return SW_ERR_NOMEM;
     c->ramp_entries = (double)s;
+    c->ramp_complete = 4.0 * sq < RAMP_TABLE_MAX;
     for (k = 0; k < s; k++)
         c->ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
+    c->ramp_by_s[s] = c->ramp_flat;
     return SW_OK;
 }
 
@@ -1090,6 +1145,54 @@ done:
  * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
  * takes the code of the nearest step, ties to the smaller.
  */
+/*
+ * The plateau table (classify.h): where a transfer function is flat over
+ * many values (brainsmall's: 1 from 24 on), its voxels' codes depend on
+ * the gradient alone, and opacity_code8's chain of dependent reads (the
+ * ramp, the depth table, the step codes), a third of brainsmall's
+ * classification, becomes one read. Filled by opacity_code8 itself, so
+ * the codes are the same to the bit.
+ */
+static sw_status classify_plateau(sw_context *ctx, classified *c)
+{
+    uint32_t k, j, best = 0, most = 0;
+    int32_t s;
+    ctx_free(ctx, c->plateau_code);
+    ctx_free(ctx, c->on_plateau);
+    c->plateau_code = NULL;
+    c->on_plateau = NULL;
+    if (!c->ramp_complete || c->by_range || c->nclasses > 256)
+        return SW_OK;
+    for (k = 0; k < c->nclasses; k++) {
+        uint32_t n = 0;
+        if (!c->candidate[k])
+            continue;
+        for (j = 0; j < c->nclasses; j++)
+            n += c->candidate[j] && c->class_alpha[j] == c->class_alpha[k];
+        if (n > most) {
+            most = n;
+            best = k;
+        }
+    }
+    if (most < 2)
+        return SW_OK;
+    c->plateau_code = ctx_alloc_array(ctx, (size_t)c->ramp_entries + 1, sizeof(uint16_t));
+    c->on_plateau = ctx_alloc_array(ctx, c->nclasses, 1);
+    if (c->plateau_code == NULL || c->on_plateau == NULL)
+        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->ramp_entries * 2);
+    for (k = 0; k < c->nclasses; k++)
+        c->on_plateau[k] = c->candidate[k] && c->class_alpha[k] == c->class_alpha[best];
+    for (s = 0; s <= (int32_t)c->ramp_entries; s++) {
+        uint16_t code;
+        c->plateau_code[s] =
+            opacity_code8(c, c->class_alpha[best], c->class_code[best], s,
+                          (int32_t)c->ramp_entries, &code)
+                ? code
+                : (uint16_t)PLATEAU_HIDDEN;
+    }
+    return SW_OK;
+}
+
 sw_status classify_build_codes(sw_context *ctx, classified *c)
 {
     const uint32_t L = c->ruler.length;
@@ -1167,7 +1270,7 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
             c->visible_before[s + 1] =
                 c->visible_before[s] + (c->class_alpha[s] > c->min_opacity);
     }
-    return SW_OK;
+    return classify_plateau(ctx, c);
 }
 
 sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
@@ -1274,6 +1377,8 @@ void classify_free(sw_context *ctx, classified *c)
     ctx_free(ctx, c->depth_steps);
     ctx_free(ctx, c->class_code);
     ctx_free(ctx, c->candidate);
+    ctx_free(ctx, c->plateau_code);
+    ctx_free(ctx, c->on_plateau);
     ctx_free(ctx, c->visible_before);
     ctx_free(ctx, c->near);
     ctx_free(ctx, c->class_colour);
@@ -1287,6 +1392,8 @@ void classify_free(sw_context *ctx, classified *c)
     c->depth_steps = NULL;
     c->class_code = NULL;
     c->candidate = NULL;
+    c->plateau_code = NULL;
+    c->on_plateau = NULL;
     c->visible_before = NULL;
     c->near = NULL;
     c->class_colour = NULL;

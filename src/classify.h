@@ -139,6 +139,13 @@ typedef struct classified {
                                      opacity (0 where it is invisible)   */
     uint8_t *candidate;           /* nclasses: opacity above the minimum
                                      (all 1 when by_range)               */
+    /* 8-bit data with a complete ramp table (ramp_complete), not by_range:
+       the codes of the candidate classes' most common opacity (a transfer
+       function's plateau) by 4 m2, up to ramp_entries (past it, the last),
+       PLATEAU_HIDDEN where the ramp hides the voxel; on_plateau[class] is
+       1 for the classes of that opacity. NULL otherwise. */
+    uint16_t *plateau_code;
+    uint8_t *on_plateau;
     uint32_t clear_below;         /* 8- and 16-bit integers: classes below
                                      it (at most 128 or 32768) are never
                                      candidates, so classify_row skips
@@ -172,9 +179,13 @@ typedef struct classified {
     /* The gradient ramp by squared magnitude, for the streaming pass
        (classify.c, ramp_at): from ramp_flat_sq on it is ramp_flat; below,
        for 8- and 16-bit data, whose squared magnitudes are quarters of
-       integers s, ramp_by_s[s] for s < ramp_entries (else computed). */
+       integers s, ramp_by_s[s] for s < ramp_entries (else computed). When
+       the table reaches the flat part (ramp_complete, ramp_entries below
+       RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is ramp_flat too, so that
+       ramp_by_s[min(s, ramp_entries)] is the ramp at any s. */
     double *ramp_by_s;
     double ramp_entries;
+    int ramp_complete;
     double ramp_flat_sq;
     double ramp_flat;
     /* Label volumes (classify_build_labels): dense working arrays. */

@@ -244,7 +244,10 @@ static void test_gradient_ramp_table(void **state)
        flat (every type); the reference encoder evaluates it voxel by
        voxel. Ramps: flat after a rise within the table; rising beyond
        the table's reach (magnitude 150: 90000 squares, past its 8192); a
-       constant; leading zeros and a step (two points at one magnitude). */
+       constant; leading zeros and a step (two points at one magnitude).
+       The opacity is flat from 200 on, at 1 or (odd ramps) 0.6: where the
+       8-bit table reaches the ramp's flat end, those classes take their
+       codes from the plateau table (classify_plateau). */
     static const struct {
         unsigned count;
         double x[5], y[5];
@@ -272,7 +275,8 @@ static void test_gradient_ramp_table(void **state)
             unsigned i;
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, 30 + least, 0.0), SW_OK);
-            assert_int_equal(sw_transfer_add_opacity(tf, 200 + least, 1.0), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 200 + least, r % 2 ? 0.6 : 1.0),
+                             SW_OK);
             for (i = 0; i < ramps[r].count; i++)
                 assert_int_equal(sw_transfer_add_gradient(tf, ramps[r].x[i], ramps[r].y[i]),
                                  SW_OK);
@@ -291,6 +295,10 @@ static void test_gradient_ramp_table(void **state)
                                  ramps[r].tabled_to_flat);
             }
             assert_true(c.ramp_flat == ramps[r].y[ramps[r].count - 1]);
+            assert_int_equal(c.plateau_code != NULL,
+                             types[t % 4] == SW_UINT8 || types[t % 4] == SW_INT8
+                                 ? ramps[r].tabled_to_flat && t < 4
+                                 : 0);
             assert_true(c.nontransparent > 0);
             assert_encodings_match_reference(&c, 1);
             classify_free(ctx, &c);
