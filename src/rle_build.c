@@ -17,8 +17,10 @@
  *      (j = z, k = x) at position y, and of y-scanline (j = x, k = y) at
  *      position z; since memory order visits y (resp. z) in increasing
  *      order for every such scanline, each scanline is appended to in
- *      order. Counting and filling split the work by z (for x) and by y
- *      (for y), so that no two threads append to one scanline.
+ *      order. Counting and filling split the work by strips of x (for x)
+ *      and by y (for y), so that no two threads append to one scanline;
+ *      the two encodings are counted in one parallel pass and filled in
+ *      another.
  *
  * The result equals rle_encode()'s for every axis (tests/test_rle.c).
  */
@@ -32,10 +34,12 @@
    (three arrays were three cache lines a voxel, scanlines being met in
    no order the caches follow). */
 typedef struct scan_cursor {
-    uint32_t run;       /* the next run to write, in runs[]              */
+    uint32_t run;       /* the current run's gap, in runs[] (its length
+                           follows)                                     */
     uint32_t voxel;     /* the next voxel, in voxels[]                   */
     uint32_t end;       /* one past the last voxel appended, plus one;
                            0 before the first                           */
+    uint16_t gap, len;  /* the current run's                             */
 } scan_cursor;
 
 typedef struct build_job {
@@ -43,10 +47,11 @@ typedef struct build_job {
     rle_volume *rle;         /* [3]                                      */
     uint64_t *bits;          /* visibility, memory order                 */
     size_t row_words;        /* words per x row of bits                  */
-    uint32_t *count_voxels;  /* per scanline of the axis being counted   */
-    uint32_t *count_runs;
-    scan_cursor *cursor;     /* per scanline of the axis being filled    */
-    unsigned axis;           /* the axis of the current stage            */
+    uint32_t *count_voxels[3]; /* per scanline of the axis being counted:
+                                [2] the z encoding, [0] x, [1] y      */
+    uint32_t *count_runs[3];
+    scan_cursor *cursor[2];  /* per scanline of x and y, being filled    */
+    uint32_t x_items;        /* the x encoding's work items (strips)      */
     int fill;                /* 0: count, 1: fill                        */
     parallel_counter next;
 } build_job;
@@ -97,8 +102,8 @@ static void stage_z(void *arg, unsigned thread)
                     vis += (uint32_t)__builtin_popcountll(m);
                     carry = m >> 63;
                 }
-                job->count_runs[row] = 2 * runs;
-                job->count_voxels[row] = vis;
+                job->count_runs[2][row] = 2 * runs;
+                job->count_voxels[2][row] = vis;
             } else {
                 uint16_t *run = r->runs + r->run_start[row];
                 uint64_t vox = r->voxel_start[row];
@@ -151,19 +156,24 @@ static void stage_z(void *arg, unsigned thread)
 
 /* Append voxel i of scanline s (runs and the record: z encoding voxel
    `from`) in the x or y encoding. */
-SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
+SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
                       const rle_volume *rz, uint64_t from)
 {
-    scan_cursor *cu = &job->cursor[s];
-    uint16_t *run = r->runs + cu->run;
-    if (cu->end != i + 1) {
-        /* a new visible run: the transparent gap before it, then 1 */
-        run[0] = (uint16_t)(i - (cu->end ? cu->end - 1 : 0));
-        run[1] = 1;
-        cu->run += 2;
-    } else {
-        run[-1]++;
-    }
+    scan_cursor *cu = &cursor[s];
+    /* a new visible run or one more voxel of the current one: which, is
+       as good as random where surfaces are thin, so no branch takes it
+       (a mispredicted branch a run was a third of the fills): the
+       current run's pair is rewritten whole every time, and a new run
+       moves the pair on (but not for the scanline's first) */
+    const uint32_t end = cu->end, fresh = end != i + 1;
+    const uint32_t gap = i - (end ? end - 1 : 0);
+    uint16_t *run;
+    cu->run += 2u * (fresh & (end != 0));
+    cu->gap = fresh ? (uint16_t)gap : cu->gap;
+    cu->len = fresh ? 1 : (uint16_t)(cu->len + 1);
+    run = r->runs + cu->run;
+    run[0] = cu->gap;
+    run[1] = cu->len;
     cu->end = i + 2;
     voxel_copy(r->voxels, cu->voxel++, rz->voxels, from, r->format);
 }
@@ -182,21 +192,24 @@ SW_INLINE void append(build_job *job, rle_volume *r, size_t s, uint32_t i,
  * to at once, which helps one thread too; 16 read each row too often.
  * Counting reads only the bits; filling takes the records from the z
  * encoding, whose voxels are in memory order: a row's first record of a
- * strip lies past the visible voxels before the strip.
+ * strip lies past the visible voxels before the strip, and then sets the
+ * extents of the item's scanlines from their runs and cursors.
  */
 #define XY_STRIP 32u /* divides 64: a strip lies in one word of bits */
 
-SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
+SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, uint32_t item)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
     const size_t row_words = job->row_words;
     const rle_volume *rz = &job->rle[2];
-    rle_volume *r = &job->rle[job->axis];
-    const uint32_t items = along_x ? (nx + XY_STRIP - 1) / XY_STRIP : ny;
-    uint32_t item, x;
+    rle_volume *r = &job->rle[along_x ? 0 : 1];
+    uint32_t *const count_voxels = job->count_voxels[along_x ? 0 : 1];
+    uint32_t *const count_runs = job->count_runs[along_x ? 0 : 1];
+    scan_cursor *const cursor = job->cursor[along_x ? 0 : 1];
+    uint32_t x;
 
-    while ((item = parallel_next(&job->next, 1)) < items) {
+    {
         /* x: the strip `item` (in word w0, its bits `strip`), every row;
            y: row y = item of every slice, every word */
         const uint32_t x0 = along_x ? item * XY_STRIP : 0;
@@ -241,13 +254,27 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
                         i = z;
                     }
                     if (!fill) {
-                        job->count_voxels[s]++;
-                        job->count_runs[s] += 2u * (uint32_t)((starts >> (x & 63)) & 1);
+                        count_voxels[s]++;
+                        count_runs[s] += 2u * (uint32_t)((starts >> (x & 63)) & 1);
                     } else {
-                        append(job, r, s, i, rz, rec++);
+                        append(cursor, r, s, i, rz, rec++);
                     }
                 }
             }
+        }
+        if (fill) {
+            /* the item's scanlines: x in the strip for every z, or x for
+               the row y; the first run is the gap before the first
+               voxel, the cursor ends one past the last plus one */
+            const size_t s0 = along_x ? (size_t)x0 * nz : (size_t)item * nx;
+            const size_t s1 = along_x ? (size_t)(x0 + XY_STRIP < nx ? x0 + XY_STRIP : nx) * nz
+                                      : s0 + nx;
+            size_t s;
+            for (s = s0; s < s1; s++)
+                if (cursor[s].end != 0) {
+                    r->extent[2 * s] = r->runs[r->run_start[s]];
+                    r->extent[2 * s + 1] = (uint16_t)(cursor[s].end - 1);
+                }
         }
     }
 }
@@ -255,8 +282,14 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill)
 /* The four (axis, pass) variants, each for the baseline and x86-64-v3
    (cpu.h): the per-voxel loop tests neither. */
 #define STAGE_XY(name, along_x, fill)                                                    \
-    static void name(build_job *job) { stage_xy_body(job, along_x, fill); }              \
-    SW_TARGET_V3 static void name##_v3(build_job *job) { stage_xy_body(job, along_x, fill); }
+    static void name(build_job *job, uint32_t item)                                      \
+    {                                                                                    \
+        stage_xy_body(job, along_x, fill, item);                                         \
+    }                                                                                    \
+    SW_TARGET_V3 static void name##_v3(build_job *job, uint32_t item)                    \
+    {                                                                                    \
+        stage_xy_body(job, along_x, fill, item);                                         \
+    }
 STAGE_XY(count_x, 1, 0)
 STAGE_XY(fill_x, 1, 1)
 STAGE_XY(count_y, 0, 0)
@@ -266,11 +299,19 @@ static void stage_xy(void *arg, unsigned thread)
 {
     build_job *job = arg;
     /* [baseline, x86-64-v3][y, x][count, fill] */
-    static void (*const variants[2][2][2])(build_job *) = {
+    static void (*const variants[2][2][2])(build_job *, uint32_t) = {
         {{count_y, fill_y}, {count_x, fill_x}},
         {{count_y_v3, fill_y_v3}, {count_x_v3, fill_x_v3}}};
+    const int v3 = job->c->isa == SW_ISA_AVX2;
+    const uint32_t items = job->x_items + job->c->dims[1];
+    uint32_t item;
     (void)thread;
-    variants[job->c->isa == SW_ISA_AVX2][job->axis == 0][job->fill != 0](job);
+    /* both encodings in one pass (one wake-up of the workers, not two),
+       the x strips first: they are the larger items */
+    while ((item = parallel_next(&job->next, 1)) < items) {
+        const int along_x = item < job->x_items;
+        variants[v3][along_x][job->fill != 0](job, along_x ? item : item - job->x_items);
+    }
 }
 
 static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
@@ -326,22 +367,6 @@ static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
     return SW_OK;
 }
 
-/* Extents of the x or y encoding, from its runs. */
-static void extents(rle_volume *r)
-{
-    size_t nscan = (size_t)r->nj * r->nk, s;
-    for (s = 0; s < nscan; s++) {
-        const uint16_t *run = r->runs + r->run_start[s];
-        uint32_t n = (uint32_t)(r->run_start[s + 1] - r->run_start[s]), q, end = 0;
-        if (n == 0)
-            continue;
-        for (q = 0; q < n; q++)
-            end += run[q];
-        r->extent[2 * s] = run[0];
-        r->extent[2 * s + 1] = (uint16_t)end;
-    }
-}
-
 sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
                          parallel_pool *pool, unsigned nthreads)
 {
@@ -376,12 +401,17 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     /* the streaming classification made the bits; label volumes have
        dense opacities to make them from */
     job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
-    job.count_voxels = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
-    job.count_runs = ctx_alloc_array(ctx, nmax, sizeof(uint32_t));
-    job.cursor = ctx_alloc_array(ctx, nmax, sizeof(scan_cursor));
-    if (!job.bits || !job.count_voxels || !job.count_runs || !job.cursor) {
-        st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 20);
-        goto done;
+    job.x_items = (nx + XY_STRIP - 1) / XY_STRIP;
+    for (a = 0; a < 3; a++) {
+        const size_t nscan = (size_t)out[a].nj * out[a].nk;
+        job.count_voxels[a] = ctx_calloc_array(ctx, nscan, sizeof(uint32_t));
+        job.count_runs[a] = ctx_calloc_array(ctx, nscan, sizeof(uint32_t));
+        if (a < 2)
+            job.cursor[a] = ctx_alloc_array(ctx, nscan, sizeof(scan_cursor));
+        if (!job.count_voxels[a] || !job.count_runs[a] || (a < 2 && !job.cursor[a])) {
+            st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 52);
+            goto done;
+        }
     }
 
     if (c->bits == NULL)
@@ -391,39 +421,39 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     job.fill = 0;
     run_stage(pool, nthreads, ctx, stage_z, &job);
     c->records_in_place = c->records != NULL;
-    if ((st = layout(ctx, &out[2], job.count_runs, job.count_voxels, nrows, c->format,
+    if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows, c->format,
                      &c->records)) != SW_OK)
         goto done;
     job.fill = 1;
     run_stage(pool, nthreads, ctx, stage_z, &job);
 
     /* x and y: count from the bits, lay out, append the z records */
+    job.fill = 0;
+    run_stage(pool, nthreads, ctx, stage_xy, &job);
     for (a = 0; a < 2; a++) {
-        size_t nscan = (size_t)out[a].nj * out[a].nk;
-        job.axis = a;
-        memset(job.count_voxels, 0, nscan * sizeof(uint32_t));
-        memset(job.count_runs, 0, nscan * sizeof(uint32_t));
-        job.fill = 0;
-        run_stage(pool, nthreads, ctx, stage_xy, &job);
-        if ((st = layout(ctx, &out[a], job.count_runs, job.count_voxels, nscan, c->format,
-                         NULL)) != SW_OK)
+        const size_t nscan = (size_t)out[a].nj * out[a].nk;
+        if ((st = layout(ctx, &out[a], job.count_runs[a], job.count_voxels[a], nscan,
+                         c->format, NULL)) != SW_OK)
             goto done;
         for (s = 0; s < nscan; s++) {
-            job.cursor[s].run = out[a].run_start[s];
-            job.cursor[s].voxel = out[a].voxel_start[s];
-            job.cursor[s].end = 0;
+            job.cursor[a][s].run = out[a].run_start[s];
+            job.cursor[a][s].voxel = out[a].voxel_start[s];
+            job.cursor[a][s].end = 0;
+            job.cursor[a][s].gap = job.cursor[a][s].len = 0;
         }
-        job.fill = 1;
-        run_stage(pool, nthreads, ctx, stage_xy, &job);
-        extents(&out[a]);
     }
+    job.fill = 1;
+    run_stage(pool, nthreads, ctx, stage_xy, &job);
 
 done:
     if (job.bits != c->bits)
         ctx_free(ctx, job.bits);
-    ctx_free(ctx, job.count_voxels);
-    ctx_free(ctx, job.count_runs);
-    ctx_free(ctx, job.cursor);
+    for (a = 0; a < 3; a++) {
+        ctx_free(ctx, job.count_voxels[a]);
+        ctx_free(ctx, job.count_runs[a]);
+        if (a < 2)
+            ctx_free(ctx, job.cursor[a]);
+    }
     if (st != SW_OK)
         for (a = 0; a < 3; a++)
             rle_free(ctx, &out[a]);
