@@ -59,6 +59,25 @@ static void rotation_about(int axis, double degrees, double m[3][3])
     m[j][j] = c;
 }
 
+/*
+ * The intermediate pixels' offset from the voxel grid, in voxels along
+ * both slice axes (the warp takes it back out: the picture does not move).
+ * Slice k is resampled at phase frac(trans + shear k); at phase a the
+ * bilinear blend softens the slice by a (1 - a) pixels^2 of variance, and
+ * over the slices of an oblique view the phases spread out, to 1/6 on
+ * average. A view along an axis has no shear and so one phase for every
+ * slice: with no offset, 0, the one view whose slices all kept their full
+ * sharpness, so that turning through it the picture pulsed (make quality:
+ * the ball changed by 5/255 from view to view, all of it between the axis
+ * views and the rest). Offset by 0.08, that view is softened by 0.074,
+ * under half the oblique average: the ball's largest change is 4/255, and
+ * brainsmall comes 0.55 dB closer to the reference; the ball's worst PSNR
+ * falls 52.20 -> 51.27 dB and the 45-degree jump grows 37 -> 39 (of the
+ * offsets tried, 0.08, 0.12, 0.16, 0.21: the largest that keeps both
+ * within issue 7's goals).
+ */
+#define SAMPLE_PHASE 0.08
+
 sw_status factor_compute(sw_context *ctx, const sw_view *view,
                          const uint32_t dims[3], const double spacing[3],
                          uint32_t width, uint32_t height, factor_view *out)
@@ -136,8 +155,8 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
         f.front_to_back_step = dk > 0.0 ? 1 : -1;
         f.shear_i = -di / dk;
         f.shear_j = -dj / dk;
-        f.trans_i = 1.0 + (f.shear_i < 0.0 ? -f.shear_i * (n[2] - 1) : 0.0);
-        f.trans_j = 1.0 + (f.shear_j < 0.0 ? -f.shear_j * (n[2] - 1) : 0.0);
+        f.trans_i = 1.0 + SAMPLE_PHASE + (f.shear_i < 0.0 ? -f.shear_i * (n[2] - 1) : 0.0);
+        f.trans_j = 1.0 + SAMPLE_PHASE + (f.shear_j < 0.0 ? -f.shear_j * (n[2] - 1) : 0.0);
         f.inter_w = n[0] + 3 + (uint32_t)ceil(fabs(f.shear_i) * (n[2] - 1));
         f.inter_h = n[1] + 3 + (uint32_t)ceil(fabs(f.shear_j) * (n[2] - 1));
 

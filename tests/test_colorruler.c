@@ -249,6 +249,10 @@ static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_la
                   d3.max);
     assert_true(d1.max <= max_ruler);
     assert_true(d2.max <= max_float);
+    /* labels: at their edges only (measured mean 0.17-0.18 along an axis,
+       0.20 oblique) */
+    if (lab != NULL)
+        assert_true(d1.mean <= 0.5 && d2.mean <= 0.5);
     /* the two paths that blend the same samples: within 1/255 always */
     assert_true(d3.max <= 1);
     for (i = 0; i < 3; i++)
@@ -297,10 +301,12 @@ static void test_label_paths(void **state)
     sw_labels *lab;
     (void)state;
     assert_int_equal(sw_labels_parse(ctx, lut, strlen(lut), "lut", &lab), SW_OK);
-    /* along an axis the nearest voxel is the bilinear sample's only voxel */
-    three_paths(vol, NULL, lab, 0, 0, 0, 1, 1);
-    three_paths(vol, NULL, lab, 1, 0, 0, 1, 1);
-    /* oblique: nearest-neighbour labels against blended ones, edges only */
+    /* nearest-neighbour labels against blended ones: they differ where
+       labels meet. Along an axis too, since the intermediate pixels sit
+       0.08 voxel off the grid (factor.c: SAMPLE_PHASE), so the blend
+       takes 0.08 of each neighbour; elsewhere within 1/255 (the mean) */
+    three_paths(vol, NULL, lab, 0, 0, 0, 255, 255);
+    three_paths(vol, NULL, lab, 1, 0, 0, 255, 255);
     three_paths(vol, NULL, lab, 0, 35, 20, 255, 255);
     sw_labels_destroy(lab);
     sw_volume_destroy(vol);
