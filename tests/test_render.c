@@ -707,7 +707,8 @@ static void test_supersampled_intermediate_image(void **state)
  * length between slices d <= 1.25 and two for d >= 1.4 (seen at azimuth a
  * and elevation 0, d = 1 / max(|cos a|, |sin a|): a <= 36.87 and a >= 44.42
  * within each octant), to the byte
- * (shaded blobs, ruler and float paths). Between, the sample between the
+ * (shaded blobs; ruler and float paths, and the ruler's with an intermediate
+ * image twice as fine, --quality high). Between, the sample between the
  * slices fades in: just past 1.25 the picture is within 1/255 of one
  * sample a slice, and turning the view in half-degree steps through the
  * fade changes the picture by little more than either fixed choice does
@@ -720,15 +721,17 @@ static void test_auto_slice_samples(void **state)
     sw_transfer *tf = blob_tf();
     const uint32_t w = 80, h = 80;
     const size_t npix = (size_t)w * h;
+    static const char *const names[] = {"ruler", "float", "ruler supersampled 2"};
     unsigned mode, i;
     (void)state;
-    for (mode = 0; mode < 2; mode++) {
+    for (mode = 0; mode < 3; mode++) {
         sw_render_options o, o1, o2;
         uint8_t *prev[3] = {NULL, NULL, NULL};
         int most_auto = 0, most_fixed = 0, excess = -255;
         double az;
         sw_render_options_init(&o);
-        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        o.composite = mode == 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        o.supersample = mode == 2 ? 2 : 1;
         assert_int_equal(o.slice_samples, SW_SLICE_SAMPLES_AUTO);
         o1 = o2 = o;
         o1.slice_samples = 1;
@@ -750,7 +753,7 @@ static void test_auto_slice_samples(void **state)
             uint8_t *b = render(vol, tf, &o1, 37.2, 0.0, w, h);
             diff d = compare(a, b, npix);
             print_message("auto %s at 37.2 against one sample a slice: max %d\n",
-                          mode ? "float" : "ruler", d.max);
+                          names[mode], d.max);
             assert_true(d.max <= 1);
             free(a);
             free(b);
@@ -779,7 +782,7 @@ static void test_auto_slice_samples(void **state)
         }
         print_message("auto %s through the fade: a half-degree step changes it by up to "
                       "%d, the fixed choices by up to %d, and it at most %d more than they\n",
-                      mode ? "float" : "ruler", most_auto, most_fixed, excess);
+                      names[mode], most_auto, most_fixed, excess);
         assert_true(most_auto > 0 && excess <= 3);
         for (i = 0; i < 3; i++)
             free(prev[i]);
