@@ -46,9 +46,10 @@
  *
  * Skipping. Transparent runs: each scanline pair is reduced to the
  * intervals of pixels whose footprint touches a visible voxel, and only
- * those pixels are visited. Opaque pixels: skip links (composite_internal.h)
- * cross runs of opaque pixels without testing them one by one, as in
- * Lacroute's renderer.
+ * those pixels are visited. Opaque pixels: each row's opaque bits
+ * (composite_internal.h) are walked a word at a time, so a run of opaque
+ * pixels costs a test per 64, not one each (Lacroute's renderer crossed
+ * them by skip links).
  *
  * Parallelism. Rows of the intermediate image are independent; threads take
  * chunks of rows and composite all slices into them.
@@ -96,15 +97,13 @@ static void *grown(sw_context *ctx, void *buf, size_t *capacity, size_t count, s
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth)
 {
-    size_t npix, nnext, words = ((size_t)w + 63) / 64, nwords;
+    size_t npix, words = ((size_t)w + 63) / 64, nwords;
     int failed = 0;
-    if (!checked_mul_size(w, h, &npix) ||
-        !checked_mul_size((size_t)w + 1, h, &nnext) || npix > SIZE_MAX / 16 ||
+    if (!checked_mul_size(w, h, &npix) || npix > SIZE_MAX / 16 ||
         !checked_mul_size(words, h, &nwords))
         return ctx_fail(ctx, SW_ERR_LIMIT, "intermediate image %ux%u is too large", w, h);
     img->rgba = grown(ctx, img->rgba, &img->capacity, npix, 4 * sizeof(float), &failed);
     img->acc = grown(ctx, img->acc, &img->acc_capacity, npix, sizeof(uint32_t), &failed);
-    img->next = grown(ctx, img->next, &img->next_capacity, nnext, sizeof(uint32_t), &failed);
     /* one row more, all opaque: what a row that does not count reads */
     img->opaque = grown(ctx, img->opaque, &img->opaque_capacity, nwords + words,
                         sizeof(uint64_t), &failed);
@@ -112,7 +111,7 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
         img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
                                  sizeof(float), &failed);
     if (failed)
-        return ctx_fail_nomem(ctx, "the intermediate image", npix * 28);
+        return ctx_fail_nomem(ctx, "the intermediate image", npix * 24);
     img->opaque_words = (uint32_t)words;
     memset(img->opaque + nwords, 0xff, words * sizeof(uint64_t));
     img->depth = with_depth ? img->depth_store : NULL;
@@ -128,7 +127,6 @@ void inter_image_free(sw_context *ctx, inter_image *img)
 {
     ctx_free(ctx, img->rgba);
     ctx_free(ctx, img->acc);
-    ctx_free(ctx, img->next);
     ctx_free(ctx, img->opaque);
     ctx_free(ctx, img->depth_store);
     memset(img, 0, sizeof(*img));
@@ -137,15 +135,9 @@ void inter_image_free(sw_context *ctx, inter_image *img)
 void composite_rows_begin(inter_image *img, uint32_t v0, uint32_t v1, uint32_t acc_init)
 {
     size_t first = (size_t)v0 * img->w, count = (size_t)(v1 - v0) * img->w, u;
-    uint32_t v;
     memset(img->rgba + 4 * first, 0, count * 4 * sizeof(float));
     for (u = 0; u < count; u++)
         img->acc[first + u] = acc_init;
-    for (v = v0; v < v1; v++) {
-        uint32_t *next = img->next + (size_t)v * (img->w + 1);
-        for (u = 0; u <= img->w; u++)
-            next[u] = (uint32_t)u;
-    }
     memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
            (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
     if (img->depth != NULL)
@@ -409,7 +401,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
 /* What a row's samples accumulate into, and the constants of the update. */
 typedef struct row_state {
     v4f *px;
-    uint32_t *acc, *next;
+    uint32_t *acc;
     uint64_t *opaque;
     float *zrow;
     const float *R;
@@ -423,7 +415,6 @@ static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_st
     const ruler *ru = job->scene->ruler;
     rs->px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
     rs->acc = img->acc + (size_t)v * img->w;
-    rs->next = img->next + (size_t)v * (img->w + 1);
     rs->opaque = img->opaque + (size_t)v * img->opaque_words;
     rs->zrow = depth ? img->depth + (size_t)v * img->w : NULL;
     rs->R = ru->table;
@@ -482,7 +473,6 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
     a += S;
     rs->acc[u] = a;
     if (a >= rs->opaque_at) {
-        rs->next[u] = u + 1;
         opaque_mark(rs->opaque, u);
     }
 }
@@ -524,11 +514,11 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
-        uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
-        while (u < end) {
+        uint32_t u;
+        for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+             u = next_live(rs.opaque, u + 1, end)) {
             v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
             accumulate(job, &rs, u, s, sl->order, mode, depth);
-            u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
         }
     }
 }
@@ -756,13 +746,13 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
         const v4f *B0 = b ? b0->sample + 1 + di : NULL, *B1 = b ? b1->sample + 1 + di : NULL;
         for (m = 0; m < nm; m++) {
             const uint32_t end = (uint32_t)ts->merged[m].hi;
-            uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
-            while (u < end) {
+            uint32_t u;
+            for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+                 u = next_live(rs.opaque, u + 1, end)) {
                 v4f smp = wa0 * A0[u] + wa1 * A0[u + 1] + wa2 * A1[u] + wa3 * A1[u + 1];
                 if (b != NULL)
                     smp += wb0 * B0[u] + wb1 * B0[u + 1] + wb2 * B1[u] + wb3 * B1[u + 1];
                 accumulate(job, &rs, u, smp, order, mode, depth);
-                u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
             }
         }
     }
@@ -1022,8 +1012,9 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
             row_begin(job, v, depth, &rs);
             for (m = 0; m < nm; m++) {
                 const uint32_t end = (uint32_t)ts->merged[m].hi;
-                uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
-                while (u < end) {
+                uint32_t u;
+                for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+                     u = next_live(rs.opaque, u + 1, end)) {
                     /* pixel u = s mu + r reads entries c, c + 1 (entry = column + 1) */
                     const uint32_t rr = u % s;
                     const int32_t c = sl->di + (int32_t)(u / s) + coff[rr] + 1;
@@ -1032,7 +1023,6 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
                                   t1->sample[c] * wt[rr][2] + t1->sample[c + 1] * wt[rr][3];
                         accumulate(job, &rs, u, smp, sl->order, mode, depth);
                     }
-                    u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
                 }
             }
         }
@@ -1218,8 +1208,9 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
-        uint32_t u = skip_find(rs.next, (uint32_t)ts->merged[m].lo);
-        while (u < end) {
+        uint32_t u;
+        for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+             u = next_live(rs.opaque, u + 1, end)) {
             /* pixel u = s mu + rr reads entries c, c + 1 (entry = column + 1) */
             const uint32_t rr = u % s;
             const int32_t c = p->di + (int32_t)(u / s) + p->coff[rr] + 1;
@@ -1231,7 +1222,6 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
                            b1->sample[c] * wb[rr][2] + b1->sample[c + 1] * wb[rr][3];
                 accumulate(job, &rs, u, smp, order, mode, depth);
             }
-            u = rs.next[u + 1] == u + 1 ? u + 1 : skip_find(rs.next, u + 1);
         }
     }
 }

@@ -22,7 +22,6 @@ typedef struct inter_image {
     uint32_t w, h;
     float *rgba;         /* h rows of w pixels, 4 floats each, 16-aligned */
     uint32_t *acc;       /* h rows of w accumulators                      */
-    uint32_t *next;      /* h rows of w + 1 skip links                    */
     uint64_t *opaque;    /* h + 1 rows of (w + 63) / 64 words: a bit a
                             pixel, set once it is opaque
                             (composite_internal.h); the last row all set */
@@ -31,7 +30,7 @@ typedef struct inter_image {
                             reached the depth threshold; then its depth */
     float *depth_store;  /* the allocation behind depth                  */
     size_t capacity;     /* pixels allocated in rgba                     */
-    size_t acc_capacity, next_capacity, opaque_capacity, depth_capacity;
+    size_t acc_capacity, opaque_capacity, depth_capacity;
     uint32_t opaque_words; /* words per row of opaque                   */
     /* Pixels outside [content_u0, content_u1) x [content_v0, content_v1)
        are empty (the warp need not look at them); the whole image unless

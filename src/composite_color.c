@@ -157,7 +157,7 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
 /* One sample of material j, coverage cov (1 = the whole footprint), shade
    factors dif, spe, into pixel u. */
 SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_t u,
-                            v4f *px, uint32_t *acc, uint32_t *next, uint64_t *opaque,
+                            v4f *px, uint32_t *acc, uint64_t *opaque,
                             float *zrow, int32_t j, float cov, float dif, float spe,
                             int shaded, int depth)
 {
@@ -202,7 +202,6 @@ SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_
             /* the rows' rounding (each entry read at the nearest row) made
                the weights sum past 1: scale back to exactly opaque */
             px[u] *= 1.0f / px[u][3];
-        next[u] = u + 1;
         opaque_mark(opaque, u);
     }
 }
@@ -230,7 +229,7 @@ static inline double preint_at(const color_scene *sc, double x, double e[4])
 /* The ray segment from value a, shade factors (dif_a, spe_a), to value b,
    (dif, spe) (continuous class values), coverage cov, into pixel u. */
 SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32_t u,
-                             v4f *px, uint32_t *acc, uint32_t *next, uint64_t *opaque,
+                             v4f *px, uint32_t *acc, uint64_t *opaque,
                              float *zrow, float a, float b, float cov, float dif_a,
                              float spe_a, float dif, float spe, int shaded, int depth)
 {
@@ -283,7 +282,6 @@ SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32
     if (at >= job->opaque_ticks) {
         /* the rest of the transparency, to this segment's colour */
         px[u] += c * rest;
-        next[u] = u + 1;
         opaque_mark(opaque, u);
         return;
     }
@@ -301,7 +299,6 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
     inter_image *img = job->img;
     v4f *px = (v4f *)(void *)img->rgba + (size_t)v * img->w;
     uint32_t *acc = img->acc + (size_t)v * img->w;
-    uint32_t *next = img->next + (size_t)v * (img->w + 1);
     uint64_t *opaque = img->opaque + (size_t)v * img->opaque_words;
     float *zrow = depth ? img->depth + (size_t)v * img->w : NULL;
     const int32_t *column = sc->column;
@@ -322,16 +319,16 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
         nm = merge_intervals(top->pixels, top->nspans, NULL, 0, (int32_t)img->w, ts->merged);
         for (m = 0; m < nm; m++) {
             const uint32_t end = (uint32_t)ts->merged[m].hi;
-            uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
-            while (u < end) {
+            uint32_t u;
+            for (u = next_live(opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+                 u = next_live(opaque, u + 1, end)) {
                 v4f s = N[u];
                 if (s[1] > 0.0f) {
                     int32_t j = column[(uint32_t)s[0]];
                     if (j >= 0)
-                        color_sample(job, sl, u, px, acc, next, opaque, zrow, j, 1.0f,
+                        color_sample(job, sl, u, px, acc, opaque, zrow, j, 1.0f,
                                      s[2], s[3], shaded, depth);
                 }
-                u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
             }
         }
         return;
@@ -349,15 +346,16 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                              (int32_t)img->w, ts->merged);
         for (m = 0; m < nm; m++) {
             const uint32_t end = (uint32_t)ts->merged[m].hi;
-            uint32_t u = skip_find(next, (uint32_t)ts->merged[m].lo);
-            while (u < end) {
+            uint32_t u;
+            for (u = next_live(opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+                 u = next_live(opaque, u + 1, end)) {
                 v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
                 float cov = s[1];
                 if (preint && cov > 0.0f) {
                     const float inv = 1.0f / cov, b = s[0] * inv;
                     const float dif = s[2] * inv, spe = s[3] * inv;
                     const int joined = prev_slice[u] == n - 1;
-                    preint_sample(job, sl, u, px, acc, next, opaque, zrow,
+                    preint_sample(job, sl, u, px, acc, opaque, zrow,
                                   joined ? prev_value[u] : b, b, cov * inv_dsum,
                                   joined ? prev_shade[2 * u] : dif,
                                   joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded,
@@ -372,10 +370,9 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                     uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
                     int32_t j = column[cls];
                     if (j >= 0)
-                        color_sample(job, sl, u, px, acc, next, opaque, zrow, j,
+                        color_sample(job, sl, u, px, acc, opaque, zrow, j,
                                      cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
                 }
-                u = next[u + 1] == u + 1 ? u + 1 : skip_find(next, u + 1);
             }
         }
     }

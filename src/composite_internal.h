@@ -1,6 +1,6 @@
 /*
  * composite_internal.h - the machinery every compositing kernel shares:
- * skip links over opaque pixels, the pixel intervals a pair of voxel
+ * the opaque bits of the rows, the pixel intervals a pair of voxel
  * scanlines can touch, and the per-slice resampling setup. Internal to the
  * compositing files (composite.c, composite_color.c).
  */
@@ -18,31 +18,34 @@ typedef float v4f __attribute__((vector_size(16)));
 /* Rows of the intermediate image a thread takes at a time. */
 #define COMPOSITE_ROW_CHUNK 8u
 
-/* ---- skip links ------------------------------------------------------------
- * A row has links next[0..w], next[u] == u while pixel u accumulates; when it
- * becomes opaque next[u] = u + 1. skip_find follows the links to the first
- * live pixel at or after u, compressing the path, so crossing a run of
- * opaque pixels costs near constant time. next[w] == w is a sentinel. */
-static inline uint32_t skip_find(uint32_t *next, uint32_t u)
-{
-    uint32_t root = u, n;
-    while (next[root] != root)
-        root = next[root];
-    while (next[u] != root && u != root) {
-        n = next[u];
-        next[u] = root;
-        u = n;
-    }
-    return root;
-}
-
 /* ---- opaque bits ------------------------------------------------------------
- * Beside the links each row keeps a bit a pixel, set when it becomes
- * opaque, so that "is this whole span opaque?" (asked of every voxel run
- * before it is decoded) is a few word operations, not a walk. */
+ * Each row keeps a bit a pixel, set when it becomes opaque. The kernels
+ * visit an interval's live pixels by them, a word at a time (next_live: 64
+ * opaque pixels cost one test, as Lacroute's skip links made a run of them
+ * cost about one, without the links' writes or their initialisation), and
+ * "is this whole span opaque?", asked of every voxel run before it is
+ * decoded, is a few word operations. */
 static inline void opaque_mark(uint64_t *bits, uint32_t u)
 {
     bits[u >> 6] |= (uint64_t)1 << (u & 63);
+}
+
+/* The first live pixel of a row in [u, hi), or hi: a word of its opaque
+   bits at a time. The kernels walk an interval's pixels by it,
+   for (u = next_live(b, lo, hi); u < hi; u = next_live(b, u + 1, hi)):
+   a pixel turns opaque only when visited, so the walk never meets one it
+   made so. */
+static inline uint32_t next_live(const uint64_t *bits, uint32_t u, uint32_t hi)
+{
+    while (u < hi) {
+        const uint64_t live = ~bits[u >> 6] >> (u & 63);
+        if (live != 0) {
+            u += (uint32_t)__builtin_ctzll(live);
+            return u < hi ? u : hi;
+        }
+        u = (u | 63) + 1;
+    }
+    return hi;
 }
 
 /* The first run of live pixels from pixel p in p's word, whose opaque
