@@ -426,32 +426,24 @@ SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
  * opacity_code for classify_rest8's voxels (not pre-integration) of a
  * class of opacity alpha and code alpha_code, whose 4 m2 = s4 is an
  * integer above the ramp's zero end, with the ramp's table complete
- * (e = ramp_entries): the same code to the bit, without the ramp's tests.
- * The plateau table (classify_plateau) holds its results for one alpha.
+ * (e = ramp_entries): the same code to the bit, without the ramp's tests
+ * (the zero end's, and whether the table or the flat value or the curve
+ * itself applies). The plateau table (classify_plateau) holds its results
+ * for one alpha.
  */
 SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
                             int32_t e, uint16_t *code)
 {
     const double f = c->ramp_by_s[s4 < e ? s4 : e];
-    const double a = alpha * f;
-    const int whole = f == 1.0;
-    double x, steps;
-    uint32_t i, st;
-    uint16_t scaled;
-    if (!whole && !(a > c->min_opacity))
-        return 0;
-    if (!whole && !(a < CLASSIFY_DEPTH_TOP)) {
-        *code = classify_code(c, a); /* past the table: rare */
+    double a;
+    if (f == 1.0) {
+        *code = alpha_code;
         return 1;
     }
-    /* classify_code's table path, at a (any opacity in range when whole,
-       whose result is not taken) */
-    x = (whole ? 0.5 : a) * CLASSIFY_DEPTH_CELLS;
-    i = (uint32_t)x;
-    steps = c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] - c->depth_steps[i]) + 0.5;
-    st = steps < 1.0 ? 1u : (uint32_t)steps;
-    scaled = c->step_code[st < c->ruler.length ? st : c->ruler.length];
-    *code = whole ? alpha_code : scaled;
+    a = alpha * f;
+    if (!(a > c->min_opacity))
+        return 0;
+    *code = classify_code(c, a);
     return 1;
 }
 
@@ -477,7 +469,7 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
     /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
     const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
     const int32_t K = (int32_t)c->clear_below;
-    const int branch_free = !c->by_range && c->ramp_complete;
+    const int complete = !c->by_range && c->ramp_complete;
     const int32_t entries = (int32_t)c->ramp_entries;
     const uint16_t *const plateau = c->plateau_code;
     const uint8_t *const on_plateau = c->on_plateau;
@@ -513,9 +505,9 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
                 if (code == PLATEAU_HIDDEN)
                     continue;
                 rec.code = code;
-            } else if (branch_free ? !opacity_code8(c, c->class_alpha[cls], c->class_code[cls],
-                                                    sq8[x], entries, &rec.code)
-                                   : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
+            } else if (complete ? !opacity_code8(c, c->class_alpha[cls], c->class_code[cls],
+                                                 sq8[x], entries, &rec.code)
+                                : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
                 continue;
             }
             /* interior_gradient's, exactly: half an integer difference */
@@ -1140,12 +1132,6 @@ done:
 }
 
 /*
- * Step codes (classify.h). Codes 1 .. 511 are steps 1 .. 511; codes 512 ..
- * 1023 are round(512 (L / 512)^((code - 512) / 511)), the last one L; a
- * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
- * takes the code of the nearest step, ties to the smaller.
- */
-/*
  * The plateau table (classify.h): where a transfer function is flat over
  * many values (brainsmall's: 1 from 24 on), its voxels' codes depend on
  * the gradient alone, and opacity_code8's chain of dependent reads (the
@@ -1193,6 +1179,12 @@ static sw_status classify_plateau(sw_context *ctx, classified *c)
     return SW_OK;
 }
 
+/*
+ * Step codes (classify.h). Codes 1 .. 511 are steps 1 .. 511; codes 512 ..
+ * 1023 are round(512 (L / 512)^((code - 512) / 511)), the last one L; a
+ * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
+ * takes the code of the nearest step, ties to the smaller.
+ */
 sw_status classify_build_codes(sw_context *ctx, classified *c)
 {
     const uint32_t L = c->ruler.length;
