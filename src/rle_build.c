@@ -162,9 +162,9 @@ SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
     scan_cursor *cu = &cursor[s];
     /* a new visible run or one more voxel of the current one: which, is
        as good as random where surfaces are thin, so no branch takes it
-       (a mispredicted branch a run was a third of the fills): the
-       current run's pair is rewritten whole every time, and a new run
-       moves the pair on (but not for the scanline's first) */
+       (brainsmall's encoding on two threads: 2.4 ms with the branch, 2.1
+       without): the current run's pair is rewritten whole every time,
+       and a new run moves the pair on (but not for the scanline's first) */
     const uint32_t end = cu->end, fresh = end != i + 1;
     const uint32_t gap = i - (end ? end - 1 : 0);
     uint16_t *run;
