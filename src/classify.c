@@ -179,6 +179,25 @@ static inline int near_visible(const classified *c, const uint32_t pos[3])
     return (int)((w >> (pos[0] & 63)) & 1);
 }
 
+/* The code of a voxel whose class has opacity alpha (and code
+   alpha_code) where the gradient ramp is f: the class's own code where the
+   ramp is 1 (no logarithm), else the scaled opacity's; 0 (and no code) if
+   that is at or below the minimum. */
+SW_INLINE int ramped_code(const classified *c, double alpha, uint16_t alpha_code, double f,
+                          uint16_t *code)
+{
+    double a;
+    if (f == 1.0) {
+        *code = alpha_code;
+        return 1;
+    }
+    a = alpha * f;
+    if (!(a > c->min_opacity))
+        return 0;
+    *code = classify_code(c, a);
+    return 1;
+}
+
 /* The step code (or, for pre-integration, the ramp's factor) of a voxel
    of class cls that passed its class's test, from its squared gradient
    magnitude m2 (read only when the ramp has points); 0 if the voxel is
@@ -186,7 +205,7 @@ static inline int near_visible(const classified *c, const uint32_t pos[3])
 SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls,
                            double m2, int tabled, uint16_t *code)
 {
-    double a = c->class_alpha[cls], f;
+    double f;
     if (c->by_range) {
         /* the compositor classifies the samples: the record holds the
            class, the normal and, in place of a step code, the gradient
@@ -206,13 +225,7 @@ SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t c
         if (m2 <= c->gradient_zero_sq)
             return 0;
         f = ramp_at(c, grad, m2, tabled);
-        if (f != 1.0) {
-            a *= f;
-            if (!(a > c->min_opacity))
-                return 0;
-            *code = classify_code(c, a);
-            return 1;
-        }
+        return ramped_code(c, c->class_alpha[cls], c->class_code[cls], f, code);
     }
     /* the class's own opacity: its code is known (no logarithm) */
     *code = c->class_code[cls];
@@ -434,17 +447,7 @@ SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
 SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
                             int32_t e, uint16_t *code)
 {
-    const double f = c->ramp_by_s[s4 < e ? s4 : e];
-    double a;
-    if (f == 1.0) {
-        *code = alpha_code;
-        return 1;
-    }
-    a = alpha * f;
-    if (!(a > c->min_opacity))
-        return 0;
-    *code = classify_code(c, a);
-    return 1;
+    return ramped_code(c, alpha, alpha_code, c->ramp_by_s[s4 < e ? s4 : e], code);
 }
 
 #define PLATEAU_HIDDEN 0xffffu /* above every code */
