@@ -84,17 +84,18 @@ typedef struct mode {
 } mode;
 
 static void mode_default(sw_render_options *o) { (void)o; }
+/* --quality fast; the other "fast, ..." modes start from it */
 static void mode_fast(sw_render_options *o) { o->slice_samples = 1; }
 static void mode_ruler(sw_render_options *o)
 {
+    mode_fast(o);
     o->composite = SW_COMPOSITE_RULER;
-    o->slice_samples = 1;
 }
 
 static void mode_float(sw_render_options *o)
 {
+    mode_fast(o);
     o->composite = SW_COMPOSITE_FLOAT;
-    o->slice_samples = 1;
 }
 
 static void mode_color_ruler(sw_render_options *o)
@@ -105,22 +106,22 @@ static void mode_color_ruler(sw_render_options *o)
 static void mode_preint(sw_render_options *o) { o->composite = SW_COMPOSITE_PREINTEGRATED; }
 static void mode_bilinear(sw_render_options *o)
 {
+    mode_fast(o);
     o->warp_filter = SW_WARP_BILINEAR;
-    o->slice_samples = 1;
 }
 static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
 static void mode_super2(sw_render_options *o) { o->supersample = 2; }
 static void mode_super2_fast(sw_render_options *o)
 {
+    mode_fast(o);
     o->supersample = 2;
-    o->slice_samples = 1;
 }
 
 static void mode_super3(sw_render_options *o)
 {
+    mode_fast(o);
     o->supersample = 3;
-    o->slice_samples = 1;
 }
 static void mode_best(sw_render_options *o)
 {
