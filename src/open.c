@@ -231,6 +231,8 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     const char *base = slash != NULL ? slash + 1 : path;
     const size_t n = strlen(base);
     const size_t stem = ends_with(base, ".hdr.gz") ? n - 7 : ends_with(base, ".hdr") ? n - 4 : n;
+    /* in the header's case: x.HDR goes with x.IMG */
+    const int upper = stem < n && base[stem + 1] == 'H';
     struct stat sb;
     char *img;
     int gz;
@@ -243,8 +245,6 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     if (stem + sizeof(".img.gz") > SW_MAX_DATA_NAME)
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: file name too long for its .img", path);
     for (gz = 0; gz < 2; gz++) {
-        /* in the header's case: x.HDR goes with x.IMG */
-        const int upper = base[stem + 1] == 'H';
         memcpy(h->data_file, base, stem);
         memcpy(h->data_file + stem, upper ? (gz ? ".IMG.GZ" : ".IMG") : (gz ? ".img.gz" : ".img"),
                gz ? 8 : 5);
@@ -263,7 +263,7 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     return ctx_fail(ctx, SW_ERR_OPEN,
                     "%s: the samples of this .hdr/.img pair belong in %s (or %s%s) "
                     "beside it, which does not exist", path, h->data_file, h->data_file,
-                    base[stem + 1] == 'H' ? ".GZ" : ".gz");
+                    upper ? ".GZ" : ".gz");
 }
 
 /* Move start past line_skip lines of the file. */
