@@ -316,7 +316,7 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     const uint64_t *const none = img->opaque + (size_t)img->h * img->opaque_words;
     const uint64_t *upper = none, *lower = none;
     const int32_t di = sl->di, w = (int32_t)img->w;
-    int32_t vt = q - sl->dj, c = 0;
+    int32_t vt = q - sl->dj, c = 0, reach, live_at;
     uint32_t r, nruns;
 
     line->nspans = 0;
@@ -332,13 +332,14 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
         /* the whole scanline at once: nothing to do if every pixel it can
            reach is opaque in the rows that count (common behind a surface) */
         const uint16_t *ext = rle->extent + 2 * ((size_t)sl->k * rle->nj + (uint32_t)q);
-        int32_t lo = (int32_t)ext[0] - 1 - di, hi = (int32_t)ext[1] - di;
+        int32_t lo = (int32_t)ext[0] - 1 - di;
+        reach = (int32_t)ext[1] - di;
         if (lo < 0)
             lo = 0;
-        if (hi > w)
-            hi = w;
-        if (lo >= hi || (opaque_span(upper, (uint32_t)lo, (uint32_t)hi) &&
-                         opaque_span(lower, (uint32_t)lo, (uint32_t)hi)))
+        if (reach > w)
+            reach = w;
+        live_at = lo < reach ? first_live_of_two(upper, lower, lo, reach) : reach;
+        if (live_at >= reach)
             return;
     }
     rle_scanline(rle, (uint32_t)q, sl->k, &runs, &nruns, &vox);
@@ -353,7 +354,11 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
             __builtin_prefetch(at);
         __builtin_prefetch(rle->runs + rle->run_start[(size_t)sl->k * rle->nj + q + 1]);
     }
-    /* runs come in pairs: transparent (skipped), then visible */
+    /* runs come in pairs: transparent (skipped), then visible. live_at is
+       the first live pixel at or after the last run's first pixel, so every
+       pixel before it is opaque: behind a surface most runs end before it
+       and cost a compare (the bits are not read again), and once it reaches
+       the scanline's reach nothing later can be live. */
     for (r = 0; r + 1 < nruns; r += 2) {
         int32_t len = runs[r + 1];
         c += runs[r];
@@ -364,7 +369,12 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 lo = 0;
             if (hi > w)
                 hi = w;
-            p = lo;
+            if (lo > live_at) {
+                live_at = first_live_of_two(upper, lower, lo, reach);
+                if (live_at >= reach)
+                    return;
+            }
+            p = live_at;
             while (p < hi) {
                 const uint32_t word = (uint32_t)p >> 6;
                 int32_t a, b, x0, x1;
@@ -631,7 +641,7 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
     const uint16_t *runs;
     uint64_t vox;
     uint32_t r, nruns, nrows;
-    int32_t c = 0;
+    int32_t c = 0, live_at = -1;
 
     line->nspans = 0;
     if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
@@ -640,6 +650,7 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
     if (nruns < 2)
         return;
     nrows = (uint32_t)(rhi - rlo + 1);
+    /* live_at: as in decode_line, every pixel before it is opaque */
     for (r = 0; r + 1 < nruns; r += 2) {
         const int32_t len = runs[r + 1];
         int32_t lo, hi, p;
@@ -650,7 +661,12 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
             lo = 0;
         if (hi > w)
             hi = w;
-        p = lo;
+        if (lo > live_at) {
+            live_at = first_live_of_rows(rows, img->opaque_words, nrows, lo, w);
+            if (live_at >= w)
+                return;
+        }
+        p = live_at;
         while (p < hi) {
             /* pixels live in some row: the rows' opaque bits ANDed */
             const uint32_t word = (uint32_t)p >> 6;

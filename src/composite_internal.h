@@ -48,6 +48,44 @@ static inline uint32_t next_live(const uint64_t *bits, uint32_t u, uint32_t hi)
     return hi;
 }
 
+/* The first pixel in [p, hi) live in either of two rows (opaque in
+   neither: the AND of their bits clear), or hi; a word at a time. */
+static inline int32_t first_live_of_two(const uint64_t *a, const uint64_t *b, int32_t p,
+                                        int32_t hi)
+{
+    while (p < hi) {
+        const uint32_t word = (uint32_t)p >> 6;
+        const uint64_t live = ~(a[word] & b[word]) >> (p & 63);
+        if (live != 0) {
+            p += __builtin_ctzll(live);
+            return p < hi ? p : hi;
+        }
+        p = (p | 63) + 1;
+    }
+    return hi;
+}
+
+/* The first pixel in [p, hi) live in any of nrows rows (stride words
+   apart), or hi. */
+static inline int32_t first_live_of_rows(const uint64_t *rows, size_t stride, uint32_t nrows,
+                                         int32_t p, int32_t hi)
+{
+    while (p < hi) {
+        const uint32_t word = (uint32_t)p >> 6;
+        uint64_t dead = ~(uint64_t)0, live;
+        uint32_t v;
+        for (v = 0; v < nrows; v++)
+            dead &= rows[(size_t)v * stride + word];
+        live = ~dead >> (p & 63);
+        if (live != 0) {
+            p += __builtin_ctzll(live);
+            return p < hi ? p : hi;
+        }
+        p = (p | 63) + 1;
+    }
+    return hi;
+}
+
 /* The first run of live pixels from pixel p in p's word, whose opaque
    bits are dead: [*a, *b), *b at most the word's end. Returns 0, with *a
    the next word's first pixel, when no pixel of the word from p on lives. */
