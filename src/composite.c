@@ -164,14 +164,22 @@ void composite_rows_depth(inter_image *img, const factor_view *f, uint32_t v0, u
     }
 }
 
-void composite_slice_setups(const factor_view *f, slice_setup *out)
+void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_setup *out)
 {
     const double d = f->sample_distance;
     uint32_t n;
     for (n = 0; n < f->nk; n++) {
         slice_setup *sl = &out[n];
-        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
+        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n, j;
+        const uint16_t *ext = rle->extent + 2 * (size_t)k * rle->nj;
         double oj, a, b, oi = -f->trans_i - f->shear_i * (double)k;
+        sl->q_lo = sl->q_hi = 0;
+        for (j = 0; j < rle->nj; j++)
+            if (ext[2 * j] < ext[2 * j + 1]) {
+                if (sl->q_hi == 0)
+                    sl->q_lo = (int32_t)j;
+                sl->q_hi = (int32_t)j + 1;
+            }
         oj = -f->trans_j - f->shear_j * (double)k;
         sl->k = k;
         sl->order = (float)n;
@@ -543,9 +551,16 @@ SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
     for (n = 0; n < nk; n++) {
         const slice_setup *sl = &job->slices[n];
         decoded_line *top = &ts->line[0], *bot = &ts->line[1], *t;
-        int32_t q = (int32_t)v0 + sl->dj;
+        /* row v reads scanlines v + dj and v + dj + 1: only the rows that
+           reach one of the slice's own, as the others read nothing */
+        const int32_t first = sl->q_lo - sl->dj - 1, end = sl->q_hi - sl->dj;
+        const uint32_t vs = first > (int32_t)v0 ? (uint32_t)first : v0;
+        const uint32_t ve = end < (int32_t)v1 ? (uint32_t)(end > 0 ? end : 0) : v1;
+        int32_t q = (int32_t)vs + sl->dj;
+        if (vs >= ve)
+            continue;
         decode_line(job, sl, q, (int32_t)v0, (int32_t)v1, top, shaded);
-        for (v = v0; v < v1; v++, q++) {
+        for (v = vs; v < ve; v++, q++) {
             decode_line(job, sl, q + 1, (int32_t)v0, (int32_t)v1, bot, shaded);
             composite_row(job, sl, v, top, bot, ts, mode, depth);
             clear_line(top);
@@ -1470,7 +1485,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         ts->u1 = ts->v1 = 0;
         ts->line[0].nspans = ts->line[1].nspans = 0;
     }
-    composite_slice_setups(f, slices);
+    composite_slice_setups(f, scene->rle, slices);
 
     memset(&job, 0, sizeof(job));
     job.scene = scene;

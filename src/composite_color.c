@@ -529,7 +529,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         ts->prev_shade = prev_count ? ts->prev_value + prev_count : NULL;
         ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;
     }
-    composite_slice_setups(f, slices);
+    composite_slice_setups(f, scene->rle, slices);
 
     memset(&job, 0, sizeof(job));
     job.scene = scene;

@@ -213,10 +213,13 @@ typedef struct slice_setup {
     int32_t di, dj;   /* voxel column = u + di, voxel row = v + dj         */
     float w[4];       /* bilinear weights times the sample distance, for
                          (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
+    int32_t q_lo, q_hi; /* the slice's scanlines with a visible voxel lie
+                           in [q_lo, q_hi) (both 0 if none)             */
 } slice_setup;
 
-/* Fill one setup per slice, in front-to-back order. */
-void composite_slice_setups(const factor_view *f, slice_setup *out);
+/* Fill one setup per slice, in front-to-back order; rle, the encoding
+   composited, gives each slice's scanlines. */
+void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_setup *out);
 
 /* Rows [v0, v1) before compositing: colour and opacity 0, accumulators
    acc_init, no pixel opaque, no depth yet. */
