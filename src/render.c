@@ -416,6 +416,7 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
 #define SHADE_BLOCK 2048u
 typedef struct shade_job {
     shader *sh;
+    sw_isa isa;
     parallel_counter next;
 } shade_job;
 
@@ -425,7 +426,7 @@ static void shade_worker(void *arg, unsigned thread)
     uint32_t first;
     (void)thread;
     while ((first = parallel_next(&sj->next, SHADE_BLOCK)) < SHADE_ENTRIES)
-        shader_fill(sj->sh, first, SHADE_BLOCK);
+        shader_fill(sj->sh, first, SHADE_BLOCK, sj->isa);
 }
 
 static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
@@ -468,10 +469,11 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     if (r->pool != NULL && nthreads > 1) {
         shade_job sj;
         sj.sh = &r->shade;
+        sj.isa = r->isa;
         sj.next.next = 0;
         parallel_pool_run(r->pool, shade_worker, &sj);
     } else {
-        shader_fill(&r->shade, 0, SHADE_ENTRIES);
+        shader_fill(&r->shade, 0, SHADE_ENTRIES, r->isa);
     }
 
     if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {

@@ -15,7 +15,10 @@
  */
 #include "shade.h"
 
+#include "cpu.h"
+
 #include <math.h>
+#include <string.h>
 
 static double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
@@ -77,12 +80,15 @@ void shader_free(sw_context *ctx, shader *sh)
     sh->table = NULL;
 }
 
+/* x^shininess for 0 <= x (<= 1 but for rounding) from the table, linearly
+   between its entries. Past the last interval it reads 1: power[SHADE_POWER]
+   and the guard power[SHADE_POWER + 1] are both 1, so the clamped index
+   needs no branch and a vectorised loop can gather it. */
 static inline float power_of(const float *power, float x)
 {
     float f = x * (float)SHADE_POWER;
     uint32_t i = (uint32_t)f;
-    if (i >= SHADE_POWER)
-        return power[SHADE_POWER];
+    i = i < SHADE_POWER ? i : SHADE_POWER;
     return power[i] + (f - (float)i) * (power[i + 1] - power[i]);
 }
 
@@ -134,13 +140,115 @@ void shader_prepare(shader *sh, const sw_render_options *opts, const double to_e
     }
 }
 
-void shader_fill(shader *sh, uint32_t first, uint32_t count)
+/* Eight entries side by side: one AVX2 register, two SSE2 ones. */
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+
+/*
+ * Entry i, the obvious way: what the vectorised loop below computes, lane
+ * by lane, operation by operation (so the same floats), and what it runs
+ * for the entries that do not fill a vector.
+ */
+static inline void shade_one(const shader *sh, uint32_t i)
 {
     const shade_frame *fr = &sh->frame;
-    const float *nx = sh->normal[0], *ny = sh->normal[1], *nz = sh->normal[2];
+    const float nx = sh->normal[0][i], ny = sh->normal[1][i], nz = sh->normal[2][i];
+    /* two-sided: the normal that faces the viewer */
+    const float side = nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < 0.0f ? -1.0f
+                                                                                 : 1.0f;
+    const float x = side * nx, y = side * ny, z = side * nz;
+    float diffuse = fr->ka, specular = 0.0f;
+    unsigned l;
+    for (l = 0; l < fr->nlights; l++) {
+        const float nd = x * fr->light[l][0] + y * fr->light[l][1] + z * fr->light[l][2];
+        const float nh = x * fr->half[l][0] + y * fr->half[l][1] + z * fr->half[l][2];
+        if (nd > 0.0f) {
+            diffuse += fr->kd * nd;
+            if (nh > 0.0f)
+                specular += fr->ks * power_of(sh->power, nh);
+        }
+    }
+    sh->table[i].diffuse = diffuse;
+    sh->table[i].specular = specular;
+}
+
+/* (Macros, not functions: the baseline's ABI has no 32-byte registers to
+   pass them in.) */
+#define V8F_SPLAT(x) ((v8f){(x), (x), (x), (x), (x), (x), (x), (x)})
+/* where mask (all ones or zero a lane), x; elsewhere +0 */
+#define V8F_WHERE(mask, x) ((v8f)((v8i)(x) & (mask)))
+
+/*
+ * Entries [first, end) of the table (end <= SHADE_NO_NORMAL), eight at a
+ * time. The tests become masks: a light adds kd (n . l) where n . l > 0
+ * and ks (n . h)^shininess where also n . h > 0, and +0 elsewhere, which
+ * leaves a sum as it was; the power table is read in every lane (at 0
+ * where unlit). So each lane is shade_one's arithmetic, to the bit.
+ */
+SW_INLINE void shade_entries(const shader *sh, uint32_t first, uint32_t end)
+{
+    const shade_frame *fr = &sh->frame;
+    const float *power = sh->power;
+    const v8i sign = (v8i)V8F_SPLAT(-0.0f), one = (v8i)V8F_SPLAT(1.0f);
+    const v8f zero = V8F_SPLAT(0.0f), steps = V8F_SPLAT((float)SHADE_POWER);
+    const v8i last = {SHADE_POWER, SHADE_POWER, SHADE_POWER, SHADE_POWER,
+                      SHADE_POWER, SHADE_POWER, SHADE_POWER, SHADE_POWER};
+    uint32_t i = first, k;
+    unsigned l;
+
+    for (; i + 8 <= end; i += 8) {
+        v8f nx, ny, nz, x, y, z, side, diffuse = V8F_SPLAT(fr->ka), specular = zero;
+        memcpy(&nx, sh->normal[0] + i, sizeof(nx));
+        memcpy(&ny, sh->normal[1] + i, sizeof(ny));
+        memcpy(&nz, sh->normal[2] + i, sizeof(nz));
+        side = (v8f)(one | (sign & (v8i)(nx * fr->view[0] + ny * fr->view[1] +
+                                              nz * fr->view[2] < zero)));
+        x = side * nx;
+        y = side * ny;
+        z = side * nz;
+        for (l = 0; l < fr->nlights; l++) {
+            const v8f nd = x * fr->light[l][0] + y * fr->light[l][1] + z * fr->light[l][2];
+            const v8f nh = x * fr->half[l][0] + y * fr->half[l][1] + z * fr->half[l][2];
+            const v8i front = nd > zero, lit = front & (nh > zero);
+            const v8f f = V8F_WHERE(lit, nh) * steps;
+            v8i at = __builtin_convertvector(f, v8i), inside;
+            v8f lo, hi;
+            inside = at < last;
+            at = (at & inside) | (last & ~inside);
+            for (k = 0; k < 8; k++) {
+                lo[k] = power[at[k]];
+                hi[k] = power[at[k] + 1];
+            }
+            diffuse += V8F_WHERE(front, fr->kd * nd);
+            specular += V8F_WHERE(
+                lit, fr->ks * (lo + (f - __builtin_convertvector(at, v8f)) * (hi - lo)));
+        }
+        for (k = 0; k < 8; k++) {
+            sh->table[i + k].diffuse = diffuse[k];
+            sh->table[i + k].specular = specular[k];
+        }
+    }
+    for (; i < end; i++)
+        shade_one(sh, i);
+}
+
+static void shade_entries_base(const shader *sh, uint32_t first, uint32_t end)
+{
+    shade_entries(sh, first, end);
+}
+
+#if SW_HAVE_V3
+SW_TARGET_V3 static void shade_entries_v3(const shader *sh, uint32_t first, uint32_t end)
+{
+    shade_entries(sh, first, end);
+}
+#endif
+
+void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa)
+{
+    const shade_frame *fr = &sh->frame;
     shade_entry *table = sh->table;
     uint32_t i, end = first + count > SHADE_ENTRIES ? SHADE_ENTRIES : first + count;
-    unsigned l;
 
     if (!fr->shading) {
         for (i = first; i < end; i++) {
@@ -149,24 +257,15 @@ void shader_fill(shader *sh, uint32_t first, uint32_t count)
         }
         return;
     }
-    for (i = first; i < end && i < SHADE_NO_NORMAL; i++) {
-        /* two-sided: the normal that faces the viewer */
-        float side = nx[i] * fr->view[0] + ny[i] * fr->view[1] + nz[i] * fr->view[2] < 0.0f
-                         ? -1.0f
-                         : 1.0f;
-        float x = side * nx[i], y = side * ny[i], z = side * nz[i];
-        float diffuse = fr->ka, specular = 0.0f;
-        for (l = 0; l < fr->nlights; l++) {
-            float nd = x * fr->light[l][0] + y * fr->light[l][1] + z * fr->light[l][2];
-            float nh = x * fr->half[l][0] + y * fr->half[l][1] + z * fr->half[l][2];
-            if (nd > 0.0f) {
-                diffuse += fr->kd * nd;
-                if (nh > 0.0f)
-                    specular += fr->ks * power_of(sh->power, nh);
-            }
-        }
-        table[i].diffuse = diffuse;
-        table[i].specular = specular;
+    {
+        const uint32_t lit_end = end < SHADE_NO_NORMAL ? end : SHADE_NO_NORMAL;
+#if SW_HAVE_V3
+        if (isa == SW_ISA_AVX2)
+            shade_entries_v3(sh, first, lit_end);
+        else
+#endif
+            shade_entries_base(sh, first, lit_end);
+        (void)isa;
     }
     /* A voxel without a gradient (inside a uniform region) has no surface
        to light: it keeps its colour, as if lit head on, without a highlight. */
@@ -179,5 +278,5 @@ void shader_fill(shader *sh, uint32_t first, uint32_t count)
 void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
 {
     shader_prepare(sh, opts, to_eye);
-    shader_fill(sh, 0, SHADE_ENTRIES);
+    shader_fill(sh, 0, SHADE_ENTRIES, SW_ISA_BASELINE);
 }

@@ -102,9 +102,10 @@ void shader_build(shader *sh, const sw_render_options *opts,
                   const double to_eye[3][3]);
 
 /* The same in two parts, so that threads can share the filling: the
-   view's constants (once), then entries [first, first + count). */
+   view's constants (once), then entries [first, first + count), by the
+   loops of isa (resolved: the table is the same for either). */
 void shader_prepare(shader *sh, const sw_render_options *opts,
                     const double to_eye[3][3]);
-void shader_fill(shader *sh, uint32_t first, uint32_t count);
+void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa);
 
 #endif /* SW_SHADE_H */
