@@ -115,7 +115,7 @@ asan: deps
 
 # the suites that run the worker threads (the pool, every kernel at 1..7
 # threads, random scenes), under ThreadSanitizer, in build/tsan
-TSAN_SUITES := test_render test_rle test_preint
+TSAN_SUITES := test_render test_rle test_preint test_parallel
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)

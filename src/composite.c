@@ -97,7 +97,13 @@ static void *grown(sw_context *ctx, void *buf, size_t *capacity, size_t count, s
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth)
 {
+    /* a row of opaque bits is a whole number of cache lines, from a line's
+       start: the threads composite rows side by side and write these bits
+       as pixels turn opaque, and a line shared between two rows went from
+       core to core (two threads on brainsmall: 8% of their time) */
+    const size_t line_words = SW_CACHE_LINE / sizeof(uint64_t);
     size_t npix, words = ((size_t)w + 63) / 64, nwords;
+    words = (words + line_words - 1) / line_words * line_words;
     int failed = 0;
     if (!checked_mul_size(w, h, &npix) || npix > SIZE_MAX / 16 ||
         !checked_mul_size(words, h, &nwords))
@@ -105,13 +111,15 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     img->rgba = grown(ctx, img->rgba, &img->capacity, npix, 4 * sizeof(float), &failed);
     img->acc = grown(ctx, img->acc, &img->acc_capacity, npix, sizeof(uint32_t), &failed);
     /* one row more, all opaque: what a row that does not count reads */
-    img->opaque = grown(ctx, img->opaque, &img->opaque_capacity, nwords + words,
-                        sizeof(uint64_t), &failed);
+    img->opaque_store = grown(ctx, img->opaque_store, &img->opaque_capacity,
+                              nwords + words + line_words, sizeof(uint64_t), &failed);
     if (with_depth)
         img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
                                  sizeof(float), &failed);
     if (failed)
         return ctx_fail_nomem(ctx, "the intermediate image", npix * 24);
+    img->opaque = (uint64_t *)(((uintptr_t)img->opaque_store + SW_CACHE_LINE - 1) &
+                               ~(uintptr_t)(SW_CACHE_LINE - 1));
     img->opaque_words = (uint32_t)words;
     memset(img->opaque + nwords, 0xff, words * sizeof(uint64_t));
     img->depth = with_depth ? img->depth_store : NULL;
@@ -127,7 +135,7 @@ void inter_image_free(sw_context *ctx, inter_image *img)
 {
     ctx_free(ctx, img->rgba);
     ctx_free(ctx, img->acc);
-    ctx_free(ctx, img->opaque);
+    ctx_free(ctx, img->opaque_store);
     ctx_free(ctx, img->depth_store);
     memset(img, 0, sizeof(*img));
 }
@@ -222,7 +230,8 @@ typedef struct frame_job {
     inter_image *img;
     const slice_setup *slices;  /* in front-to-back order                */
     thread_scratch *scratch;    /* one per thread                        */
-    parallel_counter rows;
+    parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
+    unsigned nshares;
     float sample_span;          /* slices a sample stands for: 1 / slice_samples
                                    (the depth within a sample is placed in
                                    that span about its order)            */
@@ -1395,13 +1404,13 @@ static void composite_worker(void *arg, unsigned thread)
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
     const uint32_t init = 0; /* the accumulators, in ticks on both paths */
-    uint32_t v0;
 
     /* a supersampled chunk spans as many voxel rows as a plain one, so that
        each scanline is decoded about as often */
     const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
-    while ((v0 = parallel_next(&job->rows, chunk)) < img->h) {
-        uint32_t v1 = v0 + chunk < img->h ? v0 + chunk : img->h;
+    uint32_t item;
+    while ((item = parallel_share_next(job->rows, job->nshares, thread)) != UINT32_MAX) {
+        const uint32_t v0 = item * chunk, v1 = v0 + chunk < img->h ? v0 + chunk : img->h;
         composite_rows_begin(img, v0, v1, init);
         kernel(job, ts, v0, v1);
         composite_rows_depth(img, f, v0, v1);
@@ -1493,6 +1502,10 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     job.slices = slices;
     job.sample_span = 1.0f / (float)scene->slice_samples;
     job.scratch = scratch;
+    {
+        const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
+        job.nshares = parallel_shares_init(job.rows, nthreads, (img->h + chunk - 1) / chunk);
+    }
     if (img->depth != NULL) {
         double th = scene->depth_threshold;
         job.depth_log = (float)log1p(-th);

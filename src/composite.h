@@ -22,16 +22,18 @@ typedef struct inter_image {
     uint32_t w, h;
     float *rgba;         /* h rows of w pixels, 4 floats each, 16-aligned */
     uint32_t *acc;       /* h rows of w accumulators                      */
-    uint64_t *opaque;    /* h + 1 rows of (w + 63) / 64 words: a bit a
+    uint64_t *opaque;    /* h + 1 rows of opaque_words words: a bit a
                             pixel, set once it is opaque
                             (composite_internal.h); the last row all set */
+    uint64_t *opaque_store; /* the allocation behind opaque              */
     float *depth;        /* h rows of w, or NULL: while compositing, the
                             fractional slice order where the opacity
                             reached the depth threshold; then its depth */
     float *depth_store;  /* the allocation behind depth                  */
     size_t capacity;     /* pixels allocated in rgba                     */
     size_t acc_capacity, opaque_capacity, depth_capacity;
-    uint32_t opaque_words; /* words per row of opaque                   */
+    uint32_t opaque_words; /* words per row of opaque: (w + 63) / 64, up to
+                              whole cache lines                         */
     /* Pixels outside [content_u0, content_u1) x [content_v0, content_v1)
        are empty (the warp need not look at them); the whole image unless
        the compositor says better. */

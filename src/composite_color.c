@@ -85,7 +85,8 @@ typedef struct color_job {
     inter_image *img;
     const slice_setup *slices;
     color_scratch *scratch;
-    parallel_counter rows;
+    parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
+    unsigned nshares;
     float *opacity;       /* per material: the opacity of its step        */
     float tick_depth;     /* optical depth of a tick                       */
     uint32_t opaque_ticks;
@@ -470,10 +471,11 @@ static void color_worker(void *arg, unsigned thread)
     const color_kernel kernel =
         color_kernels[sc->isa == SW_ISA_AVX2][sc->pre_depth != NULL ? 2 : sc->labels != 0]
                      [sc->shaded != 0][img->depth != NULL];
-    uint32_t v0;
+    uint32_t item;
 
-    while ((v0 = parallel_next(&job->rows, COMPOSITE_ROW_CHUNK)) < img->h) {
-        uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
+    while ((item = parallel_share_next(job->rows, job->nshares, thread)) != UINT32_MAX) {
+        const uint32_t v0 = item * COMPOSITE_ROW_CHUNK;
+        const uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
         composite_rows_begin(img, v0, v1, 0);
         kernel(job, ts, v0, v1);
         composite_rows_depth(img, f, v0, v1);
@@ -536,6 +538,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     job.img = img;
     job.slices = slices;
     job.scratch = scratch;
+    job.nshares = parallel_shares_init(job.rows, nthreads,
+                                       (img->h + COMPOSITE_ROW_CHUNK - 1) / COMPOSITE_ROW_CHUNK);
     job.opacity = opacity;
     job.tick_depth = (float)ldexp(scene->ruler->mark, -(int)scene->ruler->frac_bits);
     job.opaque_ticks = ruler_opaque_ticks(scene->ruler);

@@ -227,3 +227,58 @@ sw_status parallel_run(sw_context *ctx, unsigned nthreads,
         pthread_join(tid[t], NULL);
     return SW_OK;
 }
+
+unsigned parallel_shares_init(parallel_share shares[PARALLEL_SHARES], unsigned nthreads,
+                              uint32_t n)
+{
+    const unsigned nshares =
+        nthreads < 1 ? 1 : nthreads > PARALLEL_SHARES ? PARALLEL_SHARES : nthreads;
+    unsigned i;
+    for (i = 0; i < nshares; i++) {
+        const uint64_t lo = (uint64_t)n * i / nshares, hi = (uint64_t)n * (i + 1) / nshares;
+        __atomic_store_n(&shares[i].range, lo | hi << 32, __ATOMIC_RELAXED);
+    }
+    return nshares;
+}
+
+/* Take the front (own share) or back (another's) item of a share. */
+static int share_take(parallel_share *sh, int from_front, uint32_t *item)
+{
+    uint64_t r = __atomic_load_n(&sh->range, __ATOMIC_RELAXED);
+    for (;;) {
+        const uint32_t lo = (uint32_t)r, hi = (uint32_t)(r >> 32);
+        const uint64_t next = from_front ? (uint64_t)(lo + 1) | (uint64_t)hi << 32
+                                         : (uint64_t)lo | (uint64_t)(hi - 1) << 32;
+        if (lo >= hi)
+            return 0;
+        /* the items are independent: the stage's end orders their results */
+        if (__atomic_compare_exchange_n(&sh->range, &r, next, 1, __ATOMIC_RELAXED,
+                                        __ATOMIC_RELAXED)) {
+            *item = from_front ? lo : hi - 1;
+            return 1;
+        }
+    }
+}
+
+uint32_t parallel_share_next(parallel_share *shares, unsigned nshares, unsigned t)
+{
+    uint32_t item;
+    if (share_take(&shares[t % nshares], 1, &item))
+        return item;
+    for (;;) {
+        unsigned i, most = 0;
+        uint32_t most_left = 0;
+        for (i = 0; i < nshares; i++) {
+            const uint64_t r = __atomic_load_n(&shares[i].range, __ATOMIC_RELAXED);
+            const uint32_t lo = (uint32_t)r, hi = (uint32_t)(r >> 32);
+            if (hi > lo && hi - lo > most_left) {
+                most_left = hi - lo;
+                most = i;
+            }
+        }
+        if (most_left == 0)
+            return UINT32_MAX;
+        if (share_take(&shares[most], 0, &item))
+            return item;
+    }
+}

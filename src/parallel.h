@@ -48,4 +48,33 @@ static inline uint32_t parallel_next(parallel_counter *c, uint32_t chunk)
     return __atomic_fetch_add(&c->next, chunk, __ATOMIC_RELAXED);
 }
 
+/*
+ * Work items [0, n) shared out so that each thread takes a contiguous run
+ * of them, the same run frame after frame, and the threads still finish
+ * together: [0, n) is cut into shares, thread t takes items from the front
+ * of share t % nshares, and a thread whose share is empty takes from the
+ * back of the share with the most left. A frame's rows are then
+ * composited and warped by the core that did them the frame before, whose
+ * caches hold their encodings and pixels: from a shared counter two
+ * threads took alternate chunks, each found its data in the other core's
+ * cache, and together they worked 30-40% longer than one thread alone
+ * (brainsmall at one view; the same rows split in halves, 11-13%).
+ * A share has its cache line to itself; a job keeps PARALLEL_SHARES of them
+ * (more threads than that pair up on shares, which only costs contention).
+ */
+#define PARALLEL_SHARES 8u
+
+typedef struct parallel_share {
+    _Alignas(SW_CACHE_LINE) uint64_t range; /* items [low 32 bits, high 32 bits) */
+    char line_rest[SW_CACHE_LINE - sizeof(uint64_t)];
+} parallel_share;
+
+/* Cut [0, n) into the shares for nthreads threads; returns how many
+   shares (min(nthreads, PARALLEL_SHARES), at least 1). */
+unsigned parallel_shares_init(parallel_share shares[PARALLEL_SHARES], unsigned nthreads,
+                              uint32_t n);
+
+/* The next item for thread t, or UINT32_MAX when none is left. */
+uint32_t parallel_share_next(parallel_share *shares, unsigned nshares, unsigned t);
+
 #endif /* SW_PARALLEL_H */

@@ -44,7 +44,8 @@ typedef struct warp_job {
     const factor_view *view;
     const inter_image *img;
     const warp_target *target;
-    parallel_counter rows;
+    parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
+    unsigned nshares;
 } warp_job;
 
 static inline void add_pixel(const inter_image *img, int32_t u, int32_t v, float w,
@@ -380,27 +381,39 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
 #define WARP_ROW_CHUNK 16u
 
 /* The rows, compiled for the baseline and for x86-64-v3 (cpu.h). */
-SW_INLINE void warp_rows_body(warp_job *job)
+SW_INLINE void warp_rows_body(warp_job *job, unsigned thread)
 {
     const uint32_t h = job->target->height;
-    uint32_t y, y0;
-    while ((y0 = parallel_next(&job->rows, WARP_ROW_CHUNK)) < h)
-        for (y = y0; y < y0 + WARP_ROW_CHUNK && y < h; y++)
+    uint32_t y, item;
+    while ((item = parallel_share_next(job->rows, job->nshares, thread)) != UINT32_MAX)
+        for (y = item * WARP_ROW_CHUNK; y < (item + 1) * WARP_ROW_CHUNK && y < h; y++)
             warp_row(job, y);
 }
 
-static void warp_rows(warp_job *job) { warp_rows_body(job); }
+static void warp_rows(warp_job *job, unsigned thread) { warp_rows_body(job, thread); }
 
-SW_TARGET_V3 static void warp_rows_v3(warp_job *job) { warp_rows_body(job); }
+SW_TARGET_V3 static void warp_rows_v3(warp_job *job, unsigned thread)
+{
+    warp_rows_body(job, thread);
+}
 
 static void warp_worker(void *arg, unsigned thread)
 {
     warp_job *job = arg;
-    (void)thread;
     if (job->target->isa == SW_ISA_AVX2)
-        warp_rows_v3(job);
+        warp_rows_v3(job, thread);
     else
-        warp_rows(job);
+        warp_rows(job, thread);
+}
+
+static void warp_job_init(warp_job *job, const factor_view *view, const inter_image *img,
+                          const warp_target *target, unsigned nthreads)
+{
+    job->view = view;
+    job->img = img;
+    job->target = target;
+    job->nshares = parallel_shares_init(job->rows, nthreads,
+                                        (target->height + WARP_ROW_CHUNK - 1) / WARP_ROW_CHUNK);
 }
 
 sw_status warp_frame(sw_context *ctx, const factor_view *view,
@@ -408,10 +421,7 @@ sw_status warp_frame(sw_context *ctx, const factor_view *view,
                      unsigned nthreads)
 {
     warp_job job;
-    job.view = view;
-    job.img = img;
-    job.target = target;
-    job.rows.next = 0;
+    warp_job_init(&job, view, img, target, nthreads);
     return parallel_run(ctx, nthreads, warp_worker, &job);
 }
 
@@ -419,9 +429,6 @@ void warp_frame_pool(parallel_pool *pool, const factor_view *view,
                      const inter_image *img, const warp_target *target)
 {
     warp_job job;
-    job.view = view;
-    job.img = img;
-    job.target = target;
-    job.rows.next = 0;
+    warp_job_init(&job, view, img, target, parallel_pool_threads(pool));
     parallel_pool_run(pool, warp_worker, &job);
 }
