@@ -767,27 +767,35 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     const v4f wb2 = {w[2] * tau, w[2] * tau, w[2] * tau, w[2] * tau};
     const v4f wb3 = {w[3] * tau, w[3] * tau, w[3] * tau, w[3] * tau};
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
-    uint32_t na, nb = 0, nm, m;
+    const interval *merged = l2;
+    uint32_t na, nb, nm, m;
     row_state rs;
 
+    /* (behind a surface and beside the volume, most rows' scanlines hold
+       nothing to decode) */
+    if (a0->nspans == 0 && a1->nspans == 0 &&
+        (b == NULL || (b0->nspans == 0 && b1->nspans == 0)))
+        return;
     /* the pixels any of the four scanlines can reach */
-    na = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
-                         (int32_t)img->w, l2);
-    if (b != NULL)
+    nm = na = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
+                              (int32_t)img->w, l2);
+    if (b != NULL) {
         nb = merge_intervals(l0, line_pixels(b0, di, l0), l1, line_pixels(b1, di, l1),
                              (int32_t)img->w, l3);
-    nm = merge_intervals(l2, na, l3, nb, (int32_t)img->w, ts->merged);
+        nm = merge_intervals(l2, na, l3, nb, (int32_t)img->w, ts->merged);
+        merged = ts->merged;
+    }
     if (nm == 0)
         return;
-    note_visited(ts, v, ts->merged, nm);
+    note_visited(ts, v, merged, nm);
     row_begin(job, v, depth, &rs);
     {
         const v4f *A0 = a0->sample + 1 + di, *A1 = a1->sample + 1 + di;
         const v4f *B0 = b ? b0->sample + 1 + di : NULL, *B1 = b ? b1->sample + 1 + di : NULL;
         for (m = 0; m < nm; m++) {
-            const uint32_t end = (uint32_t)ts->merged[m].hi;
+            const uint32_t end = (uint32_t)merged[m].hi;
             uint32_t u;
-            for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
+            for (u = next_live(rs.opaque, (uint32_t)merged[m].lo, end); u < end;
                  u = next_live(rs.opaque, u + 1, end)) {
                 v4f smp = wa0 * A0[u] + wa1 * A0[u + 1] + wa2 * A1[u] + wa3 * A1[u + 1];
                 if (b != NULL)
