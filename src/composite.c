@@ -113,6 +113,8 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     /* one row more, all opaque: what a row that does not count reads */
     img->opaque_store = grown(ctx, img->opaque_store, &img->opaque_capacity,
                               nwords + words + line_words, sizeof(uint64_t), &failed);
+    img->span = grown(ctx, img->span, &img->span_capacity, 4 * (size_t)h, sizeof(uint32_t),
+                      &failed);
     if (with_depth)
         img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
                                  sizeof(float), &failed);
@@ -128,6 +130,8 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     img->content_u0 = img->content_v0 = 0;
     img->content_u1 = w;
     img->content_v1 = h;
+    img->reach = img->span + 2 * (size_t)h;
+    img->spans_known = 0;
     return SW_OK;
 }
 
@@ -137,6 +141,7 @@ void inter_image_free(sw_context *ctx, inter_image *img)
     ctx_free(ctx, img->acc);
     ctx_free(ctx, img->opaque_store);
     ctx_free(ctx, img->depth_store);
+    ctx_free(ctx, img->span);
     memset(img, 0, sizeof(*img));
 }
 
@@ -148,6 +153,10 @@ void composite_rows_begin(inter_image *img, uint32_t v0, uint32_t v1, uint32_t a
         img->acc[first + u] = acc_init;
     memset(img->opaque + (size_t)v0 * img->opaque_words, 0,
            (size_t)(v1 - v0) * img->opaque_words * sizeof(uint64_t));
+    for (u = v0; u < v1; u++) {
+        img->span[2 * u] = img->w;
+        img->span[2 * u + 1] = 0;
+    }
     if (img->depth != NULL)
         for (u = 0; u < count; u++)
             img->depth[first + u] = INFINITY;
@@ -222,7 +231,6 @@ typedef struct thread_scratch {
     interval *merged;
     interval *list[4];          /* interpolated slices: interval lists     */
     struct slab *slab;          /* interpolated slices: [2]                */
-    uint32_t u0, u1, v0, v1;   /* pixels this thread visited: a bounding box */
 } thread_scratch;
 
 typedef struct frame_job {
@@ -504,20 +512,16 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
     }
 }
 
-/* Grow the thread's bounding box of visited pixels by row v's intervals. */
-static inline void note_visited(thread_scratch *ts, uint32_t v, const interval *m,
-                                uint32_t nm)
+/* Widen row v's span of visited pixels by its intervals m (sorted). */
+static inline void note_visited(inter_image *img, uint32_t v, const interval *m, uint32_t nm)
 {
+    uint32_t *span = img->span + 2 * (size_t)v;
     if (nm == 0)
         return;
-    if ((uint32_t)m[0].lo < ts->u0)
-        ts->u0 = (uint32_t)m[0].lo;
-    if ((uint32_t)m[nm - 1].hi > ts->u1)
-        ts->u1 = (uint32_t)m[nm - 1].hi;
-    if (v < ts->v0)
-        ts->v0 = v;
-    if (v + 1 > ts->v1)
-        ts->v1 = v + 1;
+    if ((uint32_t)m[0].lo < span[0])
+        span[0] = (uint32_t)m[0].lo;
+    if ((uint32_t)m[nm - 1].hi > span[1])
+        span[1] = (uint32_t)m[nm - 1].hi;
 }
 
 SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32_t v,
@@ -537,7 +541,7 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
         return;
     nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
                          (int32_t)img->w, ts->merged);
-    note_visited(ts, v, ts->merged, nm);
+    note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
@@ -787,7 +791,7 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     }
     if (nm == 0)
         return;
-    note_visited(ts, v, merged, nm);
+    note_visited(job->img, v, merged, nm);
     row_begin(job, v, depth, &rs);
     {
         const v4f *A0 = a0->sample + 1 + di, *A1 = a1->sample + 1 + di;
@@ -1056,7 +1060,7 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
             if (nm == 0)
                 continue;
             residue_weights(s, cw, b, d, 0.0f, wt, NULL);
-            note_visited(ts, v, ts->merged, nm);
+            note_visited(job->img, v, ts->merged, nm);
             row_begin(job, v, depth, &rs);
             for (m = 0; m < nm; m++) {
                 const uint32_t end = (uint32_t)ts->merged[m].hi;
@@ -1252,7 +1256,7 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     if (nm == 0)
         return;
     residue_weights(s, p->cw, rb, d, tau, wa, wb);
-    note_visited(ts, v, ts->merged, nm);
+    note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
         const uint32_t end = (uint32_t)ts->merged[m].hi;
@@ -1425,6 +1429,33 @@ static void composite_worker(void *arg, unsigned thread)
     }
 }
 
+void inter_image_spans_done(inter_image *img)
+{
+    const uint32_t h = img->h;
+    uint32_t v;
+    img->content_u0 = img->content_v0 = UINT32_MAX;
+    img->content_u1 = img->content_v1 = 0;
+    for (v = 0; v < h; v++) {
+        const uint32_t *span = img->span + 2 * (size_t)v;
+        uint32_t lo = img->w, hi = 0, r;
+        if (span[0] < span[1]) {
+            if (span[0] < img->content_u0) img->content_u0 = span[0];
+            if (span[1] > img->content_u1) img->content_u1 = span[1];
+            if (v < img->content_v0) img->content_v0 = v;
+            img->content_v1 = v + 1;
+        }
+        for (r = v > 0 ? v - 1 : 0; r <= v + 2 && r < h; r++) {
+            if (img->span[2 * r] < lo) lo = img->span[2 * r];
+            if (img->span[2 * r + 1] > hi) hi = img->span[2 * r + 1];
+        }
+        img->reach[2 * v] = lo;
+        img->reach[2 * v + 1] = hi;
+    }
+    if (img->content_u0 >= img->content_u1 || img->content_v0 >= img->content_v1)
+        img->content_u0 = img->content_u1 = img->content_v0 = img->content_v1 = 0;
+    img->spans_known = 1;
+}
+
 sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                           inter_image *img, unsigned nthreads)
 {
@@ -1498,8 +1529,6 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
             /* the union of four lines' intervals */
             ts->merged = ts->list[3] + 2 * max_intervals;
         }
-        ts->u0 = ts->v0 = UINT32_MAX;
-        ts->u1 = ts->v1 = 0;
         ts->line[0].nspans = ts->line[1].nspans = 0;
     }
     composite_slice_setups(f, scene->rle, slices);
@@ -1526,18 +1555,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     else
         parallel_run(ctx, nthreads, composite_worker, &job);
 
-    /* Only visited pixels can be other than empty. */
-    img->content_u0 = img->content_v0 = UINT32_MAX;
-    img->content_u1 = img->content_v1 = 0;
-    for (t = 0; t < nthreads; t++) {
-        const thread_scratch *ts = &scratch[t];
-        if (ts->u0 < img->content_u0) img->content_u0 = ts->u0;
-        if (ts->u1 > img->content_u1) img->content_u1 = ts->u1;
-        if (ts->v0 < img->content_v0) img->content_v0 = ts->v0;
-        if (ts->v1 > img->content_v1) img->content_v1 = ts->v1;
-    }
-    if (img->content_u0 >= img->content_u1 || img->content_v0 >= img->content_v1)
-        img->content_u0 = img->content_u1 = img->content_v0 = img->content_v1 = 0;
+    inter_image_spans_done(img);
 
     ctx_free(ctx, slices);
     ctx_free(ctx, scratch_raw);

@@ -38,6 +38,14 @@ typedef struct inter_image {
        are empty (the warp need not look at them); the whole image unless
        the compositor says better. */
     uint32_t content_u0, content_u1, content_v0, content_v1;
+    /* When spans_known (the compositor sets it for the frame): row v's
+       pixels outside [span[2v], span[2v + 1]) are empty, and so are those
+       of rows v - 1 .. v + 2 outside [reach[2v], reach[2v + 1]) (the rows
+       a warp tap at row v reads), so the warp can skip footprints that
+       read nothing. */
+    uint32_t *span, *reach;  /* 2 h entries each                        */
+    size_t span_capacity;    /* entries allocated behind span and reach */
+    int spans_known;
 } inter_image;
 
 /* Make room for a w x h intermediate image (kept between frames), with a
@@ -45,6 +53,11 @@ typedef struct inter_image {
 sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
                               uint32_t h, int with_depth);
 void inter_image_free(sw_context *ctx, inter_image *img);
+
+/* With every row's span set (only its pixels in it can be other than
+   empty): set the content box and the rows' reach from them, and
+   spans_known. composite_frame calls it. */
+void inter_image_spans_done(inter_image *img);
 
 typedef struct composite_scene {
     const rle_volume *rle;     /* the encoding along the principal axis */

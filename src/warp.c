@@ -248,6 +248,19 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
     return c;
 }
 
+/* Whether every tap of the cubic filter at (u, v) (inside the image)
+   reads an empty pixel, by reach, the compositor's reach of the rows
+   (composite.h): a third of brainsmall's blends at 256x256. An empty
+   footprint blends to +0 in every channel, which is what the caller then
+   writes. (The bilinear blend costs about what the test saves.) */
+static inline int empty_footprint(const uint32_t *reach, double u, double v)
+{
+    const int32_t iu = (int32_t)(u + 2) - 2, iv = (int32_t)(v + 2) - 2;
+    const uint32_t *r = reach + 2 * (size_t)iv;
+    /* taps at columns iu - 1 .. iu + 2 of rows iv - 1 .. iv + 2 */
+    return iu + 2 < (int32_t)r[0] || iu - 1 >= (int32_t)r[1];
+}
+
 /* Pixels [x0, x1) of a row that the intermediate image reaches. */
 SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint32_t x0,
                          uint32_t x1, double u0, double du, double v0, double dv,
@@ -256,6 +269,8 @@ SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint3
     const warp_target *t = job->target;
     const inter_image *img = job->img;
     const double r = filter_radius(filter);
+    const uint32_t *reach =
+        !checked && filter == SW_WARP_CUBIC && img->spans_known ? img->reach : NULL;
     uint32_t x;
     for (x = x0; x < x1; x++) {
         double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
@@ -264,6 +279,11 @@ SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint3
         v4f c;
         if (checked && !(u > -r && v > -r)) {
             /* the reach is rounded outwards: this pixel is outside */
+            c = (v4f){0.0f, 0.0f, 0.0f, 0.0f};
+            if (zline)
+                zline[x] = INFINITY;
+        } else if (reach != NULL && empty_footprint(reach, u, v)) {
+            /* (what the blend of empty pixels would give, to the bit) */
             c = (v4f){0.0f, 0.0f, 0.0f, 0.0f};
             if (zline)
                 zline[x] = INFINITY;

@@ -69,8 +69,11 @@ static void direct(const inter_image *img, double u, double v, sw_warp_filter fi
 
 static double uniform(void) { return rand() / (RAND_MAX + 1.0); }
 
-/* A random premultiplied image, empty outside its content box. */
-static void random_image(inter_image *img, uint32_t w, uint32_t h)
+/* A random premultiplied image, empty outside its content box; with
+   spans, also outside a random span of each row (some rows empty), which
+   the image then knows (inter_image_spans_done), as the compositor's
+   do. */
+static void random_image(inter_image *img, uint32_t w, uint32_t h, int spans)
 {
     uint32_t x, y;
     assert_int_equal(inter_image_reserve(ctx, img, w, h, 0), SW_OK);
@@ -78,11 +81,19 @@ static void random_image(inter_image *img, uint32_t w, uint32_t h)
     img->content_v0 = (uint32_t)rand() % 4;
     img->content_u1 = w - (uint32_t)rand() % 4;
     img->content_v1 = h - 1 - (uint32_t)rand() % 3;
-    for (y = 0; y < h; y++)
+    for (y = 0; y < h; y++) {
+        uint32_t lo = img->content_u0, hi = img->content_u1;
+        if (spans) {
+            lo += (uint32_t)rand() % (hi - lo);
+            hi = lo + (uint32_t)rand() % (hi - lo + 1);
+            if (y < img->content_v0 || y >= img->content_v1 || rand() % 5 == 0)
+                lo = hi = 0;
+            img->span[2 * y] = lo;
+            img->span[2 * y + 1] = hi;
+        }
         for (x = 0; x < w; x++) {
             float *p = img->rgba + 4 * ((size_t)y * w + x);
-            int inside = x >= img->content_u0 && x < img->content_u1 &&
-                         y >= img->content_v0 && y < img->content_v1;
+            int inside = x >= lo && x < hi && y >= img->content_v0 && y < img->content_v1;
             /* half the pixels opaque-ish, so the cubic's lobes overshoot */
             float a = inside ? (float)(rand() % 2 ? 1.0 : uniform()) : 0.0f;
             p[3] = a;
@@ -90,6 +101,9 @@ static void random_image(inter_image *img, uint32_t w, uint32_t h)
             p[1] = a * (float)uniform();
             p[2] = a;
         }
+    }
+    if (spans)
+        inter_image_spans_done(img);
 }
 
 /* A float RGBA target of W x H pixels at rgba, the filter's, baseline loops. */
@@ -118,6 +132,18 @@ static void check_warp(const inter_image *img, const factor_view *f, sw_warp_fil
     assert_non_null(rgba8);
     t = float_target(rgba, W, H, filter);
     assert_int_equal(warp_frame(ctx, f, img, &t, 1), SW_OK);
+    if (img->spans_known) {
+        /* footprints skipped by the rows' reach: what blending gives */
+        inter_image blind = *img;
+        float *again = malloc((size_t)W * H * 4 * sizeof(float));
+        assert_non_null(again);
+        blind.spans_known = 0;
+        t.pixels = again;
+        assert_int_equal(warp_frame(ctx, f, &blind, &t, 1), SW_OK);
+        assert_memory_equal(rgba, again, (size_t)W * H * 4 * sizeof(float));
+        free(again);
+        t.pixels = rgba;
+    }
     if (cpu_has_avx2()) {
         /* the x86-64-v3 loops: the same floats */
         float *again = malloc((size_t)W * H * 4 * sizeof(float));
@@ -177,7 +203,7 @@ static void test_filters_match_direct_evaluation(void **state)
             const double scale = 0.25 + 1.75 * uniform();
             memset(&img, 0, sizeof(img));
             memset(&f, 0, sizeof(f));
-            random_image(&img, w, h);
+            random_image(&img, w, h, trial % 2);
             f.unwarp[0][0] = scale * cos(angle);
             f.unwarp[0][1] = -scale * sin(angle);
             f.unwarp[1][0] = scale * sin(angle);
