@@ -187,16 +187,10 @@ void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_s
     uint32_t n;
     for (n = 0; n < f->nk; n++) {
         slice_setup *sl = &out[n];
-        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n, j;
-        const uint16_t *ext = rle->extent + 2 * (size_t)k * rle->nj;
+        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
         double oj, a, b, oi = -f->trans_i - f->shear_i * (double)k;
-        sl->q_lo = sl->q_hi = 0;
-        for (j = 0; j < rle->nj; j++)
-            if (ext[2 * j] < ext[2 * j + 1]) {
-                if (sl->q_hi == 0)
-                    sl->q_lo = (int32_t)j;
-                sl->q_hi = (int32_t)j + 1;
-            }
+        sl->q_lo = (int32_t)rle->slice_rows[2 * k];
+        sl->q_hi = (int32_t)rle->slice_rows[2 * k + 1];
         oj = -f->trans_j - f->shear_j * (double)k;
         sl->k = k;
         sl->order = (float)n;

@@ -59,6 +59,7 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
     size_t nscan, s;
     uint64_t nruns = 0, nvox = 0;
     uint32_t i, j, k;
+    sw_status st;
 
     memset(&r, 0, sizeof(r));
     rle_axes(axis, &ai, &aj, &ak);
@@ -105,12 +106,9 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
     }
     r.run_start[nscan] = (uint32_t)nruns;
     r.voxel_start[nscan] = (uint32_t)nvox;
-    {
-        sw_status st = rle_check_size(ctx, axis, nruns, nvox);
-        if (st != SW_OK) {
-            rle_free(ctx, &r);
-            return st;
-        }
+    if ((st = rle_check_size(ctx, axis, nruns, nvox)) != SW_OK) {
+        rle_free(ctx, &r);
+        return st;
     }
 
     r.runs = ctx_alloc_array(ctx, nruns ? nruns : 1, sizeof(uint16_t));
@@ -156,7 +154,30 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
             r.extent[2 * s + 1] = (uint16_t)end;
         }
     }
+    if ((st = rle_index_slices(ctx, &r)) != SW_OK) {
+        rle_free(ctx, &r);
+        return st;
+    }
     *out = r;
+    return SW_OK;
+}
+
+sw_status rle_index_slices(sw_context *ctx, rle_volume *r)
+{
+    uint32_t k, j;
+    r->slice_rows = ctx_calloc_array(ctx, r->nk ? r->nk : 1, 2 * sizeof(uint32_t));
+    if (r->slice_rows == NULL)
+        return ctx_fail_nomem(ctx, "the slices' index", (size_t)r->nk * 8);
+    for (k = 0; k < r->nk; k++) {
+        const uint16_t *ext = r->extent + 2 * (size_t)k * r->nj;
+        uint32_t *rows = r->slice_rows + 2 * (size_t)k;
+        for (j = 0; j < r->nj; j++)
+            if (ext[2 * j] < ext[2 * j + 1]) {
+                if (rows[1] == 0)
+                    rows[0] = j;
+                rows[1] = j + 1;
+            }
+    }
     return SW_OK;
 }
 
@@ -179,6 +200,7 @@ void rle_free(sw_context *ctx, rle_volume *r)
     ctx_free(ctx, r->runs);
     ctx_free(ctx, r->voxels);
     ctx_free(ctx, r->extent);
+    ctx_free(ctx, r->slice_rows);
     memset(r, 0, sizeof(*r));
 }
 
@@ -186,7 +208,8 @@ uint64_t rle_bytes(const rle_volume *r)
 {
     uint64_t nscan = (uint64_t)r->nj * r->nk + 1;
     return r->nruns * sizeof(uint16_t) + r->nvoxels * voxel_bytes(r->format) +
-           nscan * 2 * sizeof(uint32_t) + (nscan - 1) * 2 * sizeof(uint16_t);
+           nscan * 2 * sizeof(uint32_t) + (nscan - 1) * 2 * sizeof(uint16_t) +
+           (uint64_t)r->nk * 2 * sizeof(uint32_t);
 }
 
 void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,

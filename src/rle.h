@@ -25,6 +25,10 @@ static inline void rle_axes(unsigned axis, unsigned *ai, unsigned *aj, unsigned 
 /* SW_ERR_LIMIT, naming the encoding, if it would hold more than that. */
 sw_status rle_check_size(sw_context *ctx, unsigned axis, uint64_t nruns, uint64_t nvoxels);
 
+struct rle_volume;
+/* The encoding's slice_rows from its extents: both encoders end with it. */
+sw_status rle_index_slices(sw_context *ctx, struct rle_volume *r);
+
 typedef struct rle_volume {
     unsigned axis;
     uint32_t ni, nj, nk;       /* voxels a scanline, scanlines a slice, slices */
@@ -35,6 +39,10 @@ typedef struct rle_volume {
     uint16_t *extent;          /* nj*nk pairs: columns [lo, hi) that hold
                                   the scanline's visible voxels (0, 0 if
                                   none), so a reader can skip it whole   */
+    uint32_t *slice_rows;      /* nk pairs: scanlines [lo, hi) of each
+                                  slice that hold visible voxels (0, 0 if
+                                  none), so a reader can skip the rest of
+                                  the slice                             */
     void *voxels;              /* non-transparent voxels, in order, stored
                                   as classify.h's voxel_store does        */
     voxel_format format;       /* how the records are stored              */

@@ -444,6 +444,8 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     }
     job.fill = 1;
     run_stage(pool, nthreads, ctx, stage_xy, &job);
+    for (a = 0; a < 3 && st == SW_OK; a++)
+        st = rle_index_slices(ctx, &out[a]);
 
 done:
     if (job.bits != c->bits)

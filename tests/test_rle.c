@@ -168,6 +168,22 @@ static void assert_same_encoding(const rle_volume *a, const rle_volume *b)
     assert_memory_equal(a->run_start, b->run_start, (nscan + 1) * sizeof(uint32_t));
     assert_memory_equal(a->voxel_start, b->voxel_start, (nscan + 1) * sizeof(uint32_t));
     assert_memory_equal(a->extent, b->extent, nscan * 2 * sizeof(uint16_t));
+    assert_memory_equal(a->slice_rows, b->slice_rows, (size_t)a->nk * 2 * sizeof(uint32_t));
+    {
+        /* each slice's rows: the first and last scanlines with voxels */
+        uint32_t k, j;
+        for (k = 0; k < a->nk; k++) {
+            const uint32_t lo = a->slice_rows[2 * k], hi = a->slice_rows[2 * k + 1];
+            assert_true(lo <= hi && hi <= a->nj);
+            for (j = 0; j < a->nj; j++) {
+                const uint16_t *e = a->extent + 2 * ((size_t)k * a->nj + j);
+                if (j < lo || j >= hi)
+                    assert_true(e[0] >= e[1]);
+                else if (j == lo || j == hi - 1)
+                    assert_true(e[0] < e[1]);
+            }
+        }
+    }
     if (a->nruns)
         assert_memory_equal(a->runs, b->runs, a->nruns * sizeof(uint16_t));
     assert_int_equal(a->format, b->format);
