@@ -247,10 +247,11 @@ static int share_take(parallel_share *sh, int from_front, uint32_t *item)
     uint64_t r = __atomic_load_n(&sh->range, __ATOMIC_RELAXED);
     for (;;) {
         const uint32_t lo = (uint32_t)r, hi = (uint32_t)(r >> 32);
-        const uint64_t next = from_front ? (uint64_t)(lo + 1) | (uint64_t)hi << 32
-                                         : (uint64_t)lo | (uint64_t)(hi - 1) << 32;
+        uint64_t next;
         if (lo >= hi)
             return 0;
+        next = from_front ? (uint64_t)(lo + 1) | (uint64_t)hi << 32
+                          : (uint64_t)lo | (uint64_t)(hi - 1) << 32;
         /* the items are independent: the stage's end orders their results */
         if (__atomic_compare_exchange_n(&sh->range, &r, next, 1, __ATOMIC_RELAXED,
                                         __ATOMIC_RELAXED)) {

@@ -55,10 +55,11 @@ static inline uint32_t parallel_next(parallel_counter *c, uint32_t chunk)
  * of share t % nshares, and a thread whose share is empty takes from the
  * back of the share with the most left. A frame's rows are then
  * composited and warped by the core that did them the frame before, whose
- * caches hold their encodings and pixels: from a shared counter two
+ * caches hold their encodings and pixels. From a shared counter two
  * threads took alternate chunks, each found its data in the other core's
  * cache, and together they worked 30-40% longer than one thread alone
- * (brainsmall at one view; the same rows split in halves, 11-13%).
+ * (brainsmall, one view held, a timer per thread); with shares, 10-14%
+ * (over a turn of views, whose rows move: 23%).
  * A share has its cache line to itself; a job keeps PARALLEL_SHARES of them
  * (more threads than that pair up on shares, which only costs contention).
  */
