@@ -550,7 +550,10 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     if (img->depth != NULL)
         job.depth_ticks = (float)(-log1p(-scene->depth_threshold) / job.tick_depth);
 
-    parallel_run(ctx, nthreads, color_worker, &job);
+    if (scene->pool != NULL)
+        parallel_pool_run(scene->pool, color_worker, &job);
+    else
+        parallel_run(ctx, nthreads, color_worker, &job);
 
     ctx_free(ctx, slices);
     ctx_free(ctx, scratch_raw);

@@ -24,6 +24,7 @@ typedef struct color_scene {
        sums), and the same weighted by the colour's three components and
        by the class value (4 (nclasses + 1)). NULL for the colour ruler. */
     const double *pre_depth, *pre_moment;
+    struct parallel_pool *pool; /* the renderer's workers, or NULL           */
     sw_isa isa;                 /* resolved: never SW_ISA_AUTO               */
 } color_scene;
 

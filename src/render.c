@@ -498,6 +498,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.column = r->column;
         cs.nclasses = r->cls.nclasses;
         cs.material = r->mat_rgba;
+        cs.pool = nthreads > 1 ? r->pool : NULL;
         cs.isa = r->isa;
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
