@@ -401,6 +401,10 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     /* the streaming classification made the bits; label volumes have
        dense opacities to make them from */
     job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    if (job.bits == NULL) {
+        st = ctx_fail_nomem(ctx, "the visibility bits", words * 8);
+        goto done;
+    }
     job.x_items = (nx + XY_STRIP - 1) / XY_STRIP;
     for (a = 0; a < 3; a++) {
         const size_t nscan = (size_t)out[a].nj * out[a].nk;
@@ -409,7 +413,7 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
         if (a < 2)
             job.cursor[a] = ctx_alloc_array(ctx, nscan, sizeof(scan_cursor));
         if (!job.count_voxels[a] || !job.count_runs[a] || (a < 2 && !job.cursor[a])) {
-            st = ctx_fail_nomem(ctx, "the encoder's working arrays", words * 8 + nmax * 52);
+            st = ctx_fail_nomem(ctx, "the encoder's working arrays", nmax * 52);
             goto done;
         }
     }

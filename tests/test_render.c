@@ -1201,6 +1201,64 @@ static void test_allocation_failures(void **state)
     assert_true(completed);
 }
 
+/* The same for a label volume, whose classification keeps dense opacities
+   and whose encoder makes its own visibility bits. */
+static void test_label_allocation_failures(void **state)
+{
+    static const char table[] = "1 skin 220 180 150 90\n2 bone 240 240 240 255\n";
+    enum { N = 12 };
+    uint8_t ids[N * N * N];
+    long k;
+    int completed = 0;
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof(ids); i++) {
+        const size_t x = i % N, y = i / N % N, z = i / (N * N);
+        const size_t d2 = (x - N / 2) * (x - N / 2) + (y - N / 2) * (y - N / 2) +
+                          (z - N / 2) * (z - N / 2);
+        ids[i] = d2 < 9 ? 2 : d2 < 25 ? 1 : 0;
+    }
+    for (k = 1; k < 200 && !completed; k++) {
+        tu_counter count;
+        sw_allocator a = tu_counting_allocator(&count);
+        sw_context *c;
+        sw_volume_desc d;
+        sw_volume *vol = NULL;
+        sw_labels *lab = NULL;
+        sw_renderer *r = NULL;
+        sw_render_options o;
+        sw_view v;
+        uint8_t img[24 * 24 * 4];
+        sw_status st;
+
+        count.fail_at = k;
+        if (sw_context_create(&a, &c) != SW_OK)
+            continue;
+        sw_volume_desc_init(&d);
+        d.dims[0] = d.dims[1] = d.dims[2] = N;
+        st = sw_volume_create(c, &d, ids, &vol);
+        if (st == SW_OK)
+            st = sw_labels_parse(c, table, sizeof(table) - 1, "table", &lab);
+        sw_render_options_init(&o);
+        o.threads = 1;
+        if (st == SW_OK)
+            st = sw_renderer_create_labels(c, vol, lab, &o, &r);
+        sw_view_init(&v);
+        if (st == SW_OK)
+            st = sw_render(r, &v, 24, 24, img, 24 * 4);
+        if (st == SW_OK)
+            completed = 1;
+        else
+            assert_int_equal(st, SW_ERR_NOMEM);
+        sw_renderer_destroy(r);
+        sw_labels_destroy(lab);
+        sw_volume_destroy(vol);
+        sw_context_destroy(c);
+        assert_int_equal(count.allocs, count.releases);
+    }
+    assert_true(completed);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1223,6 +1281,7 @@ int main(void)
         cmocka_unit_test(test_random_scenes),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test(test_label_allocation_failures),
     };
     return cmocka_run_group_tests_name("render", tests, tu_context_setup, tu_context_teardown);
 }
