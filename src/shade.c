@@ -274,9 +274,3 @@ void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa)
         table[SHADE_NO_NORMAL].specular = 0.0f;
     }
 }
-
-void shader_build(shader *sh, const sw_render_options *opts, const double to_eye[3][3])
-{
-    shader_prepare(sh, opts, to_eye);
-    shader_fill(sh, 0, SHADE_ENTRIES, SW_ISA_BASELINE);
-}

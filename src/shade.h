@@ -93,17 +93,14 @@ sw_status shader_init(sw_context *ctx, shader *sh);
 void shader_free(sw_context *ctx, shader *sh);
 
 /*
- * Fill sh->table for one view. to_eye maps a normal in the volume's
- * physical frame to eye space (x right, y up, z towards the viewer).
- * Lighting is two-sided: a normal facing away from the viewer is flipped.
- * With shading off every entry is (1, 0).
+ * Fill sh->table for one view, in two parts so that threads can share the
+ * filling: the view's constants (once), then entries [first, first +
+ * count), by the loops of isa (resolved: the table is the same for
+ * either). to_eye maps a normal in the volume's physical frame to eye
+ * space (x right, y up, z towards the viewer). Lighting is two-sided: a
+ * normal facing away from the viewer is flipped. With shading off every
+ * entry is (1, 0).
  */
-void shader_build(shader *sh, const sw_render_options *opts,
-                  const double to_eye[3][3]);
-
-/* The same in two parts, so that threads can share the filling: the
-   view's constants (once), then entries [first, first + count), by the
-   loops of isa (resolved: the table is the same for either). */
 void shader_prepare(shader *sh, const sw_render_options *opts,
                     const double to_eye[3][3]);
 void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa);
