@@ -1156,74 +1156,30 @@ static void test_bad_arguments(void **state)
 
 /* ---- allocation failures ------------------------------------------------------------ */
 
-static void test_allocation_failures(void **state)
+/* Each allocation of the making of a renderer and its first frame failed
+   in turn: every failure is SW_ERR_NOMEM and leaves nothing allocated.
+   With labels, a label volume, whose classification keeps dense opacities
+   and whose encoder makes its own visibility bits. */
+static void allocation_failures(int labels)
 {
+    static const char table[] = "1 skin 220 180 150 90\n2 bone 240 240 240 255\n";
+    enum { N = 12 };
+    uint8_t ids[N * N * N];
     long k;
-    int completed = 0;
-    (void)state;
+    int completed = 0, x, y, z;
+    for (z = 0; z < N; z++)
+        for (y = 0; y < N; y++)
+            for (x = 0; x < N; x++) {
+                const int d2 = (x - N / 2) * (x - N / 2) + (y - N / 2) * (y - N / 2) +
+                               (z - N / 2) * (z - N / 2);
+                ids[(z * N + y) * N + x] = d2 < 9 ? 2 : d2 < 25 ? 1 : 0;
+            }
     for (k = 1; k < 200 && !completed; k++) {
         tu_counter count;
         sw_allocator a = tu_counting_allocator(&count);
         sw_context *c;
         sw_volume *vol = NULL;
         sw_transfer *tf = NULL;
-        sw_renderer *r = NULL;
-        sw_render_options o;
-        sw_view v;
-        uint8_t img[24 * 24 * 4];
-        sw_status st;
-
-        count.fail_at = k;
-        if (sw_context_create(&a, &c) != SW_OK)
-            continue;
-        st = sw_volume_create_demo(c, 16, &vol);
-        if (st == SW_OK)
-            st = sw_transfer_create(c, &tf);
-        if (st == SW_OK)
-            st = sw_transfer_demo(tf);
-        sw_render_options_init(&o);
-        o.threads = 1;
-        if (st == SW_OK)
-            st = sw_renderer_create(c, vol, tf, &o, &r);
-        sw_view_init(&v);
-        if (st == SW_OK)
-            st = sw_render(r, &v, 24, 24, img, 24 * 4);
-        if (st == SW_OK)
-            completed = 1;
-        else
-            assert_int_equal(st, SW_ERR_NOMEM);
-        sw_renderer_destroy(r);
-        sw_transfer_destroy(tf);
-        sw_volume_destroy(vol);
-        sw_context_destroy(c);
-        assert_int_equal(count.allocs, count.releases);
-    }
-    assert_true(completed);
-}
-
-/* The same for a label volume, whose classification keeps dense opacities
-   and whose encoder makes its own visibility bits. */
-static void test_label_allocation_failures(void **state)
-{
-    static const char table[] = "1 skin 220 180 150 90\n2 bone 240 240 240 255\n";
-    enum { N = 12 };
-    uint8_t ids[N * N * N];
-    long k;
-    int completed = 0;
-    size_t i;
-    (void)state;
-    for (i = 0; i < sizeof(ids); i++) {
-        const size_t x = i % N, y = i / N % N, z = i / (N * N);
-        const size_t d2 = (x - N / 2) * (x - N / 2) + (y - N / 2) * (y - N / 2) +
-                          (z - N / 2) * (z - N / 2);
-        ids[i] = d2 < 9 ? 2 : d2 < 25 ? 1 : 0;
-    }
-    for (k = 1; k < 200 && !completed; k++) {
-        tu_counter count;
-        sw_allocator a = tu_counting_allocator(&count);
-        sw_context *c;
-        sw_volume_desc d;
-        sw_volume *vol = NULL;
         sw_labels *lab = NULL;
         sw_renderer *r = NULL;
         sw_render_options o;
@@ -1234,15 +1190,26 @@ static void test_label_allocation_failures(void **state)
         count.fail_at = k;
         if (sw_context_create(&a, &c) != SW_OK)
             continue;
-        sw_volume_desc_init(&d);
-        d.dims[0] = d.dims[1] = d.dims[2] = N;
-        st = sw_volume_create(c, &d, ids, &vol);
-        if (st == SW_OK)
-            st = sw_labels_parse(c, table, sizeof(table) - 1, "table", &lab);
         sw_render_options_init(&o);
         o.threads = 1;
-        if (st == SW_OK)
-            st = sw_renderer_create_labels(c, vol, lab, &o, &r);
+        if (labels) {
+            sw_volume_desc d;
+            sw_volume_desc_init(&d);
+            d.dims[0] = d.dims[1] = d.dims[2] = N;
+            st = sw_volume_create(c, &d, ids, &vol);
+            if (st == SW_OK)
+                st = sw_labels_parse(c, table, sizeof(table) - 1, "table", &lab);
+            if (st == SW_OK)
+                st = sw_renderer_create_labels(c, vol, lab, &o, &r);
+        } else {
+            st = sw_volume_create_demo(c, 16, &vol);
+            if (st == SW_OK)
+                st = sw_transfer_create(c, &tf);
+            if (st == SW_OK)
+                st = sw_transfer_demo(tf);
+            if (st == SW_OK)
+                st = sw_renderer_create(c, vol, tf, &o, &r);
+        }
         sw_view_init(&v);
         if (st == SW_OK)
             st = sw_render(r, &v, 24, 24, img, 24 * 4);
@@ -1252,11 +1219,24 @@ static void test_label_allocation_failures(void **state)
             assert_int_equal(st, SW_ERR_NOMEM);
         sw_renderer_destroy(r);
         sw_labels_destroy(lab);
+        sw_transfer_destroy(tf);
         sw_volume_destroy(vol);
         sw_context_destroy(c);
         assert_int_equal(count.allocs, count.releases);
     }
     assert_true(completed);
+}
+
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    allocation_failures(0);
+}
+
+static void test_label_allocation_failures(void **state)
+{
+    (void)state;
+    allocation_failures(1);
 }
 
 int main(void)
