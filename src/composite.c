@@ -1008,117 +1008,6 @@ static inline void residue_weights(unsigned s, const float *cw, float rb, float 
     }
 }
 
-/* Pixels of a supersampled row that a line's decoded runs can reach. */
-static uint32_t line_pixels_super(const decoded_line *line, double oi, unsigned s,
-                                  interval *out)
-{
-    uint32_t i;
-    for (i = 0; i < line->nspans; i++) {
-        double c0 = line->spans[i].lo - 1, c1 = line->spans[i].hi - 1;
-        out[i].lo = (int32_t)floor(s * (c0 - 1.0 - oi));
-        out[i].hi = (int32_t)ceil(s * (c1 - oi)) + 1;
-    }
-    return line->nspans;
-}
-
-SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_t v0,
-                                     uint32_t v1, sw_composite mode, int shaded, int depth,
-                                     unsigned s_const)
-{
-    const factor_view *f = job->scene->view;
-    const inter_image *img = job->img;
-    /* s_const: the factor as a compile-time constant (2), or 0: f->super */
-    const unsigned s = s_const ? s_const : f->super;
-    const uint32_t nk = f->nk;
-    const float d = (float)f->sample_distance;
-    slab *sb = &ts->slab[0];
-    uint32_t n, v;
-
-    sb->nlines = 0;
-    for (n = 0; n < nk; n++) {
-        const slice_setup *sl = &job->slices[n];
-        const double oi = -f->trans_i - f->shear_i * (double)sl->k;
-        const double oj = -f->trans_j - f->shear_j * (double)sl->k;
-        int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
-        float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];
-        int32_t q_first, q_last, first_row[COMPOSITE_SLAB_LINES], last_row[COMPOSITE_SLAB_LINES];
-        uint32_t l, nl;
-        residue_table(s, oi - sl->di, coff, cw);
-        residue_table(s, oj - sl->dj, roff, rw);
-        q_first = sl->dj + (int32_t)(v0 / s) + roff[v0 % s];
-        q_last = sl->dj + (int32_t)((v1 - 1) / s) + roff[(v1 - 1) % s] + 1;
-        nl = (uint32_t)(q_last - q_first + 1);
-        assert(nl <= COMPOSITE_SLAB_LINES);
-        /* the rows that read each line: row v reads q(v) and q(v) + 1 */
-        for (l = 0; l < nl; l++) {
-            first_row[l] = INT32_MAX;
-            last_row[l] = INT32_MIN;
-        }
-        for (v = v0; v < v1; v++) {
-            uint32_t at = (uint32_t)(sl->dj + (int32_t)(v / s) + roff[v % s] - q_first);
-            for (l = at; l <= at + 1; l++) {
-                if ((int32_t)v < first_row[l])
-                    first_row[l] = (int32_t)v;
-                last_row[l] = (int32_t)v;
-            }
-        }
-        const line_reach rc = reach_for(oi, oi, s);
-        slab_clear(sb);
-        sb->q0 = q_first;
-        sb->nlines = nl;
-        for (l = 0; l < nl; l++)
-            decode_live(job, sl->k, q_first + (int32_t)l, &rc, first_row[l], last_row[l],
-                        &sb->line[l], shaded);
-
-        for (v = v0; v < v1; v++) {
-            const int32_t q = sl->dj + (int32_t)(v / s) + roff[v % s];
-            const decoded_line *t0 = &sb->line[q - sb->q0], *t1 = &sb->line[q + 1 - sb->q0];
-            const float b = rw[v % s];
-            v4f wt[SW_MAX_SUPERSAMPLE][4];
-            uint32_t na, nb, nm, m;
-            row_state rs;
-            if (t0->nspans == 0 && t1->nspans == 0)
-                continue;
-            na = line_pixels_super(t0, oi, s, ts->list[0]);
-            nb = line_pixels_super(t1, oi, s, ts->list[1]);
-            nm = merge_intervals(ts->list[0], na, ts->list[1], nb, (int32_t)img->w, ts->merged);
-            if (nm == 0)
-                continue;
-            residue_weights(s, cw, b, d, 0.0f, wt, NULL);
-            note_visited(job->img, v, ts->merged, nm);
-            row_begin(job, v, depth, &rs);
-            for (m = 0; m < nm; m++) {
-                const uint32_t end = (uint32_t)ts->merged[m].hi;
-                uint32_t u;
-                for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
-                     u = next_live(rs.opaque, u + 1, end)) {
-                    /* pixel u = s mu + r reads entries c, c + 1 (entry = column + 1) */
-                    const uint32_t rr = u % s;
-                    const int32_t c = sl->di + (int32_t)(u / s) + coff[rr] + 1;
-                    if (c >= 0 && (uint32_t)c + 1 < f->ni + 3) {
-                        v4f smp = t0->sample[c] * wt[rr][0] + t0->sample[c + 1] * wt[rr][1] +
-                                  t1->sample[c] * wt[rr][2] + t1->sample[c + 1] * wt[rr][3];
-                        accumulate(job, &rs, u, smp, sl->order, mode, depth);
-                    }
-                }
-            }
-        }
-    }
-    slab_clear(sb);
-}
-
-/* The factor 2 (--quality high) gets its own constant, so that u / s and
-   u % s are shifts and masks; other factors read it from the view. */
-SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, uint32_t v0,
-                                            uint32_t v1, sw_composite mode, int shaded,
-                                            int depth)
-{
-    if (job->scene->view->super == 2)
-        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 2);
-    else
-        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);
-}
-
 /* ---- interpolated slices in a supersampled image ------------------------------------
  *
  * Both at once. Sample plane t of the step from slice n to n + 1 lies at
@@ -1137,9 +1026,9 @@ SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, 
 /* A sample plane: pixel u = s mu + r reads columns di + mu + coff[r] and
    one more, the second with weight cw[r]; row v = s nu + r reads
    scanlines dj + nu + roff[r] and one more, the second with weight rw[r].
-   Columns [c0, c1) reach pixels [s (c0 - 1) + px_lo, s c1 + px_hi), as
-   line_pixels_super finds them, its floor and ceil of s (c - oi) taken
-   once a plane: px_lo = floor(-s oi), px_hi = ceil(-s oi) + 1. */
+   Columns [c0, c1) reach pixels [floor(s (c0 - 1 - oi)), ceil(s (c1 - oi))
+   + 1), a pixel of margin each side: [s (c0 - 1) + px_lo, s c1 + px_hi),
+   px_lo = floor(-s oi) and px_hi = ceil(-s oi) + 1 taken once a plane. */
 typedef struct sample_plane {
     double oi;
     int32_t di, dj, px_lo, px_hi;
@@ -1249,15 +1138,61 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
                     shaded);
 }
 
+/* The first pixel u (from 0) whose first column in plane p,
+   u / s + coff[u % s] (nondecreasing in u), is at least g. */
+static inline int32_t plane_first_pixel(const sample_plane *p, unsigned s, int32_t g)
+{
+    /* below s m no pixel reaches g: each column there is at most
+       m - 1 + coff[s - 1] < g; two steps of s on, every one does */
+    const int32_t m = g - p->coff[s - 1] - 1;
+    uint32_t u = m > 0 ? (uint32_t)m * s : 0;
+    while ((int32_t)(u / s) + p->coff[u % s] < g)
+        u++;
+    return (int32_t)u;
+}
+
+/* The live pixels of [lo, hi) in row state rs take their samples in
+   plane p from lines a0, a1 (weights wa) and, if blend, b0, b1 (wb).
+   Every pixel of [lo, hi) reads two entries inside the lines' buffers. */
+SW_INLINE void super_span(const frame_job *job, const row_state *rs, int32_t lo, int32_t hi,
+                          const sample_plane *p, unsigned s, const decoded_line *a0,
+                          const decoded_line *a1, const decoded_line *b0,
+                          const decoded_line *b1, const v4f wa[][4], const v4f wb[][4],
+                          int blend, float order, sw_composite mode, int depth)
+{
+    int32_t at = lo, u, run_lo, run_hi;
+    while (at < hi) {
+        /* a run of live pixels at a time: a pixel turns opaque only when
+           visited, and the row visits each once */
+        if (!live_run(rs->opaque[(uint32_t)at >> 6], at, &run_lo, &run_hi)) {
+            at = run_lo;
+            continue;
+        }
+        if (run_hi > hi)
+            run_hi = hi;
+        for (u = run_lo; u < run_hi; u++) {
+            /* pixel u = s mu + rr reads entries c, c + 1 (entry = column + 1) */
+            const uint32_t rr = (uint32_t)u % s;
+            const int32_t c = p->di + (int32_t)((uint32_t)u / s) + p->coff[rr] + 1;
+            v4f smp = a0->sample[c] * wa[rr][0] + a0->sample[c + 1] * wa[rr][1] +
+                      a1->sample[c] * wa[rr][2] + a1->sample[c + 1] * wa[rr][3];
+            if (blend)
+                smp += b0->sample[c] * wb[rr][0] + b0->sample[c + 1] * wb[rr][1] +
+                       b1->sample[c] * wb[rr][2] + b1->sample[c + 1] * wb[rr][3];
+            accumulate(job, rs, (uint32_t)u, smp, order, mode, depth);
+        }
+        at = run_hi;
+    }
+}
+
 /* Row v's samples in plane p, tau of the way from slab a to slab b (b NULL
    at tau 0); d is the ray length a sample stands for. */
-SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch *ts,
-                                           uint32_t v, const slab *a, const slab *b,
-                                           const sample_plane *p, unsigned s, float d,
-                                           float tau, float order, sw_composite mode,
-                                           int depth)
+SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uint32_t v,
+                                   const slab *a, const slab *b, const sample_plane *p,
+                                   unsigned s, float d, float tau, float order,
+                                   sw_composite mode, int depth)
 {
-    const uint32_t entries = job->scene->view->ni + 3;
+    const int32_t entries = (int32_t)job->scene->view->ni + 3;
     const int32_t w = (int32_t)job->img->w, q = plane_row(p, v, s);
     const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
     const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
@@ -1265,6 +1200,7 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     const float rb = p->rw[v % s];
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
     v4f wa[SW_MAX_SUPERSAMPLE][4], wb[SW_MAX_SUPERSAMPLE][4];
+    int32_t u_lo, u_hi;
     uint32_t na, nb = 0, nm, m;
     row_state rs;
 
@@ -1283,24 +1219,59 @@ SW_INLINE void composite_row_between_super(const frame_job *job, thread_scratch 
     residue_weights(s, p->cw, rb, d, tau, wa, wb);
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
+    /* the pixels whose entries c, c + 1 lie in the buffers: c >= 0 and
+       c + 1 < entries (an interval's margin may pass either end) */
+    u_lo = plane_first_pixel(p, s, -1 - p->di);
+    u_hi = plane_first_pixel(p, s, entries - 2 - p->di);
     for (m = 0; m < nm; m++) {
-        const uint32_t end = (uint32_t)ts->merged[m].hi;
-        uint32_t u;
-        for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
-             u = next_live(rs.opaque, u + 1, end)) {
-            /* pixel u = s mu + rr reads entries c, c + 1 (entry = column + 1) */
-            const uint32_t rr = u % s;
-            const int32_t c = p->di + (int32_t)(u / s) + p->coff[rr] + 1;
-            if (c >= 0 && (uint32_t)c + 1 < entries) {
-                v4f smp = a0->sample[c] * wa[rr][0] + a0->sample[c + 1] * wa[rr][1] +
-                          a1->sample[c] * wa[rr][2] + a1->sample[c + 1] * wa[rr][3];
-                if (b != NULL)
-                    smp += b0->sample[c] * wb[rr][0] + b0->sample[c + 1] * wb[rr][1] +
-                           b1->sample[c] * wb[rr][2] + b1->sample[c + 1] * wb[rr][3];
-                accumulate(job, &rs, u, smp, order, mode, depth);
-            }
-        }
+        const int32_t lo = ts->merged[m].lo > u_lo ? ts->merged[m].lo : u_lo;
+        const int32_t hi = ts->merged[m].hi < u_hi ? ts->merged[m].hi : u_hi;
+        if (b != NULL)
+            super_span(job, &rs, lo, hi, p, s, a0, a1, b0, b1, wa, wb, 1, order, mode, depth);
+        else
+            super_span(job, &rs, lo, hi, p, s, a0, a1, NULL, NULL, wa, NULL, 0, order, mode,
+                       depth);
     }
+}
+
+/* A supersampled image, one plane a slice: the rows of the general
+   kernel below with no planes between. */
+SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                     uint32_t v1, sw_composite mode, int shaded, int depth,
+                                     unsigned s_const)
+{
+    const factor_view *f = job->scene->view;
+    /* s_const: the factor as a compile-time constant (2), or 0: f->super */
+    const unsigned s = s_const ? s_const : f->super;
+    const float d = (float)f->sample_distance;
+    slab *sb = &ts->slab[0];
+    uint32_t n, v;
+
+    sb->nlines = 0;
+    for (n = 0; n < f->nk; n++) {
+        sample_plane plane;
+        int32_t q0 = INT32_MAX, q_last = INT32_MIN;
+        step_planes(f, job->slices, n, 1, s, &plane);
+        planes_lines(&plane, 1, v0, v1, s, &q0, &q_last);
+        slab_fill_planes(job, job->slices[n].k, q0, (uint32_t)(q_last - q0 + 1), sb, shaded, s,
+                         &plane, 1, NULL, 0, v0, v1);
+        for (v = v0; v < v1; v++)
+            composite_row_super(job, ts, v, sb, NULL, &plane, s, d, 0.0f,
+                                job->slices[n].order, mode, depth);
+    }
+    slab_clear(sb);
+}
+
+/* The factor 2 (--quality high) gets its own constant, so that u / s and
+   u % s are shifts and masks; other factors read it from the view. */
+SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                            uint32_t v1, sw_composite mode, int shaded,
+                                            int depth)
+{
+    if (job->scene->view->super == 2)
+        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 2);
+    else
+        composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);
 }
 
 SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
@@ -1350,10 +1321,9 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
         for (v = v0; v < v1; v++)
             for (t = 0; t < nhere; t++) {
                 const double tau = (double)t / ms;
-                composite_row_between_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t],
-                                            s, t > 0 ? d_between : d_on, (float)tau,
-                                            (float)(n + tau), mode,
-                                            depth);
+                composite_row_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t], s,
+                                    t > 0 ? d_between : d_on, (float)tau, (float)(n + tau),
+                                    mode, depth);
             }
         swap_planes = here;
         here = ahead;
