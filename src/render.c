@@ -298,7 +298,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
 {
     sw_renderer *r;
     sw_status st;
-    double t0, t1;
+    double t0, t1, t2;
     unsigned a;
 
     if (ctx == NULL || vol == NULL || opts == NULL || out == NULL)
@@ -339,6 +339,9 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
         sw_renderer_destroy(r);
         return st;
     }
+    /* the stages' own times; the whole making, what follows included, is
+       the caller's to measure */
+    t2 = ctx_now_ms();
     classify_release_dense(ctx, &r->cls);
     if ((st = color_setup(r)) != SW_OK) {
         sw_renderer_destroy(r);
@@ -346,7 +349,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
     }
 
     r->stats.classify_ms = t1 - t0;
-    r->stats.encode_ms = ctx_now_ms() - t1;
+    r->stats.encode_ms = t2 - t1;
     r->stats.voxels = volume_voxels(vol);
     r->stats.nontransparent_voxels = r->cls.nontransparent;
     for (a = 0; a < 3; a++)
