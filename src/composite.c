@@ -1034,7 +1034,24 @@ typedef struct sample_plane {
     int32_t di, dj, px_lo, px_hi;
     int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
     float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];
+    int32_t u_lo, u_hi; /* the pixels whose entries c, c + 1 (entry =
+                           column + 1) lie in a line's buffer: c >= 0
+                           and c + 1 < ni + 3 (an interval's margin may
+                           pass either end) */
 } sample_plane;
+
+/* The first pixel u (from 0) whose first column in plane p,
+   u / s + coff[u % s] (nondecreasing in u), is at least g. */
+static inline int32_t plane_first_pixel(const sample_plane *p, unsigned s, int32_t g)
+{
+    /* below s m no pixel reaches g: each column there is at most
+       m - 1 + coff[s - 1] < g; two steps of s on, every one does */
+    const int32_t m = g - p->coff[s - 1] - 1;
+    uint32_t u = m > 0 ? (uint32_t)m * s : 0;
+    while ((int32_t)(u / s) + p->coff[u % s] < g)
+        u++;
+    return (int32_t)u;
+}
 
 /* The planes of step n (m of them, or one, tau 0, at the last slice);
    returns how many. */
@@ -1054,6 +1071,8 @@ static uint32_t step_planes(const factor_view *f, const slice_setup *slices, uin
         p->px_hi = (int32_t)ceil(-(double)s * p->oi) + 1;
         residue_table(s, p->oi - p->di, p->coff, p->cw);
         residue_table(s, oj - p->dj, p->roff, p->rw);
+        p->u_lo = plane_first_pixel(p, s, -1 - p->di);
+        p->u_hi = plane_first_pixel(p, s, (int32_t)f->ni + 1 - p->di);
     }
     return np;
 }
@@ -1138,19 +1157,6 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
                     shaded);
 }
 
-/* The first pixel u (from 0) whose first column in plane p,
-   u / s + coff[u % s] (nondecreasing in u), is at least g. */
-static inline int32_t plane_first_pixel(const sample_plane *p, unsigned s, int32_t g)
-{
-    /* below s m no pixel reaches g: each column there is at most
-       m - 1 + coff[s - 1] < g; two steps of s on, every one does */
-    const int32_t m = g - p->coff[s - 1] - 1;
-    uint32_t u = m > 0 ? (uint32_t)m * s : 0;
-    while ((int32_t)(u / s) + p->coff[u % s] < g)
-        u++;
-    return (int32_t)u;
-}
-
 /* The live pixels of [lo, hi) in row state rs take their samples in
    plane p from lines a0, a1 (weights wa) and, if blend, b0, b1 (wb).
    Every pixel of [lo, hi) reads two entries inside the lines' buffers. */
@@ -1192,7 +1198,6 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
                                    unsigned s, float d, float tau, float order,
                                    sw_composite mode, int depth)
 {
-    const int32_t entries = (int32_t)job->scene->view->ni + 3;
     const int32_t w = (int32_t)job->img->w, q = plane_row(p, v, s);
     const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
     const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
@@ -1200,7 +1205,6 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     const float rb = p->rw[v % s];
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
     v4f wa[SW_MAX_SUPERSAMPLE][4], wb[SW_MAX_SUPERSAMPLE][4];
-    int32_t u_lo, u_hi;
     uint32_t na, nb = 0, nm, m;
     row_state rs;
 
@@ -1219,13 +1223,9 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     residue_weights(s, p->cw, rb, d, tau, wa, wb);
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
-    /* the pixels whose entries c, c + 1 lie in the buffers: c >= 0 and
-       c + 1 < entries (an interval's margin may pass either end) */
-    u_lo = plane_first_pixel(p, s, -1 - p->di);
-    u_hi = plane_first_pixel(p, s, entries - 2 - p->di);
     for (m = 0; m < nm; m++) {
-        const int32_t lo = ts->merged[m].lo > u_lo ? ts->merged[m].lo : u_lo;
-        const int32_t hi = ts->merged[m].hi < u_hi ? ts->merged[m].hi : u_hi;
+        const int32_t lo = ts->merged[m].lo > p->u_lo ? ts->merged[m].lo : p->u_lo;
+        const int32_t hi = ts->merged[m].hi < p->u_hi ? ts->merged[m].hi : p->u_hi;
         if (b != NULL)
             super_span(job, &rs, lo, hi, p, s, a0, a1, b0, b1, wa, wb, 1, order, mode, depth);
         else
