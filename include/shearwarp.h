@@ -535,7 +535,12 @@ typedef enum sw_warp_filter {
                         intermediate pixels: at magnifications above 1
                         smoother and closer to exact images than
                         bilinear, without its view-dependent softness */
-    SW_WARP_BILINEAR /* 2x2 intermediate pixels, the original method    */
+    SW_WARP_BILINEAR, /* 2x2 intermediate pixels, the original method   */
+    SW_WARP_CATMULL_ROM /* the interpolating cubic (B = 0, C = 1/2) over
+                           4x4: sharper, closer still to exact images (the
+                           analytic ball +3.4 dB over SW_WARP_CUBIC), at
+                           the same cost, but the 45-degree switch of the
+                           principal axis shows more                    */
 } sw_warp_filter;
 
 #define SW_MAX_LIGHTS 4

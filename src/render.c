@@ -143,7 +143,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->supersample < 1 || o->supersample > SW_MAX_SUPERSAMPLE)
         return ctx_fail(ctx, SW_ERR_INVALID, "supersampling %u: 1 to %u", o->supersample,
                         SW_MAX_SUPERSAMPLE);
-    if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR)
+    if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR &&
+        o->warp_filter != SW_WARP_CATMULL_ROM)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown warp filter %d", (int)o->warp_filter);
     if (o->isa != SW_ISA_AUTO && o->isa != SW_ISA_BASELINE && o->isa != SW_ISA_AVX2)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown instruction set %d", (int)o->isa);

@@ -2,11 +2,11 @@
  * warp.c - the warp: each final pixel centre (x + 1/2, y + 1/2) maps back
  * through the inverse of the view's affine warp to a point (u, v) of the
  * intermediate image, where the nearest intermediate pixels are blended:
- * the 4x4 around (u, v) by a cubic filter (the default), or the 2x2
- * bilinearly. Intermediate pixels hold premultiplied colour and opacity,
- * so blending them is correct at silhouettes; outside the intermediate
- * image the volume is empty. The final colour is then put over the
- * background.
+ * the 4x4 around (u, v) by a cubic filter (Mitchell-Netravali, the
+ * default, or Catmull-Rom), or the 2x2 bilinearly. Intermediate pixels
+ * hold premultiplied colour and opacity, so blending them is correct at
+ * silhouettes; outside the intermediate image the volume is empty. The
+ * final colour is then put over the background.
  *
  * Why cubic. The intermediate image has one pixel a voxel, and the warp
  * magnifies it (a 128-voxel volume fills 256 pixels at zoom 1: 2x; a
@@ -23,9 +23,21 @@
  *     w-1 = (1 - 9t + 15t^2 - 7t^3) / 18      w0 = (16 - 36t^2 + 21t^3) / 18
  *     w1  = (1 + 9t + 27t^2 - 21t^3) / 18     w2 = (-6t^2 + 7t^3) / 18
  *
- * summing to 1 for every t. Its small negative lobes can take a blend
- * slightly outside the premultiplied range, which is clamped back to
- * 0 <= colour <= opacity <= 1.
+ * summing to 1 for every t. Mitchell's filter smooths a little (it does
+ * not pass through the pixels' own values). The Catmull-Rom spline
+ * (B = 0, C = 1/2; SW_WARP_CATMULL_ROM) does, and is the sharper choice:
+ * measured here it takes the ball to 54.7 dB (above the reference ray
+ * caster's 53.4: it restores what the voxel-resolution image lost) and
+ * Marschner-Lobb from 32.6 to 32.9 dB, but the image then shows the
+ * 45-degree switch more (largest change 51 against 39, VolPack 44), so
+ * it is an option, not the default. Its weights:
+ *
+ *     w-1 = (-t + 2t^2 - t^3) / 2             w0 = (2 - 5t^2 + 3t^3) / 2
+ *     w1  = (t + 4t^2 - 3t^3) / 2             w2 = (-t^2 + t^3) / 2
+ *
+ * Both cubics' negative lobes can take a blend slightly outside the
+ * premultiplied range, which is clamped back to 0 <= colour <= opacity
+ * <= 1.
  *
  * Depth is not a quantity to blend across a silhouette: where the four
  * nearest neighbours all have a depth it is interpolated bilinearly,
@@ -144,21 +156,34 @@ static inline uint32_t pack_over(v4f c, const float bg[3])
 #endif
 }
 
+/* Whether a filter blends the 4x4 around (u, v) (a cubic), or the 2x2. */
+static inline int filter_is_cubic(sw_warp_filter filter)
+{
+    return filter != SW_WARP_BILINEAR;
+}
+
 /* How far a filter reaches: taps at floor(u) - (r - 1) .. floor(u) + r. */
 static inline int32_t filter_radius(sw_warp_filter filter)
 {
-    return filter == SW_WARP_CUBIC ? 2 : 1;
+    return filter_is_cubic(filter) ? 2 : 1;
 }
 
-/* The Mitchell-Netravali weights of the taps at -1, 0, 1, 2 for fraction
-   t, lane by lane (the polynomials of the file's comment, by Horner). */
-static inline v4f cubic_weights(float t)
+/* A cubic's weights of the taps at -1, 0, 1, 2 for fraction t, lane by
+   lane (the polynomials of the file's comment, by Horner). */
+static inline v4f cubic_weights(sw_warp_filter filter, float t)
 {
-    const v4f c0 = {1.0f / 18, 16.0f / 18, 1.0f / 18, 0.0f};
-    const v4f c1 = {-9.0f / 18, 0.0f, 9.0f / 18, 0.0f};
-    const v4f c2 = {15.0f / 18, -36.0f / 18, 27.0f / 18, -6.0f / 18};
-    const v4f c3 = {-7.0f / 18, 21.0f / 18, -21.0f / 18, 7.0f / 18};
-    return ((c3 * t + c2) * t + c1) * t + c0;
+    if (filter == SW_WARP_CATMULL_ROM) {
+        const v4f c1 = {-0.5f, 0.0f, 0.5f, 0.0f};
+        const v4f c2 = {1.0f, -2.5f, 2.0f, -0.5f};
+        const v4f c3 = {-0.5f, 1.5f, -1.5f, 0.5f};
+        return ((c3 * t + c2) * t + c1) * t + (v4f){0.0f, 1.0f, 0.0f, 0.0f};
+    } else {
+        const v4f c0 = {1.0f / 18, 16.0f / 18, 1.0f / 18, 0.0f};
+        const v4f c1 = {-9.0f / 18, 0.0f, 9.0f / 18, 0.0f};
+        const v4f c2 = {15.0f / 18, -36.0f / 18, 27.0f / 18, -6.0f / 18};
+        const v4f c3 = {-7.0f / 18, 21.0f / 18, -21.0f / 18, 7.0f / 18};
+        return ((c3 * t + c2) * t + c1) * t + c0;
+    }
 }
 
 /* Two pixels, or a weight for each, side by side: the 4x4 blend as pairs
@@ -214,8 +239,8 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
     int32_t iu = (int32_t)(u + r) - r, iv = (int32_t)(v + r) - r;
     float a = (float)(u - iu), b = (float)(v - iv);
     v4f c;
-    if (filter == SW_WARP_CUBIC) {
-        const v4f wx = cubic_weights(a), wy = cubic_weights(b);
+    if (filter_is_cubic(filter)) {
+        const v4f wx = cubic_weights(filter, a), wy = cubic_weights(filter, b);
         int i, j;
         if (checked) {
             float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -270,7 +295,7 @@ SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint3
     const inter_image *img = job->img;
     const double r = filter_radius(filter);
     const uint32_t *reach =
-        !checked && filter == SW_WARP_CUBIC && img->spans_known ? img->reach : NULL;
+        !checked && filter_is_cubic(filter) && img->spans_known ? img->reach : NULL;
     uint32_t x;
     for (x = x0; x < x1; x++) {
         double u = u0 + du * (x + 0.5), v = v0 + dv * (x + 0.5);
@@ -379,14 +404,21 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
     warp_fill(t, line, zline, 0, touch_lo);
     {
         const uint32_t x[4] = {touch_lo, fast_lo, fast_hi, touch_hi};
-        const int cubic = t->filter == SW_WARP_CUBIC;
-        if (t->format == WARP_RGBA_FLOAT && cubic)
+        /* each format and filter its own copy, the constants folded in */
+        const int byte = t->format == WARP_RGBA8_OVER_BACKGROUND;
+        if (!byte && t->filter == SW_WARP_CUBIC)
             warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA_FLOAT, SW_WARP_CUBIC);
-        else if (t->format == WARP_RGBA_FLOAT)
+        else if (!byte && t->filter == SW_WARP_CATMULL_ROM)
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA_FLOAT,
+                       SW_WARP_CATMULL_ROM);
+        else if (!byte)
             warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA_FLOAT, SW_WARP_BILINEAR);
-        else if (cubic)
+        else if (t->filter == SW_WARP_CUBIC)
             warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA8_OVER_BACKGROUND,
                        SW_WARP_CUBIC);
+        else if (t->filter == SW_WARP_CATMULL_ROM)
+            warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA8_OVER_BACKGROUND,
+                       SW_WARP_CATMULL_ROM);
         else
             warp_spans(job, line, zline, x, u0, du, v0, dv, WARP_RGBA8_OVER_BACKGROUND,
                        SW_WARP_BILINEAR);

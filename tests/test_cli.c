@@ -352,6 +352,19 @@ static void test_demo_and_stats(void **state)
         done(&r);
         check_png_size(bilinear, 48, 40);
         assert_false(same_pixels(out, bilinear));
+        /* so does Catmull-Rom, a picture of its own */
+        {
+            char sharp[1024];
+            snprintf(sharp, sizeof(sharp), "%s", tu_path(dir, "catmull-rom.png"));
+            r = sw("--demo", "--size", "48x40", "--warp-filter", "catmull-rom", "-o", sharp,
+                   NULL);
+            assert_int_equal(r.status, 0);
+            done(&r);
+            check_png_size(sharp, 48, 40);
+            assert_false(same_pixels(out, sharp));
+            assert_false(same_pixels(bilinear, sharp));
+            assert_int_equal(remove(sharp), 0);
+        }
         assert_int_equal(remove(bilinear), 0);
         r = sw("--demo", "--warp-filter", "lanczos", "-o", bilinear, NULL);
         assert_error(&r, 64, "--warp-filter 'lanczos'");

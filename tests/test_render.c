@@ -479,6 +479,7 @@ static void test_instruction_sets_give_identical_images(void **state)
         {3, 3, SW_COMPOSITE_RULER, SW_WARP_CUBIC, 1},
         {1, 1, SW_COMPOSITE_COLOR_RULER, SW_WARP_CUBIC, 1},
         {1, 1, SW_COMPOSITE_PREINTEGRATED, SW_WARP_CUBIC, 1},
+        {1, 0, SW_COMPOSITE_RULER, SW_WARP_CATMULL_ROM, 1},
     };
     const uint32_t w = 120, h = 90;
     sw_volume *vol = blobs(40);

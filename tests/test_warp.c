@@ -5,7 +5,7 @@
  * Mitchell and Netravali define it (two pieces in |x|, parameters B and C)
  * rather than as warp.c's per-tap polynomials. Random intermediate images
  * and affine maps (rotations, magnification and minification, shifts that
- * put the image partly outside the frame), both filters, both output
+ * put the image partly outside the frame), each filter, both output
  * formats, the content box honoured; and the x86-64-v3 loops give the
  * same floats as the baseline ones.
  */
@@ -24,10 +24,9 @@
 #include "testctx.h"
 #include "testutil.h"
 
-/* The Mitchell-Netravali kernel with B = C = 1/3. */
-static double mitchell(double x)
+/* Mitchell and Netravali's family of cubics, parameters B and C. */
+static double bc_cubic(double x, double B, double C)
 {
-    const double B = 1.0 / 3, C = 1.0 / 3;
     x = fabs(x);
     if (x < 1.0)
         return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x +
@@ -37,6 +36,12 @@ static double mitchell(double x)
                 (8 * B + 24 * C)) / 6;
     return 0.0;
 }
+
+/* SW_WARP_CUBIC: B = C = 1/3. */
+static double mitchell(double x) { return bc_cubic(x, 1.0 / 3, 1.0 / 3); }
+
+/* SW_WARP_CATMULL_ROM: B = 0, C = 1/2. */
+static double catmull_rom(double x) { return bc_cubic(x, 0.0, 0.5); }
 
 static double tent(double x)
 {
@@ -48,7 +53,9 @@ static double tent(double x)
 static void direct(const inter_image *img, double u, double v, sw_warp_filter filter,
                    double out[4])
 {
-    double (*k)(double) = filter == SW_WARP_CUBIC ? mitchell : tent;
+    double (*k)(double) = filter == SW_WARP_CUBIC         ? mitchell
+                          : filter == SW_WARP_CATMULL_ROM ? catmull_rom
+                                                          : tent;
     int32_t i, j, c;
     memset(out, 0, 4 * sizeof(double));
     for (j = 0; j < (int32_t)img->h; j++) {
@@ -188,8 +195,11 @@ static void test_filters_match_direct_evaluation(void **state)
     int trial, filter;
     (void)state;
     srand(7);
-    for (filter = 0; filter < 2; filter++) {
-        const sw_warp_filter flt = filter ? SW_WARP_BILINEAR : SW_WARP_CUBIC;
+    static const sw_warp_filter filters[] = {SW_WARP_CUBIC, SW_WARP_CATMULL_ROM,
+                                             SW_WARP_BILINEAR};
+    static const char *const names[] = {"cubic", "catmull-rom", "bilinear"};
+    for (filter = 0; filter < 3; filter++) {
+        const sw_warp_filter flt = filters[filter];
         double worst = 0.0, worst8 = 0.0;
         for (trial = 0; trial < 24; trial++) {
             inter_image img;
@@ -216,35 +226,42 @@ static void test_filters_match_direct_evaluation(void **state)
             inter_image_free(ctx, &img);
         }
         print_message("%s: largest difference %.2g (float), %.2f/255 (8-bit over background)\n",
-                      flt == SW_WARP_CUBIC ? "cubic" : "bilinear", worst, worst8);
+                      names[filter], worst, worst8);
         assert_true(worst < 2e-6);
         /* rounding to 8 bits: half a level, and the float sum's error */
         assert_true(worst8 < 0.5 + 1e-3);
     }
 }
 
+/* A w x h image of one opaque colour. */
+static void constant_image(inter_image *img, uint32_t w, uint32_t h)
+{
+    uint32_t i;
+    memset(img, 0, sizeof(*img));
+    assert_int_equal(inter_image_reserve(ctx, img, w, h, 0), SW_OK);
+    for (i = 0; i < w * h; i++) {
+        img->rgba[4 * i + 0] = 0.5f;
+        img->rgba[4 * i + 1] = 0.25f;
+        img->rgba[4 * i + 2] = 0.75f;
+        img->rgba[4 * i + 3] = 1.0f;
+    }
+}
+
 static void test_cubic_weights_sum_to_one(void **state)
 {
     /* a constant opaque image stays exactly opaque and constant under
-       the cubic, away from its edges: the weights sum to 1 */
+       either cubic, away from its edges: the weights sum to 1 */
+    static const sw_warp_filter cubics[] = {SW_WARP_CUBIC, SW_WARP_CATMULL_ROM};
     inter_image img;
     factor_view f;
     const uint32_t w = 24, h = 20, W = 40, H = 40;
     float *rgba = malloc((size_t)W * H * 4 * sizeof(float));
     warp_target t;
-    uint32_t i, x, y;
-    double worst = 0.0;
+    uint32_t k, x, y;
     (void)state;
-    memset(&img, 0, sizeof(img));
     memset(&f, 0, sizeof(f));
     assert_non_null(rgba);
-    assert_int_equal(inter_image_reserve(ctx, &img, w, h, 0), SW_OK);
-    for (i = 0; i < w * h; i++) {
-        img.rgba[4 * i + 0] = 0.5f;
-        img.rgba[4 * i + 1] = 0.25f;
-        img.rgba[4 * i + 2] = 0.75f;
-        img.rgba[4 * i + 3] = 1.0f;
-    }
+    constant_image(&img, w, h);
     /* a 3x magnification turned by 0.3 radians around the image centre */
     f.unwarp[0][0] = cos(0.3) / 3;
     f.unwarp[0][1] = -sin(0.3) / 3;
@@ -252,22 +269,68 @@ static void test_cubic_weights_sum_to_one(void **state)
     f.unwarp[1][1] = cos(0.3) / 3;
     f.unwarp[0][2] = w / 2.0 - (f.unwarp[0][0] * W + f.unwarp[0][1] * H) / 2.0;
     f.unwarp[1][2] = h / 2.0 - (f.unwarp[1][0] * W + f.unwarp[1][1] * H) / 2.0;
+    for (k = 0; k < 2; k++) {
+        double worst = 0.0;
+        uint32_t inside = 0;
+        t = float_target(rgba, W, H, cubics[k]);
+        assert_int_equal(warp_frame(ctx, &f, &img, &t, 1), SW_OK);
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++) {
+                const float *p = rgba + 4 * ((size_t)y * W + x);
+                const double sx = x + 0.5, sy = y + 0.5;
+                const double u = f.unwarp[0][0] * sx + f.unwarp[0][1] * sy + f.unwarp[0][2];
+                const double v = f.unwarp[1][0] * sx + f.unwarp[1][1] * sy + f.unwarp[1][2];
+                if (u < 1.0 || v < 1.0 || u > w - 2.0 || v > h - 2.0)
+                    continue;
+                inside++;
+                worst = fmax(worst, fabs(p[0] - 0.5));
+                worst = fmax(worst, fabs(p[1] - 0.25));
+                worst = fmax(worst, fabs(p[2] - 0.75));
+                worst = fmax(worst, fabs(p[3] - 1.0));
+            }
+        assert_true(inside > W * H / 4);
+        assert_true(worst < 1e-6);
+    }
+    inter_image_free(ctx, &img);
+    free(rgba);
+}
+
+static void test_catmull_rom_passes_through_pixels(void **state)
+{
+    /* where the final pixels fall on intermediate ones (an unmagnified
+       map, shifted by whole pixels), Catmull-Rom gives the pixels
+       themselves, to the bit; Mitchell's filter does not (it smooths) */
+    inter_image img;
+    factor_view f;
+    const uint32_t w = 20, h = 18, W = 12, H = 10;
+    float *rgba = malloc((size_t)W * H * 4 * sizeof(float));
+    warp_target t;
+    uint32_t x, y;
+    int smoothed = 0;
+    (void)state;
+    srand(11);
+    memset(&img, 0, sizeof(img));
+    memset(&f, 0, sizeof(f));
+    assert_non_null(rgba);
+    random_image(&img, w, h, 0);
+    /* final pixel centre (x + 1/2, y + 1/2) onto intermediate pixel
+       (x + 4, y + 3), all taps inside */
+    f.unwarp[0][0] = f.unwarp[1][1] = 1.0;
+    f.unwarp[0][2] = 3.5;
+    f.unwarp[1][2] = 2.5;
+    t = float_target(rgba, W, H, SW_WARP_CATMULL_ROM);
+    assert_int_equal(warp_frame(ctx, &f, &img, &t, 1), SW_OK);
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++)
+            assert_memory_equal(rgba + 4 * ((size_t)y * W + x),
+                                img.rgba + 4 * ((size_t)(y + 3) * w + x + 4), 4 * sizeof(float));
     t = float_target(rgba, W, H, SW_WARP_CUBIC);
     assert_int_equal(warp_frame(ctx, &f, &img, &t, 1), SW_OK);
     for (y = 0; y < H; y++)
-        for (x = 0; x < W; x++) {
-            const float *p = rgba + 4 * ((size_t)y * W + x);
-            const double sx = x + 0.5, sy = y + 0.5;
-            const double u = f.unwarp[0][0] * sx + f.unwarp[0][1] * sy + f.unwarp[0][2];
-            const double v = f.unwarp[1][0] * sx + f.unwarp[1][1] * sy + f.unwarp[1][2];
-            if (u < 1.0 || v < 1.0 || u > w - 2.0 || v > h - 2.0)
-                continue;
-            worst = fmax(worst, fabs(p[0] - 0.5));
-            worst = fmax(worst, fabs(p[1] - 0.25));
-            worst = fmax(worst, fabs(p[2] - 0.75));
-            worst = fmax(worst, fabs(p[3] - 1.0));
-        }
-    assert_true(worst < 1e-6);
+        for (x = 0; x < W; x++)
+            smoothed |= memcmp(rgba + 4 * ((size_t)y * W + x),
+                               img.rgba + 4 * ((size_t)(y + 3) * w + x + 4), 4 * sizeof(float));
+    assert_true(smoothed);
     inter_image_free(ctx, &img);
     free(rgba);
 }
@@ -291,6 +354,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_filters_match_direct_evaluation),
         cmocka_unit_test(test_cubic_weights_sum_to_one),
+        cmocka_unit_test(test_catmull_rom_passes_through_pixels),
         cmocka_unit_test(test_cpu_level_from_cpuid),
     };
     return cmocka_run_group_tests_name("warp", tests, tu_context_setup, tu_context_teardown);

@@ -109,6 +109,7 @@ static void mode_bilinear(sw_render_options *o)
     mode_fast(o);
     o->warp_filter = SW_WARP_BILINEAR;
 }
+static void mode_catmull_rom(sw_render_options *o) { o->warp_filter = SW_WARP_CATMULL_ROM; }
 static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
 static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
 static void mode_super2(sw_render_options *o) { o->supersample = 2; }
@@ -138,6 +139,8 @@ static const mode MODES[] = {
     {"colruler", "colour ruler, classified after interpolation", mode_color_ruler},
     {"preint", "pre-integrated, classified after interpolation", mode_preint},
     {"bilinear", "fast with a bilinear warp (as VolPack's)", mode_bilinear},
+    {"catrom", "default with the Catmull-Rom warp (--warp-filter catmull-rom)",
+     mode_catmull_rom},
     {"slices2", "2 samples a slice (one interpolated between)", mode_slices2},
     {"slices4", "4 samples a slice (three interpolated between)", mode_slices4},
     {"super2", "default, intermediate image twice as fine (--quality high)", mode_super2},

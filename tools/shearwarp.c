@@ -108,8 +108,11 @@ static const char usage_text[] =
     "                        best 2)\n"
     "  --warp-filter F       how the intermediate image is resampled into\n"
     "                        the final one: cubic (Mitchell-Netravali over\n"
-    "                        4x4 pixels, the default) or bilinear (2x2, as\n"
-    "                        VolPack; softer at magnifications above 1)\n"
+    "                        4x4 pixels, the default), catmull-rom (the\n"
+    "                        interpolating cubic: sharper and closer to exact\n"
+    "                        images, same cost, but the 45-degree switch of\n"
+    "                        axis shows more) or bilinear (2x2, as VolPack;\n"
+    "                        softer at magnifications above 1)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -668,11 +671,13 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage_error("--isa '%s': expected auto, baseline or avx2", v);
             o->render.isa = sets[k];
         } else if (IS("--warp-filter")) {
-            static const char *const names[] = {"cubic", "bilinear"};
-            static const sw_warp_filter filters[] = {SW_WARP_CUBIC, SW_WARP_BILINEAR};
+            static const char *const names[] = {"cubic", "catmull-rom", "bilinear"};
+            static const sw_warp_filter filters[] = {SW_WARP_CUBIC, SW_WARP_CATMULL_ROM,
+                                                     SW_WARP_BILINEAR};
             const int k = KEYWORD(v, names);
             if (k < 0)
-                return usage_error("--warp-filter '%s': expected cubic or bilinear", v);
+                return usage_error(
+                    "--warp-filter '%s': expected cubic, catmull-rom or bilinear", v);
             o->render.warp_filter = filters[k];
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
