@@ -1191,20 +1191,37 @@ SW_INLINE void super_span(const frame_job *job, const row_state *rs, int32_t lo,
     }
 }
 
-/* Row v's samples in plane p, tau of the way from slab a to slab b (b NULL
-   at tau 0); d is the ray length a sample stands for. */
+/* A plane's bilinear weights for each residue of its rows (rr, v % s)
+   and of its columns, times the ray length a sample stands for: times
+   1 - tau for the near slice (near), times tau for the far one (far, when
+   the plane blends two). The same for every row of a residue: made once a
+   plane and chunk instead of once a row. */
+typedef struct plane_weights {
+    v4f near[SW_MAX_SUPERSAMPLE][SW_MAX_SUPERSAMPLE][4];
+    v4f far[SW_MAX_SUPERSAMPLE][SW_MAX_SUPERSAMPLE][4];
+} plane_weights;
+
+static inline void plane_weights_fill(const sample_plane *p, unsigned s, float d, float tau,
+                                      int blend, plane_weights *pw)
+{
+    unsigned rr;
+    for (rr = 0; rr < s; rr++)
+        residue_weights(s, p->cw, p->rw[rr], d, tau, pw->near[rr], blend ? pw->far[rr] : NULL);
+}
+
+/* Row v's samples in plane p, weighted by pw, tau of the way from slab a
+   to slab b (b NULL at tau 0: pw's near weights alone). */
 SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uint32_t v,
                                    const slab *a, const slab *b, const sample_plane *p,
-                                   unsigned s, float d, float tau, float order,
+                                   unsigned s, const plane_weights *pw, float order,
                                    sw_composite mode, int depth)
 {
     const int32_t w = (int32_t)job->img->w, q = plane_row(p, v, s);
     const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
     const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
     const decoded_line *b1 = b ? &b->line[q + 1 - b->q0] : NULL;
-    const float rb = p->rw[v % s];
+    const v4f(*wa)[4] = pw->near[v % s], (*wb)[4] = pw->far[v % s];
     interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
-    v4f wa[SW_MAX_SUPERSAMPLE][4], wb[SW_MAX_SUPERSAMPLE][4];
     uint32_t na, nb = 0, nm, m;
     row_state rs;
 
@@ -1220,7 +1237,6 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     nm = merge_intervals(l2, na, l3, nb, w, ts->merged);
     if (nm == 0)
         return;
-    residue_weights(s, p->cw, rb, d, tau, wa, wb);
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
@@ -1247,6 +1263,7 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
     slab *sb = &ts->slab[0];
     uint32_t n, v;
 
+    plane_weights pw;
     sb->nlines = 0;
     for (n = 0; n < f->nk; n++) {
         sample_plane plane;
@@ -1255,9 +1272,10 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
         planes_lines(&plane, 1, v0, v1, s, &q0, &q_last);
         slab_fill_planes(job, job->slices[n].k, q0, (uint32_t)(q_last - q0 + 1), sb, shaded, s,
                          &plane, 1, NULL, 0, v0, v1);
+        plane_weights_fill(&plane, s, d, 0.0f, 0, &pw);
         for (v = v0; v < v1; v++)
-            composite_row_super(job, ts, v, sb, NULL, &plane, s, d, 0.0f,
-                                job->slices[n].order, mode, depth);
+            composite_row_super(job, ts, v, sb, NULL, &plane, s, &pw, job->slices[n].order,
+                                mode, depth);
     }
     slab_clear(sb);
 }
@@ -1288,6 +1306,7 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
     sample_plane planes[2][SW_MAX_SLICE_SAMPLES];
     sample_plane *here = planes[0], *ahead = planes[1], *swap_planes;
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *swap_slabs;
+    plane_weights pw;
     uint32_t n, v, t, nhere, nahead = 0;
 
     cur->nlines = nxt->nlines = 0;
@@ -1318,13 +1337,16 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
                              nhere - 1, ahead, nahead, v0, v1);
         else
             slab_clear(nxt);
-        for (v = v0; v < v1; v++)
-            for (t = 0; t < nhere; t++) {
-                const double tau = (double)t / ms;
-                composite_row_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t], s,
-                                    t > 0 ? d_between : d_on, (float)tau, (float)(n + tau),
-                                    mode, depth);
-            }
+        /* plane by plane (each row takes its samples in plane order,
+           and rows are independent), so that each plane's weights are
+           made once */
+        for (t = 0; t < nhere; t++) {
+            const double tau = (double)t / ms;
+            plane_weights_fill(&here[t], s, t > 0 ? d_between : d_on, (float)tau, t > 0, &pw);
+            for (v = v0; v < v1; v++)
+                composite_row_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t], s, &pw,
+                                    (float)(n + tau), mode, depth);
+        }
         swap_planes = here;
         here = ahead;
         ahead = swap_planes;
