@@ -227,10 +227,14 @@ typedef struct thread_scratch {
     struct slab *slab;          /* interpolated slices: [2]                */
 } thread_scratch;
 
+struct sample_plane;
 typedef struct frame_job {
     const composite_scene *scene;
     inter_image *img;
     const slice_setup *slices;  /* in front-to-back order                */
+    const struct sample_plane *planes; /* supersampled: step n's sample
+                                   planes from planes[n * slice_samples]
+                                   (step_planes), or NULL              */
     thread_scratch *scratch;    /* one per thread                        */
     parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
     unsigned nshares;
@@ -1054,7 +1058,8 @@ static inline int32_t plane_first_pixel(const sample_plane *p, unsigned s, int32
 }
 
 /* The planes of step n (m of them, or one, tau 0, at the last slice);
-   returns how many. */
+   returns how many. composite_frame makes every step's once a frame
+   (frame_job.planes). */
 static uint32_t step_planes(const factor_view *f, const slice_setup *slices, uint32_t n,
                             uint32_t m, unsigned s, sample_plane *out)
 {
@@ -1266,15 +1271,14 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
     plane_weights pw;
     sb->nlines = 0;
     for (n = 0; n < f->nk; n++) {
-        sample_plane plane;
+        const sample_plane *plane = &job->planes[n];
         int32_t q0 = INT32_MAX, q_last = INT32_MIN;
-        step_planes(f, job->slices, n, 1, s, &plane);
-        planes_lines(&plane, 1, v0, v1, s, &q0, &q_last);
+        planes_lines(plane, 1, v0, v1, s, &q0, &q_last);
         slab_fill_planes(job, job->slices[n].k, q0, (uint32_t)(q_last - q0 + 1), sb, shaded, s,
-                         &plane, 1, NULL, 0, v0, v1);
-        plane_weights_fill(&plane, s, d, 0.0f, 0, &pw);
+                         plane, 1, NULL, 0, v0, v1);
+        plane_weights_fill(plane, s, d, 0.0f, 0, &pw);
         for (v = v0; v < v1; v++)
-            composite_row_super(job, ts, v, sb, NULL, &plane, s, &pw, job->slices[n].order,
+            composite_row_super(job, ts, v, sb, NULL, plane, s, &pw, job->slices[n].order,
                                 mode, depth);
     }
     slab_clear(sb);
@@ -1303,19 +1307,18 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
     /* the ray lengths a sample on a slice and one between stand for */
     const float d_on = (float)plane_distance(job->scene, 0);
     const float d_between = (float)plane_distance(job->scene, 1);
-    sample_plane planes[2][SW_MAX_SLICE_SAMPLES];
-    sample_plane *here = planes[0], *ahead = planes[1], *swap_planes;
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *swap_slabs;
     plane_weights pw;
-    uint32_t n, v, t, nhere, nahead = 0;
+    uint32_t n, v, t;
 
     cur->nlines = nxt->nlines = 0;
-    nhere = step_planes(f, job->slices, 0, ms, s, here);
     for (n = 0; n < nk; n++) {
         const int has_next = n + 1 < nk;
+        /* the step's planes, and the next step's (one at the last slice) */
+        const sample_plane *here = &job->planes[(size_t)n * ms];
+        const sample_plane *ahead = has_next ? here + ms : NULL;
+        const uint32_t nhere = has_next ? ms : 1, nahead = n + 2 < nk ? ms : 1;
         int32_t q0 = INT32_MAX, q_last = INT32_MIN, q0_next, q_last_next;
-        if (has_next)
-            nahead = step_planes(f, job->slices, n + 1, ms, s, ahead);
         /* the scanlines this step's planes read for rows v0 .. v1 - 1, and
            those the next slice's slab serves: this step's planes between
            the slices and all the next step's, so that it becomes the next
@@ -1347,10 +1350,6 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
                 composite_row_super(job, ts, v, cur, t > 0 ? nxt : NULL, &here[t], s, &pw,
                                     (float)(n + tau), mode, depth);
         }
-        swap_planes = here;
-        here = ahead;
-        ahead = swap_planes;
-        nhere = nahead;
     }
     slab_clear(cur);
     slab_clear(nxt);
@@ -1479,6 +1478,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     const factor_view *f = scene->view;
     frame_job job;
     slice_setup *slices;
+    sample_plane *planes = NULL;
     thread_scratch *scratch;
     uint8_t *block;
     void *scratch_raw, *block_raw;
@@ -1494,6 +1494,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
     size_t bytes;
     unsigned t;
+    uint32_t n;
 
     if (between)
         per_thread += slab_lines * (sizeof(decoded_line) + line_entries * sizeof(v4f) +
@@ -1505,10 +1506,14 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     if (!checked_mul_size(per_thread, nthreads, &bytes))
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
+    if (f->super > 1)
+        planes = ctx_alloc_array(ctx, f->nk, scene->slice_samples * sizeof(*planes));
     scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
     block = ctx_alloc_lines(ctx, nthreads, per_thread, &block_raw);
-    if (slices == NULL || scratch == NULL || block == NULL) {
+    if (slices == NULL || (f->super > 1 && planes == NULL) || scratch == NULL ||
+        block == NULL) {
         ctx_free(ctx, slices);
+        ctx_free(ctx, planes);
         ctx_free(ctx, scratch_raw);
         ctx_free(ctx, block_raw);
         return ctx_fail_nomem(ctx, "compositing scratch", bytes);
@@ -1549,11 +1554,16 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
         ts->line[0].nspans = ts->line[1].nspans = 0;
     }
     composite_slice_setups(f, scene->rle, slices);
+    if (planes != NULL)
+        for (n = 0; n < f->nk; n++)
+            step_planes(f, slices, n, scene->slice_samples, f->super,
+                        planes + (size_t)n * scene->slice_samples);
 
     memset(&job, 0, sizeof(job));
     job.scene = scene;
     job.img = img;
     job.slices = slices;
+    job.planes = planes;
     job.sample_span = 1.0f / (float)scene->slice_samples;
     job.scratch = scratch;
     {
@@ -1575,6 +1585,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     inter_image_spans_done(img);
 
     ctx_free(ctx, slices);
+    ctx_free(ctx, planes);
     ctx_free(ctx, scratch_raw);
     ctx_free(ctx, block_raw);
     return SW_OK;
