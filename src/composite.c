@@ -573,13 +573,13 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
-        const uint32_t end = (uint32_t)ts->merged[m].hi;
-        uint32_t u;
-        for (u = next_live(rs.opaque, (uint32_t)ts->merged[m].lo, end); u < end;
-             u = next_live(rs.opaque, u + 1, end)) {
-            v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
-            accumulate(job, &rs, u, s, sl->order, mode, depth);
-        }
+        live_walk walk = {rs.opaque, ts->merged[m].lo, ts->merged[m].hi};
+        int32_t a, b, u;
+        while (live_walk_next(&walk, &a, &b))
+            for (u = a; u < b; u++) {
+                v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
+                accumulate(job, &rs, (uint32_t)u, s, sl->order, mode, depth);
+            }
     }
 }
 
@@ -826,15 +826,15 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
         const v4f *A0 = a0->sample + 1 + di, *A1 = a1->sample + 1 + di;
         const v4f *B0 = b ? b0->sample + 1 + di : NULL, *B1 = b ? b1->sample + 1 + di : NULL;
         for (m = 0; m < nm; m++) {
-            const uint32_t end = (uint32_t)merged[m].hi;
-            uint32_t u;
-            for (u = next_live(rs.opaque, (uint32_t)merged[m].lo, end); u < end;
-                 u = next_live(rs.opaque, u + 1, end)) {
-                v4f smp = wa0 * A0[u] + wa1 * A0[u + 1] + wa2 * A1[u] + wa3 * A1[u + 1];
-                if (b != NULL)
-                    smp += wb0 * B0[u] + wb1 * B0[u + 1] + wb2 * B1[u] + wb3 * B1[u + 1];
-                accumulate(job, &rs, u, smp, order, mode, depth);
-            }
+            live_walk walk = {rs.opaque, merged[m].lo, merged[m].hi};
+            int32_t lo, hi, u;
+            while (live_walk_next(&walk, &lo, &hi))
+                for (u = lo; u < hi; u++) {
+                    v4f smp = wa0 * A0[u] + wa1 * A0[u + 1] + wa2 * A1[u] + wa3 * A1[u + 1];
+                    if (b != NULL)
+                        smp += wb0 * B0[u] + wb1 * B0[u + 1] + wb2 * B1[u] + wb3 * B1[u + 1];
+                    accumulate(job, &rs, (uint32_t)u, smp, order, mode, depth);
+                }
         }
     }
 }
@@ -1171,16 +1171,9 @@ SW_INLINE void super_span(const frame_job *job, const row_state *rs, int32_t lo,
                           const decoded_line *b1, const v4f wa[][4], const v4f wb[][4],
                           int blend, float order, sw_composite mode, int depth)
 {
-    int32_t at = lo, u, run_lo, run_hi;
-    while (at < hi) {
-        /* a run of live pixels at a time: a pixel turns opaque only when
-           visited, and the row visits each once */
-        if (!live_run(rs->opaque[(uint32_t)at >> 6], at, &run_lo, &run_hi)) {
-            at = run_lo;
-            continue;
-        }
-        if (run_hi > hi)
-            run_hi = hi;
+    live_walk walk = {rs->opaque, lo, hi};
+    int32_t u, run_lo, run_hi;
+    while (live_walk_next(&walk, &run_lo, &run_hi))
         for (u = run_lo; u < run_hi; u++) {
             /* pixel u = s mu + rr reads entries c, c + 1 (entry = column + 1) */
             const uint32_t rr = (uint32_t)u % s;
@@ -1192,8 +1185,6 @@ SW_INLINE void super_span(const frame_job *job, const row_state *rs, int32_t lo,
                        b1->sample[c] * wb[rr][2] + b1->sample[c + 1] * wb[rr][3];
             accumulate(job, rs, (uint32_t)u, smp, order, mode, depth);
         }
-        at = run_hi;
-    }
 }
 
 /* A plane's bilinear weights for each residue of its rows (rr, v % s)

@@ -319,18 +319,18 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
             return;
         nm = merge_intervals(top->pixels, top->nspans, NULL, 0, (int32_t)img->w, ts->merged);
         for (m = 0; m < nm; m++) {
-            const uint32_t end = (uint32_t)ts->merged[m].hi;
-            uint32_t u;
-            for (u = next_live(opaque, (uint32_t)ts->merged[m].lo, end); u < end;
-                 u = next_live(opaque, u + 1, end)) {
-                v4f s = N[u];
-                if (s[1] > 0.0f) {
-                    int32_t j = column[(uint32_t)s[0]];
-                    if (j >= 0)
-                        color_sample(job, sl, u, px, acc, opaque, zrow, j, 1.0f,
-                                     s[2], s[3], shaded, depth);
+            live_walk walk = {opaque, ts->merged[m].lo, ts->merged[m].hi};
+            int32_t a, b, u;
+            while (live_walk_next(&walk, &a, &b))
+                for (u = a; u < b; u++) {
+                    v4f s = N[u];
+                    if (s[1] > 0.0f) {
+                        int32_t j = column[(uint32_t)s[0]];
+                        if (j >= 0)
+                            color_sample(job, sl, u, px, acc, opaque, zrow, j, 1.0f,
+                                         s[2], s[3], shaded, depth);
+                    }
                 }
-            }
         }
         return;
     }
@@ -346,35 +346,35 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
         nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
                              (int32_t)img->w, ts->merged);
         for (m = 0; m < nm; m++) {
-            const uint32_t end = (uint32_t)ts->merged[m].hi;
-            uint32_t u;
-            for (u = next_live(opaque, (uint32_t)ts->merged[m].lo, end); u < end;
-                 u = next_live(opaque, u + 1, end)) {
-                v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
-                float cov = s[1];
-                if (preint && cov > 0.0f) {
-                    const float inv = 1.0f / cov, b = s[0] * inv;
-                    const float dif = s[2] * inv, spe = s[3] * inv;
-                    const int joined = prev_slice[u] == n - 1;
-                    preint_sample(job, sl, u, px, acc, opaque, zrow,
-                                  joined ? prev_value[u] : b, b, cov * inv_dsum,
-                                  joined ? prev_shade[2 * u] : dif,
-                                  joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded,
-                                  depth);
-                    prev_value[u] = b;
-                    prev_shade[2 * u] = dif;
-                    prev_shade[2 * u + 1] = spe;
-                    prev_slice[u] = n;
-                } else if (cov > 0.0f) {
-                    float inv = 1.0f / cov;
-                    float value = s[0] * inv + 0.5f;
-                    uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
-                    int32_t j = column[cls];
-                    if (j >= 0)
-                        color_sample(job, sl, u, px, acc, opaque, zrow, j,
-                                     cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+            live_walk walk = {opaque, ts->merged[m].lo, ts->merged[m].hi};
+            int32_t lo, hi, u;
+            while (live_walk_next(&walk, &lo, &hi))
+                for (u = lo; u < hi; u++) {
+                    v4f s = w0 * T[u] + w1 * T[u + 1] + w2 * B[u] + w3 * B[u + 1];
+                    float cov = s[1];
+                    if (preint && cov > 0.0f) {
+                        const float inv = 1.0f / cov, b = s[0] * inv;
+                        const float dif = s[2] * inv, spe = s[3] * inv;
+                        const int joined = prev_slice[u] == n - 1;
+                        preint_sample(job, sl, u, px, acc, opaque, zrow,
+                                      joined ? prev_value[u] : b, b, cov * inv_dsum,
+                                      joined ? prev_shade[2 * u] : dif,
+                                      joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded,
+                                      depth);
+                        prev_value[u] = b;
+                        prev_shade[2 * u] = dif;
+                        prev_shade[2 * u + 1] = spe;
+                        prev_slice[u] = n;
+                    } else if (cov > 0.0f) {
+                        float inv = 1.0f / cov;
+                        float value = s[0] * inv + 0.5f;
+                        uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
+                        int32_t j = column[cls];
+                        if (j >= 0)
+                            color_sample(job, sl, u, px, acc, opaque, zrow, j,
+                                         cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+                    }
                 }
-            }
         }
     }
 }

@@ -20,32 +20,15 @@ typedef float v4f __attribute__((vector_size(16)));
 
 /* ---- opaque bits ------------------------------------------------------------
  * Each row keeps a bit a pixel, set when it becomes opaque. The kernels
- * visit an interval's live pixels by them, a word at a time (next_live: 64
- * opaque pixels cost one test, as Lacroute's skip links made a run of them
- * cost about one, without the links' writes or their initialisation), and
+ * visit an interval's live pixels by them, a run a word at a time
+ * (live_walk: 64 opaque pixels cost one test, as Lacroute's skip links
+ * made a run of them cost about one, without the links' writes or their
+ * initialisation, and a run of live ones a compare each), and
  * "is this whole span opaque?", asked of every voxel run before it is
  * decoded, is a few word operations. */
 static inline void opaque_mark(uint64_t *bits, uint32_t u)
 {
     bits[u >> 6] |= (uint64_t)1 << (u & 63);
-}
-
-/* The first live pixel of a row in [u, hi), or hi: a word of its opaque
-   bits at a time. The kernels walk an interval's pixels by it,
-   for (u = next_live(b, lo, hi); u < hi; u = next_live(b, u + 1, hi)):
-   a pixel turns opaque only when visited, so the walk never meets one it
-   made so. */
-static inline uint32_t next_live(const uint64_t *bits, uint32_t u, uint32_t hi)
-{
-    while (u < hi) {
-        const uint64_t live = ~bits[u >> 6] >> (u & 63);
-        if (live != 0) {
-            u += (uint32_t)__builtin_ctzll(live);
-            return u < hi ? u : hi;
-        }
-        u = (u | 63) + 1;
-    }
-    return hi;
 }
 
 /* The first pixel in [p, hi) live in either of two rows (opaque in
@@ -102,6 +85,34 @@ static inline int live_run(uint64_t dead, int32_t p, int32_t *a, int32_t *b)
     live = ~(~dead >> (uint32_t)(*a & 63));
     *b = live == 0 ? *a + (64 - (*a & 63)) : *a + __builtin_ctzll(live);
     return 1;
+}
+
+/* A walk over the live pixels of a row's [at, hi), a run at a time:
+       live_walk walk = {bits, lo, hi};
+       while (live_walk_next(&walk, &a, &b))
+           for (u = a; u < b; u++) ...
+   A pixel turns opaque only when visited, and a row's pass visits each
+   pixel once, so a run found before its pixels are visited stays right. */
+typedef struct live_walk {
+    const uint64_t *bits;
+    int32_t at, hi;
+} live_walk;
+
+/* The walk's next run [*a, *b) (empty, *a >= *b, when the last live
+   pixel lies beyond hi), or 0 when none is left. */
+static inline int live_walk_next(live_walk *w, int32_t *a, int32_t *b)
+{
+    while (w->at < w->hi) {
+        if (!live_run(w->bits[(uint32_t)w->at >> 6], w->at, a, b)) {
+            w->at = *a;
+            continue;
+        }
+        if (*b > w->hi)
+            *b = w->hi;
+        w->at = *b;
+        return 1;
+    }
+    return 0;
 }
 
 static inline int opaque_span(const uint64_t *bits, uint32_t lo, uint32_t hi)
