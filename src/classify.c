@@ -1217,7 +1217,7 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
         if (step > L)
             step = L;
         c->code_step[code] = (uint16_t)step;
-        c->code_stepf[code] = (float)step;
+        c->code_ticks[code] = (float)(step * (1u << RULER_FRAC_BITS));
     }
     /* the steps of successive codes never decrease: walk both at once */
     code = 0;

@@ -131,7 +131,9 @@ typedef struct classified {
     int palette_is_classes;       /* palette_rgb is class_rgb            */
     voxel_format format;          /* how records are stored              */
     uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
-    float code_stepf[VOXEL_CODES];   /* the same, as float               */
+    float code_ticks[VOXEL_CODES];   /* the same in ticks, as float (2^
+                                        RULER_FRAC_BITS to a mark: exact),
+                                        as the compositor counts them    */
     uint16_t *step_code;          /* step 0 .. L -> nearest code         */
     double *depth_steps;          /* CLASSIFY_DEPTH_CELLS + 1: the ruler
                                      step, unrounded, at a = i / cells   */

@@ -29,9 +29,10 @@
  *
  * The ruler path. Pixel accumulator s, in ticks (COMPOSITE_TICKS to a
  * mark: ruler.c explains why the accumulated steps need the fraction and
- * the table index does not); a sample with step S (rounded once, to a
- * tick) and colour C adds C (R[s] - R[s + S]) with R read at the nearest
- * mark, that is s.rgb times (R[s] - R[s + S]) / S, and s += S; the same
+ * the table index does not; the voxels' steps come in ticks too,
+ * code_ticks); a sample with step S (rounded once, to a tick) and colour C
+ * adds C (R[s] - R[s + S]) with R read at the nearest mark (s starts at
+ * half a tick, so that its whole marks are the nearest), that is s.rgb times (R[s] - R[s + S]) / S, and s += S; the same
  * factor times S adds the opacity R[s] - R[s + S], so the pixel's fourth
  * lane accumulates its opacity exactly. R reads 0 at and past the ruler's
  * length L, so a pixel is opaque once s reaches L marks and R[s + S] never
@@ -74,6 +75,9 @@
 #define COMPOSITE_TICK_BITS RULER_FRAC_BITS
 #define COMPOSITE_TICKS (1u << COMPOSITE_TICK_BITS)
 #define COMPOSITE_HALF_TICK (COMPOSITE_TICKS / 2)
+/* A pixel's accumulator before its first sample: half a tick, so that
+   the accumulator shifted down is the nearest mark. */
+#define COMPOSITE_ACC_START COMPOSITE_HALF_TICK
 
 /* A buffer of at least count elements of size bytes, kept between frames:
    replaced (contents not kept) only when it is too small. The new block,
@@ -257,11 +261,11 @@ static inline v4f palette_colour(const composite_scene *sc, uint32_t colour)
 
 /* Shade one voxel of colour base ({r, g, b, 0}): its premultiplied sample
    (St C, St), that is (r d + s, g d + s, b d + s, 1) St for the normal's
-   diffuse and specular terms, as vector operations. */
+   diffuse and specular terms, as vector operations; St in ticks. */
 SW_INLINE v4f decode_one(v4f base, uint32_t code, uint32_t normal, const composite_scene *sc,
                          int shaded)
 {
-    const float st = sc->code_step[code];
+    const float st = sc->code_ticks[code];
     v4f s = base;
     if (shaded) {
         const shade_entry e = sc->shade[normal];
@@ -469,8 +473,11 @@ typedef struct row_state {
     uint64_t *opaque;
     float *zrow;
     const float *R;
-    uint32_t full, opaque_at; /* ticks: L marks, and where R reads 0 */
-    float mark;
+    uint32_t full;   /* ticks: L marks, where R reads 0 and a pixel is
+                        opaque (the accumulators hold ticks plus half a
+                        tick, the rounding to R's nearest mark folded in) */
+    float full_f;    /* the same, as float (exact: below 2^24)          */
+    float mark_tick; /* ln 1/base of a tick: mark / COMPOSITE_TICKS     */
 } row_state;
 
 static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_state *rs)
@@ -484,12 +491,16 @@ static inline void row_begin(const frame_job *job, uint32_t v, int depth, row_st
     rs->R = ru->table;
     /* ticks: the accumulator is fixed point, COMPOSITE_TICKS to a mark */
     rs->full = ru->length << COMPOSITE_TICK_BITS;
-    rs->opaque_at = rs->full - COMPOSITE_HALF_TICK;
-    rs->mark = (float)ru->mark;
+    rs->full_f = (float)rs->full;
+    rs->mark_tick = (float)ru->mark / (float)COMPOSITE_TICKS;
 }
 
-/* Pixel u takes sample s = (step-weighted colour, step in marks) at
-   front-to-back position order. */
+/* Pixel u takes sample s = (step-weighted colour, step in ticks) at
+   front-to-back position order. Steps come in ticks (code_ticks), and the
+   accumulators hold ticks plus half a tick (COMPOSITE_ACC_START), so that
+   a sample's count, rounding and table indices are an add and shifts: the
+   same numbers, to the bit, as steps in marks times COMPOSITE_TICKS
+   (powers of two scale floats exactly). */
 SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u, v4f s,
                           float order, sw_composite mode, int depth)
 {
@@ -500,21 +511,24 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
         return;
     /* first, so that less lives across the call */
     if (mode == SW_COMPOSITE_FLOAT)
-        t = expf(-rs->mark * step);
+        t = expf(-rs->mark_tick * step);
     /* both paths count the ray's depth in ticks, so that both end it at
-       the same sample */
+       the same sample: the step rounded to a tick, at most L marks */
     a = rs->acc[u];
-    ticks = step * (float)COMPOSITE_TICKS + 0.5f;
-    S = ticks < (float)rs->full ? (uint32_t)ticks : rs->full;
+    ticks = step + 0.5f;
+    S = (uint32_t)(ticks < rs->full_f ? ticks : rs->full_f);
     if (mode == SW_COMPOSITE_RULER) {
         const float *R = rs->R;
         /* the table read at the nearest mark; the sum of the weights
            telescopes, so only the last read rounds */
-        share = (R[(a + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS] -
-                 R[(a + S + COMPOSITE_HALF_TICK) >> COMPOSITE_TICK_BITS]) / step;
+        share = (R[a >> COMPOSITE_TICK_BITS] - R[(a + S) >> COMPOSITE_TICK_BITS]) / step;
         rs->px[u] += s * share;
-        if (depth && rs->zrow[u] == INFINITY && (float)(a + S) >= job->depth_ticks)
-            rs->zrow[u] = order + job->sample_span * ((job->depth_ticks - (float)a) / (float)S - 0.5f);
+        if (depth && rs->zrow[u] == INFINITY &&
+            (float)(a + S - COMPOSITE_ACC_START) >= job->depth_ticks)
+            rs->zrow[u] =
+                order + job->sample_span *
+                            ((job->depth_ticks - (float)(a - COMPOSITE_ACC_START)) / (float)S -
+                             0.5f);
     } else {
         /* the transparency is what the opacity lane leaves */
         const v4f p = rs->px[u];
@@ -524,11 +538,12 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
         if (depth && rs->zrow[u] == INFINITY && Tr * t <= job->depth_left)
             rs->zrow[u] = order + job->sample_span *
                                       ((Tr > job->depth_left
-                                            ? (job->depth_log - logf(Tr)) / (-rs->mark * step)
+                                            ? (job->depth_log - logf(Tr)) /
+                                                  (-rs->mark_tick * step)
                                             : 0.0f) -
                                        0.5f);
         /* where the ruler reads opaque, the sample takes what is left */
-        if (a + S < rs->opaque_at)
+        if (a + S < rs->full)
             share = Tr * (1.0f - t) / step;
         else
             share = Tr / step;
@@ -536,7 +551,7 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
     }
     a += S;
     rs->acc[u] = a;
-    if (a >= rs->opaque_at) {
+    if (a >= rs->full) {
         opaque_mark(rs->opaque, u);
     }
 }
@@ -1422,7 +1437,8 @@ static void composite_worker(void *arg, unsigned thread)
                                              [2 * (f->super > 1) + (sc->slice_samples > 1)]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
                                              [sc->shaded != 0][img->depth != NULL];
-    const uint32_t init = 0; /* the accumulators, in ticks on both paths */
+    /* the accumulators, in ticks on both paths */
+    const uint32_t init = COMPOSITE_ACC_START;
 
     /* a supersampled chunk spans as many voxel rows as a plain one, so that
        each scanline is decoded about as often */

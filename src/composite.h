@@ -63,7 +63,8 @@ typedef struct composite_scene {
     const rle_volume *rle;     /* the encoding along the principal axis */
     const factor_view *view;
     const float *palette_rgb;  /* 3 floats a colour of the records      */
-    const float *code_step;    /* VOXEL_CODES: a record's step, in marks */
+    const float *code_ticks;   /* VOXEL_CODES: a record's step, in ticks
+                                  (2^RULER_FRAC_BITS to a mark)         */
     const shade_entry *shade;  /* SHADE_ENTRIES, for this view          */
     const ruler *ruler;
     sw_composite mode;

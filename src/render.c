@@ -509,7 +509,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.rle = &r->rle[f.axis];
         scene.view = &f;
         scene.palette_rgb = r->cls.palette_rgb;
-        scene.code_step = r->cls.code_stepf;
+        scene.code_ticks = r->cls.code_ticks;
         scene.shade = r->shade.table;
         scene.ruler = &r->cls.ruler;
         scene.mode = mode;

@@ -448,7 +448,7 @@ static void check_codes(const classified *c)
     }
     /* half a ratio, and the rounding of the code's step to an integer */
     assert_true(worst <= (ratio - 1.0) / 2.0 + 0.5 / VOXEL_EXACT_CODES + 1e-12);
-    assert_float_equal(c->code_stepf[VOXEL_CODES - 1], (float)L, 0.0);
+    assert_float_equal(c->code_ticks[VOXEL_CODES - 1], (float)L * (1u << RULER_FRAC_BITS), 0.0);
 }
 
 static void test_step_codes(void **state)
