@@ -32,7 +32,8 @@
  * the table index does not; the voxels' steps come in ticks too,
  * code_ticks); a sample with step S (rounded once, to a tick) and colour C
  * adds C (R[s] - R[s + S]) with R read at the nearest mark (s starts at
- * half a tick, so that its whole marks are the nearest), that is s.rgb times (R[s] - R[s + S]) / S, and s += S; the same
+ * half a tick, so that its whole marks are the nearest), that is s.rgb
+ * times (R[s] - R[s + S]) / S, and s += S; the same
  * factor times S adds the opacity R[s] - R[s + S], so the pixel's fourth
  * lane accumulates its opacity exactly. R reads 0 at and past the ruler's
  * length L, so a pixel is opaque once s reaches L marks and R[s + S] never
@@ -1272,9 +1273,9 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
     const unsigned s = s_const ? s_const : f->super;
     const float d = (float)f->sample_distance;
     slab *sb = &ts->slab[0];
+    plane_weights pw;
     uint32_t n, v;
 
-    plane_weights pw;
     sb->nlines = 0;
     for (n = 0; n < f->nk; n++) {
         const sample_plane *plane = &job->planes[n];
