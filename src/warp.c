@@ -334,9 +334,15 @@ static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_
     if (t->format == WARP_RGBA_FLOAT) {
         memset((float *)(void *)line + 4 * (size_t)x0, 0, (size_t)(x1 - x0) * 4 * sizeof(float));
     } else {
-        uint32_t packed = pack_over((v4f){0.0f, 0.0f, 0.0f, 0.0f}, t->background);
-        for (x = x0; x < x1; x++)
-            memcpy(line + 4 * (size_t)x, &packed, sizeof(packed));
+        /* the background, 16 pixels of it at a time (a third of
+           brainsmall's pixels at 256x256) */
+        const uint32_t packed = pack_over((v4f){0.0f, 0.0f, 0.0f, 0.0f}, t->background);
+        uint32_t block[16];
+        for (x = 0; x < 16; x++)
+            block[x] = packed;
+        for (x = x0; x + 16 <= x1; x += 16)
+            memcpy(line + 4 * (size_t)x, block, sizeof(block));
+        memcpy(line + 4 * (size_t)x, block, 4 * (size_t)(x1 - x));
     }
     if (zline)
         for (x = x0; x < x1; x++)
