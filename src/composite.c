@@ -646,6 +646,11 @@ typedef struct slab {
     int32_t q0;           /* first scanline held                       */
     uint32_t nlines;      /* scanlines held: q0 .. q0 + nlines - 1     */
     decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
+    /* Interpolated slices (slab_fill_live): the pixels lines l and l + 1
+       reach at column offset 0, pair[l] (npair[l] intervals, unclipped),
+       made once a fill for the rows and planes that read the pair. */
+    interval *pair[COMPOSITE_SLAB_LINES];
+    uint32_t npair[COMPOSITE_SLAB_LINES];
 } slab;
 
 /* floor(a / s) for s > 0 and any a */
@@ -784,17 +789,6 @@ static void slab_clear(slab *sb)
     sb->nlines = 0;
 }
 
-/* The pixels the decoded runs of a line reach with column offset di. */
-static uint32_t line_pixels(const decoded_line *line, int32_t di, interval *out)
-{
-    uint32_t sidx;
-    for (sidx = 0; sidx < line->nspans; sidx++) {
-        out[sidx].lo = line->spans[sidx].lo - 2 - di; /* column c0 = lo - 1 */
-        out[sidx].hi = line->spans[sidx].hi - 1 - di;
-    }
-    return line->nspans;
-}
-
 /* One sub-sample plane of row v: tau of the way from slab a to slab b. */
 SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, uint32_t v,
                                      const slab *a, const slab *b, int32_t di, int32_t dj,
@@ -802,10 +796,10 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
                                      sw_composite mode, int depth)
 {
     const inter_image *img = job->img;
-    const int32_t q = (int32_t)v + dj;
-    const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
-    const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
-    const decoded_line *b1 = b ? &b->line[q + 1 - b->q0] : NULL;
+    const int32_t q = (int32_t)v + dj, la = q - a->q0, lb = b ? q - b->q0 : 0;
+    const decoded_line *a0 = &a->line[la], *a1 = &a->line[la + 1];
+    const decoded_line *b0 = b ? &b->line[lb] : NULL;
+    const decoded_line *b1 = b ? &b->line[lb + 1] : NULL;
     const float ta = 1.0f - tau;
     const v4f wa0 = {w[0] * ta, w[0] * ta, w[0] * ta, w[0] * ta};
     const v4f wa1 = {w[1] * ta, w[1] * ta, w[1] * ta, w[1] * ta};
@@ -815,25 +809,19 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     const v4f wb1 = {w[1] * tau, w[1] * tau, w[1] * tau, w[1] * tau};
     const v4f wb2 = {w[2] * tau, w[2] * tau, w[2] * tau, w[2] * tau};
     const v4f wb3 = {w[3] * tau, w[3] * tau, w[3] * tau, w[3] * tau};
-    interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
-    const interval *merged = l2;
-    uint32_t na, nb, nm, m;
+    const uint32_t na = a->npair[la], nb = b ? b->npair[lb] : 0;
+    const interval *merged = ts->merged;
+    uint32_t nm, m;
     row_state rs;
 
     /* (behind a surface and beside the volume, most rows' scanlines hold
        nothing to decode) */
-    if (a0->nspans == 0 && a1->nspans == 0 &&
-        (b == NULL || (b0->nspans == 0 && b1->nspans == 0)))
+    if (na == 0 && nb == 0)
         return;
-    /* the pixels any of the four scanlines can reach */
-    nm = na = merge_intervals(l0, line_pixels(a0, di, l0), l1, line_pixels(a1, di, l1),
-                              (int32_t)img->w, l2);
-    if (b != NULL) {
-        nb = merge_intervals(l0, line_pixels(b0, di, l0), l1, line_pixels(b1, di, l1),
-                             (int32_t)img->w, l3);
-        nm = merge_intervals(l2, na, l3, nb, (int32_t)img->w, ts->merged);
-        merged = ts->merged;
-    }
+    /* the pixels any of the four scanlines can reach: the slabs' pairs at
+       column offset di */
+    nm = merge_shifted(a->pair[la], na, b ? b->pair[lb] : NULL, nb, -di, -di, 0,
+                       (int32_t)img->w, ts->merged);
     if (nm == 0)
         return;
     note_visited(job->img, v, merged, nm);
@@ -889,6 +877,12 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
             rhi = (int32_t)v1 - 1;
         decode_live(job, k, q, &rc, rlo, rhi, &sb->line[l], shaded);
     }
+    /* a pair's pixels: a line's decoded entries [lo, hi) reach pixels
+       [lo - 2 - di, hi - 1 - di) (entry = column + 1) */
+    for (l = 0; l + 1 < n; l++)
+        sb->npair[l] = merge_shifted(sb->line[l].spans, sb->line[l].nspans,
+                                     sb->line[l + 1].spans, sb->line[l + 1].nspans, -2, -1,
+                                     INT32_MIN, INT32_MAX, sb->pair[l]);
 }
 
 SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint32_t v0,
@@ -1506,7 +1500,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
 
     if (between)
         per_thread += slab_lines * (sizeof(decoded_line) + line_entries * sizeof(v4f) +
-                                    max_intervals * sizeof(interval)) +
+                                    3 * max_intervals * sizeof(interval)) +
                       2 * sizeof(slab) + 10 * max_intervals * sizeof(interval);
 
     /* each thread's block starts a cache line (its first bytes are v4f) */
@@ -1548,6 +1542,12 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
                 lines[l].pixels = NULL;
                 lines[l].nspans = 0;
                 p += max_intervals * sizeof(interval);
+            }
+            /* a pair's union: at most both lines' intervals */
+            for (l = 0; l < slab_lines; l++) {
+                ts->slab[l / COMPOSITE_SLAB_LINES].pair[l % COMPOSITE_SLAB_LINES] =
+                    (interval *)(void *)p;
+                p += 2 * max_intervals * sizeof(interval);
             }
             ts->slab[0].line = lines;
             ts->slab[1].line = lines + COMPOSITE_SLAB_LINES;

@@ -140,10 +140,11 @@ typedef struct interval {
     int32_t lo, hi; /* pixels [lo, hi) */
 } interval;
 
-/* Union of two sorted interval lists, clipped to [0, w). */
-static inline uint32_t merge_intervals(const interval *a, uint32_t na,
-                                       const interval *b, uint32_t nb, int32_t w,
-                                       interval *out)
+/* Union of two sorted interval lists, each interval [lo, hi) moved to
+   [lo + lo_shift, hi + hi_shift) and clipped to [lo_bound, hi_bound). */
+static inline uint32_t merge_shifted(const interval *a, uint32_t na, const interval *b,
+                                     uint32_t nb, int32_t lo_shift, int32_t hi_shift,
+                                     int32_t lo_bound, int32_t hi_bound, interval *out)
 {
     uint32_t ia = 0, ib = 0, n = 0;
     while (ia < na || ib < nb) {
@@ -152,10 +153,12 @@ static inline uint32_t merge_intervals(const interval *a, uint32_t na,
             x = a[ia++];
         else
             x = b[ib++];
-        if (x.lo < 0)
-            x.lo = 0;
-        if (x.hi > w)
-            x.hi = w;
+        x.lo += lo_shift;
+        x.hi += hi_shift;
+        if (x.lo < lo_bound)
+            x.lo = lo_bound;
+        if (x.hi > hi_bound)
+            x.hi = hi_bound;
         if (x.lo >= x.hi)
             continue;
         if (n > 0 && x.lo <= out[n - 1].hi) {
@@ -166,6 +169,14 @@ static inline uint32_t merge_intervals(const interval *a, uint32_t na,
         }
     }
     return n;
+}
+
+/* Union of two sorted interval lists, clipped to [0, w). */
+static inline uint32_t merge_intervals(const interval *a, uint32_t na,
+                                       const interval *b, uint32_t nb, int32_t w,
+                                       interval *out)
+{
+    return merge_shifted(a, na, b, nb, 0, 0, 0, w, out);
 }
 
 /* ---- decoded scanlines --------------------------------------------------------
