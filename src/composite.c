@@ -646,9 +646,9 @@ typedef struct slab {
     int32_t q0;           /* first scanline held                       */
     uint32_t nlines;      /* scanlines held: q0 .. q0 + nlines - 1     */
     decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
-    /* Interpolated slices (slab_fill_live): the pixels lines l and l + 1
-       reach at column offset 0, pair[l] (npair[l] intervals, unclipped),
-       made once a fill for the rows and planes that read the pair. */
+    /* The decoded entries of lines l and l + 1, pair[l] (npair[l]
+       intervals, their union), made once a fill for the rows and planes
+       that read the pair: each maps them to its pixels (merge_mapped). */
     interval *pair[COMPOSITE_SLAB_LINES];
     uint32_t npair[COMPOSITE_SLAB_LINES];
 } slab;
@@ -789,6 +789,16 @@ static void slab_clear(slab *sb)
     sb->nlines = 0;
 }
 
+/* Each adjacent pair's decoded entries, once a slab is filled. */
+static void slab_pairs(slab *sb)
+{
+    uint32_t l;
+    for (l = 0; l + 1 < sb->nlines; l++)
+        sb->npair[l] = merge_mapped(sb->line[l].spans, sb->line[l].nspans,
+                                    sb->line[l + 1].spans, sb->line[l + 1].nspans, 1, 0, 0,
+                                    INT32_MIN, INT32_MAX, sb->pair[l]);
+}
+
 /* One sub-sample plane of row v: tau of the way from slab a to slab b. */
 SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, uint32_t v,
                                      const slab *a, const slab *b, int32_t di, int32_t dj,
@@ -818,10 +828,10 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
        nothing to decode) */
     if (na == 0 && nb == 0)
         return;
-    /* the pixels any of the four scanlines can reach: the slabs' pairs at
-       column offset di */
-    nm = merge_shifted(a->pair[la], na, b ? b->pair[lb] : NULL, nb, -di, -di, 0,
-                       (int32_t)img->w, ts->merged);
+    /* the pixels any of the four scanlines can reach: decoded entries
+       [lo, hi) (entry = column + 1) reach pixels [lo - 2 - di, hi - 1 - di) */
+    nm = merge_mapped(a->pair[la], na, b ? b->pair[lb] : NULL, nb, 1, -2 - di, -1 - di, 0,
+                      (int32_t)img->w, ts->merged);
     if (nm == 0)
         return;
     note_visited(job->img, v, merged, nm);
@@ -877,12 +887,7 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
             rhi = (int32_t)v1 - 1;
         decode_live(job, k, q, &rc, rlo, rhi, &sb->line[l], shaded);
     }
-    /* a pair's pixels: a line's decoded entries [lo, hi) reach pixels
-       [lo - 2 - di, hi - 1 - di) (entry = column + 1) */
-    for (l = 0; l + 1 < n; l++)
-        sb->npair[l] = merge_shifted(sb->line[l].spans, sb->line[l].nspans,
-                                     sb->line[l + 1].spans, sb->line[l + 1].nspans, -2, -1,
-                                     INT32_MIN, INT32_MAX, sb->pair[l]);
+    slab_pairs(sb);
 }
 
 SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint32_t v0,
@@ -1114,20 +1119,6 @@ static void planes_lines(const sample_plane *p, uint32_t n, uint32_t v0, uint32_
     }
 }
 
-/* Pixels of a row that a line's decoded runs can reach in plane p. */
-static inline uint32_t plane_pixels(const decoded_line *line, const sample_plane *p,
-                                    unsigned s, interval *out)
-{
-    const int32_t si = (int32_t)s;
-    uint32_t i;
-    for (i = 0; i < line->nspans; i++) {
-        /* spans hold buffer entries, column + 1 */
-        out[i].lo = si * (line->spans[i].lo - 2) + p->px_lo;
-        out[i].hi = si * (line->spans[i].hi - 1) + p->px_hi;
-    }
-    return line->nspans;
-}
-
 /* Fill a slab with slice k's scanlines q0 .. q0 + nl - 1 for the rows
    [v0, v1) that read them in planes pa[0 .. na - 1] and pb[0 .. nb - 1]. */
 SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, uint32_t nl,
@@ -1170,6 +1161,7 @@ SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, ui
     for (l = 0; l < nl; l++)
         decode_live(job, k, q0 + (int32_t)l, &rc, first_row[l], last_row[l], &sb->line[l],
                     shaded);
+    slab_pairs(sb);
 }
 
 /* The live pixels of [lo, hi) in row state rs take their samples in
@@ -1223,24 +1215,21 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
                                    sw_composite mode, int depth)
 {
     const int32_t w = (int32_t)job->img->w, q = plane_row(p, v, s);
-    const decoded_line *a0 = &a->line[q - a->q0], *a1 = &a->line[q + 1 - a->q0];
-    const decoded_line *b0 = b ? &b->line[q - b->q0] : NULL;
-    const decoded_line *b1 = b ? &b->line[q + 1 - b->q0] : NULL;
+    const int32_t la = q - a->q0, lb = b ? q - b->q0 : 0, si = (int32_t)s;
+    const decoded_line *a0 = &a->line[la], *a1 = &a->line[la + 1];
+    const decoded_line *b0 = b ? &b->line[lb] : NULL;
+    const decoded_line *b1 = b ? &b->line[lb + 1] : NULL;
     const v4f(*wa)[4] = pw->near[v % s], (*wb)[4] = pw->far[v % s];
-    interval *l0 = ts->list[0], *l1 = ts->list[1], *l2 = ts->list[2], *l3 = ts->list[3];
-    uint32_t na, nb = 0, nm, m;
+    const uint32_t na = a->npair[la], nb = b ? b->npair[lb] : 0;
+    uint32_t nm, m;
     row_state rs;
 
-    if (a0->nspans == 0 && a1->nspans == 0 &&
-        (b == NULL || (b0->nspans == 0 && b1->nspans == 0)))
+    if (na == 0 && nb == 0)
         return;
-    /* the pixels any of the four scanlines can reach */
-    na = merge_intervals(l0, plane_pixels(a0, p, s, l0), l1, plane_pixels(a1, p, s, l1), w,
-                         l2);
-    if (b != NULL)
-        nb = merge_intervals(l0, plane_pixels(b0, p, s, l0), l1, plane_pixels(b1, p, s, l1),
-                             w, l3);
-    nm = merge_intervals(l2, na, l3, nb, w, ts->merged);
+    /* the pixels any of the four scanlines can reach: decoded entries
+       [lo, hi) reach [s (lo - 2) + px_lo, s (hi - 1) + px_hi) */
+    nm = merge_mapped(a->pair[la], na, b ? b->pair[lb] : NULL, nb, si, p->px_lo - 2 * si,
+                      p->px_hi - si, 0, w, ts->merged);
     if (nm == 0)
         return;
     note_visited(job->img, v, ts->merged, nm);

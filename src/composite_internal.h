@@ -140,11 +140,13 @@ typedef struct interval {
     int32_t lo, hi; /* pixels [lo, hi) */
 } interval;
 
-/* Union of two sorted interval lists, each interval [lo, hi) moved to
-   [lo + lo_shift, hi + hi_shift) and clipped to [lo_bound, hi_bound). */
-static inline uint32_t merge_shifted(const interval *a, uint32_t na, const interval *b,
-                                     uint32_t nb, int32_t lo_shift, int32_t hi_shift,
-                                     int32_t lo_bound, int32_t hi_bound, interval *out)
+/* Union of two sorted interval lists, each interval [lo, hi) mapped to
+   [scale lo + lo_off, scale hi + hi_off) (scale > 0, lo_off < hi_off)
+   and clipped to [lo_bound, hi_bound). */
+static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interval *b,
+                                    uint32_t nb, int32_t scale, int32_t lo_off,
+                                    int32_t hi_off, int32_t lo_bound, int32_t hi_bound,
+                                    interval *out)
 {
     uint32_t ia = 0, ib = 0, n = 0;
     while (ia < na || ib < nb) {
@@ -153,8 +155,8 @@ static inline uint32_t merge_shifted(const interval *a, uint32_t na, const inter
             x = a[ia++];
         else
             x = b[ib++];
-        x.lo += lo_shift;
-        x.hi += hi_shift;
+        x.lo = scale * x.lo + lo_off;
+        x.hi = scale * x.hi + hi_off;
         if (x.lo < lo_bound)
             x.lo = lo_bound;
         if (x.hi > hi_bound)
@@ -176,7 +178,7 @@ static inline uint32_t merge_intervals(const interval *a, uint32_t na,
                                        const interval *b, uint32_t nb, int32_t w,
                                        interval *out)
 {
-    return merge_shifted(a, na, b, nb, 0, 0, 0, w, out);
+    return merge_mapped(a, na, b, nb, 1, 0, 0, 0, w, out);
 }
 
 /* ---- decoded scanlines --------------------------------------------------------
