@@ -227,8 +227,7 @@ typedef struct thread_scratch {
     /* a cache line of its own, as each thread's block below: a line's
        span count is written every scanline */
     _Alignas(SW_CACHE_LINE) decoded_line line[2];
-    interval *merged;
-    interval *list[4];          /* interpolated slices: interval lists     */
+    interval *merged;           /* a row's pixels to visit                 */
     struct slab *slab;          /* interpolated slices: [2]                */
 } thread_scratch;
 
@@ -1479,8 +1478,9 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
        most the sum of two lines' */
     size_t max_intervals = f->ni / 2 + 2;
     size_t per_thread = line_pair_bytes(line_entries, max_intervals, 2 * max_intervals);
-    /* interpolated slices: two slabs of lines, four interval lists (the
-       pixels of two lines, their unions) and the union of all four */
+    /* interpolated slices: two slabs of lines (each line's samples, its
+       decoded runs and its pair's union with the next) and a row's pixels,
+       the union of two pairs */
     const int between = scene->slice_samples > 1 || f->super > 1;
     const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
     size_t bytes;
@@ -1490,7 +1490,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     if (between)
         per_thread += slab_lines * (sizeof(decoded_line) + line_entries * sizeof(v4f) +
                                     3 * max_intervals * sizeof(interval)) +
-                      2 * sizeof(slab) + 10 * max_intervals * sizeof(interval);
+                      2 * sizeof(slab) + 4 * max_intervals * sizeof(interval);
 
     /* each thread's block starts a cache line (its first bytes are v4f) */
     per_thread = (per_thread + SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
@@ -1541,12 +1541,8 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
             ts->slab[0].line = lines;
             ts->slab[1].line = lines + COMPOSITE_SLAB_LINES;
             ts->slab[0].nlines = ts->slab[1].nlines = 0;
-            ts->list[0] = (interval *)(void *)p;
-            ts->list[1] = ts->list[0] + max_intervals;
-            ts->list[2] = ts->list[1] + max_intervals;
-            ts->list[3] = ts->list[2] + 2 * max_intervals;
-            /* the union of four lines' intervals */
-            ts->merged = ts->list[3] + 2 * max_intervals;
+            /* a row's pixels: the union of two pairs' */
+            ts->merged = (interval *)(void *)p;
         }
         ts->line[0].nspans = ts->line[1].nspans = 0;
     }
