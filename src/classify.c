@@ -240,6 +240,26 @@ SW_INLINE void interior_gradient(const float nb[6], double g[3])
         g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
 }
 
+/* A visible voxel's record once its code is known: its class's colour and
+   its gradient's normal. */
+SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3],
+                             voxel_record *rec)
+{
+    rec->colour = c->class_colour[cls];
+    rec->normal = normal_of(c, g);
+}
+
+/* Store record rec of row voxel x as the slice's record count, and mark
+   the voxel visible; returns the new count. */
+SW_INLINE uint32_t record_emit(uint8_t *restrict out, uint32_t count, voxel_format format,
+                               const voxel_record *rec, uint64_t *restrict row_bits,
+                               uint32_t x)
+{
+    voxel_store(out, count, format, rec);
+    row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+    return count + 1;
+}
+
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
                             float value, const float nb[6], const uint32_t pos[3],
                             int interior, int tabled, voxel_record *out)
@@ -271,8 +291,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
         m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
         return 0;
-    out->colour = c->class_colour[cls];
-    out->normal = normal_of(c, g);
+    record_finish(c, cls, g, out);
     return 1;
 }
 
@@ -517,11 +536,8 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
             g[0] = 0.5 * d[0][x];
             g[1] = 0.5 * d[1][x];
             g[2] = 0.5 * d[2][x];
-            rec.colour = c->class_colour[cls];
-            rec.normal = normal_of(c, g);
-            voxel_store(out, count, format, &rec);
-            row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
-            count++;
+            record_finish(c, cls, g, &rec);
+            count = record_emit(out, count, format, &rec, row_bits, x);
         }
     }
     return count;
@@ -619,8 +635,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
                 continue;
             interior_neighbours(win, at, nx, x, t, nb);
             interior_gradient(nb, g);
-            rec.colour = c->class_colour[cls];
-            rec.normal = normal_of(c, g);
+            record_finish(c, cls, g, &rec);
         } else {
             const float value = sample_in(win[1], at + x, t);
             const uint32_t pos[3] = {x, y, z};
@@ -641,9 +656,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
             if (!visible)
                 continue;
         }
-        voxel_store(out, count, format, &rec);
-        row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
-        count++;
+        count = record_emit(out, count, format, &rec, row_bits, x);
     }
     return count;
 }
