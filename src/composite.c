@@ -823,6 +823,9 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     uint32_t nm, m;
     row_state rs;
 
+    /* the slabs hold both lines of each pair a row reads */
+    assert(la >= 0 && la + 1 < (int32_t)a->nlines);
+    assert(b == NULL || (lb >= 0 && lb + 1 < (int32_t)b->nlines));
     /* (behind a surface and beside the volume, most rows' scanlines hold
        nothing to decode) */
     if (na == 0 && nb == 0)
@@ -1223,6 +1226,9 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     uint32_t nm, m;
     row_state rs;
 
+    /* the slabs hold both lines of each pair a row reads */
+    assert(la >= 0 && la + 1 < (int32_t)a->nlines);
+    assert(b == NULL || (lb >= 0 && lb + 1 < (int32_t)b->nlines));
     if (na == 0 && nb == 0)
         return;
     /* the pixels any of the four scanlines can reach: decoded entries
