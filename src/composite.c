@@ -822,10 +822,6 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     const interval *merged = ts->merged;
     uint32_t nm, m;
     row_state rs;
-
-    /* the slabs hold both lines of each pair a row reads */
-    assert(la >= 0 && la + 1 < (int32_t)a->nlines);
-    assert(b == NULL || (lb >= 0 && lb + 1 < (int32_t)b->nlines));
     /* (behind a surface and beside the volume, most rows' scanlines hold
        nothing to decode) */
     if (na == 0 && nb == 0)
@@ -959,7 +955,9 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
                 slab_clear(nxt);
         }
         /* each sub-sample plane's offsets and bilinear weights, the same
-           for every row */
+           for every row (the slabs hold every pair of lines a row reads:
+           asserted below, since a slab's pair counts past its last line
+           are a former fill's) */
         for (t = 0; t < np; t++) {
             const double tau = (double)t / ms;
             const double kk = (double)k + f->front_to_back_step * tau;
@@ -973,6 +971,11 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             w[t][1] = (float)(dstep * a * (1.0 - b));
             w[t][2] = (float)(dstep * (1.0 - a) * b);
             w[t][3] = (float)(dstep * a * b);
+            /* rows v0 .. v1 - 1 read lines v + dj and v + dj + 1 */
+            assert((int32_t)v0 + dj[t] >= cur->q0 &&
+                   (int32_t)v1 + dj[t] < cur->q0 + (int32_t)cur->nlines);
+            assert(t == 0 || ((int32_t)v0 + dj[t] >= nxt->q0 &&
+                              (int32_t)v1 + dj[t] < nxt->q0 + (int32_t)nxt->nlines));
         }
         for (v = v0; v < v1; v++)
             for (t = 0; t < np; t++) {
@@ -1225,10 +1228,6 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     const uint32_t na = a->npair[la], nb = b ? b->npair[lb] : 0;
     uint32_t nm, m;
     row_state rs;
-
-    /* the slabs hold both lines of each pair a row reads */
-    assert(la >= 0 && la + 1 < (int32_t)a->nlines);
-    assert(b == NULL || (lb >= 0 && lb + 1 < (int32_t)b->nlines));
     if (na == 0 && nb == 0)
         return;
     /* the pixels any of the four scanlines can reach: decoded entries
@@ -1335,6 +1334,10 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
                              nhere - 1, ahead, nahead, v0, v1);
         else
             slab_clear(nxt);
+        /* the slabs hold every pair of lines a row reads (a slab's pair
+           counts past its last line are a former fill's) */
+        assert(cur->q0 <= q0 && q_last < cur->q0 + (int32_t)cur->nlines);
+        assert(nhere == 1 || (nxt->q0 <= q0 && q_last < nxt->q0 + (int32_t)nxt->nlines));
         /* plane by plane (each row takes its samples in plane order,
            and rows are independent), so that each plane's weights are
            made once */
