@@ -685,7 +685,7 @@ typedef struct line_reach {
     int32_t s, lo_off, hi_off, t_lo, t_hi, slack;
 } line_reach;
 
-static line_reach reach_for(double oi_lo, double oi_hi, unsigned s)
+SW_INLINE line_reach reach_for(double oi_lo, double oi_hi, unsigned s)
 {
     line_reach r;
     r.s = (int32_t)s;
