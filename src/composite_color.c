@@ -496,7 +496,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     size_t line_entries = (size_t)f->ni + 4;
     size_t max_intervals = f->ni / 2 + 2;
     const size_t pair_bytes =
-        (line_pair_bytes(line_entries, max_intervals, max_intervals) + 15) & ~(size_t)15;
+        (line_pair_bytes(line_entries, max_intervals, 2 * max_intervals) + 15) & ~(size_t)15;
     /* pre-integration: a value, two shading factors and a slice a pixel
        of a chunk's rows */
     const size_t prev_count = scene->pre_depth != NULL
@@ -526,7 +526,9 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     for (t = 0; t < nthreads; t++) {
         uint8_t *p = block + t * per_thread;
         color_scratch *ts = &scratch[t];
-        line_pair_layout(p, line_entries, max_intervals, max_intervals, ts->line, &ts->merged);
+        /* merged: room for both lines' intervals (merge_mapped) */
+        line_pair_layout(p, line_entries, max_intervals, 2 * max_intervals, ts->line,
+                         &ts->merged);
         ts->prev_value = prev_count ? (float *)(void *)(p + pair_bytes) : NULL;
         ts->prev_shade = prev_count ? ts->prev_value + prev_count : NULL;
         ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;

@@ -140,9 +140,22 @@ typedef struct interval {
     int32_t lo, hi; /* pixels [lo, hi) */
 } interval;
 
+/* out[0 .. n) grown by x, which starts at or after out[n - 1]'s start:
+   joined to it where they touch, else appended; the new count. Without
+   a branch on the join (the lists' intervals interleave unpredictably):
+   out[n] is written either way, so out needs room for one more. */
+static inline uint32_t interval_add(interval *out, uint32_t n, interval x)
+{
+    const int32_t last_hi = out[n - 1].hi;
+    const int join = x.lo <= last_hi;
+    out[n - 1].hi = join && x.hi > last_hi ? x.hi : last_hi;
+    out[n] = x;
+    return n + (uint32_t)!join;
+}
+
 /* Union of two sorted interval lists, each interval [lo, hi) mapped to
    [scale lo + lo_off, scale hi + hi_off) (scale > 0, lo_off < hi_off)
-   and clipped to [lo_bound, hi_bound). */
+   and clipped to [lo_bound, hi_bound); out has room for na + nb. */
 static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interval *b,
                                     uint32_t nb, int32_t scale, int32_t lo_off,
                                     int32_t hi_off, int32_t lo_bound, int32_t hi_bound,
@@ -151,10 +164,17 @@ static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interv
     uint32_t ia = 0, ib = 0, n = 0;
     while (ia < na || ib < nb) {
         interval x;
-        if (ib >= nb || (ia < na && a[ia].lo <= b[ib].lo))
+        if (ib >= nb) {
             x = a[ia++];
-        else
+        } else if (ia >= na) {
             x = b[ib++];
+        } else {
+            /* the one that starts first, a's on a tie, chosen by value */
+            const int take_a = a[ia].lo <= b[ib].lo;
+            x = take_a ? a[ia] : b[ib];
+            ia += (uint32_t)take_a;
+            ib += (uint32_t)!take_a;
+        }
         x.lo = scale * x.lo + lo_off;
         x.hi = scale * x.hi + hi_off;
         if (x.lo < lo_bound)
@@ -163,12 +183,10 @@ static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interv
             x.hi = hi_bound;
         if (x.lo >= x.hi)
             continue;
-        if (n > 0 && x.lo <= out[n - 1].hi) {
-            if (x.hi > out[n - 1].hi)
-                out[n - 1].hi = x.hi;
-        } else {
+        if (n == 0)
             out[n++] = x;
-        }
+        else
+            n = interval_add(out, n, x);
     }
     return n;
 }
