@@ -95,7 +95,7 @@ static int in_unit(double x) { return x >= 0.0 && x <= 1.0; }
    for its full share by AUTO_FADE_TO (about 44 degrees). The fade is a
    smoothstep in d, so that neither the picture nor its rate of change
    jumps as the view turns. Measured (make quality): the default's turn
-   costs 1.28x the fastest mode's, where slice_samples 2 costs 1.9x. */
+   costs 1.25x the fastest mode's, where slice_samples 2 costs 1.8x. */
 #define AUTO_FADE_FROM 1.25
 #define AUTO_FADE_TO 1.4
 
