@@ -213,13 +213,14 @@ typedef struct decoded_line {
     uint32_t nspans;
 } decoded_line;
 
-/* Zero what a line decoded, so that its buffer reads empty again. */
+/* Zero what a line decoded, so that its buffer reads empty again: from
+   its first span's start to its last one's end at once (the entries
+   between spans are zero already; one call instead of one a span). */
 static inline void clear_line(decoded_line *line)
 {
-    uint32_t s;
-    for (s = 0; s < line->nspans; s++)
-        memset(line->sample + line->spans[s].lo, 0,
-               (size_t)(line->spans[s].hi - line->spans[s].lo) * sizeof(v4f));
+    if (line->nspans > 0)
+        memset(line->sample + line->spans[0].lo, 0,
+               (size_t)(line->spans[line->nspans - 1].hi - line->spans[0].lo) * sizeof(v4f));
     line->nspans = 0;
 }
 
