@@ -221,7 +221,7 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
 int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
                    voxel_record *out);
 
-/* The step codes of c->ruler: code_step, code_stepf and step_code.
+/* The step codes of c->ruler: code_step, code_ticks and step_code.
    Called by both builders once the ruler exists. */
 sw_status classify_build_codes(sw_context *ctx, classified *c);
 
