@@ -79,16 +79,16 @@ static void stage_bits(void *arg, unsigned thread)
 
 /* 2. The z encoding: scanline s = z * ny + y is x row (y, z). Runs come
    from the bits a word at a time: a run starts at a set bit whose lower
-   neighbour (the previous word's top bit at bit 0) is clear. */
-static void stage_z(void *arg, unsigned thread)
+   neighbour (the previous word's top bit at bit 0) is clear. Compiled for
+   the baseline and x86-64-v3 (stage_z below), whose popcount is one
+   instruction, not a call. */
+SW_INLINE void stage_z_body(build_job *job)
 {
-    build_job *job = arg;
     classified *c = job->c;
     rle_volume *r = &job->rle[2];
     const uint32_t ny = c->dims[1], nz = c->dims[2];
     const size_t words = job->row_words;
     uint32_t z, y;
-    (void)thread;
     while ((z = parallel_next(&job->next, 1)) < nz) {
         for (y = 0; y < ny; y++) {
             size_t row = (size_t)z * ny + y, wi;
@@ -152,6 +152,19 @@ static void stage_z(void *arg, unsigned thread)
             }
         }
     }
+}
+
+static void stage_z_baseline(build_job *job) { stage_z_body(job); }
+SW_TARGET_V3 static void stage_z_v3(build_job *job) { stage_z_body(job); }
+
+static void stage_z(void *arg, unsigned thread)
+{
+    build_job *job = arg;
+    (void)thread;
+    if (job->c->isa == SW_ISA_AVX2)
+        stage_z_v3(job);
+    else
+        stage_z_baseline(job);
 }
 
 /* Append voxel i of scanline s (runs and the record: z encoding voxel
