@@ -222,26 +222,17 @@ void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_s
    rows, one for the bilinear footprint, one for roff and two for dj. */
 #define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 4)
 
-struct slab;
-typedef struct thread_scratch {
-    /* a cache line of its own, as each thread's block below: a line's
-       span count is written every scanline */
-    _Alignas(SW_CACHE_LINE) decoded_line line[2];
-    interval *merged;           /* a row's pixels to visit                 */
-    struct slab *slab;          /* interpolated slices: [2]                */
-} thread_scratch;
-
 struct sample_plane;
+/* The frame as one thread sees it: the same for every thread but for the
+   shading table, the thread's own (composite_scene). */
 typedef struct frame_job {
     const composite_scene *scene;
+    const shade_entry *shade;   /* shaded: this thread's table           */
     inter_image *img;
     const slice_setup *slices;  /* in front-to-back order                */
     const struct sample_plane *planes; /* supersampled: step n's sample
                                    planes from planes[n * slice_samples]
                                    (step_planes), or NULL              */
-    thread_scratch *scratch;    /* one per thread                        */
-    parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
-    unsigned nshares;
     float sample_span;          /* slices a sample stands for: 1 / slice_samples
                                    (the depth within a sample is placed in
                                    that span about its order)            */
@@ -249,6 +240,23 @@ typedef struct frame_job {
     float depth_log;            /* float path: ln(1 - depth threshold)      */
     float depth_left;           /* float path: 1 - depth threshold          */
 } frame_job;
+
+struct slab;
+typedef struct thread_scratch {
+    /* a cache line of its own, as each thread's block below: a line's
+       span count is written every scanline */
+    _Alignas(SW_CACHE_LINE) decoded_line line[2];
+    interval *merged;           /* a row's pixels to visit                 */
+    struct slab *slab;          /* interpolated slices: [2]                */
+    frame_job job;              /* the frame, with this thread's table     */
+} thread_scratch;
+
+/* What a frame's threads share: the rows, and each one's scratch. */
+typedef struct frame_work {
+    thread_scratch *scratch;    /* one per thread                        */
+    parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
+    unsigned nshares;
+} frame_work;
 
 /* ---- decoding a scanline ---------------------------------------------------------- */
 
@@ -263,12 +271,12 @@ static inline v4f palette_colour(const composite_scene *sc, uint32_t colour)
    (St C, St), that is (r d + s, g d + s, b d + s, 1) St for the normal's
    diffuse and specular terms, as vector operations; St in ticks. */
 SW_INLINE v4f decode_one(v4f base, uint32_t code, uint32_t normal, const composite_scene *sc,
-                         int shaded)
+                         const shade_entry *shade, int shaded)
 {
     const float st = sc->code_ticks[code];
     v4f s = base;
     if (shaded) {
-        const shade_entry e = sc->shade[normal];
+        const shade_entry e = shade[normal];
         const v4f highlight = {e.specular, e.specular, e.specular, e.specular};
         s = base * e.diffuse + highlight;
     }
@@ -292,10 +300,11 @@ static inline uint32_t narrow_record(const uint8_t *b, int whole_word)
     return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16;
 }
 
-/* Shade voxels first .. first + n - 1 of the encoding into out[0, n). The
-   record format is the volume's (classify.h): one test a run, not a voxel. */
-SW_INLINE void decode_voxels(const composite_scene *sc, uint64_t first, int32_t n, v4f *out,
-                             int shaded)
+/* Shade voxels first .. first + n - 1 of the encoding into out[0, n) by
+   the thread's table. The record format is the volume's (classify.h): one
+   test a run, not a voxel. */
+SW_INLINE void decode_voxels(const composite_scene *sc, const shade_entry *shade, uint64_t first,
+                             int32_t n, v4f *out, int shaded)
 {
     const rle_volume *rle = sc->rle;
     int32_t i;
@@ -307,11 +316,13 @@ SW_INLINE void decode_voxels(const composite_scene *sc, uint64_t first, int32_t 
         const int32_t words = first + (uint64_t)n < rle->nvoxels ? n : n - 1;
         for (i = 0; i < words; i++, b += 3) {
             const uint32_t w = narrow_record(b, 1);
-            out[i] = decode_one(base, w >> SHADE_NORMAL_BITS, w & VOXEL_NORMAL_MASK, sc, shaded);
+            out[i] = decode_one(base, w >> SHADE_NORMAL_BITS, w & VOXEL_NORMAL_MASK, sc, shade,
+                                shaded);
         }
         for (; i < n; i++, b += 3) {
             const uint32_t w = narrow_record(b, 0);
-            out[i] = decode_one(base, w >> SHADE_NORMAL_BITS, w & VOXEL_NORMAL_MASK, sc, shaded);
+            out[i] = decode_one(base, w >> SHADE_NORMAL_BITS, w & VOXEL_NORMAL_MASK, sc, shade,
+                                shaded);
         }
         break;
     }
@@ -321,14 +332,14 @@ SW_INLINE void decode_voxels(const composite_scene *sc, uint64_t first, int32_t 
             const uint32_t w = vox[i];
             out[i] = decode_one(palette_colour(sc, w >> 24),
                                 (w >> SHADE_NORMAL_BITS) & (VOXEL_CODES - 1),
-                                w & VOXEL_NORMAL_MASK, sc, shaded);
+                                w & VOXEL_NORMAL_MASK, sc, shade, shaded);
         }
         break;
     }
     case VOXEL_WIDE: {
         const uint16_t *vox = (const uint16_t *)rle->voxels + 3 * first;
         for (i = 0; i < n; i++, vox += 3)
-            out[i] = decode_one(palette_colour(sc, vox[2]), vox[0], vox[1], sc, shaded);
+            out[i] = decode_one(palette_colour(sc, vox[2]), vox[0], vox[1], sc, shade, shaded);
         break;
     }
     }
@@ -452,8 +463,8 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 if (x1 > c + len)
                     x1 = c + len;
                 if (x0 < x1) {
-                    decode_voxels(sc, vox + (uint64_t)(x0 - c), x1 - x0, line->sample + x0 + 1,
-                                  shaded);
+                    decode_voxels(sc, job->shade, vox + (uint64_t)(x0 - c), x1 - x0,
+                                  line->sample + x0 + 1, shaded);
                     add_span(line, x0, x1, a, b);
                 }
                 p = b;
@@ -769,8 +780,8 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
             if (line->nspans > 0 && x0 < line->spans[line->nspans - 1].hi - 1)
                 x0 = line->spans[line->nspans - 1].hi - 1; /* decoded already */
             if (x0 < x1) {
-                decode_voxels(sc, vox + (uint64_t)(x0 - c), x1 - x0, line->sample + x0 + 1,
-                              shaded);
+                decode_voxels(sc, job->shade, vox + (uint64_t)(x0 - c), x1 - x0,
+                              line->sample + x0 + 1, shaded);
                 add_columns(line, x0, x1);
             }
             p = b;
@@ -1420,11 +1431,12 @@ static const chunk_kernel chunk_kernels[2][4][2][2][2] = {KERNEL_TABLE(), KERNEL
 
 static void composite_worker(void *arg, unsigned thread)
 {
-    frame_job *job = arg;
+    frame_work *work = arg;
+    thread_scratch *ts = &work->scratch[thread];
+    frame_job *job = &ts->job;
     const composite_scene *sc = job->scene;
     inter_image *img = job->img;
     const factor_view *f = sc->view;
-    thread_scratch *ts = &job->scratch[thread];
     const chunk_kernel kernel = chunk_kernels[sc->isa == SW_ISA_AVX2]
                                              [2 * (f->super > 1) + (sc->slice_samples > 1)]
                                              [sc->mode == SW_COMPOSITE_FLOAT]
@@ -1436,7 +1448,10 @@ static void composite_worker(void *arg, unsigned thread)
        each scanline is decoded about as often */
     const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
     uint32_t item;
-    while ((item = parallel_share_next(job->rows, job->nshares, thread)) != UINT32_MAX) {
+    if (sc->shaded)
+        shader_fill(sc->shader, sc->shade_tables + (size_t)thread * SHADE_ENTRIES, 0,
+                    SHADE_ENTRIES, sc->isa);
+    while ((item = parallel_share_next(work->rows, work->nshares, thread)) != UINT32_MAX) {
         const uint32_t v0 = item * chunk, v1 = v0 + chunk < img->h ? v0 + chunk : img->h;
         composite_rows_begin(img, v0, v1, init);
         kernel(job, ts, v0, v1);
@@ -1476,6 +1491,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
 {
     const factor_view *f = scene->view;
     frame_job job;
+    frame_work work;
     slice_setup *slices;
     sample_plane *planes = NULL;
     thread_scratch *scratch;
@@ -1567,22 +1583,28 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
     job.slices = slices;
     job.planes = planes;
     job.sample_span = 1.0f / (float)scene->slice_samples;
-    job.scratch = scratch;
-    {
-        const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
-        job.nshares = parallel_shares_init(job.rows, nthreads, (img->h + chunk - 1) / chunk);
-    }
     if (img->depth != NULL) {
         double th = scene->depth_threshold;
         job.depth_log = (float)log1p(-th);
         job.depth_ticks = (float)(-log1p(-th) / scene->ruler->mark * COMPOSITE_TICKS);
         job.depth_left = (float)(1.0 - th);
     }
+    for (t = 0; t < nthreads; t++) {
+        scratch[t].job = job;
+        if (scene->shaded)
+            scratch[t].job.shade = scene->shade_tables + (size_t)t * SHADE_ENTRIES;
+    }
+    memset(&work, 0, sizeof(work));
+    work.scratch = scratch;
+    {
+        const uint32_t chunk = COMPOSITE_ROW_CHUNK * f->super;
+        work.nshares = parallel_shares_init(work.rows, nthreads, (img->h + chunk - 1) / chunk);
+    }
 
     if (scene->pool != NULL)
-        parallel_pool_run(scene->pool, composite_worker, &job);
+        parallel_pool_run(scene->pool, composite_worker, &work);
     else
-        parallel_run(ctx, nthreads, composite_worker, &job);
+        parallel_run(ctx, nthreads, composite_worker, &work);
 
     inter_image_spans_done(img);
 

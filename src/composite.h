@@ -65,7 +65,13 @@ typedef struct composite_scene {
     const float *palette_rgb;  /* 3 floats a colour of the records      */
     const float *code_ticks;   /* VOXEL_CODES: a record's step, in ticks
                                   (2^RULER_FRAC_BITS to a mark)         */
-    const shade_entry *shade;  /* SHADE_ENTRIES, for this view          */
+    /* Shading (when shaded): the view's shader, prepared, and a table of
+       SHADE_ENTRIES for each thread, cache-line aligned, which that thread
+       fills and alone reads. (One table filled by all and read by all had
+       each thread's lookups of entries another had written cross between
+       cores: two threads on brainsmall spent 13% more a frame.) */
+    const shader *shader;
+    shade_entry *shade_tables;
     const ruler *ruler;
     sw_composite mode;
     int shaded;

@@ -69,6 +69,19 @@
 /* The lines' entries: {class id, 1, diffuse, specular} (composite_internal.h) */
 typedef decoded_line color_line;
 
+/* The frame as one thread sees it: the same for every thread but for the
+   shading table, the thread's own (composite.h). */
+typedef struct color_job {
+    const color_scene *scene;
+    const shade_entry *shade;   /* shaded: this thread's table */
+    inter_image *img;
+    const slice_setup *slices;
+    float *opacity;       /* per material: the opacity of its step        */
+    float tick_depth;     /* optical depth of a tick                       */
+    uint32_t opaque_ticks;
+    float depth_ticks;    /* ticks at the depth threshold                  */
+} color_job;
+
 typedef struct color_scratch {
     /* a cache line of its own, as each thread's block (composite.c) */
     _Alignas(SW_CACHE_LINE) color_line line[2];
@@ -78,20 +91,15 @@ typedef struct color_scratch {
        slice it came from */
     float *prev_value, *prev_shade;
     int32_t *prev_slice;
+    color_job job;        /* the frame, with this thread's table           */
 } color_scratch;
 
-typedef struct color_job {
-    const color_scene *scene;
-    inter_image *img;
-    const slice_setup *slices;
+/* What a frame's threads share: the rows, and each one's scratch. */
+typedef struct color_work {
     color_scratch *scratch;
     parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
     unsigned nshares;
-    float *opacity;       /* per material: the opacity of its step        */
-    float tick_depth;     /* optical depth of a tick                       */
-    uint32_t opaque_ticks;
-    float depth_ticks;    /* ticks at the depth threshold                  */
-} color_job;
+} color_work;
 
 /* Decode scanline q of slice k: runs whose pixels in the rows that count
    are all opaque are left out. Pre-integration weighs each entry by the
@@ -135,7 +143,7 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
                     voxel_record x;
                     voxel_load(rle->voxels, vox + (uint64_t)i, rle->format, &x);
                     if (shaded) {
-                        shade_entry e = sc->shade[x.normal];
+                        shade_entry e = job->shade[x.normal];
                         out[i] = (v4f){(float)x.colour, 1.0f, e.diffuse, e.specular};
                     } else {
                         out[i] = (v4f){(float)x.colour, 1.0f, 1.0f, 0.0f};
@@ -463,17 +471,21 @@ static const color_kernel color_kernels[2][3][2][2] = {COLOR_TABLE(), COLOR_TABL
 
 static void color_worker(void *arg, unsigned thread)
 {
-    color_job *job = arg;
+    color_work *work = arg;
+    color_scratch *ts = &work->scratch[thread];
+    color_job *job = &ts->job;
     const color_scene *sc = job->scene;
     inter_image *img = job->img;
     const factor_view *f = sc->view;
-    color_scratch *ts = &job->scratch[thread];
     const color_kernel kernel =
         color_kernels[sc->isa == SW_ISA_AVX2][sc->pre_depth != NULL ? 2 : sc->labels != 0]
                      [sc->shaded != 0][img->depth != NULL];
     uint32_t item;
 
-    while ((item = parallel_share_next(job->rows, job->nshares, thread)) != UINT32_MAX) {
+    if (sc->shaded)
+        shader_fill(sc->shader, sc->shade_tables + (size_t)thread * SHADE_ENTRIES, 0,
+                    SHADE_ENTRIES, sc->isa);
+    while ((item = parallel_share_next(work->rows, work->nshares, thread)) != UINT32_MAX) {
         const uint32_t v0 = item * COMPOSITE_ROW_CHUNK;
         const uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
         composite_rows_begin(img, v0, v1, 0);
@@ -488,6 +500,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     const factor_view *f = scene->view;
     const color_ruler *cr = scene->table;
     color_job job;
+    color_work work;
     slice_setup *slices;
     color_scratch *scratch;
     float *opacity;
@@ -539,9 +552,6 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     job.scene = scene;
     job.img = img;
     job.slices = slices;
-    job.scratch = scratch;
-    job.nshares = parallel_shares_init(job.rows, nthreads,
-                                       (img->h + COMPOSITE_ROW_CHUNK - 1) / COMPOSITE_ROW_CHUNK);
     job.opacity = opacity;
     job.tick_depth = (float)ldexp(scene->ruler->mark, -(int)scene->ruler->frac_bits);
     job.opaque_ticks = ruler_opaque_ticks(scene->ruler);
@@ -551,11 +561,20 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
                          : (float)-expm1(-(double)job.tick_depth * cr->ticks[j]);
     if (img->depth != NULL)
         job.depth_ticks = (float)(-log1p(-scene->depth_threshold) / job.tick_depth);
+    for (t = 0; t < nthreads; t++) {
+        scratch[t].job = job;
+        if (scene->shaded)
+            scratch[t].job.shade = scene->shade_tables + (size_t)t * SHADE_ENTRIES;
+    }
+    memset(&work, 0, sizeof(work));
+    work.scratch = scratch;
+    work.nshares = parallel_shares_init(work.rows, nthreads,
+                                        (img->h + COMPOSITE_ROW_CHUNK - 1) / COMPOSITE_ROW_CHUNK);
 
     if (scene->pool != NULL)
-        parallel_pool_run(scene->pool, color_worker, &job);
+        parallel_pool_run(scene->pool, color_worker, &work);
     else
-        parallel_run(ctx, nthreads, color_worker, &job);
+        parallel_run(ctx, nthreads, color_worker, &work);
 
     ctx_free(ctx, slices);
     ctx_free(ctx, scratch_raw);

@@ -10,7 +10,8 @@
 typedef struct color_scene {
     const rle_volume *rle;      /* the encoding along the principal axis     */
     const factor_view *view;
-    const shade_entry *shade;   /* SHADE_ENTRIES, for this view              */
+    const shader *shader;       /* shading: as composite_scene's             */
+    shade_entry *shade_tables;
     int shaded;
     int labels;                 /* classes are labels: nearest neighbour     */
     double depth_threshold;     /* opacity for img->depth, when present      */

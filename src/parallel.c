@@ -1,8 +1,9 @@
 /*
  * parallel.c - a pool of worker threads for the stages of a frame.
  *
- * A frame runs three short parallel stages (shading table, compositing,
- * warp) of a millisecond or less each, so starting threads per stage
+ * A frame runs two short parallel stages (compositing, its threads first
+ * filling their shading tables, and the warp) of a millisecond or less
+ * each, and preparation a few more, so starting threads per stage
  * (tens of microseconds each) would cost a visible share of the frame.
  * The pool's threads are started once and sleep on a condition variable
  * between stages: a stage is published by bumping a generation counter,

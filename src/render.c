@@ -4,9 +4,10 @@
  *   sw_renderer_create:  classify (classify.c, classify_labels.c) ->
  *                        encode along x, y, z (rle_build.c)
  *   sw_render, a frame:  factor the view (factor.c; supersampled if asked)
- *                        -> shading table (shade.c) -> composite the slices
- *                        (composite.c, or composite_color.c for the colour
- *                        ruler) -> warp (warp.c)
+ *                        -> composite the slices (composite.c, or
+ *                        composite_color.c for the colour ruler; each
+ *                        thread first fills its own shading table,
+ *                        shade.c) -> warp (warp.c)
  *
  * The renderer keeps a pool of worker threads (parallel.c) for every
  * stage of both, and the intermediate image between frames.
@@ -48,6 +49,10 @@ struct sw_renderer {
     sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
     parallel_pool *pool;    /* worker threads, started by the first frame  */
     unsigned pool_threads;  /* the thread count the pool was made for      */
+    /* a shading table a compositing thread (composite_scene) */
+    shade_entry *shade_tables;
+    void *shade_tables_raw;
+    unsigned shade_table_count;
 };
 
 /* The colour ruler of the default parameters stops paying past this many
@@ -272,6 +277,23 @@ static sw_status ensure_pool(sw_renderer *r, unsigned nthreads)
     return SW_OK;
 }
 
+/* One shading table a thread, each on cache lines of its own; kept for
+   the largest thread count so far. */
+static sw_status ensure_shade_tables(sw_renderer *r, unsigned nthreads)
+{
+    if (nthreads <= r->shade_table_count)
+        return SW_OK;
+    ctx_free(r->ctx, r->shade_tables_raw);
+    r->shade_table_count = 0;
+    r->shade_tables = ctx_alloc_lines(r->ctx, nthreads, SHADE_ENTRIES * sizeof(shade_entry),
+                                      &r->shade_tables_raw);
+    if (r->shade_tables == NULL)
+        return ctx_fail_nomem(r->ctx, "the shading tables",
+                              nthreads * SHADE_ENTRIES * sizeof(shade_entry));
+    r->shade_table_count = nthreads;
+    return SW_OK;
+}
+
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
                              const sw_transfer *tf, const sw_render_options *opts,
                              sw_renderer **out)
@@ -381,6 +403,7 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->pre_depth);
     ctx_free(r->ctx, r->pre_moment);
     shader_free(r->ctx, &r->shade);
+    ctx_free(r->ctx, r->shade_tables_raw);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
 }
@@ -414,23 +437,6 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     r->opts = *opts;
     r->isa = cpu_resolve(opts->isa);
     return SW_OK;
-}
-
-/* The shading table's entries, shared out in blocks. */
-#define SHADE_BLOCK 2048u
-typedef struct shade_job {
-    shader *sh;
-    sw_isa isa;
-    parallel_counter next;
-} shade_job;
-
-static void shade_worker(void *arg, unsigned thread)
-{
-    shade_job *sj = arg;
-    uint32_t first;
-    (void)thread;
-    while ((first = parallel_next(&sj->next, SHADE_BLOCK)) < SHADE_ENTRIES)
-        shader_fill(sj->sh, first, SHADE_BLOCK, sj->isa);
 }
 
 static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
@@ -469,16 +475,10 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                              target->depth != NULL);
     if (st != SW_OK)
         return st;
+    /* each compositing thread fills its table from these */
     shader_prepare(&r->shade, &r->opts, f.normal_to_eye);
-    if (r->pool != NULL && nthreads > 1) {
-        shade_job sj;
-        sj.sh = &r->shade;
-        sj.isa = r->isa;
-        sj.next.next = 0;
-        parallel_pool_run(r->pool, shade_worker, &sj);
-    } else {
-        shader_fill(&r->shade, 0, SHADE_ENTRIES, r->isa);
-    }
+    if ((st = ensure_shade_tables(r, nthreads)) != SW_OK)
+        return st;
 
     if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
@@ -491,7 +491,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         }
         cs.rle = &r->rle[f.axis];
         cs.view = &f;
-        cs.shade = r->shade.table;
+        cs.shader = &r->shade;
+        cs.shade_tables = r->shade_tables;
         cs.shaded = r->opts.shading;
         cs.labels = r->cls.labels;
         cs.depth_threshold = depth_threshold;
@@ -510,7 +511,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.view = &f;
         scene.palette_rgb = r->cls.palette_rgb;
         scene.code_ticks = r->cls.code_ticks;
-        scene.shade = r->shade.table;
+        scene.shader = &r->shade;
+        scene.shade_tables = r->shade_tables;
         scene.ruler = &r->cls.ruler;
         scene.mode = mode;
         scene.shaded = r->opts.shading;

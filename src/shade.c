@@ -51,12 +51,10 @@ sw_status shader_init(sw_context *ctx, shader *sh)
     for (a = 0; a < 3; a++)
         sh->normal[a] = ctx_alloc_array(ctx, SHADE_NO_NORMAL, sizeof(float));
     sh->power = ctx_alloc_array(ctx, SHADE_POWER + 2, sizeof(*sh->power));
-    sh->table = ctx_alloc_array(ctx, SHADE_ENTRIES, sizeof(*sh->table));
     sh->power_of = -1.0;
-    if (!sh->normal[0] || !sh->normal[1] || !sh->normal[2] || !sh->power || !sh->table) {
+    if (!sh->normal[0] || !sh->normal[1] || !sh->normal[2] || !sh->power) {
         shader_free(ctx, sh);
-        return ctx_fail_nomem(ctx, "the shading tables",
-                              SHADE_ENTRIES * (sizeof(shade_entry) + 3 * sizeof(float)));
+        return ctx_fail_nomem(ctx, "the shading tables", SHADE_ENTRIES * 3 * sizeof(float));
     }
     for (i = 0; i < SHADE_NO_NORMAL; i++) {
         double n[3];
@@ -75,9 +73,7 @@ void shader_free(sw_context *ctx, shader *sh)
         sh->normal[a] = NULL;
     }
     ctx_free(ctx, sh->power);
-    ctx_free(ctx, sh->table);
     sh->power = NULL;
-    sh->table = NULL;
 }
 
 /* x^shininess for 0 <= x (<= 1 but for rounding) from the table, linearly
@@ -149,7 +145,7 @@ typedef int32_t v8i __attribute__((vector_size(32)));
  * by lane, operation by operation (so the same floats), and what it runs
  * for the entries that do not fill a vector.
  */
-static inline void shade_one(const shader *sh, uint32_t i)
+static inline void shade_one(const shader *sh, shade_entry *table, uint32_t i)
 {
     const shade_frame *fr = &sh->frame;
     const float nx = sh->normal[0][i], ny = sh->normal[1][i], nz = sh->normal[2][i];
@@ -168,8 +164,8 @@ static inline void shade_one(const shader *sh, uint32_t i)
                 specular += fr->ks * power_of(sh->power, nh);
         }
     }
-    sh->table[i].diffuse = diffuse;
-    sh->table[i].specular = specular;
+    table[i].diffuse = diffuse;
+    table[i].specular = specular;
 }
 
 /* (Macros, not functions: the baseline's ABI has no 32-byte registers to
@@ -185,7 +181,8 @@ static inline void shade_one(const shader *sh, uint32_t i)
  * leaves a sum as it was; the power table is read in every lane (at 0
  * where unlit). So each lane is shade_one's arithmetic, to the bit.
  */
-SW_INLINE void shade_entries(const shader *sh, uint32_t first, uint32_t end)
+SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t first,
+                             uint32_t end)
 {
     const shade_frame *fr = &sh->frame;
     const float *power = sh->power;
@@ -224,30 +221,32 @@ SW_INLINE void shade_entries(const shader *sh, uint32_t first, uint32_t end)
                 lit, fr->ks * (lo + (f - __builtin_convertvector(at, v8f)) * (hi - lo)));
         }
         for (k = 0; k < 8; k++) {
-            sh->table[i + k].diffuse = diffuse[k];
-            sh->table[i + k].specular = specular[k];
+            table[i + k].diffuse = diffuse[k];
+            table[i + k].specular = specular[k];
         }
     }
     for (; i < end; i++)
-        shade_one(sh, i);
+        shade_one(sh, table, i);
 }
 
-static void shade_entries_base(const shader *sh, uint32_t first, uint32_t end)
+static void shade_entries_base(const shader *sh, shade_entry *table, uint32_t first,
+                               uint32_t end)
 {
-    shade_entries(sh, first, end);
+    shade_entries(sh, table, first, end);
 }
 
 #if SW_HAVE_V3
-SW_TARGET_V3 static void shade_entries_v3(const shader *sh, uint32_t first, uint32_t end)
+SW_TARGET_V3 static void shade_entries_v3(const shader *sh, shade_entry *table, uint32_t first,
+                                          uint32_t end)
 {
-    shade_entries(sh, first, end);
+    shade_entries(sh, table, first, end);
 }
 #endif
 
-void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa)
+void shader_fill(const shader *sh, shade_entry *table, uint32_t first, uint32_t count,
+                 sw_isa isa)
 {
     const shade_frame *fr = &sh->frame;
-    shade_entry *table = sh->table;
     uint32_t i, end = first + count > SHADE_ENTRIES ? SHADE_ENTRIES : first + count;
 
     if (!fr->shading) {
@@ -261,10 +260,10 @@ void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa)
         const uint32_t lit_end = end < SHADE_NO_NORMAL ? end : SHADE_NO_NORMAL;
 #if SW_HAVE_V3
         if (isa == SW_ISA_AVX2)
-            shade_entries_v3(sh, first, lit_end);
+            shade_entries_v3(sh, table, first, lit_end);
         else
 #endif
-            shade_entries_base(sh, first, lit_end);
+            shade_entries_base(sh, table, first, lit_end);
         (void)isa;
     }
     /* A voxel without a gradient (inside a uniform region) has no surface

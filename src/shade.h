@@ -85,7 +85,6 @@ typedef struct shader {
                                unit normals (apart, so loops vectorise) */
     float *power;           /* SHADE_POWER + 2 entries                   */
     double power_of;        /* the shininess power[] holds, or -1        */
-    shade_entry *table;     /* SHADE_ENTRIES, for the current view       */
     shade_frame frame;      /* the current view's constants              */
 } shader;
 
@@ -93,16 +92,18 @@ sw_status shader_init(sw_context *ctx, shader *sh);
 void shader_free(sw_context *ctx, shader *sh);
 
 /*
- * Fill sh->table for one view, in two parts so that threads can share the
- * filling: the view's constants (once), then entries [first, first +
- * count), by the loops of isa (resolved: the table is the same for
- * either). to_eye maps a normal in the volume's physical frame to eye
+ * A table of SHADE_ENTRIES for one view, in two parts: the view's
+ * constants (once), then entries [first, first + count) of a table, by
+ * the loops of isa (resolved: the table is the same for either). Each
+ * compositing thread fills a table of its own and reads only that one
+ * (composite.h). to_eye maps a normal in the volume's physical frame to eye
  * space (x right, y up, z towards the viewer). Lighting is two-sided: a
  * normal facing away from the viewer is flipped. With shading off every
  * entry is (1, 0).
  */
 void shader_prepare(shader *sh, const sw_render_options *opts,
                     const double to_eye[3][3]);
-void shader_fill(shader *sh, uint32_t first, uint32_t count, sw_isa isa);
+void shader_fill(const shader *sh, shade_entry *table, uint32_t first, uint32_t count,
+                 sw_isa isa);
 
 #endif /* SW_SHADE_H */

@@ -96,11 +96,16 @@ static void rotation(double az, double el, double m[3][3])
     memcpy(m, r, sizeof(r));
 }
 
+/* The table under test: shader_fill writes any table (each compositing
+   thread has its own). */
+static shade_entry table[SHADE_ENTRIES];
+
 static void check_table(shader *sh, const sw_render_options *o, const double to_eye[3][3],
                         sw_isa isa)
 {
-    /* blocks as the threads take them, and blocks that end mid-vector */
-    static const uint32_t block[] = {2048, 1000, 7, 1};
+    /* the whole table at once, as each thread fills it, and in blocks
+       that end mid-vector */
+    static const uint32_t block[] = {SHADE_ENTRIES, 1000, 7, 1};
     /* the table's linear interpolation: at most n (n - 1) / (8 P^2) for
        n >= 1 (shade.h); below 1 the root's steep start, h^n / 4 at most */
     const double p = SHADE_POWER, n = o->shininess;
@@ -111,25 +116,25 @@ static void check_table(shader *sh, const sw_render_options *o, const double to_
     shader_prepare(sh, o, to_eye);
     for (b = 0; b < sizeof(block) / sizeof(block[0]); b++) {
         uint32_t first;
-        memset(sh->table, 0xff, SHADE_ENTRIES * sizeof(shade_entry));
+        memset(table, 0xff, SHADE_ENTRIES * sizeof(shade_entry));
         for (first = 0; first < SHADE_ENTRIES; first += block[b])
-            shader_fill(sh, first, block[b], isa);
+            shader_fill(sh, table, first, block[b], isa);
         for (i = 0; i < SHADE_NO_NORMAL; i++) {
             const shade_entry want = obvious_entry(sh, i);
             const float nrm[3] = {sh->normal[0][i], sh->normal[1][i], sh->normal[2][i]};
             double d, s;
-            if (memcmp(&want, &sh->table[i], sizeof(want)) != 0)
+            if (memcmp(&want, &table[i], sizeof(want)) != 0)
                 fail_msg("entry %u (block %u, isa %d): %.9g %.9g, obvious loop %.9g %.9g", i,
-                         block[b], (int)isa, sh->table[i].diffuse, sh->table[i].specular,
+                         block[b], (int)isa, table[i].diffuse, table[i].specular,
                          want.diffuse, want.specular);
             formula(o, to_eye, nrm, &d, &s);
             /* float dot products and the power table's interpolation */
-            if (fabs(d - sh->table[i].diffuse) > 1e-5 || fabs(s - sh->table[i].specular) > tol)
-                fail_msg("entry %u: %.7f %.7f, formula %.7f %.7f", i, sh->table[i].diffuse,
-                         sh->table[i].specular, d, s);
+            if (fabs(d - table[i].diffuse) > 1e-5 || fabs(s - table[i].specular) > tol)
+                fail_msg("entry %u: %.7f %.7f, formula %.7f %.7f", i, table[i].diffuse,
+                         table[i].specular, d, s);
         }
-        assert_true(sh->table[SHADE_NO_NORMAL].diffuse == (float)(o->ambient + o->diffuse));
-        assert_true(sh->table[SHADE_NO_NORMAL].specular == 0.0f);
+        assert_true(table[SHADE_NO_NORMAL].diffuse == (float)(o->ambient + o->diffuse));
+        assert_true(table[SHADE_NO_NORMAL].specular == 0.0f);
     }
 }
 
@@ -182,11 +187,11 @@ static void test_table_unshaded(void **state)
     o.shading = 0;
     rotation(0.3, 0.2, to_eye);
     shader_prepare(&sh, &o, (const double(*)[3])to_eye);
-    memset(sh.table, 0xff, SHADE_ENTRIES * sizeof(shade_entry));
-    shader_fill(&sh, 0, SHADE_ENTRIES, cpu_resolve(SW_ISA_AUTO));
+    memset(table, 0xff, SHADE_ENTRIES * sizeof(shade_entry));
+    shader_fill(&sh, table, 0, SHADE_ENTRIES, cpu_resolve(SW_ISA_AUTO));
     for (i = 0; i < SHADE_ENTRIES; i++) {
-        assert_true(sh.table[i].diffuse == 1.0f);
-        assert_true(sh.table[i].specular == 0.0f);
+        assert_true(table[i].diffuse == 1.0f);
+        assert_true(table[i].specular == 0.0f);
     }
     shader_free(ctx, &sh);
 }
