@@ -298,16 +298,31 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
 /* ---- the streaming pass -------------------------------------------------------
  * Threads take blocks of slices; each keeps the samples of three slices as
  * float (z - 1, z, z + 1), classifies slice z, sets its visibility bits and
- * collects its visible voxels' records, in memory order, in a buffer of its
- * own (the slice's count is known only at its end). The z encoding then
- * takes the slices' records one after the other: they are its voxels. */
+ * writes its visible voxels' records, in memory order, into the thread's
+ * current chunk (the slice's count is known only at its end). The slices'
+ * records, gathered one after the other, are the z encoding's voxels. */
 
 #define CLASSIFY_BLOCK 8u
 
 typedef struct slice_out {
-    void *records;                /* stored (voxel_store)              */
+    void *records;                /* stored (voxel_store), in a chunk  */
     uint32_t count;
 } slice_out;
+
+/*
+ * A thread's records, slice after slice, in chunks of at least
+ * CLASSIFY_CHUNK bytes: a slice is classified straight into the current
+ * chunk, which always has room for a whole slice's worth. (A buffer a
+ * slice, and a copy into it, had Colin27's first preparation fault on
+ * ~13000 pages of 4 KB; chunks of 2 MB and more get huge pages, context.c.)
+ * A chunk's first cache line holds the previous chunk, for freeing.
+ */
+#define CLASSIFY_CHUNK ((size_t)8 << 20)
+
+typedef struct record_arena {
+    _Alignas(SW_CACHE_LINE) uint8_t *chunk; /* the current one, or NULL   */
+    size_t used, capacity;                  /* of its data, in bytes      */
+} record_arena;
 
 typedef struct classify_job {
     sw_context *ctx;
@@ -316,7 +331,8 @@ typedef struct classify_job {
     classified *c;
     slice_out *slices;
     float *window;           /* per thread: 3 slices of samples         */
-    uint8_t *scratch;        /* per thread: one slice of stored records */
+    record_arena *arena;     /* per thread                              */
+    size_t chunk_bytes;      /* a new chunk's data: at least a slice's  */
     double *squares;         /* per thread: a row's squared gradients
                                 (and, for 8-bit data, its differences):
                                 2 doubles a voxel                       */
@@ -661,6 +677,33 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     return count;
 }
 
+/* Where thread's next slice of records goes: its chunk, or a new one when
+   fewer than a slice's worth of bytes are left. NULL if out of memory. */
+static uint8_t *arena_room(classify_job *job, unsigned thread, size_t slice_bytes)
+{
+    record_arena *a = &job->arena[thread];
+    if (a->chunk == NULL || a->capacity - a->used < slice_bytes) {
+        uint8_t *chunk = ctx_alloc(job->ctx, SW_CACHE_LINE + job->chunk_bytes);
+        if (chunk == NULL)
+            return NULL;
+        memcpy(chunk, &a->chunk, sizeof(a->chunk));
+        a->chunk = chunk;
+        a->used = 0;
+        a->capacity = job->chunk_bytes;
+    }
+    return a->chunk + SW_CACHE_LINE + a->used;
+}
+
+static void arena_free(sw_context *ctx, record_arena *a)
+{
+    while (a->chunk != NULL) {
+        uint8_t *previous;
+        memcpy(&previous, a->chunk, sizeof(previous));
+        ctx_free(ctx, a->chunk);
+        a->chunk = previous;
+    }
+}
+
 /* Slice z, compiled for the baseline and for x86-64-v3 (cpu.h): the
    wrappers below. */
 SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t z,
@@ -669,9 +712,13 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1];
     const voxel_format format = c->format;
-    uint8_t *out = job->scratch + (size_t)thread * nx * ny * voxel_bytes(format);
+    uint8_t *out = arena_room(job, thread, (size_t)nx * ny * voxel_bytes(format));
     uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
     uint32_t y, count = 0;
+    if (out == NULL) {
+        job->failed = 1;
+        return;
+    }
     memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
 
     for (y = 0; y < ny; y++) {
@@ -683,15 +730,10 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
         default: count = classify_row(job, thread, y, z, win, out, count, bits, SW_FLOAT32); break;
         }
     }
+    job->slices[z].records = out;
     job->slices[z].count = count;
-    if (count > 0) {
-        job->slices[z].records = ctx_alloc_array(job->ctx, count, voxel_bytes(format));
-        if (job->slices[z].records == NULL) {
-            job->failed = 1;
-            return;
-        }
-        memcpy(job->slices[z].records, out, count * voxel_bytes(format));
-    }
+    /* the next slice from 16 bytes on: records of 2-byte fields */
+    job->arena[thread].used += ((size_t)count * voxel_bytes(format) + 15) & ~(size_t)15;
 }
 
 static void classify_slice_baseline(classify_job *job, unsigned thread, uint32_t z,
@@ -764,6 +806,28 @@ static void classify_worker(void *arg, unsigned thread)
             }
         }
     }
+}
+
+/* The slices' records gathered into one array, slices shared out. */
+typedef struct gather_job {
+    const slice_out *slices;
+    size_t *first;           /* per slice: its first record's index     */
+    void *records;
+    size_t bytes;            /* a record's                              */
+    uint32_t nz;
+    parallel_counter next;
+} gather_job;
+
+static void gather_worker(void *arg, unsigned thread)
+{
+    gather_job *g = arg;
+    uint32_t z0, z;
+    (void)thread;
+    while ((z0 = parallel_next(&g->next, CLASSIFY_BLOCK)) < g->nz)
+        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < g->nz; z++)
+            if (g->slices[z].count > 0)
+                memcpy((uint8_t *)g->records + g->first[z] * g->bytes, g->slices[z].records,
+                       g->slices[z].count * g->bytes);
 }
 
 /* The ruler's base from the transfer function alone, so that one pass over
@@ -1028,6 +1092,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     unsigned t, nthreads = pool != NULL ? parallel_pool_threads(pool) : 1;
     size_t words, total = 0;
     classify_job job;
+    void *arena_raw = NULL;
     uint32_t k, z;
     sw_status st;
 
@@ -1100,9 +1165,22 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     job.window = c->class_direct ? NULL
                                  : ctx_alloc_array(ctx, (size_t)nthreads * 3,
                                                    slice * sizeof(float));
-    job.scratch = ctx_alloc_array(ctx, nthreads, slice * voxel_bytes(c->format));
+    job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(record_arena), &arena_raw);
+    if (job.arena != NULL)
+        memset(job.arena, 0, nthreads * sizeof(record_arena));
+    {
+        /* a chunk holds a slice or more (a multiple of 16 bytes: slices
+           start on 16), CLASSIFY_CHUNK unless the volume's records are
+           fewer */
+        const size_t slice_bytes = slice * voxel_bytes(c->format);
+        const size_t most = n * voxel_bytes(c->format);
+        size_t chunk = most < CLASSIFY_CHUNK ? most : CLASSIFY_CHUNK;
+        if (chunk < slice_bytes)
+            chunk = slice_bytes;
+        job.chunk_bytes = (chunk + 15) & ~(size_t)15;
+    }
     job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * 2 * sizeof(double));
-    if (!job.slices || (!c->class_direct && !job.window) || !job.scratch || !job.squares) {
+    if (!job.slices || (!c->class_direct && !job.window) || !job.arena || !job.squares) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
     }
@@ -1115,7 +1193,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         goto done;
     }
 
-    /* the slices' records, in memory order: the z encoding's voxels */
+    /* the slices' records, in memory order: the z encoding's voxels
+       (gathered by the threads, each slice at the count before it) */
     for (z = 0; z < c->dims[2]; z++)
         total += job.slices[z].count;
     c->records = ctx_alloc_array(ctx, total ? total : 1, voxel_bytes(c->format));
@@ -1123,23 +1202,39 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         st = ctx_fail_nomem(ctx, "the classified voxels", total * voxel_bytes(c->format));
         goto done;
     }
-    total = 0;
-    for (z = 0; z < c->dims[2]; z++) {
-        if (job.slices[z].count)
-            memcpy((uint8_t *)c->records + total * voxel_bytes(c->format),
-                   job.slices[z].records, job.slices[z].count * voxel_bytes(c->format));
-        total += job.slices[z].count;
+    {
+        gather_job g;
+        g.slices = job.slices;
+        g.first = ctx_alloc_array(ctx, c->dims[2], sizeof(*g.first));
+        if (g.first == NULL) {
+            st = ctx_fail_nomem(ctx, "the slices' offsets", c->dims[2] * sizeof(*g.first));
+            goto done;
+        }
+        g.records = c->records;
+        g.bytes = voxel_bytes(c->format);
+        g.nz = c->dims[2];
+        g.next.next = 0;
+        total = 0;
+        for (z = 0; z < c->dims[2]; z++) {
+            g.first[z] = total;
+            total += job.slices[z].count;
+        }
+        if (pool != NULL)
+            parallel_pool_run(pool, gather_worker, &g);
+        else
+            gather_worker(&g, 0);
+        ctx_free(ctx, g.first);
     }
     c->nontransparent = total;
     (void)n;
 
 done:
-    if (job.slices != NULL)
-        for (z = 0; z < c->dims[2]; z++)
-            ctx_free(ctx, job.slices[z].records);
+    if (job.arena != NULL)
+        for (t = 0; t < nthreads; t++)
+            arena_free(ctx, &job.arena[t]);
+    ctx_free(ctx, arena_raw);
     ctx_free(ctx, job.slices);
     ctx_free(ctx, job.window);
-    ctx_free(ctx, job.scratch);
     ctx_free(ctx, job.squares);
     if (st != SW_OK)
         classify_free(ctx, c);
