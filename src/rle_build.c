@@ -303,10 +303,135 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, uint32_t ite
     {                                                                                    \
         stage_xy_body(job, along_x, fill, item);                                         \
     }
-STAGE_XY(count_x, 1, 0)
 STAGE_XY(fill_x, 1, 1)
-STAGE_XY(count_y, 0, 0)
 STAGE_XY(fill_y, 0, 1)
+
+static void count_x(build_job *job, uint32_t item) { stage_xy_body(job, 1, 0, item); }
+static void count_y(build_job *job, uint32_t item) { stage_xy_body(job, 0, 0, item); }
+
+#if SW_HAVE_V3
+/*
+ * The x and y encodings' counts by columns of bits: scanline (x, z) of the
+ * x encoding holds as many voxels as slice z has rows y with bit x set,
+ * and one run more for each such row whose row before has the bit clear;
+ * scanline (x, y) of the y encoding the same over the slices z of row y.
+ * So each row adds its bits, and its run starts, 32 at a time to byte
+ * counters, one a column, in a few vector operations, where
+ * stage_xy_body spends a few a visible voxel (brainsmall: the counts were
+ * 7.5% of a preparation's instructions); the bytes go into 32-bit totals
+ * before they can overflow. x86-64-v3 only (a byte shuffle); the counts
+ * are the same.
+ */
+typedef uint8_t v32u8 __attribute__((vector_size(32)));
+typedef uint32_t v8u32 __attribute__((vector_size(32)));
+
+/* Byte i all ones where bit i of m is set, else zero. */
+SW_TARGET_V3 static inline v32u8 column_bits(uint32_t m)
+{
+    /* byte i takes byte i / 8 of m (within each 16-byte lane, which holds
+       m twice), then its bit i % 8 */
+    const v32u8 pick = {0,  0,  0,  0,  0,  0,  0,  0,  1,  1,  1,  1,  1,  1,  1,  1,
+                        18, 18, 18, 18, 18, 18, 18, 18, 19, 19, 19, 19, 19, 19, 19, 19};
+    const v32u8 bit = {1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128,
+                       1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128};
+    const v8u32 word = {m, m, m, m, m, m, m, m};
+    const v32u8 bytes = __builtin_shuffle((v32u8)word, pick);
+    return (v32u8)((bytes & bit) == bit);
+}
+
+SW_TARGET_V3 static void count_x_v3(build_job *job, uint32_t item)
+{
+    const classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const size_t row_words = job->row_words;
+    const uint32_t x0 = item * XY_STRIP, shift = x0 & 63;
+    const uint32_t width = nx - x0 < XY_STRIP ? nx - x0 : XY_STRIP;
+    uint32_t *const count_voxels = job->count_voxels[0];
+    uint32_t *const count_runs = job->count_runs[0];
+    uint32_t z, y, i;
+    for (z = 0; z < nz; z++) {
+        const uint64_t *w = job->bits + (size_t)z * ny * row_words + (x0 >> 6);
+        const v32u8 zero = {0};
+        v32u8 set = zero, starts = zero;
+        uint32_t voxels[XY_STRIP] = {0}, runs[XY_STRIP] = {0}, prev = 0, pending = 0;
+        for (y = 0; y < ny; y++, w += row_words) {
+            const uint32_t m = (uint32_t)(*w >> shift);
+            /* minus all ones: plus one */
+            set -= column_bits(m);
+            starts -= column_bits(m & ~prev);
+            prev = m;
+            if (++pending == 255 || y + 1 == ny) {
+                for (i = 0; i < XY_STRIP; i++) {
+                    voxels[i] += set[i];
+                    runs[i] += starts[i];
+                }
+                set = starts = zero;
+                pending = 0;
+            }
+        }
+        for (i = 0; i < width; i++) {
+            const size_t s = (size_t)(x0 + i) * nz + z;
+            count_voxels[s] = voxels[i];
+            count_runs[s] = 2 * runs[i];
+        }
+    }
+}
+
+/* Row y of the y encoding, 256 columns x at a time over all slices z. */
+#define COLUMN_BLOCK 8u /* chunks of 32 columns */
+SW_TARGET_V3 static void count_y_v3(build_job *job, uint32_t y)
+{
+    const classified *c = job->c;
+    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
+    const size_t row_words = job->row_words;
+    const uint32_t chunks = (nx + 31) / 32;
+    uint32_t *const count_voxels = job->count_voxels[1] + (size_t)y * nx;
+    uint32_t *const count_runs = job->count_runs[1] + (size_t)y * nx;
+    uint32_t c0, z, k, i;
+    for (c0 = 0; c0 < chunks; c0 += COLUMN_BLOCK) {
+        const uint32_t nc = chunks - c0 < COLUMN_BLOCK ? chunks - c0 : COLUMN_BLOCK;
+        const uint32_t width = nx - 32 * c0 < 32 * nc ? nx - 32 * c0 : 32 * nc;
+        const v32u8 zero = {0};
+        v32u8 set[COLUMN_BLOCK], starts[COLUMN_BLOCK];
+        uint32_t prev[COLUMN_BLOCK], voxels[32 * COLUMN_BLOCK], runs[32 * COLUMN_BLOCK];
+        uint32_t pending = 0;
+        for (k = 0; k < COLUMN_BLOCK; k++) {
+            set[k] = starts[k] = zero;
+            prev[k] = 0;
+        }
+        memset(voxels, 0, sizeof(voxels));
+        memset(runs, 0, sizeof(runs));
+        for (z = 0; z < nz; z++) {
+            const uint64_t *w = job->bits + ((size_t)z * ny + y) * row_words;
+            for (k = 0; k < nc; k++) {
+                /* chunk c0 + k: half a word (x = 32 chunk + bit) */
+                const uint32_t ch = c0 + k;
+                const uint32_t m = (uint32_t)(w[ch >> 1] >> (32 * (ch & 1)));
+                set[k] -= column_bits(m);
+                starts[k] -= column_bits(m & ~prev[k]);
+                prev[k] = m;
+            }
+            if (++pending == 255 || z + 1 == nz) {
+                for (k = 0; k < nc; k++) {
+                    for (i = 0; i < 32; i++) {
+                        voxels[32 * k + i] += set[k][i];
+                        runs[32 * k + i] += starts[k][i];
+                    }
+                    set[k] = starts[k] = zero;
+                }
+                pending = 0;
+            }
+        }
+        for (i = 0; i < width; i++) {
+            count_voxels[32 * c0 + i] = voxels[i];
+            count_runs[32 * c0 + i] = 2 * runs[i];
+        }
+    }
+}
+#else
+#define count_x_v3 count_x
+#define count_y_v3 count_y
+#endif
 
 static void stage_xy(void *arg, unsigned thread)
 {

@@ -253,6 +253,53 @@ static void test_fast_encoder_equals_reference(void **state)
     }
 }
 
+static void test_counts_past_a_byte(void **state)
+{
+    /* The x86-64-v3 counts add a column's bits in bytes, into totals
+       every 255 rows (the x encoding: rows y of a slice; the y encoding:
+       slices z of a row) and 256 columns at a time (y): columns set in
+       hundreds of rows, a row wider than 256, and both instruction sets */
+    static const uint32_t sizes[][3] = {{300, 600, 2}, {40, 3, 600}, {290, 2, 300}};
+    size_t k;
+    unsigned isa, threads;
+    (void)state;
+    for (k = 0; k < sizeof(sizes) / sizeof(sizes[0]); k++)
+        for (isa = 0; isa < 2; isa++) {
+            const uint32_t nx = sizes[k][0], ny = sizes[k][1], nz = sizes[k][2];
+            uint8_t *data = malloc((size_t)nx * ny * nz);
+            sw_volume_desc d;
+            sw_volume *vol;
+            sw_transfer *tf;
+            sw_render_options o;
+            classified c;
+            uint32_t x, y, z;
+            size_t i = 0;
+            /* runs of six with a gap, shifted a voxel each row and slice */
+            for (z = 0; z < nz; z++)
+                for (y = 0; y < ny; y++)
+                    for (x = 0; x < nx; x++)
+                        data[i++] = (x + y + z) % 7 != 0 ? 255 : 0;
+            sw_volume_desc_init(&d);
+            d.dims[0] = nx;
+            d.dims[1] = ny;
+            d.dims[2] = nz;
+            assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+            free(data);
+            assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
+            assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
+            sw_render_options_init(&o);
+            o.min_opacity = 0.05;
+            o.isa = isa ? SW_ISA_AUTO : SW_ISA_BASELINE;
+            assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+            for (threads = 1; threads <= 3; threads += 2)
+                assert_encodings_match_reference(&c, threads);
+            classify_free(ctx, &c);
+            sw_transfer_destroy(tf);
+            sw_volume_destroy(vol);
+        }
+}
+
 static void test_gradient_ramp_table(void **state)
 {
     /* The streaming pass reads the gradient ramp from a table by squared
@@ -588,6 +635,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_every_axis),
         cmocka_unit_test(test_fast_encoder_equals_reference),
+        cmocka_unit_test(test_counts_past_a_byte),
         cmocka_unit_test(test_gradient_ramp_table),
         cmocka_unit_test(test_clear_runs_skipped_exactly),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
