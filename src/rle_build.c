@@ -170,7 +170,7 @@ static void stage_z(void *arg, unsigned thread)
 /* Append voxel i of scanline s (runs and the record: z encoding voxel
    `from`) in the x or y encoding. */
 SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
-                      const rle_volume *rz, uint64_t from)
+                      const rle_volume *rz, uint64_t from, voxel_format format)
 {
     scan_cursor *cu = &cursor[s];
     /* a new visible run or one more voxel of the current one: which, is
@@ -188,7 +188,7 @@ SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
     run[0] = cu->gap;
     run[1] = cu->len;
     cu->end = i + 2;
-    voxel_copy(r->voxels, cu->voxel++, rz->voxels, from, r->format);
+    voxel_copy(r->voxels, cu->voxel++, rz->voxels, from, format);
 }
 
 /*
@@ -210,7 +210,8 @@ SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
  */
 #define XY_STRIP 32u /* divides 64: a strip lies in one word of bits */
 
-SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, uint32_t item)
+SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, voxel_format format,
+                             uint32_t item)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
@@ -270,7 +271,7 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, uint32_t ite
                         count_voxels[s]++;
                         count_runs[s] += 2u * (uint32_t)((starts >> (x & 63)) & 1);
                     } else {
-                        append(cursor, r, s, i, rz, rec++);
+                        append(cursor, r, s, i, rz, rec++, format);
                     }
                 }
             }
@@ -292,22 +293,34 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, uint32_t ite
     }
 }
 
-/* The four (axis, pass) variants, each for the baseline and x86-64-v3
-   (cpu.h): the per-voxel loop tests neither. */
-#define STAGE_XY(name, along_x, fill)                                                    \
+/* The filling variants, one an axis and record format, each for the
+   baseline and x86-64-v3 (cpu.h): the per-voxel loop tests neither (the
+   format's switch was a tenth of the filling's instructions); the
+   baseline's counts (the x86-64-v3 ones below count by columns). */
+#define FILL_XY(name, along_x, format)                                                   \
     static void name(build_job *job, uint32_t item)                                      \
     {                                                                                    \
-        stage_xy_body(job, along_x, fill, item);                                         \
+        stage_xy_body(job, along_x, 1, format, item);                                    \
     }                                                                                    \
     SW_TARGET_V3 static void name##_v3(build_job *job, uint32_t item)                    \
     {                                                                                    \
-        stage_xy_body(job, along_x, fill, item);                                         \
+        stage_xy_body(job, along_x, 1, format, item);                                    \
     }
-STAGE_XY(fill_x, 1, 1)
-STAGE_XY(fill_y, 0, 1)
+FILL_XY(fill_x_narrow, 1, VOXEL_NARROW)
+FILL_XY(fill_x_packed, 1, VOXEL_PACKED)
+FILL_XY(fill_x_wide, 1, VOXEL_WIDE)
+FILL_XY(fill_y_narrow, 0, VOXEL_NARROW)
+FILL_XY(fill_y_packed, 0, VOXEL_PACKED)
+FILL_XY(fill_y_wide, 0, VOXEL_WIDE)
 
-static void count_x(build_job *job, uint32_t item) { stage_xy_body(job, 1, 0, item); }
-static void count_y(build_job *job, uint32_t item) { stage_xy_body(job, 0, 0, item); }
+static void count_x(build_job *job, uint32_t item)
+{
+    stage_xy_body(job, 1, 0, VOXEL_NARROW, item);
+}
+static void count_y(build_job *job, uint32_t item)
+{
+    stage_xy_body(job, 0, 0, VOXEL_NARROW, item);
+}
 
 #if SW_HAVE_V3
 /*
@@ -436,11 +449,16 @@ SW_TARGET_V3 static void count_y_v3(build_job *job, uint32_t y)
 static void stage_xy(void *arg, unsigned thread)
 {
     build_job *job = arg;
-    /* [baseline, x86-64-v3][y, x][count, fill] */
-    static void (*const variants[2][2][2])(build_job *, uint32_t) = {
-        {{count_y, fill_y}, {count_x, fill_x}},
-        {{count_y_v3, fill_y_v3}, {count_x_v3, fill_x_v3}}};
+    /* [baseline, x86-64-v3][y, x]: counts; then fills [format] */
+    static void (*const counts[2][2])(build_job *, uint32_t) = {{count_y, count_x},
+                                                                 {count_y_v3, count_x_v3}};
+    static void (*const fills[2][2][3])(build_job *, uint32_t) = { /* narrow, packed, wide */
+        {{fill_y_narrow, fill_y_packed, fill_y_wide}, {fill_x_narrow, fill_x_packed, fill_x_wide}},
+        {{fill_y_narrow_v3, fill_y_packed_v3, fill_y_wide_v3},
+         {fill_x_narrow_v3, fill_x_packed_v3, fill_x_wide_v3}}};
     const int v3 = job->c->isa == SW_ISA_AVX2;
+    const voxel_format f = job->c->format;
+    const int format = f == VOXEL_NARROW ? 0 : f == VOXEL_PACKED ? 1 : 2;
     const uint32_t items = job->x_items + job->c->dims[1];
     uint32_t item;
     (void)thread;
@@ -448,7 +466,11 @@ static void stage_xy(void *arg, unsigned thread)
        the x strips first: they are the larger items */
     while ((item = parallel_next(&job->next, 1)) < items) {
         const int along_x = item < job->x_items;
-        variants[v3][along_x][job->fill != 0](job, along_x ? item : item - job->x_items);
+        const uint32_t at = along_x ? item : item - job->x_items;
+        if (job->fill)
+            fills[v3][along_x][format](job, at);
+        else
+            counts[v3][along_x](job, at);
     }
 }
 
