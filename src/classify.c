@@ -295,6 +295,33 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
     return 1;
 }
 
+/* classify_from's voxel on a face of the volume, from neighbours clamped
+   into it (the voxel itself past a face) and each axis's scale (1/2
+   across, 1 at a face, where the difference is one-sided; 0 / 0 where an
+   axis has one voxel): its loop's gradient to the bit, without its tests
+   (a face of brainsmall's slices holds 10000-16000 noise candidates). */
+SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t cls,
+                            const float nb[6], const double scale[3], const uint32_t pos[3],
+                            voxel_record *out)
+{
+    double g[3], m2 = 0.0;
+    unsigned axis;
+    if (c->by_range) {
+        if (!near_visible(c, pos))
+            return 0;
+    } else if (!(c->class_alpha[cls] > c->min_opacity)) {
+        return 0;
+    }
+    for (axis = 0; axis < 3; axis++)
+        g[axis] = scale[axis] * ((double)nb[2 * axis + 1] - nb[2 * axis]);
+    if (grad->count > 0)
+        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    if (!opacity_code(c, grad, cls, m2, 1, &out->code))
+        return 0;
+    record_finish(c, cls, g, out);
+    return 1;
+}
+
 /* ---- the streaming pass -------------------------------------------------------
  * Threads take blocks of slices; each keeps the samples of three slices as
  * float (z - 1, z, z + 1), classifies slice z, sets its visibility bits and
@@ -578,6 +605,12 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const int direct = t != SW_FLOAT32, eight_bit = t == SW_UINT8 || t == SW_INT8;
     const size_t at = (size_t)y * nx;
     const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
+    /* a face row's neighbours, clamped into the volume (classify_face) */
+    const size_t at_below = y > 0 ? at - nx : at, at_above = y + 1 < ny ? at + nx : at;
+    const void *const slice_before = z > 0 ? win[0] : win[1];
+    const void *const slice_after = z + 1 < nz ? win[2] : win[1];
+    const double scale_y = y > 0 && y + 1 < ny ? 0.5 : 1.0;
+    const double scale_z = z > 0 && z + 1 < nz ? 0.5 : 1.0;
     const int by_range = c->by_range;
     const int squares = row_inside && grad->count > 0;
     const uint8_t *const candidate = c->candidate;
@@ -661,13 +694,15 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
                 interior_neighbours(win, at, nx, x, t, nb);
                 visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
             } else {
-                nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : 0.0f;
-                nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : 0.0f;
-                nb[2] = y > 0 ? sample_in(win[1], at - nx + x, t) : 0.0f;
-                nb[3] = y + 1 < ny ? sample_in(win[1], at + nx + x, t) : 0.0f;
-                nb[4] = z > 0 ? sample_in(win[0], at + x, t) : 0.0f;
-                nb[5] = z + 1 < nz ? sample_in(win[2], at + x, t) : 0.0f;
-                visible = classify_from(c, grad, cls, value, nb, pos, 0, 1, &rec);
+                /* on a face: neighbours clamped into the volume */
+                const double scale[3] = {x > 0 && x + 1 < nx ? 0.5 : 1.0, scale_y, scale_z};
+                nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : value;
+                nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : value;
+                nb[2] = sample_in(win[1], at_below + x, t);
+                nb[3] = sample_in(win[1], at_above + x, t);
+                nb[4] = sample_in(slice_before, at + x, t);
+                nb[5] = sample_in(slice_after, at + x, t);
+                visible = classify_face(c, grad, cls, nb, scale, pos, &rec);
             }
             if (!visible)
                 continue;
