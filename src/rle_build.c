@@ -30,6 +30,10 @@
 #include "parallel.h"
 #include "rle.h"
 
+#if SW_HAVE_V3
+#include <immintrin.h>
+#endif
+
 /* Where the x or y encoding's next voxel of a scanline goes, in one place
    (three arrays were three cache lines a voxel, scanlines being met in
    no order the caches follow). */
@@ -335,21 +339,26 @@ static void count_y(build_job *job, uint32_t item)
  * before they can overflow. x86-64-v3 only (a byte shuffle); the counts
  * are the same.
  */
-typedef uint8_t v32u8 __attribute__((vector_size(32)));
-typedef uint32_t v8u32 __attribute__((vector_size(32)));
-
 /* Byte i all ones where bit i of m is set, else zero. */
-SW_TARGET_V3 static inline v32u8 column_bits(uint32_t m)
+SW_TARGET_V3 static inline __m256i column_bits(uint32_t m)
 {
-    /* byte i takes byte i / 8 of m (within each 16-byte lane, which holds
-       m twice), then its bit i % 8 */
-    const v32u8 pick = {0,  0,  0,  0,  0,  0,  0,  0,  1,  1,  1,  1,  1,  1,  1,  1,
-                        18, 18, 18, 18, 18, 18, 18, 18, 19, 19, 19, 19, 19, 19, 19, 19};
-    const v32u8 bit = {1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128,
-                       1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128};
-    const v8u32 word = {m, m, m, m, m, m, m, m};
-    const v32u8 bytes = __builtin_shuffle((v32u8)word, pick);
-    return (v32u8)((bytes & bit) == bit);
+    /* byte i takes byte i / 8 of m (each 16-byte lane holds m four
+       times, and the shuffle stays within a lane), then its bit i % 8 */
+    const __m256i pick = _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2,
+                                          2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+    const __m256i bit = _mm256_set1_epi64x((long long)0x8040201008040201ull);
+    const __m256i bytes = _mm256_shuffle_epi8(_mm256_set1_epi32((int)m), pick);
+    return _mm256_cmpeq_epi8(_mm256_and_si256(bytes, bit), bit);
+}
+
+/* Add the 32 byte counters to 32-bit totals. */
+SW_TARGET_V3 static inline void column_totals(__m256i bytes, uint32_t *totals)
+{
+    uint8_t b[32];
+    unsigned i;
+    _mm256_storeu_si256((__m256i *)(void *)b, bytes);
+    for (i = 0; i < 32; i++)
+        totals[i] += b[i];
 }
 
 SW_TARGET_V3 static void count_x_v3(build_job *job, uint32_t item)
@@ -364,21 +373,18 @@ SW_TARGET_V3 static void count_x_v3(build_job *job, uint32_t item)
     uint32_t z, y, i;
     for (z = 0; z < nz; z++) {
         const uint64_t *w = job->bits + (size_t)z * ny * row_words + (x0 >> 6);
-        const v32u8 zero = {0};
-        v32u8 set = zero, starts = zero;
+        __m256i set = _mm256_setzero_si256(), starts = _mm256_setzero_si256();
         uint32_t voxels[XY_STRIP] = {0}, runs[XY_STRIP] = {0}, prev = 0, pending = 0;
         for (y = 0; y < ny; y++, w += row_words) {
             const uint32_t m = (uint32_t)(*w >> shift);
             /* minus all ones: plus one */
-            set -= column_bits(m);
-            starts -= column_bits(m & ~prev);
+            set = _mm256_sub_epi8(set, column_bits(m));
+            starts = _mm256_sub_epi8(starts, column_bits(m & ~prev));
             prev = m;
             if (++pending == 255 || y + 1 == ny) {
-                for (i = 0; i < XY_STRIP; i++) {
-                    voxels[i] += set[i];
-                    runs[i] += starts[i];
-                }
-                set = starts = zero;
+                column_totals(set, voxels);
+                column_totals(starts, runs);
+                set = starts = _mm256_setzero_si256();
                 pending = 0;
             }
         }
@@ -404,12 +410,11 @@ SW_TARGET_V3 static void count_y_v3(build_job *job, uint32_t y)
     for (c0 = 0; c0 < chunks; c0 += COLUMN_BLOCK) {
         const uint32_t nc = chunks - c0 < COLUMN_BLOCK ? chunks - c0 : COLUMN_BLOCK;
         const uint32_t width = nx - 32 * c0 < 32 * nc ? nx - 32 * c0 : 32 * nc;
-        const v32u8 zero = {0};
-        v32u8 set[COLUMN_BLOCK], starts[COLUMN_BLOCK];
+        __m256i set[COLUMN_BLOCK], starts[COLUMN_BLOCK];
         uint32_t prev[COLUMN_BLOCK], voxels[32 * COLUMN_BLOCK], runs[32 * COLUMN_BLOCK];
         uint32_t pending = 0;
         for (k = 0; k < COLUMN_BLOCK; k++) {
-            set[k] = starts[k] = zero;
+            set[k] = starts[k] = _mm256_setzero_si256();
             prev[k] = 0;
         }
         memset(voxels, 0, sizeof(voxels));
@@ -420,17 +425,15 @@ SW_TARGET_V3 static void count_y_v3(build_job *job, uint32_t y)
                 /* chunk c0 + k: half a word (x = 32 chunk + bit) */
                 const uint32_t ch = c0 + k;
                 const uint32_t m = (uint32_t)(w[ch >> 1] >> (32 * (ch & 1)));
-                set[k] -= column_bits(m);
-                starts[k] -= column_bits(m & ~prev[k]);
+                set[k] = _mm256_sub_epi8(set[k], column_bits(m));
+                starts[k] = _mm256_sub_epi8(starts[k], column_bits(m & ~prev[k]));
                 prev[k] = m;
             }
             if (++pending == 255 || z + 1 == nz) {
                 for (k = 0; k < nc; k++) {
-                    for (i = 0; i < 32; i++) {
-                        voxels[32 * k + i] += set[k][i];
-                        runs[32 * k + i] += starts[k][i];
-                    }
-                    set[k] = starts[k] = zero;
+                    column_totals(set[k], voxels + 32 * k);
+                    column_totals(starts[k], runs + 32 * k);
+                    set[k] = starts[k] = _mm256_setzero_si256();
                 }
                 pending = 0;
             }
