@@ -19,8 +19,8 @@
  *      order for every such scanline, each scanline is appended to in
  *      order. Counting and filling split the work by strips of x (for x)
  *      and by y (for y), so that no two threads append to one scanline;
- *      the two encodings are counted in one parallel pass and filled in
- *      another.
+ *      the two encodings are counted in one parallel pass (with AVX2 by
+ *      columns of bits, count_x_v3 and count_y_v3) and filled in another.
  *
  * The result equals rle_encode()'s for every axis (tests/test_rle.c).
  */
