@@ -1224,7 +1224,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     else
         parallel_run(ctx, 1, classify_worker, &job);
     if (job.failed) {
-        st = ctx_fail_nomem(ctx, "a chunk of classified voxels", SW_CACHE_LINE + job.chunk_bytes);
+        st = ctx_fail_nomem(ctx, "a chunk of classified voxels",
+                            SW_CACHE_LINE + job.chunk_bytes);
         goto done;
     }
 

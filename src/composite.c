@@ -303,8 +303,8 @@ static inline uint32_t narrow_record(const uint8_t *b, int whole_word)
 /* Shade voxels first .. first + n - 1 of the encoding into out[0, n) by
    the thread's table. The record format is the volume's (classify.h): one
    test a run, not a voxel. */
-SW_INLINE void decode_voxels(const composite_scene *sc, const shade_entry *shade, uint64_t first,
-                             int32_t n, v4f *out, int shaded)
+SW_INLINE void decode_voxels(const composite_scene *sc, const shade_entry *shade,
+                             uint64_t first, int32_t n, v4f *out, int shaded)
 {
     const rle_volume *rle = sc->rle;
     int32_t i;

@@ -568,8 +568,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
     }
     memset(&work, 0, sizeof(work));
     work.scratch = scratch;
-    work.nshares = parallel_shares_init(work.rows, nthreads,
-                                        (img->h + COMPOSITE_ROW_CHUNK - 1) / COMPOSITE_ROW_CHUNK);
+    work.nshares = parallel_shares_init(
+        work.rows, nthreads, (img->h + COMPOSITE_ROW_CHUNK - 1) / COMPOSITE_ROW_CHUNK);
 
     if (scene->pool != NULL)
         parallel_pool_run(scene->pool, color_worker, &work);

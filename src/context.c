@@ -19,9 +19,9 @@
    kernel gives transparent huge pages on request, ask for them: one fault
    per 2 MB. From 2 MB up, the least a huge page can back (the advice
    covers the buffer only, so no huge page reaches past its end and its
-   tail stays in 4 KB pages; peak resident memory unchanged): Colin27's first preparation made 7746
-   faults with the line at 8 MB and 5199 at 2 MB, 236 -> 212 ms on one
-   thread, 153 -> 121 ms on two. */
+   tail stays in 4 KB pages; peak resident memory unchanged): Colin27's
+   first preparation made 7746 faults with the line at 8 MB and 5199 at
+   2 MB, 236 -> 212 ms on one thread, 153 -> 121 ms on two. */
 #define HUGE_ALIGN ((size_t)2 << 20)
 #define HUGE_AT_LEAST ((size_t)2 << 20)
 

@@ -452,11 +452,13 @@ SW_TARGET_V3 static void count_y_v3(build_job *job, uint32_t y)
 static void stage_xy(void *arg, unsigned thread)
 {
     build_job *job = arg;
-    /* [baseline, x86-64-v3][y, x]: counts; then fills [format] */
+    /* [baseline, x86-64-v3][y, x] */
     static void (*const counts[2][2])(build_job *, uint32_t) = {{count_y, count_x},
                                                                  {count_y_v3, count_x_v3}};
-    static void (*const fills[2][2][3])(build_job *, uint32_t) = { /* narrow, packed, wide */
-        {{fill_y_narrow, fill_y_packed, fill_y_wide}, {fill_x_narrow, fill_x_packed, fill_x_wide}},
+    /* [baseline, x86-64-v3][y, x][narrow, packed, wide] */
+    static void (*const fills[2][2][3])(build_job *, uint32_t) = {
+        {{fill_y_narrow, fill_y_packed, fill_y_wide},
+         {fill_x_narrow, fill_x_packed, fill_x_wide}},
         {{fill_y_narrow_v3, fill_y_packed_v3, fill_y_wide_v3},
          {fill_x_narrow_v3, fill_x_packed_v3, fill_x_wide_v3}}};
     const int v3 = job->c->isa == SW_ISA_AVX2;
