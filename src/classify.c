@@ -164,12 +164,6 @@ static inline uint16_t normal_of(const classified *c, const double g[3])
     return shade_encode_normal(n);
 }
 
-/*
- * The classification of one voxel from its value and the values beside it
- * (index space, one-sided at the faces: minus and plus along each axis,
- * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
- * the streaming pass and the slow path, so the two agree to the bit.
- */
 /* Pre-integration: whether a visible class lies between the values near
    the voxel (classify_near_bits). */
 static inline int near_visible(const classified *c, const uint32_t pos[3])
@@ -260,18 +254,44 @@ SW_INLINE uint32_t record_emit(uint8_t *restrict out, uint32_t count, voxel_form
     return count + 1;
 }
 
+/* Whether a voxel of class cls at pos can be visible before its gradient
+   is known: for pre-integration, a visible class lies near it; else its
+   class is above the minimum opacity. */
+SW_INLINE int class_may_show(const classified *c, uint32_t cls, const uint32_t pos[3])
+{
+    if (c->by_range)
+        return near_visible(c, pos);
+    return c->class_alpha[cls] > c->min_opacity;
+}
+
+/* The record of a voxel that class_may_show let through, from its
+   gradient g; 0 if the gradient ramp makes it transparent. */
+SW_INLINE int classify_with_gradient(const classified *c, const tf_curve *grad, uint32_t cls,
+                                     const double g[3], int tabled, voxel_record *out)
+{
+    double m2 = 0.0;
+    if (grad->count > 0)
+        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
+        return 0;
+    record_finish(c, cls, g, out);
+    return 1;
+}
+
+/*
+ * The classification of one voxel from its value and the values beside it
+ * (index space, one-sided at the faces: minus and plus along each axis,
+ * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
+ * the streaming pass and the slow path, so the two agree to the bit.
+ */
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
                             float value, const float nb[6], const uint32_t pos[3],
                             int interior, int tabled, voxel_record *out)
 {
-    double g[3], m2 = 0.0;
+    double g[3];
     unsigned axis;
-    if (c->by_range) {
-        if (!near_visible(c, pos))
-            return 0;
-    } else if (!(c->class_alpha[cls] > c->min_opacity)) {
+    if (!class_may_show(c, cls, pos))
         return 0;
-    }
     if (interior) {
         interior_gradient(nb, g);
     } else {
@@ -287,12 +307,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
                 g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
         }
     }
-    if (grad->count > 0)
-        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
-        return 0;
-    record_finish(c, cls, g, out);
-    return 1;
+    return classify_with_gradient(c, grad, cls, g, tabled, out);
 }
 
 /* classify_from's voxel on a face of the volume, from neighbours clamped
@@ -304,22 +319,13 @@ SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t 
                             const float nb[6], const double scale[3], const uint32_t pos[3],
                             voxel_record *out)
 {
-    double g[3], m2 = 0.0;
+    double g[3];
     unsigned axis;
-    if (c->by_range) {
-        if (!near_visible(c, pos))
-            return 0;
-    } else if (!(c->class_alpha[cls] > c->min_opacity)) {
+    if (!class_may_show(c, cls, pos))
         return 0;
-    }
     for (axis = 0; axis < 3; axis++)
         g[axis] = scale[axis] * ((double)nb[2 * axis + 1] - nb[2 * axis]);
-    if (grad->count > 0)
-        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (!opacity_code(c, grad, cls, m2, 1, &out->code))
-        return 0;
-    record_finish(c, cls, g, out);
-    return 1;
+    return classify_with_gradient(c, grad, cls, g, 1, out);
 }
 
 /* ---- the streaming pass -------------------------------------------------------
