@@ -14,31 +14,27 @@
 
 /* The large buffers (the encodings, the classified records, the volume)
    are written once, front to back, soon after they are allocated: with
-   4 KB pages the first touch of each page is a fault (writing 4 MB of new
-   memory here: 9 ms in 4 KB pages, 0.3 ms in huge pages). Where
-   the kernel gives transparent huge pages on request, ask for them: from
-   512 KB up, the buffer rounded up to whole huge pages, so that its tail
-   is one too. The rounding costs resident memory (less than 2 MB a
-   buffer; the first touch of a huge page brings in all of it): peak
-   +0.8 MB on brainsmall (15.2 MB), +7.7 MB on Colin27 (210 MB). Fresh
-   processes rendering once, medians: brainsmall 2036 -> 1267 faults,
-   35.5 -> 31.0 ms; Colin27 5589 -> 2236 faults, 639 -> 582 ms. (Huge
-   pages from 2 MB, their tails in 4 KB pages, had been the first step:
-   Colin27's preparation 7746 -> 5199 faults.) */
-#define HUGE_PAGE ((size_t)2 << 20)
-#define HUGE_AT_LEAST ((size_t)512 << 10)
+   4 KB pages the first touch of each page is a fault, a fifth of the
+   preparation time of a 35 M-voxel volume on a virtual machine. Where the
+   kernel gives transparent huge pages on request, ask for them: one fault
+   per 2 MB. From 2 MB up, the least a huge page can back (the advice
+   covers the buffer only, so no huge page reaches past its end and its
+   tail stays in 4 KB pages; peak resident memory unchanged): Colin27's
+   first preparation made 7746 faults with the line at 8 MB and 5199 at
+   2 MB, 236 -> 212 ms on one thread, 153 -> 121 ms on two. */
+#define HUGE_ALIGN ((size_t)2 << 20)
+#define HUGE_AT_LEAST ((size_t)2 << 20)
 
 static void *default_alloc(void *user, size_t size)
 {
     (void)user;
 #ifdef MADV_HUGEPAGE
-    if (size >= HUGE_AT_LEAST && size <= SIZE_MAX - HUGE_PAGE) {
-        const size_t whole = (size + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    if (size >= HUGE_AT_LEAST) {
         void *p = NULL;
-        if (posix_memalign(&p, HUGE_PAGE, whole) != 0)
+        if (posix_memalign(&p, HUGE_ALIGN, size) != 0)
             return NULL;
         /* advice only: a kernel without it leaves 4 KB pages */
-        (void)madvise(p, whole, MADV_HUGEPAGE);
+        (void)madvise(p, size, MADV_HUGEPAGE);
         return p;
     }
 #endif
