@@ -6,6 +6,7 @@
  * strictly; every failure is one line on stderr and an exit status from
  * sysexits(3), so that scripts can tell a typo from a bad file.
  */
+#define _DEFAULT_SOURCE /* MADV_HUGEPAGE */
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>
@@ -17,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -35,6 +37,48 @@
 #define WINDOW_ALPHA 0.5 /* --window/--level: the ramp's opacity at L+W/2 */
 #define INFO_BINS 32
 #define INFO_BAR 40      /* characters of the longest histogram bar */
+
+/*
+ * The CLI's allocator, through the library's seam (sw_context_create):
+ * the CLI makes one renderer and renders with it until it exits, so its
+ * large buffers (the volume, the encodings, the frame) are written once,
+ * soon after they are made, and not made again. With 4 KB pages the first
+ * touch of each page is a fault (writing 4 MB of new memory here: 9 ms in
+ * 4 KB pages, 0.3 ms in huge pages), so from CLI_HUGE_AT_LEAST it asks for
+ * transparent huge pages, the size rounded up to whole ones (less than
+ * 2 MB more a buffer, resident once touched). The library's default
+ * allocator does so only from 2 MB and without rounding: a program that
+ * makes renderers again and again has glibc keep its freed smaller blocks
+ * for the next, where huge ones go back to the kernel and come back
+ * zeroed (brainsmall's preparation in such a loop: 6.9 -> 14.0 ms).
+ */
+#define CLI_HUGE_PAGE ((size_t)2 << 20)
+#define CLI_HUGE_AT_LEAST ((size_t)512 << 10)
+
+static void *cli_alloc(void *user, size_t size)
+{
+    (void)user;
+#ifdef MADV_HUGEPAGE
+    if (size >= CLI_HUGE_AT_LEAST && size <= SIZE_MAX - CLI_HUGE_PAGE) {
+        const size_t whole = (size + CLI_HUGE_PAGE - 1) & ~(CLI_HUGE_PAGE - 1);
+        void *p = NULL;
+        if (posix_memalign(&p, CLI_HUGE_PAGE, whole) != 0)
+            return NULL;
+        /* advice only: a kernel without it leaves 4 KB pages */
+        (void)madvise(p, whole, MADV_HUGEPAGE);
+        return p;
+    }
+#endif
+    return malloc(size ? size : 1);
+}
+
+static void cli_release(void *user, void *ptr)
+{
+    (void)user;
+    free(ptr);
+}
+
+static const sw_allocator cli_allocator = {cli_alloc, cli_release, NULL};
 
 /* This text is also the usage section of README.md, verbatim. */
 static const char usage_text[] =
@@ -1341,7 +1385,7 @@ static int run_info(const options *o)
     unsigned i;
     int rc = 0;
 
-    st = sw_context_create(NULL, &ctx);
+    st = sw_context_create(&cli_allocator, &ctx);
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
         return cli_exit_for(st);
@@ -1425,7 +1469,7 @@ static int run(const options *o, const pattern *pat)
     sf.tmp = NULL;
     if (o->stats_path != NULL && (rc = stats_open(o->stats_path, &sf)) != 0)
         return rc;
-    st = sw_context_create(NULL, &ctx);
+    st = sw_context_create(&cli_allocator, &ctx);
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
         stats_abandon(&sf);
@@ -1475,9 +1519,9 @@ static int run(const options *o, const pattern *pat)
     frame.rgba_stride = (size_t)o->width * 4;
     frame.depth_stride = o->width;
     frame.depth_threshold = o->depth_threshold;
-    frame.rgba = malloc(pixels * 4 * sizeof(float));
+    frame.rgba = cli_alloc(NULL, pixels * 4 * sizeof(float));
     if (o->depth)
-        frame.depth = malloc(pixels * sizeof(float));
+        frame.depth = cli_alloc(NULL, pixels * sizeof(float));
     ms = malloc(count * sizeof(*ms));
     name = malloc(name_size);
     if (frame.rgba == NULL || (o->depth && frame.depth == NULL) || ms == NULL ||
