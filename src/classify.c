@@ -1268,7 +1268,6 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         ctx_free(ctx, g.first);
     }
     c->nontransparent = total;
-    (void)n;
 
 done:
     if (job.arena != NULL)
