@@ -550,6 +550,13 @@ typedef struct sw_render_options {
     double min_opacity; /* a voxel at or below this opacity is transparent */
     double max_opacity; /* a ray stops when its opacity passes this        */
     sw_composite composite;
+    /* 0 (the default): sw_renderer_create encodes the classified volume
+       along all three axes. 1: along z only, and along x or y when a frame
+       first looks along it: a program that renders one view (the CLI)
+       makes one or two encodings of three, and the first frame along a
+       new axis pays for its making (sw_stats.encode_ms counts it). Label
+       volumes always get all three at once. */
+    int encode_on_demand;
     /* shading and output: may change between frames (sw_renderer_set_options) */
     int shading;        /* 0 or 1                                          */
     unsigned nlights;   /* 1..SW_MAX_LIGHTS when shading                   */
@@ -597,7 +604,8 @@ typedef struct sw_render_options {
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
-   SW_COMPOSITE_AUTO compositing; black background; threads 0;
+   SW_COMPOSITE_AUTO compositing; all three encodings at once
+   (encode_on_demand 0); black background; threads 0;
    SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
 void sw_render_options_init(sw_render_options *opts);
 
@@ -697,13 +705,14 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view,
 
 typedef struct sw_stats {
     double classify_ms;  /* normals, opacities and ruler steps           */
-    double encode_ms;    /* run-length encoding of the three axes        */
+    double encode_ms;    /* run-length encoding of the axes made so far  */
     double render_ms;    /* last frame: compositing plus warp            */
     double composite_ms; /* last frame: compositing alone                */
     double warp_ms;      /* last frame: warp alone                       */
     uint64_t voxels;
     uint64_t nontransparent_voxels;
-    uint64_t rle_bytes;  /* all three encodings                          */
+    uint64_t rle_bytes;  /* the encodings made so far (all three unless
+                            encode_on_demand)                            */
     unsigned threads;    /* threads used by the last frame               */
     unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame     */
     uint32_t ruler_length;   /* marks before the ruler reads as opaque    */

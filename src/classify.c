@@ -1502,19 +1502,24 @@ void classify_release_dense(sw_context *ctx, classified *c)
     ctx_free(ctx, c->values);
     ctx_free(ctx, c->alpha);
     ctx_free(ctx, c->normal);
-    ctx_free(ctx, c->bits);
     ctx_free(ctx, c->records);
     c->values = NULL;
     c->alpha = NULL;
     c->normal = NULL;
-    c->bits = NULL;
     c->records = NULL;
     c->shape = NULL;
+}
+
+void classify_release_bits(sw_context *ctx, classified *c)
+{
+    ctx_free(ctx, c->bits);
+    c->bits = NULL;
 }
 
 void classify_free(sw_context *ctx, classified *c)
 {
     classify_release_dense(ctx, c);
+    classify_release_bits(ctx, c);
     ctx_free(ctx, c->class_rgb);
     ctx_free(ctx, c->class_alpha);
     ctx_free(ctx, c->step_code);

@@ -252,8 +252,10 @@ static inline uint16_t classify_code(const classified *c, double opacity)
     return c->step_code[ruler_step(&c->ruler, opacity)];
 }
 
-/* Free the dense arrays once the encodings are built. */
+/* Free the dense arrays once the encodings are built, and the visibility
+   bits once the x and y encodings are (rle_encode_axes reads them). */
 void classify_release_dense(sw_context *ctx, classified *c);
+void classify_release_bits(sw_context *ctx, classified *c);
 void classify_free(sw_context *ctx, classified *c);
 
 #endif /* SW_CLASSIFY_H */

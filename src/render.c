@@ -322,6 +322,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
     sw_renderer *r;
     sw_status st;
     double t0, t1, t2;
+    int on_demand;
     unsigned a;
 
     if (ctx == NULL || vol == NULL || opts == NULL || out == NULL)
@@ -357,7 +358,10 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
         return st;
     }
     t1 = ctx_now_ms();
-    st = rle_encode_all(ctx, &r->cls, r->rle, r->pool, 1);
+    /* on demand: z now (x and y are made from it), x and y by the first
+       frame along them (ensure_encoding), which needs the bits kept */
+    on_demand = opts->encode_on_demand && r->cls.bits != NULL;
+    st = rle_encode_axes(ctx, &r->cls, r->rle, on_demand ? 4u : 7u, r->pool, 1);
     if (st != SW_OK) {
         sw_renderer_destroy(r);
         return st;
@@ -366,6 +370,8 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
        the caller's to measure */
     t2 = ctx_now_ms();
     classify_release_dense(ctx, &r->cls);
+    if (!on_demand)
+        classify_release_bits(ctx, &r->cls);
     if ((st = color_setup(r)) != SW_OK) {
         sw_renderer_destroy(r);
         return st;
@@ -376,7 +382,8 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
     r->stats.voxels = volume_voxels(vol);
     r->stats.nontransparent_voxels = r->cls.nontransparent;
     for (a = 0; a < 3; a++)
-        r->stats.rle_bytes += rle_bytes(&r->rle[a]);
+        if (r->rle[a].voxels != NULL)
+            r->stats.rle_bytes += rle_bytes(&r->rle[a]);
     r->stats.threads = parallel_threads(opts->threads);
     r->stats.ruler_length = r->cls.ruler.length;
     r->stats.ruler_base = r->cls.ruler.base;
@@ -439,6 +446,25 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     return SW_OK;
 }
 
+/* The encoding along axis, made now if the renderer encodes on demand
+   and no frame has looked along it yet; the bits go once x and y are
+   both made. */
+static sw_status ensure_encoding(sw_renderer *r, unsigned axis)
+{
+    double t0;
+    sw_status st;
+    if (r->rle[axis].voxels != NULL)
+        return SW_OK;
+    t0 = ctx_now_ms();
+    if ((st = rle_encode_axes(r->ctx, &r->cls, r->rle, 1u << axis, r->pool, 1)) != SW_OK)
+        return st;
+    r->stats.encode_ms += ctx_now_ms() - t0;
+    r->stats.rle_bytes += rle_bytes(&r->rle[axis]);
+    if (r->rle[0].voxels != NULL && r->rle[1].voxels != NULL)
+        classify_release_bits(r->ctx, &r->cls);
+    return SW_OK;
+}
+
 static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
 {
     if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
@@ -467,6 +493,9 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
                         target->height, &f);
     if (st != SW_OK)
         return st;
+    if ((st = ensure_encoding(r, f.axis)) != SW_OK)
+        return st;
+    t0 = ctx_now_ms(); /* a frame's time leaves out an encoding's making */
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)

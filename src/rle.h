@@ -61,6 +61,15 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
 struct parallel_pool;
 sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
                          struct parallel_pool *pool, unsigned nthreads);
+
+/* The same for the axes of mask `axes` (bit a: axis a) that out does not
+   hold yet (an encoding is held once its voxels are; out zeroed before
+   the first call), and the z encoding whatever the mask, since x and y
+   are filled from it. x and y also read c->bits, which the caller keeps
+   until both are made (label volumes, without it, take all three at
+   once). On failure only what this call made is freed. */
+sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], unsigned axes,
+                          struct parallel_pool *pool, unsigned nthreads);
 void rle_free(sw_context *ctx, rle_volume *r);
 
 /* Bytes held by an encoding. */

@@ -56,6 +56,8 @@ typedef struct build_job {
     uint32_t *count_runs[3];
     scan_cursor *cursor[2];  /* per scanline of x and y, being filled    */
     uint32_t x_items;        /* the x encoding's work items (strips)      */
+    uint32_t item_lo, item_hi; /* stage_xy's items: x strips [0, x_items),
+                                then y rows; the axes being built's     */
     int fill;                /* 0: count, 1: fill                        */
     parallel_counter next;
 } build_job;
@@ -464,12 +466,11 @@ static void stage_xy(void *arg, unsigned thread)
     const int v3 = job->c->isa == SW_ISA_AVX2;
     const voxel_format f = job->c->format;
     const int format = f == VOXEL_NARROW ? 0 : f == VOXEL_PACKED ? 1 : 2;
-    const uint32_t items = job->x_items + job->c->dims[1];
     uint32_t item;
     (void)thread;
     /* both encodings in one pass (one wake-up of the workers, not two),
        the x strips first: they are the larger items */
-    while ((item = parallel_next(&job->next, 1)) < items) {
+    while ((item = job->item_lo + parallel_next(&job->next, 1)) < job->item_hi) {
         const int along_x = item < job->x_items;
         const uint32_t at = along_x ? item : item - job->x_items;
         if (job->fill)
@@ -532,39 +533,43 @@ static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
     return SW_OK;
 }
 
-sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
-                         parallel_pool *pool, unsigned nthreads)
+sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], unsigned axes,
+                          parallel_pool *pool, unsigned nthreads)
 {
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
-    size_t nrows = (size_t)ny * nz, nmax, words;
+    size_t nrows = (size_t)ny * nz, words;
     build_job job;
     sw_status st = SW_OK;
-    unsigned a;
+    unsigned a, made = 0, xy;
     size_t s;
 
     memset(&job, 0, sizeof(job));
-    memset(out, 0, 3 * sizeof(*out));
     for (a = 0; a < 3; a++) {
         unsigned ai, aj, ak;
+        if (out[a].voxels != NULL)
+            continue;
+        /* not held (never made, or freed by a failed call) */
+        memset(&out[a], 0, sizeof(out[a]));
         rle_axes(a, &ai, &aj, &ak);
         out[a].axis = a;
         out[a].ni = c->dims[ai];
         out[a].nj = c->dims[aj];
         out[a].nk = c->dims[ak];
     }
+    /* x and y still to make: bit 0 x, bit 1 y */
+    xy = axes & 3u & ~((out[0].voxels != NULL ? 1u : 0u) | (out[1].voxels != NULL ? 2u : 0u));
     job.c = c;
     job.rle = out;
     job.row_words = ((size_t)nx + 63) / 64;
-    /* the largest scanline count of the three encodings */
-    nmax = nrows;
-    if ((size_t)nx * nz > nmax)
-        nmax = (size_t)nx * nz;
-    if ((size_t)nx * ny > nmax)
-        nmax = (size_t)nx * ny;
     if (!checked_mul_size(job.row_words, nrows, &words))
         return ctx_fail(ctx, SW_ERR_LIMIT, "visibility bits: volume too large");
+    if (out[2].voxels != NULL && xy == 0)
+        return SW_OK;
     /* the streaming classification made the bits; label volumes have
-       dense opacities to make them from */
+       dense opacities to make them from (and make every encoding at
+       once: their opacities do not outlive the renderer's making) */
+    if (c->bits == NULL && c->alpha == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "the encodings: the visibility is gone");
     job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
     if (job.bits == NULL) {
         st = ctx_fail_nomem(ctx, "the visibility bits", words * 8);
@@ -573,12 +578,14 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     job.x_items = (nx + XY_STRIP - 1) / XY_STRIP;
     for (a = 0; a < 3; a++) {
         const size_t nscan = (size_t)out[a].nj * out[a].nk;
+        if (a < 2 ? (xy >> a & 1u) == 0 : out[2].voxels != NULL)
+            continue;
         job.count_voxels[a] = ctx_calloc_array(ctx, nscan, sizeof(uint32_t));
         job.count_runs[a] = ctx_calloc_array(ctx, nscan, sizeof(uint32_t));
         if (a < 2)
             job.cursor[a] = ctx_alloc_array(ctx, nscan, sizeof(scan_cursor));
         if (!job.count_voxels[a] || !job.count_runs[a] || (a < 2 && !job.cursor[a])) {
-            st = ctx_fail_nomem(ctx, "the encoder's working arrays", nmax * 52);
+            st = ctx_fail_nomem(ctx, "the encoder's working arrays", nscan * 20);
             goto done;
         }
     }
@@ -586,35 +593,46 @@ sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
     if (c->bits == NULL)
         run_stage(pool, nthreads, ctx, stage_bits, &job);
 
-    /* z: count, lay out, fill */
-    job.fill = 0;
-    run_stage(pool, nthreads, ctx, stage_z, &job);
-    c->records_in_place = c->records != NULL;
-    if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows, c->format,
-                     &c->records)) != SW_OK)
-        goto done;
-    job.fill = 1;
-    run_stage(pool, nthreads, ctx, stage_z, &job);
-
-    /* x and y: count from the bits, lay out, append the z records */
-    job.fill = 0;
-    run_stage(pool, nthreads, ctx, stage_xy, &job);
-    for (a = 0; a < 2; a++) {
-        const size_t nscan = (size_t)out[a].nj * out[a].nk;
-        if ((st = layout(ctx, &out[a], job.count_runs[a], job.count_voxels[a], nscan,
-                         c->format, NULL)) != SW_OK)
+    if (out[2].voxels == NULL) {
+        /* z: count, lay out, fill */
+        job.fill = 0;
+        run_stage(pool, nthreads, ctx, stage_z, &job);
+        c->records_in_place = c->records != NULL;
+        made |= 4u;
+        if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows,
+                         c->format, &c->records)) != SW_OK)
             goto done;
-        for (s = 0; s < nscan; s++) {
-            job.cursor[a][s].run = out[a].run_start[s];
-            job.cursor[a][s].voxel = out[a].voxel_start[s];
-            job.cursor[a][s].end = 0;
-            job.cursor[a][s].gap = job.cursor[a][s].len = 0;
-        }
+        job.fill = 1;
+        run_stage(pool, nthreads, ctx, stage_z, &job);
     }
-    job.fill = 1;
-    run_stage(pool, nthreads, ctx, stage_xy, &job);
+
+    if (xy != 0) {
+        /* x and y: count from the bits, lay out, append the z records */
+        job.item_lo = xy & 1u ? 0 : job.x_items;
+        job.item_hi = xy & 2u ? job.x_items + ny : job.x_items;
+        job.fill = 0;
+        run_stage(pool, nthreads, ctx, stage_xy, &job);
+        for (a = 0; a < 2; a++) {
+            const size_t nscan = (size_t)out[a].nj * out[a].nk;
+            if ((xy >> a & 1u) == 0)
+                continue;
+            made |= 1u << a;
+            if ((st = layout(ctx, &out[a], job.count_runs[a], job.count_voxels[a], nscan,
+                             c->format, NULL)) != SW_OK)
+                goto done;
+            for (s = 0; s < nscan; s++) {
+                job.cursor[a][s].run = out[a].run_start[s];
+                job.cursor[a][s].voxel = out[a].voxel_start[s];
+                job.cursor[a][s].end = 0;
+                job.cursor[a][s].gap = job.cursor[a][s].len = 0;
+            }
+        }
+        job.fill = 1;
+        run_stage(pool, nthreads, ctx, stage_xy, &job);
+    }
     for (a = 0; a < 3 && st == SW_OK; a++)
-        st = rle_index_slices(ctx, &out[a]);
+        if (made >> a & 1u)
+            st = rle_index_slices(ctx, &out[a]);
 
 done:
     if (job.bits != c->bits)
@@ -625,8 +643,17 @@ done:
         if (a < 2)
             ctx_free(ctx, job.cursor[a]);
     }
+    /* what this call made, and only that, goes on failure */
     if (st != SW_OK)
         for (a = 0; a < 3; a++)
-            rle_free(ctx, &out[a]);
+            if (made >> a & 1u)
+                rle_free(ctx, &out[a]);
     return st;
+}
+
+sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
+                         parallel_pool *pool, unsigned nthreads)
+{
+    memset(out, 0, 3 * sizeof(*out));
+    return rle_encode_axes(ctx, c, out, 7u, pool, nthreads);
 }

@@ -460,6 +460,50 @@ static void test_threads_give_identical_images(void **state)
     sw_volume_destroy(vol);
 }
 
+static void test_encoding_on_demand(void **state)
+{
+    /* views along z, x, y and z again, each principal axis's encoding
+       made by its first frame: the same bytes as a renderer that made
+       all three at once, and the same sizes once all three are made */
+    static const double views[][2] = {{10, 5}, {80, 10}, {20, 75}, {-5, 0}, {100, 30}};
+    sw_volume *vol = blobs(40);
+    sw_transfer *tf = blob_tf();
+    sw_render_options o;
+    sw_renderer *eager, *lazy;
+    sw_stats se, sl;
+    uint8_t *a = malloc(120 * 90 * 4), *b = malloc(120 * 90 * 4);
+    unsigned i, t;
+    (void)state;
+    for (t = 1; t <= 2; t++) {
+        sw_render_options_init(&o);
+        o.threads = t;
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &eager), SW_OK);
+        o.encode_on_demand = 1;
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &lazy), SW_OK);
+        sw_renderer_get_stats(eager, &se);
+        sw_renderer_get_stats(lazy, &sl);
+        /* z alone so far */
+        assert_true(sl.rle_bytes > 0 && sl.rle_bytes < se.rle_bytes / 2);
+        for (i = 0; i < sizeof(views) / sizeof(views[0]); i++) {
+            sw_view v;
+            sw_view_init(&v);
+            v.azimuth = views[i][0];
+            v.elevation = views[i][1];
+            assert_int_equal(sw_render(eager, &v, 120, 90, a, 120 * 4), SW_OK);
+            assert_int_equal(sw_render(lazy, &v, 120, 90, b, 120 * 4), SW_OK);
+            assert_memory_equal(a, b, 120 * 90 * 4);
+        }
+        sw_renderer_get_stats(lazy, &sl);
+        assert_true(sl.rle_bytes == se.rle_bytes);
+        sw_renderer_destroy(eager);
+        sw_renderer_destroy(lazy);
+    }
+    free(a);
+    free(b);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 static void test_instruction_sets_give_identical_images(void **state)
 {
     /* every kernel and path, with the baseline loops and the x86-64-v3
@@ -1160,14 +1204,15 @@ static void test_bad_arguments(void **state)
 /* Each allocation of the making of a renderer and its first frame failed
    in turn: every failure is SW_ERR_NOMEM and leaves nothing allocated.
    With labels, a label volume, whose classification keeps dense opacities
-   and whose encoder makes its own visibility bits. */
-static void allocation_failures(int labels)
+   and whose encoder makes its own visibility bits. With on_demand, the
+   encodings made on demand, by frames along z, x and y. */
+static void allocation_failures(int labels, int on_demand)
 {
     static const char table[] = "1 skin 220 180 150 90\n2 bone 240 240 240 255\n";
     enum { N = 12 };
     uint8_t ids[N * N * N];
     long k;
-    int completed = 0, x, y, z;
+    int completed = 0, retries = 0, x, y, z;
     for (z = 0; z < N; z++)
         for (y = 0; y < N; y++)
             for (x = 0; x < N; x++) {
@@ -1175,7 +1220,7 @@ static void allocation_failures(int labels)
                                (z - N / 2) * (z - N / 2);
                 ids[(z * N + y) * N + x] = d2 < 9 ? 2 : d2 < 25 ? 1 : 0;
             }
-    for (k = 1; k < 200 && !completed; k++) {
+    for (k = 1; k < 400 && !completed; k++) {
         tu_counter count;
         sw_allocator a = tu_counting_allocator(&count);
         sw_context *c;
@@ -1187,12 +1232,14 @@ static void allocation_failures(int labels)
         sw_view v;
         uint8_t img[24 * 24 * 4];
         sw_status st;
+        int retried = 0;
 
         count.fail_at = k;
         if (sw_context_create(&a, &c) != SW_OK)
             continue;
         sw_render_options_init(&o);
         o.threads = 1;
+        o.encode_on_demand = on_demand;
         if (labels) {
             sw_volume_desc d;
             sw_volume_desc_init(&d);
@@ -1214,9 +1261,28 @@ static void allocation_failures(int labels)
         sw_view_init(&v);
         if (st == SW_OK)
             st = sw_render(r, &v, 24, 24, img, 24 * 4);
-        if (st == SW_OK)
-            completed = 1;
-        else
+        if (st == SW_OK && on_demand) {
+            /* along x, then y; a frame that failed leaves the renderer
+               whole, and the same frame then succeeds (only the k-th
+               allocation fails) */
+            static const double views[2][2] = {{90, 0}, {0, 90}};
+            int i;
+            for (i = 0; i < 2 && st == SW_OK; i++) {
+                v.azimuth = views[i][0];
+                v.elevation = views[i][1];
+                st = sw_render(r, &v, 24, 24, img, 24 * 4);
+                if (st != SW_OK) {
+                    assert_int_equal(st, SW_ERR_NOMEM);
+                    retried = 1;
+                    st = sw_render(r, &v, 24, 24, img, 24 * 4);
+                    assert_int_equal(st, SW_OK);
+                }
+            }
+        }
+        retries += retried;
+        if (st == SW_OK && !retried)
+            completed = 1; /* no allocation failed: every one was tried */
+        else if (st != SW_OK)
             assert_int_equal(st, SW_ERR_NOMEM);
         sw_renderer_destroy(r);
         sw_labels_destroy(lab);
@@ -1226,18 +1292,28 @@ static void allocation_failures(int labels)
         assert_int_equal(count.allocs, count.releases);
     }
     assert_true(completed);
+    /* the walk reached the later frames' allocations (on demand, a
+       scalar volume's x and y encodings among them), each failure retried */
+    assert_true(on_demand ? retries > 0 : retries == 0);
 }
 
 static void test_allocation_failures(void **state)
 {
     (void)state;
-    allocation_failures(0);
+    allocation_failures(0, 0);
 }
 
 static void test_label_allocation_failures(void **state)
 {
     (void)state;
-    allocation_failures(1);
+    allocation_failures(1, 0);
+}
+
+static void test_allocation_failures_on_demand(void **state)
+{
+    (void)state;
+    allocation_failures(0, 1);
+    allocation_failures(1, 1); /* labels: all three at once regardless */
 }
 
 int main(void)
@@ -1250,6 +1326,7 @@ int main(void)
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),
         cmocka_unit_test(test_threads_give_identical_images),
+        cmocka_unit_test(test_encoding_on_demand),
         cmocka_unit_test(test_instruction_sets_give_identical_images),
         cmocka_unit_test(test_depth_of_a_sphere),
         cmocka_unit_test(test_writes_stay_in_the_image),
@@ -1263,6 +1340,7 @@ int main(void)
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_label_allocation_failures),
+        cmocka_unit_test(test_allocation_failures_on_demand),
     };
     return cmocka_run_group_tests_name("render", tests, tu_context_setup, tu_context_teardown);
 }

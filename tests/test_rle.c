@@ -192,18 +192,32 @@ static void assert_same_encoding(const rle_volume *a, const rle_volume *b)
 }
 
 /* The three encodings of the streaming pass on `threads` threads against
-   the voxel-by-voxel reference encoder's. */
+   the voxel-by-voxel reference encoder's: all at once, and one by one as
+   a renderer encoding on demand makes them (z alone, then x and y, in an
+   order that depends on threads). */
 static void assert_encodings_match_reference(classified *c, unsigned threads)
 {
-    rle_volume fast[3];
+    rle_volume fast[3], lazy[3];
+    const unsigned first = threads % 2 ? 0 : 1;
     unsigned axis;
     assert_int_equal(rle_encode_all(ctx, c, fast, NULL, threads), SW_OK);
+    memset(lazy, 0, sizeof(lazy));
+    assert_int_equal(rle_encode_axes(ctx, c, lazy, 4u, NULL, threads), SW_OK);
+    assert_null(lazy[0].voxels);
+    assert_null(lazy[1].voxels);
+    assert_int_equal(rle_encode_axes(ctx, c, lazy, 1u << first, NULL, threads), SW_OK);
+    assert_null(lazy[1 - first].voxels);
+    assert_int_equal(rle_encode_axes(ctx, c, lazy, 1u << (1 - first), NULL, threads), SW_OK);
+    /* all held: nothing more to make */
+    assert_int_equal(rle_encode_axes(ctx, c, lazy, 7u, NULL, threads), SW_OK);
     for (axis = 0; axis < 3; axis++) {
         rle_volume slow;
         assert_int_equal(rle_encode(ctx, c, axis, &slow), SW_OK);
         assert_same_encoding(&slow, &fast[axis]);
+        assert_same_encoding(&slow, &lazy[axis]);
         rle_free(ctx, &slow);
         rle_free(ctx, &fast[axis]);
+        rle_free(ctx, &lazy[axis]);
     }
 }
 
