@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "testutil.h"
 
@@ -536,7 +537,7 @@ static void test_outputs(void **state)
 static void test_output_errors(void **state)
 {
     const char *dir = *state;
-    char png[1024], exr[1024], plain[1024], under[2048], pat[1024];
+    char png[1024], exr[1024], plain[1024], under[2048], pat[2048];
     result r;
 
     snprintf(png, sizeof(png), "%s", tu_path(dir, "o.png"));
@@ -597,6 +598,29 @@ static void test_output_errors(void **state)
     assert_error(&r, 73, "none/o.png");
     done(&r);
     assert_int_equal(tu_count_entries(dir), 1); /* plain */
+
+    /* a turntable whose third frame cannot be made, while the fourth is
+       rendering as the third is written: 73 naming it, the frames before
+       it whole, none after, no temporary and no statistics left */
+    {
+        char sub[1024], stats[1024], blocked[1100];
+        snprintf(sub, sizeof(sub), "%s", tu_path(dir, "turn"));
+        assert_int_equal(mkdir(sub, 0755), 0);
+        snprintf(blocked, sizeof(blocked), "%s/t_2.png", sub);
+        assert_int_equal(mkdir(blocked, 0755), 0); /* a folder where it goes */
+        snprintf(pat, sizeof(pat), "%s/t_%%d.png", sub);
+        snprintf(stats, sizeof(stats), "%s", tu_path(dir, "turn.json"));
+        r = sw("--demo", "--size", "24x16", "--turntable", "5", "-o", pat, "--stats",
+               stats, "--stats-per-frame", "--quiet", NULL);
+        assert_error(&r, 73, "t_2.png");
+        done(&r);
+        snprintf(blocked, sizeof(blocked), "%s/t_0.png", sub);
+        check_png_size(blocked, 24, 16);
+        snprintf(blocked, sizeof(blocked), "%s/t_1.png", sub);
+        check_png_size(blocked, 24, 16);
+        assert_int_equal(tu_count_entries(sub), 3); /* t_0, t_1, the folder t_2 */
+        assert_false(tu_exists(stats));
+    }
 }
 
 /* Frames split into ranges are the same files, byte for byte, as the whole

@@ -1445,6 +1445,71 @@ static int run_info(const options *o)
     return rc;
 }
 
+/*
+ * A frame written while the next one renders. Rendering keeps every core
+ * busy for a few milliseconds, and PNG encoding one core for longer (22 ms
+ * for a 512x512 frame of Colin27 against a 10 ms render on two threads),
+ * so a turntable writes each frame on a thread of its own while the next
+ * renders into a second buffer. The writer has a context of its own (the
+ * renderer's reports its errors), and the frames' statistics and progress
+ * are reported in order once each write is joined. The signals that
+ * write_image holds off stay held in the rendering thread too while a
+ * write is in flight, so that none ends the process with a temporary file
+ * left behind.
+ */
+typedef struct frame_write {
+    pthread_t thread;
+    int active;            /* started and not yet joined                 */
+    int in_place;          /* written by the rendering thread instead    */
+    int rc;                /* write_image's                              */
+    sw_context *ctx;
+    const options *o;
+    const sw_image_meta *meta;
+    sw_frame frame;
+    char *name;
+    sw_stats stats;        /* the frame's, for the per-frame statistics  */
+    sw_view view;
+    unsigned index;
+    double ms;
+    sigset_t old_mask;     /* the rendering thread's before the write    */
+} frame_write;
+
+static void *frame_write_main(void *arg)
+{
+    frame_write *w = arg;
+    const double t0 = now_ms();
+    w->rc = write_image(w->ctx, w->o, w->name, &w->frame, w->meta);
+    w->ms = now_ms() - t0;
+    return NULL;
+}
+
+static void frame_write_start(frame_write *w)
+{
+    sigset_t hold;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigaddset(&hold, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &hold, &w->old_mask);
+    w->active = 1;
+    /* no thread to be had: the write, here and now */
+    w->in_place = pthread_create(&w->thread, NULL, frame_write_main, w) != 0;
+    if (w->in_place)
+        frame_write_main(w);
+}
+
+/* Wait for the write in flight, if any; its status. */
+static int frame_write_join(frame_write *w)
+{
+    if (!w->active)
+        return 0;
+    if (!w->in_place)
+        pthread_join(w->thread, NULL);
+    pthread_sigmask(SIG_SETMASK, &w->old_mask, NULL);
+    w->active = 0;
+    return w->rc;
+}
+
 static int run(const options *o, const pattern *pat)
 {
     sw_context *ctx = NULL;
@@ -1453,19 +1518,22 @@ static int run(const options *o, const pattern *pat)
     sw_renderer *r = NULL;
     sw_stats stats;
     stats_file sf;
-    sw_frame frame;
+    sw_frame frame, frames[2];
+    frame_write w;
     sw_image_meta meta;
     progress prog;
     char software[64];
     double *ms = NULL;
     size_t name_size = strlen(o->output) + 128;
     size_t pixels = (size_t)o->width * o->height; /* <= 2^28 */
-    char *name = NULL;
+    char *name = NULL, *names[2] = {NULL, NULL};
     sw_status st;
-    int rc = 0;
+    int rc = 0, overlap;
     unsigned count = o->last - o->first + 1, k;
 
     memset(&frame, 0, sizeof(frame));
+    memset(frames, 0, sizeof(frames));
+    memset(&w, 0, sizeof(w));
 
     memset(&stats, 0, sizeof(stats));
     sf.f = NULL;
@@ -1534,17 +1602,31 @@ static int run(const options *o, const pattern *pat)
         rc = EXIT_SOFTWARE;
         goto done;
     }
+    /* frames written while the next renders: a second buffer, a second
+       name and the writer's context; without them, one after the other */
+    frames[0] = frames[1] = frame;
+    frames[1].rgba = frames[1].depth = NULL; /* its own, or none */
+    names[0] = name;
+    overlap = count > 1;
+    if (overlap) {
+        frames[1].rgba = cli_alloc(NULL, pixels * 4 * sizeof(float));
+        frames[1].depth = o->depth ? cli_alloc(NULL, pixels * sizeof(float)) : NULL;
+        names[1] = malloc(name_size);
+        overlap = frames[1].rgba != NULL && (!o->depth || frames[1].depth != NULL) &&
+                  names[1] != NULL && sw_context_create(&cli_allocator, &w.ctx) == SW_OK;
+    }
     snprintf(software, sizeof(software), "shearwarp %s", sw_version());
     meta.software = software;
     meta.command_line = o->command_line;
 
     progress_start(&prog, count, !o->quiet && count > 1 && isatty(2));
     for (k = 0; k < count; k++) {
-        unsigned i = o->first + k;
+        const unsigned i = o->first + k, b = overlap ? k & 1u : 0u;
         sw_view view = frame_view(o, i);
         double t0;
 
-        st = sw_render_frame(r, &view, &frame);
+        /* buffer b is free: the write in flight, if any, is the other's */
+        st = sw_render_frame(r, &view, &frames[b]);
         if (st != SW_OK) {
             rc = fail_lib(ctx, st);
             goto done;
@@ -1552,18 +1634,44 @@ static int run(const options *o, const pattern *pat)
         sw_renderer_get_stats(r, &stats);
         ms[k] = stats.render_ms;
         if (pat->conv == 0)
-            snprintf(name, name_size, "%s", o->output);
-        else if (!pattern_format(o->output, pat, i, name, name_size)) {
+            snprintf(names[b], name_size, "%s", o->output);
+        else if (!pattern_format(o->output, pat, i, names[b], name_size)) {
             say("%s: frame name too long", o->output);
             rc = EXIT_USAGE;
             goto done;
         }
+        if (overlap) {
+            /* the previous frame's write done, this one's started */
+            if ((rc = frame_write_join(&w)) != 0)
+                goto done;
+            if (k > 0) {
+                if (o->stats_per_frame)
+                    write_frame_json(sf.f, o, &w.stats, w.index, &w.view, w.name, w.ms);
+                progress_update(&prog, k);
+            }
+            w.o = o;
+            w.meta = &meta;
+            w.frame = frames[b];
+            w.name = names[b];
+            w.stats = stats;
+            w.view = view;
+            w.index = i;
+            frame_write_start(&w);
+            continue;
+        }
         t0 = now_ms();
-        if ((rc = write_image(ctx, o, name, &frame, &meta)) != 0)
+        if ((rc = write_image(ctx, o, names[b], &frames[b], &meta)) != 0)
             goto done;
         if (o->stats_per_frame)
-            write_frame_json(sf.f, o, &stats, i, &view, name, now_ms() - t0);
+            write_frame_json(sf.f, o, &stats, i, &view, names[b], now_ms() - t0);
         progress_update(&prog, k + 1);
+    }
+    if (overlap) {
+        if ((rc = frame_write_join(&w)) != 0)
+            goto done;
+        if (o->stats_per_frame)
+            write_frame_json(sf.f, o, &w.stats, w.index, &w.view, w.name, w.ms);
+        progress_update(&prog, count);
     }
     progress_end(&prog);
     if (o->stats_path != NULL)
@@ -1572,11 +1680,22 @@ static int run(const options *o, const pattern *pat)
         video_hint(o);
 
 done:
+    /* a write still in flight when a frame failed: its file is whole or
+       not there, and the first failure is the one reported */
+    if (w.active) {
+        const int wrc = frame_write_join(&w);
+        if (rc == 0)
+            rc = wrc;
+    }
+    sw_context_destroy(w.ctx);
     stats_abandon(&sf);
     free(name);
+    free(names[1]);
     free(ms);
     free(frame.rgba);
     free(frame.depth);
+    free(frames[1].rgba);
+    free(frames[1].depth);
     sw_renderer_destroy(r);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
