@@ -13,7 +13,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "testutil.h"
 
@@ -623,6 +628,56 @@ static void test_output_errors(void **state)
     }
 }
 
+/* SIGTERM at moments spread over a turntable: the process ends by it (or
+   has finished), and leaves only whole frames, never a temporary: the
+   CLI holds the signal off while a file is written, and the library's
+   threads never take it. */
+static void test_terminated_leaves_no_temporary(void **state)
+{
+    const char *dir = *state;
+    int run;
+    for (run = 0; run < 6; run++) {
+        char sub[1024], pat[1100], name[1200];
+        struct timespec delay = {0, 30000000L + 40000000L * run}; /* 30..230 ms */
+        DIR *d;
+        struct dirent *e;
+        int status;
+        pid_t pid;
+        snprintf(sub, sizeof(sub), "%s/run%d", dir, run);
+        assert_int_equal(mkdir(sub, 0755), 0);
+        snprintf(pat, sizeof(pat), "%s/f_%%02d.png", sub);
+        pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0) {
+            static char bin[4096];
+            char *argv[] = {bin,          "--demo", "--size", "256x256", "--turntable",
+                            "40",         "--quiet", "-o",    pat,       NULL};
+            snprintf(bin, sizeof(bin), "%s", tu_build_path("shearwarp"));
+            execv(bin, argv);
+            _exit(127);
+        }
+        nanosleep(&delay, NULL);
+        kill(pid, SIGTERM);
+        assert_int_equal(waitpid(pid, &status, 0), pid);
+        assert_true((WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) ||
+                    (WIFEXITED(status) && WEXITSTATUS(status) == 0));
+        d = opendir(sub);
+        assert_non_null(d);
+        while ((e = readdir(d)) != NULL) {
+            unsigned k;
+            char tail;
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            if (sscanf(e->d_name, "f_%2u.pn%c", &k, &tail) != 2 || tail != 'g' ||
+                strlen(e->d_name) != 8)
+                fail_msg("run %d left %s", run, e->d_name);
+            snprintf(name, sizeof(name), "%s/%s", sub, e->d_name);
+            check_png_size(name, 256, 256);
+        }
+        closedir(d);
+    }
+}
+
 /* Frames split into ranges are the same files, byte for byte, as the whole
    sequence: each frame's view depends on its number alone, and the
    metadata leaves --frame-range out. */
@@ -822,6 +877,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_frame_patterns, setup, teardown),
         cmocka_unit_test_setup_teardown(test_outputs, setup, teardown),
         cmocka_unit_test_setup_teardown(test_output_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_terminated_leaves_no_temporary, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_range, setup, teardown),
         cmocka_unit_test_setup_teardown(test_animation_messages, setup, teardown),
     };
