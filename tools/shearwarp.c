@@ -1075,8 +1075,9 @@ static int stdout_write(void *user, const void *data, size_t size)
 
 /* Write one frame in the output's format. An interrupt while a file is
    being written would leave its temporary behind, so the signals that
-   end a batch job are held until the write is over (the renderer's
-   threads have all been joined by then). */
+   end a batch job are held until the write is over (the library's
+   threads block every signal, parallel.c, so none of them takes it; a
+   turntable's rendering thread holds them too, frame_write_start). */
 static int write_image(sw_context *ctx, const options *o, const char *name,
                        const sw_frame *frame, const sw_image_meta *meta)
 {
