@@ -488,14 +488,14 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
 
     if ((st = ensure_pool(r, nthreads)) != SW_OK)
         return st;
-    t0 = ctx_now_ms();
     st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
                         target->height, &f);
     if (st != SW_OK)
         return st;
     if ((st = ensure_encoding(r, f.axis)) != SW_OK)
         return st;
-    t0 = ctx_now_ms(); /* a frame's time leaves out an encoding's making */
+    /* a frame's time starts here: an encoding's making is encode_ms's */
+    t0 = ctx_now_ms();
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
