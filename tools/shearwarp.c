@@ -1073,6 +1073,18 @@ static int stdout_write(void *user, const void *data, size_t size)
     return fwrite(data, 1, size, stdout) == size ? 0 : -1;
 }
 
+/* Hold off the signals that end a batch job (SIGINT, SIGTERM, SIGHUP)
+   in the calling thread; its mask before goes to old. */
+static void hold_signals(sigset_t *old)
+{
+    sigset_t hold;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigaddset(&hold, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &hold, old);
+}
+
 /* Write one frame in the output's format. An interrupt while a file is
    being written would leave its temporary behind, so the signals that
    end a batch job are held until the write is over (the library's
@@ -1081,15 +1093,11 @@ static int stdout_write(void *user, const void *data, size_t size)
 static int write_image(sw_context *ctx, const options *o, const char *name,
                        const sw_frame *frame, const sw_image_meta *meta)
 {
-    sigset_t hold, old;
+    sigset_t old;
     sw_png_options png;
     sw_status st;
 
-    sigemptyset(&hold);
-    sigaddset(&hold, SIGINT);
-    sigaddset(&hold, SIGTERM);
-    sigaddset(&hold, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &hold, &old);
+    hold_signals(&old);
     sw_png_options_init(&png);
     png.bit_depth = o->bit_depth;
     png.alpha = o->transparent;
@@ -1486,12 +1494,7 @@ static void *frame_write_main(void *arg)
 
 static void frame_write_start(frame_write *w)
 {
-    sigset_t hold;
-    sigemptyset(&hold);
-    sigaddset(&hold, SIGINT);
-    sigaddset(&hold, SIGTERM);
-    sigaddset(&hold, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &hold, &w->old_mask);
+    hold_signals(&w->old_mask);
     w->active = 1;
     /* no thread to be had: the write, here and now */
     w->in_place = pthread_create(&w->thread, NULL, frame_write_main, w) != 0;
@@ -1509,6 +1512,20 @@ static int frame_write_join(frame_write *w)
     pthread_sigmask(SIG_SETMASK, &w->old_mask, NULL);
     w->active = 0;
     return w->rc;
+}
+
+/* frame_write_join, and once a frame is written, its statistics line (to
+   stats, with --stats-per-frame) and the progress: frames_done. */
+static int frame_write_finish(frame_write *w, FILE *stats, progress *prog,
+                              unsigned frames_done)
+{
+    const int was_active = w->active, rc = frame_write_join(w);
+    if (rc != 0 || !was_active)
+        return rc;
+    if (w->o->stats_per_frame)
+        write_frame_json(stats, w->o, &w->stats, w->index, &w->view, w->name, w->ms);
+    progress_update(prog, frames_done);
+    return 0;
 }
 
 static int run(const options *o, const pattern *pat)
@@ -1643,13 +1660,8 @@ static int run(const options *o, const pattern *pat)
         }
         if (overlap) {
             /* the previous frame's write done, this one's started */
-            if ((rc = frame_write_join(&w)) != 0)
+            if ((rc = frame_write_finish(&w, sf.f, &prog, k)) != 0)
                 goto done;
-            if (k > 0) {
-                if (o->stats_per_frame)
-                    write_frame_json(sf.f, o, &w.stats, w.index, &w.view, w.name, w.ms);
-                progress_update(&prog, k);
-            }
             w.o = o;
             w.meta = &meta;
             w.frame = frames[b];
@@ -1667,13 +1679,8 @@ static int run(const options *o, const pattern *pat)
             write_frame_json(sf.f, o, &stats, i, &view, names[b], now_ms() - t0);
         progress_update(&prog, k + 1);
     }
-    if (overlap) {
-        if ((rc = frame_write_join(&w)) != 0)
-            goto done;
-        if (o->stats_per_frame)
-            write_frame_json(sf.f, o, &w.stats, w.index, &w.view, w.name, w.ms);
-        progress_update(&prog, count);
-    }
+    if ((rc = frame_write_finish(&w, sf.f, &prog, count)) != 0)
+        goto done;
     progress_end(&prog);
     if (o->stats_path != NULL)
         rc = stats_commit(o->stats_path, &sf, o, &stats, ms, count);
