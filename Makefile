@@ -249,5 +249,6 @@ help:
 	@echo "  clean     remove build/"
 	@echo "knobs: CC CFLAGS OPT PREFIX DESTDIR BUILD V=1"
 
--include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) $(TOOLS:%=$(BUILD)/tools/%.d) \
-         $(BUILD)/tools/cli.d
+# (the tools' objects are build/tools/NAME.o for build/NAME)
+-include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) \
+         $(TOOLS:$(BUILD)/%=$(BUILD)/tools/%.d) $(BUILD)/tools/cli.d
