@@ -520,6 +520,28 @@ typedef enum sw_composite {
                            does; chosen when the renderer is made    */
 } sw_composite;
 
+/* How the classification estimates a voxel's normal (the negated gradient)
+   for the shading; fixed when the renderer is made. The gradient ramp's
+   magnitude is central differences' with either, so the choice changes
+   the shading, never which voxels show or their opacity. */
+typedef enum sw_normals {
+    /* central differences, one-sided at the faces: VolPack's, and the
+       reference ray caster's, estimate. On a sinusoid of u radians a
+       voxel they see the slope sin u instead of u: 17% low at 6 voxels a
+       period, 36% at 4, so a normal leans towards the axis along which
+       the data change slowest. Of the two they amplify noise least. */
+    SW_NORMALS_CENTRAL,
+    /* eighth-order central differences (weights 4/5, -1/5, 4/105, -1/280
+       of the differences 1 to 4 voxels apart; order 6, 4, 2 nearer a face,
+       one-sided at it): within 0.2% of the slope to 6 voxels a period, 3%
+       at 4. For smooth data sampled near its limit (simulations, the
+       Marschner-Lobb signal): the normals' mean error on Marschner-Lobb's
+       isosurface, 8 voxels or more inside, falls from 14 to 6 degrees.
+       Noisy data (MRI) shades grainier. Reads 24 samples a visible voxel
+       instead of 6. */
+    SW_NORMALS_SHARP
+} sw_normals;
+
 /* The instruction set of the compositing, warp and classification loops.
    Every choice gives the same picture, to the bit. */
 typedef enum sw_isa {
@@ -550,6 +572,7 @@ typedef struct sw_render_options {
     double min_opacity; /* a voxel at or below this opacity is transparent */
     double max_opacity; /* a ray stops when its opacity passes this        */
     sw_composite composite;
+    sw_normals normals; /* scalar volumes; labels' come from their opacity */
     /* 0 (the default): sw_renderer_create encodes the classified volume
        along all three axes. 1: along z only, and along x or y when a frame
        first looks along it: a program that renders one view (the CLI)
@@ -604,7 +627,7 @@ typedef struct sw_render_options {
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
-   SW_COMPOSITE_AUTO compositing; all three encodings at once
+   SW_COMPOSITE_AUTO compositing; SW_NORMALS_CENTRAL; all three encodings at once
    (encode_on_demand 0); black background; threads 0;
    SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
 void sw_render_options_init(sw_render_options *opts);

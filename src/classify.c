@@ -10,7 +10,8 @@
  * that the classification can produce (the paper's practical method; see
  * base_opacity). Normals are the negated gradient in physical units (each
  * difference divided by the spacing), so they point out of dense material,
- * quantised for the shading table.
+ * quantised for the shading table. With SW_NORMALS_SHARP the normals are
+ * remade afterwards from eighth-order differences (sharpen_worker).
  *
  * Scalar volumes are classified in one streaming pass (classify_build):
  * no dense per-voxel arrays, the visible voxels' records in memory order.
@@ -89,6 +90,85 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
             g[a] = (double)v[0] - v[-(ptrdiff_t)stride[a]];
         else
             g[a] = 0.5 * ((double)v[stride[a]] - v[-(ptrdiff_t)stride[a]]);
+    }
+}
+
+/*
+ * The gradient of voxel pos in index space by central differences of the
+ * highest order up to 8 that the volume holds around it along each axis
+ * (SW_NORMALS_SHARP): order 2m, m = min(4, voxels to the nearer face),
+ * one-sided at a face as gradient_at. The weights of the differences 1..m
+ * voxels apart make the estimate exact on polynomials of degree 2m.
+ */
+static const double sharp_weights[4][4] = {
+    {1.0 / 2},
+    {2.0 / 3, -1.0 / 12},
+    {3.0 / 4, -3.0 / 20, 1.0 / 60},
+    {4.0 / 5, -1.0 / 5, 4.0 / 105, -1.0 / 280},
+};
+
+/* Sample i of samples of type t, as double; t is a constant in each
+   expansion (sharp_gradient). */
+SW_INLINE double sample_as_double(const void *p, size_t i, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8: return ((const uint8_t *)p)[i];
+    case SW_INT8: return ((const int8_t *)p)[i];
+    case SW_UINT16: return ((const uint16_t *)p)[i];
+    case SW_INT16: return ((const int16_t *)p)[i];
+    case SW_UINT32: return ((const uint32_t *)p)[i];
+    case SW_INT32: return ((const int32_t *)p)[i];
+    case SW_FLOAT32: return ((const float *)p)[i];
+    case SW_FLOAT64: return ((const double *)p)[i];
+    }
+    return 0.0;
+}
+
+SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t dims[3],
+                                 const uint32_t pos[3], double g[3])
+{
+    const size_t stride[3] = {1, dims[0], (size_t)dims[0] * dims[1]};
+    const size_t i = (size_t)pos[2] * stride[2] + (size_t)pos[1] * stride[1] + pos[0];
+    int a;
+
+    for (a = 0; a < 3; a++) {
+        const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
+        const size_t s = stride[a];
+#define SW_DIFF(j) (sample_as_double(v, i + (j) * s, t) - sample_as_double(v, i - (j) * s, t))
+        if (n < 2) {
+            g[a] = 0.0;
+        } else if (room >= 4) {
+            /* most voxels: the full order, unrolled */
+            g[a] = sharp_weights[3][0] * SW_DIFF(1) + sharp_weights[3][1] * SW_DIFF(2) +
+                   sharp_weights[3][2] * SW_DIFF(3) + sharp_weights[3][3] * SW_DIFF(4);
+        } else if (room == 0) {
+            g[a] = p == 0 ? sample_as_double(v, i + s, t) - sample_as_double(v, i, t)
+                          : sample_as_double(v, i, t) - sample_as_double(v, i - s, t);
+        } else {
+            double sum = 0.0;
+            uint32_t j;
+            for (j = 1; j <= room; j++)
+                sum += sharp_weights[room - 1][j - 1] * SW_DIFF(j);
+            g[a] = sum;
+        }
+#undef SW_DIFF
+    }
+}
+
+/* sharp_gradient_of for the volume's type. */
+static void sharp_gradient(const sw_volume *vol, const uint32_t pos[3], double g[3])
+{
+    const void *v = vol->samples;
+    const uint32_t *dims = vol->desc.dims;
+    switch (vol->desc.type) {
+    case SW_UINT8: sharp_gradient_of(v, SW_UINT8, dims, pos, g); break;
+    case SW_INT8: sharp_gradient_of(v, SW_INT8, dims, pos, g); break;
+    case SW_UINT16: sharp_gradient_of(v, SW_UINT16, dims, pos, g); break;
+    case SW_INT16: sharp_gradient_of(v, SW_INT16, dims, pos, g); break;
+    case SW_UINT32: sharp_gradient_of(v, SW_UINT32, dims, pos, g); break;
+    case SW_INT32: sharp_gradient_of(v, SW_INT32, dims, pos, g); break;
+    case SW_FLOAT32: sharp_gradient_of(v, SW_FLOAT32, dims, pos, g); break;
+    case SW_FLOAT64: sharp_gradient_of(v, SW_FLOAT64, dims, pos, g); break;
     }
 }
 
@@ -871,6 +951,48 @@ static void gather_worker(void *arg, unsigned thread)
                        g->slices[z].count * g->bytes);
 }
 
+/* Sharp normals: each visible voxel's normal remade from sharp_gradient,
+   slices shared out (a slice's records start at first[z], its visible
+   voxels in the order of its bits). */
+typedef struct sharpen_job {
+    const classified *c;
+    const size_t *first;
+    void *records;
+    parallel_counter next;
+} sharpen_job;
+
+static void sharpen_worker(void *arg, unsigned thread)
+{
+    sharpen_job *job = arg;
+    const classified *c = job->c;
+    const uint32_t ny = c->dims[1], nz = c->dims[2];
+    uint32_t z0, z, y;
+    (void)thread;
+    while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
+        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
+            size_t r = job->first[z];
+            for (y = 0; y < ny; y++) {
+                const uint64_t *row = c->bits + ((size_t)z * ny + y) * c->row_words;
+                size_t w;
+                for (w = 0; w < c->row_words; w++) {
+                    uint64_t bits = row[w];
+                    while (bits != 0) {
+                        const uint32_t pos[3] = {
+                            (uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits), y, z};
+                        voxel_record rec;
+                        double g[3];
+                        bits &= bits - 1;
+                        voxel_load(job->records, r, c->format, &rec);
+                        sharp_gradient(c->vol, pos, g);
+                        rec.normal = normal_of(c, g);
+                        voxel_store(job->records, r, c->format, &rec);
+                        r++;
+                    }
+                }
+            }
+        }
+}
+
 /* The ruler's base from the transfer function alone, so that one pass over
    the voxels suffices: the smallest class opacity above the minimum or,
    since a gradient ramp can scale any opacity down to the minimum, the
@@ -1146,6 +1268,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     c->tf = tf;
     c->min_opacity = opts->min_opacity;
     c->by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
+    c->sharp = opts->normals == SW_NORMALS_SHARP;
     c->isa = cpu_resolve(opts->isa);
     class_mapping(vol, c);
     c->row_words = ((size_t)c->dims[0] + 63) / 64;
@@ -1265,6 +1388,17 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
             parallel_pool_run(pool, gather_worker, &g);
         else
             gather_worker(&g, 0);
+        if (c->sharp) {
+            sharpen_job sj;
+            sj.c = c;
+            sj.first = g.first;
+            sj.records = c->records;
+            sj.next.next = 0;
+            if (pool != NULL)
+                parallel_pool_run(pool, sharpen_worker, &sj);
+            else
+                sharpen_worker(&sj, 0);
+        }
         ctx_free(ctx, g.first);
     }
     c->nontransparent = total;
@@ -1493,7 +1627,14 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
         if (z > 0) nb[4] = (float)volume_value(vol, i - sz);
         if (z + 1 < c->dims[2]) nb[5] = (float)volume_value(vol, i + sz);
         const float value = (float)volume_value(vol, i);
-        return classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out);
+        if (!classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out))
+            return 0;
+        if (c->sharp) {
+            double g[3];
+            sharp_gradient(vol, pos, g);
+            out->normal = normal_of(c, g);
+        }
+        return 1;
     }
 }
 

@@ -160,6 +160,7 @@ typedef struct classified {
        where the other paths keep a step code. visible_before[k]: the
        visible classes below k (nclasses + 1 entries). */
     int by_range;
+    int sharp;                    /* SW_NORMALS_SHARP (scalar volumes)    */
     sw_isa isa;                   /* the streaming pass's (cpu.h)        */
     uint32_t *visible_before;
     uint64_t *near;

@@ -140,6 +140,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
         o->composite != SW_COMPOSITE_COLOR_RULER && o->composite != SW_COMPOSITE_AUTO &&
         o->composite != SW_COMPOSITE_PREINTEGRATED)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
+    if (o->normals != SW_NORMALS_CENTRAL && o->normals != SW_NORMALS_SHARP)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown normal estimator %d", (int)o->normals);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
     if (o->slice_samples > SW_MAX_SLICE_SAMPLES)
@@ -426,6 +428,9 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         opts->max_opacity != r->opts.max_opacity)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "min and max opacity are fixed when the renderer is made");
+    if (opts->normals != r->opts.normals)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "the normal estimator is fixed when the renderer is made");
     /* the other paths read colours from the records, the colour ruler
        classes: a renderer made for another path stored colours */
     if (opts->composite == SW_COMPOSITE_COLOR_RULER && !r->cls.palette_is_classes)

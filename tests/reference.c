@@ -52,6 +52,37 @@ static void gradient(const sw_volume *vol, const uint32_t n[3], long x, long y, 
     }
 }
 
+/*
+ * SW_NORMALS_SHARP: central differences of order 2m along each axis, m the
+ * voxels to the nearer face up to 4, one-sided at a face. The weights come
+ * from their closed form (the derivative at 0 of the polynomial through
+ * the 2m + 1 samples): w_j = (-1)^(j+1) (m!)^2 / (j (m - j)! (m + j)!).
+ */
+static void sharp_gradient(const sw_volume *vol, const uint32_t n[3], long x, long y, long z,
+                           double g[3])
+{
+    long p[3] = {x, y, z};
+    int a;
+    gradient(vol, n, x, y, z, g); /* the faces' one-sided differences */
+    for (a = 0; a < 3; a++) {
+        long room = p[a] < (long)n[a] - 1 - p[a] ? p[a] : (long)n[a] - 1 - p[a];
+        long m = room < 4 ? room : 4, j;
+        double sum = 0.0;
+        if (m < 1)
+            continue;
+        for (j = 1; j <= m; j++) {
+            long hi[3] = {x, y, z}, lo[3] = {x, y, z};
+            double w = tgamma(m + 1.0) * tgamma(m + 1.0) /
+                       (j * tgamma(m - j + 1.0) * tgamma(m + j + 1.0));
+            hi[a] += j;
+            lo[a] -= j;
+            sum += (j % 2 ? w : -w) * (sample_value(vol, n, hi[0], hi[1], hi[2]) -
+                                       sample_value(vol, n, lo[0], lo[1], lo[2]));
+        }
+        g[a] = sum;
+    }
+}
+
 static void rotation(const sw_view *v, double R[3][3])
 {
     double a = v->azimuth * REF_PI / 180, e = v->elevation * REF_PI / 180,
@@ -127,7 +158,10 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                 }
                 if (o->shading) {
                     /* outward normal in the physical frame, then to eye space:
-                       world = (x, -y, -z), eye = R world */
+                       world = (x, -y, -z), eye = R world (the opacity took
+                       the central differences' magnitude) */
+                    if (o->normals == SW_NORMALS_SHARP)
+                        sharp_gradient(vol, rv->n, x, y, z, g);
                     double nw[3] = {-g[0] / d.spacing[0], g[1] / d.spacing[1],
                                     g[2] / d.spacing[2]};
                     double ne[3], len;

@@ -12,8 +12,9 @@
  * Cast one ray per pixel centre of a width x height image for the view, as
  * the public header defines it, through the volume classified by tf and
  * opts (opacity per smallest voxel spacing; at or below min_opacity a voxel
- * is transparent; shading per opts, two-sided Blinn-Phong with exact
- * normals). Reconstruction is trilinear over extinction (-ln(1 - alpha))
+ * is transparent; shading per opts, two-sided Blinn-Phong with unquantised
+ * normals from opts->normals' estimator, each voxel shaded before the
+ * interpolation). Reconstruction is trilinear over extinction (-ln(1 - alpha))
  * and extinction-weighted colour, voxels outside the volume being empty;
  * samples are `step` smallest-spacings apart and the exact exponential is
  * used for each. No early termination. Writes premultiplied float RGBA,

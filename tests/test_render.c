@@ -337,6 +337,36 @@ static void test_matches_reference_shaded(void **state)
     sw_volume_destroy(vol);
 }
 
+/* Sharp normals against the reference's, whose weights come from their
+   closed form: the same tolerance as central differences' (measured: mean
+   <= 0.081, p99 2, max 20), and a picture that differs from theirs. */
+static void test_sharp_normals_match_reference(void **state)
+{
+    const uint32_t w = 96, h = 96;
+    sw_volume *vol = blobs(40);
+    sw_transfer *tf = blob_tf();
+    sw_render_options o;
+    uint8_t *central, *sharp;
+    diff d;
+    (void)state;
+    sw_render_options_init(&o);
+    o.max_opacity = 0.9999;
+    o.normals = SW_NORMALS_SHARP;
+    check_reference(vol, tf, &o, 0, 0, SHADED);
+    check_reference(vol, tf, &o, 35, 25, SHADED);
+    check_reference(vol, tf, &o, 100, -50, SHADED);
+    sharp = render(vol, tf, &o, 35, 25, w, h);
+    o.normals = SW_NORMALS_CENTRAL;
+    central = render(vol, tf, &o, 35, 25, w, h);
+    d = compare(sharp, central, (size_t)w * h);
+    print_message("sharp against central normals: mean %.3f max %d (/255)\n", d.mean, d.max);
+    assert_true(d.mean > 0.0);
+    free(sharp);
+    free(central);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 static void test_anisotropic_spacing_matches_reference(void **state)
 {
     /* a ball in physical space, sampled with slices twice as thick */
@@ -1041,7 +1071,7 @@ static void test_random_scenes(void **state)
 {
     /*
      * Random volumes (1..37 voxels a side, anisotropic), transfer functions,
-     * options (every path and kernel, threads, depth) and views, rendered
+     * options (every path and kernel, normals, threads, depth) and views, rendered
      * into exact-size buffers: every call succeeds, float frames hold
      * finite pixels of opacity 0 to 1, and under make asan nothing is read
      * or written out of bounds. (It found a misaligned scratch block in the
@@ -1100,6 +1130,8 @@ static void test_random_scenes(void **state)
         /* the colour ruler has neither option (and refuses them) */
         if (o.composite == SW_COMPOSITE_COLOR_RULER)
             o.supersample = o.slice_samples = 1;
+        /* sharp normals' stencils on sides of 1 to 8 voxels too */
+        o.normals = rnd(2) ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
         assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
         for (f = 0; f < 4; f++) {
             sw_view v;
@@ -1194,7 +1226,16 @@ static void test_bad_arguments(void **state)
     assert_non_null(strstr(sw_context_error(ctx), "warp filter"));
     o.warp_filter = SW_WARP_BILINEAR;
     assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    o.normals = SW_NORMALS_SHARP;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "normal estimator is fixed"));
+    o.normals = (sw_normals)2;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "unknown normal estimator"));
     sw_renderer_destroy(r);
+    sw_render_options_init(&o);
+    o.normals = (sw_normals)-1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
@@ -1322,6 +1363,7 @@ int main(void)
         cmocka_unit_test(test_ruler_matches_float),
         cmocka_unit_test(test_matches_reference_unshaded),
         cmocka_unit_test(test_matches_reference_shaded),
+        cmocka_unit_test(test_sharp_normals_match_reference),
         cmocka_unit_test(test_anisotropic_spacing_matches_reference),
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),

@@ -225,7 +225,7 @@ static void test_fast_encoder_equals_reference(void **state)
 {
     /* odd sizes, one above a word of bits, so rows end mid-word */
     static const uint32_t sizes[][3] = {{23, 17, 11}, {65, 9, 14}, {1, 5, 7}, {70, 1, 3}};
-    unsigned t, threads;
+    unsigned t, threads, normals;
     (void)state;
     for (t = 0; t < 8; t++) {
         /* every record format: one colour (narrow) for 0, 1, 5 and 7, a
@@ -257,11 +257,15 @@ static void test_fast_encoder_equals_reference(void **state)
         /* the classification's and encoder's loops for both instruction
            sets (cpu.h), alternately */
         o.isa = t % 2 ? SW_ISA_BASELINE : SW_ISA_AUTO;
-        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
-        assert_int_equal(c.format, want[t]);
-        for (threads = 1; threads <= 3; threads += 2)
-            assert_encodings_match_reference(&c, threads);
-        classify_free(ctx, &c);
+        for (normals = 0; normals < 2; normals++) {
+            /* sharp normals remade after the pass, and by the slow path */
+            o.normals = normals ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
+            assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+            assert_int_equal(c.format, want[t]);
+            for (threads = 1; threads <= 3; threads += 2)
+                assert_encodings_match_reference(&c, threads);
+            classify_free(ctx, &c);
+        }
         sw_transfer_destroy(tf);
         sw_volume_destroy(vol);
     }

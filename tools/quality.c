@@ -124,6 +124,7 @@ static void mode_super3(sw_render_options *o)
     mode_fast(o);
     o->supersample = 3;
 }
+static void mode_sharp(sw_render_options *o) { o->normals = SW_NORMALS_SHARP; }
 static void mode_best(sw_render_options *o)
 {
     o->supersample = 2;
@@ -147,6 +148,8 @@ static const mode MODES[] = {
     {"super2f", "fast, intermediate image twice as fine", mode_super2_fast},
     {"super3", "fast, intermediate image three times as fine", mode_super3},
     {"best", "super2 and slices2 at once (--quality best)", mode_best},
+    {"sharp", "default, eighth-order normals (--normals sharp; the references' "
+              "are central differences)", mode_sharp},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
 

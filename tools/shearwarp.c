@@ -157,6 +157,14 @@ static const char usage_text[] =
     "                        images, same cost, but the 45-degree switch of\n"
     "                        axis shows more) or bilinear (2x2, as VolPack;\n"
     "                        softer at magnifications above 1)\n"
+    "  --normals N           how the shading's normals are estimated: central\n"
+    "                        (central differences, as VolPack and the\n"
+    "                        reference ray caster; the default: noise shows\n"
+    "                        least) or sharp (eighth-order differences: true\n"
+    "                        to smooth data sampled near its limit, such as\n"
+    "                        simulations, where central ones lean the normals;\n"
+    "                        noisy scans look grainier; classification reads\n"
+    "                        4x the samples)\n"
     "\n"
     "View:\n"
     "  --azimuth DEG         turn about the screen's vertical axis (default 0)\n"
@@ -613,7 +621,7 @@ static int parse_args(int argc, char **argv, options *o)
               IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
               IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
-              IS("--warp-filter") || IS("--isa") ||
+              IS("--warp-filter") || IS("--normals") || IS("--isa") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
@@ -726,6 +734,13 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage_error(
                     "--warp-filter '%s': expected cubic, catmull-rom or bilinear", v);
             o->render.warp_filter = filters[k];
+        } else if (IS("--normals")) {
+            static const char *const names[] = {"central", "sharp"};
+            static const sw_normals estimators[] = {SW_NORMALS_CENTRAL, SW_NORMALS_SHARP};
+            const int k = KEYWORD(v, names);
+            if (k < 0)
+                return usage_error("--normals '%s': expected central or sharp", v);
+            o->render.normals = estimators[k];
         } else if (IS("--supersample") || IS("--slice-samples")) {
             const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
                                                       : SW_MAX_SLICE_SAMPLES;
