@@ -609,6 +609,13 @@ typedef struct sw_render_options {
     unsigned supersample;
     /* The warp's filter (may change between frames). */
     sw_warp_filter warp_filter;
+    /* Degrees before the 45-degree switch of the principal axis in which
+       the view is also sliced along the axis next in line and the two
+       pictures blended: the second's share grows by a smoothstep from 0
+       to 1/2 at the switch, where the two trade places, so the picture
+       turns continuously through it instead of changing at once. Such a
+       frame costs two and a blend. 0 (off) to SW_MAX_AXIS_BLEND. */
+    double axis_blend;
     /* The hot loops' instruction set (may change between frames; the
        classification uses the one given when the renderer is made). */
     sw_isa isa;
@@ -624,6 +631,7 @@ typedef struct sw_render_options {
    once a slice, take it as 1. */
 #define SW_SLICE_SAMPLES_AUTO 0u
 #define SW_MAX_SUPERSAMPLE 4u
+#define SW_MAX_AXIS_BLEND 10.0
 
 /* The defaults: shading on, one light from the upper left front,
    material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
@@ -738,6 +746,8 @@ typedef struct sw_stats {
                             encode_on_demand)                            */
     unsigned threads;    /* threads used by the last frame               */
     unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame     */
+    double axis_blend_share; /* of its picture sliced along the axis next
+                                in line (opts.axis_blend): 0 to 1/2       */
     uint32_t ruler_length;   /* marks before the ruler reads as opaque    */
     double ruler_base;       /* base transparency (1 - O0) of one mark   */
     sw_composite composite;  /* the path the last frame took (never AUTO) */

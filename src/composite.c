@@ -218,9 +218,13 @@ void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_s
    row v reads scanlines q = dj + v / s + roff[v % s] and q + 1, roff 0 or 1
    (always 0 for s = 1), and the dj of the sample planes one slab serves
    (those of two slices, or, for a slab that serves two steps, three)
-   differ by at most two (|shear| <= 1 a slice). So the chunk's voxel
-   rows, one for the bilinear footprint, one for roff and two for dj. */
-#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 4)
+   differ by at most three: |shear| is at most 1 a slice along the
+   principal axis, and below 1.5 along the axis next in line, which the
+   blend across the switch of the principal axis also slices (render.c;
+   sw_render_options.axis_blend at most 10 degrees: 1 / tan 35 = 1.43).
+   So the chunk's voxel rows, one for the bilinear footprint, one for roff
+   and three for dj. */
+#define COMPOSITE_SLAB_LINES (COMPOSITE_ROW_CHUNK + 5)
 
 struct sample_plane;
 /* The frame as one thread sees it: the same for every thread but for the
@@ -947,8 +951,8 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
         /* scanlines the slabs need for rows v0 .. v1 - 1 at any tau:
            q = v + dj and q + 1; the next slice's for this step's samples
            and the next step's, so that it becomes the next step's current
-           slab as it is (at most COMPOSITE_ROW_CHUNK + 3 lines: the dj of
-           three slices differ by at most 2) */
+           slab as it is (at most COMPOSITE_ROW_CHUNK + 4 lines: the dj of
+           three slices differ by at most 3) */
         {
             const int32_t q0 = (int32_t)v0 + dj_lo, q0_next = (int32_t)v0 + dj_lo2;
             const uint32_t nl = (v1 - v0) + (uint32_t)(dj_hi - dj_lo) + 1;

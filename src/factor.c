@@ -82,6 +82,15 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
                          const uint32_t dims[3], const double spacing[3],
                          uint32_t width, uint32_t height, factor_view *out)
 {
+    return factor_compute_along(ctx, view, dims, spacing, width, height, FACTOR_PRINCIPAL,
+                                out);
+}
+
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
+                               const uint32_t dims[3], const double spacing[3],
+                               uint32_t width, uint32_t height, unsigned slice_axis,
+                               factor_view *out)
+{
     double ry[3][3], rx[3][3], rz[3][3], R[3][3], lin[3][3];
     double diag = 0.0, scale, min_spacing, det;
     double centre[3], off[2], ai[2], aj[2];
@@ -141,6 +150,14 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
     for (b = 1; b < 3; b++)
         if (fabs(f.ray[b]) > fabs(f.ray[axis]))
             axis = b;
+    if (slice_axis < 3) {
+        /* another axis than the principal one: the compositing takes
+           shears below 1.5 a slice (composite.c, COMPOSITE_SLAB_LINES) */
+        if (!(fabs(f.ray[slice_axis]) >= 0.68 * fabs(f.ray[axis])))
+            return ctx_fail(ctx, SW_ERR_INVALID, "view: axis %u is too oblique to slice along",
+                            slice_axis);
+        axis = slice_axis;
+    }
 
     {
         unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3;
@@ -205,6 +222,27 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
     f.super = 1;
     *out = f;
     return SW_OK;
+}
+
+double factor_switch_share(const factor_view *f, double band, unsigned *second)
+{
+    const unsigned k = f->axis;
+    unsigned b, next = 3;
+    double angle, t;
+    for (b = 0; b < 3; b++)
+        if (b != k && (next == 3 || fabs(f->ray[b]) > fabs(f->ray[next])))
+            next = b;
+    *second = next;
+    if (!(band > 0.0) || !(fabs(f->ray[k]) > 0.0))
+        return 0.0;
+    /* 45 degrees where the two are equal (and the principal axis switches) */
+    angle = atan(fabs(f->ray[next]) / fabs(f->ray[k])) * (180.0 / 3.14159265358979323846);
+    t = (angle - (45.0 - band)) / band;
+    if (!(t > 0.0))
+        return 0.0;
+    if (t > 1.0)
+        t = 1.0;
+    return 0.5 * t * t * (3.0 - 2.0 * t);
 }
 
 void factor_supersample(factor_view *f, unsigned s)

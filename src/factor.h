@@ -40,6 +40,24 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view,
                          const uint32_t dims[3], const double spacing[3],
                          uint32_t width, uint32_t height, factor_view *out);
 
+/* factor_compute with the slices perpendicular to slice_axis (0..2; an
+   axis whose ray component is at least 0.68 of the principal one's, so
+   that the shears stay below 1.5 a slice) or, with FACTOR_PRINCIPAL, to
+   the principal axis. */
+#define FACTOR_PRINCIPAL 3u
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
+                               const uint32_t dims[3], const double spacing[3],
+                               uint32_t width, uint32_t height, unsigned slice_axis,
+                               factor_view *out);
+
+/* Near the switch of the principal axis: the share of the picture sliced
+   along the axis next in line (*second) that blends with this one's. With
+   c1 >= c2 the ray's two largest components (index units), from 0 where
+   atan(c2 / c1) is 45 - band degrees or less, by a smoothstep, to 1/2 at
+   45, where the two are equal and the principal axis changes: so the
+   blend is continuous as the view turns. 0 for band 0. */
+double factor_switch_share(const factor_view *f, double band, unsigned *second);
+
 /* Make the intermediate image s times finer along i and j: pixel (u, v)
    then lies over slice point (u / s + oi, v / s + oj). Sizes, warp,
    unwarp and depth follow. */

@@ -53,6 +53,10 @@ struct sw_renderer {
     shade_entry *shade_tables;
     void *shade_tables_raw;
     unsigned shade_table_count;
+    /* near the switch of the principal axis: the two float frames (and
+       depths) blended into the target, kept between frames */
+    float *blend_rgba, *blend_depth;
+    size_t blend_pixels;    /* what they hold room for, per frame          */
 };
 
 /* The colour ruler of the default parameters stops paying past this many
@@ -142,6 +146,9 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
     if (o->normals != SW_NORMALS_CENTRAL && o->normals != SW_NORMALS_SHARP)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown normal estimator %d", (int)o->normals);
+    if (!(o->axis_blend >= 0.0 && o->axis_blend <= SW_MAX_AXIS_BLEND))
+        return ctx_fail(ctx, SW_ERR_INVALID, "axis blend %g degrees: 0 to %g", o->axis_blend,
+                        SW_MAX_AXIS_BLEND);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
     if (o->slice_samples > SW_MAX_SLICE_SAMPLES)
@@ -413,6 +420,8 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->pre_moment);
     shader_free(r->ctx, &r->shade);
     ctx_free(r->ctx, r->shade_tables_raw);
+    ctx_free(r->ctx, r->blend_rgba);
+    ctx_free(r->ctx, r->blend_depth);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
 }
@@ -478,53 +487,44 @@ static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
     return SW_OK;
 }
 
-static sw_status render_frame(sw_renderer *r, const sw_view *view,
-                              const warp_target *target, double depth_threshold)
+/* Composite and warp one factorization f of the view into target, adding
+   the stages' times to the frame's statistics. */
+static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
+                             const warp_target *target, double depth_threshold)
 {
-    factor_view f;
     composite_scene scene;
     sw_composite mode;
-    unsigned nthreads = parallel_threads(r->opts.threads);
     double t0, t1;
     sw_status st;
 
-    if (view == NULL || target->pixels == NULL)
-        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
-
-    if ((st = ensure_pool(r, nthreads)) != SW_OK)
-        return st;
-    st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
-                        target->height, &f);
-    if (st != SW_OK)
-        return st;
-    if ((st = ensure_encoding(r, f.axis)) != SW_OK)
+    if ((st = ensure_encoding(r, f->axis)) != SW_OK)
         return st;
     /* a frame's time starts here: an encoding's making is encode_ms's */
     t0 = ctx_now_ms();
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
-        factor_supersample(&f, r->opts.supersample);
-    st = inter_image_reserve(r->ctx, &r->img, f.inter_w, f.inter_h,
+        factor_supersample(f, r->opts.supersample);
+    st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h,
                              target->depth != NULL);
     if (st != SW_OK)
         return st;
     /* each compositing thread fills its table from these */
-    shader_prepare(&r->shade, &r->opts, f.normal_to_eye);
+    shader_prepare(&r->shade, &r->opts, f->normal_to_eye);
     if ((st = ensure_shade_tables(r, nthreads)) != SW_OK)
         return st;
 
     if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
         const int preint = mode == SW_COMPOSITE_PREINTEGRATED;
-        if (!preint && (r->ctable.table == NULL || r->ctable.d != f.sample_distance)) {
+        if (!preint && (r->ctable.table == NULL || r->ctable.d != f->sample_distance)) {
             st = color_ruler_build(r->ctx, &r->cruler, r->mat_rgb, r->mat_alpha,
-                                   r->nmaterials, f.sample_distance, &r->ctable);
+                                   r->nmaterials, f->sample_distance, &r->ctable);
             if (st != SW_OK)
                 return st;
         }
-        cs.rle = &r->rle[f.axis];
-        cs.view = &f;
+        cs.rle = &r->rle[f->axis];
+        cs.view = f;
         cs.shader = &r->shade;
         cs.shade_tables = r->shade_tables;
         cs.shaded = r->opts.shading;
@@ -541,8 +541,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         cs.isa = r->isa;
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
-        scene.rle = &r->rle[f.axis];
-        scene.view = &f;
+        scene.rle = &r->rle[f->axis];
+        scene.view = f;
         scene.palette_rgb = r->cls.palette_rgb;
         scene.code_ticks = r->cls.code_ticks;
         scene.shader = &r->shade;
@@ -551,7 +551,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         scene.mode = mode;
         scene.shaded = r->opts.shading;
         scene.depth_threshold = depth_threshold;
-        slice_samples_for(r->opts.slice_samples, f.sample_distance, &scene.slice_samples,
+        slice_samples_for(r->opts.slice_samples, f->sample_distance, &scene.slice_samples,
                           &scene.between_share);
         scene.pool = nthreads > 1 ? r->pool : NULL;
         scene.isa = r->isa;
@@ -563,17 +563,114 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         return st;
     t1 = ctx_now_ms();
     if (nthreads > 1)
-        warp_frame_pool(r->pool, &f, &r->img, target);
+        warp_frame_pool(r->pool, f, &r->img, target);
     else
-        st = warp_frame(r->ctx, &f, &r->img, target, 1);
+        st = warp_frame(r->ctx, f, &r->img, target, 1);
     if (st != SW_OK)
         return st;
+    r->stats.composite_ms += t1 - t0;
+    r->stats.warp_ms += ctx_now_ms() - t1;
+    return SW_OK;
+}
 
-    r->stats.composite_ms = t1 - t0;
-    r->stats.warp_ms = ctx_now_ms() - t1;
-    r->stats.render_ms = r->stats.composite_ms + r->stats.warp_ms;
+/* The blend's two float frames (and depths) for width x height pixels. */
+static sw_status ensure_blend_frames(sw_renderer *r, uint32_t width, uint32_t height,
+                                     int depth)
+{
+    const size_t pixels = (size_t)width * height; /* both at most SW_MAX_IMAGE */
+    if (r->blend_pixels < pixels || (depth && r->blend_depth == NULL)) {
+        ctx_free(r->ctx, r->blend_rgba);
+        ctx_free(r->ctx, r->blend_depth);
+        r->blend_depth = NULL;
+        r->blend_pixels = 0;
+        r->blend_rgba = ctx_alloc_array(r->ctx, pixels, 8 * sizeof(float));
+        if (r->blend_rgba == NULL)
+            return ctx_fail_nomem(r->ctx, "the frames blended across the axis switch",
+                                  pixels * 8 * sizeof(float));
+        if (depth) {
+            r->blend_depth = ctx_alloc_array(r->ctx, pixels, 2 * sizeof(float));
+            if (r->blend_depth == NULL) {
+                ctx_free(r->ctx, r->blend_rgba);
+                r->blend_rgba = NULL;
+                return ctx_fail_nomem(r->ctx, "the depths blended across the axis switch",
+                                      pixels * 2 * sizeof(float));
+            }
+        }
+        r->blend_pixels = pixels;
+    }
+    return SW_OK;
+}
+
+/*
+ * A frame. Near the switch of the principal axis (opts.axis_blend degrees
+ * of it) the view is also sliced along the axis next in line and the two
+ * pictures blended, each warped to a float frame first: plain shear-warp's
+ * picture changes at once where the axis switches (other slices, other
+ * resampling), the blend by a share that reaches 1/2 at the switch from
+ * both sides, so the picture changes continuously as the view turns.
+ */
+static sw_status render_frame(sw_renderer *r, const sw_view *view,
+                              const warp_target *target, double depth_threshold)
+{
+    factor_view f, g;
+    unsigned nthreads = parallel_threads(r->opts.threads), second;
+    double share, t0 = ctx_now_ms();
+    warp_target ft;
+    size_t pixels;
+    sw_status st;
+
+    if (view == NULL || target->pixels == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_render: NULL view or image");
+
+    if ((st = ensure_pool(r, nthreads)) != SW_OK)
+        return st;
+    st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
+                        target->height, &f);
+    if (st != SW_OK)
+        return st;
+    r->stats.composite_ms = r->stats.warp_ms = 0.0;
+    share = factor_switch_share(&f, r->opts.axis_blend, &second);
+    if (share == 0.0) {
+        st = render_pass(r, &f, nthreads, target, depth_threshold);
+    } else {
+        const double encode_before = r->stats.encode_ms;
+        st = factor_compute_along(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
+                                  target->height, second, &g);
+        if (st == SW_OK)
+            st = ensure_blend_frames(r, target->width, target->height, target->depth != NULL);
+        if (st != SW_OK)
+            return st;
+        pixels = (size_t)target->width * target->height;
+        memset(&ft, 0, sizeof(ft));
+        ft.format = WARP_RGBA_FLOAT;
+        ft.width = target->width;
+        ft.height = target->height;
+        ft.stride = (size_t)target->width * 4 * sizeof(float);
+        ft.filter = target->filter;
+        ft.isa = target->isa;
+        ft.pixels = r->blend_rgba;
+        ft.depth = target->depth != NULL ? r->blend_depth : NULL;
+        ft.depth_stride = target->width;
+        st = render_pass(r, &f, nthreads, &ft, depth_threshold);
+        if (st != SW_OK)
+            return st;
+        ft.pixels = r->blend_rgba + 4 * pixels;
+        ft.depth = target->depth != NULL ? r->blend_depth + pixels : NULL;
+        if ((st = render_pass(r, &g, nthreads, &ft, depth_threshold)) != SW_OK)
+            return st;
+        warp_blend(r->blend_rgba, r->blend_rgba + 4 * pixels, (float)share, r->blend_depth,
+                   target->depth != NULL ? r->blend_depth + pixels : NULL, target);
+        /* the second encoding's making, if this frame made it, is not the
+           frame's time */
+        t0 += r->stats.encode_ms - encode_before;
+    }
+    if (st != SW_OK)
+        return st;
+    r->stats.render_ms = share == 0.0 ? r->stats.composite_ms + r->stats.warp_ms
+                                      : ctx_now_ms() - t0;
     r->stats.threads = nthreads;
     r->stats.principal_axis = f.axis;
+    r->stats.axis_blend_share = share;
     return SW_OK;
 }
 

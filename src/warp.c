@@ -490,3 +490,35 @@ void warp_frame_pool(parallel_pool *pool, const factor_view *view,
     warp_job_init(&job, view, img, target, parallel_pool_threads(pool));
     parallel_pool_run(pool, warp_worker, &job);
 }
+
+void warp_blend(const float *first, const float *second, float share, const float *first_depth,
+                const float *second_depth, const warp_target *target)
+{
+    const float keep = 1.0f - share;
+    uint32_t x, y;
+    for (y = 0; y < target->height; y++) {
+        const size_t row = (size_t)y * target->width;
+        uint8_t *out = (uint8_t *)target->pixels + (size_t)y * target->stride;
+        for (x = 0; x < target->width; x++) {
+            const float *p = first + 4 * (row + x), *q = second + 4 * (row + x);
+            v4f c;
+            int k;
+            for (k = 0; k < 4; k++)
+                c[k] = keep * p[k] + share * q[k];
+            if (target->format == WARP_RGBA8_OVER_BACKGROUND) {
+                const uint32_t packed = pack_over(c, target->background);
+                memcpy(out + 4 * (size_t)x, &packed, 4);
+            } else {
+                memcpy((float *)(void *)out + 4 * (size_t)x, &c, 4 * sizeof(float));
+            }
+        }
+        if (target->depth != NULL) {
+            float *z = target->depth + (size_t)y * target->depth_stride;
+            for (x = 0; x < target->width; x++) {
+                /* a surface either picture finds: one alone is taken whole */
+                const float a = first_depth[row + x], b = second_depth[row + x];
+                z[x] = isinf(a) ? b : isinf(b) ? a : keep * a + share * b;
+            }
+        }
+    }
+}

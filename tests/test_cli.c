@@ -87,7 +87,8 @@ static void test_help_and_version(void **state)
         "--step", "--threads", "-o", "--stats", "--help", "--version",
         "--turntable", "--axis", "--frame-range", "--quiet", "--bit-depth",
         "--depth", "--depth-threshold", "--stats-per-frame", "--window",
-        "--level", "--allow-any-data-path", "--normals", "shearwarp info"};
+        "--level", "--allow-any-data-path", "--normals", "--axis-blend",
+        "shearwarp info"};
     result r;
     size_t i;
     (void)state;

@@ -1063,6 +1063,166 @@ static void test_writes_stay_in_the_image(void **state)
     sw_volume_destroy(vol);
 }
 
+/* ---- blending across the switch of the principal axis ---------------------------- */
+
+/* The change between two views 0.02 degrees apart about az. */
+static diff step_change(const sw_volume *vol, const sw_transfer *tf,
+                        const sw_render_options *o, double az)
+{
+    const uint32_t w = 96, h = 96;
+    uint8_t *a = render(vol, tf, o, az - 0.01, 0, w, h);
+    uint8_t *b = render(vol, tf, o, az + 0.01, 0, w, h);
+    diff d = compare(a, b, (size_t)w * h);
+    free(a);
+    free(b);
+    return d;
+}
+
+static void test_axis_blend(void **state)
+{
+    const uint32_t w = 96, h = 96;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_render_options o;
+    sw_renderer *r;
+    sw_view v;
+    sw_stats st;
+    uint8_t *plain, *blended;
+    diff jump, smooth, step;
+    unsigned samples;
+    (void)state;
+
+    assert_int_equal(sw_volume_create_demo(ctx, 48, &vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_demo(tf), SW_OK);
+    sw_render_options_init(&o);
+    /* outside the band the frame is the plain one, to the bit */
+    plain = render(vol, tf, &o, 30, 20, w, h);
+    o.axis_blend = 3.0;
+    blended = render(vol, tf, &o, 30, 20, w, h);
+    assert_memory_equal(plain, blended, (size_t)w * h * 4);
+    free(plain);
+    free(blended);
+
+    /* the share: 0 outside, 1/2 at the switch, by a smoothstep between */
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    blended = malloc((size_t)w * h * 4);
+    sw_view_init(&v);
+    v.azimuth = 41.5;
+    assert_int_equal(sw_render(r, &v, w, h, blended, w * 4), SW_OK);
+    sw_renderer_get_stats(r, &st);
+    assert_true(st.axis_blend_share == 0.0);
+    v.azimuth = 43.5; /* halfway into the band: smoothstep(1/2) / 2 */
+    assert_int_equal(sw_render(r, &v, w, h, blended, w * 4), SW_OK);
+    sw_renderer_get_stats(r, &st);
+    assert_true(fabs(st.axis_blend_share - 0.25) < 1e-9);
+    assert_int_equal(st.principal_axis, 2);
+    v.azimuth = 46.5; /* the other side: x is principal, z next */
+    assert_int_equal(sw_render(r, &v, w, h, blended, w * 4), SW_OK);
+    sw_renderer_get_stats(r, &st);
+    assert_true(fabs(st.axis_blend_share - 0.25) < 1e-9);
+    assert_int_equal(st.principal_axis, 0);
+    assert_true(st.render_ms >= 0.0);
+    sw_renderer_destroy(r);
+    free(blended);
+
+    /* blended frames are as close to the reference as plain ones */
+    {
+        sw_volume *b = blobs(40);
+        sw_transfer *btf = blob_tf();
+        sw_render_options bo;
+        sw_render_options_init(&bo);
+        bo.max_opacity = 0.9999;
+        bo.axis_blend = 3.0;
+        check_reference(b, btf, &bo, 44.5, 0, SHADED);
+        check_reference(b, btf, &bo, 45.5, 10, SHADED);
+        sw_transfer_destroy(btf);
+        sw_volume_destroy(b);
+    }
+
+    /* across the switch, unshaded (a shaded picture also changes there
+       where quantised normals turn edge-on, which two-sided lighting
+       flips): the plain picture changes at once, the blended one no more
+       than a step of the same size elsewhere */
+    o.shading = 0;
+    for (samples = 0; samples <= 1; samples++) {
+        o.slice_samples = samples ? 1 : SW_SLICE_SAMPLES_AUTO;
+        o.axis_blend = 0.0;
+        jump = step_change(vol, tf, &o, 45);
+        o.axis_blend = 2.0;
+        smooth = step_change(vol, tf, &o, 45);
+        step = step_change(vol, tf, &o, 40);
+        print_message("0.02 degrees across 45, %s: plain mean %.4f max %d, blended mean %.4f "
+                      "max %d; at 40 mean %.4f max %d (/255)\n",
+                      samples ? "1 sample a slice" : "auto", jump.mean, jump.max, smooth.mean,
+                      smooth.max, step.mean, step.max);
+        assert_true(jump.mean > 0.1);
+        assert_true(smooth.mean < 0.25 * jump.mean);
+        assert_true(smooth.mean < 1.5 * step.mean + 0.005);
+        assert_true(smooth.max <= step.max + 1);
+    }
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+/* Blended float frames with depth, at any thread count the same. */
+static void test_axis_blend_float_and_threads(void **state)
+{
+    const uint32_t w = 64, h = 48;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_render_options o;
+    sw_renderer *r;
+    sw_view v;
+    sw_frame f[2];
+    float *rgba[2], *depth[2];
+    size_t i, n = (size_t)w * h, hits = 0;
+    unsigned t;
+    (void)state;
+
+    assert_int_equal(sw_volume_create_demo(ctx, 40, &vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_demo(tf), SW_OK);
+    sw_view_init(&v);
+    v.azimuth = 44.0;
+    v.elevation = 15.0;
+    for (t = 0; t < 2; t++) {
+        sw_render_options_init(&o);
+        o.axis_blend = 2.0;
+        o.threads = t == 0 ? 1 : 3;
+        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        rgba[t] = malloc(n * 4 * sizeof(float));
+        depth[t] = malloc(n * sizeof(float));
+        memset(&f[t], 0, sizeof(f[t]));
+        f[t].width = w;
+        f[t].height = h;
+        f[t].rgba = rgba[t];
+        f[t].rgba_stride = 4 * w;
+        f[t].depth = depth[t];
+        f[t].depth_stride = w;
+        f[t].depth_threshold = 0.1;
+        assert_int_equal(sw_render_frame(r, &v, &f[t]), SW_OK);
+        sw_renderer_destroy(r);
+    }
+    assert_memory_equal(rgba[0], rgba[1], n * 4 * sizeof(float));
+    assert_memory_equal(depth[0], depth[1], n * sizeof(float));
+    for (i = 0; i < n; i++) {
+        assert_true(rgba[0][4 * i + 3] >= 0.0f && rgba[0][4 * i + 3] <= 1.0f);
+        if (isfinite(depth[0][i])) {
+            assert_true(rgba[0][4 * i + 3] > 0.0f);
+            hits++;
+        }
+    }
+    print_message("blended depth: %zu of %zu pixels\n", hits, n);
+    assert_true(hits > n / 10);
+    for (t = 0; t < 2; t++) {
+        free(rgba[t]);
+        free(depth[t]);
+    }
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- random scenes ---------------------------------------------------------------- */
 
 static unsigned rnd(unsigned n) { return (unsigned)(rand() % (int)n); }
@@ -1130,8 +1290,10 @@ static void test_random_scenes(void **state)
         /* the colour ruler has neither option (and refuses them) */
         if (o.composite == SW_COMPOSITE_COLOR_RULER)
             o.supersample = o.slice_samples = 1;
-        /* sharp normals' stencils on sides of 1 to 8 voxels too */
+        /* sharp normals' stencils on sides of 1 to 8 voxels too; views in
+           a wide band about the axis switch blended */
         o.normals = rnd(2) ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
+        o.axis_blend = rnd(2) ? SW_MAX_AXIS_BLEND : 0.0;
         assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
         for (f = 0; f < 4; f++) {
             sw_view v;
@@ -1236,6 +1398,12 @@ static void test_bad_arguments(void **state)
     sw_render_options_init(&o);
     o.normals = (sw_normals)-1;
     assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.axis_blend = SW_MAX_AXIS_BLEND + 1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "axis blend"));
+    o.axis_blend = NAN;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
@@ -1281,6 +1449,7 @@ static void allocation_failures(int labels, int on_demand)
         sw_render_options_init(&o);
         o.threads = 1;
         o.encode_on_demand = on_demand;
+        o.axis_blend = on_demand ? 2.0 : 0.0;
         if (labels) {
             sw_volume_desc d;
             sw_volume_desc_init(&d);
@@ -1303,12 +1472,13 @@ static void allocation_failures(int labels, int on_demand)
         if (st == SW_OK)
             st = sw_render(r, &v, 24, 24, img, 24 * 4);
         if (st == SW_OK && on_demand) {
-            /* along x, then y; a frame that failed leaves the renderer
-               whole, and the same frame then succeeds (only the k-th
-               allocation fails) */
-            static const double views[2][2] = {{90, 0}, {0, 90}};
+            /* blended across the switch to x (its encoding and the blend's
+               frames made there), along x, then y; a frame that failed
+               leaves the renderer whole, and the same frame then succeeds
+               (only the k-th allocation fails) */
+            static const double views[3][2] = {{44.5, 0}, {90, 0}, {0, 90}};
             int i;
-            for (i = 0; i < 2 && st == SW_OK; i++) {
+            for (i = 0; i < 3 && st == SW_OK; i++) {
                 v.azimuth = views[i][0];
                 v.elevation = views[i][1];
                 st = sw_render(r, &v, 24, 24, img, 24 * 4);
@@ -1364,6 +1534,8 @@ int main(void)
         cmocka_unit_test(test_matches_reference_unshaded),
         cmocka_unit_test(test_matches_reference_shaded),
         cmocka_unit_test(test_sharp_normals_match_reference),
+        cmocka_unit_test(test_axis_blend),
+        cmocka_unit_test(test_axis_blend_float_and_threads),
         cmocka_unit_test(test_anisotropic_spacing_matches_reference),
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),

@@ -125,6 +125,7 @@ static void mode_super3(sw_render_options *o)
     o->supersample = 3;
 }
 static void mode_sharp(sw_render_options *o) { o->normals = SW_NORMALS_SHARP; }
+static void mode_blend(sw_render_options *o) { o->axis_blend = 2.0; }
 static void mode_best(sw_render_options *o)
 {
     o->supersample = 2;
@@ -150,6 +151,7 @@ static const mode MODES[] = {
     {"best", "super2 and slices2 at once (--quality best)", mode_best},
     {"sharp", "default, eighth-order normals (--normals sharp; the references' "
               "are central differences)", mode_sharp},
+    {"blend", "default, blended across the axis switch (--axis-blend 2)", mode_blend},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
 

@@ -157,6 +157,13 @@ static const char usage_text[] =
     "                        images, same cost, but the 45-degree switch of\n"
     "                        axis shows more) or bilinear (2x2, as VolPack;\n"
     "                        softer at magnifications above 1)\n"
+    "  --axis-blend DEG      near the 45-degree switch of the principal axis,\n"
+    "                        also slice the view along the axis next in line\n"
+    "                        and blend the two pictures, the second's share\n"
+    "                        growing from 0 at DEG before the switch to a half\n"
+    "                        at it: animations turn through the switch without\n"
+    "                        the picture changing at once; such a frame costs\n"
+    "                        two (0 to 10, default 0: off; 2 is plenty)\n"
     "  --normals N           how the shading's normals are estimated: central\n"
     "                        (central differences, as VolPack and the\n"
     "                        reference ray caster; the default: noise shows\n"
@@ -621,7 +628,8 @@ static int parse_args(int argc, char **argv, options *o)
               IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
               IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
               IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
-              IS("--warp-filter") || IS("--normals") || IS("--isa") ||
+              IS("--warp-filter") || IS("--normals") || IS("--axis-blend") ||
+              IS("--isa") ||
               IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
               IS("--shading") || IS("--light") || IS("--material") ||
               IS("--background") || IS("--frames") || IS("--step") ||
@@ -734,6 +742,11 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage_error(
                     "--warp-filter '%s': expected cubic, catmull-rom or bilinear", v);
             o->render.warp_filter = filters[k];
+        } else if (IS("--axis-blend")) {
+            if (!cli_parse_double(v, &d[0]) || !(d[0] >= 0.0 && d[0] <= SW_MAX_AXIS_BLEND))
+                return usage_error("--axis-blend '%s': expected degrees 0..%g", v,
+                                   SW_MAX_AXIS_BLEND);
+            o->render.axis_blend = d[0];
         } else if (IS("--normals")) {
             static const char *const names[] = {"central", "sharp"};
             static const sw_normals estimators[] = {SW_NORMALS_CENTRAL, SW_NORMALS_SHARP};
