@@ -107,23 +107,6 @@ static const double sharp_weights[4][4] = {
     {4.0 / 5, -1.0 / 5, 4.0 / 105, -1.0 / 280},
 };
 
-/* Sample i of samples of type t, as double; t is a constant in each
-   expansion (sharp_gradient). */
-SW_INLINE double sample_as_double(const void *p, size_t i, sw_scalar_type t)
-{
-    switch (t) {
-    case SW_UINT8: return ((const uint8_t *)p)[i];
-    case SW_INT8: return ((const int8_t *)p)[i];
-    case SW_UINT16: return ((const uint16_t *)p)[i];
-    case SW_INT16: return ((const int16_t *)p)[i];
-    case SW_UINT32: return ((const uint32_t *)p)[i];
-    case SW_INT32: return ((const int32_t *)p)[i];
-    case SW_FLOAT32: return ((const float *)p)[i];
-    case SW_FLOAT64: return ((const double *)p)[i];
-    }
-    return 0.0;
-}
-
 SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t dims[3],
                                  const uint32_t pos[3], double g[3])
 {
@@ -134,7 +117,7 @@ SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t
     for (a = 0; a < 3; a++) {
         const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
         const size_t s = stride[a];
-#define SW_DIFF(j) (sample_as_double(v, i + (j) * s, t) - sample_as_double(v, i - (j) * s, t))
+#define SW_DIFF(j) (volume_sample_as(v, i + (j) * s, t) - volume_sample_as(v, i - (j) * s, t))
         if (n < 2) {
             g[a] = 0.0;
         } else if (room >= 4) {
@@ -142,8 +125,8 @@ SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t
             g[a] = sharp_weights[3][0] * SW_DIFF(1) + sharp_weights[3][1] * SW_DIFF(2) +
                    sharp_weights[3][2] * SW_DIFF(3) + sharp_weights[3][3] * SW_DIFF(4);
         } else if (room == 0) {
-            g[a] = p == 0 ? sample_as_double(v, i + s, t) - sample_as_double(v, i, t)
-                          : sample_as_double(v, i, t) - sample_as_double(v, i - s, t);
+            g[a] = p == 0 ? volume_sample_as(v, i + s, t) - volume_sample_as(v, i, t)
+                          : volume_sample_as(v, i, t) - volume_sample_as(v, i - s, t);
         } else {
             double sum = 0.0;
             uint32_t j;

@@ -137,18 +137,7 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
 
 double volume_value(const sw_volume *v, size_t i)
 {
-    const void *s = v->samples;
-    switch (v->desc.type) {
-    case SW_UINT8: return ((const uint8_t *)s)[i];
-    case SW_INT8: return ((const int8_t *)s)[i];
-    case SW_UINT16: return ((const uint16_t *)s)[i];
-    case SW_INT16: return ((const int16_t *)s)[i];
-    case SW_UINT32: return ((const uint32_t *)s)[i];
-    case SW_INT32: return ((const int32_t *)s)[i];
-    case SW_FLOAT32: return ((const float *)s)[i];
-    case SW_FLOAT64: return ((const double *)s)[i];
-    }
-    return 0.0;
+    return volume_sample_as(v->samples, i, v->desc.type);
 }
 
 static sw_endian host_endian(void)

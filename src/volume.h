@@ -21,6 +21,23 @@ static inline size_t volume_voxels(const sw_volume *v)
     return (size_t)v->desc.dims[0] * v->desc.dims[1] * v->desc.dims[2];
 }
 
+/* Sample i of samples of type t, in data units; inlined where t is a
+   constant, so that a loop over one type reads without a switch. */
+SW_INLINE double volume_sample_as(const void *samples, size_t i, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8: return ((const uint8_t *)samples)[i];
+    case SW_INT8: return ((const int8_t *)samples)[i];
+    case SW_UINT16: return ((const uint16_t *)samples)[i];
+    case SW_INT16: return ((const int16_t *)samples)[i];
+    case SW_UINT32: return ((const uint32_t *)samples)[i];
+    case SW_INT32: return ((const int32_t *)samples)[i];
+    case SW_FLOAT32: return ((const float *)samples)[i];
+    case SW_FLOAT64: return ((const double *)samples)[i];
+    }
+    return 0.0;
+}
+
 /* The sample at linear index i, in data units. */
 double volume_value(const sw_volume *v, size_t i);
 

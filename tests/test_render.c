@@ -1065,6 +1065,14 @@ static void test_writes_stay_in_the_image(void **state)
 
 /* ---- blending across the switch of the principal axis ---------------------------- */
 
+/* The built-in demo volume, n a side, and its transfer function. */
+static void demo_scene(uint32_t n, sw_volume **vol, sw_transfer **tf)
+{
+    assert_int_equal(sw_volume_create_demo(ctx, n, vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, tf), SW_OK);
+    assert_int_equal(sw_transfer_demo(*tf), SW_OK);
+}
+
 /* The change between two views 0.02 degrees apart about az. */
 static diff step_change(const sw_volume *vol, const sw_transfer *tf,
                         const sw_render_options *o, double az)
@@ -1092,9 +1100,7 @@ static void test_axis_blend(void **state)
     unsigned samples;
     (void)state;
 
-    assert_int_equal(sw_volume_create_demo(ctx, 48, &vol), SW_OK);
-    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_demo(tf), SW_OK);
+    demo_scene(48, &vol, &tf);
     sw_render_options_init(&o);
     /* outside the band the frame is the plain one, to the bit */
     plain = render(vol, tf, &o, 30, 20, w, h);
@@ -1180,9 +1186,7 @@ static void test_axis_blend_float_and_threads(void **state)
     unsigned t;
     (void)state;
 
-    assert_int_equal(sw_volume_create_demo(ctx, 40, &vol), SW_OK);
-    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_demo(tf), SW_OK);
+    demo_scene(40, &vol, &tf);
     sw_view_init(&v);
     v.azimuth = 44.0;
     v.elevation = 15.0;
