@@ -303,7 +303,8 @@ SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3
                              voxel_record *rec)
 {
     rec->colour = c->class_colour[cls];
-    rec->normal = normal_of(c, g);
+    /* sharp normals are remade after the pass (sharpen_worker) */
+    rec->normal = c->sharp ? 0 : normal_of(c, g);
 }
 
 /* Store record rec of row voxel x as the slice's record count, and mark
@@ -944,34 +945,53 @@ typedef struct sharpen_job {
     parallel_counter next;
 } sharpen_job;
 
+/* Slice z's visible voxels, samples of type t (a constant in each
+   expansion, so that sharp_gradient_of reads without a switch). */
+SW_INLINE void sharpen_slice(sharpen_job *job, uint32_t z, sw_scalar_type t)
+{
+    const classified *c = job->c;
+    const void *samples = c->vol->samples;
+    const uint32_t ny = c->dims[1];
+    size_t r = job->first[z];
+    uint32_t y;
+    for (y = 0; y < ny; y++) {
+        const uint64_t *row = c->bits + ((size_t)z * ny + y) * c->row_words;
+        size_t w;
+        for (w = 0; w < c->row_words; w++) {
+            uint64_t bits = row[w];
+            while (bits != 0) {
+                const uint32_t pos[3] = {(uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits),
+                                         y, z};
+                voxel_record rec;
+                double g[3];
+                bits &= bits - 1;
+                voxel_load(job->records, r, c->format, &rec);
+                sharp_gradient_of(samples, t, c->dims, pos, g);
+                rec.normal = normal_of(c, g);
+                voxel_store(job->records, r, c->format, &rec);
+                r++;
+            }
+        }
+    }
+}
+
 static void sharpen_worker(void *arg, unsigned thread)
 {
     sharpen_job *job = arg;
-    const classified *c = job->c;
-    const uint32_t ny = c->dims[1], nz = c->dims[2];
-    uint32_t z0, z, y;
+    const uint32_t nz = job->c->dims[2];
+    uint32_t z0, z;
     (void)thread;
     while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
         for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
-            size_t r = job->first[z];
-            for (y = 0; y < ny; y++) {
-                const uint64_t *row = c->bits + ((size_t)z * ny + y) * c->row_words;
-                size_t w;
-                for (w = 0; w < c->row_words; w++) {
-                    uint64_t bits = row[w];
-                    while (bits != 0) {
-                        const uint32_t pos[3] = {
-                            (uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits), y, z};
-                        voxel_record rec;
-                        double g[3];
-                        bits &= bits - 1;
-                        voxel_load(job->records, r, c->format, &rec);
-                        sharp_gradient(c->vol, pos, g);
-                        rec.normal = normal_of(c, g);
-                        voxel_store(job->records, r, c->format, &rec);
-                        r++;
-                    }
-                }
+            switch (job->c->vol->desc.type) {
+            case SW_UINT8: sharpen_slice(job, z, SW_UINT8); break;
+            case SW_INT8: sharpen_slice(job, z, SW_INT8); break;
+            case SW_UINT16: sharpen_slice(job, z, SW_UINT16); break;
+            case SW_INT16: sharpen_slice(job, z, SW_INT16); break;
+            case SW_UINT32: sharpen_slice(job, z, SW_UINT32); break;
+            case SW_INT32: sharpen_slice(job, z, SW_INT32); break;
+            case SW_FLOAT32: sharpen_slice(job, z, SW_FLOAT32); break;
+            case SW_FLOAT64: sharpen_slice(job, z, SW_FLOAT64); break;
             }
         }
 }
