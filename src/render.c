@@ -658,7 +658,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
         ft.depth = target->depth != NULL ? r->blend_depth + pixels : NULL;
         if ((st = render_pass(r, &g, nthreads, &ft, depth_threshold)) != SW_OK)
             return st;
-        warp_blend(r->blend_rgba, r->blend_rgba + 4 * pixels, (float)share, r->blend_depth,
+        warp_blend(nthreads > 1 ? r->pool : NULL, r->blend_rgba, r->blend_rgba + 4 * pixels,
+                   (float)share, r->blend_depth,
                    target->depth != NULL ? r->blend_depth + pixels : NULL, target);
         /* the second encoding's making, if this frame made it, is not the
            frame's time */

@@ -491,16 +491,24 @@ void warp_frame_pool(parallel_pool *pool, const factor_view *view,
     parallel_pool_run(pool, warp_worker, &job);
 }
 
-void warp_blend(const float *first, const float *second, float share, const float *first_depth,
-                const float *second_depth, const warp_target *target)
+/* warp_blend's frames and target; rows shared out WARP_ROW_CHUNK at a time. */
+typedef struct blend_job {
+    const float *first, *second, *first_depth, *second_depth;
+    float share;
+    const warp_target *target;
+    parallel_counter next;
+} blend_job;
+
+static void blend_rows(const blend_job *job, uint32_t y0, uint32_t y1)
 {
-    const float keep = 1.0f - share;
+    const warp_target *target = job->target;
+    const float share = job->share, keep = 1.0f - share;
     uint32_t x, y;
-    for (y = 0; y < target->height; y++) {
+    for (y = y0; y < y1; y++) {
         const size_t row = (size_t)y * target->width;
         uint8_t *out = (uint8_t *)target->pixels + (size_t)y * target->stride;
         for (x = 0; x < target->width; x++) {
-            const float *p = first + 4 * (row + x), *q = second + 4 * (row + x);
+            const float *p = job->first + 4 * (row + x), *q = job->second + 4 * (row + x);
             v4f c;
             int k;
             for (k = 0; k < 4; k++)
@@ -516,9 +524,37 @@ void warp_blend(const float *first, const float *second, float share, const floa
             float *z = target->depth + (size_t)y * target->depth_stride;
             for (x = 0; x < target->width; x++) {
                 /* a surface either picture finds: one alone is taken whole */
-                const float a = first_depth[row + x], b = second_depth[row + x];
+                const float a = job->first_depth[row + x], b = job->second_depth[row + x];
                 z[x] = isinf(a) ? b : isinf(b) ? a : keep * a + share * b;
             }
         }
     }
+}
+
+static void blend_worker(void *arg, unsigned thread)
+{
+    blend_job *job = arg;
+    const uint32_t h = job->target->height;
+    uint32_t y0;
+    (void)thread;
+    while ((y0 = parallel_next(&job->next, WARP_ROW_CHUNK)) < h)
+        blend_rows(job, y0, y0 + WARP_ROW_CHUNK < h ? y0 + WARP_ROW_CHUNK : h);
+}
+
+void warp_blend(parallel_pool *pool, const float *first, const float *second, float share,
+                const float *first_depth, const float *second_depth,
+                const warp_target *target)
+{
+    blend_job job;
+    job.first = first;
+    job.second = second;
+    job.first_depth = first_depth;
+    job.second_depth = second_depth;
+    job.share = share;
+    job.target = target;
+    job.next.next = 0;
+    if (pool != NULL)
+        parallel_pool_run(pool, blend_worker, &job);
+    else
+        blend_rows(&job, 0, target->height);
 }

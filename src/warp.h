@@ -35,8 +35,10 @@ void warp_frame_pool(struct parallel_pool *pool, const factor_view *view,
 
 /* Near the switch of the principal axis: the target's pixels (and depth,
    when it has one) from two float frames of width x height, packed rows,
-   (1 - share) of first and share of second (render.c). */
-void warp_blend(const float *first, const float *second, float share, const float *first_depth,
-                const float *second_depth, const warp_target *target);
+   (1 - share) of first and share of second (render.c); on the pool's
+   threads, or on the caller's for a NULL pool. */
+void warp_blend(struct parallel_pool *pool, const float *first, const float *second,
+                float share, const float *first_depth, const float *second_depth,
+                const warp_target *target);
 
 #endif /* SW_WARP_H */
