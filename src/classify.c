@@ -935,7 +935,7 @@ static void gather_worker(void *arg, unsigned thread)
                        g->slices[z].count * g->bytes);
 }
 
-/* Sharp normals: each visible voxel's normal remade from sharp_gradient,
+/* Sharp normals: each visible voxel's normal remade from sharp_gradient_of,
    slices shared out (a slice's records start at first[z], its visible
    voxels in the order of its bits). */
 typedef struct sharpen_job {
