@@ -385,6 +385,44 @@ static void test_demo_and_stats(void **state)
         r = sw("--demo", "--isa", "sse9", "-o", bilinear, NULL);
         assert_error(&r, 64, "--isa 'sse9'");
         done(&r);
+        /* sharp normals shade otherwise; central ones are the default */
+        r = sw("--demo", "--size", "48x40", "--normals", "sharp", "-o", bilinear, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_false(same_pixels(out, bilinear));
+        r = sw("--demo", "--size", "48x40", "--normals", "central", "-o", bilinear, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_true(same_pixels(out, bilinear));
+        r = sw("--demo", "--normals", "sobel", "-o", bilinear, NULL);
+        assert_error(&r, 64, "--normals 'sobel'");
+        done(&r);
+        /* the blend across the axis switch: the default's picture away
+           from it, another within DEG of it */
+        r = sw("--demo", "--size", "48x40", "--axis-blend", "2", "-o", bilinear, NULL);
+        assert_int_equal(r.status, 0);
+        done(&r);
+        assert_true(same_pixels(out, bilinear));
+        {
+            char plain[1024];
+            snprintf(plain, sizeof(plain), "%s", tu_path(dir, "plain44.png"));
+            r = sw("--demo", "--size", "48x40", "--azimuth", "44", "-o", plain, NULL);
+            assert_int_equal(r.status, 0);
+            done(&r);
+            r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--axis-blend", "2", "-o",
+                   bilinear, NULL);
+            assert_int_equal(r.status, 0);
+            done(&r);
+            assert_false(same_pixels(plain, bilinear));
+            assert_int_equal(remove(plain), 0);
+        }
+        r = sw("--demo", "--axis-blend", "12", "-o", bilinear, NULL);
+        assert_error(&r, 64, "--axis-blend '12'");
+        done(&r);
+        r = sw("--demo", "--axis-blend", "-1", "-o", bilinear, NULL);
+        assert_error(&r, 64, "--axis-blend '-1'");
+        done(&r);
+        assert_int_equal(remove(bilinear), 0);
     }
 
     /* near 45 degrees the default (--quality normal, --slice-samples auto)
