@@ -739,7 +739,8 @@ typedef struct sw_stats {
     double encode_ms;    /* run-length encoding of the axes made so far  */
     double render_ms;    /* last frame: compositing plus warp            */
     double composite_ms; /* last frame: compositing alone                */
-    double warp_ms;      /* last frame: warp alone                       */
+    double warp_ms;      /* last frame: warp alone (and, blended across
+                            the axis switch, both warps and the blend)   */
     uint64_t voxels;
     uint64_t nontransparent_voxels;
     uint64_t rle_bytes;  /* the encodings made so far (all three unless

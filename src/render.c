@@ -601,22 +601,59 @@ static sw_status ensure_blend_frames(sw_renderer *r, uint32_t width, uint32_t he
     return SW_OK;
 }
 
+/* A view within opts.axis_blend degrees of a switch of the principal axis:
+   f sliced along the principal axis and g along the axis next in line,
+   each warped to a float frame, then blended into target with share of
+   g's (the blend counted in the warp's time). */
+static sw_status render_blended(sw_renderer *r, factor_view *f, factor_view *g, double share,
+                                unsigned nthreads, const warp_target *target,
+                                double depth_threshold)
+{
+    const size_t pixels = (size_t)target->width * target->height;
+    const int depth = target->depth != NULL;
+    warp_target ft;
+    double t0;
+    sw_status st;
+
+    if ((st = ensure_blend_frames(r, target->width, target->height, depth)) != SW_OK)
+        return st;
+    memset(&ft, 0, sizeof(ft));
+    ft.format = WARP_RGBA_FLOAT;
+    ft.width = target->width;
+    ft.height = target->height;
+    ft.stride = (size_t)target->width * 4 * sizeof(float);
+    ft.filter = target->filter;
+    ft.isa = target->isa;
+    ft.depth_stride = target->width;
+    ft.pixels = r->blend_rgba;
+    ft.depth = depth ? r->blend_depth : NULL;
+    if ((st = render_pass(r, f, nthreads, &ft, depth_threshold)) != SW_OK)
+        return st;
+    ft.pixels = r->blend_rgba + 4 * pixels;
+    ft.depth = depth ? r->blend_depth + pixels : NULL;
+    if ((st = render_pass(r, g, nthreads, &ft, depth_threshold)) != SW_OK)
+        return st;
+    t0 = ctx_now_ms();
+    warp_blend(nthreads > 1 ? r->pool : NULL, r->blend_rgba, r->blend_rgba + 4 * pixels,
+               (float)share, r->blend_depth, depth ? r->blend_depth + pixels : NULL, target);
+    r->stats.warp_ms += ctx_now_ms() - t0;
+    return SW_OK;
+}
+
 /*
  * A frame. Near the switch of the principal axis (opts.axis_blend degrees
  * of it) the view is also sliced along the axis next in line and the two
- * pictures blended, each warped to a float frame first: plain shear-warp's
- * picture changes at once where the axis switches (other slices, other
- * resampling), the blend by a share that reaches 1/2 at the switch from
- * both sides, so the picture changes continuously as the view turns.
+ * pictures blended (render_blended): plain shear-warp's picture changes at
+ * once where the axis switches (other slices, other resampling), the blend
+ * by a share that reaches 1/2 at the switch from both sides, so the picture
+ * changes continuously as the view turns.
  */
 static sw_status render_frame(sw_renderer *r, const sw_view *view,
                               const warp_target *target, double depth_threshold)
 {
     factor_view f, g;
     unsigned nthreads = parallel_threads(r->opts.threads), second;
-    double share, t0 = ctx_now_ms();
-    warp_target ft;
-    size_t pixels;
+    double share;
     sw_status st;
 
     if (view == NULL || target->pixels == NULL)
@@ -633,42 +670,14 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     if (share == 0.0) {
         st = render_pass(r, &f, nthreads, target, depth_threshold);
     } else {
-        const double encode_before = r->stats.encode_ms;
         st = factor_compute_along(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
                                   target->height, second, &g);
         if (st == SW_OK)
-            st = ensure_blend_frames(r, target->width, target->height, target->depth != NULL);
-        if (st != SW_OK)
-            return st;
-        pixels = (size_t)target->width * target->height;
-        memset(&ft, 0, sizeof(ft));
-        ft.format = WARP_RGBA_FLOAT;
-        ft.width = target->width;
-        ft.height = target->height;
-        ft.stride = (size_t)target->width * 4 * sizeof(float);
-        ft.filter = target->filter;
-        ft.isa = target->isa;
-        ft.pixels = r->blend_rgba;
-        ft.depth = target->depth != NULL ? r->blend_depth : NULL;
-        ft.depth_stride = target->width;
-        st = render_pass(r, &f, nthreads, &ft, depth_threshold);
-        if (st != SW_OK)
-            return st;
-        ft.pixels = r->blend_rgba + 4 * pixels;
-        ft.depth = target->depth != NULL ? r->blend_depth + pixels : NULL;
-        if ((st = render_pass(r, &g, nthreads, &ft, depth_threshold)) != SW_OK)
-            return st;
-        warp_blend(nthreads > 1 ? r->pool : NULL, r->blend_rgba, r->blend_rgba + 4 * pixels,
-                   (float)share, r->blend_depth,
-                   target->depth != NULL ? r->blend_depth + pixels : NULL, target);
-        /* the second encoding's making, if this frame made it, is not the
-           frame's time */
-        t0 += r->stats.encode_ms - encode_before;
+            st = render_blended(r, &f, &g, share, nthreads, target, depth_threshold);
     }
     if (st != SW_OK)
         return st;
-    r->stats.render_ms = share == 0.0 ? r->stats.composite_ms + r->stats.warp_ms
-                                      : ctx_now_ms() - t0;
+    r->stats.render_ms = r->stats.composite_ms + r->stats.warp_ms;
     r->stats.threads = nthreads;
     r->stats.principal_axis = f.axis;
     r->stats.axis_blend_share = share;
