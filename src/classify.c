@@ -98,14 +98,38 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
  * highest order up to 8 that the volume holds around it along each axis
  * (SW_NORMALS_SHARP): order 2m, m = min(4, voxels to the nearer face),
  * one-sided at a face as gradient_at. The weights of the differences 1..m
- * voxels apart make the estimate exact on polynomials of degree 2m.
+ * voxels apart make the estimate exact on polynomials of degree 2m; here
+ * they are times 840, their common denominator, which leaves the gradient's
+ * direction (all a normal keeps) as it was and makes them integers, so that
+ * on integer samples every product and sum is an exact integer (below
+ * 2^53): the gradient does not depend on the order of the operations, and
+ * 8- and 16-bit samples are subtracted as integers, one conversion a
+ * difference instead of two.
  */
 static const double sharp_weights[4][4] = {
-    {1.0 / 2},
-    {2.0 / 3, -1.0 / 12},
-    {3.0 / 4, -3.0 / 20, 1.0 / 60},
-    {4.0 / 5, -1.0 / 5, 4.0 / 105, -1.0 / 280},
+    {420},               /* order 2: 1/2                      */
+    {560, -70},          /* order 4: 2/3, -1/12               */
+    {630, -126, 14},     /* order 6: 3/4, -3/20, 1/60         */
+    {672, -168, 32, -3}, /* order 8: 4/5, -1/5, 4/105, -1/280 */
 };
+#define SHARP_SCALE 840.0
+
+/* Sample hi less sample lo. */
+SW_INLINE double sample_difference(const void *v, size_t hi, size_t lo, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8: return (int32_t)((const uint8_t *)v)[hi] - ((const uint8_t *)v)[lo];
+    case SW_INT8: return (int32_t)((const int8_t *)v)[hi] - ((const int8_t *)v)[lo];
+    case SW_UINT16: return (int32_t)((const uint16_t *)v)[hi] - ((const uint16_t *)v)[lo];
+    case SW_INT16: return (int32_t)((const int16_t *)v)[hi] - ((const int16_t *)v)[lo];
+    case SW_UINT32:
+    case SW_INT32:
+    case SW_FLOAT32:
+    case SW_FLOAT64:
+        break;
+    }
+    return volume_sample_as(v, hi, t) - volume_sample_as(v, lo, t);
+}
 
 SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t dims[3],
                                  const uint32_t pos[3], double g[3])
@@ -117,7 +141,7 @@ SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t
     for (a = 0; a < 3; a++) {
         const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
         const size_t s = stride[a];
-#define SW_DIFF(j) (volume_sample_as(v, i + (j) * s, t) - volume_sample_as(v, i - (j) * s, t))
+#define SW_DIFF(j) sample_difference(v, i + (j) * s, i - (j) * s, t)
         if (n < 2) {
             g[a] = 0.0;
         } else if (room >= 4) {
@@ -125,8 +149,8 @@ SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t
             g[a] = sharp_weights[3][0] * SW_DIFF(1) + sharp_weights[3][1] * SW_DIFF(2) +
                    sharp_weights[3][2] * SW_DIFF(3) + sharp_weights[3][3] * SW_DIFF(4);
         } else if (room == 0) {
-            g[a] = p == 0 ? volume_sample_as(v, i + s, t) - volume_sample_as(v, i, t)
-                          : volume_sample_as(v, i, t) - volume_sample_as(v, i - s, t);
+            g[a] = SHARP_SCALE * (p == 0 ? sample_difference(v, i + s, i, t)
+                                         : sample_difference(v, i, i - s, t));
         } else {
             double sum = 0.0;
             uint32_t j;
