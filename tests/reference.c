@@ -30,6 +30,14 @@ static double sample_value(const sw_volume *vol, const uint32_t n[3], long x, lo
     return sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z);
 }
 
+double reference_voxel_opacity_cap(const sw_render_options *o)
+{
+    double least = 1.0 - o->max_opacity;
+    if (least < 1.0 / (1 << 20))
+        least = 1.0 / (1 << 20);
+    return 1.0 - least;
+}
+
 /* Central differences in index space; one-sided at the faces. */
 static void gradient(const sw_volume *vol, const uint32_t n[3], long x, long y, long z,
                      double g[3])
@@ -188,8 +196,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                         shade_d = o->ambient + o->diffuse;
                     }
                 }
-                if (alpha > 1.0 - 1e-12)
-                    alpha = 1.0 - 1e-12;
+                alpha = fmin(alpha, reference_voxel_opacity_cap(o));
                 rv->sigma[i] = -log(1.0 - alpha) / rv->unit;
                 for (a = 0; a < 3; a++)
                     rv->scolor[3 * i + a] = rv->sigma[i] * (rgba[a] * shade_d + shade_s);

@@ -9,13 +9,28 @@
 #include "shearwarp.h"
 
 /*
+ * The most opacity a voxel has over a smallest voxel spacing, as the
+ * renderer has it: a ray that reaches opts->max_opacity stops, so its
+ * transparency ruler ends at 1 - max_opacity (not below 2^-20) and a voxel
+ * of opacity 1 is that opaque. The reference takes the same cap, so that it
+ * renders the renderer's model: opacity 1 would be an infinite extinction,
+ * which trilinear reconstruction would spread to full opacity over every
+ * point the voxel weighs on. (brainsmall's ramp reaches 1; the cap this
+ * took before, 1 - 1e-12, put the optical depth 1 of a surface between an
+ * opaque and an empty voxel 0.27 voxel from the empty one, the model at
+ * max_opacity 0.999 0.54.)
+ */
+double reference_voxel_opacity_cap(const sw_render_options *opts);
+
+/*
  * Cast one ray per pixel centre of a width x height image for the view, as
  * the public header defines it, through the volume classified by tf and
  * opts (opacity per smallest voxel spacing; at or below min_opacity a voxel
- * is transparent; shading per opts, two-sided Blinn-Phong with unquantised
- * normals from opts->normals' estimator, each voxel shaded before the
- * interpolation). Reconstruction is trilinear over extinction (-ln(1 - alpha))
- * and extinction-weighted colour, voxels outside the volume being empty;
+ * is transparent, above reference_voxel_opacity_cap it is capped; shading
+ * per opts, two-sided Blinn-Phong with unquantised normals from
+ * opts->normals' estimator, each voxel shaded before the interpolation).
+ * Reconstruction is trilinear over extinction (-ln(1 - alpha)) and
+ * extinction-weighted colour, voxels outside the volume being empty;
  * samples are `step` smallest-spacings apart and the exact exponential is
  * used for each. No early termination. Writes premultiplied float RGBA,
  * 4 doubles a pixel. Returns 0 on success.

@@ -654,9 +654,9 @@ static double ml_rho(const double q[3], double g[3])
  * continuous signal (cut at the cube), the transfer function applied to
  * 255 rho at every sample (classification after interpolation, without
  * interpolation), normals from the analytic gradient, the shading and
- * compositing of tests/reference.c (two-sided Blinn-Phong, the exact
- * exponential of each step, no early termination). Writes premultiplied
- * RGBA, 4 doubles a pixel.
+ * compositing of tests/reference.c (two-sided Blinn-Phong, its cap on a
+ * sample's opacity, the exact exponential of each step, no early
+ * termination). Writes premultiplied RGBA, 4 doubles a pixel.
  */
 static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n,
                      double az, double el, uint32_t w, uint32_t h, double step,
@@ -716,7 +716,7 @@ static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t
                             tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
                 if (!(alpha > o->min_opacity))
                     continue;
-                alpha = fmin(alpha, 1.0 - 1e-12);
+                alpha = fmin(alpha, reference_voxel_opacity_cap(o));
                 sigma = -log(1.0 - alpha);
                 /* the outward normal, as the reference takes it */
                 nw[0] = -gi[0];
