@@ -1572,7 +1572,9 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
     for (k = 0; k < NMODES; k++)
         printf("  %-10s %s\n", MODES[k].name, MODES[k].about);
     printf("  %-10s %s\n", "volpack", "VolPack 1.0 (Debian libvolpack.a) through bench_volpack.c");
-    printf("  %-10s %s\n", "reference", "tests/reference.c: classified at the voxels, trilinear");
+    printf("  %-10s %s\n", "reference",
+           "tests/reference.c: classified at the voxels, trilinear, opacity capped as the "
+           "renderer's");
 }
 
 /* ---- checks of --smoke --------------------------------------------------------------------------- */
