@@ -17,8 +17,8 @@
  * which trilinear reconstruction would spread to full opacity over every
  * point the voxel weighs on. (brainsmall's ramp reaches 1; the cap this
  * took before, 1 - 1e-12, put the optical depth 1 of a surface between an
- * opaque and an empty voxel 0.27 voxel from the empty one, the model at
- * max_opacity 0.999 0.54.)
+ * opaque and an empty voxel 0.27 voxel from the empty one, where the
+ * renderer's, at max_opacity 0.999, puts it 0.54 from it.)
  */
 double reference_voxel_opacity_cap(const sw_render_options *opts);
 
