@@ -1015,6 +1015,46 @@ static void test_interpolated_slices_supersampled_match_reference(void **state)
     sw_volume_destroy(blob);
 }
 
+/*
+ * Voxels of opacity 1, as a ramp that saturates gives them (brainsmall's
+ * does): the renderer caps each at its ruler's end, 1 - max opacity, and so
+ * does the reference (reference_voxel_opacity_cap). The ball's edge goes
+ * from clear to opaque within one voxel, the hardest silhouette there is,
+ * so the tolerances are wider than OPAQUE_EDGE's (measured, azimuths 20
+ * and 45: mean <= 0.875, p99 30, max 132 plain; 0.282, 9, 62 supersampled
+ * with 2 samples a slice). Against the reference's former cap, 1 - 1e-12,
+ * which spread such voxels over their footprints, the errors were 1.109,
+ * 39, 181 and 0.577, 15, 135, and refining the renderer closed less of
+ * them: both checks fail with it.
+ */
+static const tolerance HARD_EDGE = {1.1, 36, 150};
+static const tolerance BEST_HARD_EDGE = {0.4, 12, 80};
+
+static void test_opacity_one_matches_reference(void **state)
+{
+    const double iso[3] = {1, 1, 1};
+    sw_volume *vol = ball(40, 14, 200, iso, 3.0);
+    sw_transfer *tf;
+    sw_render_options o;
+    (void)state;
+    /* opacity 1 from an eighth of the ball's value up */
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 0, 0.0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 25, 1.0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
+    assert_int_equal(sw_transfer_add_color(tf, 0, 1.0, 0.6, 0.3), SW_OK);
+    sw_render_options_init(&o);
+    o.shading = 0;
+    check_reference(vol, tf, &o, 20, 10, HARD_EDGE);
+    check_reference(vol, tf, &o, 45, 30, HARD_EDGE);
+    o.supersample = 2;
+    o.slice_samples = 2;
+    check_reference(vol, tf, &o, 20, 10, BEST_HARD_EDGE);
+    check_reference(vol, tf, &o, 45, 30, BEST_HARD_EDGE);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- the image is written inside its rows only ---------------------------------------- */
 
 static void test_writes_stay_in_the_image(void **state)
@@ -1554,6 +1594,7 @@ int main(void)
         cmocka_unit_test(test_interpolated_slices_supersampled),
         cmocka_unit_test(test_interpolated_slices_supersampled_along_an_axis),
         cmocka_unit_test(test_interpolated_slices_supersampled_match_reference),
+        cmocka_unit_test(test_opacity_one_matches_reference),
         cmocka_unit_test(test_random_scenes),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_allocation_failures),
