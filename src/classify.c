@@ -114,20 +114,23 @@ static const double sharp_weights[4][4] = {
 };
 #define SHARP_SCALE 840.0
 
-/* Sample hi less sample lo. */
-SW_INLINE double sample_difference(const void *v, size_t hi, size_t lo, sw_scalar_type t)
+/* Sample i of 8- or 16-bit integer samples (a volume's or a window
+   slice's), as an integer. */
+SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
 {
     switch (t) {
-    case SW_UINT8: return (int32_t)((const uint8_t *)v)[hi] - ((const uint8_t *)v)[lo];
-    case SW_INT8: return (int32_t)((const int8_t *)v)[hi] - ((const int8_t *)v)[lo];
-    case SW_UINT16: return (int32_t)((const uint16_t *)v)[hi] - ((const uint16_t *)v)[lo];
-    case SW_INT16: return (int32_t)((const int16_t *)v)[hi] - ((const int16_t *)v)[lo];
-    case SW_UINT32:
-    case SW_INT32:
-    case SW_FLOAT32:
-    case SW_FLOAT64:
-        break;
+    case SW_UINT8: return ((const uint8_t *)p)[i];
+    case SW_INT8: return ((const int8_t *)p)[i];
+    case SW_UINT16: return ((const uint16_t *)p)[i];
+    default: return ((const int16_t *)p)[i];
     }
+}
+
+/* Sample hi less sample lo; 8- and 16-bit ones subtracted as integers. */
+SW_INLINE double sample_difference(const void *v, size_t hi, size_t lo, sw_scalar_type t)
+{
+    if (t == SW_UINT8 || t == SW_INT8 || t == SW_UINT16 || t == SW_INT16)
+        return sample_int(v, hi, t) - sample_int(v, lo, t);
     return volume_sample_as(v, hi, t) - volume_sample_as(v, lo, t);
 }
 
@@ -578,17 +581,6 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
             mask |= (uint64_t)1 << (x - xb);
     }
     return mask;
-}
-
-/* Sample i of an 8- or 16-bit integer window slice, as an integer. */
-SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
-{
-    switch (t) {
-    case SW_UINT8: return ((const uint8_t *)p)[i];
-    case SW_INT8: return ((const int8_t *)p)[i];
-    case SW_UINT16: return ((const uint16_t *)p)[i];
-    default: return ((const int16_t *)p)[i];
-    }
 }
 
 /*
