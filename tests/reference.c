@@ -121,6 +121,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
     size_t count, i = 0;
     long x, y, z;
     double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
+    const double cap = reference_voxel_opacity_cap(o);
     unsigned l;
 
     sw_volume_get_desc(vol, &d);
@@ -196,7 +197,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                         shade_d = o->ambient + o->diffuse;
                     }
                 }
-                alpha = fmin(alpha, reference_voxel_opacity_cap(o));
+                alpha = fmin(alpha, cap);
                 rv->sigma[i] = -log(1.0 - alpha) / rv->unit;
                 for (a = 0; a < 3; a++)
                     rv->scolor[3 * i + a] = rv->sigma[i] * (rgba[a] * shade_d + shade_s);

@@ -664,6 +664,7 @@ static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t
 {
     const uint32_t dims[3] = {n, n, n};
     const double half = (n - 1) * 0.5; /* voxels from the centre to a face */
+    const double cap = reference_voxel_opacity_cap(o);
     double R[3][3], light[3], hv[3], len;
     uint32_t px, py;
     int a;
@@ -716,7 +717,7 @@ static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t
                             tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
                 if (!(alpha > o->min_opacity))
                     continue;
-                alpha = fmin(alpha, reference_voxel_opacity_cap(o));
+                alpha = fmin(alpha, cap);
                 sigma = -log(1.0 - alpha);
                 /* the outward normal, as the reference takes it */
                 nw[0] = -gi[0];
