@@ -6,10 +6,16 @@
  * byte is written and the descriptor is closed without error. A reader
  * sees the old file or the complete new one, never a part, and a failure
  * removes the temporary.
+ *
+ * Only a regular file or a missing name is replaced that way. A rename over
+ * a device, a FIFO or a socket would put a plain file where the node was
+ * (run as root, over /dev/null, it breaks every program on the machine), so
+ * such a target is opened and written as it is, and a folder is refused.
  */
 #include "outfile.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -33,14 +39,31 @@ static mode_t file_mode(void)
     return (mode_t)(0666 & ~mask);
 }
 
+/* The target as it is, for a name that is neither a regular file nor
+   missing. O_NOCTTY: a terminal named as the output must not become the
+   process's controlling terminal. */
+static sw_status open_in_place(sw_context *ctx, const char *path, const struct stat *sb,
+                               outfile *of)
+{
+    if (S_ISDIR(sb->st_mode))
+        return ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path, strerror(EISDIR));
+    of->fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (of->fd < 0)
+        return ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot open: %s", path, strerror(errno));
+    return SW_OK;
+}
+
 sw_status outfile_open(sw_context *ctx, const char *path, outfile *of)
 {
     static const char suffix[] = ".XXXXXX";
     size_t plen = strlen(path), tlen;
+    struct stat sb;
 
     of->path = path;
     of->tmp = NULL;
     of->fd = -1;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
+        return open_in_place(ctx, path, &sb, of);
     if (!checked_add_size(plen, sizeof(suffix), &tlen))
         return ctx_fail(ctx, SW_ERR_INVALID, "%s: path too long", path);
     of->tmp = ctx_alloc(ctx, tlen);
@@ -70,6 +93,8 @@ sw_status outfile_commit(sw_context *ctx, outfile *of)
             st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on close: %s", of->path,
                           strerror(errno));
     }
+    if (of->tmp == NULL) /* written in place */
+        return st;
     if (st == SW_OK && rename(of->tmp, of->path) != 0)
         st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path,
                       strerror(errno));

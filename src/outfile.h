@@ -12,12 +12,16 @@
 
 typedef struct outfile {
     const char *path; /* the final name, borrowed from the caller  */
-    char *tmp;        /* PATH.XXXXXX, through the context          */
+    char *tmp;        /* PATH.XXXXXX, through the context; NULL when
+                         the target is written in place (a device) */
     int fd;           /* open on tmp, mode set from the umask       */
 } outfile;
 
 /* Create PATH.XXXXXX (SW_ERR_CREATE with the path and errno text if the
-   folder is missing or not writable). On failure nothing exists. */
+   folder is missing or not writable). On failure nothing exists. A PATH
+   that exists and is not a regular file (a character device, a FIFO) is
+   opened as it is instead, and commit then only closes it; a folder is
+   SW_ERR_CREATE. */
 sw_status outfile_open(sw_context *ctx, const char *path, outfile *of);
 
 /* Close the descriptor if it is still open (a writer that handed it to

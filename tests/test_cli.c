@@ -3,6 +3,7 @@
  * messages, and that a failure leaves no output behind.
  * The binary is $SW_BUILD/shearwarp (SW_BUILD defaults to "build").
  */
+#define _XOPEN_SOURCE 700 /* mknod, S_IFCHR: device nodes in the scratch folder */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -16,6 +17,7 @@
 #include <dirent.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -667,6 +669,79 @@ static void test_output_errors(void **state)
     }
 }
 
+/* Outputs named by a device node or a FIFO are written as they are,
+   never replaced by a file: renamed over, a /dev/null would become a
+   plain file and break every program that writes there. The nodes are
+   made in the scratch folder (a character device with /dev/null's
+   numbers), never the real one. */
+static int is_char_device(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISCHR(sb.st_mode);
+}
+
+static void test_device_and_fifo_outputs(void **state)
+{
+    const char *dir = *state;
+    char null_png[1024], null_json[1024], fifo[1024], png[1024];
+    result r;
+    pid_t reader;
+    int status;
+
+    snprintf(null_png, sizeof(null_png), "%s", tu_path(dir, "null.png"));
+    snprintf(null_json, sizeof(null_json), "%s", tu_path(dir, "null.json"));
+    if (mknod(null_png, S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+        mknod(null_json, S_IFCHR | 0666, makedev(1, 3)) != 0)
+        skip(); /* not root: no device nodes, and no harm possible either */
+
+    r = sw("--demo", "--size", "24x16", "-o", null_png, "--stats", null_json, NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    r = sw("--demo", "--size", "24x16", "--depth", "-o", tu_path(dir, "d.exr"), "--stats",
+           null_json, "--stats-per-frame", NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    assert_true(is_char_device(null_png));
+    assert_true(is_char_device(null_json));
+    assert_int_equal(tu_count_entries(dir), 3); /* the two nodes and d.exr */
+
+    /* a FIFO gets the statistics through it, whole */
+    snprintf(fifo, sizeof(fifo), "%s", tu_path(dir, "stats.fifo"));
+    snprintf(png, sizeof(png), "%s", tu_path(dir, "o.png"));
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    reader = fork();
+    assert_true(reader >= 0);
+    if (reader == 0) {
+        char buf[8192];
+        size_t n = 0;
+        ssize_t got;
+        FILE *f = fopen(fifo, "r");
+        if (f == NULL)
+            _exit(2);
+        while ((got = (ssize_t)fread(buf + n, 1, sizeof(buf) - 1 - n, f)) > 0)
+            n += (size_t)got;
+        buf[n] = '\0';
+        _exit(n > 0 && buf[0] == '{' && strstr(buf, "\"render_ms\"") != NULL ? 0 : 3);
+    }
+    r = sw("--demo", "--size", "24x16", "-o", png, "--stats", fifo, NULL);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    assert_int_equal(waitpid(reader, &status, 0), reader);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    {
+        struct stat sb;
+        assert_int_equal(stat(fifo, &sb), 0);
+        assert_true(S_ISFIFO(sb.st_mode));
+    }
+    check_png_size(png, 24, 16);
+    assert_int_equal(tu_count_entries(dir), 5);
+
+    /* a folder is refused by name, before anything is rendered */
+    r = sw("--demo", "--size", "24x16", "-o", png, "--stats", dir, NULL);
+    assert_error(&r, 73, "Is a directory");
+    done(&r);
+}
+
 /* SIGTERM at moments spread over a turntable: the process ends by it (or
    has finished), and leaves only whole frames, never a temporary: the
    CLI holds the signal off while a file is written, and the library's
@@ -916,6 +991,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_frame_patterns, setup, teardown),
         cmocka_unit_test_setup_teardown(test_outputs, setup, teardown),
         cmocka_unit_test_setup_teardown(test_output_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_device_and_fifo_outputs, setup, teardown),
         cmocka_unit_test_setup_teardown(test_terminated_leaves_no_temporary, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_range, setup, teardown),
         cmocka_unit_test_setup_teardown(test_animation_messages, setup, teardown),

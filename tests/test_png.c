@@ -2,6 +2,7 @@
  * test_png.c - PNG output: pixels round-trip exactly through libpng, and a
  * failed write leaves nothing behind.
  */
+#define _XOPEN_SOURCE 700 /* mknod, S_IFCHR: device nodes in the scratch folder */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 
 #include "testutil.h"
 
@@ -130,6 +132,31 @@ static void test_replace_existing(void **state)
     back = read_png(path, &w, &h, &ch);
     assert_non_null(back);
     free(back);
+    assert_int_equal(tu_count_entries(dir), 1);
+    sw_context_destroy(ctx);
+}
+
+/* A target that is a device node is written in place, never replaced
+   (a rename over /dev/null would leave a plain file there); a folder is
+   refused before anything is written. */
+static void test_device_target(void **state)
+{
+    const char *dir = *state;
+    char path[4096];
+    uint8_t px[4] = {1, 2, 3, 4};
+    sw_context *ctx;
+    struct stat sb;
+
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "null.png"));
+    if (mknod(path, S_IFCHR | 0666, makedev(1, 3)) != 0)
+        skip(); /* not root */
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    assert_int_equal(sw_write_png(ctx, path, px, 1, 1, 4, 0), SW_OK);
+    assert_int_equal(stat(path, &sb), 0);
+    assert_true(S_ISCHR(sb.st_mode));
+    assert_int_equal(tu_count_entries(dir), 1);
+    assert_int_equal(sw_write_png(ctx, dir, px, 1, 1, 4, 0), SW_ERR_CREATE);
+    assert_non_null(strstr(sw_context_error(ctx), "Is a directory"));
     assert_int_equal(tu_count_entries(dir), 1);
     sw_context_destroy(ctx);
 }
@@ -447,6 +474,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_rgba, setup, teardown),
         cmocka_unit_test_setup_teardown(test_replace_existing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_create_failures, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_device_target, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_16bit_linear, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_8bit_srgb, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_stream, setup, teardown),

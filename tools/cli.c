@@ -6,7 +6,11 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <fcntl.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 int cli_exit_for(sw_status st)
 {
@@ -37,4 +41,101 @@ int cli_parse_double(const char *s, double *out)
         return 0;
     *out = v;
     return 1;
+}
+
+/* The reason for a failure, into of->error; returns code. */
+static int outfile_failed(cli_outfile *of, int code, const char *what, int err)
+{
+    const char *name = strcmp(of->path, "-") == 0 ? "standard output" : of->path;
+    snprintf(of->error, sizeof(of->error), "%s: %s: %s", name, what, strerror(err));
+    return code;
+}
+
+int cli_outfile_open(const char *path, cli_outfile *of)
+{
+    static const char suffix[] = ".XXXXXX";
+    const size_t n = strlen(path);
+    struct stat sb;
+    mode_t mask;
+    int fd, err;
+
+    memset(of, 0, sizeof(*of));
+    of->path = path;
+    if (strcmp(path, "-") == 0) {
+        of->f = stdout;
+        return 0;
+    }
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        /* a rename would replace the node itself: write it as it is */
+        if (S_ISDIR(sb.st_mode))
+            return outfile_failed(of, EXIT_CANTCREAT, "cannot create", EISDIR);
+        fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+        if (fd < 0 || (of->f = fdopen(fd, "w")) == NULL) {
+            err = errno;
+            if (fd >= 0)
+                close(fd);
+            return outfile_failed(of, EXIT_CANTCREAT, "cannot open", err);
+        }
+        return 0;
+    }
+    of->tmp = malloc(n + sizeof(suffix));
+    if (of->tmp == NULL)
+        return outfile_failed(of, EXIT_SOFTWARE, "cannot create", ENOMEM);
+    memcpy(of->tmp, path, n);
+    memcpy(of->tmp + n, suffix, sizeof(suffix));
+    fd = mkstemp(of->tmp);
+    if (fd < 0 || (of->f = fdopen(fd, "w")) == NULL) {
+        err = errno;
+        if (fd >= 0) {
+            close(fd);
+            unlink(of->tmp);
+        }
+        free(of->tmp);
+        of->tmp = NULL;
+        return outfile_failed(of, EXIT_CANTCREAT, "cannot create", err);
+    }
+    /* mkstemp makes 0600; the file gets the mode a new file would */
+    mask = umask(0);
+    umask(mask);
+    (void)fchmod(fd, 0666 & ~mask);
+    return 0;
+}
+
+int cli_outfile_commit(cli_outfile *of)
+{
+    int ok, err, rc = 0;
+
+    if (of->f == stdout) {
+        of->f = NULL;
+        if (fflush(stdout) != 0)
+            return outfile_failed(of, EXIT_IOERR, "write failed", errno);
+        return 0;
+    }
+    ok = fflush(of->f) == 0 && !ferror(of->f);
+    err = errno;
+    if (fclose(of->f) != 0 && ok) {
+        ok = 0;
+        err = errno;
+    }
+    of->f = NULL;
+    if (!ok)
+        rc = outfile_failed(of, EXIT_IOERR, "write failed", err);
+    else if (of->tmp != NULL && rename(of->tmp, of->path) != 0)
+        rc = outfile_failed(of, EXIT_CANTCREAT, "cannot create", errno);
+    if (rc != 0 && of->tmp != NULL)
+        unlink(of->tmp);
+    free(of->tmp);
+    of->tmp = NULL;
+    return rc;
+}
+
+void cli_outfile_abandon(cli_outfile *of)
+{
+    if (of->f != NULL && of->f != stdout)
+        fclose(of->f);
+    of->f = NULL;
+    if (of->tmp != NULL)
+        unlink(of->tmp);
+    free(of->tmp);
+    of->tmp = NULL;
 }

@@ -6,6 +6,8 @@
 #ifndef SW_CLI_H
 #define SW_CLI_H
 
+#include <stdio.h>
+
 #include "shearwarp.h"
 
 /* sysexits(3) values, spelled out to need no non-standard header. */
@@ -21,6 +23,29 @@ enum {
 /* The exit code for a library failure: bad data 65, a missing input 66,
    an output not made 73, I/O 74, the rest 70. */
 int cli_exit_for(sw_status st);
+
+/* A text output file (the CLI's --stats) under the rule the library's
+   image writers keep: a regular file or a missing name is written as
+   PATH.XXXXXX and renamed over PATH only when complete; a name that exists
+   and is not a regular file (a device such as /dev/null, a FIFO) is opened
+   and written as it is, never replaced; "-" is standard output. */
+typedef struct cli_outfile {
+    const char *path; /* borrowed from the caller */
+    FILE *f;          /* NULL once committed or abandoned */
+    char *tmp;        /* the temporary's name; NULL when written in place */
+    char error[512];  /* why open or commit failed, naming the path */
+} cli_outfile;
+
+/* Open of for writing: 0, or the exit code with the reason in of->error,
+   and nothing left behind. Call it while the process has one thread: the
+   new file's mode is taken from the umask, which can only be read by
+   setting it. */
+int cli_outfile_open(const char *path, cli_outfile *of);
+/* Flush and close, then rename into place: 0, or the exit code with the
+   reason in of->error (the temporary removed). */
+int cli_outfile_commit(cli_outfile *of);
+/* Close and remove the temporary; harmless on a finished or zeroed of. */
+void cli_outfile_abandon(cli_outfile *of);
 
 /* s, all of it, as a finite number (no leading space, nothing after);
    returns 0 and leaves *out otherwise. */

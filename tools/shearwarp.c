@@ -986,92 +986,26 @@ static void write_stats_json(FILE *f, const options *o, const sw_stats *st,
             (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
 }
 
-/* Like the images, the stats file appears whole or not at all: it is
-   written under a temporary name, made before rendering so that a stats
-   path that cannot be created fails before any image is written. */
-typedef struct stats_file {
-    FILE *f;
-    char *tmp; /* NULL for standard output */
-} stats_file;
-
-static int stats_open(const char *path, stats_file *sf)
+/* Like the images, the stats file appears whole or not at all (cli.h),
+   and it is opened before rendering so that a stats path that cannot be
+   created fails before any image is written. */
+static int stats_open(const char *path, cli_outfile *sf)
 {
-    static const char suffix[] = ".XXXXXX";
-    size_t n = strlen(path);
-    int fd;
-
-    sf->f = NULL;
-    sf->tmp = NULL;
-    if (strcmp(path, "-") == 0) {
-        sf->f = stdout;
-        return 0;
-    }
-    sf->tmp = malloc(n + sizeof(suffix));
-    if (sf->tmp == NULL) {
-        say("out of memory");
-        return EXIT_SOFTWARE;
-    }
-    memcpy(sf->tmp, path, n);
-    memcpy(sf->tmp + n, suffix, sizeof(suffix));
-    fd = mkstemp(sf->tmp);
-    if (fd < 0 || (sf->f = fdopen(fd, "w")) == NULL) {
-        say("%s: cannot create: %s", path, strerror(errno));
-        if (fd >= 0) {
-            close(fd);
-            unlink(sf->tmp);
-        }
-        free(sf->tmp);
-        sf->tmp = NULL;
-        return EXIT_CANTCREAT;
-    }
-    return 0;
+    const int rc = cli_outfile_open(path, sf);
+    if (rc != 0)
+        say("%s", sf->error);
+    return rc;
 }
 
-/* Drop an unfinished stats file. */
-static void stats_abandon(stats_file *sf)
+static int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st,
+                        const double *ms, unsigned count)
 {
-    if (sf->tmp != NULL) {
-        fclose(sf->f);
-        unlink(sf->tmp);
-        free(sf->tmp);
-    }
-    sf->f = NULL;
-    sf->tmp = NULL;
-}
-
-static int stats_commit(const char *path, stats_file *sf, const options *o,
-                        const sw_stats *st, const double *ms, unsigned count)
-{
-    int ok;
+    int rc;
     if (!o->stats_per_frame) /* else the lines are written already */
         write_stats_json(sf->f, o, st, ms, count);
-    if (sf->tmp == NULL) {
-        if (fflush(stdout) != 0) {
-            say("standard output: write failed: %s", strerror(errno));
-            return EXIT_IOERR;
-        }
-        return 0;
-    }
-    ok = fflush(sf->f) == 0 && !ferror(sf->f);
-    ok = fclose(sf->f) == 0 && ok;
-    sf->f = NULL;
-    if (!ok) {
-        say("%s: write failed: %s", path, strerror(errno));
-        unlink(sf->tmp);
-        free(sf->tmp);
-        sf->tmp = NULL;
-        return EXIT_IOERR;
-    }
-    if (rename(sf->tmp, path) != 0) {
-        say("%s: cannot create: %s", path, strerror(errno));
-        unlink(sf->tmp);
-        free(sf->tmp);
-        sf->tmp = NULL;
-        return EXIT_CANTCREAT;
-    }
-    free(sf->tmp);
-    sf->tmp = NULL;
-    return 0;
+    if ((rc = cli_outfile_commit(sf)) != 0)
+        say("%s", sf->error);
+    return rc;
 }
 
 /* ---- frames, images, progress ----------------------------------------- */
@@ -1563,7 +1497,7 @@ static int run(const options *o, const pattern *pat)
     sw_transfer *tf = NULL;
     sw_renderer *r = NULL;
     sw_stats stats;
-    stats_file sf;
+    cli_outfile sf;
     sw_frame frame, frames[2];
     frame_write w;
     sw_image_meta meta;
@@ -1582,14 +1516,13 @@ static int run(const options *o, const pattern *pat)
     memset(&w, 0, sizeof(w));
 
     memset(&stats, 0, sizeof(stats));
-    sf.f = NULL;
-    sf.tmp = NULL;
+    memset(&sf, 0, sizeof(sf));
     if (o->stats_path != NULL && (rc = stats_open(o->stats_path, &sf)) != 0)
         return rc;
     st = sw_context_create(&cli_allocator, &ctx);
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
-        stats_abandon(&sf);
+        cli_outfile_abandon(&sf);
         return cli_exit_for(st);
     }
     if (o->demo)
@@ -1711,7 +1644,7 @@ static int run(const options *o, const pattern *pat)
         goto done;
     progress_end(&prog);
     if (o->stats_path != NULL)
-        rc = stats_commit(o->stats_path, &sf, o, &stats, ms, count);
+        rc = stats_commit(&sf, o, &stats, ms, count);
     if (rc == 0 && pat->conv != 0 && !o->quiet)
         video_hint(o);
 
@@ -1724,7 +1657,7 @@ done:
             rc = wrc;
     }
     sw_context_destroy(w.ctx);
-    stats_abandon(&sf);
+    cli_outfile_abandon(&sf);
     free(name);
     free(names[1]);
     free(ms);
