@@ -117,7 +117,7 @@ const char *sw_scalar_name(sw_scalar_type type);
 sw_status sw_scalar_parse(const char *name, sw_scalar_type *out);
 
 /* Limits on what a volume may be (SW_ERR_LIMIT beyond them). */
-#define SW_MAX_DIM 32767u                /* voxels along one axis   */
+#define SW_MAX_DIM 32767u                  /* voxels along one axis   */
 #define SW_DEFAULT_MAX_VOXELS (1ull << 31) /* voxels in all, default  */
 
 /*
@@ -127,7 +127,7 @@ sw_status sw_scalar_parse(const char *name, sw_scalar_type *out);
  * voxel along each axis, in any unit (only ratios matter).
  */
 typedef struct sw_volume_desc {
-    uint32_t dims[3];    /* voxels along x, y, z; each 1..SW_MAX_DIM  */
+    uint32_t dims[3]; /* voxels along x, y, z; each 1..SW_MAX_DIM  */
     sw_scalar_type type;
     sw_endian endian;    /* byte order of the file                    */
     double spacing[3];   /* > 0 and finite                            */
@@ -146,13 +146,13 @@ typedef struct sw_volume sw_volume;
  * another size is SW_ERR_FORMAT (the message gives both sizes). Sizes are
  * checked before anything is allocated.
  */
-sw_status sw_volume_load(sw_context *ctx, const char *path,
-                         const sw_volume_desc *desc, sw_volume **out);
+sw_status sw_volume_load(sw_context *ctx, const char *path, const sw_volume_desc *desc,
+                         sw_volume **out);
 
 /* Make a volume from samples in memory, in desc->type and host byte
    order (desc->endian and desc->offset are ignored); the data is copied. */
-sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc,
-                           const void *samples, sw_volume **out);
+sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc, const void *samples,
+                           sw_volume **out);
 
 /* A built-in procedural volume, n^3 uint8 voxels (n in 16..512): a
    shell with openings around a knot of tubes. sw_transfer_demo() matches. */
@@ -165,8 +165,7 @@ void sw_volume_get_desc(const sw_volume *vol, sw_volume_desc *out);
 /* The smallest and largest sample, in data units. */
 void sw_volume_range(const sw_volume *vol, double *min, double *max);
 /* The sample at (x, y, z), in data units; coordinates must be inside. */
-double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y,
-                        uint32_t z);
+double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z);
 
 /*
  * Count the samples that fall in [lo, hi] into nbins equal bins (the last
@@ -174,8 +173,8 @@ double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y,
  * nbins entries; they are overwritten. Does nothing unless lo <= hi and
  * nbins >= 1; with lo == hi every sample equal to lo goes in bin 0.
  */
-void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
-                         uint64_t *counts, size_t nbins);
+void sw_volume_histogram(const sw_volume *vol, double lo, double hi, uint64_t *counts,
+                         size_t nbins);
 
 /* ===================================================================== */
 /*  Volume files                                                          */
@@ -195,7 +194,7 @@ void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
  * against the header before anything is allocated.
  */
 typedef enum sw_file_format {
-    SW_FORMAT_AUTO,      /* by extension, then by the first bytes        */
+    SW_FORMAT_AUTO, /* by extension, then by the first bytes        */
     SW_FORMAT_RAW,
     SW_FORMAT_NRRD,
     SW_FORMAT_METAIMAGE,
@@ -231,17 +230,17 @@ typedef enum sw_encoding {
  */
 typedef struct sw_header_info {
     sw_file_format format;
-    sw_volume_desc desc;     /* dims, type, endian, spacing; offset 0    */
+    sw_volume_desc desc; /* dims, type, endian, spacing; offset 0    */
     sw_encoding encoding;
     char data_file[SW_MAX_DATA_NAME]; /* as written; "" = same file      */
-    int nifti_pair;          /* NIfTI-1 "ni1": the samples are in the .img
-                                beside the .hdr, which sw_volume_open
-                                names in data_file (.img or .img.gz)   */
+    int nifti_pair;                   /* NIfTI-1 "ni1": the samples are in the .img
+                                         beside the .hdr, which sw_volume_open
+                                         names in data_file (.img or .img.gz)   */
     uint64_t data_start;
     uint64_t line_skip;
     uint64_t byte_skip;
     int skip_to_end;
-    double scale, shift;     /* finite; scale != 0                       */
+    double scale, shift; /* finite; scale != 0                       */
 } sw_header_info;
 
 /*
@@ -262,8 +261,8 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
                                sw_header_info *out);
 /* MetaImage "Key = Value" lines; ElementDataFile is the last one, and
    with LOCAL the samples start on the next line (data_start). */
-sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
-                                    size_t len, sw_header_info *out);
+sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf, size_t len,
+                                    sw_header_info *out);
 /* The first 348 bytes of a NIfTI-1 single file ("n+1") or of the header
    of a .hdr/.img pair ("ni1": nifti_pair set, byte_skip the offset into
    the .img), either byte order; len >= 348. encoding is raw; the caller
@@ -273,15 +272,14 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
 /* A file name (a folder part is ignored) in the form NAME_WxHxD_TYPE.raw,
    TYPE one of sw_scalar_name's; fills dims and type of out, which is
    otherwise left as it was. SW_ERR_FORMAT if the name does not fit. */
-sw_status sw_parse_raw_name(sw_context *ctx, const char *path,
-                            sw_volume_desc *out);
+sw_status sw_parse_raw_name(sw_context *ctx, const char *path, sw_volume_desc *out);
 
 typedef struct sw_open_options {
-    sw_file_format format;  /* SW_FORMAT_AUTO by default                 */
-    sw_volume_desc raw;     /* raw files: dims 0 (the default) means from
-                               the name; header formats refuse dims != 0
-                               under SW_FORMAT_AUTO                      */
-    uint64_t max_voxels;    /* 0 = SW_DEFAULT_MAX_VOXELS                  */
+    sw_file_format format;   /* SW_FORMAT_AUTO by default                 */
+    sw_volume_desc raw;      /* raw files: dims 0 (the default) means from
+                                the name; header formats refuse dims != 0
+                                under SW_FORMAT_AUTO                      */
+    uint64_t max_voxels;     /* 0 = SW_DEFAULT_MAX_VOXELS                  */
     int allow_any_data_path; /* 1: a header may name an absolute data file
                                or one outside its folder ("..")          */
 } sw_open_options;
@@ -298,9 +296,8 @@ void sw_open_options_init(sw_open_options *opts);
  * early or runs long, a data file that is missing) is SW_ERR_FORMAT or
  * SW_ERR_OPEN, never a partial volume.
  */
-sw_status sw_volume_open(sw_context *ctx, const char *path,
-                         const sw_open_options *opts, sw_volume **out,
-                         sw_header_info *info);
+sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_volume **out, sw_header_info *info);
 
 /* ===================================================================== */
 /*  Label tables                                                          */
@@ -327,8 +324,8 @@ typedef struct sw_label {
 
 /* Parse a table from text (need not be NUL-terminated); name is used in
    messages ("lut.txt:3: ..."). */
-sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
-                          const char *name, sw_labels **out);
+sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const char *name,
+                          sw_labels **out);
 /* Read and parse a label-table file. */
 sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out);
 void sw_labels_destroy(sw_labels *labels);
@@ -359,11 +356,9 @@ void sw_transfer_destroy(sw_transfer *tf);
 /* alpha in [0,1]; value finite. Points may come in any order. */
 sw_status sw_transfer_add_opacity(sw_transfer *tf, double value, double alpha);
 /* r, g, b in [0,1]. */
-sw_status sw_transfer_add_color(sw_transfer *tf, double value, double r,
-                                double g, double b);
+sw_status sw_transfer_add_color(sw_transfer *tf, double value, double r, double g, double b);
 /* magnitude >= 0, factor in [0,1]. */
-sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude,
-                                   double factor);
+sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude, double factor);
 
 /*
  * Parse transfer-function text, one rule a line, '#' starts a comment:
@@ -373,8 +368,7 @@ sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude,
  * The rules are added to tf. name is used in messages ("skin.tf:3: ...").
  * On failure tf is unchanged.
  */
-sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len,
-                            const char *name);
+sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const char *name);
 /* Read and parse a transfer-function file. */
 sw_status sw_transfer_load(sw_transfer *tf, const char *path);
 
@@ -382,8 +376,7 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path);
 sw_status sw_transfer_demo(sw_transfer *tf);
 /* Add a grey ramp: opacity 0 at lo rising to alpha at hi, colour
    from dark to white. Used when no transfer function is given. */
-sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi,
-                           double alpha);
+sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha);
 
 /* Evaluate at a scalar: rgba[0..2] colour, rgba[3] opacity. */
 void sw_transfer_eval(const sw_transfer *tf, double value, double rgba[4]);
@@ -418,15 +411,15 @@ typedef enum sw_ruler_step_type {
 } sw_ruler_step_type;
 
 typedef struct sw_ruler_params {
-    sw_ruler_method method;     /* SW_RULER_PRACTICAL                      */
-    double precision;           /* marks per step of the base opacity, >= 1
-                                   (16); a mark deeper than 1/2048 neper is
-                                   refined, so the error bound holds       */
-    double min_transparency;    /* T, in (0, 1): the ruler ends where the
-                                   transparency falls to T (1/512)          */
+    sw_ruler_method method;       /* SW_RULER_PRACTICAL                      */
+    double precision;             /* marks per step of the base opacity, >= 1
+                                     (16); a mark deeper than 1/2048 neper is
+                                     refined, so the error bound holds       */
+    double min_transparency;      /* T, in (0, 1): the ruler ends where the
+                                     transparency falls to T (1/512)          */
     sw_ruler_step_type step_type; /* SW_RULER_STEP32                        */
-    double tolerance;           /* exact method: relative tolerance (1e-9) */
-    unsigned max_iterations;    /* exact method: reduction rounds (64)     */
+    double tolerance;             /* exact method: relative tolerance (1e-9) */
+    unsigned max_iterations;      /* exact method: reduction rounds (64)     */
 } sw_ruler_params;
 
 void sw_ruler_params_init(sw_ruler_params *params);
@@ -441,21 +434,20 @@ typedef struct sw_ruler sw_ruler;
  * arrays are copied.
  */
 sw_status sw_ruler_create(sw_context *ctx, const sw_ruler_params *params,
-                          const double *opacities, const double *rgb, size_t n,
-                          sw_ruler **out);
+                          const double *opacities, const double *rgb, size_t n, sw_ruler **out);
 void sw_ruler_destroy(sw_ruler *ruler);
 
 /* The worst errors of compositing with a ruler (derived in src/ruler.c). */
 typedef struct sw_ruler_errors {
-    double step_marks;       /* worst rounding of one step, in marks        */
+    double step_marks;        /* worst rounding of one step, in marks        */
     double step_transparency; /* as a relative transparency: b^-step - 1   */
-    uint32_t samples;        /* n, the ray length the next three are for    */
-    double ray_marks;        /* accumulated rounding after n samples        */
-    double ray_transparency; /* as a relative transparency                  */
-    double ray_color;        /* bound on the colour (0..1) error of n
-                                samples against exact double compositing,
-                                reading the transparency ruler             */
-    double ray_color_ruler;  /* the same, reading the colour ruler          */
+    uint32_t samples;         /* n, the ray length the next three are for    */
+    double ray_marks;         /* accumulated rounding after n samples        */
+    double ray_transparency;  /* as a relative transparency                  */
+    double ray_color;         /* bound on the colour (0..1) error of n
+                                 samples against exact double compositing,
+                                 reading the transparency ruler             */
+    double ray_color_ruler;   /* the same, reading the colour ruler          */
 } sw_ruler_errors;
 
 typedef struct sw_ruler_info {
@@ -472,9 +464,9 @@ typedef struct sw_ruler_info {
     unsigned ticks_per_mark; /* 1 for 16-bit steps                          */
     unsigned iterations;     /* exact method: rounds of the reduction       */
     size_t materials;
-    uint32_t color_rows;     /* rows of the colour ruler (0 without colours) */
+    uint32_t color_rows;      /* rows of the colour ruler (0 without colours) */
     uint32_t color_row_marks; /* marks between its rows                      */
-    size_t color_bytes;      /* bytes of the colour ruler                    */
+    size_t color_bytes;       /* bytes of the colour ruler                    */
 } sw_ruler_info;
 
 void sw_ruler_get_info(const sw_ruler *ruler, sw_ruler_info *out);
@@ -500,15 +492,15 @@ const float *sw_ruler_color_table(const sw_ruler *ruler);
 /* ===================================================================== */
 
 typedef enum sw_composite {
-    SW_COMPOSITE_RULER, /* integer steps and the transparency ruler      */
-    SW_COMPOSITE_FLOAT, /* the float over operator (the original method) */
-    SW_COMPOSITE_COLOR_RULER, /* the colour ruler, equation (15): samples
-                           classified after interpolation (scalar) or
-                           nearest-neighbour (labels), one lookup each;
-                           one sample a slice, no supersampling          */
-    SW_COMPOSITE_AUTO,  /* the colour ruler where it is faster (label
-                           volumes with slice_samples and supersample 1),
-                           the transparency ruler elsewhere              */
+    SW_COMPOSITE_RULER,        /* integer steps and the transparency ruler      */
+    SW_COMPOSITE_FLOAT,        /* the float over operator (the original method) */
+    SW_COMPOSITE_COLOR_RULER,  /* the colour ruler, equation (15): samples
+                            classified after interpolation (scalar) or
+                            nearest-neighbour (labels), one lookup each;
+                            one sample a slice, no supersampling          */
+    SW_COMPOSITE_AUTO,         /* the colour ruler where it is faster (label
+                                  volumes with slice_samples and supersample 1),
+                                  the transparency ruler elsewhere              */
     SW_COMPOSITE_PREINTEGRATED /* classified after interpolation, each ray
                            segment between two samples integrating the
                            transfer function over the values it crosses
@@ -553,11 +545,11 @@ typedef enum sw_isa {
 
 /* How the warp resamples the intermediate image into the final one. */
 typedef enum sw_warp_filter {
-    SW_WARP_CUBIC,   /* Mitchell-Netravali cubic (B = C = 1/3) over 4x4
-                        intermediate pixels: at magnifications above 1
-                        smoother and closer to exact images than
-                        bilinear, without its view-dependent softness */
-    SW_WARP_BILINEAR, /* 2x2 intermediate pixels, the original method   */
+    SW_WARP_CUBIC,      /* Mitchell-Netravali cubic (B = C = 1/3) over 4x4
+                           intermediate pixels: at magnifications above 1
+                           smoother and closer to exact images than
+                           bilinear, without its view-dependent softness */
+    SW_WARP_BILINEAR,   /* 2x2 intermediate pixels, the original method   */
     SW_WARP_CATMULL_ROM /* the interpolating cubic (B = 0, C = 1/2) over
                            4x4: sharper, closer still to exact images (the
                            analytic ball +3.4 dB over SW_WARP_CUBIC), at
@@ -581,13 +573,13 @@ typedef struct sw_render_options {
        volumes always get all three at once. */
     int encode_on_demand;
     /* shading and output: may change between frames (sw_renderer_set_options) */
-    int shading;        /* 0 or 1                                          */
-    unsigned nlights;   /* 1..SW_MAX_LIGHTS when shading                   */
+    int shading;                     /* 0 or 1                                          */
+    unsigned nlights;                /* 1..SW_MAX_LIGHTS when shading                   */
     double lights[SW_MAX_LIGHTS][3]; /* direction towards each light, in
                            eye space: x right, y up, z towards the viewer */
     double ambient, diffuse, specular, shininess;
     double background[3]; /* colour behind the volume, [0,1]               */
-    unsigned threads;   /* worker threads, 0 = one per online processor    */
+    unsigned threads;     /* worker threads, 0 = one per online processor    */
     /* Samples a ray takes per slice: 1 is plain shear-warp (one sample on
        each voxel slice); m > 1 adds m - 1 samples between each pair of
        slices, trilinearly interpolated ("Shear-Warp Deluxe"), so that
@@ -664,10 +656,8 @@ typedef struct sw_renderer sw_renderer;
  * ruler steps) and run-length encode it along all three axes. The volume
  * and transfer function are not referenced afterwards.
  */
-sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
-                             const sw_transfer *tf,
-                             const sw_render_options *opts,
-                             sw_renderer **out);
+sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                             const sw_render_options *opts, sw_renderer **out);
 void sw_renderer_destroy(sw_renderer *r);
 
 /*
@@ -679,8 +669,7 @@ void sw_renderer_destroy(sw_renderer *r);
  * labels' pre-classified colours and steps.
  */
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
-                                    const sw_labels *labels,
-                                    const sw_render_options *opts,
+                                    const sw_labels *labels, const sw_render_options *opts,
                                     sw_renderer **out);
 
 /*
@@ -706,13 +695,13 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
  * opacity. Sizes 1..SW_MAX_IMAGE along each side.
  */
 #define SW_MAX_IMAGE 16384u
-sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
-                    uint32_t height, uint8_t *rgba, size_t stride);
+sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
+                    uint8_t *rgba, size_t stride);
 
 /* The same render, as linear float RGBA (4 floats a pixel, colour
    premultiplied by alpha, not composited over the background). */
-sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
-                          uint32_t height, float *rgba, size_t stride_floats);
+sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
+                          float *rgba, size_t stride_floats);
 
 /*
  * A float frame with optional depth, for HDR outputs. rgba is linear,
@@ -724,15 +713,14 @@ sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
  */
 typedef struct sw_frame {
     uint32_t width, height;
-    float *rgba;             /* 4 floats a pixel                         */
-    size_t rgba_stride;      /* floats between rows, >= 4 * width         */
-    float *depth;            /* 1 float a pixel, or NULL                  */
-    size_t depth_stride;     /* floats between rows, >= width             */
-    double depth_threshold;  /* in (0, 1); 0.5 is a good default          */
+    float *rgba;            /* 4 floats a pixel                         */
+    size_t rgba_stride;     /* floats between rows, >= 4 * width         */
+    float *depth;           /* 1 float a pixel, or NULL                  */
+    size_t depth_stride;    /* floats between rows, >= width             */
+    double depth_threshold; /* in (0, 1); 0.5 is a good default          */
 } sw_frame;
 
-sw_status sw_render_frame(sw_renderer *r, const sw_view *view,
-                          const sw_frame *frame);
+sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *frame);
 
 typedef struct sw_stats {
     double classify_ms;  /* normals, opacities and ruler steps           */
@@ -743,9 +731,9 @@ typedef struct sw_stats {
                             the axis switch, both warps and the blend)   */
     uint64_t voxels;
     uint64_t nontransparent_voxels;
-    uint64_t rle_bytes;  /* the encodings made so far (all three unless
-                            encode_on_demand)                            */
-    unsigned threads;    /* threads used by the last frame               */
+    uint64_t rle_bytes;      /* the encodings made so far (all three unless
+                                encode_on_demand)                            */
+    unsigned threads;        /* threads used by the last frame               */
     unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame     */
     double axis_blend_share; /* of its picture sliced along the axis next
                                 in line (opts.axis_blend): 0 to 1/2       */
@@ -767,9 +755,8 @@ void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
  * name in the same folder and renamed into place, so a failure never
  * leaves a partial file and never replaces an existing one.
  */
-sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba,
-                       uint32_t width, uint32_t height, size_t stride,
-                       int with_alpha);
+sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, uint32_t width,
+                       uint32_t height, size_t stride, int with_alpha);
 
 /*
  * Text stored with an image: PNG text chunks "Software" and "Command line"
@@ -803,9 +790,8 @@ void sw_png_options_init(sw_png_options *opts);
 
 /* Write frame->rgba as PNG (frame->depth is ignored), atomically as
    sw_write_png does. */
-sw_status sw_write_png_frame(sw_context *ctx, const char *path,
-                             const sw_frame *frame, const sw_png_options *opts,
-                             const sw_image_meta *meta);
+sw_status sw_write_png_frame(sw_context *ctx, const char *path, const sw_frame *frame,
+                             const sw_png_options *opts, const sw_image_meta *meta);
 
 /*
  * The same PNG, handed to write(user, data, size) piece by piece instead
@@ -815,9 +801,8 @@ sw_status sw_write_png_frame(sw_context *ctx, const char *path,
  */
 typedef int (*sw_write_fn)(void *user, const void *data, size_t size);
 sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
-                              const sw_png_options *opts,
-                              const sw_image_meta *meta, sw_write_fn write,
-                              void *user);
+                              const sw_png_options *opts, const sw_image_meta *meta,
+                              sw_write_fn write, void *user);
 
 /*
  * Write a frame as OpenEXR: one scanline part, ZIP compression (16 lines

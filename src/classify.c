@@ -37,16 +37,28 @@ static void class_mapping(const sw_volume *vol, classified *c)
 {
     switch (vol->desc.type) {
     case SW_UINT8:
-        c->nclasses = 256; c->class_lo = 0.0; c->class_scale = 1.0; c->class_direct = 1;
+        c->nclasses = 256;
+        c->class_lo = 0.0;
+        c->class_scale = 1.0;
+        c->class_direct = 1;
         return;
     case SW_INT8:
-        c->nclasses = 256; c->class_lo = -128.0; c->class_scale = 1.0; c->class_direct = 1;
+        c->nclasses = 256;
+        c->class_lo = -128.0;
+        c->class_scale = 1.0;
+        c->class_direct = 1;
         return;
     case SW_UINT16:
-        c->nclasses = 65536; c->class_lo = 0.0; c->class_scale = 1.0; c->class_direct = 1;
+        c->nclasses = 65536;
+        c->class_lo = 0.0;
+        c->class_scale = 1.0;
+        c->class_direct = 1;
         return;
     case SW_INT16:
-        c->nclasses = 65536; c->class_lo = -32768.0; c->class_scale = 1.0; c->class_direct = 1;
+        c->nclasses = 65536;
+        c->class_lo = -32768.0;
+        c->class_scale = 1.0;
+        c->class_direct = 1;
         return;
     case SW_UINT32:
     case SW_INT32:
@@ -70,14 +82,13 @@ static inline uint32_t class_of(const classified *c, float value)
 }
 
 /* Central differences in index space, one-sided at the faces. */
-static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
-                        double g[3])
+static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z, double g[3])
 {
     const size_t nx = c->dims[0], ny = c->dims[1];
     const size_t stride[3] = {1, nx, nx * ny};
     const uint32_t pos[3] = {x, y, z};
-    const float *v = (c->shape != NULL ? c->shape : c->values) + (size_t)z * stride[2] +
-                     (size_t)y * nx + x;
+    const float *v =
+        (c->shape != NULL ? c->shape : c->values) + (size_t)z * stride[2] + (size_t)y * nx + x;
     int a;
 
     for (a = 0; a < 3; a++) {
@@ -119,10 +130,14 @@ static const double sharp_weights[4][4] = {
 SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
 {
     switch (t) {
-    case SW_UINT8: return ((const uint8_t *)p)[i];
-    case SW_INT8: return ((const int8_t *)p)[i];
-    case SW_UINT16: return ((const uint16_t *)p)[i];
-    default: return ((const int16_t *)p)[i];
+    case SW_UINT8:
+        return ((const uint8_t *)p)[i];
+    case SW_INT8:
+        return ((const int8_t *)p)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)p)[i];
+    default:
+        return ((const int16_t *)p)[i];
     }
 }
 
@@ -144,7 +159,7 @@ SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t
     for (a = 0; a < 3; a++) {
         const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
         const size_t s = stride[a];
-#define SW_DIFF(j) sample_difference(v, i + (j) * s, i - (j) * s, t)
+#define SW_DIFF(j) sample_difference(v, i + (j)*s, i - (j)*s, t)
         if (n < 2) {
             g[a] = 0.0;
         } else if (room >= 4) {
@@ -171,14 +186,30 @@ static void sharp_gradient(const sw_volume *vol, const uint32_t pos[3], double g
     const void *v = vol->samples;
     const uint32_t *dims = vol->desc.dims;
     switch (vol->desc.type) {
-    case SW_UINT8: sharp_gradient_of(v, SW_UINT8, dims, pos, g); break;
-    case SW_INT8: sharp_gradient_of(v, SW_INT8, dims, pos, g); break;
-    case SW_UINT16: sharp_gradient_of(v, SW_UINT16, dims, pos, g); break;
-    case SW_INT16: sharp_gradient_of(v, SW_INT16, dims, pos, g); break;
-    case SW_UINT32: sharp_gradient_of(v, SW_UINT32, dims, pos, g); break;
-    case SW_INT32: sharp_gradient_of(v, SW_INT32, dims, pos, g); break;
-    case SW_FLOAT32: sharp_gradient_of(v, SW_FLOAT32, dims, pos, g); break;
-    case SW_FLOAT64: sharp_gradient_of(v, SW_FLOAT64, dims, pos, g); break;
+    case SW_UINT8:
+        sharp_gradient_of(v, SW_UINT8, dims, pos, g);
+        break;
+    case SW_INT8:
+        sharp_gradient_of(v, SW_INT8, dims, pos, g);
+        break;
+    case SW_UINT16:
+        sharp_gradient_of(v, SW_UINT16, dims, pos, g);
+        break;
+    case SW_INT16:
+        sharp_gradient_of(v, SW_INT16, dims, pos, g);
+        break;
+    case SW_UINT32:
+        sharp_gradient_of(v, SW_UINT32, dims, pos, g);
+        break;
+    case SW_INT32:
+        sharp_gradient_of(v, SW_INT32, dims, pos, g);
+        break;
+    case SW_FLOAT32:
+        sharp_gradient_of(v, SW_FLOAT32, dims, pos, g);
+        break;
+    case SW_FLOAT64:
+        sharp_gradient_of(v, SW_FLOAT64, dims, pos, g);
+        break;
     }
 }
 
@@ -187,17 +218,25 @@ static void sharp_gradient(const sw_volume *vol, const uint32_t pos[3], double g
 static void to_float(const sw_volume *vol, size_t first, size_t count, float *out)
 {
     size_t i;
-#define SW_CONVERT(T)                                                             \
-    do {                                                                          \
-        const T *in = (const T *)vol->samples + first;                            \
-        for (i = 0; i < count; i++)                                               \
-            out[i] = (float)in[i];                                                \
+#define SW_CONVERT(T)                                                                          \
+    do {                                                                                       \
+        const T *in = (const T *)vol->samples + first;                                         \
+        for (i = 0; i < count; i++)                                                            \
+            out[i] = (float)in[i];                                                             \
     } while (0)
     switch (vol->desc.type) {
-    case SW_UINT32: SW_CONVERT(uint32_t); return;
-    case SW_INT32: SW_CONVERT(int32_t); return;
-    case SW_FLOAT32: SW_CONVERT(float); return;
-    case SW_FLOAT64: SW_CONVERT(double); return;
+    case SW_UINT32:
+        SW_CONVERT(uint32_t);
+        return;
+    case SW_INT32:
+        SW_CONVERT(int32_t);
+        return;
+    case SW_FLOAT32:
+        SW_CONVERT(float);
+        return;
+    case SW_FLOAT64:
+        SW_CONVERT(double);
+        return;
     case SW_UINT8:
     case SW_INT8:
     case SW_UINT16:
@@ -286,8 +325,8 @@ SW_INLINE int ramped_code(const classified *c, double alpha, uint16_t alpha_code
    of class cls that passed its class's test, from its squared gradient
    magnitude m2 (read only when the ramp has points); 0 if the voxel is
    transparent. */
-SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls,
-                           double m2, int tabled, uint16_t *code)
+SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls, double m2,
+                           int tabled, uint16_t *code)
 {
     double f;
     if (c->by_range) {
@@ -337,8 +376,7 @@ SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3
 /* Store record rec of row voxel x as the slice's record count, and mark
    the voxel visible; returns the new count. */
 SW_INLINE uint32_t record_emit(uint8_t *restrict out, uint32_t count, voxel_format format,
-                               const voxel_record *rec, uint64_t *restrict row_bits,
-                               uint32_t x)
+                               const voxel_record *rec, uint64_t *restrict row_bits, uint32_t x)
 {
     voxel_store(out, count, format, rec);
     row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
@@ -376,8 +414,8 @@ SW_INLINE int classify_with_gradient(const classified *c, const tf_curve *grad, 
  * the streaming pass and the slow path, so the two agree to the bit.
  */
 SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
-                            float value, const float nb[6], const uint32_t pos[3],
-                            int interior, int tabled, voxel_record *out)
+                            float value, const float nb[6], const uint32_t pos[3], int interior,
+                            int tabled, voxel_record *out)
 {
     double g[3];
     unsigned axis;
@@ -429,7 +467,7 @@ SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t 
 #define CLASSIFY_BLOCK 8u
 
 typedef struct slice_out {
-    void *records;                /* stored (voxel_store), in a chunk  */
+    void *records; /* stored (voxel_store), in a chunk  */
     uint32_t count;
 } slice_out;
 
@@ -454,14 +492,14 @@ typedef struct classify_job {
     const sw_transfer *tf;
     classified *c;
     slice_out *slices;
-    float *window;           /* per thread: 3 slices of samples         */
-    record_arena *arena;     /* per thread                              */
-    size_t chunk_bytes;      /* a new chunk's data: at least a slice's  */
-    double *squares;         /* per thread: a row's squared gradients
-                                (and, for 8-bit data, its differences):
-                                2 doubles a voxel                       */
+    float *window;       /* per thread: 3 slices of samples         */
+    record_arena *arena; /* per thread                              */
+    size_t chunk_bytes;  /* a new chunk's data: at least a slice's  */
+    double *squares;     /* per thread: a row's squared gradients
+                            (and, for 8-bit data, its differences):
+                            2 doubles a voxel                       */
     parallel_counter next;
-    int failed;              /* an allocation failed                    */
+    int failed; /* an allocation failed                    */
 } classify_job;
 
 /* Sample i of a window slice: the volume's own samples for 8- and 16-bit
@@ -470,11 +508,16 @@ typedef struct classify_job {
 SW_INLINE float sample_in(const void *p, size_t i, sw_scalar_type t)
 {
     switch (t) {
-    case SW_UINT8: return ((const uint8_t *)p)[i];
-    case SW_INT8: return ((const int8_t *)p)[i];
-    case SW_UINT16: return ((const uint16_t *)p)[i];
-    case SW_INT16: return ((const int16_t *)p)[i];
-    default: return ((const float *)p)[i];
+    case SW_UINT8:
+        return ((const uint8_t *)p)[i];
+    case SW_INT8:
+        return ((const int8_t *)p)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)p)[i];
+    case SW_INT16:
+        return ((const int16_t *)p)[i];
+    default:
+        return ((const float *)p)[i];
     }
 }
 
@@ -501,8 +544,8 @@ SW_INLINE __m128i square_of_difference(__m128i a, __m128i b, int16_t *diff)
 
 /* The six face neighbours of voxel x of row `at` of the window's middle
    slice, off every face (classify_from's nb). */
-SW_INLINE void interior_neighbours(const void *const win[3], size_t at, uint32_t nx,
-                                   uint32_t x, sw_scalar_type t, float nb[6])
+SW_INLINE void interior_neighbours(const void *const win[3], size_t at, uint32_t nx, uint32_t x,
+                                   sw_scalar_type t, float nb[6])
 {
     nb[0] = sample_in(win[1], at + x - 1, t);
     nb[1] = sample_in(win[1], at + x + 1, t);
@@ -550,7 +593,8 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
     for (; x + 8 <= xe; x += 8) {
         const __m128i a =
             square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn), d[0] + x);
-        const __m128i b = square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn), d[1] + x);
+        const __m128i b =
+            square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn), d[1] + x);
         const __m128i e =
             square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn), d[2] + x);
         const __m128i lo = _mm_add_epi32(
@@ -609,8 +653,7 @@ SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_co
 SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
                                   const void *const win[3], size_t at, uint32_t x0,
                                   const uint64_t *near, double *scratch, uint8_t *restrict out,
-                                  uint32_t count, uint64_t *restrict row_bits,
-                                  sw_scalar_type t)
+                                  uint32_t count, uint64_t *restrict row_bits, sw_scalar_type t)
 {
     const uint32_t nx = c->dims[0], x1 = nx - 1;
     const voxel_format format = c->format;
@@ -681,8 +724,8 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
    neighbours. The records and bits written alias nothing read here
    (restrict), so the tables' addresses stay in registers. */
 SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, uint32_t z,
-                                const void *const win[3], uint8_t *restrict out,
-                                uint32_t count, uint64_t *restrict bits, sw_scalar_type t)
+                                const void *const win[3], uint8_t *restrict out, uint32_t count,
+                                uint64_t *restrict bits, sw_scalar_type t)
 {
     const classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
@@ -700,7 +743,8 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const int by_range = c->by_range;
     const int squares = row_inside && grad->count > 0;
     const uint8_t *const candidate = c->candidate;
-    const uint64_t *const near = by_range ? c->near + ((size_t)z * ny + y) * c->row_words : NULL;
+    const uint64_t *const near =
+        by_range ? c->near + ((size_t)z * ny + y) * c->row_words : NULL;
     uint64_t *const row_bits = bits + (size_t)y * c->row_words;
     const int32_t least = (int32_t)c->class_lo; /* direct types: class = value - least */
     /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
@@ -844,11 +888,21 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
 
     for (y = 0; y < ny; y++) {
         switch (t) {
-        case SW_UINT8: count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT8); break;
-        case SW_INT8: count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT8); break;
-        case SW_UINT16: count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT16); break;
-        case SW_INT16: count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT16); break;
-        default: count = classify_row(job, thread, y, z, win, out, count, bits, SW_FLOAT32); break;
+        case SW_UINT8:
+            count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT8);
+            break;
+        case SW_INT8:
+            count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT8);
+            break;
+        case SW_UINT16:
+            count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT16);
+            break;
+        case SW_INT16:
+            count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT16);
+            break;
+        default:
+            count = classify_row(job, thread, y, z, win, out, count, bits, SW_FLOAT32);
+            break;
         }
     }
     job->slices[z].records = out;
@@ -897,9 +951,9 @@ static void classify_worker(void *arg, unsigned thread)
             const uint8_t *base = (const uint8_t *)job->vol->samples;
             for (z = z0; z < z1 && !job->failed; z++) {
                 /* slices outside the volume are never read (z tests) */
-                const void *const win[3] = {
-                    base + (z > 0 ? z - 1 : z) * slice * bytes, base + z * slice * bytes,
-                    base + (z + 1 < nz ? z + 1 : z) * slice * bytes};
+                const void *const win[3] = {base + (z > 0 ? z - 1 : z) * slice * bytes,
+                                            base + z * slice * bytes,
+                                            base + (z + 1 < nz ? z + 1 : z) * slice * bytes};
                 classify_slice(job, thread, z, win, t);
             }
             continue;
@@ -932,9 +986,9 @@ static void classify_worker(void *arg, unsigned thread)
 /* The slices' records gathered into one array, slices shared out. */
 typedef struct gather_job {
     const slice_out *slices;
-    size_t *first;           /* per slice: its first record's index     */
+    size_t *first; /* per slice: its first record's index     */
     void *records;
-    size_t bytes;            /* a record's                              */
+    size_t bytes; /* a record's                              */
     uint32_t nz;
     parallel_counter next;
 } gather_job;
@@ -1000,14 +1054,30 @@ static void sharpen_worker(void *arg, unsigned thread)
     while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
         for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
             switch (job->c->vol->desc.type) {
-            case SW_UINT8: sharpen_slice(job, z, SW_UINT8); break;
-            case SW_INT8: sharpen_slice(job, z, SW_INT8); break;
-            case SW_UINT16: sharpen_slice(job, z, SW_UINT16); break;
-            case SW_INT16: sharpen_slice(job, z, SW_INT16); break;
-            case SW_UINT32: sharpen_slice(job, z, SW_UINT32); break;
-            case SW_INT32: sharpen_slice(job, z, SW_INT32); break;
-            case SW_FLOAT32: sharpen_slice(job, z, SW_FLOAT32); break;
-            case SW_FLOAT64: sharpen_slice(job, z, SW_FLOAT64); break;
+            case SW_UINT8:
+                sharpen_slice(job, z, SW_UINT8);
+                break;
+            case SW_INT8:
+                sharpen_slice(job, z, SW_INT8);
+                break;
+            case SW_UINT16:
+                sharpen_slice(job, z, SW_UINT16);
+                break;
+            case SW_INT16:
+                sharpen_slice(job, z, SW_INT16);
+                break;
+            case SW_UINT32:
+                sharpen_slice(job, z, SW_UINT32);
+                break;
+            case SW_INT32:
+                sharpen_slice(job, z, SW_INT32);
+                break;
+            case SW_FLOAT32:
+                sharpen_slice(job, z, SW_FLOAT32);
+                break;
+            case SW_FLOAT64:
+                sharpen_slice(job, z, SW_FLOAT64);
+                break;
             }
         }
 }
@@ -1063,10 +1133,18 @@ static void classes_of(const classified *c, size_t first, size_t n, uint32_t *ou
 {
     size_t i;
     switch (c->vol->desc.type) {
-    case SW_UINT8: classes_typed(c, first, n, SW_UINT8, out); return;
-    case SW_INT8: classes_typed(c, first, n, SW_INT8, out); return;
-    case SW_UINT16: classes_typed(c, first, n, SW_UINT16, out); return;
-    case SW_INT16: classes_typed(c, first, n, SW_INT16, out); return;
+    case SW_UINT8:
+        classes_typed(c, first, n, SW_UINT8, out);
+        return;
+    case SW_INT8:
+        classes_typed(c, first, n, SW_INT8, out);
+        return;
+    case SW_UINT16:
+        classes_typed(c, first, n, SW_UINT16, out);
+        return;
+    case SW_INT16:
+        classes_typed(c, first, n, SW_INT16, out);
+        return;
     case SW_UINT32:
     case SW_INT32:
     case SW_FLOAT32:
@@ -1115,8 +1193,7 @@ static void min5_rows(const uint16_t *const r[5], size_t n, int most, uint16_t *
 }
 
 /* The five pointers of a window about index i of n rows (edges repeated). */
-static void window5(uint16_t *base, size_t stride, uint32_t i, uint32_t n,
-                    const uint16_t *r[5])
+static void window5(uint16_t *base, size_t stride, uint32_t i, uint32_t n, const uint16_t *r[5])
 {
     int d;
     for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
@@ -1264,9 +1341,8 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
     return SW_OK;
 }
 
-sw_status classify_build(sw_context *ctx, const sw_volume *vol,
-                         const sw_transfer *tf, const sw_render_options *opts,
-                         classified *c, parallel_pool *pool)
+sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                         const sw_render_options *opts, classified *c, parallel_pool *pool)
 {
     const size_t n = volume_voxels(vol);
     const size_t slice = (size_t)vol->desc.dims[0] * vol->desc.dims[1];
@@ -1302,8 +1378,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     }
     for (k = 0; k < c->nclasses; k++) {
         double rgba[4];
-        double value = c->class_scale > 0.0 ? c->class_lo + k / c->class_scale
-                                            : c->class_lo;
+        double value = c->class_scale > 0.0 ? c->class_lo + k / c->class_scale : c->class_lo;
         sw_transfer_eval(tf, value, rgba);
         c->class_rgb[3 * k + 0] = (float)rgba[0];
         c->class_rgb[3 * k + 1] = (float)rgba[1];
@@ -1329,8 +1404,9 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
         st = classify_build_codes(ctx, c);
     /* the colour ruler and pre-integration read classes from the records */
     if (st == SW_OK)
-        st = classify_build_palette(ctx, c, opts->composite == SW_COMPOSITE_COLOR_RULER ||
-                                                opts->composite == SW_COMPOSITE_PREINTEGRATED);
+        st = classify_build_palette(ctx, c,
+                                    opts->composite == SW_COMPOSITE_COLOR_RULER ||
+                                        opts->composite == SW_COMPOSITE_PREINTEGRATED);
     if (st == SW_OK && c->by_range)
         st = classify_near_bits(ctx, c);
     if (st != SW_OK) {
@@ -1345,9 +1421,9 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol,
     job.c = c;
     job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
     /* only types read as float need a window of converted slices */
-    job.window = c->class_direct ? NULL
-                                 : ctx_alloc_array(ctx, (size_t)nthreads * 3,
-                                                   slice * sizeof(float));
+    job.window = c->class_direct
+                     ? NULL
+                     : ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
     job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(record_arena), &arena_raw);
     if (job.arena != NULL)
         memset(job.arena, 0, nthreads * sizeof(record_arena));
@@ -1475,11 +1551,10 @@ static sw_status classify_plateau(sw_context *ctx, classified *c)
         c->on_plateau[k] = c->candidate[k] && c->class_alpha[k] == c->class_alpha[best];
     for (s = 0; s <= (int32_t)c->ramp_entries; s++) {
         uint16_t code;
-        c->plateau_code[s] =
-            opacity_code8(c, c->class_alpha[best], c->class_code[best], s,
-                          (int32_t)c->ramp_entries, &code)
-                ? code
-                : (uint16_t)PLATEAU_HIDDEN;
+        c->plateau_code[s] = opacity_code8(c, c->class_alpha[best], c->class_code[best], s,
+                                           (int32_t)c->ramp_entries, &code)
+                                 ? code
+                                 : (uint16_t)PLATEAU_HIDDEN;
     }
     return SW_OK;
 }
@@ -1511,10 +1586,9 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
         if (L < VOXEL_CODES || code < VOXEL_EXACT_CODES)
             step = code < L ? code : L;
         else
-            step = floor(VOXEL_EXACT_CODES *
-                             pow((double)L / VOXEL_EXACT_CODES,
-                                 (double)(code - VOXEL_EXACT_CODES) /
-                                     (VOXEL_CODES - 1 - VOXEL_EXACT_CODES)) +
+            step = floor(VOXEL_EXACT_CODES * pow((double)L / VOXEL_EXACT_CODES,
+                                                 (double)(code - VOXEL_EXACT_CODES) /
+                                                     (VOXEL_CODES - 1 - VOXEL_EXACT_CODES)) +
                          0.5);
         if (step > L)
             step = L;
@@ -1615,8 +1689,7 @@ sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
     return SW_OK;
 }
 
-int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
-                   voxel_record *out)
+int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxel_record *out)
 {
     size_t i = ((size_t)z * c->dims[1] + y) * c->dims[0] + x;
 
@@ -1639,12 +1712,18 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
         const sw_volume *vol = c->vol;
         const size_t sx = 1, sy = c->dims[0], sz = (size_t)c->dims[0] * c->dims[1];
         float nb[6] = {0, 0, 0, 0, 0, 0};
-        if (x > 0) nb[0] = (float)volume_value(vol, i - sx);
-        if (x + 1 < c->dims[0]) nb[1] = (float)volume_value(vol, i + sx);
-        if (y > 0) nb[2] = (float)volume_value(vol, i - sy);
-        if (y + 1 < c->dims[1]) nb[3] = (float)volume_value(vol, i + sy);
-        if (z > 0) nb[4] = (float)volume_value(vol, i - sz);
-        if (z + 1 < c->dims[2]) nb[5] = (float)volume_value(vol, i + sz);
+        if (x > 0)
+            nb[0] = (float)volume_value(vol, i - sx);
+        if (x + 1 < c->dims[0])
+            nb[1] = (float)volume_value(vol, i + sx);
+        if (y > 0)
+            nb[2] = (float)volume_value(vol, i - sy);
+        if (y + 1 < c->dims[1])
+            nb[3] = (float)volume_value(vol, i + sy);
+        if (z > 0)
+            nb[4] = (float)volume_value(vol, i - sz);
+        if (z + 1 < c->dims[2])
+            nb[5] = (float)volume_value(vol, i + sz);
         const float value = (float)volume_value(vol, i);
         if (!classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out))
             return 0;

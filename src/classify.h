@@ -43,15 +43,14 @@ typedef struct voxel_record {
  * of one colour - a CT bone, VolPack's own look - thus takes 3 bytes a
  * voxel, as VolPack's normal and opacity byte do.
  */
-typedef enum voxel_format {
-    VOXEL_NARROW = 3,
-    VOXEL_PACKED = 4,
-    VOXEL_WIDE = 6
-} voxel_format;
+typedef enum voxel_format { VOXEL_NARROW = 3, VOXEL_PACKED = 4, VOXEL_WIDE = 6 } voxel_format;
 #define VOXEL_PACKED_COLOURS 256u
 #define VOXEL_NORMAL_MASK ((1u << SHADE_NORMAL_BITS) - 1)
 
-static inline size_t voxel_bytes(voxel_format f) { return (size_t)f; }
+static inline size_t voxel_bytes(voxel_format f)
+{
+    return (size_t)f;
+}
 
 static inline void voxel_store(void *base, size_t i, voxel_format f, const voxel_record *r)
 {
@@ -112,7 +111,7 @@ static inline void voxel_copy(void *dst, size_t di, const void *src, size_t si, 
 typedef struct classified {
     uint32_t dims[3];
     double spacing[3];
-    double inv_spacing[3];        /* 1 / spacing: normals multiply        */
+    double inv_spacing[3]; /* 1 / spacing: normals multiply        */
     /* The class table: the transfer function at quantised data values.
        Integer types of 16 bits or fewer map one value to one class. */
     uint32_t nclasses;
@@ -121,26 +120,26 @@ typedef struct classified {
     float *class_rgb;             /* 3 * nclasses                        */
     double *class_alpha;          /* nclasses                            */
     ruler ruler;
-    double smallest_opacity;      /* the ruler's base opacity O1         */
+    double smallest_opacity; /* the ruler's base opacity O1         */
     /* The palette: the distinct base colours of the classes that can be
        visible, and each class's row (the class table itself when the
        colour ruler, which needs classes, may run). */
-    float *palette_rgb;           /* 3 * npalette                        */
+    float *palette_rgb; /* 3 * npalette                        */
     uint32_t npalette;
-    uint32_t *class_colour;       /* nclasses: class -> palette row      */
-    int palette_is_classes;       /* palette_rgb is class_rgb            */
-    voxel_format format;          /* how records are stored              */
+    uint32_t *class_colour;          /* nclasses: class -> palette row      */
+    int palette_is_classes;          /* palette_rgb is class_rgb            */
+    voxel_format format;             /* how records are stored              */
     uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
     float code_ticks[VOXEL_CODES];   /* the same in ticks, as float (2^
                                         RULER_FRAC_BITS to a mark: exact),
                                         as the compositor counts them    */
-    uint16_t *step_code;          /* step 0 .. L -> nearest code         */
-    double *depth_steps;          /* CLASSIFY_DEPTH_CELLS + 1: the ruler
-                                     step, unrounded, at a = i / cells   */
-    uint16_t *class_code;         /* nclasses: the code of each class's
-                                     opacity (0 where it is invisible)   */
-    uint8_t *candidate;           /* nclasses: opacity above the minimum
-                                     (all 1 when by_range)               */
+    uint16_t *step_code;             /* step 0 .. L -> nearest code         */
+    double *depth_steps;             /* CLASSIFY_DEPTH_CELLS + 1: the ruler
+                                        step, unrounded, at a = i / cells   */
+    uint16_t *class_code;            /* nclasses: the code of each class's
+                                        opacity (0 where it is invisible)   */
+    uint8_t *candidate;              /* nclasses: opacity above the minimum
+                                        (all 1 when by_range)               */
     /* 8-bit data with a complete ramp table (ramp_complete), not by_range:
        the codes of the candidate classes' most common opacity (a transfer
        function's plateau) by 4 m2, up to ramp_entries (past it, the last),
@@ -148,10 +147,10 @@ typedef struct classified {
        1 for the classes of that opacity. NULL otherwise. */
     uint16_t *plateau_code;
     uint8_t *on_plateau;
-    uint32_t clear_below;         /* 8- and 16-bit integers: classes below
-                                     it (at most 128 or 32768) are never
-                                     candidates, so classify_row skips
-                                     them a word at a time; 0 otherwise  */
+    uint32_t clear_below; /* 8- and 16-bit integers: classes below
+                             it (at most 128 or 32768) are never
+                             candidates, so classify_row skips
+                             them a word at a time; 0 otherwise  */
     /* Pre-integrated classification: a voxel is stored when a class that
        can be visible lies between the values near it (near: a bit a
        voxel, as bits; classify.c says why and how near), since a ray
@@ -160,25 +159,25 @@ typedef struct classified {
        where the other paths keep a step code. visible_before[k]: the
        visible classes below k (nclasses + 1 entries). */
     int by_range;
-    int sharp;                    /* SW_NORMALS_SHARP (scalar volumes)    */
-    sw_isa isa;                   /* the streaming pass's (cpu.h)        */
+    int sharp;  /* SW_NORMALS_SHARP (scalar volumes)    */
+    sw_isa isa; /* the streaming pass's (cpu.h)        */
     uint32_t *visible_before;
     uint64_t *near;
     uint64_t nontransparent;
     /* Scalar volumes (classify_build): the result of one streaming pass,
        needed only while encoding. */
-    uint64_t *bits;               /* visibility, memory order: rows of
-                                     row_words words                     */
+    uint64_t *bits; /* visibility, memory order: rows of
+                       row_words words                     */
     size_t row_words;
-    void *records;                /* the visible voxels in memory order,
-                                     stored (voxel_store): the z
-                                     encoding takes them over            */
-    int records_in_place;         /* the encoder took them (rle_build.c) */
-    const sw_volume *vol;         /* for the slow path (classify_voxel)  */
+    void *records;        /* the visible voxels in memory order,
+                             stored (voxel_store): the z
+                             encoding takes them over            */
+    int records_in_place; /* the encoder took them (rle_build.c) */
+    const sw_volume *vol; /* for the slow path (classify_voxel)  */
     const sw_transfer *tf;
     double min_opacity;
-    double gradient_zero_sq;      /* the gradient ramp is 0 at magnitudes
-                                     whose square is at most this (or -1) */
+    double gradient_zero_sq; /* the gradient ramp is 0 at magnitudes
+                                whose square is at most this (or -1) */
     /* The gradient ramp by squared magnitude, for the streaming pass
        (classify.c, ramp_at): from ramp_flat_sq on it is ramp_flat; below,
        for 8- and 16-bit data, whose squared magnitudes are quarters of
@@ -192,35 +191,33 @@ typedef struct classified {
     double ramp_flat_sq;
     double ramp_flat;
     /* Label volumes (classify_build_labels): dense working arrays. */
-    float *values;                /* the samples, as float               */
-    float *alpha;                 /* voxel opacity, 0 if transparent     */
-    uint16_t *normal;             /* quantised normal of each visible
-                                     voxel, or NULL: computed when asked */
-    const float *shape;           /* the field normals come from: values,
-                                     or NULL for values (label volumes:
-                                     alpha, since label ids have no order) */
-    int labels;                   /* classes are labels: never interpolate */
+    float *values;      /* the samples, as float               */
+    float *alpha;       /* voxel opacity, 0 if transparent     */
+    uint16_t *normal;   /* quantised normal of each visible
+                           voxel, or NULL: computed when asked */
+    const float *shape; /* the field normals come from: values,
+                           or NULL for values (label volumes:
+                           alpha, since label ids have no order) */
+    int labels;         /* classes are labels: never interpolate */
 } classified;
 
 /* Classify: class table, per-voxel opacity (transfer function times the
    gradient ramp, 0 at or below min_opacity) and the ruler; slices on the
    pool's threads (pool may be NULL: the calling thread alone). */
 struct parallel_pool;
-sw_status classify_build(sw_context *ctx, const sw_volume *vol,
-                         const sw_transfer *tf, const sw_render_options *opts,
-                         classified *c, struct parallel_pool *pool);
+sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                         const sw_render_options *opts, classified *c,
+                         struct parallel_pool *pool);
 
 /* Classify a label volume (uint8 or uint16 label ids) with a label table:
    class = label, colour R G B / 255, opacity A / 255 (absent labels are
    transparent); normals from the opacity field. classify_labels.c. */
-sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
-                                const sw_labels *labels,
+sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_labels *labels,
                                 const sw_render_options *opts, classified *c);
 
 /* The record of voxel (x, y, z); returns 0 (and leaves *out) if the voxel
    is transparent. Needs the dense arrays. */
-int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z,
-                   voxel_record *out);
+int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxel_record *out);
 
 /* The step codes of c->ruler: code_step, code_ticks and step_code.
    Called by both builders once the ruler exists. */
@@ -245,8 +242,8 @@ static inline uint16_t classify_code(const classified *c, double opacity)
     if (opacity > 0.0 && opacity < CLASSIFY_DEPTH_TOP) {
         const double x = opacity * CLASSIFY_DEPTH_CELLS;
         const uint32_t i = (uint32_t)x;
-        const double steps = c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] -
-                                                            c->depth_steps[i]) + 0.5;
+        const double steps =
+            c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] - c->depth_steps[i]) + 0.5;
         uint32_t st = steps < 1.0 ? 1u : (uint32_t)steps;
         return c->step_code[st < c->ruler.length ? st : c->ruler.length];
     }

@@ -15,8 +15,7 @@
 #include "classify.h"
 #include "volume.h"
 
-sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol,
-                                const sw_labels *labels,
+sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_labels *labels,
                                 const sw_render_options *opts, classified *c)
 {
     size_t n = volume_voxels(vol), i, k;

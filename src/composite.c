@@ -99,8 +99,8 @@ static void *grown(sw_context *ctx, void *buf, size_t *capacity, size_t count, s
     return p;
 }
 
-sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
-                              uint32_t h, int with_depth)
+sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w, uint32_t h,
+                              int with_depth)
 {
     /* a row of opaque bits is a whole number of cache lines, from a line's
        start: the threads composite rows side by side and write these bits
@@ -118,11 +118,11 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w,
     /* one row more, all opaque: what a row that does not count reads */
     img->opaque_store = grown(ctx, img->opaque_store, &img->opaque_capacity,
                               nwords + words + line_words, sizeof(uint64_t), &failed);
-    img->span = grown(ctx, img->span, &img->span_capacity, 4 * (size_t)h, sizeof(uint32_t),
-                      &failed);
+    img->span =
+        grown(ctx, img->span, &img->span_capacity, 4 * (size_t)h, sizeof(uint32_t), &failed);
     if (with_depth)
-        img->depth_store = grown(ctx, img->depth_store, &img->depth_capacity, npix,
-                                 sizeof(float), &failed);
+        img->depth_store =
+            grown(ctx, img->depth_store, &img->depth_capacity, npix, sizeof(float), &failed);
     if (failed)
         return ctx_fail_nomem(ctx, "the intermediate image", npix * 24);
     img->opaque = (uint64_t *)(((uintptr_t)img->opaque_store + SW_CACHE_LINE - 1) &
@@ -212,7 +212,6 @@ void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_s
 
 /* ---- the job ----------------------------------------------------------------- */
 
-
 /* Scanlines a slab holds at most. A chunk's rows start at a multiple of s
    and span COMPOSITE_ROW_CHUNK voxel rows (s times as many image rows);
    row v reads scanlines q = dj + v / s + roff[v % s] and q + 1, roff 0 or 1
@@ -231,18 +230,18 @@ struct sample_plane;
    shading table, the thread's own (composite_scene). */
 typedef struct frame_job {
     const composite_scene *scene;
-    const shade_entry *shade;   /* shaded: this thread's table           */
+    const shade_entry *shade; /* shaded: this thread's table           */
     inter_image *img;
-    const slice_setup *slices;  /* in front-to-back order                */
+    const slice_setup *slices;         /* in front-to-back order                */
     const struct sample_plane *planes; /* supersampled: step n's sample
                                    planes from planes[n * slice_samples]
                                    (step_planes), or NULL              */
-    float sample_span;          /* slices a sample stands for: 1 / slice_samples
-                                   (the depth within a sample is placed in
-                                   that span about its order)            */
-    float depth_ticks;          /* ruler path: ticks at the depth threshold */
-    float depth_log;            /* float path: ln(1 - depth threshold)      */
-    float depth_left;           /* float path: 1 - depth threshold          */
+    float sample_span;                 /* slices a sample stands for: 1 / slice_samples
+                                          (the depth within a sample is placed in
+                                          that span about its order)            */
+    float depth_ticks;                 /* ruler path: ticks at the depth threshold */
+    float depth_log;                   /* float path: ln(1 - depth threshold)      */
+    float depth_left;                  /* float path: 1 - depth threshold          */
 } frame_job;
 
 struct slab;
@@ -250,14 +249,14 @@ typedef struct thread_scratch {
     /* a cache line of its own, as each thread's block below: a line's
        span count is written every scanline */
     _Alignas(SW_CACHE_LINE) decoded_line line[2];
-    interval *merged;           /* a row's pixels to visit                 */
-    struct slab *slab;          /* interpolated slices: [2]                */
-    frame_job job;              /* the frame, with this thread's table     */
+    interval *merged;  /* a row's pixels to visit                 */
+    struct slab *slab; /* interpolated slices: [2]                */
+    frame_job job;     /* the frame, with this thread's table     */
 } thread_scratch;
 
 /* What a frame's threads share: the rows, and each one's scratch. */
 typedef struct frame_work {
-    thread_scratch *scratch;    /* one per thread                        */
+    thread_scratch *scratch;              /* one per thread                        */
     parallel_share rows[PARALLEL_SHARES]; /* chunks of rows, parallel.h */
     unsigned nshares;
 } frame_work;
@@ -351,8 +350,7 @@ SW_INLINE void decode_voxels(const composite_scene *sc, const shade_entry *shade
 
 /* Record decoded columns [x0, x1) and visited pixels [p0, p1), merging
    with the previous span or interval where they touch. */
-static inline void add_span(decoded_line *line, int32_t x0, int32_t x1, int32_t p0,
-                            int32_t p1)
+static inline void add_span(decoded_line *line, int32_t x0, int32_t x1, int32_t p0, int32_t p1)
 {
     uint32_t n = line->nspans;
     if (n > 0 && line->spans[n - 1].hi >= x0 + 1 && line->pixels[n - 1].hi >= p0) {
@@ -377,8 +375,7 @@ static inline void add_span(decoded_line *line, int32_t x0, int32_t x1, int32_t 
  * The live pixels come a word at a time from the rows' opaque bits.
  */
 SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t q,
-                           int32_t row_lo, int32_t row_hi, decoded_line *line,
-                           int shaded)
+                           int32_t row_lo, int32_t row_hi, decoded_line *line, int shaded)
 {
     const composite_scene *sc = job->scene;
     const rle_volume *rle = sc->rle;
@@ -541,9 +538,9 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
         if (depth && rs->zrow[u] == INFINITY &&
             (float)(a + S - COMPOSITE_ACC_START) >= job->depth_ticks)
             rs->zrow[u] =
-                order + job->sample_span *
-                            ((job->depth_ticks - (float)(a - COMPOSITE_ACC_START)) / (float)S -
-                             0.5f);
+                order +
+                job->sample_span *
+                    ((job->depth_ticks - (float)(a - COMPOSITE_ACC_START)) / (float)S - 0.5f);
     } else {
         /* the transparency is what the opacity lane leaves */
         const v4f p = rs->px[u];
@@ -552,10 +549,9 @@ SW_INLINE void accumulate(const frame_job *job, const row_state *rs, uint32_t u,
            lane's rounding, at the sample's start) */
         if (depth && rs->zrow[u] == INFINITY && Tr * t <= job->depth_left)
             rs->zrow[u] = order + job->sample_span *
-                                      ((Tr > job->depth_left
-                                            ? (job->depth_log - logf(Tr)) /
-                                                  (-rs->mark_tick * step)
-                                            : 0.0f) -
+                                      ((Tr > job->depth_left ? (job->depth_log - logf(Tr)) /
+                                                                   (-rs->mark_tick * step)
+                                                             : 0.0f) -
                                        0.5f);
         /* where the ruler reads opaque, the sample takes what is left */
         if (a + S < rs->full)
@@ -598,8 +594,8 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
 
     if (top->nspans == 0 && bot->nspans == 0)
         return;
-    nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
-                         (int32_t)img->w, ts->merged);
+    nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans, (int32_t)img->w,
+                         ts->merged);
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {
@@ -615,8 +611,8 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
 
 /* ---- the kernel variants, chosen once per frame ----------------------------------------- */
 
-SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
-                               uint32_t v1, sw_composite mode, int shaded, int depth)
+SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1,
+                               sw_composite mode, int shaded, int depth)
 {
     const uint32_t nk = job->scene->view->nk;
     uint32_t n, v;
@@ -657,9 +653,9 @@ SW_INLINE void composite_chunk(frame_job *job, thread_scratch *ts, uint32_t v0,
  */
 
 typedef struct slab {
-    int32_t q0;           /* first scanline held                       */
-    uint32_t nlines;      /* scanlines held: q0 .. q0 + nlines - 1     */
-    decoded_line *line;   /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
+    int32_t q0;         /* first scanline held                       */
+    uint32_t nlines;    /* scanlines held: q0 .. q0 + nlines - 1     */
+    decoded_line *line; /* COMPOSITE_SLAB_LINES, each ni + 3 entries  */
     /* The decoded entries of lines l and l + 1, pair[l] (npair[l]
        intervals, their union), made once a fill for the rows and planes
        that read the pair: each maps them to its pixels (merge_mapped). */
@@ -721,9 +717,8 @@ SW_INLINE line_reach reach_for(double oi_lo, double oi_hi, unsigned s)
  * live pixels come a word at a time, the opaque bits of the rows ANDed, as
  * in decode_line.
  */
-SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q,
-                           const line_reach *rc, int32_t rlo, int32_t rhi,
-                           decoded_line *line, int shaded)
+SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, const line_reach *rc,
+                           int32_t rlo, int32_t rhi, decoded_line *line, int shaded)
 {
     const composite_scene *sc = job->scene;
     const rle_volume *rle = sc->rle;
@@ -808,9 +803,9 @@ static void slab_pairs(slab *sb)
 {
     uint32_t l;
     for (l = 0; l + 1 < sb->nlines; l++)
-        sb->npair[l] = merge_mapped(sb->line[l].spans, sb->line[l].nspans,
-                                    sb->line[l + 1].spans, sb->line[l + 1].nspans, 1, 0, 0,
-                                    INT32_MIN, INT32_MAX, sb->pair[l]);
+        sb->npair[l] =
+            merge_mapped(sb->line[l].spans, sb->line[l].nspans, sb->line[l + 1].spans,
+                         sb->line[l + 1].nspans, 1, 0, 0, INT32_MIN, INT32_MAX, sb->pair[l]);
 }
 
 /* One sub-sample plane of row v: tau of the way from slab a to slab b. */
@@ -882,8 +877,8 @@ static double plane_distance(const composite_scene *sc, uint32_t t)
    whose samples read them with row offsets dj in [dj_lo, dj_hi] (row v
    reads q = v + dj and q + 1) and column offsets in [oi_lo, oi_hi]. */
 SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint32_t n,
-                              slab *sb, int shaded, double oi_lo, double oi_hi,
-                              int32_t dj_lo, int32_t dj_hi, uint32_t v0, uint32_t v1)
+                              slab *sb, int shaded, double oi_lo, double oi_hi, int32_t dj_lo,
+                              int32_t dj_hi, uint32_t v0, uint32_t v1)
 {
     const line_reach rc = reach_for(oi_lo, oi_hi, 1);
     uint32_t l;
@@ -904,8 +899,7 @@ SW_INLINE void slab_fill_live(const frame_job *job, uint32_t k, int32_t q0, uint
 }
 
 SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint32_t v0,
-                                       uint32_t v1, sw_composite mode, int shaded,
-                                       int depth)
+                                       uint32_t v1, sw_composite mode, int shaded, int depth)
 {
     const factor_view *f = job->scene->view;
     const uint32_t nk = f->nk, ms = job->scene->slice_samples;
@@ -935,18 +929,24 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
         }
         oi_lo = oi_hi = -f->trans_i - f->shear_i * (double)k;
         e = -f->trans_i - f->shear_i * (double)k2;
-        if (e < oi_lo) oi_lo = e;
-        if (e > oi_hi) oi_hi = e;
+        if (e < oi_lo)
+            oi_lo = e;
+        if (e > oi_hi)
+            oi_hi = e;
         dj_lo2 = dj_lo;
         dj_hi2 = dj_hi;
         oi_lo2 = oi_lo;
         oi_hi2 = oi_hi;
         for (m = n + 1; m <= last; m++) {
             e = -f->trans_i - f->shear_i * (double)job->slices[m].k;
-            if (e < oi_lo2) oi_lo2 = e;
-            if (e > oi_hi2) oi_hi2 = e;
-            if (job->slices[m].dj < dj_lo2) dj_lo2 = job->slices[m].dj;
-            if (job->slices[m].dj > dj_hi2) dj_hi2 = job->slices[m].dj;
+            if (e < oi_lo2)
+                oi_lo2 = e;
+            if (e > oi_hi2)
+                oi_hi2 = e;
+            if (job->slices[m].dj < dj_lo2)
+                dj_lo2 = job->slices[m].dj;
+            if (job->slices[m].dj > dj_hi2)
+                dj_hi2 = job->slices[m].dj;
         }
         /* scanlines the slabs need for rows v0 .. v1 - 1 at any tau:
            q = v + dj and q + 1; the next slice's for this step's samples
@@ -961,8 +961,7 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             cur = nxt;
             nxt = tmp;
             if (!(n > 0 && cur->q0 <= q0 && cur->q0 + (int32_t)cur->nlines >= q0 + (int32_t)nl))
-                slab_fill_live(job, k, q0, nl, cur, shaded, oi_lo, oi_hi, dj_lo, dj_hi, v0,
-                               v1);
+                slab_fill_live(job, k, q0, nl, cur, shaded, oi_lo, oi_hi, dj_lo, dj_hi, v0, v1);
             if (has_next)
                 slab_fill_live(job, k2, q0_next, nl_next, nxt, shaded, oi_lo2, oi_hi2, dj_lo2,
                                dj_hi2, v0, v1);
@@ -995,8 +994,8 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
         for (v = v0; v < v1; v++)
             for (t = 0; t < np; t++) {
                 const double tau = (double)t / ms;
-                composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di[t], dj[t],
-                                      w[t], (float)tau, (float)(n + tau), mode, depth);
+                composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di[t], dj[t], w[t],
+                                      (float)tau, (float)(n + tau), mode, depth);
             }
     }
     slab_clear(cur);
@@ -1030,8 +1029,8 @@ static void residue_table(unsigned s, double frac, int32_t *off, float *w)
    (column weight cw[r], row weight rb), times the ray length d a sample
    stands for: times 1 - tau into near[r], the near slice's, and times tau
    into far[r], the far one's (far NULL: tau 0, one slice). */
-static inline void residue_weights(unsigned s, const float *cw, float rb, float d,
-                                   float tau, v4f near[][4], v4f far[][4])
+static inline void residue_weights(unsigned s, const float *cw, float rb, float d, float tau,
+                                   v4f near[][4], v4f far[][4])
 {
     unsigned r, e;
     for (r = 0; r < s; r++) {
@@ -1143,8 +1142,8 @@ static void planes_lines(const sample_plane *p, uint32_t n, uint32_t v0, uint32_
    [v0, v1) that read them in planes pa[0 .. na - 1] and pb[0 .. nb - 1]. */
 SW_INLINE void slab_fill_planes(const frame_job *job, uint32_t k, int32_t q0, uint32_t nl,
                                 slab *sb, int shaded, unsigned s, const sample_plane *pa,
-                                uint32_t na, const sample_plane *pb, uint32_t nb,
-                                uint32_t v0, uint32_t v1)
+                                uint32_t na, const sample_plane *pb, uint32_t nb, uint32_t v0,
+                                uint32_t v1)
 {
     int32_t first_row[COMPOSITE_SLAB_LINES], last_row[COMPOSITE_SLAB_LINES];
     double oi_lo = INFINITY, oi_hi = -INFINITY;
@@ -1287,8 +1286,8 @@ SW_INLINE void composite_chunk_super(frame_job *job, thread_scratch *ts, uint32_
                          plane, 1, NULL, 0, v0, v1);
         plane_weights_fill(plane, s, d, 0.0f, 0, &pw);
         for (v = v0; v < v1; v++)
-            composite_row_super(job, ts, v, sb, NULL, plane, s, &pw, job->slices[n].order,
-                                mode, depth);
+            composite_row_super(job, ts, v, sb, NULL, plane, s, &pw, job->slices[n].order, mode,
+                                depth);
     }
     slab_clear(sb);
 }
@@ -1305,9 +1304,9 @@ SW_INLINE void composite_chunk_supersampled(frame_job *job, thread_scratch *ts, 
         composite_chunk_super(job, ts, v0, v1, mode, shaded, depth, 0);
 }
 
-SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
-                                             uint32_t v0, uint32_t v1, sw_composite mode,
-                                             int shaded, int depth, unsigned s_const)
+SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts, uint32_t v0,
+                                             uint32_t v1, sw_composite mode, int shaded,
+                                             int depth, unsigned s_const)
 {
     const factor_view *f = job->scene->view;
     /* s_const: the factor as a compile-time constant (2), or 0: f->super */
@@ -1370,9 +1369,8 @@ SW_INLINE void composite_chunk_between_super(frame_job *job, thread_scratch *ts,
 
 /* As composite_chunk_supersampled: the factor 2 (--quality best) folded in. */
 SW_INLINE void composite_chunk_between_supersampled(frame_job *job, thread_scratch *ts,
-                                                    uint32_t v0, uint32_t v1,
-                                                    sw_composite mode, int shaded,
-                                                    int depth)
+                                                    uint32_t v0, uint32_t v1, sw_composite mode,
+                                                    int shaded, int depth)
 {
     if (job->scene->view->super == 2)
         composite_chunk_between_super(job, ts, v0, v1, mode, shaded, depth, 2);
@@ -1383,24 +1381,24 @@ SW_INLINE void composite_chunk_between_supersampled(frame_job *job, thread_scrat
 /* Eight variants of a chunk kernel: ruler or float, shaded or not, with
    depth or not, each with its constants folded in, and each compiled for
    the baseline and for x86-64-v3 (cpu.h). */
-#define COMPOSITE_VARIANT(name, body, mode, shaded, depth)                               \
-    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)      \
-    {                                                                                    \
-        body(job, ts, v0, v1, mode, shaded, depth);                                      \
-    }                                                                                    \
-    SW_TARGET_V3 static void name##_v3(frame_job *job, thread_scratch *ts, uint32_t v0,  \
-                                       uint32_t v1)                                      \
-    {                                                                                    \
-        body(job, ts, v0, v1, mode, shaded, depth);                                      \
+#define COMPOSITE_VARIANT(name, body, mode, shaded, depth)                                     \
+    static void name(frame_job *job, thread_scratch *ts, uint32_t v0, uint32_t v1)             \
+    {                                                                                          \
+        body(job, ts, v0, v1, mode, shaded, depth);                                            \
+    }                                                                                          \
+    SW_TARGET_V3 static void name##_v3(frame_job *job, thread_scratch *ts, uint32_t v0,        \
+                                       uint32_t v1)                                            \
+    {                                                                                          \
+        body(job, ts, v0, v1, mode, shaded, depth);                                            \
     }
-#define COMPOSITE_VARIANTS(prefix, body)                                                 \
-    COMPOSITE_VARIANT(prefix##_ruler_flat, body, SW_COMPOSITE_RULER, 0, 0)               \
-    COMPOSITE_VARIANT(prefix##_ruler_shaded, body, SW_COMPOSITE_RULER, 1, 0)             \
-    COMPOSITE_VARIANT(prefix##_float_flat, body, SW_COMPOSITE_FLOAT, 0, 0)               \
-    COMPOSITE_VARIANT(prefix##_float_shaded, body, SW_COMPOSITE_FLOAT, 1, 0)             \
-    COMPOSITE_VARIANT(prefix##_ruler_flat_depth, body, SW_COMPOSITE_RULER, 0, 1)         \
-    COMPOSITE_VARIANT(prefix##_ruler_shaded_depth, body, SW_COMPOSITE_RULER, 1, 1)       \
-    COMPOSITE_VARIANT(prefix##_float_flat_depth, body, SW_COMPOSITE_FLOAT, 0, 1)         \
+#define COMPOSITE_VARIANTS(prefix, body)                                                       \
+    COMPOSITE_VARIANT(prefix##_ruler_flat, body, SW_COMPOSITE_RULER, 0, 0)                     \
+    COMPOSITE_VARIANT(prefix##_ruler_shaded, body, SW_COMPOSITE_RULER, 1, 0)                   \
+    COMPOSITE_VARIANT(prefix##_float_flat, body, SW_COMPOSITE_FLOAT, 0, 0)                     \
+    COMPOSITE_VARIANT(prefix##_float_shaded, body, SW_COMPOSITE_FLOAT, 1, 0)                   \
+    COMPOSITE_VARIANT(prefix##_ruler_flat_depth, body, SW_COMPOSITE_RULER, 0, 1)               \
+    COMPOSITE_VARIANT(prefix##_ruler_shaded_depth, body, SW_COMPOSITE_RULER, 1, 1)             \
+    COMPOSITE_VARIANT(prefix##_float_flat_depth, body, SW_COMPOSITE_FLOAT, 0, 1)               \
     COMPOSITE_VARIANT(prefix##_float_shaded_depth, body, SW_COMPOSITE_FLOAT, 1, 1)
 
 COMPOSITE_VARIANTS(chunk, composite_chunk)
@@ -1412,23 +1410,31 @@ typedef void (*chunk_kernel)(frame_job *, thread_scratch *, uint32_t, uint32_t);
 
 /* [plain, between slices, supersampled, both][float path][shaded][depth],
    for one instruction set (the names' suffix) */
-#define KERNEL_TABLE(v)                                                                  \
-    {{{{chunk_ruler_flat##v, chunk_ruler_flat_depth##v},                                 \
-       {chunk_ruler_shaded##v, chunk_ruler_shaded_depth##v}},                            \
-      {{chunk_float_flat##v, chunk_float_flat_depth##v},                                 \
-       {chunk_float_shaded##v, chunk_float_shaded_depth##v}}},                           \
-     {{{between_ruler_flat##v, between_ruler_flat_depth##v},                             \
-       {between_ruler_shaded##v, between_ruler_shaded_depth##v}},                        \
-      {{between_float_flat##v, between_float_flat_depth##v},                             \
-       {between_float_shaded##v, between_float_shaded_depth##v}}},                       \
-     {{{super_ruler_flat##v, super_ruler_flat_depth##v},                                 \
-       {super_ruler_shaded##v, super_ruler_shaded_depth##v}},                            \
-      {{super_float_flat##v, super_float_flat_depth##v},                                 \
-       {super_float_shaded##v, super_float_shaded_depth##v}}},                           \
-     {{{between_super_ruler_flat##v, between_super_ruler_flat_depth##v},                 \
-       {between_super_ruler_shaded##v, between_super_ruler_shaded_depth##v}},            \
-      {{between_super_float_flat##v, between_super_float_flat_depth##v},                 \
-       {between_super_float_shaded##v, between_super_float_shaded_depth##v}}}}
+#define KERNEL_TABLE(v)                                                                        \
+    {                                                                                          \
+        {{{chunk_ruler_flat##v, chunk_ruler_flat_depth##v},                                    \
+          {chunk_ruler_shaded##v, chunk_ruler_shaded_depth##v}},                               \
+         {{chunk_float_flat##v, chunk_float_flat_depth##v},                                    \
+          {chunk_float_shaded##v, chunk_float_shaded_depth##v}}},                              \
+            {{{between_ruler_flat##v, between_ruler_flat_depth##v},                            \
+              {between_ruler_shaded##v, between_ruler_shaded_depth##v}},                       \
+             {{between_float_flat##v, between_float_flat_depth##v},                            \
+              {between_float_shaded##v, between_float_shaded_depth##v}}},                      \
+            {{{super_ruler_flat##v, super_ruler_flat_depth##v},                                \
+              {super_ruler_shaded##v, super_ruler_shaded_depth##v}},                           \
+             {{super_float_flat##v, super_float_flat_depth##v},                                \
+              {super_float_shaded##v, super_float_shaded_depth##v}}},                          \
+        {                                                                                      \
+            {{between_super_ruler_flat##v, between_super_ruler_flat_depth##v},                 \
+             {between_super_ruler_shaded##v, between_super_ruler_shaded_depth##v}},            \
+            {                                                                                  \
+                {between_super_float_flat##v, between_super_float_flat_depth##v},              \
+                {                                                                              \
+                    between_super_float_shaded##v, between_super_float_shaded_depth##v         \
+                }                                                                              \
+            }                                                                                  \
+        }                                                                                      \
+    }
 
 /* [baseline, x86-64-v3] then as KERNEL_TABLE */
 static const chunk_kernel chunk_kernels[2][4][2][2][2] = {KERNEL_TABLE(), KERNEL_TABLE(_v3)};
@@ -1441,10 +1447,9 @@ static void composite_worker(void *arg, unsigned thread)
     const composite_scene *sc = job->scene;
     inter_image *img = job->img;
     const factor_view *f = sc->view;
-    const chunk_kernel kernel = chunk_kernels[sc->isa == SW_ISA_AVX2]
-                                             [2 * (f->super > 1) + (sc->slice_samples > 1)]
-                                             [sc->mode == SW_COMPOSITE_FLOAT]
-                                             [sc->shaded != 0][img->depth != NULL];
+    const chunk_kernel kernel =
+        chunk_kernels[sc->isa == SW_ISA_AVX2][2 * (f->super > 1) + (sc->slice_samples > 1)]
+                     [sc->mode == SW_COMPOSITE_FLOAT][sc->shaded != 0][img->depth != NULL];
     /* the accumulators, in ticks on both paths */
     const uint32_t init = COMPOSITE_ACC_START;
 
@@ -1473,14 +1478,19 @@ void inter_image_spans_done(inter_image *img)
         const uint32_t *span = img->span + 2 * (size_t)v;
         uint32_t lo = img->w, hi = 0, r;
         if (span[0] < span[1]) {
-            if (span[0] < img->content_u0) img->content_u0 = span[0];
-            if (span[1] > img->content_u1) img->content_u1 = span[1];
-            if (v < img->content_v0) img->content_v0 = v;
+            if (span[0] < img->content_u0)
+                img->content_u0 = span[0];
+            if (span[1] > img->content_u1)
+                img->content_u1 = span[1];
+            if (v < img->content_v0)
+                img->content_v0 = v;
             img->content_v1 = v + 1;
         }
         for (r = v > 0 ? v - 1 : 0; r <= v + 2 && r < h; r++) {
-            if (img->span[2 * r] < lo) lo = img->span[2 * r];
-            if (img->span[2 * r + 1] > hi) hi = img->span[2 * r + 1];
+            if (img->span[2 * r] < lo)
+                lo = img->span[2 * r];
+            if (img->span[2 * r + 1] > hi)
+                hi = img->span[2 * r + 1];
         }
         img->reach[2 * v] = lo;
         img->reach[2 * v + 1] = hi;
@@ -1490,8 +1500,8 @@ void inter_image_spans_done(inter_image *img)
     img->spans_known = 1;
 }
 
-sw_status composite_frame(sw_context *ctx, const composite_scene *scene,
-                          inter_image *img, unsigned nthreads)
+sw_status composite_frame(sw_context *ctx, const composite_scene *scene, inter_image *img,
+                          unsigned nthreads)
 {
     const factor_view *f = scene->view;
     frame_job job;

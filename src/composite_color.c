@@ -73,13 +73,13 @@ typedef decoded_line color_line;
    shading table, the thread's own (composite.h). */
 typedef struct color_job {
     const color_scene *scene;
-    const shade_entry *shade;   /* shaded: this thread's table */
+    const shade_entry *shade; /* shaded: this thread's table */
     inter_image *img;
     const slice_setup *slices;
-    float *opacity;       /* per material: the opacity of its step        */
-    float tick_depth;     /* optical depth of a tick                       */
+    float *opacity;   /* per material: the opacity of its step        */
+    float tick_depth; /* optical depth of a tick                       */
     uint32_t opaque_ticks;
-    float depth_ticks;    /* ticks at the depth threshold                  */
+    float depth_ticks; /* ticks at the depth threshold                  */
 } color_job;
 
 typedef struct color_scratch {
@@ -91,7 +91,7 @@ typedef struct color_scratch {
        slice it came from */
     float *prev_value, *prev_shade;
     int32_t *prev_slice;
-    color_job job;        /* the frame, with this thread's table           */
+    color_job job; /* the frame, with this thread's table           */
 } color_scratch;
 
 /* What a frame's threads share: the rows, and each one's scratch. */
@@ -106,9 +106,9 @@ typedef struct color_work {
    voxel's gradient-ramp factor g, {class g, g, diffuse g, specular g}: a
    voxel the ramp hides counts as one that is not stored, so the sample's
    step scales by the interpolated factor as by the footprint's coverage. */
-SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t q,
-                            int32_t vt, int32_t row_lo, int32_t row_hi, color_line *line,
-                            int shaded, int preint)
+SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t q, int32_t vt,
+                            int32_t row_lo, int32_t row_hi, color_line *line, int shaded,
+                            int preint)
 {
     const color_scene *sc = job->scene;
     const rle_volume *rle = sc->rle;
@@ -165,10 +165,9 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
 
 /* One sample of material j, coverage cov (1 = the whole footprint), shade
    factors dif, spe, into pixel u. */
-SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_t u,
-                            v4f *px, uint32_t *acc, uint64_t *opaque,
-                            float *zrow, int32_t j, float cov, float dif, float spe,
-                            int shaded, int depth)
+SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_t u, v4f *px,
+                            uint32_t *acc, uint64_t *opaque, float *zrow, int32_t j, float cov,
+                            float dif, float spe, int shaded, int depth)
 {
     const color_scene *sc = job->scene;
     const color_ruler *cr = sc->table;
@@ -176,8 +175,9 @@ SW_INLINE void color_sample(const color_job *job, const slice_setup *sl, uint32_
     uint32_t a = acc[u], S = cr->ticks[j];
     v4f e;
 
-    memcpy(&e, cr->table + ((size_t)((a + half) >> cr->row_shift) * cr->nmaterials +
-                            (size_t)j) * 4, sizeof(e));
+    memcpy(&e,
+           cr->table + ((size_t)((a + half) >> cr->row_shift) * cr->nmaterials + (size_t)j) * 4,
+           sizeof(e));
     if (SW_UNLIKELY(cov < 0.99999f)) {
         float o = job->opacity[j], oc;
         uint32_t Sc = (uint32_t)((float)S * cov + 0.5f);
@@ -237,10 +237,10 @@ static inline double preint_at(const color_scene *sc, double x, double e[4])
 
 /* The ray segment from value a, shade factors (dif_a, spe_a), to value b,
    (dif, spe) (continuous class values), coverage cov, into pixel u. */
-SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32_t u,
-                             v4f *px, uint32_t *acc, uint64_t *opaque,
-                             float *zrow, float a, float b, float cov, float dif_a,
-                             float spe_a, float dif, float spe, int shaded, int depth)
+SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32_t u, v4f *px,
+                             uint32_t *acc, uint64_t *opaque, float *zrow, float a, float b,
+                             float cov, float dif_a, float spe_a, float dif, float spe,
+                             int shaded, int depth)
 {
     const color_scene *sc = job->scene;
     double step, rgb[3], da, db, ea[4], eb[4], ticks, where = 1.0;
@@ -300,9 +300,8 @@ SW_INLINE void preint_sample(const color_job *job, const slice_setup *sl, uint32
 }
 
 SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v,
-                         const color_line *top, const color_line *bot,
-                         color_scratch *ts, int32_t n, uint32_t v0, int shaded, int labels,
-                         int preint, int depth)
+                         const color_line *top, const color_line *bot, color_scratch *ts,
+                         int32_t n, uint32_t v0, int shaded, int labels, int preint, int depth)
 {
     const color_scene *sc = job->scene;
     inter_image *img = job->img;
@@ -335,8 +334,8 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                     if (s[1] > 0.0f) {
                         int32_t j = column[(uint32_t)s[0]];
                         if (j >= 0)
-                            color_sample(job, sl, u, px, acc, opaque, zrow, j, 1.0f,
-                                         s[2], s[3], shaded, depth);
+                            color_sample(job, sl, u, px, acc, opaque, zrow, j, 1.0f, s[2], s[3],
+                                         shaded, depth);
                     }
                 }
         }
@@ -364,11 +363,10 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                         const float inv = 1.0f / cov, b = s[0] * inv;
                         const float dif = s[2] * inv, spe = s[3] * inv;
                         const int joined = prev_slice[u] == n - 1;
-                        preint_sample(job, sl, u, px, acc, opaque, zrow,
-                                      joined ? prev_value[u] : b, b, cov * inv_dsum,
-                                      joined ? prev_shade[2 * u] : dif,
-                                      joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded,
-                                      depth);
+                        preint_sample(
+                            job, sl, u, px, acc, opaque, zrow, joined ? prev_value[u] : b, b,
+                            cov * inv_dsum, joined ? prev_shade[2 * u] : dif,
+                            joined ? prev_shade[2 * u + 1] : spe, dif, spe, shaded, depth);
                         prev_value[u] = b;
                         prev_shade[2 * u] = dif;
                         prev_shade[2 * u + 1] = spe;
@@ -376,11 +374,12 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
                     } else if (cov > 0.0f) {
                         float inv = 1.0f / cov;
                         float value = s[0] * inv + 0.5f;
-                        uint32_t cls = value >= (float)last_class ? last_class : (uint32_t)value;
+                        uint32_t cls =
+                            value >= (float)last_class ? last_class : (uint32_t)value;
                         int32_t j = column[cls];
                         if (j >= 0)
-                            color_sample(job, sl, u, px, acc, opaque, zrow, j,
-                                         cov * inv_dsum, s[2] * inv, s[3] * inv, shaded, depth);
+                            color_sample(job, sl, u, px, acc, opaque, zrow, j, cov * inv_dsum,
+                                         s[2] * inv, s[3] * inv, shaded, depth);
                     }
                 }
         }
@@ -406,7 +405,8 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
             int dv = sl->w[2] + sl->w[3] > sl->w[0] + sl->w[1];
             for (v = v0; v < v1; v++) {
                 int32_t q = (int32_t)v + sl->dj + dv;
-                color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded, 0);
+                color_decode(job, sl, q, q - sl->dj, (int32_t)v, (int32_t)v + 1, top, shaded,
+                             0);
                 color_row(job, sl, v, top, top, ts, (int32_t)n, v0, shaded, 1, 0, depth);
                 clear_line(top);
             }
@@ -414,8 +414,7 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
         }
         {
             int32_t q = (int32_t)v0 + sl->dj;
-            color_decode(job, sl, q, q - sl->dj, (int32_t)v0, (int32_t)v1, top, shaded,
-                         preint);
+            color_decode(job, sl, q, q - sl->dj, (int32_t)v0, (int32_t)v1, top, shaded, preint);
             for (v = v0; v < v1; v++, q++) {
                 color_decode(job, sl, q + 1, q + 1 - sl->dj, (int32_t)v0, (int32_t)v1, bot,
                              shaded, preint);
@@ -431,15 +430,15 @@ SW_INLINE void color_chunk(color_job *job, color_scratch *ts, uint32_t v0, uint3
 }
 
 /* each for the baseline and for x86-64-v3 (cpu.h) */
-#define COLOR_VARIANT(name, shaded, labels, preint, depth)                             \
-    static void name(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1)      \
-    {                                                                                  \
-        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                   \
-    }                                                                                  \
-    SW_TARGET_V3 static void name##_v3(color_job *job, color_scratch *ts, uint32_t v0, \
-                                       uint32_t v1)                                    \
-    {                                                                                  \
-        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                   \
+#define COLOR_VARIANT(name, shaded, labels, preint, depth)                                     \
+    static void name(color_job *job, color_scratch *ts, uint32_t v0, uint32_t v1)              \
+    {                                                                                          \
+        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                           \
+    }                                                                                          \
+    SW_TARGET_V3 static void name##_v3(color_job *job, color_scratch *ts, uint32_t v0,         \
+                                       uint32_t v1)                                            \
+    {                                                                                          \
+        color_chunk(job, ts, v0, v1, shaded, labels, preint, depth);                           \
     }
 
 COLOR_VARIANT(color_scalar_flat, 0, 0, 0, 0)
@@ -458,13 +457,19 @@ COLOR_VARIANT(color_preint_shaded_depth, 1, 0, 1, 1)
 typedef void (*color_kernel)(color_job *, color_scratch *, uint32_t, uint32_t);
 
 /* [scalar, labels, pre-integrated][shaded][depth], for one instruction set */
-#define COLOR_TABLE(v)                                                                 \
-    {{{color_scalar_flat##v, color_scalar_flat_depth##v},                              \
-      {color_scalar_shaded##v, color_scalar_shaded_depth##v}},                         \
-     {{color_label_flat##v, color_label_flat_depth##v},                                \
-      {color_label_shaded##v, color_label_shaded_depth##v}},                           \
-     {{color_preint_flat##v, color_preint_flat_depth##v},                              \
-      {color_preint_shaded##v, color_preint_shaded_depth##v}}}
+#define COLOR_TABLE(v)                                                                         \
+    {                                                                                          \
+        {{color_scalar_flat##v, color_scalar_flat_depth##v},                                   \
+         {color_scalar_shaded##v, color_scalar_shaded_depth##v}},                              \
+            {{color_label_flat##v, color_label_flat_depth##v},                                 \
+             {color_label_shaded##v, color_label_shaded_depth##v}},                            \
+        {                                                                                      \
+            {color_preint_flat##v, color_preint_flat_depth##v},                                \
+            {                                                                                  \
+                color_preint_shaded##v, color_preint_shaded_depth##v                           \
+            }                                                                                  \
+        }                                                                                      \
+    }
 
 /* [baseline, x86-64-v3] then as COLOR_TABLE */
 static const color_kernel color_kernels[2][3][2][2] = {COLOR_TABLE(), COLOR_TABLE(_v3)};
@@ -487,15 +492,16 @@ static void color_worker(void *arg, unsigned thread)
                     SHADE_ENTRIES, sc->isa);
     while ((item = parallel_share_next(work->rows, work->nshares, thread)) != UINT32_MAX) {
         const uint32_t v0 = item * COMPOSITE_ROW_CHUNK;
-        const uint32_t v1 = v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
+        const uint32_t v1 =
+            v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
         composite_rows_begin(img, v0, v1, 0);
         kernel(job, ts, v0, v1);
         composite_rows_depth(img, f, v0, v1);
     }
 }
 
-sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
-                                inter_image *img, unsigned nthreads)
+sw_status composite_color_frame(sw_context *ctx, const color_scene *scene, inter_image *img,
+                                unsigned nthreads)
 {
     const factor_view *f = scene->view;
     const color_ruler *cr = scene->table;
@@ -512,11 +518,12 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         (line_pair_bytes(line_entries, max_intervals, 2 * max_intervals) + 15) & ~(size_t)15;
     /* pre-integration: a value, two shading factors and a slice a pixel
        of a chunk's rows */
-    const size_t prev_count = scene->pre_depth != NULL
-                                  ? (size_t)COMPOSITE_ROW_CHUNK * img->w : 0;
+    const size_t prev_count =
+        scene->pre_depth != NULL ? (size_t)COMPOSITE_ROW_CHUNK * img->w : 0;
     /* each thread's block starts a cache line (its first bytes are v4f) */
-    size_t per_thread = (pair_bytes + prev_count * (3 * sizeof(float) + sizeof(int32_t)) +
-                         SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
+    size_t per_thread =
+        (pair_bytes + prev_count * (3 * sizeof(float) + sizeof(int32_t)) + SW_CACHE_LINE - 1) &
+        ~(size_t)(SW_CACHE_LINE - 1);
     size_t bytes;
     uint32_t j;
     unsigned t;
@@ -525,8 +532,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
         return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
     slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
     scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
-    opacity = ctx_alloc_array(ctx, cr != NULL && cr->nmaterials ? cr->nmaterials : 1,
-                              sizeof(float));
+    opacity =
+        ctx_alloc_array(ctx, cr != NULL && cr->nmaterials ? cr->nmaterials : 1, sizeof(float));
     block = ctx_alloc_lines(ctx, nthreads, per_thread, &block_raw);
     if (slices == NULL || scratch == NULL || block == NULL || opacity == NULL) {
         ctx_free(ctx, slices);
@@ -544,7 +551,8 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene,
                          &ts->merged);
         ts->prev_value = prev_count ? (float *)(void *)(p + pair_bytes) : NULL;
         ts->prev_shade = prev_count ? ts->prev_value + prev_count : NULL;
-        ts->prev_slice = prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;
+        ts->prev_slice =
+            prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;
     }
     composite_slice_setups(f, scene->rle, slices);
 

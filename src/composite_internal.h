@@ -157,9 +157,8 @@ static inline uint32_t interval_add(interval *out, uint32_t n, interval x)
    [scale lo + lo_off, scale hi + hi_off) (scale > 0, lo_off < hi_off)
    and clipped to [lo_bound, hi_bound); out has room for na + nb. */
 static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interval *b,
-                                    uint32_t nb, int32_t scale, int32_t lo_off,
-                                    int32_t hi_off, int32_t lo_bound, int32_t hi_bound,
-                                    interval *out)
+                                    uint32_t nb, int32_t scale, int32_t lo_off, int32_t hi_off,
+                                    int32_t lo_bound, int32_t hi_bound, interval *out)
 {
     uint32_t ia = 0, ib = 0, n = 0;
     while (ia < na || ib < nb) {
@@ -192,9 +191,8 @@ static inline uint32_t merge_mapped(const interval *a, uint32_t na, const interv
 }
 
 /* Union of two sorted interval lists, clipped to [0, w). */
-static inline uint32_t merge_intervals(const interval *a, uint32_t na,
-                                       const interval *b, uint32_t nb, int32_t w,
-                                       interval *out)
+static inline uint32_t merge_intervals(const interval *a, uint32_t na, const interval *b,
+                                       uint32_t nb, int32_t w, interval *out)
 {
     return merge_mapped(a, na, b, nb, 1, 0, 0, 0, w, out);
 }
@@ -208,8 +206,8 @@ static inline uint32_t merge_intervals(const interval *a, uint32_t na,
  * samples.) */
 typedef struct decoded_line {
     v4f *sample;
-    interval *spans;     /* decoded runs: buffer entries [lo, hi)          */
-    interval *pixels;    /* the pixels they touch, [lo, hi), clipped      */
+    interval *spans;  /* decoded runs: buffer entries [lo, hi)          */
+    interval *pixels; /* the pixels they touch, [lo, hi), clipped      */
     uint32_t nspans;
 } decoded_line;
 
@@ -251,11 +249,11 @@ static inline uint8_t *line_pair_layout(uint8_t *p, size_t entries, size_t max_i
 /* ---- per-slice resampling ----------------------------------------------------- */
 
 typedef struct slice_setup {
-    uint32_t k;       /* slice index in the encoding                      */
-    float order;      /* front-to-back position: 0, 1, ...                */
-    int32_t di, dj;   /* voxel column = u + di, voxel row = v + dj         */
-    float w[4];       /* bilinear weights times the sample distance, for
-                         (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
+    uint32_t k;         /* slice index in the encoding                      */
+    float order;        /* front-to-back position: 0, 1, ...                */
+    int32_t di, dj;     /* voxel column = u + di, voxel row = v + dj         */
+    float w[4];         /* bilinear weights times the sample distance, for
+                           (p,q) (p+1,q) (p,q+1) (p+1,q+1)                  */
     int32_t q_lo, q_hi; /* the slice's scanlines with a visible voxel lie
                            in [q_lo, q_hi) (both 0 if none)             */
 } slice_setup;

@@ -51,21 +51,34 @@ const char *sw_strerror(sw_status status)
 {
     /* No default: the compiler flags a status without a message. */
     switch (status) {
-    case SW_OK: return "success";
-    case SW_ERR_NOMEM: return "out of memory";
-    case SW_ERR_INVALID: return "invalid argument";
-    case SW_ERR_OPEN: return "cannot open input";
-    case SW_ERR_CREATE: return "cannot create output";
-    case SW_ERR_IO: return "input/output error";
-    case SW_ERR_FORMAT: return "malformed data";
-    case SW_ERR_LIMIT: return "size limit exceeded";
-    case SW_ERR_UNSUPPORTED: return "not supported";
-    case SW_ERR_THREAD: return "cannot start a thread";
+    case SW_OK:
+        return "success";
+    case SW_ERR_NOMEM:
+        return "out of memory";
+    case SW_ERR_INVALID:
+        return "invalid argument";
+    case SW_ERR_OPEN:
+        return "cannot open input";
+    case SW_ERR_CREATE:
+        return "cannot create output";
+    case SW_ERR_IO:
+        return "input/output error";
+    case SW_ERR_FORMAT:
+        return "malformed data";
+    case SW_ERR_LIMIT:
+        return "size limit exceeded";
+    case SW_ERR_UNSUPPORTED:
+        return "not supported";
+    case SW_ERR_THREAD:
+        return "cannot start a thread";
     }
     return "unknown status";
 }
 
-const char *sw_version(void) { return SW_VERSION_STRING; }
+const char *sw_version(void)
+{
+    return SW_VERSION_STRING;
+}
 
 sw_status sw_context_create(const sw_allocator *allocator, sw_context **out)
 {
@@ -152,8 +165,8 @@ sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...)
 
 sw_status ctx_fail_nomem(sw_context *ctx, const char *what, size_t bytes)
 {
-    return ctx_fail(ctx, SW_ERR_NOMEM, "out of memory allocating %zu bytes for %s",
-                    bytes, what);
+    return ctx_fail(ctx, SW_ERR_NOMEM, "out of memory allocating %zu bytes for %s", bytes,
+                    what);
 }
 
 double ctx_now_ms(void)

@@ -51,8 +51,7 @@ void *ctx_alloc_lines(sw_context *ctx, size_t count, size_t size, void **raw);
 
 /* Record a failure and return its status, so that a caller can write
    `return ctx_fail(ctx, SW_ERR_FORMAT, "%s: ...", path);`. */
-sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...)
-    SW_PRINTF(3, 4);
+sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...) SW_PRINTF(3, 4);
 sw_status ctx_fail_nomem(sw_context *ctx, const char *what, size_t bytes);
 
 /* Checked arithmetic: return 0 and leave *out alone on overflow. */

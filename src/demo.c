@@ -30,8 +30,9 @@
 #define SHELL_THICKNESS 0.07
 #define CORE_RADIUS 0.10
 #define KNOT_SCALE 0.22 /* the trefoil below spans 3 * 0.22 in x and y    */
-#define KNOT_DEPTH 1.5  /* z amplitude before scaling; keeps the crossings
-                           1.47 * 0.22 apart, over twice the tube radius  */
+#define KNOT_DEPTH                                                                             \
+    1.5 /* z amplitude before scaling; keeps the crossings                                     \
+           1.47 * 0.22 apart, over twice the tube radius  */
 #define KNOT_RADIUS 0.08
 #define KNOT_SEGMENTS 400
 #define RAMP_VOXELS 1.5
@@ -40,10 +41,10 @@
 /* Openings: a cylinder of the given radius along each direction, cut on
    the side of the centre the direction points to. */
 static const double demo_holes[][4] = {
-    {0.0, 0.0, -1.0, 0.34},   /* front: towards the viewer at azimuth 0 */
-    {1.0, -0.15, 0.2, 0.28},  /* right                                  */
+    {0.0, 0.0, -1.0, 0.34},    /* front: towards the viewer at azimuth 0 */
+    {1.0, -0.15, 0.2, 0.28},   /* right                                  */
     {-0.45, -0.85, 0.25, 0.3}, /* upper left (y runs down)               */
-    {-0.3, 0.6, 0.75, 0.26},  /* lower back                             */
+    {-0.3, 0.6, 0.75, 0.26},   /* lower back                             */
 };
 #define DEMO_HOLES (sizeof(demo_holes) / sizeof(demo_holes[0]))
 
@@ -63,8 +64,7 @@ static double dot3(const double a[3], const double b[3])
 }
 
 /* The shell and the core, which have closed-form distances. */
-static double demo_shell_core(const double p[3], double width,
-                              const double holes[][4])
+static double demo_shell_core(const double p[3], double width, const double holes[][4])
 {
     double r = sqrt(dot3(p, p));
     double d = fabs(r - SHELL_RADIUS) - SHELL_THICKNESS / 2;
@@ -130,8 +130,7 @@ static void demo_knot(uint8_t *vox, uint32_t n, double width)
         for (z = lo[2]; z <= hi[2]; z++)
             for (y = lo[1]; y <= hi[1]; y++)
                 for (x = lo[0]; x <= hi[0]; x++) {
-                    double p[3] = {(x + 0.5) * h - 1, (y + 0.5) * h - 1,
-                                   (z + 0.5) * h - 1};
+                    double p[3] = {(x + 0.5) * h - 1, (y + 0.5) * h - 1, (z + 0.5) * h - 1};
                     double ap[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
                     double t = len2 > 0 ? dot3(ap, ab) / len2 : 0, v;
                     size_t i = ((size_t)z * n + (size_t)y) * n + (size_t)x;
@@ -163,8 +162,8 @@ sw_status sw_volume_create_demo(sw_context *ctx, uint32_t n, sw_volume **out)
     if (out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_create_demo: NULL out");
     if (n < 16 || n > 512)
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "demo volume: size %u is outside 16..512", (unsigned)n);
+        return ctx_fail(ctx, SW_ERR_INVALID, "demo volume: size %u is outside 16..512",
+                        (unsigned)n);
     sw_volume_desc_init(&desc);
     desc.dims[0] = desc.dims[1] = desc.dims[2] = n;
     st = volume_check_desc(ctx, &desc, "demo volume", &voxels, &bytes);
@@ -192,10 +191,8 @@ sw_status sw_volume_create_demo(sw_context *ctx, uint32_t n, sw_volume **out)
     for (z = 0; z < n; z++)
         for (y = 0; y < n; y++)
             for (x = 0; x < n; x++, i++) {
-                double p[3] = {(x + 0.5) * h - 1, (y + 0.5) * h - 1,
-                               (z + 0.5) * h - 1};
-                vox[i] = (uint8_t)lround(demo_shell_core(p, width,
-                                         (const double(*)[4])holes));
+                double p[3] = {(x + 0.5) * h - 1, (y + 0.5) * h - 1, (z + 0.5) * h - 1};
+                vox[i] = (uint8_t)lround(demo_shell_core(p, width, (const double(*)[4])holes));
             }
     demo_knot(vox, n, width);
     for (i = 0; i < voxels; i++) {

@@ -45,9 +45,8 @@ static void on_error(exr_const_context_t exr, exr_result_t code, const char *msg
                  msg != NULL ? msg : exr_get_default_error_message(code));
 }
 
-static int64_t on_write(exr_const_context_t exr, void *user, const void *buffer,
-                        uint64_t size, uint64_t offset,
-                        exr_stream_error_func_ptr_t error_cb)
+static int64_t on_write(exr_const_context_t exr, void *user, const void *buffer, uint64_t size,
+                        uint64_t offset, exr_stream_error_func_ptr_t error_cb)
 {
     exr_sink *sink = user;
     const uint8_t *p = buffer;
@@ -58,8 +57,7 @@ static int64_t on_write(exr_const_context_t exr, void *user, const void *buffer,
         return -1;
     }
     while (done < size) {
-        ssize_t n = pwrite(sink->fd, p + done, (size_t)(size - done),
-                           (off_t)(offset + done));
+        ssize_t n = pwrite(sink->fd, p + done, (size_t)(size - done), (off_t)(offset + done));
         if (n < 0 && errno == EINTR)
             continue;
         if (n <= 0) {
@@ -99,8 +97,7 @@ static int bind_channels(exr_encode_pipeline_t *enc, const sw_frame *frame, int 
     for (i = 0; i < enc->channel_count; i++) {
         exr_coding_channel_info_t *ch = &enc->channels[i];
         int32_t pixel_bytes, line_bytes;
-        const float *base =
-            channel_source(frame, ch->channel_name, &pixel_bytes, &line_bytes);
+        const float *base = channel_source(frame, ch->channel_name, &pixel_bytes, &line_bytes);
         if (base == NULL)
             return 0;
         ch->user_bytes_per_element = (int16_t)sizeof(float);
@@ -122,8 +119,7 @@ static sw_status exr_status(sw_context *ctx, const char *path, exr_result_t rv,
 }
 
 /* Define the part, write the header and every chunk. */
-static exr_result_t encode(exr_context_t exr, const sw_frame *frame,
-                           const sw_image_meta *meta)
+static exr_result_t encode(exr_context_t exr, const sw_frame *frame, const sw_image_meta *meta)
 {
     exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
     exr_chunk_info_t chunk;
@@ -135,16 +131,13 @@ static exr_result_t encode(exr_context_t exr, const sw_frame *frame,
     rv = exr_add_part(exr, NULL, EXR_STORAGE_SCANLINE, &part);
     if (rv == EXR_ERR_SUCCESS)
         rv = exr_initialize_required_attr_simple(exr, part, (int32_t)frame->width,
-                                                 (int32_t)frame->height,
-                                                 EXR_COMPRESSION_ZIP);
+                                                 (int32_t)frame->height, EXR_COMPRESSION_ZIP);
     for (k = 0; k < 4 && rv == EXR_ERR_SUCCESS; k++)
         rv = exr_add_channel(exr, part, names[k], EXR_PIXEL_HALF,
-                             k < 3 ? EXR_PERCEPTUALLY_LOGARITHMIC
-                                   : EXR_PERCEPTUALLY_LINEAR,
-                             1, 1);
+                             k < 3 ? EXR_PERCEPTUALLY_LOGARITHMIC : EXR_PERCEPTUALLY_LINEAR, 1,
+                             1);
     if (rv == EXR_ERR_SUCCESS && frame->depth != NULL)
-        rv = exr_add_channel(exr, part, "Z", EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR,
-                             1, 1);
+        rv = exr_add_channel(exr, part, "Z", EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
     if (rv == EXR_ERR_SUCCESS && meta != NULL && meta->software != NULL)
         rv = exr_attr_set_string(exr, part, "software", meta->software);
     if (rv == EXR_ERR_SUCCESS && meta != NULL && meta->command_line != NULL)
@@ -195,24 +188,20 @@ sw_status sw_write_exr(sw_context *ctx, const char *path, const sw_frame *frame,
     if (frame->width < 1 || frame->height < 1 || frame->width > SW_MAX_IMAGE ||
         frame->height > SW_MAX_IMAGE)
         return ctx_fail(ctx,
-                        frame->width < 1 || frame->height < 1 ? SW_ERR_INVALID
-                                                               : SW_ERR_LIMIT,
-                        "%s: image size %ux%u is outside 1..%u", path,
-                        (unsigned)frame->width, (unsigned)frame->height, SW_MAX_IMAGE);
+                        frame->width < 1 || frame->height < 1 ? SW_ERR_INVALID : SW_ERR_LIMIT,
+                        "%s: image size %ux%u is outside 1..%u", path, (unsigned)frame->width,
+                        (unsigned)frame->height, SW_MAX_IMAGE);
     /* The encoder takes row strides in bytes as int32. */
-    if (frame->rgba_stride / 4 < frame->width ||
-        frame->rgba_stride > INT32_MAX / sizeof(float))
+    if (frame->rgba_stride / 4 < frame->width || frame->rgba_stride > INT32_MAX / sizeof(float))
         return ctx_fail(ctx, SW_ERR_INVALID,
-                        "%s: row stride %zu floats is not in 4 * width (%u).. %zu",
-                        path, frame->rgba_stride, (unsigned)frame->width,
+                        "%s: row stride %zu floats is not in 4 * width (%u).. %zu", path,
+                        frame->rgba_stride, (unsigned)frame->width,
                         (size_t)(INT32_MAX / sizeof(float)));
     if (frame->depth != NULL &&
-        (frame->depth_stride < frame->width ||
-         frame->depth_stride > INT32_MAX / sizeof(float)))
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "%s: depth stride %zu floats is not in width (%u)..%zu", path,
-                        frame->depth_stride, (unsigned)frame->width,
-                        (size_t)(INT32_MAX / sizeof(float)));
+        (frame->depth_stride < frame->width || frame->depth_stride > INT32_MAX / sizeof(float)))
+        return ctx_fail(
+            ctx, SW_ERR_INVALID, "%s: depth stride %zu floats is not in width (%u)..%zu", path,
+            frame->depth_stride, (unsigned)frame->width, (size_t)(INT32_MAX / sizeof(float)));
 
     if ((st = outfile_open(ctx, path, &of)) != SW_OK)
         return st;

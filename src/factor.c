@@ -78,18 +78,16 @@ static void rotation_about(int axis, double degrees, double m[3][3])
  */
 #define SAMPLE_PHASE 0.08
 
-sw_status factor_compute(sw_context *ctx, const sw_view *view,
-                         const uint32_t dims[3], const double spacing[3],
-                         uint32_t width, uint32_t height, factor_view *out)
+sw_status factor_compute(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
+                         const double spacing[3], uint32_t width, uint32_t height,
+                         factor_view *out)
 {
-    return factor_compute_along(ctx, view, dims, spacing, width, height, FACTOR_PRINCIPAL,
-                                out);
+    return factor_compute_along(ctx, view, dims, spacing, width, height, FACTOR_PRINCIPAL, out);
 }
 
-sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
-                               const uint32_t dims[3], const double spacing[3],
-                               uint32_t width, uint32_t height, unsigned slice_axis,
-                               factor_view *out)
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
+                               const double spacing[3], uint32_t width, uint32_t height,
+                               unsigned slice_axis, factor_view *out)
 {
     double ry[3][3], rx[3][3], rz[3][3], R[3][3], lin[3][3];
     double diag = 0.0, scale, min_spacing, det;
@@ -101,8 +99,7 @@ sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
     if (!(view->zoom > 0.0) || !isfinite(view->zoom) || !isfinite(view->azimuth) ||
         !isfinite(view->elevation) || !isfinite(view->roll))
         return ctx_fail(ctx, SW_ERR_INVALID,
-                        "view: angles must be finite and zoom positive (zoom %g)",
-                        view->zoom);
+                        "view: angles must be finite and zoom positive (zoom %g)", view->zoom);
     memset(&f, 0, sizeof(f));
 
     /* Ry turns x towards -z (azimuth), Rx turns y towards z (elevation). */
@@ -183,7 +180,8 @@ sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
                 min_spacing = spacing[b];
         f.sample_distance =
             sqrt(pow(f.shear_i * spacing[ii], 2) + pow(f.shear_j * spacing[jj], 2) +
-                 spacing[axis] * spacing[axis]) / min_spacing;
+                 spacing[axis] * spacing[axis]) /
+            min_spacing;
 
         for (a = 0; a < 2; a++) {
             ai[a] = f.to_screen[a][ii];

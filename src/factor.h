@@ -8,12 +8,12 @@
 
 typedef struct factor_view {
     /* The view itself. */
-    double rotation[3][3];   /* eye = rotation * world                       */
-    double to_screen[2][4];  /* screen (x, y) = to_screen * (x, y, z, 1) of
-                                object index coordinates; pixel (px, py)
-                                covers [px, px+1) x [py, py+1)               */
+    double rotation[3][3];      /* eye = rotation * world                       */
+    double to_screen[2][4];     /* screen (x, y) = to_screen * (x, y, z, 1) of
+                                   object index coordinates; pixel (px, py)
+                                   covers [px, px+1) x [py, py+1)               */
     double normal_to_eye[3][3]; /* physical-frame normal -> eye space        */
-    double ray[3];           /* viewing direction, object index coordinates */
+    double ray[3];              /* viewing direction, object index coordinates */
 
     /* The factorization. */
     unsigned axis;           /* principal axis: slices perpendicular to it  */
@@ -23,32 +23,31 @@ typedef struct factor_view {
                                 (i + shear_i k + trans_i, j + shear_j k + trans_j) */
     double trans_i, trans_j;
     uint32_t inter_w, inter_h; /* intermediate image size                   */
-    double warp[2][3];       /* screen = warp * (u, v, 1)                    */
-    double unwarp[2][3];     /* (u, v) = unwarp * (screen x, screen y, 1)    */
-    double sample_distance;  /* ray length between slices, in units of the
-                                smallest voxel spacing: the opacity
-                                correction factor                           */
-    double depth_of[4];      /* depth (physical units from the plane that
-                                touches the front of the bounding sphere)
-                                of intermediate (u, v) at slice k:
-                                depth_of . (u, v, k, 1)                     */
-    unsigned super;          /* intermediate pixels per voxel along i and j
-                                (1: the classic grid; factor_supersample) */
+    double warp[2][3];         /* screen = warp * (u, v, 1)                    */
+    double unwarp[2][3];       /* (u, v) = unwarp * (screen x, screen y, 1)    */
+    double sample_distance;    /* ray length between slices, in units of the
+                                  smallest voxel spacing: the opacity
+                                  correction factor                           */
+    double depth_of[4];        /* depth (physical units from the plane that
+                                  touches the front of the bounding sphere)
+                                  of intermediate (u, v) at slice k:
+                                  depth_of . (u, v, k, 1)                     */
+    unsigned super;            /* intermediate pixels per voxel along i and j
+                                  (1: the classic grid; factor_supersample) */
 } factor_view;
 
-sw_status factor_compute(sw_context *ctx, const sw_view *view,
-                         const uint32_t dims[3], const double spacing[3],
-                         uint32_t width, uint32_t height, factor_view *out);
+sw_status factor_compute(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
+                         const double spacing[3], uint32_t width, uint32_t height,
+                         factor_view *out);
 
 /* factor_compute with the slices perpendicular to slice_axis (0..2; an
    axis whose ray component is at least 0.68 of the principal one's, so
    that the shears stay below 1.5 a slice) or, with FACTOR_PRINCIPAL, to
    the principal axis. */
 #define FACTOR_PRINCIPAL 3u
-sw_status factor_compute_along(sw_context *ctx, const sw_view *view,
-                               const uint32_t dims[3], const double spacing[3],
-                               uint32_t width, uint32_t height, unsigned slice_axis,
-                               factor_view *out);
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
+                               const double spacing[3], uint32_t width, uint32_t height,
+                               unsigned slice_axis, factor_view *out);
 
 /* Near the switch of the principal axis: the share of the picture sliced
    along the axis next in line (*second) that blends with this one's. With
@@ -65,8 +64,8 @@ void factor_supersample(factor_view *f, unsigned s);
 
 /* Where slice k's voxel column lies under intermediate pixel u: column
    u + offset, offset = -trans - shear * k; split into floor and fraction. */
-static inline void factor_slice_offset(double trans, double shear, uint32_t k,
-                                       int32_t *whole, double *frac)
+static inline void factor_slice_offset(double trans, double shear, uint32_t k, int32_t *whole,
+                                       double *frac)
 {
     double o = -trans - shear * (double)k;
     double f = __builtin_floor(o);

@@ -28,7 +28,10 @@ static voidpf gz_alloc(voidpf opaque, uInt items, uInt size)
     return ctx_alloc_array(opaque, items, size);
 }
 
-static void gz_free(voidpf opaque, voidpf ptr) { ctx_free(opaque, ptr); }
+static void gz_free(voidpf opaque, voidpf ptr)
+{
+    ctx_free(opaque, ptr);
+}
 
 static sw_status gz_begin(gz_job *j, sw_context *ctx, FILE *f, const char *path)
 {
@@ -53,8 +56,7 @@ static sw_status gz_begin(gz_job *j, sw_context *ctx, FILE *f, const char *path)
         ctx_free(ctx, j->in);
         ctx_free(ctx, j->scratch);
         return ret == Z_MEM_ERROR ? ctx_fail_nomem(ctx, "zlib state", 0)
-                                  : ctx_fail(ctx, SW_ERR_IO, "%s: zlib: cannot start",
-                                             path);
+                                  : ctx_fail(ctx, SW_ERR_IO, "%s: zlib: cannot start", path);
     }
     return SW_OK;
 }
@@ -75,8 +77,7 @@ static sw_status gz_fill(gz_job *j)
     n = fread(j->in, 1, GZIP_IN, j->f);
     if (n < GZIP_IN) {
         if (ferror(j->f))
-            return ctx_fail(j->ctx, SW_ERR_IO, "%s: read failed: %s", j->path,
-                            strerror(errno));
+            return ctx_fail(j->ctx, SW_ERR_IO, "%s: read failed: %s", j->path, strerror(errno));
         j->eof = 1;
     }
     j->zs.next_in = j->in;
@@ -90,8 +91,7 @@ static sw_status gz_fill(gz_job *j)
  * stream and the file are both at their end. A new gzip member after the
  * end of one is inflated too (as gzip -d does).
  */
-static sw_status gz_produce(gz_job *j, uint8_t *dst, uint64_t want,
-                            uint64_t *made, int *ended)
+static sw_status gz_produce(gz_job *j, uint8_t *dst, uint64_t want, uint64_t *made, int *ended)
 {
     sw_status st;
     int ret;
@@ -121,25 +121,22 @@ static sw_status gz_produce(gz_job *j, uint8_t *dst, uint64_t want,
                 *ended = 1;
                 return SW_OK;
             }
-            if (j->zs.avail_in >= 2 && j->zs.next_in[0] == 0x1f &&
-                j->zs.next_in[1] == 0x8b) {
+            if (j->zs.avail_in >= 2 && j->zs.next_in[0] == 0x1f && j->zs.next_in[1] == 0x8b) {
                 if (inflateReset(&j->zs) != Z_OK)
-                    return ctx_fail(j->ctx, SW_ERR_IO, "%s: zlib: cannot reset",
-                                    j->path);
+                    return ctx_fail(j->ctx, SW_ERR_IO, "%s: zlib: cannot reset", j->path);
                 continue;
             }
             return ctx_fail(j->ctx, SW_ERR_FORMAT,
-                            "%s: bytes follow the end of the compressed stream",
-                            j->path);
+                            "%s: bytes follow the end of the compressed stream", j->path);
         }
         if (ret == Z_MEM_ERROR)
             return ctx_fail_nomem(j->ctx, "zlib", 0);
         if (ret == Z_NEED_DICT || ret == Z_DATA_ERROR || ret == Z_STREAM_ERROR)
-            return ctx_fail(j->ctx, SW_ERR_FORMAT, "%s: corrupt compressed data: %s",
-                            j->path, j->zs.msg != NULL ? j->zs.msg : "zlib error");
+            return ctx_fail(j->ctx, SW_ERR_FORMAT, "%s: corrupt compressed data: %s", j->path,
+                            j->zs.msg != NULL ? j->zs.msg : "zlib error");
         /* Z_OK or Z_BUF_ERROR: stuck only if the input has run out. */
-        if (j->zs.avail_out == before_out && j->zs.avail_in == before_in &&
-            j->eof && j->zs.avail_in == 0)
+        if (j->zs.avail_out == before_out && j->zs.avail_in == before_in && j->eof &&
+            j->zs.avail_in == 0)
             return SW_OK; /* the caller reports the shortfall */
     }
     return SW_OK;
@@ -153,8 +150,8 @@ static sw_status gz_short(gz_job *j, uint64_t done, uint64_t total)
                     j->path, (unsigned long long)done, (unsigned long long)total);
 }
 
-sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
-                          uint64_t skip, uint8_t *dst, size_t bytes)
+sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                          uint8_t *dst, size_t bytes)
 {
     gz_job j;
     uint64_t made, total;
@@ -162,8 +159,7 @@ sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
     sw_status st;
 
     if (!checked_add_u64(skip, bytes, &total))
-        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: byte skip plus samples overflow",
-                        path);
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: byte skip plus samples overflow", path);
     st = gz_begin(&j, ctx, f, path);
     if (st != SW_OK)
         return st;
@@ -187,14 +183,15 @@ sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
             st = ctx_fail(ctx, SW_ERR_FORMAT,
                           "%s: the compressed stream is cut short after all %llu "
                           "bytes (its end and checksum are missing: truncated "
-                          "file?)", path, (unsigned long long)total);
+                          "file?)",
+                          path, (unsigned long long)total);
     }
     gz_end(&j);
     return st;
 }
 
-sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path,
-                           uint8_t *dst, size_t max, size_t *got)
+sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *dst, size_t max,
+                           size_t *got)
 {
     gz_job j;
     uint64_t made = 0;

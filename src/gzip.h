@@ -24,12 +24,12 @@
  * early, holds more, is corrupt or is followed by other bytes is an error
  * naming path. zlib's state goes through the context's allocator.
  */
-sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path,
-                          uint64_t skip, uint8_t *dst, size_t bytes);
+sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                          uint8_t *dst, size_t bytes);
 
 /* The first max bytes (fewer if the stream is shorter) of the stream at
    f's position; *got says how many. For reading a header. */
-sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path,
-                           uint8_t *dst, size_t max, size_t *got);
+sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *dst, size_t max,
+                           size_t *got);
 
 #endif /* SW_GZIP_H */

@@ -16,31 +16,28 @@ void header_info_init(sw_header_info *info, sw_file_format format)
     info->shift = 0.0;
 }
 
-sw_status header_check_text(sw_context *ctx, const char *what,
-                            const char *buf, size_t len)
+sw_status header_check_text(sw_context *ctx, const char *what, const char *buf, size_t len)
 {
     const char *nul = len > 0 ? memchr(buf, '\0', len) : NULL;
     if (nul != NULL)
         return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "%s header: NUL byte at offset %zu (not a text header)",
-                        what, (size_t)(nul - buf));
+                        "%s header: NUL byte at offset %zu (not a text header)", what,
+                        (size_t)(nul - buf));
     return SW_OK;
 }
 
-sw_status header_set_data_file(sw_context *ctx, const char *what,
-                               lex_span name, sw_header_info *info)
+sw_status header_set_data_file(sw_context *ctx, const char *what, lex_span name,
+                               sw_header_info *info)
 {
     if (name.len == 0)
-        return ctx_fail(ctx, SW_ERR_FORMAT, "%s header: empty data file name",
-                        what);
+        return ctx_fail(ctx, SW_ERR_FORMAT, "%s header: empty data file name", what);
     if (name.len >= sizeof(info->data_file))
         return ctx_fail(ctx, SW_ERR_LIMIT,
                         "%s header: data file name of %zu bytes is longer than "
                         "the limit of %d",
                         what, name.len, SW_MAX_DATA_NAME - 1);
     if (memchr(name.s, '\0', name.len) != NULL)
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "%s header: NUL byte in the data file name", what);
+        return ctx_fail(ctx, SW_ERR_FORMAT, "%s header: NUL byte in the data file name", what);
     memcpy(info->data_file, name.s, name.len);
     info->data_file[name.len] = '\0';
     return SW_OK;

@@ -28,8 +28,8 @@ static int by_index(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
-                          const char *name, sw_labels **out)
+sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const char *name,
+                          sw_labels **out)
 {
     sw_labels *t;
     size_t pos = 0, line_no = 0, lines = 0, cap, i;
@@ -67,8 +67,8 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
         const char *hash;
         line_no++;
         if (memchr(line.s, '\0', line.len) != NULL) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: NUL byte (not a text table)",
-                     name, line_no);
+            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: NUL byte (not a text table)", name,
+                          line_no);
             goto fail;
         }
         hash = memchr(line.s, '#', line.len);
@@ -80,37 +80,34 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
         if (n == 0)
             continue;
         if (n != 6) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT,
-                     "%s:%zu: expected INDEX NAME R G B A, %s", name, line_no,
-                     n < 6 ? "found fewer fields" : "found more fields");
+            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: expected INDEX NAME R G B A, %s", name,
+                          line_no, n < 6 ? "found fewer fields" : "found more fields");
             goto fail;
         }
         if (t->count == SW_MAX_LABELS) {
-            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: more than %u labels", name,
-                     line_no, SW_MAX_LABELS);
+            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: more than %u labels", name, line_no,
+                          SW_MAX_LABELS);
             goto fail;
         }
         l = &t->items[t->count];
         if (!lex_u64(tok[0], SW_MAX_LABEL_INDEX, &v)) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT,
-                     "%s:%zu: index '%s' is not a whole number 0..%u", name,
-                     line_no, lex_show(tok[0], show), SW_MAX_LABEL_INDEX);
+            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: index '%s' is not a whole number 0..%u",
+                          name, line_no, lex_show(tok[0], show), SW_MAX_LABEL_INDEX);
             goto fail;
         }
         l->index = (uint32_t)v;
         if (tok[1].len >= SW_MAX_LABEL_NAME) {
-            st = ctx_fail(ctx, SW_ERR_LIMIT,
-                     "%s:%zu: name '%s...' is longer than %d bytes", name,
-                     line_no, lex_show(tok[1], show), SW_MAX_LABEL_NAME - 1);
+            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: name '%s...' is longer than %d bytes",
+                          name, line_no, lex_show(tok[1], show), SW_MAX_LABEL_NAME - 1);
             goto fail;
         }
         memcpy(l->name, tok[1].s, tok[1].len);
         l->name[tok[1].len] = '\0';
         for (i = 0; i < 4; i++) {
             if (!lex_u64(tok[2 + i], 255, &v)) {
-                st = ctx_fail(ctx, SW_ERR_FORMAT,
-                         "%s:%zu: %c '%s' is not a whole number 0..255", name,
-                         line_no, "RGBA"[i], lex_show(tok[2 + i], show));
+                st =
+                    ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: %c '%s' is not a whole number 0..255",
+                             name, line_no, "RGBA"[i], lex_show(tok[2 + i], show));
                 goto fail;
             }
             l->rgba[i] = (uint8_t)v;
@@ -122,7 +119,7 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len,
     for (i = 1; i < t->count; i++) {
         if (t->items[i].index == t->items[i - 1].index) {
             st = ctx_fail(ctx, SW_ERR_FORMAT, "%s: index %lu appears twice", name,
-                     (unsigned long)t->items[i].index);
+                          (unsigned long)t->items[i].index);
             goto fail;
         }
     }
@@ -148,19 +145,18 @@ sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_load: NULL argument");
     f = fopen(path, "rb");
     if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                        strerror(errno));
-    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
+    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
         fclose(f);
         return ctx_fail(ctx, SW_ERR_IO, "%s: cannot find its size", path);
     }
     /* A table of SW_MAX_LABELS lines of a few dozen bytes each. */
     if ((unsigned long)size > 64ul * SW_MAX_LABELS) {
         fclose(f);
-        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: %ld bytes is above the limit of "
-                        "%lu for a label table", path, size,
-                        64ul * SW_MAX_LABELS);
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: %ld bytes is above the limit of "
+                        "%lu for a label table",
+                        path, size, 64ul * SW_MAX_LABELS);
     }
     text = ctx_alloc(ctx, (size_t)size + 1);
     if (text == NULL) {
@@ -210,7 +206,5 @@ const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index)
         else
             hi = mid;
     }
-    return lo < labels->count && labels->items[lo].index == index
-               ? &labels->items[lo]
-               : NULL;
+    return lo < labels->count && labels->items[lo].index == index ? &labels->items[lo] : NULL;
 }

@@ -7,7 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int is_blank(char c) { return c == ' ' || c == '\t'; }
+static int is_blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
 
 int lex_line(const char *buf, size_t len, size_t *pos, lex_span *line)
 {

@@ -21,7 +21,7 @@ typedef struct lex_span {
 #define LEX_SHOW 48 /* a token shown in a message, cut to this */
 
 /* The next line of buf from *pos: without its '\n' or a final '\r';
-   *pos moves past the '\n'. Returns 0 when *pos is at the end. */
+ *pos moves past the '\n'. Returns 0 when *pos is at the end. */
 int lex_line(const char *buf, size_t len, size_t *pos, lex_span *line);
 lex_span lex_trim(lex_span s);
 /* The next token separated by spaces or tabs; 0 when none is left. */

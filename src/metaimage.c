@@ -47,12 +47,12 @@ typedef struct meta_parser {
     char show[LEX_SHOW];
 } meta_parser;
 
-static sw_status fail(meta_parser *p, sw_status st, lex_span key,
-                      const char *why, lex_span what)
+static sw_status fail(meta_parser *p, sw_status st, lex_span key, const char *why,
+                      lex_span what)
 {
     char k[LEX_SHOW];
-    return ctx_fail(p->ctx, st, "MetaImage header line %zu: %s: %s '%s'",
-                    p->line, lex_show(key, k), why, lex_show(what, p->show));
+    return ctx_fail(p->ctx, st, "MetaImage header line %zu: %s: %s '%s'", p->line,
+                    lex_show(key, k), why, lex_show(what, p->show));
 }
 
 static sw_status parse_bool(meta_parser *p, lex_span key, lex_span v, int *out)
@@ -66,16 +66,14 @@ static sw_status parse_bool(meta_parser *p, lex_span key, lex_span v, int *out)
     return SW_OK;
 }
 
-static sw_status parse_type(meta_parser *p, lex_span key, lex_span v,
-                            sw_scalar_type *out)
+static sw_status parse_type(meta_parser *p, lex_span key, lex_span v, sw_scalar_type *out)
 {
     static const struct {
         const char *name;
         sw_scalar_type type;
     } types[] = {
-        {"MET_UCHAR", SW_UINT8},   {"MET_CHAR", SW_INT8},
-        {"MET_USHORT", SW_UINT16}, {"MET_SHORT", SW_INT16},
-        {"MET_UINT", SW_UINT32},   {"MET_INT", SW_INT32},
+        {"MET_UCHAR", SW_UINT8},   {"MET_CHAR", SW_INT8},      {"MET_USHORT", SW_UINT16},
+        {"MET_SHORT", SW_INT16},   {"MET_UINT", SW_UINT32},    {"MET_INT", SW_INT32},
         {"MET_FLOAT", SW_FLOAT32}, {"MET_DOUBLE", SW_FLOAT64},
     };
     size_t i;
@@ -94,22 +92,20 @@ static sw_status parse_type(meta_parser *p, lex_span key, lex_span v,
 }
 
 /* Exactly three numbers: sizes (whole, 1..SW_MAX_DIM) or spacings. */
-static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v,
-                              int whole, sw_header_info *h)
+static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, int whole,
+                              sw_header_info *h)
 {
     lex_span t, rest = v;
     size_t n = lex_count(v);
     int i = 0;
     if (n != 3)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                        "MetaImage header line %zu: %zu entries for NDims 3",
-                        p->line, n);
+                        "MetaImage header line %zu: %zu entries for NDims 3", p->line, n);
     while (lex_token(&rest, &t)) {
         if (whole) {
             uint64_t d;
             if (!lex_u64(t, UINT64_MAX, &d) || d == 0)
-                return fail(p, SW_ERR_FORMAT, key,
-                            "expected a whole number >= 1, not", t);
+                return fail(p, SW_ERR_FORMAT, key, "expected a whole number >= 1, not", t);
             if (d > SW_MAX_DIM)
                 return ctx_fail(p->ctx, SW_ERR_LIMIT,
                                 "MetaImage header line %zu: DimSize %llu is "
@@ -119,16 +115,16 @@ static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v,
         } else {
             double s;
             if (!lex_double(t, &s) || s == 0)
-                return fail(p, SW_ERR_FORMAT, key,
-                            "expected a finite number other than 0, not", t);
+                return fail(p, SW_ERR_FORMAT, key, "expected a finite number other than 0, not",
+                            t);
             h->desc.spacing[i++] = fabs(s);
         }
     }
     return SW_OK;
 }
 
-sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
-                                    size_t len, sw_header_info *out)
+sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf, size_t len,
+                                    sw_header_info *out)
 {
     sw_header_info h;
     meta_parser p;
@@ -143,8 +139,7 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "sw_parse_metaimage_header: NULL argument");
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_metaimage_header: NULL argument");
     header_info_init(&h, SW_FORMAT_METAIMAGE);
     p.ctx = ctx;
     p.line = 0;
@@ -155,13 +150,13 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
         if (memchr(line.s, '\0', line.len) != NULL)
             return ctx_fail(ctx, SW_ERR_FORMAT,
                             "MetaImage header line %zu: NUL byte (not a text "
-                            "header)", p.line);
+                            "header)",
+                            p.line);
         line = lex_trim(line);
         if (line.len == 0 || line.s[0] == '#')
             continue;
         if (!lex_split(line, "=", &key, &value))
-            return fail(&p, SW_ERR_FORMAT, line, "expected 'Key = Value', not",
-                        line);
+            return fail(&p, SW_ERR_FORMAT, line, "expected 'Key = Value', not", line);
         if (lex_iis(key, "NDims"))
             k = K_NDIMS;
         else if (lex_iis(key, "DimSize"))
@@ -172,8 +167,7 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
             k = K_SIZE;
         else if (lex_iis(key, "ElementType"))
             k = K_TYPE;
-        else if (lex_iis(key, "ElementByteOrderMSB") ||
-                 lex_iis(key, "BinaryDataByteOrderMSB"))
+        else if (lex_iis(key, "ElementByteOrderMSB") || lex_iis(key, "BinaryDataByteOrderMSB"))
             k = K_MSB;
         else if (lex_iis(key, "HeaderSize"))
             k = K_HEADERSIZE;
@@ -202,11 +196,10 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
         case K_NDIMS: {
             uint64_t d;
             if (!lex_u64(value, UINT64_MAX, &d) || d == 0)
-                return fail(&p, SW_ERR_FORMAT, key,
-                            "expected a whole number >= 1, not", value);
+                return fail(&p, SW_ERR_FORMAT, key, "expected a whole number >= 1, not", value);
             if (d != 3)
-                return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "only 3-D volumes are supported, not", value);
+                return fail(&p, SW_ERR_UNSUPPORTED, key, "only 3-D volumes are supported, not",
+                            value);
             break;
         }
         case K_DIMSIZE:
@@ -224,7 +217,9 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
                 st = parse_triple(&p, key, value, k == K_DIMSIZE, &h);
             }
             break;
-        case K_TYPE: st = parse_type(&p, key, value, &h.desc.type); break;
+        case K_TYPE:
+            st = parse_type(&p, key, value, &h.desc.type);
+            break;
         case K_MSB:
             st = parse_bool(&p, key, value, &flag);
             if (st == SW_OK && (seen & K_MSB) && flag != msb)
@@ -236,21 +231,21 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
             if (lex_is(value, "-1"))
                 to_end = 1;
             else if (!lex_u64(value, META_MAX_SKIP, &header_size))
-                return fail(&p, SW_ERR_FORMAT, key,
-                            "expected a whole number or -1, not", value);
+                return fail(&p, SW_ERR_FORMAT, key, "expected a whole number or -1, not",
+                            value);
             break;
-        case K_COMPRESSED: st = parse_bool(&p, key, value, &compressed); break;
+        case K_COMPRESSED:
+            st = parse_bool(&p, key, value, &compressed);
+            break;
         case K_CHANNELS:
             if (!lex_is(value, "1"))
                 return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "only one channel (scalars) is supported, not",
-                            value);
+                            "only one channel (scalars) is supported, not", value);
             break;
         case K_BINARY:
             st = parse_bool(&p, key, value, &flag);
             if (st == SW_OK && !flag)
-                return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "ASCII data is not supported:", value);
+                return fail(&p, SW_ERR_UNSUPPORTED, key, "ASCII data is not supported:", value);
             break;
         case K_DATAFILE:
             if (lex_iis(value, "LOCAL")) {
@@ -259,7 +254,8 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
                        memchr(value.s, '%', value.len) != NULL) {
                 return fail(&p, SW_ERR_UNSUPPORTED, key,
                             "lists and patterns of data files are not "
-                            "supported:", value);
+                            "supported:",
+                            value);
             } else {
                 st = header_set_data_file(ctx, "MetaImage", value, &h);
             }
@@ -291,7 +287,8 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf,
     h.skip_to_end = to_end;
     if (local) {
         if (!checked_add_u64(pos, header_size, &h.data_start))
-            return ctx_fail(ctx, SW_ERR_LIMIT, "MetaImage header: HeaderSize "
+            return ctx_fail(ctx, SW_ERR_LIMIT,
+                            "MetaImage header: HeaderSize "
                             "overflows");
     } else {
         h.data_start = header_size;

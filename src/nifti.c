@@ -43,14 +43,12 @@ static uint32_t rd_u32(const nifti_reader *r, size_t at)
     if (r->swap)
         return (uint32_t)p[3] | (uint32_t)p[2] << 8 | (uint32_t)p[1] << 16 |
                (uint32_t)p[0] << 24;
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-           (uint32_t)p[3] << 24;
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
 static uint32_t le32(const uint8_t *p)
 {
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-           (uint32_t)p[3] << 24;
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
 static int16_t rd_i16(const nifti_reader *r, size_t at)
@@ -74,8 +72,8 @@ static const struct {
     int code;
     sw_scalar_type type;
 } nifti_types[] = {
-    {2, SW_UINT8},    {4, SW_INT16},    {8, SW_INT32},   {16, SW_FLOAT32},
-    {64, SW_FLOAT64}, {256, SW_INT8},   {512, SW_UINT16}, {768, SW_UINT32},
+    {2, SW_UINT8},    {4, SW_INT16},  {8, SW_INT32},    {16, SW_FLOAT32},
+    {64, SW_FLOAT64}, {256, SW_INT8}, {512, SW_UINT16}, {768, SW_UINT32},
 };
 
 sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
@@ -96,7 +94,8 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     if (len < NIFTI1_HEADER)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "NIfTI header: %zu bytes, a NIfTI-1 header needs %d "
-                        "(truncated?)", len, NIFTI1_HEADER);
+                        "(truncated?)",
+                        len, NIFTI1_HEADER);
     r.b = buf;
     size_le = le32(r.b);
     if (size_le == NIFTI1_HEADER) {
@@ -109,7 +108,8 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     } else {
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "NIfTI header: sizeof_hdr is %lu in either byte order, "
-                        "not 348 (not a NIfTI-1 file)", (unsigned long)size_le);
+                        "not 348 (not a NIfTI-1 file)",
+                        (unsigned long)size_le);
     }
     /* Host-independent: the reader assembles values from bytes, so a swap
        is relative to little endian, the byte order read by le32. */
@@ -125,23 +125,23 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
 
     ndim = rd_i16(&r, 40);
     if (ndim < 1 || ndim > 7)
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "NIfTI header: dim[0] is %d, not 1..7", ndim);
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[0] is %d, not 1..7", ndim);
     for (i = 1; i <= 7; i++) {
         int d = i <= ndim ? rd_i16(&r, 40 + 2 * (size_t)i) : 1;
         if (d < 1)
-            return ctx_fail(ctx, SW_ERR_FORMAT,
-                            "NIfTI header: dim[%d] is %d, not >= 1", i, d);
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[%d] is %d, not >= 1", i, d);
         if (i <= 3) {
             if ((unsigned)d > SW_MAX_DIM)
                 return ctx_fail(ctx, SW_ERR_LIMIT,
                                 "NIfTI header: dim[%d] is %d, above the limit of "
-                                "%u voxels per axis", i, d, SW_MAX_DIM);
+                                "%u voxels per axis",
+                                i, d, SW_MAX_DIM);
             h.desc.dims[i - 1] = (uint32_t)d;
         } else if (d != 1) {
             return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
                             "NIfTI header: dim[%d] is %d; only 3-D volumes (one "
-                            "time point, one component) are supported", i, d);
+                            "time point, one component) are supported",
+                            i, d);
         }
     }
 
@@ -155,20 +155,20 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     if (!found)
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
                         "NIfTI header: datatype %d is not supported (2, 4, 8, "
-                        "16, 64, 256, 512 and 768 are)", code);
+                        "16, 64, 256, 512 and 768 are)",
+                        code);
     bitpix = rd_i16(&r, 72);
     if ((size_t)bitpix != 8 * sw_scalar_size(h.desc.type))
         return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "NIfTI header: bitpix %d does not match datatype %d (%s)",
-                        bitpix, code, sw_scalar_name(h.desc.type));
+                        "NIfTI header: bitpix %d does not match datatype %d (%s)", bitpix, code,
+                        sw_scalar_name(h.desc.type));
 
     for (i = 1; i <= 3; i++) {
         double s = rd_f32(&r, 76 + 4 * (size_t)i);
         if (i > ndim)
             continue;
         if (!isfinite(s))
-            return ctx_fail(ctx, SW_ERR_FORMAT,
-                            "NIfTI header: pixdim[%d] is not finite", i);
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: pixdim[%d] is not finite", i);
         /* 0 means unknown: keep 1. */
         if (s != 0)
             h.desc.spacing[i - 1] = fabs(s);
@@ -177,20 +177,19 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     /* a single file's samples follow the header; a pair's .img is all
        samples from vox_offset on */
     off = rd_f32(&r, 108);
-    if (!isfinite(off) || off < (h.nifti_pair ? 0 : NIFTI1_HEADER) ||
-        off > NIFTI_MAX_OFFSET || floor(off) != off)
+    if (!isfinite(off) || off < (h.nifti_pair ? 0 : NIFTI1_HEADER) || off > NIFTI_MAX_OFFSET ||
+        floor(off) != off)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "NIfTI header: vox_offset %g is not a whole number in "
-                        "%d..%.0f", off, h.nifti_pair ? 0 : NIFTI1_HEADER,
-                        NIFTI_MAX_OFFSET);
+                        "%d..%.0f",
+                        off, h.nifti_pair ? 0 : NIFTI1_HEADER, NIFTI_MAX_OFFSET);
     h.byte_skip = (uint64_t)off;
 
     slope = rd_f32(&r, 112);
     inter = rd_f32(&r, 116);
     if (isfinite(slope) && slope != 0) {
         if (!isfinite(inter))
-            return ctx_fail(ctx, SW_ERR_FORMAT,
-                            "NIfTI header: scl_inter is not finite");
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: scl_inter is not finite");
         h.scale = slope;
         h.shift = inter;
     }

@@ -51,33 +51,46 @@ static const struct {
     const char *name;
     sw_scalar_type type;
 } nrrd_types[] = {
-    {"signed char", SW_INT8},         {"int8", SW_INT8},
-    {"int8_t", SW_INT8},              {"uchar", SW_UINT8},
-    {"unsigned char", SW_UINT8},      {"uint8", SW_UINT8},
-    {"uint8_t", SW_UINT8},            {"short", SW_INT16},
-    {"short int", SW_INT16},          {"signed short", SW_INT16},
-    {"signed short int", SW_INT16},   {"int16", SW_INT16},
-    {"int16_t", SW_INT16},            {"ushort", SW_UINT16},
-    {"unsigned short", SW_UINT16},    {"unsigned short int", SW_UINT16},
-    {"uint16", SW_UINT16},            {"uint16_t", SW_UINT16},
-    {"int", SW_INT32},                {"signed int", SW_INT32},
-    {"int32", SW_INT32},              {"int32_t", SW_INT32},
-    {"uint", SW_UINT32},              {"unsigned int", SW_UINT32},
-    {"uint32", SW_UINT32},            {"uint32_t", SW_UINT32},
-    {"float", SW_FLOAT32},            {"double", SW_FLOAT64},
+    {"signed char", SW_INT8},
+    {"int8", SW_INT8},
+    {"int8_t", SW_INT8},
+    {"uchar", SW_UINT8},
+    {"unsigned char", SW_UINT8},
+    {"uint8", SW_UINT8},
+    {"uint8_t", SW_UINT8},
+    {"short", SW_INT16},
+    {"short int", SW_INT16},
+    {"signed short", SW_INT16},
+    {"signed short int", SW_INT16},
+    {"int16", SW_INT16},
+    {"int16_t", SW_INT16},
+    {"ushort", SW_UINT16},
+    {"unsigned short", SW_UINT16},
+    {"unsigned short int", SW_UINT16},
+    {"uint16", SW_UINT16},
+    {"uint16_t", SW_UINT16},
+    {"int", SW_INT32},
+    {"signed int", SW_INT32},
+    {"int32", SW_INT32},
+    {"int32_t", SW_INT32},
+    {"uint", SW_UINT32},
+    {"unsigned int", SW_UINT32},
+    {"uint32", SW_UINT32},
+    {"uint32_t", SW_UINT32},
+    {"float", SW_FLOAT32},
+    {"double", SW_FLOAT64},
 };
 
 static const char *const nrrd_unsupported_types[] = {
-    "longlong", "long long", "long long int", "signed long long",
-    "signed long long int", "int64", "int64_t", "ulonglong",
-    "unsigned long long", "unsigned long long int", "uint64", "uint64_t",
-    "block"};
+    "longlong", "long long", "long long int", "signed long long",   "signed long long int",
+    "int64",    "int64_t",   "ulonglong",     "unsigned long long", "unsigned long long int",
+    "uint64",   "uint64_t",  "block"};
 
-static sw_status fail(nrrd_parser *p, sw_status st, const char *field,
-                      const char *why, lex_span what)
+static sw_status fail(nrrd_parser *p, sw_status st, const char *field, const char *why,
+                      lex_span what)
 {
-    return ctx_fail(p->ctx, st, "NRRD header line %zu: %s: %s '%s'", p->line,
-                    field, why, lex_show(what, p->show));
+    return ctx_fail(p->ctx, st, "NRRD header line %zu: %s: %s '%s'", p->line, field, why,
+                    lex_show(what, p->show));
 }
 
 static sw_status parse_type(nrrd_parser *p, lex_span v, sw_header_info *h)
@@ -96,8 +109,8 @@ static sw_status parse_type(nrrd_parser *p, lex_span v, sw_header_info *h)
 }
 
 /* A per-axis list: exactly dim tokens. */
-static sw_status check_count(nrrd_parser *p, const char *field, lex_span v,
-                             unsigned dim, int have_dim)
+static sw_status check_count(nrrd_parser *p, const char *field, lex_span v, unsigned dim,
+                             int have_dim)
 {
     size_t n;
     if (!have_dim)
@@ -105,8 +118,8 @@ static sw_status check_count(nrrd_parser *p, const char *field, lex_span v,
     n = lex_count(v);
     if (n != dim)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                        "NRRD header line %zu: %s: %zu entries for dimension %u",
-                        p->line, field, n, dim);
+                        "NRRD header line %zu: %s: %zu entries for dimension %u", p->line,
+                        field, n, dim);
     return SW_OK;
 }
 
@@ -132,12 +145,11 @@ static sw_status parse_sizes(nrrd_parser *p, lex_span v, sw_header_info *h)
 
 /* A spacing of an axis: finite and not 0; its sign (axis direction) does
    not matter for a size. */
-static sw_status set_spacing(nrrd_parser *p, const char *field, double s,
-                             lex_span t, double *out)
+static sw_status set_spacing(nrrd_parser *p, const char *field, double s, lex_span t,
+                             double *out)
 {
     if (!isfinite(s) || s == 0)
-        return fail(p, SW_ERR_FORMAT, field, "spacing must be finite and not 0:",
-                    t);
+        return fail(p, SW_ERR_FORMAT, field, "spacing must be finite and not 0:", t);
     *out = fabs(s);
     return SW_OK;
 }
@@ -166,8 +178,7 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v, sw_header_info *h)
 /* "(a,b,c) (d,e,f) none": one vector or "none" per axis; its length is
    the axis's spacing. Vectors may hold spaces, so this is not split into
    tokens first. */
-static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
-                                  sw_header_info *h)
+static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, sw_header_info *h)
 {
     size_t i = 0, ncomp_first = 0;
     unsigned axis = 0;
@@ -180,15 +191,15 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
             break;
         if (axis == dim)
             return fail(p, SW_ERR_FORMAT, "space directions",
-                        "more vectors than the dimension at", lex_trim((lex_span){v.s + i, v.len - i}));
+                        "more vectors than the dimension at",
+                        lex_trim((lex_span){v.s + i, v.len - i}));
         if (v.len - i >= 4 && lex_iis((lex_span){v.s + i, 4}, "none")) {
             i += 4;
             axis++;
             continue;
         }
         if (v.s[i] != '(')
-            return fail(p, SW_ERR_FORMAT, "space directions",
-                        "expected '(' or 'none' at",
+            return fail(p, SW_ERR_FORMAT, "space directions", "expected '(' or 'none' at",
                         (lex_span){v.s + i, v.len - i});
         {
             size_t close = i + 1, ncomp = 0, c;
@@ -196,8 +207,8 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
             while (close < v.len && v.s[close] != ')')
                 close++;
             if (close == v.len)
-                return fail(p, SW_ERR_FORMAT, "space directions",
-                            "no ')' after", (lex_span){v.s + i, v.len - i});
+                return fail(p, SW_ERR_FORMAT, "space directions", "no ')' after",
+                            (lex_span){v.s + i, v.len - i});
             c = i + 1;
             while (c <= close) {
                 size_t e = c;
@@ -210,8 +221,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
                                 "more than 3 components in",
                                 (lex_span){v.s + i, close + 1 - i});
                 if (!lex_double(comp, &x))
-                    return fail(p, SW_ERR_FORMAT, "space directions",
-                                "not a number:", comp);
+                    return fail(p, SW_ERR_FORMAT, "space directions", "not a number:", comp);
                 sum += x * x;
                 c = e + 1;
             }
@@ -222,8 +232,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
                             "vectors of different lengths at",
                             (lex_span){v.s + i, close + 1 - i});
             st = set_spacing(p, "space directions", sqrt(sum),
-                             (lex_span){v.s + i, close + 1 - i},
-                             &h->desc.spacing[axis]);
+                             (lex_span){v.s + i, close + 1 - i}, &h->desc.spacing[axis]);
             if (st != SW_OK)
                 return st;
             axis++;
@@ -240,8 +249,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim,
 
 static sw_status parse_encoding(nrrd_parser *p, lex_span v, sw_header_info *h)
 {
-    static const char *const other[] = {"ascii", "text", "txt", "hex",
-                                        "bzip2", "bz2", "zrl"};
+    static const char *const other[] = {"ascii", "text", "txt", "hex", "bzip2", "bz2", "zrl"};
     size_t i;
     if (lex_iis(v, "raw")) {
         h->encoding = SW_ENCODING_RAW;
@@ -259,8 +267,8 @@ static sw_status parse_encoding(nrrd_parser *p, lex_span v, sw_header_info *h)
 }
 
 /* "-1" or a count. */
-static sw_status parse_skip(nrrd_parser *p, const char *field, lex_span v,
-                            int allow_minus_one, uint64_t *out, int *to_end)
+static sw_status parse_skip(nrrd_parser *p, const char *field, lex_span v, int allow_minus_one,
+                            uint64_t *out, int *to_end)
 {
     if (allow_minus_one && lex_is(v, "-1")) {
         *to_end = 1;
@@ -312,8 +320,8 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
                         "not a NRRD header (it does not start with NRRD000N)");
     lex_line(buf, len, &pos, &line);
     if (line.len != 8 || buf[7] < '1' || buf[7] > '5')
-        return fail(&p, SW_ERR_UNSUPPORTED, "magic",
-                    "only NRRD0001 to NRRD0005 are known, not", line);
+        return fail(&p, SW_ERR_UNSUPPORTED, "magic", "only NRRD0001 to NRRD0005 are known, not",
+                    line);
     /* Only the header part must be text: an attached file's data follows. */
 
     while (st == SW_OK && lex_line(buf, len, &pos, &line)) {
@@ -322,8 +330,7 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
         p.line++;
         if (memchr(line.s, '\0', line.len) != NULL)
             return ctx_fail(ctx, SW_ERR_FORMAT,
-                            "NRRD header line %zu: NUL byte (not a text header)",
-                            p.line);
+                            "NRRD header line %zu: NUL byte (not a text header)", p.line);
         line = lex_trim(line);
         if (line.len == 0) {
             ended = 1;
@@ -333,13 +340,11 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
             continue;
         colon = memchr(line.s, ':', line.len);
         if (colon == NULL)
-            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not",
-                        line);
+            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
         if (colon + 1 < line.s + line.len && colon[1] == '=')
             continue; /* key:=value */
         if (!lex_split(line, ":", &key, &value))
-            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not",
-                        line);
+            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
 
         if (lex_iis(key, "type"))
             field = F_TYPE;
@@ -368,12 +373,14 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
         seen |= field;
 
         switch (field) {
-        case F_TYPE: st = parse_type(&p, value, &h); break;
+        case F_TYPE:
+            st = parse_type(&p, value, &h);
+            break;
         case F_DIMENSION: {
             uint64_t d;
             if (!lex_u64(value, UINT64_MAX, &d) || d == 0)
-                return fail(&p, SW_ERR_FORMAT, "dimension",
-                            "expected a whole number >= 1, not", value);
+                return fail(&p, SW_ERR_FORMAT, "dimension", "expected a whole number >= 1, not",
+                            value);
             if (d != 3)
                 return fail(&p, SW_ERR_UNSUPPORTED, "dimension",
                             "only 3-D scalar volumes are supported, not", value);
@@ -396,15 +403,16 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
                             "comes before 'dimension' in", value);
             st = parse_directions(&p, value, dim, &h);
             break;
-        case F_ENCODING: st = parse_encoding(&p, value, &h); break;
+        case F_ENCODING:
+            st = parse_encoding(&p, value, &h);
+            break;
         case F_ENDIAN:
             if (lex_iis(value, "little"))
                 h.desc.endian = SW_LITTLE_ENDIAN;
             else if (lex_iis(value, "big"))
                 h.desc.endian = SW_BIG_ENDIAN;
             else
-                return fail(&p, SW_ERR_FORMAT, "endian",
-                            "expected little or big, not", value);
+                return fail(&p, SW_ERR_FORMAT, "endian", "expected little or big, not", value);
             break;
         case F_BYTESKIP:
             st = parse_skip(&p, "byte skip", value, 1, &h.byte_skip, &to_end);
@@ -412,7 +420,9 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
         case F_LINESKIP:
             st = parse_skip(&p, "line skip", value, 0, &h.line_skip, &to_end);
             break;
-        case F_DATAFILE: st = parse_data_file(&p, value, &h); break;
+        case F_DATAFILE:
+            st = parse_data_file(&p, value, &h);
+            break;
         }
     }
     if (st != SW_OK)

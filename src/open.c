@@ -22,11 +22,16 @@
 const char *sw_format_name(sw_file_format format)
 {
     switch (format) {
-    case SW_FORMAT_AUTO: return NULL;
-    case SW_FORMAT_RAW: return "raw";
-    case SW_FORMAT_NRRD: return "NRRD";
-    case SW_FORMAT_METAIMAGE: return "MetaImage";
-    case SW_FORMAT_NIFTI: return "NIfTI-1";
+    case SW_FORMAT_AUTO:
+        return NULL;
+    case SW_FORMAT_RAW:
+        return "raw";
+    case SW_FORMAT_NRRD:
+        return "NRRD";
+    case SW_FORMAT_METAIMAGE:
+        return "MetaImage";
+    case SW_FORMAT_NIFTI:
+        return "NIfTI-1";
     }
     return NULL;
 }
@@ -68,14 +73,12 @@ static sw_file_format format_by_name(const char *path)
 }
 
 /* Open a regular file for reading; its size in *size. */
-static sw_status open_regular(sw_context *ctx, const char *path, FILE **out,
-                              uint64_t *size)
+static sw_status open_regular(sw_context *ctx, const char *path, FILE **out, uint64_t *size)
 {
     struct stat sb;
     FILE *f = fopen(path, "rb");
     if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                        strerror(errno));
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
     if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
         int dir = S_ISDIR(sb.st_mode);
         fclose(f);
@@ -88,8 +91,8 @@ static sw_status open_regular(sw_context *ctx, const char *path, FILE **out,
 }
 
 /* Up to max bytes from the start of the file; the caller frees *buf. */
-static sw_status read_head(sw_context *ctx, const char *path, size_t max,
-                           char **buf, size_t *len, uint64_t *file_size)
+static sw_status read_head(sw_context *ctx, const char *path, size_t max, char **buf,
+                           size_t *len, uint64_t *file_size)
 {
     FILE *f;
     size_t want;
@@ -106,17 +109,15 @@ static sw_status read_head(sw_context *ctx, const char *path, size_t max,
     if (*len < want && ferror(f)) {
         ctx_free(ctx, *buf);
         fclose(f);
-        return ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path,
-                        strerror(errno));
+        return ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path, strerror(errno));
     }
     fclose(f);
     return SW_OK;
 }
 
 /* The first bytes of a NIfTI file, inflated if it is gzipped. */
-static sw_status read_nifti_head(sw_context *ctx, const char *path,
-                                 uint8_t head[NIFTI_PROBE], size_t *len,
-                                 int *gz)
+static sw_status read_nifti_head(sw_context *ctx, const char *path, uint8_t head[NIFTI_PROBE],
+                                 size_t *len, int *gz)
 {
     FILE *f;
     uint64_t size;
@@ -131,16 +132,14 @@ static sw_status read_nifti_head(sw_context *ctx, const char *path,
     } else {
         *len = fread(head, 1, NIFTI_PROBE, f);
         if (ferror(f))
-            st = ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path,
-                          strerror(errno));
+            st = ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path, strerror(errno));
     }
     fclose(f);
     return st;
 }
 
 /* What the first bytes look like. */
-static sw_status format_by_content(sw_context *ctx, const char *path,
-                                   sw_file_format *out)
+static sw_status format_by_content(sw_context *ctx, const char *path, sw_file_format *out)
 {
     uint8_t head[NIFTI_PROBE];
     size_t len = 0;
@@ -194,8 +193,8 @@ static int data_name_is_safe(const char *name)
 }
 
 /* The data file's path: name resolved against the header's folder. */
-static sw_status resolve_data(sw_context *ctx, const char *header,
-                              const char *name, int allow_any, char **out)
+static sw_status resolve_data(sw_context *ctx, const char *header, const char *name,
+                              int allow_any, char **out)
 {
     const char *slash = strrchr(header, '/');
     size_t dir = slash != NULL ? (size_t)(slash - header) + 1 : 0;
@@ -230,7 +229,9 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     const char *slash = strrchr(path, '/');
     const char *base = slash != NULL ? slash + 1 : path;
     const size_t n = strlen(base);
-    const size_t stem = ends_with(base, ".hdr.gz") ? n - 7 : ends_with(base, ".hdr") ? n - 4 : n;
+    const size_t stem = ends_with(base, ".hdr.gz") ? n - 7
+                        : ends_with(base, ".hdr")  ? n - 4
+                                                   : n;
     /* in the header's case: x.HDR goes with x.IMG */
     const int upper = stem < n && base[stem + 1] == 'H';
     struct stat sb;
@@ -241,13 +242,14 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     if (stem == n)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "%s: NIfTI header with magic 'ni1' (a .hdr/.img pair) in a file "
-                        "not named .hdr; a single file has magic 'n+1'", path);
+                        "not named .hdr; a single file has magic 'n+1'",
+                        path);
     if (stem + sizeof(".img.gz") > SW_MAX_DATA_NAME)
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: file name too long for its .img", path);
     for (gz = 0; gz < 2; gz++) {
         memcpy(h->data_file, base, stem);
-        memcpy(h->data_file + stem, upper ? (gz ? ".IMG.GZ" : ".IMG") : (gz ? ".img.gz" : ".img"),
-               gz ? 8 : 5);
+        memcpy(h->data_file + stem,
+               upper ? (gz ? ".IMG.GZ" : ".IMG") : (gz ? ".img.gz" : ".img"), gz ? 8 : 5);
         st = resolve_data(ctx, path, h->data_file, 0, &img);
         if (st != SW_OK)
             return st;
@@ -262,13 +264,12 @@ static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_in
     h->data_file[stem + 4] = '\0'; /* the .img name, for the message */
     return ctx_fail(ctx, SW_ERR_OPEN,
                     "%s: the samples of this .hdr/.img pair belong in %s (or %s%s) "
-                    "beside it, which does not exist", path, h->data_file, h->data_file,
-                    upper ? ".GZ" : ".gz");
+                    "beside it, which does not exist",
+                    path, h->data_file, h->data_file, upper ? ".GZ" : ".gz");
 }
 
 /* Move start past line_skip lines of the file. */
-static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines,
-                            uint64_t *start)
+static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines, uint64_t *start)
 {
     FILE *f;
     uint64_t size, at = *start, seen = 0;
@@ -282,8 +283,7 @@ static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines,
         return st;
     if (at > size || fseeko(f, (off_t)at, SEEK_SET) != 0) {
         fclose(f);
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "%s: file ends before its data (byte %llu)", path,
+        return ctx_fail(ctx, SW_ERR_FORMAT, "%s: file ends before its data (byte %llu)", path,
                         (unsigned long long)at);
     }
     while (seen < lines && (c = getc(f)) != EOF) {
@@ -293,14 +293,14 @@ static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines,
     fclose(f);
     if (seen < lines)
         return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "%s: file ends within the %llu lines to skip (line skip)",
-                        path, (unsigned long long)lines);
+                        "%s: file ends within the %llu lines to skip (line skip)", path,
+                        (unsigned long long)lines);
     *start = at;
     return SW_OK;
 }
 
-static sw_status parse_header(sw_context *ctx, const char *path,
-                              sw_file_format format, sw_header_info *h)
+static sw_status parse_header(sw_context *ctx, const char *path, sw_file_format format,
+                              sw_header_info *h)
 {
     sw_status st;
     if (format == SW_FORMAT_NIFTI) {
@@ -329,14 +329,14 @@ static sw_status parse_header(sw_context *ctx, const char *path,
         if (st != SW_OK)
             return name_failure(ctx, st, path,
                                 size > len ? " (only the first 1 MiB is read as "
-                                             "a header)" : "");
+                                             "a header)"
+                                           : "");
         return SW_OK;
     }
 }
 
-sw_status sw_volume_open(sw_context *ctx, const char *path,
-                         const sw_open_options *opts, sw_volume **out,
-                         sw_header_info *info)
+sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_volume **out, sw_header_info *info)
 {
     sw_open_options o;
     sw_header_info h;
@@ -372,8 +372,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path,
                             path, sw_format_name(format));
     }
     if (sw_format_name(format) == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: unknown format %d",
-                        (int)format);
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: unknown format %d", (int)format);
 
     if (format == SW_FORMAT_RAW) {
         header_info_init(&h, SW_FORMAT_RAW);
@@ -409,8 +408,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path,
         src.hint = "the header's sizes and type";
         st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
         if (st == SW_OK)
-            st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src,
-                                    &v);
+            st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src, &v);
         if (st == SW_OK)
             st = volume_rescale(v, h.scale, h.shift, path);
         ctx_free(ctx, data);

@@ -73,8 +73,8 @@ sw_status outfile_open(sw_context *ctx, const char *path, outfile *of)
     memcpy(of->tmp + plen, suffix, sizeof(suffix));
     of->fd = mkstemp(of->tmp);
     if (of->fd < 0) {
-        sw_status st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
-                                strerror(errno));
+        sw_status st =
+            ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path, strerror(errno));
         ctx_free(ctx, of->tmp);
         of->tmp = NULL;
         return st;
@@ -96,8 +96,7 @@ sw_status outfile_commit(sw_context *ctx, outfile *of)
     if (of->tmp == NULL) /* written in place */
         return st;
     if (st == SW_OK && rename(of->tmp, of->path) != 0)
-        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path,
-                      strerror(errno));
+        st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path, strerror(errno));
     if (st != SW_OK)
         unlink(of->tmp);
     ctx_free(ctx, of->tmp);

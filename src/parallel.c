@@ -48,14 +48,14 @@ typedef struct pool_worker {
 struct parallel_pool {
     sw_context *ctx;
     pthread_mutex_t lock;
-    pthread_cond_t wake;     /* a new stage, or stop                   */
-    pthread_cond_t done;     /* a worker finished the current stage    */
+    pthread_cond_t wake; /* a new stage, or stop                   */
+    pthread_cond_t done; /* a worker finished the current stage    */
     void (*fn)(void *arg, unsigned thread);
     void *arg;
-    uint64_t generation;     /* stages published so far                */
-    unsigned pending;        /* workers still running the current one  */
+    uint64_t generation; /* stages published so far                */
+    unsigned pending;    /* workers still running the current one  */
     int stop;
-    unsigned nworkers;       /* threads besides the caller             */
+    unsigned nworkers; /* threads besides the caller             */
     pool_worker worker[PARALLEL_MAX_THREADS];
 };
 
@@ -186,8 +186,7 @@ unsigned parallel_pool_threads(const parallel_pool *pool)
     return pool->nworkers + 1;
 }
 
-void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread),
-                       void *arg)
+void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread), void *arg)
 {
     int i;
     if (pool->nworkers == 0) {
@@ -253,8 +252,9 @@ sw_status parallel_run(sw_context *ctx, unsigned nthreads,
 unsigned parallel_shares_init(parallel_share shares[PARALLEL_SHARES], unsigned nthreads,
                               uint32_t n)
 {
-    const unsigned nshares =
-        nthreads < 1 ? 1 : nthreads > PARALLEL_SHARES ? PARALLEL_SHARES : nthreads;
+    const unsigned nshares = nthreads < 1                 ? 1
+                             : nthreads > PARALLEL_SHARES ? PARALLEL_SHARES
+                                                          : nthreads;
     unsigned i;
     for (i = 0; i < nshares; i++) {
         const uint64_t lo = (uint64_t)n * i / nshares, hi = (uint64_t)n * (i + 1) / nshares;

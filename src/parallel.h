@@ -14,8 +14,7 @@ unsigned parallel_threads(unsigned n);
 /* A pool of nthreads - 1 sleeping workers plus the calling thread. */
 typedef struct parallel_pool parallel_pool;
 
-sw_status parallel_pool_create(sw_context *ctx, unsigned nthreads,
-                               parallel_pool **out);
+sw_status parallel_pool_create(sw_context *ctx, unsigned nthreads, parallel_pool **out);
 void parallel_pool_destroy(parallel_pool *pool);
 /* Threads that take part in a stage, the caller included. */
 unsigned parallel_pool_threads(const parallel_pool *pool);
@@ -24,8 +23,7 @@ unsigned parallel_pool_threads(const parallel_pool *pool);
    wait for all. Work is shared out by the callee (parallel_next), so a
    pool that got fewer threads than asked still finishes it. One stage at
    a time: not reentrant. */
-void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread),
-                       void *arg);
+void parallel_pool_run(parallel_pool *pool, void (*fn)(void *arg, unsigned thread), void *arg);
 
 /* The same without a pool, starting nthreads - 1 threads for this one
    call. Cannot fail: threads the system refuses are done without. */

@@ -35,9 +35,9 @@ typedef struct png_failure {
 /* One encoding: where the rows come from and where the bytes go. */
 typedef struct png_job {
     uint32_t width, height;
-    unsigned bit_depth;  /* 8 or 16                                    */
+    unsigned bit_depth; /* 8 or 16                                    */
     int with_alpha;
-    int colorimetry;     /* write sRGB / gAMA chunks (frames only)      */
+    int colorimetry; /* write sRGB / gAMA chunks (frames only)      */
     /* source: 8-bit RGBA rows, or a float frame */
     const uint8_t *rgba8;
     size_t stride8;
@@ -45,7 +45,7 @@ typedef struct png_job {
     double background[3];
     double thresholds[255]; /* linear values at sRGB code boundaries */
     const sw_image_meta *meta;
-    uint8_t *row;        /* scratch: one converted row                 */
+    uint8_t *row; /* scratch: one converted row                 */
     /* sink */
     sw_write_fn write;
     void *user;
@@ -56,8 +56,7 @@ static void png_on_error(png_structp png, png_const_charp msg)
 {
     png_job *job = png_get_error_ptr(png);
     job->fail.saved_errno = errno;
-    snprintf(job->fail.message, sizeof(job->fail.message), "%s",
-             msg ? msg : "libpng error");
+    snprintf(job->fail.message, sizeof(job->fail.message), "%s", msg ? msg : "libpng error");
     png_longjmp(png, 1);
 }
 
@@ -115,8 +114,7 @@ static double clamp01(double v)
 
 /* In double: a float product such as 255 * (2/12.f) can land on either
    side of a tie that the definition puts exactly on it. */
-static void put_sample(const png_job *job, uint8_t *out, size_t i, double v,
-                       int is_alpha)
+static void put_sample(const png_job *job, uint8_t *out, size_t i, double v, int is_alpha)
 {
     if (job->bit_depth == 16) {
         unsigned c = (unsigned)lrint(clamp01(v) * 65535.0);
@@ -217,8 +215,7 @@ static int png_encode(png_job *job)
     png_infop info;
     uint32_t y;
 
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, job, png_on_error,
-                                  png_on_warning);
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, job, png_on_error, png_on_warning);
     if (png == NULL) {
         snprintf(job->fail.message, sizeof(job->fail.message), "cannot start libpng");
         return 0;
@@ -237,15 +234,13 @@ static int png_encode(png_job *job)
     png_set_write_fn(png, job, png_on_write, png_on_flush);
     png_set_IHDR(png, info, job->width, job->height, (int)job->bit_depth,
                  job->with_alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                 PNG_FILTER_TYPE_DEFAULT);
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (job->colorimetry && job->bit_depth == 8) {
         png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     } else if (job->colorimetry) {
         /* linear light with the sRGB (Rec. 709) primaries and D65 white */
         png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
-        png_set_cHRM_fixed(png, info, 31270, 32900, 64000, 33000, 30000, 60000,
-                           15000, 6000);
+        png_set_cHRM_fixed(png, info, 31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000);
     }
     set_text(png, info, job->meta);
     png_write_info(png, info);
@@ -275,8 +270,7 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
     if (file == NULL) {
         e = errno;
         outfile_abandon(ctx, &of);
-        return ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path,
-                        strerror(e));
+        return ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", path, strerror(e));
     }
     of.fd = -1; /* the FILE owns the descriptor now */
     job->write = file_write;
@@ -285,8 +279,8 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
     if (!png_encode(job)) {
         fclose(file);
         outfile_abandon(ctx, &of);
-        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", path,
-                        job->fail.message, job->fail.saved_errno ? ": " : "",
+        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", path, job->fail.message,
+                        job->fail.saved_errno ? ": " : "",
                         job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
     }
     /* Buffered data may meet a full disk only now. */
@@ -303,19 +297,17 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
     return outfile_commit(ctx, &of);
 }
 
-static sw_status check_size(sw_context *ctx, const char *who, uint32_t width,
-                            uint32_t height)
+static sw_status check_size(sw_context *ctx, const char *who, uint32_t width, uint32_t height)
 {
     if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
         return ctx_fail(ctx, width < 1 || height < 1 ? SW_ERR_INVALID : SW_ERR_LIMIT,
-                        "%s: image size %ux%u is outside 1..%u", who,
-                        (unsigned)width, (unsigned)height, SW_MAX_IMAGE);
+                        "%s: image size %ux%u is outside 1..%u", who, (unsigned)width,
+                        (unsigned)height, SW_MAX_IMAGE);
     return SW_OK;
 }
 
-sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba,
-                       uint32_t width, uint32_t height, size_t stride,
-                       int with_alpha)
+sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, uint32_t width,
+                       uint32_t height, size_t stride, int with_alpha)
 {
     png_job *job;
     size_t min_stride;
@@ -328,9 +320,8 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba,
     if ((st = check_size(ctx, path, width, height)) != SW_OK)
         return st;
     if (!checked_mul_size(width, 4, &min_stride) || stride < min_stride)
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "%s: row stride %zu is below 4 * width (%u)", path, stride,
-                        (unsigned)width);
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: row stride %zu is below 4 * width (%u)", path,
+                        stride, (unsigned)width);
     job = ctx_alloc(ctx, sizeof(*job));
     if (job == NULL)
         return ctx_fail_nomem(ctx, "a PNG encoder", sizeof(*job));
@@ -361,8 +352,7 @@ void sw_png_options_init(sw_png_options *opts)
 /* Check the arguments and set up a job for a frame; the caller frees
    job->row and job. */
 static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *frame,
-                           const sw_png_options *opts, const sw_image_meta *meta,
-                           png_job **out)
+                           const sw_png_options *opts, const sw_image_meta *meta, png_job **out)
 {
     sw_png_options defaults;
     png_job *job;
@@ -387,8 +377,7 @@ static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *fra
                         opts->bit_depth);
     for (k = 0; k < 3; k++)
         if (!(opts->background[k] >= 0 && opts->background[k] <= 1))
-            return ctx_fail(ctx, SW_ERR_INVALID,
-                            "%s: background %g is outside [0,1]", who,
+            return ctx_fail(ctx, SW_ERR_INVALID, "%s: background %g is outside [0,1]", who,
                             opts->background[k]);
     job = ctx_alloc(ctx, sizeof(*job));
     if (job == NULL)
@@ -416,9 +405,8 @@ static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *fra
     return SW_OK;
 }
 
-sw_status sw_write_png_frame(sw_context *ctx, const char *path,
-                             const sw_frame *frame, const sw_png_options *opts,
-                             const sw_image_meta *meta)
+sw_status sw_write_png_frame(sw_context *ctx, const char *path, const sw_frame *frame,
+                             const sw_png_options *opts, const sw_image_meta *meta)
 {
     png_job *job;
     sw_status st;
@@ -436,9 +424,8 @@ sw_status sw_write_png_frame(sw_context *ctx, const char *path,
 }
 
 sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
-                              const sw_png_options *opts,
-                              const sw_image_meta *meta, sw_write_fn write,
-                              void *user)
+                              const sw_png_options *opts, const sw_image_meta *meta,
+                              sw_write_fn write, void *user)
 {
     png_job *job;
     sw_status st;
@@ -453,8 +440,8 @@ sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
     job->user = user;
     errno = 0;
     if (!png_encode(job))
-        st = ctx_fail(ctx, SW_ERR_IO, "PNG stream: write failed: %s%s%s",
-                      job->fail.message, job->fail.saved_errno ? ": " : "",
+        st = ctx_fail(ctx, SW_ERR_IO, "PNG stream: write failed: %s%s%s", job->fail.message,
+                      job->fail.saved_errno ? ": " : "",
                       job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
     ctx_free(ctx, job->row);
     ctx_free(ctx, job);

@@ -10,8 +10,7 @@
 
 #include <string.h>
 
-sw_status sw_parse_raw_name(sw_context *ctx, const char *path,
-                            sw_volume_desc *out)
+sw_status sw_parse_raw_name(sw_context *ctx, const char *path, sw_volume_desc *out)
 {
     const char *base, *end, *us_type, *p;
     char type_name[16];
@@ -31,7 +30,8 @@ sw_status sw_parse_raw_name(sw_context *ctx, const char *path,
     if (n < 4 || strcmp(base + n - 4, ".raw") != 0)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "%s: the name does not end in .raw, so it gives no "
-                        "dims (use NAME_WxHxD_TYPE.raw or --dims)", path);
+                        "dims (use NAME_WxHxD_TYPE.raw or --dims)",
+                        path);
     end = base + n - 4;
     us_type = NULL;
     for (p = end; p > base; p--)
@@ -82,5 +82,6 @@ misfit:
     return ctx_fail(ctx, SW_ERR_FORMAT,
                     "%s: the name is not NAME_WxHxD_TYPE.raw (such as "
                     "skull_256x256x256_uint8.raw), so it gives no dims; use "
-                    "--dims", path);
+                    "--dims",
+                    path);
 }

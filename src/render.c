@@ -30,18 +30,18 @@
 struct sw_renderer {
     sw_context *ctx;
     sw_render_options opts;
-    classified cls;         /* class table and ruler (dense arrays freed) */
-    rle_volume rle[3];      /* one encoding per principal axis            */
-    shader shade;           /* normals, power table, per-view table       */
-    inter_image img;        /* kept between frames                        */
+    classified cls;    /* class table and ruler (dense arrays freed) */
+    rle_volume rle[3]; /* one encoding per principal axis            */
+    shader shade;      /* normals, power table, per-view table       */
+    inter_image img;   /* kept between frames                        */
     sw_stats stats;
     /* the colour-ruler path: materials are the non-transparent classes */
-    ruler cruler;           /* 32-bit steps over the materials' opacities  */
-    color_ruler ctable;     /* rebuilt when the sample distance changes    */
-    int32_t *column;        /* class -> material column, -1: transparent   */
-    float *mat_rgba;        /* 4 a material: r, g, b, 1                    */
-    float *mat_rgb;         /* 3 a material                                */
-    double *mat_alpha;      /* 1 a material                                */
+    ruler cruler;       /* 32-bit steps over the materials' opacities  */
+    color_ruler ctable; /* rebuilt when the sample distance changes    */
+    int32_t *column;    /* class -> material column, -1: transparent   */
+    float *mat_rgba;    /* 4 a material: r, g, b, 1                    */
+    float *mat_rgb;     /* 3 a material                                */
+    double *mat_alpha;  /* 1 a material                                */
     uint32_t nmaterials;
     /* pre-integration (made for it only): color_scene's prefix sums */
     double *pre_depth, *pre_moment;
@@ -56,7 +56,7 @@ struct sw_renderer {
     /* near the switch of the principal axis: the two float frames (and
        depths) blended into the target, kept between frames */
     float *blend_rgba, *blend_depth;
-    size_t blend_pixels;    /* what they hold room for, per frame          */
+    size_t blend_pixels; /* what they hold room for, per frame          */
 };
 
 /* The colour ruler of the default parameters stops paying past this many
@@ -92,7 +92,10 @@ void sw_view_init(sw_view *v)
     v->zoom = 1.0;
 }
 
-static int in_unit(double x) { return x >= 0.0 && x <= 1.0; }
+static int in_unit(double x)
+{
+    return x >= 0.0 && x <= 1.0;
+}
 
 /* SW_SLICE_SAMPLES_AUTO's fade (shearwarp.h). A sample between slices
    costs about what one on a slice does, so a second plane nearly doubles
@@ -177,22 +180,21 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
                                                                  : "pre-integrated path",
                         o->slice_samples, o->supersample);
     if (o->shading && (o->nlights < 1 || o->nlights > SW_MAX_LIGHTS))
-        return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d",
-                        o->nlights, SW_MAX_LIGHTS);
+        return ctx_fail(ctx, SW_ERR_INVALID, "%u lights: shading needs 1 to %d", o->nlights,
+                        SW_MAX_LIGHTS);
     for (l = 0; l < o->nlights && l < SW_MAX_LIGHTS; l++) {
         const double *d = o->lights[l];
         if (!isfinite(d[0]) || !isfinite(d[1]) || !isfinite(d[2]) ||
             !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > 0.0))
             return ctx_fail(ctx, SW_ERR_INVALID, "light %u has no direction", l + 1);
     }
-    if (!(o->ambient >= 0.0 && o->diffuse >= 0.0 && o->specular >= 0.0 &&
-          o->shininess >= 0.0 && isfinite(o->ambient) && isfinite(o->diffuse) &&
-          isfinite(o->specular) && isfinite(o->shininess)))
+    if (!(o->ambient >= 0.0 && o->diffuse >= 0.0 && o->specular >= 0.0 && o->shininess >= 0.0 &&
+          isfinite(o->ambient) && isfinite(o->diffuse) && isfinite(o->specular) &&
+          isfinite(o->shininess)))
         return ctx_fail(ctx, SW_ERR_INVALID,
-                        "material %g,%g,%g,%g: each must be finite and >= 0",
-                        o->ambient, o->diffuse, o->specular, o->shininess);
-    if (!in_unit(o->background[0]) || !in_unit(o->background[1]) ||
-        !in_unit(o->background[2]))
+                        "material %g,%g,%g,%g: each must be finite and >= 0", o->ambient,
+                        o->diffuse, o->specular, o->shininess);
+    if (!in_unit(o->background[0]) || !in_unit(o->background[1]) || !in_unit(o->background[2]))
         return ctx_fail(ctx, SW_ERR_INVALID, "background components must be in [0,1]");
     return SW_OK;
 }
@@ -237,7 +239,8 @@ static sw_status color_setup(sw_renderer *r)
         memset(r->pre_moment, 0, 4 * sizeof(double));
         for (k = 0; k < c->nclasses; k++) {
             const double a = c->class_alpha[k];
-            const double d = a > r->opts.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
+            const double d =
+                a > r->opts.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
             const double *m = r->pre_moment + 4 * (size_t)k;
             unsigned i;
             r->pre_depth[k + 1] = r->pre_depth[k] + d;
@@ -265,9 +268,9 @@ static sw_composite resolve_mode(const sw_renderer *r)
     return bytes <= COLOR_RULER_AUTO_BYTES ? SW_COMPOSITE_COLOR_RULER : SW_COMPOSITE_RULER;
 }
 
-static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
-                                 const sw_transfer *tf, const sw_labels *labels,
-                                 const sw_render_options *opts, sw_renderer **out);
+static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                                 const sw_labels *labels, const sw_render_options *opts,
+                                 sw_renderer **out);
 
 /* The worker threads live with the renderer, so they start once, not per
    stage; the pool is remade when the thread count changes. NULL with one
@@ -303,9 +306,8 @@ static sw_status ensure_shade_tables(sw_renderer *r, unsigned nthreads)
     return SW_OK;
 }
 
-sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
-                             const sw_transfer *tf, const sw_render_options *opts,
-                             sw_renderer **out)
+sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                             const sw_render_options *opts, sw_renderer **out)
 {
     if (tf == NULL)
         return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
@@ -314,19 +316,18 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol,
 }
 
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
-                                    const sw_labels *labels,
-                                    const sw_render_options *opts, sw_renderer **out)
+                                    const sw_labels *labels, const sw_render_options *opts,
+                                    sw_renderer **out)
 {
     if (labels == NULL)
-        return ctx ? ctx_fail(ctx, SW_ERR_INVALID,
-                              "sw_renderer_create_labels: NULL argument")
+        return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create_labels: NULL argument")
                    : SW_ERR_INVALID;
     return renderer_create(ctx, vol, NULL, labels, opts, out);
 }
 
-static sw_status renderer_create(sw_context *ctx, const sw_volume *vol,
-                                 const sw_transfer *tf, const sw_labels *labels,
-                                 const sw_render_options *opts, sw_renderer **out)
+static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                                 const sw_labels *labels, const sw_render_options *opts,
+                                 sw_renderer **out)
 {
     sw_renderer *r;
     sw_status st;
@@ -433,8 +434,7 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         return SW_ERR_INVALID;
     if ((st = check_options(r->ctx, opts)) != SW_OK)
         return st;
-    if (opts->min_opacity != r->opts.min_opacity ||
-        opts->max_opacity != r->opts.max_opacity)
+    if (opts->min_opacity != r->opts.min_opacity || opts->max_opacity != r->opts.max_opacity)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "min and max opacity are fixed when the renderer is made");
     if (opts->normals != r->opts.normals)
@@ -482,8 +482,8 @@ static sw_status ensure_encoding(sw_renderer *r, unsigned axis)
 static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
 {
     if (width < 1 || height < 1 || width > SW_MAX_IMAGE || height > SW_MAX_IMAGE)
-        return ctx_fail(r->ctx, SW_ERR_LIMIT, "image %ux%u: each side must be 1..%u",
-                        width, height, SW_MAX_IMAGE);
+        return ctx_fail(r->ctx, SW_ERR_LIMIT, "image %ux%u: each side must be 1..%u", width,
+                        height, SW_MAX_IMAGE);
     return SW_OK;
 }
 
@@ -505,8 +505,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
         factor_supersample(f, r->opts.supersample);
-    st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h,
-                             target->depth != NULL);
+    st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h, target->depth != NULL);
     if (st != SW_OK)
         return st;
     /* each compositing thread fills its table from these */
@@ -518,8 +517,8 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         color_scene cs;
         const int preint = mode == SW_COMPOSITE_PREINTEGRATED;
         if (!preint && (r->ctable.table == NULL || r->ctable.d != f->sample_distance)) {
-            st = color_ruler_build(r->ctx, &r->cruler, r->mat_rgb, r->mat_alpha,
-                                   r->nmaterials, f->sample_distance, &r->ctable);
+            st = color_ruler_build(r->ctx, &r->cruler, r->mat_rgb, r->mat_alpha, r->nmaterials,
+                                   f->sample_distance, &r->ctable);
             if (st != SW_OK)
                 return st;
         }
@@ -574,8 +573,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
 }
 
 /* The blend's two float frames (and depths) for width x height pixels. */
-static sw_status ensure_blend_frames(sw_renderer *r, uint32_t width, uint32_t height,
-                                     int depth)
+static sw_status ensure_blend_frames(sw_renderer *r, uint32_t width, uint32_t height, int depth)
 {
     const size_t pixels = (size_t)width * height; /* both at most SW_MAX_IMAGE */
     if (r->blend_pixels < pixels || (depth && r->blend_depth == NULL)) {
@@ -648,8 +646,8 @@ static sw_status render_blended(sw_renderer *r, factor_view *f, factor_view *g, 
  * by a share that reaches 1/2 at the switch from both sides, so the picture
  * changes continuously as the view turns.
  */
-static sw_status render_frame(sw_renderer *r, const sw_view *view,
-                              const warp_target *target, double depth_threshold)
+static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_target *target,
+                              double depth_threshold)
 {
     factor_view f, g;
     unsigned nthreads = parallel_threads(r->opts.threads), second;
@@ -684,8 +682,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view,
     return SW_OK;
 }
 
-sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
-                    uint32_t height, uint8_t *rgba, size_t stride)
+sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
+                    uint8_t *rgba, size_t stride)
 {
     warp_target t;
     sw_status st;
@@ -694,8 +692,8 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width,
     if ((st = check_size(r, width, height)) != SW_OK)
         return st;
     if (stride / 4 < width)
-        return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu is below 4 * width %u",
-                        stride, width);
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "stride %zu is below 4 * width %u", stride,
+                        width);
     t.format = WARP_RGBA8_OVER_BACKGROUND;
     t.width = width;
     t.height = height;
@@ -745,8 +743,8 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *f
     return render_frame(r, view, &t, frame->depth_threshold);
 }
 
-sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width,
-                          uint32_t height, float *rgba, size_t stride_floats)
+sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
+                          float *rgba, size_t stride_floats)
 {
     sw_frame f;
     memset(&f, 0, sizeof(f));
@@ -768,15 +766,14 @@ sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out)
     if (r == NULL || out == NULL)
         return SW_ERR_INVALID;
     if (r->public_ruler == NULL) {
-        double *rgb = ctx_alloc_array(r->ctx, r->nmaterials ? r->nmaterials : 1,
-                                      3 * sizeof(double));
+        double *rgb =
+            ctx_alloc_array(r->ctx, r->nmaterials ? r->nmaterials : 1, 3 * sizeof(double));
         uint32_t i;
         if (rgb == NULL)
             return ctx_fail_nomem(r->ctx, "the renderer's ruler", r->nmaterials * 24u);
         for (i = 0; i < 3 * r->nmaterials; i++)
             rgb[i] = r->mat_rgb[i];
-        st = ruler_wrap(r->ctx, &r->cruler, r->mat_alpha, rgb, r->nmaterials,
-                        &r->public_ruler);
+        st = ruler_wrap(r->ctx, &r->cruler, r->mat_alpha, rgb, r->nmaterials, &r->public_ruler);
         ctx_free(r->ctx, rgb);
         if (st != SW_OK)
             return st;

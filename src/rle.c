@@ -51,8 +51,7 @@ static int voxel_visible(const classified *c, const uint32_t p[3])
     return classify_voxel(c, p[0], p[1], p[2], &rec);
 }
 
-sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
-                     rle_volume *out)
+sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis, rle_volume *out)
 {
     unsigned ai, aj, ak;
     rle_volume r;
@@ -116,8 +115,7 @@ sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
     r.voxels = ctx_alloc_array(ctx, nvox ? nvox : 1, voxel_bytes(r.format));
     if (!r.runs || !r.voxels) {
         rle_free(ctx, &r);
-        return ctx_fail_nomem(ctx, "run-length encoded voxels",
-                              nvox * voxel_bytes(c->format));
+        return ctx_fail_nomem(ctx, "run-length encoded voxels", nvox * voxel_bytes(c->format));
     }
     r.nruns = nruns;
     r.nvoxels = nvox;
@@ -188,8 +186,8 @@ sw_status rle_check_size(sw_context *ctx, unsigned axis, uint64_t nruns, uint64_
         return ctx_fail(ctx, SW_ERR_LIMIT,
                         "the %c encoding would hold %llu runs and %llu visible voxels; "
                         "the limit is %llu of each",
-                        name[axis % 3], (unsigned long long)nruns,
-                        (unsigned long long)nvoxels, (unsigned long long)RLE_MAX_ITEMS);
+                        name[axis % 3], (unsigned long long)nruns, (unsigned long long)nvoxels,
+                        (unsigned long long)RLE_MAX_ITEMS);
     return SW_OK;
 }
 
@@ -212,8 +210,7 @@ uint64_t rle_bytes(const rle_volume *r)
            (uint64_t)r->nk * 2 * sizeof(uint32_t);
 }
 
-void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
-                         voxel_record *out)
+void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k, voxel_record *out)
 {
     const uint16_t *runs;
     uint64_t vox;

@@ -31,28 +31,27 @@ sw_status rle_index_slices(sw_context *ctx, struct rle_volume *r);
 
 typedef struct rle_volume {
     unsigned axis;
-    uint32_t ni, nj, nk;       /* voxels a scanline, scanlines a slice, slices */
-    uint32_t *run_start;       /* nj*nk + 1: first run of each scanline   */
-    uint32_t *voxel_start;     /* nj*nk + 1: first voxel of each scanline
-                                  (32 bits: at most RLE_MAX_ITEMS of each) */
-    uint16_t *runs;            /* run lengths, all scanlines in order     */
-    uint16_t *extent;          /* nj*nk pairs: columns [lo, hi) that hold
-                                  the scanline's visible voxels (0, 0 if
-                                  none), so a reader can skip it whole   */
-    uint32_t *slice_rows;      /* nk pairs: scanlines [lo, hi) of each
-                                  slice that hold visible voxels (0, 0 if
-                                  none), so a reader can skip the rest of
-                                  the slice                             */
-    void *voxels;              /* non-transparent voxels, in order, stored
-                                  as classify.h's voxel_store does        */
-    voxel_format format;       /* how the records are stored              */
+    uint32_t ni, nj, nk;   /* voxels a scanline, scanlines a slice, slices */
+    uint32_t *run_start;   /* nj*nk + 1: first run of each scanline   */
+    uint32_t *voxel_start; /* nj*nk + 1: first voxel of each scanline
+                              (32 bits: at most RLE_MAX_ITEMS of each) */
+    uint16_t *runs;        /* run lengths, all scanlines in order     */
+    uint16_t *extent;      /* nj*nk pairs: columns [lo, hi) that hold
+                              the scanline's visible voxels (0, 0 if
+                              none), so a reader can skip it whole   */
+    uint32_t *slice_rows;  /* nk pairs: scanlines [lo, hi) of each
+                              slice that hold visible voxels (0, 0 if
+                              none), so a reader can skip the rest of
+                              the slice                             */
+    void *voxels;          /* non-transparent voxels, in order, stored
+                              as classify.h's voxel_store does        */
+    voxel_format format;   /* how the records are stored              */
     uint64_t nruns, nvoxels;
 } rle_volume;
 
 /* One encoding, the slow, obvious way: the volume walked in the
    encoding's order (the reference the tests hold rle_encode_all to). */
-sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis,
-                     rle_volume *out);
+sw_status rle_encode(sw_context *ctx, const classified *c, unsigned axis, rle_volume *out);
 
 /* All three encodings, reading the volume in memory order, on the pool's
    threads (or nthreads started for the purpose when pool is NULL);
@@ -77,8 +76,7 @@ uint64_t rle_bytes(const rle_volume *r);
 
 /* Expand scanline (j, k) into ni records, transparent voxels as all-zero
    records: the slow, obvious reading the tests compare against. */
-void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k,
-                         voxel_record *out);
+void rle_decode_scanline(const rle_volume *r, uint32_t j, uint32_t k, voxel_record *out);
 
 /* A scanline: its runs and the index of its first voxel. */
 static inline void rle_scanline(const rle_volume *r, uint32_t j, uint32_t k,

@@ -38,27 +38,27 @@
    (three arrays were three cache lines a voxel, scanlines being met in
    no order the caches follow). */
 typedef struct scan_cursor {
-    uint32_t run;       /* the current run's gap, in runs[] (its length
-                           follows)                                     */
-    uint32_t voxel;     /* the next voxel, in voxels[]                   */
-    uint32_t end;       /* one past the last voxel appended, plus one;
-                           0 before the first                           */
-    uint16_t gap, len;  /* the current run's                             */
+    uint32_t run;      /* the current run's gap, in runs[] (its length
+                          follows)                                     */
+    uint32_t voxel;    /* the next voxel, in voxels[]                   */
+    uint32_t end;      /* one past the last voxel appended, plus one;
+                          0 before the first                           */
+    uint16_t gap, len; /* the current run's                             */
 } scan_cursor;
 
 typedef struct build_job {
     classified *c;
-    rle_volume *rle;         /* [3]                                      */
-    uint64_t *bits;          /* visibility, memory order                 */
-    size_t row_words;        /* words per x row of bits                  */
+    rle_volume *rle;           /* [3]                                      */
+    uint64_t *bits;            /* visibility, memory order                 */
+    size_t row_words;          /* words per x row of bits                  */
     uint32_t *count_voxels[3]; /* per scanline of the axis being counted:
                                 [2] the z encoding, [0] x, [1] y      */
     uint32_t *count_runs[3];
-    scan_cursor *cursor[2];  /* per scanline of x and y, being filled    */
-    uint32_t x_items;        /* the x encoding's work items (strips)      */
+    scan_cursor *cursor[2];    /* per scanline of x and y, being filled    */
+    uint32_t x_items;          /* the x encoding's work items (strips)      */
     uint32_t item_lo, item_hi; /* stage_xy's items: x strips [0, x_items),
                                 then y rows; the axes being built's     */
-    int fill;                /* 0: count, 1: fill                        */
+    int fill;                  /* 0: count, 1: fill                        */
     parallel_counter next;
 } build_job;
 
@@ -160,8 +160,14 @@ SW_INLINE void stage_z_body(build_job *job)
     }
 }
 
-static void stage_z_baseline(build_job *job) { stage_z_body(job); }
-SW_TARGET_V3 static void stage_z_v3(build_job *job) { stage_z_body(job); }
+static void stage_z_baseline(build_job *job)
+{
+    stage_z_body(job);
+}
+SW_TARGET_V3 static void stage_z_v3(build_job *job)
+{
+    stage_z_body(job);
+}
 
 static void stage_z(void *arg, unsigned thread)
 {
@@ -287,8 +293,8 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, voxel_format
                the row y; the first run is the gap before the first
                voxel, the cursor ends one past the last plus one */
             const size_t s0 = along_x ? (size_t)x0 * nz : (size_t)item * nx;
-            const size_t s1 = along_x ? (size_t)(x0 + XY_STRIP < nx ? x0 + XY_STRIP : nx) * nz
-                                      : s0 + nx;
+            const size_t s1 =
+                along_x ? (size_t)(x0 + XY_STRIP < nx ? x0 + XY_STRIP : nx) * nz : s0 + nx;
             size_t s;
             for (s = s0; s < s1; s++)
                 if (cursor[s].end != 0) {
@@ -303,14 +309,14 @@ SW_INLINE void stage_xy_body(build_job *job, int along_x, int fill, voxel_format
    baseline and x86-64-v3 (cpu.h): the per-voxel loop tests neither (the
    format's switch was a tenth of the filling's instructions); the
    baseline's counts (the x86-64-v3 ones below count by columns). */
-#define FILL_XY(name, along_x, format)                                                   \
-    static void name(build_job *job, uint32_t item)                                      \
-    {                                                                                    \
-        stage_xy_body(job, along_x, 1, format, item);                                    \
-    }                                                                                    \
-    SW_TARGET_V3 static void name##_v3(build_job *job, uint32_t item)                    \
-    {                                                                                    \
-        stage_xy_body(job, along_x, 1, format, item);                                    \
+#define FILL_XY(name, along_x, format)                                                         \
+    static void name(build_job *job, uint32_t item)                                            \
+    {                                                                                          \
+        stage_xy_body(job, along_x, 1, format, item);                                          \
+    }                                                                                          \
+    SW_TARGET_V3 static void name##_v3(build_job *job, uint32_t item)                          \
+    {                                                                                          \
+        stage_xy_body(job, along_x, 1, format, item);                                          \
     }
 FILL_XY(fill_x_narrow, 1, VOXEL_NARROW)
 FILL_XY(fill_x_packed, 1, VOXEL_PACKED)
@@ -346,8 +352,8 @@ SW_TARGET_V3 static inline __m256i column_bits(uint32_t m)
 {
     /* byte i takes byte i / 8 of m (each 16-byte lane holds m four
        times, and the shuffle stays within a lane), then its bit i % 8 */
-    const __m256i pick = _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2,
-                                          2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+    const __m256i pick = _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2,
+                                          2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
     const __m256i bit = _mm256_set1_epi64x((long long)0x8040201008040201ull);
     const __m256i bytes = _mm256_shuffle_epi8(_mm256_set1_epi32((int)m), pick);
     return _mm256_cmpeq_epi8(_mm256_and_si256(bytes, bit), bit);
@@ -456,7 +462,7 @@ static void stage_xy(void *arg, unsigned thread)
     build_job *job = arg;
     /* [baseline, x86-64-v3][y, x] */
     static void (*const counts[2][2])(build_job *, uint32_t) = {{count_y, count_x},
-                                                                 {count_y_v3, count_x_v3}};
+                                                                {count_y_v3, count_x_v3}};
     /* [baseline, x86-64-v3][y, x][narrow, packed, wide] */
     static void (*const fills[2][2][3])(build_job *, uint32_t) = {
         {{fill_y_narrow, fill_y_packed, fill_y_wide},
@@ -493,7 +499,8 @@ static void run_stage(parallel_pool *pool, unsigned nthreads, sw_context *ctx,
 /* Lay out one encoding from its per-scanline counts; its voxels are
    `records` (taken over) when given. */
 static sw_status layout(sw_context *ctx, rle_volume *r, const uint32_t *runs,
-                        const uint32_t *voxels, size_t nscan, voxel_format format, void **records)
+                        const uint32_t *voxels, size_t nscan, voxel_format format,
+                        void **records)
 {
     uint64_t nr = 0, nv = 0;
     size_t s;
@@ -599,8 +606,8 @@ sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], uns
         run_stage(pool, nthreads, ctx, stage_z, &job);
         c->records_in_place = c->records != NULL;
         made |= 4u;
-        if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows,
-                         c->format, &c->records)) != SW_OK)
+        if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows, c->format,
+                         &c->records)) != SW_OK)
             goto done;
         job.fill = 1;
         run_stage(pool, nthreads, ctx, stage_z, &job);
@@ -651,8 +658,8 @@ done:
     return st;
 }
 
-sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3],
-                         parallel_pool *pool, unsigned nthreads)
+sw_status rle_encode_all(sw_context *ctx, classified *c, rle_volume out[3], parallel_pool *pool,
+                         unsigned nthreads)
 {
     memset(out, 0, 3 * sizeof(*out));
     return rle_encode_axes(ctx, c, out, 7u, pool, nthreads);

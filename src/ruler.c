@@ -119,8 +119,8 @@ sw_status ruler_build(sw_context *ctx, ruler *r, double smallest_opacity,
 }
 
 int ruler_exact_base(const double *depth, double *scratch, size_t n, double tolerance,
-                     unsigned max_iterations, double *g_out, unsigned *iterations,
-                     char *why, size_t why_size)
+                     unsigned max_iterations, double *g_out, unsigned *iterations, char *why,
+                     size_t why_size)
 {
     double *a = scratch; /* the remainders, reduced in place */
     double amax = 0.0, m = INFINITY, g;
@@ -170,7 +170,8 @@ int ruler_exact_base(const double *depth, double *scratch, size_t n, double tole
             snprintf(why, why_size,
                      "the base fell below the tolerance %g of the largest depth "
                      "after %u rounds: the transparencies are incommensurable in "
-                     "double precision", tolerance, it);
+                     "double precision",
+                     tolerance, it);
             return 0;
         }
     }
@@ -189,7 +190,8 @@ int ruler_exact_base(const double *depth, double *scratch, size_t n, double tole
         snprintf(why, why_size,
                  "the reduction ended after %u rounds at a base %.3g times the "
                  "largest depth, below sqrt(tolerance): the transparencies are "
-                 "incommensurable in double precision", *iterations, g / amax);
+                 "incommensurable in double precision",
+                 *iterations, g / amax);
         return 0;
     }
     for (i = 0; i < n; i++) {
@@ -200,7 +202,8 @@ int ruler_exact_base(const double *depth, double *scratch, size_t n, double tole
         if (fabs(q - floor(q + 0.5)) > sqrt(tolerance) * q) {
             snprintf(why, why_size,
                      "depth %g is %.9g bases, not a whole number: the "
-                     "reduction did not converge", depth[i], q);
+                     "reduction did not converge",
+                     depth[i], q);
             return 0;
         }
     }
@@ -226,13 +229,13 @@ sw_status ruler_build_params(sw_context *ctx, ruler *r, const sw_ruler_params *p
         return ctx_fail(ctx, SW_ERR_INVALID,
                         "ruler: precision %g must be in [1, 1e6], minimum "
                         "transparency %g in (0,1), tolerance %g in (0, 0.01), "
-                        "iterations %u >= 1", p->precision, p->min_transparency,
-                        p->tolerance, p->max_iterations);
+                        "iterations %u >= 1",
+                        p->precision, p->min_transparency, p->tolerance, p->max_iterations);
     for (i = 0; i < n; i++) {
         double o = opacities[i];
         if (!(o >= 0.0 && o <= 1.0))
-            return ctx_fail(ctx, SW_ERR_INVALID,
-                            "ruler: opacity %zu is %g, outside [0,1]", i, o);
+            return ctx_fail(ctx, SW_ERR_INVALID, "ruler: opacity %zu is %g, outside [0,1]", i,
+                            o);
         if (o > 0.0 && o < RULER_OPAQUE) {
             double a = -log1p(-o);
             if (a < a1)
@@ -252,8 +255,8 @@ sw_status ruler_build_params(sw_context *ctx, ruler *r, const sw_ruler_params *p
         if (depths == NULL)
             return ctx_fail_nomem(ctx, "the exact ruler's depths", n * sizeof(*depths));
         for (i = 0; i < n; i++)
-            depths[i] = opacities[i] > 0.0 && opacities[i] < RULER_OPAQUE
-                            ? -log1p(-opacities[i]) : 0.0;
+            depths[i] =
+                opacities[i] > 0.0 && opacities[i] < RULER_OPAQUE ? -log1p(-opacities[i]) : 0.0;
         if (!ruler_exact_base(depths, depths + n, n, p->tolerance, p->max_iterations, &g,
                               &iterations, why, sizeof(why))) {
             ctx_free(ctx, depths);
@@ -369,8 +372,7 @@ void ruler_errors(const ruler *r, uint32_t n, uint32_t rows, sw_ruler_errors *ou
 /* ---- the colour ruler ------------------------------------------------------ */
 
 sw_status color_ruler_build(sw_context *ctx, const ruler *r, const float *rgb,
-                            const double *alpha, uint32_t n, double d,
-                            color_ruler *c)
+                            const double *alpha, uint32_t n, double d, color_ruler *c)
 {
     uint32_t rows = ruler_color_rows(r), nrows, i, j;
     unsigned shift = r->frac_bits;
@@ -431,8 +433,8 @@ void color_ruler_free(sw_context *ctx, color_ruler *c)
 
 /* ---- the public view ---------------------------------------------------------- */
 
-static sw_status ruler_materials(sw_ruler *pr, const double *opacity,
-                                 const double *rgb, size_t n)
+static sw_status ruler_materials(sw_ruler *pr, const double *opacity, const double *rgb,
+                                 size_t n)
 {
     sw_context *ctx = pr->ctx;
     size_t i;
@@ -462,8 +464,7 @@ static sw_status ruler_materials(sw_ruler *pr, const double *opacity,
                 if (!(v >= 0.0 && v <= 1.0)) {
                     ctx_free(ctx, frgb);
                     return ctx_fail(ctx, SW_ERR_INVALID,
-                                    "ruler: colour %zu has a component %g outside [0,1]",
-                                    i, v);
+                                    "ruler: colour %zu has a component %g outside [0,1]", i, v);
                 }
                 pr->rgb[3 * i + c] = v;
                 frgb[3 * i + c] = (float)v;
@@ -474,16 +475,14 @@ static sw_status ruler_materials(sw_ruler *pr, const double *opacity,
         if (n > UINT32_MAX)
             st = ctx_fail(ctx, SW_ERR_LIMIT, "ruler: too many materials");
         else
-            st = color_ruler_build(ctx, &pr->r, frgb, opacity, (uint32_t)n, 1.0,
-                                   &pr->color);
+            st = color_ruler_build(ctx, &pr->r, frgb, opacity, (uint32_t)n, 1.0, &pr->color);
     }
     ctx_free(ctx, frgb);
     return st;
 }
 
 sw_status sw_ruler_create(sw_context *ctx, const sw_ruler_params *params,
-                          const double *opacities, const double *rgb, size_t n,
-                          sw_ruler **out)
+                          const double *opacities, const double *rgb, size_t n, sw_ruler **out)
 {
     sw_ruler_params defaults;
     sw_ruler *pr;
@@ -513,8 +512,8 @@ sw_status sw_ruler_create(sw_context *ctx, const sw_ruler_params *params,
     return SW_OK;
 }
 
-sw_status ruler_wrap(sw_context *ctx, const ruler *r, const double *opacity,
-                     const double *rgb, size_t n, sw_ruler **out)
+sw_status ruler_wrap(sw_context *ctx, const ruler *r, const double *opacity, const double *rgb,
+                     size_t n, sw_ruler **out)
 {
     sw_ruler *pr = ctx_alloc(ctx, sizeof(*pr));
     sw_status st;
@@ -575,11 +574,13 @@ void sw_ruler_get_info(const sw_ruler *pr, sw_ruler_info *o)
 
 void sw_ruler_get_errors(const sw_ruler *pr, uint32_t n, sw_ruler_errors *out)
 {
-    ruler_errors(&pr->r, n, pr->color.table ? pr->color.rows : ruler_color_rows(&pr->r),
-                 out);
+    ruler_errors(&pr->r, n, pr->color.table ? pr->color.rows : ruler_color_rows(&pr->r), out);
 }
 
-const float *sw_ruler_table(const sw_ruler *pr) { return pr->r.table; }
+const float *sw_ruler_table(const sw_ruler *pr)
+{
+    return pr->r.table;
+}
 
 double sw_ruler_step_exact(const sw_ruler *pr, size_t i)
 {
@@ -604,4 +605,7 @@ double sw_ruler_step_opacity(const sw_ruler *pr, size_t i)
     return -expm1(-pr->r.mark * ldexp((double)t, -(int)pr->r.frac_bits));
 }
 
-const float *sw_ruler_color_table(const sw_ruler *pr) { return pr->color.table; }
+const float *sw_ruler_color_table(const sw_ruler *pr)
+{
+    return pr->color.table;
+}

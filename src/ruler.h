@@ -28,11 +28,11 @@
 #define RULER_OPAQUE (1.0 - 1e-9)
 
 typedef struct ruler {
-    double mark;      /* -ln(1 - O0): optical depth of one mark          */
-    double base;      /* 1 - O0: transparency of one mark               */
-    uint32_t length;  /* L: R[k] = base^k for k < L, 0 (opaque) beyond  */
-    float *table;     /* 2L + 2 entries, so R[s + S] needs no bounds test
-                         for any s < L and S <= L                        */
+    double mark;     /* -ln(1 - O0): optical depth of one mark          */
+    double base;     /* 1 - O0: transparency of one mark               */
+    uint32_t length; /* L: R[k] = base^k for k < L, 0 (opaque) beyond  */
+    float *table;    /* 2L + 2 entries, so R[s + S] needs no bounds test
+                        for any s < L and S <= L                        */
     /* how it was made */
     sw_ruler_method method;
     sw_ruler_step_type step_type;
@@ -71,8 +71,8 @@ sw_status ruler_build_params(sw_context *ctx, ruler *r, const sw_ruler_params *p
  * used either way.
  */
 int ruler_exact_base(const double *depth, double *scratch, size_t n, double tolerance,
-                     unsigned max_iterations, double *g_out, unsigned *iterations,
-                     char *why, size_t why_size);
+                     unsigned max_iterations, double *g_out, unsigned *iterations, char *why,
+                     size_t why_size);
 
 void ruler_free(sw_context *ctx, ruler *r);
 
@@ -132,13 +132,13 @@ void ruler_errors(const ruler *r, uint32_t n, uint32_t rows, sw_ruler_errors *ou
  * the table agree exactly. Rows past the end read 0. */
 typedef struct color_ruler {
     uint32_t nmaterials;
-    uint32_t nrows;       /* rows before the ruler reads opaque          */
-    uint32_t rows;        /* marks between rows (a power of two)         */
-    unsigned row_shift;   /* log2(rows) + frac_bits: ticks -> row         */
-    double d;             /* sample distance it was built for           */
-    uint32_t *ticks;      /* nmaterials: step at distance d, in ticks    */
-    float *table;         /* (nrows + 1) x nmaterials x 4, row-major     */
-    size_t capacity;      /* floats allocated in table                   */
+    uint32_t nrows;     /* rows before the ruler reads opaque          */
+    uint32_t rows;      /* marks between rows (a power of two)         */
+    unsigned row_shift; /* log2(rows) + frac_bits: ticks -> row         */
+    double d;           /* sample distance it was built for           */
+    uint32_t *ticks;    /* nmaterials: step at distance d, in ticks    */
+    float *table;       /* (nrows + 1) x nmaterials x 4, row-major     */
+    size_t capacity;    /* floats allocated in table                   */
     size_t ticks_capacity;
 } color_ruler;
 
@@ -150,26 +150,25 @@ uint32_t ruler_color_rows(const ruler *r);
    colour ruler of n materials, rgb 3 and alpha 1 double each, at sample
    distance d. */
 sw_status color_ruler_build(sw_context *ctx, const ruler *r, const float *rgb,
-                            const double *alpha, uint32_t n, double d,
-                            color_ruler *out);
+                            const double *alpha, uint32_t n, double d, color_ruler *out);
 void color_ruler_free(sw_context *ctx, color_ruler *c);
 
 /* The public ruler: an internal ruler, its materials and their tables. */
 struct sw_ruler {
     sw_context *ctx;
     ruler r;
-    int owns;             /* 0: r.table belongs to someone else          */
-    size_t n;             /* materials                                   */
-    double *opacity;      /* n                                           */
-    double *rgb;          /* 3n, or NULL: no colour ruler                */
-    double *exact;        /* n: exact steps in marks                     */
-    uint32_t *ticks;      /* n: rounded steps at d = 1, in ticks         */
-    color_ruler color;    /* at d = 1, when rgb is given                 */
+    int owns;          /* 0: r.table belongs to someone else          */
+    size_t n;          /* materials                                   */
+    double *opacity;   /* n                                           */
+    double *rgb;       /* 3n, or NULL: no colour ruler                */
+    double *exact;     /* n: exact steps in marks                     */
+    uint32_t *ticks;   /* n: rounded steps at d = 1, in ticks         */
+    color_ruler color; /* at d = 1, when rgb is given                 */
 };
 
 /* Make a public ruler that views an existing internal ruler (its table is
    not copied) with the given materials. */
-sw_status ruler_wrap(sw_context *ctx, const ruler *r, const double *opacity,
-                     const double *rgb, size_t n, sw_ruler **out);
+sw_status ruler_wrap(sw_context *ctx, const ruler *r, const double *opacity, const double *rgb,
+                     size_t n, sw_ruler **out);
 
 #endif /* SW_RULER_H */

@@ -20,7 +20,10 @@
 #include <math.h>
 #include <string.h>
 
-static double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
+static double sign_of(double v)
+{
+    return v < 0.0 ? -1.0 : 1.0;
+}
 
 void shade_decode_normal(uint16_t index, double n[3])
 {
@@ -128,10 +131,10 @@ void shader_prepare(shader *sh, const sw_render_options *opts, const double to_e
         if (!(hl > 0.0))
             hl = 1.0;
         for (a = 0; a < 3; a++) {
-            fr->light[l][a] = (float)(to_eye[0][a] * le[0] + to_eye[1][a] * le[1] +
-                                      to_eye[2][a] * le[2]);
-            fr->half[l][a] = (float)((to_eye[0][a] * h[0] + to_eye[1][a] * h[1] +
-                                      to_eye[2][a] * h[2]) / hl);
+            fr->light[l][a] =
+                (float)(to_eye[0][a] * le[0] + to_eye[1][a] * le[1] + to_eye[2][a] * le[2]);
+            fr->half[l][a] =
+                (float)((to_eye[0][a] * h[0] + to_eye[1][a] * h[1] + to_eye[2][a] * h[2]) / hl);
         }
     }
 }
@@ -150,8 +153,8 @@ static inline void shade_one(const shader *sh, shade_entry *table, uint32_t i)
     const shade_frame *fr = &sh->frame;
     const float nx = sh->normal[0][i], ny = sh->normal[1][i], nz = sh->normal[2][i];
     /* two-sided: the normal that faces the viewer */
-    const float side = nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < 0.0f ? -1.0f
-                                                                                 : 1.0f;
+    const float side =
+        nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < 0.0f ? -1.0f : 1.0f;
     const float x = side * nx, y = side * ny, z = side * nz;
     float diffuse = fr->ka, specular = 0.0f;
     unsigned l;
@@ -181,8 +184,7 @@ static inline void shade_one(const shader *sh, shade_entry *table, uint32_t i)
  * leaves a sum as it was; the power table is read in every lane (at 0
  * where unlit). So each lane is shade_one's arithmetic, to the bit.
  */
-SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t first,
-                             uint32_t end)
+SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t first, uint32_t end)
 {
     const shade_frame *fr = &sh->frame;
     const float *power = sh->power;
@@ -198,8 +200,9 @@ SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t firs
         memcpy(&nx, sh->normal[0] + i, sizeof(nx));
         memcpy(&ny, sh->normal[1] + i, sizeof(ny));
         memcpy(&nz, sh->normal[2] + i, sizeof(nz));
-        side = (v8f)(one | (sign & (v8i)(nx * fr->view[0] + ny * fr->view[1] +
-                                              nz * fr->view[2] < zero)));
+        side =
+            (v8f)(one | (sign &
+                         (v8i)(nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < zero)));
         x = side * nx;
         y = side * ny;
         z = side * nz;

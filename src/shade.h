@@ -81,11 +81,11 @@ typedef struct shade_frame {
 } shade_frame;
 
 typedef struct shader {
-    float *normal[3];       /* x, y, z of the SHADE_NO_NORMAL grid-point
-                               unit normals (apart, so loops vectorise) */
-    float *power;           /* SHADE_POWER + 2 entries                   */
-    double power_of;        /* the shininess power[] holds, or -1        */
-    shade_frame frame;      /* the current view's constants              */
+    float *normal[3];  /* x, y, z of the SHADE_NO_NORMAL grid-point
+                          unit normals (apart, so loops vectorise) */
+    float *power;      /* SHADE_POWER + 2 entries                   */
+    double power_of;   /* the shininess power[] holds, or -1        */
+    shade_frame frame; /* the current view's constants              */
 } shader;
 
 sw_status shader_init(sw_context *ctx, shader *sh);
@@ -101,8 +101,7 @@ void shader_free(sw_context *ctx, shader *sh);
  * normal facing away from the viewer is flipped. With shading off every
  * entry is (1, 0).
  */
-void shader_prepare(shader *sh, const sw_render_options *opts,
-                    const double to_eye[3][3]);
+void shader_prepare(shader *sh, const sw_render_options *opts, const double to_eye[3][3]);
 void shader_fill(const shader *sh, shade_entry *table, uint32_t first, uint32_t count,
                  sw_isa isa);
 

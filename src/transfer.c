@@ -72,8 +72,7 @@ static size_t curve_upper(const tf_curve *c, double x)
 static void curve_insert(tf_curve *c, const tf_point *p)
 {
     size_t at = curve_upper(c, p->x);
-    memmove(c->points + at + 1, c->points + at,
-            (c->count - at) * sizeof(*c->points));
+    memmove(c->points + at + 1, c->points + at, (c->count - at) * sizeof(*c->points));
     c->points[at] = *p;
     c->count++;
 }
@@ -93,8 +92,7 @@ static void curve_free(sw_context *ctx, tf_curve *c)
     c->count = c->capacity = 0;
 }
 
-static void curve_eval(const tf_curve *c, double x, int n, const double *dflt,
-                       double *out)
+static void curve_eval(const tf_curve *c, double x, int n, const double *dflt, double *out)
 {
     size_t i;
     const tf_point *a, *b;
@@ -149,7 +147,10 @@ void sw_transfer_destroy(sw_transfer *tf)
     ctx_free(tf->ctx, tf);
 }
 
-static int unit(double v) { return v >= 0.0 && v <= 1.0; }
+static int unit(double v)
+{
+    return v >= 0.0 && v <= 1.0;
+}
 
 /* The range checks, shared by the add functions and the parser; returns
    a message or NULL. */
@@ -189,34 +190,29 @@ sw_status sw_transfer_add_opacity(sw_transfer *tf, double value, double alpha)
     if (tf == NULL)
         return SW_ERR_INVALID;
     if ((why = check_opacity(value, alpha)) != NULL)
-        return ctx_fail(tf->ctx, SW_ERR_INVALID, "opacity %g %g: %s", value,
-                        alpha, why);
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "opacity %g %g: %s", value, alpha, why);
     return curve_add(tf->ctx, &tf->opacity, &p);
 }
 
-sw_status sw_transfer_add_color(sw_transfer *tf, double value, double r,
-                                double g, double b)
+sw_status sw_transfer_add_color(sw_transfer *tf, double value, double r, double g, double b)
 {
     tf_point p = {value, {r, g, b}};
     const char *why;
     if (tf == NULL)
         return SW_ERR_INVALID;
     if ((why = check_color(value, p.y)) != NULL)
-        return ctx_fail(tf->ctx, SW_ERR_INVALID, "color %g %g %g %g: %s", value,
-                        r, g, b, why);
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "color %g %g %g %g: %s", value, r, g, b, why);
     return curve_add(tf->ctx, &tf->color, &p);
 }
 
-sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude,
-                                   double factor)
+sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude, double factor)
 {
     tf_point p = {magnitude, {factor, 0, 0}};
     const char *why;
     if (tf == NULL)
         return SW_ERR_INVALID;
     if ((why = check_gradient(magnitude, factor)) != NULL)
-        return ctx_fail(tf->ctx, SW_ERR_INVALID, "gradient %g %g: %s", magnitude,
-                        factor, why);
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "gradient %g %g: %s", magnitude, factor, why);
     return curve_add(tf->ctx, &tf->gradient, &p);
 }
 
@@ -240,8 +236,7 @@ double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude)
     return f;
 }
 
-void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
-                        size_t *gradient)
+void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color, size_t *gradient)
 {
     if (tf == NULL)
         return;
@@ -283,7 +278,8 @@ sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha)
     if (!isfinite(lo) || !isfinite(hi) || lo > hi || !unit(alpha))
         return ctx_fail(tf->ctx, SW_ERR_INVALID,
                         "ramp %g..%g alpha %g: needs finite lo <= hi and alpha "
-                        "in [0,1]", lo, hi, alpha);
+                        "in [0,1]",
+                        lo, hi, alpha);
     return transfer_merge(tf, src);
 }
 
@@ -296,23 +292,22 @@ sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha)
  */
 sw_status sw_transfer_demo(sw_transfer *tf)
 {
-    static const char rules[] =
-        "opacity  70 0.0\n"
-        "opacity  92 0.15\n"
-        "opacity 112 0.15\n"
-        "opacity 135 0.0\n"
-        "opacity 165 0.0\n"
-        "opacity 192 0.9\n"
-        "opacity 212 0.9\n"
-        "opacity 232 0.5\n"
-        "opacity 246 1.0\n"
-        /* linear colours (PNG output is sRGB-encoded): a warm amber
-           shell, a pale steel-blue knot, a red core */
-        "color    80 0.80 0.36 0.14\n"
-        "color   130 0.72 0.30 0.12\n"
-        "color   170 0.30 0.45 0.80\n"
-        "color   222 0.42 0.55 0.85\n"
-        "color   240 0.85 0.03 0.02\n";
+    static const char rules[] = "opacity  70 0.0\n"
+                                "opacity  92 0.15\n"
+                                "opacity 112 0.15\n"
+                                "opacity 135 0.0\n"
+                                "opacity 165 0.0\n"
+                                "opacity 192 0.9\n"
+                                "opacity 212 0.9\n"
+                                "opacity 232 0.5\n"
+                                "opacity 246 1.0\n"
+                                /* linear colours (PNG output is sRGB-encoded): a warm amber
+                                   shell, a pale steel-blue knot, a red core */
+                                "color    80 0.80 0.36 0.14\n"
+                                "color   130 0.72 0.30 0.12\n"
+                                "color   170 0.30 0.45 0.80\n"
+                                "color   222 0.42 0.55 0.85\n"
+                                "color   240 0.85 0.03 0.02\n";
     if (tf == NULL)
         return SW_ERR_INVALID;
     return sw_transfer_parse(tf, rules, sizeof(rules) - 1, "demo transfer function");
@@ -320,8 +315,8 @@ sw_status sw_transfer_demo(sw_transfer *tf)
 
 /* ---- the text format -------------------------------------------------- */
 
-#define TF_MAX_TOKENS 6    /* a keyword and up to four numbers, plus one   */
-#define TF_TOKEN_CHARS 64  /* longer than any sensible number              */
+#define TF_MAX_TOKENS 6   /* a keyword and up to four numbers, plus one   */
+#define TF_TOKEN_CHARS 64 /* longer than any sensible number              */
 
 typedef struct tf_token {
     const char *s;
@@ -353,43 +348,40 @@ static const char *token_show(const tf_token *t, char buf[TF_TOKEN_CHARS])
     return buf;
 }
 
-static sw_status parse_number(tf_parser *p, const tf_token *t, const char *what,
-                              double *out)
+static sw_status parse_number(tf_parser *p, const tf_token *t, const char *what, double *out)
 {
     char buf[TF_TOKEN_CHARS];
     char *end;
     double v;
 
     if (t->len >= TF_TOKEN_CHARS)
-        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%.20s...' is too long",
-                        p->name, p->line, what, t->s);
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%.20s...' is too long", p->name,
+                        p->line, what, t->s);
     token_show(t, buf);
     errno = 0;
     v = strtod(buf, &end);
     if (end == buf || *end != '\0')
-        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not a number",
-                        p->name, p->line, what, buf);
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not a number", p->name,
+                        p->line, what, buf);
     /* ERANGE on underflow is harmless (the value is 0 or tiny); on overflow
        the value is infinite and caught here. */
     if (!isfinite(v))
-        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not finite",
-                        p->name, p->line, what, buf);
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not finite", p->name,
+                        p->line, what, buf);
     *out = v;
     return SW_OK;
 }
 
-static sw_status parse_unit(tf_parser *p, const tf_token *t, const char *what,
-                            double *out)
+static sw_status parse_unit(tf_parser *p, const tf_token *t, const char *what, double *out)
 {
     sw_status st = parse_number(p, t, what, out);
     if (st == SW_OK && !unit(*out))
-        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s %g is outside [0,1]",
-                        p->name, p->line, what, *out);
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s %g is outside [0,1]", p->name,
+                        p->line, what, *out);
     return st;
 }
 
-static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok,
-                            tf_curve dst[3])
+static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok, tf_curve dst[3])
 {
     char buf[TF_TOKEN_CHARS];
     tf_point pt = {0, {0, 0, 0}};
@@ -411,8 +403,8 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok,
     if (ntok - 1 != want) {
         /* ntok stops counting at TF_MAX_TOKENS: "found 5 or more" */
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                        "%s:%zu: expected %zu numbers after '%s', found %zu%s",
-                        p->name, p->line, want, token_show(&tok[0], buf), ntok - 1,
+                        "%s:%zu: expected %zu numbers after '%s', found %zu%s", p->name,
+                        p->line, want, token_show(&tok[0], buf), ntok - 1,
                         ntok == TF_MAX_TOKENS ? " or more" : "");
     }
     switch (which) {
@@ -432,9 +424,8 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok,
         if ((st = parse_number(p, &tok[1], "gradient magnitude", &pt.x)) != SW_OK)
             return st;
         if (pt.x < 0)
-            return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                            "%s:%zu: gradient magnitude %g is negative", p->name,
-                            p->line, pt.x);
+            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: gradient magnitude %g is negative",
+                            p->name, p->line, pt.x);
         if ((st = parse_unit(p, &tok[2], "gradient factor", &pt.y[0])) != SW_OK)
             return st;
         break;
@@ -443,8 +434,7 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok,
     return st;
 }
 
-sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len,
-                            const char *name)
+sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const char *name)
 {
     tf_curve tmp[3] = {{NULL, 0, 0}, {NULL, 0, 0}, {NULL, 0, 0}};
     tf_parser p;
@@ -474,8 +464,7 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len,
                 tok[ntok].s = text + i;
                 tok[ntok].len = 0;
             }
-            while (i < len && text[i] != '\n' && text[i] != '#' &&
-                   !is_space(text[i])) {
+            while (i < len && text[i] != '\n' && text[i] != '#' && !is_space(text[i])) {
                 if (ntok < TF_MAX_TOKENS)
                     tok[ntok].len++;
                 i++;
@@ -510,8 +499,7 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
         return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_load: NULL path");
     f = fopen(path, "rb");
     if (f == NULL)
-        return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                        strerror(errno));
+        return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
     /* Read to the end rather than trusting the size, so that pipes work;
        the buffer grows to one byte past the limit to detect a large file. */
     for (;;) {
@@ -522,7 +510,8 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
             if (ncap == cap) {
                 st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
                               "%s: transfer function file is over the limit of "
-                              "%zu bytes", path, TF_MAX_FILE_BYTES);
+                              "%zu bytes",
+                              path, TF_MAX_FILE_BYTES);
                 break;
             }
             grown = ctx_alloc(tf->ctx, ncap);
@@ -540,8 +529,7 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
         len += got;
         if (got == 0 || len < cap) {
             if (ferror(f))
-                st = ctx_fail(tf->ctx, SW_ERR_IO, "%s: read failed: %s", path,
-                              strerror(errno));
+                st = ctx_fail(tf->ctx, SW_ERR_IO, "%s: read failed: %s", path, strerror(errno));
             else if (!feof(f))
                 continue;
             break;
@@ -550,8 +538,8 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
     fclose(f);
     if (st == SW_OK && len > TF_MAX_FILE_BYTES)
         st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
-                      "%s: transfer function file is over the limit of %zu bytes",
-                      path, TF_MAX_FILE_BYTES);
+                      "%s: transfer function file is over the limit of %zu bytes", path,
+                      TF_MAX_FILE_BYTES);
     if (st == SW_OK)
         st = sw_transfer_parse(tf, buf, len, path);
     ctx_free(tf->ctx, buf);

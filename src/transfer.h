@@ -8,8 +8,8 @@
 #include "context.h"
 
 typedef struct tf_point {
-    double x;       /* data value (or gradient magnitude)  */
-    double y[3];    /* alpha | r,g,b | factor, unused zero */
+    double x;    /* data value (or gradient magnitude)  */
+    double y[3]; /* alpha | r,g,b | factor, unused zero */
 } tf_point;
 
 typedef struct tf_curve {

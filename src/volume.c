@@ -33,9 +33,8 @@ static const struct {
     const char *name;
     size_t size;
 } scalar_info[] = {
-    [SW_UINT8] = {"uint8", 1},     [SW_INT8] = {"int8", 1},
-    [SW_UINT16] = {"uint16", 2},   [SW_INT16] = {"int16", 2},
-    [SW_UINT32] = {"uint32", 4},   [SW_INT32] = {"int32", 4},
+    [SW_UINT8] = {"uint8", 1},     [SW_INT8] = {"int8", 1},       [SW_UINT16] = {"uint16", 2},
+    [SW_INT16] = {"int16", 2},     [SW_UINT32] = {"uint32", 4},   [SW_INT32] = {"int32", 4},
     [SW_FLOAT32] = {"float32", 4}, [SW_FLOAT64] = {"float64", 8},
 };
 
@@ -83,8 +82,8 @@ void sw_volume_desc_init(sw_volume_desc *desc)
     desc->spacing[0] = desc->spacing[1] = desc->spacing[2] = 1.0;
 }
 
-sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
-                            const char *name, size_t *voxels, size_t *bytes)
+sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char *name,
+                            size_t *voxels, size_t *bytes)
 {
     static const char axis[3] = {'x', 'y', 'z'};
     uint64_t limit = d->max_voxels ? d->max_voxels : SW_DEFAULT_MAX_VOXELS;
@@ -93,16 +92,14 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
     int i;
 
     if (tsize == 0)
-        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown scalar type %d",
-                        name, (int)d->type);
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown scalar type %d", name, (int)d->type);
     if (d->endian != SW_LITTLE_ENDIAN && d->endian != SW_BIG_ENDIAN)
-        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown byte order %d", name,
-                        (int)d->endian);
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: unknown byte order %d", name, (int)d->endian);
     for (i = 0; i < 3; i++) {
         if (d->dims[i] == 0)
             return ctx_fail(ctx, SW_ERR_INVALID,
-                            "%s: dimension %c is 0 (dims must be set, 1..%u)",
-                            name, axis[i], SW_MAX_DIM);
+                            "%s: dimension %c is 0 (dims must be set, 1..%u)", name, axis[i],
+                            SW_MAX_DIM);
         if (d->dims[i] > SW_MAX_DIM)
             return ctx_fail(ctx, SW_ERR_LIMIT,
                             "%s: dimension %c is %u, above the limit of %u "
@@ -110,8 +107,8 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
                             name, axis[i], (unsigned)d->dims[i], SW_MAX_DIM);
         if (!(isfinite(d->spacing[i]) && d->spacing[i] > 0))
             return ctx_fail(ctx, SW_ERR_INVALID,
-                            "%s: spacing %c is %g (must be finite and > 0)",
-                            name, axis[i], d->spacing[i]);
+                            "%s: spacing %c is %g (must be finite and > 0)", name, axis[i],
+                            d->spacing[i]);
         /* 3 * 15 bits cannot overflow 64 bits, but say so in code. */
         if (!checked_mul_u64(n, d->dims[i], &n))
             return ctx_fail(ctx, SW_ERR_LIMIT, "%s: voxel count overflows", name);
@@ -120,9 +117,8 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
         return ctx_fail(ctx, SW_ERR_LIMIT,
                         "%s: %ux%ux%u is %llu voxels, above the limit of %llu "
                         "(max_voxels)",
-                        name, (unsigned)d->dims[0], (unsigned)d->dims[1],
-                        (unsigned)d->dims[2], (unsigned long long)n,
-                        (unsigned long long)limit);
+                        name, (unsigned)d->dims[0], (unsigned)d->dims[1], (unsigned)d->dims[2],
+                        (unsigned long long)n, (unsigned long long)limit);
     if (!checked_mul_u64(n, tsize, &nbytes) || n > SIZE_MAX || nbytes > SIZE_MAX)
         return ctx_fail(ctx, SW_ERR_LIMIT,
                         "%s: %llu voxels of %s do not fit in memory on this "
@@ -164,23 +160,23 @@ static void swap_bytes(uint8_t *p, size_t count, size_t size)
 /* Find the sample range; a float sample that is NaN or infinite has no
    place on a transfer function's axis and is refused with its position. */
 /* The first voxel of a float volume that is not finite, or n. */
-#define SW_FIRST_NONFINITE(T)                                                     \
-    do {                                                                          \
-        const T *in = (const T *)v->samples;                                      \
-        for (i = 0; i < n && isfinite(in[i]); i++)                                \
-            ;                                                                     \
+#define SW_FIRST_NONFINITE(T)                                                                  \
+    do {                                                                                       \
+        const T *in = (const T *)v->samples;                                                   \
+        for (i = 0; i < n && isfinite(in[i]); i++)                                             \
+            ;                                                                                  \
     } while (0)
 /* min and max of a typed array, as two plain loops the compiler vectorises */
-#define SW_MIN_MAX(T)                                                             \
-    do {                                                                          \
-        const T *in = (const T *)v->samples;                                      \
-        T a = in[0], b = in[0];                                                   \
-        for (i = 1; i < n; i++) {                                                 \
-            a = in[i] < a ? in[i] : a;                                            \
-            b = in[i] > b ? in[i] : b;                                            \
-        }                                                                         \
-        lo = (double)a;                                                           \
-        hi = (double)b;                                                           \
+#define SW_MIN_MAX(T)                                                                          \
+    do {                                                                                       \
+        const T *in = (const T *)v->samples;                                                   \
+        T a = in[0], b = in[0];                                                                \
+        for (i = 1; i < n; i++) {                                                              \
+            a = in[i] < a ? in[i] : a;                                                         \
+            b = in[i] > b ? in[i] : b;                                                         \
+        }                                                                                      \
+        lo = (double)a;                                                                        \
+        hi = (double)b;                                                                        \
     } while (0)
 
 /* The range of the samples (v->min, v->max); float volumes must be finite
@@ -202,14 +198,30 @@ static sw_status volume_scan(sw_volume *v, const char *name)
                         isnan(x) ? "NaN" : "infinite");
     }
     switch (v->desc.type) {
-    case SW_UINT8: SW_MIN_MAX(uint8_t); break;
-    case SW_INT8: SW_MIN_MAX(int8_t); break;
-    case SW_UINT16: SW_MIN_MAX(uint16_t); break;
-    case SW_INT16: SW_MIN_MAX(int16_t); break;
-    case SW_UINT32: SW_MIN_MAX(uint32_t); break;
-    case SW_INT32: SW_MIN_MAX(int32_t); break;
-    case SW_FLOAT32: SW_MIN_MAX(float); break;
-    case SW_FLOAT64: SW_MIN_MAX(double); break;
+    case SW_UINT8:
+        SW_MIN_MAX(uint8_t);
+        break;
+    case SW_INT8:
+        SW_MIN_MAX(int8_t);
+        break;
+    case SW_UINT16:
+        SW_MIN_MAX(uint16_t);
+        break;
+    case SW_INT16:
+        SW_MIN_MAX(int16_t);
+        break;
+    case SW_UINT32:
+        SW_MIN_MAX(uint32_t);
+        break;
+    case SW_INT32:
+        SW_MIN_MAX(int32_t);
+        break;
+    case SW_FLOAT32:
+        SW_MIN_MAX(float);
+        break;
+    case SW_FLOAT64:
+        SW_MIN_MAX(double);
+        break;
     }
     v->min = lo;
     v->max = hi;
@@ -219,8 +231,8 @@ static sw_status volume_scan(sw_volume *v, const char *name)
 #undef SW_MIN_MAX
 
 /* A volume with room for its samples, which the caller fills. */
-static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc,
-                            const char *name, sw_volume **out)
+static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc, const char *name,
+                            sw_volume **out)
 {
     size_t voxels, bytes;
     sw_volume *v;
@@ -244,8 +256,8 @@ static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc,
 
 /* ---- raw files -------------------------------------------------------- */
 
-static sw_status read_fully(sw_context *ctx, FILE *f, const char *path,
-                            uint8_t *dst, size_t bytes)
+static sw_status read_fully(sw_context *ctx, FILE *f, const char *path, uint8_t *dst,
+                            size_t bytes)
 {
     size_t done = 0, got, chunk;
     while (done < bytes) {
@@ -256,8 +268,8 @@ static sw_status read_fully(sw_context *ctx, FILE *f, const char *path,
         if (got < chunk) {
             if (ferror(f))
                 return ctx_fail(ctx, SW_ERR_IO,
-                                "%s: read failed after %zu of %zu sample bytes: %s",
-                                path, done, bytes, strerror(errno));
+                                "%s: read failed after %zu of %zu sample bytes: %s", path, done,
+                                bytes, strerror(errno));
             return ctx_fail(ctx, SW_ERR_IO,
                             "%s: file ended after %zu of %zu sample bytes "
                             "(did it shrink while being read?)",
@@ -268,19 +280,17 @@ static sw_status read_fully(sw_context *ctx, FILE *f, const char *path,
 }
 
 /* The file's size against the description, before anything is allocated;
-   *first is where the samples (raw) or the compressed stream (gzip) start. */
-static sw_status check_file_size(sw_context *ctx, const char *path,
-                                 const sw_volume_desc *desc,
-                                 const volume_source *src, size_t bytes,
-                                 uint64_t actual, uint64_t *first)
+ *first is where the samples (raw) or the compressed stream (gzip) start. */
+static sw_status check_file_size(sw_context *ctx, const char *path, const sw_volume_desc *desc,
+                                 const volume_source *src, size_t bytes, uint64_t actual,
+                                 uint64_t *first)
 {
     uint64_t expected, before;
     const char *hint = src->hint != NULL ? src->hint : "the header";
 
     if (!checked_add_u64(src->start, src->skip, &before) ||
         !checked_add_u64(before, bytes, &expected))
-        return ctx_fail(ctx, SW_ERR_LIMIT,
-                        "%s: header bytes %llu plus samples overflow", path,
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: header bytes %llu plus samples overflow", path,
                         (unsigned long long)src->start);
     if (src->gzip) {
         uint64_t packed, most;
@@ -288,8 +298,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path,
             return ctx_fail(ctx, SW_ERR_FORMAT,
                             "%s: file is %llu bytes, but its compressed data "
                             "should start at byte %llu (truncated file?)",
-                            path, (unsigned long long)actual,
-                            (unsigned long long)src->start);
+                            path, (unsigned long long)actual, (unsigned long long)src->start);
         packed = actual - src->start;
         if (!checked_mul_u64(packed, GZIP_MAX_RATIO, &most))
             most = UINT64_MAX;
@@ -299,10 +308,9 @@ static sw_status check_file_size(sw_context *ctx, const char *path,
                             "of %ux%ux%u %s voxels that %s describes (truncated "
                             "file?)",
                             path, (unsigned long long)packed,
-                            (unsigned long long)(src->skip + bytes),
-                            (unsigned)desc->dims[0], (unsigned)desc->dims[1],
-                            (unsigned)desc->dims[2], sw_scalar_name(desc->type),
-                            hint);
+                            (unsigned long long)(src->skip + bytes), (unsigned)desc->dims[0],
+                            (unsigned)desc->dims[1], (unsigned)desc->dims[2],
+                            sw_scalar_name(desc->type), hint);
         *first = src->start;
         return SW_OK;
     }
@@ -315,10 +323,9 @@ static sw_status check_file_size(sw_context *ctx, const char *path,
                             "%s: file is %llu bytes but %ux%ux%u %s voxels after "
                             "a %llu-byte header need at least %llu: %llu bytes "
                             "too short (check %s)",
-                            path, (unsigned long long)actual,
-                            (unsigned)desc->dims[0], (unsigned)desc->dims[1],
-                            (unsigned)desc->dims[2], sw_scalar_name(desc->type),
-                            (unsigned long long)src->start,
+                            path, (unsigned long long)actual, (unsigned)desc->dims[0],
+                            (unsigned)desc->dims[1], (unsigned)desc->dims[2],
+                            sw_scalar_name(desc->type), (unsigned long long)src->start,
                             (unsigned long long)expected,
                             (unsigned long long)(expected - actual), hint);
         *first = actual - bytes;
@@ -340,8 +347,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path,
     return SW_OK;
 }
 
-sw_status volume_load_source(sw_context *ctx, const char *path,
-                             const sw_volume_desc *desc,
+sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out)
 {
     size_t voxels, bytes, tsize;
@@ -358,8 +364,7 @@ sw_status volume_load_source(sw_context *ctx, const char *path,
 
     f = fopen(path, "rb");
     if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                        strerror(errno));
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
     if (fstat(fileno(f), &sb) != 0) {
         st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot stat: %s", path, strerror(errno));
         goto done;
@@ -367,8 +372,7 @@ sw_status volume_load_source(sw_context *ctx, const char *path,
     /* Only a regular file has a size to check against the description. */
     if (!S_ISREG(sb.st_mode)) {
         st = ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                      S_ISDIR(sb.st_mode) ? "is a directory"
-                                          : "not a regular file");
+                      S_ISDIR(sb.st_mode) ? "is a directory" : "not a regular file");
         goto done;
     }
     st = check_file_size(ctx, path, desc, src, bytes, (uint64_t)sb.st_size, &first);
@@ -376,8 +380,8 @@ sw_status volume_load_source(sw_context *ctx, const char *path,
         goto done;
     /* first <= st_size, so it fits off_t. */
     if (first > 0 && fseeko(f, (off_t)first, SEEK_SET) != 0) {
-        st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot skip %llu header bytes: %s",
-                      path, (unsigned long long)first, strerror(errno));
+        st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot skip %llu header bytes: %s", path,
+                      (unsigned long long)first, strerror(errno));
         goto done;
     }
 
@@ -405,8 +409,8 @@ done:
     return SW_OK;
 }
 
-sw_status sw_volume_load(sw_context *ctx, const char *path,
-                         const sw_volume_desc *desc, sw_volume **out)
+sw_status sw_volume_load(sw_context *ctx, const char *path, const sw_volume_desc *desc,
+                         sw_volume **out)
 {
     volume_source src;
 
@@ -420,8 +424,8 @@ sw_status sw_volume_load(sw_context *ctx, const char *path,
     return volume_load_source(ctx, path, desc, &src, out);
 }
 
-sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc,
-                           const void *samples, sw_volume **out)
+sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc, const void *samples,
+                           sw_volume **out)
 {
     sw_volume_desc d;
     sw_volume *v;
@@ -479,8 +483,8 @@ double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z
     return volume_value(vol, ((size_t)z * ny + y) * nx + x);
 }
 
-void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
-                         uint64_t *counts, size_t nbins)
+void sw_volume_histogram(const sw_volume *vol, double lo, double hi, uint64_t *counts,
+                         size_t nbins)
 {
     size_t n, i, b;
     double x, t;
@@ -501,8 +505,7 @@ void sw_volume_histogram(const sw_volume *vol, double lo, double hi,
     }
 }
 
-sw_status volume_rescale(sw_volume *v, double scale, double shift,
-                         const char *name)
+sw_status volume_rescale(sw_volume *v, double scale, double shift, const char *name)
 {
     sw_volume_desc d = v->desc;
     size_t n = volume_voxels(v), i;
@@ -513,8 +516,8 @@ sw_status volume_rescale(sw_volume *v, double scale, double shift,
         return SW_OK;
     if (!(isfinite(scale) && isfinite(shift) && scale != 0))
         return ctx_fail(v->ctx, SW_ERR_INVALID,
-                        "%s: scale %g and shift %g must be finite, scale not 0",
-                        name, scale, shift);
+                        "%s: scale %g and shift %g must be finite, scale not 0", name, scale,
+                        shift);
     /* Scaled values are fractions: float32 keeps 24 bits, enough for any
        16-bit scanner; float64 data stays float64. */
     d.type = v->desc.type == SW_FLOAT64 ? SW_FLOAT64 : SW_FLOAT32;

@@ -26,14 +26,22 @@ static inline size_t volume_voxels(const sw_volume *v)
 SW_INLINE double volume_sample_as(const void *samples, size_t i, sw_scalar_type t)
 {
     switch (t) {
-    case SW_UINT8: return ((const uint8_t *)samples)[i];
-    case SW_INT8: return ((const int8_t *)samples)[i];
-    case SW_UINT16: return ((const uint16_t *)samples)[i];
-    case SW_INT16: return ((const int16_t *)samples)[i];
-    case SW_UINT32: return ((const uint32_t *)samples)[i];
-    case SW_INT32: return ((const int32_t *)samples)[i];
-    case SW_FLOAT32: return ((const float *)samples)[i];
-    case SW_FLOAT64: return ((const double *)samples)[i];
+    case SW_UINT8:
+        return ((const uint8_t *)samples)[i];
+    case SW_INT8:
+        return ((const int8_t *)samples)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)samples)[i];
+    case SW_INT16:
+        return ((const int16_t *)samples)[i];
+    case SW_UINT32:
+        return ((const uint32_t *)samples)[i];
+    case SW_INT32:
+        return ((const int32_t *)samples)[i];
+    case SW_FLOAT32:
+        return ((const float *)samples)[i];
+    case SW_FLOAT64:
+        return ((const double *)samples)[i];
     }
     return 0.0;
 }
@@ -43,8 +51,8 @@ double volume_value(const sw_volume *v, size_t i);
 
 /* Check a description (dims, limits, spacing, type) and compute the
    sample count and byte count; records a detail message on failure. */
-sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d,
-                            const char *name, size_t *voxels, size_t *bytes);
+sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char *name,
+                            size_t *voxels, size_t *bytes);
 
 /* Where the samples are in a file (see sw_header_info): skip start bytes,
    decode (gzip or not), skip skip decoded bytes, then the samples, which
@@ -59,13 +67,11 @@ typedef struct volume_source {
 
 /* The one entry that reads samples: sizes checked against the file
    before any allocation, bytes swapped to host order, range scanned. */
-sw_status volume_load_source(sw_context *ctx, const char *path,
-                             const sw_volume_desc *desc,
+sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out);
 
 /* Replace the samples by stored * scale + shift, as float32 (float64 if
    they were float64). Nothing to do for 1 and 0. */
-sw_status volume_rescale(sw_volume *v, double scale, double shift,
-                         const char *name);
+sw_status volume_rescale(sw_volume *v, double scale, double shift, const char *name);
 
 #endif /* SW_VOLUME_H */

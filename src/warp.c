@@ -82,8 +82,8 @@ static inline float depth_at(const inter_image *img, int32_t u, int32_t v)
 
 static float sample_depth(const inter_image *img, int32_t u, int32_t v, float a, float b)
 {
-    const float z[4] = {depth_at(img, u, v), depth_at(img, u + 1, v),
-                        depth_at(img, u, v + 1), depth_at(img, u + 1, v + 1)};
+    const float z[4] = {depth_at(img, u, v), depth_at(img, u + 1, v), depth_at(img, u, v + 1),
+                        depth_at(img, u + 1, v + 1)};
     const float w[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
     int i, nearest = 0;
     if (isfinite(z[0]) && isfinite(z[1]) && isfinite(z[2]) && isfinite(z[3]))
@@ -95,8 +95,7 @@ static float sample_depth(const inter_image *img, int32_t u, int32_t v, float a,
 }
 
 /* Clip [*lo, *hi) to the x where a0 + da * (x + 1/2) lies in (amin, amax). */
-static void clip_range(double a0, double da, double amin, double amax, double *lo,
-                       double *hi)
+static void clip_range(double a0, double da, double amin, double amax, double *lo, double *hi)
 {
     if (da == 0.0) {
         double a = a0;
@@ -231,8 +230,8 @@ static inline v4f premultiplied_clamp(v4f c)
 /* The blend at (u, v), u, v > -radius, with or without bounds tests; also
    the nearest 2x2's corner and fractions, for the depth. */
 SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
-                    sw_warp_filter filter, int32_t *iu_out, int32_t *iv_out,
-                    float *a_out, float *b_out)
+                    sw_warp_filter filter, int32_t *iu_out, int32_t *iv_out, float *a_out,
+                    float *b_out)
 {
     /* u, v > -r: truncation after adding r is floor, without a call */
     const int32_t r = filter_radius(filter);
@@ -250,7 +249,8 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
             c = (v4f){acc[0], acc[1], acc[2], acc[3]};
         } else {
             const size_t w = img->w;
-            const v4f *p = (const v4f *)(const void *)img->rgba + (size_t)(iv - 1) * w + (iu - 1);
+            const v4f *p =
+                (const v4f *)(const void *)img->rgba + (size_t)(iv - 1) * w + (iu - 1);
             c = cubic_blend(p, w, wx, wy);
         }
         c = premultiplied_clamp(c);
@@ -263,8 +263,8 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
         c = (v4f){acc[0], acc[1], acc[2], acc[3]};
     } else {
         const v4f *p = (const v4f *)(const void *)img->rgba + (size_t)iv * img->w + iu;
-        c = p[0] * ((1 - a) * (1 - b)) + p[1] * (a * (1 - b)) +
-            p[img->w] * ((1 - a) * b) + p[img->w + 1] * (a * b);
+        c = p[0] * ((1 - a) * (1 - b)) + p[1] * (a * (1 - b)) + p[img->w] * ((1 - a) * b) +
+            p[img->w + 1] * (a * b);
     }
     *iu_out = iu;
     *iv_out = iv;
@@ -288,8 +288,8 @@ static inline int empty_footprint(const uint32_t *reach, double u, double v)
 
 /* Pixels [x0, x1) of a row that the intermediate image reaches. */
 SW_INLINE void warp_span(const warp_job *job, uint8_t *line, float *zline, uint32_t x0,
-                         uint32_t x1, double u0, double du, double v0, double dv,
-                         int checked, warp_format format, sw_warp_filter filter)
+                         uint32_t x1, double u0, double du, double v0, double dv, int checked,
+                         warp_format format, sw_warp_filter filter)
 {
     const warp_target *t = job->target;
     const inter_image *img = job->img;
@@ -332,7 +332,8 @@ static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_
 {
     uint32_t x;
     if (t->format == WARP_RGBA_FLOAT) {
-        memset((float *)(void *)line + 4 * (size_t)x0, 0, (size_t)(x1 - x0) * 4 * sizeof(float));
+        memset((float *)(void *)line + 4 * (size_t)x0, 0,
+               (size_t)(x1 - x0) * 4 * sizeof(float));
     } else {
         /* the background, 16 pixels of it at a time (a third of
            brainsmall's pixels at 256x256) */
@@ -350,9 +351,9 @@ static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_
 }
 
 /* The pixels [x0, x1) of a row, with the filter as a constant. */
-SW_INLINE void warp_spans(const warp_job *job, uint8_t *line, float *zline,
-                          const uint32_t x[4], double u0, double du, double v0, double dv,
-                          warp_format format, sw_warp_filter filter)
+SW_INLINE void warp_spans(const warp_job *job, uint8_t *line, float *zline, const uint32_t x[4],
+                          double u0, double du, double v0, double dv, warp_format format,
+                          sw_warp_filter filter)
 {
     warp_span(job, line, zline, x[0], x[1], u0, du, v0, dv, 1, format, filter);
     warp_span(job, line, zline, x[1], x[2], u0, du, v0, dv, 0, format, filter);
@@ -369,7 +370,7 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
 {
     const warp_target *t = job->target;
     const inter_image *img = job->img;
-    const double (*m)[3] = job->view->unwarp;
+    const double(*m)[3] = job->view->unwarp;
     const double r = filter_radius(t->filter);
     uint8_t *line = (uint8_t *)t->pixels + (size_t)y * t->stride;
     float *zline = t->depth ? t->depth + (size_t)y * t->depth_stride : NULL;
@@ -448,7 +449,10 @@ SW_INLINE void warp_rows_body(warp_job *job, unsigned thread)
             warp_row(job, y);
 }
 
-static void warp_rows(warp_job *job, unsigned thread) { warp_rows_body(job, thread); }
+static void warp_rows(warp_job *job, unsigned thread)
+{
+    warp_rows_body(job, thread);
+}
 
 SW_TARGET_V3 static void warp_rows_v3(warp_job *job, unsigned thread)
 {
@@ -474,17 +478,16 @@ static void warp_job_init(warp_job *job, const factor_view *view, const inter_im
                                         (target->height + WARP_ROW_CHUNK - 1) / WARP_ROW_CHUNK);
 }
 
-sw_status warp_frame(sw_context *ctx, const factor_view *view,
-                     const inter_image *img, const warp_target *target,
-                     unsigned nthreads)
+sw_status warp_frame(sw_context *ctx, const factor_view *view, const inter_image *img,
+                     const warp_target *target, unsigned nthreads)
 {
     warp_job job;
     warp_job_init(&job, view, img, target, nthreads);
     return parallel_run(ctx, nthreads, warp_worker, &job);
 }
 
-void warp_frame_pool(parallel_pool *pool, const factor_view *view,
-                     const inter_image *img, const warp_target *target)
+void warp_frame_pool(parallel_pool *pool, const factor_view *view, const inter_image *img,
+                     const warp_target *target)
 {
     warp_job job;
     warp_job_init(&job, view, img, target, parallel_pool_threads(pool));
@@ -542,8 +545,7 @@ static void blend_worker(void *arg, unsigned thread)
 }
 
 void warp_blend(parallel_pool *pool, const float *first, const float *second, float share,
-                const float *first_depth, const float *second_depth,
-                const warp_target *target)
+                const float *first_depth, const float *second_depth, const warp_target *target)
 {
     blend_job job;
     job.first = first;

@@ -16,19 +16,18 @@ typedef struct warp_target {
     warp_format format;
     uint32_t width, height;
     void *pixels;
-    size_t stride;            /* bytes between rows                       */
+    size_t stride; /* bytes between rows                       */
     float background[3];
-    float *depth;             /* or NULL; needs the intermediate depth     */
-    size_t depth_stride;      /* floats between rows                       */
+    float *depth;        /* or NULL; needs the intermediate depth     */
+    size_t depth_stride; /* floats between rows                       */
     sw_warp_filter filter;
-    sw_isa isa;               /* resolved: never SW_ISA_AUTO               */
+    sw_isa isa; /* resolved: never SW_ISA_AUTO               */
 } warp_target;
 
 /* Resample the intermediate image (opacities, after composite_frame) into
    the target by the view's affine warp, with the target's filter. */
-sw_status warp_frame(sw_context *ctx, const factor_view *view,
-                     const inter_image *img, const warp_target *target,
-                     unsigned nthreads);
+sw_status warp_frame(sw_context *ctx, const factor_view *view, const inter_image *img,
+                     const warp_target *target, unsigned nthreads);
 /* The same on a pool's threads. */
 void warp_frame_pool(struct parallel_pool *pool, const factor_view *view,
                      const inter_image *img, const warp_target *target);

@@ -14,19 +14,24 @@
 typedef struct ref_volume {
     uint32_t n[3];
     double spacing[3], unit;
-    double *sigma;   /* extinction per unit length of each voxel    */
-    double *scolor;  /* sigma * colour, 3 per voxel                  */
+    double *sigma;  /* extinction per unit length of each voxel    */
+    double *scolor; /* sigma * colour, 3 per voxel                  */
 } ref_volume;
 
-static double sample_value(const sw_volume *vol, const uint32_t n[3], long x, long y,
-                           long z)
+static double sample_value(const sw_volume *vol, const uint32_t n[3], long x, long y, long z)
 {
-    if (x < 0) x = 0;
-    if (y < 0) y = 0;
-    if (z < 0) z = 0;
-    if (x >= (long)n[0]) x = n[0] - 1;
-    if (y >= (long)n[1]) y = n[1] - 1;
-    if (z >= (long)n[2]) z = n[2] - 1;
+    if (x < 0)
+        x = 0;
+    if (y < 0)
+        y = 0;
+    if (z < 0)
+        z = 0;
+    if (x >= (long)n[0])
+        x = n[0] - 1;
+    if (y >= (long)n[1])
+        y = n[1] - 1;
+    if (z >= (long)n[2])
+        z = n[2] - 1;
     return sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z);
 }
 
@@ -53,10 +58,17 @@ static void gradient(const sw_volume *vol, const uint32_t n[3], long x, long y, 
         }
         lo[a] = p[a] - 1;
         hi[a] = p[a] + 1;
-        if (p[a] == 0) { lo[a] = 0; span = 1.0; }
-        if (p[a] == (long)n[a] - 1) { hi[a] = p[a]; span = 1.0; }
+        if (p[a] == 0) {
+            lo[a] = 0;
+            span = 1.0;
+        }
+        if (p[a] == (long)n[a] - 1) {
+            hi[a] = p[a];
+            span = 1.0;
+        }
         g[a] = (sample_value(vol, n, hi[0], hi[1], hi[2]) -
-                sample_value(vol, n, lo[0], lo[1], lo[2])) / span;
+                sample_value(vol, n, lo[0], lo[1], lo[2])) /
+               span;
     }
 }
 
@@ -114,8 +126,8 @@ static void rotation(const sw_view *v, double R[3][3])
         }
 }
 
-static int classify(const sw_volume *vol, const sw_transfer *tf,
-                    const sw_render_options *o, const double R[3][3], ref_volume *rv)
+static int classify(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+                    const double R[3][3], ref_volume *rv)
 {
     sw_volume_desc d;
     size_t count, i = 0;
@@ -135,9 +147,10 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
         return -1;
 
     for (l = 0; l < o->nlights; l++) {
-        double len = sqrt(o->lights[l][0] * o->lights[l][0] +
-                          o->lights[l][1] * o->lights[l][1] +
-                          o->lights[l][2] * o->lights[l][2]), hl;
+        double len =
+                   sqrt(o->lights[l][0] * o->lights[l][0] + o->lights[l][1] * o->lights[l][1] +
+                        o->lights[l][2] * o->lights[l][2]),
+               hl;
         int a;
         for (a = 0; a < 3; a++)
             light[l][a] = o->lights[l][a] / len;
@@ -154,12 +167,11 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
             for (x = 0; x < (long)d.dims[0]; x++, i++) {
                 double rgba[4], g[3], alpha, shade_d = 1.0, shade_s = 0.0;
                 int a;
-                sw_transfer_eval(tf, sw_volume_sample(vol, (uint32_t)x, (uint32_t)y,
-                                                      (uint32_t)z), rgba);
+                sw_transfer_eval(
+                    tf, sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z), rgba);
                 gradient(vol, rv->n, x, y, z, g);
-                alpha = rgba[3] *
-                        sw_transfer_gradient_factor(tf, sqrt(g[0] * g[0] + g[1] * g[1] +
-                                                             g[2] * g[2]));
+                alpha = rgba[3] * sw_transfer_gradient_factor(
+                                      tf, sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
                 if (!(alpha > o->min_opacity)) {
                     rv->sigma[i] = 0.0;
                     rv->scolor[3 * i] = rv->scolor[3 * i + 1] = rv->scolor[3 * i + 2] = 0.0;
@@ -185,8 +197,10 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                                 ne[a] = -ne[a];
                         shade_d = o->ambient;
                         for (l = 0; l < o->nlights; l++) {
-                            double nd = ne[0] * light[l][0] + ne[1] * light[l][1] + ne[2] * light[l][2];
-                            double nh = ne[0] * half[l][0] + ne[1] * half[l][1] + ne[2] * half[l][2];
+                            double nd =
+                                ne[0] * light[l][0] + ne[1] * light[l][1] + ne[2] * light[l][2];
+                            double nh =
+                                ne[0] * half[l][0] + ne[1] * half[l][1] + ne[2] * half[l][2];
                             if (nd > 0) {
                                 shade_d += o->diffuse * nd;
                                 if (nh > 0)
@@ -206,8 +220,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
 }
 
 /* Trilinear reconstruction at object index point p; voxels outside are empty. */
-static void reconstruct(const ref_volume *rv, const double p[3], double *sigma,
-                        double sc[3])
+static void reconstruct(const ref_volume *rv, const double p[3], double *sigma, double sc[3])
 {
     long b[3];
     double f[3];
@@ -240,9 +253,9 @@ static void reconstruct(const ref_volume *rv, const double p[3], double *sigma,
     }
 }
 
-int reference_render(const sw_volume *vol, const sw_transfer *tf,
-                     const sw_render_options *opts, const sw_view *view,
-                     uint32_t width, uint32_t height, double step, double *rgba)
+int reference_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *opts,
+                     const sw_view *view, uint32_t width, uint32_t height, double step,
+                     double *rgba)
 {
     ref_volume rv;
     double R[3][3], scale, diag = 0.0, c[3], h;
@@ -285,9 +298,15 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
                         t0 = 1e300;
                 } else {
                     double ta = (lo - o[a]) / dir[a], tb = (hi - o[a]) / dir[a];
-                    if (ta > tb) { double s = ta; ta = tb; tb = s; }
-                    if (ta > t0) t0 = ta;
-                    if (tb < t1) t1 = tb;
+                    if (ta > tb) {
+                        double s = ta;
+                        ta = tb;
+                        tb = s;
+                    }
+                    if (ta > t0)
+                        t0 = ta;
+                    if (tb < t1)
+                        t1 = tb;
                 }
             }
             for (t = t0 + 0.5 * h; t < t1; t += h) {
@@ -317,13 +336,14 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
 
 static uint8_t byte_of(double x)
 {
-    if (!(x > 0.0)) return 0;
-    if (x >= 1.0) return 255;
+    if (!(x > 0.0))
+        return 0;
+    if (x >= 1.0)
+        return 255;
     return (uint8_t)(x * 255.0 + 0.5);
 }
 
-void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3],
-                        uint8_t *out)
+void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3], uint8_t *out)
 {
     uint32_t i;
     for (i = 0; i < npixels; i++) {

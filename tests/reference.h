@@ -35,13 +35,12 @@ double reference_voxel_opacity_cap(const sw_render_options *opts);
  * used for each. No early termination. Writes premultiplied float RGBA,
  * 4 doubles a pixel. Returns 0 on success.
  */
-int reference_render(const sw_volume *vol, const sw_transfer *tf,
-                     const sw_render_options *opts, const sw_view *view,
-                     uint32_t width, uint32_t height, double step, double *rgba);
+int reference_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *opts,
+                     const sw_view *view, uint32_t width, uint32_t height, double step,
+                     double *rgba);
 
 /* Premultiplied float RGBA over a background, to 8-bit RGBA, as sw_render
    does. */
-void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3],
-                        uint8_t *out);
+void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3], uint8_t *out);
 
 #endif

@@ -63,8 +63,8 @@ static void assert_error(const result *r, int status, const char *want)
 {
     if (r->status != status || strncmp(r->err, "shearwarp: ", 11) != 0 ||
         strstr(r->err, want) == NULL || strchr(r->err, '\n') != strrchr(r->err, '\n'))
-        fail_msg("status %d (want %d), stderr \"%s\" (want \"%s\")", r->status,
-                 status, r->err, want);
+        fail_msg("status %d (want %d), stderr \"%s\" (want \"%s\")", r->status, status, r->err,
+                 want);
 }
 
 static int setup(void **state)
@@ -81,16 +81,47 @@ static int teardown(void **state)
 
 static void test_help_and_version(void **state)
 {
-    static const char *opts[] = {
-        "--dims", "--type", "--endian", "--header-bytes", "--spacing",
-        "--max-voxels", "--demo", "--tf", "--min-opacity", "--max-opacity",
-        "--composite", "--azimuth", "--elevation", "--roll", "--zoom", "--size",
-        "--shading", "--light", "--material", "--background", "--frames",
-        "--step", "--threads", "-o", "--stats", "--help", "--version",
-        "--turntable", "--axis", "--frame-range", "--quiet", "--bit-depth",
-        "--depth", "--depth-threshold", "--stats-per-frame", "--window",
-        "--level", "--allow-any-data-path", "--normals", "--axis-blend",
-        "shearwarp info"};
+    static const char *opts[] = {"--dims",
+                                 "--type",
+                                 "--endian",
+                                 "--header-bytes",
+                                 "--spacing",
+                                 "--max-voxels",
+                                 "--demo",
+                                 "--tf",
+                                 "--min-opacity",
+                                 "--max-opacity",
+                                 "--composite",
+                                 "--azimuth",
+                                 "--elevation",
+                                 "--roll",
+                                 "--zoom",
+                                 "--size",
+                                 "--shading",
+                                 "--light",
+                                 "--material",
+                                 "--background",
+                                 "--frames",
+                                 "--step",
+                                 "--threads",
+                                 "-o",
+                                 "--stats",
+                                 "--help",
+                                 "--version",
+                                 "--turntable",
+                                 "--axis",
+                                 "--frame-range",
+                                 "--quiet",
+                                 "--bit-depth",
+                                 "--depth",
+                                 "--depth-threshold",
+                                 "--stats-per-frame",
+                                 "--window",
+                                 "--level",
+                                 "--allow-any-data-path",
+                                 "--normals",
+                                 "--axis-blend",
+                                 "shearwarp info"};
     result r;
     size_t i;
     (void)state;
@@ -154,8 +185,8 @@ static void test_usage_errors(void **state)
     r = sw(raw, "--dims", "2x2x2", "--zoom", "0", "-o", out, NULL);
     assert_error(&r, 64, "--zoom");
     done(&r);
-    r = sw(raw, "--dims", "2x2x2", "--composite", "color-ruler", "--quality", "best", "-o",
-           out, NULL);
+    r = sw(raw, "--dims", "2x2x2", "--composite", "color-ruler", "--quality", "best", "-o", out,
+           NULL);
     assert_error(&r, 64, "--composite color-ruler");
     done(&r);
     r = sw(raw, "--dims", "2x2x2", "--zoom", "1.5x", "-o", out, NULL);
@@ -245,8 +276,7 @@ static void test_data_errors(void **state)
     assert_error(&r, 73, "no/dir/out.png");
     done(&r);
     /* a stats file that cannot be created stops before any image */
-    r = sw(raw, "--dims", "4x4x4", "-o", out, "--stats",
-           tu_path(dir, "no/dir/s.json"), NULL);
+    r = sw(raw, "--dims", "4x4x4", "-o", out, "--stats", tu_path(dir, "no/dir/s.json"), NULL);
     assert_error(&r, 73, "s.json");
     done(&r);
     assert_false(tu_exists(out));
@@ -305,10 +335,11 @@ static void check_png_size(const char *path, uint32_t w, uint32_t h)
 static void test_demo_and_stats(void **state)
 {
     static const char *keys[] = {
-        "\"classify_ms\":", "\"encode_ms\":", "\"render_ms\":[",
-        "\"render_ms_median\":", "\"voxels\":", "\"nontransparent_voxels\":",
-        "\"rle_bytes\":", "\"threads\":", "\"frames\":1,", "\"composite\":\"float\"",
-        "\"width\":96,", "\"height\":64,", "\"ruler_length\":", "\"isa\":\""};
+        "\"classify_ms\":",        "\"encode_ms\":", "\"render_ms\":[",
+        "\"render_ms_median\":",   "\"voxels\":",    "\"nontransparent_voxels\":",
+        "\"rle_bytes\":",          "\"threads\":",   "\"frames\":1,",
+        "\"composite\":\"float\"", "\"width\":96,",  "\"height\":64,",
+        "\"ruler_length\":",       "\"isa\":\""};
     const char *dir = *state;
     char out[1024], stats[1024];
     char *json;
@@ -316,8 +347,8 @@ static void test_demo_and_stats(void **state)
     size_t i;
 
     snprintf(out, sizeof(out), "%s", tu_path(dir, "demo.png"));
-    r = sw("--demo", "--size", "96x64", "--composite", "float", "-o", out,
-           "--stats", "-", NULL);
+    r = sw("--demo", "--size", "96x64", "--composite", "float", "-o", out, "--stats", "-",
+           NULL);
     assert_int_equal(r.status, 0);
     check_png_size(out, 96, 64);
     /* one JSON object, on one line */
@@ -436,8 +467,8 @@ static void test_demo_and_stats(void **state)
                NULL);
         assert_int_equal(r.status, 0);
         done(&r);
-        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0",
-               "--quality", "normal", "-o", other, NULL);
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0", "--quality",
+               "normal", "-o", other, NULL);
         assert_int_equal(r.status, 0);
         done(&r);
         assert_true(same_pixels(out, other));
@@ -446,8 +477,8 @@ static void test_demo_and_stats(void **state)
         assert_int_equal(r.status, 0);
         done(&r);
         assert_true(same_pixels(out, other));
-        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0",
-               "--quality", "fast", "-o", other, NULL);
+        r = sw("--demo", "--size", "48x40", "--azimuth", "44", "--elevation", "0", "--quality",
+               "fast", "-o", other, NULL);
         assert_int_equal(r.status, 0);
         done(&r);
         assert_false(same_pixels(out, other));
@@ -457,8 +488,8 @@ static void test_demo_and_stats(void **state)
     /* a turntable and a stats file */
     snprintf(out, sizeof(out), "%s", tu_path(dir, "f_%03d.png"));
     snprintf(stats, sizeof(stats), "%s", tu_path(dir, "s.json"));
-    r = sw("--demo", "--size", "40x30", "--frames", "3", "--step", "10", "-o", out,
-           "--stats", stats, "--threads", "1", NULL);
+    r = sw("--demo", "--size", "40x30", "--frames", "3", "--step", "10", "-o", out, "--stats",
+           stats, "--threads", "1", NULL);
     assert_int_equal(r.status, 0);
     done(&r);
     check_png_size(tu_path(dir, "f_000.png"), 40, 30);
@@ -483,9 +514,9 @@ static void test_demo_and_stats(void **state)
 
 static void test_frame_patterns(void **state)
 {
-    static const char *bad[] = {"f_%s.png", "f_%d_%d.png", "f.png", "f_%ld.png",
-                                "f_%.3d.png", "f_%n.png", "f_%%.png", "f_%x.png",
-                                "f_%"};
+    static const char *bad[] = {"f_%s.png",  "f_%d_%d.png", "f.png",
+                                "f_%ld.png", "f_%.3d.png",  "f_%n.png",
+                                "f_%%.png",  "f_%x.png",    "f_%"};
     const char *dir = *state;
     char out[1024];
     result r;
@@ -538,8 +569,7 @@ static void test_outputs(void **state)
 
     /* EXR by the extension, with depth and the metadata in its header */
     snprintf(exr, sizeof(exr), "%s", tu_path(dir, "d.EXR"));
-    r = sw("--demo", "--size", "32x24", "--depth", "--depth-threshold", "0.3", "-o",
-           exr, NULL);
+    r = sw("--demo", "--size", "32x24", "--depth", "--depth-threshold", "0.3", "-o", exr, NULL);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "");
     done(&r);
@@ -561,8 +591,8 @@ static void test_outputs(void **state)
     assert_true(contains(b, len, "sRGB"));
     assert_true(contains(b, len, "Command line"));
     free(b);
-    r = sw("--demo", "--size", "32x24", "--bit-depth", "16", "--background",
-           "transparent", "-o", png, NULL);
+    r = sw("--demo", "--size", "32x24", "--bit-depth", "16", "--background", "transparent",
+           "-o", png, NULL);
     assert_int_equal(r.status, 0);
     done(&r);
     b = read_bytes(png, &len);
@@ -656,8 +686,8 @@ static void test_output_errors(void **state)
         assert_int_equal(mkdir(blocked, 0755), 0); /* a folder where it goes */
         snprintf(pat, sizeof(pat), "%s/t_%%d.png", sub);
         snprintf(stats, sizeof(stats), "%s", tu_path(dir, "turn.json"));
-        r = sw("--demo", "--size", "24x16", "--turntable", "5", "-o", pat, "--stats",
-               stats, "--stats-per-frame", "--quiet", NULL);
+        r = sw("--demo", "--size", "24x16", "--turntable", "5", "-o", pat, "--stats", stats,
+               "--stats-per-frame", "--quiet", NULL);
         assert_error(&r, 73, "t_2.png");
         done(&r);
         snprintf(blocked, sizeof(blocked), "%s/t_0.png", sub);
@@ -764,8 +794,8 @@ static void test_terminated_leaves_no_temporary(void **state)
         assert_true(pid >= 0);
         if (pid == 0) {
             static char bin[4096];
-            char *argv[] = {bin,          "--demo", "--size", "256x256", "--turntable",
-                            "40",         "--quiet", "-o",    pat,       NULL};
+            char *argv[] = {bin,  "--demo",  "--size", "256x256", "--turntable",
+                            "40", "--quiet", "-o",     pat,       NULL};
             snprintf(bin, sizeof(bin), "%s", tu_build_path("shearwarp"));
             execv(bin, argv);
             _exit(127);
@@ -804,8 +834,8 @@ static void test_frame_range(void **state)
     result r;
 
     snprintf(pat, sizeof(pat), "%s", tu_path(dir, "t_%02d.png"));
-    r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o", pat,
-           "--quiet", NULL);
+    r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o", pat, "--quiet",
+           NULL);
     assert_int_equal(r.status, 0);
     done(&r);
     for (i = 0; i < 6; i++) {
@@ -815,8 +845,8 @@ static void test_frame_range(void **state)
         assert_int_equal(rename(from, whole[i]), 0);
     }
     for (i = 0; i < sizeof(pieces) / sizeof(pieces[0]); i++) {
-        r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o",
-               pat, "--frame-range", pieces[i], "--threads", i == 1 ? "1" : "3", NULL);
+        r = sw("--demo", "--size", "24x20", "--turntable", "6", "--axis", "x", "-o", pat,
+               "--frame-range", pieces[i], "--threads", i == 1 ? "1" : "3", NULL);
         assert_int_equal(r.status, 0);
         done(&r);
     }
@@ -833,8 +863,8 @@ static void test_frame_range(void **state)
         free(b);
     }
     /* and the axis matters: frame 1 about y is another picture */
-    r = sw("--demo", "--size", "24x20", "--turntable", "6", "-o", pat,
-           "--frame-range", "1:1", NULL);
+    r = sw("--demo", "--size", "24x20", "--turntable", "6", "-o", pat, "--frame-range", "1:1",
+           NULL);
     assert_int_equal(r.status, 0);
     done(&r);
     {
@@ -870,8 +900,8 @@ static void test_animation_messages(void **state)
     done(&r);
 
     /* --quiet: nothing at all; per-frame stats as JSON lines */
-    r = sw("--demo", "--size", "26x20", "--turntable", "3", "--frame-range", "1:",
-           "-o", pat, "--quiet", "--stats", "-", "--stats-per-frame", NULL);
+    r = sw("--demo", "--size", "26x20", "--turntable", "3", "--frame-range", "1:", "-o", pat,
+           "--quiet", "--stats", "-", "--stats-per-frame", NULL);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "");
     for (line = r.out; *line; line = strchr(line, '\n') + 1) {
@@ -920,8 +950,7 @@ static void test_input_formats(void **state)
     assert_non_null(strstr(r.out, "#"));
     done(&r);
 
-    r = sw(nrrd, "--window", "400", "--level", "40", "--size", "32x32", "-o", out,
-           NULL);
+    r = sw(nrrd, "--window", "400", "--level", "40", "--size", "32x32", "-o", out, NULL);
     assert_int_equal(r.status, 0);
     check_png_size(out, 32, 32);
     done(&r);
@@ -971,8 +1000,8 @@ static void test_real_mri(void **state)
     assert_non_null(strstr(r.out, "dims:      301 x 370 x 316"));
     assert_non_null(strstr(r.out, "NIfTI-1, gzip"));
     done(&r);
-    r = sw(colin, "--window", "60", "--level", "70", "--elevation", "90", "--size",
-           "64x64", "-o", out, NULL);
+    r = sw(colin, "--window", "60", "--level", "70", "--elevation", "90", "--size", "64x64",
+           "-o", out, NULL);
     assert_int_equal(r.status, 0);
     check_png_size(out, 64, 64);
     done(&r);

@@ -55,8 +55,9 @@ static void ray(const double *alpha, const float *rgb, uint32_t nm, const uint32
             exact[c] += rgb[3 * j + c] * T * o;
         T *= 1.0 - o;
         if (!done_c) {
-            const float *e = cr.table + ((size_t)((a + (1u << (cr.row_shift - 1))) >> cr.row_shift) *
-                                         nm + j) * 4;
+            const float *e =
+                cr.table +
+                ((size_t)((a + (1u << (cr.row_shift - 1))) >> cr.row_shift) * nm + j) * 4;
             for (c = 0; c < 4; c++)
                 col[c] += e[c];
             a += S;
@@ -68,8 +69,9 @@ static void ray(const double *alpha, const float *rgb, uint32_t nm, const uint32
             }
         }
         if (!done_t) {
-            float w = ruler_at_ticks(&r, b) *
-                      (S >= opaque ? 1.0f : (float)-expm1(-r.mark * ldexp(S, -(int)r.frac_bits)));
+            float w =
+                ruler_at_ticks(&r, b) *
+                (S >= opaque ? 1.0f : (float)-expm1(-r.mark * ldexp(S, -(int)r.frac_bits)));
             for (c = 0; c < 3; c++)
                 tr[c] += rgb[3 * j + c] * w;
             b += S;
@@ -116,8 +118,9 @@ static void test_long_rays_within_the_bound(void **state)
             rgb[3 * k + 2] = (float)(rand() / (double)RAND_MAX);
         }
         for (i = 0; i < N; i++)
-            m[i] = trial % 3 == 0 ? 0 : trial % 3 == 1 ? (uint32_t)rand() % NM
-                                                       : (i % 7 ? 0 : (uint32_t)rand() % NM);
+            m[i] = trial % 3 == 0   ? 0
+                   : trial % 3 == 1 ? (uint32_t)rand() % NM
+                                    : (i % 7 ? 0 : (uint32_t)rand() % NM);
         ray(alpha, rgb, NM, m, N, d, &ec, &et);
         if (ec > worst_c)
             worst_c = ec;
@@ -170,8 +173,8 @@ static diff compare(const uint8_t *a, const uint8_t *b, size_t n)
    agree and the paths differ by their arithmetic only. */
 static sw_volume *balls(uint32_t n, int scale)
 {
-    static const double b[3][4] = {{0.3, 0.35, 0.4, 0.18}, {0.72, 0.6, 0.45, 0.16},
-                                   {0.45, 0.75, 0.7, 0.12}};
+    static const double b[3][4] = {
+        {0.3, 0.35, 0.4, 0.18}, {0.72, 0.6, 0.45, 0.16}, {0.45, 0.75, 0.7, 0.12}};
     sw_volume_desc d;
     sw_volume *vol;
     uint8_t *data = calloc((size_t)n * n * n, 1);
@@ -268,9 +271,9 @@ static sw_transfer *balls_tf(void)
                                        "opacity 180 0.02\ncolor 60 1 0.5 0.2\n"
                                        "color 120 0.3 0.8 1\ncolor 180 0.9 0.9 0.3\n",
                                        strlen("opacity 0 0\nopacity 60 0.05\n"
-                                                               "opacity 120 0.3\nopacity 180 0.02\n"
-                                                               "color 60 1 0.5 0.2\ncolor 120 0.3 0.8 1\n"
-                                                               "color 180 0.9 0.9 0.3\n"),
+                                              "opacity 120 0.3\nopacity 180 0.02\n"
+                                              "color 60 1 0.5 0.2\ncolor 120 0.3 0.8 1\n"
+                                              "color 180 0.9 0.9 0.3\n"),
                                        "balls.tf"),
                      SW_OK);
     return tf;
@@ -531,5 +534,6 @@ int main(void)
         cmocka_unit_test(test_colour_ruler_and_quality_options),
         cmocka_unit_test(test_rulerdump_reads_back),
     };
-    return cmocka_run_group_tests_name("colorruler", tests, tu_context_setup, tu_context_teardown);
+    return cmocka_run_group_tests_name("colorruler", tests, tu_context_setup,
+                                       tu_context_teardown);
 }

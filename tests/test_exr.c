@@ -73,8 +73,7 @@ static void read_exr(const char *path, exr_image *img)
     for (i = 0; i < chl->num_channels; i++) {
         snprintf(img->names[i], sizeof(img->names[i]), "%s", chl->entries[i].name.str);
         assert_int_equal(chl->entries[i].pixel_type,
-                         strcmp(img->names[i], "Z") == 0 ? EXR_PIXEL_FLOAT
-                                                         : EXR_PIXEL_HALF);
+                         strcmp(img->names[i], "Z") == 0 ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF);
     }
     if (exr_attr_get_string(f, 0, "software", &len, &s) == EXR_ERR_SUCCESS)
         snprintf(img->software, sizeof(img->software), "%s", s);
@@ -110,8 +109,7 @@ static void read_exr(const char *path, exr_image *img)
             }
         }
         if (!started)
-            assert_int_equal(exr_decoding_choose_default_routines(f, 0, &dec),
-                             EXR_ERR_SUCCESS);
+            assert_int_equal(exr_decoding_choose_default_routines(f, 0, &dec), EXR_ERR_SUCCESS);
         started = 1;
         assert_int_equal(exr_decoding_run(f, 0, &dec), EXR_ERR_SUCCESS);
     }
@@ -163,9 +161,9 @@ static void test_roundtrip(void **state)
         for (x = 0; x < w; x++) {
             float *p = rgba + y * stride + 4 * x;
             float a = (float)((x + 3 * y) % 11) / 10.0f;
-            p[0] = a * (float)x / w;           /* premultiplied colour */
-            p[1] = a * 0.001f * (float)y;      /* small values        */
-            p[2] = x == 5 ? 1e5f : 3.75f * a;  /* HDR, and beyond half */
+            p[0] = a * (float)x / w;          /* premultiplied colour */
+            p[1] = a * 0.001f * (float)y;     /* small values        */
+            p[2] = x == 5 ? 1e5f : 3.75f * a; /* HDR, and beyond half */
             p[3] = a;
             depth[y * zstride + x] = (x + y) % 4 == 0 ? INFINITY : 0.37f * x + 1.1f * y;
         }
@@ -199,8 +197,7 @@ static void test_roundtrip(void **state)
             for (k = 0; k < 4; k++)
                 assert_half_of(img.rgba[(y * w + x) * 4 + k], rgba[y * stride + 4 * x + k]);
             /* Z is 32-bit float: exact, infinity included */
-            assert_true(memcmp(&img.z[y * w + x], &depth[y * zstride + x],
-                               sizeof(float)) == 0);
+            assert_true(memcmp(&img.z[y * w + x], &depth[y * zstride + x], sizeof(float)) == 0);
         }
     free_exr(&img);
 
@@ -216,17 +213,14 @@ static void test_roundtrip(void **state)
 
     /* bad strides and sizes are refused before any file is made */
     frame.rgba_stride = 4 * w - 1;
-    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL),
-                     SW_ERR_INVALID);
+    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL), SW_ERR_INVALID);
     frame.rgba_stride = stride;
     frame.depth = depth;
     frame.depth_stride = w - 1;
-    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL),
-                     SW_ERR_INVALID);
+    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL), SW_ERR_INVALID);
     frame.depth_stride = zstride;
     frame.width = 0;
-    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL),
-                     SW_ERR_INVALID);
+    assert_int_equal(sw_write_exr(ctx, tu_path(dir, "g.exr"), &frame, NULL), SW_ERR_INVALID);
     assert_int_equal(tu_count_entries(dir), 1);
     sw_context_destroy(ctx);
     free(rgba);
@@ -296,8 +290,7 @@ static void test_ball_depth(void **state)
         for (y = 0; y < N; y++)
             for (x = 0; x < N; x++)
                 vox[(z * N + y) * N + x] =
-                    (x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c) <=
-                            radius * radius
+                    (x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c) <= radius * radius
                         ? 200
                         : 0;
     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
@@ -327,8 +320,8 @@ static void test_ball_depth(void **state)
             assert_true(img.z[i] == depth[i] || (isinf(img.z[i]) && isinf(depth[i])));
         }
         if (!(fabs(img.z[(S / 2) * S + S / 2] - front) <= 1.0))
-            fail_msg("view %g,%g: centre depth %g, the ball's front is at %g",
-                     angles[a][0], angles[a][1], img.z[(S / 2) * S + S / 2], front);
+            fail_msg("view %g,%g: centre depth %g, the ball's front is at %g", angles[a][0],
+                     angles[a][1], img.z[(S / 2) * S + S / 2], front);
         /* the corners see nothing: +infinity, alpha 0 */
         assert_true(isinf(img.z[0]) && img.z[0] > 0);
         assert_true(img.rgba[3] == 0.0f);

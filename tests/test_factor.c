@@ -160,9 +160,10 @@ static void test_opacity_correction_distance(void **state)
     const double iso[3] = {1, 1, 1};
     (void)state;
     assert_float_equal(factor(0, 0, 0, dims, iso).sample_distance, 1.0, 1e-12);
-    assert_float_equal(factor(30, 0, 0, dims, iso).sample_distance, 1.0 / cos(3.14159265358979323846 / 6), 1e-12);
-    assert_float_equal(factor(45, 35.2643896827546, 0, dims, iso).sample_distance,
-                       sqrt(3.0), 1e-6);
+    assert_float_equal(factor(30, 0, 0, dims, iso).sample_distance,
+                       1.0 / cos(3.14159265358979323846 / 6), 1e-12);
+    assert_float_equal(factor(45, 35.2643896827546, 0, dims, iso).sample_distance, sqrt(3.0),
+                       1e-6);
     {
         const double thick[3] = {1, 1, 3};
         /* along z, slices are 3 units of the smallest spacing apart */

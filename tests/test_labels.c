@@ -13,14 +13,13 @@
 
 #include "testutil.h"
 
-static const char slicer[] =
-    "# Color table file GenericColors.txt\n"
-    "# 4 values\n"
-    "0 Background 0 0 0 0\n"
-    "\n"
-    "17 Left-Hippocampus 220 216 20 255   # a comment\r\n"
-    "\t2 bone 241 214 145 255\n"
-    "1000 ctx-lh-unknown 25 5 25 0";
+static const char slicer[] = "# Color table file GenericColors.txt\n"
+                             "# 4 values\n"
+                             "0 Background 0 0 0 0\n"
+                             "\n"
+                             "17 Left-Hippocampus 220 216 20 255   # a comment\r\n"
+                             "\t2 bone 241 214 145 255\n"
+                             "1000 ctx-lh-unknown 25 5 25 0";
 
 static void test_parse(void **state)
 {
@@ -87,8 +86,8 @@ static void test_errors(void **state)
         t = NULL;
         st = sw_labels_parse(ctx, bad[i].text, strlen(bad[i].text), "lut", &t);
         if (st != bad[i].st || strstr(sw_context_error(ctx), bad[i].msg) == NULL)
-            fail_msg("case %zu: status %d, \"%s\" (want \"%s\")", i, st,
-                     sw_context_error(ctx), bad[i].msg);
+            fail_msg("case %zu: status %d, \"%s\" (want \"%s\")", i, st, sw_context_error(ctx),
+                     bad[i].msg);
         assert_null(t);
     }
     /* a NUL byte, and text that does not end in NUL */

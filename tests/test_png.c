@@ -101,8 +101,14 @@ static void roundtrip(const char *dir, int with_alpha)
     sw_context_destroy(ctx);
 }
 
-static void test_rgb(void **state) { roundtrip(*state, 0); }
-static void test_rgba(void **state) { roundtrip(*state, 1); }
+static void test_rgb(void **state)
+{
+    roundtrip(*state, 0);
+}
+static void test_rgba(void **state)
+{
+    roundtrip(*state, 1);
+}
 
 static void test_replace_existing(void **state)
 {
@@ -446,8 +452,7 @@ static void test_frame_stream(void **state)
     /* a refusing receiver stops the encoding */
     m.len = 0;
     m.fail_after = 2;
-    assert_int_equal(sw_encode_png_frame(ctx, &frame, &o, &meta, mem_write, &m),
-                     SW_ERR_IO);
+    assert_int_equal(sw_encode_png_frame(ctx, &frame, &o, &meta, mem_write, &m), SW_ERR_IO);
     /* options out of range */
     o.bit_depth = 12;
     assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_ERR_INVALID);

@@ -116,8 +116,7 @@ static void test_thin_feature_exact(void **state)
 
 /* The largest relative error of the opacity against the thin shell's
    exact one (test_thin_shell_exact), over the pixels out to 0.7 R. */
-static double shell_error(sw_renderer *r, uint32_t n, double R, double alpha,
-                          uint32_t *checked)
+static double shell_error(sw_renderer *r, uint32_t n, double R, double alpha, uint32_t *checked)
 {
     enum { W = 96 };
     static float rgba[W * W * 4];
@@ -156,8 +155,8 @@ static void test_thin_shell_exact(void **state)
      * the value rounded to a whole number, which moves the shell by up to
      * 1/16 voxel from voxel to voxel and changes its slope between them by
      * up to 1/8: stated 5% (measured: 3.7% at worst, below 1% on most
-     * pixels; the colour ruler, which classifies the samples, 274%). Without the neighbourhood of classify.c's
-     * classify_near_bits (a voxel kept when its face neighbours crossed a
+     * pixels; the colour ruler, which classifies the samples, 274%). Without the neighbourhood
+     * of classify.c's classify_near_bits (a voxel kept when its face neighbours crossed a
      * visible class) segments lost their first sample: 254%.
      */
     enum { N = 48 };
@@ -175,8 +174,9 @@ static void test_thin_shell_exact(void **state)
             for (x = 0; x < N; x++) {
                 double rr = sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
                 double val = 128.0 + 8.0 * (R - rr);
-                data[((size_t)z * N + y) * N + x] =
-                    (uint8_t)(val < 0 ? 0 : val > 255 ? 255 : floor(val + 0.5));
+                data[((size_t)z * N + y) * N + x] = (uint8_t)(val < 0     ? 0
+                                                              : val > 255 ? 255
+                                                                          : floor(val + 0.5));
             }
     sw_volume_desc_init(&d);
     d.dims[0] = d.dims[1] = d.dims[2] = N;
@@ -265,7 +265,8 @@ static void test_thick_feature_exact(void **state)
         assert_int_equal(sw_render_float(col, &v, W, W, rgba, 4 * W), SW_OK);
         q = rgba[4 * ((W / 2) * W + W / 2) + 3];
         print_message("band at az %g el %g: exact %.4f, pre-integrated %.4f, colour ruler "
-                      "%.4f\n", az[i], el[i], exact, p, q);
+                      "%.4f\n",
+                      az[i], el[i], exact, p, q);
         assert_true(fabs(p - exact) <= 0.01 * exact);
     }
     sw_renderer_destroy(pre);

@@ -29,7 +29,7 @@ static void check_csv(const char *csv)
 
     assert_non_null(line);
     assert_true(strncmp(csv, "table,scene,view,renderer,metric,value\n", 39) == 0);
-    for (line++; *line; ) {
+    for (line++; *line;) {
         const char *end = strchr(line, '\n'), *comma = line, *metric = NULL;
         char field[64];
         double v;

@@ -53,9 +53,10 @@ static sw_volume *ball(uint32_t n, double r, double inside, const double spacing
    soft surfaces, for the shaded comparisons. */
 static sw_volume *blobs(uint32_t n)
 {
-    static const double centre[4][4] = {
-        {0.35, 0.40, 0.45, 220}, {0.65, 0.55, 0.40, 150},
-        {0.50, 0.30, 0.65, 100}, {0.45, 0.70, 0.60, 180}};
+    static const double centre[4][4] = {{0.35, 0.40, 0.45, 220},
+                                        {0.65, 0.55, 0.40, 150},
+                                        {0.50, 0.30, 0.65, 100},
+                                        {0.45, 0.70, 0.60, 180}};
     sw_volume_desc d;
     sw_volume *vol;
     uint8_t *data = malloc((size_t)n * n * n);
@@ -105,9 +106,9 @@ static sw_transfer *uniform_tf(double alpha)
 }
 
 typedef struct diff {
-    int max;       /* largest channel difference, in 1/255       */
-    int p99;       /* 99th percentile of the channel differences */
-    double mean;   /* mean absolute channel difference           */
+    int max;     /* largest channel difference, in 1/255       */
+    int p99;     /* 99th percentile of the channel differences */
+    double mean; /* mean absolute channel difference           */
 } diff;
 
 static diff compare(const uint8_t *a, const uint8_t *b, size_t npixels)
@@ -133,9 +134,8 @@ static diff compare(const uint8_t *a, const uint8_t *b, size_t npixels)
     return d;
 }
 
-static uint8_t *render(const sw_volume *vol, const sw_transfer *tf,
-                       const sw_render_options *o, double az, double el, uint32_t w,
-                       uint32_t h)
+static uint8_t *render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+                       double az, double el, uint32_t w, uint32_t h)
 {
     sw_renderer *r;
     sw_view v;
@@ -154,8 +154,8 @@ static uint8_t *render(const sw_volume *vol, const sw_transfer *tf,
 /* The float RGBA of a frame rendered with depth (the kernels' depth
    variants), 4 floats a pixel. */
 static float *render_with_depth(const sw_volume *vol, const sw_transfer *tf,
-                                const sw_render_options *o, double az, double el,
-                                uint32_t w, uint32_t h)
+                                const sw_render_options *o, double az, double el, uint32_t w,
+                                uint32_t h)
 {
     sw_renderer *r;
     sw_view v;
@@ -225,8 +225,8 @@ static void test_ruler_matches_float(void **state)
                         if (fabsf(fa[k] - fb[k]) > worst)
                             worst = fabsf(fa[k] - fb[k]);
                     print_message("ruler vs float with depth, supersample %u, slice samples "
-                                  "%u, shading %d: worst %.5f\n", quality[q][0],
-                                  quality[q][1], shading, worst);
+                                  "%u, shading %d: worst %.5f\n",
+                                  quality[q][0], quality[q][1], shading, worst);
                     assert_true(worst <= 1.0f / 255);
                     free(fa);
                     free(fb);
@@ -273,8 +273,7 @@ static const tolerance SHADED = {0.15, 3, 24};
 static const tolerance OPAQUE_EDGE = {0.6, 16, 40};
 
 static void check_reference(const sw_volume *vol, const sw_transfer *tf,
-                            const sw_render_options *o, double az, double el,
-                            tolerance tol)
+                            const sw_render_options *o, double az, double el, tolerance tol)
 {
     const uint32_t w = 96, h = 96;
     double *ref = malloc((size_t)w * h * 4 * sizeof(double));
@@ -738,8 +737,14 @@ static void quality_sweep(const char *what, void (*set)(sw_render_options *, uns
     sw_volume_destroy(vol);
 }
 
-static void set_slice_samples(sw_render_options *o, unsigned m) { o->slice_samples = m; }
-static void set_supersample(sw_render_options *o, unsigned s) { o->supersample = s; }
+static void set_slice_samples(sw_render_options *o, unsigned m)
+{
+    o->slice_samples = m;
+}
+static void set_supersample(sw_render_options *o, unsigned s)
+{
+    o->supersample = s;
+}
 
 static void test_interpolated_slices(void **state)
 {
@@ -827,8 +832,8 @@ static void test_auto_slice_samples(void **state)
             uint8_t *a = render(vol, tf, &o, 37.2, 0.0, w, h);
             uint8_t *b = render(vol, tf, &o1, 37.2, 0.0, w, h);
             diff d = compare(a, b, npix);
-            print_message("auto %s at 37.2 against one sample a slice: max %d\n",
-                          names[mode], d.max);
+            print_message("auto %s at 37.2 against one sample a slice: max %d\n", names[mode],
+                          d.max);
             assert_true(d.max <= 1);
             free(a);
             free(b);
@@ -1075,28 +1080,28 @@ static void test_writes_stay_in_the_image(void **state)
     sw_render_options_init(&o);
     assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
     for (ss = 1; ss <= 4; ss++) {
-    o.supersample = ss == 3 ? 1 : ss == 4 ? 3 : ss;
-    o.slice_samples = ss >= 3 ? 3 : 1;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
-    for (i = 0; i < sizeof(az) / sizeof(az[0]); i++)
-        for (j = 0; j < 4; j++)
-            for (k = 0; k < 4; k++) {
-                const uint32_t w = size[k][0], h = size[k][1];
-                const size_t stride = 4 * (size_t)w + 16;
-                uint8_t *img = malloc(stride * h);
-                sw_view v;
-                uint32_t y, g;
-                memset(img, 0xA5, stride * h);
-                sw_view_init(&v);
-                v.azimuth = az[i];
-                v.elevation = i % 3 == 0 ? 0.0 : 20.0;
-                v.zoom = zoom[j];
-                assert_int_equal(sw_render(r, &v, w, h, img, stride), SW_OK);
-                for (y = 0; y < h; y++)
-                    for (g = 0; g < 16; g++)
-                        assert_int_equal(img[y * stride + 4 * w + g], 0xA5);
-                free(img);
-            }
+        o.supersample = ss == 3 ? 1 : ss == 4 ? 3 : ss;
+        o.slice_samples = ss >= 3 ? 3 : 1;
+        assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+        for (i = 0; i < sizeof(az) / sizeof(az[0]); i++)
+            for (j = 0; j < 4; j++)
+                for (k = 0; k < 4; k++) {
+                    const uint32_t w = size[k][0], h = size[k][1];
+                    const size_t stride = 4 * (size_t)w + 16;
+                    uint8_t *img = malloc(stride * h);
+                    sw_view v;
+                    uint32_t y, g;
+                    memset(img, 0xA5, stride * h);
+                    sw_view_init(&v);
+                    v.azimuth = az[i];
+                    v.elevation = i % 3 == 0 ? 0.0 : 20.0;
+                    v.zoom = zoom[j];
+                    assert_int_equal(sw_render(r, &v, w, h, img, stride), SW_OK);
+                    for (y = 0; y < h; y++)
+                        for (g = 0; g < 16; g++)
+                            assert_int_equal(img[y * stride + 4 * w + g], 0xA5);
+                    free(img);
+                }
     }
     sw_renderer_destroy(r);
     sw_transfer_destroy(tf);
@@ -1114,8 +1119,8 @@ static void demo_scene(uint32_t n, sw_volume **vol, sw_transfer **tf)
 }
 
 /* The change between two views 0.02 degrees apart about az. */
-static diff step_change(const sw_volume *vol, const sw_transfer *tf,
-                        const sw_render_options *o, double az)
+static diff step_change(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+                        double az)
 {
     const uint32_t w = 96, h = 96;
     uint8_t *a = render(vol, tf, o, az - 0.01, 0, w, h);
@@ -1269,7 +1274,10 @@ static void test_axis_blend_float_and_threads(void **state)
 
 /* ---- random scenes ---------------------------------------------------------------- */
 
-static unsigned rnd(unsigned n) { return (unsigned)(rand() % (int)n); }
+static unsigned rnd(unsigned n)
+{
+    return (unsigned)(rand() % (int)n);
+}
 
 static void test_random_scenes(void **state)
 {
@@ -1295,9 +1303,9 @@ static void test_random_scenes(void **state)
         sw_render_options o;
         sw_renderer *r;
         for (i = 0; i < n; i++)
-            data[i] = kind == 0 ? (uint8_t)rnd(256)
-                    : kind == 1 ? (uint8_t)(rnd(10) < 3 ? 200 : 0)
-                                : (uint8_t)((i * 7) & 255);
+            data[i] = kind == 0   ? (uint8_t)rnd(256)
+                      : kind == 1 ? (uint8_t)(rnd(10) < 3 ? 200 : 0)
+                                  : (uint8_t)((i * 7) & 255);
         sw_volume_desc_init(&de);
         memcpy(de.dims, d, sizeof(d));
         de.spacing[0] = 0.5 + rnd(4) * 0.5;

@@ -35,9 +35,9 @@ static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scala
             for (x = 0; x < nx; x++, i++) {
                 uint8_t v;
                 if (y == 1)
-                    v = 0;                   /* an empty scanline along x */
+                    v = 0; /* an empty scanline along x */
                 else if (y == 2)
-                    v = 255;                 /* a full one */
+                    v = 255; /* a full one */
                 else if (rand() % 4 == 0)
                     v = (uint8_t)(rand() % 256);
                 else
@@ -67,7 +67,9 @@ static sw_volume *make_volume_of(uint32_t nx, uint32_t ny, uint32_t nz, sw_scala
         d.type = SW_FLOAT32;
     }
     assert_int_equal(sw_volume_create(ctx, &d,
-                                      wide ? (void *)wide : real ? (void *)real : (void *)data,
+                                      wide   ? (void *)wide
+                                      : real ? (void *)real
+                                             : (void *)data,
                                       &vol),
                      SW_OK);
     free(data);
@@ -424,8 +426,8 @@ static void test_clear_runs_skipped_exactly(void **state)
             size_t i;
             srand(77 + 7 * t + k);
             for (i = 0; i < n; i++) {
-                uint32_t cls = rand() % 100 < 85 ? (uint32_t)rand() % K
-                                                  : K + (uint32_t)rand() % (N - K);
+                uint32_t cls =
+                    rand() % 100 < 85 ? (uint32_t)rand() % K : K + (uint32_t)rand() % (N - K);
                 tu_put_sample(data + i * bytes, cases[t].type, SW_LITTLE_ENDIAN,
                               cls + cases[t].least);
             }
@@ -489,8 +491,8 @@ static void check_codes(const classified *c)
 {
     const uint32_t L = c->ruler.length;
     const double ratio = L < VOXEL_CODES ? 1.0
-                                        : pow((double)L / VOXEL_EXACT_CODES,
-                                              1.0 / (VOXEL_CODES - 1 - VOXEL_EXACT_CODES));
+                                         : pow((double)L / VOXEL_EXACT_CODES,
+                                               1.0 / (VOXEL_CODES - 1 - VOXEL_EXACT_CODES));
     double worst = 0.0;
     uint32_t s, k;
     assert_int_equal(c->code_step[VOXEL_CODES - 1], L);
@@ -581,9 +583,8 @@ static void test_interpolated_depths_give_exact_codes(void **state)
    keeps no colour: it reads colour 0). */
 static void test_record_layouts(void **state)
 {
-    const voxel_record r[3] = {{1, 0, 0},
-                               {VOXEL_CODES - 1, SHADE_NO_NORMAL, 255},
-                               {VOXEL_EXACT_CODES, 8191, 77}};
+    const voxel_record r[3] = {
+        {1, 0, 0}, {VOXEL_CODES - 1, SHADE_NO_NORMAL, 255}, {VOXEL_EXACT_CODES, 8191, 77}};
     const voxel_format formats[3] = {VOXEL_NARROW, VOXEL_PACKED, VOXEL_WIDE};
     uint8_t buf[4 * VOXEL_WIDE];
     unsigned f, i;

@@ -125,8 +125,8 @@ static void check_table(shader *sh, const sw_render_options *o, const double to_
             double d, s;
             if (memcmp(&want, &table[i], sizeof(want)) != 0)
                 fail_msg("entry %u (block %u, isa %d): %.9g %.9g, obvious loop %.9g %.9g", i,
-                         block[b], (int)isa, table[i].diffuse, table[i].specular,
-                         want.diffuse, want.specular);
+                         block[b], (int)isa, table[i].diffuse, table[i].specular, want.diffuse,
+                         want.specular);
             formula(o, to_eye, nrm, &d, &s);
             /* float dot products and the power table's interpolation */
             if (fabs(d - table[i].diffuse) > 1e-5 || fabs(s - table[i].specular) > tol)

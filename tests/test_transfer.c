@@ -76,8 +76,7 @@ static void test_interpolation_and_clamping(void **state)
     assert_true(alpha_at(tf, -1e9) == 0.0);
     assert_true(alpha_at(tf, 1e9) == 1.0);
     sw_transfer_eval(tf, 15, rgba);
-    assert_true(fabs(rgba[0] - 0.5) < EPS && rgba[1] == 0 &&
-                fabs(rgba[2] - 0.5) < EPS);
+    assert_true(fabs(rgba[0] - 0.5) < EPS && rgba[1] == 0 && fabs(rgba[2] - 0.5) < EPS);
     sw_transfer_eval(tf, 0, rgba);
     assert_true(rgba[0] == 1 && rgba[2] == 0);
     sw_transfer_eval(tf, 30, rgba);
@@ -165,15 +164,14 @@ static void test_ramp_and_demo(void **state)
 
 static void test_parse_good(void **state)
 {
-    static const char text[] =
-        "# a skin\n"
-        "\n"
-        "   opacity 40 0.0   # starts here\n"
-        "opacity\t90\t1\r\n"
-        "color 40 1 0.5 0.25\n"
-        "   \t\n"
-        "gradient 0 0.5\n"
-        "gradient 1e1 1.0";                /* no final newline */
+    static const char text[] = "# a skin\n"
+                               "\n"
+                               "   opacity 40 0.0   # starts here\n"
+                               "opacity\t90\t1\r\n"
+                               "color 40 1 0.5 0.25\n"
+                               "   \t\n"
+                               "gradient 0 0.5\n"
+                               "gradient 1e1 1.0"; /* no final newline */
     sw_transfer *tf;
     double rgba[4];
     size_t a, c, g;
@@ -223,11 +221,10 @@ struct bad_case {
 static void test_parse_errors(void **state)
 {
     static const struct bad_case cases[] = {
-        {"opacity 0 0\nopacity 1 0.5\nopacity 2 1.5\n", "skin.tf:3: ",
-         "alpha 1.5 is outside [0,1]"},
+        {"opacity 0 0\nopacity 1 0.5\nopacity 2 1.5\n",
+         "skin.tf:3: ", "alpha 1.5 is outside [0,1]"},
         {"\n\n\n\n\n\nopacty 3 1\n", "skin.tf:7: ", "unknown rule 'opacty'"},
-        {"opacity 40\n", "skin.tf:1: ",
-         "expected 2 numbers after 'opacity', found 1"},
+        {"opacity 40\n", "skin.tf:1: ", "expected 2 numbers after 'opacity', found 1"},
         {"color 40 1 1\n", "skin.tf:1: ", "expected 4 numbers after 'color', found 3"},
         {"opacity 1 2 3 4 5 6 7\n", "skin.tf:1: ", "found 5 or more"},
         {"# c\nopacity 4x 0.5\n", "skin.tf:2: ", "'4x' is not a number"},
@@ -246,14 +243,13 @@ static void test_parse_errors(void **state)
     assert_int_equal(sw_transfer_add_opacity(tf, 7, 0.7), SW_OK);
     for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
         const char *msg;
-        assert_int_equal(sw_transfer_parse(tf, cases[i].text,
-                                           strlen(cases[i].text), "skin.tf"),
+        assert_int_equal(sw_transfer_parse(tf, cases[i].text, strlen(cases[i].text), "skin.tf"),
                          SW_ERR_FORMAT);
         msg = sw_context_error(*state);
         if (strncmp(msg, cases[i].expect1, strlen(cases[i].expect1)) != 0 ||
             strstr(msg, cases[i].expect2) == NULL)
-            fail_msg("case %zu: got \"%s\", want \"%s...%s\"", i, msg,
-                     cases[i].expect1, cases[i].expect2);
+            fail_msg("case %zu: got \"%s\", want \"%s...%s\"", i, msg, cases[i].expect1,
+                     cases[i].expect2);
         /* tf unchanged: still just the one point */
         sw_transfer_counts(tf, &a, &c, &g);
         assert_true(a == 1 && c == 0 && g == 0);

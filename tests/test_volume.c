@@ -29,7 +29,7 @@ static int teardown(void **state)
 
 static void test_scalar_names(void **state)
 {
-    static const char *names[] = {"uint8", "int8", "uint16", "int16",
+    static const char *names[] = {"uint8",  "int8",  "uint16",  "int16",
                                   "uint32", "int32", "float32", "float64"};
     static const size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
     sw_scalar_type t;
@@ -50,8 +50,8 @@ static void test_scalar_names(void **state)
 
 static double test_value(sw_scalar_type t, size_t i)
 {
-    int is_signed = t == SW_INT8 || t == SW_INT16 || t == SW_INT32 ||
-                    t == SW_FLOAT32 || t == SW_FLOAT64;
+    int is_signed =
+        t == SW_INT8 || t == SW_INT16 || t == SW_INT32 || t == SW_FLOAT32 || t == SW_FLOAT64;
     double v = (double)(i * 37 % 101);
     if (t == SW_UINT16 || t == SW_INT16)
         v *= 300;
@@ -90,7 +90,9 @@ static void test_load_every_type_and_order(void **state)
             path = tu_path(dir, "v.raw");
             assert_int_equal(tu_write_file(path, file, 16 + n * ts), 0);
             sw_volume_desc_init(&d);
-            d.dims[0] = 4; d.dims[1] = 3; d.dims[2] = 2;
+            d.dims[0] = 4;
+            d.dims[1] = 3;
+            d.dims[2] = 2;
             d.type = (sw_scalar_type)t;
             d.endian = (sw_endian)e;
             d.offset = 16;
@@ -136,7 +138,9 @@ static void test_size_mismatch(void **state)
     write_zeros(path, 1000);
     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
     sw_volume_desc_init(&d);
-    d.dims[0] = 10; d.dims[1] = 10; d.dims[2] = 11; /* 1100 > 1000 */
+    d.dims[0] = 10;
+    d.dims[1] = 10;
+    d.dims[2] = 11; /* 1100 > 1000 */
     assert_int_equal(sw_volume_load(ctx, path, &d, &v), SW_ERR_FORMAT);
     assert_null(v);
     msg = sw_context_error(ctx);
@@ -210,7 +214,9 @@ static void test_limits_and_desc(void **state)
     /* dims unset */
     assert_int_equal(sw_volume_load(ctx, path, &d, &v), SW_ERR_INVALID);
     /* one axis above SW_MAX_DIM */
-    d.dims[0] = SW_MAX_DIM + 1; d.dims[1] = 1; d.dims[2] = 1;
+    d.dims[0] = SW_MAX_DIM + 1;
+    d.dims[1] = 1;
+    d.dims[2] = 1;
     assert_int_equal(sw_volume_load(ctx, path, &d, &v), SW_ERR_LIMIT);
     assert_non_null(strstr(sw_context_error(ctx), "32767"));
     /* the product above the default limit, though each axis is fine */
@@ -247,8 +253,7 @@ static void test_open_errors(void **state)
     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
     sw_volume_desc_init(&d);
     d.dims[0] = d.dims[1] = d.dims[2] = 2;
-    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "missing.raw"), &d, &v),
-                     SW_ERR_OPEN);
+    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "missing.raw"), &d, &v), SW_ERR_OPEN);
     assert_non_null(strstr(sw_context_error(ctx), "missing.raw"));
     assert_non_null(strstr(sw_context_error(ctx), "cannot open"));
     assert_int_equal(sw_volume_load(ctx, dir, &d, &v), SW_ERR_OPEN);
@@ -272,8 +277,7 @@ static void test_nan_refused(void **state)
     d.dims[0] = d.dims[1] = d.dims[2] = 2;
     d.type = SW_FLOAT32;
     d.endian = SW_LITTLE_ENDIAN; /* the test host is little endian */
-    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "nan.raw"), &d, &v),
-                     SW_ERR_FORMAT);
+    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "nan.raw"), &d, &v), SW_ERR_FORMAT);
     assert_non_null(strstr(sw_context_error(ctx), "voxel 5"));
     assert_non_null(strstr(sw_context_error(ctx), "NaN"));
     assert_null(v);
@@ -406,8 +410,8 @@ static void test_demo_volume(void **state)
     assert_true(sw_volume_sample(v, n / 2, n / 2, n / 2) == 255);
     assert_true(sw_volume_sample(v, 0, 0, 0) == 0);
     /* deterministic */
-    assert_memory_equal(((struct sw_volume *)v)->samples,
-                        ((struct sw_volume *)w)->samples, (size_t)n * n * n);
+    assert_memory_equal(((struct sw_volume *)v)->samples, ((struct sw_volume *)w)->samples,
+                        (size_t)n * n * n);
     /* a line through the middle crosses the shell, and the knot is there */
     for (x = 0; x < n; x++)
         seen100 += sw_volume_sample(v, x, n / 2, n / 2) == 100;

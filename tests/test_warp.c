@@ -30,18 +30,26 @@ static double bc_cubic(double x, double B, double C)
     x = fabs(x);
     if (x < 1.0)
         return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x +
-                (6 - 2 * B)) / 6;
+                (6 - 2 * B)) /
+               6;
     if (x < 2.0)
         return ((-B - 6 * C) * x * x * x + (6 * B + 30 * C) * x * x + (-12 * B - 48 * C) * x +
-                (8 * B + 24 * C)) / 6;
+                (8 * B + 24 * C)) /
+               6;
     return 0.0;
 }
 
 /* SW_WARP_CUBIC: B = C = 1/3. */
-static double mitchell(double x) { return bc_cubic(x, 1.0 / 3, 1.0 / 3); }
+static double mitchell(double x)
+{
+    return bc_cubic(x, 1.0 / 3, 1.0 / 3);
+}
 
 /* SW_WARP_CATMULL_ROM: B = 0, C = 1/2. */
-static double catmull_rom(double x) { return bc_cubic(x, 0.0, 0.5); }
+static double catmull_rom(double x)
+{
+    return bc_cubic(x, 0.0, 0.5);
+}
 
 static double tent(double x)
 {
@@ -74,7 +82,10 @@ static void direct(const inter_image *img, double u, double v, sw_warp_filter fi
         out[c] = out[c] < 0.0 ? 0.0 : out[c] > out[3] ? out[3] : out[c];
 }
 
-static double uniform(void) { return rand() / (RAND_MAX + 1.0); }
+static double uniform(void)
+{
+    return rand() / (RAND_MAX + 1.0);
+}
 
 /* A random premultiplied image, empty outside its content box; with
    spans, also outside a random span of each row (some rows empty), which
@@ -323,7 +334,8 @@ static void test_catmull_rom_passes_through_pixels(void **state)
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++)
             assert_memory_equal(rgba + 4 * ((size_t)y * W + x),
-                                img.rgba + 4 * ((size_t)(y + 3) * w + x + 4), 4 * sizeof(float));
+                                img.rgba + 4 * ((size_t)(y + 3) * w + x + 4),
+                                4 * sizeof(float));
     t = float_target(rgba, W, H, SW_WARP_CUBIC);
     assert_int_equal(warp_frame(ctx, &f, &img, &t, 1), SW_OK);
     for (y = 0; y < H; y++)

@@ -242,12 +242,24 @@ void tu_put_sample(uint8_t *dst, sw_scalar_type t, sw_endian e, double v)
     uint64_t u = 0;
     size_t k;
     switch (t) {
-    case SW_UINT8: u = (uint8_t)v; break;
-    case SW_INT8: u = (uint8_t)(int8_t)v; break;
-    case SW_UINT16: u = (uint16_t)v; break;
-    case SW_INT16: u = (uint16_t)(int16_t)v; break;
-    case SW_UINT32: u = (uint32_t)v; break;
-    case SW_INT32: u = (uint32_t)(int32_t)v; break;
+    case SW_UINT8:
+        u = (uint8_t)v;
+        break;
+    case SW_INT8:
+        u = (uint8_t)(int8_t)v;
+        break;
+    case SW_UINT16:
+        u = (uint16_t)v;
+        break;
+    case SW_INT16:
+        u = (uint16_t)(int16_t)v;
+        break;
+    case SW_UINT32:
+        u = (uint32_t)v;
+        break;
+    case SW_INT32:
+        u = (uint32_t)(int32_t)v;
+        break;
     case SW_FLOAT32: {
         float f = (float)v;
         uint32_t w;
@@ -255,7 +267,9 @@ void tu_put_sample(uint8_t *dst, sw_scalar_type t, sw_endian e, double v)
         u = w;
         break;
     }
-    case SW_FLOAT64: memcpy(&u, &v, 8); break;
+    case SW_FLOAT64:
+        memcpy(&u, &v, 8);
+        break;
     }
     /* byte k of the little-endian value */
     for (k = 0; k < n; k++)

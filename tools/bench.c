@@ -163,11 +163,13 @@ typedef struct mri {
     double lo, hi;
 } mri;
 
-static uint16_t le16(const uint8_t *p) { return (uint16_t)(p[0] | p[1] << 8); }
+static uint16_t le16(const uint8_t *p)
+{
+    return (uint16_t)(p[0] | p[1] << 8);
+}
 static uint32_t le32(const uint8_t *p)
 {
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-           (uint32_t)p[3] << 24;
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 static float lef32(const uint8_t *p)
 {
@@ -230,12 +232,16 @@ static void load_nifti(const char *path, mri *m)
     m->hi = -INFINITY;
     for (i = 0; i < n; i++) {
         const uint8_t *p = raw + i * bytes;
-        float x = type == 2 ? p[0] : type == 4 ? (float)(int16_t)le16(p)
-                : type == 512 ? le16(p) : lef32(p);
+        float x = type == 2     ? p[0]
+                  : type == 4   ? (float)(int16_t)le16(p)
+                  : type == 512 ? le16(p)
+                                : lef32(p);
         x = x * slope + inter;
         m->v[i] = x;
-        if (x < m->lo) m->lo = x;
-        if (x > m->hi) m->hi = x;
+        if (x < m->lo)
+            m->lo = x;
+        if (x > m->hi)
+            m->hi = x;
     }
     free(raw);
 }
@@ -274,8 +280,8 @@ static float mri_at(const mri *m, const double p[3])
  * centres aligned; output axis a runs along source axis axes[a], reversed
  * where flip[a]; window [lo, hi] -> 0..255.
  */
-static void mri_resample(const mri *m, const uint32_t out_dims[3], double f,
-                         const int axes[3], const int flip[3], uint8_t *out)
+static void mri_resample(const mri *m, const uint32_t out_dims[3], double f, const int axes[3],
+                         const int flip[3], uint8_t *out)
 {
     uint32_t x, y, z;
     double scale = 255.0 / (m->hi - m->lo);
@@ -299,8 +305,10 @@ static void mri_resample(const mri *m, const uint32_t out_dims[3], double f,
 static double mri_longest(const mri *m)
 {
     uint32_t l = m->dims[0];
-    if (m->dims[1] > l) l = m->dims[1];
-    if (m->dims[2] > l) l = m->dims[2];
+    if (m->dims[1] > l)
+        l = m->dims[1];
+    if (m->dims[2] > l)
+        l = m->dims[2];
     return l;
 }
 
@@ -332,9 +340,12 @@ static bench_look look_brainsmall(void)
 {
     bench_look l = look_base();
     l.density.count = 3;
-    l.density.x[0] = 0;   l.density.y[0] = 0.0f;
-    l.density.x[1] = 24;  l.density.y[1] = 1.0f;
-    l.density.x[2] = 255; l.density.y[2] = 1.0f;
+    l.density.x[0] = 0;
+    l.density.y[0] = 0.0f;
+    l.density.x[1] = 24;
+    l.density.y[1] = 1.0f;
+    l.density.x[2] = 255;
+    l.density.y[2] = 1.0f;
     return l;
 }
 
@@ -343,10 +354,14 @@ static bench_look look_mri(void)
 {
     bench_look l = look_base();
     l.density.count = 4;
-    l.density.x[0] = 0;   l.density.y[0] = 0.0f;
-    l.density.x[1] = 110; l.density.y[1] = 0.0f;
-    l.density.x[2] = 170; l.density.y[2] = 1.0f;
-    l.density.x[3] = 255; l.density.y[3] = 1.0f;
+    l.density.x[0] = 0;
+    l.density.y[0] = 0.0f;
+    l.density.x[1] = 110;
+    l.density.y[1] = 0.0f;
+    l.density.x[2] = 170;
+    l.density.y[2] = 1.0f;
+    l.density.x[3] = 255;
+    l.density.y[3] = 1.0f;
     return l;
 }
 
@@ -356,8 +371,8 @@ static void describe_ramp(char *buf, size_t len, const bench_ramp *r)
     unsigned i;
     buf[0] = '\0';
     for (i = 0; i < r->count && used < len; i++)
-        used += (size_t)snprintf(buf + used, len - used, "%s%d:%g", i ? " " : "",
-                                 r->x[i], r->y[i]);
+        used +=
+            (size_t)snprintf(buf + used, len - used, "%s%d:%g", i ? " " : "", r->x[i], r->y[i]);
 }
 
 /* ---- shearwarp side ----------------------------------------------------- */
@@ -440,7 +455,7 @@ static void sw_side_free(sw_side *s)
 }
 
 static double sw_side_frame(sw_side *s, double az, double el, uint32_t w, uint32_t h,
-                       uint8_t *rgba)
+                            uint8_t *rgba)
 {
     sw_view view;
     double t0;
@@ -455,7 +470,7 @@ static double sw_side_frame(sw_side *s, double az, double el, uint32_t w, uint32
 /* ---- VolPack side ------------------------------------------------------- */
 
 static double vp_side_frame(bench_vp *vp, double az, double el, uint32_t w, uint32_t h,
-                       uint8_t *rgb, uint8_t *rgba)
+                            uint8_t *rgb, uint8_t *rgba)
 {
     char err[256];
     double t0 = now_ms(), t;
@@ -537,8 +552,8 @@ static child_report measure_child(int kind, unsigned threads, const volume *v,
             bench_vp *vp;
             char err[256];
             double nm, cm;
-            if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err,
-                                sizeof(err)) != 0)
+            if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) !=
+                0)
                 _exit(1);
             vp_side_frame(vp, 30.0, 20.0, w, h, rgb, rgba);
             bench_vp_destroy(vp); /* the peak is kept */
@@ -592,7 +607,7 @@ typedef struct config {
 
 typedef struct result {
     double prep_ms[NSIDES];
-    double first_prep_ms[2];      /* the untimed-for-the-median first runs: VolPack, sw 1 thr */
+    double first_prep_ms[2]; /* the untimed-for-the-median first runs: VolPack, sw 1 thr */
     double classify_ms[NSIDES], encode_ms[NSIDES];
     spread frame[NSIDES];
     double peak_mb[NSIDES];
@@ -600,7 +615,7 @@ typedef struct result {
     double psnr_mean, psnr_min;
     double coverage_vp, coverage_sw;
     int threads_identical;
-    sw_isa isa;            /* shearwarp's hot loops (sw_stats)                */
+    sw_isa isa; /* shearwarp's hot loops (sw_stats)                */
 } result;
 
 static void look_override(const config *c, bench_look *l)
@@ -615,9 +630,8 @@ static const char *const renderer_name[NSIDES] = {"volpack", "shearwarp", "shear
                                                   "sw cubic"};
 static const unsigned renderer_threads[NSIDES] = {1, 1, 2, 1};
 
-static void write_pair_png(const config *c, sw_context *ctx, const volume *v,
-                           const char *who, double az, const uint8_t *rgba,
-                           uint32_t w, uint32_t h)
+static void write_pair_png(const config *c, sw_context *ctx, const volume *v, const char *who,
+                           double az, const uint8_t *rgba, uint32_t w, uint32_t h)
 {
     char path[4200];
     snprintf(path, sizeof(path), "%s/%s_%s_az%03d.png", c->out, v->name, who, (int)az);
@@ -625,8 +639,8 @@ static void write_pair_png(const config *c, sw_context *ctx, const volume *v,
         fprintf(stderr, "bench: %s\n", sw_context_error(ctx));
 }
 
-static result side_by_side(const config *c, const volume *v, const bench_look *l,
-                           uint32_t w, uint32_t h, FILE *frames_csv)
+static result side_by_side(const config *c, const volume *v, const bench_look *l, uint32_t w,
+                           uint32_t h, FILE *frames_csv)
 {
     result res;
     bench_vp *vp;
@@ -676,8 +690,8 @@ static result side_by_side(const config *c, const volume *v, const bench_look *l
         double vp_prep[PREP_RUNS], vp_cls[PREP_RUNS], sw_prep[2][PREP_RUNS];
         double sw_cls[2][PREP_RUNS], sw_enc[2][PREP_RUNS];
         for (i = 0; i < PREP_RUNS; i++) {
-            if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err,
-                                sizeof(err)) != 0)
+            if (bench_vp_create(v->data, v->dims, l, w, h, &vp, &nm, &cm, err, sizeof(err)) !=
+                0)
                 die("%s", err);
             vp_prep[i] = nm + cm;
             vp_cls[i] = cm;
@@ -772,25 +786,26 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
     printf("   image %ux%u RGB, %u views, azimuth 0..360 step %g, elevation %g\n", w, h,
            c->views, 360.0 / c->views, c->elevation);
     printf("   density ramp {%s} x gradient ramp {%s}; min voxel opacity %g, "
-           "max ray opacity %g\n", dr, gr, l->min_opacity, l->max_opacity);
-    printf("   material %g/%g/%g/%g, light (%g,%g,%g)\n", l->ambient, l->diffuse,
-           l->specular, l->shininess, l->light[0], l->light[1], l->light[2]);
-    printf("   %-10s %3s %9s %9s %8s %8s %8s %8s %8s %11s %9s\n", "renderer", "thr",
-           "prep ms", "median", "min", "p10", "p90", "max", "(ms)", "classified", "peak MB");
+           "max ray opacity %g\n",
+           dr, gr, l->min_opacity, l->max_opacity);
+    printf("   material %g/%g/%g/%g, light (%g,%g,%g)\n", l->ambient, l->diffuse, l->specular,
+           l->shininess, l->light[0], l->light[1], l->light[2]);
+    printf("   %-10s %3s %9s %9s %8s %8s %8s %8s %8s %11s %9s\n", "renderer", "thr", "prep ms",
+           "median", "min", "p10", "p90", "max", "(ms)", "classified", "peak MB");
     for (k = 0; k < NSIDES; k++) {
         const spread *s = &r->frame[k];
         printf("   %-10s %3u %9.1f %9.2f %8.2f %8.2f %8.2f %8.2f %8s %11llu %9.1f\n",
-               renderer_name[k], renderer_threads[k], r->prep_ms[k], s->median, s->min,
-               s->p10, s->p90, s->max, "", (unsigned long long)r->classified_bytes[k],
-               r->peak_mb[k]);
+               renderer_name[k], renderer_threads[k], r->prep_ms[k], s->median, s->min, s->p10,
+               s->p90, s->max, "", (unsigned long long)r->classified_bytes[k], r->peak_mb[k]);
         if (csv != NULL)
-            fprintf(csv, "%s,%u,%u,%u,%u,%u,%s,%u,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                         "%llu,%.1f,%.2f,%.2f\n",
+            fprintf(csv,
+                    "%s,%u,%u,%u,%u,%u,%s,%u,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                    "%llu,%.1f,%.2f,%.2f\n",
                     v->name, v->dims[0], v->dims[1], v->dims[2], w, h, renderer_name[k],
                     renderer_threads[k], r->prep_ms[k], r->classify_ms[k], r->encode_ms[k],
                     s->median, s->min, s->p10, s->p90, s->max,
-                    (unsigned long long)r->classified_bytes[k], r->peak_mb[k],
-                    r->psnr_mean, r->psnr_min);
+                    (unsigned long long)r->classified_bytes[k], r->peak_mb[k], r->psnr_mean,
+                    r->psnr_min);
     }
     printf("   VolPack median / shearwarp median: %.2fx (1 thread), %.2fx (2 threads); "
            "with the cubic warp %.2fx (1 thread)\n",
@@ -808,8 +823,8 @@ static void print_result(const volume *v, const bench_look *l, uint32_t w, uint3
            (double)r->classified_bytes[1] / (double)r->classified_bytes[0],
            r->isa == SW_ISA_AVX2 ? "x86-64-v3 (AVX2)" : "baseline");
     printf("   image difference VolPack vs shearwarp: PSNR mean %.2f dB, min %.2f dB; "
-           "1 vs 2 threads %s\n", r->psnr_mean, r->psnr_min,
-           r->threads_identical ? "bit-identical" : "DIFFER");
+           "1 vs 2 threads %s\n",
+           r->psnr_mean, r->psnr_min, r->threads_identical ? "bit-identical" : "DIFFER");
     fflush(stdout);
 }
 
@@ -907,8 +922,7 @@ static int run_paper(const config *c, const mri *m)
                 row[s].flt, row[s].gain, maxdiff, row[s].over1, paper_ruler_s[s],
                 paper_float_s[s],
                 100.0 * (paper_float_s[s] - paper_ruler_s[s]) / paper_float_s[s]);
-        printf("  %ux%ux40 done: ruler %.4f s, float %.4f s\n", n, n, row[s].ruler,
-               row[s].flt);
+        printf("  %ux%ux40 done: ruler %.4f s, float %.4f s\n", n, n, row[s].ruler, row[s].flt);
         fflush(stdout);
         sw_side_free(&r);
         sw_side_free(&f);
@@ -925,26 +939,35 @@ static int run_paper(const config *c, const mri *m)
         printf(" %13s", name);
     }
     printf("\n%-28s", "ruler, shearwarp (s)");
-    for (s = 0; s < 5; s++) printf(" %13.4f", row[s].ruler);
+    for (s = 0; s < 5; s++)
+        printf(" %13.4f", row[s].ruler);
     printf("\n%-28s", "float, shearwarp (s)");
-    for (s = 0; s < 5; s++) printf(" %13.4f", row[s].flt);
+    for (s = 0; s < 5; s++)
+        printf(" %13.4f", row[s].flt);
     printf("\n%-28s", "gain, shearwarp");
-    for (s = 0; s < 5; s++) printf(" %12.2f%%", row[s].gain);
+    for (s = 0; s < 5; s++)
+        printf(" %12.2f%%", row[s].gain);
     printf("\n%-28s", "ruler/float speed, shearwarp");
-    for (s = 0; s < 5; s++) printf(" %12.2fx", row[s].flt / row[s].ruler);
+    for (s = 0; s < 5; s++)
+        printf(" %12.2fx", row[s].flt / row[s].ruler);
     printf("\n%-28s", "max |ruler-float| (/255)");
-    for (s = 0; s < 5; s++) printf(" %13g", row[s].maxdiff);
+    for (s = 0; s < 5; s++)
+        printf(" %13g", row[s].maxdiff);
     printf("\n%-28s", "channels differing > 1 (%)");
-    for (s = 0; s < 5; s++) printf(" %13.4f", row[s].over1);
+    for (s = 0; s < 5; s++)
+        printf(" %13.4f", row[s].over1);
     printf("\n%-28s", "colour-ruler, paper (s)");
-    for (s = 0; s < 5; s++) printf(" %13.2f", paper_ruler_s[s]);
+    for (s = 0; s < 5; s++)
+        printf(" %13.2f", paper_ruler_s[s]);
     printf("\n%-28s", "original, paper (s)");
-    for (s = 0; s < 5; s++) printf(" %13.2f", paper_float_s[s]);
+    for (s = 0; s < 5; s++)
+        printf(" %13.2f", paper_float_s[s]);
     printf("\n%-28s", "gain, paper");
     for (s = 0; s < 5; s++)
         printf(" %12.2f%%", 100.0 * (paper_float_s[s] - paper_ruler_s[s]) / paper_float_s[s]);
     printf("\n(gain = (float - ruler) / float, as the paper's numbers give it; "
-           "images %s within 1/255)\n", worst_ok ? "ARE" : "are NOT");
+           "images %s within 1/255)\n",
+           worst_ok ? "ARE" : "are NOT");
     printf("wrote %s\n", path);
     return 0;
 }
@@ -953,19 +976,18 @@ static int run_paper(const config *c, const mri *m)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "Usage: bench [--volume brainsmall|mri256|mri512]... [--views N]\n"
-            "             [--elevation DEG] [--min-opacity O] [--max-opacity O]\n"
-            "             [--out DIR] [--no-png] [--no-children]\n"
-            "       bench --smoke [--out DIR]\n"
-            "       bench --paper [--views N] [--out DIR]\n"
-            "\n"
-            "Side by side with VolPack (default: all three volumes, 36 views), or\n"
-            "--smoke: brainsmall, 4 views at 128x128, checks both images and their\n"
-            "PSNR and exits 1 if a check fails; --paper: ruler versus float on\n"
-            "N x N x 40 slabs (N = 256..1280). Results go to DIR (default\n"
-            "build/bench-results): results.csv, frames.csv, frames.gp, paper.csv\n"
-            "and PNGs of both renderers' views.\n");
+    fprintf(f, "Usage: bench [--volume brainsmall|mri256|mri512]... [--views N]\n"
+               "             [--elevation DEG] [--min-opacity O] [--max-opacity O]\n"
+               "             [--out DIR] [--no-png] [--no-children]\n"
+               "       bench --smoke [--out DIR]\n"
+               "       bench --paper [--views N] [--out DIR]\n"
+               "\n"
+               "Side by side with VolPack (default: all three volumes, 36 views), or\n"
+               "--smoke: brainsmall, 4 views at 128x128, checks both images and their\n"
+               "PSNR and exits 1 if a check fails; --paper: ruler versus float on\n"
+               "N x N x 40 slabs (N = 256..1280). Results go to DIR (default\n"
+               "build/bench-results): results.csv, frames.csv, frames.gp, paper.csv\n"
+               "and PNGs of both renderers' views.\n");
 }
 
 int main(int argc, char **argv)
@@ -1077,8 +1099,7 @@ int main(int argc, char **argv)
         }
         if (!failed)
             printf("bench: smoke ok (lit %.0f%% / %.0f%%, PSNR min %.2f dB >= %g dB)\n",
-                   100 * r.coverage_vp, 100 * r.coverage_sw, r.psnr_min,
-                   SMOKE_PSNR_FLOOR);
+                   100 * r.coverage_vp, 100 * r.coverage_sw, r.psnr_min, SMOKE_PSNR_FLOOR);
         free(v.data);
         return failed;
     }
@@ -1160,6 +1181,7 @@ int main(int argc, char **argv)
     fprintf(gp, "unset multiplot\n");
     fclose(gp);
     printf("\nwrote %s/results.csv, %s/frames.csv, %s/frames.gp (gnuplot draws "
-           "frames.png)\n", c.out, c.out, c.out);
+           "frames.png)\n",
+           c.out, c.out, c.out);
     return 0;
 }

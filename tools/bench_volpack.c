@@ -83,10 +83,10 @@ static int vp_failed(vpContext *vpc, const char *what, char *err, size_t errlen)
 }
 
 /* Run one VolPack call, report which one failed. */
-#define VP_TRY(call, what)                                                   \
-    do {                                                                     \
-        if ((call) != VP_OK)                                                 \
-            return vp_failed(vp->vpc, what, err, errlen);                    \
+#define VP_TRY(call, what)                                                                     \
+    do {                                                                                       \
+        if ((call) != VP_OK)                                                                   \
+            return vp_failed(vp->vpc, what, err, errlen);                                      \
     } while (0)
 
 static int ramp_table(const bench_ramp *r, int max, float *table)
@@ -115,19 +115,22 @@ static int setup(bench_vp *vp, const uint8_t *density, const bench_look *look,
 
     VP_TRY(vpSetVolumeSize(vp->vpc, nx, ny, nz), "vpSetVolumeSize");
     VP_TRY(vpSetVoxelSize(vp->vpc, sz, 3, 1, 2), "vpSetVoxelSize");
-    VP_TRY(vpSetVoxelField(vp->vpc, NORMAL_FIELD, 2, (int)offsetof(vp_voxel, normal),
-                           VP_NORM_MAX), "vpSetVoxelField(normal)");
+    VP_TRY(
+        vpSetVoxelField(vp->vpc, NORMAL_FIELD, 2, (int)offsetof(vp_voxel, normal), VP_NORM_MAX),
+        "vpSetVoxelField(normal)");
     VP_TRY(vpSetVoxelField(vp->vpc, DENSITY_FIELD, 1, (int)offsetof(vp_voxel, density),
-                           VP_SCALAR_MAX), "vpSetVoxelField(density)");
-    VP_TRY(vpSetVoxelField(vp->vpc, GRADIENT_FIELD, 1,
-                           (int)offsetof(vp_voxel, gradient), VP_GRAD_MAX),
+                           VP_SCALAR_MAX),
+           "vpSetVoxelField(density)");
+    VP_TRY(vpSetVoxelField(vp->vpc, GRADIENT_FIELD, 1, (int)offsetof(vp_voxel, gradient),
+                           VP_GRAD_MAX),
            "vpSetVoxelField(gradient)");
-    VP_TRY(vpSetRawVoxels(vp->vpc, vp->voxels, (int)vp->raw_bytes, sz, nx * sz,
-                          nx * ny * sz), "vpSetRawVoxels");
+    VP_TRY(vpSetRawVoxels(vp->vpc, vp->voxels, (int)vp->raw_bytes, sz, nx * sz, nx * ny * sz),
+           "vpSetRawVoxels");
 
     t0 = now_ms();
-    VP_TRY(vpVolumeNormals(vp->vpc, (unsigned char *)density, n, DENSITY_FIELD,
-                           GRADIENT_FIELD, NORMAL_FIELD), "vpVolumeNormals");
+    VP_TRY(vpVolumeNormals(vp->vpc, (unsigned char *)density, n, DENSITY_FIELD, GRADIENT_FIELD,
+                           NORMAL_FIELD),
+           "vpVolumeNormals");
     *normals_ms = now_ms() - t0;
 
     if (ramp_table(&look->density, VP_SCALAR_MAX, vp->density_table) != 0 ||
@@ -136,9 +139,11 @@ static int setup(bench_vp *vp, const uint8_t *density, const bench_look *look,
         return -1;
     }
     VP_TRY(vpSetClassifierTable(vp->vpc, 0, DENSITY_FIELD, vp->density_table,
-                                (int)sizeof(vp->density_table)), "vpSetClassifierTable");
+                                (int)sizeof(vp->density_table)),
+           "vpSetClassifierTable");
     VP_TRY(vpSetClassifierTable(vp->vpc, 1, GRADIENT_FIELD, vp->gradient_table,
-                                (int)sizeof(vp->gradient_table)), "vpSetClassifierTable");
+                                (int)sizeof(vp->gradient_table)),
+           "vpSetClassifierTable");
     VP_TRY(vpSetd(vp->vpc, VP_MIN_VOXEL_OPACITY, look->min_opacity),
            "vpSetd(VP_MIN_VOXEL_OPACITY)");
     t0 = now_ms();
@@ -148,17 +153,21 @@ static int setup(bench_vp *vp, const uint8_t *density, const bench_look *look,
     VP_TRY(vpSetLookupShader(vp->vpc, 3, 1, NORMAL_FIELD, vp->shade_table,
                              (int)sizeof(vp->shade_table), 0, NULL, 0),
            "vpSetLookupShader");
-    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_AMBIENT, VP_BOTH_SIDES,
-                         look->ambient, look->ambient, look->ambient), "vpSetMaterial");
-    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_DIFFUSE, VP_BOTH_SIDES,
-                         look->diffuse, look->diffuse, look->diffuse), "vpSetMaterial");
-    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_SPECULAR, VP_BOTH_SIDES,
-                         look->specular, look->specular, look->specular),
+    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_AMBIENT, VP_BOTH_SIDES, look->ambient,
+                         look->ambient, look->ambient),
            "vpSetMaterial");
-    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_SHINYNESS, VP_BOTH_SIDES,
-                         look->shininess, 0.0, 0.0), "vpSetMaterial");
-    VP_TRY(vpSetLight(vp->vpc, VP_LIGHT0, VP_DIRECTION, -look->light[0],
-                      look->light[1], look->light[2]), "vpSetLight");
+    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_DIFFUSE, VP_BOTH_SIDES, look->diffuse,
+                         look->diffuse, look->diffuse),
+           "vpSetMaterial");
+    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_SPECULAR, VP_BOTH_SIDES, look->specular,
+                         look->specular, look->specular),
+           "vpSetMaterial");
+    VP_TRY(vpSetMaterial(vp->vpc, VP_MATERIAL0, VP_SHINYNESS, VP_BOTH_SIDES, look->shininess,
+                         0.0, 0.0),
+           "vpSetMaterial");
+    VP_TRY(vpSetLight(vp->vpc, VP_LIGHT0, VP_DIRECTION, -look->light[0], look->light[1],
+                      look->light[2]),
+           "vpSetLight");
     VP_TRY(vpSetLight(vp->vpc, VP_LIGHT0, VP_COLOR, 1.0, 1.0, 1.0), "vpSetLight");
     VP_TRY(vpEnable(vp->vpc, VP_LIGHT0, 1), "vpEnable(VP_LIGHT0)");
 
@@ -178,17 +187,17 @@ static int setup(bench_vp *vp, const uint8_t *density, const bench_look *look,
         VP_TRY(vpWindow(vp->vpc, VP_PARALLEL, -r, r, -r, r, -r, r), "vpWindow");
         VP_TRY(vpCurrentMatrix(vp->vpc, VP_MODEL), "vpCurrentMatrix");
     }
-    VP_TRY(vpSetImage(vp->vpc, vp->image, (int)vp->width, (int)vp->height,
-                      (int)vp->width * 3, VP_RGB), "vpSetImage");
+    VP_TRY(vpSetImage(vp->vpc, vp->image, (int)vp->width, (int)vp->height, (int)vp->width * 3,
+                      VP_RGB),
+           "vpSetImage");
     VP_TRY(vpSetd(vp->vpc, VP_MAX_RAY_OPACITY, look->max_opacity),
            "vpSetd(VP_MAX_RAY_OPACITY)");
     return 0;
 }
 
-int bench_vp_create(const uint8_t *density, const uint32_t dims[3],
-                    const bench_look *look, uint32_t width, uint32_t height,
-                    bench_vp **out, double *normals_ms, double *classify_ms,
-                    char *err, size_t errlen)
+int bench_vp_create(const uint8_t *density, const uint32_t dims[3], const bench_look *look,
+                    uint32_t width, uint32_t height, bench_vp **out, double *normals_ms,
+                    double *classify_ms, char *err, size_t errlen)
 {
     bench_vp *vp;
     uint64_t n = (uint64_t)dims[0] * dims[1] * dims[2];
@@ -197,8 +206,7 @@ int bench_vp_create(const uint8_t *density, const uint32_t dims[3],
     *out = NULL;
     for (a = 0; a < 3; a++)
         if (dims[a] < 2 || dims[a] > VP_MAX_VOLUME_DIM) {
-            snprintf(err, errlen, "VolPack: each side must be 2..%d voxels",
-                     VP_MAX_VOLUME_DIM);
+            snprintf(err, errlen, "VolPack: each side must be 2..%d voxels", VP_MAX_VOLUME_DIM);
             return -1;
         }
     if (n * sizeof(vp_voxel) > 0x7fffffffu) {
@@ -252,8 +260,8 @@ static void view_matrix(double azimuth, double elevation, vpMatrix4 m)
     m[3][3] = 1.0;
 }
 
-int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
-                    uint8_t *rgb, char *err, size_t errlen)
+int bench_vp_render(bench_vp *vp, double azimuth, double elevation, uint8_t *rgb, char *err,
+                    size_t errlen)
 {
     vpMatrix4 m;
 
@@ -267,8 +275,8 @@ int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
 }
 
 int bench_vp_render_shifted(bench_vp *vp, double azimuth, double elevation,
-                            const double shift[3], const double pixel_shift[2],
-                            uint8_t *rgb, char *err, size_t errlen)
+                            const double shift[3], const double pixel_shift[2], uint8_t *rgb,
+                            char *err, size_t errlen)
 {
     vpMatrix4 m;
     double longest = 0.0, ext = 0.0, r;
@@ -306,7 +314,10 @@ uint64_t bench_vp_classified_bytes(const bench_vp *vp)
     return (uint64_t)(unsigned)x + (unsigned)y + (unsigned)z;
 }
 
-uint64_t bench_vp_raw_bytes(const bench_vp *vp) { return vp->raw_bytes; }
+uint64_t bench_vp_raw_bytes(const bench_vp *vp)
+{
+    return vp->raw_bytes;
+}
 
 void bench_vp_destroy(bench_vp *vp)
 {
@@ -333,9 +344,13 @@ bench_look bench_example_look(void)
     l.light[1] = 0.3;
     l.light[2] = 1.0;
     l.gradient.count = 4;
-    l.gradient.x[0] = 0;   l.gradient.y[0] = 0.0f;
-    l.gradient.x[1] = 5;   l.gradient.y[1] = 0.0f;
-    l.gradient.x[2] = 20;  l.gradient.y[2] = 1.0f;
-    l.gradient.x[3] = 221; l.gradient.y[3] = 1.0f;
+    l.gradient.x[0] = 0;
+    l.gradient.y[0] = 0.0f;
+    l.gradient.x[1] = 5;
+    l.gradient.y[1] = 0.0f;
+    l.gradient.x[2] = 20;
+    l.gradient.y[2] = 1.0f;
+    l.gradient.x[3] = 221;
+    l.gradient.y[3] = 1.0f;
     return l;
 }

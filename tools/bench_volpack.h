@@ -41,16 +41,15 @@ typedef struct bench_vp bench_vp;
  * dims[0]*dims[1]*dims[2] samples, x fastest; it is not kept. Returns 0,
  * or -1 with a message in err.
  */
-int bench_vp_create(const uint8_t *density, const uint32_t dims[3],
-                    const bench_look *look, uint32_t width, uint32_t height,
-                    bench_vp **out, double *normals_ms, double *classify_ms,
-                    char *err, size_t errlen);
+int bench_vp_create(const uint8_t *density, const uint32_t dims[3], const bench_look *look,
+                    uint32_t width, uint32_t height, bench_vp **out, double *normals_ms,
+                    double *classify_ms, char *err, size_t errlen);
 
 /* Render one view (shearwarp's sw_view angles, zoom 1) into rgb, 3 bytes
    a pixel, top row first, width * 3 bytes a row. Includes the per-view
    shading table. Returns 0 or -1 with a message in err. */
-int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
-                    uint8_t *rgb, char *err, size_t errlen);
+int bench_vp_render(bench_vp *vp, double azimuth, double elevation, uint8_t *rgb, char *err,
+                    size_t errlen);
 
 /* The same view with the volume first moved by shift[a] voxels along its
    axis a, and the picture then by pixel_shift[0] pixels right and
@@ -60,8 +59,8 @@ int bench_vp_render(bench_vp *vp, double azimuth, double elevation,
    every axis and pixel_shift -0.5, -0.5 draw every voxel where shearwarp
    does (tools/quality.c measures the residue on a ball). */
 int bench_vp_render_shifted(bench_vp *vp, double azimuth, double elevation,
-                            const double shift[3], const double pixel_shift[2],
-                            uint8_t *rgb, char *err, size_t errlen);
+                            const double shift[3], const double pixel_shift[2], uint8_t *rgb,
+                            char *err, size_t errlen);
 
 /* Bytes of the three classified (run-length encoded) copies, as VolPack
    reports them (VP_VIEW_X_SIZE + VP_VIEW_Y_SIZE + VP_VIEW_Z_SIZE). */

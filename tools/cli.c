@@ -15,16 +15,22 @@
 int cli_exit_for(sw_status st)
 {
     switch (st) {
-    case SW_OK: return 0;
+    case SW_OK:
+        return 0;
     case SW_ERR_FORMAT:
     case SW_ERR_INVALID:
-    case SW_ERR_LIMIT: return EXIT_DATAERR;
-    case SW_ERR_OPEN: return EXIT_NOINPUT;
-    case SW_ERR_CREATE: return EXIT_CANTCREAT;
-    case SW_ERR_IO: return EXIT_IOERR;
+    case SW_ERR_LIMIT:
+        return EXIT_DATAERR;
+    case SW_ERR_OPEN:
+        return EXIT_NOINPUT;
+    case SW_ERR_CREATE:
+        return EXIT_CANTCREAT;
+    case SW_ERR_IO:
+        return EXIT_IOERR;
     case SW_ERR_NOMEM:
     case SW_ERR_UNSUPPORTED:
-    case SW_ERR_THREAD: return EXIT_SOFTWARE;
+    case SW_ERR_THREAD:
+        return EXIT_SOFTWARE;
     }
     return EXIT_SOFTWARE;
 }

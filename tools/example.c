@@ -32,8 +32,7 @@ int main(int argc, char **argv)
     view.azimuth = 30;
     view.elevation = 20;
     if ((st = sw_volume_create_demo(ctx, 128, &vol)) == SW_OK &&
-        (st = sw_transfer_create(ctx, &tf)) == SW_OK &&
-        (st = sw_transfer_demo(tf)) == SW_OK &&
+        (st = sw_transfer_create(ctx, &tf)) == SW_OK && (st = sw_transfer_demo(tf)) == SW_OK &&
         (st = sw_renderer_create(ctx, vol, tf, &opts, &r)) == SW_OK &&
         (st = sw_render(r, &view, SIZE, SIZE, rgba, SIZE * 4)) == SW_OK)
         st = sw_write_png(ctx, out, rgba, SIZE, SIZE, SIZE * 4, 0);

@@ -83,9 +83,15 @@ typedef struct mode {
     void (*apply)(sw_render_options *o);
 } mode;
 
-static void mode_default(sw_render_options *o) { (void)o; }
+static void mode_default(sw_render_options *o)
+{
+    (void)o;
+}
 /* --quality fast; the other "fast, ..." modes start from it */
-static void mode_fast(sw_render_options *o) { o->slice_samples = 1; }
+static void mode_fast(sw_render_options *o)
+{
+    o->slice_samples = 1;
+}
 static void mode_ruler(sw_render_options *o)
 {
     mode_fast(o);
@@ -103,16 +109,31 @@ static void mode_color_ruler(sw_render_options *o)
     o->composite = SW_COMPOSITE_COLOR_RULER;
 }
 
-static void mode_preint(sw_render_options *o) { o->composite = SW_COMPOSITE_PREINTEGRATED; }
+static void mode_preint(sw_render_options *o)
+{
+    o->composite = SW_COMPOSITE_PREINTEGRATED;
+}
 static void mode_bilinear(sw_render_options *o)
 {
     mode_fast(o);
     o->warp_filter = SW_WARP_BILINEAR;
 }
-static void mode_catmull_rom(sw_render_options *o) { o->warp_filter = SW_WARP_CATMULL_ROM; }
-static void mode_slices2(sw_render_options *o) { o->slice_samples = 2; }
-static void mode_slices4(sw_render_options *o) { o->slice_samples = 4; }
-static void mode_super2(sw_render_options *o) { o->supersample = 2; }
+static void mode_catmull_rom(sw_render_options *o)
+{
+    o->warp_filter = SW_WARP_CATMULL_ROM;
+}
+static void mode_slices2(sw_render_options *o)
+{
+    o->slice_samples = 2;
+}
+static void mode_slices4(sw_render_options *o)
+{
+    o->slice_samples = 4;
+}
+static void mode_super2(sw_render_options *o)
+{
+    o->supersample = 2;
+}
 static void mode_super2_fast(sw_render_options *o)
 {
     mode_fast(o);
@@ -124,8 +145,14 @@ static void mode_super3(sw_render_options *o)
     mode_fast(o);
     o->supersample = 3;
 }
-static void mode_sharp(sw_render_options *o) { o->normals = SW_NORMALS_SHARP; }
-static void mode_blend(sw_render_options *o) { o->axis_blend = 2.0; }
+static void mode_sharp(sw_render_options *o)
+{
+    o->normals = SW_NORMALS_SHARP;
+}
+static void mode_blend(sw_render_options *o)
+{
+    o->axis_blend = 2.0;
+}
 static void mode_best(sw_render_options *o)
 {
     o->supersample = 2;
@@ -149,8 +176,10 @@ static const mode MODES[] = {
     {"super2f", "fast, intermediate image twice as fine", mode_super2_fast},
     {"super3", "fast, intermediate image three times as fine", mode_super3},
     {"best", "super2 and slices2 at once (--quality best)", mode_best},
-    {"sharp", "default, eighth-order normals (--normals sharp; the references' "
-              "are central differences)", mode_sharp},
+    {"sharp",
+     "default, eighth-order normals (--normals sharp; the references' "
+     "are central differences)",
+     mode_sharp},
     {"blend", "default, blended across the axis switch (--axis-blend 2)", mode_blend},
 };
 #define NMODES (sizeof(MODES) / sizeof(MODES[0]))
@@ -330,9 +359,8 @@ typedef struct output {
     FILE *csv;
 } output;
 
-static void csv_value(output *out, const char *table, const char *scene,
-                      const char *view, const char *renderer, const char *metric,
-                      double value)
+static void csv_value(output *out, const char *table, const char *scene, const char *view,
+                      const char *renderer, const char *metric, double value)
 {
     fprintf(out->csv, "%s,%s,%s,%s,%s,%.6g\n", table, scene, view, renderer, metric, value);
 }
@@ -352,8 +380,7 @@ static uint8_t byte_of(double v)
 }
 
 /* A luminance image 0..255 as grey. */
-static void write_grey(output *out, const char *name, const double *lum, uint32_t w,
-                       uint32_t h)
+static void write_grey(output *out, const char *name, const double *lum, uint32_t w, uint32_t h)
 {
     size_t i, n = (size_t)w * h;
     uint8_t *img = xmalloc(4 * n);
@@ -367,8 +394,8 @@ static void write_grey(output *out, const char *name, const double *lum, uint32_
 
 /* got - want, ERR_GAIN times: red where too bright, blue where too dark,
    over a dim copy of want so the error can be placed on the object. */
-static void write_error(output *out, const char *name, const double *got,
-                        const double *want, uint32_t w, uint32_t h)
+static void write_error(output *out, const char *name, const double *got, const double *want,
+                        uint32_t w, uint32_t h)
 {
     size_t i, n = (size_t)w * h;
     uint8_t *img = xmalloc(4 * n);
@@ -391,9 +418,15 @@ static void rotation(double az, double el, double R[3][3])
 {
     double a = az * PI / 180, e = el * PI / 180;
     double ca = cos(a), sa = sin(a), ce = cos(e), se = sin(e);
-    R[0][0] = ca;       R[0][1] = 0;   R[0][2] = sa;
-    R[1][0] = se * sa;  R[1][1] = ce;  R[1][2] = -se * ca;
-    R[2][0] = -ce * sa; R[2][1] = se;  R[2][2] = ce * ca;
+    R[0][0] = ca;
+    R[0][1] = 0;
+    R[0][2] = sa;
+    R[1][0] = se * sa;
+    R[1][1] = ce;
+    R[1][2] = -se * ca;
+    R[2][0] = -ce * sa;
+    R[2][1] = se;
+    R[2][2] = ce * ca;
 }
 
 /*
@@ -402,11 +435,11 @@ static void rotation(double az, double el, double R[3][3])
  * min(W, H) / |dims| (the bounding sphere fits the smaller side); object =
  * F R^T eye with F = diag(1, -1, -1); the ray runs along eye -z. Spacing 1.
  */
-static void pixel_ray(const double R[3][3], const uint32_t dims[3], uint32_t w,
-                      uint32_t h, uint32_t px, uint32_t py, double o[3], double d[3])
+static void pixel_ray(const double R[3][3], const uint32_t dims[3], uint32_t w, uint32_t h,
+                      uint32_t px, uint32_t py, double o[3], double d[3])
 {
-    double diag = sqrt((double)dims[0] * dims[0] + (double)dims[1] * dims[1] +
-                       (double)dims[2] * dims[2]);
+    double diag =
+        sqrt((double)dims[0] * dims[0] + (double)dims[1] * dims[1] + (double)dims[2] * dims[2]);
     double s = (w < h ? w : h) / diag;
     double ex = (px + 0.5 - w * 0.5) / s, ey = -(py + 0.5 - h * 0.5) / s;
     int a;
@@ -423,10 +456,10 @@ typedef enum shape { SHAPE_BALL, SHAPE_SLAB } shape;
 
 typedef struct analytic {
     shape kind;
-    double radius;   /* ball: R, to the middle of the edge              */
-    double half[3];  /* slab: half sizes along x, y, z, to the middle   */
-    double edge;     /* w: width of the raised-cosine edge, voxels      */
-    double opacity;  /* O: opacity of value 200 over one voxel length   */
+    double radius;  /* ball: R, to the middle of the edge              */
+    double half[3]; /* slab: half sizes along x, y, z, to the middle   */
+    double edge;    /* w: width of the raised-cosine edge, voxels      */
+    double opacity; /* O: opacity of value 200 over one voxel length   */
 } analytic;
 
 /* The edge profile at distance u from the middle of the edge (u < 0
@@ -491,7 +524,11 @@ static int analytic_breaks(const analytic *an, const double o[3], const double d
             }
             {
                 double t0 = (-outer - o[a]) / d[a], t1 = (outer - o[a]) / d[a];
-                if (t0 > t1) { double s = t0; t0 = t1; t1 = s; }
+                if (t0 > t1) {
+                    double s = t0;
+                    t0 = t1;
+                    t1 = s;
+                }
                 lo = fmax(lo, t0);
                 hi = fmin(hi, t1);
                 t[n++] = t0;
@@ -524,9 +561,8 @@ static double analytic_depth(const analytic *an, const double o[3], const double
 {
     static const double node[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
                                    -0.9061798459386640, 0.9061798459386640};
-    static const double weight[5] = {0.5688888888888889, 0.4786286704993665,
-                                     0.4786286704993665, 0.2369268850561891,
-                                     0.2369268850561891};
+    static const double weight[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
+                                     0.2369268850561891, 0.2369268850561891};
     double t[MAX_BREAKS], depth = 0.0;
     int n = analytic_breaks(an, o, d, t), i, k, q;
 
@@ -560,8 +596,8 @@ static double analytic_depth(const analytic *an, const double o[3], const double
 }
 
 /* The exact image, luminance 0..255 (white over black: 255 alpha). */
-static void analytic_image(const analytic *an, const uint32_t dims[3], double az,
-                           double el, uint32_t w, uint32_t h, double *lum)
+static void analytic_image(const analytic *an, const uint32_t dims[3], double az, double el,
+                           uint32_t w, uint32_t h, double *lum)
 {
     double R[3][3], o[3], d[3];
     uint32_t px, py;
@@ -658,9 +694,8 @@ static double ml_rho(const double q[3], double g[3])
  * sample's opacity, the exact exponential of each step, no early
  * termination). Writes premultiplied RGBA, 4 doubles a pixel.
  */
-static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n,
-                     double az, double el, uint32_t w, uint32_t h, double step,
-                     double *rgba)
+static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n, double az,
+                     double el, uint32_t w, uint32_t h, double step, double *rgba)
 {
     const uint32_t dims[3] = {n, n, n};
     const double half = (n - 1) * 0.5; /* voxels from the centre to a face */
@@ -693,7 +728,11 @@ static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t
                 }
                 {
                     double ta = (-half - org[a]) / d[a], tb = (half - org[a]) / d[a];
-                    if (ta > tb) { double sw = ta; ta = tb; tb = sw; }
+                    if (ta > tb) {
+                        double sw = ta;
+                        ta = tb;
+                        tb = sw;
+                    }
                     t0 = fmax(t0, ta);
                     t1 = fmin(t1, tb);
                 }
@@ -713,8 +752,9 @@ static void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t
                     gi[2] = 255.0 * g[1] / half;
                     sw_transfer_eval(tf, 255.0 * rho, rgba_tf);
                 }
-                alpha = rgba_tf[3] * sw_transfer_gradient_factor(
-                            tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
+                alpha =
+                    rgba_tf[3] * sw_transfer_gradient_factor(
+                                     tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
                 if (!(alpha > o->min_opacity))
                     continue;
                 alpha = fmin(alpha, cap);
@@ -759,11 +799,11 @@ typedef struct scene {
     char about[200];
     uint32_t dims[3];
     uint8_t *data;
-    bench_look look;  /* VolPack's; shearwarp's options follow from it */
+    bench_look look; /* VolPack's; shearwarp's options follow from it */
     int shaded;
     uint32_t w, h;
-    double vp_shift[3];     /* voxels: VolPack's volume onto shearwarp's */
-    double vp_pixel[2];     /* pixels: VolPack's picture onto shearwarp's */
+    double vp_shift[3];       /* voxels: VolPack's volume onto shearwarp's */
+    double vp_pixel[2];       /* pixels: VolPack's picture onto shearwarp's */
     const double (*views)[2]; /* (az, el) against the reference */
     unsigned nviews;
     /* built by scene_open */
@@ -779,8 +819,10 @@ static bench_ramp ramp2(int x0, float y0, int x1, float y1)
     bench_ramp r;
     memset(&r, 0, sizeof(r));
     r.count = 2;
-    r.x[0] = x0; r.y[0] = y0;
-    r.x[1] = x1; r.y[1] = y1;
+    r.x[0] = x0;
+    r.y[0] = y0;
+    r.x[1] = x1;
+    r.y[1] = y1;
     return r;
 }
 
@@ -804,9 +846,12 @@ static bench_look look_unshaded(double opacity)
     l.shininess = 1.0;
     l.light[2] = 1.0;
     l.density.count = 3;
-    l.density.x[0] = 0;   l.density.y[0] = 0.0f;
-    l.density.x[1] = 200; l.density.y[1] = (float)opacity;
-    l.density.x[2] = 255; l.density.y[2] = (float)opacity;
+    l.density.x[0] = 0;
+    l.density.y[0] = 0.0f;
+    l.density.x[1] = 200;
+    l.density.y[1] = (float)opacity;
+    l.density.x[2] = 255;
+    l.density.y[2] = (float)opacity;
     l.gradient = ramp2(0, 1.0f, 221, 1.0f);
     return l;
 }
@@ -853,11 +898,13 @@ static void scene_open(scene *s)
     sw_check(s->ctx, sw_volume_create(s->ctx, &d, s->data, &s->vol), "volume");
     sw_check(s->ctx, sw_transfer_create(s->ctx, &s->tf), "transfer");
     for (i = 0; i < s->look.density.count; i++)
-        sw_check(s->ctx, sw_transfer_add_opacity(s->tf, s->look.density.x[i],
-                                                 s->look.density.y[i]), "opacity");
+        sw_check(s->ctx,
+                 sw_transfer_add_opacity(s->tf, s->look.density.x[i], s->look.density.y[i]),
+                 "opacity");
     for (i = 0; i < s->look.gradient.count; i++)
-        sw_check(s->ctx, sw_transfer_add_gradient(s->tf, s->look.gradient.x[i],
-                                                  s->look.gradient.y[i]), "gradient");
+        sw_check(s->ctx,
+                 sw_transfer_add_gradient(s->tf, s->look.gradient.x[i], s->look.gradient.y[i]),
+                 "gradient");
     for (k = 0; k < NMODES; k++) {
         sw_render_options o;
         scene_options(s, &MODES[k], &o);
@@ -920,8 +967,8 @@ typedef struct ref_job {
     const scene *s;
     double az, el;
     double step;
-    int exact;    /* 1: ml_exact instead of tests/reference.c */
-    double *lum;  /* result, luminance 0..255 of the 8-bit image */
+    int exact;   /* 1: ml_exact instead of tests/reference.c */
+    double *lum; /* result, luminance 0..255 of the 8-bit image */
     uint8_t *rgba;
 } ref_job;
 
@@ -943,8 +990,7 @@ static void ref_run(ref_job *j)
     v.elevation = j->el;
     if (j->exact)
         ml_exact(j->s->tf, &o, j->s->dims[0], j->az, j->el, j->s->w, j->s->h, j->step, ref);
-    else if (reference_render(j->s->vol, j->s->tf, &o, &v, j->s->w, j->s->h, j->step,
-                              ref) != 0)
+    else if (reference_render(j->s->vol, j->s->tf, &o, &v, j->s->w, j->s->h, j->step, ref) != 0)
         die("reference: out of memory");
     reference_to_rgba8(ref, (uint32_t)n, o.background, j->rgba);
     luminance(j->rgba, n, j->lum);
@@ -986,8 +1032,8 @@ static void ref_run_all(ref_job *jobs, size_t n)
     pthread_mutex_destroy(&q.lock);
 }
 
-static ref_job *ref_find_kind(ref_job *jobs, size_t n, const scene *s, double az,
-                              double el, int exact)
+static ref_job *ref_find_kind(ref_job *jobs, size_t n, const scene *s, double az, double el,
+                              int exact)
 {
     size_t i;
     for (i = 0; i < n; i++)
@@ -1011,15 +1057,15 @@ typedef struct config {
     const char *out;
     uint32_t ball_n, slab_n, analytic_size, real_size, ml_n;
     analytic ball, slab;
-    double az_step, az_last;               /* analytic azimuths 0..az_last */
-    double analytic_ref_az[4];             /* reference on the analytic objects */
+    double az_step, az_last;   /* analytic azimuths 0..az_last */
+    double analytic_ref_az[4]; /* reference on the analytic objects */
     unsigned analytic_ref_count;
-    double brain_views[MAX_REF_VIEWS][2];  /* (az, el) against the reference */
+    double brain_views[MAX_REF_VIEWS][2]; /* (az, el) against the reference */
     double ml_views[MAX_REF_VIEWS][2];
     unsigned nviews;
     double ref_step, exact_step;
     unsigned timing_views, warmup;
-    double vp_shift, vp_pixel;             /* see bench_vp_render_shifted */
+    double vp_shift, vp_pixel; /* see bench_vp_render_shifted */
 } config;
 
 static void config_init(config *c, int smoke)
@@ -1050,13 +1096,19 @@ static void config_init(config *c, int smoke)
         c->analytic_ref_az[2] = 45.0;
         c->analytic_ref_az[3] = 90.0;
         c->analytic_ref_count = 4;
-        c->brain_views[0][0] = 0;  c->brain_views[0][1] = 0;
-        c->brain_views[1][0] = 30; c->brain_views[1][1] = 20;
-        c->brain_views[2][0] = 60; c->brain_views[2][1] = -10;
+        c->brain_views[0][0] = 0;
+        c->brain_views[0][1] = 0;
+        c->brain_views[1][0] = 30;
+        c->brain_views[1][1] = 20;
+        c->brain_views[2][0] = 60;
+        c->brain_views[2][1] = -10;
         /* the rings from above, as the signal is usually shown */
-        c->ml_views[0][0] = 0;  c->ml_views[0][1] = 30;
-        c->ml_views[1][0] = 30; c->ml_views[1][1] = 45;
-        c->ml_views[2][0] = 60; c->ml_views[2][1] = 20;
+        c->ml_views[0][0] = 0;
+        c->ml_views[0][1] = 30;
+        c->ml_views[1][0] = 30;
+        c->ml_views[1][1] = 45;
+        c->ml_views[2][0] = 60;
+        c->ml_views[2][1] = 20;
         c->nviews = 3;
         c->ref_step = 0.1;
         c->exact_step = 0.05;
@@ -1073,8 +1125,10 @@ static void config_init(config *c, int smoke)
         c->az_last = 90.0;
         c->analytic_ref_az[0] = 45.0;
         c->analytic_ref_count = 1;
-        c->brain_views[0][0] = 30; c->brain_views[0][1] = 20;
-        c->ml_views[0][0] = 30;    c->ml_views[0][1] = 45;
+        c->brain_views[0][0] = 30;
+        c->brain_views[0][1] = 20;
+        c->ml_views[0][0] = 30;
+        c->ml_views[0][1] = 45;
         c->nviews = 1;
         c->ref_step = 0.25;
         c->exact_step = 0.25;
@@ -1099,7 +1153,7 @@ typedef struct analytic_result {
     /* at GEO_AZ: centroid offset x, y (pixels) and size ratio against the
        exact image */
     double geo[NGEO][NRENDERERS][3];
-    double spread[NRENDERERS];   /* largest per-pixel range over the azimuths */
+    double spread[NRENDERERS]; /* largest per-pixel range over the azimuths */
     double worst_psnr[NRENDERERS], worst_max[NRENDERERS];
 } analytic_result;
 
@@ -1272,8 +1326,8 @@ static void run_jump(scene *s, ref_job *jobs, size_t njobs, output *out, jump_re
         if (have[1] && have[2] && ref_before != NULL && ref_after != NULL) {
             double worst = 0.0, sum = 0.0;
             for (i = 0; i < n; i++) {
-                double d = fabs((lum[2][i] - lum[1][i]) -
-                                (ref_after->lum[i] - ref_before->lum[i]));
+                double d =
+                    fabs((lum[2][i] - lum[1][i]) - (ref_after->lum[i] - ref_before->lum[i]));
                 worst = fmax(worst, d);
                 sum += d;
             }
@@ -1348,7 +1402,8 @@ static void run_real(scene *s, int exact, ref_job *jobs, size_t njobs, output *o
     free(rgba);
 }
 
-/* ---- 4: frame times ------------------------------------------------------------------------- */
+/* ---- 4: frame times -------------------------------------------------------------------------
+ */
 
 /* Each renderer's mean frame time over a turn (azimuth 360 i / views,
    elevation 20): the time a turn takes, which a median would misstate for
@@ -1388,7 +1443,8 @@ static void run_timing(const config *c, scene *s, output *out, double ms[NRENDER
     free(rgba);
 }
 
-/* ---- printing ---------------------------------------------------------------------------------- */
+/* ---- printing
+ * ---------------------------------------------------------------------------------- */
 
 /* "%*.*f" or "-" when the value was not measured. */
 static void cell(double v, int width, int prec)
@@ -1497,9 +1553,10 @@ static void print_real(const scene *s, int exact, double step, const real_result
         printf("\n%s: %s\n", s->name, s->about);
         printf("PSNR (dB) / SSIM of the luminance against the reference ray caster\n");
     } else {
-        printf("\n%s against its exact picture: the continuous signal classified at every\n"
-               "sample (step %g voxel), analytic normals, the reference's shading; PSNR / SSIM\n",
-               s->name, step);
+        printf(
+            "\n%s against its exact picture: the continuous signal classified at every\n"
+            "sample (step %g voxel), analytic normals, the reference's shading; PSNR / SSIM\n",
+            s->name, step);
     }
     printf("%-12s", "view");
     for (k = 0; k <= last; k++)
@@ -1525,8 +1582,8 @@ static void print_real(const scene *s, int exact, double step, const real_result
 
 static void print_modes(const scene *timed, const double ms[NRENDERERS],
                         const analytic_result *ball, const analytic_result *slab,
-                        const jump_result *j, const real_result *brain,
-                        const real_result *ml, const real_result *ml_exact)
+                        const jump_result *j, const real_result *brain, const real_result *ml,
+                        const real_result *ml_exact)
 {
     double fastest = INFINITY;
     size_t k;
@@ -1572,20 +1629,28 @@ static void print_modes(const scene *timed, const double ms[NRENDERERS],
     }
     for (k = 0; k < NMODES; k++)
         printf("  %-10s %s\n", MODES[k].name, MODES[k].about);
-    printf("  %-10s %s\n", "volpack", "VolPack 1.0 (Debian libvolpack.a) through bench_volpack.c");
+    printf("  %-10s %s\n", "volpack",
+           "VolPack 1.0 (Debian libvolpack.a) through bench_volpack.c");
     printf("  %-10s %s\n", "reference",
            "tests/reference.c: classified at the voxels, trilinear, opacity capped as the "
            "renderer's");
 }
 
-/* ---- checks of --smoke --------------------------------------------------------------------------- */
+/* ---- checks of --smoke
+ * --------------------------------------------------------------------------- */
 
-static int sane_psnr(double v) { return isfinite(v) && v >= SMOKE_PSNR_FLOOR && v <= PSNR_CAP; }
-static int sane_ssim(double v) { return isfinite(v) && v >= 0.0 && v <= 1.0; }
+static int sane_psnr(double v)
+{
+    return isfinite(v) && v >= SMOKE_PSNR_FLOOR && v <= PSNR_CAP;
+}
+static int sane_ssim(double v)
+{
+    return isfinite(v) && v >= 0.0 && v <= 1.0;
+}
 
 static int smoke_checks(const analytic_result *ball, const analytic_result *slab,
-                        const jump_result *j, const real_result *brain,
-                        const real_result *ml, const double ms[NRENDERERS])
+                        const jump_result *j, const real_result *brain, const real_result *ml,
+                        const double ms[NRENDERERS])
 {
     int bad = 0;
     size_t k;
@@ -1608,8 +1673,8 @@ static int smoke_checks(const analytic_result *ball, const analytic_result *slab
         }
         if (!(ball->spread[k] >= 0.0 && ball->spread[k] <= 255.0) ||
             !(j->across_max[k] >= 0.0 && j->across_max[k] <= 255.0)) {
-            printf("quality: smoke FAILED: %s view differences %g / %g\n", nm,
-                   ball->spread[k], j->across_max[k]);
+            printf("quality: smoke FAILED: %s view differences %g / %g\n", nm, ball->spread[k],
+                   j->across_max[k]);
             bad = 1;
         }
         if (!(ms[k] > 0.0) || !isfinite(ms[k])) {
@@ -1625,24 +1690,24 @@ static int smoke_checks(const analytic_result *ball, const analytic_result *slab
     return bad;
 }
 
-/* ---- main ----------------------------------------------------------------------------------------- */
+/* ---- main
+ * ----------------------------------------------------------------------------------------- */
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "Usage: quality [--smoke] [--out DIR] [--volpack-shift V P]\n"
-            "\n"
-            "Image quality of each shearwarp rendering mode and of VolPack: against\n"
-            "the exact alpha of a soft-edged ball and slab at azimuths 0..90, view\n"
-            "invariance (the ball over all azimuths, brainsmall across the 45-degree\n"
-            "axis switch), and PSNR / SSIM against the reference ray caster on\n"
-            "brainsmall and the Marschner-Lobb signal; with frame times. Prints the\n"
-            "tables, writes DIR/quality.csv and PNGs of every compared image and of\n"
-            "the errors (default DIR build/quality-results). --smoke: tiny sizes,\n"
-            "a few seconds, exits 1 unless every number is sane. --volpack-shift:\n"
-            "move VolPack's volume by V voxels along each axis and its picture by P\n"
-            "pixels right and down (default 0.5 -0.5, which draws its voxels where\n"
-            "shearwarp draws them; the geometry table checks it).\n");
+    fprintf(f, "Usage: quality [--smoke] [--out DIR] [--volpack-shift V P]\n"
+               "\n"
+               "Image quality of each shearwarp rendering mode and of VolPack: against\n"
+               "the exact alpha of a soft-edged ball and slab at azimuths 0..90, view\n"
+               "invariance (the ball over all azimuths, brainsmall across the 45-degree\n"
+               "axis switch), and PSNR / SSIM against the reference ray caster on\n"
+               "brainsmall and the Marschner-Lobb signal; with frame times. Prints the\n"
+               "tables, writes DIR/quality.csv and PNGs of every compared image and of\n"
+               "the errors (default DIR build/quality-results). --smoke: tiny sizes,\n"
+               "a few seconds, exits 1 unless every number is sane. --volpack-shift:\n"
+               "move VolPack's volume by V voxels along each axis and its picture by P\n"
+               "pixels right and down (default 0.5 -0.5, which draws its voxels where\n"
+               "shearwarp draws them; the geometry table checks it).\n");
 }
 
 int main(int argc, char **argv)
@@ -1709,31 +1774,35 @@ int main(int argc, char **argv)
     ball.look = look_unshaded(c.ball.opacity);
     snprintf(ball.about, sizeof(ball.about),
              "%u^3, radius %g, raised-cosine edge %g voxels, opacity %g a voxel, "
-             "unshaded, %ux%u", c.ball_n, c.ball.radius, c.ball.edge, c.ball.opacity,
-             c.analytic_size, c.analytic_size);
+             "unshaded, %ux%u",
+             c.ball_n, c.ball.radius, c.ball.edge, c.ball.opacity, c.analytic_size,
+             c.analytic_size);
     slab.name = "slab";
     slab.dims[0] = slab.dims[1] = slab.dims[2] = c.slab_n;
     slab.data = analytic_volume(&c.slab, slab.dims);
     slab.look = look_unshaded(c.slab.opacity);
     snprintf(slab.about, sizeof(slab.about),
              "%u^3, box %gx%gx%g (z the thin side, facing azimuth 0), edge %g voxels, "
-             "opacity %g, unshaded, %ux%u", c.slab_n, 2 * c.slab.half[0], 2 * c.slab.half[1],
-             2 * c.slab.half[2], c.slab.edge, c.slab.opacity, c.analytic_size,
-             c.analytic_size);
+             "opacity %g, unshaded, %ux%u",
+             c.slab_n, 2 * c.slab.half[0], 2 * c.slab.half[1], 2 * c.slab.half[2], c.slab.edge,
+             c.slab.opacity, c.analytic_size, c.analytic_size);
     ball.w = ball.h = slab.w = slab.h = c.analytic_size;
     brain.name = "brainsmall";
     brain.data = load_brainsmall(brain.dims);
     brain.look = look_shaded();
     brain.look.density.count = 3;
-    brain.look.density.x[0] = 0;   brain.look.density.y[0] = 0.0f;
-    brain.look.density.x[1] = 24;  brain.look.density.y[1] = 1.0f;
-    brain.look.density.x[2] = 255; brain.look.density.y[2] = 1.0f;
+    brain.look.density.x[0] = 0;
+    brain.look.density.y[0] = 0.0f;
+    brain.look.density.x[1] = 24;
+    brain.look.density.y[1] = 1.0f;
+    brain.look.density.x[2] = 255;
+    brain.look.density.y[2] = 1.0f;
     brain.shaded = 1;
     brain.w = brain.h = c.real_size;
     snprintf(brain.about, sizeof(brain.about),
              "128x128x84 MRI, the bench's look (density 0:0 24:1, gradient 5:0 20:1, "
-             "min opacity 0.05), max opacity 0.999, shaded, %ux%u", c.real_size,
-             c.real_size);
+             "min opacity 0.05), max opacity 0.999, shaded, %ux%u",
+             c.real_size, c.real_size);
     ml.name = "ml";
     ml.data = marschner_lobb(c.ml_n, ml.dims);
     ml.look = look_shaded();
@@ -1741,18 +1810,23 @@ int main(int argc, char **argv)
        not the faces where the cube cuts the solid (whose shading hangs on
        each renderer's gradients at the faces) */
     ml.look.density.count = 5;
-    ml.look.density.x[0] = 0;   ml.look.density.y[0] = 0.0f;
-    ml.look.density.x[1] = 115; ml.look.density.y[1] = 0.0f;
-    ml.look.density.x[2] = 128; ml.look.density.y[2] = 1.0f;
-    ml.look.density.x[3] = 140; ml.look.density.y[3] = 0.0f;
-    ml.look.density.x[4] = 255; ml.look.density.y[4] = 0.0f;
+    ml.look.density.x[0] = 0;
+    ml.look.density.y[0] = 0.0f;
+    ml.look.density.x[1] = 115;
+    ml.look.density.y[1] = 0.0f;
+    ml.look.density.x[2] = 128;
+    ml.look.density.y[2] = 1.0f;
+    ml.look.density.x[3] = 140;
+    ml.look.density.y[3] = 0.0f;
+    ml.look.density.x[4] = 255;
+    ml.look.density.y[4] = 0.0f;
     ml.look.gradient = ramp2(0, 1.0f, 221, 1.0f);
     ml.shaded = 1;
     ml.w = ml.h = c.real_size;
     snprintf(ml.about, sizeof(ml.about),
              "Marschner-Lobb %u^3 (fM 6, alpha 0.25), density tent 115:0 128:1 140:0 "
-             "(0.45..0.55), no gradient ramp, min opacity 0.05, shaded, %ux%u", c.ml_n, c.real_size,
-             c.real_size);
+             "(0.45..0.55), no gradient ramp, min opacity 0.05, shaded, %ux%u",
+             c.ml_n, c.real_size, c.real_size);
     for (i = 0; i < 4; i++) {
         all[i]->vp_shift[0] = all[i]->vp_shift[1] = all[i]->vp_shift[2] = c.vp_shift;
         all[i]->vp_pixel[0] = all[i]->vp_pixel[1] = c.vp_pixel;
@@ -1768,12 +1842,12 @@ int main(int argc, char **argv)
     ml.views = c.ml_views;
     brain.nviews = ml.nviews = c.nviews;
     for (i = 0; i < c.nviews; i++) {
-        jobs[njobs++] = (ref_job){&brain, brain.views[i][0], brain.views[i][1], c.ref_step,
-                                  0, NULL, NULL};
-        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.ref_step, 0, NULL,
-                                  NULL};
-        jobs[njobs++] = (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.exact_step, 1,
-                                  NULL, NULL};
+        jobs[njobs++] =
+            (ref_job){&brain, brain.views[i][0], brain.views[i][1], c.ref_step, 0, NULL, NULL};
+        jobs[njobs++] =
+            (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.ref_step, 0, NULL, NULL};
+        jobs[njobs++] =
+            (ref_job){&ml, ml.views[i][0], ml.views[i][1], c.exact_step, 1, NULL, NULL};
     }
     jobs[njobs++] = (ref_job){&brain, 44.75, 0.0, c.ref_step, 0, NULL, NULL};
     jobs[njobs++] = (ref_job){&brain, 45.25, 0.0, c.ref_step, 0, NULL, NULL};
@@ -1807,7 +1881,8 @@ int main(int argc, char **argv)
     print_real(&ml, 1, c.exact_step, &ml_exact_res);
     print_modes(&brain, ms, &ball_res, &slab_res, &jump, &brain_res, &ml_res, &ml_exact_res);
     printf("\nreference: tests/reference.c, step %g voxel; wrote %s/quality.csv and PNGs "
-           "(%.0f s)\n", c.ref_step, c.out, (now_ms() - t0) / 1e3);
+           "(%.0f s)\n",
+           c.ref_step, c.out, (now_ms() - t0) / 1e3);
 
     a = 0;
     if (smoke) {

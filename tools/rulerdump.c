@@ -17,7 +17,6 @@
 #include "cli.h"
 #include "shearwarp.h"
 
-
 #define MAX_MATERIALS 65536
 
 static const char usage_text[] =
@@ -138,9 +137,18 @@ static int parse_args(int argc, char **argv, options *o)
             fputs(usage_text, stdout);
             return fflush(stdout) == 0 ? 0 : EXIT_IOERR;
         }
-        if (strcmp(a, "--csv") == 0) { o->fmt = FMT_CSV; continue; }
-        if (strcmp(a, "--json") == 0) { o->fmt = FMT_JSON; continue; }
-        if (strcmp(a, "--no-color") == 0) { o->no_color = 1; continue; }
+        if (strcmp(a, "--csv") == 0) {
+            o->fmt = FMT_CSV;
+            continue;
+        }
+        if (strcmp(a, "--json") == 0) {
+            o->fmt = FMT_JSON;
+            continue;
+        }
+        if (strcmp(a, "--no-color") == 0) {
+            o->no_color = 1;
+            continue;
+        }
         if (strncmp(a, "--", 2) != 0)
             return usage_error("unexpected argument '%s'", a);
         if (!(strcmp(a, "--tf") == 0 || strcmp(a, "--labels") == 0 ||
@@ -162,7 +170,8 @@ static int parse_args(int argc, char **argv, options *o)
             if (!parse_span(v, -2147483647L, 2147483647L, &o->values_lo, &o->values_hi) ||
                 o->values_hi - o->values_lo >= MAX_MATERIALS)
                 return usage_error("--values '%s': expected A:B, A <= B, at most %d "
-                                   "values", v, MAX_MATERIALS);
+                                   "values",
+                                   v, MAX_MATERIALS);
         } else if (strcmp(a, "--method") == 0) {
             if (strcmp(v, "practical") == 0)
                 o->params.method = SW_RULER_PRACTICAL;
@@ -177,7 +186,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--min-transparency") == 0) {
             if (!cli_parse_double(v, &d) || !(d > 0.0 && d < 1.0))
                 return usage_error("--min-transparency '%s': expected a number in "
-                                   "(0,1)", v);
+                                   "(0,1)",
+                                   v);
             o->params.min_transparency = d;
         } else if (strcmp(a, "--step-type") == 0) {
             if (strcmp(v, "32") == 0)
@@ -189,7 +199,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--samples") == 0) {
             if (!parse_long(v, 1, 100000000L, &l))
                 return usage_error("--samples '%s': expected a whole number "
-                                   "1..100000000", v);
+                                   "1..100000000",
+                                   v);
             o->samples = (uint32_t)l;
         } else if (strcmp(a, "--range") == 0) {
             if (!parse_span(v, 0, 2147483647L, &o->range_lo, &o->range_hi))
@@ -325,7 +336,8 @@ typedef struct kv {
 static size_t summary(const sw_ruler_info *in, const sw_ruler_errors *e, kv *out)
 {
     size_t n = 0;
-#define KV(k, ...) (out[n].key = k, snprintf(out[n].value, sizeof(out[n].value), __VA_ARGS__), n++)
+#define KV(k, ...)                                                                             \
+    (out[n].key = k, snprintf(out[n].value, sizeof(out[n].value), __VA_ARGS__), n++)
     KV("method", "%s", method_name(in->method));
     KV("step_type", "%d", in->step_type == SW_RULER_STEP32 ? 32 : 16);
     KV("base", "%.17g", in->base);
@@ -366,9 +378,11 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
     sw_ruler_get_errors(r, o->samples, &e);
     nk = summary(&in, &e, kvs);
     lo = o->range_lo < 0 ? 0 : o->range_lo;
-    hi = o->range_hi < 0 || o->range_hi >= (long)in.entries ? (long)in.entries - 1 : o->range_hi;
+    hi =
+        o->range_hi < 0 || o->range_hi >= (long)in.entries ? (long)in.entries - 1 : o->range_hi;
     rlo = lo;
-    rhi = o->range_hi < 0 || o->range_hi > (long)in.color_rows ? (long)in.color_rows : o->range_hi;
+    rhi = o->range_hi < 0 || o->range_hi > (long)in.color_rows ? (long)in.color_rows
+                                                               : o->range_hi;
 
     if (o->fmt == FMT_JSON) {
         printf("{\"summary\":{");
@@ -395,8 +409,8 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
                        k * (long)in.color_row_marks);
                 for (j = 0; j < m->n; j++) {
                     const float *c = C + ((size_t)k * m->n + j) * 4;
-                    printf("%s[%.9g,%.9g,%.9g,%.9g]", j ? "," : "", (double)c[0],
-                           (double)c[1], (double)c[2], (double)c[3]);
+                    printf("%s[%.9g,%.9g,%.9g,%.9g]", j ? "," : "", (double)c[0], (double)c[1],
+                           (double)c[2], (double)c[3]);
                 }
                 printf("]}");
             }
@@ -431,8 +445,8 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
         for (i = 0; i < nk; i++)
             printf("  %-24s %s\n", kvs[i].key, kvs[i].value);
         printf("\nmaterials\n  %6s %-20s %12s %14s %14s %10s %12s %8s %8s %8s\n", "index",
-               "name", "opacity", "step_exact", "step", "step_units", "step_opacity",
-               "r", "g", "b");
+               "name", "opacity", "step_exact", "step", "step_units", "step_opacity", "r", "g",
+               "b");
         for (j = 0; j < m->n; j++)
             printf("  %6zu %-20s %12.6g %14.6f %14.6f %10u %12.6g %8.4f %8.4f %8.4f\n", j,
                    m->name[j], m->opacity[j], sw_ruler_step_exact(r, j), sw_ruler_step(r, j),

@@ -25,7 +25,6 @@
 #include "cli.h"
 #include "shearwarp.h"
 
-
 #define DEMO_SIZE 128
 #define DEMO_AZIMUTH 30.0
 #define DEMO_ELEVATION 20.0
@@ -36,7 +35,7 @@
 #define VIDEO_FPS 24
 #define WINDOW_ALPHA 0.5 /* --window/--level: the ramp's opacity at L+W/2 */
 #define INFO_BINS 32
-#define INFO_BAR 40      /* characters of the longest histogram bar */
+#define INFO_BAR 40 /* characters of the longest histogram bar */
 
 /*
  * The CLI's allocator, through the library's seam (sw_context_create):
@@ -244,7 +243,7 @@ typedef struct options {
     const char *input_option_name;
     sw_volume_desc desc;
     int allow_any_data_path;
-    double window, level;        /* --window, --level                   */
+    double window, level; /* --window, --level                   */
     int window_given, level_given;
     sw_render_options render;
     int lights_given;
@@ -254,28 +253,28 @@ typedef struct options {
     unsigned frames;
     double step;
     int step_given, frames_given, turntable_given;
-    char axis;                   /* 'x', 'y' (default) or 'z'           */
-    unsigned first, last;        /* --frame-range, inclusive            */
+    char axis;            /* 'x', 'y' (default) or 'z'           */
+    unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
     /* output */
     enum { OUT_PNG, OUT_EXR } format;
-    int to_stdout;               /* -o -                                */
-    unsigned bit_depth;          /* PNG: 8 (sRGB) or 16 (linear)        */
+    int to_stdout;      /* -o -                                */
+    unsigned bit_depth; /* PNG: 8 (sRGB) or 16 (linear)        */
     int bit_depth_given;
-    int transparent;             /* --background transparent            */
-    int depth;                   /* EXR: a Z channel                    */
+    int transparent; /* --background transparent            */
+    int depth;       /* EXR: a Z channel                    */
     double depth_threshold;
     int depth_threshold_given;
     int quiet, stats_per_frame;
-    char *command_line;          /* for the image's metadata (malloc)   */
-    unsigned char *omit;         /* per argv: left out of command_line  */
+    char *command_line;  /* for the image's metadata (malloc)   */
+    unsigned char *omit; /* per argv: left out of command_line  */
 } options;
 
 /* An output name pattern: prefix, one integer conversion, suffix. */
 typedef struct pattern {
     char flags[5]; /* of "-+ 0" */
     unsigned width;
-    char conv;     /* d, i or u; 0 when the name is used as it is */
+    char conv; /* d, i or u; 0 when the name is used as it is */
 } pattern;
 
 #if defined(__GNUC__)
@@ -287,7 +286,7 @@ typedef struct pattern {
 static void say(const char *fmt, ...) PRINTF_LIKE(1, 2);
 static int usage_error(const char *fmt, ...) PRINTF_LIKE(1, 2);
 
-static int info_mode; /* "shearwarp info": no output, no render options */
+static int info_mode;      /* "shearwarp info": no output, no render options */
 static int progress_shown; /* a progress line without its newline is out */
 
 static void say(const char *fmt, ...)
@@ -464,8 +463,7 @@ static int pattern_parse(const char *s, pattern *p, const char **why)
 
 /* The name of frame i: the pattern formatted by hand, so that the user's
    text is never a printf format. */
-static int pattern_format(const char *s, const pattern *p, unsigned i, char *out,
-                          size_t size)
+static int pattern_format(const char *s, const pattern *p, unsigned i, char *out, size_t size)
 {
     char digits[32], field[128];
     const char *sign = "";
@@ -487,8 +485,7 @@ static int pattern_format(const char *s, const pattern *p, unsigned i, char *out
         snprintf(field, sizeof(field), "%s%s%*s", sign, digits, (int)pad, "");
     else if (zero)
         snprintf(field, sizeof(field), "%s%.*s%s", sign, (int)pad,
-                 "0000000000000000000000000000000000000000000000000000000000000000",
-                 digits);
+                 "0000000000000000000000000000000000000000000000000000000000000000", digits);
     else
         snprintf(field, sizeof(field), "%*s%s%s", (int)pad, "", sign, digits);
 
@@ -537,9 +534,8 @@ static int usage_error(const char *fmt, ...)
 }
 
 /* Options that describe a raw file, meaningless with --demo. */
-static const char *const raw_only[] = {"--dims",    "--type",
-                                       "--endian",  "--header-bytes",
-                                       "--spacing", "--max-voxels"};
+static const char *const raw_only[] = {"--dims",         "--type",    "--endian",
+                                       "--header-bytes", "--spacing", "--max-voxels"};
 
 /* Returns -1 to go on, or an exit status. */
 static int parse_args(int argc, char **argv, options *o)
@@ -601,8 +597,7 @@ static int parse_args(int argc, char **argv, options *o)
         }
         if (strcmp(a, "--depth") == 0 || strcmp(a, "--quiet") == 0 ||
             strcmp(a, "--stats-per-frame") == 0) {
-            *(a[2] == 'd' ? &o->depth : a[2] == 'q' ? &o->quiet
-                                                     : &o->stats_per_frame) = 1;
+            *(a[2] == 'd' ? &o->depth : a[2] == 'q' ? &o->quiet : &o->stats_per_frame) = 1;
             if (o->omit != NULL && a[2] != 'd')
                 o->omit[i] = 1;
             continue;
@@ -623,17 +618,15 @@ static int parse_args(int argc, char **argv, options *o)
         }
 
 #define IS(opt) (strcmp(name, opt) == 0)
-        if (!(IS("-o") || IS("--output") || IS("--dims") || IS("--type") ||
-              IS("--endian") || IS("--header-bytes") || IS("--spacing") ||
-              IS("--max-voxels") || IS("--tf") || IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
-              IS("--max-opacity") || IS("--composite") || IS("--azimuth") ||
-              IS("--quality") || IS("--supersample") || IS("--slice-samples") ||
-              IS("--warp-filter") || IS("--normals") || IS("--axis-blend") ||
-              IS("--isa") ||
-              IS("--elevation") || IS("--roll") || IS("--zoom") || IS("--size") ||
-              IS("--shading") || IS("--light") || IS("--material") ||
-              IS("--background") || IS("--frames") || IS("--step") ||
-              IS("--threads") || IS("--stats") || IS("--turntable") ||
+        if (!(IS("-o") || IS("--output") || IS("--dims") || IS("--type") || IS("--endian") ||
+              IS("--header-bytes") || IS("--spacing") || IS("--max-voxels") || IS("--tf") ||
+              IS("--labels") || IS("--window") || IS("--level") || IS("--min-opacity") ||
+              IS("--max-opacity") || IS("--composite") || IS("--azimuth") || IS("--quality") ||
+              IS("--supersample") || IS("--slice-samples") || IS("--warp-filter") ||
+              IS("--normals") || IS("--axis-blend") || IS("--isa") || IS("--elevation") ||
+              IS("--roll") || IS("--zoom") || IS("--size") || IS("--shading") ||
+              IS("--light") || IS("--material") || IS("--background") || IS("--frames") ||
+              IS("--step") || IS("--threads") || IS("--stats") || IS("--turntable") ||
               IS("--axis") || IS("--frame-range") || IS("--bit-depth") ||
               IS("--depth-threshold")))
             return usage_error("unknown option '%s'", name);
@@ -658,21 +651,25 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--window")) {
             if (!cli_parse_double(v, &o->window) || !(o->window > 0))
                 return usage_error("--window '%s': expected a width > 0 in data "
-                                   "units", v);
+                                   "units",
+                                   v);
             o->window_given = 1;
         } else if (IS("--level")) {
             if (!cli_parse_double(v, &o->level))
                 return usage_error("--level '%s': expected a number (the "
-                                   "window's centre, data units)", v);
+                                   "window's centre, data units)",
+                                   v);
             o->level_given = 1;
         } else if (IS("--dims")) {
             if (!parse_size_list(v, 3, UINT32_MAX, o->desc.dims))
                 return usage_error("--dims '%s': expected WxHxD, three whole "
-                                   "numbers >= 1 such as 128x128x84", v);
+                                   "numbers >= 1 such as 128x128x84",
+                                   v);
         } else if (IS("--type")) {
             if (sw_scalar_parse(v, &o->desc.type) != SW_OK)
                 return usage_error("--type '%s': expected uint8, int8, uint16, "
-                                   "int16, uint32, int32, float32 or float64", v);
+                                   "int16, uint32, int32, float32 or float64",
+                                   v);
         } else if (IS("--endian")) {
             static const char *const names[] = {"little", "big"};
             static const sw_endian orders[] = {SW_LITTLE_ENDIAN, SW_BIG_ENDIAN};
@@ -683,26 +680,31 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--header-bytes")) {
             if (!parse_u64(v, UINT64_MAX, &o->desc.offset))
                 return usage_error("--header-bytes '%s': expected a whole number "
-                                   ">= 0", v);
+                                   ">= 0",
+                                   v);
         } else if (IS("--spacing")) {
             if (!parse_list(v, ',', 3, d) || !(d[0] > 0 && d[1] > 0 && d[2] > 0))
                 return usage_error("--spacing '%s': expected SX,SY,SZ, three "
-                                   "numbers > 0", v);
+                                   "numbers > 0",
+                                   v);
             memcpy(o->desc.spacing, d, sizeof(o->desc.spacing));
         } else if (IS("--max-voxels")) {
             if (!parse_u64(v, UINT64_MAX, &u) || u == 0)
                 return usage_error("--max-voxels '%s': expected a whole number "
-                                   ">= 1", v);
+                                   ">= 1",
+                                   v);
             o->desc.max_voxels = u;
         } else if (IS("--min-opacity")) {
             if (!cli_parse_double(v, &d[0]) || d[0] < 0 || d[0] >= 1)
                 return usage_error("--min-opacity '%s': expected a number in "
-                                   "[0,1)", v);
+                                   "[0,1)",
+                                   v);
             o->render.min_opacity = d[0];
         } else if (IS("--max-opacity")) {
             if (!cli_parse_double(v, &d[0]) || d[0] <= 0 || d[0] > 1)
                 return usage_error("--max-opacity '%s': expected a number in "
-                                   "(0,1]", v);
+                                   "(0,1]",
+                                   v);
             o->render.max_opacity = d[0];
         } else if (IS("--composite")) {
             static const char *const names[] = {"ruler", "float", "color-ruler",
@@ -713,7 +715,8 @@ static int parse_args(int argc, char **argv, options *o)
             const int k = KEYWORD(v, names);
             if (k < 0)
                 return usage_error("--composite '%s': expected ruler, float, "
-                                   "color-ruler, preintegrated or auto", v);
+                                   "color-ruler, preintegrated or auto",
+                                   v);
             o->render.composite = modes[k];
         } else if (IS("--quality")) {
             /* supersample and slice samples of each level */
@@ -755,8 +758,8 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage_error("--normals '%s': expected central or sharp", v);
             o->render.normals = estimators[k];
         } else if (IS("--supersample") || IS("--slice-samples")) {
-            const unsigned most = IS("--supersample") ? SW_MAX_SUPERSAMPLE
-                                                      : SW_MAX_SLICE_SAMPLES;
+            const unsigned most =
+                IS("--supersample") ? SW_MAX_SUPERSAMPLE : SW_MAX_SLICE_SAMPLES;
             if (IS("--slice-samples") && strcmp(v, "auto") == 0)
                 d[0] = SW_SLICE_SAMPLES_AUTO;
             else if (!cli_parse_double(v, &d[0]) || d[0] != floor(d[0]) || d[0] < 1 ||
@@ -780,14 +783,14 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--zoom")) {
             if (!cli_parse_double(v, &d[0]) || !(d[0] > 0) || d[0] > 1e4)
                 return usage_error("--zoom '%s': expected a number > 0 (at most "
-                                   "10000)", v);
+                                   "10000)",
+                                   v);
             o->view.zoom = d[0];
             o->zoom_given = 1;
         } else if (IS("--size")) {
             uint32_t wh[2];
             if (!parse_size_list(v, 2, SW_MAX_IMAGE, wh))
-                return usage_error("--size '%s': expected WxH, each 1..%u", v,
-                                   SW_MAX_IMAGE);
+                return usage_error("--size '%s': expected WxH, each 1..%u", v, SW_MAX_IMAGE);
             o->width = wh[0];
             o->height = wh[1];
         } else if (IS("--shading")) {
@@ -810,27 +813,28 @@ static int parse_args(int argc, char **argv, options *o)
             o->render.lights[o->lights_given][2] = d[2] / len;
             o->render.nlights = (unsigned)++o->lights_given;
         } else if (IS("--material")) {
-            if (!parse_list(v, ',', 4, d) || d[0] < 0 || d[1] < 0 || d[2] < 0 ||
-                d[3] < 0)
+            if (!parse_list(v, ',', 4, d) || d[0] < 0 || d[1] < 0 || d[2] < 0 || d[3] < 0)
                 return usage_error("--material '%s': expected KA,KD,KS,SHININESS, "
-                                   "four numbers >= 0", v);
+                                   "four numbers >= 0",
+                                   v);
             o->render.ambient = d[0];
             o->render.diffuse = d[1];
             o->render.specular = d[2];
             o->render.shininess = d[3];
         } else if (IS("--background")) {
             o->transparent = strcmp(v, "transparent") == 0;
-            if (!o->transparent &&
-                (!parse_list(v, ',', 3, d) || d[0] < 0 || d[0] > 1 || d[1] < 0 ||
-                 d[1] > 1 || d[2] < 0 || d[2] > 1))
+            if (!o->transparent && (!parse_list(v, ',', 3, d) || d[0] < 0 || d[0] > 1 ||
+                                    d[1] < 0 || d[1] > 1 || d[2] < 0 || d[2] > 1))
                 return usage_error("--background '%s': expected R,G,B, each 0..1, "
-                                   "or transparent", v);
+                                   "or transparent",
+                                   v);
             if (!o->transparent)
                 memcpy(o->render.background, d, sizeof(o->render.background));
         } else if (IS("--frames") || IS("--turntable")) {
             if (!parse_u64(v, MAX_FRAMES, &u) || u == 0)
                 return usage_error("%s '%s': expected a whole number "
-                                   "1..%d", name, v, MAX_FRAMES);
+                                   "1..%d",
+                                   name, v, MAX_FRAMES);
             o->frames = (unsigned)u;
             *(IS("--frames") ? &o->frames_given : &o->turntable_given) = 1;
         } else if (IS("--axis")) {
@@ -840,7 +844,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--frame-range")) {
             if (!parse_range(v, o))
                 return usage_error("--frame-range '%s': expected A:B, A: or :B "
-                                   "with frame numbers A <= B (from 0)", v);
+                                   "with frame numbers A <= B (from 0)",
+                                   v);
         } else if (IS("--bit-depth")) {
             if (strcmp(v, "8") != 0 && strcmp(v, "16") != 0)
                 return usage_error("--bit-depth '%s': expected 8 or 16", v);
@@ -849,7 +854,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--depth-threshold")) {
             if (!cli_parse_double(v, &d[0]) || !(d[0] > 0 && d[0] < 1))
                 return usage_error("--depth-threshold '%s': expected a number in "
-                                   "(0,1)", v);
+                                   "(0,1)",
+                                   v);
             o->depth_threshold = d[0];
             o->depth_threshold_given = 1;
         } else if (IS("--step")) {
@@ -860,11 +866,11 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (IS("--threads")) {
             if (!parse_u64(v, MAX_THREADS, &u))
                 return usage_error("--threads '%s': expected a whole number "
-                                   "0..%d", v, MAX_THREADS);
+                                   "0..%d",
+                                   v, MAX_THREADS);
             o->render.threads = (unsigned)u;
         }
-        if (o->omit != NULL &&
-            (IS("--frame-range") || IS("--stats") || IS("--threads")))
+        if (o->omit != NULL && (IS("--frame-range") || IS("--stats") || IS("--threads")))
             memset(o->omit + first_arg, 1, (size_t)(i - first_arg + 1));
         if (!o->input_option) {
             size_t k;
@@ -880,8 +886,7 @@ static int parse_args(int argc, char **argv, options *o)
     if (o->demo && o->input != NULL)
         return usage_error("give either INPUT or --demo, not both");
     if (o->demo && o->input_option)
-        return usage_error("%s describes a raw INPUT; --demo has none",
-                           o->input_option_name);
+        return usage_error("%s describes a raw INPUT; --demo has none", o->input_option_name);
     if (!o->demo && o->input == NULL)
         return usage_error("no INPUT (or --demo) given");
     if (o->window_given != o->level_given)
@@ -917,8 +922,8 @@ static int parse_args(int argc, char **argv, options *o)
     if (!o->range_given || !o->last_given)
         o->last = o->frames - 1;
     if (o->first > o->last || o->last >= o->frames)
-        return usage_error("--frame-range %u:%u: the sequence has frames 0..%u",
-                           o->first, o->last, o->frames - 1);
+        return usage_error("--frame-range %u:%u: the sequence has frames 0..%u", o->first,
+                           o->last, o->frames - 1);
     return -1;
 }
 
@@ -934,11 +939,16 @@ static int compare_doubles(const void *a, const void *b)
 static const char *composite_name(sw_composite c)
 {
     switch (c) {
-    case SW_COMPOSITE_RULER: return "ruler";
-    case SW_COMPOSITE_FLOAT: return "float";
-    case SW_COMPOSITE_COLOR_RULER: return "color-ruler";
-    case SW_COMPOSITE_PREINTEGRATED: return "preintegrated";
-    case SW_COMPOSITE_AUTO: return "auto";
+    case SW_COMPOSITE_RULER:
+        return "ruler";
+    case SW_COMPOSITE_FLOAT:
+        return "float";
+    case SW_COMPOSITE_COLOR_RULER:
+        return "color-ruler";
+    case SW_COMPOSITE_PREINTEGRATED:
+        return "preintegrated";
+    case SW_COMPOSITE_AUTO:
+        return "auto";
     }
     return "ruler";
 }
@@ -947,9 +957,12 @@ static const char *composite_name(sw_composite c)
 static const char *isa_name(sw_isa isa)
 {
     switch (isa) {
-    case SW_ISA_BASELINE: return "baseline";
-    case SW_ISA_AVX2: return "avx2";
-    case SW_ISA_AUTO: return "auto";
+    case SW_ISA_BASELINE:
+        return "baseline";
+    case SW_ISA_AVX2:
+        return "avx2";
+    case SW_ISA_AUTO:
+        return "auto";
     }
     return "baseline";
 }
@@ -966,12 +979,12 @@ static double median(const double *v, unsigned n)
     return m;
 }
 
-static void write_stats_json(FILE *f, const options *o, const sw_stats *st,
-                             const double *ms, unsigned count)
+static void write_stats_json(FILE *f, const options *o, const sw_stats *st, const double *ms,
+                             unsigned count)
 {
     unsigned i;
-    fprintf(f, "{\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"render_ms\":[",
-            st->classify_ms, st->encode_ms);
+    fprintf(f, "{\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"render_ms\":[", st->classify_ms,
+            st->encode_ms);
     for (i = 0; i < count; i++)
         fprintf(f, "%s%.3f", i ? "," : "", ms[i]);
     fprintf(f,
@@ -980,9 +993,8 @@ static void write_stats_json(FILE *f, const options *o, const sw_stats *st,
             "\"frames\":%u,\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,"
             "\"height\":%u,\"ruler_length\":%u}\n",
             median(ms, count), (unsigned long long)st->voxels,
-            (unsigned long long)st->nontransparent_voxels,
-            (unsigned long long)st->rle_bytes, st->threads, count,
-            composite_name(st->composite), isa_name(st->isa),
+            (unsigned long long)st->nontransparent_voxels, (unsigned long long)st->rle_bytes,
+            st->threads, count, composite_name(st->composite), isa_name(st->isa),
             (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
 }
 
@@ -997,8 +1009,8 @@ static int stats_open(const char *path, cli_outfile *sf)
     return rc;
 }
 
-static int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st,
-                        const double *ms, unsigned count)
+static int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st, const double *ms,
+                        unsigned count)
 {
     int rc;
     if (!o->stats_per_frame) /* else the lines are written already */
@@ -1023,8 +1035,7 @@ static double now_ms(void)
 static sw_view frame_view(const options *o, unsigned i)
 {
     sw_view v = o->view;
-    double *angle = o->axis == 'x' ? &v.elevation : o->axis == 'z' ? &v.roll
-                                                                   : &v.azimuth;
+    double *angle = o->axis == 'x' ? &v.elevation : o->axis == 'z' ? &v.roll : &v.azimuth;
     *angle = fmod(*angle + i * o->step, 360.0);
     return v;
 }
@@ -1102,9 +1113,8 @@ static void json_string(FILE *f, const char *s)
 }
 
 /* --stats-per-frame: one self-contained JSON object a line. */
-static void write_frame_json(FILE *f, const options *o, const sw_stats *st,
-                             unsigned i, const sw_view *v, const char *name,
-                             double write_ms)
+static void write_frame_json(FILE *f, const options *o, const sw_stats *st, unsigned i,
+                             const sw_view *v, const char *name, double write_ms)
 {
     fprintf(f, "{\"frame\":%u,\"file\":", i);
     json_string(f, o->to_stdout ? "-" : name);
@@ -1116,13 +1126,13 @@ static void write_frame_json(FILE *f, const options *o, const sw_stats *st,
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,"
             "\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,\"height\":%u,"
             "\"ruler_length\":%u}\n",
-            v->azimuth, v->elevation, v->roll, st->render_ms, st->composite_ms,
-            st->warp_ms, write_ms, "xyz"[st->principal_axis % 3], st->threads,
-            st->classify_ms, st->encode_ms, (unsigned long long)st->voxels,
-            (unsigned long long)st->nontransparent_voxels,
-            (unsigned long long)st->rle_bytes,
-            composite_name(st->composite), isa_name(st->isa),
-            (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
+            v->azimuth, v->elevation, v->roll, st->render_ms, st->composite_ms, st->warp_ms,
+            write_ms, "xyz"[st->principal_axis % 3], st -> threads, st -> classify_ms,
+            st -> encode_ms, (unsigned long long)st -> voxels,
+            (unsigned long long)st -> nontransparent_voxels,
+            (unsigned long long)st -> rle_bytes, composite_name(st->composite),
+            isa_name(st->isa), (unsigned)o -> width, (unsigned)o -> height,
+            (unsigned)st -> ruler_length);
 }
 
 /* The progress line: on a terminal only, rewritten in place with \r. */
@@ -1131,7 +1141,6 @@ typedef struct progress {
     unsigned total;
     double start, last;
 } progress;
-
 
 static void progress_start(progress *p, unsigned total, int on)
 {
@@ -1160,8 +1169,8 @@ static void progress_update(progress *p, unsigned done)
     p->last = now;
     format_duration(elapsed, e, sizeof(e));
     format_duration(elapsed / done * (p->total - done), left, sizeof(left));
-    snprintf(line, sizeof(line), "frame %u of %u, %s elapsed, %s left", done,
-             p->total, e, left);
+    snprintf(line, sizeof(line), "frame %u of %u, %s elapsed, %s left", done, p->total, e,
+             left);
     fprintf(stderr, "\rshearwarp: %-56s", line);
     fflush(stderr);
     progress_shown = 1;
@@ -1307,7 +1316,8 @@ static int check_output(options *o)
         o->format = OUT_PNG;
         if (o->frames > 1)
             return usage_error("-o -: standard output takes one image, not %u "
-                               "frames", o->frames);
+                               "frames",
+                               o->frames);
         if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
             return usage_error("-o - and --stats - cannot both use standard "
                                "output");
@@ -1320,7 +1330,8 @@ static int check_output(options *o)
         o->format = OUT_EXR;
     } else {
         return usage_error("-o '%s': the name must end in .png or .exr (or be "
-                           "'-' for PNG on standard output)", o->output);
+                           "'-' for PNG on standard output)",
+                           o->output);
     }
     if (o->depth && o->format != OUT_EXR)
         return usage_error("--depth needs an EXR output (-o NAME.exr)");
@@ -1377,17 +1388,15 @@ static int run_info(const options *o)
            h.encoding == SW_ENCODING_GZIP ? ", gzip" : "");
     if (h.data_file[0] != '\0')
         printf("data file: %s\n", h.data_file);
-    printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0],
-           (unsigned)d.dims[1], (unsigned)d.dims[2],
-           (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
+    printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
+           (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
     printf("type:      %s", sw_scalar_name(h.desc.type));
     if (sw_scalar_size(h.desc.type) > 1)
         printf(", %s endian", h.desc.endian == SW_BIG_ENDIAN ? "big" : "little");
     if (h.scale != 1.0 || h.shift != 0.0)
         printf("; values = stored * %.9g + %.9g, as %s", h.scale, h.shift,
                sw_scalar_name(d.type));
-    printf("\nspacing:   %.9g x %.9g x %.9g\n", d.spacing[0], d.spacing[1],
-           d.spacing[2]);
+    printf("\nspacing:   %.9g x %.9g x %.9g\n", d.spacing[0], d.spacing[1], d.spacing[2]);
     printf("range:     %.9g .. %.9g\n", lo, hi);
     sw_volume_histogram(vol, lo, hi, counts, INFO_BINS);
     for (i = 0; i < INFO_BINS; i++)
@@ -1400,11 +1409,10 @@ static int run_info(const options *o)
         double a = lo + (hi - lo) * i / INFO_BINS;
         double b = lo + (hi - lo) * (i + 1) / INFO_BINS;
         /* Log scale: the background bin would flatten everything else. */
-        int bar = counts[i] == 0 ? 0
-                  : (int)ceil(INFO_BAR * log1p((double)counts[i]) /
-                              log1p((double)top));
-        printf("  %12.6g .. %-12.6g %12llu %.*s\n", a, b,
-               (unsigned long long)counts[i], bar,
+        int bar = counts[i] == 0
+                      ? 0
+                      : (int)ceil(INFO_BAR * log1p((double)counts[i]) / log1p((double)top));
+        printf("  %12.6g .. %-12.6g %12llu %.*s\n", a, b, (unsigned long long)counts[i], bar,
                "########################################");
     }
     if (fflush(stdout) != 0) {
@@ -1430,19 +1438,19 @@ static int run_info(const options *o)
  */
 typedef struct frame_write {
     pthread_t thread;
-    int active;            /* started and not yet joined                 */
-    int in_place;          /* written by the rendering thread instead    */
-    int rc;                /* write_image's                              */
+    int active;   /* started and not yet joined                 */
+    int in_place; /* written by the rendering thread instead    */
+    int rc;       /* write_image's                              */
     sw_context *ctx;
     const options *o;
     const sw_image_meta *meta;
     sw_frame frame;
     char *name;
-    sw_stats stats;        /* the frame's, for the per-frame statistics  */
+    sw_stats stats; /* the frame's, for the per-frame statistics  */
     sw_view view;
     unsigned index;
     double ms;
-    sigset_t old_mask;     /* the rendering thread's before the write    */
+    sigset_t old_mask; /* the rendering thread's before the write    */
 } frame_write;
 
 static void *frame_write_main(void *arg)
@@ -1478,8 +1486,7 @@ static int frame_write_join(frame_write *w)
 
 /* frame_write_join, and once a frame is written, its statistics line (to
    stats, with --stats-per-frame) and the progress: frames_done. */
-static int frame_write_finish(frame_write *w, FILE *stats, progress *prog,
-                              unsigned frames_done)
+static int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned frames_done)
 {
     const int was_active = w->active, rc = frame_write_join(w);
     if (rc != 0 || !was_active)
@@ -1543,13 +1550,12 @@ static int run(const options *o, const pattern *pat)
         } else if (o->demo) {
             st = sw_transfer_demo(tf);
         } else if (o->window_given) {
-            st = sw_transfer_ramp(tf, o->level - 0.5 * o->window,
-                                  o->level + 0.5 * o->window, WINDOW_ALPHA);
+            st = sw_transfer_ramp(tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
+                                  WINDOW_ALPHA);
         } else {
             double lo, hi;
             sw_volume_range(vol, &lo, &hi);
-            st = sw_transfer_ramp(tf, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo),
-                                  0.5);
+            st = sw_transfer_ramp(tf, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo), 0.5);
         }
     }
     if (st == SW_OK && r == NULL)
@@ -1574,10 +1580,8 @@ static int run(const options *o, const pattern *pat)
         frame.depth = cli_alloc(NULL, pixels * sizeof(float));
     ms = malloc(count * sizeof(*ms));
     name = malloc(name_size);
-    if (frame.rgba == NULL || (o->depth && frame.depth == NULL) || ms == NULL ||
-        name == NULL) {
-        say("out of memory for a %ux%u image", (unsigned)o->width,
-            (unsigned)o->height);
+    if (frame.rgba == NULL || (o->depth && frame.depth == NULL) || ms == NULL || name == NULL) {
+        say("out of memory for a %ux%u image", (unsigned)o->width, (unsigned)o->height);
         rc = EXIT_SOFTWARE;
         goto done;
     }

@@ -23,10 +23,10 @@ static inline sw_context *fuzz_context(void)
     return ctx;
 }
 
-#define FUZZ_ASSERT(c)                                                        \
-    do {                                                                      \
-        if (!(c))                                                             \
-            abort();                                                          \
+#define FUZZ_ASSERT(c)                                                                         \
+    do {                                                                                       \
+        if (!(c))                                                                              \
+            abort();                                                                           \
     } while (0)
 
 /* What an accepted header must satisfy. */
@@ -41,8 +41,7 @@ static inline void fuzz_check_header(const sw_header_info *h)
     while (n < sizeof(h->data_file) && h->data_file[n] != '\0')
         n++;
     FUZZ_ASSERT(n < sizeof(h->data_file));
-    FUZZ_ASSERT(h->scale != 0 && h->scale - h->scale == 0 &&
-                h->shift - h->shift == 0);
+    FUZZ_ASSERT(h->scale != 0 && h->scale - h->scale == 0 && h->shift - h->shift == 0);
     FUZZ_ASSERT(h->encoding == SW_ENCODING_RAW || h->encoding == SW_ENCODING_GZIP);
 }
 

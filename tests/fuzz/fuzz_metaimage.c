@@ -4,8 +4,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     sw_header_info h;
-    if (sw_parse_metaimage_header(fuzz_context(), (const char *)data, size, &h) ==
-        SW_OK)
+    if (sw_parse_metaimage_header(fuzz_context(), (const char *)data, size, &h) == SW_OK)
         fuzz_check_header(&h);
     return 0;
 }
