@@ -71,7 +71,7 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
 $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
 
-# ---- fuzzing and sanitizers (issue 4) --------------------------------------
+# ---- fuzzing and sanitizers -------------------------------------------------
 # One target per parser in tests/fuzz/fuzz_NAME.c (LLVMFuzzerTestOneInput).
 # With gcc each links tests/fuzz/replay.c into BUILD/fuzz/replay_NAME, which
 # make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
@@ -124,7 +124,7 @@ tsan: deps
 
 -include $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%.d) $(BUILD)/tests/fuzz/replay.d
 
-# ---- benchmark against VolPack (issue 6) -----------------------------------
+# ---- benchmark against VolPack ----------------------------------------------
 # build/bench links Debian's libvolpack.a as well; tools/bench_volpack.c is
 # the only file that sees volpack.h. make bench and make bench-paper take
 # minutes; make test runs only bench --smoke (a correctness check).
@@ -153,7 +153,7 @@ bench-paper: deps
 
 -include $(BENCH_OBJ:.o=.d)
 
-# ---- image quality (issue 7) -----------------------------------------------
+# ---- image quality ----------------------------------------------------------
 # build/quality: every rendering mode and VolPack (through bench_volpack.c)
 # against exact answers and the reference ray caster of the tests. make
 # quality prints the tables (a minute or so) and writes build/quality-results;
@@ -226,6 +226,21 @@ test: deps
 
 check: test
 
+# ---- layout ----------------------------------------------------------------
+# Every C source and header as .clang-format lays it out (clang-format 14,
+# Debian 12's): make format rewrites them, make check-format fails on a
+# file that differs and names it.
+FORMAT_SRC = $(shell git ls-files '*.c' '*.h' 2>/dev/null || ls src/*.[ch] include/*.h tools/*.[ch] tests/*.[ch] tests/fuzz/*.[ch])
+.PHONY: format check-format
+format:
+	$(Q)sh scripts/install-deps.sh lint
+	$(Q)clang-format -i $(FORMAT_SRC)
+
+check-format:
+	$(Q)sh scripts/install-deps.sh lint
+	$(Q)clang-format --dry-run --Werror $(FORMAT_SRC)
+	@echo "check-format: $(words $(FORMAT_SRC)) files laid out as .clang-format says"
+
 clean:
 	rm -rf $(BUILD)
 
@@ -236,6 +251,8 @@ help:
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
 	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
+	@echo "  format    lay out every C file as .clang-format says"
+	@echo "  check-format  fail on a C file that is not laid out so"
 	@echo "  tsan      the threaded suites under ThreadSanitizer (build/tsan)"
 	@echo "  fuzz      each parser under clang's libFuzzer for FUZZ_TIME s (build/fuzz)"
 	@echo "  bench     shearwarp against VolPack side by side (minutes; table,"

@@ -2,7 +2,8 @@
 # install-deps.sh - install the Debian 12 packages shearwarp needs, only the
 # missing ones. Quiet and quick when everything is there.
 # "install-deps.sh fuzz": clang and libFuzzer, for make fuzz only;
-# "install-deps.sh bench": gnuplot, which draws make bench's chart.
+# "install-deps.sh bench": gnuplot, which draws make bench's chart;
+# "install-deps.sh lint": clang-format, for make format and check-format.
 # mricron-data holds the Colin27 MRI template a CLI test renders.
 set -eu
 
@@ -10,6 +11,7 @@ packages="gcc make pkg-config libpng-dev zlib1g-dev libopenexr-dev libcmocka-dev
 case "${1:-}" in
 fuzz) packages="clang libclang-rt-14-dev" ;;
 bench) packages="gnuplot-nox" ;;
+lint) packages="clang-format" ;;
 esac
 
 missing=""
