@@ -159,8 +159,10 @@ bench-paper: deps
 # quality prints the tables (a minute or so) and writes build/quality-results;
 # make test runs only quality --smoke (the numbers are sane, not good).
 QUALITY     := $(BUILD)/quality
-QUALITY_OBJ := $(BUILD)/tools/quality.o $(BUILD)/tools/bench_volpack.o \
-               $(BUILD)/tools/tool_util.o \
+QUALITY_OBJ := $(addprefix $(BUILD)/tools/quality, .o _renderers.o _view.o \
+                 _analytic.o _ml.o _metric.o _output.o _scene.o _reference.o \
+                 _run.o _print.o) \
+               $(BUILD)/tools/bench_volpack.o $(BUILD)/tools/tool_util.o \
                $(BUILD)/tests/reference.o
 QUALITY_OUT := $(BUILD)/quality-results
 
@@ -175,7 +177,7 @@ quality: deps
 	$(Q)$(MAKE) --no-print-directory $(QUALITY)
 	./$(QUALITY) --out $(QUALITY_OUT)
 
--include $(BUILD)/tools/quality.d
+-include $(QUALITY_OBJ:.o=.d)
 
 # ---- install ---------------------------------------------------------------
 # Every tool but the example, the library, the header, the man pages of the

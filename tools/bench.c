@@ -54,7 +54,6 @@
 #include "tool_util.h"
 #include "shearwarp.h"
 
-#define BRAIN_PATH "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"
 #define MRI_PATH "/usr/share/mricron/templates/ch2better.nii.gz"
 #define MAX_VIEWS 360
 #define WARMUP_VIEWS 3
@@ -63,12 +62,6 @@
 #define SMOKE_PSNR_FLOOR 24.0 /* dB; measured 28.9 at the worst view */
 
 /* ---- small helpers ------------------------------------------------------ */
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 typedef struct spread {
     double median, min, p10, p90, max;
@@ -137,20 +130,9 @@ typedef struct volume {
     uint8_t *data;
 } volume;
 
-static void load_brainsmall(volume *v)
+static void load_brainsmall_volume(volume *v)
 {
-    FILE *f = fopen(BRAIN_PATH, "rb");
-    size_t n = 128u * 128u * 84u;
-
-    if (f == NULL)
-        die("cannot open %s (Debian package libvolpack1-dev)", BRAIN_PATH);
-    v->data = xmalloc(n);
-    if (fseek(f, 62, SEEK_SET) != 0 || fread(v->data, 1, n, f) != n)
-        die("cannot read %s", BRAIN_PATH);
-    fclose(f);
-    v->dims[0] = 128;
-    v->dims[1] = 128;
-    v->dims[2] = 84;
+    v->data = load_brainsmall(v->dims);
     snprintf(v->name, sizeof(v->name), "brainsmall");
     snprintf(v->about, sizeof(v->about),
              "VolPack's brainsmall.den, MRI head, 128x128x84 uint8");
@@ -1078,7 +1060,7 @@ int main(int argc, char **argv)
         c.views = 4;
         c.children = 0;
         memset(&v, 0, sizeof(v));
-        load_brainsmall(&v);
+        load_brainsmall_volume(&v);
         look_override(&c, &l);
         r = side_by_side(&c, &v, &l, 128, 128, NULL);
         print_result(&v, &l, 128, 128, &c, &r, NULL);
@@ -1133,7 +1115,7 @@ int main(int argc, char **argv)
         result r;
         memset(&v, 0, sizeof(v));
         if (strcmp(names[i], "brainsmall") == 0) {
-            load_brainsmall(&v);
+            load_brainsmall_volume(&v);
             l = look_brainsmall();
             size = 256;
         } else {

@@ -1,5 +1,5 @@
 /*
- * tool_util.c - helpers shared by the benchmark tools (tool_util.h).
+ * tool_util.c - helpers shared by the measuring tools (tool_util.h).
  */
 #include "tool_util.h"
 
@@ -63,4 +63,27 @@ void mkdir_p(const char *dir)
                 die("cannot create folder %s", buf);
             buf[i] = c;
         }
+}
+
+int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+uint8_t *load_brainsmall(uint32_t dims[3])
+{
+    FILE *f = fopen(BRAIN_PATH, "rb");
+    size_t n = 128u * 128u * 84u;
+    uint8_t *v;
+    if (f == NULL)
+        die("cannot open %s (Debian package libvolpack1-dev)", BRAIN_PATH);
+    v = xmalloc(n);
+    if (fseek(f, 62, SEEK_SET) != 0 || fread(v, 1, n, f) != n)
+        die("cannot read %s", BRAIN_PATH);
+    fclose(f);
+    dims[0] = 128;
+    dims[1] = 128;
+    dims[2] = 84;
+    return v;
 }
