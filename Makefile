@@ -129,7 +129,8 @@ tsan: deps
 # the only file that sees volpack.h. make bench and make bench-paper take
 # minutes; make test runs only bench --smoke (a correctness check).
 BENCH       := $(BUILD)/bench
-BENCH_OBJ   := $(BUILD)/tools/bench.o $(BUILD)/tools/bench_volpack.o \
+BENCH_OBJ   := $(addprefix $(BUILD)/tools/bench, .o _stats.o _volume.o _look.o \
+                 _side.o _child.o _versus.o _paper.o _volpack.o) \
                $(BUILD)/tools/tool_util.o
 BENCH_OUT   := $(BUILD)/bench-results
 VOLPACK_LIB ?= -l:libvolpack.a
