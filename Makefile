@@ -63,6 +63,14 @@ $(BUILD)/%: $(BUILD)/tools/%.o $(LIB)
 # the command-line tools share tools/cli.c (exit codes, number parsing)
 $(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 
+# shearwarp is tools/shearwarp.c (main, the render loop) and its parts,
+# tools/shearwarp_*.c; the option table and what reads it are linked into
+# the generator of its documentation too (make docs)
+SHEARWARP_TABLE_OBJ := $(patsubst %,$(BUILD)/tools/shearwarp_%.o,options usage args)
+SHEARWARP_OBJ := $(SHEARWARP_TABLE_OBJ) \
+                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats writer)
+$(BUILD)/shearwarp: $(SHEARWARP_OBJ)
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB) $(TEST_LIBS) $(LIBS) -o $@
@@ -268,4 +276,5 @@ help:
 
 # (the tools' objects are build/tools/NAME.o for build/NAME)
 -include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) \
-         $(TOOLS:$(BUILD)/%=$(BUILD)/tools/%.d) $(BUILD)/tools/cli.d
+         $(TOOLS:$(BUILD)/%=$(BUILD)/tools/%.d) $(BUILD)/tools/cli.d \
+         $(SHEARWARP_OBJ:.o=.d)

@@ -1,0 +1,228 @@
+/*
+ * shearwarp_cli.h - what the files of the shearwarp program share: the
+ * parsed command line, the option table it is parsed with, and each
+ * file's entry points, in sections named for the file that defines them.
+ * shearwarp.c holds main and the render loop.
+ */
+#ifndef SHEARWARP_CLI_H
+#define SHEARWARP_CLI_H
+
+#include <pthread.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "shearwarp.h"
+
+#define MAX_FRAMES 100000
+#define MAX_THREADS 1024
+
+#if defined(__GNUC__)
+#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define PRINTF_LIKE(f, a)
+#endif
+
+typedef struct options {
+    const char *input, *output, *tf_path, *stats_path, *labels_path;
+    int demo, input_option; /* input_option: the first raw-only option */
+    const char *input_option_name;
+    sw_volume_desc desc;
+    int allow_any_data_path;
+    double window, level; /* --window, --level                   */
+    int window_given, level_given;
+    sw_render_options render;
+    int lights_given;
+    sw_view view;
+    int angle_given, zoom_given;
+    uint32_t width, height;
+    unsigned frames;
+    double step;
+    int step_given, frames_given, turntable_given;
+    char axis;            /* 'x', 'y' (default) or 'z'           */
+    unsigned first, last; /* --frame-range, inclusive            */
+    int range_given, first_given, last_given;
+    /* output */
+    enum { OUT_PNG, OUT_EXR } format;
+    int to_stdout;      /* -o -                                */
+    unsigned bit_depth; /* PNG: 8 (sRGB) or 16 (linear)        */
+    int bit_depth_given;
+    int transparent; /* --background transparent            */
+    int depth;       /* EXR: a Z channel                    */
+    double depth_threshold;
+    int depth_threshold_given;
+    int quiet, stats_per_frame;
+    char *command_line;  /* for the image's metadata (malloc)   */
+    unsigned char *omit; /* per argv: left out of command_line  */
+} options;
+
+/* ---- shearwarp_options.c: the option table ---------------------------- */
+
+/* The sections of --help, in their order. */
+typedef enum option_section {
+    SECTION_INPUT,
+    SECTION_CLASSIFICATION,
+    SECTION_VIEW,
+    SECTION_SHADING,
+    SECTION_ANIMATION,
+    SECTION_OUTPUT,
+    SECTION_COUNT
+} option_section;
+
+typedef struct section_text {
+    const char *title;   /* a heading of the man page and the README */
+    const char *heading; /* --help's, possibly several lines, no newline at the end */
+} section_text;
+
+enum {
+    OPT_OMIT = 1,          /* left out of the images' metadata            */
+    OPT_RAW_INPUT = 2,     /* describes a raw INPUT: not with --demo      */
+    OPT_JOINS_PREVIOUS = 4 /* documented with the entry before it         */
+};
+
+typedef struct option_spec option_spec;
+
+/* Store value (NULL for a flag) in o; as is the option's name as given.
+   Returns -1 to go on, or an exit status (0 for --help and --version). */
+typedef int (*option_setter)(options *o, const option_spec *spec, const char *as,
+                             const char *value);
+
+struct option_spec {
+    const char *name;  /* "--azimuth"                                   */
+    const char *alias; /* "-o", or NULL                                 */
+    const char *arg;   /* the value's name in the help; NULL: a flag    */
+    option_section section;
+    unsigned flags; /* OPT_*                                         */
+    option_setter set;
+    size_t field;        /* offsetof(options, ...), for shared setters    */
+    const char *summary; /* one line, for the README                      */
+    const char *help;    /* --help's lines, split by '\n'; NULL with OPT_JOINS_PREVIOUS */
+};
+
+extern const option_spec option_table[];
+extern const size_t option_count;
+extern const section_text option_sections[SECTION_COUNT];
+/* --help: the synopsis, a blank line, the description; the sections of
+   options; a blank line and the tail. Each ends in a newline. */
+extern const char help_synopsis[], help_description[], help_tail[];
+
+/* ---- shearwarp_usage.c: what is derived from the table ---------------- */
+
+/* The entry named name (its long name or its alias), or NULL. */
+const option_spec *option_find(const char *name);
+/* The option's left column in --help: "-o, --output FILE", with the
+   entries that join it ("--window W --level L"). */
+void option_label(const option_spec *spec, char *out, size_t size);
+/* The whole --help text. */
+void options_print_help(FILE *f);
+
+/* ---- shearwarp_args.c: the command line ------------------------------- */
+
+int usage_error(const char *fmt, ...) PRINTF_LIKE(1, 2);
+/* Parse argv into o; with info, "shearwarp info": no output, no render
+   options. Returns -1 to go on, or an exit status. */
+int parse_args(int argc, char **argv, options *o, int info);
+/* Strict numbers: s, all of it, as a whole number <= max. */
+int parse_u64(const char *s, uint64_t max, uint64_t *out);
+/* "AxBxC" (sep 'x') or "A,B,C" (sep ','): exactly n numbers. */
+int parse_list(const char *s, char sep, int n, double *out);
+/* "WxHxD": n whole numbers 1..max, separated by 'x'. */
+int parse_size_list(const char *s, int n, uint32_t max, uint32_t *out);
+/* "A:B", "A:" or ":B" into o's frame range. */
+int parse_range(const char *s, options *o);
+
+/* ---- shearwarp_alloc.c: the allocator --------------------------------- */
+
+void *cli_alloc(void *user, size_t size);
+extern const sw_allocator cli_allocator;
+
+/* ---- shearwarp_report.c: messages and the progress line --------------- */
+
+/* "shearwarp: " and the message on stderr, ending a progress line first. */
+void say(const char *fmt, ...) PRINTF_LIKE(1, 2);
+/* A library failure: its detail, or the status's text; its exit code. */
+int fail_lib(const sw_context *ctx, sw_status st);
+double now_ms(void);
+
+/* The progress line: on a terminal only, rewritten in place with \r. */
+typedef struct progress {
+    int on;
+    unsigned total;
+    double start, last;
+} progress;
+
+void progress_start(progress *p, unsigned total, int on);
+void progress_update(progress *p, unsigned done);
+void progress_end(progress *p);
+
+/* ---- shearwarp_pattern.c: output name patterns ------------------------ */
+
+/* An output name pattern: prefix, one integer conversion, suffix. */
+typedef struct pattern {
+    char flags[5]; /* of "-+ 0" */
+    unsigned width;
+    char conv; /* d, i or u; 0 when the name is used as it is */
+} pattern;
+
+int pattern_parse(const char *s, pattern *p, const char **why);
+int pattern_format(const char *s, const pattern *p, unsigned i, char *out, size_t size);
+
+/* ---- shearwarp_quote.c: command lines --------------------------------- */
+
+/* The command line for the images' metadata, less the arguments marked
+   in omit; NULL without memory. */
+char *quote_command_line(int argc, char **argv, const unsigned char *omit);
+/* After an animation: the ffmpeg command that makes it a video. */
+void quote_video_hint(const options *o);
+
+/* ---- shearwarp_stats.c: --stats --------------------------------------- */
+
+int stats_open(const char *path, cli_outfile *sf);
+/* The summary (unless per frame), then the file committed. */
+int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st, const double *ms,
+                 unsigned count);
+/* --stats-per-frame: one self-contained JSON object a line. */
+void stats_write_frame(FILE *f, const options *o, const sw_stats *st, unsigned i,
+                       const sw_view *v, const char *name, double write_ms);
+
+/* ---- shearwarp_writer.c: images, and the frame written while the next renders */
+
+/* Write one frame in the output's format, the signals that end a batch
+   job held off meanwhile. */
+int write_image(sw_context *ctx, const options *o, const char *name, const sw_frame *frame,
+                const sw_image_meta *meta);
+
+typedef struct frame_write {
+    pthread_t thread;
+    int active;   /* started and not yet joined                 */
+    int in_place; /* written by the rendering thread instead    */
+    int rc;       /* write_image's                              */
+    sw_context *ctx;
+    const options *o;
+    const sw_image_meta *meta;
+    sw_frame frame;
+    char *name;
+    sw_stats stats; /* the frame's, for the per-frame statistics  */
+    sw_view view;
+    unsigned index;
+    double ms;
+    sigset_t old_mask; /* the rendering thread's before the write    */
+} frame_write;
+
+void frame_write_start(frame_write *w);
+/* Wait for the write in flight, if any; its status. */
+int frame_write_join(frame_write *w);
+/* frame_write_join, and once a frame is written, its statistics line (to
+   stats, with --stats-per-frame) and the progress: frames_done. */
+int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned frames_done);
+
+/* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
+
+sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
+                          sw_header_info *info);
+/* "shearwarp info INPUT": what a user needs to write a transfer function. */
+int info_run(const options *o);
+
+#endif

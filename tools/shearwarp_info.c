@@ -1,0 +1,89 @@
+/*
+ * shearwarp_info.c - "shearwarp info INPUT": the header's facts, the value
+ * range and a histogram, what a user needs to write a transfer function.
+ */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "shearwarp_cli.h"
+
+#define INFO_BINS 32
+#define INFO_BAR 40 /* characters of the longest histogram bar */
+
+sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
+                          sw_header_info *info)
+{
+    sw_open_options oo;
+    sw_open_options_init(&oo);
+    oo.raw = o->desc;
+    oo.max_voxels = o->desc.max_voxels;
+    oo.allow_any_data_path = o->allow_any_data_path;
+    return sw_volume_open(ctx, o->input, &oo, vol, info);
+}
+
+int info_run(const options *o)
+{
+    sw_context *ctx = NULL;
+    sw_volume *vol = NULL;
+    sw_header_info h;
+    sw_volume_desc d;
+    uint64_t counts[INFO_BINS], top = 0;
+    double lo, hi;
+    sw_status st;
+    unsigned i;
+    int rc = 0;
+
+    st = sw_context_create(&cli_allocator, &ctx);
+    if (st != SW_OK) {
+        say("cannot create a context: %s", sw_strerror(st));
+        return cli_exit_for(st);
+    }
+    st = info_open_input(ctx, o, &vol, &h);
+    if (st != SW_OK) {
+        rc = fail_lib(ctx, st);
+        sw_context_destroy(ctx);
+        return rc;
+    }
+    sw_volume_get_desc(vol, &d);
+    sw_volume_range(vol, &lo, &hi);
+    printf("file:      %s\n", o->input);
+    printf("format:    %s%s\n", sw_format_name(h.format),
+           h.encoding == SW_ENCODING_GZIP ? ", gzip" : "");
+    if (h.data_file[0] != '\0')
+        printf("data file: %s\n", h.data_file);
+    printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
+           (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
+    printf("type:      %s", sw_scalar_name(h.desc.type));
+    if (sw_scalar_size(h.desc.type) > 1)
+        printf(", %s endian", h.desc.endian == SW_BIG_ENDIAN ? "big" : "little");
+    if (h.scale != 1.0 || h.shift != 0.0)
+        printf("; values = stored * %.9g + %.9g, as %s", h.scale, h.shift,
+               sw_scalar_name(d.type));
+    printf("\nspacing:   %.9g x %.9g x %.9g\n", d.spacing[0], d.spacing[1], d.spacing[2]);
+    printf("range:     %.9g .. %.9g\n", lo, hi);
+    sw_volume_histogram(vol, lo, hi, counts, INFO_BINS);
+    for (i = 0; i < INFO_BINS; i++)
+        if (counts[i] > top)
+            top = counts[i];
+    printf("histogram: %d bins from the minimum to the maximum; the bar is\n"
+           "           the share of the largest bin, on a log scale\n",
+           INFO_BINS);
+    for (i = 0; i < INFO_BINS; i++) {
+        double a = lo + (hi - lo) * i / INFO_BINS;
+        double b = lo + (hi - lo) * (i + 1) / INFO_BINS;
+        /* Log scale: the background bin would flatten everything else. */
+        int bar = counts[i] == 0
+                      ? 0
+                      : (int)ceil(INFO_BAR * log1p((double)counts[i]) / log1p((double)top));
+        printf("  %12.6g .. %-12.6g %12llu %.*s\n", a, b, (unsigned long long)counts[i], bar,
+               "########################################");
+    }
+    if (fflush(stdout) != 0) {
+        say("standard output: write failed: %s", strerror(errno));
+        rc = EXIT_IOERR;
+    }
+    sw_volume_destroy(vol);
+    sw_context_destroy(ctx);
+    return rc;
+}

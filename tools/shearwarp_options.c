@@ -1,0 +1,760 @@
+/*
+ * shearwarp_options.c - the option table: every option of shearwarp once,
+ * with its name, its value's name, its help and the setter that checks
+ * and stores its value. parse_args, --help, the man page's OPTIONS and
+ * the README's usage block are all made from it (shearwarp_usage.c,
+ * shearwarp_docs.c), so that none of them can drift from the others.
+ *
+ * A setter returns -1 to go on, or an exit status; each message names the
+ * option and the value it refused. The checks that involve several options
+ * are made once all are read (parse_args).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "shearwarp_cli.h"
+
+/* The field of o that spec->field names, as a type *. */
+#define FIELD(type, o, spec) ((type *)(void *)((char *)(o) + (spec)->field))
+
+/* The index of v among the n keywords of an option, or -1. */
+static int keyword_index(const char *v, const char *const *keywords, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (strcmp(v, keywords[i]) == 0)
+            return (int)i;
+    return -1;
+}
+#define KEYWORD(v, keywords) keyword_index(v, keywords, sizeof(keywords) / sizeof(keywords[0]))
+
+/* ---- setters shared by several options -------------------------------- */
+
+static int set_flag(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)as;
+    (void)v;
+    *FIELD(int, o, spec) = 1;
+    return -1;
+}
+
+static int set_path(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)as;
+    *FIELD(const char *, o, spec) = v;
+    return -1;
+}
+
+/* An output's name: never empty. */
+static int set_output_path(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    if (*v == '\0')
+        return usage_error("%s: empty file name", as);
+    *FIELD(const char *, o, spec) = v;
+    return -1;
+}
+
+static int set_angle(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    if (!cli_parse_double(v, &d) || fabs(d) > 1e6)
+        return usage_error("%s '%s': expected an angle in degrees", as, v);
+    *FIELD(double, o, spec) = d;
+    o->angle_given = 1;
+    return -1;
+}
+
+/* --frames and --turntable: the count, and which of the two gave it. */
+static int set_frame_count(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint64_t u;
+    if (!parse_u64(v, MAX_FRAMES, &u) || u == 0)
+        return usage_error("%s '%s': expected a whole number "
+                           "1..%d",
+                           as, v, MAX_FRAMES);
+    o->frames = (unsigned)u;
+    *FIELD(int, o, spec) = 1;
+    return -1;
+}
+
+/* A whole number 1..most (--supersample, --slice-samples). */
+static int parse_whole(const char *v, unsigned most, double *d)
+{
+    return cli_parse_double(v, d) && *d == floor(*d) && *d >= 1 && *d <= most;
+}
+
+static int print_help(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)o;
+    (void)spec;
+    (void)as;
+    (void)v;
+    options_print_help(stdout);
+    return fflush(stdout) == 0 ? 0 : EXIT_IOERR;
+}
+
+static int print_version(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)o;
+    (void)spec;
+    (void)as;
+    (void)v;
+    printf("shearwarp %s\n", sw_version());
+    return fflush(stdout) == 0 ? 0 : EXIT_IOERR;
+}
+
+/* ---- input ------------------------------------------------------------ */
+
+static int set_dims(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!parse_size_list(v, 3, UINT32_MAX, o->desc.dims))
+        return usage_error("--dims '%s': expected WxHxD, three whole "
+                           "numbers >= 1 such as 128x128x84",
+                           v);
+    return -1;
+}
+
+static int set_type(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (sw_scalar_parse(v, &o->desc.type) != SW_OK)
+        return usage_error("--type '%s': expected uint8, int8, uint16, "
+                           "int16, uint32, int32, float32 or float64",
+                           v);
+    return -1;
+}
+
+static int set_endian(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"little", "big"};
+    static const sw_endian orders[] = {SW_LITTLE_ENDIAN, SW_BIG_ENDIAN};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--endian '%s': expected little or big", v);
+    o->desc.endian = orders[k];
+    return -1;
+}
+
+static int set_header_bytes(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!parse_u64(v, UINT64_MAX, &o->desc.offset))
+        return usage_error("--header-bytes '%s': expected a whole number "
+                           ">= 0",
+                           v);
+    return -1;
+}
+
+static int set_spacing(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d[3];
+    (void)spec;
+    (void)as;
+    if (!parse_list(v, ',', 3, d) || !(d[0] > 0 && d[1] > 0 && d[2] > 0))
+        return usage_error("--spacing '%s': expected SX,SY,SZ, three "
+                           "numbers > 0",
+                           v);
+    memcpy(o->desc.spacing, d, sizeof(o->desc.spacing));
+    return -1;
+}
+
+static int set_max_voxels(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint64_t u;
+    (void)spec;
+    (void)as;
+    if (!parse_u64(v, UINT64_MAX, &u) || u == 0)
+        return usage_error("--max-voxels '%s': expected a whole number "
+                           ">= 1",
+                           v);
+    o->desc.max_voxels = u;
+    return -1;
+}
+
+/* ---- classification --------------------------------------------------- */
+
+static int set_window(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &o->window) || !(o->window > 0))
+        return usage_error("--window '%s': expected a width > 0 in data "
+                           "units",
+                           v);
+    o->window_given = 1;
+    return -1;
+}
+
+static int set_level(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &o->level))
+        return usage_error("--level '%s': expected a number (the "
+                           "window's centre, data units)",
+                           v);
+    o->level_given = 1;
+    return -1;
+}
+
+static int set_min_opacity(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || d < 0 || d >= 1)
+        return usage_error("--min-opacity '%s': expected a number in "
+                           "[0,1)",
+                           v);
+    o->render.min_opacity = d;
+    return -1;
+}
+
+static int set_max_opacity(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || d <= 0 || d > 1)
+        return usage_error("--max-opacity '%s': expected a number in "
+                           "(0,1]",
+                           v);
+    o->render.max_opacity = d;
+    return -1;
+}
+
+static int set_composite(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"ruler", "float", "color-ruler", "preintegrated",
+                                        "auto"};
+    static const sw_composite modes[] = {SW_COMPOSITE_RULER, SW_COMPOSITE_FLOAT,
+                                         SW_COMPOSITE_COLOR_RULER, SW_COMPOSITE_PREINTEGRATED,
+                                         SW_COMPOSITE_AUTO};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--composite '%s': expected ruler, float, "
+                           "color-ruler, preintegrated or auto",
+                           v);
+    o->render.composite = modes[k];
+    return -1;
+}
+
+static int set_quality(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    /* supersample and slice samples of each level */
+    static const char *const names[] = {"fast", "normal", "high", "best"};
+    static const unsigned super[] = {1, 1, 2, 2};
+    static const unsigned slices[] = {1, SW_SLICE_SAMPLES_AUTO, SW_SLICE_SAMPLES_AUTO, 2};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--quality '%s': expected fast, normal, high or best", v);
+    o->render.supersample = super[k];
+    o->render.slice_samples = slices[k];
+    return -1;
+}
+
+static int set_supersample(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    if (!parse_whole(v, SW_MAX_SUPERSAMPLE, &d))
+        return usage_error("%s '%s': expected a whole number 1..%u%s", as, v,
+                           SW_MAX_SUPERSAMPLE, "");
+    o->render.supersample = (unsigned)d;
+    return -1;
+}
+
+static int set_slice_samples(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    if (strcmp(v, "auto") == 0)
+        d = SW_SLICE_SAMPLES_AUTO;
+    else if (!parse_whole(v, SW_MAX_SLICE_SAMPLES, &d))
+        return usage_error("%s '%s': expected a whole number 1..%u%s", as, v,
+                           SW_MAX_SLICE_SAMPLES, " or auto");
+    o->render.slice_samples = (unsigned)d;
+    return -1;
+}
+
+static int set_warp_filter(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"cubic", "catmull-rom", "bilinear"};
+    static const sw_warp_filter filters[] = {SW_WARP_CUBIC, SW_WARP_CATMULL_ROM,
+                                             SW_WARP_BILINEAR};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--warp-filter '%s': expected cubic, catmull-rom or bilinear", v);
+    o->render.warp_filter = filters[k];
+    return -1;
+}
+
+static int set_axis_blend(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || !(d >= 0.0 && d <= SW_MAX_AXIS_BLEND))
+        return usage_error("--axis-blend '%s': expected degrees 0..%g", v, SW_MAX_AXIS_BLEND);
+    o->render.axis_blend = d;
+    return -1;
+}
+
+static int set_normals(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"central", "sharp"};
+    static const sw_normals estimators[] = {SW_NORMALS_CENTRAL, SW_NORMALS_SHARP};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--normals '%s': expected central or sharp", v);
+    o->render.normals = estimators[k];
+    return -1;
+}
+
+/* ---- view and shading ------------------------------------------------- */
+
+static int set_zoom(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || !(d > 0) || d > 1e4)
+        return usage_error("--zoom '%s': expected a number > 0 (at most "
+                           "10000)",
+                           v);
+    o->view.zoom = d;
+    o->zoom_given = 1;
+    return -1;
+}
+
+static int set_size(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint32_t wh[2];
+    (void)spec;
+    (void)as;
+    if (!parse_size_list(v, 2, SW_MAX_IMAGE, wh))
+        return usage_error("--size '%s': expected WxH, each 1..%u", v, SW_MAX_IMAGE);
+    o->width = wh[0];
+    o->height = wh[1];
+    return -1;
+}
+
+static int set_shading(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"off", "on"};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--shading '%s': expected on or off", v);
+    o->render.shading = k;
+    return -1;
+}
+
+static int set_light(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d[3], len;
+    (void)spec;
+    (void)as;
+    if (!parse_list(v, ',', 3, d))
+        return usage_error("--light '%s': expected X,Y,Z", v);
+    len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(len > 0) || !isfinite(len))
+        return usage_error("--light '%s': the direction must not be 0,0,0", v);
+    if (o->lights_given >= SW_MAX_LIGHTS)
+        return usage_error("--light: at most %d lights", SW_MAX_LIGHTS);
+    o->render.lights[o->lights_given][0] = d[0] / len;
+    o->render.lights[o->lights_given][1] = d[1] / len;
+    o->render.lights[o->lights_given][2] = d[2] / len;
+    o->render.nlights = (unsigned)++o->lights_given;
+    return -1;
+}
+
+static int set_material(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d[4];
+    (void)spec;
+    (void)as;
+    if (!parse_list(v, ',', 4, d) || d[0] < 0 || d[1] < 0 || d[2] < 0 || d[3] < 0)
+        return usage_error("--material '%s': expected KA,KD,KS,SHININESS, "
+                           "four numbers >= 0",
+                           v);
+    o->render.ambient = d[0];
+    o->render.diffuse = d[1];
+    o->render.specular = d[2];
+    o->render.shininess = d[3];
+    return -1;
+}
+
+static int set_background(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d[3];
+    (void)spec;
+    (void)as;
+    o->transparent = strcmp(v, "transparent") == 0;
+    if (!o->transparent && (!parse_list(v, ',', 3, d) || d[0] < 0 || d[0] > 1 || d[1] < 0 ||
+                            d[1] > 1 || d[2] < 0 || d[2] > 1))
+        return usage_error("--background '%s': expected R,G,B, each 0..1, "
+                           "or transparent",
+                           v);
+    if (!o->transparent)
+        memcpy(o->render.background, d, sizeof(o->render.background));
+    return -1;
+}
+
+/* ---- animation and speed ---------------------------------------------- */
+
+static int set_step(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || fabs(d) > 1e6)
+        return usage_error("--step '%s': expected an angle in degrees", v);
+    o->step = d;
+    o->step_given = 1;
+    return -1;
+}
+
+static int set_axis(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (strcmp(v, "x") != 0 && strcmp(v, "y") != 0 && strcmp(v, "z") != 0)
+        return usage_error("--axis '%s': expected x, y or z", v);
+    o->axis = v[0];
+    return -1;
+}
+
+static int set_frame_range(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!parse_range(v, o))
+        return usage_error("--frame-range '%s': expected A:B, A: or :B "
+                           "with frame numbers A <= B (from 0)",
+                           v);
+    return -1;
+}
+
+static int set_threads(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint64_t u;
+    (void)spec;
+    (void)as;
+    if (!parse_u64(v, MAX_THREADS, &u))
+        return usage_error("--threads '%s': expected a whole number "
+                           "0..%d",
+                           v, MAX_THREADS);
+    o->render.threads = (unsigned)u;
+    return -1;
+}
+
+static int set_isa(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"auto", "baseline", "avx2"};
+    static const sw_isa sets[] = {SW_ISA_AUTO, SW_ISA_BASELINE, SW_ISA_AVX2};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--isa '%s': expected auto, baseline or avx2", v);
+    o->render.isa = sets[k];
+    return -1;
+}
+
+/* ---- output ----------------------------------------------------------- */
+
+static int set_bit_depth(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (strcmp(v, "8") != 0 && strcmp(v, "16") != 0)
+        return usage_error("--bit-depth '%s': expected 8 or 16", v);
+    o->bit_depth = (unsigned)atoi(v);
+    o->bit_depth_given = 1;
+    return -1;
+}
+
+static int set_depth_threshold(options *o, const option_spec *spec, const char *as,
+                               const char *v)
+{
+    double d;
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &d) || !(d > 0 && d < 1))
+        return usage_error("--depth-threshold '%s': expected a number in "
+                           "(0,1)",
+                           v);
+    o->depth_threshold = d;
+    o->depth_threshold_given = 1;
+    return -1;
+}
+
+/* ---- the table -------------------------------------------------------- */
+
+#define AT(member) offsetof(options, member)
+
+const section_text option_sections[SECTION_COUNT] = {
+    [SECTION_INPUT] =
+        {"Input", "Input: NRRD (.nrrd, .nhdr), MetaImage (.mha, .mhd), NIfTI-1 (.nii,\n"
+                  ".nii.gz, .hdr with its .img), or raw samples (x fastest, then y, then z)\n"
+                  "described by the options below or by a name such as\n"
+                  "skull_256x256x256_uint8.raw:"},
+    [SECTION_CLASSIFICATION] = {"Classification", "Classification:"},
+    [SECTION_VIEW] = {"View", "View:"},
+    [SECTION_SHADING] = {"Shading", "Shading:"},
+    [SECTION_ANIMATION] = {"Animation and speed", "Animation and speed:"},
+    [SECTION_OUTPUT] = {"Output", "Output:"},
+};
+
+const char help_synopsis[] = "Usage: shearwarp [options] INPUT -o OUT.png\n"
+                             "       shearwarp --demo [options] -o OUT.png\n"
+                             "       shearwarp info [input options] INPUT\n";
+
+const char help_description[] =
+    "Render a 3-D scalar volume to a PNG or OpenEXR image on the\n"
+    "CPU, by shear-warp factorization with transparency-ruler compositing.\n"
+    "'info' prints the dims, type, spacing, value range and a histogram.\n";
+
+const char help_tail[] =
+    "A transfer function file holds one rule a line; '#' starts a comment:\n"
+    "  opacity VALUE ALPHA         opacity ALPHA (0..1) at data value VALUE\n"
+    "  color VALUE R G B           colour (each 0..1) at data value VALUE\n"
+    "  gradient MAGNITUDE FACTOR   opacity factor (0..1) at a gradient magnitude\n"
+    "Values between rules are interpolated linearly; two rules at one value\n"
+    "make a step.\n"
+    "\n"
+    "Exit status: 0 success, 64 usage, 65 bad data, 66 cannot open input,\n"
+    "73 cannot create output, 74 input/output error, 70 other.\n";
+
+/* One entry an option, in --help's order: name, alias, argument, section,
+   flags, setter, field (for a shared setter), README summary, help. */
+const option_spec option_table[] = {
+    /* input */
+    {"--dims", NULL, "WxHxD", SECTION_INPUT, OPT_RAW_INPUT, set_dims, 0,
+     "voxels along x, y and z of a raw INPUT",
+     "voxels along x, y and z (raw INPUT; without it\n"
+     "the name NAME_WxHxD_TYPE.raw gives dims and type)"},
+    {"--type", NULL, "TYPE", SECTION_INPUT, OPT_RAW_INPUT, set_type, 0,
+     "the samples' type, such as uint8 or int16",
+     "uint8 int8 uint16 int16 uint32 int32 float32\n"
+     "float64 (default uint8)"},
+    {"--endian", NULL, "ORDER", SECTION_INPUT, OPT_RAW_INPUT, set_endian, 0, "little or big",
+     "little or big (default little)"},
+    {"--header-bytes", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT, set_header_bytes, 0,
+     "bytes to skip before the first sample",
+     "bytes to skip before the first sample (default 0)"},
+    {"--spacing", NULL, "SX,SY,SZ", SECTION_INPUT, OPT_RAW_INPUT, set_spacing, 0,
+     "voxel size along x, y and z", "voxel size along x, y and z (default 1,1,1)"},
+    {"--max-voxels", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT, set_max_voxels, 0,
+     "refuse larger volumes", "refuse larger volumes (default 2147483648)"},
+    {"--allow-any-data-path", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(allow_any_data_path),
+     "let a header name a data file anywhere",
+     "let a header name a data file anywhere (default:\n"
+     "only in the header's folder, no '..')"},
+    {"--demo", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(demo),
+     "render the built-in demo volume instead",
+     "render the built-in demo volume (128^3) instead"},
+
+    /* classification */
+    {"--tf", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(tf_path),
+     "transfer function file",
+     "transfer function file (format below). Default:\n"
+     "a grey ramp, opacity 0 at 25% of the data range\n"
+     "rising to 0.5 at 75%; with --demo, the demo's own"},
+    {"--window", NULL, "W", SECTION_CLASSIFICATION, 0, set_window, 0,
+     "instead of --tf, a grey ramp from L-W/2 to L+W/2",
+     "instead of --tf, a grey ramp from L-W/2 to L+W/2\n"
+     "in data units (CT: Hounsfield units)"},
+    {"--level", NULL, "L", SECTION_CLASSIFICATION, OPT_JOINS_PREVIOUS, set_level, 0, NULL,
+     NULL},
+    {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
+     "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
+    {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
+     "a ray stops once this opaque", "a ray stops once this opaque (default 0.998)"},
+    {"--labels", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(labels_path),
+     "INPUT is a label volume, FILE its label table",
+     "INPUT is a label volume (uint8 or uint16 ids) and\n"
+     "FILE its label table, one 'INDEX NAME R G B A' a\n"
+     "line (0..255; A 0 hides a label), as 3D Slicer's"},
+    {"--composite", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_composite, 0,
+     "ruler, float, color-ruler, preintegrated or auto",
+     "ruler (integer transparency ruler), float (the\n"
+     "classic over operator), color-ruler (one lookup\n"
+     "a sample, classified after interpolation; labels\n"
+     "nearest-neighbour), preintegrated (classified\n"
+     "after interpolation, each segment between two\n"
+     "samples integrating every value it crosses: thin\n"
+     "transfer-function features; scalar volumes; the\n"
+     "gradient ramp weighs voxels) or auto: color-ruler\n"
+     "for label volumes whose table fits the caches at\n"
+     "--quality fast or normal, else ruler (default\n"
+     "auto);\n"
+     "color-ruler and preintegrated not with --quality\n"
+     "high or best"},
+    {"--quality", NULL, "LEVEL", SECTION_CLASSIFICATION, 0, set_quality, 0,
+     "fast, normal (the default), high or best",
+     "fast: one sample a slice, one intermediate pixel\n"
+     "a voxel; normal (the default): fast, with a\n"
+     "sample between slices faded in where slices lie\n"
+     "far apart along the ray: near the 45-degree\n"
+     "switch of the principal axis, where fast samples\n"
+     "sparsest and its picture jumps, and along the\n"
+     "coarse axis of a grid whose slices are further\n"
+     "apart than its voxels are wide (on a cubic grid\n"
+     "about 1.2x fast's time over a turn); high:\n"
+     "normal with an intermediate image twice as fine\n"
+     "(sharper silhouettes at magnifications above 1;\n"
+     "about 2.5x); best: high with 2 samples a slice at\n"
+     "every view (about 3.6x)"},
+    {"--supersample", NULL, "N", SECTION_CLASSIFICATION, 0, set_supersample, 0,
+     "intermediate pixels a voxel along each axis, 1..4",
+     "intermediate pixels a voxel along each slice\n"
+     "axis, 1..4 (fast 1, normal 1, high 2, best 2)"},
+    {"--slice-samples", NULL, "N", SECTION_CLASSIFICATION, 0, set_slice_samples, 0,
+     "samples a ray takes per slice, 1..8 or auto",
+     "samples a ray takes per slice, 1..8, trilinear\n"
+     "between slices, or auto: 2 where slices lie 1.25\n"
+     "voxels apart along the ray or more (faded in up\n"
+     "to 1.4), else 1 (fast 1, normal auto, high auto,\n"
+     "best 2)"},
+    {"--warp-filter", NULL, "F", SECTION_CLASSIFICATION, 0, set_warp_filter, 0,
+     "cubic (the default), catmull-rom or bilinear",
+     "how the intermediate image is resampled into\n"
+     "the final one: cubic (Mitchell-Netravali over\n"
+     "4x4 pixels, the default), catmull-rom (the\n"
+     "interpolating cubic: sharper and closer to exact\n"
+     "images, same cost, but the 45-degree switch of\n"
+     "axis shows more) or bilinear (2x2, as VolPack;\n"
+     "softer at magnifications above 1)"},
+    {"--axis-blend", NULL, "DEG", SECTION_CLASSIFICATION, 0, set_axis_blend, 0,
+     "blend two slicings near the 45-degree switch",
+     "near the 45-degree switch of the principal axis,\n"
+     "also slice the view along the axis next in line\n"
+     "and blend the two pictures, the second's share\n"
+     "growing from 0 at DEG before the switch to a half\n"
+     "at it: animations turn through the switch without\n"
+     "the picture changing at once; such a frame costs\n"
+     "two (0 to 10, default 0: off; 2 is plenty)"},
+    {"--normals", NULL, "N", SECTION_CLASSIFICATION, 0, set_normals, 0,
+     "the shading's normals: central (the default) or sharp",
+     "how the shading's normals are estimated: central\n"
+     "(central differences, as VolPack and the\n"
+     "reference ray caster; the default: noise shows\n"
+     "least) or sharp (eighth-order differences: true\n"
+     "to smooth data sampled near its limit, such as\n"
+     "simulations, where central ones lean the normals;\n"
+     "noisy scans look grainier; classification reads\n"
+     "4x the samples)"},
+
+    /* view */
+    {"--azimuth", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.azimuth),
+     "turn about the screen's vertical axis",
+     "turn about the screen's vertical axis (default 0)"},
+    {"--elevation", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.elevation),
+     "turn about the screen's horizontal axis",
+     "turn about the screen's horizontal axis (default 0)"},
+    {"--roll", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.roll),
+     "turn about the line of sight", "turn about the line of sight (default 0)"},
+    {"--zoom", NULL, "F", SECTION_VIEW, 0, set_zoom, 0, "magnification; 1 fits the volume",
+     "magnification > 0; 1 fits the volume (default 1)\n"
+     "(--demo: azimuth 30, elevation 20 unless an angle\n"
+     "is given, zoom 1.7 unless --zoom is given)"},
+    {"--size", NULL, "WxH", SECTION_VIEW, 0, set_size, 0, "image size in pixels",
+     "image size in pixels (default 512x512)"},
+
+    /* shading */
+    {"--shading", NULL, "on|off", SECTION_SHADING, 0, set_shading, 0,
+     "shade with gradient normals", "shade with gradient normals (default on)"},
+    {"--light", NULL, "X,Y,Z", SECTION_SHADING, 0, set_light, 0,
+     "direction towards a light; up to 4 of them",
+     "direction towards a light in eye space (x right,\n"
+     "y up, z towards the viewer); repeat for up to 4\n"
+     "lights; the first replaces the default -0.3,0.4,1"},
+    {"--material", NULL, "KA,KD,KS,N", SECTION_SHADING, 0, set_material, 0,
+     "ambient, diffuse, specular, shininess",
+     "ambient, diffuse, specular, shininess\n"
+     "(default 0.2,0.7,0.3,20)"},
+    {"--background", NULL, "R,G,B", SECTION_SHADING, 0, set_background, 0,
+     "linear colour behind the volume, or transparent",
+     "linear colour behind the volume, 0..1 (default\n"
+     "0,0,0), or 'transparent': PNG with straight alpha"},
+
+    /* animation and speed */
+    {"--frames", NULL, "N", SECTION_ANIMATION, 0, set_frame_count, AT(frames_given),
+     "render N frames, turning --step degrees each",
+     "render N frames, turning --step degrees each\n"
+     "(default 1); OUT must then be a pattern with one\n"
+     "integer conversion, such as head_%04d.png;\n"
+     "frames are numbered from 0"},
+    {"--step", NULL, "DEG", SECTION_ANIMATION, 0, set_step, 0, "angle added per frame",
+     "angle added per frame (default 360/N)"},
+    {"--turntable", NULL, "N", SECTION_ANIMATION, 0, set_frame_count, AT(turntable_given),
+     "N frames making one full turn", "N frames making one full turn (360/N a frame)"},
+    {"--axis", NULL, "x|y|z", SECTION_ANIMATION, 0, set_axis, 0,
+     "screen axis of the turn (default y)",
+     "screen axis of the turn: y vertical (azimuth,\n"
+     "default), x horizontal (elevation), z the line\n"
+     "of sight (roll)"},
+    {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT, set_frame_range, 0,
+     "render frames A to B only",
+     "render frames A to B only (inclusive; A: and :B\n"
+     "run to the end or from 0), to resume or to split\n"
+     "a sequence: each frame is the same either way"},
+    {"--quiet", NULL, NULL, SECTION_ANIMATION, OPT_OMIT, set_flag, AT(quiet),
+     "no progress line, no ffmpeg command",
+     "no progress line (shown only on a terminal) and\n"
+     "no ffmpeg command at the end"},
+    {"--threads", NULL, "N", SECTION_ANIMATION, OPT_OMIT, set_threads, 0,
+     "worker threads, 0 = one per core", "worker threads, 0 = one per core (default 0)"},
+    {"--isa", NULL, "SET", SECTION_ANIMATION, 0, set_isa, 0,
+     "the hot loops' instructions: auto, baseline or avx2",
+     "the hot loops' instruction set: auto (the best\n"
+     "this CPU runs, the default), baseline (SSE2) or\n"
+     "avx2 (x86-64-v3); the same picture, to the bit"},
+
+    /* output */
+    {"--output", "-o", "FILE", SECTION_OUTPUT, 0, set_output_path, AT(output),
+     "the image to write: .png, .exr, or - for PNG on stdout",
+     "the image to write (required): .png or .exr by\n"
+     "the name's extension; '-' writes PNG to standard\n"
+     "output. Written under a temporary name and\n"
+     "renamed, so a failure leaves nothing behind"},
+    {"--bit-depth", NULL, "8|16", SECTION_OUTPUT, 0, set_bit_depth, 0,
+     "PNG: 8-bit sRGB or 16-bit linear", "PNG: 8-bit sRGB (default) or 16-bit linear"},
+    {"--depth", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(depth),
+     "EXR: add a float Z channel",
+     "EXR: add a float Z channel, the distance from the\n"
+     "front of the bounding sphere at which the opacity\n"
+     "first reaches the threshold (+inf where never)"},
+    {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
+     "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
+    {"--stats", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(stats_path),
+     "write timings and sizes as JSON to FILE",
+     "write timings and sizes as one JSON object to\n"
+     "FILE ('-' for standard output)"},
+    {"--stats-per-frame", NULL, NULL, SECTION_OUTPUT, OPT_OMIT, set_flag, AT(stats_per_frame),
+     "instead, one JSON line a frame", "instead, one JSON object per frame (JSON lines)"},
+    {"--help", "-h", NULL, SECTION_OUTPUT, 0, print_help, 0, "print this help and exit",
+     "print this help and exit"},
+    {"--version", NULL, NULL, SECTION_OUTPUT, 0, print_version, 0, "print the version and exit",
+     "print the version and exit"},
+};
+
+const size_t option_count = sizeof(option_table) / sizeof(option_table[0]);
