@@ -234,6 +234,33 @@ static void test_usage_errors(void **state)
     assert_int_equal(tu_count_entries(dir), 1);
 }
 
+/* An unknown option names the nearest known one when it is close enough
+   to be a typo of it, and none when it is not. */
+static void test_unknown_option_suggestion(void **state)
+{
+    result r;
+    (void)state;
+
+    r = sw("--demo", "--azimth", "30", "-o", "x.png", NULL);
+    assert_error(&r, 64, "unknown option '--azimth'; did you mean '--azimuth'?");
+    done(&r);
+    r = sw("--demo", "--stats-per-fame", "-o", "x.png", NULL);
+    assert_error(&r, 64, "did you mean '--stats-per-frame'?");
+    done(&r);
+    r = sw("--demo", "-zoom", "2", "-o", "x.png", NULL);
+    assert_error(&r, 64, "did you mean '--zoom'?");
+    done(&r);
+    r = sw("--demo", "--bogus", "-o", "x.png", NULL);
+    assert_error(&r, 64, "unknown option '--bogus'");
+    assert_null(strstr(r.err, "did you mean"));
+    done(&r);
+    /* a flag given a value is not a typo: no suggestion of itself */
+    r = sw("--demo=1", "-o", "x.png", NULL);
+    assert_error(&r, 64, "unknown option '--demo'");
+    assert_null(strstr(r.err, "did you mean"));
+    done(&r);
+}
+
 static void test_data_errors(void **state)
 {
     const char *dir = *state;
@@ -1015,6 +1042,7 @@ int main(void)
         cmocka_unit_test(test_help_and_version),
         cmocka_unit_test(test_readme_has_help),
         cmocka_unit_test_setup_teardown(test_usage_errors, setup, teardown),
+        cmocka_unit_test(test_unknown_option_suggestion),
         cmocka_unit_test_setup_teardown(test_data_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_demo_and_stats, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_patterns, setup, teardown),

@@ -144,6 +144,15 @@ static void set_defaults(options *o)
     o->depth_threshold = 0.5;
 }
 
+/* An option the table does not have, with the name it is nearest to. */
+static int unknown_option(const char *name)
+{
+    const char *nearest = option_nearest(name);
+    if (nearest != NULL)
+        return usage_error("unknown option '%s'; did you mean '%s'?", name, nearest);
+    return usage_error("unknown option '%s'", name);
+}
+
 /* The checks of options against each other, once all are read; the
    defaults that depend on other options. Returns -1 or an exit status. */
 static int check_args(options *o, int info)
@@ -232,7 +241,7 @@ int parse_args(int argc, char **argv, options *o, int info)
             v = eq + 1;
         spec = option_find(name);
         if (spec == NULL || (spec->arg == NULL && v != NULL))
-            return usage_error("unknown option '%s'", name);
+            return unknown_option(name);
         if (spec->arg != NULL && v == NULL) {
             if (i + 1 >= argc)
                 return usage_error("%s needs a value", name);

@@ -112,6 +112,9 @@ extern const char help_synopsis[], help_description[], help_tail[];
 
 /* The entry named name (its long name or its alias), or NULL. */
 const option_spec *option_find(const char *name);
+/* The long name nearest to name by edit distance, when it is close enough
+   to be a typo of it; NULL otherwise (and for an exact name). */
+const char *option_nearest(const char *name);
 /* The option's left column in --help: "-o, --output FILE", with the
    entries that join it ("--window W --level L"). */
 void option_label(const option_spec *spec, char *out, size_t size);

@@ -1,7 +1,7 @@
 /*
  * shearwarp_usage.c - what the program derives from the option table
- * (shearwarp_options.c) as it runs: the entry an argument names and the
- * --help text.
+ * (shearwarp_options.c) as it runs: the entry an argument names, the
+ * nearest name to a typo, and the --help text.
  */
 #include <string.h>
 
@@ -18,6 +18,53 @@ const option_spec *option_find(const char *name)
             (option_table[i].alias != NULL && strcmp(name, option_table[i].alias) == 0))
             return &option_table[i];
     return NULL;
+}
+
+/* The Levenshtein distance of a and b, the short strings that option
+   names are (longer ones are cut at 63 characters). */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t row[64], i, j, na = strlen(a), nb = strlen(b);
+    if (na > 63)
+        na = 63;
+    if (nb > 63)
+        nb = 63;
+    for (j = 0; j <= nb; j++)
+        row[j] = j;
+    for (i = 1; i <= na; i++) {
+        size_t diagonal = row[0];
+        row[0] = i;
+        for (j = 1; j <= nb; j++) {
+            const size_t above = row[j];
+            size_t best = diagonal + (a[i - 1] != b[j - 1]);
+            if (above + 1 < best)
+                best = above + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diagonal = above;
+        }
+    }
+    return row[nb];
+}
+
+/* Close enough to be a typo: about one edit in three letters of the name
+   past its dashes, so that "--" or "-x" suggests nothing. */
+const char *option_nearest(const char *name)
+{
+    const size_t letters = strlen(name) - strspn(name, "-");
+    const size_t most = (letters + 2) / 3 < 3 ? (letters + 2) / 3 : 3;
+    const char *nearest = NULL;
+    size_t i, best = most + 1;
+
+    for (i = 0; i < option_count; i++) {
+        const size_t d = edit_distance(name, option_table[i].name);
+        if (d < best) {
+            best = d;
+            nearest = option_table[i].name;
+        }
+    }
+    return best == 0 ? NULL : nearest;
 }
 
 /* Append "NAME ARG" (or "ALIAS, NAME ARG") of one entry. */
