@@ -71,6 +71,17 @@ SHEARWARP_OBJ := $(SHEARWARP_TABLE_OBJ) \
                  $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats writer)
 $(BUILD)/shearwarp: $(SHEARWARP_OBJ)
 
+# make docs: the OPTIONS section of man/shearwarp.1 and the README's usage
+# block, made from the option table by build/shearwarp_docs; test_cli runs
+# it with --check and fails when either is out of date
+DOCS_GEN := $(BUILD)/shearwarp_docs
+$(DOCS_GEN): $(SHEARWARP_TABLE_OBJ) $(BUILD)/tools/cli.o
+$(BUILD)/tests/test_cli: $(DOCS_GEN)
+
+.PHONY: docs
+docs: $(DOCS_GEN)
+	./$(DOCS_GEN) man/shearwarp.1 README.md
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB) $(TEST_LIBS) $(LIBS) -o $@
@@ -256,6 +267,8 @@ help:
 	@echo "targets:"
 	@echo "  all       build/libshearwarp.a, build/shearwarp, build/example (default)"
 	@echo "  demo      install missing Debian packages, build, render demo.png"
+	@echo "  docs      remake the options of man/shearwarp.1 and README.md's usage"
+	@echo "            block from the option table (tools/shearwarp_options.c)"
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
 	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
@@ -277,4 +290,4 @@ help:
 # (the tools' objects are build/tools/NAME.o for build/NAME)
 -include $(LIB_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d) \
          $(TOOLS:$(BUILD)/%=$(BUILD)/tools/%.d) $(BUILD)/tools/cli.d \
-         $(SHEARWARP_OBJ:.o=.d)
+         $(SHEARWARP_OBJ:.o=.d) $(DOCS_GEN:$(BUILD)/%=$(BUILD)/tools/%.d)

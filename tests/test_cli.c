@@ -141,23 +141,31 @@ static void test_help_and_version(void **state)
     done(&r);
 }
 
-static void test_readme_has_help(void **state)
+/* The man page's OPTIONS and the README's usage block are what the option
+   table makes of them (shearwarp_docs --check names what is stale and
+   the command that remakes it). */
+static void test_docs_match_the_options(void **state)
 {
     const char *src = getenv("SW_SOURCE");
-    char path[4096];
-    char *readme;
-    result r;
+    char man[4096], readme[4096], bin[4096];
+    char *argv[5], *out, *err;
+    int status;
     (void)state;
 
-    snprintf(path, sizeof(path), "%s/README.md", src && *src ? src : ".");
-    readme = tu_read_file(path, NULL);
-    if (readme == NULL)
-        fail_msg("cannot read %s (set SW_SOURCE to the source folder)", path);
-    r = sw("--help", NULL);
-    if (strstr(readme, r.out) == NULL)
-        fail_msg("README.md's usage section is not the --help text verbatim");
-    done(&r);
-    free(readme);
+    src = src && *src ? src : ".";
+    snprintf(man, sizeof(man), "%s/man/shearwarp.1", src);
+    snprintf(readme, sizeof(readme), "%s/README.md", src);
+    snprintf(bin, sizeof(bin), "%s", tu_build_path("shearwarp_docs"));
+    argv[0] = bin;
+    argv[1] = "--check";
+    argv[2] = man;
+    argv[3] = readme;
+    argv[4] = NULL;
+    status = tu_run(argv, &out, &err);
+    if (status != 0)
+        fail_msg("status %d: %s", status, err != NULL ? err : "");
+    free(out);
+    free(err);
 }
 
 static void test_usage_errors(void **state)
@@ -1040,7 +1048,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_input_formats, setup, teardown),
         cmocka_unit_test_setup_teardown(test_real_mri, setup, teardown),
         cmocka_unit_test(test_help_and_version),
-        cmocka_unit_test(test_readme_has_help),
+        cmocka_unit_test(test_docs_match_the_options),
         cmocka_unit_test_setup_teardown(test_usage_errors, setup, teardown),
         cmocka_unit_test(test_unknown_option_suggestion),
         cmocka_unit_test_setup_teardown(test_data_errors, setup, teardown),

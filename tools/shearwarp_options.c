@@ -751,7 +751,7 @@ const option_spec option_table[] = {
      "FILE ('-' for standard output)"},
     {"--stats-per-frame", NULL, NULL, SECTION_OUTPUT, OPT_OMIT, set_flag, AT(stats_per_frame),
      "instead, one JSON line a frame", "instead, one JSON object per frame (JSON lines)"},
-    {"--help", "-h", NULL, SECTION_OUTPUT, 0, print_help, 0, "print this help and exit",
+    {"--help", "-h", NULL, SECTION_OUTPUT, 0, print_help, 0, "print the full help and exit",
      "print this help and exit"},
     {"--version", NULL, NULL, SECTION_OUTPUT, 0, print_version, 0, "print the version and exit",
      "print the version and exit"},
