@@ -494,9 +494,9 @@ static void color_worker(void *arg, unsigned thread)
         const uint32_t v0 = item * COMPOSITE_ROW_CHUNK;
         const uint32_t v1 =
             v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
-        composite_rows_begin(img, v0, v1, 0);
+        inter_image_rows_begin(img, v0, v1, 0);
         kernel(job, ts, v0, v1);
-        composite_rows_depth(img, f, v0, v1);
+        inter_image_rows_depth(img, f, v0, v1);
     }
 }
 

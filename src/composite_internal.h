@@ -12,9 +12,6 @@
 #include "composite.h"
 #include "parallel.h"
 
-/* Four floats: a premultiplied sample, an intermediate pixel. */
-typedef float v4f __attribute__((vector_size(16)));
-
 /* Rows of the intermediate image a thread takes at a time. */
 #define COMPOSITE_ROW_CHUNK 8u
 
@@ -261,14 +258,5 @@ typedef struct slice_setup {
 /* Fill one setup per slice, in front-to-back order; rle, the encoding
    composited, gives each slice's scanlines. */
 void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_setup *out);
-
-/* Rows [v0, v1) before compositing: colour and opacity 0, accumulators
-   acc_init, no pixel opaque, no depth yet. */
-void composite_rows_begin(inter_image *img, uint32_t v0, uint32_t v1, uint32_t acc_init);
-
-/* Rows [v0, v1) after compositing: each depth, held as the fractional
-   front-to-back slice order where the threshold was reached, becomes the
-   physical depth (factor.h: depth_of). */
-void composite_rows_depth(inter_image *img, const factor_view *f, uint32_t v0, uint32_t v1);
 
 #endif /* SW_COMPOSITE_INTERNAL_H */

@@ -48,7 +48,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "composite_internal.h"
+#include "inter_image.h"
 #include "cpu.h"
 #include "parallel.h"
 

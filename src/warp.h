@@ -5,7 +5,8 @@
 #ifndef SW_WARP_H
 #define SW_WARP_H
 
-#include "composite.h"
+#include "inter_image.h"
+#include "parallel.h"
 
 typedef enum warp_format {
     WARP_RGBA8_OVER_BACKGROUND, /* 8-bit, colour over the background, A = opacity */
