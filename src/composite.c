@@ -49,7 +49,7 @@
  * Skipping. Transparent runs: each scanline pair is reduced to the
  * intervals of pixels whose footprint touches a visible voxel, and only
  * those pixels are visited. Opaque pixels: each row's opaque bits
- * (composite_internal.h) are walked a word at a time, so a run of opaque
+ * (composite_opaque.h) are walked a word at a time, so a run of opaque
  * pixels costs a test per 64, not one each (Lacroute's renderer crossed
  * them by skip links).
  *
@@ -68,8 +68,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "composite_internal.h"
+#include "composite_lines.h"
+#include "composite_opaque.h"
+#include "composite_slices.h"
 #include "cpu.h"
+#include "parallel.h"
 
 /* The ruler path's accumulator: 2^8 ticks to a mark, as ruler.c's 32-bit
    steps. (2L + 2) marks stay below 2^25 ticks for L <= RULER_MAX_LENGTH. */
@@ -79,30 +82,6 @@
 /* A pixel's accumulator before its first sample: half a tick, so that
    the accumulator shifted down is the nearest mark. */
 #define COMPOSITE_ACC_START COMPOSITE_HALF_TICK
-
-void composite_slice_setups(const factor_view *f, const rle_volume *rle, slice_setup *out)
-{
-    const double d = f->sample_distance;
-    uint32_t n;
-    for (n = 0; n < f->nk; n++) {
-        slice_setup *sl = &out[n];
-        uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
-        double oj, a, b, oi = -f->trans_i - f->shear_i * (double)k;
-        sl->q_lo = (int32_t)rle->slice_rows[2 * k];
-        sl->q_hi = (int32_t)rle->slice_rows[2 * k + 1];
-        oj = -f->trans_j - f->shear_j * (double)k;
-        sl->k = k;
-        sl->order = (float)n;
-        sl->di = (int32_t)floor(oi);
-        sl->dj = (int32_t)floor(oj);
-        a = oi - sl->di;
-        b = oj - sl->dj;
-        sl->w[0] = (float)(d * (1.0 - a) * (1.0 - b));
-        sl->w[1] = (float)(d * a * (1.0 - b));
-        sl->w[2] = (float)(d * (1.0 - a) * b);
-        sl->w[3] = (float)(d * a * b);
-    }
-}
 
 /* ---- the job ----------------------------------------------------------------- */
 

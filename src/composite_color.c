@@ -63,10 +63,13 @@
 #include <math.h>
 #include <string.h>
 
-#include "composite_internal.h"
+#include "composite_lines.h"
+#include "composite_opaque.h"
+#include "composite_slices.h"
 #include "cpu.h"
+#include "parallel.h"
 
-/* The lines' entries: {class id, 1, diffuse, specular} (composite_internal.h) */
+/* The lines' entries: {class id, 1, diffuse, specular} (composite_lines.h) */
 typedef decoded_line color_line;
 
 /* The frame as one thread sees it: the same for every thread but for the
