@@ -109,97 +109,90 @@ static void composite_worker(void *arg, unsigned thread)
     }
 }
 
-sw_status composite_frame(sw_context *ctx, const composite_scene *scene, inter_image *img,
-                          unsigned nthreads)
+/* The shape of a thread's block of scratch: its decoded lines, their
+   interval lists and, for the kernels that read more than two scanlines
+   a row, its slabs. */
+typedef struct scratch_shape {
+    size_t line_entries;  /* entries a decoded line holds: ni + 3     */
+    size_t max_intervals; /* intervals a line's list holds            */
+    int slabs;            /* interpolated slices or supersampled      */
+    size_t per_thread;    /* bytes of a thread's block, whole lines   */
+} scratch_shape;
+
+static scratch_shape scratch_shape_of(const composite_scene *scene)
 {
     const factor_view *f = scene->view;
-    frame_job job;
-    frame_work work;
-    slice_setup *slices;
-    sample_plane *planes = NULL;
-    thread_scratch *scratch;
-    uint8_t *block;
-    void *scratch_raw, *block_raw;
-    size_t line_entries = (size_t)f->ni + 3;
+    scratch_shape sh;
+    sh.line_entries = (size_t)f->ni + 3;
     /* decoded spans and their pixel intervals never touch each other, so
        a line has at most (ni + 2) / 2 of them; merged intervals are at
        most the sum of two lines' */
-    size_t max_intervals = f->ni / 2 + 2;
-    size_t per_thread = line_pair_bytes(line_entries, max_intervals, 2 * max_intervals);
+    sh.max_intervals = f->ni / 2 + 2;
+    sh.per_thread = line_pair_bytes(sh.line_entries, sh.max_intervals, 2 * sh.max_intervals);
     /* interpolated slices: two slabs of lines (each line's samples, its
        decoded runs and its pair's union with the next) and a row's pixels,
        the union of two pairs */
-    const int between = scene->slice_samples > 1 || f->super > 1;
-    const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
-    size_t bytes;
-    unsigned t;
-    uint32_t n;
-
-    if (between)
-        per_thread += slab_lines * (sizeof(decoded_line) + line_entries * sizeof(v4f) +
-                                    3 * max_intervals * sizeof(interval)) +
-                      2 * sizeof(slab) + 4 * max_intervals * sizeof(interval);
-
+    sh.slabs = scene->slice_samples > 1 || f->super > 1;
+    if (sh.slabs)
+        sh.per_thread += 2 * (size_t)COMPOSITE_SLAB_LINES *
+                             (sizeof(decoded_line) + sh.line_entries * sizeof(v4f) +
+                              3 * sh.max_intervals * sizeof(interval)) +
+                         2 * sizeof(slab) + 4 * sh.max_intervals * sizeof(interval);
     /* each thread's block starts a cache line (its first bytes are v4f) */
-    per_thread = (per_thread + SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
-    if (!checked_mul_size(per_thread, nthreads, &bytes))
-        return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
-    slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
-    if (f->super > 1)
-        planes = ctx_alloc_array(ctx, f->nk, scene->slice_samples * sizeof(*planes));
-    scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
-    block = ctx_alloc_lines(ctx, nthreads, per_thread, &block_raw);
-    if (slices == NULL || (f->super > 1 && planes == NULL) || scratch == NULL ||
-        block == NULL) {
-        ctx_free(ctx, slices);
-        ctx_free(ctx, planes);
-        ctx_free(ctx, scratch_raw);
-        ctx_free(ctx, block_raw);
-        return ctx_fail_nomem(ctx, "compositing scratch", bytes);
-    }
-    memset(block, 0, bytes);
-    for (t = 0; t < nthreads; t++) {
-        uint8_t *p = block + t * per_thread;
-        thread_scratch *ts = &scratch[t];
-        p = line_pair_layout(p, line_entries, max_intervals, 2 * max_intervals, ts->line,
-                             &ts->merged);
-        if (between) {
-            size_t l;
-            decoded_line *lines;
-            ts->slab = (slab *)(void *)p;
-            p += 2 * sizeof(slab);
-            lines = (decoded_line *)(void *)p;
-            p += slab_lines * sizeof(decoded_line);
-            for (l = 0; l < slab_lines; l++) {
-                lines[l].sample = (v4f *)(void *)p;
-                p += line_entries * sizeof(v4f);
-            }
-            for (l = 0; l < slab_lines; l++) {
-                lines[l].spans = (interval *)(void *)p;
-                lines[l].pixels = NULL;
-                lines[l].nspans = 0;
-                p += max_intervals * sizeof(interval);
-            }
-            /* a pair's union: at most both lines' intervals */
-            for (l = 0; l < slab_lines; l++) {
-                ts->slab[l / COMPOSITE_SLAB_LINES].pair[l % COMPOSITE_SLAB_LINES] =
-                    (interval *)(void *)p;
-                p += 2 * max_intervals * sizeof(interval);
-            }
-            ts->slab[0].line = lines;
-            ts->slab[1].line = lines + COMPOSITE_SLAB_LINES;
-            ts->slab[0].nlines = ts->slab[1].nlines = 0;
-            /* a row's pixels: the union of two pairs' */
-            ts->merged = (interval *)(void *)p;
-        }
-        ts->line[0].nspans = ts->line[1].nspans = 0;
-    }
-    composite_slice_setups(f, scene->rle, slices);
-    if (planes != NULL)
-        for (n = 0; n < f->nk; n++)
-            composite_super_step_planes(f, slices, n, scene->slice_samples, f->super,
-                                        planes + (size_t)n * scene->slice_samples);
+    sh.per_thread = (sh.per_thread + SW_CACHE_LINE - 1) & ~(size_t)(SW_CACHE_LINE - 1);
+    return sh;
+}
 
+/* Lay a thread's two slabs out from p, after its pair of lines; returns
+   where its row's merged pixels go. */
+static interval *slabs_layout(uint8_t *p, thread_scratch *ts, const scratch_shape *sh)
+{
+    const size_t slab_lines = 2 * (size_t)COMPOSITE_SLAB_LINES;
+    size_t l;
+    decoded_line *lines;
+    ts->slab = (slab *)(void *)p;
+    p += 2 * sizeof(slab);
+    lines = (decoded_line *)(void *)p;
+    p += slab_lines * sizeof(decoded_line);
+    for (l = 0; l < slab_lines; l++) {
+        lines[l].sample = (v4f *)(void *)p;
+        p += sh->line_entries * sizeof(v4f);
+    }
+    for (l = 0; l < slab_lines; l++) {
+        lines[l].spans = (interval *)(void *)p;
+        lines[l].pixels = NULL;
+        lines[l].nspans = 0;
+        p += sh->max_intervals * sizeof(interval);
+    }
+    /* a pair's union: at most both lines' intervals */
+    for (l = 0; l < slab_lines; l++) {
+        ts->slab[l / COMPOSITE_SLAB_LINES].pair[l % COMPOSITE_SLAB_LINES] =
+            (interval *)(void *)p;
+        p += 2 * sh->max_intervals * sizeof(interval);
+    }
+    ts->slab[0].line = lines;
+    ts->slab[1].line = lines + COMPOSITE_SLAB_LINES;
+    ts->slab[0].nlines = ts->slab[1].nlines = 0;
+    /* a row's pixels: the union of two pairs' */
+    return (interval *)(void *)p;
+}
+
+/* Lay a thread's scratch out in its block (zeroed). */
+static void scratch_layout(uint8_t *block, thread_scratch *ts, const scratch_shape *sh)
+{
+    uint8_t *p = line_pair_layout(block, sh->line_entries, sh->max_intervals,
+                                  2 * sh->max_intervals, ts->line, &ts->merged);
+    if (sh->slabs)
+        ts->merged = slabs_layout(p, ts, sh);
+    ts->line[0].nspans = ts->line[1].nspans = 0;
+}
+
+/* The frame as every thread sees it, before each takes its own shading
+   table. */
+static frame_job frame_job_make(const composite_scene *scene, inter_image *img,
+                                const slice_setup *slices, const sample_plane *planes)
+{
+    frame_job job;
     memset(&job, 0, sizeof(job));
     job.scene = scene;
     job.img = img;
@@ -212,6 +205,50 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene, inter_i
         job.depth_ticks = (float)(-log1p(-th) / scene->ruler->mark * COMPOSITE_TICKS);
         job.depth_left = (float)(1.0 - th);
     }
+    return job;
+}
+
+sw_status composite_frame(sw_context *ctx, const composite_scene *scene, inter_image *img,
+                          unsigned nthreads)
+{
+    const factor_view *f = scene->view;
+    const scratch_shape sh = scratch_shape_of(scene);
+    frame_job job;
+    frame_work work;
+    slice_setup *slices;
+    sample_plane *planes = NULL;
+    thread_scratch *scratch;
+    uint8_t *block;
+    void *scratch_raw, *block_raw;
+    size_t bytes;
+    unsigned t;
+    uint32_t n;
+
+    if (!checked_mul_size(sh.per_thread, nthreads, &bytes))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "compositing scratch too large");
+    slices = ctx_alloc_array(ctx, f->nk, sizeof(*slices));
+    if (f->super > 1)
+        planes = ctx_alloc_array(ctx, f->nk, scene->slice_samples * sizeof(*planes));
+    scratch = ctx_alloc_lines(ctx, nthreads, sizeof(*scratch), &scratch_raw);
+    block = ctx_alloc_lines(ctx, nthreads, sh.per_thread, &block_raw);
+    if (slices == NULL || (f->super > 1 && planes == NULL) || scratch == NULL ||
+        block == NULL) {
+        ctx_free(ctx, slices);
+        ctx_free(ctx, planes);
+        ctx_free(ctx, scratch_raw);
+        ctx_free(ctx, block_raw);
+        return ctx_fail_nomem(ctx, "compositing scratch", bytes);
+    }
+    memset(block, 0, bytes);
+    for (t = 0; t < nthreads; t++)
+        scratch_layout(block + t * sh.per_thread, &scratch[t], &sh);
+    composite_slice_setups(f, scene->rle, slices);
+    if (planes != NULL)
+        for (n = 0; n < f->nk; n++)
+            composite_super_step_planes(f, slices, n, scene->slice_samples, f->super,
+                                        planes + (size_t)n * scene->slice_samples);
+
+    job = frame_job_make(scene, img, slices, planes);
     for (t = 0; t < nthreads; t++) {
         scratch[t].job = job;
         if (scene->shaded)
