@@ -85,22 +85,17 @@ sw_status factor_compute(sw_context *ctx, const sw_view *view, const uint32_t di
     return factor_compute_along(ctx, view, dims, spacing, width, height, FACTOR_PRINCIPAL, out);
 }
 
-sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
-                               const double spacing[3], uint32_t width, uint32_t height,
-                               unsigned slice_axis, factor_view *out)
+/* The view's rotation, its map from object index coordinates to the
+   screen and the normals' to eye space, and the ray; lin = R F S, the
+   linear part, and the volume's centre and squared diagonal, for the
+   depth plane. */
+static void view_frame(const sw_view *view, const uint32_t dims[3], const double spacing[3],
+                       uint32_t width, uint32_t height, factor_view *f, double lin[3][3],
+                       double centre[3], double *diag)
 {
-    double ry[3][3], rx[3][3], rz[3][3], R[3][3], lin[3][3];
-    double diag = 0.0, scale, min_spacing, det;
-    double centre[3], off[2], ai[2], aj[2];
-    unsigned axis, a, b;
-    uint32_t n[3];
-    factor_view f;
-
-    if (!(view->zoom > 0.0) || !isfinite(view->zoom) || !isfinite(view->azimuth) ||
-        !isfinite(view->elevation) || !isfinite(view->roll))
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "view: angles must be finite and zoom positive (zoom %g)", view->zoom);
-    memset(&f, 0, sizeof(f));
+    double ry[3][3], rx[3][3], rz[3][3], R[3][3];
+    double scale, off[2];
+    unsigned a, b;
 
     /* Ry turns x towards -z (azimuth), Rx turns y towards z (elevation). */
     rotation_about(1, view->azimuth, ry);
@@ -108,114 +103,152 @@ sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint3
     rotation_about(2, view->roll, rz);
     mat3_mul(rx, ry, R);
     mat3_mul(rz, R, R);
-    memcpy(f.rotation, R, sizeof(R));
+    memcpy(f->rotation, R, sizeof(R));
 
+    *diag = 0.0;
     for (a = 0; a < 3; a++) {
         double e = dims[a] * spacing[a];
-        diag += e * e;
+        *diag += e * e;
         centre[a] = (dims[a] - 1) * 0.5;
     }
-    scale = view->zoom * (width < height ? width : height) / sqrt(diag);
+    scale = view->zoom * (width < height ? width : height) / sqrt(*diag);
 
     /* lin = R F S; normals: R F (they are already in physical units). */
     for (a = 0; a < 3; a++) {
         for (b = 0; b < 3; b++) {
             double flip = b == 0 ? 1.0 : -1.0;
             lin[a][b] = R[a][b] * flip * spacing[b];
-            f.normal_to_eye[a][b] = R[a][b] * flip;
+            f->normal_to_eye[a][b] = R[a][b] * flip;
         }
     }
     for (b = 0; b < 3; b++) {
-        f.to_screen[0][b] = scale * lin[0][b];
-        f.to_screen[1][b] = -scale * lin[1][b];
+        f->to_screen[0][b] = scale * lin[0][b];
+        f->to_screen[1][b] = -scale * lin[1][b];
     }
     off[0] = width * 0.5;
     off[1] = height * 0.5;
     for (a = 0; a < 2; a++) {
         double t = off[a];
         for (b = 0; b < 3; b++)
-            t -= f.to_screen[a][b] * centre[b];
-        f.to_screen[a][3] = t;
+            t -= f->to_screen[a][b] * centre[b];
+        f->to_screen[a][3] = t;
     }
 
     /* The ray: d = S^-1 F R^T (0, 0, -1) = -S^-1 F (row 2 of R). */
     for (b = 0; b < 3; b++) {
         double flip = b == 0 ? 1.0 : -1.0;
-        f.ray[b] = -R[2][b] * flip / spacing[b];
+        f->ray[b] = -R[2][b] * flip / spacing[b];
     }
+}
+
+/* The factorization along axis: the slices' sizes, order, shear and
+   translation, the intermediate image's size, the sample distance and
+   the warp from intermediate to screen. */
+static void factor_shear(factor_view *f, unsigned axis, const uint32_t dims[3],
+                         const double spacing[3])
+{
+    unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3, a, b;
+    double di = f->ray[ii], dj = f->ray[jj], dk = f->ray[axis];
+    double min_spacing, ai[2], aj[2];
+    uint32_t n[3];
+    n[0] = dims[ii];
+    n[1] = dims[jj];
+    n[2] = dims[axis];
+    f->axis = axis;
+    f->ni = n[0];
+    f->nj = n[1];
+    f->nk = n[2];
+    f->front_to_back_step = dk > 0.0 ? 1 : -1;
+    f->shear_i = -di / dk;
+    f->shear_j = -dj / dk;
+    f->trans_i = 1.0 + SAMPLE_PHASE + (f->shear_i < 0.0 ? -f->shear_i * (n[2] - 1) : 0.0);
+    f->trans_j = 1.0 + SAMPLE_PHASE + (f->shear_j < 0.0 ? -f->shear_j * (n[2] - 1) : 0.0);
+    f->inter_w = n[0] + 3 + (uint32_t)ceil(fabs(f->shear_i) * (n[2] - 1));
+    f->inter_h = n[1] + 3 + (uint32_t)ceil(fabs(f->shear_j) * (n[2] - 1));
+
+    min_spacing = spacing[0];
+    for (b = 1; b < 3; b++)
+        if (spacing[b] < min_spacing)
+            min_spacing = spacing[b];
+    f->sample_distance =
+        sqrt(pow(f->shear_i * spacing[ii], 2) + pow(f->shear_j * spacing[jj], 2) +
+             spacing[axis] * spacing[axis]) /
+        min_spacing;
+
+    for (a = 0; a < 2; a++) {
+        ai[a] = f->to_screen[a][ii];
+        aj[a] = f->to_screen[a][jj];
+        f->warp[a][0] = ai[a];
+        f->warp[a][1] = aj[a];
+        f->warp[a][2] = f->to_screen[a][3] - ai[a] * f->trans_i - aj[a] * f->trans_j;
+    }
+}
+
+/* Eye z of object point p is row 2 of R F S (p - c); the point under
+   intermediate (u, v) in slice k is i = u - trans_i - shear_i k,
+   j = v - trans_j - shear_j k. The front plane is at eye z = the
+   bounding sphere's radius, half the diagonal. */
+static void factor_depth(factor_view *f, const double lin[3][3], const double centre[3],
+                         double diag)
+{
+    unsigned axis = f->axis, ii = (axis + 1) % 3, jj = (axis + 2) % 3, b;
+    double zi = lin[2][ii], zj = lin[2][jj], zk = lin[2][axis], z0 = 0.0;
+    for (b = 0; b < 3; b++)
+        z0 -= lin[2][b] * centre[b];
+    f->depth_of[0] = -zi;
+    f->depth_of[1] = -zj;
+    f->depth_of[2] = -(zk - zi * f->shear_i - zj * f->shear_j);
+    f->depth_of[3] = 0.5 * sqrt(diag) - (z0 - zi * f->trans_i - zj * f->trans_j);
+}
+
+/* The warp's inverse, from screen to intermediate; 0 if the warp is
+   degenerate. */
+static int factor_unwarp(factor_view *f)
+{
+    double det = f->warp[0][0] * f->warp[1][1] - f->warp[0][1] * f->warp[1][0];
+    if (!(fabs(det) > 1e-300))
+        return 0;
+    f->unwarp[0][0] = f->warp[1][1] / det;
+    f->unwarp[0][1] = -f->warp[0][1] / det;
+    f->unwarp[1][0] = -f->warp[1][0] / det;
+    f->unwarp[1][1] = f->warp[0][0] / det;
+    f->unwarp[0][2] = -(f->unwarp[0][0] * f->warp[0][2] + f->unwarp[0][1] * f->warp[1][2]);
+    f->unwarp[1][2] = -(f->unwarp[1][0] * f->warp[0][2] + f->unwarp[1][1] * f->warp[1][2]);
+    return 1;
+}
+
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
+                               const double spacing[3], uint32_t width, uint32_t height,
+                               unsigned slice_axis, factor_view *out)
+{
+    double lin[3][3], centre[3], diag;
+    unsigned axis, b;
+    factor_view f;
+
+    if (!(view->zoom > 0.0) || !isfinite(view->zoom) || !isfinite(view->azimuth) ||
+        !isfinite(view->elevation) || !isfinite(view->roll))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "view: angles must be finite and zoom positive (zoom %g)", view->zoom);
+    memset(&f, 0, sizeof(f));
+    view_frame(view, dims, spacing, width, height, &f, lin, centre, &diag);
+
     axis = 0;
     for (b = 1; b < 3; b++)
         if (fabs(f.ray[b]) > fabs(f.ray[axis]))
             axis = b;
     if (slice_axis < 3) {
         /* another axis than the principal one: the compositing takes
-           shears below 1.5 a slice (composite.c, COMPOSITE_SLAB_LINES) */
+           shears below 1.5 a slice (composite_slab.h, COMPOSITE_SLAB_LINES) */
         if (!(fabs(f.ray[slice_axis]) >= 0.68 * fabs(f.ray[axis])))
             return ctx_fail(ctx, SW_ERR_INVALID, "view: axis %u is too oblique to slice along",
                             slice_axis);
         axis = slice_axis;
     }
 
-    {
-        unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3;
-        double di = f.ray[ii], dj = f.ray[jj], dk = f.ray[axis];
-        n[0] = dims[ii];
-        n[1] = dims[jj];
-        n[2] = dims[axis];
-        f.axis = axis;
-        f.ni = n[0];
-        f.nj = n[1];
-        f.nk = n[2];
-        f.front_to_back_step = dk > 0.0 ? 1 : -1;
-        f.shear_i = -di / dk;
-        f.shear_j = -dj / dk;
-        f.trans_i = 1.0 + SAMPLE_PHASE + (f.shear_i < 0.0 ? -f.shear_i * (n[2] - 1) : 0.0);
-        f.trans_j = 1.0 + SAMPLE_PHASE + (f.shear_j < 0.0 ? -f.shear_j * (n[2] - 1) : 0.0);
-        f.inter_w = n[0] + 3 + (uint32_t)ceil(fabs(f.shear_i) * (n[2] - 1));
-        f.inter_h = n[1] + 3 + (uint32_t)ceil(fabs(f.shear_j) * (n[2] - 1));
-
-        min_spacing = spacing[0];
-        for (b = 1; b < 3; b++)
-            if (spacing[b] < min_spacing)
-                min_spacing = spacing[b];
-        f.sample_distance =
-            sqrt(pow(f.shear_i * spacing[ii], 2) + pow(f.shear_j * spacing[jj], 2) +
-                 spacing[axis] * spacing[axis]) /
-            min_spacing;
-
-        for (a = 0; a < 2; a++) {
-            ai[a] = f.to_screen[a][ii];
-            aj[a] = f.to_screen[a][jj];
-            f.warp[a][0] = ai[a];
-            f.warp[a][1] = aj[a];
-            f.warp[a][2] = f.to_screen[a][3] - ai[a] * f.trans_i - aj[a] * f.trans_j;
-        }
-    }
-
-    /* Eye z of object point p is row 2 of R F S (p - c); the point under
-       intermediate (u, v) in slice k is i = u - trans_i - shear_i k,
-       j = v - trans_j - shear_j k. The front plane is at eye z = the
-       bounding sphere's radius, half the diagonal. */
-    {
-        unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3;
-        double zi = lin[2][ii], zj = lin[2][jj], zk = lin[2][axis], z0 = 0.0;
-        for (b = 0; b < 3; b++)
-            z0 -= lin[2][b] * centre[b];
-        f.depth_of[0] = -zi;
-        f.depth_of[1] = -zj;
-        f.depth_of[2] = -(zk - zi * f.shear_i - zj * f.shear_j);
-        f.depth_of[3] = 0.5 * sqrt(diag) - (z0 - zi * f.trans_i - zj * f.trans_j);
-    }
-
-    det = f.warp[0][0] * f.warp[1][1] - f.warp[0][1] * f.warp[1][0];
-    if (!(fabs(det) > 1e-300))
+    factor_shear(&f, axis, dims, spacing);
+    factor_depth(&f, lin, centre, diag);
+    if (!factor_unwarp(&f))
         return ctx_fail(ctx, SW_ERR_INVALID, "view: degenerate warp");
-    f.unwarp[0][0] = f.warp[1][1] / det;
-    f.unwarp[0][1] = -f.warp[0][1] / det;
-    f.unwarp[1][0] = -f.warp[1][0] / det;
-    f.unwarp[1][1] = f.warp[0][0] / det;
-    f.unwarp[0][2] = -(f.unwarp[0][0] * f.warp[0][2] + f.unwarp[0][1] * f.warp[1][2]);
-    f.unwarp[1][2] = -(f.unwarp[1][0] * f.warp[0][2] + f.unwarp[1][1] * f.warp[1][2]);
 
     f.super = 1;
     *out = f;
