@@ -63,10 +63,13 @@
 #include <math.h>
 #include <string.h>
 
-#include "composite_internal.h"
+#include "composite_lines.h"
+#include "composite_opaque.h"
+#include "composite_slices.h"
 #include "cpu.h"
+#include "parallel.h"
 
-/* The lines' entries: {class id, 1, diffuse, specular} (composite_internal.h) */
+/* The lines' entries: {class id, 1, diffuse, specular} (composite_lines.h) */
 typedef decoded_line color_line;
 
 /* The frame as one thread sees it: the same for every thread but for the
@@ -494,9 +497,9 @@ static void color_worker(void *arg, unsigned thread)
         const uint32_t v0 = item * COMPOSITE_ROW_CHUNK;
         const uint32_t v1 =
             v0 + COMPOSITE_ROW_CHUNK < img->h ? v0 + COMPOSITE_ROW_CHUNK : img->h;
-        composite_rows_begin(img, v0, v1, 0);
+        inter_image_rows_begin(img, v0, v1, 0);
         kernel(job, ts, v0, v1);
-        composite_rows_depth(img, f, v0, v1);
+        inter_image_rows_depth(img, f, v0, v1);
     }
 }
 
