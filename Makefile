@@ -73,6 +73,8 @@ $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
 
 # ---- fuzzing and sanitizers -------------------------------------------------
 # One target per parser in tests/fuzz/fuzz_NAME.c (LLVMFuzzerTestOneInput).
+# The header parsers they call are internal (src/header.h): their objects
+# are BUILD/tests/fuzz/*.o, so the suites' -Isrc above reaches them too.
 # With gcc each links tests/fuzz/replay.c into BUILD/fuzz/replay_NAME, which
 # make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
 # make fuzz builds them with clang and libFuzzer in build/fuzz and runs each

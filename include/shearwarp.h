@@ -188,10 +188,9 @@ void sw_volume_histogram(const sw_volume *vol, double lo, double hi, uint64_t *c
  *     beside it (scl_slope and scl_inter applied);
  *   - raw named by the Open SciVis convention NAME_WxHxD_TYPE.raw
  *     (little endian, x fastest), when no description is given.
- * Every header is parsed in memory into an sw_header_info, which says
- * where the samples are; sw_volume_open() then reads them through the
- * same checked loader as sw_volume_load(). A file's size is checked
- * against the header before anything is allocated.
+ * sw_volume_open() parses the header in memory, then reads the samples
+ * through the same checked loader as sw_volume_load(). A file's size is
+ * checked against the header before anything is allocated.
  */
 typedef enum sw_file_format {
     SW_FORMAT_AUTO, /* by extension, then by the first bytes        */
@@ -214,65 +213,27 @@ typedef enum sw_encoding {
 #define SW_MAX_DATA_NAME 1024          /* longest data file name + 1     */
 
 /*
- * Where a header says the samples are, read in this order:
- *   1. the data file: data_file, resolved against the header's folder,
- *      or the header's own file when data_file is "";
- *   2. skip data_start bytes of it (the header text of an attached file,
- *      MetaImage HeaderSize), then line_skip lines (NRRD);
- *   3. decode the rest with encoding;
- *   4. skip byte_skip bytes of the decoded data (NRRD byte skip, NIfTI
- *      vox_offset); or, when skip_to_end is set (byte skip -1, HeaderSize
- *      -1, raw encoding only), the samples are the file's last bytes;
- *   5. the samples, desc.dims and desc.type, in desc.endian order, which
- *      must end exactly where the decoded data ends.
- * Values are stored * scale + shift (NIfTI scl_slope, scl_inter; 1 and 0
- * elsewhere); transfer functions see the scaled values.
+ * What sw_volume_open() learnt from a file, for a caller to show or
+ * check: the description in its header, or for a raw file the one it was
+ * opened with. sw_volume_open fills every field. Fields may be added at
+ * the end as more of a header is read (the orientation, for one), so
+ * read them by name and recompile against a newer header.
  */
-typedef struct sw_header_info {
-    sw_file_format format;
-    sw_volume_desc desc; /* dims, type, endian, spacing; offset 0    */
-    sw_encoding encoding;
-    char data_file[SW_MAX_DATA_NAME]; /* as written; "" = same file      */
-    int nifti_pair;                   /* NIfTI-1 "ni1": the samples are in the .img
-                                         beside the .hdr, which sw_volume_open
-                                         names in data_file (.img or .img.gz)   */
-    uint64_t data_start;
-    uint64_t line_skip;
-    uint64_t byte_skip;
-    int skip_to_end;
-    double scale, shift; /* finite; scale != 0                       */
-} sw_header_info;
-
-/*
- * Pure header parsers: text (or bytes) in, description out; no file is
- * touched, so they may be given any bytes (they are fuzzed). buf need not
- * be NUL-terminated; a NUL byte inside a text header is an error. On
- * failure out is untouched, the status is SW_ERR_FORMAT (malformed),
- * SW_ERR_UNSUPPORTED (valid but not handled: other encodings, list data
- * files, other dimensions) or SW_ERR_LIMIT, with the detail in the
- * context. Dims are checked against SW_MAX_DIM but not against a voxel
- * limit (sw_volume_open does that).
- *
- * NRRD: buf starts with "NRRD000N"; the header ends at the first empty
- * line (data_start is the byte after it) or at the end of buf, which is
- * an error unless a data file is named.
- */
-sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
-                               sw_header_info *out);
-/* MetaImage "Key = Value" lines; ElementDataFile is the last one, and
-   with LOCAL the samples start on the next line (data_start). */
-sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf, size_t len,
-                                    sw_header_info *out);
-/* The first 348 bytes of a NIfTI-1 single file ("n+1") or of the header
-   of a .hdr/.img pair ("ni1": nifti_pair set, byte_skip the offset into
-   the .img), either byte order; len >= 348. encoding is raw; the caller
-   knows about gzip and where a pair's samples are. */
-sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
-                                sw_header_info *out);
-/* A file name (a folder part is ignored) in the form NAME_WxHxD_TYPE.raw,
-   TYPE one of sw_scalar_name's; fills dims and type of out, which is
-   otherwise left as it was. SW_ERR_FORMAT if the name does not fit. */
-sw_status sw_parse_raw_name(sw_context *ctx, const char *path, sw_volume_desc *out);
+typedef struct sw_file_info {
+    sw_file_format format; /* never SW_FORMAT_AUTO                      */
+    uint32_t dims[3];      /* voxels along x, y, z                      */
+    sw_scalar_type type;   /* as stored, before scale and shift         */
+    sw_endian endian;      /* of the stored samples                     */
+    double spacing[3];     /* voxel size along x, y, z; > 0 and finite  */
+    sw_encoding encoding;  /* how the samples were stored               */
+    /* The file of the samples as the header names it (for a NIfTI-1
+       pair, the .img or .img.gz found beside the .hdr); "" when they are
+       in the opened file itself. */
+    char data_file[SW_MAX_DATA_NAME];
+    /* Values = stored * scale + shift (NIfTI scl_slope and scl_inter; 1
+       and 0 elsewhere); the volume and transfer functions see values. */
+    double scale, shift;
+} sw_file_info;
 
 typedef struct sw_open_options {
     sw_file_format format;   /* SW_FORMAT_AUTO by default                 */
@@ -290,14 +251,14 @@ void sw_open_options_init(sw_open_options *opts);
 
 /*
  * Open a volume file of any supported format (opts may be NULL for the
- * defaults). info, if not NULL, receives the header as parsed (for raw
+ * defaults). info, if not NULL, receives what the header says (for raw
  * files, the description used). Errors name the file: a header that
  * lies about its data (a short or long file, a gzip stream that ends
  * early or runs long, a data file that is missing) is SW_ERR_FORMAT or
  * SW_ERR_OPEN, never a partial volume.
  */
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
-                         sw_volume **out, sw_header_info *info);
+                         sw_volume **out, sw_file_info *info);
 
 /* ===================================================================== */
 /*  Label tables                                                          */

@@ -1,12 +1,12 @@
 /*
  * header.c - what the header parsers share: the defaults of an
- * sw_header_info and the checks on the text and names they copy.
+ * header_info and the checks on the text and names they copy.
  */
 #include "header.h"
 
 #include <string.h>
 
-void header_info_init(sw_header_info *info, sw_file_format format)
+void header_info_init(header_info *info, sw_file_format format)
 {
     memset(info, 0, sizeof(*info));
     info->format = format;
@@ -27,7 +27,7 @@ sw_status header_check_text(sw_context *ctx, const char *what, const char *buf, 
 }
 
 sw_status header_set_data_file(sw_context *ctx, const char *what, lex_span name,
-                               sw_header_info *info)
+                               header_info *info)
 {
     if (name.len == 0)
         return ctx_fail(ctx, SW_ERR_FORMAT, "%s header: empty data file name", what);

@@ -93,7 +93,7 @@ static sw_status parse_type(meta_parser *p, lex_span key, lex_span v, sw_scalar_
 
 /* Exactly three numbers: sizes (whole, 1..SW_MAX_DIM) or spacings. */
 static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, int whole,
-                              sw_header_info *h)
+                              header_info *h)
 {
     lex_span t, rest = v;
     size_t n = lex_count(v);
@@ -123,10 +123,9 @@ static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, int whol
     return SW_OK;
 }
 
-sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf, size_t len,
-                                    sw_header_info *out)
+sw_status metaimage_parse_header(sw_context *ctx, const char *buf, size_t len, header_info *out)
 {
-    sw_header_info h;
+    header_info h;
     meta_parser p;
     lex_span line, key, value;
     size_t pos = 0;
@@ -139,7 +138,7 @@ sw_status sw_parse_metaimage_header(sw_context *ctx, const char *buf, size_t len
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_metaimage_header: NULL argument");
+        return ctx_fail(ctx, SW_ERR_INVALID, "metaimage_parse_header: NULL argument");
     header_info_init(&h, SW_FORMAT_METAIMAGE);
     p.ctx = ctx;
     p.line = 0;

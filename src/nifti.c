@@ -76,10 +76,9 @@ static const struct {
     {64, SW_FLOAT64}, {256, SW_INT8}, {512, SW_UINT16}, {768, SW_UINT32},
 };
 
-sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
-                                sw_header_info *out)
+sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, header_info *out)
 {
-    sw_header_info h;
+    header_info h;
     nifti_reader r;
     uint32_t size_le;
     int ndim, i, code, bitpix;
@@ -90,7 +89,7 @@ sw_status sw_parse_nifti_header(sw_context *ctx, const void *buf, size_t len,
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_nifti_header: NULL argument");
+        return ctx_fail(ctx, SW_ERR_INVALID, "nifti_parse_header: NULL argument");
     if (len < NIFTI1_HEADER)
         return ctx_fail(ctx, SW_ERR_FORMAT,
                         "NIfTI header: %zu bytes, a NIfTI-1 header needs %d "

@@ -93,7 +93,7 @@ static sw_status fail(nrrd_parser *p, sw_status st, const char *field, const cha
                     lex_show(what, p->show));
 }
 
-static sw_status parse_type(nrrd_parser *p, lex_span v, sw_header_info *h)
+static sw_status parse_type(nrrd_parser *p, lex_span v, header_info *h)
 {
     size_t i;
     for (i = 0; i < sizeof(nrrd_types) / sizeof(nrrd_types[0]); i++) {
@@ -123,7 +123,7 @@ static sw_status check_count(nrrd_parser *p, const char *field, lex_span v, unsi
     return SW_OK;
 }
 
-static sw_status parse_sizes(nrrd_parser *p, lex_span v, sw_header_info *h)
+static sw_status parse_sizes(nrrd_parser *p, lex_span v, header_info *h)
 {
     lex_span t;
     uint64_t n;
@@ -154,7 +154,7 @@ static sw_status set_spacing(nrrd_parser *p, const char *field, double s, lex_sp
     return SW_OK;
 }
 
-static sw_status parse_spacings(nrrd_parser *p, lex_span v, sw_header_info *h)
+static sw_status parse_spacings(nrrd_parser *p, lex_span v, header_info *h)
 {
     lex_span t;
     double s;
@@ -178,7 +178,7 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v, sw_header_info *h)
 /* "(a,b,c) (d,e,f) none": one vector or "none" per axis; its length is
    the axis's spacing. Vectors may hold spaces, so this is not split into
    tokens first. */
-static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, sw_header_info *h)
+static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, header_info *h)
 {
     size_t i = 0, ncomp_first = 0;
     unsigned axis = 0;
@@ -247,7 +247,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, sw_h
     return SW_OK;
 }
 
-static sw_status parse_encoding(nrrd_parser *p, lex_span v, sw_header_info *h)
+static sw_status parse_encoding(nrrd_parser *p, lex_span v, header_info *h)
 {
     static const char *const other[] = {"ascii", "text", "txt", "hex", "bzip2", "bz2", "zrl"};
     size_t i;
@@ -282,7 +282,7 @@ static sw_status parse_skip(nrrd_parser *p, const char *field, lex_span v, int a
     return SW_OK;
 }
 
-static sw_status parse_data_file(nrrd_parser *p, lex_span v, sw_header_info *h)
+static sw_status parse_data_file(nrrd_parser *p, lex_span v, header_info *h)
 {
     lex_span rest = v, t;
     if (lex_is(v, "LIST") || (lex_token(&rest, &t) && lex_is(t, "LIST")))
@@ -296,10 +296,9 @@ static sw_status parse_data_file(nrrd_parser *p, lex_span v, sw_header_info *h)
     return header_set_data_file(p->ctx, "NRRD", v, h);
 }
 
-sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
-                               sw_header_info *out)
+sw_status nrrd_parse_header(sw_context *ctx, const char *buf, size_t len, header_info *out)
 {
-    sw_header_info h;
+    header_info h;
     nrrd_parser p;
     lex_span line, key, value;
     size_t pos = 0;
@@ -310,7 +309,7 @@ sw_status sw_parse_nrrd_header(sw_context *ctx, const char *buf, size_t len,
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_nrrd_header: NULL argument");
+        return ctx_fail(ctx, SW_ERR_INVALID, "nrrd_parse_header: NULL argument");
     header_info_init(&h, SW_FORMAT_NRRD);
     p.ctx = ctx;
     p.line = 1;

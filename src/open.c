@@ -224,7 +224,7 @@ static sw_status resolve_data(sw_context *ctx, const char *header, const char *n
 /* A NIfTI-1 pair: the header must be a .hdr (or .hdr.gz), and its samples
    are in the file of the same name ending .img, or else .img.gz; that name
    goes to h->data_file, as a detached header's data file would. */
-static sw_status nifti_pair_data(sw_context *ctx, const char *path, sw_header_info *h)
+static sw_status nifti_pair_data(sw_context *ctx, const char *path, header_info *h)
 {
     const char *slash = strrchr(path, '/');
     const char *base = slash != NULL ? slash + 1 : path;
@@ -300,7 +300,7 @@ static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines, u
 }
 
 static sw_status parse_header(sw_context *ctx, const char *path, sw_file_format format,
-                              sw_header_info *h)
+                              header_info *h)
 {
     sw_status st;
     if (format == SW_FORMAT_NIFTI) {
@@ -310,7 +310,7 @@ static sw_status parse_header(sw_context *ctx, const char *path, sw_file_format 
         st = read_nifti_head(ctx, path, head, &len, &gz);
         if (st != SW_OK)
             return st;
-        st = sw_parse_nifti_header(ctx, head, len, h);
+        st = nifti_parse_header(ctx, head, len, h);
         if (st != SW_OK)
             return name_failure(ctx, st, path, "");
         if (gz)
@@ -323,8 +323,8 @@ static sw_status parse_header(sw_context *ctx, const char *path, sw_file_format 
         st = read_head(ctx, path, SW_MAX_HEADER_BYTES, &buf, &len, &size);
         if (st != SW_OK)
             return st;
-        st = format == SW_FORMAT_NRRD ? sw_parse_nrrd_header(ctx, buf, len, h)
-                                      : sw_parse_metaimage_header(ctx, buf, len, h);
+        st = format == SW_FORMAT_NRRD ? nrrd_parse_header(ctx, buf, len, h)
+                                      : metaimage_parse_header(ctx, buf, len, h);
         ctx_free(ctx, buf);
         if (st != SW_OK)
             return name_failure(ctx, st, path,
@@ -335,11 +335,27 @@ static sw_status parse_header(sw_context *ctx, const char *path, sw_file_format 
     }
 }
 
+/* The part of a header a caller sees: what it describes, not where the
+   samples lie in the file. */
+static void file_info_of(const header_info *h, sw_file_info *info)
+{
+    memset(info, 0, sizeof(*info));
+    info->format = h->format;
+    memcpy(info->dims, h->desc.dims, sizeof(info->dims));
+    info->type = h->desc.type;
+    info->endian = h->desc.endian;
+    memcpy(info->spacing, h->desc.spacing, sizeof(info->spacing));
+    info->encoding = h->encoding;
+    memcpy(info->data_file, h->data_file, sizeof(info->data_file));
+    info->scale = h->scale;
+    info->shift = h->shift;
+}
+
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
-                         sw_volume **out, sw_header_info *info)
+                         sw_volume **out, sw_file_info *info)
 {
     sw_open_options o;
-    sw_header_info h;
+    header_info h;
     sw_file_format format;
     volume_source src;
     sw_volume *v = NULL;
@@ -378,7 +394,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         header_info_init(&h, SW_FORMAT_RAW);
         h.desc = o.raw;
         if (h.desc.dims[0] == 0) {
-            st = sw_parse_raw_name(ctx, path, &h.desc);
+            st = rawname_parse(ctx, path, &h.desc);
             if (st != SW_OK)
                 return st;
         }
@@ -418,7 +434,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         }
     }
     if (info != NULL)
-        *info = h;
+        file_info_of(&h, info);
     *out = v;
     return SW_OK;
 }

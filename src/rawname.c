@@ -10,7 +10,7 @@
 
 #include <string.h>
 
-sw_status sw_parse_raw_name(sw_context *ctx, const char *path, sw_volume_desc *out)
+sw_status rawname_parse(sw_context *ctx, const char *path, sw_volume_desc *out)
 {
     const char *base, *end, *us_type, *p;
     char type_name[16];
@@ -23,7 +23,7 @@ sw_status sw_parse_raw_name(sw_context *ctx, const char *path, sw_volume_desc *o
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if (path == NULL || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_parse_raw_name: NULL argument");
+        return ctx_fail(ctx, SW_ERR_INVALID, "rawname_parse: NULL argument");
     base = strrchr(path, '/');
     base = base != NULL ? base + 1 : path;
     n = strlen(base);

@@ -54,7 +54,7 @@ double volume_value(const sw_volume *v, size_t i);
 sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char *name,
                             size_t *voxels, size_t *bytes);
 
-/* Where the samples are in a file (see sw_header_info): skip start bytes,
+/* Where the samples are in a file (see header.h): skip start bytes,
    decode (gzip or not), skip skip decoded bytes, then the samples, which
    end where the file (or the stream) ends. to_end (raw only): the samples
    are the file's last bytes. hint says what to check in a size error

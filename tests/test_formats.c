@@ -16,6 +16,7 @@
 #include <string.h>
 #include <zlib.h>
 
+#include "header.h"
 #include "testutil.h"
 
 #define NX 4
@@ -126,7 +127,7 @@ static void check_open(const char *dir, const char *path, sw_scalar_type t,
 {
     sw_context *ctx;
     sw_volume *v = NULL, *raw = NULL;
-    sw_header_info info;
+    sw_file_info info;
     sw_volume_desc rd;
     uint8_t buf[NV * 8];
     const char *raw_path;
@@ -404,7 +405,8 @@ static void test_nifti_pair(void **state)
                 const float off = g == 1 ? 16.0f : 0.0f; /* bytes before the samples */
                 sw_context *ctx;
                 sw_volume *v = NULL;
-                sw_header_info info;
+                sw_file_info info;
+                header_info hi;
                 char hdr_name[32];
                 nifti_header(head, nifti_code[t], ts * 8, (sw_endian)e, 0, 0);
                 memcpy(head + 344, "ni1\0", 4);
@@ -437,7 +439,8 @@ static void test_nifti_pair(void **state)
                     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
                     if (sw_volume_open(ctx, tu_path(dir, hdr_name), NULL, &v, &info) != SW_OK)
                         fail_msg("%s", sw_context_error(ctx));
-                    assert_true(info.nifti_pair);
+                    assert_int_equal(nifti_parse_header(ctx, head, sizeof(head), &hi), SW_OK);
+                    assert_true(hi.nifti_pair);
                     assert_string_equal(info.data_file, img_name);
                     assert_int_equal(info.encoding,
                                      g == 1 ? SW_ENCODING_GZIP : SW_ENCODING_RAW);
@@ -453,7 +456,7 @@ static void test_nifti_scaling_and_spacing(void **state)
     uint8_t file[352 + NV * 8];
     sw_context *ctx;
     sw_volume *v = NULL;
-    sw_header_info info;
+    sw_file_info info;
     sw_volume_desc d;
     size_t n;
     double lo, hi;
@@ -508,7 +511,7 @@ static void test_raw_name_convention(void **state)
         sw_volume_desc d;
         sw_status st;
         sw_volume_desc_init(&d);
-        st = sw_parse_raw_name(ctx, cases[i].name, &d);
+        st = rawname_parse(ctx, cases[i].name, &d);
         if (st != cases[i].st)
             fail_msg("%s: status %d, want %d (%s)", cases[i].name, st, cases[i].st,
                      sw_context_error(ctx));

@@ -1347,7 +1347,7 @@ static int check_output(options *o)
 /* ---- input ------------------------------------------------------------ */
 
 static sw_status open_input(sw_context *ctx, const options *o, sw_volume **vol,
-                            sw_header_info *info)
+                            sw_file_info *info)
 {
     sw_open_options oo;
     sw_open_options_init(&oo);
@@ -1362,7 +1362,7 @@ static int run_info(const options *o)
 {
     sw_context *ctx = NULL;
     sw_volume *vol = NULL;
-    sw_header_info h;
+    sw_file_info h;
     sw_volume_desc d;
     uint64_t counts[INFO_BINS], top = 0;
     double lo, hi;
@@ -1390,9 +1390,9 @@ static int run_info(const options *o)
         printf("data file: %s\n", h.data_file);
     printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
            (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
-    printf("type:      %s", sw_scalar_name(h.desc.type));
-    if (sw_scalar_size(h.desc.type) > 1)
-        printf(", %s endian", h.desc.endian == SW_BIG_ENDIAN ? "big" : "little");
+    printf("type:      %s", sw_scalar_name(h.type));
+    if (sw_scalar_size(h.type) > 1)
+        printf(", %s endian", h.endian == SW_BIG_ENDIAN ? "big" : "little");
     if (h.scale != 1.0 || h.shift != 0.0)
         printf("; values = stored * %.9g + %.9g, as %s", h.scale, h.shift,
                sw_scalar_name(d.type));

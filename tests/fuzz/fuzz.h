@@ -2,7 +2,7 @@
  * fuzz.h - what every fuzz target shares: the libFuzzer entry point, one
  * context kept for the whole run, and a check that aborts (a finding) if
  * a parser accepted something the rest of the library would trip over.
- * Targets use the public header only.
+ * The header parsers are internal, so targets see src/ as the tests do.
  */
 #ifndef SW_FUZZ_H
 #define SW_FUZZ_H
@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "header.h"
 #include "shearwarp.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -30,7 +31,7 @@ static inline sw_context *fuzz_context(void)
     } while (0)
 
 /* What an accepted header must satisfy. */
-static inline void fuzz_check_header(const sw_header_info *h)
+static inline void fuzz_check_header(const header_info *h)
 {
     size_t i, n = 0;
     FUZZ_ASSERT(sw_scalar_size(h->desc.type) != 0);

@@ -1,10 +1,10 @@
-/* fuzz_nifti.c - sw_parse_nifti_header on any bytes. */
+/* fuzz_nifti.c - nifti_parse_header on any bytes. */
 #include "fuzz.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    sw_header_info h;
-    if (sw_parse_nifti_header(fuzz_context(), data, size, &h) == SW_OK) {
+    header_info h;
+    if (nifti_parse_header(fuzz_context(), data, size, &h) == SW_OK) {
         fuzz_check_header(&h);
         /* a single file's samples follow its header; a pair's .img holds
            only samples, from any whole offset */

@@ -1,4 +1,4 @@
-/* fuzz_rawname.c - sw_parse_raw_name on any file name (the bytes up to the
+/* fuzz_rawname.c - rawname_parse on any file name (the bytes up to the
    first NUL, at most 4095). */
 #include <string.h>
 
@@ -12,7 +12,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(name, data, n);
     name[n] = '\0';
     sw_volume_desc_init(&d);
-    if (sw_parse_raw_name(fuzz_context(), name, &d) == SW_OK) {
+    if (rawname_parse(fuzz_context(), name, &d) == SW_OK) {
         int i;
         FUZZ_ASSERT(sw_scalar_size(d.type) != 0);
         for (i = 0; i < 3; i++)
