@@ -41,10 +41,15 @@ enum {
 
 #define NRRD_MAX_SKIP ((uint64_t)1 << 62)
 
+/* The parse so far: the description being filled, the fields seen (each
+   may appear once) and what later fields depend on. */
 typedef struct nrrd_parser {
     sw_context *ctx;
     size_t line;
     char show[LEX_SHOW];
+    header_info h;
+    unsigned seen, dim;
+    int to_end;
 } nrrd_parser;
 
 static const struct {
@@ -93,12 +98,12 @@ static sw_status fail(nrrd_parser *p, sw_status st, const char *field, const cha
                     lex_show(what, p->show));
 }
 
-static sw_status parse_type(nrrd_parser *p, lex_span v, header_info *h)
+static sw_status parse_type(nrrd_parser *p, lex_span v)
 {
     size_t i;
     for (i = 0; i < sizeof(nrrd_types) / sizeof(nrrd_types[0]); i++) {
         if (lex_iis(v, nrrd_types[i].name)) {
-            h->desc.type = nrrd_types[i].type;
+            p->h.desc.type = nrrd_types[i].type;
             return SW_OK;
         }
     }
@@ -108,26 +113,40 @@ static sw_status parse_type(nrrd_parser *p, lex_span v, header_info *h)
     return fail(p, SW_ERR_FORMAT, "type", "unknown type", v);
 }
 
-/* A per-axis list: exactly dim tokens. */
-static sw_status check_count(nrrd_parser *p, const char *field, lex_span v, unsigned dim,
-                             int have_dim)
+static sw_status parse_dimension(nrrd_parser *p, lex_span v)
 {
-    size_t n;
-    if (!have_dim)
-        return fail(p, SW_ERR_FORMAT, field, "comes before 'dimension' in", v);
-    n = lex_count(v);
-    if (n != dim)
-        return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                        "NRRD header line %zu: %s: %zu entries for dimension %u", p->line,
-                        field, n, dim);
+    uint64_t d;
+    if (!lex_u64(v, UINT64_MAX, &d) || d == 0)
+        return fail(p, SW_ERR_FORMAT, "dimension", "expected a whole number >= 1, not", v);
+    if (d != 3)
+        return fail(p, SW_ERR_UNSUPPORTED, "dimension",
+                    "only 3-D scalar volumes are supported, not", v);
+    p->dim = (unsigned)d;
     return SW_OK;
 }
 
-static sw_status parse_sizes(nrrd_parser *p, lex_span v, header_info *h)
+/* A per-axis list: after "dimension", exactly dim tokens. */
+static sw_status check_count(nrrd_parser *p, const char *field, lex_span v)
+{
+    size_t n;
+    if (!(p->seen & F_DIMENSION))
+        return fail(p, SW_ERR_FORMAT, field, "comes before 'dimension' in", v);
+    n = lex_count(v);
+    if (n != p->dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header line %zu: %s: %zu entries for dimension %u", p->line,
+                        field, n, p->dim);
+    return SW_OK;
+}
+
+static sw_status parse_sizes(nrrd_parser *p, lex_span v)
 {
     lex_span t;
     uint64_t n;
     int i = 0;
+    sw_status st = check_count(p, "sizes", v);
+    if (st != SW_OK)
+        return st;
     while (lex_token(&v, &t)) {
         if (!lex_u64(t, UINT64_MAX, &n))
             return fail(p, SW_ERR_FORMAT, "sizes", "not a whole number:", t);
@@ -138,7 +157,7 @@ static sw_status parse_sizes(nrrd_parser *p, lex_span v, header_info *h)
                             "NRRD header line %zu: sizes: %llu is above the "
                             "limit of %u voxels per axis",
                             p->line, (unsigned long long)n, SW_MAX_DIM);
-        h->desc.dims[i++] = (uint32_t)n;
+        p->h.desc.dims[i++] = (uint32_t)n;
     }
     return SW_OK;
 }
@@ -154,12 +173,14 @@ static sw_status set_spacing(nrrd_parser *p, const char *field, double s, lex_sp
     return SW_OK;
 }
 
-static sw_status parse_spacings(nrrd_parser *p, lex_span v, header_info *h)
+static sw_status parse_spacings(nrrd_parser *p, lex_span v)
 {
     lex_span t;
     double s;
     int i = 0;
-    sw_status st;
+    sw_status st = check_count(p, "spacings", v);
+    if (st != SW_OK)
+        return st;
     while (lex_token(&v, &t)) {
         /* nan: this axis has no spacing; keep 1. */
         if (lex_iis(t, "nan")) {
@@ -168,7 +189,7 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v, header_info *h)
         }
         if (!lex_double(t, &s))
             return fail(p, SW_ERR_FORMAT, "spacings", "not a number:", t);
-        st = set_spacing(p, "spacings", s, t, &h->desc.spacing[i++]);
+        st = set_spacing(p, "spacings", s, t, &p->h.desc.spacing[i++]);
         if (st != SW_OK)
             return st;
     }
@@ -178,12 +199,14 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v, header_info *h)
 /* "(a,b,c) (d,e,f) none": one vector or "none" per axis; its length is
    the axis's spacing. Vectors may hold spaces, so this is not split into
    tokens first. */
-static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, header_info *h)
+static sw_status parse_directions(nrrd_parser *p, lex_span v)
 {
     size_t i = 0, ncomp_first = 0;
-    unsigned axis = 0;
+    unsigned axis = 0, dim = p->dim;
     sw_status st;
 
+    if (!(p->seen & F_DIMENSION))
+        return fail(p, SW_ERR_FORMAT, "space directions", "comes before 'dimension' in", v);
     while (1) {
         while (i < v.len && (v.s[i] == ' ' || v.s[i] == '\t'))
             i++;
@@ -232,7 +255,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, head
                             "vectors of different lengths at",
                             (lex_span){v.s + i, close + 1 - i});
             st = set_spacing(p, "space directions", sqrt(sum),
-                             (lex_span){v.s + i, close + 1 - i}, &h->desc.spacing[axis]);
+                             (lex_span){v.s + i, close + 1 - i}, &p->h.desc.spacing[axis]);
             if (st != SW_OK)
                 return st;
             axis++;
@@ -247,16 +270,16 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v, unsigned dim, head
     return SW_OK;
 }
 
-static sw_status parse_encoding(nrrd_parser *p, lex_span v, header_info *h)
+static sw_status parse_encoding(nrrd_parser *p, lex_span v)
 {
     static const char *const other[] = {"ascii", "text", "txt", "hex", "bzip2", "bz2", "zrl"};
     size_t i;
     if (lex_iis(v, "raw")) {
-        h->encoding = SW_ENCODING_RAW;
+        p->h.encoding = SW_ENCODING_RAW;
         return SW_OK;
     }
     if (lex_iis(v, "gzip") || lex_iis(v, "gz")) {
-        h->encoding = SW_ENCODING_GZIP;
+        p->h.encoding = SW_ENCODING_GZIP;
         return SW_OK;
     }
     for (i = 0; i < sizeof(other) / sizeof(other[0]); i++)
@@ -264,6 +287,17 @@ static sw_status parse_encoding(nrrd_parser *p, lex_span v, header_info *h)
             return fail(p, SW_ERR_UNSUPPORTED, "encoding",
                         "not supported (only raw and gzip):", v);
     return fail(p, SW_ERR_FORMAT, "encoding", "unknown encoding", v);
+}
+
+static sw_status parse_endian(nrrd_parser *p, lex_span v)
+{
+    if (lex_iis(v, "little"))
+        p->h.desc.endian = SW_LITTLE_ENDIAN;
+    else if (lex_iis(v, "big"))
+        p->h.desc.endian = SW_BIG_ENDIAN;
+    else
+        return fail(p, SW_ERR_FORMAT, "endian", "expected little or big, not", v);
+    return SW_OK;
 }
 
 /* "-1" or a count. */
@@ -282,7 +316,17 @@ static sw_status parse_skip(nrrd_parser *p, const char *field, lex_span v, int a
     return SW_OK;
 }
 
-static sw_status parse_data_file(nrrd_parser *p, lex_span v, header_info *h)
+static sw_status parse_byte_skip(nrrd_parser *p, lex_span v)
+{
+    return parse_skip(p, "byte skip", v, 1, &p->h.byte_skip, &p->to_end);
+}
+
+static sw_status parse_line_skip(nrrd_parser *p, lex_span v)
+{
+    return parse_skip(p, "line skip", v, 0, &p->h.line_skip, &p->to_end);
+}
+
+static sw_status parse_data_file(nrrd_parser *p, lex_span v)
 {
     lex_span rest = v, t;
     if (lex_is(v, "LIST") || (lex_token(&rest, &t) && lex_is(t, "LIST")))
@@ -293,39 +337,135 @@ static sw_status parse_data_file(nrrd_parser *p, lex_span v, header_info *h)
     if (lex_count(rest) > 0)
         return fail(p, SW_ERR_UNSUPPORTED, "data file",
                     "a pattern of data files is not supported:", v);
-    return header_set_data_file(p->ctx, "NRRD", v, h);
+    return header_set_data_file(p->ctx, "NRRD", v, &p->h);
+}
+
+/* The fields read, each with its handler; any other field is skipped. */
+static const struct nrrd_field {
+    const char *name, *alias; /* alias: the spelling without a space */
+    unsigned bit;
+    sw_status (*parse)(nrrd_parser *p, lex_span value);
+} nrrd_fields[] = {
+    {"type", NULL, F_TYPE, parse_type},
+    {"dimension", NULL, F_DIMENSION, parse_dimension},
+    {"sizes", NULL, F_SIZES, parse_sizes},
+    {"spacings", NULL, F_SPACINGS, parse_spacings},
+    {"space directions", NULL, F_DIRECTIONS, parse_directions},
+    {"encoding", NULL, F_ENCODING, parse_encoding},
+    {"endian", NULL, F_ENDIAN, parse_endian},
+    {"byte skip", "byteskip", F_BYTESKIP, parse_byte_skip},
+    {"line skip", "lineskip", F_LINESKIP, parse_line_skip},
+    {"data file", "datafile", F_DATAFILE, parse_data_file},
+};
+
+static const struct nrrd_field *find_field(lex_span key)
+{
+    size_t i;
+    for (i = 0; i < sizeof(nrrd_fields) / sizeof(nrrd_fields[0]); i++)
+        if (lex_iis(key, nrrd_fields[i].name) ||
+            (nrrd_fields[i].alias != NULL && lex_iis(key, nrrd_fields[i].alias)))
+            return &nrrd_fields[i];
+    return NULL;
+}
+
+/* "NRRD0001" to "NRRD0005" on the first line; *pos moves past it. */
+static sw_status parse_magic(nrrd_parser *p, const char *buf, size_t len, size_t *pos)
+{
+    lex_span line;
+    if (len < 8 || memcmp(buf, "NRRD000", 7) != 0)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "not a NRRD header (it does not start with NRRD000N)");
+    lex_line(buf, len, pos, &line);
+    if (line.len != 8 || buf[7] < '1' || buf[7] > '5')
+        return fail(p, SW_ERR_UNSUPPORTED, "magic", "only NRRD0001 to NRRD0005 are known, not",
+                    line);
+    return SW_OK;
+}
+
+/* One trimmed, non-empty line of the header: a comment, a key/value pair
+   or a field. */
+static sw_status parse_line(nrrd_parser *p, lex_span line)
+{
+    const struct nrrd_field *f;
+    const char *colon;
+    lex_span key, value;
+
+    if (line.s[0] == '#')
+        return SW_OK;
+    colon = memchr(line.s, ':', line.len);
+    if (colon == NULL)
+        return fail(p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
+    if (colon + 1 < line.s + line.len && colon[1] == '=')
+        return SW_OK; /* key:=value */
+    if (!lex_split(line, ":", &key, &value))
+        return fail(p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
+    f = find_field(key);
+    if (f == NULL)
+        return SW_OK; /* a field a scalar volume does not need */
+    if (p->seen & f->bit)
+        return fail(p, SW_ERR_FORMAT, "field", "appears twice:", key);
+    p->seen |= f->bit;
+    return f->parse(p, value);
+}
+
+/* After the last line: the fields every header needs, and where the
+   samples start (pos: the byte after the blank line, if ended). */
+static sw_status finish(nrrd_parser *p, int ended, size_t pos)
+{
+    header_info *h = &p->h;
+    if (!(p->seen & F_TYPE))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "NRRD header: no 'type' field");
+    if (!(p->seen & F_DIMENSION))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "NRRD header: no 'dimension' field");
+    if (!(p->seen & F_SIZES))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "NRRD header: no 'sizes' field");
+    if (!(p->seen & F_ENCODING))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "NRRD header: no 'encoding' field");
+    if (!(p->seen & F_ENDIAN) && sw_scalar_size(h->desc.type) > 1)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: no 'endian' field, which type %s needs",
+                        sw_scalar_name(h->desc.type));
+    if (p->to_end && h->encoding != SW_ENCODING_RAW)
+        return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                        "NRRD header: byte skip -1 is only possible with raw "
+                        "encoding");
+    h->skip_to_end = p->to_end;
+    if (p->seen & F_DATAFILE) {
+        h->data_start = 0;
+    } else if (!ended) {
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: no blank line ends the header and no "
+                        "data file is named (truncated header?)");
+    } else {
+        h->data_start = pos;
+    }
+    return SW_OK;
 }
 
 sw_status nrrd_parse_header(sw_context *ctx, const char *buf, size_t len, header_info *out)
 {
-    header_info h;
     nrrd_parser p;
-    lex_span line, key, value;
+    lex_span line;
     size_t pos = 0;
-    unsigned seen = 0, dim = 0;
-    int ended = 0, to_end = 0;
-    sw_status st = SW_OK;
+    int ended = 0;
+    sw_status st;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "nrrd_parse_header: NULL argument");
-    header_info_init(&h, SW_FORMAT_NRRD);
+    header_info_init(&p.h, SW_FORMAT_NRRD);
     p.ctx = ctx;
     p.line = 1;
+    p.seen = 0;
+    p.dim = 0;
+    p.to_end = 0;
 
-    if (len < 8 || memcmp(buf, "NRRD000", 7) != 0)
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "not a NRRD header (it does not start with NRRD000N)");
-    lex_line(buf, len, &pos, &line);
-    if (line.len != 8 || buf[7] < '1' || buf[7] > '5')
-        return fail(&p, SW_ERR_UNSUPPORTED, "magic", "only NRRD0001 to NRRD0005 are known, not",
-                    line);
+    st = parse_magic(&p, buf, len, &pos);
+    if (st != SW_OK)
+        return st;
     /* Only the header part must be text: an attached file's data follows. */
-
-    while (st == SW_OK && lex_line(buf, len, &pos, &line)) {
-        const char *colon;
-        unsigned field = 0;
+    while (lex_line(buf, len, &pos, &line)) {
         p.line++;
         if (memchr(line.s, '\0', line.len) != NULL)
             return ctx_fail(ctx, SW_ERR_FORMAT,
@@ -335,124 +475,13 @@ sw_status nrrd_parse_header(sw_context *ctx, const char *buf, size_t len, header
             ended = 1;
             break;
         }
-        if (line.s[0] == '#')
-            continue;
-        colon = memchr(line.s, ':', line.len);
-        if (colon == NULL)
-            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
-        if (colon + 1 < line.s + line.len && colon[1] == '=')
-            continue; /* key:=value */
-        if (!lex_split(line, ":", &key, &value))
-            return fail(&p, SW_ERR_FORMAT, "line", "expected 'field: value', not", line);
-
-        if (lex_iis(key, "type"))
-            field = F_TYPE;
-        else if (lex_iis(key, "dimension"))
-            field = F_DIMENSION;
-        else if (lex_iis(key, "sizes"))
-            field = F_SIZES;
-        else if (lex_iis(key, "spacings"))
-            field = F_SPACINGS;
-        else if (lex_iis(key, "space directions"))
-            field = F_DIRECTIONS;
-        else if (lex_iis(key, "encoding"))
-            field = F_ENCODING;
-        else if (lex_iis(key, "endian"))
-            field = F_ENDIAN;
-        else if (lex_iis(key, "byte skip") || lex_iis(key, "byteskip"))
-            field = F_BYTESKIP;
-        else if (lex_iis(key, "line skip") || lex_iis(key, "lineskip"))
-            field = F_LINESKIP;
-        else if (lex_iis(key, "data file") || lex_iis(key, "datafile"))
-            field = F_DATAFILE;
-        else
-            continue; /* a field a scalar volume does not need */
-        if (seen & field)
-            return fail(&p, SW_ERR_FORMAT, "field", "appears twice:", key);
-        seen |= field;
-
-        switch (field) {
-        case F_TYPE:
-            st = parse_type(&p, value, &h);
-            break;
-        case F_DIMENSION: {
-            uint64_t d;
-            if (!lex_u64(value, UINT64_MAX, &d) || d == 0)
-                return fail(&p, SW_ERR_FORMAT, "dimension", "expected a whole number >= 1, not",
-                            value);
-            if (d != 3)
-                return fail(&p, SW_ERR_UNSUPPORTED, "dimension",
-                            "only 3-D scalar volumes are supported, not", value);
-            dim = (unsigned)d;
-            break;
-        }
-        case F_SIZES:
-            st = check_count(&p, "sizes", value, dim, (seen & F_DIMENSION) != 0);
-            if (st == SW_OK)
-                st = parse_sizes(&p, value, &h);
-            break;
-        case F_SPACINGS:
-            st = check_count(&p, "spacings", value, dim, (seen & F_DIMENSION) != 0);
-            if (st == SW_OK)
-                st = parse_spacings(&p, value, &h);
-            break;
-        case F_DIRECTIONS:
-            if (!(seen & F_DIMENSION))
-                return fail(&p, SW_ERR_FORMAT, "space directions",
-                            "comes before 'dimension' in", value);
-            st = parse_directions(&p, value, dim, &h);
-            break;
-        case F_ENCODING:
-            st = parse_encoding(&p, value, &h);
-            break;
-        case F_ENDIAN:
-            if (lex_iis(value, "little"))
-                h.desc.endian = SW_LITTLE_ENDIAN;
-            else if (lex_iis(value, "big"))
-                h.desc.endian = SW_BIG_ENDIAN;
-            else
-                return fail(&p, SW_ERR_FORMAT, "endian", "expected little or big, not", value);
-            break;
-        case F_BYTESKIP:
-            st = parse_skip(&p, "byte skip", value, 1, &h.byte_skip, &to_end);
-            break;
-        case F_LINESKIP:
-            st = parse_skip(&p, "line skip", value, 0, &h.line_skip, &to_end);
-            break;
-        case F_DATAFILE:
-            st = parse_data_file(&p, value, &h);
-            break;
-        }
+        st = parse_line(&p, line);
+        if (st != SW_OK)
+            return st;
     }
+    st = finish(&p, ended, pos);
     if (st != SW_OK)
         return st;
-
-    if (!(seen & F_TYPE))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'type' field");
-    if (!(seen & F_DIMENSION))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'dimension' field");
-    if (!(seen & F_SIZES))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'sizes' field");
-    if (!(seen & F_ENCODING))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "NRRD header: no 'encoding' field");
-    if (!(seen & F_ENDIAN) && sw_scalar_size(h.desc.type) > 1)
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "NRRD header: no 'endian' field, which type %s needs",
-                        sw_scalar_name(h.desc.type));
-    if (to_end && h.encoding != SW_ENCODING_RAW)
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "NRRD header: byte skip -1 is only possible with raw "
-                        "encoding");
-    h.skip_to_end = to_end;
-    if (seen & F_DATAFILE) {
-        h.data_start = 0;
-    } else if (!ended) {
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "NRRD header: no blank line ends the header and no "
-                        "data file is named (truncated header?)");
-    } else {
-        h.data_start = pos;
-    }
-    *out = h;
+    *out = p.h;
     return SW_OK;
 }
