@@ -41,10 +41,17 @@ enum {
 
 #define META_MAX_SKIP ((uint64_t)1 << 62)
 
+/* The parse so far: the description being filled, the keys seen (each
+   may appear once) and the values that are only combined at the end. */
 typedef struct meta_parser {
     sw_context *ctx;
     size_t line;
     char show[LEX_SHOW];
+    header_info h;
+    unsigned seen;
+    int msb, compressed, to_end, local;
+    uint64_t header_size;
+    double size_spacing[3]; /* ElementSize, the spacing if none is given */
 } meta_parser;
 
 static sw_status fail(meta_parser *p, sw_status st, lex_span key, const char *why,
@@ -66,7 +73,7 @@ static sw_status parse_bool(meta_parser *p, lex_span key, lex_span v, int *out)
     return SW_OK;
 }
 
-static sw_status parse_type(meta_parser *p, lex_span key, lex_span v, sw_scalar_type *out)
+static sw_status parse_type(meta_parser *p, lex_span key, lex_span v)
 {
     static const struct {
         const char *name;
@@ -79,7 +86,7 @@ static sw_status parse_type(meta_parser *p, lex_span key, lex_span v, sw_scalar_
     size_t i;
     for (i = 0; i < sizeof(types) / sizeof(types[0]); i++) {
         if (lex_iis(v, types[i].name)) {
-            *out = types[i].type;
+            p->h.desc.type = types[i].type;
             return SW_OK;
         }
     }
@@ -91,18 +98,21 @@ static sw_status parse_type(meta_parser *p, lex_span key, lex_span v, sw_scalar_
     return fail(p, SW_ERR_FORMAT, key, "unknown element type", v);
 }
 
-/* Exactly three numbers: sizes (whole, 1..SW_MAX_DIM) or spacings. */
-static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, int whole,
-                              header_info *h)
+/* Exactly three numbers, after NDims: sizes into dims (whole,
+   1..SW_MAX_DIM) or, when dims is NULL, spacings into spacing. */
+static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, uint32_t *dims,
+                              double *spacing)
 {
     lex_span t, rest = v;
     size_t n = lex_count(v);
     int i = 0;
+    if (!(p->seen & K_NDIMS))
+        return fail(p, SW_ERR_FORMAT, key, "comes before NDims:", v);
     if (n != 3)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
                         "MetaImage header line %zu: %zu entries for NDims 3", p->line, n);
     while (lex_token(&rest, &t)) {
-        if (whole) {
+        if (dims != NULL) {
             uint64_t d;
             if (!lex_u64(t, UINT64_MAX, &d) || d == 0)
                 return fail(p, SW_ERR_FORMAT, key, "expected a whole number >= 1, not", t);
@@ -111,187 +121,226 @@ static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, int whol
                                 "MetaImage header line %zu: DimSize %llu is "
                                 "above the limit of %u voxels per axis",
                                 p->line, (unsigned long long)d, SW_MAX_DIM);
-            h->desc.dims[i++] = (uint32_t)d;
+            dims[i++] = (uint32_t)d;
         } else {
             double s;
             if (!lex_double(t, &s) || s == 0)
                 return fail(p, SW_ERR_FORMAT, key, "expected a finite number other than 0, not",
                             t);
-            h->desc.spacing[i++] = fabs(s);
+            spacing[i++] = fabs(s);
         }
+    }
+    return SW_OK;
+}
+
+static sw_status key_object(meta_parser *p, lex_span key, lex_span v)
+{
+    if (!lex_iis(v, "Image"))
+        return fail(p, SW_ERR_UNSUPPORTED, key, "only Image objects are supported, not", v);
+    return SW_OK;
+}
+
+static sw_status key_ndims(meta_parser *p, lex_span key, lex_span v)
+{
+    uint64_t d;
+    if (!lex_u64(v, UINT64_MAX, &d) || d == 0)
+        return fail(p, SW_ERR_FORMAT, key, "expected a whole number >= 1, not", v);
+    if (d != 3)
+        return fail(p, SW_ERR_UNSUPPORTED, key, "only 3-D volumes are supported, not", v);
+    return SW_OK;
+}
+
+static sw_status key_dim_size(meta_parser *p, lex_span key, lex_span v)
+{
+    return parse_triple(p, key, v, p->h.desc.dims, NULL);
+}
+
+static sw_status key_spacing(meta_parser *p, lex_span key, lex_span v)
+{
+    return parse_triple(p, key, v, NULL, p->h.desc.spacing);
+}
+
+static sw_status key_size(meta_parser *p, lex_span key, lex_span v)
+{
+    return parse_triple(p, key, v, NULL, p->size_spacing);
+}
+
+/* The two byte-order keys often come together and must agree. */
+static sw_status key_msb(meta_parser *p, lex_span key, lex_span v)
+{
+    int flag = 0;
+    sw_status st = parse_bool(p, key, v, &flag);
+    if (st != SW_OK)
+        return st;
+    if ((p->seen & K_MSB) && flag != p->msb)
+        return fail(p, SW_ERR_FORMAT, key, "disagrees with the byte order given before:", v);
+    p->msb = flag;
+    return SW_OK;
+}
+
+static sw_status key_header_size(meta_parser *p, lex_span key, lex_span v)
+{
+    if (lex_is(v, "-1"))
+        p->to_end = 1;
+    else if (!lex_u64(v, META_MAX_SKIP, &p->header_size))
+        return fail(p, SW_ERR_FORMAT, key, "expected a whole number or -1, not", v);
+    return SW_OK;
+}
+
+static sw_status key_compressed(meta_parser *p, lex_span key, lex_span v)
+{
+    return parse_bool(p, key, v, &p->compressed);
+}
+
+static sw_status key_channels(meta_parser *p, lex_span key, lex_span v)
+{
+    if (!lex_is(v, "1"))
+        return fail(p, SW_ERR_UNSUPPORTED, key, "only one channel (scalars) is supported, not",
+                    v);
+    return SW_OK;
+}
+
+static sw_status key_binary(meta_parser *p, lex_span key, lex_span v)
+{
+    int flag = 0;
+    sw_status st = parse_bool(p, key, v, &flag);
+    if (st != SW_OK)
+        return st;
+    if (!flag)
+        return fail(p, SW_ERR_UNSUPPORTED, key, "ASCII data is not supported:", v);
+    return SW_OK;
+}
+
+static sw_status key_data_file(meta_parser *p, lex_span key, lex_span v)
+{
+    if (lex_iis(v, "LOCAL")) {
+        p->local = 1;
+        return SW_OK;
+    }
+    if (lex_iis(v, "LIST") || lex_count(v) > 1 || memchr(v.s, '%', v.len) != NULL)
+        return fail(p, SW_ERR_UNSUPPORTED, key,
+                    "lists and patterns of data files are not "
+                    "supported:",
+                    v);
+    return header_set_data_file(p->ctx, "MetaImage", v, &p->h);
+}
+
+/* The keys read, each with its handler; any other key is skipped. */
+static const struct meta_key {
+    const char *name, *alias; /* alias: another name of the same key */
+    unsigned bit;
+    sw_status (*parse)(meta_parser *p, lex_span key, lex_span value);
+} meta_keys[] = {
+    {"NDims", NULL, K_NDIMS, key_ndims},
+    {"DimSize", NULL, K_DIMSIZE, key_dim_size},
+    {"ElementSpacing", NULL, K_SPACING, key_spacing},
+    {"ElementSize", NULL, K_SIZE, key_size},
+    {"ElementType", NULL, K_TYPE, parse_type},
+    {"ElementByteOrderMSB", "BinaryDataByteOrderMSB", K_MSB, key_msb},
+    {"HeaderSize", NULL, K_HEADERSIZE, key_header_size},
+    {"CompressedData", NULL, K_COMPRESSED, key_compressed},
+    {"ElementDataFile", NULL, K_DATAFILE, key_data_file},
+    {"ObjectType", NULL, K_OBJECT, key_object},
+    {"ElementNumberOfChannels", NULL, K_CHANNELS, key_channels},
+    {"BinaryData", NULL, K_BINARY, key_binary},
+};
+
+static const struct meta_key *find_key(lex_span key)
+{
+    size_t i;
+    for (i = 0; i < sizeof(meta_keys) / sizeof(meta_keys[0]); i++)
+        if (lex_iis(key, meta_keys[i].name) ||
+            (meta_keys[i].alias != NULL && lex_iis(key, meta_keys[i].alias)))
+            return &meta_keys[i];
+    return NULL;
+}
+
+/* One trimmed line: blank, a comment or "Key = Value". */
+static sw_status parse_line(meta_parser *p, lex_span line)
+{
+    const struct meta_key *k;
+    lex_span key, value;
+    sw_status st;
+
+    if (line.len == 0 || line.s[0] == '#')
+        return SW_OK;
+    if (!lex_split(line, "=", &key, &value))
+        return fail(p, SW_ERR_FORMAT, line, "expected 'Key = Value', not", line);
+    k = find_key(key);
+    if (k == NULL)
+        return SW_OK;
+    if ((p->seen & k->bit) && k->bit != K_MSB)
+        return fail(p, SW_ERR_FORMAT, key, "appears twice:", key);
+    st = k->parse(p, key, value);
+    p->seen |= k->bit;
+    return st;
+}
+
+/* After ElementDataFile: the keys every header needs, and where the
+   samples start (pos: the line after ElementDataFile). */
+static sw_status finish(meta_parser *p, size_t pos)
+{
+    header_info *h = &p->h;
+    if (!(p->seen & K_NDIMS))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "MetaImage header: no NDims");
+    if (!(p->seen & K_DIMSIZE))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "MetaImage header: no DimSize");
+    if (!(p->seen & K_TYPE))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "MetaImage header: no ElementType");
+    if (!(p->seen & K_DATAFILE))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "MetaImage header: no ElementDataFile (it must be the "
+                        "last key; truncated header?)");
+    if (!(p->seen & K_SPACING) && (p->seen & K_SIZE))
+        memcpy(h->desc.spacing, p->size_spacing, sizeof(p->size_spacing));
+    if (p->to_end && p->compressed)
+        return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                        "MetaImage header: HeaderSize -1 is only possible with "
+                        "uncompressed data");
+    h->desc.endian = p->msb ? SW_BIG_ENDIAN : SW_LITTLE_ENDIAN;
+    h->encoding = p->compressed ? SW_ENCODING_GZIP : SW_ENCODING_RAW;
+    h->skip_to_end = p->to_end;
+    if (p->local) {
+        if (!checked_add_u64(pos, p->header_size, &h->data_start))
+            return ctx_fail(p->ctx, SW_ERR_LIMIT,
+                            "MetaImage header: HeaderSize "
+                            "overflows");
+    } else {
+        h->data_start = p->header_size;
     }
     return SW_OK;
 }
 
 sw_status metaimage_parse_header(sw_context *ctx, const char *buf, size_t len, header_info *out)
 {
-    header_info h;
     meta_parser p;
-    lex_span line, key, value;
+    lex_span line;
     size_t pos = 0;
-    unsigned seen = 0;
-    int msb = 0, compressed = 0, to_end = 0, local = 0, flag;
-    uint64_t header_size = 0;
-    double size_spacing[3] = {1, 1, 1};
-    sw_status st = SW_OK;
+    sw_status st;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if ((buf == NULL && len > 0) || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "metaimage_parse_header: NULL argument");
-    header_info_init(&h, SW_FORMAT_METAIMAGE);
+    memset(&p, 0, sizeof(p));
+    header_info_init(&p.h, SW_FORMAT_METAIMAGE);
     p.ctx = ctx;
-    p.line = 0;
+    p.size_spacing[0] = p.size_spacing[1] = p.size_spacing[2] = 1;
 
-    while (!(seen & K_DATAFILE) && lex_line(buf, len, &pos, &line)) {
-        unsigned k = 0;
+    while (!(p.seen & K_DATAFILE) && lex_line(buf, len, &pos, &line)) {
         p.line++;
         if (memchr(line.s, '\0', line.len) != NULL)
             return ctx_fail(ctx, SW_ERR_FORMAT,
                             "MetaImage header line %zu: NUL byte (not a text "
                             "header)",
                             p.line);
-        line = lex_trim(line);
-        if (line.len == 0 || line.s[0] == '#')
-            continue;
-        if (!lex_split(line, "=", &key, &value))
-            return fail(&p, SW_ERR_FORMAT, line, "expected 'Key = Value', not", line);
-        if (lex_iis(key, "NDims"))
-            k = K_NDIMS;
-        else if (lex_iis(key, "DimSize"))
-            k = K_DIMSIZE;
-        else if (lex_iis(key, "ElementSpacing"))
-            k = K_SPACING;
-        else if (lex_iis(key, "ElementSize"))
-            k = K_SIZE;
-        else if (lex_iis(key, "ElementType"))
-            k = K_TYPE;
-        else if (lex_iis(key, "ElementByteOrderMSB") || lex_iis(key, "BinaryDataByteOrderMSB"))
-            k = K_MSB;
-        else if (lex_iis(key, "HeaderSize"))
-            k = K_HEADERSIZE;
-        else if (lex_iis(key, "CompressedData"))
-            k = K_COMPRESSED;
-        else if (lex_iis(key, "ElementDataFile"))
-            k = K_DATAFILE;
-        else if (lex_iis(key, "ObjectType"))
-            k = K_OBJECT;
-        else if (lex_iis(key, "ElementNumberOfChannels"))
-            k = K_CHANNELS;
-        else if (lex_iis(key, "BinaryData"))
-            k = K_BINARY;
-        else
-            continue;
-        /* The two byte-order keys often come together and must agree. */
-        if ((seen & k) && k != K_MSB)
-            return fail(&p, SW_ERR_FORMAT, key, "appears twice:", key);
-
-        switch (k) {
-        case K_OBJECT:
-            if (!lex_iis(value, "Image"))
-                return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "only Image objects are supported, not", value);
-            break;
-        case K_NDIMS: {
-            uint64_t d;
-            if (!lex_u64(value, UINT64_MAX, &d) || d == 0)
-                return fail(&p, SW_ERR_FORMAT, key, "expected a whole number >= 1, not", value);
-            if (d != 3)
-                return fail(&p, SW_ERR_UNSUPPORTED, key, "only 3-D volumes are supported, not",
-                            value);
-            break;
-        }
-        case K_DIMSIZE:
-        case K_SPACING:
-        case K_SIZE:
-            if (!(seen & K_NDIMS))
-                return fail(&p, SW_ERR_FORMAT, key, "comes before NDims:", value);
-            if (k == K_SIZE) {
-                double save[3];
-                memcpy(save, h.desc.spacing, sizeof(save));
-                st = parse_triple(&p, key, value, 0, &h);
-                memcpy(size_spacing, h.desc.spacing, sizeof(size_spacing));
-                memcpy(h.desc.spacing, save, sizeof(save));
-            } else {
-                st = parse_triple(&p, key, value, k == K_DIMSIZE, &h);
-            }
-            break;
-        case K_TYPE:
-            st = parse_type(&p, key, value, &h.desc.type);
-            break;
-        case K_MSB:
-            st = parse_bool(&p, key, value, &flag);
-            if (st == SW_OK && (seen & K_MSB) && flag != msb)
-                return fail(&p, SW_ERR_FORMAT, key,
-                            "disagrees with the byte order given before:", value);
-            msb = flag;
-            break;
-        case K_HEADERSIZE:
-            if (lex_is(value, "-1"))
-                to_end = 1;
-            else if (!lex_u64(value, META_MAX_SKIP, &header_size))
-                return fail(&p, SW_ERR_FORMAT, key, "expected a whole number or -1, not",
-                            value);
-            break;
-        case K_COMPRESSED:
-            st = parse_bool(&p, key, value, &compressed);
-            break;
-        case K_CHANNELS:
-            if (!lex_is(value, "1"))
-                return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "only one channel (scalars) is supported, not", value);
-            break;
-        case K_BINARY:
-            st = parse_bool(&p, key, value, &flag);
-            if (st == SW_OK && !flag)
-                return fail(&p, SW_ERR_UNSUPPORTED, key, "ASCII data is not supported:", value);
-            break;
-        case K_DATAFILE:
-            if (lex_iis(value, "LOCAL")) {
-                local = 1;
-            } else if (lex_iis(value, "LIST") || lex_count(value) > 1 ||
-                       memchr(value.s, '%', value.len) != NULL) {
-                return fail(&p, SW_ERR_UNSUPPORTED, key,
-                            "lists and patterns of data files are not "
-                            "supported:",
-                            value);
-            } else {
-                st = header_set_data_file(ctx, "MetaImage", value, &h);
-            }
-            break;
-        }
-        seen |= k;
+        st = parse_line(&p, lex_trim(line));
         if (st != SW_OK)
             return st;
     }
-
-    if (!(seen & K_NDIMS))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "MetaImage header: no NDims");
-    if (!(seen & K_DIMSIZE))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "MetaImage header: no DimSize");
-    if (!(seen & K_TYPE))
-        return ctx_fail(ctx, SW_ERR_FORMAT, "MetaImage header: no ElementType");
-    if (!(seen & K_DATAFILE))
-        return ctx_fail(ctx, SW_ERR_FORMAT,
-                        "MetaImage header: no ElementDataFile (it must be the "
-                        "last key; truncated header?)");
-    if (!(seen & K_SPACING) && (seen & K_SIZE))
-        memcpy(h.desc.spacing, size_spacing, sizeof(size_spacing));
-    if (to_end && compressed)
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "MetaImage header: HeaderSize -1 is only possible with "
-                        "uncompressed data");
-    h.desc.endian = msb ? SW_BIG_ENDIAN : SW_LITTLE_ENDIAN;
-    h.encoding = compressed ? SW_ENCODING_GZIP : SW_ENCODING_RAW;
-    h.skip_to_end = to_end;
-    if (local) {
-        if (!checked_add_u64(pos, header_size, &h.data_start))
-            return ctx_fail(ctx, SW_ERR_LIMIT,
-                            "MetaImage header: HeaderSize "
-                            "overflows");
-    } else {
-        h.data_start = header_size;
-    }
-    *out = h;
+    st = finish(&p, pos);
+    if (st != SW_OK)
+        return st;
+    *out = p.h;
     return SW_OK;
 }
