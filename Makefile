@@ -116,8 +116,10 @@ asan: deps
 	    CFLAGS="-O1 -g $(SAN_FLAGS)" sh tests/run-tests.sh build/asan
 
 # the suites that run the worker threads (the pool, every kernel at 1..7
-# threads, random scenes), under ThreadSanitizer, in build/tsan
-TSAN_SUITES := test_render test_rle test_preint test_parallel
+# threads, random scenes; every frame of the render suites), under
+# ThreadSanitizer, in build/tsan
+TSAN_SUITES := test_render_reference test_render_quality test_render_paths \
+               test_render_errors test_rle test_preint test_parallel
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)

@@ -1,0 +1,213 @@
+/*
+ * test_render_errors.c - a renderer refuses bad arguments with a clear
+ * message, and every allocation failure while it is made or renders its
+ * first frame is SW_ERR_NOMEM and leaks nothing.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scenes.h"
+#include "shearwarp.h"
+#include "testctx.h"
+#include "testutil.h"
+
+/* ---- bad arguments ----------------------------------------------------------------- */
+
+static void test_bad_arguments(void **state)
+{
+    sw_volume *vol = sc_blobs(16);
+    sw_transfer *tf = sc_blob_tf();
+    sw_render_options o;
+    sw_renderer *r;
+    sw_view v;
+    uint8_t img[16 * 16 * 4];
+    (void)state;
+
+    sw_render_options_init(&o);
+    o.min_opacity = 1.5;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "min opacity"));
+    sw_render_options_init(&o);
+    o.max_opacity = 0.0;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.nlights = 0;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.background[1] = 2.0;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+
+    sw_render_options_init(&o);
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    sw_view_init(&v);
+    assert_int_equal(sw_render(r, &v, 0, 16, img, 64), SW_ERR_LIMIT);
+    assert_int_equal(sw_render(r, &v, SW_MAX_IMAGE + 1, 1, img, 64), SW_ERR_LIMIT);
+    assert_int_equal(sw_render(r, &v, 16, 16, img, 60), SW_ERR_INVALID);
+    v.zoom = -1;
+    assert_int_equal(sw_render(r, &v, 16, 16, img, 64), SW_ERR_INVALID);
+    o.min_opacity = 0.5;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.warp_filter = (sw_warp_filter)7;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "warp filter"));
+    o.warp_filter = SW_WARP_BILINEAR;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    o.normals = SW_NORMALS_SHARP;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "normal estimator is fixed"));
+    o.normals = (sw_normals)2;
+    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "unknown normal estimator"));
+    sw_renderer_destroy(r);
+    sw_render_options_init(&o);
+    o.normals = (sw_normals)-1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_render_options_init(&o);
+    o.axis_blend = SW_MAX_AXIS_BLEND + 1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "axis blend"));
+    o.axis_blend = NAN;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+/* ---- allocation failures ------------------------------------------------------------ */
+
+/* Each allocation of the making of a renderer and its first frame failed
+   in turn: every failure is SW_ERR_NOMEM and leaves nothing allocated.
+   With labels, a label volume, whose classification keeps dense opacities
+   and whose encoder makes its own visibility bits. With on_demand, the
+   encodings made on demand, by frames along z, x and y. */
+static void allocation_failures(int labels, int on_demand)
+{
+    static const char table[] = "1 skin 220 180 150 90\n2 bone 240 240 240 255\n";
+    enum { N = 12 };
+    uint8_t ids[N * N * N];
+    long k;
+    int completed = 0, retries = 0, x, y, z;
+    for (z = 0; z < N; z++)
+        for (y = 0; y < N; y++)
+            for (x = 0; x < N; x++) {
+                const int d2 = (x - N / 2) * (x - N / 2) + (y - N / 2) * (y - N / 2) +
+                               (z - N / 2) * (z - N / 2);
+                ids[(z * N + y) * N + x] = d2 < 9 ? 2 : d2 < 25 ? 1 : 0;
+            }
+    for (k = 1; k < 400 && !completed; k++) {
+        tu_counter count;
+        sw_allocator a = tu_counting_allocator(&count);
+        sw_context *c;
+        sw_volume *vol = NULL;
+        sw_transfer *tf = NULL;
+        sw_labels *lab = NULL;
+        sw_renderer *r = NULL;
+        sw_render_options o;
+        sw_view v;
+        uint8_t img[24 * 24 * 4];
+        sw_status st;
+        int retried = 0;
+
+        count.fail_at = k;
+        if (sw_context_create(&a, &c) != SW_OK)
+            continue;
+        sw_render_options_init(&o);
+        o.threads = 1;
+        o.encode_on_demand = on_demand;
+        o.axis_blend = on_demand ? 2.0 : 0.0;
+        if (labels) {
+            sw_volume_desc d;
+            sw_volume_desc_init(&d);
+            d.dims[0] = d.dims[1] = d.dims[2] = N;
+            st = sw_volume_create(c, &d, ids, &vol);
+            if (st == SW_OK)
+                st = sw_labels_parse(c, table, sizeof(table) - 1, "table", &lab);
+            if (st == SW_OK)
+                st = sw_renderer_create_labels(c, vol, lab, &o, &r);
+        } else {
+            st = sw_volume_create_demo(c, 16, &vol);
+            if (st == SW_OK)
+                st = sw_transfer_create(c, &tf);
+            if (st == SW_OK)
+                st = sw_transfer_demo(tf);
+            if (st == SW_OK)
+                st = sw_renderer_create(c, vol, tf, &o, &r);
+        }
+        sw_view_init(&v);
+        if (st == SW_OK)
+            st = sw_render(r, &v, 24, 24, img, 24 * 4);
+        if (st == SW_OK && on_demand) {
+            /* blended across the switch to x (its encoding and the blend's
+               frames made there), along x, then y; a frame that failed
+               leaves the renderer whole, and the same frame then succeeds
+               (only the k-th allocation fails) */
+            static const double views[3][2] = {{44.5, 0}, {90, 0}, {0, 90}};
+            int i;
+            for (i = 0; i < 3 && st == SW_OK; i++) {
+                v.azimuth = views[i][0];
+                v.elevation = views[i][1];
+                st = sw_render(r, &v, 24, 24, img, 24 * 4);
+                if (st != SW_OK) {
+                    assert_int_equal(st, SW_ERR_NOMEM);
+                    retried = 1;
+                    st = sw_render(r, &v, 24, 24, img, 24 * 4);
+                    assert_int_equal(st, SW_OK);
+                }
+            }
+        }
+        retries += retried;
+        if (st == SW_OK && !retried)
+            completed = 1; /* no allocation failed: every one was tried */
+        else if (st != SW_OK)
+            assert_int_equal(st, SW_ERR_NOMEM);
+        sw_renderer_destroy(r);
+        sw_labels_destroy(lab);
+        sw_transfer_destroy(tf);
+        sw_volume_destroy(vol);
+        sw_context_destroy(c);
+        assert_int_equal(count.allocs, count.releases);
+    }
+    assert_true(completed);
+    /* the walk reached the later frames' allocations (on demand, a
+       scalar volume's x and y encodings among them), each failure retried */
+    assert_true(on_demand ? retries > 0 : retries == 0);
+}
+
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    allocation_failures(0, 0);
+}
+
+static void test_label_allocation_failures(void **state)
+{
+    (void)state;
+    allocation_failures(1, 0);
+}
+
+static void test_allocation_failures_on_demand(void **state)
+{
+    (void)state;
+    allocation_failures(0, 1);
+    allocation_failures(1, 1); /* labels: all three at once regardless */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_arguments),
+        cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test(test_label_allocation_failures),
+        cmocka_unit_test(test_allocation_failures_on_demand),
+    };
+    return cmocka_run_group_tests_name("render errors", tests, tu_context_setup,
+                                       tu_context_teardown);
+}
