@@ -92,6 +92,8 @@ $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
 
 # ---- fuzzing and sanitizers -------------------------------------------------
 # One target per parser in tests/fuzz/fuzz_NAME.c (LLVMFuzzerTestOneInput).
+# The header parsers they call are internal (src/header.h): their objects
+# are BUILD/tests/fuzz/*.o, so the suites' -Isrc above reaches them too.
 # With gcc each links tests/fuzz/replay.c into BUILD/fuzz/replay_NAME, which
 # make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
 # make fuzz builds them with clang and libFuzzer in build/fuzz and runs each
@@ -133,8 +135,10 @@ asan: deps
 	    CFLAGS="-O1 -g $(SAN_FLAGS)" sh tests/run-tests.sh build/asan
 
 # the suites that run the worker threads (the pool, every kernel at 1..7
-# threads, random scenes), under ThreadSanitizer, in build/tsan
-TSAN_SUITES := test_render test_rle test_preint test_parallel
+# threads, random scenes; every frame of the render suites), under
+# ThreadSanitizer, in build/tsan
+TSAN_SUITES := test_render_reference test_render_quality test_render_paths \
+               test_render_errors test_rle test_preint test_parallel
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)
