@@ -224,7 +224,7 @@ int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned fra
 /* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
 
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
-                          sw_header_info *info);
+                          sw_file_info *info);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
 
