@@ -178,8 +178,9 @@ quality: deps
 -include $(BUILD)/tools/quality.d
 
 # ---- install ---------------------------------------------------------------
-# Every tool but the example, the library, the header, the man pages of the
-# installed tools and shearwarp.pc. The .pc holds PREFIX, never DESTDIR.
+# Every tool but the example, the library, the public headers (every file
+# in include/), the man pages of the installed tools and shearwarp.pc. The
+# .pc holds PREFIX, never DESTDIR.
 BINDIR        ?= $(PREFIX)/bin
 LIBDIR        ?= $(PREFIX)/lib
 INCLUDEDIR    ?= $(PREFIX)/include
@@ -187,6 +188,7 @@ MANDIR        ?= $(PREFIX)/share/man
 PKGCONFIGDIR  ?= $(LIBDIR)/pkgconfig
 INSTALL_TOOLS := $(filter-out $(BUILD)/example,$(TOOLS))
 INSTALL_MAN   := $(wildcard $(INSTALL_TOOLS:$(BUILD)/%=man/%.1))
+INSTALL_HDR   := $(wildcard include/*.h)
 SW_VERSION    := $(shell sed -n 's/^\#define SW_VERSION_STRING "\(.*\)"/\1/p' include/shearwarp.h)
 
 .PHONY: install uninstall FORCE
@@ -201,13 +203,14 @@ install: all $(BUILD)/shearwarp.pc
 	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 755 $(INSTALL_TOOLS) $(DESTDIR)$(BINDIR)/
 	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/
-	install -m 644 include/shearwarp.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 644 $(INSTALL_HDR) $(DESTDIR)$(INCLUDEDIR)/
 	$(if $(INSTALL_MAN),install -m 644 $(INSTALL_MAN) $(DESTDIR)$(MANDIR)/man1/)
 	install -m 644 $(BUILD)/shearwarp.pc $(DESTDIR)$(PKGCONFIGDIR)/
 
 uninstall:
 	rm -f $(INSTALL_TOOLS:$(BUILD)/%=$(DESTDIR)$(BINDIR)/%) \
-	    $(DESTDIR)$(LIBDIR)/libshearwarp.a $(DESTDIR)$(INCLUDEDIR)/shearwarp.h \
+	    $(DESTDIR)$(LIBDIR)/libshearwarp.a \
+	    $(INSTALL_HDR:include/%=$(DESTDIR)$(INCLUDEDIR)/%) \
 	    $(INSTALL_MAN:man/%=$(DESTDIR)$(MANDIR)/man1/%) \
 	    $(DESTDIR)$(PKGCONFIGDIR)/shearwarp.pc
 
@@ -260,7 +263,7 @@ help:
 	@echo "  bench-paper  the paper's ruler-versus-float table (paper.csv)"
 	@echo "  quality   image quality of every mode and of VolPack against exact"
 	@echo "            answers and the reference (build/quality-results)"
-	@echo "  install   the tools, library, header, man pages and shearwarp.pc"
+	@echo "  install   the tools, library, headers, man pages and shearwarp.pc"
 	@echo "            under DESTDIR/PREFIX (default /usr/local)"
 	@echo "  uninstall remove what install put there"
 	@echo "  clean     remove build/"

@@ -5,7 +5,8 @@
  * (Lacroute and Levoy, 1994) and composites with the transparency ruler of
  * Wang and Wu (1995): opacities become integer steps against a base
  * transparency, accumulated by integer addition and turned back into
- * transparency by a table lookup.
+ * transparency by a table lookup. The ruler itself, for diagnostics, is
+ * in shearwarp_ruler.h.
  *
  * Typical use (error handling shortened):
  *
@@ -387,107 +388,6 @@ void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
 
 /* ===================================================================== */
-/*  Rulers                                                                */
-/* ===================================================================== */
-
-/*
- * The transparency ruler of Wang and Wu (1995) for a set of materials
- * (opacities): a base transparency b = 1 - O0, each material's step
- * St = ln(1 - O) / ln(b), and the table R[k] = b^k, k = 0..L-1, L marks
- * long, reading 0 (opaque) for L <= k < 2L + 2. With colours, also the
- * colour ruler C[i][j] = C_j O_j R_i (equation 15).
- */
-typedef enum sw_ruler_method {
-    SW_RULER_PRACTICAL, /* base: the largest transparency below 1; real
-                           steps, scaled by the precision and rounded  */
-    SW_RULER_EXACT      /* the Euclid-like reduction to a common base;
-                           fails (SW_ERR_LIMIT) where finite precision
-                           finds none                                  */
-} sw_ruler_method;
-
-typedef enum sw_ruler_step_type {
-    SW_RULER_STEP32, /* 32-bit steps of 2^8 ticks a mark (the default)  */
-    SW_RULER_STEP16  /* 16-bit steps in whole marks (the paper's)       */
-} sw_ruler_step_type;
-
-typedef struct sw_ruler_params {
-    sw_ruler_method method;       /* SW_RULER_PRACTICAL                      */
-    double precision;             /* marks per step of the base opacity, >= 1
-                                     (16); a mark deeper than 1/2048 neper is
-                                     refined, so the error bound holds       */
-    double min_transparency;      /* T, in (0, 1): the ruler ends where the
-                                     transparency falls to T (1/512)          */
-    sw_ruler_step_type step_type; /* SW_RULER_STEP32                        */
-    double tolerance;             /* exact method: relative tolerance (1e-9) */
-    unsigned max_iterations;      /* exact method: reduction rounds (64)     */
-} sw_ruler_params;
-
-void sw_ruler_params_init(sw_ruler_params *params);
-
-typedef struct sw_ruler sw_ruler;
-
-/*
- * Build a ruler for n materials of opacity opacities[i] in [0, 1] (0 is
- * transparent, step 0; 1 is opaque in one sample, step L) and, if rgb is
- * not NULL, colour rgb[3i..3i+2] in [0, 1] (then the colour ruler is
- * built too, at sample distance 1). params NULL means the defaults. The
- * arrays are copied.
- */
-sw_status sw_ruler_create(sw_context *ctx, const sw_ruler_params *params,
-                          const double *opacities, const double *rgb, size_t n, sw_ruler **out);
-void sw_ruler_destroy(sw_ruler *ruler);
-
-/* The worst errors of compositing with a ruler (derived in src/ruler.c). */
-typedef struct sw_ruler_errors {
-    double step_marks;        /* worst rounding of one step, in marks        */
-    double step_transparency; /* as a relative transparency: b^-step - 1   */
-    uint32_t samples;         /* n, the ray length the next three are for    */
-    double ray_marks;         /* accumulated rounding after n samples        */
-    double ray_transparency;  /* as a relative transparency                  */
-    double ray_color;         /* bound on the colour (0..1) error of n
-                                 samples against exact double compositing,
-                                 reading the transparency ruler             */
-    double ray_color_ruler;   /* the same, reading the colour ruler          */
-} sw_ruler_errors;
-
-typedef struct sw_ruler_info {
-    sw_ruler_method method;
-    sw_ruler_step_type step_type;
-    double base;             /* b = 1 - O0, transparency of one mark       */
-    double mark;             /* -ln b, optical depth of one mark           */
-    double base_opacity;     /* O1: the method's base before the precision  */
-    double precision;        /* marks per step of O1, as used               */
-    double min_transparency; /* T                                          */
-    uint32_t length;         /* L = ceil(ln T / ln b)                       */
-    size_t entries;          /* table entries, 2L + 2                       */
-    size_t bytes;            /* bytes of the table                          */
-    unsigned ticks_per_mark; /* 1 for 16-bit steps                          */
-    unsigned iterations;     /* exact method: rounds of the reduction       */
-    size_t materials;
-    uint32_t color_rows;      /* rows of the colour ruler (0 without colours) */
-    uint32_t color_row_marks; /* marks between its rows                      */
-    size_t color_bytes;       /* bytes of the colour ruler                    */
-} sw_ruler_info;
-
-void sw_ruler_get_info(const sw_ruler *ruler, sw_ruler_info *out);
-/* Worst errors for rays of n samples (n >= 1). */
-void sw_ruler_get_errors(const sw_ruler *ruler, uint32_t n, sw_ruler_errors *out);
-/* The table R, info.entries floats. */
-const float *sw_ruler_table(const sw_ruler *ruler);
-/* Material i's step in marks: exact (real), and as stored (rounded to the
-   step unit, divided back into marks). */
-double sw_ruler_step_exact(const sw_ruler *ruler, size_t i);
-double sw_ruler_step(const sw_ruler *ruler, size_t i);
-/* Material i's step in step units (ticks, or marks for 16-bit steps). */
-uint32_t sw_ruler_step_units(const sw_ruler *ruler, size_t i);
-/* The opacity material i's stored step stands for: 1 - b^step. */
-double sw_ruler_step_opacity(const sw_ruler *ruler, size_t i);
-/* The colour ruler, row-major: color_rows + 1 rows (the last reads 0) of
-   materials entries of 4 floats, C_j O_j R_i (RGB) and O_j R_i, row i
-   standing for b^(i * color_row_marks). NULL without colours. */
-const float *sw_ruler_color_table(const sw_ruler *ruler);
-
-/* ===================================================================== */
 /*  Rendering                                                             */
 /* ===================================================================== */
 
@@ -671,15 +571,6 @@ void sw_renderer_destroy(sw_renderer *r);
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
                                     const sw_labels *labels, const sw_render_options *opts,
                                     sw_renderer **out);
-
-/*
- * The ruler the colour-ruler path composites with: its materials are the
- * classes above the minimum opacity (in class order), 32-bit steps, T = 1
- * minus the max opacity; the colour table shown is the one at sample
- * distance 1 (a frame's is rebuilt for its distance). Owned by the
- * renderer, valid until it is destroyed.
- */
-sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out);
 
 /* Change the shading and output fields of the options; min_opacity and
    max_opacity must equal those the renderer was made with. composite may

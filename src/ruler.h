@@ -1,7 +1,7 @@
 /*
  * ruler.h - the transparency ruler (Wang and Wu, 1995): the base, the
  * steps, the table, the colour ruler and their worst errors. Internal; the
- * public view is sw_ruler in shearwarp.h.
+ * public view is sw_ruler in shearwarp_ruler.h.
  */
 #ifndef SW_RULER_H
 #define SW_RULER_H
@@ -9,6 +9,7 @@
 #include <math.h>
 
 #include "context.h"
+#include "shearwarp_ruler.h"
 
 /* Longest ruler with 16-bit steps (the voxel records' step field). */
 #define RULER_MAX_LENGTH 65535u

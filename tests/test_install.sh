@@ -26,8 +26,9 @@ make -s --no-print-directory -C "$SRC" BUILD="$BUILD" PREFIX="$PREFIX" \
     DESTDIR="$stage" install >"$tmp/install.log" 2>&1 ||
     { cat "$tmp/install.log" >&2; fail "make install"; }
 
-for f in bin/shearwarp lib/libshearwarp.a include/shearwarp.h \
-    share/man/man1/shearwarp.1 lib/pkgconfig/shearwarp.pc; do
+for f in bin/shearwarp bin/rulerdump lib/libshearwarp.a include/shearwarp.h \
+    include/shearwarp_ruler.h share/man/man1/shearwarp.1 \
+    share/man/man1/rulerdump.1 lib/pkgconfig/shearwarp.pc; do
     [ -f "$stage$PREFIX/$f" ] || fail "$PREFIX/$f was not installed"
 done
 [ -x "$stage$PREFIX/bin/shearwarp" ] || fail "bin/shearwarp is not executable"
@@ -48,6 +49,26 @@ ${CC:-cc} -std=c11 -Wall -Werror "$tmp/example.c" $flags -o "$tmp/example" ||
     fail "cannot build the example with: $flags"
 (cd "$tmp" && ./example out.png >/dev/null) || fail "the example failed"
 [ -s "$tmp/out.png" ] || fail "the example wrote no image"
+# the diagnostics header stands on its own beside shearwarp.h
+cat >"$tmp/ruler.c" <<'EOF'
+#include <shearwarp_ruler.h>
+int main(void)
+{
+    sw_context *ctx;
+    sw_ruler *ruler = NULL;
+    double opacity = 0.5;
+    if (sw_context_create(NULL, &ctx) != SW_OK)
+        return 1;
+    sw_status st = sw_ruler_create(ctx, NULL, &opacity, NULL, 1, &ruler);
+    sw_ruler_destroy(ruler);
+    sw_context_destroy(ctx);
+    return st != SW_OK;
+}
+EOF
+# shellcheck disable=SC2086
+${CC:-cc} -std=c11 -Wall -Werror "$tmp/ruler.c" $flags -o "$tmp/ruler" ||
+    fail "cannot build a program on shearwarp_ruler.h with: $flags"
+"$tmp/ruler" || fail "the shearwarp_ruler.h program failed"
 "$stage$PREFIX/bin/shearwarp" --version >/dev/null || fail "installed shearwarp"
 
 make -s --no-print-directory -C "$SRC" BUILD="$BUILD" PREFIX="$PREFIX" \

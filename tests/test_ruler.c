@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "ruler.h"
+#include "shearwarp_ruler.h"
 #include "testctx.h"
 #include "testutil.h"
 

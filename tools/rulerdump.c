@@ -4,7 +4,7 @@
  * opacities: the base, every material's step, both tables and their worst
  * errors, as an aligned text table, CSV or JSON.
  *
- * Uses only the public header. Exit statuses from sysexits(3).
+ * Uses only the public headers. Exit statuses from sysexits(3).
  */
 #include <ctype.h>
 #include <errno.h>
@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "shearwarp.h"
+#include "shearwarp_ruler.h"
 
 #define MAX_MATERIALS 65536
 
