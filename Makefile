@@ -8,6 +8,9 @@
 # ---- knobs -----------------------------------------------------------------
 CC      ?= cc
 AR      ?= ar
+LD      ?= ld
+NM      ?= nm
+OBJCOPY ?= objcopy
 OPT     ?= -O2
 CFLAGS  ?= $(OPT) -g
 PREFIX  ?= /usr/local
@@ -37,13 +40,14 @@ endif
 LIB_SRC   := $(wildcard src/*.c)
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/%.o)
 LIB       := $(BUILD)/libshearwarp.a
+LIB_INTERNAL := $(BUILD)/libshearwarp-internal.a
 TOOLS     := $(BUILD)/shearwarp $(BUILD)/example $(BUILD)/rulerdump
 TEST_SRC  := $(wildcard tests/test_*.c)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all demo test check deps help clean tsan
+.PHONY: all demo test check check-symbols deps help clean tsan
 .SECONDARY:
 all: $(LIB) $(TOOLS)
 
@@ -52,7 +56,24 @@ $(BUILD)/%.o: %.c
 	@[ "$(V)" != 0 ] || echo "  CC      $<"
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(LIB): $(LIB_OBJ)
+# The installed archive holds one object, the library partially linked,
+# whose every global but the sw_ API is made local: a program that links
+# it can name its own functions classify_build or parallel_run. The suites
+# and fuzz targets call internal functions and link the plain objects of
+# libshearwarp-internal.a instead; the tools use only the public archive.
+# (It depends on the Makefile too, which holds the list of what stays
+# global, so that a build folder made before is brought up to date.)
+$(BUILD)/libshearwarp.o: $(LIB_OBJ) Makefile
+	@[ "$(V)" != 0 ] || echo "  LD -r   $@"
+	$(Q)$(LD) -r $(LIB_OBJ) -o $@
+	$(Q)$(OBJCOPY) --wildcard --keep-global-symbol='sw_*' \
+	    --keep-global-symbol='SW_*' $@
+
+$(LIB): $(BUILD)/libshearwarp.o
+	@[ "$(V)" != 0 ] || echo "  AR      $@"
+	$(Q)rm -f $@ && $(AR) rcs $@ $^
+
+$(LIB_INTERNAL): $(LIB_OBJ)
 	@[ "$(V)" != 0 ] || echo "  AR      $@"
 	$(Q)rm -f $@ && $(AR) rcs $@ $^
 
@@ -63,9 +84,9 @@ $(BUILD)/%: $(BUILD)/tools/%.o $(LIB)
 # the command-line tools share tools/cli.c (exit codes, number parsing)
 $(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB) $(TEST_LIBS) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(TEST_LIBS) $(LIBS) -o $@
 
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
@@ -87,12 +108,12 @@ SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
               -fno-omit-frame-pointer
 
 .PHONY: fuzz fuzzers asan test-programs
-$(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB)
+$(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
 
-$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB)
+$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(LIBS) -o $@
@@ -229,6 +250,16 @@ test: deps
 
 check: test
 
+# Every global symbol the installed archive defines must be public API.
+check-symbols: $(LIB)
+	$(Q)bad=$$($(NM) -g --defined-only $(LIB) | \
+	    awk 'NF == 3 && $$3 !~ /^(sw_|SW_)/ { print $$3 }' | sort -u); \
+	if [ -n "$$bad" ]; then \
+	    echo "check-symbols: $(LIB) exports names without the sw_ prefix:" >&2; \
+	    echo "$$bad" | sed 's/^/  /' >&2; exit 1; \
+	fi
+	@echo "check-symbols: every global symbol of $(LIB) starts with sw_"
+
 # ---- layout ----------------------------------------------------------------
 # Every C source and header as .clang-format lays it out (clang-format 14,
 # Debian 12's): make format rewrites them, make check-format fails on a
@@ -252,6 +283,7 @@ help:
 	@echo "  all       build/libshearwarp.a, build/shearwarp, build/example (default)"
 	@echo "  demo      install missing Debian packages, build, render demo.png"
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
+	@echo "  check-symbols  fail if build/libshearwarp.a exports a name not sw_"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
 	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
 	@echo "  format    lay out every C file as .clang-format says"

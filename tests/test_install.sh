@@ -49,9 +49,12 @@ ${CC:-cc} -std=c11 -Wall -Werror "$tmp/example.c" $flags -o "$tmp/example" ||
     fail "cannot build the example with: $flags"
 (cd "$tmp" && ./example out.png >/dev/null) || fail "the example failed"
 [ -s "$tmp/out.png" ] || fail "the example wrote no image"
-# the diagnostics header stands on its own beside shearwarp.h
+# the diagnostics header stands on its own beside shearwarp.h, and a
+# program may use the names of the library's internal functions
 cat >"$tmp/ruler.c" <<'EOF'
 #include <shearwarp_ruler.h>
+int parallel_run(void) { return 0; }
+int ctx_alloc(void) { return 0; }
 int main(void)
 {
     sw_context *ctx;
@@ -62,7 +65,7 @@ int main(void)
     sw_status st = sw_ruler_create(ctx, NULL, &opacity, NULL, 1, &ruler);
     sw_ruler_destroy(ruler);
     sw_context_destroy(ctx);
-    return st != SW_OK;
+    return st != SW_OK || parallel_run() || ctx_alloc();
 }
 EOF
 # shellcheck disable=SC2086
