@@ -122,10 +122,9 @@ sw_status sw_scalar_parse(const char *name, sw_scalar_type *out);
 #define SW_DEFAULT_MAX_VOXELS (1ull << 31) /* voxels in all, default  */
 
 /*
- * Everything needed to read a volume: the single description that every
- * loader (raw now, headers of other formats later) fills in. Samples are
- * stored x fastest, then y, then z. Spacing is the physical size of a
- * voxel along each axis, in any unit (only ratios matter).
+ * What a loader needs to read a volume's samples. Samples are stored x
+ * fastest, then y, then z. Spacing is the physical size of a voxel along
+ * each axis, in any unit (only ratios matter).
  */
 typedef struct sw_volume_desc {
     uint32_t dims[3]; /* voxels along x, y, z; each 1..SW_MAX_DIM  */
@@ -305,11 +304,11 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
 /* ===================================================================== */
 
 /*
- * A colour table for label volumes, in 3D Slicer's text format: one label
+ * A color table for label volumes, in 3D Slicer's text format: one label
  * a line, "INDEX NAME R G B A", INDEX 0..SW_MAX_LABEL_INDEX, R G B A
  * integers 0..255 (A 0 hides the label); '#' starts a comment. Indexes
  * are unique; names have no spaces and at most SW_MAX_LABEL_NAME - 1
- * bytes.
+ * bytes; a table holds at most SW_MAX_LABELS labels (SW_ERR_LIMIT).
  */
 #define SW_MAX_LABEL_INDEX 0x7fffffffu
 #define SW_MAX_LABEL_NAME 128
@@ -332,9 +331,9 @@ sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out);
 void sw_labels_destroy(sw_labels *labels);
 /* Number of labels; they are kept in increasing index order. */
 size_t sw_labels_count(const sw_labels *labels);
-/* The i-th label (i < count) in index order. */
+/* The i-th label (i < count) in index order; owned by the table. */
 const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
-/* The label with this index, or NULL. */
+/* The label with this index, or NULL; owned by the table. */
 const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 
 /* ===================================================================== */
@@ -344,11 +343,11 @@ const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 typedef struct sw_transfer sw_transfer;
 
 /*
- * A transfer function maps a scalar (data units) to colour and opacity,
+ * A transfer function maps a scalar (data units) to color and opacity,
  * each piecewise linear through its control points and constant beyond the
  * first and last; an optional gradient ramp (gradient magnitude in data
  * units per voxel -> factor) multiplies the opacity. With no opacity
- * points the opacity is 0; with no colour points the colour is white;
+ * points the opacity is 0; with no color points the color is white;
  * with no gradient points the factor is 1.
  */
 sw_status sw_transfer_create(sw_context *ctx, sw_transfer **out);
@@ -375,15 +374,15 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path);
 
 /* Add the rules that suit the demo volume. */
 sw_status sw_transfer_demo(sw_transfer *tf);
-/* Add a grey ramp: opacity 0 at lo rising to alpha at hi, colour
-   from dark to white. Used when no transfer function is given. */
+/* Add a grey ramp: opacity 0 at lo rising to alpha at hi, color from
+   dark to white; a default for a volume without a transfer function. */
 sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha);
 
-/* Evaluate at a scalar: rgba[0..2] colour, rgba[3] opacity. */
+/* Evaluate at a scalar: rgba[0..2] color, rgba[3] opacity. */
 void sw_transfer_eval(const sw_transfer *tf, double value, double rgba[4]);
 /* The gradient factor at a gradient magnitude. */
 double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude);
-/* Number of opacity, colour and gradient points. */
+/* Number of opacity, color and gradient points. */
 void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
 
@@ -391,25 +390,26 @@ void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
 /*  Rendering                                                             */
 /* ===================================================================== */
 
+/* How samples are composited along a ray. */
 typedef enum sw_composite {
-    SW_COMPOSITE_RULER,        /* integer steps and the transparency ruler      */
-    SW_COMPOSITE_FLOAT,        /* the float over operator (the original method) */
-    SW_COMPOSITE_COLOR_RULER,  /* the colour ruler, equation (15): samples
-                            classified after interpolation (scalar) or
-                            nearest-neighbour (labels), one lookup each;
-                            one sample a slice, no supersampling          */
-    SW_COMPOSITE_AUTO,         /* the colour ruler where it is faster (label
-                                  volumes with slice_samples and supersample 1),
-                                  the transparency ruler elsewhere              */
-    SW_COMPOSITE_PREINTEGRATED /* classified after interpolation, each ray
-                           segment between two samples integrating the
-                           transfer function over the values it crosses
-                           (prefix sums of the steps: no 2-D table), so
-                           thin features of the transfer function are
-                           not missed between samples; scalar volumes,
-                           one sample a slice, no supersampling; the
-                           gradient ramp weighs voxels as coverage
-                           does; chosen when the renderer is made    */
+    /* integer steps and the transparency ruler */
+    SW_COMPOSITE_RULER,
+    /* the float over operator */
+    SW_COMPOSITE_FLOAT,
+    /* the color ruler (Wang and Wu's equation 15): samples classified
+       after interpolation (scalar volumes) or nearest-neighbour (labels),
+       one lookup each; one sample a slice, no supersampling */
+    SW_COMPOSITE_COLOR_RULER,
+    /* the color ruler for label volumes with slice_samples and
+       supersample 1 whose color table is small enough, the transparency
+       ruler otherwise */
+    SW_COMPOSITE_AUTO,
+    /* classified after interpolation, each ray segment between two
+       samples integrating the transfer function over the values it
+       crosses, so that thin features are not missed; scalar volumes, one
+       sample a slice, no supersampling; the gradient ramp weighs voxels
+       as coverage does; chosen when the renderer is made */
+    SW_COMPOSITE_PREINTEGRATED
 } sw_composite;
 
 /* How the classification estimates a voxel's normal (the negated gradient)
@@ -417,20 +417,15 @@ typedef enum sw_composite {
    magnitude is central differences' with either, so the choice changes
    the shading, never which voxels show or their opacity. */
 typedef enum sw_normals {
-    /* central differences, one-sided at the faces: VolPack's, and the
-       reference ray caster's, estimate. On a sinusoid of u radians a
-       voxel they see the slope sin u instead of u: 17% low at 6 voxels a
-       period, 36% at 4, so a normal leans towards the axis along which
-       the data change slowest. Of the two they amplify noise least. */
+    /* central differences, one-sided at the faces (VolPack's estimate, and
+       the reference ray caster's): the least sensitive to noise, but they
+       underestimate slopes that change within a few voxels. */
     SW_NORMALS_CENTRAL,
     /* eighth-order central differences (weights 4/5, -1/5, 4/105, -1/280
        of the differences 1 to 4 voxels apart; order 6, 4, 2 nearer a face,
-       one-sided at it): within 0.2% of the slope to 6 voxels a period, 3%
-       at 4. For smooth data sampled near its limit (simulations, the
-       Marschner-Lobb signal): the normals' mean error on Marschner-Lobb's
-       isosurface, 8 voxels or more inside, falls from 14 to 6 degrees.
-       Noisy data (MRI) shades grainier. Reads 24 samples a visible voxel
-       instead of 6. */
+       one-sided at it): for smooth data sampled near its limit
+       (simulations); noisy data shades grainier. Reads 24 samples a
+       visible voxel instead of 6. */
     SW_NORMALS_SHARP
 } sw_normals;
 
@@ -446,15 +441,12 @@ typedef enum sw_isa {
 /* How the warp resamples the intermediate image into the final one. */
 typedef enum sw_warp_filter {
     SW_WARP_CUBIC,      /* Mitchell-Netravali cubic (B = C = 1/3) over 4x4
-                           intermediate pixels: at magnifications above 1
-                           smoother and closer to exact images than
-                           bilinear, without its view-dependent softness */
-    SW_WARP_BILINEAR,   /* 2x2 intermediate pixels, the original method   */
+                           intermediate pixels                           */
+    SW_WARP_BILINEAR,   /* 2x2 intermediate pixels                        */
     SW_WARP_CATMULL_ROM /* the interpolating cubic (B = 0, C = 1/2) over
-                           4x4: sharper, closer still to exact images (the
-                           analytic ball +3.4 dB over SW_WARP_CUBIC), at
-                           the same cost, but the 45-degree switch of the
-                           principal axis shows more                    */
+                           4x4: sharper than SW_WARP_CUBIC, and the
+                           45-degree switch of the principal axis shows
+                           more                                          */
 } sw_warp_filter;
 
 #define SW_MAX_LIGHTS 4
@@ -467,9 +459,8 @@ typedef struct sw_render_options {
     sw_normals normals; /* scalar volumes; labels' come from their opacity */
     /* 0 (the default): sw_renderer_create encodes the classified volume
        along all three axes. 1: along z only, and along x or y when a frame
-       first looks along it: a program that renders one view (the CLI)
-       makes one or two encodings of three, and the first frame along a
-       new axis pays for its making (sw_stats.encode_ms counts it). Label
+       first looks along it (that frame's encoding time is counted in
+       sw_stats.encode_ms), for a program that renders few views. Label
        volumes always get all three at once. */
     int encode_on_demand;
     /* shading and output: may change between frames (sw_renderer_set_options) */
@@ -478,26 +469,19 @@ typedef struct sw_render_options {
     double lights[SW_MAX_LIGHTS][3]; /* direction towards each light, in
                            eye space: x right, y up, z towards the viewer */
     double ambient, diffuse, specular, shininess;
-    double background[3]; /* colour behind the volume, [0,1]               */
+    double background[3]; /* color behind the volume, [0,1]                */
     unsigned threads;     /* worker threads, 0 = one per online processor    */
     /* Samples a ray takes per slice: 1 is plain shear-warp (one sample on
        each voxel slice); m > 1 adds m - 1 samples between each pair of
-       slices, trilinearly interpolated ("Shear-Warp Deluxe"), so that
-       the sampling along the ray no longer drops to one per slice
-       spacing at oblique views. 1..SW_MAX_SLICE_SAMPLES, or
-       SW_SLICE_SAMPLES_AUTO (the default): one sample a slice while the
-       ray between two slices is short, a sample between them where it is
-       long (the views near the 45-degree switch of the principal axis,
-       where plain shear-warp samples most sparsely and its picture
-       jumps), faded in as the ray lengthens so that the picture changes
-       smoothly as the view turns. */
+       slices, trilinearly interpolated, so that the sampling along the ray
+       stays dense at oblique views. 1..SW_MAX_SLICE_SAMPLES, or
+       SW_SLICE_SAMPLES_AUTO (the default). */
     unsigned slice_samples;
     /* Intermediate pixels per voxel along each slice axis: 1 is plain
-       shear-warp (one intermediate pixel a voxel, magnified by the warp);
-       s > 1 composites an s times finer intermediate image, so that at a
-       magnification above 1 silhouettes are sampled, not interpolated
-       afterwards. 1..SW_MAX_SUPERSAMPLE. Combines with slice_samples:
-       the samples between slices are then taken at the finer pixels. */
+       shear-warp; s > 1 composites an s times finer intermediate image, so
+       that at a magnification above 1 silhouettes are sampled, not
+       interpolated by the warp. 1..SW_MAX_SUPERSAMPLE. With slice_samples
+       > 1 the samples between slices are taken at the finer pixels. */
     unsigned supersample;
     /* The warp's filter (may change between frames). */
     sw_warp_filter warp_filter;
@@ -505,8 +489,8 @@ typedef struct sw_render_options {
        the view is also sliced along the axis next in line and the two
        pictures blended: the second's share grows by a smoothstep from 0
        to 1/2 at the switch, where the two trade places, so the picture
-       turns continuously through it instead of changing at once. Such a
-       frame costs two and a blend. 0 (off) to SW_MAX_AXIS_BLEND. */
+       turns continuously through it. Such a frame is rendered twice and
+       blended. 0 (off) to SW_MAX_AXIS_BLEND. */
     double axis_blend;
     /* The hot loops' instruction set (may change between frames; the
        classification uses the one given when the renderer is made). */
@@ -514,13 +498,13 @@ typedef struct sw_render_options {
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
-/* slice_samples as the view asks: with a ray of length d between slices
-   (in units of the smallest voxel spacing; 1 seen along an axis of a
-   cubic grid, up to sqrt 3), one sample a slice for d <= 1.25; two for
-   d > 1.25, the one between the slices standing for a share of the ray
-   that grows smoothly from 0 to a half (as with slice_samples 2) at
-   d = 1.4. The colour ruler and the pre-integrated path, which sample
-   once a slice, take it as 1. */
+/* slice_samples as the view asks, so that the picture changes smoothly as
+   the view turns: with a ray of length d between slices (in units of the
+   smallest voxel spacing; 1 seen along an axis of a cubic grid, up to
+   sqrt 3), one sample a slice for d <= 1.25; two for d > 1.25, the one
+   between the slices standing for a share of the ray that grows smoothly
+   from 0 to a half (as with slice_samples 2) at d = 1.4. The color ruler
+   and the pre-integrated path, which sample once a slice, take it as 1. */
 #define SW_SLICE_SAMPLES_AUTO 0u
 #define SW_MAX_SUPERSAMPLE 4u
 #define SW_MAX_AXIS_BLEND 10.0
@@ -553,8 +537,9 @@ typedef struct sw_renderer sw_renderer;
 
 /*
  * Classify the volume with the transfer function (normals, opacities,
- * ruler steps) and run-length encode it along all three axes. The volume
- * and transfer function are not referenced afterwards.
+ * ruler steps) and run-length encode it along the axes opts asks for
+ * (encode_on_demand). The volume and transfer function are not referenced
+ * afterwards.
  */
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
                              const sw_render_options *opts, sw_renderer **out);
@@ -562,11 +547,12 @@ void sw_renderer_destroy(sw_renderer *r);
 
 /*
  * The same for a label volume (uint8 or uint16 label ids; otherwise
- * SW_ERR_UNSUPPORTED) with a label table: label i has the table's colour
+ * SW_ERR_UNSUPPORTED) with a label table: label i has the table's color
  * and opacity A / 255, labels not in the table are transparent, normals
- * come from the opacity field. The colour-ruler path samples labels
+ * come from the opacity field. The color-ruler path samples labels
  * nearest-neighbour (never interpolating ids); the other paths blend the
- * labels' pre-classified colours and steps.
+ * labels' pre-classified colors and steps. The table is not referenced
+ * afterwards.
  */
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
                                     const sw_labels *labels, const sw_render_options *opts,
@@ -574,7 +560,7 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
 
 /* Change the shading and output fields of the options; min_opacity and
    max_opacity must equal those the renderer was made with. composite may
-   change between the transparency ruler, float and auto; to the colour
+   change between the transparency ruler, float and auto; to the color
    ruler only if the renderer was made with it (or for labels), since
    only then do its records keep classes (SW_ERR_INVALID otherwise). */
 sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts);
@@ -589,7 +575,7 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
 sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
                     uint8_t *rgba, size_t stride);
 
-/* The same render, as linear float RGBA (4 floats a pixel, colour
+/* The same render, as linear float RGBA (4 floats a pixel, color
    premultiplied by alpha, not composited over the background). */
 sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
                           float *rgba, size_t stride_floats);
@@ -613,6 +599,7 @@ typedef struct sw_frame {
 
 sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *frame);
 
+/* What the renderer has done so far; times are wall-clock milliseconds. */
 typedef struct sw_stats {
     double classify_ms;  /* normals, opacities and ruler steps           */
     double encode_ms;    /* run-length encoding of the axes made so far  */
@@ -666,8 +653,8 @@ typedef struct sw_image_meta {
  *                 and cHRM chunks that stand for it);
  *   bit_depth 16: linear values, a gAMA 1.0 chunk and sRGB primaries.
  *   alpha 0: RGB, the frame composited over background (linear, 0..1);
- *   alpha 1: RGBA with straight (un-premultiplied) colour, as PNG defines;
- *            fully transparent pixels get colour 0.
+ *   alpha 1: RGBA with straight (un-premultiplied) color, as PNG defines;
+ *            fully transparent pixels get color 0.
  * Values are clamped to [0,1] and rounded to the nearest code.
  */
 typedef struct sw_png_options {
@@ -697,7 +684,7 @@ sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
 
 /*
  * Write a frame as OpenEXR: one scanline part, ZIP compression (16 lines
- * a chunk), half-float R, G, B, A as they are in the frame (linear, colour
+ * a chunk), half-float R, G, B, A as they are in the frame (linear, color
  * premultiplied, which is what EXR means by RGBA) and, when frame->depth
  * is not NULL, a 32-bit float Z channel with the depth (+infinity where
  * the threshold is never reached). The display and data windows are the
