@@ -25,9 +25,25 @@ WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
 # ISO C mode, not clang's
 STD  := -std=c11 -D_POSIX_C_SOURCE=200809L -ffp-contract=off
 ALL_CFLAGS := $(STD) $(WARN) $(CFLAGS) -Iinclude -MMD -MP -pthread
-LIBS := -lpng -lz -lOpenEXRCore-3_1 -lm -pthread
-# openexr.h lives in its own folder; only the EXR writer and tests need it
+# The EXR writer uses OpenEXR's C library, OpenEXRCore, alone. Its flags
+# come from pkg-config: an OpenEXRCore module where there is one, else the
+# folders and library suffix of OpenEXR.pc, whose Libs would also pull in
+# the C++ libraries (Debian 12 ships only that one); without either, the
+# paths of Debian 12's libopenexr-dev. openexr.h lives in its own folder;
+# only the EXR writer and its tests need EXR_CFLAGS.
+PKG_CONFIG ?= pkg-config
+ifeq ($(shell $(PKG_CONFIG) --exists OpenEXRCore 2>/dev/null && echo y),y)
+EXR_CFLAGS ?= $(shell $(PKG_CONFIG) --cflags OpenEXRCore)
+EXR_LIBS   ?= $(shell $(PKG_CONFIG) --libs OpenEXRCore)
+else ifeq ($(shell $(PKG_CONFIG) --exists OpenEXR 2>/dev/null && echo y),y)
+EXR_CFLAGS ?= $(shell $(PKG_CONFIG) --cflags-only-I OpenEXR)
+EXR_LIBS   ?= $(shell $(PKG_CONFIG) --libs-only-L OpenEXR) \
+              -lOpenEXRCore$(shell $(PKG_CONFIG) --variable=libsuffix OpenEXR)
+else
 EXR_CFLAGS ?= -I/usr/include/OpenEXR
+EXR_LIBS   ?= -lOpenEXRCore-3_1
+endif
+LIBS := -lpng -lz $(strip $(EXR_LIBS)) -lm -pthread
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)

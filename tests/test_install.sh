@@ -36,6 +36,8 @@ done
 pc=$stage$PREFIX/lib/pkgconfig/shearwarp.pc
 ! grep -q "$stage" "$pc" || fail "DESTDIR appears in shearwarp.pc"
 grep -q "^prefix=$PREFIX\$" "$pc" || fail "shearwarp.pc lacks prefix=$PREFIX"
+! grep -Eq -- '-l(OpenEXR|OpenEXRUtil|Iex|IlmThread|Imath)-' "$pc" ||
+    fail "shearwarp.pc names OpenEXR's C++ libraries"
 
 # The installed .pc says /opt/...; the sysroot maps it onto the stage.
 PKG_CONFIG_PATH=$stage$PREFIX/lib/pkgconfig
