@@ -8,6 +8,9 @@
 # ---- knobs -----------------------------------------------------------------
 CC      ?= cc
 AR      ?= ar
+LD      ?= ld
+NM      ?= nm
+OBJCOPY ?= objcopy
 OPT     ?= -O2
 CFLAGS  ?= $(OPT) -g
 PREFIX  ?= /usr/local
@@ -22,9 +25,25 @@ WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
 # ISO C mode, not clang's
 STD  := -std=c11 -D_POSIX_C_SOURCE=200809L -ffp-contract=off
 ALL_CFLAGS := $(STD) $(WARN) $(CFLAGS) -Iinclude -MMD -MP -pthread
-LIBS := -lpng -lz -lOpenEXRCore-3_1 -lm -pthread
-# openexr.h lives in its own folder; only the EXR writer and tests need it
+# The EXR writer uses OpenEXR's C library, OpenEXRCore, alone. Its flags
+# come from pkg-config: an OpenEXRCore module where there is one, else the
+# folders and library suffix of OpenEXR.pc, whose Libs would also pull in
+# the C++ libraries (Debian 12 ships only that one); without either, the
+# paths of Debian 12's libopenexr-dev. openexr.h lives in its own folder;
+# only the EXR writer and its tests need EXR_CFLAGS.
+PKG_CONFIG ?= pkg-config
+ifeq ($(shell $(PKG_CONFIG) --exists OpenEXRCore 2>/dev/null && echo y),y)
+EXR_CFLAGS ?= $(shell $(PKG_CONFIG) --cflags OpenEXRCore)
+EXR_LIBS   ?= $(shell $(PKG_CONFIG) --libs OpenEXRCore)
+else ifeq ($(shell $(PKG_CONFIG) --exists OpenEXR 2>/dev/null && echo y),y)
+EXR_CFLAGS ?= $(shell $(PKG_CONFIG) --cflags-only-I OpenEXR)
+EXR_LIBS   ?= $(shell $(PKG_CONFIG) --libs-only-L OpenEXR) \
+              -lOpenEXRCore$(shell $(PKG_CONFIG) --variable=libsuffix OpenEXR)
+else
 EXR_CFLAGS ?= -I/usr/include/OpenEXR
+EXR_LIBS   ?= -lOpenEXRCore-3_1
+endif
+LIBS := -lpng -lz $(strip $(EXR_LIBS)) -lm -pthread
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)
@@ -37,13 +56,14 @@ endif
 LIB_SRC   := $(wildcard src/*.c)
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/%.o)
 LIB       := $(BUILD)/libshearwarp.a
+LIB_INTERNAL := $(BUILD)/libshearwarp-internal.a
 TOOLS     := $(BUILD)/shearwarp $(BUILD)/example $(BUILD)/rulerdump
 TEST_SRC  := $(wildcard tests/test_*.c)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all demo test check deps help clean tsan
+.PHONY: all demo test check check-symbols deps help clean tsan
 .SECONDARY:
 all: $(LIB) $(TOOLS)
 
@@ -52,7 +72,24 @@ $(BUILD)/%.o: %.c
 	@[ "$(V)" != 0 ] || echo "  CC      $<"
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(LIB): $(LIB_OBJ)
+# The installed archive holds one object, the library partially linked,
+# whose every global but the sw_ API is made local: a program that links
+# it can name its own functions classify_build or parallel_run. The suites
+# and fuzz targets call internal functions and link the plain objects of
+# libshearwarp-internal.a instead; the tools use only the public archive.
+# (It depends on the Makefile too, which holds the list of what stays
+# global, so that a build folder made before is brought up to date.)
+$(BUILD)/libshearwarp.o: $(LIB_OBJ) Makefile
+	@[ "$(V)" != 0 ] || echo "  LD -r   $@"
+	$(Q)$(LD) -r $(LIB_OBJ) -o $@
+	$(Q)$(OBJCOPY) --wildcard --keep-global-symbol='sw_*' \
+	    --keep-global-symbol='SW_*' $@
+
+$(LIB): $(BUILD)/libshearwarp.o
+	@[ "$(V)" != 0 ] || echo "  AR      $@"
+	$(Q)rm -f $@ && $(AR) rcs $@ $^
+
+$(LIB_INTERNAL): $(LIB_OBJ)
 	@[ "$(V)" != 0 ] || echo "  AR      $@"
 	$(Q)rm -f $@ && $(AR) rcs $@ $^
 
@@ -82,9 +119,9 @@ $(BUILD)/tests/test_cli: $(DOCS_GEN)
 docs: $(DOCS_GEN)
 	./$(DOCS_GEN) man/shearwarp.1 README.md
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB) $(TEST_LIBS) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(TEST_LIBS) $(LIBS) -o $@
 
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
@@ -108,12 +145,12 @@ SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
               -fno-omit-frame-pointer
 
 .PHONY: fuzz fuzzers asan test-programs
-$(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB)
+$(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
 
-$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB)
+$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(LIBS) -o $@
@@ -204,8 +241,9 @@ quality: deps
 -include $(QUALITY_OBJ:.o=.d)
 
 # ---- install ---------------------------------------------------------------
-# Every tool but the example, the library, the header, the man pages of the
-# installed tools and shearwarp.pc. The .pc holds PREFIX, never DESTDIR.
+# Every tool but the example, the library, the public headers (every file
+# in include/), the man pages of the installed tools and shearwarp.pc. The
+# .pc holds PREFIX, never DESTDIR.
 BINDIR        ?= $(PREFIX)/bin
 LIBDIR        ?= $(PREFIX)/lib
 INCLUDEDIR    ?= $(PREFIX)/include
@@ -213,6 +251,7 @@ MANDIR        ?= $(PREFIX)/share/man
 PKGCONFIGDIR  ?= $(LIBDIR)/pkgconfig
 INSTALL_TOOLS := $(filter-out $(BUILD)/example,$(TOOLS))
 INSTALL_MAN   := $(wildcard $(INSTALL_TOOLS:$(BUILD)/%=man/%.1))
+INSTALL_HDR   := $(wildcard include/*.h)
 SW_VERSION    := $(shell sed -n 's/^\#define SW_VERSION_STRING "\(.*\)"/\1/p' include/shearwarp.h)
 
 .PHONY: install uninstall FORCE
@@ -227,13 +266,14 @@ install: all $(BUILD)/shearwarp.pc
 	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 755 $(INSTALL_TOOLS) $(DESTDIR)$(BINDIR)/
 	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/
-	install -m 644 include/shearwarp.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 644 $(INSTALL_HDR) $(DESTDIR)$(INCLUDEDIR)/
 	$(if $(INSTALL_MAN),install -m 644 $(INSTALL_MAN) $(DESTDIR)$(MANDIR)/man1/)
 	install -m 644 $(BUILD)/shearwarp.pc $(DESTDIR)$(PKGCONFIGDIR)/
 
 uninstall:
 	rm -f $(INSTALL_TOOLS:$(BUILD)/%=$(DESTDIR)$(BINDIR)/%) \
-	    $(DESTDIR)$(LIBDIR)/libshearwarp.a $(DESTDIR)$(INCLUDEDIR)/shearwarp.h \
+	    $(DESTDIR)$(LIBDIR)/libshearwarp.a \
+	    $(INSTALL_HDR:include/%=$(DESTDIR)$(INCLUDEDIR)/%) \
 	    $(INSTALL_MAN:man/%=$(DESTDIR)$(MANDIR)/man1/%) \
 	    $(DESTDIR)$(PKGCONFIGDIR)/shearwarp.pc
 
@@ -251,6 +291,16 @@ test: deps
 	$(Q)sh tests/run-tests.sh $(BUILD)
 
 check: test
+
+# Every global symbol the installed archive defines must be public API.
+check-symbols: $(LIB)
+	$(Q)bad=$$($(NM) -g --defined-only $(LIB) | \
+	    awk 'NF == 3 && $$3 !~ /^(sw_|SW_)/ { print $$3 }' | sort -u); \
+	if [ -n "$$bad" ]; then \
+	    echo "check-symbols: $(LIB) exports names without the sw_ prefix:" >&2; \
+	    echo "$$bad" | sed 's/^/  /' >&2; exit 1; \
+	fi
+	@echo "check-symbols: every global symbol of $(LIB) starts with sw_"
 
 # ---- layout ----------------------------------------------------------------
 # Every C source and header as .clang-format lays it out (clang-format 14,
@@ -277,6 +327,7 @@ help:
 	@echo "  docs      remake the options of man/shearwarp.1 and README.md's usage"
 	@echo "            block from the option table (tools/shearwarp_options.c)"
 	@echo "  test      build and run the unit suites (cmocka) and the CLI tests"
+	@echo "  check-symbols  fail if build/libshearwarp.a exports a name not sw_"
 	@echo "  deps      install missing Debian packages (scripts/install-deps.sh)"
 	@echo "  asan      the whole suite under ASan and UBSan (build/asan)"
 	@echo "  format    lay out every C file as .clang-format says"
@@ -288,7 +339,7 @@ help:
 	@echo "  bench-paper  the paper's ruler-versus-float table (paper.csv)"
 	@echo "  quality   image quality of every mode and of VolPack against exact"
 	@echo "            answers and the reference (build/quality-results)"
-	@echo "  install   the tools, library, header, man pages and shearwarp.pc"
+	@echo "  install   the tools, library, headers, man pages and shearwarp.pc"
 	@echo "            under DESTDIR/PREFIX (default /usr/local)"
 	@echo "  uninstall remove what install put there"
 	@echo "  clean     remove build/"
