@@ -38,27 +38,27 @@ static void class_mapping(const sw_volume *vol, classified *c)
     switch (vol->desc.type) {
     case SW_UINT8:
         c->nclasses = 256;
-        c->class_lo = 0.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = 0.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_INT8:
         c->nclasses = 256;
-        c->class_lo = -128.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = -128.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_UINT16:
         c->nclasses = 65536;
-        c->class_lo = 0.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = 0.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_INT16:
         c->nclasses = 65536;
-        c->class_lo = -32768.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = -32768.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_UINT32:
     case SW_INT32:
@@ -67,13 +67,14 @@ static void class_mapping(const sw_volume *vol, classified *c)
         break;
     }
     c->nclasses = FLOAT_CLASSES;
-    c->class_lo = vol->min;
-    c->class_scale = vol->max > vol->min ? (FLOAT_CLASSES - 1) / (vol->max - vol->min) : 0.0;
+    c->pass.class_lo = vol->min;
+    c->pass.class_scale =
+        vol->max > vol->min ? (FLOAT_CLASSES - 1) / (vol->max - vol->min) : 0.0;
 }
 
 static inline uint32_t class_of(const classified *c, float value)
 {
-    double q = ((double)value - c->class_lo) * c->class_scale + 0.5;
+    double q = ((double)value - c->pass.class_lo) * c->pass.class_scale + 0.5;
     if (!(q > 0.0))
         return 0;
     if (q >= c->nclasses)
@@ -87,8 +88,8 @@ static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z,
     const size_t nx = c->dims[0], ny = c->dims[1];
     const size_t stride[3] = {1, nx, nx * ny};
     const uint32_t pos[3] = {x, y, z};
-    const float *v =
-        (c->shape != NULL ? c->shape : c->values) + (size_t)z * stride[2] + (size_t)y * nx + x;
+    const float *v = (c->scratch.shape != NULL ? c->scratch.shape : c->scratch.values) +
+                     (size_t)z * stride[2] + (size_t)y * nx + x;
     int a;
 
     for (a = 0; a < 3; a++) {
@@ -275,10 +276,10 @@ SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, i
 {
     if (tabled) {
         const double s = m2 * 4.0; /* exact; an integer for tabled data */
-        if (s < c->ramp_entries)
-            return c->ramp_by_s[(size_t)s];
-        if (m2 >= c->ramp_flat_sq)
-            return c->ramp_flat;
+        if (s < c->pass.ramp_entries)
+            return c->pass.ramp_by_s[(size_t)s];
+        if (m2 >= c->pass.ramp_flat_sq)
+            return c->pass.ramp_flat;
     }
     return gradient_factor(grad, sqrt(m2));
 }
@@ -287,9 +288,9 @@ SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, i
 static inline uint16_t normal_of(const classified *c, const double g[3])
 {
     double n[3];
-    n[0] = -g[0] * c->inv_spacing[0];
-    n[1] = -g[1] * c->inv_spacing[1];
-    n[2] = -g[2] * c->inv_spacing[2];
+    n[0] = -g[0] * c->pass.inv_spacing[0];
+    n[1] = -g[1] * c->pass.inv_spacing[1];
+    n[2] = -g[2] * c->pass.inv_spacing[2];
     return shade_encode_normal(n);
 }
 
@@ -298,7 +299,8 @@ static inline uint16_t normal_of(const classified *c, const double g[3])
 static inline int near_visible(const classified *c, const uint32_t pos[3])
 {
     const uint64_t w =
-        c->near[((size_t)pos[2] * c->dims[1] + pos[1]) * c->row_words + (pos[0] >> 6)];
+        c->pass.near[((size_t)pos[2] * c->dims[1] + pos[1]) * c->scratch.row_words +
+                     (pos[0] >> 6)];
     return (int)((w >> (pos[0] & 63)) & 1);
 }
 
@@ -315,7 +317,7 @@ SW_INLINE int ramped_code(const classified *c, double alpha, uint16_t alpha_code
         return 1;
     }
     a = alpha * f;
-    if (!(a > c->min_opacity))
+    if (!(a > c->pass.min_opacity))
         return 0;
     *code = classify_code(c, a);
     return 1;
@@ -329,14 +331,14 @@ SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t c
                            int tabled, uint16_t *code)
 {
     double f;
-    if (c->by_range) {
+    if (c->pass.by_range) {
         /* the compositor classifies the samples: the record holds the
            class, the normal and, in place of a step code, the gradient
            ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
         uint32_t q;
         f = 1.0;
         if (grad->count > 0)
-            f = m2 <= c->gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
+            f = m2 <= c->pass.gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
         q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
         if (q == 0)
             return 0;
@@ -345,13 +347,13 @@ SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t c
     }
     if (grad->count > 0) {
         /* below the ramp's leading zeros no square root is needed */
-        if (m2 <= c->gradient_zero_sq)
+        if (m2 <= c->pass.gradient_zero_sq)
             return 0;
         f = ramp_at(c, grad, m2, tabled);
-        return ramped_code(c, c->class_alpha[cls], c->class_code[cls], f, code);
+        return ramped_code(c, c->class_alpha[cls], c->pass.class_code[cls], f, code);
     }
     /* the class's own opacity: its code is known (no logarithm) */
-    *code = c->class_code[cls];
+    *code = c->pass.class_code[cls];
     return 1;
 }
 
@@ -368,9 +370,9 @@ SW_INLINE void interior_gradient(const float nb[6], double g[3])
 SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3],
                              voxel_record *rec)
 {
-    rec->colour = c->class_colour[cls];
+    rec->colour = c->pass.class_colour[cls];
     /* sharp normals are remade after the pass (sharpen_worker) */
-    rec->normal = c->sharp ? 0 : normal_of(c, g);
+    rec->normal = c->pass.sharp ? 0 : normal_of(c, g);
 }
 
 /* Store record rec of row voxel x as the slice's record count, and mark
@@ -388,9 +390,9 @@ SW_INLINE uint32_t record_emit(uint8_t *restrict out, uint32_t count, voxel_form
    class is above the minimum opacity. */
 SW_INLINE int class_may_show(const classified *c, uint32_t cls, const uint32_t pos[3])
 {
-    if (c->by_range)
+    if (c->pass.by_range)
         return near_visible(c, pos);
-    return c->class_alpha[cls] > c->min_opacity;
+    return c->class_alpha[cls] > c->pass.min_opacity;
 }
 
 /* The record of a voxel that class_may_show let through, from its
@@ -639,7 +641,7 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
 SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
                             int32_t e, uint16_t *code)
 {
-    return ramped_code(c, alpha, alpha_code, c->ramp_by_s[s4 < e ? s4 : e], code);
+    return ramped_code(c, alpha, alpha_code, c->pass.ramp_by_s[s4 < e ? s4 : e], code);
 }
 
 #define PLATEAU_HIDDEN 0xffffu /* above every code */
@@ -657,16 +659,16 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
 {
     const uint32_t nx = c->dims[0], x1 = nx - 1;
     const voxel_format format = c->format;
-    const uint8_t *const candidate = c->candidate;
-    const int32_t least = (int32_t)c->class_lo;
-    const double z4 = 4.0 * c->gradient_zero_sq;
+    const uint8_t *const candidate = c->pass.candidate;
+    const int32_t least = (int32_t)c->pass.class_lo;
+    const double z4 = 4.0 * c->pass.gradient_zero_sq;
     /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
     const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
-    const int32_t K = (int32_t)c->clear_below;
-    const int complete = !c->by_range && c->ramp_complete;
-    const int32_t entries = (int32_t)c->ramp_entries;
-    const uint16_t *const plateau = c->plateau_code;
-    const uint8_t *const on_plateau = c->on_plateau;
+    const int32_t K = (int32_t)c->pass.clear_below;
+    const int complete = !c->pass.by_range && c->pass.ramp_complete;
+    const int32_t entries = (int32_t)c->pass.ramp_entries;
+    const uint16_t *const plateau = c->pass.plateau_code;
+    const uint8_t *const on_plateau = c->pass.on_plateau;
     /* the row's scratch: 4 m2, then the three differences */
     int32_t *sq8 = (int32_t *)(void *)scratch;
     int16_t *const d[3] = {(int16_t *)(sq8 + nx), (int16_t *)(sq8 + nx) + nx,
@@ -680,7 +682,7 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
             const uint32_t shift = xb & 63;
             const size_t w = xb >> 6;
             uint64_t bits = near[w] >> shift;
-            if (shift != 0 && w + 1 < c->row_words)
+            if (shift != 0 && w + 1 < c->scratch.row_words)
                 bits |= near[w + 1] << (64 - shift);
             mask &= bits;
         }
@@ -699,9 +701,10 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
                 if (code == PLATEAU_HIDDEN)
                     continue;
                 rec.code = code;
-            } else if (complete ? !opacity_code8(c, c->class_alpha[cls], c->class_code[cls],
-                                                 sq8[x], entries, &rec.code)
-                                : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
+            } else if (complete
+                           ? !opacity_code8(c, c->class_alpha[cls], c->pass.class_code[cls],
+                                            sq8[x], entries, &rec.code)
+                           : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
                 continue;
             }
             /* interior_gradient's, exactly: half an integer difference */
@@ -740,23 +743,23 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const void *const slice_after = z + 1 < nz ? win[2] : win[1];
     const double scale_y = y > 0 && y + 1 < ny ? 0.5 : 1.0;
     const double scale_z = z > 0 && z + 1 < nz ? 0.5 : 1.0;
-    const int by_range = c->by_range;
+    const int by_range = c->pass.by_range;
     const int squares = row_inside && grad->count > 0;
-    const uint8_t *const candidate = c->candidate;
+    const uint8_t *const candidate = c->pass.candidate;
     const uint64_t *const near =
-        by_range ? c->near + ((size_t)z * ny + y) * c->row_words : NULL;
-    uint64_t *const row_bits = bits + (size_t)y * c->row_words;
-    const int32_t least = (int32_t)c->class_lo; /* direct types: class = value - least */
+        by_range ? c->pass.near + ((size_t)z * ny + y) * c->scratch.row_words : NULL;
+    uint64_t *const row_bits = bits + (size_t)y * c->scratch.row_words;
+    const int32_t least = (int32_t)c->pass.class_lo; /* direct types: class = value - least */
     /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
        each lane holds the class once signed types have their top bit
        flipped (class = value - the type's least); see the loop */
     const int wide = t == SW_UINT16 || t == SW_INT16;
-    const int skip_runs = direct && c->clear_below != 0;
+    const int skip_runs = direct && c->pass.clear_below != 0;
     const uint32_t lanes = wide ? 4 : 8;
     const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
     const uint64_t top = ones << (wide ? 15 : 7);
     const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
-    const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->clear_below) * ones;
+    const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->pass.clear_below) * ones;
     const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
     double *sq = job->squares + (size_t)thread * 2 * nx;
     uint32_t x, sq_from = nx; /* squares are known for x >= sq_from */
@@ -878,13 +881,13 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
     const uint32_t nx = c->dims[0], ny = c->dims[1];
     const voxel_format format = c->format;
     uint8_t *out = arena_room(job, thread, (size_t)nx * ny * voxel_bytes(format));
-    uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
+    uint64_t *bits = c->scratch.bits + (size_t)z * ny * c->scratch.row_words;
     uint32_t y, count = 0;
     if (out == NULL) {
         job->failed = 1;
         return;
     }
-    memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
+    memset(bits, 0, (size_t)ny * c->scratch.row_words * sizeof(uint64_t));
 
     for (y = 0; y < ny; y++) {
         switch (t) {
@@ -940,14 +943,14 @@ static void classify_worker(void *arg, unsigned thread)
     const size_t slice = (size_t)nx * ny;
     /* 8- and 16-bit integers are read where they are; other types are
        converted a slice at a time into a window of three */
-    const sw_scalar_type t = c->class_direct ? job->vol->desc.type : SW_FLOAT32;
+    const sw_scalar_type t = c->pass.class_direct ? job->vol->desc.type : SW_FLOAT32;
     const size_t bytes = sw_scalar_size(job->vol->desc.type);
     float *buf = job->window != NULL ? job->window + (size_t)thread * 3 * slice : NULL;
     uint32_t z0;
 
     while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz) {
         uint32_t z1 = z0 + CLASSIFY_BLOCK < nz ? z0 + CLASSIFY_BLOCK : nz, z;
-        if (c->class_direct) {
+        if (c->pass.class_direct) {
             const uint8_t *base = (const uint8_t *)job->vol->samples;
             for (z = z0; z < z1 && !job->failed; z++) {
                 /* slices outside the volume are never read (z tests) */
@@ -1020,14 +1023,14 @@ typedef struct sharpen_job {
 SW_INLINE void sharpen_slice(sharpen_job *job, uint32_t z, sw_scalar_type t)
 {
     const classified *c = job->c;
-    const void *samples = c->vol->samples;
+    const void *samples = c->pass.vol->samples;
     const uint32_t ny = c->dims[1];
     size_t r = job->first[z];
     uint32_t y;
     for (y = 0; y < ny; y++) {
-        const uint64_t *row = c->bits + ((size_t)z * ny + y) * c->row_words;
+        const uint64_t *row = c->scratch.bits + ((size_t)z * ny + y) * c->scratch.row_words;
         size_t w;
-        for (w = 0; w < c->row_words; w++) {
+        for (w = 0; w < c->scratch.row_words; w++) {
             uint64_t bits = row[w];
             while (bits != 0) {
                 const uint32_t pos[3] = {(uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits),
@@ -1053,7 +1056,7 @@ static void sharpen_worker(void *arg, unsigned thread)
     (void)thread;
     while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
         for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
-            switch (job->c->vol->desc.type) {
+            switch (job->c->pass.vol->desc.type) {
             case SW_UINT8:
                 sharpen_slice(job, z, SW_UINT8);
                 break;
@@ -1123,16 +1126,16 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
 SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
                              uint32_t *out)
 {
-    const int32_t least = (int32_t)c->class_lo;
+    const int32_t least = (int32_t)c->pass.class_lo;
     size_t i;
     for (i = 0; i < n; i++)
-        out[i] = (uint32_t)(sample_int(c->vol->samples, first + i, t) - least);
+        out[i] = (uint32_t)(sample_int(c->pass.vol->samples, first + i, t) - least);
 }
 
 static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
 {
     size_t i;
-    switch (c->vol->desc.type) {
+    switch (c->pass.vol->desc.type) {
     case SW_UINT8:
         classes_typed(c, first, n, SW_UINT8, out);
         return;
@@ -1152,7 +1155,7 @@ static void classes_of(const classified *c, size_t first, size_t n, uint32_t *ou
         break;
     }
     for (i = 0; i < n; i++)
-        out[i] = class_of(c, (float)volume_value(c->vol, first + i));
+        out[i] = class_of(c, (float)volume_value(c->pass.vol, first + i));
 }
 
 /* out[x] = the least (most, when most) of r[0][x] .. r[4][x], the five
@@ -1221,8 +1224,8 @@ static sw_status classify_near_bits(sw_context *ctx, classified *c)
     uint32_t x, y, z;
     sw_status st = SW_OK;
 
-    c->near = ctx_calloc_array(ctx, c->row_words * ny * nz, sizeof(uint64_t));
-    if (!cls || !padded || !xlo || !xhi || !lo || !hi || !zlo || !zhi || !c->near) {
+    c->pass.near = ctx_calloc_array(ctx, c->scratch.row_words * ny * nz, sizeof(uint64_t));
+    if (!cls || !padded || !xlo || !xhi || !lo || !hi || !zlo || !zhi || !c->pass.near) {
         st = ctx_fail_nomem(ctx, "pre-integration's neighbourhoods", ring * slice * 4);
         goto done;
     }
@@ -1257,7 +1260,7 @@ static sw_status classify_near_bits(sw_context *ctx, classified *c)
             const uint32_t zc = z - NEAR_REACH;
             for (y = 0; y < ny; y++) {
                 const uint16_t *r[5];
-                uint64_t *bits = c->near + ((size_t)zc * ny + y) * c->row_words;
+                uint64_t *bits = c->pass.near + ((size_t)zc * ny + y) * c->scratch.row_words;
                 int d;
                 for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
                     int64_t j = (int64_t)zc + d;
@@ -1269,7 +1272,7 @@ static sw_status classify_near_bits(sw_context *ctx, classified *c)
                     r[d] = hi + (size_t)(r[d] - lo);
                 min5_rows(r, nx, 1, zhi);
                 for (x = 0; x < nx; x++)
-                    if (c->visible_before[zhi[x] + 1] > c->visible_before[zlo[x]])
+                    if (c->pass.visible_before[zhi[x] + 1] > c->pass.visible_before[zlo[x]])
                         bits[x >> 6] |= (uint64_t)1 << (x & 63);
             }
         }
@@ -1298,9 +1301,9 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
     size_t n = g->count, k, s;
     double x, sq;
 
-    c->ramp_entries = 0.0;
-    c->ramp_complete = 0;
-    c->ramp_flat_sq = INFINITY;
+    c->pass.ramp_entries = 0.0;
+    c->pass.ramp_complete = 0;
+    c->pass.ramp_flat_sq = INFINITY;
     if (n == 0)
         return SW_OK;
     /* flat from point k on, where every later point has the last value:
@@ -1309,7 +1312,7 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
     while (k > 0 && g->points[k - 1].y[0] == g->points[n - 1].y[0])
         k--;
     x = g->points[k].x;
-    c->ramp_flat = g->points[n - 1].y[0];
+    c->pass.ramp_flat = g->points[n - 1].y[0];
     /* the least square whose root reaches x (sqrt rounds monotonically,
        so the squares at or above it are exactly those) */
     sq = 0.0;
@@ -1320,8 +1323,8 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
         while (sqrt(sq) < x)
             sq = nextafter(sq, INFINITY);
     }
-    c->ramp_flat_sq = sq;
-    if (!c->class_direct)
+    c->pass.ramp_flat_sq = sq;
+    if (!c->pass.class_direct)
         return SW_OK; /* float data: squares of any value */
     /* 4 m^2 is an integer s for 8- and 16-bit data: central differences
        are halves of integers, one-sided ones integers */
@@ -1330,14 +1333,14 @@ static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_cu
         return SW_OK;
     /* one entry more, the flat value, when the table reaches it: every s
        at or past s is at or past the flat part's square */
-    c->ramp_by_s = ctx_alloc_array(ctx, s + 1, sizeof(double));
-    if (c->ramp_by_s == NULL)
+    c->pass.ramp_by_s = ctx_alloc_array(ctx, s + 1, sizeof(double));
+    if (c->pass.ramp_by_s == NULL)
         return SW_ERR_NOMEM;
-    c->ramp_entries = (double)s;
-    c->ramp_complete = 4.0 * sq < RAMP_TABLE_MAX;
+    c->pass.ramp_entries = (double)s;
+    c->pass.ramp_complete = 4.0 * sq < RAMP_TABLE_MAX;
     for (k = 0; k < s; k++)
-        c->ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
-    c->ramp_by_s[s] = c->ramp_flat;
+        c->pass.ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
+    c->pass.ramp_by_s[s] = c->pass.ramp_flat;
     return SW_OK;
 }
 
@@ -1358,27 +1361,28 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
     for (k = 0; k < 3; k++)
-        c->inv_spacing[k] = 1.0 / c->spacing[k];
-    c->vol = vol;
-    c->tf = tf;
-    c->min_opacity = opts->min_opacity;
-    c->by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
-    c->sharp = opts->normals == SW_NORMALS_SHARP;
+        c->pass.inv_spacing[k] = 1.0 / c->spacing[k];
+    c->pass.vol = vol;
+    c->pass.tf = tf;
+    c->pass.min_opacity = opts->min_opacity;
+    c->pass.by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
+    c->pass.sharp = opts->normals == SW_NORMALS_SHARP;
     c->isa = cpu_resolve(opts->isa);
     class_mapping(vol, c);
-    c->row_words = ((size_t)c->dims[0] + 63) / 64;
-    words = c->row_words * c->dims[1] * c->dims[2];
+    c->scratch.row_words = ((size_t)c->dims[0] + 63) / 64;
+    words = c->scratch.row_words * c->dims[1] * c->dims[2];
 
     c->class_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
     c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
-    c->bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
-    if (!c->class_rgb || !c->class_alpha || !c->bits) {
+    c->scratch.bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    if (!c->class_rgb || !c->class_alpha || !c->scratch.bits) {
         classify_free(ctx, c);
         return ctx_fail_nomem(ctx, "the classified volume", words * 8);
     }
     for (k = 0; k < c->nclasses; k++) {
         double rgba[4];
-        double value = c->class_scale > 0.0 ? c->class_lo + k / c->class_scale : c->class_lo;
+        double value = c->pass.class_scale > 0.0 ? c->pass.class_lo + k / c->pass.class_scale
+                                                 : c->pass.class_lo;
         sw_transfer_eval(tf, value, rgba);
         c->class_rgb[3 * k + 0] = (float)rgba[0];
         c->class_rgb[3 * k + 1] = (float)rgba[1];
@@ -1386,11 +1390,11 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         c->class_alpha[k] = rgba[3];
     }
 
-    c->smallest_opacity = base_opacity(c, tf, opts->min_opacity);
+    c->pass.smallest_opacity = base_opacity(c, tf, opts->min_opacity);
     /* the ramp is 0 up to the last of its leading zero points */
-    c->gradient_zero_sq = -1.0;
+    c->pass.gradient_zero_sq = -1.0;
     for (k = 0; k < tf->gradient.count && tf->gradient.points[k].y[0] == 0.0; k++)
-        c->gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
+        c->pass.gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
     if (classify_ramp_table(ctx, c, &tf->gradient) != SW_OK) {
         classify_free(ctx, c);
         return ctx_fail_nomem(ctx, "the gradient ramp's table", RAMP_TABLE_MAX * 8);
@@ -1398,7 +1402,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
     min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);
-    st = ruler_build(ctx, &c->ruler, c->smallest_opacity, min_transparency,
+    st = ruler_build(ctx, &c->ruler, c->pass.smallest_opacity, min_transparency,
                      RULER_DEFAULT_PRECISION);
     if (st == SW_OK)
         st = classify_build_codes(ctx, c);
@@ -1407,7 +1411,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         st = classify_build_palette(ctx, c,
                                     opts->composite == SW_COMPOSITE_COLOR_RULER ||
                                         opts->composite == SW_COMPOSITE_PREINTEGRATED);
-    if (st == SW_OK && c->by_range)
+    if (st == SW_OK && c->pass.by_range)
         st = classify_near_bits(ctx, c);
     if (st != SW_OK) {
         classify_free(ctx, c);
@@ -1421,7 +1425,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
     job.c = c;
     job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
     /* only types read as float need a window of converted slices */
-    job.window = c->class_direct
+    job.window = c->pass.class_direct
                      ? NULL
                      : ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
     job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(record_arena), &arena_raw);
@@ -1439,7 +1443,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         job.chunk_bytes = (chunk + 15) & ~(size_t)15;
     }
     job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * 2 * sizeof(double));
-    if (!job.slices || (!c->class_direct && !job.window) || !job.arena || !job.squares) {
+    if (!job.slices || (!c->pass.class_direct && !job.window) || !job.arena || !job.squares) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
         goto done;
     }
@@ -1457,8 +1461,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
        (gathered by the threads, each slice at the count before it) */
     for (z = 0; z < c->dims[2]; z++)
         total += job.slices[z].count;
-    c->records = ctx_alloc_array(ctx, total ? total : 1, voxel_bytes(c->format));
-    if (c->records == NULL) {
+    c->scratch.records = ctx_alloc_array(ctx, total ? total : 1, voxel_bytes(c->format));
+    if (c->scratch.records == NULL) {
         st = ctx_fail_nomem(ctx, "the classified voxels", total * voxel_bytes(c->format));
         goto done;
     }
@@ -1470,7 +1474,7 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
             st = ctx_fail_nomem(ctx, "the slices' offsets", c->dims[2] * sizeof(*g.first));
             goto done;
         }
-        g.records = c->records;
+        g.records = c->scratch.records;
         g.bytes = voxel_bytes(c->format);
         g.nz = c->dims[2];
         g.next.next = 0;
@@ -1483,11 +1487,11 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
             parallel_pool_run(pool, gather_worker, &g);
         else
             gather_worker(&g, 0);
-        if (c->sharp) {
+        if (c->pass.sharp) {
             sharpen_job sj;
             sj.c = c;
             sj.first = g.first;
-            sj.records = c->records;
+            sj.records = c->scratch.records;
             sj.next.next = 0;
             if (pool != NULL)
                 parallel_pool_run(pool, sharpen_worker, &sj);
@@ -1524,18 +1528,18 @@ static sw_status classify_plateau(sw_context *ctx, classified *c)
 {
     uint32_t k, j, best = 0, most = 0;
     int32_t s;
-    ctx_free(ctx, c->plateau_code);
-    ctx_free(ctx, c->on_plateau);
-    c->plateau_code = NULL;
-    c->on_plateau = NULL;
-    if (!c->ramp_complete || c->by_range || c->nclasses > 256)
+    ctx_free(ctx, c->pass.plateau_code);
+    ctx_free(ctx, c->pass.on_plateau);
+    c->pass.plateau_code = NULL;
+    c->pass.on_plateau = NULL;
+    if (!c->pass.ramp_complete || c->pass.by_range || c->nclasses > 256)
         return SW_OK;
     for (k = 0; k < c->nclasses; k++) {
         uint32_t n = 0;
-        if (!c->candidate[k])
+        if (!c->pass.candidate[k])
             continue;
         for (j = 0; j < c->nclasses; j++)
-            n += c->candidate[j] && c->class_alpha[j] == c->class_alpha[k];
+            n += c->pass.candidate[j] && c->class_alpha[j] == c->class_alpha[k];
         if (n > most) {
             most = n;
             best = k;
@@ -1543,18 +1547,21 @@ static sw_status classify_plateau(sw_context *ctx, classified *c)
     }
     if (most < 2)
         return SW_OK;
-    c->plateau_code = ctx_alloc_array(ctx, (size_t)c->ramp_entries + 1, sizeof(uint16_t));
-    c->on_plateau = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->plateau_code == NULL || c->on_plateau == NULL)
-        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->ramp_entries * 2);
+    c->pass.plateau_code =
+        ctx_alloc_array(ctx, (size_t)c->pass.ramp_entries + 1, sizeof(uint16_t));
+    c->pass.on_plateau = ctx_alloc_array(ctx, c->nclasses, 1);
+    if (c->pass.plateau_code == NULL || c->pass.on_plateau == NULL)
+        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->pass.ramp_entries * 2);
     for (k = 0; k < c->nclasses; k++)
-        c->on_plateau[k] = c->candidate[k] && c->class_alpha[k] == c->class_alpha[best];
-    for (s = 0; s <= (int32_t)c->ramp_entries; s++) {
+        c->pass.on_plateau[k] =
+            c->pass.candidate[k] && c->class_alpha[k] == c->class_alpha[best];
+    for (s = 0; s <= (int32_t)c->pass.ramp_entries; s++) {
         uint16_t code;
-        c->plateau_code[s] = opacity_code8(c, c->class_alpha[best], c->class_code[best], s,
-                                           (int32_t)c->ramp_entries, &code)
-                                 ? code
-                                 : (uint16_t)PLATEAU_HIDDEN;
+        c->pass.plateau_code[s] =
+            opacity_code8(c, c->class_alpha[best], c->pass.class_code[best], s,
+                          (int32_t)c->pass.ramp_entries, &code)
+                ? code
+                : (uint16_t)PLATEAU_HIDDEN;
     }
     return SW_OK;
 }
@@ -1570,14 +1577,14 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
     const uint32_t L = c->ruler.length;
     uint32_t code, s;
 
-    ctx_free(ctx, c->step_code);
-    ctx_free(ctx, c->depth_steps);
-    c->step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
-    c->depth_steps = ctx_alloc_array(ctx, CLASSIFY_DEPTH_CELLS + 1, sizeof(double));
-    if (c->step_code == NULL || c->depth_steps == NULL)
+    ctx_free(ctx, c->pass.step_code);
+    ctx_free(ctx, c->pass.depth_steps);
+    c->pass.step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
+    c->pass.depth_steps = ctx_alloc_array(ctx, CLASSIFY_DEPTH_CELLS + 1, sizeof(double));
+    if (c->pass.step_code == NULL || c->pass.depth_steps == NULL)
         return ctx_fail_nomem(ctx, "the step codes", ((size_t)L + 1) * sizeof(uint16_t));
     for (code = 0; code <= CLASSIFY_DEPTH_CELLS; code++)
-        c->depth_steps[code] =
+        c->pass.depth_steps[code] =
             code < CLASSIFY_DEPTH_CELLS
                 ? -log1p(-(double)code / CLASSIFY_DEPTH_CELLS) / c->ruler.mark
                 : (double)L; /* a = 1, never interpolated to: the top is below */
@@ -1602,44 +1609,45 @@ sw_status classify_build_codes(sw_context *ctx, classified *c)
             code++;
         if (code + 1 < VOXEL_CODES && c->code_step[code] < s &&
             (uint32_t)c->code_step[code + 1] - s < s - (uint32_t)c->code_step[code])
-            c->step_code[s] = (uint16_t)(code + 1);
+            c->pass.step_code[s] = (uint16_t)(code + 1);
         else
-            c->step_code[s] = (uint16_t)code;
+            c->pass.step_code[s] = (uint16_t)code;
     }
     /* each class at its own opacity (most visible voxels: no gradient
        ramp, or the ramp at 1) */
-    ctx_free(ctx, c->class_code);
-    c->class_code = ctx_calloc_array(ctx, c->nclasses, sizeof(uint16_t));
-    if (c->class_code == NULL)
+    ctx_free(ctx, c->pass.class_code);
+    c->pass.class_code = ctx_calloc_array(ctx, c->nclasses, sizeof(uint16_t));
+    if (c->pass.class_code == NULL)
         return ctx_fail_nomem(ctx, "the step codes", (size_t)c->nclasses * 2);
     for (s = 0; s < c->nclasses; s++)
-        if (c->class_alpha[s] > c->min_opacity)
-            c->class_code[s] = classify_code(c, c->class_alpha[s]);
+        if (c->class_alpha[s] > c->pass.min_opacity)
+            c->pass.class_code[s] = classify_code(c, c->class_alpha[s]);
     /* which classes can be visible: one byte, not a double compared */
-    ctx_free(ctx, c->candidate);
-    c->candidate = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->candidate == NULL)
+    ctx_free(ctx, c->pass.candidate);
+    c->pass.candidate = ctx_alloc_array(ctx, c->nclasses, 1);
+    if (c->pass.candidate == NULL)
         return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
     for (s = 0; s < c->nclasses; s++)
-        c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
+        c->pass.candidate[s] = c->pass.by_range || c->class_alpha[s] > c->pass.min_opacity;
     /* 8- and 16-bit integers (class = value - the type's least): the
        least candidate class, at most a lane's top bit (classify_row's word
        test needs it) */
-    c->clear_below = 0;
-    if (c->class_direct) {
+    c->pass.clear_below = 0;
+    if (c->pass.class_direct) {
         const uint32_t cap = c->nclasses == 256 ? 128u : 32768u;
-        while (c->clear_below < cap && !c->candidate[c->clear_below])
-            c->clear_below++;
+        while (c->pass.clear_below < cap && !c->pass.candidate[c->pass.clear_below])
+            c->pass.clear_below++;
     }
-    if (c->by_range) {
-        ctx_free(ctx, c->visible_before);
-        c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));
-        if (c->visible_before == NULL)
+    if (c->pass.by_range) {
+        ctx_free(ctx, c->pass.visible_before);
+        c->pass.visible_before =
+            ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));
+        if (c->pass.visible_before == NULL)
             return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses * 4);
-        c->visible_before[0] = 0;
+        c->pass.visible_before[0] = 0;
         for (s = 0; s < c->nclasses; s++)
-            c->visible_before[s + 1] =
-                c->visible_before[s] + (c->class_alpha[s] > c->min_opacity);
+            c->pass.visible_before[s + 1] =
+                c->pass.visible_before[s] + (c->class_alpha[s] > c->pass.min_opacity);
     }
     return classify_plateau(ctx, c);
 }
@@ -1649,12 +1657,12 @@ sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
     uint32_t k, n = 0;
     const float *prev = NULL;
 
-    c->class_colour = ctx_calloc_array(ctx, c->nclasses, sizeof(uint32_t));
-    if (c->class_colour == NULL)
+    c->pass.class_colour = ctx_calloc_array(ctx, c->nclasses, sizeof(uint32_t));
+    if (c->pass.class_colour == NULL)
         return ctx_fail_nomem(ctx, "the palette", (size_t)c->nclasses * 4);
     if (by_class) {
         for (k = 0; k < c->nclasses; k++)
-            c->class_colour[k] = k;
+            c->pass.class_colour[k] = k;
         c->palette_rgb = c->class_rgb;
         c->palette_is_classes = 1;
         c->npalette = c->nclasses;
@@ -1668,14 +1676,14 @@ sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
            costs an entry) */
         for (k = 0; k < c->nclasses; k++) {
             const float *rgb = c->class_rgb + 3 * (size_t)k;
-            if (!(c->class_alpha[k] > c->min_opacity))
+            if (!(c->class_alpha[k] > c->pass.min_opacity))
                 continue;
             if (prev == NULL || memcmp(prev, rgb, 3 * sizeof(float)) != 0) {
                 memcpy(c->palette_rgb + 3 * (size_t)n, rgb, 3 * sizeof(float));
                 prev = rgb;
                 n++;
             }
-            c->class_colour[k] = n - 1;
+            c->pass.class_colour[k] = n - 1;
         }
         if (n == 0) { /* nothing visible: one black entry */
             memset(c->palette_rgb, 0, 3 * sizeof(float));
@@ -1693,23 +1701,23 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxe
 {
     size_t i = ((size_t)z * c->dims[1] + y) * c->dims[0] + x;
 
-    if (c->values != NULL) {
+    if (c->scratch.values != NULL) {
         /* dense arrays (label volumes) */
-        float a = c->alpha[i];
+        float a = c->scratch.alpha[i];
         double g[3];
         if (a <= 0.0f)
             return 0;
         gradient_at(c, x, y, z, g);
-        out->normal = c->normal != NULL ? c->normal[i] : normal_of(c, g);
+        out->normal = c->scratch.normal != NULL ? c->scratch.normal[i] : normal_of(c, g);
         out->code = classify_code(c, a);
-        out->colour = c->class_colour[class_of(c, c->values[i])];
+        out->colour = c->pass.class_colour[class_of(c, c->scratch.values[i])];
         return 1;
     }
     /* the slow path, from the volume itself: the same arithmetic as the
        streaming pass, for the reference encoder and the tests */
     {
         const uint32_t pos[3] = {x, y, z};
-        const sw_volume *vol = c->vol;
+        const sw_volume *vol = c->pass.vol;
         const size_t sx = 1, sy = c->dims[0], sz = (size_t)c->dims[0] * c->dims[1];
         float nb[6] = {0, 0, 0, 0, 0, 0};
         if (x > 0)
@@ -1725,9 +1733,10 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxe
         if (z + 1 < c->dims[2])
             nb[5] = (float)volume_value(vol, i + sz);
         const float value = (float)volume_value(vol, i);
-        if (!classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out))
+        if (!classify_from(c, &c->pass.tf->gradient, class_of(c, value), value, nb, pos, 0, 0,
+                           out))
             return 0;
-        if (c->sharp) {
+        if (c->pass.sharp) {
             double g[3];
             sharp_gradient(vol, pos, g);
             out->normal = normal_of(c, g);
@@ -1738,21 +1747,21 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxe
 
 void classify_release_dense(sw_context *ctx, classified *c)
 {
-    ctx_free(ctx, c->values);
-    ctx_free(ctx, c->alpha);
-    ctx_free(ctx, c->normal);
-    ctx_free(ctx, c->records);
-    c->values = NULL;
-    c->alpha = NULL;
-    c->normal = NULL;
-    c->records = NULL;
-    c->shape = NULL;
+    ctx_free(ctx, c->scratch.values);
+    ctx_free(ctx, c->scratch.alpha);
+    ctx_free(ctx, c->scratch.normal);
+    ctx_free(ctx, c->scratch.records);
+    c->scratch.values = NULL;
+    c->scratch.alpha = NULL;
+    c->scratch.normal = NULL;
+    c->scratch.records = NULL;
+    c->scratch.shape = NULL;
 }
 
 void classify_release_bits(sw_context *ctx, classified *c)
 {
-    ctx_free(ctx, c->bits);
-    c->bits = NULL;
+    ctx_free(ctx, c->scratch.bits);
+    c->scratch.bits = NULL;
 }
 
 void classify_free(sw_context *ctx, classified *c)
@@ -1761,30 +1770,30 @@ void classify_free(sw_context *ctx, classified *c)
     classify_release_bits(ctx, c);
     ctx_free(ctx, c->class_rgb);
     ctx_free(ctx, c->class_alpha);
-    ctx_free(ctx, c->step_code);
-    ctx_free(ctx, c->depth_steps);
-    ctx_free(ctx, c->class_code);
-    ctx_free(ctx, c->candidate);
-    ctx_free(ctx, c->plateau_code);
-    ctx_free(ctx, c->on_plateau);
-    ctx_free(ctx, c->visible_before);
-    ctx_free(ctx, c->near);
-    ctx_free(ctx, c->class_colour);
-    ctx_free(ctx, c->ramp_by_s);
+    ctx_free(ctx, c->pass.step_code);
+    ctx_free(ctx, c->pass.depth_steps);
+    ctx_free(ctx, c->pass.class_code);
+    ctx_free(ctx, c->pass.candidate);
+    ctx_free(ctx, c->pass.plateau_code);
+    ctx_free(ctx, c->pass.on_plateau);
+    ctx_free(ctx, c->pass.visible_before);
+    ctx_free(ctx, c->pass.near);
+    ctx_free(ctx, c->pass.class_colour);
+    ctx_free(ctx, c->pass.ramp_by_s);
     if (!c->palette_is_classes)
         ctx_free(ctx, c->palette_rgb);
     ruler_free(ctx, &c->ruler);
     c->class_rgb = NULL;
     c->class_alpha = NULL;
-    c->step_code = NULL;
-    c->depth_steps = NULL;
-    c->class_code = NULL;
-    c->candidate = NULL;
-    c->plateau_code = NULL;
-    c->on_plateau = NULL;
-    c->visible_before = NULL;
-    c->near = NULL;
-    c->class_colour = NULL;
-    c->ramp_by_s = NULL;
+    c->pass.step_code = NULL;
+    c->pass.depth_steps = NULL;
+    c->pass.class_code = NULL;
+    c->pass.candidate = NULL;
+    c->pass.plateau_code = NULL;
+    c->pass.on_plateau = NULL;
+    c->pass.visible_before = NULL;
+    c->pass.near = NULL;
+    c->pass.class_colour = NULL;
+    c->pass.ramp_by_s = NULL;
     c->palette_rgb = NULL;
 }

@@ -108,38 +108,27 @@ static inline void voxel_copy(void *dst, size_t di, const void *src, size_t si, 
     }
 }
 
-typedef struct classified {
-    uint32_t dims[3];
-    double spacing[3];
+/*
+ * What only classification reads: the inputs and tables of the per-voxel
+ * loop (classify_stream.c) and of its slow path (classify_voxel), which
+ * the encoders call while they are made; nothing reads them once the
+ * encodings exist.
+ */
+typedef struct classify_pass {
     double inv_spacing[3]; /* 1 / spacing: normals multiply        */
-    /* The class table: the transfer function at quantised data values.
-       Integer types of 16 bits or fewer map one value to one class. */
-    uint32_t nclasses;
+    /* The class table's mapping: integer types of 16 bits or fewer map
+       one value to one class. */
     double class_lo, class_scale; /* class = round((value - lo) * scale) */
     int class_direct;             /* 8/16-bit integers: class = value - lo */
-    float *class_rgb;             /* 3 * nclasses                        */
-    double *class_alpha;          /* nclasses                            */
-    ruler ruler;
-    double smallest_opacity; /* the ruler's base opacity O1         */
-    /* The palette: the distinct base colours of the classes that can be
-       visible, and each class's row (the class table itself when the
-       colour ruler, which needs classes, may run). */
-    float *palette_rgb; /* 3 * npalette                        */
-    uint32_t npalette;
-    uint32_t *class_colour;          /* nclasses: class -> palette row      */
-    int palette_is_classes;          /* palette_rgb is class_rgb            */
-    voxel_format format;             /* how records are stored              */
-    uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
-    float code_ticks[VOXEL_CODES];   /* the same in ticks, as float (2^
-                                        RULER_FRAC_BITS to a mark: exact),
-                                        as the compositor counts them    */
-    uint16_t *step_code;             /* step 0 .. L -> nearest code         */
-    double *depth_steps;             /* CLASSIFY_DEPTH_CELLS + 1: the ruler
-                                        step, unrounded, at a = i / cells   */
-    uint16_t *class_code;            /* nclasses: the code of each class's
-                                        opacity (0 where it is invisible)   */
-    uint8_t *candidate;              /* nclasses: opacity above the minimum
-                                        (all 1 when by_range)               */
+    double smallest_opacity;      /* the ruler's base opacity O1         */
+    uint32_t *class_colour;       /* nclasses: class -> palette row      */
+    uint16_t *step_code;          /* step 0 .. L -> nearest code         */
+    double *depth_steps;          /* CLASSIFY_DEPTH_CELLS + 1: the ruler
+                                     step, unrounded, at a = i / cells   */
+    uint16_t *class_code;         /* nclasses: the code of each class's
+                                     opacity (0 where it is invisible)   */
+    uint8_t *candidate;           /* nclasses: opacity above the minimum
+                                     (all 1 when by_range)               */
     /* 8-bit data with a complete ramp table (ramp_complete), not by_range:
        the codes of the candidate classes' most common opacity (a transfer
        function's plateau) by 4 m2, up to ramp_entries (past it, the last),
@@ -153,19 +142,41 @@ typedef struct classified {
                              them a word at a time; 0 otherwise  */
     /* Pre-integrated classification: a voxel is stored when a class that
        can be visible lies between the values near it (near: a bit a
-       voxel, as bits; classify.c says why and how near), since a ray
+       voxel, as bits; classify_near.c says why and how near), since a ray
        segment integrates every value it crosses, and where the gradient
        ramp is above 0; the record keeps its class, and the ramp's factor
        where the other paths keep a step code. visible_before[k]: the
        visible classes below k (nclasses + 1 entries). */
     int by_range;
-    int sharp;  /* SW_NORMALS_SHARP (scalar volumes)    */
-    sw_isa isa; /* the streaming pass's (cpu.h)        */
+    int sharp; /* SW_NORMALS_SHARP (scalar volumes)    */
     uint32_t *visible_before;
     uint64_t *near;
-    uint64_t nontransparent;
-    /* Scalar volumes (classify_build): the result of one streaming pass,
-       needed only while encoding. */
+    const sw_volume *vol; /* for the slow path (classify_voxel)  */
+    const sw_transfer *tf;
+    double min_opacity;
+    double gradient_zero_sq; /* the gradient ramp is 0 at magnitudes
+                                whose square is at most this (or -1) */
+    /* The gradient ramp by squared magnitude, for the streaming pass
+       (classify_codes.h, classify_ramp_at): from ramp_flat_sq on it is
+       ramp_flat; below, for 8- and 16-bit data, whose squared magnitudes
+       are quarters of integers s, ramp_by_s[s] for s < ramp_entries (else
+       computed). When the table reaches the flat part (ramp_complete,
+       ramp_entries below RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is
+       ramp_flat too, so that ramp_by_s[min(s, ramp_entries)] is the ramp
+       at any s. */
+    double *ramp_by_s;
+    double ramp_entries;
+    int ramp_complete;
+    double ramp_flat_sq;
+    double ramp_flat;
+} classify_pass;
+
+/*
+ * What the encoders (rle_build.c) take from classification: freed once
+ * the encodings are made (classify_release_dense, classify_release_bits).
+ */
+typedef struct classify_scratch {
+    /* Scalar volumes (classify_build): the result of one streaming pass. */
     uint64_t *bits; /* visibility, memory order: rows of
                        row_words words                     */
     size_t row_words;
@@ -173,23 +184,6 @@ typedef struct classified {
                              stored (voxel_store): the z
                              encoding takes them over            */
     int records_in_place; /* the encoder took them (rle_build.c) */
-    const sw_volume *vol; /* for the slow path (classify_voxel)  */
-    const sw_transfer *tf;
-    double min_opacity;
-    double gradient_zero_sq; /* the gradient ramp is 0 at magnitudes
-                                whose square is at most this (or -1) */
-    /* The gradient ramp by squared magnitude, for the streaming pass
-       (classify.c, ramp_at): from ramp_flat_sq on it is ramp_flat; below,
-       for 8- and 16-bit data, whose squared magnitudes are quarters of
-       integers s, ramp_by_s[s] for s < ramp_entries (else computed). When
-       the table reaches the flat part (ramp_complete, ramp_entries below
-       RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is ramp_flat too, so that
-       ramp_by_s[min(s, ramp_entries)] is the ramp at any s. */
-    double *ramp_by_s;
-    double ramp_entries;
-    int ramp_complete;
-    double ramp_flat_sq;
-    double ramp_flat;
     /* Label volumes (classify_build_labels): dense working arrays. */
     float *values;      /* the samples, as float               */
     float *alpha;       /* voxel opacity, 0 if transparent     */
@@ -198,7 +192,39 @@ typedef struct classified {
     const float *shape; /* the field normals come from: values,
                            or NULL for values (label volumes:
                            alpha, since label ids have no order) */
-    int labels;         /* classes are labels: never interpolate */
+} classify_scratch;
+
+/*
+ * A classified volume. Its top level is what lives as long as the
+ * renderer and is read while rendering (render.c, the compositors, the
+ * encodings' records); scratch goes once the encodings are made, and pass
+ * is classification's own.
+ */
+typedef struct classified {
+    uint32_t dims[3];
+    double spacing[3];
+    /* The class table: the transfer function at quantised data values. */
+    uint32_t nclasses;
+    float *class_rgb;    /* 3 * nclasses                        */
+    double *class_alpha; /* nclasses                            */
+    int labels;          /* classes are labels: never interpolate */
+    ruler ruler;
+    /* The palette: the distinct base colours of the classes that can be
+       visible, and each class's row (the class table itself when the
+       colour ruler, which needs classes, may run). */
+    float *palette_rgb; /* 3 * npalette                        */
+    uint32_t npalette;
+    int palette_is_classes;          /* palette_rgb is class_rgb            */
+    voxel_format format;             /* how records are stored              */
+    uint16_t code_step[VOXEL_CODES]; /* step code -> step, in marks      */
+    float code_ticks[VOXEL_CODES];   /* the same in ticks, as float (2^
+                                        RULER_FRAC_BITS to a mark: exact),
+                                        as the compositor counts them    */
+    sw_isa isa;                      /* the streaming pass's and the
+                                        encoder's (cpu.h)                */
+    uint64_t nontransparent;
+    classify_scratch scratch;
+    classify_pass pass;
 } classified;
 
 /* Classify: class table, per-voxel opacity (transfer function times the
@@ -242,12 +268,13 @@ static inline uint16_t classify_code(const classified *c, double opacity)
     if (opacity > 0.0 && opacity < CLASSIFY_DEPTH_TOP) {
         const double x = opacity * CLASSIFY_DEPTH_CELLS;
         const uint32_t i = (uint32_t)x;
-        const double steps =
-            c->depth_steps[i] + (x - i) * (c->depth_steps[i + 1] - c->depth_steps[i]) + 0.5;
+        const double steps = c->pass.depth_steps[i] +
+                             (x - i) * (c->pass.depth_steps[i + 1] - c->pass.depth_steps[i]) +
+                             0.5;
         uint32_t st = steps < 1.0 ? 1u : (uint32_t)steps;
-        return c->step_code[st < c->ruler.length ? st : c->ruler.length];
+        return c->pass.step_code[st < c->ruler.length ? st : c->ruler.length];
     }
-    return c->step_code[ruler_step(&c->ruler, opacity)];
+    return c->pass.step_code[ruler_step(&c->ruler, opacity)];
 }
 
 /* Free the dense arrays once the encodings are built, and the visibility

@@ -30,19 +30,19 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_
                         sw_scalar_name(vol->desc.type));
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
-    c->inv_spacing[0] = 1.0 / c->spacing[0];
-    c->inv_spacing[1] = 1.0 / c->spacing[1];
-    c->inv_spacing[2] = 1.0 / c->spacing[2];
+    c->pass.inv_spacing[0] = 1.0 / c->spacing[0];
+    c->pass.inv_spacing[1] = 1.0 / c->spacing[1];
+    c->pass.inv_spacing[2] = 1.0 / c->spacing[2];
     c->nclasses = vol->desc.type == SW_UINT8 ? 256u : 65536u;
-    c->class_lo = 0.0;
-    c->class_scale = 1.0;
+    c->pass.class_lo = 0.0;
+    c->pass.class_scale = 1.0;
     c->labels = 1;
 
     c->class_rgb = ctx_calloc_array(ctx, c->nclasses, 3 * sizeof(float));
     c->class_alpha = ctx_calloc_array(ctx, c->nclasses, sizeof(double));
-    c->values = ctx_alloc_array(ctx, n, sizeof(float));
-    c->alpha = ctx_alloc_array(ctx, n, sizeof(float));
-    if (!c->class_rgb || !c->class_alpha || !c->values || !c->alpha) {
+    c->scratch.values = ctx_alloc_array(ctx, n, sizeof(float));
+    c->scratch.alpha = ctx_alloc_array(ctx, n, sizeof(float));
+    if (!c->class_rgb || !c->class_alpha || !c->scratch.values || !c->scratch.alpha) {
         classify_free(ctx, c);
         return ctx_fail_nomem(ctx, "the classified label volume", n * 2 * sizeof(float));
     }
@@ -57,22 +57,22 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_
     }
     for (i = 0; i < n; i++) {
         double v = volume_value(vol, i), a;
-        c->values[i] = (float)v;
+        c->scratch.values[i] = (float)v;
         a = c->class_alpha[(uint32_t)v];
         if (a > opts->min_opacity) {
-            c->alpha[i] = (float)a;
+            c->scratch.alpha[i] = (float)a;
             if (a < smallest)
                 smallest = a;
             kept++;
         } else {
-            c->alpha[i] = 0.0f;
+            c->scratch.alpha[i] = 0.0f;
         }
     }
-    c->shape = c->alpha;
+    c->scratch.shape = c->scratch.alpha;
     c->nontransparent = kept;
     if (kept == 0)
         smallest = opts->min_opacity > 0.0 ? opts->min_opacity : 1.0 / 512;
-    c->smallest_opacity = smallest;
+    c->pass.smallest_opacity = smallest;
     min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);

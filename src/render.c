@@ -370,7 +370,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     t1 = ctx_now_ms();
     /* on demand: z now (x and y are made from it), x and y by the first
        frame along them (ensure_encoding), which needs the bits kept */
-    on_demand = opts->encode_on_demand && r->cls.bits != NULL;
+    on_demand = opts->encode_on_demand && r->cls.scratch.bits != NULL;
     st = rle_encode_axes(ctx, &r->cls, r->rle, on_demand ? 4u : 7u, r->pool, 1);
     if (st != SW_OK) {
         sw_renderer_destroy(r);

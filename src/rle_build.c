@@ -73,7 +73,7 @@ static void stage_bits(void *arg, unsigned thread)
     while ((z = parallel_next(&job->next, 1)) < nz) {
         for (y = 0; y < ny; y++) {
             size_t row = (size_t)z * ny + y;
-            const float *a = c->alpha + row * nx;
+            const float *a = c->scratch.alpha + row * nx;
             uint64_t *w = job->bits + row * job->row_words;
             memset(w, 0, job->row_words * sizeof(*w));
             for (x = 0; x < nx; x++)
@@ -142,7 +142,7 @@ SW_INLINE void stage_z_body(build_job *job)
                     run[nrun++] = (uint16_t)(stop - start);
                     /* the streaming pass has the records in this order
                        already; label volumes classify here */
-                    if (c->records_in_place == 0)
+                    if (c->scratch.records_in_place == 0)
                         for (q = start; q < stop; q++) {
                             voxel_record rec;
                             classify_voxel(c, q, y, z, &rec);
@@ -575,9 +575,10 @@ sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], uns
     /* the streaming classification made the bits; label volumes have
        dense opacities to make them from (and make every encoding at
        once: their opacities do not outlive the renderer's making) */
-    if (c->bits == NULL && c->alpha == NULL)
+    if (c->scratch.bits == NULL && c->scratch.alpha == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "the encodings: the visibility is gone");
-    job.bits = c->bits != NULL ? c->bits : ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    job.bits = c->scratch.bits != NULL ? c->scratch.bits
+                                       : ctx_alloc_array(ctx, words, sizeof(uint64_t));
     if (job.bits == NULL) {
         st = ctx_fail_nomem(ctx, "the visibility bits", words * 8);
         goto done;
@@ -597,17 +598,17 @@ sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], uns
         }
     }
 
-    if (c->bits == NULL)
+    if (c->scratch.bits == NULL)
         run_stage(pool, nthreads, ctx, stage_bits, &job);
 
     if (out[2].voxels == NULL) {
         /* z: count, lay out, fill */
         job.fill = 0;
         run_stage(pool, nthreads, ctx, stage_z, &job);
-        c->records_in_place = c->records != NULL;
+        c->scratch.records_in_place = c->scratch.records != NULL;
         made |= 4u;
         if ((st = layout(ctx, &out[2], job.count_runs[2], job.count_voxels[2], nrows, c->format,
-                         &c->records)) != SW_OK)
+                         &c->scratch.records)) != SW_OK)
             goto done;
         job.fill = 1;
         run_stage(pool, nthreads, ctx, stage_z, &job);
@@ -642,7 +643,7 @@ sw_status rle_encode_axes(sw_context *ctx, classified *c, rle_volume out[3], uns
             st = rle_index_slices(ctx, &out[a]);
 
 done:
-    if (job.bits != c->bits)
+    if (job.bits != c->scratch.bits)
         ctx_free(ctx, job.bits);
     for (a = 0; a < 3; a++) {
         ctx_free(ctx, job.count_voxels[a]);

@@ -368,17 +368,17 @@ static void test_gradient_ramp_table(void **state)
             if (t >= 4)
                 o.composite = SW_COMPOSITE_PREINTEGRATED;
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
-            assert_int_equal(c.by_range, t >= 4);
+            assert_int_equal(c.pass.by_range, t >= 4);
             /* the fast ways are taken: a table for integers, a flat end */
             if (types[t % 4] == SW_FLOAT32) {
-                assert_true(c.ramp_entries == 0.0);
+                assert_true(c.pass.ramp_entries == 0.0);
             } else {
-                assert_true(c.ramp_entries > 0.0);
-                assert_int_equal(c.ramp_entries >= 4.0 * c.ramp_flat_sq,
+                assert_true(c.pass.ramp_entries > 0.0);
+                assert_int_equal(c.pass.ramp_entries >= 4.0 * c.pass.ramp_flat_sq,
                                  ramps[r].tabled_to_flat);
             }
-            assert_true(c.ramp_flat == ramps[r].y[ramps[r].count - 1]);
-            assert_int_equal(c.plateau_code != NULL,
+            assert_true(c.pass.ramp_flat == ramps[r].y[ramps[r].count - 1]);
+            assert_int_equal(c.pass.plateau_code != NULL,
                              types[t % 4] == SW_UINT8 || types[t % 4] == SW_INT8
                                  ? ramps[r].tabled_to_flat && t < 4
                                  : 0);
@@ -442,7 +442,7 @@ static void test_clear_runs_skipped_exactly(void **state)
             assert_int_equal(sw_transfer_add_opacity(tf, K + cases[t].least - 0.5, 0.5), SW_OK);
             sw_render_options_init(&o);
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
-            assert_int_equal(c.clear_below, K < N / 2 ? K : N / 2);
+            assert_int_equal(c.pass.clear_below, K < N / 2 ? K : N / 2);
             assert_encodings_match_reference(&c, 1);
             classify_free(ctx, &c);
             sw_transfer_destroy(tf);
@@ -499,10 +499,10 @@ static void check_codes(const classified *c)
     for (k = 1; k < VOXEL_CODES; k++)
         assert_true(c->code_step[k] >= c->code_step[k - 1]);
     for (s = 1; s <= L; s++) {
-        uint16_t code = c->step_code[s];
+        uint16_t code = c->pass.step_code[s];
         double got = c->code_step[code], err = fabs(got - s) / s;
         assert_true(code >= 1 && code < VOXEL_CODES);
-        assert_true(code == 0 || c->step_code[s - 1] <= code);
+        assert_true(code == 0 || c->pass.step_code[s - 1] <= code);
         if (s < VOXEL_EXACT_CODES || L < VOXEL_CODES)
             assert_int_equal(got, s);
         /* no other code is nearer */
@@ -565,7 +565,7 @@ static void test_interpolated_depths_give_exact_codes(void **state)
         /* spread over (0, 1), denser towards 1 where the steps grow */
         const double a = 1.0 - pow((i + 0.5) / n, 3.0);
         const uint16_t fast = classify_code(&c, a);
-        const uint16_t exact = c.step_code[ruler_step(&c.ruler, a)];
+        const uint16_t exact = c.pass.step_code[ruler_step(&c.ruler, a)];
         if (fast != exact) {
             assert_true(fast + 1 == exact || exact + 1 == fast);
             differ++;
