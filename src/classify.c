@@ -11,13 +11,15 @@
  * base_opacity). Normals are the negated gradient in physical units (each
  * difference divided by the spacing), so they point out of dense material,
  * quantised for the shading table. With SW_NORMALS_SHARP the normals are
- * remade afterwards from eighth-order differences (sharpen_worker).
+ * remade afterwards from eighth-order differences (classify_gradient.c).
  *
  * Scalar volumes are classified in one streaming pass (classify_build):
  * no dense per-voxel arrays, the visible voxels' records in memory order.
  * Label volumes (classify_labels.c) keep dense arrays.
  */
 #include "classify.h"
+
+#include "classify_gradient.h"
 
 #include <math.h>
 #include <string.h>
@@ -70,148 +72,6 @@ static void class_mapping(const sw_volume *vol, classified *c)
     c->pass.class_lo = vol->min;
     c->pass.class_scale =
         vol->max > vol->min ? (FLOAT_CLASSES - 1) / (vol->max - vol->min) : 0.0;
-}
-
-static inline uint32_t class_of(const classified *c, float value)
-{
-    double q = ((double)value - c->pass.class_lo) * c->pass.class_scale + 0.5;
-    if (!(q > 0.0))
-        return 0;
-    if (q >= c->nclasses)
-        return c->nclasses - 1;
-    return (uint32_t)q;
-}
-
-/* Central differences in index space, one-sided at the faces. */
-static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z, double g[3])
-{
-    const size_t nx = c->dims[0], ny = c->dims[1];
-    const size_t stride[3] = {1, nx, nx * ny};
-    const uint32_t pos[3] = {x, y, z};
-    const float *v = (c->scratch.shape != NULL ? c->scratch.shape : c->scratch.values) +
-                     (size_t)z * stride[2] + (size_t)y * nx + x;
-    int a;
-
-    for (a = 0; a < 3; a++) {
-        uint32_t n = c->dims[a];
-        if (n < 2)
-            g[a] = 0.0;
-        else if (pos[a] == 0)
-            g[a] = (double)v[stride[a]] - v[0];
-        else if (pos[a] == n - 1)
-            g[a] = (double)v[0] - v[-(ptrdiff_t)stride[a]];
-        else
-            g[a] = 0.5 * ((double)v[stride[a]] - v[-(ptrdiff_t)stride[a]]);
-    }
-}
-
-/*
- * The gradient of voxel pos in index space by central differences of the
- * highest order up to 8 that the volume holds around it along each axis
- * (SW_NORMALS_SHARP): order 2m, m = min(4, voxels to the nearer face),
- * one-sided at a face as gradient_at. The weights of the differences 1..m
- * voxels apart make the estimate exact on polynomials of degree 2m; here
- * they are times 840, their common denominator, which leaves the gradient's
- * direction (all a normal keeps) as it was and makes them integers, so that
- * on integer samples every product and sum is an exact integer (below
- * 2^53): the gradient does not depend on the order of the operations, and
- * 8- and 16-bit samples are subtracted as integers, one conversion a
- * difference instead of two.
- */
-static const double sharp_weights[4][4] = {
-    {420},               /* order 2: 1/2                      */
-    {560, -70},          /* order 4: 2/3, -1/12               */
-    {630, -126, 14},     /* order 6: 3/4, -3/20, 1/60         */
-    {672, -168, 32, -3}, /* order 8: 4/5, -1/5, 4/105, -1/280 */
-};
-#define SHARP_SCALE 840.0
-
-/* Sample i of 8- or 16-bit integer samples (a volume's or a window
-   slice's), as an integer. */
-SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
-{
-    switch (t) {
-    case SW_UINT8:
-        return ((const uint8_t *)p)[i];
-    case SW_INT8:
-        return ((const int8_t *)p)[i];
-    case SW_UINT16:
-        return ((const uint16_t *)p)[i];
-    default:
-        return ((const int16_t *)p)[i];
-    }
-}
-
-/* Sample hi less sample lo; 8- and 16-bit ones subtracted as integers. */
-SW_INLINE double sample_difference(const void *v, size_t hi, size_t lo, sw_scalar_type t)
-{
-    if (t == SW_UINT8 || t == SW_INT8 || t == SW_UINT16 || t == SW_INT16)
-        return sample_int(v, hi, t) - sample_int(v, lo, t);
-    return volume_sample_as(v, hi, t) - volume_sample_as(v, lo, t);
-}
-
-SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t dims[3],
-                                 const uint32_t pos[3], double g[3])
-{
-    const size_t stride[3] = {1, dims[0], (size_t)dims[0] * dims[1]};
-    const size_t i = (size_t)pos[2] * stride[2] + (size_t)pos[1] * stride[1] + pos[0];
-    int a;
-
-    for (a = 0; a < 3; a++) {
-        const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
-        const size_t s = stride[a];
-#define SW_DIFF(j) sample_difference(v, i + (j)*s, i - (j)*s, t)
-        if (n < 2) {
-            g[a] = 0.0;
-        } else if (room >= 4) {
-            /* most voxels: the full order, unrolled */
-            g[a] = sharp_weights[3][0] * SW_DIFF(1) + sharp_weights[3][1] * SW_DIFF(2) +
-                   sharp_weights[3][2] * SW_DIFF(3) + sharp_weights[3][3] * SW_DIFF(4);
-        } else if (room == 0) {
-            g[a] = SHARP_SCALE * (p == 0 ? sample_difference(v, i + s, i, t)
-                                         : sample_difference(v, i, i - s, t));
-        } else {
-            double sum = 0.0;
-            uint32_t j;
-            for (j = 1; j <= room; j++)
-                sum += sharp_weights[room - 1][j - 1] * SW_DIFF(j);
-            g[a] = sum;
-        }
-#undef SW_DIFF
-    }
-}
-
-/* sharp_gradient_of for the volume's type. */
-static void sharp_gradient(const sw_volume *vol, const uint32_t pos[3], double g[3])
-{
-    const void *v = vol->samples;
-    const uint32_t *dims = vol->desc.dims;
-    switch (vol->desc.type) {
-    case SW_UINT8:
-        sharp_gradient_of(v, SW_UINT8, dims, pos, g);
-        break;
-    case SW_INT8:
-        sharp_gradient_of(v, SW_INT8, dims, pos, g);
-        break;
-    case SW_UINT16:
-        sharp_gradient_of(v, SW_UINT16, dims, pos, g);
-        break;
-    case SW_INT16:
-        sharp_gradient_of(v, SW_INT16, dims, pos, g);
-        break;
-    case SW_UINT32:
-        sharp_gradient_of(v, SW_UINT32, dims, pos, g);
-        break;
-    case SW_INT32:
-        sharp_gradient_of(v, SW_INT32, dims, pos, g);
-        break;
-    case SW_FLOAT32:
-        sharp_gradient_of(v, SW_FLOAT32, dims, pos, g);
-        break;
-    case SW_FLOAT64:
-        sharp_gradient_of(v, SW_FLOAT64, dims, pos, g);
-        break;
-    }
 }
 
 /* Samples [first, first + count) as float, one loop per type: the types
@@ -282,16 +142,6 @@ SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, i
             return c->pass.ramp_flat;
     }
     return gradient_factor(grad, sqrt(m2));
-}
-
-/* The quantised outward normal from an index-space gradient. */
-static inline uint16_t normal_of(const classified *c, const double g[3])
-{
-    double n[3];
-    n[0] = -g[0] * c->pass.inv_spacing[0];
-    n[1] = -g[1] * c->pass.inv_spacing[1];
-    n[2] = -g[2] * c->pass.inv_spacing[2];
-    return shade_encode_normal(n);
 }
 
 /* Pre-integration: whether a visible class lies between the values near
@@ -371,8 +221,8 @@ SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3
                              voxel_record *rec)
 {
     rec->colour = c->pass.class_colour[cls];
-    /* sharp normals are remade after the pass (sharpen_worker) */
-    rec->normal = c->pass.sharp ? 0 : normal_of(c, g);
+    /* sharp normals are remade after the pass (classify_gradient_sharpen) */
+    rec->normal = c->pass.sharp ? 0 : classify_gradient_normal(c, g);
 }
 
 /* Store record rec of row voxel x as the slice's record count, and mark
@@ -465,8 +315,6 @@ SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t 
  * writes its visible voxels' records, in memory order, into the thread's
  * current chunk (the slice's count is known only at its end). The slices'
  * records, gathered one after the other, are the z encoding's voxels. */
-
-#define CLASSIFY_BLOCK 8u
 
 typedef struct slice_out {
     void *records; /* stored (voxel_store), in a chunk  */
@@ -688,7 +536,7 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
         }
         while (mask != 0) {
             const uint32_t x = xb + (uint32_t)__builtin_ctzll(mask);
-            const uint32_t cls = (uint32_t)(sample_int(win[1], at + x, t) - least);
+            const uint32_t cls = (uint32_t)(classify_sample_int(win[1], at + x, t) - least);
             voxel_record rec;
             double g[3];
             mask &= mask - 1;
@@ -778,8 +626,8 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
                 continue;
             }
         }
-        const uint32_t cls = direct ? (uint32_t)(sample_int(win[1], at + x, t) - least)
-                                    : class_of(c, sample_in(win[1], at + x, t));
+        const uint32_t cls = direct ? (uint32_t)(classify_sample_int(win[1], at + x, t) - least)
+                                    : classify_class_of(c, sample_in(win[1], at + x, t));
         voxel_record rec;
         /* most voxels are clear by their class alone */
         if (!candidate[cls]) {
@@ -1008,83 +856,6 @@ static void gather_worker(void *arg, unsigned thread)
                        g->slices[z].count * g->bytes);
 }
 
-/* Sharp normals: each visible voxel's normal remade from sharp_gradient_of,
-   slices shared out (a slice's records start at first[z], its visible
-   voxels in the order of its bits). */
-typedef struct sharpen_job {
-    const classified *c;
-    const size_t *first;
-    void *records;
-    parallel_counter next;
-} sharpen_job;
-
-/* Slice z's visible voxels, samples of type t (a constant in each
-   expansion, so that sharp_gradient_of reads without a switch). */
-SW_INLINE void sharpen_slice(sharpen_job *job, uint32_t z, sw_scalar_type t)
-{
-    const classified *c = job->c;
-    const void *samples = c->pass.vol->samples;
-    const uint32_t ny = c->dims[1];
-    size_t r = job->first[z];
-    uint32_t y;
-    for (y = 0; y < ny; y++) {
-        const uint64_t *row = c->scratch.bits + ((size_t)z * ny + y) * c->scratch.row_words;
-        size_t w;
-        for (w = 0; w < c->scratch.row_words; w++) {
-            uint64_t bits = row[w];
-            while (bits != 0) {
-                const uint32_t pos[3] = {(uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits),
-                                         y, z};
-                voxel_record rec;
-                double g[3];
-                bits &= bits - 1;
-                voxel_load(job->records, r, c->format, &rec);
-                sharp_gradient_of(samples, t, c->dims, pos, g);
-                rec.normal = normal_of(c, g);
-                voxel_store(job->records, r, c->format, &rec);
-                r++;
-            }
-        }
-    }
-}
-
-static void sharpen_worker(void *arg, unsigned thread)
-{
-    sharpen_job *job = arg;
-    const uint32_t nz = job->c->dims[2];
-    uint32_t z0, z;
-    (void)thread;
-    while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
-        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
-            switch (job->c->pass.vol->desc.type) {
-            case SW_UINT8:
-                sharpen_slice(job, z, SW_UINT8);
-                break;
-            case SW_INT8:
-                sharpen_slice(job, z, SW_INT8);
-                break;
-            case SW_UINT16:
-                sharpen_slice(job, z, SW_UINT16);
-                break;
-            case SW_INT16:
-                sharpen_slice(job, z, SW_INT16);
-                break;
-            case SW_UINT32:
-                sharpen_slice(job, z, SW_UINT32);
-                break;
-            case SW_INT32:
-                sharpen_slice(job, z, SW_INT32);
-                break;
-            case SW_FLOAT32:
-                sharpen_slice(job, z, SW_FLOAT32);
-                break;
-            case SW_FLOAT64:
-                sharpen_slice(job, z, SW_FLOAT64);
-                break;
-            }
-        }
-}
-
 /* The ruler's base from the transfer function alone, so that one pass over
    the voxels suffices: the smallest class opacity above the minimum or,
    since a gradient ramp can scale any opacity down to the minimum, the
@@ -1121,15 +892,15 @@ static double base_opacity(const classified *c, const sw_transfer *tf, double mi
 
 /* The classes of samples first .. first + n - 1: 8- and 16-bit integers
    read in place and classed as the streaming pass does (the value less the
-   type's least: class_of's arithmetic gives exactly that), the other types
-   through volume_value and class_of. */
+   type's least: classify_class_of's arithmetic gives exactly that), the other types
+   through volume_value and classify_class_of. */
 SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
                              uint32_t *out)
 {
     const int32_t least = (int32_t)c->pass.class_lo;
     size_t i;
     for (i = 0; i < n; i++)
-        out[i] = (uint32_t)(sample_int(c->pass.vol->samples, first + i, t) - least);
+        out[i] = (uint32_t)(classify_sample_int(c->pass.vol->samples, first + i, t) - least);
 }
 
 static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
@@ -1155,7 +926,7 @@ static void classes_of(const classified *c, size_t first, size_t n, uint32_t *ou
         break;
     }
     for (i = 0; i < n; i++)
-        out[i] = class_of(c, (float)volume_value(c->pass.vol, first + i));
+        out[i] = classify_class_of(c, (float)volume_value(c->pass.vol, first + i));
 }
 
 /* out[x] = the least (most, when most) of r[0][x] .. r[4][x], the five
@@ -1487,17 +1258,8 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
             parallel_pool_run(pool, gather_worker, &g);
         else
             gather_worker(&g, 0);
-        if (c->pass.sharp) {
-            sharpen_job sj;
-            sj.c = c;
-            sj.first = g.first;
-            sj.records = c->scratch.records;
-            sj.next.next = 0;
-            if (pool != NULL)
-                parallel_pool_run(pool, sharpen_worker, &sj);
-            else
-                sharpen_worker(&sj, 0);
-        }
+        if (c->pass.sharp)
+            classify_gradient_sharpen(pool, c, g.first, c->scratch.records);
         ctx_free(ctx, g.first);
     }
     c->nontransparent = total;
@@ -1707,10 +1469,11 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxe
         double g[3];
         if (a <= 0.0f)
             return 0;
-        gradient_at(c, x, y, z, g);
-        out->normal = c->scratch.normal != NULL ? c->scratch.normal[i] : normal_of(c, g);
+        classify_gradient_central(c, x, y, z, g);
+        out->normal =
+            c->scratch.normal != NULL ? c->scratch.normal[i] : classify_gradient_normal(c, g);
         out->code = classify_code(c, a);
-        out->colour = c->pass.class_colour[class_of(c, c->scratch.values[i])];
+        out->colour = c->pass.class_colour[classify_class_of(c, c->scratch.values[i])];
         return 1;
     }
     /* the slow path, from the volume itself: the same arithmetic as the
@@ -1733,13 +1496,13 @@ int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxe
         if (z + 1 < c->dims[2])
             nb[5] = (float)volume_value(vol, i + sz);
         const float value = (float)volume_value(vol, i);
-        if (!classify_from(c, &c->pass.tf->gradient, class_of(c, value), value, nb, pos, 0, 0,
-                           out))
+        if (!classify_from(c, &c->pass.tf->gradient, classify_class_of(c, value), value, nb,
+                           pos, 0, 0, out))
             return 0;
         if (c->pass.sharp) {
             double g[3];
-            sharp_gradient(vol, pos, g);
-            out->normal = normal_of(c, g);
+            classify_gradient_sharp(vol, pos, g);
+            out->normal = classify_gradient_normal(c, g);
         }
         return 1;
     }

@@ -132,7 +132,7 @@ typedef struct classify_pass {
     /* 8-bit data with a complete ramp table (ramp_complete), not by_range:
        the codes of the candidate classes' most common opacity (a transfer
        function's plateau) by 4 m2, up to ramp_entries (past it, the last),
-       PLATEAU_HIDDEN where the ramp hides the voxel; on_plateau[class] is
+       CLASSIFY_PLATEAU_HIDDEN where the ramp hides the voxel; on_plateau[class] is
        1 for the classes of that opacity. NULL otherwise. */
     uint16_t *plateau_code;
     uint8_t *on_plateau;
@@ -161,7 +161,7 @@ typedef struct classify_pass {
        ramp_flat; below, for 8- and 16-bit data, whose squared magnitudes
        are quarters of integers s, ramp_by_s[s] for s < ramp_entries (else
        computed). When the table reaches the flat part (ramp_complete,
-       ramp_entries below RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is
+       ramp_entries below CLASSIFY_RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is
        ramp_flat too, so that ramp_by_s[min(s, ramp_entries)] is the ramp
        at any s. */
     double *ramp_by_s;
@@ -226,6 +226,37 @@ typedef struct classified {
     classify_scratch scratch;
     classify_pass pass;
 } classified;
+
+/* Slices a work item of classification's passes over the volume. */
+#define CLASSIFY_BLOCK 8u
+
+/* The class of a data value (8- and 16-bit integers: the value less the
+   type's least, which this arithmetic gives exactly). */
+static inline uint32_t classify_class_of(const classified *c, float value)
+{
+    double q = ((double)value - c->pass.class_lo) * c->pass.class_scale + 0.5;
+    if (!(q > 0.0))
+        return 0;
+    if (q >= c->nclasses)
+        return c->nclasses - 1;
+    return (uint32_t)q;
+}
+
+/* Sample i of 8- or 16-bit integer samples (a volume's or a window
+   slice's), as an integer. */
+SW_INLINE int32_t classify_sample_int(const void *p, size_t i, sw_scalar_type t)
+{
+    switch (t) {
+    case SW_UINT8:
+        return ((const uint8_t *)p)[i];
+    case SW_INT8:
+        return ((const int8_t *)p)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)p)[i];
+    default:
+        return ((const int16_t *)p)[i];
+    }
+}
 
 /* Classify: class table, per-voxel opacity (transfer function times the
    gradient ramp, 0 at or below min_opacity) and the ruler; slices on the
