@@ -8,7 +8,7 @@
  * opacity it is transparent and is never stored. Its ruler step is
  * computed against a ruler whose base is the largest transparency below 1
  * that the classification can produce (the paper's practical method; see
- * base_opacity). Normals are the negated gradient in physical units (each
+ * classify_codes_base_opacity). Normals are the negated gradient in physical units (each
  * difference divided by the spacing), so they point out of dense material,
  * quantised for the shading table. With SW_NORMALS_SHARP the normals are
  * remade afterwards from eighth-order differences (classify_gradient.c).
@@ -19,6 +19,7 @@
  */
 #include "classify.h"
 
+#include "classify_codes.h"
 #include "classify_gradient.h"
 
 #include <math.h>
@@ -107,43 +108,6 @@ static void to_float(const sw_volume *vol, size_t first, size_t count, float *ou
 #undef SW_CONVERT
 }
 
-/* The gradient ramp at magnitude m: sw_transfer_gradient_factor's
-   piecewise-linear curve (first point above m found by a scan: ramps have
-   a handful of points), inlined for the per-voxel loop. */
-static inline double gradient_factor(const tf_curve *g, double m)
-{
-    size_t n = g->count, i = 0;
-    const tf_point *a, *b;
-    if (n == 0)
-        return 1.0;
-    while (i < n && g->points[i].x <= m)
-        i++;
-    if (i == 0)
-        return g->points[0].y[0];
-    if (i == n)
-        return g->points[n - 1].y[0];
-    a = &g->points[i - 1];
-    b = &g->points[i];
-    return a->y[0] + (m - a->x) / (b->x - a->x) * (b->y[0] - a->y[0]);
-}
-
-/* The gradient ramp at squared magnitude m2, as gradient_factor(grad,
-   sqrt(m2)) to the bit: where the ramp is flat from a magnitude on, and
-   from the table of the values at the squares 8- and 16-bit data can have
-   (classify_ramp_table), neither a square root nor a scan. tabled is 0 on
-   the slow path (classify_voxel), which thus checks the table. */
-SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, int tabled)
-{
-    if (tabled) {
-        const double s = m2 * 4.0; /* exact; an integer for tabled data */
-        if (s < c->pass.ramp_entries)
-            return c->pass.ramp_by_s[(size_t)s];
-        if (m2 >= c->pass.ramp_flat_sq)
-            return c->pass.ramp_flat;
-    }
-    return gradient_factor(grad, sqrt(m2));
-}
-
 /* Pre-integration: whether a visible class lies between the values near
    the voxel (classify_near_bits). */
 static inline int near_visible(const classified *c, const uint32_t pos[3])
@@ -152,59 +116,6 @@ static inline int near_visible(const classified *c, const uint32_t pos[3])
         c->pass.near[((size_t)pos[2] * c->dims[1] + pos[1]) * c->scratch.row_words +
                      (pos[0] >> 6)];
     return (int)((w >> (pos[0] & 63)) & 1);
-}
-
-/* The code of a voxel whose class has opacity alpha (and code
-   alpha_code) where the gradient ramp is f: the class's own code where the
-   ramp is 1 (no logarithm), else the scaled opacity's; 0 (and no code) if
-   that is at or below the minimum. */
-SW_INLINE int ramped_code(const classified *c, double alpha, uint16_t alpha_code, double f,
-                          uint16_t *code)
-{
-    double a;
-    if (f == 1.0) {
-        *code = alpha_code;
-        return 1;
-    }
-    a = alpha * f;
-    if (!(a > c->pass.min_opacity))
-        return 0;
-    *code = classify_code(c, a);
-    return 1;
-}
-
-/* The step code (or, for pre-integration, the ramp's factor) of a voxel
-   of class cls that passed its class's test, from its squared gradient
-   magnitude m2 (read only when the ramp has points); 0 if the voxel is
-   transparent. */
-SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls, double m2,
-                           int tabled, uint16_t *code)
-{
-    double f;
-    if (c->pass.by_range) {
-        /* the compositor classifies the samples: the record holds the
-           class, the normal and, in place of a step code, the gradient
-           ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
-        uint32_t q;
-        f = 1.0;
-        if (grad->count > 0)
-            f = m2 <= c->pass.gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
-        q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
-        if (q == 0)
-            return 0;
-        *code = (uint16_t)(q < VOXEL_CODES ? q : VOXEL_CODES - 1);
-        return 1;
-    }
-    if (grad->count > 0) {
-        /* below the ramp's leading zeros no square root is needed */
-        if (m2 <= c->pass.gradient_zero_sq)
-            return 0;
-        f = ramp_at(c, grad, m2, tabled);
-        return ramped_code(c, c->class_alpha[cls], c->pass.class_code[cls], f, code);
-    }
-    /* the class's own opacity: its code is known (no logarithm) */
-    *code = c->pass.class_code[cls];
-    return 1;
 }
 
 /* Off every face: what classify_from's loop computes, without its tests. */
@@ -253,7 +164,7 @@ SW_INLINE int classify_with_gradient(const classified *c, const tf_curve *grad, 
     double m2 = 0.0;
     if (grad->count > 0)
         m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
+    if (!classify_codes_opacity(c, grad, cls, m2, tabled, &out->code))
         return 0;
     record_finish(c, cls, g, out);
     return 1;
@@ -477,23 +388,6 @@ SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32
     return mask;
 }
 
-/*
- * opacity_code for classify_rest8's voxels (not pre-integration) of a
- * class of opacity alpha and code alpha_code, whose 4 m2 = s4 is an
- * integer above the ramp's zero end, with the ramp's table complete
- * (e = ramp_entries): the same code to the bit, without the ramp's tests
- * (the zero end's, and whether the table or the flat value or the curve
- * itself applies). The plateau table (classify_plateau) holds its results
- * for one alpha.
- */
-SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
-                            int32_t e, uint16_t *code)
-{
-    return ramped_code(c, alpha, alpha_code, c->pass.ramp_by_s[s4 < e ? s4 : e], code);
-}
-
-#define PLATEAU_HIDDEN 0xffffu /* above every code */
-
 /* The interior of an 8-bit row with a gradient ramp, from its first
    candidate x0 to its last voxel but one, 64 voxels a block: only the
    voxels squares_and_mask8 (and, for pre-integration, the near bits) leave
@@ -546,13 +440,14 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
             if (plateau != NULL && on_plateau[cls]) {
                 /* most visible voxels: one read (classify_plateau) */
                 const uint16_t code = plateau[sq8[x] < entries ? sq8[x] : entries];
-                if (code == PLATEAU_HIDDEN)
+                if (code == CLASSIFY_PLATEAU_HIDDEN)
                     continue;
                 rec.code = code;
-            } else if (complete
-                           ? !opacity_code8(c, c->class_alpha[cls], c->pass.class_code[cls],
-                                            sq8[x], entries, &rec.code)
-                           : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
+            } else if (complete ? !classify_codes_opacity8(c, c->class_alpha[cls],
+                                                           c->pass.class_code[cls], sq8[x],
+                                                           entries, &rec.code)
+                                : !classify_codes_opacity(c, grad, cls, sq8[x] * 0.25, 1,
+                                                          &rec.code)) {
                 continue;
             }
             /* interior_gradient's, exactly: half an integer difference */
@@ -661,7 +556,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
                 sq_from = x;
             }
             /* the class's test is the candidate's (or the near bit's) */
-            if (!opacity_code(c, grad, cls, sq[x], 1, &rec.code))
+            if (!classify_codes_opacity(c, grad, cls, sq[x], 1, &rec.code))
                 continue;
             interior_neighbours(win, at, nx, x, t, nb);
             interior_gradient(nb, g);
@@ -856,26 +751,6 @@ static void gather_worker(void *arg, unsigned thread)
                        g->slices[z].count * g->bytes);
 }
 
-/* The ruler's base from the transfer function alone, so that one pass over
-   the voxels suffices: the smallest class opacity above the minimum or,
-   since a gradient ramp can scale any opacity down to the minimum, the
-   minimum itself when the function has one. */
-static double base_opacity(const classified *c, const sw_transfer *tf, double min_opacity)
-{
-    double smallest = 2.0;
-    uint32_t k;
-    for (k = 0; k < c->nclasses; k++)
-        if (c->class_alpha[k] > min_opacity && c->class_alpha[k] < smallest)
-            smallest = c->class_alpha[k];
-    if (tf->gradient.count > 0 && smallest <= 1.0)
-        smallest = min_opacity;
-    if (!(smallest > 0.0) || smallest > 1.0)
-        smallest = min_opacity > 0.0 ? min_opacity : 1.0 / 512;
-    if (smallest < 1.0 / 65536)
-        smallest = 1.0 / 65536;
-    return smallest;
-}
-
 /*
  * Pre-integration's voxels: a ray segment between two samples, on
  * consecutive slices, integrates every value between them, and those lie
@@ -1060,61 +935,6 @@ done:
     return st;
 }
 
-/* The largest table of the gradient ramp (ramp_at): 64 KB, in the second
-   level cache beside the volume's rows. A ramp that rises up to magnitude
-   m needs (2 m)^2 entries: 1600 for VolPack's examples (20). */
-#define RAMP_TABLE_MAX 8192u
-
-/* Where the gradient ramp g becomes flat, and its table for 8- and 16-bit
-   data (ramp_at). */
-static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_curve *g)
-{
-    size_t n = g->count, k, s;
-    double x, sq;
-
-    c->pass.ramp_entries = 0.0;
-    c->pass.ramp_complete = 0;
-    c->pass.ramp_flat_sq = INFINITY;
-    if (n == 0)
-        return SW_OK;
-    /* flat from point k on, where every later point has the last value:
-       gradient_factor gives y + (m - x_a) / (x_b - x_a) * 0 there */
-    k = n - 1;
-    while (k > 0 && g->points[k - 1].y[0] == g->points[n - 1].y[0])
-        k--;
-    x = g->points[k].x;
-    c->pass.ramp_flat = g->points[n - 1].y[0];
-    /* the least square whose root reaches x (sqrt rounds monotonically,
-       so the squares at or above it are exactly those) */
-    sq = 0.0;
-    if (x > 0.0) {
-        sq = x * x;
-        while (sq > 0.0 && sqrt(nextafter(sq, 0.0)) >= x)
-            sq = nextafter(sq, 0.0);
-        while (sqrt(sq) < x)
-            sq = nextafter(sq, INFINITY);
-    }
-    c->pass.ramp_flat_sq = sq;
-    if (!c->pass.class_direct)
-        return SW_OK; /* float data: squares of any value */
-    /* 4 m^2 is an integer s for 8- and 16-bit data: central differences
-       are halves of integers, one-sided ones integers */
-    s = 4.0 * sq < RAMP_TABLE_MAX ? (size_t)ceil(4.0 * sq) : RAMP_TABLE_MAX;
-    if (s == 0)
-        return SW_OK;
-    /* one entry more, the flat value, when the table reaches it: every s
-       at or past s is at or past the flat part's square */
-    c->pass.ramp_by_s = ctx_alloc_array(ctx, s + 1, sizeof(double));
-    if (c->pass.ramp_by_s == NULL)
-        return SW_ERR_NOMEM;
-    c->pass.ramp_entries = (double)s;
-    c->pass.ramp_complete = 4.0 * sq < RAMP_TABLE_MAX;
-    for (k = 0; k < s; k++)
-        c->pass.ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
-    c->pass.ramp_by_s[s] = c->pass.ramp_flat;
-    return SW_OK;
-}
-
 sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
                          const sw_render_options *opts, classified *c, parallel_pool *pool)
 {
@@ -1161,14 +981,14 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         c->class_alpha[k] = rgba[3];
     }
 
-    c->pass.smallest_opacity = base_opacity(c, tf, opts->min_opacity);
+    c->pass.smallest_opacity = classify_codes_base_opacity(c, tf, opts->min_opacity);
     /* the ramp is 0 up to the last of its leading zero points */
     c->pass.gradient_zero_sq = -1.0;
     for (k = 0; k < tf->gradient.count && tf->gradient.points[k].y[0] == 0.0; k++)
         c->pass.gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
-    if (classify_ramp_table(ctx, c, &tf->gradient) != SW_OK) {
+    if (classify_codes_ramp_table(ctx, c, &tf->gradient) != SW_OK) {
         classify_free(ctx, c);
-        return ctx_fail_nomem(ctx, "the gradient ramp's table", RAMP_TABLE_MAX * 8);
+        return ctx_fail_nomem(ctx, "the gradient ramp's table", CLASSIFY_RAMP_TABLE_MAX * 8);
     }
     min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
@@ -1276,142 +1096,6 @@ done:
         classify_free(ctx, c);
     (void)t;
     return st;
-}
-
-/*
- * The plateau table (classify.h): where a transfer function is flat over
- * many values (brainsmall's: 1 from 24 on), its voxels' codes depend on
- * the gradient alone, and opacity_code8's chain of dependent reads (the
- * ramp, the depth table, the step codes), a third of brainsmall's
- * classification, becomes one read. Filled by opacity_code8 itself, so
- * the codes are the same to the bit.
- */
-static sw_status classify_plateau(sw_context *ctx, classified *c)
-{
-    uint32_t k, j, best = 0, most = 0;
-    int32_t s;
-    ctx_free(ctx, c->pass.plateau_code);
-    ctx_free(ctx, c->pass.on_plateau);
-    c->pass.plateau_code = NULL;
-    c->pass.on_plateau = NULL;
-    if (!c->pass.ramp_complete || c->pass.by_range || c->nclasses > 256)
-        return SW_OK;
-    for (k = 0; k < c->nclasses; k++) {
-        uint32_t n = 0;
-        if (!c->pass.candidate[k])
-            continue;
-        for (j = 0; j < c->nclasses; j++)
-            n += c->pass.candidate[j] && c->class_alpha[j] == c->class_alpha[k];
-        if (n > most) {
-            most = n;
-            best = k;
-        }
-    }
-    if (most < 2)
-        return SW_OK;
-    c->pass.plateau_code =
-        ctx_alloc_array(ctx, (size_t)c->pass.ramp_entries + 1, sizeof(uint16_t));
-    c->pass.on_plateau = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->pass.plateau_code == NULL || c->pass.on_plateau == NULL)
-        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->pass.ramp_entries * 2);
-    for (k = 0; k < c->nclasses; k++)
-        c->pass.on_plateau[k] =
-            c->pass.candidate[k] && c->class_alpha[k] == c->class_alpha[best];
-    for (s = 0; s <= (int32_t)c->pass.ramp_entries; s++) {
-        uint16_t code;
-        c->pass.plateau_code[s] =
-            opacity_code8(c, c->class_alpha[best], c->pass.class_code[best], s,
-                          (int32_t)c->pass.ramp_entries, &code)
-                ? code
-                : (uint16_t)PLATEAU_HIDDEN;
-    }
-    return SW_OK;
-}
-
-/*
- * Step codes (classify.h). Codes 1 .. 511 are steps 1 .. 511; codes 512 ..
- * 1023 are round(512 (L / 512)^((code - 512) / 511)), the last one L; a
- * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
- * takes the code of the nearest step, ties to the smaller.
- */
-sw_status classify_build_codes(sw_context *ctx, classified *c)
-{
-    const uint32_t L = c->ruler.length;
-    uint32_t code, s;
-
-    ctx_free(ctx, c->pass.step_code);
-    ctx_free(ctx, c->pass.depth_steps);
-    c->pass.step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
-    c->pass.depth_steps = ctx_alloc_array(ctx, CLASSIFY_DEPTH_CELLS + 1, sizeof(double));
-    if (c->pass.step_code == NULL || c->pass.depth_steps == NULL)
-        return ctx_fail_nomem(ctx, "the step codes", ((size_t)L + 1) * sizeof(uint16_t));
-    for (code = 0; code <= CLASSIFY_DEPTH_CELLS; code++)
-        c->pass.depth_steps[code] =
-            code < CLASSIFY_DEPTH_CELLS
-                ? -log1p(-(double)code / CLASSIFY_DEPTH_CELLS) / c->ruler.mark
-                : (double)L; /* a = 1, never interpolated to: the top is below */
-    for (code = 0; code < VOXEL_CODES; code++) {
-        double step;
-        if (L < VOXEL_CODES || code < VOXEL_EXACT_CODES)
-            step = code < L ? code : L;
-        else
-            step = floor(VOXEL_EXACT_CODES * pow((double)L / VOXEL_EXACT_CODES,
-                                                 (double)(code - VOXEL_EXACT_CODES) /
-                                                     (VOXEL_CODES - 1 - VOXEL_EXACT_CODES)) +
-                         0.5);
-        if (step > L)
-            step = L;
-        c->code_step[code] = (uint16_t)step;
-        c->code_ticks[code] = (float)(step * (1u << RULER_FRAC_BITS));
-    }
-    /* the steps of successive codes never decrease: walk both at once */
-    code = 0;
-    for (s = 0; s <= L; s++) {
-        while (code + 1 < VOXEL_CODES && c->code_step[code + 1] <= s)
-            code++;
-        if (code + 1 < VOXEL_CODES && c->code_step[code] < s &&
-            (uint32_t)c->code_step[code + 1] - s < s - (uint32_t)c->code_step[code])
-            c->pass.step_code[s] = (uint16_t)(code + 1);
-        else
-            c->pass.step_code[s] = (uint16_t)code;
-    }
-    /* each class at its own opacity (most visible voxels: no gradient
-       ramp, or the ramp at 1) */
-    ctx_free(ctx, c->pass.class_code);
-    c->pass.class_code = ctx_calloc_array(ctx, c->nclasses, sizeof(uint16_t));
-    if (c->pass.class_code == NULL)
-        return ctx_fail_nomem(ctx, "the step codes", (size_t)c->nclasses * 2);
-    for (s = 0; s < c->nclasses; s++)
-        if (c->class_alpha[s] > c->pass.min_opacity)
-            c->pass.class_code[s] = classify_code(c, c->class_alpha[s]);
-    /* which classes can be visible: one byte, not a double compared */
-    ctx_free(ctx, c->pass.candidate);
-    c->pass.candidate = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->pass.candidate == NULL)
-        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
-    for (s = 0; s < c->nclasses; s++)
-        c->pass.candidate[s] = c->pass.by_range || c->class_alpha[s] > c->pass.min_opacity;
-    /* 8- and 16-bit integers (class = value - the type's least): the
-       least candidate class, at most a lane's top bit (classify_row's word
-       test needs it) */
-    c->pass.clear_below = 0;
-    if (c->pass.class_direct) {
-        const uint32_t cap = c->nclasses == 256 ? 128u : 32768u;
-        while (c->pass.clear_below < cap && !c->pass.candidate[c->pass.clear_below])
-            c->pass.clear_below++;
-    }
-    if (c->pass.by_range) {
-        ctx_free(ctx, c->pass.visible_before);
-        c->pass.visible_before =
-            ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));
-        if (c->pass.visible_before == NULL)
-            return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses * 4);
-        c->pass.visible_before[0] = 0;
-        for (s = 0; s < c->nclasses; s++)
-            c->pass.visible_before[s + 1] =
-                c->pass.visible_before[s] + (c->class_alpha[s] > c->pass.min_opacity);
-    }
-    return classify_plateau(ctx, c);
 }
 
 sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
