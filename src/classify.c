@@ -19,6 +19,7 @@
  */
 #include "classify.h"
 
+#include "classify_arena.h"
 #include "classify_block8.h"
 #include "classify_codes.h"
 #include "classify_gradient.h"
@@ -216,38 +217,18 @@ SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t 
  * current chunk (the slice's count is known only at its end). The slices'
  * records, gathered one after the other, are the z encoding's voxels. */
 
-typedef struct slice_out {
-    void *records; /* stored (voxel_store), in a chunk  */
-    uint32_t count;
-} slice_out;
-
-/*
- * A thread's records, slice after slice, in chunks of at least
- * CLASSIFY_CHUNK bytes: a slice is classified straight into the current
- * chunk, which always has room for a whole slice's worth. (A buffer a
- * slice, and a copy into it, had Colin27's first preparation fault on
- * ~13000 pages of 4 KB; chunks of 2 MB and more get huge pages, context.c.)
- * A chunk's first cache line holds the previous chunk, for freeing.
- */
-#define CLASSIFY_CHUNK ((size_t)8 << 20)
-
-typedef struct record_arena {
-    _Alignas(SW_CACHE_LINE) uint8_t *chunk; /* the current one, or NULL   */
-    size_t used, capacity;                  /* of its data, in bytes      */
-} record_arena;
-
 typedef struct classify_job {
     sw_context *ctx;
     const sw_volume *vol;
     const sw_transfer *tf;
     classified *c;
-    slice_out *slices;
-    float *window;       /* per thread: 3 slices of samples         */
-    record_arena *arena; /* per thread                              */
-    size_t chunk_bytes;  /* a new chunk's data: at least a slice's  */
-    double *squares;     /* per thread: a row's squared gradients
-                            (and, for 8-bit data, its differences):
-                            2 doubles a voxel                       */
+    classify_slice_records *slices;
+    float *window;         /* per thread: 3 slices of samples         */
+    classify_arena *arena; /* per thread                              */
+    size_t chunk_bytes;    /* a new chunk's data: at least a slice's  */
+    double *squares;       /* per thread: a row's squared gradients
+                              (and, for 8-bit data, its differences):
+                              2 doubles a voxel                       */
     parallel_counter next;
     int failed; /* an allocation failed                    */
 } classify_job;
@@ -500,33 +481,6 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     return count;
 }
 
-/* Where thread's next slice of records goes: its chunk, or a new one when
-   fewer than a slice's worth of bytes are left. NULL if out of memory. */
-static uint8_t *arena_room(classify_job *job, unsigned thread, size_t slice_bytes)
-{
-    record_arena *a = &job->arena[thread];
-    if (a->chunk == NULL || a->capacity - a->used < slice_bytes) {
-        uint8_t *chunk = ctx_alloc(job->ctx, SW_CACHE_LINE + job->chunk_bytes);
-        if (chunk == NULL)
-            return NULL;
-        memcpy(chunk, &a->chunk, sizeof(a->chunk));
-        a->chunk = chunk;
-        a->used = 0;
-        a->capacity = job->chunk_bytes;
-    }
-    return a->chunk + SW_CACHE_LINE + a->used;
-}
-
-static void arena_free(sw_context *ctx, record_arena *a)
-{
-    while (a->chunk != NULL) {
-        uint8_t *previous;
-        memcpy(&previous, a->chunk, sizeof(previous));
-        ctx_free(ctx, a->chunk);
-        a->chunk = previous;
-    }
-}
-
 /* Slice z, compiled for the baseline and for x86-64-v3 (cpu.h): the
    wrappers below. */
 SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t z,
@@ -535,7 +489,8 @@ SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t 
     classified *c = job->c;
     const uint32_t nx = c->dims[0], ny = c->dims[1];
     const voxel_format format = c->format;
-    uint8_t *out = arena_room(job, thread, (size_t)nx * ny * voxel_bytes(format));
+    uint8_t *out = classify_arena_room(job->ctx, &job->arena[thread], job->chunk_bytes,
+                                       (size_t)nx * ny * voxel_bytes(format));
     uint64_t *bits = c->scratch.bits + (size_t)z * ny * c->scratch.row_words;
     uint32_t y, count = 0;
     if (out == NULL) {
@@ -641,28 +596,6 @@ static void classify_worker(void *arg, unsigned thread)
     }
 }
 
-/* The slices' records gathered into one array, slices shared out. */
-typedef struct gather_job {
-    const slice_out *slices;
-    size_t *first; /* per slice: its first record's index     */
-    void *records;
-    size_t bytes; /* a record's                              */
-    uint32_t nz;
-    parallel_counter next;
-} gather_job;
-
-static void gather_worker(void *arg, unsigned thread)
-{
-    gather_job *g = arg;
-    uint32_t z0, z;
-    (void)thread;
-    while ((z0 = parallel_next(&g->next, CLASSIFY_BLOCK)) < g->nz)
-        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < g->nz; z++)
-            if (g->slices[z].count > 0)
-                memcpy((uint8_t *)g->records + g->first[z] * g->bytes, g->slices[z].records,
-                       g->slices[z].count * g->bytes);
-}
-
 sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
                          const sw_render_options *opts, classified *c, parallel_pool *pool)
 {
@@ -742,25 +675,16 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
     job.vol = vol;
     job.tf = tf;
     job.c = c;
-    job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
+    job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(classify_slice_records));
     /* only types read as float need a window of converted slices */
     job.window = c->pass.class_direct
                      ? NULL
                      : ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
-    job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(record_arena), &arena_raw);
+    job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(classify_arena), &arena_raw);
     if (job.arena != NULL)
-        memset(job.arena, 0, nthreads * sizeof(record_arena));
-    {
-        /* a chunk holds a slice or more (a multiple of 16 bytes: slices
-           start on 16), CLASSIFY_CHUNK unless the volume's records are
-           fewer */
-        const size_t slice_bytes = slice * voxel_bytes(c->format);
-        const size_t most = n * voxel_bytes(c->format);
-        size_t chunk = most < CLASSIFY_CHUNK ? most : CLASSIFY_CHUNK;
-        if (chunk < slice_bytes)
-            chunk = slice_bytes;
-        job.chunk_bytes = (chunk + 15) & ~(size_t)15;
-    }
+        memset(job.arena, 0, nthreads * sizeof(classify_arena));
+    job.chunk_bytes =
+        classify_arena_chunk_bytes(slice * voxel_bytes(c->format), n * voxel_bytes(c->format));
     job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * 2 * sizeof(double));
     if (!job.slices || (!c->pass.class_direct && !job.window) || !job.arena || !job.squares) {
         st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
@@ -786,36 +710,28 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         goto done;
     }
     {
-        gather_job g;
-        g.slices = job.slices;
-        g.first = ctx_alloc_array(ctx, c->dims[2], sizeof(*g.first));
-        if (g.first == NULL) {
-            st = ctx_fail_nomem(ctx, "the slices' offsets", c->dims[2] * sizeof(*g.first));
+        size_t *first = ctx_alloc_array(ctx, c->dims[2], sizeof(*first));
+        if (first == NULL) {
+            st = ctx_fail_nomem(ctx, "the slices' offsets", c->dims[2] * sizeof(*first));
             goto done;
         }
-        g.records = c->scratch.records;
-        g.bytes = voxel_bytes(c->format);
-        g.nz = c->dims[2];
-        g.next.next = 0;
         total = 0;
         for (z = 0; z < c->dims[2]; z++) {
-            g.first[z] = total;
+            first[z] = total;
             total += job.slices[z].count;
         }
-        if (pool != NULL)
-            parallel_pool_run(pool, gather_worker, &g);
-        else
-            gather_worker(&g, 0);
+        classify_arena_gather(pool, job.slices, first, c->dims[2], voxel_bytes(c->format),
+                              c->scratch.records);
         if (c->pass.sharp)
-            classify_gradient_sharpen(pool, c, g.first, c->scratch.records);
-        ctx_free(ctx, g.first);
+            classify_gradient_sharpen(pool, c, first, c->scratch.records);
+        ctx_free(ctx, first);
     }
     c->nontransparent = total;
 
 done:
     if (job.arena != NULL)
         for (t = 0; t < nthreads; t++)
-            arena_free(ctx, &job.arena[t]);
+            classify_arena_free(ctx, &job.arena[t]);
     ctx_free(ctx, arena_raw);
     ctx_free(ctx, job.slices);
     ctx_free(ctx, job.window);
