@@ -132,8 +132,9 @@ typedef struct classify_pass {
     /* 8-bit data with a complete ramp table (ramp_complete), not by_range:
        the codes of the candidate classes' most common opacity (a transfer
        function's plateau) by 4 m2, up to ramp_entries (past it, the last),
-       CLASSIFY_PLATEAU_HIDDEN where the ramp hides the voxel; on_plateau[class] is
-       1 for the classes of that opacity. NULL otherwise. */
+       CLASSIFY_PLATEAU_HIDDEN where the ramp hides the voxel;
+       on_plateau[class] is 1 for the classes of that opacity. NULL
+       otherwise. */
     uint16_t *plateau_code;
     uint8_t *on_plateau;
     uint32_t clear_below; /* 8- and 16-bit integers: classes below
@@ -157,10 +158,9 @@ typedef struct classify_pass {
     double gradient_zero_sq; /* the gradient ramp is 0 at magnitudes
                                 whose square is at most this (or -1) */
     /* The gradient ramp by squared magnitude, for the streaming pass
-       (classify_codes.h, classify_ramp_at): from ramp_flat_sq on it is
-       ramp_flat; below, for 8- and 16-bit data, whose squared magnitudes
-       are quarters of integers s, ramp_by_s[s] for s < ramp_entries (else
-       computed). When the table reaches the flat part (ramp_complete,
+       (classify_codes_ramp_at): from ramp_flat_sq on it is ramp_flat; below, for 8- and 16-bit
+       data, whose squared magnitudes are quarters of integers s, ramp_by_s[s] for s <
+       ramp_entries (else computed). When the table reaches the flat part (ramp_complete,
        ramp_entries below CLASSIFY_RAMP_TABLE_MAX), ramp_by_s[ramp_entries] is
        ramp_flat too, so that ramp_by_s[min(s, ramp_entries)] is the ramp
        at any s. */

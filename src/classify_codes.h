@@ -47,11 +47,12 @@ static inline double classify_codes_ramp_factor(const tf_curve *g, double m)
     return a->y[0] + (m - a->x) / (b->x - a->x) * (b->y[0] - a->y[0]);
 }
 
-/* The gradient ramp at squared magnitude m2, as classify_codes_ramp_factor(grad,
-   sqrt(m2)) to the bit: where the ramp is flat from a magnitude on, and
-   from the table of the values at the squares 8- and 16-bit data can have
-   (classify_codes_ramp_table), neither a square root nor a scan. tabled is 0 on
-   the slow path (classify_voxel), which thus checks the table. */
+/* The gradient ramp at squared magnitude m2, as
+   classify_codes_ramp_factor(grad, sqrt(m2)) to the bit: where the ramp is
+   flat from a magnitude on, and from the table of the values at the
+   squares 8- and 16-bit data can have (classify_codes_ramp_table), neither
+   a square root nor a scan. tabled is 0 on the slow path
+   (classify_voxel), which thus checks the table. */
 SW_INLINE double classify_codes_ramp_at(const classified *c, const tf_curve *grad, double m2,
                                         int tabled)
 {
@@ -120,9 +121,9 @@ SW_INLINE int classify_codes_opacity(const classified *c, const tf_curve *grad, 
 }
 
 /*
- * classify_codes_opacity for classify_rest8's voxels (not pre-integration) of a
- * class of opacity alpha and code alpha_code, whose 4 m2 = s4 is an
- * integer above the ramp's zero end, with the ramp's table complete
+ * classify_codes_opacity for classify_rest8's voxels (not
+ * pre-integration) of a class of opacity alpha and code alpha_code, whose
+ * 4 m2 = s4 is an integer above the ramp's zero end, with the ramp's table complete
  * (e = ramp_entries): the same code to the bit, without the ramp's tests
  * (the zero end's, and whether the table or the flat value or the curve
  * itself applies). The plateau table (classify_codes.c) holds its results

@@ -37,9 +37,9 @@ void classify_gradient_central(const classified *c, uint32_t x, uint32_t y, uint
  * The gradient of voxel pos in index space by central differences of the
  * highest order up to 8 that the volume holds around it along each axis
  * (SW_NORMALS_SHARP): order 2m, m = min(4, voxels to the nearer face),
- * one-sided at a face as classify_gradient_central. The weights of the differences 1..m
- * voxels apart make the estimate exact on polynomials of degree 2m; here
- * they are times 840, their common denominator, which leaves the gradient's
+ * one-sided at a face as classify_gradient_central. The weights of the
+ * differences 1..m voxels apart make the estimate exact on polynomials of
+ * degree 2m; here they are times 840, their common denominator, which leaves the gradient's
  * direction (all a normal keeps) as it was and makes them integers, so that
  * on integer samples every product and sum is an exact integer (below
  * 2^53): the gradient does not depend on the order of the operations, and
