@@ -1,5 +1,6 @@
 /*
- * classify.c - from data values to classified voxels.
+ * classify.c - from data values to classified voxels: the build that ties
+ * the steps together, the voxel-by-voxel slow path, and freeing.
  *
  * The transfer function is evaluated once per class (a quantised data
  * value), not once per voxel. A voxel's opacity is its class's opacity
@@ -8,57 +9,68 @@
  * opacity it is transparent and is never stored. Its ruler step is
  * computed against a ruler whose base is the largest transparency below 1
  * that the classification can produce (the paper's practical method; see
- * base_opacity). Normals are the negated gradient in physical units (each
- * difference divided by the spacing), so they point out of dense material,
- * quantised for the shading table. With SW_NORMALS_SHARP the normals are
- * remade afterwards from eighth-order differences (sharpen_worker).
+ * classify_codes_base_opacity). Normals are the negated gradient in
+ * physical units (each difference divided by the spacing), so they point
+ * out of dense material, quantised for the shading table. With
+ * SW_NORMALS_SHARP the normals are remade afterwards from eighth-order
+ * differences (classify_gradient.c).
  *
- * Scalar volumes are classified in one streaming pass (classify_build):
+ * Scalar volumes are classified in one streaming pass (classify_stream.c):
  * no dense per-voxel arrays, the visible voxels' records in memory order.
- * Label volumes (classify_labels.c) keep dense arrays.
+ * Label volumes (classify_labels.c) keep dense arrays. The files:
+ *
+ *   classify.c           the build, classify_voxel, freeing
+ *   classify_stream.c    the streaming pass and its slow path
+ *   classify_block8.h    an 8-bit row's gradients, eight voxels at a time
+ *   classify_codes.c/.h  opacity -> step code: the kernels and tables
+ *   classify_gradient.c  central and sharp gradients, the normals
+ *   classify_near.c      pre-integration's neighbourhood bitmap
+ *   classify_arena.c     the pass's per-thread records, gathered
+ *   classify_palette.c   the palette and the record format
+ *   classify_labels.c    label volumes
  */
 #include "classify.h"
 
-#include <math.h>
 #include <string.h>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
+#include "classify_codes.h"
+#include "classify_gradient.h"
+#include "classify_near.h"
+#include "classify_stream.h"
 #include "cpu.h"
 #include "parallel.h"
-#include "shade.h"
 #include "transfer.h"
 #include "volume.h"
 
 #define FLOAT_CLASSES 65536u
 
+/* How data values map to classes (classify_class_of). */
 static void class_mapping(const sw_volume *vol, classified *c)
 {
     switch (vol->desc.type) {
     case SW_UINT8:
         c->nclasses = 256;
-        c->class_lo = 0.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = 0.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_INT8:
         c->nclasses = 256;
-        c->class_lo = -128.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = -128.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_UINT16:
         c->nclasses = 65536;
-        c->class_lo = 0.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = 0.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_INT16:
         c->nclasses = 65536;
-        c->class_lo = -32768.0;
-        c->class_scale = 1.0;
-        c->class_direct = 1;
+        c->pass.class_lo = -32768.0;
+        c->pass.class_scale = 1.0;
+        c->pass.class_direct = 1;
         return;
     case SW_UINT32:
     case SW_INT32:
@@ -67,1339 +79,90 @@ static void class_mapping(const sw_volume *vol, classified *c)
         break;
     }
     c->nclasses = FLOAT_CLASSES;
-    c->class_lo = vol->min;
-    c->class_scale = vol->max > vol->min ? (FLOAT_CLASSES - 1) / (vol->max - vol->min) : 0.0;
+    c->pass.class_lo = vol->min;
+    c->pass.class_scale =
+        vol->max > vol->min ? (FLOAT_CLASSES - 1) / (vol->max - vol->min) : 0.0;
 }
 
-static inline uint32_t class_of(const classified *c, float value)
+/* What the pass reads of the volume and the options, and its mapping. */
+static void pass_setup(classified *c, const sw_volume *vol, const sw_transfer *tf,
+                       const sw_render_options *opts)
 {
-    double q = ((double)value - c->class_lo) * c->class_scale + 0.5;
-    if (!(q > 0.0))
-        return 0;
-    if (q >= c->nclasses)
-        return c->nclasses - 1;
-    return (uint32_t)q;
-}
-
-/* Central differences in index space, one-sided at the faces. */
-static void gradient_at(const classified *c, uint32_t x, uint32_t y, uint32_t z, double g[3])
-{
-    const size_t nx = c->dims[0], ny = c->dims[1];
-    const size_t stride[3] = {1, nx, nx * ny};
-    const uint32_t pos[3] = {x, y, z};
-    const float *v =
-        (c->shape != NULL ? c->shape : c->values) + (size_t)z * stride[2] + (size_t)y * nx + x;
-    int a;
-
-    for (a = 0; a < 3; a++) {
-        uint32_t n = c->dims[a];
-        if (n < 2)
-            g[a] = 0.0;
-        else if (pos[a] == 0)
-            g[a] = (double)v[stride[a]] - v[0];
-        else if (pos[a] == n - 1)
-            g[a] = (double)v[0] - v[-(ptrdiff_t)stride[a]];
-        else
-            g[a] = 0.5 * ((double)v[stride[a]] - v[-(ptrdiff_t)stride[a]]);
-    }
-}
-
-/*
- * The gradient of voxel pos in index space by central differences of the
- * highest order up to 8 that the volume holds around it along each axis
- * (SW_NORMALS_SHARP): order 2m, m = min(4, voxels to the nearer face),
- * one-sided at a face as gradient_at. The weights of the differences 1..m
- * voxels apart make the estimate exact on polynomials of degree 2m; here
- * they are times 840, their common denominator, which leaves the gradient's
- * direction (all a normal keeps) as it was and makes them integers, so that
- * on integer samples every product and sum is an exact integer (below
- * 2^53): the gradient does not depend on the order of the operations, and
- * 8- and 16-bit samples are subtracted as integers, one conversion a
- * difference instead of two.
- */
-static const double sharp_weights[4][4] = {
-    {420},               /* order 2: 1/2                      */
-    {560, -70},          /* order 4: 2/3, -1/12               */
-    {630, -126, 14},     /* order 6: 3/4, -3/20, 1/60         */
-    {672, -168, 32, -3}, /* order 8: 4/5, -1/5, 4/105, -1/280 */
-};
-#define SHARP_SCALE 840.0
-
-/* Sample i of 8- or 16-bit integer samples (a volume's or a window
-   slice's), as an integer. */
-SW_INLINE int32_t sample_int(const void *p, size_t i, sw_scalar_type t)
-{
-    switch (t) {
-    case SW_UINT8:
-        return ((const uint8_t *)p)[i];
-    case SW_INT8:
-        return ((const int8_t *)p)[i];
-    case SW_UINT16:
-        return ((const uint16_t *)p)[i];
-    default:
-        return ((const int16_t *)p)[i];
-    }
-}
-
-/* Sample hi less sample lo; 8- and 16-bit ones subtracted as integers. */
-SW_INLINE double sample_difference(const void *v, size_t hi, size_t lo, sw_scalar_type t)
-{
-    if (t == SW_UINT8 || t == SW_INT8 || t == SW_UINT16 || t == SW_INT16)
-        return sample_int(v, hi, t) - sample_int(v, lo, t);
-    return volume_sample_as(v, hi, t) - volume_sample_as(v, lo, t);
-}
-
-SW_INLINE void sharp_gradient_of(const void *v, sw_scalar_type t, const uint32_t dims[3],
-                                 const uint32_t pos[3], double g[3])
-{
-    const size_t stride[3] = {1, dims[0], (size_t)dims[0] * dims[1]};
-    const size_t i = (size_t)pos[2] * stride[2] + (size_t)pos[1] * stride[1] + pos[0];
-    int a;
-
-    for (a = 0; a < 3; a++) {
-        const uint32_t n = dims[a], p = pos[a], room = p < n - 1 - p ? p : n - 1 - p;
-        const size_t s = stride[a];
-#define SW_DIFF(j) sample_difference(v, i + (j)*s, i - (j)*s, t)
-        if (n < 2) {
-            g[a] = 0.0;
-        } else if (room >= 4) {
-            /* most voxels: the full order, unrolled */
-            g[a] = sharp_weights[3][0] * SW_DIFF(1) + sharp_weights[3][1] * SW_DIFF(2) +
-                   sharp_weights[3][2] * SW_DIFF(3) + sharp_weights[3][3] * SW_DIFF(4);
-        } else if (room == 0) {
-            g[a] = SHARP_SCALE * (p == 0 ? sample_difference(v, i + s, i, t)
-                                         : sample_difference(v, i, i - s, t));
-        } else {
-            double sum = 0.0;
-            uint32_t j;
-            for (j = 1; j <= room; j++)
-                sum += sharp_weights[room - 1][j - 1] * SW_DIFF(j);
-            g[a] = sum;
-        }
-#undef SW_DIFF
-    }
-}
-
-/* sharp_gradient_of for the volume's type. */
-static void sharp_gradient(const sw_volume *vol, const uint32_t pos[3], double g[3])
-{
-    const void *v = vol->samples;
-    const uint32_t *dims = vol->desc.dims;
-    switch (vol->desc.type) {
-    case SW_UINT8:
-        sharp_gradient_of(v, SW_UINT8, dims, pos, g);
-        break;
-    case SW_INT8:
-        sharp_gradient_of(v, SW_INT8, dims, pos, g);
-        break;
-    case SW_UINT16:
-        sharp_gradient_of(v, SW_UINT16, dims, pos, g);
-        break;
-    case SW_INT16:
-        sharp_gradient_of(v, SW_INT16, dims, pos, g);
-        break;
-    case SW_UINT32:
-        sharp_gradient_of(v, SW_UINT32, dims, pos, g);
-        break;
-    case SW_INT32:
-        sharp_gradient_of(v, SW_INT32, dims, pos, g);
-        break;
-    case SW_FLOAT32:
-        sharp_gradient_of(v, SW_FLOAT32, dims, pos, g);
-        break;
-    case SW_FLOAT64:
-        sharp_gradient_of(v, SW_FLOAT64, dims, pos, g);
-        break;
-    }
-}
-
-/* Samples [first, first + count) as float, one loop per type: the types
-   not read in place (classify_worker), 32-bit integers and floats. */
-static void to_float(const sw_volume *vol, size_t first, size_t count, float *out)
-{
-    size_t i;
-#define SW_CONVERT(T)                                                                          \
-    do {                                                                                       \
-        const T *in = (const T *)vol->samples + first;                                         \
-        for (i = 0; i < count; i++)                                                            \
-            out[i] = (float)in[i];                                                             \
-    } while (0)
-    switch (vol->desc.type) {
-    case SW_UINT32:
-        SW_CONVERT(uint32_t);
-        return;
-    case SW_INT32:
-        SW_CONVERT(int32_t);
-        return;
-    case SW_FLOAT32:
-        SW_CONVERT(float);
-        return;
-    case SW_FLOAT64:
-        SW_CONVERT(double);
-        return;
-    case SW_UINT8:
-    case SW_INT8:
-    case SW_UINT16:
-    case SW_INT16:
-        break; /* read in place, never converted */
-    }
-#undef SW_CONVERT
-}
-
-/* The gradient ramp at magnitude m: sw_transfer_gradient_factor's
-   piecewise-linear curve (first point above m found by a scan: ramps have
-   a handful of points), inlined for the per-voxel loop. */
-static inline double gradient_factor(const tf_curve *g, double m)
-{
-    size_t n = g->count, i = 0;
-    const tf_point *a, *b;
-    if (n == 0)
-        return 1.0;
-    while (i < n && g->points[i].x <= m)
-        i++;
-    if (i == 0)
-        return g->points[0].y[0];
-    if (i == n)
-        return g->points[n - 1].y[0];
-    a = &g->points[i - 1];
-    b = &g->points[i];
-    return a->y[0] + (m - a->x) / (b->x - a->x) * (b->y[0] - a->y[0]);
-}
-
-/* The gradient ramp at squared magnitude m2, as gradient_factor(grad,
-   sqrt(m2)) to the bit: where the ramp is flat from a magnitude on, and
-   from the table of the values at the squares 8- and 16-bit data can have
-   (classify_ramp_table), neither a square root nor a scan. tabled is 0 on
-   the slow path (classify_voxel), which thus checks the table. */
-SW_INLINE double ramp_at(const classified *c, const tf_curve *grad, double m2, int tabled)
-{
-    if (tabled) {
-        const double s = m2 * 4.0; /* exact; an integer for tabled data */
-        if (s < c->ramp_entries)
-            return c->ramp_by_s[(size_t)s];
-        if (m2 >= c->ramp_flat_sq)
-            return c->ramp_flat;
-    }
-    return gradient_factor(grad, sqrt(m2));
-}
-
-/* The quantised outward normal from an index-space gradient. */
-static inline uint16_t normal_of(const classified *c, const double g[3])
-{
-    double n[3];
-    n[0] = -g[0] * c->inv_spacing[0];
-    n[1] = -g[1] * c->inv_spacing[1];
-    n[2] = -g[2] * c->inv_spacing[2];
-    return shade_encode_normal(n);
-}
-
-/* Pre-integration: whether a visible class lies between the values near
-   the voxel (classify_near_bits). */
-static inline int near_visible(const classified *c, const uint32_t pos[3])
-{
-    const uint64_t w =
-        c->near[((size_t)pos[2] * c->dims[1] + pos[1]) * c->row_words + (pos[0] >> 6)];
-    return (int)((w >> (pos[0] & 63)) & 1);
-}
-
-/* The code of a voxel whose class has opacity alpha (and code
-   alpha_code) where the gradient ramp is f: the class's own code where the
-   ramp is 1 (no logarithm), else the scaled opacity's; 0 (and no code) if
-   that is at or below the minimum. */
-SW_INLINE int ramped_code(const classified *c, double alpha, uint16_t alpha_code, double f,
-                          uint16_t *code)
-{
-    double a;
-    if (f == 1.0) {
-        *code = alpha_code;
-        return 1;
-    }
-    a = alpha * f;
-    if (!(a > c->min_opacity))
-        return 0;
-    *code = classify_code(c, a);
-    return 1;
-}
-
-/* The step code (or, for pre-integration, the ramp's factor) of a voxel
-   of class cls that passed its class's test, from its squared gradient
-   magnitude m2 (read only when the ramp has points); 0 if the voxel is
-   transparent. */
-SW_INLINE int opacity_code(const classified *c, const tf_curve *grad, uint32_t cls, double m2,
-                           int tabled, uint16_t *code)
-{
-    double f;
-    if (c->by_range) {
-        /* the compositor classifies the samples: the record holds the
-           class, the normal and, in place of a step code, the gradient
-           ramp's factor in 1/(VOXEL_CODES - 1) (0: not stored) */
-        uint32_t q;
-        f = 1.0;
-        if (grad->count > 0)
-            f = m2 <= c->gradient_zero_sq ? 0.0 : ramp_at(c, grad, m2, tabled);
-        q = (uint32_t)(f * (VOXEL_CODES - 1) + 0.5);
-        if (q == 0)
-            return 0;
-        *code = (uint16_t)(q < VOXEL_CODES ? q : VOXEL_CODES - 1);
-        return 1;
-    }
-    if (grad->count > 0) {
-        /* below the ramp's leading zeros no square root is needed */
-        if (m2 <= c->gradient_zero_sq)
-            return 0;
-        f = ramp_at(c, grad, m2, tabled);
-        return ramped_code(c, c->class_alpha[cls], c->class_code[cls], f, code);
-    }
-    /* the class's own opacity: its code is known (no logarithm) */
-    *code = c->class_code[cls];
-    return 1;
-}
-
-/* Off every face: what classify_from's loop computes, without its tests. */
-SW_INLINE void interior_gradient(const float nb[6], double g[3])
-{
-    unsigned axis;
-    for (axis = 0; axis < 3; axis++)
-        g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
-}
-
-/* A visible voxel's record once its code is known: its class's colour and
-   its gradient's normal. */
-SW_INLINE void record_finish(const classified *c, uint32_t cls, const double g[3],
-                             voxel_record *rec)
-{
-    rec->colour = c->class_colour[cls];
-    /* sharp normals are remade after the pass (sharpen_worker) */
-    rec->normal = c->sharp ? 0 : normal_of(c, g);
-}
-
-/* Store record rec of row voxel x as the slice's record count, and mark
-   the voxel visible; returns the new count. */
-SW_INLINE uint32_t record_emit(uint8_t *restrict out, uint32_t count, voxel_format format,
-                               const voxel_record *rec, uint64_t *restrict row_bits, uint32_t x)
-{
-    voxel_store(out, count, format, rec);
-    row_bits[x >> 6] |= (uint64_t)1 << (x & 63);
-    return count + 1;
-}
-
-/* Whether a voxel of class cls at pos can be visible before its gradient
-   is known: for pre-integration, a visible class lies near it; else its
-   class is above the minimum opacity. */
-SW_INLINE int class_may_show(const classified *c, uint32_t cls, const uint32_t pos[3])
-{
-    if (c->by_range)
-        return near_visible(c, pos);
-    return c->class_alpha[cls] > c->min_opacity;
-}
-
-/* The record of a voxel that class_may_show let through, from its
-   gradient g; 0 if the gradient ramp makes it transparent. */
-SW_INLINE int classify_with_gradient(const classified *c, const tf_curve *grad, uint32_t cls,
-                                     const double g[3], int tabled, voxel_record *out)
-{
-    double m2 = 0.0;
-    if (grad->count > 0)
-        m2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (!opacity_code(c, grad, cls, m2, tabled, &out->code))
-        return 0;
-    record_finish(c, cls, g, out);
-    return 1;
-}
-
-/*
- * The classification of one voxel from its value and the values beside it
- * (index space, one-sided at the faces: minus and plus along each axis,
- * nb[2a] and nb[2a + 1], which are read only where they exist). Shared by
- * the streaming pass and the slow path, so the two agree to the bit.
- */
-SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t cls,
-                            float value, const float nb[6], const uint32_t pos[3], int interior,
-                            int tabled, voxel_record *out)
-{
-    double g[3];
-    unsigned axis;
-    if (!class_may_show(c, cls, pos))
-        return 0;
-    if (interior) {
-        interior_gradient(nb, g);
-    } else {
-        for (axis = 0; axis < 3; axis++) {
-            uint32_t n = c->dims[axis];
-            if (n < 2)
-                g[axis] = 0.0;
-            else if (pos[axis] == 0)
-                g[axis] = (double)nb[2 * axis + 1] - value;
-            else if (pos[axis] == n - 1)
-                g[axis] = (double)value - nb[2 * axis];
-            else
-                g[axis] = 0.5 * ((double)nb[2 * axis + 1] - nb[2 * axis]);
-        }
-    }
-    return classify_with_gradient(c, grad, cls, g, tabled, out);
-}
-
-/* classify_from's voxel on a face of the volume, from neighbours clamped
-   into it (the voxel itself past a face) and each axis's scale (1/2
-   across, 1 at a face, where the difference is one-sided; 0 / 0 where an
-   axis has one voxel): its loop's gradient to the bit, without its tests
-   (a face of brainsmall's slices holds 10000-16000 noise candidates). */
-SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t cls,
-                            const float nb[6], const double scale[3], const uint32_t pos[3],
-                            voxel_record *out)
-{
-    double g[3];
-    unsigned axis;
-    if (!class_may_show(c, cls, pos))
-        return 0;
-    for (axis = 0; axis < 3; axis++)
-        g[axis] = scale[axis] * ((double)nb[2 * axis + 1] - nb[2 * axis]);
-    return classify_with_gradient(c, grad, cls, g, 1, out);
-}
-
-/* ---- the streaming pass -------------------------------------------------------
- * Threads take blocks of slices; each keeps the samples of three slices as
- * float (z - 1, z, z + 1), classifies slice z, sets its visibility bits and
- * writes its visible voxels' records, in memory order, into the thread's
- * current chunk (the slice's count is known only at its end). The slices'
- * records, gathered one after the other, are the z encoding's voxels. */
-
-#define CLASSIFY_BLOCK 8u
-
-typedef struct slice_out {
-    void *records; /* stored (voxel_store), in a chunk  */
-    uint32_t count;
-} slice_out;
-
-/*
- * A thread's records, slice after slice, in chunks of at least
- * CLASSIFY_CHUNK bytes: a slice is classified straight into the current
- * chunk, which always has room for a whole slice's worth. (A buffer a
- * slice, and a copy into it, had Colin27's first preparation fault on
- * ~13000 pages of 4 KB; chunks of 2 MB and more get huge pages, context.c.)
- * A chunk's first cache line holds the previous chunk, for freeing.
- */
-#define CLASSIFY_CHUNK ((size_t)8 << 20)
-
-typedef struct record_arena {
-    _Alignas(SW_CACHE_LINE) uint8_t *chunk; /* the current one, or NULL   */
-    size_t used, capacity;                  /* of its data, in bytes      */
-} record_arena;
-
-typedef struct classify_job {
-    sw_context *ctx;
-    const sw_volume *vol;
-    const sw_transfer *tf;
-    classified *c;
-    slice_out *slices;
-    float *window;       /* per thread: 3 slices of samples         */
-    record_arena *arena; /* per thread                              */
-    size_t chunk_bytes;  /* a new chunk's data: at least a slice's  */
-    double *squares;     /* per thread: a row's squared gradients
-                            (and, for 8-bit data, its differences):
-                            2 doubles a voxel                       */
-    parallel_counter next;
-    int failed; /* an allocation failed                    */
-} classify_job;
-
-/* Sample i of a window slice: the volume's own samples for 8- and 16-bit
-   integers (no copy: every value is exact as a float), else the slice
-   converted to float (SW_FLOAT32). t is a constant in each expansion. */
-SW_INLINE float sample_in(const void *p, size_t i, sw_scalar_type t)
-{
-    switch (t) {
-    case SW_UINT8:
-        return ((const uint8_t *)p)[i];
-    case SW_INT8:
-        return ((const int8_t *)p)[i];
-    case SW_UINT16:
-        return ((const uint16_t *)p)[i];
-    case SW_INT16:
-        return ((const int16_t *)p)[i];
-    default:
-        return ((const float *)p)[i];
-    }
-}
-
-#if defined(__SSE2__)
-/* Eight 8-bit samples at p as 16-bit lanes; signed ones offset by 128
-   (their top bit flipped), which leaves their differences alone. */
-SW_INLINE __m128i widen8(const uint8_t *p, int is_signed)
-{
-    __m128i v = _mm_loadl_epi64((const __m128i *)(const void *)p);
-    if (is_signed)
-        v = _mm_xor_si128(v, _mm_set1_epi8((char)0x80));
-    return _mm_unpacklo_epi8(v, _mm_setzero_si128());
-}
-
-/* a - b in 16-bit lanes, kept at diff, and its square: |a - b| <= 255, so
-   the low 16 bits of the product are the square itself, whatever the sign. */
-SW_INLINE __m128i square_of_difference(__m128i a, __m128i b, int16_t *diff)
-{
-    const __m128i d = _mm_sub_epi16(a, b);
-    _mm_storeu_si128((__m128i *)(void *)diff, d);
-    return _mm_mullo_epi16(d, d);
-}
-#endif
-
-/* The six face neighbours of voxel x of row `at` of the window's middle
-   slice, off every face (classify_from's nb). */
-SW_INLINE void interior_neighbours(const void *const win[3], size_t at, uint32_t nx, uint32_t x,
-                                   sw_scalar_type t, float nb[6])
-{
-    nb[0] = sample_in(win[1], at + x - 1, t);
-    nb[1] = sample_in(win[1], at + x + 1, t);
-    nb[2] = sample_in(win[1], at - nx + x, t);
-    nb[3] = sample_in(win[1], at + nx + x, t);
-    nb[4] = sample_in(win[0], at + x, t);
-    nb[5] = sample_in(win[2], at + x, t);
-}
-
-/* The squared gradient magnitudes m2 of an interior row's voxels x0 .. x1 - 1
-   (each off every face) of 16-bit or float data, as classify_from computes
-   them (8-bit rows: squares_and_mask8). */
-SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uint32_t x0,
-                           uint32_t x1, double *sq, sw_scalar_type t)
-{
-    uint32_t x;
-    for (x = x0; x < x1; x++) {
-        float nb[6];
-        double g[3];
-        interior_neighbours(win, at, nx, x, t, nb);
-        interior_gradient(nb, g);
-        sq[x] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    }
-}
-
-/* Voxels xb .. xe - 1 (xe - xb <= 64) of an interior 8-bit row: into
-   d[0..2], the central differences (twice the gradient: integers of at
-   most 255), and into sq8, 4 m2 = d0^2 + d1^2 + d2^2, exact in integers
-   (m2 = sq8[x] / 4 and g = d / 2 are then classify_from's to the bit);
-   returned, bit x - xb set for each voxel that may be visible: class at
-   least K (the least candidate class) and 4 m2 above Z (the ramp's zero
-   end). Eight voxels at a time with SSE2. */
-SW_INLINE uint64_t squares_and_mask8(const void *const win[3], size_t at, uint32_t nx,
-                                     uint32_t xb, uint32_t xe, int32_t Z, int32_t K,
-                                     int32_t *sq8, int16_t *const d[3], sw_scalar_type t)
-{
-    const int sgn = t == SW_INT8;
-    const uint8_t *m = (const uint8_t *)win[1] + at, *below = (const uint8_t *)win[0] + at;
-    const uint8_t *above = (const uint8_t *)win[2] + at, *up = m + nx, *down = m - nx;
-    uint64_t mask = 0;
-    uint32_t x = xb;
-#if defined(__SSE2__)
-    const __m128i zero = _mm_setzero_si128(), z4 = _mm_set1_epi32(Z);
-    const __m128i k = _mm_set1_epi16((short)(K - 1));
-    for (; x + 8 <= xe; x += 8) {
-        const __m128i a =
-            square_of_difference(widen8(m + x + 1, sgn), widen8(m + x - 1, sgn), d[0] + x);
-        const __m128i b =
-            square_of_difference(widen8(up + x, sgn), widen8(down + x, sgn), d[1] + x);
-        const __m128i e =
-            square_of_difference(widen8(above + x, sgn), widen8(below + x, sgn), d[2] + x);
-        const __m128i lo = _mm_add_epi32(
-            _mm_add_epi32(_mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(b, zero)),
-            _mm_unpacklo_epi16(e, zero));
-        const __m128i hi = _mm_add_epi32(
-            _mm_add_epi32(_mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(b, zero)),
-            _mm_unpackhi_epi16(e, zero));
-        /* widened, a signed sample is its class (value + 128) */
-        const __m128i steep = _mm_packs_epi32(_mm_cmpgt_epi32(lo, z4), _mm_cmpgt_epi32(hi, z4));
-        const __m128i maybe = _mm_and_si128(steep, _mm_cmpgt_epi16(widen8(m + x, sgn), k));
-        _mm_storeu_si128((__m128i *)(void *)(sq8 + x), lo);
-        _mm_storeu_si128((__m128i *)(void *)(sq8 + x + 4), hi);
-        mask |= (uint64_t)((uint32_t)_mm_movemask_epi8(_mm_packs_epi16(maybe, zero)) & 0xffu)
-                << (x - xb);
-    }
-#endif
-    for (; x < xe; x++) {
-        const int32_t a = sgn ? (int8_t)m[x + 1] - (int8_t)m[x - 1] : m[x + 1] - m[x - 1];
-        const int32_t b = sgn ? (int8_t)up[x] - (int8_t)down[x] : up[x] - down[x];
-        const int32_t e = sgn ? (int8_t)above[x] - (int8_t)below[x] : above[x] - below[x];
-        const int32_t cls = sgn ? (int8_t)m[x] + 128 : m[x];
-        d[0][x] = (int16_t)a;
-        d[1][x] = (int16_t)b;
-        d[2][x] = (int16_t)e;
-        sq8[x] = a * a + b * b + e * e;
-        if (sq8[x] > Z && cls >= K)
-            mask |= (uint64_t)1 << (x - xb);
-    }
-    return mask;
-}
-
-/*
- * opacity_code for classify_rest8's voxels (not pre-integration) of a
- * class of opacity alpha and code alpha_code, whose 4 m2 = s4 is an
- * integer above the ramp's zero end, with the ramp's table complete
- * (e = ramp_entries): the same code to the bit, without the ramp's tests
- * (the zero end's, and whether the table or the flat value or the curve
- * itself applies). The plateau table (classify_plateau) holds its results
- * for one alpha.
- */
-SW_INLINE int opacity_code8(const classified *c, double alpha, uint16_t alpha_code, int32_t s4,
-                            int32_t e, uint16_t *code)
-{
-    return ramped_code(c, alpha, alpha_code, c->ramp_by_s[s4 < e ? s4 : e], code);
-}
-
-#define PLATEAU_HIDDEN 0xffffu /* above every code */
-
-/* The interior of an 8-bit row with a gradient ramp, from its first
-   candidate x0 to its last voxel but one, 64 voxels a block: only the
-   voxels squares_and_mask8 (and, for pre-integration, the near bits) leave
-   are visited, the class's and the ramp's tests then made exactly. Most
-   candidates of a head are inside tissue of even value, where the ramp is
-   0: three quarters of brainsmall's. */
-SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
-                                  const void *const win[3], size_t at, uint32_t x0,
-                                  const uint64_t *near, double *scratch, uint8_t *restrict out,
-                                  uint32_t count, uint64_t *restrict row_bits, sw_scalar_type t)
-{
-    const uint32_t nx = c->dims[0], x1 = nx - 1;
-    const voxel_format format = c->format;
-    const uint8_t *const candidate = c->candidate;
-    const int32_t least = (int32_t)c->class_lo;
-    const double z4 = 4.0 * c->gradient_zero_sq;
-    /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
-    const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
-    const int32_t K = (int32_t)c->clear_below;
-    const int complete = !c->by_range && c->ramp_complete;
-    const int32_t entries = (int32_t)c->ramp_entries;
-    const uint16_t *const plateau = c->plateau_code;
-    const uint8_t *const on_plateau = c->on_plateau;
-    /* the row's scratch: 4 m2, then the three differences */
-    int32_t *sq8 = (int32_t *)(void *)scratch;
-    int16_t *const d[3] = {(int16_t *)(sq8 + nx), (int16_t *)(sq8 + nx) + nx,
-                           (int16_t *)(sq8 + nx) + 2 * (size_t)nx};
-    uint32_t xb;
-
-    for (xb = x0; xb < x1; xb += 64) {
-        const uint32_t xe = xb + 64 < x1 ? xb + 64 : x1;
-        uint64_t mask = squares_and_mask8(win, at, nx, xb, xe, Z, K, sq8, d, t);
-        if (near != NULL) {
-            const uint32_t shift = xb & 63;
-            const size_t w = xb >> 6;
-            uint64_t bits = near[w] >> shift;
-            if (shift != 0 && w + 1 < c->row_words)
-                bits |= near[w + 1] << (64 - shift);
-            mask &= bits;
-        }
-        while (mask != 0) {
-            const uint32_t x = xb + (uint32_t)__builtin_ctzll(mask);
-            const uint32_t cls = (uint32_t)(sample_int(win[1], at + x, t) - least);
-            voxel_record rec;
-            double g[3];
-            mask &= mask - 1;
-            /* the class's test is the candidate's (or the near bit's) */
-            if (!candidate[cls])
-                continue;
-            if (plateau != NULL && on_plateau[cls]) {
-                /* most visible voxels: one read (classify_plateau) */
-                const uint16_t code = plateau[sq8[x] < entries ? sq8[x] : entries];
-                if (code == PLATEAU_HIDDEN)
-                    continue;
-                rec.code = code;
-            } else if (complete ? !opacity_code8(c, c->class_alpha[cls], c->class_code[cls],
-                                                 sq8[x], entries, &rec.code)
-                                : !opacity_code(c, grad, cls, sq8[x] * 0.25, 1, &rec.code)) {
-                continue;
-            }
-            /* interior_gradient's, exactly: half an integer difference */
-            g[0] = 0.5 * d[0][x];
-            g[1] = 0.5 * d[1][x];
-            g[2] = 0.5 * d[2][x];
-            record_finish(c, cls, g, &rec);
-            count = record_emit(out, count, format, &rec, row_bits, x);
-        }
-    }
-    return count;
-}
-
-/* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
-   off every face (interior) take the gradient without the face tests and
-   their neighbours without bounds tests; where the gradient ramp has
-   points, the rest of the row from its first candidate on goes to
-   classify_rest8 (8-bit data) or takes its squared magnitudes from
-   row_squares, and a voxel the ramp makes transparent never reads its
-   neighbours. The records and bits written alias nothing read here
-   (restrict), so the tables' addresses stay in registers. */
-SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, uint32_t z,
-                                const void *const win[3], uint8_t *restrict out, uint32_t count,
-                                uint64_t *restrict bits, sw_scalar_type t)
-{
-    const classified *c = job->c;
-    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
-    const tf_curve *grad = &job->tf->gradient;
-    const voxel_format format = c->format;
-    const int direct = t != SW_FLOAT32, eight_bit = t == SW_UINT8 || t == SW_INT8;
-    const size_t at = (size_t)y * nx;
-    const int row_inside = y > 0 && y + 1 < ny && z > 0 && z + 1 < nz;
-    /* a face row's neighbours, clamped into the volume (classify_face) */
-    const size_t at_below = y > 0 ? at - nx : at, at_above = y + 1 < ny ? at + nx : at;
-    const void *const slice_before = z > 0 ? win[0] : win[1];
-    const void *const slice_after = z + 1 < nz ? win[2] : win[1];
-    const double scale_y = y > 0 && y + 1 < ny ? 0.5 : 1.0;
-    const double scale_z = z > 0 && z + 1 < nz ? 0.5 : 1.0;
-    const int by_range = c->by_range;
-    const int squares = row_inside && grad->count > 0;
-    const uint8_t *const candidate = c->candidate;
-    const uint64_t *const near =
-        by_range ? c->near + ((size_t)z * ny + y) * c->row_words : NULL;
-    uint64_t *const row_bits = bits + (size_t)y * c->row_words;
-    const int32_t least = (int32_t)c->class_lo; /* direct types: class = value - least */
-    /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
-       each lane holds the class once signed types have their top bit
-       flipped (class = value - the type's least); see the loop */
-    const int wide = t == SW_UINT16 || t == SW_INT16;
-    const int skip_runs = direct && c->clear_below != 0;
-    const uint32_t lanes = wide ? 4 : 8;
-    const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
-    const uint64_t top = ones << (wide ? 15 : 7);
-    const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
-    const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->clear_below) * ones;
-    const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
-    double *sq = job->squares + (size_t)thread * 2 * nx;
-    uint32_t x, sq_from = nx; /* squares are known for x >= sq_from */
-
-    for (x = 0; x < nx; x++) {
-        if (by_range) {
-            /* pre-integration keeps only voxels near a visible class: the
-               next near one from the row's bits, a word at a time */
-            const uint64_t w = near[x >> 6] >> (x & 63);
-            if (w == 0) {
-                x |= 63; /* the loop's x++ goes to the next word */
-                continue;
-            }
-            if ((w & 1) == 0) {
-                x += (uint32_t)__builtin_ctzll(w) - 1;
-                continue;
-            }
-        }
-        const uint32_t cls = direct ? (uint32_t)(sample_int(win[1], at + x, t) - least)
-                                    : class_of(c, sample_in(win[1], at + x, t));
-        voxel_record rec;
-        /* most voxels are clear by their class alone */
-        if (!candidate[cls]) {
-            if (skip_runs) {
-                /* and come in runs: the next samples a word at once, all
-                   of class below the least candidate class k when no lane
-                   of w + (H - k) or of w has its top bit, H the lane's top
-                   bit (a lane of H or more may carry into the next and
-                   spoil its test, which then only fails to skip) */
-                uint64_t w;
-                while (x + lanes + 1 <= nx) {
-                    memcpy(&w, row + (size_t)(x + 1) * (wide ? 2 : 1), sizeof(w));
-                    w ^= flip;
-                    if ((((w + clear_add) | w) & top) != 0)
-                        break;
-                    x += lanes;
-                }
-            }
-            continue;
-        }
-        if (squares && eight_bit && x > 0 && x + 1 < nx) {
-            count = classify_rest8(c, grad, win, at, x, near, sq, out, count, row_bits, t);
-            x = nx - 2; /* the loop goes on to the row's last voxel */
-            continue;
-        }
-        if (squares && x > 0 && x + 1 < nx) {
-            float nb[6];
-            double g[3];
-            if (x < sq_from) {
-                row_squares(win, at, nx, x, nx - 1, sq, t);
-                sq_from = x;
-            }
-            /* the class's test is the candidate's (or the near bit's) */
-            if (!opacity_code(c, grad, cls, sq[x], 1, &rec.code))
-                continue;
-            interior_neighbours(win, at, nx, x, t, nb);
-            interior_gradient(nb, g);
-            record_finish(c, cls, g, &rec);
-        } else {
-            const float value = sample_in(win[1], at + x, t);
-            const uint32_t pos[3] = {x, y, z};
-            float nb[6];
-            int visible;
-            if (row_inside && x > 0 && x + 1 < nx) {
-                interior_neighbours(win, at, nx, x, t, nb);
-                visible = classify_from(c, grad, cls, value, nb, pos, 1, 1, &rec);
-            } else {
-                /* on a face: neighbours clamped into the volume */
-                const double scale[3] = {x > 0 && x + 1 < nx ? 0.5 : 1.0, scale_y, scale_z};
-                nb[0] = x > 0 ? sample_in(win[1], at + x - 1, t) : value;
-                nb[1] = x + 1 < nx ? sample_in(win[1], at + x + 1, t) : value;
-                nb[2] = sample_in(win[1], at_below + x, t);
-                nb[3] = sample_in(win[1], at_above + x, t);
-                nb[4] = sample_in(slice_before, at + x, t);
-                nb[5] = sample_in(slice_after, at + x, t);
-                visible = classify_face(c, grad, cls, nb, scale, pos, &rec);
-            }
-            if (!visible)
-                continue;
-        }
-        count = record_emit(out, count, format, &rec, row_bits, x);
-    }
-    return count;
-}
-
-/* Where thread's next slice of records goes: its chunk, or a new one when
-   fewer than a slice's worth of bytes are left. NULL if out of memory. */
-static uint8_t *arena_room(classify_job *job, unsigned thread, size_t slice_bytes)
-{
-    record_arena *a = &job->arena[thread];
-    if (a->chunk == NULL || a->capacity - a->used < slice_bytes) {
-        uint8_t *chunk = ctx_alloc(job->ctx, SW_CACHE_LINE + job->chunk_bytes);
-        if (chunk == NULL)
-            return NULL;
-        memcpy(chunk, &a->chunk, sizeof(a->chunk));
-        a->chunk = chunk;
-        a->used = 0;
-        a->capacity = job->chunk_bytes;
-    }
-    return a->chunk + SW_CACHE_LINE + a->used;
-}
-
-static void arena_free(sw_context *ctx, record_arena *a)
-{
-    while (a->chunk != NULL) {
-        uint8_t *previous;
-        memcpy(&previous, a->chunk, sizeof(previous));
-        ctx_free(ctx, a->chunk);
-        a->chunk = previous;
-    }
-}
-
-/* Slice z, compiled for the baseline and for x86-64-v3 (cpu.h): the
-   wrappers below. */
-SW_INLINE void classify_slice_body(classify_job *job, unsigned thread, uint32_t z,
-                                   const void *const win[3], sw_scalar_type t)
-{
-    classified *c = job->c;
-    const uint32_t nx = c->dims[0], ny = c->dims[1];
-    const voxel_format format = c->format;
-    uint8_t *out = arena_room(job, thread, (size_t)nx * ny * voxel_bytes(format));
-    uint64_t *bits = c->bits + (size_t)z * ny * c->row_words;
-    uint32_t y, count = 0;
-    if (out == NULL) {
-        job->failed = 1;
-        return;
-    }
-    memset(bits, 0, (size_t)ny * c->row_words * sizeof(uint64_t));
-
-    for (y = 0; y < ny; y++) {
-        switch (t) {
-        case SW_UINT8:
-            count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT8);
-            break;
-        case SW_INT8:
-            count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT8);
-            break;
-        case SW_UINT16:
-            count = classify_row(job, thread, y, z, win, out, count, bits, SW_UINT16);
-            break;
-        case SW_INT16:
-            count = classify_row(job, thread, y, z, win, out, count, bits, SW_INT16);
-            break;
-        default:
-            count = classify_row(job, thread, y, z, win, out, count, bits, SW_FLOAT32);
-            break;
-        }
-    }
-    job->slices[z].records = out;
-    job->slices[z].count = count;
-    /* the next slice from 16 bytes on: records of 2-byte fields */
-    job->arena[thread].used += ((size_t)count * voxel_bytes(format) + 15) & ~(size_t)15;
-}
-
-static void classify_slice_baseline(classify_job *job, unsigned thread, uint32_t z,
-                                    const void *const win[3], sw_scalar_type t)
-{
-    classify_slice_body(job, thread, z, win, t);
-}
-
-SW_TARGET_V3 static void classify_slice_v3(classify_job *job, unsigned thread, uint32_t z,
-                                           const void *const win[3], sw_scalar_type t)
-{
-    classify_slice_body(job, thread, z, win, t);
-}
-
-static void classify_slice(classify_job *job, unsigned thread, uint32_t z,
-                           const void *const win[3], sw_scalar_type t)
-{
-    if (job->c->isa == SW_ISA_AVX2)
-        classify_slice_v3(job, thread, z, win, t);
-    else
-        classify_slice_baseline(job, thread, z, win, t);
-}
-
-static void classify_worker(void *arg, unsigned thread)
-{
-    classify_job *job = arg;
-    classified *c = job->c;
-    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
-    const size_t slice = (size_t)nx * ny;
-    /* 8- and 16-bit integers are read where they are; other types are
-       converted a slice at a time into a window of three */
-    const sw_scalar_type t = c->class_direct ? job->vol->desc.type : SW_FLOAT32;
-    const size_t bytes = sw_scalar_size(job->vol->desc.type);
-    float *buf = job->window != NULL ? job->window + (size_t)thread * 3 * slice : NULL;
-    uint32_t z0;
-
-    while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz) {
-        uint32_t z1 = z0 + CLASSIFY_BLOCK < nz ? z0 + CLASSIFY_BLOCK : nz, z;
-        if (c->class_direct) {
-            const uint8_t *base = (const uint8_t *)job->vol->samples;
-            for (z = z0; z < z1 && !job->failed; z++) {
-                /* slices outside the volume are never read (z tests) */
-                const void *const win[3] = {base + (z > 0 ? z - 1 : z) * slice * bytes,
-                                            base + z * slice * bytes,
-                                            base + (z + 1 < nz ? z + 1 : z) * slice * bytes};
-                classify_slice(job, thread, z, win, t);
-            }
-            continue;
-        }
-        {
-            float *win[3];
-            win[0] = buf;
-            win[1] = buf + slice;
-            win[2] = buf + 2 * slice;
-            if (z0 > 0)
-                to_float(job->vol, (size_t)(z0 - 1) * slice, slice, win[0]);
-            to_float(job->vol, (size_t)z0 * slice, slice, win[1]);
-            for (z = z0; z < z1 && !job->failed; z++) {
-                float *tmp;
-                if (z + 1 < nz)
-                    to_float(job->vol, (size_t)(z + 1) * slice, slice, win[2]);
-                {
-                    const void *const cw[3] = {win[0], win[1], win[2]};
-                    classify_slice(job, thread, z, cw, SW_FLOAT32);
-                }
-                tmp = win[0];
-                win[0] = win[1];
-                win[1] = win[2];
-                win[2] = tmp;
-            }
-        }
-    }
-}
-
-/* The slices' records gathered into one array, slices shared out. */
-typedef struct gather_job {
-    const slice_out *slices;
-    size_t *first; /* per slice: its first record's index     */
-    void *records;
-    size_t bytes; /* a record's                              */
-    uint32_t nz;
-    parallel_counter next;
-} gather_job;
-
-static void gather_worker(void *arg, unsigned thread)
-{
-    gather_job *g = arg;
-    uint32_t z0, z;
-    (void)thread;
-    while ((z0 = parallel_next(&g->next, CLASSIFY_BLOCK)) < g->nz)
-        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < g->nz; z++)
-            if (g->slices[z].count > 0)
-                memcpy((uint8_t *)g->records + g->first[z] * g->bytes, g->slices[z].records,
-                       g->slices[z].count * g->bytes);
-}
-
-/* Sharp normals: each visible voxel's normal remade from sharp_gradient_of,
-   slices shared out (a slice's records start at first[z], its visible
-   voxels in the order of its bits). */
-typedef struct sharpen_job {
-    const classified *c;
-    const size_t *first;
-    void *records;
-    parallel_counter next;
-} sharpen_job;
-
-/* Slice z's visible voxels, samples of type t (a constant in each
-   expansion, so that sharp_gradient_of reads without a switch). */
-SW_INLINE void sharpen_slice(sharpen_job *job, uint32_t z, sw_scalar_type t)
-{
-    const classified *c = job->c;
-    const void *samples = c->vol->samples;
-    const uint32_t ny = c->dims[1];
-    size_t r = job->first[z];
-    uint32_t y;
-    for (y = 0; y < ny; y++) {
-        const uint64_t *row = c->bits + ((size_t)z * ny + y) * c->row_words;
-        size_t w;
-        for (w = 0; w < c->row_words; w++) {
-            uint64_t bits = row[w];
-            while (bits != 0) {
-                const uint32_t pos[3] = {(uint32_t)(w * 64) + (uint32_t)__builtin_ctzll(bits),
-                                         y, z};
-                voxel_record rec;
-                double g[3];
-                bits &= bits - 1;
-                voxel_load(job->records, r, c->format, &rec);
-                sharp_gradient_of(samples, t, c->dims, pos, g);
-                rec.normal = normal_of(c, g);
-                voxel_store(job->records, r, c->format, &rec);
-                r++;
-            }
-        }
-    }
-}
-
-static void sharpen_worker(void *arg, unsigned thread)
-{
-    sharpen_job *job = arg;
-    const uint32_t nz = job->c->dims[2];
-    uint32_t z0, z;
-    (void)thread;
-    while ((z0 = parallel_next(&job->next, CLASSIFY_BLOCK)) < nz)
-        for (z = z0; z < z0 + CLASSIFY_BLOCK && z < nz; z++) {
-            switch (job->c->vol->desc.type) {
-            case SW_UINT8:
-                sharpen_slice(job, z, SW_UINT8);
-                break;
-            case SW_INT8:
-                sharpen_slice(job, z, SW_INT8);
-                break;
-            case SW_UINT16:
-                sharpen_slice(job, z, SW_UINT16);
-                break;
-            case SW_INT16:
-                sharpen_slice(job, z, SW_INT16);
-                break;
-            case SW_UINT32:
-                sharpen_slice(job, z, SW_UINT32);
-                break;
-            case SW_INT32:
-                sharpen_slice(job, z, SW_INT32);
-                break;
-            case SW_FLOAT32:
-                sharpen_slice(job, z, SW_FLOAT32);
-                break;
-            case SW_FLOAT64:
-                sharpen_slice(job, z, SW_FLOAT64);
-                break;
-            }
-        }
-}
-
-/* The ruler's base from the transfer function alone, so that one pass over
-   the voxels suffices: the smallest class opacity above the minimum or,
-   since a gradient ramp can scale any opacity down to the minimum, the
-   minimum itself when the function has one. */
-static double base_opacity(const classified *c, const sw_transfer *tf, double min_opacity)
-{
-    double smallest = 2.0;
     uint32_t k;
-    for (k = 0; k < c->nclasses; k++)
-        if (c->class_alpha[k] > min_opacity && c->class_alpha[k] < smallest)
-            smallest = c->class_alpha[k];
-    if (tf->gradient.count > 0 && smallest <= 1.0)
-        smallest = min_opacity;
-    if (!(smallest > 0.0) || smallest > 1.0)
-        smallest = min_opacity > 0.0 ? min_opacity : 1.0 / 512;
-    if (smallest < 1.0 / 65536)
-        smallest = 1.0 / 65536;
-    return smallest;
-}
-
-/*
- * Pre-integration's voxels: a ray segment between two samples, on
- * consecutive slices, integrates every value between them, and those lie
- * between the values of the eight voxels of the two samples' footprints,
- * which (a shear of at most a voxel a slice) are within two voxels of each
- * other across the slices and one along them. So a voxel is kept when a
- * visible class lies between the least and the greatest class in the
- * 5 x 5 x 5 voxels around it (any axis may be the principal one): then
- * both samples of every segment that crosses a visible class exist, with
- * every voxel of their footprints. Min and max filters, separable: along
- * x, then y within a slice, then over a ring of 5 slices.
- */
-#define NEAR_REACH 2
-
-/* The classes of samples first .. first + n - 1: 8- and 16-bit integers
-   read in place and classed as the streaming pass does (the value less the
-   type's least: class_of's arithmetic gives exactly that), the other types
-   through volume_value and class_of. */
-SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
-                             uint32_t *out)
-{
-    const int32_t least = (int32_t)c->class_lo;
-    size_t i;
-    for (i = 0; i < n; i++)
-        out[i] = (uint32_t)(sample_int(c->vol->samples, first + i, t) - least);
-}
-
-static void classes_of(const classified *c, size_t first, size_t n, uint32_t *out)
-{
-    size_t i;
-    switch (c->vol->desc.type) {
-    case SW_UINT8:
-        classes_typed(c, first, n, SW_UINT8, out);
-        return;
-    case SW_INT8:
-        classes_typed(c, first, n, SW_INT8, out);
-        return;
-    case SW_UINT16:
-        classes_typed(c, first, n, SW_UINT16, out);
-        return;
-    case SW_INT16:
-        classes_typed(c, first, n, SW_INT16, out);
-        return;
-    case SW_UINT32:
-    case SW_INT32:
-    case SW_FLOAT32:
-    case SW_FLOAT64:
-        break;
-    }
-    for (i = 0; i < n; i++)
-        out[i] = class_of(c, (float)volume_value(c->vol, first + i));
-}
-
-/* out[x] = the least (most, when most) of r[0][x] .. r[4][x], the five
-   rows of a window (a window past an edge repeats the edge's row or
-   sample, which changes neither): eight lanes at a time in vector
-   arithmetic (the compiler's own vectoriser leaves such loops alone at
-   -O2), the tail one by one. */
-typedef uint16_t u16x8 __attribute__((vector_size(16)));
-
-static inline u16x8 load8(const uint16_t *p)
-{
-    u16x8 v;
-    memcpy(&v, p, sizeof(v));
-    return v;
-}
-
-static inline u16x8 pick8(u16x8 a, u16x8 b, int most)
-{
-    const u16x8 m = (u16x8)(most ? a > b : a < b);
-    return (a & m) | (b & ~m);
-}
-
-static void min5_rows(const uint16_t *const r[5], size_t n, int most, uint16_t *out)
-{
-    size_t x = 0;
-    for (; x + 8 <= n; x += 8) {
-        u16x8 a = pick8(load8(r[0] + x), load8(r[1] + x), most);
-        u16x8 b = pick8(load8(r[2] + x), load8(r[3] + x), most);
-        a = pick8(pick8(a, b, most), load8(r[4] + x), most);
-        memcpy(out + x, &a, sizeof(a));
-    }
-    for (; x < n; x++) {
-        uint16_t a = r[0][x], i;
-        for (i = 1; i < 5; i++)
-            a = most ? (r[i][x] > a ? r[i][x] : a) : (r[i][x] < a ? r[i][x] : a);
-        out[x] = a;
-    }
-}
-
-/* The five pointers of a window about index i of n rows (edges repeated). */
-static void window5(uint16_t *base, size_t stride, uint32_t i, uint32_t n, const uint16_t *r[5])
-{
-    int d;
-    for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
-        int64_t j = (int64_t)i + d;
-        j = j < 0 ? 0 : j > (int64_t)n - 1 ? (int64_t)n - 1 : j;
-        r[d + NEAR_REACH] = base + (size_t)j * stride;
-    }
-}
-
-static sw_status classify_near_bits(sw_context *ctx, classified *c)
-{
-    const uint32_t nx = c->dims[0], ny = c->dims[1], nz = c->dims[2];
-    const size_t slice = (size_t)nx * ny, ring = 2 * NEAR_REACH + 1;
-    uint32_t *cls = ctx_alloc_array(ctx, nx, sizeof(uint32_t));
-    /* a row of classes with its edges repeated twice at each end */
-    uint16_t *padded = ctx_alloc_array(ctx, (size_t)nx + 2 * NEAR_REACH, sizeof(uint16_t));
-    /* one slice filtered along x (min, max), and a ring of slices filtered
-       along x and y */
-    uint16_t *xlo = ctx_alloc_array(ctx, slice, sizeof(uint16_t));
-    uint16_t *xhi = ctx_alloc_array(ctx, slice, sizeof(uint16_t));
-    uint16_t *lo = ctx_alloc_array(ctx, ring * slice, sizeof(uint16_t));
-    uint16_t *hi = ctx_alloc_array(ctx, ring * slice, sizeof(uint16_t));
-    uint16_t *zlo = ctx_alloc_array(ctx, nx, sizeof(uint16_t));
-    uint16_t *zhi = ctx_alloc_array(ctx, nx, sizeof(uint16_t));
-    uint32_t x, y, z;
-    sw_status st = SW_OK;
-
-    c->near = ctx_calloc_array(ctx, c->row_words * ny * nz, sizeof(uint64_t));
-    if (!cls || !padded || !xlo || !xhi || !lo || !hi || !zlo || !zhi || !c->near) {
-        st = ctx_fail_nomem(ctx, "pre-integration's neighbourhoods", ring * slice * 4);
-        goto done;
-    }
-    /* slice z's 5 x 5 minima and maxima go to ring entry z % ring; slice
-       z - NEAR_REACH is decided once z is in */
-    for (z = 0; z < nz + NEAR_REACH; z++) {
-        if (z < nz) {
-            const uint16_t *r[5];
-            for (y = 0; y < ny; y++) {
-                const size_t row = (size_t)y * nx;
-                classes_of(c, (size_t)z * slice + row, nx, cls);
-                for (x = 0; x < nx; x++)
-                    padded[x + NEAR_REACH] = (uint16_t)cls[x];
-                for (x = 0; x < NEAR_REACH; x++) {
-                    padded[x] = padded[NEAR_REACH];
-                    padded[nx + NEAR_REACH + x] = padded[nx + NEAR_REACH - 1];
-                }
-                for (x = 0; x < 5; x++)
-                    r[x] = padded + x;
-                min5_rows(r, nx, 0, xlo + row);
-                min5_rows(r, nx, 1, xhi + row);
-            }
-            for (y = 0; y < ny; y++) {
-                const size_t at = (z % ring) * slice + (size_t)y * nx;
-                window5(xlo, nx, y, ny, r);
-                min5_rows(r, nx, 0, lo + at);
-                window5(xhi, nx, y, ny, r);
-                min5_rows(r, nx, 1, hi + at);
-            }
-        }
-        if (z >= NEAR_REACH) {
-            const uint32_t zc = z - NEAR_REACH;
-            for (y = 0; y < ny; y++) {
-                const uint16_t *r[5];
-                uint64_t *bits = c->near + ((size_t)zc * ny + y) * c->row_words;
-                int d;
-                for (d = -NEAR_REACH; d <= NEAR_REACH; d++) {
-                    int64_t j = (int64_t)zc + d;
-                    j = j < 0 ? 0 : j > (int64_t)nz - 1 ? (int64_t)nz - 1 : j;
-                    r[d + NEAR_REACH] = lo + ((size_t)j % ring) * slice + (size_t)y * nx;
-                }
-                min5_rows(r, nx, 0, zlo);
-                for (d = 0; d < 5; d++)
-                    r[d] = hi + (size_t)(r[d] - lo);
-                min5_rows(r, nx, 1, zhi);
-                for (x = 0; x < nx; x++)
-                    if (c->visible_before[zhi[x] + 1] > c->visible_before[zlo[x]])
-                        bits[x >> 6] |= (uint64_t)1 << (x & 63);
-            }
-        }
-    }
-done:
-    ctx_free(ctx, cls);
-    ctx_free(ctx, padded);
-    ctx_free(ctx, xlo);
-    ctx_free(ctx, xhi);
-    ctx_free(ctx, lo);
-    ctx_free(ctx, hi);
-    ctx_free(ctx, zlo);
-    ctx_free(ctx, zhi);
-    return st;
-}
-
-/* The largest table of the gradient ramp (ramp_at): 64 KB, in the second
-   level cache beside the volume's rows. A ramp that rises up to magnitude
-   m needs (2 m)^2 entries: 1600 for VolPack's examples (20). */
-#define RAMP_TABLE_MAX 8192u
-
-/* Where the gradient ramp g becomes flat, and its table for 8- and 16-bit
-   data (ramp_at). */
-static sw_status classify_ramp_table(sw_context *ctx, classified *c, const tf_curve *g)
-{
-    size_t n = g->count, k, s;
-    double x, sq;
-
-    c->ramp_entries = 0.0;
-    c->ramp_complete = 0;
-    c->ramp_flat_sq = INFINITY;
-    if (n == 0)
-        return SW_OK;
-    /* flat from point k on, where every later point has the last value:
-       gradient_factor gives y + (m - x_a) / (x_b - x_a) * 0 there */
-    k = n - 1;
-    while (k > 0 && g->points[k - 1].y[0] == g->points[n - 1].y[0])
-        k--;
-    x = g->points[k].x;
-    c->ramp_flat = g->points[n - 1].y[0];
-    /* the least square whose root reaches x (sqrt rounds monotonically,
-       so the squares at or above it are exactly those) */
-    sq = 0.0;
-    if (x > 0.0) {
-        sq = x * x;
-        while (sq > 0.0 && sqrt(nextafter(sq, 0.0)) >= x)
-            sq = nextafter(sq, 0.0);
-        while (sqrt(sq) < x)
-            sq = nextafter(sq, INFINITY);
-    }
-    c->ramp_flat_sq = sq;
-    if (!c->class_direct)
-        return SW_OK; /* float data: squares of any value */
-    /* 4 m^2 is an integer s for 8- and 16-bit data: central differences
-       are halves of integers, one-sided ones integers */
-    s = 4.0 * sq < RAMP_TABLE_MAX ? (size_t)ceil(4.0 * sq) : RAMP_TABLE_MAX;
-    if (s == 0)
-        return SW_OK;
-    /* one entry more, the flat value, when the table reaches it: every s
-       at or past s is at or past the flat part's square */
-    c->ramp_by_s = ctx_alloc_array(ctx, s + 1, sizeof(double));
-    if (c->ramp_by_s == NULL)
-        return SW_ERR_NOMEM;
-    c->ramp_entries = (double)s;
-    c->ramp_complete = 4.0 * sq < RAMP_TABLE_MAX;
-    for (k = 0; k < s; k++)
-        c->ramp_by_s[k] = gradient_factor(g, sqrt(k * 0.25));
-    c->ramp_by_s[s] = c->ramp_flat;
-    return SW_OK;
-}
-
-sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                         const sw_render_options *opts, classified *c, parallel_pool *pool)
-{
-    const size_t n = volume_voxels(vol);
-    const size_t slice = (size_t)vol->desc.dims[0] * vol->desc.dims[1];
-    double min_transparency;
-    unsigned t, nthreads = pool != NULL ? parallel_pool_threads(pool) : 1;
-    size_t words, total = 0;
-    classify_job job;
-    void *arena_raw = NULL;
-    uint32_t k, z;
-    sw_status st;
-
-    memset(c, 0, sizeof(*c));
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
     for (k = 0; k < 3; k++)
-        c->inv_spacing[k] = 1.0 / c->spacing[k];
-    c->vol = vol;
-    c->tf = tf;
-    c->min_opacity = opts->min_opacity;
-    c->by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
-    c->sharp = opts->normals == SW_NORMALS_SHARP;
+        c->pass.inv_spacing[k] = 1.0 / c->spacing[k];
+    c->pass.vol = vol;
+    c->pass.tf = tf;
+    c->pass.min_opacity = opts->min_opacity;
+    c->pass.by_range = opts->composite == SW_COMPOSITE_PREINTEGRATED;
+    c->pass.sharp = opts->normals == SW_NORMALS_SHARP;
     c->isa = cpu_resolve(opts->isa);
     class_mapping(vol, c);
-    c->row_words = ((size_t)c->dims[0] + 63) / 64;
-    words = c->row_words * c->dims[1] * c->dims[2];
+    c->scratch.row_words = ((size_t)c->dims[0] + 63) / 64;
+}
 
-    c->class_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
-    c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
-    c->bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
-    if (!c->class_rgb || !c->class_alpha || !c->bits) {
-        classify_free(ctx, c);
-        return ctx_fail_nomem(ctx, "the classified volume", words * 8);
-    }
+/* The class table: the transfer function at each class's value. */
+static void fill_class_table(classified *c, const sw_transfer *tf)
+{
+    uint32_t k;
     for (k = 0; k < c->nclasses; k++) {
         double rgba[4];
-        double value = c->class_scale > 0.0 ? c->class_lo + k / c->class_scale : c->class_lo;
+        double value = c->pass.class_scale > 0.0 ? c->pass.class_lo + k / c->pass.class_scale
+                                                 : c->pass.class_lo;
         sw_transfer_eval(tf, value, rgba);
         c->class_rgb[3 * k + 0] = (float)rgba[0];
         c->class_rgb[3 * k + 1] = (float)rgba[1];
         c->class_rgb[3 * k + 2] = (float)rgba[2];
         c->class_alpha[k] = rgba[3];
     }
+}
 
-    c->smallest_opacity = base_opacity(c, tf, opts->min_opacity);
+/* The gradient ramp's zero end and its table. */
+static sw_status build_ramp(sw_context *ctx, classified *c, const tf_curve *g)
+{
+    uint32_t k;
     /* the ramp is 0 up to the last of its leading zero points */
-    c->gradient_zero_sq = -1.0;
-    for (k = 0; k < tf->gradient.count && tf->gradient.points[k].y[0] == 0.0; k++)
-        c->gradient_zero_sq = tf->gradient.points[k].x * tf->gradient.points[k].x;
-    if (classify_ramp_table(ctx, c, &tf->gradient) != SW_OK) {
-        classify_free(ctx, c);
-        return ctx_fail_nomem(ctx, "the gradient ramp's table", RAMP_TABLE_MAX * 8);
-    }
-    min_transparency = 1.0 - opts->max_opacity;
+    c->pass.gradient_zero_sq = -1.0;
+    for (k = 0; k < g->count && g->points[k].y[0] == 0.0; k++)
+        c->pass.gradient_zero_sq = g->points[k].x * g->points[k].x;
+    if (classify_codes_ramp_table(ctx, c, g) != SW_OK)
+        return ctx_fail_nomem(ctx, "the gradient ramp's table", CLASSIFY_RAMP_TABLE_MAX * 8);
+    return SW_OK;
+}
+
+/* The ruler from the pass's base opacity to the options' opacity cap. */
+static sw_status build_ruler(sw_context *ctx, classified *c, const sw_render_options *opts)
+{
+    double min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
         min_transparency = 1.0 / (1 << 20);
-    st = ruler_build(ctx, &c->ruler, c->smallest_opacity, min_transparency,
-                     RULER_DEFAULT_PRECISION);
+    return ruler_build(ctx, &c->ruler, c->pass.smallest_opacity, min_transparency,
+                       RULER_DEFAULT_PRECISION);
+}
+
+sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
+                         const sw_render_options *opts, classified *c, parallel_pool *pool)
+{
+    size_t words;
+    sw_status st;
+
+    memset(c, 0, sizeof(*c));
+    pass_setup(c, vol, tf, opts);
+    words = c->scratch.row_words * c->dims[1] * c->dims[2];
+    c->class_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
+    c->class_alpha = ctx_alloc_array(ctx, c->nclasses, sizeof(double));
+    c->scratch.bits = ctx_alloc_array(ctx, words, sizeof(uint64_t));
+    if (!c->class_rgb || !c->class_alpha || !c->scratch.bits) {
+        classify_free(ctx, c);
+        return ctx_fail_nomem(ctx, "the classified volume", words * 8);
+    }
+    fill_class_table(c, tf);
+    c->pass.smallest_opacity = classify_codes_base_opacity(c, tf, opts->min_opacity);
+    st = build_ramp(ctx, c, &tf->gradient);
+    if (st == SW_OK)
+        st = build_ruler(ctx, c, opts);
     if (st == SW_OK)
         st = classify_build_codes(ctx, c);
     /* the colour ruler and pre-integration read classes from the records */
@@ -1407,352 +170,54 @@ sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfe
         st = classify_build_palette(ctx, c,
                                     opts->composite == SW_COMPOSITE_COLOR_RULER ||
                                         opts->composite == SW_COMPOSITE_PREINTEGRATED);
-    if (st == SW_OK && c->by_range)
+    if (st == SW_OK && c->pass.by_range)
         st = classify_near_bits(ctx, c);
-    if (st != SW_OK) {
-        classify_free(ctx, c);
-        return st;
-    }
-
-    memset(&job, 0, sizeof(job));
-    job.ctx = ctx;
-    job.vol = vol;
-    job.tf = tf;
-    job.c = c;
-    job.slices = ctx_calloc_array(ctx, c->dims[2], sizeof(slice_out));
-    /* only types read as float need a window of converted slices */
-    job.window = c->class_direct
-                     ? NULL
-                     : ctx_alloc_array(ctx, (size_t)nthreads * 3, slice * sizeof(float));
-    job.arena = ctx_alloc_lines(ctx, nthreads, sizeof(record_arena), &arena_raw);
-    if (job.arena != NULL)
-        memset(job.arena, 0, nthreads * sizeof(record_arena));
-    {
-        /* a chunk holds a slice or more (a multiple of 16 bytes: slices
-           start on 16), CLASSIFY_CHUNK unless the volume's records are
-           fewer */
-        const size_t slice_bytes = slice * voxel_bytes(c->format);
-        const size_t most = n * voxel_bytes(c->format);
-        size_t chunk = most < CLASSIFY_CHUNK ? most : CLASSIFY_CHUNK;
-        if (chunk < slice_bytes)
-            chunk = slice_bytes;
-        job.chunk_bytes = (chunk + 15) & ~(size_t)15;
-    }
-    job.squares = ctx_alloc_array(ctx, nthreads, c->dims[0] * 2 * sizeof(double));
-    if (!job.slices || (!c->class_direct && !job.window) || !job.arena || !job.squares) {
-        st = ctx_fail_nomem(ctx, "classification buffers", nthreads * slice * 18);
-        goto done;
-    }
-    if (pool != NULL)
-        parallel_pool_run(pool, classify_worker, &job);
-    else
-        parallel_run(ctx, 1, classify_worker, &job);
-    if (job.failed) {
-        st = ctx_fail_nomem(ctx, "a chunk of classified voxels",
-                            SW_CACHE_LINE + job.chunk_bytes);
-        goto done;
-    }
-
-    /* the slices' records, in memory order: the z encoding's voxels
-       (gathered by the threads, each slice at the count before it) */
-    for (z = 0; z < c->dims[2]; z++)
-        total += job.slices[z].count;
-    c->records = ctx_alloc_array(ctx, total ? total : 1, voxel_bytes(c->format));
-    if (c->records == NULL) {
-        st = ctx_fail_nomem(ctx, "the classified voxels", total * voxel_bytes(c->format));
-        goto done;
-    }
-    {
-        gather_job g;
-        g.slices = job.slices;
-        g.first = ctx_alloc_array(ctx, c->dims[2], sizeof(*g.first));
-        if (g.first == NULL) {
-            st = ctx_fail_nomem(ctx, "the slices' offsets", c->dims[2] * sizeof(*g.first));
-            goto done;
-        }
-        g.records = c->records;
-        g.bytes = voxel_bytes(c->format);
-        g.nz = c->dims[2];
-        g.next.next = 0;
-        total = 0;
-        for (z = 0; z < c->dims[2]; z++) {
-            g.first[z] = total;
-            total += job.slices[z].count;
-        }
-        if (pool != NULL)
-            parallel_pool_run(pool, gather_worker, &g);
-        else
-            gather_worker(&g, 0);
-        if (c->sharp) {
-            sharpen_job sj;
-            sj.c = c;
-            sj.first = g.first;
-            sj.records = c->records;
-            sj.next.next = 0;
-            if (pool != NULL)
-                parallel_pool_run(pool, sharpen_worker, &sj);
-            else
-                sharpen_worker(&sj, 0);
-        }
-        ctx_free(ctx, g.first);
-    }
-    c->nontransparent = total;
-
-done:
-    if (job.arena != NULL)
-        for (t = 0; t < nthreads; t++)
-            arena_free(ctx, &job.arena[t]);
-    ctx_free(ctx, arena_raw);
-    ctx_free(ctx, job.slices);
-    ctx_free(ctx, job.window);
-    ctx_free(ctx, job.squares);
+    if (st == SW_OK)
+        st = classify_stream_pass(ctx, c, pool);
     if (st != SW_OK)
         classify_free(ctx, c);
-    (void)t;
     return st;
-}
-
-/*
- * The plateau table (classify.h): where a transfer function is flat over
- * many values (brainsmall's: 1 from 24 on), its voxels' codes depend on
- * the gradient alone, and opacity_code8's chain of dependent reads (the
- * ramp, the depth table, the step codes), a third of brainsmall's
- * classification, becomes one read. Filled by opacity_code8 itself, so
- * the codes are the same to the bit.
- */
-static sw_status classify_plateau(sw_context *ctx, classified *c)
-{
-    uint32_t k, j, best = 0, most = 0;
-    int32_t s;
-    ctx_free(ctx, c->plateau_code);
-    ctx_free(ctx, c->on_plateau);
-    c->plateau_code = NULL;
-    c->on_plateau = NULL;
-    if (!c->ramp_complete || c->by_range || c->nclasses > 256)
-        return SW_OK;
-    for (k = 0; k < c->nclasses; k++) {
-        uint32_t n = 0;
-        if (!c->candidate[k])
-            continue;
-        for (j = 0; j < c->nclasses; j++)
-            n += c->candidate[j] && c->class_alpha[j] == c->class_alpha[k];
-        if (n > most) {
-            most = n;
-            best = k;
-        }
-    }
-    if (most < 2)
-        return SW_OK;
-    c->plateau_code = ctx_alloc_array(ctx, (size_t)c->ramp_entries + 1, sizeof(uint16_t));
-    c->on_plateau = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->plateau_code == NULL || c->on_plateau == NULL)
-        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->ramp_entries * 2);
-    for (k = 0; k < c->nclasses; k++)
-        c->on_plateau[k] = c->candidate[k] && c->class_alpha[k] == c->class_alpha[best];
-    for (s = 0; s <= (int32_t)c->ramp_entries; s++) {
-        uint16_t code;
-        c->plateau_code[s] = opacity_code8(c, c->class_alpha[best], c->class_code[best], s,
-                                           (int32_t)c->ramp_entries, &code)
-                                 ? code
-                                 : (uint16_t)PLATEAU_HIDDEN;
-    }
-    return SW_OK;
-}
-
-/*
- * Step codes (classify.h). Codes 1 .. 511 are steps 1 .. 511; codes 512 ..
- * 1023 are round(512 (L / 512)^((code - 512) / 511)), the last one L; a
- * ruler shorter than 1024 marks needs only exact codes. Each step 0 .. L
- * takes the code of the nearest step, ties to the smaller.
- */
-sw_status classify_build_codes(sw_context *ctx, classified *c)
-{
-    const uint32_t L = c->ruler.length;
-    uint32_t code, s;
-
-    ctx_free(ctx, c->step_code);
-    ctx_free(ctx, c->depth_steps);
-    c->step_code = ctx_alloc_array(ctx, (size_t)L + 1, sizeof(uint16_t));
-    c->depth_steps = ctx_alloc_array(ctx, CLASSIFY_DEPTH_CELLS + 1, sizeof(double));
-    if (c->step_code == NULL || c->depth_steps == NULL)
-        return ctx_fail_nomem(ctx, "the step codes", ((size_t)L + 1) * sizeof(uint16_t));
-    for (code = 0; code <= CLASSIFY_DEPTH_CELLS; code++)
-        c->depth_steps[code] =
-            code < CLASSIFY_DEPTH_CELLS
-                ? -log1p(-(double)code / CLASSIFY_DEPTH_CELLS) / c->ruler.mark
-                : (double)L; /* a = 1, never interpolated to: the top is below */
-    for (code = 0; code < VOXEL_CODES; code++) {
-        double step;
-        if (L < VOXEL_CODES || code < VOXEL_EXACT_CODES)
-            step = code < L ? code : L;
-        else
-            step = floor(VOXEL_EXACT_CODES * pow((double)L / VOXEL_EXACT_CODES,
-                                                 (double)(code - VOXEL_EXACT_CODES) /
-                                                     (VOXEL_CODES - 1 - VOXEL_EXACT_CODES)) +
-                         0.5);
-        if (step > L)
-            step = L;
-        c->code_step[code] = (uint16_t)step;
-        c->code_ticks[code] = (float)(step * (1u << RULER_FRAC_BITS));
-    }
-    /* the steps of successive codes never decrease: walk both at once */
-    code = 0;
-    for (s = 0; s <= L; s++) {
-        while (code + 1 < VOXEL_CODES && c->code_step[code + 1] <= s)
-            code++;
-        if (code + 1 < VOXEL_CODES && c->code_step[code] < s &&
-            (uint32_t)c->code_step[code + 1] - s < s - (uint32_t)c->code_step[code])
-            c->step_code[s] = (uint16_t)(code + 1);
-        else
-            c->step_code[s] = (uint16_t)code;
-    }
-    /* each class at its own opacity (most visible voxels: no gradient
-       ramp, or the ramp at 1) */
-    ctx_free(ctx, c->class_code);
-    c->class_code = ctx_calloc_array(ctx, c->nclasses, sizeof(uint16_t));
-    if (c->class_code == NULL)
-        return ctx_fail_nomem(ctx, "the step codes", (size_t)c->nclasses * 2);
-    for (s = 0; s < c->nclasses; s++)
-        if (c->class_alpha[s] > c->min_opacity)
-            c->class_code[s] = classify_code(c, c->class_alpha[s]);
-    /* which classes can be visible: one byte, not a double compared */
-    ctx_free(ctx, c->candidate);
-    c->candidate = ctx_alloc_array(ctx, c->nclasses, 1);
-    if (c->candidate == NULL)
-        return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses);
-    for (s = 0; s < c->nclasses; s++)
-        c->candidate[s] = c->by_range || c->class_alpha[s] > c->min_opacity;
-    /* 8- and 16-bit integers (class = value - the type's least): the
-       least candidate class, at most a lane's top bit (classify_row's word
-       test needs it) */
-    c->clear_below = 0;
-    if (c->class_direct) {
-        const uint32_t cap = c->nclasses == 256 ? 128u : 32768u;
-        while (c->clear_below < cap && !c->candidate[c->clear_below])
-            c->clear_below++;
-    }
-    if (c->by_range) {
-        ctx_free(ctx, c->visible_before);
-        c->visible_before = ctx_alloc_array(ctx, (size_t)c->nclasses + 1, sizeof(uint32_t));
-        if (c->visible_before == NULL)
-            return ctx_fail_nomem(ctx, "the class tables", (size_t)c->nclasses * 4);
-        c->visible_before[0] = 0;
-        for (s = 0; s < c->nclasses; s++)
-            c->visible_before[s + 1] =
-                c->visible_before[s] + (c->class_alpha[s] > c->min_opacity);
-    }
-    return classify_plateau(ctx, c);
-}
-
-sw_status classify_build_palette(sw_context *ctx, classified *c, int by_class)
-{
-    uint32_t k, n = 0;
-    const float *prev = NULL;
-
-    c->class_colour = ctx_calloc_array(ctx, c->nclasses, sizeof(uint32_t));
-    if (c->class_colour == NULL)
-        return ctx_fail_nomem(ctx, "the palette", (size_t)c->nclasses * 4);
-    if (by_class) {
-        for (k = 0; k < c->nclasses; k++)
-            c->class_colour[k] = k;
-        c->palette_rgb = c->class_rgb;
-        c->palette_is_classes = 1;
-        c->npalette = c->nclasses;
-    } else {
-        c->palette_rgb = ctx_alloc_array(ctx, c->nclasses, 3 * sizeof(float));
-        if (c->palette_rgb == NULL)
-            return ctx_fail_nomem(ctx, "the palette", (size_t)c->nclasses * 12);
-        /* a transfer function's colour is piecewise linear in the value:
-           equal colours come in runs of classes, so comparing each with
-           the last kept one finds them (a colour met again later only
-           costs an entry) */
-        for (k = 0; k < c->nclasses; k++) {
-            const float *rgb = c->class_rgb + 3 * (size_t)k;
-            if (!(c->class_alpha[k] > c->min_opacity))
-                continue;
-            if (prev == NULL || memcmp(prev, rgb, 3 * sizeof(float)) != 0) {
-                memcpy(c->palette_rgb + 3 * (size_t)n, rgb, 3 * sizeof(float));
-                prev = rgb;
-                n++;
-            }
-            c->class_colour[k] = n - 1;
-        }
-        if (n == 0) { /* nothing visible: one black entry */
-            memset(c->palette_rgb, 0, 3 * sizeof(float));
-            n = 1;
-        }
-        c->npalette = n;
-    }
-    c->format = c->npalette == 1                      ? VOXEL_NARROW
-                : c->npalette <= VOXEL_PACKED_COLOURS ? VOXEL_PACKED
-                                                      : VOXEL_WIDE;
-    return SW_OK;
 }
 
 int classify_voxel(const classified *c, uint32_t x, uint32_t y, uint32_t z, voxel_record *out)
 {
     size_t i = ((size_t)z * c->dims[1] + y) * c->dims[0] + x;
 
-    if (c->values != NULL) {
+    if (c->scratch.values != NULL) {
         /* dense arrays (label volumes) */
-        float a = c->alpha[i];
+        float a = c->scratch.alpha[i];
         double g[3];
         if (a <= 0.0f)
             return 0;
-        gradient_at(c, x, y, z, g);
-        out->normal = c->normal != NULL ? c->normal[i] : normal_of(c, g);
+        classify_gradient_central(c, x, y, z, g);
+        out->normal =
+            c->scratch.normal != NULL ? c->scratch.normal[i] : classify_gradient_normal(c, g);
         out->code = classify_code(c, a);
-        out->colour = c->class_colour[class_of(c, c->values[i])];
+        out->colour = c->pass.class_colour[classify_class_of(c, c->scratch.values[i])];
         return 1;
     }
     /* the slow path, from the volume itself: the same arithmetic as the
        streaming pass, for the reference encoder and the tests */
-    {
-        const uint32_t pos[3] = {x, y, z};
-        const sw_volume *vol = c->vol;
-        const size_t sx = 1, sy = c->dims[0], sz = (size_t)c->dims[0] * c->dims[1];
-        float nb[6] = {0, 0, 0, 0, 0, 0};
-        if (x > 0)
-            nb[0] = (float)volume_value(vol, i - sx);
-        if (x + 1 < c->dims[0])
-            nb[1] = (float)volume_value(vol, i + sx);
-        if (y > 0)
-            nb[2] = (float)volume_value(vol, i - sy);
-        if (y + 1 < c->dims[1])
-            nb[3] = (float)volume_value(vol, i + sy);
-        if (z > 0)
-            nb[4] = (float)volume_value(vol, i - sz);
-        if (z + 1 < c->dims[2])
-            nb[5] = (float)volume_value(vol, i + sz);
-        const float value = (float)volume_value(vol, i);
-        if (!classify_from(c, &c->tf->gradient, class_of(c, value), value, nb, pos, 0, 0, out))
-            return 0;
-        if (c->sharp) {
-            double g[3];
-            sharp_gradient(vol, pos, g);
-            out->normal = normal_of(c, g);
-        }
-        return 1;
-    }
+    return classify_stream_voxel(c, x, y, z, out);
 }
 
 void classify_release_dense(sw_context *ctx, classified *c)
 {
-    ctx_free(ctx, c->values);
-    ctx_free(ctx, c->alpha);
-    ctx_free(ctx, c->normal);
-    ctx_free(ctx, c->records);
-    c->values = NULL;
-    c->alpha = NULL;
-    c->normal = NULL;
-    c->records = NULL;
-    c->shape = NULL;
+    ctx_free(ctx, c->scratch.values);
+    ctx_free(ctx, c->scratch.alpha);
+    ctx_free(ctx, c->scratch.normal);
+    ctx_free(ctx, c->scratch.records);
+    c->scratch.values = NULL;
+    c->scratch.alpha = NULL;
+    c->scratch.normal = NULL;
+    c->scratch.records = NULL;
+    c->scratch.shape = NULL;
 }
 
 void classify_release_bits(sw_context *ctx, classified *c)
 {
-    ctx_free(ctx, c->bits);
-    c->bits = NULL;
+    ctx_free(ctx, c->scratch.bits);
+    c->scratch.bits = NULL;
 }
 
 void classify_free(sw_context *ctx, classified *c)
@@ -1761,30 +226,30 @@ void classify_free(sw_context *ctx, classified *c)
     classify_release_bits(ctx, c);
     ctx_free(ctx, c->class_rgb);
     ctx_free(ctx, c->class_alpha);
-    ctx_free(ctx, c->step_code);
-    ctx_free(ctx, c->depth_steps);
-    ctx_free(ctx, c->class_code);
-    ctx_free(ctx, c->candidate);
-    ctx_free(ctx, c->plateau_code);
-    ctx_free(ctx, c->on_plateau);
-    ctx_free(ctx, c->visible_before);
-    ctx_free(ctx, c->near);
-    ctx_free(ctx, c->class_colour);
-    ctx_free(ctx, c->ramp_by_s);
+    ctx_free(ctx, c->pass.step_code);
+    ctx_free(ctx, c->pass.depth_steps);
+    ctx_free(ctx, c->pass.class_code);
+    ctx_free(ctx, c->pass.candidate);
+    ctx_free(ctx, c->pass.plateau_code);
+    ctx_free(ctx, c->pass.on_plateau);
+    ctx_free(ctx, c->pass.visible_before);
+    ctx_free(ctx, c->pass.near);
+    ctx_free(ctx, c->pass.class_colour);
+    ctx_free(ctx, c->pass.ramp_by_s);
     if (!c->palette_is_classes)
         ctx_free(ctx, c->palette_rgb);
     ruler_free(ctx, &c->ruler);
     c->class_rgb = NULL;
     c->class_alpha = NULL;
-    c->step_code = NULL;
-    c->depth_steps = NULL;
-    c->class_code = NULL;
-    c->candidate = NULL;
-    c->plateau_code = NULL;
-    c->on_plateau = NULL;
-    c->visible_before = NULL;
-    c->near = NULL;
-    c->class_colour = NULL;
-    c->ramp_by_s = NULL;
+    c->pass.step_code = NULL;
+    c->pass.depth_steps = NULL;
+    c->pass.class_code = NULL;
+    c->pass.candidate = NULL;
+    c->pass.plateau_code = NULL;
+    c->pass.on_plateau = NULL;
+    c->pass.visible_before = NULL;
+    c->pass.near = NULL;
+    c->pass.class_colour = NULL;
+    c->pass.ramp_by_s = NULL;
     c->palette_rgb = NULL;
 }
