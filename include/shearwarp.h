@@ -133,10 +133,39 @@ typedef struct sw_volume_desc {
     double spacing[3];   /* > 0 and finite                            */
     uint64_t offset;     /* bytes to skip before the first sample     */
     uint64_t max_voxels; /* refuse larger volumes; 0 = default        */
+    /* Where the voxels lie in the patient, when oriented is 1: voxel
+       (x, y, z) is at world_from_index * (x, y, z, 1), in millimetres, in
+       RAS space (+x towards the patient's right, +y anterior, +z
+       superior, as NIfTI's). The matrix must be finite and invertible;
+       its columns' lengths are the voxel's sizes, and a volume made from
+       the description takes its spacing from them. 0 (the default): the
+       orientation is unknown, and views are taken in index space. */
+    int oriented;
+    double world_from_index[3][4];
 } sw_volume_desc;
 
-/* dims 0 (must be set), uint8, little endian, spacing 1, offset 0. */
+/* dims 0 (must be set), uint8, little endian, spacing 1, offset 0, no
+   orientation (world_from_index the identity). */
 void sw_volume_desc_init(sw_volume_desc *desc);
+
+/*
+ * The orientation code of an index-to-world matrix (sw_volume_desc): for
+ * each index axis x, y, z the letter of the world direction it points
+ * nearest to, R or L, A or P, S or I, as in "RAS", "LAS", "LPS". code
+ * receives 3 letters and a NUL. Returns 1 when some axis is oblique
+ * (more than 0.1 degree from its nearest world axis), 0 when every axis
+ * is aligned, -1 (code "???") for a matrix that is not finite or whose
+ * axes do not name three different world axes.
+ */
+int sw_orientation_code(const double world_from_index[3][4], char code[4]);
+
+/*
+ * The inverse: the unit world direction of each index axis for a code
+ * of three letters from "RLAPSI" naming three different world axes, in
+ * either case ("RAS", "lpi"); directions[i] is index axis i's.
+ * SW_ERR_INVALID (no context to say why) for anything else.
+ */
+sw_status sw_orientation_directions(const char *code, double directions[3][3]);
 
 typedef struct sw_volume sw_volume;
 
@@ -233,6 +262,14 @@ typedef struct sw_file_info {
     /* Values = stored * scale + shift (NIfTI scl_slope and scl_inter; 1
        and 0 elsewhere); the volume and transfer functions see values. */
     double scale, shift;
+    /* The geometry the volume was given (see sw_volume_desc): oriented,
+       the index-to-world matrix (RAS, millimetres), and which of the
+       header's fields it came from, such as "sform (code 1)", "qform",
+       "space directions (left-posterior-superior)", "TransformMatrix",
+       "--orientation LPS"; "" when the volume has no orientation. */
+    int oriented;
+    double world_from_index[3][4];
+    char orientation_source[64];
 } sw_file_info;
 
 typedef struct sw_open_options {
@@ -243,6 +280,12 @@ typedef struct sw_open_options {
     uint64_t max_voxels;     /* 0 = SW_DEFAULT_MAX_VOXELS                  */
     int allow_any_data_path; /* 1: a header may name an absolute data file
                                or one outside its folder ("..")          */
+    /* NULL (the default): the orientation as the header gives it. "none":
+       drop it, so the volume is drawn in index space. A code for
+       sw_orientation_directions ("RAS", "LPS", "LPI", ...): each index
+       axis points that way, replacing the header's directions (or giving
+       a raw file its orientation); spacing and origin are kept. */
+    const char *orientation;
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data

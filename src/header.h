@@ -37,6 +37,9 @@ typedef struct header_info {
     uint64_t byte_skip;
     int skip_to_end;
     double scale, shift; /* finite; scale != 0                       */
+    /* the header field desc.world_from_index came from, for sw_file_info
+       ("" when desc.oriented is 0) */
+    char orientation_source[64];
 } header_info;
 
 /*

@@ -10,6 +10,7 @@
  */
 #include "header.h"
 #include "gzip.h"
+#include "orient.h"
 #include "volume.h"
 
 #include <errno.h>
@@ -349,6 +350,31 @@ static void file_info_of(const header_info *h, sw_file_info *info)
     memcpy(info->data_file, h->data_file, sizeof(info->data_file));
     info->scale = h->scale;
     info->shift = h->shift;
+    info->oriented = h->desc.oriented;
+    memcpy(info->world_from_index, h->desc.world_from_index, sizeof(info->world_from_index));
+    memcpy(info->orientation_source, h->orientation_source, sizeof(info->orientation_source));
+}
+
+/* --orientation: "none" drops the header's geometry, a code replaces its
+   directions (keeping the voxel's sizes and the origin). */
+static sw_status override_orientation(sw_context *ctx, const char *code, header_info *h)
+{
+    double directions[3][3];
+    if (code == NULL)
+        return SW_OK;
+    if (strcmp(code, "none") == 0) {
+        h->desc.oriented = 0;
+        h->orientation_source[0] = '\0';
+        return SW_OK;
+    }
+    if (sw_orientation_directions(code, directions) != SW_OK)
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "orientation '%s': expected 'none' or three letters from RLAPSI, "
+                        "one for each world axis, such as RAS or LPS",
+                        code);
+    orient_set_directions(&h->desc, directions);
+    snprintf(h->orientation_source, sizeof(h->orientation_source), "--orientation %.3s", code);
+    return SW_OK;
 }
 
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
@@ -401,6 +427,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         if (o.max_voxels != 0)
             h.desc.max_voxels = o.max_voxels;
         h.byte_skip = h.desc.offset;
+        if ((st = override_orientation(ctx, o.orientation, &h)) != SW_OK)
+            return st;
         st = sw_volume_load(ctx, path, &h.desc, &v);
         if (st != SW_OK)
             return st;
@@ -408,6 +436,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         st = parse_header(ctx, path, format, &h);
         if (st == SW_OK && h.nifti_pair)
             st = nifti_pair_data(ctx, path, &h);
+        if (st == SW_OK)
+            st = override_orientation(ctx, o.orientation, &h);
         if (st != SW_OK)
             return st;
         h.desc.max_voxels = o.max_voxels;

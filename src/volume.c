@@ -18,6 +18,7 @@
 #include "volume.h"
 
 #include "gzip.h"
+#include "orient.h"
 
 #include <errno.h>
 #include <float.h>
@@ -80,6 +81,8 @@ void sw_volume_desc_init(sw_volume_desc *desc)
     desc->type = SW_UINT8;
     desc->endian = SW_LITTLE_ENDIAN;
     desc->spacing[0] = desc->spacing[1] = desc->spacing[2] = 1.0;
+    desc->world_from_index[0][0] = desc->world_from_index[1][1] = desc->world_from_index[2][2] =
+        1.0;
 }
 
 sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char *name,
@@ -89,6 +92,7 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char
     uint64_t limit = d->max_voxels ? d->max_voxels : SW_DEFAULT_MAX_VOXELS;
     uint64_t n = 1, nbytes;
     size_t tsize = sw_scalar_size(d->type);
+    sw_status st;
     int i;
 
     if (tsize == 0)
@@ -113,6 +117,8 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char
         if (!checked_mul_u64(n, d->dims[i], &n))
             return ctx_fail(ctx, SW_ERR_LIMIT, "%s: voxel count overflows", name);
     }
+    if ((st = orient_check(ctx, d, name)) != SW_OK)
+        return st;
     if (n > limit)
         return ctx_fail(ctx, SW_ERR_LIMIT,
                         "%s: %ux%ux%u is %llu voxels, above the limit of %llu "
@@ -244,6 +250,7 @@ static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc, const c
         return ctx_fail_nomem(ctx, "a volume", sizeof(*v));
     v->ctx = ctx;
     v->desc = *desc;
+    orient_take_spacing(&v->desc);
     v->min = v->max = 0.0;
     v->samples = ctx_alloc(ctx, bytes);
     if (v->samples == NULL) {
