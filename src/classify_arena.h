@@ -19,8 +19,8 @@ typedef struct classify_slice_records {
  * A thread's records, slice after slice, in chunks of at least
  * CLASSIFY_CHUNK bytes: a slice is classified straight into the current
  * chunk, which always has room for a whole slice's worth. (A buffer a
- * slice, and a copy into it, had Colin27's first preparation fault on
- * ~13000 pages of 4 KB; chunks of 2 MB and more get huge pages, context.c.)
+ * slice, and a copy into it, faulted on many more 4 KB pages; chunks of
+ * 2 MB and more get huge pages, context.c.)
  * A chunk's first cache line holds the previous chunk, for freeing.
  */
 #define CLASSIFY_CHUNK ((size_t)8 << 20)

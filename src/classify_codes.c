@@ -75,10 +75,10 @@ sw_status classify_codes_ramp_table(sw_context *ctx, classified *c, const tf_cur
 /*
  * The plateau table (classify.h): where a transfer function is flat over
  * many values (brainsmall's: 1 from 24 on), its voxels' codes depend on
- * the gradient alone, and classify_codes_opacity8's chain of dependent reads (the
- * ramp, the depth table, the step codes), a third of brainsmall's
- * classification, becomes one read. Filled by classify_codes_opacity8 itself, so
- * the codes are the same to the bit.
+ * the gradient alone, and classify_codes_opacity8's chain of dependent
+ * reads (the ramp, the depth table, the step codes), a large part of the
+ * classification, becomes one read. Filled by classify_codes_opacity8
+ * itself, so the codes are the same to the bit.
  */
 static sw_status classify_plateau(sw_context *ctx, classified *c)
 {

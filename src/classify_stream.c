@@ -165,7 +165,7 @@ SW_INLINE int classify_from(const classified *c, const tf_curve *grad, uint32_t 
    into it (the voxel itself past a face) and each axis's scale (1/2
    across, 1 at a face, where the difference is one-sided; 0 / 0 where an
    axis has one voxel): its loop's gradient to the bit, without its tests
-   (a face of brainsmall's slices holds 10000-16000 noise candidates). */
+   (a face of a noisy scan's slice holds many candidates). */
 SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t cls,
                             const float nb[6], const double scale[3], const uint32_t pos[3],
                             voxel_record *out)
@@ -229,10 +229,10 @@ SW_INLINE void row_squares(const void *const win[3], size_t at, uint32_t nx, uin
 
 /* The interior of an 8-bit row with a gradient ramp, from its first
    candidate x0 to its last voxel but one, 64 voxels a block: only the
-   voxels classify_block8_squares (and, for pre-integration, the near bits) leave
-   are visited, the class's and the ramp's tests then made exactly. Most
-   candidates of a head are inside tissue of even value, where the ramp is
-   0: three quarters of brainsmall's. */
+   voxels classify_block8_squares (and, for pre-integration, the near
+   bits) leave are visited, the class's and the ramp's tests then made
+   exactly. Most candidates of a head are inside tissue of even value,
+   where the ramp is 0. */
 SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
                                   const void *const win[3], size_t at, uint32_t x0,
                                   const uint64_t *near, double *scratch, uint8_t *restrict out,

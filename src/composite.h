@@ -21,7 +21,7 @@ typedef struct composite_scene {
        SHADE_ENTRIES for each thread, cache-line aligned, which that thread
        fills and alone reads. (One table filled by all and read by all had
        each thread's lookups of entries another had written cross between
-       cores: two threads on brainsmall take 14-16% less a frame now.) */
+       cores, which cost two threads a visible part of a frame.) */
     const shader *shader;
     shade_entry *shade_tables;
     const ruler *ruler;

@@ -14,14 +14,12 @@
 
 /* The large buffers (the encodings, the classified records, the volume)
    are written once, front to back, soon after they are allocated: with
-   4 KB pages the first touch of each page is a fault, a fifth of the
-   preparation time of a 35 M-voxel volume on a virtual machine. Where the
-   kernel gives transparent huge pages on request, ask for them: one fault
-   per 2 MB. From 2 MB up, the least a huge page can back (the advice
-   covers the buffer only, so no huge page reaches past its end and its
-   tail stays in 4 KB pages; peak resident memory unchanged): Colin27's
-   first preparation made 7746 faults with the line at 8 MB and 5199 at
-   2 MB, 236 -> 212 ms on one thread, 153 -> 121 ms on two. */
+   4 KB pages the first touch of each page is a fault, a large part of a
+   first preparation. Where the kernel gives transparent huge pages on
+   request, ask for them: one fault per 2 MB. From 2 MB up, the least a
+   huge page can back (the advice covers the buffer only, so no huge page
+   reaches past its end and its tail stays in 4 KB pages): a higher line
+   left more buffers faulting page by page (docs/design.md). */
 #define HUGE_ALIGN ((size_t)2 << 20)
 #define HUGE_AT_LEAST ((size_t)2 << 20)
 

@@ -31,10 +31,10 @@ static int cpu_has_v3(void)
 int cpu_has_avx2(void)
 {
 #if SW_HAVE_V3
-    /* CPUID traps to the hypervisor in a virtual machine (perf here: the
-       three resolutions of a renderer's making took 0.2% of brainsmall's
-       preparation): asked once. 0 not yet known, else 1 + the answer;
-       threads asking at once both ask CPUID and store the same answer. */
+    /* CPUID traps to the hypervisor in a virtual machine, slow enough to
+       show in a preparation's profile: asked once. 0 not yet known, else
+       1 + the answer; threads asking at once both ask CPUID and store the
+       same answer. */
     static int known;
     int k = __atomic_load_n(&known, __ATOMIC_RELAXED);
     if (k == 0) {

@@ -31,8 +31,8 @@ sw_status inter_image_reserve(sw_context *ctx, inter_image *img, uint32_t w, uin
 {
     /* a row of opaque bits is a whole number of cache lines, from a line's
        start: the threads composite rows side by side and write these bits
-       as pixels turn opaque, and a line shared between two rows went from
-       core to core (two threads on brainsmall: 8% of their time) */
+       as pixels turn opaque, and a line shared between two rows would go
+       from core to core */
     const size_t line_words = SW_CACHE_LINE / sizeof(uint64_t);
     size_t npix, words = ((size_t)w + 63) / 64, nwords;
     words = (words + line_words - 1) / line_words * line_words;

@@ -55,9 +55,8 @@ static inline uint32_t parallel_next(parallel_counter *c, uint32_t chunk)
  * composited and warped by the core that did them the frame before, whose
  * caches hold their encodings and pixels. From a shared counter two
  * threads took alternate chunks, each found its data in the other core's
- * cache, and together they worked 30-40% longer than one thread alone
- * (brainsmall, one view held, a timer per thread); with shares, 10-14%
- * (over a turn of views, whose rows move: 23%).
+ * cache, and together they worked much longer than one thread alone;
+ * shares leave far less of that overhead (docs/design.md).
  * A share has its cache line to itself; a job keeps PARALLEL_SHARES of them
  * (more threads than that pair up on shares, which only costs contention).
  */

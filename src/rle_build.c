@@ -186,10 +186,9 @@ SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
 {
     scan_cursor *cu = &cursor[s];
     /* a new visible run or one more voxel of the current one: which, is
-       as good as random where surfaces are thin, so no branch takes it
-       (brainsmall's encoding on two threads: 2.4 ms with the branch, 2.1
-       without): the current run's pair is rewritten whole every time,
-       and a new run moves the pair on (but not for the scanline's first) */
+       as good as random where surfaces are thin, so no branch takes it:
+       the current run's pair is rewritten whole every time, and a new run
+       moves the pair on (but not for the scanline's first) */
     const uint32_t end = cu->end, fresh = end != i + 1;
     const uint32_t gap = i - (end ? end - 1 : 0);
     uint16_t *run;
@@ -210,10 +209,9 @@ SW_INLINE void append(scan_cursor *cursor, rle_volume *r, size_t s, uint32_t i,
  * Either way a thread owns whole scanlines, a contiguous range of them, so
  * that its counters, cursors, runs and records share no cache line with
  * another thread's but at the ends (blocks of z for the x encoding had
- * both threads writing the lines where blocks met, for every x: counting
- * took 24 ms on two threads against 4 on one, MRI 256^3; strips of 64,
- * four items for 256 x, balanced badly, one thread filling for 15 ms and
- * the other for 9). Strips of 32 also halve the scanlines a thread appends
+ * both threads writing the lines where blocks met, for every x, and two
+ * threads counted far slower than one; strips of 64, four items for 256 x,
+ * balanced badly). Strips of 32 also halve the scanlines a thread appends
  * to at once, which helps one thread too; 16 read each row too often.
  * Counting reads only the bits; filling takes the records from the z
  * encoding, whose voxels are in memory order: a row's first record of a
@@ -342,10 +340,9 @@ static void count_y(build_job *job, uint32_t item)
  * scanline (x, y) of the y encoding the same over the slices z of row y.
  * So each row adds its bits, and its run starts, 32 at a time to byte
  * counters, one a column, in a few vector operations, where
- * stage_xy_body spends a few a visible voxel (brainsmall: the counts were
- * 7.5% of a preparation's instructions); the bytes go into 32-bit totals
- * before they can overflow. x86-64-v3 only (a byte shuffle); the counts
- * are the same.
+ * stage_xy_body spends a few a visible voxel; the bytes go into 32-bit
+ * totals before they can overflow. x86-64-v3 only (a byte shuffle); the
+ * counts are the same.
  */
 /* Byte i all ones where bit i of m is set, else zero. */
 SW_TARGET_V3 static inline __m256i column_bits(uint32_t m)

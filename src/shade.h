@@ -36,7 +36,7 @@ static inline uint16_t shade_encode_normal(const double n[3])
         /* the lower half folded onto the square's corners: computed for
            every normal and selected, since half of a surface's normals
            face down, at random (a branch was mispredicted every other
-           visible voxel: brainsmall's classification took 5.3 ms, now 4.7) */
+           visible voxel) */
         const double fx = (1.0 - fabs(y)) * (x < 0.0 ? -1.0 : 1.0);
         const double fy = (1.0 - fabs(x)) * (y < 0.0 ? -1.0 : 1.0);
         const int lower = n[2] < 0.0;

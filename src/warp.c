@@ -275,7 +275,7 @@ SW_INLINE v4f blend(const inter_image *img, double u, double v, int checked,
 
 /* Whether every tap of the cubic filter at (u, v) (inside the image)
    reads an empty pixel, by reach, the compositor's reach of the rows
-   (composite.h): a third of brainsmall's blends at 256x256. An empty
+   (composite.h): around a head, a large share of the blends. An empty
    footprint blends to +0 in every channel, which is what the caller then
    writes. (The bilinear blend costs about what the test saves.) */
 static inline int empty_footprint(const uint32_t *reach, double u, double v)
@@ -335,8 +335,8 @@ static void warp_fill(const warp_target *t, uint8_t *line, float *zline, uint32_
         memset((float *)(void *)line + 4 * (size_t)x0, 0,
                (size_t)(x1 - x0) * 4 * sizeof(float));
     } else {
-        /* the background, 16 pixels of it at a time (a third of
-           brainsmall's pixels at 256x256) */
+        /* the background, 16 pixels of it at a time (around a head, a
+           large share of the pixels) */
         const uint32_t packed = pack_over((v4f){0.0f, 0.0f, 0.0f, 0.0f}, t->background);
         uint32_t block[16];
         for (x = 0; x < 16; x++)
@@ -434,9 +434,8 @@ SW_INLINE void warp_row(const warp_job *job, uint32_t y)
 }
 
 /* Rows a thread takes at a time: each take moves the counter's cache line
-   between the cores. One at a time, two threads warped brainsmall at
-   256x256 in 0.088 ms against 0.082 (a quiet spell of this machine; in a
-   busy one, 0.16 ms, no faster than one thread, against 0.11). */
+   between the cores, so a take of one row made two threads slower, and
+   on a busy machine no faster than one (docs/design.md). */
 #define WARP_ROW_CHUNK 16u
 
 /* The rows, compiled for the baseline and for x86-64-v3 (cpu.h). */
