@@ -67,14 +67,12 @@ static void rotation_about(int axis, double degrees, double m[3][3])
  * over the slices of an oblique view the phases spread out, to 1/6 on
  * average. A view along an axis has no shear and so one phase for every
  * slice: with no offset, 0, the one view whose slices all kept their full
- * sharpness, so that turning through it the picture pulsed (make quality:
- * the ball changed by 5/255 from view to view, all of it between the axis
- * views and the rest). Offset by 0.08, that view is softened by 0.074,
- * under half the oblique average: the ball's largest change is 4/255, and
- * brainsmall comes 0.55 dB closer to the reference; the ball's worst PSNR
- * falls 52.20 -> 51.27 dB and the 45-degree jump grows 37 -> 39 (of the
- * offsets tried, 0.08, 0.12, 0.16, 0.21: the largest that keeps both
- * within issue 7's goals).
+ * sharpness, so that turning through it the picture pulsed. Offset by
+ * 0.08, that view is softened by 0.074, under half the oblique average,
+ * and no longer stands out; a larger offset steadies the views more but
+ * costs the analytic ball's accuracy and the 45-degree jump, and 0.08 is
+ * the largest of those tried that kept both within their goals
+ * (docs/quality.md).
  */
 #define SAMPLE_PHASE 0.08
 

@@ -106,8 +106,7 @@ static int in_unit(double x)
    sparsely and its picture jumps, the plane between comes in, standing
    for its full share by AUTO_FADE_TO (about 44 degrees). The fade is a
    smoothstep in d, so that neither the picture nor its rate of change
-   jumps as the view turns. Measured (make quality): the default's turn
-   costs 1.25x the fastest mode's, where slice_samples 2 costs 1.8x. */
+   jumps as the view turns; docs/quality.md has what it costs. */
 #define AUTO_FADE_FROM 1.25
 #define AUTO_FADE_TO 1.4
 

@@ -14,11 +14,10 @@
  * how much depends on where the grid falls, which changes with the view.
  * The Mitchell-Netravali filter (B = C = 1/3) is the cubic that Mitchell
  * and Netravali found the best compromise between blur, ringing and
- * anisotropy; measured here (make quality) it takes the analytic ball from
- * 50.6 to 52.2 dB, the ball's spread over views from 9 to 6/255 and the
- * 45-degree jump from 78 to 65, at about 4x the warp's arithmetic. Its
- * weights at fraction t for the taps at -1, 0, 1 and 2 are cubics in t
- * (the kernel's two pieces, expanded):
+ * anisotropy: against bilinear it brings the pictures closer to exact ones
+ * and steadier from view to view (docs/quality.md), at about 4x the
+ * warp's arithmetic. Its weights at fraction t for the taps at -1, 0, 1
+ * and 2 are cubics in t (the kernel's two pieces, expanded):
  *
  *     w-1 = (1 - 9t + 15t^2 - 7t^3) / 18      w0 = (16 - 36t^2 + 21t^3) / 18
  *     w1  = (1 + 9t + 27t^2 - 21t^3) / 18     w2 = (-6t^2 + 7t^3) / 18
@@ -26,11 +25,10 @@
  * summing to 1 for every t. Mitchell's filter smooths a little (it does
  * not pass through the pixels' own values). The Catmull-Rom spline
  * (B = 0, C = 1/2; SW_WARP_CATMULL_ROM) does, and is the sharper choice:
- * measured here it takes the ball to 54.7 dB (above the reference ray
- * caster's 53.4: it restores what the voxel-resolution image lost) and
- * Marschner-Lobb from 32.6 to 32.9 dB, but the image then shows the
- * 45-degree switch more (largest change 51 against 39, VolPack 44), so
- * it is an option, not the default. Its weights:
+ * closer to exact pictures, even than the reference ray caster's (it
+ * restores what the voxel-resolution image lost), but the image then shows
+ * the 45-degree switch more, so it is an option, not the default. Its
+ * weights:
  *
  *     w-1 = (-t + 2t^2 - t^3) / 2             w0 = (2 - 5t^2 + 3t^3) / 2
  *     w1  = (t + 4t^2 - 3t^3) / 2             w2 = (-t^2 + t^3) / 2

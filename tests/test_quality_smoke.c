@@ -19,7 +19,7 @@
 #include "testutil.h"
 
 /* Below this the pictures are not of the same scene (the smoke sizes
-   measure above 20 dB everywhere). */
+   measure well above it everywhere). */
 #define PSNR_FLOOR 15.0
 
 static void check_csv(const char *csv)

@@ -62,7 +62,7 @@
 #include "quality.h"
 #include "tool_util.h"
 
-#define SMOKE_PSNR_FLOOR 15.0 /* dB; the smoke sizes measure above 20 */
+#define SMOKE_PSNR_FLOOR 15.0 /* dB; well under what the smoke sizes measure */
 
 /* ---- the sizes, views and steps of a run ------------------------------------ */
 
