@@ -45,7 +45,7 @@
 #include "bench.h"
 #include "tool_util.h"
 
-#define SMOKE_PSNR_FLOOR 24.0 /* dB; measured 28.9 at the worst view */
+#define SMOKE_PSNR_FLOOR 24.0 /* dB; well under the worst view's PSNR */
 
 /* What the command line asks for. */
 typedef struct request {

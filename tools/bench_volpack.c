@@ -27,8 +27,8 @@
  *     MODEL = F R F,   VIEW = identity,   no row flip,
  *
  * and the light direction given to VolPack is -F l for shearwarp's l
- * (the light's sign differs too: the same test with the light's axes
- * flipped one by one gives 32 dB for -F l and at most 29 dB otherwise).
+ * (the light's sign differs too: of the same test with the light's axes
+ * flipped one by one, -F l scores best; docs/benchmarks.md).
  * The parallel window is the bounding sphere's radius (half the diagonal,
  * in object units) on every side, which is what shearwarp's zoom 1 fits
  * to the image's smaller side.
