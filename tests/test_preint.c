@@ -155,9 +155,11 @@ static void test_thin_shell_exact(void **state)
      * the value rounded to a whole number, which moves the shell by up to
      * 1/16 voxel from voxel to voxel and changes its slope between them by
      * up to 1/8: stated 5% (measured: 3.7% at worst, below 1% on most
-     * pixels; the colour ruler, which classifies the samples, 274%). Without the neighbourhood
-     * of classify.c's classify_near_bits (a voxel kept when its face neighbours crossed a
-     * visible class) segments lost their first sample: 254%.
+     * pixels; the colour ruler, which classifies the samples, is far off:
+     * docs/rulers.md). The neighbourhood of classify_near.c's
+     * classify_near_bits (every voxel within two of a value range that
+     * crosses a visible class) keeps both samples of such a segment; with
+     * the face neighbours alone segments lost their first sample.
      */
     enum { N = 48 };
     static uint8_t data[N * N * N];
