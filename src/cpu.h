@@ -7,7 +7,7 @@
  * same C is compiled both times and the Makefile forbids contracting
  * a * b + c into a fused multiply-add (-ffp-contract=off, GCC's default in
  * ISO C mode but not clang's), so both give the same picture to the bit;
- * tests/test_render.c and test_rle.c check that.
+ * tests/test_render_paths.c and test_rle.c check that.
  */
 #ifndef SW_CPU_H
 #define SW_CPU_H

@@ -60,7 +60,7 @@ struct sw_renderer {
 };
 
 /* The colour ruler of the default parameters stops paying past this many
-   bytes (README: it must stay in the caches); AUTO then takes the
+   bytes (docs/rulers.md: it must stay in the caches); AUTO then takes the
    transparency ruler. */
 #define COLOR_RULER_AUTO_BYTES (4u << 20)
 

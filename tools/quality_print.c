@@ -154,7 +154,7 @@ void print_modes(const scene *timed, const double ms[NRENDERERS], const analytic
            "the mean PSNR / SSIM against the reference, and the mean PSNR of the\n"
            "Marschner-Lobb picture against its exact one (ml-ex: a measure of what the\n"
            "41^3 grid loses more than of the renderer; the reference ray caster scores\n"
-           "lowest on it, and blur and darkness raise it; see README.md)\n",
+           "lowest on it, and blur and darkness raise it; see docs/quality.md)\n",
            timed->name, timed->w, timed->h);
     printf("%-10s %8s %6s  %6s %6s  %6s %6s %6s  %6s %6s  %6s %6s  %6s\n", "renderer", "ms",
            "x", "ball", "slab", "spread", "jump", "xjump", "brain", "ssim", "ml", "ssim",
