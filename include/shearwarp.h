@@ -521,21 +521,77 @@ typedef struct sw_render_options {
 void sw_render_options_init(sw_render_options *opts);
 
 /*
+ * Views people name. Each looks from that side of the patient: anterior,
+ * posterior, left and right with superior up (an anterior view shows the
+ * patient's left on the image's right, as when facing a person), superior
+ * and inferior with anterior up. SW_VIEW_AUTO is anterior for a volume
+ * with an orientation and the index-space view below for one without.
+ * A named view of a volume without orientation takes its index axes x,
+ * y, z as pointing right, anterior and superior.
+ */
+typedef enum sw_view_from {
+    SW_VIEW_AUTO,
+    SW_VIEW_ANTERIOR,
+    SW_VIEW_POSTERIOR,
+    SW_VIEW_LEFT,
+    SW_VIEW_RIGHT,
+    SW_VIEW_SUPERIOR,
+    SW_VIEW_INFERIOR
+} sw_view_from;
+
+/* "auto", "anterior", "posterior", "left", "right", "superior",
+   "inferior"; NULL for another value. */
+const char *sw_view_name(sw_view_from from);
+/* The inverse (exact, lower case); SW_ERR_INVALID for another name. */
+sw_status sw_view_parse(const char *name, sw_view_from *out);
+
+/*
  * A view, for a parallel projection. The volume's centre is the image's
- * centre. At azimuth = elevation = roll = 0 the viewer looks along +z of the
- * volume with x to the right and y down, so the volume's first slice is in
- * front and appears as an image of its rows would. Azimuth turns the
- * volume about the vertical axis of the screen, elevation about the
- * horizontal one, roll about the line of sight (degrees, applied in that
- * order). At zoom 1 the volume's bounding sphere just fits the smaller side
- * of the image, whatever the angles.
+ * centre; at zoom 1 the volume's bounding sphere just fits the smaller
+ * side of the image, whatever the angles.
+ *
+ * The angle form: the camera starts at the named view `from`, then
+ * azimuth turns the volume about the screen's vertical axis, elevation
+ * about its horizontal one, roll about the line of sight (degrees, in
+ * that order). For a volume with no orientation, SW_VIEW_AUTO's camera
+ * looks along +z of the volume with x to the right and y down, so the
+ * first slice is in front and appears as an image of its rows would.
+ *
+ * The world-space form, when use_rotation is 1: eye = rotation * world,
+ * with world RAS (sw_volume_desc; index axes as R, A, S for a volume with
+ * no orientation) and eye x to the right of the image, y up, z towards
+ * the viewer; from and the angles are then ignored. rotation must be a
+ * rotation (orthonormal, determinant 1). sw_view_look_at fills it.
  */
 typedef struct sw_view {
-    double azimuth, elevation, roll; /* degrees */
-    double zoom;                     /* > 0     */
+    double azimuth, elevation, roll; /* degrees                    */
+    double zoom;                     /* > 0                        */
+    sw_view_from from;               /* SW_VIEW_AUTO by default    */
+    int use_rotation;                /* 0: the angle form          */
+    double rotation[3][3];           /* eye from world             */
 } sw_view;
 
-void sw_view_init(sw_view *view); /* all angles 0, zoom 1 */
+/* All angles 0, zoom 1, SW_VIEW_AUTO, the angle form. */
+void sw_view_init(sw_view *view);
+
+/*
+ * The world-space form of a camera at `from` looking at `at` with `up`
+ * towards the top of the image (world coordinates; only directions
+ * matter in a parallel projection). SW_ERR_INVALID, the view untouched,
+ * if from and at coincide, a value is not finite, or up is parallel to
+ * the line of sight.
+ */
+sw_status sw_view_look_at(sw_view *view, const double from[3], const double at[3],
+                          const double up[3]);
+
+/*
+ * The eye-from-world rotation a view stands for, for a volume that is
+ * oriented (1) or not (0): its rotation for the world-space form, or the
+ * named view turned by the angles. For a volume without orientation and
+ * SW_VIEW_AUTO this is the index-space camera, whose world is the index
+ * axes'. SW_ERR_INVALID for a view whose angles or from are not valid.
+ */
+sw_status sw_view_rotation(const sw_view *view, int oriented, double eye_from_world[3][3]);
 
 typedef struct sw_renderer sw_renderer;
 

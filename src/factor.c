@@ -3,17 +3,22 @@
  * parallel projection.
  *
  * Object index coordinates p = (x, y, z) go to the world, centred and
- * scaled by the spacing, with y and z turned over so that the first slice
- * faces the viewer with its rows downwards (a rotation by 180 degrees about
- * x, so the frame stays right-handed):
+ * scaled by the spacing and turned by the index axes' directions (RAS for
+ * an oriented volume, the identity for one without orientation), and the
+ * view's rotation takes the world to the eye (view.c):
  *
- *     world  = F S (p - c),     F = diag(1, -1, -1), S = diag(spacing),
+ *     world  = A S (p - c),     S = diag(spacing), A: unit columns,
  *                               c = (dims - 1) / 2
- *     eye    = R world,         R = Rz(roll) Rx(elevation) Ry(azimuth)
+ *     eye    = R world,         R = the view's eye from world
  *     screen = (s eye_x + W/2, -s eye_y + H/2),
- *                               s = zoom * min(W, H) / |dims * spacing|
+ *                               s = zoom * min(W, H) / (2 r)
  *
- * The viewing ray, (0, 0, -1) in eye space, is d = S^-1 F R^T (0, 0, -1)
+ * with r the radius of the sphere around the volume's box. For a volume
+ * without orientation seen from SW_VIEW_AUTO, R = Rz Rx Ry diag(1,-1,-1):
+ * y and z turned over, so that the first slice faces the viewer with its
+ * rows downwards.
+ *
+ * The viewing ray, (0, 0, -1) in eye space, is d = S^-1 A^-1 R^T (0, 0, -1)
  * in object coordinates. Its largest component picks the principal axis k;
  * with (i, j) the other two axes in cyclic order, every voxel of slice k
  * moves along its ray to the plane k = 0:
@@ -28,36 +33,17 @@
  * affine map whose columns are the screen images of the i and j axes.
  *
  * Slices are one unit apart along k, so consecutive samples of a ray are
- * |(shear_i sp_i, shear_j sp_j, sp_k)| apart physically; divided by the
- * smallest spacing this is the opacity correction factor (1 for a view
- * along an axis of an isotropic volume, up to sqrt(3)).
+ * |A S (-shear_i, -shear_j, 1)| apart physically (|(shear_i sp_i, shear_j
+ * sp_j, sp_k)| unless the grid is sheared); divided by the smallest
+ * spacing this is the opacity correction factor (1 for a view along an
+ * axis of an isotropic volume, up to sqrt(3)).
  */
 #include "factor.h"
 
 #include <math.h>
 #include <string.h>
 
-static void mat3_mul(const double a[3][3], const double b[3][3], double out[3][3])
-{
-    double t[3][3];
-    int r, c;
-    for (r = 0; r < 3; r++)
-        for (c = 0; c < 3; c++)
-            t[r][c] = a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c];
-    memcpy(out, t, sizeof(t));
-}
-
-static void rotation_about(int axis, double degrees, double m[3][3])
-{
-    double a = degrees * (SW_PI / 180.0), c = cos(a), s = sin(a);
-    int i = (axis + 1) % 3, j = (axis + 2) % 3;
-    memset(m, 0, 9 * sizeof(double));
-    m[axis][axis] = 1.0;
-    m[i][i] = c;
-    m[i][j] = -s;
-    m[j][i] = s;
-    m[j][j] = c;
-}
+#include "view.h"
 
 /*
  * The intermediate pixels' offset from the voxel grid, in voxels along
@@ -76,48 +62,136 @@ static void rotation_about(int axis, double degrees, double m[3][3])
  */
 #define SAMPLE_PHASE 0.08
 
-sw_status factor_compute(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
-                         const double spacing[3], uint32_t width, uint32_t height,
-                         factor_view *out)
+sw_status factor_compute(sw_context *ctx, const sw_view *view, const factor_geometry *g,
+                         uint32_t width, uint32_t height, factor_view *out)
 {
-    return factor_compute_along(ctx, view, dims, spacing, width, height, FACTOR_PRINCIPAL, out);
+    return factor_compute_along(ctx, view, g, width, height, FACTOR_PRINCIPAL, out);
+}
+
+/* The inverse of a 3x3 matrix; 0 if it has none. Entries of a signed
+   permutation come out exact. */
+static int invert3(const double m[3][3], double out[3][3])
+{
+    double c[3][3], det;
+    int r, k;
+    for (r = 0; r < 3; r++)
+        for (k = 0; k < 3; k++) {
+            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            c[k][r] = m[r1][k1] * m[r2][k2] - m[r1][k2] * m[r2][k1];
+        }
+    det = m[0][0] * c[0][0] + m[0][1] * c[1][0] + m[0][2] * c[2][0];
+    if (!(fabs(det) > 1e-12) || !isfinite(det))
+        return 0;
+    for (r = 0; r < 3; r++)
+        for (k = 0; k < 3; k++)
+            out[r][k] = c[r][k] / det;
+    return 1;
+}
+
+static void geometry_finish(factor_geometry *g)
+{
+    int r, k;
+    g->orthonormal = 1;
+    for (r = 0; r < 3; r++)
+        for (k = 0; k < 3; k++) {
+            const double dot = g->axes[0][r] * g->axes[0][k] + g->axes[1][r] * g->axes[1][k] +
+                               g->axes[2][r] * g->axes[2][k];
+            if (!(fabs(dot - (r == k ? 1.0 : 0.0)) < 1e-9))
+                g->orthonormal = 0;
+        }
+}
+
+void factor_geometry_index(const uint32_t dims[3], const double spacing[3], factor_geometry *g)
+{
+    memset(g, 0, sizeof(*g));
+    memcpy(g->dims, dims, sizeof(g->dims));
+    memcpy(g->spacing, spacing, sizeof(g->spacing));
+    g->axes[0][0] = g->axes[1][1] = g->axes[2][2] = 1.0;
+    memcpy(g->inverse, g->axes, sizeof(g->axes));
+    g->orthonormal = 1;
+}
+
+int factor_geometry_world(const uint32_t dims[3], const double m[3][4], factor_geometry *g)
+{
+    int r, k;
+    memset(g, 0, sizeof(*g));
+    memcpy(g->dims, dims, sizeof(g->dims));
+    g->oriented = 1;
+    for (k = 0; k < 3; k++) {
+        const double len = sqrt(m[0][k] * m[0][k] + m[1][k] * m[1][k] + m[2][k] * m[2][k]);
+        if (!(len > 0.0))
+            return 0;
+        g->spacing[k] = len;
+        for (r = 0; r < 3; r++)
+            g->axes[r][k] = m[r][k] / len;
+    }
+    if (!invert3(g->axes, g->inverse))
+        return 0;
+    geometry_finish(g);
+    return 1;
+}
+
+/* The squared diameter of the sphere around the volume's box (voxels
+   taken as cells: dims * spacing wide), which the picture fits at zoom 1:
+   the longest diagonal of the box as the axes set it. */
+static double box_diameter_sq(const factor_geometry *g)
+{
+    double diag = 0.0, e[3], best = 0.0;
+    unsigned a, corner;
+    if (g->orthonormal) {
+        for (a = 0; a < 3; a++) {
+            double d = g->dims[a] * g->spacing[a];
+            diag += d * d;
+        }
+        return diag;
+    }
+    for (corner = 0; corner < 4; corner++) { /* the other four are opposites */
+        for (a = 0; a < 3; a++)
+            e[a] = (a == 0 || !(corner & a) ? 1.0 : -1.0) * g->dims[a] * g->spacing[a];
+        diag = 0.0;
+        for (a = 0; a < 3; a++) {
+            const double w = g->axes[a][0] * e[0] + g->axes[a][1] * e[1] + g->axes[a][2] * e[2];
+            diag += w * w;
+        }
+        if (diag > best)
+            best = diag;
+    }
+    return best;
 }
 
 /* The view's rotation, its map from object index coordinates to the
-   screen and the normals' to eye space, and the ray; lin = R F S, the
+   screen and the normals' to eye space, and the ray; lin = R A S, the
    linear part, and the volume's centre and squared diagonal, for the
    depth plane. */
-static void view_frame(const sw_view *view, const uint32_t dims[3], const double spacing[3],
-                       uint32_t width, uint32_t height, factor_view *f, double lin[3][3],
-                       double centre[3], double *diag)
+static void view_frame(const sw_view *view, const factor_geometry *g, uint32_t width,
+                       uint32_t height, factor_view *f, double lin[3][3], double centre[3],
+                       double *diag)
 {
-    double ry[3][3], rx[3][3], rz[3][3], R[3][3];
-    double scale, off[2];
+    double R[3][3], RA[3][3], scale, off[2];
     unsigned a, b;
 
-    /* Ry turns x towards -z (azimuth), Rx turns y towards z (elevation). */
-    rotation_about(1, view->azimuth, ry);
-    rotation_about(0, view->elevation, rx);
-    rotation_about(2, view->roll, rz);
-    mat3_mul(rx, ry, R);
-    mat3_mul(rz, R, R);
+    view_eye_from_world(view, g->oriented, R);
     memcpy(f->rotation, R, sizeof(R));
+    view_mat3_mul(R, g->axes, RA);
 
-    *diag = 0.0;
-    for (a = 0; a < 3; a++) {
-        double e = dims[a] * spacing[a];
-        *diag += e * e;
-        centre[a] = (dims[a] - 1) * 0.5;
-    }
+    *diag = box_diameter_sq(g);
+    for (a = 0; a < 3; a++)
+        centre[a] = (g->dims[a] - 1) * 0.5;
     scale = view->zoom * (width < height ? width : height) / sqrt(*diag);
 
-    /* lin = R F S; normals: R F (they are already in physical units). */
-    for (a = 0; a < 3; a++) {
-        for (b = 0; b < 3; b++) {
-            double flip = b == 0 ? 1.0 : -1.0;
-            lin[a][b] = R[a][b] * flip * spacing[b];
-            f->normal_to_eye[a][b] = R[a][b] * flip;
-        }
+    /* Normals are in physical units along the index axes (classify.c):
+       they turn by A^-T, which is A itself unless the grid is sheared. */
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            lin[a][b] = RA[a][b] * g->spacing[b];
+    if (g->orthonormal) {
+        memcpy(f->normal_to_eye, RA, sizeof(RA));
+    } else {
+        double inv_t[3][3];
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++)
+                inv_t[a][b] = g->inverse[b][a];
+        view_mat3_mul(R, inv_t, f->normal_to_eye);
     }
     for (b = 0; b < 3; b++) {
         f->to_screen[0][b] = scale * lin[0][b];
@@ -132,19 +206,24 @@ static void view_frame(const sw_view *view, const uint32_t dims[3], const double
         f->to_screen[a][3] = t;
     }
 
-    /* The ray: d = S^-1 F R^T (0, 0, -1) = -S^-1 F (row 2 of R). */
+    /* The ray: d = S^-1 A^-1 R^T (0, 0, -1); with A orthonormal, A^-1 R^T
+       is (R A)^T, whose product with (0, 0, -1) is minus row 2 of R A. */
     for (b = 0; b < 3; b++) {
-        double flip = b == 0 ? 1.0 : -1.0;
-        f->ray[b] = -R[2][b] * flip / spacing[b];
+        double w = -RA[2][b];
+        if (!g->orthonormal)
+            w = -(g->inverse[b][0] * R[2][0] + g->inverse[b][1] * R[2][1] +
+                  g->inverse[b][2] * R[2][2]);
+        f->ray[b] = w / g->spacing[b];
     }
 }
 
 /* The factorization along axis: the slices' sizes, order, shear and
    translation, the intermediate image's size, the sample distance and
    the warp from intermediate to screen. */
-static void factor_shear(factor_view *f, unsigned axis, const uint32_t dims[3],
-                         const double spacing[3])
+static void factor_shear(factor_view *f, unsigned axis, const factor_geometry *g)
 {
+    const uint32_t *dims = g->dims;
+    const double *spacing = g->spacing;
     unsigned ii = (axis + 1) % 3, jj = (axis + 2) % 3, a, b;
     double di = f->ray[ii], dj = f->ray[jj], dk = f->ray[axis];
     double min_spacing, ai[2], aj[2];
@@ -168,10 +247,23 @@ static void factor_shear(factor_view *f, unsigned axis, const uint32_t dims[3],
     for (b = 1; b < 3; b++)
         if (spacing[b] < min_spacing)
             min_spacing = spacing[b];
-    f->sample_distance =
-        sqrt(pow(f->shear_i * spacing[ii], 2) + pow(f->shear_j * spacing[jj], 2) +
-             spacing[axis] * spacing[axis]) /
-        min_spacing;
+    if (g->orthonormal) {
+        f->sample_distance =
+            sqrt(pow(f->shear_i * spacing[ii], 2) + pow(f->shear_j * spacing[jj], 2) +
+                 spacing[axis] * spacing[axis]) /
+            min_spacing;
+    } else {
+        double step[3], len = 0.0;
+        step[ii] = -f->shear_i * spacing[ii];
+        step[jj] = -f->shear_j * spacing[jj];
+        step[axis] = spacing[axis];
+        for (a = 0; a < 3; a++) {
+            const double w =
+                g->axes[a][0] * step[0] + g->axes[a][1] * step[1] + g->axes[a][2] * step[2];
+            len += w * w;
+        }
+        f->sample_distance = sqrt(len) / min_spacing;
+    }
 
     for (a = 0; a < 2; a++) {
         ai[a] = f->to_screen[a][ii];
@@ -182,7 +274,7 @@ static void factor_shear(factor_view *f, unsigned axis, const uint32_t dims[3],
     }
 }
 
-/* Eye z of object point p is row 2 of R F S (p - c); the point under
+/* Eye z of object point p is row 2 of R A S (p - c); the point under
    intermediate (u, v) in slice k is i = u - trans_i - shear_i k,
    j = v - trans_j - shear_j k. The front plane is at eye z = the
    bounding sphere's radius, half the diagonal. */
@@ -215,20 +307,19 @@ static int factor_unwarp(factor_view *f)
     return 1;
 }
 
-sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
-                               const double spacing[3], uint32_t width, uint32_t height,
-                               unsigned slice_axis, factor_view *out)
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const factor_geometry *g,
+                               uint32_t width, uint32_t height, unsigned slice_axis,
+                               factor_view *out)
 {
     double lin[3][3], centre[3], diag;
     unsigned axis, b;
     factor_view f;
 
-    if (!(view->zoom > 0.0) || !isfinite(view->zoom) || !isfinite(view->azimuth) ||
-        !isfinite(view->elevation) || !isfinite(view->roll))
-        return ctx_fail(ctx, SW_ERR_INVALID,
-                        "view: angles must be finite and zoom positive (zoom %g)", view->zoom);
+    sw_status st = view_check(ctx, view);
+    if (st != SW_OK)
+        return st;
     memset(&f, 0, sizeof(f));
-    view_frame(view, dims, spacing, width, height, &f, lin, centre, &diag);
+    view_frame(view, g, width, height, &f, lin, centre, &diag);
 
     axis = 0;
     for (b = 1; b < 3; b++)
@@ -243,7 +334,7 @@ sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint3
         axis = slice_axis;
     }
 
-    factor_shear(&f, axis, dims, spacing);
+    factor_shear(&f, axis, g);
     factor_depth(&f, lin, centre, diag);
     if (!factor_unwarp(&f))
         return ctx_fail(ctx, SW_ERR_INVALID, "view: degenerate warp");

@@ -8,7 +8,7 @@
 
 typedef struct factor_view {
     /* The view itself. */
-    double rotation[3][3];      /* eye = rotation * world                       */
+    double rotation[3][3];      /* eye = rotation * world (view.h)              */
     double to_screen[2][4];     /* screen (x, y) = to_screen * (x, y, z, 1) of
                                    object index coordinates; pixel (px, py)
                                    covers [px, px+1) x [py, py+1)               */
@@ -36,18 +36,40 @@ typedef struct factor_view {
                                   (1: the classic grid; factor_supersample) */
 } factor_view;
 
-sw_status factor_compute(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
-                         const double spacing[3], uint32_t width, uint32_t height,
-                         factor_view *out);
+/*
+ * Where the voxels are: world = axes * spacing * (p - c) up to a shift,
+ * with the columns of axes the index axes' unit directions in the world
+ * (RAS for an oriented volume; the identity, the index axes themselves,
+ * for one without orientation).
+ */
+typedef struct factor_geometry {
+    uint32_t dims[3];
+    double spacing[3];    /* the voxel's size along each index axis       */
+    double axes[3][3];    /* column b: index axis b's direction (unit)     */
+    int oriented;         /* picks the camera of SW_VIEW_AUTO (view.h)     */
+    int orthonormal;      /* axes is a rotation or a reflection: no shear  */
+    double inverse[3][3]; /* axes^-1                                     */
+} factor_geometry;
+
+/* The geometry of a volume without orientation: axes the identity. */
+void factor_geometry_index(const uint32_t dims[3], const double spacing[3], factor_geometry *g);
+
+/* The geometry of an index-to-world matrix (its linear part); 0 if it
+   cannot be inverted. */
+int factor_geometry_world(const uint32_t dims[3], const double world_from_index[3][4],
+                          factor_geometry *g);
+
+sw_status factor_compute(sw_context *ctx, const sw_view *view, const factor_geometry *g,
+                         uint32_t width, uint32_t height, factor_view *out);
 
 /* factor_compute with the slices perpendicular to slice_axis (0..2; an
    axis whose ray component is at least 0.68 of the principal one's, so
    that the shears stay below 1.5 a slice) or, with FACTOR_PRINCIPAL, to
    the principal axis. */
 #define FACTOR_PRINCIPAL 3u
-sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const uint32_t dims[3],
-                               const double spacing[3], uint32_t width, uint32_t height,
-                               unsigned slice_axis, factor_view *out);
+sw_status factor_compute_along(sw_context *ctx, const sw_view *view, const factor_geometry *g,
+                               uint32_t width, uint32_t height, unsigned slice_axis,
+                               factor_view *out);
 
 /* Near the switch of the principal axis: the share of the picture sliced
    along the axis next in line (*second) that blends with this one's. With

@@ -9,6 +9,8 @@
  */
 #include "orient.h"
 
+#include "volume.h"
+
 #include <ctype.h>
 #include <math.h>
 #include <string.h>
@@ -140,5 +142,99 @@ sw_status sw_orientation_directions(const char *code, double directions[3][3])
         d[i][w] = ch == positive_letter[w] ? 1.0 : -1.0;
     }
     memcpy(directions, d, sizeof(d));
+    return SW_OK;
+}
+
+/* For each world axis w, the index axis that points nearest it (src[w])
+   and whether it points the other way (flip[w]); 0 if two index axes
+   point nearest one world axis. */
+static int canonical_order(const double m[3][4], unsigned src[3], int flip[3])
+{
+    int used[3] = {0, 0, 0};
+    unsigned c, r;
+    for (c = 0; c < 3; c++) {
+        unsigned best = 0;
+        for (r = 1; r < 3; r++)
+            if (fabs(m[r][c]) > fabs(m[best][c]))
+                best = r;
+        if (used[best]++)
+            return 0;
+        src[best] = c;
+        flip[best] = m[best][c] < 0.0;
+    }
+    return 1;
+}
+
+sw_status orient_canonical(sw_context *ctx, const sw_volume *vol, sw_volume **out)
+{
+    const sw_volume_desc *d = &vol->desc;
+    const size_t tsize = sw_scalar_size(d->type);
+    size_t stride[3], start = 0, x, y, z;
+    ptrdiff_t step[3];
+    sw_volume_desc c;
+    sw_volume *v;
+    unsigned src[3], w, r;
+    int flip[3];
+    sw_status st;
+
+    *out = NULL;
+    if (!d->oriented || !canonical_order(d->world_from_index, src, flip))
+        return SW_OK; /* no orientation, or an axis-less one: as stored */
+    if (src[0] == 0 && src[1] == 1 && src[2] == 2 && !flip[0] && !flip[1] && !flip[2])
+        return SW_OK;
+
+    c = *d;
+    stride[0] = 1;
+    stride[1] = d->dims[0];
+    stride[2] = (size_t)d->dims[0] * d->dims[1];
+    for (w = 0; w < 3; w++) {
+        const unsigned i = src[w];
+        const double sign = flip[w] ? -1.0 : 1.0;
+        c.dims[w] = d->dims[i];
+        /* a flipped axis counts from the other end: voxel n-1-q */
+        step[w] = flip[w] ? -(ptrdiff_t)stride[i] : (ptrdiff_t)stride[i];
+        if (flip[w])
+            start += (size_t)(d->dims[i] - 1) * stride[i];
+        for (r = 0; r < 3; r++) {
+            c.world_from_index[r][w] = sign * d->world_from_index[r][i];
+            if (flip[w])
+                c.world_from_index[r][3] += d->world_from_index[r][i] * (d->dims[i] - 1);
+        }
+    }
+    orient_take_spacing(&c);
+    if ((st = volume_alloc(ctx, &c, "the volume in RAS order", &v)) != SW_OK)
+        return st;
+        /* one loop a sample size: a copy of a constant size is one load and
+           one store, and through bytes it reads any sample type */
+#define SW_REORDER(N)                                                                          \
+    do {                                                                                       \
+        const uint8_t *in = (const uint8_t *)vol->samples;                                     \
+        uint8_t *o = (uint8_t *)v->samples;                                                    \
+        for (z = 0; z < c.dims[2]; z++)                                                        \
+            for (y = 0; y < c.dims[1]; y++) {                                                  \
+                const ptrdiff_t row =                                                          \
+                    (ptrdiff_t)start + (ptrdiff_t)z * step[2] + (ptrdiff_t)y * step[1];        \
+                for (x = 0; x < c.dims[0]; x++, o += (N))                                      \
+                    memcpy(o, in + (row + (ptrdiff_t)x * step[0]) * (N), (N));                 \
+            }                                                                                  \
+    } while (0)
+    switch (tsize) {
+    case 1:
+        SW_REORDER(1);
+        break;
+    case 2:
+        SW_REORDER(2);
+        break;
+    case 4:
+        SW_REORDER(4);
+        break;
+    default:
+        SW_REORDER(8);
+        break;
+    }
+#undef SW_REORDER
+    v->min = vol->min;
+    v->max = vol->max;
+    *out = v;
     return SW_OK;
 }

@@ -29,4 +29,16 @@ void orient_set_directions(sw_volume_desc *d, const double directions[3][3]);
 void orient_compose(const double directions[3][3], const double spacing[3],
                     const double origin[3], double world_from_index[3][4]);
 
+/*
+ * The volume in RAS storage order: index axis x along the world's R (or
+ * nearest it), y along A, z along S, each increasing that way. Stored any
+ * other way (LAS, LPS, ITK's LSA...), the same grid of voxels is copied
+ * into that order, which moves samples and rounds nothing; the matrix
+ * follows, so every voxel keeps its place in the world. Copies of one
+ * grid in different storage orders then classify, encode and render to
+ * the same bits, and none is mirrored. *out is NULL when vol is in that
+ * order already or has no orientation.
+ */
+sw_status orient_canonical(sw_context *ctx, const sw_volume *vol, sw_volume **out);
+
 #endif /* SW_ORIENT_H */

@@ -19,6 +19,7 @@
 #include "composite.h"
 #include "composite_color.h"
 #include "factor.h"
+#include "orient.h"
 #include "parallel.h"
 #include "rle.h"
 #include "shade.h"
@@ -30,10 +31,11 @@
 struct sw_renderer {
     sw_context *ctx;
     sw_render_options opts;
-    classified cls;    /* class table and ruler (dense arrays freed) */
-    rle_volume rle[3]; /* one encoding per principal axis            */
-    shader shade;      /* normals, power table, per-view table       */
-    inter_image img;   /* kept between frames                        */
+    classified cls;           /* class table and ruler (dense arrays freed) */
+    factor_geometry geometry; /* where the classified voxels are          */
+    rle_volume rle[3];        /* one encoding per principal axis            */
+    shader shade;             /* normals, power table, per-view table       */
+    inter_image img;          /* kept between frames                        */
     sw_stats stats;
     /* the colour-ruler path: materials are the non-transparent classes */
     ruler cruler;       /* 32-bit steps over the materials' opacities  */
@@ -84,12 +86,6 @@ void sw_render_options_init(sw_render_options *o)
     o->supersample = 1;
     o->warp_filter = SW_WARP_CUBIC;
     o->isa = SW_ISA_AUTO;
-}
-
-void sw_view_init(sw_view *v)
-{
-    v->azimuth = v->elevation = v->roll = 0.0;
-    v->zoom = 1.0;
 }
 
 static int in_unit(double x)
@@ -329,6 +325,8 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
                                  sw_renderer **out)
 {
     sw_renderer *r;
+    const sw_volume *given = vol;
+    sw_volume *canonical = NULL;
     sw_status st;
     double t0, t1, t2;
     int on_demand;
@@ -360,8 +358,24 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
         return st;
     }
     t0 = ctx_now_ms();
+    /* an oriented volume is classified in RAS order (orient.h) */
+    if ((st = orient_canonical(ctx, vol, &canonical)) != SW_OK) {
+        sw_renderer_destroy(r);
+        return st;
+    }
+    if (canonical != NULL)
+        vol = canonical; /* until the classification has read it */
     st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
                         : classify_build(ctx, vol, tf, opts, &r->cls, r->pool);
+    if (st == SW_OK && vol->desc.oriented &&
+        !factor_geometry_world(vol->desc.dims, vol->desc.world_from_index, &r->geometry))
+        st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
+    if (st == SW_OK && !vol->desc.oriented)
+        factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
+    if (canonical != NULL) {
+        sw_volume_destroy(canonical);
+        vol = given;
+    }
     if (st != SW_OK) {
         sw_renderer_destroy(r);
         return st;
@@ -658,8 +672,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
 
     if ((st = ensure_pool(r, nthreads)) != SW_OK)
         return st;
-    st = factor_compute(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
-                        target->height, &f);
+    st = factor_compute(r->ctx, view, &r->geometry, target->width, target->height, &f);
     if (st != SW_OK)
         return st;
     r->stats.composite_ms = r->stats.warp_ms = 0.0;
@@ -667,8 +680,8 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
     if (share == 0.0) {
         st = render_pass(r, &f, nthreads, target, depth_threshold);
     } else {
-        st = factor_compute_along(r->ctx, view, r->cls.dims, r->cls.spacing, target->width,
-                                  target->height, second, &g);
+        st = factor_compute_along(r->ctx, view, &r->geometry, target->width, target->height,
+                                  second, &g);
         if (st == SW_OK)
             st = render_blended(r, &f, &g, share, nthreads, target, depth_threshold);
     }

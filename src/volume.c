@@ -237,8 +237,8 @@ static sw_status volume_scan(sw_volume *v, const char *name)
 #undef SW_MIN_MAX
 
 /* A volume with room for its samples, which the caller fills. */
-static sw_status volume_new(sw_context *ctx, const sw_volume_desc *desc, const char *name,
-                            sw_volume **out)
+sw_status volume_alloc(sw_context *ctx, const sw_volume_desc *desc, const char *name,
+                       sw_volume **out)
 {
     size_t voxels, bytes;
     sw_volume *v;
@@ -392,7 +392,7 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
         goto done;
     }
 
-    st = volume_new(ctx, desc, path, &v);
+    st = volume_alloc(ctx, desc, path, &v);
     if (st != SW_OK)
         goto done;
     v->desc.offset = src->gzip ? 0 : first;
@@ -445,7 +445,7 @@ sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc, const vo
     d = *desc;
     d.endian = host_endian();
     d.offset = 0;
-    st = volume_new(ctx, &d, "volume", &v);
+    st = volume_alloc(ctx, &d, "volume", &v);
     if (st != SW_OK)
         return st;
     memcpy(v->samples, samples, volume_voxels(v) * sw_scalar_size(d.type));

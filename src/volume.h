@@ -46,6 +46,11 @@ SW_INLINE double volume_sample_as(const void *samples, size_t i, sw_scalar_type 
     return 0.0;
 }
 
+/* A volume of desc's size with room for its samples, which the caller
+   fills (and then sets min and max). */
+sw_status volume_alloc(sw_context *ctx, const sw_volume_desc *desc, const char *name,
+                       sw_volume **out);
+
 /* The sample at linear index i, in data units. */
 double volume_value(const sw_volume *v, size_t i);
 

@@ -20,11 +20,13 @@ static factor_view factor(double az, double el, double roll, const uint32_t dims
 {
     sw_view v;
     factor_view f;
+    factor_geometry g;
     sw_view_init(&v);
     v.azimuth = az;
     v.elevation = el;
     v.roll = roll;
-    assert_int_equal(factor_compute(ctx, &v, dims, spacing, 320, 240, &f), SW_OK);
+    factor_geometry_index(dims, spacing, &g);
+    assert_int_equal(factor_compute(ctx, &v, &g, 320, 240, &f), SW_OK);
     return f;
 }
 
@@ -68,12 +70,12 @@ static void test_shear_bounded_and_order(void **state)
         back[f.axis] = f.front_to_back_step > 0 ? dims[f.axis] - 1 : 0;
         (void)ai;
         (void)aj;
-        /* eye z of an object point: row 2 of rotation * F * S * (p - c) */
+        /* eye z of an object point: row 2 of rotation * S * (p - c), the
+           world of a volume without orientation being its index axes' */
         for (a = 0; a < 3; a++) {
-            double flip = a == 0 ? 1.0 : -1.0;
             double c = (dims[a] - 1) * 0.5;
-            ef += f.rotation[2][a] * flip * spacing[a] * (front[a] - c);
-            eb += f.rotation[2][a] * flip * spacing[a] * (back[a] - c);
+            ef += f.rotation[2][a] * spacing[a] * (front[a] - c);
+            eb += f.rotation[2][a] * spacing[a] * (back[a] - c);
         }
         assert_true(ef >= eb);
         assert_true(f.sample_distance >= 1.0 - 1e-12);
@@ -177,13 +179,22 @@ static void test_bad_views(void **state)
     const double iso[3] = {1, 1, 1};
     sw_view v;
     factor_view f;
+    factor_geometry g;
     (void)state;
+    factor_geometry_index(dims, iso, &g);
     sw_view_init(&v);
     v.zoom = 0;
-    assert_int_equal(factor_compute(ctx, &v, dims, iso, 10, 10, &f), SW_ERR_INVALID);
+    assert_int_equal(factor_compute(ctx, &v, &g, 10, 10, &f), SW_ERR_INVALID);
     v.zoom = 1;
     v.azimuth = NAN;
-    assert_int_equal(factor_compute(ctx, &v, dims, iso, 10, 10, &f), SW_ERR_INVALID);
+    assert_int_equal(factor_compute(ctx, &v, &g, 10, 10, &f), SW_ERR_INVALID);
+    v.azimuth = 0;
+    v.from = (sw_view_from)99;
+    assert_int_equal(factor_compute(ctx, &v, &g, 10, 10, &f), SW_ERR_INVALID);
+    v.from = SW_VIEW_AUTO;
+    v.use_rotation = 1;
+    v.rotation[0][0] = -1; /* a reflection is no rotation */
+    assert_int_equal(factor_compute(ctx, &v, &g, 10, 10, &f), SW_ERR_INVALID);
 }
 
 int main(void)
