@@ -705,6 +705,7 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
 typedef struct sw_image_meta {
     const char *software;     /* such as "shearwarp 0.1.0"               */
     const char *command_line; /* the arguments, quoted as a shell would */
+    const char *view;         /* the view, in words; or NULL          */
 } sw_image_meta;
 
 /*

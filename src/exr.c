@@ -142,6 +142,8 @@ static exr_result_t encode(exr_context_t exr, const sw_frame *frame, const sw_im
         rv = exr_attr_set_string(exr, part, "software", meta->software);
     if (rv == EXR_ERR_SUCCESS && meta != NULL && meta->command_line != NULL)
         rv = exr_attr_set_string(exr, part, "commandLine", meta->command_line);
+    if (rv == EXR_ERR_SUCCESS && meta != NULL && meta->view != NULL)
+        rv = exr_attr_set_string(exr, part, "view", meta->view);
     if (rv == EXR_ERR_SUCCESS)
         rv = exr_write_header(exr);
     if (rv == EXR_ERR_SUCCESS)

@@ -180,17 +180,18 @@ static int is_ascii(const char *s)
 
 static void set_text(png_structp png, png_infop info, const sw_image_meta *meta)
 {
-    png_text text[2];
-    const char *keys[2] = {"Software", "Command line"};
-    const char *values[2];
+    png_text text[3];
+    const char *keys[3] = {"Software", "Command line", "View"};
+    const char *values[3];
     int n = 0, i;
 
     if (meta == NULL)
         return;
     values[0] = meta->software;
     values[1] = meta->command_line;
+    values[2] = meta->view;
     memset(text, 0, sizeof(text));
-    for (i = 0; i < 2; i++) {
+    for (i = 0; i < 3; i++) {
         if (values[i] == NULL)
             continue;
         /* tEXt is Latin-1; UTF-8 beyond ASCII needs iTXt. */

@@ -57,17 +57,6 @@ static int check_output(options *o)
     return -1;
 }
 
-/* Frame i of the sequence: the start view turned by i steps about the
-   axis. Computed from i alone, so any split of the sequence into ranges
-   renders the same frames. */
-static sw_view frame_view(const options *o, unsigned i)
-{
-    sw_view v = o->view;
-    double *angle = o->axis == 'x' ? &v.elevation : o->axis == 'z' ? &v.roll : &v.azimuth;
-    *angle = fmod(*angle + i * o->step, 360.0);
-    return v;
-}
-
 /* What a run holds until it ends: the renderer, the frames' buffers (two,
    so that a frame is written while the next renders), their names, the
    writer and the statistics. */
@@ -83,6 +72,9 @@ typedef struct run_state {
     frame_write w;
     sw_image_meta meta;
     char software[64];
+    int oriented;           /* the volume has an orientation       */
+    sw_image_meta metas[2]; /* a frame's: the run's and its view   */
+    char view_texts[2][512];
     progress prog;
     double *ms; /* each frame's render time */
 } run_state;
@@ -90,17 +82,25 @@ typedef struct run_state {
 /* The renderer of o's volume and classification: the input (or the demo
    volume) and the transfer function or label table, freed once the
    renderer keeps what it needs. Returns 0 or the exit status. */
-static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r)
+static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
 {
     sw_volume *vol = NULL;
     sw_transfer *tf = NULL;
+    sw_file_info info;
     sw_status st;
     int rc = 0;
 
+    *oriented = 0;
     if (o->demo)
         st = sw_volume_create_demo(ctx, DEMO_SIZE, &vol);
     else
-        st = info_open_input(ctx, o, &vol, NULL);
+        st = info_open_input(ctx, o, &vol, &info);
+    if (st == SW_OK && !o->demo)
+        *oriented = info.oriented;
+    if (st == SW_OK && !*oriented && o->view_given && !o->quiet)
+        say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
+            "anterior and superior",
+            o->demo ? "the demo volume" : o->input);
     if (st == SW_OK && o->labels_path != NULL) {
         sw_labels *labels = NULL;
         st = sw_labels_load(ctx, o->labels_path, &labels);
@@ -177,7 +177,7 @@ static int make_buffers(run_state *s, const options *o, unsigned count)
 static int render_one(run_state *s, const options *o, const pattern *pat, unsigned k)
 {
     const unsigned i = o->first + k, b = s->overlap ? k & 1u : 0u;
-    const sw_view view = frame_view(o, i);
+    const sw_view view = view_of_frame(o, s->oriented, i);
     sw_status st;
     double t0;
     int rc;
@@ -188,6 +188,9 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
         return fail_lib(s->ctx, st);
     sw_renderer_get_stats(s->r, &s->stats);
     s->ms[k] = s->stats.render_ms;
+    s->metas[b] = s->meta;
+    view_describe(o, &view, s->oriented, i, s->view_texts[b], sizeof(s->view_texts[b]));
+    s->metas[b].view = s->view_texts[b];
     if (pat->conv == 0)
         snprintf(s->names[b], s->name_size, "%s", o->output);
     else if (!pattern_format(o->output, pat, i, s->names[b], s->name_size)) {
@@ -199,7 +202,7 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
         if ((rc = frame_write_finish(&s->w, s->sf.f, &s->prog, k)) != 0)
             return rc;
         s->w.o = o;
-        s->w.meta = &s->meta;
+        s->w.meta = &s->metas[b];
         s->w.frame = s->frames[b];
         s->w.name = s->names[b];
         s->w.stats = s->stats;
@@ -209,7 +212,7 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
         return 0;
     }
     t0 = now_ms();
-    if ((rc = write_image(s->ctx, o, s->names[b], &s->frames[b], &s->meta)) != 0)
+    if ((rc = write_image(s->ctx, o, s->names[b], &s->frames[b], &s->metas[b])) != 0)
         return rc;
     if (o->stats_per_frame)
         stats_write_frame(s->sf.f, o, &s->stats, i, &view, s->names[b], now_ms() - t0);
@@ -259,7 +262,8 @@ static int run(const options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if ((rc = make_renderer(s.ctx, o, &s.r)) != 0 || (rc = make_buffers(&s, o, count)) != 0)
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented)) != 0 ||
+        (rc = make_buffers(&s, o, count)) != 0)
         return release(&s, rc);
     snprintf(s.software, sizeof(s.software), "shearwarp %s", sw_version());
     s.meta.software = s.software;

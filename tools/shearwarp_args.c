@@ -139,7 +139,7 @@ static void set_defaults(options *o)
     sw_view_init(&o->view);
     o->width = o->height = 512;
     o->frames = 1;
-    o->axis = 'y';
+    o->axis = 0; /* superior or y, once the volume's orientation is known */
     o->bit_depth = 8;
     o->depth_threshold = 0.5;
 }

@@ -41,7 +41,10 @@ typedef struct options {
     unsigned frames;
     double step;
     int step_given, frames_given, turntable_given;
-    char axis;            /* 'x', 'y' (default) or 'z'           */
+    char axis;            /* the turn's: 0 (superior for an oriented volume, else
+                             y), screen axes 'x', 'y', 'z', or the patient's 'S'
+                             (superior), 'A' (anterior), 'L' (left)             */
+    int view_given;       /* --view                               */
     unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
     /* output */
@@ -227,5 +230,18 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
+
+/* ---- shearwarp_view.c ---------------------------------------------------- */
+
+/* The axis frames turn about (o->axis, or its default for the volume). */
+char view_turn_axis(const options *o, int oriented);
+/* Frame i of the sequence: the start view turned by i steps about the
+   axis. Computed from i alone, so any split of the sequence into ranges
+   renders the same frames. */
+sw_view view_of_frame(const options *o, int oriented, unsigned i);
+/* Frame i's view in words, for its image's metadata: the named view and
+   angles, the turn, and the eye's axes in the world. */
+void view_describe(const options *o, const sw_view *v, int oriented, unsigned i, char *buf,
+                   size_t size);
 
 #endif

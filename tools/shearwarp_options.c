@@ -433,11 +433,26 @@ static int set_step(options *o, const option_spec *spec, const char *as, const c
 
 static int set_axis(options *o, const option_spec *spec, const char *as, const char *v)
 {
+    static const char *const names[] = {"x", "y", "z", "superior", "anterior", "left"};
+    static const char axes[] = {'x', 'y', 'z', 'S', 'A', 'L'};
+    const int k = KEYWORD(v, names);
     (void)spec;
     (void)as;
-    if (strcmp(v, "x") != 0 && strcmp(v, "y") != 0 && strcmp(v, "z") != 0)
-        return usage_error("--axis '%s': expected x, y or z", v);
-    o->axis = v[0];
+    if (k < 0)
+        return usage_error("--axis '%s': expected x, y, z, superior, anterior or left", v);
+    o->axis = axes[k];
+    return -1;
+}
+
+static int set_view(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (sw_view_parse(v, &o->view.from) != SW_OK || o->view.from == SW_VIEW_AUTO)
+        return usage_error("--view '%s': expected anterior, posterior, left, right, superior "
+                           "or inferior",
+                           v);
+    o->view_given = 1;
     return -1;
 }
 
@@ -664,6 +679,14 @@ const option_spec option_table[] = {
      "4x the samples)"},
 
     /* view */
+    {"--view", NULL, "SIDE", SECTION_VIEW, 0, set_view, 0,
+     "look from anterior, posterior, left, right, ...",
+     "look from that side of the patient: anterior,\n"
+     "posterior, left or right (superior up; anterior\n"
+     "shows the patient's left on the image's right),\n"
+     "superior or inferior (anterior up). Default:\n"
+     "anterior for a file with an orientation; for one\n"
+     "without, along +z with x right and y down"},
     {"--azimuth", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.azimuth),
      "turn about the screen's vertical axis",
      "turn about the screen's vertical axis (default 0)"},
@@ -707,11 +730,14 @@ const option_spec option_table[] = {
      "angle added per frame (default 360/N)"},
     {"--turntable", NULL, "N", SECTION_ANIMATION, 0, set_frame_count, AT(turntable_given),
      "N frames making one full turn", "N frames making one full turn (360/N a frame)"},
-    {"--axis", NULL, "x|y|z", SECTION_ANIMATION, 0, set_axis, 0,
-     "screen axis of the turn (default y)",
-     "screen axis of the turn: y vertical (azimuth,\n"
-     "default), x horizontal (elevation), z the line\n"
-     "of sight (roll)"},
+    {"--axis", NULL, "AXIS", SECTION_ANIMATION, 0, set_axis, 0,
+     "axis of the turn: superior, anterior, left, x, y, z",
+     "axis of the turn: the patient's superior (the\n"
+     "default for a file with an orientation), anterior\n"
+     "or left, which turn the patient under the camera;\n"
+     "or a screen axis: y vertical (azimuth; the\n"
+     "default without orientation), x horizontal\n"
+     "(elevation), z the line of sight (roll)"},
     {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT, set_frame_range, 0,
      "render frames A to B only",
      "render frames A to B only (inclusive; A: and :B\n"
