@@ -16,21 +16,41 @@
  *        108     4  float32 vox_offset     where the samples start
  *        112     4  float32 scl_slope      value = stored * slope + inter,
  *        116     4  float32 scl_inter      unless slope is 0 (or not finite)
+ *        252     2  int16   qform_code     > 0: the quaternion below holds
+ *        254     2  int16   sform_code     > 0: srow_x/y/z hold
+ *        256    12  float32 quatern_b/c/d  the qform's rotation
+ *        268    12  float32 qoffset_x/y/z  the qform's origin
+ *        280    48  float32 srow_x/y/z     the sform: rows of a 3x4 matrix
  *        344     4  char    magic          "n+1\0", or "ni1\0": a .hdr whose
  *                                          samples are in the .img beside it,
  *                                          from vox_offset (often 0)
+ *
+ * Where the voxels are (NIfTI-1's three methods, its world already RAS
+ * millimetres): sform_code > 0 wins, and the sform is the matrix as it
+ * stands; else qform_code > 0 gives a rotation R from the unit quaternion
+ * (a, b, c, d), a = sqrt(1 - b^2 - c^2 - d^2), and
+ *
+ *     world = R * diag(pixdim[1], pixdim[2], qfac * pixdim[3]) * index + qoffset
+ *
+ * with qfac -1 when pixdim[0] is negative, else 1 (a left-handed index
+ * grid, a rotation cannot flip); else only pixdim is known and the volume
+ * has no orientation.
  *
  * Every float is checked to be finite before it is used, and vox_offset
  * to be a whole number, before any conversion to an integer.
  */
 #include "header.h"
+#include "orient.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define NIFTI1_HEADER 348
 #define NIFTI2_HEADER 540
 #define NIFTI_MAX_OFFSET ((double)(1u << 30))
+/* b^2 + c^2 + d^2 may pass 1 by float32 rounding when a is about 0 */
+#define NIFTI_QUATERN_SLACK 1e-4
 
 typedef struct nifti_reader {
     const uint8_t *b;
@@ -76,6 +96,126 @@ static const struct {
     {64, SW_FLOAT64}, {256, SW_INT8}, {512, SW_UINT16}, {768, SW_UINT32},
 };
 
+/* nifti1.h's names of the xform codes, for the source of a matrix */
+static const char *xform_name(int code)
+{
+    switch (code) {
+    case 1:
+        return "scanner";
+    case 2:
+        return "aligned";
+    case 3:
+        return "Talairach";
+    case 4:
+        return "MNI 152";
+    case 5:
+        return "template";
+    default:
+        return NULL;
+    }
+}
+
+static void name_source(header_info *h, const char *form, int code)
+{
+    const char *name = xform_name(code);
+    if (name != NULL)
+        snprintf(h->orientation_source, sizeof(h->orientation_source), "%s (code %d, %s)", form,
+                 code, name);
+    else
+        snprintf(h->orientation_source, sizeof(h->orientation_source), "%s (code %d)", form,
+                 code);
+}
+
+/* The sform: srow_x, srow_y, srow_z are the matrix's rows. */
+static sw_status read_sform(sw_context *ctx, const nifti_reader *r, double m[3][4])
+{
+    unsigned row, col;
+    for (row = 0; row < 3; row++)
+        for (col = 0; col < 4; col++) {
+            m[row][col] = rd_f32(r, 280 + 16 * (size_t)row + 4 * (size_t)col);
+            if (!isfinite(m[row][col]))
+                return ctx_fail(ctx, SW_ERR_FORMAT,
+                                "NIfTI header: sform row %u (srow_%c) is not finite", row + 1,
+                                "xyz"[row]);
+        }
+    return SW_OK;
+}
+
+/* The qform: the quaternion's rotation, the grid's handedness (qfac),
+   the voxel's sizes (spacing, from pixdim) and qoffset. */
+static sw_status read_qform(sw_context *ctx, const nifti_reader *r, const double spacing[3],
+                            double m[3][4])
+{
+    double q[4], size[3], rot[3][3], norm2;
+    unsigned i, row, col;
+    for (i = 0; i < 3; i++) {
+        q[i + 1] = rd_f32(r, 256 + 4 * (size_t)i);
+        m[i][3] = rd_f32(r, 268 + 4 * (size_t)i);
+        if (!isfinite(q[i + 1]))
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: qform quatern_%c is not finite",
+                            "bcd"[i]);
+        if (!isfinite(m[i][3]))
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: qform qoffset_%c is not finite",
+                            "xyz"[i]);
+        size[i] = spacing[i];
+    }
+    norm2 = q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    if (norm2 > 1.0 + NIFTI_QUATERN_SLACK)
+        return ctx_fail(ctx, SW_ERR_FORMAT,
+                        "NIfTI header: qform quaternion (b, c, d) = (%g, %g, %g) is longer "
+                        "than 1, so it is no rotation",
+                        q[1], q[2], q[3]);
+    if (norm2 >= 1.0) {
+        /* a rotation by 180 degrees, (b, c, d) its axis */
+        const double len = sqrt(norm2);
+        q[0] = 0.0;
+        for (i = 1; i < 4; i++)
+            q[i] /= len;
+    } else {
+        q[0] = sqrt(1.0 - norm2);
+    }
+    rot[0][0] = q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3];
+    rot[0][1] = 2.0 * (q[1] * q[2] - q[0] * q[3]);
+    rot[0][2] = 2.0 * (q[1] * q[3] + q[0] * q[2]);
+    rot[1][0] = 2.0 * (q[1] * q[2] + q[0] * q[3]);
+    rot[1][1] = q[0] * q[0] + q[2] * q[2] - q[1] * q[1] - q[3] * q[3];
+    rot[1][2] = 2.0 * (q[2] * q[3] - q[0] * q[1]);
+    rot[2][0] = 2.0 * (q[1] * q[3] - q[0] * q[2]);
+    rot[2][1] = 2.0 * (q[2] * q[3] + q[0] * q[1]);
+    rot[2][2] = q[0] * q[0] + q[3] * q[3] - q[1] * q[1] - q[2] * q[2];
+    if (rd_f32(r, 76) < 0.0)
+        size[2] = -size[2];
+    for (row = 0; row < 3; row++)
+        for (col = 0; col < 3; col++)
+            m[row][col] = rot[row][col] * size[col];
+    return SW_OK;
+}
+
+/* The matrix of the first method the header says holds (sform, then
+   qform), checked, and the spacing taken from it; else no orientation. */
+static sw_status read_geometry(sw_context *ctx, const nifti_reader *r, header_info *h)
+{
+    const int qcode = rd_i16(r, 252), scode = rd_i16(r, 254);
+    sw_status st;
+    if (scode > 0) {
+        st = read_sform(ctx, r, h->desc.world_from_index);
+        name_source(h, "sform", scode);
+    } else if (qcode > 0) {
+        st = read_qform(ctx, r, h->desc.spacing, h->desc.world_from_index);
+        name_source(h, "qform", qcode);
+    } else {
+        return SW_OK;
+    }
+    if (st != SW_OK)
+        return st;
+    h->desc.oriented = 1;
+    st = orient_check(ctx, &h->desc, scode > 0 ? "NIfTI header: sform" : "NIfTI header: qform");
+    if (st != SW_OK)
+        return st;
+    orient_take_spacing(&h->desc);
+    return SW_OK;
+}
+
 sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, header_info *out)
 {
     header_info h;
@@ -85,6 +225,7 @@ sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, heade
     double off, slope, inter;
     size_t k;
     int found = 0;
+    sw_status st;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
@@ -172,6 +313,9 @@ sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, heade
         if (s != 0)
             h.desc.spacing[i - 1] = fabs(s);
     }
+
+    if ((st = read_geometry(ctx, &r, &h)) != SW_OK)
+        return st;
 
     /* a single file's samples follow the header; a pair's .img is all
        samples from vox_offset on */
