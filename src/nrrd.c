@@ -9,6 +9,8 @@
  *     dimension: 3                   only 3
  *     sizes: 256 256 128             x fastest
  *     spacings: 1 1 2.5              or space directions: (1,0,0) ...
+ *     space: left-posterior-superior or RAS, LAS, scanner-xyz, 3D-*, ...
+ *     space origin: (0,0,0)          the centre of the first voxel
  *     encoding: gzip                 raw or gzip (gz)
  *     endian: little                 required for multi-byte types
  *     byte skip: 0                   -1 = the last bytes (raw only)
@@ -19,11 +21,19 @@
  *
  * Field names are case-insensitive; a field we read may appear once; per-
  * axis fields must come after "dimension" and have exactly that many
- * entries. Fields we do not need (kinds, space origin, ...) are skipped.
+ * entries. Fields we do not need (kinds, space units, ...) are skipped.
+ *
+ * The geometry: with a patient space (RAS, LAS, LPS) and a vector for
+ * every axis, the vectors are the index axes' steps and the origin the
+ * first voxel's centre, in the space's axes, which the space's signs turn
+ * into RAS. Without one the volume has no orientation, and the spacing is
+ * the vectors' lengths or the spacings.
  */
 #include "header.h"
+#include "orient.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 enum {
@@ -36,13 +46,42 @@ enum {
     F_ENDIAN = 1 << 6,
     F_BYTESKIP = 1 << 7,
     F_LINESKIP = 1 << 8,
-    F_DATAFILE = 1 << 9
+    F_DATAFILE = 1 << 9,
+    F_SPACE = 1 << 10,
+    F_SPACEDIM = 1 << 11,
+    F_ORIGIN = 1 << 12
 };
 
 #define NRRD_MAX_SKIP ((uint64_t)1 << 62)
 
+/* NRRD's spaces. The patient spaces name where their axes point, and
+   to_ras is the sign that takes each of their axes to RAS's; the others
+   have no patient meaning, and the "-time" ones a fourth axis. */
+typedef struct nrrd_space {
+    const char *name, *abbrev;
+    unsigned dim;
+    int patient;
+    double to_ras[3];
+} nrrd_space;
+
+static const nrrd_space nrrd_spaces[] = {
+    {"right-anterior-superior", "RAS", 3, 1, {1, 1, 1}},
+    {"left-anterior-superior", "LAS", 3, 1, {-1, 1, 1}},
+    {"left-posterior-superior", "LPS", 3, 1, {-1, -1, 1}},
+    {"right-anterior-superior-time", "RAST", 4, 0, {0, 0, 0}},
+    {"left-anterior-superior-time", "LAST", 4, 0, {0, 0, 0}},
+    {"left-posterior-superior-time", "LPST", 4, 0, {0, 0, 0}},
+    {"scanner-xyz", NULL, 3, 0, {0, 0, 0}},
+    {"scanner-xyz-time", NULL, 4, 0, {0, 0, 0}},
+    {"3D-right-handed", NULL, 3, 0, {0, 0, 0}},
+    {"3D-left-handed", NULL, 3, 0, {0, 0, 0}},
+    {"3D-right-handed-time", NULL, 4, 0, {0, 0, 0}},
+    {"3D-left-handed-time", NULL, 4, 0, {0, 0, 0}},
+};
+
 /* The parse so far: the description being filled, the fields seen (each
-   may appear once) and what later fields depend on. */
+   may appear once) and what later fields depend on; the geometry's parts
+   are only put together at the end, since they may come in any order. */
 typedef struct nrrd_parser {
     sw_context *ctx;
     size_t line;
@@ -50,6 +89,13 @@ typedef struct nrrd_parser {
     header_info h;
     unsigned seen, dim;
     int to_end;
+    const nrrd_space *space; /* NULL: no space field                */
+    unsigned space_dim;      /* "space dimension", 0 if not given   */
+    double directions[3][3]; /* [axis][component], in the space     */
+    unsigned direction_len;  /* components of each, 0 if none      */
+    int direction_none;      /* some axis's direction is "none"     */
+    double origin[3];
+    unsigned origin_len;
 } nrrd_parser;
 
 static const struct {
@@ -196,18 +242,55 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v)
     return SW_OK;
 }
 
+/* "(a,b,c)" at v.s[*at]: up to 3 numbers into out, their count into
+ *ncomp; *at moves past the ')'. */
+static sw_status parse_vector(nrrd_parser *p, const char *field, lex_span v, size_t *at,
+                              double out[3], unsigned *ncomp)
+{
+    size_t i = *at, close = i + 1, c;
+    unsigned n = 0;
+    double x;
+    if (i >= v.len || v.s[i] != '(')
+        return fail(p, SW_ERR_FORMAT, field, "expected '(' at", (lex_span){v.s + i, v.len - i});
+    while (close < v.len && v.s[close] != ')')
+        close++;
+    if (close == v.len)
+        return fail(p, SW_ERR_FORMAT, field, "no ')' after", (lex_span){v.s + i, v.len - i});
+    c = i + 1;
+    while (c <= close) {
+        size_t e = c;
+        lex_span comp;
+        while (e < close && v.s[e] != ',')
+            e++;
+        comp = lex_trim((lex_span){v.s + c, e - c});
+        if (n == 3)
+            return fail(p, SW_ERR_UNSUPPORTED, field, "more than 3 components in",
+                        (lex_span){v.s + i, close + 1 - i});
+        if (!lex_double(comp, &x))
+            return fail(p, SW_ERR_FORMAT, field, "not a number:", comp);
+        out[n++] = x;
+        c = e + 1;
+    }
+    *ncomp = n;
+    *at = close + 1;
+    return SW_OK;
+}
+
 /* "(a,b,c) (d,e,f) none": one vector or "none" per axis; its length is
-   the axis's spacing. Vectors may hold spaces, so this is not split into
+   the axis's spacing, and with a patient space it is the axis's step in
+   the world (finish). Vectors may hold spaces, so this is not split into
    tokens first. */
 static sw_status parse_directions(nrrd_parser *p, lex_span v)
 {
-    size_t i = 0, ncomp_first = 0;
-    unsigned axis = 0, dim = p->dim;
+    size_t i = 0;
+    unsigned axis = 0, dim = p->dim, ncomp, k;
     sw_status st;
 
     if (!(p->seen & F_DIMENSION))
         return fail(p, SW_ERR_FORMAT, "space directions", "comes before 'dimension' in", v);
     while (1) {
+        size_t start;
+        double vec[3] = {0, 0, 0}, sum = 0;
         while (i < v.len && (v.s[i] == ' ' || v.s[i] == '\t'))
             i++;
         if (i == v.len)
@@ -218,49 +301,28 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v)
                         lex_trim((lex_span){v.s + i, v.len - i}));
         if (v.len - i >= 4 && lex_iis((lex_span){v.s + i, 4}, "none")) {
             i += 4;
+            p->direction_none = 1;
             axis++;
             continue;
         }
-        if (v.s[i] != '(')
-            return fail(p, SW_ERR_FORMAT, "space directions", "expected '(' or 'none' at",
-                        (lex_span){v.s + i, v.len - i});
-        {
-            size_t close = i + 1, ncomp = 0, c;
-            double sum = 0, x;
-            while (close < v.len && v.s[close] != ')')
-                close++;
-            if (close == v.len)
-                return fail(p, SW_ERR_FORMAT, "space directions", "no ')' after",
-                            (lex_span){v.s + i, v.len - i});
-            c = i + 1;
-            while (c <= close) {
-                size_t e = c;
-                lex_span comp;
-                while (e < close && v.s[e] != ',')
-                    e++;
-                comp = lex_trim((lex_span){v.s + c, e - c});
-                if (++ncomp > 3)
-                    return fail(p, SW_ERR_UNSUPPORTED, "space directions",
-                                "more than 3 components in",
-                                (lex_span){v.s + i, close + 1 - i});
-                if (!lex_double(comp, &x))
-                    return fail(p, SW_ERR_FORMAT, "space directions", "not a number:", comp);
-                sum += x * x;
-                c = e + 1;
-            }
-            if (ncomp_first == 0)
-                ncomp_first = ncomp;
-            else if (ncomp != ncomp_first)
-                return fail(p, SW_ERR_FORMAT, "space directions",
-                            "vectors of different lengths at",
-                            (lex_span){v.s + i, close + 1 - i});
-            st = set_spacing(p, "space directions", sqrt(sum),
-                             (lex_span){v.s + i, close + 1 - i}, &p->h.desc.spacing[axis]);
-            if (st != SW_OK)
-                return st;
-            axis++;
-            i = close + 1;
+        start = i;
+        st = parse_vector(p, "space directions", v, &i, vec, &ncomp);
+        if (st != SW_OK)
+            return st;
+        if (p->direction_len == 0)
+            p->direction_len = ncomp;
+        else if (ncomp != p->direction_len)
+            return fail(p, SW_ERR_FORMAT, "space directions", "vectors of different lengths at",
+                        (lex_span){v.s + start, i - start});
+        for (k = 0; k < ncomp; k++) {
+            sum += vec[k] * vec[k];
+            p->directions[axis][k] = vec[k];
         }
+        st = set_spacing(p, "space directions", sqrt(sum), (lex_span){v.s + start, i - start},
+                         &p->h.desc.spacing[axis]);
+        if (st != SW_OK)
+            return st;
+        axis++;
     }
     if (axis != dim)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
@@ -268,6 +330,85 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v)
                         "for dimension %u",
                         p->line, axis, dim);
     return SW_OK;
+}
+
+static sw_status parse_space(nrrd_parser *p, lex_span v)
+{
+    size_t i;
+    for (i = 0; i < sizeof(nrrd_spaces) / sizeof(nrrd_spaces[0]); i++)
+        if (lex_iis(v, nrrd_spaces[i].name) ||
+            (nrrd_spaces[i].abbrev != NULL && lex_iis(v, nrrd_spaces[i].abbrev))) {
+            p->space = &nrrd_spaces[i];
+            return SW_OK;
+        }
+    return fail(p, SW_ERR_FORMAT, "space", "not one of NRRD's spaces:", v);
+}
+
+static sw_status parse_space_dimension(nrrd_parser *p, lex_span v)
+{
+    uint64_t d;
+    if (!lex_u64(v, 64, &d) || d == 0)
+        return fail(p, SW_ERR_FORMAT, "space dimension", "expected a whole number >= 1, not",
+                    v);
+    p->space_dim = (unsigned)d;
+    return SW_OK;
+}
+
+/* "(x,y,z)", in the space's own axes. */
+static sw_status parse_space_origin(nrrd_parser *p, lex_span v)
+{
+    size_t i = 0;
+    sw_status st = parse_vector(p, "space origin", v, &i, p->origin, &p->origin_len);
+    if (st != SW_OK)
+        return st;
+    if (i != v.len)
+        return fail(p, SW_ERR_FORMAT, "space origin", "more than one vector in", v);
+    return SW_OK;
+}
+
+/* The index-to-world matrix, when the space is a patient's and every axis
+   has a direction: each vector's components, and the origin's, turned
+   from the space's axes into RAS by the signs of its axes. Spaces with
+   no patient meaning (scanner-xyz, 3D-right-handed, ...) place the axes
+   only up to a rotation, so the volume stays unoriented, with the
+   spacing the vectors' lengths give. */
+static sw_status set_geometry(nrrd_parser *p)
+{
+    header_info *h = &p->h;
+    const unsigned space_dim = p->space != NULL ? p->space->dim : p->space_dim;
+    unsigned r, c;
+    sw_status st;
+    if (p->space != NULL && p->space_dim != 0 && p->space_dim != p->space->dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: space dimension %u, but space %s is %u-D", p->space_dim,
+                        p->space->name, p->space->dim);
+    if (space_dim != 0 && p->direction_len != 0 && p->direction_len != space_dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: space directions has vectors of %u components in a "
+                        "%u-D space",
+                        p->direction_len, space_dim);
+    if (space_dim != 0 && p->origin_len != 0 && p->origin_len != space_dim)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: space origin has %u components in a %u-D space",
+                        p->origin_len, space_dim);
+    if ((p->seen & F_ORIGIN) && space_dim == 0)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: space origin without a space or space dimension");
+    if (p->space == NULL || !p->space->patient || !(p->seen & F_DIRECTIONS) ||
+        p->direction_none)
+        return SW_OK;
+    for (r = 0; r < 3; r++) {
+        for (c = 0; c < 3; c++)
+            h->desc.world_from_index[r][c] = p->space->to_ras[r] * p->directions[c][r];
+        h->desc.world_from_index[r][3] = p->space->to_ras[r] * p->origin[r];
+    }
+    h->desc.oriented = 1;
+    snprintf(h->orientation_source, sizeof(h->orientation_source), "space directions (%s)",
+             p->space->name);
+    st = orient_check(p->ctx, &h->desc, "NRRD header: space directions");
+    if (st == SW_OK)
+        orient_take_spacing(&h->desc);
+    return st;
 }
 
 static sw_status parse_encoding(nrrd_parser *p, lex_span v)
@@ -351,6 +492,9 @@ static const struct nrrd_field {
     {"sizes", NULL, F_SIZES, parse_sizes},
     {"spacings", NULL, F_SPACINGS, parse_spacings},
     {"space directions", NULL, F_DIRECTIONS, parse_directions},
+    {"space", NULL, F_SPACE, parse_space},
+    {"space dimension", NULL, F_SPACEDIM, parse_space_dimension},
+    {"space origin", NULL, F_ORIGIN, parse_space_origin},
     {"encoding", NULL, F_ENCODING, parse_encoding},
     {"endian", NULL, F_ENDIAN, parse_endian},
     {"byte skip", "byteskip", F_BYTESKIP, parse_byte_skip},
@@ -413,6 +557,7 @@ static sw_status parse_line(nrrd_parser *p, lex_span line)
 static sw_status finish(nrrd_parser *p, int ended, size_t pos)
 {
     header_info *h = &p->h;
+    sw_status st;
     if (!(p->seen & F_TYPE))
         return ctx_fail(p->ctx, SW_ERR_FORMAT, "NRRD header: no 'type' field");
     if (!(p->seen & F_DIMENSION))
@@ -430,6 +575,8 @@ static sw_status finish(nrrd_parser *p, int ended, size_t pos)
                         "NRRD header: byte skip -1 is only possible with raw "
                         "encoding");
     h->skip_to_end = p->to_end;
+    if ((st = set_geometry(p)) != SW_OK)
+        return st;
     if (p->seen & F_DATAFILE) {
         h->data_start = 0;
     } else if (!ended) {
@@ -460,6 +607,13 @@ sw_status nrrd_parse_header(sw_context *ctx, const char *buf, size_t len, header
     p.seen = 0;
     p.dim = 0;
     p.to_end = 0;
+    p.space = NULL;
+    p.space_dim = 0;
+    memset(p.directions, 0, sizeof(p.directions));
+    p.direction_len = 0;
+    p.direction_none = 0;
+    memset(p.origin, 0, sizeof(p.origin));
+    p.origin_len = 0;
 
     st = parse_magic(&p, buf, len, &pos);
     if (st != SW_OK)
