@@ -14,14 +14,28 @@
  *     CompressedData = True             a zlib stream
  *     ElementDataFile = LOCAL           or a file name; the samples
  *                                       follow this line when LOCAL
+ *     TransformMatrix = 1 0 0 0 1 0 0 0 1   (or Rotation, Orientation)
+ *     Offset = -90 -126 72              (or Origin, Position)
+ *     AnatomicalOrientation = RAI       when there is no TransformMatrix
  *
  * Keys are case-insensitive; the ones read here may appear once; keys not
- * needed (Offset, TransformMatrix, ...) are skipped. With LOCAL, a
- * HeaderSize N > 0 skips N more bytes after the header.
+ * needed (CenterOfRotation, ...) are skipped. With LOCAL, a HeaderSize
+ * N > 0 skips N more bytes after the header.
+ *
+ * The geometry is ITK's, whose world is LPS (+x left, +y posterior, +z
+ * superior): TransformMatrix's first three numbers are index axis x's
+ * unit direction, the next three y's, the last three z's (ITK reads each
+ * group of NDims as one axis's direction), Offset the first voxel's
+ * centre, ElementSpacing the steps' lengths. AnatomicalOrientation
+ * names, for each axis, the side it comes FROM: ITK writes "RAI" for the
+ * identity direction, whose x runs from right to left. Both are turned
+ * into RAS here; with neither, the volume has no orientation.
  */
 #include "header.h"
+#include "orient.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 enum {
@@ -36,7 +50,10 @@ enum {
     K_DATAFILE = 1 << 8,
     K_OBJECT = 1 << 9,
     K_CHANNELS = 1 << 10,
-    K_BINARY = 1 << 11
+    K_BINARY = 1 << 11,
+    K_MATRIX = 1 << 12,
+    K_OFFSET = 1 << 13,
+    K_ANATOMY = 1 << 14
 };
 
 #define META_MAX_SKIP ((uint64_t)1 << 62)
@@ -52,6 +69,10 @@ typedef struct meta_parser {
     int msb, compressed, to_end, local;
     uint64_t header_size;
     double size_spacing[3]; /* ElementSize, the spacing if none is given */
+    double matrix[9];       /* TransformMatrix as written (LPS)       */
+    char matrix_key[32];    /* its key's spelling, for the source     */
+    double offset[3];       /* Offset (LPS)                           */
+    char from[4];           /* AnatomicalOrientation; "" if unknown    */
 } meta_parser;
 
 static sw_status fail(meta_parser *p, sw_status st, lex_span key, const char *why,
@@ -131,6 +152,59 @@ static sw_status parse_triple(meta_parser *p, lex_span key, lex_span v, uint32_t
         }
     }
     return SW_OK;
+}
+
+/* Exactly n numbers, after NDims. */
+static sw_status parse_numbers(meta_parser *p, lex_span key, lex_span v, size_t n, double *out)
+{
+    lex_span t, rest = v;
+    size_t count = lex_count(v), i = 0;
+    char k[LEX_SHOW];
+    if (!(p->seen & K_NDIMS))
+        return fail(p, SW_ERR_FORMAT, key, "comes before NDims:", v);
+    if (count != n)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "MetaImage header line %zu: %s: %zu numbers, NDims 3 needs %zu",
+                        p->line, lex_show(key, k), count, n);
+    while (lex_token(&rest, &t))
+        if (!lex_double(t, &out[i++]))
+            return fail(p, SW_ERR_FORMAT, key, "expected a finite number, not", t);
+    return SW_OK;
+}
+
+static sw_status key_matrix(meta_parser *p, lex_span key, lex_span v)
+{
+    size_t n = key.len < sizeof(p->matrix_key) - 1 ? key.len : sizeof(p->matrix_key) - 1;
+    memcpy(p->matrix_key, key.s, n);
+    p->matrix_key[n] = '\0';
+    return parse_numbers(p, key, v, 9, p->matrix);
+}
+
+static sw_status key_offset(meta_parser *p, lex_span key, lex_span v)
+{
+    return parse_numbers(p, key, v, 3, p->offset);
+}
+
+/* Three letters, one of R/L, A/P, S/I each; '?' (unknown, as ITK writes
+   for an image it cannot name) leaves the orientation unknown. */
+static sw_status key_anatomy(meta_parser *p, lex_span key, lex_span v)
+{
+    double directions[3][3];
+    char code[4];
+    if (memchr(v.s, '?', v.len) != NULL)
+        return SW_OK;
+    if (v.len == 3) {
+        memcpy(code, v.s, 3);
+        code[3] = '\0';
+        if (sw_orientation_directions(code, directions) == SW_OK) {
+            memcpy(p->from, code, sizeof(code));
+            return SW_OK;
+        }
+    }
+    return fail(p, SW_ERR_FORMAT, key,
+                "expected three letters, one of R or L, one of A or P and one of S or I, "
+                "not",
+                v);
 }
 
 static sw_status key_object(meta_parser *p, lex_span key, lex_span v)
@@ -243,6 +317,13 @@ static const struct meta_key {
     {"ObjectType", NULL, K_OBJECT, key_object},
     {"ElementNumberOfChannels", NULL, K_CHANNELS, key_channels},
     {"BinaryData", NULL, K_BINARY, key_binary},
+    {"TransformMatrix", NULL, K_MATRIX, key_matrix},
+    {"Rotation", NULL, K_MATRIX, key_matrix},
+    {"Orientation", NULL, K_MATRIX, key_matrix},
+    {"Offset", NULL, K_OFFSET, key_offset},
+    {"Origin", NULL, K_OFFSET, key_offset},
+    {"Position", NULL, K_OFFSET, key_offset},
+    {"AnatomicalOrientation", NULL, K_ANATOMY, key_anatomy},
 };
 
 static const struct meta_key *find_key(lex_span key)
@@ -276,11 +357,77 @@ static sw_status parse_line(meta_parser *p, lex_span line)
     return st;
 }
 
+/* The letter opposite another: where an axis that comes from one side
+   goes. */
+static char opposite(char side)
+{
+    static const char pairs[] = "RLLRAPPASIIS";
+    const char upper = (char)(side & ~0x20);
+    unsigned i;
+    for (i = 0; i < sizeof(pairs) - 1; i += 2)
+        if (pairs[i] == upper)
+            return pairs[i + 1];
+    return '?';
+}
+
+/* The index-to-world matrix from TransformMatrix (or failing it
+   AnatomicalOrientation), ElementSpacing and Offset: LPS to RAS negates
+   each vector's first two components. The directions are made unit
+   vectors, so that the voxel's size stays ElementSpacing. */
+static sw_status set_geometry(meta_parser *p)
+{
+    header_info *h = &p->h;
+    double directions[3][3], origin[3];
+    unsigned a, w;
+    sw_status st;
+    if (p->seen & K_MATRIX) {
+        for (a = 0; a < 3; a++) {
+            double len = 0;
+            for (w = 0; w < 3; w++)
+                len += p->matrix[3 * a + w] * p->matrix[3 * a + w];
+            len = sqrt(len);
+            if (!(len > 1e-6))
+                return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                                "MetaImage header: %s: index axis %c's direction (numbers "
+                                "%u to %u) has no length",
+                                p->matrix_key, "xyz"[a], 3 * a + 1, 3 * a + 3);
+            for (w = 0; w < 3; w++)
+                directions[a][w] = (w < 2 ? -1.0 : 1.0) * p->matrix[3 * a + w] / len;
+        }
+        snprintf(h->orientation_source, sizeof(h->orientation_source), "%s", p->matrix_key);
+    } else if (p->from[0] != '\0') {
+        char to[4];
+        for (a = 0; a < 3; a++)
+            to[a] = opposite(p->from[a]);
+        to[3] = '\0';
+        if (sw_orientation_directions(to, directions) != SW_OK)
+            return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                            "MetaImage header: AnatomicalOrientation %s names no "
+                            "orientation",
+                            p->from);
+        snprintf(h->orientation_source, sizeof(h->orientation_source),
+                 "AnatomicalOrientation %s", p->from);
+    } else {
+        return SW_OK;
+    }
+    for (w = 0; w < 3; w++)
+        origin[w] = (w < 2 ? -1.0 : 1.0) * p->offset[w];
+    orient_compose(directions, h->desc.spacing, origin, h->desc.world_from_index);
+    h->desc.oriented = 1;
+    st = orient_check(p->ctx, &h->desc,
+                      (p->seen & K_MATRIX) ? "MetaImage header: TransformMatrix"
+                                           : "MetaImage header: AnatomicalOrientation");
+    if (st == SW_OK)
+        orient_take_spacing(&h->desc);
+    return st;
+}
+
 /* After ElementDataFile: the keys every header needs, and where the
    samples start (pos: the line after ElementDataFile). */
 static sw_status finish(meta_parser *p, size_t pos)
 {
     header_info *h = &p->h;
+    sw_status st;
     if (!(p->seen & K_NDIMS))
         return ctx_fail(p->ctx, SW_ERR_FORMAT, "MetaImage header: no NDims");
     if (!(p->seen & K_DIMSIZE))
@@ -293,6 +440,8 @@ static sw_status finish(meta_parser *p, size_t pos)
                         "last key; truncated header?)");
     if (!(p->seen & K_SPACING) && (p->seen & K_SIZE))
         memcpy(h->desc.spacing, p->size_spacing, sizeof(p->size_spacing));
+    if ((st = set_geometry(p)) != SW_OK)
+        return st;
     if (p->to_end && p->compressed)
         return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
                         "MetaImage header: HeaderSize -1 is only possible with "
