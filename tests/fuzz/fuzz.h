@@ -9,9 +9,12 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "header.h"
+#include "orient.h"
 #include "shearwarp.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -44,6 +47,20 @@ static inline void fuzz_check_header(const header_info *h)
     FUZZ_ASSERT(n < sizeof(h->data_file));
     FUZZ_ASSERT(h->scale != 0 && h->scale - h->scale == 0 && h->shift - h->shift == 0);
     FUZZ_ASSERT(h->encoding == SW_ENCODING_RAW || h->encoding == SW_ENCODING_GZIP);
+    /* a matrix the volume can take: finite, invertible, its columns the
+       spacing, its source named; none at all when unoriented */
+    FUZZ_ASSERT(h->desc.oriented == 0 || h->desc.oriented == 1);
+    FUZZ_ASSERT(memchr(h->orientation_source, '\0', sizeof(h->orientation_source)) != NULL);
+    FUZZ_ASSERT((h->orientation_source[0] != '\0') == h->desc.oriented);
+    if (h->desc.oriented) {
+        char code[4];
+        FUZZ_ASSERT(orient_check(fuzz_context(), &h->desc, "fuzz") == SW_OK);
+        FUZZ_ASSERT(sw_orientation_code(h->desc.world_from_index, code) >= -1);
+        for (i = 0; i < 3; i++) {
+            const double len = orient_column_length(h->desc.world_from_index, (unsigned)i);
+            FUZZ_ASSERT(fabs(h->desc.spacing[i] - len) <= 1e-12 * len);
+        }
+    }
 }
 
 #endif /* SW_FUZZ_H */
