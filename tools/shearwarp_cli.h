@@ -31,7 +31,8 @@ typedef struct options {
     const char *input_option_name;
     sw_volume_desc desc;
     int allow_any_data_path;
-    double window, level; /* --window, --level                   */
+    const char *orientation; /* --orientation: NULL, "none" or a code */
+    double window, level;    /* --window, --level                   */
     int window_given, level_given;
     sw_render_options render;
     int lights_given;

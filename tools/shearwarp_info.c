@@ -19,7 +19,35 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
     oo.raw = o->desc;
     oo.max_voxels = o->desc.max_voxels;
     oo.allow_any_data_path = o->allow_any_data_path;
+    oo.orientation = o->orientation;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
+}
+
+/* Where the voxels are: the letters of the index axes' nearest world
+   directions, the field it came from, the origin, and the index-to-world
+   matrix as a 4x4, row by row. */
+static void print_orientation(const sw_file_info *h)
+{
+    const double(*m)[4] = h->world_from_index;
+    char code[4];
+    int oblique;
+    unsigned r;
+    if (!h->oriented) {
+        printf("oriented:  no; the header does not place the volume in the patient,\n"
+               "           so it is drawn in index space\n");
+        return;
+    }
+    oblique = sw_orientation_code(m, code);
+    printf("oriented:  %s%s, from %s\n", code, oblique > 0 ? " (nearest axes), oblique" : "",
+           h->orientation_source);
+    /* + 0.0: a sign flipped from another space leaves -0, which is 0 */
+    printf("origin:    %.9g, %.9g, %.9g mm (RAS)\n", m[0][3] + 0.0, m[1][3] + 0.0,
+           m[2][3] + 0.0);
+    printf("matrix:    index to RAS world, millimetres\n");
+    for (r = 0; r < 3; r++)
+        printf("  %14.9g %14.9g %14.9g %14.9g\n", m[r][0] + 0.0, m[r][1] + 0.0, m[r][2] + 0.0,
+               m[r][3] + 0.0);
+    printf("  %14d %14d %14d %14d\n", 0, 0, 0, 1);
 }
 
 int info_run(const options *o)
@@ -61,6 +89,7 @@ int info_run(const options *o)
         printf("; values = stored * %.9g + %.9g, as %s", h.scale, h.shift,
                sw_scalar_name(d.type));
     printf("\nspacing:   %.9g x %.9g x %.9g\n", d.spacing[0], d.spacing[1], d.spacing[2]);
+    print_orientation(&h);
     printf("range:     %.9g .. %.9g\n", lo, hi);
     sw_volume_histogram(vol, lo, hi, counts, INFO_BINS);
     for (i = 0; i < INFO_BINS; i++)

@@ -178,6 +178,21 @@ static int set_max_voxels(options *o, const option_spec *spec, const char *as, c
     return -1;
 }
 
+/* "none" or three letters naming the world axes once each (the library
+   checks the same; refusing here names the option) */
+static int set_orientation(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double directions[3][3];
+    (void)spec;
+    (void)as;
+    if (strcmp(v, "none") != 0 && sw_orientation_directions(v, directions) != SW_OK)
+        return usage_error("--orientation '%s': expected none or three letters, one of R or "
+                           "L, one of A or P and one of S or I, such as RAS or LPS",
+                           v);
+    o->orientation = v;
+    return -1;
+}
+
 /* ---- classification --------------------------------------------------- */
 
 static int set_window(options *o, const option_spec *spec, const char *as, const char *v)
@@ -568,6 +583,13 @@ const option_spec option_table[] = {
      "let a header name a data file anywhere",
      "let a header name a data file anywhere (default:\n"
      "only in the header's folder, no '..')"},
+    {"--orientation", NULL, "CODE|none", SECTION_INPUT, 0, set_orientation, 0,
+     "where INPUT's index axes point, or none",
+     "where INPUT's index axes point in the patient,\n"
+     "replacing its header's: RAS (x to the right, y\n"
+     "anterior, z superior), LPS, ...; the voxel's\n"
+     "size and the origin are kept. none: ignore the\n"
+     "header's orientation (draw in index space)"},
     {"--demo", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(demo),
      "render the built-in demo volume instead",
      "render the built-in demo volume (128^3) instead"},
