@@ -32,6 +32,11 @@
  *   - Buffers passed in are owned by the caller; nothing is kept after a
  *     call returns unless the contract says so.
  *   - All memory goes through the context's allocator.
+ *   - An options struct starts with struct_size, its sizeof, which its
+ *     _init function sets with the defaults: initialise it so, then set
+ *     fields by name. A struct whose struct_size is another (from another
+ *     version of this header, or never initialised) is refused with
+ *     SW_ERR_INVALID.
  */
 #ifndef SHEARWARP_H
 #define SHEARWARP_H
@@ -236,6 +241,8 @@ typedef struct sw_file_info {
 } sw_file_info;
 
 typedef struct sw_open_options {
+    size_t struct_size;      /* sizeof(sw_open_options), set by
+                                sw_open_options_init                      */
     sw_file_format format;   /* SW_FORMAT_AUTO by default                 */
     sw_volume_desc raw;      /* raw files: dims 0 (the default) means from
                                 the name; header formats refuse dims != 0
@@ -619,6 +626,8 @@ typedef struct sw_image_meta {
  * Values are clamped to [0,1] and rounded to the nearest code.
  */
 typedef struct sw_png_options {
+    size_t struct_size;   /* sizeof(sw_png_options), set by
+                             sw_png_options_init                  */
     unsigned bit_depth;   /* 8 or 16                              */
     int alpha;            /* 0 or 1                               */
     double background[3]; /* linear RGB under the frame, alpha 0  */

@@ -169,6 +169,16 @@ sw_status ctx_fail_nomem(sw_context *ctx, const char *what, size_t bytes)
                     what);
 }
 
+sw_status ctx_check_struct_size(sw_context *ctx, size_t struct_size, size_t expected,
+                                const char *type)
+{
+    if (struct_size == expected)
+        return SW_OK;
+    return ctx_fail(ctx, SW_ERR_INVALID,
+                    "%s: struct_size is %zu, not %zu: initialise it with %s_init", type,
+                    struct_size, expected, type);
+}
+
 double ctx_now_ms(void)
 {
     struct timespec ts;

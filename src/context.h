@@ -54,6 +54,13 @@ void *ctx_alloc_lines(sw_context *ctx, size_t count, size_t size, void **raw);
 sw_status ctx_fail(sw_context *ctx, sw_status status, const char *fmt, ...) SW_PRINTF(3, 4);
 sw_status ctx_fail_nomem(sw_context *ctx, const char *what, size_t bytes);
 
+/* An options struct starts with its size, set by its _init function: one
+   from another version of the header, or never initialised, has another
+   and is refused (SW_ERR_INVALID) before any other field is read. type is
+   the struct's name; the message names its _init function. */
+sw_status ctx_check_struct_size(sw_context *ctx, size_t struct_size, size_t expected,
+                                const char *type);
+
 /* Checked arithmetic: return 0 and leave *out alone on overflow. */
 static inline int checked_mul_size(size_t a, size_t b, size_t *out)
 {

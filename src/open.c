@@ -41,6 +41,7 @@ void sw_open_options_init(sw_open_options *opts)
     if (opts == NULL)
         return;
     memset(opts, 0, sizeof(*opts));
+    opts->struct_size = sizeof(*opts);
     opts->format = SW_FORMAT_AUTO;
     sw_volume_desc_init(&opts->raw);
 }
@@ -366,10 +367,14 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         return SW_ERR_INVALID;
     if (path == NULL || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: NULL argument");
-    if (opts != NULL)
+    if (opts != NULL) {
+        st = ctx_check_struct_size(ctx, opts->struct_size, sizeof(*opts), "sw_open_options");
+        if (st != SW_OK)
+            return st;
         o = *opts;
-    else
+    } else {
         sw_open_options_init(&o);
+    }
 
     format = o.format;
     if (format == SW_FORMAT_AUTO) {

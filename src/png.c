@@ -346,6 +346,7 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
 void sw_png_options_init(sw_png_options *opts)
 {
     memset(opts, 0, sizeof(*opts));
+    opts->struct_size = sizeof(*opts);
     opts->bit_depth = 8;
 }
 
@@ -366,6 +367,9 @@ static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *fra
         sw_png_options_init(&defaults);
         opts = &defaults;
     }
+    st = ctx_check_struct_size(ctx, opts->struct_size, sizeof(*opts), "sw_png_options");
+    if (st != SW_OK)
+        return st;
     if ((st = check_size(ctx, who, frame->width, frame->height)) != SW_OK)
         return st;
     if (frame->rgba_stride / 4 < frame->width)
