@@ -16,8 +16,7 @@
  *     sw_volume *vol;   sw_volume_load(ctx, "brainsmall.den", &d, &vol);
  *     sw_transfer *tf;  sw_transfer_create(ctx, &tf);
  *     sw_transfer_add_opacity(tf, 40, 0.0); sw_transfer_add_opacity(tf, 90, 1.0);
- *     sw_render_options o; sw_render_options_init(&o);
- *     sw_renderer *r;   sw_renderer_create(ctx, vol, tf, &o, &r);
+ *     sw_renderer *r;   sw_renderer_create(ctx, vol, tf, NULL, &r);
  *     sw_view v;        sw_view_init(&v); v.azimuth = 30;
  *     sw_render(r, &v, 512, 512, rgba, 512 * 4);
  *
@@ -28,7 +27,8 @@
  *   - Objects are opaque and belong to the context that made them; destroy
  *     them before the context. Every *_destroy accepts NULL.
  *   - A context and its objects may be used by one thread at a time.
- *     sw_render() may use several threads internally (options.threads).
+ *     sw_render() may use several threads internally (the options'
+ *     threads).
  *   - Buffers passed in are owned by the caller; nothing is kept after a
  *     call returns unless the contract says so.
  *   - All memory goes through the context's allocator.
@@ -417,12 +417,23 @@ typedef enum sw_warp_filter {
                            more                                          */
 } sw_warp_filter;
 
-#define SW_MAX_LIGHTS 4
-
-typedef struct sw_render_options {
-    /* classification: fixed when the renderer is created */
+/*
+ * What a renderer is made for: the classification and the records it
+ * keeps (sw_renderer_create, sw_renderer_create_labels). Fixed for the
+ * renderer's life; how each frame is drawn is sw_render_options'.
+ */
+typedef struct sw_renderer_options {
+    size_t struct_size; /* sizeof(sw_renderer_options), set by
+                           sw_renderer_options_init                      */
     double min_opacity; /* a voxel at or below this opacity is transparent */
     double max_opacity; /* a ray stops when its opacity passes this        */
+    /* The paths the records must serve, and the frames' first choice
+       (sw_render_options.composite): SW_COMPOSITE_COLOR_RULER keeps
+       classes in the records, so that frames may take the colour ruler
+       (label volumes always keep them); SW_COMPOSITE_PREINTEGRATED keeps
+       the voxels around thin features and the pre-integration tables,
+       and frames then take it or the colour ruler (scalar volumes only,
+       SW_ERR_UNSUPPORTED for labels); the others make the same records. */
     sw_composite composite;
     sw_normals normals; /* scalar volumes; labels' come from their opacity */
     /* 0 (the default): sw_renderer_create encodes the classified volume
@@ -431,7 +442,30 @@ typedef struct sw_render_options {
        sw_stats.encode_ms), for a program that renders few views. Label
        volumes always get all three at once. */
     int encode_on_demand;
-    /* shading and output: may change between frames (sw_renderer_set_options) */
+    /* The classification's instruction set, and the frames' first. */
+    sw_isa isa;
+    /* Worker threads of the classification and encoding, and the frames'
+       first count: 0 = one per online processor. */
+    unsigned threads;
+} sw_renderer_options;
+
+/* min opacity 1/512, max opacity 0.998; SW_COMPOSITE_AUTO;
+   SW_NORMALS_CENTRAL; all three encodings at once (encode_on_demand 0);
+   SW_ISA_AUTO; threads 0. */
+void sw_renderer_options_init(sw_renderer_options *opts);
+
+#define SW_MAX_LIGHTS 4
+
+/* How a frame is drawn: may change between frames
+   (sw_renderer_set_options). */
+typedef struct sw_render_options {
+    size_t struct_size; /* sizeof(sw_render_options), set by
+                           sw_render_options_init                        */
+    /* The path: the transparency ruler, float or auto with any renderer
+       but one made for pre-integration; the colour ruler with one whose
+       records keep classes (made for it or for pre-integration, or for
+       labels); pre-integration with one made for it. */
+    sw_composite composite;
     int shading;                     /* 0 or 1                                          */
     unsigned nlights;                /* 1..SW_MAX_LIGHTS when shading                   */
     double lights[SW_MAX_LIGHTS][3]; /* direction towards each light, in
@@ -451,7 +485,7 @@ typedef struct sw_render_options {
        interpolated by the warp. 1..SW_MAX_SUPERSAMPLE. With slice_samples
        > 1 the samples between slices are taken at the finer pixels. */
     unsigned supersample;
-    /* The warp's filter (may change between frames). */
+    /* The warp's filter. */
     sw_warp_filter warp_filter;
     /* Degrees before the 45-degree switch of the principal axis in which
        the view is also sliced along the axis next in line and the two
@@ -460,8 +494,7 @@ typedef struct sw_render_options {
        turns continuously through it. Such a frame is rendered twice and
        blended. 0 (off) to SW_MAX_AXIS_BLEND. */
     double axis_blend;
-    /* The hot loops' instruction set (may change between frames; the
-       classification uses the one given when the renderer is made). */
+    /* The compositing and warp loops' instruction set. */
     sw_isa isa;
 } sw_render_options;
 
@@ -477,11 +510,10 @@ typedef struct sw_render_options {
 #define SW_MAX_SUPERSAMPLE 4u
 #define SW_MAX_AXIS_BLEND 10.0
 
-/* The defaults: shading on, one light from the upper left front,
-   material 0.2, 0.7, 0.3, 20; min opacity 1/512, max opacity 0.998;
-   SW_COMPOSITE_AUTO compositing; SW_NORMALS_CENTRAL; all three encodings at once
-   (encode_on_demand 0); black background; threads 0;
-   SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; SW_ISA_AUTO. */
+/* The defaults: SW_COMPOSITE_AUTO compositing; shading on, one light from
+   the upper left front, material 0.2, 0.7, 0.3, 20; black background;
+   threads 0; SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; axis
+   blend 0; SW_ISA_AUTO. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*
@@ -506,11 +538,13 @@ typedef struct sw_renderer sw_renderer;
 /*
  * Classify the volume with the transfer function (normals, opacities,
  * ruler steps) and run-length encode it along the axes opts asks for
- * (encode_on_demand). The volume and transfer function are not referenced
- * afterwards.
+ * (encode_on_demand); opts may be NULL for the defaults. The renderer's
+ * frames start with sw_render_options_init's options but for composite,
+ * threads and isa, which start as opts has them. The volume and transfer
+ * function are not referenced afterwards.
  */
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                             const sw_render_options *opts, sw_renderer **out);
+                             const sw_renderer_options *opts, sw_renderer **out);
 void sw_renderer_destroy(sw_renderer *r);
 
 /*
@@ -523,15 +557,18 @@ void sw_renderer_destroy(sw_renderer *r);
  * afterwards.
  */
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
-                                    const sw_labels *labels, const sw_render_options *opts,
+                                    const sw_labels *labels, const sw_renderer_options *opts,
                                     sw_renderer **out);
 
-/* Change the shading and output fields of the options; min_opacity and
-   max_opacity must equal those the renderer was made with. composite may
-   change between the transparency ruler, float and auto; to the color
-   ruler only if the renderer was made with it (or for labels), since
-   only then do its records keep classes (SW_ERR_INVALID otherwise). */
+/* Draw the following frames with opts (copied). A path the renderer was
+   not made for (sw_render_options.composite) is SW_ERR_INVALID; the colour
+   ruler and pre-integration with slice_samples or supersample above 1 are
+   SW_ERR_UNSUPPORTED. On failure the renderer keeps its options. */
 sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts);
+
+/* The options the renderer draws frames with now. out must come from
+   sw_render_options_init (its struct_size is checked); it is overwritten. */
+sw_status sw_renderer_get_options(const sw_renderer *r, sw_render_options *out);
 
 /*
  * Render a view into the caller's RGBA buffer: width x height pixels of 4

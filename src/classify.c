@@ -86,7 +86,7 @@ static void class_mapping(const sw_volume *vol, classified *c)
 
 /* What the pass reads of the volume and the options, and its mapping. */
 static void pass_setup(classified *c, const sw_volume *vol, const sw_transfer *tf,
-                       const sw_render_options *opts)
+                       const sw_renderer_options *opts)
 {
     uint32_t k;
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
@@ -133,7 +133,7 @@ static sw_status build_ramp(sw_context *ctx, classified *c, const tf_curve *g)
 }
 
 /* The ruler from the pass's base opacity to the options' opacity cap. */
-static sw_status build_ruler(sw_context *ctx, classified *c, const sw_render_options *opts)
+static sw_status build_ruler(sw_context *ctx, classified *c, const sw_renderer_options *opts)
 {
     double min_transparency = 1.0 - opts->max_opacity;
     if (min_transparency < 1.0 / (1 << 20))
@@ -143,7 +143,7 @@ static sw_status build_ruler(sw_context *ctx, classified *c, const sw_render_opt
 }
 
 sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                         const sw_render_options *opts, classified *c, parallel_pool *pool)
+                         const sw_renderer_options *opts, classified *c, parallel_pool *pool)
 {
     size_t words;
     sw_status st;

@@ -263,14 +263,14 @@ SW_INLINE int32_t classify_sample_int(const void *p, size_t i, sw_scalar_type t)
    pool's threads (pool may be NULL: the calling thread alone). */
 struct parallel_pool;
 sw_status classify_build(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                         const sw_render_options *opts, classified *c,
+                         const sw_renderer_options *opts, classified *c,
                          struct parallel_pool *pool);
 
 /* Classify a label volume (uint8 or uint16 label ids) with a label table:
    class = label, colour R G B / 255, opacity A / 255 (absent labels are
    transparent); normals from the opacity field. classify_labels.c. */
 sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_labels *labels,
-                                const sw_render_options *opts, classified *c);
+                                const sw_renderer_options *opts, classified *c);
 
 /* The record of voxel (x, y, z); returns 0 (and leaves *out) if the voxel
    is transparent. Needs the dense arrays. */

@@ -16,7 +16,7 @@
 #include "volume.h"
 
 sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_labels *labels,
-                                const sw_render_options *opts, classified *c)
+                                const sw_renderer_options *opts, classified *c)
 {
     size_t n = volume_voxels(vol), i, k;
     double smallest = 2.0, min_transparency;

@@ -29,7 +29,10 @@
 
 struct sw_renderer {
     sw_context *ctx;
-    sw_render_options opts;
+    /* what the records serve, fixed; how frames are drawn, as
+       sw_renderer_set_options last set it */
+    sw_renderer_options made_for;
+    sw_render_options frame;
     classified cls;    /* class table and ruler (dense arrays freed) */
     rle_volume rle[3]; /* one encoding per principal axis            */
     shader shade;      /* normals, power table, per-view table       */
@@ -45,7 +48,7 @@ struct sw_renderer {
     uint32_t nmaterials;
     /* pre-integration (made for it only): color_scene's prefix sums */
     double *pre_depth, *pre_moment;
-    sw_isa isa;             /* opts.isa resolved (never SW_ISA_AUTO)       */
+    sw_isa isa;             /* frame.isa resolved (never SW_ISA_AUTO)      */
     sw_ruler *public_ruler; /* made by sw_renderer_get_ruler               */
     parallel_pool *pool;    /* worker threads, started by the first frame  */
     unsigned pool_threads;  /* the thread count the pool was made for      */
@@ -64,11 +67,23 @@ struct sw_renderer {
    transparency ruler. */
 #define COLOR_RULER_AUTO_BYTES (4u << 20)
 
+void sw_renderer_options_init(sw_renderer_options *o)
+{
+    memset(o, 0, sizeof(*o));
+    o->struct_size = sizeof(*o);
+    o->min_opacity = 1.0 / 512;
+    o->max_opacity = 0.998;
+    o->composite = SW_COMPOSITE_AUTO;
+    o->normals = SW_NORMALS_CENTRAL;
+    o->encode_on_demand = 0;
+    o->isa = SW_ISA_AUTO;
+    o->threads = 0;
+}
+
 void sw_render_options_init(sw_render_options *o)
 {
     memset(o, 0, sizeof(*o));
-    o->min_opacity = 1.0 / 512;
-    o->max_opacity = 0.998;
+    o->struct_size = sizeof(*o);
     o->composite = SW_COMPOSITE_AUTO;
     o->shading = 1;
     o->nlights = 1;
@@ -134,21 +149,53 @@ static void slice_samples_for(unsigned asked, double d, unsigned *planes, double
     *share = x * x * (3.0 - 2.0 * x);
 }
 
-static sw_status check_options(sw_context *ctx, const sw_render_options *o)
+static sw_status check_composite(sw_context *ctx, sw_composite composite)
 {
-    unsigned l;
+    if (composite != SW_COMPOSITE_RULER && composite != SW_COMPOSITE_FLOAT &&
+        composite != SW_COMPOSITE_COLOR_RULER && composite != SW_COMPOSITE_AUTO &&
+        composite != SW_COMPOSITE_PREINTEGRATED)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)composite);
+    return SW_OK;
+}
+
+static sw_status check_isa(sw_context *ctx, sw_isa isa)
+{
+    if (isa != SW_ISA_AUTO && isa != SW_ISA_BASELINE && isa != SW_ISA_AVX2)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown instruction set %d", (int)isa);
+    if (isa == SW_ISA_AVX2 && !cpu_has_avx2())
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "this CPU (or build) lacks x86-64-v3 (AVX2, FMA, BMI2)");
+    return SW_OK;
+}
+
+static sw_status check_renderer_options(sw_context *ctx, const sw_renderer_options *o)
+{
+    sw_status st;
+    if ((st = ctx_check_struct_size(ctx, o->struct_size, sizeof(*o), "sw_renderer_options")) !=
+        SW_OK)
+        return st;
     if (!(o->min_opacity >= 0.0 && o->min_opacity < 1.0))
         return ctx_fail(ctx, SW_ERR_INVALID, "min opacity %g is outside [0,1)", o->min_opacity);
     if (!(o->max_opacity > o->min_opacity && o->max_opacity <= 1.0))
         return ctx_fail(ctx, SW_ERR_INVALID,
                         "max opacity %g must be above the min opacity %g and at most 1",
                         o->max_opacity, o->min_opacity);
-    if (o->composite != SW_COMPOSITE_RULER && o->composite != SW_COMPOSITE_FLOAT &&
-        o->composite != SW_COMPOSITE_COLOR_RULER && o->composite != SW_COMPOSITE_AUTO &&
-        o->composite != SW_COMPOSITE_PREINTEGRATED)
-        return ctx_fail(ctx, SW_ERR_INVALID, "unknown compositing mode %d", (int)o->composite);
+    if ((st = check_composite(ctx, o->composite)) != SW_OK)
+        return st;
     if (o->normals != SW_NORMALS_CENTRAL && o->normals != SW_NORMALS_SHARP)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown normal estimator %d", (int)o->normals);
+    return check_isa(ctx, o->isa);
+}
+
+static sw_status check_frame_options(sw_context *ctx, const sw_render_options *o)
+{
+    sw_status st;
+    unsigned l;
+    if ((st = ctx_check_struct_size(ctx, o->struct_size, sizeof(*o), "sw_render_options")) !=
+        SW_OK)
+        return st;
+    if ((st = check_composite(ctx, o->composite)) != SW_OK)
+        return st;
     if (!(o->axis_blend >= 0.0 && o->axis_blend <= SW_MAX_AXIS_BLEND))
         return ctx_fail(ctx, SW_ERR_INVALID, "axis blend %g degrees: 0 to %g", o->axis_blend,
                         SW_MAX_AXIS_BLEND);
@@ -163,11 +210,8 @@ static sw_status check_options(sw_context *ctx, const sw_render_options *o)
     if (o->warp_filter != SW_WARP_CUBIC && o->warp_filter != SW_WARP_BILINEAR &&
         o->warp_filter != SW_WARP_CATMULL_ROM)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown warp filter %d", (int)o->warp_filter);
-    if (o->isa != SW_ISA_AUTO && o->isa != SW_ISA_BASELINE && o->isa != SW_ISA_AVX2)
-        return ctx_fail(ctx, SW_ERR_INVALID, "unknown instruction set %d", (int)o->isa);
-    if (o->isa == SW_ISA_AVX2 && !cpu_has_avx2())
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "this CPU (or build) lacks x86-64-v3 (AVX2, FMA, BMI2)");
+    if ((st = check_isa(ctx, o->isa)) != SW_OK)
+        return st;
     /* the colour ruler and pre-integration sample once a slice at the
        voxel grid's pixels */
     if ((o->composite == SW_COMPOSITE_COLOR_RULER ||
@@ -215,7 +259,7 @@ static sw_status color_setup(sw_renderer *r)
     if (!r->column || !r->mat_rgba || !r->mat_rgb || !r->mat_alpha)
         return ctx_fail_nomem(ctx, "the colour ruler's materials", c->nclasses * 48u);
     for (k = 0; k < c->nclasses; k++) {
-        if (!(c->class_alpha[k] > r->opts.min_opacity)) {
+        if (!(c->class_alpha[k] > r->made_for.min_opacity)) {
             r->column[k] = -1;
             continue;
         }
@@ -227,7 +271,7 @@ static sw_status color_setup(sw_renderer *r)
         n++;
     }
     r->nmaterials = n;
-    if (r->opts.composite == SW_COMPOSITE_PREINTEGRATED) {
+    if (r->made_for.composite == SW_COMPOSITE_PREINTEGRATED) {
         /* optical depth per unit of ray below each class, plain and
            weighted by colour (composite_color.c); a class at opacity 1
            counts as the deepest a double's log1p gives */
@@ -240,7 +284,7 @@ static sw_status color_setup(sw_renderer *r)
         for (k = 0; k < c->nclasses; k++) {
             const double a = c->class_alpha[k];
             const double d =
-                a > r->opts.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
+                a > r->made_for.min_opacity ? -log1p(-(a < 1.0 ? a : 1.0 - 1e-12)) : 0.0;
             const double *m = r->pre_moment + 4 * (size_t)k;
             unsigned i;
             r->pre_depth[k + 1] = r->pre_depth[k] + d;
@@ -259,9 +303,9 @@ static sw_status color_setup(sw_renderer *r)
 static sw_composite resolve_mode(const sw_renderer *r)
 {
     size_t rows, bytes;
-    if (r->opts.composite != SW_COMPOSITE_AUTO)
-        return r->opts.composite;
-    if (!r->cls.labels || r->opts.slice_samples > 1 || r->opts.supersample > 1)
+    if (r->frame.composite != SW_COMPOSITE_AUTO)
+        return r->frame.composite;
+    if (!r->cls.labels || r->frame.slice_samples > 1 || r->frame.supersample > 1)
         return SW_COMPOSITE_RULER; /* the colour ruler has neither option */
     rows = r->cruler.length / ruler_color_rows(&r->cruler) + 2;
     bytes = rows * r->nmaterials * 4 * sizeof(float);
@@ -269,7 +313,7 @@ static sw_composite resolve_mode(const sw_renderer *r)
 }
 
 static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                                 const sw_labels *labels, const sw_render_options *opts,
+                                 const sw_labels *labels, const sw_renderer_options *opts,
                                  sw_renderer **out);
 
 /* The worker threads live with the renderer, so they start once, not per
@@ -307,7 +351,7 @@ static sw_status ensure_shade_tables(sw_renderer *r, unsigned nthreads)
 }
 
 sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                             const sw_render_options *opts, sw_renderer **out)
+                             const sw_renderer_options *opts, sw_renderer **out)
 {
     if (tf == NULL)
         return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
@@ -316,7 +360,7 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_tra
 }
 
 sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
-                                    const sw_labels *labels, const sw_render_options *opts,
+                                    const sw_labels *labels, const sw_renderer_options *opts,
                                     sw_renderer **out)
 {
     if (labels == NULL)
@@ -326,19 +370,24 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
 }
 
 static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
-                                 const sw_labels *labels, const sw_render_options *opts,
+                                 const sw_labels *labels, const sw_renderer_options *opts,
                                  sw_renderer **out)
 {
+    sw_renderer_options defaults;
     sw_renderer *r;
     sw_status st;
     double t0, t1, t2;
     int on_demand;
     unsigned a;
 
-    if (ctx == NULL || vol == NULL || opts == NULL || out == NULL)
+    if (ctx == NULL || vol == NULL || out == NULL)
         return ctx ? ctx_fail(ctx, SW_ERR_INVALID, "sw_renderer_create: NULL argument")
                    : SW_ERR_INVALID;
-    if ((st = check_options(ctx, opts)) != SW_OK)
+    if (opts == NULL) {
+        sw_renderer_options_init(&defaults);
+        opts = &defaults;
+    }
+    if ((st = check_renderer_options(ctx, opts)) != SW_OK)
         return st;
     if (labels != NULL && opts->composite == SW_COMPOSITE_PREINTEGRATED)
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
@@ -348,7 +397,13 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
         return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
     memset(r, 0, sizeof(*r));
     r->ctx = ctx;
-    r->opts = *opts;
+    r->made_for = *opts;
+    /* a program that sets only these renders as if it had set them for
+       the frames too */
+    sw_render_options_init(&r->frame);
+    r->frame.composite = opts->composite;
+    r->frame.threads = opts->threads;
+    r->frame.isa = opts->isa;
     r->isa = cpu_resolve(opts->isa);
     if ((st = shader_init(ctx, &r->shade)) != SW_OK) {
         ctx_free(ctx, r);
@@ -430,16 +485,12 @@ void sw_renderer_destroy(sw_renderer *r)
 sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
 {
     sw_status st;
-    if (r == NULL || opts == NULL)
+    if (r == NULL)
         return SW_ERR_INVALID;
-    if ((st = check_options(r->ctx, opts)) != SW_OK)
+    if (opts == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_renderer_set_options: NULL options");
+    if ((st = check_frame_options(r->ctx, opts)) != SW_OK)
         return st;
-    if (opts->min_opacity != r->opts.min_opacity || opts->max_opacity != r->opts.max_opacity)
-        return ctx_fail(r->ctx, SW_ERR_INVALID,
-                        "min and max opacity are fixed when the renderer is made");
-    if (opts->normals != r->opts.normals)
-        return ctx_fail(r->ctx, SW_ERR_INVALID,
-                        "the normal estimator is fixed when the renderer is made");
     /* the other paths read colours from the records, the colour ruler
        classes: a renderer made for another path stored colours */
     if (opts->composite == SW_COMPOSITE_COLOR_RULER && !r->cls.palette_is_classes)
@@ -455,8 +506,22 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         opts->composite != SW_COMPOSITE_COLOR_RULER)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "a renderer made for pre-integration takes it or the colour ruler");
-    r->opts = *opts;
+    r->frame = *opts;
     r->isa = cpu_resolve(opts->isa);
+    return SW_OK;
+}
+
+sw_status sw_renderer_get_options(const sw_renderer *r, sw_render_options *out)
+{
+    sw_status st;
+    if (r == NULL)
+        return SW_ERR_INVALID;
+    if (out == NULL)
+        return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_renderer_get_options: NULL options");
+    st = ctx_check_struct_size(r->ctx, out->struct_size, sizeof(*out), "sw_render_options");
+    if (st != SW_OK)
+        return st;
+    *out = r->frame;
     return SW_OK;
 }
 
@@ -504,12 +569,12 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
-        factor_supersample(f, r->opts.supersample);
+        factor_supersample(f, r->frame.supersample);
     st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h, target->depth != NULL);
     if (st != SW_OK)
         return st;
     /* each compositing thread fills its table from these */
-    shader_prepare(&r->shade, &r->opts, f->normal_to_eye);
+    shader_prepare(&r->shade, &r->frame, f->normal_to_eye);
     if ((st = ensure_shade_tables(r, nthreads)) != SW_OK)
         return st;
 
@@ -526,7 +591,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         cs.view = f;
         cs.shader = &r->shade;
         cs.shade_tables = r->shade_tables;
-        cs.shaded = r->opts.shading;
+        cs.shaded = r->frame.shading;
         cs.labels = r->cls.labels;
         cs.depth_threshold = depth_threshold;
         cs.ruler = &r->cruler;
@@ -548,9 +613,9 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         scene.shade_tables = r->shade_tables;
         scene.ruler = &r->cls.ruler;
         scene.mode = mode;
-        scene.shaded = r->opts.shading;
+        scene.shaded = r->frame.shading;
         scene.depth_threshold = depth_threshold;
-        slice_samples_for(r->opts.slice_samples, f->sample_distance, &scene.slice_samples,
+        slice_samples_for(r->frame.slice_samples, f->sample_distance, &scene.slice_samples,
                           &scene.between_share);
         scene.pool = nthreads > 1 ? r->pool : NULL;
         scene.isa = r->isa;
@@ -650,7 +715,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
                               double depth_threshold)
 {
     factor_view f, g;
-    unsigned nthreads = parallel_threads(r->opts.threads), second;
+    unsigned nthreads = parallel_threads(r->frame.threads), second;
     double share;
     sw_status st;
 
@@ -664,7 +729,7 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
     if (st != SW_OK)
         return st;
     r->stats.composite_ms = r->stats.warp_ms = 0.0;
-    share = factor_switch_share(&f, r->opts.axis_blend, &second);
+    share = factor_switch_share(&f, r->frame.axis_blend, &second);
     if (share == 0.0) {
         st = render_pass(r, &f, nthreads, target, depth_threshold);
     } else {
@@ -699,12 +764,12 @@ sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_
     t.height = height;
     t.pixels = rgba;
     t.stride = stride;
-    t.background[0] = (float)r->opts.background[0];
-    t.background[1] = (float)r->opts.background[1];
-    t.background[2] = (float)r->opts.background[2];
+    t.background[0] = (float)r->frame.background[0];
+    t.background[1] = (float)r->frame.background[1];
+    t.background[2] = (float)r->frame.background[2];
     t.depth = NULL;
     t.depth_stride = 0;
-    t.filter = r->opts.warp_filter;
+    t.filter = r->frame.warp_filter;
     t.isa = r->isa;
     return render_frame(r, view, &t, 0.5);
 }
@@ -738,7 +803,7 @@ sw_status sw_render_frame(sw_renderer *r, const sw_view *view, const sw_frame *f
     t.stride = stride;
     t.depth = frame->depth;
     t.depth_stride = frame->depth_stride;
-    t.filter = r->opts.warp_filter;
+    t.filter = r->frame.warp_filter;
     t.isa = r->isa;
     return render_frame(r, view, &t, frame->depth_threshold);
 }

@@ -35,9 +35,9 @@ static double sample_value(const sw_volume *vol, const uint32_t n[3], long x, lo
     return sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z);
 }
 
-double reference_voxel_opacity_cap(const sw_render_options *o)
+double reference_voxel_opacity_cap(const sw_renderer_options *made_for)
 {
-    double least = 1.0 - o->max_opacity;
+    double least = 1.0 - made_for->max_opacity;
     if (least < 1.0 / (1 << 20))
         least = 1.0 / (1 << 20);
     return 1.0 - least;
@@ -126,14 +126,15 @@ static void rotation(const sw_view *v, double R[3][3])
         }
 }
 
-static int classify(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+static int classify(const sw_volume *vol, const sw_transfer *tf,
+                    const sw_renderer_options *made_for, const sw_render_options *o,
                     const double R[3][3], ref_volume *rv)
 {
     sw_volume_desc d;
     size_t count, i = 0;
     long x, y, z;
     double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
-    const double cap = reference_voxel_opacity_cap(o);
+    const double cap = reference_voxel_opacity_cap(made_for);
     unsigned l;
 
     sw_volume_get_desc(vol, &d);
@@ -172,7 +173,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf, const sw_render
                 gradient(vol, rv->n, x, y, z, g);
                 alpha = rgba[3] * sw_transfer_gradient_factor(
                                       tf, sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
-                if (!(alpha > o->min_opacity)) {
+                if (!(alpha > made_for->min_opacity)) {
                     rv->sigma[i] = 0.0;
                     rv->scolor[3 * i] = rv->scolor[3 * i + 1] = rv->scolor[3 * i + 2] = 0.0;
                     continue;
@@ -181,7 +182,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf, const sw_render
                     /* outward normal in the physical frame, then to eye space:
                        world = (x, -y, -z), eye = R world (the opacity took
                        the central differences' magnitude) */
-                    if (o->normals == SW_NORMALS_SHARP)
+                    if (made_for->normals == SW_NORMALS_SHARP)
                         sharp_gradient(vol, rv->n, x, y, z, g);
                     double nw[3] = {-g[0] / d.spacing[0], g[1] / d.spacing[1],
                                     g[2] / d.spacing[2]};
@@ -253,7 +254,8 @@ static void reconstruct(const ref_volume *rv, const double p[3], double *sigma, 
     }
 }
 
-int reference_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *opts,
+int reference_render(const sw_volume *vol, const sw_transfer *tf,
+                     const sw_renderer_options *made_for, const sw_render_options *frame,
                      const sw_view *view, uint32_t width, uint32_t height, double step,
                      double *rgba)
 {
@@ -263,7 +265,7 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf, const sw_rende
     int a;
 
     rotation(view, R);
-    if (classify(vol, tf, opts, R, &rv) != 0)
+    if (classify(vol, tf, made_for, frame, R, &rv) != 0)
         return -1;
     for (a = 0; a < 3; a++) {
         double e = rv.n[a] * rv.spacing[a];

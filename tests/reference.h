@@ -10,7 +10,7 @@
 
 /*
  * The most opacity a voxel has over a smallest voxel spacing, as the
- * renderer has it: a ray that reaches opts->max_opacity stops, so its
+ * renderer has it: a ray that reaches made_for->max_opacity stops, so its
  * transparency ruler ends at 1 - max_opacity (not below 2^-20) and a voxel
  * of opacity 1 is that opaque. The reference takes the same cap, so that it
  * renders the renderer's model: opacity 1 would be an infinite extinction,
@@ -20,22 +20,24 @@
  * opaque and an empty voxel 0.27 voxel from the empty one, where the
  * renderer's, at max_opacity 0.999, puts it 0.54 from it.)
  */
-double reference_voxel_opacity_cap(const sw_render_options *opts);
+double reference_voxel_opacity_cap(const sw_renderer_options *made_for);
 
 /*
  * Cast one ray per pixel centre of a width x height image for the view, as
  * the public header defines it, through the volume classified by tf and
- * opts (opacity per smallest voxel spacing; at or below min_opacity a voxel
- * is transparent, above reference_voxel_opacity_cap it is capped; shading
- * per opts, two-sided Blinn-Phong with unquantised normals from
- * opts->normals' estimator, each voxel shaded before the interpolation).
+ * made_for (opacity per smallest voxel spacing; at or below min_opacity a
+ * voxel is transparent, above reference_voxel_opacity_cap it is capped;
+ * normals from made_for->normals' estimator); shading per frame, two-sided
+ * Blinn-Phong with unquantised normals, each voxel shaded before the
+ * interpolation.
  * Reconstruction is trilinear over extinction (-ln(1 - alpha)) and
  * extinction-weighted colour, voxels outside the volume being empty;
  * samples are `step` smallest-spacings apart and the exact exponential is
  * used for each. No early termination. Writes premultiplied float RGBA,
  * 4 doubles a pixel. Returns 0 on success.
  */
-int reference_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *opts,
+int reference_render(const sw_volume *vol, const sw_transfer *tf,
+                     const sw_renderer_options *made_for, const sw_render_options *frame,
                      const sw_view *view, uint32_t width, uint32_t height, double step,
                      double *rgba);
 

@@ -137,13 +137,43 @@ sc_diff sc_compare(const uint8_t *a, const uint8_t *b, size_t npixels)
     return d;
 }
 
-uint8_t *sc_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
-                   double az, double el, uint32_t w, uint32_t h)
+void sc_options_init(sc_options *o)
+{
+    sw_renderer_options_init(&o->made_for);
+    sw_render_options_init(&o->frame);
+}
+
+/* The frame options once the renderer is made. */
+static sw_status set_frame(sw_status st, const sc_options *o, sw_renderer **out)
+{
+    if (st == SW_OK && (st = sw_renderer_set_options(*out, &o->frame)) != SW_OK) {
+        sw_renderer_destroy(*out);
+        *out = NULL;
+    }
+    return st;
+}
+
+sw_status sc_create(sw_context *c, const sw_volume *vol, const sw_transfer *tf,
+                    const sc_options *o, sw_renderer **out)
+{
+    *out = NULL;
+    return set_frame(sw_renderer_create(c, vol, tf, &o->made_for, out), o, out);
+}
+
+sw_status sc_create_labels(sw_context *c, const sw_volume *vol, const sw_labels *labels,
+                           const sc_options *o, sw_renderer **out)
+{
+    *out = NULL;
+    return set_frame(sw_renderer_create_labels(c, vol, labels, &o->made_for, out), o, out);
+}
+
+uint8_t *sc_render(const sw_volume *vol, const sw_transfer *tf, const sc_options *o, double az,
+                   double el, uint32_t w, uint32_t h)
 {
     sw_renderer *r;
     sw_view v;
     uint8_t *img = malloc((size_t)w * h * 4);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, o, &r), SW_OK);
+    assert_int_equal(sc_create(ctx, vol, tf, o, &r), SW_OK);
     sw_view_init(&v);
     v.azimuth = az;
     v.elevation = el;
@@ -154,16 +184,15 @@ uint8_t *sc_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_
 
 /* The float RGBA of a frame rendered with depth (the kernels' depth
    variants), 4 floats a pixel. */
-float *sc_render_with_depth(const sw_volume *vol, const sw_transfer *tf,
-                            const sw_render_options *o, double az, double el, uint32_t w,
-                            uint32_t h)
+float *sc_render_with_depth(const sw_volume *vol, const sw_transfer *tf, const sc_options *o,
+                            double az, double el, uint32_t w, uint32_t h)
 {
     sw_renderer *r;
     sw_view v;
     sw_frame f;
     float *rgba = malloc((size_t)w * h * 4 * sizeof(float));
     float *depth = malloc((size_t)w * h * sizeof(float));
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, o, &r), SW_OK);
+    assert_int_equal(sc_create(ctx, vol, tf, o, &r), SW_OK);
     sw_view_init(&v);
     v.azimuth = az;
     v.elevation = el;
@@ -181,7 +210,7 @@ float *sc_render_with_depth(const sw_volume *vol, const sw_transfer *tf,
     return rgba;
 }
 
-void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sc_options *o,
                         double az, double el, sc_tolerance tol)
 {
     const uint32_t w = 96, h = 96;
@@ -195,12 +224,14 @@ void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sw_re
     sw_view_init(&v);
     v.azimuth = az;
     v.elevation = el;
-    assert_int_equal(reference_render(vol, tf, o, &v, w, h, 0.05, ref), 0);
-    reference_to_rgba8(ref, w * h, o->background, ref8);
+    assert_int_equal(reference_render(vol, tf, &o->made_for, &o->frame, &v, w, h, 0.05, ref),
+                     0);
+    reference_to_rgba8(ref, w * h, o->frame.background, ref8);
     d = sc_compare(img, ref8, (size_t)w * h);
     print_message("reference az %5.1f el %5.1f shading %d %s: mean %.3f p99 %d max %d (/255)\n",
-                  az, el, o->shading, o->composite == SW_COMPOSITE_FLOAT ? "float" : "ruler",
-                  d.mean, d.p99, d.max);
+                  az, el, o->frame.shading,
+                  o->frame.composite == SW_COMPOSITE_FLOAT ? "float" : "ruler", d.mean, d.p99,
+                  d.max);
     assert_true(d.mean <= tol.mean);
     assert_true(d.p99 <= tol.p99);
     assert_true(d.max <= tol.max);

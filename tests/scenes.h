@@ -24,14 +24,30 @@ sw_transfer *sc_blob_tf(void);
 /* A uniform translucent material: value 200 has opacity `alpha`. */
 sw_transfer *sc_uniform_tf(double alpha);
 
+/* A renderer's options and its frames', as the suites set them together. */
+typedef struct sc_options {
+    sw_renderer_options made_for;
+    sw_render_options frame;
+} sc_options;
+
+/* Both at their _init defaults. */
+void sc_options_init(sc_options *o);
+
+/* A renderer of vol made for o->made_for and drawing with o->frame (tf
+   or labels, the other NULL); the status of the first call that fails,
+   with *out NULL. */
+sw_status sc_create(sw_context *c, const sw_volume *vol, const sw_transfer *tf,
+                    const sc_options *o, sw_renderer **out);
+sw_status sc_create_labels(sw_context *c, const sw_volume *vol, const sw_labels *labels,
+                           const sc_options *o, sw_renderer **out);
+
 /* A frame of w x h RGBA8 pixels of the view (az, el); malloc'ed. */
-uint8_t *sc_render(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
-                   double az, double el, uint32_t w, uint32_t h);
+uint8_t *sc_render(const sw_volume *vol, const sw_transfer *tf, const sc_options *o, double az,
+                   double el, uint32_t w, uint32_t h);
 /* The float RGBA of a frame rendered with depth (the kernels' depth
    variants), 4 floats a pixel; malloc'ed. */
-float *sc_render_with_depth(const sw_volume *vol, const sw_transfer *tf,
-                            const sw_render_options *o, double az, double el, uint32_t w,
-                            uint32_t h);
+float *sc_render_with_depth(const sw_volume *vol, const sw_transfer *tf, const sc_options *o,
+                            double az, double el, uint32_t w, uint32_t h);
 
 typedef struct sc_diff {
     int max;     /* largest channel difference, in 1/255       */
@@ -66,7 +82,7 @@ extern const sc_tolerance SC_OPAQUE_EDGE; /* an opaque ball                */
 /* A 96 x 96 frame of the view (az, el) against the reference ray caster
    (0.05 voxel steps): its mean, 99th percentile and maximum difference
    within tol; the measured ones are printed. */
-void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sw_render_options *o,
+void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sc_options *o,
                         double az, double el, sc_tolerance tol);
 
 #endif /* SW_SCENES_H */

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "ruler.h"
+#include "scenes.h"
 #include "shearwarp_ruler.h"
 #include "testctx.h"
 #include "testutil.h"
@@ -227,18 +228,18 @@ static void three_paths(const sw_volume *vol, const sw_transfer *tf, const sw_la
     diff d1, d2, d3;
     int i;
     for (i = 0; i < 3; i++) {
-        sw_render_options o;
+        sc_options o;
         sw_renderer *r;
-        sw_render_options_init(&o);
-        o.shading = shading;
-        o.composite = modes[i];
+        sc_options_init(&o);
+        o.frame.shading = shading;
+        o.made_for.composite = o.frame.composite = modes[i];
         /* the colour ruler samples once a slice: the others too, so that
            the paths alone differ */
-        o.slice_samples = 1;
+        o.frame.slice_samples = 1;
         if (lab)
-            assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
+            assert_int_equal(sc_create_labels(ctx, vol, lab, &o, &r), SW_OK);
         else
-            assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+            assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
         img[i] = frame(r, az, el, 112);
         sw_renderer_get_stats(r, &st);
         assert_int_equal(st.composite, modes[i]);
@@ -322,7 +323,7 @@ static void test_auto_picks_the_colour_ruler_for_labels(void **state)
     sw_volume *vol = balls(32, 1);
     sw_transfer *tf = balls_tf();
     sw_labels *lab;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     const sw_ruler *ru;
     sw_ruler_info in;
@@ -330,9 +331,9 @@ static void test_auto_picks_the_colour_ruler_for_labels(void **state)
     uint8_t *img;
     (void)state;
     assert_int_equal(sw_labels_parse(ctx, lut, strlen(lut), "lut", &lab), SW_OK);
-    sw_render_options_init(&o);
-    assert_int_equal(o.composite, SW_COMPOSITE_AUTO);
-    assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
+    sc_options_init(&o);
+    assert_int_equal(o.frame.composite, SW_COMPOSITE_AUTO);
+    assert_int_equal(sc_create_labels(ctx, vol, lab, &o, &r), SW_OK);
     free(frame(r, 20, 10, 64));
     sw_renderer_get_stats(r, &st);
     assert_int_equal(st.composite, SW_COMPOSITE_COLOR_RULER);
@@ -341,7 +342,7 @@ static void test_auto_picks_the_colour_ruler_for_labels(void **state)
     assert_int_equal(in.materials, 2);
     assert_true(in.color_rows > 0 && sw_ruler_color_table(ru) != NULL);
     sw_renderer_destroy(r);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     img = frame(r, 20, 10, 64);
     free(img);
     sw_renderer_get_stats(r, &st);
@@ -359,33 +360,33 @@ static void test_colour_ruler_is_chosen_at_creation(void **state)
 {
     sw_volume *vol = balls(32, 60);
     sw_transfer *tf = balls_tf();
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     sw_stats st;
     uint8_t *a, *b;
     (void)state;
-    sw_render_options_init(&o);
-    o.composite = SW_COMPOSITE_RULER;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
-    o.composite = SW_COMPOSITE_COLOR_RULER;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    sc_options_init(&o);
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_RULER;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.frame.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "colour ruler"));
-    o.composite = SW_COMPOSITE_FLOAT;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    o.frame.composite = SW_COMPOSITE_FLOAT;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
     a = frame(r, 20, 10, 64);
     sw_renderer_destroy(r);
 
-    o.composite = SW_COMPOSITE_COLOR_RULER;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
-    o.composite = SW_COMPOSITE_FLOAT;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.frame.composite = SW_COMPOSITE_FLOAT;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
     b = frame(r, 20, 10, 64);
     sw_renderer_get_stats(r, &st);
     assert_int_equal(st.composite, SW_COMPOSITE_FLOAT);
     /* classes as the palette, or the distinct colours: the same picture */
     assert_memory_equal(a, b, 64 * 64 * 4);
-    o.composite = SW_COMPOSITE_COLOR_RULER;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    o.frame.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
     check_path(r, 64, SW_COMPOSITE_COLOR_RULER);
     free(a);
     free(b);
@@ -403,24 +404,24 @@ static void test_colour_ruler_and_quality_options(void **state)
     sw_volume *vol = balls(32, 1);
     sw_transfer *tf = balls_tf();
     sw_labels *lab;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     unsigned q;
     (void)state;
     assert_int_equal(sw_labels_parse(ctx, lut, strlen(lut), "lut", &lab), SW_OK);
     for (q = 0; q < 2; q++) {
-        sw_render_options_init(&o);
-        o.composite = SW_COMPOSITE_COLOR_RULER;
-        o.supersample = q == 0 ? 2 : 1;
-        o.slice_samples = q == 1 ? 2 : 1;
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
+        sc_options_init(&o);
+        o.made_for.composite = o.frame.composite = SW_COMPOSITE_COLOR_RULER;
+        o.frame.supersample = q == 0 ? 2 : 1;
+        o.frame.slice_samples = q == 1 ? 2 : 1;
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
         assert_non_null(strstr(sw_context_error(ctx), "colour ruler"));
-        o.composite = SW_COMPOSITE_AUTO;
-        assert_int_equal(sw_renderer_create_labels(ctx, vol, lab, &o, &r), SW_OK);
+        o.made_for.composite = o.frame.composite = SW_COMPOSITE_AUTO;
+        assert_int_equal(sc_create_labels(ctx, vol, lab, &o, &r), SW_OK);
         check_path(r, 48, SW_COMPOSITE_RULER);
         /* back to one sample a slice: auto is the colour ruler again */
-        o.supersample = o.slice_samples = 1;
-        assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+        o.frame.supersample = o.frame.slice_samples = 1;
+        assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
         check_path(r, 48, SW_COMPOSITE_COLOR_RULER);
         sw_renderer_destroy(r);
     }

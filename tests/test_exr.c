@@ -17,6 +17,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "scenes.h"
 #include "testutil.h"
 
 static int setup(void **state)
@@ -276,7 +277,7 @@ static void test_ball_depth(void **state)
     sw_volume_desc d;
     sw_volume *vol;
     sw_transfer *tf;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     sw_frame frame = {S, S, rgba, S * 4, depth, S, 0.5};
     exr_image img;
@@ -300,9 +301,9 @@ static void test_ball_depth(void **state)
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 90, 0.0), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 110, 0.95), SW_OK);
-    sw_render_options_init(&o);
-    o.shading = 0;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    sc_options_init(&o);
+    o.frame.shading = 0;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     snprintf(path, sizeof(path), "%s", tu_path(dir, "ball.exr"));
     for (a = 0; a < 2; a++) {
         sw_view v;

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "scenes.h"
 #include "shearwarp.h"
 #include "testctx.h"
 #include "testutil.h"
@@ -58,13 +59,13 @@ static sw_transfer *thin_tf(double alpha)
 static sw_renderer *make(const sw_volume *vol, const sw_transfer *tf, sw_composite mode,
                          unsigned threads)
 {
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
-    sw_render_options_init(&o);
-    o.shading = 0;
-    o.composite = mode;
-    o.threads = threads;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    sc_options_init(&o);
+    o.frame.shading = 0;
+    o.made_for.composite = o.frame.composite = mode;
+    o.made_for.threads = o.frame.threads = threads;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     return r;
 }
 
@@ -301,35 +302,35 @@ static void test_refusals(void **state)
 {
     sw_volume *vol = ramp_volume();
     sw_transfer *tf = thin_tf(0.5);
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     (void)state;
     /* one sample a slice on the voxel grid */
-    sw_render_options_init(&o);
-    o.composite = SW_COMPOSITE_PREINTEGRATED;
-    o.slice_samples = 2;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
-    o.slice_samples = 1;
-    o.supersample = 2;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
+    sc_options_init(&o);
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_PREINTEGRATED;
+    o.frame.slice_samples = 2;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
+    o.frame.slice_samples = 1;
+    o.frame.supersample = 2;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_UNSUPPORTED);
     /* chosen when the renderer is made: it stores the voxels around thin
        features, and ramp factors instead of steps, so a renderer so made
        takes it or the colour ruler (which reads only classes) */
-    sw_render_options_init(&o);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
-    o.composite = SW_COMPOSITE_PREINTEGRATED;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    sc_options_init(&o);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_PREINTEGRATED;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "pre-integration"));
     sw_renderer_destroy(r);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
-    o.composite = SW_COMPOSITE_RULER;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
-    o.composite = SW_COMPOSITE_AUTO;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
-    o.composite = SW_COMPOSITE_COLOR_RULER;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
-    o.composite = SW_COMPOSITE_PREINTEGRATED;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
+    o.frame.composite = SW_COMPOSITE_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
+    o.frame.composite = SW_COMPOSITE_AUTO;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
+    o.frame.composite = SW_COMPOSITE_COLOR_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
+    o.frame.composite = SW_COMPOSITE_PREINTEGRATED;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
     sw_renderer_destroy(r);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
@@ -342,16 +343,16 @@ static void test_labels_refused(void **state)
     sw_volume_desc d;
     sw_volume *vol;
     sw_labels *labels;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     (void)state;
     sw_volume_desc_init(&d);
     d.dims[0] = d.dims[1] = d.dims[2] = 2;
     assert_int_equal(sw_volume_create(ctx, &d, ids, &vol), SW_OK);
     assert_int_equal(sw_labels_parse(ctx, table, strlen(table), "table", &labels), SW_OK);
-    sw_render_options_init(&o);
-    o.composite = SW_COMPOSITE_PREINTEGRATED;
-    assert_int_equal(sw_renderer_create_labels(ctx, vol, labels, &o, &r), SW_ERR_UNSUPPORTED);
+    sc_options_init(&o);
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_PREINTEGRATED;
+    assert_int_equal(sc_create_labels(ctx, vol, labels, &o, &r), SW_ERR_UNSUPPORTED);
     assert_non_null(strstr(sw_context_error(ctx), "label"));
     sw_labels_destroy(labels);
     sw_volume_destroy(vol);

@@ -25,58 +25,74 @@ static void test_bad_arguments(void **state)
 {
     sw_volume *vol = sc_blobs(16);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     sw_view v;
     uint8_t img[16 * 16 * 4];
     (void)state;
 
-    sw_render_options_init(&o);
-    o.min_opacity = 1.5;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sc_options_init(&o);
+    o.made_for.min_opacity = 1.5;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "min opacity"));
-    sw_render_options_init(&o);
-    o.max_opacity = 0.0;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
-    sw_render_options_init(&o);
-    o.nlights = 0;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
-    sw_render_options_init(&o);
-    o.background[1] = 2.0;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.0;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sc_options_init(&o);
+    o.frame.nlights = 0;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sc_options_init(&o);
+    o.frame.background[1] = 2.0;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
 
-    sw_render_options_init(&o);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    sc_options_init(&o);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     sw_view_init(&v);
     assert_int_equal(sw_render(r, &v, 0, 16, img, 64), SW_ERR_LIMIT);
     assert_int_equal(sw_render(r, &v, SW_MAX_IMAGE + 1, 1, img, 64), SW_ERR_LIMIT);
     assert_int_equal(sw_render(r, &v, 16, 16, img, 60), SW_ERR_INVALID);
     v.zoom = -1;
     assert_int_equal(sw_render(r, &v, 16, 16, img, 64), SW_ERR_INVALID);
-    o.min_opacity = 0.5;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
-    sw_render_options_init(&o);
-    o.warp_filter = (sw_warp_filter)7;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
+    o.frame.shading = 2;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "shading"));
+    sc_options_init(&o);
+    o.frame.warp_filter = (sw_warp_filter)7;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "warp filter"));
-    o.warp_filter = SW_WARP_BILINEAR;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
-    o.normals = SW_NORMALS_SHARP;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
-    assert_non_null(strstr(sw_context_error(ctx), "normal estimator is fixed"));
-    o.normals = (sw_normals)2;
-    assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
-    assert_non_null(strstr(sw_context_error(ctx), "unknown normal estimator"));
+    o.frame.warp_filter = SW_WARP_BILINEAR;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
+    o.frame.composite = (sw_composite)9;
+    assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "unknown compositing mode"));
+    assert_int_equal(sw_renderer_set_options(r, NULL), SW_ERR_INVALID);
+    /* a refused change leaves the options the renderer had */
+    {
+        sw_render_options now;
+        sw_render_options_init(&now);
+        assert_int_equal(sw_renderer_get_options(r, &now), SW_OK);
+        assert_int_equal(now.warp_filter, SW_WARP_BILINEAR);
+        assert_int_equal(now.composite, SW_COMPOSITE_AUTO);
+        assert_int_equal(now.shading, 1);
+    }
     sw_renderer_destroy(r);
-    sw_render_options_init(&o);
-    o.normals = (sw_normals)-1;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
-    sw_render_options_init(&o);
-    o.axis_blend = SW_MAX_AXIS_BLEND + 1;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    /* no renderer options: the defaults */
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, NULL, &r), SW_OK);
+    sw_renderer_destroy(r);
+    sc_options_init(&o);
+    o.made_for.normals = (sw_normals)-1;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "unknown normal estimator"));
+    o.made_for.normals = SW_NORMALS_CENTRAL;
+    o.made_for.composite = (sw_composite)9;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "unknown compositing mode"));
+    sc_options_init(&o);
+    o.frame.axis_blend = SW_MAX_AXIS_BLEND + 1;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "axis blend"));
-    o.axis_blend = NAN;
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    o.frame.axis_blend = NAN;
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
@@ -110,7 +126,7 @@ static void allocation_failures(int labels, int on_demand)
         sw_transfer *tf = NULL;
         sw_labels *lab = NULL;
         sw_renderer *r = NULL;
-        sw_render_options o;
+        sc_options o;
         sw_view v;
         uint8_t img[24 * 24 * 4];
         sw_status st;
@@ -119,10 +135,10 @@ static void allocation_failures(int labels, int on_demand)
         count.fail_at = k;
         if (sw_context_create(&a, &c) != SW_OK)
             continue;
-        sw_render_options_init(&o);
-        o.threads = 1;
-        o.encode_on_demand = on_demand;
-        o.axis_blend = on_demand ? 2.0 : 0.0;
+        sc_options_init(&o);
+        o.made_for.threads = o.frame.threads = 1;
+        o.made_for.encode_on_demand = on_demand;
+        o.frame.axis_blend = on_demand ? 2.0 : 0.0;
         if (labels) {
             sw_volume_desc d;
             sw_volume_desc_init(&d);
@@ -131,7 +147,7 @@ static void allocation_failures(int labels, int on_demand)
             if (st == SW_OK)
                 st = sw_labels_parse(c, table, sizeof(table) - 1, "table", &lab);
             if (st == SW_OK)
-                st = sw_renderer_create_labels(c, vol, lab, &o, &r);
+                st = sc_create_labels(c, vol, lab, &o, &r);
         } else {
             st = sw_volume_create_demo(c, 16, &vol);
             if (st == SW_OK)
@@ -139,7 +155,7 @@ static void allocation_failures(int labels, int on_demand)
             if (st == SW_OK)
                 st = sw_transfer_demo(tf);
             if (st == SW_OK)
-                st = sw_renderer_create(c, vol, tf, &o, &r);
+                st = sc_create(c, vol, tf, &o, &r);
         }
         sw_view_init(&v);
         if (st == SW_OK)

@@ -30,19 +30,19 @@ static void test_threads_give_identical_images(void **state)
     static const unsigned quality[][2] = {{1, 1}, {2, 1}, {1, 3}, {2, 2}, {3, 3}};
     sw_volume *vol = sc_blobs(40);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     unsigned q, t;
     (void)state;
     for (q = 0; q < sizeof(quality) / sizeof(quality[0]); q++) {
         uint8_t *a;
-        sw_render_options_init(&o);
-        o.supersample = quality[q][0];
-        o.slice_samples = quality[q][1];
-        o.threads = 1;
+        sc_options_init(&o);
+        o.frame.supersample = quality[q][0];
+        o.frame.slice_samples = quality[q][1];
+        o.made_for.threads = o.frame.threads = 1;
         a = sc_render(vol, tf, &o, 33, 12, 150, 100);
         for (t = 0; t < 2; t++) {
             uint8_t *b;
-            o.threads = threads[t];
+            o.made_for.threads = o.frame.threads = threads[t];
             b = sc_render(vol, tf, &o, 33, 12, 150, 100);
             assert_memory_equal(a, b, 150 * 100 * 4);
             free(b);
@@ -61,18 +61,18 @@ static void test_encoding_on_demand(void **state)
     static const double views[][2] = {{10, 5}, {80, 10}, {20, 75}, {-5, 0}, {100, 30}};
     sw_volume *vol = sc_blobs(40);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     sw_renderer *eager, *lazy;
     sw_stats se, sl;
     uint8_t *a = malloc(120 * 90 * 4), *b = malloc(120 * 90 * 4);
     unsigned i, t;
     (void)state;
     for (t = 1; t <= 2; t++) {
-        sw_render_options_init(&o);
-        o.threads = t;
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &eager), SW_OK);
-        o.encode_on_demand = 1;
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &lazy), SW_OK);
+        sc_options_init(&o);
+        o.made_for.threads = o.frame.threads = t;
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &eager), SW_OK);
+        o.made_for.encode_on_demand = 1;
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &lazy), SW_OK);
         sw_renderer_get_stats(eager, &se);
         sw_renderer_get_stats(lazy, &sl);
         /* z alone so far */
@@ -121,13 +121,13 @@ static void test_instruction_sets_give_identical_images(void **state)
     const uint32_t w = 120, h = 90;
     sw_volume *vol = sc_blobs(40);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     unsigned m;
     (void)state;
-    sw_render_options_init(&o);
-    o.isa = SW_ISA_AVX2;
-    if (sw_renderer_create(ctx, vol, tf, &o, &r) == SW_ERR_UNSUPPORTED) {
+    sc_options_init(&o);
+    o.made_for.isa = o.frame.isa = SW_ISA_AVX2;
+    if (sc_create(ctx, vol, tf, &o, &r) == SW_ERR_UNSUPPORTED) {
         print_message("no x86-64-v3 here: only the refusal is checked\n");
         assert_non_null(strstr(sw_context_error(ctx), "x86-64-v3"));
         sw_transfer_destroy(tf);
@@ -138,16 +138,16 @@ static void test_instruction_sets_give_identical_images(void **state)
     for (m = 0; m < sizeof(modes) / sizeof(modes[0]); m++) {
         uint8_t *a, *b;
         float *fa, *fb;
-        sw_render_options_init(&o);
-        o.supersample = modes[m].supersample;
-        o.slice_samples = modes[m].slices;
-        o.composite = modes[m].composite;
-        o.warp_filter = modes[m].filter;
-        o.shading = modes[m].shading;
-        o.isa = SW_ISA_BASELINE;
+        sc_options_init(&o);
+        o.frame.supersample = modes[m].supersample;
+        o.frame.slice_samples = modes[m].slices;
+        o.made_for.composite = o.frame.composite = modes[m].composite;
+        o.frame.warp_filter = modes[m].filter;
+        o.frame.shading = modes[m].shading;
+        o.made_for.isa = o.frame.isa = SW_ISA_BASELINE;
         a = sc_render(vol, tf, &o, 33, 12, w, h);
         fa = sc_render_with_depth(vol, tf, &o, 100, -20, w, h);
-        o.isa = SW_ISA_AVX2;
+        o.made_for.isa = o.frame.isa = SW_ISA_AVX2;
         b = sc_render(vol, tf, &o, 33, 12, w, h);
         fb = sc_render_with_depth(vol, tf, &o, 100, -20, w, h);
         assert_memory_equal(a, b, (size_t)w * h * 4);
@@ -171,19 +171,19 @@ static void test_writes_stay_in_the_image(void **state)
        AddressSanitizer an overflow past the last row shows too. */
     sw_volume *vol = sc_blobs(24);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     static const double az[] = {0, 90, 180, 270, 45, 1e-9, 89.999999, 30, 137};
     static const double zoom[] = {0.5, 1.0, 1.7, 3.0};
     static const uint32_t size[][2] = {{37, 23}, {64, 64}, {1, 1}, {101, 7}};
     unsigned i, j, k, ss;
     (void)state;
-    sw_render_options_init(&o);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    sc_options_init(&o);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     for (ss = 1; ss <= 4; ss++) {
-        o.supersample = ss == 3 ? 1 : ss == 4 ? 3 : ss;
-        o.slice_samples = ss >= 3 ? 3 : 1;
-        assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+        o.frame.supersample = ss == 3 ? 1 : ss == 4 ? 3 : ss;
+        o.frame.slice_samples = ss >= 3 ? 3 : 1;
+        assert_int_equal(sw_renderer_set_options(r, &o.frame), SW_OK);
         for (i = 0; i < sizeof(az) / sizeof(az[0]); i++)
             for (j = 0; j < 4; j++)
                 for (k = 0; k < 4; k++) {
@@ -237,7 +237,7 @@ static void test_random_scenes(void **state)
         sw_volume_desc de;
         sw_volume *vol;
         sw_transfer *tf;
-        sw_render_options o;
+        sc_options o;
         sw_renderer *r;
         for (i = 0; i < n; i++)
             data[i] = kind == 0   ? (uint8_t)rnd(256)
@@ -257,33 +257,33 @@ static void test_random_scenes(void **state)
             assert_int_equal(sw_transfer_add_gradient(tf, 0, 0), SW_OK);
             assert_int_equal(sw_transfer_add_gradient(tf, rnd(20), 1), SW_OK);
         }
-        sw_render_options_init(&o);
-        o.threads = 1 + rnd(3);
-        o.shading = (int)rnd(2);
-        o.min_opacity = rnd(3) * 0.02;
-        o.max_opacity = 0.9 + rnd(10) * 0.01;
-        o.composite = (sw_composite)rnd(4);
+        sc_options_init(&o);
+        o.made_for.threads = o.frame.threads = 1 + rnd(3);
+        o.frame.shading = (int)rnd(2);
+        o.made_for.min_opacity = rnd(3) * 0.02;
+        o.made_for.max_opacity = 0.9 + rnd(10) * 0.01;
+        o.made_for.composite = o.frame.composite = (sw_composite)rnd(4);
         /* the kernels: plain (a factor of 1), supersampled, interpolated
            slices, both */
         switch (rnd(3)) {
         case 0:
-            o.supersample = 1 + rnd(4);
+            o.frame.supersample = 1 + rnd(4);
             break;
         case 1:
-            o.slice_samples = 1 + rnd(4);
+            o.frame.slice_samples = 1 + rnd(4);
             break;
         default:
-            o.supersample = 1 + rnd(4);
-            o.slice_samples = 1 + rnd(4);
+            o.frame.supersample = 1 + rnd(4);
+            o.frame.slice_samples = 1 + rnd(4);
         }
         /* the colour ruler has neither option (and refuses them) */
-        if (o.composite == SW_COMPOSITE_COLOR_RULER)
-            o.supersample = o.slice_samples = 1;
+        if (o.frame.composite == SW_COMPOSITE_COLOR_RULER)
+            o.frame.supersample = o.frame.slice_samples = 1;
         /* sharp normals' stencils on sides of 1 to 8 voxels too; views in
            a wide band about the axis switch blended */
-        o.normals = rnd(2) ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
-        o.axis_blend = rnd(2) ? SW_MAX_AXIS_BLEND : 0.0;
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        o.made_for.normals = rnd(2) ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
+        o.frame.axis_blend = rnd(2) ? SW_MAX_AXIS_BLEND : 0.0;
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
         for (f = 0; f < 4; f++) {
             sw_view v;
             uint32_t w = 1 + rnd(90), h = 1 + rnd(90);

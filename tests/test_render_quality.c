@@ -27,7 +27,7 @@
  * reference at azimuth 35, elevation 15, on both paths, for each value of
  * a quality option; the mean error of each value goes to mean[path][i].
  */
-static void quality_sweep(const char *what, void (*set)(sw_render_options *, unsigned),
+static void quality_sweep(const char *what, void (*set)(sc_options *, unsigned),
                           const unsigned *values, unsigned n, double mean[2][3])
 {
     const double iso[3] = {1, 1, 1};
@@ -42,14 +42,16 @@ static void quality_sweep(const char *what, void (*set)(sw_render_options *, uns
     v.azimuth = 35;
     v.elevation = 15;
     for (mode = 0; mode < 2; mode++) {
-        sw_render_options o;
-        sw_render_options_init(&o);
-        o.shading = 0;
-        o.max_opacity = 0.9999;
-        o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        sc_options o;
+        sc_options_init(&o);
+        o.frame.shading = 0;
+        o.made_for.max_opacity = 0.9999;
+        o.made_for.composite = o.frame.composite =
+            mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
         if (mode == 0) {
-            assert_int_equal(reference_render(vol, tf, &o, &v, w, h, 0.05, ref), 0);
-            reference_to_rgba8(ref, w * h, o.background, ref8);
+            assert_int_equal(
+                reference_render(vol, tf, &o.made_for, &o.frame, &v, w, h, 0.05, ref), 0);
+            reference_to_rgba8(ref, w * h, o.frame.background, ref8);
         }
         for (i = 0; i < n; i++) {
             uint8_t *img;
@@ -69,13 +71,13 @@ static void quality_sweep(const char *what, void (*set)(sw_render_options *, uns
     sw_volume_destroy(vol);
 }
 
-static void set_slice_samples(sw_render_options *o, unsigned m)
+static void set_slice_samples(sc_options *o, unsigned m)
 {
-    o->slice_samples = m;
+    o->frame.slice_samples = m;
 }
-static void set_supersample(sw_render_options *o, unsigned s)
+static void set_supersample(sc_options *o, unsigned s)
 {
-    o->supersample = s;
+    o->frame.supersample = s;
 }
 
 static void test_interpolated_slices(void **state)
@@ -137,17 +139,18 @@ static void test_auto_slice_samples(void **state)
     unsigned mode, i;
     (void)state;
     for (mode = 0; mode < 3; mode++) {
-        sw_render_options o, o1, o2;
+        sc_options o, o1, o2;
         uint8_t *prev[3] = {NULL, NULL, NULL};
         int most_auto = 0, most_fixed = 0, excess = -255;
         double az;
-        sw_render_options_init(&o);
-        o.composite = mode == 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-        o.supersample = mode == 2 ? 2 : 1;
-        assert_int_equal(o.slice_samples, SW_SLICE_SAMPLES_AUTO);
+        sc_options_init(&o);
+        o.made_for.composite = o.frame.composite =
+            mode == 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        o.frame.supersample = mode == 2 ? 2 : 1;
+        assert_int_equal(o.frame.slice_samples, SW_SLICE_SAMPLES_AUTO);
         o1 = o2 = o;
-        o1.slice_samples = 1;
-        o2.slice_samples = 2;
+        o1.frame.slice_samples = 1;
+        o2.frame.slice_samples = 2;
         for (i = 0; i < 2; i++) {
             uint8_t *a = sc_render(vol, tf, &o, plain[i], 0.0, w, h);
             uint8_t *b = sc_render(vol, tf, &o1, plain[i], 0.0, w, h);
@@ -205,10 +208,10 @@ static void test_auto_slice_samples(void **state)
 
 /* ---- interpolated slices in a supersampled image ---------------------------------------- */
 
-static void set_best(sw_render_options *o, unsigned m)
+static void set_best(sc_options *o, unsigned m)
 {
-    o->supersample = 2;
-    o->slice_samples = m;
+    o->frame.supersample = 2;
+    o->frame.slice_samples = m;
 }
 
 static void test_interpolated_slices_supersampled(void **state)
@@ -255,17 +258,18 @@ static void test_interpolated_slices_supersampled_along_an_axis(void **state)
     (void)state;
     for (mode = 0; mode < 2; mode++)
         for (i = 0; i < 4; i++) {
-            sw_render_options o;
+            sc_options o;
             uint8_t *a, *b;
             sc_diff d;
             size_t p, seen = 0;
-            sw_render_options_init(&o);
-            o.shading = 0;
-            o.max_opacity = 0.9999;
-            o.composite = mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-            o.supersample = factor[i][0];
+            sc_options_init(&o);
+            o.frame.shading = 0;
+            o.made_for.max_opacity = 0.9999;
+            o.made_for.composite = o.frame.composite =
+                mode ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+            o.frame.supersample = factor[i][0];
             a = sc_render(vol, tf, &o, 0, 0, 90, 90);
-            o.slice_samples = factor[i][1];
+            o.frame.slice_samples = factor[i][1];
             b = sc_render(vol, tf, &o, 0, 0, 90, 90);
             d = sc_compare(a, b, 90 * 90);
             for (p = 0; p < 90 * 90; p++)
@@ -278,9 +282,9 @@ static void test_interpolated_slices_supersampled_along_an_axis(void **state)
             free(b);
             /* and the samples between slices are taken: seen obliquely
                they change the picture */
-            o.slice_samples = 1;
+            o.frame.slice_samples = 1;
             a = sc_render(vol, tf, &o, 30, 20, 90, 90);
-            o.slice_samples = factor[i][1];
+            o.frame.slice_samples = factor[i][1];
             b = sc_render(vol, tf, &o, 30, 20, 90, 90);
             assert_true(memcmp(a, b, 90 * 90 * 4) != 0);
             free(a);
@@ -322,25 +326,25 @@ static void test_interpolated_slices_supersampled_match_reference(void **state)
     unsigned i;
     (void)state;
     for (i = 0; i < 2; i++) {
-        sw_render_options o;
-        sw_render_options_init(&o);
-        o.supersample = factor[i][0];
-        o.slice_samples = factor[i][1];
+        sc_options o;
+        sc_options_init(&o);
+        o.frame.supersample = factor[i][0];
+        o.frame.slice_samples = factor[i][1];
         print_message("supersampled %u, %u samples a slice:\n", factor[i][0], factor[i][1]);
-        o.shading = 0;
-        o.max_opacity = 0.9999;
+        o.frame.shading = 0;
+        o.made_for.max_opacity = 0.9999;
         sc_check_reference(ballv, thin, &o, 0, 0, BEST_TRANSLUCENT);
         sc_check_reference(ballv, thin, &o, 30, 20, BEST_TRANSLUCENT);
-        o.composite = SW_COMPOSITE_FLOAT;
+        o.made_for.composite = o.frame.composite = SW_COMPOSITE_FLOAT;
         sc_check_reference(ballv, thin, &o, 65, -40, BEST_TRANSLUCENT);
-        o.composite = SW_COMPOSITE_AUTO;
-        o.max_opacity = 0.998;
+        o.made_for.composite = o.frame.composite = SW_COMPOSITE_AUTO;
+        o.made_for.max_opacity = 0.998;
         sc_check_reference(ballv, opaque, &o, 20, 10, BEST_OPAQUE_EDGE);
-        o.shading = 1;
-        o.max_opacity = 0.9999;
-        o.background[0] = 0.1;
-        o.background[1] = 0.2;
-        o.background[2] = 0.3;
+        o.frame.shading = 1;
+        o.made_for.max_opacity = 0.9999;
+        o.frame.background[0] = 0.1;
+        o.frame.background[1] = 0.2;
+        o.frame.background[2] = 0.3;
         sc_check_reference(blob, btf, &o, 0, 0, BEST_SHADED);
         sc_check_reference(blob, btf, &o, 35, 25, BEST_SHADED);
         sc_check_reference(blob, btf, &o, 100, -50, BEST_SHADED);
@@ -372,7 +376,7 @@ static void test_opacity_one_matches_reference(void **state)
     const double iso[3] = {1, 1, 1};
     sw_volume *vol = sc_ball(40, 14, 200, iso, 3.0);
     sw_transfer *tf;
-    sw_render_options o;
+    sc_options o;
     (void)state;
     /* opacity 1 from an eighth of the ball's value up */
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
@@ -380,12 +384,12 @@ static void test_opacity_one_matches_reference(void **state)
     assert_int_equal(sw_transfer_add_opacity(tf, 25, 1.0), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
     assert_int_equal(sw_transfer_add_color(tf, 0, 1.0, 0.6, 0.3), SW_OK);
-    sw_render_options_init(&o);
-    o.shading = 0;
+    sc_options_init(&o);
+    o.frame.shading = 0;
     sc_check_reference(vol, tf, &o, 20, 10, HARD_EDGE);
     sc_check_reference(vol, tf, &o, 45, 30, HARD_EDGE);
-    o.supersample = 2;
-    o.slice_samples = 2;
+    o.frame.supersample = 2;
+    o.frame.slice_samples = 2;
     sc_check_reference(vol, tf, &o, 20, 10, BEST_HARD_EDGE);
     sc_check_reference(vol, tf, &o, 45, 30, BEST_HARD_EDGE);
     sw_transfer_destroy(tf);
@@ -403,8 +407,8 @@ static void demo_scene(uint32_t n, sw_volume **vol, sw_transfer **tf)
 }
 
 /* The change between two views 0.02 degrees apart about az. */
-static sc_diff step_change(const sw_volume *vol, const sw_transfer *tf,
-                           const sw_render_options *o, double az)
+static sc_diff step_change(const sw_volume *vol, const sw_transfer *tf, const sc_options *o,
+                           double az)
 {
     const uint32_t w = 96, h = 96;
     uint8_t *a = sc_render(vol, tf, o, az - 0.01, 0, w, h);
@@ -420,7 +424,7 @@ static void test_axis_blend(void **state)
     const uint32_t w = 96, h = 96;
     sw_volume *vol;
     sw_transfer *tf;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     sw_view v;
     sw_stats st;
@@ -430,17 +434,17 @@ static void test_axis_blend(void **state)
     (void)state;
 
     demo_scene(48, &vol, &tf);
-    sw_render_options_init(&o);
+    sc_options_init(&o);
     /* outside the band the frame is the plain one, to the bit */
     plain = sc_render(vol, tf, &o, 30, 20, w, h);
-    o.axis_blend = 3.0;
+    o.frame.axis_blend = 3.0;
     blended = sc_render(vol, tf, &o, 30, 20, w, h);
     assert_memory_equal(plain, blended, (size_t)w * h * 4);
     free(plain);
     free(blended);
 
     /* the share: 0 outside, 1/2 at the switch, by a smoothstep between */
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+    assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
     blended = malloc((size_t)w * h * 4);
     sw_view_init(&v);
     v.azimuth = 41.5;
@@ -465,10 +469,10 @@ static void test_axis_blend(void **state)
     {
         sw_volume *b = sc_blobs(40);
         sw_transfer *btf = sc_blob_tf();
-        sw_render_options bo;
-        sw_render_options_init(&bo);
-        bo.max_opacity = 0.9999;
-        bo.axis_blend = 3.0;
+        sc_options bo;
+        sc_options_init(&bo);
+        bo.made_for.max_opacity = 0.9999;
+        bo.frame.axis_blend = 3.0;
         sc_check_reference(b, btf, &bo, 44.5, 0, SC_SHADED);
         sc_check_reference(b, btf, &bo, 45.5, 10, SC_SHADED);
         sw_transfer_destroy(btf);
@@ -479,12 +483,12 @@ static void test_axis_blend(void **state)
        where quantised normals turn edge-on, which two-sided lighting
        flips): the plain picture changes at once, the blended one no more
        than a step of the same size elsewhere */
-    o.shading = 0;
+    o.frame.shading = 0;
     for (samples = 0; samples <= 1; samples++) {
-        o.slice_samples = samples ? 1 : SW_SLICE_SAMPLES_AUTO;
-        o.axis_blend = 0.0;
+        o.frame.slice_samples = samples ? 1 : SW_SLICE_SAMPLES_AUTO;
+        o.frame.axis_blend = 0.0;
         jump = step_change(vol, tf, &o, 45);
-        o.axis_blend = 2.0;
+        o.frame.axis_blend = 2.0;
         smooth = step_change(vol, tf, &o, 45);
         step = step_change(vol, tf, &o, 40);
         print_message("0.02 degrees across 45, %s: plain mean %.4f max %d, blended mean %.4f "
@@ -506,7 +510,7 @@ static void test_axis_blend_float_and_threads(void **state)
     const uint32_t w = 64, h = 48;
     sw_volume *vol;
     sw_transfer *tf;
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     sw_view v;
     sw_frame f[2];
@@ -520,10 +524,10 @@ static void test_axis_blend_float_and_threads(void **state)
     v.azimuth = 44.0;
     v.elevation = 15.0;
     for (t = 0; t < 2; t++) {
-        sw_render_options_init(&o);
-        o.axis_blend = 2.0;
-        o.threads = t == 0 ? 1 : 3;
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        sc_options_init(&o);
+        o.frame.axis_blend = 2.0;
+        o.made_for.threads = o.frame.threads = t == 0 ? 1 : 3;
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
         rgba[t] = malloc(n * 4 * sizeof(float));
         depth[t] = malloc(n * sizeof(float));
         memset(&f[t], 0, sizeof(f[t]));

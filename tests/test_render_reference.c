@@ -40,18 +40,18 @@ static void test_ruler_matches_float(void **state)
     for (q = 0; q < 3; q++)
         for (shading = 0; shading <= 3; shading++) {
             for (i = 0; i < 5; i++) {
-                sw_render_options o;
+                sc_options o;
                 uint8_t *a, *b;
                 sc_diff d;
-                sw_render_options_init(&o);
-                o.shading = shading & 1;
+                sc_options_init(&o);
+                o.frame.shading = shading & 1;
                 if (shading & 2)
-                    o.max_opacity = 0.95;
-                o.supersample = quality[q][0];
-                o.slice_samples = quality[q][1];
-                o.composite = SW_COMPOSITE_RULER;
+                    o.made_for.max_opacity = 0.95;
+                o.frame.supersample = quality[q][0];
+                o.frame.slice_samples = quality[q][1];
+                o.made_for.composite = o.frame.composite = SW_COMPOSITE_RULER;
                 a = sc_render(vol, tf, &o, views[i][0], views[i][1], n, n);
-                o.composite = SW_COMPOSITE_FLOAT;
+                o.made_for.composite = o.frame.composite = SW_COMPOSITE_FLOAT;
                 b = sc_render(vol, tf, &o, views[i][0], views[i][1], n, n);
                 d = sc_compare(a, b, (size_t)n * n);
                 assert_true(d.max <= 1); /* within 1/255 on 8-bit output */
@@ -60,9 +60,9 @@ static void test_ruler_matches_float(void **state)
                 if (i == 1) {
                     float *fa, *fb, worst = 0.0f;
                     size_t k;
-                    o.composite = SW_COMPOSITE_RULER;
+                    o.made_for.composite = o.frame.composite = SW_COMPOSITE_RULER;
                     fa = sc_render_with_depth(vol, tf, &o, views[i][0], views[i][1], n, n);
-                    o.composite = SW_COMPOSITE_FLOAT;
+                    o.made_for.composite = o.frame.composite = SW_COMPOSITE_FLOAT;
                     fb = sc_render_with_depth(vol, tf, &o, views[i][0], views[i][1], n, n);
                     for (k = 0; k < (size_t)n * n * 4; k++)
                         if (fabsf(fa[k] - fb[k]) > worst)
@@ -87,14 +87,14 @@ static void test_matches_reference_unshaded(void **state)
     const double iso[3] = {1, 1, 1};
     sw_volume *vol = sc_ball(40, 14, 200, iso, 3.0);
     sw_transfer *tf = sc_uniform_tf(0.05);
-    sw_render_options o;
+    sc_options o;
     (void)state;
-    sw_render_options_init(&o);
-    o.shading = 0;
-    o.max_opacity = 0.9999;
+    sc_options_init(&o);
+    o.frame.shading = 0;
+    o.made_for.max_opacity = 0.9999;
     sc_check_reference(vol, tf, &o, 0, 0, SC_TRANSLUCENT);
     sc_check_reference(vol, tf, &o, 30, 20, SC_TRANSLUCENT);
-    o.composite = SW_COMPOSITE_FLOAT;
+    o.made_for.composite = o.frame.composite = SW_COMPOSITE_FLOAT;
     sc_check_reference(vol, tf, &o, 65, -40, SC_TRANSLUCENT);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
@@ -104,13 +104,13 @@ static void test_matches_reference_shaded(void **state)
 {
     sw_volume *vol = sc_blobs(40);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     (void)state;
-    sw_render_options_init(&o);
-    o.max_opacity = 0.9999;
-    o.background[0] = 0.1;
-    o.background[1] = 0.2;
-    o.background[2] = 0.3;
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.9999;
+    o.frame.background[0] = 0.1;
+    o.frame.background[1] = 0.2;
+    o.frame.background[2] = 0.3;
     sc_check_reference(vol, tf, &o, 0, 0, SC_SHADED);
     sc_check_reference(vol, tf, &o, 35, 25, SC_SHADED);
     sc_check_reference(vol, tf, &o, 100, -50, SC_SHADED);
@@ -126,18 +126,18 @@ static void test_sharp_normals_match_reference(void **state)
     const uint32_t w = 96, h = 96;
     sw_volume *vol = sc_blobs(40);
     sw_transfer *tf = sc_blob_tf();
-    sw_render_options o;
+    sc_options o;
     uint8_t *central, *sharp;
     sc_diff d;
     (void)state;
-    sw_render_options_init(&o);
-    o.max_opacity = 0.9999;
-    o.normals = SW_NORMALS_SHARP;
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.9999;
+    o.made_for.normals = SW_NORMALS_SHARP;
     sc_check_reference(vol, tf, &o, 0, 0, SC_SHADED);
     sc_check_reference(vol, tf, &o, 35, 25, SC_SHADED);
     sc_check_reference(vol, tf, &o, 100, -50, SC_SHADED);
     sharp = sc_render(vol, tf, &o, 35, 25, w, h);
-    o.normals = SW_NORMALS_CENTRAL;
+    o.made_for.normals = SW_NORMALS_CENTRAL;
     central = sc_render(vol, tf, &o, 35, 25, w, h);
     d = sc_compare(sharp, central, (size_t)w * h);
     print_message("sharp against central normals: mean %.3f max %d (/255)\n", d.mean, d.max);
@@ -154,11 +154,11 @@ static void test_anisotropic_spacing_matches_reference(void **state)
     const double thick[3] = {1, 1, 2};
     sw_volume *vol = sc_ball(40, 14, 200, thick, 3.0);
     sw_transfer *tf = sc_uniform_tf(0.05);
-    sw_render_options o;
+    sc_options o;
     (void)state;
-    sw_render_options_init(&o);
-    o.shading = 0;
-    o.max_opacity = 0.9999;
+    sc_options_init(&o);
+    o.frame.shading = 0;
+    o.made_for.max_opacity = 0.9999;
     sc_check_reference(vol, tf, &o, 25, 15, SC_TRANSLUCENT);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
@@ -182,12 +182,12 @@ static void test_sphere_same_at_every_azimuth(void **state)
     const double iso[3] = {1, 1, 1};
     sw_volume *vol = sc_ball(48, 19, 200, iso, 1.0);
     sw_transfer *tf = sc_uniform_tf(0.04);
-    sw_render_options o;
+    sc_options o;
     uint8_t *base;
     int az, worst = 0;
     (void)state;
-    sw_render_options_init(&o);
-    o.shading = 0;
+    sc_options_init(&o);
+    o.frame.shading = 0;
     base = sc_render(vol, tf, &o, 0, 0, 128, 128);
     for (az = 5; az <= 90; az += 5) {
         uint8_t *img = sc_render(vol, tf, &o, az, 0, 128, 128);
@@ -217,12 +217,12 @@ static void test_opaque_front_hides_back(void **state)
     const double iso[3] = {1, 1, 1};
     sw_volume *vol = sc_ball(40, 14, 200, iso, 3.0);
     sw_transfer *tf = sc_uniform_tf(0.9);
-    sw_render_options o;
+    sc_options o;
     uint8_t *a;
     size_t i, opaque = 0;
     (void)state;
-    sw_render_options_init(&o);
-    o.shading = 0;
+    sc_options_init(&o);
+    o.frame.shading = 0;
     a = sc_render(vol, tf, &o, 20, 10, 96, 96);
     for (i = 0; i < 96 * 96; i++)
         if (a[4 * i + 3] == 255) {
@@ -264,7 +264,7 @@ static void test_depth_of_a_sphere(void **state)
     const double R = 0.5 * sqrt(3.0) * n, radius = 14.0;
     sw_volume *vol = sc_ball(n, radius, 200, iso, 1.0);
     sw_transfer *tf = sc_uniform_tf(0.9);
-    sw_render_options o;
+    sc_options o;
     sw_renderer *r;
     float *rgba = malloc((size_t)w * h * 4 * sizeof(float));
     float *depth = malloc((size_t)w * h * sizeof(float));
@@ -275,12 +275,13 @@ static void test_depth_of_a_sphere(void **state)
     (void)state;
 
     for (mode = 0; mode < 10; mode++) {
-        sw_render_options_init(&o);
-        o.shading = 0;
-        o.composite = mode & 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
-        o.supersample = kernel[mode / 2][0];
-        o.slice_samples = kernel[mode / 2][1];
-        assert_int_equal(sw_renderer_create(ctx, vol, tf, &o, &r), SW_OK);
+        sc_options_init(&o);
+        o.frame.shading = 0;
+        o.made_for.composite = o.frame.composite =
+            mode & 1 ? SW_COMPOSITE_FLOAT : SW_COMPOSITE_RULER;
+        o.frame.supersample = kernel[mode / 2][0];
+        o.frame.slice_samples = kernel[mode / 2][1];
+        assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_OK);
         for (a = 0; a < 4; a++) {
             sw_view v;
             sw_frame f;
@@ -317,8 +318,8 @@ static void test_depth_of_a_sphere(void **state)
                     }
                 }
             print_message("depth %s s%u m%u az %3.0f: %u pixels, worst error %.3f voxels\n",
-                          mode & 1 ? "float" : "ruler", o.supersample, o.slice_samples, az[a],
-                          checked, worst);
+                          mode & 1 ? "float" : "ruler", o.frame.supersample,
+                          o.frame.slice_samples, az[a], checked, worst);
             assert_true(checked > 400 && background > 2000);
             assert_true(worst <= 0.75);
         }

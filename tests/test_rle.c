@@ -134,7 +134,7 @@ static void test_round_trip_every_axis(void **state)
 {
     sw_volume *vol = make_volume(23, 17, 11);
     sw_transfer *tf;
-    sw_render_options o;
+    sw_renderer_options o;
     classified c;
     unsigned axis;
     (void)state;
@@ -144,7 +144,7 @@ static void test_round_trip_every_axis(void **state)
     assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
     assert_int_equal(sw_transfer_add_color(tf, 0, 1, 0, 0), SW_OK);
     assert_int_equal(sw_transfer_add_color(tf, 255, 0, 0, 1), SW_OK);
-    sw_render_options_init(&o);
+    sw_renderer_options_init(&o);
     o.min_opacity = 0.05;
     assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
     assert_true(c.nontransparent > 0);
@@ -241,7 +241,7 @@ static void test_fast_encoder_equals_reference(void **state)
                          : t < 6 ? make_volume_of(23, 17, 11, SW_UINT16)
                                  : make_volume_of(23, 17, 11, SW_FLOAT32);
         sw_transfer *tf;
-        sw_render_options o;
+        sw_renderer_options o;
         classified c;
         assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
         assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
@@ -254,7 +254,7 @@ static void test_fast_encoder_equals_reference(void **state)
             if (t == 6) /* a colour step too fine for 256 palette rows */
                 assert_int_equal(sw_transfer_add_color(tf, 40, 1, 1, 1), SW_OK);
         }
-        sw_render_options_init(&o);
+        sw_renderer_options_init(&o);
         o.min_opacity = 0.05;
         /* the classification's and encoder's loops for both instruction
            sets (cpu.h), alternately */
@@ -290,7 +290,7 @@ static void test_counts_past_a_byte(void **state)
             sw_volume_desc d;
             sw_volume *vol;
             sw_transfer *tf;
-            sw_render_options o;
+            sw_renderer_options o;
             classified c;
             uint32_t x, y, z;
             size_t i = 0;
@@ -308,7 +308,7 @@ static void test_counts_past_a_byte(void **state)
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, 200, 1.0), SW_OK);
-            sw_render_options_init(&o);
+            sw_renderer_options_init(&o);
             o.min_opacity = 0.05;
             o.isa = isa ? SW_ISA_AUTO : SW_ISA_BASELINE;
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
@@ -353,7 +353,7 @@ static void test_gradient_ramp_table(void **state)
             sw_volume *vol = make_volume_of(77, 13, 9, types[t % 4]);
             const double least = types[t % 4] == SW_INT8 ? -128.0 : 0.0;
             sw_transfer *tf;
-            sw_render_options o;
+            sw_renderer_options o;
             classified c;
             unsigned i;
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
@@ -363,7 +363,7 @@ static void test_gradient_ramp_table(void **state)
             for (i = 0; i < ramps[r].count; i++)
                 assert_int_equal(sw_transfer_add_gradient(tf, ramps[r].x[i], ramps[r].y[i]),
                                  SW_OK);
-            sw_render_options_init(&o);
+            sw_renderer_options_init(&o);
             o.min_opacity = 0.02;
             if (t >= 4)
                 o.composite = SW_COMPOSITE_PREINTEGRATED;
@@ -421,7 +421,7 @@ static void test_clear_runs_skipped_exactly(void **state)
             sw_volume_desc d;
             sw_volume *vol;
             sw_transfer *tf;
-            sw_render_options o;
+            sw_renderer_options o;
             classified c;
             size_t i;
             srand(77 + 7 * t + k);
@@ -440,7 +440,7 @@ static void test_clear_runs_skipped_exactly(void **state)
             assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, K + cases[t].least - 0.5, 0.0), SW_OK);
             assert_int_equal(sw_transfer_add_opacity(tf, K + cases[t].least - 0.5, 0.5), SW_OK);
-            sw_render_options_init(&o);
+            sw_renderer_options_init(&o);
             assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
             assert_int_equal(c.pass.clear_below, K < N / 2 ? K : N / 2);
             assert_encodings_match_reference(&c, 1);
@@ -458,7 +458,7 @@ static void test_min_opacity_is_the_threshold(void **state)
     sw_volume_desc d;
     sw_volume *vol;
     sw_transfer *tf;
-    sw_render_options o;
+    sw_renderer_options o;
     classified c;
     rle_volume r;
     (void)state;
@@ -470,7 +470,7 @@ static void test_min_opacity_is_the_threshold(void **state)
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 0, 0.0), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 40, 0.4), SW_OK);
-    sw_render_options_init(&o);
+    sw_renderer_options_init(&o);
     o.min_opacity = 0.2; /* value 20 has opacity exactly 0.2 */
     assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
     assert_int_equal(c.nontransparent, 2);
@@ -527,12 +527,12 @@ static void test_step_codes(void **state)
     for (t = 0; t < 3; t++) {
         sw_volume *vol = make_volume(9, 9, 9);
         sw_transfer *tf;
-        sw_render_options o;
+        sw_renderer_options o;
         classified c;
         assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
         assert_int_equal(sw_transfer_add_opacity(tf, 0, lows[t]), SW_OK);
         assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
-        sw_render_options_init(&o);
+        sw_renderer_options_init(&o);
         o.min_opacity = 0.0;
         assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
         check_codes(&c);
@@ -551,14 +551,14 @@ static void test_interpolated_depths_give_exact_codes(void **state)
 {
     sw_volume *vol = make_volume(9, 9, 9);
     sw_transfer *tf;
-    sw_render_options o;
+    sw_renderer_options o;
     classified c;
     uint32_t i, differ = 0, n = 200000;
     (void)state;
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 0, 0.001), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 255, 1.0), SW_OK);
-    sw_render_options_init(&o);
+    sw_renderer_options_init(&o);
     o.min_opacity = 0.0;
     assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
     for (i = 0; i < n; i++) {

@@ -96,13 +96,19 @@ typedef struct side_sw {
 
 /* Exits 70 with the context's message unless st is SW_OK. */
 void side_check(sw_context *ctx, sw_status st, const char *what);
+/* A shearwarp row's options: its renderer's and its frames'. */
+typedef struct side_options {
+    sw_renderer_options made_for;
+    sw_render_options frame;
+} side_options;
+
 /* The look as shearwarp options, doing VolPack's work. */
-void side_sw_options(const bench_look *l, unsigned threads, sw_composite mode,
-                     sw_render_options *o);
+void side_sw_options(const bench_look *l, unsigned threads, sw_composite mode, side_options *o);
 /* Volume and transfer function; the renderer is made by side_sw_prep. */
 void side_sw_init(side_sw *s, const volume *v, const bench_look *l);
-/* Makes the renderer; returns ms. */
-double side_sw_prep(side_sw *s, const sw_render_options *o);
+/* Makes the renderer and sets its frames' options; returns the making's
+   ms. */
+double side_sw_prep(side_sw *s, const side_options *o);
 void side_sw_free(side_sw *s);
 /* One frame into RGBA; returns ms. */
 double side_sw_frame(side_sw *s, double az, double el, uint32_t w, uint32_t h, uint8_t *rgba);

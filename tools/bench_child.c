@@ -74,7 +74,7 @@ child_report child_measure(int kind, unsigned threads, const volume *v, const be
             bench_vp_destroy(vp); /* the peak is kept */
         } else {
             side_sw s;
-            sw_render_options o;
+            side_options o;
             side_sw_options(l, threads, SW_COMPOSITE_RULER, &o);
             side_sw_init(&s, v, l);
             side_sw_prep(&s, &o);

@@ -29,7 +29,7 @@ static paper_row paper_size(const config *c, const mri *m, const bench_look *l, 
     unsigned n = paper_sizes[s], i;
     volume v;
     side_sw r, f;
-    sw_render_options orl, ofl;
+    side_options orl, ofl;
     double tr[MAX_VIEWS], tf[MAX_VIEWS], maxdiff = 0.0;
     size_t px = (size_t)n * n, over = 0, j;
     uint8_t *ir = xmalloc(px * 4), *iflt = xmalloc(px * 4);

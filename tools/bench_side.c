@@ -20,29 +20,29 @@ void side_check(sw_context *ctx, sw_status st, const char *what)
     }
 }
 
-void side_sw_options(const bench_look *l, unsigned threads, sw_composite mode,
-                     sw_render_options *o)
+void side_sw_options(const bench_look *l, unsigned threads, sw_composite mode, side_options *o)
 {
-    sw_render_options_init(o);
-    o->min_opacity = l->min_opacity;
-    o->max_opacity = l->max_opacity;
-    o->composite = mode;
-    o->shading = 1;
-    o->nlights = 1;
-    memcpy(o->lights[0], l->light, sizeof(l->light));
-    o->ambient = l->ambient;
-    o->diffuse = l->diffuse;
-    o->specular = l->specular;
-    o->shininess = l->shininess;
-    o->background[0] = o->background[1] = o->background[2] = 0.0;
-    o->threads = threads;
+    sw_renderer_options_init(&o->made_for);
+    sw_render_options_init(&o->frame);
+    o->made_for.min_opacity = l->min_opacity;
+    o->made_for.max_opacity = l->max_opacity;
+    o->made_for.composite = o->frame.composite = mode;
+    o->made_for.threads = o->frame.threads = threads;
+    o->frame.shading = 1;
+    o->frame.nlights = 1;
+    memcpy(o->frame.lights[0], l->light, sizeof(l->light));
+    o->frame.ambient = l->ambient;
+    o->frame.diffuse = l->diffuse;
+    o->frame.specular = l->specular;
+    o->frame.shininess = l->shininess;
+    o->frame.background[0] = o->frame.background[1] = o->frame.background[2] = 0.0;
     /* VolPack's work: one sample a slice (the default adds one between
        slices at oblique views; make quality times that) and its warp
        (versus_run times the default's cubic too); the paper's experiment
        compares compositing paths, after which the warp is the same for
        both */
-    o->slice_samples = 1;
-    o->warp_filter = SW_WARP_BILINEAR;
+    o->frame.slice_samples = 1;
+    o->frame.warp_filter = SW_WARP_BILINEAR;
 }
 
 void side_sw_init(side_sw *s, const volume *v, const bench_look *l)
@@ -65,11 +65,14 @@ void side_sw_init(side_sw *s, const volume *v, const bench_look *l)
                    "gradient point");
 }
 
-double side_sw_prep(side_sw *s, const sw_render_options *o)
+double side_sw_prep(side_sw *s, const side_options *o)
 {
-    double t0 = now_ms();
-    side_check(s->ctx, sw_renderer_create(s->ctx, s->vol, s->tf, o, &s->r), "renderer");
-    return now_ms() - t0;
+    double t0 = now_ms(), ms;
+    side_check(s->ctx, sw_renderer_create(s->ctx, s->vol, s->tf, &o->made_for, &s->r),
+               "renderer");
+    ms = now_ms() - t0;
+    side_check(s->ctx, sw_renderer_set_options(s->r, &o->frame), "options");
+    return ms;
 }
 
 void side_sw_free(side_sw *s)

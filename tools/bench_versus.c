@@ -36,7 +36,7 @@ typedef struct versus {
     uint32_t w, h;
     bench_vp *vp;
     side_sw sw;
-    sw_render_options o[NSIDES];
+    side_options o[NSIDES];
     uint8_t *rgb, *img[NSIDES];
 } versus;
 
@@ -72,7 +72,7 @@ static void prepare(versus *s, versus_result *res)
     side_sw_options(s->l, 1, SW_COMPOSITE_RULER, &s->o[1]);
     side_sw_options(s->l, 2, SW_COMPOSITE_RULER, &s->o[2]);
     s->o[SIDE_CUBIC] = s->o[1];
-    s->o[SIDE_CUBIC].warp_filter = SW_WARP_CUBIC;
+    s->o[SIDE_CUBIC].frame.warp_filter = SW_WARP_CUBIC;
     side_sw_init(&s->sw, v, s->l);
     if (bench_vp_create(v->data, v->dims, s->l, s->w, s->h, &s->vp, &nm, &cm, err,
                         sizeof(err)) != 0)
@@ -119,7 +119,7 @@ static double frame(versus *s, unsigned who, double az)
 {
     if (who == 0)
         return side_vp_frame(s->vp, az, s->c->elevation, s->w, s->h, s->rgb, s->img[0]);
-    side_check(s->sw.ctx, sw_renderer_set_options(s->sw.r, &s->o[who]), "options");
+    side_check(s->sw.ctx, sw_renderer_set_options(s->sw.r, &s->o[who].frame), "options");
     return side_sw_frame(&s->sw, az, s->c->elevation, s->w, s->h, s->img[who]);
 }
 

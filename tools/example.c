@@ -18,7 +18,8 @@ int main(int argc, char **argv)
     sw_volume *vol = NULL;
     sw_transfer *tf = NULL;
     sw_renderer *r = NULL;
-    sw_render_options opts;
+    sw_renderer_options made_for; /* fixed for the renderer's life */
+    sw_render_options frame;      /* may change between frames     */
     sw_view view;
     uint8_t *rgba = malloc(SIZE * SIZE * 4);
     sw_status st;
@@ -27,13 +28,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "example: cannot start\n");
         return 70;
     }
-    sw_render_options_init(&opts);
+    sw_renderer_options_init(&made_for);
+    sw_render_options_init(&frame);
+    frame.warp_filter = SW_WARP_CUBIC;
     sw_view_init(&view);
     view.azimuth = 30;
     view.elevation = 20;
     if ((st = sw_volume_create_demo(ctx, 128, &vol)) == SW_OK &&
         (st = sw_transfer_create(ctx, &tf)) == SW_OK && (st = sw_transfer_demo(tf)) == SW_OK &&
-        (st = sw_renderer_create(ctx, vol, tf, &opts, &r)) == SW_OK &&
+        (st = sw_renderer_create(ctx, vol, tf, &made_for, &r)) == SW_OK &&
+        (st = sw_renderer_set_options(r, &frame)) == SW_OK &&
         (st = sw_render(r, &view, SIZE, SIZE, rgba, SIZE * 4)) == SW_OK)
         st = sw_write_png(ctx, out, rgba, SIZE, SIZE, SIZE * 4, 0);
     if (st != SW_OK)

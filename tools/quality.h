@@ -22,12 +22,19 @@
 
 /* ---- quality_renderers.c: the columns --------------------------------------- */
 
-/* One row of every table. apply() turns the defaults (sw_render_options_init
-   plus the scene's look) into the mode; "default" leaves them alone. */
+/* A renderer's options and its frames', as a mode sets them. */
+typedef struct mode_options {
+    sw_renderer_options made_for;
+    sw_render_options frame;
+} mode_options;
+
+/* One row of every table. apply() turns the defaults (the _init
+   functions' plus the scene's look) into the mode; "default" leaves them
+   alone. */
 typedef struct mode {
     const char *name;
     const char *about;
-    void (*apply)(sw_render_options *o);
+    void (*apply)(mode_options *o);
 } mode;
 
 #define NMODES 16
@@ -75,8 +82,8 @@ uint8_t *analytic_volume(const analytic *an, const uint32_t dims[3]);
 /* The signal sampled at n^3 points, times 255; sets dims to n. */
 uint8_t *ml_volume(uint32_t n, uint32_t dims[3]);
 /* Its exact picture, premultiplied RGBA, 4 doubles a pixel. */
-void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n, double az,
-              double el, uint32_t w, uint32_t h, double step, double *rgba);
+void ml_exact(const sw_transfer *tf, const mode_options *o, uint32_t n, double az, double el,
+              uint32_t w, uint32_t h, double step, double *rgba);
 
 /* ---- quality_metric.c: measures of luminance images -------------------------- */
 
@@ -162,7 +169,7 @@ typedef struct scene {
 void scene_open_all(const config *c, scene *ball, scene *slab, scene *brain, scene *ml);
 void scene_close(scene *s);
 /* The scene's look as shearwarp options, then the mode m (none if NULL). */
-void scene_options(const scene *s, const mode *m, sw_render_options *o);
+void scene_options(const scene *s, const mode *m, mode_options *o);
 /* Render with renderer k (a mode or VolPack) into 8-bit RGBA; returns ms. */
 double scene_render(scene *s, size_t k, double az, double el, uint8_t *rgba);
 

@@ -59,21 +59,22 @@ static double ml_rho(const double q[3], double g[3])
  * sample's opacity, the exact exponential of each step, no early
  * termination). Writes premultiplied RGBA, 4 doubles a pixel.
  */
-void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n, double az,
-              double el, uint32_t w, uint32_t h, double step, double *rgba)
+void ml_exact(const sw_transfer *tf, const mode_options *o, uint32_t n, double az, double el,
+              uint32_t w, uint32_t h, double step, double *rgba)
 {
     const uint32_t dims[3] = {n, n, n};
     const double half = (n - 1) * 0.5; /* voxels from the centre to a face */
-    const double cap = reference_voxel_opacity_cap(o);
+    const double cap = reference_voxel_opacity_cap(&o->made_for);
     double R[3][3], light[3], hv[3], len;
     uint32_t px, py;
     int a;
 
     view_rotation(az, el, R);
-    len = sqrt(o->lights[0][0] * o->lights[0][0] + o->lights[0][1] * o->lights[0][1] +
-               o->lights[0][2] * o->lights[0][2]);
+    len = sqrt(o->frame.lights[0][0] * o->frame.lights[0][0] +
+               o->frame.lights[0][1] * o->frame.lights[0][1] +
+               o->frame.lights[0][2] * o->frame.lights[0][2]);
     for (a = 0; a < 3; a++)
-        light[a] = o->lights[0][a] / len;
+        light[a] = o->frame.lights[0][a] / len;
     hv[0] = light[0];
     hv[1] = light[1];
     hv[2] = light[2] + 1.0;
@@ -120,7 +121,7 @@ void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n, dou
                 alpha =
                     rgba_tf[3] * sw_transfer_gradient_factor(
                                      tf, sqrt(gi[0] * gi[0] + gi[1] * gi[1] + gi[2] * gi[2]));
-                if (!(alpha > o->min_opacity))
+                if (!(alpha > o->made_for.min_opacity))
                     continue;
                 alpha = fmin(alpha, cap);
                 sigma = -log(1.0 - alpha);
@@ -131,22 +132,23 @@ void ml_exact(const sw_transfer *tf, const sw_render_options *o, uint32_t n, dou
                 for (a = 0; a < 3; a++)
                     ne[a] = R[a][0] * nw[0] + R[a][1] * nw[1] + R[a][2] * nw[2];
                 len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
-                if (o->shading && len > 1e-9) {
+                if (o->frame.shading && len > 1e-9) {
                     double nd, nh;
                     for (a = 0; a < 3; a++)
                         ne[a] /= ne[2] < 0 ? -len : len;
                     nd = ne[0] * light[0] + ne[1] * light[1] + ne[2] * light[2];
                     nh = ne[0] * hv[0] + ne[1] * hv[1] + ne[2] * hv[2];
-                    shade = o->ambient;
+                    shade = o->frame.ambient;
                     nl = 0.0;
                     if (nd > 0) {
-                        shade += o->diffuse * nd;
+                        shade += o->frame.diffuse * nd;
                         if (nh > 0)
-                            nl = o->specular * pow(nh, o->shininess);
+                            nl = o->frame.specular * pow(nh, o->frame.shininess);
                     }
                     shade = rgba_tf[0] * shade + nl; /* white: one channel does */
                 } else {
-                    shade = rgba_tf[0] * (o->shading ? o->ambient + o->diffuse : 1.0);
+                    shade = rgba_tf[0] *
+                            (o->frame.shading ? o->frame.ambient + o->frame.diffuse : 1.0);
                 }
                 tau = exp(-sigma * step);
                 col += T * (1.0 - tau) * shade;

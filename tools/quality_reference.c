@@ -22,7 +22,7 @@ static void ref_run(ref_job *j)
 {
     size_t n = (size_t)j->s->w * j->s->h;
     double *ref = xmalloc(4 * n * sizeof(double));
-    sw_render_options o;
+    mode_options o;
     sw_view v;
     scene_options(j->s, NULL, &o);
     sw_view_init(&v);
@@ -30,9 +30,10 @@ static void ref_run(ref_job *j)
     v.elevation = j->el;
     if (j->exact)
         ml_exact(j->s->tf, &o, j->s->dims[0], j->az, j->el, j->s->w, j->s->h, j->step, ref);
-    else if (reference_render(j->s->vol, j->s->tf, &o, &v, j->s->w, j->s->h, j->step, ref) != 0)
+    else if (reference_render(j->s->vol, j->s->tf, &o.made_for, &o.frame, &v, j->s->w, j->s->h,
+                              j->step, ref) != 0)
         die("reference: out of memory");
-    reference_to_rgba8(ref, (uint32_t)n, o.background, j->rgba);
+    reference_to_rgba8(ref, (uint32_t)n, o.frame.background, j->rgba);
     metric_luminance(j->rgba, n, j->lum);
     free(ref);
 }

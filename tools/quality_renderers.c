@@ -5,85 +5,84 @@
  */
 #include "quality.h"
 
-static void mode_default(sw_render_options *o)
+static void mode_default(mode_options *o)
 {
     (void)o;
 }
 /* --quality fast; the other "fast, ..." modes start from it */
-static void mode_fast(sw_render_options *o)
+static void mode_fast(mode_options *o)
 {
-    o->slice_samples = 1;
+    o->frame.slice_samples = 1;
 }
-static void mode_ruler(sw_render_options *o)
+static void mode_ruler(mode_options *o)
 {
     mode_fast(o);
-    o->composite = SW_COMPOSITE_RULER;
+    o->made_for.composite = o->frame.composite = SW_COMPOSITE_RULER;
 }
 
-static void mode_float(sw_render_options *o)
+static void mode_float(mode_options *o)
 {
     mode_fast(o);
-    o->composite = SW_COMPOSITE_FLOAT;
+    o->made_for.composite = o->frame.composite = SW_COMPOSITE_FLOAT;
 }
 
-static void mode_color_ruler(sw_render_options *o)
+static void mode_color_ruler(mode_options *o)
 {
-    o->composite = SW_COMPOSITE_COLOR_RULER;
+    o->made_for.composite = o->frame.composite = SW_COMPOSITE_COLOR_RULER;
 }
 
-static void mode_preint(sw_render_options *o)
+static void mode_preint(mode_options *o)
 {
-    o->composite = SW_COMPOSITE_PREINTEGRATED;
+    o->made_for.composite = o->frame.composite = SW_COMPOSITE_PREINTEGRATED;
 }
-static void mode_bilinear(sw_render_options *o)
+static void mode_bilinear(mode_options *o)
 {
     mode_fast(o);
-    o->warp_filter = SW_WARP_BILINEAR;
+    o->frame.warp_filter = SW_WARP_BILINEAR;
 }
-static void mode_catmull_rom(sw_render_options *o)
+static void mode_catmull_rom(mode_options *o)
 {
-    o->warp_filter = SW_WARP_CATMULL_ROM;
+    o->frame.warp_filter = SW_WARP_CATMULL_ROM;
 }
-static void mode_slices2(sw_render_options *o)
+static void mode_slices2(mode_options *o)
 {
-    o->slice_samples = 2;
+    o->frame.slice_samples = 2;
 }
-static void mode_slices4(sw_render_options *o)
+static void mode_slices4(mode_options *o)
 {
-    o->slice_samples = 4;
+    o->frame.slice_samples = 4;
 }
-static void mode_super2(sw_render_options *o)
+static void mode_super2(mode_options *o)
 {
-    o->supersample = 2;
+    o->frame.supersample = 2;
 }
-static void mode_super2_fast(sw_render_options *o)
+static void mode_super2_fast(mode_options *o)
 {
     mode_fast(o);
-    o->supersample = 2;
+    o->frame.supersample = 2;
 }
 
-static void mode_super3(sw_render_options *o)
+static void mode_super3(mode_options *o)
 {
     mode_fast(o);
-    o->supersample = 3;
+    o->frame.supersample = 3;
 }
-static void mode_sharp(sw_render_options *o)
+static void mode_sharp(mode_options *o)
 {
-    o->normals = SW_NORMALS_SHARP;
+    o->made_for.normals = SW_NORMALS_SHARP;
 }
-static void mode_blend(sw_render_options *o)
+static void mode_blend(mode_options *o)
 {
-    o->axis_blend = 2.0;
+    o->frame.axis_blend = 2.0;
 }
-static void mode_best(sw_render_options *o)
+static void mode_best(mode_options *o)
 {
-    o->supersample = 2;
-    o->slice_samples = 2;
+    o->frame.supersample = 2;
+    o->frame.slice_samples = 2;
 }
 
 const mode renderer_modes[] = {
-    {"default", "sw_render_options_init (samples between slices at oblique views)",
-     mode_default},
+    {"default", "the _init defaults (samples between slices at oblique views)", mode_default},
     {"fast", "one sample a slice (--quality fast)", mode_fast},
     {"ruler", "fast, transparency ruler, classified at the voxels", mode_ruler},
     {"float", "fast, float over operator, classified at the voxels", mode_float},

@@ -60,21 +60,22 @@ static void sw_check(sw_context *ctx, sw_status st, const char *what)
 
 /* The scene's look as shearwarp options, then the mode. One thread: the
    images do not depend on it and the times compare like with like. */
-void scene_options(const scene *s, const mode *m, sw_render_options *o)
+void scene_options(const scene *s, const mode *m, mode_options *o)
 {
     const bench_look *l = &s->look;
-    sw_render_options_init(o);
-    o->min_opacity = l->min_opacity;
-    o->max_opacity = l->max_opacity;
-    o->shading = s->shaded;
-    o->nlights = 1;
-    memcpy(o->lights[0], l->light, sizeof(l->light));
-    o->ambient = l->ambient;
-    o->diffuse = l->diffuse;
-    o->specular = l->specular;
-    o->shininess = l->shininess;
-    o->background[0] = o->background[1] = o->background[2] = 0.0;
-    o->threads = 1;
+    sw_renderer_options_init(&o->made_for);
+    sw_render_options_init(&o->frame);
+    o->made_for.min_opacity = l->min_opacity;
+    o->made_for.max_opacity = l->max_opacity;
+    o->frame.shading = s->shaded;
+    o->frame.nlights = 1;
+    memcpy(o->frame.lights[0], l->light, sizeof(l->light));
+    o->frame.ambient = l->ambient;
+    o->frame.diffuse = l->diffuse;
+    o->frame.specular = l->specular;
+    o->frame.shininess = l->shininess;
+    o->frame.background[0] = o->frame.background[1] = o->frame.background[2] = 0.0;
+    o->made_for.threads = o->frame.threads = 1;
     if (m != NULL)
         m->apply(o);
 }
@@ -102,10 +103,11 @@ static void scene_open(scene *s)
                  sw_transfer_add_gradient(s->tf, s->look.gradient.x[i], s->look.gradient.y[i]),
                  "gradient");
     for (k = 0; k < NMODES; k++) {
-        sw_render_options o;
+        mode_options o;
         scene_options(s, &renderer_modes[k], &o);
-        sw_check(s->ctx, sw_renderer_create(s->ctx, s->vol, s->tf, &o, &s->r[k]),
+        sw_check(s->ctx, sw_renderer_create(s->ctx, s->vol, s->tf, &o.made_for, &s->r[k]),
                  renderer_modes[k].name);
+        sw_check(s->ctx, sw_renderer_set_options(s->r[k], &o.frame), renderer_modes[k].name);
     }
     if (bench_vp_create(s->data, s->dims, &s->look, s->w, s->h, &s->vp, &nm, &cm, err,
                         sizeof(err)) != 0)

@@ -105,7 +105,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r)
         sw_labels *labels = NULL;
         st = sw_labels_load(ctx, o->labels_path, &labels);
         if (st == SW_OK)
-            st = sw_renderer_create_labels(ctx, vol, labels, &o->render, r);
+            st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
         sw_labels_destroy(labels);
     } else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
@@ -124,7 +124,9 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r)
         }
     }
     if (st == SW_OK && *r == NULL)
-        st = sw_renderer_create(ctx, vol, tf, &o->render, r);
+        st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
+    if (st == SW_OK)
+        st = sw_renderer_set_options(*r, &o->render);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
     sw_transfer_destroy(tf);

@@ -132,10 +132,11 @@ static void set_defaults(options *o)
 {
     memset(o, 0, sizeof(*o));
     sw_volume_desc_init(&o->desc);
+    sw_renderer_options_init(&o->renderer);
     sw_render_options_init(&o->render);
     /* an encoding only along the axes the frames look along: one for a
        single view (a turntable makes the others as it turns) */
-    o->render.encode_on_demand = 1;
+    o->renderer.encode_on_demand = 1;
     sw_view_init(&o->view);
     o->width = o->height = 512;
     o->frames = 1;

@@ -33,7 +33,8 @@ typedef struct options {
     int allow_any_data_path;
     double window, level; /* --window, --level                   */
     int window_given, level_given;
-    sw_render_options render;
+    sw_renderer_options renderer; /* what the classification keeps   */
+    sw_render_options render;     /* how the frames are drawn        */
     int lights_given;
     sw_view view;
     int angle_given, zoom_given;

@@ -213,7 +213,7 @@ static int set_min_opacity(options *o, const option_spec *spec, const char *as, 
         return usage_error("--min-opacity '%s': expected a number in "
                            "[0,1)",
                            v);
-    o->render.min_opacity = d;
+    o->renderer.min_opacity = d;
     return -1;
 }
 
@@ -226,7 +226,7 @@ static int set_max_opacity(options *o, const option_spec *spec, const char *as, 
         return usage_error("--max-opacity '%s': expected a number in "
                            "(0,1]",
                            v);
-    o->render.max_opacity = d;
+    o->renderer.max_opacity = d;
     return -1;
 }
 
@@ -244,7 +244,7 @@ static int set_composite(options *o, const option_spec *spec, const char *as, co
         return usage_error("--composite '%s': expected ruler, float, "
                            "color-ruler, preintegrated or auto",
                            v);
-    o->render.composite = modes[k];
+    o->renderer.composite = o->render.composite = modes[k];
     return -1;
 }
 
@@ -322,7 +322,7 @@ static int set_normals(options *o, const option_spec *spec, const char *as, cons
     (void)as;
     if (k < 0)
         return usage_error("--normals '%s': expected central or sharp", v);
-    o->render.normals = estimators[k];
+    o->renderer.normals = estimators[k];
     return -1;
 }
 
@@ -461,7 +461,7 @@ static int set_threads(options *o, const option_spec *spec, const char *as, cons
         return usage_error("--threads '%s': expected a whole number "
                            "0..%d",
                            v, MAX_THREADS);
-    o->render.threads = (unsigned)u;
+    o->renderer.threads = o->render.threads = (unsigned)u;
     return -1;
 }
 
@@ -474,7 +474,7 @@ static int set_isa(options *o, const option_spec *spec, const char *as, const ch
     (void)as;
     if (k < 0)
         return usage_error("--isa '%s': expected auto, baseline or avx2", v);
-    o->render.isa = sets[k];
+    o->renderer.isa = o->render.isa = sets[k];
     return -1;
 }
 
