@@ -121,11 +121,11 @@ static sw_transfer *phantom_colours(void)
 
 static uint8_t *render(const sw_volume *v, const sw_transfer *tf, const sw_view *view)
 {
-    sw_render_options o;
+    sw_renderer_options o;
     sw_renderer *r;
     uint8_t *img = malloc(SIZE * SIZE * 4);
     assert_non_null(img);
-    sw_render_options_init(&o);
+    sw_renderer_options_init(&o);
     o.threads = 1;
     assert_int_equal(sw_renderer_create(ctx, v, tf, &o, &r), SW_OK);
     assert_int_equal(sw_render(r, view, SIZE, SIZE, img, SIZE * 4), SW_OK);
