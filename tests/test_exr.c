@@ -44,7 +44,7 @@ typedef struct exr_image {
     int width, height, nchannels;
     char names[8][8];
     float *rgba, *z; /* z NULL without a Z channel */
-    char software[128], command[256];
+    char software[128], command[256], view[256];
 } exr_image;
 
 static void read_exr(const char *path, exr_image *img)
@@ -80,6 +80,8 @@ static void read_exr(const char *path, exr_image *img)
         snprintf(img->software, sizeof(img->software), "%s", s);
     if (exr_attr_get_string(f, 0, "commandLine", &len, &s) == EXR_ERR_SUCCESS)
         snprintf(img->command, sizeof(img->command), "%s", s);
+    if (exr_attr_get_string(f, 0, "view", &len, &s) == EXR_ERR_SUCCESS)
+        snprintf(img->view, sizeof(img->view), "%s", s);
 
     img->rgba = malloc((size_t)img->width * img->height * 4 * sizeof(float));
     img->z = malloc((size_t)img->width * img->height * sizeof(float));
@@ -148,7 +150,8 @@ static void test_roundtrip(void **state)
     const size_t stride = 4 * w + 8, zstride = w + 3;
     float *rgba = malloc(stride * h * sizeof(float));
     float *depth = malloc(zstride * h * sizeof(float));
-    sw_image_meta meta = {"shearwarp test", "shearwarp --demo -o 'a b.exr'"};
+    sw_image_meta meta = {"shearwarp test", "shearwarp --demo -o 'a b.exr'",
+                          "superior, azimuth 30"};
     sw_frame frame;
     sw_context *ctx;
     exr_image img;
@@ -193,6 +196,7 @@ static void test_roundtrip(void **state)
     assert_string_equal(img.names[4], "Z");
     assert_string_equal(img.software, meta.software);
     assert_string_equal(img.command, meta.command_line);
+    assert_string_equal(img.view, meta.view);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             for (k = 0; k < 4; k++)

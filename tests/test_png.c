@@ -203,7 +203,7 @@ typedef struct raw_png {
     uint32_t w, h;
     int depth, color_type, srgb, has_gamma;
     png_fixed_point gamma;
-    char software[64], command[256];
+    char software[64], command[256], view[256];
     uint8_t *px; /* rows packed, png_get_rowbytes apart */
     size_t rowbytes;
 } raw_png;
@@ -240,6 +240,8 @@ static void read_raw(const char *path, raw_png *r)
             snprintf(r->software, sizeof(r->software), "%s", text[i].text);
         if (strcmp(text[i].key, "Command line") == 0)
             snprintf(r->command, sizeof(r->command), "%s", text[i].text);
+        if (strcmp(text[i].key, "View") == 0)
+            snprintf(r->view, sizeof(r->view), "%s", text[i].text);
     }
     r->rowbytes = png_get_rowbytes(png, info);
     r->px = malloc(r->rowbytes * r->h);
@@ -291,7 +293,7 @@ static void test_frame_16bit_linear(void **state)
     const size_t stride = 4 * w + 4;
     float *rgba = float_frame(w, h, stride);
     sw_frame frame = {w, h, rgba, stride, NULL, 0, 0.5};
-    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp --demo --bit-depth 16"};
+    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp --demo --bit-depth 16", "anterior"};
     sw_png_options o;
     sw_context *ctx;
     raw_png r;
@@ -317,6 +319,7 @@ static void test_frame_16bit_linear(void **state)
     assert_int_equal(r.gamma, PNG_GAMMA_LINEAR);
     assert_string_equal(r.software, meta.software);
     assert_string_equal(r.command, meta.command_line);
+    assert_string_equal(r.view, meta.view);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             const float *q = rgba + y * stride + 4 * x;
@@ -356,7 +359,7 @@ static void test_frame_8bit_srgb(void **state)
     const size_t stride = 4 * w;
     float *rgba = float_frame(w, h, stride);
     sw_frame frame = {w, h, rgba, stride, NULL, 0, 0.5};
-    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp -o 'caf\xc3\xa9.png'"};
+    sw_image_meta meta = {"shearwarp 0.1.0", "shearwarp -o 'caf\xc3\xa9.png'", NULL};
     sw_png_options o;
     sw_context *ctx;
     raw_png r;
@@ -431,7 +434,7 @@ static void test_frame_stream(void **state)
     const uint32_t w = 12, h = 9;
     float *rgba = float_frame(w, h, 4 * w);
     sw_frame frame = {w, h, rgba, 4 * w, NULL, 0, 0.5};
-    sw_image_meta meta = {"x", NULL};
+    sw_image_meta meta = {"x", NULL, NULL};
     membuf m = {NULL, 0, 0, -1};
     sw_png_options o;
     sw_context *ctx;
