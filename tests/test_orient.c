@@ -16,10 +16,12 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "testctx.h"
+#include "testutil.h"
 
 #define NX 40
 #define NY 44
@@ -282,6 +284,105 @@ static void test_look_at_matches_the_named_view(void **state)
     sw_transfer_destroy(tf);
 }
 
+/* A real file nobody here wrote against a rewrite of it in another
+   storage order: Colin27's ch2 (mricron-data, RAS, an sform) and the same
+   grid flipped left for right into LAS, written as a NIfTI-1 file whose
+   sform says so. Both open through the NIfTI reader and render the same
+   default picture, to the byte. */
+static void put_le(uint8_t *h, size_t at, const void *v, size_t n)
+{
+    memcpy(h + at, v, n); /* the suites run on little-endian machines (x86-64) */
+}
+
+static void test_ch2_and_its_las_rewrite(void **state)
+{
+    const char *ch2 = "/usr/share/mricron/templates/ch2.nii.gz";
+    const char *dir = tu_tmpdir();
+    char las[4096];
+    sw_volume *a = NULL, *b = NULL;
+    sw_volume_desc d;
+    sw_file_info info;
+    sw_transfer *tf;
+    sw_view view;
+    uint8_t h[352], *data, *pa, *pb;
+    uint32_t x, y, z;
+    size_t n, i = 0;
+    FILE *f;
+    (void)state;
+    if (!tu_exists(ch2)) {
+        tu_rmtree(dir);
+        skip();
+    }
+    assert_int_equal(sw_volume_open(ctx, ch2, NULL, &a, &info), SW_OK);
+    assert_true(info.oriented);
+    sw_volume_get_desc(a, &d);
+    assert_int_equal(d.type, SW_UINT8);
+    /* the LAS file: x counted from the patient's right */
+    memset(h, 0, sizeof(h));
+    {
+        const int32_t size = 348;
+        const int16_t dim[8] = {
+            3, (int16_t)d.dims[0], (int16_t)d.dims[1], (int16_t)d.dims[2], 1, 1, 1, 1};
+        const int16_t type = 2, bits = 8, scode = 2;
+        const float pixdim[8] = {
+            1, (float)d.spacing[0], (float)d.spacing[1], (float)d.spacing[2], 1, 1, 1, 1};
+        const float offset = 352;
+        float srow[3][4];
+        unsigned r, c;
+        for (r = 0; r < 3; r++)
+            for (c = 0; c < 4; c++)
+                srow[r][c] = (float)d.world_from_index[r][c];
+        for (r = 0; r < 3; r++) {
+            srow[r][3] += srow[r][0] * (float)(d.dims[0] - 1);
+            srow[r][0] = -srow[r][0];
+        }
+        put_le(h, 0, &size, 4);
+        put_le(h, 40, dim, sizeof(dim));
+        put_le(h, 70, &type, 2);
+        put_le(h, 72, &bits, 2);
+        put_le(h, 76, pixdim, sizeof(pixdim));
+        put_le(h, 108, &offset, 4);
+        put_le(h, 254, &scode, 2);
+        put_le(h, 280, srow, sizeof(srow));
+        memcpy(h + 344, "n+1\0", 4);
+    }
+    n = (size_t)d.dims[0] * d.dims[1] * d.dims[2];
+    data = malloc(n);
+    assert_non_null(data);
+    for (z = 0; z < d.dims[2]; z++)
+        for (y = 0; y < d.dims[1]; y++)
+            for (x = 0; x < d.dims[0]; x++)
+                data[i++] = (uint8_t)sw_volume_sample(a, d.dims[0] - 1 - x, y, z);
+    snprintf(las, sizeof(las), "%s", tu_path(dir, "ch2_las.nii"));
+    f = fopen(las, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(h, 1, sizeof(h), f), sizeof(h));
+    assert_int_equal(fwrite(data, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    free(data);
+
+    assert_int_equal(sw_volume_open(ctx, las, NULL, &b, &info), SW_OK);
+    {
+        char code[4];
+        assert_int_equal(sw_orientation_code(info.world_from_index, code), 0);
+        assert_string_equal(code, "LAS");
+    }
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_ramp(tf, 40, 100, 0.5), SW_OK);
+    sw_view_init(&view);
+    view.azimuth = 35;
+    view.elevation = 10;
+    pa = render(a, tf, &view);
+    pb = render(b, tf, &view);
+    assert_memory_equal(pa, pb, SIZE * SIZE * 4);
+    free(pa);
+    free(pb);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(a);
+    sw_volume_destroy(b);
+    tu_rmtree(dir);
+}
+
 static void test_codes(void **state)
 {
     double m[3][4] = {{-1, 0, 0, 0}, {0, 0, 1.5, 0}, {0, -2, 0, 0}}, dirs[3][3];
@@ -312,6 +413,7 @@ int main(void)
         cmocka_unit_test(test_every_storage_order_renders_the_same),
         cmocka_unit_test(test_named_views_show_their_side),
         cmocka_unit_test(test_look_at_matches_the_named_view),
+        cmocka_unit_test(test_ch2_and_its_las_rewrite),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }
