@@ -180,19 +180,17 @@ static void view_frame(const sw_view *view, const factor_geometry *g, uint32_t w
     scale = view->zoom * (width < height ? width : height) / sqrt(*diag);
 
     /* Normals are in physical units along the index axes (classify.c):
-       they turn by A^-T, which is A itself unless the grid is sheared. */
+       they turn by A^-T, which is A itself unless the grid is sheared;
+       then the renderer turns its table of normals into the world once
+       (shader_normals_to), since A^-T is no rotation and each normal must
+       be made unit again. */
     for (a = 0; a < 3; a++)
         for (b = 0; b < 3; b++)
             lin[a][b] = RA[a][b] * g->spacing[b];
-    if (g->orthonormal) {
+    if (g->orthonormal)
         memcpy(f->normal_to_eye, RA, sizeof(RA));
-    } else {
-        double inv_t[3][3];
-        for (a = 0; a < 3; a++)
-            for (b = 0; b < 3; b++)
-                inv_t[a][b] = g->inverse[b][a];
-        view_mat3_mul(R, inv_t, f->normal_to_eye);
-    }
+    else /* the shader's normals are in the world already (render.c) */
+        memcpy(f->normal_to_eye, R, sizeof(R));
     for (b = 0; b < 3; b++) {
         f->to_screen[0][b] = scale * lin[0][b];
         f->to_screen[1][b] = -scale * lin[1][b];

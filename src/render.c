@@ -427,6 +427,14 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
         st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
     if (st == SW_OK && !vol->desc.oriented)
         factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
+    if (st == SW_OK && !r->geometry.orthonormal) {
+        double inverse_t[3][3];
+        unsigned i, j;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                inverse_t[i][j] = r->geometry.inverse[j][i];
+        shader_normals_to(&r->shade, inverse_t);
+    }
     if (canonical != NULL) {
         sw_volume_destroy(canonical);
         vol = given;

@@ -68,6 +68,21 @@ sw_status shader_init(sw_context *ctx, shader *sh)
     return SW_OK;
 }
 
+void shader_normals_to(shader *sh, const double m[3][3])
+{
+    uint32_t i;
+    unsigned a;
+    for (i = 0; i < SHADE_NO_NORMAL; i++) {
+        double n[3], t[3], len;
+        shade_decode_normal((uint16_t)i, n);
+        for (a = 0; a < 3; a++)
+            t[a] = m[a][0] * n[0] + m[a][1] * n[1] + m[a][2] * n[2];
+        len = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+        for (a = 0; a < 3; a++)
+            sh->normal[a][i] = (float)(len > 0.0 ? t[a] / len : 0.0);
+    }
+}
+
 void shader_free(sw_context *ctx, shader *sh)
 {
     unsigned a;

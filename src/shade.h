@@ -101,6 +101,12 @@ void shader_free(sw_context *ctx, shader *sh);
  * normal facing away from the viewer is flipped. With shading off every
  * entry is (1, 0).
  */
+/* Turn every normal of the table by m and make it unit again: for a
+   sheared grid, whose normals go to the world by the inverse transpose of
+   its axes, which is no rotation (the per-view to_eye is then the view's
+   rotation alone). */
+void shader_normals_to(shader *sh, const double m[3][3]);
+
 void shader_prepare(shader *sh, const sw_render_options *opts, const double to_eye[3][3]);
 void shader_fill(const shader *sh, shade_entry *table, uint32_t first, uint32_t count,
                  sw_isa isa);

@@ -103,32 +103,77 @@ static void sharp_gradient(const sw_volume *vol, const uint32_t n[3], long x, lo
     }
 }
 
-static void rotation(const sw_view *v, double R[3][3])
+static void mul3(const double a[3][3], const double b[3][3], double out[3][3])
 {
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            out[i][j] = 0;
+            for (k = 0; k < 3; k++)
+                out[i][j] += a[i][k] * b[k][j];
+        }
+}
+
+static void invert(const double m[3][3], double out[3][3])
+{
+    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+            out[i][j] = (m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1]) / det;
+        }
+}
+
+/* The eye-from-world rotation as shearwarp.h defines a view: the named
+   view's camera (its rows the world directions of eye x, y, z, restated
+   from the header's words), turned by Rz(roll) Rx(elevation) Ry(azimuth);
+   or the rotation given. */
+static void rotation(const sw_view *v, int oriented, double R[3][3])
+{
+    /* index-space camera, anterior, posterior, left, right, superior,
+       inferior: eye z towards the viewer, y up, x = y cross z */
+    static const double named[7][3][3] = {
+        {{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+        {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}},  {{0, -1, 0}, {0, 0, 1}, {-1, 0, 0}},
+        {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},   {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+        {{-1, 0, 0}, {0, 1, 0}, {0, 0, -1}},
+    };
     double a = v->azimuth * REF_PI / 180, e = v->elevation * REF_PI / 180,
            r = v->roll * REF_PI / 180;
     double Ry[3][3] = {{cos(a), 0, sin(a)}, {0, 1, 0}, {-sin(a), 0, cos(a)}};
     double Rx[3][3] = {{1, 0, 0}, {0, cos(e), -sin(e)}, {0, sin(e), cos(e)}};
     double Rz[3][3] = {{cos(r), -sin(r), 0}, {sin(r), cos(r), 0}, {0, 0, 1}};
-    double T[3][3];
-    int i, j, k;
+    double T[3][3], U[3][3];
+    int from = v->from == SW_VIEW_AUTO ? (oriented ? SW_VIEW_ANTERIOR : 0) : (int)v->from;
+    if (v->use_rotation) {
+        memcpy(R, v->rotation, sizeof(v->rotation));
+        return;
+    }
+    mul3(Rx, Ry, T);
+    mul3(Rz, T, U);
+    mul3(U, named[from], R);
+}
+
+/* eye = M (p - c) for index point p: the rotation times the index axes'
+   steps in the world (the matrix's linear part, or the spacing for a
+   volume without orientation, whose world is its index axes'). */
+static void eye_from_index(const sw_view *v, const sw_volume_desc *d, double M[3][3])
+{
+    double R[3][3], L[3][3];
+    int i, j;
+    rotation(v, d->oriented, R);
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            T[i][j] = 0;
-            for (k = 0; k < 3; k++)
-                T[i][j] += Rx[i][k] * Ry[k][j];
-        }
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            R[i][j] = 0;
-            for (k = 0; k < 3; k++)
-                R[i][j] += Rz[i][k] * T[k][j];
-        }
+        for (j = 0; j < 3; j++)
+            L[i][j] = d->oriented ? d->world_from_index[i][j] : (i == j ? d->spacing[i] : 0.0);
+    mul3(R, L, M);
 }
 
 static int classify(const sw_volume *vol, const sw_transfer *tf,
                     const sw_renderer_options *made_for, const sw_render_options *o,
-                    const double R[3][3], ref_volume *rv)
+                    const double N[3][3], ref_volume *rv)
 {
     sw_volume_desc d;
     size_t count, i = 0;
@@ -179,16 +224,14 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                     continue;
                 }
                 if (o->shading) {
-                    /* outward normal in the physical frame, then to eye space:
-                       world = (x, -y, -z), eye = R world (the opacity took
-                       the central differences' magnitude) */
+                    /* the outward normal, -gradient, from index space to
+                       eye space by the inverse transpose of eye = M p (the
+                       opacity took the central differences' magnitude) */
                     if (made_for->normals == SW_NORMALS_SHARP)
                         sharp_gradient(vol, rv->n, x, y, z, g);
-                    double nw[3] = {-g[0] / d.spacing[0], g[1] / d.spacing[1],
-                                    g[2] / d.spacing[2]};
                     double ne[3], len;
                     for (a = 0; a < 3; a++)
-                        ne[a] = R[a][0] * nw[0] + R[a][1] * nw[1] + R[a][2] * nw[2];
+                        ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
                     len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
                     if (len > 1e-9) {
                         for (a = 0; a < 3; a++)
@@ -260,37 +303,50 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
                      double *rgba)
 {
     ref_volume rv;
-    double R[3][3], scale, diag = 0.0, c[3], h;
+    sw_volume_desc d;
+    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h;
     uint32_t px, py;
-    int a;
+    int a, b, corner;
 
-    rotation(view, R);
-    if (classify(vol, tf, made_for, frame, R, &rv) != 0)
+    sw_volume_get_desc(vol, &d);
+    eye_from_index(view, &d, M);
+    invert(M, Minv);
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            N[a][b] = Minv[b][a];
+    if (classify(vol, tf, made_for, frame, N, &rv) != 0)
         return -1;
-    for (a = 0; a < 3; a++) {
-        double e = rv.n[a] * rv.spacing[a];
-        diag += e * e;
-        c[a] = (rv.n[a] - 1) * 0.5;
+    /* the sphere around the box of cells: its longest diagonal */
+    for (corner = 0; corner < 8; corner++) {
+        double len = 0.0;
+        for (a = 0; a < 3; a++) {
+            double w = 0.0;
+            for (b = 0; b < 3; b++)
+                w += M[a][b] * ((corner >> b) & 1 ? 1.0 : -1.0) * rv.n[b];
+            len += w * w;
+        }
+        diag = fmax(diag, len);
     }
+    for (a = 0; a < 3; a++)
+        c[a] = (rv.n[a] - 1) * 0.5;
     scale = view->zoom * (width < height ? width : height) / sqrt(diag);
     h = step * rv.unit; /* physical length of one sample */
 
     for (py = 0; py < height; py++) {
         for (px = 0; px < width; px++) {
-            double eye[3], world[3], o[3], dir[3], t0 = -1e300, t1 = 1e300, t;
+            double eye[3], o[3], dir[3], t0 = -1e300, t1 = 1e300, t;
             double T = 1.0, col[3] = {0, 0, 0};
             double *out = rgba + 4 * ((size_t)py * width + px);
             eye[0] = (px + 0.5 - width * 0.5) / scale;
             eye[1] = -(py + 0.5 - height * 0.5) / scale;
             eye[2] = 0.0;
-            /* world = R^T eye; object = c + S^-1 F world, F = diag(1,-1,-1) */
-            for (a = 0; a < 3; a++)
-                world[a] = R[0][a] * eye[0] + R[1][a] * eye[1] + R[2][a] * eye[2];
+            /* object = c + M^-1 eye; the ray travels along eye -z, its
+               parameter t in physical units (M is a rotation times the
+               index axes' steps, so M^-1 (0, 0, -1) is a unit length of
+               the world) */
             for (a = 0; a < 3; a++) {
-                double flip = a == 0 ? 1.0 : -1.0;
-                /* the ray travels along eye -z, parameter t in physical units */
-                o[a] = c[a] + flip * world[a] / rv.spacing[a];
-                dir[a] = flip * -R[2][a] / rv.spacing[a];
+                o[a] = c[a] + Minv[a][0] * eye[0] + Minv[a][1] * eye[1] + Minv[a][2] * eye[2];
+                dir[a] = -Minv[a][2];
             }
             /* the box of the zero-padded volume: [-1, n] */
             for (a = 0; a < 3; a++) {

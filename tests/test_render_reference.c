@@ -164,6 +164,85 @@ static void test_anisotropic_spacing_matches_reference(void **state)
     sw_volume_destroy(vol);
 }
 
+/* The blobs placed in the patient by an index-to-world matrix: the same
+   samples, with the axes' steps of m. */
+static sw_volume *blobs_placed(const double m[3][4])
+{
+    sw_volume *plain = sc_blobs(40), *v;
+    sw_volume_desc d;
+    uint8_t *s;
+    uint32_t x, y, z;
+    size_t i = 0;
+    sw_volume_get_desc(plain, &d);
+    s = malloc((size_t)d.dims[0] * d.dims[1] * d.dims[2]);
+    assert_non_null(s);
+    for (z = 0; z < d.dims[2]; z++)
+        for (y = 0; y < d.dims[1]; y++)
+            for (x = 0; x < d.dims[0]; x++)
+                s[i++] = (uint8_t)sw_volume_sample(plain, x, y, z);
+    d.oriented = 1;
+    memcpy(d.world_from_index, m, sizeof(d.world_from_index));
+    assert_int_equal(sw_volume_create(ctx, &d, s, &v), SW_OK);
+    free(s);
+    sw_volume_destroy(plain);
+    return v;
+}
+
+/* A sheared grid, as a CT gantry tilted by 15 degrees makes it: each
+   slice moved along y by tan(15) of its spacing, so the index axes are not
+   at right angles in the world. The factorization takes the shear in its
+   stride; the normals turn by the matrix's inverse transpose and are made
+   unit again. */
+static void test_sheared_grid_matches_reference(void **state)
+{
+    const double t = tan(15 * 3.14159265358979323846 / 180);
+    const double m[3][4] = {{1.0, 0, 0, 0}, {0, 1.1, 0.9 * t, 0}, {0, 0, 0.9, 0}};
+    sw_volume *vol = blobs_placed(m);
+    sw_transfer *tf = sc_blob_tf();
+    sc_options o;
+    (void)state;
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.9999;
+    sc_check_reference(vol, tf, &o, 0, 0, SC_SHADED);
+    sc_check_reference(vol, tf, &o, 35, 25, SC_SHADED);
+    sc_check_reference(vol, tf, &o, 100, -50, SC_SHADED);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+/* An oblique acquisition: the grid turned 20 degrees about two axes, its
+   voxels 1 x 1.25 x 0.8 mm, seen from the default (anterior) view and
+   others. It projects without resampling, so it meets the reference, run
+   in world space, within the tolerance of the grids seen in index space. */
+static void test_oblique_grid_matches_reference(void **state)
+{
+    const double a = 20 * 3.14159265358979323846 / 180, c = cos(a), s = sin(a);
+    /* Rz(20) Rx(20) diag(1, 1.25, 0.8) */
+    const double rz[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, 1}};
+    const double rx[3][3] = {{1, 0, 0}, {0, c, -s}, {0, s, c}};
+    const double sp[3] = {1.0, 1.25, 0.8};
+    double m[3][4] = {{0}};
+    sw_volume *vol;
+    sw_transfer *tf = sc_blob_tf();
+    sc_options o;
+    int i, j, k;
+    (void)state;
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                m[i][j] += rz[i][k] * rx[k][j] * sp[j];
+        m[i][3] = 10.0 * i - 7.0;
+    }
+    vol = blobs_placed(m);
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.9999;
+    sc_check_reference(vol, tf, &o, 0, 0, SC_SHADED);
+    sc_check_reference(vol, tf, &o, 35, 25, SC_SHADED);
+    sc_check_reference(vol, tf, &o, 100, -50, SC_SHADED);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* ---- a uniform sphere looks the same from everywhere ---------------------------- */
 
 static void test_sphere_same_at_every_azimuth(void **state)
@@ -339,6 +418,8 @@ int main(void)
         cmocka_unit_test(test_matches_reference_shaded),
         cmocka_unit_test(test_sharp_normals_match_reference),
         cmocka_unit_test(test_anisotropic_spacing_matches_reference),
+        cmocka_unit_test(test_oblique_grid_matches_reference),
+        cmocka_unit_test(test_sheared_grid_matches_reference),
         cmocka_unit_test(test_sphere_same_at_every_azimuth),
         cmocka_unit_test(test_opaque_front_hides_back),
         cmocka_unit_test(test_depth_of_a_sphere),
