@@ -716,7 +716,9 @@ typedef struct sw_stats {
     uint64_t rle_bytes;      /* the encodings made so far (all three unless
                                 encode_on_demand)                            */
     unsigned threads;        /* threads used by the last frame               */
-    unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame     */
+    unsigned principal_axis; /* 0, 1, 2 = x, y, z for the last frame; for
+                                an oriented volume, of the RAS order it is
+                                drawn in: left-right, back-front, up-down */
     double axis_blend_share; /* of its picture sliced along the axis next
                                 in line (opts.axis_blend): 0 to 1/2       */
     uint32_t ruler_length;   /* marks before the ruler reads as opaque    */
