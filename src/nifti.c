@@ -216,12 +216,44 @@ static sw_status read_geometry(sw_context *ctx, const nifti_reader *r, header_in
     return SW_OK;
 }
 
+/* dim[]: three spatial dims, each 1..SW_MAX_DIM, and no time points or
+   components beyond one; *ndim the number of dims the header uses. */
+static sw_status read_dims(sw_context *ctx, const nifti_reader *r, header_info *h,
+                           int *ndim_out)
+{
+    const int ndim = rd_i16(r, 40);
+    int i;
+
+    if (ndim < 1 || ndim > 7)
+        return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[0] is %d, not 1..7", ndim);
+    for (i = 1; i <= 7; i++) {
+        int d = i <= ndim ? rd_i16(r, 40 + 2 * (size_t)i) : 1;
+        if (d < 1)
+            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[%d] is %d, not >= 1", i, d);
+        if (i <= 3) {
+            if ((unsigned)d > SW_MAX_DIM)
+                return ctx_fail(ctx, SW_ERR_LIMIT,
+                                "NIfTI header: dim[%d] is %d, above the limit of "
+                                "%u voxels per axis",
+                                i, d, SW_MAX_DIM);
+            h->desc.dims[i - 1] = (uint32_t)d;
+        } else if (d != 1) {
+            return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                            "NIfTI header: dim[%d] is %d; only 3-D volumes (one "
+                            "time point, one component) are supported",
+                            i, d);
+        }
+    }
+    *ndim_out = ndim;
+    return SW_OK;
+}
+
 sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, header_info *out)
 {
     header_info h;
     nifti_reader r;
     uint32_t size_le;
-    int ndim, i, code, bitpix;
+    int ndim = 0, i, code, bitpix;
     double off, slope, inter;
     size_t k;
     int found = 0;
@@ -263,27 +295,8 @@ sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, heade
                         "NIfTI header: magic is neither 'n+1' nor 'ni1' (not a "
                         "NIfTI-1 file; Analyze 7.5 headers are not read)");
 
-    ndim = rd_i16(&r, 40);
-    if (ndim < 1 || ndim > 7)
-        return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[0] is %d, not 1..7", ndim);
-    for (i = 1; i <= 7; i++) {
-        int d = i <= ndim ? rd_i16(&r, 40 + 2 * (size_t)i) : 1;
-        if (d < 1)
-            return ctx_fail(ctx, SW_ERR_FORMAT, "NIfTI header: dim[%d] is %d, not >= 1", i, d);
-        if (i <= 3) {
-            if ((unsigned)d > SW_MAX_DIM)
-                return ctx_fail(ctx, SW_ERR_LIMIT,
-                                "NIfTI header: dim[%d] is %d, above the limit of "
-                                "%u voxels per axis",
-                                i, d, SW_MAX_DIM);
-            h.desc.dims[i - 1] = (uint32_t)d;
-        } else if (d != 1) {
-            return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                            "NIfTI header: dim[%d] is %d; only 3-D volumes (one "
-                            "time point, one component) are supported",
-                            i, d);
-        }
-    }
+    if ((st = read_dims(ctx, &r, &h, &ndim)) != SW_OK)
+        return st;
 
     code = rd_i16(&r, 70);
     for (k = 0; k < sizeof(nifti_types) / sizeof(nifti_types[0]); k++) {
