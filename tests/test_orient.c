@@ -4,10 +4,7 @@
  * orders times 2^3 signs) with the index-to-world matrix that says so,
  * renders the RAS copy's default picture to the byte; the default is the
  * anterior view, upright and not mirrored; each named view shows its side.
- *
- * The phantom, in RAS storage (x towards the patient's right, y anterior,
- * z superior): a grey body, a red ball on the patient's left, a green one
- * in front (anterior) and a blue one on top (superior), each its own size.
+ * The phantom is phantom.h's; test_orient_files.c takes it through files.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,145 +17,30 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "phantom.h"
 #include "testctx.h"
 #include "testutil.h"
 
-#define NX 40
-#define NY 44
-#define NZ 48
-#define SIZE 96
+#define SIZE PH_SIZE
 
-static const uint32_t ras_dims[3] = {NX, NY, NZ};
 static const double ras_spacing[3] = {1.0, 1.1, 0.9};
 static const double ras_origin[3] = {-20.0, 31.5, -7.25};
-
-enum { BODY = 60, LEFT = 200, FRONT = 140, TOP = 100 };
-
-/* The phantom's sample at RAS index (x, y, z). */
-static uint8_t phantom(double x, double y, double z)
-{
-    const double cx = (NX - 1) / 2.0, cy = (NY - 1) / 2.0, cz = (NZ - 1) / 2.0;
-    const double bx = (x - cx) / 11, by = (y - cy) / 12, bz = (z - cz) / 14;
-    if ((x - 6) * (x - 6) + (y - cy) * (y - cy) + (z - cz) * (z - cz) < 5.5 * 5.5)
-        return LEFT; /* low x: the patient's left */
-    if ((x - cx) * (x - cx) + (y - (NY - 7)) * (y - (NY - 7)) + (z - cz) * (z - cz) < 4.5 * 4.5)
-        return FRONT;
-    if ((x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - (NZ - 6)) * (z - (NZ - 6)) < 3.5 * 3.5)
-        return TOP;
-    return bx * bx + by * by + bz * bz < 1.0 ? BODY : 0;
-}
-
-/* Storage order k of 48: index axis c points along world axis perm[c],
-   the other way where flip[c]. */
-static void storage_order(unsigned k, unsigned perm[3], int flip[3])
-{
-    static const unsigned perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                                         {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    unsigned c;
-    for (c = 0; c < 3; c++) {
-        perm[c] = perms[k / 8][c];
-        flip[c] = (k >> c) & 1;
-    }
-}
 
 /* The phantom stored in order k, with its matrix: every voxel at the
    world position it has in the RAS copy. */
 static sw_volume *stored_phantom(unsigned k)
 {
-    unsigned perm[3], c, r;
-    int flip[3];
-    uint32_t p[3], dims[3];
     sw_volume_desc d;
     sw_volume *v;
-    uint8_t *s;
-    size_t i = 0;
-
-    storage_order(k, perm, flip);
-    sw_volume_desc_init(&d);
-    for (c = 0; c < 3; c++)
-        dims[c] = d.dims[c] = ras_dims[perm[c]];
-    d.oriented = 1;
-    memset(d.world_from_index, 0, sizeof(d.world_from_index));
-    for (r = 0; r < 3; r++)
-        d.world_from_index[r][3] = ras_origin[r];
-    for (c = 0; c < 3; c++) {
-        const unsigned w = perm[c];
-        d.world_from_index[w][c] = (flip[c] ? -1.0 : 1.0) * ras_spacing[w];
-        if (flip[c])
-            d.world_from_index[w][3] += ras_spacing[w] * (ras_dims[w] - 1);
-    }
-    s = malloc((size_t)NX * NY * NZ);
-    assert_non_null(s);
-    for (p[2] = 0; p[2] < dims[2]; p[2]++)
-        for (p[1] = 0; p[1] < dims[1]; p[1]++)
-            for (p[0] = 0; p[0] < dims[0]; p[0]++) {
-                double q[3];
-                for (c = 0; c < 3; c++)
-                    q[perm[c]] = flip[c] ? ras_dims[perm[c]] - 1 - p[c] : p[c];
-                s[i++] = phantom(q[0], q[1], q[2]);
-            }
+    uint8_t *s = ph_stored(k, ras_spacing, ras_origin, &d);
     assert_int_equal(sw_volume_create(ctx, &d, s, &v), SW_OK);
     free(s);
     return v;
 }
 
-static sw_transfer *phantom_colours(void)
-{
-    sw_transfer *tf;
-    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_add_opacity(tf, 0, 0.0), SW_OK);
-    assert_int_equal(sw_transfer_add_opacity(tf, 40, 0.0), SW_OK);
-    assert_int_equal(sw_transfer_add_opacity(tf, 60, 0.08), SW_OK);
-    assert_int_equal(sw_transfer_add_opacity(tf, 80, 0.9), SW_OK);
-    assert_int_equal(sw_transfer_add_opacity(tf, 255, 0.9), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, BODY, 0.6, 0.6, 0.6), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, TOP - 10, 0.0, 0.0, 1.0), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, TOP + 10, 0.0, 0.0, 1.0), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, FRONT - 10, 0.0, 1.0, 0.0), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, FRONT + 10, 0.0, 1.0, 0.0), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, LEFT - 10, 1.0, 0.0, 0.0), SW_OK);
-    assert_int_equal(sw_transfer_add_color(tf, 255, 1.0, 0.0, 0.0), SW_OK);
-    return tf;
-}
-
-static uint8_t *render(const sw_volume *v, const sw_transfer *tf, const sw_view *view)
-{
-    sw_renderer_options o;
-    sw_renderer *r;
-    uint8_t *img = malloc(SIZE * SIZE * 4);
-    assert_non_null(img);
-    sw_renderer_options_init(&o);
-    o.threads = 1;
-    assert_int_equal(sw_renderer_create(ctx, v, tf, &o, &r), SW_OK);
-    assert_int_equal(sw_render(r, view, SIZE, SIZE, img, SIZE * 4), SW_OK);
-    sw_renderer_destroy(r);
-    return img;
-}
-
-/* Where the pixels of one colour are (channel ch far above the others):
-   their count and centroid. */
-static unsigned colour_at(const uint8_t *img, int ch, double *cx, double *cy)
-{
-    unsigned n = 0, x, y;
-    double sx = 0, sy = 0;
-    for (y = 0; y < SIZE; y++)
-        for (x = 0; x < SIZE; x++) {
-            const uint8_t *p = img + 4 * (y * SIZE + x);
-            if (p[ch] > 60 && p[ch] > 2 * p[(ch + 1) % 3] + 20 &&
-                p[ch] > 2 * p[(ch + 2) % 3] + 20) {
-                n++;
-                sx += x + 0.5;
-                sy += y + 0.5;
-            }
-        }
-    *cx = n ? sx / n : -1;
-    *cy = n ? sy / n : -1;
-    return n;
-}
-
 static void test_every_storage_order_renders_the_same(void **state)
 {
-    sw_transfer *tf = phantom_colours();
+    sw_transfer *tf = ph_colours();
     sw_volume *ras = stored_phantom(0);
     sw_view view;
     uint8_t *want;
@@ -167,19 +49,14 @@ static void test_every_storage_order_renders_the_same(void **state)
     sw_view_init(&view);
     view.azimuth = 25;
     view.elevation = 15;
-    want = render(ras, tf, &view);
+    want = ph_render(ras, tf, &view);
     for (k = 1; k < 48; k++) {
         sw_volume *v = stored_phantom(k);
-        uint8_t *got = render(v, tf, &view);
+        uint8_t *got = ph_render(v, tf, &view);
         if (memcmp(got, want, SIZE * SIZE * 4) != 0) {
-            unsigned perm[3], i, worst = 0, where = 0;
+            unsigned perm[3], where, worst = ph_worst(got, want, &where);
             int flip[3];
-            storage_order(k, perm, flip);
-            for (i = 0; i < SIZE * SIZE * 4; i++)
-                if ((unsigned)abs(got[i] - want[i]) > worst) {
-                    worst = (unsigned)abs(got[i] - want[i]);
-                    where = i;
-                }
+            ph_storage_order(k, perm, flip);
             print_message("order %u (axes %u%u%u, flips %d%d%d) differs: by %u at %u\n", k,
                           perm[0], perm[1], perm[2], flip[0], flip[1], flip[2], worst, where);
             differ++;
@@ -208,7 +85,7 @@ static void test_named_views_show_their_side(void **state)
         {SW_VIEW_INFERIOR, 1, 1, 0},   {SW_VIEW_LEFT, 0, 0, 1},
         {SW_VIEW_RIGHT, 0, 0, 1},
     };
-    sw_transfer *tf = phantom_colours();
+    sw_transfer *tf = ph_colours();
     sw_volume *v = stored_phantom(8 * 3 + 5); /* axes 1 2 0, x and z flipped */
     size_t i;
     (void)state;
@@ -219,10 +96,10 @@ static void test_named_views_show_their_side(void **state)
         unsigned nr, ng, nb;
         sw_view_init(&view);
         view.from = cases[i].from;
-        img = render(v, tf, &view);
-        nr = colour_at(img, 0, &rx, &ry);
-        ng = colour_at(img, 1, &gx, &gy);
-        nb = colour_at(img, 2, &bx, &by);
+        img = ph_render(v, tf, &view);
+        nr = ph_colour_at(img, 0, &rx, &ry);
+        ng = ph_colour_at(img, 1, &gx, &gy);
+        nb = ph_colour_at(img, 2, &bx, &by);
         print_message("%-9s red %4u at (%5.1f,%5.1f) green %4u at (%5.1f,%5.1f) blue %4u at "
                       "(%5.1f,%5.1f)\n",
                       sw_view_name(cases[i].from), nr, rx, ry, ng, gx, gy, nb, bx, by);
@@ -256,7 +133,7 @@ static void test_look_at_matches_the_named_view(void **state)
 {
     const double from[3] = {0, 500, 0}, at[3] = {0, 0, 0}, up[3] = {0, 0, 1};
     double rot[3][3];
-    sw_transfer *tf = phantom_colours();
+    sw_transfer *tf = ph_colours();
     sw_volume *v = stored_phantom(13);
     sw_view named, look;
     uint8_t *a, *b;
@@ -269,8 +146,8 @@ static void test_look_at_matches_the_named_view(void **state)
     assert_int_equal(sw_view_rotation(&named, 1, rot), SW_OK);
     for (i = 0; i < 9; i++)
         assert_true(fabs(rot[i / 3][i % 3] - look.rotation[i / 3][i % 3]) < 1e-12);
-    a = render(v, tf, &named);
-    b = render(v, tf, &look);
+    a = ph_render(v, tf, &named);
+    b = ph_render(v, tf, &look);
     for (i = 0; i < SIZE * SIZE * 4; i++) {
         unsigned d = (unsigned)abs(a[i] - b[i]);
         worst = d > worst ? d : worst;
@@ -372,8 +249,8 @@ static void test_ch2_and_its_las_rewrite(void **state)
     sw_view_init(&view);
     view.azimuth = 35;
     view.elevation = 10;
-    pa = render(a, tf, &view);
-    pb = render(b, tf, &view);
+    pa = ph_render(a, tf, &view);
+    pb = ph_render(b, tf, &view);
     assert_memory_equal(pa, pb, SIZE * SIZE * 4);
     free(pa);
     free(pb);
