@@ -51,6 +51,11 @@
 #define NIFTI_MAX_OFFSET ((double)(1u << 30))
 /* b^2 + c^2 + d^2 may pass 1 by float32 rounding when a is about 0 */
 #define NIFTI_QUATERN_SLACK 1e-4
+/* ... or fall short of 1 by as much: a half turn about a diagonal, (b, c,
+   d) with components 1/sqrt(2), is a = 0, not a = sqrt(the rounding), a
+   turn off by a few hundredths of a degree. The NIfTI reference library
+   draws the line at the same place. */
+#define NIFTI_HALF_TURN 1e-7
 
 typedef struct nifti_reader {
     const uint8_t *b;
@@ -165,7 +170,7 @@ static sw_status read_qform(sw_context *ctx, const nifti_reader *r, const double
                         "NIfTI header: qform quaternion (b, c, d) = (%g, %g, %g) is longer "
                         "than 1, so it is no rotation",
                         q[1], q[2], q[3]);
-    if (norm2 >= 1.0) {
+    if (norm2 >= 1.0 - NIFTI_HALF_TURN) {
         /* a rotation by 180 degrees, (b, c, d) its axis */
         const double len = sqrt(norm2);
         q[0] = 0.0;

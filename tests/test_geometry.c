@@ -254,6 +254,31 @@ static void test_nifti_qform(void **state)
     check_qform(ctx, none, -1, "RAI", 0);
 }
 
+/* A half turn about the diagonal between x and y: (b, c, d) = (1/sqrt(2),
+   1/sqrt(2), 0), whose squares in float32 fall short of 1 by rounding.
+   That is a = 0, the two axes swapped and z reversed, not a turn that
+   misses the half by the rounding's square root. */
+static void test_nifti_qform_rounded_half_turn(void **state)
+{
+    sw_context *ctx = *state;
+    const double want[3][4] = {{0, 1.1f, 0, 4}, {0.9f, 0, 0, -5}, {0, 0, -2.5, 6}};
+    uint8_t h[352];
+    header_info hi;
+    unsigned i;
+    vf_nifti_header(h, 2, 8, SW_LITTLE_ENDIAN, 0, 0);
+    put_i16(h, 252, 1, SW_LITTLE_ENDIAN);
+    put_f32(h, 76, 1, SW_LITTLE_ENDIAN);
+    for (i = 0; i < 3; i++) {
+        put_f32(h, 256 + 4 * i, i < 2 ? sqrt(0.5) : 0, SW_LITTLE_ENDIAN);
+        put_f32(h, 268 + 4 * i, want[i][3], SW_LITTLE_ENDIAN);
+    }
+    assert_true(2.0 * (double)(float)sqrt(0.5) * (float)sqrt(0.5) < 1.0);
+    if (parse_nifti(ctx, h, &hi) != SW_OK)
+        fail_msg("%s", sw_context_error(ctx));
+    check_matrix(hi.desc.world_from_index, want, 1e-7, "rounded half turn");
+    check_code(hi.desc.world_from_index, "ARI", 0);
+}
+
 static void test_nifti_method_choice(void **state)
 {
     sw_context *ctx = *state;
@@ -782,6 +807,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_nifti_sform_aligned, ctx_setup, ctx_teardown),
         cmocka_unit_test_setup_teardown(test_nifti_sform_oblique, ctx_setup, ctx_teardown),
         cmocka_unit_test_setup_teardown(test_nifti_qform, ctx_setup, ctx_teardown),
+        cmocka_unit_test_setup_teardown(test_nifti_qform_rounded_half_turn, ctx_setup,
+                                        ctx_teardown),
         cmocka_unit_test_setup_teardown(test_nifti_method_choice, ctx_setup, ctx_teardown),
         cmocka_unit_test_setup_teardown(test_nifti_bad_geometry, setup, teardown),
         cmocka_unit_test_setup_teardown(test_mricron_templates, ctx_setup, ctx_teardown),
