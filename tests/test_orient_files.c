@@ -185,8 +185,9 @@ static void meta_header(char *h, size_t size, const sw_volume_desc *d, int matri
     char code[4] = "???";
     double u[3];
     unsigned c, w;
-    int n = snprintf(h, size, "ObjectType = Image\nNDims = 3\nBinaryData = True\n"
-                              "BinaryDataByteOrderMSB = False\nCompressedData = False\n");
+    int n = snprintf(h, size,
+                     "ObjectType = Image\nNDims = 3\nBinaryData = True\n"
+                     "BinaryDataByteOrderMSB = False\nCompressedData = False\n");
     if (matrix) {
         n += snprintf(h + n, size - (size_t)n, "TransformMatrix =");
         for (c = 0; c < 3; c++) {
@@ -212,8 +213,7 @@ static void meta_header(char *h, size_t size, const sw_volume_desc *d, int matri
 }
 
 /* The phantom in order k, written as a file of this kind; its path. */
-static const char *write_phantom(const char *dir, file_kind kind, unsigned k,
-                                 sw_volume_desc *d)
+static const char *write_phantom(const char *dir, file_kind kind, unsigned k, sw_volume_desc *d)
 {
     static const char *const ext[KINDS] = {"nii", "nii", "nrrd", "nrrd", "mha", "mha"};
     uint8_t *s = ph_stored(k, spacing, origin, d), *file;
