@@ -7,11 +7,13 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "phantom.h"
 #include "testctx.h"
+#include "volfiles.h"
 
 static const uint32_t ras_dims[3] = {PH_NX, PH_NY, PH_NZ};
 
@@ -129,6 +131,96 @@ unsigned ph_colour_at(const uint8_t *img, int ch, double *cx, double *cy)
     *cx = n ? sx / n : -1;
     *cy = n ? sy / n : -1;
     return n;
+}
+
+void ph_direction(const sw_volume_desc *d, unsigned c, double u[3])
+{
+    unsigned w;
+    for (w = 0; w < 3; w++)
+        u[w] = d->world_from_index[w][c] / d->spacing[c] + 0.0; /* no -0 */
+}
+
+/* The unit quaternion (a, b, c, d), a >= 0, of rotation r, as NIfTI-1
+   reads it back (nifti.c): from the trace when that is safe, else from
+   the largest diagonal entry, so that no square root is of a tiny
+   number. */
+static void quaternion(const double r[3][3], double q[4])
+{
+    const double t = r[0][0] + r[1][1] + r[2][2];
+    unsigned i;
+    if (t > -0.5) {
+        q[0] = 0.5 * sqrt(1.0 + t);
+        q[1] = (r[2][1] - r[1][2]) / (4 * q[0]);
+        q[2] = (r[0][2] - r[2][0]) / (4 * q[0]);
+        q[3] = (r[1][0] - r[0][1]) / (4 * q[0]);
+    } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
+        q[1] = 0.5 * sqrt(1.0 + r[0][0] - r[1][1] - r[2][2]);
+        q[0] = (r[2][1] - r[1][2]) / (4 * q[1]);
+        q[2] = (r[0][1] + r[1][0]) / (4 * q[1]);
+        q[3] = (r[0][2] + r[2][0]) / (4 * q[1]);
+    } else if (r[1][1] >= r[2][2]) {
+        q[2] = 0.5 * sqrt(1.0 - r[0][0] + r[1][1] - r[2][2]);
+        q[0] = (r[0][2] - r[2][0]) / (4 * q[2]);
+        q[1] = (r[0][1] + r[1][0]) / (4 * q[2]);
+        q[3] = (r[1][2] + r[2][1]) / (4 * q[2]);
+    } else {
+        q[3] = 0.5 * sqrt(1.0 - r[0][0] - r[1][1] + r[2][2]);
+        q[0] = (r[1][0] - r[0][1]) / (4 * q[3]);
+        q[1] = (r[0][2] + r[2][0]) / (4 * q[3]);
+        q[2] = (r[1][2] + r[2][1]) / (4 * q[3]);
+    }
+    if (q[0] < 0)
+        for (i = 0; i < 4; i++)
+            q[i] = -q[i];
+}
+
+size_t ph_nifti_file(uint8_t *file, const sw_volume_desc *d, const uint8_t *s, int qform,
+                     sw_endian e)
+{
+    const size_t n = (size_t)d->dims[0] * d->dims[1] * d->dims[2];
+    unsigned r, c;
+#define PUT(at, var) vf_put_swapped(file + (at), &(var), sizeof(var), e)
+    vf_nifti_header(file, 2, 8, e, 0, 0);
+    for (c = 0; c < 3; c++) {
+        const int16_t dim = (int16_t)d->dims[c];
+        const float size = (float)d->spacing[c];
+        PUT(42 + 2 * c, dim);
+        PUT(80 + 4 * c, size);
+    }
+    if (!qform) {
+        const int16_t code = 2; /* aligned to another scan */
+        PUT(254, code);
+        for (r = 0; r < 3; r++)
+            for (c = 0; c < 4; c++) {
+                const float m = (float)d->world_from_index[r][c];
+                PUT(280 + 16 * r + 4 * c, m);
+            }
+    } else {
+        const int16_t code = 1; /* scanner */
+        double rot[3][3], q[4], u[3][3], det;
+        float qfac;
+        for (c = 0; c < 3; c++)
+            ph_direction(d, c, u[c]);
+        det = u[0][0] * (u[1][1] * u[2][2] - u[1][2] * u[2][1]) -
+              u[1][0] * (u[0][1] * u[2][2] - u[0][2] * u[2][1]) +
+              u[2][0] * (u[0][1] * u[1][2] - u[0][2] * u[1][1]);
+        /* a left-handed grid: the rotation takes x, y and -z */
+        qfac = det < 0 ? -1.0f : 1.0f;
+        for (r = 0; r < 3; r++)
+            for (c = 0; c < 3; c++)
+                rot[r][c] = u[c][r] * (c == 2 ? qfac : 1.0);
+        quaternion(rot, q);
+        PUT(252, code);
+        PUT(76, qfac);
+        for (r = 0; r < 3; r++) {
+            const float b = (float)q[r + 1], o = (float)d->world_from_index[r][3];
+            PUT(256 + 4 * r, b);
+            PUT(268 + 4 * r, o);
+        }
+    }
+#undef PUT
+    memcpy(file + 352, s, n);
+    return 352 + n;
 }
 
 unsigned ph_worst(const uint8_t *a, const uint8_t *b, unsigned *where)

@@ -9,6 +9,7 @@
 #ifndef SW_PHANTOM_H
 #define SW_PHANTOM_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "shearwarp.h"
@@ -38,6 +39,14 @@ uint8_t *ph_render(const sw_volume *v, const sw_transfer *tf, const sw_view *vie
 /* Where the pixels of one colour (channel ch, 0..2, far above the other
    two) are: their count, and their centroid (-1 when there are none). */
 unsigned ph_colour_at(const uint8_t *img, int ch, double *cx, double *cy);
+/* Index axis c's unit direction in RAS (d's column over its spacing). */
+void ph_direction(const sw_volume_desc *d, unsigned c, double u[3]);
+/* A NIfTI-1 file in memory (a header of 352 bytes, then the uint8
+   samples s) of the volume d, in byte order e: d's matrix as its sform,
+   or (qform) as its qform alone, pixdim[0] = -1 for a left-handed grid.
+   file holds 352 bytes and the samples; returns its size. */
+size_t ph_nifti_file(uint8_t *file, const sw_volume_desc *d, const uint8_t *s, int qform,
+                     sw_endian e);
 /* The largest difference between two pictures' bytes, and where. */
 unsigned ph_worst(const uint8_t *a, const uint8_t *b, unsigned *where);
 

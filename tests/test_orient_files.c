@@ -60,98 +60,6 @@ static const char *const kind_name[KINDS] = {
 
 /* ---- writers -------------------------------------------------------------- */
 
-/* Index axis c's unit direction in RAS, from the matrix's column. */
-static void direction(const sw_volume_desc *d, unsigned c, double u[3])
-{
-    unsigned w;
-    for (w = 0; w < 3; w++)
-        u[w] = d->world_from_index[w][c] / d->spacing[c] + 0.0; /* no -0 */
-}
-
-/* The unit quaternion (a, b, c, d), a >= 0, of rotation r, as NIfTI-1
-   reads it back (nifti.c): from the trace when that is safe, else from
-   the largest diagonal entry, so that no square root is of a tiny
-   number. */
-static void quaternion(const double r[3][3], double q[4])
-{
-    const double t = r[0][0] + r[1][1] + r[2][2];
-    unsigned i;
-    if (t > -0.5) {
-        q[0] = 0.5 * sqrt(1.0 + t);
-        q[1] = (r[2][1] - r[1][2]) / (4 * q[0]);
-        q[2] = (r[0][2] - r[2][0]) / (4 * q[0]);
-        q[3] = (r[1][0] - r[0][1]) / (4 * q[0]);
-    } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
-        q[1] = 0.5 * sqrt(1.0 + r[0][0] - r[1][1] - r[2][2]);
-        q[0] = (r[2][1] - r[1][2]) / (4 * q[1]);
-        q[2] = (r[0][1] + r[1][0]) / (4 * q[1]);
-        q[3] = (r[0][2] + r[2][0]) / (4 * q[1]);
-    } else if (r[1][1] >= r[2][2]) {
-        q[2] = 0.5 * sqrt(1.0 - r[0][0] + r[1][1] - r[2][2]);
-        q[0] = (r[0][2] - r[2][0]) / (4 * q[2]);
-        q[1] = (r[0][1] + r[1][0]) / (4 * q[2]);
-        q[3] = (r[1][2] + r[2][1]) / (4 * q[2]);
-    } else {
-        q[3] = 0.5 * sqrt(1.0 - r[0][0] - r[1][1] + r[2][2]);
-        q[0] = (r[1][0] - r[0][1]) / (4 * q[3]);
-        q[1] = (r[0][2] + r[2][0]) / (4 * q[3]);
-        q[2] = (r[1][2] + r[2][1]) / (4 * q[3]);
-    }
-    if (q[0] < 0)
-        for (i = 0; i < 4; i++)
-            q[i] = -q[i];
-}
-
-/* A NIfTI-1 file (one header of 352 bytes, then the samples) of the
-   volume d: its sform, or (qform) its qform alone. */
-static size_t nifti_file(uint8_t *file, const sw_volume_desc *d, const uint8_t *s, int qform,
-                         sw_endian e)
-{
-    unsigned r, c;
-#define PUT(at, var) vf_put_swapped(file + (at), &(var), sizeof(var), e)
-    vf_nifti_header(file, 2, 8, e, 0, 0);
-    for (c = 0; c < 3; c++) {
-        const int16_t n = (int16_t)d->dims[c];
-        const float size = (float)d->spacing[c];
-        PUT(42 + 2 * c, n);
-        PUT(80 + 4 * c, size);
-    }
-    if (!qform) {
-        const int16_t code = 2; /* aligned to another scan */
-        PUT(254, code);
-        for (r = 0; r < 3; r++)
-            for (c = 0; c < 4; c++) {
-                const float m = (float)d->world_from_index[r][c];
-                PUT(280 + 16 * r + 4 * c, m);
-            }
-    } else {
-        const int16_t code = 1; /* scanner */
-        double rot[3][3], q[4], u[3][3], det;
-        float qfac;
-        for (c = 0; c < 3; c++)
-            direction(d, c, u[c]);
-        det = u[0][0] * (u[1][1] * u[2][2] - u[1][2] * u[2][1]) -
-              u[1][0] * (u[0][1] * u[2][2] - u[0][2] * u[2][1]) +
-              u[2][0] * (u[0][1] * u[1][2] - u[0][2] * u[1][1]);
-        /* a left-handed grid: the rotation takes x, y and -z */
-        qfac = det < 0 ? -1.0f : 1.0f;
-        for (r = 0; r < 3; r++)
-            for (c = 0; c < 3; c++)
-                rot[r][c] = u[c][r] * (c == 2 ? qfac : 1.0);
-        quaternion(rot, q);
-        PUT(252, code);
-        PUT(76, qfac);
-        for (r = 0; r < 3; r++) {
-            const float b = (float)q[r + 1], o = (float)d->world_from_index[r][3];
-            PUT(256 + 4 * r, b);
-            PUT(268 + 4 * r, o);
-        }
-    }
-#undef PUT
-    memcpy(file + 352, s, NV);
-    return 352 + NV;
-}
-
 /* An attached NRRD header, its vectors in LPS (lps) or RAS. */
 static void nrrd_header(char *h, size_t size, const sw_volume_desc *d, unsigned k, int lps)
 {
@@ -164,7 +72,7 @@ static void nrrd_header(char *h, size_t size, const sw_volume_desc *d, unsigned 
                      k, lps ? "left-posterior-superior" : "RAS", d->dims[0], d->dims[1],
                      d->dims[2]);
     for (c = 0; c < 3; c++) {
-        direction(d, c, u);
+        ph_direction(d, c, u);
         n += snprintf(h + n, size - (size_t)n, " (%.17g,%.17g,%.17g)",
                       sign * u[0] * d->spacing[c] + 0.0, sign * u[1] * d->spacing[c] + 0.0,
                       u[2] * d->spacing[c]);
@@ -191,14 +99,14 @@ static void meta_header(char *h, size_t size, const sw_volume_desc *d, int matri
     if (matrix) {
         n += snprintf(h + n, size - (size_t)n, "TransformMatrix =");
         for (c = 0; c < 3; c++) {
-            direction(d, c, u);
+            ph_direction(d, c, u);
             n += snprintf(h + n, size - (size_t)n, " %.17g %.17g %.17g", -u[0] + 0.0,
                           -u[1] + 0.0, u[2]);
         }
         n += snprintf(h + n, size - (size_t)n, "\n");
     }
     for (c = 0; c < 3; c++) {
-        direction(d, c, u);
+        ph_direction(d, c, u);
         for (w = 0; w < 3; w++)
             if (u[w] != 0)
                 code[c] = u[w] > 0 ? from_plus[w] : from_minus[w];
@@ -223,7 +131,8 @@ static const char *write_phantom(const char *dir, file_kind kind, unsigned k, sw
     if (kind == NIFTI_SFORM || kind == NIFTI_QFORM) {
         file = malloc(352 + NV);
         assert_non_null(file);
-        nifti_file(file, d, s, kind == NIFTI_QFORM, k % 2 ? SW_BIG_ENDIAN : SW_LITTLE_ENDIAN);
+        ph_nifti_file(file, d, s, kind == NIFTI_QFORM,
+                      k % 2 ? SW_BIG_ENDIAN : SW_LITTLE_ENDIAN);
         path = tu_path(dir, name);
         assert_int_equal(tu_write_file(path, file, 352 + NV), 0);
         free(file);
