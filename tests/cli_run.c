@@ -63,8 +63,7 @@ int cli_teardown(void **state)
     return 0;
 }
 
-/* The pixels of a PNG as 8-bit RGBA (malloc'ed), *n their bytes. */
-static uint8_t *png_pixels(const char *path, size_t *n)
+uint8_t *cli_png_pixels(const char *path, size_t *n)
 {
     png_image img;
     uint8_t *px;
@@ -84,7 +83,7 @@ static uint8_t *png_pixels(const char *path, size_t *n)
 int cli_same_pixels(const char *a, const char *b)
 {
     size_t na, nb;
-    uint8_t *pa = png_pixels(a, &na), *pb = png_pixels(b, &nb);
+    uint8_t *pa = cli_png_pixels(a, &na), *pb = cli_png_pixels(b, &nb);
     int same;
     assert_int_equal(na, nb);
     same = memcmp(pa, pb, na) == 0;

@@ -25,6 +25,8 @@ void cli_assert_error(const cli_result *r, int status, const char *want);
 int cli_setup(void **state);
 int cli_teardown(void **state);
 
+/* The pixels of a PNG as 8-bit RGBA (malloc'ed), *n their bytes. */
+uint8_t *cli_png_pixels(const char *path, size_t *n);
 /* Whether two PNGs of one size hold the same pixels. */
 int cli_same_pixels(const char *a, const char *b);
 /* path is a PNG of w x h pixels, or the test fails. */
