@@ -169,7 +169,7 @@ static inline void shade_one(const shader *sh, shade_entry *table, uint32_t i)
     const float nx = sh->normal[0][i], ny = sh->normal[1][i], nz = sh->normal[2][i];
     /* two-sided: the normal that faces the viewer */
     const float side =
-        nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < 0.0f ? -1.0f : 1.0f;
+        nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < -SHADE_FACING ? -1.0f : 1.0f;
     const float x = side * nx, y = side * ny, z = side * nz;
     float diffuse = fr->ka, specular = 0.0f;
     unsigned l;
@@ -205,6 +205,7 @@ SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t firs
     const float *power = sh->power;
     const v8i sign = (v8i)V8F_SPLAT(-0.0f), one = (v8i)V8F_SPLAT(1.0f);
     const v8f zero = V8F_SPLAT(0.0f), steps = V8F_SPLAT((float)SHADE_POWER);
+    const v8f facing = V8F_SPLAT(-SHADE_FACING);
     const v8i last = {SHADE_POWER, SHADE_POWER, SHADE_POWER, SHADE_POWER,
                       SHADE_POWER, SHADE_POWER, SHADE_POWER, SHADE_POWER};
     uint32_t i = first, k;
@@ -216,8 +217,8 @@ SW_INLINE void shade_entries(const shader *sh, shade_entry *table, uint32_t firs
         memcpy(&ny, sh->normal[1] + i, sizeof(ny));
         memcpy(&nz, sh->normal[2] + i, sizeof(nz));
         side =
-            (v8f)(one | (sign &
-                         (v8i)(nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] < zero)));
+            (v8f)(one | (sign & (v8i)(nx * fr->view[0] + ny * fr->view[1] + nz * fr->view[2] <
+                                      facing)));
         x = side * nx;
         y = side * ny;
         z = side * nz;

@@ -107,6 +107,15 @@ void shader_free(sw_context *ctx, shader *sh);
    rotation alone). */
 void shader_normals_to(shader *sh, const double m[3][3]);
 
+/* Two-sided shading turns a normal that points away from the viewer
+   round, which flips its light where it lies in the picture's plane. Seen
+   straight along an axis, many of the table's normals lie exactly there,
+   and rounding noise of 1e-16 in a view (a half turn's sine) or 1e-8 in a
+   matrix (a qform stored as float) would flip some and not others: a
+   normal within this cosine of the plane counts as facing the viewer, far
+   below the table's own spacing of about 1 degree. */
+#define SHADE_FACING 1e-4f
+
 void shader_prepare(shader *sh, const sw_render_options *opts, const double to_eye[3][3]);
 void shader_fill(const shader *sh, shade_entry *table, uint32_t first, uint32_t count,
                  sw_isa isa);

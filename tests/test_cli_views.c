@@ -159,19 +159,15 @@ static void test_turntable_about_superior(void **state)
                    "--quiet", NULL));
     /* pixels, not bytes: the metadata names the turn */
     assert_true(cli_same_pixels(f[0], still));
-    /* Frame 2's rotation is the posterior view's but for entries of
-       1e-16 (sin of pi), and the renderer's picture of a view straight
-       along an axis jumps with such a change (test_orient_files shows
-       it for a matrix's): so not within 1/255, but along the outlines
-       only. The worst measured is 10/255; allowed 20/255 in 3% of the
-       bytes. */
+    /* frame 2's rotation is the posterior view's but for entries of
+       1e-16 (sin of pi): the same picture */
     {
         size_t n, total;
         const unsigned worst = worst_difference(f[2], back, &n, &total);
         print_message("frame 2 against --view posterior: %zu of %zu bytes, by up to %u\n", n,
                       total, worst);
-        assert_true(worst <= 20);
-        assert_true(n <= total * 3 / 100);
+        assert_int_equal(worst, 0);
+        assert_int_equal(n, 0);
     }
     assert_false(cli_same_pixels(f[1], still));
     assert_non_null(strstr(png_text_of(f[2], "View"), "turned 180 degrees about superior"));

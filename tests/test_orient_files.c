@@ -19,8 +19,8 @@
  * The spacings and the origin are exact in float32, so the sform, which
  * NIfTI stores as floats, gives back the very matrix. A qform's rotation
  * comes back from a quaternion, whose components for a turn by 90
- * degrees are 1/sqrt(2), inexact in float: those orders' matrices and
- * default pictures are compared with a tolerance (see test_qform_orders).
+ * degrees are 1/sqrt(2), inexact in float: those orders' matrices are
+ * compared with a tolerance, their pictures to the byte (test_qform_orders).
  * Six headers times 48 orders: 288 files, each rendered twice.
  */
 #include <stdarg.h>
@@ -239,13 +239,11 @@ static void test_exact_orders(void **state)
 
 /* The qform orders whose quaternion has a component 1/sqrt(2) (12 of
    the 48) come back from float32 with their rotation off by a few times
-   1e-8: the turned view still renders to the byte, but the default view,
-   which looks straight along an index axis, does not, and not within
-   1/255 either. There the renderer's picture jumps with the matrix: a
-   change of 1e-12 in one entry of an in-memory volume's matrix already
-   moves bytes along the outlines. The worst measured here is 19/255, in
-   792 bytes of 36864 (6 orders); those orders are held to 20/255 in at
-   most 3% of the bytes, the others to the byte. */
+   1e-8. Their pictures are the RAS copy's all the same, to the byte, also
+   seen straight along an index axis (the default view), where two-sided
+   shading would flip the light of normals lying in the picture's plane
+   at such noise if it did not count nearly perpendicular ones as facing
+   the viewer (shade.c). */
 static void test_qform_orders(void **state)
 {
     const comparison c = check_kind(*state, NIFTI_QFORM);
@@ -256,9 +254,8 @@ static void test_qform_orders(void **state)
     assert_true(c.matrix < 1e-7);
     assert_int_equal(c.worst[0][0], 0);
     assert_int_equal(c.worst[0][1], 0);
-    assert_true(c.worst[1][1] <= 1);
-    assert_true(c.worst[1][0] <= 20);
-    assert_true(c.bytes[1][0] <= PH_SIZE * PH_SIZE * 4 * 3 / 100);
+    assert_int_equal(c.worst[1][0], 0);
+    assert_int_equal(c.worst[1][1], 0);
 }
 
 /* The RAS copy's pictures are the right way round: seen from in front

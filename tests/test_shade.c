@@ -36,7 +36,7 @@ static shade_entry obvious_entry(const shader *sh, uint32_t i)
     shade_entry e;
     float x = sh->normal[0][i], y = sh->normal[1][i], z = sh->normal[2][i];
     unsigned l;
-    if (x * fr->view[0] + y * fr->view[1] + z * fr->view[2] < 0.0f) {
+    if (x * fr->view[0] + y * fr->view[1] + z * fr->view[2] < -SHADE_FACING) {
         x = -1.0f * x;
         y = -1.0f * y;
         z = -1.0f * z;
@@ -63,7 +63,7 @@ static void formula(const sw_render_options *o, const double to_eye[3][3], const
     unsigned a, l;
     for (a = 0; a < 3; a++)
         e[a] = to_eye[a][0] * n[0] + to_eye[a][1] * n[1] + to_eye[a][2] * n[2];
-    if (e[2] < 0.0)
+    if (e[2] < -SHADE_FACING)
         for (a = 0; a < 3; a++)
             e[a] = -e[a];
     *diffuse = o->ambient;
@@ -175,6 +175,49 @@ static void test_table_against_obvious_loop(void **state)
     shader_free(ctx, &sh);
 }
 
+/* Seen straight along an axis, many of the table's normals lie in the
+   picture's plane; noise of 1e-12 in the view (a half turn's sine, a
+   qform stored as float) must not flip the two-sided test for them: the
+   table is the same, entry for entry, in both instruction sets. */
+static void test_axis_view_ignores_rounding_noise(void **state)
+{
+    static const double exact[3][3] = {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}};
+    static shade_entry noisy[SHADE_ENTRIES];
+    double near[3][3];
+    sw_render_options o;
+    shader sh;
+    int isa, flips_before = 0;
+    uint32_t i;
+    (void)state;
+    memcpy(near, exact, sizeof(near));
+    near[0][1] = 1e-12;
+    near[2][0] = -1e-12;
+    assert_int_equal(shader_init(ctx, &sh), SW_OK);
+    sw_render_options_init(&o);
+    for (isa = 0; isa < 2; isa++) {
+        const sw_isa set = isa ? SW_ISA_AVX2 : SW_ISA_BASELINE;
+        if (isa && !cpu_has_avx2())
+            break;
+        shader_prepare(&sh, &o, exact);
+        shader_fill(&sh, table, 0, SHADE_ENTRIES, set);
+        shader_prepare(&sh, &o, (const double(*)[3])near);
+        shader_fill(&sh, noisy, 0, SHADE_ENTRIES, set);
+        for (i = 0; i < SHADE_ENTRIES; i++)
+            if (fabsf(table[i].diffuse - noisy[i].diffuse) > 1e-5f ||
+                fabsf(table[i].specular - noisy[i].specular) > 1e-5f)
+                fail_msg("entry %u: %g %g, with noise %g %g", i, table[i].diffuse,
+                         table[i].specular, noisy[i].diffuse, noisy[i].specular);
+    }
+    /* and the case is real: entries whose normal is exactly in the plane */
+    for (i = 0; i < SHADE_NO_NORMAL; i++)
+        if (sh.normal[0][i] * exact[2][0] + sh.normal[1][i] * exact[2][1] +
+                sh.normal[2][i] * exact[2][2] ==
+            0.0f)
+            flips_before++;
+    assert_true(flips_before > 100);
+    shader_free(ctx, &sh);
+}
+
 static void test_table_unshaded(void **state)
 {
     sw_render_options o;
@@ -201,6 +244,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_against_obvious_loop),
         cmocka_unit_test(test_table_unshaded),
+        cmocka_unit_test(test_axis_view_ignores_rounding_noise),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }
