@@ -198,6 +198,12 @@ void sw_volume_destroy(sw_volume *vol);
 void sw_volume_get_desc(const sw_volume *vol, sw_volume_desc *out);
 /* The smallest and largest sample, in data units. */
 void sw_volume_range(const sw_volume *vol, double *min, double *max);
+/* How many float samples were NaN or infinite when the volume was made
+   (loaded, opened or created). None is kept: sw_volume_load and
+   sw_volume_create replace each by the smallest finite sample (0 when
+   there is none), sw_volume_open as its options say, so that the range,
+   the samples and every picture are finite. */
+uint64_t sw_volume_nonfinite(const sw_volume *vol);
 /* The sample at (x, y, z), in data units; coordinates must be inside. */
 double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z);
 
@@ -293,6 +299,14 @@ typedef struct sw_open_options {
        axis points that way, replacing the header's directions (or giving
        a raw file its orientation); spacing and origin are kept. */
     const char *orientation;
+    /* What a float sample that is NaN or infinite (SPM writes NaN outside
+       the brain) becomes: with replace_nonfinite 0 (the default), the
+       smallest finite sample of the volume, which a transfer function
+       that starts transparent leaves transparent; with 1, nonfinite_value
+       (finite, in data units: after scl_slope and scl_inter).
+       sw_volume_nonfinite() counts them. */
+    int replace_nonfinite;
+    double nonfinite_value;
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data

@@ -14,6 +14,7 @@
 #include "volume.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -385,6 +386,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
     header_info h;
     sw_file_format format;
     volume_source src;
+    volume_fill fill;
     sw_volume *v = NULL;
     char *data = NULL;
     sw_status st;
@@ -402,6 +404,11 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         sw_open_options_init(&o);
     }
 
+    fill.given = o.replace_nonfinite;
+    fill.value = o.nonfinite_value;
+    if (fill.given && !isfinite(fill.value))
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: nonfinite_value %g is not finite",
+                        fill.value);
     format = o.format;
     if (format == SW_FORMAT_AUTO) {
         format = format_by_name(path);
@@ -434,7 +441,11 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         h.byte_skip = h.desc.offset;
         if ((st = override_orientation(ctx, o.orientation, &h)) != SW_OK)
             return st;
-        st = sw_volume_load(ctx, path, &h.desc, &v);
+        memset(&src, 0, sizeof(src));
+        src.skip = h.desc.offset;
+        src.hint = "--dims, --type and --header-bytes";
+        src.fill = &fill;
+        st = volume_load_source(ctx, path, &h.desc, &src, &v);
         if (st != SW_OK)
             return st;
     } else {
@@ -457,11 +468,12 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         src.to_end = h.skip_to_end;
         src.gzip = h.encoding == SW_ENCODING_GZIP;
         src.hint = "the header's sizes and type";
+        src.fill = h.scale != 1.0 || h.shift != 0.0 ? NULL : &fill;
         st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
         if (st == SW_OK)
             st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src, &v);
         if (st == SW_OK)
-            st = volume_rescale(v, h.scale, h.shift, path);
+            st = volume_rescale(v, h.scale, h.shift, &fill, path);
         ctx_free(ctx, data);
         if (st != SW_OK) {
             sw_volume_destroy(v);

@@ -163,14 +163,33 @@ static void swap_bytes(uint8_t *p, size_t count, size_t size)
     }
 }
 
-/* Find the sample range; a float sample that is NaN or infinite has no
-   place on a transfer function's axis and is refused with its position. */
-/* The first voxel of a float volume that is not finite, or n. */
-#define SW_FIRST_NONFINITE(T)                                                                  \
+/* Replace the samples of a float array that are NaN or infinite by fill,
+   counting them; *lo and *hi receive the range of the others (fill when
+   there are none). */
+#define SW_REPLACE_NONFINITE(T)                                                                \
     do {                                                                                       \
-        const T *in = (const T *)v->samples;                                                   \
-        for (i = 0; i < n && isfinite(in[i]); i++)                                             \
-            ;                                                                                  \
+        T *in = (T *)v->samples, a = 0, b = 0;                                                 \
+        int any = 0;                                                                           \
+        for (i = 0; i < n; i++) {                                                              \
+            if (!isfinite(in[i])) {                                                            \
+                bad++;                                                                         \
+                continue;                                                                      \
+            }                                                                                  \
+            if (!any)                                                                          \
+                a = b = in[i], any = 1;                                                        \
+            a = in[i] < a ? in[i] : a;                                                         \
+            b = in[i] > b ? in[i] : b;                                                         \
+        }                                                                                      \
+        if (bad > 0) {                                                                         \
+            T with = fill->given ? (T)fill->value : any ? a : 0;                               \
+            for (i = 0; i < n; i++)                                                            \
+                if (!isfinite(in[i]))                                                          \
+                    in[i] = with;                                                              \
+            a = any && with > a ? a : with;                                                    \
+            b = any && with < b ? b : with;                                                    \
+        }                                                                                      \
+        lo = (double)a;                                                                        \
+        hi = (double)b;                                                                        \
     } while (0)
 /* min and max of a typed array, as two plain loops the compiler vectorises */
 #define SW_MIN_MAX(T)                                                                          \
@@ -185,24 +204,17 @@ static void swap_bytes(uint8_t *p, size_t count, size_t size)
         hi = (double)b;                                                                        \
     } while (0)
 
-/* The range of the samples (v->min, v->max); float volumes must be finite
-   everywhere (the classification quantises over the range). */
-static sw_status volume_scan(sw_volume *v, const char *name)
+/* The range of the samples (v->min, v->max). A float sample that is NaN
+   or infinite has no place on a transfer function's axis, and the
+   classification quantises over the range: such samples become fill's
+   value, or the smallest finite sample, which a transfer function that
+   starts transparent leaves transparent (the count is kept for info). */
+void volume_scan(sw_volume *v, const volume_fill *fill)
 {
-    size_t n = volume_voxels(v), i = n;
+    size_t n = volume_voxels(v), i;
+    uint64_t bad = 0;
     double lo = 0.0, hi = 0.0;
 
-    if (v->desc.type == SW_FLOAT32)
-        SW_FIRST_NONFINITE(float);
-    else if (v->desc.type == SW_FLOAT64)
-        SW_FIRST_NONFINITE(double);
-    if (i < n) {
-        size_t nx = v->desc.dims[0], ny = v->desc.dims[1];
-        double x = volume_value(v, i);
-        return ctx_fail(v->ctx, SW_ERR_FORMAT, "%s: voxel %zu (x %zu, y %zu, z %zu) is %s",
-                        name, i, i % nx, i / nx % ny, i / nx / ny,
-                        isnan(x) ? "NaN" : "infinite");
-    }
     switch (v->desc.type) {
     case SW_UINT8:
         SW_MIN_MAX(uint8_t);
@@ -223,17 +235,17 @@ static sw_status volume_scan(sw_volume *v, const char *name)
         SW_MIN_MAX(int32_t);
         break;
     case SW_FLOAT32:
-        SW_MIN_MAX(float);
+        SW_REPLACE_NONFINITE(float);
         break;
     case SW_FLOAT64:
-        SW_MIN_MAX(double);
+        SW_REPLACE_NONFINITE(double);
         break;
     }
     v->min = lo;
     v->max = hi;
-    return SW_OK;
+    v->nonfinite = bad;
 }
-#undef SW_FIRST_NONFINITE
+#undef SW_REPLACE_NONFINITE
 #undef SW_MIN_MAX
 
 /* A volume with room for its samples, which the caller fills. */
@@ -252,6 +264,7 @@ sw_status volume_alloc(sw_context *ctx, const sw_volume_desc *desc, const char *
     v->desc = *desc;
     orient_take_spacing(&v->desc);
     v->min = v->max = 0.0;
+    v->nonfinite = 0;
     v->samples = ctx_alloc(ctx, bytes);
     if (v->samples == NULL) {
         ctx_free(ctx, v);
@@ -404,7 +417,8 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
         goto done;
     if (tsize > 1 && desc->endian != host_endian())
         swap_bytes(v->samples, voxels, tsize);
-    st = volume_scan(v, path);
+    if (src->fill != NULL)
+        volume_scan(v, src->fill);
 
 done:
     fclose(f); /* read only: nothing to lose on a failed close */
@@ -425,15 +439,19 @@ sw_status sw_volume_load(sw_context *ctx, const char *path, const sw_volume_desc
         return SW_ERR_INVALID;
     if (path == NULL || desc == NULL || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_load: NULL argument");
+    static const volume_fill smallest = {0, 0.0};
+
     memset(&src, 0, sizeof(src));
     src.skip = desc->offset;
     src.hint = "--dims, --type and --header-bytes";
+    src.fill = &smallest;
     return volume_load_source(ctx, path, desc, &src, out);
 }
 
 sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc, const void *samples,
                            sw_volume **out)
 {
+    static const volume_fill fill = {0, 0.0};
     sw_volume_desc d;
     sw_volume *v;
     sw_status st;
@@ -449,11 +467,7 @@ sw_status sw_volume_create(sw_context *ctx, const sw_volume_desc *desc, const vo
     if (st != SW_OK)
         return st;
     memcpy(v->samples, samples, volume_voxels(v) * sw_scalar_size(d.type));
-    st = volume_scan(v, "volume");
-    if (st != SW_OK) {
-        sw_volume_destroy(v);
-        return st;
-    }
+    volume_scan(v, &fill);
     *out = v;
     return SW_OK;
 }
@@ -466,6 +480,11 @@ void sw_volume_destroy(sw_volume *vol)
     ctx = vol->ctx;
     ctx_free(ctx, vol->samples);
     ctx_free(ctx, vol);
+}
+
+uint64_t sw_volume_nonfinite(const sw_volume *vol)
+{
+    return vol != NULL ? vol->nonfinite : 0;
 }
 
 void sw_volume_get_desc(const sw_volume *vol, sw_volume_desc *out)
@@ -512,15 +531,15 @@ void sw_volume_histogram(const sw_volume *vol, double lo, double hi, uint64_t *c
     }
 }
 
-sw_status volume_rescale(sw_volume *v, double scale, double shift, const char *name)
+sw_status volume_rescale(sw_volume *v, double scale, double shift, const volume_fill *fill,
+                         const char *name)
 {
     sw_volume_desc d = v->desc;
     size_t n = volume_voxels(v), i;
     void *samples;
-    sw_status st;
 
     if (scale == 1.0 && shift == 0.0)
-        return SW_OK;
+        return SW_OK; /* scanned as it was loaded */
     if (!(isfinite(scale) && isfinite(shift) && scale != 0))
         return ctx_fail(v->ctx, SW_ERR_INVALID,
                         "%s: scale %g and shift %g must be finite, scale not 0", name, scale,
@@ -532,17 +551,27 @@ sw_status volume_rescale(sw_volume *v, double scale, double shift, const char *n
     if (samples == NULL)
         return ctx_fail_nomem(v->ctx, "scaled samples", n * sw_scalar_size(d.type));
     for (i = 0; i < n; i++) {
-        double x = volume_value(v, i) * scale + shift;
+        double stored = volume_value(v, i), x = stored * scale + shift;
+        /* A stored NaN stays one, for the scan to replace; a finite sample
+           that the header's scale takes beyond the type is the header's
+           error. */
+        if (isfinite(stored) && !(d.type == SW_FLOAT64 ? isfinite(x) : fabs(x) <= FLT_MAX)) {
+            size_t nx = v->desc.dims[0], ny = v->desc.dims[1];
+            ctx_free(v->ctx, samples);
+            return ctx_fail(v->ctx, SW_ERR_FORMAT,
+                            "%s: voxel %zu (x %zu, y %zu, z %zu), %g scaled by %g and "
+                            "shifted by %g, is infinite as %s",
+                            name, i, i % nx, i / nx % ny, i / nx / ny, stored, scale, shift,
+                            sw_scalar_name(d.type));
+        }
         if (d.type == SW_FLOAT64)
             ((double *)samples)[i] = x;
-        else if (fabs(x) <= FLT_MAX)
-            ((float *)samples)[i] = (float)x;
         else
-            ((float *)samples)[i] = x > 0 ? INFINITY : -INFINITY; /* refused below */
+            ((float *)samples)[i] = (float)x;
     }
     ctx_free(v->ctx, v->samples);
     v->samples = samples;
     v->desc = d;
-    st = volume_scan(v, name);
-    return st;
+    volume_scan(v, fill);
+    return SW_OK;
 }

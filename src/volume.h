@@ -13,7 +13,16 @@ struct sw_volume {
     void *samples;       /* dims[0]*dims[1]*dims[2] samples of desc.type,
                             host byte order, x fastest                  */
     double min, max;     /* sample range, data units                    */
+    uint64_t nonfinite;  /* float samples that were NaN or infinite,
+                            replaced when the volume was made           */
 };
+
+/* What a volume's NaN and infinite samples become: value when given,
+   else the smallest finite sample (0 when there is none). */
+typedef struct volume_fill {
+    int given;
+    double value;
+} volume_fill;
 
 /* Number of voxels (fits size_t: checked when the volume was made). */
 static inline size_t volume_voxels(const sw_volume *v)
@@ -68,15 +77,24 @@ typedef struct volume_source {
     uint64_t start, skip;
     int to_end, gzip;
     const char *hint;
+    /* NULL: the caller rescales next (volume_rescale), which scans and
+       fills in data units; otherwise the load scans and fills so. */
+    const volume_fill *fill;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file
-   before any allocation, bytes swapped to host order, range scanned. */
+   before any allocation, bytes swapped to host order, range scanned
+   (unless src->fill is NULL). */
 sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out);
 
 /* Replace the samples by stored * scale + shift, as float32 (float64 if
-   they were float64). Nothing to do for 1 and 0. */
-sw_status volume_rescale(sw_volume *v, double scale, double shift, const char *name);
+   they were float64), then scan them with fill. */
+sw_status volume_rescale(sw_volume *v, double scale, double shift, const volume_fill *fill,
+                         const char *name);
+
+/* v->min, v->max and v->nonfinite from the samples, NaN and infinite
+   samples replaced as fill says. */
+void volume_scan(sw_volume *v, const volume_fill *fill);
 
 #endif /* SW_VOLUME_H */

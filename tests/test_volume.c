@@ -261,7 +261,9 @@ static void test_open_errors(void **state)
     sw_context_destroy(ctx);
 }
 
-static void test_nan_refused(void **state)
+/* NaN and infinite samples are read as the smallest finite one (or, when
+   opened so, as a given value) and counted: nothing downstream sees them. */
+static void test_nan_replaced(void **state)
 {
     const char *dir = *state;
     float f[8] = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -269,26 +271,51 @@ static void test_nan_refused(void **state)
     sw_context *ctx;
     sw_volume *v = NULL;
     sw_volume_desc d;
+    sw_open_options oo;
+    double lo, hi;
 
     f[5] = NAN;
+    f[0] = -INFINITY;
     assert_int_equal(tu_write_file(tu_path(dir, "nan.raw"), f, sizeof(f)), 0);
     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
     sw_volume_desc_init(&d);
     d.dims[0] = d.dims[1] = d.dims[2] = 2;
     d.type = SW_FLOAT32;
     d.endian = SW_LITTLE_ENDIAN; /* the test host is little endian */
-    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "nan.raw"), &d, &v), SW_ERR_FORMAT);
-    assert_non_null(strstr(sw_context_error(ctx), "voxel 5"));
-    assert_non_null(strstr(sw_context_error(ctx), "NaN"));
-    assert_null(v);
-    /* also from memory, and infinity */
+    assert_int_equal(sw_volume_load(ctx, tu_path(dir, "nan.raw"), &d, &v), SW_OK);
+    assert_int_equal(sw_volume_nonfinite(v), 2);
+    sw_volume_range(v, &lo, &hi);
+    assert_true(lo == 1 && hi == 7);
+    assert_true(sw_volume_sample(v, 1, 0, 1) == 1); /* voxel 5 */
+    assert_true(sw_volume_sample(v, 0, 0, 0) == 1);
+    sw_volume_destroy(v);
+    /* opened with a value for them */
+    sw_open_options_init(&oo);
+    oo.raw = d;
+    oo.replace_nonfinite = 1;
+    oo.nonfinite_value = -3;
+    assert_int_equal(sw_volume_open(ctx, tu_path(dir, "nan.raw"), &oo, &v, NULL), SW_OK);
+    assert_int_equal(sw_volume_nonfinite(v), 2);
+    sw_volume_range(v, &lo, &hi);
+    assert_true(lo == -3 && hi == 7);
+    assert_true(sw_volume_sample(v, 1, 0, 1) == -3);
+    sw_volume_destroy(v);
+    oo.nonfinite_value = NAN;
+    assert_int_equal(sw_volume_open(ctx, tu_path(dir, "nan.raw"), &oo, &v, NULL),
+                     SW_ERR_INVALID);
+    /* from memory, and all of them */
     g[2] = INFINITY;
     d.type = SW_FLOAT64;
-    assert_int_equal(sw_volume_create(ctx, &d, g, &v), SW_ERR_FORMAT);
-    assert_non_null(strstr(sw_context_error(ctx), "infinite"));
-    g[2] = 2;
     assert_int_equal(sw_volume_create(ctx, &d, g, &v), SW_OK);
-    assert_true(sw_volume_sample(v, 1, 1, 1) == 7);
+    assert_int_equal(sw_volume_nonfinite(v), 1);
+    assert_true(sw_volume_sample(v, 0, 1, 0) == 0);
+    sw_volume_destroy(v);
+    for (size_t i = 0; i < 8; i++)
+        g[i] = NAN;
+    assert_int_equal(sw_volume_create(ctx, &d, g, &v), SW_OK);
+    assert_int_equal(sw_volume_nonfinite(v), 8);
+    sw_volume_range(v, &lo, &hi);
+    assert_true(lo == 0 && hi == 0);
     sw_volume_destroy(v);
     sw_context_destroy(ctx);
 }
@@ -433,7 +460,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_offset_honoured, setup, teardown),
         cmocka_unit_test_setup_teardown(test_limits_and_desc, setup, teardown),
         cmocka_unit_test_setup_teardown(test_open_errors, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_nan_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_nan_replaced, setup, teardown),
         cmocka_unit_test_setup_teardown(test_allocation_failures, setup, teardown),
         cmocka_unit_test(test_demo_volume),
         cmocka_unit_test(test_large_volume),
