@@ -361,6 +361,15 @@ const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
 /* The label with this index, or NULL; owned by the table. */
 const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 
+/*
+ * A table for a uint8 or uint16 label volume (SW_ERR_UNSUPPORTED for
+ * another type): every value but 0 that occurs, named "labelN", opacity
+ * 96/255, its hue N times the golden ratio's fraction of a turn
+ * (saturation 0.65, value 1), so that labels close in number differ
+ * in colour; 0 is left out, so it is transparent.
+ */
+sw_status sw_labels_default(sw_context *ctx, const sw_volume *vol, sw_labels **out);
+
 /* ===================================================================== */
 /*  Transfer functions                                                    */
 /* ===================================================================== */
@@ -402,6 +411,52 @@ sw_status sw_transfer_demo(sw_transfer *tf);
 /* Add a grey ramp: opacity 0 at lo rising to alpha at hi, color from
    dark to white; a default for a volume without a transfer function. */
 sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha);
+
+/*
+ * The default look of a volume, from its robust statistics (what the CLI
+ * draws without --tf, --window or --labels):
+ *   SW_DEFAULT_RAMP:   sw_transfer_ramp from lo to hi, alpha 0.5. lo is
+ *                      the background's threshold (Otsu's, over the
+ *                      0.1st..99.9th percentiles, so outliers do not
+ *                      count; over the samples above the bottom value
+ *                      when that value holds most of them), hi the 95th
+ *                      percentile of the samples above it;
+ *   SW_DEFAULT_LABELS: a uint8 or uint16 volume of at most 256 distinct
+ *                      values besides 0, 0 on at least 30% of the voxels,
+ *                      and x-neighbours inside the labels equal at least
+ *                      80% of the time: colour it with sw_labels_default
+ *                      (sw_transfer_default adds the ramp all the same);
+ *   SW_DEFAULT_EMPTY:  every sample is one value: nothing to show, so no
+ *                      opacity at all.
+ */
+typedef enum sw_default_kind {
+    SW_DEFAULT_RAMP,
+    SW_DEFAULT_LABELS,
+    SW_DEFAULT_EMPTY
+} sw_default_kind;
+
+/* the percentiles of sw_default_info.percentiles: 1, 5, 25, 50, 75, 95, 99 */
+#define SW_DEFAULT_PERCENTILES 7
+
+typedef struct sw_default_info {
+    sw_default_kind kind;
+    double lo, hi, alpha;    /* the ramp (also for SW_DEFAULT_LABELS)        */
+    double background;       /* samples at or below it are background        */
+    double background_share; /* of all the samples                           */
+    /* of the samples above the background: 1st, 5th, 25th, 50th, 75th,
+       95th, 99th percentile */
+    double percentiles[SW_DEFAULT_PERCENTILES];
+    uint32_t labels;    /* distinct values besides 0, for SW_DEFAULT_LABELS */
+    uint64_t nonfinite; /* sw_volume_nonfinite's count                      */
+} sw_default_info;
+
+/* Measure the volume and decide its default (reads every sample two or
+   three times). */
+sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out);
+
+/* Add the default's rules to tf (none for SW_DEFAULT_EMPTY); why, if not
+   NULL, receives what sw_default_analyze decided. */
+sw_status sw_transfer_default(sw_transfer *tf, const sw_volume *vol, sw_default_info *why);
 
 /* Evaluate at a scalar: rgba[0..2] color, rgba[3] opacity. */
 void sw_transfer_eval(const sw_transfer *tf, double value, double rgba[4]);

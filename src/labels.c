@@ -10,11 +10,17 @@
  */
 #include "context.h"
 #include "lex.h"
+#include "volume.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* sw_labels_default's opacity of a voxel: a few voxels of a region hide
+   what is behind it, one lets it through. */
+#define LABEL_DEFAULT_ALPHA 96
 
 struct sw_labels {
     sw_context *ctx;
@@ -207,4 +213,92 @@ const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index)
             hi = mid;
     }
     return lo < labels->count && labels->items[lo].index == index ? &labels->items[lo] : NULL;
+}
+
+/* The hue of label i: i times the golden ratio's fraction of a turn, so
+   that labels near in number, often neighbours in an atlas, are far apart
+   on the colour wheel however many there are. */
+static void label_color(uint32_t index, uint8_t rgb[3])
+{
+    const double s = 0.65, v = 1.0;
+    double h = fmod(index * 0.6180339887498949, 1.0) * 6.0, f, p, q, t, c[3];
+    int k = (int)h;
+    f = h - k;
+    p = v * (1 - s);
+    q = v * (1 - s * f);
+    t = v * (1 - s * (1 - f));
+    switch (k % 6) {
+    case 0:
+        c[0] = v, c[1] = t, c[2] = p;
+        break;
+    case 1:
+        c[0] = q, c[1] = v, c[2] = p;
+        break;
+    case 2:
+        c[0] = p, c[1] = v, c[2] = t;
+        break;
+    case 3:
+        c[0] = p, c[1] = q, c[2] = v;
+        break;
+    case 4:
+        c[0] = t, c[1] = p, c[2] = v;
+        break;
+    default:
+        c[0] = v, c[1] = p, c[2] = q;
+        break;
+    }
+    for (k = 0; k < 3; k++)
+        rgb[k] = (uint8_t)lround(255 * c[k]);
+}
+
+sw_status sw_labels_default(sw_context *ctx, const sw_volume *vol, sw_labels **out)
+{
+    uint8_t *seen;
+    size_t n, i, count = 0;
+    sw_labels *t;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (vol == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_default: NULL argument");
+    if (vol->desc.type != SW_UINT8 && vol->desc.type != SW_UINT16)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "sw_labels_default: labels are uint8 or uint16, not %s",
+                        sw_scalar_name(vol->desc.type));
+    seen = ctx_alloc(ctx, 65536);
+    if (seen == NULL)
+        return ctx_fail_nomem(ctx, "a label census", 65536);
+    memset(seen, 0, 65536);
+    n = volume_voxels(vol);
+    for (i = 0; i < n; i++)
+        seen[(uint32_t)volume_value(vol, i)] = 1;
+    seen[0] = 0;
+    for (i = 0; i < 65536; i++)
+        count += seen[i];
+    t = ctx_alloc(ctx, sizeof(*t));
+    if (t == NULL) {
+        ctx_free(ctx, seen);
+        return ctx_fail_nomem(ctx, "a label table", sizeof(*t));
+    }
+    t->ctx = ctx;
+    t->count = 0;
+    t->items = ctx_alloc_array(ctx, count > 0 ? count : 1, sizeof(sw_label));
+    if (t->items == NULL) {
+        ctx_free(ctx, seen);
+        ctx_free(ctx, t);
+        return ctx_fail_nomem(ctx, "labels", count * sizeof(sw_label));
+    }
+    for (i = 1; i < 65536; i++) {
+        sw_label *l;
+        if (!seen[i])
+            continue;
+        l = &t->items[t->count++];
+        l->index = (uint32_t)i;
+        snprintf(l->name, sizeof(l->name), "label%zu", i);
+        label_color(l->index, l->rgba);
+        l->rgba[3] = LABEL_DEFAULT_ALPHA;
+    }
+    ctx_free(ctx, seen);
+    *out = t;
+    return SW_OK;
 }

@@ -82,13 +82,31 @@ typedef struct run_state {
 /* The renderer of o's volume and classification: the input (or the demo
    volume) and the transfer function or label table, freed once the
    renderer keeps what it needs. Returns 0 or the exit status. */
+/* The default's lines on stderr: what was chosen when it is not plain to
+   see, and how to choose otherwise. */
+static void default_say(const options *o, const sw_default_info *why)
+{
+    if (why->nonfinite > 0 && !o->nan_value_given)
+        say("%llu voxels of %s are NaN or infinite: they are read as its smallest value, "
+            "transparent (--nan-value V to choose)",
+            (unsigned long long)why->nonfinite, o->input);
+    if (why->kind == SW_DEFAULT_EMPTY)
+        say("warning: every voxel of %s is %.9g: the picture is empty", o->input, why->lo);
+    else if (why->kind == SW_DEFAULT_LABELS)
+        say("%s looks like labels (%u distinct values besides 0): each is drawn in its own "
+            "colour, 0 transparent; --tf, --window or --labels FILE to choose",
+            o->input, (unsigned)why->labels);
+}
+
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
 {
     sw_volume *vol = NULL;
     sw_transfer *tf = NULL;
+    sw_labels *labels = NULL;
     sw_file_info info;
+    sw_default_info why;
     sw_status st;
-    int rc = 0;
+    int rc = 0, by_default;
 
     *oriented = 0;
     if (o->demo)
@@ -101,27 +119,29 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
             "anterior and superior",
             o->demo ? "the demo volume" : o->input);
-    if (st == SW_OK && o->labels_path != NULL) {
-        sw_labels *labels = NULL;
+    by_default = !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given;
+    if (st == SW_OK && by_default) {
+        st = sw_default_analyze(vol, &why);
+        if (st == SW_OK && !o->quiet)
+            default_say(o, &why);
+        if (st == SW_OK && why.kind == SW_DEFAULT_LABELS)
+            st = sw_labels_default(ctx, vol, &labels);
+    } else if (st == SW_OK && o->labels_path != NULL)
         st = sw_labels_load(ctx, o->labels_path, &labels);
-        if (st == SW_OK)
-            st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
-        sw_labels_destroy(labels);
-    } else if (st == SW_OK)
+    if (st == SW_OK && labels != NULL)
+        st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
+    else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
     if (st == SW_OK && *r == NULL) {
-        if (o->tf_path != NULL) {
+        if (o->tf_path != NULL)
             st = sw_transfer_load(tf, o->tf_path);
-        } else if (o->demo) {
+        else if (o->demo)
             st = sw_transfer_demo(tf);
-        } else if (o->window_given) {
+        else if (o->window_given)
             st = sw_transfer_ramp(tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
                                   WINDOW_ALPHA);
-        } else {
-            double lo, hi;
-            sw_volume_range(vol, &lo, &hi);
-            st = sw_transfer_ramp(tf, lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo), 0.5);
-        }
+        else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
+            st = sw_transfer_ramp(tf, why.lo, why.hi, why.alpha);
     }
     if (st == SW_OK && *r == NULL)
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
@@ -129,6 +149,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         st = sw_renderer_set_options(*r, &o->render);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
+    sw_labels_destroy(labels);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
     return rc;

@@ -32,7 +32,9 @@ typedef struct options {
     sw_volume_desc desc;
     int allow_any_data_path;
     const char *orientation; /* --orientation: NULL, "none" or a code */
-    double window, level;    /* --window, --level                   */
+    double nan_value;        /* --nan-value                         */
+    int nan_value_given;
+    double window, level; /* --window, --level                   */
     int window_given, level_given;
     sw_renderer_options renderer; /* what the classification keeps   */
     sw_render_options render;     /* how the frames are drawn        */

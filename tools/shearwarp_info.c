@@ -20,6 +20,8 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
     oo.max_voxels = o->desc.max_voxels;
     oo.allow_any_data_path = o->allow_any_data_path;
     oo.orientation = o->orientation;
+    oo.replace_nonfinite = o->nan_value_given;
+    oo.nonfinite_value = o->nan_value;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
 }
 
@@ -48,6 +50,44 @@ static void print_orientation(const sw_file_info *h)
         printf("  %14.9g %14.9g %14.9g %14.9g\n", m[r][0] + 0.0, m[r][1] + 0.0, m[r][2] + 0.0,
                m[r][3] + 0.0);
     printf("  %14d %14d %14d %14d\n", 0, 0, 0, 1);
+}
+
+/* What the picture is without --tf, --window or --labels, and the
+   statistics it comes from. */
+static int print_default(sw_context *ctx, const options *o, const sw_volume *vol)
+{
+    static const int pct[SW_DEFAULT_PERCENTILES] = {1, 5, 25, 50, 75, 95, 99};
+    sw_default_info why;
+    sw_status st = sw_default_analyze(vol, &why);
+    unsigned i;
+    if (st != SW_OK)
+        return fail_lib(ctx, st);
+    if (o->nan_value_given)
+        printf("non-finite: %llu voxels (NaN or infinite), read as %.9g (--nan-value)\n",
+               (unsigned long long)why.nonfinite, o->nan_value);
+    else
+        printf("non-finite: %llu voxels (NaN or infinite), read as the smallest value\n",
+               (unsigned long long)why.nonfinite);
+    printf("background: at or below %.6g, %.1f%% of the voxels\n", why.background,
+           100.0 * why.background_share);
+    printf("percentiles of the voxels above it:\n ");
+    for (i = 0; i < SW_DEFAULT_PERCENTILES; i++)
+        printf(" %d%% %.6g%s", pct[i], why.percentiles[i],
+               i + 1 < SW_DEFAULT_PERCENTILES ? "," : "\n");
+    switch (why.kind) {
+    case SW_DEFAULT_RAMP:
+        printf("default:   ramp %.6g .. %.6g (opacity 0 to %.2g, dark grey to white)\n", why.lo,
+               why.hi, why.alpha);
+        break;
+    case SW_DEFAULT_LABELS:
+        printf("default:   labels: %u distinct values besides 0, each its own colour\n",
+               (unsigned)why.labels);
+        break;
+    case SW_DEFAULT_EMPTY:
+        printf("default:   empty: every voxel is %.9g\n", why.lo);
+        break;
+    }
+    return 0;
 }
 
 int info_run(const options *o)
@@ -108,6 +148,8 @@ int info_run(const options *o)
         printf("  %12.6g .. %-12.6g %12llu %.*s\n", a, b, (unsigned long long)counts[i], bar,
                "########################################");
     }
+    if (rc == 0)
+        rc = print_default(ctx, o, vol);
     if (fflush(stdout) != 0) {
         say("standard output: write failed: %s", strerror(errno));
         rc = EXIT_IOERR;

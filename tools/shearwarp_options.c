@@ -193,6 +193,16 @@ static int set_orientation(options *o, const option_spec *spec, const char *as, 
     return -1;
 }
 
+static int set_nan_value(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &o->nan_value) || !isfinite(o->nan_value))
+        return usage_error("--nan-value '%s': expected a finite number (data units)", v);
+    o->nan_value_given = 1;
+    return -1;
+}
+
 /* ---- classification --------------------------------------------------- */
 
 static int set_window(options *o, const option_spec *spec, const char *as, const char *v)
@@ -605,6 +615,12 @@ const option_spec option_table[] = {
      "anterior, z superior), LPS, ...; the voxel's\n"
      "size and the origin are kept. none: ignore the\n"
      "header's orientation (draw in index space)"},
+    {"--nan-value", NULL, "V", SECTION_INPUT, 0, set_nan_value, 0,
+     "NaN and infinite voxels become V",
+     "NaN and infinite voxels of a float INPUT become V\n"
+     "(data units); default: its smallest finite value,\n"
+     "which the default transfer function leaves\n"
+     "transparent"},
     {"--demo", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(demo),
      "render the built-in demo volume instead",
      "render the built-in demo volume (128^3) instead"},
@@ -613,8 +629,10 @@ const option_spec option_table[] = {
     {"--tf", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(tf_path),
      "transfer function file",
      "transfer function file (format below). Default:\n"
-     "a grey ramp, opacity 0 at 25% of the data range\n"
-     "rising to 0.5 at 75%; with --demo, the demo's own"},
+     "a grey ramp from the background's threshold to\n"
+     "the 95th percentile of the voxels above it (info\n"
+     "shows both); a label volume's own colours; with\n"
+     "--demo, the demo's own"},
     {"--window", NULL, "W", SECTION_CLASSIFICATION, 0, set_window, 0,
      "instead of --tf, a grey ramp from L-W/2 to L+W/2",
      "instead of --tf, a grey ramp from L-W/2 to L+W/2\n"
