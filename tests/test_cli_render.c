@@ -9,6 +9,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -226,10 +227,79 @@ static void test_demo_and_stats(void **state)
     assert_int_equal(tu_count_entries(dir), 5); /* demo.png, 3 frames, s.json */
 }
 
+/* The default's lines on stderr: a constant volume's warning, NaN voxels'
+   count, a label atlas's colouring and how to choose otherwise; info's
+   percentiles and default. */
+static void test_default_messages(void **state)
+{
+    const char *dir = *state;
+    static const uint8_t zeros[16 * 16 * 16];
+    float f[8 * 8 * 8];
+    const char *aal = "/usr/share/mricron/templates/aal.nii.gz";
+    char in[512], out[512];
+    cli_result r;
+    size_t i;
+
+    snprintf(out, sizeof(out), "%s", tu_path(dir, "x.png"));
+    snprintf(in, sizeof(in), "%s", tu_path(dir, "zero_16x16x16_uint8.raw"));
+    assert_int_equal(tu_write_file(in, zeros, sizeof(zeros)), 0);
+    r = cli_run(in, "--size", "32x32", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "shearwarp: warning: every voxel of"));
+    assert_non_null(strstr(r.err, "is 0: the picture is empty\n"));
+    cli_done(&r);
+    r = cli_run("info", in, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "default:   empty: every voxel is 0\n"));
+    cli_done(&r);
+
+    for (i = 0; i < 8 * 8 * 8; i++)
+        f[i] = i % 5 == 0 ? NAN : (float)(i % 8);
+    snprintf(in, sizeof(in), "%s", tu_path(dir, "nan_8x8x8_float32.raw"));
+    assert_int_equal(tu_write_file(in, f, sizeof(f)), 0);
+    r = cli_run(in, "--size", "32x32", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "shearwarp: 103 voxels of"));
+    assert_non_null(strstr(r.err, "are NaN or infinite"));
+    assert_non_null(strstr(r.err, "(--nan-value V to choose)\n"));
+    cli_done(&r);
+    r = cli_run(in, "--size", "32x32", "--nan-value", "3", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    cli_done(&r);
+    r = cli_run("info", in, "--nan-value", "3", NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "non-finite: 103 voxels (NaN or infinite), read as 3"));
+    assert_non_null(strstr(r.out, "percentiles of the voxels above it:\n  1% "));
+    assert_non_null(strstr(r.out, "default:   ramp "));
+    cli_done(&r);
+    r = cli_run(in, "--nan-value", "nan", "-o", out, NULL);
+    cli_assert_error(&r, 64, "--nan-value 'nan': expected a finite number");
+    cli_done(&r);
+
+    if (!tu_exists(aal))
+        return;
+    r = cli_run(aal, "--size", "32x32", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "looks like labels (116 distinct values besides 0)"));
+    assert_non_null(strstr(r.err, "--tf, --window or --labels FILE to choose\n"));
+    assert_true(strchr(r.err, '\n') == r.err + strlen(r.err) - 1); /* one line */
+    cli_done(&r);
+    r = cli_run(aal, "--size", "32x32", "--window", "50", "--level", "60", "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    cli_done(&r);
+    r = cli_run("info", aal, NULL);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "default:   labels: 116 distinct values besides 0"));
+    cli_done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_demo_and_stats, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_default_messages, cli_setup, cli_teardown),
     };
     return cmocka_run_group_tests_name("cli_render", tests, NULL, NULL);
 }
