@@ -99,19 +99,26 @@ void orient_set_directions(sw_volume_desc *d, const double directions[3][3])
     orient_take_spacing(d);
 }
 
+/* The world axis (0 R-L, 1 A-P, 2 S-I) that index axis c points nearest. */
+static unsigned nearest_world_axis(const double m[3][4], unsigned c)
+{
+    unsigned best = 0, r;
+    for (r = 1; r < 3; r++)
+        if (fabs(m[r][c]) > fabs(m[best][c]))
+            best = r;
+    return best;
+}
+
 int sw_orientation_code(const double world_from_index[3][4], char code[4])
 {
     int used[3] = {0, 0, 0}, oblique = 0;
-    unsigned c, r;
+    unsigned c;
     strcpy(code, "???");
     for (c = 0; c < 3; c++) {
         const double len = orient_column_length(world_from_index, c);
-        unsigned best = 0;
+        const unsigned best = nearest_world_axis(world_from_index, c);
         if (!isfinite(len) || !(len > 0.0))
             return -1;
-        for (r = 1; r < 3; r++)
-            if (fabs(world_from_index[r][c]) > fabs(world_from_index[best][c]))
-                best = r;
         if (used[best]++) {
             strcpy(code, "???");
             return -1;
@@ -151,12 +158,9 @@ sw_status sw_orientation_directions(const char *code, double directions[3][3])
 static int canonical_order(const double m[3][4], unsigned src[3], int flip[3])
 {
     int used[3] = {0, 0, 0};
-    unsigned c, r;
+    unsigned c;
     for (c = 0; c < 3; c++) {
-        unsigned best = 0;
-        for (r = 1; r < 3; r++)
-            if (fabs(m[r][c]) > fabs(m[best][c]))
-                best = r;
+        const unsigned best = nearest_world_axis(m, c);
         if (used[best]++)
             return 0;
         src[best] = c;
