@@ -364,14 +364,45 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
     return renderer_create(ctx, vol, NULL, labels, opts, out);
 }
 
+/* Classify the volume and place it: an oriented volume in RAS order
+   (orient.h), its geometry from its matrix, a sheared grid's normals
+   turned into the world once (shade.h); one without orientation in index
+   space. */
+static sw_status renderer_classify(sw_renderer *r, const sw_volume *vol, const sw_transfer *tf,
+                                   const sw_labels *labels, const sw_renderer_options *opts)
+{
+    sw_context *ctx = r->ctx;
+    sw_volume *canonical = NULL;
+    sw_status st = orient_canonical(ctx, vol, &canonical);
+    if (st != SW_OK)
+        return st;
+    if (canonical != NULL)
+        vol = canonical;
+    st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
+                        : classify_build(ctx, vol, tf, opts, &r->cls, r->pool);
+    if (st == SW_OK && vol->desc.oriented &&
+        !factor_geometry_world(vol->desc.dims, vol->desc.world_from_index, &r->geometry))
+        st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
+    if (st == SW_OK && !vol->desc.oriented)
+        factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
+    if (st == SW_OK && !r->geometry.orthonormal) {
+        double inverse_t[3][3];
+        unsigned i, j;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                inverse_t[i][j] = r->geometry.inverse[j][i];
+        shader_normals_to(&r->shade, inverse_t);
+    }
+    sw_volume_destroy(canonical);
+    return st;
+}
+
 static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw_transfer *tf,
                                  const sw_labels *labels, const sw_renderer_options *opts,
                                  sw_renderer **out)
 {
     sw_renderer_options defaults;
     sw_renderer *r;
-    const sw_volume *given = vol;
-    sw_volume *canonical = NULL;
     sw_status st;
     double t0, t1, t2;
     int on_demand;
@@ -413,32 +444,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
         return st;
     }
     t0 = ctx_now_ms();
-    /* an oriented volume is classified in RAS order (orient.h) */
-    if ((st = orient_canonical(ctx, vol, &canonical)) != SW_OK) {
-        sw_renderer_destroy(r);
-        return st;
-    }
-    if (canonical != NULL)
-        vol = canonical; /* until the classification has read it */
-    st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
-                        : classify_build(ctx, vol, tf, opts, &r->cls, r->pool);
-    if (st == SW_OK && vol->desc.oriented &&
-        !factor_geometry_world(vol->desc.dims, vol->desc.world_from_index, &r->geometry))
-        st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
-    if (st == SW_OK && !vol->desc.oriented)
-        factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
-    if (st == SW_OK && !r->geometry.orthonormal) {
-        double inverse_t[3][3];
-        unsigned i, j;
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                inverse_t[i][j] = r->geometry.inverse[j][i];
-        shader_normals_to(&r->shade, inverse_t);
-    }
-    if (canonical != NULL) {
-        sw_volume_destroy(canonical);
-        vol = given;
-    }
+    st = renderer_classify(r, vol, tf, labels, opts);
     if (st != SW_OK) {
         sw_renderer_destroy(r);
         return st;
