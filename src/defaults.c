@@ -57,16 +57,16 @@ typedef struct histogram {
     uint64_t counts[DEFAULT_BINS];
 } histogram;
 
-static void histogram_make(const sw_volume *vol, double lo, double hi, histogram *h)
+/* The samples [0, n) of type t into h; inlined with t a constant in each
+   case of histogram_make, so that the loop reads without a call or a
+   switch a sample. */
+SW_INLINE void histogram_count(histogram *h, const void *samples, size_t n, sw_scalar_type t)
 {
-    size_t n = volume_voxels(vol), i;
-    const double scale = hi > lo ? DEFAULT_BINS / (hi - lo) : 0.0;
-    memset(h, 0, sizeof(*h));
-    h->lo = lo;
-    h->hi = hi;
-    h->total = n;
+    const double lo = h->lo, hi = h->hi, scale = hi > lo ? DEFAULT_BINS / (hi - lo) : 0.0;
+    size_t i;
     for (i = 0; i < n; i++) {
-        double x = volume_value(vol, i), t;
+        const double x = volume_sample_as(samples, i, t);
+        double u;
         size_t b;
         if (x < lo) {
             h->below++;
@@ -76,9 +76,44 @@ static void histogram_make(const sw_volume *vol, double lo, double hi, histogram
             h->above++;
             continue;
         }
-        t = (x - lo) * scale;
-        b = t < DEFAULT_BINS ? (size_t)t : DEFAULT_BINS - 1;
+        u = (x - lo) * scale;
+        b = u < DEFAULT_BINS ? (size_t)u : DEFAULT_BINS - 1;
         h->counts[b]++;
+    }
+}
+
+static void histogram_make(const sw_volume *vol, double lo, double hi, histogram *h)
+{
+    const size_t n = volume_voxels(vol);
+    memset(h, 0, sizeof(*h));
+    h->lo = lo;
+    h->hi = hi;
+    h->total = n;
+    switch (vol->desc.type) {
+    case SW_UINT8:
+        histogram_count(h, vol->samples, n, SW_UINT8);
+        break;
+    case SW_INT8:
+        histogram_count(h, vol->samples, n, SW_INT8);
+        break;
+    case SW_UINT16:
+        histogram_count(h, vol->samples, n, SW_UINT16);
+        break;
+    case SW_INT16:
+        histogram_count(h, vol->samples, n, SW_INT16);
+        break;
+    case SW_UINT32:
+        histogram_count(h, vol->samples, n, SW_UINT32);
+        break;
+    case SW_INT32:
+        histogram_count(h, vol->samples, n, SW_INT32);
+        break;
+    case SW_FLOAT32:
+        histogram_count(h, vol->samples, n, SW_FLOAT32);
+        break;
+    case SW_FLOAT64:
+        histogram_count(h, vol->samples, n, SW_FLOAT64);
+        break;
     }
 }
 
@@ -151,12 +186,14 @@ static int label_type(sw_scalar_type t)
    seen (65536 bytes), and their count. */
 static uint32_t distinct_values(const sw_volume *vol, uint8_t *seen, uint64_t *zeros)
 {
+    const int wide = vol->desc.type == SW_UINT16;
     size_t n = volume_voxels(vol), i;
     uint32_t count = 0;
     memset(seen, 0, 65536);
     *zeros = 0;
     for (i = 0; i < n; i++) {
-        uint32_t x = (uint32_t)volume_value(vol, i);
+        const uint32_t x =
+            wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
         if (x == 0)
             ++*zeros;
         else if (!seen[x]) {
@@ -186,11 +223,13 @@ static int looks_like_labels(const sw_volume *vol, uint32_t *labels)
     if (count == 0 || count > LABELS_MAX || (double)zeros < LABELS_ZERO_SHARE * (double)n)
         return 0;
     for (i = 0; i + 1 < n; i++) {
-        double a, b;
+        const int wide = vol->desc.type == SW_UINT16;
+        uint32_t a, b;
         if ((i + 1) % nx == 0)
             continue;
-        a = volume_value(vol, i);
-        b = volume_value(vol, i + 1);
+        a = wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
+        b = wide ? ((const uint16_t *)vol->samples)[i + 1]
+                 : ((const uint8_t *)vol->samples)[i + 1];
         if (a == 0 || b == 0)
             continue;
         pairs++;
