@@ -150,7 +150,6 @@ sw_status sw_view_rotation(const sw_view *view, int oriented, double eye_from_wo
     if (view == NULL || eye_from_world == NULL)
         return SW_ERR_INVALID;
     v = *view;
-    v.zoom = 1.0; /* a rotation does not depend on the zoom */
     if ((v.use_rotation && !is_rotation(v.rotation)) ||
         (!v.use_rotation && (!isfinite(v.azimuth) || !isfinite(v.elevation) ||
                              !isfinite(v.roll) || sw_view_name(v.from) == NULL)))
@@ -186,7 +185,7 @@ sw_status sw_view_look_at(sw_view *view, const double from[3], const double at[3
     x[0] = up[1] * z[2] - up[2] * z[1];
     x[1] = up[2] * z[0] - up[0] * z[2];
     x[2] = up[0] * z[1] - up[1] * z[0];
-    if (!normalize(x) || !(sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]) > 0.0))
+    if (!normalize(x)) /* up is zero or along the line of sight */
         return SW_ERR_INVALID;
     y[0] = z[1] * x[2] - z[2] * x[1];
     y[1] = z[2] * x[0] - z[0] * x[2];
