@@ -525,6 +525,34 @@ static void test_rulerdump_reads_back(void **state)
     sw_ruler_destroy(r);
 }
 
+/* A bad item is named in the message: the message is printed from the
+   copy of the argument that load_materials splits, so it must still be
+   alive when the error is written. */
+static void test_rulerdump_names_a_bad_opacity(void **state)
+{
+    static const char *const cases[][2] = {
+        {"nan", "'nan' is not a number"},   {"1.5", "'1.5' is not a number"},
+        {"-0.1", "'-0.1' is not a number"}, {"0.25,-0.1", "'-0.1' is not a number"},
+        {"0.5,,1", "'' is not a number"},   {"0.5,1,", "'' is not a number"},
+    };
+    static char bin[4096];
+    size_t i;
+    (void)state;
+    snprintf(bin, sizeof(bin), "%s", tu_build_path("rulerdump"));
+    for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+        char *argv[4], *out, *err;
+        argv[0] = bin;
+        argv[1] = (char *)"--opacities";
+        argv[2] = (char *)cases[i][0];
+        argv[3] = NULL;
+        assert_int_equal(tu_run(argv, &out, &err), 64);
+        if (strstr(err, cases[i][1]) == NULL)
+            fail_msg("--opacities %s: want \"%s\" in:\n%s", cases[i][0], cases[i][1], err);
+        free(out);
+        free(err);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -535,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_colour_ruler_is_chosen_at_creation),
         cmocka_unit_test(test_colour_ruler_and_quality_options),
         cmocka_unit_test(test_rulerdump_reads_back),
+        cmocka_unit_test(test_rulerdump_names_a_bad_opacity),
     };
     return cmocka_run_group_tests_name("colorruler", tests, tu_context_setup,
                                        tu_context_teardown);

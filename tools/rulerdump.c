@@ -259,8 +259,10 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
                 *q = '\0';
             if (!cli_parse_double(p, &m->opacity[i]) || !(m->opacity[i] >= 0.0) ||
                 !(m->opacity[i] <= 1.0)) {
+                /* p points into buf: report before freeing it. */
+                int rc = usage_error("--opacities: '%s' is not a number in [0,1]", p);
                 free(buf);
-                return usage_error("--opacities: '%s' is not a number in [0,1]", p);
+                return rc;
             }
             m->rgb[3 * i] = m->rgb[3 * i + 1] = m->rgb[3 * i + 2] = 1.0;
             snprintf(m->name[i], sizeof(m->name[i]), "%.9g", m->opacity[i]);
