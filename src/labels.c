@@ -142,27 +142,24 @@ sw_status sw_labels_load(sw_context *ctx, const char *path, sw_labels **out)
     FILE *f;
     char *text;
     size_t len;
-    long size;
+    uint64_t size;
     sw_status st;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
     if (path == NULL || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_load: NULL argument");
-    f = fopen(path, "rb");
-    if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
-    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fclose(f);
-        return ctx_fail(ctx, SW_ERR_IO, "%s: cannot find its size", path);
-    }
+    /* A table is a regular file: its size is checked before reading. */
+    st = volume_open_regular(ctx, path, &f, &size);
+    if (st != SW_OK)
+        return st;
     /* A table of SW_MAX_LABELS lines of a few dozen bytes each. */
-    if ((unsigned long)size > 64ul * SW_MAX_LABELS) {
+    if (size > 64ull * SW_MAX_LABELS) {
         fclose(f);
         return ctx_fail(ctx, SW_ERR_LIMIT,
-                        "%s: %ld bytes is above the limit of "
-                        "%lu for a label table",
-                        path, size, 64ul * SW_MAX_LABELS);
+                        "%s: %llu bytes is above the limit of "
+                        "%llu for a label table",
+                        path, (unsigned long long)size, 64ull * SW_MAX_LABELS);
     }
     text = ctx_alloc(ctx, (size_t)size + 1);
     if (text == NULL) {

@@ -75,31 +75,13 @@ static sw_file_format format_by_name(const char *path)
     return SW_FORMAT_AUTO;
 }
 
-/* Open a regular file for reading; its size in *size. */
-static sw_status open_regular(sw_context *ctx, const char *path, FILE **out, uint64_t *size)
-{
-    struct stat sb;
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
-    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-        int dir = S_ISDIR(sb.st_mode);
-        fclose(f);
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                        dir ? "is a directory" : "not a regular file");
-    }
-    *out = f;
-    *size = (uint64_t)sb.st_size;
-    return SW_OK;
-}
-
 /* Up to max bytes from the start of the file; the caller frees *buf. */
 static sw_status read_head(sw_context *ctx, const char *path, size_t max, char **buf,
                            size_t *len, uint64_t *file_size)
 {
     FILE *f;
     size_t want;
-    sw_status st = open_regular(ctx, path, &f, file_size);
+    sw_status st = volume_open_regular(ctx, path, &f, file_size);
     if (st != SW_OK)
         return st;
     want = *file_size < max ? (size_t)*file_size : max;
@@ -125,7 +107,7 @@ static sw_status read_nifti_head(sw_context *ctx, const char *path, uint8_t head
     FILE *f;
     uint64_t size;
     uint8_t magic[2] = {0, 0};
-    sw_status st = open_regular(ctx, path, &f, &size);
+    sw_status st = volume_open_regular(ctx, path, &f, &size);
     if (st != SW_OK)
         return st;
     *gz = fread(magic, 1, 2, f) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
@@ -281,7 +263,7 @@ static sw_status skip_lines(sw_context *ctx, const char *path, uint64_t lines, u
 
     if (lines == 0)
         return SW_OK;
-    st = open_regular(ctx, path, &f, &size);
+    st = volume_open_regular(ctx, path, &f, &size);
     if (st != SW_OK)
         return st;
     if (at > size || fseeko(f, (off_t)at, SEEK_SET) != 0) {

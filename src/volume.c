@@ -21,12 +21,14 @@
 #include "orient.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 /* ---- scalar types ----------------------------------------------------- */
 
@@ -367,12 +369,43 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
     return SW_OK;
 }
 
+sw_status volume_open_regular(sw_context *ctx, const char *path, FILE **out, uint64_t *size)
+{
+    struct stat sb;
+    FILE *f;
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC), flags;
+
+    if (fd < 0)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
+    if (fstat(fd, &sb) != 0) {
+        int e = errno;
+        close(fd);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: cannot stat: %s", path, strerror(e));
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        close(fd);
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
+                        S_ISDIR(sb.st_mode) ? "is a directory" : "not a regular file");
+    }
+    /* Reads of a regular file do not block anyway; clear the flag so that
+       no reader has to think about EAGAIN. */
+    flags = fcntl(fd, F_GETFL);
+    if (flags < 0 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0 ||
+        (f = fdopen(fd, "rb")) == NULL) {
+        int e = errno;
+        close(fd);
+        return ctx_fail(ctx, SW_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+    }
+    *out = f;
+    *size = (uint64_t)sb.st_size;
+    return SW_OK;
+}
+
 sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out)
 {
     size_t voxels, bytes, tsize;
-    uint64_t first = 0;
-    struct stat sb;
+    uint64_t first = 0, file_size;
     sw_volume *v = NULL;
     sw_status st;
     FILE *f;
@@ -382,23 +415,14 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
         return st;
     tsize = sw_scalar_size(desc->type);
 
-    f = fopen(path, "rb");
-    if (f == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
-    if (fstat(fileno(f), &sb) != 0) {
-        st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot stat: %s", path, strerror(errno));
-        goto done;
-    }
     /* Only a regular file has a size to check against the description. */
-    if (!S_ISREG(sb.st_mode)) {
-        st = ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path,
-                      S_ISDIR(sb.st_mode) ? "is a directory" : "not a regular file");
-        goto done;
-    }
-    st = check_file_size(ctx, path, desc, src, bytes, (uint64_t)sb.st_size, &first);
+    st = volume_open_regular(ctx, path, &f, &file_size);
+    if (st != SW_OK)
+        return st;
+    st = check_file_size(ctx, path, desc, src, bytes, file_size, &first);
     if (st != SW_OK)
         goto done;
-    /* first <= st_size, so it fits off_t. */
+    /* first <= file_size, so it fits off_t. */
     if (first > 0 && fseeko(f, (off_t)first, SEEK_SET) != 0) {
         st = ctx_fail(ctx, SW_ERR_IO, "%s: cannot skip %llu header bytes: %s", path,
                       (unsigned long long)first, strerror(errno));

@@ -7,6 +7,8 @@
 
 #include "context.h"
 
+#include <stdio.h>
+
 struct sw_volume {
     sw_context *ctx;
     sw_volume_desc desc; /* dims, type, spacing; endian as in the file  */
@@ -67,6 +69,12 @@ double volume_value(const sw_volume *v, size_t i);
    sample count and byte count; records a detail message on failure. */
 sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char *name,
                             size_t *voxels, size_t *bytes);
+
+/* Open path for reading if it is a regular file, with its size in *size;
+   anything else (a FIFO, a device, a folder) is refused with a message
+   naming the file. The open itself never waits: a FIFO with no writer
+   would block an ordinary open for ever. */
+sw_status volume_open_regular(sw_context *ctx, const char *path, FILE **out, uint64_t *size);
 
 /* Where the samples are in a file (see header.h): skip start bytes,
    decode (gzip or not), skip skip decoded bytes, then the samples, which
