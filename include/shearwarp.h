@@ -292,7 +292,8 @@ typedef struct sw_open_options {
                                 under SW_FORMAT_AUTO                      */
     uint64_t max_voxels;     /* 0 = SW_DEFAULT_MAX_VOXELS                  */
     int allow_any_data_path; /* 1: a header may name an absolute data file
-                               or one outside its folder ("..")          */
+                               or one outside its folder ("..", or a
+                               symbolic link that leads out)            */
     /* NULL (the default): the orientation as the header gives it. "none":
        drop it, so the volume is drawn in index space. A code for
        sw_orientation_directions ("RAS", "LPS", "LPI", ...): each index

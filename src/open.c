@@ -4,18 +4,21 @@
  * hand the samples' position to the one loader (volume_load_source).
  *
  * A header comes from a stranger: the data file it names must stay in
- * the header's folder (no absolute name, no "..") unless the caller
- * allows any path; its sizes must match the file before anything is
- * allocated (the loader checks that).
+ * the header's folder (no absolute name, no "..", no symbolic link that
+ * leads out) unless the caller allows any path; its sizes must match the
+ * file before anything is allocated (the loader checks that).
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "header.h"
 #include "gzip.h"
 #include "orient.h"
 #include "volume.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -204,6 +207,46 @@ static sw_status resolve_data(sw_context *ctx, const char *header, const char *n
     memcpy(p + dir, name, n + 1);
     *out = p;
     return SW_OK;
+}
+
+/* Where a data file really is must be in the header's folder too: a
+   symbolic link inside it can point anywhere, and the name's spelling
+   does not show that. The folder is the one the name was resolved
+   against, the header's as spelled. A data file that does not exist is
+   left for the loader to report. */
+static sw_status data_stays_inside(sw_context *ctx, const char *header, const char *data)
+{
+    const char *slash = strrchr(header, '/');
+    char folder[PATH_MAX], real_folder[PATH_MAX], real_data[PATH_MAX];
+    size_t dir = slash == NULL ? 0 : slash == header ? 1 : (size_t)(slash - header);
+    size_t n;
+
+    if (dir >= sizeof(folder))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: folder name longer than %d bytes", header,
+                        PATH_MAX - 1);
+    if (dir == 0) {
+        memcpy(folder, ".", 2);
+    } else {
+        memcpy(folder, header, dir);
+        folder[dir] = '\0';
+    }
+    if (realpath(data, real_data) == NULL) {
+        if (errno == ENOENT)
+            return SW_OK;
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its data file %s: %s", header,
+                        data, strerror(errno));
+    }
+    if (realpath(folder, real_folder) == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its folder %s: %s", header,
+                        folder, strerror(errno));
+    n = strlen(real_folder);
+    /* real_folder is "/" or has no trailing slash */
+    if (n == 1 || (strncmp(real_data, real_folder, n) == 0 && real_data[n] == '/'))
+        return SW_OK;
+    return ctx_fail(ctx, SW_ERR_FORMAT,
+                    "%s: data file %s is really %s, outside the header's folder %s; refused "
+                    "unless any data path is allowed (--allow-any-data-path)",
+                    header, data, real_data, real_folder);
 }
 
 /* A NIfTI-1 pair: the header must be a .hdr (or .hdr.gz), and its samples
@@ -441,8 +484,12 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         h.desc.max_voxels = o.max_voxels;
         if (h.data_file[0] != '\0') {
             st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
-            if (st != SW_OK)
+            if (st == SW_OK && !o.allow_any_data_path)
+                st = data_stays_inside(ctx, path, data);
+            if (st != SW_OK) {
+                ctx_free(ctx, data);
                 return st;
+            }
         }
         memset(&src, 0, sizeof(src));
         src.start = h.data_start;

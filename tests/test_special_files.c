@@ -2,11 +2,14 @@
  * test_special_files.c - names that are not what they seem: a FIFO where a
  * volume, a data file or a label table should be is refused at once (an
  * open that waited for a writer would hang the reader), while a transfer
- * function still reads from a pipe.
+ * function still reads from a pipe; a symbolic link that leads a header's
+ * data file out of the header's folder is refused unless any data path is
+ * allowed, and one that stays inside is followed.
  *
  * Every open of a FIFO runs in a child process under alarm(), so that a
  * regression fails the test instead of hanging the suite.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -48,6 +51,18 @@ static void make_fifo(const char *dir, const char *name)
 {
     if (mkfifo(tu_path(dir, name), 0600) != 0)
         fail_msg("mkfifo %s: %s", tu_path(dir, name), strerror(errno));
+}
+
+static void make_link(const char *dir, const char *name, const char *target)
+{
+    if (symlink(target, tu_path(dir, name)) != 0)
+        fail_msg("symlink %s: %s", tu_path(dir, name), strerror(errno));
+}
+
+static void make_dir(const char *dir, const char *name)
+{
+    if (mkdir(tu_path(dir, name), 0700) != 0)
+        fail_msg("mkdir %s: %s", tu_path(dir, name), strerror(errno));
 }
 
 enum what { OPEN_VOLUME, OPEN_RAW, LOAD_LABELS, LOAD_TF };
@@ -233,6 +248,131 @@ static void test_transfer_function_reads_from_a_fifo(void **state)
     assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 
+/* ---- symbolic links ------------------------------------------------------ */
+
+/* dir/outside/secret.raw, reached from dir/sub/ by a link. */
+static void write_outside(const char *dir)
+{
+    uint8_t data[VF_NV];
+    memset(data, 9, sizeof(data));
+    make_dir(dir, "sub");
+    make_dir(dir, "outside");
+    vf_write_parts(dir, "outside/secret.raw", "", data, sizeof(data));
+    vf_write_parts(dir, "outside/secret.img", "", data, sizeof(data));
+}
+
+static void real(const char *dir, const char *name, char out[PATH_MAX])
+{
+    if (realpath(tu_path(dir, name), out) == NULL)
+        fail_msg("realpath %s: %s", tu_path(dir, name), strerror(errno));
+}
+
+/* header (under dir) is refused by default with a message naming the
+   data file's real path and the header's real folder, and opens when any
+   data path is allowed. */
+static void check_escape(const char *dir, const char *header, const char *target)
+{
+    char path[PATH_MAX], real_target[PATH_MAX], real_sub[PATH_MAX];
+    sw_context *ctx;
+    sw_volume *v = NULL;
+    sw_open_options o;
+    sw_volume_desc d;
+
+    real(dir, target, real_target);
+    real(dir, "sub", real_sub);
+    snprintf(path, sizeof(path), "%s", tu_path(dir, header));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    assert_int_equal(sw_volume_open(ctx, path, NULL, &v, NULL), SW_ERR_FORMAT);
+    assert_null(v);
+    if (strstr(sw_context_error(ctx), real_target) == NULL ||
+        strstr(sw_context_error(ctx), real_sub) == NULL ||
+        strstr(sw_context_error(ctx), path) == NULL ||
+        strstr(sw_context_error(ctx), "--allow-any-data-path") == NULL)
+        fail_msg("%s: want %s, %s and the option named in \"%s\"", path, real_target, real_sub,
+                 sw_context_error(ctx));
+    sw_open_options_init(&o);
+    o.allow_any_data_path = 1;
+    if (sw_volume_open(ctx, path, &o, &v, NULL) != SW_OK)
+        fail_msg("%s with any data path allowed: %s", path, sw_context_error(ctx));
+    sw_volume_get_desc(v, &d);
+    assert_int_equal(d.dims[0], VF_NX);
+    sw_volume_destroy(v);
+    sw_context_destroy(ctx);
+}
+
+static void test_link_out_of_the_folder_is_refused(void **state)
+{
+    const char *dir = *state;
+    uint8_t head[352];
+    const float off = 0.0f;
+
+    write_outside(dir);
+    make_link(dir, "sub/link.raw", "../outside/secret.raw");
+    vf_write_parts(dir, "sub/h.nhdr",
+                   "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 3 2\n"
+                   "encoding: raw\ndata file: link.raw\n",
+                   NULL, 0);
+    check_escape(dir, "sub/h.nhdr", "outside/secret.raw");
+    vf_write_parts(dir, "sub/h.mhd",
+                   "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\n"
+                   "ElementType = MET_UCHAR\nElementDataFile = link.raw\n",
+                   NULL, 0);
+    check_escape(dir, "sub/h.mhd", "outside/secret.raw");
+
+    /* a .hdr/.img pair whose .img is the link */
+    vf_nifti_header(head, vf_nifti_code[SW_UINT8], 8, SW_LITTLE_ENDIAN, 0, 0);
+    memcpy(head + 344, "ni1\0", 4);
+    vf_put_swapped(head + 108, &off, sizeof(off), SW_LITTLE_ENDIAN);
+    vf_write_parts(dir, "sub/p.hdr", "", head, sizeof(head));
+    make_link(dir, "sub/p.img", "../outside/secret.img");
+    check_escape(dir, "sub/p.hdr", "outside/secret.img");
+
+    /* a folder in the name that is itself a link out */
+    make_link(dir, "sub/away", "../outside");
+    vf_write_parts(dir, "sub/f.nhdr",
+                   "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 3 2\n"
+                   "encoding: raw\ndata file: away/secret.raw\n",
+                   NULL, 0);
+    check_escape(dir, "sub/f.nhdr", "outside/secret.raw");
+}
+
+static void test_link_inside_the_folder_is_followed(void **state)
+{
+    const char *dir = *state;
+    uint8_t data[VF_NV];
+    sw_context *ctx;
+    sw_volume *v = NULL;
+
+    memset(data, 5, sizeof(data));
+    make_dir(dir, "sub");
+    make_dir(dir, "sub/inner");
+    vf_write_parts(dir, "sub/inner/data.raw", "", data, sizeof(data));
+    /* one link down, and one whose spelling climbs but lands inside */
+    make_link(dir, "sub/down.raw", "inner/data.raw");
+    make_link(dir, "sub/round.raw", "../sub/inner/data.raw");
+    /* a header whose folder is itself reached through a link */
+    make_link(dir, "alias", "sub");
+    vf_write_parts(dir, "sub/down.nhdr",
+                   "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 3 2\n"
+                   "encoding: raw\ndata file: down.raw\n",
+                   NULL, 0);
+    vf_write_parts(dir, "sub/round.mhd",
+                   "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\n"
+                   "ElementType = MET_UCHAR\nElementDataFile = round.raw\n",
+                   NULL, 0);
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    if (sw_volume_open(ctx, tu_path(dir, "sub/down.nhdr"), NULL, &v, NULL) != SW_OK)
+        fail_msg("%s", sw_context_error(ctx));
+    sw_volume_destroy(v);
+    if (sw_volume_open(ctx, tu_path(dir, "sub/round.mhd"), NULL, &v, NULL) != SW_OK)
+        fail_msg("%s", sw_context_error(ctx));
+    sw_volume_destroy(v);
+    if (sw_volume_open(ctx, tu_path(dir, "alias/down.nhdr"), NULL, &v, NULL) != SW_OK)
+        fail_msg("%s", sw_context_error(ctx));
+    sw_volume_destroy(v);
+    sw_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +380,10 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_fifo_data_file_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_fifo_label_table_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_transfer_function_reads_from_a_fifo, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_link_out_of_the_folder_is_refused, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_link_inside_the_folder_is_followed, setup,
                                         teardown),
     };
     return cmocka_run_group_tests_name("special_files", tests, NULL, NULL);
