@@ -6,7 +6,10 @@
  * points sorted by x. A new point goes after every point with the same x,
  * so two points at one x make a step: left of x the first rules, at and
  * right of x the second. Between points the curve is linear, beyond the
- * ends it is constant.
+ * ends it is constant. A file's rules are collected in file order and
+ * sorted once with a stable sort, which gives the same order as adding
+ * them one by one; inserting each into place would cost a move of the
+ * whole array per rule when a file lists them descending.
  *
  * The text format, one rule a line, '#' to the end of a line is a comment:
  *
@@ -83,6 +86,51 @@ static sw_status curve_add(sw_context *ctx, tf_curve *c, const tf_point *p)
     if (st == SW_OK)
         curve_insert(c, p);
     return st;
+}
+
+/* Needs room (curve_reserve): the point goes last, unsorted. */
+static void curve_append(tf_curve *c, const tf_point *p)
+{
+    c->points[c->count++] = *p;
+}
+
+/* Sort by x, keeping equal x in their order: a bottom-up merge sort, each
+   pass merging pairs of runs of width points from one buffer into the
+   other. n points fit in memory, so lo + 2 * width < 3 * n cannot
+   overflow. */
+static sw_status curve_sort(sw_context *ctx, tf_curve *c)
+{
+    const size_t n = c->count;
+    tf_point *from = c->points, *to, *scratch, *t;
+    size_t width, lo;
+
+    if (n < 2)
+        return SW_OK;
+    scratch = ctx_alloc_array(ctx, n, sizeof(*scratch));
+    if (scratch == NULL)
+        return ctx_fail_nomem(ctx, "sorting transfer function points", n * sizeof(*scratch));
+    to = scratch;
+    for (width = 1; width < n; width *= 2) {
+        for (lo = 0; lo < n; lo += 2 * width) {
+            const size_t mid = lo + width < n ? lo + width : n;
+            const size_t hi = lo + 2 * width < n ? lo + 2 * width : n;
+            size_t i = lo, j = mid, w = lo;
+            /* <=: on a tie the left run, the earlier rule, goes first */
+            while (i < mid && j < hi)
+                to[w++] = from[i].x <= from[j].x ? from[i++] : from[j++];
+            while (i < mid)
+                to[w++] = from[i++];
+            while (j < hi)
+                to[w++] = from[j++];
+        }
+        t = from;
+        from = to;
+        to = t;
+    }
+    if (from != c->points)
+        memcpy(c->points, from, n * sizeof(*from));
+    ctx_free(ctx, scratch);
+    return SW_OK;
 }
 
 static void curve_free(sw_context *ctx, tf_curve *c)
@@ -248,22 +296,31 @@ void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color, s
         *gradient = tf->gradient.count;
 }
 
-/* Append every point of src's curves to tf: all room is reserved first, so
-   either everything is added or tf is as it was. Inserting src's points in
-   their sorted order keeps equal-x points in their order of insertion. */
+/* Add every point of src's sorted curves to tf: all room is reserved
+   first, so either everything is added or tf is as it was. The two sorted
+   lists are merged from the back into dst's room; on equal x a src point
+   goes after dst's, as if each had been added after them. */
 static sw_status transfer_merge(sw_transfer *tf, const tf_curve src[3])
 {
     tf_curve *dst[3] = {&tf->opacity, &tf->color, &tf->gradient};
     sw_status st;
-    size_t i;
     int k;
 
     for (k = 0; k < 3; k++)
         if ((st = curve_reserve(tf->ctx, dst[k], src[k].count)) != SW_OK)
             return st;
-    for (k = 0; k < 3; k++)
-        for (i = 0; i < src[k].count; i++)
-            curve_insert(dst[k], &src[k].points[i]);
+    for (k = 0; k < 3; k++) {
+        tf_point *d = dst[k]->points;
+        const tf_point *s = src[k].points;
+        size_t i = dst[k]->count, j = src[k].count, w = i + j;
+        while (j > 0) {
+            if (i > 0 && d[i - 1].x > s[j - 1].x)
+                d[--w] = d[--i];
+            else
+                d[--w] = s[--j];
+        }
+        dst[k]->count += src[k].count;
+    }
     return SW_OK;
 }
 
@@ -430,7 +487,9 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok, tf_c
             return st;
         break;
     }
-    st = curve_add(p->ctx, &dst[which], &pt);
+    st = curve_reserve(p->ctx, &dst[which], 1);
+    if (st == SW_OK)
+        curve_append(&dst[which], &pt);
     return st;
 }
 
@@ -479,6 +538,8 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const
         if (ntok > 0)
             st = parse_rule(&p, tok, ntok, tmp);
     }
+    for (k = 0; k < 3 && st == SW_OK; k++)
+        st = curve_sort(tf->ctx, &tmp[k]);
     if (st == SW_OK)
         st = transfer_merge(tf, tmp);
     for (k = 0; k < 3; k++)

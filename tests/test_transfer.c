@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "testutil.h"
 #include "transfer.h"
@@ -343,6 +344,143 @@ static void test_allocation_failures(void **state)
     assert_true(failed >= 6);
 }
 
+/* A file's rules give the curves that adding them one by one in file order
+   gives (sw_transfer_add_*): the same steps where values repeat, on top of
+   points that were there before. */
+static void test_parse_matches_one_by_one(void **state)
+{
+    enum { RULES = 3000 };
+    sw_context *ctx = *state;
+    sw_transfer *parsed, *added;
+    size_t cap = (size_t)RULES * 64, len = 0, i, n[2][3];
+    char *text = malloc(cap);
+    uint32_t seed = 12345;
+    int k;
+
+    assert_non_null(text);
+    assert_int_equal(sw_transfer_create(ctx, &parsed), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &added), SW_OK);
+    /* points before the file, at values the file repeats */
+    for (k = 0; k < 40; k += 3) {
+        assert_int_equal(sw_transfer_add_opacity(parsed, k, 0.25), SW_OK);
+        assert_int_equal(sw_transfer_add_opacity(added, k, 0.25), SW_OK);
+        assert_int_equal(sw_transfer_add_gradient(parsed, k / 4.0, 0.5), SW_OK);
+        assert_int_equal(sw_transfer_add_gradient(added, k / 4.0, 0.5), SW_OK);
+    }
+    for (i = 0; i < RULES; i++) {
+        /* few distinct values, so that most repeat: steps of two and more */
+        double v, y[3];
+        int rule, c;
+        seed = seed * 1664525u + 1013904223u;
+        rule = (int)(seed >> 30) % 3;
+        v = (double)((seed >> 8) % 41) / (rule == 2 ? 4.0 : 1.0);
+        for (c = 0; c < 3; c++) {
+            seed = seed * 1664525u + 1013904223u;
+            y[c] = (double)((seed >> 8) % 1001) / 1000.0;
+        }
+        if (rule == 0) {
+            len += (size_t)snprintf(text + len, cap - len, "opacity %.17g %.17g\n", v, y[0]);
+            assert_int_equal(sw_transfer_add_opacity(added, v, y[0]), SW_OK);
+        } else if (rule == 1) {
+            len += (size_t)snprintf(text + len, cap - len, "color %.17g %.17g %.17g %.17g\n", v,
+                                    y[0], y[1], y[2]);
+            assert_int_equal(sw_transfer_add_color(added, v, y[0], y[1], y[2]), SW_OK);
+        } else {
+            len += (size_t)snprintf(text + len, cap - len, "gradient %.17g %.17g\n", v, y[0]);
+            assert_int_equal(sw_transfer_add_gradient(added, v, y[0]), SW_OK);
+        }
+        assert_true(len < cap);
+    }
+    assert_int_equal(sw_transfer_parse(parsed, text, len, "rules"), SW_OK);
+    sw_transfer_counts(parsed, &n[0][0], &n[0][1], &n[0][2]);
+    sw_transfer_counts(added, &n[1][0], &n[1][1], &n[1][2]);
+    for (k = 0; k < 3; k++)
+        assert_int_equal(n[0][k], n[1][k]);
+    /* every point's value (where a step is decided), and between them */
+    for (i = 0; i <= 41 * 16; i++) {
+        const double v = -1.0 + i / 16.0;
+        double a[4], b[4];
+        sw_transfer_eval(parsed, v, a);
+        sw_transfer_eval(added, v, b);
+        for (k = 0; k < 4; k++)
+            if (a[k] != b[k])
+                fail_msg("value %g, channel %d: parsed %.17g, added one by one %.17g", v, k,
+                         a[k], b[k]);
+        if (sw_transfer_gradient_factor(parsed, v / 4.0) !=
+            sw_transfer_gradient_factor(added, v / 4.0))
+            fail_msg("gradient magnitude %g differs", v / 4.0);
+    }
+    /* and each curve's points themselves, order included */
+    for (k = 0; k < 3; k++) {
+        const tf_curve *c = k == 0   ? &parsed->opacity
+                            : k == 1 ? &parsed->color
+                                     : &parsed->gradient;
+        const tf_curve *d = k == 0   ? &added->opacity
+                            : k == 1 ? &added->color
+                                     : &added->gradient;
+        assert_int_equal(c->count, d->count);
+        assert_memory_equal(c->points, d->points, c->count * sizeof(*c->points));
+    }
+    sw_transfer_destroy(parsed);
+    sw_transfer_destroy(added);
+    free(text);
+}
+
+/* Seconds of this thread's processor time to parse text, the least of a
+   few runs, so that other work on the machine counts as little as it can;
+   a run over give_up seconds ends the runs. */
+static double parse_seconds(sw_context *ctx, const char *text, size_t len, double give_up)
+{
+    double best = 0.0;
+    int run;
+    for (run = 0; run < 3; run++) {
+        struct timespec t0, t1;
+        sw_transfer *tf;
+        double s;
+        assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+        assert_int_equal(sw_transfer_parse(tf, text, len, "rules"), SW_OK);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+        sw_transfer_destroy(tf);
+        s = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
+        if (run == 0 || s < best)
+            best = s;
+        if (s > give_up)
+            break;
+    }
+    return best;
+}
+
+/* Rules listed in descending order parse about as fast as the same rules
+   ascending: no rule's placement costs a move of those already read. */
+static void test_parse_time_does_not_depend_on_order(void **state)
+{
+    enum { RULES = 200000 };
+    /* a sort's log n over a parse that is linear, with room for noise */
+    const double max_ratio = 4.0;
+    sw_context *ctx = *state;
+    size_t cap = (size_t)RULES * 32, len[2] = {0, 0}, i;
+    char *text[2] = {malloc(cap), malloc(cap)};
+    double up, down;
+
+    assert_non_null(text[0]);
+    assert_non_null(text[1]);
+    for (i = 0; i < RULES; i++) {
+        len[0] += (size_t)snprintf(text[0] + len[0], cap - len[0], "opacity %zu 0.5\n", i);
+        len[1] += (size_t)snprintf(text[1] + len[1], cap - len[1], "opacity %zu 0.5\n",
+                                   RULES - 1 - i);
+    }
+    assert_true(len[0] < cap && len[1] < cap);
+    up = parse_seconds(ctx, text[0], len[0], 1e9);
+    down = parse_seconds(ctx, text[1], len[1], max_ratio * up);
+    if (down > max_ratio * up)
+        fail_msg("%d descending rules took %.3f s, %.1f times the %.3f s of ascending ones "
+                 "(at most %.1f)",
+                 RULES, down, down / up, up, max_ratio);
+    free(text[0]);
+    free(text[1]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +494,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_parse_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_load, setup, teardown),
         cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test_setup_teardown(test_parse_matches_one_by_one, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_parse_time_does_not_depend_on_order, setup,
+                                        teardown),
     };
     return cmocka_run_group_tests_name("transfer", tests, NULL, NULL);
 }
