@@ -26,6 +26,11 @@
  *     (file, line, which limit). Outputs are untouched on failure.
  *   - Objects are opaque and belong to the context that made them; destroy
  *     them before the context. Every *_destroy accepts NULL.
+ *   - A NULL where an object or an output is expected is never followed:
+ *     a function that returns an sw_status returns SW_ERR_INVALID; an
+ *     *_init and a getter that returns nothing do nothing; a getter that
+ *     returns a value returns 0, or NULL for a pointer (a few say another
+ *     neutral value where they are declared).
  *   - A context and its objects may be used by one thread at a time.
  *     sw_render() may use several threads internally (the options'
  *     threads).
@@ -95,7 +100,8 @@ sw_status sw_context_create(const sw_allocator *allocator, sw_context **out);
 void sw_context_destroy(sw_context *ctx);
 
 /* Detail of the last failure in this context ("" if none). The string
-   lives until the next call that fails in the same context. */
+   lives until the next call that fails in the same context; "no context"
+   for NULL. */
 const char *sw_context_error(const sw_context *ctx);
 
 /* ===================================================================== */
@@ -159,8 +165,8 @@ void sw_volume_desc_init(sw_volume_desc *desc);
  * nearest to, R or L, A or P, S or I, as in "RAS", "LAS", "LPS". code
  * receives 3 letters and a NUL. Returns 1 when some axis is oblique
  * (more than 0.1 degree from its nearest world axis), 0 when every axis
- * is aligned, -1 (code "???") for a matrix that is not finite or whose
- * axes do not name three different world axes.
+ * is aligned, -1 (code "???") for a matrix that is NULL, is not finite or
+ * whose axes do not name three different world axes.
  */
 int sw_orientation_code(const double world_from_index[3][4], char code[4]);
 
@@ -460,7 +466,7 @@ sw_status sw_transfer_default(sw_transfer *tf, const sw_volume *vol, sw_default_
 
 /* Evaluate at a scalar: rgba[0..2] color, rgba[3] opacity. */
 void sw_transfer_eval(const sw_transfer *tf, double value, double rgba[4]);
-/* The gradient factor at a gradient magnitude. */
+/* The gradient factor at a gradient magnitude; 1 (no change) for NULL. */
 double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude);
 /* Number of opacity, color and gradient points. */
 void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,

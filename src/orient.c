@@ -113,7 +113,11 @@ int sw_orientation_code(const double world_from_index[3][4], char code[4])
 {
     int used[3] = {0, 0, 0}, oblique = 0;
     unsigned c;
+    if (code == NULL)
+        return -1;
     strcpy(code, "???");
+    if (world_from_index == NULL)
+        return -1;
     for (c = 0; c < 3; c++) {
         const double len = orient_column_length(world_from_index, c);
         const unsigned best = nearest_world_axis(world_from_index, c);

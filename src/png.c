@@ -346,6 +346,8 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
 
 void sw_png_options_init(sw_png_options *opts)
 {
+    if (opts == NULL)
+        return;
     memset(opts, 0, sizeof(*opts));
     opts->struct_size = sizeof(*opts);
     opts->bit_depth = 8;

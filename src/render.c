@@ -71,6 +71,8 @@ struct sw_renderer {
 
 void sw_renderer_options_init(sw_renderer_options *o)
 {
+    if (o == NULL)
+        return;
     memset(o, 0, sizeof(*o));
     o->struct_size = sizeof(*o);
     o->min_opacity = 1.0 / 512;
@@ -84,6 +86,8 @@ void sw_renderer_options_init(sw_renderer_options *o)
 
 void sw_render_options_init(sw_render_options *o)
 {
+    if (o == NULL)
+        return;
     memset(o, 0, sizeof(*o));
     o->struct_size = sizeof(*o);
     o->composite = SW_COMPOSITE_AUTO;
@@ -848,7 +852,8 @@ sw_status sw_render_float(sw_renderer *r, const sw_view *view, uint32_t width, u
 
 void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out)
 {
-    *out = r->stats;
+    if (r != NULL && out != NULL)
+        *out = r->stats;
 }
 
 sw_status sw_renderer_get_ruler(sw_renderer *r, const sw_ruler **out)

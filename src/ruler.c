@@ -52,6 +52,8 @@
 
 void sw_ruler_params_init(sw_ruler_params *p)
 {
+    if (p == NULL)
+        return;
     memset(p, 0, sizeof(*p));
     p->method = SW_RULER_PRACTICAL;
     p->precision = RULER_DEFAULT_PRECISION;
@@ -550,7 +552,10 @@ void sw_ruler_destroy(sw_ruler *pr)
 
 void sw_ruler_get_info(const sw_ruler *pr, sw_ruler_info *o)
 {
-    const ruler *r = &pr->r;
+    const ruler *r;
+    if (pr == NULL || o == NULL)
+        return;
+    r = &pr->r;
     memset(o, 0, sizeof(*o));
     o->method = r->method;
     o->step_type = r->step_type;
@@ -574,32 +579,39 @@ void sw_ruler_get_info(const sw_ruler *pr, sw_ruler_info *o)
 
 void sw_ruler_get_errors(const sw_ruler *pr, uint32_t n, sw_ruler_errors *out)
 {
+    if (pr == NULL || out == NULL)
+        return;
     ruler_errors(&pr->r, n, pr->color.table ? pr->color.rows : ruler_color_rows(&pr->r), out);
 }
 
 const float *sw_ruler_table(const sw_ruler *pr)
 {
-    return pr->r.table;
+    return pr != NULL ? pr->r.table : NULL;
 }
 
 double sw_ruler_step_exact(const sw_ruler *pr, size_t i)
 {
-    return i < pr->n ? pr->exact[i] : 0.0;
+    return pr != NULL && i < pr->n ? pr->exact[i] : 0.0;
 }
 
 uint32_t sw_ruler_step_units(const sw_ruler *pr, size_t i)
 {
-    return i < pr->n ? pr->ticks[i] : 0;
+    return pr != NULL && i < pr->n ? pr->ticks[i] : 0;
 }
 
 double sw_ruler_step(const sw_ruler *pr, size_t i)
 {
+    if (pr == NULL)
+        return 0.0;
     return ldexp((double)sw_ruler_step_units(pr, i), -(int)pr->r.frac_bits);
 }
 
 double sw_ruler_step_opacity(const sw_ruler *pr, size_t i)
 {
-    uint32_t t = sw_ruler_step_units(pr, i);
+    uint32_t t;
+    if (pr == NULL)
+        return 0.0;
+    t = sw_ruler_step_units(pr, i);
     if (t >= ruler_opaque_ticks(&pr->r))
         return 1.0;
     return -expm1(-pr->r.mark * ldexp((double)t, -(int)pr->r.frac_bits));
@@ -607,5 +619,5 @@ double sw_ruler_step_opacity(const sw_ruler *pr, size_t i)
 
 const float *sw_ruler_color_table(const sw_ruler *pr)
 {
-    return pr->color.table;
+    return pr != NULL ? pr->color.table : NULL;
 }

@@ -505,7 +505,11 @@ void sw_volume_range(const sw_volume *vol, double *min, double *max)
 
 double sw_volume_sample(const sw_volume *vol, uint32_t x, uint32_t y, uint32_t z)
 {
-    size_t nx = vol->desc.dims[0], ny = vol->desc.dims[1];
+    size_t nx, ny;
+    if (vol == NULL)
+        return 0.0;
+    nx = vol->desc.dims[0];
+    ny = vol->desc.dims[1];
     return volume_value(vol, ((size_t)z * ny + y) * nx + x);
 }
 

@@ -16,6 +16,7 @@
 
 #include "scenes.h"
 #include "shearwarp.h"
+#include "shearwarp_ruler.h"
 #include "testctx.h"
 #include "testutil.h"
 
@@ -93,6 +94,72 @@ static void test_bad_arguments(void **state)
     assert_non_null(strstr(sw_context_error(ctx), "axis blend"));
     o.frame.axis_blend = NAN;
     assert_int_equal(sc_create(ctx, vol, tf, &o, &r), SW_ERR_INVALID);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+/* The header's rule for NULL: an *_init or a getter that returns nothing
+   does nothing, a getter that returns a value returns a neutral one, and
+   an output a getter is given is left as it was when the object is NULL. */
+static void test_null_arguments(void **state)
+{
+    static const double opacities[2] = {0.25, 1.0};
+    sw_volume *vol = sc_blobs(8);
+    sw_transfer *tf = sc_blob_tf();
+    sw_renderer *r;
+    sw_ruler *ruler;
+    sw_stats stats;
+    sw_ruler_info info;
+    sw_ruler_errors errors;
+    sw_volume_desc desc;
+    char code[4];
+    (void)state;
+
+    sw_volume_desc_init(NULL);
+    sw_open_options_init(NULL);
+    sw_renderer_options_init(NULL);
+    sw_render_options_init(NULL);
+    sw_view_init(NULL);
+    sw_png_options_init(NULL);
+    sw_ruler_params_init(NULL);
+
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, NULL, &r), SW_OK);
+    memset(&stats, 0x5a, sizeof(stats));
+    sw_renderer_get_stats(NULL, &stats);
+    assert_int_equal(stats.threads, 0x5a5a5a5au);
+    sw_renderer_get_stats(r, NULL);
+    sw_renderer_destroy(r);
+
+    assert_int_equal(sw_ruler_create(ctx, NULL, opacities, NULL, 2, &ruler), SW_OK);
+    memset(&info, 0x5a, sizeof(info));
+    sw_ruler_get_info(NULL, &info);
+    assert_int_equal(info.length, 0x5a5a5a5au);
+    sw_ruler_get_info(ruler, NULL);
+    memset(&errors, 0x5a, sizeof(errors));
+    sw_ruler_get_errors(NULL, 4, &errors);
+    assert_int_equal(errors.samples, 0x5a5a5a5au);
+    sw_ruler_get_errors(ruler, 4, NULL);
+    assert_null(sw_ruler_table(NULL));
+    assert_null(sw_ruler_color_table(NULL));
+    assert_true(sw_ruler_step_exact(NULL, 0) == 0.0);
+    assert_true(sw_ruler_step(NULL, 0) == 0.0);
+    assert_int_equal(sw_ruler_step_units(NULL, 0), 0);
+    assert_true(sw_ruler_step_opacity(NULL, 0) == 0.0);
+    /* and the ruler itself still reads */
+    assert_non_null(sw_ruler_table(ruler));
+    assert_true(sw_ruler_step_opacity(ruler, 1) == 1.0);
+    sw_ruler_destroy(ruler);
+
+    assert_true(sw_volume_sample(NULL, 0, 0, 0) == 0.0);
+    memset(&desc, 0x5a, sizeof(desc));
+    sw_volume_get_desc(NULL, &desc);
+    assert_int_equal(desc.dims[0], 0x5a5a5a5au);
+    assert_int_equal(sw_orientation_code(NULL, code), -1);
+    assert_string_equal(code, "???");
+    sw_volume_desc_init(&desc);
+    assert_int_equal(sw_orientation_code(desc.world_from_index, NULL), -1);
+    assert_true(sw_transfer_gradient_factor(NULL, 1.0) == 1.0);
+    assert_string_equal(sw_context_error(NULL), "no context");
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
 }
@@ -220,6 +287,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_arguments),
+        cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_label_allocation_failures),
         cmocka_unit_test(test_allocation_failures_on_demand),
