@@ -45,7 +45,7 @@ typedef struct sw_ruler_params {
                                      (16); a mark deeper than 1/2048 neper is
                                      refined, so the error bound holds       */
     double min_transparency;      /* T, in (0, 1): the ruler ends where the
-                                     transparency falls to T (1/512)          */
+                                     transparency falls to T (1/4096)         */
     sw_ruler_step_type step_type; /* SW_RULER_STEP32                        */
     double tolerance;             /* exact method: relative tolerance (1e-9) */
     unsigned max_iterations;      /* exact method: reduction rounds (64)     */
