@@ -2,7 +2,8 @@
  * outfile.c - atomic output files.
  *
  * The image is written as PATH.XXXXXX (mkstemp, in the same folder, so the
- * rename cannot cross file systems) and renamed over PATH only once every
+ * rename cannot cross file systems; a last component too long to take the
+ * suffix is cut short first) and renamed over PATH only once every
  * byte is written and the descriptor is closed without error. A reader
  * sees the old file or the complete new one, never a part, and a failure
  * removes the temporary.
@@ -16,6 +17,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -39,6 +41,28 @@ static mode_t file_mode(void)
     return (mode_t)(0666 & ~mask);
 }
 
+#ifndef NAME_MAX
+#define NAME_MAX 255
+#endif
+
+/* How many bytes of PATH the temporary keeps before its ".XXXXXX": all of
+   them, unless the last component would then pass NAME_MAX, which would
+   refuse a name the target itself may have (249 to 255 bytes). Then the
+   component is cut, back to the start of a UTF-8 character so that the
+   temporary's name stays valid text; mkstemp keeps it unique. */
+static size_t tmp_prefix(const char *path, size_t suffix)
+{
+    const char *slash = strrchr(path, '/');
+    const size_t dir = slash != NULL ? (size_t)(slash + 1 - path) : 0;
+    size_t keep = strlen(path) - dir;
+    if (keep + suffix > NAME_MAX) {
+        keep = NAME_MAX - suffix;
+        while (keep > 0 && ((unsigned char)path[dir + keep] & 0xC0) == 0x80)
+            keep--;
+    }
+    return dir + keep;
+}
+
 /* The target as it is, for a name that is neither a regular file nor
    missing. O_NOCTTY: a terminal named as the output must not become the
    process's controlling terminal. */
@@ -56,7 +80,7 @@ static sw_status open_in_place(sw_context *ctx, const char *path, const struct s
 sw_status outfile_open(sw_context *ctx, const char *path, outfile *of)
 {
     static const char suffix[] = ".XXXXXX";
-    size_t plen = strlen(path), tlen;
+    size_t plen = tmp_prefix(path, sizeof(suffix) - 1), tlen;
     struct stat sb;
 
     of->path = path;

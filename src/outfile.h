@@ -12,7 +12,8 @@
 
 typedef struct outfile {
     const char *path; /* the final name, borrowed from the caller  */
-    char *tmp;        /* PATH.XXXXXX, through the context; NULL when
+    char *tmp;        /* PATH.XXXXXX (the last component cut to fit
+                         NAME_MAX), through the context; NULL when
                          the target is written in place (a device) */
     int fd;           /* open on tmp, mode set from the umask       */
 } outfile;

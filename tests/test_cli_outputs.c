@@ -191,6 +191,44 @@ static void test_output_errors(void **state)
     }
 }
 
+/* A name of NAME_MAX (255) bytes, the longest a folder can hold, is
+   written: the temporary beside it cuts the name short to take its
+   suffix rather than fail with "File name too long". */
+static void test_longest_names(void **state)
+{
+    static const char *tails[] = {".png", ".exr", ".json"};
+    const char *dir = *state;
+    char names[3][1024];
+    size_t i;
+    cli_result r;
+
+    for (i = 0; i < 3; i++) {
+        const size_t tail = strlen(tails[i]);
+        char base[256];
+        memset(base, 'n', 255 - tail);
+        /* a two-byte character across the place the cut falls */
+        memcpy(base + 247, "\xc3\xa9", 2);
+        memcpy(base + 255 - tail, tails[i], tail + 1);
+        assert_int_equal(strlen(base), 255);
+        snprintf(names[i], sizeof(names[i]), "%s", tu_path(dir, base));
+    }
+    r = cli_run("--demo", "--size", "24x16", "-o", names[0], "--stats", names[2], NULL);
+    assert_int_equal(r.status, 0);
+    cli_done(&r);
+    r = cli_run("--demo", "--size", "24x16", "--depth", "-o", names[1], NULL);
+    assert_int_equal(r.status, 0);
+    cli_done(&r);
+    cli_check_png_size(names[0], 24, 16);
+    assert_true(tu_exists(names[1]));
+    {
+        size_t len;
+        char *b = cli_read_bytes(names[2], &len);
+        assert_true(len > 0 && b[0] == '{');
+        free(b);
+    }
+    assert_int_equal(tu_count_entries(dir), 3);
+}
+
 /* Outputs named by a device node or a FIFO are written as they are,
    never replaced by a file: renamed over, a /dev/null would become a
    plain file and break every program that writes there. The nodes are
@@ -270,6 +308,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_frame_patterns, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_outputs, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_output_errors, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_longest_names, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_device_and_fifo_outputs, cli_setup, cli_teardown),
     };
     return cmocka_run_group_tests_name("cli_outputs", tests, NULL, NULL);

@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <math.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -57,10 +58,32 @@ static int outfile_failed(cli_outfile *of, int code, const char *what, int err)
     return code;
 }
 
+#ifndef NAME_MAX
+#define NAME_MAX 255
+#endif
+
+/* The bytes of path the temporary keeps before its suffix: all, unless
+   the last component would pass NAME_MAX with it (a target of 249 to 255
+   bytes could not be written); then that component is cut, back to the
+   start of a UTF-8 character. The library's image writers cut theirs the
+   same way (src/outfile.c). */
+static size_t tmp_prefix(const char *path, size_t suffix)
+{
+    const char *slash = strrchr(path, '/');
+    const size_t dir = slash != NULL ? (size_t)(slash + 1 - path) : 0;
+    size_t keep = strlen(path) - dir;
+    if (keep + suffix > NAME_MAX) {
+        keep = NAME_MAX - suffix;
+        while (keep > 0 && ((unsigned char)path[dir + keep] & 0xC0) == 0x80)
+            keep--;
+    }
+    return dir + keep;
+}
+
 int cli_outfile_open(const char *path, cli_outfile *of)
 {
     static const char suffix[] = ".XXXXXX";
-    const size_t n = strlen(path);
+    const size_t n = tmp_prefix(path, sizeof(suffix) - 1);
     struct stat sb;
     mode_t mask;
     int fd, err;

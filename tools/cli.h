@@ -26,7 +26,8 @@ int cli_exit_for(sw_status st);
 
 /* A text output file (the CLI's --stats) under the rule the library's
    image writers keep: a regular file or a missing name is written as
-   PATH.XXXXXX and renamed over PATH only when complete; a name that exists
+   PATH.XXXXXX (its last component cut short where it would pass NAME_MAX)
+   and renamed over PATH only when complete; a name that exists
    and is not a regular file (a device such as /dev/null, a FIFO) is opened
    and written as it is, never replaced; "-" is standard output. */
 typedef struct cli_outfile {
