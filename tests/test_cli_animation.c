@@ -23,38 +23,44 @@
 #include "cli_run.h"
 #include "testutil.h"
 
-/* SIGTERM at moments spread over a turntable: the process ends by it (or
+/* A signal at moments spread over a turntable: the process ends by it (or
    has finished), and leaves only whole frames, never a temporary: the
    CLI holds the signal off while a file is written, and the library's
-   threads never take it. */
-static void test_terminated_leaves_no_temporary(void **state)
+   threads never take it. With --stats, whose temporary is open the whole
+   time, the signal's handler removes that one and ends the process by
+   the same signal. */
+static void terminate_runs(const char *dir, const char *stats)
 {
-    const char *dir = *state;
+    static const int signals[] = {SIGTERM, SIGTERM, SIGHUP, SIGTERM, SIGINT, SIGTERM};
     int run;
     for (run = 0; run < 6; run++) {
+        const int sig = stats != NULL ? signals[run] : SIGTERM;
         char sub[1024], pat[1100], name[1200];
         struct timespec delay = {0, 30000000L + 40000000L * run}; /* 30..230 ms */
         DIR *d;
         struct dirent *e;
         int status;
         pid_t pid;
-        snprintf(sub, sizeof(sub), "%s/run%d", dir, run);
+        snprintf(sub, sizeof(sub), "%s/%srun%d", dir, stats != NULL ? "stats" : "", run);
         assert_int_equal(mkdir(sub, 0755), 0);
         snprintf(pat, sizeof(pat), "%s/f_%%02d.png", sub);
         pid = fork();
         assert_true(pid >= 0);
         if (pid == 0) {
-            static char bin[4096];
-            char *argv[] = {bin,  "--demo",  "--size", "256x256", "--turntable",
-                            "40", "--quiet", "-o",     pat,       NULL};
+            static char bin[4096], json[1200];
+            char *argv[] = {bin,       "--demo", "--size", "256x256", "--turntable", "40",
+                            "--quiet", "-o",     pat,      "--stats", json,          NULL};
             snprintf(bin, sizeof(bin), "%s", tu_build_path("shearwarp"));
+            snprintf(json, sizeof(json), "%s/%s", sub, stats != NULL ? stats : "");
+            if (stats == NULL)
+                argv[9] = NULL;
             execv(bin, argv);
             _exit(127);
         }
         nanosleep(&delay, NULL);
-        kill(pid, SIGTERM);
+        kill(pid, sig);
         assert_int_equal(waitpid(pid, &status, 0), pid);
-        assert_true((WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) ||
+        assert_true((WIFSIGNALED(status) && WTERMSIG(status) == sig) ||
                     (WIFEXITED(status) && WEXITSTATUS(status) == 0));
         d = opendir(sub);
         assert_non_null(d);
@@ -63,6 +69,8 @@ static void test_terminated_leaves_no_temporary(void **state)
             char tail;
             if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
                 continue;
+            if (stats != NULL && strcmp(e->d_name, stats) == 0 && WIFEXITED(status))
+                continue; /* a run that finished */
             if (sscanf(e->d_name, "f_%2u.pn%c", &k, &tail) != 2 || tail != 'g' ||
                 strlen(e->d_name) != 8)
                 fail_msg("run %d left %s", run, e->d_name);
@@ -71,6 +79,16 @@ static void test_terminated_leaves_no_temporary(void **state)
         }
         closedir(d);
     }
+}
+
+static void test_terminated_leaves_no_temporary(void **state)
+{
+    terminate_runs(*state, NULL);
+}
+
+static void test_terminated_leaves_no_stats_temporary(void **state)
+{
+    terminate_runs(*state, "stats.json");
 }
 
 /* Frames split into ranges are the same files, byte for byte, as the whole
@@ -171,6 +189,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_terminated_leaves_no_temporary, cli_setup,
+                                        cli_teardown),
+        cmocka_unit_test_setup_teardown(test_terminated_leaves_no_stats_temporary, cli_setup,
                                         cli_teardown),
         cmocka_unit_test_setup_teardown(test_frame_range, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_animation_messages, cli_setup, cli_teardown),

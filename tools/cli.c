@@ -8,6 +8,7 @@
 #include <math.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -61,6 +62,62 @@ static int outfile_failed(cli_outfile *of, int code, const char *what, int err)
 #ifndef NAME_MAX
 #define NAME_MAX 255
 #endif
+#ifndef PATH_MAX
+#define PATH_MAX 4096
+#endif
+
+/*
+ * The temporary an interrupt removes. SIGINT, SIGTERM or SIGHUP while an
+ * output is open (the stats file is open for the whole render) would end
+ * the process with the temporary left behind, so a handler removes it and
+ * then ends the process by the same signal, its default action restored:
+ * the exit status still says "killed by" it. A handler may touch only
+ * async-signal-safe state, hence the static copy of the name and a
+ * sig_atomic_t saying whether it is live.
+ */
+static char pending_name[PATH_MAX];
+static volatile sig_atomic_t pending;
+
+static void interrupted(int sig)
+{
+    const int saved = errno;
+    if (pending)
+        unlink(pending_name);
+    /* SA_RESETHAND restored the default; blocked until the handler
+       returns, the signal is then taken by it */
+    raise(sig);
+    errno = saved;
+}
+
+/* Register tmp for removal by an interrupt, installing the handler on the
+   first call. A signal the process was started ignoring (nohup, a
+   background job) stays ignored. */
+static void pending_set(const char *tmp)
+{
+    static const int signals[] = {SIGINT, SIGTERM, SIGHUP};
+    static int installed;
+    const size_t n = strlen(tmp);
+    size_t i;
+
+    pending = 0;
+    if (n >= sizeof(pending_name))
+        return;
+    memcpy(pending_name, tmp, n + 1);
+    pending = 1;
+    if (installed)
+        return;
+    installed = 1;
+    for (i = 0; i < sizeof(signals) / sizeof(signals[0]); i++) {
+        struct sigaction now, sa;
+        if (sigaction(signals[i], NULL, &now) != 0 || now.sa_handler == SIG_IGN)
+            continue;
+        memset(&sa, 0, sizeof(sa));
+        sa.sa_handler = interrupted;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESETHAND;
+        sigaction(signals[i], &sa, NULL);
+    }
+}
 
 /* The bytes of path the temporary keeps before its suffix: all, unless
    the last component would pass NAME_MAX with it (a target of 249 to 255
@@ -123,6 +180,7 @@ int cli_outfile_open(const char *path, cli_outfile *of)
         of->tmp = NULL;
         return outfile_failed(of, EXIT_CANTCREAT, "cannot create", err);
     }
+    pending_set(of->tmp);
     /* mkstemp makes 0600; the file gets the mode a new file would */
     mask = umask(0);
     umask(mask);
@@ -153,6 +211,10 @@ int cli_outfile_commit(cli_outfile *of)
         rc = outfile_failed(of, EXIT_CANTCREAT, "cannot create", errno);
     if (rc != 0 && of->tmp != NULL)
         unlink(of->tmp);
+    /* after the rename or the unlink: an interrupt before them still
+       removes the temporary, one after finds no such name */
+    if (of->tmp != NULL)
+        pending = 0;
     free(of->tmp);
     of->tmp = NULL;
     return rc;
@@ -163,8 +225,10 @@ void cli_outfile_abandon(cli_outfile *of)
     if (of->f != NULL && of->f != stdout)
         fclose(of->f);
     of->f = NULL;
-    if (of->tmp != NULL)
+    if (of->tmp != NULL) {
         unlink(of->tmp);
+        pending = 0;
+    }
     free(of->tmp);
     of->tmp = NULL;
 }

@@ -29,7 +29,10 @@ int cli_exit_for(sw_status st);
    PATH.XXXXXX (its last component cut short where it would pass NAME_MAX)
    and renamed over PATH only when complete; a name that exists
    and is not a regular file (a device such as /dev/null, a FIFO) is opened
-   and written as it is, never replaced; "-" is standard output. */
+   and written as it is, never replaced; "-" is standard output. SIGINT,
+   SIGTERM or SIGHUP while a temporary is open removes it before the
+   signal ends the process as it would have (one output at a time: the
+   one opened last). */
 typedef struct cli_outfile {
     const char *path; /* borrowed from the caller */
     FILE *f;          /* NULL once committed or abandoned */
