@@ -195,6 +195,17 @@ static int data_name_is_safe(const char *name)
     return 1;
 }
 
+/* A failure reading the data file names the header too: the user gave
+   the header, and may not know the name written inside it. */
+static sw_status named_by(sw_context *ctx, sw_status st, const char *header)
+{
+    char detail[SW_ERROR_DETAIL];
+    if (st == SW_OK || st == SW_ERR_NOMEM)
+        return st;
+    snprintf(detail, sizeof(detail), "%s", sw_context_error(ctx));
+    return ctx_fail(ctx, st, "%s (the data file of %s)", detail, header);
+}
+
 /* The data file's path: name resolved against the header's folder. */
 static sw_status resolve_data(sw_context *ctx, const char *header, const char *name,
                               int allow_any, char **out)
@@ -472,6 +483,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
         if (st == SW_OK)
             st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src, &v);
+        if (data != NULL)
+            st = named_by(ctx, st, path);
         if (st == SW_OK)
             st = volume_rescale(v, h.scale, h.shift, &fill, path);
         ctx_free(ctx, data);
