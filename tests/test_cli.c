@@ -176,6 +176,21 @@ static void test_usage_errors(void **state)
     r = cli_run("--demo", "--azimuth", "nan", "-o", out, NULL);
     cli_assert_error(&r, 64, "--azimuth");
     cli_done(&r);
+    /* a file-valued option with its file forgotten takes no option for
+       it; "-" alone is standard input or output, and "=" or "./" names a
+       file that starts with '-' */
+    r = cli_run("--demo", "--tf", "-o", out, NULL);
+    cli_assert_error(&r, 64, "--tf needs a FILE, and '-o' looks like an option");
+    cli_done(&r);
+    r = cli_run("--demo", "--size", "8x8", "-o", "--stats", "s.json", NULL);
+    cli_assert_error(&r, 64, "--output=--stats");
+    cli_done(&r);
+    r = cli_run("--demo", "--labels", "--quiet", "-o", out, NULL);
+    cli_assert_error(&r, 64, "--labels needs a FILE");
+    cli_done(&r);
+    r = cli_run("--demo", "--tf=-x.tf", "-o", out, NULL);
+    cli_assert_error(&r, 66, "-x.tf");
+    cli_done(&r);
     assert_false(tu_exists(out));
     assert_int_equal(tu_count_entries(dir), 1);
 }

@@ -247,6 +247,13 @@ int parse_args(int argc, char **argv, options *o, int info)
             if (i + 1 >= argc)
                 return usage_error("%s needs a value", name);
             v = argv[++i];
+            /* "--tf -o x.png" forgot the file: taking "-o" for it would
+               make x.png the INPUT and blame that instead. "-" alone is
+               standard input or output. */
+            if (strcmp(spec->arg, "FILE") == 0 && v[0] == '-' && v[1] != '\0')
+                return usage_error("%s needs a FILE, and '%s' looks like an option "
+                                   "(for a file so named write %s=%s or ./%s)",
+                                   name, v, spec->name, v, v);
         }
         if ((rc = spec->set(o, spec, name, v)) >= 0)
             return rc;
