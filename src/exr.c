@@ -33,13 +33,18 @@ typedef struct exr_sink {
     char message[256];
 } exr_sink;
 
+/* The sink of the write under way in this thread. The error handler
+   cannot ask the context for it (exr_get_user_data): OpenEXR reports a
+   write that fails inside exr_write_header with the context locked, and
+   exr_get_user_data takes that lock again and never returns. */
+static _Thread_local exr_sink *current_sink;
+
 static void on_error(exr_const_context_t exr, exr_result_t code, const char *msg)
 {
-    void *user = NULL;
-    exr_sink *sink;
-    if (exr_get_user_data(exr, &user) != EXR_ERR_SUCCESS || user == NULL)
+    exr_sink *sink = current_sink;
+    (void)exr;
+    if (sink == NULL)
         return;
-    sink = user;
     if (sink->message[0] == '\0')
         snprintf(sink->message, sizeof(sink->message), "%s",
                  msg != NULL ? msg : exr_get_default_error_message(code));
@@ -212,12 +217,14 @@ sw_status sw_write_exr(sw_context *ctx, const char *path, const sw_frame *frame,
     init.error_handler_fn = on_error;
     init.write_fn = on_write;
     init.user_data = &sink;
+    current_sink = &sink;
     /* With a write function the name is only used in messages. */
     rv = exr_start_write(&exr, path, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv == EXR_ERR_SUCCESS)
         rv = encode(exr, frame, meta);
     /* exr_finish writes the chunk offset table, so it can fail too. */
     fin = exr != NULL ? exr_finish(&exr) : EXR_ERR_SUCCESS;
+    current_sink = NULL;
     if (rv == EXR_ERR_SUCCESS)
         rv = fin;
     if (rv != EXR_ERR_SUCCESS) {
