@@ -30,6 +30,7 @@
 typedef struct png_failure {
     char message[128];
     int saved_errno;
+    int write_refused; /* the failure is the writer's, not libpng's */
 } png_failure;
 
 /* One encoding: where the rows come from and where the bytes go. */
@@ -71,8 +72,10 @@ static void png_on_write(png_structp png, png_bytep data, size_t size)
 {
     png_job *job = png_get_io_ptr(png);
     errno = 0;
-    if (job->write(job->user, data, size) != 0)
-        png_error(png, "write failed");
+    if (job->write(job->user, data, size) != 0) {
+        job->fail.write_refused = 1;
+        png_error(png, "the write function failed");
+    }
 }
 
 static void png_on_flush(png_structp png)
@@ -257,6 +260,19 @@ static int file_write(void *user, const void *data, size_t size)
     return fwrite(data, 1, size, user) == size ? 0 : -1;
 }
 
+/* An encoding that failed, for who ("PNG stream" or the path). A refused
+   write is the errno's text alone, after the "write failed" it already
+   is; libpng's own complaint is its message, then any errno's text. */
+static sw_status encode_failed(sw_context *ctx, const char *who, const png_job *job)
+{
+    const png_failure *f = &job->fail;
+    if (f->write_refused)
+        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s", who,
+                        f->saved_errno ? strerror(f->saved_errno) : f->message);
+    return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", who, f->message,
+                    f->saved_errno ? ": " : "", f->saved_errno ? strerror(f->saved_errno) : "");
+}
+
 /* Run the job into the file at path, atomically. */
 static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
 {
@@ -280,9 +296,7 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
     if (!png_encode(job)) {
         fclose(file);
         outfile_abandon(ctx, &of);
-        return ctx_fail(ctx, SW_ERR_IO, "%s: write failed: %s%s%s", path, job->fail.message,
-                        job->fail.saved_errno ? ": " : "",
-                        job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
+        return encode_failed(ctx, path, job);
     }
     /* Buffered data may meet a full disk only now. */
     ok = fflush(file) == 0 && !ferror(file);
@@ -447,9 +461,7 @@ sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
     job->user = user;
     errno = 0;
     if (!png_encode(job))
-        st = ctx_fail(ctx, SW_ERR_IO, "PNG stream: write failed: %s%s%s", job->fail.message,
-                      job->fail.saved_errno ? ": " : "",
-                      job->fail.saved_errno ? strerror(job->fail.saved_errno) : "");
+        st = encode_failed(ctx, "PNG stream", job);
     ctx_free(ctx, job->row);
     ctx_free(ctx, job);
     return st;

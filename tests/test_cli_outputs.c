@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -229,6 +230,69 @@ static void test_longest_names(void **state)
     assert_int_equal(tu_count_entries(dir), 3);
 }
 
+/* Run shearwarp on a demo of size with -o out and its standard output on
+   /dev/full; returns its exit status, and its standard error in err. */
+static int run_on_full(const char *dir, const char *size, const char *out, char err[4096])
+{
+    char errpath[1024];
+    char *text;
+    size_t len;
+    int status;
+    pid_t pid;
+
+    snprintf(errpath, sizeof(errpath), "%s", tu_path(dir, "stderr.txt"));
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        static char bin[4096];
+        char *argv[] = {bin,       "--demo", "--size",    (char *)size,
+                        "--quiet", "-o",     (char *)out, NULL};
+        int fo = open("/dev/full", O_WRONLY),
+            fe = open(errpath, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
+            _exit(126);
+        snprintf(bin, sizeof(bin), "%s", tu_build_path("shearwarp"));
+        alarm(60); /* a writer that hangs fails rather than stalls the suite */
+        execv(bin, argv);
+        _exit(127);
+    }
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    text = cli_read_bytes(errpath, &len);
+    snprintf(err, 4096, "%.*s", (int)len, text);
+    free(text);
+    unlink(errpath);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/* A full disk (/dev/full, reached through links named as images, written
+   in place as a device is): 74, and one line that gives the reason once,
+   for PNG (a small image the final flush meets, a large one libpng's
+   writes meet), EXR and standard output. */
+static void test_full_disk(void **state)
+{
+    static const char *outs[] = {"full.png", "full.png", "full.exr", "-", "-"};
+    static const char *sizes[] = {"16x16", "512x512", "64x64", "16x16", "512x512"};
+    const char *dir = *state;
+    size_t i;
+
+    if (access("/dev/full", W_OK) != 0)
+        skip();
+    assert_int_equal(symlink("/dev/full", tu_path(dir, "full.png")), 0);
+    assert_int_equal(symlink("/dev/full", tu_path(dir, "full.exr")), 0);
+    for (i = 0; i < sizeof(outs) / sizeof(outs[0]); i++) {
+        char out[1024], err[4096], want[1100];
+        const int to_stdout = strcmp(outs[i], "-") == 0;
+        int status;
+        snprintf(out, sizeof(out), "%s", to_stdout ? "-" : tu_path(dir, outs[i]));
+        status = run_on_full(dir, sizes[i], out, err);
+        snprintf(want, sizeof(want), "shearwarp: %s: write failed: No space left on device\n",
+                 to_stdout ? "standard output" : out);
+        if (status != 74 || strcmp(err, want) != 0)
+            fail_msg("-o %s at %s: status %d, stderr \"%s\"", outs[i], sizes[i], status, err);
+    }
+    assert_int_equal(tu_count_entries(dir), 2);
+}
+
 /* Outputs named by a device node or a FIFO are written as they are,
    never replaced by a file: renamed over, a /dev/null would become a
    plain file and break every program that writes there. The nodes are
@@ -309,6 +373,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_outputs, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_output_errors, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_longest_names, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_full_disk, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_device_and_fifo_outputs, cli_setup, cli_teardown),
     };
     return cmocka_run_group_tests_name("cli_outputs", tests, NULL, NULL);

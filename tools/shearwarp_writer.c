@@ -9,10 +9,14 @@
 
 #include "shearwarp_cli.h"
 
+/* user: an int that receives the errno of a failed write, the reason
+   the message gives. */
 static int stdout_write(void *user, const void *data, size_t size)
 {
-    (void)user;
-    return fwrite(data, 1, size, stdout) == size ? 0 : -1;
+    if (fwrite(data, 1, size, stdout) == size)
+        return 0;
+    *(int *)user = errno;
+    return -1;
 }
 
 /* Hold off the signals that end a batch job (SIGINT, SIGTERM, SIGHUP)
@@ -38,6 +42,7 @@ int write_image(sw_context *ctx, const options *o, const char *name, const sw_fr
     sigset_t old;
     sw_png_options png;
     sw_status st;
+    int out_errno = 0;
 
     hold_signals(&old);
     sw_png_options_init(&png);
@@ -47,7 +52,7 @@ int write_image(sw_context *ctx, const options *o, const char *name, const sw_fr
     if (o->format == OUT_EXR)
         st = sw_write_exr(ctx, name, frame, meta);
     else if (o->to_stdout)
-        st = sw_encode_png_frame(ctx, frame, &png, meta, stdout_write, NULL);
+        st = sw_encode_png_frame(ctx, frame, &png, meta, stdout_write, &out_errno);
     else
         st = sw_write_png_frame(ctx, name, frame, &png, meta);
     if (st == SW_OK && o->to_stdout && fflush(stdout) != 0) {
@@ -57,8 +62,8 @@ int write_image(sw_context *ctx, const options *o, const char *name, const sw_fr
     }
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     if (st != SW_OK) {
-        if (o->to_stdout && st == SW_ERR_IO) {
-            say("standard output: write failed");
+        if (o->to_stdout && st == SW_ERR_IO && out_errno != 0) {
+            say("standard output: write failed: %s", strerror(out_errno));
             return EXIT_IOERR;
         }
         return fail_lib(ctx, st);
