@@ -49,6 +49,9 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_parse: NULL argument");
     if (name == NULL)
         name = "label table";
+    /* Slicer's tables are written by editors too: a byte-order mark
+       first is not part of the first line */
+    pos = lex_bom(text, len);
     /* One label a line at most: count lines to size the array once. */
     for (i = 0; i < len; i++)
         lines += text[i] == '\n';

@@ -162,3 +162,11 @@ const char *lex_show(lex_span t, char buf[LEX_SHOW])
     buf[n] = '\0';
     return buf;
 }
+
+size_t lex_bom(const char *buf, size_t len)
+{
+    return len >= 3 && (unsigned char)buf[0] == 0xef && (unsigned char)buf[1] == 0xbb &&
+                   (unsigned char)buf[2] == 0xbf
+               ? 3
+               : 0;
+}

@@ -37,6 +37,10 @@ int lex_split(lex_span s, const char *sep, lex_span *key, lex_span *value);
 int lex_u64(lex_span t, uint64_t max, uint64_t *out);
 /* A finite decimal float ("nan", "inf", hex floats refused). */
 int lex_double(lex_span t, double *out);
+/* The length of a UTF-8 byte-order mark at the start of buf: 3, or 0
+   when there is none. Editors on some systems write one before text. */
+size_t lex_bom(const char *buf, size_t len);
+
 /* The token as a printable C string for messages (others become '?'). */
 const char *lex_show(lex_span t, char buf[LEX_SHOW]);
 

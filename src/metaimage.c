@@ -476,6 +476,9 @@ sw_status metaimage_parse_header(sw_context *ctx, const char *buf, size_t len, h
     p.ctx = ctx;
     p.size_spacing[0] = p.size_spacing[1] = p.size_spacing[2] = 1;
 
+    /* MetaImage headers are edited by hand: a byte-order mark an editor
+       put first belongs to no key */
+    pos = lex_bom(buf, len);
     while (!(p.seen & K_DATAFILE) && lex_line(buf, len, &pos, &line)) {
         p.line++;
         if (memchr(line.s, '\0', line.len) != NULL)

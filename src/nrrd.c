@@ -516,6 +516,10 @@ static const struct nrrd_field *find_field(lex_span key)
 static sw_status parse_magic(nrrd_parser *p, const char *buf, size_t len, size_t *pos)
 {
     lex_span line;
+    if (lex_bom(buf, len) != 0)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "NRRD header: a UTF-8 byte-order mark before the magic; the format "
+                        "has the file start with NRRD000N (save the header without the mark)");
     if (len < 8 || memcmp(buf, "NRRD000", 7) != 0)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
                         "not a NRRD header (it does not start with NRRD000N)");

@@ -19,6 +19,8 @@
  */
 #include "transfer.h"
 
+#include "lex.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -509,6 +511,9 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const
     p.ctx = tf->ctx;
     p.name = name != NULL ? name : "transfer function";
     p.line = 0;
+    /* this project's own format: a byte-order mark an editor put first
+       is no rule */
+    i = lex_bom(text, len);
 
     while (i < len && st == SW_OK) {
         p.line++;
