@@ -184,18 +184,9 @@ SW_INLINE int classify_face(const classified *c, const tf_curve *grad, uint32_t 
    converted to float (SW_FLOAT32). t is a constant in each expansion. */
 SW_INLINE float sample_in(const void *p, size_t i, sw_scalar_type t)
 {
-    switch (t) {
-    case SW_UINT8:
-        return ((const uint8_t *)p)[i];
-    case SW_INT8:
-        return ((const int8_t *)p)[i];
-    case SW_UINT16:
-        return ((const uint16_t *)p)[i];
-    case SW_INT16:
-        return ((const int16_t *)p)[i];
-    default:
-        return ((const float *)p)[i];
-    }
+    if (t == SW_UINT8 || t == SW_INT8 || t == SW_UINT16 || t == SW_INT16)
+        return (float)classify_sample_int(p, i, t);
+    return ((const float *)p)[i];
 }
 
 /* The six face neighbours of voxel x of row `at` of the window's middle
