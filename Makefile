@@ -44,6 +44,13 @@ EXR_CFLAGS ?= -I/usr/include/OpenEXR
 EXR_LIBS   ?= -lOpenEXRCore-3_1
 endif
 LIBS := -lpng -lz $(strip $(EXR_LIBS)) -lm -pthread
+# ParaView's colour maps are read with jansson (JSON) and expat (XML), both
+# linked in statically: the installed archive's partial link takes the
+# objects it needs and hides their names with the library's own, so a
+# program links neither (and may use its own copy); the suites, which
+# link the plain objects, name the archives.
+PV_LIBDIR ?= $(shell $(PKG_CONFIG) --variable=libdir jansson 2>/dev/null || echo /usr/lib/x86_64-linux-gnu)
+PV_ARCHIVES ?= $(PV_LIBDIR)/libjansson.a $(PV_LIBDIR)/libexpat.a
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)
@@ -81,7 +88,7 @@ $(BUILD)/%.o: %.c
 # global, so that a build folder made before is brought up to date.)
 $(BUILD)/libshearwarp.o: $(LIB_OBJ) Makefile
 	@[ "$(V)" != 0 ] || echo "  LD -r   $@"
-	$(Q)$(LD) -r $(LIB_OBJ) -o $@
+	$(Q)$(LD) -r $(LIB_OBJ) $(PV_ARCHIVES) -o $@
 	$(Q)$(OBJCOPY) --wildcard --keep-global-symbol='sw_*' \
 	    --keep-global-symbol='SW_*' $@
 
@@ -121,7 +128,7 @@ docs: $(DOCS_GEN)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(TEST_LIBS) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(PV_ARCHIVES) $(TEST_LIBS) $(LIBS) -o $@
 
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
@@ -148,12 +155,12 @@ SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
 $(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $^ $(PV_ARCHIVES) $(LIBS) -o $@
 
 $(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(PV_ARCHIVES) $(LIBS) -o $@
 
 fuzzers: $(FUZZ_BIN)
 test-programs: all $(TEST_BIN) $(REPLAY_BIN)

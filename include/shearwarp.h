@@ -473,6 +473,40 @@ double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude);
 void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
 
+/*
+ * ParaView's colour maps: a JSON preset file (an array of presets, or one
+ * preset object) with "RGBPoints" [x, r, g, b, ...], "Points" [x,
+ * opacity, midpoint, sharpness, ...], "ColorSpace" ("RGB", "HSV", "Lab",
+ * "Diverging"), "HSVWrap" and "NanColor"; or the XML of <ColorMaps> /
+ * <ColorMap name= space=> with <Point x= r= g= b=/> and <NaN r= g= b=/>.
+ * preset names the map to take; NULL takes the first. The colours are
+ * ParaView's display (sRGB) values, sampled in the map's colour space
+ * into linear colour points, within 1/512 of ParaView's colours after
+ * sRGB encoding. Without opacity points the opacity ramps from 0 to 1
+ * over the colour points' range (ParaView's default) and
+ * sw_transfer_note says so. Points
+ * keep the preset's own x: sw_transfer_preset_range gives that range and
+ * sw_transfer_rescale stretches it, as ParaView stretches a preset over
+ * the data's range. Messages give the file, line and column. On failure
+ * tf is unchanged. sw_transfer_load reads these too, by content (a .json
+ * or .xml name must agree), "FILE.json:NAME" choosing a preset by name.
+ */
+sw_status sw_transfer_parse_paraview(sw_transfer *tf, const char *text, size_t len,
+                                     const char *name, const char *preset);
+/* 1 and the colour (sRGB, as in the file) if the map had a NaN colour;
+   the renderer draws none (non-finite samples are read as --nan-value). */
+int sw_transfer_nan_color(const sw_transfer *tf, double rgb[3]);
+/* 1 and the range of the colour map's own points if tf came from one. */
+int sw_transfer_preset_range(const sw_transfer *tf, double range[2]);
+/* What an import would tell the user (e.g. the opacity it made up), or
+   NULL; owned by tf. */
+const char *sw_transfer_note(const sw_transfer *tf);
+/* Map the opacity and colour points' values linearly from [from_lo,
+   from_hi] (from_lo < from_hi) onto [to_lo, to_hi] (to_lo <= to_hi); the
+   gradient ramp is left alone. */
+sw_status sw_transfer_rescale(sw_transfer *tf, double from_lo, double from_hi, double to_lo,
+                              double to_hi);
+
 /* ===================================================================== */
 /*  Rendering                                                             */
 /* ===================================================================== */

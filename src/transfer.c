@@ -326,6 +326,98 @@ static sw_status transfer_merge(sw_transfer *tf, const tf_curve src[3])
     return SW_OK;
 }
 
+sw_status transfer_curve_push(sw_context *ctx, tf_curve *c, const tf_point *p)
+{
+    sw_status st = curve_reserve(ctx, c, 1);
+    if (st == SW_OK)
+        curve_append(c, p);
+    return st;
+}
+
+void transfer_curve_free(sw_context *ctx, tf_curve *c)
+{
+    curve_free(ctx, c);
+}
+
+sw_status transfer_add_curves(sw_transfer *tf, tf_curve src[3])
+{
+    sw_status st = SW_OK;
+    int k;
+    for (k = 0; k < 3 && st == SW_OK; k++)
+        st = curve_sort(tf->ctx, &src[k]);
+    return st == SW_OK ? transfer_merge(tf, src) : st;
+}
+
+int sw_transfer_nan_color(const sw_transfer *tf, double rgb[3])
+{
+    if (tf == NULL || !tf->has_nan)
+        return 0;
+    if (rgb != NULL)
+        memcpy(rgb, tf->nan_rgb, sizeof(tf->nan_rgb));
+    return 1;
+}
+
+int sw_transfer_preset_range(const sw_transfer *tf, double range[2])
+{
+    if (tf == NULL || !tf->from_preset)
+        return 0;
+    if (range != NULL)
+        memcpy(range, tf->preset_range, sizeof(tf->preset_range));
+    return 1;
+}
+
+const char *sw_transfer_note(const sw_transfer *tf)
+{
+    return tf != NULL && tf->note[0] != '\0' ? tf->note : NULL;
+}
+
+/* x' = to_lo + (x - from_lo) * scale, an increasing map: the curves stay
+   sorted and a step stays a step. */
+static int curve_rescale(tf_curve *c, double from_lo, double scale, double to_lo, int apply)
+{
+    size_t i;
+    for (i = 0; i < c->count; i++) {
+        const double x = to_lo + (c->points[i].x - from_lo) * scale;
+        if (!isfinite(x))
+            return 0;
+        if (apply)
+            c->points[i].x = x;
+    }
+    return 1;
+}
+
+sw_status sw_transfer_rescale(sw_transfer *tf, double from_lo, double from_hi, double to_lo,
+                              double to_hi)
+{
+    double scale;
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (!isfinite(from_lo) || !isfinite(from_hi) || !isfinite(to_lo) || !isfinite(to_hi) ||
+        !(from_lo < from_hi) || !(to_lo <= to_hi))
+        return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                        "rescale %g..%g to %g..%g: needs finite ends, from_lo < from_hi "
+                        "and to_lo <= to_hi",
+                        from_lo, from_hi, to_lo, to_hi);
+    scale = (to_hi - to_lo) / (from_hi - from_lo);
+    if (!isfinite(scale))
+        return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                        "rescale %g..%g to %g..%g: the scale overflows", from_lo, from_hi,
+                        to_lo, to_hi);
+    /* checked first, so that a failure leaves tf as it was */
+    if (!curve_rescale(&tf->opacity, from_lo, scale, to_lo, 0) ||
+        !curve_rescale(&tf->color, from_lo, scale, to_lo, 0))
+        return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                        "rescale %g..%g to %g..%g: a point would not be finite", from_lo,
+                        from_hi, to_lo, to_hi);
+    curve_rescale(&tf->opacity, from_lo, scale, to_lo, 1);
+    curve_rescale(&tf->color, from_lo, scale, to_lo, 1);
+    if (tf->from_preset) {
+        tf->preset_range[0] = to_lo + (tf->preset_range[0] - from_lo) * scale;
+        tf->preset_range[1] = to_lo + (tf->preset_range[1] - from_lo) * scale;
+    }
+    return SW_OK;
+}
+
 sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha)
 {
     tf_point op[2] = {{lo, {0, 0, 0}}, {hi, {alpha, 0, 0}}};
@@ -552,18 +644,97 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const
     return st;
 }
 
+sw_status sw_transfer_parse_paraview(sw_transfer *tf, const char *text, size_t len,
+                                     const char *name, const char *preset)
+{
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (text == NULL && len > 0)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_parse_paraview: NULL text");
+    return tf_paraview_parse(tf, text, len, name != NULL ? name : "colour map", preset);
+}
+
+static int ends_with(const char *s, size_t n, const char *tail)
+{
+    const size_t t = strlen(tail);
+    size_t i;
+    if (n < t)
+        return 0;
+    for (i = 0; i < t; i++) {
+        char c = s[n - t + i];
+        if (c >= 'A' && c <= 'Z')
+            c = (char)(c - 'A' + 'a');
+        if (c != tail[i])
+            return 0;
+    }
+    return 1;
+}
+
+/* What a file holds, by its first character past a byte-order mark and
+   white space: a JSON preset list starts with '[' or '{', XML with '<';
+   the name's extension, when it is .json or .xml, must agree. */
+static sw_status transfer_dispatch(sw_transfer *tf, const char *buf, size_t len,
+                                   const char *path, size_t path_len, const char *preset)
+{
+    size_t i = lex_bom(buf, len);
+    const int json_name = ends_with(path, path_len, ".json");
+    const int xml_name = ends_with(path, path_len, ".xml");
+    char first;
+    while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'))
+        i++;
+    first = i < len ? buf[i] : '\0';
+    if (json_name && first != '[' && first != '{')
+        return ctx_fail(tf->ctx, SW_ERR_FORMAT,
+                        "%s: named .json, but a ParaView preset file starts with '[' or "
+                        "'{'",
+                        path);
+    if (xml_name && first != '<')
+        return ctx_fail(tf->ctx, SW_ERR_FORMAT,
+                        "%s: named .xml, but a ParaView colour map file starts with '<'", path);
+    if (first == '[' || first == '{' || first == '<')
+        return tf_paraview_parse(tf, buf, len, path, preset);
+    if (preset != NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                        "%s: a preset name (':%s') needs a ParaView .json or .xml file", path,
+                        preset);
+    return sw_transfer_parse(tf, buf, len, path);
+}
+
 sw_status sw_transfer_load(sw_transfer *tf, const char *path)
 {
     char *buf = NULL, *grown;
-    size_t len = 0, cap = 0, got;
+    size_t len = 0, cap = 0, got, path_len;
     sw_status st = SW_OK;
+    const char *preset = NULL, *colon;
+    char *file = NULL;
     FILE *f;
 
     if (tf == NULL)
         return SW_ERR_INVALID;
     if (path == NULL)
         return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_load: NULL path");
+    path_len = strlen(path);
     f = fopen(path, "rb");
+    /* "presets.json:Name" chooses a preset of a ParaView file, when no file
+       has the whole name */
+    colon = f == NULL && errno == ENOENT ? strrchr(path, ':') : NULL;
+    if (colon != NULL && (ends_with(path, (size_t)(colon - path), ".json") ||
+                          ends_with(path, (size_t)(colon - path), ".xml"))) {
+        path_len = (size_t)(colon - path);
+        file = ctx_alloc(tf->ctx, path_len + 1);
+        if (file == NULL)
+            return ctx_fail_nomem(tf->ctx, "a file name", path_len + 1);
+        memcpy(file, path, path_len);
+        file[path_len] = '\0';
+        preset = colon + 1;
+        f = fopen(file, "rb");
+        if (f == NULL) {
+            st = ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", file, strerror(errno));
+            ctx_free(tf->ctx, file);
+            return st;
+        }
+        path = file;
+    }
     if (f == NULL)
         return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
     /* Read to the end rather than trusting the size, so that pipes work;
@@ -607,7 +778,8 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
                       "%s: transfer function file is over the limit of %zu bytes", path,
                       TF_MAX_FILE_BYTES);
     if (st == SW_OK)
-        st = sw_transfer_parse(tf, buf, len, path);
+        st = transfer_dispatch(tf, buf, len, path, path_len, preset);
     ctx_free(tf->ctx, buf);
+    ctx_free(tf->ctx, file);
     return st;
 }

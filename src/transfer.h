@@ -21,6 +21,25 @@ typedef struct tf_curve {
 struct sw_transfer {
     sw_context *ctx;
     tf_curve opacity, color, gradient;
+    /* from a ParaView colour map (tf_paraview.c): its NaN colour, the
+       range its points span (ParaView stretches that over the data), and
+       what the user should hear about the import */
+    int has_nan, from_preset;
+    double nan_rgb[3];
+    double preset_range[2];
+    char note[256];
 };
+
+/* Append a point to a curve, unsorted (transfer_add_curves sorts). */
+sw_status transfer_curve_push(sw_context *ctx, tf_curve *c, const tf_point *p);
+void transfer_curve_free(sw_context *ctx, tf_curve *c);
+/* Sort the three curves (opacity, colour, gradient) and add every point
+   to tf: either all of them or, on failure, none. */
+sw_status transfer_add_curves(sw_transfer *tf, tf_curve src[3]);
+
+/* ParaView colour maps, JSON presets or XML (tf_paraview.c): the preset
+   of that name, or the first when preset is NULL, added to tf. */
+sw_status tf_paraview_parse(sw_transfer *tf, const char *text, size_t len, const char *name,
+                            const char *preset);
 
 #endif /* SW_TRANSFER_H */

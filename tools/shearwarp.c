@@ -98,6 +98,25 @@ static void default_say(const options *o, const sw_default_info *why)
             o->input, (unsigned)why->labels);
 }
 
+/* A ParaView colour map is stretched over the volume's range, as ParaView
+   applies a preset to the data; what the import made up is said. */
+static sw_status preset_fit(const options *o, const sw_volume *vol, sw_transfer *tf)
+{
+    double range[2], lo, hi;
+    sw_status st = SW_OK;
+    if (sw_transfer_preset_range(tf, range) && range[0] < range[1]) {
+        sw_volume_range(vol, &lo, &hi);
+        st = sw_transfer_rescale(tf, range[0], range[1], lo, hi);
+        if (st == SW_OK && !o->quiet)
+            say("%s: the colour map's range %g..%g is stretched over the volume's %g..%g, as "
+                "ParaView applies a preset",
+                o->tf_path, range[0], range[1], lo, hi);
+    }
+    if (st == SW_OK && !o->quiet && sw_transfer_note(tf) != NULL)
+        say("%s", sw_transfer_note(tf));
+    return st;
+}
+
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
 {
     sw_volume *vol = NULL;
@@ -133,9 +152,11 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
     if (st == SW_OK && *r == NULL) {
-        if (o->tf_path != NULL)
+        if (o->tf_path != NULL) {
             st = sw_transfer_load(tf, o->tf_path);
-        else if (o->demo)
+            if (st == SW_OK)
+                st = preset_fit(o, vol, tf);
+        } else if (o->demo)
             st = sw_transfer_demo(tf);
         else if (o->window_given)
             st = sw_transfer_ramp(tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
