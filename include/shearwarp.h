@@ -341,6 +341,13 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
  * integers 0..255 (A 0 hides the label); '#' starts a comment. Indexes
  * are unique; names have no spaces and at most SW_MAX_LABEL_NAME - 1
  * bytes; a table holds at most SW_MAX_LABELS labels (SW_ERR_LIMIT).
+ * Two more formats are told apart by content: FreeSurfer's
+ * FreeSurferColorLUT.txt (the same lines, A a transparency: opacity 255
+ * - A, label 0 transparent; an optional 7th column, the tissue type), when
+ * a comment names FreeSurfer or every A is 0; and ITK-SNAP's label
+ * description file, "IDX R G B A VIS MSH \"LABEL\"" (A an opacity 0..1,
+ * VIS 0 hides; the quoted name may hold spaces), when a comment names
+ * ITK-SNAP or a line holds a double quote.
  */
 #define SW_MAX_LABEL_INDEX 0x7fffffffu
 #define SW_MAX_LABEL_NAME 128

@@ -1,10 +1,33 @@
 /*
- * labels.c - colour tables for label volumes, in 3D Slicer's text format
- * (also FreeSurfer's LUT files):
+ * labels.c - colour tables for label volumes, in three text formats, told
+ * apart by content:
  *
+ * 3D Slicer's colour table (the default):
  *     # comment
  *     0   Background      0   0   0   0      INDEX NAME R G B A
  *     1   tissue        128 174 128 255      A = 0 hides the label
+ *
+ * FreeSurfer's FreeSurferColorLUT.txt (the FreeSurfer wiki's
+ * LabelsClutsAnnotationFiles), the same lines with A a transparency,
+ * read by FreeSurfer's CTABreadASCII as alpha = 255 - A, and an optional
+ * seventh column, the tissue type, ignored here:
+ *     #$Id: FreeSurferColorLUT.txt,v 1.38.2.1 2007/08/20 01:52:07 nicks Exp $
+ *     #No. Label Name:                R   G   B   A
+ *     0   Unknown                     0   0   0   0
+ *     2   Left-Cerebral-White-Matter  245 245 245 0
+ * It is taken to be FreeSurfer's when a comment names FreeSurfer or is
+ * its "#No. Label Name" heading, or when every A is 0 (a Slicer table
+ * hiding every label shows nothing; FreeSurfer's tables are all 0). Label
+ * 0 is FreeSurfer's "Unknown", never drawn, so it stays transparent.
+ *
+ * ITK-SNAP's label description file (its own header comment):
+ *     # IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL
+ *         0     0    0    0     0   0   0   "Clear Label"
+ *         1   255    0    0     1   1   1   "Label 1"
+ * A an opacity 0..1 (ITK-SNAP calls it transparency; 1 is opaque), VIS 0
+ * hides the label, MSH (mesh visibility) is not used; the label in
+ * double quotes may hold spaces. It is ITK-SNAP's when a comment names
+ * ITK-SNAP or a line holds a double quote.
  *
  * The table is kept sorted by index, so a lookup is a binary search.
  */
@@ -34,13 +57,166 @@ static int by_index(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+typedef enum label_format { LABELS_SLICER, LABELS_FREESURFER, LABELS_ITKSNAP } label_format;
+
+/* Whether s holds word, ASCII case-insensitively. */
+static int has_word(lex_span s, const char *word)
+{
+    const size_t n = strlen(word);
+    size_t i, k;
+    for (i = 0; i + n <= s.len; i++) {
+        for (k = 0; k < n; k++) {
+            char c = s.s[i + k];
+            if (c >= 'A' && c <= 'Z')
+                c = (char)(c - 'A' + 'a');
+            if (c != word[k])
+                break;
+        }
+        if (k == n)
+            return 1;
+    }
+    return 0;
+}
+
+/* The format, from the comments and lines (see the top of the file);
+   the all-zero rule for FreeSurfer is applied after parsing. */
+static label_format labels_sniff(const char *text, size_t len, size_t pos)
+{
+    lex_span line, t;
+    int freesurfer = 0;
+    while (lex_line(text, len, &pos, &line)) {
+        t = lex_trim(line);
+        if (t.len > 0 && t.s[0] == '#') {
+            if (has_word(t, "itk-snap"))
+                return LABELS_ITKSNAP;
+            if (has_word(t, "freesurfer") || has_word(t, "#no. label name"))
+                freesurfer = 1;
+        } else if (memchr(t.s, '"', t.len) != NULL) {
+            return LABELS_ITKSNAP;
+        }
+    }
+    return freesurfer ? LABELS_FREESURFER : LABELS_SLICER;
+}
+
+typedef struct label_line {
+    sw_context *ctx;
+    const char *name;
+    size_t line_no;
+    label_format format;
+} label_line;
+
+static sw_status label_index(const label_line *p, lex_span tok, sw_label *l)
+{
+    char show[LEX_SHOW];
+    uint64_t v;
+    if (!lex_u64(tok, SW_MAX_LABEL_INDEX, &v))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: index '%s' is not a whole number 0..%u",
+                        p->name, p->line_no, lex_show(tok, show), SW_MAX_LABEL_INDEX);
+    l->index = (uint32_t)v;
+    return SW_OK;
+}
+
+static sw_status label_name(const label_line *p, const char *s, size_t n, sw_label *l)
+{
+    lex_span t = {s, n};
+    char show[LEX_SHOW];
+    if (n == 0)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: the label's name is empty", p->name,
+                        p->line_no);
+    if (n >= SW_MAX_LABEL_NAME)
+        return ctx_fail(p->ctx, SW_ERR_LIMIT, "%s:%zu: name '%s...' is longer than %d bytes",
+                        p->name, p->line_no, lex_show(t, show), SW_MAX_LABEL_NAME - 1);
+    if (memchr(s, '\0', n) != NULL)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: NUL byte (not a text table)", p->name,
+                        p->line_no);
+    memcpy(l->name, s, n);
+    l->name[n] = '\0';
+    return SW_OK;
+}
+
+/* INDEX NAME R G B A [TISSUE], Slicer's or FreeSurfer's. */
+static sw_status parse_columns(const label_line *p, lex_span rest, sw_label *l)
+{
+    lex_span tok[8];
+    char show[LEX_SHOW];
+    size_t n = 0, i, want = p->format == LABELS_FREESURFER ? 7 : 6;
+    uint64_t v;
+    sw_status st;
+    while (n < 8 && lex_token(&rest, &tok[n]))
+        n++;
+    if (n < 6 || n > want)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: expected INDEX NAME R G B A%s, %s",
+                        p->name, p->line_no,
+                        p->format == LABELS_FREESURFER ? " [TISSUE-TYPE] (FreeSurfer)" : "",
+                        n < 6 ? "found fewer fields" : "found more fields");
+    if ((st = label_index(p, tok[0], l)) != SW_OK ||
+        (st = label_name(p, tok[1].s, tok[1].len, l)) != SW_OK)
+        return st;
+    for (i = 0; i < 4; i++) {
+        if (!lex_u64(tok[2 + i], 255, &v))
+            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %c '%s' is not a whole number 0..255",
+                            p->name, p->line_no, "RGBA"[i], lex_show(tok[2 + i], show));
+        l->rgba[i] = (uint8_t)v;
+    }
+    if (n == 7 && !lex_u64(tok[6], UINT32_MAX, &v))
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: tissue type '%s' is not a whole number (FreeSurfer)", p->name,
+                        p->line_no, lex_show(tok[6], show));
+    return SW_OK;
+}
+
+/* IDX R G B A VIS MSH "LABEL", ITK-SNAP's. */
+static sw_status parse_itksnap(const label_line *p, lex_span rest, sw_label *l)
+{
+    static const char *const what[] = {"IDX", "R", "G", "B", "A", "VIS", "MSH"};
+    lex_span tok[7];
+    char show[LEX_SHOW];
+    const char *close;
+    double a;
+    uint64_t v;
+    size_t n = 0, i;
+    sw_status st;
+    while (n < 7 && lex_token(&rest, &tok[n]))
+        n++;
+    rest = lex_trim(rest);
+    if (n < 7 || rest.len < 2 || rest.s[0] != '"' ||
+        (close = memchr(rest.s + 1, '"', rest.len - 1)) == NULL ||
+        lex_trim((lex_span){close + 1, rest.len - (size_t)(close + 1 - rest.s)}).len != 0)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: expected IDX R G B A VIS MSH \"LABEL\" (ITK-SNAP), the label "
+                        "in double quotes",
+                        p->name, p->line_no);
+    if ((st = label_index(p, tok[0], l)) != SW_OK ||
+        (st = label_name(p, rest.s + 1, (size_t)(close - rest.s - 1), l)) != SW_OK)
+        return st;
+    for (i = 1; i < 7; i++) {
+        if (i == 4)
+            continue;
+        if (!lex_u64(tok[i], i < 4 ? 255 : 1, &v))
+            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not a whole number 0..%d",
+                            p->name, p->line_no, what[i], lex_show(tok[i], show),
+                            i < 4 ? 255 : 1);
+        if (i < 4)
+            l->rgba[i - 1] = (uint8_t)v;
+        else if (i == 5 && v == 0)
+            l->rgba[3] = 0; /* hidden */
+    }
+    if (!lex_double(tok[4], &a) || a < 0 || a > 1)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: A '%s' is not a number 0..1", p->name,
+                        p->line_no, lex_show(tok[4], show));
+    if (!lex_u64(tok[5], 1, &v) || v != 0)
+        l->rgba[3] = (uint8_t)lround(255 * a);
+    return SW_OK;
+}
+
 sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const char *name,
                           sw_labels **out)
 {
     sw_labels *t;
-    size_t pos = 0, line_no = 0, lines = 0, cap, i;
+    size_t pos = 0, lines = 0, cap, i;
     lex_span line;
-    char show[LEX_SHOW];
+    label_line p;
+    int all_clear = 1;
     sw_status st;
 
     if (ctx == NULL)
@@ -56,6 +232,10 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     for (i = 0; i < len; i++)
         lines += text[i] == '\n';
     cap = lines + 1 < SW_MAX_LABELS ? lines + 1 : SW_MAX_LABELS;
+    p.ctx = ctx;
+    p.name = name;
+    p.line_no = 0;
+    p.format = labels_sniff(text, len, pos);
 
     t = ctx_alloc(ctx, sizeof(*t));
     if (t == NULL)
@@ -69,60 +249,36 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     }
 
     while (lex_line(text, len, &pos, &line)) {
-        lex_span tok[7], rest;
-        size_t n = 0;
-        uint64_t v;
-        sw_label *l;
-        const char *hash;
-        line_no++;
+        const char *hash, *quote;
+        p.line_no++;
         if (memchr(line.s, '\0', line.len) != NULL) {
             st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: NUL byte (not a text table)", name,
-                          line_no);
+                          p.line_no);
             goto fail;
         }
+        /* '#' starts a comment, but not inside ITK-SNAP's quoted label */
         hash = memchr(line.s, '#', line.len);
-        if (hash != NULL)
+        quote = memchr(line.s, '"', line.len);
+        if (hash != NULL && (quote == NULL || hash < quote))
             line.len = (size_t)(hash - line.s);
-        rest = line;
-        while (n < 7 && lex_token(&rest, &tok[n]))
-            n++;
-        if (n == 0)
+        if (lex_count(line) == 0)
             continue;
-        if (n != 6) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: expected INDEX NAME R G B A, %s", name,
-                          line_no, n < 6 ? "found fewer fields" : "found more fields");
-            goto fail;
-        }
         if (t->count == SW_MAX_LABELS) {
-            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: more than %u labels", name, line_no,
+            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: more than %u labels", name, p.line_no,
                           SW_MAX_LABELS);
             goto fail;
         }
-        l = &t->items[t->count];
-        if (!lex_u64(tok[0], SW_MAX_LABEL_INDEX, &v)) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: index '%s' is not a whole number 0..%u",
-                          name, line_no, lex_show(tok[0], show), SW_MAX_LABEL_INDEX);
+        st = p.format == LABELS_ITKSNAP ? parse_itksnap(&p, line, &t->items[t->count])
+                                        : parse_columns(&p, line, &t->items[t->count]);
+        if (st != SW_OK)
             goto fail;
-        }
-        l->index = (uint32_t)v;
-        if (tok[1].len >= SW_MAX_LABEL_NAME) {
-            st = ctx_fail(ctx, SW_ERR_LIMIT, "%s:%zu: name '%s...' is longer than %d bytes",
-                          name, line_no, lex_show(tok[1], show), SW_MAX_LABEL_NAME - 1);
-            goto fail;
-        }
-        memcpy(l->name, tok[1].s, tok[1].len);
-        l->name[tok[1].len] = '\0';
-        for (i = 0; i < 4; i++) {
-            if (!lex_u64(tok[2 + i], 255, &v)) {
-                st =
-                    ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: %c '%s' is not a whole number 0..255",
-                             name, line_no, "RGBA"[i], lex_show(tok[2 + i], show));
-                goto fail;
-            }
-            l->rgba[i] = (uint8_t)v;
-        }
+        all_clear &= t->items[t->count].rgba[3] == 0;
         t->count++;
     }
+    if (p.format == LABELS_SLICER && all_clear && t->count > 0)
+        p.format = LABELS_FREESURFER;
+    for (i = 0; i < t->count && p.format == LABELS_FREESURFER; i++)
+        t->items[i].rgba[3] = t->items[i].index == 0 ? 0 : (uint8_t)(255 - t->items[i].rgba[3]);
 
     qsort(t->items, t->count, sizeof(sw_label), by_index);
     for (i = 1; i < t->count; i++) {
