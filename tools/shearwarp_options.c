@@ -628,7 +628,8 @@ const option_spec option_table[] = {
     /* classification */
     {"--tf", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(tf_path),
      "transfer function file",
-     "transfer function file (format below). Default:\n"
+     "transfer function file (format below) or ParaView\n"
+     "colour map (.json, FILE.json:NAME, .xml). Default:\n"
      "a grey ramp from the background's threshold to\n"
      "the 95th percentile of the voxels above it (info\n"
      "shows both); a label volume's own colours; with\n"
@@ -647,7 +648,8 @@ const option_spec option_table[] = {
      "INPUT is a label volume, FILE its label table",
      "INPUT is a label volume (uint8 or uint16 ids) and\n"
      "FILE its label table, one 'INDEX NAME R G B A' a\n"
-     "line (0..255; A 0 hides a label), as 3D Slicer's"},
+     "line (0..255; A 0 hides a label), as 3D Slicer's;\n"
+     "FreeSurfer's LUT and ITK-SNAP's label files too"},
     {"--composite", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_composite, 0,
      "ruler, float, color-ruler, preintegrated or auto",
      "ruler (integer transparency ruler), float (the\n"
