@@ -393,8 +393,8 @@ static sw_status map_apply(sw_transfer *tf, pv_map *m, const char *name)
     if (made_up)
         snprintf(tf->note, sizeof(tf->note),
                  "%s: colour map \"%s\" has no opacity points: opacity ramps from 0 to 1 "
-                 "over %g..%g, as ParaView's default",
-                 name, m->title, first[0], last[0]);
+                 "across the map's range, ParaView's default",
+                 name, m->title);
     else
         tf->note[0] = '\0';
     return SW_OK;
