@@ -154,8 +154,9 @@ static sw_status parse_columns(const label_line *p, lex_span rest, sw_label *l)
         return st;
     for (i = 0; i < 4; i++) {
         if (!lex_u64(tok[2 + i], 255, &v))
-            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %c '%s' is not a whole number 0..255",
-                            p->name, p->line_no, "RGBA"[i], lex_show(tok[2 + i], show));
+            return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                            "%s:%zu: %c '%s' is not a whole number 0..255", p->name, p->line_no,
+                            "RGBA"[i], lex_show(tok[2 + i], show));
         l->rgba[i] = (uint8_t)v;
     }
     if (n == 7 && !lex_u64(tok[6], UINT32_MAX, &v))
@@ -193,9 +194,9 @@ static sw_status parse_itksnap(const label_line *p, lex_span rest, sw_label *l)
         if (i == 4)
             continue;
         if (!lex_u64(tok[i], i < 4 ? 255 : 1, &v))
-            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s '%s' is not a whole number 0..%d",
-                            p->name, p->line_no, what[i], lex_show(tok[i], show),
-                            i < 4 ? 255 : 1);
+            return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                            "%s:%zu: %s '%s' is not a whole number 0..%d", p->name, p->line_no,
+                            what[i], lex_show(tok[i], show), i < 4 ? 255 : 1);
         if (i < 4)
             l->rgba[i - 1] = (uint8_t)v;
         else if (i == 5 && v == 0)

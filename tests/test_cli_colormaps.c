@@ -135,7 +135,8 @@ static void test_label_formats(void **state)
     put(dir, "hidden.txt",
         "# ITK-SnAP Label Description File\n"
         "  200   255    0    0        1  0  1    \"the cube\"\n");
-    r = cli_run(vol, "--labels", tu_path(dir, "hidden.txt"), "--size", "32x32", "-o", out, NULL);
+    r = cli_run(vol, "--labels", tu_path(dir, "hidden.txt"), "--size", "32x32", "-o", out,
+                NULL);
     assert_int_equal(r.status, 0);
     cli_done(&r);
     px = cli_png_pixels(out, &n);

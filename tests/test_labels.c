@@ -156,25 +156,24 @@ static const char freesurfer[] =
 
 /* ITK-SNAP's label description file, as its header comment (written by
    ITK-SNAP into every such file) documents it. */
-static const char itksnap[] =
-    "################################################\n"
-    "# ITK-SnAP Label Description File\n"
-    "# File format: \n"
-    "# IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL\n"
-    "# Fields: \n"
-    "#    IDX:   Zero-based index \n"
-    "#    -R-:   Red color component (0..255)\n"
-    "#    -G-:   Green color component (0..255)\n"
-    "#    -B-:   Blue color component (0..255)\n"
-    "#    -A-:   Label transparency (0.00 .. 1.00)\n"
-    "#    VIS:   Label visibility (0 or 1)\n"
-    "#    IDX:   Label mesh visibility (0 or 1)\n"
-    "#  LABEL:   Label description \n"
-    "################################################\n"
-    "    0     0    0    0        0  0  0    \"Clear Label\"\n"
-    "    1   255    0    0        1  1  1    \"Label 1\"\n"
-    "    2     0  255    0      0.5  1  1    \"left # hippocampus\"\n"
-    "    3     0    0  255        1  0  1    \"hidden\"  \r\n";
+static const char itksnap[] = "################################################\n"
+                              "# ITK-SnAP Label Description File\n"
+                              "# File format: \n"
+                              "# IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL\n"
+                              "# Fields: \n"
+                              "#    IDX:   Zero-based index \n"
+                              "#    -R-:   Red color component (0..255)\n"
+                              "#    -G-:   Green color component (0..255)\n"
+                              "#    -B-:   Blue color component (0..255)\n"
+                              "#    -A-:   Label transparency (0.00 .. 1.00)\n"
+                              "#    VIS:   Label visibility (0 or 1)\n"
+                              "#    IDX:   Label mesh visibility (0 or 1)\n"
+                              "#  LABEL:   Label description \n"
+                              "################################################\n"
+                              "    0     0    0    0        0  0  0    \"Clear Label\"\n"
+                              "    1   255    0    0        1  1  1    \"Label 1\"\n"
+                              "    2     0  255    0      0.5  1  1    \"left # hippocampus\"\n"
+                              "    3     0    0  255        1  0  1    \"hidden\"  \r\n";
 
 static void test_freesurfer(void **state)
 {

@@ -62,8 +62,8 @@ static sw_context *new_context(void)
 static void near3(const double got[3], double r, double g, double b, double tol)
 {
     if (fabs(got[0] - r) > tol || fabs(got[1] - g) > tol || fabs(got[2] - b) > tol)
-        fail_msg("got %.5f %.5f %.5f, want %.5f %.5f %.5f (within %g)", got[0], got[1], got[2], r,
-                 g, b, tol);
+        fail_msg("got %.5f %.5f %.5f, want %.5f %.5f %.5f (within %g)", got[0], got[1], got[2],
+                 r, g, b, tol);
 }
 
 /* ---- the colour spaces ---------------------------------------------------- */
@@ -138,7 +138,8 @@ static void test_diverging(void **state)
     /* Msh is Lab in spherical form: there and back */
     tf_color_rgb_to_lab(blue, lab);
     tf_color_lab_to_msh(lab, msh);
-    assert_true(fabs(msh[0] - sqrt(lab[0] * lab[0] + lab[1] * lab[1] + lab[2] * lab[2])) < 1e-9);
+    assert_true(fabs(msh[0] - sqrt(lab[0] * lab[0] + lab[1] * lab[1] + lab[2] * lab[2])) <
+                1e-9);
     tf_color_msh_to_lab(msh, back);
     near3(back, lab[0], lab[1], lab[2], 1e-9);
 }
@@ -191,7 +192,8 @@ static void test_sampling_accuracy(void **state)
             e1 = worst_error(tf, codes[s], wrap, -5, a, 20, b, 5000);
             e2 = worst_error(tf, codes[s], wrap, 30, k0, 100, k1, 5000);
             if (e1 > 1.0 / 512 || e2 > 1.0 / 512)
-                fail_msg("%s wrap %d: worst errors %g, %g above 1/512", spaces[s], wrap, e1, e2);
+                fail_msg("%s wrap %d: worst errors %g, %g above 1/512", spaces[s], wrap, e1,
+                         e2);
             sw_transfer_counts(tf, NULL, &colors, NULL);
             /* sampled, but not wastefully: a few dozen points a segment */
             assert_true(colors > 4 && colors < 400);
@@ -242,8 +244,8 @@ static void test_json_presets(void **state)
 
     /* by name: X Ray, RGB, with opacity points */
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_parse_paraview(tf, presets, strlen(presets), "p.json", "X Ray"),
-                     SW_OK);
+    assert_int_equal(
+        sw_transfer_parse_paraview(tf, presets, strlen(presets), "p.json", "X Ray"), SW_OK);
     assert_null(sw_transfer_note(tf));
     sw_transfer_eval(tf, 5, rgba);
     assert_true(fabs(rgba[3] - 0.4) < 1e-12);
@@ -329,10 +331,11 @@ static void test_json_errors(void **state)
                 "RGBPoints[3] = 2 is outside [0,1]");
     check_error(ctx, "[{\"RGBPoints\": [0, 1, \"x\", 1]}]", "a.json", NULL, SW_ERR_FORMAT,
                 "RGBPoints[2] is not a number");
-    check_error(ctx, "[{\"Name\": \"c\", \"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 2, 0.5, 0]}]",
+    check_error(ctx,
+                "[{\"Name\": \"c\", \"RGBPoints\": [0, 1, 1, 1], \"Points\": [0, 2, 0.5, 0]}]",
                 "a.json", NULL, SW_ERR_FORMAT, "preset \"c\": Points[1] = 2");
-    check_error(ctx, "[{\"ColorSpace\": \"Step\", \"RGBPoints\": [0, 1, 1, 1]}]", "a.json", NULL,
-                SW_ERR_UNSUPPORTED, "ColorSpace \"Step\"");
+    check_error(ctx, "[{\"ColorSpace\": \"Step\", \"RGBPoints\": [0, 1, 1, 1]}]", "a.json",
+                NULL, SW_ERR_UNSUPPORTED, "ColorSpace \"Step\"");
     check_error(ctx, "[{\"IndexedColors\": [1, 0, 0]}]", "a.json", NULL, SW_ERR_UNSUPPORTED,
                 "categorical");
     check_error(ctx, "[{\"Name\": \"e\"}]", "a.json", NULL, SW_ERR_FORMAT, "no colour points");
@@ -340,10 +343,12 @@ static void test_json_errors(void **state)
     check_error(ctx, "[3]", "a.json", NULL, SW_ERR_FORMAT, "item 0 is not a preset object");
     check_error(ctx, "[{\"RGBPoints\": [0, 1, 1, 1], \"NanColor\": [1, 1]}]", "a.json", NULL,
                 SW_ERR_FORMAT, "NanColor");
-    check_error(ctx, presets, "p.json", "Jet", SW_ERR_FORMAT,
-                "no preset named \"Jet\" (there are \"Cool to Warm\", \"Black-Body Radiation\", "
-                "\"X Ray\")");
-    check_error(ctx, "opacity 0 1\n", "t.json", NULL, SW_ERR_FORMAT, "not a ParaView colour map");
+    check_error(
+        ctx, presets, "p.json", "Jet", SW_ERR_FORMAT,
+        "no preset named \"Jet\" (there are \"Cool to Warm\", \"Black-Body Radiation\", "
+        "\"X Ray\")");
+    check_error(ctx, "opacity 0 1\n", "t.json", NULL, SW_ERR_FORMAT,
+                "not a ParaView colour map");
     sw_context_destroy(ctx);
 }
 
@@ -397,26 +402,29 @@ static void test_xml(void **state)
 
     /* a lone ColorMap */
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_parse_paraview(
-                         tf, "<ColorMap space=\"Lab\"><Point x=\"0\" r=\"0\" g=\"0\" b=\"0\"/>"
-                             "<Point x=\"1\" r=\"1\" g=\"1\" b=\"1\"/></ColorMap>",
-                         strlen("<ColorMap space=\"Lab\"><Point x=\"0\" r=\"0\" g=\"0\" b=\"0\"/>"
-                                "<Point x=\"1\" r=\"1\" g=\"1\" b=\"1\"/></ColorMap>"),
-                         "lone.xml", NULL),
-                     SW_OK);
+    assert_int_equal(
+        sw_transfer_parse_paraview(
+            tf,
+            "<ColorMap space=\"Lab\"><Point x=\"0\" r=\"0\" g=\"0\" b=\"0\"/>"
+            "<Point x=\"1\" r=\"1\" g=\"1\" b=\"1\"/></ColorMap>",
+            strlen("<ColorMap space=\"Lab\"><Point x=\"0\" r=\"0\" g=\"0\" b=\"0\"/>"
+                   "<Point x=\"1\" r=\"1\" g=\"1\" b=\"1\"/></ColorMap>"),
+            "lone.xml", NULL),
+        SW_OK);
     sw_transfer_eval(tf, 0.5, rgba); /* L* 50 (see test_srgb_and_lab) */
     assert_true(fabs(tf_color_encode(rgba[0]) - 0.4663) < 2e-3);
     sw_transfer_destroy(tf);
 
     check_error(ctx, "<ColorMaps>\n<ColorMap>\n<Point x=\"0\" r=\"2\" g=\"0\" b=\"0\"/>",
-                "b.xml", NULL, SW_ERR_FORMAT, "b.xml:3:1: <Point r=\"2\">: expected a number in");
-    check_error(ctx, "<ColorMaps>\n <ColorMap>\n  <Point x=\"0\" g=\"0\" b=\"0\"/>", "b.xml", NULL,
-                SW_ERR_FORMAT, "b.xml:3:3: <Point> lacks the attribute r");
+                "b.xml", NULL, SW_ERR_FORMAT,
+                "b.xml:3:1: <Point r=\"2\">: expected a number in");
+    check_error(ctx, "<ColorMaps>\n <ColorMap>\n  <Point x=\"0\" g=\"0\" b=\"0\"/>", "b.xml",
+                NULL, SW_ERR_FORMAT, "b.xml:3:3: <Point> lacks the attribute r");
     check_error(ctx, "<ColorMaps>\n<ColorMap>\n</ColorMaps>", "b.xml", NULL, SW_ERR_FORMAT,
                 "b.xml:3:3: mismatched tag");
     check_error(ctx, "<Colormap/>", "b.xml", NULL, SW_ERR_FORMAT, "expected <ColorMaps>");
-    check_error(ctx, "<!DOCTYPE x [<!ENTITY a \"b\">]><ColorMap/>", "b.xml", NULL, SW_ERR_FORMAT,
-                "DOCTYPE");
+    check_error(ctx, "<!DOCTYPE x [<!ENTITY a \"b\">]><ColorMap/>", "b.xml", NULL,
+                SW_ERR_FORMAT, "DOCTYPE");
     check_error(ctx, "<ColorMap indexedLookup=\"true\"/>", "b.xml", NULL, SW_ERR_UNSUPPORTED,
                 "categorical");
     check_error(ctx, "<ColorMap space=\"Lab/CIEDE2000\"/>", "b.xml", NULL, SW_ERR_UNSUPPORTED,
