@@ -704,7 +704,7 @@ static sw_status xml_import(sw_transfer *tf, const char *text, size_t len, const
     x.want = want;
     x.map_depth = -1;
     x.st = SW_OK;
-    x.parser = XML_ParserCreate_MM("UTF-8", &suite, NULL);
+    x.parser = XML_ParserCreate_MM(NULL, &suite, NULL);
     if (x.parser == NULL)
         return ctx_fail_nomem(tf->ctx, "an XML parser", 0);
     XML_SetUserData(x.parser, &x);
