@@ -527,11 +527,12 @@ static sw_status json_import(sw_transfer *tf, const char *text, size_t len, cons
         json_t *nm = json_is_object(q) ? json_object_get(q, "Name") : NULL;
         const char *s = json_is_string(nm) ? json_string_value(nm) : "";
         if (!json_is_object(q)) {
+            st = ctx_fail(ctx, SW_ERR_FORMAT,
+                          "%s: %s %zu is not a preset object (expected [{\"Name\": ..., "
+                          "\"RGBPoints\": [...]}, ...])",
+                          name, json_is_array(root) ? "item" : "the file's value", i);
             json_decref(root);
-            return ctx_fail(ctx, SW_ERR_FORMAT,
-                            "%s: %s %zu is not a preset object (expected [{\"Name\": ..., "
-                            "\"RGBPoints\": [...]}, ...])",
-                            name, json_is_array(root) ? "item" : "the file's value", i);
+            return st;
         }
         if (want == NULL || strcmp(want, s) == 0) {
             p = q;
