@@ -287,6 +287,13 @@ typedef struct sw_file_info {
     int oriented;
     double world_from_index[3][4];
     char orientation_source[64];
+    /* A 4-D file (fMRI, DTI, any time series) is a series of 3-D volumes
+       along its last axis: volumes of them (1 for a 3-D file), of which
+       the volume opened is the one sw_open_options.volume chose; and that
+       axis in words, such as "time (dim[4], 2 s apart)" or "axis 3 (kind
+       list)" ("" for a 3-D file). */
+    uint32_t volumes;
+    char series_axis[64];
 } sw_file_info;
 
 typedef struct sw_open_options {
@@ -314,6 +321,11 @@ typedef struct sw_open_options {
        sw_volume_nonfinite() counts them. */
     int replace_nonfinite;
     double nonfinite_value;
+    /* Which volume of a 4-D file to read, counted from 0 (0, the first,
+       by default); only that volume's bytes are read (a gzipped file is
+       inflated up to them). Past the last it is SW_ERR_INVALID, naming
+       the count; a 3-D file has volume 0 only. */
+    uint32_t volume;
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data

@@ -153,12 +153,18 @@ static sw_status gz_short(gz_job *j, uint64_t done, uint64_t total)
 sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
                           uint8_t *dst, size_t bytes)
 {
+    return gzip_read_within(ctx, f, path, skip, dst, bytes, 0);
+}
+
+sw_status gzip_read_within(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                           uint8_t *dst, size_t bytes, uint64_t after)
+{
     gz_job j;
     uint64_t made, total;
     int ended = 0;
     sw_status st;
 
-    if (!checked_add_u64(skip, bytes, &total))
+    if (!checked_add_u64(skip, bytes, &total) || !checked_add_u64(total, after, &total))
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: byte skip plus samples overflow", path);
     st = gz_begin(&j, ctx, f, path);
     if (st != SW_OK)
@@ -171,8 +177,10 @@ sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t s
         if (st == SW_OK && made < bytes)
             st = gz_short(&j, skip + made, total);
     }
+    if (st == SW_OK && after > 0 && ended)
+        st = gz_short(&j, skip + bytes, total);
     /* Exactly there: the stream must hold nothing more. */
-    if (st == SW_OK && !ended) {
+    if (st == SW_OK && after == 0 && !ended) {
         st = gz_produce(&j, NULL, 1, &made, &ended);
         if (st == SW_OK && made > 0)
             st = ctx_fail(ctx, SW_ERR_FORMAT,

@@ -27,6 +27,13 @@
 sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
                           uint8_t *dst, size_t bytes);
 
+/* One volume of a series: as gzip_read_exact, but the stream holds after
+   more bytes past dst's (the later volumes), which are not inflated, so
+   the stream's end is checked only when after is 0: reading volume k
+   costs inflating volumes 0..k. */
+sw_status gzip_read_within(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                           uint8_t *dst, size_t bytes, uint64_t after);
+
 /* The first max bytes (fewer if the stream is shorter) of the stream at
    f's position; *got says how many. For reading a header. */
 sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *dst, size_t max,

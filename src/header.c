@@ -14,6 +14,7 @@ void header_info_init(header_info *info, sw_file_format format)
     info->encoding = SW_ENCODING_RAW;
     info->scale = 1.0;
     info->shift = 0.0;
+    info->volumes = 1;
 }
 
 sw_status header_check_text(sw_context *ctx, const char *what, const char *buf, size_t len)

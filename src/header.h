@@ -40,6 +40,12 @@ typedef struct header_info {
     /* the header field desc.world_from_index came from, for sw_file_info
        ("" when desc.oriented is 0) */
     char orientation_source[64];
+    /* A 4-D file is a series of volumes along its last axis, each laid
+       out as a 3-D file's samples, one after the other: volumes of them
+       (1 for a 3-D file), and that axis in words ("time (dim[4], 2 s
+       apart)", "axis 3, kind list"; "" for a 3-D file). */
+    uint32_t volumes;
+    char series_axis[64];
 } header_info;
 
 /*
@@ -71,10 +77,16 @@ sw_status nifti_parse_header(sw_context *ctx, const void *buf, size_t len, heade
    otherwise left as it was. SW_ERR_FORMAT if the name does not fit. */
 sw_status rawname_parse(sw_context *ctx, const char *path, sw_volume_desc *out);
 
+/* The formats not read (DICOM, MGH/MGZ, MINC, VTK), told by the first
+   len bytes of the file (inflated when it is gzipped) or by its name:
+   SW_ERR_UNSUPPORTED naming the format and a converter, or SW_OK (and
+   nothing recorded) when the file is none of them. */
+sw_status foreign_check(sw_context *ctx, const char *path, const uint8_t *head, size_t len);
+
 /* What the parsers share. */
 
 /* Defaults: unknown format, uint8 little endian, spacing 1, raw encoding,
-   samples in the same file from byte 0, scale 1, shift 0. */
+   samples in the same file from byte 0, scale 1, shift 0, one volume. */
 void header_info_init(header_info *info, sw_file_format format);
 
 /* Copy a data file name into info->data_file; fails (recording why) on

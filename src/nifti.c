@@ -7,15 +7,18 @@
  *     offset  size  field
  *          0     4  int32   sizeof_hdr     348
  *         40    16  int16   dim[8]         dim[0] = axes used, 1..7;
- *                                          axes 4.. must be 1
+ *                                          dim[4] a series' volumes,
+ *                                          dim[5].. must be 1
  *         70     2  int16   datatype       2 uint8, 4 int16, 8 int32,
  *                                          16 float32, 64 float64,
  *                                          256 int8, 512 uint16, 768 uint32
  *         72     2  int16   bitpix         bits of the datatype
- *         76    32  float32 pixdim[8]      [1..3] voxel size
+ *         76    32  float32 pixdim[8]      [1..3] voxel size, [4] the
+ *                                          series' step
  *        108     4  float32 vox_offset     where the samples start
  *        112     4  float32 scl_slope      value = stored * slope + inter,
  *        116     4  float32 scl_inter      unless slope is 0 (or not finite)
+ *        123     1  char    xyzt_units     bits 0x38: pixdim[4]'s unit
  *        252     2  int16   qform_code     > 0: the quaternion below holds
  *        254     2  int16   sform_code     > 0: srow_x/y/z hold
  *        256    12  float32 quatern_b/c/d  the qform's rotation
@@ -221,8 +224,32 @@ static sw_status read_geometry(sw_context *ctx, const nifti_reader *r, header_in
     return SW_OK;
 }
 
-/* dim[]: three spatial dims, each 1..SW_MAX_DIM, and no time points or
-   components beyond one; *ndim the number of dims the header uses. */
+/* pixdim[4]'s unit, from xyzt_units' time bits (NIfTI-1: 8 s, 16 ms,
+   24 us; 32 Hz, 40 ppm, 48 rad/s for spectra); "" when unknown. */
+static const char *time_unit(const nifti_reader *r)
+{
+    switch (r->b[123] & 0x38) {
+    case 8:
+        return " s";
+    case 16:
+        return " ms";
+    case 24:
+        return " us";
+    case 32:
+        return " Hz";
+    case 40:
+        return " ppm";
+    case 48:
+        return " rad/s";
+    default:
+        return "";
+    }
+}
+
+/* dim[]: three spatial dims, each 1..SW_MAX_DIM; dim[4] the volumes of a
+   series (time points, or diffusion directions), each stored after the
+   other; dim[5] (components of a vector voxel) and beyond must be 1.
+   *ndim the number of dims the header uses. */
 static sw_status read_dims(sw_context *ctx, const nifti_reader *r, header_info *h,
                            int *ndim_out)
 {
@@ -242,12 +269,25 @@ static sw_status read_dims(sw_context *ctx, const nifti_reader *r, header_info *
                                 "%u voxels per axis",
                                 i, d, SW_MAX_DIM);
             h->desc.dims[i - 1] = (uint32_t)d;
+        } else if (i == 4) {
+            h->volumes = (uint32_t)d;
         } else if (d != 1) {
             return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                            "NIfTI header: dim[%d] is %d; only 3-D volumes (one "
-                            "time point, one component) are supported",
-                            i, d);
+                            "NIfTI header: dim[%d] is %d; %s are not supported (only "
+                            "scalar voxels, in one volume or a series along dim[4])",
+                            i, d,
+                            i == 5 ? "voxels of several components (vectors, tensors, "
+                                     "colours: dim[5])"
+                                   : "dims beyond the fifth");
         }
+    }
+    if (h->volumes > 1) {
+        const double step = rd_f32(r, 92);
+        if (isfinite(step) && step > 0)
+            snprintf(h->series_axis, sizeof(h->series_axis), "dim[4], %.6g%s apart", step,
+                     time_unit(r));
+        else
+            snprintf(h->series_axis, sizeof(h->series_axis), "dim[4]");
     }
     *ndim_out = ndim;
     return SW_OK;

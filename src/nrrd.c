@@ -6,8 +6,10 @@
  *     NRRD0004                       magic, versions 1..5
  *     # a comment
  *     type: short                    C or <stdint.h> spelling
- *     dimension: 3                   only 3
- *     sizes: 256 256 128             x fastest
+ *     dimension: 3                   3, or 4 for a series of volumes
+ *     sizes: 256 256 128             x fastest (a series': 256 256 128 20)
+ *     kinds: domain domain domain    per axis; a series' last is time,
+ *                                    list, ...: not space or domain
  *     spacings: 1 1 2.5              or space directions: (1,0,0) ...
  *     space: left-posterior-superior or RAS, LAS, scanner-xyz, 3D-*, ...
  *     space origin: (0,0,0)          the centre of the first voxel
@@ -21,7 +23,13 @@
  *
  * Field names are case-insensitive; a field we read may appear once; per-
  * axis fields must come after "dimension" and have exactly that many
- * entries. Fields we do not need (kinds, space units, ...) are skipped.
+ * entries. Fields we do not need (space units, ...) are skipped.
+ *
+ * A 4-D file is a series of volumes along its last axis (the slowest,
+ * each volume's samples after the last's): the first three are the
+ * volume's. A first axis of components (kinds vector, RGB-color, list,
+ * or no direction where the others have one) is a volume of vectors,
+ * which is refused, as is a series along any axis but the last.
  *
  * The geometry: with a patient space (RAS, LAS, LPS) and a vector for
  * every axis, the vectors are the index axes' steps and the origin the
@@ -35,6 +43,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 
 enum {
     F_TYPE = 1 << 0,
@@ -49,8 +58,12 @@ enum {
     F_DATAFILE = 1 << 9,
     F_SPACE = 1 << 10,
     F_SPACEDIM = 1 << 11,
-    F_ORIGIN = 1 << 12
+    F_ORIGIN = 1 << 12,
+    F_KINDS = 1 << 13
 };
+
+#define NRRD_MAX_AXES 4
+#define NRRD_KIND_LEN 32
 
 #define NRRD_MAX_SKIP ((uint64_t)1 << 62)
 
@@ -91,9 +104,11 @@ typedef struct nrrd_parser {
     int to_end;
     const nrrd_space *space; /* NULL: no space field                */
     unsigned space_dim;      /* "space dimension", 0 if not given   */
-    double directions[3][3]; /* [axis][component], in the space     */
-    unsigned direction_len;  /* components of each, 0 if none      */
-    int direction_none;      /* some axis's direction is "none"     */
+    uint32_t sizes[NRRD_MAX_AXES];
+    double directions[NRRD_MAX_AXES][3];      /* [axis][component], in the space */
+    unsigned direction_len;                   /* components of each, 0 if none */
+    unsigned direction_none;                  /* bit a: axis a's is "none"     */
+    char kinds[NRRD_MAX_AXES][NRRD_KIND_LEN]; /* "" when not given    */
     double origin[3];
     unsigned origin_len;
 } nrrd_parser;
@@ -164,9 +179,9 @@ static sw_status parse_dimension(nrrd_parser *p, lex_span v)
     uint64_t d;
     if (!lex_u64(v, UINT64_MAX, &d) || d == 0)
         return fail(p, SW_ERR_FORMAT, "dimension", "expected a whole number >= 1, not", v);
-    if (d != 3)
+    if (d != 3 && d != 4)
         return fail(p, SW_ERR_UNSUPPORTED, "dimension",
-                    "only 3-D scalar volumes are supported, not", v);
+                    "only 3-D scalar volumes and 4-D series of them are supported, not", v);
     p->dim = (unsigned)d;
     return SW_OK;
 }
@@ -203,7 +218,7 @@ static sw_status parse_sizes(nrrd_parser *p, lex_span v)
                             "NRRD header line %zu: sizes: %llu is above the "
                             "limit of %u voxels per axis",
                             p->line, (unsigned long long)n, SW_MAX_DIM);
-        p->h.desc.dims[i++] = (uint32_t)n;
+        p->sizes[i++] = (uint32_t)n;
     }
     return SW_OK;
 }
@@ -222,7 +237,7 @@ static sw_status set_spacing(nrrd_parser *p, const char *field, double s, lex_sp
 static sw_status parse_spacings(nrrd_parser *p, lex_span v)
 {
     lex_span t;
-    double s;
+    double s, ignored;
     int i = 0;
     sw_status st = check_count(p, "spacings", v);
     if (st != SW_OK)
@@ -235,7 +250,9 @@ static sw_status parse_spacings(nrrd_parser *p, lex_span v)
         }
         if (!lex_double(t, &s))
             return fail(p, SW_ERR_FORMAT, "spacings", "not a number:", t);
-        st = set_spacing(p, "spacings", s, t, &p->h.desc.spacing[i++]);
+        /* a series' step is not a voxel's size */
+        st = set_spacing(p, "spacings", s, t, i < 3 ? &p->h.desc.spacing[i] : &ignored);
+        i++;
         if (st != SW_OK)
             return st;
     }
@@ -301,7 +318,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v)
                         lex_trim((lex_span){v.s + i, v.len - i}));
         if (v.len - i >= 4 && lex_iis((lex_span){v.s + i, 4}, "none")) {
             i += 4;
-            p->direction_none = 1;
+            p->direction_none |= 1u << axis;
             axis++;
             continue;
         }
@@ -319,7 +336,7 @@ static sw_status parse_directions(nrrd_parser *p, lex_span v)
             p->directions[axis][k] = vec[k];
         }
         st = set_spacing(p, "space directions", sqrt(sum), (lex_span){v.s + start, i - start},
-                         &p->h.desc.spacing[axis]);
+                         axis < 3 ? &p->h.desc.spacing[axis] : &sum);
         if (st != SW_OK)
             return st;
         axis++;
@@ -395,7 +412,7 @@ static sw_status set_geometry(nrrd_parser *p)
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
                         "NRRD header: space origin without a space or space dimension");
     if (p->space == NULL || !p->space->patient || !(p->seen & F_DIRECTIONS) ||
-        p->direction_none)
+        (p->direction_none & 7u) != 0)
         return SW_OK;
     for (r = 0; r < 3; r++) {
         for (c = 0; c < 3; c++)
@@ -409,6 +426,80 @@ static sw_status set_geometry(nrrd_parser *p)
     if (st == SW_OK)
         orient_take_spacing(&h->desc);
     return st;
+}
+
+/* "kinds: domain domain domain time": one word an axis, kept for
+   check_series. */
+static sw_status parse_kinds(nrrd_parser *p, lex_span v)
+{
+    lex_span t;
+    unsigned i = 0;
+    sw_status st = check_count(p, "kinds", v);
+    if (st != SW_OK)
+        return st;
+    while (lex_token(&v, &t)) {
+        if (t.len >= NRRD_KIND_LEN)
+            return fail(p, SW_ERR_FORMAT, "kinds", "not one of NRRD's kinds:", t);
+        memcpy(p->kinds[i], t.s, t.len);
+        p->kinds[i][t.len] = '\0';
+        i++;
+    }
+    return SW_OK;
+}
+
+/* An axis of the volume itself: kind domain or space, or none said
+   ("???", "none", or no kinds field). */
+static int kind_is_spatial(const char *kind)
+{
+    return kind[0] == '\0' || strcasecmp(kind, "domain") == 0 ||
+           strcasecmp(kind, "space") == 0 || strcmp(kind, "???") == 0 ||
+           strcasecmp(kind, "none") == 0;
+}
+
+/* The volume's dims, and for a 4-D file the series along its last axis:
+   the first three axes must be the volume's, and the first no axis of
+   components (a vector a voxel). */
+static sw_status check_series(nrrd_parser *p)
+{
+    header_info *h = &p->h;
+    unsigned a;
+    memcpy(h->desc.dims, p->sizes, sizeof(h->desc.dims));
+    if (p->dim == 3)
+        return SW_OK;
+    for (a = 0; a < 3; a++) {
+        if (kind_is_spatial(p->kinds[a]))
+            continue;
+        if (a == 0 && strcasecmp(p->kinds[a], "time") != 0)
+            return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                            "NRRD header: axis 0 is kind %s, %u components a voxel; only "
+                            "scalar voxels are supported (take one component with "
+                            "'unu slice -a 0 -p 0')",
+                            p->kinds[a], (unsigned)p->sizes[0]);
+        return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                        "NRRD header: axis %u is kind %s; a series must run along the last "
+                        "axis (axis 3), so move it there ('unu permute')",
+                        a, p->kinds[a]);
+    }
+    if (p->kinds[3][0] != '\0' &&
+        (strcasecmp(p->kinds[3], "domain") == 0 || strcasecmp(p->kinds[3], "space") == 0) &&
+        (p->direction_none & 8u) == 0)
+        return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                        "NRRD header: axis 3 is kind %s, a fourth axis of space; only "
+                        "3-D volumes and series of them along a non-spatial last axis "
+                        "(time, list, ...) are supported",
+                        p->kinds[3]);
+    if ((p->direction_none & 1u) && !(p->direction_none & 8u))
+        return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
+                        "NRRD header: axis 0 has no space direction and axis 3 has one: "
+                        "axis 0 holds %u components a voxel; only scalar voxels are "
+                        "supported (take one component with 'unu slice -a 0 -p 0')",
+                        (unsigned)p->sizes[0]);
+    h->volumes = p->sizes[3];
+    if (p->kinds[3][0] != '\0')
+        snprintf(h->series_axis, sizeof(h->series_axis), "axis 3, kind %s", p->kinds[3]);
+    else
+        snprintf(h->series_axis, sizeof(h->series_axis), "axis 3");
+    return SW_OK;
 }
 
 static sw_status parse_encoding(nrrd_parser *p, lex_span v)
@@ -495,6 +586,7 @@ static const struct nrrd_field {
     {"space", NULL, F_SPACE, parse_space},
     {"space dimension", NULL, F_SPACEDIM, parse_space_dimension},
     {"space origin", NULL, F_ORIGIN, parse_space_origin},
+    {"kinds", NULL, F_KINDS, parse_kinds},
     {"encoding", NULL, F_ENCODING, parse_encoding},
     {"endian", NULL, F_ENDIAN, parse_endian},
     {"byte skip", "byteskip", F_BYTESKIP, parse_byte_skip},
@@ -579,6 +671,8 @@ static sw_status finish(nrrd_parser *p, int ended, size_t pos)
                         "NRRD header: byte skip -1 is only possible with raw "
                         "encoding");
     h->skip_to_end = p->to_end;
+    if ((st = check_series(p)) != SW_OK)
+        return st;
     if ((st = set_geometry(p)) != SW_OK)
         return st;
     if (p->seen & F_DATAFILE) {
@@ -613,6 +707,8 @@ sw_status nrrd_parse_header(sw_context *ctx, const char *buf, size_t len, header
     p.to_end = 0;
     p.space = NULL;
     p.space_dim = 0;
+    memset(p.sizes, 0, sizeof(p.sizes));
+    memset(p.kinds, 0, sizeof(p.kinds));
     memset(p.directions, 0, sizeof(p.directions));
     p.direction_len = 0;
     p.direction_none = 0;

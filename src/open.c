@@ -391,6 +391,53 @@ static void file_info_of(const header_info *h, sw_file_info *info)
     info->oriented = h->desc.oriented;
     memcpy(info->world_from_index, h->desc.world_from_index, sizeof(info->world_from_index));
     memcpy(info->orientation_source, h->orientation_source, sizeof(info->orientation_source));
+    info->volumes = h->volumes;
+    memcpy(info->series_axis, h->series_axis, sizeof(info->series_axis));
+}
+
+/* A file with no header we read and a name that gives no dims: one of
+   the formats we know but do not read is named with its converter; any
+   other keeps the name's complaint (st, already recorded). */
+static sw_status name_foreign(sw_context *ctx, const char *path, sw_status st)
+{
+    uint8_t head[NIFTI_PROBE];
+    size_t len = 0;
+    int gz = 0;
+    char detail[SW_ERROR_DETAIL];
+
+    snprintf(detail, sizeof(detail), "%s", sw_context_error(ctx));
+    if (read_nifti_head(ctx, path, head, &len, &gz) != SW_OK)
+        len = 0; /* unreadable: the name alone decides */
+    if (foreign_check(ctx, path, head, len) != SW_OK)
+        return SW_ERR_UNSUPPORTED;
+    return ctx_fail(ctx, st, "%s", detail);
+}
+
+/* Volume k of a series of h->volumes, each bytes long: the earlier ones
+   skipped, the later ones counted but not read. */
+static sw_status choose_volume(sw_context *ctx, const char *path, const header_info *h,
+                               uint32_t k, volume_source *src)
+{
+    uint64_t voxels, bytes, before, after;
+    if (k >= h->volumes)
+        return ctx_fail(
+            ctx, SW_ERR_INVALID,
+            h->volumes == 1 ? "%s: volume %lu asked for, but the file holds one volume (0)"
+                            : "%s: volume %lu asked for, but the file holds %lu volumes "
+                              "(0..%lu)",
+            path, (unsigned long)k, (unsigned long)h->volumes, (unsigned long)h->volumes - 1);
+    /* dims <= SW_MAX_DIM each, a scalar <= 8 bytes, volumes < 2^32: each
+       product is checked all the same */
+    if (!checked_mul_u64((uint64_t)h->desc.dims[0] * h->desc.dims[1], h->desc.dims[2],
+                         &voxels) ||
+        !checked_mul_u64(voxels, sw_scalar_size(h->desc.type), &bytes) ||
+        !checked_mul_u64(bytes, k, &before) ||
+        !checked_mul_u64(bytes, (uint64_t)(h->volumes - 1 - k), &after) ||
+        !checked_add_u64(src->skip, before, &src->skip))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%s: a series of %lu volumes overflows 64 bits",
+                        path, (unsigned long)h->volumes);
+    src->after = after;
+    return SW_OK;
 }
 
 /* --orientation: "none" drops the header's geometry, a code replaces its
@@ -467,8 +514,14 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
     if (format == SW_FORMAT_RAW) {
         header_info_init(&h, SW_FORMAT_RAW);
         h.desc = o.raw;
+        if (o.volume != 0)
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "%s: volume %lu asked for, but a raw file holds one volume (0)",
+                            path, (unsigned long)o.volume);
         if (h.desc.dims[0] == 0) {
             st = rawname_parse(ctx, path, &h.desc);
+            if (st == SW_ERR_FORMAT && o.format == SW_FORMAT_AUTO)
+                st = name_foreign(ctx, path, st);
             if (st != SW_OK)
                 return st;
         }
@@ -493,6 +546,10 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         if (st != SW_OK)
             return st;
         h.desc.max_voxels = o.max_voxels;
+        memset(&src, 0, sizeof(src));
+        src.skip = h.byte_skip;
+        if ((st = choose_volume(ctx, path, &h, o.volume, &src)) != SW_OK)
+            return st;
         if (h.data_file[0] != '\0') {
             st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
             if (st == SW_OK && !o.allow_any_data_path)
@@ -502,12 +559,11 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
                 return st;
             }
         }
-        memset(&src, 0, sizeof(src));
         src.start = h.data_start;
-        src.skip = h.byte_skip;
         src.to_end = h.skip_to_end;
         src.gzip = h.encoding == SW_ENCODING_GZIP;
-        src.hint = "the header's sizes and type";
+        src.hint = h.volumes > 1 ? "the header's sizes and type, and its count of volumes"
+                                 : "the header's sizes and type";
         src.fill = h.scale != 1.0 || h.shift != 0.0 ? NULL : &fill;
         st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
         if (st == SW_OK)

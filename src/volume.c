@@ -307,11 +307,12 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
                                  const volume_source *src, size_t bytes, uint64_t actual,
                                  uint64_t *first)
 {
-    uint64_t expected, before;
+    uint64_t expected, before, all;
     const char *hint = src->hint != NULL ? src->hint : "the header";
 
-    if (!checked_add_u64(src->start, src->skip, &before) ||
-        !checked_add_u64(before, bytes, &expected))
+    if (!checked_add_u64(bytes, src->after, &all) ||
+        !checked_add_u64(src->start, src->skip, &before) ||
+        !checked_add_u64(before, all, &expected))
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: header bytes %llu plus samples overflow", path,
                         (unsigned long long)src->start);
     if (src->gzip) {
@@ -324,13 +325,13 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
         packed = actual - src->start;
         if (!checked_mul_u64(packed, GZIP_MAX_RATIO, &most))
             most = UINT64_MAX;
-        if (most < UINT64_MAX - GZIP_SLACK && most + GZIP_SLACK < src->skip + bytes)
+        if (most < UINT64_MAX - GZIP_SLACK && most + GZIP_SLACK < src->skip + all)
             return ctx_fail(ctx, SW_ERR_FORMAT,
                             "%s: %llu compressed bytes cannot hold the %llu bytes "
                             "of %ux%ux%u %s voxels that %s describes (truncated "
                             "file?)",
                             path, (unsigned long long)packed,
-                            (unsigned long long)(src->skip + bytes), (unsigned)desc->dims[0],
+                            (unsigned long long)(src->skip + all), (unsigned)desc->dims[0],
                             (unsigned)desc->dims[1], (unsigned)desc->dims[2],
                             sw_scalar_name(desc->type), hint);
         *first = src->start;
@@ -338,7 +339,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
     }
     if (src->to_end) {
         /* byte skip -1: the samples are the last bytes, after the header. */
-        if (!checked_add_u64(src->start, bytes, &expected))
+        if (!checked_add_u64(before, all, &expected))
             return ctx_fail(ctx, SW_ERR_LIMIT, "%s: sizes overflow", path);
         if (actual < expected)
             return ctx_fail(ctx, SW_ERR_FORMAT,
@@ -350,7 +351,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
                             sw_scalar_name(desc->type), (unsigned long long)src->start,
                             (unsigned long long)expected,
                             (unsigned long long)(expected - actual), hint);
-        *first = actual - bytes;
+        *first = actual - all;
         return SW_OK;
     }
     if (actual != expected) {
@@ -434,7 +435,7 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
         goto done;
     v->desc.offset = src->gzip ? 0 : first;
     if (src->gzip)
-        st = gzip_read_exact(ctx, f, path, src->skip, v->samples, bytes);
+        st = gzip_read_within(ctx, f, path, src->skip, v->samples, bytes, src->after);
     else
         st = read_fully(ctx, f, path, v->samples, bytes);
     if (st != SW_OK)

@@ -88,6 +88,10 @@ typedef struct volume_source {
     /* NULL: the caller rescales next (volume_rescale), which scans and
        fills in data units; otherwise the load scans and fills so. */
     const volume_fill *fill;
+    /* Bytes of the data past the samples: the later volumes of a series
+       (skip holds the earlier ones), counted in the sizes' checks but not
+       read. */
+    uint64_t after;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file

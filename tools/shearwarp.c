@@ -33,6 +33,8 @@ static int check_output(options *o)
             return usage_error("-o -: standard output takes one image, not %u "
                                "frames",
                                o->frames);
+        if (o->time_series)
+            return usage_error("-o -: standard output takes one image, not a time series");
         if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
             return usage_error("-o - and --stats - cannot both use standard "
                                "output");
@@ -57,6 +59,14 @@ static int check_output(options *o)
     return -1;
 }
 
+/* How the voxels are classified: a transfer function or a label table,
+   made once from the options or from the first volume read; a time
+   series classifies every volume with it, so that its frames compare. */
+typedef struct look {
+    sw_transfer *tf;
+    sw_labels *labels;
+} look;
+
 /* What a run holds until it ends: the renderer, the frames' buffers (two,
    so that a frame is written while the next renders), their names, the
    writer and the statistics. */
@@ -77,11 +87,9 @@ typedef struct run_state {
     char view_texts[2][512];
     progress prog;
     double *ms; /* each frame's render time */
+    look look;  /* a time series': every volume's classification */
 } run_state;
 
-/* The renderer of o's volume and classification: the input (or the demo
-   volume) and the transfer function or label table, freed once the
-   renderer keeps what it needs. Returns 0 or the exit status. */
 /* The default's lines on stderr: what was chosen when it is not plain to
    see, and how to choose otherwise. */
 static void default_say(const options *o, const sw_default_info *why)
@@ -98,61 +106,120 @@ static void default_say(const options *o, const sw_default_info *why)
             o->input, (unsigned)why->labels);
 }
 
-static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
+static void look_release(look *l)
 {
-    sw_volume *vol = NULL;
-    sw_transfer *tf = NULL;
-    sw_labels *labels = NULL;
-    sw_file_info info;
-    sw_default_info why;
-    sw_status st;
-    int rc = 0, by_default;
+    sw_labels_destroy(l->labels);
+    sw_transfer_destroy(l->tf);
+    l->labels = NULL;
+    l->tf = NULL;
+}
 
-    *oriented = 0;
-    if (o->demo)
-        st = sw_volume_create_demo(ctx, DEMO_SIZE, &vol);
-    else
-        st = info_open_input(ctx, o, &vol, &info);
-    if (st == SW_OK && !o->demo)
-        *oriented = info.oriented;
-    if (st == SW_OK && !*oriented && o->view_given && !o->quiet)
-        say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
-            "anterior and superior",
-            o->demo ? "the demo volume" : o->input);
-    by_default = !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given;
-    if (st == SW_OK && by_default) {
+static sw_status make_look(sw_context *ctx, const options *o, const sw_volume *vol, look *l)
+{
+    const int by_default =
+        !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given;
+    sw_default_info why;
+    sw_status st = SW_OK;
+
+    memset(l, 0, sizeof(*l));
+    memset(&why, 0, sizeof(why));
+    if (by_default) {
         st = sw_default_analyze(vol, &why);
         if (st == SW_OK && !o->quiet)
             default_say(o, &why);
         if (st == SW_OK && why.kind == SW_DEFAULT_LABELS)
-            st = sw_labels_default(ctx, vol, &labels);
-    } else if (st == SW_OK && o->labels_path != NULL)
-        st = sw_labels_load(ctx, o->labels_path, &labels);
-    if (st == SW_OK && labels != NULL)
-        st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
-    else if (st == SW_OK)
-        st = sw_transfer_create(ctx, &tf);
-    if (st == SW_OK && *r == NULL) {
-        if (o->tf_path != NULL)
-            st = sw_transfer_load(tf, o->tf_path);
-        else if (o->demo)
-            st = sw_transfer_demo(tf);
-        else if (o->window_given)
-            st = sw_transfer_ramp(tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
-                                  WINDOW_ALPHA);
-        else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
-            st = sw_transfer_ramp(tf, why.lo, why.hi, why.alpha);
+            return sw_labels_default(ctx, vol, &l->labels);
+    } else if (o->labels_path != NULL) {
+        return sw_labels_load(ctx, o->labels_path, &l->labels);
     }
-    if (st == SW_OK && *r == NULL)
-        st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
+    if (st == SW_OK)
+        st = sw_transfer_create(ctx, &l->tf);
+    if (st != SW_OK)
+        return st;
+    if (o->tf_path != NULL)
+        st = sw_transfer_load(l->tf, o->tf_path);
+    else if (o->demo)
+        st = sw_transfer_demo(l->tf);
+    else if (o->window_given)
+        st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
+                              WINDOW_ALPHA);
+    else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
+        st = sw_transfer_ramp(l->tf, why.lo, why.hi, why.alpha);
+    return st;
+}
+
+static sw_status renderer_of(sw_context *ctx, const options *o, const sw_volume *vol,
+                             const look *l, sw_renderer **r)
+{
+    sw_status st = l->labels != NULL
+                       ? sw_renderer_create_labels(ctx, vol, l->labels, &o->renderer, r)
+                       : sw_renderer_create(ctx, vol, l->tf, &o->renderer, r);
     if (st == SW_OK)
         st = sw_renderer_set_options(*r, &o->render);
+    return st;
+}
+
+/* The input (or the demo volume): volume k of it. */
+static sw_status open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
+                             sw_file_info *info)
+{
+    memset(info, 0, sizeof(*info));
+    if (o->demo)
+        return sw_volume_create_demo(ctx, DEMO_SIZE, vol);
+    return info_open_volume(ctx, o, k, vol, info);
+}
+
+/* The renderer of o's volume (or, for a time series, of its first
+   volume, with *l kept for the others) and its classification; the
+   volume is freed once the renderer keeps what it needs. *volumes is the
+   input's count of volumes. Returns 0 or the exit status. */
+static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
+                         look *l, uint32_t *volumes)
+{
+    sw_volume *vol = NULL;
+    sw_file_info info;
+    sw_status st;
+    int rc = 0;
+
+    memset(l, 0, sizeof(*l));
+    st = open_volume(ctx, o, o->time_series ? 0 : o->volume, &vol, &info);
+    *oriented = st == SW_OK && info.oriented;
+    *volumes = info.volumes;
+    if (st == SW_OK && !*oriented && o->view_given && !o->quiet)
+        say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
+            "anterior and superior",
+            o->demo ? "the demo volume" : o->input);
+    if (st == SW_OK)
+        st = make_look(ctx, o, vol, l);
+    if (st == SW_OK)
+        st = renderer_of(ctx, o, vol, l, r);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
-    sw_labels_destroy(labels);
-    sw_transfer_destroy(tf);
+    if (st != SW_OK || !o->time_series)
+        look_release(l);
     sw_volume_destroy(vol);
     return rc;
+}
+
+/* A time series' frame i: the renderer of its volume, in place of the
+   last frame's. Returns 0 or the exit status. */
+static int renderer_of_frame(sw_context *ctx, const options *o, const look *l, unsigned i,
+                             sw_renderer **r)
+{
+    const uint32_t k = (uint32_t)((uint64_t)i * o->volume_step); /* < the count */
+    sw_volume *vol = NULL;
+    sw_file_info info;
+    sw_status st;
+
+    if (k == 0 && *r != NULL)
+        return 0; /* volume 0's, made with the look */
+    sw_renderer_destroy(*r);
+    *r = NULL;
+    st = open_volume(ctx, o, k, &vol, &info);
+    if (st == SW_OK)
+        st = renderer_of(ctx, o, vol, l, r);
+    sw_volume_destroy(vol);
+    return st == SW_OK ? 0 : fail_lib(ctx, st);
 }
 
 /* The frames' buffers, names and times; the second buffer, name and the
@@ -200,11 +267,15 @@ static int make_buffers(run_state *s, const options *o, unsigned count)
 static int render_one(run_state *s, const options *o, const pattern *pat, unsigned k)
 {
     const unsigned i = o->first + k, b = s->overlap ? k & 1u : 0u;
-    const sw_view view = view_of_frame(o, s->oriented, i);
+    /* a time series holds the view still: its frames differ by volume */
+    const unsigned turn = o->time_series ? 0 : i;
+    const sw_view view = view_of_frame(o, s->oriented, turn);
     sw_status st;
     double t0;
     int rc;
 
+    if (o->time_series && (rc = renderer_of_frame(s->ctx, o, &s->look, i, &s->r)) != 0)
+        return rc;
     /* buffer b is free: the write in flight, if any, is the other's */
     st = sw_render_frame(s->r, &view, &s->frames[b]);
     if (st != SW_OK)
@@ -212,7 +283,7 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
     sw_renderer_get_stats(s->r, &s->stats);
     s->ms[k] = s->stats.render_ms;
     s->metas[b] = s->meta;
-    view_describe(o, &view, s->oriented, i, s->view_texts[b], sizeof(s->view_texts[b]));
+    view_describe(o, &view, s->oriented, turn, s->view_texts[b], sizeof(s->view_texts[b]));
     s->metas[b].view = s->view_texts[b];
     if (pat->conv == 0)
         snprintf(s->names[b], s->name_size, "%s", o->output);
@@ -264,16 +335,17 @@ static int release(run_state *s, int rc)
     free(s->frames[1].rgba);
     free(s->frames[1].depth);
     sw_renderer_destroy(s->r);
+    look_release(&s->look);
     sw_context_destroy(s->ctx);
     return rc;
 }
 
-static int run(const options *o, const pattern *pat)
+static int run(options *o, const pattern *pat)
 {
-    const unsigned count = o->last - o->first + 1;
+    unsigned count, k;
+    uint32_t volumes = 1;
     run_state s;
     sw_status st;
-    unsigned k;
     int rc;
 
     memset(&s, 0, sizeof(s));
@@ -285,8 +357,16 @@ static int run(const options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented)) != 0 ||
-        (rc = make_buffers(&s, o, count)) != 0)
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &volumes)) != 0 ||
+        (o->time_series && (rc = series_frames(o, volumes)) >= 0))
+        return release(&s, rc);
+    count = o->last - o->first + 1;
+    if (o->time_series && o->first > 0) {
+        /* the renderer made with the look is volume 0's, not frame 0's */
+        sw_renderer_destroy(s.r);
+        s.r = NULL;
+    }
+    if ((rc = make_buffers(&s, o, count)) != 0)
         return release(&s, rc);
     snprintf(s.software, sizeof(s.software), "shearwarp %s", sw_version());
     s.meta.software = s.software;
@@ -331,6 +411,12 @@ int main(int argc, char **argv)
         return usage_error("-o '%s': with %u frames the name must be a "
                            "pattern, but %s",
                            o.output, o.frames, why);
+    }
+    if (o.time_series && !pattern_parse(o.output, &pat, &why)) {
+        free(o.omit);
+        return usage_error("-o '%s': --time-series writes a frame a volume, so the name "
+                           "must be a pattern, but %s",
+                           o.output, why);
     }
     if ((rc = check_output(&o)) >= 0) {
         free(o.omit);

@@ -143,6 +143,7 @@ static void set_defaults(options *o)
     o->axis = 0; /* superior or y, once the volume's orientation is known */
     o->bit_depth = 8;
     o->depth_threshold = 0.5;
+    o->volume_step = 1;
 }
 
 /* An option the table does not have, with the name it is nearest to. */
@@ -171,8 +172,21 @@ static int check_args(options *o, int info)
     if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
         return usage_error("--labels classifies a label INPUT: not with --tf, "
                            "--window or --demo");
+    if (o->time_series && o->demo)
+        return usage_error("--time-series renders the volumes of a 4-D INPUT; --demo has one");
+    if (o->time_series && o->volume_given)
+        return usage_error("--volume N renders one volume, --time-series all of them "
+                           "(--frame-range A:B chooses some): give one or the other");
+    if (o->volume_step_given && !o->time_series)
+        return usage_error("--volume-step needs --time-series");
+    if (o->time_series && (o->turntable_given || o->frames_given || o->step_given))
+        return usage_error("--time-series renders one frame a volume, from the same view: "
+                           "not with --turntable, --frames or --step");
     if (info)
-        return o->demo ? usage_error("info needs an INPUT, not --demo") : -1;
+        return o->demo          ? usage_error("info needs an INPUT, not --demo")
+               : o->time_series ? usage_error("info reads one volume: --volume N, not "
+                                              "--time-series")
+                                : -1;
     if (o->output == NULL)
         return usage_error("no output file: use -o OUT.png");
     if (o->demo && !o->angle_given) {
@@ -194,11 +208,33 @@ static int check_args(options *o, int info)
                            "or --frames N --step DEG, not both");
     if (!o->step_given)
         o->step = 360.0 / o->frames;
+    if (o->time_series)
+        return -1; /* the frames are known once the INPUT's header is read */
     if (!o->range_given || !o->last_given)
         o->last = o->frames - 1;
     if (o->first > o->last || o->last >= o->frames)
         return usage_error("--frame-range %u:%u: the sequence has frames 0..%u", o->first,
                            o->last, o->frames - 1);
+    return -1;
+}
+
+int series_frames(options *o, uint32_t volumes)
+{
+    const uint32_t step = o->volume_step;
+    const uint64_t frames = ((uint64_t)volumes + step - 1) / step;
+    if (frames > MAX_FRAMES)
+        return usage_error("--time-series: %s has %lu volumes, %llu frames with "
+                           "--volume-step %lu, above the limit of %d frames a run",
+                           o->input, (unsigned long)volumes, (unsigned long long)frames,
+                           (unsigned long)step, MAX_FRAMES);
+    o->frames = (unsigned)frames;
+    if (!o->range_given || !o->last_given)
+        o->last = o->frames - 1;
+    if (o->first > o->last || o->last >= o->frames)
+        return usage_error("--frame-range %u:%u: the series of %s has frames 0..%u (%lu "
+                           "volumes%s)",
+                           o->first, o->last, o->input, o->frames - 1, (unsigned long)volumes,
+                           step > 1 ? ", every --volume-step'th" : "");
     return -1;
 }
 

@@ -18,6 +18,7 @@
 
 #define MAX_FRAMES 100000
 #define MAX_THREADS 1024
+#define MAX_VOLUME 0x7fffffffu /* --volume, --volume-step */
 
 #if defined(__GNUC__)
 #define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
@@ -63,6 +64,9 @@ typedef struct options {
     int quiet, stats_per_frame;
     char *command_line;  /* for the image's metadata (malloc)   */
     unsigned char *omit; /* per argv: left out of command_line  */
+    /* a 4-D INPUT: --volume, or --time-series every volume_step'th */
+    uint32_t volume, volume_step;
+    int volume_given, time_series, volume_step_given;
 } options;
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
@@ -142,6 +146,10 @@ int parse_list(const char *s, char sep, int n, double *out);
 int parse_size_list(const char *s, int n, uint32_t max, uint32_t *out);
 /* "A:B", "A:" or ":B" into o's frame range. */
 int parse_range(const char *s, options *o);
+/* --time-series: the frames of a series of volumes (one a volume_step'th
+   volume), and the frame range checked against them. Returns -1 or an
+   exit status. */
+int series_frames(options *o, uint32_t volumes);
 
 /* ---- shearwarp_alloc.c: the allocator --------------------------------- */
 
@@ -232,6 +240,9 @@ int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned fra
 
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
+/* The same, volume k of a 4-D INPUT. */
+sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
+                           sw_file_info *info);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
 

@@ -14,6 +14,12 @@
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info)
 {
+    return info_open_volume(ctx, o, o->volume, vol, info);
+}
+
+sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
+                           sw_file_info *info)
+{
     sw_open_options oo;
     sw_open_options_init(&oo);
     oo.raw = o->desc;
@@ -22,6 +28,7 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
     oo.orientation = o->orientation;
     oo.replace_nonfinite = o->nan_value_given;
     oo.nonfinite_value = o->nan_value;
+    oo.volume = k;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
 }
 
@@ -122,6 +129,9 @@ int info_run(const options *o)
         printf("data file: %s\n", h.data_file);
     printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
            (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
+    if (h.volumes > 1)
+        printf("volumes:   %lu along %s; this is volume %lu (--volume N, --time-series)\n",
+               (unsigned long)h.volumes, h.series_axis, (unsigned long)o->volume);
     printf("type:      %s", sw_scalar_name(h.type));
     if (sw_scalar_size(h.type) > 1)
         printf(", %s endian", h.endian == SW_BIG_ENDIAN ? "big" : "little");

@@ -203,6 +203,23 @@ static int set_nan_value(options *o, const option_spec *spec, const char *as, co
     return -1;
 }
 
+/* --volume and --volume-step: a whole number, the volume 0..MAX_VOLUME,
+   the step 1..MAX_VOLUME (the file's count is checked when it is read). */
+static int set_volume_number(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    const int step = strcmp(spec->name, "--volume-step") == 0;
+    uint64_t u;
+    if (!parse_u64(v, MAX_VOLUME, &u) || (step && u == 0))
+        return usage_error("%s '%s': expected a whole number %d..%lu", as, v, step ? 1 : 0,
+                           (unsigned long)MAX_VOLUME);
+    if (step)
+        o->volume_step = (uint32_t)u;
+    else
+        o->volume = (uint32_t)u;
+    *FIELD(int, o, spec) = 1;
+    return -1;
+}
+
 /* ---- classification --------------------------------------------------- */
 
 static int set_window(options *o, const option_spec *spec, const char *as, const char *v)
@@ -621,6 +638,11 @@ const option_spec option_table[] = {
      "(data units); default: its smallest finite value,\n"
      "which the default transfer function leaves\n"
      "transparent"},
+    {"--volume", NULL, "N", SECTION_INPUT, 0, set_volume_number, AT(volume_given),
+     "volume N of a 4-D INPUT (from 0)",
+     "render volume N of a 4-D INPUT (a time series,\n"
+     "diffusion directions), counted from 0 (default 0);\n"
+     "'shearwarp info' tells how many there are"},
     {"--demo", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(demo),
      "render the built-in demo volume instead",
      "render the built-in demo volume (128^3) instead"},
@@ -778,6 +800,16 @@ const option_spec option_table[] = {
      "or a screen axis: y vertical (azimuth; the\n"
      "default without orientation), x horizontal\n"
      "(elevation), z the line of sight (roll)"},
+    {"--time-series", NULL, NULL, SECTION_ANIMATION, 0, set_flag, AT(time_series),
+     "one frame per volume of a 4-D INPUT",
+     "render frame i from volume i of a 4-D INPUT, all\n"
+     "with the same view and the transfer function of\n"
+     "volume 0 (given or default); OUT must be a pattern\n"
+     "as with --frames"},
+    {"--volume-step", NULL, "N", SECTION_ANIMATION, 0, set_volume_number, AT(volume_step_given),
+     "with --time-series, every Nth volume",
+     "with --time-series, frame i from volume i*N\n"
+     "(default 1)"},
     {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT, set_frame_range, 0,
      "render frames A to B only",
      "render frames A to B only (inclusive; A: and :B\n"
