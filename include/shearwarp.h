@@ -381,8 +381,9 @@ const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
 const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 
 /*
- * A table for a uint8 or uint16 label volume (SW_ERR_UNSUPPORTED for
- * another type): every value but 0 that occurs, named "labelN", opacity
+ * A table for a label volume of an integer type (SW_ERR_UNSUPPORTED for
+ * float; SW_ERR_LIMIT for an id outside 0..65535, as a signed or 32-bit
+ * atlas may hold): every value but 0 that occurs, named "labelN", opacity
  * 96/255, its hue N times the golden ratio's fraction of a turn
  * (saturation 0.65, value 1), so that labels close in number differ
  * in colour; 0 is left out, so it is transparent.
@@ -735,8 +736,10 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_tra
 void sw_renderer_destroy(sw_renderer *r);
 
 /*
- * The same for a label volume (uint8 or uint16 label ids; otherwise
- * SW_ERR_UNSUPPORTED) with a label table: label i has the table's color
+ * The same for a label volume (integer ids: uint8, uint16, or int8,
+ * int16, int32, uint32 whose ids are all in 0..65535, as many NIfTI
+ * atlases are; SW_ERR_LIMIT past that, SW_ERR_UNSUPPORTED for float)
+ * with a label table: label i has the table's color
  * and opacity A / 255, labels not in the table are transparent, normals
  * come from the opacity field. The color-ruler path samples labels
  * nearest-neighbour (never interpolating ids); the other paths blend the

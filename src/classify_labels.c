@@ -1,7 +1,9 @@
 /*
  * classify_labels.c - classification of label volumes.
  *
- * A label volume holds an integer label per voxel (uint8 or uint16), and a
+ * A label volume holds an integer label per voxel (uint8, uint16, or
+ * another integer type whose ids are all in 0..LABELS_MAX_ID: many NIfTI
+ * atlases are int16 or int32), and a
  * label table (labels.c) says what each label looks like: colour R G B and
  * opacity A, 0..255. The classes are the labels themselves, so the class
  * table is the label table spread over every id (absent ids transparent)
@@ -15,6 +17,41 @@
 #include "classify.h"
 #include "volume.h"
 
+/* The largest label id: the class tables are dense, one entry an id. */
+#define LABELS_MAX_ID 65535u
+
+/* The classes of a label volume: every id its type can hold for uint8
+   and uint16, else 0 .. the largest id present, which must be in
+   0..LABELS_MAX_ID. */
+static sw_status label_classes(sw_context *ctx, const sw_volume *vol, uint32_t *nclasses)
+{
+    switch (vol->desc.type) {
+    case SW_UINT8:
+        *nclasses = 256u;
+        return SW_OK;
+    case SW_UINT16:
+        *nclasses = 65536u;
+        return SW_OK;
+    case SW_INT8:
+    case SW_INT16:
+    case SW_INT32:
+    case SW_UINT32:
+        if (vol->min < 0 || vol->max > LABELS_MAX_ID)
+            return ctx_fail(ctx, SW_ERR_LIMIT,
+                            "a label volume's ids must be in 0..%u; this %s volume's run "
+                            "from %.0f to %.0f",
+                            LABELS_MAX_ID, sw_scalar_name(vol->desc.type), vol->min, vol->max);
+        *nclasses = (uint32_t)vol->max + 1u;
+        return SW_OK;
+    case SW_FLOAT32:
+    case SW_FLOAT64:
+        break;
+    }
+    return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                    "a label volume must hold integers (uint8, int16, ...), not %s",
+                    sw_scalar_name(vol->desc.type));
+}
+
 sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_labels *labels,
                                 const sw_renderer_options *opts, classified *c)
 {
@@ -24,16 +61,13 @@ sw_status classify_build_labels(sw_context *ctx, const sw_volume *vol, const sw_
     sw_status st;
 
     memset(c, 0, sizeof(*c));
-    if (vol->desc.type != SW_UINT8 && vol->desc.type != SW_UINT16)
-        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "a label volume must be uint8 or uint16, not %s",
-                        sw_scalar_name(vol->desc.type));
+    if ((st = label_classes(ctx, vol, &c->nclasses)) != SW_OK)
+        return st;
     memcpy(c->dims, vol->desc.dims, sizeof(c->dims));
     memcpy(c->spacing, vol->desc.spacing, sizeof(c->spacing));
     c->pass.inv_spacing[0] = 1.0 / c->spacing[0];
     c->pass.inv_spacing[1] = 1.0 / c->spacing[1];
     c->pass.inv_spacing[2] = 1.0 / c->spacing[2];
-    c->nclasses = vol->desc.type == SW_UINT8 ? 256u : 65536u;
     c->pass.class_lo = 0.0;
     c->pass.class_scale = 1.0;
     c->labels = 1;

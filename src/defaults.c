@@ -176,24 +176,36 @@ static double histogram_otsu(const histogram *h, size_t first)
     return h->lo + bin_width(h) * (double)(best_b + 1);
 }
 
-/* Whole-number samples in 0..65535 (what the label renderer takes). */
+/* Whole-number samples (what the label renderer takes, with ids in
+   0..65535). */
 static int label_type(sw_scalar_type t)
 {
-    return t == SW_UINT8 || t == SW_UINT16;
+    return t != SW_FLOAT32 && t != SW_FLOAT64;
 }
 
-/* The distinct values other than 0 of a uint8 or uint16 volume, marked in
-   seen (65536 bytes), and their count. */
+/* The label id of sample i of an integer volume. */
+static uint32_t label_at(const sw_volume *vol, size_t i)
+{
+    switch (vol->desc.type) {
+    case SW_UINT8:
+        return ((const uint8_t *)vol->samples)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)vol->samples)[i];
+    default:
+        return (uint32_t)volume_value(vol, i); /* in 0..65535: checked before */
+    }
+}
+
+/* The distinct values other than 0 of an integer volume whose values are
+   in 0..65535, marked in seen (65536 bytes), and their count. */
 static uint32_t distinct_values(const sw_volume *vol, uint8_t *seen, uint64_t *zeros)
 {
-    const int wide = vol->desc.type == SW_UINT16;
     size_t n = volume_voxels(vol), i;
     uint32_t count = 0;
     memset(seen, 0, 65536);
     *zeros = 0;
     for (i = 0; i < n; i++) {
-        const uint32_t x =
-            wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
+        const uint32_t x = label_at(vol, i);
         if (x == 0)
             ++*zeros;
         else if (!seen[x]) {
@@ -213,7 +225,7 @@ static int looks_like_labels(const sw_volume *vol, uint32_t *labels)
     uint32_t count;
 
     *labels = 0;
-    if (!label_type(vol->desc.type) || vol->max == vol->min)
+    if (!label_type(vol->desc.type) || vol->max == vol->min || vol->min < 0 || vol->max > 65535)
         return 0;
     seen = ctx_alloc(vol->ctx, 65536);
     if (seen == NULL)
@@ -223,13 +235,11 @@ static int looks_like_labels(const sw_volume *vol, uint32_t *labels)
     if (count == 0 || count > LABELS_MAX || (double)zeros < LABELS_ZERO_SHARE * (double)n)
         return 0;
     for (i = 0; i + 1 < n; i++) {
-        const int wide = vol->desc.type == SW_UINT16;
         uint32_t a, b;
         if ((i + 1) % nx == 0)
             continue;
-        a = wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
-        b = wide ? ((const uint16_t *)vol->samples)[i + 1]
-                 : ((const uint8_t *)vol->samples)[i + 1];
+        a = label_at(vol, i);
+        b = label_at(vol, i + 1);
         if (a == 0 || b == 0)
             continue;
         pairs++;

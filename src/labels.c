@@ -261,10 +261,16 @@ sw_status sw_labels_default(sw_context *ctx, const sw_volume *vol, sw_labels **o
         return SW_ERR_INVALID;
     if (vol == NULL || out == NULL)
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_labels_default: NULL argument");
-    if (vol->desc.type != SW_UINT8 && vol->desc.type != SW_UINT16)
+    if (vol->desc.type == SW_FLOAT32 || vol->desc.type == SW_FLOAT64)
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
-                        "sw_labels_default: labels are uint8 or uint16, not %s",
+                        "sw_labels_default: labels are integers (uint8, int16, ...), not %s",
                         sw_scalar_name(vol->desc.type));
+    /* the census is one byte an id */
+    if (vol->min < 0 || vol->max > 65535)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "sw_labels_default: label ids must be in 0..65535; this %s volume's "
+                        "run from %.0f to %.0f",
+                        sw_scalar_name(vol->desc.type), vol->min, vol->max);
     seen = ctx_alloc(ctx, 65536);
     if (seen == NULL)
         return ctx_fail_nomem(ctx, "a label census", 65536);
