@@ -290,8 +290,8 @@ typedef struct sw_file_info {
     /* A 4-D file (fMRI, DTI, any time series) is a series of 3-D volumes
        along its last axis: volumes of them (1 for a 3-D file), of which
        the volume opened is the one sw_open_options.volume chose; and that
-       axis in words, such as "time (dim[4], 2 s apart)" or "axis 3 (kind
-       list)" ("" for a 3-D file). */
+       axis in words, such as "dim[4], step 2 s" or "axis 3, kind
+       list" ("" for a 3-D file). */
     uint32_t volumes;
     char series_axis[64];
 } sw_file_info;

@@ -42,8 +42,8 @@ typedef struct header_info {
     char orientation_source[64];
     /* A 4-D file is a series of volumes along its last axis, each laid
        out as a 3-D file's samples, one after the other: volumes of them
-       (1 for a 3-D file), and that axis in words ("time (dim[4], 2 s
-       apart)", "axis 3, kind list"; "" for a 3-D file). */
+       (1 for a 3-D file), and that axis in words ("dim[4], step 2 s",
+       "axis 3, kind list"; "" for a 3-D file). */
     uint32_t volumes;
     char series_axis[64];
 } header_info;

@@ -284,7 +284,7 @@ static sw_status read_dims(sw_context *ctx, const nifti_reader *r, header_info *
     if (h->volumes > 1) {
         const double step = rd_f32(r, 92);
         if (isfinite(step) && step > 0)
-            snprintf(h->series_axis, sizeof(h->series_axis), "dim[4], %.6g%s apart", step,
+            snprintf(h->series_axis, sizeof(h->series_axis), "dim[4], step %.6g%s", step,
                      time_unit(r));
         else
             snprintf(h->series_axis, sizeof(h->series_axis), "dim[4]");

@@ -472,8 +472,8 @@ static sw_status check_series(nrrd_parser *p)
         if (a == 0 && strcasecmp(p->kinds[a], "time") != 0)
             return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
                             "NRRD header: axis 0 is kind %s, %u components a voxel; only "
-                            "scalar voxels are supported (take one component with "
-                            "'unu slice -a 0 -p 0')",
+                            "scalar voxels are supported (take one with 'unu slice -a 0 -p "
+                            "0', or make them a series with 'unu permute -p 1 2 3 0')",
                             p->kinds[a], (unsigned)p->sizes[0]);
         return ctx_fail(p->ctx, SW_ERR_UNSUPPORTED,
                         "NRRD header: axis %u is kind %s; a series must run along the last "

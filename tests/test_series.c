@@ -106,7 +106,7 @@ static void test_nifti_series(void **state)
     n += put_series(buf + n);
     snprintf(path, sizeof(path), "%s", tu_path(dir, "s.nii"));
     assert_int_equal(tu_write_file(path, buf, n), 0);
-    check_series(path, "dim[4], 2.5 s apart");
+    check_series(path, "dim[4], step 2.5 s");
 
     z = vf_pack(buf, n, 1, &zlen);
     snprintf(path, sizeof(path), "%s", tu_path(dir, "s.nii.gz"));

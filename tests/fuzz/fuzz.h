@@ -47,6 +47,9 @@ static inline void fuzz_check_header(const header_info *h)
     FUZZ_ASSERT(n < sizeof(h->data_file));
     FUZZ_ASSERT(h->scale != 0 && h->scale - h->scale == 0 && h->shift - h->shift == 0);
     FUZZ_ASSERT(h->encoding == SW_ENCODING_RAW || h->encoding == SW_ENCODING_GZIP);
+    /* a series: at least one volume, its axis's words ended */
+    FUZZ_ASSERT(h->volumes >= 1);
+    FUZZ_ASSERT(memchr(h->series_axis, '\0', sizeof(h->series_axis)) != NULL);
     /* a matrix the volume can take: finite, invertible, its columns the
        spacing, its source named; none at all when unoriented */
     FUZZ_ASSERT(h->desc.oriented == 0 || h->desc.oriented == 1);
