@@ -124,7 +124,7 @@ static void test_nrrd_series(void **state)
                                "space: RAS\nspace directions: (1,0,0) (0,1,0) (0,0,2) none\n"
                                "kinds: domain domain domain time\nendian: little\n";
     const char *dir = tu_tmpdir();
-    static uint8_t samples[NT * VF_NV * 2];
+    static uint8_t samples[NT * VF_NV * 2 + 7];
     static char text[1024];
     const size_t n = put_series(samples);
     size_t zlen;
@@ -148,6 +148,16 @@ static void test_nrrd_series(void **state)
              "NRRD0004\ntype: short\ndimension: 4\nsizes: 4 3 2 5\nendian: little\n"
              "encoding: raw\ndata file: d.raw\n");
     snprintf(path, sizeof(path), "%s", vf_write_parts(dir, "d.nhdr", text, NULL, 0));
+    check_series(path, "axis 3");
+
+    /* byte skip -1: the series is the data file's last bytes */
+    memmove(samples + 7, samples, n);
+    memcpy(samples, "junk..\n", 7);
+    assert_int_equal(tu_write_file(tu_path(dir, "e.raw"), samples, n + 7), 0);
+    snprintf(text, sizeof(text),
+             "NRRD0004\ntype: short\ndimension: 4\nsizes: 4 3 2 5\nendian: little\n"
+             "encoding: raw\nbyte skip: -1\ndata file: e.raw\n");
+    snprintf(path, sizeof(path), "%s", vf_write_parts(dir, "e.nhdr", text, NULL, 0));
     check_series(path, "axis 3");
     tu_rmtree(dir);
 }
