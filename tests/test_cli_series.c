@@ -162,8 +162,11 @@ static void test_time_series(void **state)
     /* every second volume, then only the second frame of that */
     r = cli_run(s, "--time-series", "--volume-step", "2", "--window", "200", "--level", "120",
                 "--size", "64x64", "--frame-range", "1:1", "-o",
-                at(pat, sizeof(pat), dir, "g_%d.png"), NULL);
+                at(pat, sizeof(pat), dir, "g_%d.png"), "--stats", "-", "--stats-per-frame",
+                NULL);
     assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "{\"frame\":1,\"file\":"));
+    assert_non_null(strstr(r.out, ",\"volume\":2}\n"));
     cli_done(&r);
     assert_false(tu_exists(at(frame, sizeof(frame), dir, "g_0.png")));
     assert_false(tu_exists(at(frame, sizeof(frame), dir, "g_2.png")));

@@ -126,7 +126,7 @@ void stats_write_frame(FILE *f, const options *o, const sw_stats *st, unsigned i
             "\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"voxels\":%llu,"
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,"
             "\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,\"height\":%u,"
-            "\"ruler_length\":%u}\n",
+            "\"ruler_length\":%u",
             v->azimuth, v->elevation, v->roll, st->render_ms, st->composite_ms, st->warp_ms,
             write_ms, "xyz"[st->principal_axis % 3], st -> threads, st -> classify_ms,
             st -> encode_ms, (unsigned long long)st -> voxels,
@@ -134,4 +134,8 @@ void stats_write_frame(FILE *f, const options *o, const sw_stats *st, unsigned i
             (unsigned long long)st -> rle_bytes, composite_name(st->composite),
             isa_name(st->isa), (unsigned)o -> width, (unsigned)o -> height,
             (unsigned)st -> ruler_length);
+    /* a time series' frame: the volume it shows */
+    if (o->time_series)
+        fprintf(f, ",\"volume\":%llu", (unsigned long long)i * o->volume_step);
+    fputs("}\n", f);
 }
