@@ -343,6 +343,27 @@ void sw_open_options_init(sw_open_options *opts);
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
                          sw_volume **out, sw_file_info *info);
 
+/*
+ * A 4-D file read volume after volume (an animation of a time series):
+ * the header is read and checked once, and a gzipped file's stream is
+ * kept open, so that reading the volumes in increasing order inflates
+ * the file once in all, where sw_volume_open of volume k inflates
+ * volumes 0..k each time. A 3-D file is a series of one. opts as for
+ * sw_volume_open (its volume is ignored); info as there. One thread at
+ * a time may use a series.
+ */
+typedef struct sw_series sw_series;
+sw_status sw_series_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_series **out, sw_file_info *info);
+/* The number of volumes (0 for NULL). */
+uint32_t sw_series_count(const sw_series *s);
+/* Volume k, from 0, as a new volume the caller destroys; SW_ERR_INVALID
+   past the last, naming the count. A volume before the last one read
+   starts a gzipped stream over. The errors are sw_volume_open's. */
+sw_status sw_series_read(sw_series *s, uint32_t k, sw_volume **out);
+/* NULL is accepted. */
+void sw_series_destroy(sw_series *s);
+
 /* ===================================================================== */
 /*  Label tables                                                          */
 /* ===================================================================== */

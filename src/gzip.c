@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <string.h>
+#include <sys/types.h>
 #include <zlib.h>
 
 #define GZIP_IN ((size_t)1 << 16)
@@ -212,4 +213,117 @@ sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *
     if (st == SW_OK)
         *got = (size_t)made;
     return st;
+}
+
+/* ---- a stream kept open ------------------------------------------------ */
+
+struct gzip_stream {
+    sw_context *ctx;
+    FILE *f;
+    char *path;
+    uint64_t start;
+    uint64_t pos;  /* bytes inflated so far                       */
+    int open, end; /* the job is live; its stream and file ended  */
+    gz_job job;
+};
+
+sw_status gzip_stream_open(sw_context *ctx, FILE *f, const char *path, uint64_t start,
+                           gzip_stream **out)
+{
+    const size_t n = strlen(path) + 1;
+    gzip_stream *s = ctx_alloc(ctx, sizeof(*s));
+    char *copy = ctx_alloc(ctx, n);
+    if (s == NULL || copy == NULL) {
+        ctx_free(ctx, s);
+        ctx_free(ctx, copy);
+        fclose(f);
+        return ctx_fail_nomem(ctx, "a gzip stream", sizeof(*s) + n);
+    }
+    memset(s, 0, sizeof(*s));
+    memcpy(copy, path, n);
+    s->ctx = ctx;
+    s->f = f;
+    s->path = copy;
+    s->start = start;
+    *out = s;
+    return SW_OK;
+}
+
+static void stream_stop(gzip_stream *s)
+{
+    if (s->open)
+        gz_end(&s->job);
+    s->open = 0;
+}
+
+/* From the stream's first byte again. */
+static sw_status stream_restart(gzip_stream *s)
+{
+    sw_status st;
+    stream_stop(s);
+    if (fseeko(s->f, (off_t)s->start, SEEK_SET) != 0)
+        return ctx_fail(s->ctx, SW_ERR_IO, "%s: cannot seek to its compressed data: %s",
+                        s->path, strerror(errno));
+    st = gz_begin(&s->job, s->ctx, s->f, s->path);
+    if (st != SW_OK)
+        return st;
+    s->open = 1;
+    s->pos = 0;
+    s->end = 0;
+    return SW_OK;
+}
+
+sw_status gzip_stream_read(gzip_stream *s, uint64_t skip, uint8_t *dst, size_t bytes,
+                           uint64_t after)
+{
+    uint64_t made, total;
+    sw_status st = SW_OK;
+
+    if (!checked_add_u64(skip, bytes, &total) || !checked_add_u64(total, after, &total))
+        return ctx_fail(s->ctx, SW_ERR_LIMIT, "%s: byte skip plus samples overflow", s->path);
+    if (!s->open || skip < s->pos)
+        st = stream_restart(s);
+    if (st == SW_OK) {
+        st = gz_produce(&s->job, NULL, skip - s->pos, &made, &s->end);
+        s->pos += made;
+        if (st == SW_OK && s->pos < skip)
+            st = gz_short(&s->job, s->pos, total);
+    }
+    if (st == SW_OK) {
+        st = gz_produce(&s->job, dst, bytes, &made, &s->end);
+        s->pos += made;
+        if (st == SW_OK && made < bytes)
+            st = gz_short(&s->job, s->pos, total);
+    }
+    if (st == SW_OK && after > 0 && s->end)
+        st = gz_short(&s->job, s->pos, total);
+    /* the last volume: the stream must hold nothing more */
+    if (st == SW_OK && after == 0 && !s->end) {
+        st = gz_produce(&s->job, NULL, 1, &made, &s->end);
+        if (st == SW_OK && made > 0)
+            st = ctx_fail(s->ctx, SW_ERR_FORMAT,
+                          "%s: the compressed data runs long: it holds more than "
+                          "the %llu bytes the header describes",
+                          s->path, (unsigned long long)total);
+        else if (st == SW_OK && !s->end)
+            st = ctx_fail(s->ctx, SW_ERR_FORMAT,
+                          "%s: the compressed stream is cut short after all %llu "
+                          "bytes (its end and checksum are missing: truncated "
+                          "file?)",
+                          s->path, (unsigned long long)total);
+        s->pos += made;
+    }
+    if (st != SW_OK)
+        stream_stop(s);
+    return st;
+}
+
+void gzip_stream_close(gzip_stream *s)
+{
+    if (s == NULL)
+        return;
+    stream_stop(s);
+    fclose(s->f);
+    ctx_free(s->ctx, s->path);
+    ctx_free(s->ctx, s);
 }

@@ -34,6 +34,21 @@ sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t s
 sw_status gzip_read_within(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
                            uint8_t *dst, size_t bytes, uint64_t after);
 
+/* A stream kept open between reads, for the volumes of a series one
+   after another: each read inflates from where the last ended, so that
+   reading every volume in order inflates the file once. f (owned by the
+   stream from then on, closed by gzip_stream_close) is positioned at the
+   stream's first byte, start. */
+typedef struct gzip_stream gzip_stream;
+sw_status gzip_stream_open(sw_context *ctx, FILE *f, const char *path, uint64_t start,
+                           gzip_stream **out);
+/* As gzip_read_within, skip counted from the stream's start; a skip
+   before the end of the last read starts the stream over. After a failure
+   the next read starts over too. */
+sw_status gzip_stream_read(gzip_stream *s, uint64_t skip, uint8_t *dst, size_t bytes,
+                           uint64_t after);
+void gzip_stream_close(gzip_stream *s);
+
 /* The first max bytes (fewer if the stream is shorter) of the stream at
    f's position; *got says how many. For reading a header. */
 sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *dst, size_t max,

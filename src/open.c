@@ -462,22 +462,34 @@ static sw_status override_orientation(sw_context *ctx, const char *code, header_
     return SW_OK;
 }
 
-sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
-                         sw_volume **out, sw_file_info *info)
+/* What sw_volume_open finds before it reads a sample: the header (or a
+   raw file's description), the file the samples are in, where they start
+   in it and how its NaNs are filled; a series reads every volume from it. */
+typedef struct open_plan {
+    header_info h;
+    char *data;        /* the data file (the context's), or NULL: the path itself */
+    volume_source src; /* volume 0's, its fill set when a volume is read */
+    volume_fill fill;
+    uint32_t volume; /* sw_open_options.volume */
+} open_plan;
+
+static void open_plan_free(sw_context *ctx, open_plan *p)
+{
+    ctx_free(ctx, p->data);
+    p->data = NULL;
+}
+
+/* The options checked, the format found, the header parsed and its data
+   file found and checked; nothing allocated on failure. */
+static sw_status open_plan_make(sw_context *ctx, const char *path, const sw_open_options *opts,
+                                open_plan *p)
 {
     sw_open_options o;
-    header_info h;
+    header_info *h = &p->h;
     sw_file_format format;
-    volume_source src;
-    volume_fill fill;
-    sw_volume *v = NULL;
-    char *data = NULL;
     sw_status st;
 
-    if (ctx == NULL)
-        return SW_ERR_INVALID;
-    if (path == NULL || out == NULL)
-        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: NULL argument");
+    memset(p, 0, sizeof(*p));
     if (opts != NULL) {
         st = ctx_check_struct_size(ctx, opts->struct_size, sizeof(*opts), "sw_open_options");
         if (st != SW_OK)
@@ -486,12 +498,12 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
     } else {
         sw_open_options_init(&o);
     }
-
-    fill.given = o.replace_nonfinite;
-    fill.value = o.nonfinite_value;
-    if (fill.given && !isfinite(fill.value))
+    p->volume = o.volume;
+    p->fill.given = o.replace_nonfinite;
+    p->fill.value = o.nonfinite_value;
+    if (p->fill.given && !isfinite(p->fill.value))
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: nonfinite_value %g is not finite",
-                        fill.value);
+                        p->fill.value);
     format = o.format;
     if (format == SW_FORMAT_AUTO) {
         format = format_by_name(path);
@@ -512,74 +524,175 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: unknown format %d", (int)format);
 
     if (format == SW_FORMAT_RAW) {
-        header_info_init(&h, SW_FORMAT_RAW);
-        h.desc = o.raw;
-        if (o.volume != 0)
-            return ctx_fail(ctx, SW_ERR_INVALID,
-                            "%s: volume %lu asked for, but a raw file holds one volume (0)",
-                            path, (unsigned long)o.volume);
-        if (h.desc.dims[0] == 0) {
-            st = rawname_parse(ctx, path, &h.desc);
+        header_info_init(h, SW_FORMAT_RAW);
+        h->desc = o.raw;
+        if (h->desc.dims[0] == 0) {
+            st = rawname_parse(ctx, path, &h->desc);
             if (st == SW_ERR_FORMAT && o.format == SW_FORMAT_AUTO)
                 st = name_foreign(ctx, path, st);
             if (st != SW_OK)
                 return st;
         }
         if (o.max_voxels != 0)
-            h.desc.max_voxels = o.max_voxels;
-        h.byte_skip = h.desc.offset;
-        if ((st = override_orientation(ctx, o.orientation, &h)) != SW_OK)
+            h->desc.max_voxels = o.max_voxels;
+        h->byte_skip = h->desc.offset;
+        if ((st = override_orientation(ctx, o.orientation, h)) != SW_OK)
             return st;
-        memset(&src, 0, sizeof(src));
-        src.skip = h.desc.offset;
-        src.hint = "--dims, --type and --header-bytes";
-        src.fill = &fill;
-        st = volume_load_source(ctx, path, &h.desc, &src, &v);
-        if (st != SW_OK)
-            return st;
-    } else {
-        st = parse_header(ctx, path, format, &h);
-        if (st == SW_OK && h.nifti_pair)
-            st = nifti_pair_data(ctx, path, &h);
-        if (st == SW_OK)
-            st = override_orientation(ctx, o.orientation, &h);
-        if (st != SW_OK)
-            return st;
-        h.desc.max_voxels = o.max_voxels;
-        memset(&src, 0, sizeof(src));
-        src.skip = h.byte_skip;
-        if ((st = choose_volume(ctx, path, &h, o.volume, &src)) != SW_OK)
-            return st;
-        if (h.data_file[0] != '\0') {
-            st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
-            if (st == SW_OK && !o.allow_any_data_path)
-                st = data_stays_inside(ctx, path, data);
-            if (st != SW_OK) {
-                ctx_free(ctx, data);
-                return st;
-            }
-        }
-        src.start = h.data_start;
-        src.to_end = h.skip_to_end;
-        src.gzip = h.encoding == SW_ENCODING_GZIP;
-        src.hint = h.volumes > 1 ? "the header's sizes and type, and its count of volumes"
-                                 : "the header's sizes and type";
-        src.fill = h.scale != 1.0 || h.shift != 0.0 ? NULL : &fill;
-        st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
-        if (st == SW_OK)
-            st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src, &v);
-        if (data != NULL)
-            st = named_by(ctx, st, path);
-        if (st == SW_OK)
-            st = volume_rescale(v, h.scale, h.shift, &fill, path);
-        ctx_free(ctx, data);
+        p->src.skip = h->desc.offset;
+        p->src.hint = "--dims, --type and --header-bytes";
+        return SW_OK;
+    }
+    st = parse_header(ctx, path, format, h);
+    if (st == SW_OK && h->nifti_pair)
+        st = nifti_pair_data(ctx, path, h);
+    if (st == SW_OK)
+        st = override_orientation(ctx, o.orientation, h);
+    if (st != SW_OK)
+        return st;
+    h->desc.max_voxels = o.max_voxels;
+    if (h->data_file[0] != '\0') {
+        st = resolve_data(ctx, path, h->data_file, o.allow_any_data_path, &p->data);
+        if (st == SW_OK && !o.allow_any_data_path)
+            st = data_stays_inside(ctx, path, p->data);
         if (st != SW_OK) {
-            sw_volume_destroy(v);
+            open_plan_free(ctx, p);
             return st;
         }
     }
-    if (info != NULL)
-        file_info_of(&h, info);
+    p->src.start = h->data_start;
+    p->src.skip = h->byte_skip;
+    p->src.to_end = h->skip_to_end;
+    p->src.gzip = h->encoding == SW_ENCODING_GZIP;
+    p->src.hint = h->volumes > 1 ? "the header's sizes and type, and its count of volumes"
+                                 : "the header's sizes and type";
+    st = skip_lines(ctx, p->data != NULL ? p->data : path, h->line_skip, &p->src.start);
+    if (p->data != NULL)
+        st = named_by(ctx, st, path);
+    if (st != SW_OK)
+        open_plan_free(ctx, p);
+    return st;
+}
+
+/* Volume k of the plan's file, in data units; through stream, when not
+   NULL, for a gzipped file. */
+static sw_status open_plan_load(sw_context *ctx, const char *path, const open_plan *p,
+                                uint32_t k, gzip_stream *stream, sw_volume **out)
+{
+    const header_info *h = &p->h;
+    volume_source src = p->src;
+    sw_volume *v = NULL;
+    sw_status st;
+
+    if ((st = choose_volume(ctx, path, h, k, &src)) != SW_OK)
+        return st;
+    src.fill = h->scale != 1.0 || h->shift != 0.0 ? NULL : &p->fill;
+    src.stream = stream;
+    st = volume_load_source(ctx, p->data != NULL ? p->data : path, &h->desc, &src, &v);
+    if (p->data != NULL)
+        st = named_by(ctx, st, path);
+    if (st == SW_OK)
+        st = volume_rescale(v, h->scale, h->shift, &p->fill, path);
+    if (st != SW_OK) {
+        sw_volume_destroy(v);
+        return st;
+    }
     *out = v;
     return SW_OK;
+}
+
+sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_volume **out, sw_file_info *info)
+{
+    open_plan p;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_volume_open: NULL argument");
+    if ((st = open_plan_make(ctx, path, opts, &p)) != SW_OK)
+        return st;
+    st = open_plan_load(ctx, path, &p, p.volume, NULL, out);
+    if (st == SW_OK && info != NULL)
+        file_info_of(&p.h, info);
+    open_plan_free(ctx, &p);
+    return st;
+}
+
+/* ---- series ------------------------------------------------------------ */
+
+struct sw_series {
+    sw_context *ctx;
+    char *path;
+    open_plan plan;
+    gzip_stream *stream; /* a gzipped file's, kept open; else NULL */
+};
+
+sw_status sw_series_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_series **out, sw_file_info *info)
+{
+    sw_series *s;
+    size_t n;
+    sw_status st;
+
+    if (ctx == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL || out == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "sw_series_open: NULL argument");
+    n = strlen(path) + 1;
+    s = ctx_alloc(ctx, sizeof(*s));
+    if (s == NULL)
+        return ctx_fail_nomem(ctx, "a series", sizeof(*s));
+    memset(s, 0, sizeof(*s));
+    s->ctx = ctx;
+    s->path = ctx_alloc(ctx, n);
+    if (s->path == NULL) {
+        ctx_free(ctx, s);
+        return ctx_fail_nomem(ctx, "a file name", n);
+    }
+    memcpy(s->path, path, n);
+    st = open_plan_make(ctx, path, opts, &s->plan);
+    if (st == SW_OK && s->plan.src.gzip) {
+        const char *data = s->plan.data != NULL ? s->plan.data : path;
+        uint64_t size;
+        FILE *f;
+        st = volume_open_regular(ctx, data, &f, &size);
+        if (st == SW_OK)
+            st = gzip_stream_open(ctx, f, data, s->plan.src.start, &s->stream);
+        if (st != SW_OK)
+            open_plan_free(ctx, &s->plan);
+    }
+    if (st != SW_OK) {
+        ctx_free(ctx, s->path);
+        ctx_free(ctx, s);
+        return st;
+    }
+    if (info != NULL)
+        file_info_of(&s->plan.h, info);
+    *out = s;
+    return SW_OK;
+}
+
+uint32_t sw_series_count(const sw_series *s)
+{
+    return s != NULL ? s->plan.h.volumes : 0;
+}
+
+sw_status sw_series_read(sw_series *s, uint32_t k, sw_volume **out)
+{
+    if (s == NULL)
+        return SW_ERR_INVALID;
+    if (out == NULL)
+        return ctx_fail(s->ctx, SW_ERR_INVALID, "sw_series_read: NULL argument");
+    return open_plan_load(s->ctx, s->path, &s->plan, k, s->stream, out);
+}
+
+void sw_series_destroy(sw_series *s)
+{
+    if (s == NULL)
+        return;
+    gzip_stream_close(s->stream);
+    open_plan_free(s->ctx, &s->plan);
+    ctx_free(s->ctx, s->path);
+    ctx_free(s->ctx, s);
 }

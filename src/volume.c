@@ -434,7 +434,9 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
     if (st != SW_OK)
         goto done;
     v->desc.offset = src->gzip ? 0 : first;
-    if (src->gzip)
+    if (src->gzip && src->stream != NULL)
+        st = gzip_stream_read(src->stream, src->skip, v->samples, bytes, src->after);
+    else if (src->gzip)
         st = gzip_read_within(ctx, f, path, src->skip, v->samples, bytes, src->after);
     else
         st = read_fully(ctx, f, path, v->samples, bytes);

@@ -92,6 +92,9 @@ typedef struct volume_source {
        (skip holds the earlier ones), counted in the sizes' checks but not
        read. */
     uint64_t after;
+    /* a gzip stream kept open for the volumes of a series (NULL: the
+       file is inflated afresh); it must be of the same file */
+    struct gzip_stream *stream;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file

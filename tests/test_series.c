@@ -46,20 +46,10 @@ static size_t put_series(uint8_t *dst)
     return n;
 }
 
-/* Open volume k of path and check every sample, the count and the axis. */
-static void check_volume(const char *path, unsigned k, const char *axis)
+/* Every sample of v is volume k's. */
+static void check_samples(const sw_volume *v, const char *path, unsigned k)
 {
-    sw_open_options o;
-    sw_file_info info;
-    sw_volume *v = NULL;
     size_t i;
-    sw_open_options_init(&o);
-    o.volume = k;
-    if (sw_volume_open(ctx, path, &o, &v, &info) != SW_OK)
-        fail_msg("%s, volume %u: %s", path, k, sw_context_error(ctx));
-    assert_int_equal(info.volumes, NT);
-    if (strstr(info.series_axis, axis) == NULL)
-        fail_msg("%s: series axis '%s', want '%s'", path, info.series_axis, axis);
     for (i = 0; i < VF_NV; i++) {
         const double got =
             sw_volume_sample(v, (uint32_t)(i % VF_NX), (uint32_t)(i / VF_NX % VF_NY),
@@ -68,7 +58,50 @@ static void check_volume(const char *path, unsigned k, const char *axis)
             fail_msg("%s, volume %u, voxel %zu: %g, want %d", path, k, i, got,
                      series_value(k, i));
     }
+}
+
+/* Open volume k of path and check every sample, the count and the axis. */
+static void check_volume(const char *path, unsigned k, const char *axis)
+{
+    sw_open_options o;
+    sw_file_info info;
+    sw_volume *v = NULL;
+    sw_open_options_init(&o);
+    o.volume = k;
+    if (sw_volume_open(ctx, path, &o, &v, &info) != SW_OK)
+        fail_msg("%s, volume %u: %s", path, k, sw_context_error(ctx));
+    assert_int_equal(info.volumes, NT);
+    if (strstr(info.series_axis, axis) == NULL)
+        fail_msg("%s: series axis '%s', want '%s'", path, info.series_axis, axis);
+    check_samples(v, path, k);
     sw_volume_destroy(v);
+}
+
+/* The same volumes through one sw_series: in order, then out of order
+   (a gzipped stream started over), then past the last. */
+static void check_series_reader(const char *path)
+{
+    static const unsigned order[] = {0, 1, 2, 3, 4, 3, 1, 4, 0, 2};
+    sw_series *s = NULL;
+    sw_file_info info;
+    sw_volume *v;
+    size_t i;
+    if (sw_series_open(ctx, path, NULL, &s, &info) != SW_OK)
+        fail_msg("%s: %s", path, sw_context_error(ctx));
+    assert_int_equal(sw_series_count(s), NT);
+    assert_int_equal(info.volumes, NT);
+    for (i = 0; i < sizeof(order) / sizeof(order[0]); i++) {
+        v = NULL;
+        if (sw_series_read(s, order[i], &v) != SW_OK)
+            fail_msg("%s, series volume %u: %s", path, order[i], sw_context_error(ctx));
+        check_samples(v, path, order[i]);
+        sw_volume_destroy(v);
+    }
+    v = NULL;
+    assert_int_equal(sw_series_read(s, NT, &v), SW_ERR_INVALID);
+    assert_null(v);
+    assert_non_null(strstr(sw_context_error(ctx), "holds 5 volumes (0..4)"));
+    sw_series_destroy(s);
 }
 
 /* Every volume, then one past the last: SW_ERR_INVALID naming both. */
@@ -85,6 +118,7 @@ static void check_series(const char *path, const char *axis)
     assert_null(v);
     assert_non_null(strstr(sw_context_error(ctx), "volume 5 asked for"));
     assert_non_null(strstr(sw_context_error(ctx), "holds 5 volumes (0..4)"));
+    check_series_reader(path);
 }
 
 /* NIfTI-1 (nifti1.h): dim[0] = 4, dim[4] = NT, pixdim[4] the step and
@@ -159,6 +193,80 @@ static void test_nrrd_series(void **state)
              "encoding: raw\nbyte skip: -1\ndata file: e.raw\n");
     snprintf(path, sizeof(path), "%s", vf_write_parts(dir, "e.nhdr", text, NULL, 0));
     check_series(path, "axis 3");
+    tu_rmtree(dir);
+}
+
+/* A gzipped series cut inside volume 3: the reader gives volumes 0..2,
+   says where volume 3 ends early, and starts over for the next read. And
+   every allocation failure of opening and reading is SW_ERR_NOMEM, with
+   nothing leaked. */
+static void test_series_reader_failures(void **state)
+{
+    const char *dir = tu_tmpdir();
+    static uint8_t buf[352 + NT * VF_NV * 2];
+    const int16_t four = 4, nt = NT;
+    size_t n = vf_nifti_header(buf, 4, 16, SW_LITTLE_ENDIAN, 1, 0), zlen;
+    uint8_t *z;
+    char path[4096];
+    sw_series *s = NULL;
+    sw_volume *v = NULL;
+    unsigned k;
+    long fail_at;
+    (void)state;
+    vf_put_swapped(buf + 40, &four, 2, SW_LITTLE_ENDIAN);
+    vf_put_swapped(buf + 48, &nt, 2, SW_LITTLE_ENDIAN);
+    n += put_series(buf + n);
+    /* the stream of 3.5 volumes, its end and checksum as gzip writes them */
+    z = vf_pack(buf, 352 + (size_t)(3.5 * VF_NV * 2), 1, &zlen);
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "cut.nii.gz"));
+    assert_int_equal(tu_write_file(path, z, zlen), 0);
+    free(z);
+    assert_int_equal(sw_series_open(ctx, path, NULL, &s, NULL), SW_OK);
+    for (k = 0; k < 3; k++) {
+        assert_int_equal(sw_series_read(s, k, &v), SW_OK);
+        check_samples(v, path, k);
+        sw_volume_destroy(v);
+    }
+    v = NULL;
+    assert_int_equal(sw_series_read(s, 3, &v), SW_ERR_FORMAT);
+    assert_null(v);
+    assert_non_null(strstr(sw_context_error(ctx), "ends early"));
+    assert_int_equal(sw_series_read(s, 1, &v), SW_OK);
+    check_samples(v, path, 1);
+    sw_volume_destroy(v);
+    sw_series_destroy(s);
+    sw_series_destroy(NULL);
+
+    z = vf_pack(buf, n, 1, &zlen);
+    snprintf(path, sizeof(path), "%s", tu_path(dir, "s.nii.gz"));
+    assert_int_equal(tu_write_file(path, z, zlen), 0);
+    free(z);
+    for (fail_at = 1; fail_at < 40; fail_at++) {
+        tu_counter c;
+        sw_allocator a;
+        sw_context *fctx;
+        sw_status st;
+        memset(&c, 0, sizeof(c));
+        c.fail_at = fail_at;
+        a = tu_counting_allocator(&c);
+        assert_int_equal(sw_context_create(&a, &fctx), SW_OK);
+        s = NULL;
+        st = sw_series_open(fctx, path, NULL, &s, NULL);
+        for (k = 0; st == SW_OK && k < NT; k++) {
+            v = NULL;
+            st = sw_series_read(s, k, &v);
+            if (st == SW_OK)
+                check_samples(v, path, k);
+            sw_volume_destroy(v);
+        }
+        assert_true(st == SW_OK || st == SW_ERR_NOMEM);
+        sw_series_destroy(s);
+        sw_context_destroy(fctx);
+        assert_int_equal(c.allocs, c.releases);
+        if (st == SW_OK)
+            break;
+    }
+    assert_true(fail_at < 40); /* it did end by succeeding */
     tu_rmtree(dir);
 }
 
@@ -380,9 +488,10 @@ static void test_foreign_formats(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nifti_series), cmocka_unit_test(test_nrrd_series),
-        cmocka_unit_test(test_one_volume),   cmocka_unit_test(test_nibabel_series),
-        cmocka_unit_test(test_unu_series),   cmocka_unit_test(test_foreign_formats),
+        cmocka_unit_test(test_nifti_series),    cmocka_unit_test(test_nrrd_series),
+        cmocka_unit_test(test_one_volume),      cmocka_unit_test(test_series_reader_failures),
+        cmocka_unit_test(test_nibabel_series),  cmocka_unit_test(test_unu_series),
+        cmocka_unit_test(test_foreign_formats),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }

@@ -86,8 +86,9 @@ typedef struct run_state {
     sw_image_meta metas[2]; /* a frame's: the run's and its view   */
     char view_texts[2][512];
     progress prog;
-    double *ms; /* each frame's render time */
-    look look;  /* a time series': every volume's classification */
+    double *ms;        /* each frame's render time */
+    look look;         /* a time series': every volume's classification */
+    sw_series *series; /* a time series' INPUT, read volume after volume */
 } run_state;
 
 /* The default's lines on stderr: what was chosen when it is not plain to
@@ -159,22 +160,34 @@ static sw_status renderer_of(sw_context *ctx, const options *o, const sw_volume 
     return st;
 }
 
-/* The input (or the demo volume): volume k of it. */
-static sw_status open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
-                             sw_file_info *info)
+/* The input (or the demo volume): volume k of it; for a time series
+   the series is opened first, kept in *series and read from. */
+static sw_status open_volume(sw_context *ctx, const options *o, uint32_t k, sw_series **series,
+                             sw_volume **vol, sw_file_info *info)
 {
-    memset(info, 0, sizeof(*info));
-    if (o->demo)
+    sw_status st;
+    if (o->demo) {
+        memset(info, 0, sizeof(*info));
         return sw_volume_create_demo(ctx, DEMO_SIZE, vol);
-    return info_open_volume(ctx, o, k, vol, info);
+    }
+    if (!o->time_series)
+        return info_open_volume(ctx, o, k, vol, info);
+    if (*series == NULL) {
+        sw_open_options oo;
+        info_open_options(o, &oo);
+        if ((st = sw_series_open(ctx, o->input, &oo, series, info)) != SW_OK)
+            return st;
+    }
+    return sw_series_read(*series, k, vol);
 }
 
 /* The renderer of o's volume (or, for a time series, of its first
-   volume, with *l kept for the others) and its classification; the
-   volume is freed once the renderer keeps what it needs. *volumes is the
-   input's count of volumes. Returns 0 or the exit status. */
+   volume, with *l kept for the others, and the series opened in *series)
+   and its classification; the volume is freed once the renderer keeps
+   what it needs. *volumes is the input's count of volumes. Returns 0 or
+   the exit status. */
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
-                         look *l, uint32_t *volumes)
+                         look *l, sw_series **series, uint32_t *volumes)
 {
     sw_volume *vol = NULL;
     sw_file_info info;
@@ -182,7 +195,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     int rc = 0;
 
     memset(l, 0, sizeof(*l));
-    st = open_volume(ctx, o, o->time_series ? 0 : o->volume, &vol, &info);
+    memset(&info, 0, sizeof(info));
+    st = open_volume(ctx, o, o->time_series ? 0 : o->volume, series, &vol, &info);
     *oriented = st == SW_OK && info.oriented;
     *volumes = info.volumes;
     if (st == SW_OK && !*oriented && o->view_given && !o->quiet)
@@ -203,8 +217,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
 
 /* A time series' frame i: the renderer of its volume, in place of the
    last frame's. Returns 0 or the exit status. */
-static int renderer_of_frame(sw_context *ctx, const options *o, const look *l, unsigned i,
-                             sw_renderer **r)
+static int renderer_of_frame(sw_context *ctx, const options *o, const look *l,
+                             sw_series **series, unsigned i, sw_renderer **r)
 {
     const uint32_t k = (uint32_t)((uint64_t)i * o->volume_step); /* < the count */
     sw_volume *vol = NULL;
@@ -215,7 +229,7 @@ static int renderer_of_frame(sw_context *ctx, const options *o, const look *l, u
         return 0; /* volume 0's, made with the look */
     sw_renderer_destroy(*r);
     *r = NULL;
-    st = open_volume(ctx, o, k, &vol, &info);
+    st = open_volume(ctx, o, k, series, &vol, &info);
     if (st == SW_OK)
         st = renderer_of(ctx, o, vol, l, r);
     sw_volume_destroy(vol);
@@ -274,7 +288,8 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
     double t0;
     int rc;
 
-    if (o->time_series && (rc = renderer_of_frame(s->ctx, o, &s->look, i, &s->r)) != 0)
+    if (o->time_series &&
+        (rc = renderer_of_frame(s->ctx, o, &s->look, &s->series, i, &s->r)) != 0)
         return rc;
     /* buffer b is free: the write in flight, if any, is the other's */
     st = sw_render_frame(s->r, &view, &s->frames[b]);
@@ -336,6 +351,7 @@ static int release(run_state *s, int rc)
     free(s->frames[1].depth);
     sw_renderer_destroy(s->r);
     look_release(&s->look);
+    sw_series_destroy(s->series);
     sw_context_destroy(s->ctx);
     return rc;
 }
@@ -357,7 +373,7 @@ static int run(options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &volumes)) != 0 ||
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &s.series, &volumes)) != 0 ||
         (o->time_series && (rc = series_frames(o, volumes)) >= 0))
         return release(&s, rc);
     count = o->last - o->first + 1;

@@ -240,6 +240,8 @@ int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned fra
 
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
+/* The options of sw_volume_open (and sw_series_open) that o gives. */
+void info_open_options(const options *o, sw_open_options *oo);
 /* The same, volume k of a 4-D INPUT. */
 sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
                            sw_file_info *info);

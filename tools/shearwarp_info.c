@@ -17,17 +17,23 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
     return info_open_volume(ctx, o, o->volume, vol, info);
 }
 
+void info_open_options(const options *o, sw_open_options *oo)
+{
+    sw_open_options_init(oo);
+    oo->raw = o->desc;
+    oo->max_voxels = o->desc.max_voxels;
+    oo->allow_any_data_path = o->allow_any_data_path;
+    oo->orientation = o->orientation;
+    oo->replace_nonfinite = o->nan_value_given;
+    oo->nonfinite_value = o->nan_value;
+    oo->volume = o->volume;
+}
+
 sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
                            sw_file_info *info)
 {
     sw_open_options oo;
-    sw_open_options_init(&oo);
-    oo.raw = o->desc;
-    oo.max_voxels = o->desc.max_voxels;
-    oo.allow_any_data_path = o->allow_any_data_path;
-    oo.orientation = o->orientation;
-    oo.replace_nonfinite = o->nan_value_given;
-    oo.nonfinite_value = o->nan_value;
+    info_open_options(o, &oo);
     oo.volume = k;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
 }
