@@ -659,6 +659,8 @@ sw_status sw_series_open(sw_context *ctx, const char *path, const sw_open_option
         st = volume_open_regular(ctx, data, &f, &size);
         if (st == SW_OK)
             st = gzip_stream_open(ctx, f, data, s->plan.src.start, &s->stream);
+        if (s->plan.data != NULL)
+            st = named_by(ctx, st, path);
         if (st != SW_OK)
             open_plan_free(ctx, &s->plan);
     }

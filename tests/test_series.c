@@ -237,6 +237,18 @@ static void test_series_reader_failures(void **state)
     sw_series_destroy(s);
     sw_series_destroy(NULL);
 
+    /* a detached header whose gzipped data file is missing: both named */
+    snprintf(path, sizeof(path), "%s",
+             vf_write_parts(dir, "m.nhdr",
+                            "NRRD0004\ntype: short\ndimension: 4\nsizes: 4 3 2 5\n"
+                            "endian: little\nencoding: gzip\ndata file: m.raw.gz\n",
+                            NULL, 0));
+    s = NULL;
+    assert_int_equal(sw_series_open(ctx, path, NULL, &s, NULL), SW_ERR_OPEN);
+    assert_null(s);
+    assert_non_null(strstr(sw_context_error(ctx), "m.raw.gz"));
+    assert_non_null(strstr(sw_context_error(ctx), "(the data file of "));
+
     z = vf_pack(buf, n, 1, &zlen);
     snprintf(path, sizeof(path), "%s", tu_path(dir, "s.nii.gz"));
     assert_int_equal(tu_write_file(path, z, zlen), 0);
