@@ -203,6 +203,18 @@ static void test_series_errors(void **state)
     r = cli_run(s, "--time-series", "--volume-step", "0", "-o", pat, NULL);
     cli_assert_error(&r, 64, "--volume-step '0': expected a whole number 1..");
     cli_done(&r);
+    r = cli_run("--demo", "--volume", "1", "-o", out, NULL);
+    cli_assert_error(&r, 64, "--volume is for the volumes of a 4-D INPUT; --demo has one");
+    cli_done(&r);
+    r = cli_run("--demo", "--time-series", "-o", pat, NULL);
+    cli_assert_error(&r, 64, "--time-series is for the volumes of a 4-D INPUT");
+    cli_done(&r);
+    r = cli_run(s, "--time-series", "-o", "-", NULL);
+    cli_assert_error(&r, 64, "-o '-': --time-series writes a frame a volume");
+    cli_done(&r);
+    r = cli_run("info", s, "--time-series", NULL);
+    cli_assert_error(&r, 64, "info reads one volume: --volume N, not --time-series");
+    cli_done(&r);
     /* a 3-D file is a series of one */
     r = cli_run(at(v, sizeof(v), dir, "v1.nrrd"), "--volume", "1", "-o", out, NULL);
     cli_assert_error(&r, 65, "volume 1 asked for, but the file holds one volume (0)");

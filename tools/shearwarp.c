@@ -33,8 +33,6 @@ static int check_output(options *o)
             return usage_error("-o -: standard output takes one image, not %u "
                                "frames",
                                o->frames);
-        if (o->time_series)
-            return usage_error("-o -: standard output takes one image, not a time series");
         if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
             return usage_error("-o - and --stats - cannot both use standard "
                                "output");

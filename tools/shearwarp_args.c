@@ -172,8 +172,9 @@ static int check_args(options *o, int info)
     if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
         return usage_error("--labels classifies a label INPUT: not with --tf, "
                            "--window or --demo");
-    if (o->time_series && o->demo)
-        return usage_error("--time-series renders the volumes of a 4-D INPUT; --demo has one");
+    if ((o->time_series || o->volume_given) && o->demo)
+        return usage_error("%s is for the volumes of a 4-D INPUT; --demo has one",
+                           o->time_series ? "--time-series" : "--volume");
     if (o->time_series && o->volume_given)
         return usage_error("--volume N renders one volume, --time-series all of them "
                            "(--frame-range A:B chooses some): give one or the other");
