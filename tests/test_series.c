@@ -6,7 +6,8 @@
  * volume past the last is refused naming the count. The same against
  * files nibabel (python3-nibabel) and teem's unu (teem-apps) write, where
  * they are installed, each volume compared with the 3-D file of it the
- * same tool writes. And the formats not read, by their first bytes.
+ * same tool writes; dipy's data sets where python3-dipy is installed. And
+ * the formats not read, by their first bytes.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -430,6 +431,39 @@ static void test_unu_series(void **state)
     tu_rmtree(dir);
 }
 
+/* Debian's python3-dipy ships small diffusion data sets (4-D NIfTI, one
+   volume a gradient direction) and 3-D ones: each opens, and a series'
+   last volume reads through sw_series. */
+static void test_dipy_files(void **state)
+{
+    static const char *const names[] = {
+        "small_64D.nii",    "small_25.nii.gz",  "small_101D.nii.gz", "S0_10slices.nii.gz",
+        "aniso_vox.nii.gz", "func_coef.nii.gz", "test_piesno.nii.gz"};
+    static const uint32_t volumes[] = {65, 26, 102, 1, 1, 45, 1};
+    size_t i, found = 0;
+    (void)state;
+    for (i = 0; i < sizeof(names) / sizeof(names[0]); i++) {
+        char path[512];
+        sw_series *s = NULL;
+        sw_volume *v = NULL;
+        sw_file_info info;
+        snprintf(path, sizeof(path), "/usr/lib/python3/dist-packages/dipy/data/files/%s",
+                 names[i]);
+        if (!tu_exists(path))
+            continue;
+        found++;
+        if (sw_series_open(ctx, path, NULL, &s, &info) != SW_OK ||
+            sw_series_read(s, info.volumes - 1, &v) != SW_OK)
+            fail_msg("%s: %s", path, sw_context_error(ctx));
+        assert_int_equal(info.volumes, volumes[i]);
+        assert_int_equal(info.format, SW_FORMAT_NIFTI);
+        sw_volume_destroy(v);
+        sw_series_destroy(s);
+    }
+    if (found == 0)
+        skip(); /* no python3-dipy here */
+}
+
 /* A format not read, by its first bytes in a file whose name says
    nothing: refused as SW_ERR_UNSUPPORTED naming the format and the
    converter, never "the name does not end in .raw". */
@@ -500,10 +534,10 @@ static void test_foreign_formats(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nifti_series),    cmocka_unit_test(test_nrrd_series),
-        cmocka_unit_test(test_one_volume),      cmocka_unit_test(test_series_reader_failures),
-        cmocka_unit_test(test_nibabel_series),  cmocka_unit_test(test_unu_series),
-        cmocka_unit_test(test_foreign_formats),
+        cmocka_unit_test(test_nifti_series),   cmocka_unit_test(test_nrrd_series),
+        cmocka_unit_test(test_one_volume),     cmocka_unit_test(test_series_reader_failures),
+        cmocka_unit_test(test_nibabel_series), cmocka_unit_test(test_unu_series),
+        cmocka_unit_test(test_dipy_files),     cmocka_unit_test(test_foreign_formats),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }
