@@ -801,15 +801,14 @@ const option_spec option_table[] = {
      "default without orientation), x horizontal\n"
      "(elevation), z the line of sight (roll)"},
     {"--time-series", NULL, NULL, SECTION_ANIMATION, 0, set_flag, AT(time_series),
-     "one frame per volume of a 4-D INPUT",
-     "render frame i from volume i of a 4-D INPUT, all\n"
-     "with the same view and the transfer function of\n"
-     "volume 0 (given or default); OUT must be a pattern\n"
-     "as with --frames"},
-    {"--volume-step", NULL, "N", SECTION_ANIMATION, 0, set_volume_number, AT(volume_step_given),
-     "with --time-series, every Nth volume",
-     "with --time-series, frame i from volume i*N\n"
-     "(default 1)"},
+     "a frame per volume (per Nth) of a 4-D INPUT",
+     "one frame a volume of a 4-D INPUT:\n"
+     "frame i from volume i (i*N with --volume-step N,\n"
+     "default 1), each with the same view and the\n"
+     "transfer function of volume 0 (given or default);\n"
+     "OUT must be a pattern as with --frames"},
+    {"--volume-step", NULL, "N", SECTION_ANIMATION, OPT_JOINS_PREVIOUS, set_volume_number,
+     AT(volume_step_given), NULL, NULL},
     {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT, set_frame_range, 0,
      "render frames A to B only",
      "render frames A to B only (inclusive; A: and :B\n"
