@@ -172,6 +172,13 @@ static void test_time_series(void **state)
     assert_false(tu_exists(at(frame, sizeof(frame), dir, "g_2.png")));
     assert_true(cli_same_pixels(at(frame, sizeof(frame), dir, "g_1.png"),
                                 at(b, sizeof(b), dir, "f_02.png")));
+    {
+        /* its image's view names the volume */
+        size_t len;
+        char *bytes = cli_read_bytes(frame, &len);
+        assert_true(cli_contains(bytes, len, "; volume 2"));
+        free(bytes);
+    }
 }
 
 static void test_series_errors(void **state)

@@ -297,6 +297,12 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
     s->ms[k] = s->stats.render_ms;
     s->metas[b] = s->meta;
     view_describe(o, &view, s->oriented, turn, s->view_texts[b], sizeof(s->view_texts[b]));
+    if (o->time_series) {
+        /* the image says which volume it shows */
+        const size_t used = strlen(s->view_texts[b]);
+        snprintf(s->view_texts[b] + used, sizeof(s->view_texts[b]) - used, "; volume %llu",
+                 (unsigned long long)i * o->volume_step);
+    }
     s->metas[b].view = s->view_texts[b];
     if (pat->conv == 0)
         snprintf(s->names[b], s->name_size, "%s", o->output);
