@@ -287,6 +287,13 @@ typedef struct sw_file_info {
     int oriented;
     double world_from_index[3][4];
     char orientation_source[64];
+    /* A 4-D file (fMRI, DTI, any time series) is a series of 3-D volumes
+       along its last axis: volumes of them (1 for a 3-D file), of which
+       the volume opened is the one sw_open_options.volume chose; and that
+       axis in words, such as "dim[4], step 2 s" or "axis 3, kind
+       list" ("" for a 3-D file). */
+    uint32_t volumes;
+    char series_axis[64];
 } sw_file_info;
 
 typedef struct sw_open_options {
@@ -314,6 +321,11 @@ typedef struct sw_open_options {
        sw_volume_nonfinite() counts them. */
     int replace_nonfinite;
     double nonfinite_value;
+    /* Which volume of a 4-D file to read, counted from 0 (0, the first,
+       by default); only that volume's bytes are read (a gzipped file is
+       inflated up to them). Past the last it is SW_ERR_INVALID, naming
+       the count; a 3-D file has volume 0 only. */
+    uint32_t volume;
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data
@@ -330,6 +342,27 @@ void sw_open_options_init(sw_open_options *opts);
  */
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
                          sw_volume **out, sw_file_info *info);
+
+/*
+ * A 4-D file read volume after volume (an animation of a time series):
+ * the header is read and checked once, and a gzipped file's stream is
+ * kept open, so that reading the volumes in increasing order inflates
+ * the file once in all, where sw_volume_open of volume k inflates
+ * volumes 0..k each time. A 3-D file is a series of one. opts as for
+ * sw_volume_open (its volume is ignored); info as there. One thread at
+ * a time may use a series.
+ */
+typedef struct sw_series sw_series;
+sw_status sw_series_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_series **out, sw_file_info *info);
+/* The number of volumes (0 for NULL). */
+uint32_t sw_series_count(const sw_series *s);
+/* Volume k, from 0, as a new volume the caller destroys; SW_ERR_INVALID
+   past the last, naming the count. A volume before the last one read
+   starts a gzipped stream over. The errors are sw_volume_open's. */
+sw_status sw_series_read(sw_series *s, uint32_t k, sw_volume **out);
+/* NULL is accepted. */
+void sw_series_destroy(sw_series *s);
 
 /* ===================================================================== */
 /*  Label tables                                                          */
@@ -376,8 +409,9 @@ const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
 const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 
 /*
- * A table for a uint8 or uint16 label volume (SW_ERR_UNSUPPORTED for
- * another type): every value but 0 that occurs, named "labelN", opacity
+ * A table for a label volume of an integer type (SW_ERR_UNSUPPORTED for
+ * float; SW_ERR_LIMIT for an id outside 0..65535, as a signed or 32-bit
+ * atlas may hold): every value but 0 that occurs, named "labelN", opacity
  * 96/255, its hue N times the golden ratio's fraction of a turn
  * (saturation 0.65, value 1), so that labels close in number differ
  * in colour; 0 is left out, so it is transparent.
@@ -764,8 +798,10 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_tra
 void sw_renderer_destroy(sw_renderer *r);
 
 /*
- * The same for a label volume (uint8 or uint16 label ids; otherwise
- * SW_ERR_UNSUPPORTED) with a label table: label i has the table's color
+ * The same for a label volume (integer ids: uint8, uint16, or int8,
+ * int16, int32, uint32 whose ids are all in 0..65535, as many NIfTI
+ * atlases are; SW_ERR_LIMIT past that, SW_ERR_UNSUPPORTED for float)
+ * with a label table: label i has the table's color
  * and opacity A / 255, labels not in the table are transparent, normals
  * come from the opacity field. The color-ruler path samples labels
  * nearest-neighbour (never interpolating ids); the other paths blend the
