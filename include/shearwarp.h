@@ -406,7 +406,10 @@ sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude, double fac
  *     opacity VALUE ALPHA
  *     color VALUE R G B
  *     gradient MAGNITUDE FACTOR
- * The rules are added to tf. name is used in messages ("skin.tf:3: ...").
+ *     shading on|off
+ *     material KA KD KS SHININESS
+ * The rules are added to tf; the last two set its shading
+ * (sw_transfer_get_shading). name is used in messages ("skin.tf:3: ...").
  * On failure tf is unchanged.
  */
 sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const char *name);
@@ -472,6 +475,93 @@ double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude);
 /* Number of opacity, color and gradient points. */
 void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
+
+/* ---- other formats, presets, colour maps, shading, saving ------------ */
+
+/*
+ * Read a transfer function file of any format the library knows, chosen
+ * by the name's extension (case aside) and checked against its content:
+ *     .tf   this library's text (sw_transfer_parse)
+ *     .vp   a 3D Slicer volume property (sw_transfer_parse_slicer)
+ * A name without an extension, or with another one (a pipe; Slicer also
+ * saves volume properties as .txt), is read as what its content is. A
+ * name whose content is plainly another format's, or content that is no
+ * format's, is SW_ERR_FORMAT with both named. vol (NULL: spacing 1) is
+ * the volume the function is for: its smallest voxel spacing, in mm,
+ * converts Slicer's per-millimetre units. On failure tf is unchanged.
+ */
+sw_status sw_transfer_import(sw_transfer *tf, const char *path, const sw_volume *vol);
+
+/*
+ * Parse a 3D Slicer volume property (vtkMRMLVolumePropertyStorageNode's
+ * nine lines: interpolation type, shade, diffuse, ambient, specular,
+ * specular power; then the scalar opacity, gradient opacity and colour
+ * curves, each "COUNT numbers..."). Slicer's opacity is per mm of ray and
+ * its gradient magnitudes per mm, this library's per smallest voxel
+ * spacing s (vol's; NULL: 1): an opacity a becomes 1 - (1 - a)^s, a
+ * magnitude g becomes g s. Slicer's colours are sRGB as shown on screen
+ * and become linear light. The shade flag and the material become tf's
+ * shading (sw_transfer_get_shading). On failure tf is unchanged.
+ */
+sw_status sw_transfer_parse_slicer(sw_transfer *tf, const char *text, size_t len,
+                                   const char *name, const sw_volume *vol);
+
+/*
+ * Built-in presets: 3D Slicer's standard volume rendering presets
+ * (CT-AAA, CT-Bone, CT-Cardiac, CT-Chest-Contrast-Enhanced, CT-Lung,
+ * CT-Muscle, CT-Soft-Tissue, MR-Angio, MR-Default, MR-MIP and the rest),
+ * with Slicer's numbers, read as sw_transfer_parse_slicer reads the .vp
+ * file Slicer saves for each. Names are matched case aside.
+ */
+size_t sw_preset_count(void);
+/* The i-th preset's name and one-line description; NULL for i >= count. */
+const char *sw_preset_name(size_t i);
+const char *sw_preset_description(size_t i);
+/* Add the preset's curves and shading to tf; SW_ERR_INVALID for an
+   unknown name. vol as for sw_transfer_parse_slicer. */
+sw_status sw_transfer_preset(sw_transfer *tf, const char *name, const sw_volume *vol);
+
+/*
+ * Named colour maps: grey (also "gray"), viridis, magma, inferno,
+ * plasma, cividis, turbo, hot and cool-to-warm, each the published
+ * 256-entry table (matplotlib's; Moreland's diverging map), linear
+ * between entries.
+ */
+size_t sw_colormap_count(void);
+/* The i-th map's name; NULL for i >= count. */
+const char *sw_colormap_name(size_t i);
+/* The map's sRGB colour at t (clamped to [0,1]) in rgb: 1, or 0 (rgb
+   untouched) for an unknown name. */
+int sw_colormap_eval(const char *name, double t, double rgb[3]);
+/* Replace tf's colour points with the map laid from lo (its start) to hi
+   (its end), finite lo < hi: 256 points, each made linear light, so that
+   the picture shows the published colours. SW_ERR_INVALID for an unknown
+   name. */
+sw_status sw_transfer_colormap(sw_transfer *tf, const char *name, double lo, double hi);
+/* Where tf's opacity rises, a colour map's natural range: hi is the value
+   of its first point at the highest opacity, lo that of its last point
+   at the lowest opacity before it. 1, or 0 (lo, hi untouched) when the
+   opacity has fewer than two points or never rises. */
+int sw_transfer_opacity_span(const sw_transfer *tf, double *lo, double *hi);
+
+/* What sw_transfer_get_shading found: */
+#define SW_TF_SHADING 1  /* a shading flag  */
+#define SW_TF_MATERIAL 2 /* a material      */
+/* The shading a transfer function carries (a volume property, a preset,
+   a .tf file's shading and material rules), for the frames' options: the
+   SW_TF_* bits of what it has, 0 for none; shading (0 or 1) and material
+   (ambient, diffuse, specular, shininess) are filled for what it has,
+   each may be NULL. */
+int sw_transfer_get_shading(const sw_transfer *tf, int *shading, double material[4]);
+/* Set the shading tf carries: shading 0 or 1; material, four numbers
+   >= 0, or NULL to leave it. */
+sw_status sw_transfer_set_shading(sw_transfer *tf, int shading, const double material[4]);
+
+/* tf as .tf text (every point, then its shading), which sw_transfer_parse
+   reads back as the same function, bit for bit. Like snprintf: writes at
+   most size bytes, NUL included, and returns the text's length without
+   the NUL (0 for NULL tf); buf may be NULL when size is 0. */
+size_t sw_transfer_format(const sw_transfer *tf, char *buf, size_t size);
 
 /* ===================================================================== */
 /*  Rendering                                                             */

@@ -16,6 +16,12 @@
  *     opacity  VALUE ALPHA        ALPHA in [0,1]
  *     color    VALUE R G B        R, G, B in [0,1]
  *     gradient MAGNITUDE FACTOR   MAGNITUDE >= 0, FACTOR in [0,1]
+ *     shading  on|off              the frame's, unless the user chose
+ *     material KA KD KS N          ambient, diffuse, specular, shininess
+ *
+ * The last two carry what a 3D Slicer volume property or a preset says
+ * about shading, so that sw_transfer_format can write any transfer
+ * function as a file that gives the same picture back.
  */
 #include "transfer.h"
 
@@ -23,6 +29,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -326,6 +333,61 @@ static sw_status transfer_merge(sw_transfer *tf, const tf_curve src[3])
     return SW_OK;
 }
 
+sw_status tf_merge(sw_transfer *tf, const sw_transfer *src)
+{
+    const tf_curve curves[3] = {src->opacity, src->color, src->gradient};
+    sw_status st = transfer_merge(tf, curves);
+    if (st == SW_OK && src->shade.has_shading) {
+        tf->shade.has_shading = 1;
+        tf->shade.shading = src->shade.shading;
+    }
+    if (st == SW_OK && src->shade.has_material) {
+        tf->shade.has_material = 1;
+        memcpy(tf->shade.material, src->shade.material, sizeof(tf->shade.material));
+    }
+    return st;
+}
+
+int sw_transfer_get_shading(const sw_transfer *tf, int *shading, double material[4])
+{
+    int got = 0;
+    if (tf == NULL)
+        return 0;
+    if (tf->shade.has_shading) {
+        got |= SW_TF_SHADING;
+        if (shading != NULL)
+            *shading = tf->shade.shading;
+    }
+    if (tf->shade.has_material) {
+        got |= SW_TF_MATERIAL;
+        if (material != NULL)
+            memcpy(material, tf->shade.material, sizeof(tf->shade.material));
+    }
+    return got;
+}
+
+sw_status sw_transfer_set_shading(sw_transfer *tf, int shading, const double material[4])
+{
+    int k;
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (shading != 0 && shading != 1)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "shading %d: expected 0 or 1", shading);
+    if (material != NULL)
+        for (k = 0; k < 4; k++)
+            if (!isfinite(material[k]) || material[k] < 0)
+                return ctx_fail(tf->ctx, SW_ERR_INVALID,
+                                "material %g %g %g %g: expected four finite numbers >= 0",
+                                material[0], material[1], material[2], material[3]);
+    tf->shade.has_shading = 1;
+    tf->shade.shading = shading;
+    if (material != NULL) {
+        tf->shade.has_material = 1;
+        memcpy(tf->shade.material, material, sizeof(tf->shade.material));
+    }
+    return SW_OK;
+}
+
 sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha)
 {
     tf_point op[2] = {{lo, {0, 0, 0}}, {hi, {alpha, 0, 0}}};
@@ -386,6 +448,7 @@ typedef struct tf_parser {
     sw_context *ctx;
     const char *name;
     size_t line;
+    tf_shading shade; /* the file's shading and material rules */
 } tf_parser;
 
 static int is_space(char c)
@@ -440,6 +503,42 @@ static sw_status parse_unit(tf_parser *p, const tf_token *t, const char *what, d
     return st;
 }
 
+/* "shading on|off" or "material KA KD KS N"; a later rule replaces an
+   earlier one, as a later option does on the command line. */
+static sw_status parse_shading(tf_parser *p, const tf_token *tok, size_t ntok)
+{
+    static const char *const what[4] = {"ambient", "diffuse", "specular", "shininess"};
+    char buf[TF_TOKEN_CHARS];
+    double m[4];
+    sw_status st;
+    int k;
+
+    if (token_is(&tok[0], "shading")) {
+        if (ntok != 2 || !(token_is(&tok[1], "on") || token_is(&tok[1], "off")))
+            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: expected 'shading on' or 'shading off'",
+                            p->name, p->line);
+        p->shade.has_shading = 1;
+        p->shade.shading = token_is(&tok[1], "on");
+        return SW_OK;
+    }
+    if (ntok != 5)
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: expected 4 numbers after '%s' (ambient, diffuse, specular, "
+                        "shininess), found %zu%s",
+                        p->name, p->line, token_show(&tok[0], buf), ntok - 1,
+                        ntok == TF_MAX_TOKENS ? " or more" : "");
+    for (k = 0; k < 4; k++) {
+        if ((st = parse_number(p, &tok[k + 1], what[k], &m[k])) != SW_OK)
+            return st;
+        if (m[k] < 0)
+            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: %s %g is negative", p->name,
+                            p->line, what[k], m[k]);
+    }
+    p->shade.has_material = 1;
+    memcpy(p->shade.material, m, sizeof(m));
+    return SW_OK;
+}
+
 static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok, tf_curve dst[3])
 {
     char buf[TF_TOKEN_CHARS];
@@ -448,6 +547,8 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok, tf_c
     int which;
     sw_status st;
 
+    if (token_is(&tok[0], "shading") || token_is(&tok[0], "material"))
+        return parse_shading(p, tok, ntok);
     if (token_is(&tok[0], "opacity"))
         which = 0, want = 2;
     else if (token_is(&tok[0], "color"))
@@ -456,8 +557,8 @@ static sw_status parse_rule(tf_parser *p, const tf_token *tok, size_t ntok, tf_c
         which = 2, want = 2;
     else
         return ctx_fail(p->ctx, SW_ERR_FORMAT,
-                        "%s:%zu: unknown rule '%s' (expected opacity, color or "
-                        "gradient)",
+                        "%s:%zu: unknown rule '%s' (expected opacity, color, "
+                        "gradient, shading or material)",
                         p->name, p->line, token_show(&tok[0], buf));
     if (ntok - 1 != want) {
         /* ntok stops counting at TF_MAX_TOKENS: "found 5 or more" */
@@ -508,9 +609,9 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const
         return SW_ERR_INVALID;
     if (text == NULL && len > 0)
         return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_parse: NULL text");
+    memset(&p, 0, sizeof(p));
     p.ctx = tf->ctx;
     p.name = name != NULL ? name : "transfer function";
-    p.line = 0;
     /* this project's own format: a byte-order mark an editor put first
        is no rule */
     i = lex_bom(text, len);
@@ -547,25 +648,29 @@ sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const
         st = curve_sort(tf->ctx, &tmp[k]);
     if (st == SW_OK)
         st = transfer_merge(tf, tmp);
+    if (st == SW_OK && p.shade.has_shading) {
+        tf->shade.has_shading = 1;
+        tf->shade.shading = p.shade.shading;
+    }
+    if (st == SW_OK && p.shade.has_material) {
+        tf->shade.has_material = 1;
+        memcpy(tf->shade.material, p.shade.material, sizeof(p.shade.material));
+    }
     for (k = 0; k < 3; k++)
         curve_free(tf->ctx, &tmp[k]);
     return st;
 }
 
-sw_status sw_transfer_load(sw_transfer *tf, const char *path)
+sw_status tf_read_file(sw_context *ctx, const char *path, char **text, size_t *len_out)
 {
     char *buf = NULL, *grown;
     size_t len = 0, cap = 0, got;
     sw_status st = SW_OK;
     FILE *f;
 
-    if (tf == NULL)
-        return SW_ERR_INVALID;
-    if (path == NULL)
-        return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_load: NULL path");
     f = fopen(path, "rb");
     if (f == NULL)
-        return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
     /* Read to the end rather than trusting the size, so that pipes work;
        the buffer grows to one byte past the limit to detect a large file. */
     for (;;) {
@@ -574,20 +679,20 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
             if (ncap > TF_MAX_FILE_BYTES + 1)
                 ncap = TF_MAX_FILE_BYTES + 1;
             if (ncap == cap) {
-                st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
+                st = ctx_fail(ctx, SW_ERR_LIMIT,
                               "%s: transfer function file is over the limit of "
                               "%zu bytes",
                               path, TF_MAX_FILE_BYTES);
                 break;
             }
-            grown = ctx_alloc(tf->ctx, ncap);
+            grown = ctx_alloc(ctx, ncap);
             if (grown == NULL) {
-                st = ctx_fail_nomem(tf->ctx, "a transfer function file", ncap);
+                st = ctx_fail_nomem(ctx, "a transfer function file", ncap);
                 break;
             }
             if (len)
                 memcpy(grown, buf, len);
-            ctx_free(tf->ctx, buf);
+            ctx_free(ctx, buf);
             buf = grown;
             cap = ncap;
         }
@@ -595,7 +700,7 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
         len += got;
         if (got == 0 || len < cap) {
             if (ferror(f))
-                st = ctx_fail(tf->ctx, SW_ERR_IO, "%s: read failed: %s", path, strerror(errno));
+                st = ctx_fail(ctx, SW_ERR_IO, "%s: read failed: %s", path, strerror(errno));
             else if (!feof(f))
                 continue;
             break;
@@ -603,11 +708,85 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
     }
     fclose(f);
     if (st == SW_OK && len > TF_MAX_FILE_BYTES)
-        st = ctx_fail(tf->ctx, SW_ERR_LIMIT,
+        st = ctx_fail(ctx, SW_ERR_LIMIT,
                       "%s: transfer function file is over the limit of %zu bytes", path,
                       TF_MAX_FILE_BYTES);
+    if (st != SW_OK) {
+        ctx_free(ctx, buf);
+        return st;
+    }
+    *text = buf;
+    *len_out = len;
+    return SW_OK;
+}
+
+sw_status sw_transfer_load(sw_transfer *tf, const char *path)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    sw_status st;
+
+    if (tf == NULL)
+        return SW_ERR_INVALID;
+    if (path == NULL)
+        return ctx_fail(tf->ctx, SW_ERR_INVALID, "sw_transfer_load: NULL path");
+    st = tf_read_file(tf->ctx, path, &buf, &len);
     if (st == SW_OK)
         st = sw_transfer_parse(tf, buf, len, path);
     ctx_free(tf->ctx, buf);
     return st;
+}
+
+/* ---- writing the text format ------------------------------------------ */
+
+/* snprintf's contract over a whole text: what fits is written, the
+   length it would have is counted. */
+typedef struct tf_writer {
+    char *buf;
+    size_t size, len;
+} tf_writer;
+
+static void tf_printf(tf_writer *w, const char *fmt, ...) SW_PRINTF(2, 3);
+static void tf_printf(tf_writer *w, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(w->len < w->size ? w->buf + w->len : NULL,
+                  w->len < w->size ? w->size - w->len : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0)
+        w->len += (size_t)n;
+}
+
+/* %.17g: every double is read back as itself, so the file's curves are
+   the transfer function's, bit for bit. */
+size_t sw_transfer_format(const sw_transfer *tf, char *buf, size_t size)
+{
+    tf_writer w = {buf, size, 0};
+    size_t i;
+
+    if (buf != NULL && size > 0)
+        buf[0] = '\0';
+    if (tf == NULL)
+        return 0;
+    if (buf == NULL)
+        w.size = 0;
+    tf_printf(&w, "# shearwarp transfer function (opacity VALUE ALPHA, color VALUE R G B,\n"
+                  "# gradient MAGNITUDE FACTOR; colours linear)\n");
+    for (i = 0; i < tf->opacity.count; i++)
+        tf_printf(&w, "opacity %.17g %.17g\n", tf->opacity.points[i].x,
+                  tf->opacity.points[i].y[0]);
+    for (i = 0; i < tf->color.count; i++)
+        tf_printf(&w, "color %.17g %.17g %.17g %.17g\n", tf->color.points[i].x,
+                  tf->color.points[i].y[0], tf->color.points[i].y[1], tf->color.points[i].y[2]);
+    for (i = 0; i < tf->gradient.count; i++)
+        tf_printf(&w, "gradient %.17g %.17g\n", tf->gradient.points[i].x,
+                  tf->gradient.points[i].y[0]);
+    if (tf->shade.has_shading)
+        tf_printf(&w, "shading %s\n", tf->shade.shading ? "on" : "off");
+    if (tf->shade.has_material)
+        tf_printf(&w, "material %.17g %.17g %.17g %.17g\n", tf->shade.material[0],
+                  tf->shade.material[1], tf->shade.material[2], tf->shade.material[3]);
+    return w.len;
 }

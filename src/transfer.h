@@ -18,9 +18,27 @@ typedef struct tf_curve {
     size_t count, capacity;
 } tf_curve;
 
+/* The shading a transfer function may carry (a 3D Slicer volume
+   property, a preset, a .tf file's shading and material rules): the
+   frame's unless the user chose otherwise. */
+typedef struct tf_shading {
+    int has_shading, shading; /* shading: 0 or 1           */
+    int has_material;
+    double material[4]; /* ambient, diffuse, specular, shininess */
+} tf_shading;
+
 struct sw_transfer {
     sw_context *ctx;
     tf_curve opacity, color, gradient;
+    tf_shading shade;
 };
+
+/* A whole file read through the context (at most 16 MB, pipes too);
+   *text is the caller's to ctx_free. */
+sw_status tf_read_file(sw_context *ctx, const char *path, char **text, size_t *len);
+
+/* Add every point of src's curves to tf, and the shading src carries;
+   all or nothing. */
+sw_status tf_merge(sw_transfer *tf, const sw_transfer *src);
 
 #endif /* SW_TRANSFER_H */

@@ -36,6 +36,9 @@ static int check_output(options *o)
         if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
             return usage_error("-o - and --stats - cannot both use standard "
                                "output");
+        if (o->save_tf_path != NULL && strcmp(o->save_tf_path, "-") == 0)
+            return usage_error("-o - and --save-tf - cannot both use standard "
+                               "output");
         if (isatty(1))
             return usage_error("-o -: standard output is a terminal; redirect "
                                "it to a file or a pipe");
@@ -65,6 +68,7 @@ typedef struct run_state {
     sw_renderer *r;
     sw_stats stats;
     cli_outfile sf;
+    cli_outfile tf_out; /* --save-tf */
     sw_frame frames[2];
     char *names[2];
     size_t name_size;
@@ -98,8 +102,79 @@ static void default_say(const options *o, const sw_default_info *why)
             o->input, (unsigned)why->labels);
 }
 
-static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
+/* The frames' shading: the transfer function's (a preset's, a volume
+   property's) where it has one and the user gave none. */
+static void tf_shading(const sw_transfer *tf, const options *o, sw_render_options *ro)
 {
+    double m[4];
+    int shading;
+    const int got = sw_transfer_get_shading(tf, &shading, m);
+    if ((got & SW_TF_SHADING) && !o->shading_given)
+        ro->shading = shading;
+    if ((got & SW_TF_MATERIAL) && !o->material_given) {
+        ro->ambient = m[0];
+        ro->diffuse = m[1];
+        ro->specular = m[2];
+        ro->shininess = m[3];
+    }
+}
+
+/* --colormap over its range, or where the opacity rises: 0 or the exit
+   status. */
+static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
+{
+    double lo = o->colormap_range[0], hi = o->colormap_range[1];
+    const size_t n = strcspn(o->colormap, ",");
+    char name[32];
+    sw_status st;
+
+    memcpy(name, o->colormap, n); /* set_colormap checked n < 32 */
+    name[n] = '\0';
+    if (!o->colormap_range_given && !sw_transfer_opacity_span(tf, &lo, &hi)) {
+        say("--colormap %s: the opacity never rises, so there is no range to lay the map "
+            "over; give one as --colormap %s,LO,HI",
+            name, name);
+        return EXIT_USAGE;
+    }
+    st = sw_transfer_colormap(tf, name, lo, hi);
+    return st == SW_OK ? 0 : fail_lib(ctx, st);
+}
+
+/* --save-tf: the transfer function with the frames' shading, written
+   whole to the file opened before the threads started. */
+static int save_tf(sw_transfer *tf, const sw_render_options *ro, cli_outfile *out)
+{
+    const double m[4] = {ro->ambient, ro->diffuse, ro->specular, ro->shininess};
+    size_t len;
+    char *text;
+    int rc;
+
+    if (sw_transfer_set_shading(tf, ro->shading != 0, m) != SW_OK) {
+        say("--save-tf %s: the shading cannot be saved", out->path);
+        return EXIT_SOFTWARE;
+    }
+    len = sw_transfer_format(tf, NULL, 0);
+    text = malloc(len + 1);
+    if (text == NULL) {
+        say("--save-tf %s: out of memory for %zu bytes", out->path, len + 1);
+        return EXIT_SOFTWARE;
+    }
+    sw_transfer_format(tf, text, len + 1);
+    if (fwrite(text, 1, len, out->f) != len) {
+        free(text);
+        say("--save-tf %s: write failed", out->path);
+        return EXIT_IOERR;
+    }
+    free(text);
+    if ((rc = cli_outfile_commit(out)) != 0)
+        say("%s", out->error);
+    return rc;
+}
+
+static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
+                         cli_outfile *tf_out)
+{
+    sw_render_options ro = o->render;
     sw_volume *vol = NULL;
     sw_transfer *tf = NULL;
     sw_labels *labels = NULL;
@@ -119,7 +194,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
             "anterior and superior",
             o->demo ? "the demo volume" : o->input);
-    by_default = !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given;
+    by_default = !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given &&
+                 o->preset == NULL;
     if (st == SW_OK && by_default) {
         st = sw_default_analyze(vol, &why);
         if (st == SW_OK && !o->quiet)
@@ -132,9 +208,16 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
     else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
-    if (st == SW_OK && *r == NULL) {
-        if (o->tf_path != NULL)
-            st = sw_transfer_load(tf, o->tf_path);
+    if (st == SW_OK && labels != NULL && o->save_tf_path != NULL) {
+        say("--save-tf %s: %s is drawn as labels, with no transfer function to save",
+            o->save_tf_path, o->input);
+        rc = EXIT_USAGE;
+    }
+    if (st == SW_OK && *r == NULL && rc == 0) {
+        if (o->preset != NULL)
+            st = sw_transfer_preset(tf, o->preset, vol);
+        else if (o->tf_path != NULL)
+            st = sw_transfer_import(tf, o->tf_path, vol);
         else if (o->demo)
             st = sw_transfer_demo(tf);
         else if (o->window_given)
@@ -143,11 +226,18 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
             st = sw_transfer_ramp(tf, why.lo, why.hi, why.alpha);
     }
-    if (st == SW_OK && *r == NULL)
+    if (st == SW_OK && tf != NULL && rc == 0 && o->colormap != NULL)
+        rc = tf_colormap(ctx, tf, o);
+    if (st == SW_OK && tf != NULL && rc == 0) {
+        tf_shading(tf, o, &ro);
+        if (o->save_tf_path != NULL)
+            rc = save_tf(tf, &ro, tf_out);
+    }
+    if (st == SW_OK && *r == NULL && rc == 0)
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
-    if (st == SW_OK)
-        st = sw_renderer_set_options(*r, &o->render);
-    if (st != SW_OK)
+    if (st == SW_OK && rc == 0)
+        st = sw_renderer_set_options(*r, &ro);
+    if (st != SW_OK && rc == 0)
         rc = fail_lib(ctx, st);
     sw_labels_destroy(labels);
     sw_transfer_destroy(tf);
@@ -256,6 +346,7 @@ static int release(run_state *s, int rc)
     }
     sw_context_destroy(s->w.ctx);
     cli_outfile_abandon(&s->sf);
+    cli_outfile_abandon(&s->tf_out);
     free(s->names[0]);
     free(s->names[1]);
     free(s->ms);
@@ -285,7 +376,11 @@ static int run(const options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented)) != 0 ||
+    if (o->save_tf_path != NULL && (rc = cli_outfile_open(o->save_tf_path, &s.tf_out)) != 0) {
+        say("%s", s.tf_out.error);
+        return release(&s, rc);
+    }
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.tf_out)) != 0 ||
         (rc = make_buffers(&s, o, count)) != 0)
         return release(&s, rc);
     snprintf(s.software, sizeof(s.software), "shearwarp %s", sw_version());

@@ -168,13 +168,20 @@ static int check_args(options *o, int info)
         return usage_error("--window and --level go together");
     if (o->window_given && o->tf_path != NULL)
         return usage_error("give --tf or --window/--level, not both");
-    if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
+    if (o->preset != NULL && (o->tf_path != NULL || o->window_given))
+        return usage_error("--preset is a transfer function: give it, --tf or "
+                           "--window/--level, not two of them");
+    if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo ||
+                                   o->preset != NULL || o->colormap != NULL))
         return usage_error("--labels classifies a label INPUT: not with --tf, "
-                           "--window or --demo");
+                           "--preset, --colormap, --window or --demo");
     if (info)
         return o->demo ? usage_error("info needs an INPUT, not --demo") : -1;
     if (o->output == NULL)
         return usage_error("no output file: use -o OUT.png");
+    if (o->save_tf_path != NULL && o->stats_path != NULL &&
+        strcmp(o->save_tf_path, "-") == 0 && strcmp(o->stats_path, "-") == 0)
+        return usage_error("--stats - and --save-tf - cannot both use standard output");
     if (o->demo && !o->angle_given) {
         o->view.azimuth = DEMO_AZIMUTH;
         o->view.elevation = DEMO_ELEVATION;

@@ -63,6 +63,13 @@ typedef struct options {
     int quiet, stats_per_frame;
     char *command_line;  /* for the image's metadata (malloc)   */
     unsigned char *omit; /* per argv: left out of command_line  */
+    /* transfer functions: presets, colour maps, saving */
+    const char *preset;       /* --preset NAME                      */
+    const char *colormap;     /* --colormap NAME                    */
+    double colormap_range[2]; /* --colormap NAME,LO,HI              */
+    int colormap_range_given;
+    const char *save_tf_path;         /* --save-tf FILE             */
+    int shading_given, material_given; /* beat a transfer function's */
 } options;
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */

@@ -12,6 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "shearwarp_cli.h"
 
@@ -351,6 +352,59 @@ static int set_normals(options *o, const option_spec *spec, const char *as, cons
     return -1;
 }
 
+/* --preset NAME, or list: each name and its line, then exit. */
+static int set_preset(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    size_t i;
+    (void)spec;
+    if (strcmp(v, "list") == 0) {
+        for (i = 0; i < sw_preset_count(); i++)
+            printf("%-28s %s\n", sw_preset_name(i), sw_preset_description(i));
+        return fflush(stdout) == 0 ? 0 : EXIT_IOERR;
+    }
+    for (i = 0; i < sw_preset_count(); i++)
+        if (strcasecmp(v, sw_preset_name(i)) == 0) {
+            o->preset = v;
+            return -1;
+        }
+    return usage_error("%s '%s': no such preset (--preset list names the %zu there are)", as,
+                       v, sw_preset_count());
+}
+
+/* --colormap NAME or NAME,LO,HI, or list. */
+static int set_colormap(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    const char *comma = strchr(v, ',');
+    const size_t n = comma != NULL ? (size_t)(comma - v) : strlen(v);
+    double rgb[3];
+    char name[32];
+    size_t i;
+    (void)spec;
+
+    if (strcmp(v, "list") == 0) {
+        for (i = 0; i < sw_colormap_count(); i++)
+            printf("%s\n", sw_colormap_name(i));
+        return fflush(stdout) == 0 ? 0 : EXIT_IOERR;
+    }
+    if (n >= sizeof(name))
+        return usage_error("%s '%s': no such colour map (--colormap list names them)", as, v);
+    memcpy(name, v, n);
+    name[n] = '\0';
+    if (!sw_colormap_eval(name, 0, rgb))
+        return usage_error("%s '%s': no such colour map (--colormap list names them)", as,
+                           name);
+    if (comma != NULL) {
+        if (!parse_list(comma + 1, ',', 2, o->colormap_range) ||
+            !(o->colormap_range[0] < o->colormap_range[1]))
+            return usage_error("%s '%s': expected NAME or NAME,LO,HI with LO < HI (data "
+                               "units)",
+                               as, v);
+        o->colormap_range_given = 1;
+    }
+    o->colormap = v;
+    return -1;
+}
+
 /* ---- view and shading ------------------------------------------------- */
 
 static int set_zoom(options *o, const option_spec *spec, const char *as, const char *v)
@@ -388,6 +442,7 @@ static int set_shading(options *o, const option_spec *spec, const char *as, cons
     if (k < 0)
         return usage_error("--shading '%s': expected on or off", v);
     o->render.shading = k;
+    o->shading_given = 1;
     return -1;
 }
 
@@ -423,6 +478,7 @@ static int set_material(options *o, const option_spec *spec, const char *as, con
     o->render.diffuse = d[1];
     o->render.specular = d[2];
     o->render.shininess = d[3];
+    o->material_given = 1;
     return -1;
 }
 
@@ -633,6 +689,22 @@ const option_spec option_table[] = {
      "the 95th percentile of the voxels above it (info\n"
      "shows both); a label volume's own colours; with\n"
      "--demo, the demo's own"},
+    {"--preset", NULL, "NAME", SECTION_CLASSIFICATION, 0, set_preset, 0,
+     "a built-in transfer function: 3D Slicer's presets",
+     "instead of --tf, a built-in transfer function:\n"
+     "3D Slicer's presets with Slicer's values\n"
+     "(CT-Bone, CT-AAA, CT-Lung, MR-Default, ...) and\n"
+     "their shading, unless --shading or --material\n"
+     "is given; 'list' prints them"},
+    {"--colormap", NULL, "NAME[,LO,HI]", SECTION_CLASSIFICATION, 0, set_colormap, 0,
+     "colour by a named colour map over LO..HI",
+     "colour by a named map: grey, viridis, magma,\n"
+     "inferno, plasma, cividis, turbo, hot or\n"
+     "cool-to-warm, laid from LO to HI (data units;\n"
+     "default: where the opacity rises, from its last\n"
+     "lowest point to its first highest), replacing\n"
+     "the transfer function's colours; 'list' prints\n"
+     "them"},
     {"--window", NULL, "W", SECTION_CLASSIFICATION, 0, set_window, 0,
      "instead of --tf, a grey ramp from L-W/2 to L+W/2",
      "instead of --tf, a grey ramp from L-W/2 to L+W/2\n"
@@ -811,6 +883,11 @@ const option_spec option_table[] = {
      "first reaches the threshold (+inf where never)"},
     {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
+    {"--save-tf", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(save_tf_path),
+     "write the transfer function used as a .tf file",
+     "write the transfer function the picture used,\n"
+     "defaults, presets and shading included, as a .tf\n"
+     "file that --tf reads back to the same picture"},
     {"--stats", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(stats_path),
      "write timings and sizes as JSON to FILE",
      "write timings and sizes as one JSON object to\n"
