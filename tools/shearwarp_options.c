@@ -633,8 +633,10 @@ const char help_tail[] =
     "  opacity VALUE ALPHA         opacity ALPHA (0..1) at data value VALUE\n"
     "  color VALUE R G B           colour (each 0..1) at data value VALUE\n"
     "  gradient MAGNITUDE FACTOR   opacity factor (0..1) at a gradient magnitude\n"
+    "  shading on|off              the frames' shading, unless --shading\n"
+    "  material KA KD KS N         the frames' material, unless --material\n"
     "Values between rules are interpolated linearly; two rules at one value\n"
-    "make a step.\n"
+    "make a step. --save-tf writes such a file.\n"
     "\n"
     "Exit status: 0 success, 64 usage, 65 bad data, 66 cannot open input,\n"
     "73 cannot create output, 74 input/output error, 70 other.\n";
@@ -683,8 +685,13 @@ const option_spec option_table[] = {
 
     /* classification */
     {"--tf", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(tf_path),
-     "transfer function file",
-     "transfer function file (format below). Default:\n"
+     "transfer function file: .tf, or 3D Slicer's .vp",
+     "transfer function file: .tf (format below) or a\n"
+     "3D Slicer volume property, .vp (its opacity per\n"
+     "mm and colours converted, its shading used\n"
+     "unless --shading or --material is given), by the\n"
+     "name's extension, checked against the content;\n"
+     "no extension: by the content. Default:\n"
      "a grey ramp from the background's threshold to\n"
      "the 95th percentile of the voxels above it (info\n"
      "shows both); a label volume's own colours; with\n"
