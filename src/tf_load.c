@@ -148,9 +148,8 @@ static sw_status import_text(sw_transfer *tf, const char *path, const char *text
             by_name = &formats[i];
     known_exts(exts, sizeof(exts));
     if (by_name != NULL && by_content != NULL && by_content != by_name)
-        return ctx_fail(tf->ctx, SW_ERR_FORMAT,
-                        "%s: named %s, a %s, but its content is a %s%s", path, by_name->ext,
-                        by_name->what, by_content->what,
+        return ctx_fail(tf->ctx, SW_ERR_FORMAT, "%s: named %s, a %s, but its content is a %s%s",
+                        path, by_name->ext, by_name->what, by_content->what,
                         by_content->read != NULL ? "; rename it" : "");
     if (by_name != NULL)
         return by_name->read(tf, text, len, path, vol);

@@ -151,8 +151,9 @@ static sw_status vp_count(vp_parser *p, lex_span *rest, const char *curve, unsig
                         per == 2 ? "x and opacity" : "x, red, green and blue");
     found = lex_count(*rest);
     if (found != n)
-        return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: the %s's count says %llu numbers, %zu follow",
-                        p->name, p->line, curve, (unsigned long long)n, found);
+        return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                        "%s:%zu: the %s's count says %llu numbers, %zu follow", p->name,
+                        p->line, curve, (unsigned long long)n, found);
     *points = (size_t)(n / per);
     return SW_OK;
 }

@@ -515,8 +515,8 @@ static sw_status parse_shading(tf_parser *p, const tf_token *tok, size_t ntok)
 
     if (token_is(&tok[0], "shading")) {
         if (ntok != 2 || !(token_is(&tok[1], "on") || token_is(&tok[1], "off")))
-            return ctx_fail(p->ctx, SW_ERR_FORMAT, "%s:%zu: expected 'shading on' or 'shading off'",
-                            p->name, p->line);
+            return ctx_fail(p->ctx, SW_ERR_FORMAT,
+                            "%s:%zu: expected 'shading on' or 'shading off'", p->name, p->line);
         p->shade.has_shading = 1;
         p->shade.shading = token_is(&tok[1], "on");
         return SW_OK;

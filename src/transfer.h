@@ -34,7 +34,7 @@ struct sw_transfer {
 };
 
 /* A whole file read through the context (at most 16 MB, pipes too);
-   *text is the caller's to ctx_free. */
+ *text is the caller's to ctx_free. */
 sw_status tf_read_file(sw_context *ctx, const char *path, char **text, size_t *len);
 
 /* Add every point of src's curves to tf, and the shading src carries;

@@ -47,8 +47,10 @@ static void write_phantom(const char *path)
             for (x = 0; x < N; x++) {
                 const double r = sqrt((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) +
                                       (z - 15.5) * (z - 15.5) * 1.3);
-                v[(z * N + y) * N + x] = (int16_t)(r > 14 ? -1000 : r > 12 ? 40 : r > 10 ? 700
-                                                                                         : 30);
+                v[(z * N + y) * N + x] = (int16_t)(r > 14   ? -1000
+                                                   : r > 12 ? 40
+                                                   : r > 10 ? 700
+                                                            : 30);
             }
     n = snprintf(header, sizeof(header),
                  "NRRD0004\ntype: short\ndimension: 3\nsizes: %d %d %d\n"
@@ -182,8 +184,9 @@ static void test_preset_list_and_errors(void **state)
     snprintf(p.tf, sizeof(p.tf), "%s/bone.tf", p.dir);
     assert_int_equal(tu_write_file(p.tf, ct_bone_vp, strlen(ct_bone_vp)), 0);
     r = cli_run(p.ct, "--tf", p.tf, "-o", p.a, NULL);
-    cli_assert_error(&r, 65, "bone.tf: named .tf, a shearwarp transfer function, but its "
-                             "content is a 3D Slicer volume property; rename it");
+    cli_assert_error(&r, 65,
+                     "bone.tf: named .tf, a shearwarp transfer function, but its "
+                     "content is a 3D Slicer volume property; rename it");
     cli_done(&r);
     assert_false(tu_exists(p.a));
     /* --save-tf where it cannot be: no image either */

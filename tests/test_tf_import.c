@@ -138,7 +138,8 @@ static void test_slicer_units(void **state)
     /* an empty colour line: no colour points, white */
     sw_transfer_counts(tf, NULL, &c, NULL);
     assert_int_equal(c, 0);
-    assert_int_equal(sw_transfer_get_shading(tf, &shading, NULL), SW_TF_SHADING | SW_TF_MATERIAL);
+    assert_int_equal(sw_transfer_get_shading(tf, &shading, NULL),
+                     SW_TF_SHADING | SW_TF_MATERIAL);
     assert_int_equal(shading, 0);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
@@ -242,7 +243,8 @@ static void test_presets(void **state)
         assert_int_equal(sw_transfer_preset(a, sw_preset_name(i), vol), SW_OK);
         sw_transfer_counts(a, &o, NULL, NULL);
         assert_true(o >= 2);
-        assert_int_equal(sw_transfer_get_shading(a, NULL, NULL), SW_TF_SHADING | SW_TF_MATERIAL);
+        assert_int_equal(sw_transfer_get_shading(a, NULL, NULL),
+                         SW_TF_SHADING | SW_TF_MATERIAL);
         sw_transfer_destroy(a);
     }
     assert_true(seen_bone && seen_mr);
@@ -334,7 +336,8 @@ static void test_colormap_on_transfer(void **state)
     sw_transfer_eval(tf, 1000, rgba);
     assert_true(fabs(rgba[0] - srgb_to_linear(0.993248)) < 1e-6);
     assert_int_equal(sw_transfer_colormap(tf, "jet", 0, 1), SW_ERR_INVALID);
-    assert_non_null(strstr(sw_context_error(ctx), "colour map 'jet' is unknown (known: grey, "));
+    assert_non_null(
+        strstr(sw_context_error(ctx), "colour map 'jet' is unknown (known: grey, "));
     assert_int_equal(sw_transfer_colormap(tf, "hot", 1, 1), SW_ERR_INVALID);
 
     /* the span: last lowest point before the first highest */
@@ -478,7 +481,8 @@ static void test_import_dispatch(void **state)
                   "h: no extension, and the content is none of the transfer function "
                   "formats' (.tf, .vp)");
     /* a .vp that is broken is reported as a .vp */
-    expect_import(ctx, dir, "i.vp", "1\n1\n0.9\n", SW_ERR_FORMAT, "i.vp:4: the file ends early");
+    expect_import(ctx, dir, "i.vp", "1\n1\n0.9\n", SW_ERR_FORMAT,
+                  "i.vp:4: the file ends early");
     tu_rmtree(dir);
 }
 

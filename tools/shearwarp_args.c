@@ -179,8 +179,8 @@ static int check_args(options *o, int info)
         return o->demo ? usage_error("info needs an INPUT, not --demo") : -1;
     if (o->output == NULL)
         return usage_error("no output file: use -o OUT.png");
-    if (o->save_tf_path != NULL && o->stats_path != NULL &&
-        strcmp(o->save_tf_path, "-") == 0 && strcmp(o->stats_path, "-") == 0)
+    if (o->save_tf_path != NULL && o->stats_path != NULL && strcmp(o->save_tf_path, "-") == 0 &&
+        strcmp(o->stats_path, "-") == 0)
         return usage_error("--stats - and --save-tf - cannot both use standard output");
     if (o->demo && !o->angle_given) {
         o->view.azimuth = DEMO_AZIMUTH;

@@ -68,7 +68,7 @@ typedef struct options {
     const char *colormap;     /* --colormap NAME                    */
     double colormap_range[2]; /* --colormap NAME,LO,HI              */
     int colormap_range_given;
-    const char *save_tf_path;         /* --save-tf FILE             */
+    const char *save_tf_path;          /* --save-tf FILE             */
     int shading_given, material_given; /* beat a transfer function's */
 } options;
 

@@ -367,8 +367,8 @@ static int set_preset(options *o, const option_spec *spec, const char *as, const
             o->preset = v;
             return -1;
         }
-    return usage_error("%s '%s': no such preset (--preset list names the %zu there are)", as,
-                       v, sw_preset_count());
+    return usage_error("%s '%s': no such preset (--preset list names the %zu there are)", as, v,
+                       sw_preset_count());
 }
 
 /* --colormap NAME or NAME,LO,HI, or list. */
