@@ -213,6 +213,10 @@ static sw_status vp_gradient(vp_parser *p, lex_span rest, sw_transfer *tmp)
             st = sw_transfer_add_gradient(tmp, 0, last_a + t * (a - last_a));
             added = 1;
         }
+        if (st == SW_OK && g >= 0 && !isfinite(g * p->spacing))
+            st = ctx_fail(p->ctx, SW_ERR_FORMAT,
+                          "%s:%zu: gradient magnitude %g is too large for voxels of %g mm",
+                          p->name, p->line, g, p->spacing);
         if (st == SW_OK && g >= 0) {
             st = sw_transfer_add_gradient(tmp, g * p->spacing, a);
             added = 1;

@@ -198,6 +198,31 @@ static void test_preset_list_and_errors(void **state)
     assert_false(tu_exists(p.a));
 }
 
+/* A label atlas is drawn in its labels' colours: nothing to save or to
+   colour by a map, and nothing written (--quiet: the one line of the
+   refusal). */
+static void test_labels_refused(void **state)
+{
+    static const char aal[] = "/usr/share/mricron/templates/aal.nii.gz";
+    paths p;
+    cli_result r;
+
+    if (!tu_exists(aal))
+        skip();
+    make_paths(&p, *state);
+    r = cli_run(aal, "--quiet", "--size", "32x32", "-o", p.a, "--save-tf", p.tf, NULL);
+    cli_assert_error(&r, 64,
+                     "--save-tf: /usr/share/mricron/templates/aal.nii.gz is drawn as "
+                     "labels, each in its own colour, with no transfer function");
+    cli_done(&r);
+    assert_false(tu_exists(p.a));
+    assert_false(tu_exists(p.tf));
+    r = cli_run(aal, "--quiet", "--size", "32x32", "-o", p.a, "--colormap", "hot", NULL);
+    cli_assert_error(&r, 64, "--colormap: /usr/share/mricron/templates/aal.nii.gz is drawn");
+    cli_done(&r);
+    assert_false(tu_exists(p.a));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -205,6 +230,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_save_defaults, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_colormap, cli_setup, cli_teardown),
         cmocka_unit_test_setup_teardown(test_preset_list_and_errors, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_labels_refused, cli_setup, cli_teardown),
     };
     return cmocka_run_group_tests_name("cli_tf", tests, NULL, NULL);
 }

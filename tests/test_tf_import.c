@@ -143,6 +143,17 @@ static void test_slicer_units(void **state)
     assert_int_equal(shading, 0);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);
+
+    /* a magnitude that is finite per mm but not per voxel of 2 mm */
+    vol = volume_spaced(ctx, 2, 2, 2);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(
+        sw_transfer_parse_slicer(tf, "1\n1\n1\n0\n0\n1\n\n2 1e308 0.5\n\n", 26, "big.vp", vol),
+        SW_ERR_FORMAT);
+    assert_non_null(strstr(sw_context_error(ctx), "big.vp:8: gradient magnitude 1e+308 is too "
+                                                  "large for voxels of 2 mm"));
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
 }
 
 /* US-Fetal's gradient curve starts below 0: cut at 0, where it is the

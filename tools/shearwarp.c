@@ -208,9 +208,9 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
     else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
-    if (st == SW_OK && labels != NULL && o->save_tf_path != NULL) {
-        say("--save-tf %s: %s is drawn as labels, with no transfer function to save",
-            o->save_tf_path, o->input);
+    if (st == SW_OK && labels != NULL && (o->save_tf_path != NULL || o->colormap != NULL)) {
+        say("%s: %s is drawn as labels, each in its own colour, with no transfer function",
+            o->save_tf_path != NULL ? "--save-tf" : "--colormap", o->input);
         rc = EXIT_USAGE;
     }
     if (st == SW_OK && *r == NULL && rc == 0) {
