@@ -123,6 +123,7 @@ static void test_preset_vp_and_save(void **state)
 static void test_save_defaults(void **state)
 {
     paths p;
+    cli_result r;
     make_paths(&p, *state);
     run_ok(cli_run(p.ct, "--size", "48x48", "-o", p.a, "--save-tf", p.tf, NULL));
     run_ok(cli_run(p.ct, "--size", "48x48", "--tf", p.tf, "-o", p.b, NULL));
@@ -130,6 +131,16 @@ static void test_save_defaults(void **state)
     run_ok(cli_run("--demo", "--size", "48x48", "-o", p.a, "--save-tf", p.tf, NULL));
     run_ok(cli_run("--demo", "--size", "48x48", "--tf", p.tf, "-o", p.b, NULL));
     assert_true(cli_same_pixels(p.a, p.b));
+    /* standard output, and a device written in place */
+    r = cli_run("--demo", "--size", "16x16", "-o", p.a, "--save-tf", "-", NULL);
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "# shearwarp transfer function", 29) == 0);
+    assert_non_null(strstr(r.out, "\nopacity 246 1\n"));
+    assert_non_null(strstr(r.out,
+                           "\nshading on\nmaterial 0.20000000000000001 0.69999999999999996 "
+                           "0.29999999999999999 20\n"));
+    cli_done(&r);
+    run_ok(cli_run("--demo", "--size", "16x16", "-o", p.a, "--save-tf", "/dev/null", NULL));
     /* --window, a colour map */
     run_ok(cli_run(p.ct, "--size", "48x48", "--window", "800", "--level", "300", "--colormap",
                    "inferno", "-o", p.a, "--save-tf", p.tf, NULL));
