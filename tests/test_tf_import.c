@@ -156,6 +156,72 @@ static void test_slicer_units(void **state)
     sw_volume_destroy(vol);
 }
 
+/* The centre pixel's opacity of a uniform block of nx x ny x nz voxels
+   of the given spacing, seen along z, under a volume property whose
+   opacity is a everywhere. */
+static double block_alpha(sw_context *ctx, uint32_t nz, const double spacing[3], double a)
+{
+    enum { NXY = 8, W = 32 };
+    static uint8_t samples[NXY * NXY * 32];
+    static float rgba[W * W * 4];
+    char vp[128];
+    sw_volume_desc d;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_renderer *r;
+    sw_render_options ro;
+    sw_view view;
+    sw_frame frame;
+
+    assert_true(nz <= 32);
+    memset(samples, 100, sizeof(samples));
+    sw_volume_desc_init(&d);
+    d.dims[0] = d.dims[1] = NXY;
+    d.dims[2] = nz;
+    memcpy(d.spacing, spacing, sizeof(d.spacing));
+    assert_int_equal(sw_volume_create(ctx, &d, samples, &vol), SW_OK);
+    snprintf(vp, sizeof(vp), "1\n0\n1\n0.2\n0\n1\n2 0 %.17g\n\n4 0 1 1 1\n", a);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_parse_slicer(tf, vp, strlen(vp), "block.vp", vol), SW_OK);
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, NULL, &r), SW_OK);
+    sw_render_options_init(&ro);
+    ro.shading = 0;
+    ro.composite = SW_COMPOSITE_FLOAT;
+    /* one sample a slice, each standing for the slices' distance: with a
+       sample between each two slices, each of the 2 nz - 1 samples stands
+       for half of it, nz - 1/2 distances in all; where a ray's length
+       ends is the renderer's business, not the conversion's */
+    ro.slice_samples = 1;
+    assert_int_equal(sw_renderer_set_options(r, &ro), SW_OK);
+    sw_view_init(&view);
+    memset(&frame, 0, sizeof(frame));
+    frame.width = frame.height = W;
+    frame.rgba = rgba;
+    frame.rgba_stride = 4 * W;
+    frame.depth_threshold = 0.5;
+    assert_int_equal(sw_render_frame(r, &view, &frame), SW_OK);
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+    return rgba[(W / 2 * W + W / 2) * 4 + 3];
+}
+
+/* Slicer's opacity is per mm of ray: a block 16 mm deep looks the same
+   whatever its voxels, 1 - (1 - a)^16, rendered through the whole
+   pipeline. */
+static void test_slicer_opacity_per_mm_renders(void **state)
+{
+    static const double fine[3] = {1, 1, 1}, deep[3] = {1, 1, 2}, coarse[3] = {2, 2, 2};
+    const double a = 0.05, want = 1 - pow(1 - a, 16);
+    const double got[3] = {block_alpha(*state, 16, fine, a), block_alpha(*state, 8, deep, a),
+                           block_alpha(*state, 8, coarse, a)};
+    int k;
+    for (k = 0; k < 3; k++)
+        if (fabs(got[k] - want) > 0.01)
+            fail_msg("block %d: opacity %.4f, 16 mm of %.2f per mm is %.4f", k, got[k], a,
+                     want);
+}
+
 /* US-Fetal's gradient curve starts below 0: cut at 0, where it is the
    curve's value there; x that falls back is raised, as Slicer does. */
 static void test_slicer_negative_gradient_and_order(void **state)
@@ -543,6 +609,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_slicer_units, setup, teardown),
         cmocka_unit_test_setup_teardown(test_slicer_negative_gradient_and_order, setup,
                                         teardown),
+        cmocka_unit_test_setup_teardown(test_slicer_opacity_per_mm_renders, setup, teardown),
         cmocka_unit_test_setup_teardown(test_slicer_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_presets, setup, teardown),
         cmocka_unit_test(test_colormap_values),
