@@ -200,6 +200,14 @@ static void test_preset_list_and_errors(void **state)
                      "content is a 3D Slicer volume property; rename it");
     cli_done(&r);
     assert_false(tu_exists(p.a));
+    /* an image that cannot be written: no saved transfer function either */
+    snprintf(p.c, sizeof(p.c), "%s/missing/c.png", p.dir);
+    snprintf(p.tf, sizeof(p.tf), "%s/saved.tf", p.dir);
+    r = cli_run(p.ct, "--preset", "CT-Bone", "-o", p.c, "--save-tf", p.tf, NULL);
+    assert_int_equal(r.status, 73);
+    cli_done(&r);
+    assert_false(tu_exists(p.tf));
+    assert_int_equal(tu_count_entries(p.dir), 3); /* ct.nrrd, CT-Bone.vp, bone.tf */
     /* --save-tf where it cannot be: no image either */
     snprintf(p.tf, sizeof(p.tf), "%s/no/such/dir/x.tf", p.dir);
     r = cli_run(p.ct, "--preset", "CT-Bone", "-o", p.a, "--save-tf", p.tf, NULL);

@@ -140,14 +140,14 @@ static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
     return st == SW_OK ? 0 : fail_lib(ctx, st);
 }
 
-/* --save-tf: the transfer function with the frames' shading, written
-   whole to the file opened before the threads started. */
+/* --save-tf: the transfer function with the frames' shading, written to
+   the file opened before the threads started; run commits it once the
+   images are written, so that a run that fails leaves none. */
 static int save_tf(sw_transfer *tf, const sw_render_options *ro, cli_outfile *out)
 {
     const double m[4] = {ro->ambient, ro->diffuse, ro->specular, ro->shininess};
     size_t len;
     char *text;
-    int rc;
 
     if (sw_transfer_set_shading(tf, ro->shading != 0, m) != SW_OK) {
         say("--save-tf %s: the shading cannot be saved", out->path);
@@ -166,9 +166,7 @@ static int save_tf(sw_transfer *tf, const sw_render_options *ro, cli_outfile *ou
         return EXIT_IOERR;
     }
     free(text);
-    if ((rc = cli_outfile_commit(out)) != 0)
-        say("%s", out->error);
-    return rc;
+    return 0;
 }
 
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
@@ -394,6 +392,10 @@ static int run(const options *o, const pattern *pat)
     if ((rc = frame_write_finish(&s.w, s.sf.f, &s.prog, count)) != 0)
         return release(&s, rc);
     progress_end(&s.prog);
+    if (o->save_tf_path != NULL && (rc = cli_outfile_commit(&s.tf_out)) != 0) {
+        say("%s", s.tf_out.error);
+        return release(&s, rc);
+    }
     if (o->stats_path != NULL)
         rc = stats_commit(&s.sf, o, &s.stats, s.ms, count);
     if (rc == 0 && pat->conv != 0 && !o->quiet)
