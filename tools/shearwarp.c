@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "shearwarp_cli.h"
@@ -68,7 +69,8 @@ typedef struct run_state {
     sw_renderer *r;
     sw_stats stats;
     cli_outfile sf;
-    cli_outfile tf_out; /* --save-tf */
+    char *tf_text; /* --save-tf's, written once the run is over */
+    size_t tf_len;
     sw_frame frames[2];
     char *names[2];
     size_t name_size;
@@ -140,37 +142,67 @@ static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
     return st == SW_OK ? 0 : fail_lib(ctx, st);
 }
 
-/* --save-tf: the transfer function with the frames' shading, written to
-   the file opened before the threads started; run commits it once the
-   images are written, so that a run that fails leaves none. */
-static int save_tf(sw_transfer *tf, const sw_render_options *ro, cli_outfile *out)
+/* --save-tf: the transfer function as .tf text, with the frames'
+   shading, into *text (malloc'ed); 0 or the exit status. */
+static int format_tf(sw_transfer *tf, const sw_render_options *ro, const options *o,
+                     char **text, size_t *len)
 {
     const double m[4] = {ro->ambient, ro->diffuse, ro->specular, ro->shininess};
-    size_t len;
-    char *text;
 
     if (sw_transfer_set_shading(tf, ro->shading != 0, m) != SW_OK) {
-        say("--save-tf %s: the shading cannot be saved", out->path);
+        say("--save-tf %s: the shading cannot be saved", o->save_tf_path);
         return EXIT_SOFTWARE;
     }
-    len = sw_transfer_format(tf, NULL, 0);
-    text = malloc(len + 1);
-    if (text == NULL) {
-        say("--save-tf %s: out of memory for %zu bytes", out->path, len + 1);
+    *len = sw_transfer_format(tf, NULL, 0);
+    *text = malloc(*len + 1);
+    if (*text == NULL) {
+        say("--save-tf %s: out of memory for %zu bytes", o->save_tf_path, *len + 1);
         return EXIT_SOFTWARE;
     }
-    sw_transfer_format(tf, text, len + 1);
-    if (fwrite(text, 1, len, out->f) != len) {
-        free(text);
-        say("--save-tf %s: write failed", out->path);
-        return EXIT_IOERR;
-    }
-    free(text);
+    sw_transfer_format(tf, *text, *len + 1);
     return 0;
 }
 
+/* The saved transfer function's file, whole or not at all. Written when
+   the run is over and the process has one thread again (as
+   cli_outfile_open asks), so that its temporary and the --stats file's
+   are never open at once: an interrupt removes the one that is. */
+static int write_tf(const char *path, const char *text, size_t len)
+{
+    cli_outfile of;
+    int rc = cli_outfile_open(path, &of);
+    if (rc == 0 && fwrite(text, 1, len, of.f) != len) {
+        say("--save-tf %s: write failed", path);
+        cli_outfile_abandon(&of);
+        return EXIT_IOERR;
+    }
+    if (rc == 0)
+        rc = cli_outfile_commit(&of);
+    if (rc != 0)
+        say("%s", of.error);
+    return rc;
+}
+
+/* Before the run: a --save-tf file that could not be made is found at
+   once, not after the frames. A name that is not a regular file (a FIFO,
+   a device) is left alone: opening it would be a write. */
+static int probe_tf(const char *path)
+{
+    struct stat sb;
+    cli_outfile of;
+    int rc;
+
+    if (strcmp(path, "-") == 0 || (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)))
+        return 0;
+    rc = cli_outfile_open(path, &of);
+    if (rc != 0)
+        say("%s", of.error);
+    cli_outfile_abandon(&of);
+    return rc;
+}
+
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
-                         cli_outfile *tf_out)
+                         char **tf_text, size_t *tf_len)
 {
     sw_render_options ro = o->render;
     sw_volume *vol = NULL;
@@ -229,7 +261,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     if (st == SW_OK && tf != NULL && rc == 0) {
         tf_shading(tf, o, &ro);
         if (o->save_tf_path != NULL)
-            rc = save_tf(tf, &ro, tf_out);
+            rc = format_tf(tf, &ro, o, tf_text, tf_len);
     }
     if (st == SW_OK && *r == NULL && rc == 0)
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
@@ -344,7 +376,7 @@ static int release(run_state *s, int rc)
     }
     sw_context_destroy(s->w.ctx);
     cli_outfile_abandon(&s->sf);
-    cli_outfile_abandon(&s->tf_out);
+    free(s->tf_text);
     free(s->names[0]);
     free(s->names[1]);
     free(s->ms);
@@ -360,6 +392,7 @@ static int release(run_state *s, int rc)
 static int run(const options *o, const pattern *pat)
 {
     const unsigned count = o->last - o->first + 1;
+    char *text;
     run_state s;
     sw_status st;
     unsigned k;
@@ -374,11 +407,9 @@ static int run(const options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if (o->save_tf_path != NULL && (rc = cli_outfile_open(o->save_tf_path, &s.tf_out)) != 0) {
-        say("%s", s.tf_out.error);
+    if (o->save_tf_path != NULL && (rc = probe_tf(o->save_tf_path)) != 0)
         return release(&s, rc);
-    }
-    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.tf_out)) != 0 ||
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.tf_text, &s.tf_len)) != 0 ||
         (rc = make_buffers(&s, o, count)) != 0)
         return release(&s, rc);
     snprintf(s.software, sizeof(s.software), "shearwarp %s", sw_version());
@@ -392,15 +423,18 @@ static int run(const options *o, const pattern *pat)
     if ((rc = frame_write_finish(&s.w, s.sf.f, &s.prog, count)) != 0)
         return release(&s, rc);
     progress_end(&s.prog);
-    if (o->save_tf_path != NULL && (rc = cli_outfile_commit(&s.tf_out)) != 0) {
-        say("%s", s.tf_out.error);
-        return release(&s, rc);
-    }
     if (o->stats_path != NULL)
         rc = stats_commit(&s.sf, o, &s.stats, s.ms, count);
+    /* the text outlives the renderer and its threads, released first */
+    text = s.tf_text;
+    s.tf_text = NULL;
+    rc = release(&s, rc);
+    if (rc == 0 && text != NULL)
+        rc = write_tf(o->save_tf_path, text, s.tf_len);
+    free(text);
     if (rc == 0 && pat->conv != 0 && !o->quiet)
         quote_video_hint(o);
-    return release(&s, rc);
+    return rc;
 }
 
 int main(int argc, char **argv)
