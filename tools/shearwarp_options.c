@@ -691,7 +691,7 @@ const option_spec option_table[] = {
      "mm and colours converted, its shading used\n"
      "unless --shading or --material is given), by the\n"
      "name's extension, checked against the content;\n"
-     "no extension: by the content. Default:\n"
+     "another or none: by the content. Default:\n"
      "a grey ramp from the background's threshold to\n"
      "the 95th percentile of the voxels above it (info\n"
      "shows both); a label volume's own colours; with\n"
