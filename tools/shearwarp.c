@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 #include <unistd.h>
 
@@ -35,6 +36,9 @@ static int check_output(options *o)
                                o->frames);
         if (o->stats_path != NULL && strcmp(o->stats_path, "-") == 0)
             return usage_error("-o - and --stats - cannot both use standard "
+                               "output");
+        if (o->save_tf_path != NULL && strcmp(o->save_tf_path, "-") == 0)
+            return usage_error("-o - and --save-tf - cannot both use standard "
                                "output");
         if (isatty(1))
             return usage_error("-o -: standard output is a terminal; redirect "
@@ -63,6 +67,8 @@ static int check_output(options *o)
 typedef struct look {
     sw_transfer *tf;
     sw_labels *labels;
+    sw_render_options render; /* the frames': the options', with the
+                                 transfer function's shading */
 } look;
 
 /* What a run holds until it ends: the renderer, the frames' buffers (two,
@@ -87,6 +93,8 @@ typedef struct run_state {
     double *ms;        /* each frame's render time */
     look look;         /* a time series': every volume's classification */
     sw_series *series; /* a time series' INPUT, read volume after volume */
+    char *tf_text;     /* --save-tf's, written once the run is over */
+    size_t tf_len;
 } run_state;
 
 /* The default's lines on stderr: what was chosen when it is not plain to
@@ -124,6 +132,103 @@ static sw_status preset_fit(const options *o, const sw_volume *vol, sw_transfer 
     return st;
 }
 
+/* The frames' shading: the transfer function's (a preset's, a volume
+   property's) where it has one and the user gave none. */
+static void tf_shading(const sw_transfer *tf, const options *o, sw_render_options *ro)
+{
+    double m[4];
+    int shading;
+    const int got = sw_transfer_get_shading(tf, &shading, m);
+    if ((got & SW_TF_SHADING) && !o->shading_given)
+        ro->shading = shading;
+    if ((got & SW_TF_MATERIAL) && !o->material_given) {
+        ro->ambient = m[0];
+        ro->diffuse = m[1];
+        ro->specular = m[2];
+        ro->shininess = m[3];
+    }
+}
+
+/* --colormap over its range, or where the opacity rises: 0 or the exit
+   status. */
+static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
+{
+    double lo = o->colormap_range[0], hi = o->colormap_range[1];
+    const size_t n = strcspn(o->colormap, ",");
+    char name[32];
+    sw_status st;
+
+    memcpy(name, o->colormap, n); /* set_colormap checked n < 32 */
+    name[n] = '\0';
+    if (!o->colormap_range_given && !sw_transfer_opacity_span(tf, &lo, &hi)) {
+        say("--colormap %s: the opacity never rises, so there is no range to lay the map "
+            "over; give one as --colormap %s,LO,HI",
+            name, name);
+        return EXIT_USAGE;
+    }
+    st = sw_transfer_colormap(tf, name, lo, hi);
+    return st == SW_OK ? 0 : fail_lib(ctx, st);
+}
+
+/* --save-tf: the transfer function as .tf text, with the frames'
+   shading, into *text (malloc'ed); 0 or the exit status. */
+static int format_tf(sw_transfer *tf, const sw_render_options *ro, const options *o,
+                     char **text, size_t *len)
+{
+    const double m[4] = {ro->ambient, ro->diffuse, ro->specular, ro->shininess};
+
+    if (sw_transfer_set_shading(tf, ro->shading != 0, m) != SW_OK) {
+        say("--save-tf %s: the shading cannot be saved", o->save_tf_path);
+        return EXIT_SOFTWARE;
+    }
+    *len = sw_transfer_format(tf, NULL, 0);
+    *text = malloc(*len + 1);
+    if (*text == NULL) {
+        say("--save-tf %s: out of memory for %zu bytes", o->save_tf_path, *len + 1);
+        return EXIT_SOFTWARE;
+    }
+    sw_transfer_format(tf, *text, *len + 1);
+    return 0;
+}
+
+/* The saved transfer function's file, whole or not at all. Written when
+   the run is over and the process has one thread again (as
+   cli_outfile_open asks), so that its temporary and the --stats file's
+   are never open at once: an interrupt removes the one that is. */
+static int write_tf(const char *path, const char *text, size_t len)
+{
+    cli_outfile of;
+    int rc = cli_outfile_open(path, &of);
+    if (rc == 0 && fwrite(text, 1, len, of.f) != len) {
+        say("--save-tf %s: write failed", path);
+        cli_outfile_abandon(&of);
+        return EXIT_IOERR;
+    }
+    if (rc == 0)
+        rc = cli_outfile_commit(&of);
+    if (rc != 0)
+        say("%s", of.error);
+    return rc;
+}
+
+/* Before the run: a --save-tf file that could not be made is found at
+   once, not after the frames. A name that is not a regular file (a FIFO,
+   a device) is left alone: opening it would be a write. */
+static int probe_tf(const char *path)
+{
+    struct stat sb;
+    cli_outfile of;
+    int rc;
+
+    if (strcmp(path, "-") == 0 || (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)))
+        return 0;
+    rc = cli_outfile_open(path, &of);
+    if (rc != 0)
+        say("%s", of.error);
+    cli_outfile_abandon(&of);
+    return rc;
+}
+
 static void look_release(look *l)
 {
     sw_labels_destroy(l->labels);
@@ -132,40 +237,63 @@ static void look_release(look *l)
     l->tf = NULL;
 }
 
-static sw_status make_look(sw_context *ctx, const options *o, const sw_volume *vol, look *l)
+/* How the voxels are classified, and the frames' options with the
+   transfer function's shading; --save-tf's text in *tf_text. Returns 0 or
+   the exit status. */
+static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, look *l,
+                     char **tf_text, size_t *tf_len)
 {
-    const int by_default =
-        !o->demo && o->labels_path == NULL && o->tf_path == NULL && !o->window_given;
+    const int by_default = !o->demo && o->labels_path == NULL && o->tf_path == NULL &&
+                           !o->window_given && o->preset == NULL;
     sw_default_info why;
     sw_status st = SW_OK;
+    int rc = 0;
 
     memset(l, 0, sizeof(*l));
     memset(&why, 0, sizeof(why));
+    l->render = o->render;
     if (by_default) {
         st = sw_default_analyze(vol, &why);
         if (st == SW_OK && !o->quiet)
             default_say(o, &why);
         if (st == SW_OK && why.kind == SW_DEFAULT_LABELS)
-            return sw_labels_default(ctx, vol, &l->labels);
+            st = sw_labels_default(ctx, vol, &l->labels);
     } else if (o->labels_path != NULL) {
-        return sw_labels_load(ctx, o->labels_path, &l->labels);
+        st = sw_labels_load(ctx, o->labels_path, &l->labels);
     }
-    if (st == SW_OK)
-        st = sw_transfer_create(ctx, &l->tf);
     if (st != SW_OK)
-        return st;
-    if (o->tf_path != NULL) {
-        st = sw_transfer_load(l->tf, o->tf_path);
-        if (st == SW_OK)
-            st = preset_fit(o, vol, l->tf);
-    } else if (o->demo)
-        st = sw_transfer_demo(l->tf);
-    else if (o->window_given)
-        st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
-                              WINDOW_ALPHA);
-    else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
-        st = sw_transfer_ramp(l->tf, why.lo, why.hi, why.alpha);
-    return st;
+        return fail_lib(ctx, st);
+    if (l->labels != NULL) {
+        if (o->save_tf_path == NULL && o->colormap == NULL)
+            return 0;
+        say("%s: %s is drawn as labels, each in its own colour, with no transfer function",
+            o->save_tf_path != NULL ? "--save-tf" : "--colormap", o->input);
+        return EXIT_USAGE;
+    }
+    st = sw_transfer_create(ctx, &l->tf);
+    if (st == SW_OK) {
+        if (o->preset != NULL)
+            st = sw_transfer_preset(l->tf, o->preset, vol);
+        else if (o->tf_path != NULL) {
+            st = sw_transfer_import(l->tf, o->tf_path, vol);
+            if (st == SW_OK)
+                st = preset_fit(o, vol, l->tf);
+        } else if (o->demo)
+            st = sw_transfer_demo(l->tf);
+        else if (o->window_given)
+            st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window,
+                                  o->level + 0.5 * o->window, WINDOW_ALPHA);
+        else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
+            st = sw_transfer_ramp(l->tf, why.lo, why.hi, why.alpha);
+    }
+    if (st != SW_OK)
+        return fail_lib(ctx, st);
+    if (o->colormap != NULL && (rc = tf_colormap(ctx, l->tf, o)) != 0)
+        return rc;
+    tf_shading(l->tf, o, &l->render);
+    if (o->save_tf_path != NULL)
+        rc = format_tf(l->tf, &l->render, o, tf_text, tf_len);
+    return rc;
 }
 
 static sw_status renderer_of(sw_context *ctx, const options *o, const sw_volume *vol,
@@ -175,7 +303,7 @@ static sw_status renderer_of(sw_context *ctx, const options *o, const sw_volume 
                        ? sw_renderer_create_labels(ctx, vol, l->labels, &o->renderer, r)
                        : sw_renderer_create(ctx, vol, l->tf, &o->renderer, r);
     if (st == SW_OK)
-        st = sw_renderer_set_options(*r, &o->render);
+        st = sw_renderer_set_options(*r, &l->render);
     return st;
 }
 
@@ -206,7 +334,8 @@ static sw_status open_volume(sw_context *ctx, const options *o, uint32_t k, sw_s
    what it needs. *volumes is the input's count of volumes. Returns 0 or
    the exit status. */
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented,
-                         look *l, sw_series **series, uint32_t *volumes)
+                         look *l, sw_series **series, uint32_t *volumes, char **tf_text,
+                         size_t *tf_len)
 {
     sw_volume *vol = NULL;
     sw_file_info info;
@@ -222,13 +351,13 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
             "anterior and superior",
             o->demo ? "the demo volume" : o->input);
-    if (st == SW_OK)
-        st = make_look(ctx, o, vol, l);
-    if (st == SW_OK)
-        st = renderer_of(ctx, o, vol, l, r);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
-    if (st != SW_OK || !o->time_series)
+    if (rc == 0)
+        rc = make_look(ctx, o, vol, l, tf_text, tf_len);
+    if (rc == 0 && (st = renderer_of(ctx, o, vol, l, r)) != SW_OK)
+        rc = fail_lib(ctx, st);
+    if (rc != 0 || !o->time_series)
         look_release(l);
     sw_volume_destroy(vol);
     return rc;
@@ -378,11 +507,13 @@ static int release(run_state *s, int rc)
     look_release(&s->look);
     sw_series_destroy(s->series);
     sw_context_destroy(s->ctx);
+    free(s->tf_text);
     return rc;
 }
 
 static int run(options *o, const pattern *pat)
 {
+    char *text;
     unsigned count, k;
     uint32_t volumes = 1;
     run_state s;
@@ -398,7 +529,10 @@ static int run(options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
-    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &s.series, &volumes)) != 0 ||
+    if (o->save_tf_path != NULL && (rc = probe_tf(o->save_tf_path)) != 0)
+        return release(&s, rc);
+    if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &s.series, &volumes,
+                            &s.tf_text, &s.tf_len)) != 0 ||
         (o->time_series && (rc = series_frames(o, volumes)) >= 0))
         return release(&s, rc);
     count = o->last - o->first + 1;
@@ -422,9 +556,16 @@ static int run(options *o, const pattern *pat)
     progress_end(&s.prog);
     if (o->stats_path != NULL)
         rc = stats_commit(&s.sf, o, &s.stats, s.ms, count);
+    /* the text outlives the renderer and its threads, released first */
+    text = s.tf_text;
+    s.tf_text = NULL;
+    rc = release(&s, rc);
+    if (rc == 0 && text != NULL)
+        rc = write_tf(o->save_tf_path, text, s.tf_len);
+    free(text);
     if (rc == 0 && pat->conv != 0 && !o->quiet)
         quote_video_hint(o);
-    return release(&s, rc);
+    return rc;
 }
 
 int main(int argc, char **argv)

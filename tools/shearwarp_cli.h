@@ -67,6 +67,13 @@ typedef struct options {
     /* a 4-D INPUT: --volume, or --time-series every volume_step'th */
     uint32_t volume, volume_step;
     int volume_given, time_series, volume_step_given;
+    /* transfer functions: presets, colour maps, saving */
+    const char *preset;       /* --preset NAME                      */
+    const char *colormap;     /* --colormap NAME                    */
+    double colormap_range[2]; /* --colormap NAME,LO,HI              */
+    int colormap_range_given;
+    const char *save_tf_path;          /* --save-tf FILE             */
+    int shading_given, material_given; /* beat a transfer function's */
 } options;
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
