@@ -547,16 +547,19 @@ static void test_import_dispatch(void **state)
                   "Slicer volume property");
     expect_import(ctx, dir, "e.tf", "[{\"Name\": \"Cool to Warm\"}]\n", SW_ERR_FORMAT,
                   "e.tf: named .tf, a shearwarp transfer function, but its content is a "
-                  "JSON file");
-    expect_import(ctx, dir, "f.json", "{\"x\": 1}\n", SW_ERR_FORMAT,
-                  "f.json: a JSON file, which is not a transfer function format this "
-                  "library reads (it reads .tf, .vp)");
+                  "ParaView JSON colour map; rename it");
+    /* content that is JSON is read as ParaView's, whatever the name */
+    expect_import(ctx, dir, "f.json", "{\"x\": 1}\n", SW_ERR_FORMAT, "f.json");
+    expect_import(ctx, dir, "f.dat", "{\"x\": 1}\n", SW_ERR_FORMAT, "f.dat");
+    expect_import(ctx, dir, "j.xml", tf_text, SW_ERR_FORMAT,
+                  "j.xml: named .xml, a ParaView XML colour map, but its content is a "
+                  "shearwarp transfer function; rename it");
     expect_import(ctx, dir, "g.dat", "hello\n", SW_ERR_FORMAT,
                   "g.dat: the extension .dat is none of the transfer function formats' "
-                  "(.tf, .vp)");
+                  "(.tf, .vp, .json, .xml)");
     expect_import(ctx, dir, "h", "hello\n", SW_ERR_FORMAT,
                   "h: no extension, and the content is none of the transfer function "
-                  "formats' (.tf, .vp)");
+                  "formats' (.tf, .vp, .json, .xml)");
     /* a .vp that is broken is reported as a .vp */
     expect_import(ctx, dir, "i.vp", "1\n1\n0.9\n", SW_ERR_FORMAT,
                   "i.vp:4: the file ends early");

@@ -281,8 +281,8 @@ static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, lo
         } else if (o->demo)
             st = sw_transfer_demo(l->tf);
         else if (o->window_given)
-            st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window,
-                                  o->level + 0.5 * o->window, WINDOW_ALPHA);
+            st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
+                                  WINDOW_ALPHA);
         else if (why.kind != SW_DEFAULT_EMPTY) /* empty: no opacity anywhere */
             st = sw_transfer_ramp(l->tf, why.lo, why.hi, why.alpha);
     }
