@@ -175,7 +175,8 @@ asan: deps
 # threads, random scenes; every frame of the render suites), under
 # ThreadSanitizer, in build/tsan
 TSAN_SUITES := test_render_reference test_render_quality test_render_paths \
-               test_render_errors test_rle test_preint test_parallel
+               test_render_errors test_rle test_preint test_parallel \
+               test_render_busy
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)

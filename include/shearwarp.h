@@ -33,7 +33,11 @@
  *     neutral value where they are declared).
  *   - A context and its objects may be used by one thread at a time.
  *     sw_render() may use several threads internally (the options'
- *     threads).
+ *     threads). A renderer serves one frame at a time: a frame asked of
+ *     it (sw_render, sw_render_float, sw_render_frame) while another
+ *     thread's frame is being drawn is refused with SW_ERR_INVALID, not
+ *     drawn, and the other frame is not disturbed. This is a guard
+ *     against a mistake, not a lock: it covers the frames only.
  *   - Buffers passed in are owned by the caller; nothing is kept after a
  *     call returns unless the contract says so.
  *   - All memory goes through the context's allocator.

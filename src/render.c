@@ -13,6 +13,8 @@
  * stage of both, and the intermediate image between frames.
  */
 #include <math.h>
+#include <stdatomic.h>
+#include <stdbool.h>
 #include <string.h>
 
 #include "classify.h"
@@ -62,6 +64,9 @@ struct sw_renderer {
        depths) blended into the target, kept between frames */
     float *blend_rgba, *blend_depth;
     size_t blend_pixels; /* what they hold room for, per frame          */
+    /* set while a frame is drawn: a second caller at the same time would
+       share the pool's hand-off with the first and wait for ever */
+    atomic_bool in_use;
 };
 
 /* The colour ruler of the default parameters stops paying past this many
@@ -428,6 +433,7 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     if (r == NULL)
         return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
     memset(r, 0, sizeof(*r));
+    atomic_init(&r->in_use, false);
     r->ctx = ctx;
     r->made_for = *opts;
     /* a program that sets only these renders as if it had set them for
@@ -742,8 +748,8 @@ static sw_status render_blended(sw_renderer *r, factor_view *f, factor_view *g, 
  * by a share that reaches 1/2 at the switch from both sides, so the picture
  * changes continuously as the view turns.
  */
-static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_target *target,
-                              double depth_threshold)
+static sw_status render_frame_owned(sw_renderer *r, const sw_view *view,
+                                    const warp_target *target, double depth_threshold)
 {
     factor_view f, g;
     unsigned nthreads = parallel_threads(r->frame.threads), second;
@@ -775,6 +781,22 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
     r->stats.principal_axis = f.axis;
     r->stats.axis_blend_share = share;
     return SW_OK;
+}
+
+/* One frame at a time: the contract gives a renderer to one thread at a
+   time, and a breach would deadlock in the pool, so it is refused here
+   instead, at the cost of one atomic exchange a frame. */
+static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_target *target,
+                              double depth_threshold)
+{
+    sw_status st;
+    if (atomic_exchange_explicit(&r->in_use, true, memory_order_acquire))
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "sw_render: the renderer is drawing another frame (from another "
+                        "thread): a renderer serves one frame at a time");
+    st = render_frame_owned(r, view, target, depth_threshold);
+    atomic_store_explicit(&r->in_use, false, memory_order_release);
+    return st;
 }
 
 sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,
