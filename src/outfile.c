@@ -12,6 +12,12 @@
  * a device, a FIFO or a socket would put a plain file where the node was
  * (run as root, over /dev/null, it breaks every program on the machine), so
  * such a target is opened and written as it is, and a folder is refused.
+ *
+ * Durability: the temporary is fsync'ed before the rename and the folder
+ * after it. Without the first, a power loss after the rename can leave
+ * the name with no contents (the rename reaches the disk before the data
+ * on some file systems); without the second, the rename itself may be
+ * lost. docs/cli.md gives what it costs a turntable.
  */
 #include "outfile.h"
 
@@ -43,6 +49,9 @@ static mode_t file_mode(void)
 
 #ifndef NAME_MAX
 #define NAME_MAX 255
+#endif
+#ifndef PATH_MAX
+#define PATH_MAX 4096
 #endif
 
 /* How many bytes of PATH the temporary keeps before its ".XXXXXX": all of
@@ -107,13 +116,41 @@ sw_status outfile_open(sw_context *ctx, const char *path, outfile *of)
     return SW_OK;
 }
 
+/* Make the rename of a name in path's folder durable. Best effort: the
+   file is in place and whole already, and some file systems cannot sync
+   a folder (EINVAL), so a failure here is not the write's failure. */
+static void sync_folder(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char dir[PATH_MAX];
+    int fd;
+    if (slash == NULL) {
+        dir[0] = '.';
+        dir[1] = '\0';
+    } else {
+        const size_t n = slash == path ? 1 : (size_t)(slash - path);
+        if (n >= sizeof(dir))
+            return;
+        memcpy(dir, path, n);
+        dir[n] = '\0';
+    }
+    fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
 sw_status outfile_commit(sw_context *ctx, outfile *of)
 {
     sw_status st = SW_OK;
+    if (of->fd >= 0 && of->tmp != NULL && fsync(of->fd) != 0)
+        st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on fsync: %s", of->path,
+                      strerror(errno));
     if (of->fd >= 0) {
         int rc = close(of->fd);
         of->fd = -1;
-        if (rc != 0)
+        if (rc != 0 && st == SW_OK)
             st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on close: %s", of->path,
                           strerror(errno));
     }
@@ -121,6 +158,8 @@ sw_status outfile_commit(sw_context *ctx, outfile *of)
         return st;
     if (st == SW_OK && rename(of->tmp, of->path) != 0)
         st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path, strerror(errno));
+    else if (st == SW_OK)
+        sync_folder(of->path);
     if (st != SW_OK)
         unlink(of->tmp);
     ctx_free(ctx, of->tmp);

@@ -24,6 +24,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* libpng reports errors through a callback that must not return: it keeps
    the message here and jumps back to png_encode's setjmp. */
@@ -298,9 +299,14 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
         outfile_abandon(ctx, &of);
         return encode_failed(ctx, path, job);
     }
-    /* Buffered data may meet a full disk only now. */
+    /* Buffered data may meet a full disk only now. The FILE closes the
+       descriptor, so the data is synced here, not by outfile_commit. */
     ok = fflush(file) == 0 && !ferror(file);
     e = errno;
+    if (ok && of.tmp != NULL && fsync(fileno(file)) != 0) {
+        ok = 0;
+        e = errno;
+    }
     if (fclose(file) != 0 && ok) {
         ok = 0;
         e = errno;

@@ -188,6 +188,30 @@ int cli_outfile_open(const char *path, cli_outfile *of)
     return 0;
 }
 
+/* Make the rename into path's folder durable, as the library's image
+   writers do (src/outfile.c): best effort, the file is whole already. */
+static void sync_folder(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char dir[PATH_MAX];
+    int fd;
+    if (slash == NULL) {
+        dir[0] = '.';
+        dir[1] = '\0';
+    } else {
+        const size_t n = slash == path ? 1 : (size_t)(slash - path);
+        if (n >= sizeof(dir))
+            return;
+        memcpy(dir, path, n);
+        dir[n] = '\0';
+    }
+    fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
 int cli_outfile_commit(cli_outfile *of)
 {
     int ok, err, rc = 0;
@@ -200,6 +224,11 @@ int cli_outfile_commit(cli_outfile *of)
     }
     ok = fflush(of->f) == 0 && !ferror(of->f);
     err = errno;
+    /* the data reaches the disk before the name does (src/outfile.c) */
+    if (ok && of->tmp != NULL && fsync(fileno(of->f)) != 0) {
+        ok = 0;
+        err = errno;
+    }
     if (fclose(of->f) != 0 && ok) {
         ok = 0;
         err = errno;
@@ -209,6 +238,8 @@ int cli_outfile_commit(cli_outfile *of)
         rc = outfile_failed(of, EXIT_IOERR, "write failed", err);
     else if (of->tmp != NULL && rename(of->tmp, of->path) != 0)
         rc = outfile_failed(of, EXIT_CANTCREAT, "cannot create", errno);
+    else if (of->tmp != NULL)
+        sync_folder(of->path);
     if (rc != 0 && of->tmp != NULL)
         unlink(of->tmp);
     /* after the rename or the unlink: an interrupt before them still
