@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* A transfer function is a few dozen points; a larger file is a mistake. */
 #define TF_MAX_FILE_BYTES ((size_t)16 << 20)
@@ -557,6 +558,7 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
     char *buf = NULL, *grown;
     size_t len = 0, cap = 0, got;
     sw_status st = SW_OK;
+    struct stat sb;
     FILE *f;
 
     if (tf == NULL)
@@ -566,6 +568,12 @@ sw_status sw_transfer_load(sw_transfer *tf, const char *path)
     f = fopen(path, "rb");
     if (f == NULL)
         return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
+    /* a folder opens, and fails only at the first read, as if the input
+       had failed part way */
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        return ctx_fail(tf->ctx, SW_ERR_OPEN, "%s: cannot open: is a directory", path);
+    }
     /* Read to the end rather than trusting the size, so that pipes work;
        the buffer grows to one byte past the limit to detect a large file. */
     for (;;) {

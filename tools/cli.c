@@ -29,8 +29,9 @@ int cli_exit_for(sw_status st)
         return EXIT_CANTCREAT;
     case SW_ERR_IO:
         return EXIT_IOERR;
-    case SW_ERR_NOMEM:
     case SW_ERR_UNSUPPORTED:
+        return EXIT_UNAVAILABLE;
+    case SW_ERR_NOMEM:
     case SW_ERR_THREAD:
         return EXIT_SOFTWARE;
     }

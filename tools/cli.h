@@ -15,13 +15,16 @@ enum {
     EXIT_USAGE = 64,
     EXIT_DATAERR = 65,
     EXIT_NOINPUT = 66,
+    EXIT_UNAVAILABLE = 69,
     EXIT_SOFTWARE = 70,
     EXIT_CANTCREAT = 73,
     EXIT_IOERR = 74
 };
 
 /* The exit code for a library failure: bad data 65, a missing input 66,
-   an output not made 73, I/O 74, the rest 70. */
+   a valid request this build cannot serve (a feature of a file it does
+   not read, an instruction set the CPU lacks) 69, an output not made 73,
+   I/O 74, the rest 70. */
 int cli_exit_for(sw_status st);
 
 /* A text output file (the CLI's --stats) under the rule the library's

@@ -67,7 +67,7 @@ static const char usage_text[] =
     "            (C_j O_j R_i), w (O_j R_i)\n"
     "\n"
     "Exit status: 0 success, 64 usage, 65 bad data, 66 cannot open input,\n"
-    "74 output error, 70 other.\n";
+    "69 unsupported, 74 output error, 70 other.\n";
 
 typedef enum { FMT_TEXT, FMT_CSV, FMT_JSON } format;
 

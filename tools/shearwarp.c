@@ -126,9 +126,19 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
             default_say(o, &why);
         if (st == SW_OK && why.kind == SW_DEFAULT_LABELS)
             st = sw_labels_default(ctx, vol, &labels);
-    } else if (st == SW_OK && o->labels_path != NULL)
+    } else if (st == SW_OK && o->labels_path != NULL) {
         st = sw_labels_load(ctx, o->labels_path, &labels);
-    if (st == SW_OK && labels != NULL)
+        /* the library takes an empty table; asked for by name, it is
+           a mistake that would draw nothing without a word */
+        if (st == SW_OK && sw_labels_count(labels) == 0) {
+            say("%s: the label table holds no labels (only comments or blank lines)",
+                o->labels_path);
+            rc = EXIT_DATAERR;
+        }
+    }
+    if (rc != 0)
+        st = SW_ERR_FORMAT;
+    else if (st == SW_OK && labels != NULL)
         st = sw_renderer_create_labels(ctx, vol, labels, &o->renderer, r);
     else if (st == SW_OK)
         st = sw_transfer_create(ctx, &tf);
@@ -147,7 +157,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
     if (st == SW_OK)
         st = sw_renderer_set_options(*r, &o->render);
-    if (st != SW_OK)
+    if (st != SW_OK && rc == 0)
         rc = fail_lib(ctx, st);
     sw_labels_destroy(labels);
     sw_transfer_destroy(tf);

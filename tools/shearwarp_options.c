@@ -581,7 +581,8 @@ const char help_tail[] =
     "make a step.\n"
     "\n"
     "Exit status: 0 success, 64 usage, 65 bad data, 66 cannot open input,\n"
-    "73 cannot create output, 74 input/output error, 70 other.\n";
+    "69 unsupported feature, 73 cannot create output, 74 input/output error,\n"
+    "70 other.\n";
 
 /* One entry an option, in --help's order: name, alias, argument, section,
    flags, setter, field (for a shared setter), README summary, help. */
