@@ -34,12 +34,55 @@ static int by_index(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* A label's index and the line that gave it, for a duplicate's message. */
+typedef struct label_line {
+    uint32_t index;
+    size_t line;
+} label_line;
+
+static int by_index_then_line(const void *a, const void *b)
+{
+    const label_line *x = a, *y = b;
+    if (x->index != y->index)
+        return x->index < y->index ? -1 : 1;
+    return x->line < y->line ? -1 : x->line > y->line;
+}
+
+/* SW_OK, or the first index that appears twice with both its lines. The
+   items are sorted without their lines, so the pairs are sorted apart. */
+static sw_status check_unique(sw_context *ctx, const char *name, const label_line *lines,
+                              size_t count)
+{
+    label_line *sorted;
+    size_t i;
+    if (count < 2)
+        return SW_OK;
+    sorted = ctx_alloc_array(ctx, count, sizeof(*sorted));
+    if (sorted == NULL)
+        return ctx_fail_nomem(ctx, "a label table's lines", count * sizeof(*sorted));
+    memcpy(sorted, lines, count * sizeof(*sorted));
+    qsort(sorted, count, sizeof(*sorted), by_index_then_line);
+    for (i = 1; i < count; i++)
+        if (sorted[i].index == sorted[i - 1].index)
+            break;
+    if (i < count) {
+        const sw_status st =
+            ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: index %lu appears twice, first on line %zu",
+                     name, sorted[i].line, (unsigned long)sorted[i].index, sorted[i - 1].line);
+        ctx_free(ctx, sorted);
+        return st;
+    }
+    ctx_free(ctx, sorted);
+    return SW_OK;
+}
+
 sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const char *name,
                           sw_labels **out)
 {
     sw_labels *t;
     size_t pos = 0, line_no = 0, lines = 0, cap, i;
     lex_span line;
+    label_line *at;
     char show[LEX_SHOW];
     sw_status st;
 
@@ -63,9 +106,12 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     t->ctx = ctx;
     t->count = 0;
     t->items = ctx_alloc_array(ctx, cap, sizeof(sw_label));
-    if (t->items == NULL) {
+    at = ctx_alloc_array(ctx, cap, sizeof(*at));
+    if (t->items == NULL || at == NULL) {
+        ctx_free(ctx, at);
+        ctx_free(ctx, t->items);
         ctx_free(ctx, t);
-        return ctx_fail_nomem(ctx, "labels", cap * sizeof(sw_label));
+        return ctx_fail_nomem(ctx, "labels", cap * (sizeof(sw_label) + sizeof(*at)));
     }
 
     while (lex_line(text, len, &pos, &line)) {
@@ -121,21 +167,20 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
             }
             l->rgba[i] = (uint8_t)v;
         }
+        at[t->count].index = l->index;
+        at[t->count].line = line_no;
         t->count++;
     }
 
+    if ((st = check_unique(ctx, name, at, t->count)) != SW_OK)
+        goto fail;
+    ctx_free(ctx, at);
     qsort(t->items, t->count, sizeof(sw_label), by_index);
-    for (i = 1; i < t->count; i++) {
-        if (t->items[i].index == t->items[i - 1].index) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s: index %lu appears twice", name,
-                          (unsigned long)t->items[i].index);
-            goto fail;
-        }
-    }
     *out = t;
     return SW_OK;
 
 fail:
+    ctx_free(ctx, at);
     sw_labels_destroy(t);
     return st;
 }

@@ -71,7 +71,13 @@ static void test_errors(void **state)
         {"1 a 256 2 3 4\n", "R '256' is not a whole number 0..255", SW_ERR_FORMAT},
         {"1 a 1 2 3 0.5\n", "A '0.5'", SW_ERR_FORMAT},
         {"1 a 1 2 -3 4\n", "B '-3'", SW_ERR_FORMAT},
-        {"1 a 1 2 3 4\n1 b 1 2 3 4\n", "index 1 appears twice", SW_ERR_FORMAT},
+        {"1 a 1 2 3 4\n1 b 1 2 3 4\n", "lut:2: index 1 appears twice, first on line 1",
+         SW_ERR_FORMAT},
+        /* both lines, comments and blanks counted, whatever the order */
+        {"5 a 1 2 3 4\n# c\n\n2 b 1 2 3 4\n5 c 1 2 3 4\n",
+         "lut:5: index 5 appears twice, first on line 1", SW_ERR_FORMAT},
+        {"9 a 1 2 3 4\n2 b 1 2 3 4\n9 c 1 2 3 4\n2 d 1 2 3 4\n",
+         "lut:4: index 2 appears twice, first on line 2", SW_ERR_FORMAT},
         {"1 aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"
          "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa 1 2 3 4\n",
          "longer than 127 bytes", SW_ERR_LIMIT},
