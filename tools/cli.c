@@ -38,6 +38,69 @@ int cli_exit_for(sw_status st)
     return EXIT_SOFTWARE;
 }
 
+/* The visible form of the character at p into out (at most 9 bytes and
+   a NUL); returns how many bytes of p it took. */
+static size_t visible_char(const unsigned char *p, char out[10])
+{
+    if (*p < 0x20 || *p == 0x7f) {
+        snprintf(out, 10, "\\x%02x", *p);
+        return 1;
+    }
+    if (p[0] == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f) {
+        snprintf(out, 10, "\\xc2\\x%02x", p[1]);
+        return 2;
+    }
+    out[0] = (char)*p;
+    out[1] = '\0';
+    return 1;
+}
+
+void cli_put_visible(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    char one[10];
+    while (*p) {
+        p += visible_char(p, one);
+        fputs(one, f);
+    }
+}
+
+char *cli_visible(char *out, size_t size, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    size_t len = 0, n;
+    char one[10];
+    while (*p) {
+        const size_t took = visible_char(p, one);
+        n = strlen(one);
+        if (len + n >= size)
+            break;
+        memcpy(out + len, one, n);
+        len += n;
+        p += took;
+    }
+    out[len] = '\0';
+    return out;
+}
+
+void cli_vput_visible(FILE *f, const char *fmt, va_list ap)
+{
+    char small[1024], *buf = small;
+    va_list again;
+    int n;
+    va_copy(again, ap);
+    n = vsnprintf(small, sizeof(small), fmt, ap);
+    if (n >= (int)sizeof(small) && (buf = malloc((size_t)n + 1)) != NULL)
+        vsnprintf(buf, (size_t)n + 1, fmt, again);
+    else if (buf == NULL)
+        buf = small; /* cut short rather than lost */
+    va_end(again);
+    if (n >= 0)
+        cli_put_visible(f, buf);
+    if (buf != small)
+        free(buf);
+}
+
 int cli_parse_double(const char *s, double *out)
 {
     char *end;

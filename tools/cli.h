@@ -6,6 +6,7 @@
 #ifndef SW_CLI_H
 #define SW_CLI_H
 
+#include <stdarg.h>
 #include <stdio.h>
 
 #include "shearwarp.h"
@@ -20,6 +21,20 @@ enum {
     EXIT_CANTCREAT = 73,
     EXIT_IOERR = 74
 };
+
+/* Write s to f with what a terminal would act on made visible: the C0
+   controls (escape, bell, carriage return, newline...), DEL and the C1
+   controls in their UTF-8 form become \xHH, so a name or header field
+   from a file cannot retitle the window, clear the screen or fake a line
+   of output. Other bytes, UTF-8 text included, go out as they are. */
+void cli_put_visible(FILE *f, const char *s);
+
+/* The same into out (size > 0 bytes, NUL-terminated, cut short before
+   an escape that would not fit); returns out. */
+char *cli_visible(char *out, size_t size, const char *s);
+
+/* cli_put_visible of a message formatted as by vfprintf. */
+void cli_vput_visible(FILE *f, const char *fmt, va_list ap);
 
 /* The exit code for a library failure: bad data 65, a missing input 66,
    a valid request this build cannot serve (a feature of a file it does

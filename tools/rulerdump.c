@@ -86,10 +86,18 @@ static int usage_error(const char *fmt, ...)
     va_list ap;
     fputs("rulerdump: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    cli_vput_visible(stderr, fmt, ap);
     va_end(ap);
     fputs(" (see rulerdump --help)\n", stderr);
     return EXIT_USAGE;
+}
+
+/* A library failure's detail: it quotes file contents, so escaped. */
+static void say_lib(const sw_context *ctx)
+{
+    fputs("rulerdump: ", stderr);
+    cli_put_visible(stderr, sw_context_error(ctx));
+    fputc('\n', stderr);
 }
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -276,7 +284,7 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
         sw_labels *labels;
         st = sw_labels_load(ctx, o->labels_path, &labels);
         if (st != SW_OK) {
-            fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
+            say_lib(ctx);
             return cli_exit_for(st);
         }
         if (!materials_alloc(m, sw_labels_count(labels))) {
@@ -301,7 +309,7 @@ static int load_materials(sw_context *ctx, const options *o, materials *m)
         if (st == SW_OK)
             st = sw_transfer_load(tf, o->tf_path);
         if (st != SW_OK) {
-            fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
+            say_lib(ctx);
             sw_transfer_destroy(tf);
             return cli_exit_for(st);
         }
@@ -332,15 +340,76 @@ static const char *method_name(sw_ruler_method m)
 typedef struct kv {
     const char *key;
     char value[64];
+    int text; /* a word, not a number: quoted in JSON */
 } kv;
+
+/* s as a JSON string: quotes, backslashes and controls escaped. */
+static void json_string(const char *s)
+{
+    putchar('"');
+    for (; *s; s++) {
+        const unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            printf("\\%c", c);
+        else if (c < 0x20 || c == 0x7f)
+            printf("\\u%04x", c);
+        else
+            putchar(c);
+    }
+    putchar('"');
+}
+
+/* A number in JSON: one that is not finite has no JSON form and is null
+   (the exact step of an opacity of 1 is infinite). */
+static void json_number(int digits, double v)
+{
+    if (isfinite(v))
+        printf("%.*g", digits, v);
+    else
+        fputs("null", stdout);
+}
+
+/* A summary value: numbers as numbers ("inf" and "nan" as null). */
+static void json_value(const kv *k)
+{
+    if (k->text)
+        json_string(k->value);
+    else if (strcmp(k->value, "inf") == 0 || strcmp(k->value, "-inf") == 0 ||
+             strcmp(k->value, "nan") == 0 || strcmp(k->value, "-nan") == 0)
+        fputs("null", stdout);
+    else
+        fputs(k->value, stdout);
+}
+
+/* s as one CSV field: quoted where it holds a comma, a quote or a
+   space, its quotes doubled; controls escaped as on a terminal. */
+static void csv_field(const char *s)
+{
+    char shown[4 * (SW_MAX_LABEL_NAME + 16)];
+    const char *p;
+    cli_visible(shown, sizeof(shown), s);
+    if (strpbrk(shown, ",\" ") == NULL) {
+        fputs(shown, stdout);
+        return;
+    }
+    putchar('"');
+    for (p = shown; *p; p++) {
+        if (*p == '"')
+            putchar('"');
+        putchar(*p);
+    }
+    putchar('"');
+}
 
 /* The summary as key/value pairs; returns the count. */
 static size_t summary(const sw_ruler_info *in, const sw_ruler_errors *e, kv *out)
 {
     size_t n = 0;
 #define KV(k, ...)                                                                             \
-    (out[n].key = k, snprintf(out[n].value, sizeof(out[n].value), __VA_ARGS__), n++)
+    (out[n].key = k, out[n].text = 0,                                                          \
+     snprintf(out[n].value, sizeof(out[n].value), __VA_ARGS__), n++)
     KV("method", "%s", method_name(in->method));
+    out[n - 1].text = 1;
     KV("step_type", "%d", in->step_type == SW_RULER_STEP32 ? 32 : 16);
     KV("base", "%.17g", in->base);
     KV("mark", "%.17g", in->mark);
@@ -388,21 +457,31 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
 
     if (o->fmt == FMT_JSON) {
         printf("{\"summary\":{");
-        for (i = 0; i < nk; i++)
-            printf(i == 0 ? "\"%s\":\"%s\"" : ",\"%s\":\"%s\"", kvs[i].key, kvs[i].value);
+        for (i = 0; i < nk; i++) {
+            printf(i == 0 ? "\"%s\":" : ",\"%s\":", kvs[i].key);
+            json_value(&kvs[i]);
+        }
         printf("},\n\"materials\":[");
-        for (j = 0; j < m->n; j++)
-            printf("%s\n{\"index\":%zu,\"name\":\"%s\",\"opacity\":%.17g,\"step_exact\":%.17g,"
-                   "\"step\":%.17g,\"step_units\":%u,\"step_opacity\":%.17g,"
-                   "\"r\":%.17g,\"g\":%.17g,\"b\":%.17g}",
-                   j ? "," : "", j, m->name[j], m->opacity[j],
-                   isinf(sw_ruler_step_exact(r, j)) ? -1.0 : sw_ruler_step_exact(r, j),
-                   sw_ruler_step(r, j), (unsigned)sw_ruler_step_units(r, j),
-                   sw_ruler_step_opacity(r, j), m->rgb[3 * j], m->rgb[3 * j + 1],
+        for (j = 0; j < m->n; j++) {
+            printf("%s\n{\"index\":%zu,\"name\":", j ? "," : "", j);
+            json_string(m->name[j]);
+            fputs(",\"opacity\":", stdout);
+            json_number(17, m->opacity[j]);
+            fputs(",\"step_exact\":", stdout);
+            json_number(17, sw_ruler_step_exact(r, j));
+            fputs(",\"step\":", stdout);
+            json_number(17, sw_ruler_step(r, j));
+            printf(",\"step_units\":%u,\"step_opacity\":", (unsigned)sw_ruler_step_units(r, j));
+            json_number(17, sw_ruler_step_opacity(r, j));
+            printf(",\"r\":%.17g,\"g\":%.17g,\"b\":%.17g}", m->rgb[3 * j], m->rgb[3 * j + 1],
                    m->rgb[3 * j + 2]);
+        }
         printf("],\n\"ruler\":[");
-        for (k = lo; k <= hi; k++)
-            printf("%s[%ld,%.9g]", k > lo ? "," : "", k, (double)R[k]);
+        for (k = lo; k <= hi; k++) {
+            printf("%s[%ld,", k > lo ? "," : "", k);
+            json_number(9, (double)R[k]);
+            putchar(']');
+        }
         printf("]");
         if (C != NULL) {
             printf(",\n\"color\":[");
@@ -424,11 +503,14 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
         for (i = 0; i < nk; i++)
             printf("summary,%s,%s\n", kvs[i].key, kvs[i].value);
         printf("material,index,name,opacity,step_exact,step,step_units,step_opacity,r,g,b\n");
-        for (j = 0; j < m->n; j++)
-            printf("material,%zu,%s,%.17g,%.17g,%.17g,%u,%.17g,%.17g,%.17g,%.17g\n", j,
-                   m->name[j], m->opacity[j], sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
+        for (j = 0; j < m->n; j++) {
+            printf("material,%zu,", j);
+            csv_field(m->name[j]);
+            printf(",%.17g,%.17g,%.17g,%u,%.17g,%.17g,%.17g,%.17g\n", m->opacity[j],
+                   sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
                    (unsigned)sw_ruler_step_units(r, j), sw_ruler_step_opacity(r, j),
                    m->rgb[3 * j], m->rgb[3 * j + 1], m->rgb[3 * j + 2]);
+        }
         printf("ruler,mark,transparency\n");
         for (k = lo; k <= hi; k++)
             printf("ruler,%ld,%.9g\n", k, (double)R[k]);
@@ -449,11 +531,13 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
         printf("\nmaterials\n  %6s %-20s %12s %14s %14s %10s %12s %8s %8s %8s\n", "index",
                "name", "opacity", "step_exact", "step", "step_units", "step_opacity", "r", "g",
                "b");
-        for (j = 0; j < m->n; j++)
+        for (j = 0; j < m->n; j++) {
+            char shown[4 * (SW_MAX_LABEL_NAME + 16)];
             printf("  %6zu %-20s %12.6g %14.6f %14.6f %10u %12.6g %8.4f %8.4f %8.4f\n", j,
-                   m->name[j], m->opacity[j], sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
+                   cli_visible(shown, sizeof(shown), m->name[j]), m->opacity[j], sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
                    (unsigned)sw_ruler_step_units(r, j), sw_ruler_step_opacity(r, j),
                    m->rgb[3 * j], m->rgb[3 * j + 1], m->rgb[3 * j + 2]);
+        }
         printf("\ntransparency ruler\n  %10s %14s\n", "mark", "transparency");
         for (k = lo; k <= hi; k++)
             printf("  %10ld %14.9g\n", k, (double)R[k]);
@@ -496,7 +580,7 @@ int main(int argc, char **argv)
     if (rc == 0) {
         st = sw_ruler_create(ctx, &o.params, m.opacity, o.no_color ? NULL : m.rgb, m.n, &r);
         if (st != SW_OK) {
-            fprintf(stderr, "rulerdump: %s\n", sw_context_error(ctx));
+            say_lib(ctx);
             rc = cli_exit_for(st);
         } else {
             rc = dump(&o, r, &m);

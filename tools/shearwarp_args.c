@@ -21,7 +21,7 @@ int usage_error(const char *fmt, ...)
     va_list ap;
     fputs("shearwarp: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    cli_vput_visible(stderr, fmt, ap);
     va_end(ap);
     fputs(" (see shearwarp --help)\n", stderr);
     return EXIT_USAGE;

@@ -40,8 +40,9 @@ static void print_orientation(const sw_file_info *h)
         return;
     }
     oblique = sw_orientation_code(m, code);
-    printf("oriented:  %s%s, from %s\n", code, oblique > 0 ? " (nearest axes), oblique" : "",
-           h->orientation_source);
+    printf("oriented:  %s%s, from ", code, oblique > 0 ? " (nearest axes), oblique" : "");
+    cli_put_visible(stdout, h->orientation_source);
+    putchar('\n');
     /* + 0.0: a sign flipped from another space leaves -0, which is 0 */
     printf("origin:    %.9g, %.9g, %.9g mm (RAS)\n", m[0][3] + 0.0, m[1][3] + 0.0,
            m[2][3] + 0.0);
@@ -115,11 +116,17 @@ int info_run(const options *o)
     }
     sw_volume_get_desc(vol, &d);
     sw_volume_range(vol, &lo, &hi);
-    printf("file:      %s\n", o->input);
+    /* names and fields from files are escaped (cli.h) */
+    fputs("file:      ", stdout);
+    cli_put_visible(stdout, o->input);
+    putchar('\n');
     printf("format:    %s%s\n", sw_format_name(h.format),
            h.encoding == SW_ENCODING_GZIP ? ", gzip" : "");
-    if (h.data_file[0] != '\0')
-        printf("data file: %s\n", h.data_file);
+    if (h.data_file[0] != '\0') {
+        fputs("data file: ", stdout);
+        cli_put_visible(stdout, h.data_file);
+        putchar('\n');
+    }
     printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
            (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
     printf("type:      %s", sw_scalar_name(h.type));

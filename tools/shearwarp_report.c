@@ -20,8 +20,9 @@ void say(const char *fmt, ...)
         progress_shown = 0;
     }
     fputs("shearwarp: ", stderr);
+    /* a message quotes names and fields from files: escaped (cli.h) */
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    cli_vput_visible(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
 }
