@@ -222,11 +222,15 @@ int parse_args(int argc, char **argv, options *o, int info)
             if (o->input != NULL)
                 return usage_error("more than one INPUT: '%s' and '%s'", o->input, a);
             o->input = a;
+            if (o->omit != NULL)
+                o->omit[i] = OMIT_FOLDER;
             continue;
         }
         if (strcmp(a, "--") == 0) {
             if (i + 1 < argc && o->input == NULL && i + 2 == argc) {
                 o->input = argv[i + 1];
+                if (o->omit != NULL)
+                    o->omit[i + 1] = OMIT_FOLDER;
                 break;
             }
             return usage_error("'--' must be followed by exactly one INPUT");
@@ -258,7 +262,9 @@ int parse_args(int argc, char **argv, options *o, int info)
         if ((rc = spec->set(o, spec, name, v)) >= 0)
             return rc;
         if (o->omit != NULL && (spec->flags & OPT_OMIT))
-            memset(o->omit + first_arg, 1, (size_t)(i - first_arg + 1));
+            memset(o->omit + first_arg, OMIT_WORD, (size_t)(i - first_arg + 1));
+        else if (o->omit != NULL && spec->arg != NULL && strcmp(spec->arg, "FILE") == 0)
+            o->omit[i] = OMIT_FOLDER; /* the value, or "--opt=VALUE" */
         if (!o->input_option && (spec->flags & OPT_RAW_INPUT)) {
             o->input_option = 1;
             o->input_option_name = spec->name;

@@ -62,8 +62,14 @@ typedef struct options {
     int depth_threshold_given;
     int quiet, stats_per_frame;
     char *command_line;  /* for the image's metadata (malloc)   */
-    unsigned char *omit; /* per argv: left out of command_line  */
+    unsigned char *omit; /* per argv: an OMIT_* for command_line */
+    int no_metadata;     /* --no-metadata: no text in the image */
 } options;
+
+/* How a word of the command line goes into the images' metadata. A file
+   name keeps only its last component: folders often carry a patient's
+   name, and the picture does not depend on them. */
+enum { OMIT_NONE, OMIT_WORD, OMIT_FOLDER };
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
 

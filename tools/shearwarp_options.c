@@ -812,6 +812,11 @@ const option_spec option_table[] = {
      "first reaches the threshold (+inf where never)"},
     {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
+    {"--no-metadata", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(no_metadata),
+     "write no text (version, command line, view) into the image",
+     "write no text into the image; by default it\n"
+     "holds the version, the view and the command line,\n"
+     "file names without their folders"},
     {"--stats", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(stats_path),
      "write timings and sizes as JSON to FILE",
      "write timings and sizes as one JSON object to\n"

@@ -50,16 +50,42 @@ static void shell_word(char **buf, size_t *len, size_t *cap, const char *s)
     *len = (size_t)(p - *buf);
 }
 
+/* word without the folders of the file it names: "a/b/head.nii" ->
+   "head.nii", "--tf=a/skin.tf" -> "--tf=skin.tf"; malloc'ed. A name
+   ending in '/' is a folder and left whole. */
+static char *without_folder(const char *word)
+{
+    const char *eq = strncmp(word, "--", 2) == 0 ? strchr(word, '=') : NULL;
+    const char *name = eq != NULL ? eq + 1 : word, *slash = strrchr(name, '/');
+    const size_t keep = (size_t)(name - word);
+    char *out;
+    if (slash == NULL || slash[1] == '\0')
+        slash = name - 1;
+    out = malloc(keep + strlen(slash + 1) + 1);
+    if (out != NULL) {
+        memcpy(out, word, keep);
+        strcpy(out + keep, slash + 1);
+    }
+    return out;
+}
+
 char *quote_command_line(int argc, char **argv, const unsigned char *omit)
 {
     size_t len = 0, cap = 256;
-    char *buf = malloc(cap);
+    char *buf = malloc(cap), *short_word;
     int i;
     if (buf != NULL)
         buf[0] = '\0';
-    for (i = 0; i < argc; i++)
-        if (omit == NULL || !omit[i])
+    for (i = 0; i < argc; i++) {
+        const int how = omit != NULL ? omit[i] : OMIT_NONE;
+        if (how == OMIT_WORD)
+            continue;
+        if (how == OMIT_FOLDER && (short_word = without_folder(argv[i])) != NULL) {
+            shell_word(&buf, &len, &cap, short_word);
+            free(short_word);
+        } else
             shell_word(&buf, &len, &cap, i == 0 ? "shearwarp" : argv[i]);
+    }
     return buf;
 }
 

@@ -45,6 +45,8 @@ int write_image(sw_context *ctx, const options *o, const char *name, const sw_fr
     int out_errno = 0;
 
     hold_signals(&old);
+    if (o->no_metadata)
+        meta = NULL;
     sw_png_options_init(&png);
     png.bit_depth = o->bit_depth;
     png.alpha = o->transparent;
