@@ -815,7 +815,12 @@ void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
 
 /*
  * Write 8-bit RGBA pixels (as from sw_render) to a PNG file: RGB when
- * with_alpha is 0, RGBA otherwise. The file is written under a temporary
+ * with_alpha is 0, RGBA otherwise. The bytes are taken as linear light,
+ * as sw_render gives them, and written as 8-bit sRGB with an sRGB chunk,
+ * as the CLI writes its pictures: each colour byte becomes
+ * round(255 * srgb(byte / 255)); alpha is written as it is. (For smooth
+ * shadows render a float frame and use sw_write_png_frame: 8-bit linear
+ * has few dark levels.) The file is written under a temporary
  * name in the same folder and renamed into place, so a failure never
  * leaves a partial file and never replaces an existing one.
  */

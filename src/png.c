@@ -2,6 +2,14 @@
  * png.c - PNG output through libpng: 8-bit RGB(A) from sw_render, and float
  * frames (sw_render_frame) as 8-bit sRGB or 16-bit linear.
  *
+ * sw_render's bytes are linear light too (round(255 * C')). Written as they
+ * are, every viewer would show them darker than the CLI's sRGB pictures
+ * (Colin27's mean code 24.5 against 37.1), so each colour byte goes
+ * through a 256-entry table, code = round(255 * srgb(byte / 255)), and the
+ * file gets the sRGB chunk: the library's pictures and the CLI's look alike
+ * everywhere. The float path stays the better one: linear bytes have few
+ * dark levels (1/255 is sRGB code 13).
+ *
  * A float frame is linear and premultiplied. For PNG it becomes
  *     opaque:      C' = C + (1 - A) * background          (over, linear)
  *     with alpha:  C' = C / A  (0 where A = 0)             (straight alpha)
@@ -39,13 +47,14 @@ typedef struct png_job {
     uint32_t width, height;
     unsigned bit_depth; /* 8 or 16                                    */
     int with_alpha;
-    int colorimetry; /* write sRGB / gAMA chunks (frames only)      */
+    int colorimetry; /* write sRGB / gAMA chunks                    */
     /* source: 8-bit RGBA rows, or a float frame */
     const uint8_t *rgba8;
     size_t stride8;
     const sw_frame *frame;
     double background[3];
     double thresholds[255]; /* linear values at sRGB code boundaries */
+    uint8_t encode8[256];   /* rgba8: linear byte -> sRGB code          */
     const sw_image_meta *meta;
     uint8_t *row; /* scratch: one converted row                 */
     /* sink */
@@ -162,12 +171,19 @@ static const uint8_t *next_row(const png_job *job, uint32_t y)
         return job->row;
     }
     src = job->rgba8 + (size_t)y * job->stride8;
-    if (job->with_alpha)
-        return src;
+    if (job->with_alpha) {
+        for (x = 0; x < job->width; x++) {
+            job->row[4 * (size_t)x + 0] = job->encode8[src[4 * (size_t)x + 0]];
+            job->row[4 * (size_t)x + 1] = job->encode8[src[4 * (size_t)x + 1]];
+            job->row[4 * (size_t)x + 2] = job->encode8[src[4 * (size_t)x + 2]];
+            job->row[4 * (size_t)x + 3] = src[4 * (size_t)x + 3]; /* alpha: linear */
+        }
+        return job->row;
+    }
     for (x = 0; x < job->width; x++) {
-        job->row[3 * (size_t)x + 0] = src[4 * (size_t)x + 0];
-        job->row[3 * (size_t)x + 1] = src[4 * (size_t)x + 1];
-        job->row[3 * (size_t)x + 2] = src[4 * (size_t)x + 2];
+        job->row[3 * (size_t)x + 0] = job->encode8[src[4 * (size_t)x + 0]];
+        job->row[3 * (size_t)x + 1] = job->encode8[src[4 * (size_t)x + 1]];
+        job->row[3 * (size_t)x + 2] = job->encode8[src[4 * (size_t)x + 2]];
     }
     return job->row;
 }
@@ -333,6 +349,7 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
     png_job *job;
     size_t min_stride;
     sw_status st;
+    int k;
 
     if (ctx == NULL)
         return SW_ERR_INVALID;
@@ -353,10 +370,14 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
     job->with_alpha = with_alpha != 0;
     job->rgba8 = rgba;
     job->stride8 = stride;
-    job->row = ctx_alloc(ctx, (size_t)width * 3); /* width <= SW_MAX_IMAGE */
+    job->colorimetry = 1;
+    srgb_thresholds(job->thresholds);
+    for (k = 0; k < 256; k++)
+        job->encode8[k] = (uint8_t)srgb_code(job->thresholds, k / 255.0);
+    job->row = ctx_alloc(ctx, (size_t)width * 4); /* width <= SW_MAX_IMAGE */
     if (job->row == NULL) {
         ctx_free(ctx, job);
-        return ctx_fail_nomem(ctx, "a PNG row", (size_t)width * 3);
+        return ctx_fail_nomem(ctx, "a PNG row", (size_t)width * 4);
     }
     st = write_atomic(ctx, path, job);
     ctx_free(ctx, job->row);

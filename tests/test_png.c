@@ -53,6 +53,15 @@ static uint8_t *read_png(const char *path, uint32_t *w, uint32_t *h, int *channe
     return px;
 }
 
+/* What sw_write_png makes of a linear byte: the sRGB code of b / 255,
+   from the definition (IEC 61966-2-1). */
+static uint8_t srgb_of(uint8_t b)
+{
+    const double c = b / 255.0;
+    const double e = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    return (uint8_t)lrint(255.0 * e);
+}
+
 /* A test pattern with a stride wider than the row, padding poisoned. */
 static uint8_t *pattern(uint32_t w, uint32_t h, size_t stride)
 {
@@ -92,8 +101,11 @@ static void roundtrip(const char *dir, int with_alpha)
     assert_int_equal(ch, with_alpha ? 4 : 3);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++)
-            for (k = 0; k < ch; k++)
-                assert_int_equal(back[(y * w + x) * ch + k], src[y * stride + 4 * x + k]);
+            for (k = 0; k < ch; k++) {
+                const uint8_t b = src[y * stride + 4 * x + k];
+                /* colour as sRGB, alpha as it is */
+                assert_int_equal(back[(y * w + x) * ch + k], k == 3 ? b : srgb_of(b));
+            }
     free(back);
     free(src);
     /* only the image itself: the temporary was renamed, not copied */
@@ -126,7 +138,8 @@ static void test_replace_existing(void **state)
     assert_int_equal(sw_write_png(ctx, path, px, 1, 1, 4, 0), SW_OK);
     back = read_png(path, &w, &h, &ch);
     assert_non_null(back);
-    assert_true(back[0] == 1 && back[1] == 2 && back[2] == 3);
+    assert_true(back[0] == srgb_of(1) && back[1] == srgb_of(2) && back[2] == srgb_of(3));
+    assert_int_equal(back[0], 13); /* 1/255 linear is a dark grey in sRGB */
     free(back);
     /* a normal file mode, not mkstemp's 0600 */
     assert_int_equal(stat(path, &sb), 0);
