@@ -157,6 +157,13 @@ typedef struct sw_volume_desc {
        orientation is unknown, and views are taken in index space. */
     int oriented;
     double world_from_index[3][4];
+    /* Refuse, before allocating, a volume whose render would need more
+       than this many bytes at the least: its samples and a bit a voxel
+       for classification (the encodings, which depend on what is
+       visible, come on top). A caller sets it from the memory it may use
+       (the CLI from the machine's available memory and its cgroup
+       limit). 0 (the default): no limit. */
+    uint64_t max_memory;
 } sw_volume_desc;
 
 /* dims 0 (must be set), uint8, little endian, spacing 1, offset 0, no
@@ -318,6 +325,7 @@ typedef struct sw_open_options {
        sw_volume_nonfinite() counts them. */
     int replace_nonfinite;
     double nonfinite_value;
+    uint64_t max_memory; /* as sw_volume_desc's; 0 = no limit            */
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data

@@ -474,6 +474,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         }
         if (o.max_voxels != 0)
             h.desc.max_voxels = o.max_voxels;
+        if (o.max_memory != 0)
+            h.desc.max_memory = o.max_memory;
         h.byte_skip = h.desc.offset;
         if ((st = override_orientation(ctx, o.orientation, &h)) != SW_OK)
             return st;
@@ -493,6 +495,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         if (st != SW_OK)
             return st;
         h.desc.max_voxels = o.max_voxels;
+        h.desc.max_memory = o.max_memory;
         if (h.data_file[0] != '\0') {
             st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
             if (st == SW_OK && !o.allow_any_data_path)

@@ -133,6 +133,15 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char
                         "machine (size_t)",
                         name, (unsigned long long)n, sw_scalar_name(d->type));
     *voxels = (size_t)n;
+    if (d->max_memory != 0 && nbytes + n / 8 > d->max_memory)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: %ux%ux%u of %s needs at least %llu bytes of memory to render "
+                        "(samples %llu, classification %llu), above the limit of %llu bytes "
+                        "(max_memory)",
+                        name, (unsigned)d->dims[0], (unsigned)d->dims[1], (unsigned)d->dims[2],
+                        sw_scalar_name(d->type), (unsigned long long)(nbytes + n / 8),
+                        (unsigned long long)nbytes, (unsigned long long)(n / 8),
+                        (unsigned long long)d->max_memory);
     *bytes = (size_t)nbytes;
     return SW_OK;
 }

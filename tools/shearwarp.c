@@ -111,8 +111,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     *oriented = 0;
     if (o->demo)
         st = sw_volume_create_demo(ctx, DEMO_SIZE, &vol);
-    else
-        st = info_open_input(ctx, o, &vol, &info);
+    else if ((st = info_open_input(ctx, o, &vol, &info)) != SW_OK)
+        rc = info_open_failed(ctx, st);
     if (st == SW_OK && !o->demo)
         *oriented = info.oriented;
     if (st == SW_OK && !*oriented && o->view_given && !o->quiet)

@@ -64,6 +64,7 @@ typedef struct options {
     char *command_line;  /* for the image's metadata (malloc)   */
     unsigned char *omit; /* per argv: an OMIT_* for command_line */
     int no_metadata;     /* --no-metadata: no text in the image */
+    int max_memory_given; /* --max-memory: desc.max_memory as given */
 } options;
 
 /* How a word of the command line goes into the images' metadata. A file
@@ -236,8 +237,21 @@ int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned fra
 
 /* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
 
+/* Open INPUT as the options say, with the memory limit of --max-memory
+   or, by default, of the machine (memory_room). */
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
+/* fail_lib for info_open_input's failure: a volume refused for the
+   memory it needs also says where the limit came from and what
+   overrides it. */
+int info_open_failed(const sw_context *ctx, sw_status st);
+
+/* ---- shearwarp_memory.c: the memory the run may take ----------------- */
+
+/* The bytes this process may still take: the least of the machine's
+   available memory and its cgroup's room; 0 when neither is known.
+   *which names the one that gave it. */
+uint64_t memory_room(const char **which);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
 

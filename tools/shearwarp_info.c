@@ -11,11 +11,20 @@
 #define INFO_BINS 32
 #define INFO_BAR 40 /* characters of the longest histogram bar */
 
+/* Where the memory limit of the last open came from; NULL: --max-memory. */
+static const char *memory_source;
+static uint64_t memory_limit;
+
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info)
 {
     sw_open_options oo;
     sw_open_options_init(&oo);
+    memory_source = NULL;
+    memory_limit = o->desc.max_memory;
+    if (!o->max_memory_given)
+        memory_limit = memory_room(&memory_source);
+    oo.max_memory = memory_limit;
     oo.raw = o->desc;
     oo.max_voxels = o->desc.max_voxels;
     oo.allow_any_data_path = o->allow_any_data_path;
@@ -23,6 +32,18 @@ sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
     oo.replace_nonfinite = o->nan_value_given;
     oo.nonfinite_value = o->nan_value;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
+}
+
+int info_open_failed(const sw_context *ctx, sw_status st)
+{
+    const char *detail = sw_context_error(ctx);
+    if (st != SW_ERR_LIMIT || strstr(detail, "(max_memory)") == NULL)
+        return fail_lib(ctx, st);
+    say("%s; the limit is %s (%llu bytes): --max-memory SIZE or --max-memory none overrides "
+        "it",
+        detail, memory_source != NULL ? memory_source : "--max-memory's",
+        (unsigned long long)memory_limit);
+    return cli_exit_for(st);
 }
 
 /* Where the voxels are: the letters of the index axes' nearest world
@@ -110,7 +131,7 @@ int info_run(const options *o)
     }
     st = info_open_input(ctx, o, &vol, &h);
     if (st != SW_OK) {
-        rc = fail_lib(ctx, st);
+        rc = info_open_failed(ctx, st);
         sw_context_destroy(ctx);
         return rc;
     }

@@ -9,6 +9,7 @@
  * option and the value it refused. The checks that involve several options
  * are made once all are read (parse_args).
  */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -162,6 +163,51 @@ static int set_spacing(options *o, const option_spec *spec, const char *as, cons
                            "numbers > 0",
                            v);
     memcpy(o->desc.spacing, d, sizeof(o->desc.spacing));
+    return -1;
+}
+
+/* A size: a whole number of bytes, or with K, M, G or T (powers of
+   1024); 1 on success. */
+static int parse_size(const char *s, uint64_t *out)
+{
+    char *end;
+    unsigned long long v;
+    uint64_t unit = 1;
+    if (*s < '0' || *s > '9')
+        return 0;
+    errno = 0;
+    v = strtoull(s, &end, 10);
+    if (errno != 0)
+        return 0;
+    if (strcmp(end, "K") == 0)
+        unit = 1ull << 10;
+    else if (strcmp(end, "M") == 0)
+        unit = 1ull << 20;
+    else if (strcmp(end, "G") == 0)
+        unit = 1ull << 30;
+    else if (strcmp(end, "T") == 0)
+        unit = 1ull << 40;
+    else if (*end != '\0')
+        return 0;
+    if (v == 0 || v > UINT64_MAX / unit)
+        return 0;
+    *out = (uint64_t)v * unit;
+    return 1;
+}
+
+static int set_max_memory(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    o->max_memory_given = 1;
+    if (strcmp(v, "none") == 0) {
+        o->desc.max_memory = 0;
+        return -1;
+    }
+    if (!parse_size(v, &o->desc.max_memory))
+        return usage_error("--max-memory '%s': expected none or a size such as 1500M or 8G "
+                           "(K, M, G, T: powers of 1024)",
+                           v);
     return -1;
 }
 
@@ -605,6 +651,11 @@ const option_spec option_table[] = {
      "voxel size along x, y and z", "voxel size along x, y and z (default 1,1,1)"},
     {"--max-voxels", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT, set_max_voxels, 0,
      "refuse larger volumes", "refuse larger volumes (default 2147483648)"},
+    {"--max-memory", NULL, "SIZE|none", SECTION_INPUT, 0, set_max_memory, 0,
+     "refuse a volume that needs more memory to render",
+     "refuse, before reading it, a volume that needs\n"
+     "more memory to render (8G, 1500M; default: the\n"
+     "available memory, or the cgroup's room if less)"},
     {"--allow-any-data-path", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(allow_any_data_path),
      "let a header name a data file anywhere",
      "let a header name a data file anywhere (default:\n"
