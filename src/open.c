@@ -225,10 +225,11 @@ static sw_status resolve_data(sw_context *ctx, const char *header, const char *n
    does not show that. The folder is the one the name was resolved
    against, the header's as spelled. A data file that does not exist is
    left for the loader to report. */
-static sw_status data_stays_inside(sw_context *ctx, const char *header, const char *data)
+static sw_status data_stays_inside(sw_context *ctx, const char *header, const char *data,
+                                   char real_folder[PATH_MAX])
 {
     const char *slash = strrchr(header, '/');
-    char folder[PATH_MAX], real_folder[PATH_MAX], real_data[PATH_MAX];
+    char folder[PATH_MAX], real_data[PATH_MAX];
     size_t dir = slash == NULL ? 0 : slash == header ? 1 : (size_t)(slash - header);
     size_t n;
 
@@ -241,15 +242,15 @@ static sw_status data_stays_inside(sw_context *ctx, const char *header, const ch
         memcpy(folder, header, dir);
         folder[dir] = '\0';
     }
+    if (realpath(folder, real_folder) == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its folder %s: %s", header,
+                        folder, strerror(errno));
     if (realpath(data, real_data) == NULL) {
         if (errno == ENOENT)
             return SW_OK;
         return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its data file %s: %s", header,
                         data, strerror(errno));
     }
-    if (realpath(folder, real_folder) == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its folder %s: %s", header,
-                        folder, strerror(errno));
     n = strlen(real_folder);
     /* real_folder is "/" or has no trailing slash */
     if (n == 1 || (strncmp(real_data, real_folder, n) == 0 && real_data[n] == '/'))
@@ -424,7 +425,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
     volume_source src;
     volume_fill fill;
     sw_volume *v = NULL;
-    char *data = NULL;
+    char *data = NULL, real_folder[PATH_MAX];
     sw_status st;
 
     if (ctx == NULL)
@@ -499,7 +500,7 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         if (h.data_file[0] != '\0') {
             st = resolve_data(ctx, path, h.data_file, o.allow_any_data_path, &data);
             if (st == SW_OK && !o.allow_any_data_path)
-                st = data_stays_inside(ctx, path, data);
+                st = data_stays_inside(ctx, path, data, real_folder);
             if (st != SW_OK) {
                 ctx_free(ctx, data);
                 return st;
@@ -512,6 +513,8 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
         src.gzip = h.encoding == SW_ENCODING_GZIP;
         src.hint = "the header's sizes and type";
         src.fill = h.scale != 1.0 || h.shift != 0.0 ? NULL : &fill;
+        /* the name was checked; the file as opened is checked again */
+        src.inside = data != NULL && !o.allow_any_data_path ? real_folder : NULL;
         st = skip_lines(ctx, data != NULL ? data : path, h.line_skip, &src.start);
         if (st == SW_OK)
             st = volume_load_source(ctx, data != NULL ? data : path, &h.desc, &src, &v);

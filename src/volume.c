@@ -23,6 +23,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -410,6 +411,27 @@ sw_status volume_open_regular(sw_context *ctx, const char *path, FILE **out, uin
     return SW_OK;
 }
 
+/* Where the open file really is, from its descriptor, must lie under
+   folder (a real path without a trailing slash, or "/"). Without /proc
+   the caller's check of the name, made just before, is all there is. */
+static sw_status opened_inside(sw_context *ctx, const char *path, FILE *f, const char *folder)
+{
+    char link[64], real[PATH_MAX];
+    const size_t n = strlen(folder);
+    ssize_t len;
+    snprintf(link, sizeof(link), "/proc/self/fd/%d", fileno(f));
+    len = readlink(link, real, sizeof(real) - 1);
+    if (len < 0)
+        return SW_OK;
+    real[len] = '\0';
+    if (n == 1 || (strncmp(real, folder, n) == 0 && real[n] == '/'))
+        return SW_OK;
+    return ctx_fail(ctx, SW_ERR_FORMAT,
+                    "%s: the file opened is really %s, outside the header's folder %s; refused "
+                    "unless any data path is allowed (--allow-any-data-path)",
+                    path, real, folder);
+}
+
 sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out)
 {
@@ -428,6 +450,8 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
     st = volume_open_regular(ctx, path, &f, &file_size);
     if (st != SW_OK)
         return st;
+    if (src->inside != NULL && (st = opened_inside(ctx, path, f, src->inside)) != SW_OK)
+        goto done;
     st = check_file_size(ctx, path, desc, src, bytes, file_size, &first);
     if (st != SW_OK)
         goto done;

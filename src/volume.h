@@ -88,6 +88,10 @@ typedef struct volume_source {
     /* NULL: the caller rescales next (volume_rescale), which scans and
        fills in data units; otherwise the load scans and fills so. */
     const volume_fill *fill;
+    /* Not NULL: the real path of the folder the file must lie in. The
+       file as opened is checked (its descriptor's path), so a symbolic
+       link swapped after the caller's realpath check is caught too. */
+    const char *inside;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file
