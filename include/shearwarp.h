@@ -108,6 +108,14 @@ void sw_context_destroy(sw_context *ctx);
    for NULL. */
 const char *sw_context_error(const sw_context *ctx);
 
+/* Whether the image writers (sw_write_png, sw_write_png_frame,
+   sw_write_exr) make each file durable: its data synced (fsync) before
+   the rename into place and its folder after, so that a power loss
+   leaves the old file or the whole new one. 1, the default; 0 skips both
+   syncs (a file then may be empty after a crash) for a batch that is
+   cheap to redo, about a tenth faster on a turntable (docs/cli.md). */
+void sw_context_set_sync(sw_context *ctx, int sync);
+
 /* ===================================================================== */
 /*  Volumes                                                               */
 /* ===================================================================== */

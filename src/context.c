@@ -110,6 +110,12 @@ const char *sw_context_error(const sw_context *ctx)
     return ctx != NULL ? ctx->error : "no context";
 }
 
+void sw_context_set_sync(sw_context *ctx, int sync)
+{
+    if (ctx != NULL)
+        ctx->no_sync = !sync;
+}
+
 void *ctx_alloc(sw_context *ctx, size_t size)
 {
     return ctx->allocator.alloc(ctx->allocator.user, size);

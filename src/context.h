@@ -30,6 +30,7 @@
 struct sw_context {
     sw_allocator allocator;
     char error[SW_ERROR_DETAIL];
+    int no_sync; /* sw_context_set_sync(ctx, 0): outputs not fsync'ed */
 };
 
 /* Memory: every allocation in the library goes through these. The array

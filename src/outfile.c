@@ -144,7 +144,7 @@ static void sync_folder(const char *path)
 sw_status outfile_commit(sw_context *ctx, outfile *of)
 {
     sw_status st = SW_OK;
-    if (of->fd >= 0 && of->tmp != NULL && fsync(of->fd) != 0)
+    if (of->fd >= 0 && of->tmp != NULL && !ctx->no_sync && fsync(of->fd) != 0)
         st = ctx_fail(ctx, SW_ERR_IO, "%s: write failed on fsync: %s", of->path,
                       strerror(errno));
     if (of->fd >= 0) {
@@ -158,7 +158,7 @@ sw_status outfile_commit(sw_context *ctx, outfile *of)
         return st;
     if (st == SW_OK && rename(of->tmp, of->path) != 0)
         st = ctx_fail(ctx, SW_ERR_CREATE, "%s: cannot create: %s", of->path, strerror(errno));
-    else if (st == SW_OK)
+    else if (st == SW_OK && !ctx->no_sync)
         sync_folder(of->path);
     if (st != SW_OK)
         unlink(of->tmp);

@@ -319,7 +319,7 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
        descriptor, so the data is synced here, not by outfile_commit. */
     ok = fflush(file) == 0 && !ferror(file);
     e = errno;
-    if (ok && of.tmp != NULL && fsync(fileno(file)) != 0) {
+    if (ok && of.tmp != NULL && !ctx->no_sync && fsync(fileno(file)) != 0) {
         ok = 0;
         e = errno;
     }

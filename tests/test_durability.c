@@ -186,10 +186,37 @@ static void test_outputs_synced(void **state)
     trace_free(&t);
 }
 
+/* --no-fsync (sw_context_set_sync(ctx, 0)): the outputs are renamed
+   into place without a sync, on the writer's thread too */
+static void test_no_fsync(void **state)
+{
+    const char *dir = *state;
+    char pat[4096], stats[4096], log[4096], frame[4096];
+    char *args[] = {(char *)"--quiet", (char *)"--demo", (char *)"--size", (char *)"32x32",
+                    (char *)"--frames", (char *)"3", (char *)"--no-fsync", (char *)"-o",
+                    pat, (char *)"--stats", stats};
+    trace t;
+    int i;
+
+    snprintf(pat, sizeof(pat), "%s/f_%%d.png", dir);
+    snprintf(stats, sizeof(stats), "%s/stats.json", dir);
+    snprintf(log, sizeof(log), "%s/strace.log", dir);
+    traced_run(dir, log, args, 11);
+    trace_read(log, &t);
+    assert_int_equal(find(&t, 0, "fsync(", NULL), -1);
+    assert_true(find(&t, 0, "rename(", "stats.json") >= 0);
+    trace_free(&t);
+    for (i = 0; i < 3; i++) {
+        snprintf(frame, sizeof(frame), "%s/f_%d.png", dir, i);
+        assert_true(tu_exists(frame));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_outputs_synced, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_no_fsync, cli_setup, cli_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

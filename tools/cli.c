@@ -289,7 +289,7 @@ int cli_outfile_commit(cli_outfile *of)
     ok = fflush(of->f) == 0 && !ferror(of->f);
     err = errno;
     /* the data reaches the disk before the name does (src/outfile.c) */
-    if (ok && of->tmp != NULL && fsync(fileno(of->f)) != 0) {
+    if (ok && of->tmp != NULL && !of->no_sync && fsync(fileno(of->f)) != 0) {
         ok = 0;
         err = errno;
     }
@@ -302,7 +302,7 @@ int cli_outfile_commit(cli_outfile *of)
         rc = outfile_failed(of, EXIT_IOERR, "write failed", err);
     else if (of->tmp != NULL && rename(of->tmp, of->path) != 0)
         rc = outfile_failed(of, EXIT_CANTCREAT, "cannot create", errno);
-    else if (of->tmp != NULL)
+    else if (of->tmp != NULL && !of->no_sync)
         sync_folder(of->path);
     if (rc != 0 && of->tmp != NULL)
         unlink(of->tmp);

@@ -56,6 +56,7 @@ typedef struct cli_outfile {
     FILE *f;          /* NULL once committed or abandoned */
     char *tmp;        /* the temporary's name; NULL when written in place */
     char error[512];  /* why open or commit failed, naming the path */
+    int no_sync;      /* set after open: commit skips the fsyncs */
 } cli_outfile;
 
 /* Open of for writing: 0, or the exit code with the reason in of->error,

@@ -200,6 +200,8 @@ static int make_buffers(run_state *s, const options *o, unsigned count)
         s->overlap = s->frames[1].rgba != NULL && (!o->depth || s->frames[1].depth != NULL) &&
                      s->names[1] != NULL &&
                      sw_context_create(&cli_allocator, &s->w.ctx) == SW_OK;
+        if (s->overlap)
+            sw_context_set_sync(s->w.ctx, !o->no_fsync);
     }
     return 0;
 }
@@ -295,6 +297,8 @@ static int run(const options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
+    sw_context_set_sync(s.ctx, !o->no_fsync);
+    s.sf.no_sync = o->no_fsync;
     if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented)) != 0 ||
         (rc = make_buffers(&s, o, count)) != 0)
         return release(&s, rc);

@@ -65,6 +65,7 @@ typedef struct options {
     unsigned char *omit; /* per argv: an OMIT_* for command_line */
     int no_metadata;     /* --no-metadata: no text in the image */
     int max_memory_given; /* --max-memory: desc.max_memory as given */
+    int no_fsync;         /* --no-fsync: outputs not synced        */
 } options;
 
 /* How a word of the command line goes into the images' metadata. A file

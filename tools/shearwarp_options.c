@@ -863,6 +863,10 @@ const option_spec option_table[] = {
      "first reaches the threshold (+inf where never)"},
     {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
+    {"--no-fsync", NULL, NULL, SECTION_OUTPUT, OPT_OMIT, set_flag, AT(no_fsync),
+     "skip the fsyncs that make each output durable",
+     "do not sync each output before and after its\n"
+     "rename (faster; after a crash a file may be empty)"},
     {"--no-metadata", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(no_metadata),
      "write no text (version, command line, view) into the image",
      "write no text into the image; by default it\n"
