@@ -63,7 +63,10 @@ static void test_shearwarp_messages(void **state)
     cli_done(&r);
 
     /* a name from the command line, and a C1 control in its UTF-8 form */
-    r = cli_run("--demo", "-o", "a\033[2J\xc2\x9b" "b.pnx", NULL);
+    r = cli_run("--demo", "-o",
+                "a\033[2J\xc2\x9b"
+                "b.pnx",
+                NULL);
     cli_assert_error(&r, 64, "a\\x1b[2J\\xc2\\x9bb.pnx");
     assert_no_controls("stderr", r.err);
     cli_done(&r);

@@ -42,8 +42,9 @@ static void test_folders_left_out(void **state)
     assert_int_equal(r.status, 0);
     cli_done(&r);
     b = cli_read_bytes(out, &len);
-    assert_true(cli_contains(b, len, "shearwarp --dims 4x4x4 scan.raw --tf=look.tf "
-                                     "--size 16x16 -o pic.png"));
+    assert_true(cli_contains(b, len,
+                             "shearwarp --dims 4x4x4 scan.raw --tf=look.tf "
+                             "--size 16x16 -o pic.png"));
     assert_false(cli_contains(b, len, "Doe Jane"));
     assert_false(cli_contains(b, len, dir));
     free(b);

@@ -163,8 +163,10 @@ static void test_outputs_synced(void **state)
 {
     const char *dir = *state;
     char png[4096], exr[4096], stats[4096], log[4096];
-    char *args[] = {(char *)"--quiet", (char *)"--demo",  (char *)"--size", (char *)"32x32",
-                    (char *)"-o",      png,               (char *)"--stats", stats};
+    char *args[] = {(char *)"--quiet", (char *)"--demo",
+                    (char *)"--size",  (char *)"32x32",
+                    (char *)"-o",      png,
+                    (char *)"--stats", stats};
     char *args_exr[] = {(char *)"--quiet", (char *)"--demo", (char *)"--size",
                         (char *)"32x32",   (char *)"-o",     exr};
     trace t;
@@ -192,9 +194,17 @@ static void test_no_fsync(void **state)
 {
     const char *dir = *state;
     char pat[4096], stats[4096], log[4096], frame[4096];
-    char *args[] = {(char *)"--quiet", (char *)"--demo", (char *)"--size", (char *)"32x32",
-                    (char *)"--frames", (char *)"3", (char *)"--no-fsync", (char *)"-o",
-                    pat, (char *)"--stats", stats};
+    char *args[] = {(char *)"--quiet",
+                    (char *)"--demo",
+                    (char *)"--size",
+                    (char *)"32x32",
+                    (char *)"--frames",
+                    (char *)"3",
+                    (char *)"--no-fsync",
+                    (char *)"-o",
+                    pat,
+                    (char *)"--stats",
+                    stats};
     trace t;
     int i;
 

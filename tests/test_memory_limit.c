@@ -20,8 +20,8 @@
 #include "testutil.h"
 
 #define SIDE 64u
-#define SAMPLES ((uint64_t)SIDE * SIDE * SIDE)             /* uint8: 262144 bytes */
-#define NEEDED (SAMPLES + SAMPLES / 8)                     /* and a bit a voxel   */
+#define SAMPLES ((uint64_t)SIDE * SIDE * SIDE) /* uint8: 262144 bytes */
+#define NEEDED (SAMPLES + SAMPLES / 8)         /* and a bit a voxel   */
 
 /* The largest single allocation the context was asked for. */
 typedef struct biggest {

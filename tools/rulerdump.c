@@ -534,7 +534,8 @@ static int dump(const options *o, const sw_ruler *r, const materials *m)
         for (j = 0; j < m->n; j++) {
             char shown[4 * (SW_MAX_LABEL_NAME + 16)];
             printf("  %6zu %-20s %12.6g %14.6f %14.6f %10u %12.6g %8.4f %8.4f %8.4f\n", j,
-                   cli_visible(shown, sizeof(shown), m->name[j]), m->opacity[j], sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
+                   cli_visible(shown, sizeof(shown), m->name[j]), m->opacity[j],
+                   sw_ruler_step_exact(r, j), sw_ruler_step(r, j),
                    (unsigned)sw_ruler_step_units(r, j), sw_ruler_step_opacity(r, j),
                    m->rgb[3 * j], m->rgb[3 * j + 1], m->rgb[3 * j + 2]);
         }

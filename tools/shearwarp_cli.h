@@ -61,9 +61,9 @@ typedef struct options {
     double depth_threshold;
     int depth_threshold_given;
     int quiet, stats_per_frame;
-    char *command_line;  /* for the image's metadata (malloc)   */
-    unsigned char *omit; /* per argv: an OMIT_* for command_line */
-    int no_metadata;     /* --no-metadata: no text in the image */
+    char *command_line;   /* for the image's metadata (malloc)   */
+    unsigned char *omit;  /* per argv: an OMIT_* for command_line */
+    int no_metadata;      /* --no-metadata: no text in the image */
     int max_memory_given; /* --max-memory: desc.max_memory as given */
     int no_fsync;         /* --no-fsync: outputs not synced        */
 } options;
