@@ -249,9 +249,9 @@ int info_open_failed(const sw_context *ctx, sw_status st);
 
 /* ---- shearwarp_memory.c: the memory the run may take ----------------- */
 
-/* The bytes this process may still take: the least of the machine's
-   available memory and its cgroup's room; 0 when neither is known.
-   *which names the one that gave it. */
+/* The bytes this process may take: the least of the machine's available
+   memory and its cgroup's limit; 0 when neither is known. *which names
+   the one that gave it. */
 uint64_t memory_room(const char **which);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);

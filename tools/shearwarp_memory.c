@@ -2,8 +2,11 @@
  * shearwarp_memory.c - how much memory the run may take, for --max-memory
  * and its default: the least of the machine's available memory
  * (MemAvailable in /proc/meminfo, what can be had without swapping) and
- * what the process's memory cgroup still allows (cgroup v2 memory.max
- * less memory.current, v1 memory.limit_in_bytes less memory.usage_in_bytes).
+ * the limit of the process's memory cgroup (v2 memory.max, v1
+ * memory.limit_in_bytes). The limit, not the limit less the cgroup's
+ * usage: the usage counts the page cache, which the kernel gives back
+ * under pressure, and a cgroup full of cached files would refuse
+ * everything.
  * The library refuses a volume whose render needs more before it
  * allocates it (sw_volume_desc.max_memory), so a small file that
  * describes a huge volume fails at once instead of driving the machine
@@ -70,23 +73,23 @@ static int cgroup_folder(const char *root, int v2, char *out, size_t size)
     return found;
 }
 
-/* What the cgroup still allows: its limit less its usage, read in the
-   process's own cgroup and, where that is not visible (a container sees
-   its cgroup as the root), at the root; 0 for no limit. */
-static uint64_t cgroup_room(const char **which)
+/* The cgroup's limit, read in the process's own cgroup and, where that
+   is not visible (a container sees its cgroup as the root), at the root;
+   0 for no limit. */
+static uint64_t cgroup_limit(const char **which)
 {
     static const struct {
-        const char *root, *limit, *usage, *name;
+        const char *root, *limit, *name;
         int v2;
     } kinds[] = {
-        {"/sys/fs/cgroup", "memory.max", "memory.current", "cgroup memory.max", 1},
-        {"/sys/fs/cgroup/memory", "memory.limit_in_bytes", "memory.usage_in_bytes",
-         "cgroup memory.limit_in_bytes", 0},
+        {"/sys/fs/cgroup", "memory.max", "the cgroup's memory.max", 1},
+        {"/sys/fs/cgroup/memory", "memory.limit_in_bytes", "the cgroup's memory.limit_in_bytes",
+         0},
     };
     size_t k;
     for (k = 0; k < sizeof(kinds) / sizeof(kinds[0]); k++) {
         char dir[2048], path[2200];
-        uint64_t limit = 0, usage;
+        uint64_t limit = 0;
         int tries;
         for (tries = 0; tries < 2 && limit == 0; tries++) {
             if (tries == 0 && !cgroup_folder(kinds[k].root, kinds[k].v2, dir, sizeof(dir)))
@@ -99,10 +102,8 @@ static uint64_t cgroup_room(const char **which)
         /* v1 says "no limit" with a number near 2^63 */
         if (limit == 0 || limit >= (1ull << 62))
             continue;
-        snprintf(path, sizeof(path), "%s/%s", dir, kinds[k].usage);
-        usage = read_number(path);
         *which = kinds[k].name;
-        return limit > usage ? limit - usage : 1;
+        return limit;
     }
     return 0;
 }
@@ -110,7 +111,7 @@ static uint64_t cgroup_room(const char **which)
 uint64_t memory_room(const char **which)
 {
     const char *cg_name = NULL;
-    const uint64_t avail = mem_available(), cg = cgroup_room(&cg_name);
+    const uint64_t avail = mem_available(), cg = cgroup_limit(&cg_name);
     *which = "no limit known";
     if (cg != 0 && (avail == 0 || cg < avail)) {
         *which = cg_name;

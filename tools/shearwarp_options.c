@@ -655,7 +655,7 @@ const option_spec option_table[] = {
      "refuse a volume that needs more memory to render",
      "refuse, before reading it, a volume that needs\n"
      "more memory to render (8G, 1500M; default: the\n"
-     "available memory, or the cgroup's room if less)"},
+     "available memory, or the cgroup's limit if less)"},
     {"--allow-any-data-path", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(allow_any_data_path),
      "let a header name a data file anywhere",
      "let a header name a data file anywhere (default:\n"
