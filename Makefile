@@ -112,7 +112,7 @@ $(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 # the generator of its documentation too (make docs)
 SHEARWARP_TABLE_OBJ := $(patsubst %,$(BUILD)/tools/shearwarp_%.o,options usage args)
 SHEARWARP_OBJ := $(SHEARWARP_TABLE_OBJ) \
-                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats view writer)
+                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info memory pattern quote report stats view writer)
 $(BUILD)/shearwarp: $(SHEARWARP_OBJ)
 
 # make docs: the OPTIONS section of man/shearwarp.1 and the README's usage
@@ -182,7 +182,8 @@ asan: deps
 # threads, random scenes; every frame of the render suites), under
 # ThreadSanitizer, in build/tsan
 TSAN_SUITES := test_render_reference test_render_quality test_render_paths \
-               test_render_errors test_rle test_preint test_parallel
+               test_render_errors test_rle test_preint test_parallel \
+               test_render_busy
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)

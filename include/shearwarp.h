@@ -33,7 +33,11 @@
  *     neutral value where they are declared).
  *   - A context and its objects may be used by one thread at a time.
  *     sw_render() may use several threads internally (the options'
- *     threads).
+ *     threads). A renderer serves one frame at a time: a frame asked of
+ *     it (sw_render, sw_render_float, sw_render_frame) while another
+ *     thread's frame is being drawn is refused with SW_ERR_INVALID, not
+ *     drawn, and the other frame is not disturbed. This is a guard
+ *     against a mistake, not a lock: it covers the frames only.
  *   - Buffers passed in are owned by the caller; nothing is kept after a
  *     call returns unless the contract says so.
  *   - All memory goes through the context's allocator.
@@ -104,6 +108,14 @@ void sw_context_destroy(sw_context *ctx);
    for NULL. */
 const char *sw_context_error(const sw_context *ctx);
 
+/* Whether the image writers (sw_write_png, sw_write_png_frame,
+   sw_write_exr) make each file durable: its data synced (fsync) before
+   the rename into place and its folder after, so that a power loss
+   leaves the old file or the whole new one. 1, the default; 0 skips both
+   syncs (a file then may be empty after a crash) for a batch that is
+   cheap to redo, about a tenth faster on a turntable (docs/cli.md). */
+void sw_context_set_sync(sw_context *ctx, int sync);
+
 /* ===================================================================== */
 /*  Volumes                                                               */
 /* ===================================================================== */
@@ -153,6 +165,13 @@ typedef struct sw_volume_desc {
        orientation is unknown, and views are taken in index space. */
     int oriented;
     double world_from_index[3][4];
+    /* Refuse, before allocating, a volume whose render would need more
+       than this many bytes at the least: its samples and a bit a voxel
+       for classification (the encodings, which depend on what is
+       visible, come on top). A caller sets it from the memory it may use
+       (the CLI from the machine's available memory and its cgroup
+       limit). 0 (the default): no limit. */
+    uint64_t max_memory;
 } sw_volume_desc;
 
 /* dims 0 (must be set), uint8, little endian, spacing 1, offset 0, no
@@ -326,6 +345,7 @@ typedef struct sw_open_options {
        inflated up to them). Past the last it is SW_ERR_INVALID, naming
        the count; a 3-D file has volume 0 only. */
     uint32_t volume;
+    uint64_t max_memory; /* as sw_volume_desc's; 0 = no limit            */
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data
@@ -982,7 +1002,12 @@ void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
 
 /*
  * Write 8-bit RGBA pixels (as from sw_render) to a PNG file: RGB when
- * with_alpha is 0, RGBA otherwise. The file is written under a temporary
+ * with_alpha is 0, RGBA otherwise. The bytes are taken as linear light,
+ * as sw_render gives them, and written as 8-bit sRGB with an sRGB chunk,
+ * as the CLI writes its pictures: each colour byte becomes
+ * round(255 * srgb(byte / 255)); alpha is written as it is. (For smooth
+ * shadows render a float frame and use sw_write_png_frame: 8-bit linear
+ * has few dark levels.) The file is written under a temporary
  * name in the same folder and renamed into place, so a failure never
  * leaves a partial file and never replaces an existing one.
  */

@@ -210,6 +210,48 @@ static sw_status parse_itksnap(const label_line *p, lex_span rest, sw_label *l)
     return SW_OK;
 }
 
+/* A label's index and the line that gave it, for a duplicate's message. */
+typedef struct label_seen {
+    uint32_t index;
+    size_t line;
+} label_seen;
+
+static int by_index_then_line(const void *a, const void *b)
+{
+    const label_seen *x = a, *y = b;
+    if (x->index != y->index)
+        return x->index < y->index ? -1 : 1;
+    return x->line < y->line ? -1 : x->line > y->line;
+}
+
+/* SW_OK, or the first index that appears twice with both its lines. The
+   items are sorted without their lines, so the pairs are sorted apart. */
+static sw_status check_unique(sw_context *ctx, const char *name, const label_seen *lines,
+                              size_t count)
+{
+    label_seen *sorted;
+    size_t i;
+    if (count < 2)
+        return SW_OK;
+    sorted = ctx_alloc_array(ctx, count, sizeof(*sorted));
+    if (sorted == NULL)
+        return ctx_fail_nomem(ctx, "a label table's lines", count * sizeof(*sorted));
+    memcpy(sorted, lines, count * sizeof(*sorted));
+    qsort(sorted, count, sizeof(*sorted), by_index_then_line);
+    for (i = 1; i < count; i++)
+        if (sorted[i].index == sorted[i - 1].index)
+            break;
+    if (i < count) {
+        const sw_status st =
+            ctx_fail(ctx, SW_ERR_FORMAT, "%s:%zu: index %lu appears twice, first on line %zu",
+                     name, sorted[i].line, (unsigned long)sorted[i].index, sorted[i - 1].line);
+        ctx_free(ctx, sorted);
+        return st;
+    }
+    ctx_free(ctx, sorted);
+    return SW_OK;
+}
+
 sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const char *name,
                           sw_labels **out)
 {
@@ -217,6 +259,7 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     size_t pos = 0, lines = 0, cap, i;
     lex_span line;
     label_line p;
+    label_seen *at;
     int all_clear = 1;
     sw_status st;
 
@@ -244,9 +287,12 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     t->ctx = ctx;
     t->count = 0;
     t->items = ctx_alloc_array(ctx, cap, sizeof(sw_label));
-    if (t->items == NULL) {
+    at = ctx_alloc_array(ctx, cap, sizeof(*at));
+    if (t->items == NULL || at == NULL) {
+        ctx_free(ctx, at);
+        ctx_free(ctx, t->items);
         ctx_free(ctx, t);
-        return ctx_fail_nomem(ctx, "labels", cap * sizeof(sw_label));
+        return ctx_fail_nomem(ctx, "labels", cap * (sizeof(sw_label) + sizeof(*at)));
     }
 
     while (lex_line(text, len, &pos, &line)) {
@@ -274,6 +320,8 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
         if (st != SW_OK)
             goto fail;
         all_clear &= t->items[t->count].rgba[3] == 0;
+        at[t->count].index = t->items[t->count].index;
+        at[t->count].line = p.line_no;
         t->count++;
     }
     if (p.format == LABELS_SLICER && all_clear && t->count > 0)
@@ -281,18 +329,15 @@ sw_status sw_labels_parse(sw_context *ctx, const char *text, size_t len, const c
     for (i = 0; i < t->count && p.format == LABELS_FREESURFER; i++)
         t->items[i].rgba[3] = t->items[i].index == 0 ? 0 : (uint8_t)(255 - t->items[i].rgba[3]);
 
+    if ((st = check_unique(ctx, name, at, t->count)) != SW_OK)
+        goto fail;
+    ctx_free(ctx, at);
     qsort(t->items, t->count, sizeof(sw_label), by_index);
-    for (i = 1; i < t->count; i++) {
-        if (t->items[i].index == t->items[i - 1].index) {
-            st = ctx_fail(ctx, SW_ERR_FORMAT, "%s: index %lu appears twice", name,
-                          (unsigned long)t->items[i].index);
-            goto fail;
-        }
-    }
     *out = t;
     return SW_OK;
 
 fail:
+    ctx_free(ctx, at);
     sw_labels_destroy(t);
     return st;
 }

@@ -225,10 +225,11 @@ static sw_status resolve_data(sw_context *ctx, const char *header, const char *n
    does not show that. The folder is the one the name was resolved
    against, the header's as spelled. A data file that does not exist is
    left for the loader to report. */
-static sw_status data_stays_inside(sw_context *ctx, const char *header, const char *data)
+static sw_status data_stays_inside(sw_context *ctx, const char *header, const char *data,
+                                   char real_folder[PATH_MAX])
 {
     const char *slash = strrchr(header, '/');
-    char folder[PATH_MAX], real_folder[PATH_MAX], real_data[PATH_MAX];
+    char folder[PATH_MAX], real_data[PATH_MAX];
     size_t dir = slash == NULL ? 0 : slash == header ? 1 : (size_t)(slash - header);
     size_t n;
 
@@ -241,15 +242,15 @@ static sw_status data_stays_inside(sw_context *ctx, const char *header, const ch
         memcpy(folder, header, dir);
         folder[dir] = '\0';
     }
+    if (realpath(folder, real_folder) == NULL)
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its folder %s: %s", header,
+                        folder, strerror(errno));
     if (realpath(data, real_data) == NULL) {
         if (errno == ENOENT)
             return SW_OK;
         return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its data file %s: %s", header,
                         data, strerror(errno));
     }
-    if (realpath(folder, real_folder) == NULL)
-        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot resolve its folder %s: %s", header,
-                        folder, strerror(errno));
     n = strlen(real_folder);
     /* real_folder is "/" or has no trailing slash */
     if (n == 1 || (strncmp(real_data, real_folder, n) == 0 && real_data[n] == '/'))
@@ -471,6 +472,9 @@ typedef struct open_plan {
     volume_source src; /* volume 0's, its fill set when a volume is read */
     volume_fill fill;
     uint32_t volume; /* sw_open_options.volume */
+    /* the data file must lie in this folder (its real path; "": no
+       check): the file as opened is checked again when it is read */
+    char real_folder[PATH_MAX];
 } open_plan;
 
 static void open_plan_free(sw_context *ctx, open_plan *p)
@@ -535,6 +539,8 @@ static sw_status open_plan_make(sw_context *ctx, const char *path, const sw_open
         }
         if (o.max_voxels != 0)
             h->desc.max_voxels = o.max_voxels;
+        if (o.max_memory != 0)
+            h->desc.max_memory = o.max_memory;
         h->byte_skip = h->desc.offset;
         if ((st = override_orientation(ctx, o.orientation, h)) != SW_OK)
             return st;
@@ -550,10 +556,11 @@ static sw_status open_plan_make(sw_context *ctx, const char *path, const sw_open
     if (st != SW_OK)
         return st;
     h->desc.max_voxels = o.max_voxels;
+    h->desc.max_memory = o.max_memory;
     if (h->data_file[0] != '\0') {
         st = resolve_data(ctx, path, h->data_file, o.allow_any_data_path, &p->data);
         if (st == SW_OK && !o.allow_any_data_path)
-            st = data_stays_inside(ctx, path, p->data);
+            st = data_stays_inside(ctx, path, p->data, p->real_folder);
         if (st != SW_OK) {
             open_plan_free(ctx, p);
             return st;
@@ -587,6 +594,8 @@ static sw_status open_plan_load(sw_context *ctx, const char *path, const open_pl
         return st;
     src.fill = h->scale != 1.0 || h->shift != 0.0 ? NULL : &p->fill;
     src.stream = stream;
+    /* the name was checked; the file as opened is checked again */
+    src.inside = p->data != NULL && p->real_folder[0] != '\0' ? p->real_folder : NULL;
     st = volume_load_source(ctx, p->data != NULL ? p->data : path, &h->desc, &src, &v);
     if (p->data != NULL)
         st = named_by(ctx, st, path);

@@ -33,6 +33,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* A transfer function is a few dozen points; a larger file is a mistake. */
 #define TF_MAX_FILE_BYTES ((size_t)16 << 20)
@@ -768,11 +769,18 @@ sw_status tf_read_file(sw_context *ctx, const char *path, char **text, size_t *l
     char *buf = NULL, *grown;
     size_t len = 0, cap = 0, got;
     sw_status st = SW_OK;
+    struct stat sb;
     FILE *f;
 
     f = fopen(path, "rb");
     if (f == NULL)
         return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: %s", path, strerror(errno));
+    /* a folder opens, and fails only at the first read, as if the input
+       had failed part way */
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        return ctx_fail(ctx, SW_ERR_OPEN, "%s: cannot open: is a directory", path);
+    }
     /* Read to the end rather than trusting the size, so that pipes work;
        the buffer grows to one byte past the limit to detect a large file. */
     for (;;) {

@@ -95,6 +95,10 @@ typedef struct volume_source {
     /* a gzip stream kept open for the volumes of a series (NULL: the
        file is inflated afresh); it must be of the same file */
     struct gzip_stream *stream;
+    /* Not NULL: the real path of the folder the file must lie in. The
+       file as opened is checked (its descriptor's path), so a symbolic
+       link swapped after the caller's realpath check is caught too. */
+    const char *inside;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file

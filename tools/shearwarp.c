@@ -260,6 +260,13 @@ static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, lo
             st = sw_labels_default(ctx, vol, &l->labels);
     } else if (o->labels_path != NULL) {
         st = sw_labels_load(ctx, o->labels_path, &l->labels);
+        /* the library takes an empty table; asked for by name, it is
+           a mistake that would draw nothing without a word */
+        if (st == SW_OK && sw_labels_count(l->labels) == 0) {
+            say("%s: the label table holds no labels (only comments or blank lines)",
+                o->labels_path);
+            return EXIT_DATAERR;
+        }
     }
     if (st != SW_OK)
         return fail_lib(ctx, st);
@@ -352,7 +359,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
             "anterior and superior",
             o->demo ? "the demo volume" : o->input);
     if (st != SW_OK)
-        rc = fail_lib(ctx, st);
+        rc = info_open_failed(ctx, st);
     if (rc == 0)
         rc = make_look(ctx, o, vol, l, tf_text, tf_len);
     if (rc == 0 && (st = renderer_of(ctx, o, vol, l, r)) != SW_OK)
@@ -378,8 +385,9 @@ static int renderer_of_frame(sw_context *ctx, const options *o, const look *l,
     sw_renderer_destroy(*r);
     *r = NULL;
     st = open_volume(ctx, o, k, series, &vol, &info);
-    if (st == SW_OK)
-        st = renderer_of(ctx, o, vol, l, r);
+    if (st != SW_OK)
+        return info_open_failed(ctx, st);
+    st = renderer_of(ctx, o, vol, l, r);
     sw_volume_destroy(vol);
     return st == SW_OK ? 0 : fail_lib(ctx, st);
 }
@@ -419,6 +427,8 @@ static int make_buffers(run_state *s, const options *o, unsigned count)
         s->overlap = s->frames[1].rgba != NULL && (!o->depth || s->frames[1].depth != NULL) &&
                      s->names[1] != NULL &&
                      sw_context_create(&cli_allocator, &s->w.ctx) == SW_OK;
+        if (s->overlap)
+            sw_context_set_sync(s->w.ctx, !o->no_fsync);
     }
     return 0;
 }
@@ -529,6 +539,8 @@ static int run(options *o, const pattern *pat)
         cli_outfile_abandon(&s.sf);
         return cli_exit_for(st);
     }
+    sw_context_set_sync(s.ctx, !o->no_fsync);
+    s.sf.no_sync = o->no_fsync;
     if (o->save_tf_path != NULL && (rc = probe_tf(o->save_tf_path)) != 0)
         return release(&s, rc);
     if ((rc = make_renderer(s.ctx, o, &s.r, &s.oriented, &s.look, &s.series, &volumes,

@@ -62,8 +62,11 @@ typedef struct options {
     double depth_threshold;
     int depth_threshold_given;
     int quiet, stats_per_frame;
-    char *command_line;  /* for the image's metadata (malloc)   */
-    unsigned char *omit; /* per argv: left out of command_line  */
+    char *command_line;   /* for the image's metadata (malloc)   */
+    unsigned char *omit;  /* per argv: an OMIT_* for command_line */
+    int no_metadata;      /* --no-metadata: no text in the image */
+    int max_memory_given; /* --max-memory: desc.max_memory as given */
+    int no_fsync;         /* --no-fsync: outputs not synced        */
     /* a 4-D INPUT: --volume, or --time-series every volume_step'th */
     uint32_t volume, volume_step;
     int volume_given, time_series, volume_step_given;
@@ -75,6 +78,11 @@ typedef struct options {
     const char *save_tf_path;          /* --save-tf FILE             */
     int shading_given, material_given; /* beat a transfer function's */
 } options;
+
+/* How a word of the command line goes into the images' metadata. A file
+   name keeps only its last component: folders often carry a patient's
+   name, and the picture does not depend on them. */
+enum { OMIT_NONE, OMIT_WORD, OMIT_FOLDER };
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
 
@@ -245,6 +253,8 @@ int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned fra
 
 /* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
 
+/* Open INPUT as the options say, with the memory limit of --max-memory
+   or, by default, of the machine (memory_room). */
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
 /* The options of sw_volume_open (and sw_series_open) that o gives. */
@@ -252,6 +262,17 @@ void info_open_options(const options *o, sw_open_options *oo);
 /* The same, volume k of a 4-D INPUT. */
 sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
                            sw_file_info *info);
+/* fail_lib for info_open_input's failure: a volume refused for the
+   memory it needs also says where the limit came from and what
+   overrides it. */
+int info_open_failed(const sw_context *ctx, sw_status st);
+
+/* ---- shearwarp_memory.c: the memory the run may take ----------------- */
+
+/* The bytes this process may take: the least of the machine's available
+   memory and its cgroup's limit; 0 when neither is known. *which names
+   the one that gave it. */
+uint64_t memory_room(const char **which);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
 
