@@ -78,6 +78,22 @@ static int has_word(lex_span s, const char *word)
     return 0;
 }
 
+/* Whether a line has ITK-SNAP's shape: seven fields, then the label in
+   double quotes to the end (a Slicer name may hold a quote too). */
+static int itksnap_line(lex_span t)
+{
+    const char *quote = memchr(t.s, '"', t.len);
+    lex_span head, tok;
+    size_t n = 0;
+    if (quote == NULL || t.s[t.len - 1] != '"' || quote == t.s + t.len - 1)
+        return 0;
+    head.s = t.s;
+    head.len = (size_t)(quote - t.s);
+    while (lex_token(&head, &tok))
+        n++;
+    return n == 7;
+}
+
 /* The format, from the comments and lines (see the top of the file);
    the all-zero rule for FreeSurfer is applied after parsing. */
 static label_format labels_sniff(const char *text, size_t len, size_t pos)
@@ -91,7 +107,7 @@ static label_format labels_sniff(const char *text, size_t len, size_t pos)
                 return LABELS_ITKSNAP;
             if (has_word(t, "freesurfer") || has_word(t, "#no. label name"))
                 freesurfer = 1;
-        } else if (memchr(t.s, '"', t.len) != NULL) {
+        } else if (itksnap_line(t)) {
             return LABELS_ITKSNAP;
         }
     }

@@ -235,7 +235,7 @@ static void test_series_errors(void **state)
         assert_int_equal(tu_write_file(at(v, sizeof(v), dir, "IM_0001"), dicom, sizeof(dicom)),
                          0);
         r = cli_run(v, "-o", out, NULL);
-        cli_assert_error(&r, 70, "IM_0001 is a DICOM file");
+        cli_assert_error(&r, 69, "IM_0001 is a DICOM file");
         assert_non_null(strstr(r.err, "dcm2niix"));
         cli_done(&r);
     }
