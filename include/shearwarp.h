@@ -574,6 +574,8 @@ typedef struct sw_renderer_options {
 void sw_renderer_options_init(sw_renderer_options *opts);
 
 #define SW_MAX_LIGHTS 4
+/* Clipping planes a frame takes at most (sw_render_options.clips). */
+#define SW_MAX_CLIPS 6
 
 /* How a frame is drawn: may change between frames
    (sw_renderer_set_options). */
@@ -615,6 +617,25 @@ typedef struct sw_render_options {
     double axis_blend;
     /* The compositing and warp loops' instruction set. */
     sw_isa isa;
+    /* Cuts, applied per frame on the compositing path (no new
+       classification): they stay attached to the volume as the view turns.
+       crop on: only voxels crop_box[a][0] .. crop_box[a][1] (inclusive,
+       along the volume's own index axis a as passed to the renderer, file
+       order) are kept, the others are transparent, as if the volume had
+       been cut to the box (interpolation then blends with empty space at
+       the box's faces, as at the volume's edges). Each bound below the
+       axis's size, lower at most upper. */
+    int crop;
+    uint32_t crop_box[3][2];
+    /* nclips planes (0..SW_MAX_CLIPS), each (nx, ny, nz, d) in world
+       coordinates (sw_volume_desc's world_from_index, millimetres; an
+       unoriented volume's world is its index times spacing): the points x
+       with n . x > d, on the normal's side, are removed, sample by sample.
+       Where a plane cuts visible voxels, shading uses its normal instead of
+       the gradient within one voxel behind it (capping). n need not be a
+       unit vector, but must not be zero. */
+    unsigned nclips;
+    double clips[SW_MAX_CLIPS][4];
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
@@ -632,7 +653,7 @@ typedef struct sw_render_options {
 /* The defaults: SW_COMPOSITE_AUTO compositing; shading on, one light from
    the upper left front, material 0.2, 0.7, 0.3, 20; black background;
    threads 0; SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; axis
-   blend 0; SW_ISA_AUTO. */
+   blend 0; SW_ISA_AUTO; no crop and no clipping planes. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

@@ -242,7 +242,7 @@ sw_status composite_frame(sw_context *ctx, const composite_scene *scene, inter_i
     memset(block, 0, bytes);
     for (t = 0; t < nthreads; t++)
         scratch_layout(block + t * sh.per_thread, &scratch[t], &sh);
-    composite_slice_setups(f, scene->rle, slices);
+    composite_slice_setups(f, scene->rle, scene->cut, slices);
     if (planes != NULL)
         for (n = 0; n < f->nk; n++)
             composite_super_step_planes(f, slices, n, scene->slice_samples, f->super,

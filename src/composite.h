@@ -5,6 +5,7 @@
 #ifndef SW_COMPOSITE_H
 #define SW_COMPOSITE_H
 
+#include "cut.h"
 #include "factor.h"
 #include "inter_image.h"
 #include "rle.h"
@@ -36,6 +37,7 @@ typedef struct composite_scene {
     double between_share;
     struct parallel_pool *pool; /* the renderer's workers, or NULL       */
     sw_isa isa;                 /* resolved: never SW_ISA_AUTO           */
+    const cut_frame *cut;       /* the crop box and clipping planes      */
 } composite_scene;
 
 /* Composite every slice front to back into img (already reserved to the

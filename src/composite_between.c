@@ -19,8 +19,8 @@
 /* One sub-sample plane of row v: tau of the way from slab a to slab b. */
 SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, uint32_t v,
                                      const slab *a, const slab *b, int32_t di, int32_t dj,
-                                     const float w[4], float tau, float order,
-                                     sw_composite mode, int depth)
+                                     const float w[4], const double at[3], float tau,
+                                     float order, sw_composite mode, int depth)
 {
     const inter_image *img = job->img;
     const int32_t q = (int32_t)v + dj, la = q - a->q0, lb = b ? q - b->q0 : 0;
@@ -39,15 +39,20 @@ SW_INLINE void composite_row_between(const frame_job *job, thread_scratch *ts, u
     const uint32_t na = a->npair[la], nb = b ? b->npair[lb] : 0;
     const interval *merged = ts->merged;
     uint32_t nm, m;
+    int32_t u0 = 0, u1 = (int32_t)img->w;
     row_state rs;
     /* (behind a surface and beside the volume, most rows' scanlines hold
        nothing to decode) */
     if (na == 0 && nb == 0)
         return;
+    /* the pixels whose samples no clipping plane removes, at the plane's
+       own slice position at[2] */
+    if (job->scene->cut->nplanes > 0)
+        cut_row(job->scene->cut, at[2], at[0], at[1], 1, (int32_t)v, u1, &u0, &u1);
     /* the pixels any of the four scanlines can reach: decoded entries
        [lo, hi) (entry = column + 1) reach pixels [lo - 2 - di, hi - 1 - di) */
-    nm = merge_mapped(a->pair[la], na, b ? b->pair[lb] : NULL, nb, 1, -2 - di, -1 - di, 0,
-                      (int32_t)img->w, ts->merged);
+    nm = merge_mapped(a->pair[la], na, b ? b->pair[lb] : NULL, nb, 1, -2 - di, -1 - di, u0, u1,
+                      ts->merged);
     if (nm == 0)
         return;
     note_visited(job->img, v, merged, nm);
@@ -102,6 +107,7 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
     slab *cur = &ts->slab[0], *nxt = &ts->slab[1], *tmp;
     int32_t di[SW_MAX_SLICE_SAMPLES], dj[SW_MAX_SLICE_SAMPLES];
     float w[SW_MAX_SLICE_SAMPLES][4];
+    double at[SW_MAX_SLICE_SAMPLES][3]; /* each plane's oi, oj and kk */
     uint32_t n, v, t;
 
     cur->nlines = nxt->nlines = 0;
@@ -177,6 +183,9 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             const double dstep = plane_distance(job->scene, t);
             di[t] = (int32_t)floor(oi);
             dj[t] = (int32_t)floor(oj);
+            at[t][0] = oi;
+            at[t][1] = oj;
+            at[t][2] = kk;
             w[t][0] = (float)(dstep * (1.0 - a) * (1.0 - b));
             w[t][1] = (float)(dstep * a * (1.0 - b));
             w[t][2] = (float)(dstep * (1.0 - a) * b);
@@ -191,7 +200,7 @@ SW_INLINE void composite_chunk_between(frame_job *job, thread_scratch *ts, uint3
             for (t = 0; t < np; t++) {
                 const double tau = (double)t / ms;
                 composite_row_between(job, ts, v, cur, t > 0 ? nxt : NULL, di[t], dj[t], w[t],
-                                      (float)tau, (float)(n + tau), mode, depth);
+                                      at[t], (float)tau, (float)(n + tau), mode, depth);
             }
     }
     composite_slab_clear(cur);

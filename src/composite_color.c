@@ -119,11 +119,12 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
     const uint16_t *runs;
     uint64_t vox;
     const uint64_t *upper = NULL, *lower = NULL;
-    int32_t c = 0;
+    int32_t c = 0, i_lo, i_hi;
     uint32_t r, nruns;
 
     line->nspans = 0;
-    if (q < 0 || (uint32_t)q >= rle->nj)
+    /* (the crop box's columns; all of them, and all scanlines, without) */
+    if (!cut_scanline(sc->cut, sl->k, q, &i_lo, &i_hi))
         return;
     if (vt >= row_lo && vt < row_hi)
         upper = img->opaque + (size_t)vt * img->opaque_words;
@@ -133,18 +134,21 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
     for (r = 0; r < nruns; r++) {
         int32_t len = runs[r];
         if (r & 1) {
-            int32_t lo = c - 1 - sl->di, hi = c + len - sl->di;
+            /* the run's columns within the crop box */
+            const int32_t c0 = c > i_lo ? c : i_lo, c1 = c + len < i_hi ? c + len : i_hi;
+            int32_t lo = c0 - 1 - sl->di, hi = c1 - sl->di;
             if (lo < 0)
                 lo = 0;
             if (hi > (int32_t)img->w)
                 hi = (int32_t)img->w;
-            if (lo < hi && ((upper && !opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) ||
-                            (lower && !opaque_span(lower, (uint32_t)lo, (uint32_t)hi)))) {
-                v4f *out = line->sample + c + 1;
+            if (c0 < c1 && lo < hi &&
+                ((upper && !opaque_span(upper, (uint32_t)lo, (uint32_t)hi)) ||
+                 (lower && !opaque_span(lower, (uint32_t)lo, (uint32_t)hi)))) {
+                v4f *out = line->sample + c0 + 1;
                 int32_t i;
-                for (i = 0; i < len; i++) {
+                for (i = 0; i < c1 - c0; i++) {
                     voxel_record x;
-                    voxel_load(rle->voxels, vox + (uint64_t)i, rle->format, &x);
+                    voxel_load(rle->voxels, vox + (uint64_t)(c0 - c + i), rle->format, &x);
                     if (shaded) {
                         shade_entry e = job->shade[x.normal];
                         out[i] = (v4f){(float)x.colour, 1.0f, e.diffuse, e.specular};
@@ -154,8 +158,8 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
                     if (preint)
                         out[i] *= (float)x.code * (1.0f / (VOXEL_CODES - 1));
                 }
-                line->spans[line->nspans].lo = c + 1;
-                line->spans[line->nspans].hi = c + 1 + len;
+                line->spans[line->nspans].lo = c0 + 1;
+                line->spans[line->nspans].hi = c1 + 1;
                 line->pixels[line->nspans].lo = lo;
                 line->pixels[line->nspans].hi = hi;
                 line->nspans++;
@@ -320,6 +324,11 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
     float *prev_shade = preint ? ts->prev_shade + 2 * (size_t)(v - v0) * img->w : NULL;
     int32_t *prev_slice = preint ? ts->prev_slice + (size_t)(v - v0) * img->w : NULL;
     uint32_t nm, m;
+    int32_t u0 = 0, u1 = (int32_t)img->w;
+
+    /* the pixels whose samples no clipping plane removes */
+    if (sc->cut->nplanes > 0)
+        cut_row(sc->cut, (double)sl->k, sl->oi, sl->oj, 1, (int32_t)v, u1, &u0, &u1);
 
     if (labels) {
         /* the nearest corner, fixed for the slice: top line holds it */
@@ -327,7 +336,7 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
         const v4f *N = top->sample + 1 + sl->di + du;
         if (top->nspans == 0)
             return;
-        nm = merge_intervals(top->pixels, top->nspans, NULL, 0, (int32_t)img->w, ts->merged);
+        nm = merge_mapped(top->pixels, top->nspans, NULL, 0, 1, 0, 0, u0, u1, ts->merged);
         for (m = 0; m < nm; m++) {
             live_walk walk = {opaque, ts->merged[m].lo, ts->merged[m].hi};
             int32_t a, b, u;
@@ -353,8 +362,8 @@ SW_INLINE void color_row(const color_job *job, const slice_setup *sl, uint32_t v
         const v4f *T = top->sample + 1 + sl->di, *B = bot->sample + 1 + sl->di;
         if (top->nspans == 0 && bot->nspans == 0)
             return;
-        nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans,
-                             (int32_t)img->w, ts->merged);
+        nm = merge_mapped(top->pixels, top->nspans, bot->pixels, bot->nspans, 1, 0, 0, u0, u1,
+                          ts->merged);
         for (m = 0; m < nm; m++) {
             live_walk walk = {opaque, ts->merged[m].lo, ts->merged[m].hi};
             int32_t lo, hi, u;
@@ -557,7 +566,7 @@ sw_status composite_color_frame(sw_context *ctx, const color_scene *scene, inter
         ts->prev_slice =
             prev_count ? (int32_t *)(void *)(ts->prev_shade + 2 * prev_count) : NULL;
     }
-    composite_slice_setups(f, scene->rle, slices);
+    composite_slice_setups(f, scene->rle, scene->cut, slices);
 
     memset(&job, 0, sizeof(job));
     job.scene = scene;

@@ -27,6 +27,7 @@ typedef struct color_scene {
     const double *pre_depth, *pre_moment;
     struct parallel_pool *pool; /* the renderer's workers, or NULL           */
     sw_isa isa;                 /* resolved: never SW_ISA_AUTO               */
+    const cut_frame *cut;       /* the crop box and clipping planes          */
 } color_scene;
 
 /* Composite every slice front to back into img (reserved to the view's

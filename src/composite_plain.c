@@ -46,11 +46,12 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
     const uint64_t *const none = img->opaque + (size_t)img->h * img->opaque_words;
     const uint64_t *upper = none, *lower = none;
     const int32_t di = sl->di, w = (int32_t)img->w;
-    int32_t vt = q - sl->dj, c = 0, reach, live_at;
+    int32_t vt = q - sl->dj, c = 0, reach, live_at, i_lo, i_hi;
     uint32_t r, nruns;
 
     line->nspans = 0;
-    if (q < 0 || (uint32_t)q >= rle->nj)
+    /* (the crop box's columns; all of them, and all scanlines, without) */
+    if (!cut_scanline(sc->cut, sl->k, q, &i_lo, &i_hi))
         return;
     if (vt >= row_lo && vt < row_hi)
         upper = img->opaque + (size_t)vt * img->opaque_words;
@@ -62,8 +63,8 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
         /* the whole scanline at once: nothing to do if every pixel it can
            reach is opaque in the rows that count (common behind a surface) */
         const uint16_t *ext = rle->extent + 2 * ((size_t)sl->k * rle->nj + (uint32_t)q);
-        int32_t lo = (int32_t)ext[0] - 1 - di;
-        reach = (int32_t)ext[1] - di;
+        int32_t lo = ((int32_t)ext[0] > i_lo ? (int32_t)ext[0] : i_lo) - 1 - di;
+        reach = ((int32_t)ext[1] < i_hi ? (int32_t)ext[1] : i_hi) - di;
         if (lo < 0)
             lo = 0;
         if (reach > w)
@@ -93,8 +94,17 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
         int32_t len = runs[r + 1];
         c += runs[r];
         {
-            /* pixels this run can reach */
-            int32_t lo = c - 1 - di, hi = c + len - di, p;
+            /* the run's columns within the crop box, and the pixels they
+               can reach */
+            const int32_t c0 = c > i_lo ? c : i_lo, c1 = c + len < i_hi ? c + len : i_hi;
+            int32_t lo = c0 - 1 - di, hi = c1 - di, p;
+            if (c0 >= c1) {
+                if (c >= i_hi)
+                    return;
+                vox += len;
+                c += len;
+                continue;
+            }
             if (lo < 0)
                 lo = 0;
             if (hi > w)
@@ -119,10 +129,10 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 /* columns they read, within the run */
                 x0 = a + di;
                 x1 = b + di + 1;
-                if (x0 < c)
-                    x0 = c;
-                if (x1 > c + len)
-                    x1 = c + len;
+                if (x0 < c0)
+                    x0 = c0;
+                if (x1 > c1)
+                    x1 = c1;
                 if (x0 < x1) {
                     decode_voxels(sc, job->shade, vox + (uint64_t)(x0 - c), x1 - x0,
                                   line->sample + x0 + 1, shaded);
@@ -148,11 +158,15 @@ SW_INLINE void composite_row(const frame_job *job, const slice_setup *sl, uint32
     const v4f *T = top->sample + 1 + sl->di, *B = bot->sample + 1 + sl->di;
     row_state rs;
     uint32_t nm, m;
+    int32_t u0 = 0, u1 = (int32_t)img->w;
 
     if (top->nspans == 0 && bot->nspans == 0)
         return;
-    nm = merge_intervals(top->pixels, top->nspans, bot->pixels, bot->nspans, (int32_t)img->w,
-                         ts->merged);
+    /* the pixels whose samples no clipping plane removes */
+    if (job->scene->cut->nplanes > 0)
+        cut_row(job->scene->cut, (double)sl->k, sl->oi, sl->oj, 1, (int32_t)v, u1, &u0, &u1);
+    nm = merge_mapped(top->pixels, top->nspans, bot->pixels, bot->nspans, 1, 0, 0, u0, u1,
+                      ts->merged);
     note_visited(job->img, v, ts->merged, nm);
     row_begin(job, v, depth, &rs);
     for (m = 0; m < nm; m++) {

@@ -103,10 +103,11 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, const li
     const uint16_t *runs;
     uint64_t vox;
     uint32_t r, nruns, nrows;
-    int32_t c = 0, live_at = -1;
+    int32_t c = 0, live_at = -1, i_lo, i_hi;
 
     line->nspans = 0;
-    if (q < 0 || (uint32_t)q >= rle->nj || rlo > rhi)
+    /* (the crop box's columns; all of them, and all scanlines, without) */
+    if (!cut_scanline(sc->cut, k, q, &i_lo, &i_hi) || rlo > rhi)
         return;
     rle_scanline(rle, (uint32_t)q, k, &runs, &nruns, &vox);
     if (nruns < 2)
@@ -115,10 +116,20 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, const li
     /* live_at: as in decode_line, every pixel before it is opaque */
     for (r = 0; r + 1 < nruns; r += 2) {
         const int32_t len = runs[r + 1];
-        int32_t lo, hi, p;
+        int32_t lo, hi, p, c0, c1;
         c += runs[r];
-        lo = si * c + rc->lo_off;
-        hi = si * (c + len) + rc->hi_off;
+        /* the run's columns within the crop box */
+        c0 = c > i_lo ? c : i_lo;
+        c1 = c + len < i_hi ? c + len : i_hi;
+        if (c0 >= c1) {
+            if (c >= i_hi)
+                return;
+            vox += len;
+            c += len;
+            continue;
+        }
+        lo = si * c0 + rc->lo_off;
+        hi = si * c1 + rc->hi_off;
         if (lo < 0)
             lo = 0;
         if (hi > w)
@@ -147,10 +158,10 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, const li
                 b = hi;
             x0 = floor_div(a + rc->t_lo, si) - rc->slack;
             x1 = floor_div(b - 1 + rc->t_hi, si) + 2 + rc->slack;
-            if (x0 < c)
-                x0 = c;
-            if (x1 > c + len)
-                x1 = c + len;
+            if (x0 < c0)
+                x0 = c0;
+            if (x1 > c1)
+                x1 = c1;
             if (line->nspans > 0 && x0 < line->spans[line->nspans - 1].hi - 1)
                 x0 = line->spans[line->nspans - 1].hi - 1; /* decoded already */
             if (x0 < x1) {

@@ -88,6 +88,8 @@ uint32_t composite_super_step_planes(const factor_view *f, const slice_setup *sl
         const double kk = (double)slices[n].k + f->front_to_back_step * ((double)t / m);
         const double oj = -f->trans_j - f->shear_j * kk;
         p->oi = -f->trans_i - f->shear_i * kk;
+        p->oj = oj;
+        p->kk = kk;
         p->di = (int32_t)floor(p->oi);
         p->dj = (int32_t)floor(oj);
         p->px_lo = (int32_t)floor(-(double)s * p->oi);
@@ -225,13 +227,17 @@ SW_INLINE void composite_row_super(const frame_job *job, thread_scratch *ts, uin
     const v4f(*wa)[4] = pw->near[v % s], (*wb)[4] = pw->far[v % s];
     const uint32_t na = a->npair[la], nb = b ? b->npair[lb] : 0;
     uint32_t nm, m;
+    int32_t u0 = 0, u1 = w;
     row_state rs;
     if (na == 0 && nb == 0)
         return;
+    /* the pixels whose samples no clipping plane removes */
+    if (job->scene->cut->nplanes > 0)
+        cut_row(job->scene->cut, p->kk, p->oi, p->oj, s, (int32_t)v, w, &u0, &u1);
     /* the pixels any of the four scanlines can reach: decoded entries
        [lo, hi) reach [s (lo - 2) + px_lo, s (hi - 1) + px_hi) */
     nm = merge_mapped(a->pair[la], na, b ? b->pair[lb] : NULL, nb, si, p->px_lo - 2 * si,
-                      p->px_hi - si, 0, w, ts->merged);
+                      p->px_hi - si, u0, u1, ts->merged);
     if (nm == 0)
         return;
     note_visited(job->img, v, ts->merged, nm);

@@ -15,7 +15,7 @@
    + 1), a pixel of margin each side: [s (c0 - 1) + px_lo, s c1 + px_hi),
    px_lo = floor(-s oi) and px_hi = ceil(-s oi) + 1 taken once a plane. */
 typedef struct sample_plane {
-    double oi;
+    double oi, oj, kk; /* pixel (u, v) samples (u / s + oi, v / s + oj, kk) */
     int32_t di, dj, px_lo, px_hi;
     int32_t coff[SW_MAX_SUPERSAMPLE], roff[SW_MAX_SUPERSAMPLE];
     float cw[SW_MAX_SUPERSAMPLE], rw[SW_MAX_SUPERSAMPLE];

@@ -173,6 +173,18 @@ static int canonical_order(const double m[3][4], unsigned src[3], int flip[3])
     return 1;
 }
 
+int orient_canonical_map(const sw_volume_desc *d, unsigned src[3], int flip[3])
+{
+    unsigned w;
+    if (d->oriented && canonical_order(d->world_from_index, src, flip))
+        return !(src[0] == 0 && src[1] == 1 && src[2] == 2 && !flip[0] && !flip[1] && !flip[2]);
+    for (w = 0; w < 3; w++) {
+        src[w] = w;
+        flip[w] = 0;
+    }
+    return 0;
+}
+
 sw_status orient_canonical(sw_context *ctx, const sw_volume *vol, sw_volume **out)
 {
     const sw_volume_desc *d = &vol->desc;
@@ -186,9 +198,8 @@ sw_status orient_canonical(sw_context *ctx, const sw_volume *vol, sw_volume **ou
     sw_status st;
 
     *out = NULL;
-    if (!d->oriented || !canonical_order(d->world_from_index, src, flip))
-        return SW_OK; /* no orientation, or an axis-less one: as stored */
-    if (src[0] == 0 && src[1] == 1 && src[2] == 2 && !flip[0] && !flip[1] && !flip[2])
+    /* no orientation, an axis-less one or RAS already: as stored */
+    if (!orient_canonical_map(d, src, flip))
         return SW_OK;
 
     c = *d;

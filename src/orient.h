@@ -41,4 +41,9 @@ void orient_compose(const double directions[3][3], const double spacing[3],
  */
 sw_status orient_canonical(sw_context *ctx, const sw_volume *vol, sw_volume **out);
 
+/* How orient_canonical reorders d: the copy's axis w is d's axis src[w],
+   counted from the other end (voxel n - 1 - q) where flip[w]. Returns 1
+   when it reorders, else 0 with the identity in src and flip. */
+int orient_canonical_map(const sw_volume_desc *d, unsigned src[3], int flip[3]);
+
 #endif /* SW_ORIENT_H */

@@ -18,6 +18,7 @@
 #include "classify.h"
 #include "composite.h"
 #include "composite_color.h"
+#include "cut.h"
 #include "factor.h"
 #include "orient.h"
 #include "parallel.h"
@@ -36,6 +37,7 @@ struct sw_renderer {
     sw_render_options frame;
     classified cls;           /* class table and ruler (dense arrays freed) */
     factor_geometry geometry; /* where the classified voxels are          */
+    cut_volume cuts;          /* what the crop box and planes refer to    */
     rle_volume rle[3];        /* one encoding per principal axis            */
     shader shade;             /* normals, power table, per-view table       */
     inter_image img;          /* kept between frames                        */
@@ -380,6 +382,7 @@ static sw_status renderer_classify(sw_renderer *r, const sw_volume *vol, const s
     sw_status st = orient_canonical(ctx, vol, &canonical);
     if (st != SW_OK)
         return st;
+    cut_volume_make(&vol->desc, &r->cuts);
     if (canonical != NULL)
         vol = canonical;
     st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
@@ -522,6 +525,8 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_renderer_set_options: NULL options");
     if ((st = check_frame_options(r->ctx, opts)) != SW_OK)
         return st;
+    if ((st = cut_check(r->ctx, &r->cuts, opts)) != SW_OK)
+        return st;
     /* the other paths read colours from the records, the colour ruler
        classes: a renderer made for another path stored colours */
     if (opts->composite == SW_COMPOSITE_COLOR_RULER && !r->cls.palette_is_classes)
@@ -589,6 +594,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
                              const warp_target *target, double depth_threshold)
 {
     composite_scene scene;
+    cut_frame cut;
     sw_composite mode;
     double t0, t1;
     sw_status st;
@@ -601,6 +607,10 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
     mode = resolve_mode(r);
     if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
         factor_supersample(f, r->frame.supersample);
+    {
+        const uint32_t n[3] = {f->ni, f->nj, f->nk};
+        cut_frame_make(&r->cuts, &r->frame, f->axis, n, &cut);
+    }
     st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h, target->depth != NULL);
     if (st != SW_OK)
         return st;
@@ -634,6 +644,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         cs.material = r->mat_rgba;
         cs.pool = nthreads > 1 ? r->pool : NULL;
         cs.isa = r->isa;
+        cs.cut = &cut;
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
         scene.rle = &r->rle[f->axis];
@@ -650,6 +661,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
                           &scene.between_share);
         scene.pool = nthreads > 1 ? r->pool : NULL;
         scene.isa = r->isa;
+        scene.cut = &cut;
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     }
     r->stats.composite = mode;

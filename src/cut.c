@@ -1,0 +1,118 @@
+/*
+ * cut.c - the crop box and the clipping planes, from the options' terms
+ * (the volume's own index order, its world) to a frame's (cut.h).
+ *
+ * The box. The renderer's axis w is the volume's axis src[w], reversed
+ * where flip[w] (orient_canonical), so the volume's inclusive [b0, b1]
+ * along src[w] is [b0, b1 + 1) along w, or [n - 1 - b1, n - b0) when
+ * reversed; the encoding along `axis` then takes w = axis + 1, axis + 2,
+ * axis (mod 3) as its i, j, k (rle_axes).
+ *
+ * The planes. With world x = M p + t of the renderer's index p, a plane
+ * n . x > d is (M^T n) . p + (n . t - d) > 0, a plane of index space, whose
+ * coefficients are then read in the encoding's order and scaled to a unit
+ * normal so that its value is a distance in voxels (cut.h).
+ */
+#include "cut.h"
+
+#include <string.h>
+
+#include "orient.h"
+#include "rle.h"
+
+void cut_volume_make(const sw_volume_desc *d, cut_volume *out)
+{
+    unsigned w, r;
+    memset(out, 0, sizeof(*out));
+    memcpy(out->dims, d->dims, sizeof(out->dims));
+    orient_canonical_map(d, out->src, out->flip);
+    for (w = 0; w < 3; w++) {
+        const unsigned a = out->src[w];
+        const double sign = out->flip[w] ? -1.0 : 1.0;
+        if (!d->oriented) {
+            /* index times spacing, from voxel 0's centre */
+            out->world[w][w] = d->spacing[w];
+            continue;
+        }
+        /* orient_canonical's matrix: the column reversed, the origin at
+           the far end's voxel */
+        for (r = 0; r < 3; r++) {
+            out->world[r][w] = sign * d->world_from_index[r][a];
+            if (out->flip[w])
+                out->world[r][3] += d->world_from_index[r][a] * (double)(d->dims[a] - 1);
+        }
+    }
+    if (d->oriented)
+        for (r = 0; r < 3; r++)
+            out->world[r][3] += d->world_from_index[r][3];
+}
+
+sw_status cut_check(sw_context *ctx, const cut_volume *cv, const sw_render_options *o)
+{
+    unsigned a, p;
+    if (o->crop != 0 && o->crop != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "crop must be 0 or 1");
+    if (o->crop)
+        for (a = 0; a < 3; a++) {
+            const uint32_t b0 = o->crop_box[a][0], b1 = o->crop_box[a][1];
+            if (b1 >= cv->dims[a] || b0 > b1)
+                return ctx_fail(ctx, SW_ERR_INVALID,
+                                "crop box along %c is %u:%u: it must lie in 0:%u, the lower "
+                                "bound at most the upper",
+                                "xyz"[a], b0, b1, cv->dims[a] - 1);
+        }
+    if (o->nclips > SW_MAX_CLIPS)
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%u clipping planes: at most %u", o->nclips,
+                        SW_MAX_CLIPS);
+    for (p = 0; p < o->nclips; p++) {
+        const double *c = o->clips[p];
+        if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || !isfinite(c[3]) ||
+            fabs(c[3]) > 1e12 || !(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 0.0))
+            return ctx_fail(ctx, SW_ERR_INVALID,
+                            "clipping plane %u (%g,%g,%g,%g): its normal must be finite and "
+                            "not zero, its offset finite (at most 1e12)",
+                            p + 1, c[0], c[1], c[2], c[3]);
+    }
+    return SW_OK;
+}
+
+void cut_frame_make(const cut_volume *cv, const sw_render_options *o, unsigned axis,
+                    const uint32_t n[3], cut_frame *out)
+{
+    unsigned order[3], e, p;
+    int32_t lo[3], hi[3];
+    memset(out, 0, sizeof(*out));
+    rle_axes(axis, &order[0], &order[1], &order[2]);
+    for (e = 0; e < 3; e++) {
+        const unsigned w = order[e];
+        lo[w] = 0;
+        hi[w] = (int32_t)n[e];
+    }
+    if (o->crop)
+        for (e = 0; e < 3; e++) {
+            const unsigned w = order[e], a = cv->src[w];
+            const int32_t b0 = (int32_t)o->crop_box[a][0], b1 = (int32_t)o->crop_box[a][1];
+            lo[w] = cv->flip[w] ? (int32_t)n[e] - 1 - b1 : b0;
+            hi[w] = cv->flip[w] ? (int32_t)n[e] - b0 : b1 + 1;
+            if (lo[w] > 0 || hi[w] < (int32_t)n[e])
+                out->any = 1;
+        }
+    for (e = 0; e < 3; e++) {
+        out->lo[e] = lo[order[e]];
+        out->hi[e] = hi[order[e]];
+    }
+    for (p = 0; p < o->nclips && p < SW_MAX_CLIPS; p++) {
+        const double *c = o->clips[p];
+        double g[4], len;
+        unsigned w;
+        for (w = 0; w < 3; w++)
+            g[w] = c[0] * cv->world[0][w] + c[1] * cv->world[1][w] + c[2] * cv->world[2][w];
+        g[3] = c[0] * cv->world[0][3] + c[1] * cv->world[1][3] + c[2] * cv->world[2][3] - c[3];
+        len = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        for (e = 0; e < 3; e++)
+            out->plane[p][e] = g[order[e]] / len;
+        out->plane[p][3] = g[3] / len;
+        out->nplanes++;
+        out->any = 1;
+    }
+}

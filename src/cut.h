@@ -1,0 +1,100 @@
+/*
+ * cut.h - the crop box and the clipping planes of a frame, in the terms
+ * the compositing loops walk: the encoding's voxel index (i, j, k) along
+ * the frame's principal axis, and the intermediate image's pixels.
+ * Internal.
+ *
+ * The crop box is a box of voxels: outside it a voxel is transparent, as
+ * if the volume had been cut to the box, so that a scanline keeps one
+ * interval of columns and a slice one interval of scanlines
+ * (cut_scanline). A clipping plane cuts samples: a sample point is
+ * removed where a i + b j + c k + e > 0, which along a row of the
+ * intermediate image (u, v) -> (u / s + oi, v / s + oj, kk) is one half
+ * line of pixels, so that all the planes together keep one interval of
+ * pixels a row (cut_row). Both being convex, their intersection is one
+ * interval too, and a kernel needs only narrow the intervals it already
+ * walks: no cut is a test a run or a row, not a voxel.
+ */
+#ifndef SW_CUT_H
+#define SW_CUT_H
+
+#include <math.h>
+
+#include "context.h"
+
+/* What the renderer records of its volume for the cuts: sw_render_options
+   gives the box in the volume's own index order, the planes in its world;
+   the renderer's voxels are in orient_canonical's order. */
+typedef struct cut_volume {
+    uint32_t dims[3];  /* the volume's own sizes                          */
+    unsigned src[3];   /* renderer axis w is the volume's axis src[w],    */
+    int flip[3];       /* counted from the other end where flip[w]        */
+    double world[3][4]; /* world (mm) of the renderer's index (x, y, z, 1) */
+} cut_volume;
+
+/* A frame's cuts along one principal axis. */
+typedef struct cut_frame {
+    int32_t lo[3], hi[3]; /* voxels kept along i, j, k: [lo, hi)            */
+    unsigned nplanes;
+    /* (a, b, c, e) of each plane in (i, j, k), scaled so that (a, b, c) is
+       a unit vector: a i + b j + c k + e is the distance in voxels from the
+       plane, removed where > 0 */
+    double plane[SW_MAX_CLIPS][4];
+    int any; /* a box smaller than the volume, or a plane */
+} cut_frame;
+
+/* The volume as the renderer keeps it: d the description passed in (its
+   matrix, or spacing without orientation). */
+void cut_volume_make(const sw_volume_desc *d, cut_volume *out);
+
+/* SW_ERR_INVALID, naming the axis or plane and the limit, for a crop box
+   beyond the volume or a plane that is not one. */
+sw_status cut_check(sw_context *ctx, const cut_volume *cv, const sw_render_options *o);
+
+/* The cuts of options o (checked) for the encoding along axis, whose sizes
+   are ni, nj, nk. */
+void cut_frame_make(const cut_volume *cv, const sw_render_options *o, unsigned axis,
+                    const uint32_t n[3], cut_frame *out);
+
+/* Scanline q of slice k: the columns kept, [*lo, *hi); 0 if none. */
+static inline int cut_scanline(const cut_frame *c, uint32_t k, int32_t q, int32_t *lo,
+                               int32_t *hi)
+{
+    *lo = c->lo[0];
+    *hi = c->hi[0];
+    return q >= c->lo[1] && q < c->hi[1] && (int32_t)k >= c->lo[2] && (int32_t)k < c->hi[2];
+}
+
+/* The pixels [*u0, *u1) of row v (clipped to [0, w)) whose sample points
+   in slice position kk, (u / s + oi, v / s + oj, kk), no plane removes. */
+static inline void cut_row(const cut_frame *c, double kk, double oi, double oj, unsigned s,
+                           int32_t v, int32_t w, int32_t *u0, int32_t *u1)
+{
+    double lo = 0.0, hi = (double)w;
+    unsigned p;
+    for (p = 0; p < c->nplanes; p++) {
+        const double *q = c->plane[p];
+        /* q . (u / s + oi, v / s + oj, kk, 1) = slope u + base, kept <= 0 */
+        const double slope = q[0] / (double)s;
+        const double base = q[0] * oi + q[1] * ((double)v / (double)s + oj) + q[2] * kk + q[3];
+        if (slope > 0.0) {
+            const double x = floor(-base / slope) + 1.0;
+            if (x < hi)
+                hi = x;
+        } else if (slope < 0.0) {
+            const double x = ceil(-base / slope);
+            if (x > lo)
+                lo = x;
+        } else if (base > 0.0) {
+            hi = lo;
+        }
+    }
+    if (!(hi > lo)) {
+        *u0 = *u1 = 0;
+        return;
+    }
+    *u0 = (int32_t)lo;
+    *u1 = (int32_t)hi;
+}
+
+#endif /* SW_CUT_H */
