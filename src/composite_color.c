@@ -104,6 +104,21 @@ typedef struct color_work {
     unsigned nshares;
 } color_work;
 
+/* Capping (cut.h): the normal of column i of scanline q of slice k, the
+   last clipping plane's within CUT_CAP of it, as decode_caps. */
+static inline uint16_t cap_normal(const cut_frame *cut, uint32_t k, int32_t q, int32_t i,
+                                  uint16_t normal)
+{
+    unsigned p;
+    for (p = 0; p < cut->nplanes; p++) {
+        int32_t lo, hi;
+        cut_cap_columns(cut, p, k, q, &lo, &hi);
+        if (i >= lo && i < hi)
+            normal = cut->cap_normal[p];
+    }
+    return normal;
+}
+
 /* Decode scanline q of slice k: runs whose pixels in the rows that count
    are all opaque are left out. Pre-integration weighs each entry by the
    voxel's gradient-ramp factor g, {class g, g, diffuse g, specular g}: a
@@ -149,6 +164,8 @@ SW_INLINE void color_decode(const color_job *job, const slice_setup *sl, int32_t
                 for (i = 0; i < c1 - c0; i++) {
                     voxel_record x;
                     voxel_load(rle->voxels, vox + (uint64_t)(c0 - c + i), rle->format, &x);
+                    if (shaded && sc->cut->nplanes > 0)
+                        x.normal = cap_normal(sc->cut, sl->k, q, c0 + i, x.normal);
                     if (shaded) {
                         shade_entry e = job->shade[x.normal];
                         out[i] = (v4f){(float)x.colour, 1.0f, e.diffuse, e.specular};

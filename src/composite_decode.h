@@ -97,4 +97,29 @@ SW_INLINE void decode_voxels(const composite_scene *sc, const shade_entry *shade
     }
 }
 
+/* Capping (cut.h): of columns [x0, x1) of scanline q of slice k, decoded
+   into out[0, x1 - x0) from record first, those within CUT_CAP of a
+   clipping plane shaded again with its normal. Few voxels a scanline, and
+   only near a plane: through the slow, general record reading. */
+static inline void decode_caps(const composite_scene *sc, const shade_entry *shade, uint32_t k,
+                               int32_t q, int32_t x0, int32_t x1, uint64_t first, v4f *out)
+{
+    const cut_frame *cut = sc->cut;
+    unsigned p;
+    for (p = 0; p < cut->nplanes; p++) {
+        int32_t lo, hi, i;
+        cut_cap_columns(cut, p, k, q, &lo, &hi);
+        if (lo < x0)
+            lo = x0;
+        if (hi > x1)
+            hi = x1;
+        for (i = lo; i < hi; i++) {
+            voxel_record r;
+            voxel_load(sc->rle->voxels, first + (uint64_t)(i - x0), sc->rle->format, &r);
+            out[i - x0] = decode_one(palette_colour(sc, r.colour), r.code, cut->cap_normal[p], sc,
+                                     shade, 1);
+        }
+    }
+}
+
 #endif /* SW_COMPOSITE_DECODE_H */

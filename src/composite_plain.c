@@ -136,6 +136,9 @@ SW_INLINE void decode_line(const frame_job *job, const slice_setup *sl, int32_t 
                 if (x0 < x1) {
                     decode_voxels(sc, job->shade, vox + (uint64_t)(x0 - c), x1 - x0,
                                   line->sample + x0 + 1, shaded);
+                    if (shaded && sc->cut->nplanes > 0)
+                        decode_caps(sc, job->shade, sl->k, q, x0, x1, vox + (uint64_t)(x0 - c),
+                                    line->sample + x0 + 1);
                     add_span(line, x0, x1, a, b);
                 }
                 p = b;

@@ -167,6 +167,9 @@ SW_INLINE void decode_live(const frame_job *job, uint32_t k, int32_t q, const li
             if (x0 < x1) {
                 decode_voxels(sc, job->shade, vox + (uint64_t)(x0 - c), x1 - x0,
                               line->sample + x0 + 1, shaded);
+                if (shaded && sc->cut->nplanes > 0)
+                    decode_caps(sc, job->shade, k, q, x0, x1, vox + (uint64_t)(x0 - c),
+                                line->sample + x0 + 1);
                 add_columns(line, x0, x1);
             }
             p = b;

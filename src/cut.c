@@ -19,6 +19,7 @@
 
 #include "orient.h"
 #include "rle.h"
+#include "shade.h"
 
 void cut_volume_make(const sw_volume_desc *d, cut_volume *out)
 {
@@ -103,10 +104,18 @@ void cut_frame_make(const cut_volume *cv, const sw_render_options *o, unsigned a
     }
     for (p = 0; p < o->nclips && p < SW_MAX_CLIPS; p++) {
         const double *c = o->clips[p];
-        double g[4], len;
+        double g[4], m[3], len;
         unsigned w;
-        for (w = 0; w < 3; w++)
+        for (w = 0; w < 3; w++) {
             g[w] = c[0] * cv->world[0][w] + c[1] * cv->world[1][w] + c[2] * cv->world[2][w];
+            /* the shader's frame: index axes of unit length (a stored
+               normal is the gradient over the spacing, classify.h), so
+               the normal's components there are g over the axes' lengths */
+            m[w] = g[w] / sqrt(cv->world[0][w] * cv->world[0][w] +
+                               cv->world[1][w] * cv->world[1][w] +
+                               cv->world[2][w] * cv->world[2][w]);
+        }
+        out->cap_normal[p] = shade_encode_normal(m);
         g[3] = c[0] * cv->world[0][3] + c[1] * cv->world[1][3] + c[2] * cv->world[2][3] - c[3];
         len = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         for (e = 0; e < 3; e++)

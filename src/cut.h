@@ -14,6 +14,13 @@
  * pixels a row (cut_row). Both being convex, their intersection is one
  * interval too, and a kernel needs only narrow the intervals it already
  * walks: no cut is a test a run or a row, not a voxel.
+ *
+ * Capping. Where a plane cuts through tissue its face would be shaded by
+ * gradients of the tissue's noise, pointing anywhere; as 3D Slicer's and
+ * VTK's capping do, the voxels within CUT_CAP of a plane take its normal
+ * instead (cut_cap_columns), so that the face reads as the flat cut it is.
+ * CUT_CAP: the voxels that reach a sample up to a voxel behind the plane
+ * through the interpolation's footprint, which spans a voxel each way.
  */
 #ifndef SW_CUT_H
 #define SW_CUT_H
@@ -40,8 +47,12 @@ typedef struct cut_frame {
        a unit vector: a i + b j + c k + e is the distance in voxels from the
        plane, removed where > 0 */
     double plane[SW_MAX_CLIPS][4];
+    uint16_t cap_normal[SW_MAX_CLIPS]; /* each plane's quantised normal (shade.h) */
     int any; /* a box smaller than the volume, or a plane */
 } cut_frame;
+
+/* Voxels this close to a plane (in voxels) are shaded with its normal. */
+#define CUT_CAP 1.5
 
 /* The volume as the renderer keeps it: d the description passed in (its
    matrix, or spacing without orientation). */
@@ -63,6 +74,36 @@ static inline int cut_scanline(const cut_frame *c, uint32_t k, int32_t q, int32_
     *lo = c->lo[0];
     *hi = c->hi[0];
     return q >= c->lo[1] && q < c->hi[1] && (int32_t)k >= c->lo[2] && (int32_t)k < c->hi[2];
+}
+
+/* The columns [*lo, *hi) of scanline q of slice k within CUT_CAP of plane
+   p (possibly empty, and beyond the scanline: the caller clips). */
+static inline void cut_cap_columns(const cut_frame *c, unsigned p, uint32_t k, int32_t q,
+                                   int32_t *lo, int32_t *hi)
+{
+    const double *e = c->plane[p];
+    const double r = e[1] * (double)q + e[2] * (double)k + e[3];
+    double a, b;
+    if (e[0] == 0.0) {
+        const int near = fabs(r) < CUT_CAP;
+        *lo = near ? INT32_MIN / 2 : 0;
+        *hi = near ? INT32_MAX / 2 : 0;
+        return;
+    }
+    /* |e0 i + r| < CUT_CAP */
+    a = (-CUT_CAP - r) / e[0];
+    b = (CUT_CAP - r) / e[0];
+    if (a > b) {
+        const double t = a;
+        a = b;
+        b = t;
+    }
+    a = floor(a) + 1.0;
+    b = ceil(b);
+    a = a < -1e9 ? -1e9 : a > 1e9 ? 1e9 : a;
+    b = b < -1e9 ? -1e9 : b > 1e9 ? 1e9 : b;
+    *lo = (int32_t)a;
+    *hi = (int32_t)b;
 }
 
 /* The pixels [*u0, *u1) of row v (clipped to [0, w)) whose sample points

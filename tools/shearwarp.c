@@ -98,6 +98,87 @@ static void default_say(const options *o, const sw_default_info *why)
             o->input, (unsigned)why->labels);
 }
 
+/* The voxels whose centres lie in --crop-mm's world box, as an index
+   box: the box's corners taken into index space (world = M p + t, or p
+   times spacing without orientation), rounded inwards. */
+static int crop_from_mm(const options *o, const sw_volume_desc *d, uint32_t box[3][2])
+{
+    double m[3][4] = {{0}}, inv[3][3], det, lo[3], hi[3];
+    unsigned a, b, corner;
+    if (d->oriented)
+        memcpy(m, d->world_from_index, sizeof(m));
+    else
+        for (a = 0; a < 3; a++)
+            m[a][a] = d->spacing[a];
+    det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+          m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++) {
+            /* the adjugate's entry (a, b): the cofactor of m's (b, a) */
+            const unsigned r0 = (b + 1) % 3, r1 = (b + 2) % 3, c0 = (a + 1) % 3,
+                           c1 = (a + 2) % 3;
+            inv[a][b] = (m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]) / det;
+        }
+    for (a = 0; a < 3; a++) {
+        lo[a] = INFINITY;
+        hi[a] = -INFINITY;
+    }
+    for (corner = 0; corner < 8; corner++) {
+        double x[3];
+        for (b = 0; b < 3; b++)
+            x[b] = o->crop_mm[b][(corner >> b) & 1] - m[b][3];
+        for (a = 0; a < 3; a++) {
+            const double p = inv[a][0] * x[0] + inv[a][1] * x[1] + inv[a][2] * x[2];
+            lo[a] = p < lo[a] ? p : lo[a];
+            hi[a] = p > hi[a] ? p : hi[a];
+        }
+    }
+    for (a = 0; a < 3; a++) {
+        /* (a centre on the box's face counts as inside, within rounding) */
+        double b0 = ceil(lo[a] - 1e-6), b1 = floor(hi[a] + 1e-6);
+        const double last = (double)d->dims[a] - 1.0;
+        b0 = b0 < 0.0 ? 0.0 : b0;
+        b1 = b1 > last ? last : b1;
+        if (!(b0 <= b1) || !isfinite(det) || det == 0.0) {
+            say("--crop-mm %g:%g,%g:%g,%g:%g holds no voxel centre of %s along %c (its "
+                "voxels 0:%u lie at %g:%g mm of the box's axes)",
+                o->crop_mm[0][0], o->crop_mm[0][1], o->crop_mm[1][0], o->crop_mm[1][1],
+                o->crop_mm[2][0], o->crop_mm[2][1], o->input, "xyz"[a], d->dims[a] - 1, lo[a],
+                hi[a]);
+            return EXIT_USAGE;
+        }
+        box[a][0] = (uint32_t)b0;
+        box[a][1] = (uint32_t)b1;
+    }
+    return 0;
+}
+
+/* The cuts for vol: --crop-mm made a voxel box, --crop checked against
+   the volume's sizes (named, with the limit, as the user gave them). */
+static int resolve_cuts(const options *o, const sw_volume *vol, sw_render_options *ro)
+{
+    sw_volume_desc d;
+    unsigned a;
+    int rc;
+    sw_volume_get_desc(vol, &d);
+    if (o->crop_mm_given) {
+        if ((rc = crop_from_mm(o, &d, ro->crop_box)) != 0)
+            return rc;
+        ro->crop = 1;
+    }
+    if (o->crop_given)
+        for (a = 0; a < 3; a++)
+            if (ro->crop_box[a][1] >= d.dims[a]) {
+                say("--crop %u:%u,%u:%u,%u:%u: %c runs 0:%u in %s (%u voxels)",
+                    ro->crop_box[0][0], ro->crop_box[0][1], ro->crop_box[1][0],
+                    ro->crop_box[1][1], ro->crop_box[2][0], ro->crop_box[2][1], "xyz"[a],
+                    d.dims[a] - 1, o->demo ? "the demo volume" : o->input, d.dims[a]);
+                return EXIT_USAGE;
+            }
+    return 0;
+}
+
 static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int *oriented)
 {
     sw_volume *vol = NULL;
@@ -105,6 +186,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     sw_labels *labels = NULL;
     sw_file_info info;
     sw_default_info why;
+    sw_render_options ro = o->render;
     sw_status st;
     int rc = 0, by_default;
 
@@ -115,6 +197,10 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         st = info_open_input(ctx, o, &vol, &info);
     if (st == SW_OK && !o->demo)
         *oriented = info.oriented;
+    if (st == SW_OK && (rc = resolve_cuts(o, vol, &ro)) != 0) {
+        sw_volume_destroy(vol);
+        return rc;
+    }
     if (st == SW_OK && !*oriented && o->view_given && !o->quiet)
         say("%s has no orientation: --view takes its x, y and z axes as pointing right, "
             "anterior and superior",
@@ -146,7 +232,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     if (st == SW_OK && *r == NULL)
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
     if (st == SW_OK)
-        st = sw_renderer_set_options(*r, &o->render);
+        st = sw_renderer_set_options(*r, &ro);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
     sw_labels_destroy(labels);

@@ -49,6 +49,10 @@ typedef struct options {
                              y), screen axes 'x', 'y', 'z', or the patient's 'S'
                              (superior), 'A' (anterior), 'L' (left)             */
     int view_given;       /* --view                               */
+    int crop_given;       /* --crop, in o->render                 */
+    int crop_mm_given;    /* --crop-mm: crop_mm, made a voxel box
+                             once the volume is read             */
+    double crop_mm[3][2];
     unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
     /* output */

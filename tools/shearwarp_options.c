@@ -426,6 +426,85 @@ static int set_material(options *o, const option_spec *spec, const char *as, con
     return -1;
 }
 
+/* "A:B,C:D,E:F": three ranges, each lower <= upper. */
+static int parse_box(const char *v, double box[3][2])
+{
+    char buf[256], *p = buf;
+    unsigned a;
+    if (strlen(v) >= sizeof(buf))
+        return 0;
+    memcpy(buf, v, strlen(v) + 1);
+    for (a = 0; a < 3; a++) {
+        char *comma = strchr(p, ','), *colon;
+        if ((a < 2) != (comma != NULL))
+            return 0;
+        if (comma != NULL)
+            *comma = '\0';
+        if ((colon = strchr(p, ':')) == NULL)
+            return 0;
+        *colon = '\0';
+        if (!cli_parse_double(p, &box[a][0]) || !cli_parse_double(colon + 1, &box[a][1]) ||
+            !(box[a][0] <= box[a][1]) || fabs(box[a][0]) > 1e12 || fabs(box[a][1]) > 1e12)
+            return 0;
+        p = comma + 1;
+    }
+    return 1;
+}
+
+static int set_crop(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double box[3][2];
+    unsigned a, e;
+    (void)spec;
+    (void)as;
+    if (o->crop_mm_given)
+        return usage_error("--crop: not with --crop-mm");
+    if (!parse_box(v, box))
+        return usage_error("--crop '%s': expected X0:X1,Y0:Y1,Z0:Z1, voxel indices from 0, "
+                           "each lower at most upper",
+                           v);
+    for (a = 0; a < 3; a++)
+        for (e = 0; e < 2; e++) {
+            if (box[a][e] != floor(box[a][e]) || box[a][e] < 0 || box[a][e] >= SW_MAX_DIM)
+                return usage_error("--crop '%s': %c's bounds must be whole numbers 0..%u", v,
+                                   "xyz"[a], SW_MAX_DIM - 1);
+            o->render.crop_box[a][e] = (uint32_t)box[a][e];
+        }
+    o->render.crop = 1;
+    o->crop_given = 1;
+    return -1;
+}
+
+static int set_crop_mm(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (o->crop_given)
+        return usage_error("--crop-mm: not with --crop");
+    if (!parse_box(v, o->crop_mm))
+        return usage_error("--crop-mm '%s': expected X0:X1,Y0:Y1,Z0:Z1 in millimetres, "
+                           "each lower at most upper",
+                           v);
+    o->crop_mm_given = 1;
+    return -1;
+}
+
+static int set_clip(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    double d[4];
+    (void)spec;
+    (void)as;
+    if (!parse_list(v, ',', 4, d) || fabs(d[3]) > 1e12)
+        return usage_error("--clip '%s': expected NX,NY,NZ,D", v);
+    if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > 0.0) ||
+        !isfinite(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))
+        return usage_error("--clip '%s': the normal must not be 0,0,0", v);
+    if (o->render.nclips >= SW_MAX_CLIPS)
+        return usage_error("--clip '%s': at most %d clipping planes", v, SW_MAX_CLIPS);
+    memcpy(o->render.clips[o->render.nclips++], d, sizeof(d));
+    return -1;
+}
+
 static int set_background(options *o, const option_spec *spec, const char *as, const char *v)
 {
     double d[3];
@@ -741,6 +820,26 @@ const option_spec option_table[] = {
      "is given, zoom 1.7 unless --zoom is given)"},
     {"--size", NULL, "WxH", SECTION_VIEW, 0, set_size, 0, "image size in pixels",
      "image size in pixels (default 512x512)"},
+    {"--crop", NULL, "X0:X1,Y0:Y1,Z0:Z1", SECTION_VIEW, 0, set_crop, 0,
+     "keep only this box of voxels (inclusive indices)",
+     "keep only the voxels of this box, inclusive\n"
+     "indices from 0 as the file stores them (as\n"
+     "--frame-range): the others are transparent, as if\n"
+     "the file had been cut to the box; it turns with\n"
+     "the volume"},
+    {"--crop-mm", NULL, "X0:X1,Y0:Y1,Z0:Z1", SECTION_VIEW, 0, set_crop_mm, 0,
+     "--crop by world coordinates in millimetres",
+     "--crop by world coordinates (RAS millimetres of a\n"
+     "file with an orientation, else index times\n"
+     "spacing): the voxels whose centres lie in the\n"
+     "box (an oblique volume: the index box around it)"},
+    {"--clip", NULL, "NX,NY,NZ,D", SECTION_VIEW, 0, set_clip, 0,
+     "remove what lies beyond a plane; up to 6 of them",
+     "remove the points x with N . x > D, on the\n"
+     "normal's side of the plane N . x = D (world\n"
+     "coordinates as --crop-mm), sample by sample;\n"
+     "where it cuts tissue the cut face is shaded with\n"
+     "the plane's normal; repeat for up to 6 planes"},
 
     /* shading */
     {"--shading", NULL, "on|off", SECTION_SHADING, 0, set_shading, 0,
