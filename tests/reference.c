@@ -171,6 +171,53 @@ static void eye_from_index(const sw_view *v, const sw_volume_desc *d, double M[3
     mul3(R, L, M);
 }
 
+/* The frame's clipping planes in the volume's index space, each (g, e)
+   with g . p + e the distance in voxels from the plane (removed where
+   > 0): world x = W p + t (the matrix, or the spacing without
+   orientation), so n . x - d = (W^T n) . p + n . t - d, scaled so that
+   W^T n is a unit vector. */
+static unsigned index_planes(const sw_volume_desc *d, const sw_render_options *o,
+                             double planes[SW_MAX_CLIPS][4])
+{
+    unsigned p, a, r;
+    for (p = 0; p < o->nclips; p++) {
+        const double *c = o->clips[p];
+        double len = 0.0;
+        planes[p][3] = -c[3];
+        for (a = 0; a < 3; a++) {
+            planes[p][a] = 0.0;
+            for (r = 0; r < 3; r++)
+                planes[p][a] += c[r] * (d->oriented ? d->world_from_index[r][a]
+                                                    : (r == a ? d->spacing[a] : 0.0));
+            len += planes[p][a] * planes[p][a];
+        }
+        for (r = 0; r < 3 && d->oriented; r++)
+            planes[p][3] += c[r] * d->world_from_index[r][3];
+        len = sqrt(len);
+        for (a = 0; a < 4; a++)
+            planes[p][a] /= len;
+    }
+    return o->nclips;
+}
+
+static double plane_at(const double q[4], double x, double y, double z)
+{
+    return q[0] * x + q[1] * y + q[2] * z + q[3];
+}
+
+/* Outside the crop box: a voxel the cut volume would not hold. */
+static int cropped(const sw_render_options *o, long x, long y, long z)
+{
+    const long p[3] = {x, y, z};
+    int a;
+    if (!o->crop)
+        return 0;
+    for (a = 0; a < 3; a++)
+        if (p[a] < (long)o->crop_box[a][0] || p[a] > (long)o->crop_box[a][1])
+            return 1;
+    return 0;
+}
+
 static int classify(const sw_volume *vol, const sw_transfer *tf,
                     const sw_renderer_options *made_for, const sw_render_options *o,
                     const double N[3][3], ref_volume *rv)
@@ -178,11 +225,12 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
     sw_volume_desc d;
     size_t count, i = 0;
     long x, y, z;
-    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
+    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3], planes[SW_MAX_CLIPS][4];
     const double cap = reference_voxel_opacity_cap(made_for);
-    unsigned l;
+    unsigned l, nplanes;
 
     sw_volume_get_desc(vol, &d);
+    nplanes = index_planes(&d, o, planes);
     memcpy(rv->n, d.dims, sizeof(rv->n));
     memcpy(rv->spacing, d.spacing, sizeof(rv->spacing));
     rv->unit = fmin(d.spacing[0], fmin(d.spacing[1], d.spacing[2]));
@@ -218,7 +266,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                 gradient(vol, rv->n, x, y, z, g);
                 alpha = rgba[3] * sw_transfer_gradient_factor(
                                       tf, sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
-                if (!(alpha > made_for->min_opacity)) {
+                if (!(alpha > made_for->min_opacity) || cropped(o, x, y, z)) {
                     rv->sigma[i] = 0.0;
                     rv->scolor[3 * i] = rv->scolor[3 * i + 1] = rv->scolor[3 * i + 2] = 0.0;
                     continue;
@@ -230,6 +278,13 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                     if (made_for->normals == SW_NORMALS_SHARP)
                         sharp_gradient(vol, rv->n, x, y, z, g);
                     double ne[3], len;
+                    /* capping: within 1.5 voxels of a plane, the last
+                       such plane's normal (the sign is the two-sided
+                       shading's) */
+                    for (l = 0; l < nplanes; l++)
+                        if (fabs(plane_at(planes[l], x, y, z)) < 1.5)
+                            for (a = 0; a < 3; a++)
+                                g[a] = planes[l][a];
                     for (a = 0; a < 3; a++)
                         ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
                     len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
@@ -304,11 +359,13 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
 {
     ref_volume rv;
     sw_volume_desc d;
-    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h;
+    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h, planes[SW_MAX_CLIPS][4];
     uint32_t px, py;
+    unsigned nplanes, l;
     int a, b, corner;
 
     sw_volume_get_desc(vol, &d);
+    nplanes = index_planes(&d, frame, planes);
     eye_from_index(view, &d, M);
     invert(M, Minv);
     for (a = 0; a < 3; a++)
@@ -371,6 +428,11 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
                 double p[3], sigma, sc[3], tau, k;
                 for (a = 0; a < 3; a++)
                     p[a] = o[a] + t * dir[a];
+                for (l = 0; l < nplanes; l++)
+                    if (plane_at(planes[l], p[0], p[1], p[2]) > 0.0)
+                        break;
+                if (l < nplanes)
+                    continue; /* a plane removes the sample */
                 reconstruct(&rv, p, &sigma, sc);
                 if (sigma <= 0.0)
                     continue;

@@ -33,7 +33,10 @@ double reference_voxel_opacity_cap(const sw_renderer_options *made_for);
  * Reconstruction is trilinear over extinction (-ln(1 - alpha)) and
  * extinction-weighted colour, voxels outside the volume being empty;
  * samples are `step` smallest-spacings apart and the exact exponential is
- * used for each. No early termination. Writes premultiplied float RGBA,
+ * used for each. No early termination. The frame's cuts as shearwarp.h
+ * defines them: voxels outside the crop box transparent, samples on a
+ * clipping plane's far side skipped, and the voxels within 1.5 voxels of
+ * a plane shaded with its normal. Writes premultiplied float RGBA,
  * 4 doubles a pixel. Returns 0 on success.
  */
 int reference_render(const sw_volume *vol, const sw_transfer *tf,
