@@ -67,13 +67,39 @@ sw_status cut_check(sw_context *ctx, const cut_volume *cv, const sw_render_optio
 void cut_frame_make(const cut_volume *cv, const sw_render_options *o, unsigned axis,
                     const uint32_t n[3], cut_frame *out);
 
-/* Scanline q of slice k: the columns kept, [*lo, *hi); 0 if none. */
+/* A sample's trilinear footprint reaches voxels up to sqrt 3 from it along
+   a unit normal (|a| + |b| + |c| <= sqrt 3), so a voxel further than this
+   beyond a plane feeds no sample the plane keeps: its decoding is skipped
+   at the scanline. */
+#define CUT_REACH 1.75
+
+/* Scanline q of slice k: the columns [*lo, *hi) whose voxels the box keeps
+   and whose footprints reach a sample the planes keep; 0 if none. */
 static inline int cut_scanline(const cut_frame *c, uint32_t k, int32_t q, int32_t *lo,
                                int32_t *hi)
 {
+    unsigned p;
     *lo = c->lo[0];
     *hi = c->hi[0];
-    return q >= c->lo[1] && q < c->hi[1] && (int32_t)k >= c->lo[2] && (int32_t)k < c->hi[2];
+    if (!(q >= c->lo[1] && q < c->hi[1] && (int32_t)k >= c->lo[2] && (int32_t)k < c->hi[2]))
+        return 0;
+    for (p = 0; p < c->nplanes; p++) {
+        /* a i + r < CUT_REACH */
+        const double *e = c->plane[p];
+        const double r = e[1] * (double)q + e[2] * (double)k + e[3] - CUT_REACH;
+        if (e[0] > 0.0) {
+            const double x = ceil(-r / e[0]);
+            if (x < (double)*hi)
+                *hi = x > (double)*lo ? (int32_t)x : *lo;
+        } else if (e[0] < 0.0) {
+            const double x = floor(-r / e[0]) + 1.0;
+            if (x > (double)*lo)
+                *lo = x < (double)*hi ? (int32_t)x : *hi;
+        } else if (r >= 0.0) {
+            *hi = *lo;
+        }
+    }
+    return *lo < *hi;
 }
 
 /* The columns [*lo, *hi) of scanline q of slice k within CUT_CAP of plane

@@ -141,11 +141,11 @@ static int crop_from_mm(const options *o, const sw_volume_desc *d, uint32_t box[
         b0 = b0 < 0.0 ? 0.0 : b0;
         b1 = b1 > last ? last : b1;
         if (!(b0 <= b1) || !isfinite(det) || det == 0.0) {
-            say("--crop-mm %g:%g,%g:%g,%g:%g holds no voxel centre of %s along %c (its "
-                "voxels 0:%u lie at %g:%g mm of the box's axes)",
+            say("--crop-mm %g:%g,%g:%g,%g:%g holds no voxel centre of %s along %c (the box "
+                "spans voxels %.4g:%.4g there, the volume 0:%u)",
                 o->crop_mm[0][0], o->crop_mm[0][1], o->crop_mm[1][0], o->crop_mm[1][1],
-                o->crop_mm[2][0], o->crop_mm[2][1], o->input, "xyz"[a], d->dims[a] - 1, lo[a],
-                hi[a]);
+                o->crop_mm[2][0], o->crop_mm[2][1], o->demo ? "the demo volume" : o->input,
+                "xyz"[a], lo[a], hi[a], d->dims[a] - 1);
             return EXIT_USAGE;
         }
         box[a][0] = (uint32_t)b0;

@@ -820,26 +820,25 @@ const option_spec option_table[] = {
      "is given, zoom 1.7 unless --zoom is given)"},
     {"--size", NULL, "WxH", SECTION_VIEW, 0, set_size, 0, "image size in pixels",
      "image size in pixels (default 512x512)"},
-    {"--crop", NULL, "X0:X1,Y0:Y1,Z0:Z1", SECTION_VIEW, 0, set_crop, 0,
-     "keep only this box of voxels (inclusive indices)",
-     "keep only the voxels of this box, inclusive\n"
+    {"--crop", NULL, "BOX", SECTION_VIEW, 0, set_crop, 0,
+     "cut the volume to a box, or by planes (up to 6)",
+     "BOX is X0:X1,Y0:Y1,Z0:Z1, PLANE NX,NY,NZ,D. --crop\n"
+     "keeps only the voxels of the box, inclusive\n"
      "indices from 0 as the file stores them (as\n"
      "--frame-range): the others are transparent, as if\n"
-     "the file had been cut to the box; it turns with\n"
-     "the volume"},
-    {"--crop-mm", NULL, "X0:X1,Y0:Y1,Z0:Z1", SECTION_VIEW, 0, set_crop_mm, 0,
-     "--crop by world coordinates in millimetres",
-     "--crop by world coordinates (RAS millimetres of a\n"
+     "the file had been cut to the box. --crop-mm takes\n"
+     "the box in world coordinates (RAS millimetres of a\n"
      "file with an orientation, else index times\n"
-     "spacing): the voxels whose centres lie in the\n"
-     "box (an oblique volume: the index box around it)"},
-    {"--clip", NULL, "NX,NY,NZ,D", SECTION_VIEW, 0, set_clip, 0,
-     "remove what lies beyond a plane; up to 6 of them",
-     "remove the points x with N . x > D, on the\n"
+     "spacing): the voxels whose centres lie in it (an\n"
+     "oblique volume: the index box around it). --clip\n"
+     "removes the points x with N . x > D, on the\n"
      "normal's side of the plane N . x = D (world\n"
-     "coordinates as --crop-mm), sample by sample;\n"
-     "where it cuts tissue the cut face is shaded with\n"
-     "the plane's normal; repeat for up to 6 planes"},
+     "coordinates as --crop-mm), sample by sample, and\n"
+     "shades the face it cuts with its normal; repeat it\n"
+     "for up to 6 planes. The cuts turn with the volume\n"
+     "and cost no classification"},
+    {"--crop-mm", NULL, "BOX", SECTION_VIEW, OPT_JOINS_PREVIOUS, set_crop_mm, 0, NULL, NULL},
+    {"--clip", NULL, "PLANE", SECTION_VIEW, OPT_JOINS_PREVIOUS, set_clip, 0, NULL, NULL},
 
     /* shading */
     {"--shading", NULL, "on|off", SECTION_SHADING, 0, set_shading, 0,
