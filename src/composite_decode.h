@@ -116,8 +116,8 @@ static inline void decode_caps(const composite_scene *sc, const shade_entry *sha
         for (i = lo; i < hi; i++) {
             voxel_record r;
             voxel_load(sc->rle->voxels, first + (uint64_t)(i - x0), sc->rle->format, &r);
-            out[i - x0] = decode_one(palette_colour(sc, r.colour), r.code, cut->cap_normal[p], sc,
-                                     shade, 1);
+            out[i - x0] = decode_one(palette_colour(sc, r.colour), r.code, cut->cap_normal[p],
+                                     sc, shade, 1);
         }
     }
 }

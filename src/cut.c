@@ -60,7 +60,7 @@ sw_status cut_check(sw_context *ctx, const cut_volume *cv, const sw_render_optio
                 return ctx_fail(ctx, SW_ERR_INVALID,
                                 "crop box along %c is %u:%u: it must lie in 0:%u, the lower "
                                 "bound at most the upper",
-                                "xyz"[a], b0, b1, cv->dims[a] - 1);
+                                "xyz"[a], b0, b1, cv -> dims[a] - 1);
         }
     if (o->nclips > SW_MAX_CLIPS)
         return ctx_fail(ctx, SW_ERR_LIMIT, "%u clipping planes: at most %u", o->nclips,
@@ -111,9 +111,9 @@ void cut_frame_make(const cut_volume *cv, const sw_render_options *o, unsigned a
             /* the shader's frame: index axes of unit length (a stored
                normal is the gradient over the spacing, classify.h), so
                the normal's components there are g over the axes' lengths */
-            m[w] = g[w] / sqrt(cv->world[0][w] * cv->world[0][w] +
-                               cv->world[1][w] * cv->world[1][w] +
-                               cv->world[2][w] * cv->world[2][w]);
+            m[w] = g[w] /
+                   sqrt(cv->world[0][w] * cv->world[0][w] + cv->world[1][w] * cv->world[1][w] +
+                        cv->world[2][w] * cv->world[2][w]);
         }
         out->cap_normal[p] = shade_encode_normal(m);
         g[3] = c[0] * cv->world[0][3] + c[1] * cv->world[1][3] + c[2] * cv->world[2][3] - c[3];

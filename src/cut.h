@@ -33,9 +33,9 @@
    gives the box in the volume's own index order, the planes in its world;
    the renderer's voxels are in orient_canonical's order. */
 typedef struct cut_volume {
-    uint32_t dims[3];  /* the volume's own sizes                          */
-    unsigned src[3];   /* renderer axis w is the volume's axis src[w],    */
-    int flip[3];       /* counted from the other end where flip[w]        */
+    uint32_t dims[3];   /* the volume's own sizes                          */
+    unsigned src[3];    /* renderer axis w is the volume's axis src[w],    */
+    int flip[3];        /* counted from the other end where flip[w]        */
     double world[3][4]; /* world (mm) of the renderer's index (x, y, z, 1) */
 } cut_volume;
 
@@ -48,7 +48,7 @@ typedef struct cut_frame {
        plane, removed where > 0 */
     double plane[SW_MAX_CLIPS][4];
     uint16_t cap_normal[SW_MAX_CLIPS]; /* each plane's quantised normal (shade.h) */
-    int any; /* a box smaller than the volume, or a plane */
+    int any;                           /* a box smaller than the volume, or a plane */
 } cut_frame;
 
 /* Voxels this close to a plane (in voxels) are shaded with its normal. */

@@ -125,8 +125,8 @@ static void test_clip_turntable_classifies_once(void **state)
 /* Each refusal names the option, what it was given and the limit. */
 static void test_refusals(void **state)
 {
-    static const char *const bad_crop[] = {"1:2,3:4", "1:2,3:4,5:6,7:8", "5:4,0:1,0:1",
-                                           "-1:3,0:1,0:1", "a:b,0:1,0:1", "0.5:3,0:1,0:1"};
+    static const char *const bad_crop[] = {"1:2,3:4",      "1:2,3:4,5:6,7:8", "5:4,0:1,0:1",
+                                           "-1:3,0:1,0:1", "a:b,0:1,0:1",     "0.5:3,0:1,0:1"};
     const char *dir = *state;
     char png[1024];
     size_t i;

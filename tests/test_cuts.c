@@ -56,8 +56,8 @@ static uint8_t *render_zoomed(const sw_volume *vol, const sw_transfer *tf, const
    zoom 1 fits the box's diagonal to the frame (factor.c). */
 static double zoom_for(const uint32_t dims[3])
 {
-    const double diag = sqrt((double)dims[0] * dims[0] + (double)dims[1] * dims[1] +
-                             (double)dims[2] * dims[2]);
+    const double diag =
+        sqrt((double)dims[0] * dims[0] + (double)dims[1] * dims[1] + (double)dims[2] * dims[2]);
     return SCALE * diag / W;
 }
 
@@ -259,6 +259,65 @@ static void test_cuts_match_reference(void **state)
     sw_volume_destroy(vol);
 }
 
+/* The three compositing paths, cut alike: with three planes and a box,
+   the colour ruler and the float path stay as close to the transparency
+   ruler as they are without cuts (test_colorruler.c: they sample the same
+   points, the colour ruler classifying after the interpolation), and the
+   axis blend's two slicings take the cuts too. */
+static void test_paths_agree_with_cuts(void **state)
+{
+    static const sw_composite modes[] = {SW_COMPOSITE_RULER, SW_COMPOSITE_FLOAT,
+                                         SW_COMPOSITE_COLOR_RULER};
+    static const double views[][2] = {{30, 10}, {44, -20}, {120, 60}};
+    sw_volume *vol = sc_blobs(N);
+    sw_transfer *tf = sc_blob_tf();
+    unsigned v, m, cut;
+    int shading;
+    (void)state;
+    for (v = 0; v < 3; v++)
+        for (shading = 0; shading <= 1; shading++) {
+            int worst[2][3] = {{0}};
+            for (cut = 0; cut <= 1; cut++) {
+                uint8_t *img[3];
+                for (m = 0; m < 3; m++) {
+                    sc_options o;
+                    sc_options_init(&o);
+                    o.made_for.composite = o.frame.composite = modes[m];
+                    o.frame.shading = shading;
+                    o.frame.slice_samples = 1;
+                    o.frame.axis_blend = 3;
+                    if (cut) {
+                        o.frame.nclips = 2;
+                        o.frame.clips[0][0] = 1.0;
+                        o.frame.clips[0][1] = 0.5;
+                        o.frame.clips[0][2] = -0.3;
+                        o.frame.clips[0][3] = 22.0;
+                        o.frame.clips[1][2] = 1.0;
+                        o.frame.clips[1][3] = 25.0;
+                        o.frame.crop = 1;
+                        o.frame.crop_box[0][1] = 35;
+                        o.frame.crop_box[1][0] = 6;
+                        o.frame.crop_box[1][1] = N - 1;
+                        o.frame.crop_box[2][1] = 32;
+                    }
+                    img[m] = sc_render(vol, tf, &o, views[v][0], views[v][1], W, W);
+                }
+                for (m = 1; m < 3; m++)
+                    worst[cut][m] = sc_compare(img[0], img[m], (size_t)W * W).max;
+                for (m = 0; m < 3; m++)
+                    free(img[m]);
+            }
+            print_message("az %5.1f shading %d: float %d -> %d, colour ruler %d -> %d (/255, "
+                          "uncut -> cut)\n",
+                          views[v][0], shading, worst[0][1], worst[1][1], worst[0][2],
+                          worst[1][2]);
+            assert_true(worst[1][1] <= 1);
+            assert_true(worst[1][2] <= worst[0][2] + 1);
+        }
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* An oriented volume stored LPS with its slices reversed: the renderer
    reorders it to RAS (orient.c), and the crop, given in the file's
    indices, and the planes, in the world, must follow. The reference
@@ -398,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_crop_matches_cut_file),
         cmocka_unit_test(test_whole_crop_changes_nothing),
         cmocka_unit_test(test_cuts_match_reference),
+        cmocka_unit_test(test_paths_agree_with_cuts),
         cmocka_unit_test(test_cuts_follow_the_orientation),
         cmocka_unit_test(test_plane_moves_without_classification),
         cmocka_unit_test(test_refusals),

@@ -145,7 +145,7 @@ static int crop_from_mm(const options *o, const sw_volume_desc *d, uint32_t box[
                 "spans voxels %.4g:%.4g there, the volume 0:%u)",
                 o->crop_mm[0][0], o->crop_mm[0][1], o->crop_mm[1][0], o->crop_mm[1][1],
                 o->crop_mm[2][0], o->crop_mm[2][1], o->demo ? "the demo volume" : o->input,
-                "xyz"[a], lo[a], hi[a], d->dims[a] - 1);
+                "xyz"[a], lo[a], hi[a], d -> dims[a] - 1);
             return EXIT_USAGE;
         }
         box[a][0] = (uint32_t)b0;

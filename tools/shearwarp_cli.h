@@ -45,13 +45,13 @@ typedef struct options {
     unsigned frames;
     double step;
     int step_given, frames_given, turntable_given;
-    char axis;            /* the turn's: 0 (superior for an oriented volume, else
-                             y), screen axes 'x', 'y', 'z', or the patient's 'S'
-                             (superior), 'A' (anterior), 'L' (left)             */
-    int view_given;       /* --view                               */
-    int crop_given;       /* --crop, in o->render                 */
-    int crop_mm_given;    /* --crop-mm: crop_mm, made a voxel box
-                             once the volume is read             */
+    char axis;         /* the turn's: 0 (superior for an oriented volume, else
+                          y), screen axes 'x', 'y', 'z', or the patient's 'S'
+                          (superior), 'A' (anterior), 'L' (left)             */
+    int view_given;    /* --view                               */
+    int crop_given;    /* --crop, in o->render                 */
+    int crop_mm_given; /* --crop-mm: crop_mm, made a voxel box
+                          once the volume is read             */
     double crop_mm[3][2];
     unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
