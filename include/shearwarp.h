@@ -631,9 +631,10 @@ typedef struct sw_render_options {
        coordinates (sw_volume_desc's world_from_index, millimetres; an
        unoriented volume's world is its index times spacing): the points x
        with n . x > d, on the normal's side, are removed, sample by sample.
-       Where a plane cuts visible voxels, shading uses its normal instead of
-       the gradient within one voxel behind it (capping). n need not be a
-       unit vector, but must not be zero. */
+       Where a plane cuts visible voxels, those within 1.5 voxels of it are
+       shaded with its normal instead of their gradient (capping), so that
+       the cut face reads flat. n need not be a unit vector, but must not
+       be zero. */
     unsigned nclips;
     double clips[SW_MAX_CLIPS][4];
 } sw_render_options;
