@@ -366,6 +366,93 @@ static void test_cuts_follow_the_orientation(void **state)
     sw_volume_destroy(plain);
 }
 
+/* A ball of noisy tissue (150 +- 30, so its gradients point anywhere)
+   behind a plane that cuts it facing the viewer: capped, the cut face is
+   shaded with the plane's normal and reads as one flat grey, the
+   reference's, which caps alike. Uncapped, the noise's gradients
+   made the same face mottled (grey 56 to 184 where capped it is 211 to 213). */
+static void test_cut_face_is_capped(void **state)
+{
+    sw_volume_desc d;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sc_options o;
+    uint8_t *data = malloc((size_t)N * N * N), *img;
+    uint32_t x, y, z, state32 = 12345;
+    size_t i = 0;
+    int lo = 255, hi = 0, ref_lo = 255, ref_hi = 0, px, py;
+    double sum = 0.0, ref_sum = 0.0;
+    (void)state;
+    assert_non_null(data);
+    for (z = 0; z < N; z++)
+        for (y = 0; y < N; y++)
+            for (x = 0; x < N; x++, i++) {
+                const double dx = x - 19.5, dy = y - 19.5, dz = z - 19.5;
+                state32 = state32 * 1664525u + 1013904223u;
+                data[i] = dx * dx + dy * dy + dz * dz < 16.0 * 16.0
+                              ? (uint8_t)(120 + (state32 >> 24) * 60 / 255)
+                              : 0;
+            }
+    sw_volume_desc_init(&d);
+    d.dims[0] = d.dims[1] = d.dims[2] = N;
+    assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+    free(data);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 60, 0.0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 100, 0.9), SW_OK);
+    assert_int_equal(sw_transfer_add_color(tf, 0, 0.8, 0.8, 0.8), SW_OK);
+    sc_options_init(&o);
+    o.made_for.max_opacity = 0.9999;
+    /* the index-space camera looks along +z: remove z < 20, the near half */
+    o.frame.nclips = 1;
+    o.frame.clips[0][2] = -1.0;
+    o.frame.clips[0][3] = -20.0;
+    img = sc_render(vol, tf, &o, 0, 0, W, W);
+    {
+        /* the reference's picture of the same, capped alike (its noisy
+           sphere beyond the face is no measure: shading noise sampled two
+           ways) */
+        double *ref = malloc((size_t)W * W * 4 * sizeof(double));
+        uint8_t *ref8 = malloc((size_t)W * W * 4);
+        sw_view v;
+        assert_true(ref != NULL && ref8 != NULL);
+        sw_view_init(&v);
+        assert_int_equal(reference_render(vol, tf, &o.made_for, &o.frame, &v, W, W, 0.05, ref),
+                         0);
+        reference_to_rgba8(ref, W * W, o.frame.background, ref8);
+        /* the face's middle: within 10 pixels of the frame's centre (the
+           face is a disc of about 22) */
+        for (py = (int)W / 2 - 10; py < (int)W / 2 + 10; py++)
+            for (px = (int)W / 2 - 10; px < (int)W / 2 + 10; px++) {
+                const size_t at = 4 * ((size_t)py * W + (size_t)px);
+                const int g = img[at];
+                sum += g;
+                ref_sum += ref8[at];
+                lo = g < lo ? g : lo;
+                hi = g > hi ? g : hi;
+                ref_lo = ref8[at] < ref_lo ? ref8[at] : ref_lo;
+                ref_hi = ref8[at] > ref_hi ? ref8[at] : ref_hi;
+            }
+        free(ref);
+        free(ref8);
+    }
+    print_message("the cut face's middle: grey %d to %d (mean %.1f), the reference's %d to %d "
+                  "(mean %.1f) (/255)\n",
+                  lo, hi, sum / 400, ref_lo, ref_hi, ref_sum / 400);
+    assert_true(lo > 60);
+    assert_true(hi - lo <= 3);
+    /* the reference's face: about as flat and as bright (measured 207 to
+       213, 3 darker on average: sampling every 0.05 voxel, it reads the
+       uncapped tissue 1.5 voxels behind the plane through the last few
+       hundredths of transparency, where shear-warp's samples on the
+       slices read capped voxels) */
+    assert_true(ref_hi - ref_lo <= 8);
+    assert_true(fabs(sum - ref_sum) / 400 <= 4.0);
+    free(img);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 /* A plane swept through the volume over 36 frames of one renderer, as an
    interactive program moves it: the classification is done once, with the
    renderer, and never again; the frames show the plane where it is now
@@ -459,6 +546,7 @@ int main(void)
         cmocka_unit_test(test_cuts_match_reference),
         cmocka_unit_test(test_paths_agree_with_cuts),
         cmocka_unit_test(test_cuts_follow_the_orientation),
+        cmocka_unit_test(test_cut_face_is_capped),
         cmocka_unit_test(test_plane_moves_without_classification),
         cmocka_unit_test(test_refusals),
     };
