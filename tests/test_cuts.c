@@ -3,9 +3,10 @@
  * compositing loops): a crop against the volume physically cut to the box
  * and read back from a file; crops and planes against the reference ray
  * caster, also through an orientation that reorders the voxels; a crop of
- * the whole volume against no crop, to the byte, on every kernel; a plane
- * moved over 36 frames of one renderer with no classification between;
- * the options' refusals.
+ * the whole volume against no crop, to the byte, on every kernel; the
+ * three compositing paths and the axis blend cut alike; a cut face through
+ * noisy tissue shaded flat (capping); a plane moved over 36 frames of one
+ * renderer with no classification between; the options' refusals.
  */
 #include <stdarg.h>
 #include <stddef.h>
