@@ -63,7 +63,7 @@ sw_status cut_check(sw_context *ctx, const cut_volume *cv, const sw_render_optio
                                 "xyz"[a], b0, b1, cv -> dims[a] - 1);
         }
     if (o->nclips > SW_MAX_CLIPS)
-        return ctx_fail(ctx, SW_ERR_LIMIT, "%u clipping planes: at most %u", o->nclips,
+        return ctx_fail(ctx, SW_ERR_LIMIT, "%u clipping planes: at most %d", o->nclips,
                         SW_MAX_CLIPS);
     for (p = 0; p < o->nclips; p++) {
         const double *c = o->clips[p];
