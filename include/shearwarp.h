@@ -566,14 +566,50 @@ typedef struct sw_renderer_options {
     /* Worker threads of the classification and encoding, and the frames'
        first count: 0 = one per online processor. */
     unsigned threads;
+    /* 1: also keep the volume's data values, run-length encoded along the
+       three axes, so that frames may draw value projections
+       (sw_render_options.projection). Voxels at or below the background
+       level (sw_default_info.background) are not stored and read as that
+       level. Scalar volumes only (SW_ERR_UNSUPPORTED for labels). 0 (the
+       default): no values; a projection frame is SW_ERR_INVALID. */
+    int values;
+    /* The level at or below which values are not stored and read as the
+       level itself; NaN (the default) for the background level. */
+    double values_floor;
 } sw_renderer_options;
 
 /* min opacity 1/512, max opacity 0.998; SW_COMPOSITE_AUTO;
    SW_NORMALS_CENTRAL; all three encodings at once (encode_on_demand 0);
-   SW_ISA_AUTO; threads 0. */
+   SW_ISA_AUTO; threads 0; no values, their floor NaN. */
 void sw_renderer_options_init(sw_renderer_options *opts);
 
 #define SW_MAX_LIGHTS 4
+
+/*
+ * What a frame draws along each ray. The value projections read the data
+ * values (a renderer made with sw_renderer_options.values), trilinearly
+ * interpolated at the shear-warp's samples, one a slice, over the box of
+ * the voxel centres; a value at or below the background level counts as
+ * that level. Each is shown through the window [window_lo, window_hi]
+ * (g = (value - lo) / (hi - lo), clamped to [0, 1]) as white, or the
+ * transfer function's colour at the value, at opacity g.
+ */
+typedef enum sw_projection {
+    SW_PROJECTION_COMPOSITE, /* the transfer function composited (default) */
+    SW_PROJECTION_MIP,       /* the largest value along the ray; depth: where
+                                it is                                     */
+    SW_PROJECTION_MINIP,     /* the smallest value; depth: where it is      */
+    SW_PROJECTION_MEAN,      /* the mean value over the ray's chord         */
+    /* an X-ray (a DRR): g = 1 - exp(-sum of mu ds) over the ray, mu =
+       xray_mu (value - background) / (window_hi - background) per
+       physical unit; window_lo is not used */
+    SW_PROJECTION_XRAY
+} sw_projection;
+
+/* "composite", "mip", "minip", "mean", "xray"; NULL for another value. */
+const char *sw_projection_name(sw_projection p);
+/* The inverse (exact, lower case); SW_ERR_INVALID for another name. */
+sw_status sw_projection_parse(const char *name, sw_projection *out);
 
 /* How a frame is drawn: may change between frames
    (sw_renderer_set_options). */
@@ -615,6 +651,17 @@ typedef struct sw_render_options {
     double axis_blend;
     /* The compositing and warp loops' instruction set. */
     sw_isa isa;
+    /* The projection (sw_projection); its window in data units, lo < hi,
+       or both 0 (the default) for the renderer's: the background level to
+       the 99th percentile of the values above it (sw_default_info); 1 to
+       colour by the transfer function instead of white; the X-ray's
+       attenuation at window_hi per physical unit, 0 (the default) for 4
+       over the diameter of the volume's bounding sphere. Projections take
+       one sample a slice: slice_samples and supersample are not used. */
+    sw_projection projection;
+    double window_lo, window_hi;
+    int projection_color;
+    double xray_mu;
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
@@ -632,7 +679,8 @@ typedef struct sw_render_options {
 /* The defaults: SW_COMPOSITE_AUTO compositing; shading on, one light from
    the upper left front, material 0.2, 0.7, 0.3, 20; black background;
    threads 0; SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; axis
-   blend 0; SW_ISA_AUTO. */
+   blend 0; SW_ISA_AUTO; SW_PROJECTION_COMPOSITE, the renderer's window,
+   white, automatic X-ray attenuation. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*

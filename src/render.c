@@ -21,11 +21,13 @@
 #include "factor.h"
 #include "orient.h"
 #include "parallel.h"
+#include "project.h"
 #include "rle.h"
 #include "shade.h"
 #include "transfer.h"
 #include "volume.h"
 #include "cpu.h"
+#include "value_rle.h"
 #include "warp.h"
 
 struct sw_renderer {
@@ -62,7 +64,17 @@ struct sw_renderer {
        depths) blended into the target, kept between frames */
     float *blend_rgba, *blend_depth;
     size_t blend_pixels; /* what they hold room for, per frame          */
+    /* made with values: the data values' encoding, the default window and
+       the transfer function's colours over the values (project.c) */
+    value_rle values;
+    int has_values;
+    double window_lo, window_hi;
+    float *value_colors; /* PROJECT_COLORS x 3, or NULL without a tf   */
 };
+
+/* Colours of the transfer function kept for the projections: one every
+   1/1023 of the value range, finer than an 8-bit picture tells apart. */
+#define PROJECT_COLORS 1024u
 
 /* The colour ruler of the default parameters stops paying past this many
    bytes (docs/rulers.md: it must stay in the caches); AUTO then takes the
@@ -82,6 +94,7 @@ void sw_renderer_options_init(sw_renderer_options *o)
     o->encode_on_demand = 0;
     o->isa = SW_ISA_AUTO;
     o->threads = 0;
+    o->values_floor = NAN;
 }
 
 void sw_render_options_init(sw_render_options *o)
@@ -181,6 +194,10 @@ static sw_status check_renderer_options(sw_context *ctx, const sw_renderer_optio
                         o->max_opacity, o->min_opacity);
     if ((st = check_composite(ctx, o->composite)) != SW_OK)
         return st;
+    if (o->values != 0 && o->values != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "values must be 0 or 1, not %d", o->values);
+    if (isinf(o->values_floor))
+        return ctx_fail(ctx, SW_ERR_INVALID, "the values' floor must be finite (or NaN: auto)");
     if (o->normals != SW_NORMALS_CENTRAL && o->normals != SW_NORMALS_SHARP)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown normal estimator %d", (int)o->normals);
     return check_isa(ctx, o->isa);
@@ -200,6 +217,19 @@ static sw_status check_frame_options(sw_context *ctx, const sw_render_options *o
                         SW_MAX_AXIS_BLEND);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
+    if (sw_projection_name(o->projection) == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown projection %d", (int)o->projection);
+    if (!(isfinite(o->window_lo) && isfinite(o->window_hi) &&
+          (o->window_lo < o->window_hi || (o->window_lo == 0.0 && o->window_hi == 0.0))))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "projection window %g..%g: lo must be below hi (or both 0, the "
+                        "renderer's)",
+                        o->window_lo, o->window_hi);
+    if (o->projection_color != 0 && o->projection_color != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "projection_color must be 0 or 1");
+    if (!(o->xray_mu >= 0.0 && isfinite(o->xray_mu)))
+        return ctx_fail(ctx, SW_ERR_INVALID, "X-ray attenuation %g: finite and >= 0 (0: auto)",
+                        o->xray_mu);
     if (o->slice_samples > SW_MAX_SLICE_SAMPLES)
         return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u (or 0, auto)",
                         o->slice_samples, SW_MAX_SLICE_SAMPLES);
@@ -368,6 +398,47 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
     return renderer_create(ctx, vol, NULL, labels, opts, out);
 }
 
+/* The values' encoding of the volume in storage order, its floor the
+   background level (so that empty space is left out), the default window
+   from there to the 99th percentile above it, and the transfer function's
+   colours over the encoded range. */
+static sw_status values_setup(sw_renderer *r, const sw_volume *vol, const sw_transfer *tf,
+                              double floor_asked)
+{
+    sw_default_info info;
+    double lo, hi;
+    sw_status st = sw_default_analyze(vol, &info);
+    uint32_t i;
+    if (st != SW_OK)
+        return ctx_fail(r->ctx, st, "the volume's statistics for its values");
+    lo = !isnan(floor_asked)             ? floor_asked
+         : info.kind == SW_DEFAULT_EMPTY ? vol->min
+                                         : info.background;
+    hi = info.percentiles[SW_DEFAULT_PERCENTILES - 1];
+    if (!(hi > lo))
+        hi = vol->max;
+    if (!(hi > lo))
+        hi = lo + 1.0;
+    if ((st = value_rle_build(r->ctx, vol, lo, &r->values)) != SW_OK)
+        return st;
+    r->has_values = 1;
+    r->window_lo = lo;
+    r->window_hi = hi;
+    if (tf == NULL)
+        return SW_OK;
+    r->value_colors = ctx_alloc_array(r->ctx, PROJECT_COLORS, 3 * sizeof(float));
+    if (r->value_colors == NULL)
+        return ctx_fail_nomem(r->ctx, "the projections' colours", PROJECT_COLORS * 12u);
+    for (i = 0; i < PROJECT_COLORS; i++) {
+        double rgba[4];
+        sw_transfer_eval(tf, lo + r->values.scale * 65535.0 * i / (PROJECT_COLORS - 1), rgba);
+        r->value_colors[3 * i] = (float)rgba[0];
+        r->value_colors[3 * i + 1] = (float)rgba[1];
+        r->value_colors[3 * i + 2] = (float)rgba[2];
+    }
+    return SW_OK;
+}
+
 /* Classify the volume and place it: an oriented volume in RAS order
    (orient.h), its geometry from its matrix, a sheared grid's normals
    turned into the world once (shade.h); one without orientation in index
@@ -389,6 +460,8 @@ static sw_status renderer_classify(sw_renderer *r, const sw_volume *vol, const s
         st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
     if (st == SW_OK && !vol->desc.oriented)
         factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
+    if (st == SW_OK && opts->values)
+        st = values_setup(r, vol, tf, opts->values_floor);
     if (st == SW_OK && !r->geometry.orthonormal) {
         double inverse_t[3][3];
         unsigned i, j;
@@ -424,6 +497,9 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     if (labels != NULL && opts->composite == SW_COMPOSITE_PREINTEGRATED)
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
                         "pre-integration interpolates values: label ids have no order");
+    if (labels != NULL && opts->values)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "value projections interpolate values: label ids have no order");
     r = ctx_alloc(ctx, sizeof(*r));
     if (r == NULL)
         return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
@@ -480,6 +556,8 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     for (a = 0; a < 3; a++)
         if (r->rle[a].voxels != NULL)
             r->stats.rle_bytes += rle_bytes(&r->rle[a]);
+    if (r->has_values)
+        r->stats.rle_bytes += value_rle_bytes(&r->values);
     r->stats.threads = parallel_threads(opts->threads);
     r->stats.ruler_length = r->cls.ruler.length;
     r->stats.ruler_base = r->cls.ruler.base;
@@ -509,6 +587,8 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->shade_tables_raw);
     ctx_free(r->ctx, r->blend_rgba);
     ctx_free(r->ctx, r->blend_depth);
+    value_rle_free(r->ctx, &r->values);
+    ctx_free(r->ctx, r->value_colors);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
 }
@@ -537,6 +617,11 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         opts->composite != SW_COMPOSITE_COLOR_RULER)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "a renderer made for pre-integration takes it or the colour ruler");
+    if (opts->projection != SW_PROJECTION_COMPOSITE && !r->has_values)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "the %s projection reads data values: make the renderer with "
+                        "sw_renderer_options.values 1",
+                        sw_projection_name(opts->projection));
     r->frame = *opts;
     r->isa = cpu_resolve(opts->isa);
     return SW_OK;
@@ -583,6 +668,36 @@ static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
     return SW_OK;
 }
 
+/* A value projection of f into the intermediate image (project.c). */
+static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nthreads)
+{
+    const sw_render_options *o = &r->frame;
+    const double *sp = r->geometry.spacing;
+    project_scene sc;
+    double min_spacing = sp[0], diameter = 0.0;
+    unsigned b;
+    for (b = 0; b < 3; b++) {
+        const double extent = sp[b] * r->geometry.dims[b];
+        if (sp[b] < min_spacing)
+            min_spacing = sp[b];
+        diameter += extent * extent;
+    }
+    diameter = sqrt(diameter);
+    sc.values = &r->values.axis[f->axis];
+    sc.view = f;
+    sc.mode = o->projection;
+    sc.floor = r->values.floor;
+    sc.scale = r->values.scale;
+    sc.lo = o->window_lo < o->window_hi ? o->window_lo : r->window_lo;
+    sc.hi = o->window_lo < o->window_hi ? o->window_hi : r->window_hi;
+    sc.colors = o->projection_color ? r->value_colors : NULL;
+    sc.ncolors = PROJECT_COLORS;
+    sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;
+    sc.step = f->sample_distance * min_spacing;
+    sc.pool = nthreads > 1 ? r->pool : NULL;
+    return project_frame(r->ctx, &sc, &r->img, nthreads);
+}
+
 /* Composite and warp one factorization f of the view into target, adding
    the stages' times to the frame's statistics. */
 static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
@@ -599,17 +714,21 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
     t0 = ctx_now_ms();
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
-    if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
+    if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED &&
+        r->frame.projection == SW_PROJECTION_COMPOSITE)
         factor_supersample(f, r->frame.supersample);
     st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h, target->depth != NULL);
     if (st != SW_OK)
         return st;
+
     /* each compositing thread fills its table from these */
     shader_prepare(&r->shade, &r->frame, f->normal_to_eye);
     if ((st = ensure_shade_tables(r, nthreads)) != SW_OK)
         return st;
 
-    if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
+    if (r->frame.projection != SW_PROJECTION_COMPOSITE) {
+        st = project_pass(r, f, nthreads);
+    } else if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
         const int preint = mode == SW_COMPOSITE_PREINTEGRATED;
         if (!preint && (r->ctable.table == NULL || r->ctable.d != f->sample_distance)) {

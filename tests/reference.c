@@ -392,6 +392,165 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
     return 0;
 }
 
+/* Trilinear blend of the floored values at p inside [0, n - 1]^3. */
+static double value_at(const double *v, const uint32_t n[3], const double p[3])
+{
+    long b[3];
+    double f[3], sum = 0.0;
+    int a, corner;
+    for (a = 0; a < 3; a++) {
+        double fl = floor(p[a]);
+        if (fl > n[a] - 2.0)
+            fl = n[a] >= 2 ? n[a] - 2.0 : 0.0;
+        if (fl < 0.0)
+            fl = 0.0;
+        b[a] = (long)fl;
+        f[a] = p[a] - fl;
+    }
+    for (corner = 0; corner < 8; corner++) {
+        double w = 1.0;
+        long q[3];
+        for (a = 0; a < 3; a++) {
+            int hi = (corner >> a) & 1;
+            q[a] = b[a] + hi;
+            w *= hi ? f[a] : 1.0 - f[a];
+            if (q[a] >= (long)n[a])
+                q[a] = (long)n[a] - 1;
+        }
+        if (w != 0.0)
+            sum += w * v[((size_t)q[2] * n[1] + (size_t)q[1]) * n[0] + (size_t)q[0]];
+    }
+    return sum;
+}
+
+int reference_project(const sw_volume *vol, const reference_projection *pr, const sw_view *view,
+                      uint32_t width, uint32_t height, double step, double *value, double *rgba,
+                      double *depth)
+{
+    sw_volume_desc d;
+    double M[3][3], Minv[3][3], scale, diag = 0.0, c[3], h, unit, *v;
+    uint32_t px, py, n[3];
+    size_t count, i;
+    int a, b, corner;
+    long x, y, z;
+
+    sw_volume_get_desc(vol, &d);
+    memcpy(n, d.dims, sizeof(n));
+    count = (size_t)n[0] * n[1] * n[2];
+    v = malloc(count * sizeof(double));
+    if (v == NULL)
+        return -1;
+    i = 0;
+    for (z = 0; z < (long)n[2]; z++)
+        for (y = 0; y < (long)n[1]; y++)
+            for (x = 0; x < (long)n[0]; x++, i++)
+                v[i] = fmax(pr->floor,
+                            sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z));
+    eye_from_index(view, &d, M);
+    invert(M, Minv);
+    for (corner = 0; corner < 8; corner++) {
+        double len = 0.0;
+        for (a = 0; a < 3; a++) {
+            double w = 0.0;
+            for (b = 0; b < 3; b++)
+                w += M[a][b] * ((corner >> b) & 1 ? 1.0 : -1.0) * n[b];
+            len += w * w;
+        }
+        diag = fmax(diag, len);
+    }
+    for (a = 0; a < 3; a++)
+        c[a] = (n[a] - 1) * 0.5;
+    scale = view->zoom * (width < height ? width : height) / sqrt(diag);
+    unit = fmin(d.spacing[0], fmin(d.spacing[1], d.spacing[2]));
+    if (d.oriented) {
+        /* the smallest column length of the matrix is the smallest voxel size */
+        unit = 1e300;
+        for (b = 0; b < 3; b++) {
+            double len = 0.0;
+            for (a = 0; a < 3; a++)
+                len += d.world_from_index[a][b] * d.world_from_index[a][b];
+            unit = fmin(unit, sqrt(len));
+        }
+    }
+    h = step * unit;
+
+    for (py = 0; py < height; py++) {
+        for (px = 0; px < width; px++) {
+            const size_t at = (size_t)py * width + px;
+            double eye[3], o[3], dir[3], t0 = -1e300, t1 = 1e300, t, g;
+            double acc = pr->mode == SW_PROJECTION_MINIP ? INFINITY
+                         : pr->mode == SW_PROJECTION_MIP ? pr->floor
+                                                         : 0.0;
+            double where = INFINITY;
+            long samples = 0;
+            eye[0] = (px + 0.5 - width * 0.5) / scale;
+            eye[1] = -(py + 0.5 - height * 0.5) / scale;
+            eye[2] = 0.0;
+            for (a = 0; a < 3; a++) {
+                o[a] = c[a] + Minv[a][0] * eye[0] + Minv[a][1] * eye[1] + Minv[a][2] * eye[2];
+                dir[a] = -Minv[a][2];
+            }
+            for (a = 0; a < 3; a++) {
+                double lo = 0.0, hi = n[a] - 1.0;
+                if (fabs(dir[a]) < 1e-15) {
+                    if (o[a] < lo || o[a] > hi)
+                        t0 = 1e300;
+                } else {
+                    double ta = (lo - o[a]) / dir[a], tb = (hi - o[a]) / dir[a];
+                    if (ta > tb) {
+                        double s = ta;
+                        ta = tb;
+                        tb = s;
+                    }
+                    t0 = fmax(t0, ta);
+                    t1 = fmin(t1, tb);
+                }
+            }
+            for (t = t0 + 0.5 * h; t < t1; t += h) {
+                double p[3], s;
+                for (a = 0; a < 3; a++)
+                    p[a] = o[a] + t * dir[a];
+                s = value_at(v, n, p);
+                samples++;
+                if (pr->mode == SW_PROJECTION_MIP
+                        ? s > acc
+                        : pr->mode == SW_PROJECTION_MINIP && s < acc) {
+                    acc = s;
+                    where = t;
+                } else if (pr->mode == SW_PROJECTION_MEAN || pr->mode == SW_PROJECTION_XRAY) {
+                    acc += s - pr->floor;
+                }
+            }
+            if (samples == 0) {
+                value[at] = NAN;
+                rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = rgba[4 * at + 3] = 0.0;
+                if (depth != NULL)
+                    depth[at] = INFINITY;
+                continue;
+            }
+            if (pr->mode == SW_PROJECTION_MEAN)
+                acc = pr->floor + acc / samples;
+            if (pr->mode == SW_PROJECTION_XRAY) {
+                acc *= pr->xray_mu * h / (pr->hi - pr->floor);
+                g = 1.0 - exp(-acc);
+            } else {
+                g = (acc - pr->lo) / (pr->hi - pr->lo);
+            }
+            g = fmin(1.0, fmax(0.0, g));
+            value[at] = acc;
+            rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = rgba[4 * at + 3] = g;
+            if (depth != NULL) {
+                const int found = pr->mode == SW_PROJECTION_MINIP ||
+                                  (pr->mode == SW_PROJECTION_MIP && acc > pr->floor);
+                /* eye z is -t along the ray; the front plane at the radius */
+                depth[at] = found ? where + 0.5 * sqrt(diag) : INFINITY;
+            }
+        }
+    }
+    free(v);
+    return 0;
+}
+
 static uint8_t byte_of(double x)
 {
     if (!(x > 0.0))

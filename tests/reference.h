@@ -41,6 +41,31 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
                      const sw_view *view, uint32_t width, uint32_t height, double step,
                      double *rgba);
 
+/*
+ * A value projection (shearwarp.h, sw_projection), one ray per pixel
+ * centre as reference_render casts them: samples `step` smallest
+ * spacings apart over the ray's chord through the box of voxel centres,
+ * [0, n - 1] along each axis, each the trilinear blend of the voxels,
+ * every voxel at or below `floor` counting as floor. Per pixel: value
+ * (the maximum, minimum or mean in data units; for the X-ray its optical
+ * depth tau = sum of xray_mu (v - floor) / (hi - floor) ds; NaN where
+ * the ray misses the box); rgba, as
+ * the renderer shows it: g = (value - lo) / (hi - lo) clamped to [0, 1]
+ * (1 - exp(-tau) for the X-ray) as (g, g, g, g), 0 where the ray misses
+ * the box; depth, if not NULL, the physical distance from the plane that
+ * touches the front of the bounding sphere to the first sample holding
+ * the maximum (MIP) or minimum (MinIP), +infinity otherwise or where the
+ * maximum is the floor. 4 doubles of rgba, 1 of value and depth a pixel.
+ */
+typedef struct reference_projection {
+    sw_projection mode;
+    double floor, lo, hi, xray_mu;
+} reference_projection;
+
+int reference_project(const sw_volume *vol, const reference_projection *p, const sw_view *view,
+                      uint32_t width, uint32_t height, double step, double *value, double *rgba,
+                      double *depth);
+
 /* Premultiplied float RGBA over a background, to 8-bit RGBA, as sw_render
    does. */
 void reference_to_rgba8(const double *rgba, uint32_t npixels, const double bg[3], uint8_t *out);

@@ -1,0 +1,403 @@
+/*
+ * project.c - value projections on the shear-warp pipeline.
+ *
+ * The slices are walked front to back as the compositors walk them
+ * (factor.h): slice k lies under intermediate pixel (u, v) shifted by
+ * (oi, oj) = -(trans + shear k), so its sample there is the bilinear blend
+ * of voxels (i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1) with
+ *
+ *     i0 = u + floor(oi),  a = frac(oi),  j0 = v + floor(oj),  b = frac(oj)
+ *
+ * and constant weights over the slice. A sample counts when it lies in
+ * the box of the voxel centres, 0 <= i0 + a <= ni - 1 and likewise j, the
+ * chord the reference ray caster integrates over.
+ *
+ * Each intermediate row is done on its own, slice after slice: the two
+ * voxel scanlines under it are spread from their spans into two rows of
+ * codes (zero elsewhere, and made zero again after), and only the pixels
+ * whose footprint meets a span are visited. A pixel that meets none has
+ * a sample of exactly the floor: it cannot raise a maximum nor add to a
+ * sum above the floor, so MIP, the mean and the X-ray never read empty
+ * space; the minimum visits every pixel of the slice, since the floor is
+ * what it finds there. How many samples each pixel took (the mean's
+ * chord, and whether the ray met the volume at all) is counted per slice
+ * as an interval, by differences.
+ *
+ * The kernel is written once, project_row, with the mode a constant, and
+ * instantiated per mode.
+ */
+#include "project.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "parallel.h"
+
+/* The code a MinIP pixel starts from: above every sample. */
+#define MINIP_START 131072.0f
+
+/* Rows a thread takes at a time from the shared counter. */
+#define PROJECT_ROW_CHUNK 4u
+
+const char *sw_projection_name(sw_projection p)
+{
+    switch (p) {
+    case SW_PROJECTION_COMPOSITE:
+        return "composite";
+    case SW_PROJECTION_MIP:
+        return "mip";
+    case SW_PROJECTION_MINIP:
+        return "minip";
+    case SW_PROJECTION_MEAN:
+        return "mean";
+    case SW_PROJECTION_XRAY:
+        return "xray";
+    }
+    return NULL;
+}
+
+sw_status sw_projection_parse(const char *name, sw_projection *out)
+{
+    unsigned p;
+    if (name == NULL || out == NULL)
+        return SW_ERR_INVALID;
+    for (p = SW_PROJECTION_COMPOSITE; p <= SW_PROJECTION_XRAY; p++)
+        if (strcmp(name, sw_projection_name((sw_projection)p)) == 0) {
+            *out = (sw_projection)p;
+            return SW_OK;
+        }
+    return SW_ERR_INVALID;
+}
+
+/* One thread's rows of work: two scanlines of codes (one column of zeros
+   past the end, for i0 + 1), and the row's accumulators. */
+typedef struct project_scratch {
+    float *row_a, *row_b; /* ni + 1 codes each                        */
+    float *acc;           /* w: max, min or sum of the codes          */
+    float *arg;           /* w: the slice order of the max or min     */
+    int32_t *count;       /* w + 1: samples taken, by differences     */
+} project_scratch;
+
+typedef struct project_job {
+    parallel_counter next;
+    const project_scene *scene;
+    inter_image *img;
+    project_scratch *scratch; /* one a thread */
+} project_job;
+
+/* Spread a scanline's spans into row (zero elsewhere), or back to zero. */
+static void spread(const value_axis *x, size_t line, float *row, int clear)
+{
+    const value_span *sp = x->spans + x->line[line], *end = x->spans + x->line[line + 1];
+    const uint16_t *q = x->q + x->first[line];
+    for (; sp < end; sp++) {
+        uint32_t i;
+        if (clear) {
+            memset(row + sp->lo, 0, (size_t)(sp->hi - sp->lo) * sizeof(float));
+            continue;
+        }
+        for (i = sp->lo; i < sp->hi; i++)
+            row[i] = *q++;
+    }
+}
+
+/* Update pixels [u0, u1) of the row from the slice's samples: i0 = u + di
+   reads row_a and row_b at i0 and i0 + 1. */
+SW_INLINE void project_pixels(sw_projection mode, const float *ra, const float *rb,
+                              const float w[4], int32_t di, uint32_t u0, uint32_t u1,
+                              float order, float *acc, float *arg)
+{
+    uint32_t u;
+    for (u = u0; u < u1; u++) {
+        const int32_t i0 = (int32_t)u + di;
+        const float s = w[0] * ra[i0] + w[1] * ra[i0 + 1] + w[2] * rb[i0] + w[3] * rb[i0 + 1];
+        if (mode == SW_PROJECTION_MIP) {
+            if (s > acc[u]) {
+                acc[u] = s;
+                arg[u] = order;
+            }
+        } else if (mode == SW_PROJECTION_MINIP) {
+            if (s < acc[u]) {
+                acc[u] = s;
+                arg[u] = order;
+            }
+        } else {
+            acc[u] += s;
+        }
+    }
+}
+
+/* The pixels of [c_lo, c_hi] (left voxel columns i0) whose footprint
+   meets a span of either scanline: span [lo, hi) reaches i0 in
+   [lo - 1, hi - 1]. Merged from both sorted lists, so that a pixel is
+   visited once. */
+SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t line_a,
+                             size_t line_b, int have_b, const float *ra, const float *rb,
+                             const float w[4], int32_t di, int32_t c_lo, int32_t c_hi,
+                             float order, float *acc, float *arg)
+{
+    const value_span *a = x->spans + x->line[line_a], *ae = x->spans + x->line[line_a + 1];
+    const value_span *b = have_b ? x->spans + x->line[line_b] : NULL;
+    const value_span *be = have_b ? x->spans + x->line[line_b + 1] : NULL;
+    while (a < ae || b < be) {
+        int32_t lo, hi;
+        /* the earlier span starts an interval, which swallows every span
+           of either list that touches it */
+        if (b == be || (a < ae && a->lo <= b->lo)) {
+            lo = (int32_t)a->lo - 1;
+            hi = (int32_t)a->hi;
+            a++;
+        } else {
+            lo = (int32_t)b->lo - 1;
+            hi = (int32_t)b->hi;
+            b++;
+        }
+        for (;;) {
+            if (a < ae && (int32_t)a->lo - 1 <= hi) {
+                if ((int32_t)a->hi > hi)
+                    hi = a->hi;
+                a++;
+            } else if (b < be && (int32_t)b->lo - 1 <= hi) {
+                if ((int32_t)b->hi > hi)
+                    hi = b->hi;
+                b++;
+            } else {
+                break;
+            }
+        }
+        /* i0 in [lo, hi - 1], clipped to the samples inside the box (a
+           cut would narrow [c_lo, c_hi] the same way) */
+        if (lo < c_lo)
+            lo = c_lo;
+        if (hi - 1 > c_hi)
+            hi = c_hi + 1;
+        if (lo < hi)
+            project_pixels(mode, ra, rb, w, di, (uint32_t)(lo - di), (uint32_t)(hi - di), order,
+                           acc, arg);
+    }
+}
+
+/* The length, in slices, of the ray of intermediate pixel (u, v) inside
+   the box of voxel centres: the k where 0 <= u + oi(k) <= ni - 1, the
+   same for v and j, and 0 <= k <= nk - 1, each a linear bound on k. */
+static double chord(const factor_view *f, const value_axis *x, uint32_t u, uint32_t v)
+{
+    const double p[2] = {u - f->trans_i, v - f->trans_j}, shear[2] = {f->shear_i, f->shear_j};
+    const double top[2] = {x->ni - 1.0, x->nj - 1.0};
+    double k0 = 0.0, k1 = x->nk - 1.0;
+    unsigned a;
+    for (a = 0; a < 2; a++) {
+        /* 0 <= p - shear k <= top */
+        if (shear[a] == 0.0) {
+            if (p[a] < 0.0 || p[a] > top[a])
+                return 0.0;
+        } else {
+            double lo = (p[a] - top[a]) / shear[a], hi = p[a] / shear[a];
+            if (lo > hi) {
+                const double t = lo;
+                lo = hi;
+                hi = t;
+            }
+            k0 = lo > k0 ? lo : k0;
+            k1 = hi < k1 ? hi : k1;
+        }
+    }
+    return k1 > k0 ? k1 - k0 : 0.0;
+}
+
+/* One intermediate row: every slice front to back, then the row's
+   colours (and slice orders of the depth plane). */
+SW_INLINE void project_row(sw_projection mode, const project_scene *sc, inter_image *img,
+                           project_scratch *s, uint32_t v)
+{
+    const factor_view *f = sc->view;
+    const value_axis *x = sc->values;
+    const uint32_t w = img->w;
+    float *rgba = img->rgba + 4 * (size_t)v * w;
+    float *depth = img->depth != NULL ? img->depth + (size_t)v * w : NULL;
+    const float start = mode == SW_PROJECTION_MINIP ? MINIP_START : 0.0f;
+    uint32_t n, u;
+    int32_t c = 0;
+
+    for (u = 0; u < w; u++) {
+        s->acc[u] = start;
+        s->arg[u] = INFINITY;
+        s->count[u] = 0;
+    }
+    s->count[w] = 0;
+    for (n = 0; n < f->nk; n++) {
+        const uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
+        const double oi = -f->trans_i - f->shear_i * (double)k;
+        const double oj = -f->trans_j - f->shear_j * (double)k;
+        const double fi = floor(oi), fj = floor(oj), a = oi - fi, b = oj - fj;
+        const int32_t di = (int32_t)fi, j0 = (int32_t)v + (int32_t)fj;
+        /* the samples inside the box: i0 in [c_lo, c_hi], and the row */
+        const int32_t c_lo = 0, c_hi = (int32_t)x->ni - 1 - (a > 0.0);
+        const int have_b = b > 0.0;
+        float wt[4];
+        size_t line_a, line_b;
+        if (j0 < 0 || j0 + have_b > (int32_t)x->nj - 1 || c_hi < c_lo)
+            continue;
+        /* every pixel's u = i0 - di lies inside the intermediate image:
+           the translations leave a pixel to spare (factor.c) */
+        s->count[c_lo - di]++;
+        s->count[c_hi - di + 1]--;
+        wt[0] = (float)((1.0 - a) * (1.0 - b));
+        wt[1] = (float)(a * (1.0 - b));
+        wt[2] = (float)((1.0 - a) * b);
+        wt[3] = (float)(a * b);
+        line_a = (size_t)j0 + (size_t)x->nj * k;
+        line_b = line_a + 1;
+        spread(x, line_a, s->row_a, 0);
+        if (have_b)
+            spread(x, line_b, s->row_b, 0);
+        if (mode == SW_PROJECTION_MINIP)
+            project_pixels(mode, s->row_a, s->row_b, wt, di, (uint32_t)(c_lo - di),
+                           (uint32_t)(c_hi - di + 1), (float)n, s->acc, s->arg);
+        else
+            project_spans(mode, x, line_a, line_b, have_b, s->row_a, s->row_b, wt, di, c_lo,
+                          c_hi, (float)n, s->acc, s->arg);
+        spread(x, line_a, s->row_a, 1);
+        if (have_b)
+            spread(x, line_b, s->row_b, 1);
+    }
+
+    for (u = 0; u < w; u++) {
+        float *p = rgba + 4 * (size_t)u;
+        double value, g;
+        c += s->count[u];
+        if (mode == SW_PROJECTION_MEAN && c > 0) {
+            /* the rectangle rule's integral over the chord's length (in
+               slices), which ends between samples; a chord a few samples
+               long stands for at least c - 1 of them */
+            double len = chord(f, x, u, v);
+            if (len < c - 1.0)
+                len = c - 1.0;
+            s->acc[u] /= (float)(len > 1.0 ? len : 1.0);
+        }
+        if (depth != NULL)
+            depth[u] = INFINITY;
+        if (c <= 0) {
+            p[0] = p[1] = p[2] = p[3] = 0.0f;
+            continue;
+        }
+        if (mode == SW_PROJECTION_XRAY) {
+            const double density = sc->hi > sc->floor ? sc->scale / (sc->hi - sc->floor) : 0.0;
+            g = -expm1(-sc->xray_mu * sc->step * density * s->acc[u]);
+            value = 0.0;
+        } else {
+            const double q = s->acc[u];
+            value = sc->floor + q * sc->scale;
+            g = (value - sc->lo) / (sc->hi - sc->lo);
+            /* a maximum at the floor was found nowhere in particular */
+            if (depth != NULL && mode != SW_PROJECTION_MEAN &&
+                (mode == SW_PROJECTION_MINIP || s->acc[u] > 0.0f))
+                depth[u] = s->arg[u];
+        }
+        g = g < 0.0 ? 0.0 : g > 1.0 ? 1.0 : g;
+        if (sc->colors != NULL && mode != SW_PROJECTION_XRAY) {
+            const double span = 65535.0 * sc->scale;
+            double t = span > 0.0 ? (value - sc->floor) / span * (sc->ncolors - 1) : 0.0;
+            uint32_t at;
+            t = t < 0.0 ? 0.0 : t > sc->ncolors - 1 ? sc->ncolors - 1 : t;
+            at = (uint32_t)(t + 0.5);
+            p[0] = (float)(g * sc->colors[3 * at]);
+            p[1] = (float)(g * sc->colors[3 * at + 1]);
+            p[2] = (float)(g * sc->colors[3 * at + 2]);
+        } else {
+            p[0] = p[1] = p[2] = (float)g;
+        }
+        p[3] = (float)g;
+    }
+}
+
+static void rows_mip(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+{
+    project_row(SW_PROJECTION_MIP, sc, img, s, v);
+}
+
+static void rows_minip(const project_scene *sc, inter_image *img, project_scratch *s,
+                       uint32_t v)
+{
+    project_row(SW_PROJECTION_MINIP, sc, img, s, v);
+}
+
+static void rows_mean(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+{
+    project_row(SW_PROJECTION_MEAN, sc, img, s, v);
+}
+
+static void rows_xray(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+{
+    project_row(SW_PROJECTION_XRAY, sc, img, s, v);
+}
+
+static void project_worker(void *arg, unsigned thread)
+{
+    project_job *job = arg;
+    const project_scene *sc = job->scene;
+    void (*row)(const project_scene *, inter_image *, project_scratch *, uint32_t) =
+        sc->mode == SW_PROJECTION_MIP     ? rows_mip
+        : sc->mode == SW_PROJECTION_MINIP ? rows_minip
+        : sc->mode == SW_PROJECTION_MEAN  ? rows_mean
+                                          : rows_xray;
+    const uint32_t h = job->img->h;
+    uint32_t v0, v;
+    while ((v0 = parallel_next(&job->next, PROJECT_ROW_CHUNK)) < h) {
+        const uint32_t v1 = v0 + PROJECT_ROW_CHUNK < h ? v0 + PROJECT_ROW_CHUNK : h;
+        for (v = v0; v < v1; v++)
+            row(sc, job->img, &job->scratch[thread], v);
+        inter_image_rows_depth(job->img, sc->view, v0, v1);
+    }
+}
+
+sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image *img,
+                        unsigned nthreads)
+{
+    const size_t ni = scene->values->ni, w = img->w;
+    /* per thread: two scanlines, acc, arg and the counts, in floats */
+    const size_t per = 2 * (ni + 1) + 3 * (w + 1);
+    project_job job;
+    float *store;
+    size_t bytes;
+    unsigned t;
+    sw_status st = SW_OK;
+
+    if (scene->pool != NULL)
+        nthreads = parallel_pool_threads(scene->pool);
+    if (nthreads < 1)
+        nthreads = 1;
+    if (!checked_mul_size(per, (size_t)nthreads * sizeof(float), &bytes))
+        return ctx_fail(ctx, SW_ERR_LIMIT, "the projection's rows: %zu floats a thread", per);
+    store = ctx_calloc_array(ctx, per * nthreads, sizeof(float));
+    job.scratch = ctx_alloc_array(ctx, nthreads, sizeof(project_scratch));
+    if (store == NULL || job.scratch == NULL) {
+        ctx_free(ctx, store);
+        ctx_free(ctx, job.scratch);
+        return ctx_fail_nomem(ctx, "the projection's rows", bytes);
+    }
+    for (t = 0; t < nthreads; t++) {
+        float *p = store + per * t;
+        job.scratch[t].row_a = p;
+        job.scratch[t].row_b = p + ni + 1;
+        job.scratch[t].acc = p + 2 * (ni + 1);
+        job.scratch[t].arg = job.scratch[t].acc + w + 1;
+        job.scratch[t].count = (int32_t *)(job.scratch[t].arg + w + 1);
+    }
+    job.next.next = 0;
+    job.scene = scene;
+    job.img = img;
+    img->spans_known = 0;
+    img->content_u0 = img->content_v0 = 0;
+    img->content_u1 = img->w;
+    img->content_v1 = img->h;
+    if (scene->pool != NULL)
+        parallel_pool_run(scene->pool, project_worker, &job);
+    else if (nthreads > 1)
+        st = parallel_run(ctx, nthreads, project_worker, &job);
+    else
+        project_worker(&job, 0);
+    ctx_free(ctx, store);
+    ctx_free(ctx, job.scratch);
+    return st;
+}

@@ -1,0 +1,36 @@
+/*
+ * project.h - value projections on the shear-warp pipeline: maximum,
+ * minimum, mean and X-ray along each ray, into the intermediate image
+ * that warp.c resamples. Internal.
+ */
+#ifndef SW_PROJECT_H
+#define SW_PROJECT_H
+
+#include "inter_image.h"
+#include "value_rle.h"
+
+struct parallel_pool;
+
+typedef struct project_scene {
+    const value_axis *values; /* the encoding along the view's axis      */
+    const factor_view *view;
+    sw_projection mode;  /* never SW_PROJECTION_COMPOSITE               */
+    double floor, scale; /* value = floor + q scale (value_rle.h)       */
+    double lo, hi;       /* the window, data units, lo < hi            */
+    /* the transfer function's colours at ncolors values evenly over
+       [floor, floor + 65535 scale], 3 floats each; NULL: white */
+    const float *colors;
+    uint32_t ncolors;
+    double xray_mu;             /* attenuation of a value at hi, per physical unit */
+    double step;                /* physical length between slices along a ray      */
+    struct parallel_pool *pool; /* or NULL                              */
+} project_scene;
+
+/* The projection of every intermediate pixel: premultiplied RGBA (the
+   window's g as opacity, white or the colour), and where img has a depth
+   plane, the depth of the maximum (MIP) or minimum (MinIP), +infinity
+   for the other modes and where the ray meets no value above the floor. */
+sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image *img,
+                        unsigned nthreads);
+
+#endif /* SW_PROJECT_H */

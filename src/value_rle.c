@@ -1,0 +1,159 @@
+/*
+ * value_rle.c - the data values' encoding along each axis (the format is
+ * drawn in value_rle.h).
+ *
+ * The volume is quantised once into a dense plane of 16-bit codes (0 at
+ * or below the floor), then each axis is encoded from it in two passes,
+ * one counting spans and values, one filling them, so that every array
+ * is allocated once at its size. A voxel whose code rounds to 0 lies
+ * within half a quantum of the floor and is left out with the others.
+ */
+#include "value_rle.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rle.h"
+#include "volume.h"
+
+#define VALUE_QMAX 65535.0
+
+void value_rle_free(sw_context *ctx, value_rle *v)
+{
+    unsigned a;
+    for (a = 0; a < 3; a++) {
+        ctx_free(ctx, v->axis[a].line);
+        ctx_free(ctx, v->axis[a].first);
+        ctx_free(ctx, v->axis[a].spans);
+        ctx_free(ctx, v->axis[a].q);
+    }
+    memset(v, 0, sizeof(*v));
+}
+
+uint64_t value_rle_bytes(const value_rle *v)
+{
+    uint64_t n = 0;
+    unsigned a;
+    for (a = 0; a < 3; a++) {
+        const value_axis *x = &v->axis[a];
+        const uint64_t lines = (uint64_t)x->nj * x->nk;
+        n += (2 * lines + 1) * sizeof(uint64_t) + x->nspans * sizeof(value_span) +
+             x->nvalues * sizeof(uint16_t);
+    }
+    return n;
+}
+
+/* Where scanline (j, k) of the encoding along axis starts in the dense
+   plane, and its step between columns. */
+static void scanline_at(const uint32_t dims[3], unsigned axis, uint32_t j, uint32_t k,
+                        size_t *start, size_t *step)
+{
+    const size_t stride[3] = {1, dims[0], (size_t)dims[0] * dims[1]};
+    unsigned ai, aj, ak;
+    rle_axes(axis, &ai, &aj, &ak);
+    *start = j * stride[aj] + k * stride[ak];
+    *step = stride[ai];
+}
+
+/* Count (fill == 0) or fill one axis from the dense codes. */
+static void encode_pass(const uint16_t *codes, const uint32_t dims[3], unsigned axis,
+                        value_axis *x, int fill)
+{
+    uint64_t ns = 0, nv = 0;
+    uint32_t j, k, i;
+    for (k = 0; k < x->nk; k++)
+        for (j = 0; j < x->nj; j++) {
+            const size_t line = (size_t)j + (size_t)x->nj * k;
+            size_t start, step;
+            scanline_at(dims, axis, j, k, &start, &step);
+            if (fill) {
+                x->line[line] = ns;
+                x->first[line] = nv;
+            }
+            i = 0;
+            while (i < x->ni) {
+                uint32_t lo;
+                while (i < x->ni && codes[start + i * step] == 0)
+                    i++;
+                if (i == x->ni)
+                    break;
+                lo = i;
+                while (i < x->ni && codes[start + i * step] != 0) {
+                    if (fill)
+                        x->q[nv] = codes[start + i * step];
+                    nv++;
+                    i++;
+                }
+                if (fill) {
+                    x->spans[ns].lo = (uint16_t)lo;
+                    x->spans[ns].hi = (uint16_t)i;
+                }
+                ns++;
+            }
+        }
+    if (fill)
+        x->line[(size_t)x->nj * x->nk] = ns;
+    x->nspans = ns;
+    x->nvalues = nv;
+}
+
+sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, value_rle *out)
+{
+    const uint32_t *dims = vol->desc.dims;
+    const size_t n = volume_voxels(vol);
+    uint16_t *codes;
+    size_t i;
+    unsigned a;
+
+    memset(out, 0, sizeof(*out));
+    out->floor = level;
+    out->scale = vol->max > level ? (vol->max - level) / VALUE_QMAX : 0.0;
+    codes = ctx_alloc_array(ctx, n, sizeof(uint16_t));
+    if (codes == NULL)
+        return ctx_fail_nomem(ctx, "the values' quantised copy", n * sizeof(uint16_t));
+    for (i = 0; i < n; i++) {
+        const double v = volume_value(vol, i);
+        double q = out->scale > 0.0 ? floor((v - out->floor) / out->scale + 0.5) : 0.0;
+        codes[i] = (uint16_t)(q <= 0.0 ? 0.0 : q >= VALUE_QMAX ? VALUE_QMAX : q);
+    }
+    for (a = 0; a < 3; a++) {
+        value_axis *x = &out->axis[a];
+        unsigned ai, aj, ak;
+        size_t lines;
+        rle_axes(a, &ai, &aj, &ak);
+        x->ni = dims[ai];
+        x->nj = dims[aj];
+        x->nk = dims[ak];
+        lines = (size_t)x->nj * x->nk;
+        encode_pass(codes, dims, a, x, 0);
+        x->line = ctx_alloc_array(ctx, lines + 1, sizeof(uint64_t));
+        x->first = ctx_alloc_array(ctx, lines, sizeof(uint64_t));
+        /* a volume with nothing above the floor still gets its arrays */
+        x->spans = ctx_alloc_array(ctx, x->nspans + 1, sizeof(value_span));
+        x->q = ctx_alloc_array(ctx, x->nvalues + 1, sizeof(uint16_t));
+        if (!x->line || !x->first || !x->spans || !x->q) {
+            const size_t bytes = (size_t)(x->nspans * sizeof(value_span) + x->nvalues * 2);
+            ctx_free(ctx, codes);
+            value_rle_free(ctx, out);
+            return ctx_fail_nomem(ctx, "the values' encoding", bytes);
+        }
+        encode_pass(codes, dims, a, x, 1);
+    }
+    ctx_free(ctx, codes);
+    return SW_OK;
+}
+
+uint16_t value_rle_at(const value_axis *a, uint32_t i, uint32_t j, uint32_t k)
+{
+    const size_t line = (size_t)j + (size_t)a->nj * k;
+    uint64_t s, at = a->first[line];
+    for (s = a->line[line]; s < a->line[line + 1]; s++) {
+        const value_span *sp = &a->spans[s];
+        if (i < sp->lo)
+            return 0;
+        if (i < sp->hi)
+            return a->q[at + (i - sp->lo)];
+        at += sp->hi - sp->lo;
+    }
+    return 0;
+}
