@@ -190,7 +190,7 @@ tsan: deps
 # minutes; make test runs only bench --smoke (a correctness check).
 BENCH       := $(BUILD)/bench
 BENCH_OBJ   := $(addprefix $(BUILD)/tools/bench, .o _stats.o _volume.o _look.o \
-                 _side.o _child.o _versus.o _paper.o _volpack.o) \
+                 _side.o _child.o _versus.o _paper.o _project.o _volpack.o) \
                $(BUILD)/tools/tool_util.o
 BENCH_OUT   := $(BUILD)/bench-results
 VOLPACK_LIB ?= -l:libvolpack.a

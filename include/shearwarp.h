@@ -653,7 +653,8 @@ typedef struct sw_render_options {
     sw_isa isa;
     /* The projection (sw_projection); its window in data units, lo < hi,
        or both 0 (the default) for the renderer's: the background level to
-       the 99th percentile of the values above it (sw_default_info); 1 to
+       the 99th percentile of the values above it (sw_default_info), for
+       MIP to the largest value; 1 to
        colour by the transfer function instead of white; the X-ray's
        attenuation at window_hi per physical unit, 0 (the default) for 4
        over the diameter of the volume's bounding sphere. Projections take

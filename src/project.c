@@ -12,8 +12,8 @@
  * the box of the voxel centres, 0 <= i0 + a <= ni - 1 and likewise j, the
  * chord the reference ray caster integrates over.
  *
- * Each intermediate row is done on its own, slice after slice: the two
- * voxel scanlines under it are spread from their spans into two rows of
+ * A chunk of intermediate rows is done slice after slice: the two voxel
+ * scanlines under each row are spread from their spans into two rows of
  * codes (zero elsewhere, and made zero again after), and only the pixels
  * whose footprint meets a span are visited. A pixel that meets none has
  * a sample of exactly the floor: it cannot raise a maximum nor add to a
@@ -23,7 +23,7 @@
  * chord, and whether the ray met the volume at all) is counted per slice
  * as an interval, by differences.
  *
- * The kernel is written once, project_row, with the mode a constant, and
+ * The kernel is written once, project_rows, with the mode a constant, and
  * instantiated per mode.
  */
 #include "project.h"
@@ -33,11 +33,17 @@
 
 #include "parallel.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 /* The code a MinIP pixel starts from: above every sample. */
 #define MINIP_START 131072.0f
 
-/* Rows a thread takes at a time from the shared counter. */
-#define PROJECT_ROW_CHUNK 4u
+/* Rows a thread takes at a time from the shared counter, and walks slice
+   by slice: their accumulators (12 bytes a pixel) stay in the caches,
+   and a scanline is spread once for 17/16 of its two rows. */
+#define PROJECT_ROW_CHUNK 16u
 
 const char *sw_projection_name(sw_projection p)
 {
@@ -72,10 +78,11 @@ sw_status sw_projection_parse(const char *name, sw_projection *out)
 /* One thread's rows of work: two scanlines of codes (one column of zeros
    past the end, for i0 + 1), and the row's accumulators. */
 typedef struct project_scratch {
-    float *row_a, *row_b; /* ni + 1 codes each                        */
-    float *acc;           /* w: max, min or sum of the codes          */
-    float *arg;           /* w: the slice order of the max or min     */
-    int32_t *count;       /* w + 1: samples taken, by differences     */
+    float *row_a, *row_b, *zero; /* ni + 1 codes each (zero: always)    */
+    /* PROJECT_ROW_CHUNK rows of w + 1 each: */
+    float *acc;     /* max, min or sum of the codes                      */
+    float *arg;     /* the slice order of the max or min                 */
+    int32_t *count; /* samples taken, by differences                     */
 } project_scratch;
 
 typedef struct project_job {
@@ -91,14 +98,38 @@ static void spread(const value_axis *x, size_t line, float *row, int clear)
     const value_span *sp = x->spans + x->line[line], *end = x->spans + x->line[line + 1];
     const uint16_t *q = x->q + x->first[line];
     for (; sp < end; sp++) {
-        uint32_t i;
+        uint32_t i = sp->lo;
         if (clear) {
             memset(row + sp->lo, 0, (size_t)(sp->hi - sp->lo) * sizeof(float));
             continue;
         }
-        for (i = sp->lo; i < sp->hi; i++)
+#if defined(__SSE2__)
+        /* eight codes widened to floats a step: the spread was a sixth of
+           a MIP frame, scalar */
+        for (; i + 8 <= sp->hi; i += 8, q += 8) {
+            const __m128i c = _mm_loadu_si128((const __m128i *)(const void *)q);
+            const __m128i z = _mm_setzero_si128();
+            _mm_storeu_ps(row + i, _mm_cvtepi32_ps(_mm_unpacklo_epi16(c, z)));
+            _mm_storeu_ps(row + i + 4, _mm_cvtepi32_ps(_mm_unpackhi_epi16(c, z)));
+        }
+#endif
+        for (; i < sp->hi; i++)
             row[i] = *q++;
     }
+}
+
+typedef int32_t v4i __attribute__((vector_size(16)));
+
+static inline v4f load4(const float *p)
+{
+    v4f v;
+    memcpy(&v, p, sizeof(v));
+    return v;
+}
+
+static inline void store4(float *p, v4f v)
+{
+    memcpy(p, &v, sizeof(v));
 }
 
 /* Update pixels [u0, u1) of the row from the slice's samples: i0 = u + di
@@ -107,8 +138,27 @@ SW_INLINE void project_pixels(sw_projection mode, const float *ra, const float *
                               const float w[4], int32_t di, uint32_t u0, uint32_t u1,
                               float order, float *acc, float *arg)
 {
-    uint32_t u;
-    for (u = u0; u < u1; u++) {
+    const v4f w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]};
+    const v4f w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]};
+    const v4f ord = {order, order, order, order};
+    uint32_t u = u0;
+    /* four pixels a step, the sums in the scalar loop's order, so that
+       both give the same bits */
+    for (; u + 4 <= u1; u += 4) {
+        const int32_t i0 = (int32_t)u + di;
+        const v4f smp = w0 * load4(ra + i0) + w1 * load4(ra + i0 + 1) + w2 * load4(rb + i0) +
+                        w3 * load4(rb + i0 + 1);
+        const v4f old = load4(acc + u);
+        if (mode == SW_PROJECTION_MIP || mode == SW_PROJECTION_MINIP) {
+            const v4i m = mode == SW_PROJECTION_MIP ? smp > old : smp < old;
+            const v4f was = load4(arg + u);
+            store4(acc + u, (v4f)(((v4i)smp & m) | ((v4i)old & ~m)));
+            store4(arg + u, (v4f)(((v4i)ord & m) | ((v4i)was & ~m)));
+        } else {
+            store4(acc + u, old + smp);
+        }
+    }
+    for (; u < u1; u++) {
         const int32_t i0 = (int32_t)u + di;
         const float s = w[0] * ra[i0] + w[1] * ra[i0 + 1] + w[2] * rb[i0] + w[3] * rb[i0 + 1];
         if (mode == SW_PROJECTION_MIP) {
@@ -205,75 +255,62 @@ static double chord(const factor_view *f, const value_axis *x, uint32_t u, uint3
     return k1 > k0 ? k1 - k0 : 0.0;
 }
 
-/* One intermediate row: every slice front to back, then the row's
-   colours (and slice orders of the depth plane). */
-SW_INLINE void project_row(sw_projection mode, const project_scene *sc, inter_image *img,
-                           project_scratch *s, uint32_t v)
+/* Two scanlines of codes held in turn (a slice's rows v and v + 1 share
+   one): the buffer holding line j, spread into the one that does not
+   hold `keep` when neither has it. */
+typedef struct held_lines {
+    float *buf[2];
+    int64_t line[2]; /* -1: nothing spread */
+} held_lines;
+
+static const float *held_line(const value_axis *x, held_lines *h, int64_t line, int64_t keep)
+{
+    unsigned t;
+    if (h->line[0] == line)
+        return h->buf[0];
+    if (h->line[1] == line)
+        return h->buf[1];
+    t = h->line[0] == keep ? 1u : 0u;
+    if (h->line[t] >= 0)
+        spread(x, (size_t)h->line[t], h->buf[t], 1);
+    spread(x, (size_t)line, h->buf[t], 0);
+    h->line[t] = line;
+    return h->buf[t];
+}
+
+static void held_clear(const value_axis *x, held_lines *h)
+{
+    unsigned t;
+    for (t = 0; t < 2; t++) {
+        if (h->line[t] >= 0)
+            spread(x, (size_t)h->line[t], h->buf[t], 1);
+        h->line[t] = -1;
+    }
+}
+
+/* Row v's colours (and slice orders of the depth plane) from its
+   accumulators. */
+SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter_image *img,
+                              float *acc, const float *arg, const int32_t *count, uint32_t v)
 {
     const factor_view *f = sc->view;
-    const value_axis *x = sc->values;
     const uint32_t w = img->w;
     float *rgba = img->rgba + 4 * (size_t)v * w;
     float *depth = img->depth != NULL ? img->depth + (size_t)v * w : NULL;
-    const float start = mode == SW_PROJECTION_MINIP ? MINIP_START : 0.0f;
-    uint32_t n, u;
     int32_t c = 0;
-
-    for (u = 0; u < w; u++) {
-        s->acc[u] = start;
-        s->arg[u] = INFINITY;
-        s->count[u] = 0;
-    }
-    s->count[w] = 0;
-    for (n = 0; n < f->nk; n++) {
-        const uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
-        const double oi = -f->trans_i - f->shear_i * (double)k;
-        const double oj = -f->trans_j - f->shear_j * (double)k;
-        const double fi = floor(oi), fj = floor(oj), a = oi - fi, b = oj - fj;
-        const int32_t di = (int32_t)fi, j0 = (int32_t)v + (int32_t)fj;
-        /* the samples inside the box: i0 in [c_lo, c_hi], and the row */
-        const int32_t c_lo = 0, c_hi = (int32_t)x->ni - 1 - (a > 0.0);
-        const int have_b = b > 0.0;
-        float wt[4];
-        size_t line_a, line_b;
-        if (j0 < 0 || j0 + have_b > (int32_t)x->nj - 1 || c_hi < c_lo)
-            continue;
-        /* every pixel's u = i0 - di lies inside the intermediate image:
-           the translations leave a pixel to spare (factor.c) */
-        s->count[c_lo - di]++;
-        s->count[c_hi - di + 1]--;
-        wt[0] = (float)((1.0 - a) * (1.0 - b));
-        wt[1] = (float)(a * (1.0 - b));
-        wt[2] = (float)((1.0 - a) * b);
-        wt[3] = (float)(a * b);
-        line_a = (size_t)j0 + (size_t)x->nj * k;
-        line_b = line_a + 1;
-        spread(x, line_a, s->row_a, 0);
-        if (have_b)
-            spread(x, line_b, s->row_b, 0);
-        if (mode == SW_PROJECTION_MINIP)
-            project_pixels(mode, s->row_a, s->row_b, wt, di, (uint32_t)(c_lo - di),
-                           (uint32_t)(c_hi - di + 1), (float)n, s->acc, s->arg);
-        else
-            project_spans(mode, x, line_a, line_b, have_b, s->row_a, s->row_b, wt, di, c_lo,
-                          c_hi, (float)n, s->acc, s->arg);
-        spread(x, line_a, s->row_a, 1);
-        if (have_b)
-            spread(x, line_b, s->row_b, 1);
-    }
-
+    uint32_t u;
     for (u = 0; u < w; u++) {
         float *p = rgba + 4 * (size_t)u;
         double value, g;
-        c += s->count[u];
+        c += count[u];
         if (mode == SW_PROJECTION_MEAN && c > 0) {
             /* the rectangle rule's integral over the chord's length (in
                slices), which ends between samples; a chord a few samples
                long stands for at least c - 1 of them */
-            double len = chord(f, x, u, v);
+            double len = chord(f, sc->values, u, v);
             if (len < c - 1.0)
                 len = c - 1.0;
-            s->acc[u] /= (float)(len > 1.0 ? len : 1.0);
+            acc[u] /= (float)(len > 1.0 ? len : 1.0);
         }
         if (depth != NULL)
             depth[u] = INFINITY;
@@ -283,16 +320,15 @@ SW_INLINE void project_row(sw_projection mode, const project_scene *sc, inter_im
         }
         if (mode == SW_PROJECTION_XRAY) {
             const double density = sc->hi > sc->floor ? sc->scale / (sc->hi - sc->floor) : 0.0;
-            g = -expm1(-sc->xray_mu * sc->step * density * s->acc[u]);
+            g = -expm1(-sc->xray_mu * sc->step * density * acc[u]);
             value = 0.0;
         } else {
-            const double q = s->acc[u];
-            value = sc->floor + q * sc->scale;
+            value = sc->floor + acc[u] * sc->scale;
             g = (value - sc->lo) / (sc->hi - sc->lo);
             /* a maximum at the floor was found nowhere in particular */
             if (depth != NULL && mode != SW_PROJECTION_MEAN &&
-                (mode == SW_PROJECTION_MINIP || s->acc[u] > 0.0f))
-                depth[u] = s->arg[u];
+                (mode == SW_PROJECTION_MINIP || acc[u] > 0.0f))
+                depth[u] = arg[u];
         }
         g = g < 0.0 ? 0.0 : g > 1.0 ? 1.0 : g;
         if (sc->colors != NULL && mode != SW_PROJECTION_XRAY) {
@@ -311,42 +347,111 @@ SW_INLINE void project_row(sw_projection mode, const project_scene *sc, inter_im
     }
 }
 
-static void rows_mip(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+/* Intermediate rows [v0, v1): slice after slice front to back, each
+   slice's rows in order, so that a voxel scanline is spread once for the
+   two rows that read it; then each row's colours. */
+SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_image *img,
+                            project_scratch *s, uint32_t v0, uint32_t v1)
 {
-    project_row(SW_PROJECTION_MIP, sc, img, s, v);
+    const factor_view *f = sc->view;
+    const value_axis *x = sc->values;
+    const size_t w = img->w, pitch = w + 1;
+    const float start = mode == SW_PROJECTION_MINIP ? MINIP_START : 0.0f;
+    held_lines held;
+    uint32_t n, v;
+    size_t u;
+
+    held.buf[0] = s->row_a;
+    held.buf[1] = s->row_b;
+    held.line[0] = held.line[1] = -1;
+    for (u = 0; u < pitch * (v1 - v0); u++) {
+        s->acc[u] = start;
+        s->arg[u] = INFINITY;
+        s->count[u] = 0;
+    }
+    for (n = 0; n < f->nk; n++) {
+        const uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
+        const double oi = -f->trans_i - f->shear_i * (double)k;
+        const double oj = -f->trans_j - f->shear_j * (double)k;
+        const double fi = floor(oi), fj = floor(oj), a = oi - fi, b = oj - fj;
+        const int32_t di = (int32_t)fi;
+        /* the samples inside the box: i0 in [c_lo, c_hi], and the rows */
+        const int32_t c_lo = 0, c_hi = (int32_t)x->ni - 1 - (a > 0.0);
+        const int have_b = b > 0.0;
+        const size_t base = (size_t)x->nj * k;
+        float wt[4];
+        if (c_hi < c_lo)
+            continue;
+        wt[0] = (float)((1.0 - a) * (1.0 - b));
+        wt[1] = (float)(a * (1.0 - b));
+        wt[2] = (float)((1.0 - a) * b);
+        wt[3] = (float)(a * b);
+        for (v = v0; v < v1; v++) {
+            const int32_t j0 = (int32_t)v + (int32_t)fj;
+            const size_t row = (v - v0) * pitch;
+            const int64_t line_a = (int64_t)base + j0, line_b = line_a + 1;
+            const float *ra, *rb;
+            if (j0 < 0 || j0 + have_b > (int32_t)x->nj - 1)
+                continue;
+            /* every pixel's u = i0 - di lies inside the intermediate
+               image: the translations leave a pixel to spare (factor.c) */
+            s->count[row + (size_t)(c_lo - di)]++;
+            s->count[row + (size_t)(c_hi - di + 1)]--;
+            ra = held_line(x, &held, line_a, line_b);
+            rb = have_b ? held_line(x, &held, line_b, line_a) : s->zero;
+            if (mode == SW_PROJECTION_MINIP)
+                project_pixels(mode, ra, rb, wt, di, (uint32_t)(c_lo - di),
+                               (uint32_t)(c_hi - di + 1), (float)n, s->acc + row, s->arg + row);
+            else
+                project_spans(mode, x, (size_t)line_a, (size_t)line_b, have_b, ra, rb, wt, di,
+                              c_lo, c_hi, (float)n, s->acc + row, s->arg + row);
+        }
+        held_clear(x, &held);
+    }
+    for (v = v0; v < v1; v++) {
+        const size_t row = (v - v0) * pitch;
+        project_finish(mode, sc, img, s->acc + row, s->arg + row, s->count + row, v);
+    }
+}
+
+static void rows_mip(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v0,
+                     uint32_t v1)
+{
+    project_rows(SW_PROJECTION_MIP, sc, img, s, v0, v1);
 }
 
 static void rows_minip(const project_scene *sc, inter_image *img, project_scratch *s,
-                       uint32_t v)
+                       uint32_t v0, uint32_t v1)
 {
-    project_row(SW_PROJECTION_MINIP, sc, img, s, v);
+    project_rows(SW_PROJECTION_MINIP, sc, img, s, v0, v1);
 }
 
-static void rows_mean(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+static void rows_mean(const project_scene *sc, inter_image *img, project_scratch *s,
+                      uint32_t v0, uint32_t v1)
 {
-    project_row(SW_PROJECTION_MEAN, sc, img, s, v);
+    project_rows(SW_PROJECTION_MEAN, sc, img, s, v0, v1);
 }
 
-static void rows_xray(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v)
+static void rows_xray(const project_scene *sc, inter_image *img, project_scratch *s,
+                      uint32_t v0, uint32_t v1)
 {
-    project_row(SW_PROJECTION_XRAY, sc, img, s, v);
+    project_rows(SW_PROJECTION_XRAY, sc, img, s, v0, v1);
 }
 
 static void project_worker(void *arg, unsigned thread)
 {
     project_job *job = arg;
     const project_scene *sc = job->scene;
-    void (*row)(const project_scene *, inter_image *, project_scratch *, uint32_t) =
+    void (*rows)(const project_scene *, inter_image *, project_scratch *, uint32_t, uint32_t) =
         sc->mode == SW_PROJECTION_MIP     ? rows_mip
         : sc->mode == SW_PROJECTION_MINIP ? rows_minip
         : sc->mode == SW_PROJECTION_MEAN  ? rows_mean
                                           : rows_xray;
     const uint32_t h = job->img->h;
-    uint32_t v0, v;
+    uint32_t v0;
     while ((v0 = parallel_next(&job->next, PROJECT_ROW_CHUNK)) < h) {
         const uint32_t v1 = v0 + PROJECT_ROW_CHUNK < h ? v0 + PROJECT_ROW_CHUNK : h;
-        for (v = v0; v < v1; v++)
-            row(sc, job->img, &job->scratch[thread], v);
+        rows(sc, job->img, &job->scratch[thread], v0, v1);
         inter_image_rows_depth(job->img, sc->view, v0, v1);
     }
 }
@@ -355,8 +460,8 @@ sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image
                         unsigned nthreads)
 {
     const size_t ni = scene->values->ni, w = img->w;
-    /* per thread: two scanlines, acc, arg and the counts, in floats */
-    const size_t per = 2 * (ni + 1) + 3 * (w + 1);
+    /* per thread: three scanlines; acc, arg and the counts of a chunk */
+    const size_t per = 3 * (ni + 1) + 3 * (w + 1) * PROJECT_ROW_CHUNK;
     project_job job;
     float *store;
     size_t bytes;
@@ -380,9 +485,10 @@ sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image
         float *p = store + per * t;
         job.scratch[t].row_a = p;
         job.scratch[t].row_b = p + ni + 1;
-        job.scratch[t].acc = p + 2 * (ni + 1);
-        job.scratch[t].arg = job.scratch[t].acc + w + 1;
-        job.scratch[t].count = (int32_t *)(job.scratch[t].arg + w + 1);
+        job.scratch[t].zero = p + 2 * (ni + 1);
+        job.scratch[t].acc = p + 3 * (ni + 1);
+        job.scratch[t].arg = job.scratch[t].acc + (w + 1) * PROJECT_ROW_CHUNK;
+        job.scratch[t].count = (int32_t *)(job.scratch[t].arg + (w + 1) * PROJECT_ROW_CHUNK);
     }
     job.next.next = 0;
     job.scene = scene;

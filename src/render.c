@@ -690,6 +690,11 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nth
     sc.scale = r->values.scale;
     sc.lo = o->window_lo < o->window_hi ? o->window_lo : r->window_lo;
     sc.hi = o->window_lo < o->window_hi ? o->window_hi : r->window_hi;
+    /* a maximum over a ray is mostly above the 99th percentile: MIP's own
+       window reaches the largest value */
+    if (!(o->window_lo < o->window_hi) && o->projection == SW_PROJECTION_MIP &&
+        r->values.scale > 0.0)
+        sc.hi = r->values.floor + 65535.0 * r->values.scale;
     sc.colors = o->projection_color ? r->value_colors : NULL;
     sc.ncolors = PROJECT_COLORS;
     sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;

@@ -5,6 +5,7 @@
  *     bench [--volume NAME]... [--views N] [--out DIR]   side by side
  *     bench --smoke [--out DIR]                          a few seconds, checks
  *     bench --paper [--views N] [--out DIR]              ruler vs float
+ *     bench --projections [--views N]                    MIP etc. vs composite
  *
  * Side by side: one volume, one classification (a density ramp times a
  * gradient-magnitude ramp, VolPack's minimum voxel opacity and maximum ray
@@ -52,7 +53,7 @@ typedef struct request {
     config c;
     const char *names[8]; /* --volume, in order */
     unsigned nnames;
-    int paper;
+    int paper, projections;
 } request;
 
 static void usage(FILE *f)
@@ -62,11 +63,14 @@ static void usage(FILE *f)
                "             [--out DIR] [--no-png] [--no-children]\n"
                "       bench --smoke [--out DIR]\n"
                "       bench --paper [--views N] [--out DIR]\n"
+               "       bench --projections [--views N]\n"
                "\n"
                "Side by side with VolPack (default: all three volumes, 36 views), or\n"
                "--smoke: brainsmall, 4 views at 128x128, checks both images and their\n"
                "PSNR and exits 1 if a check fails; --paper: ruler versus float on\n"
-               "N x N x 40 slabs (N = 256..1280). Results go to DIR (default\n"
+               "N x N x 40 slabs (N = 256..1280); --projections: MIP, MinIP, mean\n"
+               "and X-ray against compositing on mri256 (12 views, printed only).\n"
+               "Results go to DIR (default\n"
                "build/bench-results): results.csv, frames.csv, frames.gp, paper.csv\n"
                "and PNGs of both renderers' views.\n");
 }
@@ -91,6 +95,8 @@ static int parse_args(int argc, char **argv, request *q)
             c->smoke = 1;
         } else if (strcmp(a, "--paper") == 0) {
             q->paper = 1;
+        } else if (strcmp(a, "--projections") == 0) {
+            q->projections = 1;
         } else if (strcmp(a, "--no-png") == 0) {
             c->write_png = 0;
         } else if (strcmp(a, "--no-children") == 0) {
@@ -276,6 +282,16 @@ int main(int argc, char **argv)
         return status;
     mkdir_p(c->out);
 
+    if (q.projections) {
+        mri m;
+        memset(&m, 0, sizeof(m));
+        mri_load(MRI_PATH, &m);
+        if (c->views == 36)
+            c->views = 12;
+        project_run(c, &m);
+        free(m.v);
+        return 0;
+    }
     if (q.paper) {
         mri m;
         memset(&m, 0, sizeof(m));

@@ -4,7 +4,8 @@
  * names it exports start with its prefix: stats_ (numbers from raw
  * measurements), volume_ and mri_ (the volumes), look_ (classification
  * and shading), side_ (each renderer's side), child_ (peak memory),
- * versus_ (side by side with VolPack) and paper_ (ruler versus float).
+ * versus_ (side by side with VolPack), paper_ (ruler versus float) and
+ * project_ (value projections against compositing).
  */
 #ifndef SW_BENCH_H
 #define SW_BENCH_H
@@ -162,5 +163,10 @@ void versus_print(const volume *v, const bench_look *l, uint32_t w, uint32_t h, 
 /* ---- bench_paper.c: the paper's ruler-versus-float experiment ------------------ */
 
 void paper_run(const config *c, const mri *m);
+
+/* ---- bench_project.c: value projections against compositing ---------------------- */
+
+/* MIP, MinIP, mean and X-ray against compositing on the MRI's 256^3 cube. */
+void project_run(const config *c, const mri *m);
 
 #endif

@@ -105,6 +105,7 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     sw_labels *labels = NULL;
     sw_file_info info;
     sw_default_info why;
+    sw_render_options render = o->render;
     sw_status st;
     int rc = 0, by_default;
 
@@ -145,8 +146,12 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     }
     if (st == SW_OK && *r == NULL)
         st = sw_renderer_create(ctx, vol, tf, &o->renderer, r);
+    if (o->window_given) {
+        render.window_lo = o->level - 0.5 * o->window;
+        render.window_hi = o->level + 0.5 * o->window;
+    }
     if (st == SW_OK)
-        st = sw_renderer_set_options(*r, &o->render);
+        st = sw_renderer_set_options(*r, &render);
     if (st != SW_OK)
         rc = fail_lib(ctx, st);
     sw_labels_destroy(labels);
@@ -213,6 +218,19 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
     s->ms[k] = s->stats.render_ms;
     s->metas[b] = s->meta;
     view_describe(o, &view, s->oriented, i, s->view_texts[b], sizeof(s->view_texts[b]));
+    if (o->render.projection != SW_PROJECTION_COMPOSITE) {
+        const size_t n = strlen(s->view_texts[b]);
+        /* the projection belongs with the view: both say what the pixels are */
+        if (o->window_given)
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection %s, window %.9g to %.9g",
+                     sw_projection_name(o->render.projection), o->level - 0.5 * o->window,
+                     o->level + 0.5 * o->window);
+        else
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection %s, the volume's window",
+                     sw_projection_name(o->render.projection));
+    }
     s->metas[b].view = s->view_texts[b];
     if (pat->conv == 0)
         snprintf(s->names[b], s->name_size, "%s", o->output);

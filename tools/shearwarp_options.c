@@ -273,6 +273,48 @@ static int set_composite(options *o, const option_spec *spec, const char *as, co
     return -1;
 }
 
+static int set_projection(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"composite", "mip", "minip", "mean", "average", "xray"};
+    static const sw_projection modes[] = {SW_PROJECTION_COMPOSITE, SW_PROJECTION_MIP,
+                                          SW_PROJECTION_MINIP,     SW_PROJECTION_MEAN,
+                                          SW_PROJECTION_MEAN,      SW_PROJECTION_XRAY};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--projection '%s': expected composite, mip, minip, mean (or "
+                           "average) or xray",
+                           v);
+    o->render.projection = modes[k];
+    /* the projections read values, which the renderer keeps only when
+       asked */
+    o->renderer.values = modes[k] != SW_PROJECTION_COMPOSITE;
+    return -1;
+}
+
+static int set_xray_mu(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    (void)spec;
+    (void)as;
+    if (!cli_parse_double(v, &o->render.xray_mu) || !(o->render.xray_mu > 0) ||
+        !isfinite(o->render.xray_mu))
+        return usage_error("--xray-mu '%s': expected an attenuation > 0 per unit of "
+                           "spacing",
+                           v);
+    return -1;
+}
+
+static int set_projection_color(options *o, const option_spec *spec, const char *as,
+                                const char *v)
+{
+    (void)spec;
+    (void)as;
+    (void)v;
+    o->render.projection_color = 1;
+    return -1;
+}
+
 static int set_quality(options *o, const option_spec *spec, const char *as, const char *v)
 {
     /* supersample and slice samples of each level */
@@ -639,6 +681,27 @@ const option_spec option_table[] = {
      "in data units (CT: Hounsfield units)"},
     {"--level", NULL, "L", SECTION_CLASSIFICATION, OPT_JOINS_PREVIOUS, set_level, 0, NULL,
      NULL},
+    {"--projection", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_projection, 0,
+     "composite, mip, minip, mean or xray",
+     "what a ray shows: composite (the transfer\n"
+     "function, the default), or a value projection:\n"
+     "mip (the largest value), minip (the smallest),\n"
+     "mean (or average; over the ray's chord) or xray\n"
+     "(1 - exp(-sum of mu ds), a DRR). Values at or\n"
+     "below the background count as the background;\n"
+     "shown white through --window/--level (default:\n"
+     "background to the 99th percentile above it; for\n"
+     "mip to the largest value)"},
+    {"--xray-mu", NULL, "MU", SECTION_CLASSIFICATION, 0, set_xray_mu, 0,
+     "xray: attenuation of the window's top value",
+     "xray: attenuation per unit of spacing of a value\n"
+     "at the window's top, proportional above the\n"
+     "background (default: 4 over the volume's\n"
+     "diagonal)"},
+    {"--projection-color", NULL, NULL, SECTION_CLASSIFICATION, 0, set_projection_color, 0,
+     "colour a projection by the transfer function",
+     "colour mip, minip and mean by the transfer\n"
+     "function's colour at the value, not white"},
     {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
     {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
@@ -808,7 +871,9 @@ const option_spec option_table[] = {
      "EXR: add a float Z channel",
      "EXR: add a float Z channel, the distance from the\n"
      "front of the bounding sphere at which the opacity\n"
-     "first reaches the threshold (+inf where never)"},
+     "first reaches the threshold (+inf where never);\n"
+     "with --projection mip or minip, the distance to\n"
+     "the maximum or minimum"},
     {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
     {"--stats", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(stats_path),
