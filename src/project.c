@@ -97,12 +97,14 @@ static void spread(const value_axis *x, size_t line, float *row, int clear)
 {
     const value_span *sp = x->spans + x->line[line], *end = x->spans + x->line[line + 1];
     const uint16_t *q = x->q + x->first[line];
+    if (clear) {
+        /* between the spans the row is zero already */
+        if (sp < end)
+            memset(row + sp->lo, 0, (size_t)(end[-1].hi - sp->lo) * sizeof(float));
+        return;
+    }
     for (; sp < end; sp++) {
         uint32_t i = sp->lo;
-        if (clear) {
-            memset(row + sp->lo, 0, (size_t)(sp->hi - sp->lo) * sizeof(float));
-            continue;
-        }
 #if defined(__SSE2__)
         /* eight codes widened to floats a step: the spread was a sixth of
            a MIP frame, scalar */

@@ -18,6 +18,12 @@
 
 #define VALUE_QMAX 65535.0
 
+/* Zeros between two runs of a scanline shorter than this are stored:
+   the noise above an MRI's background came in spans of a few voxels,
+   and walking a span cost the projections more than spreading and
+   reading this many codes. */
+#define VALUE_GAP 8u
+
 void value_rle_free(sw_context *ctx, value_rle *v)
 {
     unsigned a;
@@ -78,11 +84,24 @@ static void encode_pass(const uint16_t *codes, const uint32_t dims[3], unsigned 
                 if (i == x->ni)
                     break;
                 lo = i;
-                while (i < x->ni && codes[start + i * step] != 0) {
-                    if (fill)
-                        x->q[nv] = codes[start + i * step];
-                    nv++;
-                    i++;
+                for (;;) {
+                    uint32_t end = i, gap;
+                    while (end < x->ni && codes[start + end * step] != 0)
+                        end++;
+                    /* a short gap is stored as codes of 0 (the floor): a
+                       span costs its readers more than VALUE_GAP codes */
+                    for (gap = end; gap < x->ni && gap < end + VALUE_GAP; gap++)
+                        if (codes[start + gap * step] != 0)
+                            break;
+                    if (gap == x->ni || gap == end + VALUE_GAP)
+                        gap = end;
+                    for (; i < gap; i++) {
+                        if (fill)
+                            x->q[nv] = codes[start + i * step];
+                        nv++;
+                    }
+                    if (gap == end)
+                        break;
                 }
                 if (fill) {
                     x->spans[ns].lo = (uint16_t)lo;

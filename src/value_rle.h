@@ -20,7 +20,9 @@
  *     q[first + ...]                           the spans' values, in order
  *
  * Every scanline's spans are disjoint, sorted and at least one column
- * apart (a gap of zero columns joins them).
+ * apart; a span may hold codes of 0 (a short gap between two runs,
+ * stored rather than split), which read as the floor like the columns
+ * between spans. A span starts and ends with a code above 0.
  */
 #ifndef SW_VALUE_RLE_H
 #define SW_VALUE_RLE_H
