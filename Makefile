@@ -222,9 +222,9 @@ bench-paper: deps
 QUALITY     := $(BUILD)/quality
 QUALITY_OBJ := $(addprefix $(BUILD)/tools/quality, .o _renderers.o _view.o \
                  _analytic.o _ml.o _metric.o _output.o _scene.o _reference.o \
-                 _run.o _print.o) \
+                 _run.o _print.o _project.o) \
                $(BUILD)/tools/bench_volpack.o $(BUILD)/tools/tool_util.o \
-               $(BUILD)/tests/reference.o
+               $(BUILD)/tests/reference.o $(BUILD)/tests/vessels.o
 QUALITY_OUT := $(BUILD)/quality-results
 
 .PHONY: quality

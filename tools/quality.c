@@ -32,7 +32,10 @@
  *      at the voxels, so Marschner-Lobb is also measured against its exact
  *      picture (ml_exact: the continuous signal classified at every
  *      sample), which judges classification after interpolation fairly.
- *   4. Per mode: the mean frame time over a turn of brainsmall (one
+ *   4. Value projections (quality_project.c): MIP, MinIP, the mean and the
+ *      X-ray of brainsmall and the vessel phantom against the reference
+ *      ray caster's projections, PSNR and the largest difference.
+ *   5. Per mode: the mean frame time over a turn of brainsmall (one
  *      thread, each view the median of three turns, the renderers taking
  *      turns frame by frame) beside its numbers above.
  *
@@ -251,6 +254,7 @@ typedef struct study {
     jump_result jump;
     real_result brain_res, ml_res, ml_exact_res;
     double ms[NRENDERERS];
+    int projections_bad;
 } study;
 
 /* The reference renders, all at once on every core, before anything is
@@ -276,7 +280,7 @@ static void measure(study *s)
     run_timing(&s->c, &s->brain, &s->out, s->ms);
 }
 
-static void print_tables(const study *s, double t0)
+static void print_tables(study *s, double t0)
 {
     const config *c = &s->c;
     printf("shearwarp %s image quality%s (luminance of 8-bit images; %s)\n", sw_version(),
@@ -290,6 +294,7 @@ static void print_tables(const study *s, double t0)
     print_real(&s->ml, 1, c->exact_step, &s->ml_exact_res);
     print_modes(&s->brain, s->ms, &s->ball_res, &s->slab_res, &s->jump, &s->brain_res,
                 &s->ml_res, &s->ml_exact_res);
+    s->projections_bad = run_projections(c, &s->out);
     printf("\nreference: tests/reference.c, step %g voxel; wrote %s/quality.csv and PNGs "
            "(%.0f s)\n",
            c->ref_step, c->out, (now_ms() - t0) / 1e3);
@@ -313,7 +318,9 @@ int main(int argc, char **argv)
 
     status = 0;
     if (s.c.smoke) {
-        status = smoke_checks(&s.ball_res, &s.slab_res, &s.jump, &s.brain_res, &s.ml_res, s.ms);
+        status =
+            smoke_checks(&s.ball_res, &s.slab_res, &s.jump, &s.brain_res, &s.ml_res, s.ms) ||
+            s.projections_bad;
         if (!status)
             printf("quality: smoke ok\n");
     }

@@ -241,6 +241,17 @@ void run_real(scene *s, int exact, ref_job *jobs, size_t njobs, output *out, rea
 /* 4: each renderer's mean frame time over a turn. */
 void run_timing(const config *c, scene *s, output *out, double ms[NRENDERERS]);
 
+/* ---- quality_project.c: the value projections ---------------------------------- */
+
+/* Every projection's worst PSNR must reach this (--smoke; the full run's
+   bars are in tests/test_project.c). */
+#define PROJECT_SMOKE_PSNR 20.0
+
+/* MIP, MinIP, mean and X-ray of brainsmall and the vessel phantom
+   against the reference ray caster: prints the table, returns 1 when a
+   PSNR falls below PROJECT_SMOKE_PSNR. */
+int run_projections(const config *c, output *out);
+
 /* ---- quality_print.c: the tables ---------------------------------------------- */
 
 void print_analytic(const scene *s, const analytic_result *r);
