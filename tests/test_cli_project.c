@@ -61,7 +61,7 @@ static void test_window_and_depth(void **state)
 
     snprintf(png, sizeof(png), "%s", tu_path(dir, "w.png"));
     r = cli_run("--demo", "--size", "32x32", "--projection", "mip", "--window", "100",
-                "--level", "150", "--projection-color", "-o", png, NULL);
+                "--level", "150", "-o", png, NULL);
     assert_int_equal(r.status, 0);
     cli_done(&r);
     b = cli_read_bytes(png, &len);
@@ -77,8 +77,7 @@ static void test_window_and_depth(void **state)
     assert_true(cli_contains(b, len, "projection mip"));
     free(b);
 
-    r = cli_run("--demo", "--size", "32x32", "--projection", "xray", "--xray-mu", "0.05", "-o",
-                png, NULL);
+    r = cli_run("--demo", "--size", "32x32", "--projection", "xray:0.05", "-o", png, NULL);
     assert_int_equal(r.status, 0);
     cli_done(&r);
 }
@@ -93,11 +92,14 @@ static void test_refusals(void **state)
     r = cli_run("--demo", "--projection", "maximum", "-o", png, NULL);
     cli_assert_error(&r, 64, "--projection 'maximum'");
     cli_done(&r);
-    r = cli_run("--demo", "--projection", "xray", "--xray-mu", "0", "-o", png, NULL);
-    cli_assert_error(&r, 64, "--xray-mu '0'");
+    r = cli_run("--demo", "--projection", "xray:0", "-o", png, NULL);
+    cli_assert_error(&r, 64, "--projection 'xray:0'");
     cli_done(&r);
-    r = cli_run("--demo", "--projection", "mip", "--xray-mu", "inf", "-o", png, NULL);
-    cli_assert_error(&r, 64, "--xray-mu 'inf'");
+    r = cli_run("--demo", "--projection", "xray:inf", "-o", png, NULL);
+    cli_assert_error(&r, 64, "--projection 'xray:inf'");
+    cli_done(&r);
+    r = cli_run("--demo", "--projection", "mip:2", "-o", png, NULL);
+    cli_assert_error(&r, 64, "--projection 'mip:2'");
     cli_done(&r);
     assert_false(tu_exists(png));
 }

@@ -150,6 +150,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
         render.window_lo = o->level - 0.5 * o->window;
         render.window_hi = o->level + 0.5 * o->window;
     }
+    /* a transfer function asked for with a projection is its colours */
+    render.projection_color = o->tf_path != NULL;
     if (st == SW_OK)
         st = sw_renderer_set_options(*r, &render);
     if (st != SW_OK)

@@ -279,39 +279,29 @@ static int set_projection(options *o, const option_spec *spec, const char *as, c
     static const sw_projection modes[] = {SW_PROJECTION_COMPOSITE, SW_PROJECTION_MIP,
                                           SW_PROJECTION_MINIP,     SW_PROJECTION_MEAN,
                                           SW_PROJECTION_MEAN,      SW_PROJECTION_XRAY};
-    const int k = KEYWORD(v, names);
+    const char *colon = strchr(v, ':');
+    char name[16];
+    int k = -1;
     (void)spec;
     (void)as;
-    if (k < 0)
+    if ((colon == NULL ? strlen(v) : (size_t)(colon - v)) < sizeof(name)) {
+        snprintf(name, sizeof(name), "%.*s", colon == NULL ? (int)strlen(v) : (int)(colon - v),
+                 v);
+        k = KEYWORD(name, names);
+    }
+    if (k < 0 || (colon != NULL && modes[k] != SW_PROJECTION_XRAY))
         return usage_error("--projection '%s': expected composite, mip, minip, mean (or "
-                           "average) or xray",
+                           "average) or xray[:MU]",
+                           v);
+    if (colon != NULL && (!cli_parse_double(colon + 1, &o->render.xray_mu) ||
+                          !(o->render.xray_mu > 0) || !isfinite(o->render.xray_mu)))
+        return usage_error("--projection '%s': expected an attenuation MU > 0 per unit of "
+                           "spacing after xray:",
                            v);
     o->render.projection = modes[k];
     /* the projections read values, which the renderer keeps only when
        asked */
     o->renderer.values = modes[k] != SW_PROJECTION_COMPOSITE;
-    return -1;
-}
-
-static int set_xray_mu(options *o, const option_spec *spec, const char *as, const char *v)
-{
-    (void)spec;
-    (void)as;
-    if (!cli_parse_double(v, &o->render.xray_mu) || !(o->render.xray_mu > 0) ||
-        !isfinite(o->render.xray_mu))
-        return usage_error("--xray-mu '%s': expected an attenuation > 0 per unit of "
-                           "spacing",
-                           v);
-    return -1;
-}
-
-static int set_projection_color(options *o, const option_spec *spec, const char *as,
-                                const char *v)
-{
-    (void)spec;
-    (void)as;
-    (void)v;
-    o->render.projection_color = 1;
     return -1;
 }
 
@@ -682,26 +672,20 @@ const option_spec option_table[] = {
     {"--level", NULL, "L", SECTION_CLASSIFICATION, OPT_JOINS_PREVIOUS, set_level, 0, NULL,
      NULL},
     {"--projection", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_projection, 0,
-     "composite, mip, minip, mean or xray",
+     "composite, mip, minip, mean or xray[:MU]",
      "what a ray shows: composite (the transfer\n"
      "function, the default), or a value projection:\n"
      "mip (the largest value), minip (the smallest),\n"
      "mean (or average; over the ray's chord) or xray\n"
-     "(1 - exp(-sum of mu ds), a DRR). Values at or\n"
+     "(1 - exp(-sum of mu ds), a DRR; xray:MU sets mu\n"
+     "per unit of spacing of a value at the window's\n"
+     "top, proportional above the background, default\n"
+     "4 over the volume's diagonal). Values at or\n"
      "below the background count as the background;\n"
-     "shown white through --window/--level (default:\n"
+     "shown through --window/--level (default:\n"
      "background to the 99th percentile above it; for\n"
-     "mip to the largest value)"},
-    {"--xray-mu", NULL, "MU", SECTION_CLASSIFICATION, 0, set_xray_mu, 0,
-     "xray: attenuation of the window's top value",
-     "xray: attenuation per unit of spacing of a value\n"
-     "at the window's top, proportional above the\n"
-     "background (default: 4 over the volume's\n"
-     "diagonal)"},
-    {"--projection-color", NULL, NULL, SECTION_CLASSIFICATION, 0, set_projection_color, 0,
-     "colour a projection by the transfer function",
-     "colour mip, minip and mean by the transfer\n"
-     "function's colour at the value, not white"},
+     "mip to the largest value), white, or with --tf\n"
+     "in its colour at the value"},
     {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
     {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
