@@ -419,7 +419,8 @@ static sw_status values_setup(sw_renderer *r, const sw_volume *vol, const sw_tra
         hi = vol->max;
     if (!(hi > lo))
         hi = lo + 1.0;
-    if ((st = value_rle_build(r->ctx, vol, lo, &r->values)) != SW_OK)
+    if ((st = value_rle_build(r->ctx, vol, lo, r->made_for.encode_on_demand, &r->values)) !=
+        SW_OK)
         return st;
     r->has_values = 1;
     r->window_lo = lo;
@@ -674,8 +675,16 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nth
     const sw_render_options *o = &r->frame;
     const double *sp = r->geometry.spacing;
     project_scene sc;
-    double min_spacing = sp[0], diameter = 0.0;
+    double min_spacing = sp[0], diameter = 0.0, t0 = ctx_now_ms();
+    uint64_t before = value_rle_bytes(&r->values);
     unsigned b;
+    sw_status st;
+    /* on demand, as the records' encodings: the frame that first looks
+       along an axis pays for it, in encode_ms */
+    if ((st = value_rle_axis(r->ctx, &r->values, f->axis)) != SW_OK)
+        return st;
+    r->stats.encode_ms += ctx_now_ms() - t0;
+    r->stats.rle_bytes = r->stats.rle_bytes - before + value_rle_bytes(&r->values);
     for (b = 0; b < 3; b++) {
         const double extent = sp[b] * r->geometry.dims[b];
         if (sp[b] < min_spacing)

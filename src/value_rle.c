@@ -2,11 +2,13 @@
  * value_rle.c - the data values' encoding along each axis (the format is
  * drawn in value_rle.h).
  *
- * The volume is quantised once into a dense plane of 16-bit codes (0 at
+ * The volume is quantised once into a dense copy of 16-bit codes (0 at
  * or below the floor), then each axis is encoded from it in two passes,
  * one counting spans and values, one filling them, so that every array
- * is allocated once at its size. A voxel whose code rounds to 0 lies
- * within half a quantum of the floor and is left out with the others.
+ * is allocated once at its size; on demand, an axis when a frame first
+ * looks along it, the copy kept until all three are made. A voxel whose
+ * code rounds to 0 lies within half a quantum of the floor and is left
+ * out with the others.
  */
 #include "value_rle.h"
 
@@ -27,6 +29,7 @@
 void value_rle_free(sw_context *ctx, value_rle *v)
 {
     unsigned a;
+    ctx_free(ctx, v->codes);
     for (a = 0; a < 3; a++) {
         ctx_free(ctx, v->axis[a].line);
         ctx_free(ctx, v->axis[a].first);
@@ -43,9 +46,12 @@ uint64_t value_rle_bytes(const value_rle *v)
     for (a = 0; a < 3; a++) {
         const value_axis *x = &v->axis[a];
         const uint64_t lines = (uint64_t)x->nj * x->nk;
-        n += (2 * lines + 1) * sizeof(uint64_t) + x->nspans * sizeof(value_span) +
-             x->nvalues * sizeof(uint16_t);
+        if (x->line != NULL)
+            n += (2 * lines + 1) * sizeof(uint64_t) + x->nspans * sizeof(value_span) +
+                 x->nvalues * sizeof(uint16_t);
     }
+    if (v->codes != NULL)
+        n += (uint64_t)v->dims[0] * v->dims[1] * v->dims[2] * sizeof(uint16_t);
     return n;
 }
 
@@ -116,49 +122,76 @@ static void encode_pass(const uint16_t *codes, const uint32_t dims[3], unsigned 
     x->nvalues = nv;
 }
 
-sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, value_rle *out)
+/* Encode one axis from the dense codes. */
+static sw_status encode_axis(sw_context *ctx, value_rle *v, unsigned a)
 {
-    const uint32_t *dims = vol->desc.dims;
+    value_axis *x = &v->axis[a];
+    unsigned ai, aj, ak;
+    size_t lines;
+    rle_axes(a, &ai, &aj, &ak);
+    x->ni = v->dims[ai];
+    x->nj = v->dims[aj];
+    x->nk = v->dims[ak];
+    lines = (size_t)x->nj * x->nk;
+    encode_pass(v->codes, v->dims, a, x, 0);
+    x->line = ctx_alloc_array(ctx, lines + 1, sizeof(uint64_t));
+    x->first = ctx_alloc_array(ctx, lines, sizeof(uint64_t));
+    /* a volume with nothing above the floor still gets its arrays */
+    x->spans = ctx_alloc_array(ctx, x->nspans + 1, sizeof(value_span));
+    x->q = ctx_alloc_array(ctx, x->nvalues + 1, sizeof(uint16_t));
+    if (!x->line || !x->first || !x->spans || !x->q) {
+        const size_t bytes = (size_t)(x->nspans * sizeof(value_span) + x->nvalues * 2);
+        ctx_free(ctx, x->line);
+        ctx_free(ctx, x->first);
+        ctx_free(ctx, x->spans);
+        ctx_free(ctx, x->q);
+        memset(x, 0, sizeof(*x));
+        return ctx_fail_nomem(ctx, "the values' encoding", bytes);
+    }
+    encode_pass(v->codes, v->dims, a, x, 1);
+    return SW_OK;
+}
+
+sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, int on_demand,
+                          value_rle *out)
+{
     const size_t n = volume_voxels(vol);
-    uint16_t *codes;
+    sw_status st;
     size_t i;
     unsigned a;
 
     memset(out, 0, sizeof(*out));
+    memcpy(out->dims, vol->desc.dims, sizeof(out->dims));
     out->floor = level;
     out->scale = vol->max > level ? (vol->max - level) / VALUE_QMAX : 0.0;
-    codes = ctx_alloc_array(ctx, n, sizeof(uint16_t));
-    if (codes == NULL)
+    out->codes = ctx_alloc_array(ctx, n, sizeof(uint16_t));
+    if (out->codes == NULL)
         return ctx_fail_nomem(ctx, "the values' quantised copy", n * sizeof(uint16_t));
     for (i = 0; i < n; i++) {
         const double v = volume_value(vol, i);
         double q = out->scale > 0.0 ? floor((v - out->floor) / out->scale + 0.5) : 0.0;
-        codes[i] = (uint16_t)(q <= 0.0 ? 0.0 : q >= VALUE_QMAX ? VALUE_QMAX : q);
+        out->codes[i] = (uint16_t)(q <= 0.0 ? 0.0 : q >= VALUE_QMAX ? VALUE_QMAX : q);
     }
-    for (a = 0; a < 3; a++) {
-        value_axis *x = &out->axis[a];
-        unsigned ai, aj, ak;
-        size_t lines;
-        rle_axes(a, &ai, &aj, &ak);
-        x->ni = dims[ai];
-        x->nj = dims[aj];
-        x->nk = dims[ak];
-        lines = (size_t)x->nj * x->nk;
-        encode_pass(codes, dims, a, x, 0);
-        x->line = ctx_alloc_array(ctx, lines + 1, sizeof(uint64_t));
-        x->first = ctx_alloc_array(ctx, lines, sizeof(uint64_t));
-        /* a volume with nothing above the floor still gets its arrays */
-        x->spans = ctx_alloc_array(ctx, x->nspans + 1, sizeof(value_span));
-        x->q = ctx_alloc_array(ctx, x->nvalues + 1, sizeof(uint16_t));
-        if (!x->line || !x->first || !x->spans || !x->q) {
-            const size_t bytes = (size_t)(x->nspans * sizeof(value_span) + x->nvalues * 2);
-            ctx_free(ctx, codes);
+    for (a = 0; a < 3 && !on_demand; a++)
+        if ((st = value_rle_axis(ctx, out, a)) != SW_OK) {
             value_rle_free(ctx, out);
-            return ctx_fail_nomem(ctx, "the values' encoding", bytes);
+            return st;
         }
-        encode_pass(codes, dims, a, x, 1);
+    return SW_OK;
+}
+
+sw_status value_rle_axis(sw_context *ctx, value_rle *v, unsigned axis)
+{
+    sw_status st;
+    if (v->axis[axis].line != NULL)
+        return SW_OK;
+    if ((st = encode_axis(ctx, v, axis)) != SW_OK)
+        return st;
+    /* the codes are kept until every axis is made from them */
+    if (v->axis[0].line != NULL && v->axis[1].line != NULL && v->axis[2].line != NULL) {
+        ctx_free(ctx, v->codes);
+        v->codes = NULL;
     }
-    ctx_free(ctx, codes);
     return SW_OK;
 }
 

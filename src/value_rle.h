@@ -43,14 +43,21 @@ typedef struct value_axis {
 } value_axis;
 
 typedef struct value_rle {
-    double floor; /* the level at or below which voxels are not stored */
-    double scale; /* data units of one quantum (0 when nothing stored) */
-    value_axis axis[3];
+    double floor;       /* the level at or below which voxels are not stored */
+    double scale;       /* data units of one quantum (0 when nothing stored) */
+    value_axis axis[3]; /* line NULL: not made yet                     */
+    uint32_t dims[3];
+    uint16_t *codes; /* the dense codes, x fastest, until all three axes
+                        are made                                       */
 } value_rle;
 
 /* Encode the volume (already in the renderer's storage order) along all
-   three axes, voxels at or below level (the floor) left out. */
-sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, value_rle *out);
+   three axes, voxels at or below level (the floor) left out; with
+   on_demand, only quantise it, each axis made by value_rle_axis. */
+sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, int on_demand,
+                          value_rle *out);
+/* Make the encoding along axis if it is not made yet. */
+sw_status value_rle_axis(sw_context *ctx, value_rle *v, unsigned axis);
 void value_rle_free(sw_context *ctx, value_rle *v);
 uint64_t value_rle_bytes(const value_rle *v);
 

@@ -100,7 +100,7 @@ static void test_encoding_reads_back(void **state)
     uint64_t stored = 0;
     (void)state;
     assert_non_null(vol);
-    assert_int_equal(value_rle_build(ctx, vol, level, &v), SW_OK);
+    assert_int_equal(value_rle_build(ctx, vol, level, 0, &v), SW_OK);
     for (a = 0; a < 3; a++) {
         const value_axis *x = &v.axis[a];
         const unsigned ai = (a + 1) % 3, aj = (a + 2) % 3;
@@ -438,11 +438,36 @@ static void test_vessels_against_reference(void **state)
 
 static void test_threads_agree(void **state)
 {
-    /* Rows are independent: two threads draw every mode to the bit as one. */
+    /* Rows are independent: two threads draw every mode to the bit as one;
+       and the values encoded on demand, an axis at a time, as at once. */
     sw_volume *vol = vessels_volume(ctx, 48);
-    sw_renderer *one = make(vol, NAN, 1), *two = make(vol, NAN, 2);
-    unsigned m;
+    sw_renderer *one = make(vol, NAN, 1), *two = make(vol, NAN, 2), *lazy;
+    sw_renderer_options ro;
+    sw_transfer *tf;
+    static const double views[][2] = {{0, 0}, {90, 0}, {0, 90}, {40, 25}};
+    unsigned m, k;
     (void)state;
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_ramp(tf, 0, 255, 0.5), SW_OK);
+    sw_renderer_options_init(&ro);
+    ro.values = 1;
+    ro.encode_on_demand = 1;
+    ro.threads = 1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &lazy), SW_OK);
+    sw_transfer_destroy(tf);
+    set_mode(lazy, SW_PROJECTION_MIP, 0, 0, 0, 1);
+    set_mode(one, SW_PROJECTION_MIP, 0, 0, 0, 1);
+    for (k = 0; k < 4; k++) {
+        float *d1, *d2, *a, *b;
+        a = frame_of(one, views[k][0], views[k][1], 64, &d1);
+        b = frame_of(lazy, views[k][0], views[k][1], 64, &d2);
+        assert_memory_equal(a, b, (size_t)64 * 64 * 4 * sizeof(float));
+        free(a);
+        free(b);
+        free(d1);
+        free(d2);
+    }
+    sw_renderer_destroy(lazy);
     for (m = 0; m < 4; m++) {
         float *d1, *d2, *a, *b;
         set_mode(one, modes[m], 0, 0, 0, 1);
