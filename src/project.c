@@ -299,8 +299,8 @@ SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter
     const uint32_t w = img->w;
     float *rgba = img->rgba + 4 * (size_t)v * w;
     float *depth = img->depth != NULL ? img->depth + (size_t)v * w : NULL;
+    uint32_t u, lo = w, hi = 0;
     int32_t c = 0;
-    uint32_t u;
     for (u = 0; u < w; u++) {
         float *p = rgba + 4 * (size_t)u;
         double value, g;
@@ -346,7 +346,14 @@ SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter
             p[0] = p[1] = p[2] = (float)g;
         }
         p[3] = (float)g;
+        if (g > 0.0 || (depth != NULL && depth[u] != INFINITY)) {
+            lo = u < lo ? u : lo;
+            hi = u + 1;
+        }
     }
+    /* the warp skips the footprints that read only empty pixels */
+    img->span[2 * (size_t)v] = lo;
+    img->span[2 * (size_t)v + 1] = hi;
 }
 
 /* Intermediate rows [v0, v1): slice after slice front to back, each
@@ -495,16 +502,14 @@ sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image
     job.next.next = 0;
     job.scene = scene;
     job.img = img;
-    img->spans_known = 0;
-    img->content_u0 = img->content_v0 = 0;
-    img->content_u1 = img->w;
-    img->content_v1 = img->h;
     if (scene->pool != NULL)
         parallel_pool_run(scene->pool, project_worker, &job);
     else if (nthreads > 1)
         st = parallel_run(ctx, nthreads, project_worker, &job);
     else
         project_worker(&job, 0);
+    if (st == SW_OK)
+        inter_image_spans_done(img);
     ctx_free(ctx, store);
     ctx_free(ctx, job.scratch);
     return st;
