@@ -122,6 +122,18 @@ static void encode_pass(const uint16_t *codes, const uint32_t dims[3], unsigned 
     x->nvalues = nv;
 }
 
+/* The codes of n samples of type t; inlined where t is a constant, so
+   that the commonest types read without a switch a sample. */
+SW_INLINE void quantise(const void *samples, size_t n, sw_scalar_type t, value_rle *out)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const double q =
+            floor((volume_sample_as(samples, i, t) - out->floor) / out->scale + 0.5);
+        out->codes[i] = (uint16_t)(q <= 0.0 ? 0.0 : q >= VALUE_QMAX ? VALUE_QMAX : q);
+    }
+}
+
 /* Encode one axis from the dense codes. */
 static sw_status encode_axis(sw_context *ctx, value_rle *v, unsigned a)
 {
@@ -157,7 +169,6 @@ sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, i
 {
     const size_t n = volume_voxels(vol);
     sw_status st;
-    size_t i;
     unsigned a;
 
     memset(out, 0, sizeof(*out));
@@ -167,11 +178,23 @@ sw_status value_rle_build(sw_context *ctx, const sw_volume *vol, double level, i
     out->codes = ctx_alloc_array(ctx, n, sizeof(uint16_t));
     if (out->codes == NULL)
         return ctx_fail_nomem(ctx, "the values' quantised copy", n * sizeof(uint16_t));
-    for (i = 0; i < n; i++) {
-        const double v = volume_value(vol, i);
-        double q = out->scale > 0.0 ? floor((v - out->floor) / out->scale + 0.5) : 0.0;
-        out->codes[i] = (uint16_t)(q <= 0.0 ? 0.0 : q >= VALUE_QMAX ? VALUE_QMAX : q);
-    }
+    if (out->scale > 0.0)
+        switch (vol->desc.type) {
+        case SW_UINT8:
+            quantise(vol->samples, n, SW_UINT8, out);
+            break;
+        case SW_INT16:
+            quantise(vol->samples, n, SW_INT16, out);
+            break;
+        case SW_UINT16:
+            quantise(vol->samples, n, SW_UINT16, out);
+            break;
+        default:
+            quantise(vol->samples, n, vol->desc.type, out);
+            break;
+        }
+    else
+        memset(out->codes, 0, n * sizeof(uint16_t));
     for (a = 0; a < 3 && !on_demand; a++)
         if ((st = value_rle_axis(ctx, out, a)) != SW_OK) {
             value_rle_free(ctx, out);
