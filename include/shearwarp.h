@@ -603,10 +603,17 @@ typedef enum sw_projection {
     /* an X-ray (a DRR): g = 1 - exp(-sum of mu ds) over the ray, mu =
        xray_mu (value - background) / (window_hi - background) per
        physical unit; window_lo is not used */
-    SW_PROJECTION_XRAY
+    SW_PROJECTION_XRAY,
+    /* the first crossing of iso_value along the ray, placed linearly
+       between two samples, lit with the frame's shading by the gradient
+       there: opaque, white or the colour at the value; depth: where it
+       is. The window is not used. iso_value must lie above the
+       background level (else SW_ERR_INVALID from the frame). */
+    SW_PROJECTION_ISO
 } sw_projection;
 
-/* "composite", "mip", "minip", "mean", "xray"; NULL for another value. */
+/* "composite", "mip", "minip", "mean", "xray", "iso"; NULL for another
+   value. */
 const char *sw_projection_name(sw_projection p);
 /* The inverse (exact, lower case); SW_ERR_INVALID for another name. */
 sw_status sw_projection_parse(const char *name, sw_projection *out);
@@ -663,6 +670,7 @@ typedef struct sw_render_options {
     double window_lo, window_hi;
     int projection_color;
     double xray_mu;
+    double iso_value; /* SW_PROJECTION_ISO's value, data units (default 0) */
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u

@@ -58,6 +58,8 @@ const char *sw_projection_name(sw_projection p)
         return "mean";
     case SW_PROJECTION_XRAY:
         return "xray";
+    case SW_PROJECTION_ISO:
+        return "iso";
     }
     return NULL;
 }
@@ -67,7 +69,7 @@ sw_status sw_projection_parse(const char *name, sw_projection *out)
     unsigned p;
     if (name == NULL || out == NULL)
         return SW_ERR_INVALID;
-    for (p = SW_PROJECTION_COMPOSITE; p <= SW_PROJECTION_XRAY; p++)
+    for (p = SW_PROJECTION_COMPOSITE; p <= SW_PROJECTION_ISO; p++)
         if (strcmp(name, sw_projection_name((sw_projection)p)) == 0) {
             *out = (sw_projection)p;
             return SW_OK;
@@ -81,8 +83,10 @@ typedef struct project_scratch {
     float *row_a, *row_b, *zero; /* ni + 1 codes each (zero: always)    */
     /* PROJECT_ROW_CHUNK rows of w + 1 each: */
     float *acc;     /* max, min or sum of the codes                      */
-    float *arg;     /* the slice order of the max or min                 */
+    float *arg;     /* the slice order of the max or min (iso: crossing) */
     int32_t *count; /* samples taken, by differences                     */
+    int32_t *prev;  /* iso: the slice order of acc's sample              */
+    float *shade;   /* iso: the crossing's shade                         */
 } project_scratch;
 
 typedef struct project_job {
@@ -134,16 +138,105 @@ static inline void store4(float *p, v4f v)
     memcpy(p, &v, sizeof(v));
 }
 
+/* What the iso-surface's walk needs of a slice and a row beyond the
+   samples: where the slice lies (a, b; the gradient's bilinear cell),
+   the threshold in codes, and the row's previous samples' slices and
+   shades. */
+typedef struct iso_slice {
+    const project_scene *sc;
+    float t;       /* the iso value in codes                          */
+    float a, b;    /* the slice's bilinear phases                     */
+    int have_b;    /* the second scanline is read (b > 0)             */
+    int32_t n;     /* the slice's front-to-back order                 */
+    int32_t *prev; /* the row's pixels: the order of acc's sample     */
+    float *shade;  /* the row's pixels: the crossing's shade          */
+} iso_slice;
+
+/* Two-sided Blinn-Phong of the gradient g (codes per voxel along object
+   x, y, z), as the classification shades a voxel's normal. */
+static float iso_shade(const project_scene *sc, const double g[3])
+{
+    double n[3], len = 0.0, diffuse, specular = 0.0;
+    unsigned a, l;
+    if (!sc->shading)
+        return 1.0f;
+    for (a = 0; a < 3; a++) {
+        n[a] = -(sc->grad_to_eye[a][0] * g[0] + sc->grad_to_eye[a][1] * g[1] +
+                 sc->grad_to_eye[a][2] * g[2]);
+        len += n[a] * n[a];
+    }
+    if (!(len > 1e-18))
+        return (float)(sc->ambient + sc->diffuse);
+    len = sqrt(len);
+    for (a = 0; a < 3; a++)
+        n[a] = n[2] < 0.0 ? -n[a] / len : n[a] / len;
+    diffuse = sc->ambient;
+    for (l = 0; l < sc->nlights; l++) {
+        const double *L = sc->lights[l], *H = sc->halfway[l];
+        const double nd = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
+        const double nh = n[0] * H[0] + n[1] * H[1] + n[2] * H[2];
+        if (nd > 0.0) {
+            diffuse += sc->diffuse * nd;
+            if (nh > 0.0)
+                specular += sc->specular * pow(nh, sc->shininess);
+        }
+    }
+    /* white, or the colour at the iso value, lit; the highlight white */
+    return (float)(diffuse + specular);
+}
+
+/* The iso-surface's pixels [u0, u1): the first sample at or above the
+   threshold ends the ray, the crossing placed linearly between it and
+   the sample before (the floor when the pixel was not visited then); its
+   gradient is the bilinear cell's in the slice and, along the ray, the
+   two samples' difference. */
+static void iso_pixels(const iso_slice *is, const float *ra, const float *rb, const float w[4],
+                       int32_t di, uint32_t u0, uint32_t u1, float *acc, float *arg)
+{
+    const project_scene *sc = is->sc;
+    const factor_view *f = sc->view;
+    const unsigned ak = f->axis, ai = (ak + 1) % 3, aj = (ak + 2) % 3;
+    uint32_t u;
+    for (u = u0; u < u1; u++) {
+        const int32_t i0 = (int32_t)u + di;
+        float smp, before;
+        double g[3], gi, gj;
+        if (arg[u] != INFINITY)
+            continue;
+        smp = w[0] * ra[i0] + w[1] * ra[i0 + 1] + w[2] * rb[i0] + w[3] * rb[i0 + 1];
+        before = is->prev[u] == is->n - 1 ? acc[u] : 0.0f;
+        if (smp < is->t) {
+            acc[u] = smp;
+            is->prev[u] = is->n;
+            continue;
+        }
+        arg[u] = (float)(is->n - 1) + (smp > before ? (is->t - before) / (smp - before) : 1.0f);
+        gi = (1.0 - is->b) * (ra[i0 + 1] - ra[i0]) + is->b * (rb[i0 + 1] - rb[i0]);
+        gj = is->have_b ? (1.0 - is->a) * (rb[i0] - ra[i0]) + is->a * (rb[i0 + 1] - ra[i0 + 1])
+                        : 0.0;
+        /* a slice step moves (-shear_i, -shear_j, 1) k-wards along the ray */
+        g[ai] = gi;
+        g[aj] = gj;
+        g[ak] =
+            f->front_to_back_step * (double)(smp - before) + f->shear_i * gi + f->shear_j * gj;
+        is->shade[u] = iso_shade(sc, g);
+    }
+}
+
 /* Update pixels [u0, u1) of the row from the slice's samples: i0 = u + di
    reads row_a and row_b at i0 and i0 + 1. */
 SW_INLINE void project_pixels(sw_projection mode, const float *ra, const float *rb,
                               const float w[4], int32_t di, uint32_t u0, uint32_t u1,
-                              float order, float *acc, float *arg)
+                              float order, float *acc, float *arg, const iso_slice *is)
 {
     const v4f w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]};
     const v4f w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]};
     const v4f ord = {order, order, order, order};
     uint32_t u = u0;
+    if (mode == SW_PROJECTION_ISO) {
+        iso_pixels(is, ra, rb, w, di, u0, u1, acc, arg);
+        return;
+    }
     /* four pixels a step, the sums in the scalar loop's order, so that
        both give the same bits */
     for (; u + 4 <= u1; u += 4) {
@@ -186,7 +279,7 @@ SW_INLINE void project_pixels(sw_projection mode, const float *ra, const float *
 SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t line_a,
                              size_t line_b, int have_b, const float *ra, const float *rb,
                              const float w[4], int32_t di, int32_t c_lo, int32_t c_hi,
-                             float order, float *acc, float *arg)
+                             float order, float *acc, float *arg, const iso_slice *is)
 {
     const value_span *a = x->spans + x->line[line_a], *ae = x->spans + x->line[line_a + 1];
     const value_span *b = have_b ? x->spans + x->line[line_b] : NULL;
@@ -225,7 +318,7 @@ SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t lin
             hi = c_hi + 1;
         if (lo < hi)
             project_pixels(mode, ra, rb, w, di, (uint32_t)(lo - di), (uint32_t)(hi - di), order,
-                           acc, arg);
+                           acc, arg, is);
     }
 }
 
@@ -293,7 +386,8 @@ static void held_clear(const value_axis *x, held_lines *h)
 /* Row v's colours (and slice orders of the depth plane) from its
    accumulators. */
 SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter_image *img,
-                              float *acc, const float *arg, const int32_t *count, uint32_t v)
+                              float *acc, const float *arg, const int32_t *count,
+                              const float *shade, uint32_t v)
 {
     const factor_view *f = sc->view;
     const uint32_t w = img->w;
@@ -316,8 +410,21 @@ SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter
         }
         if (depth != NULL)
             depth[u] = INFINITY;
-        if (c <= 0) {
+        if (c <= 0 || (mode == SW_PROJECTION_ISO && arg[u] == INFINITY)) {
             p[0] = p[1] = p[2] = p[3] = 0.0f;
+            continue;
+        }
+        if (mode == SW_PROJECTION_ISO) {
+            /* an opaque surface, lit */
+            const float *col = sc->colors != NULL ? sc->iso_color : NULL;
+            p[0] = col ? col[0] * shade[u] : shade[u];
+            p[1] = col ? col[1] * shade[u] : shade[u];
+            p[2] = col ? col[2] * shade[u] : shade[u];
+            p[3] = 1.0f;
+            if (depth != NULL)
+                depth[u] = arg[u];
+            lo = u < lo ? u : lo;
+            hi = u + 1;
             continue;
         }
         if (mode == SW_PROJECTION_XRAY) {
@@ -377,6 +484,7 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
         s->acc[u] = start;
         s->arg[u] = INFINITY;
         s->count[u] = 0;
+        s->prev[u] = -2;
     }
     for (n = 0; n < f->nk; n++) {
         const uint32_t k = f->front_to_back_step > 0 ? n : f->nk - 1 - n;
@@ -400,8 +508,17 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
             const size_t row = (v - v0) * pitch;
             const int64_t line_a = (int64_t)base + j0, line_b = line_a + 1;
             const float *ra, *rb;
+            iso_slice is;
             if (j0 < 0 || j0 + have_b > (int32_t)x->nj - 1)
                 continue;
+            is.sc = sc;
+            is.t = (float)sc->iso;
+            is.a = (float)a;
+            is.b = (float)b;
+            is.have_b = have_b;
+            is.n = (int32_t)n;
+            is.prev = s->prev + row;
+            is.shade = s->shade + row;
             /* every pixel's u = i0 - di lies inside the intermediate
                image: the translations leave a pixel to spare (factor.c) */
             s->count[row + (size_t)(c_lo - di)]++;
@@ -410,16 +527,18 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
             rb = have_b ? held_line(x, &held, line_b, line_a) : s->zero;
             if (mode == SW_PROJECTION_MINIP)
                 project_pixels(mode, ra, rb, wt, di, (uint32_t)(c_lo - di),
-                               (uint32_t)(c_hi - di + 1), (float)n, s->acc + row, s->arg + row);
+                               (uint32_t)(c_hi - di + 1), (float)n, s->acc + row, s->arg + row,
+                               &is);
             else
                 project_spans(mode, x, (size_t)line_a, (size_t)line_b, have_b, ra, rb, wt, di,
-                              c_lo, c_hi, (float)n, s->acc + row, s->arg + row);
+                              c_lo, c_hi, (float)n, s->acc + row, s->arg + row, &is);
         }
         held_clear(x, &held);
     }
     for (v = v0; v < v1; v++) {
         const size_t row = (v - v0) * pitch;
-        project_finish(mode, sc, img, s->acc + row, s->arg + row, s->count + row, v);
+        project_finish(mode, sc, img, s->acc + row, s->arg + row, s->count + row,
+                       s->shade + row, v);
     }
 }
 
@@ -447,6 +566,12 @@ static void rows_xray(const project_scene *sc, inter_image *img, project_scratch
     project_rows(SW_PROJECTION_XRAY, sc, img, s, v0, v1);
 }
 
+static void rows_iso(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v0,
+                     uint32_t v1)
+{
+    project_rows(SW_PROJECTION_ISO, sc, img, s, v0, v1);
+}
+
 static void project_worker(void *arg, unsigned thread)
 {
     project_job *job = arg;
@@ -455,7 +580,8 @@ static void project_worker(void *arg, unsigned thread)
         sc->mode == SW_PROJECTION_MIP     ? rows_mip
         : sc->mode == SW_PROJECTION_MINIP ? rows_minip
         : sc->mode == SW_PROJECTION_MEAN  ? rows_mean
-                                          : rows_xray;
+        : sc->mode == SW_PROJECTION_XRAY  ? rows_xray
+                                          : rows_iso;
     const uint32_t h = job->img->h;
     uint32_t v0;
     while ((v0 = parallel_next(&job->next, PROJECT_ROW_CHUNK)) < h) {
@@ -470,7 +596,7 @@ sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image
 {
     const size_t ni = scene->values->ni, w = img->w;
     /* per thread: three scanlines; acc, arg and the counts of a chunk */
-    const size_t per = 3 * (ni + 1) + 3 * (w + 1) * PROJECT_ROW_CHUNK;
+    const size_t per = 3 * (ni + 1) + 5 * (w + 1) * PROJECT_ROW_CHUNK;
     project_job job;
     float *store;
     size_t bytes;
@@ -498,6 +624,8 @@ sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image
         job.scratch[t].acc = p + 3 * (ni + 1);
         job.scratch[t].arg = job.scratch[t].acc + (w + 1) * PROJECT_ROW_CHUNK;
         job.scratch[t].count = (int32_t *)(job.scratch[t].arg + (w + 1) * PROJECT_ROW_CHUNK);
+        job.scratch[t].prev = job.scratch[t].count + (w + 1) * PROJECT_ROW_CHUNK;
+        job.scratch[t].shade = (float *)(job.scratch[t].prev + (w + 1) * PROJECT_ROW_CHUNK);
     }
     job.next.next = 0;
     job.scene = scene;

@@ -21,15 +21,27 @@ typedef struct project_scene {
        [floor, floor + 65535 scale], 3 floats each; NULL: white */
     const float *colors;
     uint32_t ncolors;
-    double xray_mu;             /* attenuation of a value at hi, per physical unit */
-    double step;                /* physical length between slices along a ray      */
+    double xray_mu; /* attenuation of a value at hi, per physical unit */
+    double step;    /* physical length between slices along a ray      */
+    /* iso: the threshold in codes (> 0), the colour at it (with colors),
+       and the shading: eye normal = -grad_to_eye g for a gradient g in
+       codes per voxel along object x, y, z; unit lights and halfway
+       vectors, the material */
+    double iso;
+    float iso_color[3];
+    int shading;
+    unsigned nlights;
+    double lights[SW_MAX_LIGHTS][3], halfway[SW_MAX_LIGHTS][3];
+    double ambient, diffuse, specular, shininess;
+    double grad_to_eye[3][3];
     struct parallel_pool *pool; /* or NULL                              */
 } project_scene;
 
 /* The projection of every intermediate pixel: premultiplied RGBA (the
-   window's g as opacity, white or the colour), and where img has a depth
-   plane, the depth of the maximum (MIP) or minimum (MinIP), +infinity
-   for the other modes and where the ray meets no value above the floor. */
+   window's g as opacity, white or the colour; iso: the lit surface,
+   opaque), and where img has a depth plane, the depth of the maximum
+   (MIP), minimum (MinIP) or crossing (iso), +infinity for the other modes
+   and where the ray meets no value above the floor or no crossing. */
 sw_status project_frame(sw_context *ctx, const project_scene *scene, inter_image *img,
                         unsigned nthreads);
 

@@ -227,6 +227,8 @@ static sw_status check_frame_options(sw_context *ctx, const sw_render_options *o
                         o->window_lo, o->window_hi);
     if (o->projection_color != 0 && o->projection_color != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "projection_color must be 0 or 1");
+    if (!isfinite(o->iso_value))
+        return ctx_fail(ctx, SW_ERR_INVALID, "iso value %g is not finite", o->iso_value);
     if (!(o->xray_mu >= 0.0 && isfinite(o->xray_mu)))
         return ctx_fail(ctx, SW_ERR_INVALID, "X-ray attenuation %g: finite and >= 0 (0: auto)",
                         o->xray_mu);
@@ -669,6 +671,59 @@ static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
     return SW_OK;
 }
 
+/* The iso-surface's threshold, colour and shading (project.h): the
+   classification's normals are the negated gradient over the spacing,
+   turned into the world by the inverse transpose of the axes where the
+   grid is sheared, then by the view (normal_to_eye). */
+static sw_status iso_setup(sw_renderer *r, const factor_view *f, project_scene *sc)
+{
+    const sw_render_options *o = &r->frame;
+    const factor_geometry *g = &r->geometry;
+    double world[3][3];
+    unsigned a, b, c, l;
+    if (!(r->values.scale > 0.0 && o->iso_value > r->values.floor))
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "iso value %g: must lie above the values' floor %g (and below their "
+                        "largest value)",
+                        o->iso_value, r->values.floor);
+    sc->iso = (o->iso_value - r->values.floor) / r->values.scale;
+    if (sc->colors != NULL) {
+        double t = sc->iso / 65535.0 * (PROJECT_COLORS - 1);
+        const uint32_t at = (uint32_t)(t < PROJECT_COLORS - 1 ? t + 0.5 : PROJECT_COLORS - 1);
+        memcpy(sc->iso_color, r->value_colors + 3 * at, sizeof(sc->iso_color));
+    }
+    sc->shading = o->shading;
+    sc->nlights = o->shading ? o->nlights : 0;
+    for (l = 0; l < sc->nlights; l++) {
+        const double *d = o->lights[l];
+        const double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double h = 0.0;
+        for (a = 0; a < 3; a++)
+            sc->lights[l][a] = d[a] / len;
+        for (a = 0; a < 3; a++) {
+            sc->halfway[l][a] = sc->lights[l][a] + (a == 2 ? 1.0 : 0.0);
+            h += sc->halfway[l][a] * sc->halfway[l][a];
+        }
+        for (a = 0; a < 3; a++)
+            sc->halfway[l][a] = h > 0.0 ? sc->halfway[l][a] / sqrt(h) : 0.0;
+    }
+    sc->ambient = o->ambient;
+    sc->diffuse = o->diffuse;
+    sc->specular = o->specular;
+    sc->shininess = o->shininess;
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            world[a][b] = g->orthonormal ? (a == b) : g->inverse[b][a];
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++) {
+            double sum = 0.0;
+            for (c = 0; c < 3; c++)
+                sum += f->normal_to_eye[a][c] * world[c][b];
+            sc->grad_to_eye[a][b] = sum / g->spacing[b];
+        }
+    return SW_OK;
+}
+
 /* A value projection of f into the intermediate image (project.c). */
 static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nthreads)
 {
@@ -709,6 +764,8 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nth
     sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;
     sc.step = f->sample_distance * min_spacing;
     sc.pool = nthreads > 1 ? r->pool : NULL;
+    if (o->projection == SW_PROJECTION_ISO && (st = iso_setup(r, f, &sc)) != SW_OK)
+        return st;
     return project_frame(r->ctx, &sc, &r->img, nthreads);
 }
 

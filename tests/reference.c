@@ -423,12 +423,62 @@ static double value_at(const double *v, const uint32_t n[3], const double p[3])
     return sum;
 }
 
+/* The lit intensity of the trilinear field's surface at p (iso), as
+   classify() shades a voxel: white, two-sided Blinn-Phong. */
+static double iso_light(const double *v, const uint32_t n[3], const double p[3],
+                        const double N[3][3], const sw_render_options *o)
+{
+    double g[3], ne[3], len, shade_d, shade_s = 0.0;
+    unsigned l;
+    int a;
+    if (!o->shading)
+        return 1.0;
+    for (a = 0; a < 3; a++) {
+        double q0[3], q1[3];
+        memcpy(q0, p, sizeof(q0));
+        memcpy(q1, p, sizeof(q1));
+        q0[a] = fmax(0.0, p[a] - 0.5);
+        q1[a] = fmin(n[a] - 1.0, p[a] + 0.5);
+        g[a] =
+            q1[a] > q0[a] ? (value_at(v, n, q1) - value_at(v, n, q0)) / (q1[a] - q0[a]) : 0.0;
+    }
+    for (a = 0; a < 3; a++)
+        ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
+    len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
+    if (!(len > 1e-9))
+        return o->ambient + o->diffuse;
+    for (a = 0; a < 3; a++)
+        ne[a] /= len;
+    if (ne[2] < 0)
+        for (a = 0; a < 3; a++)
+            ne[a] = -ne[a];
+    shade_d = o->ambient;
+    for (l = 0; l < o->nlights; l++) {
+        const double *d = o->lights[l];
+        double L[3], H[3], ll = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), hl, nd, nh;
+        for (a = 0; a < 3; a++)
+            L[a] = d[a] / ll;
+        H[0] = L[0];
+        H[1] = L[1];
+        H[2] = L[2] + 1.0;
+        hl = sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2]);
+        nd = ne[0] * L[0] + ne[1] * L[1] + ne[2] * L[2];
+        nh = (ne[0] * H[0] + ne[1] * H[1] + ne[2] * H[2]) / hl;
+        if (nd > 0) {
+            shade_d += o->diffuse * nd;
+            if (nh > 0)
+                shade_s += o->specular * pow(nh, o->shininess);
+        }
+    }
+    return shade_d + shade_s;
+}
+
 int reference_project(const sw_volume *vol, const reference_projection *pr, const sw_view *view,
                       uint32_t width, uint32_t height, double step, double *value, double *rgba,
                       double *depth)
 {
     sw_volume_desc d;
-    double M[3][3], Minv[3][3], scale, diag = 0.0, c[3], h, unit, *v;
+    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h, unit, *v;
     uint32_t px, py, n[3];
     size_t count, i;
     int a, b, corner;
@@ -448,6 +498,9 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
                             sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z));
     eye_from_index(view, &d, M);
     invert(M, Minv);
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            N[a][b] = Minv[b][a];
     for (corner = 0; corner < 8; corner++) {
         double len = 0.0;
         for (a = 0; a < 3; a++) {
@@ -481,7 +534,7 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
             double acc = pr->mode == SW_PROJECTION_MINIP ? INFINITY
                          : pr->mode == SW_PROJECTION_MIP ? pr->floor
                                                          : 0.0;
-            double where = INFINITY;
+            double where = INFINITY, before = pr->floor, light = 0.0;
             long samples = 0;
             eye[0] = (px + 0.5 - width * 0.5) / scale;
             eye[1] = -(py + 0.5 - height * 0.5) / scale;
@@ -512,6 +565,19 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
                     p[a] = o[a] + t * dir[a];
                 s = value_at(v, n, p);
                 samples++;
+                if (pr->mode == SW_PROJECTION_ISO) {
+                    if (s >= pr->iso) {
+                        const double back =
+                            samples > 1 && s > before ? h * (s - pr->iso) / (s - before) : 0.0;
+                        where = t - back;
+                        for (a = 0; a < 3; a++)
+                            p[a] = o[a] + where * dir[a];
+                        light = iso_light(v, n, p, N, pr->frame);
+                        break;
+                    }
+                    before = s;
+                    continue;
+                }
                 if (pr->mode == SW_PROJECTION_MIP
                         ? s > acc
                         : pr->mode == SW_PROJECTION_MINIP && s < acc) {
@@ -526,6 +592,15 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
                 rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = rgba[4 * at + 3] = 0.0;
                 if (depth != NULL)
                     depth[at] = INFINITY;
+                continue;
+            }
+            if (pr->mode == SW_PROJECTION_ISO) {
+                const int hit = where != INFINITY;
+                value[at] = hit ? pr->iso : pr->floor;
+                rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = hit ? light : 0.0;
+                rgba[4 * at + 3] = hit ? 1.0 : 0.0;
+                if (depth != NULL)
+                    depth[at] = hit ? where + 0.5 * sqrt(diag) : INFINITY;
                 continue;
             }
             if (pr->mode == SW_PROJECTION_MEAN)

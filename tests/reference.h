@@ -60,6 +60,13 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
 typedef struct reference_projection {
     sw_projection mode;
     double floor, lo, hi, xray_mu;
+    /* SW_PROJECTION_ISO: the value, and the frame's shading (lights and
+       material): the first sample at or above iso ends the ray, the
+       crossing placed linearly between it and the sample before, lit
+       two-sided Blinn-Phong by the central differences (half a voxel) of
+       the trilinear field there, white: rgba (I, I, I, 1) */
+    double iso;
+    const sw_render_options *frame;
 } reference_projection;
 
 int reference_project(const sw_volume *vol, const reference_projection *p, const sw_view *view,

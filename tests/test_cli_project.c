@@ -19,15 +19,15 @@
 
 static void test_each_projection(void **state)
 {
-    static const char *const names[] = {"composite", "mip", "minip", "mean", "xray"};
+    static const char *const names[] = {"composite", "mip", "minip", "mean", "xray", "iso:200"};
     const char *dir = *state;
-    char paths[5][1024];
+    char paths[6][1024];
     unsigned i, j;
-    for (i = 0; i < 5; i++) {
+    for (i = 0; i < 6; i++) {
         cli_result r;
         char *b;
         size_t len;
-        snprintf(paths[i], sizeof(paths[i]), "%s", tu_path(dir, names[i]));
+        snprintf(paths[i], sizeof(paths[i]), "%s", tu_path(dir, i == 5 ? "iso" : names[i]));
         strcat(paths[i], ".png");
         r = cli_run("--demo", "--size", "48x40", "--projection", names[i], "--azimuth", "30",
                     "-o", paths[i], NULL);
@@ -36,7 +36,9 @@ static void test_each_projection(void **state)
         cli_done(&r);
         cli_check_png_size(paths[i], 48, 40);
         b = cli_read_bytes(paths[i], &len);
-        if (i > 0) {
+        if (i == 5) {
+            assert_true(cli_contains(b, len, "projection iso, value 200"));
+        } else if (i > 0) {
             char want[64];
             snprintf(want, sizeof(want), "projection %s, the volume's window", names[i]);
             assert_true(cli_contains(b, len, want));
@@ -46,8 +48,8 @@ static void test_each_projection(void **state)
         free(b);
     }
     /* every projection shows something else */
-    for (i = 0; i < 5; i++)
-        for (j = i + 1; j < 5; j++)
+    for (i = 0; i < 6; i++)
+        for (j = i + 1; j < 6; j++)
             assert_false(cli_same_pixels(paths[i], paths[j]));
 }
 
@@ -100,6 +102,18 @@ static void test_refusals(void **state)
     cli_done(&r);
     r = cli_run("--demo", "--projection", "mip:2", "-o", png, NULL);
     cli_assert_error(&r, 64, "--projection 'mip:2'");
+    cli_done(&r);
+    r = cli_run("--demo", "--projection", "iso", "-o", png, NULL);
+    cli_assert_error(&r, 64, "--projection 'iso'");
+    cli_done(&r);
+    r = cli_run("--demo", "--projection", "iso:x", "-o", png, NULL);
+    cli_assert_error(&r, 64, "--projection 'iso:x'");
+    cli_done(&r);
+    /* at or below the background nothing is stored to cross: the library
+       says which floor */
+    r = cli_run("--demo", "--projection", "iso:-5", "-o", png, NULL);
+    assert_int_not_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "iso value -5"));
     cli_done(&r);
     assert_false(tu_exists(png));
 }

@@ -26,7 +26,8 @@
 #define BRAINSMALL "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"
 
 static const sw_projection modes[] = {SW_PROJECTION_MIP, SW_PROJECTION_MINIP,
-                                      SW_PROJECTION_MEAN, SW_PROJECTION_XRAY};
+                                      SW_PROJECTION_MEAN, SW_PROJECTION_XRAY,
+                                      SW_PROJECTION_ISO};
 
 /* A renderer of vol that keeps its values above floor (NaN: the
    background), drawing mode in the window [lo, hi] (both 0: its own). */
@@ -46,12 +47,16 @@ static sw_renderer *make(const sw_volume *vol, double floor_level, unsigned thre
     return r;
 }
 
+/* The iso value set_mode gives SW_PROJECTION_ISO. */
+static double iso_value = 0.0;
+
 static void set_mode(sw_renderer *r, sw_projection mode, double lo, double hi, double mu,
                      unsigned threads)
 {
     sw_render_options o;
     sw_render_options_init(&o);
     o.projection = mode;
+    o.iso_value = iso_value;
     o.window_lo = lo;
     o.window_hi = hi;
     o.xray_mu = mu;
@@ -286,6 +291,25 @@ static void test_mip_depth(void **state)
         free(rgba);
         free(depth);
     }
+    /* iso 125 is the sphere of radius 10: 10 before the centre, and lit
+       as the reference lights it */
+    iso_value = 125.0;
+    set_mode(ren, SW_PROJECTION_ISO, 0, 0, 0, 1);
+    for (k = 0; k < 3; k++) {
+        double dz;
+        float *depth, *rgba = frame_of(ren, views[k][0], views[k][1], 64, &depth);
+        diff e =
+            compare(ren, vol, SW_PROJECTION_ISO, 0, 0, 0, 0, views[k][0], views[k][1], 64, &dz);
+        print_message("view %g,%g: iso depth at the centre %.3f, want %.3f; lit %.3f; PSNR "
+                      "%.1f dB against the reference, depth %.3f\n",
+                      views[k][0], views[k][1], depth[at], radius - 10, rgba[4 * at], e.psnr,
+                      dz);
+        assert_true(fabs(depth[at] - (radius - 10)) <= 0.25);
+        assert_true(rgba[4 * at + 3] == 1.0f);
+        assert_true(e.psnr >= 25.0 && dz <= 0.25);
+        free(rgba);
+        free(depth);
+    }
     sw_renderer_destroy(ren);
     sw_volume_destroy(vol);
 }
@@ -310,8 +334,11 @@ static diff compare(sw_renderer *ren, const sw_volume *vol, sw_projection mode,
     double *val = malloc(np * sizeof(double)), *ref = malloc(np * 4 * sizeof(double));
     double *rdepth = malloc(np * sizeof(double)), se = 0.0, sum = 0.0;
     reference_projection p;
+    sw_render_options frame;
     sw_view v;
     float *depth, *got;
+    /* iso: the lit grey; the others: g, the opacity */
+    const unsigned ch = mode == SW_PROJECTION_ISO ? 0 : 3;
     size_t i, depth_n = 0;
     diff out;
     assert_non_null(val);
@@ -319,17 +346,20 @@ static diff compare(sw_renderer *ren, const sw_volume *vol, sw_projection mode,
     assert_non_null(rdepth);
     set_mode(ren, mode, lo, hi, mu, 0);
     got = frame_of(ren, az, el, n, &depth);
+    sw_render_options_init(&frame);
     p.mode = mode;
     p.floor = floor_level;
     p.lo = lo;
     p.hi = hi;
     p.xray_mu = mu;
+    p.iso = iso_value;
+    p.frame = &frame;
     view_at(&v, az, el);
     assert_int_equal(reference_project(vol, &p, &v, n, n, 0.25, val, ref, rdepth), 0);
     *depth_worst = 0.0;
     out.max = 0.0;
     for (i = 0; i < np; i++) {
-        const double e = fabs(got[4 * i + 3] - ref[4 * i + 3]);
+        const double e = fabs(got[4 * i + ch] - ref[4 * i + ch]);
         const uint32_t x = (uint32_t)(i % n), y = (uint32_t)(i / n);
         int dx, dy, edge = 0;
         /* the box's silhouette is a step the warp's cubic spreads over
@@ -384,7 +414,7 @@ static sw_volume *brainsmall(void)
 /* Each mode's PSNR (opacity channel, peak 1) against the reference and
    its mean difference; the bars are what the shear-warp's sampling (one
    bilinear sample a slice, the warp's cubic) leaves, with a margin. */
-static void check_modes(const char *name, const sw_volume *vol, const double bars[4])
+static void check_modes(const char *name, const sw_volume *vol, const double bars[5])
 {
     sw_default_info info;
     static const double views[][2] = {{0, 0}, {30, 20}, {135, -40}};
@@ -395,7 +425,8 @@ static void check_modes(const char *name, const sw_volume *vol, const double bar
     lo = info.background;
     hi = info.percentiles[SW_DEFAULT_PERCENTILES - 1];
     ren = make(vol, NAN, 0);
-    for (m = 0; m < 4; m++)
+    iso_value = lo + 0.5 * (hi - lo);
+    for (m = 0; m < 5; m++)
         for (k = 0; k < 3; k++) {
             double dz;
             /* the mean sits far below the maximum: its window is a fifth */
@@ -407,7 +438,7 @@ static void check_modes(const char *name, const sw_volume *vol, const double bar
                           name, sw_projection_name(modes[m]), views[k][0], views[k][1], d.psnr,
                           d.mean, d.max, dz);
             assert_true(d.psnr >= bars[m]);
-            if (modes[m] == SW_PROJECTION_MIP)
+            if (modes[m] == SW_PROJECTION_MIP || modes[m] == SW_PROJECTION_ISO)
                 assert_true(dz <= 1.0);
         }
     sw_renderer_destroy(ren);
@@ -415,7 +446,7 @@ static void check_modes(const char *name, const sw_volume *vol, const double bar
 
 static void test_brainsmall_against_reference(void **state)
 {
-    static const double bars[4] = {32, 40, 45, 55};
+    static const double bars[5] = {32, 40, 45, 55, 19};
     sw_volume *vol = brainsmall();
     (void)state;
     if (vol == NULL)
@@ -426,7 +457,7 @@ static void test_brainsmall_against_reference(void **state)
 
 static void test_vessels_against_reference(void **state)
 {
-    static const double bars[4] = {29, 40, 42, 55};
+    static const double bars[5] = {29, 40, 42, 55, 23};
     sw_volume *vol = vessels_volume(ctx, 64);
     (void)state;
     assert_non_null(vol);
@@ -468,7 +499,8 @@ static void test_threads_agree(void **state)
         free(d2);
     }
     sw_renderer_destroy(lazy);
-    for (m = 0; m < 4; m++) {
+    iso_value = 120.0;
+    for (m = 0; m < 5; m++) {
         float *d1, *d2, *a, *b;
         set_mode(one, modes[m], 0, 0, 0, 1);
         set_mode(two, modes[m], 0, 0, 0, 2);

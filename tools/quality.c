@@ -32,9 +32,10 @@
  *      at the voxels, so Marschner-Lobb is also measured against its exact
  *      picture (ml_exact: the continuous signal classified at every
  *      sample), which judges classification after interpolation fairly.
- *   4. Value projections (quality_project.c): MIP, MinIP, the mean and the
- *      X-ray of brainsmall and the vessel phantom against the reference
- *      ray caster's projections, PSNR and the largest difference.
+ *   4. Value projections (quality_project.c): MIP, MinIP, the mean, the
+ *      X-ray and the iso-surface of brainsmall and the vessel phantom
+ *      against the reference ray caster's, PSNR and the largest
+ *      difference.
  *   5. Per mode: the mean frame time over a turn of brainsmall (one
  *      thread, each view the median of three turns, the renderers taking
  *      turns frame by frame) beside its numbers above.

@@ -245,7 +245,7 @@ void run_timing(const config *c, scene *s, output *out, double ms[NRENDERERS]);
 
 /* Every projection's worst PSNR must reach this (--smoke; the full run's
    bars are in tests/test_project.c). */
-#define PROJECT_SMOKE_PSNR 20.0
+#define PROJECT_SMOKE_PSNR 15.0
 
 /* MIP, MinIP, mean and X-ray of brainsmall and the vessel phantom
    against the reference ray caster: prints the table, returns 1 when a

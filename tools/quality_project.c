@@ -1,9 +1,10 @@
 /*
  * quality_project.c - the value projections against the reference ray
- * caster: MIP, MinIP, the mean and the X-ray of brainsmall and of the
- * vessel phantom (tests/vessels.c: thin bright tubes in noise), at the
- * real-data views, PSNR of the displayed grey (8-bit codes of g, whose
- * alpha and luminance are the same) and the largest difference, inside
+ * caster: MIP, MinIP, the mean, the X-ray and the iso-surface of
+ * brainsmall and of the vessel phantom (tests/vessels.c: thin bright
+ * tubes in noise), at the real-data views, PSNR of the displayed grey
+ * (8-bit codes of g, whose alpha and luminance are the same; iso's lit
+ * grey) and the largest difference, inside
  * the volume's silhouette (the box's edge is a step the warp spreads over
  * two pixels, measured by the other tables).
  *
@@ -11,7 +12,8 @@
  * window: the background to the 99th percentile above it (to the largest
  * value for MIP, to a fifth of the way for the mean, which sits far below
  * the maximum); the X-ray's attenuation gives a ray through 100 voxels of
- * the window's top value an optical depth of 2.
+ * the window's top value an optical depth of 2; the iso-surface is at the
+ * window's middle, lit by the default light (its grey is compared).
  */
 #include <math.h>
 #include <stdio.h>
@@ -23,10 +25,11 @@
 #include "quality.h"
 #include "tool_util.h"
 
-#define PROJECT_MODES 4
+#define PROJECT_MODES 5
 
 static const sw_projection modes[PROJECT_MODES] = {SW_PROJECTION_MIP, SW_PROJECTION_MINIP,
-                                                   SW_PROJECTION_MEAN, SW_PROJECTION_XRAY};
+                                                   SW_PROJECTION_MEAN, SW_PROJECTION_XRAY,
+                                                   SW_PROJECTION_ISO};
 
 typedef struct project_scene {
     const char *name;
@@ -71,6 +74,7 @@ static void one(sw_context *ctx, sw_renderer *r, const project_scene *s, sw_proj
     o.projection = m;
     window_of(s, m, &o.window_lo, &o.window_hi);
     o.xray_mu = 2.0 / 100.0;
+    o.iso_value = s->lo + 0.5 * (s->hi - s->lo);
     o.threads = 1;
     check(ctx, sw_renderer_set_options(r, &o), "projection options");
     memset(&f, 0, sizeof(f));
@@ -86,12 +90,16 @@ static void one(sw_context *ctx, sw_renderer *r, const project_scene *s, sw_proj
     p.lo = o.window_lo;
     p.hi = o.window_hi;
     p.xray_mu = o.xray_mu;
+    p.iso = o.iso_value;
+    p.frame = &o;
     if (reference_project(s->vol, &p, &v, n, n, step, val, ref, NULL) != 0)
         die("out of memory for the reference projection");
     *worst = 0.0;
     for (i = 0; i < np; i++) {
         const uint32_t x = (uint32_t)(i % n), y = (uint32_t)(i / n);
-        const double g = fmin(1.0, fmax(0.0, got[4 * i + 3]));
+        /* iso: the lit grey of an opaque surface; else g, the opacity */
+        const unsigned ch = m == SW_PROJECTION_ISO ? 0 : 3;
+        const double g = fmin(1.0, fmax(0.0, got[4 * i + ch]));
         int inside = 1, dx, dy;
         for (dy = -1; dy <= 1; dy++)
             for (dx = -1; dx <= 1; dx++) {
@@ -105,7 +113,7 @@ static void one(sw_context *ctx, sw_renderer *r, const project_scene *s, sw_proj
         if (!inside)
             continue;
         a[used] = floor(255.0 * g + 0.5);
-        b[used] = floor(255.0 * ref[4 * i + 3] + 0.5);
+        b[used] = floor(255.0 * fmin(1.0, ref[4 * i + ch]) + 0.5);
         *worst = fmax(*worst, fabs(a[used] - b[used]));
         used++;
     }
@@ -114,7 +122,8 @@ static void one(sw_context *ctx, sw_renderer *r, const project_scene *s, sw_proj
     snprintf(name, sizeof(name), "%s_%s_%s", s->name, sw_projection_name(m), tag);
     output_png(out, name, png, n, n);
     for (i = 0; i < np; i++)
-        png[4 * i] = png[4 * i + 1] = png[4 * i + 2] = (uint8_t)lround(255.0 * ref[4 * i + 3]);
+        png[4 * i] = png[4 * i + 1] = png[4 * i + 2] =
+            (uint8_t)lround(255.0 * fmin(1.0, ref[4 * i + (m == SW_PROJECTION_ISO ? 0 : 3)]));
     snprintf(name, sizeof(name), "%s_%s_%s_reference", s->name, sw_projection_name(m), tag);
     output_png(out, name, png, n, n);
     output_csv(out, "projection", s->name, tag, sw_projection_name(m), "psnr_db", *psnr);

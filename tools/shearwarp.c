@@ -223,7 +223,10 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
     if (o->render.projection != SW_PROJECTION_COMPOSITE) {
         const size_t n = strlen(s->view_texts[b]);
         /* the projection belongs with the view: both say what the pixels are */
-        if (o->window_given)
+        if (o->render.projection == SW_PROJECTION_ISO)
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection iso, value %.9g", o->render.iso_value);
+        else if (o->window_given)
             snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
                      "; projection %s, window %.9g to %.9g",
                      sw_projection_name(o->render.projection), o->level - 0.5 * o->window,

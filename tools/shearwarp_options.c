@@ -275,10 +275,11 @@ static int set_composite(options *o, const option_spec *spec, const char *as, co
 
 static int set_projection(options *o, const option_spec *spec, const char *as, const char *v)
 {
-    static const char *const names[] = {"composite", "mip", "minip", "mean", "average", "xray"};
-    static const sw_projection modes[] = {SW_PROJECTION_COMPOSITE, SW_PROJECTION_MIP,
-                                          SW_PROJECTION_MINIP,     SW_PROJECTION_MEAN,
-                                          SW_PROJECTION_MEAN,      SW_PROJECTION_XRAY};
+    static const char *const names[] = {"composite", "mip",  "minip", "mean",
+                                        "average",   "xray", "iso"};
+    static const sw_projection modes[] = {
+        SW_PROJECTION_COMPOSITE, SW_PROJECTION_MIP,  SW_PROJECTION_MINIP, SW_PROJECTION_MEAN,
+        SW_PROJECTION_MEAN,      SW_PROJECTION_XRAY, SW_PROJECTION_ISO};
     const char *colon = strchr(v, ':');
     char name[16];
     int k = -1;
@@ -289,15 +290,21 @@ static int set_projection(options *o, const option_spec *spec, const char *as, c
                  v);
         k = KEYWORD(name, names);
     }
-    if (k < 0 || (colon != NULL && modes[k] != SW_PROJECTION_XRAY))
+    if (k < 0 ||
+        (colon != NULL && modes[k] != SW_PROJECTION_XRAY && modes[k] != SW_PROJECTION_ISO) ||
+        (colon == NULL && modes[k] == SW_PROJECTION_ISO))
         return usage_error("--projection '%s': expected composite, mip, minip, mean (or "
-                           "average) or xray[:MU]",
+                           "average), xray[:MU] or iso:VALUE",
                            v);
-    if (colon != NULL && (!cli_parse_double(colon + 1, &o->render.xray_mu) ||
-                          !(o->render.xray_mu > 0) || !isfinite(o->render.xray_mu)))
+    if (modes[k] == SW_PROJECTION_XRAY && colon != NULL &&
+        (!cli_parse_double(colon + 1, &o->render.xray_mu) || !(o->render.xray_mu > 0) ||
+         !isfinite(o->render.xray_mu)))
         return usage_error("--projection '%s': expected an attenuation MU > 0 per unit of "
                            "spacing after xray:",
                            v);
+    if (modes[k] == SW_PROJECTION_ISO &&
+        (!cli_parse_double(colon + 1, &o->render.iso_value) || !isfinite(o->render.iso_value)))
+        return usage_error("--projection '%s': expected a value (data units) after iso:", v);
     o->render.projection = modes[k];
     /* the projections read values, which the renderer keeps only when
        asked */
@@ -672,7 +679,7 @@ const option_spec option_table[] = {
     {"--level", NULL, "L", SECTION_CLASSIFICATION, OPT_JOINS_PREVIOUS, set_level, 0, NULL,
      NULL},
     {"--projection", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_projection, 0,
-     "composite, mip, minip, mean or xray[:MU]",
+     "composite, mip, minip, mean, xray[:MU], iso:V",
      "what a ray shows: composite (the transfer\n"
      "function, the default), or a value projection:\n"
      "mip (the largest value), minip (the smallest),\n"
@@ -685,7 +692,8 @@ const option_spec option_table[] = {
      "shown through --window/--level (default:\n"
      "background to the 99th percentile above it; for\n"
      "mip to the largest value), white, or with --tf\n"
-     "in its colour at the value"},
+     "in its colour at the value. iso:V: the first\n"
+     "crossing of value V, lit by the gradient there"},
     {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
     {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
