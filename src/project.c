@@ -21,7 +21,8 @@
  * space; the minimum visits every pixel of the slice, since the floor is
  * what it finds there. How many samples each pixel took (the mean's
  * chord, and whether the ray met the volume at all) is counted per slice
- * as an interval, by differences.
+ * as an interval, by differences. The iso-surface walks the spans as MIP
+ * does, and a pixel whose ray has crossed is done.
  *
  * The kernel is written once, project_rows, with the mode a constant, and
  * instantiated per mode.
@@ -40,9 +41,10 @@
 /* The code a MinIP pixel starts from: above every sample. */
 #define MINIP_START 131072.0f
 
-/* Rows a thread takes at a time from the shared counter, and walks slice
-   by slice: their accumulators (12 bytes a pixel) stay in the caches,
-   and a scanline is spread once for 17/16 of its two rows. */
+/* Rows a thread takes at a time from the shared counter and walks slice
+   by slice: their accumulators (20 bytes a pixel) stay in the caches, and
+   a slice's 17 scanlines under them are spread once each, where a row at
+   a time spread each scanline twice. */
 #define PROJECT_ROW_CHUNK 16u
 
 const char *sw_projection_name(sw_projection p)
