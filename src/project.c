@@ -32,6 +32,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "cpu.h"
 #include "parallel.h"
 
 #if defined(__SSE2__)
@@ -126,19 +127,11 @@ static void spread(const value_axis *x, size_t line, float *row, int clear)
     }
 }
 
-typedef int32_t v4i __attribute__((vector_size(16)));
-
-static inline v4f load4(const float *p)
-{
-    v4f v;
-    memcpy(&v, p, sizeof(v));
-    return v;
-}
-
-static inline void store4(float *p, v4f v)
-{
-    memcpy(p, &v, sizeof(v));
-}
+/* Eight pixels a step: two SSE registers on the baseline, one AVX
+   register in the x86-64-v3 build; each lane's arithmetic is the scalar
+   loop's, in its order, so every build gives the same bits. */
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
 
 /* What the iso-surface's walk needs of a slice and a row beyond the
    samples: where the slice lies (a, b; the gradient's bilinear cell),
@@ -231,28 +224,36 @@ SW_INLINE void project_pixels(sw_projection mode, const float *ra, const float *
                               const float w[4], int32_t di, uint32_t u0, uint32_t u1,
                               float order, float *acc, float *arg, const iso_slice *is)
 {
-    const v4f w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]};
-    const v4f w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]};
-    const v4f ord = {order, order, order, order};
+    const v8f w0 = {w[0], w[0], w[0], w[0], w[0], w[0], w[0], w[0]};
+    const v8f w1 = {w[1], w[1], w[1], w[1], w[1], w[1], w[1], w[1]};
+    const v8f w2 = {w[2], w[2], w[2], w[2], w[2], w[2], w[2], w[2]};
+    const v8f w3 = {w[3], w[3], w[3], w[3], w[3], w[3], w[3], w[3]};
+    const v8f ord = {order, order, order, order, order, order, order, order};
     uint32_t u = u0;
     if (mode == SW_PROJECTION_ISO) {
         iso_pixels(is, ra, rb, w, di, u0, u1, acc, arg);
         return;
     }
-    /* four pixels a step, the sums in the scalar loop's order, so that
-       both give the same bits */
-    for (; u + 4 <= u1; u += 4) {
+    for (; u + 8 <= u1; u += 8) {
         const int32_t i0 = (int32_t)u + di;
-        const v4f smp = w0 * load4(ra + i0) + w1 * load4(ra + i0 + 1) + w2 * load4(rb + i0) +
-                        w3 * load4(rb + i0 + 1);
-        const v4f old = load4(acc + u);
+        v8f a0, a1, b0, b1, old, smp;
+        memcpy(&a0, ra + i0, sizeof(a0));
+        memcpy(&a1, ra + i0 + 1, sizeof(a1));
+        memcpy(&b0, rb + i0, sizeof(b0));
+        memcpy(&b1, rb + i0 + 1, sizeof(b1));
+        memcpy(&old, acc + u, sizeof(old));
+        smp = w0 * a0 + w1 * a1 + w2 * b0 + w3 * b1;
         if (mode == SW_PROJECTION_MIP || mode == SW_PROJECTION_MINIP) {
-            const v4i m = mode == SW_PROJECTION_MIP ? smp > old : smp < old;
-            const v4f was = load4(arg + u);
-            store4(acc + u, (v4f)(((v4i)smp & m) | ((v4i)old & ~m)));
-            store4(arg + u, (v4f)(((v4i)ord & m) | ((v4i)was & ~m)));
+            const v8i m = mode == SW_PROJECTION_MIP ? smp > old : smp < old;
+            v8f was, best, where;
+            memcpy(&was, arg + u, sizeof(was));
+            best = (v8f)(((v8i)smp & m) | ((v8i)old & ~m));
+            where = (v8f)(((v8i)ord & m) | ((v8i)was & ~m));
+            memcpy(acc + u, &best, sizeof(best));
+            memcpy(arg + u, &where, sizeof(where));
         } else {
-            store4(acc + u, old + smp);
+            old += smp;
+            memcpy(acc + u, &old, sizeof(old));
         }
     }
     for (; u < u1; u++) {
@@ -544,46 +545,53 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
     }
 }
 
-static void rows_mip(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v0,
-                     uint32_t v1)
-{
-    project_rows(SW_PROJECTION_MIP, sc, img, s, v0, v1);
-}
+typedef void (*rows_fn)(const project_scene *, inter_image *, project_scratch *, uint32_t,
+                        uint32_t);
 
-static void rows_minip(const project_scene *sc, inter_image *img, project_scratch *s,
-                       uint32_t v0, uint32_t v1)
-{
-    project_rows(SW_PROJECTION_MINIP, sc, img, s, v0, v1);
-}
+/* Each mode's rows, for the baseline and for x86-64-v3 (cpu.h). */
+#define PROJECT_ROWS(name, mode)                                                               \
+    static void name(const project_scene *sc, inter_image *img, project_scratch *s,            \
+                     uint32_t v0, uint32_t v1)                                                 \
+    {                                                                                          \
+        project_rows(mode, sc, img, s, v0, v1);                                                \
+    }                                                                                          \
+    SW_TARGET_V3 static void name##_v3(const project_scene *sc, inter_image *img,              \
+                                       project_scratch *s, uint32_t v0, uint32_t v1)           \
+    {                                                                                          \
+        project_rows(mode, sc, img, s, v0, v1);                                                \
+    }
 
-static void rows_mean(const project_scene *sc, inter_image *img, project_scratch *s,
-                      uint32_t v0, uint32_t v1)
-{
-    project_rows(SW_PROJECTION_MEAN, sc, img, s, v0, v1);
-}
+PROJECT_ROWS(rows_mip, SW_PROJECTION_MIP)
+PROJECT_ROWS(rows_minip, SW_PROJECTION_MINIP)
+PROJECT_ROWS(rows_mean, SW_PROJECTION_MEAN)
+PROJECT_ROWS(rows_xray, SW_PROJECTION_XRAY)
+PROJECT_ROWS(rows_iso, SW_PROJECTION_ISO)
 
-static void rows_xray(const project_scene *sc, inter_image *img, project_scratch *s,
-                      uint32_t v0, uint32_t v1)
+/* The rows of the scene's mode in its instruction set. */
+static rows_fn rows_of(const project_scene *sc)
 {
-    project_rows(SW_PROJECTION_XRAY, sc, img, s, v0, v1);
-}
-
-static void rows_iso(const project_scene *sc, inter_image *img, project_scratch *s, uint32_t v0,
-                     uint32_t v1)
-{
-    project_rows(SW_PROJECTION_ISO, sc, img, s, v0, v1);
+    const int v3 = sc->isa == SW_ISA_AVX2;
+    switch (sc->mode) {
+    case SW_PROJECTION_MIP:
+        return v3 ? rows_mip_v3 : rows_mip;
+    case SW_PROJECTION_MINIP:
+        return v3 ? rows_minip_v3 : rows_minip;
+    case SW_PROJECTION_MEAN:
+        return v3 ? rows_mean_v3 : rows_mean;
+    case SW_PROJECTION_XRAY:
+        return v3 ? rows_xray_v3 : rows_xray;
+    case SW_PROJECTION_ISO:
+    case SW_PROJECTION_COMPOSITE:
+        break;
+    }
+    return v3 ? rows_iso_v3 : rows_iso;
 }
 
 static void project_worker(void *arg, unsigned thread)
 {
     project_job *job = arg;
     const project_scene *sc = job->scene;
-    void (*rows)(const project_scene *, inter_image *, project_scratch *, uint32_t, uint32_t) =
-        sc->mode == SW_PROJECTION_MIP     ? rows_mip
-        : sc->mode == SW_PROJECTION_MINIP ? rows_minip
-        : sc->mode == SW_PROJECTION_MEAN  ? rows_mean
-        : sc->mode == SW_PROJECTION_XRAY  ? rows_xray
-                                          : rows_iso;
+    const rows_fn rows = rows_of(sc);
     const uint32_t h = job->img->h;
     uint32_t v0;
     while ((v0 = parallel_next(&job->next, PROJECT_ROW_CHUNK)) < h) {

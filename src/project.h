@@ -35,6 +35,7 @@ typedef struct project_scene {
     double ambient, diffuse, specular, shininess;
     double grad_to_eye[3][3];
     struct parallel_pool *pool; /* or NULL                              */
+    sw_isa isa;                 /* resolved: never SW_ISA_AUTO          */
 } project_scene;
 
 /* The projection of every intermediate pixel: premultiplied RGBA (the

@@ -764,6 +764,7 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nth
     sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;
     sc.step = f->sample_distance * min_spacing;
     sc.pool = nthreads > 1 ? r->pool : NULL;
+    sc.isa = r->isa;
     if (o->projection == SW_PROJECTION_ISO && (st = iso_setup(r, f, &sc)) != SW_OK)
         return st;
     return project_frame(r->ctx, &sc, &r->img, nthreads);

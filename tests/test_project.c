@@ -465,7 +465,43 @@ static void test_vessels_against_reference(void **state)
     sw_volume_destroy(vol);
 }
 
-/* ---- threads and the transfer function's colours ----------------------------- */
+/* ---- threads, instruction sets and the transfer function's colours ---------------- */
+
+static void test_isas_agree(void **state)
+{
+    /* The baseline and the x86-64-v3 build of the kernels draw every mode
+       to the bit (where this CPU runs the second). */
+    sw_volume *vol = vessels_volume(ctx, 40);
+    sw_renderer *r = make(vol, NAN, 1);
+    unsigned m;
+    (void)state;
+    iso_value = 120.0;
+    for (m = 0; m < 5; m++) {
+        sw_render_options o;
+        float *d1, *d2, *a, *b;
+        sw_render_options_init(&o);
+        o.projection = modes[m];
+        o.iso_value = iso_value;
+        o.threads = 1;
+        o.isa = SW_ISA_AVX2;
+        if (sw_renderer_set_options(r, &o) == SW_ERR_UNSUPPORTED) {
+            print_message("this CPU has no x86-64-v3: the baseline alone\n");
+            break;
+        }
+        b = frame_of(r, 35, 20, 72, &d2);
+        o.isa = SW_ISA_BASELINE;
+        assert_int_equal(sw_renderer_set_options(r, &o), SW_OK);
+        a = frame_of(r, 35, 20, 72, &d1);
+        assert_memory_equal(a, b, (size_t)72 * 72 * 4 * sizeof(float));
+        assert_memory_equal(d1, d2, (size_t)72 * 72 * sizeof(float));
+        free(a);
+        free(b);
+        free(d1);
+        free(d2);
+    }
+    sw_renderer_destroy(r);
+    sw_volume_destroy(vol);
+}
 
 static void test_threads_agree(void **state)
 {
@@ -614,6 +650,7 @@ int main(void)
         cmocka_unit_test(test_brainsmall_against_reference),
         cmocka_unit_test(test_vessels_against_reference),
         cmocka_unit_test(test_threads_agree),
+        cmocka_unit_test(test_isas_agree),
         cmocka_unit_test(test_transfer_colour),
         cmocka_unit_test(test_refusals),
     };
