@@ -136,6 +136,8 @@ static int make_renderer(sw_context *ctx, const options *o, sw_renderer **r, int
     if (st == SW_OK && *r == NULL) {
         if (o->tf_path != NULL)
             st = sw_transfer_load(tf, o->tf_path);
+        else if (o->render.projection != SW_PROJECTION_COMPOSITE)
+            ; /* a projection reads values: no opacity, nothing classified */
         else if (o->demo)
             st = sw_transfer_demo(tf);
         else if (o->window_given)
