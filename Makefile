@@ -198,7 +198,7 @@ tsan: deps
 # minutes; make test runs only bench --smoke (a correctness check).
 BENCH       := $(BUILD)/bench
 BENCH_OBJ   := $(addprefix $(BUILD)/tools/bench, .o _stats.o _volume.o _look.o \
-                 _side.o _child.o _versus.o _paper.o _volpack.o) \
+                 _side.o _child.o _versus.o _paper.o _project.o _volpack.o) \
                $(BUILD)/tools/tool_util.o
 BENCH_OUT   := $(BUILD)/bench-results
 VOLPACK_LIB ?= -l:libvolpack.a
@@ -230,9 +230,9 @@ bench-paper: deps
 QUALITY     := $(BUILD)/quality
 QUALITY_OBJ := $(addprefix $(BUILD)/tools/quality, .o _renderers.o _view.o \
                  _analytic.o _ml.o _metric.o _output.o _scene.o _reference.o \
-                 _run.o _print.o) \
+                 _run.o _print.o _project.o) \
                $(BUILD)/tools/bench_volpack.o $(BUILD)/tools/tool_util.o \
-               $(BUILD)/tests/reference.o
+               $(BUILD)/tests/reference.o $(BUILD)/tests/vessels.o
 QUALITY_OUT := $(BUILD)/quality-results
 
 .PHONY: quality

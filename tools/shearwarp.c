@@ -230,9 +230,9 @@ static void tf_shading(const sw_transfer *tf, const options *o, sw_render_option
     }
 }
 
-/* --colormap over its range, or where the opacity rises: 0 or the exit
-   status. */
-static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
+/* --colormap over its range, or where the opacity rises (a projection:
+   over the window, or the volume's range): 0 or the exit status. */
+static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o, const sw_volume *vol)
 {
     double lo = o->colormap_range[0], hi = o->colormap_range[1];
     const size_t n = strcspn(o->colormap, ",");
@@ -241,7 +241,15 @@ static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o)
 
     memcpy(name, o->colormap, n); /* set_colormap checked n < 32 */
     name[n] = '\0';
-    if (!o->colormap_range_given && !sw_transfer_opacity_span(tf, &lo, &hi)) {
+    if (!o->colormap_range_given && o->render.projection != SW_PROJECTION_COMPOSITE) {
+        if (o->window_given) {
+            lo = o->level - 0.5 * o->window;
+            hi = o->level + 0.5 * o->window;
+        } else
+            sw_volume_range(vol, &lo, &hi);
+        if (!(lo < hi))
+            hi = lo + 1.0;
+    } else if (!o->colormap_range_given && !sw_transfer_opacity_span(tf, &lo, &hi)) {
         say("--colormap %s: the opacity never rises, so there is no range to lay the map "
             "over; give one as --colormap %s,LO,HI",
             name, name);
@@ -366,7 +374,9 @@ static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, lo
             st = sw_transfer_import(l->tf, o->tf_path, vol);
             if (st == SW_OK)
                 st = preset_fit(o, vol, l->tf);
-        } else if (o->demo)
+        } else if (o->render.projection != SW_PROJECTION_COMPOSITE)
+            ; /* a projection reads values: no opacity, nothing classified */
+        else if (o->demo)
             st = sw_transfer_demo(l->tf);
         else if (o->window_given)
             st = sw_transfer_ramp(l->tf, o->level - 0.5 * o->window, o->level + 0.5 * o->window,
@@ -376,9 +386,19 @@ static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, lo
     }
     if (st != SW_OK)
         return fail_lib(ctx, st);
-    if (o->colormap != NULL && (rc = tf_colormap(ctx, l->tf, o)) != 0)
+    if (o->colormap != NULL && (rc = tf_colormap(ctx, l->tf, o, vol)) != 0)
         return rc;
     tf_shading(l->tf, o, &l->render);
+    if (o->render.projection != SW_PROJECTION_COMPOSITE) {
+        if (o->window_given) {
+            l->render.window_lo = o->level - 0.5 * o->window;
+            l->render.window_hi = o->level + 0.5 * o->window;
+        }
+        /* a transfer function, preset or colour map asked for with a
+           projection gives its colours */
+        l->render.projection_color =
+            o->tf_path != NULL || o->preset != NULL || o->colormap != NULL;
+    }
     if (o->save_tf_path != NULL)
         rc = format_tf(l->tf, &l->render, o, tf_text, tf_len);
     return rc;
@@ -545,6 +565,22 @@ static int render_one(run_state *s, const options *o, const pattern *pat, unsign
         const size_t used = strlen(s->view_texts[b]);
         snprintf(s->view_texts[b] + used, sizeof(s->view_texts[b]) - used, "; volume %llu",
                  (unsigned long long)i * o->volume_step);
+    }
+    if (o->render.projection != SW_PROJECTION_COMPOSITE) {
+        const size_t n = strlen(s->view_texts[b]);
+        /* the projection belongs with the view: both say what the pixels are */
+        if (o->render.projection == SW_PROJECTION_ISO)
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection iso, value %.9g", o->render.iso_value);
+        else if (o->window_given)
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection %s, window %.9g to %.9g",
+                     sw_projection_name(o->render.projection), o->level - 0.5 * o->window,
+                     o->level + 0.5 * o->window);
+        else
+            snprintf(s->view_texts[b] + n, sizeof(s->view_texts[b]) - n,
+                     "; projection %s, the volume's window",
+                     sw_projection_name(o->render.projection));
     }
     s->metas[b].view = s->view_texts[b];
     if (pat->conv == 0)

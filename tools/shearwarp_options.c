@@ -337,6 +337,45 @@ static int set_composite(options *o, const option_spec *spec, const char *as, co
     return -1;
 }
 
+static int set_projection(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    static const char *const names[] = {"composite", "mip",  "minip", "mean",
+                                        "average",   "xray", "iso"};
+    static const sw_projection modes[] = {
+        SW_PROJECTION_COMPOSITE, SW_PROJECTION_MIP,  SW_PROJECTION_MINIP, SW_PROJECTION_MEAN,
+        SW_PROJECTION_MEAN,      SW_PROJECTION_XRAY, SW_PROJECTION_ISO};
+    const char *colon = strchr(v, ':');
+    char name[16];
+    int k = -1;
+    (void)spec;
+    (void)as;
+    if ((colon == NULL ? strlen(v) : (size_t)(colon - v)) < sizeof(name)) {
+        snprintf(name, sizeof(name), "%.*s", colon == NULL ? (int)strlen(v) : (int)(colon - v),
+                 v);
+        k = KEYWORD(name, names);
+    }
+    if (k < 0 ||
+        (colon != NULL && modes[k] != SW_PROJECTION_XRAY && modes[k] != SW_PROJECTION_ISO) ||
+        (colon == NULL && modes[k] == SW_PROJECTION_ISO))
+        return usage_error("--projection '%s': expected composite, mip, minip, mean (or "
+                           "average), xray[:MU] or iso:VALUE",
+                           v);
+    if (modes[k] == SW_PROJECTION_XRAY && colon != NULL &&
+        (!cli_parse_double(colon + 1, &o->render.xray_mu) || !(o->render.xray_mu > 0) ||
+         !isfinite(o->render.xray_mu)))
+        return usage_error("--projection '%s': expected an attenuation MU > 0 per unit of "
+                           "spacing after xray:",
+                           v);
+    if (modes[k] == SW_PROJECTION_ISO &&
+        (!cli_parse_double(colon + 1, &o->render.iso_value) || !isfinite(o->render.iso_value)))
+        return usage_error("--projection '%s': expected a value (data units) after iso:", v);
+    o->render.projection = modes[k];
+    /* the projections read values, which the renderer keeps only when
+       asked */
+    o->renderer.values = modes[k] != SW_PROJECTION_COMPOSITE;
+    return -1;
+}
+
 static int set_quality(options *o, const option_spec *spec, const char *as, const char *v)
 {
     /* supersample and slice samples of each level */
@@ -873,6 +912,22 @@ const option_spec option_table[] = {
      "in data units (CT: Hounsfield units)"},
     {"--level", NULL, "L", SECTION_CLASSIFICATION, OPT_JOINS_PREVIOUS, set_level, 0, NULL,
      NULL},
+    {"--projection", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_projection, 0,
+     "composite, mip, minip, mean, xray[:MU], iso:V",
+     "what a ray shows: composite (the transfer\n"
+     "function, the default), or a value projection:\n"
+     "mip (the largest value), minip (the smallest),\n"
+     "mean (or average; over the ray's chord) or xray\n"
+     "(1 - exp(-sum of mu ds), a DRR; xray:MU sets mu\n"
+     "per unit of spacing of a value at the window's\n"
+     "top, proportional above the background, default\n"
+     "4 over the volume's diagonal). Values at or\n"
+     "below the background count as the background;\n"
+     "shown through --window/--level (default:\n"
+     "background to the 99th percentile above it; for\n"
+     "mip to the largest value), white, or with --tf\n"
+     "in its colour at the value. iso:V: the first\n"
+     "crossing of value V, lit by the gradient there"},
     {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
     {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
@@ -1071,7 +1126,9 @@ const option_spec option_table[] = {
      "EXR: add a float Z channel",
      "EXR: add a float Z channel, the distance from the\n"
      "front of the bounding sphere at which the opacity\n"
-     "first reaches the threshold (+inf where never)"},
+     "first reaches the threshold (+inf where never);\n"
+     "with --projection mip or minip, the distance to\n"
+     "the maximum or minimum"},
     {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
     {"--save-tf", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(save_tf_path),
