@@ -107,9 +107,11 @@ typedef struct section_text {
 } section_text;
 
 enum {
-    OPT_OMIT = 1,          /* left out of the images' metadata            */
-    OPT_RAW_INPUT = 2,     /* describes a raw INPUT: not with --demo      */
-    OPT_JOINS_PREVIOUS = 4 /* documented with the entry before it         */
+    OPT_OMIT = 1,           /* left out of the images' metadata            */
+    OPT_RAW_INPUT = 2,      /* describes a raw INPUT: not with --demo      */
+    OPT_JOINS_PREVIOUS = 4, /* documented with the entry before it         */
+    OPT_README_NAME = 8     /* the README's usage block names it only, on
+                               its section's "also:" line                 */
 };
 
 typedef struct option_spec option_spec;

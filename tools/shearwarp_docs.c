@@ -22,6 +22,9 @@ static const char man_begin[] = ".\\\" BEGIN OPTIONS: made from tools/shearwarp_
 static const char man_end[] = ".\\\" END OPTIONS\n";
 static const char readme_begin[] = "<!-- BEGIN shearwarp usage: made from "
                                    "tools/shearwarp_options.c by make docs -->\n";
+/* Columns of the usage block's "also:" lines. */
+#define README_WIDTH 76
+
 static const char readme_end[] = "<!-- END shearwarp usage -->\n";
 
 /* ---- the man page ----------------------------------------------------- */
@@ -111,10 +114,36 @@ static void man_options(FILE *f)
 
 /* ---- the README ------------------------------------------------------- */
 
+/* A section's options that the README names only: "  also: --a, --b",
+   wrapped to the block's width. */
+static void readme_also(FILE *f, const option_spec *first, const option_spec *end)
+{
+    const option_spec *spec;
+    size_t col = 0;
+    for (spec = first; spec < end && spec->section == first->section; spec++) {
+        const size_t n = strlen(spec->name);
+        if (!(spec->flags & OPT_README_NAME) || (spec->flags & OPT_JOINS_PREVIOUS))
+            continue;
+        if (col == 0) {
+            fputs("  also:", f);
+            col = 7;
+        } else if (col + 2 + n > README_WIDTH) {
+            fputs(",\n       ", f);
+            col = 7;
+        } else {
+            fputc(',', f);
+            col++;
+        }
+        fprintf(f, " %s", spec->name);
+        col += 1 + n;
+    }
+    if (col > 0)
+        fputc('\n', f);
+}
+
 static void readme_usage(FILE *f)
 {
     const option_spec *end = option_table + option_count, *spec;
-    int section = -1;
     char label[128];
 
     fputs("`shearwarp --help` and `man shearwarp` describe every option in full;\n"
@@ -124,14 +153,18 @@ static void readme_usage(FILE *f)
           f);
     fprintf(f, "%s\n", help_synopsis);
     for (spec = option_table; spec < end; spec++) {
-        if ((int)spec->section != section) {
-            section = (int)spec->section;
-            fprintf(f, "%s:\n", option_sections[section].title);
+        if (spec == option_table || spec->section != spec[-1].section)
+            fprintf(f, "%s:\n", option_sections[spec->section].title);
+        if (!(spec->flags & (OPT_JOINS_PREVIOUS | OPT_README_NAME))) {
+            option_label(spec, label, sizeof(label));
+            fprintf(f, "  %-21s %s\n", label, spec->summary);
         }
-        if (spec->flags & OPT_JOINS_PREVIOUS)
-            continue;
-        option_label(spec, label, sizeof(label));
-        fprintf(f, "  %-21s %s\n", label, spec->summary);
+        if (spec + 1 == end || spec[1].section != spec->section) {
+            const option_spec *first = spec;
+            while (first > option_table && first[-1].section == spec->section)
+                first--;
+            readme_also(f, first, end);
+        }
     }
     fputs("```\n", f);
 }

@@ -835,22 +835,22 @@ const option_spec option_table[] = {
      "the samples' type, such as uint8 or int16",
      "uint8 int8 uint16 int16 uint32 int32 float32\n"
      "float64 (default uint8)"},
-    {"--endian", NULL, "ORDER", SECTION_INPUT, OPT_RAW_INPUT, set_endian, 0, "little or big",
-     "little or big (default little)"},
-    {"--header-bytes", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT, set_header_bytes, 0,
-     "bytes to skip before the first sample",
+    {"--endian", NULL, "ORDER", SECTION_INPUT, OPT_RAW_INPUT | OPT_README_NAME, set_endian, 0,
+     "little or big", "little or big (default little)"},
+    {"--header-bytes", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT | OPT_README_NAME,
+     set_header_bytes, 0, "bytes to skip before the first sample",
      "bytes to skip before the first sample (default 0)"},
     {"--spacing", NULL, "SX,SY,SZ", SECTION_INPUT, OPT_RAW_INPUT, set_spacing, 0,
      "voxel size along x, y and z", "voxel size along x, y and z (default 1,1,1)"},
-    {"--max-voxels", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT, set_max_voxels, 0,
-     "refuse larger volumes", "refuse larger volumes (default 2147483648)"},
-    {"--max-memory", NULL, "SIZE|none", SECTION_INPUT, 0, set_max_memory, 0,
+    {"--max-voxels", NULL, "N", SECTION_INPUT, OPT_RAW_INPUT | OPT_README_NAME, set_max_voxels,
+     0, "refuse larger volumes", "refuse larger volumes (default 2147483648)"},
+    {"--max-memory", NULL, "SIZE|none", SECTION_INPUT, OPT_README_NAME, set_max_memory, 0,
      "refuse a volume that needs more memory to render",
      "refuse, before reading it, a volume that needs\n"
      "more memory to render (8G, 1500M; default: the\n"
      "available memory, or the cgroup's limit if less)"},
-    {"--allow-any-data-path", NULL, NULL, SECTION_INPUT, 0, set_flag, AT(allow_any_data_path),
-     "let a header name a data file anywhere",
+    {"--allow-any-data-path", NULL, NULL, SECTION_INPUT, OPT_README_NAME, set_flag,
+     AT(allow_any_data_path), "let a header name a data file anywhere",
      "let a header name a data file anywhere (default:\n"
      "only in the header's folder, no '..')"},
     {"--orientation", NULL, "CODE|none", SECTION_INPUT, 0, set_orientation, 0,
@@ -860,7 +860,7 @@ const option_spec option_table[] = {
      "anterior, z superior), LPS, ...; the voxel's\n"
      "size and the origin are kept. none: ignore the\n"
      "header's orientation (draw in index space)"},
-    {"--nan-value", NULL, "V", SECTION_INPUT, 0, set_nan_value, 0,
+    {"--nan-value", NULL, "V", SECTION_INPUT, OPT_README_NAME, set_nan_value, 0,
      "NaN and infinite voxels become V",
      "NaN and infinite voxels of a float INPUT become V\n"
      "(data units); default: its smallest finite value,\n"
@@ -928,9 +928,9 @@ const option_spec option_table[] = {
      "mip to the largest value), white, or with --tf\n"
      "in its colour at the value. iso:V: the first\n"
      "crossing of value V, lit by the gradient there"},
-    {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_min_opacity, 0,
+    {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, OPT_README_NAME, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
-    {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, 0, set_max_opacity, 0,
+    {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, OPT_README_NAME, set_max_opacity, 0,
      "a ray stops once this opaque", "a ray stops once this opaque (default 0.998)"},
     {"--labels", NULL, "FILE", SECTION_CLASSIFICATION, 0, set_path, AT(labels_path),
      "INPUT is a label volume, FILE its label table",
@@ -938,7 +938,7 @@ const option_spec option_table[] = {
      "FILE its label table, one 'INDEX NAME R G B A' a\n"
      "line (0..255; A 0 hides a label), as 3D Slicer's;\n"
      "FreeSurfer's LUT and ITK-SNAP's label files too"},
-    {"--composite", NULL, "MODE", SECTION_CLASSIFICATION, 0, set_composite, 0,
+    {"--composite", NULL, "MODE", SECTION_CLASSIFICATION, OPT_README_NAME, set_composite, 0,
      "ruler, float, color-ruler, preintegrated or auto",
      "ruler (integer transparency ruler), float (the\n"
      "classic over operator), color-ruler (one lookup\n"
@@ -968,18 +968,18 @@ const option_spec option_table[] = {
      "(sharper silhouettes at magnifications above 1;\n"
      "about 2.5x); best: high with 2 samples a slice at\n"
      "every view (about 3.6x)"},
-    {"--supersample", NULL, "N", SECTION_CLASSIFICATION, 0, set_supersample, 0,
+    {"--supersample", NULL, "N", SECTION_CLASSIFICATION, OPT_README_NAME, set_supersample, 0,
      "intermediate pixels a voxel along each axis, 1..4",
      "intermediate pixels a voxel along each slice\n"
      "axis, 1..4 (fast 1, normal 1, high 2, best 2)"},
-    {"--slice-samples", NULL, "N", SECTION_CLASSIFICATION, 0, set_slice_samples, 0,
-     "samples a ray takes per slice, 1..8 or auto",
+    {"--slice-samples", NULL, "N", SECTION_CLASSIFICATION, OPT_README_NAME, set_slice_samples,
+     0, "samples a ray takes per slice, 1..8 or auto",
      "samples a ray takes per slice, 1..8, trilinear\n"
      "between slices, or auto: 2 where slices lie 1.25\n"
      "voxels apart along the ray or more (faded in up\n"
      "to 1.4), else 1 (fast 1, normal auto, high auto,\n"
      "best 2)"},
-    {"--warp-filter", NULL, "F", SECTION_CLASSIFICATION, 0, set_warp_filter, 0,
+    {"--warp-filter", NULL, "F", SECTION_CLASSIFICATION, OPT_README_NAME, set_warp_filter, 0,
      "cubic (the default), catmull-rom or bilinear",
      "how the intermediate image is resampled into\n"
      "the final one: cubic (Mitchell-Netravali over\n"
@@ -988,7 +988,7 @@ const option_spec option_table[] = {
      "images, same cost, but the 45-degree switch of\n"
      "axis shows more) or bilinear (2x2, as VolPack;\n"
      "softer at magnifications above 1)"},
-    {"--axis-blend", NULL, "DEG", SECTION_CLASSIFICATION, 0, set_axis_blend, 0,
+    {"--axis-blend", NULL, "DEG", SECTION_CLASSIFICATION, OPT_README_NAME, set_axis_blend, 0,
      "blend two slicings near the 45-degree switch",
      "near the 45-degree switch of the principal axis,\n"
      "also slice the view along the axis next in line\n"
@@ -997,7 +997,7 @@ const option_spec option_table[] = {
      "at it: animations turn through the switch without\n"
      "the picture changing at once; such a frame costs\n"
      "two (0 to 10, default 0: off; 2 is plenty)"},
-    {"--normals", NULL, "N", SECTION_CLASSIFICATION, 0, set_normals, 0,
+    {"--normals", NULL, "N", SECTION_CLASSIFICATION, OPT_README_NAME, set_normals, 0,
      "the shading's normals: central (the default) or sharp",
      "how the shading's normals are estimated: central\n"
      "(central differences, as VolPack and the\n"
@@ -1023,7 +1023,7 @@ const option_spec option_table[] = {
     {"--elevation", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.elevation),
      "turn about the screen's horizontal axis",
      "turn about the screen's horizontal axis (default 0)"},
-    {"--roll", NULL, "DEG", SECTION_VIEW, 0, set_angle, AT(view.roll),
+    {"--roll", NULL, "DEG", SECTION_VIEW, OPT_README_NAME, set_angle, AT(view.roll),
      "turn about the line of sight", "turn about the line of sight (default 0)"},
     {"--zoom", NULL, "F", SECTION_VIEW, 0, set_zoom, 0, "magnification; 1 fits the volume",
      "magnification > 0; 1 fits the volume (default 1)\n"
@@ -1054,12 +1054,12 @@ const option_spec option_table[] = {
     /* shading */
     {"--shading", NULL, "on|off", SECTION_SHADING, 0, set_shading, 0,
      "shade with gradient normals", "shade with gradient normals (default on)"},
-    {"--light", NULL, "X,Y,Z", SECTION_SHADING, 0, set_light, 0,
+    {"--light", NULL, "X,Y,Z", SECTION_SHADING, OPT_README_NAME, set_light, 0,
      "direction towards a light; up to 4 of them",
      "direction towards a light in eye space (x right,\n"
      "y up, z towards the viewer); repeat for up to 4\n"
      "lights; the first replaces the default -0.3,0.4,1"},
-    {"--material", NULL, "KA,KD,KS,N", SECTION_SHADING, 0, set_material, 0,
+    {"--material", NULL, "KA,KD,KS,N", SECTION_SHADING, OPT_README_NAME, set_material, 0,
      "ambient, diffuse, specular, shininess",
      "ambient, diffuse, specular, shininess\n"
      "(default 0.2,0.7,0.3,20)"},
@@ -1096,18 +1096,18 @@ const option_spec option_table[] = {
      "OUT must be a pattern as with --frames"},
     {"--volume-step", NULL, "N", SECTION_ANIMATION, OPT_JOINS_PREVIOUS, set_volume_number,
      AT(volume_step_given), NULL, NULL},
-    {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT, set_frame_range, 0,
-     "render frames A to B only",
+    {"--frame-range", NULL, "A:B", SECTION_ANIMATION, OPT_OMIT | OPT_README_NAME,
+     set_frame_range, 0, "render frames A to B only",
      "render frames A to B only (inclusive; A: and :B\n"
      "run to the end or from 0), to resume or to split\n"
      "a sequence: each frame is the same either way"},
-    {"--quiet", NULL, NULL, SECTION_ANIMATION, OPT_OMIT, set_flag, AT(quiet),
+    {"--quiet", NULL, NULL, SECTION_ANIMATION, OPT_OMIT | OPT_README_NAME, set_flag, AT(quiet),
      "no progress line, no ffmpeg command",
      "no progress line (shown only on a terminal) and\n"
      "no ffmpeg command at the end"},
-    {"--threads", NULL, "N", SECTION_ANIMATION, OPT_OMIT, set_threads, 0,
+    {"--threads", NULL, "N", SECTION_ANIMATION, OPT_OMIT | OPT_README_NAME, set_threads, 0,
      "worker threads, 0 = one per core", "worker threads, 0 = one per core (default 0)"},
-    {"--isa", NULL, "SET", SECTION_ANIMATION, 0, set_isa, 0,
+    {"--isa", NULL, "SET", SECTION_ANIMATION, OPT_README_NAME, set_isa, 0,
      "the hot loops' instructions: auto, baseline or avx2",
      "the hot loops' instruction set: auto (the best\n"
      "this CPU runs, the default), baseline (SSE2) or\n"
@@ -1129,18 +1129,18 @@ const option_spec option_table[] = {
      "first reaches the threshold (+inf where never);\n"
      "with --projection mip or minip, the distance to\n"
      "the maximum or minimum"},
-    {"--depth-threshold", NULL, "O", SECTION_OUTPUT, 0, set_depth_threshold, 0,
+    {"--depth-threshold", NULL, "O", SECTION_OUTPUT, OPT_README_NAME, set_depth_threshold, 0,
      "opacity for --depth, in (0,1)", "opacity for --depth, in (0,1) (default 0.5)"},
     {"--save-tf", NULL, "FILE", SECTION_OUTPUT, OPT_OMIT, set_output_path, AT(save_tf_path),
      "write the transfer function used as a .tf file",
      "write the transfer function the picture used,\n"
      "defaults, presets and shading included, as a .tf\n"
      "file that --tf reads back to the same picture"},
-    {"--no-fsync", NULL, NULL, SECTION_OUTPUT, OPT_OMIT, set_flag, AT(no_fsync),
-     "skip the fsyncs that make each output durable",
+    {"--no-fsync", NULL, NULL, SECTION_OUTPUT, OPT_OMIT | OPT_README_NAME, set_flag,
+     AT(no_fsync), "skip the fsyncs that make each output durable",
      "do not sync each output before and after its\n"
      "rename (faster; after a crash a file may be empty)"},
-    {"--no-metadata", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(no_metadata),
+    {"--no-metadata", NULL, NULL, SECTION_OUTPUT, OPT_README_NAME, set_flag, AT(no_metadata),
      "write no text (version, command line, view) into the image",
      "write no text into the image; by default it\n"
      "holds the version, the view and the command line,\n"
@@ -1149,12 +1149,13 @@ const option_spec option_table[] = {
      "write timings and sizes as JSON to FILE",
      "write timings and sizes as one JSON object to\n"
      "FILE ('-' for standard output)"},
-    {"--stats-per-frame", NULL, NULL, SECTION_OUTPUT, OPT_OMIT, set_flag, AT(stats_per_frame),
-     "instead, one JSON line a frame", "instead, one JSON object per frame (JSON lines)"},
+    {"--stats-per-frame", NULL, NULL, SECTION_OUTPUT, OPT_OMIT | OPT_README_NAME, set_flag,
+     AT(stats_per_frame), "instead, one JSON line a frame",
+     "instead, one JSON object per frame (JSON lines)"},
     {"--help", "-h", NULL, SECTION_OUTPUT, 0, print_help, 0, "print the full help and exit",
      "print this help and exit"},
-    {"--version", NULL, NULL, SECTION_OUTPUT, 0, print_version, 0, "print the version and exit",
-     "print the version and exit"},
+    {"--version", NULL, NULL, SECTION_OUTPUT, OPT_README_NAME, print_version, 0,
+     "print the version and exit", "print the version and exit"},
 };
 
 const size_t option_count = sizeof(option_table) / sizeof(option_table[0]);
