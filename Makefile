@@ -43,7 +43,7 @@ else
 EXR_CFLAGS ?= -I/usr/include/OpenEXR
 EXR_LIBS   ?= -lOpenEXRCore-3_1
 endif
-LIBS := -lpng -lz $(strip $(EXR_LIBS)) -lm -pthread
+LIBS := -lpng -ldeflate -ljpeg -lz $(strip $(EXR_LIBS)) -lm -pthread
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)
@@ -105,7 +105,7 @@ $(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 # the generator of its documentation too (make docs)
 SHEARWARP_TABLE_OBJ := $(patsubst %,$(BUILD)/tools/shearwarp_%.o,options usage args)
 SHEARWARP_OBJ := $(SHEARWARP_TABLE_OBJ) \
-                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats view writer)
+                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats video view writer)
 $(BUILD)/shearwarp: $(SHEARWARP_OBJ)
 
 # make docs: the OPTIONS section of man/shearwarp.1 and the README's usage

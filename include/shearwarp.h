@@ -840,15 +840,29 @@ typedef struct sw_image_meta {
  *            fully transparent pixels get color 0.
  * Values are clamped to [0,1] and rounded to the nearest code.
  */
+/*
+ * How hard PNG's deflate works: every row takes the Up filter (the row
+ * above subtracted) and libdeflate compresses the image data at level 1
+ * (FAST), 3 (DEFAULT) or 12 (SMALL). docs/benchmarks.md has the sizes and
+ * times; an image too large to hold compressed in memory twice (filtered
+ * data over 256 MB) streams through zlib at levels 1, 3 and 9 instead.
+ */
+typedef enum sw_png_compression {
+    SW_PNG_COMPRESSION_DEFAULT = 0,
+    SW_PNG_COMPRESSION_FAST = 1,
+    SW_PNG_COMPRESSION_SMALL = 2
+} sw_png_compression;
+
 typedef struct sw_png_options {
-    size_t struct_size;   /* sizeof(sw_png_options), set by
-                             sw_png_options_init                  */
-    unsigned bit_depth;   /* 8 or 16                              */
-    int alpha;            /* 0 or 1                               */
-    double background[3]; /* linear RGB under the frame, alpha 0  */
+    size_t struct_size;             /* sizeof(sw_png_options), set by
+                                       sw_png_options_init                  */
+    unsigned bit_depth;             /* 8 or 16                              */
+    int alpha;                      /* 0 or 1                               */
+    double background[3];           /* linear RGB under the frame, alpha 0  */
+    sw_png_compression compression; /* the pixels are the same for each */
 } sw_png_options;
 
-/* 8-bit sRGB, no alpha, black background. */
+/* 8-bit sRGB, no alpha, black background, SW_PNG_COMPRESSION_DEFAULT. */
 void sw_png_options_init(sw_png_options *opts);
 
 /* Write frame->rgba as PNG (frame->depth is ignored), atomically as
@@ -866,6 +880,33 @@ typedef int (*sw_write_fn)(void *user, const void *data, size_t size);
 sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
                               const sw_png_options *opts, const sw_image_meta *meta,
                               sw_write_fn write, void *user);
+
+/*
+ * JPEG, for previews and web pages: 8-bit sRGB (the frame composited over
+ * background, converted as for PNG) through libjpeg-turbo, baseline,
+ * 4:4:4 chroma at quality 90 and above, 4:2:0 below. meta's fields become COM markers
+ * ("Software: ..."). Atomic like sw_write_png.
+ */
+typedef struct sw_jpeg_options {
+    size_t struct_size;   /* sizeof(sw_jpeg_options), set by
+                             sw_jpeg_options_init                 */
+    int quality;          /* 1..100                               */
+    double background[3]; /* linear RGB under the frame           */
+} sw_jpeg_options;
+
+/* Quality 90, black background. */
+void sw_jpeg_options_init(sw_jpeg_options *opts);
+sw_status sw_write_jpeg_frame(sw_context *ctx, const char *path, const sw_frame *frame,
+                              const sw_jpeg_options *opts, const sw_image_meta *meta);
+
+/*
+ * The frame as 8-bit sRGB RGB, composited over background (linear RGB,
+ * each in [0,1]), exactly the pixels an 8-bit opaque PNG of it holds: 3
+ * bytes a pixel, rows stride bytes apart (stride >= 3 * width), top row
+ * first. For encoders of one's own (a video pipe).
+ */
+sw_status sw_frame_to_rgb8(sw_context *ctx, const sw_frame *frame, const double background[3],
+                           uint8_t *rgb, size_t stride);
 
 /*
  * Write a frame as OpenEXR: one scanline part, ZIP compression (16 lines

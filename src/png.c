@@ -8,16 +8,29 @@
  * and then a code: 16-bit  round(65535 * C')  (gAMA 1.0: linear),
  *                  8-bit   round(255 * srgb(C'))          (sRGB chunk),
  * with srgb(c) = 12.92 c for c <= 0.0031308, else 1.055 c^(1/2.4) - 0.055.
- * Alpha is always linear in PNG. The 8-bit code is found without a pow per
- * sample: code >= k + 1 exactly when C' >= srgb^-1((k + 0.5) / 255), so a
- * binary search over those 255 thresholds gives the rounded code.
+ * Alpha is always linear in PNG. The 8-bit codes come from frame8.c.
+ *
+ * Compression changes the bytes, never the pixels. Every row takes the Up
+ * filter: the turntables' pictures are smooth from row to row, and on the
+ * demo and brainsmall Up alone compressed as well as libpng's per-row
+ * choice among the five filters, at a tenth of the cost of trying them
+ * (docs/benchmarks.md). The filtered image is then deflated whole by
+ * libdeflate, several times faster than zlib at the same size, and libpng
+ * frames it: it writes the chunks before the image data, png_write_chunk
+ * the IDAT and IEND chunks. libdeflate needs the whole image in memory,
+ * filtered and compressed; an image larger than PNG_WHOLE_MAX streams
+ * through libpng's zlib instead, Up filtered too. libdeflate's and
+ * libpng's own buffers come from malloc, not the context: libdeflate 1.14
+ * has only a process-wide allocator hook, which a library must not take.
  *
  * Files are written atomically (outfile.c: temporary name, then rename).
  */
 #include "context.h"
+#include "frame8.h"
 #include "outfile.h"
 
 #include <errno.h>
+#include <libdeflate.h>
 #include <math.h>
 #include <png.h>
 #include <setjmp.h>
@@ -44,9 +57,14 @@ typedef struct png_job {
     size_t stride8;
     const sw_frame *frame;
     double background[3];
-    double thresholds[255]; /* linear values at sRGB code boundaries */
+    frame8 conv; /* 8-bit frames' codes                        */
     const sw_image_meta *meta;
     uint8_t *row; /* scratch: one converted row                 */
+    sw_png_compression compression;
+    /* the whole-image path: filtered rows, their zlib stream */
+    size_t row_bytes, filtered_size, packed_size;
+    uint8_t *filtered, *packed;
+    struct libdeflate_compressor *deflater;
     /* sink */
     sw_write_fn write;
     void *user;
@@ -83,51 +101,18 @@ static void png_on_flush(png_structp png)
     (void)png;
 }
 
-/* ---- converting a float frame ----------------------------------------- */
-
-static double srgb_decode(double e)
-{
-    return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4);
-}
-
-static void srgb_thresholds(double thr[255])
-{
-    int k;
-    for (k = 0; k < 255; k++)
-        thr[k] = srgb_decode((k + 0.5) / 255.0);
-}
-
-static unsigned srgb_code(const double thr[255], double v)
-{
-    unsigned lo = 0, hi = 255; /* the code is in [lo, hi] */
-    while (lo < hi) {
-        unsigned mid = (lo + hi) / 2;
-        if (v >= thr[mid])
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo; /* NaN compares false everywhere: code 0 */
-}
+/* ---- converting a float frame to 16 bits ------------------------------ */
 
 static double clamp01(double v)
 {
     return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; /* NaN -> 0 */
 }
 
-/* In double: a float product such as 255 * (2/12.f) can land on either
-   side of a tie that the definition puts exactly on it. */
-static void put_sample(const png_job *job, uint8_t *out, size_t i, double v, int is_alpha)
+static void put_sample(uint8_t *out, size_t i, double v)
 {
-    if (job->bit_depth == 16) {
-        unsigned c = (unsigned)lrint(clamp01(v) * 65535.0);
-        out[2 * i] = (uint8_t)(c >> 8); /* PNG samples are big-endian */
-        out[2 * i + 1] = (uint8_t)c;
-    } else if (is_alpha) {
-        out[i] = (uint8_t)lrint(clamp01(v) * 255.0);
-    } else {
-        out[i] = (uint8_t)srgb_code(job->thresholds, v);
-    }
+    unsigned c = (unsigned)lrint(clamp01(v) * 65535.0);
+    out[2 * i] = (uint8_t)(c >> 8); /* PNG samples are big-endian */
+    out[2 * i + 1] = (uint8_t)c;
 }
 
 static void frame_row(const png_job *job, uint32_t y, uint8_t *out)
@@ -145,10 +130,10 @@ static void frame_row(const png_job *job, uint32_t y, uint8_t *out)
                 c = a > 0.0 ? p[k] / a : 0.0;
             else
                 c = p[k] + (1.0 - a) * job->background[k];
-            put_sample(job, out, ch * x + (size_t)k, c, 0);
+            put_sample(out, ch * x + (size_t)k, c);
         }
         if (job->with_alpha)
-            put_sample(job, out, ch * x + 3, a, 1);
+            put_sample(out, ch * x + 3, a);
     }
 }
 
@@ -156,6 +141,11 @@ static const uint8_t *next_row(const png_job *job, uint32_t y)
 {
     const uint8_t *src;
     uint32_t x;
+    if (job->frame != NULL && job->bit_depth == 8) {
+        frame8_row(&job->conv, job->frame->rgba + (size_t)y * job->frame->rgba_stride,
+                   job->width, job->row);
+        return job->row;
+    }
     if (job->frame != NULL) {
         frame_row(job, y, job->row);
         return job->row;
@@ -211,13 +201,106 @@ static void set_text(png_structp png, png_infop info, const sw_image_meta *meta)
         png_set_text(png, info, text, n);
 }
 
+/* ---- the image data -------------------------------------------------- */
+
+/* Above this many filtered bytes (a 4096 x 4096 RGBA image) the image
+   streams through zlib rather than being deflated whole. */
+#define PNG_WHOLE_MAX ((size_t)64 << 20)
+/* IDAT chunks of at most this many bytes: any size up to 2^31 - 1 is
+   valid; a megabyte keeps a reader's buffers small. */
+#define PNG_IDAT_MAX ((size_t)1 << 20)
+
+/* libdeflate's and zlib's levels for each sw_png_compression: the sizes
+   and times behind them are in docs/benchmarks.md. libdeflate's 12 is its
+   slowest and smallest; zlib's 9 the same for zlib. */
+static int deflate_level(sw_png_compression c)
+{
+    return c == SW_PNG_COMPRESSION_FAST ? 1 : c == SW_PNG_COMPRESSION_SMALL ? 12 : 3;
+}
+
+static int zlib_level(sw_png_compression c)
+{
+    return c == SW_PNG_COMPRESSION_FAST ? 1 : c == SW_PNG_COMPRESSION_SMALL ? 9 : 3;
+}
+
+/* The whole-image path's buffers and compressor, when the image is small
+   enough for it; otherwise none and the rows stream. */
+static sw_status whole_prepare(sw_context *ctx, png_job *job)
+{
+    size_t n;
+    job->row_bytes = (size_t)job->width * (job->with_alpha ? 4 : 3) * (job->bit_depth / 8);
+    if (!checked_mul_size(job->row_bytes + 1, job->height, &n) || n > PNG_WHOLE_MAX)
+        return SW_OK;
+    job->filtered_size = n;
+    job->deflater = libdeflate_alloc_compressor(deflate_level(job->compression));
+    if (job->deflater == NULL)
+        return ctx_fail_nomem(ctx, "a deflate compressor", 0);
+    job->packed_size = libdeflate_zlib_compress_bound(job->deflater, n);
+    job->filtered = ctx_alloc(ctx, n);
+    job->packed = ctx_alloc(ctx, job->packed_size);
+    if (job->filtered == NULL || job->packed == NULL)
+        return ctx_fail_nomem(ctx, "a PNG image's data", n + job->packed_size);
+    return SW_OK;
+}
+
+static void whole_release(sw_context *ctx, png_job *job)
+{
+    if (job->deflater != NULL)
+        libdeflate_free_compressor(job->deflater);
+    ctx_free(ctx, job->filtered);
+    ctx_free(ctx, job->packed);
+    job->deflater = NULL;
+    job->filtered = job->packed = NULL;
+}
+
+/* Every row, then each row less the one above it (bottom up, so that the
+   row above is still unfiltered), a filter-type byte 2 (Up) before it. */
+static void whole_filter(png_job *job)
+{
+    const size_t n = job->row_bytes, line = n + 1;
+    uint32_t y;
+    size_t i;
+    for (y = 0; y < job->height; y++) {
+        uint8_t *dst = job->filtered + y * line;
+        dst[0] = 2;
+        memcpy(dst + 1, next_row(job, y), n);
+    }
+    for (y = job->height - 1; y > 0; y--) {
+        uint8_t *cur = job->filtered + y * line + 1;
+        const uint8_t *up = cur - line;
+        for (i = 0; i < n; i++)
+            cur[i] = (uint8_t)(cur[i] - up[i]);
+    }
+}
+
+/* The image data after png_write_info, and the end of the file. */
+static void write_image_data(png_structp png, png_infop info, png_job *job)
+{
+    uint32_t y;
+    if (job->filtered != NULL) {
+        size_t size, at;
+        whole_filter(job);
+        size = libdeflate_zlib_compress(job->deflater, job->filtered, job->filtered_size,
+                                        job->packed, job->packed_size);
+        if (size == 0) /* cannot happen within the bound */
+            png_error(png, "deflate output exceeded its bound");
+        for (at = 0; at < size; at += PNG_IDAT_MAX)
+            png_write_chunk(png, (png_const_bytep) "IDAT", job->packed + at,
+                            size - at < PNG_IDAT_MAX ? size - at : PNG_IDAT_MAX);
+        png_write_chunk(png, (png_const_bytep) "IEND", NULL, 0);
+        return;
+    }
+    for (y = 0; y < job->height; y++)
+        png_write_row(png, next_row(job, y));
+    png_write_end(png, info);
+}
+
 /* Everything libpng touches, kept in one function so that no local that
    changes after setjmp is needed when it returns by longjmp. */
 static int png_encode(png_job *job)
 {
     png_structp png;
     png_infop info;
-    uint32_t y;
 
     png = png_create_write_struct(PNG_LIBPNG_VER_STRING, job, png_on_error, png_on_warning);
     if (png == NULL) {
@@ -246,11 +329,11 @@ static int png_encode(png_job *job)
         png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
         png_set_cHRM_fixed(png, info, 31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000);
     }
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_compression_level(png, zlib_level(job->compression));
     set_text(png, info, job->meta);
     png_write_info(png, info);
-    for (y = 0; y < job->height; y++)
-        png_write_row(png, next_row(job, y));
-    png_write_end(png, info);
+    write_image_data(png, info, job);
     png_destroy_write_struct(&png, &info);
     return 1;
 }
@@ -273,6 +356,13 @@ static sw_status encode_failed(sw_context *ctx, const char *who, const png_job *
                     f->saved_errno ? ": " : "", f->saved_errno ? strerror(f->saved_errno) : "");
 }
 
+static void job_free(sw_context *ctx, png_job *job)
+{
+    whole_release(ctx, job);
+    ctx_free(ctx, job->row);
+    ctx_free(ctx, job);
+}
+
 /* Run the job into the file at path, atomically. */
 static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
 {
@@ -281,6 +371,8 @@ static sw_status write_atomic(sw_context *ctx, const char *path, png_job *job)
     sw_status st;
     int e, ok;
 
+    if ((st = whole_prepare(ctx, job)) != SW_OK)
+        return st;
     if ((st = outfile_open(ctx, path, &of)) != SW_OK)
         return st;
     file = fdopen(of.fd, "wb");
@@ -353,8 +445,7 @@ sw_status sw_write_png(sw_context *ctx, const char *path, const uint8_t *rgba, u
         return ctx_fail_nomem(ctx, "a PNG row", (size_t)width * 3);
     }
     st = write_atomic(ctx, path, job);
-    ctx_free(ctx, job->row);
-    ctx_free(ctx, job);
+    job_free(ctx, job);
     return st;
 }
 
@@ -367,8 +458,8 @@ void sw_png_options_init(sw_png_options *opts)
     opts->bit_depth = 8;
 }
 
-/* Check the arguments and set up a job for a frame; the caller frees
-   job->row and job. */
+/* Check the arguments and set up a job for a frame; the caller frees it
+   (job_free). */
 static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *frame,
                            const sw_png_options *opts, const sw_image_meta *meta, png_job **out)
 {
@@ -400,6 +491,11 @@ static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *fra
         if (!(opts->background[k] >= 0 && opts->background[k] <= 1))
             return ctx_fail(ctx, SW_ERR_INVALID, "%s: background %g is outside [0,1]", who,
                             opts->background[k]);
+    if (opts->compression != SW_PNG_COMPRESSION_DEFAULT &&
+        opts->compression != SW_PNG_COMPRESSION_FAST &&
+        opts->compression != SW_PNG_COMPRESSION_SMALL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "%s: PNG compression %d is not one of 0, 1, 2",
+                        who, (int)opts->compression);
     job = ctx_alloc(ctx, sizeof(*job));
     if (job == NULL)
         return ctx_fail_nomem(ctx, "a PNG encoder", sizeof(*job));
@@ -413,8 +509,9 @@ static sw_status frame_job(sw_context *ctx, const char *who, const sw_frame *fra
     job->meta = meta;
     for (k = 0; k < 3; k++)
         job->background[k] = opts->background[k];
+    job->compression = opts->compression;
     if (job->bit_depth == 8)
-        srgb_thresholds(job->thresholds);
+        frame8_init(&job->conv, job->background, job->with_alpha);
     /* at most 16384 * 4 * 2 bytes */
     row_bytes = (size_t)frame->width * (job->with_alpha ? 4 : 3) * (job->bit_depth / 8);
     job->row = ctx_alloc(ctx, row_bytes);
@@ -439,8 +536,7 @@ sw_status sw_write_png_frame(sw_context *ctx, const char *path, const sw_frame *
     if ((st = frame_job(ctx, path, frame, opts, meta, &job)) != SW_OK)
         return st;
     st = write_atomic(ctx, path, job);
-    ctx_free(ctx, job->row);
-    ctx_free(ctx, job);
+    job_free(ctx, job);
     return st;
 }
 
@@ -460,9 +556,8 @@ sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
     job->write = write;
     job->user = user;
     errno = 0;
-    if (!png_encode(job))
+    if ((st = whole_prepare(ctx, job)) == SW_OK && !png_encode(job))
         st = encode_failed(ctx, "PNG stream", job);
-    ctx_free(ctx, job->row);
-    ctx_free(ctx, job);
+    job_free(ctx, job);
     return st;
 }

@@ -43,11 +43,22 @@ static int check_output(options *o)
         o->format = OUT_PNG;
     } else if (dot != NULL && strcasecmp(dot, ".exr") == 0) {
         o->format = OUT_EXR;
+    } else if (dot != NULL && (strcasecmp(dot, ".jpg") == 0 || strcasecmp(dot, ".jpeg") == 0)) {
+        o->format = OUT_JPEG;
+    } else if (video_container(o->output) != NULL) {
+        o->format = OUT_VIDEO;
     } else {
-        return usage_error("-o '%s': the name must end in .png or .exr (or be "
-                           "'-' for PNG on standard output)",
+        return usage_error("-o '%s': the name must end in .png, .exr, .jpg, .mp4 or .webm "
+                           "(or be '-' for PNG on standard output)",
                            o->output);
     }
+    if (o->png_compression_given && o->format != OUT_PNG)
+        return usage_error("--png-compression is for PNG (-o NAME.png)");
+    if (o->jpeg_quality != 0 && o->format != OUT_JPEG)
+        return usage_error("--jpeg-quality is for JPEG (-o NAME.jpg)");
+    if (o->transparent && (o->format == OUT_JPEG || o->format == OUT_VIDEO))
+        return usage_error("--background transparent needs PNG or EXR: JPEG and video have no "
+                           "alpha");
     if (o->depth && o->format != OUT_EXR)
         return usage_error("--depth needs an EXR output (-o NAME.exr)");
     if (o->depth_threshold_given && !o->depth)
@@ -268,17 +279,23 @@ static int release(run_state *s, int rc)
     return rc;
 }
 
-static int run(const options *o, const pattern *pat)
+static int run(options *o, const pattern *pat)
 {
     const unsigned count = o->last - o->first + 1;
     run_state s;
     sw_status st;
+    double t0;
     unsigned k;
     int rc;
 
     memset(&s, 0, sizeof(s));
     if (o->stats_path != NULL && (rc = stats_open(o->stats_path, &s.sf)) != 0)
         return rc;
+    /* after the stats file, whose interrupt handler the video's goes on to */
+    if (o->format == OUT_VIDEO && (rc = video_open(o, &o->video)) != 0) {
+        cli_outfile_abandon(&s.sf);
+        return rc;
+    }
     st = sw_context_create(&cli_allocator, &s.ctx);
     if (st != SW_OK) {
         say("cannot create a context: %s", sw_strerror(st));
@@ -293,14 +310,17 @@ static int run(const options *o, const pattern *pat)
     s.meta.command_line = o->command_line;
 
     progress_start(&s.prog, count, !o->quiet && count > 1 && isatty(2));
+    t0 = now_ms();
     for (k = 0; k < count; k++)
         if ((rc = render_one(&s, o, pat, k)) != 0)
             return release(&s, rc);
     if ((rc = frame_write_finish(&s.w, s.sf.f, &s.prog, count)) != 0)
         return release(&s, rc);
+    if (o->video != NULL && (rc = video_finish(o->video)) != 0)
+        return release(&s, rc);
     progress_end(&s.prog);
     if (o->stats_path != NULL)
-        rc = stats_commit(&s.sf, o, &s.stats, s.ms, count);
+        rc = stats_commit(&s.sf, o, &s.stats, s.ms, count, now_ms() - t0);
     if (rc == 0 && pat->conv != 0 && !o->quiet)
         quote_video_hint(o);
     return release(&s, rc);
@@ -326,7 +346,8 @@ int main(int argc, char **argv)
         return rc;
     }
     memset(&pat, 0, sizeof(pat));
-    if (o.frames > 1 && !pattern_parse(o.output, &pat, &why)) {
+    if (o.frames > 1 && video_container(o.output) == NULL &&
+        !pattern_parse(o.output, &pat, &why)) {
         free(o.omit);
         return usage_error("-o '%s': with %u frames the name must be a "
                            "pattern, but %s",
@@ -338,6 +359,7 @@ int main(int argc, char **argv)
     }
     o.command_line = quote_command_line(argc, argv, o.omit);
     rc = run(&o, &pat);
+    video_abandon(o.video); /* after a failure: ffmpeg stopped, nothing left */
     free(o.command_line);
     free(o.omit);
     return rc;

@@ -52,7 +52,7 @@ typedef struct options {
     unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
     /* output */
-    enum { OUT_PNG, OUT_EXR } format;
+    enum { OUT_PNG, OUT_EXR, OUT_JPEG, OUT_VIDEO } format;
     int to_stdout;      /* -o -                                */
     unsigned bit_depth; /* PNG: 8 (sRGB) or 16 (linear)        */
     int bit_depth_given;
@@ -61,8 +61,12 @@ typedef struct options {
     double depth_threshold;
     int depth_threshold_given;
     int quiet, stats_per_frame;
-    char *command_line;  /* for the image's metadata (malloc)   */
-    unsigned char *omit; /* per argv: left out of command_line  */
+    char *command_line;                 /* for the image's metadata (malloc)   */
+    unsigned char *omit;                /* per argv: left out of command_line  */
+    sw_png_compression png_compression; /* --png-compression       */
+    int png_compression_given;
+    int jpeg_quality;        /* --jpeg-quality, 1..100; 0: the library's default */
+    struct video_out *video; /* -o NAME.mp4 or .webm: the encoder, once open */
 } options;
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
@@ -190,9 +194,10 @@ void quote_video_hint(const options *o);
 /* ---- shearwarp_stats.c: --stats --------------------------------------- */
 
 int stats_open(const char *path, cli_outfile *sf);
-/* The summary (unless per frame), then the file committed. */
+/* The summary (unless per frame), then the file committed. wall_ms: from
+   the first frame's start to the last image written (frames_wall_ms). */
 int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st, const double *ms,
-                 unsigned count);
+                 unsigned count, double wall_ms);
 /* --stats-per-frame: one self-contained JSON object a line. */
 void stats_write_frame(FILE *f, const options *o, const sw_stats *st, unsigned i,
                        const sw_view *v, const char *name, double write_ms);
@@ -227,6 +232,23 @@ int frame_write_join(frame_write *w);
 /* frame_write_join, and once a frame is written, its statistics line (to
    stats, with --stats-per-frame) and the progress: frames_done. */
 int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned frames_done);
+
+/* ---- shearwarp_video.c: -o NAME.mp4 or NAME.webm through ffmpeg ------- */
+
+typedef struct video_out video_out;
+
+/* The container a name asks for ("mp4", "webm"), or NULL: not a video. */
+const char *video_container(const char *name);
+/* Start ffmpeg writing o->output's temporary: 0, or the exit status with
+   the reason said (no ffmpeg on the PATH names its Debian package). */
+int video_open(const options *o, video_out **out);
+/* The next frame, as raw RGB into ffmpeg's pipe: 0 or the exit status. */
+int video_write(video_out *v, const sw_frame *frame);
+/* The end of the stream; once ffmpeg exits with 0 the temporary is renamed
+   over the output. 0, or the exit status with ffmpeg's messages said. */
+int video_finish(video_out *v);
+/* Stop ffmpeg and remove the temporary; harmless on NULL. */
+void video_abandon(video_out *v);
 
 /* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
 

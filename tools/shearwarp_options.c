@@ -531,6 +531,33 @@ static int set_bit_depth(options *o, const option_spec *spec, const char *as, co
     return -1;
 }
 
+static int set_png_compression(options *o, const option_spec *spec, const char *as,
+                               const char *v)
+{
+    static const char *const names[] = {"fast", "default", "small"};
+    static const sw_png_compression levels[] = {
+        SW_PNG_COMPRESSION_FAST, SW_PNG_COMPRESSION_DEFAULT, SW_PNG_COMPRESSION_SMALL};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--png-compression '%s': expected fast, default or small", v);
+    o->png_compression = levels[k];
+    o->png_compression_given = 1;
+    return -1;
+}
+
+static int set_jpeg_quality(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint64_t q;
+    (void)spec;
+    (void)as;
+    if (!parse_u64(v, 100, &q) || q < 1)
+        return usage_error("--jpeg-quality '%s': expected a whole number from 1 to 100", v);
+    o->jpeg_quality = (int)q;
+    return -1;
+}
+
 static int set_depth_threshold(options *o, const option_spec *spec, const char *as,
                                const char *v)
 {
@@ -804,6 +831,16 @@ const option_spec option_table[] = {
      "renamed, so a failure leaves nothing behind"},
     {"--bit-depth", NULL, "8|16", SECTION_OUTPUT, 0, set_bit_depth, 0,
      "PNG: 8-bit sRGB or 16-bit linear", "PNG: 8-bit sRGB (default) or 16-bit linear"},
+    {"--png-compression", NULL, "LEVEL", SECTION_OUTPUT, OPT_OMIT, set_png_compression, 0,
+     "PNG: fast, default or small; the same pixels",
+     "PNG: fast, default or small files; the pixels\n"
+     "are the same. fast is about 10% larger than\n"
+     "default, small about 10% smaller and many times\n"
+     "slower (default: default)"},
+    {"--jpeg-quality", NULL, "N", SECTION_OUTPUT, 0, set_jpeg_quality, 0,
+     "JPEG: quality 1 to 100 (default 90)",
+     "JPEG (-o NAME.jpg): quality from 1 to 100\n"
+     "(default 90); 4:2:0 chroma below 90, else 4:4:4"},
     {"--depth", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(depth),
      "EXR: add a float Z channel",
      "EXR: add a float Z channel, the distance from the\n"

@@ -59,7 +59,7 @@ static double median(const double *v, unsigned n)
 }
 
 static void write_stats_json(FILE *f, const options *o, const sw_stats *st, const double *ms,
-                             unsigned count)
+                             unsigned count, double wall_ms)
 {
     unsigned i;
     fprintf(f, "{\"classify_ms\":%.3f,\"encode_ms\":%.3f,\"render_ms\":[", st->classify_ms,
@@ -70,11 +70,11 @@ static void write_stats_json(FILE *f, const options *o, const sw_stats *st, cons
             "],\"render_ms_median\":%.3f,\"voxels\":%llu,"
             "\"nontransparent_voxels\":%llu,\"rle_bytes\":%llu,\"threads\":%u,"
             "\"frames\":%u,\"composite\":\"%s\",\"isa\":\"%s\",\"width\":%u,"
-            "\"height\":%u,\"ruler_length\":%u}\n",
+            "\"height\":%u,\"ruler_length\":%u,\"frames_wall_ms\":%.3f}\n",
             median(ms, count), (unsigned long long)st->voxels,
             (unsigned long long)st->nontransparent_voxels, (unsigned long long)st->rle_bytes,
             st->threads, count, composite_name(st->composite), isa_name(st->isa),
-            (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length);
+            (unsigned)o->width, (unsigned)o->height, (unsigned)st->ruler_length, wall_ms);
 }
 
 /* Like the images, the stats file appears whole or not at all (cli.h),
@@ -89,11 +89,11 @@ int stats_open(const char *path, cli_outfile *sf)
 }
 
 int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st, const double *ms,
-                 unsigned count)
+                 unsigned count, double wall_ms)
 {
     int rc;
     if (!o->stats_per_frame) /* else the lines are written already */
-        write_stats_json(sf->f, o, st, ms, count);
+        write_stats_json(sf->f, o, st, ms, count, wall_ms);
     if ((rc = cli_outfile_commit(sf)) != 0)
         say("%s", sf->error);
     return rc;

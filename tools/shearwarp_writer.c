@@ -41,16 +41,26 @@ int write_image(sw_context *ctx, const options *o, const char *name, const sw_fr
 {
     sigset_t old;
     sw_png_options png;
+    sw_jpeg_options jpeg;
     sw_status st;
     int out_errno = 0;
 
+    if (o->format == OUT_VIDEO)
+        return video_write(o->video, frame);
     hold_signals(&old);
     sw_png_options_init(&png);
     png.bit_depth = o->bit_depth;
     png.alpha = o->transparent;
+    png.compression = o->png_compression;
     memcpy(png.background, o->render.background, sizeof(png.background));
+    sw_jpeg_options_init(&jpeg);
+    if (o->jpeg_quality != 0)
+        jpeg.quality = o->jpeg_quality;
+    memcpy(jpeg.background, o->render.background, sizeof(jpeg.background));
     if (o->format == OUT_EXR)
         st = sw_write_exr(ctx, name, frame, meta);
+    else if (o->format == OUT_JPEG)
+        st = sw_write_jpeg_frame(ctx, name, frame, &jpeg, meta);
     else if (o->to_stdout)
         st = sw_encode_png_frame(ctx, frame, &png, meta, stdout_write, &out_errno);
     else
