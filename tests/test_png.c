@@ -475,6 +475,117 @@ static void test_frame_stream(void **state)
     free(rgba);
 }
 
+/* Each compression gives the same pixels; only the sizes differ, in the
+   order their names promise, on a smooth picture. */
+static void test_compression_levels(void **state)
+{
+    static const sw_png_compression levels[] = {
+        SW_PNG_COMPRESSION_DEFAULT, SW_PNG_COMPRESSION_FAST, SW_PNG_COMPRESSION_SMALL};
+    const char *dir = *state;
+    const uint32_t w = 203, h = 151;
+    float *rgba = float_frame(w, h, 4 * w);
+    sw_frame frame = {w, h, rgba, 4 * w, NULL, 0, 0.5};
+    sw_png_options o;
+    sw_context *ctx;
+    raw_png r, first;
+    size_t sizes[3], len;
+    char *bytes;
+    int mode, i;
+    uint32_t x, y;
+
+    /* smooth, with a band of noise: what deflate's levels differ on */
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float *q = rgba + 4 * ((size_t)y * w + x);
+            q[3] = 0.25f + 0.5f * (float)x / (float)w;
+            q[0] = q[3] * (float)y / (float)h;
+            q[1] = q[3] * (y > 60 && y < 80 ? (float)((x * 2654435761u) % 97) / 97.0f : 0.3f);
+            q[2] = q[3] * 0.5f * (float)(x + y) / (float)(w + h);
+        }
+    memset(&first, 0, sizeof(first));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    for (mode = 0; mode < 3; mode++) { /* RGB 8, RGBA 8, RGBA 16 */
+        for (i = 0; i < 3; i++) {
+            const char *path = tu_path(dir, "c.png");
+            sw_png_options_init(&o);
+            o.alpha = mode > 0;
+            o.bit_depth = mode == 2 ? 16 : 8;
+            o.compression = levels[i];
+            assert_int_equal(sw_write_png_frame(ctx, path, &frame, &o, NULL), SW_OK);
+            bytes = tu_read_file(path, &len);
+            assert_non_null(bytes);
+            free(bytes);
+            sizes[i] = len;
+            read_raw(path, &r);
+            if (i == 0) {
+                first = r;
+                continue;
+            }
+            assert_int_equal(r.rowbytes, first.rowbytes);
+            assert_memory_equal(r.px, first.px, r.rowbytes * h);
+            free(r.px);
+        }
+        if (mode == 0) /* the pixels themselves, from the definition */
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    const float *q = rgba + 4 * ((size_t)y * w + x);
+                    for (i = 0; i < 3; i++)
+                        assert_int_equal(first.px[y * first.rowbytes + 3 * x + (uint32_t)i],
+                                         srgb8(q[i]));
+                }
+        free(first.px);
+        if (!(sizes[2] <= sizes[0] && sizes[0] <= sizes[1]))
+            fail_msg("mode %d: small %zu, default %zu, fast %zu bytes", mode, sizes[2],
+                     sizes[0], sizes[1]);
+    }
+    sw_png_options_init(&o);
+    o.compression = (sw_png_compression)3;
+    assert_int_equal(sw_write_png_frame(ctx, tu_path(dir, "c.png"), &frame, &o, NULL),
+                     SW_ERR_INVALID);
+    assert_non_null(strstr(sw_context_error(ctx), "compression"));
+    sw_context_destroy(ctx);
+    free(rgba);
+}
+
+/* An image too large to deflate whole (over 64 MB filtered: 16-bit RGBA,
+   2900 x 2900) streams through zlib: the same pixels by the definition. */
+static void test_streamed_large(void **state)
+{
+    const char *dir = *state;
+    const uint32_t w = 2900, h = 2900;
+    float *rgba = float_frame(w, h, 4 * (size_t)w);
+    sw_frame frame = {w, h, rgba, 4 * (size_t)w, NULL, 0, 0.5};
+    sw_png_options o;
+    sw_context *ctx;
+    raw_png r;
+    uint32_t x, y;
+    int k;
+
+    assert_true((8 * (size_t)w + 1) * h > ((size_t)64 << 20));
+    assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
+    sw_png_options_init(&o);
+    o.bit_depth = 16;
+    o.alpha = 1;
+    o.compression = SW_PNG_COMPRESSION_FAST;
+    assert_int_equal(sw_write_png_frame(ctx, tu_path(dir, "big.png"), &frame, &o, NULL), SW_OK);
+    read_raw(tu_path(dir, "big.png"), &r);
+    assert_int_equal(r.depth, 16);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            const float *q = rgba + 4 * ((size_t)y * w + x);
+            const uint8_t *b = r.px + y * r.rowbytes + 8 * (size_t)x;
+            for (k = 0; k < 4; k++) {
+                double v = k == 3 ? q[3] : q[3] > 0 ? q[k] / (double)q[3] : 0.0;
+                unsigned got = (unsigned)b[2 * k] << 8 | b[2 * k + 1];
+                if (got != lin16(v))
+                    fail_msg("(%u, %u) channel %d: %u, want %u", x, y, k, got, lin16(v));
+            }
+        }
+    free(r.px);
+    sw_context_destroy(ctx);
+    free(rgba);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -486,6 +597,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_frame_16bit_linear, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_8bit_srgb, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frame_stream, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_compression_levels, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_streamed_large, setup, teardown),
     };
     return cmocka_run_group_tests_name("png", tests, NULL, NULL);
 }
