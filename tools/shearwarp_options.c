@@ -824,19 +824,21 @@ const option_spec option_table[] = {
 
     /* output */
     {"--output", "-o", "FILE", SECTION_OUTPUT, 0, set_output_path, AT(output),
-     "the image to write: .png, .exr, or - for PNG on stdout",
-     "the image to write (required): .png or .exr by\n"
-     "the name's extension; '-' writes PNG to standard\n"
-     "output. Written under a temporary name and\n"
-     "renamed, so a failure leaves nothing behind"},
+     "the image: .png .exr .jpg .mp4 .webm, - for stdout",
+     "the image to write (required): .png, .exr or .jpg\n"
+     "by the name's extension; '-' writes PNG to\n"
+     "standard output; .mp4 or .webm: all the frames as\n"
+     "one video, through ffmpeg (H.264 or VP9, 24 fps).\n"
+     "Written under a temporary name and renamed, so a\n"
+     "failure leaves nothing behind"},
     {"--bit-depth", NULL, "8|16", SECTION_OUTPUT, 0, set_bit_depth, 0,
      "PNG: 8-bit sRGB or 16-bit linear", "PNG: 8-bit sRGB (default) or 16-bit linear"},
-    {"--png-compression", NULL, "LEVEL", SECTION_OUTPUT, OPT_OMIT, set_png_compression, 0,
-     "PNG: fast, default or small; the same pixels",
+    {"--png-compression", NULL, "L", SECTION_OUTPUT, OPT_OMIT, set_png_compression, 0,
+     "PNG files: fast (~10% larger), default, small (~12% less)",
      "PNG: fast, default or small files; the pixels\n"
-     "are the same. fast is about 10% larger than\n"
-     "default, small about 10% smaller and many times\n"
-     "slower (default: default)"},
+     "are the same. fast makes files 5-20% larger than\n"
+     "default's, small 10-15% smaller, in 50-100 times\n"
+     "default's time (default: default)"},
     {"--jpeg-quality", NULL, "N", SECTION_OUTPUT, 0, set_jpeg_quality, 0,
      "JPEG: quality 1 to 100 (default 90)",
      "JPEG (-o NAME.jpg): quality from 1 to 100\n"
