@@ -63,7 +63,7 @@ typedef struct png_job {
     sw_png_compression compression;
     /* the whole-image path: filtered rows, their zlib stream */
     size_t row_bytes, filtered_size, packed_size;
-    uint8_t *filtered, *packed;
+    uint8_t *filtered, *packed, *above;
     struct libdeflate_compressor *deflater;
     /* sink */
     sw_write_fn write;
@@ -238,8 +238,9 @@ static sw_status whole_prepare(sw_context *ctx, png_job *job)
     job->packed_size = libdeflate_zlib_compress_bound(job->deflater, n);
     job->filtered = ctx_alloc(ctx, n);
     job->packed = ctx_alloc(ctx, job->packed_size);
-    if (job->filtered == NULL || job->packed == NULL)
-        return ctx_fail_nomem(ctx, "a PNG image's data", n + job->packed_size);
+    job->above = ctx_alloc(ctx, job->row_bytes);
+    if (job->filtered == NULL || job->packed == NULL || job->above == NULL)
+        return ctx_fail_nomem(ctx, "a PNG image's data", n + job->packed_size + job->row_bytes);
     return SW_OK;
 }
 
@@ -249,27 +250,30 @@ static void whole_release(sw_context *ctx, png_job *job)
         libdeflate_free_compressor(job->deflater);
     ctx_free(ctx, job->filtered);
     ctx_free(ctx, job->packed);
+    ctx_free(ctx, job->above);
     job->deflater = NULL;
-    job->filtered = job->packed = NULL;
+    job->filtered = job->packed = job->above = NULL;
 }
 
-/* Every row, then each row less the one above it (bottom up, so that the
-   row above is still unfiltered), a filter-type byte 2 (Up) before it. */
+/* Each row less the one above it, behind a filter-type byte 2 (Up), in
+   one pass: job->above keeps the row above as it was before its own
+   filtering. */
 static void whole_filter(png_job *job)
 {
     const size_t n = job->row_bytes, line = n + 1;
+    uint8_t *above = job->above;
     uint32_t y;
     size_t i;
+    memset(above, 0, n); /* Up over the first row subtracts nothing */
     for (y = 0; y < job->height; y++) {
         uint8_t *dst = job->filtered + y * line;
+        const uint8_t *src = next_row(job, y);
         dst[0] = 2;
-        memcpy(dst + 1, next_row(job, y), n);
-    }
-    for (y = job->height - 1; y > 0; y--) {
-        uint8_t *cur = job->filtered + y * line + 1;
-        const uint8_t *up = cur - line;
-        for (i = 0; i < n; i++)
-            cur[i] = (uint8_t)(cur[i] - up[i]);
+        for (i = 0; i < n; i++) {
+            const uint8_t v = src[i];
+            dst[1 + i] = (uint8_t)(v - above[i]);
+            above[i] = v;
+        }
     }
 }
 
