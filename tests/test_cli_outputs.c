@@ -112,7 +112,7 @@ static void test_output_errors(void **state)
     snprintf(png, sizeof(png), "%s", tu_path(dir, "o.png"));
     snprintf(exr, sizeof(exr), "%s", tu_path(dir, "o.exr"));
     r = cli_run("--demo", "-o", tu_path(dir, "o.tif"), NULL);
-    cli_assert_error(&r, 64, ".png or .exr");
+    cli_assert_error(&r, 64, ".png, .exr, .jpg, .mp4 or .webm");
     cli_done(&r);
     r = cli_run("--demo", "--depth", "-o", png, NULL);
     cli_assert_error(&r, 64, "--depth");
