@@ -843,9 +843,11 @@ typedef struct sw_image_meta {
 /*
  * How hard PNG's deflate works: every row takes the Up filter (the row
  * above subtracted) and libdeflate compresses the image data at level 1
- * (FAST), 3 (DEFAULT) or 12 (SMALL). docs/benchmarks.md has the sizes and
- * times; an image too large to hold compressed in memory twice (filtered
- * data over 256 MB) streams through zlib at levels 1, 3 and 9 instead.
+ * (FAST), 3 (DEFAULT) or 12 (SMALL): against DEFAULT, FAST files are
+ * 5-20% larger and SMALL ones 10-15% smaller, in 50-100 times the time
+ * (docs/benchmarks.md). An image whose filtered rows pass 64 MB (4096 x
+ * 4096 RGBA) is not deflated whole but streams through zlib, at levels
+ * 1, 3 and 9.
  */
 typedef enum sw_png_compression {
     SW_PNG_COMPRESSION_DEFAULT = 0,

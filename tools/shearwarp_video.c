@@ -45,6 +45,7 @@ struct video_out {
     size_t rgb_size;
     double background[3];
     int finished;
+    int in_place; /* a device or FIFO: ffmpeg writes it, no temporary */
 };
 
 /* ---- interrupts --------------------------------------------------------- */
@@ -177,6 +178,7 @@ int video_open(const options *o, video_out **out)
     char *argv[40];
     int pipefd[2], fd, argc = 0;
     size_t pixels;
+    struct stat sb;
     mode_t mask;
     video_out *v;
 
@@ -205,8 +207,18 @@ int video_open(const options *o, video_out **out)
         video_free(v);
         return EXIT_USAGE;
     }
-    fd = mkstemp(v->tmp);
-    if (fd < 0) {
+    if (stat(o->output, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        /* as for images (src/outfile.c): a rename would replace the node */
+        if (S_ISDIR(sb.st_mode)) {
+            say("%s: cannot create: %s", o->output, strerror(EISDIR));
+            video_free(v);
+            return EXIT_CANTCREAT;
+        }
+        v->in_place = 1;
+        memcpy(v->tmp, v->path, sizeof(v->tmp));
+    }
+    fd = v->in_place ? -1 : mkstemp(v->tmp);
+    if (fd < 0 && !v->in_place) {
         say("%s: cannot create: %s", o->output, strerror(errno));
         video_free(v);
         return EXIT_CANTCREAT;
@@ -215,9 +227,11 @@ int video_open(const options *o, video_out **out)
        process has one thread yet: the umask is read by setting it) */
     mask = umask(0);
     umask(mask);
-    (void)fchmod(fd, 0666 & ~mask);
-    close(fd);
-    video_guard(v->tmp);
+    if (fd >= 0) {
+        (void)fchmod(fd, 0666 & ~mask);
+        close(fd);
+        video_guard(v->tmp);
+    }
     v->messages = tmpfile();
     if (v->messages == NULL || pipe(pipefd) != 0) {
         say("%s: cannot start ffmpeg: %s", o->output, strerror(errno));
@@ -358,7 +372,7 @@ int video_finish(video_out *v)
         say_messages(v);
         return EXIT_SOFTWARE;
     }
-    if (rename(v->tmp, v->path) != 0) {
+    if (!v->in_place && rename(v->tmp, v->path) != 0) {
         say("%s: cannot create: %s", v->path, strerror(errno));
         return EXIT_CANTCREAT;
     }
@@ -378,7 +392,7 @@ void video_abandon(video_out *v)
         kill(v->pid, SIGTERM);
         reap(v);
     }
-    if (!v->finished) {
+    if (!v->finished && !v->in_place) {
         unlink(v->tmp);
         video_live = 0;
     }
