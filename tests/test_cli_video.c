@@ -243,6 +243,21 @@ static void test_jpeg_and_checks(void **state)
     free(bytes);
     assert_int_equal(tu_count_entries(dir), 2);
 
+    /* the wall time of the frames and their writes, beside the render's */
+    r = cli_run("--demo", "--quiet", "--size", "40x30", "--frames", "2", "-o", out, "--stats",
+                tu_path(dir, "s.json"), NULL);
+    assert_int_equal(r.status, 0);
+    cli_done(&r);
+    bytes = cli_read_bytes(tu_path(dir, "s.json"), &len);
+    {
+        const char *w = strstr(bytes, "\"frames_wall_ms\":");
+        double wall = w != NULL ? atof(w + strlen("\"frames_wall_ms\":")) : -1;
+        assert_non_null(w);
+        assert_true(wall > 0);
+    }
+    free(bytes);
+    unlink(tu_path(dir, "s.json"));
+
     r = cli_run("--demo", "--png-compression", "fast", "-o", tu_path(dir, "a.jpg"), NULL);
     cli_assert_error(&r, 64, "--png-compression is for PNG");
     cli_done(&r);
