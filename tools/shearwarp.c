@@ -1,8 +1,8 @@
 /*
  * shearwarp.c - the command-line renderer: read a volume (or make the
- * demo one), classify it, render one frame or a turntable, write PNGs or
- * EXRs. This file holds main and the render loop; shearwarp_cli.h lists
- * the files that do the rest.
+ * demo one), classify it, render one frame or a turntable, write PNGs,
+ * EXRs or JPEGs, or pipe the frames to ffmpeg for a video. This file holds main and the render
+ * loop; shearwarp_cli.h lists the files that do the rest.
  *
  * Uses only the public header. Every number on the command line is parsed
  * strictly; every failure is one line on stderr and an exit status from

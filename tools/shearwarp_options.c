@@ -595,8 +595,9 @@ const char help_synopsis[] = "Usage: shearwarp [options] INPUT -o OUT.png\n"
                              "       shearwarp info [input options] INPUT\n";
 
 const char help_description[] =
-    "Render a 3-D scalar volume to a PNG or OpenEXR image on the\n"
-    "CPU, by shear-warp factorization with transparency-ruler compositing.\n"
+    "Render a 3-D scalar volume to a PNG, OpenEXR or JPEG image, or a\n"
+    "turntable to a video, on the CPU, by shear-warp factorization with\n"
+    "transparency-ruler compositing.\n"
     "'info' prints the dims, type, spacing, value range and a histogram.\n";
 
 const char help_tail[] =

@@ -1,8 +1,8 @@
 /*
  * shearwarp_writer.c - the images written: one frame in the output's
- * format, the signals that would leave a temporary behind held off while
- * it is written, and the frame written on a thread of its own while the
- * next one renders.
+ * format (a video's frames go to shearwarp_video.c), the signals that
+ * would leave a temporary behind held off while it is written, and the
+ * frame written on a thread of its own while the next one renders.
  */
 #include <errno.h>
 #include <string.h>
