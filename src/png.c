@@ -11,10 +11,10 @@
  * Alpha is always linear in PNG. The 8-bit codes come from frame8.c.
  *
  * Compression changes the bytes, never the pixels. Every row takes the Up
- * filter: the turntables' pictures are smooth from row to row, and on the
- * demo and brainsmall Up alone compressed as well as libpng's per-row
- * choice among the five filters, at a tenth of the cost of trying them
- * (docs/benchmarks.md). The filtered image is then deflated whole by
+ * filter: the turntables' pictures are smooth from row to row, and Up
+ * alone compressed the demo within 0.3% of libpng's per-row choice among
+ * the five filters, and brainsmall 6% smaller, without trying four
+ * filters on every row (docs/benchmarks.md). The filtered image is then deflated whole by
  * libdeflate, several times faster than zlib at the same size, and libpng
  * frames it: it writes the chunks before the image data, png_write_chunk
  * the IDAT and IEND chunks. libdeflate needs the whole image in memory,
@@ -234,7 +234,8 @@ static sw_status whole_prepare(sw_context *ctx, png_job *job)
     job->filtered_size = n;
     job->deflater = libdeflate_alloc_compressor(deflate_level(job->compression));
     if (job->deflater == NULL)
-        return ctx_fail_nomem(ctx, "a deflate compressor", 0);
+        return ctx_fail(ctx, SW_ERR_NOMEM, "out of memory for a deflate compressor (level %d)",
+                        deflate_level(job->compression));
     job->packed_size = libdeflate_zlib_compress_bound(job->deflater, n);
     job->filtered = ctx_alloc(ctx, n);
     job->packed = ctx_alloc(ctx, job->packed_size);
