@@ -13,8 +13,9 @@
  * them while this program blocks writing frames; they are shown when it
  * fails. SIGPIPE is ignored while the video is open: ffmpeg dying shows as
  * a failed write (EPIPE), then its own words. SIGINT, SIGTERM and SIGHUP
- * remove the temporary and then go on to the handler before (the stats
- * file's, tools/cli.c), which ends the process by the signal.
+ * kill ffmpeg, wait for it, remove the temporary and then go on to the
+ * handler before (the stats file's, tools/cli.c), which ends the process
+ * by the signal.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -61,9 +62,12 @@ static void video_interrupted(int sig)
     const int saved = errno;
     size_t i;
     if (video_live) {
+        /* ffmpeg first, and for good: one still starting up would create
+           the temporary again when it opens its output */
+        if (video_pid > 0 && kill(video_pid, SIGKILL) == 0)
+            while (waitpid(video_pid, NULL, 0) < 0 && errno == EINTR)
+                ;
         unlink(video_tmp);
-        if (video_pid > 0)
-            kill(video_pid, SIGTERM);
     }
     for (i = 0; i < 3; i++)
         if (video_signals[i] == sig && video_before[i].sa_handler != SIG_DFL &&
