@@ -768,6 +768,33 @@ static int set_bit_depth(options *o, const option_spec *spec, const char *as, co
     return -1;
 }
 
+static int set_png_compression(options *o, const option_spec *spec, const char *as,
+                               const char *v)
+{
+    static const char *const names[] = {"fast", "default", "small"};
+    static const sw_png_compression levels[] = {
+        SW_PNG_COMPRESSION_FAST, SW_PNG_COMPRESSION_DEFAULT, SW_PNG_COMPRESSION_SMALL};
+    const int k = KEYWORD(v, names);
+    (void)spec;
+    (void)as;
+    if (k < 0)
+        return usage_error("--png-compression '%s': expected fast, default or small", v);
+    o->png_compression = levels[k];
+    o->png_compression_given = 1;
+    return -1;
+}
+
+static int set_jpeg_quality(options *o, const option_spec *spec, const char *as, const char *v)
+{
+    uint64_t q;
+    (void)spec;
+    (void)as;
+    if (!parse_u64(v, 100, &q) || q < 1)
+        return usage_error("--jpeg-quality '%s': expected a whole number from 1 to 100", v);
+    o->jpeg_quality = (int)q;
+    return -1;
+}
+
 static int set_depth_threshold(options *o, const option_spec *spec, const char *as,
                                const char *v)
 {
@@ -805,8 +832,9 @@ const char help_synopsis[] = "Usage: shearwarp [options] INPUT -o OUT.png\n"
                              "       shearwarp info [input options] INPUT\n";
 
 const char help_description[] =
-    "Render a 3-D scalar volume to a PNG or OpenEXR image on the\n"
-    "CPU, by shear-warp factorization with transparency-ruler compositing.\n"
+    "Render a 3-D scalar volume to a PNG, OpenEXR or JPEG image, or a\n"
+    "turntable to a video, on the CPU, by shear-warp factorization with\n"
+    "transparency-ruler compositing.\n"
     "'info' prints the dims, type, spacing, value range and a histogram.\n";
 
 const char help_tail[] =
@@ -1115,13 +1143,25 @@ const option_spec option_table[] = {
 
     /* output */
     {"--output", "-o", "FILE", SECTION_OUTPUT, 0, set_output_path, AT(output),
-     "the image to write: .png, .exr, or - for PNG on stdout",
-     "the image to write (required): .png or .exr by\n"
-     "the name's extension; '-' writes PNG to standard\n"
-     "output. Written under a temporary name and\n"
-     "renamed, so a failure leaves nothing behind"},
+     "the image: .png .exr .jpg .mp4 .webm, - for stdout",
+     "the image to write (required): .png, .exr or .jpg\n"
+     "by the name's extension; '-' writes PNG to\n"
+     "standard output; .mp4 or .webm: all the frames as\n"
+     "one video, through ffmpeg (H.264 or VP9, 24 fps).\n"
+     "Written under a temporary name and renamed, so a\n"
+     "failure leaves nothing behind"},
     {"--bit-depth", NULL, "8|16", SECTION_OUTPUT, 0, set_bit_depth, 0,
      "PNG: 8-bit sRGB or 16-bit linear", "PNG: 8-bit sRGB (default) or 16-bit linear"},
+    {"--png-compression", NULL, "L", SECTION_OUTPUT, OPT_OMIT, set_png_compression, 0,
+     "PNG files: fast (~10% larger), default, small (~12% less)",
+     "PNG: fast, default or small files; the pixels\n"
+     "are the same. fast makes files 5-20% larger than\n"
+     "default's, small 10-15% smaller, in 50-100 times\n"
+     "default's time (default: default)"},
+    {"--jpeg-quality", NULL, "N", SECTION_OUTPUT, 0, set_jpeg_quality, 0,
+     "JPEG: quality 1 to 100 (default 90)",
+     "JPEG (-o NAME.jpg): quality from 1 to 100\n"
+     "(default 90); 4:2:0 chroma below 90, else 4:4:4"},
     {"--depth", NULL, NULL, SECTION_OUTPUT, 0, set_flag, AT(depth),
      "EXR: add a float Z channel",
      "EXR: add a float Z channel, the distance from the\n"
