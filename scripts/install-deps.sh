@@ -5,13 +5,14 @@
 # "install-deps.sh bench": gnuplot, which draws make bench's chart;
 # "install-deps.sh lint": clang-format, for make format and check-format.
 # libjansson-dev and libexpat1-dev read ParaView's colour maps (JSON, XML).
-# ffmpeg encodes -o NAME.mp4 and NAME.webm, and test_cli_video checks them.
+# ffmpeg encodes -o NAME.mp4 and NAME.webm, and test_cli_video checks them;
+# strace lets test_durability see the outputs' fsyncs and renames.
 # mricron-data holds the Colin27 MRI template a CLI test renders; teem-apps
 # (unu) and insighttoolkit5-examples (ITK's example MetaImage and NRRD
 # files) are the independent writers test_geometry reads the geometry of.
 set -eu
 
-packages="gcc make pkg-config libpng-dev zlib1g-dev libdeflate-dev libjpeg62-turbo-dev ffmpeg libopenexr-dev libjansson-dev libexpat1-dev libcmocka-dev libvolpack1-dev mricron-data teem-apps insighttoolkit5-examples"
+packages="gcc make pkg-config libpng-dev zlib1g-dev libdeflate-dev libjpeg62-turbo-dev ffmpeg libopenexr-dev libjansson-dev libexpat1-dev libcmocka-dev strace libvolpack1-dev mricron-data teem-apps insighttoolkit5-examples"
 case "${1:-}" in
 fuzz) packages="clang libclang-rt-14-dev" ;;
 bench) packages="gnuplot-nox" ;;

@@ -21,6 +21,7 @@
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <jpeglib.h>
 
@@ -182,9 +183,14 @@ static sw_status write_atomic(sw_context *ctx, const char *path, jpeg_job *job)
                         f->saved_errno ? ": " : "",
                         f->saved_errno ? strerror(f->saved_errno) : "");
     }
-    /* Buffered data may meet a full disk only now. */
+    /* Buffered data may meet a full disk only now. The FILE closes the
+       descriptor, so the data is synced here, not by outfile_commit. */
     ok = fflush(job->file) == 0 && !ferror(job->file);
     e = errno;
+    if (ok && of.tmp != NULL && !ctx->no_sync && fsync(fileno(job->file)) != 0) {
+        ok = 0;
+        e = errno;
+    }
     if (fclose(job->file) != 0 && ok) {
         ok = 0;
         e = errno;

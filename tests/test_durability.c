@@ -162,17 +162,20 @@ static void traced_run(const char *dir, const char *log, char **args, int nargs)
 static void test_outputs_synced(void **state)
 {
     const char *dir = *state;
-    char png[4096], exr[4096], stats[4096], log[4096];
+    char png[4096], exr[4096], jpg[4096], stats[4096], log[4096];
     char *args[] = {(char *)"--quiet", (char *)"--demo",
                     (char *)"--size",  (char *)"32x32",
                     (char *)"-o",      png,
                     (char *)"--stats", stats};
     char *args_exr[] = {(char *)"--quiet", (char *)"--demo", (char *)"--size",
                         (char *)"32x32",   (char *)"-o",     exr};
+    char *args_jpg[] = {(char *)"--quiet", (char *)"--demo", (char *)"--size",
+                        (char *)"32x32",   (char *)"-o",     jpg};
     trace t;
 
     snprintf(png, sizeof(png), "%s/a.png", dir);
     snprintf(exr, sizeof(exr), "%s/a.exr", dir);
+    snprintf(jpg, sizeof(jpg), "%s/a.jpg", dir);
     snprintf(stats, sizeof(stats), "%s/stats.json", dir);
     snprintf(log, sizeof(log), "%s/strace.log", dir);
 
@@ -185,6 +188,11 @@ static void test_outputs_synced(void **state)
     traced_run(dir, log, args_exr, 6);
     trace_read(log, &t);
     check_durable(&t, dir, exr);
+    trace_free(&t);
+
+    traced_run(dir, log, args_jpg, 6);
+    trace_read(log, &t);
+    check_durable(&t, dir, jpg);
     trace_free(&t);
 }
 

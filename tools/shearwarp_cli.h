@@ -79,8 +79,8 @@ typedef struct options {
     const char *colormap;     /* --colormap NAME                    */
     double colormap_range[2]; /* --colormap NAME,LO,HI              */
     int colormap_range_given;
-    const char *save_tf_path;          /* --save-tf FILE             */
-    int shading_given, material_given; /* beat a transfer function's */
+    const char *save_tf_path;           /* --save-tf FILE             */
+    int shading_given, material_given;  /* beat a transfer function's */
     sw_png_compression png_compression; /* --png-compression       */
     int png_compression_given;
     int jpeg_quality;        /* --jpeg-quality, 1..100; 0: the library's default */
