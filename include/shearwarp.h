@@ -493,8 +493,8 @@ sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha);
  *                      count; over the samples above the bottom value
  *                      when that value holds most of them), hi the 95th
  *                      percentile of the samples above it;
- *   SW_DEFAULT_LABELS: a uint8 or uint16 volume of at most 256 distinct
- *                      values besides 0, 0 on at least 30% of the voxels,
+ *   SW_DEFAULT_LABELS: an integer volume (ids in 0..65535) of at most
+ *                      4096 distinct values besides 0, 0 on at least 30% of the voxels,
  *                      and x-neighbours inside the labels equal at least
  *                      80% of the time: colour it with sw_labels_default
  *                      (sw_transfer_default adds the ramp all the same);

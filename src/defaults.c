@@ -41,7 +41,7 @@
 static const double reported[SW_DEFAULT_PERCENTILES] = {1, 5, 25, 50, 75, 95, 99};
 
 /* Labels: at most this many distinct values other than 0, ... */
-#define LABELS_MAX 256
+#define LABELS_MAX 4096
 /* ... 0 the most common value, on at least this share of the voxels, ... */
 #define LABELS_ZERO_SHARE 0.3
 /* ... and of the pairs of x-neighbours inside the labels, at least this

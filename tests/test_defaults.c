@@ -79,6 +79,8 @@ static void render_default(sw_context *ctx, const sw_volume *vol, sw_default_inf
     sw_transfer_destroy(tf);
 }
 
+#define DIPY "/usr/lib/python3/dist-packages/dipy/data/files/"
+
 static const struct real_file {
     const char *path;
     int labels; /* expected to be taken for labels */
@@ -96,6 +98,10 @@ static const struct real_file {
     {MRICRON "JHU-WhiteMatter-labels-1mm.nii.gz", 1},
     {MRICRON "brodmann.nii.gz", 1},
     {MRICRON "jhu189.nii.gz", 1},
+    /* int16, 724 labels, one hemisphere's ids from 1000 up */
+    {MRICRON "inia19-NeuroMaps.nii.gz", 1},
+    {DIPY "small_101D.nii.gz", 0},
+    {DIPY "aniso_vox.nii.gz", 0},
 };
 
 static void test_real_files(void **state)
