@@ -24,6 +24,18 @@
  * as an interval, by differences. The iso-surface walks the spans as MIP
  * does, and a pixel whose ray has crossed is done.
  *
+ * The cuts (cut.h) narrow the intervals the walk already has, as if the
+ * volume had been cut first: the crop box's voxel centres take the place
+ * of the volume's box (the slices, the rows and each row's samples
+ * [c_lo, c_hi]), so that a sample inside it blends only voxels it keeps;
+ * the planes narrow each row's samples to the pixels whose sample points
+ * they keep (cut_row). A ray's samples outside the cuts are not there at
+ * all: not the floor, but absent, so that MinIP is the smallest and the
+ * mean the mean of those inside, over the chord inside (chord). Where
+ * the iso-surface's ray enters through a plane already at or above the
+ * value, the surface is the plane's cut face, placed where the ray
+ * crosses the plane and lit with its normal (iso_cap).
+ *
  * The kernel is written once, project_rows, with the mode a constant, and
  * instantiated per mode.
  */
@@ -145,6 +157,11 @@ typedef struct iso_slice {
     int32_t n;     /* the slice's front-to-back order                 */
     int32_t *prev; /* the row's pixels: the order of acc's sample     */
     float *shade;  /* the row's pixels: the crossing's shade          */
+    /* with clipping planes (else NULL): pixel u's sample point is
+       (u + at[0], at[1], at[2]) in this slice, (u + before[0], ...) in
+       the slice before */
+    const cut_frame *cut;
+    double at[3], before[3];
 } iso_slice;
 
 /* Two-sided Blinn-Phong of the gradient g (codes per voxel along object
@@ -180,6 +197,42 @@ static float iso_shade(const project_scene *sc, const double g[3])
     return (float)(diffuse + specular);
 }
 
+/* A crossing at pixel u whose ray took no sample in the slice before:
+   if a plane removed that sample point inside the box, the ray entered
+   through the plane (the last of them it crossed), at the fraction *frac
+   of the way from that slice to this one; the plane's normal in index
+   units, a gradient of the same frame as the cell's, goes into g. 0: the
+   ray entered through the box, or met nothing above the floor before. */
+static int iso_cap(const iso_slice *is, uint32_t u, float *frac, double g[3])
+{
+    const cut_frame *c = is->cut;
+    const unsigned ak = is->sc->view->axis, ai = (ak + 1) % 3, aj = (ak + 2) % 3;
+    const double b[3] = {u + is->before[0], is->before[1], is->before[2]};
+    const double p[3] = {u + is->at[0], is->at[1], is->at[2]};
+    double best = -1.0;
+    unsigned e, q, which = 0;
+    for (e = 0; e < 3; e++)
+        if (!(b[e] >= c->lo[e] && b[e] <= c->hi[e] - 1.0))
+            return 0;
+    for (q = 0; q < c->nplanes; q++) {
+        const double *pl = c->plane[q];
+        const double fb = pl[0] * b[0] + pl[1] * b[1] + pl[2] * b[2] + pl[3];
+        const double fp = pl[0] * p[0] + pl[1] * p[1] + pl[2] * p[2] + pl[3];
+        /* removed before, kept now: crossed in between */
+        if (fb > 0.0 && fb > fp && fb / (fb - fp) > best) {
+            best = fb / (fb - fp);
+            which = q;
+        }
+    }
+    if (best < 0.0)
+        return 0;
+    *frac = (float)(best < 1.0 ? best : 1.0);
+    g[ai] = c->plane[which][0];
+    g[aj] = c->plane[which][1];
+    g[ak] = c->plane[which][2];
+    return 1;
+}
+
 /* The iso-surface's pixels [u0, u1): the first sample at or above the
    threshold ends the ray, the crossing placed linearly between it and
    the sample before (the floor when the pixel was not visited then); its
@@ -204,6 +257,14 @@ static void iso_pixels(const iso_slice *is, const float *ra, const float *rb, co
             acc[u] = smp;
             is->prev[u] = is->n;
             continue;
+        }
+        if (is->cut != NULL && is->prev[u] != is->n - 1) {
+            float frac;
+            if (iso_cap(is, u, &frac, g)) {
+                arg[u] = (float)(is->n - 1) + frac;
+                is->shade[u] = iso_shade(sc, g);
+                continue;
+            }
         }
         arg[u] = (float)(is->n - 1) + (smp > before ? (is->t - before) / (smp - before) : 1.0f);
         gi = (1.0 - is->b) * (ra[i0 + 1] - ra[i0]) + is->b * (rb[i0 + 1] - rb[i0]);
@@ -289,6 +350,10 @@ SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t lin
     const value_span *be = have_b ? x->spans + x->line[line_b + 1] : NULL;
     while (a < ae || b < be) {
         int32_t lo, hi;
+        /* the lists are sorted: nothing later reaches [c_lo, c_hi] */
+        if ((a < ae ? (int32_t)a->lo : INT32_MAX) - 1 > c_hi &&
+            (b < be ? (int32_t)b->lo : INT32_MAX) - 1 > c_hi)
+            break;
         /* the earlier span starts an interval, which swallows every span
            of either list that touches it */
         if (b == be || (a < ae && a->lo <= b->lo)) {
@@ -313,8 +378,8 @@ SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t lin
                 break;
             }
         }
-        /* i0 in [lo, hi - 1], clipped to the samples inside the box (a
-           cut would narrow [c_lo, c_hi] the same way) */
+        /* i0 in [lo, hi - 1], clipped to the samples inside the box and
+           the cuts */
         if (lo < c_lo)
             lo = c_lo;
         if (hi - 1 > c_hi)
@@ -326,21 +391,23 @@ SW_INLINE void project_spans(sw_projection mode, const value_axis *x, size_t lin
 }
 
 /* The length, in slices, of the ray of intermediate pixel (u, v) inside
-   the box of voxel centres: the k where 0 <= u + oi(k) <= ni - 1, the
-   same for v and j, and 0 <= k <= nk - 1, each a linear bound on k. */
-static double chord(const factor_view *f, const value_axis *x, uint32_t u, uint32_t v)
+   the box of the kept voxels' centres (the volume's, or the crop box's):
+   the k where lo_i <= u + oi(k) <= hi_i - 1, the same for v and j, and
+   lo_k <= k <= hi_k - 1, each a linear bound on k; and on the kept side
+   of each plane, one more. */
+static double chord(const factor_view *f, const cut_frame *c, uint32_t u, uint32_t v)
 {
     const double p[2] = {u - f->trans_i, v - f->trans_j}, shear[2] = {f->shear_i, f->shear_j};
-    const double top[2] = {x->ni - 1.0, x->nj - 1.0};
-    double k0 = 0.0, k1 = x->nk - 1.0;
+    const double bottom[2] = {c->lo[0], c->lo[1]}, top[2] = {c->hi[0] - 1.0, c->hi[1] - 1.0};
+    double k0 = c->lo[2], k1 = c->hi[2] - 1.0;
     unsigned a;
     for (a = 0; a < 2; a++) {
-        /* 0 <= p - shear k <= top */
+        /* bottom <= p - shear k <= top */
         if (shear[a] == 0.0) {
-            if (p[a] < 0.0 || p[a] > top[a])
+            if (p[a] < bottom[a] || p[a] > top[a])
                 return 0.0;
         } else {
-            double lo = (p[a] - top[a]) / shear[a], hi = p[a] / shear[a];
+            double lo = (p[a] - top[a]) / shear[a], hi = (p[a] - bottom[a]) / shear[a];
             if (lo > hi) {
                 const double t = lo;
                 lo = hi;
@@ -349,6 +416,18 @@ static double chord(const factor_view *f, const value_axis *x, uint32_t u, uint3
             k0 = lo > k0 ? lo : k0;
             k1 = hi < k1 ? hi : k1;
         }
+    }
+    for (a = 0; a < c->nplanes; a++) {
+        /* the sample point (p - shear k, k): slope k + base, kept <= 0 */
+        const double *q = c->plane[a];
+        const double slope = q[2] - q[0] * shear[0] - q[1] * shear[1];
+        const double base = q[0] * p[0] + q[1] * p[1] + q[3];
+        if (slope > 0.0)
+            k1 = -base / slope < k1 ? -base / slope : k1;
+        else if (slope < 0.0)
+            k0 = -base / slope > k0 ? -base / slope : k0;
+        else if (base > 0.0)
+            return 0.0;
     }
     return k1 > k0 ? k1 - k0 : 0.0;
 }
@@ -406,7 +485,7 @@ SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter
             /* the rectangle rule's integral over the chord's length (in
                slices), which ends between samples; a chord a few samples
                long stands for at least c - 1 of them */
-            double len = chord(f, sc->values, u, v);
+            double len = chord(f, sc->cut, u, v);
             if (len < c - 1.0)
                 len = c - 1.0;
             acc[u] /= (float)(len > 1.0 ? len : 1.0);
@@ -474,6 +553,7 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
 {
     const factor_view *f = sc->view;
     const value_axis *x = sc->values;
+    const cut_frame *cut = sc->cut;
     const size_t w = img->w, pitch = w + 1;
     const float start = mode == SW_PROJECTION_MINIP ? MINIP_START : 0.0f;
     held_lines held;
@@ -495,12 +575,15 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
         const double oj = -f->trans_j - f->shear_j * (double)k;
         const double fi = floor(oi), fj = floor(oj), a = oi - fi, b = oj - fj;
         const int32_t di = (int32_t)fi;
-        /* the samples inside the box: i0 in [c_lo, c_hi], and the rows */
-        const int32_t c_lo = 0, c_hi = (int32_t)x->ni - 1 - (a > 0.0);
+        /* the samples inside the box (the crop box's, without one the
+           volume's): i0 in [c_lo, c_hi], and the rows */
+        const int32_t c_lo = cut->lo[0], c_hi = cut->hi[0] - 1 - (a > 0.0);
         const int have_b = b > 0.0;
         const size_t base = (size_t)x->nj * k;
+        /* the slice before along the ray, for a plane's cut face */
+        const double kb = f->front_to_back_step > 0 ? (double)k - 1.0 : (double)k + 1.0;
         float wt[4];
-        if (c_hi < c_lo)
+        if (c_hi < c_lo || (int32_t)k < cut->lo[2] || (int32_t)k >= cut->hi[2])
             continue;
         wt[0] = (float)((1.0 - a) * (1.0 - b));
         wt[1] = (float)(a * (1.0 - b));
@@ -511,9 +594,19 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
             const size_t row = (v - v0) * pitch;
             const int64_t line_a = (int64_t)base + j0, line_b = line_a + 1;
             const float *ra, *rb;
+            int32_t r_lo = c_lo, r_hi = c_hi;
             iso_slice is;
-            if (j0 < 0 || j0 + have_b > (int32_t)x->nj - 1)
+            if (j0 < cut->lo[1] || j0 + have_b > cut->hi[1] - 1)
                 continue;
+            if (cut->nplanes > 0) {
+                /* the pixels whose sample points the planes keep */
+                int32_t u0, u1;
+                cut_row(cut, (double)k, oi, oj, 1, (int32_t)v, (int32_t)w, &u0, &u1);
+                r_lo = u0 + di > r_lo ? u0 + di : r_lo;
+                r_hi = u1 - 1 + di < r_hi ? u1 - 1 + di : r_hi;
+                if (r_lo > r_hi)
+                    continue;
+            }
             is.sc = sc;
             is.t = (float)sc->iso;
             is.a = (float)a;
@@ -522,19 +615,26 @@ SW_INLINE void project_rows(sw_projection mode, const project_scene *sc, inter_i
             is.n = (int32_t)n;
             is.prev = s->prev + row;
             is.shade = s->shade + row;
+            is.cut = cut->nplanes > 0 ? cut : NULL;
+            is.at[0] = oi;
+            is.at[1] = (double)v + oj;
+            is.at[2] = (double)k;
+            is.before[0] = -f->trans_i - f->shear_i * kb;
+            is.before[1] = (double)v - f->trans_j - f->shear_j * kb;
+            is.before[2] = kb;
             /* every pixel's u = i0 - di lies inside the intermediate
                image: the translations leave a pixel to spare (factor.c) */
-            s->count[row + (size_t)(c_lo - di)]++;
-            s->count[row + (size_t)(c_hi - di + 1)]--;
+            s->count[row + (size_t)(r_lo - di)]++;
+            s->count[row + (size_t)(r_hi - di + 1)]--;
             ra = held_line(x, &held, line_a, line_b);
             rb = have_b ? held_line(x, &held, line_b, line_a) : s->zero;
             if (mode == SW_PROJECTION_MINIP)
-                project_pixels(mode, ra, rb, wt, di, (uint32_t)(c_lo - di),
-                               (uint32_t)(c_hi - di + 1), (float)n, s->acc + row, s->arg + row,
+                project_pixels(mode, ra, rb, wt, di, (uint32_t)(r_lo - di),
+                               (uint32_t)(r_hi - di + 1), (float)n, s->acc + row, s->arg + row,
                                &is);
             else
                 project_spans(mode, x, (size_t)line_a, (size_t)line_b, have_b, ra, rb, wt, di,
-                              c_lo, c_hi, (float)n, s->acc + row, s->arg + row, &is);
+                              r_lo, r_hi, (float)n, s->acc + row, s->arg + row, &is);
         }
         held_clear(x, &held);
     }

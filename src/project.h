@@ -6,6 +6,7 @@
 #ifndef SW_PROJECT_H
 #define SW_PROJECT_H
 
+#include "cut.h"
 #include "inter_image.h"
 #include "value_rle.h"
 
@@ -36,6 +37,10 @@ typedef struct project_scene {
     double grad_to_eye[3][3];
     struct parallel_pool *pool; /* or NULL                              */
     sw_isa isa;                 /* resolved: never SW_ISA_AUTO          */
+    /* the crop box and clipping planes in the encoding's terms (cut.h):
+       a sample counts only inside the box of the box's voxel centres and
+       where no plane removes it, as if the volume had been cut first */
+    const cut_frame *cut;
 } project_scene;
 
 /* The projection of every intermediate pixel: premultiplied RGBA (the

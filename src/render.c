@@ -736,7 +736,8 @@ static sw_status iso_setup(sw_renderer *r, const factor_view *f, project_scene *
 }
 
 /* A value projection of f into the intermediate image (project.c). */
-static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nthreads)
+static sw_status project_pass(sw_renderer *r, const factor_view *f, const cut_frame *cut,
+                              unsigned nthreads)
 {
     const sw_render_options *o = &r->frame;
     const double *sp = r->geometry.spacing;
@@ -776,6 +777,7 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nth
     sc.step = f->sample_distance * min_spacing;
     sc.pool = nthreads > 1 ? r->pool : NULL;
     sc.isa = r->isa;
+    sc.cut = cut;
     if (o->projection == SW_PROJECTION_ISO && (st = iso_setup(r, f, &sc)) != SW_OK)
         return st;
     return project_frame(r->ctx, &sc, &r->img, nthreads);
@@ -815,7 +817,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         return st;
 
     if (r->frame.projection != SW_PROJECTION_COMPOSITE) {
-        st = project_pass(r, f, nthreads);
+        st = project_pass(r, f, &cut, nthreads);
     } else if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
         const int preint = mode == SW_COMPOSITE_PREINTEGRATED;

@@ -485,25 +485,16 @@ static double value_at(const double *v, const uint32_t n[3], const double p[3])
     return sum;
 }
 
-/* The lit intensity of the trilinear field's surface at p (iso), as
+/* The lit intensity of a surface whose gradient (index space) is g, as
    classify() shades a voxel: white, two-sided Blinn-Phong. */
-static double iso_light(const double *v, const uint32_t n[3], const double p[3],
-                        const double N[3][3], const sw_render_options *o)
+static double gradient_light(const double g[3], const double N[3][3],
+                             const sw_render_options *o)
 {
-    double g[3], ne[3], len, shade_d, shade_s = 0.0;
+    double ne[3], len, shade_d, shade_s = 0.0;
     unsigned l;
     int a;
     if (!o->shading)
         return 1.0;
-    for (a = 0; a < 3; a++) {
-        double q0[3], q1[3];
-        memcpy(q0, p, sizeof(q0));
-        memcpy(q1, p, sizeof(q1));
-        q0[a] = fmax(0.0, p[a] - 0.5);
-        q1[a] = fmin(n[a] - 1.0, p[a] + 0.5);
-        g[a] =
-            q1[a] > q0[a] ? (value_at(v, n, q1) - value_at(v, n, q0)) / (q1[a] - q0[a]) : 0.0;
-    }
     for (a = 0; a < 3; a++)
         ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
     len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
@@ -535,12 +526,33 @@ static double iso_light(const double *v, const uint32_t n[3], const double p[3],
     return shade_d + shade_s;
 }
 
+/* The lit intensity of the trilinear field's surface at p (iso): its
+   central differences, half a voxel each way. */
+static double iso_light(const double *v, const uint32_t n[3], const double p[3],
+                        const double N[3][3], const sw_render_options *o)
+{
+    double g[3];
+    int a;
+    for (a = 0; a < 3; a++) {
+        double q0[3], q1[3];
+        memcpy(q0, p, sizeof(q0));
+        memcpy(q1, p, sizeof(q1));
+        q0[a] = fmax(0.0, p[a] - 0.5);
+        q1[a] = fmin(n[a] - 1.0, p[a] + 0.5);
+        g[a] =
+            q1[a] > q0[a] ? (value_at(v, n, q1) - value_at(v, n, q0)) / (q1[a] - q0[a]) : 0.0;
+    }
+    return gradient_light(g, N, o);
+}
+
 int reference_project(const sw_volume *vol, const reference_projection *pr, const sw_view *view,
                       uint32_t width, uint32_t height, double step, double *value, double *rgba,
                       double *depth)
 {
     sw_volume_desc d;
     double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h, unit, *v;
+    double planes[SW_MAX_CLIPS][4], box[3][2];
+    unsigned nplanes, q;
     uint32_t px, py, n[3];
     size_t count, i;
     int a, b, corner;
@@ -548,6 +560,14 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
 
     sw_volume_get_desc(vol, &d);
     memcpy(n, d.dims, sizeof(n));
+    nplanes = pr->frame != NULL ? index_planes(&d, pr->frame, planes) : 0;
+    /* the chord runs through the box of the kept voxels' centres: the
+       volume's, or the crop box's, as if the volume had been cut to it */
+    for (a = 0; a < 3; a++) {
+        const int crop = pr->frame != NULL && pr->frame->crop;
+        box[a][0] = crop ? pr->frame->crop_box[a][0] : 0.0;
+        box[a][1] = crop ? pr->frame->crop_box[a][1] : n[a] - 1.0;
+    }
     count = (size_t)n[0] * n[1] * n[2];
     v = malloc(count * sizeof(double));
     if (v == NULL)
@@ -596,8 +616,9 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
             double acc = pr->mode == SW_PROJECTION_MINIP ? INFINITY
                          : pr->mode == SW_PROJECTION_MIP ? pr->floor
                                                          : 0.0;
-            double where = INFINITY, before = pr->floor, light = 0.0;
+            double where = INFINITY, before = pr->floor, light = 0.0, t_plane = -1e300;
             long samples = 0;
+            unsigned entry = 0;
             eye[0] = (px + 0.5 - width * 0.5) / scale;
             eye[1] = -(py + 0.5 - height * 0.5) / scale;
             eye[2] = 0.0;
@@ -606,7 +627,7 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
                 dir[a] = -Minv[a][2];
             }
             for (a = 0; a < 3; a++) {
-                double lo = 0.0, hi = n[a] - 1.0;
+                double lo = box[a][0], hi = box[a][1];
                 if (fabs(dir[a]) < 1e-15) {
                     if (o[a] < lo || o[a] > hi)
                         t0 = 1e300;
@@ -621,13 +642,37 @@ int reference_project(const sw_volume *vol, const reference_projection *pr, cons
                     t1 = fmin(t1, tb);
                 }
             }
+            /* where the ray enters the planes' kept side: the last plane
+               it crosses into it */
+            for (q = 0; q < nplanes; q++) {
+                const double slope =
+                    planes[q][0] * dir[0] + planes[q][1] * dir[1] + planes[q][2] * dir[2];
+                const double f0 = plane_at(planes[q], o[0], o[1], o[2]);
+                if (slope < 0.0 && -f0 / slope > t_plane) {
+                    t_plane = -f0 / slope;
+                    entry = q;
+                }
+            }
             for (t = t0 + 0.5 * h; t < t1; t += h) {
                 double p[3], s;
+                int removed = 0;
                 for (a = 0; a < 3; a++)
                     p[a] = o[a] + t * dir[a];
+                for (q = 0; q < nplanes; q++)
+                    removed |= plane_at(planes[q], p[0], p[1], p[2]) > 0.0;
+                if (removed)
+                    continue;
                 s = value_at(v, n, p);
                 samples++;
                 if (pr->mode == SW_PROJECTION_ISO) {
+                    if (s >= pr->iso && samples == 1 && t_plane > t0) {
+                        /* entered through a plane already inside: its cut
+                           face, where the ray crosses it, lit with its
+                           normal */
+                        where = t_plane;
+                        light = gradient_light(planes[entry], N, pr->frame);
+                        break;
+                    }
                     if (s >= pr->iso) {
                         const double back =
                             samples > 1 && s > before ? h * (s - pr->iso) / (s - before) : 0.0;

@@ -59,6 +59,11 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
  * touches the front of the bounding sphere to the first sample holding
  * the maximum (MIP) or minimum (MinIP), +infinity otherwise or where the
  * maximum is the floor. 4 doubles of rgba, 1 of value and depth a pixel.
+ * The frame's cuts: with a crop box the chord runs through the box of its
+ * voxels' centres instead, and a sample a clipping plane removes is not
+ * taken (the mean is over the samples kept); where the iso-surface's ray
+ * enters through a plane at or above the value, the surface is the
+ * plane's face, where the ray crosses it, lit with the plane's normal.
  */
 typedef struct reference_projection {
     sw_projection mode;
