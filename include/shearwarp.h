@@ -849,8 +849,11 @@ typedef struct sw_render_options {
     double axis_blend;
     /* The compositing and warp loops' instruction set. */
     sw_isa isa;
-    /* Cuts, applied per frame on the compositing path (no new
-       classification): they stay attached to the volume as the view turns.
+    /* Cuts, applied per frame (no new classification), compositing and
+       projections alike: they stay attached to the volume as the view
+       turns. A projection takes only the samples inside them, as if the
+       volume had been cut (MinIP and the mean are over those; a plane
+       through an iso-surface's inside shows as its flat face).
        crop on: only voxels crop_box[a][0] .. crop_box[a][1] (inclusive,
        along the volume's own index axis a as passed to the renderer, file
        order) are kept, the others are transparent, as if the volume had
