@@ -3,9 +3,10 @@
 # shearwarp and bench (default build/) and print one "sha256  name" line
 # each. A change meant to keep behaviour identical (a refactor) compares
 # this output before and after: every picture must match to the byte.
-# The set covers every compositing path, quality level, warp filter,
-# normal estimator, output kind and instruction set, a turntable, label
-# volumes and the benchmark's views.
+# The set covers every compositing path, the projections and cuts,
+# quality level, warp filter, normal estimator, output kind and
+# instruction set, a turntable, a preset, label volumes and the
+# benchmark's views.
 set -eu
 build=$(cd "${1:-build}" && pwd)
 sw=$build/shearwarp
@@ -43,12 +44,21 @@ r demo-sharp.png --demo --normals sharp
 r demo-blend.png --demo --axis-blend 2 --azimuth 44
 r demo-light.png --demo --light 1,0,1 --light 0,1,0.5 --material 0.1,0.6,0.5,40
 r demo-zoom.png --demo --zoom 3.1 --roll 17 --elevation -33 --size 300x200
+r demo-crop.png --demo --crop 10:100,0:127,20:127 --azimuth 30
+r demo-clip.png --demo --clip 1,0.3,0,0.1 --azimuth 30
+r demo-jpeg.jpg --demo --size 128x128
+for p in mip minip mean xray iso:200; do
+    r demo-$p.png --demo --projection $p --azimuth 25
+done
+r demo-mip-depth.exr --demo --projection mip --depth --clip 0,0,1,10
 if [ -f "$colin" ]; then
     r colin.png "$colin" --size 256x256
     r colin-wl.png "$colin" --window 60 --level 70 --azimuth 120 --size 256x256
     r colin-tf.png "$colin" --tf skin.tf --elevation 80 --size 256x256
     r colin-best.png "$colin" --quality best --azimuth 30 --size 256x256
     r colin-float.exr "$colin" --composite float --size 256x256
+    r colin-mip.png "$colin" --projection mip --crop 20:160,0:216,0:180 --size 256x256
+    r colin-preset.png "$colin" --preset MR-Default --size 256x256
 fi
 if [ -f "$aal" ]; then
     printf '0 bg 0 0 0 0\n' >"$out/aal.txt"
@@ -66,4 +76,4 @@ if [ -x "$build/bench" ]; then
     (cd "$out" && "$build/bench" --smoke --out bench >/dev/null)
 fi
 cd "$out"
-find . -type f \( -name '*.png' -o -name '*.exr' \) | sort | xargs sha256sum
+find . -type f \( -name '*.png' -o -name '*.exr' -o -name '*.jpg' \) | sort | xargs sha256sum
