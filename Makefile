@@ -43,7 +43,7 @@ else
 EXR_CFLAGS ?= -I/usr/include/OpenEXR
 EXR_LIBS   ?= -lOpenEXRCore-3_1
 endif
-LIBS := -lpng -lz $(strip $(EXR_LIBS)) -lm -pthread
+LIBS := -lpng -lz -ldeflate $(strip $(EXR_LIBS)) -lm -pthread
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)

@@ -1,13 +1,27 @@
 /*
- * gzip.c - see gzip.h. zlib counts in 32-bit unsigned ints, so input and
- * output are handed to it in chunks: input GZIP_IN bytes at a time from
- * the file, output at most GZIP_OUT_MAX bytes per call, however large the
- * volume is.
+ * gzip.c - see gzip.h. Two inflaters:
+ *
+ *   whole buffer (libdeflate): the rest of the file read at once and
+ *   inflated into the samples, member by member. The header
+ *   gives the exact size, which is all libdeflate needs, and it inflates
+ *   two to three times as fast as zlib. It only ever accepts a stream
+ *   that is exactly right; anything else (and a file too large to read
+ *   at once for what it should hold) is declined, and
+ *
+ *   the stream (zlib) inflates from the start again. It reads the file
+ *   in chunks and says exactly what is wrong: a stream that ends early,
+ *   runs long, is corrupt or has bytes after it. zlib counts in 32-bit
+ *   unsigned ints, so input is handed to it GZIP_IN bytes at a time and
+ *   output at most GZIP_OUT_MAX bytes a call, however large the volume.
+ *
+ * So the messages of a bad file are zlib's path's, whatever the inflater.
  */
 #include "gzip.h"
 
 #include <errno.h>
+#include <libdeflate.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <zlib.h>
 
 #define GZIP_IN ((size_t)1 << 16)
@@ -150,8 +164,8 @@ static sw_status gz_short(gz_job *j, uint64_t done, uint64_t total)
                     j->path, (unsigned long long)done, (unsigned long long)total);
 }
 
-sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
-                          uint8_t *dst, size_t bytes)
+sw_status gzip_read_exact_zlib(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                               uint8_t *dst, size_t bytes)
 {
     gz_job j;
     uint64_t made, total;
@@ -188,6 +202,132 @@ sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t s
     }
     gz_end(&j);
     return st;
+}
+
+/* The most compressed bytes a whole-buffer read takes for an output of
+   bytes: deflate's stored blocks add 5 bytes to each 65535, and a gzip
+   header with a name or comment a little; anything larger (a file of
+   many members, or one padded) is left to the stream, which reads only
+   as far as the samples go. */
+static uint64_t whole_input_bound(size_t bytes)
+{
+    return (uint64_t)bytes + (uint64_t)bytes / 8192 + ((uint64_t)1 << 20);
+}
+
+/* The members of the gzip stream, or the one zlib stream, in in[0, n)
+   inflated into exactly dst[0, bytes); 1 if all of in was exactly that,
+   0 for anything else (the caller then asks the stream path why). */
+static int whole_inflate(struct libdeflate_decompressor *d, const uint8_t *in, size_t n,
+                         uint8_t *dst, size_t bytes)
+{
+    size_t pos = 0, made = 0, used, out;
+    enum libdeflate_result r;
+
+    if (n >= 2 && in[0] == 0x1f && in[1] == 0x8b) {
+        /* a member follows a member, as gzip -d takes them */
+        while (pos < n) {
+            if (n - pos < 2 || in[pos] != 0x1f || in[pos + 1] != 0x8b)
+                return 0;
+            r = libdeflate_gzip_decompress_ex(d, in + pos, n - pos, dst + made, bytes - made,
+                                              &used, &out);
+            if (r != LIBDEFLATE_SUCCESS || used == 0)
+                return 0;
+            pos += used;
+            made += out;
+        }
+        return made == bytes;
+    }
+    r = libdeflate_zlib_decompress_ex(d, in, n, dst, bytes, &used, &out);
+    return r == LIBDEFLATE_SUCCESS && used == n && out == bytes;
+}
+
+/*
+ * The whole-buffer inflater (see the top). With a byte skip inside the
+ * stream (NIfTI's header, which .nii.gz compresses with the samples)
+ * libdeflate inflates into one buffer of skip + bytes: then, when swap is
+ * given, the samples are moved to that buffer's start and it replaces
+ * *swap (freed), else they are copied into dst.
+ */
+static sw_status gz_whole(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                          uint8_t *dst, size_t bytes, void **swap, int *declined)
+{
+    struct libdeflate_decompressor *d = NULL;
+    struct stat sb;
+    const off_t at = ftello(f);
+    uint64_t total;
+    size_t n, got;
+    uint8_t *in, *out = dst;
+    int ok;
+
+    *declined = 1;
+    if (!checked_add_u64(skip, bytes, &total) || total > SIZE_MAX)
+        return SW_OK;
+    if (at < 0 || fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size < at)
+        return SW_OK;
+    if ((uint64_t)(sb.st_size - at) > whole_input_bound((size_t)total))
+        return SW_OK;
+    n = (size_t)(sb.st_size - at); /* <= the bound, which a size_t holds */
+    /* short of memory for the whole input: the stream needs little */
+    in = ctx_alloc(ctx, n ? n : 1);
+    if (in == NULL)
+        return SW_OK;
+    if (skip > 0)
+        out = ctx_alloc(ctx, (size_t)total);
+    got = out != NULL ? fread(in, 1, n, f) : 0;
+    /* libdeflate allocates its state itself (about 10 KB): an allocator
+       of the caller's arrives only in its version 1.19, Debian 12 has
+       1.14 */
+    if (out != NULL && got == n)
+        d = libdeflate_alloc_decompressor();
+    ok = d != NULL && whole_inflate(d, in, n, out, (size_t)total);
+    libdeflate_free_decompressor(d);
+    ctx_free(ctx, in);
+    if (out != dst) {
+        if (ok && swap != NULL) {
+            memmove(out, out + skip, bytes);
+            ctx_free(ctx, *swap);
+            *swap = out;
+            out = NULL;
+        } else if (ok) {
+            memcpy(dst, out + skip, bytes);
+        }
+        ctx_free(ctx, out);
+    }
+    if (ok) {
+        *declined = 0;
+        return SW_OK;
+    }
+    clearerr(f);
+    if (fseeko(f, at, SEEK_SET) != 0)
+        return ctx_fail(ctx, SW_ERR_IO, "%s: cannot seek back to the compressed data: %s", path,
+                        strerror(errno));
+    return SW_OK;
+}
+
+sw_status gzip_read_exact_whole(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                                uint8_t *dst, size_t bytes, int *declined)
+{
+    return gz_whole(ctx, f, path, skip, dst, bytes, NULL, declined);
+}
+
+sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                          uint8_t *dst, size_t bytes)
+{
+    int declined = 1;
+    sw_status st = gz_whole(ctx, f, path, skip, dst, bytes, NULL, &declined);
+    if (st != SW_OK || !declined)
+        return st;
+    return gzip_read_exact_zlib(ctx, f, path, skip, dst, bytes);
+}
+
+sw_status gzip_read_samples(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                            void **samples, size_t bytes)
+{
+    int declined = 1;
+    sw_status st = gz_whole(ctx, f, path, skip, *samples, bytes, samples, &declined);
+    if (st != SW_OK || !declined)
+        return st;
+    return gzip_read_exact_zlib(ctx, f, path, skip, *samples, bytes);
 }
 
 sw_status gzip_read_prefix(sw_context *ctx, FILE *f, const char *path, uint8_t *dst, size_t max,

@@ -22,10 +22,31 @@
  * then fill dst with exactly bytes bytes. The stream (and any further
  * gzip members, and the file) must end right there: a stream that ends
  * early, holds more, is corrupt or is followed by other bytes is an error
- * naming path. zlib's state goes through the context's allocator.
+ * naming path. Buffers and zlib's state go through the context's
+ * allocator (libdeflate's state does not: gzip.c says why).
  */
 sw_status gzip_read_exact(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
                           uint8_t *dst, size_t bytes);
+
+/* gzip_read_exact into the buffer *samples (bytes bytes, from the
+   context), which a byte skip may replace by a larger one of the
+   context's holding the samples at its start (the old one freed): the
+   samples are then moved down within the buffer they were inflated
+   into instead of copied into fresh memory, which must first be
+   faulted in. */
+sw_status gzip_read_samples(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                            void **samples, size_t bytes);
+
+/* gzip_read_exact by each inflater, for the tests that compare them.
+   The stream (zlib): any skip, and the exact diagnosis of a bad stream.
+   The whole buffer (libdeflate): *declined set, and f where it was, when
+   it cannot read or inflate the rest of f into exactly dst (a bad
+   stream, a file too large for bytes, no memory); then nothing is
+   known about dst. */
+sw_status gzip_read_exact_zlib(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                               uint8_t *dst, size_t bytes);
+sw_status gzip_read_exact_whole(sw_context *ctx, FILE *f, const char *path, uint64_t skip,
+                                uint8_t *dst, size_t bytes, int *declined);
 
 /* The first max bytes (fewer if the stream is shorter) of the stream at
    f's position; *got says how many. For reading a header. */

@@ -434,7 +434,7 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
         goto done;
     v->desc.offset = src->gzip ? 0 : first;
     if (src->gzip)
-        st = gzip_read_exact(ctx, f, path, src->skip, v->samples, bytes);
+        st = gzip_read_samples(ctx, f, path, src->skip, &v->samples, bytes);
     else
         st = read_fully(ctx, f, path, v->samples, bytes);
     if (st != SW_OK)
