@@ -457,8 +457,8 @@ typedef struct sw_default_info {
     uint64_t nonfinite; /* sw_volume_nonfinite's count                      */
 } sw_default_info;
 
-/* Measure the volume and decide its default (reads every sample two or
-   three times). */
+/* Measure the volume and decide its default (reads every sample two to
+   four times; 8- and 16-bit samples once or twice). */
 sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out);
 
 /* Add the default's rules to tf (none for SW_DEFAULT_EMPTY); why, if not

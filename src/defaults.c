@@ -26,14 +26,25 @@
  * A volume whose samples are all one value is empty (opacity 0); one of
  * few whole-number values, mostly 0, that stay equal from voxel to voxel
  * is a label volume (see looks_like_labels).
+ *
+ * Samples of 8 and 16 bits are counted once, a count a value (value_counts);
+ * both histograms and the labels' distinct values are then made from the
+ * counts instead of from the voxels, with each value put in its bin by the
+ * same arithmetic as a voxel, so that the result is the same to the bit
+ * (defaults_analyze_voxels, the voxel-by-voxel path, is the tests'
+ * reference).
  */
+#include "defaults.h"
+
 #include "context.h"
 #include "volume.h"
 
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
-#define DEFAULT_BINS 4096
 #define DEFAULT_ALPHA 0.5
 #define DEFAULT_TOP 95.0
 #define DEFAULT_FACE 90.0
@@ -50,7 +61,7 @@ static const double reported[SW_DEFAULT_PERCENTILES] = {1, 5, 25, 50, 75, 95, 99
 #define LABELS_SAME_SHARE 0.8
 
 /* A histogram of the samples over [lo, hi], with the samples below lo and
-   above hi counted apart. */
+   above hi counted apart (DEFAULT_BINS: defaults.h). */
 typedef struct histogram {
     double lo, hi;
     uint64_t below, above, total;
@@ -82,13 +93,148 @@ SW_INLINE void histogram_count(histogram *h, const void *samples, size_t n, sw_s
     }
 }
 
-static void histogram_make(const sw_volume *vol, double lo, double hi, histogram *h)
+/* The number of voxels of each value of an 8- or 16-bit volume, value
+   least + i at i (least the type's smallest value); values_of says how
+   many values the type has, 0 for the wider types, which are not
+   counted. */
+typedef struct value_counts {
+    double least;
+    size_t values;
+    uint64_t *count;
+} value_counts;
+
+static size_t values_of(sw_scalar_type t)
+{
+    return t == SW_UINT8 || t == SW_INT8 ? 256 : t == SW_UINT16 || t == SW_INT16 ? 65536 : 0;
+}
+
+/* Voxels counted this many at a time into 32-bit counters, which then
+   cannot overflow, and for 8 bits four tables of them in turn, so that
+   a run of one value (a head's air) does not wait on its own last
+   increment (16-bit values spread wider, and four tables of them would
+   not stay in the cache). */
+#define COUNT_BLOCK ((size_t)1 << 30)
+#define COUNT_WAYS 4
+
+/* The samples [0, n) of 8- or 16-bit type t into count; t a constant in each
+   expansion, and the value's index its bits with a signed type's top
+   bit flipped (value - least). */
+SW_INLINE void count_values(const void *samples, size_t n, sw_scalar_type t, uint32_t *tables,
+                            uint64_t *count)
+{
+    const int wide = t == SW_UINT16 || t == SW_INT16;
+    const size_t values = wide ? 65536 : 256;
+    const unsigned ways = wide ? 1 : COUNT_WAYS;
+    const uint32_t flip = t == SW_INT8 ? 0x80u : t == SW_INT16 ? 0x8000u : 0u;
+    size_t first, i, v;
+    for (first = 0; first < n; first += COUNT_BLOCK) {
+        const size_t end = n - first < COUNT_BLOCK ? n : first + COUNT_BLOCK;
+        memset(tables, 0, ways * values * sizeof(*tables));
+        i = first;
+        for (; i + ways <= end; i += ways) {
+            unsigned w;
+            for (w = 0; w < ways; w++) {
+                const uint32_t x = wide ? ((const uint16_t *)samples)[i + w]
+                                        : ((const uint8_t *)samples)[i + w];
+                tables[w * values + (x ^ flip)]++;
+            }
+        }
+        for (; i < end; i++) {
+            const uint32_t x =
+                wide ? ((const uint16_t *)samples)[i] : ((const uint8_t *)samples)[i];
+            tables[x ^ flip]++;
+        }
+        for (v = 0; v < values; v++) {
+            unsigned w;
+            for (w = 0; w < ways; w++)
+                count[v] += tables[w * values + v];
+        }
+    }
+}
+
+/* c for an 8- or 16-bit volume, from the context; c->count NULL for the
+   other types, and when the memory is not there (then the voxels are
+   read one by one, which needs none). */
+static void value_counts_make(const sw_volume *vol, value_counts *c)
+{
+    const sw_scalar_type t = vol->desc.type;
+    const size_t n = volume_voxels(vol);
+    uint32_t *tables;
+
+    c->values = values_of(t);
+    c->least = t == SW_INT8 ? -128.0 : t == SW_INT16 ? -32768.0 : 0.0;
+    c->count = c->values ? ctx_calloc_array(vol->ctx, c->values, sizeof(*c->count)) : NULL;
+    if (c->count == NULL)
+        return;
+    tables = ctx_alloc_array(vol->ctx, COUNT_WAYS * c->values, sizeof(*tables));
+    if (tables == NULL) {
+        ctx_free(vol->ctx, c->count);
+        c->count = NULL;
+        return;
+    }
+    switch (t) {
+    case SW_UINT8:
+        count_values(vol->samples, n, SW_UINT8, tables, c->count);
+        break;
+    case SW_INT8:
+        count_values(vol->samples, n, SW_INT8, tables, c->count);
+        break;
+    case SW_UINT16:
+        count_values(vol->samples, n, SW_UINT16, tables, c->count);
+        break;
+    case SW_INT16:
+        count_values(vol->samples, n, SW_INT16, tables, c->count);
+        break;
+    case SW_UINT32:
+    case SW_INT32:
+    case SW_FLOAT32:
+    case SW_FLOAT64:
+        break; /* values_of is 0 */
+    }
+    ctx_free(vol->ctx, tables);
+}
+
+/* histogram_count's histogram, from the counts: each value goes to the
+   bin histogram_count puts a voxel of that value in, by the same
+   arithmetic. */
+static void histogram_from_counts(histogram *h, const value_counts *c)
+{
+    const double lo = h->lo, hi = h->hi, scale = hi > lo ? DEFAULT_BINS / (hi - lo) : 0.0;
+    size_t i;
+    for (i = 0; i < c->values; i++) {
+        const double x = c->least + (double)i;
+        const uint64_t k = c->count[i];
+        double u;
+        size_t b;
+        if (k == 0)
+            continue;
+        if (x < lo) {
+            h->below += k;
+            continue;
+        }
+        if (x > hi) {
+            h->above += k;
+            continue;
+        }
+        u = (x - lo) * scale;
+        b = u < DEFAULT_BINS ? (size_t)u : DEFAULT_BINS - 1;
+        h->counts[b] += k;
+    }
+}
+
+/* The histogram over [lo, hi]: from the counts where there are some. */
+static void histogram_make(const sw_volume *vol, const value_counts *c, double lo, double hi,
+                           histogram *h)
 {
     const size_t n = volume_voxels(vol);
     memset(h, 0, sizeof(*h));
     h->lo = lo;
     h->hi = hi;
     h->total = n;
+    if (c->count != NULL) {
+        histogram_from_counts(h, c);
+        return;
+    }
     switch (vol->desc.type) {
     case SW_UINT8:
         histogram_count(h, vol->samples, n, SW_UINT8);
@@ -115,6 +261,24 @@ static void histogram_make(const sw_volume *vol, double lo, double hi, histogram
         histogram_count(h, vol->samples, n, SW_FLOAT64);
         break;
     }
+}
+
+sw_status defaults_histogram(const sw_volume *vol, int by_counts, double lo, double hi,
+                             uint64_t bins[DEFAULT_BINS], uint64_t *below, uint64_t *above)
+{
+    value_counts c = {0.0, 0, NULL};
+    histogram *h = ctx_alloc(vol->ctx, sizeof(*h));
+    if (h == NULL)
+        return ctx_fail_nomem(vol->ctx, "a histogram", sizeof(*h));
+    if (by_counts)
+        value_counts_make(vol, &c);
+    histogram_make(vol, &c, lo, hi, h);
+    memcpy(bins, h->counts, sizeof(h->counts));
+    *below = h->below;
+    *above = h->above;
+    ctx_free(vol->ctx, c.count);
+    ctx_free(vol->ctx, h);
+    return SW_OK;
 }
 
 static double bin_width(const histogram *h)
@@ -184,13 +348,21 @@ static int label_type(sw_scalar_type t)
 
 /* The distinct values other than 0 of a uint8 or uint16 volume, marked in
    seen (65536 bytes), and their count. */
-static uint32_t distinct_values(const sw_volume *vol, uint8_t *seen, uint64_t *zeros)
+static uint32_t distinct_values(const sw_volume *vol, const value_counts *c, uint8_t *seen,
+                                uint64_t *zeros)
 {
     const int wide = vol->desc.type == SW_UINT16;
     size_t n = volume_voxels(vol), i;
     uint32_t count = 0;
     memset(seen, 0, 65536);
     *zeros = 0;
+    if (c->count != NULL) {
+        /* unsigned types: the value is the index */
+        *zeros = c->count[0];
+        for (i = 1; i < c->values; i++)
+            count += c->count[i] > 0;
+        return count;
+    }
     for (i = 0; i < n; i++) {
         const uint32_t x =
             wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
@@ -204,11 +376,93 @@ static uint32_t distinct_values(const sw_volume *vol, uint8_t *seen, uint64_t *z
     return count;
 }
 
+/* The pairs of x-neighbours in rows [0, rows) of nx samples of type t
+   (uint8 or uint16, a constant in each expansion) that are both not 0,
+   and of those the pairs of equal samples: the voxel-by-voxel loop of
+   defaults_label_pairs a row at a time, 8-bit rows 16 pairs at a time
+   with SSE2 (an 8-bit MRI, mostly 0, comes here: the compiler at -O2
+   does not vectorise the plain loop, which then took three times as
+   long as the rest of the measure). */
+SW_INLINE void row_pairs(const void *samples, size_t nx, size_t rows, sw_scalar_type t,
+                         uint64_t *pairs, uint64_t *same)
+{
+    const int wide = t == SW_UINT16;
+    size_t r, x;
+    for (r = 0; r < rows; r++) {
+        const uint8_t *p8 = (const uint8_t *)samples + r * nx;
+        const uint16_t *p16 = (const uint16_t *)samples + r * nx;
+        uint64_t both = 0, equal = 0;
+        x = 0;
+#if defined(__SSE2__)
+        if (!wide) {
+            const __m128i zero = _mm_setzero_si128();
+            while (x + 16 < nx) {
+                /* bytes count up to 255 blocks (each lane -1 a pair),
+                   then are summed by _mm_sad_epu8 */
+                __m128i live_n = zero, equal_n = zero;
+                unsigned k;
+                for (k = 0; k < 255 && x + 16 < nx; k++, x += 16) {
+                    const __m128i a = _mm_loadu_si128((const __m128i *)(const void *)(p8 + x));
+                    const __m128i b =
+                        _mm_loadu_si128((const __m128i *)(const void *)(p8 + x + 1));
+                    const __m128i dead =
+                        _mm_or_si128(_mm_cmpeq_epi8(a, zero), _mm_cmpeq_epi8(b, zero));
+                    const __m128i live = _mm_andnot_si128(dead, _mm_cmpeq_epi8(zero, zero));
+                    live_n = _mm_sub_epi8(live_n, live);
+                    equal_n = _mm_sub_epi8(equal_n, _mm_and_si128(live, _mm_cmpeq_epi8(a, b)));
+                }
+                live_n = _mm_sad_epu8(live_n, zero);
+                equal_n = _mm_sad_epu8(equal_n, zero);
+                both += (uint64_t)_mm_cvtsi128_si32(live_n) +
+                        (uint64_t)_mm_cvtsi128_si32(_mm_srli_si128(live_n, 8));
+                equal += (uint64_t)_mm_cvtsi128_si32(equal_n) +
+                         (uint64_t)_mm_cvtsi128_si32(_mm_srli_si128(equal_n, 8));
+            }
+        }
+#endif
+        for (; x + 1 < nx; x++) {
+            const uint32_t a = wide ? p16[x] : p8[x], b = wide ? p16[x + 1] : p8[x + 1];
+            const uint32_t live = (a != 0) & (b != 0);
+            both += live;
+            equal += live & (a == b);
+        }
+        *pairs += both;
+        *same += equal;
+    }
+}
+
+void defaults_label_pairs(const sw_volume *vol, int by_rows, uint64_t *pairs, uint64_t *same)
+{
+    const size_t n = volume_voxels(vol), nx = vol->desc.dims[0];
+    const int wide = vol->desc.type == SW_UINT16;
+    size_t i;
+    *pairs = *same = 0;
+    if (by_rows) {
+        if (wide)
+            row_pairs(vol->samples, nx, n / nx, SW_UINT16, pairs, same);
+        else
+            row_pairs(vol->samples, nx, n / nx, SW_UINT8, pairs, same);
+        return;
+    }
+    for (i = 0; i + 1 < n; i++) {
+        uint32_t a, b;
+        if ((i + 1) % nx == 0)
+            continue;
+        a = wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
+        b = wide ? ((const uint16_t *)vol->samples)[i + 1]
+                 : ((const uint8_t *)vol->samples)[i + 1];
+        if (a == 0 || b == 0)
+            continue;
+        ++*pairs;
+        *same += a == b;
+    }
+}
+
 /* See LABELS_*. */
-static int looks_like_labels(const sw_volume *vol, uint32_t *labels)
+static int looks_like_labels(const sw_volume *vol, const value_counts *c, uint32_t *labels)
 {
     uint8_t *seen;
-    size_t n = volume_voxels(vol), nx = vol->desc.dims[0], i;
+    size_t n = volume_voxels(vol);
     uint64_t zeros, pairs = 0, same = 0;
     uint32_t count;
 
@@ -218,23 +472,11 @@ static int looks_like_labels(const sw_volume *vol, uint32_t *labels)
     seen = ctx_alloc(vol->ctx, 65536);
     if (seen == NULL)
         return 0; /* then the ramp, which needs no memory */
-    count = distinct_values(vol, seen, &zeros);
+    count = distinct_values(vol, c, seen, &zeros);
     ctx_free(vol->ctx, seen);
     if (count == 0 || count > LABELS_MAX || (double)zeros < LABELS_ZERO_SHARE * (double)n)
         return 0;
-    for (i = 0; i + 1 < n; i++) {
-        const int wide = vol->desc.type == SW_UINT16;
-        uint32_t a, b;
-        if ((i + 1) % nx == 0)
-            continue;
-        a = wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
-        b = wide ? ((const uint16_t *)vol->samples)[i + 1]
-                 : ((const uint8_t *)vol->samples)[i + 1];
-        if (a == 0 || b == 0)
-            continue;
-        pairs++;
-        same += a == b;
-    }
+    defaults_label_pairs(vol, c->count != NULL, &pairs, &same);
     *labels = count;
     return pairs > 0 && (double)same >= LABELS_SAME_SHARE * (double)pairs;
 }
@@ -270,8 +512,11 @@ static void face_histogram(const sw_volume *vol, histogram *f, double lo, double
         }
 }
 
-sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out)
+/* sw_default_analyze, from the value counts when by_counts is set and
+   the volume has them. */
+static sw_status analyze(const sw_volume *vol, int by_counts, sw_default_info *out)
 {
+    value_counts c = {0.0, 0, NULL};
     histogram *h, *h2;
     double a, b, t, face;
     size_t first = 0, i;
@@ -294,14 +539,16 @@ sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out)
     if (h == NULL)
         return ctx_fail_nomem(vol->ctx, "histograms", 2 * sizeof(*h));
     h2 = h + 1;
-    histogram_make(vol, vol->min, vol->max, h);
+    if (by_counts)
+        value_counts_make(vol, &c);
+    histogram_make(vol, &c, vol->min, vol->max, h);
     a = histogram_quantile(h, 0, 0.001);
     b = histogram_quantile(h, 0, 0.999);
     /* whole bins around them, so that the spike at a value stays whole */
     a = a - bin_width(h) > vol->min ? a - bin_width(h) : vol->min;
     b = b + bin_width(h) < vol->max ? b + bin_width(h) : vol->max;
     if (b > a)
-        histogram_make(vol, a, b, h);
+        histogram_make(vol, &c, a, b, h);
     /* a spike at the bottom: Otsu over the rest */
     if (2 * (h->below + h->counts[0]) > h->total)
         first = 1;
@@ -329,9 +576,20 @@ sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out)
     ctx_free(vol->ctx, h);
     if (!(out->hi > out->lo))
         out->hi = vol->max;
-    out->kind = looks_like_labels(vol, &labels) ? SW_DEFAULT_LABELS : SW_DEFAULT_RAMP;
+    out->kind = looks_like_labels(vol, &c, &labels) ? SW_DEFAULT_LABELS : SW_DEFAULT_RAMP;
     out->labels = labels;
+    ctx_free(vol->ctx, c.count);
     return SW_OK;
+}
+
+sw_status sw_default_analyze(const sw_volume *vol, sw_default_info *out)
+{
+    return analyze(vol, 1, out);
+}
+
+sw_status defaults_analyze_voxels(const sw_volume *vol, sw_default_info *out)
+{
+    return analyze(vol, 0, out);
 }
 
 sw_status sw_transfer_default(sw_transfer *tf, const sw_volume *vol, sw_default_info *why)
