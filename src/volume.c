@@ -193,14 +193,29 @@ static void swap_bytes(uint8_t *p, size_t count, size_t size)
         lo = (double)a;                                                                        \
         hi = (double)b;                                                                        \
     } while (0)
-/* min and max of a typed array, as two plain loops the compiler vectorises */
+/* min and max of a typed array: 32 lanes of each, which the compiler
+   turns into vector minima and maxima at -O2 (one loop of one minimum
+   and maximum stays scalar there, and took as long as inflating a
+   35 M-voxel 8-bit volume), then the lanes' and the rest's */
 #define SW_MIN_MAX(T)                                                                          \
     do {                                                                                       \
         const T *in = (const T *)v->samples;                                                   \
-        T a = in[0], b = in[0];                                                                \
-        for (i = 1; i < n; i++) {                                                              \
+        T a = in[0], b = in[0], la[32], lb[32];                                                \
+        unsigned k;                                                                            \
+        for (k = 0; k < 32; k++)                                                               \
+            la[k] = lb[k] = in[0];                                                             \
+        for (i = 0; i + 32 <= n; i += 32)                                                      \
+            for (k = 0; k < 32; k++) {                                                         \
+                la[k] = in[i + k] < la[k] ? in[i + k] : la[k];                                 \
+                lb[k] = in[i + k] > lb[k] ? in[i + k] : lb[k];                                 \
+            }                                                                                  \
+        for (; i < n; i++) {                                                                   \
             a = in[i] < a ? in[i] : a;                                                         \
             b = in[i] > b ? in[i] : b;                                                         \
+        }                                                                                      \
+        for (k = 0; k < 32; k++) {                                                             \
+            a = la[k] < a ? la[k] : a;                                                         \
+            b = lb[k] > b ? lb[k] : b;                                                         \
         }                                                                                      \
         lo = (double)a;                                                                        \
         hi = (double)b;                                                                        \
