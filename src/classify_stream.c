@@ -291,6 +291,104 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
     return count;
 }
 
+/* The next voxel after x of the row (samples row, of 8 or 16 bits) that
+   may be a candidate, skipping a word of 8 (8-bit) or 4 (16-bit)
+   samples at once while all are of class below the least candidate
+   class k: no lane of w + (H - k) or of w has its top bit, H the lane's
+   top bit (a lane of H or more may carry into the next and spoil its
+   test, which then only fails to skip). Each lane holds the class once
+   signed types have their top bit flipped (class = value - the type's
+   least). Returns the last voxel skipped, x if none. */
+SW_INLINE uint32_t skip_clear_run(const uint8_t *row, uint32_t x, uint32_t nx, int wide,
+                                  uint64_t flip, uint64_t clear_add, uint64_t top)
+{
+    const uint32_t lanes = wide ? 4 : 8;
+    uint64_t w;
+    while (x + lanes + 1 <= nx) {
+        memcpy(&w, row + (size_t)(x + 1) * (wide ? 2 : 1), sizeof(w));
+        w ^= flip;
+        if ((((w + clear_add) | w) & top) != 0)
+            break;
+        x += lanes;
+    }
+    return x;
+}
+
+/* Voxels of a batch of classify_rest_plain, waiting for their normals. */
+#define PLAIN_BATCH 64
+
+/*
+ * The interior of an 8- or 16-bit row without a gradient ramp (a
+ * volume's default look), from its first candidate x0 to its last voxel
+ * but one: a voxel's class alone decides whether it shows and its step
+ * code, so the visible voxels are found first, a batch of PLAIN_BATCH at
+ * a time, and their normals then made from integer differences in a loop
+ * of their own, whose voxels do not wait on each other (one voxel at a
+ * time the normal's chain of a division and conversions was most of the
+ * row's time). classify_from's arithmetic, to the bit: its gradient is
+ * half the difference of two integers, exact in float and double.
+ */
+SW_INLINE uint32_t classify_rest_plain(const classified *c, const tf_curve *grad,
+                                       const void *const win[3], size_t at, uint32_t x0,
+                                       uint8_t *restrict out, uint32_t count,
+                                       uint64_t *restrict row_bits, sw_scalar_type t)
+{
+    const uint32_t nx = c->dims[0], x1 = nx - 1;
+    const voxel_format format = c->format;
+    const uint8_t *const candidate = c->pass.candidate;
+    const int32_t least = (int32_t)c->pass.class_lo;
+    const int wide = t == SW_UINT16 || t == SW_INT16;
+    const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
+    const uint64_t top = ones << (wide ? 15 : 7);
+    const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
+    const uint64_t clear_add = (uint64_t)((wide ? 32768u : 128u) - c->pass.clear_below) * ones;
+    const int skip_runs = c->pass.clear_below != 0;
+    const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
+    uint32_t xs[PLAIN_BATCH], cls_of[PLAIN_BATCH];
+    uint16_t codes[PLAIN_BATCH], normals[PLAIN_BATCH];
+    double grads[PLAIN_BATCH][3];
+    uint32_t x = x0, n = 0, k;
+
+    while (x < x1) {
+        for (; x < x1 && n < PLAIN_BATCH; x++) {
+            const int32_t v = classify_sample_int(win[1], at + x, t);
+            const uint32_t cls = (uint32_t)(v - least);
+            uint16_t code;
+            if (!candidate[cls]) {
+                if (skip_runs)
+                    x = skip_clear_run(row, x, x1, wide, flip, clear_add, top);
+                continue;
+            }
+            if (!classify_codes_opacity(c, grad, cls, 0.0, 1, &code))
+                continue;
+            xs[n] = x;
+            cls_of[n] = cls;
+            codes[n] = code;
+            /* interior_gradient's, exactly */
+            grads[n][0] = 0.5 * (double)(classify_sample_int(win[1], at + x + 1, t) -
+                                         classify_sample_int(win[1], at + x - 1, t));
+            grads[n][1] = 0.5 * (double)(classify_sample_int(win[1], at + nx + x, t) -
+                                         classify_sample_int(win[1], at - nx + x, t));
+            grads[n][2] = 0.5 * (double)(classify_sample_int(win[2], at + x, t) -
+                                         classify_sample_int(win[0], at + x, t));
+            n++;
+        }
+        if (!c->pass.sharp)
+            for (k = 0; k < n; k++)
+                normals[k] = classify_gradient_normal(c, grads[k]);
+        for (k = 0; k < n; k++) {
+            voxel_record rec;
+            rec.code = codes[k];
+            rec.colour = c->pass.class_colour[cls_of[k]];
+            /* sharp normals are remade after the pass */
+            rec.normal = c->pass.sharp ? 0 : normals[k];
+            count = record_emit(out, count, format, &rec, row_bits, xs[k]);
+        }
+        n = 0;
+    }
+    return count;
+}
+
 /* Row y of slice z, the window's slices z - 1, z, z + 1 of type t. Voxels
    off every face (interior) take the gradient without the face tests and
    their neighbours without bounds tests; where the gradient ramp has
@@ -318,17 +416,17 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const double scale_z = z > 0 && z + 1 < nz ? 0.5 : 1.0;
     const int by_range = c->pass.by_range;
     const int squares = row_inside && grad->count > 0;
+    /* no gradient ramp: classify_rest_plain (integer types; the near
+       bits of pre-integration go voxel by voxel) */
+    const int plain = row_inside && grad->count == 0 && direct && !by_range;
     const uint8_t *const candidate = c->pass.candidate;
     const uint64_t *const near =
         by_range ? c->pass.near + ((size_t)z * ny + y) * c->scratch.row_words : NULL;
     uint64_t *const row_bits = bits + (size_t)y * c->scratch.row_words;
     const int32_t least = (int32_t)c->pass.class_lo; /* direct types: class = value - least */
-    /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
-       each lane holds the class once signed types have their top bit
-       flipped (class = value - the type's least); see the loop */
+    /* runs of clear samples, a word at a time (skip_clear_run) */
     const int wide = t == SW_UINT16 || t == SW_INT16;
     const int skip_runs = direct && c->pass.clear_below != 0;
-    const uint32_t lanes = wide ? 4 : 8;
     const uint64_t ones = wide ? 0x0001000100010001ull : 0x0101010101010101ull;
     const uint64_t top = ones << (wide ? 15 : 7);
     const uint64_t flip = t == SW_INT8 || t == SW_INT16 ? top : 0;
@@ -356,21 +454,14 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
         voxel_record rec;
         /* most voxels are clear by their class alone */
         if (!candidate[cls]) {
-            if (skip_runs) {
-                /* and come in runs: the next samples a word at once, all
-                   of class below the least candidate class k when no lane
-                   of w + (H - k) or of w has its top bit, H the lane's top
-                   bit (a lane of H or more may carry into the next and
-                   spoil its test, which then only fails to skip) */
-                uint64_t w;
-                while (x + lanes + 1 <= nx) {
-                    memcpy(&w, row + (size_t)(x + 1) * (wide ? 2 : 1), sizeof(w));
-                    w ^= flip;
-                    if ((((w + clear_add) | w) & top) != 0)
-                        break;
-                    x += lanes;
-                }
-            }
+            /* and come in runs */
+            if (skip_runs)
+                x = skip_clear_run(row, x, nx, wide, flip, clear_add, top);
+            continue;
+        }
+        if (plain && x > 0 && x + 1 < nx) {
+            count = classify_rest_plain(c, grad, win, at, x, out, count, row_bits, t);
+            x = nx - 2; /* the loop goes on to the row's last voxel */
             continue;
         }
         if (squares && eight_bit && x > 0 && x + 1 < nx) {

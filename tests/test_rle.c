@@ -273,6 +273,49 @@ static void test_fast_encoder_equals_reference(void **state)
     }
 }
 
+static void test_plain_rows_equal_reference(void **state)
+{
+    /* Without a gradient ramp (the default look) an integer row's interior
+       is classified in batches of visible voxels (classify_rest_plain):
+       8- and 16-bit data, rows of more than a batch's 64 visible voxels
+       (a quarter of 600 voxels are not 0), both instruction sets, central
+       and sharp normals, a colour ramp (packed and wide records) or one
+       colour, one and three threads, against the slow path's encoding */
+    static const uint32_t sizes[][3] = {{600, 5, 4}, {23, 17, 11}, {3, 4, 5}};
+    unsigned k, t, isa, normals, threads, colours;
+    (void)state;
+    for (k = 0; k < 3; k++)
+        for (t = 0; t < 2; t++)
+            for (colours = 0; colours < 2; colours++) {
+                const sw_scalar_type type = t ? SW_UINT16 : SW_UINT8;
+                sw_volume *vol = make_volume_of(sizes[k][0], sizes[k][1], sizes[k][2], type);
+                sw_transfer *tf;
+                sw_renderer_options o;
+                classified c;
+                assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+                assert_int_equal(sw_transfer_add_opacity(tf, 30, 0.0), SW_OK);
+                assert_int_equal(sw_transfer_add_opacity(tf, 200, 0.8), SW_OK);
+                if (colours) {
+                    assert_int_equal(sw_transfer_add_color(tf, 0, 1, 0, 0), SW_OK);
+                    assert_int_equal(sw_transfer_add_color(tf, 255, 0, 0, 1), SW_OK);
+                }
+                sw_renderer_options_init(&o);
+                o.min_opacity = 0.05;
+                for (isa = 0; isa < 2; isa++)
+                    for (normals = 0; normals < 2; normals++) {
+                        o.isa = isa ? SW_ISA_AUTO : SW_ISA_BASELINE;
+                        o.normals = normals ? SW_NORMALS_SHARP : SW_NORMALS_CENTRAL;
+                        assert_int_equal(classify_build(ctx, vol, tf, &o, &c, NULL), SW_OK);
+                        assert_true(c.nontransparent > 0);
+                        for (threads = 1; threads <= 3; threads += 2)
+                            assert_encodings_match_reference(&c, threads);
+                        classify_free(ctx, &c);
+                    }
+                sw_transfer_destroy(tf);
+                sw_volume_destroy(vol);
+            }
+}
+
 static void test_counts_past_a_byte(void **state)
 {
     /* The x86-64-v3 counts add a column's bits in bytes, into totals
@@ -656,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_fast_encoder_equals_reference),
         cmocka_unit_test(test_counts_past_a_byte),
         cmocka_unit_test(test_gradient_ramp_table),
+        cmocka_unit_test(test_plain_rows_equal_reference),
         cmocka_unit_test(test_clear_runs_skipped_exactly),
         cmocka_unit_test(test_min_opacity_is_the_threshold),
         cmocka_unit_test(test_step_codes),
