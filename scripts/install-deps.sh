@@ -3,17 +3,19 @@
 # missing ones. Quiet and quick when everything is there.
 # "install-deps.sh fuzz": clang and libFuzzer, for make fuzz only;
 # "install-deps.sh bench": gnuplot, which draws make bench's chart;
-# "install-deps.sh lint": clang-format, for make format and check-format.
+# "install-deps.sh lint": clang-format, for make format and check-format;
+# "install-deps.sh vtk": python3-vtk9 and xvfb, for scripts/oneshot-bench.sh.
 # mricron-data holds the Colin27 MRI template a CLI test renders; teem-apps
 # (unu) and insighttoolkit5-examples (ITK's example MetaImage and NRRD
 # files) are the independent writers test_geometry reads the geometry of.
 set -eu
 
-packages="gcc make pkg-config libpng-dev zlib1g-dev libopenexr-dev libcmocka-dev libvolpack1-dev mricron-data teem-apps insighttoolkit5-examples"
+packages="gcc make pkg-config libpng-dev zlib1g-dev libdeflate-dev libopenexr-dev libcmocka-dev libvolpack1-dev mricron-data teem-apps insighttoolkit5-examples"
 case "${1:-}" in
 fuzz) packages="clang libclang-rt-14-dev" ;;
 bench) packages="gnuplot-nox" ;;
 lint) packages="clang-format" ;;
+vtk) packages="python3-vtk9 xvfb xauth" ;;
 esac
 
 missing=""
