@@ -12,6 +12,9 @@
 #ifndef SW_CLASSIFY_GRADIENT_H
 #define SW_CLASSIFY_GRADIENT_H
 
+#include <stdint.h>
+#include <string.h>
+
 #include "classify.h"
 #include "shade.h"
 
@@ -25,6 +28,79 @@ static inline uint16_t classify_gradient_normal(const classified *c, const doubl
     n[1] = -g[1] * c->pass.inv_spacing[1];
     n[2] = -g[2] * c->pass.inv_spacing[2];
     return shade_encode_normal(n);
+}
+
+/* Four doubles, and four 64-bit lanes of masks or bits: GCC's vectors,
+   two SSE2 registers each in the baseline, one AVX2 register in the
+   x86-64-v3 build. */
+typedef double normal_v4d __attribute__((vector_size(32)));
+typedef int64_t normal_v4l __attribute__((vector_size(32)));
+typedef int32_t normal_v4i __attribute__((vector_size(16)));
+
+/*
+ * classify_gradient_normal of the gradients (g0s[k], g1s[k], g2s[k]),
+ * k < n, into out[k], four at a time (a batch of visible voxels, whose
+ * normals one at a time wait on each other's division): shade_encode_normal's arithmetic lane by lane,
+ * to the bit. Its ternaries become masks: a sign flipped where it
+ * multiplies by -1 (exact), the lower half's fold a blend; a lane whose
+ * l1 is too small divides by 0 or less and is discarded; the grid index
+ * truncates to 32 bits, which hold it (0 .. SHADE_GRID - 1), as the
+ * scalar truncation to long does.
+ */
+SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
+                                         const double *g1s, const double *g2s, uint32_t n,
+                                         uint16_t *out)
+{
+    const normal_v4l sign = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+    const normal_v4d s0 = {c->pass.inv_spacing[0], c->pass.inv_spacing[0],
+                           c->pass.inv_spacing[0], c->pass.inv_spacing[0]};
+    const normal_v4d s1 = {c->pass.inv_spacing[1], c->pass.inv_spacing[1],
+                           c->pass.inv_spacing[1], c->pass.inv_spacing[1]};
+    const normal_v4d s2 = {c->pass.inv_spacing[2], c->pass.inv_spacing[2],
+                           c->pass.inv_spacing[2], c->pass.inv_spacing[2]};
+    const double grid_1 = (double)(SHADE_GRID - 1);
+    uint32_t k = 0, j;
+
+    for (; k + 4 <= n; k += 4) {
+        normal_v4d g0, g1, g2, n0, n1, n2, l1, inv, x, y, fx, fy, u, v;
+        normal_v4l valid, lower, sx, sy;
+        normal_v4i ix, iy;
+        memcpy(&g0, g0s + k, sizeof(g0));
+        memcpy(&g1, g1s + k, sizeof(g1));
+        memcpy(&g2, g2s + k, sizeof(g2));
+        n0 = -g0 * s0;
+        n1 = -g1 * s1;
+        n2 = -g2 * s2;
+        l1 = (normal_v4d)((normal_v4l)n0 & ~sign) + (normal_v4d)((normal_v4l)n1 & ~sign) +
+             (normal_v4d)((normal_v4l)n2 & ~sign);
+        valid = l1 > 1e-12;
+        inv = 1.0 / l1;
+        x = n0 * inv;
+        y = n1 * inv;
+        sx = x < 0.0;
+        sy = y < 0.0;
+        fx = (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)y & ~sign)) ^ (sx & sign));
+        fy = (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)x & ~sign)) ^ (sy & sign));
+        lower = n2 < 0.0;
+        x = (normal_v4d)(((normal_v4l)fx & lower) | ((normal_v4l)x & ~lower));
+        y = (normal_v4d)(((normal_v4l)fy & lower) | ((normal_v4l)y & ~lower));
+        u = (x + 1.0) * 0.5 * grid_1 + 0.5;
+        v = (y + 1.0) * 0.5 * grid_1 + 0.5;
+        ix = __builtin_convertvector(u, normal_v4i);
+        iy = __builtin_convertvector(v, normal_v4i);
+        for (j = 0; j < 4; j++) {
+            if (!valid[j])
+                out[k + j] = SHADE_NO_NORMAL;
+            else if (ix[j] == (int32_t)SHADE_GRID - 1 && iy[j] == (int32_t)SHADE_GRID - 1)
+                out[k + j] = 0;
+            else
+                out[k + j] = (uint16_t)(iy[j] * (int32_t)SHADE_GRID + ix[j]);
+        }
+    }
+    for (; k < n; k++) {
+        const double gk[3] = {g0s[k], g1s[k], g2s[k]};
+        out[k] = classify_gradient_normal(c, gk);
+    }
 }
 
 /* The central-difference gradient of voxel (x, y, z) of a label volume's

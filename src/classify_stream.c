@@ -317,6 +317,7 @@ SW_INLINE uint32_t skip_clear_run(const uint8_t *row, uint32_t x, uint32_t nx, i
 /* Voxels of a batch of classify_rest_plain, waiting for their normals. */
 #define PLAIN_BATCH 64
 
+
 /*
  * The interior of an 8- or 16-bit row without a gradient ramp (a
  * volume's default look), from its first candidate x0 to its last voxel
@@ -346,7 +347,7 @@ SW_INLINE uint32_t classify_rest_plain(const classified *c, const tf_curve *grad
     const uint8_t *const row = (const uint8_t *)win[1] + at * (wide ? 2 : 1);
     uint32_t xs[PLAIN_BATCH], cls_of[PLAIN_BATCH];
     uint16_t codes[PLAIN_BATCH], normals[PLAIN_BATCH];
-    double grads[PLAIN_BATCH][3];
+    double grads[3][PLAIN_BATCH];
     uint32_t x = x0, n = 0, k;
 
     while (x < x1) {
@@ -365,17 +366,16 @@ SW_INLINE uint32_t classify_rest_plain(const classified *c, const tf_curve *grad
             cls_of[n] = cls;
             codes[n] = code;
             /* interior_gradient's, exactly */
-            grads[n][0] = 0.5 * (double)(classify_sample_int(win[1], at + x + 1, t) -
+            grads[0][n] = 0.5 * (double)(classify_sample_int(win[1], at + x + 1, t) -
                                          classify_sample_int(win[1], at + x - 1, t));
-            grads[n][1] = 0.5 * (double)(classify_sample_int(win[1], at + nx + x, t) -
+            grads[1][n] = 0.5 * (double)(classify_sample_int(win[1], at + nx + x, t) -
                                          classify_sample_int(win[1], at - nx + x, t));
-            grads[n][2] = 0.5 * (double)(classify_sample_int(win[2], at + x, t) -
+            grads[2][n] = 0.5 * (double)(classify_sample_int(win[2], at + x, t) -
                                          classify_sample_int(win[0], at + x, t));
             n++;
         }
         if (!c->pass.sharp)
-            for (k = 0; k < n; k++)
-                normals[k] = classify_gradient_normal(c, grads[k]);
+            classify_gradient_normals(c, grads[0], grads[1], grads[2], n, normals);
         for (k = 0; k < n; k++) {
             voxel_record rec;
             rec.code = codes[k];
