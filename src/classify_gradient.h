@@ -40,12 +40,11 @@ typedef int32_t normal_v4i __attribute__((vector_size(16)));
 /*
  * classify_gradient_normal of the gradients (g0s[k], g1s[k], g2s[k]),
  * k < n, into out[k], four at a time (a batch of visible voxels, whose
- * normals one at a time wait on each other's division): shade_encode_normal's arithmetic lane by lane,
- * to the bit. Its ternaries become masks: a sign flipped where it
- * multiplies by -1 (exact), the lower half's fold a blend; a lane whose
- * l1 is too small divides by 0 or less and is discarded; the grid index
- * truncates to 32 bits, which hold it (0 .. SHADE_GRID - 1), as the
- * scalar truncation to long does.
+ * normals one at a time wait on each other's division): shade_encode_normal's arithmetic lane
+ * by lane, to the bit. Its ternaries become masks: a sign flipped where it multiplies by -1
+ * (exact), the lower half's fold a blend; a lane whose l1 is too small divides by 0 or less and
+ * is discarded; the grid index truncates to 32 bits, which hold it (0 .. SHADE_GRID - 1), as
+ * the scalar truncation to long does.
  */
 SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
                                          const double *g1s, const double *g2s, uint32_t n,
@@ -79,8 +78,10 @@ SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
         y = n1 * inv;
         sx = x < 0.0;
         sy = y < 0.0;
-        fx = (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)y & ~sign)) ^ (sx & sign));
-        fy = (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)x & ~sign)) ^ (sy & sign));
+        fx =
+            (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)y & ~sign)) ^ (sx & sign));
+        fy =
+            (normal_v4d)((normal_v4l)(1.0 - (normal_v4d)((normal_v4l)x & ~sign)) ^ (sy & sign));
         lower = n2 < 0.0;
         x = (normal_v4d)(((normal_v4l)fx & lower) | ((normal_v4l)x & ~lower));
         y = (normal_v4d)(((normal_v4l)fy & lower) | ((normal_v4l)y & ~lower));

@@ -317,7 +317,6 @@ SW_INLINE uint32_t skip_clear_run(const uint8_t *row, uint32_t x, uint32_t nx, i
 /* Voxels of a batch of classify_rest_plain, waiting for their normals. */
 #define PLAIN_BATCH 64
 
-
 /*
  * The interior of an 8- or 16-bit row without a gradient ramp (a
  * volume's default look), from its first candidate x0 to its last voxel

@@ -192,26 +192,33 @@ static void test_synthetic(void **state)
         sample_fn make;
         int kind; /* -1: not checked, only the agreement */
     } cases[] = {
-        {SW_UINT8, full8, SW_DEFAULT_RAMP},    {SW_INT8, signed8, SW_DEFAULT_RAMP},
-        {SW_UINT16, narrow16, SW_DEFAULT_RAMP}, {SW_UINT16, wide16, SW_DEFAULT_RAMP},
-        {SW_UINT16, head16, -1},               {SW_INT16, signed16, SW_DEFAULT_RAMP},
-        {SW_INT16, head16, -1},                {SW_UINT8, spike8, -1},
-        {SW_INT8, spike8, -1},                 {SW_UINT8, labels8, SW_DEFAULT_LABELS},
-        {SW_UINT16, labels16, SW_DEFAULT_LABELS}, {SW_UINT8, constant, SW_DEFAULT_EMPTY},
-        {SW_INT16, constant, SW_DEFAULT_EMPTY}, {SW_UINT8, runs8, -1},
+        {SW_UINT8, full8, SW_DEFAULT_RAMP},
+        {SW_INT8, signed8, SW_DEFAULT_RAMP},
+        {SW_UINT16, narrow16, SW_DEFAULT_RAMP},
+        {SW_UINT16, wide16, SW_DEFAULT_RAMP},
+        {SW_UINT16, head16, -1},
+        {SW_INT16, signed16, SW_DEFAULT_RAMP},
+        {SW_INT16, head16, -1},
+        {SW_UINT8, spike8, -1},
+        {SW_INT8, spike8, -1},
+        {SW_UINT8, labels8, SW_DEFAULT_LABELS},
+        {SW_UINT16, labels16, SW_DEFAULT_LABELS},
+        {SW_UINT8, constant, SW_DEFAULT_EMPTY},
+        {SW_INT16, constant, SW_DEFAULT_EMPTY},
+        {SW_UINT8, runs8, -1},
     };
     /* odd sizes: rows that do not fill the counting loop's ways; rows
        longer than 255 blocks of 16 pairs (row_pairs's byte counters) */
-    static const uint32_t dims[][3] = {{37, 23, 19}, {64, 64, 32}, {1, 5, 3}, {2, 1, 1},
-                                       {4111, 3, 2}};
+    static const uint32_t dims[][3] = {
+        {37, 23, 19}, {64, 64, 32}, {1, 5, 3}, {2, 1, 1}, {4111, 3, 2}};
     sw_context *ctx;
     size_t c, k;
     (void)state;
     assert_int_equal(sw_context_create(NULL, &ctx), SW_OK);
     for (c = 0; c < sizeof(cases) / sizeof(cases[0]); c++)
         for (k = 0; k < sizeof(dims) / sizeof(dims[0]); k++) {
-            sw_volume *v = make_volume(ctx, cases[c].t, dims[k][0], dims[k][1], dims[k][2],
-                                       cases[c].make);
+            sw_volume *v =
+                make_volume(ctx, cases[c].t, dims[k][0], dims[k][1], dims[k][2], cases[c].make);
             /* the kinds are checked on the volumes large enough to tell */
             check_volume(v, k < 2 ? (sw_default_kind)cases[c].kind : (sw_default_kind)-1);
             sw_volume_destroy(v);

@@ -161,8 +161,7 @@ static void test_good_streams(void **state)
                         size_t zlen, skip = sizes[s] > 400 ? 352 : 0;
                         uint8_t *z = pack(data, sizes[s], wbits[w], levels[l], named, &zlen);
                         check_good(dir, "", z, zlen, data, 0, sizes[s]);
-                        check_good(dir, "NRRD0004\n\n", z, zlen, data, skip,
-                                   sizes[s] - skip);
+                        check_good(dir, "NRRD0004\n\n", z, zlen, data, skip, sizes[s] - skip);
                         free(z);
                     }
             free(data);
@@ -196,8 +195,7 @@ static void test_members(void **state)
 /* A bad stream (or the wrong size asked): the whole-buffer inflater
    declines and leaves f where it was, and gzip_read_exact reports what
    the stream does. */
-static void check_bad(const char *dir, const uint8_t *z, size_t zlen, size_t skip,
-                      size_t bytes)
+static void check_bad(const char *dir, const uint8_t *z, size_t zlen, size_t skip, size_t bytes)
 {
     sw_context *ctx;
     uint8_t *dst = malloc(bytes ? bytes : 1);
@@ -285,8 +283,8 @@ static void test_colin27(void **state)
     assert_true(a != NULL && b != NULL);
     assert_int_equal(gzip_read_exact_zlib(ctx, f, COLIN, COLIN_SKIP, a, COLIN_BYTES), SW_OK);
     rewind(f);
-    assert_int_equal(gzip_read_exact_whole(ctx, f, COLIN, COLIN_SKIP, b, COLIN_BYTES, &declined),
-                     SW_OK);
+    assert_int_equal(
+        gzip_read_exact_whole(ctx, f, COLIN, COLIN_SKIP, b, COLIN_BYTES, &declined), SW_OK);
     assert_int_equal(declined, 0);
     assert_memory_equal(a, b, COLIN_BYTES);
     fclose(f);

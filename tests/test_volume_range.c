@@ -68,8 +68,8 @@ static void check_range(sw_context *ctx, sw_scalar_type t, uint32_t n, uint32_t 
 
 static void test_integer_ranges(void **state)
 {
-    static const sw_scalar_type types[] = {SW_UINT8,  SW_INT8,   SW_UINT16,
-                                           SW_INT16,  SW_UINT32, SW_INT32};
+    static const sw_scalar_type types[] = {SW_UINT8, SW_INT8,   SW_UINT16,
+                                           SW_INT16, SW_UINT32, SW_INT32};
     static const uint32_t lengths[] = {1, 2, 31, 32, 33, 63, 64, 65, 100, 1000, 4099};
     sw_context *ctx;
     size_t t, l;
@@ -80,11 +80,12 @@ static void test_integer_ranges(void **state)
             const uint32_t n = lengths[l];
             /* the extremes: nowhere (n as a position), first, last, in
                the lanes, in the rest after the last whole 32 */
-            const uint32_t at[][2] = {{n, n},         {0, n - 1},           {n - 1, 0},
+            const uint32_t at[][2] = {{n, n},         {0, n - 1},          {n - 1, 0},
                                       {n / 2, n / 3}, {n - 1 - n % 32, n}, {n, n - 1 - n % 32}};
             size_t k;
             for (k = 0; k < sizeof(at) / sizeof(at[0]); k++)
-                check_range(ctx, types[t], n, at[k][0], at[k][1], (uint32_t)(t * 131 + l * 7 + k));
+                check_range(ctx, types[t], n, at[k][0], at[k][1],
+                            (uint32_t)(t * 131 + l * 7 + k));
         }
     sw_context_destroy(ctx);
 }
