@@ -36,6 +36,7 @@ static inline uint16_t classify_gradient_normal(const classified *c, const doubl
 typedef double normal_v4d __attribute__((vector_size(32)));
 typedef int64_t normal_v4l __attribute__((vector_size(32)));
 typedef int32_t normal_v4i __attribute__((vector_size(16)));
+typedef uint16_t normal_v4s __attribute__((vector_size(8)));
 
 /*
  * classify_gradient_normal of the gradients (g0s[k], g1s[k], g2s[k]),
@@ -58,12 +59,13 @@ SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
     const normal_v4d s2 = {c->pass.inv_spacing[2], c->pass.inv_spacing[2],
                            c->pass.inv_spacing[2], c->pass.inv_spacing[2]};
     const double grid_1 = (double)(SHADE_GRID - 1);
-    uint32_t k = 0, j;
+    uint32_t k = 0;
 
     for (; k + 4 <= n; k += 4) {
         normal_v4d g0, g1, g2, n0, n1, n2, l1, inv, x, y, fx, fy, u, v;
         normal_v4l valid, lower, sx, sy;
-        normal_v4i ix, iy;
+        normal_v4i ix, iy, corner, live, index;
+        normal_v4s packed;
         memcpy(&g0, g0s + k, sizeof(g0));
         memcpy(&g1, g1s + k, sizeof(g1));
         memcpy(&g2, g2s + k, sizeof(g2));
@@ -89,14 +91,14 @@ SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
         v = (y + 1.0) * 0.5 * grid_1 + 0.5;
         ix = __builtin_convertvector(u, normal_v4i);
         iy = __builtin_convertvector(v, normal_v4i);
-        for (j = 0; j < 4; j++) {
-            if (!valid[j])
-                out[k + j] = SHADE_NO_NORMAL;
-            else if (ix[j] == (int32_t)SHADE_GRID - 1 && iy[j] == (int32_t)SHADE_GRID - 1)
-                out[k + j] = 0;
-            else
-                out[k + j] = (uint16_t)(iy[j] * (int32_t)SHADE_GRID + ix[j]);
-        }
+        /* the index; 0 at the fold's corner (-z, whose own index means
+           no normal); no normal where l1 was too small */
+        corner = (ix == (int32_t)SHADE_GRID - 1) & (iy == (int32_t)SHADE_GRID - 1);
+        live = __builtin_convertvector(valid, normal_v4i);
+        index = (iy * (int32_t)SHADE_GRID + ix) & ~corner;
+        index = (index & live) | ((int32_t)SHADE_NO_NORMAL & ~live);
+        packed = __builtin_convertvector(index, normal_v4s);
+        memcpy(out + k, &packed, sizeof(packed));
     }
     for (; k < n; k++) {
         const double gk[3] = {g0s[k], g1s[k], g2s[k]};
