@@ -252,6 +252,16 @@ static void test_bad_streams(void **state)
         memcpy(bad, z, zlen);
         bad[zlen] = 0;
         check_bad(dir, bad, zlen + 1, 0, len);
+        /* more bytes after it than a whole read takes: the stream alone
+           reads them, and reports them */
+        {
+            const size_t pad = ((size_t)1 << 20) + len / 8;
+            uint8_t *big = calloc(zlen + pad, 1);
+            assert_non_null(big);
+            memcpy(big, z, zlen);
+            check_bad(dir, big, zlen + pad, 0, len);
+            free(big);
+        }
         /* a corrupt byte, and a corrupt checksum */
         memcpy(bad, z, zlen);
         bad[zlen / 3] ^= 0x55;
@@ -262,6 +272,42 @@ static void test_bad_streams(void **state)
         free(bad);
         free(z);
     }
+    free(data);
+}
+
+/* Without memory for the whole input (or its buffer of skip + bytes) the
+   stream inflates instead, with the same bytes: the allocation failed
+   one by one. */
+static void test_no_memory_for_whole(void **state)
+{
+    const char *dir = *state;
+    const size_t len = 300000, skip = 352;
+    uint8_t *data = make_data(len, 0), *z;
+    tu_counter counter;
+    sw_allocator a = tu_counting_allocator(&counter);
+    size_t zlen;
+    long at;
+    z = pack(data, len, 31, 6, 0, &zlen);
+    for (at = 1; at <= 2; at++) {
+        sw_context *ctx;
+        void *samples;
+        FILE *f;
+        counter.fail_at = 0;
+        assert_int_equal(sw_context_create(&a, &ctx), SW_OK);
+        samples = ctx_alloc(ctx, len - skip);
+        assert_non_null(samples);
+        f = open_file(dir, "", z, zlen);
+        counter.calls = 0;
+        counter.fail_at = at;
+        assert_int_equal(gzip_read_samples(ctx, f, "s.gz", skip, &samples, len - skip), SW_OK);
+        counter.fail_at = 0;
+        fclose(f);
+        assert_memory_equal(samples, data + skip, len - skip);
+        ctx_free(ctx, samples);
+        sw_context_destroy(ctx);
+        assert_int_equal(counter.allocs, counter.releases);
+    }
+    free(z);
     free(data);
 }
 
@@ -296,9 +342,8 @@ static void test_colin27(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_good_streams),
-        cmocka_unit_test(test_members),
-        cmocka_unit_test(test_bad_streams),
+        cmocka_unit_test(test_good_streams), cmocka_unit_test(test_members),
+        cmocka_unit_test(test_bad_streams),  cmocka_unit_test(test_no_memory_for_whole),
         cmocka_unit_test(test_colin27),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
