@@ -41,11 +41,13 @@ typedef uint16_t normal_v4s __attribute__((vector_size(8)));
 /*
  * classify_gradient_normal of the gradients (g0s[k], g1s[k], g2s[k]),
  * k < n, into out[k], four at a time (a batch of visible voxels, whose
- * normals one at a time wait on each other's division): shade_encode_normal's arithmetic lane
- * by lane, to the bit. Its ternaries become masks: a sign flipped where it multiplies by -1
- * (exact), the lower half's fold a blend; a lane whose l1 is too small divides by 0 or less and
- * is discarded; the grid index truncates to 32 bits, which hold it (0 .. SHADE_GRID - 1), as
- * the scalar truncation to long does.
+ * normals one at a time wait on each other's division):
+ * shade_encode_normal's arithmetic lane by lane, to the bit. Its
+ * ternaries become masks: a sign flipped where it multiplies by -1
+ * (exact), the lower half's fold a blend; a lane whose l1 is too small
+ * divides by 0 or less, is set to 0 before its conversion to an integer
+ * and is discarded; the grid index truncates to 32 bits, which hold it
+ * (0 .. SHADE_GRID - 1), as the scalar truncation to long does.
  */
 SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
                                          const double *g1s, const double *g2s, uint32_t n,
@@ -89,6 +91,9 @@ SW_INLINE void classify_gradient_normals(const classified *c, const double *g0s,
         y = (normal_v4d)(((normal_v4l)fy & lower) | ((normal_v4l)y & ~lower));
         u = (x + 1.0) * 0.5 * grid_1 + 0.5;
         v = (y + 1.0) * 0.5 * grid_1 + 0.5;
+        /* a discarded lane's NaN or infinity would not convert */
+        u = (normal_v4d)((normal_v4l)u & valid);
+        v = (normal_v4d)((normal_v4l)v & valid);
         ix = __builtin_convertvector(u, normal_v4i);
         iy = __builtin_convertvector(v, normal_v4i);
         /* the index; 0 at the fold's corner (-z, whose own index means
