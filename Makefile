@@ -43,7 +43,14 @@ else
 EXR_CFLAGS ?= -I/usr/include/OpenEXR
 EXR_LIBS   ?= -lOpenEXRCore-3_1
 endif
-LIBS := -lpng -lz -ldeflate $(strip $(EXR_LIBS)) -lm -pthread
+LIBS := -lpng -ldeflate -ljpeg -lz $(strip $(EXR_LIBS)) -lm -pthread
+# ParaView's colour maps are read with jansson (JSON) and expat (XML), both
+# linked in statically: the installed archive's partial link takes the
+# objects it needs and hides their names with the library's own, so a
+# program links neither (and may use its own copy); the suites, which
+# link the plain objects, name the archives.
+PV_LIBDIR ?= $(shell $(PKG_CONFIG) --variable=libdir jansson 2>/dev/null || echo /usr/lib/x86_64-linux-gnu)
+PV_ARCHIVES ?= $(PV_LIBDIR)/libjansson.a $(PV_LIBDIR)/libexpat.a
 TEST_LIBS := -lcmocka
 
 ifeq ($(V),0)
@@ -81,7 +88,7 @@ $(BUILD)/%.o: %.c
 # global, so that a build folder made before is brought up to date.)
 $(BUILD)/libshearwarp.o: $(LIB_OBJ) Makefile
 	@[ "$(V)" != 0 ] || echo "  LD -r   $@"
-	$(Q)$(LD) -r $(LIB_OBJ) -o $@
+	$(Q)$(LD) -r $(LIB_OBJ) $(PV_ARCHIVES) -o $@
 	$(Q)$(OBJCOPY) --wildcard --keep-global-symbol='sw_*' \
 	    --keep-global-symbol='SW_*' $@
 
@@ -105,7 +112,7 @@ $(BUILD)/shearwarp $(BUILD)/rulerdump: $(BUILD)/tools/cli.o
 # the generator of its documentation too (make docs)
 SHEARWARP_TABLE_OBJ := $(patsubst %,$(BUILD)/tools/shearwarp_%.o,options usage args)
 SHEARWARP_OBJ := $(SHEARWARP_TABLE_OBJ) \
-                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info pattern quote report stats view writer)
+                 $(patsubst %,$(BUILD)/tools/shearwarp_%.o,alloc info memory pattern quote report stats video view writer)
 $(BUILD)/shearwarp: $(SHEARWARP_OBJ)
 
 # make docs: the OPTIONS section of man/shearwarp.1 and the README's usage
@@ -121,7 +128,7 @@ docs: $(DOCS_GEN)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(TEST_LIBS) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(PV_ARCHIVES) $(TEST_LIBS) $(LIBS) -o $@
 
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
@@ -148,12 +155,12 @@ SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
 $(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $^ $(PV_ARCHIVES) $(LIBS) -o $@
 
 $(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(PV_ARCHIVES) $(LIBS) -o $@
 
 fuzzers: $(FUZZ_BIN)
 test-programs: all $(TEST_BIN) $(REPLAY_BIN)
@@ -175,7 +182,8 @@ asan: deps
 # threads, random scenes; every frame of the render suites), under
 # ThreadSanitizer, in build/tsan
 TSAN_SUITES := test_render_reference test_render_quality test_render_paths \
-               test_render_errors test_rle test_preint test_parallel
+               test_render_errors test_rle test_preint test_parallel \
+               test_render_busy
 tsan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/tsan \
 	    CFLAGS="-O1 -g -fsanitize=thread" $(TSAN_SUITES:%=build/tsan/tests/%)
@@ -190,7 +198,7 @@ tsan: deps
 # minutes; make test runs only bench --smoke (a correctness check).
 BENCH       := $(BUILD)/bench
 BENCH_OBJ   := $(addprefix $(BUILD)/tools/bench, .o _stats.o _volume.o _look.o \
-                 _side.o _child.o _versus.o _paper.o _volpack.o) \
+                 _side.o _child.o _versus.o _paper.o _project.o _volpack.o) \
                $(BUILD)/tools/tool_util.o
 BENCH_OUT   := $(BUILD)/bench-results
 VOLPACK_LIB ?= -l:libvolpack.a
@@ -222,9 +230,9 @@ bench-paper: deps
 QUALITY     := $(BUILD)/quality
 QUALITY_OBJ := $(addprefix $(BUILD)/tools/quality, .o _renderers.o _view.o \
                  _analytic.o _ml.o _metric.o _output.o _scene.o _reference.o \
-                 _run.o _print.o) \
+                 _run.o _print.o _project.o) \
                $(BUILD)/tools/bench_volpack.o $(BUILD)/tools/tool_util.o \
-               $(BUILD)/tests/reference.o
+               $(BUILD)/tests/reference.o $(BUILD)/tests/vessels.o
 QUALITY_OUT := $(BUILD)/quality-results
 
 .PHONY: quality

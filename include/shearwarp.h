@@ -33,7 +33,11 @@
  *     neutral value where they are declared).
  *   - A context and its objects may be used by one thread at a time.
  *     sw_render() may use several threads internally (the options'
- *     threads).
+ *     threads). A renderer serves one frame at a time: a frame asked of
+ *     it (sw_render, sw_render_float, sw_render_frame) while another
+ *     thread's frame is being drawn is refused with SW_ERR_INVALID, not
+ *     drawn, and the other frame is not disturbed. This is a guard
+ *     against a mistake, not a lock: it covers the frames only.
  *   - Buffers passed in are owned by the caller; nothing is kept after a
  *     call returns unless the contract says so.
  *   - All memory goes through the context's allocator.
@@ -104,6 +108,14 @@ void sw_context_destroy(sw_context *ctx);
    for NULL. */
 const char *sw_context_error(const sw_context *ctx);
 
+/* Whether the image writers (sw_write_png, sw_write_png_frame,
+   sw_write_exr) make each file durable: its data synced (fsync) before
+   the rename into place and its folder after, so that a power loss
+   leaves the old file or the whole new one. 1, the default; 0 skips both
+   syncs (a file then may be empty after a crash) for a batch that is
+   cheap to redo, about a tenth faster on a turntable (docs/cli.md). */
+void sw_context_set_sync(sw_context *ctx, int sync);
+
 /* ===================================================================== */
 /*  Volumes                                                               */
 /* ===================================================================== */
@@ -153,6 +165,13 @@ typedef struct sw_volume_desc {
        orientation is unknown, and views are taken in index space. */
     int oriented;
     double world_from_index[3][4];
+    /* Refuse, before allocating, a volume whose render would need more
+       than this many bytes at the least: its samples and a bit a voxel
+       for classification (the encodings, which depend on what is
+       visible, come on top). A caller sets it from the memory it may use
+       (the CLI from the machine's available memory and its cgroup
+       limit). 0 (the default): no limit. */
+    uint64_t max_memory;
 } sw_volume_desc;
 
 /* dims 0 (must be set), uint8, little endian, spacing 1, offset 0, no
@@ -287,6 +306,13 @@ typedef struct sw_file_info {
     int oriented;
     double world_from_index[3][4];
     char orientation_source[64];
+    /* A 4-D file (fMRI, DTI, any time series) is a series of 3-D volumes
+       along its last axis: volumes of them (1 for a 3-D file), of which
+       the volume opened is the one sw_open_options.volume chose; and that
+       axis in words, such as "dim[4], step 2 s" or "axis 3, kind
+       list" ("" for a 3-D file). */
+    uint32_t volumes;
+    char series_axis[64];
 } sw_file_info;
 
 typedef struct sw_open_options {
@@ -314,6 +340,12 @@ typedef struct sw_open_options {
        sw_volume_nonfinite() counts them. */
     int replace_nonfinite;
     double nonfinite_value;
+    /* Which volume of a 4-D file to read, counted from 0 (0, the first,
+       by default); only that volume's bytes are read (a gzipped file is
+       inflated up to them). Past the last it is SW_ERR_INVALID, naming
+       the count; a 3-D file has volume 0 only. */
+    uint32_t volume;
+    uint64_t max_memory; /* as sw_volume_desc's; 0 = no limit            */
 } sw_open_options;
 
 /* AUTO, raw description from sw_volume_desc_init, default limits, data
@@ -331,6 +363,27 @@ void sw_open_options_init(sw_open_options *opts);
 sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_options *opts,
                          sw_volume **out, sw_file_info *info);
 
+/*
+ * A 4-D file read volume after volume (an animation of a time series):
+ * the header is read and checked once, and a gzipped file's stream is
+ * kept open, so that reading the volumes in increasing order inflates
+ * the file once in all, where sw_volume_open of volume k inflates
+ * volumes 0..k each time. A 3-D file is a series of one. opts as for
+ * sw_volume_open (its volume is ignored); info as there. One thread at
+ * a time may use a series.
+ */
+typedef struct sw_series sw_series;
+sw_status sw_series_open(sw_context *ctx, const char *path, const sw_open_options *opts,
+                         sw_series **out, sw_file_info *info);
+/* The number of volumes (0 for NULL). */
+uint32_t sw_series_count(const sw_series *s);
+/* Volume k, from 0, as a new volume the caller destroys; SW_ERR_INVALID
+   past the last, naming the count. A volume before the last one read
+   starts a gzipped stream over. The errors are sw_volume_open's. */
+sw_status sw_series_read(sw_series *s, uint32_t k, sw_volume **out);
+/* NULL is accepted. */
+void sw_series_destroy(sw_series *s);
+
 /* ===================================================================== */
 /*  Label tables                                                          */
 /* ===================================================================== */
@@ -341,6 +394,13 @@ sw_status sw_volume_open(sw_context *ctx, const char *path, const sw_open_option
  * integers 0..255 (A 0 hides the label); '#' starts a comment. Indexes
  * are unique; names have no spaces and at most SW_MAX_LABEL_NAME - 1
  * bytes; a table holds at most SW_MAX_LABELS labels (SW_ERR_LIMIT).
+ * Two more formats are told apart by content: FreeSurfer's
+ * FreeSurferColorLUT.txt (the same lines, A a transparency: opacity 255
+ * - A, label 0 transparent; an optional 7th column, the tissue type), when
+ * a comment names FreeSurfer or every A is 0; and ITK-SNAP's label
+ * description file, "IDX R G B A VIS MSH \"LABEL\"" (A an opacity 0..1,
+ * VIS 0 hides; the quoted name may hold spaces), when a comment names
+ * ITK-SNAP or a line holds a double quote.
  */
 #define SW_MAX_LABEL_INDEX 0x7fffffffu
 #define SW_MAX_LABEL_NAME 128
@@ -369,8 +429,9 @@ const sw_label *sw_labels_at(const sw_labels *labels, size_t i);
 const sw_label *sw_labels_find(const sw_labels *labels, uint32_t index);
 
 /*
- * A table for a uint8 or uint16 label volume (SW_ERR_UNSUPPORTED for
- * another type): every value but 0 that occurs, named "labelN", opacity
+ * A table for a label volume of an integer type (SW_ERR_UNSUPPORTED for
+ * float; SW_ERR_LIMIT for an id outside 0..65535, as a signed or 32-bit
+ * atlas may hold): every value but 0 that occurs, named "labelN", opacity
  * 96/255, its hue N times the golden ratio's fraction of a turn
  * (saturation 0.65, value 1), so that labels close in number differ
  * in colour; 0 is left out, so it is transparent.
@@ -406,11 +467,15 @@ sw_status sw_transfer_add_gradient(sw_transfer *tf, double magnitude, double fac
  *     opacity VALUE ALPHA
  *     color VALUE R G B
  *     gradient MAGNITUDE FACTOR
- * The rules are added to tf. name is used in messages ("skin.tf:3: ...").
+ *     shading on|off
+ *     material KA KD KS SHININESS
+ * The rules are added to tf; the last two set its shading
+ * (sw_transfer_get_shading). name is used in messages ("skin.tf:3: ...").
  * On failure tf is unchanged.
  */
 sw_status sw_transfer_parse(sw_transfer *tf, const char *text, size_t len, const char *name);
-/* Read and parse a transfer-function file. */
+/* Read a transfer-function file of any format: sw_transfer_import for a
+   volume of spacing 1. */
 sw_status sw_transfer_load(sw_transfer *tf, const char *path);
 
 /* Add the rules that suit the demo volume. */
@@ -428,8 +493,8 @@ sw_status sw_transfer_ramp(sw_transfer *tf, double lo, double hi, double alpha);
  *                      count; over the samples above the bottom value
  *                      when that value holds most of them), hi the 95th
  *                      percentile of the samples above it;
- *   SW_DEFAULT_LABELS: a uint8 or uint16 volume of at most 256 distinct
- *                      values besides 0, 0 on at least 30% of the voxels,
+ *   SW_DEFAULT_LABELS: an integer volume (ids in 0..65535) of at most
+ *                      4096 distinct values besides 0, 0 on at least 30% of the voxels,
  *                      and x-neighbours inside the labels equal at least
  *                      80% of the time: colour it with sw_labels_default
  *                      (sw_transfer_default adds the ramp all the same);
@@ -472,6 +537,130 @@ double sw_transfer_gradient_factor(const sw_transfer *tf, double magnitude);
 /* Number of opacity, color and gradient points. */
 void sw_transfer_counts(const sw_transfer *tf, size_t *opacity, size_t *color,
                         size_t *gradient);
+
+/* ---- other formats, presets, colour maps, shading, saving ------------ */
+
+/*
+ * Read a transfer function file of any format the library knows, chosen
+ * by the name's extension (case aside) and checked against its content:
+ *     .tf   this library's text (sw_transfer_parse)
+ *     .vp   a 3D Slicer volume property (sw_transfer_parse_slicer)
+ *     .json .xml  a ParaView colour map (sw_transfer_parse_paraview);
+ *           "FILE.json:NAME" (when no file has the whole name) takes
+ *           the preset NAME of it
+ * A name without an extension, or with another one (a pipe; Slicer also
+ * saves volume properties as .txt), is read as what its content is. A
+ * name whose content is plainly another format's, or content that is no
+ * format's, is SW_ERR_FORMAT with both named. vol (NULL: spacing 1) is
+ * the volume the function is for: its smallest voxel spacing, in mm,
+ * converts Slicer's per-millimetre units. On failure tf is unchanged.
+ */
+sw_status sw_transfer_import(sw_transfer *tf, const char *path, const sw_volume *vol);
+
+/*
+ * Parse a 3D Slicer volume property (vtkMRMLVolumePropertyStorageNode's
+ * nine lines: interpolation type, shade, diffuse, ambient, specular,
+ * specular power; then the scalar opacity, gradient opacity and colour
+ * curves, each "COUNT numbers..."). Slicer's opacity is per mm of ray and
+ * its gradient magnitudes per mm, this library's per smallest voxel
+ * spacing s (vol's; NULL: 1): an opacity a becomes 1 - (1 - a)^s, a
+ * magnitude g becomes g s. Slicer's colours are sRGB as shown on screen
+ * and become linear light. The shade flag and the material become tf's
+ * shading (sw_transfer_get_shading). On failure tf is unchanged.
+ */
+sw_status sw_transfer_parse_slicer(sw_transfer *tf, const char *text, size_t len,
+                                   const char *name, const sw_volume *vol);
+
+/*
+ * Built-in presets: 3D Slicer's standard volume rendering presets
+ * (CT-AAA, CT-Bone, CT-Cardiac, CT-Chest-Contrast-Enhanced, CT-Lung,
+ * CT-Muscle, CT-Soft-Tissue, MR-Angio, MR-Default, MR-MIP and the rest),
+ * with Slicer's numbers, read as sw_transfer_parse_slicer reads the .vp
+ * file Slicer saves for each. Names are matched case aside.
+ */
+size_t sw_preset_count(void);
+/* The i-th preset's name and one-line description; NULL for i >= count. */
+const char *sw_preset_name(size_t i);
+const char *sw_preset_description(size_t i);
+/* Add the preset's curves and shading to tf; SW_ERR_INVALID for an
+   unknown name. vol as for sw_transfer_parse_slicer. */
+sw_status sw_transfer_preset(sw_transfer *tf, const char *name, const sw_volume *vol);
+
+/*
+ * Named colour maps: grey (also "gray"), viridis, magma, inferno,
+ * plasma, cividis, turbo, hot and cool-to-warm, each the published
+ * 256-entry table (matplotlib's; Moreland's diverging map), linear
+ * between entries.
+ */
+size_t sw_colormap_count(void);
+/* The i-th map's name; NULL for i >= count. */
+const char *sw_colormap_name(size_t i);
+/* The map's sRGB colour at t (clamped to [0,1]) in rgb: 1, or 0 (rgb
+   untouched) for an unknown name. */
+int sw_colormap_eval(const char *name, double t, double rgb[3]);
+/* Replace tf's colour points with the map laid from lo (its start) to hi
+   (its end), finite lo < hi: 256 points, each made linear light, so that
+   the picture shows the published colours. SW_ERR_INVALID for an unknown
+   name. */
+sw_status sw_transfer_colormap(sw_transfer *tf, const char *name, double lo, double hi);
+/* Where tf's opacity rises, a colour map's natural range: hi is the value
+   of its first point at the highest opacity, lo that of its last point
+   at the lowest opacity before it. 1, or 0 (lo, hi untouched) when the
+   opacity has fewer than two points or never rises. */
+int sw_transfer_opacity_span(const sw_transfer *tf, double *lo, double *hi);
+
+/* What sw_transfer_get_shading found: */
+#define SW_TF_SHADING 1  /* a shading flag  */
+#define SW_TF_MATERIAL 2 /* a material      */
+/* The shading a transfer function carries (a volume property, a preset,
+   a .tf file's shading and material rules), for the frames' options: the
+   SW_TF_* bits of what it has, 0 for none; shading (0 or 1) and material
+   (ambient, diffuse, specular, shininess) are filled for what it has,
+   each may be NULL. */
+int sw_transfer_get_shading(const sw_transfer *tf, int *shading, double material[4]);
+/* Set the shading tf carries: shading 0 or 1; material, four numbers
+   >= 0, or NULL to leave it. */
+sw_status sw_transfer_set_shading(sw_transfer *tf, int shading, const double material[4]);
+
+/* tf as .tf text (every point, then its shading), which sw_transfer_parse
+   reads back as the same function, bit for bit. Like snprintf: writes at
+   most size bytes, NUL included, and returns the text's length without
+   the NUL (0 for NULL tf); buf may be NULL when size is 0. */
+size_t sw_transfer_format(const sw_transfer *tf, char *buf, size_t size);
+
+/*
+ * ParaView's colour maps: a JSON preset file (an array of presets, or one
+ * preset object) with "RGBPoints" [x, r, g, b, ...], "Points" [x,
+ * opacity, midpoint, sharpness, ...], "ColorSpace" ("RGB", "HSV", "Lab",
+ * "Diverging"), "HSVWrap" and "NanColor"; or the XML of <ColorMaps> /
+ * <ColorMap name= space=> with <Point x= r= g= b=/> and <NaN r= g= b=/>.
+ * preset names the map to take; NULL takes the first. The colours are
+ * ParaView's display (sRGB) values, sampled in the map's colour space
+ * into linear colour points, within 1/512 of ParaView's colours after
+ * sRGB encoding. Without opacity points the opacity ramps from 0 to 1
+ * over the colour points' range (ParaView's default) and
+ * sw_transfer_note says so. Points
+ * keep the preset's own x: sw_transfer_preset_range gives that range and
+ * sw_transfer_rescale stretches it, as ParaView stretches a preset over
+ * the data's range. Messages give the file, line and column. On failure
+ * tf is unchanged. sw_transfer_import and sw_transfer_load read these
+ * too, "FILE.json:NAME" choosing a preset by name.
+ */
+sw_status sw_transfer_parse_paraview(sw_transfer *tf, const char *text, size_t len,
+                                     const char *name, const char *preset);
+/* 1 and the colour (sRGB, as in the file) if the map had a NaN colour;
+   the renderer draws none (non-finite samples are read as --nan-value). */
+int sw_transfer_nan_color(const sw_transfer *tf, double rgb[3]);
+/* 1 and the range of the colour map's own points if tf came from one. */
+int sw_transfer_preset_range(const sw_transfer *tf, double range[2]);
+/* What an import would tell the user (e.g. the opacity it made up), or
+   NULL; owned by tf. */
+const char *sw_transfer_note(const sw_transfer *tf);
+/* Map the opacity and colour points' values linearly from [from_lo,
+   from_hi] (from_lo < from_hi) onto [to_lo, to_hi] (to_lo <= to_hi); the
+   gradient ramp is left alone. */
+sw_status sw_transfer_rescale(sw_transfer *tf, double from_lo, double from_hi, double to_lo,
+                              double to_hi);
 
 /* ===================================================================== */
 /*  Rendering                                                             */
@@ -566,14 +755,59 @@ typedef struct sw_renderer_options {
     /* Worker threads of the classification and encoding, and the frames'
        first count: 0 = one per online processor. */
     unsigned threads;
+    /* 1: also keep the volume's data values, run-length encoded along the
+       three axes, so that frames may draw value projections
+       (sw_render_options.projection). Voxels at or below the background
+       level (sw_default_info.background) are not stored and read as that
+       level. Scalar volumes only (SW_ERR_UNSUPPORTED for labels). 0 (the
+       default): no values; a projection frame is SW_ERR_INVALID. */
+    int values;
+    /* The level at or below which values are not stored and read as the
+       level itself; NaN (the default) for the background level. */
+    double values_floor;
 } sw_renderer_options;
 
 /* min opacity 1/512, max opacity 0.998; SW_COMPOSITE_AUTO;
    SW_NORMALS_CENTRAL; all three encodings at once (encode_on_demand 0);
-   SW_ISA_AUTO; threads 0. */
+   SW_ISA_AUTO; threads 0; no values, their floor NaN. */
 void sw_renderer_options_init(sw_renderer_options *opts);
 
 #define SW_MAX_LIGHTS 4
+/* Clipping planes a frame takes at most (sw_render_options.clips). */
+#define SW_MAX_CLIPS 6
+
+/*
+ * What a frame draws along each ray. The value projections read the data
+ * values (a renderer made with sw_renderer_options.values), trilinearly
+ * interpolated at the shear-warp's samples, one a slice, over the box of
+ * the voxel centres; a value at or below the background level counts as
+ * that level. Each is shown through the window [window_lo, window_hi]
+ * (g = (value - lo) / (hi - lo), clamped to [0, 1]) as white, or the
+ * transfer function's colour at the value, at opacity g.
+ */
+typedef enum sw_projection {
+    SW_PROJECTION_COMPOSITE, /* the transfer function composited (default) */
+    SW_PROJECTION_MIP,       /* the largest value along the ray; depth: where
+                                it is                                     */
+    SW_PROJECTION_MINIP,     /* the smallest value; depth: where it is      */
+    SW_PROJECTION_MEAN,      /* the mean value over the ray's chord         */
+    /* an X-ray (a DRR): g = 1 - exp(-sum of mu ds) over the ray, mu =
+       xray_mu (value - background) / (window_hi - background) per
+       physical unit; window_lo is not used */
+    SW_PROJECTION_XRAY,
+    /* the first crossing of iso_value along the ray, placed linearly
+       between two samples, lit with the frame's shading by the gradient
+       there: opaque, white or the colour at the value; depth: where it
+       is. The window is not used. iso_value must lie above the
+       background level (else SW_ERR_INVALID from the frame). */
+    SW_PROJECTION_ISO
+} sw_projection;
+
+/* "composite", "mip", "minip", "mean", "xray", "iso"; NULL for another
+   value. */
+const char *sw_projection_name(sw_projection p);
+/* The inverse (exact, lower case); SW_ERR_INVALID for another name. */
+sw_status sw_projection_parse(const char *name, sw_projection *out);
 
 /* How a frame is drawn: may change between frames
    (sw_renderer_set_options). */
@@ -615,6 +849,39 @@ typedef struct sw_render_options {
     double axis_blend;
     /* The compositing and warp loops' instruction set. */
     sw_isa isa;
+    /* Cuts, applied per frame on the compositing path (no new
+       classification): they stay attached to the volume as the view turns.
+       crop on: only voxels crop_box[a][0] .. crop_box[a][1] (inclusive,
+       along the volume's own index axis a as passed to the renderer, file
+       order) are kept, the others are transparent, as if the volume had
+       been cut to the box (interpolation then blends with empty space at
+       the box's faces, as at the volume's edges). Each bound below the
+       axis's size, lower at most upper. */
+    int crop;
+    uint32_t crop_box[3][2];
+    /* nclips planes (0..SW_MAX_CLIPS), each (nx, ny, nz, d) in world
+       coordinates (sw_volume_desc's world_from_index, millimetres; an
+       unoriented volume's world is its index times spacing): the points x
+       with n . x > d, on the normal's side, are removed, sample by sample.
+       Where a plane cuts visible voxels, those within 1.5 voxels of it are
+       shaded with its normal instead of their gradient (capping), so that
+       the cut face reads flat. n need not be a unit vector, but must not
+       be zero. */
+    unsigned nclips;
+    double clips[SW_MAX_CLIPS][4];
+    /* The projection (sw_projection); its window in data units, lo < hi,
+       or both 0 (the default) for the renderer's: the background level to
+       the 99th percentile of the values above it (sw_default_info), for
+       MIP to the largest value; 1 to
+       colour by the transfer function instead of white; the X-ray's
+       attenuation at window_hi per physical unit, 0 (the default) for 4
+       over the diameter of the volume's bounding sphere. Projections take
+       one sample a slice: slice_samples and supersample are not used. */
+    sw_projection projection;
+    double window_lo, window_hi;
+    int projection_color;
+    double xray_mu;
+    double iso_value; /* SW_PROJECTION_ISO's value, data units (default 0) */
 } sw_render_options;
 
 #define SW_MAX_SLICE_SAMPLES 8u
@@ -632,7 +899,9 @@ typedef struct sw_render_options {
 /* The defaults: SW_COMPOSITE_AUTO compositing; shading on, one light from
    the upper left front, material 0.2, 0.7, 0.3, 20; black background;
    threads 0; SW_SLICE_SAMPLES_AUTO; supersample 1; SW_WARP_CUBIC; axis
-   blend 0; SW_ISA_AUTO. */
+   blend 0; SW_ISA_AUTO; no crop and no clipping planes;
+   SW_PROJECTION_COMPOSITE, the renderer's window, white, automatic X-ray
+   attenuation. */
 void sw_render_options_init(sw_render_options *opts);
 
 /*
@@ -723,8 +992,10 @@ sw_status sw_renderer_create(sw_context *ctx, const sw_volume *vol, const sw_tra
 void sw_renderer_destroy(sw_renderer *r);
 
 /*
- * The same for a label volume (uint8 or uint16 label ids; otherwise
- * SW_ERR_UNSUPPORTED) with a label table: label i has the table's color
+ * The same for a label volume (integer ids: uint8, uint16, or int8,
+ * int16, int32, uint32 whose ids are all in 0..65535, as many NIfTI
+ * atlases are; SW_ERR_LIMIT past that, SW_ERR_UNSUPPORTED for float)
+ * with a label table: label i has the table's color
  * and opacity A / 255, labels not in the table are transparent, normals
  * come from the opacity field. The color-ruler path samples labels
  * nearest-neighbour (never interpolating ids); the other paths blend the
@@ -811,7 +1082,12 @@ void sw_renderer_get_stats(const sw_renderer *r, sw_stats *out);
 
 /*
  * Write 8-bit RGBA pixels (as from sw_render) to a PNG file: RGB when
- * with_alpha is 0, RGBA otherwise. The file is written under a temporary
+ * with_alpha is 0, RGBA otherwise. The bytes are taken as linear light,
+ * as sw_render gives them, and written as 8-bit sRGB with an sRGB chunk,
+ * as the CLI writes its pictures: each colour byte becomes
+ * round(255 * srgb(byte / 255)); alpha is written as it is. (For smooth
+ * shadows render a float frame and use sw_write_png_frame: 8-bit linear
+ * has few dark levels.) The file is written under a temporary
  * name in the same folder and renamed into place, so a failure never
  * leaves a partial file and never replaces an existing one.
  */
@@ -840,15 +1116,31 @@ typedef struct sw_image_meta {
  *            fully transparent pixels get color 0.
  * Values are clamped to [0,1] and rounded to the nearest code.
  */
+/*
+ * How hard PNG's deflate works: every row takes the Up filter (the row
+ * above subtracted) and libdeflate compresses the image data at level 1
+ * (FAST), 3 (DEFAULT) or 12 (SMALL): against DEFAULT, FAST files are
+ * 5-20% larger and SMALL ones 10-15% smaller, in 50-100 times the time
+ * (docs/benchmarks.md). An image whose filtered rows pass 64 MB (4096 x
+ * 4096 RGBA) is not deflated whole but streams through zlib, at levels
+ * 1, 3 and 9.
+ */
+typedef enum sw_png_compression {
+    SW_PNG_COMPRESSION_DEFAULT = 0,
+    SW_PNG_COMPRESSION_FAST = 1,
+    SW_PNG_COMPRESSION_SMALL = 2
+} sw_png_compression;
+
 typedef struct sw_png_options {
-    size_t struct_size;   /* sizeof(sw_png_options), set by
-                             sw_png_options_init                  */
-    unsigned bit_depth;   /* 8 or 16                              */
-    int alpha;            /* 0 or 1                               */
-    double background[3]; /* linear RGB under the frame, alpha 0  */
+    size_t struct_size;             /* sizeof(sw_png_options), set by
+                                       sw_png_options_init                  */
+    unsigned bit_depth;             /* 8 or 16                              */
+    int alpha;                      /* 0 or 1                               */
+    double background[3];           /* linear RGB under the frame, alpha 0  */
+    sw_png_compression compression; /* the pixels are the same for each */
 } sw_png_options;
 
-/* 8-bit sRGB, no alpha, black background. */
+/* 8-bit sRGB, no alpha, black background, SW_PNG_COMPRESSION_DEFAULT. */
 void sw_png_options_init(sw_png_options *opts);
 
 /* Write frame->rgba as PNG (frame->depth is ignored), atomically as
@@ -866,6 +1158,33 @@ typedef int (*sw_write_fn)(void *user, const void *data, size_t size);
 sw_status sw_encode_png_frame(sw_context *ctx, const sw_frame *frame,
                               const sw_png_options *opts, const sw_image_meta *meta,
                               sw_write_fn write, void *user);
+
+/*
+ * JPEG, for previews and web pages: 8-bit sRGB (the frame composited over
+ * background, converted as for PNG) through libjpeg-turbo, baseline,
+ * 4:4:4 chroma at quality 90 and above, 4:2:0 below. meta's fields become COM markers
+ * ("Software: ..."). Atomic like sw_write_png.
+ */
+typedef struct sw_jpeg_options {
+    size_t struct_size;   /* sizeof(sw_jpeg_options), set by
+                             sw_jpeg_options_init                 */
+    int quality;          /* 1..100                               */
+    double background[3]; /* linear RGB under the frame           */
+} sw_jpeg_options;
+
+/* Quality 90, black background. */
+void sw_jpeg_options_init(sw_jpeg_options *opts);
+sw_status sw_write_jpeg_frame(sw_context *ctx, const char *path, const sw_frame *frame,
+                              const sw_jpeg_options *opts, const sw_image_meta *meta);
+
+/*
+ * The frame as 8-bit sRGB RGB, composited over background (linear RGB,
+ * each in [0,1]), exactly the pixels an 8-bit opaque PNG of it holds: 3
+ * bytes a pixel, rows stride bytes apart (stride >= 3 * width), top row
+ * first. For encoders of one's own (a video pipe).
+ */
+sw_status sw_frame_to_rgb8(sw_context *ctx, const sw_frame *frame, const double background[3],
+                           uint8_t *rgb, size_t stride);
 
 /*
  * Write a frame as OpenEXR: one scanline part, ZIP compression (16 lines

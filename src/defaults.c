@@ -52,7 +52,7 @@
 static const double reported[SW_DEFAULT_PERCENTILES] = {1, 5, 25, 50, 75, 95, 99};
 
 /* Labels: at most this many distinct values other than 0, ... */
-#define LABELS_MAX 256
+#define LABELS_MAX 4096
 /* ... 0 the most common value, on at least this share of the voxels, ... */
 #define LABELS_ZERO_SHARE 0.3
 /* ... and of the pairs of x-neighbours inside the labels, at least this
@@ -340,32 +340,49 @@ static double histogram_otsu(const histogram *h, size_t first)
     return h->lo + bin_width(h) * (double)(best_b + 1);
 }
 
-/* Whole-number samples in 0..65535 (what the label renderer takes). */
+/* Whole-number samples (what the label renderer takes, with ids in
+   0..65535). */
 static int label_type(sw_scalar_type t)
 {
-    return t == SW_UINT8 || t == SW_UINT16;
+    return t != SW_FLOAT32 && t != SW_FLOAT64;
 }
 
-/* The distinct values other than 0 of a uint8 or uint16 volume, marked in
-   seen (65536 bytes), and their count. */
+/* The label id of sample i of an integer volume. */
+static uint32_t label_at(const sw_volume *vol, size_t i)
+{
+    switch (vol->desc.type) {
+    case SW_UINT8:
+        return ((const uint8_t *)vol->samples)[i];
+    case SW_UINT16:
+        return ((const uint16_t *)vol->samples)[i];
+    default:
+        return (uint32_t)volume_value(vol, i); /* in 0..65535: checked before */
+    }
+}
+
+/* The distinct values other than 0 of an integer volume whose values are
+   in 0..65535, marked in seen (65536 bytes), and their count: from the
+   counts where there are some. */
 static uint32_t distinct_values(const sw_volume *vol, const value_counts *c, uint8_t *seen,
                                 uint64_t *zeros)
 {
-    const int wide = vol->desc.type == SW_UINT16;
     size_t n = volume_voxels(vol), i;
     uint32_t count = 0;
     memset(seen, 0, 65536);
     *zeros = 0;
     if (c->count != NULL) {
-        /* unsigned types: the value is the index */
-        *zeros = c->count[0];
-        for (i = 1; i < c->values; i++)
-            count += c->count[i] > 0;
+        /* value least + i at i; none is below 0 (looks_like_labels) */
+        for (i = 0; i < c->values; i++) {
+            const double value = c->least + (double)i;
+            if (value == 0.0)
+                *zeros = c->count[i];
+            else if (value > 0.0)
+                count += c->count[i] > 0;
+        }
         return count;
     }
     for (i = 0; i < n; i++) {
-        const uint32_t x =
-            wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
+        const uint32_t x = label_at(vol, i);
         if (x == 0)
             ++*zeros;
         else if (!seen[x]) {
@@ -434,11 +451,12 @@ SW_INLINE void row_pairs(const void *samples, size_t nx, size_t rows, sw_scalar_
 void defaults_label_pairs(const sw_volume *vol, int by_rows, uint64_t *pairs, uint64_t *same)
 {
     const size_t n = volume_voxels(vol), nx = vol->desc.dims[0];
-    const int wide = vol->desc.type == SW_UINT16;
+    const sw_scalar_type t = vol->desc.type;
     size_t i;
     *pairs = *same = 0;
-    if (by_rows) {
-        if (wide)
+    /* the rows' loop reads 8- and 16-bit unsigned samples in place */
+    if (by_rows && (t == SW_UINT8 || t == SW_UINT16)) {
+        if (t == SW_UINT16)
             row_pairs(vol->samples, nx, n / nx, SW_UINT16, pairs, same);
         else
             row_pairs(vol->samples, nx, n / nx, SW_UINT8, pairs, same);
@@ -448,9 +466,8 @@ void defaults_label_pairs(const sw_volume *vol, int by_rows, uint64_t *pairs, ui
         uint32_t a, b;
         if ((i + 1) % nx == 0)
             continue;
-        a = wide ? ((const uint16_t *)vol->samples)[i] : ((const uint8_t *)vol->samples)[i];
-        b = wide ? ((const uint16_t *)vol->samples)[i + 1]
-                 : ((const uint8_t *)vol->samples)[i + 1];
+        a = label_at(vol, i);
+        b = label_at(vol, i + 1);
         if (a == 0 || b == 0)
             continue;
         ++*pairs;
@@ -467,7 +484,7 @@ static int looks_like_labels(const sw_volume *vol, const value_counts *c, uint32
     uint32_t count;
 
     *labels = 0;
-    if (!label_type(vol->desc.type) || vol->max == vol->min)
+    if (!label_type(vol->desc.type) || vol->max == vol->min || vol->min < 0 || vol->max > 65535)
         return 0;
     seen = ctx_alloc(vol->ctx, 65536);
     if (seen == NULL)

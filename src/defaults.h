@@ -21,9 +21,9 @@ sw_status defaults_analyze_voxels(const sw_volume *vol, sw_default_info *out);
 sw_status defaults_histogram(const sw_volume *vol, int by_counts, double lo, double hi,
                              uint64_t bins[DEFAULT_BINS], uint64_t *below, uint64_t *above);
 
-/* Its label test's pairs of x-neighbours (uint8 or uint16 volumes): those
-   both not 0, and of them those equal; a row at a time (by_rows) or
-   voxel by voxel. */
+/* Its label test's pairs of x-neighbours (integer volumes of values in
+   0..65535): those both not 0, and of them those equal; a row at a time
+   (by_rows, uint8 and uint16 volumes) or voxel by voxel. */
 void defaults_label_pairs(const sw_volume *vol, int by_rows, uint64_t *pairs, uint64_t *same);
 
 #endif /* SW_DEFAULTS_H */

@@ -13,19 +13,24 @@
  * stage of both, and the intermediate image between frames.
  */
 #include <math.h>
+#include <stdatomic.h>
+#include <stdbool.h>
 #include <string.h>
 
 #include "classify.h"
 #include "composite.h"
 #include "composite_color.h"
+#include "cut.h"
 #include "factor.h"
 #include "orient.h"
 #include "parallel.h"
+#include "project.h"
 #include "rle.h"
 #include "shade.h"
 #include "transfer.h"
 #include "volume.h"
 #include "cpu.h"
+#include "value_rle.h"
 #include "warp.h"
 
 struct sw_renderer {
@@ -36,6 +41,7 @@ struct sw_renderer {
     sw_render_options frame;
     classified cls;           /* class table and ruler (dense arrays freed) */
     factor_geometry geometry; /* where the classified voxels are          */
+    cut_volume cuts;          /* what the crop box and planes refer to    */
     rle_volume rle[3];        /* one encoding per principal axis            */
     shader shade;             /* normals, power table, per-view table       */
     inter_image img;          /* kept between frames                        */
@@ -62,7 +68,20 @@ struct sw_renderer {
        depths) blended into the target, kept between frames */
     float *blend_rgba, *blend_depth;
     size_t blend_pixels; /* what they hold room for, per frame          */
+    /* set while a frame is drawn: a second caller at the same time would
+       share the pool's hand-off with the first and wait for ever */
+    atomic_bool in_use;
+    /* made with values: the data values' encoding, the default window and
+       the transfer function's colours over the values (project.c) */
+    value_rle values;
+    int has_values;
+    double window_lo, window_hi;
+    float *value_colors; /* PROJECT_COLORS x 3, or NULL without a tf   */
 };
+
+/* Colours of the transfer function kept for the projections: one every
+   1/1023 of the value range, finer than an 8-bit picture tells apart. */
+#define PROJECT_COLORS 1024u
 
 /* The colour ruler of the default parameters stops paying past this many
    bytes (docs/rulers.md: it must stay in the caches); AUTO then takes the
@@ -82,6 +101,7 @@ void sw_renderer_options_init(sw_renderer_options *o)
     o->encode_on_demand = 0;
     o->isa = SW_ISA_AUTO;
     o->threads = 0;
+    o->values_floor = NAN;
 }
 
 void sw_render_options_init(sw_render_options *o)
@@ -181,6 +201,10 @@ static sw_status check_renderer_options(sw_context *ctx, const sw_renderer_optio
                         o->max_opacity, o->min_opacity);
     if ((st = check_composite(ctx, o->composite)) != SW_OK)
         return st;
+    if (o->values != 0 && o->values != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "values must be 0 or 1, not %d", o->values);
+    if (isinf(o->values_floor))
+        return ctx_fail(ctx, SW_ERR_INVALID, "the values' floor must be finite (or NaN: auto)");
     if (o->normals != SW_NORMALS_CENTRAL && o->normals != SW_NORMALS_SHARP)
         return ctx_fail(ctx, SW_ERR_INVALID, "unknown normal estimator %d", (int)o->normals);
     return check_isa(ctx, o->isa);
@@ -200,6 +224,21 @@ static sw_status check_frame_options(sw_context *ctx, const sw_render_options *o
                         SW_MAX_AXIS_BLEND);
     if (o->shading != 0 && o->shading != 1)
         return ctx_fail(ctx, SW_ERR_INVALID, "shading must be 0 or 1");
+    if (sw_projection_name(o->projection) == NULL)
+        return ctx_fail(ctx, SW_ERR_INVALID, "unknown projection %d", (int)o->projection);
+    if (!(isfinite(o->window_lo) && isfinite(o->window_hi) &&
+          (o->window_lo < o->window_hi || (o->window_lo == 0.0 && o->window_hi == 0.0))))
+        return ctx_fail(ctx, SW_ERR_INVALID,
+                        "projection window %g..%g: lo must be below hi (or both 0, the "
+                        "renderer's)",
+                        o->window_lo, o->window_hi);
+    if (o->projection_color != 0 && o->projection_color != 1)
+        return ctx_fail(ctx, SW_ERR_INVALID, "projection_color must be 0 or 1");
+    if (!isfinite(o->iso_value))
+        return ctx_fail(ctx, SW_ERR_INVALID, "iso value %g is not finite", o->iso_value);
+    if (!(o->xray_mu >= 0.0 && isfinite(o->xray_mu)))
+        return ctx_fail(ctx, SW_ERR_INVALID, "X-ray attenuation %g: finite and >= 0 (0: auto)",
+                        o->xray_mu);
     if (o->slice_samples > SW_MAX_SLICE_SAMPLES)
         return ctx_fail(ctx, SW_ERR_INVALID, "%u samples a slice: 1 to %u (or 0, auto)",
                         o->slice_samples, SW_MAX_SLICE_SAMPLES);
@@ -368,6 +407,48 @@ sw_status sw_renderer_create_labels(sw_context *ctx, const sw_volume *vol,
     return renderer_create(ctx, vol, NULL, labels, opts, out);
 }
 
+/* The values' encoding of the volume in storage order, its floor the
+   background level (so that empty space is left out), the default window
+   from there to the 99th percentile above it, and the transfer function's
+   colours over the encoded range. */
+static sw_status values_setup(sw_renderer *r, const sw_volume *vol, const sw_transfer *tf,
+                              double floor_asked)
+{
+    sw_default_info info;
+    double lo, hi;
+    sw_status st = sw_default_analyze(vol, &info);
+    uint32_t i;
+    if (st != SW_OK)
+        return ctx_fail(r->ctx, st, "the volume's statistics for its values");
+    lo = !isnan(floor_asked)             ? floor_asked
+         : info.kind == SW_DEFAULT_EMPTY ? vol->min
+                                         : info.background;
+    hi = info.percentiles[SW_DEFAULT_PERCENTILES - 1];
+    if (!(hi > lo))
+        hi = vol->max;
+    if (!(hi > lo))
+        hi = lo + 1.0;
+    if ((st = value_rle_build(r->ctx, vol, lo, r->made_for.encode_on_demand, &r->values)) !=
+        SW_OK)
+        return st;
+    r->has_values = 1;
+    r->window_lo = lo;
+    r->window_hi = hi;
+    if (tf == NULL)
+        return SW_OK;
+    r->value_colors = ctx_alloc_array(r->ctx, PROJECT_COLORS, 3 * sizeof(float));
+    if (r->value_colors == NULL)
+        return ctx_fail_nomem(r->ctx, "the projections' colours", PROJECT_COLORS * 12u);
+    for (i = 0; i < PROJECT_COLORS; i++) {
+        double rgba[4];
+        sw_transfer_eval(tf, lo + r->values.scale * 65535.0 * i / (PROJECT_COLORS - 1), rgba);
+        r->value_colors[3 * i] = (float)rgba[0];
+        r->value_colors[3 * i + 1] = (float)rgba[1];
+        r->value_colors[3 * i + 2] = (float)rgba[2];
+    }
+    return SW_OK;
+}
+
 /* Classify the volume and place it: an oriented volume in RAS order
    (orient.h), its geometry from its matrix, a sheared grid's normals
    turned into the world once (shade.h); one without orientation in index
@@ -380,6 +461,7 @@ static sw_status renderer_classify(sw_renderer *r, const sw_volume *vol, const s
     sw_status st = orient_canonical(ctx, vol, &canonical);
     if (st != SW_OK)
         return st;
+    cut_volume_make(&vol->desc, &r->cuts);
     if (canonical != NULL)
         vol = canonical;
     st = labels != NULL ? classify_build_labels(ctx, vol, labels, opts, &r->cls)
@@ -389,6 +471,8 @@ static sw_status renderer_classify(sw_renderer *r, const sw_volume *vol, const s
         st = ctx_fail(ctx, SW_ERR_INVALID, "the volume's index-to-world matrix has no inverse");
     if (st == SW_OK && !vol->desc.oriented)
         factor_geometry_index(vol->desc.dims, vol->desc.spacing, &r->geometry);
+    if (st == SW_OK && opts->values)
+        st = values_setup(r, vol, tf, opts->values_floor);
     if (st == SW_OK && !r->geometry.orthonormal) {
         double inverse_t[3][3];
         unsigned i, j;
@@ -424,10 +508,14 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     if (labels != NULL && opts->composite == SW_COMPOSITE_PREINTEGRATED)
         return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
                         "pre-integration interpolates values: label ids have no order");
+    if (labels != NULL && opts->values)
+        return ctx_fail(ctx, SW_ERR_UNSUPPORTED,
+                        "value projections interpolate values: label ids have no order");
     r = ctx_alloc(ctx, sizeof(*r));
     if (r == NULL)
         return ctx_fail_nomem(ctx, "the renderer", sizeof(*r));
     memset(r, 0, sizeof(*r));
+    atomic_init(&r->in_use, false);
     r->ctx = ctx;
     r->made_for = *opts;
     /* a program that sets only these renders as if it had set them for
@@ -480,6 +568,8 @@ static sw_status renderer_create(sw_context *ctx, const sw_volume *vol, const sw
     for (a = 0; a < 3; a++)
         if (r->rle[a].voxels != NULL)
             r->stats.rle_bytes += rle_bytes(&r->rle[a]);
+    if (r->has_values)
+        r->stats.rle_bytes += value_rle_bytes(&r->values);
     r->stats.threads = parallel_threads(opts->threads);
     r->stats.ruler_length = r->cls.ruler.length;
     r->stats.ruler_base = r->cls.ruler.base;
@@ -509,6 +599,8 @@ void sw_renderer_destroy(sw_renderer *r)
     ctx_free(r->ctx, r->shade_tables_raw);
     ctx_free(r->ctx, r->blend_rgba);
     ctx_free(r->ctx, r->blend_depth);
+    value_rle_free(r->ctx, &r->values);
+    ctx_free(r->ctx, r->value_colors);
     parallel_pool_destroy(r->pool);
     ctx_free(r->ctx, r);
 }
@@ -521,6 +613,8 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
     if (opts == NULL)
         return ctx_fail(r->ctx, SW_ERR_INVALID, "sw_renderer_set_options: NULL options");
     if ((st = check_frame_options(r->ctx, opts)) != SW_OK)
+        return st;
+    if ((st = cut_check(r->ctx, &r->cuts, opts)) != SW_OK)
         return st;
     /* the other paths read colours from the records, the colour ruler
        classes: a renderer made for another path stored colours */
@@ -537,6 +631,11 @@ sw_status sw_renderer_set_options(sw_renderer *r, const sw_render_options *opts)
         opts->composite != SW_COMPOSITE_COLOR_RULER)
         return ctx_fail(r->ctx, SW_ERR_INVALID,
                         "a renderer made for pre-integration takes it or the colour ruler");
+    if (opts->projection != SW_PROJECTION_COMPOSITE && !r->has_values)
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "the %s projection reads data values: make the renderer with "
+                        "sw_renderer_options.values 1",
+                        sw_projection_name(opts->projection));
     r->frame = *opts;
     r->isa = cpu_resolve(opts->isa);
     return SW_OK;
@@ -583,12 +682,112 @@ static sw_status check_size(sw_renderer *r, uint32_t width, uint32_t height)
     return SW_OK;
 }
 
+/* The iso-surface's threshold, colour and shading (project.h): the
+   classification's normals are the negated gradient over the spacing,
+   turned into the world by the inverse transpose of the axes where the
+   grid is sheared, then by the view (normal_to_eye). */
+static sw_status iso_setup(sw_renderer *r, const factor_view *f, project_scene *sc)
+{
+    const sw_render_options *o = &r->frame;
+    const factor_geometry *g = &r->geometry;
+    double world[3][3];
+    unsigned a, b, c, l;
+    if (!(r->values.scale > 0.0 && o->iso_value > r->values.floor))
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "iso value %g: must lie above the values' floor %g (and below their "
+                        "largest value)",
+                        o->iso_value, r->values.floor);
+    sc->iso = (o->iso_value - r->values.floor) / r->values.scale;
+    if (sc->colors != NULL) {
+        double t = sc->iso / 65535.0 * (PROJECT_COLORS - 1);
+        const uint32_t at = (uint32_t)(t < PROJECT_COLORS - 1 ? t + 0.5 : PROJECT_COLORS - 1);
+        memcpy(sc->iso_color, r->value_colors + 3 * at, sizeof(sc->iso_color));
+    }
+    sc->shading = o->shading;
+    sc->nlights = o->shading ? o->nlights : 0;
+    for (l = 0; l < sc->nlights; l++) {
+        const double *d = o->lights[l];
+        const double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double h = 0.0;
+        for (a = 0; a < 3; a++)
+            sc->lights[l][a] = d[a] / len;
+        for (a = 0; a < 3; a++) {
+            sc->halfway[l][a] = sc->lights[l][a] + (a == 2 ? 1.0 : 0.0);
+            h += sc->halfway[l][a] * sc->halfway[l][a];
+        }
+        for (a = 0; a < 3; a++)
+            sc->halfway[l][a] = h > 0.0 ? sc->halfway[l][a] / sqrt(h) : 0.0;
+    }
+    sc->ambient = o->ambient;
+    sc->diffuse = o->diffuse;
+    sc->specular = o->specular;
+    sc->shininess = o->shininess;
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            world[a][b] = g->orthonormal ? (a == b) : g->inverse[b][a];
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++) {
+            double sum = 0.0;
+            for (c = 0; c < 3; c++)
+                sum += f->normal_to_eye[a][c] * world[c][b];
+            sc->grad_to_eye[a][b] = sum / g->spacing[b];
+        }
+    return SW_OK;
+}
+
+/* A value projection of f into the intermediate image (project.c). */
+static sw_status project_pass(sw_renderer *r, const factor_view *f, unsigned nthreads)
+{
+    const sw_render_options *o = &r->frame;
+    const double *sp = r->geometry.spacing;
+    project_scene sc;
+    double min_spacing = sp[0], diameter = 0.0, t0 = ctx_now_ms();
+    uint64_t before = value_rle_bytes(&r->values);
+    unsigned b;
+    sw_status st;
+    /* on demand, as the records' encodings: the frame that first looks
+       along an axis pays for it, in encode_ms */
+    if ((st = value_rle_axis(r->ctx, &r->values, f->axis)) != SW_OK)
+        return st;
+    r->stats.encode_ms += ctx_now_ms() - t0;
+    r->stats.rle_bytes = r->stats.rle_bytes - before + value_rle_bytes(&r->values);
+    for (b = 0; b < 3; b++) {
+        const double extent = sp[b] * r->geometry.dims[b];
+        if (sp[b] < min_spacing)
+            min_spacing = sp[b];
+        diameter += extent * extent;
+    }
+    diameter = sqrt(diameter);
+    sc.values = &r->values.axis[f->axis];
+    sc.view = f;
+    sc.mode = o->projection;
+    sc.floor = r->values.floor;
+    sc.scale = r->values.scale;
+    sc.lo = o->window_lo < o->window_hi ? o->window_lo : r->window_lo;
+    sc.hi = o->window_lo < o->window_hi ? o->window_hi : r->window_hi;
+    /* a maximum over a ray is mostly above the 99th percentile: MIP's own
+       window reaches the largest value */
+    if (!(o->window_lo < o->window_hi) && o->projection == SW_PROJECTION_MIP &&
+        r->values.scale > 0.0)
+        sc.hi = r->values.floor + 65535.0 * r->values.scale;
+    sc.colors = o->projection_color ? r->value_colors : NULL;
+    sc.ncolors = PROJECT_COLORS;
+    sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;
+    sc.step = f->sample_distance * min_spacing;
+    sc.pool = nthreads > 1 ? r->pool : NULL;
+    sc.isa = r->isa;
+    if (o->projection == SW_PROJECTION_ISO && (st = iso_setup(r, f, &sc)) != SW_OK)
+        return st;
+    return project_frame(r->ctx, &sc, &r->img, nthreads);
+}
+
 /* Composite and warp one factorization f of the view into target, adding
    the stages' times to the frame's statistics. */
 static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
                              const warp_target *target, double depth_threshold)
 {
     composite_scene scene;
+    cut_frame cut;
     sw_composite mode;
     double t0, t1;
     sw_status st;
@@ -599,17 +798,25 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
     t0 = ctx_now_ms();
     /* the colour ruler's kernel composites the classic grid only */
     mode = resolve_mode(r);
-    if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED)
+    if (mode != SW_COMPOSITE_COLOR_RULER && mode != SW_COMPOSITE_PREINTEGRATED &&
+        r->frame.projection == SW_PROJECTION_COMPOSITE)
         factor_supersample(f, r->frame.supersample);
+    {
+        const uint32_t n[3] = {f->ni, f->nj, f->nk};
+        cut_frame_make(&r->cuts, &r->frame, f->axis, n, &cut);
+    }
     st = inter_image_reserve(r->ctx, &r->img, f->inter_w, f->inter_h, target->depth != NULL);
     if (st != SW_OK)
         return st;
+
     /* each compositing thread fills its table from these */
     shader_prepare(&r->shade, &r->frame, f->normal_to_eye);
     if ((st = ensure_shade_tables(r, nthreads)) != SW_OK)
         return st;
 
-    if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
+    if (r->frame.projection != SW_PROJECTION_COMPOSITE) {
+        st = project_pass(r, f, nthreads);
+    } else if (mode == SW_COMPOSITE_COLOR_RULER || mode == SW_COMPOSITE_PREINTEGRATED) {
         color_scene cs;
         const int preint = mode == SW_COMPOSITE_PREINTEGRATED;
         if (!preint && (r->ctable.table == NULL || r->ctable.d != f->sample_distance)) {
@@ -634,6 +841,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
         cs.material = r->mat_rgba;
         cs.pool = nthreads > 1 ? r->pool : NULL;
         cs.isa = r->isa;
+        cs.cut = &cut;
         st = composite_color_frame(r->ctx, &cs, &r->img, nthreads);
     } else {
         scene.rle = &r->rle[f->axis];
@@ -650,6 +858,7 @@ static sw_status render_pass(sw_renderer *r, factor_view *f, unsigned nthreads,
                           &scene.between_share);
         scene.pool = nthreads > 1 ? r->pool : NULL;
         scene.isa = r->isa;
+        scene.cut = &cut;
         st = composite_frame(r->ctx, &scene, &r->img, nthreads);
     }
     r->stats.composite = mode;
@@ -742,8 +951,8 @@ static sw_status render_blended(sw_renderer *r, factor_view *f, factor_view *g, 
  * by a share that reaches 1/2 at the switch from both sides, so the picture
  * changes continuously as the view turns.
  */
-static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_target *target,
-                              double depth_threshold)
+static sw_status render_frame_owned(sw_renderer *r, const sw_view *view,
+                                    const warp_target *target, double depth_threshold)
 {
     factor_view f, g;
     unsigned nthreads = parallel_threads(r->frame.threads), second;
@@ -775,6 +984,22 @@ static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_ta
     r->stats.principal_axis = f.axis;
     r->stats.axis_blend_share = share;
     return SW_OK;
+}
+
+/* One frame at a time: the contract gives a renderer to one thread at a
+   time, and a breach would deadlock in the pool, so it is refused here
+   instead, at the cost of one atomic exchange a frame. */
+static sw_status render_frame(sw_renderer *r, const sw_view *view, const warp_target *target,
+                              double depth_threshold)
+{
+    sw_status st;
+    if (atomic_exchange_explicit(&r->in_use, true, memory_order_acquire))
+        return ctx_fail(r->ctx, SW_ERR_INVALID,
+                        "sw_render: the renderer is drawing another frame (from another "
+                        "thread): a renderer serves one frame at a time");
+    st = render_frame_owned(r, view, target, depth_threshold);
+    atomic_store_explicit(&r->in_use, false, memory_order_release);
+    return st;
 }
 
 sw_status sw_render(sw_renderer *r, const sw_view *view, uint32_t width, uint32_t height,

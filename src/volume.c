@@ -23,6 +23,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -133,6 +134,15 @@ sw_status volume_check_desc(sw_context *ctx, const sw_volume_desc *d, const char
                         "machine (size_t)",
                         name, (unsigned long long)n, sw_scalar_name(d->type));
     *voxels = (size_t)n;
+    if (d->max_memory != 0 && nbytes + n / 8 > d->max_memory)
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "%s: %ux%ux%u of %s needs at least %llu bytes of memory to render "
+                        "(samples %llu, classification %llu), above the limit of %llu bytes "
+                        "(max_memory)",
+                        name, (unsigned)d->dims[0], (unsigned)d->dims[1], (unsigned)d->dims[2],
+                        sw_scalar_name(d->type), (unsigned long long)(nbytes + n / 8),
+                        (unsigned long long)nbytes, (unsigned long long)(n / 8),
+                        (unsigned long long)d->max_memory);
     *bytes = (size_t)nbytes;
     return SW_OK;
 }
@@ -322,11 +332,12 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
                                  const volume_source *src, size_t bytes, uint64_t actual,
                                  uint64_t *first)
 {
-    uint64_t expected, before;
+    uint64_t expected, before, all;
     const char *hint = src->hint != NULL ? src->hint : "the header";
 
-    if (!checked_add_u64(src->start, src->skip, &before) ||
-        !checked_add_u64(before, bytes, &expected))
+    if (!checked_add_u64(bytes, src->after, &all) ||
+        !checked_add_u64(src->start, src->skip, &before) ||
+        !checked_add_u64(before, all, &expected))
         return ctx_fail(ctx, SW_ERR_LIMIT, "%s: header bytes %llu plus samples overflow", path,
                         (unsigned long long)src->start);
     if (src->gzip) {
@@ -339,13 +350,13 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
         packed = actual - src->start;
         if (!checked_mul_u64(packed, GZIP_MAX_RATIO, &most))
             most = UINT64_MAX;
-        if (most < UINT64_MAX - GZIP_SLACK && most + GZIP_SLACK < src->skip + bytes)
+        if (most < UINT64_MAX - GZIP_SLACK && most + GZIP_SLACK < src->skip + all)
             return ctx_fail(ctx, SW_ERR_FORMAT,
                             "%s: %llu compressed bytes cannot hold the %llu bytes "
                             "of %ux%ux%u %s voxels that %s describes (truncated "
                             "file?)",
                             path, (unsigned long long)packed,
-                            (unsigned long long)(src->skip + bytes), (unsigned)desc->dims[0],
+                            (unsigned long long)(src->skip + all), (unsigned)desc->dims[0],
                             (unsigned)desc->dims[1], (unsigned)desc->dims[2],
                             sw_scalar_name(desc->type), hint);
         *first = src->start;
@@ -353,7 +364,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
     }
     if (src->to_end) {
         /* byte skip -1: the samples are the last bytes, after the header. */
-        if (!checked_add_u64(src->start, bytes, &expected))
+        if (!checked_add_u64(before, all, &expected))
             return ctx_fail(ctx, SW_ERR_LIMIT, "%s: sizes overflow", path);
         if (actual < expected)
             return ctx_fail(ctx, SW_ERR_FORMAT,
@@ -365,7 +376,7 @@ static sw_status check_file_size(sw_context *ctx, const char *path, const sw_vol
                             sw_scalar_name(desc->type), (unsigned long long)src->start,
                             (unsigned long long)expected,
                             (unsigned long long)(expected - actual), hint);
-        *first = actual - bytes;
+        *first = actual - all;
         return SW_OK;
     }
     if (actual != expected) {
@@ -416,6 +427,27 @@ sw_status volume_open_regular(sw_context *ctx, const char *path, FILE **out, uin
     return SW_OK;
 }
 
+/* Where the open file really is, from its descriptor, must lie under
+   folder (a real path without a trailing slash, or "/"). Without /proc
+   the caller's check of the name, made just before, is all there is. */
+static sw_status opened_inside(sw_context *ctx, const char *path, FILE *f, const char *folder)
+{
+    char link[64], real[PATH_MAX];
+    const size_t n = strlen(folder);
+    ssize_t len;
+    snprintf(link, sizeof(link), "/proc/self/fd/%d", fileno(f));
+    len = readlink(link, real, sizeof(real) - 1);
+    if (len < 0)
+        return SW_OK;
+    real[len] = '\0';
+    if (n == 1 || (strncmp(real, folder, n) == 0 && real[n] == '/'))
+        return SW_OK;
+    return ctx_fail(ctx, SW_ERR_FORMAT,
+                    "%s: the file opened is really %s, outside the header's folder %s; refused "
+                    "unless any data path is allowed (--allow-any-data-path)",
+                    path, real, folder);
+}
+
 sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_desc *desc,
                              const volume_source *src, sw_volume **out)
 {
@@ -434,6 +466,8 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
     st = volume_open_regular(ctx, path, &f, &file_size);
     if (st != SW_OK)
         return st;
+    if (src->inside != NULL && (st = opened_inside(ctx, path, f, src->inside)) != SW_OK)
+        goto done;
     st = check_file_size(ctx, path, desc, src, bytes, file_size, &first);
     if (st != SW_OK)
         goto done;
@@ -448,8 +482,13 @@ sw_status volume_load_source(sw_context *ctx, const char *path, const sw_volume_
     if (st != SW_OK)
         goto done;
     v->desc.offset = src->gzip ? 0 : first;
-    if (src->gzip)
+    if (src->gzip && src->stream != NULL)
+        st = gzip_stream_read(src->stream, src->skip, v->samples, bytes, src->after);
+    else if (src->gzip && src->after == 0)
+        /* one volume, the stream's whole: inflated at once where it can be */
         st = gzip_read_samples(ctx, f, path, src->skip, &v->samples, bytes);
+    else if (src->gzip)
+        st = gzip_read_within(ctx, f, path, src->skip, v->samples, bytes, src->after);
     else
         st = read_fully(ctx, f, path, v->samples, bytes);
     if (st != SW_OK)

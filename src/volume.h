@@ -88,6 +88,17 @@ typedef struct volume_source {
     /* NULL: the caller rescales next (volume_rescale), which scans and
        fills in data units; otherwise the load scans and fills so. */
     const volume_fill *fill;
+    /* Bytes of the data past the samples: the later volumes of a series
+       (skip holds the earlier ones), counted in the sizes' checks but not
+       read. */
+    uint64_t after;
+    /* a gzip stream kept open for the volumes of a series (NULL: the
+       file is inflated afresh); it must be of the same file */
+    struct gzip_stream *stream;
+    /* Not NULL: the real path of the folder the file must lie in. The
+       file as opened is checked (its descriptor's path), so a symbolic
+       link swapped after the caller's realpath check is caught too. */
+    const char *inside;
 } volume_source;
 
 /* The one entry that reads samples: sizes checked against the file

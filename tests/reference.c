@@ -171,6 +171,53 @@ static void eye_from_index(const sw_view *v, const sw_volume_desc *d, double M[3
     mul3(R, L, M);
 }
 
+/* The frame's clipping planes in the volume's index space, each (g, e)
+   with g . p + e the distance in voxels from the plane (removed where
+   > 0): world x = W p + t (the matrix, or the spacing without
+   orientation), so n . x - d = (W^T n) . p + n . t - d, scaled so that
+   W^T n is a unit vector. */
+static unsigned index_planes(const sw_volume_desc *d, const sw_render_options *o,
+                             double planes[SW_MAX_CLIPS][4])
+{
+    unsigned p, a, r;
+    for (p = 0; p < o->nclips; p++) {
+        const double *c = o->clips[p];
+        double len = 0.0;
+        planes[p][3] = -c[3];
+        for (a = 0; a < 3; a++) {
+            planes[p][a] = 0.0;
+            for (r = 0; r < 3; r++)
+                planes[p][a] += c[r] * (d->oriented ? d->world_from_index[r][a]
+                                                    : (r == a ? d->spacing[a] : 0.0));
+            len += planes[p][a] * planes[p][a];
+        }
+        for (r = 0; r < 3 && d->oriented; r++)
+            planes[p][3] += c[r] * d->world_from_index[r][3];
+        len = sqrt(len);
+        for (a = 0; a < 4; a++)
+            planes[p][a] /= len;
+    }
+    return o->nclips;
+}
+
+static double plane_at(const double q[4], double x, double y, double z)
+{
+    return q[0] * x + q[1] * y + q[2] * z + q[3];
+}
+
+/* Outside the crop box: a voxel the cut volume would not hold. */
+static int cropped(const sw_render_options *o, long x, long y, long z)
+{
+    const long p[3] = {x, y, z};
+    int a;
+    if (!o->crop)
+        return 0;
+    for (a = 0; a < 3; a++)
+        if (p[a] < (long)o->crop_box[a][0] || p[a] > (long)o->crop_box[a][1])
+            return 1;
+    return 0;
+}
+
 static int classify(const sw_volume *vol, const sw_transfer *tf,
                     const sw_renderer_options *made_for, const sw_render_options *o,
                     const double N[3][3], ref_volume *rv)
@@ -178,11 +225,12 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
     sw_volume_desc d;
     size_t count, i = 0;
     long x, y, z;
-    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3];
+    double light[SW_MAX_LIGHTS][3], half[SW_MAX_LIGHTS][3], planes[SW_MAX_CLIPS][4];
     const double cap = reference_voxel_opacity_cap(made_for);
-    unsigned l;
+    unsigned l, nplanes;
 
     sw_volume_get_desc(vol, &d);
+    nplanes = index_planes(&d, o, planes);
     memcpy(rv->n, d.dims, sizeof(rv->n));
     memcpy(rv->spacing, d.spacing, sizeof(rv->spacing));
     rv->unit = fmin(d.spacing[0], fmin(d.spacing[1], d.spacing[2]));
@@ -218,7 +266,7 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                 gradient(vol, rv->n, x, y, z, g);
                 alpha = rgba[3] * sw_transfer_gradient_factor(
                                       tf, sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
-                if (!(alpha > made_for->min_opacity)) {
+                if (!(alpha > made_for->min_opacity) || cropped(o, x, y, z)) {
                     rv->sigma[i] = 0.0;
                     rv->scolor[3 * i] = rv->scolor[3 * i + 1] = rv->scolor[3 * i + 2] = 0.0;
                     continue;
@@ -230,6 +278,13 @@ static int classify(const sw_volume *vol, const sw_transfer *tf,
                     if (made_for->normals == SW_NORMALS_SHARP)
                         sharp_gradient(vol, rv->n, x, y, z, g);
                     double ne[3], len;
+                    /* capping: within 1.5 voxels of a plane, the last
+                       such plane's normal (the sign is the two-sided
+                       shading's) */
+                    for (l = 0; l < nplanes; l++)
+                        if (fabs(plane_at(planes[l], x, y, z)) < 1.5)
+                            for (a = 0; a < 3; a++)
+                                g[a] = planes[l][a];
                     for (a = 0; a < 3; a++)
                         ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
                     len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
@@ -304,11 +359,13 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
 {
     ref_volume rv;
     sw_volume_desc d;
-    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h;
+    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h, planes[SW_MAX_CLIPS][4];
     uint32_t px, py;
+    unsigned nplanes, l;
     int a, b, corner;
 
     sw_volume_get_desc(vol, &d);
+    nplanes = index_planes(&d, frame, planes);
     eye_from_index(view, &d, M);
     invert(M, Minv);
     for (a = 0; a < 3; a++)
@@ -371,6 +428,11 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
                 double p[3], sigma, sc[3], tau, k;
                 for (a = 0; a < 3; a++)
                     p[a] = o[a] + t * dir[a];
+                for (l = 0; l < nplanes; l++)
+                    if (plane_at(planes[l], p[0], p[1], p[2]) > 0.0)
+                        break;
+                if (l < nplanes)
+                    continue; /* a plane removes the sample */
                 reconstruct(&rv, p, &sigma, sc);
                 if (sigma <= 0.0)
                     continue;
@@ -389,6 +451,240 @@ int reference_render(const sw_volume *vol, const sw_transfer *tf,
     }
     free(rv.sigma);
     free(rv.scolor);
+    return 0;
+}
+
+/* Trilinear blend of the floored values at p inside [0, n - 1]^3. */
+static double value_at(const double *v, const uint32_t n[3], const double p[3])
+{
+    long b[3];
+    double f[3], sum = 0.0;
+    int a, corner;
+    for (a = 0; a < 3; a++) {
+        double fl = floor(p[a]);
+        if (fl > n[a] - 2.0)
+            fl = n[a] >= 2 ? n[a] - 2.0 : 0.0;
+        if (fl < 0.0)
+            fl = 0.0;
+        b[a] = (long)fl;
+        f[a] = p[a] - fl;
+    }
+    for (corner = 0; corner < 8; corner++) {
+        double w = 1.0;
+        long q[3];
+        for (a = 0; a < 3; a++) {
+            int hi = (corner >> a) & 1;
+            q[a] = b[a] + hi;
+            w *= hi ? f[a] : 1.0 - f[a];
+            if (q[a] >= (long)n[a])
+                q[a] = (long)n[a] - 1;
+        }
+        if (w != 0.0)
+            sum += w * v[((size_t)q[2] * n[1] + (size_t)q[1]) * n[0] + (size_t)q[0]];
+    }
+    return sum;
+}
+
+/* The lit intensity of the trilinear field's surface at p (iso), as
+   classify() shades a voxel: white, two-sided Blinn-Phong. */
+static double iso_light(const double *v, const uint32_t n[3], const double p[3],
+                        const double N[3][3], const sw_render_options *o)
+{
+    double g[3], ne[3], len, shade_d, shade_s = 0.0;
+    unsigned l;
+    int a;
+    if (!o->shading)
+        return 1.0;
+    for (a = 0; a < 3; a++) {
+        double q0[3], q1[3];
+        memcpy(q0, p, sizeof(q0));
+        memcpy(q1, p, sizeof(q1));
+        q0[a] = fmax(0.0, p[a] - 0.5);
+        q1[a] = fmin(n[a] - 1.0, p[a] + 0.5);
+        g[a] =
+            q1[a] > q0[a] ? (value_at(v, n, q1) - value_at(v, n, q0)) / (q1[a] - q0[a]) : 0.0;
+    }
+    for (a = 0; a < 3; a++)
+        ne[a] = -(N[a][0] * g[0] + N[a][1] * g[1] + N[a][2] * g[2]);
+    len = sqrt(ne[0] * ne[0] + ne[1] * ne[1] + ne[2] * ne[2]);
+    if (!(len > 1e-9))
+        return o->ambient + o->diffuse;
+    for (a = 0; a < 3; a++)
+        ne[a] /= len;
+    if (ne[2] < 0)
+        for (a = 0; a < 3; a++)
+            ne[a] = -ne[a];
+    shade_d = o->ambient;
+    for (l = 0; l < o->nlights; l++) {
+        const double *d = o->lights[l];
+        double L[3], H[3], ll = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), hl, nd, nh;
+        for (a = 0; a < 3; a++)
+            L[a] = d[a] / ll;
+        H[0] = L[0];
+        H[1] = L[1];
+        H[2] = L[2] + 1.0;
+        hl = sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2]);
+        nd = ne[0] * L[0] + ne[1] * L[1] + ne[2] * L[2];
+        nh = (ne[0] * H[0] + ne[1] * H[1] + ne[2] * H[2]) / hl;
+        if (nd > 0) {
+            shade_d += o->diffuse * nd;
+            if (nh > 0)
+                shade_s += o->specular * pow(nh, o->shininess);
+        }
+    }
+    return shade_d + shade_s;
+}
+
+int reference_project(const sw_volume *vol, const reference_projection *pr, const sw_view *view,
+                      uint32_t width, uint32_t height, double step, double *value, double *rgba,
+                      double *depth)
+{
+    sw_volume_desc d;
+    double M[3][3], Minv[3][3], N[3][3], scale, diag = 0.0, c[3], h, unit, *v;
+    uint32_t px, py, n[3];
+    size_t count, i;
+    int a, b, corner;
+    long x, y, z;
+
+    sw_volume_get_desc(vol, &d);
+    memcpy(n, d.dims, sizeof(n));
+    count = (size_t)n[0] * n[1] * n[2];
+    v = malloc(count * sizeof(double));
+    if (v == NULL)
+        return -1;
+    i = 0;
+    for (z = 0; z < (long)n[2]; z++)
+        for (y = 0; y < (long)n[1]; y++)
+            for (x = 0; x < (long)n[0]; x++, i++)
+                v[i] = fmax(pr->floor,
+                            sw_volume_sample(vol, (uint32_t)x, (uint32_t)y, (uint32_t)z));
+    eye_from_index(view, &d, M);
+    invert(M, Minv);
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            N[a][b] = Minv[b][a];
+    for (corner = 0; corner < 8; corner++) {
+        double len = 0.0;
+        for (a = 0; a < 3; a++) {
+            double w = 0.0;
+            for (b = 0; b < 3; b++)
+                w += M[a][b] * ((corner >> b) & 1 ? 1.0 : -1.0) * n[b];
+            len += w * w;
+        }
+        diag = fmax(diag, len);
+    }
+    for (a = 0; a < 3; a++)
+        c[a] = (n[a] - 1) * 0.5;
+    scale = view->zoom * (width < height ? width : height) / sqrt(diag);
+    unit = fmin(d.spacing[0], fmin(d.spacing[1], d.spacing[2]));
+    if (d.oriented) {
+        /* the smallest column length of the matrix is the smallest voxel size */
+        unit = 1e300;
+        for (b = 0; b < 3; b++) {
+            double len = 0.0;
+            for (a = 0; a < 3; a++)
+                len += d.world_from_index[a][b] * d.world_from_index[a][b];
+            unit = fmin(unit, sqrt(len));
+        }
+    }
+    h = step * unit;
+
+    for (py = 0; py < height; py++) {
+        for (px = 0; px < width; px++) {
+            const size_t at = (size_t)py * width + px;
+            double eye[3], o[3], dir[3], t0 = -1e300, t1 = 1e300, t, g;
+            double acc = pr->mode == SW_PROJECTION_MINIP ? INFINITY
+                         : pr->mode == SW_PROJECTION_MIP ? pr->floor
+                                                         : 0.0;
+            double where = INFINITY, before = pr->floor, light = 0.0;
+            long samples = 0;
+            eye[0] = (px + 0.5 - width * 0.5) / scale;
+            eye[1] = -(py + 0.5 - height * 0.5) / scale;
+            eye[2] = 0.0;
+            for (a = 0; a < 3; a++) {
+                o[a] = c[a] + Minv[a][0] * eye[0] + Minv[a][1] * eye[1] + Minv[a][2] * eye[2];
+                dir[a] = -Minv[a][2];
+            }
+            for (a = 0; a < 3; a++) {
+                double lo = 0.0, hi = n[a] - 1.0;
+                if (fabs(dir[a]) < 1e-15) {
+                    if (o[a] < lo || o[a] > hi)
+                        t0 = 1e300;
+                } else {
+                    double ta = (lo - o[a]) / dir[a], tb = (hi - o[a]) / dir[a];
+                    if (ta > tb) {
+                        double s = ta;
+                        ta = tb;
+                        tb = s;
+                    }
+                    t0 = fmax(t0, ta);
+                    t1 = fmin(t1, tb);
+                }
+            }
+            for (t = t0 + 0.5 * h; t < t1; t += h) {
+                double p[3], s;
+                for (a = 0; a < 3; a++)
+                    p[a] = o[a] + t * dir[a];
+                s = value_at(v, n, p);
+                samples++;
+                if (pr->mode == SW_PROJECTION_ISO) {
+                    if (s >= pr->iso) {
+                        const double back =
+                            samples > 1 && s > before ? h * (s - pr->iso) / (s - before) : 0.0;
+                        where = t - back;
+                        for (a = 0; a < 3; a++)
+                            p[a] = o[a] + where * dir[a];
+                        light = iso_light(v, n, p, N, pr->frame);
+                        break;
+                    }
+                    before = s;
+                    continue;
+                }
+                if (pr->mode == SW_PROJECTION_MIP
+                        ? s > acc
+                        : pr->mode == SW_PROJECTION_MINIP && s < acc) {
+                    acc = s;
+                    where = t;
+                } else if (pr->mode == SW_PROJECTION_MEAN || pr->mode == SW_PROJECTION_XRAY) {
+                    acc += s - pr->floor;
+                }
+            }
+            if (samples == 0) {
+                value[at] = NAN;
+                rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = rgba[4 * at + 3] = 0.0;
+                if (depth != NULL)
+                    depth[at] = INFINITY;
+                continue;
+            }
+            if (pr->mode == SW_PROJECTION_ISO) {
+                const int hit = where != INFINITY;
+                value[at] = hit ? pr->iso : pr->floor;
+                rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = hit ? light : 0.0;
+                rgba[4 * at + 3] = hit ? 1.0 : 0.0;
+                if (depth != NULL)
+                    depth[at] = hit ? where + 0.5 * sqrt(diag) : INFINITY;
+                continue;
+            }
+            if (pr->mode == SW_PROJECTION_MEAN)
+                acc = pr->floor + acc / samples;
+            if (pr->mode == SW_PROJECTION_XRAY) {
+                acc *= pr->xray_mu * h / (pr->hi - pr->floor);
+                g = 1.0 - exp(-acc);
+            } else {
+                g = (acc - pr->lo) / (pr->hi - pr->lo);
+            }
+            g = fmin(1.0, fmax(0.0, g));
+            value[at] = acc;
+            rgba[4 * at] = rgba[4 * at + 1] = rgba[4 * at + 2] = rgba[4 * at + 3] = g;
+            if (depth != NULL) {
+                const int found = pr->mode == SW_PROJECTION_MINIP ||
+                                  (pr->mode == SW_PROJECTION_MIP && acc > pr->floor);
+                /* eye z is -t along the ray; the front plane at the radius */
+                depth[at] = found ? where + 0.5 * sqrt(diag) : INFINITY;
+            }
+        }
+    }
+    free(v);
     return 0;
 }
 

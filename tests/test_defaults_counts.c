@@ -203,6 +203,8 @@ static void test_synthetic(void **state)
         {SW_INT8, spike8, -1},
         {SW_UINT8, labels8, SW_DEFAULT_LABELS},
         {SW_UINT16, labels16, SW_DEFAULT_LABELS},
+        {SW_INT16, labels16, SW_DEFAULT_LABELS},
+        {SW_INT8, labels8, SW_DEFAULT_LABELS},
         {SW_UINT8, constant, SW_DEFAULT_EMPTY},
         {SW_INT16, constant, SW_DEFAULT_EMPTY},
         {SW_UINT8, runs8, -1},

@@ -29,12 +29,76 @@ int cli_exit_for(sw_status st)
         return EXIT_CANTCREAT;
     case SW_ERR_IO:
         return EXIT_IOERR;
-    case SW_ERR_NOMEM:
     case SW_ERR_UNSUPPORTED:
+        return EXIT_UNAVAILABLE;
+    case SW_ERR_NOMEM:
     case SW_ERR_THREAD:
         return EXIT_SOFTWARE;
     }
     return EXIT_SOFTWARE;
+}
+
+/* The visible form of the character at p into out (at most 9 bytes and
+   a NUL); returns how many bytes of p it took. */
+static size_t visible_char(const unsigned char *p, char out[10])
+{
+    if (*p < 0x20 || *p == 0x7f) {
+        snprintf(out, 10, "\\x%02x", *p);
+        return 1;
+    }
+    if (p[0] == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f) {
+        snprintf(out, 10, "\\xc2\\x%02x", p[1]);
+        return 2;
+    }
+    out[0] = (char)*p;
+    out[1] = '\0';
+    return 1;
+}
+
+void cli_put_visible(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    char one[10];
+    while (*p) {
+        p += visible_char(p, one);
+        fputs(one, f);
+    }
+}
+
+char *cli_visible(char *out, size_t size, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    size_t len = 0, n;
+    char one[10];
+    while (*p) {
+        const size_t took = visible_char(p, one);
+        n = strlen(one);
+        if (len + n >= size)
+            break;
+        memcpy(out + len, one, n);
+        len += n;
+        p += took;
+    }
+    out[len] = '\0';
+    return out;
+}
+
+void cli_vput_visible(FILE *f, const char *fmt, va_list ap)
+{
+    char small[1024], *buf = small;
+    va_list again;
+    int n;
+    va_copy(again, ap);
+    n = vsnprintf(small, sizeof(small), fmt, ap);
+    if (n >= (int)sizeof(small) && (buf = malloc((size_t)n + 1)) != NULL)
+        vsnprintf(buf, (size_t)n + 1, fmt, again);
+    else if (buf == NULL)
+        buf = small; /* cut short rather than lost */
+    va_end(again);
+    if (n >= 0)
+        cli_put_visible(f, buf);
+    if (buf != small)
+        free(buf);
 }
 
 int cli_parse_double(const char *s, double *out)
@@ -188,6 +252,30 @@ int cli_outfile_open(const char *path, cli_outfile *of)
     return 0;
 }
 
+/* Make the rename into path's folder durable, as the library's image
+   writers do (src/outfile.c): best effort, the file is whole already. */
+static void sync_folder(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char dir[PATH_MAX];
+    int fd;
+    if (slash == NULL) {
+        dir[0] = '.';
+        dir[1] = '\0';
+    } else {
+        const size_t n = slash == path ? 1 : (size_t)(slash - path);
+        if (n >= sizeof(dir))
+            return;
+        memcpy(dir, path, n);
+        dir[n] = '\0';
+    }
+    fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
 int cli_outfile_commit(cli_outfile *of)
 {
     int ok, err, rc = 0;
@@ -200,6 +288,11 @@ int cli_outfile_commit(cli_outfile *of)
     }
     ok = fflush(of->f) == 0 && !ferror(of->f);
     err = errno;
+    /* the data reaches the disk before the name does (src/outfile.c) */
+    if (ok && of->tmp != NULL && !of->no_sync && fsync(fileno(of->f)) != 0) {
+        ok = 0;
+        err = errno;
+    }
     if (fclose(of->f) != 0 && ok) {
         ok = 0;
         err = errno;
@@ -209,6 +302,8 @@ int cli_outfile_commit(cli_outfile *of)
         rc = outfile_failed(of, EXIT_IOERR, "write failed", err);
     else if (of->tmp != NULL && rename(of->tmp, of->path) != 0)
         rc = outfile_failed(of, EXIT_CANTCREAT, "cannot create", errno);
+    else if (of->tmp != NULL && !of->no_sync)
+        sync_folder(of->path);
     if (rc != 0 && of->tmp != NULL)
         unlink(of->tmp);
     /* after the rename or the unlink: an interrupt before them still

@@ -21,7 +21,7 @@ int usage_error(const char *fmt, ...)
     va_list ap;
     fputs("shearwarp: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    cli_vput_visible(stderr, fmt, ap);
     va_end(ap);
     fputs(" (see shearwarp --help)\n", stderr);
     return EXIT_USAGE;
@@ -143,6 +143,7 @@ static void set_defaults(options *o)
     o->axis = 0; /* superior or y, once the volume's orientation is known */
     o->bit_depth = 8;
     o->depth_threshold = 0.5;
+    o->volume_step = 1;
 }
 
 /* An option the table does not have, with the name it is nearest to. */
@@ -168,13 +169,34 @@ static int check_args(options *o, int info)
         return usage_error("--window and --level go together");
     if (o->window_given && o->tf_path != NULL)
         return usage_error("give --tf or --window/--level, not both");
-    if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo))
+    if (o->preset != NULL && (o->tf_path != NULL || o->window_given))
+        return usage_error("--preset is a transfer function: give it, --tf or "
+                           "--window/--level, not two of them");
+    if (o->labels_path != NULL && (o->tf_path != NULL || o->window_given || o->demo ||
+                                   o->preset != NULL || o->colormap != NULL))
         return usage_error("--labels classifies a label INPUT: not with --tf, "
-                           "--window or --demo");
+                           "--preset, --colormap, --window or --demo");
+    if ((o->time_series || o->volume_given) && o->demo)
+        return usage_error("%s is for the volumes of a 4-D INPUT; --demo has one",
+                           o->time_series ? "--time-series" : "--volume");
+    if (o->time_series && o->volume_given)
+        return usage_error("--volume N renders one volume, --time-series all of them "
+                           "(--frame-range A:B chooses some): give one or the other");
+    if (o->volume_step_given && !o->time_series)
+        return usage_error("--volume-step needs --time-series");
+    if (o->time_series && (o->turntable_given || o->frames_given || o->step_given))
+        return usage_error("--time-series renders one frame a volume, from the same view: "
+                           "not with --turntable, --frames or --step");
     if (info)
-        return o->demo ? usage_error("info needs an INPUT, not --demo") : -1;
+        return o->demo          ? usage_error("info needs an INPUT, not --demo")
+               : o->time_series ? usage_error("info reads one volume: --volume N, not "
+                                              "--time-series")
+                                : -1;
     if (o->output == NULL)
         return usage_error("no output file: use -o OUT.png");
+    if (o->save_tf_path != NULL && o->stats_path != NULL && strcmp(o->save_tf_path, "-") == 0 &&
+        strcmp(o->stats_path, "-") == 0)
+        return usage_error("--stats - and --save-tf - cannot both use standard output");
     if (o->demo && !o->angle_given) {
         o->view.azimuth = DEMO_AZIMUTH;
         o->view.elevation = DEMO_ELEVATION;
@@ -194,11 +216,33 @@ static int check_args(options *o, int info)
                            "or --frames N --step DEG, not both");
     if (!o->step_given)
         o->step = 360.0 / o->frames;
+    if (o->time_series)
+        return -1; /* the frames are known once the INPUT's header is read */
     if (!o->range_given || !o->last_given)
         o->last = o->frames - 1;
     if (o->first > o->last || o->last >= o->frames)
         return usage_error("--frame-range %u:%u: the sequence has frames 0..%u", o->first,
                            o->last, o->frames - 1);
+    return -1;
+}
+
+int series_frames(options *o, uint32_t volumes)
+{
+    const uint32_t step = o->volume_step;
+    const uint64_t frames = ((uint64_t)volumes + step - 1) / step;
+    if (frames > MAX_FRAMES)
+        return usage_error("--time-series: %s has %lu volumes, %llu frames with "
+                           "--volume-step %lu, above the limit of %d frames a run",
+                           o->input, (unsigned long)volumes, (unsigned long long)frames,
+                           (unsigned long)step, MAX_FRAMES);
+    o->frames = (unsigned)frames;
+    if (!o->range_given || !o->last_given)
+        o->last = o->frames - 1;
+    if (o->first > o->last || o->last >= o->frames)
+        return usage_error("--frame-range %u:%u: the series of %s has frames 0..%u (%lu "
+                           "volumes%s)",
+                           o->first, o->last, o->input, o->frames - 1, (unsigned long)volumes,
+                           step > 1 ? ", every --volume-step'th" : "");
     return -1;
 }
 
@@ -222,11 +266,15 @@ int parse_args(int argc, char **argv, options *o, int info)
             if (o->input != NULL)
                 return usage_error("more than one INPUT: '%s' and '%s'", o->input, a);
             o->input = a;
+            if (o->omit != NULL)
+                o->omit[i] = OMIT_FOLDER;
             continue;
         }
         if (strcmp(a, "--") == 0) {
             if (i + 1 < argc && o->input == NULL && i + 2 == argc) {
                 o->input = argv[i + 1];
+                if (o->omit != NULL)
+                    o->omit[i + 1] = OMIT_FOLDER;
                 break;
             }
             return usage_error("'--' must be followed by exactly one INPUT");
@@ -258,7 +306,9 @@ int parse_args(int argc, char **argv, options *o, int info)
         if ((rc = spec->set(o, spec, name, v)) >= 0)
             return rc;
         if (o->omit != NULL && (spec->flags & OPT_OMIT))
-            memset(o->omit + first_arg, 1, (size_t)(i - first_arg + 1));
+            memset(o->omit + first_arg, OMIT_WORD, (size_t)(i - first_arg + 1));
+        else if (o->omit != NULL && spec->arg != NULL && strcmp(spec->arg, "FILE") == 0)
+            o->omit[i] = OMIT_FOLDER; /* the value, or "--opt=VALUE" */
         if (!o->input_option && (spec->flags & OPT_RAW_INPUT)) {
             o->input_option = 1;
             o->input_option_name = spec->name;

@@ -18,6 +18,7 @@
 
 #define MAX_FRAMES 100000
 #define MAX_THREADS 1024
+#define MAX_VOLUME 0x7fffffffu /* --volume, --volume-step */
 
 #if defined(__GNUC__)
 #define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
@@ -45,14 +46,18 @@ typedef struct options {
     unsigned frames;
     double step;
     int step_given, frames_given, turntable_given;
-    char axis;            /* the turn's: 0 (superior for an oriented volume, else
-                             y), screen axes 'x', 'y', 'z', or the patient's 'S'
-                             (superior), 'A' (anterior), 'L' (left)             */
-    int view_given;       /* --view                               */
+    char axis;         /* the turn's: 0 (superior for an oriented volume, else
+                          y), screen axes 'x', 'y', 'z', or the patient's 'S'
+                          (superior), 'A' (anterior), 'L' (left)             */
+    int view_given;    /* --view                               */
+    int crop_given;    /* --crop, in o->render                 */
+    int crop_mm_given; /* --crop-mm: crop_mm, made a voxel box
+                          once the volume is read             */
+    double crop_mm[3][2];
     unsigned first, last; /* --frame-range, inclusive            */
     int range_given, first_given, last_given;
     /* output */
-    enum { OUT_PNG, OUT_EXR } format;
+    enum { OUT_PNG, OUT_EXR, OUT_JPEG, OUT_VIDEO } format;
     int to_stdout;      /* -o -                                */
     unsigned bit_depth; /* PNG: 8 (sRGB) or 16 (linear)        */
     int bit_depth_given;
@@ -61,9 +66,31 @@ typedef struct options {
     double depth_threshold;
     int depth_threshold_given;
     int quiet, stats_per_frame;
-    char *command_line;  /* for the image's metadata (malloc)   */
-    unsigned char *omit; /* per argv: left out of command_line  */
+    char *command_line;   /* for the image's metadata (malloc)   */
+    unsigned char *omit;  /* per argv: an OMIT_* for command_line */
+    int no_metadata;      /* --no-metadata: no text in the image */
+    int max_memory_given; /* --max-memory: desc.max_memory as given */
+    int no_fsync;         /* --no-fsync: outputs not synced        */
+    /* a 4-D INPUT: --volume, or --time-series every volume_step'th */
+    uint32_t volume, volume_step;
+    int volume_given, time_series, volume_step_given;
+    /* transfer functions: presets, colour maps, saving */
+    const char *preset;       /* --preset NAME                      */
+    const char *colormap;     /* --colormap NAME                    */
+    double colormap_range[2]; /* --colormap NAME,LO,HI              */
+    int colormap_range_given;
+    const char *save_tf_path;           /* --save-tf FILE             */
+    int shading_given, material_given;  /* beat a transfer function's */
+    sw_png_compression png_compression; /* --png-compression       */
+    int png_compression_given;
+    int jpeg_quality;        /* --jpeg-quality, 1..100; 0: the library's default */
+    struct video_out *video; /* -o NAME.mp4 or .webm: the encoder, once open */
 } options;
+
+/* How a word of the command line goes into the images' metadata. A file
+   name keeps only its last component: folders often carry a patient's
+   name, and the picture does not depend on them. */
+enum { OMIT_NONE, OMIT_WORD, OMIT_FOLDER };
 
 /* ---- shearwarp_options.c: the option table ---------------------------- */
 
@@ -84,9 +111,11 @@ typedef struct section_text {
 } section_text;
 
 enum {
-    OPT_OMIT = 1,          /* left out of the images' metadata            */
-    OPT_RAW_INPUT = 2,     /* describes a raw INPUT: not with --demo      */
-    OPT_JOINS_PREVIOUS = 4 /* documented with the entry before it         */
+    OPT_OMIT = 1,           /* left out of the images' metadata            */
+    OPT_RAW_INPUT = 2,      /* describes a raw INPUT: not with --demo      */
+    OPT_JOINS_PREVIOUS = 4, /* documented with the entry before it         */
+    OPT_README_NAME = 8     /* the README's usage block names it only, on
+                               its section's "also:" line                 */
 };
 
 typedef struct option_spec option_spec;
@@ -142,6 +171,10 @@ int parse_list(const char *s, char sep, int n, double *out);
 int parse_size_list(const char *s, int n, uint32_t max, uint32_t *out);
 /* "A:B", "A:" or ":B" into o's frame range. */
 int parse_range(const char *s, options *o);
+/* --time-series: the frames of a series of volumes (one a volume_step'th
+   volume), and the frame range checked against them. Returns -1 or an
+   exit status. */
+int series_frames(options *o, uint32_t volumes);
 
 /* ---- shearwarp_alloc.c: the allocator --------------------------------- */
 
@@ -190,9 +223,10 @@ void quote_video_hint(const options *o);
 /* ---- shearwarp_stats.c: --stats --------------------------------------- */
 
 int stats_open(const char *path, cli_outfile *sf);
-/* The summary (unless per frame), then the file committed. */
+/* The summary (unless per frame), then the file committed. wall_ms: from
+   the first frame's start to the last image written (frames_wall_ms). */
 int stats_commit(cli_outfile *sf, const options *o, const sw_stats *st, const double *ms,
-                 unsigned count);
+                 unsigned count, double wall_ms);
 /* --stats-per-frame: one self-contained JSON object a line. */
 void stats_write_frame(FILE *f, const options *o, const sw_stats *st, unsigned i,
                        const sw_view *v, const char *name, double write_ms);
@@ -228,10 +262,45 @@ int frame_write_join(frame_write *w);
    stats, with --stats-per-frame) and the progress: frames_done. */
 int frame_write_finish(frame_write *w, FILE *stats, progress *prog, unsigned frames_done);
 
+/* ---- shearwarp_video.c: -o NAME.mp4 or NAME.webm through ffmpeg ------- */
+
+typedef struct video_out video_out;
+
+/* The container a name asks for ("mp4", "webm"), or NULL: not a video. */
+const char *video_container(const char *name);
+/* Start ffmpeg writing o->output's temporary: 0, or the exit status with
+   the reason said (no ffmpeg on the PATH names its Debian package). */
+int video_open(const options *o, video_out **out);
+/* The next frame, as raw RGB into ffmpeg's pipe: 0 or the exit status. */
+int video_write(video_out *v, const sw_frame *frame);
+/* The end of the stream; once ffmpeg exits with 0 the temporary is renamed
+   over the output. 0, or the exit status with ffmpeg's messages said. */
+int video_finish(video_out *v);
+/* Stop ffmpeg and remove the temporary; harmless on NULL. */
+void video_abandon(video_out *v);
+
 /* ---- shearwarp_info.c: "shearwarp info" ------------------------------- */
 
+/* Open INPUT as the options say, with the memory limit of --max-memory
+   or, by default, of the machine (memory_room). */
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info);
+/* The options of sw_volume_open (and sw_series_open) that o gives. */
+void info_open_options(const options *o, sw_open_options *oo);
+/* The same, volume k of a 4-D INPUT. */
+sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
+                           sw_file_info *info);
+/* fail_lib for info_open_input's failure: a volume refused for the
+   memory it needs also says where the limit came from and what
+   overrides it. */
+int info_open_failed(const sw_context *ctx, sw_status st);
+
+/* ---- shearwarp_memory.c: the memory the run may take ----------------- */
+
+/* The bytes this process may take: the least of the machine's available
+   memory and its cgroup's limit; 0 when neither is known. *which names
+   the one that gave it. */
+uint64_t memory_room(const char **which);
 /* "shearwarp info INPUT": what a user needs to write a transfer function. */
 int info_run(const options *o);
 

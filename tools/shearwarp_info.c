@@ -11,18 +11,52 @@
 #define INFO_BINS 32
 #define INFO_BAR 40 /* characters of the longest histogram bar */
 
+/* Where the memory limit of the last open came from; NULL: --max-memory. */
+static const char *memory_source;
+static uint64_t memory_limit;
+
 sw_status info_open_input(sw_context *ctx, const options *o, sw_volume **vol,
                           sw_file_info *info)
 {
+    return info_open_volume(ctx, o, o->volume, vol, info);
+}
+
+void info_open_options(const options *o, sw_open_options *oo)
+{
+    sw_open_options_init(oo);
+    memory_source = NULL;
+    memory_limit = o->desc.max_memory;
+    if (!o->max_memory_given)
+        memory_limit = memory_room(&memory_source);
+    oo->max_memory = memory_limit;
+    oo->raw = o->desc;
+    oo->max_voxels = o->desc.max_voxels;
+    oo->allow_any_data_path = o->allow_any_data_path;
+    oo->orientation = o->orientation;
+    oo->replace_nonfinite = o->nan_value_given;
+    oo->nonfinite_value = o->nan_value;
+    oo->volume = o->volume;
+}
+
+sw_status info_open_volume(sw_context *ctx, const options *o, uint32_t k, sw_volume **vol,
+                           sw_file_info *info)
+{
     sw_open_options oo;
-    sw_open_options_init(&oo);
-    oo.raw = o->desc;
-    oo.max_voxels = o->desc.max_voxels;
-    oo.allow_any_data_path = o->allow_any_data_path;
-    oo.orientation = o->orientation;
-    oo.replace_nonfinite = o->nan_value_given;
-    oo.nonfinite_value = o->nan_value;
+    info_open_options(o, &oo);
+    oo.volume = k;
     return sw_volume_open(ctx, o->input, &oo, vol, info);
+}
+
+int info_open_failed(const sw_context *ctx, sw_status st)
+{
+    const char *detail = sw_context_error(ctx);
+    if (st != SW_ERR_LIMIT || strstr(detail, "(max_memory)") == NULL)
+        return fail_lib(ctx, st);
+    say("%s; the limit is %s (%llu bytes): --max-memory SIZE or --max-memory none overrides "
+        "it",
+        detail, memory_source != NULL ? memory_source : "--max-memory's",
+        (unsigned long long)memory_limit);
+    return cli_exit_for(st);
 }
 
 /* Where the voxels are: the letters of the index axes' nearest world
@@ -40,8 +74,9 @@ static void print_orientation(const sw_file_info *h)
         return;
     }
     oblique = sw_orientation_code(m, code);
-    printf("oriented:  %s%s, from %s\n", code, oblique > 0 ? " (nearest axes), oblique" : "",
-           h->orientation_source);
+    printf("oriented:  %s%s, from ", code, oblique > 0 ? " (nearest axes), oblique" : "");
+    cli_put_visible(stdout, h->orientation_source);
+    putchar('\n');
     /* + 0.0: a sign flipped from another space leaves -0, which is 0 */
     printf("origin:    %.9g, %.9g, %.9g mm (RAS)\n", m[0][3] + 0.0, m[1][3] + 0.0,
            m[2][3] + 0.0);
@@ -109,19 +144,28 @@ int info_run(const options *o)
     }
     st = info_open_input(ctx, o, &vol, &h);
     if (st != SW_OK) {
-        rc = fail_lib(ctx, st);
+        rc = info_open_failed(ctx, st);
         sw_context_destroy(ctx);
         return rc;
     }
     sw_volume_get_desc(vol, &d);
     sw_volume_range(vol, &lo, &hi);
-    printf("file:      %s\n", o->input);
+    /* names and fields from files are escaped (cli.h) */
+    fputs("file:      ", stdout);
+    cli_put_visible(stdout, o->input);
+    putchar('\n');
     printf("format:    %s%s\n", sw_format_name(h.format),
            h.encoding == SW_ENCODING_GZIP ? ", gzip" : "");
-    if (h.data_file[0] != '\0')
-        printf("data file: %s\n", h.data_file);
+    if (h.data_file[0] != '\0') {
+        fputs("data file: ", stdout);
+        cli_put_visible(stdout, h.data_file);
+        putchar('\n');
+    }
     printf("dims:      %u x %u x %u (%llu voxels)\n", (unsigned)d.dims[0], (unsigned)d.dims[1],
            (unsigned)d.dims[2], (unsigned long long)d.dims[0] * d.dims[1] * d.dims[2]);
+    if (h.volumes > 1)
+        printf("volumes:   %lu along %s; this is volume %lu (--volume N, --time-series)\n",
+               (unsigned long)h.volumes, h.series_axis, (unsigned long)o->volume);
     printf("type:      %s", sw_scalar_name(h.type));
     if (sw_scalar_size(h.type) > 1)
         printf(", %s endian", h.endian == SW_BIG_ENDIAN ? "big" : "little");
