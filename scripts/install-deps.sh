@@ -3,7 +3,8 @@
 # missing ones. Quiet and quick when everything is there.
 # "install-deps.sh fuzz": clang and libFuzzer, for make fuzz only;
 # "install-deps.sh bench": gnuplot, which draws make bench's chart;
-# "install-deps.sh lint": clang-format, for make format and check-format.
+# "install-deps.sh lint": clang-format, for make format and check-format;
+# "install-deps.sh vtk": python3-vtk9 and xvfb, for scripts/oneshot-bench.sh.
 # libjansson-dev and libexpat1-dev read ParaView's colour maps (JSON, XML).
 # ffmpeg encodes -o NAME.mp4 and NAME.webm, and test_cli_video checks them;
 # strace lets test_durability see the outputs' fsyncs and renames.
@@ -17,6 +18,7 @@ case "${1:-}" in
 fuzz) packages="clang libclang-rt-14-dev" ;;
 bench) packages="gnuplot-nox" ;;
 lint) packages="clang-format" ;;
+vtk) packages="python3-vtk9 xvfb xauth" ;;
 esac
 
 missing=""
