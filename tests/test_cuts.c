@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cutfiles.h"
 #include "reference.h"
 #include "scenes.h"
 #include "shearwarp.h"
@@ -62,58 +63,6 @@ static double zoom_for(const uint32_t dims[3])
     return SCALE * diag / W;
 }
 
-/* vol's voxels in box (inclusive), written as a NRRD file of their own
-   and read back. */
-static sw_volume *cut_through_file(const sw_volume *vol, const uint32_t box[3][2],
-                                   const char *dir)
-{
-    const uint32_t nx = box[0][1] - box[0][0] + 1, ny = box[1][1] - box[1][0] + 1,
-                   nz = box[2][1] - box[2][0] + 1;
-    const size_t count = (size_t)nx * ny * nz;
-    char header[256];
-    const int hl = snprintf(header, sizeof(header),
-                            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: %u %u %u\n"
-                            "spacings: 1 1 1\nencoding: raw\n\n",
-                            nx, ny, nz);
-    uint8_t *file = malloc((size_t)hl + count);
-    const char *path = tu_path(dir, "cut.nrrd");
-    sw_volume *out;
-    uint32_t x, y, z;
-    size_t i = (size_t)hl;
-    assert_non_null(file);
-    memcpy(file, header, (size_t)hl);
-    for (z = box[2][0]; z <= box[2][1]; z++)
-        for (y = box[1][0]; y <= box[1][1]; y++)
-            for (x = box[0][0]; x <= box[0][1]; x++)
-                file[i++] = (uint8_t)sw_volume_sample(vol, x, y, z);
-    assert_int_equal(tu_write_file(path, file, (size_t)hl + count), 0);
-    free(file);
-    assert_int_equal(sw_volume_open(ctx, path, NULL, &out, NULL), SW_OK);
-    return out;
-}
-
-/* The largest channel difference between full's pixels and cut's, cut's
-   picture moved by (dx, dy) pixels (where cut's lies beyond its frame,
-   full must be empty there). */
-static int shifted_max(const uint8_t *full, const uint8_t *cut, int dx, int dy)
-{
-    int worst = 0, x, y, c;
-    for (y = 0; y < (int)W; y++)
-        for (x = 0; x < (int)W; x++) {
-            const int sx = x - dx, sy = y - dy;
-            const uint8_t *a = full + 4 * ((size_t)y * W + (size_t)x);
-            static const uint8_t empty[4] = {0, 0, 0, 0};
-            const uint8_t *b = sx >= 0 && sy >= 0 && sx < (int)W && sy < (int)W
-                                   ? cut + 4 * ((size_t)sy * W + (size_t)sx)
-                                   : empty;
-            for (c = 0; c < 4; c++) {
-                const int d = abs((int)a[c] - (int)b[c]);
-                worst = d > worst ? d : worst;
-            }
-        }
-    return worst;
-}
-
 /*
  * The crop box against the volume physically cut to it, written as its
  * own file and read back: unshaded, identical within 1/255 on the ruler,
@@ -133,7 +82,7 @@ static void test_crop_matches_cut_file(void **state)
     static const sw_composite modes[] = {SW_COMPOSITE_RULER, SW_COMPOSITE_FLOAT,
                                          SW_COMPOSITE_COLOR_RULER};
     const char *dir = tu_tmpdir();
-    sw_volume *vol = sc_blobs(N), *cut = cut_through_file(vol, box, dir);
+    sw_volume *vol = sc_blobs(N), *cut = cf_cut_through_file(ctx, vol, box, dir);
     sw_transfer *tf = sc_blob_tf();
     const uint32_t full_dims[3] = {N, N, N};
     uint32_t cut_dims[3];
@@ -157,7 +106,7 @@ static void test_crop_matches_cut_file(void **state)
             o.frame.crop = 1;
             memcpy(o.frame.crop_box, box, sizeof(box));
             a = render_zoomed(vol, tf, &o, 0, 0, zoom_for(full_dims));
-            worst = shifted_max(a, b, dx, dy);
+            worst = cf_shifted_max(a, b, W, dx, dy);
             print_message("crop against the cut file, mode %d, shading %d: max %d (/255)\n",
                           (int)modes[m], shading, worst);
             /* shaded: measured 31 (the faces' normals), a margin over it */

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cutfiles.h"
 #include "reference.h"
 #include "scenes.h"
 #include "shearwarp.h"
@@ -133,58 +134,6 @@ static sw_volume *inverted(const sw_volume *vol)
     return out;
 }
 
-/* vol's voxels in box (inclusive), written as a NRRD file of their own
-   and read back. */
-static sw_volume *cut_through_file(const sw_volume *vol, const uint32_t box[3][2],
-                                   const char *dir)
-{
-    const uint32_t nx = box[0][1] - box[0][0] + 1, ny = box[1][1] - box[1][0] + 1,
-                   nz = box[2][1] - box[2][0] + 1;
-    const size_t count = (size_t)nx * ny * nz;
-    char header[256];
-    const int hl = snprintf(header, sizeof(header),
-                            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: %u %u %u\n"
-                            "spacings: 1 1 1\nencoding: raw\n\n",
-                            nx, ny, nz);
-    uint8_t *file = malloc((size_t)hl + count);
-    const char *path = tu_path(dir, "cut.nrrd");
-    sw_volume *out;
-    uint32_t x, y, z;
-    size_t i = (size_t)hl;
-    assert_non_null(file);
-    memcpy(file, header, (size_t)hl);
-    for (z = box[2][0]; z <= box[2][1]; z++)
-        for (y = box[1][0]; y <= box[1][1]; y++)
-            for (x = box[0][0]; x <= box[0][1]; x++)
-                file[i++] = (uint8_t)sw_volume_sample(vol, x, y, z);
-    assert_int_equal(tu_write_file(path, file, (size_t)hl + count), 0);
-    free(file);
-    assert_int_equal(sw_volume_open(ctx, path, NULL, &out, NULL), SW_OK);
-    return out;
-}
-
-/* The largest channel difference between full's pixels and cut's, cut's
-   picture moved by (dx, dy) pixels (where cut's lies beyond its frame,
-   full must be empty there). */
-static int shifted_max(const uint8_t *full, const uint8_t *cut, int dx, int dy)
-{
-    static const uint8_t empty[4] = {0, 0, 0, 0};
-    int worst = 0, x, y, c;
-    for (y = 0; y < (int)W; y++)
-        for (x = 0; x < (int)W; x++) {
-            const int sx = x - dx, sy = y - dy;
-            const uint8_t *a = full + 4 * ((size_t)y * W + (size_t)x);
-            const uint8_t *b = sx >= 0 && sy >= 0 && sx < (int)W && sy < (int)W
-                                   ? cut + 4 * ((size_t)sy * W + (size_t)sx)
-                                   : empty;
-            for (c = 0; c < 4; c++) {
-                const int d = abs((int)a[c] - (int)b[c]);
-                worst = d > worst ? d : worst;
-            }
-        }
-    return worst;
-}
-
 /*
  * The crop box against the volume physically cut to it: outside the box a
  * ray has no samples, so every mode, the mean's chord and MinIP's minimum
@@ -210,7 +159,7 @@ static void test_crop_matches_cut_file(void **state)
     vol[0] = sc_blobs(N);
     vol[1] = inverted(vol[0]);
     for (a = 0; a < 2; a++) {
-        cut[a] = cut_through_file(vol[a], box, dir);
+        cut[a] = cf_cut_through_file(ctx, vol[a], box, dir);
         rf[a] = make(vol[a], 8.0, 1);
         rc[a] = make(cut[a], 8.0, 1);
     }
@@ -229,8 +178,8 @@ static void test_crop_matches_cut_file(void **state)
         o.crop = 1;
         memcpy(o.crop_box, box, sizeof(box));
         a8 = frame8(rf[v], &o, 0, 0, zoom_for(full_dims));
-        worst = shifted_max(a8, b8, dx, dy);
-        changed = shifted_max(a8, whole, 0, 0);
+        worst = cf_shifted_max(a8, b8, W, dx, dy);
+        changed = cf_shifted_max(a8, whole, W, 0, 0);
         print_message("%s: crop against the cut file max %d, against no crop %d (/255)\n",
                       sw_projection_name(modes[m]), worst, changed);
         assert_true(worst <= 1);
