@@ -875,8 +875,10 @@ typedef struct sw_render_options {
     /* The projection (sw_projection); its window in data units, lo < hi,
        or both 0 (the default) for the renderer's: the background level to
        the 99th percentile of the values above it (sw_default_info), for
-       MIP to the largest value; 1 to
-       colour by the transfer function instead of white; the X-ray's
+       MIP to the largest value; projection_color 1 to colour by the
+       transfer function instead of white, at the window's opacity, 2 to
+       show the transfer function's colour opaque, as a colour map's image
+       (not the X-ray, which stays grey); the X-ray's
        attenuation at window_hi per physical unit, 0 (the default) for 4
        over the diameter of the volume's bounding sphere. Projections take
        one sample a slice: slice_samples and supersample are not used. */

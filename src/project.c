@@ -528,6 +528,10 @@ SW_INLINE void project_finish(sw_projection mode, const project_scene *sc, inter
             uint32_t at;
             t = t < 0.0 ? 0.0 : t > sc->ncolors - 1 ? sc->ncolors - 1 : t;
             at = (uint32_t)(t + 0.5);
+            /* a colour map's image: every pixel a ray crossed the volume
+               at is the map's colour there */
+            if (sc->opaque_colors)
+                g = 1.0;
             p[0] = (float)(g * sc->colors[3 * at]);
             p[1] = (float)(g * sc->colors[3 * at + 1]);
             p[2] = (float)(g * sc->colors[3 * at + 2]);

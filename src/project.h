@@ -22,8 +22,9 @@ typedef struct project_scene {
        [floor, floor + 65535 scale], 3 floats each; NULL: white */
     const float *colors;
     uint32_t ncolors;
-    double xray_mu; /* attenuation of a value at hi, per physical unit */
-    double step;    /* physical length between slices along a ray      */
+    int opaque_colors; /* colors shown opaque, not at the window's g   */
+    double xray_mu;    /* attenuation of a value at hi, per physical unit */
+    double step;       /* physical length between slices along a ray      */
     /* iso: the threshold in codes (> 0), the colour at it (with colors),
        and the shading: eye normal = -grad_to_eye g for a gradient g in
        codes per voxel along object x, y, z; unit lights and halfway

@@ -232,8 +232,9 @@ static sw_status check_frame_options(sw_context *ctx, const sw_render_options *o
                         "projection window %g..%g: lo must be below hi (or both 0, the "
                         "renderer's)",
                         o->window_lo, o->window_hi);
-    if (o->projection_color != 0 && o->projection_color != 1)
-        return ctx_fail(ctx, SW_ERR_INVALID, "projection_color must be 0 or 1");
+    if (o->projection_color < 0 || o->projection_color > 2)
+        return ctx_fail(ctx, SW_ERR_INVALID, "projection_color %d: expected 0, 1 or 2",
+                        o->projection_color);
     if (!isfinite(o->iso_value))
         return ctx_fail(ctx, SW_ERR_INVALID, "iso value %g is not finite", o->iso_value);
     if (!(o->xray_mu >= 0.0 && isfinite(o->xray_mu)))
@@ -772,6 +773,7 @@ static sw_status project_pass(sw_renderer *r, const factor_view *f, const cut_fr
         r->values.scale > 0.0)
         sc.hi = r->values.floor + 65535.0 * r->values.scale;
     sc.colors = o->projection_color ? r->value_colors : NULL;
+    sc.opaque_colors = o->projection_color == 2;
     sc.ncolors = PROJECT_COLORS;
     sc.xray_mu = o->xray_mu > 0.0 ? o->xray_mu : 4.0 / diameter;
     sc.step = f->sample_distance * min_spacing;

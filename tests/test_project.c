@@ -567,6 +567,7 @@ static void test_transfer_colour(void **state)
     uint8_t px[64 * 64 * 4];
     sw_view v;
     const size_t c = (size_t)32 * 64 + 32;
+    const size_t e = (size_t)18 * 64 + 32; /* in the volume's box, off the ball */
     (void)state;
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
     assert_int_equal(sw_transfer_add_color(tf, 0, 0, 0, 1), SW_OK);
@@ -585,6 +586,23 @@ static void test_transfer_colour(void **state)
     assert_int_equal(sw_render(ren, &v, 64, 64, px, 64 * 4), SW_OK);
     print_message("centre %u %u %u\n", px[4 * c], px[4 * c + 1], px[4 * c + 2]);
     assert_true(px[4 * c] >= 250 && px[4 * c + 1] <= 3 && px[4 * c + 2] <= 3);
+    /* over a window twice as wide: half the red at opacity 0.5; shown
+       opaque (2), the whole red, and the box around the ball (value 0)
+       the colour at 0, blue, where 1 leaves it black */
+    o.window_hi = 400;
+    assert_int_equal(sw_renderer_set_options(ren, &o), SW_OK);
+    assert_int_equal(sw_render(ren, &v, 64, 64, px, 64 * 4), SW_OK);
+    assert_in_range(px[4 * c], 120, 136);
+    assert_int_equal(px[4 * e + 2], 0);
+    o.projection_color = 2;
+    assert_int_equal(sw_renderer_set_options(ren, &o), SW_OK);
+    assert_int_equal(sw_render(ren, &v, 64, 64, px, 64 * 4), SW_OK);
+    print_message("opaque centre %u %u %u, box %u %u %u %u\n", px[4 * c], px[4 * c + 1],
+                  px[4 * c + 2], px[4 * e], px[4 * e + 1], px[4 * e + 2], px[4 * e + 3]);
+    assert_true(px[4 * c] >= 250 && px[4 * c + 1] <= 3 && px[4 * c + 2] <= 3);
+    assert_true(px[4 * e] <= 3 && px[4 * e + 2] >= 250);
+    o.projection_color = 3;
+    assert_int_equal(sw_renderer_set_options(ren, &o), SW_ERR_INVALID);
     sw_renderer_destroy(ren);
     sw_transfer_destroy(tf);
     sw_volume_destroy(vol);

@@ -242,8 +242,9 @@ static void tf_shading(const sw_transfer *tf, const options *o, sw_render_option
 }
 
 /* --colormap over its range, or where the opacity rises (a projection:
-   over the window, or the volume's range): 0 or the exit status. */
-static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o, const sw_volume *vol)
+   over its window): 0 or the exit status. */
+static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o,
+                       const double window[2])
 {
     double lo = o->colormap_range[0], hi = o->colormap_range[1];
     const size_t n = strcspn(o->colormap, ",");
@@ -252,14 +253,10 @@ static int tf_colormap(sw_context *ctx, sw_transfer *tf, const options *o, const
 
     memcpy(name, o->colormap, n); /* set_colormap checked n < 32 */
     name[n] = '\0';
-    if (!o->colormap_range_given && o->render.projection != SW_PROJECTION_COMPOSITE) {
-        if (o->window_given) {
-            lo = o->level - 0.5 * o->window;
-            hi = o->level + 0.5 * o->window;
-        } else
-            sw_volume_range(vol, &lo, &hi);
-        if (!(lo < hi))
-            hi = lo + 1.0;
+    if (!o->colormap_range_given && o->render.projection != SW_PROJECTION_COMPOSITE &&
+        window[0] < window[1]) {
+        lo = window[0];
+        hi = window[1];
     } else if (!o->colormap_range_given && !sw_transfer_opacity_span(tf, &lo, &hi)) {
         say("--colormap %s: the opacity never rises, so there is no range to lay the map "
             "over; give one as --colormap %s,LO,HI",
@@ -327,6 +324,40 @@ static int probe_tf(const char *path)
         say("%s", of.error);
     cli_outfile_abandon(&of);
     return rc;
+}
+
+/* A projection's window: --window/--level's, or with --colormap the
+   renderer's own default made explicit, so that the map spans what the
+   window shows (the renderer's rule, sw_render_options: the background
+   level to the 99th percentile above it, for MIP to the largest value). */
+static void projection_window(const options *o, const sw_volume *vol,
+                              const sw_default_info *why, int analysed, sw_render_options *ro)
+{
+    sw_default_info own;
+    double lo, hi, vmin, vmax;
+    if (o->window_given) {
+        ro->window_lo = o->level - 0.5 * o->window;
+        ro->window_hi = o->level + 0.5 * o->window;
+        return;
+    }
+    if (o->colormap == NULL)
+        return; /* the renderer's default */
+    if (!analysed) {
+        if (sw_default_analyze(vol, &own) != SW_OK)
+            return; /* out of memory: the renderer's, the map by the opacity */
+        why = &own;
+    }
+    sw_volume_range(vol, &vmin, &vmax);
+    lo = why->kind == SW_DEFAULT_EMPTY ? vmin : why->background;
+    hi = o->render.projection == SW_PROJECTION_MIP
+             ? vmax
+             : why->percentiles[SW_DEFAULT_PERCENTILES - 1];
+    if (!(hi > lo))
+        hi = vmax;
+    if (!(hi > lo))
+        hi = lo + 1.0;
+    ro->window_lo = lo;
+    ro->window_hi = hi;
 }
 
 static void look_release(look *l)
@@ -397,18 +428,21 @@ static int make_look(sw_context *ctx, const options *o, const sw_volume *vol, lo
     }
     if (st != SW_OK)
         return fail_lib(ctx, st);
-    if (o->colormap != NULL && (rc = tf_colormap(ctx, l->tf, o, vol)) != 0)
-        return rc;
+    if (o->render.projection != SW_PROJECTION_COMPOSITE)
+        projection_window(o, vol, &why, by_default, &l->render);
+    if (o->colormap != NULL) {
+        const double window[2] = {l->render.window_lo, l->render.window_hi};
+        if ((rc = tf_colormap(ctx, l->tf, o, window)) != 0)
+            return rc;
+    }
     tf_shading(l->tf, o, &l->render);
     if (o->render.projection != SW_PROJECTION_COMPOSITE) {
-        if (o->window_given) {
-            l->render.window_lo = o->level - 0.5 * o->window;
-            l->render.window_hi = o->level + 0.5 * o->window;
-        }
-        /* a transfer function, preset or colour map asked for with a
-           projection gives its colours */
-        l->render.projection_color =
-            o->tf_path != NULL || o->preset != NULL || o->colormap != NULL;
+        /* a transfer function or preset asked for with a projection
+           gives its colours at the window's opacity; a colour map, its
+           image */
+        l->render.projection_color = o->colormap != NULL                       ? 2
+                                     : o->tf_path != NULL || o->preset != NULL ? 1
+                                                                               : 0;
     }
     if (o->save_tf_path != NULL)
         rc = format_tf(l->tf, &l->render, o, tf_text, tf_len);
