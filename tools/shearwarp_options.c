@@ -931,9 +931,9 @@ const option_spec option_table[] = {
      "inferno, plasma, cividis, turbo, hot or\n"
      "cool-to-warm, laid from LO to HI (data units;\n"
      "default: where the opacity rises, from its last\n"
-     "lowest point to its first highest), replacing\n"
-     "the transfer function's colours; 'list' prints\n"
-     "them"},
+     "lowest point to its first highest; with\n"
+     "--projection, its window), replacing the\n"
+     "transfer function's colours; 'list' prints them"},
     {"--window", NULL, "W", SECTION_CLASSIFICATION, 0, set_window, 0,
      "instead of --tf, a grey ramp from L-W/2 to L+W/2",
      "instead of --tf, a grey ramp from L-W/2 to L+W/2\n"
@@ -953,9 +953,11 @@ const option_spec option_table[] = {
      "below the background count as the background;\n"
      "shown through --window/--level (default:\n"
      "background to the 99th percentile above it; for\n"
-     "mip to the largest value), white, or with --tf\n"
-     "in its colour at the value. iso:V: the first\n"
-     "crossing of value V, lit by the gradient there"},
+     "mip to the largest value), white, with --tf or\n"
+     "--preset in its colour at the value, or with\n"
+     "--colormap as the map's image over the window.\n"
+     "iso:V: the first crossing of value V, lit by\n"
+     "the gradient there"},
     {"--min-opacity", NULL, "O", SECTION_CLASSIFICATION, OPT_README_NAME, set_min_opacity, 0,
      "voxels at or below O are skipped", "voxels at or below O are skipped (default 1/512)"},
     {"--max-opacity", NULL, "O", SECTION_CLASSIFICATION, OPT_README_NAME, set_max_opacity, 0,
