@@ -141,13 +141,15 @@ $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)
 # With gcc each links tests/fuzz/replay.c into BUILD/fuzz/replay_NAME, which
 # make test runs over tests/fuzz/corpus/NAME and tests/fuzz/crashes/NAME.
 # make fuzz builds them with clang and libFuzzer in build/fuzz and runs each
-# for FUZZ_TIME seconds; make asan runs the whole suite, replays included,
+# for FUZZ_SECONDS seconds; make asan runs the whole suite, replays included,
 # under ASan and UBSan in build/asan; its CFLAGS are passed on so that a
 # suite that runs make itself (test_install.sh) builds the same objects.
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 REPLAY_BIN := $(FUZZ_NAMES:%=$(BUILD)/fuzz/replay_%)
 FUZZ_BIN   := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
-FUZZ_TIME  ?= 20
+# FUZZ_SECONDS a target (FUZZ_TIME, its older name, still works)
+FUZZ_TIME    ?= 20
+FUZZ_SECONDS ?= $(FUZZ_TIME)
 SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
               -fno-omit-frame-pointer
 
@@ -155,12 +157,16 @@ SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all \
 $(BUILD)/fuzz/replay_%: $(BUILD)/tests/fuzz/fuzz_%.o $(BUILD)/tests/fuzz/replay.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) $^ $(PV_ARCHIVES) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) $(filter %.o,$^) $(LIB_INTERNAL) $(PV_ARCHIVES) $(LIBS) -o $@
 
 $(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(LIB_INTERNAL)
 	@mkdir -p $(dir $@)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
-	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $^ $(PV_ARCHIVES) $(LIBS) -o $@
+	$(Q)$(CC) $(ALL_CFLAGS) -fsanitize=fuzzer $(filter %.o,$^) $(LIB_INTERNAL) $(PV_ARCHIVES) $(LIBS) -o $@
+
+# the command line's target parses with the program's own option table
+$(BUILD)/tests/fuzz/fuzz_args.o: ALL_CFLAGS += -Itools
+$(BUILD)/fuzz/replay_args $(BUILD)/fuzz/fuzz_args: $(SHEARWARP_TABLE_OBJ) $(BUILD)/tools/cli.o
 
 fuzzers: $(FUZZ_BIN)
 test-programs: all $(TEST_BIN) $(REPLAY_BIN)
@@ -169,7 +175,20 @@ fuzz:
 	$(Q)sh scripts/install-deps.sh fuzz
 	$(Q)$(MAKE) --no-print-directory BUILD=build/fuzz CC=clang \
 	    CFLAGS="-O1 -g $(SAN_FLAGS) -fsanitize=fuzzer-no-link" fuzzers
-	$(Q)sh tests/fuzz/run-fuzz.sh build/fuzz $(FUZZ_TIME) $(FUZZ_NAMES)
+	$(Q)sh tests/fuzz/run-fuzz.sh build/fuzz $(FUZZ_SECONDS) $(FUZZ_NAMES)
+
+# make fuzz-coverage: the library's lines each file has covered by the
+# replays of every target (FUZZ_COVERAGE_NAMES, all by default) over the
+# committed corpora and those make fuzz grew; clang's source-based
+# coverage, in build/cov (docs/fuzzing.md has the table)
+FUZZ_COVERAGE_NAMES ?= $(FUZZ_NAMES)
+.PHONY: fuzz-coverage
+fuzz-coverage:
+	$(Q)sh scripts/install-deps.sh fuzz
+	$(Q)$(MAKE) --no-print-directory BUILD=build/cov CC=clang \
+	    CFLAGS="-O1 -g -fprofile-instr-generate -fcoverage-mapping" \
+	    $(FUZZ_COVERAGE_NAMES:%=build/cov/fuzz/replay_%)
+	$(Q)sh tests/fuzz/coverage.sh build/cov $(FUZZ_COVERAGE_NAMES)
 
 asan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/asan \
@@ -341,7 +360,8 @@ help:
 	@echo "  format    lay out every C file as .clang-format says"
 	@echo "  check-format  fail on a C file that is not laid out so"
 	@echo "  tsan      the threaded suites under ThreadSanitizer (build/tsan)"
-	@echo "  fuzz      each parser under clang's libFuzzer for FUZZ_TIME s (build/fuzz)"
+	@echo "  fuzz      each fuzz target under clang's libFuzzer for FUZZ_SECONDS s (build/fuzz)"
+	@echo "  fuzz-coverage  lines covered per file by the fuzz corpora (build/cov)"
 	@echo "  bench     shearwarp against VolPack side by side (minutes; table,"
 	@echo "            build/bench-results/results.csv, frames.png via gnuplot)"
 	@echo "  bench-paper  the paper's ruler-versus-float table (paper.csv)"

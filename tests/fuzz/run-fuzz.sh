@@ -4,6 +4,10 @@
 # inputs it finds stay in BUILD/fuzz/corpus, not in the source tree).
 # Findings go to BUILD/fuzz/findings/NAME/ (build/fuzz/fuzz/findings/NAME); copy one to
 # tests/fuzz/crashes/NAME/ once it is fixed so make test keeps replaying it.
+# A target's dictionary is tests/fuzz/dict/NAME.dict; the command line's
+# (args) is made here from the option table, its one source. The targets'
+# own messages are discarded (-close_fd_mask), libFuzzer's and the
+# sanitizers' are kept in BUILD/fuzz/NAME.log.
 set -u
 BUILD=$1
 SECONDS_EACH=$2
@@ -16,9 +20,18 @@ for name in "$@"; do
     mkdir -p "$work" "$found"
     cp tests/fuzz/corpus/"$name"/* "$work"/ 2>/dev/null
     [ -d tests/fuzz/crashes/"$name" ] && cp tests/fuzz/crashes/"$name"/* "$work"/ 2>/dev/null
+    dict=tests/fuzz/dict/$name.dict
+    if [ "$name" = args ]; then
+        dict=$BUILD/fuzz/args.dict
+        { echo '# the option table'"'"'s names (tools/shearwarp_options.c)'
+          grep -o '"--*[a-z0-9-]*"' tools/shearwarp_options.c | sort -u
+          printf '"info"\n"-"\n"--"\n"="\n'; } >"$dict"
+    fi
+    set --
+    [ -f "$dict" ] && set -- -dict="$dict"
     echo "==== fuzz_$name for ${SECONDS_EACH}s"
-    if ! "$BUILD/fuzz/fuzz_$name" -max_total_time="$SECONDS_EACH" -max_len=65536 \
-        -print_final_stats=1 -artifact_prefix="$found/" "$work" \
+    if ! "$BUILD/fuzz/fuzz_$name" "$@" -max_total_time="$SECONDS_EACH" -max_len=65536 \
+        -close_fd_mask=3 -print_final_stats=1 -artifact_prefix="$found/" "$work" \
         >"$BUILD/fuzz/$name.log" 2>&1; then
         failed="$failed $name"
         tail -n 30 "$BUILD/fuzz/$name.log"
