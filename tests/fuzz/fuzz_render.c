@@ -97,15 +97,23 @@ static sw_transfer *make_transfer(reader *r, double lo, double hi)
     if (sw_transfer_create(fuzz_context(), &tf) != SW_OK)
         abort();
     n = byte(r) % 6;
-    for (k = 0; k < n; k++)
-        sw_transfer_add_opacity(tf, value(r, lo, hi), byte(r) / 255.0);
+    /* each number read into its own variable: the order a call's
+       arguments are evaluated in is the compiler's */
+    for (k = 0; k < n; k++) {
+        const double v = value(r, lo, hi), a = byte(r) / 255.0;
+        sw_transfer_add_opacity(tf, v, a);
+    }
     n = byte(r) % 4;
-    for (k = 0; k < n; k++)
-        sw_transfer_add_color(tf, value(r, lo, hi), byte(r) / 255.0, byte(r) / 255.0,
-                              byte(r) / 255.0);
+    for (k = 0; k < n; k++) {
+        const double v = value(r, lo, hi), red = byte(r) / 255.0, green = byte(r) / 255.0,
+                     blue = byte(r) / 255.0;
+        sw_transfer_add_color(tf, v, red, green, blue);
+    }
     n = byte(r) % 3;
-    for (k = 0; k < n; k++)
-        sw_transfer_add_gradient(tf, value(r, 0, hi - lo), byte(r) / 255.0);
+    for (k = 0; k < n; k++) {
+        const double m = value(r, 0, hi - lo), f = byte(r) / 255.0;
+        sw_transfer_add_gradient(tf, m, f);
+    }
     return tf;
 }
 
@@ -147,10 +155,10 @@ static void frame_options(reader *r, const sw_volume_desc *d, double lo, double 
     }
     o->projection = (sw_projection)(byte(r) % 6);
     if (byte(r) & 1) {
-        const double a = value(r, lo, hi), b = value(r, lo, hi);
+        const double w0 = value(r, lo, hi), w1 = value(r, lo, hi);
         /* lo below hi, as documented (equal: the renderer's window) */
-        o->window_lo = a < b ? a : b == a ? 0 : b;
-        o->window_hi = a < b ? b : b == a ? 0 : a;
+        o->window_lo = w0 < w1 ? w0 : w1 == w0 ? 0 : w1;
+        o->window_hi = w0 < w1 ? w1 : w1 == w0 ? 0 : w0;
     }
     o->projection_color = byte(r) & 1;
     o->xray_mu = byte(r) / 16.0;
@@ -160,14 +168,23 @@ static void frame_options(reader *r, const sw_volume_desc *d, double lo, double 
 static void make_view(reader *r, sw_view *v)
 {
     sw_view_init(v);
-    v->azimuth = sbyte(r) * 3.0 + byte(r) / 256.0;
-    v->elevation = sbyte(r) * 3.0 + byte(r) / 256.0;
+    v->azimuth = sbyte(r) * 3.0;
+    v->azimuth += byte(r) / 256.0;
+    v->elevation = sbyte(r) * 3.0;
+    v->elevation += byte(r) / 256.0;
     v->roll = sbyte(r) * 3.0;
     v->zoom = 0.05 + byte(r) / 32.0;
     v->from = (sw_view_from)(byte(r) % 7);
     if (byte(r) % 4 == 0) {
-        const double from[3] = {sbyte(r), sbyte(r), sbyte(r)}, at[3] = {0, 0, 0},
-                     up[3] = {sbyte(r), sbyte(r), sbyte(r)};
+        /* one at a time: the order an initializer list is evaluated in
+           is the compiler's */
+        double from[3], up[3];
+        const double at[3] = {0, 0, 0};
+        int k;
+        for (k = 0; k < 3; k++)
+            from[k] = sbyte(r);
+        for (k = 0; k < 3; k++)
+            up[k] = sbyte(r);
         sw_view_look_at(v, from, at, up); /* leaves v as it was on failure */
     }
 }
