@@ -130,6 +130,13 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL)
 	@[ "$(V)" != 0 ] || echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) $< $(TEST_SUPPORT_OBJ) $(LIB_INTERNAL) $(PV_ARCHIVES) $(TEST_LIBS) $(LIBS) -o $@
 
+# the suite of the fuzzers' findings calls the CLI's argument parser too
+$(BUILD)/tests/test_fuzz_findings: $(BUILD)/tests/test_fuzz_findings.o $(TEST_SUPPORT_OBJ) \
+        $(SHEARWARP_TABLE_OBJ) $(BUILD)/tools/cli.o $(LIB_INTERNAL)
+	@[ "$(V)" != 0 ] || echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) $(filter %.o,$^) $(LIB_INTERNAL) $(PV_ARCHIVES) $(TEST_LIBS) $(LIBS) -o $@
+$(BUILD)/tests/test_fuzz_findings.o: ALL_CFLAGS += -Itools
+
 # tests see the internal headers; tools see only include/
 $(BUILD)/tests/%.o: ALL_CFLAGS += -Isrc
 $(BUILD)/src/exr.o $(BUILD)/tests/test_exr.o: ALL_CFLAGS += $(EXR_CFLAGS)

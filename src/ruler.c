@@ -407,6 +407,10 @@ sw_status color_ruler_build(sw_context *ctx, const ruler *r, const float *rgb,
     c->rows = rows;
     c->row_shift = shift;
     c->d = d;
+    /* no materials (nothing visible): no table, which may then be NULL,
+       and NULL plus a row's offset, even 0, is undefined */
+    if (n == 0)
+        return SW_OK;
     for (j = 0; j < n; j++)
         c->ticks[j] = ruler_ticks(r, alpha[j], d);
     for (i = 0; i <= nrows; i++) {

@@ -63,7 +63,8 @@ int parse_list(const char *s, char sep, int n, double *out)
         }
         if (!cli_parse_double(p, &out[i]))
             return 0;
-        p = q + 1;
+        if (q != NULL) /* after the last, q is NULL: nothing follows */
+            p = q + 1;
     }
     return 1;
 }
@@ -89,7 +90,8 @@ int parse_size_list(const char *s, int n, uint32_t max, uint32_t *out)
         if (!parse_u64(p, max, &v) || v == 0)
             return 0;
         out[i] = (uint32_t)v;
-        p = q + 1;
+        if (q != NULL) /* after the last, q is NULL: nothing follows */
+            p = q + 1;
     }
     return 1;
 }

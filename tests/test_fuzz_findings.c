@@ -1,0 +1,112 @@
+/*
+ * test_fuzz_findings.c - what the fuzz targets found, each reduced to the
+ * call that went wrong (the inputs themselves stay in
+ * tests/fuzz/crashes/<target>/, replayed by make test and, with the
+ * sanitizers that caught them, by make asan):
+ *   - args: parsing the last number of "WxH" or "A,B,C" stepped a NULL
+ *     pointer past the list's end;
+ *   - render: the colour ruler of a volume with no visible material
+ *     offset its NULL table.
+ * The suite links the CLI's argument parser (tools/shearwarp_args.c).
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "shearwarp.h"
+#include "shearwarp_cli.h"
+#include "testctx.h"
+
+static void test_size_list_last_number(void **state)
+{
+    uint32_t wh[2] = {0, 0}, dims[3] = {0, 0, 0};
+    double v[3] = {0, 0, 0};
+    (void)state;
+    assert_true(parse_size_list("320x240", 2, SW_MAX_IMAGE, wh));
+    assert_int_equal(wh[0], 320);
+    assert_int_equal(wh[1], 240);
+    assert_true(parse_size_list("7", 1, 10, dims));
+    assert_int_equal(dims[0], 7);
+    assert_true(parse_size_list("4x3x2", 3, SW_MAX_DIM, dims));
+    assert_int_equal(dims[2], 2);
+    /* one number too many or too few, or an empty last one */
+    assert_false(parse_size_list("4x3x2x1", 3, SW_MAX_DIM, dims));
+    assert_false(parse_size_list("4x3", 3, SW_MAX_DIM, dims));
+    assert_false(parse_size_list("4x3x", 3, SW_MAX_DIM, dims));
+    assert_true(parse_list("1,2.5,-3", ',', 3, v));
+    assert_true(v[1] == 2.5 && v[2] == -3);
+    assert_false(parse_list("1,2,", ',', 3, v));
+    assert_false(parse_list("1,2,3,4", ',', 3, v));
+}
+
+/* The command line the fuzzer first tripped on, whole. */
+static void test_parse_args_with_size(void **state)
+{
+    char *argv[] = {"shearwarp",       "head.nrrd", "-o",     "out.png", "--tf",      "skin.tf",
+                    "--azimuth",       "30",        "--size", "320x240", "--quality", "high",
+                    "--elevation=-20", NULL};
+    options o;
+    (void)state;
+    assert_int_equal(parse_args(13, argv, &o, 0), -1);
+    assert_int_equal(o.width, 320);
+    assert_int_equal(o.height, 240);
+    assert_true(o.view.elevation == -20);
+    free(o.omit);
+}
+
+/* A colour-ruler frame of a volume the transfer function leaves wholly
+   transparent: no materials, an empty picture. */
+static void test_color_ruler_nothing_visible(void **state)
+{
+    static uint8_t samples[4 * 4 * 4];
+    uint8_t rgba[16 * 16 * 4];
+    sw_volume_desc d;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_renderer_options ro;
+    sw_render_options fo;
+    sw_renderer *r;
+    sw_view view;
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof(samples); i++)
+        samples[i] = (uint8_t)(i * 7);
+    sw_volume_desc_init(&d);
+    d.dims[0] = d.dims[1] = d.dims[2] = 4;
+    assert_int_equal(sw_volume_create(ctx, &d, samples, &vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 0, 0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 255, 0), SW_OK);
+    sw_renderer_options_init(&ro);
+    ro.composite = SW_COMPOSITE_COLOR_RULER;
+    ro.threads = 1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &r), SW_OK);
+    sw_render_options_init(&fo);
+    fo.composite = SW_COMPOSITE_COLOR_RULER;
+    fo.threads = 1;
+    assert_int_equal(sw_renderer_set_options(r, &fo), SW_OK);
+    sw_view_init(&view);
+    view.azimuth = 30;
+    memset(rgba, 0xab, sizeof(rgba));
+    assert_int_equal(sw_render(r, &view, 16, 16, rgba, 16 * 4), SW_OK);
+    for (i = 0; i < sizeof(rgba); i += 4)
+        assert_int_equal(rgba[i + 3], 0);
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_size_list_last_number),
+        cmocka_unit_test(test_parse_args_with_size),
+        cmocka_unit_test(test_color_ruler_nothing_visible),
+    };
+    return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
+}
