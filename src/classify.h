@@ -242,6 +242,14 @@ static inline uint32_t classify_class_of(const classified *c, float value)
     return (uint32_t)q;
 }
 
+/* The least value of a type whose class is the value less it (8- and
+   16-bit integers); 0 for the others, whose class_lo is the volume's
+   smallest sample and need not fit an int. */
+static inline int32_t classify_least(const classified *c)
+{
+    return c->pass.class_direct ? (int32_t)c->pass.class_lo : 0;
+}
+
 /* Sample i of 8- or 16-bit integer samples (a volume's or a window
    slice's), as an integer. */
 SW_INLINE int32_t classify_sample_int(const void *p, size_t i, sw_scalar_type t)

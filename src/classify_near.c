@@ -18,7 +18,7 @@
 SW_INLINE void classes_typed(const classified *c, size_t first, size_t n, sw_scalar_type t,
                              uint32_t *out)
 {
-    const int32_t least = (int32_t)c->pass.class_lo;
+    const int32_t least = classify_least(c);
     size_t i;
     for (i = 0; i < n; i++)
         out[i] = (uint32_t)(classify_sample_int(c->pass.vol->samples, first + i, t) - least);

@@ -232,7 +232,7 @@ SW_INLINE uint32_t classify_rest8(const classified *c, const tf_curve *grad,
     const uint32_t nx = c->dims[0], x1 = nx - 1;
     const voxel_format format = c->format;
     const uint8_t *const candidate = c->pass.candidate;
-    const int32_t least = (int32_t)c->pass.class_lo;
+    const int32_t least = classify_least(c);
     const double z4 = 4.0 * c->pass.gradient_zero_sq;
     /* 4 m2 <= 4 zero_sq, for an integer 4 m2: 4 m2 <= Z */
     const int32_t Z = z4 < 0.0 ? -1 : z4 >= 2147483647.0 ? 2147483647 : (int32_t)floor(z4);
@@ -322,7 +322,7 @@ SW_INLINE uint32_t classify_row(classify_job *job, unsigned thread, uint32_t y, 
     const uint64_t *const near =
         by_range ? c->pass.near + ((size_t)z * ny + y) * c->scratch.row_words : NULL;
     uint64_t *const row_bits = bits + (size_t)y * c->scratch.row_words;
-    const int32_t least = (int32_t)c->pass.class_lo; /* direct types: class = value - least */
+    const int32_t least = classify_least(c); /* direct types: class = value - least */
     /* runs of clear samples, a word of 8 (8-bit) or 4 (16-bit) at a time:
        each lane holds the class once signed types have their top bit
        flipped (class = value - the type's least); see the loop */

@@ -6,7 +6,9 @@
  *   - args: parsing the last number of "WxH" or "A,B,C" stepped a NULL
  *     pointer past the list's end;
  *   - render: the colour ruler of a volume with no visible material
- *     offset its NULL table.
+ *     offset its NULL table; the classification converted the smallest
+ *     sample of a float or 32-bit volume to an int it need not fit
+ *     (used by the 8- and 16-bit types only).
  * The suite links the CLI's argument parser (tools/shearwarp_args.c).
  */
 #include <stdarg.h>
@@ -101,12 +103,49 @@ static void test_color_ruler_nothing_visible(void **state)
     sw_volume_destroy(vol);
 }
 
+/* A float volume whose samples lie far outside an int's range, classified
+   and drawn: a finite picture that shows the volume. */
+static void test_float_volume_beyond_int(void **state)
+{
+    float samples[4 * 4 * 4];
+    float rgba[16 * 16 * 4];
+    sw_volume_desc d;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_renderer *r;
+    sw_view view;
+    double seen = 0;
+    size_t i;
+    (void)state;
+    for (i = 0; i < 64; i++)
+        samples[i] = (i & 1) ? 3e37f : -5.8e37f;
+    sw_volume_desc_init(&d);
+    d.type = SW_FLOAT32;
+    d.dims[0] = d.dims[1] = d.dims[2] = 4;
+    assert_int_equal(sw_volume_create(ctx, &d, samples, &vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, -5.8e37, 0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 3e37, 0.8), SW_OK);
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, NULL, &r), SW_OK);
+    sw_view_init(&view);
+    assert_int_equal(sw_render_float(r, &view, 16, 16, rgba, 16 * 4), SW_OK);
+    for (i = 0; i < 16 * 16 * 4; i++) {
+        assert_true(rgba[i] >= 0 && rgba[i] <= 1);
+        seen += rgba[i];
+    }
+    assert_true(seen > 0);
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_size_list_last_number),
         cmocka_unit_test(test_parse_args_with_size),
         cmocka_unit_test(test_color_ruler_nothing_visible),
+        cmocka_unit_test(test_float_volume_beyond_int),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }
