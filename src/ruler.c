@@ -384,8 +384,15 @@ sw_status color_ruler_build(sw_context *ctx, const ruler *r, const float *rgb,
     while ((1u << (shift - r->frac_bits)) < rows)
         shift++;
     nrows = (r->length + rows - 1) / rows;
-    if (!checked_mul_size((size_t)nrows + 1, (size_t)n * 4, &count))
-        return ctx_fail(ctx, SW_ERR_LIMIT, "colour ruler of %u materials is too large", n);
+    if (!checked_mul_size((size_t)nrows + 1, (size_t)n * 4, &count) ||
+        count > RULER_COLOR_MAX_BYTES / sizeof(float))
+        return ctx_fail(ctx, SW_ERR_LIMIT,
+                        "the colour ruler of %lu materials and %lu rows would take %.0f MiB, "
+                        "above its limit of %lu MiB: take the transparency ruler or float "
+                        "compositing, or a larger minimum opacity (fewer rows)",
+                        (unsigned long)n, (unsigned long)nrows + 1,
+                        ((double)nrows + 1) * n * 4 * sizeof(float) / (1 << 20),
+                        (unsigned long)(RULER_COLOR_MAX_BYTES >> 20));
     if (count > c->capacity) {
         float *t = ctx_alloc_array(ctx, count, sizeof(float));
         if (t == NULL)

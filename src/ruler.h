@@ -147,9 +147,15 @@ typedef struct color_ruler {
    RULER_COLOR_ROW_DEPTH. */
 uint32_t ruler_color_rows(const ruler *r);
 
+/* The largest colour ruler table, in bytes. Its size is materials times
+   rows, whatever the volume's size: a 16-bit or float volume's 65536
+   classes at the default minimum opacity (some 6400 rows) would take
+   6.6 GB, which is refused before it is allocated. */
+#define RULER_COLOR_MAX_BYTES ((size_t)1 << 30)
+
 /* Build or rebuild (the allocation is kept when it is large enough) the
    colour ruler of n materials, rgb 3 and alpha 1 double each, at sample
-   distance d. */
+   distance d. SW_ERR_LIMIT past RULER_COLOR_MAX_BYTES. */
 sw_status color_ruler_build(sw_context *ctx, const ruler *r, const float *rgb,
                             const double *alpha, uint32_t n, double d, color_ruler *out);
 void color_ruler_free(sw_context *ctx, color_ruler *c);

@@ -3,12 +3,14 @@
  * call that went wrong (the inputs themselves stay in
  * tests/fuzz/crashes/<target>/, replayed by make test and, with the
  * sanitizers that caught them, by make asan):
- *   - args: parsing the last number of "WxH" or "A,B,C" stepped a NULL
- *     pointer past the list's end;
+ *   - args: parsing the last number of "WxH" or "A,B,C", or the last box
+ *     of --crop-mm, stepped a NULL pointer past the list's end;
  *   - render: the colour ruler of a volume with no visible material
  *     offset its NULL table; the classification converted the smallest
  *     sample of a float or 32-bit volume to an int it need not fit
- *     (used by the 8- and 16-bit types only).
+ *     (used by the 8- and 16-bit types only); the colour ruler of a float
+ *     volume of 4^3 voxels asked for gigabytes (65536 materials times
+ *     thousands of rows).
  * The suite links the CLI's argument parser (tools/shearwarp_args.c).
  */
 #include <stdarg.h>
@@ -44,6 +46,19 @@ static void test_size_list_last_number(void **state)
     assert_true(v[1] == 2.5 && v[2] == -3);
     assert_false(parse_list("1,2,", ',', 3, v));
     assert_false(parse_list("1,2,3,4", ',', 3, v));
+}
+
+/* --crop-mm's three boxes, the last one ending the list. */
+static void test_crop_mm_last_box(void **state)
+{
+    char *argv[] = {"shearwarp", "ct.nhdr",        "-o", "ct.png",
+                    "--crop-mm", "0:10,5:20,-3:3", NULL};
+    options o;
+    (void)state;
+    assert_int_equal(parse_args(6, argv, &o, 0), -1);
+    assert_true(o.crop_mm_given);
+    assert_true(o.crop_mm[0][1] == 10 && o.crop_mm[1][0] == 5 && o.crop_mm[2][0] == -3);
+    free(o.omit);
 }
 
 /* The command line the fuzzer first tripped on, whole. */
@@ -139,13 +154,61 @@ static void test_float_volume_beyond_int(void **state)
     sw_volume_destroy(vol);
 }
 
+/* A colour-ruler frame of a float volume: 65536 materials, whose table
+   would take gigabytes, refused with the sizes and the limit named,
+   before allocating; the renderer then draws with the transparency
+   ruler. */
+static void test_color_ruler_too_large(void **state)
+{
+    float samples[4 * 4 * 4];
+    uint8_t rgba[16 * 16 * 4];
+    sw_volume_desc d;
+    sw_volume *vol;
+    sw_transfer *tf;
+    sw_renderer_options ro;
+    sw_render_options fo;
+    sw_renderer *r;
+    sw_view view;
+    size_t i;
+    (void)state;
+    for (i = 0; i < 64; i++)
+        samples[i] = (float)i;
+    sw_volume_desc_init(&d);
+    d.type = SW_FLOAT32;
+    d.dims[0] = d.dims[1] = d.dims[2] = 4;
+    assert_int_equal(sw_volume_create(ctx, &d, samples, &vol), SW_OK);
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 0, 0), SW_OK);
+    assert_int_equal(sw_transfer_add_opacity(tf, 63, 0.5), SW_OK);
+    sw_renderer_options_init(&ro);
+    ro.composite = SW_COMPOSITE_COLOR_RULER;
+    ro.threads = 1;
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &r), SW_OK);
+    sw_render_options_init(&fo);
+    fo.composite = SW_COMPOSITE_COLOR_RULER;
+    fo.threads = 1;
+    assert_int_equal(sw_renderer_set_options(r, &fo), SW_OK);
+    sw_view_init(&view);
+    assert_int_equal(sw_render(r, &view, 16, 16, rgba, 16 * 4), SW_ERR_LIMIT);
+    assert_non_null(strstr(sw_context_error(ctx), "materials"));
+    assert_non_null(strstr(sw_context_error(ctx), "limit of 1024 MiB"));
+    fo.composite = SW_COMPOSITE_RULER;
+    assert_int_equal(sw_renderer_set_options(r, &fo), SW_OK);
+    assert_int_equal(sw_render(r, &view, 16, 16, rgba, 16 * 4), SW_OK);
+    sw_renderer_destroy(r);
+    sw_transfer_destroy(tf);
+    sw_volume_destroy(vol);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_size_list_last_number),
         cmocka_unit_test(test_parse_args_with_size),
+        cmocka_unit_test(test_crop_mm_last_box),
         cmocka_unit_test(test_color_ruler_nothing_visible),
         cmocka_unit_test(test_float_volume_beyond_int),
+        cmocka_unit_test(test_color_ruler_too_large),
     };
     return cmocka_run_group_tests(tests, tu_context_setup, tu_context_teardown);
 }

@@ -604,7 +604,8 @@ static int parse_box(const char *v, double box[3][2])
         if (!cli_parse_double(p, &box[a][0]) || !cli_parse_double(colon + 1, &box[a][1]) ||
             !(box[a][0] <= box[a][1]) || fabs(box[a][0]) > 1e12 || fabs(box[a][1]) > 1e12)
             return 0;
-        p = comma + 1;
+        if (comma != NULL) /* after the last box, comma is NULL */
+            p = comma + 1;
     }
     return 1;
 }

@@ -4,7 +4,11 @@
 # in BUILD) runs over its committed corpus and crashes and over the corpus
 # make fuzz grew (build/fuzz/fuzz/corpus/NAME, when there is one); the
 # profiles are merged and llvm-cov prints lines covered per file of src/
-# and tools/, one markdown table row each, then the total.
+# and tools/, one markdown table row each, then the total. With
+# FUZZ_COVERAGE_BASE="NAME..." a first column gives the coverage of those
+# targets over their committed corpora alone (the targets of an earlier
+# version, say), over the same lines: a file they never link counts as
+# not covered.
 set -u
 BUILD=$1
 shift
@@ -12,38 +16,78 @@ cd "$(dirname "$0")/../.." || exit 1
 PROFDATA=${LLVM_PROFDATA:-llvm-profdata-14}
 COV=${LLVM_COV:-llvm-cov-14}
 GROWN=${FUZZ_GROWN:-build/fuzz/fuzz/corpus}
-prof=$BUILD/fuzz/profiles
-rm -rf "$prof"
-mkdir -p "$prof"
-objects=""
-for name in "$@"; do
-    # a folder of profiles per input would be large: one file a target,
-    # merged as the inputs run (%m)
-    LLVM_PROFILE_FILE="$prof/$name-%m.profraw" "$BUILD/fuzz/replay_$name" \
-        tests/fuzz/corpus/"$name" tests/fuzz/crashes/"$name" "$GROWN/$name" \
-        >/dev/null 2>&1
-    objects="$objects -object=$BUILD/fuzz/replay_$name"
-done
-"$PROFDATA" merge -sparse "$prof"/*.profraw -o "$prof/all.profdata" || exit 1
-# shellcheck disable=SC2086 # one word an object
-"$COV" export -summary-only -instr-profile="$prof/all.profdata" $objects \
-    >"$prof/summary.json" || exit 1
-python3 - "$prof/summary.json" <<'PY'
+out=$BUILD/fuzz/profiles
+rm -rf "$out"
+mkdir -p "$out"
+
+# summary TAG GROWN NAME...: TAG.json, llvm-cov's summary of the names
+summary() {
+    tag=$1 grown=$2
+    shift 2
+    objects=""
+    for name in "$@"; do
+        # one profile a target, merged as its inputs run (%m)
+        LLVM_PROFILE_FILE="$out/$tag/$name-%m.profraw" "$BUILD/fuzz/replay_$name" \
+            tests/fuzz/corpus/"$name" tests/fuzz/crashes/"$name" "$grown/$name" \
+            >/dev/null 2>&1
+        objects="$objects -object=$BUILD/fuzz/replay_$name"
+    done
+    "$PROFDATA" merge -sparse "$out/$tag"/*.profraw -o "$out/$tag.profdata" || exit 1
+    # shellcheck disable=SC2086 # one word an object
+    "$COV" export -summary-only -instr-profile="$out/$tag.profdata" $objects \
+        >"$out/$tag.json" || exit 1
+}
+
+summary after "$GROWN" "$@"
+base=${FUZZ_COVERAGE_BASE:-}
+if [ -n "$base" ]; then
+    # shellcheck disable=SC2086 # one word a name
+    summary before /nonexistent $base
+fi
+python3 - "$out" "$base" <<'PY'
 import json, os, sys
-data = json.load(open(sys.argv[1]))["data"][0]
+out, base = sys.argv[1], sys.argv[2]
 root = os.getcwd() + "/"
-rows = []
-for f in data["files"]:
-    name = f["filename"].replace(root, "")
-    if not (name.startswith("src/") or name.startswith("tools/")):
-        continue
-    lines = f["summary"]["lines"]
-    rows.append((name, lines["covered"], lines["count"]))
-print("| file | lines covered | of | % |")
-print("|---|---:|---:|---:|")
-for name, covered, count in sorted(rows):
-    print("| %s | %d | %d | %.1f |" % (name, covered, count, 100.0 * covered / max(count, 1)))
-covered = sum(r[1] for r in rows)
-count = sum(r[2] for r in rows)
-print("| **all** | %d | %d | %.1f |" % (covered, count, 100.0 * covered / max(count, 1)))
+
+def lines(tag):
+    data = json.load(open(os.path.join(out, tag + ".json")))["data"][0]
+    rows = {}
+    for f in data["files"]:
+        name = f["filename"].replace(root, "")
+        if name.startswith("src/") or name.startswith("tools/"):
+            rows[name] = (f["summary"]["lines"]["covered"], f["summary"]["lines"]["count"])
+    return rows
+
+def pct(covered, count):
+    return "%.1f" % (100.0 * covered / count) if count else "-"
+
+after = lines("after")
+before = lines("before") if base else None
+if before is not None:
+    # a file the earlier targets link is counted with the lines they
+    # know; one they never link has every line of it uncovered
+    names = sorted(set(after) | set(before))
+    print("| file | lines | covered before | % before | covered after | % after |")
+    print("|---|---:|---:|---:|---:|---:|")
+else:
+    names = sorted(after)
+    print("| file | lines | covered | % |")
+    print("|---|---:|---:|---:|")
+total = [0, 0, 0]
+for name in names:
+    a_cov, count = after.get(name, (0, before.get(name, (0, 0))[1] if before else 0))
+    total[0] += count
+    total[2] += a_cov
+    if before is not None:
+        b_cov = before.get(name, (0, count))[0]
+        total[1] += b_cov
+        print("| %s | %d | %d | %s | %d | %s |" % (name, count, b_cov, pct(b_cov, count), a_cov,
+                                                 pct(a_cov, count)))
+    else:
+        print("| %s | %d | %d | %s |" % (name, count, a_cov, pct(a_cov, count)))
+if before is not None:
+    print("| **all** | %d | %d | %s | %d | %s |" % (total[0], total[1], pct(total[1], total[0]),
+                                                    total[2], pct(total[2], total[0])))
+else:
+    print("| **all** | %d | %d | %s |" % (total[0], total[2], pct(total[2], total[0])))
 PY
