@@ -187,15 +187,18 @@ fuzz:
 # make fuzz-coverage: the library's lines each file has covered by the
 # replays of every target (FUZZ_COVERAGE_NAMES, all by default) over the
 # committed corpora and those make fuzz grew; clang's source-based
-# coverage, in build/cov (docs/fuzzing.md has the table)
+# coverage, in build/cov (docs/fuzzing.md has the table); with
+# FUZZ_COVERAGE_BASE="NAME...", those targets' coverage beside it
 FUZZ_COVERAGE_NAMES ?= $(FUZZ_NAMES)
+FUZZ_COVERAGE_BASE  ?=
 .PHONY: fuzz-coverage
 fuzz-coverage:
 	$(Q)sh scripts/install-deps.sh fuzz
 	$(Q)$(MAKE) --no-print-directory BUILD=build/cov CC=clang \
 	    CFLAGS="-O1 -g -fprofile-instr-generate -fcoverage-mapping" \
 	    $(FUZZ_COVERAGE_NAMES:%=build/cov/fuzz/replay_%)
-	$(Q)sh tests/fuzz/coverage.sh build/cov $(FUZZ_COVERAGE_NAMES)
+	$(Q)FUZZ_COVERAGE_BASE="$(FUZZ_COVERAGE_BASE)" sh tests/fuzz/coverage.sh build/cov \
+	    $(FUZZ_COVERAGE_NAMES)
 
 asan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build/asan \
