@@ -239,3 +239,44 @@ void sc_check_reference(const sw_volume *vol, const sw_transfer *tf, const sc_op
     free(ref8);
     free(img);
 }
+
+sw_volume *sc_noisy_ball(uint32_t n)
+{
+    const double c = 0.5 * (n - 1.0), r = 0.4 * n;
+    uint8_t *data = malloc((size_t)n * n * n);
+    uint32_t x, y, z, state = 12345;
+    size_t i = 0;
+    sw_volume_desc d;
+    sw_volume *vol;
+    assert_non_null(data);
+    for (z = 0; z < n; z++)
+        for (y = 0; y < n; y++)
+            for (x = 0; x < n; x++, i++) {
+                const double ex = x - c, ey = y - c, ez = z - c;
+                state = state * 1664525u + 1013904223u;
+                data[i] = ex * ex + ey * ey + ez * ez < r * r
+                              ? (uint8_t)(120 + (state >> 24) * 60 / 255)
+                              : 0;
+            }
+    sw_volume_desc_init(&d);
+    d.dims[0] = d.dims[1] = d.dims[2] = n;
+    assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
+    free(data);
+    return vol;
+}
+
+sw_renderer *sc_values_renderer(const sw_volume *vol, double floor_level, unsigned threads)
+{
+    sw_renderer_options ro;
+    sw_transfer *tf;
+    sw_renderer *r = NULL;
+    sw_renderer_options_init(&ro);
+    ro.values = 1;
+    ro.values_floor = floor_level;
+    ro.threads = threads;
+    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
+    assert_int_equal(sw_transfer_ramp(tf, 0, 255, 0.5), SW_OK);
+    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &r), SW_OK);
+    sw_transfer_destroy(tf);
+    return r;
+}

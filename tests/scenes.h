@@ -23,6 +23,13 @@ sw_volume *sc_blobs(uint32_t n);
 sw_transfer *sc_blob_tf(void);
 /* A uniform translucent material: value 200 has opacity `alpha`. */
 sw_transfer *sc_uniform_tf(double alpha);
+/* Noisy tissue: a ball of radius 0.4 n about the centre of an n^3 uint8
+   volume, its voxels 120..180 by a fixed pseudo-random sequence, 0
+   outside; what a clipping plane cuts through in the capping tests. */
+sw_volume *sc_noisy_ball(uint32_t n);
+/* A renderer of vol for value projections: it keeps the values above
+   floor_level (NaN: the background level), on `threads` threads. */
+sw_renderer *sc_values_renderer(const sw_volume *vol, double floor_level, unsigned threads);
 
 /* A renderer's options and its frames', as the suites set them together. */
 typedef struct sc_options {

@@ -323,30 +323,13 @@ static void test_cuts_follow_the_orientation(void **state)
    made the same face mottled (grey 56 to 184 where capped it is 211 to 213). */
 static void test_cut_face_is_capped(void **state)
 {
-    sw_volume_desc d;
-    sw_volume *vol;
+    sw_volume *vol = sc_noisy_ball(N);
     sw_transfer *tf;
     sc_options o;
-    uint8_t *data = malloc((size_t)N * N * N), *img;
-    uint32_t x, y, z, state32 = 12345;
-    size_t i = 0;
+    uint8_t *img;
     int lo = 255, hi = 0, ref_lo = 255, ref_hi = 0, px, py;
     double sum = 0.0, ref_sum = 0.0;
     (void)state;
-    assert_non_null(data);
-    for (z = 0; z < N; z++)
-        for (y = 0; y < N; y++)
-            for (x = 0; x < N; x++, i++) {
-                const double dx = x - 19.5, dy = y - 19.5, dz = z - 19.5;
-                state32 = state32 * 1664525u + 1013904223u;
-                data[i] = dx * dx + dy * dy + dz * dz < 16.0 * 16.0
-                              ? (uint8_t)(120 + (state32 >> 24) * 60 / 255)
-                              : 0;
-            }
-    sw_volume_desc_init(&d);
-    d.dims[0] = d.dims[1] = d.dims[2] = N;
-    assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
-    free(data);
     assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 60, 0.0), SW_OK);
     assert_int_equal(sw_transfer_add_opacity(tf, 100, 0.9), SW_OK);

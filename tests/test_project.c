@@ -29,24 +29,6 @@ static const sw_projection modes[] = {SW_PROJECTION_MIP, SW_PROJECTION_MINIP,
                                       SW_PROJECTION_MEAN, SW_PROJECTION_XRAY,
                                       SW_PROJECTION_ISO};
 
-/* A renderer of vol that keeps its values above floor (NaN: the
-   background), drawing mode in the window [lo, hi] (both 0: its own). */
-static sw_renderer *make(const sw_volume *vol, double floor_level, unsigned threads)
-{
-    sw_renderer_options ro;
-    sw_transfer *tf;
-    sw_renderer *r = NULL;
-    sw_renderer_options_init(&ro);
-    ro.values = 1;
-    ro.values_floor = floor_level;
-    ro.threads = threads;
-    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_ramp(tf, 0, 255, 0.5), SW_OK);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &r), SW_OK);
-    sw_transfer_destroy(tf);
-    return r;
-}
-
 /* The iso value set_mode gives SW_PROJECTION_ISO. */
 static double iso_value = 0.0;
 
@@ -165,7 +147,7 @@ static void test_ball_analytic(void **state)
        sampling of it leave). */
     const double sp[3] = {1, 1, 1}, r = 12.0;
     sw_volume *vol = sc_ball(48, r, 200, sp, 1.0);
-    sw_renderer *ren = make(vol, 0.0, 1);
+    sw_renderer *ren = sc_values_renderer(vol, 0.0, 1);
     const uint32_t n = 96;
     const size_t c = (size_t)(n / 2) * n + n / 2;
     float *rgba, *depth;
@@ -224,7 +206,7 @@ static void test_hole_minip(void **state)
     d.dims[0] = d.dims[1] = d.dims[2] = n;
     assert_int_equal(sw_volume_create(ctx, &d, s, &vol), SW_OK);
     free(s);
-    ren = make(vol, 0.0, 1);
+    ren = sc_values_renderer(vol, 0.0, 1);
     set_mode(ren, SW_PROJECTION_MINIP, 0, 200, 0, 1);
     rgba = frame_of(ren, 20, 10, 64, &depth);
     print_message("MinIP through the hole %.4f, beside it %.4f\n", rgba[4 * (32 * 64 + 32)],
@@ -279,7 +261,7 @@ static void test_mip_depth(void **state)
     d.dims[0] = d.dims[1] = d.dims[2] = n;
     assert_int_equal(sw_volume_create(ctx, &d, s, &vol), SW_OK);
     free(s);
-    ren = make(vol, 0.0, 1);
+    ren = sc_values_renderer(vol, 0.0, 1);
     set_mode(ren, SW_PROJECTION_MIP, 0, 250, 0, 1);
     at = (size_t)32 * 64 + 32;
     for (k = 0; k < 3; k++) {
@@ -424,7 +406,7 @@ static void check_modes(const char *name, const sw_volume *vol, const double bar
     assert_int_equal(sw_default_analyze(vol, &info), SW_OK);
     lo = info.background;
     hi = info.percentiles[SW_DEFAULT_PERCENTILES - 1];
-    ren = make(vol, NAN, 0);
+    ren = sc_values_renderer(vol, NAN, 0);
     iso_value = lo + 0.5 * (hi - lo);
     for (m = 0; m < 5; m++)
         for (k = 0; k < 3; k++) {
@@ -472,7 +454,7 @@ static void test_isas_agree(void **state)
     /* The baseline and the x86-64-v3 build of the kernels draw every mode
        to the bit (where this CPU runs the second). */
     sw_volume *vol = vessels_volume(ctx, 40);
-    sw_renderer *r = make(vol, NAN, 1);
+    sw_renderer *r = sc_values_renderer(vol, NAN, 1);
     unsigned m;
     (void)state;
     iso_value = 120.0;
@@ -508,7 +490,8 @@ static void test_threads_agree(void **state)
     /* Rows are independent: two threads draw every mode to the bit as one;
        and the values encoded on demand, an axis at a time, as at once. */
     sw_volume *vol = vessels_volume(ctx, 48);
-    sw_renderer *one = make(vol, NAN, 1), *two = make(vol, NAN, 2), *lazy;
+    sw_renderer *one = sc_values_renderer(vol, NAN, 1), *two = sc_values_renderer(vol, NAN, 2),
+                *lazy;
     sw_renderer_options ro;
     sw_transfer *tf;
     static const double views[][2] = {{0, 0}, {90, 0}, {0, 90}, {40, 25}};
@@ -628,7 +611,7 @@ static void test_refusals(void **state)
     assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);
     assert_non_null(strstr(sw_context_error(ctx), "values"));
     sw_renderer_destroy(r);
-    r = make(vol, NAN, 1);
+    r = sc_values_renderer(vol, NAN, 1);
     o.window_lo = 5;
     o.window_hi = 5;
     assert_int_equal(sw_renderer_set_options(r, &o), SW_ERR_INVALID);

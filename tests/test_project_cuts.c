@@ -34,23 +34,6 @@ static const sw_projection modes[] = {SW_PROJECTION_MIP, SW_PROJECTION_MINIP,
                                       SW_PROJECTION_MEAN, SW_PROJECTION_XRAY,
                                       SW_PROJECTION_ISO};
 
-/* A renderer of vol keeping its values above floor_level. */
-static sw_renderer *make(const sw_volume *vol, double floor_level, unsigned threads)
-{
-    sw_renderer_options ro;
-    sw_transfer *tf;
-    sw_renderer *r = NULL;
-    sw_renderer_options_init(&ro);
-    ro.values = 1;
-    ro.values_floor = floor_level;
-    ro.threads = threads;
-    assert_int_equal(sw_transfer_create(ctx, &tf), SW_OK);
-    assert_int_equal(sw_transfer_ramp(tf, 0, 255, 0.5), SW_OK);
-    assert_int_equal(sw_renderer_create(ctx, vol, tf, &ro, &r), SW_OK);
-    sw_transfer_destroy(tf);
-    return r;
-}
-
 /* Projection options of mode with a fixed window, attenuation and iso
    value (defaults would follow the statistics a cut changes). */
 static void options_of(sw_render_options *o, sw_projection mode)
@@ -160,8 +143,8 @@ static void test_crop_matches_cut_file(void **state)
     vol[1] = inverted(vol[0]);
     for (a = 0; a < 2; a++) {
         cut[a] = cf_cut_through_file(ctx, vol[a], box, dir);
-        rf[a] = make(vol[a], 8.0, 1);
-        rc[a] = make(cut[a], 8.0, 1);
+        rf[a] = sc_values_renderer(vol[a], 8.0, 1);
+        rc[a] = sc_values_renderer(cut[a], 8.0, 1);
     }
     for (a = 0; a < 3; a++)
         cut_dims[a] = box[a][1] - box[a][0] + 1;
@@ -273,7 +256,7 @@ static void test_cuts_match_reference(void **state)
     /* measured 38.4, 45.2, 46.9, 52.7 and 30.3 dB at the worst */
     static const double bars[5] = {35, 42, 44, 50, 27};
     sw_volume *vol = vessels_volume(ctx, 48);
-    sw_renderer *r = make(vol, 8.0, 0);
+    sw_renderer *r = sc_values_renderer(vol, 8.0, 0);
     unsigned m, k, c;
     (void)state;
     assert_non_null(vol);
@@ -325,7 +308,7 @@ static void test_cuts_match_reference(void **state)
 static void test_no_cut_changes_nothing(void **state)
 {
     sw_volume *vol = vessels_volume(ctx, 40);
-    sw_renderer *one = make(vol, NAN, 1), *two = make(vol, NAN, 2);
+    sw_renderer *one = sc_values_renderer(vol, NAN, 1), *two = sc_values_renderer(vol, NAN, 2);
     unsigned m;
     (void)state;
     for (m = 0; m < 5; m++) {
@@ -389,37 +372,21 @@ static void test_no_cut_changes_nothing(void **state)
  */
 static void test_iso_cut_face_is_capped(void **state)
 {
-    sw_volume_desc d;
     sw_volume *vol;
     sw_renderer *r;
     sw_render_options o;
-    uint8_t *data = malloc((size_t)N * N * N);
     double *val = malloc((size_t)W * W * sizeof(double));
     double *ref = malloc((size_t)W * W * 4 * sizeof(double));
     double *rdepth = malloc((size_t)W * W * sizeof(double));
     reference_projection p;
     sw_view v;
     float *rgba, *depth;
-    uint32_t x, y, z, state32 = 12345;
-    size_t i = 0;
     double lo = 1e9, hi = -1e9, sum = 0.0, ref_sum = 0.0, dz = 0.0;
     int px, py;
     (void)state;
-    assert_true(data != NULL && val != NULL && ref != NULL && rdepth != NULL);
-    for (z = 0; z < N; z++)
-        for (y = 0; y < N; y++)
-            for (x = 0; x < N; x++, i++) {
-                const double ex = x - 19.5, ey = y - 19.5, ez = z - 19.5;
-                state32 = state32 * 1664525u + 1013904223u;
-                data[i] = ex * ex + ey * ey + ez * ez < 16.0 * 16.0
-                              ? (uint8_t)(120 + (state32 >> 24) * 60 / 255)
-                              : 0;
-            }
-    sw_volume_desc_init(&d);
-    d.dims[0] = d.dims[1] = d.dims[2] = N;
-    assert_int_equal(sw_volume_create(ctx, &d, data, &vol), SW_OK);
-    free(data);
-    r = make(vol, 8.0, 1);
+    assert_true(val != NULL && ref != NULL && rdepth != NULL);
+    vol = sc_noisy_ball(N);
+    r = sc_values_renderer(vol, 8.0, 1);
     options_of(&o, SW_PROJECTION_ISO);
     /* lit below 1, where frames clamp */
     o.shading = 1;
